@@ -1,0 +1,23 @@
+# SPDX-License-Identifier: BSD-3-Clause
+# The composition root. coilpilot_app holds what main() wires together, so that the tests
+# can drive the same code; the executable is main() alone.
+add_library(coilpilot_app STATIC
+    console.cpp console.h
+    fitcommand.cpp fitcommand.h
+    landmarkfile.cpp landmarkfile.h
+)
+target_include_directories(coilpilot_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(coilpilot_app
+    PUBLIC CoilPilot::core Qt6::Core
+    PRIVATE CoilPilot::ui Qt6::Widgets
+)
+qt_add_resources(coilpilot_app "coilpilot_data"
+    PREFIX "/"
+    BASE "${PROJECT_SOURCE_DIR}/resources"
+    FILES "${PROJECT_SOURCE_DIR}/resources/landmarks/sample-annulus.csv"
+)
+
+qt_add_executable(coilpilot main.cpp)
+target_compile_definitions(coilpilot PRIVATE COILPILOT_VERSION="${PROJECT_VERSION}")
+target_link_libraries(coilpilot PRIVATE coilpilot_app CoilPilot::ui Qt6::Widgets)
+install(TARGETS coilpilot RUNTIME DESTINATION bin)

@@ -1,0 +1,91 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "fitcommand.h"
+
+#include "landmarkfile.h"
+
+#include "core/closedspline.h"
+#include "core/landmarkcsv.h"
+
+#include <QCommandLineParser>
+#include <QSaveFile>
+#include <QTextStream>
+
+namespace coil::app {
+
+namespace {
+
+constexpr int kMaxPathPoints = 1'000'000;
+
+int badInput(QTextStream &err, const QString &message)
+{
+    err << "coilpilot fit: " << message << Qt::endl;
+    return 2;
+}
+
+} // namespace
+
+int runFitCommand(const QStringList &arguments, QTextStream &out, QTextStream &err)
+{
+    QCommandLineParser parser;
+    parser.setSingleDashWordOptionMode(QCommandLineParser::ParseAsLongOptions);
+    const QCommandLineOption points(QStringLiteral("points"),
+                                    QStringLiteral("Points in the resampled path (default 500)."),
+                                    QStringLiteral("N"), QStringLiteral("500"));
+    const QCommandLineOption knots(QStringLiteral("knots"),
+                                   QStringLiteral("Knot spacing: uniform, chord or centripetal."),
+                                   QStringLiteral("SPACING"), QStringLiteral("uniform"));
+    const QCommandLineOption outPath(QStringLiteral("out"),
+                                     QStringLiteral("Write the path as x,y,z rows (mm)."),
+                                     QStringLiteral("PATH.csv"));
+    parser.addOptions({points, knots, outPath});
+    if (!parser.parse(QStringList{QStringLiteral("fit")} + arguments))
+        return badInput(err, parser.errorText());
+    const QStringList positional = parser.positionalArguments();
+    if (positional.size() != 1)
+        return badInput(err, QStringLiteral("expected one LANDMARKS file, got %1 arguments")
+                                 .arg(positional.size()));
+
+    bool numeric = false;
+    const int count = parser.value(points).toInt(&numeric);
+    if (!numeric || count < 3 || count > kMaxPathPoints)
+        return badInput(err, QStringLiteral("--points '%1' is not a whole number from 3 to %2")
+                                 .arg(parser.value(points))
+                                 .arg(kMaxPathPoints));
+    const auto spacing = parseKnotSpacing(parser.value(knots).toStdString());
+    if (!spacing)
+        return badInput(err, QStringLiteral("--knots: ") + QString::fromStdString(spacing.error()));
+
+    const QString file = positional.front();
+    const auto landmarks = readLandmarkFile(file);
+    if (!landmarks)
+        return badInput(err, QString::fromStdString(landmarks.error()));
+    const auto spline = ClosedSpline::fit(landmarks.value(), spacing.value());
+    if (!spline)
+        return badInput(err, file + QStringLiteral(": ") + QString::fromStdString(spline.error()));
+    const auto path = spline.value().resample(count);
+    if (!path)
+        return badInput(err, QString::fromStdString(path.error()));
+
+    if (parser.isSet(outPath)) {
+        // QSaveFile writes beside the target and renames at the end: no half-written path.
+        QSaveFile save(parser.value(outPath));
+        const std::string csv = writePointsCsv(path.value());
+        if (!save.open(QIODevice::WriteOnly)
+            || save.write(csv.data(), qint64(csv.size())) != qint64(csv.size()) || !save.commit())
+            return badInput(err, parser.value(outPath) + QStringLiteral(": cannot write: ")
+                                     + save.errorString());
+    }
+
+    const PathSpacing s = closedPathSpacing(path.value());
+    out << QStringLiteral("fit: %1 landmarks -> %2 points, perimeter %3 mm, spacing %4 to %5 mm (%6 knots)")
+               .arg(landmarks.value().size())
+               .arg(path.value().size())
+               .arg(s.perimeterMm, 0, 'f', 3)
+               .arg(s.minSpacingMm, 0, 'f', 4)
+               .arg(s.maxSpacingMm, 0, 'f', 4)
+               .arg(parser.value(knots))
+        << Qt::endl;
+    return 0;
+}
+
+} // namespace coil::app

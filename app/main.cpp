@@ -1,0 +1,65 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// coilpilot: the console, or a headless subcommand (DESIGN.md, Command line).
+
+#include "console.h"
+#include "fitcommand.h"
+
+#include "ui/glprobe.h"
+#include "ui/mainwindow.h"
+
+#include <QApplication>
+#include <QCoreApplication>
+#include <QTextStream>
+
+#include <cstdio>
+#include <cstring>
+
+namespace {
+
+constexpr const char *kUsage =
+    "usage: coilpilot [--version] [--help]                     the console\n"
+    "       coilpilot fit LANDMARKS [--points N] [--knots uniform|chord|centripetal] [--out PATH.csv]\n";
+
+int runConsole(int argc, char **argv)
+{
+    QApplication app(argc, argv);
+    QApplication::setApplicationName(QStringLiteral("CoilPilot"));
+    QApplication::setApplicationVersion(QStringLiteral(COILPILOT_VERSION));
+    QApplication::setOrganizationName(QStringLiteral("CoilPilot"));
+
+    auto model = coil::app::loadDefaultConsoleModel();
+    if (!model) {
+        std::fprintf(stderr, "coilpilot: %s\n", model.error().c_str());
+        return 2;
+    }
+    coil::ui::MainWindow window(coil::ui::probeOpenGl());
+    coil::app::presentConsoleModel(model.value(), window);
+    window.resize(1280, 800);
+    window.show();
+    return QApplication::exec();
+}
+
+} // namespace
+
+int main(int argc, char **argv)
+{
+    if (argc >= 2 && std::strcmp(argv[1], "fit") == 0) {
+        QCoreApplication app(argc, argv);
+        QTextStream out(stdout);
+        QTextStream err(stderr);
+        return coil::app::runFitCommand(QCoreApplication::arguments().mid(2), out, err);
+    }
+    if (argc >= 2 && (std::strcmp(argv[1], "--version") == 0 || std::strcmp(argv[1], "-v") == 0)) {
+        std::printf("coilpilot %s\n", COILPILOT_VERSION);
+        return 0;
+    }
+    if (argc >= 2 && (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0)) {
+        std::fputs(kUsage, stdout);
+        return 0;
+    }
+    if (argc >= 2 && argv[1][0] != '-') {
+        std::fprintf(stderr, "coilpilot: '%s' is not a command\n%s", argv[1], kUsage);
+        return 2;
+    }
+    return runConsole(argc, argv);
+}

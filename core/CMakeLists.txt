@@ -1,0 +1,16 @@
+# SPDX-License-Identifier: BSD-3-Clause
+# The Qt-free core: models, kinematics, planner, splines. Eigen only.
+add_library(coilpilot_core STATIC
+    balloon.cpp balloon.h
+    closedspline.cpp closedspline.h
+    dls.cpp dls.h
+    format.h
+    kinematics.cpp kinematics.h
+    landmarkcsv.cpp landmarkcsv.h
+    planner.cpp planner.h
+    result.h
+)
+add_library(CoilPilot::core ALIAS coilpilot_core)
+target_include_directories(coilpilot_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(coilpilot_core PUBLIC Eigen3::Eigen)
+target_compile_features(coilpilot_core PUBLIC cxx_std_20)

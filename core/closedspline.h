@@ -1,0 +1,78 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include "result.h"
+
+#include <Eigen/Core>
+
+#include <array>
+#include <span>
+#include <string_view>
+#include <vector>
+
+namespace coil {
+
+/// How the spline's parameter advances from one landmark to the next.
+enum class KnotSpacing {
+    Uniform,     ///< one unit per landmark, as 3D Slicer's closed curve (the default)
+    ChordLength, ///< the distance between landmarks
+    Centripetal, ///< the square root of that distance
+};
+
+/// "uniform", "chord" or "centripetal".
+Result<KnotSpacing> parseKnotSpacing(std::string_view name);
+
+/// A closed, C²-continuous cubic spline through landmarks: the periodic cubic interpolant
+/// on the chosen knots (the curve of scipy's CubicSpline(t, P + [P0], bc_type='periodic')).
+/// A closed curve of N landmarks has N segments, the seam from the last landmark back to
+/// the first included. Coordinates in mm, in whatever frame the landmarks are.
+class ClosedSpline {
+public:
+    /// At least three landmarks, all finite, no two consecutive ones (the last and the
+    /// first included) at the same place.
+    static Result<ClosedSpline> fit(std::span<const Eigen::Vector3d> landmarksMm,
+                                    KnotSpacing spacing = KnotSpacing::Uniform);
+
+    /// Knot values t0 = 0 < t1 < … < tN = period.
+    const std::vector<double> &knots() const { return m_knots; }
+    double period() const { return m_knots.back(); }
+
+    /// The curve at parameter t, taken modulo the period.
+    Eigen::Vector3d pointMm(double t) const;
+    Eigen::Vector3d derivativeMm(double t) const;
+
+    /// Arc length of the whole closed curve.
+    double lengthMm() const { return m_segmentStartMm.back(); }
+
+    /// `count` ≥ 3 points equally spaced in arc length, the first on the first landmark,
+    /// the spacing from the last back to the first the same as every other.
+    Result<std::vector<Eigen::Vector3d>> resample(int count) const;
+
+private:
+    ClosedSpline() = default;
+
+    struct Segment {
+        Eigen::Vector3d c0, c1, c2, c3; ///< S(u) = c0 + c1 u + c2 u² + c3 u³, u = t − t_i
+        double h = 0.0;
+        std::array<double, 17> cumulativeMm{}; ///< arc length at 16 equal sub-steps of u
+        std::array<double, 17> speedMm{};      ///< |S'(u)| at the same places
+    };
+
+    int segmentAt(double &t) const;
+    double speed(const Segment &segment, double u) const;
+    double lengthBetween(const Segment &segment, double u0, double u1) const;
+
+    std::vector<double> m_knots;
+    std::vector<Segment> m_segments;
+    std::vector<double> m_segmentStartMm; ///< size N + 1, the last is the total length
+};
+
+/// Spacing figures of a closed polyline (the seam included), for summaries.
+struct PathSpacing {
+    double perimeterMm = 0.0;
+    double minSpacingMm = 0.0;
+    double maxSpacingMm = 0.0;
+};
+PathSpacing closedPathSpacing(std::span<const Eigen::Vector3d> pointsMm);
+
+} // namespace coil

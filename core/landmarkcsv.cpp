@@ -1,0 +1,103 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "landmarkcsv.h"
+
+#include "format.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+
+namespace coil {
+
+namespace {
+
+std::string_view trimmed(std::string_view s)
+{
+    const auto first = s.find_first_not_of(" \t\r");
+    if (first == std::string_view::npos)
+        return {};
+    const auto last = s.find_last_not_of(" \t\r");
+    return s.substr(first, last - first + 1);
+}
+
+std::vector<std::string_view> splitFields(std::string_view line)
+{
+    std::vector<std::string_view> fields;
+    std::size_t start = 0;
+    while (true) {
+        const auto comma = line.find(',', start);
+        fields.push_back(trimmed(line.substr(start, comma - start)));
+        if (comma == std::string_view::npos)
+            return fields;
+        start = comma + 1;
+    }
+}
+
+bool parseDouble(std::string_view field, double &value)
+{
+    if (!field.empty() && field.front() == '+')
+        field.remove_prefix(1);
+    const auto [end, ec] = std::from_chars(field.data(), field.data() + field.size(), value);
+    return ec == std::errc() && end == field.data() + field.size() && !field.empty();
+}
+
+} // namespace
+
+Result<std::vector<Eigen::Vector3d>> parseLandmarkCsv(std::string_view text)
+{
+    static constexpr const char *kAxis[3] = {"x", "y", "z"};
+    std::vector<Eigen::Vector3d> points;
+    bool headerAllowed = true;
+    std::size_t lineNumber = 0;
+    std::size_t start = 0;
+    while (start < text.size()) {
+        auto end = text.find('\n', start);
+        if (end == std::string_view::npos)
+            end = text.size();
+        const std::string_view line = trimmed(text.substr(start, end - start));
+        start = end + 1;
+        ++lineNumber;
+        if (line.empty() || line.front() == '#')
+            continue;
+
+        const auto fields = splitFields(line);
+        double first = 0.0;
+        if (headerAllowed && !parseDouble(fields[0], first)) {
+            headerAllowed = false; // a line of names before the first point
+            continue;
+        }
+        headerAllowed = false;
+        if (fields.size() != 3)
+            return Error{format("line {}: expected 3 fields x,y,z in mm, found {}", lineNumber,
+                                fields.size())};
+        Eigen::Vector3d point;
+        for (int axis = 0; axis < 3; ++axis) {
+            double value = 0.0;
+            if (!parseDouble(fields[axis], value))
+                return Error{format("line {}: {} is '{}', not a number", lineNumber, kAxis[axis],
+                                    fields[axis])};
+            if (!std::isfinite(value))
+                return Error{format("line {}: {} is '{}', not a finite number", lineNumber,
+                                    kAxis[axis], fields[axis])};
+            point(axis) = value;
+        }
+        points.push_back(point);
+    }
+    if (points.empty())
+        return Error{"no landmark rows (expected x,y,z in mm)"};
+    return points;
+}
+
+std::string writePointsCsv(const std::vector<Eigen::Vector3d> &points)
+{
+    std::string out = "x,y,z\n";
+    out.reserve(points.size() * 40 + 8);
+    char line[96];
+    for (const auto &p : points) {
+        const int n = std::snprintf(line, sizeof line, "%.7f,%.7f,%.7f\n", p.x(), p.y(), p.z());
+        out.append(line, std::size_t(n));
+    }
+    return out;
+}
+
+} // namespace coil

@@ -1,0 +1,78 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include "balloon.h"
+#include "dls.h"
+#include "kinematics.h"
+#include "result.h"
+
+#include <Eigen/Core>
+
+#include <array>
+#include <cstddef>
+#include <span>
+
+namespace coil {
+
+/// Tuning of the path-tracing loop (paper, Algorithm 1).
+struct PlannerConfig {
+    double gain = 0.5;              ///< k < 1 in Δq = k J⁺ e
+    /// ε: a goal counts as reached when the filtered tip is closer than this. The 500 path
+    /// points lie ~0.16 mm apart, closer than the tracker's noise, so the test is made on
+    /// the filtered tip estimate rather than a single reading (DESIGN.md).
+    double goalToleranceMm = 0.3;
+    /// Weight of a new reading in the tip filter, in (0, 1]: 1 is no filtering.
+    double tipFilterWeight = 0.35;
+    DlsConfig dls;
+};
+
+/// What the planner carries from one step to the next. Value type: the caller keeps it.
+struct PlannerState {
+    std::size_t goalIndex = 0;
+    Eigen::Vector3d filteredTipMm = Eigen::Vector3d::Zero();
+    bool filterPrimed = false;
+};
+
+/// Inputs of one step, all in the base frame {B}.
+struct PlannerInput {
+    std::span<const Eigen::Vector3d> goalsMm; ///< the discretized path g
+    Eigen::Vector3d measuredTipMm;            ///< r, the tracker's tool-tip reading
+    Eigen::Vector3d pressuresKPa;             ///< the current chamber set points P_i
+    PlannerState state;
+};
+
+/// Outputs of one step.
+struct PlannerStep {
+    Eigen::Vector3d pressureSetpointsKPa; ///< P_{i+1}; equal to P_i on a goal advance
+    PlannerState state;                   ///< carries the new goal index
+    bool goalReached = false;             ///< this step advanced past a goal
+    bool finished = false;                ///< every goal has been reached
+    double errorMm = 0.0;                 ///< |g_n − r| of the raw reading
+    double filteredErrorMm = 0.0;         ///< |g_n − r̂| of the filtered estimate
+    std::array<bool, 3> chamberAtLimit{};
+};
+
+/// Algorithm 1 as a pure step function: no clock, no thread, no device. With e = g_n − r̂
+/// (r̂ the filtered tip), a goal is reached when |e| < ε and the next one taken; otherwise
+/// the chamber lengths q = ℓ(P) move by Δq = k J⁺ e (damped least squares, clamped, with
+/// chamber limits) and the new set points are P(q + Δq) by the inverse balloon model.
+class PathPlanner {
+public:
+    static Result<PathPlanner> create(const BalloonModel &balloon, const Kinematics &kinematics,
+                                      const PlannerConfig &config);
+
+    const PlannerConfig &config() const { return m_config; }
+
+    /// The message of an error names the bad input (goal index, chamber, value).
+    Result<PlannerStep> step(const PlannerInput &input) const;
+
+private:
+    PathPlanner(const BalloonModel &balloon, const Kinematics &kinematics,
+                const PlannerConfig &config);
+
+    BalloonModel m_balloon;
+    Kinematics m_kinematics;
+    PlannerConfig m_config;
+};
+
+} // namespace coil

@@ -1,0 +1,23 @@
+# SPDX-License-Identifier: BSD-3-Clause
+add_executable(tst_cli tst_cli.cpp)
+target_link_libraries(tst_cli PRIVATE CoilPilot::core Qt6::Test)
+target_compile_definitions(tst_cli PRIVATE
+    COILPILOT_EXECUTABLE="$<TARGET_FILE:coilpilot>"
+    COILPILOT_TEST_DATA_DIR="${COILPILOT_TEST_DATA_DIR}"
+    COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(tst_cli coilpilot)
+add_test(NAME app.cli COMMAND tst_cli)
+set_tests_properties(app.cli PROPERTIES LABELS unit)
+
+add_test(NAME app.no_qt5_loaded
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/no_qt5_loaded.sh $<TARGET_FILE:coilpilot>)
+set_tests_properties(app.no_qt5_loaded PROPERTIES LABELS gui
+                     ENVIRONMENT "QT_QPA_PLATFORM=offscreen" ENVIRONMENT_MODIFICATION "DISPLAY=unset:"
+                     PASS_REGULAR_EXPRESSION "PASS:" FAIL_REGULAR_EXPRESSION "FAIL:")
+
+# The same check with the real 3D view up on an X display (Mesa's GL stack loaded too).
+add_test(NAME app.no_qt5_loaded_xcb
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/no_qt5_loaded.sh $<TARGET_FILE:coilpilot>)
+set_tests_properties(app.no_qt5_loaded_xcb PROPERTIES LABELS render
+                     ENVIRONMENT "QT_QPA_PLATFORM=xcb"
+                     PASS_REGULAR_EXPRESSION "PASS:" FAIL_REGULAR_EXPRESSION "FAIL:")

@@ -1,0 +1,130 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The coilpilot executable's headless command line, run as a user would run it.
+#include "core/landmarkcsv.h"
+
+#include <QFile>
+#include <QProcess>
+#include <QTemporaryDir>
+#include <QtTest>
+
+class TestCli : public QObject {
+    Q_OBJECT
+
+private:
+    struct Run {
+        int exitCode = -1;
+        QString out;
+        QString err;
+    };
+    Run run(const QStringList &arguments)
+    {
+        QProcess process;
+        process.start(QStringLiteral(COILPILOT_EXECUTABLE), arguments);
+        if (!process.waitForFinished(30000)) {
+            process.kill();
+            process.waitForFinished();
+            return {-1, {}, QStringLiteral("timed out")};
+        }
+        return {process.exitCode(), QString::fromUtf8(process.readAllStandardOutput()),
+                QString::fromUtf8(process.readAllStandardError())};
+    }
+    static QString data(const QString &name)
+    {
+        return QStringLiteral(COILPILOT_TEST_DATA_DIR "/") + name;
+    }
+    static QString sample()
+    {
+        return QStringLiteral(COILPILOT_SOURCE_DIR "/resources/landmarks/sample-annulus.csv");
+    }
+
+private slots:
+    void version()
+    {
+        const Run r = run({QStringLiteral("--version")});
+        QCOMPARE(r.exitCode, 0);
+        QVERIFY(r.out.startsWith(QStringLiteral("coilpilot ")));
+    }
+
+    void fitSampleWritesThePath()
+    {
+        QTemporaryDir dir;
+        const QString out = dir.filePath(QStringLiteral("path.csv"));
+        const Run r = run({QStringLiteral("fit"), sample(), QStringLiteral("--out"), out});
+        QCOMPARE(r.exitCode, 0);
+        QCOMPARE(r.out.count(QLatin1Char('\n')), 1); // one summary line
+        QVERIFY2(r.out.startsWith(QStringLiteral("fit: 15 landmarks -> 500 points, perimeter 75.6")),
+                 qPrintable(r.out));
+        QVERIFY(r.out.contains(QStringLiteral("(uniform knots)")));
+
+        QFile file(out);
+        QVERIFY(file.open(QIODevice::ReadOnly));
+        const QByteArray text = file.readAll();
+        const auto points = coil::parseLandmarkCsv(std::string_view(text.constData(), text.size()));
+        QVERIFY(points.ok());
+        QCOMPARE(points.value().size(), std::size_t(500));
+    }
+
+    void fitOptions_data()
+    {
+        QTest::addColumn<QStringList>("options");
+        QTest::addColumn<QString>("expected");
+        QTest::newRow("points") << QStringList{QStringLiteral("--points"), QStringLiteral("120")}
+                                << QStringLiteral("-> 120 points");
+        QTest::newRow("chord") << QStringList{QStringLiteral("--knots"), QStringLiteral("chord")}
+                               << QStringLiteral("(chord knots)");
+        QTest::newRow("centripetal") << QStringList{QStringLiteral("--knots=centripetal")}
+                                     << QStringLiteral("(centripetal knots)");
+    }
+    void fitOptions()
+    {
+        QFETCH(QStringList, options);
+        QFETCH(QString, expected);
+        const Run r = run(QStringList{QStringLiteral("fit"), sample()} + options);
+        QCOMPARE(r.exitCode, 0);
+        QVERIFY2(r.out.contains(expected), qPrintable(r.out));
+    }
+
+    void badInput_data()
+    {
+        QTest::addColumn<QStringList>("arguments");
+        QTest::addColumn<QString>("message");
+        const QString fit = QStringLiteral("fit");
+        QTest::newRow("bad number") << QStringList{fit, data(QStringLiteral("landmarks/bad-number.csv"))}
+                                    << QStringLiteral("bad-number.csv: line 3: y is 'abc', not a number");
+        QTest::newRow("nan") << QStringList{fit, data(QStringLiteral("landmarks/nan.csv"))}
+                             << QStringLiteral("nan.csv: line 3: z is 'nan', not a finite number");
+        QTest::newRow("two points") << QStringList{fit, data(QStringLiteral("landmarks/two-points.csv"))}
+                                    << QStringLiteral("two-points.csv: a closed curve needs at least 3 landmarks, got 2");
+        QTest::newRow("repeated") << QStringList{fit, data(QStringLiteral("landmarks/repeated.csv"))}
+                                  << QStringLiteral("repeated.csv: landmarks 2 and 3 are at the same place");
+        QTest::newRow("missing") << QStringList{fit, data(QStringLiteral("landmarks/none.csv"))}
+                                 << QStringLiteral("none.csv: no such file");
+        QTest::newRow("binary") << QStringList{fit, QStringLiteral(COILPILOT_EXECUTABLE)}
+                                << QStringLiteral("is a binary file");
+        QTest::newRow("points word") << QStringList{fit, sample(), QStringLiteral("--points"), QStringLiteral("many")}
+                                     << QStringLiteral("--points 'many' is not a whole number");
+        QTest::newRow("points two") << QStringList{fit, sample(), QStringLiteral("--points"), QStringLiteral("2")}
+                                    << QStringLiteral("--points '2'");
+        QTest::newRow("knots") << QStringList{fit, sample(), QStringLiteral("--knots"), QStringLiteral("bezier")}
+                               << QStringLiteral("knot spacing 'bezier' is not one of");
+        QTest::newRow("option") << QStringList{fit, sample(), QStringLiteral("--speed")}
+                                << QStringLiteral("Unknown option 'speed'");
+        QTest::newRow("no file") << QStringList{fit} << QStringLiteral("expected one LANDMARKS file");
+        QTest::newRow("command") << QStringList{QStringLiteral("fly")}
+                                 << QStringLiteral("'fly' is not a command");
+        QTest::newRow("out dir") << QStringList{fit, sample(), QStringLiteral("--out"), QStringLiteral("/nonexistent/dir/p.csv")}
+                                 << QStringLiteral("/nonexistent/dir/p.csv: cannot write");
+    }
+    void badInput()
+    {
+        QFETCH(QStringList, arguments);
+        QFETCH(QString, message);
+        const Run r = run(arguments);
+        QCOMPARE(r.exitCode, 2);
+        QVERIFY2(r.err.contains(message), qPrintable(r.err));
+        QVERIFY2(r.out.isEmpty(), qPrintable(r.out));
+    }
+};
+
+QTEST_GUILESS_MAIN(TestCli)
+#include "tst_cli.moc"

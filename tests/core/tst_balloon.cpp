@@ -1,0 +1,101 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "core/balloon.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+using namespace coil;
+
+namespace {
+
+BalloonModel defaultModel()
+{
+    auto model = BalloonModel::create(BalloonParams{});
+    EXPECT_TRUE(model.ok());
+    return model.value();
+}
+
+} // namespace
+
+TEST(Balloon, MatchesThePaperFormulaWrittenOut)
+{
+    const BalloonModel model = defaultModel();
+    for (double pKPa : {0.5, 5.0, 37.0, 100.0}) {
+        // d(p) = 1.324 c cbrt(p a^4 / (E h)), p in N/mm^2; l = n d + l0.
+        const double p = pKPa / 1000.0;
+        const double d = 1.324 * 0.41 * std::cbrt(p * 256.0 / (13.4 * 0.038));
+        EXPECT_NEAR(model.lengthMm(pKPa).value(), 20.0 * d + 10.0, 1e-12) << pKPa;
+    }
+}
+
+TEST(Balloon, DefaultStrokeIsAboutFortyMillimetresAtTheCeiling)
+{
+    const BalloonModel model = defaultModel();
+    EXPECT_DOUBLE_EQ(model.lengthMm(0.0).value(), 10.0);
+    EXPECT_NEAR(model.strokeMm(), 40.0, 0.2); // c = 0.41 gives 97.7 c = 40.08 mm
+    EXPECT_DOUBLE_EQ(model.maxLengthMm(), model.lengthMm(100.0).value());
+}
+
+TEST(Balloon, InverseIsExactOverTheWholeRange)
+{
+    const BalloonModel model = defaultModel();
+    for (int i = 0; i <= 1000; ++i) {
+        const double p = 100.0 * i / 1000.0;
+        const double length = model.lengthMm(p).value();
+        EXPECT_NEAR(model.pressureKPa(length).value(), p, 1e-9 * (1.0 + p));
+    }
+}
+
+TEST(Balloon, ConfigurableConstantsChangeTheCurve)
+{
+    BalloonParams params;
+    params.openEndCorrection = 0.3;
+    params.balloonsPerStack = 10;
+    params.deflatedLengthMm = 12.0;
+    const auto model = BalloonModel::create(params);
+    ASSERT_TRUE(model.ok());
+    const double expected = 12.0 + 10 * 1.324 * 0.3 * std::cbrt(0.1 * 256.0 / (13.4 * 0.038));
+    EXPECT_NEAR(model.value().maxLengthMm(), expected, 1e-12);
+}
+
+TEST(Balloon, RejectsOutOfRangeAndNonFiniteInput)
+{
+    const BalloonModel model = defaultModel();
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    for (double p : {-0.1, 100.5, nan, std::numeric_limits<double>::infinity()}) {
+        const auto length = model.lengthMm(p);
+        ASSERT_FALSE(length.ok()) << p;
+        EXPECT_NE(length.error().find("kPa"), std::string::npos);
+    }
+    for (double l : {9.99, 50.2, nan}) {
+        const auto pressure = model.pressureKPa(l);
+        ASSERT_FALSE(pressure.ok()) << l;
+        EXPECT_NE(pressure.error().find("mm"), std::string::npos);
+    }
+}
+
+TEST(Balloon, BadParametersNameTheField)
+{
+    BalloonParams params;
+    params.filmThicknessMm = 0.0;
+    auto model = BalloonModel::create(params);
+    ASSERT_FALSE(model.ok());
+    EXPECT_NE(model.error().find("filmThicknessMm"), std::string::npos);
+
+    params = {};
+    params.balloonsPerStack = 0;
+    model = BalloonModel::create(params);
+    ASSERT_FALSE(model.ok());
+    EXPECT_NE(model.error().find("balloonsPerStack"), std::string::npos);
+}
+
+TEST(Balloon, ClampedVariantsStayInRange)
+{
+    const BalloonModel model = defaultModel();
+    EXPECT_DOUBLE_EQ(model.lengthMmClamped(-5.0), model.minLengthMm());
+    EXPECT_DOUBLE_EQ(model.lengthMmClamped(500.0), model.maxLengthMm());
+    EXPECT_DOUBLE_EQ(model.pressureKPaClamped(0.0), 0.0);
+    EXPECT_DOUBLE_EQ(model.pressureKPaClamped(99.0), 100.0);
+}

@@ -1,0 +1,227 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "core/planner.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+using namespace coil;
+
+namespace {
+
+struct Fixture {
+    BalloonModel balloon = BalloonModel::create(BalloonParams{}).value();
+    Kinematics kinematics = Kinematics::create(RobotGeometry{}).value();
+
+    PathPlanner planner(PlannerConfig config = {}) const
+    {
+        return PathPlanner::create(balloon, kinematics, config).value();
+    }
+    Eigen::Vector3d tipAt(const Eigen::Vector3d &pressures) const
+    {
+        Eigen::Vector3d l;
+        for (int i = 0; i < 3; ++i)
+            l(i) = balloon.lengthMmClamped(pressures(i));
+        return kinematics.toolTip(l).positionMm;
+    }
+};
+
+std::vector<Eigen::Vector3d> circle(double radiusMm, double zMm, int n)
+{
+    std::vector<Eigen::Vector3d> goals;
+    for (int i = 0; i < n; ++i) {
+        const double a = 2.0 * std::numbers::pi * i / n;
+        goals.emplace_back(radiusMm * std::cos(a), radiusMm * std::sin(a), zMm);
+    }
+    return goals;
+}
+
+} // namespace
+
+TEST(Planner, ReachingAGoalAdvancesAndKeepsTheSetpoints)
+{
+    const Fixture f;
+    const Eigen::Vector3d pressures(20.0, 20.0, 20.0);
+    const std::vector<Eigen::Vector3d> goals{f.tipAt(pressures), {5.0, 0.0, 40.0}};
+    PlannerInput in{goals, goals[0] + Eigen::Vector3d(0.1, 0.0, 0.0), pressures, {}};
+    const auto step = f.planner().step(in);
+    ASSERT_TRUE(step.ok()) << step.error();
+    EXPECT_TRUE(step.value().goalReached);
+    EXPECT_FALSE(step.value().finished);
+    EXPECT_EQ(step.value().state.goalIndex, 1u);
+    EXPECT_EQ(step.value().pressureSetpointsKPa, pressures);
+}
+
+TEST(Planner, OtherwiseStepsTowardTheGoal)
+{
+    const Fixture f;
+    const Eigen::Vector3d pressures(20.0, 20.0, 20.0);
+    const Eigen::Vector3d start = f.tipAt(pressures);
+    const std::vector<Eigen::Vector3d> goals{start + Eigen::Vector3d(2.0, 0.0, 0.0)};
+    const auto step = f.planner().step({goals, start, pressures, {}});
+    ASSERT_TRUE(step.ok());
+    EXPECT_FALSE(step.value().goalReached);
+    EXPECT_EQ(step.value().state.goalIndex, 0u);
+    const Eigen::Vector3d next = f.tipAt(step.value().pressureSetpointsKPa);
+    EXPECT_LT((goals[0] - next).norm(), (goals[0] - start).norm());
+    EXPECT_GT(next.x(), start.x());
+}
+
+namespace {
+
+/// Runs the planner on a plant equal to its model; returns the true error at each goal.
+std::vector<double> traceOnPerfectPlant(const Fixture &f, const PlannerConfig &config,
+                                        const std::vector<Eigen::Vector3d> &goals)
+{
+    const PathPlanner planner = f.planner(config);
+    PlannerState state;
+    Eigen::Vector3d pressures = Eigen::Vector3d::Zero();
+    std::vector<double> errorsMm;
+    for (int steps = 0; steps < 20000; ++steps) {
+        const auto step = planner.step({goals, f.tipAt(pressures), pressures, state});
+        EXPECT_TRUE(step.ok()) << step.error();
+        if (!step.ok())
+            break;
+        if (step.value().goalReached)
+            errorsMm.push_back((f.tipAt(pressures) - goals[state.goalIndex]).norm());
+        pressures = step.value().pressureSetpointsKPa;
+        state = step.value().state;
+        if (step.value().finished)
+            break;
+    }
+    return errorsMm;
+}
+
+} // namespace
+
+TEST(Planner, TracesAClosedPathOnAPerfectPlantWithinEpsilon)
+{
+    // GIVEN a 200-point circle inside the workspace, a plant equal to the model, no filter
+    const Fixture f;
+    PlannerConfig config;
+    config.tipFilterWeight = 1.0;
+    const auto goals = circle(10.0, 38.0, 200);
+    // WHEN the planner runs until it reports the path done
+    const auto errors = traceOnPerfectPlant(f, config, goals);
+    // THEN every goal was reached, each within ε of the true tip
+    ASSERT_EQ(errors.size(), goals.size());
+    for (double e : errors)
+        EXPECT_LT(e, config.goalToleranceMm);
+}
+
+TEST(Planner, FilteredTraceStillReachesEveryGoal)
+{
+    const Fixture f;
+    const auto goals = circle(10.0, 38.0, 200);
+    const PlannerConfig config;
+    const auto errors = traceOnPerfectPlant(f, config, goals);
+    ASSERT_EQ(errors.size(), goals.size());
+    // The filtered estimate lags the moving tip, so single goals may be passed a little
+    // beyond ε; on the whole the true tip stays within it.
+    double sum = 0.0;
+    for (double e : errors) {
+        sum += e;
+        EXPECT_LT(e, 1.0);
+    }
+    EXPECT_LT(sum / errors.size(), config.goalToleranceMm);
+}
+
+TEST(Planner, FilterAveragesNoisyReadings)
+{
+    const Fixture f;
+    PlannerConfig config;
+    config.tipFilterWeight = 0.25;
+    const Eigen::Vector3d pressures(30.0, 30.0, 30.0);
+    const Eigen::Vector3d tip = f.tipAt(pressures);
+    const std::vector<Eigen::Vector3d> goals{tip + Eigen::Vector3d(0.0, 0.0, 3.0)};
+    PlannerState state;
+    const auto first = f.planner(config).step({goals, tip, pressures, state});
+    ASSERT_TRUE(first.ok());
+    EXPECT_EQ(first.value().state.filteredTipMm, tip);
+    const auto second = f.planner(config).step(
+        {goals, tip + Eigen::Vector3d(1.0, 0.0, 0.0), pressures, first.value().state});
+    ASSERT_TRUE(second.ok());
+    EXPECT_NEAR(second.value().state.filteredTipMm.x(), tip.x() + 0.25, 1e-12);
+    EXPECT_NEAR(second.value().errorMm, std::hypot(1.0, 3.0), 1e-12);
+}
+
+TEST(Planner, LastGoalFinishes)
+{
+    const Fixture f;
+    const Eigen::Vector3d pressures(25.0, 25.0, 25.0);
+    const std::vector<Eigen::Vector3d> goals{f.tipAt(pressures)};
+    const auto step = f.planner().step({goals, goals[0], pressures, {}});
+    ASSERT_TRUE(step.ok());
+    EXPECT_TRUE(step.value().finished);
+}
+
+TEST(Planner, BadInputIsAnErrorNotANaN)
+{
+    const Fixture f;
+    const PathPlanner planner = f.planner();
+    const std::vector<Eigen::Vector3d> goals{{0.0, 0.0, 40.0}};
+    const Eigen::Vector3d ok(20.0, 20.0, 20.0);
+    const Eigen::Vector3d tip(0.0, 0.0, 36.0);
+    const double nan = std::nan("");
+
+    auto step = planner.step({{}, tip, ok, {}});
+    ASSERT_FALSE(step.ok());
+    EXPECT_NE(step.error().find("no goals"), std::string::npos);
+
+    step = planner.step({goals, {nan, 0.0, 0.0}, ok, {}});
+    ASSERT_FALSE(step.ok());
+    EXPECT_NE(step.error().find("tip measurement"), std::string::npos);
+
+    step = planner.step({goals, tip, {20.0, 120.0, 20.0}, {}});
+    ASSERT_FALSE(step.ok());
+    EXPECT_NE(step.error().find("chamber 2"), std::string::npos);
+
+    step = planner.step({goals, tip, {20.0, 20.0, nan}, {}});
+    ASSERT_FALSE(step.ok());
+    EXPECT_NE(step.error().find("chamber 3"), std::string::npos);
+
+    PlannerState past;
+    past.goalIndex = 1;
+    step = planner.step({goals, tip, ok, past});
+    ASSERT_FALSE(step.ok());
+    EXPECT_NE(step.error().find("goal index 1"), std::string::npos);
+
+    const std::vector<Eigen::Vector3d> badGoal{{0.0, nan, 40.0}};
+    step = planner.step({badGoal, tip, ok, {}});
+    ASSERT_FALSE(step.ok());
+    EXPECT_NE(step.error().find("goal 0"), std::string::npos);
+}
+
+TEST(Planner, UnreachableGoalKeepsSetpointsInRange)
+{
+    const Fixture f;
+    const std::vector<Eigen::Vector3d> goals{{0.0, 0.0, 200.0}};
+    Eigen::Vector3d pressures(90.0, 95.0, 99.0);
+    PlannerState state;
+    for (int i = 0; i < 200; ++i) {
+        const auto step = f.planner().step({goals, f.tipAt(pressures), pressures, state});
+        ASSERT_TRUE(step.ok()) << step.error();
+        pressures = step.value().pressureSetpointsKPa;
+        state = step.value().state;
+        ASSERT_TRUE(pressures.allFinite());
+        ASSERT_TRUE((pressures.array() >= 0.0).all() && (pressures.array() <= 100.0).all());
+    }
+    EXPECT_NEAR(pressures.minCoeff(), 100.0, 1e-9);
+}
+
+TEST(Planner, BadConfigurationIsRefused)
+{
+    const Fixture f;
+    PlannerConfig config;
+    config.gain = 1.5;
+    auto planner = PathPlanner::create(f.balloon, f.kinematics, config);
+    ASSERT_FALSE(planner.ok());
+    EXPECT_NE(planner.error().find("gain"), std::string::npos);
+    config = {};
+    config.goalToleranceMm = 0.0;
+    planner = PathPlanner::create(f.balloon, f.kinematics, config);
+    ASSERT_FALSE(planner.ok());
+    EXPECT_NE(planner.error().find("goalToleranceMm"), std::string::npos);
+}

@@ -1,0 +1,20 @@
+# SPDX-License-Identifier: BSD-3-Clause
+add_executable(tst_tubegeometry tst_tubegeometry.cpp)
+target_link_libraries(tst_tubegeometry PRIVATE CoilPilot::ui Qt6::Test)
+add_test(NAME ui.tubegeometry COMMAND tst_tubegeometry)
+set_tests_properties(ui.tubegeometry PROPERTIES LABELS unit ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+
+add_executable(tst_mainwindow tst_mainwindow.cpp)
+target_link_libraries(tst_mainwindow PRIVATE coilpilot_app CoilPilot::ui Qt6::Test)
+add_test(NAME ui.mainwindow COMMAND tst_mainwindow)
+# Offscreen with DISPLAY set would use GLX: unset it so that this is the no-OpenGL path.
+set_tests_properties(ui.mainwindow PROPERTIES LABELS gui ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
+                     ENVIRONMENT_MODIFICATION "DISPLAY=unset:")
+
+add_executable(tst_scenerender tst_scenerender.cpp)
+target_link_libraries(tst_scenerender PRIVATE coilpilot_app CoilPilot::ui Qt6::Test)
+target_compile_definitions(tst_scenerender PRIVATE
+    COILPILOT_ARTIFACT_DIR="${PROJECT_BINARY_DIR}/test-artifacts")
+add_test(NAME ui.scenerender COMMAND tst_scenerender)
+set_tests_properties(ui.scenerender PROPERTIES LABELS render ENVIRONMENT "QT_QPA_PLATFORM=xcb"
+                     TIMEOUT 300)

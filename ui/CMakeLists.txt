@@ -1,0 +1,16 @@
+# SPDX-License-Identifier: BSD-3-Clause
+# Widgets and the Qt3D scene: renders core value snapshots and emits intents; knows no
+# device and no thread.
+add_library(coilpilot_ui STATIC
+    glprobe.cpp glprobe.h
+    mainwindow.cpp mainwindow.h
+    scenecontroller.cpp scenecontroller.h
+    sceneview.cpp sceneview.h
+    tubegeometry.cpp tubegeometry.h
+)
+add_library(CoilPilot::ui ALIAS coilpilot_ui)
+target_include_directories(coilpilot_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(coilpilot_ui
+    PUBLIC CoilPilot::core Qt6::Widgets Qt6::3DCore Qt6::3DRender
+    PRIVATE Qt6::3DExtras Qt6::3DInput Qt6::Gui
+)

@@ -1,0 +1,219 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "scenecontroller.h"
+
+#include "tubegeometry.h"
+
+#include <Qt3DCore/QEntity>
+#include <Qt3DCore/QTransform>
+#include <Qt3DExtras/QCylinderMesh>
+#include <Qt3DExtras/QPhongMaterial>
+#include <Qt3DExtras/QSphereMesh>
+#include <Qt3DRender/QGeometryRenderer>
+
+#include <QQuaternion>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace coil::ui {
+
+namespace {
+
+QVector3D toQt(const Eigen::Vector3d &v)
+{
+    return {float(v.x()), float(v.y()), float(v.z())};
+}
+
+QVector3D column(const Eigen::Matrix3d &m, int c)
+{
+    return toQt(m.col(c));
+}
+
+constexpr float kChannelRadiusMm = 1.6f; // the 3.2 mm working channel
+constexpr float kBalloonRadiusMm = 3.2f;
+constexpr float kPathRadiusMm = 0.35f;
+constexpr float kLandmarkRadiusMm = 1.0f;
+
+} // namespace
+
+QColor pressureColor(double pressureKPa, double maxPressureKPa)
+{
+    const double t = std::clamp(maxPressureKPa > 0.0 ? pressureKPa / maxPressureKPa : 0.0, 0.0, 1.0);
+    // Hue from 220° (blue) down to 0° (red), full saturation, bright enough on a dark ground.
+    return QColor::fromHsvF(float((1.0 - t) * 220.0 / 360.0), 0.85f, 0.95f);
+}
+
+SceneController::SceneController(Qt3DCore::QEntity *root, QObject *parent)
+    : QObject(parent), m_root(root)
+{
+    // The base of the SBA: a disc below z = 0.
+    auto *base = new Qt3DCore::QEntity(m_root);
+    auto *baseMesh = new Qt3DExtras::QCylinderMesh(base);
+    baseMesh->setRadius(11.0f);
+    baseMesh->setLength(2.0f);
+    baseMesh->setSlices(48);
+    auto *baseTransform = new Qt3DCore::QTransform(base);
+    baseTransform->setRotation(QQuaternion::fromAxisAndAngle(1, 0, 0, 90)); // cylinder y → z
+    baseTransform->setTranslation({0, 0, -1.0f});
+    auto *baseMaterial = new Qt3DExtras::QPhongMaterial(base);
+    baseMaterial->setDiffuse(sceneColors::base);
+    baseMaterial->setAmbient(sceneColors::base.darker(250));
+    base->addComponent(baseMesh);
+    base->addComponent(baseTransform);
+    base->addComponent(baseMaterial);
+
+    for (auto &chamber : m_chambers)
+        chamber = makeTube(pressureColor(0.0, 1.0));
+    m_channel = makeTube(QColor(0x9a, 0xa3, 0xad));
+    m_toolGuide = makeTube(sceneColors::toolGuide);
+    m_tipAxes = {makeTube(QColor(0xe5, 0x48, 0x48)), makeTube(QColor(0x4c, 0xd1, 0x5c)),
+                 makeTube(QColor(0x4a, 0x7d, 0xf0))};
+    m_path = makeTube(sceneColors::path);
+    // The path is thin: light it mostly by its own colour so that it reads from a metre away.
+    m_path.material->setAmbient(sceneColors::path.darker(125));
+
+    // The SBA's tip plate, where the tool guide is threaded.
+    auto *plate = new Qt3DCore::QEntity(m_root);
+    auto *plateMesh = new Qt3DExtras::QCylinderMesh(plate);
+    plateMesh->setRadius(9.0f);
+    plateMesh->setLength(1.5f);
+    plateMesh->setSlices(48);
+    m_tipPlate = new Qt3DCore::QTransform(plate);
+    auto *plateMaterial = new Qt3DExtras::QPhongMaterial(plate);
+    plateMaterial->setDiffuse(QColor(0x7b, 0x84, 0x8f));
+    plate->addComponent(plateMesh);
+    plate->addComponent(m_tipPlate);
+    plate->addComponent(plateMaterial);
+}
+
+SceneController::Tube SceneController::makeTube(const QColor &color)
+{
+    Tube tube;
+    tube.entity = new Qt3DCore::QEntity(m_root);
+    auto *renderer = new Qt3DRender::QGeometryRenderer(tube.entity);
+    tube.geometry = new TubeGeometry(renderer);
+    renderer->setGeometry(tube.geometry);
+    renderer->setPrimitiveType(Qt3DRender::QGeometryRenderer::Triangles);
+    tube.material = new Qt3DExtras::QPhongMaterial(tube.entity);
+    tube.material->setDiffuse(color);
+    tube.material->setAmbient(color.darker(180));
+    tube.material->setSpecular(QColor(60, 60, 60));
+    tube.material->setShininess(30.0f);
+    tube.entity->addComponent(renderer);
+    tube.entity->addComponent(tube.material);
+    return tube;
+}
+
+Qt3DCore::QEntity *SceneController::makeSphere(float radiusMm, const QColor &color,
+                                               Qt3DCore::QTransform **transform)
+{
+    auto *entity = new Qt3DCore::QEntity(m_root);
+    auto *mesh = new Qt3DExtras::QSphereMesh(entity);
+    mesh->setRadius(radiusMm);
+    mesh->setRings(16);
+    mesh->setSlices(24);
+    *transform = new Qt3DCore::QTransform(entity);
+    auto *material = new Qt3DExtras::QPhongMaterial(entity);
+    material->setDiffuse(color);
+    material->setAmbient(color.darker(250));
+    entity->addComponent(mesh);
+    entity->addComponent(*transform);
+    entity->addComponent(material);
+    return entity;
+}
+
+void SceneController::setRobot(const RobotShape &shape, const Eigen::Vector3d &pressuresKPa,
+                               double maxPressureKPa, int balloonsPerStack)
+{
+    if (shape.backbone.size() < 2)
+        return;
+    const std::size_t n = shape.backbone.size();
+    std::vector<QVector3D> sideways(n);
+    std::vector<QVector3D> centres(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        sideways[i] = column(shape.backbone[i].rotation, 0);
+        centres[i] = toQt(shape.backbone[i].positionMm);
+    }
+    m_channel.geometry->setMesh(buildTubeMesh(centres, {kChannelRadiusMm}, sideways, 16, false));
+
+    // Each stack bulges once per balloon: the radius follows |sin| along the stack.
+    std::vector<float> radii(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const double u = double(i) / double(n - 1);
+        radii[i] = kBalloonRadiusMm
+                   * float(0.62 + 0.38 * std::abs(std::sin(std::numbers::pi * balloonsPerStack * u)));
+    }
+    for (int c = 0; c < 3; ++c) {
+        std::vector<QVector3D> points(n);
+        for (std::size_t i = 0; i < n; ++i)
+            points[i] = toQt(shape.chambersMm[c][i]);
+        m_chambers[c].geometry->setMesh(buildTubeMesh(points, radii, sideways, 16, false));
+        const QColor color = pressureColor(pressuresKPa(c), maxPressureKPa);
+        m_chambers[c].material->setDiffuse(color);
+        m_chambers[c].material->setAmbient(color.darker(180));
+    }
+
+    const Pose &sbaTip = shape.backbone.back();
+    const QVector3D tipBase = toQt(sbaTip.positionMm);
+    const QVector3D tip = toQt(shape.toolTip.positionMm);
+    m_toolGuide.geometry->setMesh(buildTubeMesh({tipBase, tip}, {kChannelRadiusMm},
+                                                {sideways.back(), sideways.back()}, 16, false));
+    for (int a = 0; a < 3; ++a) {
+        const QVector3D axis = column(shape.toolTip.rotation, a);
+        const QVector3D side = column(shape.toolTip.rotation, (a + 1) % 3);
+        m_tipAxes[a].geometry->setMesh(buildTubeMesh({tip, tip + 6.0f * axis}, {0.35f},
+                                                     {side, side}, 8, false));
+    }
+
+    // The plate's cylinder axis is its local y: turn y onto the SBA tip's z axis.
+    const QVector3D tipAxis = column(sbaTip.rotation, 2);
+    m_tipPlate->setRotation(QQuaternion::rotationTo(QVector3D(0, 1, 0), tipAxis));
+    m_tipPlate->setTranslation(tipBase - 0.75f * tipAxis);
+
+    extendBounds(tip);
+    extendBounds(tipBase);
+}
+
+void SceneController::setPath(const std::vector<Eigen::Vector3d> &pathMm,
+                              const std::vector<Eigen::Vector3d> &landmarksMm)
+{
+    std::vector<QVector3D> centres;
+    centres.reserve(pathMm.size());
+    for (const auto &p : pathMm)
+        centres.push_back(toQt(p));
+    m_path.geometry->setMesh(buildTubeMesh(centres, {kPathRadiusMm}, {}, 8, true));
+
+    for (auto *entity : m_landmarks)
+        delete entity;
+    m_landmarks.clear();
+    m_landmarkTransforms.clear();
+    for (const auto &p : landmarksMm) {
+        Qt3DCore::QTransform *transform = nullptr;
+        m_landmarks.push_back(makeSphere(kLandmarkRadiusMm, sceneColors::landmark, &transform));
+        transform->setTranslation(toQt(p));
+        m_landmarkTransforms.push_back(transform);
+    }
+    for (const QVector3D &p : centres)
+        extendBounds(p);
+}
+
+void SceneController::extendBounds(const QVector3D &p)
+{
+    m_boundsMin = QVector3D(std::min(m_boundsMin.x(), p.x()), std::min(m_boundsMin.y(), p.y()),
+                            std::min(m_boundsMin.z(), p.z()));
+    m_boundsMax = QVector3D(std::max(m_boundsMax.x(), p.x()), std::max(m_boundsMax.y(), p.y()),
+                            std::max(m_boundsMax.z(), p.z()));
+}
+
+QVector3D SceneController::boundsCentre() const
+{
+    return 0.5f * (m_boundsMin + m_boundsMax);
+}
+
+float SceneController::boundsRadius() const
+{
+    return 0.5f * (m_boundsMax - m_boundsMin).length();
+}
+
+} // namespace coil::ui

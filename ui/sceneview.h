@@ -1,0 +1,58 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include "glprobe.h"
+
+#include <QImage>
+#include <QPointF>
+#include <QVector3D>
+#include <QWidget>
+
+namespace Qt3DCore {
+class QEntity;
+} // namespace Qt3DCore
+namespace Qt3DExtras {
+class Qt3DWindow;
+} // namespace Qt3DExtras
+namespace Qt3DRender {
+class QCamera;
+class QRenderCapture;
+} // namespace Qt3DRender
+
+namespace coil::ui {
+
+class SceneController;
+
+/// The 3D view: a Qt3D window embedded with createWindowContainer, its camera, orbit
+/// controls and a render-capture node in the frame graph. Without OpenGL (see GlProbe) it
+/// shows a panel that says why instead, and scene() is null. GUI thread only.
+class SceneView : public QWidget {
+    Q_OBJECT
+public:
+    SceneView(const GlProbe &probe, QWidget *parent = nullptr);
+    ~SceneView() override;
+
+    bool isAvailable() const { return m_window != nullptr; }
+    SceneController *scene() const { return m_scene; }
+    Qt3DRender::QCamera *camera() const;
+
+    /// Puts the camera where everything drawn is in view, from the front and a little above.
+    void frameScene();
+
+    /// Where a point of {B} lands in the view, in the window's logical pixels.
+    QPointF projectToView(const QVector3D &pointMm) const;
+
+    /// Asks the renderer for the next frame; frameCaptured carries it.
+    void requestFrame();
+
+signals:
+    void frameCaptured(const QImage &image);
+
+private:
+    Qt3DExtras::Qt3DWindow *m_window = nullptr;
+    Qt3DCore::QEntity *m_root = nullptr;
+    Qt3DRender::QRenderCapture *m_capture = nullptr;
+    SceneController *m_scene = nullptr;
+};
+
+} // namespace coil::ui
