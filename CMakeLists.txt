@@ -34,6 +34,7 @@ if(COILPILOT_BUILD_BENCHMARKS)
 endif()
 
 add_subdirectory(core)
+add_subdirectory(devices)
 add_subdirectory(ui)
 add_subdirectory(app)
 if(COILPILOT_BUILD_TESTS)

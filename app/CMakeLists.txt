@@ -3,18 +3,24 @@
 # can drive the same code; the executable is main() alone.
 add_library(coilpilot_app STATIC
     console.cpp console.h
+    controlengine.cpp controlengine.h
+    controlloop.cpp controlloop.h
     fitcommand.cpp fitcommand.h
     landmarkfile.cpp landmarkfile.h
+    loopdata.h
+    report.cpp report.h
+    tracecommand.cpp tracecommand.h
 )
 target_include_directories(coilpilot_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(coilpilot_app
-    PUBLIC CoilPilot::core Qt6::Core
+    PUBLIC CoilPilot::core CoilPilot::devices Qt6::Core
     PRIVATE CoilPilot::ui Qt6::Widgets
 )
 qt_add_resources(coilpilot_app "coilpilot_data"
     PREFIX "/"
     BASE "${PROJECT_SOURCE_DIR}/resources"
     FILES "${PROJECT_SOURCE_DIR}/resources/landmarks/sample-annulus.csv"
+          "${PROJECT_SOURCE_DIR}/resources/profiles/sim.json"
 )
 
 qt_add_executable(coilpilot main.cpp)

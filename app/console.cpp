@@ -25,17 +25,11 @@ Result<ConsoleModel> loadDefaultConsoleModel()
     auto kinematics = Kinematics::create(RobotGeometry{});
     if (!kinematics)
         return Error{kinematics.error()};
-    auto landmarks = readLandmarkFile(QStringLiteral(":/landmarks/sample-annulus.csv"));
-    if (!landmarks)
-        return Error{landmarks.error()};
-    const auto spline = ClosedSpline::fit(landmarks.value());
-    if (!spline)
-        return Error{"sample annulus: " + spline.error()};
-    auto path = spline.value().resample(kPathPoints);
-    if (!path)
-        return Error{path.error()};
+    auto fitted = fitLandmarkFile(QStringLiteral(":/landmarks/sample-annulus.csv"), kPathPoints);
+    if (!fitted)
+        return Error{fitted.error()};
     return ConsoleModel{balloon.value(), kinematics.value(), Eigen::Vector3d::Zero(),
-                        std::move(landmarks).value(), std::move(path).value()};
+                        std::move(fitted.value().landmarksMm), std::move(fitted.value().pathMm)};
 }
 
 void presentConsoleModel(const ConsoleModel &model, ui::MainWindow &window)

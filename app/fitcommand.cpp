@@ -55,31 +55,25 @@ int runFitCommand(const QStringList &arguments, QTextStream &out, QTextStream &e
     if (!spacing)
         return badInput(err, QStringLiteral("--knots: ") + QString::fromStdString(spacing.error()));
 
-    const QString file = positional.front();
-    const auto landmarks = readLandmarkFile(file);
-    if (!landmarks)
-        return badInput(err, QString::fromStdString(landmarks.error()));
-    const auto spline = ClosedSpline::fit(landmarks.value(), spacing.value());
-    if (!spline)
-        return badInput(err, file + QStringLiteral(": ") + QString::fromStdString(spline.error()));
-    const auto path = spline.value().resample(count);
-    if (!path)
-        return badInput(err, QString::fromStdString(path.error()));
+    const auto fitted = fitLandmarkFile(positional.front(), count, spacing.value());
+    if (!fitted)
+        return badInput(err, QString::fromStdString(fitted.error()));
+    const std::vector<Eigen::Vector3d> &path = fitted.value().pathMm;
 
     if (parser.isSet(outPath)) {
         // QSaveFile writes beside the target and renames at the end: no half-written path.
         QSaveFile save(parser.value(outPath));
-        const std::string csv = writePointsCsv(path.value());
+        const std::string csv = writePointsCsv(path);
         if (!save.open(QIODevice::WriteOnly)
             || save.write(csv.data(), qint64(csv.size())) != qint64(csv.size()) || !save.commit())
             return badInput(err, parser.value(outPath) + QStringLiteral(": cannot write: ")
                                      + save.errorString());
     }
 
-    const PathSpacing s = closedPathSpacing(path.value());
+    const PathSpacing s = closedPathSpacing(path);
     out << QStringLiteral("fit: %1 landmarks -> %2 points, perimeter %3 mm, spacing %4 to %5 mm (%6 knots)")
-               .arg(landmarks.value().size())
-               .arg(path.value().size())
+               .arg(fitted.value().landmarksMm.size())
+               .arg(path.size())
                .arg(s.perimeterMm, 0, 'f', 3)
                .arg(s.minSpacingMm, 0, 'f', 4)
                .arg(s.maxSpacingMm, 0, 'f', 4)

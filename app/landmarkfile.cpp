@@ -35,4 +35,18 @@ Result<std::vector<Eigen::Vector3d>> readLandmarkFile(const QString &path)
     return points;
 }
 
+Result<FittedPath> fitLandmarkFile(const QString &path, int points, KnotSpacing spacing)
+{
+    auto landmarks = readLandmarkFile(path);
+    if (!landmarks)
+        return Error{landmarks.error()};
+    const auto spline = ClosedSpline::fit(landmarks.value(), spacing);
+    if (!spline)
+        return Error{path.toStdString() + ": " + spline.error()};
+    auto resampled = spline.value().resample(points);
+    if (!resampled)
+        return Error{resampled.error()};
+    return FittedPath{std::move(landmarks).value(), std::move(resampled).value()};
+}
+
 } // namespace coil::app

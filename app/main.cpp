@@ -3,6 +3,7 @@
 
 #include "console.h"
 #include "fitcommand.h"
+#include "tracecommand.h"
 
 #include "ui/glprobe.h"
 #include "ui/mainwindow.h"
@@ -13,12 +14,14 @@
 
 #include <cstdio>
 #include <cstring>
+#include <utility>
 
 namespace {
 
 constexpr const char *kUsage =
     "usage: coilpilot [--version] [--help]                     the console\n"
-    "       coilpilot fit LANDMARKS [--points N] [--knots uniform|chord|centripetal] [--out PATH.csv]\n";
+    "       coilpilot fit LANDMARKS [--points N] [--knots uniform|chord|centripetal] [--out PATH.csv]\n"
+    "       coilpilot trace LANDMARKS [--points N] [--profile P] [--seed S] [--report R.json]\n";
 
 int runConsole(int argc, char **argv)
 {
@@ -43,11 +46,15 @@ int runConsole(int argc, char **argv)
 
 int main(int argc, char **argv)
 {
-    if (argc >= 2 && std::strcmp(argv[1], "fit") == 0) {
-        QCoreApplication app(argc, argv);
-        QTextStream out(stdout);
-        QTextStream err(stderr);
-        return coil::app::runFitCommand(QCoreApplication::arguments().mid(2), out, err);
+    using Command = int (*)(const QStringList &, QTextStream &, QTextStream &);
+    for (const auto &[name, run] : {std::pair<const char *, Command>{"fit", coil::app::runFitCommand},
+                                    std::pair<const char *, Command>{"trace", coil::app::runTraceCommand}}) {
+        if (argc >= 2 && std::strcmp(argv[1], name) == 0) {
+            QCoreApplication app(argc, argv);
+            QTextStream out(stdout);
+            QTextStream err(stderr);
+            return run(QCoreApplication::arguments().mid(2), out, err);
+        }
     }
     if (argc >= 2 && (std::strcmp(argv[1], "--version") == 0 || std::strcmp(argv[1], "-v") == 0)) {
         std::printf("coilpilot %s\n", COILPILOT_VERSION);
@@ -58,7 +65,7 @@ int main(int argc, char **argv)
         return 0;
     }
     if (argc >= 2 && argv[1][0] != '-') {
-        std::fprintf(stderr, "coilpilot: '%s' is not a command\n%s", argv[1], kUsage);
+        std::fprintf(stderr, "coilpilot: '%s' is not a command (fit, trace; see coilpilot --help)\n", argv[1]);
         return 2;
     }
     return runConsole(argc, argv);

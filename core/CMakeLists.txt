@@ -8,6 +8,7 @@ add_library(coilpilot_core STATIC
     kinematics.cpp kinematics.h
     landmarkcsv.cpp landmarkcsv.h
     planner.cpp planner.h
+    workspace.cpp workspace.h
     result.h
 )
 add_library(CoilPilot::core ALIAS coilpilot_core)

@@ -3,6 +3,7 @@
 
 #include "format.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace coil {
@@ -21,6 +22,9 @@ Result<PathPlanner> PathPlanner::create(const BalloonModel &balloon, const Kinem
     if (!(config.dls.maxStepMm > 0.0) || !(config.dls.singularThreshold > 0.0)
         || !(config.dls.maxDamping >= 0.0))
         return Error{"planner dls settings must be positive (maxStepMm, singularThreshold, maxDamping)"};
+    if (config.firstGoalSettleSteps < 1)
+        return Error{format("planner firstGoalSettleSteps must be at least 1, got {}",
+                            config.firstGoalSettleSteps)};
     return PathPlanner(balloon, kinematics, config);
 }
 
@@ -50,34 +54,38 @@ Result<PlannerStep> PathPlanner::step(const PlannerInput &in) const
                                 maxKPa)};
     }
 
+    Eigen::Vector3d q;
+    for (int i = 0; i < 3; ++i)
+        q(i) = m_balloon.lengthMmClamped(in.pressuresKPa(i));
+    Eigen::Vector3d modelTipMm;
+    Eigen::Matrix3d jacobian;
+    m_kinematics.toolTipWithJacobian(q, modelTipMm, jacobian);
+
     PlannerStep out;
     out.state = in.state;
-    if (!out.state.filterPrimed || !out.state.filteredTipMm.allFinite()) {
-        out.state.filteredTipMm = in.measuredTipMm;
+    const Eigen::Vector3d offset = in.measuredTipMm - modelTipMm;
+    if (!out.state.filterPrimed || !out.state.offsetMm.allFinite()) {
+        out.state.offsetMm = offset;
         out.state.filterPrimed = true;
     } else {
-        out.state.filteredTipMm += m_config.tipFilterWeight
-                                   * (in.measuredTipMm - out.state.filteredTipMm);
+        out.state.offsetMm += m_config.tipFilterWeight * (offset - out.state.offsetMm);
     }
+    out.estimatedTipMm = modelTipMm + out.state.offsetMm;
 
-    const Eigen::Vector3d error = goal - out.state.filteredTipMm;
+    const Eigen::Vector3d error = goal - out.estimatedTipMm;
     out.errorMm = (goal - in.measuredTipMm).norm();
     out.filteredErrorMm = error.norm();
     out.pressureSetpointsKPa = in.pressuresKPa;
 
-    if (out.filteredErrorMm < m_config.goalToleranceMm) {
+    const int settle = out.state.goalIndex == 0 ? std::max(1, m_config.firstGoalSettleSteps) : 1;
+    out.state.stepsWithin = out.filteredErrorMm < m_config.goalToleranceMm ? out.state.stepsWithin + 1 : 0;
+    if (out.state.stepsWithin >= settle) {
+        out.state.stepsWithin = 0;
         out.goalReached = true;
         ++out.state.goalIndex;
         out.finished = out.state.goalIndex == in.goalsMm.size();
         return out;
     }
-
-    Eigen::Vector3d q;
-    for (int i = 0; i < 3; ++i)
-        q(i) = m_balloon.lengthMmClamped(in.pressuresKPa(i));
-    Eigen::Vector3d tipModelMm;
-    Eigen::Matrix3d jacobian;
-    m_kinematics.toolTipWithJacobian(q, tipModelMm, jacobian);
 
     const Eigen::Vector3d qMin = Eigen::Vector3d::Constant(m_balloon.minLengthMm());
     const Eigen::Vector3d qMax = Eigen::Vector3d::Constant(m_balloon.maxLengthMm());

@@ -21,3 +21,14 @@ add_test(NAME app.no_qt5_loaded_xcb
 set_tests_properties(app.no_qt5_loaded_xcb PROPERTIES LABELS render
                      ENVIRONMENT "QT_QPA_PLATFORM=xcb"
                      PASS_REGULAR_EXPRESSION "PASS:" FAIL_REGULAR_EXPRESSION "FAIL:")
+
+add_executable(tst_controlengine tst_controlengine.cpp)
+target_link_libraries(tst_controlengine PRIVATE coilpilot_app GTest::gtest_main)
+target_compile_definitions(tst_controlengine PRIVATE COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(tst_controlengine DISCOVERY_MODE PRE_TEST PROPERTIES LABELS unit)
+
+add_executable(tst_controlloop tst_controlloop.cpp)
+target_link_libraries(tst_controlloop PRIVATE coilpilot_app Qt6::Test)
+target_compile_definitions(tst_controlloop PRIVATE COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME app.controlloop COMMAND tst_controlloop)
+set_tests_properties(app.controlloop PROPERTIES LABELS unit ENVIRONMENT "QT_QPA_PLATFORM=offscreen")

@@ -3,6 +3,9 @@
 #include "core/landmarkcsv.h"
 
 #include <QFile>
+#include <QJsonDocument>
+#include <QJsonArray>
+#include <QJsonObject>
 #include <QProcess>
 #include <QTemporaryDir>
 #include <QtTest>
@@ -84,6 +87,62 @@ private slots:
         QVERIFY2(r.out.contains(expected), qPrintable(r.out));
     }
 
+    void traceReachesEveryGoal_data()
+    {
+        QTest::addColumn<QString>("seed");
+        for (const char *seed : {"1", "7", "19"})
+            QTest::newRow(seed) << QString::fromLatin1(seed);
+    }
+    void traceReachesEveryGoal()
+    {
+        // The sample annulus on the default simulated bench: every goal reached, with the
+        // plant's true tip within 0.25 mm in the median and 1 mm at worst (issue 3).
+        QFETCH(QString, seed);
+        QTemporaryDir dir;
+        const QString report = dir.filePath(QStringLiteral("trace.json"));
+        const Run r = run({QStringLiteral("trace"), sample(), QStringLiteral("--seed"), seed,
+                           QStringLiteral("--report"), report});
+        QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+        QCOMPARE(r.out.count(QLatin1Char('\n')), 1);
+        QFile file(report);
+        QVERIFY(file.open(QIODevice::ReadOnly));
+        const QJsonObject o = QJsonDocument::fromJson(file.readAll()).object();
+        QCOMPARE(o.value(QStringLiteral("goals")).toInt(), 500);
+        QCOMPARE(o.value(QStringLiteral("goalsReached")).toInt(), 500);
+        QCOMPARE(o.value(QStringLiteral("goalsSkipped")).toInt(), 0);
+        QVERIFY(o.value(QStringLiteral("finished")).toBool());
+        const double median = o.value(QStringLiteral("medianErrorMm")).toDouble();
+        const double p95 = o.value(QStringLiteral("p95ErrorMm")).toDouble();
+        const double max = o.value(QStringLiteral("maxErrorMm")).toDouble();
+        const double min = o.value(QStringLiteral("minErrorMm")).toDouble();
+        QVERIFY2(median > 0.0 && median <= 0.25, qPrintable(QString::number(median)));
+        QVERIFY2(max <= 1.0, qPrintable(QString::number(max)));
+        QVERIFY(min <= median && median <= p95 && p95 <= max);
+        QVERIFY(o.value(QStringLiteral("virtualDurationS")).toDouble() > 5.0);
+        QVERIFY(o.contains(QStringLiteral("wallDurationS")));
+        QCOMPARE(o.value(QStringLiteral("errorMmPerGoal")).toArray().size(), 500);
+    }
+
+    void traceIsDeterministicForASeed()
+    {
+        QTemporaryDir dir;
+        QByteArray first;
+        for (int i = 0; i < 2; ++i) {
+            const QString report = dir.filePath(QStringLiteral("t%1.json").arg(i));
+            QCOMPARE(run({QStringLiteral("trace"), sample(), QStringLiteral("--seed"), QStringLiteral("5"),
+                          QStringLiteral("--report"), report}).exitCode, 0);
+            QFile file(report);
+            QVERIFY(file.open(QIODevice::ReadOnly));
+            QJsonObject o = QJsonDocument::fromJson(file.readAll()).object();
+            o.remove(QStringLiteral("wallDurationS"));
+            const QByteArray json = QJsonDocument(o).toJson();
+            if (i == 0)
+                first = json;
+            else
+                QCOMPARE(json, first);
+        }
+    }
+
     void badInput_data()
     {
         QTest::addColumn<QStringList>("arguments");
@@ -112,6 +171,19 @@ private slots:
         QTest::newRow("no file") << QStringList{fit} << QStringLiteral("expected one LANDMARKS file");
         QTest::newRow("command") << QStringList{QStringLiteral("fly")}
                                  << QStringLiteral("'fly' is not a command");
+        const QString trace = QStringLiteral("trace");
+        QTest::newRow("trace unreachable") << QStringList{trace, data(QStringLiteral("landmarks/out-of-reach.csv"))}
+                                           << QStringLiteral("out-of-reach.csv: landmarks outside the robot's workspace: 1 (10.0, 0.0, 70.0), 2 (9.1, 4.1, 70.0)");
+        QTest::newRow("trace bad profile") << QStringList{trace, sample(), QStringLiteral("--profile"), data(QStringLiteral("profiles/bad-ceiling.json"))}
+                                           << QStringLiteral("bad-ceiling.json: limits.maxPressureKPa must be a number from 1 to 100, got 250");
+        QTest::newRow("trace real pump") << QStringList{trace, sample(), QStringLiteral("--profile"), data(QStringLiteral("profiles/serial-pump.json"))}
+                                         << QStringLiteral("trace runs on the simulated bench, but devices.pressure is \"serial\"");
+        QTest::newRow("trace no profile") << QStringList{trace, sample(), QStringLiteral("--profile"), data(QStringLiteral("profiles/none.json"))}
+                                          << QStringLiteral("none.json: no such file");
+        QTest::newRow("trace seed") << QStringList{trace, sample(), QStringLiteral("--seed"), QStringLiteral("-3")}
+                                    << QStringLiteral("--seed '-3' is not a whole number");
+        QTest::newRow("trace bad landmarks") << QStringList{trace, data(QStringLiteral("landmarks/bad-number.csv"))}
+                                             << QStringLiteral("bad-number.csv: line 3: y is 'abc', not a number");
         QTest::newRow("out dir") << QStringList{fit, sample(), QStringLiteral("--out"), QStringLiteral("/nonexistent/dir/p.csv")}
                                  << QStringLiteral("/nonexistent/dir/p.csv: cannot write");
     }
@@ -123,6 +195,7 @@ private slots:
         QCOMPARE(r.exitCode, 2);
         QVERIFY2(r.err.contains(message), qPrintable(r.err));
         QVERIFY2(r.out.isEmpty(), qPrintable(r.out));
+        QCOMPARE(r.err.count(QLatin1Char('\n')), 1); // one line
     }
 };
 

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <random>
 #include <vector>
 
 using namespace coil;
@@ -128,7 +129,7 @@ TEST(Planner, FilteredTraceStillReachesEveryGoal)
     EXPECT_LT(sum / errors.size(), config.goalToleranceMm);
 }
 
-TEST(Planner, FilterAveragesNoisyReadings)
+TEST(Planner, FilterAveragesTheOffsetFromTheModel)
 {
     const Fixture f;
     PlannerConfig config;
@@ -136,15 +137,51 @@ TEST(Planner, FilterAveragesNoisyReadings)
     const Eigen::Vector3d pressures(30.0, 30.0, 30.0);
     const Eigen::Vector3d tip = f.tipAt(pressures);
     const std::vector<Eigen::Vector3d> goals{tip + Eigen::Vector3d(0.0, 0.0, 3.0)};
-    PlannerState state;
-    const auto first = f.planner(config).step({goals, tip, pressures, state});
+    // The first reading sits 0.4 mm off the model: the estimate takes it whole.
+    const Eigen::Vector3d bias(0.4, 0.0, 0.0);
+    const auto first = f.planner(config).step({goals, tip + bias, pressures, {}});
     ASSERT_TRUE(first.ok());
-    EXPECT_EQ(first.value().state.filteredTipMm, tip);
+    EXPECT_LT((first.value().state.offsetMm - bias).norm(), 1e-12);
+    EXPECT_LT((first.value().estimatedTipMm - (tip + bias)).norm(), 1e-12);
+    // A second reading 1 mm further moves the offset by a quarter of that.
     const auto second = f.planner(config).step(
-        {goals, tip + Eigen::Vector3d(1.0, 0.0, 0.0), pressures, first.value().state});
+        {goals, tip + bias + Eigen::Vector3d(1.0, 0.0, 0.0), pressures, first.value().state});
     ASSERT_TRUE(second.ok());
-    EXPECT_NEAR(second.value().state.filteredTipMm.x(), tip.x() + 0.25, 1e-12);
-    EXPECT_NEAR(second.value().errorMm, std::hypot(1.0, 3.0), 1e-12);
+    EXPECT_NEAR(second.value().state.offsetMm.x(), 0.4 + 0.25, 1e-12);
+    EXPECT_NEAR(second.value().errorMm, std::hypot(1.4, 3.0), 1e-12);
+}
+
+TEST(Planner, OffsetEstimateFollowsAMovingRobotWithoutLag)
+{
+    // GIVEN a plant whose tip sits a constant 0.5 mm off the model, and noisy readings
+    const Fixture f;
+    PlannerConfig config;
+    config.tipFilterWeight = 0.05; // heavy filtering
+    const auto goals = circle(10.0, 38.0, 100);
+    const PathPlanner planner = f.planner(config);
+    const Eigen::Vector3d bias(0.5, -0.3, 0.2);
+    std::mt19937_64 rng(5);
+    std::normal_distribution<double> noise(0.0, 0.3);
+    PlannerState state;
+    Eigen::Vector3d pressures = Eigen::Vector3d::Zero();
+    double worstLateMm = 0.0;
+    int reached = 0;
+    for (int steps = 0; steps < 20000 && reached < int(goals.size()); ++steps) {
+        const Eigen::Vector3d truth = f.tipAt(pressures) + bias;
+        const Eigen::Vector3d reading = truth + Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+        const auto step = planner.step({goals, reading, pressures, state});
+        ASSERT_TRUE(step.ok());
+        if (step.value().goalReached) {
+            // THEN after the first goals, the true tip is where the estimate says, within
+            // a fraction of the reading noise, although the robot keeps moving
+            if (++reached > 10)
+                worstLateMm = std::max(worstLateMm, (truth - goals[state.goalIndex]).norm());
+        }
+        pressures = step.value().pressureSetpointsKPa;
+        state = step.value().state;
+    }
+    EXPECT_EQ(reached, int(goals.size()));
+    EXPECT_LT(worstLateMm, 0.3 + 0.25);
 }
 
 TEST(Planner, LastGoalFinishes)

@@ -16,5 +16,8 @@ target_link_libraries(tst_scenerender PRIVATE coilpilot_app CoilPilot::ui Qt6::T
 target_compile_definitions(tst_scenerender PRIVATE
     COILPILOT_ARTIFACT_DIR="${PROJECT_BINARY_DIR}/test-artifacts")
 add_test(NAME ui.scenerender COMMAND tst_scenerender)
-set_tests_properties(ui.scenerender PROPERTIES LABELS render ENVIRONMENT "QT_QPA_PLATFORM=xcb"
-                     TIMEOUT 300)
+# Under the asan preset, Mesa's driver (unloaded before LeakSanitizer runs, so its frames
+# cannot even be named) and Qt3D's RHI renderer leak at exit: this test checks memory
+# errors but not leaks. Every other test keeps leak detection on.
+set_tests_properties(ui.scenerender PROPERTIES LABELS render TIMEOUT 300
+                     ENVIRONMENT "QT_QPA_PLATFORM=xcb;ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")

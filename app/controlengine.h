@@ -1,0 +1,124 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include "loopdata.h"
+
+#include "core/planner.h"
+#include "devices/benchprofile.h"
+#include "devices/deviceregistry.h"
+
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <vector>
+
+namespace coil::app {
+
+/// The closed loop, one tick at a time: polls the devices, enforces the safety rules,
+/// runs the planner on every new tracker frame, slews and sends the set points, feeds the
+/// pump controller's heartbeat, and reports a LoopSample. No thread and no clock of its own:
+/// ControlLoop drives it on the control thread in real time, `coilpilot trace` in virtual
+/// time. All members on the driving thread, except requestEmergencyStop().
+///
+/// Safety rules, each with a test (README, Hazards):
+/// - set points clamped to the ceiling and slewed at the rate limit, per chamber;
+/// - a measured pressure above ceiling + margin: SafeHold and vent;
+/// - tip data older than the tracker timeout: automatic motion stops (Hold); after a
+///   short outage it resumes on three fresh frames, after a long one the operator decides;
+/// - a device in Fault or gone, or the pump controller in FAULT: SafeHold;
+/// - the pump controller's heartbeat at the profile's period;
+/// - E-stop from every mode, idempotent, left only by resetEmergencyStop().
+class ControlEngine {
+public:
+    using MessageSink = std::function<void(const LoopMessage &)>;
+    using SampleSink = std::function<void(const LoopSample &)>;
+
+    /// Takes the bench. Messages and samples are delivered on the driving thread.
+    static Result<std::unique_ptr<ControlEngine>> create(devices::Bench bench,
+                                                         const devices::BenchProfile &profile,
+                                                         MessageSink messages, SampleSink samples);
+    ~ControlEngine();
+
+    /// Connects and starts every device. On failure, nothing is left connected.
+    Status connect(devices::Timestamp now);
+    /// Vents, stops and disconnects every device.
+    void shutdown();
+
+    /// The path to trace, in {B}; refused while tracing.
+    Status setPath(std::vector<Eigen::Vector3d> goalsMm);
+    /// Starts tracing from the first goal (Idle or Hold).
+    Status startTrace();
+    /// Operator pause: Auto → Hold.
+    void pause();
+    /// Hold → Auto, when the tracker is fresh again.
+    Status resume();
+    /// Chamber set points by hand (Idle or Hold), through the same ceiling and rate limit.
+    Status requestSetpoints(const Eigen::Vector3d &pressuresKPa);
+    /// Thread-safe, idempotent: stops the pumps now and latches E-stop on the next tick.
+    void requestEmergencyStop();
+    /// The operator's reset: EStop or SafeHold → Idle, pumps cleared at 0 kPa.
+    Status resetEmergencyStop();
+
+    void tick(devices::Timestamp now);
+
+    LoopMode mode() const { return m_mode; }
+    const LoopSample &sample() const { return m_sample; }
+    bool traceFinished() const { return m_traceFinished; }
+    /// Held for a tracker outage that may still resume by itself.
+    bool awaitingTracker() const { return m_mode == LoopMode::Hold && m_staleHold; }
+    std::size_t goalsReached() const { return m_goalsReached; }
+    std::size_t goalsSkipped() const { return m_goalsSkipped; }
+    const devices::Bench &bench() const { return m_bench; }
+    const std::vector<Eigen::Vector3d> &path() const { return m_path; }
+
+private:
+    ControlEngine(devices::Bench bench, const devices::BenchProfile &profile, PathPlanner planner,
+                  BalloonModel balloon, MessageSink messages, SampleSink samples);
+
+    void post(Severity severity, const char *cause, std::string text);
+    void enterMode(LoopMode mode, Severity severity, const char *cause, std::string text);
+    void checkDevices();
+    void readTracker();
+    void runPlanner();
+    void sendSetpoints(double dt);
+
+    devices::Bench m_bench;
+    devices::BenchProfile m_profile;
+    PathPlanner m_planner;
+    BalloonModel m_balloon;
+    MessageSink m_messages;
+    SampleSink m_samples;
+
+    LoopMode m_mode = LoopMode::Idle;
+    devices::Timestamp m_now{};
+    devices::Timestamp m_lastTick{};
+    bool m_ticked = false;
+    std::atomic<bool> m_estopRequested{false};
+
+    std::vector<Eigen::Vector3d> m_path;
+    PlannerState m_plannerState;
+    devices::Timestamp m_goalStarted{};
+    bool m_traceFinished = false;
+    std::size_t m_goalsReached = 0;
+    std::size_t m_goalsSkipped = 0;
+
+    Eigen::Vector3d m_targetKPa = Eigen::Vector3d::Zero(); ///< what the planner or operator asks
+    Eigen::Vector3d m_sentKPa = Eigen::Vector3d::Zero();   ///< after ceiling and slew
+    devices::Timestamp m_lastSend{};
+    devices::Timestamp m_lastHeartbeat{};
+    devices::Timestamp m_faultClearedAt{-1};
+    std::uint32_t m_heartbeatSequence = 0;
+
+    std::uint32_t m_lastFrame = 0;
+    bool m_haveTip = false;
+    devices::Timestamp m_tipTime{};
+    Eigen::Vector3d m_tipMm = Eigen::Vector3d::Zero();
+    bool m_newFrame = false;
+    bool m_staleHold = false;           ///< Hold because the tracker went stale
+    devices::Timestamp m_staleSince{};  ///< when the data went stale
+    int m_freshFrames = 0;              ///< fresh frames since then
+
+    LoopSample m_sample;
+};
+
+} // namespace coil::app

@@ -1,0 +1,212 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "controlloop.h"
+
+#include "devices/deviceregistry.h"
+
+#include <QMetaObject>
+#include <QTimer>
+
+#include <algorithm>
+
+namespace coil::app {
+
+namespace {
+
+constexpr qint64 kSnapshotPeriodNs = 16'000'000; // ~60 Hz to the GUI
+
+double percentile(std::vector<double> v, double q)
+{
+    if (v.empty())
+        return 0.0;
+    const auto at = std::size_t(q * double(v.size() - 1));
+    std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(at), v.end());
+    return v[at];
+}
+
+} // namespace
+
+void registerLoopMetaTypes()
+{
+    qRegisterMetaType<LoopSample>();
+    qRegisterMetaType<LoopMessage>();
+    qRegisterMetaType<std::vector<Eigen::Vector3d>>();
+    qRegisterMetaType<Eigen::Vector3d>();
+}
+
+ControlLoop::ControlLoop(devices::BenchProfile profile, std::uint64_t seed)
+    : m_profile(std::move(profile)), m_seed(seed)
+{
+    m_workMicros.reserve(1200);
+}
+
+ControlLoop::~ControlLoop() = default;
+
+void ControlLoop::emergencyStop()
+{
+    QMutexLocker lock(&m_engineMutex);
+    if (m_engine)
+        m_engine->requestEmergencyStop();
+    else
+        m_estopBeforeStart.store(true);
+}
+
+LoopTiming ControlLoop::timing() const
+{
+    QMutexLocker lock(&m_timingMutex);
+    return m_timing;
+}
+
+void ControlLoop::start()
+{
+    if (m_engine)
+        return;
+    auto bench = devices::DeviceRegistry::instance().create(m_profile, m_seed);
+    if (!bench) {
+        emit startFailed(QString::fromStdString(bench.error()));
+        return;
+    }
+    // Messages and samples come from the engine on this thread; the signals queue them
+    // across to the GUI thread (thread-bridging).
+    auto engine = ControlEngine::create(
+        std::move(bench).value(), m_profile,
+        [this](const LoopMessage &m) { emit messagePosted(m); },
+        [this](const LoopSample &s) {
+            if (m_sink)
+                m_sink(s);
+        });
+    if (!engine) {
+        emit startFailed(QString::fromStdString(engine.error()));
+        return;
+    }
+    m_clock.start();
+    if (Status s = engine.value()->connect(devices::Timestamp(m_clock.nsecsElapsed())); !s) {
+        emit startFailed(QString::fromStdString(s.error()));
+        return;
+    }
+    {
+        QMutexLocker lock(&m_engineMutex);
+        m_engine = std::move(engine).value();
+        if (m_estopBeforeStart.exchange(false))
+            m_engine->requestEmergencyStop();
+    }
+    m_timer = new QTimer(this);
+    m_timer->setTimerType(Qt::PreciseTimer);
+    m_timer->setInterval(1);
+    connect(m_timer, &QTimer::timeout, this, &ControlLoop::tick);
+    m_timer->start();
+    m_windowStartNs = m_clock.nsecsElapsed();
+    emit started();
+}
+
+void ControlLoop::stop()
+{
+    if (m_timer) {
+        m_timer->stop();
+        delete m_timer;
+        m_timer = nullptr;
+    }
+    std::unique_ptr<ControlEngine> engine;
+    {
+        QMutexLocker lock(&m_engineMutex);
+        engine = std::move(m_engine);
+    }
+    if (engine) {
+        engine->shutdown();
+        emit stopped();
+    }
+}
+
+void ControlLoop::tick()
+{
+    const qint64 now = m_clock.nsecsElapsed();
+    m_engine->tick(devices::Timestamp(now));
+    const LoopSample &sample = m_engine->sample();
+    m_workMicros.push_back(sample.tickMicros);
+    if (now - m_windowStartNs >= 1'000'000'000) {
+        LoopTiming t;
+        t.rateHz = double(m_workMicros.size()) * 1e9 / double(now - m_windowStartNs);
+        t.p50WorkMicros = percentile(m_workMicros, 0.5);
+        t.p99WorkMicros = percentile(m_workMicros, 0.99);
+        t.maxWorkMicros = *std::max_element(m_workMicros.begin(), m_workMicros.end());
+        {
+            QMutexLocker lock(&m_timingMutex);
+            t.ticks = m_timing.ticks + m_workMicros.size();
+            m_timing = t;
+        }
+        m_workMicros.clear();
+        m_windowStartNs = now;
+    }
+    if (now - m_lastSnapshotNs >= kSnapshotPeriodNs) {
+        m_lastSnapshotNs = now;
+        emit snapshotReady(sample);
+    }
+}
+
+void ControlLoop::refuse(const char *what, const Status &status)
+{
+    if (!status)
+        emit messagePosted(LoopMessage{devices::Timestamp(m_clock.nsecsElapsed()), Severity::Warning,
+                                       "refused", std::string(what) + ": " + status.error()});
+}
+
+void ControlLoop::setPath(const std::vector<Eigen::Vector3d> &goalsMm)
+{
+    if (m_engine)
+        refuse("path", m_engine->setPath(goalsMm));
+}
+
+void ControlLoop::startTrace()
+{
+    if (m_engine)
+        refuse("start", m_engine->startTrace());
+}
+
+void ControlLoop::pause()
+{
+    if (m_engine)
+        m_engine->pause();
+}
+
+void ControlLoop::resume()
+{
+    if (m_engine)
+        refuse("resume", m_engine->resume());
+}
+
+void ControlLoop::requestSetpoints(const Eigen::Vector3d &pressuresKPa)
+{
+    if (m_engine)
+        refuse("set points", m_engine->requestSetpoints(pressuresKPa));
+}
+
+void ControlLoop::resetEmergencyStop()
+{
+    if (m_engine)
+        refuse("reset", m_engine->resetEmergencyStop());
+}
+
+ControlThread::ControlThread(devices::BenchProfile profile, std::uint64_t seed)
+    : m_loop(new ControlLoop(std::move(profile), seed))
+{
+    registerLoopMetaTypes();
+    m_thread.setObjectName(QStringLiteral("coilpilot-control"));
+    m_loop->moveToThread(&m_thread);
+}
+
+void ControlThread::start()
+{
+    m_thread.start(QThread::TimeCriticalPriority);
+    QMetaObject::invokeMethod(m_loop, &ControlLoop::start, Qt::QueuedConnection);
+}
+
+ControlThread::~ControlThread()
+{
+    if (m_thread.isRunning()) {
+        QMetaObject::invokeMethod(m_loop, &ControlLoop::stop, Qt::BlockingQueuedConnection);
+        m_thread.quit();
+        m_thread.wait();
+    }
+    delete m_loop; // its thread has ended: nothing else can touch it now
+}
+
+} // namespace coil::app

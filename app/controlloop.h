@@ -1,0 +1,116 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include "controlengine.h"
+#include "loopdata.h"
+
+#include "devices/benchprofile.h"
+
+#include <QElapsedTimer>
+#include <QMutex>
+#include <QObject>
+#include <QThread>
+
+#include <atomic>
+#include <memory>
+#include <vector>
+
+class QTimer;
+
+namespace coil::app {
+
+/// Timing of the real-time loop, for the status bar and the benchmarks.
+struct LoopTiming {
+    double rateHz = 0.0;       ///< ticks per second over the last second
+    double p50WorkMicros = 0.0;
+    double p99WorkMicros = 0.0;
+    double maxWorkMicros = 0.0;
+    std::size_t ticks = 0;
+};
+
+/// The control loop as a worker: lives on the control thread (ControlThread moves it
+/// there), owns the bench through its ControlEngine and ticks it at 1 kHz in real time.
+/// The GUI talks to it through queued slots and hears from it through signals carrying
+/// value types; snapshots are coalesced to about 60 Hz, every sample goes to the sample
+/// sink on the control thread. emergencyStop() is the one member any thread may call.
+class ControlLoop : public QObject {
+    Q_OBJECT
+public:
+    ControlLoop(devices::BenchProfile profile, std::uint64_t seed);
+    ~ControlLoop() override;
+
+    /// Called on the control thread for every tick's sample; set before start().
+    void setSampleSink(ControlEngine::SampleSink sink) { m_sink = std::move(sink); }
+
+    /// Thread-safe and idempotent. Before start() it is kept and applied at start.
+    void emergencyStop();
+
+    /// Thread-safe copy of the newest timing figures.
+    LoopTiming timing() const;
+
+public slots:
+    /// Builds the bench from the profile, connects it and starts ticking.
+    void start();
+    /// Stops ticking, vents and disconnects. Blocking-queued by ControlThread on exit.
+    void stop();
+    void setPath(const std::vector<Eigen::Vector3d> &goalsMm);
+    void startTrace();
+    void pause();
+    void resume();
+    void requestSetpoints(const Eigen::Vector3d &pressuresKPa);
+    void resetEmergencyStop();
+
+signals:
+    void started();
+    void startFailed(const QString &reason);
+    void stopped();
+    /// The newest sample, at most about 60 times a second.
+    void snapshotReady(const coil::app::LoopSample &sample);
+    /// Every message of the single operator channel, in order.
+    void messagePosted(const coil::app::LoopMessage &message);
+
+private:
+    void tick();
+    void refuse(const char *what, const Status &status);
+
+    devices::BenchProfile m_profile;
+    std::uint64_t m_seed;
+    ControlEngine::SampleSink m_sink;
+    std::unique_ptr<ControlEngine> m_engine;
+    mutable QMutex m_engineMutex; ///< guards m_engine's lifetime for emergencyStop()
+    std::atomic<bool> m_estopBeforeStart{false};
+    QTimer *m_timer = nullptr;
+    QElapsedTimer m_clock;
+    qint64 m_lastSnapshotNs = 0;
+
+    std::vector<double> m_workMicros; ///< the last second of tick work
+    qint64 m_windowStartNs = 0;
+    mutable QMutex m_timingMutex;
+    LoopTiming m_timing;
+};
+
+/// Owns the control thread and the ControlLoop on it: starts it named
+/// "coilpilot-control", and on destruction stops the loop, quits and waits.
+class ControlThread {
+public:
+    ControlThread(devices::BenchProfile profile, std::uint64_t seed);
+    ~ControlThread();
+    ControlThread(const ControlThread &) = delete;
+    ControlThread &operator=(const ControlThread &) = delete;
+
+    ControlLoop *loop() const { return m_loop; }
+    QThread *thread() { return &m_thread; }
+    /// Starts the thread and, on it, the loop.
+    void start();
+
+private:
+    QThread m_thread;
+    ControlLoop *m_loop;
+};
+
+/// Registers the value types that cross the thread boundary; call once before connecting.
+void registerLoopMetaTypes();
+
+} // namespace coil::app
+
+Q_DECLARE_METATYPE(std::vector<Eigen::Vector3d>)

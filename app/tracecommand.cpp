@@ -1,0 +1,212 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "tracecommand.h"
+
+#include "controlengine.h"
+#include "landmarkfile.h"
+#include "report.h"
+
+#include "core/workspace.h"
+#include "devices/benchprofile.h"
+#include "devices/deviceregistry.h"
+#include "devices/sim/simbench.h"
+
+#include <QCommandLineParser>
+#include <QElapsedTimer>
+#include <QJsonArray>
+#include <QJsonObject>
+#include <QTextStream>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace coil::app {
+
+namespace {
+
+int badInput(QTextStream &err, const QString &message)
+{
+    err << "coilpilot trace: " << message << Qt::endl;
+    return 2;
+}
+
+QString point(const Eigen::Vector3d &p)
+{
+    return QStringLiteral("(%1, %2, %3)").arg(p.x(), 0, 'f', 1).arg(p.y(), 0, 'f', 1).arg(p.z(), 0, 'f', 1);
+}
+
+} // namespace
+
+int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream &err)
+{
+    QCommandLineParser parser;
+    const QCommandLineOption pointsOption(QStringLiteral("points"), QStringLiteral("Path points."),
+                                          QStringLiteral("N"), QStringLiteral("500"));
+    const QCommandLineOption profileOption(QStringLiteral("profile"), QStringLiteral("Bench profile."),
+                                           QStringLiteral("P"),
+                                           QString::fromLatin1(devices::kDefaultProfilePath));
+    const QCommandLineOption seedOption(QStringLiteral("seed"), QStringLiteral("Simulation seed."),
+                                        QStringLiteral("S"), QStringLiteral("1"));
+    const QCommandLineOption reportOption(QStringLiteral("report"), QStringLiteral("JSON report."),
+                                          QStringLiteral("R.json"));
+    parser.addOptions({pointsOption, profileOption, seedOption, reportOption});
+    if (!parser.parse(QStringList{QStringLiteral("trace")} + arguments))
+        return badInput(err, parser.errorText());
+    if (parser.positionalArguments().size() != 1)
+        return badInput(err, QStringLiteral("expected one LANDMARKS file"));
+    bool ok = false;
+    const int points = parser.value(pointsOption).toInt(&ok);
+    if (!ok || points < 3 || points > 100000)
+        return badInput(err, QStringLiteral("--points '%1' is not a whole number from 3 to 100000")
+                                 .arg(parser.value(pointsOption)));
+    const qulonglong seed = parser.value(seedOption).toULongLong(&ok);
+    if (!ok)
+        return badInput(err, QStringLiteral("--seed '%1' is not a whole number").arg(parser.value(seedOption)));
+
+    auto profile = devices::loadBenchProfile(parser.value(profileOption));
+    if (!profile)
+        return badInput(err, QString::fromStdString(profile.error()));
+    for (const auto &[role, spec] : profile.value().devices) {
+        if (spec.driver != "sim")
+            return badInput(err, QStringLiteral("trace runs on the simulated bench, but devices.%1 is \"%2\"")
+                                     .arg(QString::fromStdString(role), QString::fromStdString(spec.driver)));
+    }
+
+    const QString file = parser.positionalArguments().front();
+    auto fitted = fitLandmarkFile(file, points);
+    if (!fitted)
+        return badInput(err, QString::fromStdString(fitted.error()));
+    const auto &path = fitted.value().pathMm;
+    const auto &landmarks = fitted.value().landmarksMm;
+
+    // Refuse, naming them, landmarks and path points the robot cannot reach: a run that
+    // wanders at the workspace's edge proves nothing.
+    const auto balloon = BalloonModel::create(profile.value().balloon);
+    const auto kinematics = Kinematics::create(profile.value().geometry);
+    if (!balloon || !kinematics)
+        return badInput(err, QStringLiteral("bench profile: bad balloon or geometry"));
+    const auto badLandmarks = unreachablePoints(kinematics.value(), balloon.value(), landmarks);
+    if (!badLandmarks.empty()) {
+        QStringList names;
+        for (std::size_t i : badLandmarks)
+            names << QStringLiteral("%1 %2").arg(i + 1).arg(point(landmarks[i]));
+        return badInput(err, QStringLiteral("%1: landmark%2 outside the robot's workspace: %3")
+                                 .arg(file, badLandmarks.size() > 1 ? QStringLiteral("s") : QString(),
+                                      names.join(QStringLiteral(", "))));
+    }
+    const auto badPath = unreachablePoints(kinematics.value(), balloon.value(), path);
+    if (!badPath.empty())
+        return badInput(err, QStringLiteral("%1: %2 of %3 path points between the landmarks are outside "
+                                            "the robot's workspace, the first %4")
+                                 .arg(file)
+                                 .arg(badPath.size())
+                                 .arg(path.size())
+                                 .arg(point(path[badPath.front()])));
+
+    auto bench = devices::DeviceRegistry::instance().create(profile.value(), seed);
+    if (!bench)
+        return badInput(err, QString::fromStdString(bench.error()));
+    devices::SimBench *sim = bench.value().sim.get();
+
+    std::vector<double> errorsMm(path.size(), std::nan(""));
+    std::vector<std::string> problems;
+    auto engine = ControlEngine::create(
+        std::move(bench).value(), profile.value(),
+        [&](const LoopMessage &m) {
+            if (m.severity != Severity::Info)
+                problems.push_back(m.text);
+        },
+        [&](const LoopSample &s) {
+            if (s.reachedGoal >= 0)
+                errorsMm[std::size_t(s.reachedGoal)] = (sim->trueToolTipBaseMm() - path[std::size_t(s.reachedGoal)]).norm();
+        });
+    if (!engine)
+        return badInput(err, QString::fromStdString(engine.error()));
+    ControlEngine &loop = *engine.value();
+
+    QElapsedTimer wall;
+    wall.start();
+    using namespace std::chrono;
+    constexpr nanoseconds kTick = milliseconds(1);
+    nanoseconds now{};
+    if (Status s = loop.connect(now); !s)
+        return badInput(err, QString::fromStdString(s.error()));
+    if (Status s = loop.setPath(path); !s)
+        return badInput(err, QString::fromStdString(s.error()));
+    // Let the tracker deliver its first frames before the loop closes on them.
+    while (!loop.sample().tipValid && now < std::chrono::seconds(2)) {
+        now += kTick;
+        loop.tick(now);
+    }
+    if (Status s = loop.startTrace(); !s) {
+        err << "coilpilot trace: " << QString::fromStdString(s.error()) << Qt::endl;
+        return 1;
+    }
+    // The longest a trace may take: every goal timing out, plus the approach.
+    const nanoseconds limit = duration_cast<nanoseconds>(
+        duration<double>(profile.value().limits.goalTimeoutS * double(path.size() + 1) + 30.0));
+    while (!loop.traceFinished() && now < limit
+           && (loop.mode() == LoopMode::Auto || loop.awaitingTracker())) {
+        now += kTick;
+        loop.tick(now);
+    }
+    const double wallS = double(wall.nsecsElapsed()) * 1e-9;
+    const double virtualS = devices::seconds(now);
+    loop.shutdown();
+
+    std::vector<double> reached;
+    for (double e : errorsMm) {
+        if (std::isfinite(e))
+            reached.push_back(e);
+    }
+    const ErrorStats stats = errorStats(reached);
+    QJsonArray perGoal;
+    for (double e : errorsMm)
+        perGoal.append(std::isfinite(e) ? QJsonValue(e) : QJsonValue());
+    QJsonObject report{{QStringLiteral("landmarks"), file},
+                       {QStringLiteral("profile"), parser.value(profileOption)},
+                       {QStringLiteral("seed"), QString::number(seed)},
+                       {QStringLiteral("goals"), qint64(path.size())},
+                       {QStringLiteral("goalsReached"), qint64(loop.goalsReached())},
+                       {QStringLiteral("goalsSkipped"), qint64(loop.goalsSkipped())},
+                       {QStringLiteral("finished"), loop.traceFinished()},
+                       {QStringLiteral("medianErrorMm"), stats.medianMm},
+                       {QStringLiteral("p95ErrorMm"), stats.p95Mm},
+                       {QStringLiteral("maxErrorMm"), stats.maxMm},
+                       {QStringLiteral("minErrorMm"), stats.minMm},
+                       {QStringLiteral("meanErrorMm"), stats.meanMm},
+                       {QStringLiteral("virtualDurationS"), virtualS},
+                       {QStringLiteral("wallDurationS"), wallS},
+                       {QStringLiteral("errorMmPerGoal"), perGoal}};
+    if (parser.isSet(reportOption)) {
+        if (Status s = writeJsonReport(parser.value(reportOption), report); !s)
+            return badInput(err, QString::fromStdString(s.error()));
+    }
+
+    out << QStringLiteral("trace: %1 goals, %2 reached, %3 skipped; true tip error median %4 mm, "
+                          "p95 %5, max %6, min %7; %8 s virtual in %9 s")
+               .arg(path.size())
+               .arg(loop.goalsReached())
+               .arg(loop.goalsSkipped())
+               .arg(stats.medianMm, 0, 'f', 3)
+               .arg(stats.p95Mm, 0, 'f', 3)
+               .arg(stats.maxMm, 0, 'f', 3)
+               .arg(stats.minMm, 0, 'f', 3)
+               .arg(virtualS, 0, 'f', 1)
+               .arg(wallS, 0, 'f', 2)
+        << Qt::endl;
+    if (!loop.traceFinished()) {
+        err << "coilpilot trace: the run did not finish: "
+            << QString::fromStdString(problems.empty() ? std::string("time limit reached") : problems.front())
+            << Qt::endl;
+        return 1;
+    }
+    if (loop.goalsSkipped() > 0) {
+        err << "coilpilot trace: " << loop.goalsSkipped() << " goals were skipped (not reached in "
+            << profile.value().limits.goalTimeoutS << " s)" << Qt::endl;
+        return 1;
+    }
+    return 0;
+}
+
+} // namespace coil::app

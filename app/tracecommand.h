@@ -1,0 +1,17 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include <QStringList>
+
+class QTextStream;
+
+namespace coil::app {
+
+/// `coilpilot trace LANDMARKS [--points N] [--profile P] [--seed S] [--report R.json]`:
+/// fits the path (landmarks in {B}), starts deflated, and runs the closed loop on the
+/// simulated bench in virtual time over the whole path. Reports the ground-truth tip
+/// error (the plant's true tip, not the tracker's reading) at each goal. Exit 0 when every
+/// goal was reached, 1 when the run did not finish or skipped goals, 2 on bad input.
+int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream &err);
+
+} // namespace coil::app

@@ -1,0 +1,17 @@
+# SPDX-License-Identifier: BSD-3-Clause
+# Device interfaces, the bench profile, the registry and the simulated bench.
+add_library(coilpilot_devices STATIC
+    benchprofile.cpp benchprofile.h
+    device.cpp device.h
+    deviceregistry.cpp deviceregistry.h
+    devicetypes.cpp devicetypes.h
+    motionstage.h
+    posetracker.h
+    pressurecontroller.h
+    torquehandle.h
+    sim/simbench.cpp sim/simbench.h
+    sim/simdevices.cpp sim/simdevices.h
+)
+add_library(CoilPilot::devices ALIAS coilpilot_devices)
+target_include_directories(coilpilot_devices PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(coilpilot_devices PUBLIC CoilPilot::core Qt6::Core)

@@ -1,0 +1,352 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "benchprofile.h"
+
+#include <QFile>
+#include <QFileInfo>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonParseError>
+
+#include <cmath>
+#include <functional>
+#include <initializer_list>
+#include <limits>
+#include <set>
+
+namespace coil::devices {
+
+namespace {
+
+constexpr qint64 kMaxProfileBytes = 4 * 1024 * 1024;
+
+/// Walks one JSON object, remembering the dotted path for messages and which keys were
+/// read, so that a misspelt field is an error rather than a silent default.
+class Reader {
+public:
+    Reader(const QJsonObject &object, std::string path, std::string &error)
+        : m_object(object), m_path(std::move(path)), m_error(error)
+    {
+    }
+
+    std::string field(const char *key) const
+    {
+        return m_path.empty() ? std::string(key) : m_path + "." + key;
+    }
+
+    void number(const char *key, double &out, double min, double max)
+    {
+        m_seen.insert(QString::fromLatin1(key));
+        const QJsonValue v = m_object.value(QLatin1String(key));
+        if (v.isUndefined() || !m_error.empty())
+            return;
+        const double value = v.toDouble(std::numeric_limits<double>::quiet_NaN());
+        if (!v.isDouble() || !std::isfinite(value) || value < min || value > max) {
+            fail(field(key) + " must be a number from " + text(min) + " to " + text(max)
+                 + ", got " + shown(v));
+            return;
+        }
+        out = value;
+    }
+
+    void integer(const char *key, int &out, int min, int max)
+    {
+        double value = out;
+        number(key, value, min, max);
+        if (m_error.empty() && value != std::floor(value))
+            fail(field(key) + " must be a whole number, got " + text(value));
+        out = int(value);
+    }
+
+    void string(const char *key, std::string &out)
+    {
+        m_seen.insert(QString::fromLatin1(key));
+        const QJsonValue v = m_object.value(QLatin1String(key));
+        if (v.isUndefined() || !m_error.empty())
+            return;
+        if (!v.isString() || v.toString().isEmpty()) {
+            fail(field(key) + " must be a non-empty string, got " + shown(v));
+            return;
+        }
+        out = v.toString().toStdString();
+    }
+
+    void vector(const char *key, Eigen::Vector3d &out)
+    {
+        fixedArray(key, 3, [&](int i, double v) { out(i) = v; });
+    }
+
+    void fixedArray(const char *key, int size, const std::function<void(int, double)> &set)
+    {
+        m_seen.insert(QString::fromLatin1(key));
+        const QJsonValue v = m_object.value(QLatin1String(key));
+        if (v.isUndefined() || !m_error.empty())
+            return;
+        const QJsonArray array = v.toArray();
+        if (!v.isArray() || array.size() != size) {
+            fail(field(key) + " must be an array of " + std::to_string(size) + " numbers, got "
+                 + shown(v));
+            return;
+        }
+        for (int i = 0; i < size; ++i) {
+            if (!array[i].isDouble()) {
+                fail(field(key) + "[" + std::to_string(i) + "] must be a number, got "
+                     + shown(array[i]));
+                return;
+            }
+            set(i, array[i].toDouble());
+        }
+    }
+
+    /// A nested object, read by `read`; absent objects are skipped.
+    void object(const char *key, const std::function<void(Reader &)> &read)
+    {
+        m_seen.insert(QString::fromLatin1(key));
+        const QJsonValue v = m_object.value(QLatin1String(key));
+        if (v.isUndefined() || !m_error.empty())
+            return;
+        if (!v.isObject()) {
+            fail(field(key) + " must be an object, got " + shown(v));
+            return;
+        }
+        Reader inner(v.toObject(), field(key), m_error);
+        read(inner);
+        inner.finish();
+    }
+
+    /// Every key must have been read.
+    void finish()
+    {
+        if (!m_error.empty())
+            return;
+        for (auto it = m_object.begin(); it != m_object.end(); ++it) {
+            if (!m_seen.contains(it.key())) {
+                fail(field(it.key().toStdString().c_str()) + " is not a known field");
+                return;
+            }
+        }
+    }
+
+    void markSeen(const char *key) { m_seen.insert(QString::fromLatin1(key)); }
+    const QJsonObject &json() const { return m_object; }
+    void fail(const std::string &message)
+    {
+        if (m_error.empty())
+            m_error = message;
+    }
+    bool failed() const { return !m_error.empty(); }
+
+private:
+    static std::string text(double v)
+    {
+        return QString::number(v, 'g', 10).toStdString();
+    }
+    static std::string shown(const QJsonValue &v)
+    {
+        if (v.isString())
+            return "\"" + v.toString().toStdString() + "\"";
+        if (v.isDouble())
+            return text(v.toDouble());
+        if (v.isBool())
+            return v.toBool() ? "true" : "false";
+        if (v.isNull())
+            return "null";
+        if (v.isArray())
+            return "an array of " + std::to_string(v.toArray().size());
+        return "an object";
+    }
+
+    QJsonObject m_object;
+    std::string m_path;
+    std::string &m_error;
+    std::set<QString> m_seen;
+};
+
+void readGeometry(Reader &r, RobotGeometry &g)
+{
+    r.number("chamberOffsetMm", g.chamberOffsetMm, 1.0, 30.0);
+    r.number("toolGuideMm", g.toolGuideMm, 0.0, 50.0);
+}
+
+void readBalloon(Reader &r, BalloonParams &b)
+{
+    r.number("radiusMm", b.radiusMm, 0.5, 20.0);
+    r.number("filmThicknessMm", b.filmThicknessMm, 0.001, 1.0);
+    r.number("youngsModulusNPerMm2", b.youngsModulusNPerMm2, 0.01, 10000.0);
+    r.number("openEndCorrection", b.openEndCorrection, 0.01, 1.0);
+    r.integer("balloonsPerStack", b.balloonsPerStack, 1, 200);
+    r.number("deflatedLengthMm", b.deflatedLengthMm, 0.5, 200.0);
+}
+
+void readPlanner(Reader &r, PlannerConfig &p)
+{
+    r.number("gain", p.gain, 0.01, 0.99);
+    r.number("goalToleranceMm", p.goalToleranceMm, 0.01, 10.0);
+    r.number("tipFilterWeight", p.tipFilterWeight, 0.001, 1.0);
+    r.number("maxStepMm", p.dls.maxStepMm, 0.01, 10.0);
+    r.integer("firstGoalSettleSteps", p.firstGoalSettleSteps, 1, 1000);
+}
+
+void readLimits(Reader &r, SafetyLimits &l)
+{
+    // The saline ceiling of the SBA is 100 kPa; a profile may only lower it.
+    r.number("maxPressureKPa", l.maxPressureKPa, 1.0, 100.0);
+    r.number("maxPressureRateKPaPerS", l.maxPressureRateKPaPerS, 0.1, 1000.0);
+    r.number("overPressureMarginKPa", l.overPressureMarginKPa, 0.5, 20.0);
+    r.number("trackerTimeoutMs", l.trackerTimeoutMs, 10.0, 100.0);
+    r.number("heartbeatPeriodMs", l.heartbeatPeriodMs, 5.0, 100.0);
+    r.number("goalTimeoutS", l.goalTimeoutS, 0.1, 600.0);
+    r.number("trackerAutoResumeMs", l.trackerAutoResumeMs, 0.0, 5000.0);
+}
+
+void readTrackerToBase(Reader &r, Eigen::Isometry3d &t)
+{
+    Eigen::Vector3d translation = t.translation();
+    Eigen::Vector4d q(1.0, 0.0, 0.0, 0.0);
+    r.vector("translationMm", translation);
+    r.fixedArray("rotationQuaternionWxyz", 4, [&](int i, double v) { q(i) = v; });
+    if (r.failed())
+        return;
+    if (std::abs(q.norm() - 1.0) > 1e-3) {
+        r.fail(r.field("rotationQuaternionWxyz") + " must be a unit quaternion, its norm is "
+               + std::to_string(q.norm()));
+        return;
+    }
+    t = Eigen::Isometry3d::Identity();
+    t.linear() = Eigen::Quaterniond(q(0), q(1), q(2), q(3)).normalized().toRotationMatrix();
+    t.translation() = translation;
+}
+
+void readSim(Reader &r, SimParams &s)
+{
+    r.object("plant", [&](Reader &p) {
+        p.number("openEndCorrectionScale", s.plant.openEndCorrectionScale, 0.5, 1.5);
+        p.number("deflatedLengthScale", s.plant.deflatedLengthScale, 0.5, 1.5);
+        p.number("chamberOffsetScale", s.plant.chamberOffsetScale, 0.5, 1.5);
+        p.number("stictionBelowKPa", s.plant.stictionBelowKPa, 0.0, 50.0);
+        p.number("stictionExponent", s.plant.stictionExponent, 1.0, 10.0);
+        p.number("hysteresisMm", s.plant.hysteresisMm, 0.0, 20.0);
+        p.number("hysteresisAboveMm", s.plant.hysteresisAboveMm, 0.0, 5.0);
+        p.number("lengthTimeConstantS", s.plant.lengthTimeConstantS, 0.001, 2.0);
+    });
+    r.object("pump", [&](Reader &p) {
+        p.number("pidRateHz", s.pump.pidRateHz, 500.0, 10000.0);
+        p.number("maxFlowUlPerS", s.pump.maxFlowUlPerS, 1.0, 100000.0);
+        p.number("kp", s.pump.kp, 0.0, 100000.0);
+        p.number("ki", s.pump.ki, 0.0, 100000.0);
+        p.number("sensorNoiseKPa", s.pump.sensorNoiseKPa, 0.0, 10.0);
+        p.number("chamberUlPerMm", s.pump.chamberUlPerMm, 0.1, 1000.0);
+        p.number("complianceUlPerKPa", s.pump.complianceUlPerKPa, 0.0, 100.0);
+        p.number("syringeUl", s.pump.syringeUl, 100.0, 100000.0);
+        p.number("watchdogMs", s.pump.watchdogMs, 50.0, 10000.0);
+        p.number("telemetryRateHz", s.pump.telemetryRateHz, 1.0, 1000.0);
+        p.number("ventRateKPaPerS", s.pump.ventRateKPaPerS, 0.1, 1000.0);
+    });
+    r.object("tracker", [&](Reader &p) {
+        p.number("rateHz", s.tracker.rateHz, 1.0, 1000.0);
+        p.number("noiseMm", s.tracker.noiseMm, 0.0, 10.0);
+        p.number("orientationNoiseDeg", s.tracker.orientationNoiseDeg, 0.0, 10.0);
+        p.integer("latencyFrames", s.tracker.latencyFrames, 0, 10);
+        p.number("missingProbability", s.tracker.missingProbability, 0.0, 0.5);
+    });
+    r.object("plate", [&](Reader &p) {
+        p.vector("centreMm", s.plate.centreMm);
+        p.vector("normal", s.plate.normal);
+        p.number("strokeMm", s.plate.strokeMm, 0.0, 40.0);
+        p.number("beatsPerMinute", s.plate.beatsPerMinute, 0.0, 240.0);
+        if (!p.failed() && s.plate.normal.norm() < 1e-9)
+            p.fail(p.field("normal") + " must not be the zero vector");
+        s.plate.normal.normalize();
+    });
+}
+
+void readDevices(Reader &r, std::map<std::string, DeviceSpec> &devices)
+{
+    for (const char *role : {"pressure", "tracker", "torque", "stage"}) {
+        r.markSeen(role);
+        const QJsonValue v = r.json().value(QLatin1String(role));
+        if (v.isUndefined())
+            continue;
+        if (!v.isObject()) {
+            r.fail(r.field(role) + " must be an object with a \"driver\"");
+            return;
+        }
+        const QJsonObject o = v.toObject();
+        if (!o.value(QLatin1String("driver")).isString()
+            || o.value(QLatin1String("driver")).toString().isEmpty()) {
+            r.fail(r.field(role) + ".driver must name a driver, e.g. \"sim\"");
+            return;
+        }
+        devices[role] = DeviceSpec{o.value(QLatin1String("driver")).toString().toStdString(), o};
+    }
+    r.finish();
+}
+
+} // namespace
+
+Result<BenchProfile> parseBenchProfile(const QByteArray &json, const std::string &source)
+{
+    QJsonParseError parseError;
+    const QJsonDocument doc = QJsonDocument::fromJson(json, &parseError);
+    if (parseError.error != QJsonParseError::NoError)
+        return Error{source + ": not valid JSON at byte " + std::to_string(parseError.offset) + ": "
+                     + parseError.errorString().toStdString()};
+    if (!doc.isObject())
+        return Error{source + ": a bench profile is a JSON object"};
+
+    BenchProfile profile;
+    std::string error;
+    Reader root(doc.object(), {}, error);
+    int schema = 1;
+    root.integer("schema", schema, 1, 1);
+    root.string("name", profile.name);
+    root.object("geometry", [&](Reader &r) { readGeometry(r, profile.geometry); });
+    root.object("balloon", [&](Reader &r) { readBalloon(r, profile.balloon); });
+    root.object("planner", [&](Reader &r) { readPlanner(r, profile.planner); });
+    root.object("limits", [&](Reader &r) { readLimits(r, profile.limits); });
+    root.object("trackerToBase", [&](Reader &r) { readTrackerToBase(r, profile.trackerToBase); });
+    root.object("tools", [&](Reader &r) {
+        r.string("tip", profile.tipTool);
+        r.string("reference", profile.referenceTool);
+    });
+    root.markSeen("devices");
+    const QJsonValue devices = doc.object().value(QLatin1String("devices"));
+    if (devices.isObject()) {
+        Reader r(devices.toObject(), "devices", error);
+        readDevices(r, profile.devices);
+    } else if (!devices.isUndefined()) {
+        root.fail("devices must be an object");
+    }
+    root.object("sim", [&](Reader &r) { readSim(r, profile.sim); });
+    root.finish();
+    if (devices.isUndefined())
+        root.fail("devices is missing: a profile names a driver for pressure and tracker");
+    if (error.empty()) {
+        for (const char *role : {"pressure", "tracker"}) {
+            if (!profile.devices.contains(role)) {
+                error = std::string("devices.") + role + " is missing: the control loop needs it";
+                break;
+            }
+        }
+    }
+    // The nominal model's range is the enforced ceiling, so the planner never plans past it.
+    profile.balloon.maxPressureKPa = profile.limits.maxPressureKPa;
+    if (!error.empty())
+        return Error{source + ": " + error};
+    return profile;
+}
+
+Result<BenchProfile> loadBenchProfile(const QString &path)
+{
+    const std::string name = path.toStdString();
+    QFile file(path);
+    if (!QFileInfo(path).isFile())
+        return Error{name + ": no such file"};
+    if (file.size() > kMaxProfileBytes)
+        return Error{name + ": too large for a bench profile (" + std::to_string(file.size())
+                     + " bytes)"};
+    if (!file.open(QIODevice::ReadOnly))
+        return Error{name + ": cannot open: " + file.errorString().toStdString()};
+    return parseBenchProfile(file.readAll(), name);
+}
+
+} // namespace coil::devices

@@ -1,0 +1,113 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include "core/balloon.h"
+#include "core/kinematics.h"
+#include "core/planner.h"
+#include "core/result.h"
+
+#include <Eigen/Geometry>
+
+#include <QByteArray>
+#include <QJsonObject>
+#include <QString>
+
+#include <cstdint>
+#include <map>
+#include <string>
+
+namespace coil::devices {
+
+/// Safety limits the control loop enforces (devices/README.md, "limits").
+struct SafetyLimits {
+    double maxPressureKPa = 100.0;          ///< set points are clamped to this ceiling
+    double maxPressureRateKPaPerS = 80.0;   ///< per chamber, set points slew no faster
+    double overPressureMarginKPa = 5.0;     ///< measured above ceiling + margin: SafeHold
+    double trackerTimeoutMs = 100.0;        ///< older tip data stops automatic motion
+    double heartbeatPeriodMs = 50.0;        ///< to the pump controller
+    double goalTimeoutS = 4.0;              ///< a goal not reached in this time is skipped
+    /// A tracker outage shorter than this resumes tracing by itself once three fresh
+    /// frames have come; a longer one waits for the operator. 0: always the operator.
+    double trackerAutoResumeMs = 1000.0;
+};
+
+/// The simulated plant: deliberately not the controller's nominal model.
+struct SimPlantParams {
+    double openEndCorrectionScale = 1.04; ///< plant c = nominal c × this
+    double deflatedLengthScale = 0.97;    ///< plant ℓ0 = nominal ℓ0 × this
+    double chamberOffsetScale = 1.03;     ///< plant d = nominal d × this
+    double stictionBelowKPa = 5.0;        ///< below this the films stick
+    double stictionExponent = 2.5;        ///< how flat the curve is in that band
+    double hysteresisMm = 2.0;            ///< play of the stack length at 0–5 kPa
+    double hysteresisAboveMm = 0.15;      ///< and above
+    double lengthTimeConstantS = 0.03;    ///< the stack follows its pressure this fast
+};
+
+struct SimPumpParams {
+    double pidRateHz = 1000.0;
+    double maxFlowUlPerS = 1200.0;
+    double kp = 250.0;                ///< µL/s per kPa
+    double ki = 600.0;                ///< µL/s per kPa·s
+    double sensorNoiseKPa = 0.15;
+    double chamberUlPerMm = 30.0;     ///< saline per mm of stack length
+    double complianceUlPerKPa = 0.5;  ///< tubing and syringe
+    double syringeUl = 5000.0;
+    double watchdogMs = 500.0;
+    double telemetryRateHz = 100.0;
+    double ventRateKPaPerS = 20.0;
+};
+
+struct SimTrackerParams {
+    double rateHz = 40.0;
+    double noiseMm = 0.3;             ///< per axis, one sigma
+    double orientationNoiseDeg = 0.2;
+    int latencyFrames = 1;
+    double missingProbability = 0.01;
+};
+
+struct SimPlateParams {
+    Eigen::Vector3d centreMm{0.0, 0.0, 44.0}; ///< in {B}
+    Eigen::Vector3d normal{0.0, 0.0, -1.0};   ///< toward the robot
+    double strokeMm = 8.0;                    ///< peak to peak along the normal
+    double beatsPerMinute = 60.0;
+};
+
+struct SimParams {
+    SimPlantParams plant;
+    SimPumpParams pump;
+    SimTrackerParams tracker;
+    SimPlateParams plate;
+};
+
+/// Which driver plays a role ("pressure", "tracker", "torque", "stage"), with the
+/// driver's own settings kept as given for it to read.
+struct DeviceSpec {
+    std::string driver;
+    QJsonObject settings;
+};
+
+/// A bench: devices, calibration, limits, the nominal model and the simulated plant.
+/// Documented field by field in devices/README.md.
+struct BenchProfile {
+    std::string name;
+    RobotGeometry geometry;
+    BalloonParams balloon;
+    PlannerConfig planner;
+    SafetyLimits limits;
+    Eigen::Isometry3d trackerToBase = Eigen::Isometry3d::Identity();
+    std::string tipTool = "Tip";
+    std::string referenceTool = "Plate";
+    std::map<std::string, DeviceSpec> devices;
+    SimParams sim;
+};
+
+/// Parses a profile. Every error names the source and the field:
+/// "bench.json: limits.maxPressureKPa must be a number from 1 to 100, got 250".
+Result<BenchProfile> parseBenchProfile(const QByteArray &json, const std::string &source);
+/// Reads and parses a profile file or Qt resource (":/profiles/sim.json").
+Result<BenchProfile> loadBenchProfile(const QString &path);
+
+/// The default profile shipped in resources/profiles/sim.json.
+inline const char *const kDefaultProfilePath = ":/profiles/sim.json";
+
+} // namespace coil::devices

@@ -1,0 +1,120 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "deviceregistry.h"
+
+#include "sim/simbench.h"
+#include "sim/simdevices.h"
+
+namespace coil::devices {
+
+Bench::Bench() = default;
+Bench::~Bench() = default;
+Bench::Bench(Bench &&) noexcept = default;
+Bench &Bench::operator=(Bench &&) noexcept = default;
+
+std::vector<Device *> Bench::all() const
+{
+    std::vector<Device *> devices;
+    for (Device *d : std::initializer_list<Device *>{pressure.get(), tracker.get(), torque.get(), stage.get()}) {
+        if (d)
+            devices.push_back(d);
+    }
+    return devices;
+}
+
+namespace {
+
+/// The simulated world shared by every sim device of a bench, made on first use.
+Result<SimBench *> simOf(const DeviceRegistry::Context &c)
+{
+    if (!c.bench.sim) {
+        auto sim = SimBench::create(c.profile, c.seed);
+        if (!sim)
+            return Error{sim.error()};
+        c.bench.sim = std::move(sim).value();
+    }
+    return c.bench.sim.get();
+}
+
+template <typename T>
+DeviceRegistry::Factory simFactory()
+{
+    return [](const DeviceRegistry::Context &c) -> Result<std::unique_ptr<Device>> {
+        auto sim = simOf(c);
+        if (!sim)
+            return Error{sim.error()};
+        return std::unique_ptr<Device>(std::make_unique<T>(*sim.value()));
+    };
+}
+
+template <typename T>
+Status take(std::unique_ptr<Device> device, std::unique_ptr<T> &slot, const std::string &role)
+{
+    T *typed = dynamic_cast<T *>(device.get());
+    if (!typed)
+        return Error{"devices." + role + ": the driver made a device of the wrong kind"};
+    device.release();
+    slot.reset(typed);
+    return {};
+}
+
+} // namespace
+
+DeviceRegistry::DeviceRegistry()
+{
+    add("pressure", "sim", simFactory<SimPressureController>());
+    add("tracker", "sim", simFactory<SimPoseTracker>());
+    add("torque", "sim", simFactory<SimTorqueHandle>());
+    add("stage", "sim", simFactory<SimMotionStage>());
+}
+
+DeviceRegistry &DeviceRegistry::instance()
+{
+    static DeviceRegistry registry;
+    return registry;
+}
+
+void DeviceRegistry::add(const std::string &role, const std::string &driver, Factory factory)
+{
+    m_factories[role][driver] = std::move(factory);
+}
+
+std::vector<std::string> DeviceRegistry::drivers(const std::string &role) const
+{
+    std::vector<std::string> names;
+    if (auto it = m_factories.find(role); it != m_factories.end()) {
+        for (const auto &[name, factory] : it->second)
+            names.push_back(name);
+    }
+    return names;
+}
+
+Result<Bench> DeviceRegistry::create(const BenchProfile &profile, std::uint64_t seed) const
+{
+    Bench bench;
+    for (const auto &[role, spec] : profile.devices) {
+        const Factory *factory = nullptr;
+        if (const auto r = m_factories.find(role); r != m_factories.end()) {
+            if (const auto f = r->second.find(spec.driver); f != r->second.end())
+                factory = &f->second;
+        }
+        if (!factory) {
+            std::string known;
+            for (const auto &name : drivers(role))
+                known += (known.empty() ? "" : ", ") + name;
+            return Error{profile.name + ": devices." + role + ".driver \"" + spec.driver
+                         + "\" is not available (this build has: " + known + ")"};
+        }
+        auto device = (*factory)(Context{profile, spec, seed, bench});
+        if (!device)
+            return Error{"devices." + role + ": " + device.error()};
+        Status placed = role == "pressure" ? take(std::move(device).value(), bench.pressure, role)
+                        : role == "tracker" ? take(std::move(device).value(), bench.tracker, role)
+                        : role == "torque"  ? take(std::move(device).value(), bench.torque, role)
+                                            : take(std::move(device).value(), bench.stage, role);
+        if (!placed)
+            return Error{placed.error()};
+    }
+    return bench;
+}
+
+} // namespace coil::devices

@@ -1,0 +1,150 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include "devices/benchprofile.h"
+#include "devices/devicetypes.h"
+
+#include "core/balloon.h"
+#include "core/kinematics.h"
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <array>
+#include <atomic>
+#include <deque>
+#include <random>
+#include <vector>
+
+namespace coil::devices {
+
+/// The simulated bench: one physics world behind the simulated pump controller, tracker,
+/// torque handle and motile plate. It is deliberately not the controller's model: the
+/// plant's c, ℓ0 and d differ from the nominal ones, the films stick below 5 kPa, the
+/// syringe pumps have a flow limit and their own PID at 1 kHz, the pressure sensors and
+/// the tracker are noisy, the tracker lags a frame and drops frames.
+///
+/// Seeded and deterministic; it advances only when told the time (advanceTo), so headless
+/// runs go as fast as the CPU allows. Threads: the control thread, except
+/// emergencyStop(), which is safe from any thread.
+class SimBench {
+public:
+    /// The profile's nominal balloon and geometry, with the sim section's deviations.
+    static Result<std::unique_ptr<SimBench>> create(const BenchProfile &profile, std::uint64_t seed);
+
+    /// Steps the physics at the PID rate up to `now`. Earlier times are ignored.
+    void advanceTo(Timestamp now);
+    Timestamp now() const { return m_now; }
+
+    // The pump controller's firmware side.
+    /// Refuses (returns false, latches nothing) set points above the ceiling or not finite.
+    bool setSetpoints(const Eigen::Vector3d &pressuresKPa);
+    void heartbeat()
+    {
+        if (m_heartbeatsDropped)
+            return;
+        m_lastHeartbeat = m_now;
+        ++m_heartbeats;
+    }
+    void vent();
+    void clearFault();
+    void emergencyStop() { m_estopRequested.store(true); }
+    PressureTelemetry telemetry() const { return m_telemetry; }
+    std::uint64_t heartbeatCount() const { return m_heartbeats; }
+    /// Why the firmware latched FAULT: "ESTOP", "WATCHDOG"; empty when not in FAULT.
+    const std::string &faultEvent() const { return m_faultEvent; }
+
+    // The tracker and the plate.
+    ToolPose trackerPose(const std::string &tool) const;
+    StagePose platePose() const;
+    const std::string &tipTool() const { return m_tipTool; }
+    const std::string &referenceTool() const { return m_referenceTool; }
+    double trackerRateHz() const { return m_params.tracker.rateHz; }
+
+    // The handle: idle until an anchor procedure loads it.
+    std::vector<TorqueSample> takeTorqueSamples();
+    double batteryPercent() const;
+
+    // Ground truth, for reports and tests: never given to the control loop.
+    Eigen::Vector3d trueLengthsMm() const;
+    Eigen::Vector3d trueToolTipBaseMm() const;
+    Eigen::Vector3d truePressuresKPa() const;
+    const Kinematics &plantKinematics() const { return m_plantKinematics; }
+    const BalloonModel &plantBalloon() const { return m_plantBalloon; }
+
+    // Faults a bench can have, for tests and demonstrations.
+    void unplugPump() { m_pumpUnplugged = true; }
+    void silenceTracker(bool silent = true) { m_trackerSilent = silent; }
+    /// Heartbeats stop reaching the firmware (a stalled USB link): its watchdog trips.
+    void dropHeartbeats(bool dropped = true) { m_heartbeatsDropped = dropped; }
+    /// An outside load squeezing a chamber adds this much to its pressure.
+    void setExternalPressure(int chamber, double kPa) { m_chambers.at(chamber).externalKPa = kPa; }
+    void unplugHandle() { m_handleUnplugged = true; }
+    bool pumpUnplugged() const { return m_pumpUnplugged; }
+    bool handleUnplugged() const { return m_handleUnplugged; }
+
+private:
+    SimBench(const BenchProfile &profile, const BalloonModel &plantBalloon,
+             const Kinematics &plantKinematics, std::uint64_t seed);
+
+    struct Chamber {
+        double setpointKPa = 0.0;
+        double pressureKPa = 0.0;
+        double volumeUl = 0.0;
+        double integral = 0.0;
+        double playLengthMm = 0.0; ///< the hysteresis state
+        double lengthMm = 0.0;
+        double externalKPa = 0.0;
+    };
+
+    void step(double dt);
+    double staticLengthMm(double pressureKPa) const;
+    double volumeOf(double pressureKPa) const;
+    double pressureOfVolume(double volumeUl, double guessKPa) const;
+    void captureTrackerFrame();
+
+    SimParams m_params;
+    SafetyLimits m_limits;
+    BalloonModel m_plantBalloon;
+    Kinematics m_plantKinematics;
+    Eigen::Isometry3d m_baseToTracker;
+    std::string m_tipTool;
+    std::string m_referenceTool;
+    std::mt19937_64 m_rng;
+    std::normal_distribution<double> m_unitNormal{0.0, 1.0};
+    std::uniform_real_distribution<double> m_unitUniform{0.0, 1.0};
+
+    Timestamp m_now{};
+    Timestamp m_step{};
+    std::array<Chamber, 3> m_chambers{};
+    PressureTelemetry m_telemetry;
+    Timestamp m_nextTelemetry{};
+    Timestamp m_lastHeartbeat{};
+    std::uint64_t m_heartbeats = 0;
+    PumpState m_pumpState = PumpState::Idle;
+    std::string m_faultEvent;
+    bool m_venting = false;
+    std::atomic<bool> m_estopRequested{false};
+    bool m_pumpUnplugged = false;
+    bool m_heartbeatsDropped = false;
+    bool m_handleUnplugged = false;
+
+    /// Truth captured at each tracker frame, reported latencyFrames later.
+    struct Frame {
+        Timestamp time;
+        Eigen::Isometry3d tipToTracker;
+        Eigen::Isometry3d plateToTracker;
+    };
+    std::deque<Frame> m_frames;
+    Timestamp m_nextFrame{};
+    std::uint32_t m_frameNumber = 0;
+    ToolPose m_tipPose;
+    ToolPose m_platePose;
+    bool m_trackerSilent = false;
+
+    std::vector<TorqueSample> m_torque;
+    Timestamp m_nextTorque{};
+    std::uint32_t m_torqueSequence = 0;
+};
+
+} // namespace coil::devices

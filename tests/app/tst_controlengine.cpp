@@ -1,0 +1,273 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The control loop's safety rules, each tripped on the simulated bench in virtual time.
+#include "app/controlengine.h"
+#include "app/landmarkfile.h"
+
+#include "devices/benchprofile.h"
+#include "devices/deviceregistry.h"
+#include "devices/sim/simbench.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+
+using namespace coil;
+using namespace coil::app;
+using namespace std::chrono_literals;
+using devices::Timestamp;
+
+namespace {
+
+class Engine : public ::testing::Test {
+protected:
+    void SetUp() override
+    {
+        auto profile = devices::loadBenchProfile(QStringLiteral(COILPILOT_SOURCE_DIR "/resources/profiles/sim.json"));
+        ASSERT_TRUE(profile.ok());
+        m_profile = profile.value();
+        build();
+    }
+
+    void build()
+    {
+        auto bench = devices::DeviceRegistry::instance().create(m_profile, 11);
+        ASSERT_TRUE(bench.ok());
+        sim = bench.value().sim.get();
+        auto engine = ControlEngine::create(
+            std::move(bench).value(), m_profile, [this](const LoopMessage &m) { messages.push_back(m); },
+            [this](const LoopSample &s) { last = s; });
+        ASSERT_TRUE(engine.ok()) << engine.error();
+        loop = std::move(engine).value();
+        ASSERT_TRUE(loop->connect(now).ok());
+    }
+
+    void runFor(Timestamp span)
+    {
+        const Timestamp end = now + span;
+        while (now < end) {
+            now += 1ms;
+            loop->tick(now);
+        }
+    }
+
+    /// Starts tracing the sample annulus once the tracker streams.
+    void startTracing()
+    {
+        auto fitted = fitLandmarkFile(QStringLiteral(COILPILOT_SOURCE_DIR "/resources/landmarks/sample-annulus.csv"), 500);
+        ASSERT_TRUE(fitted.ok());
+        ASSERT_TRUE(loop->setPath(fitted.value().pathMm).ok());
+        runFor(200ms);
+        ASSERT_TRUE(loop->startTrace().ok());
+        runFor(1500ms);
+        ASSERT_EQ(loop->mode(), LoopMode::Auto);
+    }
+
+    int count(const char *cause) const
+    {
+        int n = 0;
+        for (const auto &m : messages)
+            n += m.cause == cause ? 1 : 0;
+        return n;
+    }
+
+    devices::BenchProfile m_profile;
+    devices::SimBench *sim = nullptr;
+    std::unique_ptr<ControlEngine> loop;
+    std::vector<LoopMessage> messages;
+    LoopSample last;
+    Timestamp now{};
+};
+
+} // namespace
+
+TEST_F(Engine, SetpointsAreClampedToTheCeiling)
+{
+    ASSERT_TRUE(loop->requestSetpoints({150.0, 20.0, 20.0}).ok());
+    EXPECT_EQ(count("ceiling"), 1);
+    EXPECT_NE(messages.back().text.find("chamber 1 set point 150 kPa is above the 100 kPa ceiling"),
+              std::string::npos);
+    runFor(3s);
+    EXPECT_DOUBLE_EQ(last.setpointKPa(0), 100.0);
+    EXPECT_NEAR(sim->truePressuresKPa()(0), 100.0, 1.0);
+    // Negative or NaN is no pressure at all.
+    EXPECT_FALSE(loop->requestSetpoints({-1.0, 0.0, 0.0}).ok());
+    EXPECT_FALSE(loop->requestSetpoints({0.0, std::nan(""), 0.0}).ok());
+}
+
+TEST_F(Engine, SetpointsSlewAtTheRateLimit)
+{
+    ASSERT_TRUE(loop->requestSetpoints({80.0, 0.0, 0.0}).ok());
+    double previous = 0.0, fastest = 0.0;
+    for (int i = 0; i < 500; ++i) {
+        runFor(1ms);
+        fastest = std::max(fastest, (last.setpointKPa(0) - previous) / 0.001);
+        previous = last.setpointKPa(0);
+    }
+    EXPECT_NEAR(last.setpointKPa(0), 40.0, 0.2); // 80 kPa/s for 0.5 s
+    EXPECT_LE(fastest, m_profile.limits.maxPressureRateKPaPerS + 1e-6);
+}
+
+TEST_F(Engine, OverPressureVentsAndHolds)
+{
+    ASSERT_TRUE(loop->requestSetpoints({40.0, 40.0, 40.0}).ok());
+    runFor(2s);
+    sim->setExternalPressure(1, 70.0); // something squeezes chamber 2 past 105 kPa
+    runFor(100ms);
+    EXPECT_EQ(loop->mode(), LoopMode::SafeHold);
+    ASSERT_EQ(count("over-pressure"), 1);
+    EXPECT_NE(messages.back().text.find("chamber 2 measures"), std::string::npos);
+    runFor(2s);
+    EXPECT_LT(sim->telemetry().chambers[0].setpointKPa, 5.0); // the controller is venting
+    EXPECT_FALSE(loop->requestSetpoints({10.0, 10.0, 10.0}).ok());
+}
+
+TEST_F(Engine, StaleTrackerDataStopsAutomaticMotion)
+{
+    startTracing();
+    sim->silenceTracker();
+    runFor(99ms);
+    // GIVEN no frame for longer than the timeout
+    runFor(100ms);
+    EXPECT_EQ(loop->mode(), LoopMode::Hold);
+    ASSERT_EQ(count("tracker-stale"), 1);
+    EXPECT_NE(messages.back().text.find("automatic motion stopped"), std::string::npos);
+    // THEN nothing more is commanded
+    const Eigen::Vector3d held = last.setpointKPa;
+    runFor(2s);
+    EXPECT_EQ(last.setpointKPa, held);
+    EXPECT_EQ(loop->mode(), LoopMode::Hold);
+    // AND after a long outage it waits for the operator, who can resume
+    sim->silenceTracker(false);
+    runFor(200ms);
+    EXPECT_EQ(loop->mode(), LoopMode::Hold);
+    EXPECT_EQ(count("tracker-back"), 1);
+    EXPECT_TRUE(loop->resume().ok());
+    EXPECT_EQ(loop->mode(), LoopMode::Auto);
+}
+
+TEST_F(Engine, ShortTrackerOutageResumesByItself)
+{
+    startTracing();
+    sim->silenceTracker();
+    runFor(300ms);
+    EXPECT_EQ(loop->mode(), LoopMode::Hold);
+    sim->silenceTracker(false);
+    runFor(200ms);
+    EXPECT_EQ(loop->mode(), LoopMode::Auto);
+    EXPECT_EQ(count("tracker-back"), 1);
+}
+
+TEST_F(Engine, ResumeIsRefusedWhileTheTrackerIsSilent)
+{
+    startTracing();
+    loop->pause();
+    EXPECT_EQ(loop->mode(), LoopMode::Hold);
+    sim->silenceTracker();
+    runFor(500ms);
+    const Status s = loop->resume();
+    ASSERT_FALSE(s.ok());
+    EXPECT_NE(s.error().find("ms old"), std::string::npos);
+}
+
+TEST_F(Engine, LostPumpControllerMeansSafeHold)
+{
+    startTracing();
+    sim->unplugPump();
+    runFor(10ms);
+    EXPECT_EQ(loop->mode(), LoopMode::SafeHold);
+    ASSERT_EQ(count("device-lost"), 1);
+    EXPECT_NE(messages.back().text.find("sim pump controller lost (USB link lost"), std::string::npos);
+    // Reset cannot bring back what is gone.
+    const Status reset = loop->resetEmergencyStop();
+    ASSERT_FALSE(reset.ok());
+    EXPECT_NE(reset.error().find("still lost"), std::string::npos);
+    EXPECT_EQ(loop->mode(), LoopMode::SafeHold);
+}
+
+TEST_F(Engine, LostHandleMeansSafeHold)
+{
+    startTracing();
+    sim->unplugHandle();
+    runFor(10ms);
+    EXPECT_EQ(loop->mode(), LoopMode::SafeHold);
+    EXPECT_NE(messages.back().text.find("sim torque handle lost (Bluetooth link lost"), std::string::npos);
+}
+
+TEST_F(Engine, HeartbeatKeepsTheWatchdogFedAndItsLossIsCaught)
+{
+    startTracing();
+    const auto before = sim->heartbeatCount();
+    runFor(10s);
+    // Every 50 ms: about 200 in 10 s, and the controller never tripped its watchdog.
+    EXPECT_NEAR(double(sim->heartbeatCount() - before), 200.0, 2.0);
+    EXPECT_NE(loop->mode(), LoopMode::SafeHold);
+    EXPECT_TRUE(sim->faultEvent().empty());
+    // WHEN heartbeats stop reaching it, the controller latches FAULT and the loop holds
+    sim->dropHeartbeats();
+    runFor(700ms);
+    EXPECT_EQ(sim->faultEvent(), "WATCHDOG");
+    EXPECT_EQ(loop->mode(), LoopMode::SafeHold);
+    EXPECT_EQ(count("pump-fault"), 1);
+}
+
+TEST_F(Engine, EmergencyStopFromEveryModeIsIdempotentAndLatched)
+{
+    for (LoopMode from : {LoopMode::Idle, LoopMode::Auto, LoopMode::Hold, LoopMode::SafeHold}) {
+        SCOPED_TRACE(toString(from));
+        messages.clear();
+        build();
+        if (from != LoopMode::Idle)
+            startTracing();
+        if (from == LoopMode::Hold)
+            loop->pause();
+        if (from == LoopMode::SafeHold) {
+            sim->setExternalPressure(0, 110.0);
+            runFor(50ms);
+        }
+        ASSERT_EQ(loop->mode(), from);
+
+        loop->requestEmergencyStop();
+        loop->requestEmergencyStop(); // idempotent
+        runFor(200ms); // the stacks settle on the saline they hold (30 ms lag)
+        EXPECT_EQ(loop->mode(), LoopMode::EStop);
+        EXPECT_EQ(count("estop"), 1);
+        EXPECT_EQ(sim->telemetry().state, devices::PumpState::Fault);
+        EXPECT_EQ(sim->faultEvent(), "ESTOP");
+
+        // Nothing moves after, and nothing recovers by itself.
+        const Eigen::Vector3d lengths = sim->trueLengthsMm();
+        const Eigen::Vector3d sent = last.setpointKPa;
+        loop->requestEmergencyStop();
+        runFor(3s);
+        EXPECT_EQ(loop->mode(), LoopMode::EStop);
+        EXPECT_EQ(count("estop"), 1);
+        EXPECT_EQ(last.setpointKPa, sent);
+        EXPECT_LT((sim->trueLengthsMm() - lengths).norm(), 0.02);
+        EXPECT_FALSE(loop->startTrace().ok());
+        EXPECT_FALSE(loop->requestSetpoints({10, 10, 10}).ok());
+        EXPECT_FALSE(loop->resume().ok());
+    }
+}
+
+TEST_F(Engine, ResetAfterEmergencyStopHoldsThePresentPressures)
+{
+    ASSERT_TRUE(loop->requestSetpoints({30.0, 35.0, 40.0}).ok());
+    runFor(2s);
+    loop->requestEmergencyStop();
+    runFor(100ms);
+    ASSERT_EQ(loop->mode(), LoopMode::EStop);
+    const Eigen::Vector3d held = sim->truePressuresKPa();
+    ASSERT_TRUE(loop->resetEmergencyStop().ok());
+    runFor(1s);
+    EXPECT_EQ(loop->mode(), LoopMode::Idle);
+    EXPECT_LT((sim->truePressuresKPa() - held).norm(), 1.0);
+    EXPECT_EQ(count("reset"), 1);
+}
+
+TEST_F(Engine, TraceWithoutTrackerDataIsRefused)
+{
+    ASSERT_TRUE(loop->setPath({{0, 0, 40}, {1, 0, 40}, {0, 1, 40}}).ok());
+    const Status s = loop->startTrace(); // no tick yet: no tip data
+    ASSERT_FALSE(s.ok());
+    EXPECT_NE(s.error().find("no fresh tip data"), std::string::npos);
+}

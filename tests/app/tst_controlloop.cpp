@@ -1,0 +1,135 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The control loop on its own thread, in real time, driven from this (the GUI) thread.
+#include "app/controlloop.h"
+#include "app/landmarkfile.h"
+
+#include "devices/benchprofile.h"
+
+#include <QSignalSpy>
+#include <QtTest>
+
+#include <atomic>
+
+using namespace coil;
+using namespace coil::app;
+
+class TestControlLoop : public QObject {
+    Q_OBJECT
+
+private:
+    devices::BenchProfile profile()
+    {
+        auto p = devices::loadBenchProfile(QStringLiteral(COILPILOT_SOURCE_DIR "/resources/profiles/sim.json"));
+        [&] { QVERIFY2(p.ok(), p.ok() ? "" : p.error().c_str()); }();
+        return p.value();
+    }
+    static std::vector<Eigen::Vector3d> samplePath()
+    {
+        auto fitted = fitLandmarkFile(QStringLiteral(COILPILOT_SOURCE_DIR "/resources/landmarks/sample-annulus.csv"), 500);
+        return fitted.value().pathMm;
+    }
+
+private slots:
+    void initTestCase() { registerLoopMetaTypes(); }
+
+    void startsOnANamedThreadStreamsAndStopsCleanly()
+    {
+        std::atomic<int> samples{0};
+        std::atomic<bool> onControlThread{true};
+        QThread *controlThread = nullptr;
+        {
+            ControlThread control(profile(), 1);
+            controlThread = control.thread();
+            control.loop()->setSampleSink([&](const LoopSample &) {
+                ++samples;
+                if (QThread::currentThread()->objectName() != QStringLiteral("coilpilot-control"))
+                    onControlThread = false;
+            });
+            QSignalSpy started(control.loop(), &ControlLoop::started);
+            QSignalSpy snapshots(control.loop(), &ControlLoop::snapshotReady);
+            control.start();
+            QVERIFY(started.wait(5000));
+            QTRY_VERIFY_WITH_TIMEOUT(snapshots.count() >= 20, 5000);
+            QCOMPARE(control.thread()->objectName(), QStringLiteral("coilpilot-control"));
+            // Snapshots are coalesced: far fewer than the 1 kHz ticks.
+            QTRY_VERIFY_WITH_TIMEOUT(control.loop()->timing().ticks > 0, 3000);
+            QVERIFY(snapshots.count() < samples.load() / 5);
+            QVERIFY(control.loop()->timing().rateHz > 200.0);
+        }
+        // The destructor stopped the loop, quit and waited.
+        QVERIFY(onControlThread.load());
+        QVERIFY(samples.load() > 500);
+        Q_UNUSED(controlThread);
+    }
+
+    void traceFromTheGuiThreadRaisesThePressures()
+    {
+        ControlThread control(profile(), 2);
+        QSignalSpy started(control.loop(), &ControlLoop::started);
+        control.start();
+        QVERIFY(started.wait(5000));
+        QMetaObject::invokeMethod(control.loop(), [&] { control.loop()->setPath(samplePath()); });
+        QTest::qWait(300); // the tracker's first frames
+        QMetaObject::invokeMethod(control.loop(), &ControlLoop::startTrace, Qt::QueuedConnection);
+        LoopSample last;
+        QObject context; // dies before `last`, dropping any snapshot still queued for it
+        connect(control.loop(), &ControlLoop::snapshotReady, &context, [&](const LoopSample &s) { last = s; });
+        QTRY_VERIFY_WITH_TIMEOUT(last.mode == LoopMode::Auto && last.setpointKPa.minCoeff() > 10.0, 5000);
+        QVERIFY(last.measuredKPa.minCoeff() > 5.0);
+    }
+
+    void emergencyStopFromTheGuiThreadStopsEverything()
+    {
+        ControlThread control(profile(), 3);
+        QSignalSpy started(control.loop(), &ControlLoop::started);
+        QSignalSpy messages(control.loop(), &ControlLoop::messagePosted);
+        control.start();
+        QVERIFY(started.wait(5000));
+        QMetaObject::invokeMethod(control.loop(), [&] { control.loop()->setPath(samplePath()); });
+        QTest::qWait(300);
+        QMetaObject::invokeMethod(control.loop(), &ControlLoop::startTrace, Qt::QueuedConnection);
+        LoopSample last;
+        QObject context; // dies before `last`, dropping any snapshot still queued for it
+        connect(control.loop(), &ControlLoop::snapshotReady, &context, [&](const LoopSample &s) { last = s; });
+        QTRY_VERIFY_WITH_TIMEOUT(last.setpointKPa.minCoeff() > 5.0, 5000);
+
+        // A direct call, not a queued one: the E-stop does not wait for the loop's queue.
+        control.loop()->emergencyStop();
+        control.loop()->emergencyStop();
+        QTRY_COMPARE_WITH_TIMEOUT(last.mode, LoopMode::EStop, 2000);
+        QTRY_COMPARE_WITH_TIMEOUT(last.pumpState, devices::PumpState::Fault, 2000);
+        const Eigen::Vector3d sent = last.setpointKPa;
+        QTest::qWait(500);
+        QCOMPARE(last.mode, LoopMode::EStop);
+        QCOMPARE(last.setpointKPa, sent);
+        int estops = 0;
+        for (const auto &args : messages)
+            estops += args.at(0).value<LoopMessage>().cause == "estop" ? 1 : 0;
+        QCOMPARE(estops, 1);
+    }
+
+    void emergencyStopBeforeStartIsKept()
+    {
+        ControlThread control(profile(), 4);
+        control.loop()->emergencyStop();
+        LoopSample last;
+        QObject context; // dies before `last`, dropping any snapshot still queued for it
+        connect(control.loop(), &ControlLoop::snapshotReady, &context, [&](const LoopSample &s) { last = s; });
+        control.start();
+        QTRY_COMPARE_WITH_TIMEOUT(last.mode, LoopMode::EStop, 5000);
+    }
+
+    void badProfileFailsToStartWithTheReason()
+    {
+        devices::BenchProfile p = profile();
+        p.devices["tracker"].driver = "aurora-on-mars";
+        ControlThread control(p, 5);
+        QSignalSpy failed(control.loop(), &ControlLoop::startFailed);
+        control.start();
+        QVERIFY(failed.wait(5000));
+        QVERIFY(failed.at(0).at(0).toString().contains(QStringLiteral("devices.tracker.driver")));
+    }
+};
+
+QTEST_MAIN(TestControlLoop)
+#include "tst_controlloop.moc"
