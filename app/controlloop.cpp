@@ -13,6 +13,7 @@ namespace coil::app {
 namespace {
 
 constexpr qint64 kSnapshotPeriodNs = 16'000'000; // ~60 Hz to the GUI
+constexpr qint64 kTickNs = 1'000'000;            // 1 kHz
 
 double percentile(std::vector<double> v, double q)
 {
@@ -89,12 +90,16 @@ void ControlLoop::start()
         if (m_estopBeforeStart.exchange(false))
             m_engine->requestEmergencyStop();
     }
+    // A zero-interval timer runs whenever this thread's queue is empty; tick() sleeps up
+    // to the next 1 ms deadline (never longer, so queued calls wait less than a tick) and
+    // then ticks. Deadlines advance by exactly 1 ms: the rate is 1 kHz, not 1 kHz less
+    // whatever a millisecond timer loses to rounding.
     m_timer = new QTimer(this);
-    m_timer->setTimerType(Qt::PreciseTimer);
-    m_timer->setInterval(1);
+    m_timer->setInterval(0);
     connect(m_timer, &QTimer::timeout, this, &ControlLoop::tick);
     m_timer->start();
     m_windowStartNs = m_clock.nsecsElapsed();
+    m_nextTickNs = m_windowStartNs + kTickNs;
     emit started();
 }
 
@@ -118,7 +123,15 @@ void ControlLoop::stop()
 
 void ControlLoop::tick()
 {
-    const qint64 now = m_clock.nsecsElapsed();
+    qint64 now = m_clock.nsecsElapsed();
+    if (now < m_nextTickNs) {
+        QThread::usleep(std::uint64_t(std::min<qint64>(m_nextTickNs - now, kTickNs) / 1000));
+        now = m_clock.nsecsElapsed();
+        if (now < m_nextTickNs)
+            return;
+    }
+    // After a stall (the machine was busy) start afresh rather than tick in a burst.
+    m_nextTickNs = now - m_nextTickNs > 5 * kTickNs ? now + kTickNs : m_nextTickNs + kTickNs;
     m_engine->tick(devices::Timestamp(now));
     const LoopSample &sample = m_engine->sample();
     m_workMicros.push_back(sample.tickMicros);

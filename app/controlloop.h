@@ -82,6 +82,7 @@ private:
     QTimer *m_timer = nullptr;
     QElapsedTimer m_clock;
     qint64 m_lastSnapshotNs = 0;
+    qint64 m_nextTickNs = 0;
 
     std::vector<double> m_workMicros; ///< the last second of tick work
     qint64 m_windowStartNs = 0;

@@ -158,8 +158,8 @@ private slots:
                                   << QStringLiteral("repeated.csv: landmarks 2 and 3 are at the same place");
         QTest::newRow("missing") << QStringList{fit, data(QStringLiteral("landmarks/none.csv"))}
                                  << QStringLiteral("none.csv: no such file");
-        QTest::newRow("binary") << QStringList{fit, QStringLiteral(COILPILOT_EXECUTABLE)}
-                                << QStringLiteral("is a binary file");
+        QTest::newRow("binary") << QStringList{fit, data(QStringLiteral("landmarks/not-text.csv"))}
+                                << QStringLiteral("not-text.csv: is a binary file, not x,y,z text");
         QTest::newRow("points word") << QStringList{fit, sample(), QStringLiteral("--points"), QStringLiteral("many")}
                                      << QStringLiteral("--points 'many' is not a whole number");
         QTest::newRow("points two") << QStringList{fit, sample(), QStringLiteral("--points"), QStringLiteral("2")}

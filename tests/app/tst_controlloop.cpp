@@ -13,6 +13,26 @@
 using namespace coil;
 using namespace coil::app;
 
+namespace {
+
+/// Records a cross-thread signal on this thread, through a queued connection. QSignalSpy
+/// records in the emitting thread, which races with the test reading it.
+template <typename Signal>
+class Received : public QObject {
+public:
+    Received(ControlLoop *loop, Signal signal)
+    {
+        connect(loop, signal, this, [this](const auto &...args) {
+            ++count;
+            (values.push_back(QVariant::fromValue(args)), ...);
+        }, Qt::QueuedConnection);
+    }
+    int count = 0;
+    QVariantList values;
+};
+
+} // namespace
+
 class TestControlLoop : public QObject {
     Q_OBJECT
 
@@ -45,15 +65,15 @@ private slots:
                 if (QThread::currentThread()->objectName() != QStringLiteral("coilpilot-control"))
                     onControlThread = false;
             });
-            QSignalSpy started(control.loop(), &ControlLoop::started);
-            QSignalSpy snapshots(control.loop(), &ControlLoop::snapshotReady);
+            Received started(control.loop(), &ControlLoop::started);
+            Received snapshots(control.loop(), &ControlLoop::snapshotReady);
             control.start();
-            QVERIFY(started.wait(5000));
-            QTRY_VERIFY_WITH_TIMEOUT(snapshots.count() >= 20, 5000);
+            QTRY_COMPARE_WITH_TIMEOUT(started.count, 1, 5000);
+            QTRY_VERIFY_WITH_TIMEOUT(snapshots.count >= 20, 5000);
             QCOMPARE(control.thread()->objectName(), QStringLiteral("coilpilot-control"));
             // Snapshots are coalesced: far fewer than the 1 kHz ticks.
             QTRY_VERIFY_WITH_TIMEOUT(control.loop()->timing().ticks > 0, 3000);
-            QVERIFY(snapshots.count() < samples.load() / 5);
+            QVERIFY(snapshots.count < samples.load() / 5);
             QVERIFY(control.loop()->timing().rateHz > 200.0);
         }
         // The destructor stopped the loop, quit and waited.
@@ -65,10 +85,11 @@ private slots:
     void traceFromTheGuiThreadRaisesThePressures()
     {
         ControlThread control(profile(), 2);
-        QSignalSpy started(control.loop(), &ControlLoop::started);
+        Received started(control.loop(), &ControlLoop::started);
         control.start();
-        QVERIFY(started.wait(5000));
-        QMetaObject::invokeMethod(control.loop(), [&] { control.loop()->setPath(samplePath()); });
+        QTRY_COMPARE_WITH_TIMEOUT(started.count, 1, 5000);
+        QMetaObject::invokeMethod(control.loop(), "setPath", Qt::QueuedConnection,
+                                  Q_ARG(std::vector<Eigen::Vector3d>, samplePath()));
         QTest::qWait(300); // the tracker's first frames
         QMetaObject::invokeMethod(control.loop(), &ControlLoop::startTrace, Qt::QueuedConnection);
         LoopSample last;
@@ -81,11 +102,12 @@ private slots:
     void emergencyStopFromTheGuiThreadStopsEverything()
     {
         ControlThread control(profile(), 3);
-        QSignalSpy started(control.loop(), &ControlLoop::started);
-        QSignalSpy messages(control.loop(), &ControlLoop::messagePosted);
+        Received started(control.loop(), &ControlLoop::started);
+        Received messages(control.loop(), &ControlLoop::messagePosted);
         control.start();
-        QVERIFY(started.wait(5000));
-        QMetaObject::invokeMethod(control.loop(), [&] { control.loop()->setPath(samplePath()); });
+        QTRY_COMPARE_WITH_TIMEOUT(started.count, 1, 5000);
+        QMetaObject::invokeMethod(control.loop(), "setPath", Qt::QueuedConnection,
+                                  Q_ARG(std::vector<Eigen::Vector3d>, samplePath()));
         QTest::qWait(300);
         QMetaObject::invokeMethod(control.loop(), &ControlLoop::startTrace, Qt::QueuedConnection);
         LoopSample last;
@@ -103,8 +125,8 @@ private slots:
         QCOMPARE(last.mode, LoopMode::EStop);
         QCOMPARE(last.setpointKPa, sent);
         int estops = 0;
-        for (const auto &args : messages)
-            estops += args.at(0).value<LoopMessage>().cause == "estop" ? 1 : 0;
+        for (const auto &m : messages.values)
+            estops += m.value<LoopMessage>().cause == "estop" ? 1 : 0;
         QCOMPARE(estops, 1);
     }
 
@@ -124,10 +146,10 @@ private slots:
         devices::BenchProfile p = profile();
         p.devices["tracker"].driver = "aurora-on-mars";
         ControlThread control(p, 5);
-        QSignalSpy failed(control.loop(), &ControlLoop::startFailed);
+        Received failed(control.loop(), &ControlLoop::startFailed);
         control.start();
-        QVERIFY(failed.wait(5000));
-        QVERIFY(failed.at(0).at(0).toString().contains(QStringLiteral("devices.tracker.driver")));
+        QTRY_COMPARE_WITH_TIMEOUT(failed.count, 1, 5000);
+        QVERIFY(failed.values.at(0).toString().contains(QStringLiteral("devices.tracker.driver")));
     }
 };
 

@@ -3,3 +3,7 @@
 # ctest; their figures go into README's Performance section.
 add_executable(bench_core bench_core.cpp)
 target_link_libraries(bench_core PRIVATE CoilPilot::core benchmark::benchmark)
+
+add_executable(bench_control bench_control.cpp)
+target_link_libraries(bench_control PRIVATE coilpilot_app benchmark::benchmark)
+target_compile_definitions(bench_control PRIVATE COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
