@@ -6,35 +6,20 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <array>
 #include <limits>
 
 namespace coil::app {
 
 using devices::DeviceState;
-using devices::PumpState;
-using devices::Timestamp;
 
-const char *toString(LoopMode mode)
-{
-    switch (mode) {
-    case LoopMode::Idle: return "IDLE";
-    case LoopMode::Auto: return "AUTO";
-    case LoopMode::Hold: return "HOLD";
-    case LoopMode::SafeHold: return "SAFE HOLD";
-    case LoopMode::EStop: return "E-STOP";
-    }
-    return "?";
-}
+namespace {
 
-const char *toString(Severity severity)
-{
-    switch (severity) {
-    case Severity::Info: return "info";
-    case Severity::Warning: return "warning";
-    case Severity::Error: return "error";
-    }
-    return "?";
-}
+constexpr double kPlateWindowS = 2.0;       // averages out beats down to 30 per minute
+constexpr double kMaxTickS = 0.005;         // a stall does not buy a bigger slew step
+constexpr double kTelemetryTimeoutMs = 250; // the controller reports at 100 Hz
+
+} // namespace
 
 Result<std::unique_ptr<ControlEngine>> ControlEngine::create(devices::Bench bench,
                                                             const devices::BenchProfile &profile,
@@ -52,17 +37,18 @@ Result<std::unique_ptr<ControlEngine>> ControlEngine::create(devices::Bench benc
     if (!planner)
         return Error{planner.error()};
     return std::unique_ptr<ControlEngine>(new ControlEngine(std::move(bench), profile, planner.value(),
-                                                            balloon.value(), std::move(messages),
-                                                            std::move(samples)));
+                                                            balloon.value(), kinematics.value(),
+                                                            std::move(messages), std::move(samples)));
 }
 
 ControlEngine::ControlEngine(devices::Bench bench, const devices::BenchProfile &profile,
-                             PathPlanner planner, BalloonModel balloon, MessageSink messages,
-                             SampleSink samples)
+                             PathPlanner planner, BalloonModel balloon, Kinematics kinematics,
+                             MessageSink messages, SampleSink samples)
     : m_bench(std::move(bench))
     , m_profile(profile)
     , m_planner(std::move(planner))
     , m_balloon(std::move(balloon))
+    , m_kinematics(std::move(kinematics))
     , m_messages(std::move(messages))
     , m_samples(std::move(samples))
 {
@@ -78,12 +64,34 @@ void ControlEngine::post(Severity severity, const char *cause, std::string text)
 
 void ControlEngine::enterMode(LoopMode mode, Severity severity, const char *cause, std::string text)
 {
-    if (m_mode == mode)
+    // A new cause is always recorded; the same cause again, in the same mode, is not.
+    if (m_mode == mode && m_modeCause == cause)
         return;
     if (mode != LoopMode::Hold)
         m_staleHold = false;
+    if (mode == LoopMode::Hold || mode == LoopMode::SafeHold)
+        freezeSetpoints();
     m_mode = mode;
+    m_modeCause = cause;
     post(severity, cause, std::move(text));
+}
+
+void ControlEngine::freezeSetpoints()
+{
+    // Holding means holding what was sent: nothing left to slew toward.
+    m_targetKPa = m_sentKPa;
+}
+
+void ControlEngine::safetyEvent(const char *cause, std::string text)
+{
+    if (m_mode == LoopMode::EStop) {
+        if (m_modeCause.find(cause) == std::string::npos) {
+            m_modeCause += std::string(" ") + cause;
+            post(Severity::Error, cause, std::move(text) + " (in E-STOP)");
+        }
+        return;
+    }
+    enterMode(LoopMode::SafeHold, Severity::Error, cause, std::move(text));
 }
 
 Status ControlEngine::connect(Timestamp now)
@@ -109,10 +117,31 @@ Status ControlEngine::connect(Timestamp now)
     return {};
 }
 
+void ControlEngine::startVent()
+{
+    if (m_mode == LoopMode::EStop || m_bench.pressure->state() != DeviceState::Streaming)
+        return;
+    m_bench.pressure->vent();
+    m_venting = true;
+    m_targetKPa.setZero();
+    m_sentKPa.setZero();
+}
+
+bool ControlEngine::ventDone() const
+{
+    if (m_mode == LoopMode::EStop || m_bench.pressure->state() != DeviceState::Streaming
+        || m_bench.pressure->telemetry().state == PumpState::Fault)
+        return true;
+    const devices::PressureTelemetry t = m_bench.pressure->telemetry();
+    for (const auto &chamber : t.chambers) {
+        if (!(chamber.measuredKPa < 1.0))
+            return false;
+    }
+    return true;
+}
+
 void ControlEngine::shutdown()
 {
-    if (m_bench.pressure && m_bench.pressure->state() == DeviceState::Streaming)
-        m_bench.pressure->vent();
     for (devices::Device *d : m_bench.all()) {
         d->stop();
         d->disconnect();
@@ -126,6 +155,7 @@ Status ControlEngine::setPath(std::vector<Eigen::Vector3d> goalsMm)
     if (goalsMm.empty())
         return Error{"the path has no points"};
     m_path = std::move(goalsMm);
+    m_staleHold = false;
     m_plannerState = {};
     m_traceFinished = false;
     m_goalsReached = m_goalsSkipped = 0;
@@ -136,8 +166,9 @@ Status ControlEngine::startTrace()
 {
     if (m_path.empty())
         return Error{"no path to trace: load landmarks first"};
-    if (m_mode != LoopMode::Idle && m_mode != LoopMode::Hold)
+    if (m_mode != LoopMode::Idle && m_mode != LoopMode::Hold && m_mode != LoopMode::Manual)
         return Error{format("cannot start tracing in {}", toString(m_mode))};
+    m_target = -1;
     if (!m_sample.tipValid)
         return Error{"no fresh tip data from the tracker: check that the tip sensor is seen"};
     m_plannerState = {};
@@ -161,9 +192,9 @@ Status ControlEngine::resume()
 {
     if (m_mode != LoopMode::Hold)
         return Error{format("nothing to resume in {}", toString(m_mode))};
-    if (m_path.empty() || m_traceFinished)
+    if (m_target < 0 && (m_path.empty() || m_traceFinished))
         return Error{"no trace to resume"};
-    const double ageMs = m_haveTip ? devices::seconds(m_now - m_tipTime) * 1000.0
+    const double ageMs = m_haveTip ? seconds(m_now - m_tipTime) * 1000.0
                                    : std::numeric_limits<double>::infinity();
     if (ageMs > m_profile.limits.trackerTimeoutMs)
         return Error{format("tip data is {} ms old (limit {} ms): check the tracker", ageMs,
@@ -177,7 +208,7 @@ Status ControlEngine::resume()
 
 Status ControlEngine::requestSetpoints(const Eigen::Vector3d &pressuresKPa)
 {
-    if (m_mode != LoopMode::Idle && m_mode != LoopMode::Hold)
+    if (m_mode != LoopMode::Idle && m_mode != LoopMode::Hold && m_mode != LoopMode::Manual)
         return Error{format("set points by hand are refused in {}", toString(m_mode))};
     Eigen::Vector3d wanted = pressuresKPa;
     const double ceiling = m_profile.limits.maxPressureKPa;
@@ -191,6 +222,8 @@ Status ControlEngine::requestSetpoints(const Eigen::Vector3d &pressuresKPa)
             wanted(i) = ceiling;
         }
     }
+    m_staleHold = false;
+    m_venting = false;
     m_targetKPa = wanted;
     return {};
 }
@@ -218,44 +251,223 @@ Status ControlEngine::resetEmergencyStop()
     m_bench.pressure->clearFault();
     m_faultClearedAt = m_now;
     const devices::PressureTelemetry t = m_bench.pressure->telemetry();
-    for (int i = 0; i < 3; ++i)
-        m_targetKPa(i) = std::clamp(t.chambers[i].measuredKPa, 0.0, m_profile.limits.maxPressureKPa);
+    for (int i = 0; i < 3; ++i) {
+        const double p = t.chambers[i].measuredKPa;
+        m_targetKPa(i) = std::isfinite(p) ? std::clamp(p, 0.0, m_profile.limits.maxPressureKPa) : 0.0;
+    }
+    if (m_overPressureVent)
+        m_targetKPa.setZero(); // an over-pressure is not held: venting goes on
     m_sentKPa = m_targetKPa;
     m_lastHeartbeat = m_now;
+    m_overPressureVent = false;
+    m_staleHold = false;
+    m_modeCause.clear();
     m_mode = LoopMode::Idle;
-    post(Severity::Info, "reset", "reset by the operator: holding the present pressures");
+    post(Severity::Info, "reset", m_targetKPa.isZero() ? "reset by the operator: venting"
+                                                       : "reset by the operator: holding the present pressures");
     return {};
+}
+
+Eigen::Vector3d ControlEngine::estimatedTipMm() const
+{
+    // The planner's estimate (model tip at the commanded lengths plus the filtered offset)
+    // once it has one; the newest reading before that.
+    const PlannerState &s = m_target >= 0 || m_mode == LoopMode::Manual ? m_singleGoalState : m_plannerState;
+    if (!s.filterPrimed)
+        return m_tipMm;
+    Eigen::Vector3d lengths;
+    for (int i = 0; i < 3; ++i)
+        lengths(i) = m_balloon.lengthMmClamped(m_sentKPa(i));
+    return m_kinematics.toolTip(lengths).positionMm + s.offsetMm;
+}
+
+std::vector<Eigen::Vector3d> ControlEngine::projectedTargets() const
+{
+    std::vector<Eigen::Vector3d> out;
+    if (!m_plateValid || m_plateWindowMm.empty())
+        return out;
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const auto &p : m_plateWindowMm)
+        mean += p;
+    mean /= double(m_plateWindowMm.size());
+    Eigen::Isometry3d meanPlate = m_plateToBase;
+    meanPlate.translation() = mean;
+    for (const auto &t : m_profile.plate.targetsMm)
+        out.push_back(projectedTargetMm(meanPlate, t, m_profile.plate.standOffMm));
+    return out;
+}
+
+Status ControlEngine::goToTarget(int n)
+{
+    if (m_mode != LoopMode::Idle && m_mode != LoopMode::Hold && m_mode != LoopMode::Manual)
+        return Error{format("cannot go to a target in {}", toString(m_mode))};
+    const auto targets = projectedTargets();
+    if (targets.empty())
+        return Error{"no plate pose yet: the plate's reference sensor is not seen"};
+    if (n < 0 || n >= int(targets.size()))
+        return Error{format("there is no target {} (the plate has {})", n + 1, targets.size())};
+    if (!m_sample.tipValid)
+        return Error{"no fresh tip data from the tracker: check that the tip sensor is seen"};
+    m_target = n;
+    m_singleGoalState = {};
+    m_goalStarted = m_now;
+    m_targetKPa = m_sentKPa;
+    enterMode(LoopMode::Auto, Severity::Info, "target-go", format("closing on projected target {}", n + 1));
+    return {};
+}
+
+Status ControlEngine::enterManual()
+{
+    if (m_mode == LoopMode::Auto)
+        m_staleHold = false;
+    if (m_mode != LoopMode::Idle && m_mode != LoopMode::Hold && m_mode != LoopMode::Auto)
+        return Error{format("manual control is refused in {}", toString(m_mode))};
+    if (!m_sample.tipValid)
+        return Error{"no fresh tip data: manual jogging needs the tracker"};
+    if (m_mode != LoopMode::Auto || m_target < 0)
+        m_singleGoalState = {};
+    m_targetKPa = m_sentKPa;
+    m_manualGoalMm = estimatedTipMm();
+    m_expertChambers = false;
+    m_target = -1;
+    enterMode(LoopMode::Manual, Severity::Info, "manual", "MANUAL: the keyboard drives the tip");
+    return {};
+}
+
+void ControlEngine::leaveManual()
+{
+    if (m_mode != LoopMode::Manual)
+        return;
+    m_targetKPa = m_sentKPa;
+    m_expertChambers = false;
+    enterMode(LoopMode::Idle, Severity::Info, "manual-end", "manual control ended: holding");
+}
+
+Status ControlEngine::jog(const Eigen::Vector3d &deltaMm)
+{
+    if (m_mode != LoopMode::Manual || m_expertChambers)
+        return Error{"jogging needs manual mode"};
+    if (!deltaMm.allFinite() || deltaMm.norm() > kMaxJogLeadMm)
+        return Error{format("a jog of {} mm is not a small step", deltaMm.norm())};
+    const Eigen::Vector3d tip = estimatedTipMm();
+    Eigen::Vector3d goal = m_manualGoalMm + deltaMm;
+    const Eigen::Vector3d lead = goal - tip;
+    if (lead.norm() > kMaxJogLeadMm)
+        goal = tip + lead.normalized() * kMaxJogLeadMm;
+    m_manualGoalMm = goal;
+    return {};
+}
+
+void ControlEngine::stopJog()
+{
+    if (m_mode == LoopMode::Manual)
+        m_manualGoalMm = estimatedTipMm();
+}
+
+Status ControlEngine::setExpertChambers(bool on)
+{
+    if (m_mode != LoopMode::Manual)
+        return Error{"expert chamber control needs manual mode"};
+    m_expertChambers = on;
+    m_targetKPa = m_sentKPa;
+    if (!on)
+        m_manualGoalMm = estimatedTipMm();
+    post(Severity::Info, "expert", on ? "EXPERT: keys drive single chambers" : "keys drive the tip again");
+    return {};
+}
+
+Status ControlEngine::stepChamber(int chamber, double deltaKPa)
+{
+    if (m_mode != LoopMode::Manual || !m_expertChambers)
+        return Error{"single chambers are driven in manual expert mode only"};
+    if (chamber < 0 || chamber > 2 || !std::isfinite(deltaKPa) || std::abs(deltaKPa) > 10.0)
+        return Error{format("chamber {} by {} kPa is not a step", chamber + 1, deltaKPa)};
+    Eigen::Vector3d wanted = m_targetKPa;
+    wanted(chamber) = std::clamp(wanted(chamber) + deltaKPa, 0.0, m_profile.limits.maxPressureKPa);
+    m_targetKPa = wanted;
+    return {};
+}
+
+std::vector<DeviceStatus> ControlEngine::deviceStatuses() const
+{
+    std::vector<DeviceStatus> out;
+    const std::pair<const char *, const devices::Device *> roles[] = {
+        {"pressure", m_bench.pressure.get()}, {"tracker", m_bench.tracker.get()},
+        {"torque", m_bench.torque.get()}, {"stage", m_bench.stage.get()}};
+    for (const auto &[role, device] : roles) {
+        if (!device)
+            continue;
+        std::string detail = device->faultReason();
+        if (detail.empty() && std::string(role) == "pressure")
+            detail = std::string("controller ") + toString(m_bench.pressure->telemetry().state);
+        if (detail.empty() && std::string(role) == "tracker")
+            detail = format("{} Hz", std::lround(m_sample.trackerRateHz));
+        if (detail.empty() && std::string(role) == "torque")
+            detail = format("battery {} %", std::lround(m_bench.torque->batteryPercent()));
+        out.push_back({role, device->name(), devices::toString(device->state()), detail});
+    }
+    return out;
+}
+
+void ControlEngine::readPlate()
+{
+    if (m_bench.tracker->state() != DeviceState::Streaming)
+        return;
+    const devices::ToolPose pose = m_bench.tracker->latest(m_profile.referenceTool);
+    if (!pose.valid() || pose.frame == m_lastPlateFrame || !pose.positionMm.allFinite())
+        return;
+    m_lastPlateFrame = pose.frame;
+    Eigen::Isometry3d plateToTracker = Eigen::Isometry3d::Identity();
+    plateToTracker.linear() = pose.orientation.normalized().toRotationMatrix();
+    plateToTracker.translation() = pose.positionMm;
+    m_plateToBase = m_profile.trackerToBase * plateToTracker;
+    m_plateValid = true;
+    m_plateWindowMm.push_back(m_plateToBase.translation());
+    const auto keep = std::size_t(kPlateWindowS * m_bench.tracker->nominalRateHz());
+    while (m_plateWindowMm.size() > std::max<std::size_t>(keep, 1))
+        m_plateWindowMm.pop_front();
 }
 
 void ControlEngine::checkDevices()
 {
-    if (m_mode == LoopMode::EStop)
-        return;
     for (devices::Device *d : m_bench.all()) {
         if (d->state() == DeviceState::Fault || d->state() == DeviceState::Disconnected) {
-            enterMode(LoopMode::SafeHold, Severity::Error, "device-lost",
-                      d->name() + " lost (" + (d->faultReason().empty() ? devices::toString(d->state())
+            safetyEvent("device-lost",
+                        d->name() + " lost (" + (d->faultReason().empty() ? devices::toString(d->state())
                                                                          : d->faultReason())
-                          + "): holding");
+                            + "): holding");
             return;
         }
     }
     const devices::PressureTelemetry t = m_bench.pressure->telemetry();
     // A FAULT from before the operator's reset is an old frame, not a new fault.
-    if (t.state == PumpState::Fault && t.time > m_faultClearedAt) {
-        enterMode(LoopMode::SafeHold, Severity::Error, "pump-fault",
-                  "the pump controller latched FAULT (watchdog, refusal or its own E-stop): holding");
+    // In E-stop the FAULT is ours and expected; the checks below still run.
+    if (t.state == PumpState::Fault && t.time > m_faultClearedAt && m_mode != LoopMode::EStop) {
+        safetyEvent("pump-fault", "the pump controller latched FAULT (watchdog, refusal or its own E-stop): holding");
+        return;
+    }
+    const double telemetryAgeMs = seconds(m_now - t.time) * 1000.0;
+    if (m_ticked && seconds(m_now) * 1000.0 > kTelemetryTimeoutMs && telemetryAgeMs > kTelemetryTimeoutMs) {
+        safetyEvent("pump-silent", format("no telemetry from the pump controller for {} ms: holding",
+                                          std::lround(telemetryAgeMs)));
         return;
     }
     const double limit = m_profile.limits.maxPressureKPa + m_profile.limits.overPressureMarginKPa;
     for (int i = 0; i < 3; ++i) {
-        if (t.chambers[i].measuredKPa > limit) {
-            m_bench.pressure->vent();
+        const double p = t.chambers[i].measuredKPa;
+        if (!std::isfinite(p)) {
+            safetyEvent("pump-telemetry", format("chamber {} pressure reading is not a number: holding", i + 1));
+            return;
+        }
+        if (p > limit) {
+            if (m_mode != LoopMode::EStop) {
+                m_bench.pressure->vent();
+                m_overPressureVent = true;
+            }
+            safetyEvent("over-pressure", format("chamber {} measures {} kPa, above {} kPa: {}", i + 1, p, limit,
+                                                m_mode == LoopMode::EStop ? "pumps stopped" : "venting"));
             m_targetKPa.setZero();
             m_sentKPa.setZero();
-            enterMode(LoopMode::SafeHold, Severity::Error, "over-pressure",
-                      format("chamber {} measures {} kPa, above {} kPa: venting", i + 1,
-                             t.chambers[i].measuredKPa, limit));
             return;
         }
     }
@@ -273,12 +485,45 @@ void ControlEngine::readTracker()
         m_haveTip = true;
         m_tipTime = pose.time;
         m_tipMm = m_profile.trackerToBase * pose.positionMm;
+        m_frameTimes.push_back(m_now);
     }
+    while (!m_frameTimes.empty() && m_now - m_frameTimes.front() > std::chrono::seconds(1))
+        m_frameTimes.pop_front();
+    readPlate();
 }
 
 void ControlEngine::runPlanner()
 {
-    const auto step = m_planner.step({m_path, m_tipMm, m_targetKPa, m_plannerState});
+    if (m_mode == LoopMode::Manual || m_target >= 0) {
+        // One goal: the jogged goal, or the projected target on the mean plate.
+        std::array<Eigen::Vector3d, 1> goal{m_manualGoalMm};
+        if (m_target >= 0) {
+            const auto targets = projectedTargets();
+            if (m_target >= int(targets.size()))
+                return;
+            goal[0] = targets[std::size_t(m_target)];
+        }
+        const auto step = m_planner.step({goal, m_tipMm, m_sentKPa, m_singleGoalState});
+        if (!step) {
+            enterMode(LoopMode::Hold, Severity::Error, "planner", "planner refused to step: " + step.error());
+            return;
+        }
+        m_targetKPa = step.value().pressureSetpointsKPa;
+        m_singleGoalState = step.value().state;
+        m_singleGoalState.goalIndex = 0; // the single goal is held, not passed
+        m_sample.estimatedTipMm = step.value().estimatedTipMm;
+        m_sample.errorMm = step.value().filteredErrorMm;
+        if (m_target >= 0 && step.value().goalReached) {
+            const int reached = m_target;
+            m_target = -1;
+            m_manualGoalMm = step.value().estimatedTipMm;
+            m_expertChambers = false;
+            enterMode(LoopMode::Manual, Severity::Info, "target-reached",
+                      format("projected target {} reached: MANUAL, close the contact by keyboard", reached + 1));
+        }
+        return;
+    }
+    const auto step = m_planner.step({m_path, m_tipMm, m_sentKPa, m_plannerState});
     if (!step) {
         enterMode(LoopMode::Hold, Severity::Error, "planner", "planner refused to step: " + step.error());
         return;
@@ -302,8 +547,8 @@ void ControlEngine::runPlanner()
 
 void ControlEngine::sendSetpoints(double dt)
 {
-    if (m_mode == LoopMode::EStop || m_mode == LoopMode::SafeHold)
-        return; // the controller holds what it has; nothing new is sent
+    if (m_mode == LoopMode::EStop || m_mode == LoopMode::SafeHold || m_venting)
+        return; // the controller holds (or vents) what it has; nothing new is sent
     const double ceiling = m_profile.limits.maxPressureKPa;
     const double maxDelta = m_profile.limits.maxPressureRateKPaPerS * dt;
     const Eigen::Vector3d before = m_sentKPa;
@@ -313,7 +558,7 @@ void ControlEngine::sendSetpoints(double dt)
     }
     // Send on change, and at the heartbeat period anyway so the controller's view is fresh.
     const bool changed = (m_sentKPa - before).cwiseAbs().maxCoeff() > 1e-9;
-    if (changed || devices::seconds(m_now - m_lastSend) * 1000.0 >= m_profile.limits.heartbeatPeriodMs) {
+    if (changed || seconds(m_now - m_lastSend) * 1000.0 >= m_profile.limits.heartbeatPeriodMs) {
         m_bench.pressure->setSetpoints(m_sentKPa);
         m_lastSend = m_now;
     }
@@ -322,14 +567,14 @@ void ControlEngine::sendSetpoints(double dt)
 void ControlEngine::tick(Timestamp now)
 {
     const auto workStart = std::chrono::steady_clock::now();
-    const double dt = m_ticked ? std::max(0.0, devices::seconds(now - m_lastTick)) : 0.0;
+    const double dt = m_ticked ? std::clamp(seconds(now - m_lastTick), 0.0, kMaxTickS) : 0.0;
     m_ticked = true;
     m_lastTick = now;
     m_now = now;
     m_sample.reachedGoal = -1;
     m_sample.skippedGoal = -1;
 
-    if (m_estopRequested.exchange(false)) {
+    if (m_estopRequested.exchange(false) && m_mode != LoopMode::EStop) {
         m_bench.pressure->emergencyStop();
         enterMode(LoopMode::EStop, Severity::Error, "estop",
                   "E-STOP: pumps stopped and latched; reset to go on");
@@ -339,13 +584,13 @@ void ControlEngine::tick(Timestamp now)
     checkDevices();
 
     if (m_bench.pressure->state() == DeviceState::Streaming
-        && devices::seconds(now - m_lastHeartbeat) * 1000.0 >= m_profile.limits.heartbeatPeriodMs) {
+        && seconds(now - m_lastHeartbeat) * 1000.0 >= m_profile.limits.heartbeatPeriodMs) {
         m_bench.pressure->sendHeartbeat(++m_heartbeatSequence);
         m_lastHeartbeat = now;
     }
 
     readTracker();
-    const double ageMs = m_haveTip ? devices::seconds(now - m_tipTime) * 1000.0
+    const double ageMs = m_haveTip ? seconds(now - m_tipTime) * 1000.0
                                    : std::numeric_limits<double>::infinity();
     if (m_mode == LoopMode::Auto) {
         if (ageMs > m_profile.limits.trackerTimeoutMs) {
@@ -359,8 +604,17 @@ void ControlEngine::tick(Timestamp now)
         } else if (m_newFrame) {
             runPlanner();
         }
-    } else if (m_mode == LoopMode::Hold && m_staleHold && m_newFrame) {
-        const double outageMs = devices::seconds(now - m_staleSince) * 1000.0;
+    } else if (m_mode == LoopMode::Manual) {
+        if (ageMs > m_profile.limits.trackerTimeoutMs && !m_expertChambers) {
+            enterMode(LoopMode::Hold, Severity::Warning, "tracker-stale",
+                      format("tip data {} ms old (limit {} ms): manual jogging stopped", std::lround(ageMs),
+                             m_profile.limits.trackerTimeoutMs));
+        } else if (m_newFrame && !m_expertChambers) {
+            runPlanner();
+        }
+    } else if (m_mode == LoopMode::Hold && m_staleHold && m_newFrame
+               && ageMs <= m_profile.limits.trackerTimeoutMs) {
+        const double outageMs = seconds(now - m_staleSince) * 1000.0;
         if (outageMs > m_profile.limits.trackerAutoResumeMs) {
             m_staleHold = false;
             post(Severity::Warning, "tracker-back",
@@ -373,7 +627,8 @@ void ControlEngine::tick(Timestamp now)
                       format("tip data back after a {} ms outage: tracing resumed", std::lround(outageMs)));
         }
     }
-    if (m_mode == LoopMode::Auto && devices::seconds(now - m_goalStarted) > m_profile.limits.goalTimeoutS) {
+    if (m_mode == LoopMode::Auto && m_target < 0
+        && seconds(now - m_goalStarted) > m_profile.limits.goalTimeoutS) {
         post(Severity::Warning, "goal-skipped",
              format("goal {} not reached within {} s: skipped", m_plannerState.goalIndex + 1,
                     m_profile.limits.goalTimeoutS));
@@ -401,9 +656,27 @@ void ControlEngine::tick(Timestamp now)
     m_sample.tipValid = m_haveTip && ageMs <= m_profile.limits.trackerTimeoutMs;
     m_sample.tipMm = m_tipMm;
     m_sample.trackerAgeMs = std::isfinite(ageMs) ? ageMs : -1.0;
+    m_sample.trackerRateHz = double(m_frameTimes.size());
+    m_sample.expertChambers = m_expertChambers;
     m_sample.goalCount = m_path.size();
     m_sample.goalIndex = std::min(m_plannerState.goalIndex, m_path.empty() ? 0 : m_path.size() - 1);
-    m_sample.goalMm = m_path.empty() ? Eigen::Vector3d::Zero() : m_path[m_sample.goalIndex];
+    m_sample.target = m_target;
+    m_sample.projectedTargetsMm = projectedTargets();
+    m_sample.plateValid = m_plateValid;
+    m_sample.plateToBase = m_plateToBase;
+    m_sample.targetsMm.clear();
+    for (const auto &t : m_profile.plate.targetsMm)
+        m_sample.targetsMm.push_back(m_plateToBase * t);
+    if (m_mode == LoopMode::Manual && !m_expertChambers) {
+        m_sample.haveGoal = true;
+        m_sample.goalMm = m_manualGoalMm;
+    } else if (m_target >= 0 && m_target < int(m_sample.projectedTargetsMm.size())) {
+        m_sample.haveGoal = true;
+        m_sample.goalMm = m_sample.projectedTargetsMm[std::size_t(m_target)];
+    } else {
+        m_sample.haveGoal = m_mode == LoopMode::Auto && !m_path.empty();
+        m_sample.goalMm = m_path.empty() ? Eigen::Vector3d::Zero() : m_path[m_sample.goalIndex];
+    }
     m_sample.tickMicros = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now()
                                                                     - workStart).count();
     if (m_samples)

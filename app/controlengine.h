@@ -8,6 +8,7 @@
 #include "devices/deviceregistry.h"
 
 #include <atomic>
+#include <deque>
 #include <functional>
 #include <memory>
 #include <vector>
@@ -27,7 +28,9 @@ namespace coil::app {
 ///   short outage it resumes on three fresh frames, after a long one the operator decides;
 /// - a device in Fault or gone, or the pump controller in FAULT: SafeHold;
 /// - the pump controller's heartbeat at the profile's period;
-/// - E-stop from every mode, idempotent, left only by resetEmergencyStop().
+/// - E-stop from every mode, idempotent, left only by resetEmergencyStop();
+/// - in Manual, motion only while a jog is held: the goal never leads the tip by more
+///   than kMaxJogLeadMm, and stopJog() (key release, focus lost) stops it where it is.
 class ControlEngine {
 public:
     using MessageSink = std::function<void(const LoopMessage &)>;
@@ -41,7 +44,12 @@ public:
 
     /// Connects and starts every device. On failure, nothing is left connected.
     Status connect(devices::Timestamp now);
-    /// Vents, stops and disconnects every device.
+    /// Starts venting every chamber at the controller's safe rate (not in E-stop, where the
+    /// pumps hold). Keep ticking — the heartbeat must go on — until ventDone().
+    void startVent();
+    /// Every chamber below 1 kPa, or venting impossible (E-stop, controller lost).
+    bool ventDone() const;
+    /// Stops and disconnects every device. Vent first (startVent) unless in E-stop.
     void shutdown();
 
     /// The path to trace, in {B}; refused while tracing.
@@ -52,14 +60,37 @@ public:
     void pause();
     /// Hold → Auto, when the tracker is fresh again.
     Status resume();
-    /// Chamber set points by hand (Idle or Hold), through the same ceiling and rate limit.
+    /// Chamber set points by hand (Idle, Hold or Manual), through the same ceiling and rate limit.
     Status requestSetpoints(const Eigen::Vector3d &pressuresKPa);
+
+    /// Closed loop to projected target n (Idle, Hold or Manual); on arrival the loop hands
+    /// over to Manual for the operator to close contact.
+    Status goToTarget(int n);
+    /// Keyboard control (Idle, Hold or Auto): the tip goal moves with jog().
+    Status enterManual();
+    /// Manual → Idle, holding where it is.
+    void leaveManual();
+    /// Moves the manual goal by deltaMm in {B}; the goal leads the tip by at most
+    /// kMaxJogLeadMm, so a held key cannot run ahead of the robot.
+    Status jog(const Eigen::Vector3d &deltaMm);
+    /// Stops a jog: the goal becomes where the tip is now.
+    void stopJog();
+    /// In Manual: keys drive single chambers instead of the tip.
+    Status setExpertChambers(bool on);
+    /// In Manual with expert chambers: one chamber's set point by deltaKPa.
+    Status stepChamber(int chamber, double deltaKPa);
+
+    /// Devices and their state, for the devices panel.
+    std::vector<DeviceStatus> deviceStatuses() const;
+
+    static constexpr double kMaxJogLeadMm = 2.0;
     /// Thread-safe, idempotent: stops the pumps now and latches E-stop on the next tick.
     void requestEmergencyStop();
-    /// The operator's reset: EStop or SafeHold → Idle, pumps cleared at 0 kPa.
+    /// The operator's reset: EStop or SafeHold → Idle, lost devices reconnected. The
+    /// present pressures are held, except after an over-pressure, when venting goes on.
     Status resetEmergencyStop();
 
-    void tick(devices::Timestamp now);
+    void tick(Timestamp now);
 
     LoopMode mode() const { return m_mode; }
     const LoopSample &sample() const { return m_sample; }
@@ -73,50 +104,71 @@ public:
 
 private:
     ControlEngine(devices::Bench bench, const devices::BenchProfile &profile, PathPlanner planner,
-                  BalloonModel balloon, MessageSink messages, SampleSink samples);
+                  BalloonModel balloon, Kinematics kinematics, MessageSink messages, SampleSink samples);
 
     void post(Severity severity, const char *cause, std::string text);
+    /// A safety event: SafeHold with its cause, or, in E-stop, the cause recorded once.
+    void safetyEvent(const char *cause, std::string text);
+    void freezeSetpoints();
     void enterMode(LoopMode mode, Severity severity, const char *cause, std::string text);
     void checkDevices();
     void readTracker();
     void runPlanner();
+    void readPlate();
+    Eigen::Vector3d estimatedTipMm() const;
+    std::vector<Eigen::Vector3d> projectedTargets() const;
     void sendSetpoints(double dt);
 
     devices::Bench m_bench;
     devices::BenchProfile m_profile;
     PathPlanner m_planner;
     BalloonModel m_balloon;
+    Kinematics m_kinematics;
     MessageSink m_messages;
     SampleSink m_samples;
 
     LoopMode m_mode = LoopMode::Idle;
-    devices::Timestamp m_now{};
-    devices::Timestamp m_lastTick{};
+    std::string m_modeCause;         ///< the cause of the present mode, for de-duplication
+    bool m_venting = false;
+    bool m_overPressureVent = false; ///< SafeHold for over-pressure: a reset keeps venting
+    Timestamp m_now{};
+    Timestamp m_lastTick{};
     bool m_ticked = false;
     std::atomic<bool> m_estopRequested{false};
 
     std::vector<Eigen::Vector3d> m_path;
     PlannerState m_plannerState;
-    devices::Timestamp m_goalStarted{};
+    Timestamp m_goalStarted{};
     bool m_traceFinished = false;
     std::size_t m_goalsReached = 0;
     std::size_t m_goalsSkipped = 0;
 
     Eigen::Vector3d m_targetKPa = Eigen::Vector3d::Zero(); ///< what the planner or operator asks
     Eigen::Vector3d m_sentKPa = Eigen::Vector3d::Zero();   ///< after ceiling and slew
-    devices::Timestamp m_lastSend{};
-    devices::Timestamp m_lastHeartbeat{};
-    devices::Timestamp m_faultClearedAt{-1};
+    Timestamp m_lastSend{};
+    Timestamp m_lastHeartbeat{};
+    Timestamp m_faultClearedAt{-1};
     std::uint32_t m_heartbeatSequence = 0;
 
     std::uint32_t m_lastFrame = 0;
     bool m_haveTip = false;
-    devices::Timestamp m_tipTime{};
+    Timestamp m_tipTime{};
     Eigen::Vector3d m_tipMm = Eigen::Vector3d::Zero();
     bool m_newFrame = false;
     bool m_staleHold = false;           ///< Hold because the tracker went stale
-    devices::Timestamp m_staleSince{};  ///< when the data went stale
+    Timestamp m_staleSince{};  ///< when the data went stale
     int m_freshFrames = 0;              ///< fresh frames since then
+
+    Eigen::Vector3d m_manualGoalMm = Eigen::Vector3d::Zero();
+    bool m_expertChambers = false;
+    int m_target = -1; ///< the projected target being approached in Auto, or −1
+    PlannerState m_singleGoalState;
+
+    std::deque<Eigen::Vector3d> m_plateWindowMm; ///< plate origin over the last 2 s, in {B}
+    std::uint32_t m_lastPlateFrame = 0;
+    bool m_plateValid = false;
+    Eigen::Isometry3d m_plateToBase = Eigen::Isometry3d::Identity();
+    std::deque<Timestamp> m_frameTimes; ///< fresh tip frames in the last second
 
     LoopSample m_sample;
 };

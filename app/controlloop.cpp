@@ -14,6 +14,7 @@ namespace {
 
 constexpr qint64 kSnapshotPeriodNs = 16'000'000; // ~60 Hz to the GUI
 constexpr qint64 kTickNs = 1'000'000;            // 1 kHz
+constexpr qint64 kDevicesPeriodNs = 500'000'000; // the devices panel, twice a second
 
 double percentile(std::vector<double> v, double q)
 {
@@ -32,6 +33,7 @@ void registerLoopMetaTypes()
     qRegisterMetaType<LoopMessage>();
     qRegisterMetaType<std::vector<Eigen::Vector3d>>();
     qRegisterMetaType<Eigen::Vector3d>();
+    qRegisterMetaType<std::vector<DeviceStatus>>();
 }
 
 ControlLoop::ControlLoop(devices::BenchProfile profile, std::uint64_t seed)
@@ -110,15 +112,26 @@ void ControlLoop::stop()
         delete m_timer;
         m_timer = nullptr;
     }
-    std::unique_ptr<ControlEngine> engine;
+    if (!m_engine)
+        return;
+    // Vent before letting go: the heartbeat must go on meanwhile, or the controller's
+    // watchdog would halt and hold the chambers half-full. The E-stop stays reachable.
+    m_engine->startVent();
+    constexpr qint64 kVentLimitNs = 10'000'000'000;
+    const qint64 started = m_clock.nsecsElapsed();
+    while (!m_engine->ventDone() && m_clock.nsecsElapsed() - started < kVentLimitNs) {
+        QThread::usleep(1000);
+        m_engine->tick(devices::Timestamp(m_clock.nsecsElapsed()));
+    }
+    if (!m_engine->ventDone())
+        emit messagePosted(LoopMessage{devices::Timestamp(m_clock.nsecsElapsed()), Severity::Error, "vent",
+                                       "the chambers did not vent within 10 s: check the pumps"});
+    m_engine->shutdown();
     {
         QMutexLocker lock(&m_engineMutex);
-        engine = std::move(m_engine);
+        m_engine.reset();
     }
-    if (engine) {
-        engine->shutdown();
-        emit stopped();
-    }
+    emit stopped();
 }
 
 void ControlLoop::tick()
@@ -148,6 +161,10 @@ void ControlLoop::tick()
         }
         m_workMicros.clear();
         m_windowStartNs = now;
+    }
+    if (now - m_lastDevicesNs >= kDevicesPeriodNs) {
+        m_lastDevicesNs = now;
+        emit devicesChanged(m_engine->deviceStatuses());
     }
     if (now - m_lastSnapshotNs >= kSnapshotPeriodNs) {
         m_lastSnapshotNs = now;
@@ -196,6 +213,48 @@ void ControlLoop::resetEmergencyStop()
 {
     if (m_engine)
         refuse("reset", m_engine->resetEmergencyStop());
+}
+
+void ControlLoop::goToTarget(int n)
+{
+    if (m_engine)
+        refuse("go to target", m_engine->goToTarget(n));
+}
+
+void ControlLoop::enterManual()
+{
+    if (m_engine)
+        refuse("manual", m_engine->enterManual());
+}
+
+void ControlLoop::leaveManual()
+{
+    if (m_engine)
+        m_engine->leaveManual();
+}
+
+void ControlLoop::jog(const Eigen::Vector3d &deltaMm)
+{
+    if (m_engine)
+        refuse("jog", m_engine->jog(deltaMm));
+}
+
+void ControlLoop::stopJog()
+{
+    if (m_engine)
+        m_engine->stopJog();
+}
+
+void ControlLoop::setExpertChambers(bool on)
+{
+    if (m_engine)
+        refuse("expert", m_engine->setExpertChambers(on));
+}
+
+void ControlLoop::stepChamber(int chamber, double deltaKPa)
+{
+    if (m_engine)
+        refuse("chamber", m_engine->stepChamber(chamber, deltaKPa));
 }
 
 ControlThread::ControlThread(devices::BenchProfile profile, std::uint64_t seed)

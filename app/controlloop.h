@@ -59,6 +59,13 @@ public slots:
     void resume();
     void requestSetpoints(const Eigen::Vector3d &pressuresKPa);
     void resetEmergencyStop();
+    void goToTarget(int n);
+    void enterManual();
+    void leaveManual();
+    void jog(const Eigen::Vector3d &deltaMm);
+    void stopJog();
+    void setExpertChambers(bool on);
+    void stepChamber(int chamber, double deltaKPa);
 
 signals:
     void started();
@@ -68,6 +75,8 @@ signals:
     void snapshotReady(const coil::app::LoopSample &sample);
     /// Every message of the single operator channel, in order.
     void messagePosted(const coil::app::LoopMessage &message);
+    /// The devices and their state, about twice a second.
+    void devicesChanged(const std::vector<coil::DeviceStatus> &devices);
 
 private:
     void tick();
@@ -83,6 +92,7 @@ private:
     QElapsedTimer m_clock;
     qint64 m_lastSnapshotNs = 0;
     qint64 m_nextTickNs = 0;
+    qint64 m_lastDevicesNs = 0;
 
     std::vector<double> m_workMicros; ///< the last second of tick work
     qint64 m_windowStartNs = 0;

@@ -152,6 +152,12 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
     }
     const double wallS = double(wall.nsecsElapsed()) * 1e-9;
     const double virtualS = devices::seconds(now);
+    const LoopMode endMode = loop.mode();
+    loop.startVent();
+    for (const nanoseconds ventLimit = now + std::chrono::seconds(10); !loop.ventDone() && now < ventLimit;) {
+        now += kTick;
+        loop.tick(now);
+    }
     loop.shutdown();
 
     std::vector<double> reached;
@@ -160,6 +166,8 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
             reached.push_back(e);
     }
     const ErrorStats stats = errorStats(reached);
+    // With nothing reached there are no figures: null, not a made-up 0.
+    auto figure = [&](double v) { return reached.empty() ? QJsonValue() : QJsonValue(v); };
     QJsonArray perGoal;
     for (double e : errorsMm)
         perGoal.append(std::isfinite(e) ? QJsonValue(e) : QJsonValue());
@@ -170,11 +178,11 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
                        {QStringLiteral("goalsReached"), qint64(loop.goalsReached())},
                        {QStringLiteral("goalsSkipped"), qint64(loop.goalsSkipped())},
                        {QStringLiteral("finished"), loop.traceFinished()},
-                       {QStringLiteral("medianErrorMm"), stats.medianMm},
-                       {QStringLiteral("p95ErrorMm"), stats.p95Mm},
-                       {QStringLiteral("maxErrorMm"), stats.maxMm},
-                       {QStringLiteral("minErrorMm"), stats.minMm},
-                       {QStringLiteral("meanErrorMm"), stats.meanMm},
+                       {QStringLiteral("medianErrorMm"), figure(stats.medianMm)},
+                       {QStringLiteral("p95ErrorMm"), figure(stats.p95Mm)},
+                       {QStringLiteral("maxErrorMm"), figure(stats.maxMm)},
+                       {QStringLiteral("minErrorMm"), figure(stats.minMm)},
+                       {QStringLiteral("meanErrorMm"), figure(stats.meanMm)},
                        {QStringLiteral("virtualDurationS"), virtualS},
                        {QStringLiteral("wallDurationS"), wallS},
                        {QStringLiteral("errorMmPerGoal"), perGoal}};
@@ -196,9 +204,11 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
                .arg(wallS, 0, 'f', 2)
         << Qt::endl;
     if (!loop.traceFinished()) {
-        err << "coilpilot trace: the run did not finish: "
-            << QString::fromStdString(problems.empty() ? std::string("time limit reached") : problems.front())
-            << Qt::endl;
+        const std::string why = endMode == LoopMode::Auto || endMode == LoopMode::Hold
+                                    ? "the time limit was reached"
+                                    : std::string("the loop stopped in ") + toString(endMode)
+                                          + (problems.empty() ? std::string() : ": " + problems.back());
+        err << "coilpilot trace: the run did not finish: " << QString::fromStdString(why) << Qt::endl;
         return 1;
     }
     if (loop.goalsSkipped() > 0) {

@@ -7,6 +7,7 @@ add_library(coilpilot_core STATIC
     format.h
     kinematics.cpp kinematics.h
     landmarkcsv.cpp landmarkcsv.h
+    loopstate.cpp loopstate.h
     planner.cpp planner.h
     workspace.cpp workspace.h
     result.h

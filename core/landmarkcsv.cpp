@@ -3,6 +3,7 @@
 
 #include "format.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -10,6 +11,9 @@
 namespace coil {
 
 namespace {
+
+// Anatomy fits in a metre; anything beyond is a unit or typing mistake.
+constexpr double kMaxCoordinateMm = 1.0e5;
 
 std::string_view trimmed(std::string_view s)
 {
@@ -45,6 +49,9 @@ bool parseDouble(std::string_view field, double &value)
 
 Result<std::vector<Eigen::Vector3d>> parseLandmarkCsv(std::string_view text)
 {
+    // A spreadsheet's UTF-8 byte-order mark is not part of the first field.
+    if (text.substr(0, 3) == "\xEF\xBB\xBF")
+        text.remove_prefix(3);
     static constexpr const char *kAxis[3] = {"x", "y", "z"};
     std::vector<Eigen::Vector3d> points;
     bool headerAllowed = true;
@@ -61,12 +68,18 @@ Result<std::vector<Eigen::Vector3d>> parseLandmarkCsv(std::string_view text)
             continue;
 
         const auto fields = splitFields(line);
-        double first = 0.0;
-        if (headerAllowed && !parseDouble(fields[0], first)) {
-            headerAllowed = false; // a line of names before the first point
-            continue;
+        if (headerAllowed) {
+            headerAllowed = false;
+            // A line of names before the first point: no field of it is a number. A row
+            // with a mistyped number is an error below, not a header.
+            bool anyNumber = false;
+            for (const auto &f : fields) {
+                double v = 0.0;
+                anyNumber = anyNumber || parseDouble(f, v);
+            }
+            if (!anyNumber)
+                continue;
         }
-        headerAllowed = false;
         if (fields.size() != 3)
             return Error{format("line {}: expected 3 fields x,y,z in mm, found {}", lineNumber,
                                 fields.size())};
@@ -79,6 +92,9 @@ Result<std::vector<Eigen::Vector3d>> parseLandmarkCsv(std::string_view text)
             if (!std::isfinite(value))
                 return Error{format("line {}: {} is '{}', not a finite number", lineNumber,
                                     kAxis[axis], fields[axis])};
+            if (std::abs(value) > kMaxCoordinateMm)
+                return Error{format("line {}: {} is {} mm, beyond ±{} mm: not a coordinate in mm",
+                                    lineNumber, kAxis[axis], value, kMaxCoordinateMm)};
             point(axis) = value;
         }
         points.push_back(point);
@@ -92,10 +108,11 @@ std::string writePointsCsv(const std::vector<Eigen::Vector3d> &points)
 {
     std::string out = "x,y,z\n";
     out.reserve(points.size() * 40 + 8);
-    char line[96];
+    char line[128];
     for (const auto &p : points) {
         const int n = std::snprintf(line, sizeof line, "%.7f,%.7f,%.7f\n", p.x(), p.y(), p.z());
-        out.append(line, std::size_t(n));
+        // Coordinates are bounded on the way in, so this always fits; never read past it.
+        out.append(line, std::size_t(std::clamp(n, 0, int(sizeof line) - 1)));
     }
     return out;
 }

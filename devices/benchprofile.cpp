@@ -304,6 +304,27 @@ Result<BenchProfile> parseBenchProfile(const QByteArray &json, const std::string
     root.object("planner", [&](Reader &r) { readPlanner(r, profile.planner); });
     root.object("limits", [&](Reader &r) { readLimits(r, profile.limits); });
     root.object("trackerToBase", [&](Reader &r) { readTrackerToBase(r, profile.trackerToBase); });
+    root.object("plate", [&](Reader &r) {
+        r.number("standOffMm", profile.plate.standOffMm, 0.0, 50.0);
+        r.markSeen("targetsMm");
+        const QJsonValue v = r.json().value(QLatin1String("targetsMm"));
+        if (v.isUndefined())
+            return;
+        const QJsonArray targets = v.toArray();
+        if (!v.isArray() || targets.isEmpty() || targets.size() > 64) {
+            r.fail("plate.targetsMm must be an array of 1 to 64 [x, y, z] points in mm");
+            return;
+        }
+        profile.plate.targetsMm.clear();
+        for (qsizetype i = 0; i < targets.size(); ++i) {
+            const QJsonArray t = targets[i].toArray();
+            if (t.size() != 3 || !t[0].isDouble() || !t[1].isDouble() || !t[2].isDouble()) {
+                r.fail("plate.targetsMm[" + std::to_string(i) + "] must be [x, y, z] in mm");
+                return;
+            }
+            profile.plate.targetsMm.emplace_back(t[0].toDouble(), t[1].toDouble(), t[2].toDouble());
+        }
+    });
     root.object("tools", [&](Reader &r) {
         r.string("tip", profile.tipTool);
         r.string("reference", profile.referenceTool);

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <vector>
 
 namespace coil::devices {
 
@@ -29,6 +30,15 @@ struct SafetyLimits {
     /// A tracker outage shorter than this resumes tracing by itself once three fresh
     /// frames have come; a longer one waits for the operator. 0: always the operator.
     double trackerAutoResumeMs = 1000.0;
+};
+
+/// The motile plate's anchor targets, in the plate's frame (z along its normal, toward the
+/// robot), and how far before them the planner stops for the operator to take over.
+struct PlateTargets {
+    std::vector<Eigen::Vector3d> targetsMm{{12.0, 0.0, 0.0},
+                                           {-6.0, 10.392304845413264, 0.0},
+                                           {-6.0, -10.392304845413264, 0.0}}; ///< a 24 mm circle
+    double standOffMm = 6.0;
 };
 
 /// The simulated plant: deliberately not the controller's nominal model.
@@ -97,6 +107,7 @@ struct BenchProfile {
     Eigen::Isometry3d trackerToBase = Eigen::Isometry3d::Identity();
     std::string tipTool = "Tip";
     std::string referenceTool = "Plate";
+    PlateTargets plate;
     std::map<std::string, DeviceSpec> devices;
     SimParams sim;
 };

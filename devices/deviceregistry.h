@@ -28,12 +28,13 @@ struct Bench {
     Bench(Bench &&) noexcept;
     Bench &operator=(Bench &&) noexcept;
 
+    /// The simulated world, when any device is simulated: ground truth for reports.
+    /// Declared first so that it outlives the devices that refer to it.
+    std::unique_ptr<SimBench> sim;
     std::unique_ptr<PressureController> pressure;
     std::unique_ptr<PoseTracker> tracker;
     std::unique_ptr<TorqueHandle> torque; ///< may be null
     std::unique_ptr<MotionStage> stage;   ///< may be null
-    /// The simulated world, when any device is simulated: ground truth for reports.
-    std::unique_ptr<SimBench> sim;
 
     /// Every device present, for lifecycle loops.
     std::vector<Device *> all() const;

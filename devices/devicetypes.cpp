@@ -14,16 +14,6 @@ const char *toString(DeviceState state)
     return "?";
 }
 
-const char *toString(PumpState state)
-{
-    switch (state) {
-    case PumpState::Idle: return "IDLE";
-    case PumpState::Run: return "RUN";
-    case PumpState::Fault: return "FAULT";
-    }
-    return "?";
-}
-
 const char *toString(PoseStatus status)
 {
     switch (status) {

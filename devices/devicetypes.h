@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 
+#include "core/loopstate.h"
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -11,23 +13,16 @@
 
 namespace coil::devices {
 
-/// Time since the session started, on a steady clock owned by the session (virtual in
-/// simulation). Devices never read a clock themselves: they are told the time in poll().
-using Timestamp = std::chrono::nanoseconds;
-
-constexpr double seconds(Timestamp t)
-{
-    return std::chrono::duration<double>(t).count();
-}
+/// Devices never read a clock themselves: they are told the session time in poll().
+using coil::Timestamp;
+using coil::seconds;
+using coil::PumpState;
 
 /// Where a device is in its lifecycle. Fault means the link or the device failed and it
 /// must be disconnected and connected again.
 enum class DeviceState { Disconnected, Connected, Streaming, Fault };
 const char *toString(DeviceState state);
 
-/// The pump controller's own state (protocols/pump-controller.md: IDLE, RUN, FAULT).
-enum class PumpState { Idle, Run, Fault };
-const char *toString(PumpState state);
 
 struct ChamberReading {
     double measuredKPa = 0.0;

@@ -2,7 +2,10 @@
 # Widgets and the Qt3D scene: renders core value snapshots and emits intents; knows no
 # device and no thread.
 add_library(coilpilot_ui STATIC
+    camerarig.cpp camerarig.h
     glprobe.cpp glprobe.h
+    messagelog.cpp messagelog.h
+    stripchart.cpp stripchart.h
     mainwindow.cpp mainwindow.h
     scenecontroller.cpp scenecontroller.h
     sceneview.cpp sceneview.h
@@ -12,5 +15,5 @@ add_library(CoilPilot::ui ALIAS coilpilot_ui)
 target_include_directories(coilpilot_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(coilpilot_ui
     PUBLIC CoilPilot::core Qt6::Widgets Qt6::3DCore Qt6::3DRender
-    PRIVATE Qt6::3DExtras Qt6::3DInput Qt6::Gui
+    PRIVATE Qt6::3DExtras Qt6::3DLogic Qt6::Charts Qt6::Gui
 )

@@ -6,6 +6,7 @@
 #include <Qt3DCore/QEntity>
 #include <Qt3DCore/QTransform>
 #include <Qt3DExtras/QCylinderMesh>
+#include <Qt3DExtras/QPhongAlphaMaterial>
 #include <Qt3DExtras/QPhongMaterial>
 #include <Qt3DExtras/QSphereMesh>
 #include <Qt3DRender/QGeometryRenderer>
@@ -70,6 +71,40 @@ SceneController::SceneController(Qt3DCore::QEntity *root, QObject *parent)
     m_tipAxes = {makeTube(QColor(0xe5, 0x48, 0x48)), makeTube(QColor(0x4c, 0xd1, 0x5c)),
                  makeTube(QColor(0x4a, 0x7d, 0xf0))};
     m_path = makeTube(sceneColors::path);
+    for (int i = 0; i < int(m_trail.size()); ++i) // newest brightest
+        m_trail[i] = makeTube(sceneColors::trail.darker(100 + 90 * i));
+    m_goal = makeMarker(1.1f, sceneColors::goal);
+    m_goal.entity->setEnabled(false);
+    m_measuredTip = makeMarker(0.6f, QColor(0xff, 0xff, 0xff));
+    m_measuredTip.entity->setEnabled(false);
+
+    // The motile plate: a translucent disc, its axis (the cylinder's y) along the plate's z.
+    m_plate = new Qt3DCore::QEntity(m_root);
+    auto *plateDisc = new Qt3DExtras::QCylinderMesh(m_plate);
+    plateDisc->setRadius(22.0f);
+    plateDisc->setLength(1.0f);
+    plateDisc->setSlices(64);
+    m_plateTransform = new Qt3DCore::QTransform(m_plate);
+    auto *plateGlass = new Qt3DExtras::QPhongAlphaMaterial(m_plate);
+    plateGlass->setDiffuse(sceneColors::plate);
+    plateGlass->setAmbient(sceneColors::plate.darker(200));
+    plateGlass->setAlpha(0.35f);
+    m_plate->addComponent(plateDisc);
+    m_plate->addComponent(m_plateTransform);
+    m_plate->addComponent(plateGlass);
+    m_plate->setEnabled(false);
+
+    m_anatomy = new Qt3DCore::QEntity(m_root);
+    auto *anatomyRenderer = new Qt3DRender::QGeometryRenderer(m_anatomy);
+    m_anatomyGeometry = new TubeGeometry(anatomyRenderer);
+    anatomyRenderer->setGeometry(m_anatomyGeometry);
+    auto *anatomyGlass = new Qt3DExtras::QPhongAlphaMaterial(m_anatomy);
+    anatomyGlass->setDiffuse(sceneColors::anatomy);
+    anatomyGlass->setAmbient(sceneColors::anatomy.darker(220));
+    anatomyGlass->setAlpha(0.3f);
+    m_anatomy->addComponent(anatomyRenderer);
+    m_anatomy->addComponent(anatomyGlass);
+    m_anatomy->setEnabled(false);
     // The path is thin: light it mostly by its own colour so that it reads from a metre away.
     m_path.material->setAmbient(sceneColors::path.darker(125));
 
@@ -121,6 +156,124 @@ Qt3DCore::QEntity *SceneController::makeSphere(float radiusMm, const QColor &col
     entity->addComponent(*transform);
     entity->addComponent(material);
     return entity;
+}
+
+SceneController::Marker SceneController::makeMarker(float radiusMm, const QColor &color)
+{
+    Marker m;
+    m.entity = new Qt3DCore::QEntity(m_root);
+    auto *mesh = new Qt3DExtras::QSphereMesh(m.entity);
+    mesh->setRadius(radiusMm);
+    mesh->setRings(14);
+    mesh->setSlices(20);
+    m.transform = new Qt3DCore::QTransform(m.entity);
+    m.material = new Qt3DExtras::QPhongMaterial(m.entity);
+    m.material->setDiffuse(color);
+    m.material->setAmbient(color.darker(160));
+    m.entity->addComponent(mesh);
+    m.entity->addComponent(m.transform);
+    m.entity->addComponent(m.material);
+    return m;
+}
+
+void SceneController::resizeMarkers(std::vector<Marker> &markers, std::size_t count, float radiusMm,
+                                    const QColor &color)
+{
+    while (markers.size() > count) {
+        delete markers.back().entity;
+        markers.pop_back();
+    }
+    while (markers.size() < count)
+        markers.push_back(makeMarker(radiusMm, color));
+}
+
+void SceneController::setGoal(bool show, const Eigen::Vector3d &goalMm)
+{
+    m_goal.entity->setEnabled(show);
+    if (show)
+        m_goal.transform->setTranslation(toQt(goalMm));
+}
+
+void SceneController::setMeasuredTip(bool valid, const Eigen::Vector3d &tipMm)
+{
+    m_measuredTip.entity->setEnabled(valid);
+    if (valid)
+        m_measuredTip.transform->setTranslation(toQt(tipMm));
+}
+
+void SceneController::setTrail(const std::vector<Eigen::Vector3d> &pointsMm)
+{
+    // Four pieces, newest first, each darker than the one before: a trail that fades.
+    const std::size_t n = pointsMm.size();
+    const std::size_t piece = std::max<std::size_t>(2, (n + m_trail.size() - 1) / m_trail.size());
+    for (std::size_t k = 0; k < m_trail.size(); ++k) {
+        std::vector<QVector3D> centres;
+        const std::size_t end = n > k * piece ? n - k * piece : 0;
+        const std::size_t begin = end > piece ? end - piece : 0;
+        for (std::size_t i = begin; i < std::min(end + 1, n); ++i)
+            centres.push_back(toQt(pointsMm[i]));
+        m_trail[k].geometry->setMesh(buildTubeMesh(centres, {0.25f}, {}, 6, false));
+    }
+}
+
+void SceneController::setPlate(bool valid, const Eigen::Isometry3d &plateToBase,
+                               const std::vector<Eigen::Vector3d> &targetsMm,
+                               const std::vector<Eigen::Vector3d> &projectedMm, int active)
+{
+    m_plate->setEnabled(valid);
+    if (valid) {
+        const QVector3D normal = toQt(plateToBase.linear().col(2));
+        m_plateTransform->setRotation(QQuaternion::rotationTo(QVector3D(0, 1, 0), normal));
+        // The disc's face is the plate's surface, so its centre sits half its thickness behind.
+        m_plateTransform->setTranslation(toQt(plateToBase.translation()) - 0.5f * normal);
+    }
+    resizeMarkers(m_targets, valid ? targetsMm.size() : 0, 0.9f, sceneColors::target);
+    for (std::size_t i = 0; i < m_targets.size(); ++i)
+        m_targets[i].transform->setTranslation(toQt(targetsMm[i]));
+    resizeMarkers(m_projected, projectedMm.size(), 1.1f, sceneColors::projected);
+    for (std::size_t i = 0; i < m_projected.size(); ++i) {
+        m_projected[i].transform->setTranslation(toQt(projectedMm[i]));
+        m_projected[i].transform->setScale(int(i) == active ? 1.6f : 1.0f);
+        const QColor color = int(i) == active ? sceneColors::projected.lighter(130) : sceneColors::projected;
+        m_projected[i].material->setDiffuse(color);
+    }
+    for (const auto &p : projectedMm)
+        extendBounds(toQt(p));
+}
+
+void SceneController::setAnchors(const std::vector<Eigen::Vector3d> &anchorsMm)
+{
+    resizeMarkers(m_anchors, anchorsMm.size(), 1.0f, sceneColors::anchor);
+    for (std::size_t i = 0; i < m_anchors.size(); ++i)
+        m_anchors[i].transform->setTranslation(toQt(anchorsMm[i]));
+}
+
+void SceneController::setAnatomyMesh(const std::vector<Eigen::Vector3d> &verticesMm,
+                                     const std::vector<std::uint32_t> &triangles)
+{
+    // Smooth normals: each vertex takes the area-weighted normals of its faces.
+    std::vector<Eigen::Vector3d> normals(verticesMm.size(), Eigen::Vector3d::Zero());
+    TubeMesh mesh;
+    for (std::size_t t = 0; t + 2 < triangles.size(); t += 3) {
+        const std::uint32_t a = triangles[t], b = triangles[t + 1], c = triangles[t + 2];
+        if (a >= verticesMm.size() || b >= verticesMm.size() || c >= verticesMm.size())
+            continue;
+        const Eigen::Vector3d n = (verticesMm[b] - verticesMm[a]).cross(verticesMm[c] - verticesMm[a]);
+        normals[a] += n;
+        normals[b] += n;
+        normals[c] += n;
+        mesh.indices.insert(mesh.indices.end(), {a, b, c});
+    }
+    mesh.vertices.reserve(verticesMm.size() * 6);
+    for (std::size_t i = 0; i < verticesMm.size(); ++i) {
+        const Eigen::Vector3d n = normals[i].norm() > 0 ? normals[i].normalized() : Eigen::Vector3d::UnitZ();
+        mesh.vertices.insert(mesh.vertices.end(), {float(verticesMm[i].x()), float(verticesMm[i].y()),
+                                                   float(verticesMm[i].z()), float(n.x()), float(n.y()),
+                                                   float(n.z())});
+    }
+    m_anatomyGeometry->setMesh(mesh);
+    m_anatomyTriangles = int(mesh.indices.size() / 3);
+    m_anatomy->setEnabled(m_anatomyTriangles > 0);
 }
 
 void SceneController::setRobot(const RobotShape &shape, const Eigen::Vector3d &pressuresKPa,

@@ -8,8 +8,10 @@
 #include <QVector3D>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include <array>
+#include <cstdint>
 #include <vector>
 
 namespace Qt3DCore {
@@ -31,6 +33,13 @@ inline const QColor path{0x2e, 0xc4, 0xd6};
 inline const QColor landmark{0xff, 0xb0, 0x20};
 inline const QColor toolGuide{0xd8, 0xdc, 0xe2};
 inline const QColor base{0x56, 0x5e, 0x68};
+inline const QColor goal{0x3c, 0xcf, 0x6e};
+inline const QColor trail{0xff, 0xff, 0xff};
+inline const QColor plate{0x7a, 0x9c, 0xc6};
+inline const QColor target{0xe5, 0x2b, 0x2b};
+inline const QColor projected{0xff, 0x5c, 0xa8};
+inline const QColor anchor{0xb8, 0xbe, 0xc8};
+inline const QColor anatomy{0xd9, 0x8c, 0x7a};
 } // namespace sceneColors
 
 /// Colour of a chamber at a pressure, from blue (deflated) through green and yellow to red
@@ -53,11 +62,31 @@ public:
     void setPath(const std::vector<Eigen::Vector3d> &pathMm,
                  const std::vector<Eigen::Vector3d> &landmarksMm);
 
+    /// The goal the loop closes on now (path point, jogged goal or projected target).
+    void setGoal(bool show, const Eigen::Vector3d &goalMm);
+    /// The tracker's newest reading of the tip.
+    void setMeasuredTip(bool valid, const Eigen::Vector3d &tipMm);
+    /// The tip's recent path, oldest first; drawn fading toward the oldest.
+    void setTrail(const std::vector<Eigen::Vector3d> &pointsMm);
+    /// The motile plate now, its anchor targets now, and the projected targets (goals
+    /// backed off the mean plate); `active` is highlighted, −1 for none.
+    void setPlate(bool valid, const Eigen::Isometry3d &plateToBase,
+                  const std::vector<Eigen::Vector3d> &targetsMm,
+                  const std::vector<Eigen::Vector3d> &projectedMm, int active);
+    /// Anchors implanted so far (their heads).
+    void setAnchors(const std::vector<Eigen::Vector3d> &anchorsMm);
+    /// An anatomy surface (CT-derived), drawn translucent; empty clears it.
+    void setAnatomyMesh(const std::vector<Eigen::Vector3d> &verticesMm,
+                        const std::vector<std::uint32_t> &triangles);
+
     /// Centre and radius of a sphere around everything drawn, for framing the camera.
     QVector3D boundsCentre() const;
     float boundsRadius() const;
 
     int landmarkCount() const { return int(m_landmarks.size()); }
+    int projectedTargetCount() const { return int(m_projected.size()); }
+    int anchorCount() const { return int(m_anchors.size()); }
+    bool hasAnatomy() const { return m_anatomyTriangles > 0; }
 
 private:
     struct Tube {
@@ -68,6 +97,14 @@ private:
     Tube makeTube(const QColor &color);
     void extendBounds(const QVector3D &p);
     Qt3DCore::QEntity *makeSphere(float radiusMm, const QColor &color, Qt3DCore::QTransform **transform);
+    struct Marker {
+        Qt3DCore::QEntity *entity = nullptr;
+        Qt3DCore::QTransform *transform = nullptr;
+        Qt3DExtras::QPhongMaterial *material = nullptr;
+    };
+    Marker makeMarker(float radiusMm, const QColor &color);
+    /// Keeps `markers` at `count` spheres of this size and colour.
+    void resizeMarkers(std::vector<Marker> &markers, std::size_t count, float radiusMm, const QColor &color);
 
     Qt3DCore::QEntity *m_root;
     std::array<Tube, 3> m_chambers;
@@ -76,6 +113,17 @@ private:
     std::array<Tube, 3> m_tipAxes;
     Tube m_path;
     Qt3DCore::QTransform *m_tipPlate = nullptr;
+    std::array<Tube, 4> m_trail;
+    Marker m_goal;
+    Marker m_measuredTip;
+    Qt3DCore::QEntity *m_plate = nullptr;
+    Qt3DCore::QTransform *m_plateTransform = nullptr;
+    std::vector<Marker> m_targets;
+    std::vector<Marker> m_projected;
+    std::vector<Marker> m_anchors;
+    Qt3DCore::QEntity *m_anatomy = nullptr;
+    TubeGeometry *m_anatomyGeometry = nullptr;
+    int m_anatomyTriangles = 0;
     std::vector<Qt3DCore::QEntity *> m_landmarks;
     std::vector<Qt3DCore::QTransform *> m_landmarkTransforms;
     QVector3D m_boundsMin{-12.0f, -12.0f, -2.0f};

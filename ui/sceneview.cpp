@@ -6,15 +6,22 @@
 #include <Qt3DCore/QEntity>
 #include <Qt3DCore/QTransform>
 #include <Qt3DExtras/QForwardRenderer>
-#include <Qt3DExtras/QOrbitCameraController>
 #include <Qt3DExtras/Qt3DWindow>
 #include <Qt3DRender/QCamera>
 #include <Qt3DRender/QDirectionalLight>
 #include <Qt3DRender/QPointLight>
 #include <Qt3DRender/QRenderCapture>
+#include <Qt3DLogic/QFrameAction>
 
+#include <QMouseEvent>
+#include <QTimer>
+#include <QWheelEvent>
+
+#include <QCoreApplication>
 #include <QLabel>
 #include <QVBoxLayout>
+
+#include <cmath>
 
 namespace coil::ui {
 
@@ -33,6 +40,7 @@ SceneView::SceneView(const GlProbe &probe, QWidget *parent)
         panel->setAlignment(Qt::AlignCenter);
         panel->setWordWrap(true);
         layout->addWidget(panel);
+        frameScene(); // the camera rig still gives jogging its frame
         return;
     }
 
@@ -49,7 +57,6 @@ SceneView::SceneView(const GlProbe &probe, QWidget *parent)
 
     Qt3DRender::QCamera *cam = m_window->camera();
     cam->lens()->setPerspectiveProjection(35.0f, 16.0f / 10.0f, 1.0f, 2000.0f);
-    cam->setUpVector({0, 0, 1});
 
     // A key light from above and in front, and a fill light that rides with the camera.
     auto *sun = new Qt3DCore::QEntity(m_root);
@@ -66,10 +73,18 @@ SceneView::SceneView(const GlProbe &probe, QWidget *parent)
     connect(cam, &Qt3DRender::QCamera::positionChanged, fillTransform,
             &Qt3DCore::QTransform::setTranslation);
 
-    auto *controller = new Qt3DExtras::QOrbitCameraController(m_root);
-    controller->setCamera(cam);
-    controller->setLinearSpeed(120.0f);
-    controller->setLookSpeed(180.0f);
+    // Frames per second, counted where Qt3D runs its frame logic.
+    auto *frameAction = new Qt3DLogic::QFrameAction(m_root);
+    m_root->addComponent(frameAction);
+    connect(frameAction, &Qt3DLogic::QFrameAction::triggered, this, [this] { ++m_frames; });
+    auto *second = new QTimer(this);
+    connect(second, &QTimer::timeout, this, [this] {
+        m_fps = m_frames;
+        m_frames = 0;
+    });
+    second->start(1000);
+    // Mouse and keys reach the embedded window, not the widgets: watch them there.
+    m_window->installEventFilter(this);
 
     m_window->setRootEntity(m_root);
     QWidget *container = QWidget::createWindowContainer(m_window, this);
@@ -91,17 +106,77 @@ Qt3DRender::QCamera *SceneView::camera() const
 
 void SceneView::frameScene()
 {
-    if (!m_window)
-        return;
-    const QVector3D centre = m_scene->boundsCentre();
-    const float radius = std::max(m_scene->boundsRadius(), 10.0f);
-    // From the front (−y), raised 25°, close enough for the bounds to fill the height.
-    const QVector3D direction = QVector3D(0.35f, -1.0f, 0.5f).normalized();
-    const float distance = radius / std::sin(qDegreesToRadians(35.0f / 2.0f)) * 0.95f;
-    Qt3DRender::QCamera *cam = m_window->camera();
-    cam->setViewCenter(centre);
-    cam->setPosition(centre + distance * direction);
-    cam->setUpVector({0, 0, 1});
+    showPreset(CameraRig::Preset::Front);
+}
+
+void SceneView::showPreset(CameraRig::Preset preset)
+{
+    const QVector3D centre = m_scene ? m_scene->boundsCentre() : QVector3D(0, 0, 25);
+    const float radius = m_scene ? m_scene->boundsRadius() : 30.0f;
+    if (preset == CameraRig::Preset::AlongTool)
+        m_rig.setPreset(preset, m_tipMm + 15.0f * m_toolAxis, 25.0f, m_toolAxis);
+    else
+        m_rig.setPreset(preset, centre, radius);
+    applyRig();
+}
+
+void SceneView::setToolPose(const QVector3D &tipMm, const QVector3D &axis)
+{
+    m_tipMm = tipMm;
+    m_toolAxis = axis;
+}
+
+void SceneView::applyRig()
+{
+    if (m_window) {
+        Qt3DRender::QCamera *cam = m_window->camera();
+        cam->setPosition(m_rig.position());
+        cam->setViewCenter(m_rig.viewCenter());
+        cam->setUpVector(m_rig.up());
+    }
+    emit cameraChanged();
+}
+
+bool SceneView::eventFilter(QObject *watched, QEvent *event)
+{
+    if (watched != m_window)
+        return QWidget::eventFilter(watched, event);
+    switch (event->type()) {
+    case QEvent::MouseButtonPress: {
+        auto *e = static_cast<QMouseEvent *>(event);
+        m_lastMouse = e->position().toPoint();
+        m_dragButtons = e->buttons();
+        return true;
+    }
+    case QEvent::MouseMove: {
+        auto *e = static_cast<QMouseEvent *>(event);
+        const QPoint d = e->position().toPoint() - m_lastMouse;
+        m_lastMouse = e->position().toPoint();
+        if (e->buttons() & Qt::LeftButton)
+            m_rig.orbit(-0.4f * float(d.x()), -0.4f * float(d.y()));
+        else if (e->buttons() & (Qt::RightButton | Qt::MiddleButton))
+            m_rig.pan(-float(d.x()) / float(std::max(1, m_window->height())),
+                      float(d.y()) / float(std::max(1, m_window->height())));
+        else
+            return true;
+        applyRig();
+        return true;
+    }
+    case QEvent::Wheel: {
+        auto *e = static_cast<QWheelEvent *>(event);
+        m_rig.zoom(std::pow(0.999f, float(e->angleDelta().y())));
+        applyRig();
+        return true;
+    }
+    case QEvent::KeyPress:
+    case QEvent::KeyRelease:
+        // Keyboard jogging and the E-stop belong to the main window, focus or not.
+        if (QWidget *top = window())
+            QCoreApplication::sendEvent(top, event);
+        return true;
+    default:
+        return QWidget::eventFilter(watched, event);
+    }
 }
 
 QPointF SceneView::projectToView(const QVector3D &pointMm) const

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 
+#include "camerarig.h"
 #include "glprobe.h"
 
 #include <QImage>
@@ -38,6 +39,15 @@ public:
 
     /// Puts the camera where everything drawn is in view, from the front and a little above.
     void frameScene();
+    /// The preset views; AlongTool looks down the tool from behind the tip.
+    void showPreset(CameraRig::Preset preset);
+    /// The tool tip's position and axis, for the along-the-tool view.
+    void setToolPose(const QVector3D &tipMm, const QVector3D &axis);
+
+    /// Where the camera is; held even without a 3D view, as jogging's frame of reference.
+    const CameraRig &rig() const { return m_rig; }
+    /// Frames rendered in the last second (0 without a 3D view).
+    int framesPerSecond() const { return m_fps; }
 
     /// Where a point of {B} lands in the view, in the window's logical pixels.
     QPointF projectToView(const QVector3D &pointMm) const;
@@ -47,12 +57,25 @@ public:
 
 signals:
     void frameCaptured(const QImage &image);
+    void cameraChanged();
+
+protected:
+    bool eventFilter(QObject *watched, QEvent *event) override;
 
 private:
+    void applyRig();
+
     Qt3DExtras::Qt3DWindow *m_window = nullptr;
     Qt3DCore::QEntity *m_root = nullptr;
     Qt3DRender::QRenderCapture *m_capture = nullptr;
     SceneController *m_scene = nullptr;
+    CameraRig m_rig;
+    QVector3D m_tipMm{0, 0, 16};
+    QVector3D m_toolAxis{0, 0, 1};
+    QPoint m_lastMouse;
+    Qt::MouseButtons m_dragButtons;
+    int m_frames = 0;
+    int m_fps = 0;
 };
 
 } // namespace coil::ui

@@ -179,7 +179,8 @@ void SimBench::step(double dt)
             m_telemetry.state = m_pumpState;
             for (int i = 0; i < 3; ++i) {
                 const Chamber &c = m_chambers[i];
-                m_telemetry.chambers[i] = {c.pressureKPa + pump.sensorNoiseKPa * m_unitNormal(m_rng),
+                m_telemetry.chambers[i] = {m_telemetryCorrupt ? std::nan("")
+                                                              : c.pressureKPa + pump.sensorNoiseKPa * m_unitNormal(m_rng),
                                            c.setpointKPa, c.volumeUl};
             }
         }

@@ -80,6 +80,8 @@ public:
     /// An outside load squeezing a chamber adds this much to its pressure.
     void setExternalPressure(int chamber, double kPa) { m_chambers.at(chamber).externalKPa = kPa; }
     void unplugHandle() { m_handleUnplugged = true; }
+    /// The controller's pressure readings turn to NaN (a broken sensor or a garbled line).
+    void corruptTelemetry() { m_telemetryCorrupt = true; }
     bool pumpUnplugged() const { return m_pumpUnplugged; }
     bool handleUnplugged() const { return m_handleUnplugged; }
 
@@ -128,6 +130,7 @@ private:
     bool m_pumpUnplugged = false;
     bool m_heartbeatsDropped = false;
     bool m_handleUnplugged = false;
+    bool m_telemetryCorrupt = false;
 
     /// Truth captured at each tracker frame, reported latencyFrames later.
     struct Frame {

@@ -66,6 +66,7 @@ Status SimPoseTracker::onConnect()
 void SimPoseTracker::onPoll(Timestamp now)
 {
     m_bench.advanceTo(now);
+    m_now = now;
 }
 
 std::vector<std::string> SimPoseTracker::tools() const
@@ -75,7 +76,13 @@ std::vector<std::string> SimPoseTracker::tools() const
 
 ToolPose SimPoseTracker::latest(const std::string &tool) const
 {
-    return m_bench.trackerPose(tool);
+    // A silent tracker's last pose is old news: never report it as valid (the interface's
+    // rule), whatever the caller does about age.
+    ToolPose pose = m_bench.trackerPose(tool);
+    const double frameS = 1.0 / m_bench.trackerRateHz();
+    if (pose.valid() && seconds(m_now - pose.time) > 3.0 * frameS)
+        pose.status = PoseStatus::Missing;
+    return pose;
 }
 
 double SimPoseTracker::nominalRateHz() const

@@ -46,6 +46,7 @@ protected:
 
 private:
     SimBench &m_bench;
+    Timestamp m_now{};
 };
 
 class SimTorqueHandle final : public TorqueHandle {

@@ -271,3 +271,157 @@ TEST_F(Engine, TraceWithoutTrackerDataIsRefused)
     ASSERT_FALSE(s.ok());
     EXPECT_NE(s.error().find("no fresh tip data"), std::string::npos);
 }
+
+TEST_F(Engine, ManualJogMovesTheTipAndStopsWhereItIs)
+{
+    ASSERT_TRUE(loop->requestSetpoints({30.0, 30.0, 30.0}).ok());
+    runFor(3s);
+    ASSERT_TRUE(loop->enterManual().ok());
+    EXPECT_EQ(loop->mode(), LoopMode::Manual);
+    runFor(1s); // the estimator settles on the tip
+    const Eigen::Vector3d start = sim->trueToolTipBaseMm();
+    // Hold "+x" for 2 s: 0.1 mm every 20 ms (key auto-repeat).
+    for (int i = 0; i < 100; ++i) {
+        ASSERT_TRUE(loop->jog({0.1, 0.0, 0.0}).ok());
+        runFor(20ms);
+    }
+    loop->stopJog(); // key released
+    runFor(1s);
+    const Eigen::Vector3d moved = sim->trueToolTipBaseMm() - start;
+    EXPECT_GT(moved.x(), 4.0);
+    EXPECT_LT(std::abs(moved.y()), 1.0);
+    // After the release nothing more moves.
+    const Eigen::Vector3d stopped = sim->trueToolTipBaseMm();
+    runFor(2s);
+    EXPECT_LT((sim->trueToolTipBaseMm() - stopped).norm(), 0.3);
+}
+
+TEST_F(Engine, ManualGoalNeverLeadsTheTipFarAndHugeJogsAreRefused)
+{
+    ASSERT_TRUE(loop->requestSetpoints({30.0, 30.0, 30.0}).ok());
+    runFor(3s);
+    ASSERT_TRUE(loop->enterManual().ok());
+    runFor(500ms);
+    for (int i = 0; i < 50; ++i)
+        ASSERT_TRUE(loop->jog({0.0, 0.5, 0.0}).ok()); // 25 mm asked at once
+    runFor(1ms);
+    EXPECT_LE((last.goalMm - last.estimatedTipMm).norm(), ControlEngine::kMaxJogLeadMm + 0.3);
+    EXPECT_FALSE(loop->jog({5.0, 0.0, 0.0}).ok());
+    EXPECT_FALSE(loop->jog({std::nan(""), 0.0, 0.0}).ok());
+    loop->leaveManual();
+    EXPECT_EQ(loop->mode(), LoopMode::Idle);
+    EXPECT_FALSE(loop->jog({0.1, 0.0, 0.0}).ok());
+}
+
+TEST_F(Engine, ExpertModeDrivesSingleChambersWithinTheLimits)
+{
+    runFor(300ms);
+    ASSERT_TRUE(loop->enterManual().ok());
+    EXPECT_FALSE(loop->stepChamber(0, 1.0).ok()); // not in expert mode yet
+    ASSERT_TRUE(loop->setExpertChambers(true).ok());
+    for (int i = 0; i < 30; ++i)
+        ASSERT_TRUE(loop->stepChamber(1, 5.0).ok());
+    runFor(3s);
+    EXPECT_DOUBLE_EQ(last.setpointKPa(1), 100.0); // 150 asked, the ceiling holds
+    EXPECT_DOUBLE_EQ(last.setpointKPa(0), 0.0);
+    EXPECT_FALSE(loop->stepChamber(3, 1.0).ok());
+}
+
+TEST_F(Engine, GoToProjectedTargetHandsOverToManual)
+{
+    runFor(3s); // two beats of plate poses for its mean
+    ASSERT_EQ(last.projectedTargetsMm.size(), 3u);
+    // The projected target sits the stand-off before the target on the mean plate.
+    const Eigen::Vector3d mean = m_profile.sim.plate.centreMm;
+    EXPECT_LT((last.projectedTargetsMm[0] - (mean + 6.0 * m_profile.sim.plate.normal)).norm() - 12.0, 0.5);
+    ASSERT_TRUE(loop->goToTarget(0).ok());
+    EXPECT_EQ(loop->mode(), LoopMode::Auto);
+    for (int i = 0; i < 15000 && loop->mode() == LoopMode::Auto; ++i)
+        runFor(1ms);
+    EXPECT_EQ(loop->mode(), LoopMode::Manual);
+    EXPECT_EQ(count("target-reached"), 1);
+    EXPECT_LT((sim->trueToolTipBaseMm() - last.projectedTargetsMm[0]).norm(), 0.6);
+    EXPECT_FALSE(loop->goToTarget(7).ok());
+}
+
+TEST_F(Engine, ShutdownVentsBeforeLettingGo)
+{
+    ASSERT_TRUE(loop->requestSetpoints({60.0, 50.0, 40.0}).ok());
+    runFor(3s);
+    loop->startVent();
+    int ms = 0;
+    for (; !loop->ventDone() && ms < 10000; ++ms)
+        runFor(1ms);
+    EXPECT_TRUE(loop->ventDone());
+    EXPECT_LT(sim->truePressuresKPa().maxCoeff(), 1.5);
+    EXPECT_TRUE(sim->faultEvent().empty()); // the heartbeat went on: no watchdog halt
+    EXPECT_GT(ms, 2000);                    // 60 kPa at the 20 kPa/s safe rate
+    loop->shutdown();
+}
+
+TEST_F(Engine, PauseHoldsWhatWasSent)
+{
+    startTracing();
+    loop->pause();
+    runFor(1ms);
+    const Eigen::Vector3d held = last.setpointKPa;
+    runFor(2s);
+    EXPECT_EQ(last.setpointKPa, held);
+}
+
+TEST_F(Engine, AStallDoesNotBuyABiggerSlewStep)
+{
+    ASSERT_TRUE(loop->requestSetpoints({80.0, 0.0, 0.0}).ok());
+    runFor(1ms);
+    const double before = last.setpointKPa(0);
+    now += 400ms; // the machine was busy
+    loop->tick(now);
+    EXPECT_LE(last.setpointKPa(0) - before, m_profile.limits.maxPressureRateKPaPerS * 0.005 + 1e-9);
+}
+
+TEST_F(Engine, SafetyEventsDuringEmergencyStopAreStillRecorded)
+{
+    runFor(300ms);
+    loop->requestEmergencyStop();
+    runFor(50ms);
+    sim->setExternalPressure(2, 120.0);
+    runFor(50ms);
+    EXPECT_EQ(loop->mode(), LoopMode::EStop);
+    ASSERT_EQ(count("over-pressure"), 1);
+    EXPECT_NE(messages.back().text.find("(in E-STOP)"), std::string::npos);
+}
+
+TEST_F(Engine, ResetAfterOverPressureKeepsVenting)
+{
+    ASSERT_TRUE(loop->requestSetpoints({60.0, 60.0, 60.0}).ok());
+    runFor(3s);
+    sim->setExternalPressure(0, 50.0);
+    runFor(50ms);
+    ASSERT_EQ(loop->mode(), LoopMode::SafeHold);
+    sim->setExternalPressure(0, 0.0);
+    ASSERT_TRUE(loop->resetEmergencyStop().ok());
+    runFor(1ms);
+    EXPECT_EQ(last.setpointKPa, Eigen::Vector3d::Zero());
+    EXPECT_NE(messages.back().text.find("venting"), std::string::npos);
+}
+
+TEST_F(Engine, HandSetpointsCancelAPendingAutoResume)
+{
+    startTracing();
+    sim->silenceTracker();
+    runFor(300ms);
+    ASSERT_EQ(loop->mode(), LoopMode::Hold);
+    ASSERT_TRUE(loop->requestSetpoints({20.0, 20.0, 20.0}).ok());
+    sim->silenceTracker(false);
+    runFor(500ms);
+    EXPECT_EQ(loop->mode(), LoopMode::Hold); // the operator took over: no automatic resume
+}
+
+TEST_F(Engine, GarbledPressureReadingsMeanSafeHold)
+{
+    startTracing();
+    sim->corruptTelemetry();
+    runFor(30ms);
+    EXPECT_EQ(loop->mode(), LoopMode::SafeHold);
+    EXPECT_EQ(count("pump-telemetry"), 1);
+}

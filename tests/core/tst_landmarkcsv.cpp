@@ -31,12 +31,24 @@ TEST(LandmarkCsv, ErrorsNameTheLineAndTheField)
                            Bad{"1,2,3\n4,inf,6\n", "line 2: y is 'inf', not a finite number"},
                            Bad{"1,2,3\n4,,6\n", "line 2: y is '', not a number"},
                            Bad{"x,y,z\nname,y,z\n", "line 2: x is 'name', not a number"},
+                           Bad{"1.0.0,2,3\n4,5,6\n", "line 1: x is '1.0.0', not a number"},
+                           Bad{"1,2,3\n4,5,1e30\n", "line 2: z is 1e+30 mm, beyond"},
                            Bad{"", "no landmark rows"},
                            Bad{"x,y,z\n# only a header\n", "no landmark rows"}}) {
         const auto points = parseLandmarkCsv(bad.text);
         ASSERT_FALSE(points.ok()) << bad.text;
         EXPECT_NE(points.error().find(bad.message), std::string::npos) << points.error();
     }
+}
+
+TEST(LandmarkCsv, ByteOrderMarkIsNotData)
+{
+    const auto points = parseLandmarkCsv("\xEF\xBB\xBF" "x,y,z\n1,2,3\n4,5,6\n7,8,9\n");
+    ASSERT_TRUE(points.ok()) << points.error();
+    EXPECT_EQ(points.value().size(), 3u);
+    const auto noHeader = parseLandmarkCsv("\xEF\xBB\xBF" "1,2,3\n4,5,6\n");
+    ASSERT_TRUE(noHeader.ok());
+    EXPECT_EQ(noHeader.value().front(), Eigen::Vector3d(1, 2, 3));
 }
 
 TEST(LandmarkCsv, WrittenPointsReadBack)

@@ -1,0 +1,97 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+// Value types of the running console: what the control loop publishes and the views
+// render. Plain data: no Qt, no clock (times are given), no devices.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <array>
+#include <chrono>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace coil {
+
+/// Time since the session started, on a steady clock owned by the session (virtual in
+/// simulation).
+using Timestamp = std::chrono::nanoseconds;
+
+constexpr double seconds(Timestamp t)
+{
+    return std::chrono::duration<double>(t).count();
+}
+
+/// The pump controller's own state (protocols/pump-controller.md: IDLE, RUN, FAULT).
+enum class PumpState { Idle, Run, Fault };
+const char *toString(PumpState state);
+
+/// What the control loop is doing. E-stop is left only by the operator's reset.
+enum class LoopMode {
+    Idle,     ///< connected, not moving by itself
+    Auto,     ///< closed loop toward the path or a target
+    Manual,   ///< the operator jogs the tip (or, in expert mode, single chambers)
+    Hold,     ///< automatic motion paused (operator, or stale tracker data); set points held
+    SafeHold, ///< a device was lost or misbehaved: nothing moves until the operator acts
+    EStop,    ///< pumps stopped and latched
+};
+const char *toString(LoopMode mode);
+
+enum class Severity { Info, Warning, Error };
+const char *toString(Severity severity);
+
+/// One entry of the single operator message channel: safety events, warnings, status.
+struct LoopMessage {
+    Timestamp time{};
+    Severity severity = Severity::Info;
+    std::string cause; ///< a stable key: "estop", "tracker-stale", "device-lost", …
+    std::string text;  ///< for a person
+};
+
+/// How one device is doing, for the devices panel.
+struct DeviceStatus {
+    std::string role;  ///< "pressure", "tracker", "torque", "stage"
+    std::string name;
+    std::string state; ///< "streaming", "fault", …
+    std::string detail;
+};
+
+/// Everything the loop knows after one tick, in the base frame {B}, kPa and mm. Copied
+/// to the GUI (coalesced) and to the sample sink (every tick).
+struct LoopSample {
+    Timestamp time{};
+    LoopMode mode = LoopMode::Idle;
+    bool expertChambers = false; ///< in Manual: keys drive single chambers
+    PumpState pumpState = PumpState::Idle;
+    Eigen::Vector3d setpointKPa = Eigen::Vector3d::Zero(); ///< sent to the controller
+    Eigen::Vector3d measuredKPa = Eigen::Vector3d::Zero();
+    Eigen::Vector3d volumeUl = Eigen::Vector3d::Zero();
+    bool tipValid = false;
+    Eigen::Vector3d tipMm = Eigen::Vector3d::Zero();          ///< newest valid reading
+    Eigen::Vector3d estimatedTipMm = Eigen::Vector3d::Zero(); ///< the planner's estimate
+    double trackerAgeMs = 0.0;
+    double trackerRateHz = 0.0;  ///< fresh tip frames per second, over the last second
+    std::size_t goalIndex = 0;
+    std::size_t goalCount = 0;
+    bool haveGoal = false;
+    Eigen::Vector3d goalMm = Eigen::Vector3d::Zero(); ///< what the loop is closing on now
+    double errorMm = 0.0;        ///< |goal − estimate|
+    long reachedGoal = -1;       ///< the path goal reached in this tick, or −1
+    long skippedGoal = -1;       ///< the path goal skipped (timed out) in this tick, or −1
+    int target = -1;             ///< the projected target being approached, or −1
+    bool plateValid = false;
+    Eigen::Isometry3d plateToBase = Eigen::Isometry3d::Identity(); ///< the plate now
+    std::vector<Eigen::Vector3d> targetsMm;          ///< anchor targets on the plate, now
+    std::vector<Eigen::Vector3d> projectedTargetsMm; ///< goals backed off the mean plate
+    double tickMicros = 0.0;     ///< how long this tick's work took
+};
+
+/// An anchor target on the plate and the goal the planner aims for: the target on the
+/// plate's mean pose, backed off along the plate's normal (its z, toward the robot) by the
+/// stand-off, so that the tip points at the target before the operator closes contact.
+Eigen::Vector3d projectedTargetMm(const Eigen::Isometry3d &meanPlateToBase,
+                                  const Eigen::Vector3d &targetInPlateMm, double standOffMm);
+
+} // namespace coil

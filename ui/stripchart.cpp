@@ -1,0 +1,100 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "stripchart.h"
+
+#include <QChart>
+#include <QChartView>
+#include <QLineSeries>
+#include <QPen>
+#include <QValueAxis>
+#include <QVBoxLayout>
+
+#include <cmath>
+#include <limits>
+
+namespace coil::ui {
+
+StripChart::StripChart(const QString &yTitle, const std::vector<SeriesSpec> &series, double yMin,
+                       double yMax, double windowS, QWidget *parent)
+    : QWidget(parent)
+    , m_chart(new QChart)
+    , m_x(new QValueAxis)
+    , m_y(new QValueAxis)
+    , m_windowS(windowS)
+    , m_yMin(yMin)
+    , m_yMax(yMax)
+{
+    m_chart->setTheme(QChart::ChartThemeDark);
+    m_chart->setBackgroundBrush(QColor(0x16, 0x1a, 0x20));
+    m_chart->setMargins(QMargins(4, 4, 4, 4));
+    m_chart->legend()->setAlignment(Qt::AlignTop);
+    m_chart->legend()->setLabelColor(QColor(0xe8, 0xed, 0xf2));
+    m_x->setTitleText(tr("s"));
+    m_x->setRange(0.0, windowS);
+    m_x->setLabelFormat(QStringLiteral("%.0f"));
+    m_y->setTitleText(yTitle);
+    m_y->setRange(yMin, yMax);
+    m_chart->addAxis(m_x, Qt::AlignBottom);
+    m_chart->addAxis(m_y, Qt::AlignLeft);
+    for (const SeriesSpec &spec : series) {
+        auto *s = new QLineSeries;
+        s->setName(spec.name);
+        QPen pen(spec.color);
+        pen.setWidthF(2.0);
+        if (spec.dashed)
+            pen.setStyle(Qt::DashLine);
+        s->setPen(pen);
+        m_chart->addSeries(s);
+        s->attachAxis(m_x);
+        s->attachAxis(m_y);
+        m_series.push_back(s);
+    }
+    auto *view = new QChartView(m_chart, this);
+    view->setRenderHint(QPainter::Antialiasing);
+    view->setMinimumHeight(160);
+    auto *layout = new QVBoxLayout(this);
+    layout->setContentsMargins(0, 0, 0, 0);
+    layout->addWidget(view);
+}
+
+void StripChart::addSample(double tS, const std::vector<double> &values)
+{
+    if (tS - m_lastAddedS < 1.0 / kMaxRateHz && tS >= m_lastAddedS)
+        return;
+    m_lastAddedS = tS;
+    double top = m_yMax;
+    for (std::size_t i = 0; i < m_series.size() && i < values.size(); ++i) {
+        QLineSeries *s = m_series[i];
+        if (std::isfinite(values[i]))
+            s->append(tS, values[i]);
+        // Points older than the window scroll out (a few at a time keeps it cheap).
+        int old = 0;
+        while (old < s->count() && s->at(old).x() < tS - m_windowS)
+            ++old;
+        if (old > 0)
+            s->removePoints(0, old);
+        for (const QPointF &p : s->points())
+            top = std::max(top, p.y());
+    }
+    m_x->setRange(std::max(0.0, tS - m_windowS), std::max(m_windowS, tS));
+    m_y->setRange(m_yMin, top > m_yMax ? top * 1.1 : m_yMax);
+}
+
+void StripChart::clear()
+{
+    for (QLineSeries *s : m_series)
+        s->clear();
+    m_lastAddedS = -1e9;
+}
+
+double StripChart::lastValue(int i) const
+{
+    const QLineSeries *s = m_series.at(std::size_t(i));
+    return s->count() ? s->at(s->count() - 1).y() : std::numeric_limits<double>::quiet_NaN();
+}
+
+int StripChart::pointCount(int i) const
+{
+    return int(m_series.at(std::size_t(i))->count());
+}
+
+} // namespace coil::ui

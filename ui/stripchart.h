@@ -1,0 +1,51 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include <QColor>
+#include <QString>
+#include <QWidget>
+
+#include <vector>
+
+class QChart;
+class QChartView;
+class QLineSeries;
+class QValueAxis;
+
+namespace coil::ui {
+
+/// A live chart of a few series over the last `windowS` seconds (Qt Charts). Samples are
+/// thinned to at most `maxRateHz`, so the GUI's cost does not grow with the loop's rate.
+class StripChart : public QWidget {
+    Q_OBJECT
+public:
+    struct SeriesSpec {
+        QString name;
+        QColor color;
+        bool dashed = false;
+    };
+
+    StripChart(const QString &yTitle, const std::vector<SeriesSpec> &series, double yMin, double yMax,
+               double windowS = 15.0, QWidget *parent = nullptr);
+
+    /// One value per series at time tS (seconds); older points scroll out.
+    void addSample(double tS, const std::vector<double> &values);
+    void clear();
+
+    int seriesCount() const { return int(m_series.size()); }
+    /// The newest value shown of series i, for tests; NaN when empty.
+    double lastValue(int i) const;
+    int pointCount(int i) const;
+
+private:
+    std::vector<QLineSeries *> m_series;
+    QChart *m_chart;
+    QValueAxis *m_x;
+    QValueAxis *m_y;
+    double m_windowS;
+    double m_yMin, m_yMax;
+    double m_lastAddedS = -1e9;
+    static constexpr double kMaxRateHz = 25.0;
+};
+
+} // namespace coil::ui
