@@ -16,6 +16,22 @@ target_link_libraries(coilpilot_app
     PUBLIC CoilPilot::core CoilPilot::devices Qt6::Core
     PRIVATE CoilPilot::ui Qt6::Widgets
 )
+qt_add_resources(coilpilot_app "coilpilot_look"
+    PREFIX "/"
+    BASE "${PROJECT_SOURCE_DIR}/resources"
+    FILES "${PROJECT_SOURCE_DIR}/resources/style/console.qss"
+          "${PROJECT_SOURCE_DIR}/resources/icons/coilpilot.svg"
+          "${PROJECT_SOURCE_DIR}/resources/icons/estop.svg"
+          "${PROJECT_SOURCE_DIR}/resources/icons/manual.svg"
+          "${PROJECT_SOURCE_DIR}/resources/icons/pause.svg"
+          "${PROJECT_SOURCE_DIR}/resources/icons/reset.svg"
+          "${PROJECT_SOURCE_DIR}/resources/icons/resume.svg"
+          "${PROJECT_SOURCE_DIR}/resources/icons/start.svg"
+          "${PROJECT_SOURCE_DIR}/resources/icons/target.svg"
+          "${PROJECT_SOURCE_DIR}/resources/icons/view-front.svg"
+          "${PROJECT_SOURCE_DIR}/resources/icons/view-tool.svg"
+          "${PROJECT_SOURCE_DIR}/resources/icons/view-top.svg"
+)
 qt_add_resources(coilpilot_app "coilpilot_data"
     PREFIX "/"
     BASE "${PROJECT_SOURCE_DIR}/resources"
@@ -25,5 +41,5 @@ qt_add_resources(coilpilot_app "coilpilot_data"
 
 qt_add_executable(coilpilot main.cpp)
 target_compile_definitions(coilpilot PRIVATE COILPILOT_VERSION="${PROJECT_VERSION}")
-target_link_libraries(coilpilot PRIVATE coilpilot_app CoilPilot::ui Qt6::Widgets)
+target_link_libraries(coilpilot PRIVATE coilpilot_app CoilPilot::ui CoilPilot::devices Qt6::Widgets)
 install(TARGETS coilpilot RUNTIME DESTINATION bin)

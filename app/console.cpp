@@ -1,12 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "console.h"
 
-#include "landmarkfile.h"
-
-#include "core/closedspline.h"
 #include "ui/mainwindow.h"
-#include "ui/scenecontroller.h"
-#include "ui/sceneview.h"
+
+#include <QMetaObject>
 
 namespace coil::app {
 
@@ -17,39 +14,98 @@ constexpr int kBackboneSamples = 161; // 8 per balloon of a 20-balloon stack, an
 
 } // namespace
 
-Result<ConsoleModel> loadDefaultConsoleModel()
+Result<FittedPath> loadSampleAnnulus()
 {
-    auto balloon = BalloonModel::create(BalloonParams{});
-    if (!balloon)
-        return Error{balloon.error()};
-    auto kinematics = Kinematics::create(RobotGeometry{});
-    if (!kinematics)
-        return Error{kinematics.error()};
-    auto fitted = fitLandmarkFile(QStringLiteral(":/landmarks/sample-annulus.csv"), kPathPoints);
-    if (!fitted)
-        return Error{fitted.error()};
-    return ConsoleModel{balloon.value(), kinematics.value(), Eigen::Vector3d::Zero(),
-                        std::move(fitted.value().landmarksMm), std::move(fitted.value().pathMm)};
+    return fitLandmarkFile(QStringLiteral(":/landmarks/sample-annulus.csv"), kPathPoints);
 }
 
-void presentConsoleModel(const ConsoleModel &model, ui::MainWindow &window)
+Result<std::unique_ptr<ConsoleController>> ConsoleController::create(const devices::BenchProfile &profile,
+                                                                     std::uint64_t seed, ui::MainWindow &window)
 {
+    auto balloon = BalloonModel::create(profile.balloon);
+    if (!balloon)
+        return Error{"balloon: " + balloon.error()};
+    auto kinematics = Kinematics::create(profile.geometry);
+    if (!kinematics)
+        return Error{"geometry: " + kinematics.error()};
+    return std::unique_ptr<ConsoleController>(
+        new ConsoleController(profile, seed, window, balloon.value(), kinematics.value()));
+}
+
+ConsoleController::ConsoleController(const devices::BenchProfile &profile, std::uint64_t seed,
+                                     ui::MainWindow &window, BalloonModel balloon, Kinematics kinematics)
+    : m_window(window), m_balloon(std::move(balloon)), m_kinematics(std::move(kinematics)), m_control(profile, seed)
+{
+    ControlLoop *loop = m_control.loop();
+    using ui::MainWindow;
+    // Intents, GUI → control thread (thread-bridging: queued calls carrying values).
+    auto queued = [loop](auto slot) {
+        return [loop, slot] { QMetaObject::invokeMethod(loop, slot, Qt::QueuedConnection); };
+    };
+    connect(&window, &MainWindow::startTraceRequested, this, queued(&ControlLoop::startTrace));
+    connect(&window, &MainWindow::pauseRequested, this, queued(&ControlLoop::pause));
+    connect(&window, &MainWindow::resumeRequested, this, queued(&ControlLoop::resume));
+    connect(&window, &MainWindow::resetRequested, this, queued(&ControlLoop::resetEmergencyStop));
+    connect(&window, &MainWindow::jogStopped, this, queued(&ControlLoop::stopJog));
+    connect(&window, &MainWindow::manualRequested, this, [loop](bool on) {
+        QMetaObject::invokeMethod(loop, on ? &ControlLoop::enterManual : &ControlLoop::leaveManual,
+                                  Qt::QueuedConnection);
+    });
+    connect(&window, &MainWindow::expertRequested, this, [loop](bool on) {
+        QMetaObject::invokeMethod(loop, [loop, on] { loop->setExpertChambers(on); }, Qt::QueuedConnection);
+    });
+    connect(&window, &MainWindow::jogRequested, this, [loop](const Eigen::Vector3d &delta) {
+        QMetaObject::invokeMethod(loop, [loop, delta] { loop->jog(delta); }, Qt::QueuedConnection);
+    });
+    connect(&window, &MainWindow::chamberStepRequested, this, [loop](int chamber, double kPa) {
+        QMetaObject::invokeMethod(loop, [loop, chamber, kPa] { loop->stepChamber(chamber, kPa); },
+                                  Qt::QueuedConnection);
+    });
+    connect(&window, &MainWindow::goToTargetRequested, this, [loop](int n) {
+        QMetaObject::invokeMethod(loop, [loop, n] { loop->goToTarget(n); }, Qt::QueuedConnection);
+    });
+    // The E-stop does not queue behind anything: a direct, thread-safe call.
+    connect(&window, &MainWindow::emergencyStopRequested, this, [loop] { loop->emergencyStop(); });
+
+    // State, control thread → GUI (thread-bridging: queued signals carrying values).
+    connect(loop, &ControlLoop::snapshotReady, this, &ConsoleController::onSnapshot, Qt::QueuedConnection);
+    connect(loop, &ControlLoop::messagePosted, &window, &MainWindow::appendMessage, Qt::QueuedConnection);
+    connect(loop, &ControlLoop::devicesChanged, &window, &MainWindow::setDevices, Qt::QueuedConnection);
+    connect(loop, &ControlLoop::startFailed, this, [this](const QString &reason) {
+        m_window.appendMessage(LoopMessage{{}, Severity::Error, "start", reason.toStdString()});
+    }, Qt::QueuedConnection);
+    window.setBenchDescription(QString::fromStdString(profile.name));
+}
+
+ConsoleController::~ConsoleController() = default;
+
+void ConsoleController::start()
+{
+    m_control.start();
+}
+
+void ConsoleController::setPath(const FittedPath &path)
+{
+    m_window.setPath(path.pathMm, path.landmarksMm);
+    QMetaObject::invokeMethod(m_control.loop(), "setPath", Qt::QueuedConnection,
+                              Q_ARG(std::vector<Eigen::Vector3d>, path.pathMm));
+}
+
+ui::RobotView ConsoleController::robotFor(const LoopSample &sample) const
+{
+    // Drawn at the set points, not the measured pressures: near 0 kPa the model's cube
+    // root turns 0.15 kPa of sensor noise into millimetres of imaginary bending.
     Eigen::Vector3d lengths;
     for (int i = 0; i < 3; ++i)
-        lengths(i) = model.balloon.lengthMmClamped(model.pressuresKPa(i));
-    if (ui::SceneController *scene = window.sceneView()->scene()) {
-        scene->setRobot(model.kinematics.shape(lengths, kBackboneSamples), model.pressuresKPa,
-                        model.balloon.params().maxPressureKPa, model.balloon.params().balloonsPerStack);
-        scene->setPath(model.pathMm, model.landmarksMm);
-        window.sceneView()->frameScene();
-    }
-    const PathSpacing spacing = closedPathSpacing(model.pathMm);
-    window.setBenchDescription(
-        ui::MainWindow::tr("Robot model at rest (chambers at 0 kPa)  ·  sample annulus: %1 landmarks, "
-                           "%2 path points, %3 mm")
-            .arg(model.landmarksMm.size())
-            .arg(model.pathMm.size())
-            .arg(spacing.perimeterMm, 0, 'f', 1));
+        lengths(i) = m_balloon.lengthMmClamped(sample.setpointKPa(i));
+    return {m_kinematics.shape(lengths, kBackboneSamples), m_balloon.params().maxPressureKPa,
+            m_balloon.params().balloonsPerStack};
+}
+
+void ConsoleController::onSnapshot(const LoopSample &sample)
+{
+    m_window.showSample(sample, robotFor(sample));
+    m_window.setLoopRateHz(m_control.loop()->timing().rateHz);
 }
 
 } // namespace coil::app

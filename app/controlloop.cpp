@@ -92,6 +92,10 @@ void ControlLoop::start()
         if (m_estopBeforeStart.exchange(false))
             m_engine->requestEmergencyStop();
     }
+    if (!m_pendingPath.empty()) {
+        refuse("path", m_engine->setPath(std::move(m_pendingPath)));
+        m_pendingPath.clear();
+    }
     // A zero-interval timer runs whenever this thread's queue is empty; tick() sleeps up
     // to the next 1 ms deadline (never longer, so queued calls wait less than a tick) and
     // then ticks. Deadlines advance by exactly 1 ms: the rate is 1 kHz, not 1 kHz less
@@ -183,6 +187,8 @@ void ControlLoop::setPath(const std::vector<Eigen::Vector3d> &goalsMm)
 {
     if (m_engine)
         refuse("path", m_engine->setPath(goalsMm));
+    else
+        m_pendingPath = goalsMm; // kept for start(): a path loaded before the bench is up
 }
 
 void ControlLoop::startTrace()

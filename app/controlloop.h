@@ -86,6 +86,7 @@ private:
     std::uint64_t m_seed;
     ControlEngine::SampleSink m_sink;
     std::unique_ptr<ControlEngine> m_engine;
+    std::vector<Eigen::Vector3d> m_pendingPath; ///< a path given before start()
     mutable QMutex m_engineMutex; ///< guards m_engine's lifetime for emergencyStop()
     std::atomic<bool> m_estopBeforeStart{false};
     QTimer *m_timer = nullptr;

@@ -5,10 +5,13 @@
 #include "fitcommand.h"
 #include "tracecommand.h"
 
+#include "devices/benchprofile.h"
 #include "ui/glprobe.h"
 #include "ui/mainwindow.h"
+#include "ui/theme.h"
 
 #include <QApplication>
+#include <QCommandLineParser>
 #include <QCoreApplication>
 #include <QTextStream>
 
@@ -19,7 +22,8 @@
 namespace {
 
 constexpr const char *kUsage =
-    "usage: coilpilot [--version] [--help]                     the console\n"
+    "usage: coilpilot [--profile BENCH.json] [--seed S]          the console\n"
+    "       coilpilot --version | --help\n"
     "       coilpilot fit LANDMARKS [--points N] [--knots uniform|chord|centripetal] [--out PATH.csv]\n"
     "       coilpilot trace LANDMARKS [--points N] [--profile P] [--seed S] [--report R.json]\n";
 
@@ -30,13 +34,40 @@ int runConsole(int argc, char **argv)
     QApplication::setApplicationVersion(QStringLiteral(COILPILOT_VERSION));
     QApplication::setOrganizationName(QStringLiteral("CoilPilot"));
 
-    auto model = coil::app::loadDefaultConsoleModel();
-    if (!model) {
-        std::fprintf(stderr, "coilpilot: %s\n", model.error().c_str());
+    QCommandLineParser parser;
+    parser.setApplicationDescription(QStringLiteral("CoilPilot, the bench console"));
+    parser.addHelpOption();
+    const QCommandLineOption profileOption(QStringLiteral("profile"), QStringLiteral("Bench profile (JSON)."),
+                                           QStringLiteral("BENCH.json"),
+                                           QString::fromLatin1(coil::devices::kDefaultProfilePath));
+    const QCommandLineOption seedOption(QStringLiteral("seed"), QStringLiteral("Simulation seed."),
+                                        QStringLiteral("S"), QStringLiteral("1"));
+    parser.addOptions({profileOption, seedOption});
+    if (!parser.parse(QApplication::arguments())) {
+        std::fprintf(stderr, "coilpilot: %s\n", qPrintable(parser.errorText()));
         return 2;
     }
+    auto profile = coil::devices::loadBenchProfile(parser.value(profileOption));
+    if (!profile) {
+        std::fprintf(stderr, "coilpilot: %s\n", profile.error().c_str());
+        return 2;
+    }
+    auto path = coil::app::loadSampleAnnulus();
+    if (!path) {
+        std::fprintf(stderr, "coilpilot: %s\n", path.error().c_str());
+        return 2;
+    }
+
+    coil::ui::applyConsoleTheme(app);
     coil::ui::MainWindow window(coil::ui::probeOpenGl());
-    coil::app::presentConsoleModel(model.value(), window);
+    auto console = coil::app::ConsoleController::create(profile.value(), parser.value(seedOption).toULongLong(),
+                                                        window);
+    if (!console) {
+        std::fprintf(stderr, "coilpilot: %s\n", console.error().c_str());
+        return 2;
+    }
+    console.value()->setPath(path.value());
+    console.value()->start();
     window.resize(1280, 800);
     window.show();
     return QApplication::exec();

@@ -10,6 +10,7 @@ add_library(coilpilot_ui STATIC
     scenecontroller.cpp scenecontroller.h
     sceneview.cpp sceneview.h
     tubegeometry.cpp tubegeometry.h
+    theme.cpp theme.h
 )
 add_library(CoilPilot::ui ALIAS coilpilot_ui)
 target_include_directories(coilpilot_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)

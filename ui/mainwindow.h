@@ -3,29 +3,135 @@
 
 #include "glprobe.h"
 
+#include "core/kinematics.h"
+#include "core/loopstate.h"
+
+#include <Eigen/Core>
+
 #include <QMainWindow>
 
+#include <deque>
+#include <vector>
+
+class QAction;
 class QLabel;
+class QProgressBar;
+class QPushButton;
+class QTableView;
+class QTableWidget;
 
 namespace coil::ui {
 
+class MessageLogModel;
 class SceneView;
+class StripChart;
 
-/// The console's main window: the 3D view in the centre and the status bar. It renders
-/// what it is given and emits intents; it knows no device and no thread.
+/// What the console draws of the robot with a snapshot: computed by the app from the core.
+struct RobotView {
+    RobotShape shape;
+    double maxPressureKPa = 100.0;
+    int balloonsPerStack = 20;
+};
+
+/// The console's main window: the 3D view, the E-stop, docked panels (devices, pressure
+/// and tip-error charts, procedure, messages) and the status bar. It renders value
+/// snapshots and emits intents; it knows no device and no thread. GUI thread only.
 class MainWindow : public QMainWindow {
     Q_OBJECT
 public:
     explicit MainWindow(const GlProbe &probe, QWidget *parent = nullptr);
+    ~MainWindow() override;
 
     SceneView *sceneView() const { return m_sceneView; }
+    StripChart *pressureChart() const { return m_pressureChart; }
+    StripChart *errorChart() const { return m_errorChart; }
+    MessageLogModel *messages() const { return m_messages; }
 
     /// The bench the console is attached to and what it shows, for the status bar.
     void setBenchDescription(const QString &text);
+    /// The path being traced and its landmarks, in {B}.
+    void setPath(const std::vector<Eigen::Vector3d> &pathMm, const std::vector<Eigen::Vector3d> &landmarksMm);
+    /// A snapshot of the loop and the robot as the core computes it from that snapshot.
+    void showSample(const LoopSample &sample, const RobotView &robot);
+    void appendMessage(const LoopMessage &message);
+    void setDevices(const std::vector<DeviceStatus> &devices);
+    void setLoopRateHz(double hz);
+
+    LoopMode mode() const { return m_mode; }
+    /// The jog step, mm per key press (changed with + and −).
+    double jogStepMm() const { return kJogStepsMm[m_jogStep]; }
+    /// The chamber step in expert mode, kPa per key press.
+    static constexpr double kChamberStepKPa = 0.5;
+    /// The jog a key gives now, in {B}: arrows sideways in the view's frame (across the
+    /// tool), Page Up/Down along the tool. Zero for other keys.
+    Eigen::Vector3d jogForKey(int key) const;
+
+signals:
+    void startTraceRequested();
+    void pauseRequested();
+    void resumeRequested();
+    void emergencyStopRequested();
+    void resetRequested();
+    void manualRequested(bool on);
+    void expertRequested(bool on);
+    void jogRequested(const Eigen::Vector3d &deltaMm);
+    void jogStopped();
+    void chamberStepRequested(int chamber, double deltaKPa);
+    void goToTargetRequested(int target);
+
+protected:
+    void keyPressEvent(QKeyEvent *event) override;
+    void keyReleaseEvent(QKeyEvent *event) override;
+    void changeEvent(QEvent *event) override;
 
 private:
+    void buildDocks();
+    void updateActions();
+    void updateModeIndicator();
+    void stopJogging();
+
+    static constexpr double kJogStepsMm[] = {0.05, 0.1, 0.2, 0.5, 1.0};
+
     SceneView *m_sceneView;
+    QLabel *m_manualBanner;
+    QLabel *m_estopBanner;
+    QPushButton *m_estopButton;
+    QPushButton *m_resetButton;
     QLabel *m_bench;
+    QLabel *m_modeIndicator;
+    QLabel *m_loopRate;
+    QLabel *m_trackerRate;
+    QLabel *m_fps;
+    QLabel *m_sessionTime;
+    QLabel *m_jogStepLabel;
+    StripChart *m_pressureChart;
+    StripChart *m_errorChart;
+    MessageLogModel *m_messages;
+    QTableView *m_messageView;
+    QTableWidget *m_devices;
+    QLabel *m_pathLabel;
+    QProgressBar *m_progress;
+    QLabel *m_stepLabel;
+    QLabel *m_nextLabel;
+    QLabel *m_tipLabel;
+    std::vector<QPushButton *> m_targetButtons;
+    QAction *m_start;
+    QAction *m_pause;
+    QAction *m_resume;
+    QAction *m_manual;
+    QAction *m_expert;
+
+    LoopMode m_mode = LoopMode::Idle;
+    bool m_expertOn = false;
+    int m_target = -1;
+    int m_jogStep = 2;
+    bool m_jogging = false;
+    bool m_framedPlate = false;
+    Eigen::Vector3d m_toolAxis = Eigen::Vector3d::UnitZ();
+    std::deque<Eigen::Vector3d> m_trail;
+    Timestamp m_lastSceneUpdate{-std::chrono::seconds(1)};
+    double m_pathPerimeterMm = 0.0;
+    std::size_t m_pathPoints = 0;
 };
 
 } // namespace coil::ui

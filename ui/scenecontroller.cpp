@@ -203,6 +203,10 @@ void SceneController::setMeasuredTip(bool valid, const Eigen::Vector3d &tipMm)
 
 void SceneController::setTrail(const std::vector<Eigen::Vector3d> &pointsMm)
 {
+    if (!pointsMm.empty() && pointsMm.size() == m_trailCount && (pointsMm.back() - m_trailNewestMm).norm() < 0.05)
+        return; // the tip has not moved: the trail is as it was
+    m_trailCount = pointsMm.size();
+    m_trailNewestMm = pointsMm.empty() ? Eigen::Vector3d::Zero() : pointsMm.back();
     // Four pieces, newest first, each darker than the one before: a trail that fades.
     const std::size_t n = pointsMm.size();
     const std::size_t piece = std::max<std::size_t>(2, (n + m_trail.size() - 1) / m_trail.size());
@@ -226,6 +230,9 @@ void SceneController::setPlate(bool valid, const Eigen::Isometry3d &plateToBase,
         m_plateTransform->setRotation(QQuaternion::rotationTo(QVector3D(0, 1, 0), normal));
         // The disc's face is the plate's surface, so its centre sits half its thickness behind.
         m_plateTransform->setTranslation(toQt(plateToBase.translation()) - 0.5f * normal);
+        for (const Eigen::Vector3d &rim : {Eigen::Vector3d(22, 0, 0), Eigen::Vector3d(-22, 0, 0),
+                                           Eigen::Vector3d(0, 22, 0), Eigen::Vector3d(0, -22, 0)})
+            extendBounds(toQt(plateToBase * rim));
     }
     resizeMarkers(m_targets, valid ? targetsMm.size() : 0, 0.9f, sceneColors::target);
     for (std::size_t i = 0; i < m_targets.size(); ++i)
@@ -281,6 +288,14 @@ void SceneController::setRobot(const RobotShape &shape, const Eigen::Vector3d &p
 {
     if (shape.backbone.size() < 2)
         return;
+    // Unchanged robot, unchanged meshes: rebuilding and uploading them is most of a
+    // software renderer's frame.
+    if (m_hasRobot && (shape.toolTip.positionMm - m_lastToolTipMm).norm() < 1e-3
+        && (pressuresKPa - m_lastPressuresKPa).cwiseAbs().maxCoeff() < 0.5)
+        return;
+    m_hasRobot = true;
+    m_lastToolTipMm = shape.toolTip.positionMm;
+    m_lastPressuresKPa = pressuresKPa;
     const std::size_t n = shape.backbone.size();
     std::vector<QVector3D> sideways(n);
     std::vector<QVector3D> centres(n);

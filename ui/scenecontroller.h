@@ -114,6 +114,11 @@ private:
     Tube m_path;
     Qt3DCore::QTransform *m_tipPlate = nullptr;
     std::array<Tube, 4> m_trail;
+    std::size_t m_trailCount = 0;
+    Eigen::Vector3d m_trailNewestMm = Eigen::Vector3d::Zero();
+    bool m_hasRobot = false;
+    Eigen::Vector3d m_lastToolTipMm = Eigen::Vector3d::Zero();
+    Eigen::Vector3d m_lastPressuresKPa = Eigen::Vector3d::Zero();
     Marker m_goal;
     Marker m_measuredTip;
     Qt3DCore::QEntity *m_plate = nullptr;

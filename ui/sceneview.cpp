@@ -9,7 +9,6 @@
 #include <Qt3DExtras/Qt3DWindow>
 #include <Qt3DRender/QCamera>
 #include <Qt3DRender/QDirectionalLight>
-#include <Qt3DRender/QPointLight>
 #include <Qt3DRender/QRenderCapture>
 #include <Qt3DLogic/QFrameAction>
 
@@ -19,6 +18,7 @@
 
 #include <QCoreApplication>
 #include <QLabel>
+#include <QSurfaceFormat>
 #include <QVBoxLayout>
 
 #include <cmath>
@@ -44,7 +44,17 @@ SceneView::SceneView(const GlProbe &probe, QWidget *parent)
         return;
     }
 
+    // Qt3D 6.4's legacy OpenGL renderer draws this scene on Mesa's llvmpipe at 42 frames
+    // per second where the RHI renderer manages 25 (bench_console). It must be chosen
+    // before the first Qt3D window exists; a user's own QT3D_RENDERER wins.
+    if (!qEnvironmentVariableIsSet("QT3D_RENDERER"))
+        qputenv("QT3D_RENDERER", "opengl");
     m_window = new Qt3DExtras::Qt3DWindow();
+    // Qt3DWindow asks for 4× multisampling, which Mesa's software renderer pays for four
+    // times over; the tubes are smooth enough without it.
+    QSurfaceFormat format = m_window->format();
+    format.setSamples(0);
+    m_window->setFormat(format);
     m_window->defaultFrameGraph()->setClearColor(sceneColors::background);
 
     // The capture node sits above the default forward renderer in the frame graph.
@@ -58,20 +68,14 @@ SceneView::SceneView(const GlProbe &probe, QWidget *parent)
     Qt3DRender::QCamera *cam = m_window->camera();
     cam->lens()->setPerspectiveProjection(35.0f, 16.0f / 10.0f, 1.0f, 2000.0f);
 
-    // A key light from above and in front, and a fill light that rides with the camera.
+    // One key light, from above and in front of the robot: each light costs a full lighting
+    // pass per pixel in Mesa's software renderer, so the fill comes from the materials'
+    // ambient term instead of a second light.
     auto *sun = new Qt3DCore::QEntity(m_root);
     auto *sunLight = new Qt3DRender::QDirectionalLight(sun);
-    sunLight->setWorldDirection({-0.4f, 0.6f, -1.0f});
-    sunLight->setIntensity(0.75f);
+    sunLight->setWorldDirection({-0.35f, 0.7f, -0.6f});
+    sunLight->setIntensity(1.0f);
     sun->addComponent(sunLight);
-    auto *fill = new Qt3DCore::QEntity(m_root);
-    auto *fillLight = new Qt3DRender::QPointLight(fill);
-    fillLight->setIntensity(0.5f);
-    auto *fillTransform = new Qt3DCore::QTransform(fill);
-    fill->addComponent(fillLight);
-    fill->addComponent(fillTransform);
-    connect(cam, &Qt3DRender::QCamera::positionChanged, fillTransform,
-            &Qt3DCore::QTransform::setTranslation);
 
     // Frames per second, counted where Qt3D runs its frame logic.
     auto *frameAction = new Qt3DLogic::QFrameAction(m_root);
@@ -198,8 +202,7 @@ void SceneView::requestFrame()
         // Qt 6.4's RHI renderer on OpenGL hands back the framebuffer bottom row first (GL's
         // y-up readback) without mirroring it; the legacy OpenGL renderer mirrors it itself.
         // The render tests check the orientation against the camera's projection.
-        const bool rhi = qEnvironmentVariable("QT3D_RENDERER", QStringLiteral("rhi"))
-                         != QStringLiteral("opengl");
+        const bool rhi = qEnvironmentVariable("QT3D_RENDERER") == QStringLiteral("rhi");
         emit frameCaptured(rhi ? reply->image().mirrored(false, true) : reply->image());
         reply->deleteLater();
     });

@@ -3,6 +3,7 @@
 
 #include <QChart>
 #include <QChartView>
+#include <QFont>
 #include <QLineSeries>
 #include <QPen>
 #include <QValueAxis>
@@ -31,6 +32,14 @@ StripChart::StripChart(const QString &yTitle, const std::vector<SeriesSpec> &ser
     m_x->setTitleText(tr("s"));
     m_x->setRange(0.0, windowS);
     m_x->setLabelFormat(QStringLiteral("%.0f"));
+    m_x->setTickCount(4);
+    m_y->setTickCount(3);
+    QFont small = m_x->labelsFont();
+    small.setPointSize(8);
+    m_x->setLabelsFont(small);
+    m_y->setLabelsFont(small);
+    m_x->setTitleFont(small);
+    m_y->setTitleFont(small);
     m_y->setTitleText(yTitle);
     m_y->setRange(yMin, yMax);
     m_chart->addAxis(m_x, Qt::AlignBottom);

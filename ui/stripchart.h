@@ -45,7 +45,7 @@ private:
     double m_windowS;
     double m_yMin, m_yMax;
     double m_lastAddedS = -1e9;
-    static constexpr double kMaxRateHz = 25.0;
+    static constexpr double kMaxRateHz = 10.0;
 };
 
 } // namespace coil::ui

@@ -7,3 +7,6 @@ target_link_libraries(bench_core PRIVATE CoilPilot::core benchmark::benchmark)
 add_executable(bench_control bench_control.cpp)
 target_link_libraries(bench_control PRIVATE coilpilot_app benchmark::benchmark)
 target_compile_definitions(bench_control PRIVATE COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(bench_console bench_console.cpp)
+target_link_libraries(bench_console PRIVATE coilpilot_app CoilPilot::ui CoilPilot::devices Qt6::Widgets)

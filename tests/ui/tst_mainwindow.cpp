@@ -1,13 +1,51 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The real main window under QT_QPA_PLATFORM=offscreen, where there is no OpenGL: the
-// console must say so in the view and keep working, not crash.
+// The real console — main window, controller, control thread, simulated bench — under
+// QT_QPA_PLATFORM=offscreen, where there is no OpenGL: driven by actions and key events
+// as an operator would.
 #include "app/console.h"
+#include "devices/benchprofile.h"
+#include "ui/camerarig.h"
 #include "ui/glprobe.h"
 #include "ui/mainwindow.h"
+#include "ui/messagelog.h"
 #include "ui/sceneview.h"
+#include "ui/stripchart.h"
 
+#include <QAbstractItemModelTester>
+#include <QAction>
 #include <QLabel>
+#include <QPushButton>
+#include <QSignalSpy>
 #include <QtTest>
+
+using namespace coil;
+
+namespace {
+
+/// The console as main() builds it, with the last snapshot kept for the test.
+struct Console {
+    ui::MainWindow window{ui::probeOpenGl()};
+    std::unique_ptr<app::ConsoleController> controller;
+    LoopSample last;
+    int snapshots = 0;
+    QObject context;
+
+    Console()
+    {
+        auto profile = devices::loadBenchProfile(QString::fromLatin1(devices::kDefaultProfilePath));
+        controller = app::ConsoleController::create(profile.value(), 1, window).value();
+        controller->setPath(app::loadSampleAnnulus().value());
+        QObject::connect(controller->loop(), &app::ControlLoop::snapshotReady, &context,
+                         [this](const LoopSample &s) { last = s, ++snapshots; }, Qt::QueuedConnection);
+        controller->start();
+        window.resize(1280, 800);
+        window.show();
+    }
+    QAction *action(const char *name) { return window.findChild<QAction *>(QLatin1String(name)); }
+    QString modeText() { return window.findChild<QLabel *>(QStringLiteral("modeIndicator"))->text(); }
+};
+
+} // namespace
 
 class TestMainWindow : public QObject {
     Q_OBJECT
@@ -15,50 +53,188 @@ private slots:
     void initTestCase()
     {
         QCOMPARE(QGuiApplication::platformName(), QStringLiteral("offscreen"));
+        app::registerLoopMetaTypes();
     }
 
     void probeReportsNoOpenGlOnOffscreen()
     {
-        const coil::ui::GlProbe probe = coil::ui::probeOpenGl();
+        const ui::GlProbe probe = ui::probeOpenGl();
         QVERIFY(!probe.available);
         QVERIFY2(probe.reason.contains(QStringLiteral("offscreen")), qPrintable(probe.reason));
     }
 
-    void windowShowsWhyThe3dViewIsMissing()
+    void windowShowsWhyThe3dViewIsMissingAndStillWorks()
     {
-        coil::ui::MainWindow window(coil::ui::probeOpenGl());
-        auto model = coil::app::loadDefaultConsoleModel();
-        QVERIFY2(model.ok(), model.ok() ? "" : model.error().c_str());
-        coil::app::presentConsoleModel(model.value(), window);
-        window.resize(1280, 800);
-        window.show();
-        QVERIFY(QTest::qWaitForWindowExposed(&window));
-
-        QVERIFY(!window.sceneView()->isAvailable());
-        QVERIFY(window.sceneView()->scene() == nullptr);
-        auto *panel = window.findChild<QLabel *>(QStringLiteral("sceneUnavailable"));
-        QVERIFY(panel);
-        QVERIFY(panel->isVisible());
+        Console c;
+        QVERIFY(QTest::qWaitForWindowExposed(&c.window));
+        auto *panel = c.window.findChild<QLabel *>(QStringLiteral("sceneUnavailable"));
+        QVERIFY(panel && panel->isVisible());
         QVERIFY(panel->text().contains(QStringLiteral("3D view unavailable")));
         QVERIFY(panel->text().contains(QStringLiteral("offscreen")));
-
-        auto *bench = window.findChild<QLabel *>(QStringLiteral("benchLabel"));
-        QVERIFY(bench);
-        QVERIFY2(bench->text().contains(QStringLiteral("15 landmarks, 500 path points")),
-                 qPrintable(bench->text()));
+        QTRY_VERIFY_WITH_TIMEOUT(c.snapshots > 5, 5000);
+        QCOMPARE(c.modeText(), QStringLiteral("IDLE"));
+        auto *estop = c.window.findChild<QPushButton *>(QStringLiteral("emergencyStop"));
+        QVERIFY(estop && estop->isVisible() && estop->width() >= 150 && estop->height() >= 150);
+        QVERIFY(c.window.findChild<QLabel *>(QStringLiteral("benchLabel"))->text().contains(QStringLiteral("Simulated")));
     }
 
-    void defaultModelIsTheRestPoseAndTheSampleAnnulus()
+    void startTracingAndSeeThePressuresRise()
     {
-        auto model = coil::app::loadDefaultConsoleModel();
-        QVERIFY(model.ok());
-        QCOMPARE(model.value().landmarksMm.size(), std::size_t(15));
-        QCOMPARE(model.value().pathMm.size(), std::size_t(500));
-        QCOMPARE(model.value().pressuresKPa, Eigen::Vector3d::Zero());
-        // The sample landmarks are 5 mm apart.
-        const auto &l = model.value().landmarksMm;
-        for (std::size_t i = 0; i < l.size(); ++i)
-            QVERIFY(std::abs((l[(i + 1) % l.size()] - l[i]).norm() - 5.0) < 0.1);
+        Console c;
+        QTRY_VERIFY_WITH_TIMEOUT(c.last.tipValid, 5000);
+        QVERIFY(c.action("startTrace")->isEnabled());
+        c.action("startTrace")->trigger();
+        QTRY_COMPARE_WITH_TIMEOUT(c.modeText(), QStringLiteral("AUTO"), 3000);
+        // The chart shows set points and measured pressures climbing toward the path.
+        QTRY_VERIFY_WITH_TIMEOUT(c.window.pressureChart()->lastValue(3) > 10.0, 8000);
+        QVERIFY(c.window.pressureChart()->lastValue(0) > 10.0);
+        QVERIFY(c.window.findChild<QLabel *>(QStringLiteral("stepLabel"))->text().startsWith(QStringLiteral("Tracing goal")));
+        QVERIFY(!c.action("startTrace")->isEnabled());
+        QVERIFY(c.action("pause")->isEnabled());
+        c.action("pause")->trigger();
+        QTRY_COMPARE_WITH_TIMEOUT(c.modeText(), QStringLiteral("HOLD"), 3000);
+        QVERIFY(c.action("resume")->isEnabled());
+    }
+
+    void manualJogMovesTheTipTheWayTheArrowPoints()
+    {
+        // GIVEN the console in manual contact mode, the robot raised off its stops
+        Console c;
+        QTRY_VERIFY_WITH_TIMEOUT(c.last.tipValid, 5000);
+        c.action("manual")->trigger();
+        QTRY_COMPARE_WITH_TIMEOUT(c.modeText(), QStringLiteral("MANUAL"), 3000);
+        QVERIFY(c.window.findChild<QLabel *>(QStringLiteral("manualBanner"))->isVisible());
+        QTest::qWait(600);
+        const Eigen::Vector3d before = c.last.goalMm;
+
+        // WHEN the operator holds → for a while (key auto-repeat)
+        for (int i = 0; i < 10; ++i) {
+            QTest::keyPress(&c.window, Qt::Key_Right);
+            QTest::qWait(30);
+        }
+        QTest::qWait(100);
+        const Eigen::Vector3d moved = c.last.goalMm - before;
+
+        // THEN the commanded tip moved to the right of the view, across the tool
+        const ui::CameraRig &rig = c.window.sceneView()->rig();
+        const Eigen::Vector3d right(rig.viewRight().x(), rig.viewRight().y(), rig.viewRight().z());
+        QVERIFY2(moved.norm() > 0.5, qPrintable(QString::number(moved.norm())));
+        QVERIFY2(moved.normalized().dot(right.normalized()) > 0.9,
+                 qPrintable(QStringLiteral("%1 %2 %3").arg(moved.x()).arg(moved.y()).arg(moved.z())));
+        const Eigen::Vector3d expected = c.window.jogForKey(Qt::Key_Right);
+        QVERIFY(expected.normalized().dot(moved.normalized()) > 0.95);
+
+        // AND releasing the key stops it where the tip is
+        QSignalSpy stopped(&c.window, &ui::MainWindow::jogStopped);
+        QTest::keyRelease(&c.window, Qt::Key_Right);
+        QCOMPARE(stopped.count(), 1);
+        QTest::qWait(200);
+        QVERIFY((c.last.goalMm - c.last.estimatedTipMm).norm() < 0.5);
+
+        // AND Page Up goes along the tool, + doubles the step
+        QTest::keyClick(&c.window, Qt::Key_Plus);
+        QCOMPARE(c.window.jogStepMm(), 0.5);
+        const Eigen::Vector3d along = c.window.jogForKey(Qt::Key_PageUp);
+        QVERIFY(std::abs(along.norm() - 0.5) < 1e-9);
+        const Eigen::Vector3d toolAxis = c.controller->robotFor(c.last).shape.toolTip.rotation.col(2);
+        QVERIFY(along.normalized().dot(toolAxis.normalized()) > 0.99);
+    }
+
+    void focusLossStopsTheJog()
+    {
+        Console c;
+        QTRY_VERIFY_WITH_TIMEOUT(c.last.tipValid, 5000);
+        c.action("manual")->trigger();
+        QTRY_COMPARE_WITH_TIMEOUT(c.modeText(), QStringLiteral("MANUAL"), 3000);
+        QSignalSpy stopped(&c.window, &ui::MainWindow::jogStopped);
+        QTest::keyPress(&c.window, Qt::Key_Up);
+        QWidget other;
+        other.show();
+        other.activateWindow();
+        QApplication::setActiveWindow(&other);
+        QTRY_COMPARE_WITH_TIMEOUT(stopped.count(), 1, 2000);
+    }
+
+    void expertKeysDriveSingleChambers()
+    {
+        Console c;
+        QTRY_VERIFY_WITH_TIMEOUT(c.last.tipValid, 5000);
+        c.action("manual")->trigger();
+        QTRY_COMPARE_WITH_TIMEOUT(c.modeText(), QStringLiteral("MANUAL"), 3000);
+        c.action("expert")->trigger();
+        QTRY_VERIFY_WITH_TIMEOUT(c.modeText().contains(QStringLiteral("EXPERT")), 3000);
+        QTest::qWait(100);
+        const Eigen::Vector3d before = c.last.setpointKPa;
+        for (int i = 0; i < 8; ++i)
+            QTest::keyClick(&c.window, Qt::Key_W); // chamber 2 up
+        QTRY_VERIFY_WITH_TIMEOUT(std::abs(c.last.setpointKPa(1) - before(1) - 8 * ui::MainWindow::kChamberStepKPa) < 1e-6,
+                                 3000);
+        QCOMPARE(c.last.setpointKPa(0), before(0));
+        QCOMPARE(c.last.setpointKPa(2), before(2));
+    }
+
+    void escapeStopsEverythingAndNothingMovesAfter()
+    {
+        Console c;
+        QTRY_VERIFY_WITH_TIMEOUT(c.last.tipValid, 5000);
+        c.action("startTrace")->trigger();
+        QTRY_VERIFY_WITH_TIMEOUT(c.last.setpointKPa.minCoeff() > 5.0, 8000);
+        QTest::keyClick(&c.window, Qt::Key_Escape);
+        QTRY_COMPARE_WITH_TIMEOUT(c.modeText(), QStringLiteral("E-STOP"), 2000);
+        QVERIFY(c.window.findChild<QLabel *>(QStringLiteral("estopBanner"))->isVisible());
+        QTRY_COMPARE_WITH_TIMEOUT(c.last.pumpState, PumpState::Fault, 2000);
+        const Eigen::Vector3d sent = c.last.setpointKPa;
+        // Every motion intent is refused now.
+        c.action("startTrace")->trigger();
+        QTest::keyPress(&c.window, Qt::Key_Right);
+        QTest::qWait(700);
+        QCOMPARE(c.modeText(), QStringLiteral("E-STOP"));
+        QCOMPARE(c.last.setpointKPa, sent);
+        QVERIFY(!c.action("startTrace")->isEnabled());
+        auto *reset = c.window.findChild<QPushButton *>(QStringLiteral("resetEmergencyStop"));
+        QVERIFY(reset->isEnabled());
+        // The button works as well as the key, and a second press changes nothing.
+        auto *estop = c.window.findChild<QPushButton *>(QStringLiteral("emergencyStop"));
+        QTest::mousePress(estop, Qt::LeftButton);
+        QTest::mouseRelease(estop, Qt::LeftButton);
+        QTest::qWait(200);
+        QCOMPARE(c.modeText(), QStringLiteral("E-STOP"));
+        // The operator's reset is the only way out.
+        reset->click();
+        QTRY_COMPARE_WITH_TIMEOUT(c.modeText(), QStringLiteral("IDLE"), 3000);
+    }
+
+    void messageLogIsAWellBehavedModel()
+    {
+        ui::MessageLogModel model;
+        QAbstractItemModelTester tester(&model, QAbstractItemModelTester::FailureReportingMode::QtTest);
+        for (int i = 0; i < ui::MessageLogModel::kMaxRows + 20; ++i)
+            model.append({std::chrono::milliseconds(i), i % 3 == 0 ? Severity::Error : Severity::Info, "test",
+                          "message " + std::to_string(i)});
+        QCOMPARE(model.rowCount(), ui::MessageLogModel::kMaxRows);
+        QCOMPARE(model.data(model.index(0, ui::MessageLogModel::TextColumn)).toString(), QStringLiteral("message 20"));
+        QCOMPARE(model.data(model.index(0, ui::MessageLogModel::TimeColumn)).toString(), QStringLiteral("00:00.020"));
+    }
+
+    void cameraPresetsGiveAnOrthonormalViewFrame()
+    {
+        ui::CameraRig rig;
+        for (auto preset : {ui::CameraRig::Preset::Front, ui::CameraRig::Preset::Top, ui::CameraRig::Preset::AlongTool}) {
+            rig.setPreset(preset, {0, 0, 30}, 30.0f, QVector3D(0.3f, 0.1f, 0.95f).normalized());
+            QVERIFY(std::abs(rig.viewRight().length() - 1.0f) < 1e-5f);
+            QVERIFY(std::abs(QVector3D::dotProduct(rig.viewRight(), rig.viewUp())) < 1e-5f);
+        }
+        rig.setPreset(ui::CameraRig::Preset::AlongTool, {0, 0, 30}, 30.0f, QVector3D(0, 0, 1));
+        QVERIFY(QVector3D::dotProduct((rig.viewCenter() - rig.position()).normalized(), QVector3D(0, 0, 1)) > 0.999f);
+        rig.setPreset(ui::CameraRig::Preset::Front, {0, 0, 30}, 30.0f);
+        const float distance = (rig.position() - rig.viewCenter()).length();
+        rig.orbit(40.0f, 10.0f);
+        QVERIFY(std::abs((rig.position() - rig.viewCenter()).length() - distance) < 1e-3f);
+        rig.zoom(0.5f);
+        QVERIFY(std::abs((rig.position() - rig.viewCenter()).length() - distance / 2) < 1e-3f);
+        const QVector3D centre = rig.viewCenter();
+        rig.pan(0.1f, 0.0f);
+        QVERIFY(QVector3D::dotProduct(rig.viewCenter() - centre, rig.viewRight()) > 0.0f);
     }
 };
 

@@ -3,7 +3,9 @@
 // frame graph's render capture, and checks that what the core computed shows where its 3D
 // position projects. Without an X display or OpenGL this fails: it never passes silently.
 #include "app/console.h"
+#include "core/balloon.h"
 #include "core/kinematics.h"
+#include "core/loopstate.h"
 #include "ui/glprobe.h"
 #include "ui/mainwindow.h"
 #include "ui/scenecontroller.h"
@@ -13,6 +15,7 @@
 #include <QSignalSpy>
 #include <QtTest>
 
+#include <cmath>
 #include <functional>
 
 namespace {
@@ -49,6 +52,16 @@ bool isBlueAxis(QRgb c)
     const int r = qRed(c), g = qGreen(c), b = qBlue(c);
     return b > 60 && b > 1.8 * r && b > 1.3 * g;
 }
+bool isTarget(QRgb c)
+{
+    const int r = qRed(c), g = qGreen(c), b = qBlue(c);
+    return r > 90 && r > 2.2 * g && r > 2.2 * b;
+}
+bool isProjected(QRgb c)
+{
+    const int r = qRed(c), g = qGreen(c), b = qBlue(c);
+    return r > 120 && b > 60 && r > 1.5 * g && b > 1.2 * g;
+}
 bool isBackground(QRgb c)
 {
     const QColor bg = coil::ui::sceneColors::background;
@@ -75,6 +88,46 @@ QVector3D toQt(const Eigen::Vector3d &v)
 }
 
 } // namespace
+
+/// The console's window given snapshots made here from the core, whose positions are known.
+struct Scene {
+    coil::BalloonModel balloon = coil::BalloonModel::create(coil::BalloonParams{}).value();
+    coil::Kinematics kinematics = coil::Kinematics::create(coil::RobotGeometry{}).value();
+    coil::app::FittedPath path = coil::app::loadSampleAnnulus().value();
+    coil::ui::MainWindow window{coil::ui::probeOpenGl()};
+    coil::LoopSample sample;
+
+    Scene()
+    {
+        window.setPath(path.pathMm, path.landmarksMm);
+        window.resize(1280, 800);
+        window.show();
+    }
+    Eigen::Vector3d lengths() const
+    {
+        Eigen::Vector3d l;
+        for (int i = 0; i < 3; ++i)
+            l(i) = balloon.lengthMmClamped(sample.setpointKPa(i));
+        return l;
+    }
+    void show()
+    {
+        window.showSample(sample, {kinematics.shape(lengths(), 161), 100.0, 20});
+    }
+    /// A plate 44 mm up with three targets on a 24 mm circle, and their projections.
+    void addPlate()
+    {
+        sample.plateValid = true;
+        sample.plateToBase = Eigen::Isometry3d::Identity();
+        sample.plateToBase.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
+        sample.plateToBase.translation() = Eigen::Vector3d(0, 0, 44);
+        for (int i = 0; i < 3; ++i) {
+            const Eigen::Vector3d t(12 * std::cos(2 * M_PI * i / 3), 12 * std::sin(2 * M_PI * i / 3), 0);
+            sample.targetsMm.push_back(sample.plateToBase * t);
+            sample.projectedTargetsMm.push_back(coil::projectedTargetMm(sample.plateToBase, t, 6.0));
+        }
+    }
+};
 
 class TestSceneRender : public QObject {
     Q_OBJECT
@@ -115,17 +168,15 @@ private slots:
         QVERIFY2(probe.available, qPrintable(QStringLiteral("no OpenGL: ") + probe.reason));
     }
 
-    void robotPathAndLandmarksAppearWhereTheyProject()
+    void robotPathLandmarksAndTargetsAppearWhereTheyProject()
     {
-        // GIVEN the console as it opens: robot at rest and the fitted sample annulus
-        coil::ui::MainWindow window(coil::ui::probeOpenGl());
-        auto model = coil::app::loadDefaultConsoleModel();
-        QVERIFY(model.ok());
-        coil::app::presentConsoleModel(model.value(), window);
-        window.resize(1280, 800);
-        window.show();
-        QVERIFY(QTest::qWaitForWindowExposed(&window));
-        coil::ui::SceneView *view = window.sceneView();
+        // GIVEN the console at rest with the sample annulus and the motile plate
+        Scene s;
+        s.addPlate();
+        s.show();
+        s.window.sceneView()->frameScene();
+        QVERIFY(QTest::qWaitForWindowExposed(&s.window));
+        coil::ui::SceneView *view = s.window.sceneView();
         QVERIFY(view->isAvailable());
 
         // WHEN a frame is rendered and grabbed
@@ -134,77 +185,75 @@ private slots:
         QVERIFY(image.save(artifact(QStringLiteral("scene-rest-pose.png"))));
 
         // THEN every landmark shows at its projection
-        const auto &m = model.value();
-        for (std::size_t i = 0; i < m.landmarksMm.size(); ++i) {
-            const QPointF at = view->projectToView(toQt(m.landmarksMm[i]));
+        for (std::size_t i = 0; i < s.path.landmarksMm.size(); ++i) {
+            const QPointF at = view->projectToView(toQt(s.path.landmarksMm[i]));
             QVERIFY2(near(image, at, 3, isLandmark),
-                     qPrintable(QStringLiteral("landmark %1 not drawn at (%2, %3)")
-                                    .arg(i + 1).arg(at.x()).arg(at.y())));
+                     qPrintable(QStringLiteral("landmark %1 not drawn at (%2, %3)").arg(i + 1).arg(at.x()).arg(at.y())));
         }
         // AND the path between them
         int checked = 0;
-        for (std::size_t i = 0; i < m.pathMm.size(); i += 7) {
-            // Skip points that a landmark sphere (about 12 px across here) may hide.
-            const QPointF at = view->projectToView(toQt(m.pathMm[i]));
+        for (std::size_t i = 0; i < s.path.pathMm.size(); i += 7) {
+            // The far half of the ring lies behind the translucent plate from this view:
+            // look at the near half, and skip points a landmark or target sphere (1 mm,
+            // about 7 px here) may hide.
+            if (s.path.pathMm[i].y() > -2.0)
+                continue;
+            const QPointF at = view->projectToView(toQt(s.path.pathMm[i]));
             bool clear = true;
-            for (const auto &l : m.landmarksMm)
-                clear = clear && QLineF(at, view->projectToView(toQt(l))).length() > 20.0;
+            for (const auto &l : s.path.landmarksMm)
+                clear = clear && QLineF(at, view->projectToView(toQt(l))).length() > 11.0;
+            for (const auto &p : s.sample.projectedTargetsMm)
+                clear = clear && QLineF(at, view->projectToView(toQt(p))).length() > 14.0;
             if (!clear)
                 continue;
             QVERIFY2(near(image, at, 2, isPath),
-                     qPrintable(QStringLiteral("path point %1 not drawn at (%2, %3)")
-                                    .arg(i).arg(at.x()).arg(at.y())));
+                     qPrintable(QStringLiteral("path point %1 not drawn at (%2, %3)").arg(i).arg(at.x()).arg(at.y())));
             ++checked;
         }
-        QVERIFY(checked >= 10);
+        QVERIFY(checked >= 8);
+        // AND the anchor targets on the plate, and the projected targets before them
+        for (std::size_t i = 0; i < s.sample.targetsMm.size(); ++i) {
+            QVERIFY2(near(image, view->projectToView(toQt(s.sample.targetsMm[i])), 3, isTarget),
+                     qPrintable(QStringLiteral("plate target %1 not drawn").arg(i + 1)));
+            QVERIFY2(near(image, view->projectToView(toQt(s.sample.projectedTargetsMm[i])), 3, isProjected),
+                     qPrintable(QStringLiteral("projected target %1 not drawn").arg(i + 1)));
+        }
         // AND the robot: the tool guide on the axis, chamber 1 (deflated, blue) toward +x
-        const Eigen::Vector3d rest = Eigen::Vector3d::Constant(m.balloon.minLengthMm());
-        const coil::Pose sba = m.kinematics.sbaTip(rest);
-        const coil::Pose tip = m.kinematics.toolTip(rest);
-        const QPointF guide = view->projectToView(toQt(0.5 * (sba.positionMm + tip.positionMm)));
+        const Eigen::Vector3d rest = s.lengths();
+        const QPointF guide = view->projectToView(
+            toQt(0.5 * (s.kinematics.sbaTip(rest).positionMm + s.kinematics.toolTip(rest).positionMm)));
         QVERIFY2(near(image, guide, 2, isToolGuide), "tool guide not drawn on the robot axis");
-        const QPointF chamber = view->projectToView(toQt(m.kinematics.chamberPointMm(rest, 0, 0.5)));
+        const QPointF chamber = view->projectToView(toQt(s.kinematics.chamberPointMm(rest, 0, 0.5)));
         QVERIFY2(near(image, chamber, 3, isDeflatedChamber), "chamber 1 not drawn where it is");
         // AND empty space stays background
         QVERIFY(isBackground(image.pixel(4, 4)));
-        QVERIFY(!near(image, view->projectToView({-40.0f, 0.0f, 5.0f}), 3,
-                      [](QRgb c) { return !isBackground(c); }));
+        QVERIFY(!near(image, view->projectToView({-60.0f, 0.0f, 5.0f}), 3, [](QRgb c) { return !isBackground(c); }));
     }
 
     void bentRobotMovesWhereTheKinematicsSay()
     {
         // GIVEN a bent robot: chamber 1 long, the others shorter, so it leans toward −x
-        coil::ui::MainWindow window(coil::ui::probeOpenGl());
-        auto model = coil::app::loadDefaultConsoleModel();
-        QVERIFY(model.ok());
-        coil::app::ConsoleModel bent = model.value();
-        bent.pressuresKPa = Eigen::Vector3d(60.0, 8.0, 8.0);
-        coil::app::presentConsoleModel(bent, window);
-        window.resize(1280, 800);
-        window.show();
-        QVERIFY(QTest::qWaitForWindowExposed(&window));
-        const QImage image = renderedFrame(window.sceneView());
+        Scene s;
+        s.sample.setpointKPa = Eigen::Vector3d(60.0, 8.0, 8.0);
+        s.sample.measuredKPa = s.sample.setpointKPa;
+        s.show();
+        s.window.sceneView()->frameScene();
+        QVERIFY(QTest::qWaitForWindowExposed(&s.window));
+        const QImage image = renderedFrame(s.window.sceneView());
         QVERIFY(image.save(artifact(QStringLiteral("scene-bent.png"))));
 
-        Eigen::Vector3d lengths;
-        for (int i = 0; i < 3; ++i)
-            lengths(i) = bent.balloon.lengthMmClamped(bent.pressuresKPa(i));
-        const coil::Pose tip = bent.kinematics.toolTip(lengths);
+        const coil::Pose tip = s.kinematics.toolTip(s.lengths());
         QVERIFY(tip.positionMm.x() < -5.0);
         // The tip frame's x (red) and z (blue) axes start at the tool tip; from this view the
         // short guide itself hides behind the tip plate.
-        auto along = [&](int axis) {
-            return window.sceneView()->projectToView(
-                toQt(tip.positionMm + 4.0 * tip.rotation.col(axis)));
+        auto along = [&](const coil::Pose &p, int axis) {
+            return s.window.sceneView()->projectToView(toQt(p.positionMm + 4.0 * p.rotation.col(axis)));
         };
-        QVERIFY2(near(image, along(0), 2, isRedAxis), "tip frame x axis not where the tip is");
-        QVERIFY2(near(image, along(2), 2, isBlueAxis), "tip frame z axis not where the tip is");
+        QVERIFY2(near(image, along(tip, 0), 2, isRedAxis), "tip frame x axis not where the tip is");
+        QVERIFY2(near(image, along(tip, 2), 2, isBlueAxis), "tip frame z axis not where the tip is");
         // Where the straight robot's tip frame was, there is none of it now.
-        const Eigen::Vector3d rest = Eigen::Vector3d::Constant(bent.balloon.minLengthMm());
-        const coil::Pose restTip = bent.kinematics.toolTip(rest);
-        const QPointF oldAxis = window.sceneView()->projectToView(
-            toQt(restTip.positionMm + 4.0 * restTip.rotation.col(0)));
-        QVERIFY(!near(image, oldAxis, 2, isRedAxis));
+        const coil::Pose restTip = s.kinematics.toolTip(Eigen::Vector3d::Constant(s.balloon.minLengthMm()));
+        QVERIFY(!near(image, along(restTip, 0), 2, isRedAxis));
     }
 };
 
