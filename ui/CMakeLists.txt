@@ -10,6 +10,7 @@ add_library(coilpilot_ui STATIC
     scenecontroller.cpp scenecontroller.h
     sceneview.cpp sceneview.h
     tubegeometry.cpp tubegeometry.h
+    vertexlitmaterial.cpp vertexlitmaterial.h
     theme.cpp theme.h
 )
 add_library(CoilPilot::ui ALIAS coilpilot_ui)

@@ -104,10 +104,12 @@ MainWindow::MainWindow(const GlProbe &probe, QWidget *parent)
     auto *viewColumn = new QVBoxLayout;
     m_manualBanner->setObjectName(QStringLiteral("manualBanner"));
     m_manualBanner->setAlignment(Qt::AlignCenter);
+    m_manualBanner->setWordWrap(true); // never wider than the view: the docks keep their room
     m_manualBanner->hide();
     m_estopBanner->setObjectName(QStringLiteral("estopBanner"));
     m_estopBanner->setAlignment(Qt::AlignCenter);
-    m_estopBanner->setText(tr("E-STOP — pumps stopped and latched. Make the bench safe, then Reset E-stop."));
+    m_estopBanner->setWordWrap(true);
+    m_estopBanner->setText(tr("E-STOP — pumps stopped and latched · make the bench safe, then Reset E-stop"));
     m_estopBanner->hide();
     viewColumn->addWidget(m_manualBanner);
     viewColumn->addWidget(m_estopBanner);
@@ -442,10 +444,9 @@ void MainWindow::showSample(const LoopSample &s, const RobotView &robot)
 
 void MainWindow::appendMessage(const LoopMessage &message)
 {
+    // The log only: a status-bar message would cover the mode indicator.
     m_messages->append(message);
     m_messageView->scrollToBottom();
-    if (message.severity != Severity::Info)
-        statusBar()->showMessage(QString::fromStdString(message.text), 8000);
 }
 
 void MainWindow::setDevices(const std::vector<DeviceStatus> &devices)
@@ -483,9 +484,9 @@ void MainWindow::updateModeIndicator()
     m_modeIndicator->setStyleSheet(modeColor(m_mode));
     const bool manual = m_mode == LoopMode::Manual;
     m_manualBanner->setVisible(manual);
-    m_manualBanner->setText(m_expertOn ? tr("MANUAL · EXPERT — Q/A W/S E/D drive chambers 1–3 · Esc: E-STOP")
-                                       : tr("MANUAL CONTACT — arrows jog across the tool, Page Up/Down along it, "
-                                            "+/− step · Esc: E-STOP"));
+    m_manualBanner->setText(m_expertOn ? tr("MANUAL · EXPERT — Q/A W/S E/D: chambers 1–3 · Esc: E-STOP")
+                                       : tr("MANUAL CONTACT — arrows: across the tool · PgUp/PgDn: along it · "
+                                            "+/−: step · Esc: E-STOP"));
     m_estopBanner->setVisible(m_mode == LoopMode::EStop);
 }
 

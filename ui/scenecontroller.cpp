@@ -2,12 +2,12 @@
 #include "scenecontroller.h"
 
 #include "tubegeometry.h"
+#include "vertexlitmaterial.h"
 
 #include <Qt3DCore/QEntity>
 #include <Qt3DCore/QTransform>
 #include <Qt3DExtras/QCylinderMesh>
 #include <Qt3DExtras/QPhongAlphaMaterial>
-#include <Qt3DExtras/QPhongMaterial>
 #include <Qt3DExtras/QSphereMesh>
 #include <Qt3DRender/QGeometryRenderer>
 
@@ -57,9 +57,9 @@ SceneController::SceneController(Qt3DCore::QEntity *root, QObject *parent)
     auto *baseTransform = new Qt3DCore::QTransform(base);
     baseTransform->setRotation(QQuaternion::fromAxisAndAngle(1, 0, 0, 90)); // cylinder y → z
     baseTransform->setTranslation({0, 0, -1.0f});
-    auto *baseMaterial = new Qt3DExtras::QPhongMaterial(base);
+    auto *baseMaterial = new VertexLitMaterial(base);
     baseMaterial->setDiffuse(sceneColors::base);
-    baseMaterial->setAmbient(sceneColors::base.darker(250));
+    baseMaterial->setAmbient(sceneColors::base.darker(400));
     base->addComponent(baseMesh);
     base->addComponent(baseTransform);
     base->addComponent(baseMaterial);
@@ -106,7 +106,7 @@ SceneController::SceneController(Qt3DCore::QEntity *root, QObject *parent)
     m_anatomy->addComponent(anatomyGlass);
     m_anatomy->setEnabled(false);
     // The path is thin: light it mostly by its own colour so that it reads from a metre away.
-    m_path.material->setAmbient(sceneColors::path.darker(125));
+    m_path.material->setAmbient(sceneColors::path.darker(200));
 
     // The SBA's tip plate, where the tool guide is threaded.
     auto *plate = new Qt3DCore::QEntity(m_root);
@@ -115,7 +115,7 @@ SceneController::SceneController(Qt3DCore::QEntity *root, QObject *parent)
     plateMesh->setLength(1.5f);
     plateMesh->setSlices(48);
     m_tipPlate = new Qt3DCore::QTransform(plate);
-    auto *plateMaterial = new Qt3DExtras::QPhongMaterial(plate);
+    auto *plateMaterial = new VertexLitMaterial(plate);
     plateMaterial->setDiffuse(QColor(0x7b, 0x84, 0x8f));
     plate->addComponent(plateMesh);
     plate->addComponent(m_tipPlate);
@@ -130,11 +130,9 @@ SceneController::Tube SceneController::makeTube(const QColor &color)
     tube.geometry = new TubeGeometry(renderer);
     renderer->setGeometry(tube.geometry);
     renderer->setPrimitiveType(Qt3DRender::QGeometryRenderer::Triangles);
-    tube.material = new Qt3DExtras::QPhongMaterial(tube.entity);
+    tube.material = new VertexLitMaterial(tube.entity);
     tube.material->setDiffuse(color);
-    tube.material->setAmbient(color.darker(180));
-    tube.material->setSpecular(QColor(60, 60, 60));
-    tube.material->setShininess(30.0f);
+    tube.material->setAmbient(color.darker(400));
     tube.entity->addComponent(renderer);
     tube.entity->addComponent(tube.material);
     return tube;
@@ -149,9 +147,9 @@ Qt3DCore::QEntity *SceneController::makeSphere(float radiusMm, const QColor &col
     mesh->setRings(16);
     mesh->setSlices(24);
     *transform = new Qt3DCore::QTransform(entity);
-    auto *material = new Qt3DExtras::QPhongMaterial(entity);
+    auto *material = new VertexLitMaterial(entity);
     material->setDiffuse(color);
-    material->setAmbient(color.darker(250));
+    material->setAmbient(color.darker(400));
     entity->addComponent(mesh);
     entity->addComponent(*transform);
     entity->addComponent(material);
@@ -167,9 +165,9 @@ SceneController::Marker SceneController::makeMarker(float radiusMm, const QColor
     mesh->setRings(14);
     mesh->setSlices(20);
     m.transform = new Qt3DCore::QTransform(m.entity);
-    m.material = new Qt3DExtras::QPhongMaterial(m.entity);
+    m.material = new VertexLitMaterial(m.entity);
     m.material->setDiffuse(color);
-    m.material->setAmbient(color.darker(160));
+    m.material->setAmbient(color.darker(400));
     m.entity->addComponent(mesh);
     m.entity->addComponent(m.transform);
     m.entity->addComponent(m.material);
@@ -319,7 +317,7 @@ void SceneController::setRobot(const RobotShape &shape, const Eigen::Vector3d &p
         m_chambers[c].geometry->setMesh(buildTubeMesh(points, radii, sideways, 16, false));
         const QColor color = pressureColor(pressuresKPa(c), maxPressureKPa);
         m_chambers[c].material->setDiffuse(color);
-        m_chambers[c].material->setAmbient(color.darker(180));
+        m_chambers[c].material->setAmbient(color.darker(400));
     }
 
     const Pose &sbaTip = shape.backbone.back();

@@ -18,13 +18,12 @@ namespace Qt3DCore {
 class QEntity;
 class QTransform;
 } // namespace Qt3DCore
-namespace Qt3DExtras {
-class QPhongMaterial;
-} // namespace Qt3DExtras
+
 
 namespace coil::ui {
 
 class TubeGeometry;
+class VertexLitMaterial;
 
 /// Colours of the scene, shared with the tests that look for them in rendered frames.
 namespace sceneColors {
@@ -92,7 +91,7 @@ private:
     struct Tube {
         Qt3DCore::QEntity *entity = nullptr;
         TubeGeometry *geometry = nullptr;
-        Qt3DExtras::QPhongMaterial *material = nullptr;
+        VertexLitMaterial *material = nullptr;
     };
     Tube makeTube(const QColor &color);
     void extendBounds(const QVector3D &p);
@@ -100,7 +99,7 @@ private:
     struct Marker {
         Qt3DCore::QEntity *entity = nullptr;
         Qt3DCore::QTransform *transform = nullptr;
-        Qt3DExtras::QPhongMaterial *material = nullptr;
+        VertexLitMaterial *material = nullptr;
     };
     Marker makeMarker(float radiusMm, const QColor &color);
     /// Keeps `markers` at `count` spheres of this size and colour.

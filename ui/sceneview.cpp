@@ -2,6 +2,7 @@
 #include "sceneview.h"
 
 #include "scenecontroller.h"
+#include "vertexlitmaterial.h"
 
 #include <Qt3DCore/QEntity>
 #include <Qt3DCore/QTransform>
@@ -73,7 +74,7 @@ SceneView::SceneView(const GlProbe &probe, QWidget *parent)
     // ambient term instead of a second light.
     auto *sun = new Qt3DCore::QEntity(m_root);
     auto *sunLight = new Qt3DRender::QDirectionalLight(sun);
-    sunLight->setWorldDirection({-0.35f, 0.7f, -0.6f});
+    sunLight->setWorldDirection(VertexLitMaterial::lightDirection());
     sunLight->setIntensity(1.0f);
     sun->addComponent(sunLight);
 

@@ -29,7 +29,8 @@ StripChart::StripChart(const QString &yTitle, const std::vector<SeriesSpec> &ser
     m_chart->setMargins(QMargins(4, 4, 4, 4));
     m_chart->legend()->setAlignment(Qt::AlignTop);
     m_chart->legend()->setLabelColor(QColor(0xe8, 0xed, 0xf2));
-    m_x->setTitleText(tr("s"));
+    m_x->setTitleText(tr("last %1 s").arg(windowS, 0, 'f', 0));
+    m_x->setLabelsVisible(false); // scrolling seconds since the start say nothing at a glance
     m_x->setRange(0.0, windowS);
     m_x->setLabelFormat(QStringLiteral("%.0f"));
     m_x->setTickCount(4);

@@ -10,6 +10,7 @@
 #include "ui/mainwindow.h"
 #include "ui/scenecontroller.h"
 #include "ui/sceneview.h"
+#include "ui/scenecontroller.h"
 
 #include <QDir>
 #include <QSignalSpy>
@@ -61,6 +62,17 @@ bool isProjected(QRgb c)
 {
     const int r = qRed(c), g = qGreen(c), b = qBlue(c);
     return r > 120 && b > 60 && r > 1.5 * g && b > 1.2 * g;
+}
+bool isAnchor(QRgb c)
+{
+    const int r = qRed(c), g = qGreen(c), b = qBlue(c);
+    return std::min({r, g, b}) > 90 && std::max({r, g, b}) - std::min({r, g, b}) < 50;
+}
+bool isAnatomy(QRgb c)
+{
+    // The reddish tissue tone over the dark background: red well above blue.
+    const int r = qRed(c), b = qBlue(c);
+    return r > 45 && r > b + 12;
 }
 bool isBackground(QRgb c)
 {
@@ -228,6 +240,31 @@ private slots:
         // AND empty space stays background
         QVERIFY(isBackground(image.pixel(4, 4)));
         QVERIFY(!near(image, view->projectToView({-60.0f, 0.0f, 5.0f}), 3, [](QRgb c) { return !isBackground(c); }));
+    }
+
+    void anchorsAndAnatomyMeshAppear()
+    {
+        // GIVEN two implanted anchors and an anatomy surface (a square patch) beside the robot
+        Scene s;
+        s.show();
+        coil::ui::SceneController *scene = s.window.sceneView()->scene();
+        QVERIFY(scene);
+        const std::vector<Eigen::Vector3d> anchors{{-9, -6, 30}, {9, -6, 30}};
+        scene->setAnchors(anchors);
+        scene->setAnatomyMesh({{-30, 5, 0}, {-14, 5, 0}, {-14, 5, 16}, {-30, 5, 16}}, {0, 1, 2, 0, 2, 3});
+        QCOMPARE(scene->anchorCount(), 2);
+        QVERIFY(scene->hasAnatomy());
+        s.window.sceneView()->frameScene();
+        QVERIFY(QTest::qWaitForWindowExposed(&s.window));
+        const QImage image = renderedFrame(s.window.sceneView());
+        QVERIFY(image.save(artifact(QStringLiteral("scene-anchors-anatomy.png"))));
+        // THEN each anchor head shows, and the translucent patch tints what is behind it
+        for (const auto &a : anchors)
+            QVERIFY2(near(image, s.window.sceneView()->projectToView(toQt(a)), 2, isAnchor), "anchor not drawn");
+        const QPointF patch = s.window.sceneView()->projectToView({-22.0f, 5.0f, 8.0f});
+        QVERIFY2(near(image, patch, 2, isAnatomy), "anatomy mesh not drawn");
+        scene->setAnatomyMesh({}, {});
+        QVERIFY(!scene->hasAnatomy());
     }
 
     void bentRobotMovesWhereTheKinematicsSay()

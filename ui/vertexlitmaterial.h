@@ -1,0 +1,38 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include <Qt3DRender/QMaterial>
+
+#include <QColor>
+#include <QVector3D>
+
+namespace Qt3DRender {
+class QParameter;
+} // namespace Qt3DRender
+
+namespace coil::ui {
+
+/// A diffuse material lit per vertex by one directional light plus ambient (GLSL 150, for
+/// Qt3D's OpenGL renderer). Mesa's software renderer spends most of a frame shading
+/// pixels; with the light computed per vertex the pixel shader only passes a colour on,
+/// which on these finely tessellated tubes and spheres looks the same as per-pixel Phong
+/// and draws the console at 1280×800 well above 30 frames per second (bench_console).
+class VertexLitMaterial : public Qt3DRender::QMaterial {
+    Q_OBJECT
+public:
+    explicit VertexLitMaterial(Qt3DCore::QNode *parent = nullptr);
+
+    void setDiffuse(const QColor &color);
+    void setAmbient(const QColor &color);
+    QColor diffuse() const { return m_diffuseColor; }
+
+    /// The light's direction in {B}, shared by every material of the scene.
+    static QVector3D lightDirection() { return QVector3D(-0.35f, 0.7f, -0.6f).normalized(); }
+
+private:
+    Qt3DRender::QParameter *m_diffuse;
+    Qt3DRender::QParameter *m_ambient;
+    QColor m_diffuseColor;
+};
+
+} // namespace coil::ui
