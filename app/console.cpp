@@ -22,14 +22,11 @@ Result<FittedPath> loadSampleAnnulus()
 Result<std::unique_ptr<ConsoleController>> ConsoleController::create(const devices::BenchProfile &profile,
                                                                      std::uint64_t seed, ui::MainWindow &window)
 {
-    auto balloon = BalloonModel::create(profile.balloon);
-    if (!balloon)
-        return Error{"balloon: " + balloon.error()};
-    auto kinematics = Kinematics::create(profile.geometry);
-    if (!kinematics)
-        return Error{"geometry: " + kinematics.error()};
+    auto model = devices::nominalModel(profile);
+    if (!model)
+        return Error{model.error()};
     return std::unique_ptr<ConsoleController>(
-        new ConsoleController(profile, seed, window, balloon.value(), kinematics.value()));
+        new ConsoleController(profile, seed, window, model.value().balloon, model.value().kinematics));
 }
 
 ConsoleController::ConsoleController(const devices::BenchProfile &profile, std::uint64_t seed,

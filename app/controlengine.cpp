@@ -27,17 +27,14 @@ Result<std::unique_ptr<ControlEngine>> ControlEngine::create(devices::Bench benc
 {
     if (!bench.pressure || !bench.tracker)
         return Error{"the bench needs a pressure controller and a tracker"};
-    auto balloon = BalloonModel::create(profile.balloon);
-    if (!balloon)
-        return Error{"balloon: " + balloon.error()};
-    auto kinematics = Kinematics::create(profile.geometry);
-    if (!kinematics)
-        return Error{"geometry: " + kinematics.error()};
-    auto planner = PathPlanner::create(balloon.value(), kinematics.value(), profile.planner);
+    auto model = devices::nominalModel(profile);
+    if (!model)
+        return Error{model.error()};
+    auto planner = PathPlanner::create(model.value().balloon, model.value().kinematics, profile.planner);
     if (!planner)
         return Error{planner.error()};
     return std::unique_ptr<ControlEngine>(new ControlEngine(std::move(bench), profile, planner.value(),
-                                                            balloon.value(), kinematics.value(),
+                                                            model.value().balloon, model.value().kinematics,
                                                             std::move(messages), std::move(samples)));
 }
 

@@ -81,11 +81,12 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
 
     // Refuse, naming them, landmarks and path points the robot cannot reach: a run that
     // wanders at the workspace's edge proves nothing.
-    const auto balloon = BalloonModel::create(profile.value().balloon);
-    const auto kinematics = Kinematics::create(profile.value().geometry);
-    if (!balloon || !kinematics)
-        return badInput(err, QStringLiteral("bench profile: bad balloon or geometry"));
-    const auto badLandmarks = unreachablePoints(kinematics.value(), balloon.value(), landmarks);
+    const auto model = devices::nominalModel(profile.value());
+    if (!model)
+        return badInput(err, parser.value(profileOption) + QStringLiteral(": ") + QString::fromStdString(model.error()));
+    const Kinematics &kinematics = model.value().kinematics;
+    const BalloonModel &balloon = model.value().balloon;
+    const auto badLandmarks = unreachablePoints(kinematics, balloon, landmarks);
     if (!badLandmarks.empty()) {
         QStringList names;
         for (std::size_t i : badLandmarks)
@@ -94,7 +95,7 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
                                  .arg(file, badLandmarks.size() > 1 ? QStringLiteral("s") : QString(),
                                       names.join(QStringLiteral(", "))));
     }
-    const auto badPath = unreachablePoints(kinematics.value(), balloon.value(), path);
+    const auto badPath = unreachablePoints(kinematics, balloon, path);
     if (!badPath.empty())
         return badInput(err, QStringLiteral("%1: %2 of %3 path points between the landmarks are outside "
                                             "the robot's workspace, the first %4")

@@ -356,6 +356,17 @@ Result<BenchProfile> parseBenchProfile(const QByteArray &json, const std::string
     return profile;
 }
 
+Result<NominalModel> nominalModel(const BenchProfile &profile)
+{
+    auto balloon = BalloonModel::create(profile.balloon);
+    if (!balloon)
+        return Error{"balloon: " + balloon.error()};
+    auto kinematics = Kinematics::create(profile.geometry);
+    if (!kinematics)
+        return Error{"geometry: " + kinematics.error()};
+    return NominalModel{balloon.value(), kinematics.value()};
+}
+
 Result<BenchProfile> loadBenchProfile(const QString &path)
 {
     const std::string name = path.toStdString();

@@ -112,6 +112,14 @@ struct BenchProfile {
     SimParams sim;
 };
 
+/// The controller's nominal model of the robot, as the profile gives it.
+struct NominalModel {
+    BalloonModel balloon;
+    Kinematics kinematics;
+};
+/// The error names the profile section ("balloon: …", "geometry: …").
+Result<NominalModel> nominalModel(const BenchProfile &profile);
+
 /// Parses a profile. Every error names the source and the field:
 /// "bench.json: limits.maxPressureKPa must be a number from 1 to 100, got 250".
 Result<BenchProfile> parseBenchProfile(const QByteArray &json, const std::string &source);
