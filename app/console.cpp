@@ -65,9 +65,14 @@ ConsoleController::ConsoleController(const devices::BenchProfile &profile, std::
     connect(&window, &MainWindow::emergencyStopRequested, this, [loop] { loop->emergencyStop(); });
 
     // State, control thread → GUI (thread-bridging: queued signals carrying values).
-    connect(loop, &ControlLoop::snapshotReady, this, &ConsoleController::onSnapshot, Qt::QueuedConnection);
-    connect(loop, &ControlLoop::messagePosted, &window, &MainWindow::appendMessage, Qt::QueuedConnection);
-    connect(loop, &ControlLoop::devicesChanged, &window, &MainWindow::setDevices, Qt::QueuedConnection);
+    connect(loop, &ControlLoop::snapshotReady, this, [this] { onSnapshot(m_control.loop()->latestSnapshot()); },
+            Qt::QueuedConnection);
+    connect(loop, &ControlLoop::messagesReady, this, [this] {
+        for (const LoopMessage &m : m_control.loop()->takeMessages())
+            m_window.appendMessage(m);
+    }, Qt::QueuedConnection);
+    connect(loop, &ControlLoop::devicesReady, this, [this] { m_window.setDevices(m_control.loop()->latestDevices()); },
+            Qt::QueuedConnection);
     connect(loop, &ControlLoop::startFailed, this, [this](const QString &reason) {
         m_window.appendMessage(LoopMessage{{}, Severity::Error, "start", reason.toStdString()});
     }, Qt::QueuedConnection);

@@ -15,6 +15,7 @@ namespace {
 constexpr qint64 kSnapshotPeriodNs = 16'000'000; // ~60 Hz to the GUI
 constexpr qint64 kTickNs = 1'000'000;            // 1 kHz
 constexpr qint64 kDevicesPeriodNs = 500'000'000; // the devices panel, twice a second
+constexpr qint64 kRenotifyNs = 250'000'000;       // an unread announcement is repeated after this
 
 double percentile(std::vector<double> v, double q)
 {
@@ -42,7 +43,50 @@ ControlLoop::ControlLoop(devices::BenchProfile profile, std::uint64_t seed)
     m_workMicros.reserve(1200);
 }
 
-ControlLoop::~ControlLoop() = default;
+ControlLoop::~ControlLoop()
+{
+    // Under the same lock stop() let go of the engine with, so that the hand-over from the
+    // control thread is visible to every checker.
+    QMutexLocker lock(&m_engineMutex);
+    if (m_engine) // stop() normally has; then this only reads
+        m_engine.reset();
+}
+
+LoopSample ControlLoop::latestSnapshot() const
+{
+    QMutexLocker lock(&m_mailboxMutex);
+    const_cast<ControlLoop *>(this)->m_snapshotNotified.store(false);
+    return m_snapshot;
+}
+
+std::vector<LoopMessage> ControlLoop::takeMessages()
+{
+    QMutexLocker lock(&m_mailboxMutex);
+    m_messagesNotified.store(false);
+    std::vector<LoopMessage> out;
+    out.swap(m_messages);
+    return out;
+}
+
+std::vector<DeviceStatus> ControlLoop::latestDevices() const
+{
+    QMutexLocker lock(&m_mailboxMutex);
+    const_cast<ControlLoop *>(this)->m_devicesNotified.store(false);
+    return m_devices;
+}
+
+void ControlLoop::post(const LoopMessage &message)
+{
+    {
+        QMutexLocker lock(&m_mailboxMutex);
+        m_messages.push_back(message);
+    }
+    const qint64 now = m_clock.isValid() ? m_clock.nsecsElapsed() : 0;
+    if (!m_messagesNotified.exchange(true) || now - m_messagesNotifiedNs > kRenotifyNs) {
+        m_messagesNotifiedNs = now;
+        emit messagesReady();
+    }
+}
 
 void ControlLoop::emergencyStop()
 {
@@ -72,7 +116,7 @@ void ControlLoop::start()
     // across to the GUI thread (thread-bridging).
     auto engine = ControlEngine::create(
         std::move(bench).value(), m_profile,
-        [this](const LoopMessage &m) { emit messagePosted(m); },
+        [this](const LoopMessage &m) { post(m); },
         [this](const LoopSample &s) {
             if (m_sink)
                 m_sink(s);
@@ -128,8 +172,8 @@ void ControlLoop::stop()
         m_engine->tick(devices::Timestamp(m_clock.nsecsElapsed()));
     }
     if (!m_engine->ventDone())
-        emit messagePosted(LoopMessage{devices::Timestamp(m_clock.nsecsElapsed()), Severity::Error, "vent",
-                                       "the chambers did not vent within 10 s: check the pumps"});
+        post(LoopMessage{devices::Timestamp(m_clock.nsecsElapsed()), Severity::Error, "vent",
+                         "the chambers did not vent within 10 s: check the pumps"});
     m_engine->shutdown();
     {
         QMutexLocker lock(&m_engineMutex);
@@ -168,19 +212,36 @@ void ControlLoop::tick()
     }
     if (now - m_lastDevicesNs >= kDevicesPeriodNs) {
         m_lastDevicesNs = now;
-        emit devicesChanged(m_engine->deviceStatuses());
+        std::vector<DeviceStatus> devices = m_engine->deviceStatuses();
+        {
+            QMutexLocker lock(&m_mailboxMutex);
+            m_devices = std::move(devices);
+        }
+        if (!m_devicesNotified.exchange(true) || now - m_devicesNotifiedNs > kRenotifyNs) {
+            m_devicesNotifiedNs = now;
+            emit devicesReady();
+        }
     }
     if (now - m_lastSnapshotNs >= kSnapshotPeriodNs) {
         m_lastSnapshotNs = now;
-        emit snapshotReady(sample);
+        {
+            QMutexLocker lock(&m_mailboxMutex);
+            m_snapshot = sample;
+        }
+        // Announce again when the last announcement has gone unread for a while: a reader
+        // that connected late must still hear of new snapshots. At most 4 a second then.
+        if (!m_snapshotNotified.exchange(true) || now - m_snapshotNotifiedNs > kRenotifyNs) {
+            m_snapshotNotifiedNs = now;
+            emit snapshotReady();
+        }
     }
 }
 
 void ControlLoop::refuse(const char *what, const Status &status)
 {
     if (!status)
-        emit messagePosted(LoopMessage{devices::Timestamp(m_clock.nsecsElapsed()), Severity::Warning,
-                                       "refused", std::string(what) + ": " + status.error()});
+        post(LoopMessage{devices::Timestamp(m_clock.nsecsElapsed()), Severity::Warning, "refused",
+                         std::string(what) + ": " + status.error()});
 }
 
 void ControlLoop::setPath(const std::vector<Eigen::Vector3d> &goalsMm)

@@ -67,20 +67,32 @@ public slots:
     void setExpertChambers(bool on);
     void stepChamber(int chamber, double deltaKPa);
 
+    /// The newest snapshot (about 60 a second are published). Thread-safe.
+    LoopSample latestSnapshot() const;
+    /// Every message since the last call, in order: none is ever dropped. Thread-safe.
+    std::vector<LoopMessage> takeMessages();
+    /// The devices and their state (published about twice a second). Thread-safe.
+    std::vector<DeviceStatus> latestDevices() const;
+
 signals:
     void started();
     void startFailed(const QString &reason);
     void stopped();
-    /// The newest sample, at most about 60 times a second.
-    void snapshotReady(const coil::app::LoopSample &sample);
-    /// Every message of the single operator channel, in order.
-    void messagePosted(const coil::app::LoopMessage &message);
-    /// The devices and their state, about twice a second.
-    void devicesChanged(const std::vector<coil::DeviceStatus> &devices);
+    // Values cross to the GUI through the mailboxes above, not in the signals: a signal only
+    // says there is something new, and is not sent again until it has been read (or has
+    // gone unread for 250 ms). So a stalled GUI never makes snapshots queue up, and the
+    // hand-over is a mutex that every tool (ThreadSanitizer included) can see.
+    /// A new snapshot is in latestSnapshot().
+    void snapshotReady();
+    /// Messages wait in takeMessages().
+    void messagesReady();
+    /// A new device list is in latestDevices().
+    void devicesReady();
 
 private:
     void tick();
     void refuse(const char *what, const Status &status);
+    void post(const LoopMessage &message);
 
     devices::BenchProfile m_profile;
     std::uint64_t m_seed;
@@ -99,6 +111,17 @@ private:
     qint64 m_windowStartNs = 0;
     mutable QMutex m_timingMutex;
     LoopTiming m_timing;
+
+    mutable QMutex m_mailboxMutex; ///< guards the three mailboxes
+    LoopSample m_snapshot;
+    std::vector<LoopMessage> m_messages;
+    std::vector<DeviceStatus> m_devices;
+    std::atomic<bool> m_snapshotNotified{false};
+    std::atomic<bool> m_messagesNotified{false};
+    std::atomic<bool> m_devicesNotified{false};
+    qint64 m_snapshotNotifiedNs = 0;
+    qint64 m_messagesNotifiedNs = 0;
+    qint64 m_devicesNotifiedNs = 0;
 };
 
 /// Owns the control thread and the ControlLoop on it: starts it named

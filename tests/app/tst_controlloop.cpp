@@ -67,6 +67,9 @@ private slots:
             });
             Received started(control.loop(), &ControlLoop::started);
             Received snapshots(control.loop(), &ControlLoop::snapshotReady);
+            QObject reader; // reads each snapshot, as the GUI does, so the next one is announced
+            connect(control.loop(), &ControlLoop::snapshotReady, &reader,
+                    [&] { (void)control.loop()->latestSnapshot(); }, Qt::QueuedConnection);
             control.start();
             QTRY_COMPARE_WITH_TIMEOUT(started.count, 1, 5000);
             QTRY_VERIFY_WITH_TIMEOUT(snapshots.count >= 20, 5000);
@@ -94,7 +97,8 @@ private slots:
         QMetaObject::invokeMethod(control.loop(), &ControlLoop::startTrace, Qt::QueuedConnection);
         LoopSample last;
         QObject context; // dies before `last`, dropping any snapshot still queued for it
-        connect(control.loop(), &ControlLoop::snapshotReady, &context, [&](const LoopSample &s) { last = s; });
+        connect(control.loop(), &ControlLoop::snapshotReady, &context,
+                [&] { last = control.loop()->latestSnapshot(); }, Qt::QueuedConnection);
         QTRY_VERIFY_WITH_TIMEOUT(last.mode == LoopMode::Auto && last.setpointKPa.minCoeff() > 10.0, 5000);
         QVERIFY(last.measuredKPa.minCoeff() > 5.0);
     }
@@ -103,7 +107,12 @@ private slots:
     {
         ControlThread control(profile(), 3);
         Received started(control.loop(), &ControlLoop::started);
-        Received messages(control.loop(), &ControlLoop::messagePosted);
+        std::vector<LoopMessage> messages;
+        QObject messageReader;
+        connect(control.loop(), &ControlLoop::messagesReady, &messageReader, [&] {
+            for (const auto &m : control.loop()->takeMessages())
+                messages.push_back(m);
+        }, Qt::QueuedConnection);
         control.start();
         QTRY_COMPARE_WITH_TIMEOUT(started.count, 1, 5000);
         QMetaObject::invokeMethod(control.loop(), "setPath", Qt::QueuedConnection,
@@ -112,7 +121,8 @@ private slots:
         QMetaObject::invokeMethod(control.loop(), &ControlLoop::startTrace, Qt::QueuedConnection);
         LoopSample last;
         QObject context; // dies before `last`, dropping any snapshot still queued for it
-        connect(control.loop(), &ControlLoop::snapshotReady, &context, [&](const LoopSample &s) { last = s; });
+        connect(control.loop(), &ControlLoop::snapshotReady, &context,
+                [&] { last = control.loop()->latestSnapshot(); }, Qt::QueuedConnection);
         QTRY_VERIFY_WITH_TIMEOUT(last.setpointKPa.minCoeff() > 5.0, 5000);
 
         // A direct call, not a queued one: the E-stop does not wait for the loop's queue.
@@ -125,8 +135,8 @@ private slots:
         QCOMPARE(last.mode, LoopMode::EStop);
         QCOMPARE(last.setpointKPa, sent);
         int estops = 0;
-        for (const auto &m : messages.values)
-            estops += m.value<LoopMessage>().cause == "estop" ? 1 : 0;
+        for (const auto &m : messages)
+            estops += m.cause == "estop" ? 1 : 0;
         QCOMPARE(estops, 1);
     }
 
@@ -136,7 +146,8 @@ private slots:
         control.loop()->emergencyStop();
         LoopSample last;
         QObject context; // dies before `last`, dropping any snapshot still queued for it
-        connect(control.loop(), &ControlLoop::snapshotReady, &context, [&](const LoopSample &s) { last = s; });
+        connect(control.loop(), &ControlLoop::snapshotReady, &context,
+                [&] { last = control.loop()->latestSnapshot(); }, Qt::QueuedConnection);
         control.start();
         QTRY_COMPARE_WITH_TIMEOUT(last.mode, LoopMode::EStop, 5000);
     }

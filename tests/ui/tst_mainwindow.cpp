@@ -35,8 +35,11 @@ struct Console {
         auto profile = devices::loadBenchProfile(QString::fromLatin1(devices::kDefaultProfilePath));
         controller = app::ConsoleController::create(profile.value(), 1, window).value();
         controller->setPath(app::loadSampleAnnulus().value());
-        QObject::connect(controller->loop(), &app::ControlLoop::snapshotReady, &context,
-                         [this](const LoopSample &s) { last = s, ++snapshots; }, Qt::QueuedConnection);
+        // The controller reads each snapshot for the window; this reads the newest alongside.
+        QObject::connect(controller->loop(), &app::ControlLoop::snapshotReady, &context, [this] {
+            last = controller->loop()->latestSnapshot();
+            ++snapshots;
+        }, Qt::QueuedConnection);
         controller->start();
         window.resize(1280, 800);
         window.show();
