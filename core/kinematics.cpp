@@ -147,17 +147,6 @@ Eigen::Vector3d Kinematics::chamberPointMm(const Eigen::Vector3d &lengthsMm, int
     return pose.positionMm + pose.rotation * chamberOffsetMm(chamber);
 }
 
-std::vector<Pose> Kinematics::sampledBackbone(const Eigen::Vector3d &lengthsMm, int samples) const
-{
-    std::vector<Pose> poses;
-    const int n = std::max(samples, 2);
-    poses.reserve(n + 1);
-    for (int i = 0; i < n; ++i)
-        poses.push_back(backbonePose(lengthsMm, double(i) / (n - 1)));
-    poses.push_back(toolTip(lengthsMm));
-    return poses;
-}
-
 RobotShape Kinematics::shape(const Eigen::Vector3d &lengthsMm, int samples) const
 {
     RobotShape shape;

@@ -69,10 +69,6 @@ public:
     Eigen::Vector3d chamberPointMm(const Eigen::Vector3d &lengthsMm, int chamber,
                                    double fraction) const;
 
-    /// The central backbone sampled at `samples` ≥ 2 equal steps from base to SBA tip,
-    /// followed by the tool tip, for drawing.
-    std::vector<Pose> sampledBackbone(const Eigen::Vector3d &lengthsMm, int samples) const;
-
     /// Backbone and chambers at `samples` ≥ 2 equal steps, and the tool tip, for drawing.
     RobotShape shape(const Eigen::Vector3d &lengthsMm, int samples) const;
 

@@ -82,8 +82,6 @@ public:
     QVector3D boundsCentre() const;
     float boundsRadius() const;
 
-    int landmarkCount() const { return int(m_landmarks.size()); }
-    int projectedTargetCount() const { return int(m_projected.size()); }
     int anchorCount() const { return int(m_anchors.size()); }
     bool hasAnatomy() const { return m_anatomyTriangles > 0; }
 

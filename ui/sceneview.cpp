@@ -104,11 +104,6 @@ SceneView::SceneView(const GlProbe &probe, QWidget *parent)
 // reparents it), so nothing is deleted here by hand.
 SceneView::~SceneView() = default;
 
-Qt3DRender::QCamera *SceneView::camera() const
-{
-    return m_window ? m_window->camera() : nullptr;
-}
-
 void SceneView::frameScene()
 {
     showPreset(CameraRig::Preset::Front);

@@ -35,7 +35,6 @@ public:
 
     bool isAvailable() const { return m_window != nullptr; }
     SceneController *scene() const { return m_scene; }
-    Qt3DRender::QCamera *camera() const;
 
     /// Puts the camera where everything drawn is in view, from the front and a little above.
     void frameScene();

@@ -121,7 +121,6 @@ void TubeGeometry::setMesh(const TubeMesh &mesh)
     m_position->setCount(vertexCount);
     m_normal->setCount(vertexCount);
     m_index->setCount(uint(mesh.indices.size()));
-    m_indexCount = int(mesh.indices.size());
 }
 
 } // namespace coil::ui

@@ -35,7 +35,6 @@ public:
     explicit TubeGeometry(Qt3DCore::QNode *parent = nullptr);
 
     void setMesh(const TubeMesh &mesh);
-    int indexCount() const { return m_indexCount; }
 
 private:
     Qt3DCore::QBuffer *m_vertexBuffer;
@@ -43,7 +42,6 @@ private:
     Qt3DCore::QAttribute *m_position;
     Qt3DCore::QAttribute *m_normal;
     Qt3DCore::QAttribute *m_index;
-    int m_indexCount = 0;
 };
 
 } // namespace coil::ui

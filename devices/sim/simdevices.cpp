@@ -26,8 +26,9 @@ void SimPressureController::onPoll(Timestamp now)
 
 void SimPressureController::setSetpoints(const Eigen::Vector3d &pressuresKPa)
 {
-    if (!m_bench.setSetpoints(pressuresKPa))
-        ++m_refused;
+    // The firmware refuses what is above its ceiling or sent in FAULT; the engine clamps
+    // before it sends and sees FAULT in the telemetry.
+    (void)m_bench.setSetpoints(pressuresKPa);
 }
 
 void SimPressureController::sendHeartbeat(std::uint32_t)

@@ -21,8 +21,6 @@ public:
     void clearFault() override;
     void emergencyStop() override;
     PressureTelemetry telemetry() const override;
-    /// Set points the firmware refused (above its ceiling, or while in FAULT).
-    std::uint64_t refusedSetpoints() const { return m_refused; }
 
 protected:
     Status onConnect() override;
@@ -30,7 +28,6 @@ protected:
 
 private:
     SimBench &m_bench;
-    std::uint64_t m_refused = 0;
 };
 
 class SimPoseTracker final : public PoseTracker {

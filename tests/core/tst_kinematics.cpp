@@ -171,13 +171,17 @@ TEST(Kinematics, BackboneAndChambersAreConsistent)
 {
     const Kinematics k = defaultKinematics();
     const Eigen::Vector3d l(34.0, 28.0, 31.0);
-    const auto backbone = k.sampledBackbone(l, 21);
-    ASSERT_EQ(backbone.size(), 22u);
+    const RobotShape shape = k.shape(l, 21);
+    const auto &backbone = shape.backbone;
+    ASSERT_EQ(backbone.size(), 21u);
     EXPECT_EQ(backbone.front().positionMm, Eigen::Vector3d::Zero());
     EXPECT_LT((backbone[20].positionMm - k.sbaTip(l).positionMm).norm(), 1e-12);
-    EXPECT_LT((backbone.back().positionMm - k.toolTip(l).positionMm).norm(), 1e-12);
+    EXPECT_LT((shape.toolTip.positionMm - k.toolTip(l).positionMm).norm(), 1e-12);
     // The rigid guide is exactly toolGuideMm long.
-    EXPECT_NEAR((backbone.back().positionMm - backbone[20].positionMm).norm(), 6.0, 1e-12);
+    EXPECT_NEAR((shape.toolTip.positionMm - backbone[20].positionMm).norm(), 6.0, 1e-12);
+    // Each chamber's samples sit the chamber offset from the backbone, across it.
+    for (int c = 0; c < 3; ++c)
+        EXPECT_NEAR((shape.chambersMm[c][10] - backbone[10].positionMm).norm(), 6.0, 1e-12);
     // Each chamber's curve is as long as its chamber (sum of short chords).
     for (int c = 0; c < 3; ++c) {
         double length = 0.0;
