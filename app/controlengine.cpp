@@ -278,31 +278,30 @@ Eigen::Vector3d ControlEngine::estimatedTipMm() const
     return m_kinematics.toolTip(lengths).positionMm + s.offsetMm;
 }
 
-std::vector<Eigen::Vector3d> ControlEngine::projectedTargets() const
+void ControlEngine::updateTargets()
 {
-    std::vector<Eigen::Vector3d> out;
-    if (!m_plateValid || m_plateWindowMm.empty())
-        return out;
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
     for (const auto &p : m_plateWindowMm)
         mean += p;
     mean /= double(m_plateWindowMm.size());
     Eigen::Isometry3d meanPlate = m_plateToBase;
     meanPlate.translation() = mean;
-    for (const auto &t : m_profile.plate.targetsMm)
-        out.push_back(projectedTargetMm(meanPlate, t, m_profile.plate.standOffMm));
-    return out;
+    m_targetsNowMm.clear();
+    m_projectedMm.clear();
+    for (const auto &t : m_profile.plate.targetsMm) {
+        m_targetsNowMm.push_back(m_plateToBase * t);
+        m_projectedMm.push_back(projectedTargetMm(meanPlate, t, m_profile.plate.standOffMm));
+    }
 }
 
 Status ControlEngine::goToTarget(int n)
 {
     if (m_mode != LoopMode::Idle && m_mode != LoopMode::Hold && m_mode != LoopMode::Manual)
         return Error{format("cannot go to a target in {}", toString(m_mode))};
-    const auto targets = projectedTargets();
-    if (targets.empty())
+    if (m_projectedMm.empty())
         return Error{"no plate pose yet: the plate's reference sensor is not seen"};
-    if (n < 0 || n >= int(targets.size()))
-        return Error{format("there is no target {} (the plate has {})", n + 1, targets.size())};
+    if (n < 0 || n >= int(m_projectedMm.size()))
+        return Error{format("there is no target {} (the plate has {})", n + 1, m_projectedMm.size())};
     if (!m_sample.tipValid)
         return Error{"no fresh tip data from the tracker: check that the tip sensor is seen"};
     m_target = n;
@@ -423,6 +422,7 @@ void ControlEngine::readPlate()
     const auto keep = std::size_t(kPlateWindowS * m_bench.tracker->nominalRateHz());
     while (m_plateWindowMm.size() > std::max<std::size_t>(keep, 1))
         m_plateWindowMm.pop_front();
+    updateTargets();
 }
 
 void ControlEngine::checkDevices()
@@ -495,10 +495,9 @@ void ControlEngine::runPlanner()
         // One goal: the jogged goal, or the projected target on the mean plate.
         std::array<Eigen::Vector3d, 1> goal{m_manualGoalMm};
         if (m_target >= 0) {
-            const auto targets = projectedTargets();
-            if (m_target >= int(targets.size()))
+            if (m_target >= int(m_projectedMm.size()))
                 return;
-            goal[0] = targets[std::size_t(m_target)];
+            goal[0] = m_projectedMm[std::size_t(m_target)];
         }
         const auto step = m_planner.step({goal, m_tipMm, m_sentKPa, m_singleGoalState});
         if (!step) {
@@ -658,12 +657,10 @@ void ControlEngine::tick(Timestamp now)
     m_sample.goalCount = m_path.size();
     m_sample.goalIndex = std::min(m_plannerState.goalIndex, m_path.empty() ? 0 : m_path.size() - 1);
     m_sample.target = m_target;
-    m_sample.projectedTargetsMm = projectedTargets();
+    m_sample.projectedTargetsMm = m_projectedMm; // assignment reuses the sample's storage
     m_sample.plateValid = m_plateValid;
     m_sample.plateToBase = m_plateToBase;
-    m_sample.targetsMm.clear();
-    for (const auto &t : m_profile.plate.targetsMm)
-        m_sample.targetsMm.push_back(m_plateToBase * t);
+    m_sample.targetsMm = m_targetsNowMm;
     if (m_mode == LoopMode::Manual && !m_expertChambers) {
         m_sample.haveGoal = true;
         m_sample.goalMm = m_manualGoalMm;

@@ -99,8 +99,6 @@ public:
     bool awaitingTracker() const { return m_mode == LoopMode::Hold && m_staleHold; }
     std::size_t goalsReached() const { return m_goalsReached; }
     std::size_t goalsSkipped() const { return m_goalsSkipped; }
-    const devices::Bench &bench() const { return m_bench; }
-    const std::vector<Eigen::Vector3d> &path() const { return m_path; }
 
 private:
     ControlEngine(devices::Bench bench, const devices::BenchProfile &profile, PathPlanner planner,
@@ -116,7 +114,7 @@ private:
     void runPlanner();
     void readPlate();
     Eigen::Vector3d estimatedTipMm() const;
-    std::vector<Eigen::Vector3d> projectedTargets() const;
+    void updateTargets();
     void sendSetpoints(double dt);
 
     devices::Bench m_bench;
@@ -168,6 +166,10 @@ private:
     std::uint32_t m_lastPlateFrame = 0;
     bool m_plateValid = false;
     Eigen::Isometry3d m_plateToBase = Eigen::Isometry3d::Identity();
+    /// The plate's targets now and their projections on the mean plate, recomputed when a
+    /// plate frame arrives (40 Hz), not on every tick.
+    std::vector<Eigen::Vector3d> m_targetsNowMm;
+    std::vector<Eigen::Vector3d> m_projectedMm;
     std::deque<Timestamp> m_frameTimes; ///< fresh tip frames in the last second
 
     LoopSample m_sample;
