@@ -5,10 +5,12 @@ add_library(coilpilot_core STATIC
     closedspline.cpp closedspline.h
     dls.cpp dls.h
     format.h
+    json.cpp json.h
     kinematics.cpp kinematics.h
     landmarkcsv.cpp landmarkcsv.h
     loopstate.cpp loopstate.h
     planner.cpp planner.h
+    registration.cpp registration.h
     workspace.cpp workspace.h
     result.h
 )
@@ -16,3 +18,5 @@ add_library(CoilPilot::core ALIAS coilpilot_core)
 target_include_directories(coilpilot_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(coilpilot_core PUBLIC Eigen3::Eigen)
 target_compile_features(coilpilot_core PUBLIC cxx_std_20)
+
+add_subdirectory(anatomy)

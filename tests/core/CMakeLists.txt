@@ -3,9 +3,11 @@ add_executable(tst_core
     tst_balloon.cpp
     tst_closedspline.cpp
     tst_dls.cpp
+    tst_json.cpp
     tst_kinematics.cpp
     tst_landmarkcsv.cpp
     tst_planner.cpp
+    tst_registration.cpp
 )
 target_link_libraries(tst_core PRIVATE CoilPilot::core GTest::gtest_main)
 target_compile_definitions(tst_core PRIVATE COILPILOT_TEST_DATA_DIR="${COILPILOT_TEST_DATA_DIR}")

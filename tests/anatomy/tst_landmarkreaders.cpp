@@ -1,0 +1,227 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "core/anatomy/landmarkreader.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+using namespace coil::anatomy;
+
+namespace {
+
+const std::string kData = COILPILOT_TEST_DATA_DIR "/anatomy/";
+
+// The sample annulus as LPS, the truth every fixture encodes in its own layout.
+std::vector<Eigen::Vector3d> sampleAnnulus()
+{
+    auto set = readLandmarks(COILPILOT_SOURCE_DIR "/resources/landmarks/sample-annulus.csv");
+    EXPECT_TRUE(set.ok());
+    return set.ok() ? set.value().pointsLpsMm : std::vector<Eigen::Vector3d>{};
+}
+
+std::string writeTemp(const std::string &name, const std::string &bytes)
+{
+    const auto dir = std::filesystem::temp_directory_path() / "coilpilot-tst-anatomy";
+    std::filesystem::create_directories(dir);
+    const std::string path = (dir / name).string();
+    std::ofstream(path, std::ios::binary) << bytes;
+    return path;
+}
+
+struct Fixture {
+    const char *file;
+    CoordinateSystem system;
+    bool stated;
+    const char *curveType;
+    const char *firstLabel;
+};
+
+class SlicerFixtures : public testing::TestWithParam<Fixture> {};
+
+} // namespace
+
+TEST_P(SlicerFixtures, ReadBackToTheSameLpsPoints)
+{
+    const Fixture f = GetParam();
+    const auto truth = sampleAnnulus();
+    auto set = readLandmarks(kData + f.file);
+    ASSERT_TRUE(set.ok()) << set.error();
+    const LandmarkSet &s = set.value();
+    ASSERT_EQ(s.pointsLpsMm.size(), truth.size());
+    for (std::size_t i = 0; i < truth.size(); ++i)
+        EXPECT_LT((s.pointsLpsMm[i] - truth[i]).norm(), 1e-9) << f.file << " point " << i;
+    EXPECT_EQ(s.source.system, f.system);
+    EXPECT_EQ(s.source.stated, f.stated);
+    EXPECT_EQ(s.curveType, f.curveType);
+    ASSERT_EQ(s.labels.size(), truth.size());
+    EXPECT_EQ(s.labels.front(), f.firstLabel);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Anatomy, SlicerFixtures,
+    testing::Values(Fixture{"annulus-slicer5.mrk.json", CoordinateSystem::LPS, true, "ClosedCurve", "CC-1"},
+                    Fixture{"annulus-slicer411-ras.mrk.json", CoordinateSystem::RAS, true, "Curve", "F-1"},
+                    Fixture{"annulus-units-triple.mrk.json", CoordinateSystem::LPS, false, "Fiducial", "F-1"},
+                    Fixture{"annulus-skipped.mrk.json", CoordinateSystem::LPS, true, "ClosedCurve", "CC-1"},
+                    Fixture{"annulus-v4.fcsv", CoordinateSystem::RAS, true, "Fiducial", "F-1"},
+                    Fixture{"annulus-v5.fcsv", CoordinateSystem::LPS, true, "Fiducial", "F-1"},
+                    Fixture{"annulus-v52.fcsv", CoordinateSystem::RAS, true, "Fiducial", "Annulus, \"1\""},
+                    Fixture{"annulus-space-ras.vtk", CoordinateSystem::RAS, true, "", ""}));
+
+TEST(MarkupsJson, SkipsPointsThatAreNotDefinedAndSaysWhich)
+{
+    auto set = readLandmarks(kData + "annulus-skipped.mrk.json");
+    ASSERT_TRUE(set.ok()) << set.error();
+    ASSERT_EQ(set.value().warnings.size(), 3u);
+    EXPECT_NE(set.value().warnings[0].find("skipped-missing"), std::string::npos);
+    EXPECT_NE(set.value().warnings[0].find("missing"), std::string::npos);
+    EXPECT_NE(set.value().warnings[1].find("preview"), std::string::npos);
+    EXPECT_NE(set.value().warnings[2].find("skipped-empty"), std::string::npos);
+}
+
+TEST(MarkupsJson, NamesTheOtherMarkupsItIgnored)
+{
+    auto set = readLandmarks(kData + "annulus-units-triple.mrk.json");
+    ASSERT_TRUE(set.ok()) << set.error();
+    ASSERT_EQ(set.value().warnings.size(), 1u);
+    EXPECT_NE(set.value().warnings[0].find("Plane"), std::string::npos);
+}
+
+TEST(MarkupsJson, ConvertsOtherLengthUnitsToMm)
+{
+    const std::string text = R"({"@schema": "x/markups-schema-v1.0.3.json#", "markups": [{"type": "Curve",
+        "coordinateUnits": "cm", "controlPoints": [{"position": [1, 2, 3]}, {"position": [0, 0, 1]},
+        {"position": [1, 0, 0]}]}]})";
+    auto set = MarkupsJsonReader::parse(text, "units.mrk.json");
+    ASSERT_TRUE(set.ok()) << set.error();
+    EXPECT_LT((set.value().pointsLpsMm[0] - Eigen::Vector3d(10, 20, 30)).norm(), 1e-12);
+}
+
+namespace {
+
+struct BadText {
+    const char *name;
+    const char *text;
+    std::vector<const char *> mustSay; ///< every fragment must appear in the message
+};
+
+class BadMarkups : public testing::TestWithParam<BadText> {};
+class BadFcsv : public testing::TestWithParam<BadText> {};
+
+const char *kHead = R"({"@schema": "https://x/markups-schema-v1.0.3.json#", "markups": [{"type": "ClosedCurve", )";
+
+std::string markupsWith(const std::string &rest)
+{
+    return std::string(kHead) + rest + "}]}";
+}
+
+} // namespace
+
+TEST_P(BadMarkups, AreRefusedWithTheFileAndThePlace)
+{
+    const BadText b = GetParam();
+    auto set = MarkupsJsonReader::parse(b.text, "bad.mrk.json");
+    ASSERT_FALSE(set.ok()) << b.name;
+    EXPECT_EQ(set.error().rfind("bad.mrk.json: ", 0), 0u) << set.error();
+    for (const char *fragment : b.mustSay)
+        EXPECT_NE(set.error().find(fragment), std::string::npos) << b.name << ": " << set.error();
+}
+
+const std::string kThree = R"("controlPoints": [{"position": [1, 2, 3]}, {"position": [4, 5, 6]}, )";
+const std::string kTruncated = markupsWith(kThree).substr(0, 120);
+const std::string kNaN = markupsWith(kThree + R"({"position": [NaN, 1, 2]}])");
+const std::string kString = markupsWith(kThree + R"({"position": [1, "2.5", 2]}])");
+const std::string kTwo = markupsWith(R"("controlPoints": [{"position": [1, 2, 3]}, {"position": [4, 5, 6]}])");
+const std::string kSystem = markupsWith(R"("coordinateSystem": "IJK", )" + kThree + R"({"position": [1, 1, 1]}])");
+const std::string kUnits = markupsWith(R"("coordinateUnits": "inch", )" + kThree + R"({"position": [1, 1, 1]}])");
+const std::string kStatus = markupsWith(kThree + R"({"position": [1, 1, 1], "positionStatus": "maybe"}])");
+const std::string kShort = markupsWith(kThree + R"({"position": [1, 1]}])");
+const std::string kOtherSchema = R"({"@schema": "https://x/markups-schema-v2.0.0.json#", "markups": []})";
+const std::string kLines = R"({"@schema": "x/markups-schema-v1.0.3.json#", "markups": [{"type": "Line"}]})";
+
+INSTANTIATE_TEST_SUITE_P(
+    Anatomy, BadMarkups,
+    testing::Values(BadText{"truncated", kTruncated.c_str(), {"not valid JSON", "line 1"}},
+                    BadText{"NaN", kNaN.c_str(), {"not valid JSON", "NaN"}},
+                    BadText{"string coordinate", kString.c_str(), {"controlPoints[2].position", "[1]", "\"2.5\"", "not a number"}},
+                    BadText{"two points", kTwo.c_str(), {"2 defined control points", "at least 3"}},
+                    BadText{"coordinate system", kSystem.c_str(), {"coordinateSystem", "IJK", "LPS"}},
+                    BadText{"units", kUnits.c_str(), {"coordinateUnits", "inch"}},
+                    BadText{"status", kStatus.c_str(), {"positionStatus", "maybe"}},
+                    BadText{"two coordinates", kShort.c_str(), {"controlPoints[2].position", "expected [x, y, z]"}},
+                    BadText{"other schema", kOtherSchema.c_str(), {"v2.0.0", "1.0.x"}},
+                    BadText{"only lines", kLines.c_str(), {"Line", "ClosedCurve"}},
+                    BadText{"no schema", R"({"markups": []})", {"@schema"}},
+                    BadText{"an array", "[1, 2, 3]", {"an array"}},
+                    BadText{"empty", "", {"not valid JSON"}}));
+
+TEST_P(BadFcsv, AreRefusedWithTheFileAndTheLine)
+{
+    const BadText b = GetParam();
+    auto set = FcsvReader::parse(b.text, "bad.fcsv");
+    ASSERT_FALSE(set.ok()) << b.name;
+    EXPECT_EQ(set.error().rfind("bad.fcsv: ", 0), 0u) << set.error();
+    for (const char *fragment : b.mustSay)
+        EXPECT_NE(set.error().find(fragment), std::string::npos) << b.name << ": " << set.error();
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Anatomy, BadFcsv,
+    testing::Values(
+        BadText{"no version", "1,2,3,4\n5,6,7,8\n", {"line 1", "version"}},
+        BadText{"letters", "# Markups fiducial file version = 5.0\n1,2,3,4\n2,abc,3,4\n", {"line 3", "x is 'abc'"}},
+        BadText{"nan", "# Markups fiducial file version = 5.0\n1,2,3,nan\n", {"line 2", "z is 'nan'"}},
+        BadText{"short row", "# Markups fiducial file version = 5.0\n1,2,3\n", {"line 2", "3 fields"}},
+        BadText{"system", "# Markups fiducial file version = 5.0\n# CoordinateSystem = 7\n", {"line 2", "'7'"}},
+        BadText{"two", "# Markups fiducial file version = 5.0\n1,0,0,0\n2,1,1,1\n", {"2 points", "at least 3"}},
+        BadText{"version", "# Markups fiducial file version = 3.1\n", {"line 1", "3.1"}},
+        BadText{"columns", "# Markups fiducial file version = 5.0\n# columns = id,a,b,c\n", {"line 2", "x,y,z"}}));
+
+TEST(LandmarkFiles, AFileThatIsNotWhatItsNameSaysIsRefused)
+{
+    const std::string png = std::string("\x89PNG\r\n\x1a\n\0\0\0\rIHDR", 16);
+    for (const char *name : {"annulus.mrk.json", "annulus.fcsv", "annulus.csv", "annulus.vtp", "annulus.vtk"}) {
+        auto set = readLandmarks(writeTemp(name, png));
+        ASSERT_FALSE(set.ok()) << name;
+        EXPECT_NE(set.error().find(name), std::string::npos) << set.error();
+    }
+}
+
+TEST(MarkupsJson, ABinaryFileIsNotParsed)
+{
+    auto set = MarkupsJsonReader::parse(std::string_view("{\"a\":\0}", 6), "bad.mrk.json");
+    ASSERT_FALSE(set.ok());
+    EXPECT_EQ(set.error(), "bad.mrk.json: is a binary file, not 3D Slicer markups JSON");
+}
+
+TEST(LandmarkFiles, UnknownExtensionsListTheFormatsThereAre)
+{
+    auto set = readLandmarks(writeTemp("annulus.xlsx", "1,2,3\n"));
+    ASSERT_FALSE(set.ok());
+    EXPECT_NE(set.error().find("'.xlsx' is not a landmark format"), std::string::npos) << set.error();
+    EXPECT_NE(set.error().find(".mrk.json"), std::string::npos) << set.error();
+}
+
+TEST(LandmarkFiles, MissingAndEmptyFilesAreNamed)
+{
+    auto missing = readLandmarks("/nonexistent/annulus.fcsv");
+    ASSERT_FALSE(missing.ok());
+    EXPECT_EQ(missing.error(), "/nonexistent/annulus.fcsv: no such file");
+    auto empty = readLandmarks(writeTemp("empty.mrk.json", ""));
+    ASSERT_FALSE(empty.ok());
+    EXPECT_NE(empty.error().find("is empty"), std::string::npos) << empty.error();
+}
+
+TEST(LandmarkFiles, ATruncatedVtpIsAnErrorNotAnEmptySet)
+{
+    std::ifstream in(kData + "annulus-space-ras.vtk");
+    const std::string legacy((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    auto truncated = readLandmarks(writeTemp("cut.vtk", legacy.substr(0, legacy.size() / 3)));
+    EXPECT_FALSE(truncated.ok());
+    const std::string xml = "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\">\n<PolyData>\n"
+                            "<Piece NumberOfPoints=\"3\" NumberOfVerts=\"0\"";
+    auto cut = readLandmarks(writeTemp("cut.vtp", xml));
+    ASSERT_FALSE(cut.ok());
+    EXPECT_NE(cut.error().find("cut.vtp"), std::string::npos) << cut.error();
+}
