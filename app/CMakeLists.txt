@@ -13,8 +13,8 @@ add_library(coilpilot_app STATIC
 )
 target_include_directories(coilpilot_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(coilpilot_app
-    PUBLIC CoilPilot::core CoilPilot::devices Qt6::Core
-    PRIVATE CoilPilot::ui Qt6::Widgets
+    PUBLIC CoilPilot::core CoilPilot::anatomy CoilPilot::devices Qt6::Core
+    PRIVATE CoilPilot::ui Qt6::Widgets Qt6::Concurrent
 )
 qt_add_resources(coilpilot_app "coilpilot_look"
     PREFIX "/"

@@ -1,9 +1,19 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "console.h"
 
+#include "core/anatomy/meshreader.h"
+#include "core/workspace.h"
+#include "ui/landmarkimportdialog.h"
 #include "ui/mainwindow.h"
 
+#include <QFile>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QFutureWatcher>
+#include <QMessageBox>
 #include <QMetaObject>
+#include <QSaveFile>
+#include <QtConcurrent/QtConcurrentRun>
 
 namespace coil::app {
 
@@ -31,7 +41,8 @@ Result<std::unique_ptr<ConsoleController>> ConsoleController::create(const devic
 
 ConsoleController::ConsoleController(const devices::BenchProfile &profile, std::uint64_t seed,
                                      ui::MainWindow &window, BalloonModel balloon, Kinematics kinematics)
-    : m_window(window), m_balloon(std::move(balloon)), m_kinematics(std::move(kinematics)), m_control(profile, seed)
+    : m_window(window), m_balloon(std::move(balloon)), m_kinematics(std::move(kinematics)), m_control(profile, seed),
+      m_profileSource(QString::fromLatin1(devices::kDefaultProfilePath)), m_ctToBase(profile.ctToBase)
 {
     ControlLoop *loop = m_control.loop();
     using ui::MainWindow;
@@ -63,6 +74,8 @@ ConsoleController::ConsoleController(const devices::BenchProfile &profile, std::
     });
     // The E-stop does not queue behind anything: a direct, thread-safe call.
     connect(&window, &MainWindow::emergencyStopRequested, this, [loop] { loop->emergencyStop(); });
+    connect(&window, &MainWindow::importLandmarksRequested, this, &ConsoleController::importLandmarks);
+    connect(&window, &MainWindow::importAnatomyRequested, this, &ConsoleController::importAnatomy);
 
     // State, control thread → GUI (thread-bridging: queued signals carrying values).
     connect(loop, &ControlLoop::snapshotReady, this, [this] { onSnapshot(m_control.loop()->latestSnapshot()); },
@@ -91,6 +104,122 @@ void ConsoleController::setPath(const FittedPath &path)
     m_window.setPath(path.pathMm, path.landmarksMm);
     QMetaObject::invokeMethod(m_control.loop(), "setPath", Qt::QueuedConnection,
                               Q_ARG(std::vector<Eigen::Vector3d>, path.pathMm));
+}
+
+void ConsoleController::report(Severity severity, const std::string &cause, const std::string &text)
+{
+    m_window.appendMessage(LoopMessage{{}, severity, cause, text});
+    if (severity == Severity::Error) {
+        // Not modal: the E-stop and the view stay live behind it.
+        auto *box = new QMessageBox(QMessageBox::Warning, QObject::tr("Import"), QString::fromStdString(text),
+                                    QMessageBox::Ok, &m_window);
+        box->setObjectName(QStringLiteral("importError"));
+        box->setAttribute(Qt::WA_DeleteOnClose);
+        box->open();
+    }
+}
+
+void ConsoleController::importLandmarks(const QString &path)
+{
+    auto landmarks = readLandmarkFile(path);
+    if (!landmarks) {
+        report(Severity::Error, "import", landmarks.error());
+        return;
+    }
+    for (const auto &warning : landmarks.value().warnings)
+        report(Severity::Warning, "import", warning);
+    if (m_importDialog)
+        m_importDialog->close();
+    auto *dialog = new ui::LandmarkImportDialog(path, landmarks.value(), m_ctToBase,
+                                                [](const QString &file) { return readLandmarkFile(file); }, &m_window);
+    dialog->setAttribute(Qt::WA_DeleteOnClose);
+    m_importDialog = dialog;
+    connect(dialog, &ui::LandmarkImportDialog::saveRegistrationRequested, this, &ConsoleController::saveRegistration);
+    connect(dialog, &QDialog::accepted, this, [this, dialog, path, set = std::move(landmarks).value()] {
+        acceptLandmarks(path, set, dialog->ctToBase());
+    });
+    dialog->open();
+}
+
+void ConsoleController::acceptLandmarks(const QString &path, anatomy::LandmarkSet landmarks,
+                                        const Eigen::Affine3d &ctToBase)
+{
+    const std::string name = path.toStdString();
+    auto fitted = fitLandmarks(std::move(landmarks), name, kPathPoints, KnotSpacing::Uniform, ctToBase);
+    if (!fitted) {
+        report(Severity::Error, "import", fitted.error());
+        return;
+    }
+    // The same refusal as `coilpilot trace`: a path the robot cannot reach is not loaded.
+    const auto unreachable = unreachablePoints(m_kinematics, m_balloon, fitted.value().pathMm);
+    if (!unreachable.empty()) {
+        report(Severity::Error, "import",
+               name + ": " + std::to_string(unreachable.size()) + " of " + std::to_string(fitted.value().pathMm.size())
+                   + " path points are outside the robot's workspace (is the registration right?); the path is unchanged");
+        return;
+    }
+    m_ctToBase = ctToBase;
+    setPath(fitted.value());
+    report(Severity::Info, "import",
+           name + ": " + std::to_string(fitted.value().landmarksMm.size()) + " landmarks, "
+               + std::to_string(fitted.value().pathMm.size()) + " path points");
+}
+
+void ConsoleController::saveRegistration(const Eigen::Affine3d &ctToBase)
+{
+    QFile source(m_profileSource);
+    if (!source.open(QIODevice::ReadOnly)) {
+        report(Severity::Error, "registration", m_profileSource.toStdString() + ": cannot read: "
+                                                    + source.errorString().toStdString());
+        return;
+    }
+    const QByteArray original = source.readAll();
+    const bool builtIn = m_profileSource.startsWith(QLatin1String(":/"));
+    const QString target = QFileDialog::getSaveFileName(
+        &m_window, QObject::tr("Save registration to bench profile"),
+        builtIn ? QStringLiteral("bench-registered.json") : m_profileSource, QObject::tr("Bench profile (*.json)"));
+    if (target.isEmpty())
+        return;
+    auto updated = devices::withCtToBase(original, ctToBase, m_profileSource.toStdString());
+    if (!updated) {
+        report(Severity::Error, "registration", updated.error());
+        return;
+    }
+    QSaveFile out(target);
+    if (!out.open(QIODevice::WriteOnly) || out.write(updated.value()) != updated.value().size() || !out.commit()) {
+        report(Severity::Error, "registration", target.toStdString() + ": cannot write: " + out.errorString().toStdString());
+        return;
+    }
+    report(Severity::Info, "registration", "ctToBase saved to " + target.toStdString());
+}
+
+void ConsoleController::importAnatomy(const QString &path)
+{
+    const std::uint64_t job = ++m_anatomyJob;
+    const std::string file = path.toStdString();
+    m_window.appendMessage(LoopMessage{{}, Severity::Info, "import", file + ": reading…"});
+    auto *watcher = new QFutureWatcher<Result<anatomy::SurfaceMesh>>(this);
+    connect(watcher, &QFutureWatcherBase::finished, this, [this, watcher, job, file] {
+        watcher->deleteLater();
+        if (job != m_anatomyJob)
+            return; // a newer import replaced this one
+        Result<anatomy::SurfaceMesh> mesh = watcher->result();
+        if (!mesh) {
+            report(Severity::Error, "import", mesh.error());
+            return;
+        }
+        for (const auto &warning : mesh.value().warnings)
+            report(Severity::Info, "import", warning);
+        std::vector<Eigen::Vector3d> inBase;
+        inBase.reserve(mesh.value().verticesLpsMm.size());
+        for (const auto &v : mesh.value().verticesLpsMm)
+            inBase.push_back(m_ctToBase * v);
+        m_window.setAnatomyMesh(inBase, mesh.value().triangles);
+        report(Severity::Info, "import",
+               file + ": " + std::to_string(mesh.value().triangleCount()) + " triangles (" + mesh.value().formatName
+                   + ", " + anatomy::toString(mesh.value().source.system) + ")");
+    });
+    watcher->setFuture(QtConcurrent::run([file] { return anatomy::readAnatomy(file); }));
 }
 
 ui::RobotView ConsoleController::robotFor(const LoopSample &sample) const

@@ -8,8 +8,10 @@
 #include "core/kinematics.h"
 #include "core/result.h"
 #include "devices/benchprofile.h"
+#include "ui/landmarkimportdialog.h"
 
 #include <QObject>
+#include <QPointer>
 
 #include <memory>
 
@@ -39,6 +41,21 @@ public:
     /// The path to trace, in {B}: to the window and the loop.
     void setPath(const FittedPath &path);
 
+    /// Where the bench profile came from (a file or a resource): a registration is saved
+    /// into a copy of it.
+    void setProfileSource(const QString &path) { m_profileSource = path; }
+    /// File → Import landmarks: reads the file, shows the import dialog (points, coordinate
+    /// system, registration) and, when the operator accepts, makes it the path. Bad files
+    /// and unreachable paths are refused with a message naming them; nothing changes.
+    void importLandmarks(const QString &path);
+    /// File → Import anatomy: reads the mesh or volume in the background (a job id drops
+    /// stale results), registers it with the current CT → base and shows it.
+    void importAnatomy(const QString &path);
+    /// The CT → base registration in use (the profile's until the operator chooses another).
+    const Eigen::Affine3d &ctToBase() const { return m_ctToBase; }
+    /// The open import dialog, if any (for tests and for the window to keep on top).
+    ui::LandmarkImportDialog *importDialog() const { return m_importDialog; }
+
     ControlLoop *loop() const { return m_control.loop(); }
     /// The robot as the core draws it from a snapshot: the nominal model at the set points.
     ui::RobotView robotFor(const LoopSample &sample) const;
@@ -47,11 +64,18 @@ private:
     ConsoleController(const devices::BenchProfile &profile, std::uint64_t seed, ui::MainWindow &window,
                       BalloonModel balloon, Kinematics kinematics);
     void onSnapshot(const LoopSample &sample);
+    void acceptLandmarks(const QString &path, anatomy::LandmarkSet landmarks, const Eigen::Affine3d &ctToBase);
+    void saveRegistration(const Eigen::Affine3d &ctToBase);
+    void report(Severity severity, const std::string &cause, const std::string &text);
 
     ui::MainWindow &m_window;
     BalloonModel m_balloon;
     Kinematics m_kinematics;
     ControlThread m_control;
+    QString m_profileSource;
+    Eigen::Affine3d m_ctToBase;
+    QPointer<ui::LandmarkImportDialog> m_importDialog;
+    std::uint64_t m_anatomyJob = 0;
 };
 
 } // namespace coil::app

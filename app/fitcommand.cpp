@@ -59,6 +59,9 @@ int runFitCommand(const QStringList &arguments, QTextStream &out, QTextStream &e
     if (!fitted)
         return badInput(err, QString::fromStdString(fitted.error()));
     const std::vector<Eigen::Vector3d> &path = fitted.value().pathMm;
+    const anatomy::LandmarkSet &imported = fitted.value().imported;
+    for (const auto &warning : imported.warnings)
+        err << "coilpilot fit: warning: " << QString::fromStdString(warning) << Qt::endl;
 
     if (parser.isSet(outPath)) {
         // QSaveFile writes beside the target and renames at the end: no half-written path.
@@ -71,13 +74,18 @@ int runFitCommand(const QStringList &arguments, QTextStream &out, QTextStream &e
     }
 
     const PathSpacing s = closedPathSpacing(path);
-    out << QStringLiteral("fit: %1 landmarks -> %2 points, perimeter %3 mm, spacing %4 to %5 mm (%6 knots)")
+    // The path is in the landmarks' own frame, converted to LPS if the file was RAS.
+    const QString convention = imported.source.stated
+                                   ? QString::fromLatin1(anatomy::toString(imported.source.system))
+                                   : QStringLiteral("no convention stated, LPS assumed");
+    out << QStringLiteral("fit: %1 landmarks -> %2 points, perimeter %3 mm, spacing %4 to %5 mm (%6 knots; %7, %8)")
                .arg(fitted.value().landmarksMm.size())
                .arg(path.size())
                .arg(s.perimeterMm, 0, 'f', 3)
                .arg(s.minSpacingMm, 0, 'f', 4)
                .arg(s.maxSpacingMm, 0, 'f', 4)
                .arg(parser.value(knots))
+               .arg(QString::fromStdString(imported.formatName), convention)
         << Qt::endl;
     return 0;
 }

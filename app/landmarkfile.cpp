@@ -1,52 +1,63 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "landmarkfile.h"
 
-#include "core/landmarkcsv.h"
+#include "core/anatomy/filebytes.h"
+#include "core/anatomy/landmarkreader.h"
 
 #include <QFile>
-#include <QFileInfo>
 
 namespace coil::app {
 
 namespace {
 
-// Landmark files hold tens of points; anything this large is not one.
-constexpr qint64 kMaxLandmarkFileBytes = 64ll * 1024 * 1024;
+// Resources are the console's own samples: read through Qt, parsed by the text readers.
+Result<anatomy::LandmarkSet> readResource(const QString &path)
+{
+    const std::string name = path.toStdString();
+    QFile file(path);
+    if (!file.open(QIODevice::ReadOnly))
+        return Error{name + ": no such resource"};
+    const QByteArray bytes = file.readAll();
+    const std::string_view text(bytes.constData(), std::size_t(bytes.size()));
+    if (anatomy::MarkupsJsonReader().canRead(name))
+        return anatomy::MarkupsJsonReader::parse(text, name);
+    if (anatomy::FcsvReader().canRead(name))
+        return anatomy::FcsvReader::parse(text, name);
+    return anatomy::CsvLandmarkReader::parse(text, name);
+}
 
 } // namespace
 
-Result<std::vector<Eigen::Vector3d>> readLandmarkFile(const QString &path)
+Result<anatomy::LandmarkSet> readLandmarkFile(const QString &path)
 {
-    QFile file(path);
-    const std::string name = path.toStdString();
-    if (!QFileInfo(path).isFile())
-        return Error{name + ": no such file"};
-    if (file.size() > kMaxLandmarkFileBytes)
-        return Error{name + ": " + std::to_string(file.size())
-                     + " bytes is too large for a landmark file (64 MiB at most)"};
-    if (!file.open(QIODevice::ReadOnly))
-        return Error{name + ": cannot open: " + file.errorString().toStdString()};
-    const QByteArray text = file.readAll();
-    if (text.contains('\0'))
-        return Error{name + ": is a binary file, not x,y,z text"};
-    auto points = parseLandmarkCsv(std::string_view(text.constData(), std::size_t(text.size())));
-    if (!points)
-        return Error{name + ": " + points.error()};
-    return points;
+    if (path.startsWith(QLatin1String(":/")))
+        return readResource(path);
+    return anatomy::readLandmarks(path.toStdString());
 }
 
-Result<FittedPath> fitLandmarkFile(const QString &path, int points, KnotSpacing spacing)
+Result<FittedPath> fitLandmarks(anatomy::LandmarkSet landmarks, const std::string &source, int points,
+                                KnotSpacing spacing, const Eigen::Affine3d &ctToBase)
+{
+    std::vector<Eigen::Vector3d> inBase;
+    inBase.reserve(landmarks.pointsLpsMm.size());
+    for (const auto &p : landmarks.pointsLpsMm)
+        inBase.push_back(ctToBase * p);
+    const auto spline = ClosedSpline::fit(inBase, spacing);
+    if (!spline)
+        return Error{source + ": " + spline.error()};
+    auto resampled = spline.value().resample(points);
+    if (!resampled)
+        return Error{resampled.error()};
+    return FittedPath{std::move(inBase), std::move(resampled).value(), std::move(landmarks)};
+}
+
+Result<FittedPath> fitLandmarkFile(const QString &path, int points, KnotSpacing spacing,
+                                   const Eigen::Affine3d &ctToBase)
 {
     auto landmarks = readLandmarkFile(path);
     if (!landmarks)
         return Error{landmarks.error()};
-    const auto spline = ClosedSpline::fit(landmarks.value(), spacing);
-    if (!spline)
-        return Error{path.toStdString() + ": " + spline.error()};
-    auto resampled = spline.value().resample(points);
-    if (!resampled)
-        return Error{resampled.error()};
-    return FittedPath{std::move(landmarks).value(), std::move(resampled).value()};
+    return fitLandmarks(std::move(landmarks).value(), path.toStdString(), points, spacing, ctToBase);
 }
 
 } // namespace coil::app

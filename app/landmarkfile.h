@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 
+#include "core/anatomy/landmarkset.h"
 #include "core/closedspline.h"
 #include "core/result.h"
 
-#include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include <QString>
 
@@ -12,19 +13,27 @@
 
 namespace coil::app {
 
-/// Reads landmarks (x,y,z rows in mm) from a file or a Qt resource path. Errors name the
-/// file: "annulus.csv: line 7: y is 'abc', not a number".
-Result<std::vector<Eigen::Vector3d>> readLandmarkFile(const QString &path);
+/// Reads landmarks in any format the anatomy readers take (3D Slicer .mrk.json and .fcsv,
+/// VTK .vtp/.vtk, x,y,z .csv), from a file or a Qt resource (":/..."; text formats only).
+/// Points come back in LPS (the CT frame). Errors name the file and the place.
+Result<anatomy::LandmarkSet> readLandmarkFile(const QString &path);
 
-/// Landmarks and the closed path fitted through them.
+/// Landmarks and the closed path fitted through them, both in the robot's base frame.
 struct FittedPath {
     std::vector<Eigen::Vector3d> landmarksMm;
     std::vector<Eigen::Vector3d> pathMm; ///< equally spaced in arc length
+    anatomy::LandmarkSet imported;       ///< as read (CT frame), with its labels and warnings
 };
 
-/// Reads a landmark file, fits the closed spline and resamples it to `points`. Errors
-/// name the file.
-Result<FittedPath> fitLandmarkFile(const QString &path, int points,
-                                   KnotSpacing spacing = KnotSpacing::Uniform);
+/// Reads a landmark file, maps it into the base frame with `ctToBase` (the registration;
+/// identity when the landmarks are already in the base frame), fits the closed spline and
+/// resamples it to `points`. Errors name the file.
+Result<FittedPath> fitLandmarkFile(const QString &path, int points, KnotSpacing spacing = KnotSpacing::Uniform,
+                                   const Eigen::Affine3d &ctToBase = Eigen::Affine3d::Identity());
+
+/// The same, for landmarks already read.
+Result<FittedPath> fitLandmarks(anatomy::LandmarkSet landmarks, const std::string &source, int points,
+                                KnotSpacing spacing = KnotSpacing::Uniform,
+                                const Eigen::Affine3d &ctToBase = Eigen::Affine3d::Identity());
 
 } // namespace coil::app

@@ -66,6 +66,7 @@ int runConsole(int argc, char **argv)
         std::fprintf(stderr, "coilpilot: %s\n", console.error().c_str());
         return 2;
     }
+    console.value()->setProfileSource(parser.value(profileOption));
     console.value()->setPath(path.value());
     console.value()->start();
     window.resize(1280, 800);

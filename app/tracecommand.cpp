@@ -73,9 +73,11 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
     }
 
     const QString file = parser.positionalArguments().front();
-    auto fitted = fitLandmarkFile(file, points);
+    auto fitted = fitLandmarkFile(file, points, KnotSpacing::Uniform, profile.value().ctToBase);
     if (!fitted)
         return badInput(err, QString::fromStdString(fitted.error()));
+    for (const auto &warning : fitted.value().imported.warnings)
+        err << "coilpilot trace: warning: " << QString::fromStdString(warning) << Qt::endl;
     const auto &path = fitted.value().pathMm;
     const auto &landmarks = fitted.value().landmarksMm;
 

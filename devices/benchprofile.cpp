@@ -216,6 +216,19 @@ void readTrackerToBase(Reader &r, Eigen::Isometry3d &t)
     t.translation() = translation;
 }
 
+void readCtToBase(Reader &r, Eigen::Affine3d &t)
+{
+    Eigen::Isometry3d rigid = Eigen::Isometry3d::Identity();
+    readTrackerToBase(r, rigid);
+    double scale = 1.0;
+    r.number("scale", scale, 0.5, 2.0);
+    if (r.failed())
+        return;
+    t = Eigen::Affine3d::Identity();
+    t.linear() = scale * rigid.linear();
+    t.translation() = rigid.translation();
+}
+
 void readSim(Reader &r, SimParams &s)
 {
     r.object("plant", [&](Reader &p) {
@@ -304,6 +317,7 @@ Result<BenchProfile> parseBenchProfile(const QByteArray &json, const std::string
     root.object("planner", [&](Reader &r) { readPlanner(r, profile.planner); });
     root.object("limits", [&](Reader &r) { readLimits(r, profile.limits); });
     root.object("trackerToBase", [&](Reader &r) { readTrackerToBase(r, profile.trackerToBase); });
+    root.object("ctToBase", [&](Reader &r) { readCtToBase(r, profile.ctToBase); });
     root.object("plate", [&](Reader &r) {
         r.number("standOffMm", profile.plate.standOffMm, 0.0, 50.0);
         r.markSeen("targetsMm");
@@ -379,6 +393,35 @@ Result<BenchProfile> loadBenchProfile(const QString &path)
     if (!file.open(QIODevice::ReadOnly))
         return Error{name + ": cannot open: " + file.errorString().toStdString()};
     return parseBenchProfile(file.readAll(), name);
+}
+
+} // namespace coil::devices
+
+namespace coil::devices {
+
+Result<QByteArray> withCtToBase(const QByteArray &profileJson, const Eigen::Affine3d &ctToBase,
+                                const std::string &source)
+{
+    // Parse first: a registration is never written into a profile that would not load.
+    auto parsed = parseBenchProfile(profileJson, source);
+    if (!parsed)
+        return Error{parsed.error()};
+    const Eigen::Matrix3d linear = ctToBase.linear();
+    const double scale = std::cbrt(linear.determinant());
+    if (!(scale >= 0.5 && scale <= 2.0))
+        return Error{source + ": ctToBase scale " + std::to_string(scale) + " is outside 0.5 to 2"};
+    const Eigen::Quaterniond q(linear / scale);
+    const Eigen::Vector3d t = ctToBase.translation();
+    QJsonObject section;
+    section.insert(QStringLiteral("translationMm"), QJsonArray{t.x(), t.y(), t.z()});
+    section.insert(QStringLiteral("rotationQuaternionWxyz"), QJsonArray{q.w(), q.x(), q.y(), q.z()});
+    section.insert(QStringLiteral("scale"), scale);
+    QJsonObject root = QJsonDocument::fromJson(profileJson).object();
+    root.insert(QStringLiteral("ctToBase"), section);
+    const QByteArray out = QJsonDocument(root).toJson(QJsonDocument::Indented);
+    if (auto check = parseBenchProfile(out, source); !check)
+        return Error{check.error()};
+    return out;
 }
 
 } // namespace coil::devices

@@ -105,6 +105,9 @@ struct BenchProfile {
     PlannerConfig planner;
     SafetyLimits limits;
     Eigen::Isometry3d trackerToBase = Eigen::Isometry3d::Identity();
+    /// CT (LPS) to base: the landmark registration, rigid or with a uniform scale.
+    /// Identity: the landmarks are in the base frame already.
+    Eigen::Affine3d ctToBase = Eigen::Affine3d::Identity();
     std::string tipTool = "Tip";
     std::string referenceTool = "Plate";
     PlateTargets plate;
@@ -119,6 +122,11 @@ struct NominalModel {
 };
 /// The error names the profile section ("balloon: …", "geometry: …").
 Result<NominalModel> nominalModel(const BenchProfile &profile);
+
+/// `profileJson` with its "ctToBase" section replaced by `ctToBase` (rotation, translation
+/// and uniform scale); every other field is kept as it was. For saving a registration.
+Result<QByteArray> withCtToBase(const QByteArray &profileJson, const Eigen::Affine3d &ctToBase,
+                                const std::string &source);
 
 /// Parses a profile. Every error names the source and the field:
 /// "bench.json: limits.maxPressureKPa must be a number from 1 to 100, got 250".

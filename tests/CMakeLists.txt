@@ -12,3 +12,8 @@ add_subdirectory(ui)
 if(COILPILOT_BUILD_BENCHMARKS)
     add_subdirectory(benchmarks)
 endif()
+
+# A short bounded fuzz run of the text parsers (libFuzzer, built with clang on the side).
+add_test(NAME fuzz_parsers
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzzers.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/fuzz 10)
+set_tests_properties(fuzz_parsers PROPERTIES LABELS unit TIMEOUT 900)

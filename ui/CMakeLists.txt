@@ -4,6 +4,7 @@
 add_library(coilpilot_ui STATIC
     camerarig.cpp camerarig.h
     glprobe.cpp glprobe.h
+    landmarkimportdialog.cpp landmarkimportdialog.h
     messagelog.cpp messagelog.h
     stripchart.cpp stripchart.h
     mainwindow.cpp mainwindow.h
@@ -16,6 +17,6 @@ add_library(coilpilot_ui STATIC
 add_library(CoilPilot::ui ALIAS coilpilot_ui)
 target_include_directories(coilpilot_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(coilpilot_ui
-    PUBLIC CoilPilot::core Qt6::Widgets Qt6::3DCore Qt6::3DRender
+    PUBLIC CoilPilot::core coilpilot_landmarktext Qt6::Widgets Qt6::3DCore Qt6::3DRender
     PRIVATE Qt6::3DExtras Qt6::3DLogic Qt6::Charts Qt6::Gui
 )

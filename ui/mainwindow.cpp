@@ -18,6 +18,7 @@
 #include <QKeyEvent>
 #include <QKeySequence>
 #include <QLabel>
+#include <QFileDialog>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QProgressBar>
@@ -186,6 +187,25 @@ MainWindow::MainWindow(const GlProbe &probe, QWidget *parent)
     QAction *along = view("view-tool", tr("Along tool"), CameraRig::Preset::AlongTool);
 
     QMenu *file = menuBar()->addMenu(tr("&File"));
+    m_importLandmarks = file->addAction(tr("Import &landmarks…"), this, [this] {
+        const QString path = QFileDialog::getOpenFileName(
+            this, tr("Import landmarks"), QString(),
+            tr("Landmarks (*.mrk.json *.json *.fcsv *.vtp *.vtk *.csv *.txt *.xyz);;All files (*)"));
+        if (!path.isEmpty())
+            emit importLandmarksRequested(path);
+    });
+    m_importLandmarks->setObjectName(QStringLiteral("importLandmarks"));
+    m_importLandmarks->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_L));
+    m_importAnatomy = file->addAction(tr("Import &anatomy…"), this, [this] {
+        const QString path = QFileDialog::getOpenFileName(
+            this, tr("Import anatomy"), QString(),
+            tr("Meshes and CT volumes (*.stl *.ply *.obj *.vtp *.vtk *.nrrd *.nhdr *.mha *.mhd *.nii *.nii.gz);;"
+               "All files (*)"));
+        if (!path.isEmpty())
+            emit importAnatomyRequested(path);
+    });
+    m_importAnatomy->setObjectName(QStringLiteral("importAnatomy"));
+    file->addSeparator();
     QAction *quit = file->addAction(tr("&Quit"), this, &QWidget::close);
     quit->setShortcut(QKeySequence::Quit);
     QMenu *control = menuBar()->addMenu(tr("&Control"));
@@ -257,6 +277,7 @@ void MainWindow::buildDocks()
     auto *procedure = new QWidget(this);
     auto *grid = new QGridLayout(procedure);
     m_pathLabel = valueLabel(procedure);
+    m_pathLabel->setObjectName(QStringLiteral("pathSummary"));
     m_progress = new QProgressBar(procedure);
     m_progress->setObjectName(QStringLiteral("goalProgress"));
     m_progress->setFormat(QStringLiteral("%v / %m"));
@@ -333,6 +354,15 @@ void MainWindow::buildDocks()
 void MainWindow::setBenchDescription(const QString &text)
 {
     m_bench->setText(text);
+}
+
+void MainWindow::setAnatomyMesh(const std::vector<Eigen::Vector3d> &verticesMm,
+                                const std::vector<std::uint32_t> &triangles)
+{
+    if (SceneController *scene = m_sceneView->scene()) {
+        scene->setAnatomyMesh(verticesMm, triangles);
+        m_sceneView->frameScene();
+    }
 }
 
 void MainWindow::setPath(const std::vector<Eigen::Vector3d> &pathMm, const std::vector<Eigen::Vector3d> &landmarksMm)
@@ -502,6 +532,8 @@ void MainWindow::updateActions()
     m_expert->setEnabled(m_mode == LoopMode::Manual);
     m_expert->setChecked(m_mode == LoopMode::Manual && m_expertOn);
     m_resetButton->setEnabled(m_mode == LoopMode::EStop || m_mode == LoopMode::SafeHold);
+    // A new path only while nothing follows the old one.
+    m_importLandmarks->setEnabled(m_mode != LoopMode::Auto && m_mode != LoopMode::Manual);
 }
 
 Eigen::Vector3d MainWindow::jogForKey(int key) const

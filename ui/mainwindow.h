@@ -56,6 +56,8 @@ public:
     void appendMessage(const LoopMessage &message);
     void setDevices(const std::vector<DeviceStatus> &devices);
     void setLoopRateHz(double hz);
+    /// An anatomy surface in {B} (CT-derived, registered), drawn translucent; empty clears.
+    void setAnatomyMesh(const std::vector<Eigen::Vector3d> &verticesMm, const std::vector<std::uint32_t> &triangles);
 
     LoopMode mode() const { return m_mode; }
     /// The jog step, mm per key press (changed with + and −).
@@ -78,6 +80,9 @@ signals:
     void jogStopped();
     void chamberStepRequested(int chamber, double deltaKPa);
     void goToTargetRequested(int target);
+    /// File → Import: the operator chose a file (the app reads it, off this window).
+    void importLandmarksRequested(const QString &path);
+    void importAnatomyRequested(const QString &path);
 
 protected:
     void keyPressEvent(QKeyEvent *event) override;
@@ -120,6 +125,8 @@ private:
     QAction *m_resume;
     QAction *m_manual;
     QAction *m_expert;
+    QAction *m_importLandmarks;
+    QAction *m_importAnatomy;
 
     LoopMode m_mode = LoopMode::Idle;
     bool m_expertOn = false;

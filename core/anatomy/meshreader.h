@@ -22,7 +22,7 @@ struct SurfaceMesh {
     std::vector<std::uint32_t> triangles; ///< three vertex indices per triangle
     SourceConvention source;
     std::string formatName;
-    std::vector<std::string> warnings; ///< e.g. decimated for display
+    std::vector<std::string> warnings; ///< e.g. reduced for display
     std::size_t triangleCount() const { return triangles.size() / 3; }
 };
 
@@ -30,8 +30,9 @@ struct AnatomyOptions {
     /// Volumes: the surface's iso-value in the volume's units (HU for CT). Unset: Otsu's
     /// threshold of the volume's histogram.
     std::optional<double> isoValue;
-    /// Meshes with more triangles are decimated for display (the scene draws every one).
-    std::size_t maxTriangles = 400'000;
+    /// Meshes with more triangles are reduced for display by vertex clustering (the scene
+    /// draws every triangle).
+    std::size_t maxTriangles = 150'000;
 };
 
 /// One anatomy format. canRead() looks at the name; read() checks the content, and returns

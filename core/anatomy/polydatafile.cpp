@@ -10,7 +10,8 @@
 #include <vtkCellArray.h>
 #include <vtkCellArrayIterator.h>
 #include <vtkPoints.h>
-#include <vtkQuadricDecimation.h>
+#include <vtkMassProperties.h>
+#include <vtkBinnedDecimation.h>
 #include <vtkTriangleFilter.h>
 #include <vtkExecutive.h>
 #include <vtkFieldData.h>
@@ -22,6 +23,8 @@
 #include <vtkStringArray.h>
 #include <vtkXMLPolyDataReader.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -189,13 +192,39 @@ Result<Surface> extractSurface(vtkPolyData *data, const Eigen::Matrix4d &toLpsMm
         mesh = triangulate->GetOutput();
     }
     if (std::size_t(mesh->GetNumberOfPolys()) > maxTriangles) {
+        // Vertex clustering: linear time (a 2-million-triangle CT surface in a fraction of a
+        // second), where edge-collapse decimation takes many seconds. The grid is refined
+        // until the result fits.
         const auto before = mesh->GetNumberOfPolys();
-        vtkNew<vtkQuadricDecimation> decimate;
-        decimate->SetInputData(mesh);
-        decimate->SetTargetReduction(1.0 - double(maxTriangles) / double(before));
-        decimate->Update();
-        mesh = decimate->GetOutput();
-        out.warnings.push_back(format("{}: decimated from {} to {} triangles for display", path, before,
+        double bounds[6];
+        mesh->GetBounds(bounds);
+        // A clustered surface has about two triangles per occupied cell, and the surface
+        // occupies about area / cell² cells: size the cells from the area. The grid is
+        // bounded so that the clustering's per-cell storage stays small.
+        vtkNew<vtkMassProperties> mass;
+        mass->SetInputData(mesh);
+        const double area = std::max(mass->GetSurfaceArea(), 1e-9);
+        double cell = std::sqrt(2.0 * area / double(maxTriangles));
+        vtkSmartPointer<vtkPolyData> reduced;
+        for (int attempt = 0; attempt < 4; ++attempt) {
+            int divisions[3];
+            for (int a = 0; a < 3; ++a)
+                divisions[a] = std::clamp(int((bounds[2 * a + 1] - bounds[2 * a]) / cell) + 1, 2, 256);
+            vtkNew<vtkBinnedDecimation> cluster;
+            cluster->SetInputData(mesh);
+            cluster->AutoAdjustNumberOfDivisionsOff();
+            cluster->SetNumberOfDivisions(divisions);
+            cluster->SetPointGenerationModeToBinAverages();
+            cluster->ProducePointDataOff();
+            cluster->Update();
+            reduced = cluster->GetOutput();
+            const auto after = double(reduced->GetNumberOfPolys());
+            if (after <= double(maxTriangles))
+                break;
+            cell *= 1.05 * std::sqrt(after / double(maxTriangles));
+        }
+        mesh = reduced;
+        out.warnings.push_back(format("{}: reduced from {} to {} triangles for display", path, before,
                                       mesh->GetNumberOfPolys()));
     }
     if (messages.hasError())

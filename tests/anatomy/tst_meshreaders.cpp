@@ -167,10 +167,10 @@ TEST(MeshReaders, LargeMeshesAreDecimatedForDisplayAndSaySo)
     auto mesh = readAnatomy(file, options);
     ASSERT_TRUE(mesh.ok()) << mesh.error();
     EXPECT_LE(mesh.value().triangleCount(), 20'000u);
-    EXPECT_GT(mesh.value().triangleCount(), 15'000u);
+    EXPECT_GT(mesh.value().triangleCount(), 5'000u);
     ASSERT_FALSE(mesh.value().warnings.empty());
-    EXPECT_NE(mesh.value().warnings.front().find("decimated"), std::string::npos);
-    EXPECT_NEAR(meanDistance(mesh.value(), Eigen::Vector3d::Zero()), 10.0, 0.05);
+    EXPECT_NE(mesh.value().warnings.front().find("reduced from"), std::string::npos);
+    EXPECT_NEAR(meanDistance(mesh.value(), Eigen::Vector3d::Zero()), 10.0, 0.1);
 }
 
 TEST(VolumeReader, NrrdWithObliqueAxesLandsWhereTheHeaderSays)

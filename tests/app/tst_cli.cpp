@@ -57,7 +57,7 @@ private slots:
         QCOMPARE(r.out.count(QLatin1Char('\n')), 1); // one summary line
         QVERIFY2(r.out.startsWith(QStringLiteral("fit: 15 landmarks -> 500 points, perimeter 75.6")),
                  qPrintable(r.out));
-        QVERIFY(r.out.contains(QStringLiteral("(uniform knots)")));
+        QVERIFY(r.out.contains(QStringLiteral("(uniform knots; x,y,z text (.csv), no convention stated, LPS assumed)")));
 
         QFile file(out);
         QVERIFY(file.open(QIODevice::ReadOnly));
@@ -74,9 +74,9 @@ private slots:
         QTest::newRow("points") << QStringList{QStringLiteral("--points"), QStringLiteral("120")}
                                 << QStringLiteral("-> 120 points");
         QTest::newRow("chord") << QStringList{QStringLiteral("--knots"), QStringLiteral("chord")}
-                               << QStringLiteral("(chord knots)");
+                               << QStringLiteral("(chord knots;");
         QTest::newRow("centripetal") << QStringList{QStringLiteral("--knots=centripetal")}
-                                     << QStringLiteral("(centripetal knots)");
+                                     << QStringLiteral("(centripetal knots;");
     }
     void fitOptions()
     {
@@ -123,6 +123,50 @@ private slots:
         QCOMPARE(o.value(QStringLiteral("errorMmPerGoal")).toArray().size(), 500);
     }
 
+    void fitTakesEverySlicerFormat_data()
+    {
+        QTest::addColumn<QString>("file");
+        QTest::addColumn<QString>("says");
+        QTest::newRow("mrk.json LPS") << QStringLiteral("annulus-slicer5.mrk.json") << QStringLiteral("3D Slicer markups (.mrk.json), LPS)");
+        QTest::newRow("mrk.json RAS") << QStringLiteral("annulus-slicer411-ras.mrk.json") << QStringLiteral("3D Slicer markups (.mrk.json), RAS)");
+        QTest::newRow("fcsv 4") << QStringLiteral("annulus-v4.fcsv") << QStringLiteral("3D Slicer fiducials (.fcsv), RAS)");
+        QTest::newRow("fcsv 5.2") << QStringLiteral("annulus-v52.fcsv") << QStringLiteral("3D Slicer fiducials (.fcsv), RAS)");
+        QTest::newRow("vtk") << QStringLiteral("annulus-space-ras.vtk") << QStringLiteral("VTK legacy poly data (.vtk), RAS)");
+    }
+    void fitTakesEverySlicerFormat()
+    {
+        // Every layout encodes the sample annulus: the same path, whatever the convention.
+        QFETCH(QString, file);
+        QFETCH(QString, says);
+        const Run r = run({QStringLiteral("fit"), data(QStringLiteral("anatomy/") + file)});
+        QCOMPARE(r.exitCode, 0);
+        QVERIFY2(r.out.startsWith(QStringLiteral("fit: 15 landmarks -> 500 points, perimeter 75.629 mm")), qPrintable(r.out));
+        QVERIFY2(r.out.contains(says), qPrintable(r.out));
+    }
+
+    void fitWarnsOfSkippedPoints()
+    {
+        const Run r = run({QStringLiteral("fit"), data(QStringLiteral("anatomy/annulus-skipped.mrk.json"))});
+        QCOMPARE(r.exitCode, 0);
+        QCOMPARE(r.err.count(QStringLiteral("warning: ")), 3);
+        QVERIFY2(r.err.contains(QStringLiteral("\"skipped-missing\": its position is missing")), qPrintable(r.err));
+    }
+
+    void traceUsesTheProfilesRegistration()
+    {
+        // GIVEN landmarks in CT coordinates (RAS) and a profile whose ctToBase places them
+        const QString ct = data(QStringLiteral("anatomy/annulus-ct-ras.mrk.json"));
+        const Run registered = run({QStringLiteral("trace"), ct, QStringLiteral("--profile"),
+                                    data(QStringLiteral("profiles/registered.json"))});
+        // THEN the trace runs on the annulus as the robot sees it
+        QCOMPARE(registered.exitCode, 0);
+        QVERIFY2(registered.out.contains(QStringLiteral("500 goals, 500 reached")), qPrintable(registered.out));
+        // and without the registration the same file is refused: it is far outside the workspace.
+        const Run unregistered = run({QStringLiteral("trace"), ct});
+        QCOMPARE(unregistered.exitCode, 2);
+        QVERIFY2(unregistered.err.contains(QStringLiteral("outside the robot's workspace")), qPrintable(unregistered.err));
+    }
+
     void traceIsDeterministicForASeed()
     {
         QTemporaryDir dir;
@@ -153,7 +197,7 @@ private slots:
         QTest::newRow("nan") << QStringList{fit, data(QStringLiteral("landmarks/nan.csv"))}
                              << QStringLiteral("nan.csv: line 3: z is 'nan', not a finite number");
         QTest::newRow("two points") << QStringList{fit, data(QStringLiteral("landmarks/two-points.csv"))}
-                                    << QStringLiteral("two-points.csv: a closed curve needs at least 3 landmarks, got 2");
+                                    << QStringLiteral("two-points.csv: has 2 points; at least 3 are needed");
         QTest::newRow("repeated") << QStringList{fit, data(QStringLiteral("landmarks/repeated.csv"))}
                                   << QStringLiteral("repeated.csv: landmarks 2 and 3 are at the same place");
         QTest::newRow("missing") << QStringList{fit, data(QStringLiteral("landmarks/none.csv"))}
@@ -184,6 +228,12 @@ private slots:
                                     << QStringLiteral("--seed '-3' is not a whole number");
         QTest::newRow("trace bad landmarks") << QStringList{trace, data(QStringLiteral("landmarks/bad-number.csv"))}
                                              << QStringLiteral("bad-number.csv: line 3: y is 'abc', not a number");
+        QTest::newRow("mrk.json NaN") << QStringList{fit, data(QStringLiteral("anatomy/bad-nan.mrk.json"))}
+                                      << QStringLiteral("bad-nan.mrk.json: not valid JSON: line 6, column 36: expected a value, found 'NaN'");
+        QTest::newRow("fcsv letters") << QStringList{fit, data(QStringLiteral("anatomy/bad-letters.fcsv"))}
+                                      << QStringLiteral("bad-letters.fcsv: line 5: y is 'twelve', not a number");
+        QTest::newRow("unknown format") << QStringList{fit, data(QStringLiteral("anatomy/make_fixtures.py"))}
+                                        << QStringLiteral("'.py' is not a landmark format");
         QTest::newRow("out dir") << QStringList{fit, sample(), QStringLiteral("--out"), QStringLiteral("/nonexistent/dir/p.csv")}
                                  << QStringLiteral("/nonexistent/dir/p.csv: cannot write");
     }

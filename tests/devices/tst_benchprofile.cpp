@@ -129,3 +129,49 @@ TEST(BenchProfile, RegistryBuildsTheSimulatedBench)
         EXPECT_EQ(d->state(), DeviceState::Disconnected);
     }
 }
+
+TEST(BenchProfile, CtToBaseIsIdentityUnlessTheProfileSaysAndRoundTrips)
+{
+    auto plain = parseBenchProfile(defaultProfileJson(), "sim.json");
+    ASSERT_TRUE(plain.ok()) << plain.error();
+    EXPECT_TRUE(plain.value().ctToBase.matrix().isIdentity(0.0));
+
+    // GIVEN a similarity (30° about z, a translation, 2 % of scale)
+    Eigen::Affine3d t = Eigen::Affine3d::Identity();
+    t.linear() = 1.02 * Eigen::AngleAxisd(M_PI / 6, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    t.translation() = Eigen::Vector3d(40, -25, -60);
+    // WHEN it is written into the profile and the profile is read back
+    auto written = withCtToBase(defaultProfileJson(), t, "sim.json");
+    ASSERT_TRUE(written.ok()) << written.error();
+    auto back = parseBenchProfile(written.value(), "registered.json");
+    ASSERT_TRUE(back.ok()) << back.error();
+    // THEN the same transform comes back and nothing else changed
+    EXPECT_LT((back.value().ctToBase.matrix() - t.matrix()).norm(), 1e-9);
+    EXPECT_EQ(back.value().name, plain.value().name);
+    EXPECT_EQ(back.value().plate.targetsMm.size(), plain.value().plate.targetsMm.size());
+    EXPECT_LT((back.value().trackerToBase.matrix() - plain.value().trackerToBase.matrix()).norm(), 1e-12);
+
+    Eigen::Affine3d huge = Eigen::Affine3d::Identity();
+    huge.linear() *= 3.0;
+    auto refused = withCtToBase(defaultProfileJson(), huge, "sim.json");
+    ASSERT_FALSE(refused.ok());
+    EXPECT_NE(refused.error().find("scale"), std::string::npos) << refused.error();
+    auto broken = withCtToBase(QByteArray("{\"schema\": 1, \"colour\": 3}"), t, "odd.json");
+    ASSERT_FALSE(broken.ok());
+    EXPECT_NE(broken.error().find("odd.json"), std::string::npos) << broken.error();
+}
+
+TEST(BenchProfile, CtToBaseNeedsAUnitQuaternionAndASaneScale)
+{
+    QByteArray json = defaultProfileJson();
+    json.replace("\"tools\":", "\"ctToBase\": {\"translationMm\": [1, 2, 3], \"rotationQuaternionWxyz\": [2, 0, 0, 0]},\n  \"tools\":");
+    auto bad = parseBenchProfile(json, "bench.json");
+    ASSERT_FALSE(bad.ok());
+    EXPECT_NE(bad.error().find("ctToBase.rotationQuaternionWxyz must be a unit quaternion"), std::string::npos)
+        << bad.error();
+    json = defaultProfileJson();
+    json.replace("\"tools\":", "\"ctToBase\": {\"scale\": 7},\n  \"tools\":");
+    auto scaled = parseBenchProfile(json, "bench.json");
+    ASSERT_FALSE(scaled.ok());
+    EXPECT_NE(scaled.error().find("ctToBase.scale"), std::string::npos) << scaled.error();
+}

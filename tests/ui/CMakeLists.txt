@@ -21,3 +21,11 @@ add_test(NAME ui.scenerender COMMAND tst_scenerender)
 # errors but not leaks. Every other test keeps leak detection on.
 set_tests_properties(ui.scenerender PROPERTIES LABELS render TIMEOUT 300
                      ENVIRONMENT "QT_QPA_PLATFORM=xcb;ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+
+add_executable(tst_importdialog tst_importdialog.cpp)
+target_link_libraries(tst_importdialog PRIVATE coilpilot_app CoilPilot::ui Qt6::Test)
+target_compile_definitions(tst_importdialog PRIVATE COILPILOT_TEST_DATA_DIR="${COILPILOT_TEST_DATA_DIR}"
+                                                    COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME ui.importdialog COMMAND tst_importdialog)
+set_tests_properties(ui.importdialog PROPERTIES LABELS gui ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
+                     ENVIRONMENT_MODIFICATION "DISPLAY=unset:")

@@ -84,3 +84,24 @@ lines = ["# vtk DataFile Version 4.2", "3D Slicer output. SPACE=RAS", "ASCII", "
 lines += [f"{x} {y} {z}" for x, y, z in ras]
 lines += [f"VERTICES {len(ras)} {2 * len(ras)}"] + [f"1 {i}" for i in range(len(ras))]
 (here / "annulus-space-ras.vtk").write_text("\n".join(lines) + "\n")
+
+# The annulus as a CT would place it: ctToBase (below, also in ../profiles/registered.json)
+# maps these CT points onto the sample annulus in the base frame. Written in RAS, as 3D
+# Slicer's scene is.
+import math
+axis = [1 / math.sqrt(14), 2 / math.sqrt(14), 3 / math.sqrt(14)]
+half = math.radians(30.0) / 2
+q = [math.cos(half)] + [math.sin(half) * a for a in axis]  # w, x, y, z
+t = [40.0, -25.0, -60.0]
+w, x, y, z = q
+R = [[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]]
+ct_lps = [[sum(R[r][c] * (p[r] - t[r]) for r in range(3)) for c in range(3)] for p in lps]  # R^T (p - t)
+ct_ras = [[-a, -b, c] for a, b, c in ct_lps]
+write_json("annulus-ct-ras.mrk.json", {"@schema": schema, "markups": [markups(
+    "ClosedCurve", "RAS", [point(i, [round(v, 6) for v in p], f"TA-{i + 1}") for i, p in enumerate(ct_ras)])]})
+profile = json.loads((here / "../../../resources/profiles/sim.json").read_text())
+profile["name"] = "Simulated bench, CT registered"
+profile["ctToBase"] = {"translationMm": t, "rotationQuaternionWxyz": [round(v, 12) for v in q]}
+(here / "../profiles/registered.json").write_text(json.dumps(profile, indent=2) + "\n")

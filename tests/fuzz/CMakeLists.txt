@@ -1,0 +1,35 @@
+# SPDX-License-Identifier: BSD-3-Clause
+# libFuzzer targets for the text parsers, a project of its own because libFuzzer needs clang
+# while the console builds with GCC:
+#   cmake -S tests/fuzz -B build/fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++ && cmake --build build/fuzz
+#   build/fuzz/fuzz_markups corpus/ -max_total_time=60
+# The test suite runs each one briefly (run_fuzzers.sh). The parsers are Qt- and VTK-free.
+cmake_minimum_required(VERSION 3.25)
+project(CoilPilotFuzz LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "libFuzzer targets need clang: -DCMAKE_CXX_COMPILER=clang++")
+endif()
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+set(root "${CMAKE_CURRENT_SOURCE_DIR}/../..")
+add_compile_options(-g -O1 -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined)
+add_link_options(-fsanitize=fuzzer,address,undefined)
+
+add_library(parsers STATIC
+    ${root}/core/json.cpp
+    ${root}/core/landmarkcsv.cpp
+    ${root}/core/anatomy/coordinatesystem.cpp
+    ${root}/core/anatomy/csvlandmarkreader.cpp
+    ${root}/core/anatomy/fcsvreader.cpp
+    ${root}/core/anatomy/filebytes.cpp
+    ${root}/core/anatomy/markupsjsonreader.cpp
+)
+target_include_directories(parsers PUBLIC ${root})
+target_link_libraries(parsers PUBLIC Eigen3::Eigen)
+
+foreach(name json markups fcsv csv)
+    add_executable(fuzz_${name} fuzz_${name}.cpp)
+    target_link_libraries(fuzz_${name} PRIVATE parsers)
+endforeach()

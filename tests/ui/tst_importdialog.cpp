@@ -1,0 +1,175 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// File → Import on the real console (offscreen, no OpenGL): the landmark dialog with its
+// registration, bad files, unreachable paths, and an anatomy mesh read in the background.
+#include "app/console.h"
+#include "devices/benchprofile.h"
+#include "ui/glprobe.h"
+#include "ui/landmarkimportdialog.h"
+#include "ui/mainwindow.h"
+#include "ui/messagelog.h"
+
+#include <QAbstractButton>
+#include <QCheckBox>
+#include <QDialogButtonBox>
+#include <QLabel>
+#include <QMessageBox>
+#include <QPushButton>
+#include <QSignalSpy>
+#include <QTableWidget>
+#include <QTemporaryDir>
+#include <QtTest>
+
+using namespace coil;
+
+namespace {
+
+QString data(const char *name)
+{
+    return QStringLiteral(COILPILOT_TEST_DATA_DIR "/") + QLatin1String(name);
+}
+
+const QString kSample = QStringLiteral(COILPILOT_SOURCE_DIR "/resources/landmarks/sample-annulus.csv");
+
+/// The ctToBase that tests/data/anatomy/make_fixtures.py put the CT annulus under.
+Eigen::Affine3d fixtureCtToBase()
+{
+    auto profile = devices::loadBenchProfile(data("profiles/registered.json"));
+    return profile.value().ctToBase;
+}
+
+struct Console {
+    ui::MainWindow window{ui::probeOpenGl()};
+    std::unique_ptr<app::ConsoleController> controller;
+
+    Console()
+    {
+        auto profile = devices::loadBenchProfile(QString::fromLatin1(devices::kDefaultProfilePath));
+        controller = app::ConsoleController::create(profile.value(), 1, window).value();
+        controller->setPath(app::loadSampleAnnulus().value());
+        window.resize(1280, 800);
+        window.show();
+    }
+    QString pathSummary() { return window.findChild<QLabel *>(QStringLiteral("pathSummary"))->text(); }
+    bool logged(const QString &fragment)
+    {
+        for (int i = 0; i < window.messages()->rowCount(); ++i)
+            if (QString::fromStdString(window.messages()->message(i).text).contains(fragment))
+                return true;
+        return false;
+    }
+};
+
+} // namespace
+
+class TestImportDialog : public QObject {
+    Q_OBJECT
+private slots:
+    void initTestCase() { app::registerLoopMetaTypes(); }
+
+    void showsThePointsAndTheConventionFound()
+    {
+        auto set = app::readLandmarkFile(data("anatomy/annulus-v4.fcsv"));
+        QVERIFY(set.ok());
+        ui::LandmarkImportDialog dialog(QStringLiteral("annulus-v4.fcsv"), set.value(), Eigen::Affine3d::Identity(),
+                                        app::readLandmarkFile);
+        auto *table = dialog.findChild<QTableWidget *>(QStringLiteral("landmarkTable"));
+        QCOMPARE(table->rowCount(), 15);
+        QCOMPARE(table->item(0, 0)->text(), QStringLiteral("F-1"));
+        QCOMPARE(table->item(0, 1)->text(), QStringLiteral("14.55")); // L, converted from RAS
+        const QString summary = dialog.findChild<QLabel *>(QStringLiteral("importSummary"))->text();
+        QVERIFY2(summary.contains(QStringLiteral("RAS, as stated in the file; converted to LPS")), qPrintable(summary));
+        QVERIFY(dialog.ctToBase().matrix().isIdentity(0.0));
+    }
+
+    void registersFromFiducialsAndLeavesAnOutlierOut()
+    {
+        // GIVEN the CT annulus as fiducials and the same points in the base frame
+        auto set = app::readLandmarkFile(data("anatomy/annulus-ct-ras.mrk.json"));
+        QVERIFY(set.ok());
+        ui::LandmarkImportDialog dialog(QStringLiteral("annulus-ct-ras.mrk.json"), set.value(),
+                                        Eigen::Affine3d::Identity(), app::readLandmarkFile);
+        auto *ok = qobject_cast<QPushButton *>(dialog.findChild<QDialogButtonBox *>()->button(QDialogButtonBox::Ok));
+        dialog.setCtFiducials(data("anatomy/annulus-ct-ras.mrk.json"));
+        QVERIFY(!ok->isEnabled()); // fiducials chosen but not yet paired: no silent fallback
+        dialog.setBaseFiducials(kSample);
+        // THEN the registration is the one the fixture was made with, to the rounding
+        QVERIFY(dialog.registration().has_value());
+        QVERIFY(ok->isEnabled());
+        QVERIFY((dialog.ctToBase().matrix() - fixtureCtToBase().matrix()).norm() < 1e-4);
+        QVERIFY(dialog.registration()->freMm < 1e-4);
+        auto *residuals = dialog.findChild<QTableWidget *>(QStringLiteral("residualTable"));
+        QCOMPARE(residuals->rowCount(), 15);
+        QCOMPARE(residuals->item(0, 1)->text(), QStringLiteral("TA-1"));
+        QCOMPARE(residuals->item(0, 2)->text(), QStringLiteral("0.00"));
+
+        // WHEN one fiducial is unchecked in the table
+        residuals->item(3, 0)->setCheckState(Qt::Unchecked);
+        // THEN the fit uses 14 and says so
+        QCOMPARE(dialog.registration()->usedPoints, 14);
+        const QString fre = dialog.findChild<QLabel *>(QStringLiteral("freLabel"))->text();
+        QVERIFY2(fre.contains(QStringLiteral("over 14 fiducials (1 left out)")), qPrintable(fre));
+
+        // A base file that cannot be paired (3 points, no labels) leaves OK disabled.
+        QTemporaryDir dir;
+        const QString three = dir.filePath(QStringLiteral("three.csv"));
+        QFile f(three);
+        QVERIFY(f.open(QIODevice::WriteOnly));
+        f.write("0,0,0\n10,0,0\n0,10,0\n");
+        f.close();
+        dialog.setBaseFiducials(three);
+        QVERIFY(!dialog.registration().has_value());
+        QVERIFY(!ok->isEnabled());
+        QVERIFY(dialog.findChild<QLabel *>(QStringLiteral("freLabel"))->text().contains(QStringLiteral("do not pair")));
+    }
+
+    void consoleImportsRegisteredLandmarksAsThePath()
+    {
+        Console c;
+        const QString before = c.pathSummary();
+        c.controller->importLandmarks(data("anatomy/annulus-ct-ras.mrk.json"));
+        ui::LandmarkImportDialog *dialog = c.controller->importDialog();
+        QVERIFY(dialog);
+        dialog->setCtFiducials(data("anatomy/annulus-ct-ras.mrk.json"));
+        dialog->setBaseFiducials(kSample);
+        dialog->accept();
+        QVERIFY(c.logged(QStringLiteral("15 landmarks, 500 path points")));
+        QVERIFY((c.controller->ctToBase().matrix() - fixtureCtToBase().matrix()).norm() < 1e-4);
+        QCOMPARE(c.pathSummary(), before); // the same annulus, now from the CT
+    }
+
+    void badFilesAndUnreachablePathsChangeNothing()
+    {
+        Console c;
+        const QString before = c.pathSummary();
+        // A bad file: an error naming it, a message box, no dialog.
+        c.controller->importLandmarks(data("anatomy/bad-nan.mrk.json"));
+        QVERIFY(c.logged(QStringLiteral("bad-nan.mrk.json: not valid JSON: line 6")));
+        QTRY_VERIFY(c.window.findChild<QMessageBox *>(QStringLiteral("importError")));
+        QVERIFY(!c.controller->importDialog());
+        // CT landmarks with the profile's (identity) registration: refused as unreachable.
+        c.controller->importLandmarks(data("anatomy/annulus-ct-ras.mrk.json"));
+        QVERIFY(c.controller->importDialog());
+        c.controller->importDialog()->accept();
+        QVERIFY(c.logged(QStringLiteral("outside the robot's workspace (is the registration right?); the path is unchanged")));
+        QCOMPARE(c.pathSummary(), before);
+        QVERIFY(c.controller->ctToBase().matrix().isIdentity(0.0));
+    }
+
+    void anatomyIsReadInTheBackgroundAndReported()
+    {
+        Console c;
+        QTemporaryDir dir;
+        const QString obj = dir.filePath(QStringLiteral("tetra.obj"));
+        QFile f(obj);
+        QVERIFY(f.open(QIODevice::WriteOnly));
+        f.write("# a tetrahedron\nv 0 0 30\nv 10 0 30\nv 0 10 30\nv 0 0 40\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
+        f.close();
+        c.controller->importAnatomy(obj);
+        QTRY_VERIFY(c.logged(QStringLiteral("tetra.obj: 4 triangles (Wavefront OBJ surface (.obj), LPS)")));
+        c.controller->importAnatomy(dir.filePath(QStringLiteral("absent.stl")));
+        QTRY_VERIFY(c.logged(QStringLiteral("absent.stl: no such file")));
+    }
+};
+
+QTEST_MAIN(TestImportDialog)
+#include "tst_importdialog.moc"
