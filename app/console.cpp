@@ -141,28 +141,33 @@ void ConsoleController::importLandmarks(const QString &path)
     dialog->open();
 }
 
+Status ConsoleController::loadLandmarks(const std::string &source, anatomy::LandmarkSet landmarks,
+                                        const Eigen::Affine3d &ctToBase)
+{
+    auto fitted = fitLandmarks(std::move(landmarks), source, kPathPoints, KnotSpacing::Uniform, ctToBase);
+    if (!fitted)
+        return Error{fitted.error()};
+    // The same refusal as `coilpilot trace`: a path the robot cannot reach is not loaded.
+    const auto unreachable = unreachablePoints(m_kinematics, m_balloon, fitted.value().pathMm);
+    if (!unreachable.empty())
+        return Error{source + ": " + std::to_string(unreachable.size()) + " of "
+                     + std::to_string(fitted.value().pathMm.size())
+                     + " path points are outside the robot's workspace (is the registration right?); "
+                       "the path is unchanged"};
+    m_ctToBase = ctToBase;
+    setPath(fitted.value());
+    m_window.appendMessage(LoopMessage{{}, Severity::Info, "import",
+                                       source + ": " + std::to_string(fitted.value().landmarksMm.size())
+                                           + " landmarks, " + std::to_string(fitted.value().pathMm.size())
+                                           + " path points"});
+    return {};
+}
+
 void ConsoleController::acceptLandmarks(const QString &path, anatomy::LandmarkSet landmarks,
                                         const Eigen::Affine3d &ctToBase)
 {
-    const std::string name = path.toStdString();
-    auto fitted = fitLandmarks(std::move(landmarks), name, kPathPoints, KnotSpacing::Uniform, ctToBase);
-    if (!fitted) {
-        report(Severity::Error, "import", fitted.error());
-        return;
-    }
-    // The same refusal as `coilpilot trace`: a path the robot cannot reach is not loaded.
-    const auto unreachable = unreachablePoints(m_kinematics, m_balloon, fitted.value().pathMm);
-    if (!unreachable.empty()) {
-        report(Severity::Error, "import",
-               name + ": " + std::to_string(unreachable.size()) + " of " + std::to_string(fitted.value().pathMm.size())
-                   + " path points are outside the robot's workspace (is the registration right?); the path is unchanged");
-        return;
-    }
-    m_ctToBase = ctToBase;
-    setPath(fitted.value());
-    report(Severity::Info, "import",
-           name + ": " + std::to_string(fitted.value().landmarksMm.size()) + " landmarks, "
-               + std::to_string(fitted.value().pathMm.size()) + " path points");
+    if (auto loaded = loadLandmarks(path.toStdString(), std::move(landmarks), ctToBase); !loaded)
+        report(Severity::Error, "import", loaded.error());
 }
 
 void ConsoleController::saveRegistration(const Eigen::Affine3d &ctToBase)

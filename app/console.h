@@ -48,6 +48,10 @@ public:
     /// system, registration) and, when the operator accepts, makes it the path. Bad files
     /// and unreachable paths are refused with a message naming them; nothing changes.
     void importLandmarks(const QString &path);
+    /// Makes landmarks (in the CT frame) the path, placed with `ctToBase`: fitted, checked
+    /// against the workspace, then to the window and the loop. On error nothing changes;
+    /// the message names the file.
+    Status loadLandmarks(const std::string &source, anatomy::LandmarkSet landmarks, const Eigen::Affine3d &ctToBase);
     /// File → Import anatomy: reads the mesh or volume in the background (a job id drops
     /// stale results), registers it with the current CT → base and shows it.
     void importAnatomy(const QString &path);

@@ -22,7 +22,7 @@
 namespace {
 
 constexpr const char *kUsage =
-    "usage: coilpilot [--profile BENCH.json] [--seed S]          the console\n"
+    "usage: coilpilot [--profile BENCH.json] [--seed S] [--landmarks FILE] [--anatomy FILE]   the console\n"
     "       coilpilot --version | --help\n"
     "       coilpilot fit LANDMARKS [--points N] [--knots uniform|chord|centripetal] [--out PATH.csv]\n"
     "       coilpilot trace LANDMARKS [--points N] [--profile P] [--seed S] [--report R.json]\n";
@@ -42,7 +42,14 @@ int runConsole(int argc, char **argv)
                                            QString::fromLatin1(coil::devices::kDefaultProfilePath));
     const QCommandLineOption seedOption(QStringLiteral("seed"), QStringLiteral("Simulation seed."),
                                         QStringLiteral("S"), QStringLiteral("1"));
-    parser.addOptions({profileOption, seedOption});
+    const QCommandLineOption landmarksOption(
+        QStringLiteral("landmarks"), QStringLiteral("Annulus landmarks to trace (.mrk.json, .fcsv, .vtp, .vtk, .csv), "
+                                                    "placed with the profile's ctToBase."),
+        QStringLiteral("FILE"));
+    const QCommandLineOption anatomyOption(
+        QStringLiteral("anatomy"), QStringLiteral("Anatomy to show (.stl, .ply, .obj, .vtp, .vtk, .nrrd, .mha, .nii)."),
+        QStringLiteral("FILE"));
+    parser.addOptions({profileOption, seedOption, landmarksOption, anatomyOption});
     if (!parser.parse(QApplication::arguments())) {
         std::fprintf(stderr, "coilpilot: %s\n", qPrintable(parser.errorText()));
         return 2;
@@ -68,6 +75,22 @@ int runConsole(int argc, char **argv)
     }
     console.value()->setProfileSource(parser.value(profileOption));
     console.value()->setPath(path.value());
+    if (parser.isSet(landmarksOption)) {
+        auto landmarks = coil::app::readLandmarkFile(parser.value(landmarksOption));
+        if (!landmarks) {
+            std::fprintf(stderr, "coilpilot: %s\n", landmarks.error().c_str());
+            return 2;
+        }
+        const std::string source = parser.value(landmarksOption).toStdString();
+        if (auto loaded = console.value()->loadLandmarks(source, std::move(landmarks).value(),
+                                                         profile.value().ctToBase);
+            !loaded) {
+            std::fprintf(stderr, "coilpilot: %s\n", loaded.error().c_str());
+            return 2;
+        }
+    }
+    if (parser.isSet(anatomyOption))
+        console.value()->importAnatomy(parser.value(anatomyOption));
     console.value()->start();
     window.resize(1280, 800);
     window.show();

@@ -160,6 +160,7 @@ LandmarkImportDialog::LandmarkImportDialog(const QString &fileName, anatomy::Lan
     m_residuals->setObjectName(QStringLiteral("residualTable"));
     m_residuals->setHorizontalHeaderLabels({tr("Use"), tr("Fiducial"), tr("Residual (mm)")});
     m_residuals->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
+    m_residuals->horizontalHeader()->setSectionResizeMode(0, QHeaderView::ResizeToContents);
     m_residuals->verticalHeader()->setDefaultSectionSize(22);
     m_residuals->setMinimumHeight(120);
     g->addWidget(m_residuals);

@@ -167,6 +167,31 @@ private slots:
         QVERIFY2(unregistered.err.contains(QStringLiteral("outside the robot's workspace")), qPrintable(unregistered.err));
     }
 
+    void consoleRefusesBadLandmarksBeforeItOpens_data()
+    {
+        QTest::addColumn<QString>("file");
+        QTest::addColumn<QString>("message");
+        QTest::newRow("bad file") << data(QStringLiteral("anatomy/bad-nan.mrk.json"))
+                                  << QStringLiteral("bad-nan.mrk.json: not valid JSON: line 6");
+        QTest::newRow("unregistered") << data(QStringLiteral("anatomy/annulus-ct-ras.mrk.json"))
+                                      << QStringLiteral("path points are outside the robot's workspace");
+    }
+    void consoleRefusesBadLandmarksBeforeItOpens()
+    {
+        QFETCH(QString, file);
+        QFETCH(QString, message);
+        QProcess process;
+        QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+        env.insert(QStringLiteral("QT_QPA_PLATFORM"), QStringLiteral("offscreen"));
+        env.remove(QStringLiteral("DISPLAY"));
+        process.setProcessEnvironment(env);
+        process.start(QStringLiteral(COILPILOT_EXECUTABLE), {QStringLiteral("--landmarks"), file});
+        QVERIFY(process.waitForFinished(30000));
+        QCOMPARE(process.exitCode(), 2);
+        const QString err = QString::fromUtf8(process.readAllStandardError());
+        QVERIFY2(err.contains(message), qPrintable(err));
+    }
+
     void traceIsDeterministicForASeed()
     {
         QTemporaryDir dir;

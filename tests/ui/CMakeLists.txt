@@ -25,7 +25,8 @@ set_tests_properties(ui.scenerender PROPERTIES LABELS render TIMEOUT 300
 add_executable(tst_importdialog tst_importdialog.cpp)
 target_link_libraries(tst_importdialog PRIVATE coilpilot_app CoilPilot::ui Qt6::Test)
 target_compile_definitions(tst_importdialog PRIVATE COILPILOT_TEST_DATA_DIR="${COILPILOT_TEST_DATA_DIR}"
-                                                    COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+                                                    COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                    COILPILOT_ARTIFACT_DIR="${PROJECT_BINARY_DIR}/test-artifacts")
 add_test(NAME ui.importdialog COMMAND tst_importdialog)
 set_tests_properties(ui.importdialog PROPERTIES LABELS gui ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
                      ENVIRONMENT_MODIFICATION "DISPLAY=unset:")

@@ -101,6 +101,9 @@ private slots:
         QCOMPARE(residuals->rowCount(), 15);
         QCOMPARE(residuals->item(0, 1)->text(), QStringLiteral("TA-1"));
         QCOMPARE(residuals->item(0, 2)->text(), QStringLiteral("0.00"));
+        dialog.resize(600, 760);
+        QDir().mkpath(QStringLiteral(COILPILOT_ARTIFACT_DIR));
+        QVERIFY(dialog.grab().save(QStringLiteral(COILPILOT_ARTIFACT_DIR "/import-dialog.png")));
 
         // WHEN one fiducial is unchecked in the table
         residuals->item(3, 0)->setCheckState(Qt::Unchecked);
