@@ -3,6 +3,7 @@
 
 #include "format.h"
 
+#include <algorithm>
 #include <cassert>
 #include <charconv>
 #include <cmath>
@@ -430,6 +431,21 @@ private:
 };
 
 } // namespace
+
+Status rejectUnknownMembers(const Value &object, std::initializer_list<std::string_view> known)
+{
+    if (!object.isObject())
+        return {};
+    for (const auto &member : object.object()) {
+        if (std::find(known.begin(), known.end(), member.first) != known.end())
+            continue;
+        std::string list;
+        for (const auto k : known)
+            list += (list.empty() ? "" : ", ") + std::string(k);
+        return Error{format("unknown field \"{}\" (the fields are {})", member.first, list)};
+    }
+    return {};
+}
 
 Result<Value> parse(std::string_view text)
 {

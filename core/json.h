@@ -9,6 +9,7 @@
 #include "result.h"
 
 #include <cstddef>
+#include <initializer_list>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -63,6 +64,10 @@ private:
 
 /// "null", "a boolean", "a number", ... for messages.
 const char *typeName(Value::Type type);
+
+/// An error naming the first member of `object` whose name is not in `known`:
+/// "unknown field \"colour\" (the fields are schema, targetsMm)".
+Status rejectUnknownMembers(const Value &object, std::initializer_list<std::string_view> known);
 
 /// Parses a whole document. Errors say "line L, column C: what was expected".
 Result<Value> parse(std::string_view text);

@@ -1,0 +1,73 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "measurecommand.h"
+
+#include "measurement.h"
+#include "report.h"
+
+#include <QCommandLineParser>
+#include <QTextStream>
+
+namespace coil::app {
+
+namespace {
+
+int badInput(QTextStream &err, const QString &message)
+{
+    err << "coilpilot measure: " << message << Qt::endl;
+    return 2;
+}
+
+} // namespace
+
+int runMeasureCommand(const QStringList &arguments, QTextStream &out, QTextStream &err)
+{
+    QCommandLineParser parser;
+    const QCommandLineOption markerOption(QStringLiteral("marker-mm"), QStringLiteral("ArUco marker side, mm."),
+                                          QStringLiteral("M"), QStringLiteral("20"));
+    const QCommandLineOption targetsOption(QStringLiteral("targets"), QStringLiteral("Plan targets (JSON)."),
+                                           QStringLiteral("T.json"));
+    const QCommandLineOption calibrationOption(QStringLiteral("calibration"),
+                                               QStringLiteral("Camera calibration (JSON)."), QStringLiteral("C.json"));
+    const QCommandLineOption reportOption(QStringLiteral("report"), QStringLiteral("JSON report."),
+                                          QStringLiteral("R.json"));
+    const QCommandLineOption overlayOption(QStringLiteral("overlay"), QStringLiteral("Overlay image (.png)."),
+                                           QStringLiteral("OUT.png"));
+    parser.addOptions({markerOption, targetsOption, calibrationOption, reportOption, overlayOption});
+    if (!parser.parse(QStringList{QStringLiteral("measure")} + arguments))
+        return badInput(err, parser.errorText());
+    if (parser.positionalArguments().size() != 1)
+        return badInput(err, QStringLiteral("expected one IMAGE, got %1 arguments").arg(parser.positionalArguments().size()));
+    bool ok = false;
+    MeasureRequest request;
+    request.imagePath = parser.positionalArguments().front();
+    request.markerSideMm = parser.value(markerOption).toDouble(&ok);
+    if (!ok || !(request.markerSideMm >= 1.0 && request.markerSideMm <= 500.0))
+        return badInput(err, QStringLiteral("--marker-mm '%1' is not a side from 1 to 500 mm").arg(parser.value(markerOption)));
+    request.targetsPath = parser.value(targetsOption);
+    request.calibrationPath = parser.value(calibrationOption);
+
+    auto result = measurePhoto(request);
+    if (!result)
+        return badInput(err, QString::fromStdString(result.error()));
+    const vision::ImplantMeasurement &m = result.value().measurement;
+    if (parser.isSet(overlayOption))
+        if (Status s = writeOverlay(parser.value(overlayOption), result.value().overlay); !s)
+            return badInput(err, QString::fromStdString(s.error()));
+    if (parser.isSet(reportOption))
+        if (Status s = writeJsonReport(parser.value(reportOption), measurementReport(request, m)); !s)
+            return badInput(err, QString::fromStdString(s.error()));
+    out << QStringLiteral("measure: %1 anchors, %2 targets (%3); error mean %4 mm, median %5, min %6, max %7; "
+                          "%8 unmatched anchors")
+               .arg(m.anchors.size())
+               .arg(m.targets.size())
+               .arg(m.targetsFromPlan ? QStringLiteral("from the plan") : QStringLiteral("from the photo"))
+               .arg(m.meanErrorMm, 0, 'f', 3)
+               .arg(m.medianErrorMm, 0, 'f', 3)
+               .arg(m.minErrorMm, 0, 'f', 3)
+               .arg(m.maxErrorMm, 0, 'f', 3)
+               .arg(m.unmatchedAnchors.size())
+        << Qt::endl;
+    return 0;
+}
+
+} // namespace coil::app

@@ -1,0 +1,124 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "measurement.h"
+
+#include "core/vision/calibrationfile.h"
+#include "core/vision/overlay.h"
+#include "core/vision/platephoto.h"
+#include "core/vision/targetsfile.h"
+
+#include <QDir>
+#include <QFile>
+#include <QFileInfo>
+#include <QJsonArray>
+
+#include <opencv2/imgcodecs.hpp>
+
+namespace coil::app {
+
+namespace {
+
+QJsonArray pair(const cv::Point2d &p)
+{
+    return QJsonArray{p.x, p.y};
+}
+
+} // namespace
+
+Result<MeasureResult> measurePhoto(const MeasureRequest &request)
+{
+    vision::MeasureOptions options;
+    options.markerSideMm = request.markerSideMm;
+    if (!request.targetsPath.isEmpty()) {
+        auto plan = vision::readTargetsFile(request.targetsPath.toStdString());
+        if (!plan)
+            return Error{plan.error()};
+        options.planTargetsMm = plan.value().targetsMm;
+        if (plan.value().anchorsPerTarget) {
+            options.matching = vision::MatchRule::OptimalAssignment;
+            options.anchorsPerTarget = *plan.value().anchorsPerTarget;
+        }
+    }
+    if (!request.calibrationPath.isEmpty()) {
+        auto calibration = vision::readCalibrationFile(request.calibrationPath.toStdString());
+        if (!calibration)
+            return Error{calibration.error()};
+        options.calibration = calibration.value();
+    }
+    auto photo = vision::readPlatePhoto(request.imagePath.toStdString());
+    if (!photo)
+        return Error{photo.error()};
+    auto measured = vision::measureImplants(photo.value(), options);
+    if (!measured)
+        return Error{request.imagePath.toStdString() + ": " + measured.error()};
+    auto overlay = vision::drawImplantOverlay(photo.value(), measured.value());
+    if (!overlay)
+        return Error{request.imagePath.toStdString() + ": " + overlay.error()};
+    return MeasureResult{std::move(measured).value(), std::move(overlay).value()};
+}
+
+QJsonObject measurementReport(const MeasureRequest &request, const vision::ImplantMeasurement &m)
+{
+    QJsonArray anchors, targets, errors, unmatchedAnchors, unmatchedTargets, corners;
+    for (const auto &a : m.anchors)
+        anchors.append(QJsonObject{{QStringLiteral("centrePx"), pair(a.centrePx)}, {QStringLiteral("centreMm"), pair(a.centreMm)}});
+    for (const auto &t : m.targets)
+        targets.append(QJsonObject{{QStringLiteral("centrePx"), pair(t.centrePx)}, {QStringLiteral("centreMm"), pair(t.centreMm)}});
+    for (const auto &e : m.errors)
+        errors.append(QJsonObject{{QStringLiteral("anchor"), e.anchorIndex + 1},
+                                  {QStringLiteral("target"), e.targetIndex + 1},
+                                  {QStringLiteral("errorMm"), e.errorMm},
+                                  {QStringLiteral("anchorPx"), pair(e.anchorPx)},
+                                  {QStringLiteral("anchorMm"), pair(e.anchorMm)},
+                                  {QStringLiteral("targetPx"), pair(e.targetPx)},
+                                  {QStringLiteral("targetMm"), pair(e.targetMm)}});
+    for (int i : m.unmatchedAnchors)
+        unmatchedAnchors.append(i + 1);
+    for (int i : m.unmatchedTargets)
+        unmatchedTargets.append(i + 1);
+    for (const auto &c : m.markerCornersPx)
+        corners.append(pair(c));
+    return QJsonObject{{QStringLiteral("image"), request.imagePath},
+                       {QStringLiteral("markerSideMm"), request.markerSideMm},
+                       {QStringLiteral("targetsFromPlan"), m.targetsFromPlan},
+                       {QStringLiteral("calibrated"), !request.calibrationPath.isEmpty()},
+                       {QStringLiteral("markerCornersPx"), corners},
+                       {QStringLiteral("anchors"), anchors},
+                       {QStringLiteral("targets"), targets},
+                       {QStringLiteral("errors"), errors},
+                       {QStringLiteral("unmatchedAnchors"), unmatchedAnchors},
+                       {QStringLiteral("unmatchedTargets"), unmatchedTargets},
+                       {QStringLiteral("meanErrorMm"), m.meanErrorMm},
+                       {QStringLiteral("medianErrorMm"), m.medianErrorMm},
+                       {QStringLiteral("minErrorMm"), m.minErrorMm},
+                       {QStringLiteral("maxErrorMm"), m.maxErrorMm}};
+}
+
+Status writeOverlay(const QString &path, const cv::Mat &overlay)
+{
+    const QFileInfo info(path);
+    const QString suffix = info.suffix().toLower();
+    if (suffix != QLatin1String("png") && suffix != QLatin1String("jpg") && suffix != QLatin1String("jpeg"))
+        return Error{path.toStdString() + ": the overlay is written as .png or .jpg"};
+    if (!info.absoluteDir().exists())
+        return Error{path.toStdString() + ": cannot write: no such directory"};
+    const QString part = info.absoluteDir().filePath(QStringLiteral(".") + info.completeBaseName()
+                                                     + QStringLiteral(".part.") + suffix);
+    bool written = false;
+    try {
+        written = cv::imwrite(part.toStdString(), overlay);
+    } catch (const cv::Exception &e) {
+        written = false;
+    }
+    if (!written) {
+        QFile::remove(part);
+        return Error{path.toStdString() + ": cannot write the overlay"};
+    }
+    QFile::remove(path);
+    if (!QFile::rename(part, path)) {
+        QFile::remove(part);
+        return Error{path.toStdString() + ": cannot write the overlay"};
+    }
+    return {};
+}
+
+} // namespace coil::app

@@ -1,0 +1,40 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include "core/result.h"
+#include "core/vision/implantmeasurement.h"
+#include "core/vision/measureoptions.h"
+
+#include <QJsonObject>
+#include <QString>
+
+#include <opencv2/core.hpp>
+
+namespace coil::app {
+
+/// What `coilpilot measure` and the Measure dialog ask for.
+struct MeasureRequest {
+    QString imagePath;
+    double markerSideMm = 20.0;
+    QString targetsPath;     ///< plan targets (JSON), empty: the photo's dots
+    QString calibrationPath; ///< camera calibration (JSON), empty: none
+};
+
+/// A measured photo and its overlay (numbered matches drawn).
+struct MeasureResult {
+    vision::ImplantMeasurement measurement;
+    cv::Mat overlay; ///< BGR
+};
+
+/// Reads the plan and calibration files, then the photo, and measures it. Errors name the
+/// file and what is wrong; nothing is made up (no marker, no anchors: an error).
+Result<MeasureResult> measurePhoto(const MeasureRequest &request);
+
+/// The report: every field of the measurement, units in the names.
+QJsonObject measurementReport(const MeasureRequest &request, const vision::ImplantMeasurement &m);
+
+/// Writes an image (.png or .jpg) whole or not at all (a temporary file renamed); the error
+/// names it.
+Status writeOverlay(const QString &path, const cv::Mat &overlay);
+
+} // namespace coil::app

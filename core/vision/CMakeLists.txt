@@ -1,0 +1,27 @@
+# SPDX-License-Identifier: BSD-3-Clause
+# Implant error measurement from a top-view photo of the simulator plate (OpenCV).
+# Only the OpenCV modules below are linked: Debian's highgui and videoio pull Qt5, which must
+# never be loaded into the process (DESIGN.md, "Never link a Qt5 library").
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d aruco features2d)
+
+add_library(coilpilot_vision STATIC
+    anchormatching.cpp anchormatching.h
+    assignment.cpp assignment.h
+    blobcandidates.cpp blobcandidates.h
+    blobrefine.cpp blobrefine.h
+    calibrationfile.cpp calibrationfile.h
+    cameracalibration.cpp cameracalibration.h
+    circlefit.cpp circlefit.h
+    implantmeasurement.h
+    jsonfile.cpp jsonfile.h
+    markerframe.cpp markerframe.h
+    measureoptions.h
+    overlay.cpp overlay.h
+    platephoto.cpp platephoto.h
+    syntheticplatephoto.cpp syntheticplatephoto.h
+    targetsfile.cpp targetsfile.h
+    topview.cpp topview.h
+)
+add_library(CoilPilot::vision ALIAS coilpilot_vision)
+target_link_libraries(coilpilot_vision PUBLIC CoilPilot::core ${OpenCV_LIBS})
+target_compile_features(coilpilot_vision PUBLIC cxx_std_20)

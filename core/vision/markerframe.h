@@ -1,0 +1,67 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include "cameracalibration.h"
+
+#include "core/result.h"
+
+#include <opencv2/core.hpp>
+
+#include <array>
+#include <optional>
+
+namespace coil::vision {
+
+/// The plate frame that the ArUco marker defines (README, "Photo conventions"): origin at the
+/// marker's centre, x along its top edge from corner 0 to corner 1, y along its left edge
+/// from corner 0 to corner 3, mm; corners in ArUco's order (clockwise from the top-left of the
+/// marker as printed). The frame maps photo pixels to plate mm and back through the
+/// homography of the plane, undistorting with the lens model when there is one.
+class MarkerFrame {
+public:
+    /// cornersPx: the four marker corners in the photo (px, pixel centres at integers),
+    /// ArUco order; the homography is exact through them.
+    MarkerFrame(const std::array<cv::Point2d, 4> &cornersPx, double markerSideMm,
+                std::optional<CameraCalibration> lens);
+
+    /// The plate point seen at a photo pixel, mm.
+    cv::Point2d toPlateMm(cv::Point2d photoPx) const;
+    /// Where a plate point appears in the photo, px (lens distortion applied).
+    cv::Point2d toPhotoPx(cv::Point2d plateMm) const;
+    /// Photo px per plate mm around a plate point (the geometric mean over directions).
+    double pxPerMmAt(cv::Point2d plateMm) const;
+    /// Whether the plate point lies in front of the camera (not beyond the horizon).
+    bool inFront(cv::Point2d plateMm) const;
+
+    const std::array<cv::Point2d, 4> &cornersPx() const { return m_cornersPx; }
+    double markerSideMm() const { return m_markerSideMm; }
+    /// Plate mm -> undistorted (pinhole) px.
+    const cv::Matx33d &plateToUndistortedPx() const { return m_plateToPx; }
+    const std::optional<CameraCalibration> &lens() const { return m_lens; }
+
+private:
+    std::array<cv::Point2d, 4> m_cornersPx;
+    double m_markerSideMm;
+    std::optional<CameraCalibration> m_lens;
+    cv::Matx33d m_plateToPx;
+    cv::Matx33d m_pxToPlate;
+};
+
+/// The marker's corners in the plate frame, mm, ArUco order: (-s/2, -s/2), (s/2, -s/2),
+/// (s/2, s/2), (-s/2, s/2) for side s.
+std::array<cv::Point2d, 4> markerCornersMm(double markerSideMm);
+
+/// The homography taking four points exactly onto four others (nullopt if degenerate).
+std::optional<cv::Matx33d> homographyFrom4(const std::array<cv::Point2d, 4> &from,
+                                           const std::array<cv::Point2d, 4> &to);
+
+/// Finds ArUco marker markerId (DICT_4X4_50) and builds its frame. Detection runs on
+/// grayLevel, a copy of grayFull downscaled by levelScale (<= 1, cv::INTER_AREA), with a
+/// fall-back to grayFull; the corners are then refined on grayFull as the intersections of
+/// straight lines fitted to the marker's four outer edges (in undistorted px when there is a
+/// lens model). Errors say what was (not) found.
+Result<MarkerFrame> locateMarker(const cv::Mat &grayFull, const cv::Mat &grayLevel, double levelScale,
+                                 int markerId, double markerSideMm,
+                                 const std::optional<CameraCalibration> &lens);
+
+} // namespace coil::vision

@@ -1,0 +1,148 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "overlay.h"
+
+#include "core/format.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace coil::vision {
+
+namespace {
+
+const cv::Scalar kMarker(0, 200, 0);
+const cv::Scalar kTarget(255, 200, 0);
+const cv::Scalar kAnchor(0, 220, 255);
+const cv::Scalar kLink(255, 0, 255);
+const cv::Scalar kUnmatched(0, 0, 255);
+
+std::string mm(double v)
+{
+    char text[32];
+    std::snprintf(text, sizeof text, "%.2f mm", v);
+    return text;
+}
+
+cv::Point2d apply(const cv::Matx33d &h, cv::Point2d p)
+{
+    const cv::Vec3d q = h * cv::Vec3d(p.x, p.y, 1.0);
+    return {q[0] / q[2], q[1] / q[2]};
+}
+
+double pxPerMmAt(const cv::Matx33d &plateToPx, cv::Point2d mm)
+{
+    const cv::Point2d dx = apply(plateToPx, mm + cv::Point2d(0.5, 0)) - apply(plateToPx, mm - cv::Point2d(0.5, 0));
+    const cv::Point2d dy = apply(plateToPx, mm + cv::Point2d(0, 0.5)) - apply(plateToPx, mm - cv::Point2d(0, 0.5));
+    return std::sqrt(std::abs(dx.x * dy.y - dx.y * dy.x));
+}
+
+cv::Point textAt(cv::Point2d p)
+{
+    return {static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y))};
+}
+
+cv::Point pt(cv::Point2d p)
+{
+    // Drawing with 4 fractional bits keeps the marks where the measurement put them.
+    return {static_cast<int>(std::lround(p.x * 16)), static_cast<int>(std::lround(p.y * 16))};
+}
+
+} // namespace
+
+Result<cv::Mat> drawImplantOverlay(const cv::Mat &photo, const ImplantMeasurement &m)
+{
+    if (photo.empty())
+        return Error{"the photo is empty (no pixels)"};
+    try {
+        cv::Mat out;
+        cv::Mat eight = photo;
+        if (photo.depth() == CV_16U)
+            photo.convertTo(eight, CV_8U, 1.0 / 257.0);
+        else if (photo.depth() != CV_8U)
+            return Error{"the photo must have 8- or 16-bit pixels"};
+        if (eight.channels() == 1)
+            cv::cvtColor(eight, out, cv::COLOR_GRAY2BGR);
+        else if (eight.channels() == 4)
+            cv::cvtColor(eight, out, cv::COLOR_BGRA2BGR);
+        else
+            out = eight.clone();
+
+        const double size = std::min(out.cols, out.rows);
+        const int thick = std::max(1, static_cast<int>(std::lround(size / 600)));
+        const double font = std::max(0.4, size / 1500);
+        const int shift = 4;
+        // Rings a little larger than the marks: 1.6 mm in radius at the mark's own scale.
+        auto ringAt = [&](cv::Point2d plateMm) {
+            return std::max(4, static_cast<int>(std::lround(1.6 * pxPerMmAt(m.plateToUndistortedPx, plateMm))));
+        };
+
+        std::vector<cv::Point> outline;
+        for (const auto &c : m.markerCornersPx)
+            outline.push_back(pt(c));
+        cv::polylines(out, outline, true, kMarker, thick, cv::LINE_AA, shift);
+        const cv::Point2d centre = (m.markerCornersPx[0] + m.markerCornersPx[1] + m.markerCornersPx[2]
+                                    + m.markerCornersPx[3]) / 4;
+        cv::arrowedLine(out, pt(centre), pt(centre + (m.markerCornersPx[1] - m.markerCornersPx[0]) / 2),
+                        cv::Scalar(0, 0, 255), thick, cv::LINE_AA, shift, 0.15);
+        cv::arrowedLine(out, pt(centre), pt(centre + (m.markerCornersPx[3] - m.markerCornersPx[0]) / 2),
+                        cv::Scalar(0, 255, 0), thick, cv::LINE_AA, shift, 0.15);
+
+        for (std::size_t t = 0; t < m.targets.size(); ++t) {
+            const cv::Point2d p = m.targets[t].centrePx;
+            const int ring = ringAt(m.targets[t].centreMm);
+            cv::circle(out, pt(p), ring << shift, kTarget, thick, cv::LINE_AA, shift);
+            cv::putText(out, format("T{}", t + 1), textAt(p + cv::Point2d(1.2, -1.2) * ring),
+                        cv::FONT_HERSHEY_SIMPLEX, font, kTarget, thick, cv::LINE_AA);
+        }
+        std::vector<bool> matched(m.anchors.size(), false);
+        for (const auto &e : m.errors) {
+            matched[e.anchorIndex] = true;
+            cv::line(out, pt(e.anchorPx), pt(e.targetPx), kLink, thick, cv::LINE_AA, shift);
+        }
+        for (std::size_t a = 0; a < m.anchors.size(); ++a) {
+            const cv::Point2d p = m.anchors[a].centrePx;
+            const cv::Scalar colour = matched[a] ? kAnchor : kUnmatched;
+            const int ring = ringAt(m.anchors[a].centreMm);
+            cv::circle(out, pt(p), ring << shift, colour, thick, cv::LINE_AA, shift);
+            std::string label = std::to_string(a + 1);
+            // The label sits beyond the anchor as seen from its target, so that the labels
+            // of anchors around one target fan out instead of piling up.
+            cv::Point2d away(1, 1);
+            for (const auto &e : m.errors) {
+                if (e.anchorIndex != static_cast<int>(a))
+                    continue;
+                label += ": " + mm(e.errorMm);
+                if (cv::norm(e.anchorPx - e.targetPx) > 1e-6)
+                    away = e.anchorPx - e.targetPx;
+            }
+            if (!matched[a])
+                label += ": unmatched";
+            away /= cv::norm(away);
+            int baseline = 0;
+            const cv::Size size = cv::getTextSize(label, cv::FONT_HERSHEY_SIMPLEX, font, thick, &baseline);
+            cv::Point2d at = p + away * (ring + 3.0 * thick);
+            if (away.x < 0)
+                at.x -= size.width;
+            if (away.y > 0)
+                at.y += size.height;
+            cv::putText(out, label, textAt(at), cv::FONT_HERSHEY_SIMPLEX, font, colour, thick, cv::LINE_AA);
+        }
+
+        const std::string summary = format("{} anchors, {} matched: mean {}, min {}, max {}", m.anchors.size(),
+                                           m.errors.size(), mm(m.meanErrorMm), mm(m.minErrorMm), mm(m.maxErrorMm));
+        int baseline = 0;
+        const cv::Size text = cv::getTextSize(summary, cv::FONT_HERSHEY_SIMPLEX, font, thick, &baseline);
+        cv::rectangle(out, cv::Rect(0, 0, text.width + 20, text.height + baseline + 20), cv::Scalar(0, 0, 0),
+                      cv::FILLED);
+        cv::putText(out, summary, cv::Point(10, 10 + text.height), cv::FONT_HERSHEY_SIMPLEX, font,
+                    cv::Scalar(255, 255, 255), thick, cv::LINE_AA);
+        return out;
+    } catch (const cv::Exception &e) {
+        return Error{format("drawing the overlay failed: {}", e.what())};
+    }
+}
+
+} // namespace coil::vision

@@ -1,0 +1,294 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "platephoto.h"
+
+#include "blobcandidates.h"
+#include "blobrefine.h"
+#include "markerframe.h"
+#include "topview.h"
+
+#include "core/format.h"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <numeric>
+
+namespace coil::vision {
+
+namespace {
+
+// The marker is found and the blobs detected on a copy of about this size; only the sub-pixel
+// steps read the full-resolution photo, and only around the marker's corners and the blobs.
+constexpr int kLevelMaxSidePx = 1200;
+
+Status checkOptions(const MeasureOptions &o)
+{
+    auto positive = [](double v) { return std::isfinite(v) && v > 0; };
+    if (o.markerId < 0 || o.markerId >= 50)
+        return Error{format("the marker id must be 0 to 49 (DICT_4X4_50), not {}", o.markerId)};
+    if (!positive(o.markerSideMm))
+        return Error{format("the marker side must be > 0 mm, not {}", o.markerSideMm)};
+    if (!positive(o.maxMatchDistanceMm))
+        return Error{format("the maximum match distance must be > 0 mm, not {}", o.maxMatchDistanceMm)};
+    if (!positive(o.targetDotDiameterMm) || !positive(o.anchorHeadDiameterMm)
+        || !(o.anchorBoreDiameterMm >= 0 && o.anchorBoreDiameterMm < o.anchorHeadDiameterMm))
+        return Error{"the dot, head and bore diameters must be > 0 mm, the bore smaller than the head"};
+    if (o.anchorsPerTarget < 1)
+        return Error{format("anchors per target must be >= 1, not {}", o.anchorsPerTarget)};
+    if (o.planTargetsMm && o.planTargetsMm->empty())
+        return Error{"the plan gives no targets"};
+    return {};
+}
+
+Result<cv::Mat> toGray8(const cv::Mat &photo)
+{
+    if (photo.depth() != CV_8U && photo.depth() != CV_16U)
+        return Error{"the photo must have 8- or 16-bit pixels"};
+    cv::Mat gray;
+    switch (photo.channels()) {
+    case 1: gray = photo; break;
+    case 3: cv::cvtColor(photo, gray, cv::COLOR_BGR2GRAY); break;
+    case 4: cv::cvtColor(photo, gray, cv::COLOR_BGRA2GRAY); break;
+    default: return Error{format("the photo has {} channels; expected 1, 3 or 4", photo.channels())};
+    }
+    if (gray.depth() == CV_16U)
+        gray.convertTo(gray, CV_8U, 1.0 / 257.0);
+    return gray;
+}
+
+// The marker, its white margin (one cell, README) and a head's width around it.
+bool onMarkerPaper(cv::Point2d mm, const MeasureOptions &o)
+{
+    const double half = o.markerSideMm / 2 + o.markerSideMm / 6 + o.anchorHeadDiameterMm / 2;
+    return std::abs(mm.x) < half && std::abs(mm.y) < half;
+}
+
+// Several candidates of one blob (a dot split by an occluder's edge) give one blob: the
+// best-supported.
+std::vector<RefinedBlob> distinct(std::vector<RefinedBlob> blobs, double minSeparationMm)
+{
+    std::sort(blobs.begin(), blobs.end(),
+              [](const RefinedBlob &a, const RefinedBlob &b) { return a.inlierFraction > b.inlierFraction; });
+    std::vector<RefinedBlob> kept;
+    for (const auto &b : blobs) {
+        const bool duplicate = std::any_of(kept.begin(), kept.end(), [&](const RefinedBlob &k) {
+            return cv::norm(k.centreMm - b.centreMm) < minSeparationMm;
+        });
+        if (!duplicate)
+            kept.push_back(b);
+    }
+    return kept;
+}
+
+// Locates the blobs at the candidates in two rounds: free circle fits give the blobs' radius
+// in this photo (the median, robust to a few bad fits), then every candidate is fitted again
+// with that radius, which holds the centre of a partly covered blob in place.
+std::vector<RefinedBlob> locateBlobs(const cv::Mat &gray, const MarkerFrame &frame,
+                                     const std::vector<cv::Point2d> &candidatesMm, BlobKind kind,
+                                     double diameterMm, double boreDiameterMm,
+                                     const std::vector<PlateDisc> &masks)
+{
+    std::vector<double> radii;
+    for (const cv::Point2d rough : candidatesMm) {
+        if (auto blob = refineBlob(gray, frame, rough, kind, diameterMm, boreDiameterMm, masks))
+            radii.push_back(blob->radiusMm);
+    }
+    if (radii.empty())
+        return {};
+    std::nth_element(radii.begin(), radii.begin() + radii.size() / 2, radii.end());
+    const double radiusMm = radii[radii.size() / 2];
+    std::vector<RefinedBlob> blobs;
+    for (const cv::Point2d rough : candidatesMm) {
+        if (auto blob = refineBlob(gray, frame, rough, kind, diameterMm, boreDiameterMm, masks, radiusMm))
+            blobs.push_back(*blob);
+    }
+    return distinct(std::move(blobs), 0.5 * diameterMm);
+}
+
+std::vector<cv::Point2d> sortedByPlateXY(std::vector<cv::Point2d> points)
+{
+    std::sort(points.begin(), points.end(), [](cv::Point2d a, cv::Point2d b) {
+        return a.x != b.x ? a.x < b.x : a.y < b.y;
+    });
+    return points;
+}
+
+Result<ImplantMeasurement> measure(const cv::Mat &photo, const MeasureOptions &options)
+{
+    if (Status valid = checkOptions(options); !valid)
+        return Error{valid.error()};
+    if (photo.empty())
+        return Error{"the photo is empty (no pixels)"};
+    const auto grayResult = toGray8(photo);
+    if (!grayResult)
+        return Error{grayResult.error()};
+    const cv::Mat &gray = grayResult.value();
+    if (options.calibration && options.calibration->imageSize != gray.size())
+        return Error{format("the calibration is for {}x{} px photos, this one is {}x{} px",
+                            options.calibration->imageSize.width, options.calibration->imageSize.height,
+                            gray.cols, gray.rows)};
+
+    cv::Mat level = gray;
+    double levelScale = 1.0;
+    const int longSide = std::max(gray.cols, gray.rows);
+    if (longSide > kLevelMaxSidePx) {
+        const double s = static_cast<double>(kLevelMaxSidePx) / longSide;
+        cv::resize(gray, level, cv::Size(static_cast<int>(std::lround(gray.cols * s)),
+                                         static_cast<int>(std::lround(gray.rows * s))),
+                   0, 0, cv::INTER_AREA);
+        levelScale = static_cast<double>(level.cols) / gray.cols;
+    }
+
+    const auto frameResult = locateMarker(gray, level, levelScale, options.markerId, options.markerSideMm,
+                                          options.calibration);
+    if (!frameResult)
+        return Error{frameResult.error()};
+    const MarkerFrame &frame = frameResult.value();
+    const TopView view = makeTopView(level, levelScale, frame);
+
+    // Anchor heads first: they may cover part of a target dot, and their bores are dark dots
+    // that are not targets.
+    std::vector<cv::Point2d> headCandidates;
+    for (const cv::Point2d rough : findBlobCandidatesMm(view, BlobKind::BrightDisc, options.anchorHeadDiameterMm)) {
+        if (!onMarkerPaper(rough, options))
+            headCandidates.push_back(rough);
+    }
+    const std::vector<RefinedBlob> heads = locateBlobs(gray, frame, headCandidates, BlobKind::BrightDisc,
+                                                       options.anchorHeadDiameterMm,
+                                                       options.anchorBoreDiameterMm, {});
+    if (heads.empty())
+        return Error{format("no anchor heads found: no bright {} mm disc with a dark {} mm bore off the marker",
+                            options.anchorHeadDiameterMm, options.anchorBoreDiameterMm)};
+    if (options.expectedAnchorCount > 0 && static_cast<int>(heads.size()) != options.expectedAnchorCount)
+        return Error{format("found {} anchor heads, expected {}", heads.size(), options.expectedAnchorCount)};
+
+    std::vector<cv::Point2d> targetsMm;
+    if (options.planTargetsMm) {
+        targetsMm = *options.planTargetsMm;
+    } else {
+        std::vector<PlateDisc> headDiscs;
+        for (const auto &h : heads)
+            headDiscs.push_back({h.centreMm, h.radiusMm});
+        std::vector<cv::Point2d> dotCandidates;
+        for (const cv::Point2d rough : findBlobCandidatesMm(view, BlobKind::DarkDot, options.targetDotDiameterMm)) {
+            const bool onHead = std::any_of(headDiscs.begin(), headDiscs.end(), [&](const PlateDisc &h) {
+                return cv::norm(rough - h.centreMm) < h.radiusMm;
+            });
+            if (!onHead && !onMarkerPaper(rough, options))
+                dotCandidates.push_back(rough);
+        }
+        const std::vector<RefinedBlob> dots = locateBlobs(gray, frame, dotCandidates, BlobKind::DarkDot,
+                                                          options.targetDotDiameterMm, 0.0, headDiscs);
+        if (dots.empty())
+            return Error{format("no target dots found: no dark {} mm dot off the marker and the anchor heads "
+                                "(a dot under a head cannot be seen: give the targets from the plan)",
+                                options.targetDotDiameterMm)};
+        for (const auto &d : dots)
+            targetsMm.push_back(d.centreMm);
+        targetsMm = sortedByPlateXY(std::move(targetsMm));
+    }
+    if (options.expectedTargetCount > 0 && static_cast<int>(targetsMm.size()) != options.expectedTargetCount)
+        return Error{format("found {} target dots, expected {}{}", targetsMm.size(), options.expectedTargetCount,
+                            static_cast<int>(targetsMm.size()) < options.expectedTargetCount
+                                ? " (a dot under an anchor head cannot be seen: give the targets from the plan)"
+                                : "")};
+
+    std::vector<cv::Point2d> anchorsMm;
+    for (const auto &h : heads)
+        anchorsMm.push_back(h.centreMm);
+    anchorsMm = sortedByPlateXY(std::move(anchorsMm));
+
+    ImplantMeasurement m;
+    m.markerCornersPx = frame.cornersPx();
+    m.plateToUndistortedPx = frame.plateToUndistortedPx();
+    m.targetsFromPlan = options.planTargetsMm.has_value();
+    for (const auto &p : anchorsMm)
+        m.anchors.push_back({frame.toPhotoPx(p), p});
+    for (const auto &p : targetsMm)
+        m.targets.push_back({frame.toPhotoPx(p), p});
+
+    const std::vector<int> targetOf = matchAnchorsToTargets(anchorsMm, targetsMm, options.matching,
+                                                            options.anchorsPerTarget, options.maxMatchDistanceMm);
+    std::vector<bool> targetUsed(targetsMm.size(), false);
+    for (int a = 0; a < static_cast<int>(anchorsMm.size()); ++a) {
+        const int t = targetOf[a];
+        if (t < 0) {
+            m.unmatchedAnchors.push_back(a);
+            continue;
+        }
+        targetUsed[t] = true;
+        m.errors.push_back({a, t, m.anchors[a].centrePx, m.anchors[a].centreMm, m.targets[t].centrePx,
+                            m.targets[t].centreMm, cv::norm(anchorsMm[a] - targetsMm[t])});
+    }
+    for (int t = 0; t < static_cast<int>(targetsMm.size()); ++t) {
+        if (!targetUsed[t])
+            m.unmatchedTargets.push_back(t);
+    }
+    if (m.errors.empty())
+        return Error{format("none of the {} anchor heads lies within {} mm of one of the {} targets",
+                            anchorsMm.size(), options.maxMatchDistanceMm, targetsMm.size())};
+
+    std::vector<double> errors;
+    for (const auto &e : m.errors)
+        errors.push_back(e.errorMm);
+    std::sort(errors.begin(), errors.end());
+    m.minErrorMm = errors.front();
+    m.maxErrorMm = errors.back();
+    m.meanErrorMm = std::accumulate(errors.begin(), errors.end(), 0.0) / errors.size();
+    const std::size_t mid = errors.size() / 2;
+    m.medianErrorMm = errors.size() % 2 ? errors[mid] : 0.5 * (errors[mid - 1] + errors[mid]);
+    return m;
+}
+
+} // namespace
+
+Result<ImplantMeasurement> measureImplants(const cv::Mat &photo, const MeasureOptions &options)
+{
+    try {
+        return measure(photo, options);
+    } catch (const cv::Exception &e) {
+        return Error{format("OpenCV failed while measuring the photo: {}", e.what())};
+    } catch (const std::exception &e) {
+        return Error{format("measuring the photo failed: {}", e.what())};
+    }
+}
+
+Result<cv::Mat> readPlatePhoto(const std::string &path)
+{
+    try {
+        std::error_code ec;
+        if (!std::filesystem::exists(path, ec))
+            return Error{format("{}: no such file", path)};
+        if (std::filesystem::is_directory(path, ec))
+            return Error{format("{}: is a directory, not a photo", path)};
+        if (std::filesystem::file_size(path, ec) == 0)
+            return Error{format("{}: the file is empty", path)};
+        if (!cv::haveImageReader(path))
+            return Error{format("{}: not an image file (no PNG, JPEG, TIFF, BMP or other signature that "
+                                "OpenCV reads)", path)};
+        cv::Mat photo = cv::imread(path, cv::IMREAD_COLOR);
+        if (photo.empty())
+            return Error{format("{}: the image data is corrupt or truncated, or the file is unreadable", path)};
+        return photo;
+    } catch (const cv::Exception &e) {
+        return Error{format("{}: reading the image failed: {}", path, e.what())};
+    } catch (const std::exception &e) {
+        return Error{format("{}: reading the image failed: {}", path, e.what())};
+    }
+}
+
+Result<ImplantMeasurement> measureImplantPhoto(const std::string &path, const MeasureOptions &options)
+{
+    const auto photo = readPlatePhoto(path);
+    if (!photo)
+        return Error{photo.error()};
+    auto m = measureImplants(photo.value(), options);
+    if (!m)
+        return Error{format("{}: {}", path, m.error())};
+    return m;
+}
+
+} // namespace coil::vision

@@ -1,0 +1,31 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include "implantmeasurement.h"
+#include "measureoptions.h"
+
+#include "core/result.h"
+
+#include <opencv2/core.hpp>
+
+#include <string>
+
+namespace coil::vision {
+
+/// Measures each implanted anchor's distance from its target in a top-view photo of the
+/// plate (README, "Photo conventions"). photo: 8- or 16-bit, grey, BGR or BGRA. The marker
+/// gives the plate frame; anchor heads and (unless the options give the plan's) target dots
+/// are found, located to sub-pixel accuracy on the full-resolution photo and paired by the
+/// options' rule. An error, never a guess, when the photo is empty, the marker or every
+/// anchor is missing, no target is found, no anchor lies near a target, or the counts differ
+/// from the expected ones. Does not throw.
+Result<ImplantMeasurement> measureImplants(const cv::Mat &photo, const MeasureOptions &options);
+
+/// Reads a photo file (any format imgcodecs reads) as 8-bit BGR. Errors name the file and
+/// say whether it is missing, not an image, or corrupt.
+Result<cv::Mat> readPlatePhoto(const std::string &path);
+
+/// readPlatePhoto, then measureImplants; every error starts with the path.
+Result<ImplantMeasurement> measureImplantPhoto(const std::string &path, const MeasureOptions &options);
+
+} // namespace coil::vision

@@ -1,0 +1,86 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include "cameracalibration.h"
+
+#include "core/result.h"
+
+#include <opencv2/core.hpp>
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace coil::vision {
+
+/// A simulated top-view photo of the plate: what is on it (plate frame, mm) and how the
+/// camera, lens and lighting see it.
+struct SyntheticPlateScene {
+    cv::Size imageSize{1600, 1200};
+
+    /// The ArUco marker (DICT_4X4_50) centred at the plate origin, printed with a white margin
+    /// of one cell (a sixth of its side).
+    double markerSideMm = 20.0;
+    int markerId = 0;
+
+    std::vector<cv::Point2d> targetsMm;
+    std::vector<cv::Point2d> anchorsMm;
+    double targetDotDiameterMm = 1.5;
+    double anchorHeadDiameterMm = 2.0;
+    double anchorBoreDiameterMm = 1.0;
+
+    /// The camera looks at viewCentreMm (shown at the image centre) from distanceMm, its axis
+    /// tilted by tiltDeg from the plate normal toward the plate direction tiltAzimuthDeg and
+    /// turned by rollDeg about itself; pxPerMm is the scale at the view centre without tilt.
+    /// A shorter distance gives a stronger perspective.
+    cv::Point2d viewCentreMm{0.0, 0.0};
+    double pxPerMm = 15.0;
+    double distanceMm = 300.0;
+    double tiltDeg = 0.0;
+    double tiltAzimuthDeg = 0.0;
+    double rollDeg = 0.0;
+    /// Lens distortion in OpenCV's model (k1 k2 p1 p2 [k3 [k4 k5 k6]]); empty: none.
+    std::vector<double> distCoeffs;
+
+    /// Optical blur (Gaussian sigma, px) and sensor noise (sigma per channel, grey levels).
+    double blurSigmaPx = 1.0;
+    double noiseSigma = 2.0;
+    /// Illumination 1 +/- lightingGradient at the image edges along lightingAzimuthDeg, and a
+    /// fall-off of vignetting toward the corners.
+    double lightingGradient = 0.0;
+    double lightingAzimuthDeg = 0.0;
+    double vignetting = 0.0;
+    /// Peak of the specular highlight on each anchor head, in units of full scale (0: none;
+    /// above 1 the highlight saturates and blooms).
+    double glare = 0.0;
+    /// A light strip (tape, an instrument) covering this fraction of the width of target
+    /// occludedTarget (-1: none), on the side away from the anchors.
+    int occludedTarget = -1;
+    double occludedFraction = 0.3;
+
+    /// Seeds the noise and the small random choices (reflectances, glare spots).
+    std::uint64_t seed = 1;
+};
+
+/// The photo and its exact ground truth.
+struct SyntheticPlatePhoto {
+    cv::Mat image; ///< 8-bit BGR
+    /// The camera that took it (imageSize, cameraMatrix, the scene's distCoeffs).
+    CameraCalibration camera;
+    /// Plate mm -> undistorted px.
+    cv::Matx33d plateToUndistortedPx;
+    /// Exact photo positions (px, distorted), of the marker corners in ArUco order and of the
+    /// centres of the targets and anchors in the scene's order.
+    std::array<cv::Point2d, 4> markerCornersPx;
+    std::vector<cv::Point2d> targetsPx;
+    std::vector<cv::Point2d> anchorsPx;
+    /// The occluding strip's corners, plate mm, in order around it (empty: none).
+    std::vector<cv::Point2d> occluderMm;
+};
+
+/// Renders the scene. Every mark is drawn through the exact plate-to-photo mapping with
+/// analytic anti-aliasing (discs become ellipses under perspective; the marker is 4x4
+/// supersampled), then lit, blurred, made noisy and quantised. Errors for impossible scenes.
+Result<SyntheticPlatePhoto> renderSyntheticPlatePhoto(const SyntheticPlateScene &scene);
+
+} // namespace coil::vision

@@ -1,0 +1,11 @@
+# SPDX-License-Identifier: BSD-3-Clause
+add_executable(tst_vision
+    scenes.cpp scenes.h
+    tst_assignment.cpp
+    tst_cameracalibration.cpp
+    tst_planfiles.cpp
+    tst_platephoto.cpp
+    tst_syntheticplatephoto.cpp
+)
+target_link_libraries(tst_vision PRIVATE CoilPilot::vision GTest::gtest_main)
+gtest_discover_tests(tst_vision DISCOVERY_MODE PRE_TEST PROPERTIES LABELS unit)

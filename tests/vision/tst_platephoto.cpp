@@ -1,0 +1,382 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "scenes.h"
+
+#include "core/vision/overlay.h"
+#include "core/vision/platephoto.h"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+using namespace coil::vision;
+using namespace coil::vision::testing;
+
+namespace {
+
+struct SceneScore {
+    std::vector<double> errorDeltasMm; ///< |measured - true| per anchor aimed at a target
+    std::vector<double> positionErrorsMm;
+    std::string problems;
+};
+
+MeasureOptions optionsFor(const TruthScene &t)
+{
+    MeasureOptions options;
+    if (t.targetsFromPlan)
+        options.planTargetsMm = t.scene.targetsMm;
+    return options;
+}
+
+// Compares a measurement with the scene's truth: every anchor found, paired with the target
+// it was aimed at, its error close to the true one; stray anchors unmatched.
+SceneScore score(const TruthScene &t, const ImplantMeasurement &m)
+{
+    SceneScore out;
+    auto problem = [&](const std::string &what) { out.problems += what + "; "; };
+    if (m.anchors.size() != t.scene.anchorsMm.size())
+        problem("found " + std::to_string(m.anchors.size()) + " anchors of " + std::to_string(t.scene.anchorsMm.size()));
+    if (m.targets.size() != t.scene.targetsMm.size())
+        problem("found " + std::to_string(m.targets.size()) + " targets of " + std::to_string(t.scene.targetsMm.size()));
+    for (std::size_t i = 0; i < t.scene.anchorsMm.size(); ++i) {
+        const cv::Point2d truth = t.scene.anchorsMm[i];
+        int found = -1;
+        for (std::size_t a = 0; a < m.anchors.size(); ++a) {
+            if (cv::norm(m.anchors[a].centreMm - truth) < 0.75)
+                found = static_cast<int>(a);
+        }
+        if (found < 0) {
+            problem("anchor " + std::to_string(i) + " not found");
+            continue;
+        }
+        out.positionErrorsMm.push_back(cv::norm(m.anchors[found].centreMm - truth));
+        const auto e = std::find_if(m.errors.begin(), m.errors.end(),
+                                    [&](const AnchorError &x) { return x.anchorIndex == found; });
+        const int intended = t.intendedTarget[i];
+        if (intended < 0) {
+            if (e != m.errors.end())
+                problem("stray anchor " + std::to_string(i) + " was matched");
+            continue;
+        }
+        if (e == m.errors.end()) {
+            problem("anchor " + std::to_string(i) + " unmatched");
+            continue;
+        }
+        const cv::Point2d target = t.scene.targetsMm[intended];
+        if (cv::norm(e->targetMm - target) > 0.75)
+            problem("anchor " + std::to_string(i) + " paired with the wrong target");
+        out.errorDeltasMm.push_back(std::abs(e->errorMm - cv::norm(truth - target)));
+    }
+    return out;
+}
+
+double median(std::vector<double> v)
+{
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0.0 : (v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]));
+}
+
+std::string tempPath(const std::string &name)
+{
+    return (std::filesystem::path(::testing::TempDir()) / ("coilpilot_vision_" + name)).string();
+}
+
+void writeFile(const std::string &path, const std::string &bytes)
+{
+    std::ofstream(path, std::ios::binary) << bytes;
+}
+
+} // namespace
+
+// GIVEN 24 generated photos (three layouts, tilt to 25 degrees, blur, noise, uneven light,
+// glare, an occluded target) with known anchors and targets
+// WHEN each is measured
+// THEN every anchor is found and paired with its own target, and its error is within
+//      0.1 mm of the truth in the median and 0.25 mm at worst.
+TEST(PlatePhoto, ErrorsMatchTheTruthAcrossScenes)
+{
+    std::vector<double> deltas, positions;
+    int anchors = 0;
+    for (int seed = 1; seed <= 24; ++seed) {
+        TruthScene truth = makeTruthScene(seed);
+        const SyntheticPlatePhoto photo = renderTruthScene(truth);
+        const auto m = measureImplants(photo.image, optionsFor(truth));
+        ASSERT_TRUE(m.ok()) << "scene " << seed << " (" << truth.layout << "): " << m.error();
+        const SceneScore s = score(truth, m.value());
+        EXPECT_TRUE(s.problems.empty()) << "scene " << seed << " (" << truth.layout << "): " << s.problems;
+        deltas.insert(deltas.end(), s.errorDeltasMm.begin(), s.errorDeltasMm.end());
+        positions.insert(positions.end(), s.positionErrorsMm.begin(), s.positionErrorsMm.end());
+        anchors += static_cast<int>(truth.scene.anchorsMm.size());
+        const double worst = s.errorDeltasMm.empty() ? 0 : *std::max_element(s.errorDeltasMm.begin(), s.errorDeltasMm.end());
+        std::printf("scene %2d %-38s %s tilt %4.1f blur %.1f noise %.1f glare %.1f: worst |delta| %.3f mm\n", seed,
+                    truth.layout.c_str(), truth.targetsFromPlan ? "plan " : "photo", truth.scene.tiltDeg,
+                    truth.scene.blurSigmaPx, truth.scene.noiseSigma, truth.scene.glare, worst);
+    }
+    ASSERT_FALSE(deltas.empty());
+    const double worst = *std::max_element(deltas.begin(), deltas.end());
+    std::printf("%zu errors over 24 scenes (%d anchors): median |delta| %.4f mm, worst %.4f mm; "
+                "anchor position median %.4f mm, worst %.4f mm\n",
+                deltas.size(), anchors, median(deltas), worst, median(positions),
+                *std::max_element(positions.begin(), positions.end()));
+    EXPECT_LE(median(deltas), 0.1);
+    EXPECT_LE(worst, 0.25);
+}
+
+// The same at 12 megapixels (4000 x 3000), where the blur spans more pixels.
+TEST(PlatePhoto, ErrorsMatchTheTruthAtTwelveMegapixels)
+{
+    std::vector<double> deltas;
+    for (const int seed : {6, 9}) {
+        TruthScene truth = makeTruthScene(seed, {4000, 3000});
+        truth.scene.blurSigmaPx *= 2.5;
+        const SyntheticPlatePhoto photo = renderTruthScene(truth);
+        const auto m = measureImplants(photo.image, optionsFor(truth));
+        ASSERT_TRUE(m.ok()) << "scene " << seed << ": " << m.error();
+        const SceneScore s = score(truth, m.value());
+        EXPECT_TRUE(s.problems.empty()) << "scene " << seed << ": " << s.problems;
+        deltas.insert(deltas.end(), s.errorDeltasMm.begin(), s.errorDeltasMm.end());
+    }
+    ASSERT_FALSE(deltas.empty());
+    std::printf("12 MP: %zu errors, median |delta| %.4f mm, worst %.4f mm\n", deltas.size(), median(deltas),
+                *std::max_element(deltas.begin(), deltas.end()));
+    EXPECT_LE(median(deltas), 0.1);
+    EXPECT_LE(*std::max_element(deltas.begin(), deltas.end()), 0.25);
+}
+
+TEST(PlatePhoto, PhotoFileReadsAndMeasures)
+{
+    TruthScene truth = makeTruthScene(3);
+    const SyntheticPlatePhoto photo = renderTruthScene(truth);
+    const std::string path = tempPath("scene3.png");
+    ASSERT_TRUE(cv::imwrite(path, photo.image));
+    const auto m = measureImplantPhoto(path, optionsFor(truth));
+    ASSERT_TRUE(m.ok()) << m.error();
+    EXPECT_TRUE(score(truth, m.value()).problems.empty());
+
+    const auto overlay = drawImplantOverlay(photo.image, m.value());
+    ASSERT_TRUE(overlay.ok()) << overlay.error();
+    EXPECT_EQ(overlay.value().size(), photo.image.size());
+    EXPECT_EQ(overlay.value().type(), CV_8UC3);
+    // Something was drawn, and only on top of the photo.
+    EXPECT_GT(cv::norm(overlay.value(), photo.image, cv::NORM_L1), 0.0);
+}
+
+TEST(PlatePhoto, MatchingRules)
+{
+    // The paper's layout: three anchors at each target.
+    TruthScene truth = makeTruthScene(3);
+    ASSERT_EQ(truth.layout.rfind("paper", 0), 0u);
+    const SyntheticPlatePhoto photo = renderTruthScene(truth);
+    MeasureOptions options = optionsFor(truth);
+
+    const auto nearest = measureImplants(photo.image, options);
+    ASSERT_TRUE(nearest.ok()) << nearest.error();
+    EXPECT_EQ(nearest.value().errors.size(), 9u);
+
+    // One anchor per target: three are paired, six reported unmatched.
+    options.matching = MatchRule::OptimalAssignment;
+    options.anchorsPerTarget = 1;
+    const auto oneToOne = measureImplants(photo.image, options);
+    ASSERT_TRUE(oneToOne.ok()) << oneToOne.error();
+    EXPECT_EQ(oneToOne.value().errors.size(), 3u);
+    EXPECT_EQ(oneToOne.value().unmatchedAnchors.size(), 6u);
+
+    // The plan's three per target: the same pairs as the nearest rule.
+    options.anchorsPerTarget = 3;
+    const auto planned = measureImplants(photo.image, options);
+    ASSERT_TRUE(planned.ok()) << planned.error();
+    ASSERT_EQ(planned.value().errors.size(), 9u);
+    for (std::size_t i = 0; i < 9; ++i)
+        EXPECT_EQ(planned.value().errors[i].targetIndex, nearest.value().errors[i].targetIndex);
+    EXPECT_NEAR(planned.value().meanErrorMm, nearest.value().meanErrorMm, 1e-12);
+
+    // A match distance below every error leaves nothing to report: an error, not a number.
+    options.matching = MatchRule::NearestTarget;
+    options.maxMatchDistanceMm = 0.01;
+    const auto none = measureImplants(photo.image, options);
+    ASSERT_FALSE(none.ok());
+    EXPECT_NE(none.error().find("within 0.01 mm"), std::string::npos) << none.error();
+}
+
+// GIVEN a wide-angle photo with strong barrel distortion and the marks far off-centre
+// WHEN it is measured with and without the camera's calibration
+// THEN with it the errors are as accurate as in an ideal photo, without it clearly worse.
+TEST(PlatePhoto, CalibrationUndoesLensDistortion)
+{
+    std::vector<double> with, without;
+    for (int seed = 101; seed <= 104; ++seed) {
+        TruthScene truth = makeTruthScene(seed);
+        truth.scene.distanceMm = 110;
+        truth.scene.distCoeffs = {-0.28, 0.09, 0.0005, -0.0004, 0.0};
+        truth.scene.tiltDeg = std::min(truth.scene.tiltDeg, 15.0);
+        const SyntheticPlatePhoto photo = renderTruthScene(truth);
+
+        MeasureOptions options = optionsFor(truth);
+        options.calibration = photo.camera;
+        const auto calibrated = measureImplants(photo.image, options);
+        ASSERT_TRUE(calibrated.ok()) << calibrated.error();
+        const SceneScore good = score(truth, calibrated.value());
+        EXPECT_TRUE(good.problems.empty()) << "seed " << seed << ": " << good.problems;
+        with.insert(with.end(), good.errorDeltasMm.begin(), good.errorDeltasMm.end());
+
+        options.calibration.reset();
+        const auto raw = measureImplants(photo.image, options);
+        ASSERT_TRUE(raw.ok()) << raw.error();
+        const SceneScore bad = score(truth, raw.value());
+        without.insert(without.end(), bad.errorDeltasMm.begin(), bad.errorDeltasMm.end());
+    }
+    ASSERT_FALSE(with.empty());
+    ASSERT_FALSE(without.empty());
+    const double worstWith = *std::max_element(with.begin(), with.end());
+    const double worstWithout = *std::max_element(without.begin(), without.end());
+    std::printf("lens distortion: worst |delta| %.4f mm calibrated, %.4f mm without; median %.4f / %.4f mm\n",
+                worstWith, worstWithout, median(with), median(without));
+    EXPECT_LE(median(with), 0.1);
+    EXPECT_LE(worstWith, 0.25);
+    EXPECT_GT(worstWithout, 3 * worstWith);
+    EXPECT_GT(median(without), 2 * median(with));
+}
+
+TEST(PlatePhoto, CalibrationForAnotherImageSizeIsAnError)
+{
+    TruthScene truth = makeTruthScene(1);
+    const SyntheticPlatePhoto photo = renderTruthScene(truth);
+    MeasureOptions options = optionsFor(truth);
+    options.calibration = photo.camera;
+    options.calibration->imageSize = {4000, 3000};
+    const auto m = measureImplants(photo.image, options);
+    ASSERT_FALSE(m.ok());
+    EXPECT_NE(m.error().find("4000x3000"), std::string::npos) << m.error();
+}
+
+TEST(PlatePhoto, MissingMarkerIsAnError)
+{
+    TruthScene truth = makeTruthScene(2);
+    SyntheticPlatePhoto photo = renderTruthScene(truth);
+    // Paint the marker and its paper over with the plate's grey.
+    const cv::Point2d c = (photo.markerCornersPx[0] + photo.markerCornersPx[2]) / 2;
+    std::vector<cv::Point> cover;
+    for (const auto &p : photo.markerCornersPx)
+        cover.emplace_back(c + 1.6 * (p - c));
+    cv::fillConvexPoly(photo.image, cover, cv::Scalar(110, 115, 120));
+    const std::string path = tempPath("nomarker.png");
+    ASSERT_TRUE(cv::imwrite(path, photo.image));
+    const auto m = measureImplantPhoto(path, MeasureOptions{});
+    ASSERT_FALSE(m.ok());
+    EXPECT_NE(m.error().find(path), std::string::npos) << m.error();
+    EXPECT_NE(m.error().find("no ArUco marker id 0"), std::string::npos) << m.error();
+
+    MeasureOptions otherId;
+    otherId.markerId = 7;
+    const auto wrongId = measureImplants(renderTruthScene(truth).image, otherId);
+    ASSERT_FALSE(wrongId.ok());
+    EXPECT_NE(wrongId.error().find("no ArUco marker id 7 (DICT_4X4_50) found in the photo (found ids 0)"),
+              std::string::npos) << wrongId.error();
+}
+
+TEST(PlatePhoto, NoAnchorsIsAnError)
+{
+    TruthScene truth = makeTruthScene(4);
+    truth.scene.anchorsMm.clear();
+    truth.intendedTarget.clear();
+    const auto photo = renderSyntheticPlatePhoto(truth.scene);
+    ASSERT_TRUE(photo.ok()) << photo.error();
+    const std::string path = tempPath("noanchors.png");
+    ASSERT_TRUE(cv::imwrite(path, photo.value().image));
+    const auto m = measureImplantPhoto(path, MeasureOptions{});
+    ASSERT_FALSE(m.ok());
+    EXPECT_NE(m.error().find(path + ": no anchor heads found"), std::string::npos) << m.error();
+}
+
+TEST(PlatePhoto, NoTargetDotsIsAnError)
+{
+    TruthScene truth = makeTruthScene(4);
+    truth.scene.targetsMm.clear();
+    truth.scene.occludedTarget = -1;
+    const auto photo = renderSyntheticPlatePhoto(truth.scene);
+    ASSERT_TRUE(photo.ok()) << photo.error();
+    const auto m = measureImplants(photo.value().image, MeasureOptions{});
+    ASSERT_FALSE(m.ok());
+    EXPECT_NE(m.error().find("no target dots found"), std::string::npos) << m.error();
+
+    TruthScene counted = makeTruthScene(4);
+    const SyntheticPlatePhoto full = renderTruthScene(counted);
+    MeasureOptions options;
+    options.expectedTargetCount = 7;
+    const auto wrongCount = measureImplants(full.image, options);
+    ASSERT_FALSE(wrongCount.ok());
+    EXPECT_NE(wrongCount.error().find("found 6 target dots, expected 7"), std::string::npos) << wrongCount.error();
+}
+
+TEST(PlatePhoto, BadFilesAreErrorsNamingTheFile)
+{
+    const auto missing = measureImplantPhoto(tempPath("does-not-exist.png"), MeasureOptions{});
+    ASSERT_FALSE(missing.ok());
+    EXPECT_NE(missing.error().find("does-not-exist.png: no such file"), std::string::npos) << missing.error();
+
+    const std::string text = tempPath("notes.png");
+    writeFile(text, "these are lab notes, not a photo\n");
+    const auto notImage = measureImplantPhoto(text, MeasureOptions{});
+    ASSERT_FALSE(notImage.ok());
+    EXPECT_NE(notImage.error().find(text + ": not an image file"), std::string::npos) << notImage.error();
+
+    const std::string empty = tempPath("empty.png");
+    writeFile(empty, "");
+    const auto emptyFile = measureImplantPhoto(empty, MeasureOptions{});
+    ASSERT_FALSE(emptyFile.ok());
+    EXPECT_NE(emptyFile.error().find(empty + ": the file is empty"), std::string::npos) << emptyFile.error();
+
+    TruthScene truth = makeTruthScene(1);
+    std::vector<uchar> png;
+    ASSERT_TRUE(cv::imencode(".png", renderTruthScene(truth).image, png));
+    const std::string truncated = tempPath("truncated.png");
+    writeFile(truncated, std::string(png.begin(), png.begin() + png.size() / 2));
+    const auto cut = measureImplantPhoto(truncated, MeasureOptions{});
+    ASSERT_FALSE(cut.ok());
+    EXPECT_NE(cut.error().find(truncated + ": the image data is corrupt or truncated"), std::string::npos)
+        << cut.error();
+}
+
+TEST(PlatePhoto, BadImagesAndOptionsAreErrors)
+{
+    const auto empty = measureImplants(cv::Mat(), MeasureOptions{});
+    ASSERT_FALSE(empty.ok());
+    EXPECT_NE(empty.error().find("the photo is empty"), std::string::npos) << empty.error();
+
+    const auto floats = measureImplants(cv::Mat(100, 100, CV_32FC1, cv::Scalar(0.5)), MeasureOptions{});
+    ASSERT_FALSE(floats.ok());
+    EXPECT_NE(floats.error().find("8- or 16-bit"), std::string::npos) << floats.error();
+
+    const auto blank = measureImplants(cv::Mat(600, 800, CV_8UC1, cv::Scalar(128)), MeasureOptions{});
+    ASSERT_FALSE(blank.ok());
+    EXPECT_NE(blank.error().find("no ArUco marker"), std::string::npos) << blank.error();
+
+    MeasureOptions bad;
+    bad.markerSideMm = -1;
+    const auto side = measureImplants(cv::Mat(600, 800, CV_8UC1, cv::Scalar(128)), bad);
+    ASSERT_FALSE(side.ok());
+    EXPECT_NE(side.error().find("marker side"), std::string::npos) << side.error();
+
+    const auto overlay = drawImplantOverlay(cv::Mat(), ImplantMeasurement{});
+    EXPECT_FALSE(overlay.ok());
+}
+
+TEST(PlatePhoto, GreySixteenBitAndColourPhotosMeasureAlike)
+{
+    TruthScene truth = makeTruthScene(5);
+    const SyntheticPlatePhoto photo = renderTruthScene(truth);
+    cv::Mat grey, grey16;
+    cv::cvtColor(photo.image, grey, cv::COLOR_BGR2GRAY);
+    grey.convertTo(grey16, CV_16U, 257.0);
+    const auto colour = measureImplants(photo.image, optionsFor(truth));
+    const auto g8 = measureImplants(grey, optionsFor(truth));
+    const auto g16 = measureImplants(grey16, optionsFor(truth));
+    ASSERT_TRUE(colour.ok() && g8.ok() && g16.ok());
+    EXPECT_NEAR(colour.value().meanErrorMm, g8.value().meanErrorMm, 1e-9);
+    EXPECT_NEAR(g16.value().meanErrorMm, g8.value().meanErrorMm, 1e-9);
+}

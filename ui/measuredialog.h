@@ -1,0 +1,83 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include <QDialog>
+#include <QImage>
+#include <QString>
+
+#include <vector>
+
+class QDoubleSpinBox;
+class QLabel;
+class QLineEdit;
+class QPushButton;
+class QTableWidget;
+
+namespace coil::ui {
+
+/// What the operator asks to measure.
+struct MeasureRequestView {
+    QString imagePath;
+    double markerSideMm = 20.0;
+    QString targetsPath;     ///< empty: the photo's target dots
+    QString calibrationPath; ///< empty: no lens calibration
+};
+
+/// A measured photo, as the dialog shows it (value type; the app fills it from core/vision).
+struct MeasurementView {
+    struct Row {
+        int anchor = 0;
+        int target = 0;
+        double errorMm = 0.0;
+        double anchorXMm = 0.0, anchorYMm = 0.0;
+        double targetXMm = 0.0, targetYMm = 0.0;
+    };
+    QImage overlay;
+    std::vector<Row> rows;
+    int anchorsFound = 0;
+    int targetsFound = 0;
+    bool targetsFromPlan = false;
+    int unmatchedAnchors = 0;
+    double meanErrorMm = 0.0, medianErrorMm = 0.0, minErrorMm = 0.0, maxErrorMm = 0.0;
+};
+
+/// Measure implants: opens a top-view photo of the plate, asks the app to measure it
+/// (signals; the measurement runs off the GUI thread), and shows the overlay with the
+/// numbered matches and the table of errors. GUI thread.
+class MeasureDialog : public QDialog {
+    Q_OBJECT
+public:
+    explicit MeasureDialog(QWidget *parent = nullptr);
+
+    /// Fills the form and asks for the measurement (also what Measure does).
+    void measure(const MeasureRequestView &request);
+    void showResult(const MeasurementView &view);
+    void showError(const QString &message);
+    /// A line under the summary: what the session recorded of these anchors.
+    void setSessionNote(const QString &text);
+    bool busy() const { return m_busy; }
+
+signals:
+    void measureRequested(const coil::ui::MeasureRequestView &request);
+    void saveReportRequested(const QString &path);
+    void saveOverlayRequested(const QString &path);
+
+private:
+    MeasureRequestView request() const;
+    void setBusy(bool busy);
+
+    QLineEdit *m_image;
+    QDoubleSpinBox *m_marker;
+    QLineEdit *m_targets;
+    QLineEdit *m_calibration;
+    QPushButton *m_measure;
+    QLabel *m_overlay;
+    QLabel *m_summary;
+    QLabel *m_session;
+    QTableWidget *m_table;
+    QPushButton *m_saveReport;
+    QPushButton *m_saveOverlay;
+    bool m_busy = false;
+};
+
+} // namespace coil::ui
