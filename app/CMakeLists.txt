@@ -2,18 +2,23 @@
 # The composition root. coilpilot_app holds what main() wires together, so that the tests
 # can drive the same code; the executable is main() alone.
 add_library(coilpilot_app STATIC
+    anchorprocedure.cpp anchorprocedure.h
     console.cpp console.h
     controlengine.cpp controlengine.h
     controlloop.cpp controlloop.h
     fitcommand.cpp fitcommand.h
+    implantcommand.cpp implantcommand.h
     landmarkfile.cpp landmarkfile.h
     loopdata.h
+    measurecommand.cpp measurecommand.h
+    measurement.cpp measurement.h
     report.cpp report.h
+    scriptedoperator.cpp scriptedoperator.h
     tracecommand.cpp tracecommand.h
 )
 target_include_directories(coilpilot_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(coilpilot_app
-    PUBLIC CoilPilot::core CoilPilot::anatomy CoilPilot::devices Qt6::Core
+    PUBLIC CoilPilot::core CoilPilot::anatomy CoilPilot::vision CoilPilot::devices Qt6::Core
     PRIVATE CoilPilot::ui Qt6::Widgets Qt6::Concurrent
 )
 qt_add_resources(coilpilot_app "coilpilot_look"

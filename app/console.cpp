@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "console.h"
 
+#include "report.h"
+
 #include "core/anatomy/meshreader.h"
+#include "core/format.h"
 #include "core/workspace.h"
 #include "ui/landmarkimportdialog.h"
 #include "ui/mainwindow.h"
@@ -74,6 +77,14 @@ ConsoleController::ConsoleController(const devices::BenchProfile &profile, std::
     });
     // The E-stop does not queue behind anything: a direct, thread-safe call.
     connect(&window, &MainWindow::emergencyStopRequested, this, [loop] { loop->emergencyStop(); });
+    connect(&window, &MainWindow::procedureRequested, this, [loop](ProcedureState to) {
+        QMetaObject::invokeMethod(loop, [loop, to] { loop->requestProcedure(to); }, Qt::QueuedConnection);
+    });
+    connect(&window, &MainWindow::procedureAbortRequested, this, queued(&ControlLoop::abortProcedure));
+    connect(&window, &MainWindow::handleTurnRequested, this, [loop](bool on) {
+        QMetaObject::invokeMethod(loop, [loop, on] { loop->turnSimulatedHandle(on); }, Qt::QueuedConnection);
+    });
+    connect(&window, &MainWindow::measureDialogRequested, this, [this] { openMeasureDialog(); });
     connect(&window, &MainWindow::importLandmarksRequested, this, &ConsoleController::importLandmarks);
     connect(&window, &MainWindow::importAnatomyRequested, this, &ConsoleController::importAnatomy);
 
@@ -238,8 +249,80 @@ ui::RobotView ConsoleController::robotFor(const LoopSample &sample) const
             m_balloon.params().balloonsPerStack};
 }
 
+ui::MeasureDialog *ConsoleController::openMeasureDialog()
+{
+    if (m_measureDialog) {
+        m_measureDialog->raise();
+        return m_measureDialog;
+    }
+    auto *dialog = new ui::MeasureDialog(&m_window);
+    dialog->setAttribute(Qt::WA_DeleteOnClose);
+    m_measureDialog = dialog;
+    const std::size_t implanted = m_lastSample.anchorsMm.size();
+    dialog->setSessionNote(implanted > 0 ? QObject::tr("This session implanted %1 anchors; the measurement is kept with them.")
+                                               .arg(implanted)
+                                         : QObject::tr("No anchors implanted in this session yet."));
+    connect(dialog, &ui::MeasureDialog::measureRequested, this, [this](const ui::MeasureRequestView &view) {
+        const MeasureRequest request{view.imagePath, view.markerSideMm, view.targetsPath, view.calibrationPath};
+        const std::uint64_t job = ++m_measureJob;
+        auto *watcher = new QFutureWatcher<Result<MeasureResult>>(this);
+        connect(watcher, &QFutureWatcherBase::finished, this, [this, watcher, job, request] {
+            watcher->deleteLater();
+            if (job != m_measureJob)
+                return; // a newer photo replaced this one
+            Result<MeasureResult> result = watcher->result();
+            if (!result) {
+                if (m_measureDialog)
+                    m_measureDialog->showError(QString::fromStdString(result.error()));
+                m_window.appendMessage(LoopMessage{{}, Severity::Warning, "measure", result.error()});
+                return;
+            }
+            const vision::ImplantMeasurement &m = result.value().measurement;
+            ui::MeasurementView view;
+            const cv::Mat &bgr = result.value().overlay;
+            view.overlay = QImage(bgr.data, bgr.cols, bgr.rows, int(bgr.step), QImage::Format_BGR888).copy();
+            for (const auto &e : m.errors)
+                view.rows.push_back({e.anchorIndex + 1, e.targetIndex + 1, e.errorMm, e.anchorMm.x, e.anchorMm.y,
+                                     e.targetMm.x, e.targetMm.y});
+            view.anchorsFound = int(m.anchors.size());
+            view.targetsFound = int(m.targets.size());
+            view.targetsFromPlan = m.targetsFromPlan;
+            view.unmatchedAnchors = int(m.unmatchedAnchors.size());
+            view.meanErrorMm = m.meanErrorMm;
+            view.medianErrorMm = m.medianErrorMm;
+            view.minErrorMm = m.minErrorMm;
+            view.maxErrorMm = m.maxErrorMm;
+            if (m_measureDialog)
+                m_measureDialog->showResult(view);
+            m_window.appendMessage(LoopMessage{
+                {}, Severity::Info, "measure",
+                format("{}: {} anchors measured, error mean {} mm, min {}, max {} ({} implanted this session)",
+                       request.imagePath.toStdString(), m.errors.size(), m.meanErrorMm, m.minErrorMm, m.maxErrorMm,
+                       m_lastSample.anchorsMm.size())});
+            m_lastMeasurement = std::move(result).value(); // `m` refers into it: last
+            m_lastMeasureRequest = request;
+        });
+        watcher->setFuture(QtConcurrent::run([request] { return measurePhoto(request); }));
+    });
+    connect(dialog, &ui::MeasureDialog::saveReportRequested, this, [this](const QString &path) {
+        if (!m_lastMeasurement)
+            return;
+        if (Status s = writeJsonReport(path, measurementReport(m_lastMeasureRequest, m_lastMeasurement->measurement)); !s)
+            report(Severity::Error, "measure", s.error());
+    });
+    connect(dialog, &ui::MeasureDialog::saveOverlayRequested, this, [this](const QString &path) {
+        if (!m_lastMeasurement)
+            return;
+        if (Status s = writeOverlay(path, m_lastMeasurement->overlay); !s)
+            report(Severity::Error, "measure", s.error());
+    });
+    dialog->show();
+    return dialog;
+}
+
 void ConsoleController::onSnapshot(const LoopSample &sample)
 {
+    m_lastSample = sample;
     m_window.showSample(sample, robotFor(sample));
     m_window.setLoopRateHz(m_control.loop()->timing().rateHz);
 }

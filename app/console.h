@@ -9,11 +9,14 @@
 #include "core/result.h"
 #include "devices/benchprofile.h"
 #include "ui/landmarkimportdialog.h"
+#include "ui/measuredialog.h"
+#include "measurement.h"
 
 #include <QObject>
 #include <QPointer>
 
 #include <memory>
+#include <optional>
 
 namespace coil::ui {
 class MainWindow;
@@ -55,6 +58,11 @@ public:
     /// File → Import anatomy: reads the mesh or volume in the background (a job id drops
     /// stale results), registers it with the current CT → base and shows it.
     void importAnatomy(const QString &path);
+    /// File → Measure implants: the dialog (one at a time). Photos are measured off the GUI
+    /// thread; the newest request wins (a job id drops stale results). The last result is
+    /// kept with the session's anchors and announced on the message channel.
+    ui::MeasureDialog *openMeasureDialog();
+    const std::optional<MeasureResult> &lastMeasurement() const { return m_lastMeasurement; }
     /// The CT → base registration in use (the profile's until the operator chooses another).
     const Eigen::Affine3d &ctToBase() const { return m_ctToBase; }
     /// The open import dialog, if any (for tests and for the window to keep on top).
@@ -80,6 +88,11 @@ private:
     Eigen::Affine3d m_ctToBase;
     QPointer<ui::LandmarkImportDialog> m_importDialog;
     std::uint64_t m_anatomyJob = 0;
+    QPointer<ui::MeasureDialog> m_measureDialog;
+    std::uint64_t m_measureJob = 0;
+    std::optional<MeasureResult> m_lastMeasurement;
+    MeasureRequest m_lastMeasureRequest;
+    LoopSample m_lastSample; ///< the newest snapshot, for the session's anchors
 };
 
 } // namespace coil::app

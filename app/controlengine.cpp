@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "controlengine.h"
 
+#include "devices/sim/simbench.h"
+
 #include "core/format.h"
 
 #include <algorithm>
@@ -18,6 +20,9 @@ namespace {
 constexpr double kPlateWindowS = 2.0;       // averages out beats down to 30 per minute
 constexpr double kMaxTickS = 0.005;         // a stall does not buy a bigger slew step
 constexpr double kTelemetryTimeoutMs = 250; // the controller reports at 100 Hz
+// Within this of the plate surface the tip counts as in contact: the tracker's noise
+// (0.3 mm) and latency would otherwise flicker the decision at first touch.
+constexpr double kContactGapMm = 1.0;
 
 } // namespace
 
@@ -48,6 +53,8 @@ ControlEngine::ControlEngine(devices::Bench bench, const devices::BenchProfile &
     , m_kinematics(std::move(kinematics))
     , m_messages(std::move(messages))
     , m_samples(std::move(samples))
+    , m_procedure(AnchorMedium::EF30, 9,
+                  [this](Severity severity, const char *cause, std::string text) { post(severity, cause, std::move(text)); })
 {
 }
 
@@ -345,6 +352,9 @@ Status ControlEngine::jog(const Eigen::Vector3d &deltaMm)
         return Error{"jogging needs manual mode"};
     if (!deltaMm.allFinite() || deltaMm.norm() > kMaxJogLeadMm)
         return Error{format("a jog of {} mm is not a small step", deltaMm.norm())};
+    if (m_forceLimited && deltaMm.dot(m_plateToBase.linear().col(2)) < 0.0)
+        return Error{format("contact force about {} N, at the limit ({} N): jog away from the plate", m_contactForceN,
+                            m_profile.limits.maxContactForceN)};
     const Eigen::Vector3d tip = estimatedTipMm();
     Eigen::Vector3d goal = m_manualGoalMm + deltaMm;
     const Eigen::Vector3d lead = goal - tip;
@@ -425,6 +435,37 @@ void ControlEngine::readPlate()
     updateTargets();
 }
 
+void ControlEngine::updateContact()
+{
+    // The plate's z points at the robot: the gap is positive while the tip is clear.
+    if (!m_plateValid || !m_haveTip) {
+        m_inContact = false;
+        m_contactForceN = 0.0;
+        m_forceLimited = false;
+        return;
+    }
+    const Eigen::Vector3d normal = m_plateToBase.linear().col(2);
+    m_sample.plateGapMm = (m_tipMm - m_plateToBase.translation()).dot(normal);
+    m_inContact = m_sample.plateGapMm < kContactGapMm;
+    // With the offset held in contact, the estimate is where the tip would be without the
+    // plate; the reading is where the plate holds it. Their difference along the normal is
+    // the SBA's deflection.
+    const double deflectionMm = m_inContact ? (m_tipMm - m_sample.estimatedTipMm).dot(normal) : 0.0;
+    m_contactForceN = m_profile.limits.contactStiffnessNPerMm * std::max(0.0, deflectionMm);
+    const double limitN = m_profile.limits.maxContactForceN;
+    const bool wasLimited = m_forceLimited;
+    m_forceLimited = m_contactForceN > limitN;
+    if (m_forceLimited && m_mode == LoopMode::Manual && !m_expertChambers) {
+        // Back the goal off by the excess: the planner then eases the chambers.
+        m_manualGoalMm += normal * ((m_contactForceN - limitN) / m_profile.limits.contactStiffnessNPerMm);
+        if (!wasLimited)
+            post(Severity::Warning, "contact-force",
+                 format("contact force about {} N, above the limit {} N: backing off", m_contactForceN, limitN));
+    }
+    m_sample.inContact = m_inContact;
+    m_sample.contactForceEstimateN = m_contactForceN;
+}
+
 void ControlEngine::checkDevices()
 {
     for (devices::Device *d : m_bench.all()) {
@@ -499,7 +540,7 @@ void ControlEngine::runPlanner()
                 return;
             goal[0] = m_projectedMm[std::size_t(m_target)];
         }
-        const auto step = m_planner.step({goal, m_tipMm, m_sentKPa, m_singleGoalState});
+        const auto step = m_planner.step({goal, m_tipMm, m_sentKPa, m_singleGoalState, m_inContact});
         if (!step) {
             enterMode(LoopMode::Hold, Severity::Error, "planner", "planner refused to step: " + step.error());
             return;
@@ -586,6 +627,8 @@ void ControlEngine::tick(Timestamp now)
     }
 
     readTracker();
+    if (m_newFrame)
+        updateContact();
     const double ageMs = m_haveTip ? seconds(now - m_tipTime) * 1000.0
                                    : std::numeric_limits<double>::infinity();
     if (m_mode == LoopMode::Auto) {
@@ -671,10 +714,38 @@ void ControlEngine::tick(Timestamp now)
         m_sample.haveGoal = m_mode == LoopMode::Auto && !m_path.empty();
         m_sample.goalMm = m_path.empty() ? Eigen::Vector3d::Zero() : m_path[m_sample.goalIndex];
     }
+    // The anchor procedure, after the loop: the torque handle's samples, its confirmations.
+    m_torqueSamples.clear();
+    if (m_bench.torque && m_bench.torque->state() == DeviceState::Streaming)
+        m_torqueSamples = m_bench.torque->takeSamples();
+    m_procedure.tick(*this, now, m_torqueSamples, m_bench.sim.get());
+    m_procedure.describe(m_sample, m_plateToBase);
+
     m_sample.tickMicros = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now()
                                                                     - workStart).count();
     if (m_samples)
         m_samples(m_sample);
+}
+
+Status ControlEngine::requestProcedure(ProcedureState to)
+{
+    return m_procedure.request(to, *this, m_now);
+}
+
+void ControlEngine::abortProcedure(const std::string &cause)
+{
+    m_procedure.abort(*this, m_now, cause);
+}
+
+Status ControlEngine::turnSimulatedHandle(bool turning)
+{
+    if (!m_bench.sim || !m_bench.torque)
+        return Error{"the handle is turned by hand on a real bench"};
+    if (turning)
+        m_bench.sim->handle().startTurning();
+    else
+        m_bench.sim->handle().stopTurning();
+    return {};
 }
 
 } // namespace coil::app

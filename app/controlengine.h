@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 
+#include "anchorprocedure.h"
 #include "loopdata.h"
 
 #include "core/planner.h"
@@ -30,7 +31,9 @@ namespace coil::app {
 /// - the pump controller's heartbeat at the profile's period;
 /// - E-stop from every mode, idempotent, left only by resetEmergencyStop();
 /// - in Manual, motion only while a jog is held: the goal never leads the tip by more
-///   than kMaxJogLeadMm, and stopJog() (key release, focus lost) stops it where it is.
+///   than kMaxJogLeadMm, and stopJog() (key release, focus lost) stops it where it is;
+/// - in contact with the plate, the deflection is not fed back as model error, and above
+///   the contact force limit the goal backs off and jogs toward the plate are refused.
 class ControlEngine {
 public:
     using MessageSink = std::function<void(const LoopMessage &)>;
@@ -91,6 +94,20 @@ public:
     Status resetEmergencyStop();
 
     void tick(Timestamp now);
+
+    /// The anchor procedure: the operator's request for its next state (the error says why
+    /// not), and Abort (SafeHold, motion stopped).
+    Status requestProcedure(ProcedureState to);
+    void abortProcedure(const std::string &cause);
+    AnchorProcedure &procedure() { return m_procedure; }
+    const AnchorProcedure &procedure() const { return m_procedure; }
+    /// The simulated operator's hands on the handle (sim only): turning or not.
+    Status turnSimulatedHandle(bool turning);
+    bool hasTorqueHandle() const { return m_bench.torque != nullptr; }
+    /// The anchor targets in the plate's frame {S}, from the profile.
+    const std::vector<Eigen::Vector3d> &plateTargetsMm() const { return m_profile.plate.targetsMm; }
+    /// The simulated bench, when there is one: ground truth for reports.
+    devices::SimBench *simulation() const { return m_bench.sim.get(); }
 
     LoopMode mode() const { return m_mode; }
     const LoopSample &sample() const { return m_sample; }
@@ -157,7 +174,12 @@ private:
     Timestamp m_staleSince{};  ///< when the data went stale
     int m_freshFrames = 0;              ///< fresh frames since then
 
+    void updateContact();
+
     Eigen::Vector3d m_manualGoalMm = Eigen::Vector3d::Zero();
+    bool m_inContact = false;
+    double m_contactForceN = 0.0;
+    bool m_forceLimited = false; ///< at the contact force limit: no jog toward the plate
     bool m_expertChambers = false;
     int m_target = -1; ///< the projected target being approached in Auto, or −1
     PlannerState m_singleGoalState;
@@ -171,6 +193,9 @@ private:
     std::vector<Eigen::Vector3d> m_targetsNowMm;
     std::vector<Eigen::Vector3d> m_projectedMm;
     std::deque<Timestamp> m_frameTimes; ///< fresh tip frames in the last second
+
+    AnchorProcedure m_procedure;
+    std::vector<devices::TorqueSample> m_torqueSamples;
 
     LoopSample m_sample;
 };

@@ -288,6 +288,24 @@ void ControlLoop::goToTarget(int n)
         refuse("go to target", m_engine->goToTarget(n));
 }
 
+void ControlLoop::requestProcedure(ProcedureState to)
+{
+    if (m_engine)
+        refuse("procedure", m_engine->requestProcedure(to));
+}
+
+void ControlLoop::abortProcedure()
+{
+    if (m_engine)
+        m_engine->abortProcedure("operator abort");
+}
+
+void ControlLoop::turnSimulatedHandle(bool turning)
+{
+    if (m_engine)
+        refuse("handle", m_engine->turnSimulatedHandle(turning));
+}
+
 void ControlLoop::enterManual()
 {
     if (m_engine)

@@ -60,6 +60,11 @@ public slots:
     void requestSetpoints(const Eigen::Vector3d &pressuresKPa);
     void resetEmergencyStop();
     void goToTarget(int n);
+    /// The anchor procedure: the next state, Abort, and (sim only) the operator turning
+    /// the handle. Refusals come back as messages saying why.
+    void requestProcedure(coil::ProcedureState to);
+    void abortProcedure();
+    void turnSimulatedHandle(bool turning);
     void enterManual();
     void leaveManual();
     void jog(const Eigen::Vector3d &deltaMm);

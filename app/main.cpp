@@ -3,6 +3,8 @@
 
 #include "console.h"
 #include "fitcommand.h"
+#include "implantcommand.h"
+#include "measurecommand.h"
 #include "tracecommand.h"
 
 #include "devices/benchprofile.h"
@@ -25,7 +27,11 @@ constexpr const char *kUsage =
     "usage: coilpilot [--profile BENCH.json] [--seed S] [--landmarks FILE] [--anatomy FILE]   the console\n"
     "       coilpilot --version | --help\n"
     "       coilpilot fit LANDMARKS [--points N] [--knots uniform|chord|centripetal] [--out PATH.csv]\n"
-    "       coilpilot trace LANDMARKS [--points N] [--profile P] [--seed S] [--report R.json]\n";
+    "       coilpilot trace LANDMARKS [--points N] [--profile P] [--seed S] [--report R.json]\n"
+    "       coilpilot implant [LANDMARKS] [--circle-radius-mm R] [--anchors N] [--medium ef30|tissue]\n"
+    "                         [--profile P] [--seed S] [--report R.json]\n"
+    "       coilpilot measure IMAGE [--marker-mm M] [--targets T.json] [--calibration C.json]\n"
+    "                         [--report R.json] [--overlay OUT.png]\n";
 
 int runConsole(int argc, char **argv)
 {
@@ -103,7 +109,9 @@ int main(int argc, char **argv)
 {
     using Command = int (*)(const QStringList &, QTextStream &, QTextStream &);
     for (const auto &[name, run] : {std::pair<const char *, Command>{"fit", coil::app::runFitCommand},
-                                    std::pair<const char *, Command>{"trace", coil::app::runTraceCommand}}) {
+                                    std::pair<const char *, Command>{"trace", coil::app::runTraceCommand},
+                                    std::pair<const char *, Command>{"implant", coil::app::runImplantCommand},
+                                    std::pair<const char *, Command>{"measure", coil::app::runMeasureCommand}}) {
         if (argc >= 2 && std::strcmp(argv[1], name) == 0) {
             QCoreApplication app(argc, argv);
             QTextStream out(stdout);
@@ -120,7 +128,7 @@ int main(int argc, char **argv)
         return 0;
     }
     if (argc >= 2 && argv[1][0] != '-') {
-        std::fprintf(stderr, "coilpilot: '%s' is not a command (fit, trace; see coilpilot --help)\n", argv[1]);
+        std::fprintf(stderr, "coilpilot: '%s' is not a command (fit, trace, implant, measure; see coilpilot --help)\n", argv[1]);
         return 2;
     }
     return runConsole(argc, argv);

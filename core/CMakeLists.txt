@@ -1,16 +1,22 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # The Qt-free core: models, kinematics, planner, splines. Eigen only.
 add_library(coilpilot_core STATIC
+    anchormedium.cpp anchormedium.h
     balloon.cpp balloon.h
     closedspline.cpp closedspline.h
+    deploymentmonitor.cpp deploymentmonitor.h
     dls.cpp dls.h
     format.h
     json.cpp json.h
     kinematics.cpp kinematics.h
     landmarkcsv.cpp landmarkcsv.h
+    loadingcheck.cpp loadingcheck.h
     loopstate.cpp loopstate.h
     planner.cpp planner.h
+    procedure.cpp procedure.h
     registration.cpp registration.h
+    torquecalibration.cpp torquecalibration.h
+    torquefilter.cpp torquefilter.h
     workspace.cpp workspace.h
     result.h
 )
@@ -20,3 +26,4 @@ target_link_libraries(coilpilot_core PUBLIC Eigen3::Eigen)
 target_compile_features(coilpilot_core PUBLIC cxx_std_20)
 
 add_subdirectory(anatomy)
+add_subdirectory(vision)

@@ -50,6 +50,22 @@ struct LoopMessage {
     std::string text;  ///< for a person
 };
 
+/// The anchor procedure's states (core/procedure.h has the machine).
+enum class ProcedureState {
+    Idle,     ///< nothing checked yet
+    Ready,    ///< devices connected, chambers at zero
+    Planned,  ///< path and anchor targets in place
+    Load,     ///< an anchor is being loaded into the driver, to its preload
+    Navigate, ///< the closed loop drives to the anchor's projected target
+    Contact,  ///< the operator closes the last millimetres by keyboard
+    Implant,  ///< the anchor is driven; torque watched until the self-release
+    Verify,   ///< the anchor is in; the operator retracts and checks
+    Done,     ///< every anchor implanted
+    SafeHold, ///< aborted or a safety rule tripped: nothing moves until reset
+};
+
+const char *toString(ProcedureState state);
+
 /// How one device is doing, for the devices panel.
 struct DeviceStatus {
     std::string role;  ///< "pressure", "tracker", "torque", "stage"
@@ -85,6 +101,23 @@ struct LoopSample {
     Eigen::Isometry3d plateToBase = Eigen::Isometry3d::Identity(); ///< the plate now
     std::vector<Eigen::Vector3d> targetsMm;          ///< anchor targets on the plate, now
     std::vector<Eigen::Vector3d> projectedTargetsMm; ///< goals backed off the mean plate
+    /// The measured tip's distance from the plate surface along its normal (negative:
+    /// pressed in), when the plate is tracked.
+    double plateGapMm = 0.0;
+    bool inContact = false;
+    /// Contact force sensed through the SBA's compliance (deflection × stiffness), N.
+    double contactForceEstimateN = 0.0;
+    // The anchor procedure.
+    ProcedureState procedureState = ProcedureState::Idle;
+    int anchor = -1;         ///< the anchor in work, 0-based; −1 before the first
+    int anchorsPlanned = 0;
+    int anchorTarget = -1;   ///< the plate target the anchor goes to
+    double torqueNmm = 0.0;  ///< the handle, newest sample
+    double preloadNmm = 0.0;      ///< the medium's loading target
+    double expectedPeakNmm = 0.0; ///< the medium's deployment peak
+    bool preloadReached = false;
+    bool handleTurning = false; ///< the simulated operator's hands (sim only)
+    std::vector<Eigen::Vector3d> anchorsMm; ///< implanted anchors, where they are now in {B}
     double tickMicros = 0.0;     ///< how long this tick's work took
 };
 

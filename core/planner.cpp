@@ -67,7 +67,7 @@ Result<PlannerStep> PathPlanner::step(const PlannerInput &in) const
     if (!out.state.filterPrimed || !out.state.offsetMm.allFinite()) {
         out.state.offsetMm = offset;
         out.state.filterPrimed = true;
-    } else {
+    } else if (!in.holdOffset) {
         out.state.offsetMm += m_config.tipFilterWeight * (offset - out.state.offsetMm);
     }
     out.estimatedTipMm = modelTipMm + out.state.offsetMm;

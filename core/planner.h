@@ -48,6 +48,11 @@ struct PlannerInput {
     Eigen::Vector3d measuredTipMm;            ///< r, the tracker's tool-tip reading
     Eigen::Vector3d pressuresKPa;             ///< the current chamber set points P_i
     PlannerState state;
+    /// In contact the reading is held back by the surface: that is deflection, not model
+    /// error, and must not enter the offset (or the loop would push ever harder). The
+    /// estimate then stays where the model puts the tip, and reading − estimate is the
+    /// SBA's deflection.
+    bool holdOffset = false;
 };
 
 /// Outputs of one step.

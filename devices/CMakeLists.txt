@@ -11,6 +11,7 @@ add_library(coilpilot_devices STATIC
     torquehandle.h
     sim/simbench.cpp sim/simbench.h
     sim/simdevices.cpp sim/simdevices.h
+    sim/simhandle.cpp sim/simhandle.h
 )
 add_library(CoilPilot::devices ALIAS coilpilot_devices)
 target_include_directories(coilpilot_devices PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)

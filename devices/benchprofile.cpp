@@ -196,6 +196,8 @@ void readLimits(Reader &r, SafetyLimits &l)
     r.number("heartbeatPeriodMs", l.heartbeatPeriodMs, 5.0, 100.0);
     r.number("goalTimeoutS", l.goalTimeoutS, 0.1, 600.0);
     r.number("trackerAutoResumeMs", l.trackerAutoResumeMs, 0.0, 5000.0);
+    r.number("maxContactForceN", l.maxContactForceN, 0.1, 5.5);
+    r.number("contactStiffnessNPerMm", l.contactStiffnessNPerMm, 0.01, 100.0);
 }
 
 void readTrackerToBase(Reader &r, Eigen::Isometry3d &t)
@@ -260,6 +262,11 @@ void readSim(Reader &r, SimParams &s)
         p.number("orientationNoiseDeg", s.tracker.orientationNoiseDeg, 0.0, 10.0);
         p.integer("latencyFrames", s.tracker.latencyFrames, 0, 10);
         p.number("missingProbability", s.tracker.missingProbability, 0.0, 0.5);
+    });
+    r.object("contact", [&](Reader &c) {
+        c.number("plateStiffnessNPerMm", s.contact.plateStiffnessNPerMm, 0.01, 100.0);
+        c.number("sbaAxialStiffnessNPerMm", s.contact.sbaAxialStiffnessNPerMm, 0.01, 100.0);
+        c.number("sbaLateralStiffnessNPerMm", s.contact.sbaLateralStiffnessNPerMm, 0.01, 100.0);
     });
     r.object("plate", [&](Reader &p) {
         p.vector("centreMm", s.plate.centreMm);

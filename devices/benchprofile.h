@@ -30,6 +30,11 @@ struct SafetyLimits {
     /// A tracker outage shorter than this resumes tracing by itself once three fresh
     /// frames have come; a longer one waits for the operator. 0: always the operator.
     double trackerAutoResumeMs = 1000.0;
+    /// Contact is sensed through the SBA's compliance: force ≈ stiffness × how far the
+    /// plate holds the tip back from where the model puts it. Above the limit the manual
+    /// goal backs off and jogs toward the plate are refused (tissue damage: 5.5 N).
+    double maxContactForceN = 2.5;
+    double contactStiffnessNPerMm = 0.25;
 };
 
 /// The motile plate's anchor targets, in the plate's frame (z along its normal, toward the
@@ -82,11 +87,22 @@ struct SimPlateParams {
     double beatsPerMinute = 60.0;
 };
 
+/// Contact between the tool tip and the plate: the silicone plate and the SBA's passive
+/// compliance act as springs in series along the plate's normal, so that the contact force
+/// is a result of where the robot pushes, not a setting. The SBA is stiffer along its axis
+/// than across it (the balloons push; bending them sideways is soft).
+struct SimContactParams {
+    double plateStiffnessNPerMm = 0.6;
+    double sbaAxialStiffnessNPerMm = 0.25;
+    double sbaLateralStiffnessNPerMm = 0.12;
+};
+
 struct SimParams {
     SimPlantParams plant;
     SimPumpParams pump;
     SimTrackerParams tracker;
     SimPlateParams plate;
+    SimContactParams contact;
 };
 
 /// Which driver plays a role ("pressure", "tracker", "torque", "stage"), with the

@@ -5,6 +5,7 @@ add_library(coilpilot_ui STATIC
     camerarig.cpp camerarig.h
     glprobe.cpp glprobe.h
     landmarkimportdialog.cpp landmarkimportdialog.h
+    measuredialog.cpp measuredialog.h
     messagelog.cpp messagelog.h
     stripchart.cpp stripchart.h
     mainwindow.cpp mainwindow.h

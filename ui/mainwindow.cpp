@@ -20,6 +20,8 @@
 #include <QLabel>
 #include <QFileDialog>
 #include <QMenuBar>
+#include <QSignalBlocker>
+#include <QTimer>
 #include <QMessageBox>
 #include <QProgressBar>
 #include <QPushButton>
@@ -107,6 +109,10 @@ MainWindow::MainWindow(const GlProbe &probe, QWidget *parent)
     m_manualBanner->setAlignment(Qt::AlignCenter);
     m_manualBanner->setWordWrap(true); // never wider than the view: the docks keep their room
     m_manualBanner->hide();
+    m_implantedBanner = new QLabel(this);
+    m_implantedBanner->setObjectName(QStringLiteral("implantedBanner"));
+    m_implantedBanner->setAlignment(Qt::AlignCenter);
+    m_implantedBanner->hide();
     m_estopBanner->setObjectName(QStringLiteral("estopBanner"));
     m_estopBanner->setAlignment(Qt::AlignCenter);
     m_estopBanner->setWordWrap(true);
@@ -114,6 +120,7 @@ MainWindow::MainWindow(const GlProbe &probe, QWidget *parent)
     m_estopBanner->hide();
     viewColumn->addWidget(m_manualBanner);
     viewColumn->addWidget(m_estopBanner);
+    viewColumn->addWidget(m_implantedBanner);
     viewColumn->addWidget(m_sceneView, 1);
     row->addLayout(viewColumn, 1);
     auto *stopColumn = new QVBoxLayout;
@@ -205,6 +212,9 @@ MainWindow::MainWindow(const GlProbe &probe, QWidget *parent)
             emit importAnatomyRequested(path);
     });
     m_importAnatomy->setObjectName(QStringLiteral("importAnatomy"));
+    file->addSeparator();
+    QAction *measure = file->addAction(tr("&Measure implants…"), this, &MainWindow::measureDialogRequested);
+    measure->setObjectName(QStringLiteral("measureImplants"));
     file->addSeparator();
     QAction *quit = file->addAction(tr("&Quit"), this, &QWidget::close);
     quit->setShortcut(QKeySequence::Quit);
@@ -309,7 +319,37 @@ void MainWindow::buildDocks()
     }
     grid->addWidget(caption(tr("Go to"), procedure), 5, 0);
     grid->addLayout(targets, 5, 1);
-    grid->setRowStretch(6, 1);
+
+    // The anchor procedure: where it is, the one next step it allows, Abort.
+    m_anchorLabel = valueLabel(procedure);
+    m_anchorLabel->setObjectName(QStringLiteral("anchorStep"));
+    m_contactLabel = valueLabel(procedure);
+    m_contactLabel->setObjectName(QStringLiteral("contactState"));
+    m_procedureNext = new QPushButton(tr("Check bench"), procedure);
+    m_procedureNext->setObjectName(QStringLiteral("procedureNext"));
+    m_procedureNext->setFocusPolicy(Qt::NoFocus);
+    connect(m_procedureNext, &QPushButton::clicked, this, [this] { emit procedureRequested(m_nextProcedureStep); });
+    m_procedureAbort = new QPushButton(tr("Abort"), procedure);
+    m_procedureAbort->setObjectName(QStringLiteral("procedureAbort"));
+    m_procedureAbort->setFocusPolicy(Qt::NoFocus);
+    m_procedureAbort->setToolTip(tr("Stop the procedure: SAFE HOLD, no motion until checked again"));
+    connect(m_procedureAbort, &QPushButton::clicked, this, &MainWindow::procedureAbortRequested);
+    m_turnHandle = new QPushButton(tr("Turn handle (sim)"), procedure);
+    m_turnHandle->setObjectName(QStringLiteral("turnHandle"));
+    m_turnHandle->setCheckable(true);
+    m_turnHandle->setFocusPolicy(Qt::NoFocus);
+    m_turnHandle->setToolTip(tr("On the simulated bench: the operator's hands turning the delivery handle"));
+    connect(m_turnHandle, &QPushButton::toggled, this, [this](bool on) { emit handleTurnRequested(on); });
+    auto *actions = new QHBoxLayout;
+    actions->addWidget(m_procedureNext, 2);
+    actions->addWidget(m_turnHandle, 2);
+    actions->addWidget(m_procedureAbort, 1);
+    grid->addWidget(caption(tr("Anchor"), procedure), 6, 0);
+    grid->addWidget(m_anchorLabel, 6, 1);
+    grid->addWidget(caption(tr("Contact"), procedure), 7, 0);
+    grid->addWidget(m_contactLabel, 7, 1);
+    grid->addLayout(actions, 8, 1);
+    grid->setRowStretch(9, 1);
     procedure->setMinimumWidth(330);
     dock(tr("Procedure"), "procedureDock", procedure, Qt::RightDockWidgetArea);
 
@@ -334,8 +374,15 @@ void MainWindow::buildDocks()
     m_errorChart = new StripChart(tr("mm"), {{tr("tip error"), QColor(0x2e, 0xc4, 0xd6), false}}, 0.0, 2.0,
                                   15.0, this);
     m_errorChart->setObjectName(QStringLiteral("errorChart"));
+    m_torqueChart = new StripChart(tr("N·mm"),
+                                   {{tr("torque"), QColor(0xf2, 0xb1, 0x34), false},
+                                    {tr("preload"), QColor(0x9a, 0xa4, 0xb1), true},
+                                    {tr("expected peak"), QColor(0xd9, 0x5d, 0xc8), true}},
+                                   0.0, 5.0, 15.0, this);
+    m_torqueChart->setObjectName(QStringLiteral("torqueChart"));
     QDockWidget *pressures = dock(tr("Chamber pressures"), "pressureDock", m_pressureChart, Qt::BottomDockWidgetArea);
     QDockWidget *errors = dock(tr("Tip error"), "errorDock", m_errorChart, Qt::BottomDockWidgetArea);
+    m_torqueDock = dock(tr("Handle torque"), "torqueDock", m_torqueChart, Qt::BottomDockWidgetArea);
     splitDockWidget(pressures, errors, Qt::Horizontal);
 
     m_messages = new MessageLogModel(this);
@@ -348,6 +395,9 @@ void MainWindow::buildDocks()
     m_messageView->setSelectionBehavior(QAbstractItemView::SelectRows);
     QDockWidget *log = dock(tr("Messages"), "messageDock", m_messageView, Qt::BottomDockWidgetArea);
     splitDockWidget(errors, log, Qt::Horizontal);
+    // Tip error and torque share a place: the torque comes forward while the handle works.
+    tabifyDockWidget(errors, m_torqueDock);
+    errors->raise();
     resizeDocks({pressures, errors, log}, {420, 300, 560}, Qt::Horizontal);
 }
 
@@ -382,6 +432,74 @@ void MainWindow::setPath(const std::vector<Eigen::Vector3d> &pathMm, const std::
     }
 }
 
+void MainWindow::updateProcedure(const LoopSample &s)
+{
+    using S = ProcedureState;
+    const bool entered = s.procedureState != m_procedureState;
+    m_procedureState = s.procedureState;
+    const int anchor = s.anchor + 1;
+    const bool allIn = int(s.anchorsMm.size()) >= s.anchorsPlanned;
+    QString next;
+    bool enabled = true;
+    switch (s.procedureState) {
+    case S::Idle: m_nextProcedureStep = S::Ready; next = tr("Check bench"); break;
+    case S::Ready: m_nextProcedureStep = S::Planned; next = tr("Plan anchors"); break;
+    case S::Planned: m_nextProcedureStep = S::Load; next = tr("Load anchor 1"); break;
+    case S::Load:
+        m_nextProcedureStep = S::Navigate;
+        next = tr("Navigate");
+        enabled = s.preloadReached;
+        break;
+    case S::Navigate: m_nextProcedureStep = S::Contact; next = tr("Navigating…"); enabled = false; break;
+    case S::Contact:
+        m_nextProcedureStep = S::Implant;
+        next = tr("Implant");
+        enabled = s.inContact;
+        break;
+    case S::Implant: m_nextProcedureStep = S::Verify; next = tr("Turn the handle…"); enabled = false; break;
+    case S::Verify:
+        m_nextProcedureStep = allIn ? S::Done : S::Load;
+        next = allIn ? tr("Finish") : tr("Load anchor %1").arg(anchor + 1);
+        break;
+    case S::Done: m_nextProcedureStep = S::Planned; next = tr("New run"); break;
+    case S::SafeHold: m_nextProcedureStep = S::Ready; next = tr("Check bench"); break;
+    }
+    m_procedureNext->setText(next);
+    m_procedureNext->setEnabled(enabled);
+    m_procedureAbort->setEnabled(s.procedureState != S::Idle && s.procedureState != S::SafeHold
+                                 && s.procedureState != S::Done);
+    const bool handleStep = s.procedureState == S::Load || s.procedureState == S::Implant;
+    m_turnHandle->setEnabled(handleStep);
+    if (m_turnHandle->isChecked() != s.handleTurning) {
+        const QSignalBlocker blocker(m_turnHandle);
+        m_turnHandle->setChecked(s.handleTurning);
+    }
+
+    QString where = QString::fromLatin1(toString(s.procedureState));
+    if (s.anchor >= 0 && s.procedureState != S::Done)
+        where = tr("%1 of %2 → target %3 · %4").arg(anchor).arg(s.anchorsPlanned).arg(s.anchorTarget + 1).arg(where);
+    else if (s.procedureState == S::Done)
+        where = tr("Done · %1 anchors implanted").arg(s.anchorsMm.size());
+    if (s.procedureState == S::Load)
+        where += s.preloadReached ? tr(" · preload reached") : tr(" · %1 N·mm").arg(s.torqueNmm, 0, 'f', 2);
+    m_anchorLabel->setText(where);
+    m_contactLabel->setText(!s.plateValid ? tr("plate not tracked")
+                            : s.inContact ? tr("in contact · about %1 N").arg(s.contactForceEstimateN, 0, 'f', 2)
+                                          : tr("%1 mm clear").arg(s.plateGapMm, 0, 'f', 1));
+    m_contactLabel->setProperty("severity", s.inContact ? QStringLiteral("ok") : QString());
+
+    // The torque plot while the handle matters, and a clear event when an anchor is in.
+    if (entered && handleStep && m_torqueDock)
+        m_torqueDock->raise();
+    if (s.anchorsMm.size() > m_anchorsShown) {
+        m_implantedBanner->setText(tr("ANCHOR %1 IMPLANTED").arg(s.anchorsMm.size()));
+        m_implantedBanner->show();
+        m_implantedBanner->raise();
+        QTimer::singleShot(4000, m_implantedBanner, &QWidget::hide);
+    }
+    m_anchorsShown = s.anchorsMm.size();
+}
+
 void MainWindow::showSample(const LoopSample &s, const RobotView &robot)
 {
     const bool changed = s.mode != m_mode || s.expertChambers != m_expertOn || s.target != m_target;
@@ -401,6 +519,9 @@ void MainWindow::showSample(const LoopSample &s, const RobotView &robot)
                                    s.measuredKPa(1), s.measuredKPa(2)});
     if (s.haveGoal)
         m_errorChart->addSample(t, {s.errorMm});
+    m_torqueChart->addSample(t, {s.torqueNmm, m_procedureState == ProcedureState::Load ? s.preloadNmm : std::nan(""),
+                                 m_procedureState == ProcedureState::Implant ? s.expectedPeakNmm : std::nan("")});
+    updateProcedure(s);
     m_sessionTime->setText(QStringLiteral("%1:%2").arg(int(t) / 60, 2, 10, QLatin1Char('0')).arg(int(t) % 60, 2, 10, QLatin1Char('0')));
     m_trackerRate->setText(tr("tracker %1 Hz").arg(s.trackerRateHz, 0, 'f', 0));
     m_fps->setText(m_sceneView->isAvailable() ? tr("%1 fps").arg(m_sceneView->framesPerSecond()) : QString());
@@ -429,6 +550,8 @@ void MainWindow::showSample(const LoopSample &s, const RobotView &robot)
         scene->setMeasuredTip(s.tipValid, s.tipMm);
         scene->setTrail({m_trail.begin(), m_trail.end()});
         scene->setPlate(s.plateValid, s.plateToBase, s.targetsMm, s.projectedTargetsMm, s.target);
+        if (scene->anchorCount() != int(s.anchorsMm.size()) || !s.anchorsMm.empty())
+            scene->setAnchors(s.anchorsMm);
         if (s.plateValid && !m_framedPlate) {
             m_framedPlate = true; // the plate came into the bounds: frame everything once more
             m_sceneView->frameScene();

@@ -14,6 +14,7 @@
 #include <vector>
 
 class QAction;
+class QDockWidget;
 class QLabel;
 class QProgressBar;
 class QPushButton;
@@ -45,6 +46,7 @@ public:
     SceneView *sceneView() const { return m_sceneView; }
     StripChart *pressureChart() const { return m_pressureChart; }
     StripChart *errorChart() const { return m_errorChart; }
+    StripChart *torqueChart() const { return m_torqueChart; }
     MessageLogModel *messages() const { return m_messages; }
 
     /// The bench the console is attached to and what it shows, for the status bar.
@@ -80,9 +82,15 @@ signals:
     void jogStopped();
     void chamberStepRequested(int chamber, double deltaKPa);
     void goToTargetRequested(int target);
+    /// The anchor procedure: the next step, Abort, and the simulated handle's turning.
+    void procedureRequested(coil::ProcedureState to);
+    void procedureAbortRequested();
+    void handleTurnRequested(bool turning);
     /// File → Import: the operator chose a file (the app reads it, off this window).
     void importLandmarksRequested(const QString &path);
     void importAnatomyRequested(const QString &path);
+    /// File → Measure implants.
+    void measureDialogRequested();
 
 protected:
     void keyPressEvent(QKeyEvent *event) override;
@@ -93,6 +101,7 @@ private:
     void buildDocks();
     void updateActions();
     void updateModeIndicator();
+    void updateProcedure(const LoopSample &s);
     void stopJogging();
 
     static constexpr double kJogStepsMm[] = {0.05, 0.1, 0.2, 0.5, 1.0};
@@ -111,6 +120,17 @@ private:
     QLabel *m_jogStepLabel;
     StripChart *m_pressureChart;
     StripChart *m_errorChart;
+    StripChart *m_torqueChart;
+    QDockWidget *m_torqueDock = nullptr;
+    QLabel *m_anchorLabel;
+    QLabel *m_contactLabel;
+    QLabel *m_implantedBanner;
+    QPushButton *m_procedureNext;
+    QPushButton *m_procedureAbort;
+    QPushButton *m_turnHandle;
+    ProcedureState m_procedureState = ProcedureState::Idle;
+    coil::ProcedureState m_nextProcedureStep = ProcedureState::Ready;
+    std::size_t m_anchorsShown = 0;
     MessageLogModel *m_messages;
     QTableView *m_messageView;
     QTableWidget *m_devices;

@@ -47,6 +47,7 @@ SimBench::SimBench(const BenchProfile &profile, const BalloonModel &plantBalloon
     , m_referenceTool(profile.referenceTool)
     , m_rng(seed)
     , m_step(fromSeconds(1.0 / profile.sim.pump.pidRateHz))
+    , m_handle(seed ^ 0x68616e646c65ull) // its own stream: the handle does not shift the tracker's noise
 {
     for (auto &c : m_chambers) {
         c.lengthMm = m_plantBalloon.minLengthMm();
@@ -54,6 +55,7 @@ SimBench::SimBench(const BenchProfile &profile, const BalloonModel &plantBalloon
     }
     m_tipPose.status = PoseStatus::Missing;
     m_platePose.status = PoseStatus::Missing;
+    updateContact();
     captureTrackerFrame();
     m_nextFrame = fromSeconds(1.0 / m_params.tracker.rateHz);
 }
@@ -170,6 +172,7 @@ void SimBench::step(double dt)
         c.playLengthMm = std::max(c.playLengthMm, m_plantBalloon.minLengthMm());
         c.lengthMm += (c.playLengthMm - c.lengthMm) * std::min(1.0, dt / m_params.plant.lengthTimeConstantS);
     }
+    updateContact();
 
     if (m_now >= m_nextTelemetry) {
         m_nextTelemetry += fromSeconds(1.0 / pump.telemetryRateHz);
@@ -191,30 +194,18 @@ void SimBench::step(double dt)
         captureTrackerFrame();
     }
 
-    if (m_now >= m_nextTorque) {
-        m_nextTorque += milliseconds(10);
-        // An unloaded handle: sensor noise around zero (0.07 N·mm resolution).
-        const double torque = 0.03 * m_unitNormal(m_rng);
-        m_torque.push_back({m_now, torque, int(std::lround(512 + torque * 40.0)), ++m_torqueSequence});
-        if (m_torque.size() > 10000)
-            m_torque.erase(m_torque.begin(), m_torque.begin() + 5000);
-    }
+    m_handle.setContactForceN(m_contact.forceN);
+    m_handle.advanceTo(m_now);
 }
 
 void SimBench::captureTrackerFrame()
 {
-    // Truth now, in {T}.
+    // Truth now, in {T}: the tip where contact leaves it.
     const Pose tip = m_plantKinematics.toolTip(trueLengthsMm());
     Eigen::Isometry3d tipToBase = Eigen::Isometry3d::Identity();
     tipToBase.linear() = tip.rotation;
-    tipToBase.translation() = tip.positionMm;
-
-    const SimPlateParams &plate = m_params.plate;
-    const double phase = 2.0 * std::numbers::pi * plate.beatsPerMinute / 60.0 * seconds(m_now);
-    Eigen::Isometry3d plateToBase = Eigen::Isometry3d::Identity();
-    plateToBase.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), plate.normal)
-                               .toRotationMatrix();
-    plateToBase.translation() = plate.centreMm + plate.normal * (0.5 * plate.strokeMm * std::sin(phase));
+    tipToBase.translation() = m_contact.tipMm;
+    const Eigen::Isometry3d plateToBase = plateToBaseAt(m_now);
 
     m_frames.push_back({m_now, m_baseToTracker * tipToBase, m_baseToTracker * plateToBase});
     while (int(m_frames.size()) > m_params.tracker.latencyFrames + 1)
@@ -310,15 +301,7 @@ StagePose SimBench::platePose() const
 
 std::vector<TorqueSample> SimBench::takeTorqueSamples()
 {
-    std::vector<TorqueSample> out;
-    out.swap(m_torque);
-    return out;
-}
-
-double SimBench::batteryPercent() const
-{
-    // A full handle lasts about ten hours.
-    return std::max(0.0, 100.0 - seconds(m_now) / 360.0);
+    return m_handle.takeSamples();
 }
 
 Eigen::Vector3d SimBench::trueLengthsMm() const
@@ -326,9 +309,39 @@ Eigen::Vector3d SimBench::trueLengthsMm() const
     return {m_chambers[0].lengthMm, m_chambers[1].lengthMm, m_chambers[2].lengthMm};
 }
 
-Eigen::Vector3d SimBench::trueToolTipBaseMm() const
+Eigen::Isometry3d SimBench::plateToBaseAt(Timestamp t) const
 {
-    return m_plantKinematics.toolTip(trueLengthsMm()).positionMm;
+    const SimPlateParams &plate = m_params.plate;
+    const double phase = 2.0 * std::numbers::pi * plate.beatsPerMinute / 60.0 * seconds(t);
+    Eigen::Isometry3d plateToBase = Eigen::Isometry3d::Identity();
+    plateToBase.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), plate.normal)
+                               .toRotationMatrix();
+    plateToBase.translation() = plate.centreMm + plate.normal * (0.5 * plate.strokeMm * std::sin(phase));
+    return plateToBase;
+}
+
+void SimBench::updateContact()
+{
+    // The tip as the chambers place it, and the plate surface (its z points at the robot).
+    const Pose free = m_plantKinematics.toolTip(trueLengthsMm());
+    const Eigen::Isometry3d plateToBase = plateToBaseAt(m_now);
+    const Eigen::Vector3d normal = plateToBase.linear().col(2);
+    const double gapMm = (free.positionMm - plateToBase.translation()).dot(normal);
+    m_contact = {free.positionMm, plateToBase.inverse() * free.positionMm, 0.0};
+    if (gapMm >= 0.0)
+        return;
+    // The plate and the SBA in series along the normal. The SBA's compliance along the
+    // normal mixes its axial and lateral stiffness by the angle between tool and normal.
+    const SimContactParams &k = m_params.contact;
+    const double along = free.rotation.col(2).dot(normal);
+    const double sbaCompliance = along * along / k.sbaAxialStiffnessNPerMm
+                                 + (1.0 - along * along) / k.sbaLateralStiffnessNPerMm;
+    const double stiffness = 1.0 / (sbaCompliance + 1.0 / k.plateStiffnessNPerMm);
+    const double penetrationMm = -gapMm;
+    m_contact.forceN = stiffness * penetrationMm;
+    // The SBA yields by force × its compliance; the plate is indented by the rest.
+    m_contact.tipMm = free.positionMm + normal * (m_contact.forceN * sbaCompliance);
+    m_contact.pointPlateMm = plateToBase.inverse() * m_contact.tipMm;
 }
 
 Eigen::Vector3d SimBench::truePressuresKPa() const

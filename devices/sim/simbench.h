@@ -3,6 +3,7 @@
 
 #include "devices/benchprofile.h"
 #include "devices/devicetypes.h"
+#include "devices/sim/simhandle.h"
 
 #include "core/balloon.h"
 #include "core/kinematics.h"
@@ -61,13 +62,25 @@ public:
     const std::string &referenceTool() const { return m_referenceTool; }
     double trackerRateHz() const { return m_params.tracker.rateHz; }
 
-    // The handle: idle until an anchor procedure loads it.
+    // The handle: idle until an anchor procedure loads it. The operator's hands on it
+    // (begin loading or deployment, turn, stop) are handle() commands: the simulated
+    // operator, the console's sim controls, or a test.
     std::vector<TorqueSample> takeTorqueSamples();
-    double batteryPercent() const;
+    double batteryPercent() const { return m_handle.batteryPercent(); }
+    SimHandle &handle() { return m_handle; }
+    const SimHandle &handle() const { return m_handle; }
 
     // Ground truth, for reports and tests: never given to the control loop.
     Eigen::Vector3d trueLengthsMm() const;
-    Eigen::Vector3d trueToolTipBaseMm() const;
+    /// The tool tip where it is: the kinematics' tip, pushed back by the contact force
+    /// through the SBA's compliance.
+    Eigen::Vector3d trueToolTipBaseMm() const { return m_contact.tipMm; }
+    /// The plate now (truth, no tracker noise or latency), {S} in {B}.
+    Eigen::Isometry3d truePlateToBase() const { return plateToBaseAt(m_now); }
+    /// The contact force between the tool tip and the plate, N (0 when apart).
+    double contactForceN() const { return m_contact.forceN; }
+    /// Where the tip touches, in the plate's frame {S} (mm; z is the indentation).
+    Eigen::Vector3d contactPointPlateMm() const { return m_contact.pointPlateMm; }
     Eigen::Vector3d truePressuresKPa() const;
     const Kinematics &plantKinematics() const { return m_plantKinematics; }
     const BalloonModel &plantBalloon() const { return m_plantBalloon; }
@@ -104,6 +117,8 @@ private:
     double volumeOf(double pressureKPa) const;
     double pressureOfVolume(double volumeUl, double guessKPa) const;
     void captureTrackerFrame();
+    Eigen::Isometry3d plateToBaseAt(Timestamp t) const;
+    void updateContact();
 
     SimParams m_params;
     SafetyLimits m_limits;
@@ -145,9 +160,14 @@ private:
     ToolPose m_platePose;
     bool m_trackerSilent = false;
 
-    std::vector<TorqueSample> m_torque;
-    Timestamp m_nextTorque{};
-    std::uint32_t m_torqueSequence = 0;
+    struct Contact {
+        Eigen::Vector3d tipMm = Eigen::Vector3d::Zero();
+        Eigen::Vector3d pointPlateMm = Eigen::Vector3d::Zero();
+        double forceN = 0.0;
+    };
+    Contact m_contact;
+
+    SimHandle m_handle;
 };
 
 } // namespace coil::devices

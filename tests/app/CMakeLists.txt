@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: BSD-3-Clause
 add_executable(tst_cli tst_cli.cpp)
-target_link_libraries(tst_cli PRIVATE CoilPilot::core Qt6::Test)
+target_link_libraries(tst_cli PRIVATE CoilPilot::core Qt6::Gui Qt6::Test)
 target_compile_definitions(tst_cli PRIVATE
     COILPILOT_EXECUTABLE="$<TARGET_FILE:coilpilot>"
     COILPILOT_TEST_DATA_DIR="${COILPILOT_TEST_DATA_DIR}"
@@ -32,3 +32,8 @@ target_link_libraries(tst_controlloop PRIVATE coilpilot_app Qt6::Test)
 target_compile_definitions(tst_controlloop PRIVATE COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME app.controlloop COMMAND tst_controlloop)
 set_tests_properties(app.controlloop PROPERTIES LABELS unit ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+
+add_executable(tst_anchorprocedure tst_anchorprocedure.cpp)
+target_link_libraries(tst_anchorprocedure PRIVATE coilpilot_app GTest::gtest_main)
+target_compile_definitions(tst_anchorprocedure PRIVATE COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(tst_anchorprocedure DISCOVERY_MODE PRE_TEST PROPERTIES LABELS unit)

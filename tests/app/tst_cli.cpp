@@ -3,6 +3,8 @@
 #include "core/landmarkcsv.h"
 
 #include <QFile>
+#include <QFileInfo>
+#include <QImage>
 #include <QJsonDocument>
 #include <QJsonArray>
 #include <QJsonObject>
@@ -190,6 +192,103 @@ private slots:
         QCOMPARE(process.exitCode(), 2);
         const QString err = QString::fromUtf8(process.readAllStandardError());
         QVERIFY2(err.contains(message), qPrintable(err));
+    }
+
+    void implantRunsThePapersProtocol()
+    {
+        QTemporaryDir dir;
+        const QString report = dir.filePath(QStringLiteral("implant.json"));
+        const Run r = run({QStringLiteral("implant"), QStringLiteral("--seed"), QStringLiteral("2"),
+                           QStringLiteral("--report"), report});
+        QCOMPARE(r.exitCode, 0);
+        QVERIFY2(r.out.startsWith(QStringLiteral("implant: 9 of 9 anchors implanted (ef30)")), qPrintable(r.out));
+        QFile file(report);
+        QVERIFY(file.open(QIODevice::ReadOnly));
+        const QJsonObject o = QJsonDocument::fromJson(file.readAll()).object();
+        QCOMPARE(o.value(QStringLiteral("anchorsImplanted")).toInt(), 9);
+        QVERIFY(o.value(QStringLiteral("succeeded")).toBool());
+        QVERIFY(o.value(QStringLiteral("meanErrorMm")).toDouble() <= 1.0);
+        QVERIFY(o.value(QStringLiteral("maxContactForceN")).toDouble() <= 5.5);
+        const QJsonArray anchors = o.value(QStringLiteral("perAnchor")).toArray();
+        QCOMPARE(anchors.size(), 9);
+        for (const QJsonValue &a : anchors) {
+            const QJsonObject x = a.toObject();
+            for (const char *field : {"errorMm", "contactForceMeanN", "contactForceMaxN", "torquePeakNmm", "releaseTimeS"})
+                QVERIFY2(x.value(QLatin1String(field)).isDouble(), field);
+            QVERIFY(x.value(QStringLiteral("implanted")).toBool());
+        }
+        QVERIFY(o.value(QStringLiteral("transitions")).toArray().size() >= 2 + 9 * 5);
+    }
+
+    void measureFindsWhatTheImplantRunDid()
+    {
+        // GIVEN a run of three anchors and the bench camera's photo of the plate after it
+        QTemporaryDir dir;
+        const QString report = dir.filePath(QStringLiteral("implant.json"));
+        const QString photo = dir.filePath(QStringLiteral("plate.png"));
+        const Run implant = run({QStringLiteral("implant"), QStringLiteral("--anchors"), QStringLiteral("3"),
+                                 QStringLiteral("--seed"), QStringLiteral("7"), QStringLiteral("--report"), report,
+                                 QStringLiteral("--photo"), photo});
+        QCOMPARE(implant.exitCode, 0);
+        // WHEN the photo is measured with the plan's targets
+        const QString measured = dir.filePath(QStringLiteral("measure.json"));
+        const QString overlay = dir.filePath(QStringLiteral("overlay.png"));
+        const Run m = run({QStringLiteral("measure"), photo, QStringLiteral("--targets"),
+                           dir.filePath(QStringLiteral("plate.targets.json")), QStringLiteral("--report"), measured,
+                           QStringLiteral("--overlay"), overlay});
+        QCOMPARE(m.exitCode, 0);
+        QVERIFY2(m.out.startsWith(QStringLiteral("measure: 3 anchors, 3 targets (from the plan)")), qPrintable(m.out));
+        QVERIFY(QFileInfo(overlay).size() > 10000);
+        // THEN every error the photo gives is the run's true error, to 0.1 mm
+        QFile a(report), b(measured);
+        QVERIFY(a.open(QIODevice::ReadOnly) && b.open(QIODevice::ReadOnly));
+        std::vector<double> truth, seen;
+        for (const QJsonValue &x : QJsonDocument::fromJson(a.readAll()).object().value(QStringLiteral("perAnchor")).toArray())
+            truth.push_back(x.toObject().value(QStringLiteral("errorMm")).toDouble());
+        for (const QJsonValue &x : QJsonDocument::fromJson(b.readAll()).object().value(QStringLiteral("errors")).toArray())
+            seen.push_back(x.toObject().value(QStringLiteral("errorMm")).toDouble());
+        QCOMPARE(seen.size(), truth.size());
+        std::sort(truth.begin(), truth.end());
+        std::sort(seen.begin(), seen.end());
+        for (std::size_t i = 0; i < truth.size(); ++i)
+            QVERIFY2(std::abs(seen[i] - truth[i]) < 0.1, qPrintable(QStringLiteral("%1 vs %2").arg(seen[i]).arg(truth[i])));
+    }
+
+    void measureRefusesWhatIsNotAPlatePhoto()
+    {
+        QTemporaryDir dir;
+        const QString text = dir.filePath(QStringLiteral("notes.png"));
+        QFile f(text);
+        QVERIFY(f.open(QIODevice::WriteOnly));
+        f.write("these are notes, not a photo\n");
+        f.close();
+        const QString blank = dir.filePath(QStringLiteral("blank.png"));
+        QImage image(640, 480, QImage::Format_RGB888);
+        image.fill(QColor(128, 128, 128));
+        QVERIFY(image.save(blank));
+        const QString badTargets = dir.filePath(QStringLiteral("targets.json"));
+        QFile t(badTargets);
+        QVERIFY(t.open(QIODevice::WriteOnly));
+        t.write(R"({"schema": "coilpilot.targets/1", "targetsMm": [[1, "two"]]})");
+        t.close();
+        struct Case {
+            QStringList arguments;
+            QString message;
+        };
+        for (const Case &c : {Case{{QStringLiteral("measure"), text}, QStringLiteral("notes.png: ")},
+                              Case{{QStringLiteral("measure"), dir.filePath(QStringLiteral("none.png"))},
+                                   QStringLiteral("none.png: ")},
+                              Case{{QStringLiteral("measure"), blank}, QStringLiteral("marker")},
+                              Case{{QStringLiteral("measure"), blank, QStringLiteral("--targets"), badTargets},
+                                   QStringLiteral("targets.json: targetsMm[0][1]")},
+                              Case{{QStringLiteral("measure"), blank, QStringLiteral("--marker-mm"), QStringLiteral("0")},
+                                   QStringLiteral("--marker-mm '0'")}}) {
+            const Run r = run(c.arguments);
+            QCOMPARE(r.exitCode, 2);
+            QVERIFY2(r.err.contains(c.message), qPrintable(r.err));
+            QVERIFY2(r.out.isEmpty(), qPrintable(r.out));
+            QCOMPARE(r.err.count(QLatin1Char('\n')), 1);
+        }
     }
 
     void traceIsDeterministicForASeed()

@@ -274,7 +274,9 @@ TEST_F(Engine, TraceWithoutTrackerDataIsRefused)
 
 TEST_F(Engine, ManualJogMovesTheTipAndStopsWhereItIs)
 {
-    ASSERT_TRUE(loop->requestSetpoints({30.0, 30.0, 30.0}).ok());
+    // Raised to about 37 mm: clear of the beating plate (its surface comes down to 40 mm),
+    // which would otherwise push the tip.
+    ASSERT_TRUE(loop->requestSetpoints({15.0, 15.0, 15.0}).ok());
     runFor(3s);
     ASSERT_TRUE(loop->enterManual().ok());
     EXPECT_EQ(loop->mode(), LoopMode::Manual);

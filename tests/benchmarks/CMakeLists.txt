@@ -4,6 +4,10 @@
 add_executable(bench_core bench_core.cpp)
 target_link_libraries(bench_core PRIVATE CoilPilot::core benchmark::benchmark)
 
+# The accuracy tests' scenes, so that the benchmark measures what the tests check.
+add_executable(bench_vision bench_vision.cpp ../vision/scenes.cpp)
+target_include_directories(bench_vision PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(bench_vision PRIVATE CoilPilot::vision benchmark::benchmark)
 
 add_executable(bench_control bench_control.cpp)
 target_link_libraries(bench_control PRIVATE coilpilot_app benchmark::benchmark)

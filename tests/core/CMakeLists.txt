@@ -7,7 +7,12 @@ add_executable(tst_core
     tst_kinematics.cpp
     tst_landmarkcsv.cpp
     tst_planner.cpp
+    tst_procedure.cpp
     tst_registration.cpp
+    tst_torquecalibration.cpp
+    tst_torquedeployment.cpp
+    tst_torqueloading.cpp
+    tst_torquemedium.cpp
 )
 target_link_libraries(tst_core PRIVATE CoilPilot::core GTest::gtest_main)
 target_compile_definitions(tst_core PRIVATE COILPILOT_TEST_DATA_DIR="${COILPILOT_TEST_DATA_DIR}")

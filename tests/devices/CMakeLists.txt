@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: BSD-3-Clause
-add_executable(tst_devices tst_benchprofile.cpp tst_simbench.cpp)
+add_executable(tst_devices tst_benchprofile.cpp tst_simbench.cpp tst_simhandle.cpp)
 target_link_libraries(tst_devices PRIVATE CoilPilot::devices GTest::gtest_main)
 target_compile_definitions(tst_devices PRIVATE COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(tst_devices DISCOVERY_MODE PRE_TEST PROPERTIES LABELS unit)

@@ -234,3 +234,81 @@ TEST(SimBench, EmergencyStopHaltsThePumps)
     run(*b, 2s);
     EXPECT_EQ(b->telemetry().chambers[0].volumeUl, volume);
 }
+
+namespace {
+
+/// Pushes the tool tip `pastFarMm` beyond the plate's farthest point, the robot straight
+/// (equal chambers) or bent (chamber 1 longer), and records the contact force over 3 beats.
+struct ContactRun {
+    double meanN = 0.0;
+    double peakN = 0.0;
+    double minGapFreeFraction = 0.0; ///< the fraction of samples with no contact
+};
+
+ContactRun pushIntoThePlate(const Eigen::Vector3d &pressuresKPa, std::uint64_t seed = 1)
+{
+    auto b = makeBench(seed);
+    EXPECT_TRUE(b->setSetpoints(pressuresKPa));
+    run(*b, 4s); // settle
+    ContactRun out;
+    int samples = 0, apart = 0;
+    for (Timestamp t = b->now(); t < 7s; t += 1ms) {
+        b->heartbeat();
+        b->advanceTo(t + 1ms);
+        const double f = b->contactForceN();
+        out.meanN += f;
+        out.peakN = std::max(out.peakN, f);
+        apart += f == 0.0;
+        ++samples;
+    }
+    out.meanN /= samples;
+    out.minGapFreeFraction = double(apart) / samples;
+    return out;
+}
+
+} // namespace
+
+TEST(SimBench, ContactForceIsAResultOfPlateStiffnessAndTheSbasCompliance)
+{
+    // GIVEN the straight robot extended to touch the plate at its farthest point (z = 48)
+    const BenchProfile profile = defaultProfile();
+    auto probe = makeBench();
+    const double guideMm = profile.geometry.toolGuideMm;
+    const double lengthMm = 48.0 - guideMm;
+    const double kPa = probe->plantBalloon().pressureKPa(lengthMm).value();
+    // WHEN the plate beats against it
+    const ContactRun straight = pushIntoThePlate({kPa, kPa, kPa});
+    // THEN the force follows the plate's 8 mm stroke through the springs in series
+    // (paper, straight: mean 0.63 N, peak 1.32 N)
+    const double k = 1.0 / (1.0 / profile.sim.contact.sbaAxialStiffnessNPerMm
+                            + 1.0 / profile.sim.contact.plateStiffnessNPerMm);
+    EXPECT_NEAR(straight.peakN, k * 8.0, 0.15);
+    EXPECT_NEAR(straight.meanN, k * 4.0, 0.15);
+    EXPECT_GT(straight.meanN, 0.45);
+    EXPECT_LT(straight.peakN, 1.6);
+
+    // A bent robot is softer across its axis: less force for the same stroke (paper, 45°:
+    // mean 0.44 N, peak 1.0 N).
+    const ContactRun bent = pushIntoThePlate({kPa + 25.0, std::max(0.0, kPa - 12.0), std::max(0.0, kPa - 12.0)});
+    EXPECT_GT(bent.peakN, 0.0);
+    EXPECT_LT(bent.peakN, straight.peakN);
+}
+
+TEST(SimBench, ContactPushesTheTipBackAndTheTrackerSeesIt)
+{
+    const BenchProfile profile = defaultProfile();
+    auto b = makeBench();
+    const double kPa = b->plantBalloon().pressureKPa(50.0 - profile.geometry.toolGuideMm).value();
+    ASSERT_TRUE(b->setSetpoints({kPa, kPa, kPa}));
+    run(*b, 4s);
+    // The tip never goes through the plate: at most the plate's own indentation beyond it.
+    for (Timestamp t = b->now(); t < 6s; t += 5ms) {
+        b->heartbeat();
+        b->advanceTo(t + 5ms);
+        const Eigen::Isometry3d plate = b->truePlateToBase();
+        const double gap = (b->trueToolTipBaseMm() - plate.translation()).dot(plate.linear().col(2));
+        const double indentation = b->contactForceN() / profile.sim.contact.plateStiffnessNPerMm;
+        EXPECT_NEAR(gap, -indentation, 1e-9);
+        EXPECT_NEAR(b->contactPointPlateMm().z(), gap, 1e-9);
+    }
+}

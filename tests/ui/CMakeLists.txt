@@ -30,3 +30,10 @@ target_compile_definitions(tst_importdialog PRIVATE COILPILOT_TEST_DATA_DIR="${C
 add_test(NAME ui.importdialog COMMAND tst_importdialog)
 set_tests_properties(ui.importdialog PROPERTIES LABELS gui ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
                      ENVIRONMENT_MODIFICATION "DISPLAY=unset:")
+
+add_executable(tst_procedurepanel tst_procedurepanel.cpp)
+target_link_libraries(tst_procedurepanel PRIVATE coilpilot_app CoilPilot::ui Qt6::Test)
+target_compile_definitions(tst_procedurepanel PRIVATE COILPILOT_ARTIFACT_DIR="${PROJECT_BINARY_DIR}/test-artifacts")
+add_test(NAME ui.procedurepanel COMMAND tst_procedurepanel)
+set_tests_properties(ui.procedurepanel PROPERTIES LABELS gui TIMEOUT 180 ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
+                     ENVIRONMENT_MODIFICATION "DISPLAY=unset:")

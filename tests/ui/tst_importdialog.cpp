@@ -5,6 +5,8 @@
 #include "devices/benchprofile.h"
 #include "ui/glprobe.h"
 #include "ui/landmarkimportdialog.h"
+#include "ui/measuredialog.h"
+#include "core/vision/syntheticplatephoto.h"
 #include "ui/mainwindow.h"
 #include "ui/messagelog.h"
 
@@ -156,6 +158,52 @@ private slots:
         QVERIFY(c.logged(QStringLiteral("outside the robot's workspace (is the registration right?); the path is unchanged")));
         QCOMPARE(c.pathSummary(), before);
         QVERIFY(c.controller->ctToBase().matrix().isIdentity(0.0));
+    }
+
+    void measureDialogShowsTheOverlayAndTheErrors()
+    {
+        // GIVEN a photo of the plate: three anchors 1.4, 2.0 and 2.6 mm from their targets (beside the
+        // dots, which a head closer than about 1.2 mm would cover)
+        Console c;
+        QTemporaryDir dir;
+        vision::SyntheticPlateScene scene;
+        scene.targetsMm = {{30.0, 0.0}, {24.0, 10.0}, {24.0, -10.0}};
+        scene.anchorsMm = {{31.4, 0.0}, {24.0, 12.0}, {21.4, -10.0}};
+        scene.viewCentreMm = {18.0, 0.0};
+        scene.pxPerMm = 20.0;
+        auto photo = vision::renderSyntheticPlatePhoto(scene);
+        QVERIFY(photo.ok());
+        const QString path = dir.filePath(QStringLiteral("plate.png"));
+        QVERIFY(app::writeOverlay(path, photo.value().image).ok());
+        // WHEN the operator measures it in the dialog
+        ui::MeasureDialog *dialog = c.controller->openMeasureDialog();
+        QVERIFY(dialog);
+        dialog->measure({path, 20.0, QString(), QString()});
+        // THEN the table lists each anchor's error, the overlay is shown, the result is kept
+        auto *table = dialog->findChild<QTableWidget *>(QStringLiteral("measureTable"));
+        auto *summary = dialog->findChild<QLabel *>(QStringLiteral("measureSummary"));
+        QTRY_VERIFY_WITH_TIMEOUT(!dialog->busy(), 20000);
+        QVERIFY2(table->rowCount() == 3, qPrintable(summary->text()));
+        std::vector<double> errors;
+        for (int i = 0; i < 3; ++i)
+            errors.push_back(table->item(i, 2)->text().toDouble());
+        std::sort(errors.begin(), errors.end());
+        QVERIFY(std::abs(errors[0] - 1.4) < 0.1 && std::abs(errors[1] - 2.0) < 0.1 && std::abs(errors[2] - 2.6) < 0.1);
+        QVERIFY(!dialog->findChild<QLabel *>(QStringLiteral("measureOverlay"))->pixmap().isNull());
+        QVERIFY(c.controller->lastMeasurement().has_value());
+        QVERIFY(c.logged(QStringLiteral("plate.png: 3 anchors measured, error mean ")));
+        QDir().mkpath(QStringLiteral(COILPILOT_ARTIFACT_DIR));
+        dialog->grab().save(QStringLiteral(COILPILOT_ARTIFACT_DIR "/measure-dialog.png"));
+
+        // A file that is not a photo: the reason, no numbers.
+        const QString text = dir.filePath(QStringLiteral("notes.png"));
+        QFile f(text);
+        QVERIFY(f.open(QIODevice::WriteOnly));
+        f.write("not an image");
+        f.close();
+        dialog->measure({text, 20.0, QString(), QString()});
+        QTRY_COMPARE_WITH_TIMEOUT(table->rowCount(), 0, 20000);
+        QTRY_VERIFY_WITH_TIMEOUT(summary->text().contains(QStringLiteral("notes.png")), 5000);
     }
 
     void anatomyIsReadInTheBackgroundAndReported()

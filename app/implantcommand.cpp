@@ -1,0 +1,314 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "implantcommand.h"
+
+#include "controlengine.h"
+#include "landmarkfile.h"
+#include "measurement.h"
+#include "report.h"
+#include "scriptedoperator.h"
+
+#include "core/closedspline.h"
+#include "core/vision/syntheticplatephoto.h"
+#include "devices/benchprofile.h"
+#include "devices/deviceregistry.h"
+#include "devices/sim/simbench.h"
+
+#include <QCommandLineParser>
+#include <QElapsedTimer>
+#include <QJsonArray>
+#include <QJsonObject>
+#include <QDir>
+#include <QFileInfo>
+#include <QTextStream>
+
+#include <Eigen/SVD>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+namespace coil::app {
+
+namespace {
+
+constexpr double kTissueDamageN = 5.5; // the contact force the paper cites as harmful
+constexpr double kMaxMeanErrorMm = 1.0;
+constexpr int kTargets = 3;
+
+int badInput(QTextStream &err, const QString &message)
+{
+    err << "coilpilot implant: " << message << Qt::endl;
+    return 2;
+}
+
+std::vector<Eigen::Vector3d> circleTargets(double radiusMm)
+{
+    std::vector<Eigen::Vector3d> out;
+    for (int i = 0; i < kTargets; ++i) {
+        const double a = 2.0 * std::numbers::pi * i / kTargets;
+        out.emplace_back(radiusMm * std::cos(a), radiusMm * std::sin(a), 0.0);
+    }
+    return out;
+}
+
+/// Three points equally spaced along the annulus, laid on the plate: relative to the
+/// annulus's centroid, in its best-fit plane.
+Result<std::vector<Eigen::Vector3d>> annulusTargets(const FittedPath &path)
+{
+    const auto &p = path.pathMm;
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    for (const auto &q : p)
+        centroid += q;
+    centroid /= double(p.size());
+    Eigen::MatrixXd centred(3, Eigen::Index(p.size()));
+    for (std::size_t i = 0; i < p.size(); ++i)
+        centred.col(Eigen::Index(i)) = p[i] - centroid;
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(centred, Eigen::ComputeThinU);
+    const Eigen::Vector3d u = svd.matrixU().col(0), v = svd.matrixU().col(1);
+    std::vector<Eigen::Vector3d> out;
+    for (int i = 0; i < kTargets; ++i) {
+        const Eigen::Vector3d d = p[p.size() * std::size_t(i) / kTargets] - centroid;
+        out.emplace_back(d.dot(u), d.dot(v), 0.0);
+    }
+    return out;
+}
+
+/// The plate after each round of targets as the bench camera photographs it (core/vision's
+/// conventions): the ArUco marker beside the targets, the target dots, an anchor head where
+/// each anchor of the round truly went in; a slight tilt, blur, noise and uneven light. A
+/// round is one anchor per target: as in the paper's trials, each round is on a fresh plate
+/// (two anchors cannot share a spot). One round: OUT.png; more: OUT-round1.png, ... The
+/// plan's targets, in the marker's frame, go to OUT.targets.json.
+Status writePlatePhotos(const QString &path, const std::vector<Eigen::Vector3d> &targetsMm,
+                        const std::vector<AnchorRecord> &anchors, std::uint64_t seed)
+{
+    const QFileInfo info(path);
+    const QString stem = info.dir().filePath(info.completeBaseName());
+    const cv::Point2d shift(30.0, 0.0); // the marker lies 30 mm to the side of the targets' centre
+    const std::size_t perRound = std::max<std::size_t>(targetsMm.size(), 1);
+    const std::size_t rounds = (anchors.size() + perRound - 1) / perRound;
+    for (std::size_t round = 0; round < std::max<std::size_t>(rounds, 1); ++round) {
+        vision::SyntheticPlateScene scene;
+        scene.imageSize = {2400, 1800};
+        scene.pxPerMm = 30.0;
+        scene.viewCentreMm = {18.0, 0.0};
+        scene.tiltDeg = 8.0;
+        scene.tiltAzimuthDeg = 30.0;
+        scene.lightingGradient = 0.2;
+        scene.glare = 0.6;
+        scene.seed = seed * 100 + round;
+        for (const auto &t : targetsMm)
+            scene.targetsMm.push_back(cv::Point2d(t.x(), t.y()) + shift);
+        for (std::size_t i = round * perRound; i < std::min(anchors.size(), (round + 1) * perRound); ++i)
+            scene.anchorsMm.push_back(cv::Point2d(anchors[i].anchorPlateMm.x(), anchors[i].anchorPlateMm.y()) + shift);
+        auto photo = vision::renderSyntheticPlatePhoto(scene);
+        if (!photo)
+            return Error{path.toStdString() + ": " + photo.error()};
+        const QString file = rounds <= 1 ? path
+                                         : QStringLiteral("%1-round%2.%3").arg(stem).arg(round + 1).arg(info.suffix());
+        if (Status s = writeOverlay(file, photo.value().image); !s)
+            return s;
+    }
+    QJsonArray plan;
+    for (const auto &t : targetsMm)
+        plan.append(QJsonArray{t.x() + shift.x, t.y() + shift.y});
+    return writeJsonReport(stem + QStringLiteral(".targets.json"),
+                           QJsonObject{{QStringLiteral("schema"), QStringLiteral("coilpilot.targets/1")},
+                                       {QStringLiteral("targetsMm"), plan}});
+}
+
+} // namespace
+
+int runImplantCommand(const QStringList &arguments, QTextStream &out, QTextStream &err)
+{
+    QCommandLineParser parser;
+    const QCommandLineOption radiusOption(QStringLiteral("circle-radius-mm"),
+                                          QStringLiteral("Targets on a circle of this radius (mm)."),
+                                          QStringLiteral("R"), QStringLiteral("12"));
+    const QCommandLineOption anchorsOption(QStringLiteral("anchors"), QStringLiteral("Anchors to implant."),
+                                           QStringLiteral("N"), QStringLiteral("9"));
+    const QCommandLineOption mediumOption(QStringLiteral("medium"), QStringLiteral("ef30 or tissue."),
+                                          QStringLiteral("M"), QStringLiteral("ef30"));
+    const QCommandLineOption profileOption(QStringLiteral("profile"), QStringLiteral("Bench profile."),
+                                           QStringLiteral("P"), QString::fromLatin1(devices::kDefaultProfilePath));
+    const QCommandLineOption seedOption(QStringLiteral("seed"), QStringLiteral("Simulation seed."),
+                                        QStringLiteral("S"), QStringLiteral("1"));
+    const QCommandLineOption reportOption(QStringLiteral("report"), QStringLiteral("JSON report."),
+                                          QStringLiteral("R.json"));
+    const QCommandLineOption photoOption(QStringLiteral("photo"),
+                                         QStringLiteral("A top-view photo of the plate after the run (.png), "
+                                                        "as the bench camera would take it, for `coilpilot measure`."),
+                                         QStringLiteral("OUT.png"));
+    parser.addOptions({radiusOption, anchorsOption, mediumOption, profileOption, seedOption, reportOption, photoOption});
+    if (!parser.parse(QStringList{QStringLiteral("implant")} + arguments))
+        return badInput(err, parser.errorText());
+    if (parser.positionalArguments().size() > 1)
+        return badInput(err, QStringLiteral("expected at most one LANDMARKS file"));
+    if (parser.positionalArguments().size() == 1 && parser.isSet(radiusOption))
+        return badInput(err, QStringLiteral("give LANDMARKS or --circle-radius-mm, not both"));
+    bool ok = false;
+    const double radiusMm = parser.value(radiusOption).toDouble(&ok);
+    if (!ok || !(radiusMm > 0.0 && radiusMm <= 30.0))
+        return badInput(err, QStringLiteral("--circle-radius-mm '%1' is not a radius from 0 to 30 mm")
+                                 .arg(parser.value(radiusOption)));
+    const int anchors = parser.value(anchorsOption).toInt(&ok);
+    if (!ok || anchors < 1 || anchors > 64)
+        return badInput(err, QStringLiteral("--anchors '%1' is not a whole number from 1 to 64")
+                                 .arg(parser.value(anchorsOption)));
+    const auto medium = parseAnchorMedium(parser.value(mediumOption).toStdString());
+    if (!medium)
+        return badInput(err, QStringLiteral("--medium: ") + QString::fromStdString(medium.error()));
+    const qulonglong seed = parser.value(seedOption).toULongLong(&ok);
+    if (!ok)
+        return badInput(err, QStringLiteral("--seed '%1' is not a whole number").arg(parser.value(seedOption)));
+
+    auto profile = devices::loadBenchProfile(parser.value(profileOption));
+    if (!profile)
+        return badInput(err, QString::fromStdString(profile.error()));
+    for (const auto &[role, spec] : profile.value().devices)
+        if (spec.driver != "sim")
+            return badInput(err, QStringLiteral("implant runs on the simulated bench, but devices.%1 is \"%2\"")
+                                     .arg(QString::fromStdString(role), QString::fromStdString(spec.driver)));
+    if (parser.positionalArguments().size() == 1) {
+        auto fitted = fitLandmarkFile(parser.positionalArguments().front(), 300);
+        if (!fitted)
+            return badInput(err, QString::fromStdString(fitted.error()));
+        profile.value().plate.targetsMm = annulusTargets(fitted.value()).value();
+    } else {
+        profile.value().plate.targetsMm = circleTargets(radiusMm);
+    }
+
+    auto bench = devices::DeviceRegistry::instance().create(profile.value(), seed);
+    if (!bench)
+        return badInput(err, QString::fromStdString(bench.error()));
+    std::vector<std::string> problems;
+    auto engine = ControlEngine::create(std::move(bench).value(), profile.value(),
+                                        [&](const LoopMessage &m) {
+                                            if (m.severity == Severity::Error)
+                                                problems.push_back(m.text);
+                                        },
+                                        {});
+    if (!engine)
+        return badInput(err, QString::fromStdString(engine.error()));
+    ControlEngine &loop = *engine.value();
+    if (Status s = loop.procedure().setAnchorsPlanned(anchors); !s)
+        return badInput(err, QString::fromStdString(s.error()));
+    if (Status s = loop.procedure().setMedium(medium.value()); !s)
+        return badInput(err, QString::fromStdString(s.error()));
+
+    QElapsedTimer wall;
+    wall.start();
+    using namespace std::chrono;
+    constexpr nanoseconds kTick = milliseconds(1);
+    nanoseconds now{};
+    if (Status s = loop.connect(now); !s)
+        return badInput(err, QString::fromStdString(s.error()));
+    devices::SimBench *sim = loop.simulation();
+    ScriptedOperator user;
+    double maxForceN = 0.0;
+    const nanoseconds limit = std::chrono::seconds(90) * anchors + std::chrono::seconds(30);
+    while (!user.finished() && !user.failed() && now < limit) {
+        now += kTick;
+        loop.tick(now);
+        user.act(loop, now);
+        maxForceN = std::max(maxForceN, sim->contactForceN());
+    }
+    if (!user.finished() && !user.failed())
+        problems.push_back("the run did not finish in its time");
+    const double wallS = double(wall.nsecsElapsed()) * 1e-9;
+    const double virtualS = devices::seconds(now);
+    loop.startVent();
+    for (const nanoseconds ventLimit = now + std::chrono::seconds(10); !loop.ventDone() && now < ventLimit;) {
+        now += kTick;
+        loop.tick(now);
+    }
+    loop.shutdown();
+
+    const auto &records = loop.procedure().anchors();
+    std::vector<double> errors;
+    QJsonArray perAnchor;
+    for (const AnchorRecord &r : records) {
+        errors.push_back(r.trueErrorMm);
+        perAnchor.append(QJsonObject{{QStringLiteral("anchor"), r.anchor + 1},
+                                     {QStringLiteral("target"), r.target + 1},
+                                     {QStringLiteral("implanted"), true},
+                                     {QStringLiteral("errorMm"), r.trueErrorMm},
+                                     {QStringLiteral("trackedErrorMm"), r.trackedErrorMm},
+                                     {QStringLiteral("contactForceMeanN"), r.contactForceMeanN},
+                                     {QStringLiteral("contactForceMaxN"), r.contactForceMaxN},
+                                     {QStringLiteral("preloadNmm"), r.preloadNmm},
+                                     {QStringLiteral("torquePeakNmm"), r.peakNmm},
+                                     {QStringLiteral("releaseTimeS"), r.releaseAfterS}});
+    }
+    const ErrorStats stats = errorStats(errors);
+    auto figure = [&](double v) { return errors.empty() ? QJsonValue() : QJsonValue(v); };
+    QJsonArray transitions;
+    for (const ProcedureTransition &t : loop.procedure().machine().history())
+        transitions.append(QJsonObject{{QStringLiteral("timeS"), devices::seconds(t.time)},
+                                       {QStringLiteral("from"), QString::fromLatin1(toString(t.from))},
+                                       {QStringLiteral("to"), QString::fromLatin1(toString(t.to))},
+                                       {QStringLiteral("anchor"), t.anchor >= 0 ? QJsonValue(t.anchor + 1) : QJsonValue()},
+                                       {QStringLiteral("cause"), QString::fromStdString(t.cause)}});
+    QJsonArray targets;
+    for (const auto &t : profile.value().plate.targetsMm)
+        targets.append(QJsonArray{t.x(), t.y(), t.z()});
+
+    QStringList reasons;
+    if (user.failed())
+        reasons << QString::fromStdString(user.failure());
+    for (const auto &p : problems)
+        reasons << QString::fromStdString(p);
+    if (int(records.size()) < anchors)
+        reasons << QStringLiteral("%1 of %2 anchors implanted").arg(records.size()).arg(anchors);
+    if (!errors.empty() && stats.meanMm > kMaxMeanErrorMm)
+        reasons << QStringLiteral("mean implant error %1 mm is above %2 mm").arg(stats.meanMm, 0, 'f', 2).arg(kMaxMeanErrorMm);
+    if (maxForceN > kTissueDamageN)
+        reasons << QStringLiteral("contact force reached %1 N, above the %2 N tissue-damage threshold")
+                       .arg(maxForceN, 0, 'f', 2)
+                       .arg(kTissueDamageN);
+    reasons.removeDuplicates();
+
+    const QJsonObject report{{QStringLiteral("profile"), parser.value(profileOption)},
+                             {QStringLiteral("seed"), QString::number(seed)},
+                             {QStringLiteral("medium"), QString::fromLatin1(toString(medium.value()))},
+                             {QStringLiteral("targetsMm"), targets},
+                             {QStringLiteral("anchors"), anchors},
+                             {QStringLiteral("anchorsImplanted"), qint64(records.size())},
+                             {QStringLiteral("meanErrorMm"), figure(stats.meanMm)},
+                             {QStringLiteral("minErrorMm"), figure(stats.minMm)},
+                             {QStringLiteral("maxErrorMm"), figure(stats.maxMm)},
+                             {QStringLiteral("maxContactForceN"), maxForceN},
+                             {QStringLiteral("succeeded"), reasons.isEmpty()},
+                             {QStringLiteral("failures"), QJsonArray::fromStringList(reasons)},
+                             {QStringLiteral("virtualDurationS"), virtualS},
+                             {QStringLiteral("wallDurationS"), wallS},
+                             {QStringLiteral("perAnchor"), perAnchor},
+                             {QStringLiteral("transitions"), transitions}};
+    if (parser.isSet(reportOption))
+        if (Status s = writeJsonReport(parser.value(reportOption), report); !s)
+            return badInput(err, QString::fromStdString(s.error()));
+    if (parser.isSet(photoOption))
+        if (Status s = writePlatePhotos(parser.value(photoOption), profile.value().plate.targetsMm, records, seed); !s)
+            return badInput(err, QString::fromStdString(s.error()));
+
+    out << QStringLiteral("implant: %1 of %2 anchors implanted (%3); true error mean %4 mm, min %5, max %6; "
+                          "contact force max %7 N; %8 s virtual in %9 s")
+               .arg(records.size())
+               .arg(anchors)
+               .arg(QString::fromLatin1(toString(medium.value())))
+               .arg(stats.meanMm, 0, 'f', 2)
+               .arg(stats.minMm, 0, 'f', 2)
+               .arg(stats.maxMm, 0, 'f', 2)
+               .arg(maxForceN, 0, 'f', 2)
+               .arg(virtualS, 0, 'f', 1)
+               .arg(wallS, 0, 'f', 2)
+        << Qt::endl;
+    if (!reasons.isEmpty()) {
+        err << "coilpilot implant: " << reasons.join(QStringLiteral("; ")) << Qt::endl;
+        return 1;
+    }
+    return 0;
+}
+
+} // namespace coil::app

@@ -1,0 +1,20 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include <QStringList>
+
+class QTextStream;
+
+namespace coil::app {
+
+/// `coilpilot implant [LANDMARKS] [--circle-radius-mm R] [--anchors N] [--medium ef30|tissue]
+/// [--profile P] [--seed S] [--report R.json]`: the paper's anchor experiment on the
+/// simulated bench in virtual time. Three targets on the motile plate (on a circle of
+/// radius R, 12 mm by default — the paper's 24 mm circle read as a diameter — or at three
+/// points equally spaced along the LANDMARKS annulus, laid on the plate), N anchors (9)
+/// taken in turn, each through Load, Navigate, Contact, Implant and Verify by the scripted
+/// operator. Exit 0 when every anchor is implanted with a mean error ≤ 1 mm and the contact
+/// force stayed ≤ 5.5 N; 1 when not (the reason on stderr); 2 on bad input.
+int runImplantCommand(const QStringList &arguments, QTextStream &out, QTextStream &err);
+
+} // namespace coil::app

@@ -1,0 +1,201 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The anchor procedure on the simulated bench in virtual time: the paper's protocol with
+// the scripted operator, and each of its safety rules tripped.
+#include "app/controlengine.h"
+#include "app/scriptedoperator.h"
+
+#include "devices/benchprofile.h"
+#include "devices/deviceregistry.h"
+#include "devices/sim/simbench.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <numeric>
+
+using namespace coil;
+using namespace coil::app;
+using namespace std::chrono_literals;
+using devices::Timestamp;
+using S = ProcedureState;
+
+namespace {
+
+class Procedure : public ::testing::Test {
+protected:
+    void build(std::uint64_t seed = 5, AnchorMedium medium = AnchorMedium::EF30, int anchors = 3)
+    {
+        auto profile = devices::loadBenchProfile(QStringLiteral(COILPILOT_SOURCE_DIR "/resources/profiles/sim.json"));
+        ASSERT_TRUE(profile.ok());
+        auto bench = devices::DeviceRegistry::instance().create(profile.value(), seed);
+        ASSERT_TRUE(bench.ok());
+        sim = bench.value().sim.get();
+        auto engine = ControlEngine::create(
+            std::move(bench).value(), profile.value(), [this](const LoopMessage &m) { messages.push_back(m); }, {});
+        ASSERT_TRUE(engine.ok()) << engine.error();
+        loop = std::move(engine).value();
+        ASSERT_TRUE(loop->connect(now).ok());
+        ASSERT_TRUE(loop->procedure().setAnchorsPlanned(anchors).ok());
+        ASSERT_TRUE(loop->procedure().setMedium(medium).ok());
+    }
+
+    /// The scripted operator at work until `until` says stop (or 10 virtual minutes).
+    template <typename Until>
+    void operate(Until until)
+    {
+        for (const Timestamp end = now + 600s; now < end && !until() && !user.finished() && !user.failed();) {
+            now += 1ms;
+            loop->tick(now);
+            user.act(*loop, now);
+            maxForceN = std::max(maxForceN, sim->contactForceN());
+        }
+    }
+
+    void runFor(Timestamp span)
+    {
+        for (const Timestamp end = now + span; now < end;) {
+            now += 1ms;
+            loop->tick(now);
+            maxForceN = std::max(maxForceN, sim->contactForceN());
+        }
+    }
+
+    bool said(const char *cause) const
+    {
+        return std::any_of(messages.begin(), messages.end(), [&](const LoopMessage &m) { return m.cause == cause; });
+    }
+
+    devices::SimBench *sim = nullptr;
+    std::unique_ptr<ControlEngine> loop;
+    std::vector<LoopMessage> messages;
+    ScriptedOperator user;
+    Timestamp now{};
+    double maxForceN = 0.0;
+};
+
+} // namespace
+
+TEST_F(Procedure, ThePapersProtocolReachesItsFiguresAcrossSeedsAndMedia)
+{
+    // GIVEN the default bench (three targets on a 12 mm radius, the plate beating 8 mm)
+    for (std::uint64_t seed : {1, 2, 3}) {
+        for (AnchorMedium medium : {AnchorMedium::EF30, AnchorMedium::Tissue}) {
+            SCOPED_TRACE(testing::Message() << "seed " << seed << " " << toString(medium));
+            messages.clear();
+            user = ScriptedOperator();
+            maxForceN = 0.0;
+            now = {};
+            build(seed, medium, 9);
+            // WHEN the operator runs nine anchors
+            operate([] { return false; });
+            // THEN every anchor is in, within 1 mm on average, and the tissue was never
+            // pressed harder than 5.5 N
+            ASSERT_TRUE(user.finished()) << user.failure();
+            const auto &anchors = loop->procedure().anchors();
+            ASSERT_EQ(anchors.size(), 9u);
+            double sum = 0.0;
+            for (const AnchorRecord &a : anchors) {
+                sum += a.trueErrorMm;
+                EXPECT_EQ(a.target, a.anchor % 3);
+                EXPECT_NEAR(a.peakNmm, mediumPreset(medium).expectedPeakNmm,
+                            0.25 * mediumPreset(medium).expectedPeakNmm);
+                EXPECT_GE(a.preloadNmm, mediumPreset(medium).preloadNmm);
+                EXPECT_GT(a.contactForceMeanN, 0.2);
+            }
+            EXPECT_LE(sum / 9.0, 1.0);
+            EXPECT_LE(maxForceN, 5.5);
+            EXPECT_EQ(loop->procedure().state(), S::Done);
+            EXPECT_TRUE(said("anchor-implanted"));
+        }
+    }
+}
+
+TEST_F(Procedure, EveryStepChecksItsConditionFirst)
+{
+    build();
+    runFor(300ms);
+    ASSERT_TRUE(loop->requestProcedure(S::Ready).ok());
+    ASSERT_TRUE(loop->requestProcedure(S::Planned).ok());
+    ASSERT_TRUE(loop->requestProcedure(S::Load).ok());
+    // Navigate before the preload: refused, with the torque it has.
+    auto early = loop->requestProcedure(S::Navigate);
+    ASSERT_FALSE(early.ok());
+    EXPECT_NE(early.error().find("the preload is not reached"), std::string::npos) << early.error();
+    ASSERT_TRUE(loop->turnSimulatedHandle(true).ok());
+    for (int i = 0; i < 20000 && !loop->procedure().preloadReached(); ++i)
+        runFor(1ms);
+    ASSERT_TRUE(loop->procedure().preloadReached());
+    ASSERT_TRUE(loop->turnSimulatedHandle(false).ok());
+    ASSERT_TRUE(loop->requestProcedure(S::Navigate).ok());
+    // Arrival at the projected target confirms Contact, with the loop in Manual.
+    for (int i = 0; i < 20000 && loop->procedure().state() != S::Contact; ++i)
+        runFor(1ms);
+    ASSERT_EQ(loop->procedure().state(), S::Contact);
+    EXPECT_EQ(loop->mode(), LoopMode::Manual);
+    // Implant while 6 mm off the plate: refused.
+    auto apart = loop->requestProcedure(S::Implant);
+    ASSERT_FALSE(apart.ok());
+    EXPECT_NE(apart.error().find("no contact with the plate"), std::string::npos) << apart.error();
+    EXPECT_EQ(loop->procedure().state(), S::Contact);
+}
+
+TEST_F(Procedure, TheNextAnchorWaitsForTheTipToLeaveThePlate)
+{
+    build();
+    operate([this] { return loop->procedure().state() == S::Verify; });
+    ASSERT_EQ(loop->procedure().state(), S::Verify);
+    auto next = loop->requestProcedure(S::Load);
+    ASSERT_FALSE(next.ok());
+    EXPECT_NE(next.error().find("retract the tip from the plate first"), std::string::npos) << next.error();
+}
+
+TEST_F(Procedure, AnEmergencyStopDuringImplantIsASafeHoldAndTheRunStops)
+{
+    build();
+    operate([this] { return loop->procedure().state() == S::Implant; });
+    ASSERT_EQ(loop->procedure().state(), S::Implant);
+    loop->requestEmergencyStop();
+    runFor(10ms);
+    EXPECT_EQ(loop->procedure().state(), S::SafeHold);
+    EXPECT_EQ(loop->procedure().machine().history().back().cause, "the loop is in E-STOP");
+    // The operator cannot carry on: every step is refused until the loop is reset.
+    auto on = loop->requestProcedure(S::Ready);
+    ASSERT_FALSE(on.ok());
+    EXPECT_NE(on.error().find("reset it first"), std::string::npos) << on.error();
+    operate([] { return false; });
+    ASSERT_TRUE(user.failed());
+    EXPECT_NE(user.failure().find("SafeHold"), std::string::npos) << user.failure();
+    EXPECT_FALSE(sim->handle().turning() && sim->handle().released());
+}
+
+TEST_F(Procedure, AbortFromAnyStepStopsTheMotion)
+{
+    build();
+    operate([this] { return loop->procedure().state() == S::Navigate; });
+    ASSERT_EQ(loop->mode(), LoopMode::Auto);
+    ASSERT_TRUE(loop->requestProcedure(S::SafeHold).ok());
+    EXPECT_EQ(loop->procedure().state(), S::SafeHold);
+    EXPECT_NE(loop->mode(), LoopMode::Auto);
+    EXPECT_EQ(loop->procedure().machine().history().back().cause, "operator abort");
+}
+
+TEST_F(Procedure, PushingHardIntoThePlateIsLimitedBelowTissueDamage)
+{
+    // GIVEN the tip at a target, in Manual
+    build();
+    operate([this] { return loop->procedure().state() == S::Contact; });
+    ASSERT_EQ(loop->procedure().state(), S::Contact);
+    // WHEN the operator keeps pushing toward the plate for 15 s (1 mm every 50 ms)
+    const Eigen::Vector3d towardPlate = -loop->sample().plateToBase.linear().col(2);
+    int refused = 0;
+    for (int i = 0; i < 300; ++i) {
+        refused += loop->jog(towardPlate * 1.0).ok() ? 0 : 1;
+        runFor(50ms);
+    }
+    // THEN the force the loop senses is held at its limit, jogs toward the plate are
+    // refused, and the true force never reaches the 5.5 N of tissue damage.
+    EXPECT_GT(refused, 0);
+    EXPECT_TRUE(said("contact-force"));
+    EXPECT_LT(maxForceN, 5.5);
+    EXPECT_GT(maxForceN, 1.0); // it did press
+}
