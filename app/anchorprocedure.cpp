@@ -204,17 +204,18 @@ void AnchorProcedure::tick(ControlEngine &engine, Timestamp now, const std::vect
 {
     m_sim = sim;
     for (const devices::TorqueSample &t : torque) {
-        if (!std::isfinite(t.torqueNmm))
+        const double torqueNmm = m_calibration ? m_calibration->torqueNmm(t.hallCounts) : t.torqueNmm;
+        if (!std::isfinite(torqueNmm))
             continue;
-        m_torqueNmm = t.torqueNmm;
+        m_torqueNmm = torqueNmm;
         if (state() == ProcedureState::Load && m_loading) {
             const bool before = m_loading->preloadReached();
-            m_loading->addSample(t.time, t.torqueNmm);
+            m_loading->addSample(t.time, torqueNmm);
             if (!before && m_loading->preloadReached())
                 m_post(Severity::Info, "preload",
                        format("preload reached: {} N·mm — stop turning, then navigate", m_loading->filteredNmm()));
         } else if (state() == ProcedureState::Implant && m_deployment) {
-            m_deployment->addSample(t.time, t.torqueNmm);
+            m_deployment->addSample(t.time, torqueNmm);
         }
     }
     if (state() == ProcedureState::Load && m_loading && m_loading->overshootWarning() && !m_warnedOvershoot) {

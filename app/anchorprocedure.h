@@ -6,6 +6,7 @@
 #include "core/loadingcheck.h"
 #include "core/loopstate.h"
 #include "core/procedure.h"
+#include "core/torquecalibration.h"
 #include "devices/devicetypes.h"
 
 #include <Eigen/Geometry>
@@ -70,6 +71,10 @@ public:
               devices::SimBench *sim);
 
     Status setMedium(AnchorMedium medium);
+    /// The handle's calibration (Hall counts → torque) from the profile; without one the
+    /// handle's own estimate is used.
+    void setCalibration(std::optional<TorqueCalibration> calibration) { m_calibration = std::move(calibration); }
+    const std::optional<TorqueCalibration> &calibration() const { return m_calibration; }
     Status setAnchorsPlanned(int anchors);
 
     const ProcedureStateMachine &machine() const { return m_machine; }
@@ -94,6 +99,7 @@ private:
     AnchorMedium m_medium;
     int m_anchorsPlanned;
     Post m_post;
+    std::optional<TorqueCalibration> m_calibration;
     std::optional<LoadingCheck> m_loading;
     std::optional<DeploymentMonitor> m_deployment;
     Timestamp m_deploymentStart{};

@@ -56,6 +56,10 @@ ControlEngine::ControlEngine(devices::Bench bench, const devices::BenchProfile &
     , m_procedure(AnchorMedium::EF30, 9,
                   [this](Severity severity, const char *cause, std::string text) { post(severity, cause, std::move(text)); })
 {
+    // The profile's pairs were checked when it was read.
+    if (!m_profile.torqueCalibration.pairs.empty())
+        if (auto fitted = TorqueCalibration::fit(m_profile.torqueCalibration.pairs, m_profile.torqueCalibration.degree))
+            m_procedure.setCalibration(std::move(fitted).value());
 }
 
 ControlEngine::~ControlEngine() = default;

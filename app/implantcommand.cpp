@@ -8,6 +8,7 @@
 #include "scriptedoperator.h"
 
 #include "core/closedspline.h"
+#include "core/workspace.h"
 #include "core/vision/syntheticplatephoto.h"
 #include "devices/benchprofile.h"
 #include "devices/deviceregistry.h"
@@ -179,6 +180,31 @@ int runImplantCommand(const QStringList &arguments, QTextStream &out, QTextStrea
         profile.value().plate.targetsMm = circleTargets(radiusMm);
     }
 
+    // Refuse targets the robot cannot reach: the projected goal before each, and the spot
+    // on the plate where contact must hold at the plate's farthest point.
+    {
+        const auto model = devices::nominalModel(profile.value());
+        if (!model)
+            return badInput(err, QString::fromStdString(model.error()));
+        const devices::SimPlateParams &plate = profile.value().sim.plate;
+        Eigen::Isometry3d meanPlate = Eigen::Isometry3d::Identity();
+        meanPlate.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), plate.normal).toRotationMatrix();
+        meanPlate.translation() = plate.centreMm;
+        QStringList unreachable;
+        const auto &targets = profile.value().plate.targetsMm;
+        for (std::size_t i = 0; i < targets.size(); ++i) {
+            const std::vector<Eigen::Vector3d> goals{
+                projectedTargetMm(meanPlate, targets[i], profile.value().plate.standOffMm),
+                meanPlate * targets[i] - plate.normal * (0.5 * plate.strokeMm)};
+            if (!unreachablePoints(model.value().kinematics, model.value().balloon, goals).empty())
+                unreachable << QStringLiteral("%1 (%2, %3) mm").arg(i + 1).arg(targets[i].x(), 0, 'f', 1).arg(targets[i].y(), 0, 'f', 1);
+        }
+        if (!unreachable.isEmpty())
+            return badInput(err, QStringLiteral("target%1 beyond the robot's reach at the plate: %2")
+                                     .arg(unreachable.size() > 1 ? QStringLiteral("s") : QString(),
+                                          unreachable.join(QStringLiteral(", "))));
+    }
+
     auto bench = devices::DeviceRegistry::instance().create(profile.value(), seed);
     if (!bench)
         return badInput(err, QString::fromStdString(bench.error()));
@@ -269,7 +295,16 @@ int runImplantCommand(const QStringList &arguments, QTextStream &out, QTextStrea
                        .arg(kTissueDamageN);
     reasons.removeDuplicates();
 
+    QJsonObject calibration{{QStringLiteral("source"), QStringLiteral("the handle's own estimate")}};
+    if (const auto &c = loop.procedure().calibration())
+        calibration = QJsonObject{{QStringLiteral("source"), QStringLiteral("profile torqueCalibration")},
+                                  {QStringLiteral("degree"), c->degree()},
+                                  {QStringLiteral("pairs"), qint64(c->pairCount())},
+                                  {QStringLiteral("meanAbsPercentError"), c->meanAbsPercentError()},
+                                  {QStringLiteral("rmsErrorNmm"), c->rmsErrorNmm()},
+                                  {QStringLiteral("maxErrorNmm"), c->maxErrorNmm()}};
     const QJsonObject report{{QStringLiteral("profile"), parser.value(profileOption)},
+                             {QStringLiteral("torqueCalibration"), calibration},
                              {QStringLiteral("seed"), QString::number(seed)},
                              {QStringLiteral("medium"), QString::fromLatin1(toString(medium.value()))},
                              {QStringLiteral("targetsMm"), targets},

@@ -346,6 +346,29 @@ Result<BenchProfile> parseBenchProfile(const QByteArray &json, const std::string
             profile.plate.targetsMm.emplace_back(t[0].toDouble(), t[1].toDouble(), t[2].toDouble());
         }
     });
+    root.object("torqueCalibration", [&](Reader &r) {
+        r.integer("degree", profile.torqueCalibration.degree, 1, 3);
+        r.markSeen("pairsCountsNmm");
+        const QJsonValue v = r.json().value(QLatin1String("pairsCountsNmm"));
+        if (v.isUndefined())
+            return;
+        const QJsonArray pairs = v.toArray();
+        if (!v.isArray() || pairs.size() > 1000) {
+            r.fail("torqueCalibration.pairsCountsNmm must be an array of up to 1000 [counts, N·mm] pairs");
+            return;
+        }
+        for (qsizetype i = 0; i < pairs.size(); ++i) {
+            const QJsonArray p = pairs[i].toArray();
+            if (p.size() != 2 || !p[0].isDouble() || !p[1].isDouble()) {
+                r.fail("torqueCalibration.pairsCountsNmm[" + std::to_string(i) + "] must be [counts, N·mm]");
+                return;
+            }
+            profile.torqueCalibration.pairs.push_back({p[0].toDouble(), p[1].toDouble()});
+        }
+        if (auto fitted = TorqueCalibration::fit(profile.torqueCalibration.pairs, profile.torqueCalibration.degree);
+            !fitted)
+            r.fail("torqueCalibration: " + fitted.error());
+    });
     root.object("tools", [&](Reader &r) {
         r.string("tip", profile.tipTool);
         r.string("reference", profile.referenceTool);

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "core/balloon.h"
+#include "core/torquecalibration.h"
 #include "core/kinematics.h"
 #include "core/planner.h"
 #include "core/result.h"
@@ -44,6 +45,13 @@ struct PlateTargets {
                                            {-6.0, 10.392304845413264, 0.0},
                                            {-6.0, -10.392304845413264, 0.0}}; ///< a 24 mm circle
     double standOffMm = 6.0;
+};
+
+/// The torque handle's calibration: Hall counts against a reference torque (an F/T sensor),
+/// fitted by least squares. Without pairs the handle's own estimate is used.
+struct TorqueCalibrationSpec {
+    int degree = 2;
+    std::vector<CalibrationPair> pairs;
 };
 
 /// The simulated plant: deliberately not the controller's nominal model.
@@ -127,6 +135,7 @@ struct BenchProfile {
     std::string tipTool = "Tip";
     std::string referenceTool = "Plate";
     PlateTargets plate;
+    TorqueCalibrationSpec torqueCalibration;
     std::map<std::string, DeviceSpec> devices;
     SimParams sim;
 };

@@ -352,6 +352,13 @@ private slots:
                                     << QStringLiteral("--seed '-3' is not a whole number");
         QTest::newRow("trace bad landmarks") << QStringList{trace, data(QStringLiteral("landmarks/bad-number.csv"))}
                                              << QStringLiteral("bad-number.csv: line 3: y is 'abc', not a number");
+        const QString implant = QStringLiteral("implant");
+        QTest::newRow("implant out of reach") << QStringList{implant, QStringLiteral("--circle-radius-mm"), QStringLiteral("25")}
+                                              << QStringLiteral("targets beyond the robot's reach at the plate: 1 (25.0, 0.0) mm");
+        QTest::newRow("implant medium") << QStringList{implant, QStringLiteral("--medium"), QStringLiteral("steel")}
+                                        << QStringLiteral("--medium: ");
+        QTest::newRow("implant anchors") << QStringList{implant, QStringLiteral("--anchors"), QStringLiteral("0")}
+                                         << QStringLiteral("--anchors '0' is not a whole number from 1 to 64");
         QTest::newRow("mrk.json NaN") << QStringList{fit, data(QStringLiteral("anatomy/bad-nan.mrk.json"))}
                                       << QStringLiteral("bad-nan.mrk.json: not valid JSON: line 6, column 36: expected a value, found 'NaN'");
         QTest::newRow("fcsv letters") << QStringList{fit, data(QStringLiteral("anatomy/bad-letters.fcsv"))}

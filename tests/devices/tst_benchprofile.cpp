@@ -175,3 +175,23 @@ TEST(BenchProfile, CtToBaseNeedsAUnitQuaternionAndASaneScale)
     ASSERT_FALSE(scaled.ok());
     EXPECT_NE(scaled.error().find("ctToBase.scale"), std::string::npos) << scaled.error();
 }
+
+TEST(BenchProfile, TorqueCalibrationPairsMustFitAMonotonicCurve)
+{
+    auto plain = parseBenchProfile(defaultProfileJson(), "sim.json");
+    ASSERT_TRUE(plain.ok()) << plain.error();
+    EXPECT_EQ(plain.value().torqueCalibration.pairs.size(), 13u);
+    QByteArray json = defaultProfileJson();
+    const qsizetype at = json.indexOf("\"torqueCalibration\"");
+    const qsizetype end = json.indexOf('}', at) + 1;
+    json.replace(at, end - at,
+                 "\"torqueCalibration\": {\"degree\": 2, \"pairsCountsNmm\": [[512, 0], [540, 2], [530, 4], [512, 6]]}");
+    auto bad = parseBenchProfile(json, "bench.json");
+    ASSERT_FALSE(bad.ok());
+    EXPECT_NE(bad.error().find("bench.json: torqueCalibration: "), std::string::npos) << bad.error();
+    json.replace("[[512, 0], [540, 2], [530, 4], [512, 6]]", "[[512, 0], [\"x\", 2]]");
+    auto text = parseBenchProfile(json, "bench.json");
+    ASSERT_FALSE(text.ok());
+    EXPECT_NE(text.error().find("torqueCalibration.pairsCountsNmm[1] must be [counts, N·mm]"), std::string::npos)
+        << text.error();
+}
