@@ -78,6 +78,11 @@ Status AnchorProcedure::request(ProcedureState to, ControlEngine &engine, Timest
                 return Error{format("{} is {}, not streaming", d.name, d.state)};
         if (state() == ProcedureState::Idle && s.measuredKPa.maxCoeff() > kVentedKPa)
             return Error{format("chambers at up to {} kPa: the procedure starts vented", s.measuredKPa.maxCoeff())};
+        // After a SafeHold the tip may still be on the plate, an anchor in it.
+        if (state() == ProcedureState::SafeHold && s.measuredKPa.maxCoeff() > kVentedKPa
+            && (!s.plateValid || std::isnan(s.plateGapMm) || s.plateGapMm < kRetractedGapMm))
+            return Error{format("retract the tip from the plate first ({} mm clear, {} needed)", s.plateGapMm,
+                                kRetractedGapMm)};
         enter(to, now, "devices streaming", m_sim);
         return {};
     }
@@ -86,14 +91,15 @@ Status AnchorProcedure::request(ProcedureState to, ControlEngine &engine, Timest
             return Error{"the plate is not tracked: no anchor targets"};
         if (!engine.hasTorqueHandle())
             return Error{"no torque handle: the self-release cannot be watched"};
-        m_anchors.clear();
+        if (state() == ProcedureState::Done)
+            m_anchors.clear(); // a new run; after a SafeHold the anchors in the plate stay on record
         enter(to, now, format("{} anchors over {} targets, {}", m_anchorsPlanned, targets, toString(m_medium)), m_sim);
         return {};
     case ProcedureState::Load: {
-        if (state() == ProcedureState::Verify) {
+        if (state() == ProcedureState::Verify || state() == ProcedureState::Planned) {
             if (int(m_anchors.size()) >= m_anchorsPlanned)
                 return Error{"every planned anchor is in: the procedure is Done"};
-            if (!s.plateValid || s.plateGapMm < kRetractedGapMm)
+            if (!s.plateValid || std::isnan(s.plateGapMm) || s.plateGapMm < kRetractedGapMm)
                 return Error{format("retract the tip from the plate first ({} mm clear, {} needed)", s.plateGapMm,
                                     kRetractedGapMm)};
         }
@@ -118,8 +124,22 @@ Status AnchorProcedure::request(ProcedureState to, ControlEngine &engine, Timest
     case ProcedureState::Contact:
         return Error{"Contact follows the arrival at the projected target"};
     case ProcedureState::Implant: {
+        if (mode != LoopMode::Manual)
+            return Error{format("the loop is in {}: implant from manual contact", toString(mode))};
+        if (!s.tipValid || !s.plateValid || std::isnan(s.plateGapMm))
+            return Error{"the tip or the plate is not tracked: contact cannot be confirmed"};
         if (!s.inContact)
             return Error{format("no contact with the plate ({} mm away): close it by keyboard first", s.plateGapMm)};
+        // Over the target, within what the paper's worst anchor missed by.
+        const int target = targetOf(m_machine.anchor(), targets);
+        if (target >= 0 && s.plateValid) {
+            const Eigen::Vector3d offset = s.plateToBase.inverse() * s.tipMm
+                                           - s.plateToBase.inverse() * s.targetsMm[std::size_t(target)];
+            const double lateralMm = offset.head<2>().norm();
+            if (lateralMm > kMaxImplantOffsetMm)
+                return Error{format("the tip is {} mm from target {} ({} mm at most): move over the target first",
+                                    lateralMm, target + 1, kMaxImplantOffsetMm)};
+        }
         auto monitor = DeploymentMonitor::create(mediumPreset(m_medium).expectedPeakNmm);
         if (!monitor)
             return Error{monitor.error()};
@@ -136,7 +156,7 @@ Status AnchorProcedure::request(ProcedureState to, ControlEngine &engine, Timest
     case ProcedureState::Done:
         if (int(m_anchors.size()) < m_anchorsPlanned)
             return Error{format("{} of {} anchors are in", m_anchors.size(), m_anchorsPlanned)};
-        if (!s.plateValid || s.plateGapMm < kRetractedGapMm)
+        if (!s.plateValid || std::isnan(s.plateGapMm) || s.plateGapMm < kRetractedGapMm)
             return Error{format("retract the tip from the plate first ({} mm clear, {} needed)", s.plateGapMm,
                                 kRetractedGapMm)};
         enter(to, now, format("{} anchors implanted", m_anchors.size()), m_sim);
@@ -152,12 +172,7 @@ Status AnchorProcedure::request(ProcedureState to, ControlEngine &engine, Timest
 
 void AnchorProcedure::abort(ControlEngine &engine, Timestamp now, const std::string &cause)
 {
-    if (engine.mode() == LoopMode::Auto)
-        engine.pause();
-    if (engine.mode() == LoopMode::Manual) {
-        engine.stopJog();
-        engine.leaveManual();
-    }
+    engine.holdForProcedure(cause);
     if (state() != ProcedureState::SafeHold) {
         m_machine.safeHold(now, cause);
         m_post(Severity::Warning, "procedure", "procedure in SafeHold: " + cause);
@@ -202,7 +217,6 @@ void AnchorProcedure::recordImplant(ControlEngine &engine, Timestamp now, device
 void AnchorProcedure::tick(ControlEngine &engine, Timestamp now, const std::vector<devices::TorqueSample> &torque,
                            devices::SimBench *sim)
 {
-    m_sim = sim;
     for (const devices::TorqueSample &t : torque) {
         const double torqueNmm = m_calibration ? m_calibration->torqueNmm(t.hallCounts) : t.torqueNmm;
         if (!std::isfinite(torqueNmm))
@@ -249,7 +263,7 @@ void AnchorProcedure::tick(ControlEngine &engine, Timestamp now, const std::vect
     }
     switch (state()) {
     case ProcedureState::Navigate:
-        if (mode == LoopMode::Manual) {
+        if (mode == LoopMode::Manual && engine.arrivedAtTarget()) {
             m_forceSumN = m_forceMaxN = 0.0;
             m_forceSamples = 0;
             enter(ProcedureState::Contact, now, "at the projected target: close the contact by keyboard", sim);

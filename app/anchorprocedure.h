@@ -70,6 +70,9 @@ public:
     void tick(ControlEngine &engine, Timestamp now, const std::vector<devices::TorqueSample> &torque,
               devices::SimBench *sim);
 
+    /// The simulated bench the procedure's steps act on (the anchor in the driver, then on
+    /// the tissue); null on a real bench, where the operator's hands do that.
+    void setSimulation(devices::SimBench *sim) { m_sim = sim; }
     Status setMedium(AnchorMedium medium);
     /// The handle's calibration (Hall counts → torque) from the profile; without one the
     /// handle's own estimate is used.
@@ -88,6 +91,9 @@ public:
     /// Fills the procedure's part of a sample (state, anchor, torque, anchors now).
     void describe(LoopSample &sample, const Eigen::Isometry3d &plateToBase) const;
 
+    /// Implant only with the tip this close to the target across the plate (the paper's
+    /// worst anchor was 2.92 mm off).
+    static constexpr double kMaxImplantOffsetMm = 3.0;
     /// Retracted means at least this far from the plate.
     static constexpr double kRetractedGapMm = 3.0;
 

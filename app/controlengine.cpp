@@ -56,6 +56,7 @@ ControlEngine::ControlEngine(devices::Bench bench, const devices::BenchProfile &
     , m_procedure(AnchorMedium::EF30, 9,
                   [this](Severity severity, const char *cause, std::string text) { post(severity, cause, std::move(text)); })
 {
+    m_procedure.setSimulation(m_bench.sim.get());
     // The profile's pairs were checked when it was read.
     if (!m_profile.torqueCalibration.pairs.empty())
         if (auto fitted = TorqueCalibration::fit(m_profile.torqueCalibration.pairs, m_profile.torqueCalibration.degree))
@@ -170,16 +171,36 @@ Status ControlEngine::setPath(std::vector<Eigen::Vector3d> goalsMm)
     return {};
 }
 
+PlannerState ControlEngine::freshPlannerState() const
+{
+    // A new goal restarts the goal test, not the estimate: the offset is the model error
+    // learnt in free space. Restarting it from a reading taken while the plate holds the
+    // tip back would read the deflection as model error, and the contact force as zero.
+    PlannerState s;
+    s.offsetMm = m_freeOffsetMm;
+    s.filterPrimed = m_haveFreeOffset;
+    return s;
+}
+
+Status ControlEngine::anchorEngaged() const
+{
+    if (m_procedure.state() == ProcedureState::Implant)
+        return Error{"an anchor is being driven: the robot holds until the self-release"};
+    return {};
+}
+
 Status ControlEngine::startTrace()
 {
     if (m_path.empty())
         return Error{"no path to trace: load landmarks first"};
     if (m_mode != LoopMode::Idle && m_mode != LoopMode::Hold && m_mode != LoopMode::Manual)
         return Error{format("cannot start tracing in {}", toString(m_mode))};
+    if (auto engaged = anchorEngaged(); !engaged)
+        return engaged;
     m_target = -1;
     if (!m_sample.tipValid)
         return Error{"no fresh tip data from the tracker: check that the tip sensor is seen"};
-    m_plannerState = {};
+    m_plannerState = freshPlannerState();
     m_traceFinished = false;
     m_goalsReached = m_goalsSkipped = 0;
     m_goalStarted = m_now;
@@ -216,6 +237,8 @@ Status ControlEngine::resume()
 
 Status ControlEngine::requestSetpoints(const Eigen::Vector3d &pressuresKPa)
 {
+    if (auto engaged = anchorEngaged(); !engaged)
+        return engaged;
     if (m_mode != LoopMode::Idle && m_mode != LoopMode::Hold && m_mode != LoopMode::Manual)
         return Error{format("set points by hand are refused in {}", toString(m_mode))};
     Eigen::Vector3d wanted = pressuresKPa;
@@ -315,8 +338,11 @@ Status ControlEngine::goToTarget(int n)
         return Error{format("there is no target {} (the plate has {})", n + 1, m_projectedMm.size())};
     if (!m_sample.tipValid)
         return Error{"no fresh tip data from the tracker: check that the tip sensor is seen"};
+    if (auto engaged = anchorEngaged(); !engaged)
+        return engaged;
     m_target = n;
-    m_singleGoalState = {};
+    m_arrivedAtTarget = false;
+    m_singleGoalState = freshPlannerState();
     m_goalStarted = m_now;
     m_targetKPa = m_sentKPa;
     enterMode(LoopMode::Auto, Severity::Info, "target-go", format("closing on projected target {}", n + 1));
@@ -332,7 +358,7 @@ Status ControlEngine::enterManual()
     if (!m_sample.tipValid)
         return Error{"no fresh tip data: manual jogging needs the tracker"};
     if (m_mode != LoopMode::Auto || m_target < 0)
-        m_singleGoalState = {};
+        m_singleGoalState = freshPlannerState();
     m_targetKPa = m_sentKPa;
     m_manualGoalMm = estimatedTipMm();
     m_expertChambers = false;
@@ -356,6 +382,9 @@ Status ControlEngine::jog(const Eigen::Vector3d &deltaMm)
         return Error{"jogging needs manual mode"};
     if (!deltaMm.allFinite() || deltaMm.norm() > kMaxJogLeadMm)
         return Error{format("a jog of {} mm is not a small step", deltaMm.norm())};
+    if (m_procedure.state() == ProcedureState::Implant
+        && deltaMm.dot(m_plateToBase.linear().col(2)) < 0.8 * deltaMm.norm())
+        return Error{"an anchor is being driven: only straight away from the plate"};
     if (m_forceLimited && deltaMm.dot(m_plateToBase.linear().col(2)) < 0.0)
         return Error{format("contact force about {} N, at the limit ({} N): jog away from the plate", m_contactForceN,
                             m_profile.limits.maxContactForceN)};
@@ -376,6 +405,8 @@ void ControlEngine::stopJog()
 
 Status ControlEngine::setExpertChambers(bool on)
 {
+    if (auto engaged = anchorEngaged(); on && !engaged)
+        return engaged;
     if (m_mode != LoopMode::Manual)
         return Error{"expert chamber control needs manual mode"};
     m_expertChambers = on;
@@ -392,6 +423,11 @@ Status ControlEngine::stepChamber(int chamber, double deltaKPa)
         return Error{"single chambers are driven in manual expert mode only"};
     if (chamber < 0 || chamber > 2 || !std::isfinite(deltaKPa) || std::abs(deltaKPa) > 10.0)
         return Error{format("chamber {} by {} kPa is not a step", chamber + 1, deltaKPa)};
+    if (auto engaged = anchorEngaged(); !engaged)
+        return engaged;
+    if (m_forceLimited && deltaKPa > 0.0)
+        return Error{format("contact force about {} N, at the limit ({} N): only deflating steps", m_contactForceN,
+                            m_profile.limits.maxContactForceN)};
     Eigen::Vector3d wanted = m_targetKPa;
     wanted(chamber) = std::clamp(wanted(chamber) + deltaKPa, 0.0, m_profile.limits.maxPressureKPa);
     m_targetKPa = wanted;
@@ -432,6 +468,7 @@ void ControlEngine::readPlate()
     plateToTracker.translation() = pose.positionMm;
     m_plateToBase = m_profile.trackerToBase * plateToTracker;
     m_plateValid = true;
+    m_plateTime = pose.time;
     m_plateWindowMm.push_back(m_plateToBase.translation());
     const auto keep = std::size_t(kPlateWindowS * m_bench.tracker->nominalRateHz());
     while (m_plateWindowMm.size() > std::max<std::size_t>(keep, 1))
@@ -441,28 +478,50 @@ void ControlEngine::readPlate()
 
 void ControlEngine::updateContact()
 {
-    // The plate's z points at the robot: the gap is positive while the tip is clear.
-    if (!m_plateValid || !m_haveTip) {
+    const bool plateFresh = m_plateValid && seconds(m_now - m_plateTime) * 1000.0 <= m_profile.limits.trackerTimeoutMs;
+    if (!plateFresh || !m_haveTip) {
+        // Without a fresh plate pose there is no telling where the beating plate is or how
+        // hard the tip presses: manual jogging stops; nothing counts as in contact, or as
+        // clear of the plate.
+        if (m_plateWasFresh && !plateFresh && m_mode == LoopMode::Manual)
+            enterMode(LoopMode::Hold, Severity::Warning, "plate-stale",
+                      "the plate's pose is not fresh: manual jogging stopped");
+        m_plateWasFresh = plateFresh;
         m_inContact = false;
         m_contactForceN = 0.0;
         m_forceLimited = false;
+        m_sample.inContact = false;
+        m_sample.contactForceEstimateN = 0.0;
+        m_sample.plateGapMm = std::nan("");
         return;
     }
+    m_plateWasFresh = true;
+    // The plate's z points at the robot: the gap is positive while the tip is clear.
     const Eigen::Vector3d normal = m_plateToBase.linear().col(2);
     m_sample.plateGapMm = (m_tipMm - m_plateToBase.translation()).dot(normal);
     m_inContact = m_sample.plateGapMm < kContactGapMm;
-    // With the offset held in contact, the estimate is where the tip would be without the
-    // plate; the reading is where the plate holds it. Their difference along the normal is
-    // the SBA's deflection.
-    const double deflectionMm = m_inContact ? (m_tipMm - m_sample.estimatedTipMm).dot(normal) : 0.0;
+    // With the offset held in contact, the estimate (the model at the sent set points plus
+    // the free-space offset) is where the tip would be without the plate; the reading is
+    // where the plate holds it. Their difference along the normal is the SBA's deflection.
+    const Eigen::Vector3d estimate = estimatedTipMm();
+    const double deflectionMm = m_inContact ? (m_tipMm - estimate).dot(normal) : 0.0;
     m_contactForceN = m_profile.limits.contactStiffnessNPerMm * std::max(0.0, deflectionMm);
     const double limitN = m_profile.limits.maxContactForceN;
     const bool wasLimited = m_forceLimited;
     m_forceLimited = m_contactForceN > limitN;
-    if (m_forceLimited && m_mode == LoopMode::Manual && !m_expertChambers) {
-        // Back the goal off by the excess: the planner then eases the chambers.
-        m_manualGoalMm += normal * ((m_contactForceN - limitN) / m_profile.limits.contactStiffnessNPerMm);
-        if (!wasLimited)
+    if (m_forceLimited) {
+        const double excessMm = (m_contactForceN - limitN) / m_profile.limits.contactStiffnessNPerMm;
+        if (m_mode == LoopMode::Manual && !m_expertChambers) {
+            // The goal backs off to the unloaded tip less the excess: it does not add up
+            // from frame to frame while the chambers are still easing.
+            m_manualGoalMm = estimate + normal * excessMm;
+        } else if (m_mode == LoopMode::Manual) {
+            m_targetKPa = m_sentKPa; // expert chambers: hold, and only deflating steps
+        } else if (m_mode == LoopMode::Auto) {
+            enterMode(LoopMode::Hold, Severity::Warning, "contact-force",
+                      format("contact force about {} N, above the limit {} N: holding", m_contactForceN, limitN));
+        }
+        if (!wasLimited && m_mode == LoopMode::Manual)
             post(Severity::Warning, "contact-force",
                  format("contact force about {} N, above the limit {} N: backing off", m_contactForceN, limitN));
     }
@@ -551,12 +610,17 @@ void ControlEngine::runPlanner()
         }
         m_targetKPa = step.value().pressureSetpointsKPa;
         m_singleGoalState = step.value().state;
+        if (!m_inContact) {
+            m_freeOffsetMm = m_singleGoalState.offsetMm;
+            m_haveFreeOffset = m_singleGoalState.filterPrimed;
+        }
         m_singleGoalState.goalIndex = 0; // the single goal is held, not passed
         m_sample.estimatedTipMm = step.value().estimatedTipMm;
         m_sample.errorMm = step.value().filteredErrorMm;
         if (m_target >= 0 && step.value().goalReached) {
             const int reached = m_target;
             m_target = -1;
+            m_arrivedAtTarget = true;
             m_manualGoalMm = step.value().estimatedTipMm;
             m_expertChambers = false;
             enterMode(LoopMode::Manual, Severity::Info, "target-reached",
@@ -564,12 +628,16 @@ void ControlEngine::runPlanner()
         }
         return;
     }
-    const auto step = m_planner.step({m_path, m_tipMm, m_sentKPa, m_plannerState});
+    const auto step = m_planner.step({m_path, m_tipMm, m_sentKPa, m_plannerState, m_inContact});
     if (!step) {
         enterMode(LoopMode::Hold, Severity::Error, "planner", "planner refused to step: " + step.error());
         return;
     }
     const PlannerStep &s = step.value();
+    if (!m_inContact) {
+        m_freeOffsetMm = s.state.offsetMm;
+        m_haveFreeOffset = s.state.filterPrimed;
+    }
     m_targetKPa = s.pressureSetpointsKPa;
     m_sample.estimatedTipMm = s.estimatedTipMm;
     m_sample.errorMm = s.filteredErrorMm;
@@ -734,6 +802,12 @@ void ControlEngine::tick(Timestamp now)
 Status ControlEngine::requestProcedure(ProcedureState to)
 {
     return m_procedure.request(to, *this, m_now);
+}
+
+void ControlEngine::holdForProcedure(const std::string &cause)
+{
+    m_target = -1;
+    safetyEvent("procedure-abort", "procedure aborted (" + cause + "): SAFE HOLD, reset to go on");
 }
 
 void ControlEngine::abortProcedure(const std::string &cause)

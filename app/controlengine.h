@@ -33,7 +33,10 @@ namespace coil::app {
 /// - in Manual, motion only while a jog is held: the goal never leads the tip by more
 ///   than kMaxJogLeadMm, and stopJog() (key release, focus lost) stops it where it is;
 /// - in contact with the plate, the deflection is not fed back as model error, and above
-///   the contact force limit the goal backs off and jogs toward the plate are refused.
+///   the contact force limit the goal backs off (Manual), the chambers hold (expert) or the
+///   loop holds (Auto), and jogs toward the plate are refused;
+/// - while an anchor is driven (procedure in Implant) nothing moves the robot but a jog
+///   straight away from the plate; Abort puts the loop in SafeHold.
 class ControlEngine {
 public:
     using MessageSink = std::function<void(const LoopMessage &)>;
@@ -101,6 +104,11 @@ public:
     void abortProcedure(const std::string &cause);
     AnchorProcedure &procedure() { return m_procedure; }
     const AnchorProcedure &procedure() const { return m_procedure; }
+    /// The procedure's Abort: the loop to SafeHold (set points frozen, any pending resume or
+    /// target dropped); the operator's reset is needed before anything moves again.
+    void holdForProcedure(const std::string &cause);
+    /// The tip reached the projected target it was sent to (and the loop handed over).
+    bool arrivedAtTarget() const { return m_arrivedAtTarget; }
     /// The simulated operator's hands on the handle (sim only): turning or not.
     Status turnSimulatedHandle(bool turning);
     bool hasTorqueHandle() const { return m_bench.torque != nullptr; }
@@ -175,11 +183,19 @@ private:
     int m_freshFrames = 0;              ///< fresh frames since then
 
     void updateContact();
+    PlannerState freshPlannerState() const;
+    /// While an anchor is driven nothing may move the robot but a retreat from the plate.
+    Status anchorEngaged() const;
 
     Eigen::Vector3d m_manualGoalMm = Eigen::Vector3d::Zero();
     bool m_inContact = false;
     double m_contactForceN = 0.0;
     bool m_forceLimited = false; ///< at the contact force limit: no jog toward the plate
+    Timestamp m_plateTime{};
+    bool m_plateWasFresh = false;
+    Eigen::Vector3d m_freeOffsetMm = Eigen::Vector3d::Zero(); ///< model error learnt out of contact
+    bool m_haveFreeOffset = false;
+    bool m_arrivedAtTarget = false;
     bool m_expertChambers = false;
     int m_target = -1; ///< the projected target being approached in Auto, or −1
     PlannerState m_singleGoalState;

@@ -47,7 +47,7 @@ Result<FittedPath> fitLandmarks(anatomy::LandmarkSet landmarks, const std::strin
         return Error{source + ": " + spline.error()};
     auto resampled = spline.value().resample(points);
     if (!resampled)
-        return Error{resampled.error()};
+        return Error{source + ": " + resampled.error()};
     return FittedPath{std::move(inBase), std::move(resampled).value(), std::move(landmarks)};
 }
 

@@ -236,9 +236,16 @@ void LandmarkImportDialog::setBaseFiducials(const QString &path)
         m_baseFiducialsLabel->setText(QString::fromStdString(set.error()));
         m_baseFiducials.reset();
     } else {
-        m_baseFiducialsLabel->setText(
-            tr("%1: %2 points").arg(QFileInfo(path).fileName()).arg(set.value().pointsLpsMm.size()));
-        m_baseFiducials = std::move(set).value();
+        // The base frame is not a patient frame: the numbers are taken as the file writes
+        // them, undoing the RAS → LPS conversion of a file that says RAS.
+        anatomy::LandmarkSet base = std::move(set).value();
+        if (base.source.system == anatomy::CoordinateSystem::RAS)
+            for (auto &p : base.pointsLpsMm)
+                p = anatomy::toLps(p, anatomy::CoordinateSystem::RAS);
+        m_baseFiducialsLabel->setText(tr("%1: %2 points (the numbers as written, in the base frame)")
+                                          .arg(QFileInfo(path).fileName())
+                                          .arg(base.pointsLpsMm.size()));
+        m_baseFiducials = std::move(base);
     }
     m_useFiducials->setChecked(true);
     recompute();

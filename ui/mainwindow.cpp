@@ -351,7 +351,7 @@ void MainWindow::buildDocks()
     grid->addLayout(actions, 8, 1);
     grid->setRowStretch(9, 1);
     procedure->setMinimumWidth(330);
-    dock(tr("Procedure"), "procedureDock", procedure, Qt::RightDockWidgetArea);
+    QDockWidget *procedureDock = dock(tr("Procedure"), "procedureDock", procedure, Qt::RightDockWidgetArea);
 
     m_devices = new QTableWidget(0, 3, this);
     m_devices->setObjectName(QStringLiteral("devicesTable"));
@@ -360,7 +360,9 @@ void MainWindow::buildDocks()
     m_devices->verticalHeader()->hide();
     m_devices->setEditTriggers(QAbstractItemView::NoEditTriggers);
     m_devices->setFocusPolicy(Qt::NoFocus);
-    dock(tr("Devices"), "devicesDock", m_devices, Qt::RightDockWidgetArea);
+    QDockWidget *devicesDock = dock(tr("Devices"), "devicesDock", m_devices, Qt::RightDockWidgetArea);
+    // Every device's row in view: the procedure takes only the room it needs.
+    resizeDocks({procedureDock, devicesDock}, {300, 200}, Qt::Vertical);
 
     m_pressureChart = new StripChart(tr("kPa"),
                                      {{tr("set 1"), QColor(0xe5, 0x48, 0x48), true},
@@ -437,6 +439,8 @@ void MainWindow::updateProcedure(const LoopSample &s)
     using S = ProcedureState;
     const bool entered = s.procedureState != m_procedureState;
     m_procedureState = s.procedureState;
+    if (entered)
+        updateActions();
     const int anchor = s.anchor + 1;
     const bool allIn = int(s.anchorsMm.size()) >= s.anchorsPlanned;
     QString next;
@@ -533,7 +537,7 @@ void MainWindow::showSample(const LoopSample &s, const RobotView &robot)
                                          .arg(s.errorMm, 0, 'f', 2)
                                    : tr("no tracker data"));
     for (std::size_t i = 0; i < m_targetButtons.size(); ++i)
-        m_targetButtons[i]->setEnabled(i < s.projectedTargetsMm.size()
+        m_targetButtons[i]->setEnabled(i < s.projectedTargetsMm.size() && s.procedureState != ProcedureState::Implant
                                        && (m_mode == LoopMode::Idle || m_mode == LoopMode::Hold
                                            || m_mode == LoopMode::Manual));
 
@@ -578,7 +582,7 @@ void MainWindow::showSample(const LoopSample &s, const RobotView &robot)
     case LoopMode::Manual:
         m_stepLabel->setText(s.expertChambers ? tr("Expert: single chambers") : tr("Manual contact"));
         m_nextLabel->setText(s.expertChambers ? tr("Q/A, W/S, E/D drive chambers 1, 2, 3")
-                                              : tr("Jog to contact: arrows, Page Up/Down"));
+                                              : tr("Jog: arrows, Page Up/Down"));
         break;
     case LoopMode::Hold:
         m_stepLabel->setText(tr("Holding"));
@@ -646,13 +650,14 @@ void MainWindow::updateModeIndicator()
 void MainWindow::updateActions()
 {
     const bool idleLike = m_mode == LoopMode::Idle || m_mode == LoopMode::Hold || m_mode == LoopMode::Manual;
-    m_start->setEnabled(idleLike && m_pathPoints > 0);
+    const bool engaged = m_procedureState == ProcedureState::Implant; // an anchor is being driven
+    m_start->setEnabled(idleLike && m_pathPoints > 0 && !engaged);
     m_pause->setEnabled(m_mode == LoopMode::Auto);
     m_resume->setEnabled(m_mode == LoopMode::Hold);
     m_manual->setEnabled(m_mode == LoopMode::Idle || m_mode == LoopMode::Hold || m_mode == LoopMode::Auto
                          || m_mode == LoopMode::Manual);
     m_manual->setChecked(m_mode == LoopMode::Manual);
-    m_expert->setEnabled(m_mode == LoopMode::Manual);
+    m_expert->setEnabled(m_mode == LoopMode::Manual && !engaged);
     m_expert->setChecked(m_mode == LoopMode::Manual && m_expertOn);
     m_resetButton->setEnabled(m_mode == LoopMode::EStop || m_mode == LoopMode::SafeHold);
     // A new path only while nothing follows the old one.

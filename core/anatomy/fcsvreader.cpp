@@ -116,7 +116,7 @@ Result<LandmarkSet> FcsvReader::parse(std::string_view text, const std::string &
     // Slicer before 4.11 wrote RAS and, before 4.6, did not say so.
     set.source = {CoordinateSystem::RAS, false};
     std::string version;
-    std::size_t xColumn = 1, labelColumn = 11;
+    std::size_t xColumn = 1, labelColumn = 11; // Slicer's fixed columns, unless a columns line says
 
     int lineNumber = 0;
     while (!text.empty()) {
@@ -151,6 +151,7 @@ Result<LandmarkSet> FcsvReader::parse(std::string_view text, const std::string &
             } else if (key == "columns") {
                 const auto names = splitRow(value);
                 xColumn = names.size();
+                labelColumn = std::string::npos;
                 for (std::size_t i = 0; i < names.size(); ++i) {
                     const auto name = trim(names[i]);
                     if (name == "x" && xColumn == names.size())

@@ -4,6 +4,8 @@
 #include "filebytes.h"
 #include "polydatafile.h"
 
+#include <exception>
+
 namespace coil::anatomy {
 
 namespace {
@@ -48,6 +50,15 @@ bool PolyDataMeshReader::canRead(const std::string &path) const
 }
 
 Result<SurfaceMesh> PolyDataMeshReader::read(const std::string &path, const AnatomyOptions &options) const
+{
+    try {
+        return readMesh(path, options);
+    } catch (const std::exception &e) {
+        return Error{path + ": could not be read: " + e.what()};
+    }
+}
+
+Result<SurfaceMesh> PolyDataMeshReader::readMesh(const std::string &path, const AnatomyOptions &options) const
 {
     auto file = detail::readPolyDataFile(path, toDetail(m_format));
     if (!file)

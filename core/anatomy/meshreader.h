@@ -57,6 +57,7 @@ public:
     Result<SurfaceMesh> read(const std::string &path, const AnatomyOptions &options) const override;
 
 private:
+    Result<SurfaceMesh> readMesh(const std::string &path, const AnatomyOptions &options) const;
     Format m_format;
 };
 
@@ -68,6 +69,9 @@ public:
     std::string_view formatName() const override { return "CT volume (.nrrd, .mha, .nii)"; }
     bool canRead(const std::string &path) const override;
     Result<SurfaceMesh> read(const std::string &path, const AnatomyOptions &options) const override;
+
+private:
+    Result<SurfaceMesh> readVolume(const std::string &path, const AnatomyOptions &options) const;
 };
 
 const std::vector<std::unique_ptr<MeshReader>> &meshReaders();

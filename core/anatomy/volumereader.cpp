@@ -23,6 +23,7 @@
 #include <vtkPointData.h>
 
 #include <algorithm>
+#include <exception>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -100,9 +101,27 @@ struct Geometry {
     SourceConvention source;
 };
 
+// A display surface needs no more; larger volumes are refused before VTK allocates them.
+constexpr double kMaxVoxels = 1024.0 * 1024.0 * 1024.0;
+
+Status checkVoxelCount(const std::string &path, const std::vector<double> &sizes, const char *field)
+{
+    double voxels = 1.0;
+    for (double d : sizes)
+        voxels *= d;
+    if (sizes.empty() || !(voxels >= 1.0))
+        return {};
+    if (voxels > kMaxVoxels)
+        return Error{format("{}: {} declares {} voxels; volumes up to {} are surfaced", path, field, voxels, kMaxVoxels)};
+    return {};
+}
+
 Result<Geometry> nrrdGeometry(const std::string &path)
 {
     const auto fields = headerFields(path, ':');
+    if (const auto it = fields.find("sizes"); it != fields.end())
+        if (auto ok = checkVoxelCount(path, numbers(it->second), "NRRD 'sizes'"); !ok)
+            return Error{ok.error()};
     Geometry g;
     Eigen::Matrix3d directions = Eigen::Matrix3d::Identity();
     Eigen::Vector3d origin = Eigen::Vector3d::Zero();
@@ -143,6 +162,9 @@ Result<Geometry> nrrdGeometry(const std::string &path)
 Result<Geometry> metaGeometry(const std::string &path)
 {
     const auto fields = headerFields(path, '=');
+    if (const auto it = fields.find("DimSize"); it != fields.end())
+        if (auto ok = checkVoxelCount(path, numbers(it->second), "MetaImage DimSize"); !ok)
+            return Error{ok.error()};
     Geometry g;
     // MetaImage from ITK is in LPS physical space; AnatomicalOrientation describes the
     // voxel axes, not the space, so it does not change the convention.
@@ -213,16 +235,23 @@ Status sniffVolume(const std::string &path, VolumeFormat format, const std::stri
 
 double otsuThreshold(vtkDataArray *scalars)
 {
+    // Float CTs often hold NaN outside the field of view: finite voxels only.
     double range[2];
-    scalars->GetRange(range, 0);
-    if (!(range[1] > range[0]))
-        return range[0];
+    scalars->GetFiniteRange(range, 0);
+    if (!std::isfinite(range[0]) || !std::isfinite(range[1]) || !(range[1] > range[0]))
+        return std::isfinite(range[0]) ? range[0] : 0.0;
     constexpr int kBins = 256;
     std::vector<double> histogram(kBins, 0.0);
     const vtkIdType n = scalars->GetNumberOfTuples();
     const double scale = (kBins - 1) / (range[1] - range[0]);
-    for (vtkIdType i = 0; i < n; ++i)
-        histogram[std::size_t((scalars->GetComponent(i, 0) - range[0]) * scale)] += 1.0;
+    double counted = 0.0;
+    for (vtkIdType i = 0; i < n; ++i) {
+        const double v = scalars->GetComponent(i, 0);
+        if (!std::isfinite(v))
+            continue;
+        histogram[std::size_t(std::clamp((v - range[0]) * scale, 0.0, double(kBins - 1)))] += 1.0;
+        counted += 1.0;
+    }
     double sumAll = 0.0;
     for (int b = 0; b < kBins; ++b)
         sumAll += b * histogram[std::size_t(b)];
@@ -230,7 +259,7 @@ double otsuThreshold(vtkDataArray *scalars)
     int bestBin = 0;
     for (int b = 0; b < kBins; ++b) {
         weightBelow += histogram[std::size_t(b)];
-        const double weightAbove = double(n) - weightBelow;
+        const double weightAbove = counted - weightBelow;
         if (weightBelow == 0.0 || weightAbove == 0.0)
             continue;
         sumBelow += b * histogram[std::size_t(b)];
@@ -253,6 +282,16 @@ bool VolumeSurfaceReader::canRead(const std::string &path) const
 }
 
 Result<SurfaceMesh> VolumeSurfaceReader::read(const std::string &path, const AnatomyOptions &options) const
+{
+    // VTK may throw (a bad_alloc on a hostile header): an error here, never on the caller.
+    try {
+        return readVolume(path, options);
+    } catch (const std::exception &e) {
+        return Error{path + ": could not be read: " + e.what()};
+    }
+}
+
+Result<SurfaceMesh> VolumeSurfaceReader::readVolume(const std::string &path, const AnatomyOptions &options) const
 {
     const std::string ext = lowerExtension(path);
     const auto volume = volumeFormat(ext);

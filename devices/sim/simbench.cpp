@@ -235,6 +235,8 @@ void SimBench::captureTrackerFrame()
     };
     report(f.tipToTracker, m_tipPose);
     report(f.plateToTracker, m_platePose);
+    if (m_plateHidden)
+        m_platePose.status = PoseStatus::Missing;
 }
 
 bool SimBench::setSetpoints(const Eigen::Vector3d &pressuresKPa)

@@ -93,6 +93,8 @@ public:
     /// An outside load squeezing a chamber adds this much to its pressure.
     void setExternalPressure(int chamber, double kPa) { m_chambers.at(chamber).externalKPa = kPa; }
     void unplugHandle() { m_handleUnplugged = true; }
+    /// The plate's reference sensor leaves the field (its poses MISSING); the tip stays seen.
+    void hidePlate(bool hidden = true) { m_plateHidden = hidden; }
     /// The controller's pressure readings turn to NaN (a broken sensor or a garbled line).
     void corruptTelemetry() { m_telemetryCorrupt = true; }
     bool pumpUnplugged() const { return m_pumpUnplugged; }
@@ -159,6 +161,7 @@ private:
     ToolPose m_tipPose;
     ToolPose m_platePose;
     bool m_trackerSilent = false;
+    bool m_plateHidden = false;
 
     struct Contact {
         Eigen::Vector3d tipMm = Eigen::Vector3d::Zero();

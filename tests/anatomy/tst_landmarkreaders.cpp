@@ -22,7 +22,8 @@ std::vector<Eigen::Vector3d> sampleAnnulus()
 
 std::string writeTemp(const std::string &name, const std::string &bytes)
 {
-    const auto dir = std::filesystem::temp_directory_path() / "coilpilot-tst-anatomy";
+    const auto dir = std::filesystem::temp_directory_path() / "coilpilot-tst-anatomy"
+                     / testing::UnitTest::GetInstance()->current_test_info()->name();
     std::filesystem::create_directories(dir);
     const std::string path = (dir / name).string();
     std::ofstream(path, std::ios::binary) << bytes;

@@ -30,7 +30,8 @@ namespace {
 
 std::string tempPath(const std::string &name)
 {
-    const auto dir = std::filesystem::temp_directory_path() / "coilpilot-tst-mesh";
+    const auto dir = std::filesystem::temp_directory_path() / "coilpilot-tst-mesh"
+                     / testing::UnitTest::GetInstance()->current_test_info()->name();
     std::filesystem::create_directories(dir);
     return (dir / name).string();
 }
@@ -299,4 +300,33 @@ TEST(VolumeReader, AnIsoValueOutsideTheVolumeIsAnError)
     auto mesh = readAnatomy(file, options);
     ASSERT_FALSE(mesh.ok());
     EXPECT_NE(mesh.error().find("no surface at iso-value 5000"), std::string::npos) << mesh.error();
+}
+
+TEST(VolumeReader, NaNVoxelsAreIgnoredAndHugeVolumesRefusedBeforeReading)
+{
+    // A float volume with NaN outside its field of view, as float CTs have.
+    const int n = 24;
+    std::vector<float> voxels(std::size_t(n) * n * n);
+    for (int k = 0; k < n; ++k)
+        for (int j = 0; j < n; ++j)
+            for (int i = 0; i < n; ++i) {
+                const double r = (Eigen::Vector3d(i, j, k) - Eigen::Vector3d(12, 12, 12)).norm();
+                voxels[std::size_t((k * n + j) * n + i)] = i < 3 ? std::nanf("") : (r < 6.0 ? 900.0f : -900.0f);
+            }
+    const std::string file = tempPath("nan.nrrd");
+    {
+        std::ofstream out(file, std::ios::binary);
+        out << "NRRD0004\ntype: float\ndimension: 3\nsizes: 24 24 24\nendian: little\nencoding: raw\n\n";
+        out.write(reinterpret_cast<const char *>(voxels.data()), std::streamsize(voxels.size() * 4));
+    }
+    auto mesh = readAnatomy(file);
+    ASSERT_TRUE(mesh.ok()) << mesh.error();
+    EXPECT_LT((centroid(mesh.value()) - Eigen::Vector3d(12, 12, 12)).norm(), 0.3);
+
+    const std::string huge = tempPath("huge.nrrd");
+    std::ofstream(huge, std::ios::binary) << "NRRD0004\ntype: short\ndimension: 3\nsizes: 5000 5000 5000\n"
+                                             "endian: little\nencoding: raw\n\n0000";
+    auto refused = readAnatomy(huge);
+    ASSERT_FALSE(refused.ok());
+    EXPECT_NE(refused.error().find("declares 1.25e+11 voxels"), std::string::npos) << refused.error();
 }

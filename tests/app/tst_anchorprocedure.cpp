@@ -139,6 +139,30 @@ TEST_F(Procedure, EveryStepChecksItsConditionFirst)
     EXPECT_EQ(loop->procedure().state(), S::Contact);
 }
 
+TEST_F(Procedure, ImplantNeedsTheTipOverItsTarget)
+{
+    // GIVEN contact closed 5 mm to the side of the target (the operator pushed along the tool)
+    build();
+    operate([this] { return loop->procedure().state() == S::Contact; });
+    const Eigen::Vector3d normal = loop->sample().plateToBase.linear().col(2);
+    const Eigen::Vector3d side = loop->sample().plateToBase.linear().col(0);
+    for (int i = 0; i < 50; ++i) {
+        ASSERT_TRUE(loop->jog(side * 0.1).ok());
+        runFor(50ms);
+    }
+    for (int i = 0; i < 200 && !(loop->sample().inContact && loop->sample().plateGapMm < 0.0); ++i) {
+        static_cast<void>(loop->jog(-normal * 0.2));
+        runFor(50ms);
+    }
+    ASSERT_TRUE(loop->sample().inContact);
+    // THEN the anchor is not driven there
+    auto off = loop->requestProcedure(S::Implant);
+    ASSERT_FALSE(off.ok());
+    EXPECT_NE(off.error().find("mm from target 1 (3 mm at most): move over the target first"), std::string::npos)
+        << off.error();
+    EXPECT_EQ(loop->procedure().state(), S::Contact);
+}
+
 TEST_F(Procedure, TheNextAnchorWaitsForTheTipToLeaveThePlate)
 {
     build();
@@ -175,8 +199,81 @@ TEST_F(Procedure, AbortFromAnyStepStopsTheMotion)
     ASSERT_EQ(loop->mode(), LoopMode::Auto);
     ASSERT_TRUE(loop->requestProcedure(S::SafeHold).ok());
     EXPECT_EQ(loop->procedure().state(), S::SafeHold);
-    EXPECT_NE(loop->mode(), LoopMode::Auto);
     EXPECT_EQ(loop->procedure().machine().history().back().cause, "operator abort");
+    // The loop is in SafeHold too: nothing moves until the operator's reset.
+    EXPECT_EQ(loop->mode(), LoopMode::SafeHold);
+    EXPECT_FALSE(loop->resume().ok());
+    EXPECT_FALSE(loop->goToTarget(0).ok());
+    EXPECT_FALSE(loop->enterManual().ok());
+    const Eigen::Vector3d held = loop->sample().setpointKPa;
+    runFor(2s);
+    EXPECT_LT((loop->sample().setpointKPa - held).norm(), 1e-9);
+}
+
+TEST_F(Procedure, NothingMovesTheRobotWhileAnAnchorIsDriven)
+{
+    build();
+    operate([this] { return loop->procedure().state() == S::Implant; });
+    ASSERT_EQ(loop->procedure().state(), S::Implant);
+    const Eigen::Vector3d normal = loop->sample().plateToBase.linear().col(2);
+    const Eigen::Vector3d side = loop->sample().plateToBase.linear().col(0);
+    EXPECT_FALSE(loop->goToTarget(1).ok());
+    EXPECT_FALSE(loop->requestSetpoints({10, 10, 10}).ok());
+    EXPECT_FALSE(loop->setExpertChambers(true).ok());
+    auto sideways = loop->jog(side * 0.2);
+    ASSERT_FALSE(sideways.ok());
+    EXPECT_NE(sideways.error().find("an anchor is being driven"), std::string::npos) << sideways.error();
+    EXPECT_FALSE(loop->jog(-normal * 0.2).ok());
+    EXPECT_TRUE(loop->jog(normal * 0.2).ok()); // straight away from the plate is allowed
+}
+
+TEST_F(Procedure, ReenteringManualInContactKeepsTheSensedForce)
+{
+    // GIVEN the tip pressed on the plate with a sensed force
+    build();
+    operate([this] { return loop->procedure().state() == S::Contact; });
+    const Eigen::Vector3d normal = loop->sample().plateToBase.linear().col(2);
+    double force = 0.0;
+    for (int i = 0; i < 200 && force < 0.8; ++i) {
+        static_cast<void>(loop->jog(-normal * 0.2));
+        runFor(50ms);
+        force = loop->sample().contactForceEstimateN;
+    }
+    ASSERT_GT(force, 0.8);
+    // WHEN the operator leaves manual and takes it again, still pressed on the plate
+    loop->leaveManual();
+    runFor(100ms);
+    ASSERT_TRUE(loop->enterManual().ok());
+    // THEN over the next beat the deflection is still read as force, not learnt as model error
+    double after = 0.0;
+    for (int i = 0; i < 1200; ++i) {
+        runFor(1ms);
+        after = std::max(after, loop->sample().contactForceEstimateN);
+    }
+    EXPECT_GT(after, 0.6);
+}
+
+TEST_F(Procedure, LosingThePlateInContactHoldsAndNothingCountsAsContact)
+{
+    build();
+    operate([this] { return loop->procedure().state() == S::Contact; });
+    const Eigen::Vector3d normal = loop->sample().plateToBase.linear().col(2);
+    for (int i = 0; i < 200 && !loop->sample().inContact; ++i) {
+        static_cast<void>(loop->jog(-normal * 0.2));
+        runFor(50ms);
+    }
+    ASSERT_TRUE(loop->sample().inContact);
+    // WHEN the plate's sensor leaves the field while the tip presses on it
+    sim->hidePlate();
+    runFor(300ms);
+    // THEN the loop holds, and neither contact nor "clear of the plate" is claimed
+    EXPECT_EQ(loop->mode(), LoopMode::Hold);
+    EXPECT_TRUE(said("plate-stale"));
+    EXPECT_FALSE(loop->sample().inContact);
+    EXPECT_TRUE(std::isnan(loop->sample().plateGapMm));
+    auto implant = loop->requestProcedure(S::Implant);
+    ASSERT_FALSE(implant.ok());
+    EXPECT_NE(implant.error().find("implant from manual contact"), std::string::npos) << implant.error();
 }
 
 TEST_F(Procedure, PushingHardIntoThePlateIsLimitedBelowTissueDamage)

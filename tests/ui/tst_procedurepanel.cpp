@@ -27,9 +27,12 @@ private slots:
         auto controller = app::ConsoleController::create(profile.value(), 3, window).value();
         controller->setPath(app::loadSampleAnnulus().value());
         LoopSample last;
+        double maxTorqueNmm = 0.0;
         QObject context;
-        QObject::connect(controller->loop(), &app::ControlLoop::snapshotReady, &context,
-                         [&] { last = controller->loop()->latestSnapshot(); }, Qt::QueuedConnection);
+        QObject::connect(controller->loop(), &app::ControlLoop::snapshotReady, &context, [&] {
+            last = controller->loop()->latestSnapshot();
+            maxTorqueNmm = std::max(maxTorqueNmm, last.torqueNmm);
+        }, Qt::QueuedConnection);
         controller->start();
         window.resize(1280, 800);
         window.show();
@@ -61,7 +64,9 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(last.preloadReached, 15000);
         turn->click();
         QTRY_VERIFY_WITH_TIMEOUT(!last.handleTurning, 2000);
-        QVERIFY(window.torqueChart()->lastValue(0) > 2.0);
+        QVERIFY(maxTorqueNmm > 2.0);                             // the preload, seen live
+        QCOMPARE(window.torqueChart()->lastValue(1), 2.5);       // and its dashed line (EF30)
+        QVERIFY(window.torqueChart()->pointCount(0) > 5);
         QTRY_VERIFY_WITH_TIMEOUT(next->isEnabled(), 2000);
         QCOMPARE(next->text(), QStringLiteral("Navigate"));
         next->click();
@@ -70,18 +75,40 @@ private slots:
         QCOMPARE(next->text(), QStringLiteral("Implant"));
         QVERIFY(!next->isEnabled()); // not in contact yet
 
-        // Contact: Page Up, held (auto-repeat), until the plate holds the tip over a beat.
+        // Contact: as the operator watches the tip and the target, arrows across the tool to
+        // stay over the target, Page Up (auto-repeat) along it until the plate holds the tip.
         QTest::keyClick(&window, Qt::Key_Plus); // a 0.5 mm step
         QElapsedTimer held;
         held.start();
         int inContactFor = 0;
-        while (held.elapsed() < 20000 && inContactFor < 30) {
-            if (!last.inContact)
-                QTest::keyPress(&window, Qt::Key_PageUp);
+        int pressed = 0;
+        while (held.elapsed() < 30000 && inContactFor < 30) {
+            const Eigen::Vector3d normal = last.plateToBase.linear().col(2);
+            Eigen::Vector3d toTarget = last.targetsMm[std::size_t(last.anchorTarget)] - last.tipMm;
+            toTarget -= toTarget.dot(normal) * normal;
+            int key = 0;
+            if (toTarget.norm() > 0.5) {
+                double best = 0.0;
+                for (int k : {Qt::Key_Left, Qt::Key_Right, Qt::Key_Up, Qt::Key_Down}) {
+                    const double along = window.jogForKey(k).normalized().dot(toTarget.normalized());
+                    if (along > best) {
+                        best = along;
+                        key = k;
+                    }
+                }
+            } else if (!last.inContact || last.plateGapMm > 0.0) {
+                key = Qt::Key_PageUp;
+            }
+            if (key != pressed && pressed != 0)
+                QTest::keyRelease(&window, Qt::Key(pressed));
+            if (key != 0)
+                QTest::keyPress(&window, Qt::Key(key));
+            pressed = key;
             QTest::qWait(40);
-            inContactFor = last.inContact && last.plateGapMm < 0.0 ? inContactFor + 1 : 0;
+            inContactFor = last.inContact && last.plateGapMm < 0.0 && toTarget.norm() < 1.5 ? inContactFor + 1 : 0;
         }
-        QTest::keyRelease(&window, Qt::Key_PageUp);
+        if (pressed != 0)
+            QTest::keyRelease(&window, Qt::Key(pressed));
         QVERIFY2(last.inContact, qPrintable(QString::number(last.plateGapMm)));
         QTRY_VERIFY_WITH_TIMEOUT(next->isEnabled(), 3000);
         next->click();
