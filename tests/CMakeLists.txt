@@ -18,3 +18,8 @@ endif()
 add_test(NAME fuzz_parsers
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzzers.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/fuzz 10)
 set_tests_properties(fuzz_parsers PROPERTIES LABELS unit TIMEOUT 900)
+
+# The Debian package: built by CPack, unpacked into a throwaway root, run from there.
+add_test(NAME packaging.deb COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/packaging/package_test.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(packaging.deb PROPERTIES LABELS integration TIMEOUT 600
+                     PASS_REGULAR_EXPRESSION "PASS:" FAIL_REGULAR_EXPRESSION "FAIL:")

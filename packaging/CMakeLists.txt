@@ -1,0 +1,38 @@
+# SPDX-License-Identifier: BSD-3-Clause
+# What a bench PC gets: the binary, its desktop entry, icon and AppStream metadata, the
+# default bench profile and the sample data; a Debian package from CPack, with its
+# dependencies computed by dpkg-shlibdeps (`cpack -G DEB` in the build folder).
+include(GNUInstallDirs)
+
+install(FILES coilpilot.desktop DESTINATION ${CMAKE_INSTALL_DATADIR}/applications)
+install(FILES ${PROJECT_SOURCE_DIR}/resources/icons/coilpilot.svg
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/scalable/apps)
+configure_file(io.coilpilot.CoilPilot.metainfo.xml ${CMAKE_CURRENT_BINARY_DIR}/io.coilpilot.CoilPilot.metainfo.xml @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/io.coilpilot.CoilPilot.metainfo.xml
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/metainfo)
+install(FILES ${PROJECT_SOURCE_DIR}/resources/profiles/sim.json
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/coilpilot/profiles)
+install(FILES ${PROJECT_SOURCE_DIR}/resources/landmarks/sample-annulus.csv
+              ${PROJECT_SOURCE_DIR}/tests/data/anatomy/annulus-slicer5.mrk.json
+              ${PROJECT_SOURCE_DIR}/tests/data/anatomy/annulus-v52.fcsv
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/coilpilot/landmarks)
+install(FILES ${PROJECT_SOURCE_DIR}/LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/coilpilot RENAME copyright)
+
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME coilpilot)
+set(CPACK_PACKAGE_VENDOR "CoilPilot")
+set(CPACK_PACKAGE_CONTACT "CoilPilot developers <dev@coilpilot.invalid>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "${PROJECT_DESCRIPTION}")
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_HOMEPAGE "${PROJECT_HOMEPAGE_URL}")
+# Qt's plugins (platforms, SQLite) are loaded at run time, not linked: name them.
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "qt6-qpa-plugins, libqt6svg6")
+set(CPACK_DEBIAN_PACKAGE_DESCRIPTION "${PROJECT_DESCRIPTION}
+ The bench console for a stacked balloon actuator that implants coiled anchors: landmark
+ import from 3D Slicer, closed-loop path tracing, keyboard contact, torque-watched
+ implantation and photo measurement, on a simulated bench by default.")
+include(CPack)
