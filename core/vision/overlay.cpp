@@ -94,8 +94,23 @@ Result<cv::Mat> drawImplantOverlay(const cv::Mat &photo, const ImplantMeasuremen
             const cv::Point2d p = m.targets[t].centrePx;
             const int ring = ringAt(m.targets[t].centreMm);
             cv::circle(out, pt(p), ring << shift, kTarget, thick, cv::LINE_AA, shift);
-            cv::putText(out, format("T{}", t + 1), textAt(p + cv::Point2d(1.2, -1.2) * ring),
-                        cv::FONT_HERSHEY_SIMPLEX, font, kTarget, thick, cv::LINE_AA);
+            // The target's label sits opposite its anchors (whose labels point away from
+            // it), so that the two never cover each other.
+            cv::Point2d towardAnchors(0, 0);
+            for (const auto &e : m.errors)
+                if (e.targetIndex == static_cast<int>(t))
+                    towardAnchors += e.anchorPx - e.targetPx;
+            cv::Point2d side = cv::norm(towardAnchors) > 1e-6 ? -towardAnchors / cv::norm(towardAnchors)
+                                                               : cv::Point2d(0.7071, -0.7071);
+            const std::string name = format("T{}", t + 1);
+            int base = 0;
+            const cv::Size extent = cv::getTextSize(name, cv::FONT_HERSHEY_SIMPLEX, font, thick, &base);
+            cv::Point2d labelAt = p + side * (ring + 3.0 * thick);
+            if (side.x < 0)
+                labelAt.x -= extent.width;
+            if (side.y > 0)
+                labelAt.y += extent.height;
+            cv::putText(out, name, textAt(labelAt), cv::FONT_HERSHEY_SIMPLEX, font, kTarget, thick, cv::LINE_AA);
         }
         std::vector<bool> matched(m.anchors.size(), false);
         for (const auto &e : m.errors) {
