@@ -77,7 +77,8 @@ Status AnchorProcedure::request(ProcedureState to, ControlEngine &engine, Timest
             if (d.state != "streaming")
                 return Error{format("{} is {}, not streaming", d.name, d.state)};
         if (state() == ProcedureState::Idle && s.measuredKPa.maxCoeff() > kVentedKPa)
-            return Error{format("chambers at up to {} kPa: the procedure starts vented", s.measuredKPa.maxCoeff())};
+            return Error{format("chambers at up to {} kPa: the procedure starts vented (Control → Vent chambers)",
+                                s.measuredKPa.maxCoeff())};
         // After a SafeHold the tip may still be on the plate, an anchor in it.
         if (state() == ProcedureState::SafeHold && s.measuredKPa.maxCoeff() > kVentedKPa
             && (!s.plateValid || std::isnan(s.plateGapMm) || s.plateGapMm < kRetractedGapMm))

@@ -81,6 +81,7 @@ ConsoleController::ConsoleController(const devices::BenchProfile &profile, std::
         QMetaObject::invokeMethod(loop, [loop, to] { loop->requestProcedure(to); }, Qt::QueuedConnection);
     });
     connect(&window, &MainWindow::procedureAbortRequested, this, queued(&ControlLoop::abortProcedure));
+    connect(&window, &MainWindow::ventRequested, this, queued(&ControlLoop::ventChambers));
     connect(&window, &MainWindow::handleTurnRequested, this, [loop](bool on) {
         QMetaObject::invokeMethod(loop, [loop, on] { loop->turnSimulatedHandle(on); }, Qt::QueuedConnection);
     });

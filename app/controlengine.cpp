@@ -136,6 +136,20 @@ void ControlEngine::startVent()
     m_sentKPa.setZero();
 }
 
+Status ControlEngine::ventChambers()
+{
+    if (m_mode != LoopMode::Idle && m_mode != LoopMode::Hold)
+        return Error{format("venting is for a robot at rest (Idle or Hold), not in {}", toString(m_mode))};
+    if (auto engaged = anchorEngaged(); !engaged)
+        return engaged;
+    if (m_bench.pressure->state() != DeviceState::Streaming)
+        return Error{"the pump controller is not streaming"};
+    m_staleHold = false;
+    startVent();
+    post(Severity::Info, "vent", "venting every chamber at the controller's safe rate");
+    return {};
+}
+
 bool ControlEngine::ventDone() const
 {
     if (m_mode == LoopMode::EStop || m_bench.pressure->state() != DeviceState::Streaming
@@ -201,6 +215,7 @@ Status ControlEngine::startTrace()
     if (!m_sample.tipValid)
         return Error{"no fresh tip data from the tracker: check that the tip sensor is seen"};
     m_plannerState = freshPlannerState();
+    m_venting = false;
     m_traceFinished = false;
     m_goalsReached = m_goalsSkipped = 0;
     m_goalStarted = m_now;
@@ -341,6 +356,7 @@ Status ControlEngine::goToTarget(int n)
     if (auto engaged = anchorEngaged(); !engaged)
         return engaged;
     m_target = n;
+    m_venting = false;
     m_arrivedAtTarget = false;
     m_singleGoalState = freshPlannerState();
     m_goalStarted = m_now;
@@ -360,6 +376,7 @@ Status ControlEngine::enterManual()
     if (m_mode != LoopMode::Auto || m_target < 0)
         m_singleGoalState = freshPlannerState();
     m_targetKPa = m_sentKPa;
+    m_venting = false;
     m_manualGoalMm = estimatedTipMm();
     m_expertChambers = false;
     m_target = -1;

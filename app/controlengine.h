@@ -53,6 +53,9 @@ public:
     /// Starts venting every chamber at the controller's safe rate (not in E-stop, where the
     /// pumps hold). Keep ticking — the heartbeat must go on — until ventDone().
     void startVent();
+    /// The operator's vent (Idle or Hold, no anchor engaged): every chamber to zero at the
+    /// controller's safe rate; the next motion command sends set points again.
+    Status ventChambers();
     /// Every chamber below 1 kPa, or venting impossible (E-stop, controller lost).
     bool ventDone() const;
     /// Stops and disconnects every device. Vent first (startVent) unless in E-stop.

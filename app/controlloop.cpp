@@ -294,6 +294,12 @@ void ControlLoop::requestProcedure(ProcedureState to)
         refuse("procedure", m_engine->requestProcedure(to));
 }
 
+void ControlLoop::ventChambers()
+{
+    if (m_engine)
+        refuse("vent", m_engine->ventChambers());
+}
+
 void ControlLoop::abortProcedure()
 {
     if (m_engine)

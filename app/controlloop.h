@@ -64,6 +64,8 @@ public slots:
     /// the handle. Refusals come back as messages saying why.
     void requestProcedure(coil::ProcedureState to);
     void abortProcedure();
+    /// Vents every chamber (the robot at rest).
+    void ventChambers();
     void turnSimulatedHandle(bool turning);
     void enterManual();
     void leaveManual();

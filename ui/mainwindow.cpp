@@ -220,6 +220,10 @@ MainWindow::MainWindow(const GlProbe &probe, QWidget *parent)
     quit->setShortcut(QKeySequence::Quit);
     QMenu *control = menuBar()->addMenu(tr("&Control"));
     control->addActions({m_start, m_pause, m_resume, m_manual, m_expert});
+    control->addSeparator();
+    m_vent = control->addAction(tr("&Vent chambers"), this, &MainWindow::ventRequested);
+    m_vent->setObjectName(QStringLiteral("vent"));
+    m_vent->setToolTip(tr("Every chamber to zero at the controller's safe rate (the robot at rest)"));
     QMenu *viewMenu = menuBar()->addMenu(tr("&View"));
     viewMenu->addActions({front, top, along});
     QAction *reset = viewMenu->addAction(tr("&Reset view"), m_sceneView, &SceneView::frameScene);
@@ -361,8 +365,8 @@ void MainWindow::buildDocks()
     m_devices->setEditTriggers(QAbstractItemView::NoEditTriggers);
     m_devices->setFocusPolicy(Qt::NoFocus);
     QDockWidget *devicesDock = dock(tr("Devices"), "devicesDock", m_devices, Qt::RightDockWidgetArea);
-    // Every device's row in view: the procedure takes only the room it needs.
-    resizeDocks({procedureDock, devicesDock}, {300, 200}, Qt::Vertical);
+    m_procedureDock = procedureDock;
+    m_devicesDock = devicesDock;
 
     m_pressureChart = new StripChart(tr("kPa"),
                                      {{tr("set 1"), QColor(0xe5, 0x48, 0x48), true},
@@ -662,6 +666,7 @@ void MainWindow::updateActions()
     m_resetButton->setEnabled(m_mode == LoopMode::EStop || m_mode == LoopMode::SafeHold);
     // A new path only while nothing follows the old one.
     m_importLandmarks->setEnabled(m_mode != LoopMode::Auto && m_mode != LoopMode::Manual);
+    m_vent->setEnabled((m_mode == LoopMode::Idle || m_mode == LoopMode::Hold) && !engaged);
 }
 
 Eigen::Vector3d MainWindow::jogForKey(int key) const
@@ -731,6 +736,17 @@ void MainWindow::keyReleaseEvent(QKeyEvent *event)
     if (!event->isAutoRepeat() && m_jogging && !jogForKey(event->key()).isZero())
         stopJogging();
     QMainWindow::keyReleaseEvent(event);
+}
+
+void MainWindow::showEvent(QShowEvent *event)
+{
+    QMainWindow::showEvent(event);
+    if (!m_docksSized) {
+        // Once the window has its size: every device's row in view, the procedure panel
+        // only as tall as it needs.
+        m_docksSized = true;
+        resizeDocks({m_procedureDock, m_devicesDock}, {310, 190}, Qt::Vertical);
+    }
 }
 
 void MainWindow::changeEvent(QEvent *event)

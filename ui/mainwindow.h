@@ -85,6 +85,7 @@ signals:
     /// The anchor procedure: the next step, Abort, and the simulated handle's turning.
     void procedureRequested(coil::ProcedureState to);
     void procedureAbortRequested();
+    void ventRequested();
     void handleTurnRequested(bool turning);
     /// File → Import: the operator chose a file (the app reads it, off this window).
     void importLandmarksRequested(const QString &path);
@@ -96,6 +97,7 @@ protected:
     void keyPressEvent(QKeyEvent *event) override;
     void keyReleaseEvent(QKeyEvent *event) override;
     void changeEvent(QEvent *event) override;
+    void showEvent(QShowEvent *event) override;
 
 private:
     void buildDocks();
@@ -122,6 +124,9 @@ private:
     StripChart *m_errorChart;
     StripChart *m_torqueChart;
     QDockWidget *m_torqueDock = nullptr;
+    QDockWidget *m_procedureDock = nullptr;
+    QDockWidget *m_devicesDock = nullptr;
+    bool m_docksSized = false;
     QLabel *m_anchorLabel;
     QLabel *m_contactLabel;
     QLabel *m_implantedBanner;
@@ -145,6 +150,7 @@ private:
     QAction *m_resume;
     QAction *m_manual;
     QAction *m_expert;
+    QAction *m_vent;
     QAction *m_importLandmarks;
     QAction *m_importAnatomy;
 

@@ -163,6 +163,31 @@ TEST_F(Procedure, ImplantNeedsTheTipOverItsTarget)
     EXPECT_EQ(loop->procedure().state(), S::Contact);
 }
 
+TEST_F(Procedure, TheProcedureStartsVentedAndTheOperatorCanVent)
+{
+    // GIVEN chambers left inflated (a trace before, say)
+    build();
+    runFor(300ms);
+    ASSERT_TRUE(loop->requestSetpoints({20.0, 20.0, 20.0}).ok());
+    runFor(2s);
+    auto inflated = loop->requestProcedure(S::Ready);
+    ASSERT_FALSE(inflated.ok());
+    EXPECT_NE(inflated.error().find("Control → Vent chambers"), std::string::npos) << inflated.error();
+    // WHEN the operator vents
+    ASSERT_TRUE(loop->ventChambers().ok());
+    runFor(3s);
+    // THEN the procedure starts, and motion afterwards sends set points again
+    ASSERT_TRUE(loop->requestProcedure(S::Ready).ok()) << loop->sample().measuredKPa.transpose();
+    ASSERT_TRUE(loop->enterManual().ok());
+    ASSERT_TRUE(loop->jog({0.0, 0.0, 1.0}).ok());
+    runFor(1s);
+    // (1 mm from deflated is a few Pa: the stack's cube root is steep at zero)
+    EXPECT_GT(loop->sample().setpointKPa.maxCoeff(), 0.0);
+    EXPECT_GT(sim->telemetry().chambers[0].setpointKPa + sim->telemetry().chambers[1].setpointKPa
+                  + sim->telemetry().chambers[2].setpointKPa,
+              0.0); // the controller got them: the vent is over
+}
+
 TEST_F(Procedure, TheNextAnchorWaitsForTheTipToLeaveThePlate)
 {
     build();

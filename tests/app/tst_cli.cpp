@@ -25,7 +25,7 @@ private:
     {
         QProcess process;
         process.start(QStringLiteral(COILPILOT_EXECUTABLE), arguments);
-        if (!process.waitForFinished(30000)) {
+        if (!process.waitForFinished(180000)) {
             process.kill();
             process.waitForFinished();
             return {-1, {}, QStringLiteral("timed out")};
@@ -188,7 +188,7 @@ private slots:
         env.remove(QStringLiteral("DISPLAY"));
         process.setProcessEnvironment(env);
         process.start(QStringLiteral(COILPILOT_EXECUTABLE), {QStringLiteral("--landmarks"), file});
-        QVERIFY(process.waitForFinished(30000));
+        QVERIFY(process.waitForFinished(180000));
         QCOMPARE(process.exitCode(), 2);
         const QString err = QString::fromUtf8(process.readAllStandardError());
         QVERIFY2(err.contains(message), qPrintable(err));

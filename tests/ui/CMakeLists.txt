@@ -37,3 +37,7 @@ target_compile_definitions(tst_procedurepanel PRIVATE COILPILOT_ARTIFACT_DIR="${
 add_test(NAME ui.procedurepanel COMMAND tst_procedurepanel)
 set_tests_properties(ui.procedurepanel PROPERTIES LABELS gui TIMEOUT 180 ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
                      ENVIRONMENT_MODIFICATION "DISPLAY=unset:")
+
+# The README's screenshots (packaging/screenshots.sh runs it under Xvfb); not a test.
+add_executable(make_screenshots make_screenshots.cpp)
+target_link_libraries(make_screenshots PRIVATE coilpilot_app CoilPilot::ui Qt6::Test)
