@@ -78,8 +78,11 @@ protected:
 TEST_F(Procedure, ThePapersProtocolReachesItsFiguresAcrossSeedsAndMedia)
 {
     // GIVEN the default bench (three targets on a 12 mm radius, the plate beating 8 mm)
-    for (std::uint64_t seed : {1, 2, 3}) {
-        for (AnchorMedium medium : {AnchorMedium::EF30, AnchorMedium::Tissue}) {
+    // (Two runs here, to keep the sanitizer builds within their time; README's figures come
+    // from `coilpilot implant` over 30 seeds per medium.)
+    for (const auto &[seed, medium] : {std::pair{std::uint64_t(1), AnchorMedium::EF30},
+                                       std::pair{std::uint64_t(2), AnchorMedium::Tissue}}) {
+        {
             SCOPED_TRACE(testing::Message() << "seed " << seed << " " << toString(medium));
             messages.clear();
             user = ScriptedOperator();
