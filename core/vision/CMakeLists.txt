@@ -7,6 +7,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d aruco fea
 add_library(coilpilot_vision STATIC
     anchormatching.cpp anchormatching.h
     assignment.cpp assignment.h
+    bilinear.h
     blobcandidates.cpp blobcandidates.h
     blobrefine.cpp blobrefine.h
     calibrationfile.cpp calibrationfile.h

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "blobrefine.h"
 
+#include "bilinear.h"
+
 #include "circlefit.h"
 
 #include <algorithm>
@@ -19,19 +21,6 @@ constexpr int kRays = 72;
 // blurred edge's peak stays where the edge is.
 constexpr double kSamplesPerPx = 2.0;
 constexpr int kKernelHalf = 6;
-
-bool sampleBilinear(const cv::Mat &gray, cv::Point2d p, double &value)
-{
-    const double fx = std::floor(p.x), fy = std::floor(p.y);
-    const int x = static_cast<int>(fx), y = static_cast<int>(fy);
-    if (x < 0 || y < 0 || x + 1 >= gray.cols || y + 1 >= gray.rows)
-        return false;
-    const double ax = p.x - fx, ay = p.y - fy;
-    const uchar *r0 = gray.ptr<uchar>(y) + x;
-    const uchar *r1 = gray.ptr<uchar>(y + 1) + x;
-    value = (1 - ay) * ((1 - ax) * r0[0] + ax * r0[1]) + ay * ((1 - ax) * r1[0] + ax * r1[1]);
-    return true;
-}
 
 std::array<double, 2 * kKernelHalf + 1> derivativeKernel()
 {

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "markerframe.h"
 
+#include "bilinear.h"
+
 #include "core/format.h"
 
 #include <opencv2/aruco.hpp>
@@ -75,19 +77,6 @@ std::optional<Line> fitLine(const std::vector<cv::Point2d> &points)
     }
     const double angle = 0.5 * std::atan2(2 * sxy, sxx - syy);
     return Line{mean, {std::cos(angle), std::sin(angle)}};
-}
-
-bool sampleBilinear(const cv::Mat &gray, cv::Point2d p, double &value)
-{
-    const double fx = std::floor(p.x), fy = std::floor(p.y);
-    const int x = static_cast<int>(fx), y = static_cast<int>(fy);
-    if (x < 0 || y < 0 || x + 1 >= gray.cols || y + 1 >= gray.rows)
-        return false;
-    const double ax = p.x - fx, ay = p.y - fy;
-    const uchar *r0 = gray.ptr<uchar>(y) + x;
-    const uchar *r1 = gray.ptr<uchar>(y + 1) + x;
-    value = (1 - ay) * ((1 - ax) * r0[0] + ax * r0[1]) + ay * ((1 - ax) * r1[0] + ax * r1[1]);
-    return true;
 }
 
 // The marker's four outer edges (its black border against the white margin) located to
