@@ -12,8 +12,11 @@ add_library(coilpilot_app STATIC
     loopdata.h
     measurecommand.cpp measurecommand.h
     measurement.cpp measurement.h
+    replaycommand.cpp replaycommand.h
     report.cpp report.h
     scriptedoperator.cpp scriptedoperator.h
+    sessionjson.cpp sessionjson.h
+    sessionrecorder.cpp sessionrecorder.h
     tracecommand.cpp tracecommand.h
 )
 target_include_directories(coilpilot_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)

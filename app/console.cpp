@@ -2,6 +2,8 @@
 #include "console.h"
 
 #include "report.h"
+#include "sessionjson.h"
+#include "sessionrecorder.h"
 
 #include "core/anatomy/meshreader.h"
 #include "core/format.h"
@@ -10,6 +12,7 @@
 #include "ui/mainwindow.h"
 
 #include <QFile>
+#include <QJsonDocument>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QFutureWatcher>
@@ -23,6 +26,13 @@ namespace coil::app {
 namespace {
 
 constexpr int kPathPoints = 500;
+
+/// A CT → base transform for the session: the rows of its linear part, then its translation.
+std::string registrationJson(const Eigen::Affine3d &ctToBase)
+{
+    const Eigen::Matrix3d l = ctToBase.linear();
+    return pointsJson({l.row(0).transpose(), l.row(1).transpose(), l.row(2).transpose(), ctToBase.translation()});
+}
 constexpr int kBackboneSamples = 161; // 8 per balloon of a 20-balloon stack, and the ends
 
 } // namespace
@@ -33,21 +43,27 @@ Result<FittedPath> loadSampleAnnulus()
 }
 
 Result<std::unique_ptr<ConsoleController>> ConsoleController::create(const devices::BenchProfile &profile,
-                                                                     std::uint64_t seed, ui::MainWindow &window)
+                                                                     std::uint64_t seed, ui::MainWindow &window,
+                                                                     SessionRecorder *recorder)
 {
     auto model = devices::nominalModel(profile);
     if (!model)
         return Error{model.error()};
     return std::unique_ptr<ConsoleController>(
-        new ConsoleController(profile, seed, window, model.value().balloon, model.value().kinematics));
+        new ConsoleController(profile, seed, window, model.value().balloon, model.value().kinematics, recorder));
 }
 
 ConsoleController::ConsoleController(const devices::BenchProfile &profile, std::uint64_t seed,
-                                     ui::MainWindow &window, BalloonModel balloon, Kinematics kinematics)
-    : m_window(window), m_balloon(std::move(balloon)), m_kinematics(std::move(kinematics)), m_control(profile, seed),
+                                     ui::MainWindow &window, BalloonModel balloon, Kinematics kinematics,
+                                     SessionRecorder *recorder)
+    : m_window(window), m_recorder(recorder), m_balloon(std::move(balloon)), m_kinematics(std::move(kinematics)), m_control(profile, seed),
       m_profileSource(QString::fromLatin1(devices::kDefaultProfilePath)), m_ctToBase(profile.ctToBase)
 {
     ControlLoop *loop = m_control.loop();
+    loop->setRecorder(recorder);
+    if (recorder)
+        window.appendMessage(LoopMessage{{}, Severity::Info, "recording",
+                                         "recording this session to " + recorder->path().toStdString()});
     using ui::MainWindow;
     // Intents, GUI → control thread (thread-bridging: queued calls carrying values).
     auto queued = [loop](auto slot) {
@@ -118,6 +134,13 @@ void ConsoleController::setPath(const FittedPath &path)
                               Q_ARG(std::vector<Eigen::Vector3d>, path.pathMm));
 }
 
+void ConsoleController::record(const std::string &kind, const std::string &cause, const std::string &text,
+                               std::string data)
+{
+    if (m_recorder)
+        m_recorder->event({m_lastSample.time, kind, Severity::Info, cause, text, std::move(data)});
+}
+
 void ConsoleController::report(Severity severity, const std::string &cause, const std::string &text)
 {
     m_window.appendMessage(LoopMessage{{}, severity, cause, text});
@@ -167,6 +190,11 @@ Status ConsoleController::loadLandmarks(const std::string &source, anatomy::Land
                      + " path points are outside the robot's workspace (is the registration right?); "
                        "the path is unchanged"};
     m_ctToBase = ctToBase;
+    record("landmarks", "import", source, pointsJson(fitted.value().landmarksMm));
+    if (!ctToBase.matrix().isApprox(Eigen::Matrix4d::Identity())) {
+        record("registration", "ctToBase", "CT to base in use (rows of the linear part, then the translation)",
+               registrationJson(ctToBase));
+    }
     setPath(fitted.value());
     m_window.appendMessage(LoopMessage{{}, Severity::Info, "import",
                                        source + ": " + std::to_string(fitted.value().landmarksMm.size())
@@ -208,6 +236,8 @@ void ConsoleController::saveRegistration(const Eigen::Affine3d &ctToBase)
         return;
     }
     report(Severity::Info, "registration", "ctToBase saved to " + target.toStdString());
+    record("registration", "saved", "ctToBase saved to " + target.toStdString(),
+           registrationJson(ctToBase));
 }
 
 void ConsoleController::importAnatomy(const QString &path)
@@ -300,6 +330,8 @@ ui::MeasureDialog *ConsoleController::openMeasureDialog()
                 format("{}: {} anchors measured, error mean {} mm, min {}, max {} ({} implanted this session)",
                        request.imagePath.toStdString(), m.errors.size(), m.meanErrorMm, m.minErrorMm, m.maxErrorMm,
                        m_lastSample.anchorsMm.size())});
+            record("measurement", "photo", request.imagePath.toStdString(),
+                   QJsonDocument(measurementReport(request, m)).toJson(QJsonDocument::Compact).toStdString());
             m_lastMeasurement = std::move(result).value(); // `m` refers into it: last
             m_lastMeasureRequest = request;
         });

@@ -25,6 +25,8 @@ struct RobotView;
 
 namespace coil::app {
 
+class SessionRecorder;
+
 /// The sample annulus shipped in resources/ (15 landmarks 5 mm apart), fitted to 500 points.
 Result<FittedPath> loadSampleAnnulus();
 
@@ -35,8 +37,10 @@ class ConsoleController : public QObject {
     Q_OBJECT
 public:
     /// Checks the profile's model (the error names the field) before anything starts.
+    /// `recorder` (not owned, may be null) records the session; it must outlive the console.
     static Result<std::unique_ptr<ConsoleController>> create(const devices::BenchProfile &profile,
-                                                             std::uint64_t seed, ui::MainWindow &window);
+                                                             std::uint64_t seed, ui::MainWindow &window,
+                                                             SessionRecorder *recorder = nullptr);
     ~ConsoleController() override;
 
     /// Starts the control thread and, on it, the bench.
@@ -74,13 +78,16 @@ public:
 
 private:
     ConsoleController(const devices::BenchProfile &profile, std::uint64_t seed, ui::MainWindow &window,
-                      BalloonModel balloon, Kinematics kinematics);
+                      BalloonModel balloon, Kinematics kinematics, SessionRecorder *recorder);
+    /// Into the session, at the newest snapshot's time.
+    void record(const std::string &kind, const std::string &cause, const std::string &text, std::string data = {});
     void onSnapshot(const LoopSample &sample);
     void acceptLandmarks(const QString &path, anatomy::LandmarkSet landmarks, const Eigen::Affine3d &ctToBase);
     void saveRegistration(const Eigen::Affine3d &ctToBase);
     void report(Severity severity, const std::string &cause, const std::string &text);
 
     ui::MainWindow &m_window;
+    SessionRecorder *m_recorder;
     BalloonModel m_balloon;
     Kinematics m_kinematics;
     ControlThread m_control;

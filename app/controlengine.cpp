@@ -2,6 +2,8 @@
 #include "controlengine.h"
 
 #include "devices/sim/simbench.h"
+#include "sessionjson.h"
+#include "sessionrecorder.h"
 
 #include "core/format.h"
 
@@ -67,8 +69,69 @@ ControlEngine::~ControlEngine() = default;
 
 void ControlEngine::post(Severity severity, const char *cause, std::string text)
 {
+    if (m_recorder)
+        m_recorder->event({m_now, "message", severity, cause, text, {}});
     if (m_messages)
         m_messages(LoopMessage{m_now, severity, cause, std::move(text)});
+}
+
+void ControlEngine::note(devices::SessionEvent event)
+{
+    if (!m_recorder)
+        return;
+    event.time = m_now;
+    m_recorder->event(std::move(event));
+}
+
+void ControlEngine::recordCommand(const char *command, std::string detail)
+{
+    if (m_recorder)
+        m_recorder->event({m_now, "command", Severity::Info, command, std::move(detail), {}});
+}
+
+void ControlEngine::recordProcedure()
+{
+    if (!m_recorder)
+        return;
+    const auto &history = m_procedure.machine().history();
+    for (; m_recordedTransitions < history.size(); ++m_recordedTransitions) {
+        const ProcedureTransition &t = history[m_recordedTransitions];
+        m_recorder->event({t.time, "transition", Severity::Info, toString(t.to),
+                           format("{} → {}{}: {}", toString(t.from), toString(t.to),
+                                  t.anchor >= 0 ? format(" (anchor {})", t.anchor + 1) : std::string(), t.cause),
+                           std::string(R"({"from":")") + toString(t.from) + R"(","to":")" + toString(t.to)
+                               + R"(","anchor":)" + std::to_string(t.anchor) + "}"});
+    }
+    const auto &anchors = m_procedure.anchors();
+    for (; m_recordedAnchors < anchors.size(); ++m_recordedAnchors) {
+        const AnchorRecord &a = anchors[m_recordedAnchors];
+        m_recorder->event({a.implantedAt, "anchor", Severity::Info, "implanted",
+                           format("anchor {} implanted at target {}", a.anchor + 1, a.target + 1), anchorJson(a)});
+    }
+}
+
+void ControlEngine::recordTick()
+{
+    devices::TickRecord r;
+    r.sample = m_sample;
+    devices::DeviceReadings &d = r.readings;
+    const std::pair<const char *, devices::Device *> roles[] = {
+        {"pressure", m_bench.pressure.get()}, {"tracker", m_bench.tracker.get()},
+        {"torque", m_bench.torque.get()}, {"stage", m_bench.stage.get()}};
+    for (const auto &[role, device] : roles)
+        if (device)
+            d.states.push_back({role, {device->state(), device->faultReason()}});
+    if (m_bench.pressure)
+        d.telemetry = m_bench.pressure->telemetry();
+    if (m_bench.tracker)
+        for (const std::string *tool : {&m_profile.tipTool, &m_profile.referenceTool})
+            d.poses.emplace_back(*tool, m_bench.tracker->latest(*tool));
+    d.torque = m_torqueSamples;
+    if (m_bench.torque)
+        d.batteryPercent = m_bench.torque->batteryPercent();
+    if (m_bench.sim)
+        r.truth = devices::GroundTruth{m_bench.sim->trueToolTipBaseMm(), m_bench.sim->contactForceN()};
+    m_recorder->record(std::move(r));
 }
 
 void ControlEngine::enterMode(LoopMode mode, Severity severity, const char *cause, std::string text)
@@ -138,6 +201,7 @@ void ControlEngine::startVent()
 
 Status ControlEngine::ventChambers()
 {
+    recordCommand("vent");
     if (m_mode != LoopMode::Idle && m_mode != LoopMode::Hold)
         return Error{format("venting is for a robot at rest (Idle or Hold), not in {}", toString(m_mode))};
     if (auto engaged = anchorEngaged(); !engaged)
@@ -173,6 +237,8 @@ void ControlEngine::shutdown()
 
 Status ControlEngine::setPath(std::vector<Eigen::Vector3d> goalsMm)
 {
+    if (m_recorder)
+        m_recorder->event({m_now, "path", Severity::Info, "path", format("{} goals", goalsMm.size()), pointsJson(goalsMm)});
     if (m_mode == LoopMode::Auto)
         return Error{"pause the trace before changing the path"};
     if (goalsMm.empty())
@@ -205,6 +271,7 @@ Status ControlEngine::anchorEngaged() const
 
 Status ControlEngine::startTrace()
 {
+    recordCommand("start-trace");
     if (m_path.empty())
         return Error{"no path to trace: load landmarks first"};
     if (m_mode != LoopMode::Idle && m_mode != LoopMode::Hold && m_mode != LoopMode::Manual)
@@ -227,6 +294,7 @@ Status ControlEngine::startTrace()
 
 void ControlEngine::pause()
 {
+    recordCommand("pause");
     m_staleHold = false;
     if (m_mode == LoopMode::Auto)
         enterMode(LoopMode::Hold, Severity::Info, "pause", "paused by the operator");
@@ -234,6 +302,7 @@ void ControlEngine::pause()
 
 Status ControlEngine::resume()
 {
+    recordCommand("resume");
     if (m_mode != LoopMode::Hold)
         return Error{format("nothing to resume in {}", toString(m_mode))};
     if (m_target < 0 && (m_path.empty() || m_traceFinished))
@@ -252,6 +321,7 @@ Status ControlEngine::resume()
 
 Status ControlEngine::requestSetpoints(const Eigen::Vector3d &pressuresKPa)
 {
+    recordCommand("set-points", format("{} {} {} kPa", pressuresKPa(0), pressuresKPa(1), pressuresKPa(2)));
     if (auto engaged = anchorEngaged(); !engaged)
         return engaged;
     if (m_mode != LoopMode::Idle && m_mode != LoopMode::Hold && m_mode != LoopMode::Manual)
@@ -284,6 +354,7 @@ void ControlEngine::requestEmergencyStop()
 
 Status ControlEngine::resetEmergencyStop()
 {
+    recordCommand("reset");
     if (m_mode != LoopMode::EStop && m_mode != LoopMode::SafeHold)
         return Error{format("nothing to reset in {}", toString(m_mode))};
     for (devices::Device *d : m_bench.all()) {
@@ -345,6 +416,7 @@ void ControlEngine::updateTargets()
 
 Status ControlEngine::goToTarget(int n)
 {
+    recordCommand("go-to-target", format("target {}", n + 1));
     if (m_mode != LoopMode::Idle && m_mode != LoopMode::Hold && m_mode != LoopMode::Manual)
         return Error{format("cannot go to a target in {}", toString(m_mode))};
     if (m_projectedMm.empty())
@@ -367,6 +439,7 @@ Status ControlEngine::goToTarget(int n)
 
 Status ControlEngine::enterManual()
 {
+    recordCommand("manual");
     if (m_mode == LoopMode::Auto)
         m_staleHold = false;
     if (m_mode != LoopMode::Idle && m_mode != LoopMode::Hold && m_mode != LoopMode::Auto)
@@ -386,6 +459,7 @@ Status ControlEngine::enterManual()
 
 void ControlEngine::leaveManual()
 {
+    recordCommand("leave-manual");
     if (m_mode != LoopMode::Manual)
         return;
     m_targetKPa = m_sentKPa;
@@ -395,6 +469,7 @@ void ControlEngine::leaveManual()
 
 Status ControlEngine::jog(const Eigen::Vector3d &deltaMm)
 {
+    recordCommand("jog", format("{} {} {} mm", deltaMm.x(), deltaMm.y(), deltaMm.z()));
     if (m_mode != LoopMode::Manual || m_expertChambers)
         return Error{"jogging needs manual mode"};
     if (!deltaMm.allFinite() || deltaMm.norm() > kMaxJogLeadMm)
@@ -416,12 +491,14 @@ Status ControlEngine::jog(const Eigen::Vector3d &deltaMm)
 
 void ControlEngine::stopJog()
 {
+    recordCommand("stop-jog");
     if (m_mode == LoopMode::Manual)
         m_manualGoalMm = estimatedTipMm();
 }
 
 Status ControlEngine::setExpertChambers(bool on)
 {
+    recordCommand("expert-chambers", on ? "on" : "off");
     if (auto engaged = anchorEngaged(); on && !engaged)
         return engaged;
     if (m_mode != LoopMode::Manual)
@@ -436,6 +513,7 @@ Status ControlEngine::setExpertChambers(bool on)
 
 Status ControlEngine::stepChamber(int chamber, double deltaKPa)
 {
+    recordCommand("step-chamber", format("chamber {} by {} kPa", chamber + 1, deltaKPa));
     if (m_mode != LoopMode::Manual || !m_expertChambers)
         return Error{"single chambers are driven in manual expert mode only"};
     if (chamber < 0 || chamber > 2 || !std::isfinite(deltaKPa) || std::abs(deltaKPa) > 10.0)
@@ -812,12 +890,17 @@ void ControlEngine::tick(Timestamp now)
 
     m_sample.tickMicros = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now()
                                                                     - workStart).count();
+    if (m_recorder) {
+        recordProcedure();
+        recordTick();
+    }
     if (m_samples)
         m_samples(m_sample);
 }
 
 Status ControlEngine::requestProcedure(ProcedureState to)
 {
+    recordCommand("procedure", toString(to));
     return m_procedure.request(to, *this, m_now);
 }
 
@@ -829,11 +912,13 @@ void ControlEngine::holdForProcedure(const std::string &cause)
 
 void ControlEngine::abortProcedure(const std::string &cause)
 {
+    recordCommand("abort", cause);
     m_procedure.abort(*this, m_now, cause);
 }
 
 Status ControlEngine::turnSimulatedHandle(bool turning)
 {
+    recordCommand("turn-handle", turning ? "on" : "off");
     if (!m_bench.sim || !m_bench.torque)
         return Error{"the handle is turned by hand on a real bench"};
     if (turning)

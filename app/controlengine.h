@@ -7,6 +7,7 @@
 #include "core/planner.h"
 #include "devices/benchprofile.h"
 #include "devices/deviceregistry.h"
+#include "devices/session/sessiondata.h"
 
 #include <atomic>
 #include <deque>
@@ -15,6 +16,8 @@
 #include <vector>
 
 namespace coil::app {
+
+class SessionRecorder;
 
 /// The closed loop, one tick at a time: polls the devices, enforces the safety rules,
 /// runs the planner on every new tracker frame, slews and sends the set points, feeds the
@@ -101,6 +104,14 @@ public:
 
     void tick(Timestamp now);
 
+    /// Records every tick (sample, device readings, the simulation's ground truth) and every
+    /// message, command, procedure transition and implanted anchor to `recorder` (not owned;
+    /// null stops recording). Set between ticks.
+    void setRecorder(SessionRecorder *recorder) { m_recorder = recorder; }
+    /// An event from outside the loop (the console's imports, a run's start and end) into
+    /// the session, with the loop's present time.
+    void note(devices::SessionEvent event);
+
     /// The anchor procedure: the operator's request for its next state (the error says why
     /// not), and Abort (SafeHold, motion stopped).
     Status requestProcedure(ProcedureState to);
@@ -120,6 +131,8 @@ public:
     /// The simulated bench, when there is one: ground truth for reports.
     devices::SimBench *simulation() const { return m_bench.sim.get(); }
 
+    /// The tracker's nominal frame rate (0 without a tracker).
+    double trackerRateHz() const { return m_bench.tracker ? m_bench.tracker->nominalRateHz() : 0.0; }
     LoopMode mode() const { return m_mode; }
     const LoopSample &sample() const { return m_sample; }
     bool traceFinished() const { return m_traceFinished; }
@@ -133,6 +146,9 @@ private:
                   BalloonModel balloon, Kinematics kinematics, MessageSink messages, SampleSink samples);
 
     void post(Severity severity, const char *cause, std::string text);
+    void recordCommand(const char *command, std::string detail = {});
+    void recordTick();
+    void recordProcedure();
     /// A safety event: SafeHold with its cause, or, in E-stop, the cause recorded once.
     void safetyEvent(const char *cause, std::string text);
     void freezeSetpoints();
@@ -217,6 +233,10 @@ private:
     std::vector<devices::TorqueSample> m_torqueSamples;
 
     LoopSample m_sample;
+
+    SessionRecorder *m_recorder = nullptr;
+    std::size_t m_recordedTransitions = 0;
+    std::size_t m_recordedAnchors = 0;
 };
 
 } // namespace coil::app

@@ -1,7 +1,11 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "controlloop.h"
 
+#include "sessionrecorder.h"
+
 #include "devices/deviceregistry.h"
+
+#include <QDateTime>
 
 #include <QMetaObject>
 #include <QTimer>
@@ -125,6 +129,12 @@ void ControlLoop::start()
         emit startFailed(QString::fromStdString(engine.error()));
         return;
     }
+    if (m_recorder) {
+        engine.value()->setRecorder(m_recorder);
+        m_recorder->setMeta("start_utc_ms", std::to_string(QDateTime::currentMSecsSinceEpoch()));
+        if (engine.value()->trackerRateHz() > 0.0)
+            m_recorder->setMeta("tracker_rate_hz", std::to_string(engine.value()->trackerRateHz()));
+    }
     m_clock.start();
     if (Status s = engine.value()->connect(devices::Timestamp(m_clock.nsecsElapsed())); !s) {
         emit startFailed(QString::fromStdString(s.error()));
@@ -212,6 +222,9 @@ void ControlLoop::tick()
     }
     if (now - m_lastDevicesNs >= kDevicesPeriodNs) {
         m_lastDevicesNs = now;
+        if (m_recorder)
+            if (auto error = m_recorder->takeError())
+                post(LoopMessage{devices::Timestamp(now), Severity::Error, "recording", *error});
         std::vector<DeviceStatus> devices = m_engine->deviceStatuses();
         {
             QMutexLocker lock(&m_mailboxMutex);
@@ -239,9 +252,13 @@ void ControlLoop::tick()
 
 void ControlLoop::refuse(const char *what, const Status &status)
 {
-    if (!status)
-        post(LoopMessage{devices::Timestamp(m_clock.nsecsElapsed()), Severity::Warning, "refused",
-                         std::string(what) + ": " + status.error()});
+    if (status)
+        return;
+    const LoopMessage m{devices::Timestamp(m_clock.nsecsElapsed()), Severity::Warning, "refused",
+                        std::string(what) + ": " + status.error()};
+    if (m_engine)
+        m_engine->note({{}, "message", m.severity, m.cause, m.text, {}});
+    post(m);
 }
 
 void ControlLoop::setPath(const std::vector<Eigen::Vector3d> &goalsMm)

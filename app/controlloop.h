@@ -19,6 +19,8 @@ class QTimer;
 
 namespace coil::app {
 
+class SessionRecorder;
+
 /// Timing of the real-time loop, for the status bar and the benchmarks.
 struct LoopTiming {
     double rateHz = 0.0;       ///< ticks per second over the last second
@@ -41,6 +43,10 @@ public:
 
     /// Called on the control thread for every tick's sample; set before start().
     void setSampleSink(ControlEngine::SampleSink sink) { m_sink = std::move(sink); }
+
+    /// Records the session to `recorder` (not owned; it must outlive the loop); set before
+    /// start().
+    void setRecorder(SessionRecorder *recorder) { m_recorder = recorder; }
 
     /// Thread-safe and idempotent. Before start() it is kept and applied at start.
     void emergencyStop();
@@ -104,6 +110,7 @@ private:
     devices::BenchProfile m_profile;
     std::uint64_t m_seed;
     ControlEngine::SampleSink m_sink;
+    SessionRecorder *m_recorder = nullptr;
     std::unique_ptr<ControlEngine> m_engine;
     std::vector<Eigen::Vector3d> m_pendingPath; ///< a path given before start()
     mutable QMutex m_engineMutex; ///< guards m_engine's lifetime for emergencyStop()

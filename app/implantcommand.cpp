@@ -6,6 +6,7 @@
 #include "measurement.h"
 #include "report.h"
 #include "scriptedoperator.h"
+#include "sessionrecorder.h"
 
 #include "core/closedspline.h"
 #include "core/workspace.h"
@@ -141,7 +142,10 @@ int runImplantCommand(const QStringList &arguments, QTextStream &out, QTextStrea
                                          QStringLiteral("A top-view photo of the plate after the run (.png), "
                                                         "as the bench camera would take it, for `coilpilot measure`."),
                                          QStringLiteral("OUT.png"));
-    parser.addOptions({radiusOption, anchorsOption, mediumOption, profileOption, seedOption, reportOption, photoOption});
+    const QCommandLineOption sessionOption(QStringLiteral("session"), QStringLiteral("Record the run to this session file."),
+                                           QStringLiteral("OUT.coilsession"));
+    parser.addOptions({radiusOption, anchorsOption, mediumOption, profileOption, seedOption, reportOption, photoOption,
+                       sessionOption});
     if (!parser.parse(QStringList{QStringLiteral("implant")} + arguments))
         return badInput(err, parser.errorText());
     if (parser.positionalArguments().size() > 1)
@@ -208,6 +212,15 @@ int runImplantCommand(const QStringList &arguments, QTextStream &out, QTextStrea
     auto bench = devices::DeviceRegistry::instance().create(profile.value(), seed);
     if (!bench)
         return badInput(err, QString::fromStdString(bench.error()));
+    std::unique_ptr<SessionRecorder> recorder;
+    if (parser.isSet(sessionOption)) {
+        auto started = SessionRecorder::start(parser.value(sessionOption),
+                                              sessionInfo(profile.value(), parser.value(profileOption), "implant", true,
+                                                          seed, bench.value().tracker->nominalRateHz()));
+        if (!started)
+            return badInput(err, QString::fromStdString(started.error()));
+        recorder = std::move(started).value();
+    }
     std::vector<std::string> problems;
     auto engine = ControlEngine::create(std::move(bench).value(), profile.value(),
                                         [&](const LoopMessage &m) {
@@ -218,6 +231,9 @@ int runImplantCommand(const QStringList &arguments, QTextStream &out, QTextStrea
     if (!engine)
         return badInput(err, QString::fromStdString(engine.error()));
     ControlEngine &loop = *engine.value();
+    loop.setRecorder(recorder.get());
+    loop.note({{}, "run", Severity::Info, "start",
+               "implant " + std::to_string(anchors) + " anchors, " + toString(medium.value()), {}});
     if (Status s = loop.procedure().setAnchorsPlanned(anchors); !s)
         return badInput(err, QString::fromStdString(s.error()));
     if (Status s = loop.procedure().setMedium(medium.value()); !s)
@@ -244,12 +260,16 @@ int runImplantCommand(const QStringList &arguments, QTextStream &out, QTextStrea
         problems.push_back("the run did not finish in its time");
     const double wallS = double(wall.nsecsElapsed()) * 1e-9;
     const double virtualS = devices::seconds(now);
+    loop.note({{}, "run", Severity::Info, "end", "implant ended", {}});
     loop.startVent();
     for (const nanoseconds ventLimit = now + std::chrono::seconds(10); !loop.ventDone() && now < ventLimit;) {
         now += kTick;
         loop.tick(now);
     }
     loop.shutdown();
+    if (recorder)
+        if (Status s = recorder->flush(); !s)
+            problems.push_back(s.error());
 
     const auto &records = loop.procedure().anchors();
     std::vector<double> errors;

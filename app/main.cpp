@@ -5,6 +5,8 @@
 #include "fitcommand.h"
 #include "implantcommand.h"
 #include "measurecommand.h"
+#include "replaycommand.h"
+#include "sessionrecorder.h"
 #include "tracecommand.h"
 
 #include "devices/benchprofile.h"
@@ -15,27 +17,51 @@
 #include <QApplication>
 #include <QCommandLineParser>
 #include <QCoreApplication>
+#include <QDateTime>
+#include <QDir>
+#include <QStandardPaths>
 #include <QTextStream>
 
 #include <cstdio>
 #include <cstring>
 #include <utility>
+#include <vector>
 
 namespace {
 
 constexpr const char *kUsage =
     "usage: coilpilot [--profile BENCH.json] [--seed S] [--landmarks FILE] [--anatomy FILE]   the console\n"
+    "                 [--session OUT.coilsession | --no-session] [--replay SESSION]\n"
     "       coilpilot --version | --help\n"
     "       coilpilot fit LANDMARKS [--points N] [--knots uniform|chord|centripetal] [--out PATH.csv]\n"
     "       coilpilot trace LANDMARKS [--points N] [--profile P] [--seed S] [--report R.json]\n"
+    "                         [--session OUT.coilsession]\n"
     "       coilpilot implant [LANDMARKS] [--circle-radius-mm R] [--anchors N] [--medium ef30|tissue]\n"
-    "                         [--profile P] [--seed S] [--report R.json]\n"
+    "                         [--profile P] [--seed S] [--report R.json] [--session OUT.coilsession]\n"
     "       coilpilot measure IMAGE [--marker-mm M] [--targets T.json] [--calibration C.json]\n"
-    "                         [--report R.json] [--overlay OUT.png]\n";
+    "                         [--report R.json] [--overlay OUT.png]\n"
+    "       coilpilot replay SESSION [--report R.json] [--csv DIR] [--sequence OUT.seq.nrrd|OUT.seq.mha]\n";
 
 int runConsole(int argc, char **argv)
 {
-    QApplication app(argc, argv);
+    // QGuiApplication takes "-session ID" (and "--session") for the desktop's session
+    // manager and removes it from the arguments. Ours is a recording: parse the command line
+    // as given, and keep the pair away from Qt.
+    QStringList arguments;
+    std::vector<char *> qtArgv;
+    for (int i = 0; i < argc; ++i) {
+        arguments << QString::fromLocal8Bit(argv[i]);
+        const bool ours = std::strcmp(argv[i], "--session") == 0 || std::strcmp(argv[i], "-session") == 0;
+        if (ours && i + 1 < argc) {
+            arguments << QString::fromLocal8Bit(argv[++i]);
+            continue;
+        }
+        if (std::strncmp(argv[i], "--session=", 10) != 0)
+            qtArgv.push_back(argv[i]);
+    }
+    qtArgv.push_back(nullptr);
+    int qtArgc = int(qtArgv.size()) - 1;
+    QApplication app(qtArgc, qtArgv.data());
     QApplication::setApplicationName(QStringLiteral("CoilPilot"));
     QApplication::setApplicationVersion(QStringLiteral(COILPILOT_VERSION));
     QApplication::setOrganizationName(QStringLiteral("CoilPilot"));
@@ -55,8 +81,13 @@ int runConsole(int argc, char **argv)
     const QCommandLineOption anatomyOption(
         QStringLiteral("anatomy"), QStringLiteral("Anatomy to show (.stl, .ply, .obj, .vtp, .vtk, .nrrd, .mha, .nii)."),
         QStringLiteral("FILE"));
-    parser.addOptions({profileOption, seedOption, landmarksOption, anatomyOption});
-    if (!parser.parse(QApplication::arguments())) {
+    const QCommandLineOption sessionOption(
+        QStringLiteral("session"), QStringLiteral("Record the session to this file (default: a new file in the "
+                                                  "sessions folder)."),
+        QStringLiteral("OUT.coilsession"));
+    const QCommandLineOption noSessionOption(QStringLiteral("no-session"), QStringLiteral("Do not record the session."));
+    parser.addOptions({profileOption, seedOption, landmarksOption, anatomyOption, sessionOption, noSessionOption});
+    if (!parser.parse(arguments)) {
         std::fprintf(stderr, "coilpilot: %s\n", qPrintable(parser.errorText()));
         return 2;
     }
@@ -71,10 +102,32 @@ int runConsole(int argc, char **argv)
         return 2;
     }
 
+    // Every session is recorded unless the operator says not to: a file of its own, never
+    // over another. A recording that cannot start is refused before anything moves.
+    std::unique_ptr<coil::app::SessionRecorder> recorder;
+    if (!parser.isSet(noSessionOption)) {
+        QString sessionPath = parser.value(sessionOption);
+        if (sessionPath.isEmpty()) {
+            const QString folder = QStandardPaths::writableLocation(QStandardPaths::AppLocalDataLocation)
+                                   + QStringLiteral("/sessions");
+            QDir().mkpath(folder);
+            sessionPath = folder + QStringLiteral("/")
+                          + QDateTime::currentDateTime().toString(QStringLiteral("yyyyMMdd-HHmmss")) + QStringLiteral(".coilsession");
+        }
+        auto started = coil::app::SessionRecorder::start(
+            sessionPath, coil::app::sessionInfo(profile.value(), parser.value(profileOption), "console", false,
+                                                parser.value(seedOption).toULongLong(), 0.0));
+        if (!started) {
+            std::fprintf(stderr, "coilpilot: %s\n", started.error().c_str());
+            return 2;
+        }
+        recorder = std::move(started).value();
+    }
+
     coil::ui::applyConsoleTheme(app);
     coil::ui::MainWindow window(coil::ui::probeOpenGl());
     auto console = coil::app::ConsoleController::create(profile.value(), parser.value(seedOption).toULongLong(),
-                                                        window);
+                                                        window, recorder.get());
     if (!console) {
         std::fprintf(stderr, "coilpilot: %s\n", console.error().c_str());
         return 2;
@@ -111,9 +164,12 @@ int main(int argc, char **argv)
     for (const auto &[name, run] : {std::pair<const char *, Command>{"fit", coil::app::runFitCommand},
                                     std::pair<const char *, Command>{"trace", coil::app::runTraceCommand},
                                     std::pair<const char *, Command>{"implant", coil::app::runImplantCommand},
-                                    std::pair<const char *, Command>{"measure", coil::app::runMeasureCommand}}) {
+                                    std::pair<const char *, Command>{"measure", coil::app::runMeasureCommand},
+                                    std::pair<const char *, Command>{"replay", coil::app::runReplayCommand}}) {
         if (argc >= 2 && std::strcmp(argv[1], name) == 0) {
             QCoreApplication app(argc, argv);
+            QCoreApplication::setApplicationName(QStringLiteral("CoilPilot"));
+            QCoreApplication::setApplicationVersion(QStringLiteral(COILPILOT_VERSION));
             QTextStream out(stdout);
             QTextStream err(stderr);
             return run(QCoreApplication::arguments().mid(2), out, err);
@@ -128,7 +184,7 @@ int main(int argc, char **argv)
         return 0;
     }
     if (argc >= 2 && argv[1][0] != '-') {
-        std::fprintf(stderr, "coilpilot: '%s' is not a command (fit, trace, implant, measure; see coilpilot --help)\n", argv[1]);
+        std::fprintf(stderr, "coilpilot: '%s' is not a command (fit, trace, implant, measure, replay; see coilpilot --help)\n", argv[1]);
         return 2;
     }
     return runConsole(argc, argv);

@@ -4,6 +4,7 @@
 #include "controlengine.h"
 #include "landmarkfile.h"
 #include "report.h"
+#include "sessionrecorder.h"
 
 #include "core/workspace.h"
 #include "devices/benchprofile.h"
@@ -49,7 +50,9 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
                                         QStringLiteral("S"), QStringLiteral("1"));
     const QCommandLineOption reportOption(QStringLiteral("report"), QStringLiteral("JSON report."),
                                           QStringLiteral("R.json"));
-    parser.addOptions({pointsOption, profileOption, seedOption, reportOption});
+    const QCommandLineOption sessionOption(QStringLiteral("session"), QStringLiteral("Record the run to this session file."),
+                                           QStringLiteral("OUT.coilsession"));
+    parser.addOptions({pointsOption, profileOption, seedOption, reportOption, sessionOption});
     if (!parser.parse(QStringList{QStringLiteral("trace")} + arguments))
         return badInput(err, parser.errorText());
     if (parser.positionalArguments().size() != 1)
@@ -110,6 +113,15 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
     if (!bench)
         return badInput(err, QString::fromStdString(bench.error()));
     devices::SimBench *sim = bench.value().sim.get();
+    std::unique_ptr<SessionRecorder> recorder;
+    if (parser.isSet(sessionOption)) {
+        auto started = SessionRecorder::start(parser.value(sessionOption),
+                                              sessionInfo(profile.value(), parser.value(profileOption), "trace", true,
+                                                          seed, bench.value().tracker->nominalRateHz()));
+        if (!started)
+            return badInput(err, QString::fromStdString(started.error()));
+        recorder = std::move(started).value();
+    }
 
     std::vector<double> errorsMm(path.size(), std::nan(""));
     std::vector<std::string> problems;
@@ -126,6 +138,8 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
     if (!engine)
         return badInput(err, QString::fromStdString(engine.error()));
     ControlEngine &loop = *engine.value();
+    loop.setRecorder(recorder.get());
+    loop.note({{}, "run", Severity::Info, "start", "trace " + file.toStdString(), {}});
 
     QElapsedTimer wall;
     wall.start();
@@ -156,12 +170,19 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
     const double wallS = double(wall.nsecsElapsed()) * 1e-9;
     const double virtualS = devices::seconds(now);
     const LoopMode endMode = loop.mode();
+    loop.note({{}, "run", Severity::Info, "end", "trace ended", {}});
     loop.startVent();
     for (const nanoseconds ventLimit = now + std::chrono::seconds(10); !loop.ventDone() && now < ventLimit;) {
         now += kTick;
         loop.tick(now);
     }
     loop.shutdown();
+    if (recorder) {
+        if (Status s = recorder->flush(); !s) {
+            err << "coilpilot trace: " << QString::fromStdString(s.error()) << Qt::endl;
+            return 1;
+        }
+    }
 
     std::vector<double> reached;
     for (double e : errorsMm) {

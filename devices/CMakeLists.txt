@@ -1,11 +1,15 @@
 # SPDX-License-Identifier: BSD-3-Clause
-# Device interfaces, the bench profile, the registry and the simulated bench.
+# Device interfaces, the bench profile, the registry, the simulated bench, the session
+# file and the replay devices that play it.
 add_library(coilpilot_devices STATIC
     benchprofile.cpp benchprofile.h
     device.cpp device.h
     deviceregistry.cpp deviceregistry.h
     devicetypes.cpp devicetypes.h
     motionstage.h
+    replay/replaydevices.cpp replay/replaydevices.h
+    session/sessiondata.h
+    session/sessionfile.cpp session/sessionfile.h
     posetracker.h
     pressurecontroller.h
     torquehandle.h
@@ -15,4 +19,4 @@ add_library(coilpilot_devices STATIC
 )
 add_library(CoilPilot::devices ALIAS coilpilot_devices)
 target_include_directories(coilpilot_devices PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(coilpilot_devices PUBLIC CoilPilot::core Qt6::Core)
+target_link_libraries(coilpilot_devices PUBLIC CoilPilot::core Qt6::Core PRIVATE Qt6::Sql)

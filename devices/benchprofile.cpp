@@ -314,6 +314,7 @@ Result<BenchProfile> parseBenchProfile(const QByteArray &json, const std::string
         return Error{source + ": a bench profile is a JSON object"};
 
     BenchProfile profile;
+    profile.sourceJson = json;
     std::string error;
     Reader root(doc.object(), {}, error);
     int schema = 1;

@@ -138,6 +138,8 @@ struct BenchProfile {
     TorqueCalibrationSpec torqueCalibration;
     std::map<std::string, DeviceSpec> devices;
     SimParams sim;
+    /// The JSON the profile was read from, for the session file.
+    QByteArray sourceJson;
 };
 
 /// The controller's nominal model of the robot, as the profile gives it.

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "deviceregistry.h"
 
+#include "replay/replaydevices.h"
+#include "session/sessionfile.h"
 #include "sim/simbench.h"
 #include "sim/simdevices.h"
 
@@ -46,6 +48,32 @@ DeviceRegistry::Factory simFactory()
     };
 }
 
+/// The recorded session shared by every replay device of a bench, opened on first use.
+Result<SessionReader *> replayOf(const DeviceRegistry::Context &c)
+{
+    if (!c.bench.replay) {
+        const QString path = c.spec.settings.value(QStringLiteral("session")).toString();
+        if (path.isEmpty())
+            return Error{"the replay driver needs settings.session, the session file to play"};
+        auto reader = SessionReader::open(path);
+        if (!reader)
+            return Error{reader.error()};
+        c.bench.replay = std::move(reader).value();
+    }
+    return c.bench.replay.get();
+}
+
+template <typename T>
+DeviceRegistry::Factory replayFactory()
+{
+    return [](const DeviceRegistry::Context &c) -> Result<std::unique_ptr<Device>> {
+        auto session = replayOf(c);
+        if (!session)
+            return Error{session.error()};
+        return std::unique_ptr<Device>(std::make_unique<T>(*session.value()));
+    };
+}
+
 template <typename T>
 Status take(std::unique_ptr<Device> device, std::unique_ptr<T> &slot, const std::string &role)
 {
@@ -65,6 +93,9 @@ DeviceRegistry::DeviceRegistry()
     add("tracker", "sim", simFactory<SimPoseTracker>());
     add("torque", "sim", simFactory<SimTorqueHandle>());
     add("stage", "sim", simFactory<SimMotionStage>());
+    add("pressure", "replay", replayFactory<ReplayPressureController>());
+    add("tracker", "replay", replayFactory<ReplayPoseTracker>());
+    add("torque", "replay", replayFactory<ReplayTorqueHandle>());
 }
 
 DeviceRegistry &DeviceRegistry::instance()

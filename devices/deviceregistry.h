@@ -18,6 +18,7 @@
 namespace coil::devices {
 
 class SimBench;
+class SessionReader;
 
 /// The devices of one bench, made from a profile. Owns them and, for the simulated
 /// drivers, the simulated world they share. Threads: moved to and used on the control
@@ -31,6 +32,8 @@ struct Bench {
     /// The simulated world, when any device is simulated: ground truth for reports.
     /// Declared first so that it outlives the devices that refer to it.
     std::unique_ptr<SimBench> sim;
+    /// The recorded session the replay devices play, when any device is a replay.
+    std::unique_ptr<SessionReader> replay;
     std::unique_ptr<PressureController> pressure;
     std::unique_ptr<PoseTracker> tracker;
     std::unique_ptr<TorqueHandle> torque; ///< may be null
@@ -41,7 +44,7 @@ struct Bench {
 };
 
 /// Makes devices by the profile's driver names, as PlusLib's device factory does. The
-/// simulated drivers are always registered; real drivers register themselves here.
+/// simulated and replay drivers are always registered; real drivers register themselves here.
 class DeviceRegistry {
 public:
     /// Everything a factory may need: the whole profile and its role's settings.

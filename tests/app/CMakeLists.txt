@@ -37,3 +37,11 @@ add_executable(tst_anchorprocedure tst_anchorprocedure.cpp)
 target_link_libraries(tst_anchorprocedure PRIVATE coilpilot_app GTest::gtest_main)
 target_compile_definitions(tst_anchorprocedure PRIVATE COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(tst_anchorprocedure DISCOVERY_MODE PRE_TEST PROPERTIES LABELS unit)
+
+add_executable(tst_replay tst_replay.cpp)
+target_link_libraries(tst_replay PRIVATE coilpilot_app Qt6::Sql GTest::gtest)
+target_compile_definitions(tst_replay PRIVATE
+    COILPILOT_EXECUTABLE="$<TARGET_FILE:coilpilot>"
+    COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(tst_replay coilpilot)
+gtest_discover_tests(tst_replay DISCOVERY_MODE PRE_TEST PROPERTIES LABELS integration)

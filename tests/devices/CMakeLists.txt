@@ -3,3 +3,7 @@ add_executable(tst_devices tst_benchprofile.cpp tst_simbench.cpp tst_simhandle.c
 target_link_libraries(tst_devices PRIVATE CoilPilot::devices GTest::gtest_main)
 target_compile_definitions(tst_devices PRIVATE COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(tst_devices DISCOVERY_MODE PRE_TEST PROPERTIES LABELS unit)
+
+add_executable(tst_sessionfile tst_sessionfile.cpp)
+target_link_libraries(tst_sessionfile PRIVATE CoilPilot::devices Qt6::Sql GTest::gtest)
+gtest_discover_tests(tst_sessionfile DISCOVERY_MODE PRE_TEST PROPERTIES LABELS unit)

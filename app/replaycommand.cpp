@@ -1,0 +1,393 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "replaycommand.h"
+
+#include "anchorprocedure.h"
+#include "report.h"
+#include "sessionjson.h"
+
+#include "devices/benchprofile.h"
+#include "devices/session/sessionfile.h"
+
+#include <QCommandLineParser>
+#include <QDir>
+#include <QFileInfo>
+#include <QJsonArray>
+#include <QSaveFile>
+#include <QTextStream>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <optional>
+
+namespace coil::app {
+
+namespace {
+
+int badInput(QTextStream &err, const QString &message)
+{
+    err << "coilpilot replay: " << message << Qt::endl;
+    return 2;
+}
+
+QJsonValue figure(bool have, double v)
+{
+    return have ? QJsonValue(v) : QJsonValue();
+}
+
+/// The last event of `kind` (with `cause`, when given).
+const devices::SessionEvent *lastEvent(const devices::SessionReader &session, const std::string &kind,
+                                       const std::string &cause = {})
+{
+    const devices::SessionEvent *found = nullptr;
+    for (const auto &e : session.events())
+        if (e.kind == kind && (cause.empty() || e.cause == cause))
+            found = &e;
+    return found;
+}
+
+QString csvField(const QString &v)
+{
+    if (!v.contains(QLatin1Char(',')) && !v.contains(QLatin1Char('"')) && !v.contains(QLatin1Char('\n')))
+        return v;
+    QString quoted = v;
+    quoted.replace(QLatin1String("\""), QLatin1String("\"\""));
+    return QLatin1Char('"') + quoted + QLatin1Char('"');
+}
+
+const char *plusStatus(devices::PoseStatus status)
+{
+    switch (status) {
+    case devices::PoseStatus::Valid: return "OK";
+    case devices::PoseStatus::Missing: return "MISSING";
+    case devices::PoseStatus::OutOfVolume: return "OUT_OF_VOLUME";
+    case devices::PoseStatus::Disabled: return "INVALID";
+    }
+    return "INVALID";
+}
+
+QString matrixText(const Eigen::Matrix4d &m)
+{
+    QString s;
+    for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j)
+            s += (s.isEmpty() ? QString() : QStringLiteral(" ")) + QString::number(m(i, j), 'g', 12);
+    return s;
+}
+
+} // namespace
+
+Result<QJsonObject> sessionReport(devices::SessionReader &session)
+{
+    using devices::SessionEvent;
+    const devices::SessionInfo &info = session.info();
+    const SessionEvent *pathEvent = lastEvent(session, "path");
+    const std::vector<Eigen::Vector3d> path = pathEvent ? pointsFromJson(pathEvent->data) : std::vector<Eigen::Vector3d>{};
+    const SessionEvent *runEnd = lastEvent(session, "run", "end");
+    const Timestamp end = runEnd ? runEnd->time : session.lastTime();
+
+    std::vector<double> errorsMm(path.size(), std::nan(""));
+    std::size_t reached = 0, skipped = 0, samples = 0, withTruth = 0;
+    double maxForceN = 0.0, maxForceEstimateN = 0.0, maxPressureKPa = 0.0;
+    std::map<std::string, double> modeSeconds;
+    Timestamp previous{};
+    bool first = true;
+    Status walked = session.forEachSample([&](const LoopSample &s, const std::optional<devices::GroundTruth> &truth) {
+        if (s.time > end)
+            return false;
+        ++samples;
+        if (!first)
+            modeSeconds[toString(s.mode)] += seconds(s.time - previous);
+        first = false;
+        previous = s.time;
+        if (truth) {
+            ++withTruth;
+            maxForceN = std::max(maxForceN, truth->contactForceN);
+        }
+        maxForceEstimateN = std::max(maxForceEstimateN, s.contactForceEstimateN);
+        maxPressureKPa = std::max(maxPressureKPa, s.measuredKPa.maxCoeff());
+        if (s.skippedGoal >= 0)
+            ++skipped;
+        if (s.reachedGoal >= 0) {
+            ++reached;
+            const auto goal = std::size_t(s.reachedGoal);
+            if (goal < path.size())
+                errorsMm[goal] = ((truth ? truth->tipMm : s.tipMm) - path[goal]).norm();
+        }
+        return true;
+    });
+    if (!walked)
+        return Error{walked.error()};
+
+    std::vector<double> found;
+    QJsonArray perGoal;
+    for (double e : errorsMm) {
+        perGoal.append(std::isfinite(e) ? QJsonValue(e) : QJsonValue());
+        if (std::isfinite(e))
+            found.push_back(e);
+    }
+    const ErrorStats traceStats = errorStats(found);
+    const bool traced = !path.empty() && (reached + skipped) > 0;
+    QJsonObject trace{{QStringLiteral("goals"), qint64(path.size())},
+                      {QStringLiteral("goalsReached"), qint64(reached)},
+                      {QStringLiteral("goalsSkipped"), qint64(skipped)},
+                      {QStringLiteral("finished"), !path.empty() && reached + skipped >= path.size()},
+                      {QStringLiteral("medianErrorMm"), figure(!found.empty(), traceStats.medianMm)},
+                      {QStringLiteral("p95ErrorMm"), figure(!found.empty(), traceStats.p95Mm)},
+                      {QStringLiteral("maxErrorMm"), figure(!found.empty(), traceStats.maxMm)},
+                      {QStringLiteral("minErrorMm"), figure(!found.empty(), traceStats.minMm)},
+                      {QStringLiteral("meanErrorMm"), figure(!found.empty(), traceStats.meanMm)},
+                      {QStringLiteral("errorMmPerGoal"), perGoal}};
+
+    std::vector<double> anchorErrors;
+    QJsonArray perAnchor;
+    QJsonArray transitions;
+    QJsonArray safety;
+    for (const SessionEvent &e : session.events()) {
+        if (e.time > end)
+            break;
+        if (e.kind == "anchor") {
+            AnchorRecord a;
+            if (!anchorFromJson(e.data, a))
+                return Error{session.path().toStdString() + ": the anchor event at "
+                             + std::to_string(seconds(e.time)) + " s has no valid record"};
+            anchorErrors.push_back(std::isfinite(a.trueErrorMm) ? a.trueErrorMm : a.trackedErrorMm);
+            perAnchor.append(QJsonObject{{QStringLiteral("anchor"), a.anchor + 1},
+                                         {QStringLiteral("target"), a.target + 1},
+                                         {QStringLiteral("implanted"), true},
+                                         {QStringLiteral("errorMm"), figure(std::isfinite(a.trueErrorMm), a.trueErrorMm)},
+                                         {QStringLiteral("trackedErrorMm"), a.trackedErrorMm},
+                                         {QStringLiteral("contactForceMeanN"), figure(std::isfinite(a.contactForceMeanN), a.contactForceMeanN)},
+                                         {QStringLiteral("contactForceMaxN"), figure(std::isfinite(a.contactForceMaxN), a.contactForceMaxN)},
+                                         {QStringLiteral("preloadNmm"), a.preloadNmm},
+                                         {QStringLiteral("torquePeakNmm"), a.peakNmm},
+                                         {QStringLiteral("releaseTimeS"), a.releaseAfterS}});
+        } else if (e.kind == "transition") {
+            transitions.append(QJsonObject{{QStringLiteral("timeS"), seconds(e.time)},
+                                           {QStringLiteral("text"), QString::fromStdString(e.text)}});
+        } else if (e.kind == "message" && e.severity == Severity::Error) {
+            safety.append(QJsonObject{{QStringLiteral("timeS"), seconds(e.time)},
+                                      {QStringLiteral("cause"), QString::fromStdString(e.cause)},
+                                      {QStringLiteral("text"), QString::fromStdString(e.text)}});
+        }
+    }
+    const ErrorStats anchorStats = errorStats(anchorErrors);
+    const bool haveAnchors = !anchorErrors.empty();
+    QJsonObject implant{{QStringLiteral("anchorsImplanted"), qint64(anchorErrors.size())},
+                        {QStringLiteral("meanErrorMm"), figure(haveAnchors, anchorStats.meanMm)},
+                        {QStringLiteral("minErrorMm"), figure(haveAnchors, anchorStats.minMm)},
+                        {QStringLiteral("maxErrorMm"), figure(haveAnchors, anchorStats.maxMm)},
+                        {QStringLiteral("maxContactForceN"), figure(withTruth > 0, maxForceN)},
+                        {QStringLiteral("maxContactForceEstimateN"), maxForceEstimateN},
+                        {QStringLiteral("perAnchor"), perAnchor},
+                        {QStringLiteral("transitions"), transitions}};
+    QJsonObject modes;
+    for (const auto &[mode, s] : modeSeconds)
+        modes.insert(QString::fromStdString(mode), s);
+    return QJsonObject{
+        {QStringLiteral("session"), session.path()},
+        {QStringLiteral("schema"), info.schema},
+        {QStringLiteral("command"), QString::fromStdString(info.command)},
+        {QStringLiteral("clock"), QString::fromStdString(info.clock)},
+        {QStringLiteral("seed"), QString::number(info.seed)},
+        {QStringLiteral("profile"), QString::fromStdString(info.profileSource)},
+        {QStringLiteral("samples"), qint64(samples)},
+        {QStringLiteral("durationS"), seconds(end - session.firstTime())},
+        {QStringLiteral("virtualDurationS"), seconds(end)},
+        {QStringLiteral("errorSource"), withTruth > 0 ? QStringLiteral("ground truth") : QStringLiteral("tracker")},
+        {QStringLiteral("maxMeasuredPressureKPa"), maxPressureKPa},
+        {QStringLiteral("secondsPerMode"), modes},
+        {QStringLiteral("safetyEvents"), safety},
+        {QStringLiteral("trace"), traced ? QJsonValue(trace) : QJsonValue()},
+        {QStringLiteral("implant"), haveAnchors || info.command == "implant" ? QJsonValue(implant) : QJsonValue()},
+    };
+}
+
+Status writeSessionCsv(devices::SessionReader &session, const QString &dir)
+{
+    if (!QDir().mkpath(dir))
+        return Error{dir.toStdString() + ": cannot make the folder"};
+    for (const std::string &table : devices::SessionReader::tableNames()) {
+        const QString path = QDir(dir).filePath(QString::fromStdString(table) + QStringLiteral(".csv"));
+        QSaveFile file(path);
+        if (!file.open(QIODevice::WriteOnly))
+            return Error{path.toStdString() + ": cannot write: " + file.errorString().toStdString()};
+        QTextStream out(&file);
+        auto line = [&](const std::vector<QString> &fields) {
+            for (std::size_t i = 0; i < fields.size(); ++i)
+                out << (i ? "," : "") << csvField(fields[i]);
+            out << '\n';
+        };
+        if (Status s = session.forEachRow(table, line, line); !s)
+            return s;
+        out.flush();
+        if (out.status() != QTextStream::Ok || !file.commit())
+            return Error{path.toStdString() + ": cannot write: " + file.errorString().toStdString()};
+    }
+    return {};
+}
+
+Status writeSessionSequence(devices::SessionReader &session, const QString &path)
+{
+    const std::string name = path.toStdString();
+    const bool nrrd = path.endsWith(QLatin1String(".nrrd"), Qt::CaseInsensitive);
+    const bool mha = path.endsWith(QLatin1String(".mha"), Qt::CaseInsensitive);
+    if (!nrrd && !mha)
+        return Error{name + ": a sequence file is .seq.nrrd, .igs.nrrd or .seq.mha"};
+    auto profile = devices::parseBenchProfile(QByteArray::fromStdString(session.info().profileJson),
+                                              session.path().toStdString() + ": meta.profile");
+    if (!profile)
+        return Error{profile.error()};
+    const Eigen::Matrix4d trackerToBase = profile.value().trackerToBase.matrix();
+
+    // One frame per tracker update: every tool's newest pose at the tick it arrived.
+    struct Frame {
+        Timestamp time{};
+        std::map<std::string, devices::ToolPose> poses;
+    };
+    std::vector<Frame> frames;
+    std::map<std::string, devices::ToolPose> current;
+    std::vector<QString> columns;
+    Status read = session.forEachRow(
+        "poses", [&](const std::vector<QString> &c) { columns = c; },
+        [&](const std::vector<QString> &v) {
+            // poses(tool, t, time, frame, status, x_mm, y_mm, z_mm, qw, qx, qy, qz, rms_mm)
+            const Timestamp t(v[1].toLongLong());
+            devices::ToolPose p;
+            p.time = Timestamp(v[2].toLongLong());
+            p.frame = std::uint32_t(v[3].toLongLong());
+            p.status = devices::poseStatusFromString(v[4].toStdString()).value_or(devices::PoseStatus::Missing);
+            p.positionMm = {v[5].toDouble(), v[6].toDouble(), v[7].toDouble()};
+            p.orientation = Eigen::Quaterniond(v[8].toDouble(), v[9].toDouble(), v[10].toDouble(), v[11].toDouble());
+            current[v[0].toStdString()] = p;
+            if (frames.empty() || frames.back().time != t)
+                frames.push_back({t, {}});
+            frames.back().poses = current;
+        });
+    if (!read)
+        return read;
+    if (frames.empty())
+        return Error{session.path().toStdString() + ": the session has no tracker frames to export"};
+
+    QSaveFile file(path);
+    if (!file.open(QIODevice::WriteOnly))
+        return Error{name + ": cannot write: " + file.errorString().toStdString()};
+    QTextStream out(&file);
+    const QString n = QString::number(frames.size());
+    if (nrrd) {
+        // SlicerIGSIO's NRRD sequence layout: no pixels (sizes 0 0 N), frame fields ":=".
+        out << "NRRD0004\n"
+            << "# Complete NRRD file format specification at:\n"
+            << "# http://teem.sourceforge.net/nrrd/format.html\n"
+            << "dimension: 3\nencoding: raw\nendian: little\nkinds: domain domain list\n"
+            << "sizes: 0 0 " << n << "\nspace dimension: 2\nspace directions: (1,0) (0,1) none\n"
+            << "space origin: (0,0)\ntype: uint8\n";
+    } else {
+        out << "ObjectType = Image\nNDims = 3\nAnatomicalOrientation = RAI\nBinaryData = True\n"
+            << "BinaryDataByteOrderMSB = False\nCenterOfRotation = 0 0 0\nCompressedData = False\n"
+            << "DimSize = 0 0 " << n << "\nElementNumberOfChannels = 1\nElementSpacing = 1 1 1\n"
+            << "ElementType = MET_UCHAR\nOffset = 0 0 0\nTransformMatrix = 1 0 0 0 1 0 0 0 1\n";
+    }
+    const QString separator = nrrd ? QStringLiteral(":=") : QStringLiteral(" = ");
+    const Timestamp t0 = frames.front().time;
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+        const QString prefix = QStringLiteral("Seq_Frame%1_").arg(i, 4, 10, QLatin1Char('0'));
+        auto field = [&](const QString &key, const QString &value) { out << prefix << key << separator << value << '\n'; };
+        field(QStringLiteral("FrameNumber"), QString::number(i));
+        auto sample = session.sampleAt(frames[i].time);
+        if (!sample)
+            return Error{sample.error()};
+        Eigen::Matrix4d goal = Eigen::Matrix4d::Identity();
+        goal.block<3, 1>(0, 3) = sample.value().sample.goalMm;
+        field(QStringLiteral("GoalToBaseTransform"), matrixText(goal));
+        field(QStringLiteral("GoalToBaseTransformStatus"),
+              sample.value().sample.haveGoal ? QStringLiteral("OK") : QStringLiteral("INVALID"));
+        for (const auto &[tool, pose] : frames[i].poses) {
+            Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+            // Not valid: identity, as PLUS writes it, since Slicer loads every matrix.
+            if (pose.valid()) {
+                m.block<3, 3>(0, 0) = pose.orientation.normalized().toRotationMatrix();
+                m.block<3, 1>(0, 3) = pose.positionMm;
+            }
+            const QString key = QString::fromStdString(tool) + QStringLiteral("ToTrackerTransform");
+            field(key, matrixText(m));
+            field(key + QStringLiteral("Status"), QString::fromLatin1(plusStatus(pose.status)));
+        }
+        field(QStringLiteral("Timestamp"), QString::number(seconds(frames[i].time - t0), 'f', 4));
+        field(QStringLiteral("TrackerToBaseTransform"), matrixText(trackerToBase));
+        field(QStringLiteral("TrackerToBaseTransformStatus"), QStringLiteral("OK"));
+    }
+    if (nrrd)
+        out << '\n';
+    else
+        out << "ElementDataFile = LOCAL\n";
+    out.flush();
+    if (out.status() != QTextStream::Ok || !file.commit())
+        return Error{name + ": cannot write: " + file.errorString().toStdString()};
+    return {};
+}
+
+int runReplayCommand(const QStringList &arguments, QTextStream &out, QTextStream &err)
+{
+    QCommandLineParser parser;
+    const QCommandLineOption reportOption(QStringLiteral("report"), QStringLiteral("JSON report."), QStringLiteral("R.json"));
+    const QCommandLineOption csvOption(QStringLiteral("csv"), QStringLiteral("A CSV file per stream, in this folder."),
+                                       QStringLiteral("DIR"));
+    const QCommandLineOption sequenceOption(QStringLiteral("sequence"),
+                                            QStringLiteral("A sequence file for 3D Slicer (.seq.nrrd, .igs.nrrd, .seq.mha)."),
+                                            QStringLiteral("OUT"));
+    parser.addOptions({reportOption, csvOption, sequenceOption});
+    if (!parser.parse(QStringList{QStringLiteral("replay")} + arguments))
+        return badInput(err, parser.errorText());
+    if (parser.positionalArguments().size() != 1)
+        return badInput(err, QStringLiteral("expected one SESSION file"));
+    auto opened = devices::SessionReader::open(parser.positionalArguments().front());
+    if (!opened)
+        return badInput(err, QString::fromStdString(opened.error()));
+    devices::SessionReader &session = *opened.value();
+    if (Status s = session.check(); !s)
+        return badInput(err, QString::fromStdString(s.error()));
+    auto report = sessionReport(session);
+    if (!report)
+        return badInput(err, QString::fromStdString(report.error()));
+    if (parser.isSet(reportOption))
+        if (Status s = writeJsonReport(parser.value(reportOption), report.value()); !s)
+            return badInput(err, QString::fromStdString(s.error()));
+    if (parser.isSet(csvOption))
+        if (Status s = writeSessionCsv(session, parser.value(csvOption)); !s)
+            return badInput(err, QString::fromStdString(s.error()));
+    if (parser.isSet(sequenceOption)) {
+        const QString sequence = parser.value(sequenceOption);
+        if (sequence.endsWith(QLatin1String(".seq.nrrd"), Qt::CaseInsensitive))
+            err << "coilpilot replay: note: 3D Slicer opens .seq.nrrd as a volume sequence; for these transforms "
+                   "use .igs.nrrd (SlicerIGSIO) or .seq.mha (same content)"
+                << Qt::endl;
+        if (Status s = writeSessionSequence(session, sequence); !s)
+            return badInput(err, QString::fromStdString(s.error()));
+    }
+
+    const QJsonObject &r = report.value();
+    QString summary = QStringLiteral("replay: %1 session, %2 samples over %3 s")
+                          .arg(r.value(QLatin1String("command")).toString())
+                          .arg(r.value(QLatin1String("samples")).toInteger())
+                          .arg(r.value(QLatin1String("durationS")).toDouble(), 0, 'f', 1);
+    if (r.value(QLatin1String("trace")).isObject()) {
+        const QJsonObject t = r.value(QLatin1String("trace")).toObject();
+        summary += QStringLiteral("; trace %1 of %2 goals reached, median error %3 mm")
+                       .arg(t.value(QLatin1String("goalsReached")).toInteger())
+                       .arg(t.value(QLatin1String("goals")).toInteger())
+                       .arg(t.value(QLatin1String("medianErrorMm")).toDouble(), 0, 'f', 3);
+    }
+    if (r.value(QLatin1String("implant")).isObject()) {
+        const QJsonObject i = r.value(QLatin1String("implant")).toObject();
+        summary += QStringLiteral("; %1 anchors, mean error %2 mm, max force %3 N")
+                       .arg(i.value(QLatin1String("anchorsImplanted")).toInteger())
+                       .arg(i.value(QLatin1String("meanErrorMm")).toDouble(), 0, 'f', 2)
+                       .arg(i.value(QLatin1String("maxContactForceN")).toDouble(), 0, 'f', 2);
+    }
+    summary += QStringLiteral("; %1 safety events").arg(r.value(QLatin1String("safetyEvents")).toArray().size());
+    out << summary << Qt::endl;
+    return 0;
+}
+
+} // namespace coil::app

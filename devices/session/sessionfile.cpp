@@ -1,0 +1,856 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "sessionfile.h"
+
+#include <QFile>
+#include <QFileInfo>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QSqlDatabase>
+#include <QSqlError>
+#include <QSqlQuery>
+#include <QSqlRecord>
+#include <QVariant>
+
+#include <atomic>
+#include <string_view>
+#include <map>
+
+namespace coil::devices {
+
+namespace {
+
+std::atomic<std::uint64_t> g_connections{0};
+
+QString nextConnection(const char *kind)
+{
+    return QStringLiteral("coilpilot-session-%1-%2").arg(QLatin1String(kind)).arg(++g_connections);
+}
+
+template <typename E>
+std::optional<E> enumFromString(const std::string &name, E last)
+{
+    for (int i = 0; i <= int(last); ++i)
+        if (name == toString(E(i)))
+            return E(i);
+    return std::nullopt;
+}
+
+// One column of the samples table: its name, how a tick gives its value and how a value
+// goes back into a tick. The list below is the schema, the insert and the select at once.
+struct Column {
+    const char *name;
+    const char *type;
+    QVariant (*get)(const TickRecord &);
+    void (*set)(TickRecord &, const QVariant &);
+};
+
+#define COIL_REAL(NAME, FIELD)                                                                              \
+    Column{NAME, "REAL", [](const TickRecord &r) { return QVariant(r.FIELD); },                             \
+           [](TickRecord &r, const QVariant &v) { r.FIELD = v.toDouble(); }}
+#define COIL_INT(NAME, FIELD, TYPE)                                                                         \
+    Column{NAME, "INTEGER", [](const TickRecord &r) { return QVariant(qlonglong(r.FIELD)); },               \
+           [](TickRecord &r, const QVariant &v) { r.FIELD = TYPE(v.toLongLong()); }}
+#define COIL_VEC(PREFIX, FIELD)                                                                             \
+    COIL_REAL(PREFIX "_x", FIELD.x()), COIL_REAL(PREFIX "_y", FIELD.y()), COIL_REAL(PREFIX "_z", FIELD.z())
+#define COIL_TEXT(NAME, FIELD, PARSE)                                                                       \
+    Column{NAME, "TEXT", [](const TickRecord &r) { return QVariant(QString::fromLatin1(toString(r.FIELD))); }, \
+           [](TickRecord &r, const QVariant &v) {                                                           \
+               if (auto e = PARSE(v.toString().toStdString()))                                               \
+                   r.FIELD = *e;                                                                            \
+           }}
+#define COIL_TRUTH(NAME, EXPR)                                                                              \
+    Column{NAME, "REAL",                                                                                    \
+           [](const TickRecord &r) { return r.truth ? QVariant(r.truth->EXPR) : QVariant(); },               \
+           [](TickRecord &r, const QVariant &v) {                                                           \
+               if (v.isNull())                                                                              \
+                   return;                                                                                  \
+               if (!r.truth)                                                                                \
+                   r.truth.emplace();                                                                       \
+               r.truth->EXPR = v.toDouble();                                                                \
+           }}
+
+const std::vector<Column> &sampleColumns()
+{
+    static const std::vector<Column> columns{
+        COIL_TEXT("mode", sample.mode, loopModeFromString),
+        COIL_INT("expert", sample.expertChambers, bool),
+        COIL_TEXT("pump", sample.pumpState, pumpStateFromString),
+        COIL_REAL("sp1_kpa", sample.setpointKPa(0)), COIL_REAL("sp2_kpa", sample.setpointKPa(1)),
+        COIL_REAL("sp3_kpa", sample.setpointKPa(2)),
+        COIL_REAL("p1_kpa", sample.measuredKPa(0)), COIL_REAL("p2_kpa", sample.measuredKPa(1)),
+        COIL_REAL("p3_kpa", sample.measuredKPa(2)),
+        COIL_REAL("v1_ul", sample.volumeUl(0)), COIL_REAL("v2_ul", sample.volumeUl(1)),
+        COIL_REAL("v3_ul", sample.volumeUl(2)),
+        COIL_INT("tip_valid", sample.tipValid, bool),
+        COIL_VEC("tip_mm", sample.tipMm),
+        COIL_VEC("est_mm", sample.estimatedTipMm),
+        COIL_REAL("tracker_age_ms", sample.trackerAgeMs),
+        COIL_REAL("tracker_rate_hz", sample.trackerRateHz),
+        COIL_INT("goal_index", sample.goalIndex, std::size_t),
+        COIL_INT("goal_count", sample.goalCount, std::size_t),
+        COIL_INT("have_goal", sample.haveGoal, bool),
+        COIL_VEC("goal_mm", sample.goalMm),
+        COIL_REAL("error_mm", sample.errorMm),
+        COIL_INT("reached", sample.reachedGoal, long),
+        COIL_INT("skipped", sample.skippedGoal, long),
+        COIL_INT("target", sample.target, int),
+        COIL_INT("plate_valid", sample.plateValid, bool),
+        COIL_VEC("plate_mm", sample.plateToBase.translation()),
+        // The plate's orientation as a unit quaternion (w, x, y, z): readable, and within
+        // 1e-15 of the matrix it came from.
+        Column{"plate_qw", "REAL", [](const TickRecord &r) { return QVariant(Eigen::Quaterniond(r.sample.plateToBase.linear()).w()); },
+               [](TickRecord &, const QVariant &) {}},
+        Column{"plate_qx", "REAL", [](const TickRecord &r) { return QVariant(Eigen::Quaterniond(r.sample.plateToBase.linear()).x()); },
+               [](TickRecord &, const QVariant &) {}},
+        Column{"plate_qy", "REAL", [](const TickRecord &r) { return QVariant(Eigen::Quaterniond(r.sample.plateToBase.linear()).y()); },
+               [](TickRecord &, const QVariant &) {}},
+        Column{"plate_qz", "REAL", [](const TickRecord &r) { return QVariant(Eigen::Quaterniond(r.sample.plateToBase.linear()).z()); },
+               [](TickRecord &, const QVariant &) {}}, // readSampleRow sets the rotation from all four
+        COIL_REAL("plate_gap_mm", sample.plateGapMm),
+        COIL_INT("contact", sample.inContact, bool),
+        COIL_REAL("contact_force_n", sample.contactForceEstimateN),
+        COIL_TEXT("procedure", sample.procedureState, procedureStateFromString),
+        COIL_INT("anchor", sample.anchor, int),
+        COIL_INT("anchors_planned", sample.anchorsPlanned, int),
+        COIL_INT("anchor_target", sample.anchorTarget, int),
+        COIL_REAL("torque_nmm", sample.torqueNmm),
+        COIL_REAL("preload_nmm", sample.preloadNmm),
+        COIL_REAL("expected_peak_nmm", sample.expectedPeakNmm),
+        COIL_INT("preload_reached", sample.preloadReached, bool),
+        COIL_INT("handle_turning", sample.handleTurning, bool),
+        COIL_REAL("tick_us", sample.tickMicros),
+        COIL_TRUTH("true_tip_x_mm", tipMm.x()), COIL_TRUTH("true_tip_y_mm", tipMm.y()),
+        COIL_TRUTH("true_tip_z_mm", tipMm.z()), COIL_TRUTH("true_force_n", contactForceN),
+    };
+    return columns;
+}
+
+#undef COIL_REAL
+#undef COIL_INT
+#undef COIL_VEC
+#undef COIL_TEXT
+#undef COIL_TRUTH
+
+QString pointsText(const std::vector<Eigen::Vector3d> &points)
+{
+    QString s;
+    for (const auto &p : points) {
+        if (!s.isEmpty())
+            s += QLatin1Char(';');
+        s += QString::number(p.x(), 'g', 17) + QLatin1Char(' ') + QString::number(p.y(), 'g', 17) + QLatin1Char(' ')
+             + QString::number(p.z(), 'g', 17);
+    }
+    return s;
+}
+
+std::vector<Eigen::Vector3d> pointsFromText(const QString &text)
+{
+    std::vector<Eigen::Vector3d> out;
+    for (const QString &p : text.split(QLatin1Char(';'), Qt::SkipEmptyParts)) {
+        const QStringList xyz = p.split(QLatin1Char(' '));
+        if (xyz.size() == 3)
+            out.emplace_back(xyz[0].toDouble(), xyz[1].toDouble(), xyz[2].toDouble());
+    }
+    return out;
+}
+
+constexpr const char *kTables[] = {"meta", "samples", "shapes", "telemetry", "poses", "torque", "battery", "devices", "events"};
+
+std::string sqlError(const QSqlError &e)
+{
+    return e.text().toStdString();
+}
+
+} // namespace
+
+std::optional<LoopMode> loopModeFromString(const std::string &n) { return enumFromString(n, LoopMode::EStop); }
+std::optional<PumpState> pumpStateFromString(const std::string &n) { return enumFromString(n, PumpState::Fault); }
+std::optional<ProcedureState> procedureStateFromString(const std::string &n) { return enumFromString(n, ProcedureState::SafeHold); }
+std::optional<PoseStatus> poseStatusFromString(const std::string &n) { return enumFromString(n, PoseStatus::Disabled); }
+std::optional<DeviceState> deviceStateFromString(const std::string &n) { return enumFromString(n, DeviceState::Fault); }
+std::optional<Severity> severityFromString(const std::string &n) { return enumFromString(n, Severity::Error); }
+
+// ---------------------------------------------------------------------------------------
+// Writer
+
+struct SessionWriter::Last {
+    std::optional<PressureTelemetry> telemetry;
+    std::map<std::string, ToolPose> poses;
+    std::optional<double> battery;
+    std::map<std::string, std::pair<DeviceState, std::string>> states;
+    bool haveShapes = false;
+    std::vector<Eigen::Vector3d> targets, projected, anchors;
+    std::optional<QSqlQuery> sample, shapes, telemetryQ, pose, torque, batteryQ, device, event;
+};
+
+SessionWriter::SessionWriter(QString path, QString connection)
+    : m_path(std::move(path)), m_connection(std::move(connection)), m_last(std::make_unique<Last>())
+{
+}
+
+SessionWriter::~SessionWriter()
+{
+    m_last.reset(); // the queries go before their connection
+    {
+        QSqlDatabase db = QSqlDatabase::database(m_connection, false);
+        if (db.isOpen())
+            db.close();
+    }
+    QSqlDatabase::removeDatabase(m_connection);
+}
+
+Status SessionWriter::exec(const char *sql)
+{
+    QSqlQuery q(QSqlDatabase::database(m_connection, false));
+    if (!q.exec(QString::fromLatin1(sql)))
+        return Error{m_path.toStdString() + ": " + sqlError(q.lastError())};
+    return {};
+}
+
+Result<std::unique_ptr<SessionWriter>> SessionWriter::create(const QString &path, const SessionInfo &info)
+{
+    const std::string name = path.toStdString();
+    if (QFileInfo::exists(path))
+        return Error{name + ": already exists; a session is never written over another (choose a new name)"};
+    if (!QSqlDatabase::isDriverAvailable(QStringLiteral("QSQLITE")))
+        return Error{name + ": Qt's SQLite driver is not installed (Debian: libqt6sql6-sqlite)"};
+    const QString connection = nextConnection("writer");
+    std::unique_ptr<SessionWriter> w(new SessionWriter(path, connection));
+    {
+        QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), connection);
+        db.setDatabaseName(path);
+        if (!db.open())
+            return Error{name + ": cannot create: " + sqlError(db.lastError())};
+    }
+    // WAL: readers see every committed batch while the writer goes on. FULL: each commit
+    // is on the disk when it returns, so a power cut costs at most the batch in flight.
+    for (const char *pragma : {"PRAGMA journal_mode=WAL", "PRAGMA synchronous=FULL", "PRAGMA foreign_keys=OFF"})
+        if (Status s = w->exec(pragma); !s)
+            return Error{s.error()};
+
+    QString samples = QStringLiteral("CREATE TABLE samples(t INTEGER PRIMARY KEY");
+    for (const Column &c : sampleColumns())
+        samples += QStringLiteral(", %1 %2").arg(QLatin1String(c.name), QLatin1String(c.type));
+    samples += QLatin1Char(')');
+    const std::string samplesSql = samples.toStdString();
+    for (const char *sql : {
+             "CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL)",
+             samplesSql.c_str(),
+             "CREATE TABLE shapes(t INTEGER PRIMARY KEY, targets_mm TEXT, projected_targets_mm TEXT, anchors_mm TEXT)",
+             "CREATE TABLE telemetry(t INTEGER PRIMARY KEY, time INTEGER, seq INTEGER, state TEXT, "
+             "sp1_kpa REAL, sp2_kpa REAL, sp3_kpa REAL, p1_kpa REAL, p2_kpa REAL, p3_kpa REAL, "
+             "v1_ul REAL, v2_ul REAL, v3_ul REAL)",
+             "CREATE TABLE poses(tool TEXT, t INTEGER, time INTEGER, frame INTEGER, status TEXT, x_mm REAL, "
+             "y_mm REAL, z_mm REAL, qw REAL, qx REAL, qy REAL, qz REAL, rms_mm REAL, PRIMARY KEY(tool, t)) WITHOUT ROWID",
+             "CREATE TABLE torque(id INTEGER PRIMARY KEY, t INTEGER, time INTEGER, seq INTEGER, torque_nmm REAL, "
+             "hall_counts INTEGER)",
+             "CREATE INDEX torque_t ON torque(t)",
+             "CREATE TABLE battery(t INTEGER PRIMARY KEY, percent REAL)",
+             "CREATE TABLE devices(id INTEGER PRIMARY KEY, t INTEGER, role TEXT, state TEXT, reason TEXT)",
+             "CREATE TABLE events(id INTEGER PRIMARY KEY, t INTEGER, kind TEXT, severity TEXT, cause TEXT, "
+             "text TEXT, data TEXT)",
+             "CREATE INDEX events_t ON events(t)",
+         })
+        if (Status s = w->exec(sql); !s)
+            return Error{s.error()};
+
+    QJsonArray targets;
+    for (const auto &t : info.plateTargetsMm)
+        targets.append(QJsonArray{t.x(), t.y(), t.z()});
+    const std::vector<std::pair<const char *, QString>> meta{
+        {"schema", QString::number(kSessionSchema)},
+        {"app_version", QString::fromStdString(info.appVersion)},
+        {"command", QString::fromStdString(info.command)},
+        {"clock", QString::fromStdString(info.clock)},
+        {"start_utc_ms", QString::number(info.startUtcMs)},
+        {"seed", QString::number(info.seed)},
+        {"tracker_rate_hz", QString::number(info.trackerRateHz, 'g', 17)},
+        {"profile_source", QString::fromStdString(info.profileSource)},
+        {"profile", QString::fromStdString(info.profileJson)},
+        {"plate_targets_mm", QString::fromUtf8(QJsonDocument(targets).toJson(QJsonDocument::Compact))},
+    };
+    QSqlDatabase db = QSqlDatabase::database(connection, false);
+    QSqlQuery q(db);
+    q.prepare(QStringLiteral("INSERT INTO meta(key, value) VALUES(?, ?)"));
+    for (const auto &[key, value] : meta) {
+        q.addBindValue(QString::fromLatin1(key));
+        q.addBindValue(value);
+        if (!q.exec())
+            return Error{name + ": " + sqlError(q.lastError())};
+    }
+
+    Last &l = *w->m_last;
+    auto prepare = [&](std::optional<QSqlQuery> &slot, const QString &sql) -> Status {
+        slot.emplace(db);
+        if (!slot->prepare(sql))
+            return Error{name + ": " + sqlError(slot->lastError())};
+        return {};
+    };
+    QString insertSample = QStringLiteral("INSERT INTO samples VALUES(?");
+    for (std::size_t i = 0; i < sampleColumns().size(); ++i)
+        insertSample += QStringLiteral(", ?");
+    insertSample += QLatin1Char(')');
+    for (Status s : {prepare(l.sample, insertSample),
+                     prepare(l.shapes, QStringLiteral("INSERT OR REPLACE INTO shapes VALUES(?, ?, ?, ?)")),
+                     prepare(l.telemetryQ, QStringLiteral("INSERT OR REPLACE INTO telemetry VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")),
+                     prepare(l.pose, QStringLiteral("INSERT OR REPLACE INTO poses VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")),
+                     prepare(l.torque, QStringLiteral("INSERT INTO torque(t, time, seq, torque_nmm, hall_counts) VALUES(?, ?, ?, ?, ?)")),
+                     prepare(l.batteryQ, QStringLiteral("INSERT OR REPLACE INTO battery VALUES(?, ?)")),
+                     prepare(l.device, QStringLiteral("INSERT INTO devices(t, role, state, reason) VALUES(?, ?, ?, ?)")),
+                     prepare(l.event, QStringLiteral("INSERT INTO events(t, kind, severity, cause, text, data) VALUES(?, ?, ?, ?, ?, ?)"))})
+        if (!s)
+            return Error{s.error()};
+    return w;
+}
+
+Status SessionWriter::setMeta(const std::string &key, const std::string &value)
+{
+    QSqlQuery q(QSqlDatabase::database(m_connection, false));
+    q.prepare(QStringLiteral("INSERT OR REPLACE INTO meta(key, value) VALUES(?, ?)"));
+    q.addBindValue(QString::fromStdString(key));
+    q.addBindValue(QString::fromStdString(value));
+    if (!q.exec())
+        return Error{m_path.toStdString() + ": cannot write: " + sqlError(q.lastError())};
+    return {};
+}
+
+namespace {
+
+bool samePose(const ToolPose &a, const ToolPose &b)
+{
+    return a.time == b.time && a.frame == b.frame && a.status == b.status && a.positionMm == b.positionMm
+           && a.orientation.coeffs() == b.orientation.coeffs() && a.rmsErrorMm == b.rmsErrorMm;
+}
+
+bool sameTelemetry(const PressureTelemetry &a, const PressureTelemetry &b)
+{
+    if (a.time != b.time || a.sequence != b.sequence || a.state != b.state)
+        return false;
+    for (std::size_t i = 0; i < 3; ++i)
+        if (a.chambers[i].measuredKPa != b.chambers[i].measuredKPa || a.chambers[i].setpointKPa != b.chambers[i].setpointKPa
+            || a.chambers[i].volumeUl != b.chambers[i].volumeUl)
+            return false;
+    return true;
+}
+
+} // namespace
+
+Status SessionWriter::append(const std::vector<TickRecord> &ticks, const std::vector<SessionEvent> &events)
+{
+    if (ticks.empty() && events.empty())
+        return {};
+    QSqlDatabase db = QSqlDatabase::database(m_connection, false);
+    const std::string name = m_path.toStdString();
+    if (!db.transaction())
+        return Error{name + ": cannot write: " + sqlError(db.lastError())};
+    Last &l = *m_last;
+    auto run = [&](QSqlQuery &q) -> Status {
+        if (!q.exec())
+            return Error{name + ": cannot write: " + sqlError(q.lastError())};
+        return {};
+    };
+    auto fail = [&](const Status &s) {
+        db.rollback();
+        return s;
+    };
+    for (const TickRecord &r : ticks) {
+        const qlonglong t = r.sample.time.count();
+        QSqlQuery &s = *l.sample;
+        s.addBindValue(t);
+        for (const Column &c : sampleColumns())
+            s.addBindValue(c.get(r));
+        if (Status st = run(s); !st)
+            return fail(st);
+        const LoopSample &x = r.sample;
+        if (!l.haveShapes || x.targetsMm != l.targets || x.projectedTargetsMm != l.projected || x.anchorsMm != l.anchors) {
+            l.haveShapes = true;
+            l.targets = x.targetsMm;
+            l.projected = x.projectedTargetsMm;
+            l.anchors = x.anchorsMm;
+            QSqlQuery &q = *l.shapes;
+            q.addBindValue(t);
+            q.addBindValue(pointsText(l.targets));
+            q.addBindValue(pointsText(l.projected));
+            q.addBindValue(pointsText(l.anchors));
+            if (Status st = run(q); !st)
+                return fail(st);
+        }
+        const DeviceReadings &d = r.readings;
+        if (d.telemetry && (!l.telemetry || !sameTelemetry(*d.telemetry, *l.telemetry))) {
+            l.telemetry = d.telemetry;
+            const PressureTelemetry &p = *d.telemetry;
+            QSqlQuery &q = *l.telemetryQ;
+            q.addBindValue(t);
+            q.addBindValue(qlonglong(p.time.count()));
+            q.addBindValue(qulonglong(p.sequence));
+            q.addBindValue(QString::fromLatin1(toString(p.state)));
+            for (const auto &c : p.chambers)
+                q.addBindValue(c.setpointKPa);
+            for (const auto &c : p.chambers)
+                q.addBindValue(c.measuredKPa);
+            for (const auto &c : p.chambers)
+                q.addBindValue(c.volumeUl);
+            if (Status st = run(q); !st)
+                return fail(st);
+        }
+        for (const auto &[tool, pose] : d.poses) {
+            auto it = l.poses.find(tool);
+            if (it != l.poses.end() && samePose(it->second, pose))
+                continue;
+            l.poses[tool] = pose;
+            QSqlQuery &q = *l.pose;
+            q.addBindValue(QString::fromStdString(tool));
+            q.addBindValue(t);
+            q.addBindValue(qlonglong(pose.time.count()));
+            q.addBindValue(qlonglong(pose.frame));
+            q.addBindValue(QString::fromLatin1(toString(pose.status)));
+            q.addBindValue(pose.positionMm.x());
+            q.addBindValue(pose.positionMm.y());
+            q.addBindValue(pose.positionMm.z());
+            q.addBindValue(pose.orientation.w());
+            q.addBindValue(pose.orientation.x());
+            q.addBindValue(pose.orientation.y());
+            q.addBindValue(pose.orientation.z());
+            q.addBindValue(pose.rmsErrorMm);
+            if (Status st = run(q); !st)
+                return fail(st);
+        }
+        for (const TorqueSample &ts : d.torque) {
+            QSqlQuery &q = *l.torque;
+            q.addBindValue(t);
+            q.addBindValue(qlonglong(ts.time.count()));
+            q.addBindValue(qlonglong(ts.sequence));
+            q.addBindValue(ts.torqueNmm);
+            q.addBindValue(ts.hallCounts);
+            if (Status st = run(q); !st)
+                return fail(st);
+        }
+        if (!l.battery || *l.battery != d.batteryPercent) {
+            l.battery = d.batteryPercent;
+            QSqlQuery &q = *l.batteryQ;
+            q.addBindValue(t);
+            q.addBindValue(d.batteryPercent);
+            if (Status st = run(q); !st)
+                return fail(st);
+        }
+        for (const auto &[role, state] : d.states) {
+            auto it = l.states.find(role);
+            if (it != l.states.end() && it->second == state)
+                continue;
+            l.states[role] = state;
+            QSqlQuery &q = *l.device;
+            q.addBindValue(t);
+            q.addBindValue(QString::fromStdString(role));
+            q.addBindValue(QString::fromLatin1(toString(state.first)));
+            q.addBindValue(QString::fromStdString(state.second));
+            if (Status st = run(q); !st)
+                return fail(st);
+        }
+    }
+    for (const SessionEvent &e : events) {
+        QSqlQuery &q = *l.event;
+        q.addBindValue(qlonglong(e.time.count()));
+        q.addBindValue(QString::fromStdString(e.kind));
+        q.addBindValue(QString::fromLatin1(toString(e.severity)));
+        q.addBindValue(QString::fromStdString(e.cause));
+        q.addBindValue(QString::fromStdString(e.text));
+        q.addBindValue(e.data.empty() ? QVariant() : QVariant(QString::fromStdString(e.data)));
+        if (Status st = run(q); !st)
+            return fail(st);
+    }
+    if (!db.commit())
+        return fail(Error{name + ": cannot commit: " + sqlError(db.lastError())});
+    m_samples += ticks.size();
+    return {};
+}
+
+// ---------------------------------------------------------------------------------------
+// Reader
+
+struct SessionReader::Queries {
+    std::optional<QSqlQuery> sampleAt, firstSample, shapesAt, telemetryAt, poseAt, torqueIn, batteryAt;
+};
+
+SessionReader::SessionReader(QString path, QString connection)
+    : m_path(std::move(path)), m_connection(std::move(connection)), m_q(std::make_unique<Queries>())
+{
+}
+
+SessionReader::~SessionReader()
+{
+    m_q.reset();
+    {
+        QSqlDatabase db = QSqlDatabase::database(m_connection, false);
+        if (db.isOpen())
+            db.close();
+    }
+    QSqlDatabase::removeDatabase(m_connection);
+}
+
+Error SessionReader::fail(const std::string &what) const
+{
+    std::string message = m_path.toStdString() + ": " + what;
+    // SQLite's words for a damaged file, said plainly.
+    if (what.find("malformed") != std::string::npos || what.find("not a database") != std::string::npos)
+        message += " (the file is truncated or corrupt)";
+    return Error{message};
+}
+
+namespace {
+
+/// A file shorter than its own header says was cut off (a copy interrupted, a full disk).
+std::optional<std::string> truncation(const QString &path)
+{
+    QFile f(path);
+    if (!f.open(QIODevice::ReadOnly))
+        return std::nullopt;
+    const QByteArray header = f.read(100);
+    if (header.size() < 100 || !header.startsWith("SQLite format 3"))
+        return std::nullopt; // SQLite itself says "not a database"
+    auto be32 = [&](int at) {
+        return (quint32(quint8(header[at])) << 24) | (quint32(quint8(header[at + 1])) << 16)
+               | (quint32(quint8(header[at + 2])) << 8) | quint32(quint8(header[at + 3]));
+    };
+    quint32 pageSize = (quint32(quint8(header[16])) << 8) | quint32(quint8(header[17]));
+    if (pageSize == 1)
+        pageSize = 65536;
+    const quint32 pages = be32(28);
+    const bool sizeValid = pages != 0 && be32(24) == be32(92);
+    const qint64 expected = qint64(pages) * pageSize;
+    if (sizeValid && f.size() < expected)
+        return "truncated: the file is " + std::to_string(f.size()) + " bytes, its header says "
+               + std::to_string(expected);
+    return std::nullopt;
+}
+
+} // namespace
+
+Result<std::unique_ptr<SessionReader>> SessionReader::open(const QString &path)
+{
+    const std::string name = path.toStdString();
+    if (!QFileInfo(path).isFile())
+        return Error{name + ": no such file"};
+    if (QFileInfo(path).size() == 0)
+        return Error{name + ": empty, not a session file"};
+    if (auto cut = truncation(path))
+        return Error{name + ": " + *cut};
+    if (!QSqlDatabase::isDriverAvailable(QStringLiteral("QSQLITE")))
+        return Error{name + ": Qt's SQLite driver is not installed (Debian: libqt6sql6-sqlite)"};
+    const QString connection = nextConnection("reader");
+    std::unique_ptr<SessionReader> r(new SessionReader(path, connection));
+    QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), connection);
+    db.setDatabaseName(path);
+    db.setConnectOptions(QStringLiteral("QSQLITE_BUSY_TIMEOUT=2000"));
+    if (!db.open())
+        return r->fail("cannot open: " + sqlError(db.lastError()));
+
+    QSqlQuery q(db);
+    if (!q.exec(QStringLiteral("SELECT key, value FROM meta")))
+        return r->fail(q.lastError().text().contains(QLatin1String("no such table"))
+                           ? std::string("not a CoilPilot session (it has no meta table)")
+                           : "not a CoilPilot session: " + sqlError(q.lastError()));
+    std::map<std::string, QString> meta;
+    while (q.next())
+        meta[q.value(0).toString().toStdString()] = q.value(1).toString();
+    if (q.lastError().isValid())
+        return r->fail(sqlError(q.lastError()));
+    if (!meta.count("schema"))
+        return r->fail("not a CoilPilot session (meta has no schema)");
+    bool ok = false;
+    const int schema = meta["schema"].toInt(&ok);
+    if (!ok || schema < 1)
+        return r->fail("meta.schema \"" + meta["schema"].toStdString() + "\" is not a schema version");
+    if (schema > kSessionSchema)
+        return r->fail("written by a newer CoilPilot (session schema " + std::to_string(schema)
+                       + "; this one reads up to " + std::to_string(kSessionSchema) + ")");
+    SessionInfo &info = r->m_info;
+    info.schema = schema;
+    info.appVersion = meta["app_version"].toStdString();
+    info.command = meta["command"].toStdString();
+    info.clock = meta["clock"].toStdString();
+    info.startUtcMs = meta["start_utc_ms"].toLongLong();
+    info.seed = meta["seed"].toULongLong();
+    info.trackerRateHz = meta["tracker_rate_hz"].toDouble();
+    info.profileSource = meta["profile_source"].toStdString();
+    info.profileJson = meta["profile"].toStdString();
+    for (const QJsonValue &v : QJsonDocument::fromJson(meta["plate_targets_mm"].toUtf8()).array()) {
+        const QJsonArray a = v.toArray();
+        info.plateTargetsMm.emplace_back(a.at(0).toDouble(), a.at(1).toDouble(), a.at(2).toDouble());
+    }
+
+    if (!q.exec(QStringLiteral("SELECT min(t), max(t) FROM samples")) || !q.next())
+        return r->fail(sqlError(q.lastError()));
+    r->m_first = Timestamp(q.value(0).toLongLong());
+    r->m_last = Timestamp(q.value(1).toLongLong());
+
+    if (!q.exec(QStringLiteral("SELECT t, kind, severity, cause, text, data FROM events ORDER BY t, id")))
+        return r->fail(sqlError(q.lastError()));
+    while (q.next()) {
+        SessionEvent e;
+        e.time = Timestamp(q.value(0).toLongLong());
+        e.kind = q.value(1).toString().toStdString();
+        e.severity = severityFromString(q.value(2).toString().toStdString()).value_or(Severity::Info);
+        e.cause = q.value(3).toString().toStdString();
+        e.text = q.value(4).toString().toStdString();
+        e.data = q.value(5).toString().toStdString();
+        r->m_events.push_back(std::move(e));
+    }
+    if (q.lastError().isValid())
+        return r->fail(sqlError(q.lastError()));
+    if (!q.exec(QStringLiteral("SELECT t, role, state, reason FROM devices ORDER BY t, id")))
+        return r->fail(sqlError(q.lastError()));
+    while (q.next())
+        r->m_deviceChanges.push_back({Timestamp(q.value(0).toLongLong()), q.value(1).toString().toStdString(),
+                                      deviceStateFromString(q.value(2).toString().toStdString()).value_or(DeviceState::Fault),
+                                      q.value(3).toString().toStdString()});
+    if (!q.exec(QStringLiteral("SELECT DISTINCT tool FROM poses")))
+        return r->fail(sqlError(q.lastError()));
+    while (q.next())
+        r->m_tools.push_back(q.value(0).toString().toStdString());
+
+    Queries &qs = *r->m_q;
+    auto prepare = [&](std::optional<QSqlQuery> &slot, const char *sql) -> Status {
+        slot.emplace(db);
+        slot->setForwardOnly(true);
+        if (!slot->prepare(QString::fromLatin1(sql)))
+            return r->fail(sqlError(slot->lastError()));
+        return {};
+    };
+    for (Status s : {prepare(qs.sampleAt, "SELECT * FROM samples WHERE t <= ? ORDER BY t DESC LIMIT 1"),
+                     prepare(qs.firstSample, "SELECT * FROM samples ORDER BY t LIMIT 1"),
+                     prepare(qs.shapesAt, "SELECT targets_mm, projected_targets_mm, anchors_mm FROM shapes "
+                                          "WHERE t <= ? ORDER BY t DESC LIMIT 1"),
+                     prepare(qs.telemetryAt, "SELECT * FROM telemetry WHERE t <= ? ORDER BY t DESC LIMIT 1"),
+                     prepare(qs.poseAt, "SELECT * FROM poses WHERE tool = ? AND t <= ? ORDER BY t DESC LIMIT 1"),
+                     prepare(qs.torqueIn, "SELECT time, seq, torque_nmm, hall_counts FROM torque "
+                                          "WHERE t > ? AND t <= ? ORDER BY id"),
+                     prepare(qs.batteryAt, "SELECT percent FROM battery WHERE t <= ? ORDER BY t DESC LIMIT 1")})
+        if (!s)
+            return Error{s.error()};
+    return r;
+}
+
+namespace {
+
+int sampleColumnIndex(const char *name)
+{
+    const auto &columns = sampleColumns();
+    for (std::size_t i = 0; i < columns.size(); ++i)
+        if (std::string_view(columns[i].name) == name)
+            return int(i) + 1; // after t
+    return -1;
+}
+
+void readSampleRow(const QSqlQuery &q, TickRecord &r)
+{
+    r.sample.time = Timestamp(q.value(0).toLongLong());
+    const auto &columns = sampleColumns();
+    for (std::size_t i = 0; i < columns.size(); ++i)
+        columns[i].set(r, q.value(int(i) + 1));
+    static const int qw = sampleColumnIndex("plate_qw");
+    const Eigen::Quaterniond rotation(q.value(qw).toDouble(), q.value(qw + 1).toDouble(), q.value(qw + 2).toDouble(),
+                                      q.value(qw + 3).toDouble());
+    r.sample.plateToBase.linear() = rotation.squaredNorm() > 0.0 ? rotation.normalized().toRotationMatrix()
+                                                                 : Eigen::Matrix3d::Identity();
+}
+
+} // namespace
+
+Status SessionReader::check()
+{
+    QSqlQuery q(QSqlDatabase::database(m_connection, false));
+    if (!q.exec(QStringLiteral("PRAGMA quick_check")))
+        return fail(sqlError(q.lastError()));
+    std::string problems;
+    while (q.next()) {
+        const std::string line = q.value(0).toString().toStdString();
+        if (line != "ok")
+            problems += (problems.empty() ? "" : "; ") + line;
+    }
+    if (q.lastError().isValid())
+        return fail(sqlError(q.lastError()));
+    if (!problems.empty())
+        return fail("corrupt: " + problems.substr(0, 300));
+    return {};
+}
+
+Result<TickRecord> SessionReader::sampleAt(Timestamp t)
+{
+    QSqlQuery &q = *m_q->sampleAt;
+    q.addBindValue(qlonglong(t.count()));
+    if (!q.exec())
+        return fail(sqlError(q.lastError()));
+    TickRecord r;
+    if (!q.next()) {
+        if (q.lastError().isValid())
+            return fail(sqlError(q.lastError()));
+        q.finish();
+        QSqlQuery &first = *m_q->firstSample;
+        if (!first.exec())
+            return fail(sqlError(first.lastError()));
+        if (!first.next())
+            return fail("the session has no samples");
+        readSampleRow(first, r);
+        first.finish();
+    } else {
+        readSampleRow(q, r);
+        q.finish();
+    }
+    QSqlQuery &s = *m_q->shapesAt;
+    s.addBindValue(qlonglong(r.sample.time.count()));
+    if (!s.exec())
+        return fail(sqlError(s.lastError()));
+    if (s.next()) {
+        r.sample.targetsMm = pointsFromText(s.value(0).toString());
+        r.sample.projectedTargetsMm = pointsFromText(s.value(1).toString());
+        r.sample.anchorsMm = pointsFromText(s.value(2).toString());
+    }
+    s.finish();
+    return r;
+}
+
+Status SessionReader::forEachSample(const std::function<bool(const LoopSample &, const std::optional<GroundTruth> &)> &visit)
+{
+    QSqlQuery q(QSqlDatabase::database(m_connection, false));
+    q.setForwardOnly(true);
+    if (!q.exec(QStringLiteral("SELECT * FROM samples ORDER BY t")))
+        return fail(sqlError(q.lastError()));
+    QSqlQuery shapes(QSqlDatabase::database(m_connection, false));
+    shapes.setForwardOnly(true);
+    if (!shapes.exec(QStringLiteral("SELECT t, targets_mm, projected_targets_mm, anchors_mm FROM shapes ORDER BY t")))
+        return fail(sqlError(shapes.lastError()));
+    bool moreShapes = shapes.next();
+    TickRecord r;
+    while (q.next()) {
+        readSampleRow(q, r);
+        while (moreShapes && shapes.value(0).toLongLong() <= r.sample.time.count()) {
+            r.sample.targetsMm = pointsFromText(shapes.value(1).toString());
+            r.sample.projectedTargetsMm = pointsFromText(shapes.value(2).toString());
+            r.sample.anchorsMm = pointsFromText(shapes.value(3).toString());
+            moreShapes = shapes.next();
+        }
+        if (!visit(r.sample, r.truth))
+            return {};
+        r.truth.reset();
+    }
+    if (q.lastError().isValid())
+        return fail(sqlError(q.lastError()));
+    return {};
+}
+
+Result<std::optional<PressureTelemetry>> SessionReader::telemetryAt(Timestamp t)
+{
+    QSqlQuery &q = *m_q->telemetryAt;
+    q.addBindValue(qlonglong(t.count()));
+    if (!q.exec())
+        return fail(sqlError(q.lastError()));
+    if (!q.next()) {
+        if (q.lastError().isValid())
+            return fail(sqlError(q.lastError()));
+        return std::optional<PressureTelemetry>{};
+    }
+    PressureTelemetry p;
+    p.time = Timestamp(q.value(1).toLongLong());
+    p.sequence = q.value(2).toULongLong();
+    p.state = pumpStateFromString(q.value(3).toString().toStdString()).value_or(PumpState::Fault);
+    for (int i = 0; i < 3; ++i) {
+        p.chambers[std::size_t(i)].setpointKPa = q.value(4 + i).toDouble();
+        p.chambers[std::size_t(i)].measuredKPa = q.value(7 + i).toDouble();
+        p.chambers[std::size_t(i)].volumeUl = q.value(10 + i).toDouble();
+    }
+    q.finish();
+    return std::optional<PressureTelemetry>{p};
+}
+
+Result<std::optional<ToolPose>> SessionReader::poseAt(const std::string &tool, Timestamp t)
+{
+    QSqlQuery &q = *m_q->poseAt;
+    q.addBindValue(QString::fromStdString(tool));
+    q.addBindValue(qlonglong(t.count()));
+    if (!q.exec())
+        return fail(sqlError(q.lastError()));
+    if (!q.next()) {
+        if (q.lastError().isValid())
+            return fail(sqlError(q.lastError()));
+        return std::optional<ToolPose>{};
+    }
+    ToolPose p;
+    p.time = Timestamp(q.value(2).toLongLong());
+    p.frame = std::uint32_t(q.value(3).toLongLong());
+    p.status = poseStatusFromString(q.value(4).toString().toStdString()).value_or(PoseStatus::Missing);
+    p.positionMm = {q.value(5).toDouble(), q.value(6).toDouble(), q.value(7).toDouble()};
+    p.orientation = Eigen::Quaterniond(q.value(8).toDouble(), q.value(9).toDouble(), q.value(10).toDouble(),
+                                       q.value(11).toDouble());
+    p.rmsErrorMm = q.value(12).toDouble();
+    q.finish();
+    return std::optional<ToolPose>{p};
+}
+
+Result<std::vector<TorqueSample>> SessionReader::torqueIn(Timestamp after, Timestamp upTo)
+{
+    QSqlQuery &q = *m_q->torqueIn;
+    q.addBindValue(qlonglong(after.count()));
+    q.addBindValue(qlonglong(upTo.count()));
+    if (!q.exec())
+        return fail(sqlError(q.lastError()));
+    std::vector<TorqueSample> out;
+    while (q.next())
+        out.push_back({Timestamp(q.value(0).toLongLong()), q.value(2).toDouble(), q.value(3).toInt(),
+                       std::uint32_t(q.value(1).toLongLong())});
+    if (q.lastError().isValid())
+        return fail(sqlError(q.lastError()));
+    q.finish();
+    return out;
+}
+
+Result<double> SessionReader::batteryAt(Timestamp t)
+{
+    QSqlQuery &q = *m_q->batteryAt;
+    q.addBindValue(qlonglong(t.count()));
+    if (!q.exec())
+        return fail(sqlError(q.lastError()));
+    const double percent = q.next() ? q.value(0).toDouble() : 0.0;
+    q.finish();
+    return percent;
+}
+
+const std::vector<std::string> &SessionReader::tableNames()
+{
+    static const std::vector<std::string> names(std::begin(kTables), std::end(kTables));
+    return names;
+}
+
+Status SessionReader::forEachRow(const std::string &table, const std::function<void(const std::vector<QString> &)> &header,
+                                 const std::function<void(const std::vector<QString> &)> &row)
+{
+    const auto &names = tableNames();
+    if (std::find(names.begin(), names.end(), table) == names.end())
+        return Error{"no table " + table + " in a session"};
+    QSqlQuery q(QSqlDatabase::database(m_connection, false));
+    q.setForwardOnly(true);
+    const QString order = table == "meta" ? QStringLiteral("key") : table == "poses" ? QStringLiteral("t, tool")
+                                                                                       : QStringLiteral("t");
+    if (!q.exec(QStringLiteral("SELECT * FROM %1 ORDER BY %2").arg(QString::fromStdString(table), order)))
+        return fail(sqlError(q.lastError()));
+    std::vector<QString> columns;
+    const QSqlRecord record = q.record();
+    for (int i = 0; i < record.count(); ++i)
+        columns.push_back(record.fieldName(i));
+    header(columns);
+    std::vector<QString> values(columns.size());
+    while (q.next()) {
+        for (int i = 0; i < int(columns.size()); ++i) {
+            const QVariant v = q.value(i);
+            values[std::size_t(i)] = v.isNull() ? QString()
+                                     : v.typeId() == QMetaType::Double ? QString::number(v.toDouble(), 'g', 17)
+                                                                       : v.toString();
+        }
+        row(values);
+    }
+    if (q.lastError().isValid())
+        return fail(sqlError(q.lastError()));
+    return {};
+}
+
+} // namespace coil::devices

@@ -1,0 +1,328 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Recording and replay: the control loop run on a recorded session sees what it saw live;
+// `coilpilot replay` recomputes a run's figures from the file alone; damaged files get a
+// message, not a crash; a recording killed with SIGKILL stays readable and lost ≤ 250 ms.
+#include "app/controlengine.h"
+#include "app/landmarkfile.h"
+#include "app/sessionrecorder.h"
+
+#include "devices/benchprofile.h"
+#include "devices/deviceregistry.h"
+#include "devices/replay/replaydevices.h"
+#include "devices/session/sessionfile.h"
+
+#include <QCoreApplication>
+#include <QDateTime>
+#include <QFile>
+#include <QFileInfo>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QProcess>
+#include <QSqlDatabase>
+#include <QSqlQuery>
+#include <QTemporaryDir>
+#include <QThread>
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+
+using namespace coil;
+using namespace coil::app;
+using namespace std::chrono_literals;
+using devices::Timestamp;
+
+namespace {
+
+const QString kProfile = QStringLiteral(COILPILOT_SOURCE_DIR "/resources/profiles/sim.json");
+const QString kAnnulus = QStringLiteral(COILPILOT_SOURCE_DIR "/resources/landmarks/sample-annulus.csv");
+
+struct CliRun {
+    int exitCode = -1;
+    QString out;
+    QString err;
+};
+
+CliRun coilpilot(const QStringList &arguments)
+{
+    QProcess process;
+    process.start(QStringLiteral(COILPILOT_EXECUTABLE), arguments);
+    if (!process.waitForFinished(300000)) {
+        process.kill();
+        process.waitForFinished();
+        return {-1, {}, QStringLiteral("timed out")};
+    }
+    return {process.exitStatus() == QProcess::NormalExit ? process.exitCode() : -2,
+            QString::fromUtf8(process.readAllStandardOutput()), QString::fromUtf8(process.readAllStandardError())};
+}
+
+QJsonObject readJson(const QString &path)
+{
+    QFile f(path);
+    EXPECT_TRUE(f.open(QIODevice::ReadOnly)) << path.toStdString();
+    return QJsonDocument::fromJson(f.readAll()).object();
+}
+
+/// A closed loop on `bench`, ticked at `times`: the path set before the first tick, the
+/// trace started after tick `startAfter`. Every sample is kept.
+std::vector<LoopSample> runLoop(devices::Bench bench, const devices::BenchProfile &profile,
+                                const std::vector<Eigen::Vector3d> &path, const std::vector<Timestamp> &times,
+                                std::size_t startAfter, SessionRecorder *recorder)
+{
+    std::vector<LoopSample> samples;
+    auto engine = ControlEngine::create(std::move(bench), profile, {}, [&](const LoopSample &s) { samples.push_back(s); });
+    EXPECT_TRUE(engine) << (engine ? "" : engine.error());
+    ControlEngine &loop = *engine.value();
+    loop.setRecorder(recorder);
+    EXPECT_TRUE(loop.connect(Timestamp(0)));
+    EXPECT_TRUE(loop.setPath(path));
+    for (std::size_t i = 0; i < times.size(); ++i) {
+        loop.tick(times[i]);
+        if (i == startAfter)
+            EXPECT_TRUE(loop.startTrace());
+    }
+    loop.shutdown();
+    return samples;
+}
+
+} // namespace
+
+TEST(Replay, TheLoopOnARecordingSeesWhatItSawLive)
+{
+    // GIVEN a trace on the simulated bench, recorded
+    auto profile = devices::loadBenchProfile(kProfile);
+    ASSERT_TRUE(profile);
+    auto fitted = fitLandmarkFile(kAnnulus, 500);
+    ASSERT_TRUE(fitted);
+    QTemporaryDir dir;
+    const QString file = dir.filePath(QStringLiteral("live.coilsession"));
+    std::vector<Timestamp> times;
+    for (int i = 1; i <= 6000; ++i)
+        times.push_back(Timestamp(i * 1'000'000LL + (i % 7) * 13'000)); // uneven, as real ticks are
+    std::vector<LoopSample> live;
+    {
+        auto bench = devices::DeviceRegistry::instance().create(profile.value(), 3);
+        ASSERT_TRUE(bench);
+        auto recorder = SessionRecorder::start(file, sessionInfo(profile.value(), kProfile, "test", true, 3,
+                                                                 bench.value().tracker->nominalRateHz()));
+        ASSERT_TRUE(recorder) << recorder.error();
+        live = runLoop(std::move(bench).value(), profile.value(), fitted.value().pathMm, times, 300, recorder.value().get());
+        ASSERT_TRUE(recorder.value()->flush());
+        EXPECT_EQ(recorder.value()->stats().samplesWritten, times.size());
+    }
+
+    // WHEN the same loop runs on the replay devices of that file, with the same commands
+    auto session = devices::SessionReader::open(file);
+    ASSERT_TRUE(session) << session.error();
+    auto replayProfile = devices::replayProfile(*session.value());
+    ASSERT_TRUE(replayProfile) << replayProfile.error();
+    auto bench = devices::DeviceRegistry::instance().create(replayProfile.value(), 99);
+    ASSERT_TRUE(bench) << bench.error();
+    EXPECT_EQ(bench.value().sim, nullptr) << "nothing is simulated in a replay";
+    const std::vector<LoopSample> replayed = runLoop(std::move(bench).value(), replayProfile.value(),
+                                                     fitted.value().pathMm, times, 300, nullptr);
+
+    // THEN every sample is the same, to the last bit
+    ASSERT_EQ(replayed.size(), live.size());
+    std::size_t reached = 0;
+    for (std::size_t i = 0; i < live.size(); ++i) {
+        const LoopSample &a = live[i], &b = replayed[i];
+        ASSERT_EQ(a.mode, b.mode) << "tick " << i;
+        ASSERT_EQ(a.setpointKPa, b.setpointKPa) << "tick " << i;
+        ASSERT_EQ(a.measuredKPa, b.measuredKPa) << "tick " << i;
+        ASSERT_EQ(a.tipValid, b.tipValid) << "tick " << i;
+        ASSERT_EQ(a.tipMm, b.tipMm) << "tick " << i;
+        ASSERT_EQ(a.estimatedTipMm, b.estimatedTipMm) << "tick " << i;
+        ASSERT_EQ(a.goalIndex, b.goalIndex) << "tick " << i;
+        ASSERT_EQ(a.reachedGoal, b.reachedGoal) << "tick " << i;
+        ASSERT_EQ(a.errorMm, b.errorMm) << "tick " << i;
+        ASSERT_EQ(a.plateToBase.matrix(), b.plateToBase.matrix()) << "tick " << i;
+        ASSERT_EQ(a.projectedTargetsMm, b.projectedTargetsMm) << "tick " << i;
+        ASSERT_EQ(a.inContact, b.inContact) << "tick " << i;
+        ASSERT_EQ(a.trackerRateHz, b.trackerRateHz) << "tick " << i;
+        reached += a.reachedGoal >= 0;
+    }
+    EXPECT_GT(reached, 20u) << "the run must have traced, or the comparison shows little";
+}
+
+TEST(Replay, ReportRecomputesTheTraceFiguresExactly)
+{
+    QTemporaryDir dir;
+    const QString session = dir.filePath(QStringLiteral("trace.coilsession"));
+    const CliRun trace = coilpilot({QStringLiteral("trace"), kAnnulus, QStringLiteral("--seed"), QStringLiteral("5"),
+                                 QStringLiteral("--session"), session, QStringLiteral("--report"), dir.filePath(QStringLiteral("live.json"))});
+    ASSERT_EQ(trace.exitCode, 0) << trace.err.toStdString();
+    const QString csv = dir.filePath(QStringLiteral("csv"));
+    const QString sequence = dir.filePath(QStringLiteral("run.seq.mha"));
+    const CliRun replay = coilpilot({QStringLiteral("replay"), session, QStringLiteral("--report"), dir.filePath(QStringLiteral("replay.json")),
+                                  QStringLiteral("--csv"), csv, QStringLiteral("--sequence"), sequence});
+    ASSERT_EQ(replay.exitCode, 0) << replay.err.toStdString();
+    const QJsonObject live = readJson(dir.filePath(QStringLiteral("live.json")));
+    const QJsonObject again = readJson(dir.filePath(QStringLiteral("replay.json")));
+    const QJsonObject t = again.value(QLatin1String("trace")).toObject();
+    for (const char *key : {"goals", "goalsReached", "goalsSkipped", "medianErrorMm", "p95ErrorMm", "maxErrorMm",
+                            "minErrorMm", "meanErrorMm", "errorMmPerGoal"})
+        EXPECT_EQ(t.value(QLatin1String(key)), live.value(QLatin1String(key))) << key;
+    EXPECT_EQ(again.value(QLatin1String("virtualDurationS")), live.value(QLatin1String("virtualDurationS")));
+    EXPECT_EQ(again.value(QLatin1String("errorSource")).toString(), QStringLiteral("ground truth"));
+
+    // A CSV per stream, with a header; the sequence has a frame per tracker frame.
+    for (const char *table : {"samples", "telemetry", "poses", "torque", "events", "devices", "meta"}) {
+        QFile f(csv + QStringLiteral("/") + QLatin1String(table) + QStringLiteral(".csv"));
+        ASSERT_TRUE(f.open(QIODevice::ReadOnly)) << table;
+        EXPECT_FALSE(f.readLine().trimmed().isEmpty()) << table;
+    }
+    QFile samples(csv + QStringLiteral("/samples.csv"));
+    ASSERT_TRUE(samples.open(QIODevice::ReadOnly));
+    EXPECT_TRUE(samples.readLine().startsWith("t,mode,expert,pump,sp1_kpa"));
+    QFile seq(sequence);
+    ASSERT_TRUE(seq.open(QIODevice::ReadOnly));
+    const QByteArray text = seq.readAll();
+    EXPECT_TRUE(text.startsWith("ObjectType = Image\n"));
+    EXPECT_TRUE(text.contains("Seq_Frame0100_TipToTrackerTransformStatus = OK"));
+    EXPECT_TRUE(text.endsWith("ElementDataFile = LOCAL\n"));
+    const int frames = text.count("_TipToTrackerTransform = ");
+    const QByteArray dimSize = QByteArray("DimSize = 0 0 ") + QByteArray::number(frames) + QByteArray("\n");
+    EXPECT_TRUE(text.contains(dimSize));
+    EXPECT_GT(frames, 1000); // 35 s at 40 Hz
+}
+
+TEST(Replay, ReportRecomputesTheImplantFiguresExactly)
+{
+    QTemporaryDir dir;
+    const QString session = dir.filePath(QStringLiteral("implant.coilsession"));
+    const CliRun implant = coilpilot({QStringLiteral("implant"), QStringLiteral("--anchors"), QStringLiteral("3"),
+                                   QStringLiteral("--seed"), QStringLiteral("4"), QStringLiteral("--session"), session,
+                                   QStringLiteral("--report"), dir.filePath(QStringLiteral("live.json"))});
+    ASSERT_EQ(implant.exitCode, 0) << implant.err.toStdString();
+    const CliRun replay = coilpilot({QStringLiteral("replay"), session, QStringLiteral("--report"), dir.filePath(QStringLiteral("replay.json")),
+                                  QStringLiteral("--sequence"), dir.filePath(QStringLiteral("run.igs.nrrd"))});
+    ASSERT_EQ(replay.exitCode, 0) << replay.err.toStdString();
+    const QJsonObject live = readJson(dir.filePath(QStringLiteral("live.json")));
+    const QJsonObject i = readJson(dir.filePath(QStringLiteral("replay.json"))).value(QLatin1String("implant")).toObject();
+    for (const char *key : {"anchorsImplanted", "meanErrorMm", "minErrorMm", "maxErrorMm", "maxContactForceN"})
+        EXPECT_EQ(i.value(QLatin1String(key)), live.value(QLatin1String(key))) << key;
+    const QJsonArray a = i.value(QLatin1String("perAnchor")).toArray(), b = live.value(QLatin1String("perAnchor")).toArray();
+    ASSERT_EQ(a.size(), 3);
+    ASSERT_EQ(a.size(), b.size());
+    for (int n = 0; n < a.size(); ++n)
+        for (const char *key : {"anchor", "target", "errorMm", "trackedErrorMm", "contactForceMaxN", "torquePeakNmm", "releaseTimeS"})
+            EXPECT_EQ(a[n].toObject().value(QLatin1String(key)), b[n].toObject().value(QLatin1String(key))) << n << key;
+
+    QFile seq(dir.filePath(QStringLiteral("run.igs.nrrd")));
+    ASSERT_TRUE(seq.open(QIODevice::ReadOnly));
+    const QByteArray text = seq.readAll();
+    EXPECT_TRUE(text.startsWith("NRRD0004\n"));
+    EXPECT_TRUE(text.contains("kinds: domain domain list\n"));
+    EXPECT_TRUE(text.contains("Seq_Frame0000_TrackerToBaseTransform:=1 0 0 0 0 -1 0 0 0 0 -1 200 0 0 0 1\n"));
+    EXPECT_TRUE(text.endsWith("\n\n"));
+}
+
+TEST(Replay, DamagedNewerAndForeignFilesGetAMessageNotACrash)
+{
+    QTemporaryDir dir;
+    const QString good = dir.filePath(QStringLiteral("good.coilsession"));
+    ASSERT_EQ(coilpilot({QStringLiteral("trace"), kAnnulus, QStringLiteral("--points"), QStringLiteral("100"),
+                         QStringLiteral("--session"), good}).exitCode, 0);
+    // A session is never written over.
+    const qint64 size = QFileInfo(good).size();
+    const CliRun again = coilpilot({QStringLiteral("trace"), kAnnulus, QStringLiteral("--session"), good});
+    EXPECT_EQ(again.exitCode, 2);
+    EXPECT_TRUE(again.err.contains(QStringLiteral("already exists"))) << again.err.toStdString();
+    EXPECT_EQ(QFileInfo(good).size(), size);
+
+    auto copy = [&](const char *name) {
+        const QString path = dir.filePath(QLatin1String(name));
+        EXPECT_TRUE(QFile::copy(good, path));
+        return path;
+    };
+    const QString truncated = copy("truncated.coilsession");
+    ASSERT_TRUE(QFile::resize(truncated, size / 3));
+    const QString corrupt = copy("corrupt.coilsession");
+    {
+        QFile f(corrupt);
+        ASSERT_TRUE(f.open(QIODevice::ReadWrite));
+        f.seek(size / 2 / 4096 * 4096);
+        f.write(QByteArray(4 * 4096, char(0xa5)));
+    }
+    const QString newer = copy("newer.coilsession");
+    {
+        QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), QStringLiteral("newer"));
+        db.setDatabaseName(newer);
+        ASSERT_TRUE(db.open());
+        ASSERT_TRUE(QSqlQuery(db).exec(QStringLiteral("UPDATE meta SET value = '9' WHERE key = 'schema'")));
+        db.close();
+    }
+    QSqlDatabase::removeDatabase(QStringLiteral("newer"));
+    const QString text = dir.filePath(QStringLiteral("text.coilsession"));
+    {
+        QFile f(text);
+        ASSERT_TRUE(f.open(QIODevice::WriteOnly));
+        f.write(QByteArray(5000, 'x'));
+    }
+    for (const auto &[path, words] : std::vector<std::pair<QString, QString>>{
+             {truncated, QStringLiteral("truncated")},
+             {corrupt, QStringLiteral("corrupt")},
+             {newer, QStringLiteral("newer CoilPilot (session schema 9")},
+             {text, QStringLiteral("not a database")}}) {
+        const CliRun r = coilpilot({QStringLiteral("replay"), path, QStringLiteral("--report"), dir.filePath(QStringLiteral("r.json"))});
+        EXPECT_EQ(r.exitCode, 2) << path.toStdString() << ": " << r.err.toStdString();
+        EXPECT_TRUE(r.err.startsWith(QStringLiteral("coilpilot replay: ") + path)) << r.err.toStdString();
+        EXPECT_TRUE(r.err.contains(words)) << r.err.toStdString();
+        EXPECT_EQ(r.err.count(QLatin1Char('\n')), 1) << "one line: " << r.err.toStdString();
+        EXPECT_FALSE(QFileInfo::exists(dir.filePath(QStringLiteral("r.json")))) << "no report from a bad file";
+    }
+}
+
+TEST(Replay, AKilledRecordingIsReadableAndLostAtMostTheLastBatch)
+{
+    // GIVEN the console recording in real time, in a process of its own
+    QTemporaryDir dir;
+    const QString session = dir.filePath(QStringLiteral("killed.coilsession"));
+    QProcess console;
+    QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+    env.insert(QStringLiteral("QT_QPA_PLATFORM"), QStringLiteral("offscreen"));
+    console.setProcessEnvironment(env);
+    console.start(QStringLiteral(COILPILOT_EXECUTABLE), {QStringLiteral("--session"), session});
+    ASSERT_TRUE(console.waitForStarted());
+    // Until it has recorded two seconds (read while it writes), then one more.
+    double recordedS = 0.0;
+    for (int i = 0; i < 600 && recordedS < 2.0; ++i) {
+        QThread::msleep(100);
+        if (auto r = devices::SessionReader::open(session))
+            recordedS = devices::seconds(r.value()->lastTime());
+    }
+    ASSERT_GE(recordedS, 2.0) << "the console did not record";
+    QThread::msleep(1000);
+
+    // WHEN it is killed (SIGKILL: no chance to flush)
+    console.kill();
+    const qint64 killedAtMs = QDateTime::currentMSecsSinceEpoch();
+    ASSERT_TRUE(console.waitForFinished());
+    ASSERT_EQ(console.exitStatus(), QProcess::CrashExit);
+
+    // THEN the file opens, passes SQLite's check, and ends at most 250 ms before the kill
+    auto r = devices::SessionReader::open(session);
+    ASSERT_TRUE(r) << r.error();
+    ASSERT_TRUE(r.value()->check());
+    std::size_t samples = 0;
+    ASSERT_TRUE(r.value()->forEachSample([&](const LoopSample &, const std::optional<devices::GroundTruth> &) {
+        ++samples;
+        return true;
+    }));
+    const qint64 lastSampleAtMs = r.value()->info().startUtcMs + qint64(devices::seconds(r.value()->lastTime()) * 1000.0);
+    const qint64 lostMs = killedAtMs - lastSampleAtMs;
+    std::printf("killed after %.2f s recorded: %zu samples, the last %lld ms before the kill\n",
+                devices::seconds(r.value()->lastTime()), samples, static_cast<long long>(lostMs));
+    EXPECT_LE(lostMs, 250);
+    EXPECT_GE(lostMs, -20) << "the clocks disagree";
+    EXPECT_GT(samples, 2500u);
+}
+
+int main(int argc, char **argv)
+{
+    QCoreApplication app(argc, argv);
+    testing::InitGoogleTest(&argc, argv);
+    return RUN_ALL_TESTS();
+}
