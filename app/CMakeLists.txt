@@ -13,6 +13,7 @@ add_library(coilpilot_app STATIC
     measurecommand.cpp measurecommand.h
     measurement.cpp measurement.h
     replaycommand.cpp replaycommand.h
+    replaycontroller.cpp replaycontroller.h
     report.cpp report.h
     scriptedoperator.cpp scriptedoperator.h
     sessionjson.cpp sessionjson.h

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "console.h"
 
+#include "replaycontroller.h"
 #include "report.h"
 #include "sessionjson.h"
 #include "sessionrecorder.h"
@@ -9,6 +10,7 @@
 #include "core/format.h"
 #include "core/workspace.h"
 #include "ui/landmarkimportdialog.h"
+#include "ui/glprobe.h"
 #include "ui/mainwindow.h"
 
 #include <QFile>
@@ -104,6 +106,7 @@ ConsoleController::ConsoleController(const devices::BenchProfile &profile, std::
     connect(&window, &MainWindow::measureDialogRequested, this, [this] { openMeasureDialog(); });
     connect(&window, &MainWindow::importLandmarksRequested, this, &ConsoleController::importLandmarks);
     connect(&window, &MainWindow::importAnatomyRequested, this, &ConsoleController::importAnatomy);
+    connect(&window, &MainWindow::replaySessionRequested, this, &ConsoleController::openReplay);
 
     // State, control thread → GUI (thread-bridging: queued signals carrying values).
     connect(loop, &ControlLoop::snapshotReady, this, [this] { onSnapshot(m_control.loop()->latestSnapshot()); },
@@ -269,15 +272,35 @@ void ConsoleController::importAnatomy(const QString &path)
     watcher->setFuture(QtConcurrent::run([file] { return anatomy::readAnatomy(file); }));
 }
 
-ui::RobotView ConsoleController::robotFor(const LoopSample &sample) const
+ui::RobotView robotView(const LoopSample &sample, const BalloonModel &balloon, const Kinematics &kinematics)
 {
     // Drawn at the set points, not the measured pressures: near 0 kPa the model's cube
     // root turns 0.15 kPa of sensor noise into millimetres of imaginary bending.
     Eigen::Vector3d lengths;
     for (int i = 0; i < 3; ++i)
-        lengths(i) = m_balloon.lengthMmClamped(sample.setpointKPa(i));
-    return {m_kinematics.shape(lengths, kBackboneSamples), m_balloon.params().maxPressureKPa,
-            m_balloon.params().balloonsPerStack};
+        lengths(i) = balloon.lengthMmClamped(sample.setpointKPa(i));
+    return {kinematics.shape(lengths, kBackboneSamples), balloon.params().maxPressureKPa,
+            balloon.params().balloonsPerStack};
+}
+
+ui::RobotView ConsoleController::robotFor(const LoopSample &sample) const
+{
+    return robotView(sample, m_balloon, m_kinematics);
+}
+
+ui::MainWindow *ConsoleController::openReplay(const QString &path)
+{
+    auto *window = new ui::MainWindow(ui::probeOpenGl());
+    window->setAttribute(Qt::WA_DeleteOnClose);
+    auto replay = ReplayController::open(path, *window);
+    if (!replay) {
+        delete window;
+        report(Severity::Error, "replay", replay.error());
+        return nullptr;
+    }
+    window->resize(1280, 800);
+    window->show();
+    return window;
 }
 
 ui::MeasureDialog *ConsoleController::openMeasureDialog()

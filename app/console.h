@@ -27,6 +27,9 @@ namespace coil::app {
 
 class SessionRecorder;
 
+/// The robot as the core draws it from a snapshot: the nominal model at the set points.
+ui::RobotView robotView(const LoopSample &sample, const BalloonModel &balloon, const Kinematics &kinematics);
+
 /// The sample annulus shipped in resources/ (15 landmarks 5 mm apart), fitted to 500 points.
 Result<FittedPath> loadSampleAnnulus();
 
@@ -66,6 +69,9 @@ public:
     /// thread; the newest request wins (a job id drops stale results). The last result is
     /// kept with the session's anchors and announced on the message channel.
     ui::MeasureDialog *openMeasureDialog();
+    /// File → Replay session: the session in a window of its own, beside the live console
+    /// (whose E-stop and Esc stay live). A bad file is refused with a message naming it.
+    ui::MainWindow *openReplay(const QString &path);
     const std::optional<MeasureResult> &lastMeasurement() const { return m_lastMeasurement; }
     /// The CT → base registration in use (the profile's until the operator chooses another).
     const Eigen::Affine3d &ctToBase() const { return m_ctToBase; }

@@ -6,6 +6,7 @@
 #include "implantcommand.h"
 #include "measurecommand.h"
 #include "replaycommand.h"
+#include "replaycontroller.h"
 #include "sessionrecorder.h"
 #include "tracecommand.h"
 
@@ -19,6 +20,8 @@
 #include <QCoreApplication>
 #include <QDateTime>
 #include <QDir>
+#include <QFile>
+#include <QFileInfo>
 #include <QStandardPaths>
 #include <QTextStream>
 
@@ -86,10 +89,27 @@ int runConsole(int argc, char **argv)
                                                   "sessions folder)."),
         QStringLiteral("OUT.coilsession"));
     const QCommandLineOption noSessionOption(QStringLiteral("no-session"), QStringLiteral("Do not record the session."));
-    parser.addOptions({profileOption, seedOption, landmarksOption, anatomyOption, sessionOption, noSessionOption});
+    const QCommandLineOption replayOption(QStringLiteral("replay"),
+                                          QStringLiteral("Replay a recorded session (no bench is connected)."),
+                                          QStringLiteral("SESSION"));
+    parser.addOptions({profileOption, seedOption, landmarksOption, anatomyOption, sessionOption, noSessionOption,
+                       replayOption});
     if (!parser.parse(arguments)) {
         std::fprintf(stderr, "coilpilot: %s\n", qPrintable(parser.errorText()));
         return 2;
+    }
+    if (parser.isSet(replayOption)) {
+        // A replay alone: no bench, nothing recorded, nothing that could move a robot.
+        coil::ui::applyConsoleTheme(app);
+        coil::ui::MainWindow window(coil::ui::probeOpenGl());
+        auto replay = coil::app::ReplayController::open(parser.value(replayOption), window);
+        if (!replay) {
+            std::fprintf(stderr, "coilpilot: %s\n", replay.error().c_str());
+            return 2;
+        }
+        window.resize(1280, 800);
+        window.show();
+        return QApplication::exec();
     }
     auto profile = coil::devices::loadBenchProfile(parser.value(profileOption));
     if (!profile) {
@@ -111,8 +131,11 @@ int runConsole(int argc, char **argv)
             const QString folder = QStandardPaths::writableLocation(QStandardPaths::AppLocalDataLocation)
                                    + QStringLiteral("/sessions");
             QDir().mkpath(folder);
-            sessionPath = folder + QStringLiteral("/")
-                          + QDateTime::currentDateTime().toString(QStringLiteral("yyyyMMdd-HHmmss")) + QStringLiteral(".coilsession");
+            const QString stem = folder + QStringLiteral("/")
+                                 + QDateTime::currentDateTime().toString(QStringLiteral("yyyyMMdd-HHmmss"));
+            sessionPath = stem + QStringLiteral(".coilsession");
+            for (int n = 2; QFileInfo::exists(sessionPath); ++n) // two consoles started in one second
+                sessionPath = stem + QStringLiteral("-%1.coilsession").arg(n);
         }
         auto started = coil::app::SessionRecorder::start(
             sessionPath, coil::app::sessionInfo(profile.value(), parser.value(profileOption), "console", false,
@@ -123,30 +146,35 @@ int runConsole(int argc, char **argv)
         }
         recorder = std::move(started).value();
     }
+    // A console that refuses to start recorded nothing: its session file goes too.
+    auto refuse = [&recorder](const std::string &message) {
+        std::fprintf(stderr, "coilpilot: %s\n", message.c_str());
+        if (recorder) {
+            const QString file = recorder->path();
+            recorder.reset();
+            for (const char *suffix : {"", "-wal", "-shm"})
+                QFile::remove(file + QLatin1String(suffix));
+        }
+        return 2;
+    };
 
     coil::ui::applyConsoleTheme(app);
     coil::ui::MainWindow window(coil::ui::probeOpenGl());
     auto console = coil::app::ConsoleController::create(profile.value(), parser.value(seedOption).toULongLong(),
                                                         window, recorder.get());
-    if (!console) {
-        std::fprintf(stderr, "coilpilot: %s\n", console.error().c_str());
-        return 2;
-    }
+    if (!console)
+        return refuse(console.error());
     console.value()->setProfileSource(parser.value(profileOption));
     console.value()->setPath(path.value());
     if (parser.isSet(landmarksOption)) {
         auto landmarks = coil::app::readLandmarkFile(parser.value(landmarksOption));
-        if (!landmarks) {
-            std::fprintf(stderr, "coilpilot: %s\n", landmarks.error().c_str());
-            return 2;
-        }
+        if (!landmarks)
+            return refuse(landmarks.error());
         const std::string source = parser.value(landmarksOption).toStdString();
         if (auto loaded = console.value()->loadLandmarks(source, std::move(landmarks).value(),
                                                          profile.value().ctToBase);
-            !loaded) {
-            std::fprintf(stderr, "coilpilot: %s\n", loaded.error().c_str());
-            return 2;
-        }
+            !loaded)
+            return refuse(loaded.error());
     }
     if (parser.isSet(anatomyOption))
         console.value()->importAnatomy(parser.value(anatomyOption));

@@ -7,6 +7,7 @@ add_library(coilpilot_ui STATIC
     landmarkimportdialog.cpp landmarkimportdialog.h
     measuredialog.cpp measuredialog.h
     messagelog.cpp messagelog.h
+    replaybar.cpp replaybar.h
     stripchart.cpp stripchart.h
     mainwindow.cpp mainwindow.h
     scenecontroller.cpp scenecontroller.h

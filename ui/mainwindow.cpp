@@ -143,9 +143,9 @@ MainWindow::MainWindow(const GlProbe &probe, QWidget *parent)
     // On press, not on release: an E-stop must not wait for the finger to lift.
     connect(m_estopButton, &QPushButton::pressed, this, &MainWindow::emergencyStopRequested);
     connect(m_resetButton, &QPushButton::clicked, this, &MainWindow::resetRequested);
-    auto *esc = new QShortcut(QKeySequence(Qt::Key_Escape), this);
-    esc->setContext(Qt::ApplicationShortcut);
-    connect(esc, &QShortcut::activated, this, &MainWindow::emergencyStopRequested);
+    m_escape = new QShortcut(QKeySequence(Qt::Key_Escape), this);
+    m_escape->setContext(Qt::ApplicationShortcut);
+    connect(m_escape, &QShortcut::activated, this, &MainWindow::emergencyStopRequested);
 
     // Actions, in the toolbar and the menus.
     m_start = new QAction(icon("start"), tr("&Start tracing"), this);
@@ -172,6 +172,7 @@ MainWindow::MainWindow(const GlProbe &probe, QWidget *parent)
     connect(m_expert, &QAction::triggered, this, [this](bool on) { emit expertRequested(on); });
 
     QToolBar *tools = addToolBar(tr("Control"));
+    m_controlToolBar = tools;
     tools->setObjectName(QStringLiteral("controlToolBar"));
     tools->setMovable(false);
     tools->setIconSize(QSize(28, 28));
@@ -215,10 +216,19 @@ MainWindow::MainWindow(const GlProbe &probe, QWidget *parent)
     file->addSeparator();
     QAction *measure = file->addAction(tr("&Measure implants…"), this, &MainWindow::measureDialogRequested);
     measure->setObjectName(QStringLiteral("measureImplants"));
+    QAction *replay = file->addAction(tr("&Replay session…"), this, [this] {
+        const QString path = QFileDialog::getOpenFileName(this, tr("Replay session"), QString(),
+                                                          tr("CoilPilot sessions (*.coilsession);;All files (*)"));
+        if (!path.isEmpty())
+            emit replaySessionRequested(path);
+    });
+    replay->setObjectName(QStringLiteral("replaySession"));
+    replay->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_O));
     file->addSeparator();
     QAction *quit = file->addAction(tr("&Quit"), this, &QWidget::close);
     quit->setShortcut(QKeySequence::Quit);
     QMenu *control = menuBar()->addMenu(tr("&Control"));
+    m_controlMenu = control;
     control->addActions({m_start, m_pause, m_resume, m_manual, m_expert});
     control->addSeparator();
     m_vent = control->addAction(tr("&Vent chambers"), this, &MainWindow::ventRequested);
@@ -544,6 +554,7 @@ void MainWindow::showSample(const LoopSample &s, const RobotView &robot)
         m_targetButtons[i]->setEnabled(i < s.projectedTargetsMm.size() && s.procedureState != ProcedureState::Implant
                                        && (m_mode == LoopMode::Idle || m_mode == LoopMode::Hold
                                            || m_mode == LoopMode::Manual));
+    lockForReplay();
 
     if (s.tipValid) {
         m_trail.push_back(s.tipMm);
@@ -651,6 +662,49 @@ void MainWindow::updateModeIndicator()
     m_estopBanner->setVisible(m_mode == LoopMode::EStop);
 }
 
+void MainWindow::setReplayMode(QWidget *bar, const QString &session)
+{
+    m_replay = true;
+    setWindowTitle(tr("CoilPilot — replay of %1").arg(session));
+    m_replayBanner = new QLabel(tr("REPLAY — %1 · a recorded session: nothing here moves the robot").arg(session), this);
+    m_replayBanner->setObjectName(QStringLiteral("replayBanner"));
+    m_replayBanner->setAlignment(Qt::AlignCenter);
+    m_replayBanner->setWordWrap(true);
+    if (auto *column = qobject_cast<QVBoxLayout *>(m_sceneView->parentWidget()->layout()->itemAt(0)->layout()))
+        column->insertWidget(0, m_replayBanner);
+    auto *transport = new QToolBar(tr("Replay"), this);
+    transport->setObjectName(QStringLiteral("replayToolBar"));
+    transport->setMovable(false);
+    transport->addWidget(bar);
+    addToolBar(Qt::BottomToolBarArea, transport);
+    // The live console's Esc must still reach its E-stop: this window gives up its own.
+    m_escape->setEnabled(false);
+    m_estopButton->hide();
+    m_resetButton->hide();
+    m_controlMenu->setEnabled(false);
+    m_importLandmarks->setEnabled(false);
+    lockForReplay();
+}
+
+void MainWindow::lockForReplay()
+{
+    if (!m_replay)
+        return;
+    for (QAction *a : {m_start, m_pause, m_resume, m_manual, m_expert, m_vent, m_importLandmarks})
+        a->setEnabled(false);
+    for (QPushButton *b : {m_procedureNext, m_procedureAbort, m_turnHandle})
+        b->setEnabled(false);
+    for (QPushButton *b : m_targetButtons)
+        b->setEnabled(false);
+}
+
+void MainWindow::timeJumped()
+{
+    m_messages->clear();
+    m_trail.clear();
+    m_lastSceneUpdate = Timestamp::min() / 2;
+}
+
 void MainWindow::updateActions()
 {
     const bool idleLike = m_mode == LoopMode::Idle || m_mode == LoopMode::Hold || m_mode == LoopMode::Manual;
@@ -667,6 +721,7 @@ void MainWindow::updateActions()
     // A new path only while nothing follows the old one.
     m_importLandmarks->setEnabled(m_mode != LoopMode::Auto && m_mode != LoopMode::Manual);
     m_vent->setEnabled((m_mode == LoopMode::Idle || m_mode == LoopMode::Hold) && !engaged);
+    lockForReplay();
 }
 
 Eigen::Vector3d MainWindow::jogForKey(int key) const
@@ -705,7 +760,7 @@ void MainWindow::keyPressEvent(QKeyEvent *event)
         m_jogStepLabel->setText(tr("step %1 mm").arg(jogStepMm(), 0, 'f', 2));
         return;
     }
-    if (m_mode != LoopMode::Manual) {
+    if (m_mode != LoopMode::Manual || m_replay) {
         QMainWindow::keyPressEvent(event);
         return;
     }

@@ -14,6 +14,9 @@
 #include <vector>
 
 class QAction;
+class QMenu;
+class QShortcut;
+class QToolBar;
 class QDockWidget;
 class QLabel;
 class QProgressBar;
@@ -61,6 +64,15 @@ public:
     /// An anatomy surface in {B} (CT-derived, registered), drawn translucent; empty clears.
     void setAnatomyMesh(const std::vector<Eigen::Vector3d> &verticesMm, const std::vector<std::uint32_t> &triangles);
 
+    /// Makes this window a replay of a recorded session: `bar` (the transport) below the view,
+    /// every control that would command a robot disabled, the E-stop and its Esc shortcut
+    /// left to the live console (two application-wide Esc shortcuts would cancel out).
+    void setReplayMode(QWidget *bar, const QString &session);
+    bool isReplay() const { return m_replay; }
+    /// The session time jumped (a replay was scrubbed): the message log and the tip's trail
+    /// start afresh, and the next snapshot is drawn whatever its time.
+    void timeJumped();
+
     LoopMode mode() const { return m_mode; }
     /// The jog step, mm per key press (changed with + and −).
     double jogStepMm() const { return kJogStepsMm[m_jogStep]; }
@@ -92,6 +104,8 @@ signals:
     void importAnatomyRequested(const QString &path);
     /// File → Measure implants.
     void measureDialogRequested();
+    /// File → Replay session: the operator chose a session file.
+    void replaySessionRequested(const QString &path);
 
 protected:
     void keyPressEvent(QKeyEvent *event) override;
@@ -105,6 +119,7 @@ private:
     void updateModeIndicator();
     void updateProcedure(const LoopSample &s);
     void stopJogging();
+    void lockForReplay();
 
     static constexpr double kJogStepsMm[] = {0.05, 0.1, 0.2, 0.5, 1.0};
 
@@ -153,6 +168,13 @@ private:
     QAction *m_vent;
     QAction *m_importLandmarks;
     QAction *m_importAnatomy;
+
+    QShortcut *m_escape = nullptr;
+    QWidget *m_stopColumn = nullptr;
+    QToolBar *m_controlToolBar = nullptr;
+    QMenu *m_controlMenu = nullptr;
+    QLabel *m_replayBanner = nullptr;
+    bool m_replay = false;
 
     LoopMode m_mode = LoopMode::Idle;
     bool m_expertOn = false;

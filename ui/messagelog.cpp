@@ -18,6 +18,13 @@ void MessageLogModel::append(const LoopMessage &message)
     endInsertRows();
 }
 
+void MessageLogModel::clear()
+{
+    beginResetModel();
+    m_rows.clear();
+    endResetModel();
+}
+
 int MessageLogModel::rowCount(const QModelIndex &parent) const
 {
     return parent.isValid() ? 0 : int(m_rows.size());

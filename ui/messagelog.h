@@ -20,6 +20,7 @@ public:
     using QAbstractTableModel::QAbstractTableModel;
 
     void append(const LoopMessage &message);
+    void clear();
     const LoopMessage &message(int row) const { return m_rows.at(std::size_t(row)); }
 
     int rowCount(const QModelIndex &parent = {}) const override;

@@ -79,8 +79,9 @@ std::vector<LoopSample> runLoop(devices::Bench bench, const devices::BenchProfil
     EXPECT_TRUE(loop.setPath(path));
     for (std::size_t i = 0; i < times.size(); ++i) {
         loop.tick(times[i]);
-        if (i == startAfter)
+        if (i == startAfter) {
             EXPECT_TRUE(loop.startTrace());
+        }
     }
     loop.shutdown();
     return samples;

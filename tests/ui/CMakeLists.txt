@@ -41,3 +41,12 @@ set_tests_properties(ui.procedurepanel PROPERTIES LABELS gui TIMEOUT 180 ENVIRON
 # The README's screenshots (packaging/screenshots.sh runs it under Xvfb); not a test.
 add_executable(make_screenshots make_screenshots.cpp)
 target_link_libraries(make_screenshots PRIVATE coilpilot_app CoilPilot::ui Qt6::Test)
+
+add_executable(tst_replaywindow tst_replaywindow.cpp)
+target_link_libraries(tst_replaywindow PRIVATE coilpilot_app CoilPilot::ui CoilPilot::devices Qt6::Test)
+target_compile_definitions(tst_replaywindow PRIVATE COILPILOT_EXECUTABLE="$<TARGET_FILE:coilpilot>"
+                                                    COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(tst_replaywindow coilpilot)
+add_test(NAME ui.replaywindow COMMAND tst_replaywindow)
+set_tests_properties(ui.replaywindow PROPERTIES LABELS gui TIMEOUT 180 ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
+                     ENVIRONMENT_MODIFICATION "DISPLAY=unset:")

@@ -1,0 +1,181 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "replaycontroller.h"
+
+#include "console.h"
+#include "sessionjson.h"
+
+#include "devices/benchprofile.h"
+#include "ui/mainwindow.h"
+#include "ui/replaybar.h"
+
+#include <algorithm>
+#include <map>
+
+namespace coil::app {
+
+namespace {
+
+constexpr int kFrameMs = 16;         // the display's rate
+constexpr std::size_t kMessagesAfterJump = 200;
+
+/// The events a person jumps to: not every jog or status line.
+bool isMark(const devices::SessionEvent &e)
+{
+    return e.kind == "transition" || e.kind == "anchor" || e.kind == "run" || e.kind == "landmarks"
+           || e.kind == "measurement" || e.kind == "registration" || e.kind == "path"
+           || (e.kind == "message" && e.severity != Severity::Info);
+}
+
+/// What the message log shows: the operator channel as it was, and the procedure's steps.
+bool isShown(const devices::SessionEvent &e)
+{
+    return e.kind != "command";
+}
+
+LoopMessage toMessage(const devices::SessionEvent &e)
+{
+    return LoopMessage{e.time, e.severity, e.cause, e.kind == "message" ? e.text : e.kind + ": " + e.text};
+}
+
+} // namespace
+
+Result<ReplayController *> ReplayController::open(const QString &path, ui::MainWindow &window)
+{
+    auto session = devices::SessionReader::open(path);
+    if (!session)
+        return Error{session.error()};
+    auto profile = devices::parseBenchProfile(QByteArray::fromStdString(session.value()->info().profileJson),
+                                              path.toStdString() + ": meta.profile");
+    if (!profile)
+        return Error{profile.error()};
+    auto model = devices::nominalModel(profile.value());
+    if (!model)
+        return Error{path.toStdString() + ": meta.profile: " + model.error()};
+    if (session.value()->lastTime() <= session.value()->firstTime() && !session.value()->sampleAt({}))
+        return Error{path.toStdString() + ": the session has no samples to replay"};
+    auto *replay = new ReplayController(std::move(session).value(), window, model.value().balloon,
+                                        model.value().kinematics);
+    window.setBenchDescription(QString::fromStdString(profile.value().name) + QObject::tr(" (recorded)"));
+    replay->show(true);
+    return replay;
+}
+
+ReplayController::ReplayController(std::unique_ptr<devices::SessionReader> session, ui::MainWindow &window,
+                                   BalloonModel balloon, Kinematics kinematics)
+    : QObject(&window), m_session(std::move(session)), m_window(window), m_bar(new ui::ReplayBar(&window)),
+      m_balloon(std::move(balloon)), m_kinematics(std::move(kinematics)), m_position(m_session->firstTime())
+{
+    window.setReplayMode(m_bar, m_session->path());
+    m_bar->setSpan(m_session->firstTime(), m_session->lastTime());
+    std::vector<ui::ReplayMark> marks;
+    for (const auto &e : m_session->events())
+        if (isMark(e))
+            marks.push_back({e.time, QString::fromStdString(e.kind == "message" ? e.text : e.kind + ": " + e.text)});
+    m_bar->setMarks(std::move(marks));
+    connect(m_bar, &ui::ReplayBar::playRequested, this, &ReplayController::play);
+    connect(m_bar, &ui::ReplayBar::seekRequested, this, &ReplayController::seek);
+    connect(m_bar, &ui::ReplayBar::speedChanged, this, &ReplayController::setSpeed);
+    m_timer.setInterval(kFrameMs);
+    connect(&m_timer, &QTimer::timeout, this, &ReplayController::frame);
+}
+
+void ReplayController::play(bool on)
+{
+    if (on && m_position >= m_session->lastTime())
+        seek(m_session->firstTime()); // from the start again
+    m_playing = on && !m_failed;
+    m_bar->setPlaying(m_playing);
+    if (m_playing) {
+        m_wall.start();
+        m_timer.start();
+    } else {
+        m_timer.stop();
+    }
+}
+
+void ReplayController::setSpeed(double speed)
+{
+    m_speed = std::clamp(speed, ui::ReplayBar::kSpeeds[0], ui::ReplayBar::kSpeeds[std::size(ui::ReplayBar::kSpeeds) - 1]);
+}
+
+void ReplayController::seek(Timestamp t)
+{
+    m_position = std::clamp(t, m_session->firstTime(), m_session->lastTime());
+    if (m_playing)
+        m_wall.restart();
+    show(true);
+}
+
+void ReplayController::frame()
+{
+    // The session's time runs at the chosen rate of the wall clock, whatever the frame rate.
+    const qint64 elapsedNs = m_wall.nsecsElapsed();
+    m_wall.restart();
+    m_position += Timestamp(qint64(double(elapsedNs) * m_speed));
+    if (m_position >= m_session->lastTime()) {
+        m_position = m_session->lastTime();
+        show(false);
+        play(false);
+        return;
+    }
+    show(false);
+}
+
+void ReplayController::show(bool jumped)
+{
+    auto tick = m_session->sampleAt(m_position);
+    if (!tick) {
+        if (!m_failed)
+            m_window.appendMessage(LoopMessage{m_position, Severity::Error, "replay", tick.error()});
+        m_failed = true;
+        play(false);
+        return;
+    }
+    const auto &events = m_session->events();
+    // The path and landmarks in force at this time.
+    int pathAt = -1, landmarksAt = -1;
+    for (int i = 0; i < int(events.size()) && events[std::size_t(i)].time <= m_position; ++i) {
+        if (events[std::size_t(i)].kind == "path")
+            pathAt = i;
+        else if (events[std::size_t(i)].kind == "landmarks")
+            landmarksAt = i;
+    }
+    if (pathAt != m_pathShown && pathAt >= 0) {
+        m_pathShown = pathAt;
+        m_window.setPath(pointsFromJson(events[std::size_t(pathAt)].data),
+                         landmarksAt >= 0 ? pointsFromJson(events[std::size_t(landmarksAt)].data)
+                                          : std::vector<Eigen::Vector3d>{});
+    }
+    if (jumped) {
+        m_window.timeJumped();
+        std::vector<const devices::SessionEvent *> recent;
+        for (const auto &e : events)
+            if (e.time <= m_position && isShown(e))
+                recent.push_back(&e);
+        const std::size_t from = recent.size() > kMessagesAfterJump ? recent.size() - kMessagesAfterJump : 0;
+        for (std::size_t i = from; i < recent.size(); ++i)
+            m_window.appendMessage(toMessage(*recent[i]));
+    } else {
+        for (const auto &e : events)
+            if (e.time > m_shownUpTo && e.time <= m_position && isShown(e))
+                m_window.appendMessage(toMessage(e));
+    }
+    m_shownUpTo = m_position;
+
+    // The devices as they were.
+    std::map<std::string, const devices::DeviceChange *> states;
+    for (const auto &c : m_session->deviceChanges()) {
+        if (c.time > m_position)
+            break;
+        states[c.role] = &c;
+    }
+    std::vector<DeviceStatus> devices;
+    for (const auto &[role, change] : states)
+        devices.push_back({role, "recorded " + role, devices::toString(change->state), change->reason});
+    m_window.setDevices(devices);
+
+    m_window.showSample(tick.value().sample, robotView(tick.value().sample, m_balloon, m_kinematics));
+    m_bar->setPosition(m_position);
+}
+
+} // namespace coil::app
