@@ -16,7 +16,7 @@ namespace {
 
 QString clock(Timestamp t)
 {
-    const double s = seconds(t);
+    const double s = std::max(0.0, seconds(t));
     return QStringLiteral("%1:%2").arg(int(s) / 60, 2, 10, QLatin1Char('0')).arg(s - 60 * (int(s) / 60), 4, 'f', 1, QLatin1Char('0'));
 }
 
@@ -41,7 +41,7 @@ ReplayBar::ReplayBar(QWidget *parent)
     m_play->setToolTip(tr("Play or pause (Space)"));
     m_timeline->setToolTip(tr("Drag to scrub through the session"));
     m_events->setToolTip(tr("Jump to a recorded event"));
-    m_events->setMinimumContentsLength(36);
+    m_events->setMinimumContentsLength(26);
     m_events->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
     for (double s : kSpeeds)
         m_speed->addItem(QStringLiteral("%1×").arg(s));

@@ -21,3 +21,6 @@ add_executable(bench_anatomy bench_anatomy.cpp)
 target_link_libraries(bench_anatomy PRIVATE CoilPilot::anatomy benchmark::benchmark
     VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::FiltersSources)
 vtk_module_autoinit(TARGETS bench_anatomy MODULES VTK::IOXML VTK::FiltersSources)
+
+add_executable(bench_session bench_session.cpp)
+target_link_libraries(bench_session PRIVATE coilpilot_app CoilPilot::devices benchmark::benchmark)

@@ -3,6 +3,7 @@
 //   build/release/tests/benchmarks/bench_control --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include "app/controlengine.h"
 #include "app/controlloop.h"
+#include "app/sessionrecorder.h"
 #include "app/landmarkfile.h"
 
 #include "devices/benchprofile.h"
@@ -11,6 +12,7 @@
 #include <benchmark/benchmark.h>
 
 #include <QCoreApplication>
+#include <QTemporaryDir>
 #include <QThread>
 #include <QTimer>
 
@@ -128,6 +130,51 @@ void BM_RealTimeLoop(benchmark::State &state)
     }
 }
 BENCHMARK(BM_RealTimeLoop)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+
+/// The same with the session recorded, as the console does: the loop's timing with the
+/// recorder thread beside it, and every tick written (none lost).
+void BM_RealTimeLoopRecording(benchmark::State &state)
+{
+    for (auto _ : state) {
+        QTemporaryDir dir;
+        auto recorder = SessionRecorder::start(dir.filePath(QStringLiteral("bench.coilsession")),
+                                               sessionInfo(profile(), QString(), "bench", false, 9, 40.0));
+        if (!recorder) {
+            state.SkipWithError(recorder.error().c_str());
+            return;
+        }
+        std::vector<double> micros;
+        micros.reserve(10000);
+        {
+            ControlThread control(profile(), 9);
+            control.loop()->setSampleSink([&](const LoopSample &s) { micros.push_back(s.tickMicros); });
+            control.loop()->setRecorder(recorder.value().get());
+            control.start();
+            QThread::msleep(300);
+            const auto path = samplePath();
+            QMetaObject::invokeMethod(control.loop(), [&] { control.loop()->setPath(path); }, Qt::BlockingQueuedConnection);
+            QMetaObject::invokeMethod(control.loop(), &ControlLoop::startTrace, Qt::BlockingQueuedConnection);
+            QThread::msleep(5000);
+            const LoopTiming timing = control.loop()->timing();
+            QMetaObject::invokeMethod(control.loop(), &ControlLoop::stop, Qt::BlockingQueuedConnection);
+            state.counters["rateHz"] = timing.rateHz;
+        }
+        if (Status s = recorder.value()->flush(); !s) {
+            state.SkipWithError(s.error().c_str());
+            return;
+        }
+        const RecorderStats stats = recorder.value()->stats();
+        state.counters["p50us"] = percentile(micros, 0.5);
+        state.counters["p99us"] = percentile(micros, 0.99);
+        state.counters["maxus"] = percentile(micros, 1.0);
+        state.counters["ticks"] = double(micros.size());
+        state.counters["written"] = double(stats.samplesWritten);
+        state.counters["lost"] = double(micros.size()) - double(stats.samplesWritten);
+        state.counters["maxBatchMs"] = stats.maxBatchMs;
+        state.counters["maxBacklog"] = double(stats.maxBacklog);
+    }
+}
+BENCHMARK(BM_RealTimeLoopRecording)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 
 } // namespace
 
