@@ -44,4 +44,6 @@ target_compile_definitions(tst_replay PRIVATE
     COILPILOT_EXECUTABLE="$<TARGET_FILE:coilpilot>"
     COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(tst_replay coilpilot)
-gtest_discover_tests(tst_replay DISCOVERY_MODE PRE_TEST PROPERTIES LABELS integration)
+# Serial: the kill -9 test measures how much of a real-time recording a crash loses, and a
+# loop starved by a parallel test would be counted as loss.
+gtest_discover_tests(tst_replay DISCOVERY_MODE PRE_TEST PROPERTIES LABELS integration RUN_SERIAL TRUE)

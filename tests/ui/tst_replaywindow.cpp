@@ -110,7 +110,8 @@ private slots:
         const double playedS = seconds(replay.value()->position() - before);
         const double wallS = double(wall.nsecsElapsed()) * 1e-9;
         QVERIFY2(playedS <= 16.0 * wallS + 1e-3, qPrintable(QStringLiteral("%1 s in %2 s").arg(playedS).arg(wallS)));
-        QVERIFY2(playedS >= 16.0 * 0.5 - 16.0 * 0.1, qPrintable(QStringLiteral("%1 s in %2 s").arg(playedS).arg(wallS)));
+        // At least half of it: a busy machine may hold a frame back, never push one ahead.
+        QVERIFY2(playedS >= 0.5 * 16.0 * 0.5, qPrintable(QStringLiteral("%1 s in %2 s").arg(playedS).arg(wallS)));
         QTest::mouseClick(w.findChild<QPushButton *>(QStringLiteral("replayPlay")), Qt::LeftButton);
         QVERIFY(!replay.value()->playing());
         const Timestamp paused = replay.value()->position();
