@@ -18,6 +18,7 @@ add_library(coilpilot_app STATIC
     scriptedoperator.cpp scriptedoperator.h
     sessionjson.cpp sessionjson.h
     sessionrecorder.cpp sessionrecorder.h
+    simrun.cpp simrun.h
     tracecommand.cpp tracecommand.h
 )
 target_include_directories(coilpilot_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)

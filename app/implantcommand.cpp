@@ -7,6 +7,7 @@
 #include "report.h"
 #include "scriptedoperator.h"
 #include "sessionrecorder.h"
+#include "simrun.h"
 
 #include "core/closedspline.h"
 #include "core/workspace.h"
@@ -132,20 +133,12 @@ int runImplantCommand(const QStringList &arguments, QTextStream &out, QTextStrea
                                            QStringLiteral("N"), QStringLiteral("9"));
     const QCommandLineOption mediumOption(QStringLiteral("medium"), QStringLiteral("ef30 or tissue."),
                                           QStringLiteral("M"), QStringLiteral("ef30"));
-    const QCommandLineOption profileOption(QStringLiteral("profile"), QStringLiteral("Bench profile."),
-                                           QStringLiteral("P"), QString::fromLatin1(devices::kDefaultProfilePath));
-    const QCommandLineOption seedOption(QStringLiteral("seed"), QStringLiteral("Simulation seed."),
-                                        QStringLiteral("S"), QStringLiteral("1"));
-    const QCommandLineOption reportOption(QStringLiteral("report"), QStringLiteral("JSON report."),
-                                          QStringLiteral("R.json"));
     const QCommandLineOption photoOption(QStringLiteral("photo"),
                                          QStringLiteral("A top-view photo of the plate after the run (.png), "
                                                         "as the bench camera would take it, for `coilpilot measure`."),
                                          QStringLiteral("OUT.png"));
-    const QCommandLineOption sessionOption(QStringLiteral("session"), QStringLiteral("Record the run to this session file."),
-                                           QStringLiteral("OUT.coilsession"));
-    parser.addOptions({radiusOption, anchorsOption, mediumOption, profileOption, seedOption, reportOption, photoOption,
-                       sessionOption});
+    const SimRunOptions run;
+    parser.addOptions(QList<QCommandLineOption>{radiusOption, anchorsOption, mediumOption, photoOption} + run.all());
     if (!parser.parse(QStringList{QStringLiteral("implant")} + arguments))
         return badInput(err, parser.errorText());
     if (parser.positionalArguments().size() > 1)
@@ -164,41 +157,35 @@ int runImplantCommand(const QStringList &arguments, QTextStream &out, QTextStrea
     const auto medium = parseAnchorMedium(parser.value(mediumOption).toStdString());
     if (!medium)
         return badInput(err, QStringLiteral("--medium: ") + QString::fromStdString(medium.error()));
-    const qulonglong seed = parser.value(seedOption).toULongLong(&ok);
-    if (!ok)
-        return badInput(err, QStringLiteral("--seed '%1' is not a whole number").arg(parser.value(seedOption)));
-
-    auto profile = devices::loadBenchProfile(parser.value(profileOption));
-    if (!profile)
-        return badInput(err, QString::fromStdString(profile.error()));
-    for (const auto &[role, spec] : profile.value().devices)
-        if (spec.driver != "sim")
-            return badInput(err, QStringLiteral("implant runs on the simulated bench, but devices.%1 is \"%2\"")
-                                     .arg(QString::fromStdString(role), QString::fromStdString(spec.driver)));
+    auto input = readSimRun(parser, run, "implant");
+    if (!input)
+        return badInput(err, QString::fromStdString(input.error()));
+    devices::BenchProfile &profile = input.value().profile;
+    const std::uint64_t seed = input.value().seed;
     if (parser.positionalArguments().size() == 1) {
         auto fitted = fitLandmarkFile(parser.positionalArguments().front(), 300);
         if (!fitted)
             return badInput(err, QString::fromStdString(fitted.error()));
-        profile.value().plate.targetsMm = annulusTargets(fitted.value()).value();
+        profile.plate.targetsMm = annulusTargets(fitted.value()).value();
     } else {
-        profile.value().plate.targetsMm = circleTargets(radiusMm);
+        profile.plate.targetsMm = circleTargets(radiusMm);
     }
 
     // Refuse targets the robot cannot reach: the projected goal before each, and the spot
     // on the plate where contact must hold at the plate's farthest point.
     {
-        const auto model = devices::nominalModel(profile.value());
+        const auto model = devices::nominalModel(profile);
         if (!model)
             return badInput(err, QString::fromStdString(model.error()));
-        const devices::SimPlateParams &plate = profile.value().sim.plate;
+        const devices::SimPlateParams &plate = profile.sim.plate;
         Eigen::Isometry3d meanPlate = Eigen::Isometry3d::Identity();
         meanPlate.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), plate.normal).toRotationMatrix();
         meanPlate.translation() = plate.centreMm;
         QStringList unreachable;
-        const auto &targets = profile.value().plate.targetsMm;
+        const auto &targets = profile.plate.targetsMm;
         for (std::size_t i = 0; i < targets.size(); ++i) {
             const std::vector<Eigen::Vector3d> goals{
-                projectedTargetMm(meanPlate, targets[i], profile.value().plate.standOffMm),
+                projectedTargetMm(meanPlate, targets[i], profile.plate.standOffMm),
                 meanPlate * targets[i] - plate.normal * (0.5 * plate.strokeMm)};
             if (!unreachablePoints(model.value().kinematics, model.value().balloon, goals).empty())
                 unreachable << QStringLiteral("%1 (%2, %3) mm").arg(i + 1).arg(targets[i].x(), 0, 'f', 1).arg(targets[i].y(), 0, 'f', 1);
@@ -209,20 +196,12 @@ int runImplantCommand(const QStringList &arguments, QTextStream &out, QTextStrea
                                           unreachable.join(QStringLiteral(", "))));
     }
 
-    auto bench = devices::DeviceRegistry::instance().create(profile.value(), seed);
+    auto bench = makeSimRunBench(input.value(), parser, run, "implant");
     if (!bench)
         return badInput(err, QString::fromStdString(bench.error()));
-    std::unique_ptr<SessionRecorder> recorder;
-    if (parser.isSet(sessionOption)) {
-        auto started = SessionRecorder::start(parser.value(sessionOption),
-                                              sessionInfo(profile.value(), parser.value(profileOption), "implant", true,
-                                                          seed, bench.value().tracker->nominalRateHz()));
-        if (!started)
-            return badInput(err, QString::fromStdString(started.error()));
-        recorder = std::move(started).value();
-    }
+    SessionRecorder *recorder = bench.value().recorder.get();
     std::vector<std::string> problems;
-    auto engine = ControlEngine::create(std::move(bench).value(), profile.value(),
+    auto engine = ControlEngine::create(std::move(bench.value().bench), profile,
                                         [&](const LoopMessage &m) {
                                             if (m.severity == Severity::Error)
                                                 problems.push_back(m.text);
@@ -231,7 +210,7 @@ int runImplantCommand(const QStringList &arguments, QTextStream &out, QTextStrea
     if (!engine)
         return badInput(err, QString::fromStdString(engine.error()));
     ControlEngine &loop = *engine.value();
-    loop.setRecorder(recorder.get());
+    loop.setRecorder(recorder);
     loop.note({{}, "run", Severity::Info, "start",
                "implant " + std::to_string(anchors) + " anchors, " + toString(medium.value()), {}});
     if (Status s = loop.procedure().setAnchorsPlanned(anchors); !s)
@@ -261,12 +240,7 @@ int runImplantCommand(const QStringList &arguments, QTextStream &out, QTextStrea
     const double wallS = double(wall.nsecsElapsed()) * 1e-9;
     const double virtualS = devices::seconds(now);
     loop.note({{}, "run", Severity::Info, "end", "implant ended", {}});
-    loop.startVent();
-    for (const nanoseconds ventLimit = now + std::chrono::seconds(10); !loop.ventDone() && now < ventLimit;) {
-        now += kTick;
-        loop.tick(now);
-    }
-    loop.shutdown();
+    now = ventAndShutDown(loop, now);
     if (recorder)
         if (Status s = recorder->flush(); !s)
             problems.push_back(s.error());
@@ -297,7 +271,7 @@ int runImplantCommand(const QStringList &arguments, QTextStream &out, QTextStrea
                                        {QStringLiteral("anchor"), t.anchor >= 0 ? QJsonValue(t.anchor + 1) : QJsonValue()},
                                        {QStringLiteral("cause"), QString::fromStdString(t.cause)}});
     QJsonArray targets;
-    for (const auto &t : profile.value().plate.targetsMm)
+    for (const auto &t : profile.plate.targetsMm)
         targets.append(QJsonArray{t.x(), t.y(), t.z()});
 
     QStringList reasons;
@@ -323,7 +297,7 @@ int runImplantCommand(const QStringList &arguments, QTextStream &out, QTextStrea
                                   {QStringLiteral("meanAbsPercentError"), c->meanAbsPercentError()},
                                   {QStringLiteral("rmsErrorNmm"), c->rmsErrorNmm()},
                                   {QStringLiteral("maxErrorNmm"), c->maxErrorNmm()}};
-    const QJsonObject report{{QStringLiteral("profile"), parser.value(profileOption)},
+    const QJsonObject report{{QStringLiteral("profile"), input.value().profileSource},
                              {QStringLiteral("torqueCalibration"), calibration},
                              {QStringLiteral("seed"), QString::number(seed)},
                              {QStringLiteral("medium"), QString::fromLatin1(toString(medium.value()))},
@@ -340,11 +314,11 @@ int runImplantCommand(const QStringList &arguments, QTextStream &out, QTextStrea
                              {QStringLiteral("wallDurationS"), wallS},
                              {QStringLiteral("perAnchor"), perAnchor},
                              {QStringLiteral("transitions"), transitions}};
-    if (parser.isSet(reportOption))
-        if (Status s = writeJsonReport(parser.value(reportOption), report); !s)
+    if (parser.isSet(run.report))
+        if (Status s = writeJsonReport(parser.value(run.report), report); !s)
             return badInput(err, QString::fromStdString(s.error()));
     if (parser.isSet(photoOption))
-        if (Status s = writePlatePhotos(parser.value(photoOption), profile.value().plate.targetsMm, records, seed); !s)
+        if (Status s = writePlatePhotos(parser.value(photoOption), profile.plate.targetsMm, records, seed); !s)
             return badInput(err, QString::fromStdString(s.error()));
 
     out << QStringLiteral("implant: %1 of %2 anchors implanted (%3); true error mean %4 mm, min %5, max %6; "

@@ -5,6 +5,7 @@
 #include "landmarkfile.h"
 #include "report.h"
 #include "sessionrecorder.h"
+#include "simrun.h"
 
 #include "core/workspace.h"
 #include "devices/benchprofile.h"
@@ -43,16 +44,8 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
     QCommandLineParser parser;
     const QCommandLineOption pointsOption(QStringLiteral("points"), QStringLiteral("Path points."),
                                           QStringLiteral("N"), QStringLiteral("500"));
-    const QCommandLineOption profileOption(QStringLiteral("profile"), QStringLiteral("Bench profile."),
-                                           QStringLiteral("P"),
-                                           QString::fromLatin1(devices::kDefaultProfilePath));
-    const QCommandLineOption seedOption(QStringLiteral("seed"), QStringLiteral("Simulation seed."),
-                                        QStringLiteral("S"), QStringLiteral("1"));
-    const QCommandLineOption reportOption(QStringLiteral("report"), QStringLiteral("JSON report."),
-                                          QStringLiteral("R.json"));
-    const QCommandLineOption sessionOption(QStringLiteral("session"), QStringLiteral("Record the run to this session file."),
-                                           QStringLiteral("OUT.coilsession"));
-    parser.addOptions({pointsOption, profileOption, seedOption, reportOption, sessionOption});
+    const SimRunOptions run;
+    parser.addOptions(QList<QCommandLineOption>{pointsOption} + run.all());
     if (!parser.parse(QStringList{QStringLiteral("trace")} + arguments))
         return badInput(err, parser.errorText());
     if (parser.positionalArguments().size() != 1)
@@ -62,21 +55,14 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
     if (!ok || points < 3 || points > 100000)
         return badInput(err, QStringLiteral("--points '%1' is not a whole number from 3 to 100000")
                                  .arg(parser.value(pointsOption)));
-    const qulonglong seed = parser.value(seedOption).toULongLong(&ok);
-    if (!ok)
-        return badInput(err, QStringLiteral("--seed '%1' is not a whole number").arg(parser.value(seedOption)));
-
-    auto profile = devices::loadBenchProfile(parser.value(profileOption));
-    if (!profile)
-        return badInput(err, QString::fromStdString(profile.error()));
-    for (const auto &[role, spec] : profile.value().devices) {
-        if (spec.driver != "sim")
-            return badInput(err, QStringLiteral("trace runs on the simulated bench, but devices.%1 is \"%2\"")
-                                     .arg(QString::fromStdString(role), QString::fromStdString(spec.driver)));
-    }
+    auto input = readSimRun(parser, run, "trace");
+    if (!input)
+        return badInput(err, QString::fromStdString(input.error()));
+    const devices::BenchProfile &profile = input.value().profile;
+    const std::uint64_t seed = input.value().seed;
 
     const QString file = parser.positionalArguments().front();
-    auto fitted = fitLandmarkFile(file, points, KnotSpacing::Uniform, profile.value().ctToBase);
+    auto fitted = fitLandmarkFile(file, points, KnotSpacing::Uniform, profile.ctToBase);
     if (!fitted)
         return badInput(err, QString::fromStdString(fitted.error()));
     for (const auto &warning : fitted.value().imported.warnings)
@@ -86,9 +72,9 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
 
     // Refuse, naming them, landmarks and path points the robot cannot reach: a run that
     // wanders at the workspace's edge proves nothing.
-    const auto model = devices::nominalModel(profile.value());
+    const auto model = devices::nominalModel(profile);
     if (!model)
-        return badInput(err, parser.value(profileOption) + QStringLiteral(": ") + QString::fromStdString(model.error()));
+        return badInput(err, input.value().profileSource + QStringLiteral(": ") + QString::fromStdString(model.error()));
     const Kinematics &kinematics = model.value().kinematics;
     const BalloonModel &balloon = model.value().balloon;
     const auto badLandmarks = unreachablePoints(kinematics, balloon, landmarks);
@@ -109,24 +95,16 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
                                  .arg(path.size())
                                  .arg(point(path[badPath.front()])));
 
-    auto bench = devices::DeviceRegistry::instance().create(profile.value(), seed);
+    auto bench = makeSimRunBench(input.value(), parser, run, "trace");
     if (!bench)
         return badInput(err, QString::fromStdString(bench.error()));
-    devices::SimBench *sim = bench.value().sim.get();
-    std::unique_ptr<SessionRecorder> recorder;
-    if (parser.isSet(sessionOption)) {
-        auto started = SessionRecorder::start(parser.value(sessionOption),
-                                              sessionInfo(profile.value(), parser.value(profileOption), "trace", true,
-                                                          seed, bench.value().tracker->nominalRateHz()));
-        if (!started)
-            return badInput(err, QString::fromStdString(started.error()));
-        recorder = std::move(started).value();
-    }
+    devices::SimBench *sim = bench.value().bench.sim.get();
+    SessionRecorder *recorder = bench.value().recorder.get();
 
     std::vector<double> errorsMm(path.size(), std::nan(""));
     std::vector<std::string> problems;
     auto engine = ControlEngine::create(
-        std::move(bench).value(), profile.value(),
+        std::move(bench.value().bench), profile,
         [&](const LoopMessage &m) {
             if (m.severity != Severity::Info)
                 problems.push_back(m.text);
@@ -138,7 +116,7 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
     if (!engine)
         return badInput(err, QString::fromStdString(engine.error()));
     ControlEngine &loop = *engine.value();
-    loop.setRecorder(recorder.get());
+    loop.setRecorder(recorder);
     loop.note({{}, "run", Severity::Info, "start", "trace " + file.toStdString(), {}});
 
     QElapsedTimer wall;
@@ -161,7 +139,7 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
     }
     // The longest a trace may take: every goal timing out, plus the approach.
     const nanoseconds limit = duration_cast<nanoseconds>(
-        duration<double>(profile.value().limits.goalTimeoutS * double(path.size() + 1) + 30.0));
+        duration<double>(profile.limits.goalTimeoutS * double(path.size() + 1) + 30.0));
     while (!loop.traceFinished() && now < limit
            && (loop.mode() == LoopMode::Auto || loop.awaitingTracker())) {
         now += kTick;
@@ -171,12 +149,7 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
     const double virtualS = devices::seconds(now);
     const LoopMode endMode = loop.mode();
     loop.note({{}, "run", Severity::Info, "end", "trace ended", {}});
-    loop.startVent();
-    for (const nanoseconds ventLimit = now + std::chrono::seconds(10); !loop.ventDone() && now < ventLimit;) {
-        now += kTick;
-        loop.tick(now);
-    }
-    loop.shutdown();
+    now = ventAndShutDown(loop, now);
     if (recorder) {
         if (Status s = recorder->flush(); !s) {
             err << "coilpilot trace: " << QString::fromStdString(s.error()) << Qt::endl;
@@ -196,7 +169,7 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
     for (double e : errorsMm)
         perGoal.append(std::isfinite(e) ? QJsonValue(e) : QJsonValue());
     QJsonObject report{{QStringLiteral("landmarks"), file},
-                       {QStringLiteral("profile"), parser.value(profileOption)},
+                       {QStringLiteral("profile"), input.value().profileSource},
                        {QStringLiteral("seed"), QString::number(seed)},
                        {QStringLiteral("goals"), qint64(path.size())},
                        {QStringLiteral("goalsReached"), qint64(loop.goalsReached())},
@@ -210,8 +183,8 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
                        {QStringLiteral("virtualDurationS"), virtualS},
                        {QStringLiteral("wallDurationS"), wallS},
                        {QStringLiteral("errorMmPerGoal"), perGoal}};
-    if (parser.isSet(reportOption)) {
-        if (Status s = writeJsonReport(parser.value(reportOption), report); !s)
+    if (parser.isSet(run.report)) {
+        if (Status s = writeJsonReport(parser.value(run.report), report); !s)
             return badInput(err, QString::fromStdString(s.error()));
     }
 
@@ -237,7 +210,7 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
     }
     if (loop.goalsSkipped() > 0) {
         err << "coilpilot trace: " << loop.goalsSkipped() << " goals were skipped (not reached in "
-            << profile.value().limits.goalTimeoutS << " s)" << Qt::endl;
+            << profile.limits.goalTimeoutS << " s)" << Qt::endl;
         return 1;
     }
     return 0;

@@ -1,0 +1,66 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "simrun.h"
+
+#include "controlengine.h"
+
+#include <QCommandLineParser>
+
+namespace coil::app {
+
+SimRunOptions::SimRunOptions()
+    : profile(QStringLiteral("profile"), QStringLiteral("Bench profile."), QStringLiteral("P"),
+              QString::fromLatin1(devices::kDefaultProfilePath)),
+      seed(QStringLiteral("seed"), QStringLiteral("Simulation seed."), QStringLiteral("S"), QStringLiteral("1")),
+      report(QStringLiteral("report"), QStringLiteral("JSON report."), QStringLiteral("R.json")),
+      session(QStringLiteral("session"), QStringLiteral("Record the run to this session file."),
+              QStringLiteral("OUT.coilsession"))
+{
+}
+
+Result<SimRunInput> readSimRun(const QCommandLineParser &parser, const SimRunOptions &options, const char *command)
+{
+    bool ok = false;
+    const qulonglong seed = parser.value(options.seed).toULongLong(&ok);
+    if (!ok)
+        return Error{"--seed '" + parser.value(options.seed).toStdString() + "' is not a whole number"};
+    auto profile = devices::loadBenchProfile(parser.value(options.profile));
+    if (!profile)
+        return Error{profile.error()};
+    for (const auto &[role, spec] : profile.value().devices)
+        if (spec.driver != "sim")
+            return Error{std::string(command) + " runs on the simulated bench, but devices." + role + " is \""
+                         + spec.driver + "\""};
+    return SimRunInput{std::move(profile).value(), parser.value(options.profile), seed};
+}
+
+Result<SimRunBench> makeSimRunBench(const SimRunInput &input, const QCommandLineParser &parser,
+                                    const SimRunOptions &options, const char *command)
+{
+    auto bench = devices::DeviceRegistry::instance().create(input.profile, input.seed);
+    if (!bench)
+        return Error{bench.error()};
+    SimRunBench run{std::move(bench).value(), nullptr};
+    if (parser.isSet(options.session)) {
+        auto started = SessionRecorder::start(parser.value(options.session),
+                                              sessionInfo(input.profile, input.profileSource, command, true, input.seed,
+                                                          run.bench.tracker->nominalRateHz()));
+        if (!started)
+            return Error{started.error()};
+        run.recorder = std::move(started).value();
+    }
+    return run;
+}
+
+Timestamp ventAndShutDown(ControlEngine &loop, Timestamp now)
+{
+    constexpr Timestamp kTick = std::chrono::milliseconds(1);
+    loop.startVent();
+    for (const Timestamp limit = now + std::chrono::seconds(10); !loop.ventDone() && now < limit;) {
+        now += kTick;
+        loop.tick(now);
+    }
+    loop.shutdown();
+    return now;
+}
+
+} // namespace coil::app
