@@ -7,6 +7,8 @@
 #include "devices/benchprofile.h"
 #include "ui/glprobe.h"
 #include "ui/mainwindow.h"
+
+#include "keyboardcontact.h"
 #include "ui/theme.h"
 
 #include <QAction>
@@ -98,34 +100,7 @@ int main(int argc, char **argv)
     // As the operator does: arrows across the tool toward the target, Page Up held along it,
     // until the plate holds the tip over a whole beat.
     QTest::keyClick(&window, Qt::Key_Plus);
-    int pressed = 0, inContactFor = 0;
-    QElapsedTimer held;
-    held.start();
-    while (held.elapsed() < 30000 && inContactFor < 30) {
-        const Eigen::Vector3d normal = last.plateToBase.linear().col(2);
-        Eigen::Vector3d toTarget = last.targetsMm[std::size_t(last.anchorTarget)] - last.tipMm;
-        toTarget -= toTarget.dot(normal) * normal;
-        int key = 0;
-        if (toTarget.norm() > 0.5) {
-            double best = 0.0;
-            for (int k : {Qt::Key_Left, Qt::Key_Right, Qt::Key_Up, Qt::Key_Down})
-                if (const double a = window.jogForKey(k).normalized().dot(toTarget.normalized()); a > best) {
-                    best = a;
-                    key = k;
-                }
-        } else if (!last.inContact || last.plateGapMm > 0.0) {
-            key = Qt::Key_PageUp;
-        }
-        if (key != pressed && pressed != 0)
-            QTest::keyRelease(&window, Qt::Key(pressed));
-        if (key != 0)
-            QTest::keyPress(&window, Qt::Key(key));
-        pressed = key;
-        QTest::qWait(40);
-        inContactFor = last.inContact && last.plateGapMm < 0.0 && toTarget.norm() < 1.5 ? inContactFor + 1 : 0;
-    }
-    if (pressed != 0)
-        QTest::keyRelease(&window, Qt::Key(pressed));
+    coil::uitest::closeContactByKeyboard(window, last);
     ok = shoot("procedure-contact.png") && ok;
     waitFor([&] { return window.findChild<QPushButton *>(QStringLiteral("procedureNext"))->isEnabled(); }, 5000);
     click("procedureNext"); // Implant

@@ -6,6 +6,8 @@
 #include "devices/benchprofile.h"
 #include "ui/glprobe.h"
 #include "ui/mainwindow.h"
+
+#include "keyboardcontact.h"
 #include "ui/messagelog.h"
 #include "ui/stripchart.h"
 
@@ -78,37 +80,7 @@ private slots:
         // Contact: as the operator watches the tip and the target, arrows across the tool to
         // stay over the target, Page Up (auto-repeat) along it until the plate holds the tip.
         QTest::keyClick(&window, Qt::Key_Plus); // a 0.5 mm step
-        QElapsedTimer held;
-        held.start();
-        int inContactFor = 0;
-        int pressed = 0;
-        while (held.elapsed() < 30000 && inContactFor < 30) {
-            const Eigen::Vector3d normal = last.plateToBase.linear().col(2);
-            Eigen::Vector3d toTarget = last.targetsMm[std::size_t(last.anchorTarget)] - last.tipMm;
-            toTarget -= toTarget.dot(normal) * normal;
-            int key = 0;
-            if (toTarget.norm() > 0.5) {
-                double best = 0.0;
-                for (int k : {Qt::Key_Left, Qt::Key_Right, Qt::Key_Up, Qt::Key_Down}) {
-                    const double along = window.jogForKey(k).normalized().dot(toTarget.normalized());
-                    if (along > best) {
-                        best = along;
-                        key = k;
-                    }
-                }
-            } else if (!last.inContact || last.plateGapMm > 0.0) {
-                key = Qt::Key_PageUp;
-            }
-            if (key != pressed && pressed != 0)
-                QTest::keyRelease(&window, Qt::Key(pressed));
-            if (key != 0)
-                QTest::keyPress(&window, Qt::Key(key));
-            pressed = key;
-            QTest::qWait(40);
-            inContactFor = last.inContact && last.plateGapMm < 0.0 && toTarget.norm() < 1.5 ? inContactFor + 1 : 0;
-        }
-        if (pressed != 0)
-            QTest::keyRelease(&window, Qt::Key(pressed));
+        coil::uitest::closeContactByKeyboard(window, last);
         QVERIFY2(last.inContact, qPrintable(QString::number(last.plateGapMm)));
         QTRY_VERIFY_WITH_TIMEOUT(next->isEnabled(), 3000);
         next->click();
