@@ -106,15 +106,17 @@ void BM_ControlTick(benchmark::State &state)
 }
 BENCHMARK(BM_ControlTick)->Iterations(60000);
 
-/// The real-time loop on its own thread at 1 kHz for 5 s, tracing: the work of each
-/// tick as the loop measures it, and the tick rate it keeps.
-void BM_RealTimeLoop(benchmark::State &state)
+/// The real-time loop on its own thread at 1 kHz for 5 s, tracing, recorded to `recorder`
+/// when given: the work of each tick as the loop measures it (into the counters), and the
+/// number of ticks.
+std::size_t runRealTimeLoop(benchmark::State &state, SessionRecorder *recorder)
 {
-    for (auto _ : state) {
+    std::vector<double> micros;
+    micros.reserve(10000);
+    {
         ControlThread control(profile(), 9);
-        std::vector<double> micros;
         control.loop()->setSampleSink([&](const LoopSample &s) { micros.push_back(s.tickMicros); });
-        micros.reserve(10000);
+        control.loop()->setRecorder(recorder);
         control.start();
         QThread::msleep(300);
         const auto path = samplePath();
@@ -124,10 +126,17 @@ void BM_RealTimeLoop(benchmark::State &state)
         const LoopTiming timing = control.loop()->timing();
         QMetaObject::invokeMethod(control.loop(), &ControlLoop::stop, Qt::BlockingQueuedConnection);
         state.counters["rateHz"] = timing.rateHz;
-        state.counters["p50us"] = percentile(micros, 0.5);
-        state.counters["p99us"] = percentile(micros, 0.99);
-        state.counters["maxus"] = percentile(micros, 1.0);
     }
+    state.counters["p50us"] = percentile(micros, 0.5);
+    state.counters["p99us"] = percentile(micros, 0.99);
+    state.counters["maxus"] = percentile(micros, 1.0);
+    return micros.size();
+}
+
+void BM_RealTimeLoop(benchmark::State &state)
+{
+    for (auto _ : state)
+        runRealTimeLoop(state, nullptr);
 }
 BENCHMARK(BM_RealTimeLoop)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 
@@ -143,33 +152,15 @@ void BM_RealTimeLoopRecording(benchmark::State &state)
             state.SkipWithError(recorder.error().c_str());
             return;
         }
-        std::vector<double> micros;
-        micros.reserve(10000);
-        {
-            ControlThread control(profile(), 9);
-            control.loop()->setSampleSink([&](const LoopSample &s) { micros.push_back(s.tickMicros); });
-            control.loop()->setRecorder(recorder.value().get());
-            control.start();
-            QThread::msleep(300);
-            const auto path = samplePath();
-            QMetaObject::invokeMethod(control.loop(), [&] { control.loop()->setPath(path); }, Qt::BlockingQueuedConnection);
-            QMetaObject::invokeMethod(control.loop(), &ControlLoop::startTrace, Qt::BlockingQueuedConnection);
-            QThread::msleep(5000);
-            const LoopTiming timing = control.loop()->timing();
-            QMetaObject::invokeMethod(control.loop(), &ControlLoop::stop, Qt::BlockingQueuedConnection);
-            state.counters["rateHz"] = timing.rateHz;
-        }
+        const std::size_t ticks = runRealTimeLoop(state, recorder.value().get());
         if (Status s = recorder.value()->flush(); !s) {
             state.SkipWithError(s.error().c_str());
             return;
         }
         const RecorderStats stats = recorder.value()->stats();
-        state.counters["p50us"] = percentile(micros, 0.5);
-        state.counters["p99us"] = percentile(micros, 0.99);
-        state.counters["maxus"] = percentile(micros, 1.0);
-        state.counters["ticks"] = double(micros.size());
+        state.counters["ticks"] = double(ticks);
         state.counters["written"] = double(stats.samplesWritten);
-        state.counters["lost"] = double(micros.size()) - double(stats.samplesWritten);
+        state.counters["lost"] = double(ticks) - double(stats.samplesWritten);
         state.counters["maxBatchMs"] = stats.maxBatchMs;
         state.counters["maxBacklog"] = double(stats.maxBacklog);
     }
