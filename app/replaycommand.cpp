@@ -247,23 +247,12 @@ Status writeSessionSequence(devices::SessionReader &session, const QString &path
     };
     std::vector<Frame> frames;
     std::map<std::string, devices::ToolPose> current;
-    std::vector<QString> columns;
-    Status read = session.forEachRow(
-        "poses", [&](const std::vector<QString> &c) { columns = c; },
-        [&](const std::vector<QString> &v) {
-            // poses(tool, t, time, frame, status, x_mm, y_mm, z_mm, qw, qx, qy, qz, rms_mm)
-            const Timestamp t(v[1].toLongLong());
-            devices::ToolPose p;
-            p.time = Timestamp(v[2].toLongLong());
-            p.frame = std::uint32_t(v[3].toLongLong());
-            p.status = devices::poseStatusFromString(v[4].toStdString()).value_or(devices::PoseStatus::Missing);
-            p.positionMm = {v[5].toDouble(), v[6].toDouble(), v[7].toDouble()};
-            p.orientation = Eigen::Quaterniond(v[8].toDouble(), v[9].toDouble(), v[10].toDouble(), v[11].toDouble());
-            current[v[0].toStdString()] = p;
-            if (frames.empty() || frames.back().time != t)
-                frames.push_back({t, {}});
-            frames.back().poses = current;
-        });
+    Status read = session.forEachPose([&](Timestamp t, const std::string &tool, const devices::ToolPose &pose) {
+        current[tool] = pose;
+        if (frames.empty() || frames.back().time != t)
+            frames.push_back({t, {}});
+        frames.back().poses = current;
+    });
     if (!read)
         return read;
     if (frames.empty())

@@ -497,6 +497,21 @@ Error SessionReader::fail(const std::string &what) const
     return Error{message};
 }
 
+template <typename T, typename Decode>
+Result<std::optional<T>> SessionReader::first(QSqlQuery &q, Decode decode) const
+{
+    if (!q.exec())
+        return fail(sqlError(q.lastError()));
+    if (!q.next()) {
+        if (q.lastError().isValid())
+            return fail(sqlError(q.lastError()));
+        return std::optional<T>{};
+    }
+    std::optional<T> value = decode(q);
+    q.finish();
+    return value;
+}
+
 namespace {
 
 /// A file shorter than its own header says was cut off (a copy interrupted, a full disk).
@@ -677,26 +692,21 @@ Status SessionReader::check()
 
 Result<TickRecord> SessionReader::sampleAt(Timestamp t)
 {
+    auto decode = [](const QSqlQuery &row) {
+        TickRecord r;
+        readSampleRow(row, r);
+        return r;
+    };
     QSqlQuery &q = *m_q->sampleAt;
     q.addBindValue(qlonglong(t.count()));
-    if (!q.exec())
-        return fail(sqlError(q.lastError()));
-    TickRecord r;
-    if (!q.next()) {
-        if (q.lastError().isValid())
-            return fail(sqlError(q.lastError()));
-        q.finish();
-        QSqlQuery &first = *m_q->firstSample;
-        if (!first.exec())
-            return fail(sqlError(first.lastError()));
-        if (!first.next())
-            return fail("the session has no samples");
-        readSampleRow(first, r);
-        first.finish();
-    } else {
-        readSampleRow(q, r);
-        q.finish();
-    }
+    auto at = first<TickRecord>(q, decode);
+    if (at && !at.value()) // before the first sample: the first
+        at = first<TickRecord>(*m_q->firstSample, decode);
+    if (!at)
+        return Error{at.error()};
+    if (!at.value())
+        return fail("the session has no samples");
+    TickRecord r = std::move(*at.value());
     QSqlQuery &s = *m_q->shapesAt;
     s.addBindValue(qlonglong(r.sample.time.count()));
     if (!s.exec())
@@ -739,17 +749,25 @@ Status SessionReader::forEachSample(const std::function<bool(const LoopSample &,
     return {};
 }
 
-Result<std::optional<PressureTelemetry>> SessionReader::telemetryAt(Timestamp t)
+namespace {
+
+// poses(tool, t, time, frame, status, x_mm, y_mm, z_mm, qw, qx, qy, qz, rms_mm)
+ToolPose poseFromRow(const QSqlQuery &q)
 {
-    QSqlQuery &q = *m_q->telemetryAt;
-    q.addBindValue(qlonglong(t.count()));
-    if (!q.exec())
-        return fail(sqlError(q.lastError()));
-    if (!q.next()) {
-        if (q.lastError().isValid())
-            return fail(sqlError(q.lastError()));
-        return std::optional<PressureTelemetry>{};
-    }
+    ToolPose p;
+    p.time = Timestamp(q.value(2).toLongLong());
+    p.frame = std::uint32_t(q.value(3).toLongLong());
+    p.status = poseStatusFromString(q.value(4).toString().toStdString()).value_or(PoseStatus::Missing);
+    p.positionMm = {q.value(5).toDouble(), q.value(6).toDouble(), q.value(7).toDouble()};
+    p.orientation = Eigen::Quaterniond(q.value(8).toDouble(), q.value(9).toDouble(), q.value(10).toDouble(),
+                                       q.value(11).toDouble());
+    p.rmsErrorMm = q.value(12).toDouble();
+    return p;
+}
+
+// telemetry(t, time, seq, state, sp1..3_kpa, p1..3_kpa, v1..3_ul)
+PressureTelemetry telemetryFromRow(const QSqlQuery &q)
+{
     PressureTelemetry p;
     p.time = Timestamp(q.value(1).toLongLong());
     p.sequence = q.value(2).toULongLong();
@@ -759,8 +777,16 @@ Result<std::optional<PressureTelemetry>> SessionReader::telemetryAt(Timestamp t)
         p.chambers[std::size_t(i)].measuredKPa = q.value(7 + i).toDouble();
         p.chambers[std::size_t(i)].volumeUl = q.value(10 + i).toDouble();
     }
-    q.finish();
-    return std::optional<PressureTelemetry>{p};
+    return p;
+}
+
+} // namespace
+
+Result<std::optional<PressureTelemetry>> SessionReader::telemetryAt(Timestamp t)
+{
+    QSqlQuery &q = *m_q->telemetryAt;
+    q.addBindValue(qlonglong(t.count()));
+    return first<PressureTelemetry>(q, telemetryFromRow);
 }
 
 Result<std::optional<ToolPose>> SessionReader::poseAt(const std::string &tool, Timestamp t)
@@ -768,23 +794,20 @@ Result<std::optional<ToolPose>> SessionReader::poseAt(const std::string &tool, T
     QSqlQuery &q = *m_q->poseAt;
     q.addBindValue(QString::fromStdString(tool));
     q.addBindValue(qlonglong(t.count()));
-    if (!q.exec())
+    return first<ToolPose>(q, poseFromRow);
+}
+
+Status SessionReader::forEachPose(const std::function<void(Timestamp, const std::string &, const ToolPose &)> &visit)
+{
+    QSqlQuery q(QSqlDatabase::database(m_connection, false));
+    q.setForwardOnly(true);
+    if (!q.exec(QStringLiteral("SELECT * FROM poses ORDER BY t, tool")))
         return fail(sqlError(q.lastError()));
-    if (!q.next()) {
-        if (q.lastError().isValid())
-            return fail(sqlError(q.lastError()));
-        return std::optional<ToolPose>{};
-    }
-    ToolPose p;
-    p.time = Timestamp(q.value(2).toLongLong());
-    p.frame = std::uint32_t(q.value(3).toLongLong());
-    p.status = poseStatusFromString(q.value(4).toString().toStdString()).value_or(PoseStatus::Missing);
-    p.positionMm = {q.value(5).toDouble(), q.value(6).toDouble(), q.value(7).toDouble()};
-    p.orientation = Eigen::Quaterniond(q.value(8).toDouble(), q.value(9).toDouble(), q.value(10).toDouble(),
-                                       q.value(11).toDouble());
-    p.rmsErrorMm = q.value(12).toDouble();
-    q.finish();
-    return std::optional<ToolPose>{p};
+    while (q.next())
+        visit(Timestamp(q.value(1).toLongLong()), q.value(0).toString().toStdString(), poseFromRow(q));
+    if (q.lastError().isValid())
+        return fail(sqlError(q.lastError()));
+    return {};
 }
 
 Result<std::vector<TorqueSample>> SessionReader::torqueIn(Timestamp after, Timestamp upTo)
@@ -808,11 +831,10 @@ Result<double> SessionReader::batteryAt(Timestamp t)
 {
     QSqlQuery &q = *m_q->batteryAt;
     q.addBindValue(qlonglong(t.count()));
-    if (!q.exec())
-        return fail(sqlError(q.lastError()));
-    const double percent = q.next() ? q.value(0).toDouble() : 0.0;
-    q.finish();
-    return percent;
+    auto percent = first<double>(q, [](const QSqlQuery &row) { return row.value(0).toDouble(); });
+    if (!percent)
+        return Error{percent.error()};
+    return percent.value().value_or(0.0);
 }
 
 const std::vector<std::string> &SessionReader::tableNames()

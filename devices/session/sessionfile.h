@@ -18,6 +18,7 @@
 #include <vector>
 
 class QSqlDatabase;
+class QSqlQuery;
 
 namespace coil::devices {
 
@@ -122,6 +123,8 @@ public:
     Result<std::vector<TorqueSample>> torqueIn(Timestamp after, Timestamp upTo);
     /// The handle's battery at `t`.
     Result<double> batteryAt(Timestamp t);
+    /// Every recorded pose in order: the tick the loop saw it at, the tool, the pose.
+    Status forEachPose(const std::function<void(Timestamp, const std::string &, const ToolPose &)> &visit);
     /// The tools with recorded poses.
     const std::vector<std::string> &tools() const { return m_tools; }
 
@@ -134,6 +137,9 @@ public:
 private:
     SessionReader(QString path, QString connection);
     Error fail(const std::string &what) const;
+    /// Runs a prepared query and decodes its first row; none when it has no row.
+    template <typename T, typename Decode>
+    Result<std::optional<T>> first(QSqlQuery &q, Decode decode) const;
 
     QString m_path;
     QString m_connection;
