@@ -68,9 +68,16 @@ ReplayController::ReplayController(std::unique_ptr<devices::SessionReader> sessi
     window.setReplayMode(m_bar, m_session->path());
     m_bar->setSpan(m_session->firstTime(), m_session->lastTime());
     std::vector<ui::ReplayMark> marks;
-    for (const auto &e : m_session->events())
+    const auto &events = m_session->events();
+    for (std::size_t i = 0; i < events.size(); ++i) {
+        const auto &e = events[i];
         if (isMark(e))
             marks.push_back({e.time, QString::fromStdString(e.kind == "message" ? e.text : e.kind + ": " + e.text)});
+        if (e.kind == "path")
+            m_pathEvents.push_back(i);
+        else if (e.kind == "landmarks")
+            m_landmarkEvents.push_back(i);
+    }
     m_bar->setMarks(std::move(marks));
     connect(m_bar, &ui::ReplayBar::playRequested, this, &ReplayController::play);
     connect(m_bar, &ui::ReplayBar::seekRequested, this, &ReplayController::seek);
@@ -132,14 +139,19 @@ void ReplayController::show(bool jumped)
         return;
     }
     const auto &events = m_session->events();
+    // Events are in time order: the ones up to now end at `upTo`.
+    auto after = [&](Timestamp t) {
+        return std::upper_bound(events.begin(), events.end(), t,
+                                [](Timestamp time, const devices::SessionEvent &e) { return time < e.time; });
+    };
+    const auto upTo = after(m_position);
     // The path and landmarks in force at this time.
-    int pathAt = -1, landmarksAt = -1;
-    for (int i = 0; i < int(events.size()) && events[std::size_t(i)].time <= m_position; ++i) {
-        if (events[std::size_t(i)].kind == "path")
-            pathAt = i;
-        else if (events[std::size_t(i)].kind == "landmarks")
-            landmarksAt = i;
-    }
+    auto lastOf = [&](const std::vector<std::size_t> &indices) {
+        const auto it = std::lower_bound(indices.begin(), indices.end(), std::size_t(upTo - events.begin()));
+        return it == indices.begin() ? -1 : int(*std::prev(it));
+    };
+    const int pathAt = lastOf(m_pathEvents);
+    const int landmarksAt = lastOf(m_landmarkEvents);
     if (pathAt != m_pathShown && pathAt >= 0) {
         m_pathShown = pathAt;
         m_window.setPath(pointsFromJson(events[std::size_t(pathAt)].data),
@@ -147,18 +159,18 @@ void ReplayController::show(bool jumped)
                                           : std::vector<Eigen::Vector3d>{});
     }
     if (jumped) {
+        // A jump: the log as it stood then, its newest messages.
         m_window.timeJumped();
         std::vector<const devices::SessionEvent *> recent;
-        for (const auto &e : events)
-            if (e.time <= m_position && isShown(e))
+        for (auto it = upTo; it != events.begin() && recent.size() < kMessagesAfterJump;)
+            if (const auto &e = *--it; isShown(e))
                 recent.push_back(&e);
-        const std::size_t from = recent.size() > kMessagesAfterJump ? recent.size() - kMessagesAfterJump : 0;
-        for (std::size_t i = from; i < recent.size(); ++i)
-            m_window.appendMessage(toMessage(*recent[i]));
+        for (auto it = recent.rbegin(); it != recent.rend(); ++it)
+            m_window.appendMessage(toMessage(**it));
     } else {
-        for (const auto &e : events)
-            if (e.time > m_shownUpTo && e.time <= m_position && isShown(e))
-                m_window.appendMessage(toMessage(e));
+        for (auto it = after(m_shownUpTo); it < upTo; ++it)
+            if (isShown(*it))
+                m_window.appendMessage(toMessage(*it));
     }
     m_shownUpTo = m_position;
 

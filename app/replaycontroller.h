@@ -11,6 +11,7 @@
 #include <QTimer>
 
 #include <memory>
+#include <vector>
 
 namespace coil::ui {
 class MainWindow;
@@ -58,6 +59,8 @@ private:
     Timestamp m_position{};
     Timestamp m_shownUpTo{};
     int m_pathShown = -1;
+    std::vector<std::size_t> m_pathEvents;     ///< indices into the events, in time order
+    std::vector<std::size_t> m_landmarkEvents;
     bool m_failed = false;
 };
 
