@@ -78,6 +78,18 @@ Result<cv::Mat> drawImplantOverlay(const cv::Mat &photo, const ImplantMeasuremen
         auto ringAt = [&](cv::Point2d plateMm) {
             return std::max(4, static_cast<int>(std::lround(1.6 * pxPerMmAt(m.plateToUndistortedPx, plateMm))));
         };
+        // A label just outside a ring, on the side `direction` (a unit vector) points to.
+        auto placeLabel = [&](const std::string &text, cv::Point2d centre, cv::Point2d direction, int ring,
+                              const cv::Scalar &colour) {
+            int baseline = 0;
+            const cv::Size extent = cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, font, thick, &baseline);
+            cv::Point2d at = centre + direction * (ring + 3.0 * thick);
+            if (direction.x < 0)
+                at.x -= extent.width;
+            if (direction.y > 0)
+                at.y += extent.height;
+            cv::putText(out, text, textAt(at), cv::FONT_HERSHEY_SIMPLEX, font, colour, thick, cv::LINE_AA);
+        };
 
         std::vector<cv::Point> outline;
         for (const auto &c : m.markerCornersPx)
@@ -100,17 +112,9 @@ Result<cv::Mat> drawImplantOverlay(const cv::Mat &photo, const ImplantMeasuremen
             for (const auto &e : m.errors)
                 if (e.targetIndex == static_cast<int>(t))
                     towardAnchors += e.anchorPx - e.targetPx;
-            cv::Point2d side = cv::norm(towardAnchors) > 1e-6 ? -towardAnchors / cv::norm(towardAnchors)
-                                                               : cv::Point2d(0.7071, -0.7071);
-            const std::string name = format("T{}", t + 1);
-            int base = 0;
-            const cv::Size extent = cv::getTextSize(name, cv::FONT_HERSHEY_SIMPLEX, font, thick, &base);
-            cv::Point2d labelAt = p + side * (ring + 3.0 * thick);
-            if (side.x < 0)
-                labelAt.x -= extent.width;
-            if (side.y > 0)
-                labelAt.y += extent.height;
-            cv::putText(out, name, textAt(labelAt), cv::FONT_HERSHEY_SIMPLEX, font, kTarget, thick, cv::LINE_AA);
+            const cv::Point2d side = cv::norm(towardAnchors) > 1e-6 ? -towardAnchors / cv::norm(towardAnchors)
+                                                                     : cv::Point2d(0.7071, -0.7071);
+            placeLabel(format("T{}", t + 1), p, side, ring, kTarget);
         }
         std::vector<bool> matched(m.anchors.size(), false);
         for (const auto &e : m.errors) {
@@ -135,15 +139,7 @@ Result<cv::Mat> drawImplantOverlay(const cv::Mat &photo, const ImplantMeasuremen
             }
             if (!matched[a])
                 label += ": unmatched";
-            away /= cv::norm(away);
-            int baseline = 0;
-            const cv::Size size = cv::getTextSize(label, cv::FONT_HERSHEY_SIMPLEX, font, thick, &baseline);
-            cv::Point2d at = p + away * (ring + 3.0 * thick);
-            if (away.x < 0)
-                at.x -= size.width;
-            if (away.y > 0)
-                at.y += size.height;
-            cv::putText(out, label, textAt(at), cv::FONT_HERSHEY_SIMPLEX, font, colour, thick, cv::LINE_AA);
+            placeLabel(label, p, away / cv::norm(away), ring, colour);
         }
 
         const std::string summary = format("{} anchors, {} matched: mean {}, min {}, max {}", m.anchors.size(),
