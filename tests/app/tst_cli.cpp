@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The coilpilot executable's headless command line, run as a user would run it.
+#include "clirun.h"
+
 #include "core/landmarkcsv.h"
 
 #include <QFile>
@@ -16,23 +18,8 @@ class TestCli : public QObject {
     Q_OBJECT
 
 private:
-    struct Run {
-        int exitCode = -1;
-        QString out;
-        QString err;
-    };
-    Run run(const QStringList &arguments)
-    {
-        QProcess process;
-        process.start(QStringLiteral(COILPILOT_EXECUTABLE), arguments);
-        if (!process.waitForFinished(180000)) {
-            process.kill();
-            process.waitForFinished();
-            return {-1, {}, QStringLiteral("timed out")};
-        }
-        return {process.exitCode(), QString::fromUtf8(process.readAllStandardOutput()),
-                QString::fromUtf8(process.readAllStandardError())};
-    }
+    using Run = coil::clitest::CliRun;
+    static Run run(const QStringList &arguments) { return coil::clitest::runCoilpilot(arguments, 180000); }
     static QString data(const QString &name)
     {
         return QStringLiteral(COILPILOT_TEST_DATA_DIR "/") + name;

@@ -2,6 +2,8 @@
 // Recording and replay: the control loop run on a recorded session sees what it saw live;
 // `coilpilot replay` recomputes a run's figures from the file alone; damaged files get a
 // message, not a crash; a recording killed with SIGKILL stays readable and lost ≤ 250 ms.
+#include "clirun.h"
+
 #include "app/controlengine.h"
 #include "app/landmarkfile.h"
 #include "app/sessionrecorder.h"
@@ -38,23 +40,10 @@ namespace {
 const QString kProfile = QStringLiteral(COILPILOT_SOURCE_DIR "/resources/profiles/sim.json");
 const QString kAnnulus = QStringLiteral(COILPILOT_SOURCE_DIR "/resources/landmarks/sample-annulus.csv");
 
-struct CliRun {
-    int exitCode = -1;
-    QString out;
-    QString err;
-};
-
+using clitest::CliRun;
 CliRun coilpilot(const QStringList &arguments)
 {
-    QProcess process;
-    process.start(QStringLiteral(COILPILOT_EXECUTABLE), arguments);
-    if (!process.waitForFinished(300000)) {
-        process.kill();
-        process.waitForFinished();
-        return {-1, {}, QStringLiteral("timed out")};
-    }
-    return {process.exitStatus() == QProcess::NormalExit ? process.exitCode() : -2,
-            QString::fromUtf8(process.readAllStandardOutput()), QString::fromUtf8(process.readAllStandardError())};
+    return clitest::runCoilpilot(arguments);
 }
 
 QJsonObject readJson(const QString &path)
