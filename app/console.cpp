@@ -149,7 +149,7 @@ void ConsoleController::report(Severity severity, const std::string &cause, cons
     m_window.appendMessage(LoopMessage{{}, severity, cause, text});
     if (severity == Severity::Error) {
         // Not modal: the E-stop and the view stay live behind it.
-        auto *box = new QMessageBox(QMessageBox::Warning, QObject::tr("Import"), QString::fromStdString(text),
+        auto *box = new QMessageBox(QMessageBox::Warning, tr("Import"), QString::fromStdString(text),
                                     QMessageBox::Ok, &m_window);
         box->setObjectName(QStringLiteral("importError"));
         box->setAttribute(Qt::WA_DeleteOnClose);
@@ -224,8 +224,8 @@ void ConsoleController::saveRegistration(const Eigen::Affine3d &ctToBase)
     const QByteArray original = source.readAll();
     const bool builtIn = m_profileSource.startsWith(QLatin1String(":/"));
     const QString target = QFileDialog::getSaveFileName(
-        &m_window, QObject::tr("Save registration to bench profile"),
-        builtIn ? QStringLiteral("bench-registered.json") : m_profileSource, QObject::tr("Bench profile (*.json)"));
+        &m_window, tr("Save registration to bench profile"),
+        builtIn ? QStringLiteral("bench-registered.json") : m_profileSource, tr("Bench profile (*.json)"));
     if (target.isEmpty())
         return;
     auto updated = devices::withCtToBase(original, ctToBase, m_profileSource.toStdString());
@@ -292,6 +292,8 @@ ui::MainWindow *ConsoleController::openReplay(const QString &path)
 {
     auto *window = new ui::MainWindow(ui::probeOpenGl());
     window->setAttribute(Qt::WA_DeleteOnClose);
+    // A language chosen there is the console's choice too (kept for the next start).
+    connect(window, &ui::MainWindow::languageChanged, &m_window, &ui::MainWindow::languageChanged);
     auto replay = ReplayController::open(path, *window);
     if (!replay) {
         delete window;
@@ -312,10 +314,7 @@ ui::MeasureDialog *ConsoleController::openMeasureDialog()
     auto *dialog = new ui::MeasureDialog(&m_window);
     dialog->setAttribute(Qt::WA_DeleteOnClose);
     m_measureDialog = dialog;
-    const std::size_t implanted = m_lastSample.anchorsMm.size();
-    dialog->setSessionNote(implanted > 0 ? QObject::tr("This session implanted %1 anchors; the measurement is kept with them.")
-                                               .arg(implanted)
-                                         : QObject::tr("No anchors implanted in this session yet."));
+    dialog->setImplantedAnchors(int(m_lastSample.anchorsMm.size()));
     connect(dialog, &ui::MeasureDialog::measureRequested, this, [this](const ui::MeasureRequestView &view) {
         const MeasureRequest request{view.imagePath, view.markerSideMm, view.targetsPath, view.calibrationPath};
         const std::uint64_t job = ++m_measureJob;

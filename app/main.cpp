@@ -12,6 +12,7 @@
 
 #include "devices/benchprofile.h"
 #include "ui/glprobe.h"
+#include "ui/language.h"
 #include "ui/mainwindow.h"
 #include "ui/theme.h"
 
@@ -22,6 +23,7 @@
 #include <QDir>
 #include <QFile>
 #include <QFileInfo>
+#include <QSettings>
 #include <QStandardPaths>
 #include <QTextStream>
 
@@ -34,7 +36,7 @@ namespace {
 
 constexpr const char *kUsage =
     "usage: coilpilot [--profile BENCH.json] [--seed S] [--landmarks FILE] [--anatomy FILE]   the console\n"
-    "                 [--session OUT.coilsession | --no-session] [--replay SESSION]\n"
+    "                 [--session OUT.coilsession | --no-session] [--replay SESSION] [--language en|de|es]\n"
     "       coilpilot --version | --help\n"
     "       coilpilot fit LANDMARKS [--points N] [--knots uniform|chord|centripetal] [--out PATH.csv]\n"
     "       coilpilot trace LANDMARKS [--points N] [--profile P] [--seed S] [--report R.json]\n"
@@ -44,6 +46,34 @@ constexpr const char *kUsage =
     "       coilpilot measure IMAGE [--marker-mm M] [--targets T.json] [--calibration C.json]\n"
     "                         [--report R.json] [--overlay OUT.png]\n"
     "       coilpilot replay SESSION [--report R.json] [--csv DIR] [--sequence OUT.seq.nrrd|OUT.seq.mha]\n";
+
+constexpr const char *kLanguageKey = "language";
+
+/// The console's language: --language, else the one last chosen from View → Language,
+/// else the system's when the console speaks it, else English. False, with a message, for
+/// a language the console does not speak.
+bool startLanguage(const QString &requested)
+{
+    if (requested.isEmpty()) {
+        coil::ui::applyLanguage(coil::ui::startupLanguage(QSettings().value(QLatin1String(kLanguageKey)).toString()));
+        return true;
+    }
+    if (coil::ui::applyLanguage(requested))
+        return true;
+    QStringList codes;
+    for (const auto &l : coil::ui::languages())
+        codes << l.code;
+    std::fprintf(stderr, "coilpilot: --language %s: not one of %s\n", qPrintable(requested),
+                 qPrintable(codes.join(QStringLiteral(", "))));
+    return false;
+}
+
+/// A language chosen in the console is the one it starts in next time.
+void keepLanguageChoice(coil::ui::MainWindow &window)
+{
+    QObject::connect(&window, &coil::ui::MainWindow::languageChanged, &window,
+                     [](const QString &code) { QSettings().setValue(QLatin1String(kLanguageKey), code); });
+}
 
 int runConsole(int argc, char **argv)
 {
@@ -92,16 +122,23 @@ int runConsole(int argc, char **argv)
     const QCommandLineOption replayOption(QStringLiteral("replay"),
                                           QStringLiteral("Replay a recorded session (no bench is connected)."),
                                           QStringLiteral("SESSION"));
+    const QCommandLineOption languageOption(QStringLiteral("language"),
+                                            QStringLiteral("The console's language: en, de or es (default: the last "
+                                                           "one chosen, else the system's)."),
+                                            QStringLiteral("CODE"));
     parser.addOptions({profileOption, seedOption, landmarksOption, anatomyOption, sessionOption, noSessionOption,
-                       replayOption});
+                       replayOption, languageOption});
     if (!parser.parse(arguments)) {
         std::fprintf(stderr, "coilpilot: %s\n", qPrintable(parser.errorText()));
         return 2;
     }
+    if (!startLanguage(parser.value(languageOption)))
+        return 2;
     if (parser.isSet(replayOption)) {
         // A replay alone: no bench, nothing recorded, nothing that could move a robot.
         coil::ui::applyConsoleTheme(app);
         coil::ui::MainWindow window(coil::ui::probeOpenGl());
+        keepLanguageChoice(window);
         auto replay = coil::app::ReplayController::open(parser.value(replayOption), window);
         if (!replay) {
             std::fprintf(stderr, "coilpilot: %s\n", replay.error().c_str());
@@ -160,6 +197,7 @@ int runConsole(int argc, char **argv)
 
     coil::ui::applyConsoleTheme(app);
     coil::ui::MainWindow window(coil::ui::probeOpenGl());
+    keepLanguageChoice(window);
     auto console = coil::app::ConsoleController::create(profile.value(), parser.value(seedOption).toULongLong(),
                                                         window, recorder.get());
     if (!console)

@@ -55,7 +55,7 @@ Result<ReplayController *> ReplayController::open(const QString &path, ui::MainW
         return Error{path.toStdString() + ": the session has no samples to replay"};
     auto *replay = new ReplayController(std::move(session).value(), window, model.value().balloon,
                                         model.value().kinematics);
-    window.setBenchDescription(QString::fromStdString(profile.value().name) + QObject::tr(" (recorded)"));
+    window.setBenchDescription(QString::fromStdString(profile.value().name)); // shown as recorded
     replay->show(true);
     return replay;
 }

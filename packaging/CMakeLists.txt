@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: BSD-3-Clause
-# What a bench PC gets: the binary, its desktop entry, icon and AppStream metadata, the
-# default bench profile and the sample data; a Debian package from CPack, with its
+# What a bench PC gets: the binary (with its German and Spanish translations built in),
+# its desktop entry, icon and AppStream metadata, the default bench profile and the sample
+# data; a Debian package from CPack, with its
 # dependencies computed by dpkg-shlibdeps (`cpack -G DEB` in the build folder).
 include(GNUInstallDirs)
 
@@ -29,8 +30,11 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_HOMEPAGE "${PROJECT_HOMEPAGE_URL}")
-# Qt's plugins (platforms, SQLite) are loaded at run time, not linked: name them.
-set(CPACK_DEBIAN_PACKAGE_DEPENDS "qt6-qpa-plugins, libqt6svg6")
+# Qt's plugins (platforms, SQLite for the session files) are loaded at run time, not
+# linked: name them. Qt's own translations (standard buttons, file dialogs in German and
+# Spanish) are welcome but not needed; the console's are built into the binary.
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "qt6-qpa-plugins, libqt6svg6, libqt6sql6-sqlite")
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "qt6-translations-l10n")
 set(CPACK_DEBIAN_PACKAGE_DESCRIPTION "${PROJECT_DESCRIPTION}
  The bench console for a stacked balloon actuator that implants coiled anchors: landmark
  import from 3D Slicer, closed-loop path tracing, keyboard contact, torque-watched

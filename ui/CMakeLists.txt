@@ -5,6 +5,7 @@ add_library(coilpilot_ui STATIC
     camerarig.cpp camerarig.h
     glprobe.cpp glprobe.h
     landmarkimportdialog.cpp landmarkimportdialog.h
+    language.cpp language.h
     measuredialog.cpp measuredialog.h
     messagelog.cpp messagelog.h
     replaybar.cpp replaybar.h

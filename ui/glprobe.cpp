@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "glprobe.h"
 
+#include <QCoreApplication>
 #include <QGuiApplication>
 #include <QOffscreenSurface>
 #include <QOpenGLContext>
@@ -8,25 +9,37 @@
 
 namespace coil::ui {
 
+QString GlProbe::reason() const
+{
+    switch (failure) {
+    case Failure::None: return {};
+    case Failure::NoContext:
+        return QCoreApplication::translate("coil::ui::GlProbe",
+                                           "no OpenGL context can be created on the \"%1\" display platform")
+            .arg(platform);
+    case Failure::NotCurrent:
+        return QCoreApplication::translate("coil::ui::GlProbe",
+                                           "an OpenGL context was created on \"%1\" but cannot be made current")
+            .arg(platform);
+    }
+    return {};
+}
+
 GlProbe probeOpenGl()
 {
     GlProbe probe;
-    const QString platform = QGuiApplication::platformName();
+    probe.platform = QGuiApplication::platformName();
     QOpenGLContext context;
     context.setFormat(QSurfaceFormat::defaultFormat());
     if (!context.create()) {
-        probe.reason = QGuiApplication::tr("no OpenGL context can be created on the \"%1\" display "
-                                           "platform")
-                           .arg(platform);
+        probe.failure = GlProbe::Failure::NoContext;
         return probe;
     }
     QOffscreenSurface surface;
     surface.setFormat(context.format());
     surface.create();
     if (!surface.isValid() || !context.makeCurrent(&surface)) {
-        probe.reason = QGuiApplication::tr("an OpenGL context was created on \"%1\" but cannot be made "
-                                           "current")
-                           .arg(platform);
+        probe.failure = GlProbe::Failure::NotCurrent;
         return probe;
     }
     context.doneCurrent();

@@ -7,8 +7,12 @@ namespace coil::ui {
 
 /// Whether this display can give the 3D view an OpenGL context, and if not, why.
 struct GlProbe {
+    enum class Failure { None, NoContext, NotCurrent };
     bool available = false;
-    QString reason; ///< for a person, when not available
+    Failure failure = Failure::None;
+    QString platform; ///< the display platform asked ("xcb", "offscreen", …)
+    /// Why not, for a person, in the language in use when asked.
+    QString reason() const;
 };
 
 /// Tries to create and make current an OpenGL context on an offscreen surface. Qt3D

@@ -25,7 +25,7 @@ namespace {
 
 QString mm(double v)
 {
-    return QString::number(v, 'f', 2);
+    return QLocale().toString(v, 'f', 2);
 }
 
 QTableWidgetItem *cell(const QString &text, bool numeric = true)
@@ -41,10 +41,10 @@ QString convention(const anatomy::LandmarkSet &set)
 {
     const QString system = QString::fromLatin1(anatomy::toString(set.source.system));
     if (!set.source.stated)
-        return QObject::tr("not stated in the file; %1 assumed").arg(system);
+        return LandmarkImportDialog::tr("not stated in the file; %1 assumed").arg(system);
     if (set.source.system == anatomy::CoordinateSystem::LPS)
-        return QObject::tr("LPS, as stated in the file");
-    return QObject::tr("%1, as stated in the file; converted to LPS").arg(system);
+        return LandmarkImportDialog::tr("LPS, as stated in the file");
+    return LandmarkImportDialog::tr("%1, as stated in the file; converted to LPS").arg(system);
 }
 
 /// Pairs by label when every CT label names exactly one base fiducial; otherwise in order.
@@ -66,7 +66,7 @@ Result<std::vector<Eigen::Vector3d>> pairedBase(const anatomy::LandmarkSet &ct, 
         return out;
     }
     if (ct.pointsLpsMm.size() != base.pointsLpsMm.size())
-        return Error{QObject::tr("%1 CT fiducials and %2 base fiducials, and their labels do not pair them")
+        return Error{LandmarkImportDialog::tr("CT fiducials: %1, base fiducials: %2, and their labels do not pair them")
                          .arg(ct.pointsLpsMm.size())
                          .arg(base.pointsLpsMm.size())
                          .toStdString()};
@@ -85,7 +85,7 @@ LandmarkImportDialog::LandmarkImportDialog(const QString &fileName, anatomy::Lan
     setObjectName(QStringLiteral("landmarkImportDialog"));
     auto *layout = new QVBoxLayout(this);
 
-    auto *summary = new QLabel(tr("<b>%1</b><br>%2%3, %4 points<br>Coordinate system: %5")
+    auto *summary = new QLabel(tr("<b>%1</b><br>%2%3 · points: %L4<br>Coordinate system: %5")
                                    .arg(QFileInfo(fileName).fileName().toHtmlEscaped(),
                                         QString::fromStdString(m_landmarks.formatName).toHtmlEscaped(),
                                         m_landmarks.curveType.empty()
@@ -198,10 +198,10 @@ QString LandmarkImportDialog::describeTransform(const Eigen::Affine3d &t) const
     const Eigen::Vector3d x = t.translation();
     const double scale = std::cbrt(t.linear().determinant());
     const double angle = Eigen::AngleAxisd(t.linear() / scale).angle() * 180.0 / M_PI;
-    return tr("rotation %1°, translation (%2, %3, %4) mm%5")
+    return tr("rotation %L1°, translation (%2, %3, %4) mm%5")
         .arg(angle, 0, 'f', 1)
         .arg(mm(x.x()), mm(x.y()), mm(x.z()))
-        .arg(std::abs(scale - 1.0) > 1e-9 ? tr(", scale %1").arg(scale, 0, 'f', 4) : QString());
+        .arg(std::abs(scale - 1.0) > 1e-9 ? tr(", scale %L1").arg(scale, 0, 'f', 4) : QString());
 }
 
 Eigen::Affine3d LandmarkImportDialog::ctToBase() const
@@ -218,7 +218,7 @@ void LandmarkImportDialog::setCtFiducials(const QString &path)
         m_ctFiducialsLabel->setText(QString::fromStdString(set.error()));
         m_ctFiducials.reset();
     } else {
-        m_ctFiducialsLabel->setText(tr("%1: %2 points (%3)")
+        m_ctFiducialsLabel->setText(tr("%1 · points: %2 (%3)")
                                         .arg(QFileInfo(path).fileName())
                                         .arg(set.value().pointsLpsMm.size())
                                         .arg(convention(set.value())));
@@ -242,7 +242,7 @@ void LandmarkImportDialog::setBaseFiducials(const QString &path)
         if (base.source.system == anatomy::CoordinateSystem::RAS)
             for (auto &p : base.pointsLpsMm)
                 p = anatomy::toLps(p, anatomy::CoordinateSystem::RAS);
-        m_baseFiducialsLabel->setText(tr("%1: %2 points (the numbers as written, in the base frame)")
+        m_baseFiducialsLabel->setText(tr("%1 · points: %2 (the numbers as written, in the base frame)")
                                           .arg(QFileInfo(path).fileName())
                                           .arg(base.pointsLpsMm.size()));
         m_baseFiducials = std::move(base);
@@ -289,10 +289,10 @@ void LandmarkImportDialog::recompute()
     showResiduals();
     if (m_registration) {
         const int left = int(m_used.size()) - m_registration->usedPoints;
-        status = tr("FRE %1 mm over %2 fiducials%3. %4")
+        status = tr("FRE %L1 mm · fiducials used: %2%3. %4")
                      .arg(m_registration->freMm, 0, 'f', 2)
                      .arg(m_registration->usedPoints)
-                     .arg(left > 0 ? tr(" (%1 left out)").arg(left) : QString())
+                     .arg(left > 0 ? tr(", left out: %1").arg(left) : QString())
                      .arg(describeTransform(m_registration->fromToTo));
     }
     m_fre->setText(status);

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "mainwindow.h"
 
+#include "language.h"
 #include "messagelog.h"
 #include "scenecontroller.h"
 #include "sceneview.h"
@@ -9,6 +10,7 @@
 #include "core/closedspline.h"
 
 #include <QAction>
+#include <QActionGroup>
 #include <QApplication>
 #include <QDockWidget>
 #include <QGridLayout>
@@ -53,13 +55,6 @@ QLabel *valueLabel(QWidget *parent)
     return label;
 }
 
-QLabel *caption(const QString &text, QWidget *parent)
-{
-    auto *label = new QLabel(text, parent);
-    label->setProperty("role", QStringLiteral("caption"));
-    return label;
-}
-
 QString modeColor(LoopMode mode)
 {
     switch (mode) {
@@ -85,8 +80,8 @@ MainWindow::MainWindow(const GlProbe &probe, QWidget *parent)
     , m_sceneView(new SceneView(probe, this))
     , m_manualBanner(new QLabel(this))
     , m_estopBanner(new QLabel(this))
-    , m_estopButton(new QPushButton(tr("E-STOP"), this))
-    , m_resetButton(new QPushButton(icon("reset"), tr("Reset E-stop"), this))
+    , m_estopButton(new QPushButton(this))
+    , m_resetButton(new QPushButton(icon("reset"), QString(), this))
     , m_bench(new QLabel(this))
     , m_modeIndicator(new QLabel(this))
     , m_loopRate(new QLabel(this))
@@ -95,7 +90,6 @@ MainWindow::MainWindow(const GlProbe &probe, QWidget *parent)
     , m_sessionTime(new QLabel(this))
     , m_jogStepLabel(new QLabel(this))
 {
-    setWindowTitle(tr("CoilPilot"));
     setWindowIcon(icon("coilpilot"));
     setObjectName(QStringLiteral("mainWindow"));
     setFocusPolicy(Qt::StrongFocus);
@@ -116,7 +110,6 @@ MainWindow::MainWindow(const GlProbe &probe, QWidget *parent)
     m_estopBanner->setObjectName(QStringLiteral("estopBanner"));
     m_estopBanner->setAlignment(Qt::AlignCenter);
     m_estopBanner->setWordWrap(true);
-    m_estopBanner->setText(tr("E-STOP — pumps stopped and latched · make the bench safe, then Reset E-stop"));
     m_estopBanner->hide();
     viewColumn->addWidget(m_manualBanner);
     viewColumn->addWidget(m_estopBanner);
@@ -125,7 +118,6 @@ MainWindow::MainWindow(const GlProbe &probe, QWidget *parent)
     row->addLayout(viewColumn, 1);
     auto *stopColumn = new QVBoxLayout;
     m_estopButton->setObjectName(QStringLiteral("emergencyStop"));
-    m_estopButton->setToolTip(tr("Stop every pump now (Esc), from any state"));
     m_estopButton->setFocusPolicy(Qt::NoFocus);
     // Large whatever the style: the style sheet colours it, it does not make it big.
     m_estopButton->setMinimumSize(150, 150);
@@ -147,119 +139,9 @@ MainWindow::MainWindow(const GlProbe &probe, QWidget *parent)
     m_escape->setContext(Qt::ApplicationShortcut);
     connect(m_escape, &QShortcut::activated, this, &MainWindow::emergencyStopRequested);
 
-    // Actions, in the toolbar and the menus.
-    m_start = new QAction(icon("start"), tr("&Start tracing"), this);
-    m_start->setShortcut(QKeySequence(Qt::Key_F5));
-    m_pause = new QAction(icon("pause"), tr("&Pause"), this);
-    m_pause->setShortcut(QKeySequence(Qt::Key_Space));
-    m_resume = new QAction(icon("resume"), tr("&Resume"), this);
-    m_resume->setShortcut(QKeySequence(Qt::Key_F6));
-    m_manual = new QAction(icon("manual"), tr("&Manual contact"), this);
-    m_manual->setCheckable(true);
-    m_manual->setShortcut(QKeySequence(Qt::Key_M));
-    m_expert = new QAction(tr("E&xpert: chambers"), this);
-    m_expert->setCheckable(true);
-    m_expert->setShortcut(QKeySequence(Qt::Key_X));
-    m_start->setObjectName(QStringLiteral("startTrace"));
-    m_pause->setObjectName(QStringLiteral("pause"));
-    m_resume->setObjectName(QStringLiteral("resume"));
-    m_manual->setObjectName(QStringLiteral("manual"));
-    m_expert->setObjectName(QStringLiteral("expert"));
-    connect(m_start, &QAction::triggered, this, &MainWindow::startTraceRequested);
-    connect(m_pause, &QAction::triggered, this, &MainWindow::pauseRequested);
-    connect(m_resume, &QAction::triggered, this, &MainWindow::resumeRequested);
-    connect(m_manual, &QAction::triggered, this, [this](bool on) { emit manualRequested(on); });
-    connect(m_expert, &QAction::triggered, this, [this](bool on) { emit expertRequested(on); });
-
-    QToolBar *tools = addToolBar(tr("Control"));
-    m_controlToolBar = tools;
-    tools->setObjectName(QStringLiteral("controlToolBar"));
-    tools->setMovable(false);
-    tools->setIconSize(QSize(28, 28));
-    tools->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
-    tools->addAction(m_start);
-    tools->addAction(m_pause);
-    tools->addAction(m_resume);
-    tools->addSeparator();
-    tools->addAction(m_manual);
-    tools->addAction(m_expert);
-    tools->addSeparator();
-    auto view = [this, tools](const char *iconName, const QString &text, CameraRig::Preset preset) {
-        QAction *a = tools->addAction(icon(iconName), text);
-        a->setEnabled(m_sceneView->isAvailable());
-        connect(a, &QAction::triggered, this, [this, preset] { m_sceneView->showPreset(preset); });
-        return a;
-    };
-    QAction *front = view("view-front", tr("Front"), CameraRig::Preset::Front);
-    QAction *top = view("view-top", tr("Top"), CameraRig::Preset::Top);
-    QAction *along = view("view-tool", tr("Along tool"), CameraRig::Preset::AlongTool);
-
-    QMenu *file = menuBar()->addMenu(tr("&File"));
-    m_importLandmarks = file->addAction(tr("Import &landmarks…"), this, [this] {
-        const QString path = QFileDialog::getOpenFileName(
-            this, tr("Import landmarks"), QString(),
-            tr("Landmarks (*.mrk.json *.json *.fcsv *.vtp *.vtk *.csv *.txt *.xyz);;All files (*)"));
-        if (!path.isEmpty())
-            emit importLandmarksRequested(path);
-    });
-    m_importLandmarks->setObjectName(QStringLiteral("importLandmarks"));
-    m_importLandmarks->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_L));
-    m_importAnatomy = file->addAction(tr("Import &anatomy…"), this, [this] {
-        const QString path = QFileDialog::getOpenFileName(
-            this, tr("Import anatomy"), QString(),
-            tr("Meshes and CT volumes (*.stl *.ply *.obj *.vtp *.vtk *.nrrd *.nhdr *.mha *.mhd *.nii *.nii.gz);;"
-               "All files (*)"));
-        if (!path.isEmpty())
-            emit importAnatomyRequested(path);
-    });
-    m_importAnatomy->setObjectName(QStringLiteral("importAnatomy"));
-    file->addSeparator();
-    QAction *measure = file->addAction(tr("&Measure implants…"), this, &MainWindow::measureDialogRequested);
-    measure->setObjectName(QStringLiteral("measureImplants"));
-    QAction *replay = file->addAction(tr("&Replay session…"), this, [this] {
-        const QString path = QFileDialog::getOpenFileName(this, tr("Replay session"), QString(),
-                                                          tr("CoilPilot sessions (*.coilsession);;All files (*)"));
-        if (!path.isEmpty())
-            emit replaySessionRequested(path);
-    });
-    replay->setObjectName(QStringLiteral("replaySession"));
-    replay->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_O));
-    file->addSeparator();
-    QAction *quit = file->addAction(tr("&Quit"), this, &QWidget::close);
-    quit->setShortcut(QKeySequence::Quit);
-    QMenu *control = menuBar()->addMenu(tr("&Control"));
-    m_controlMenu = control;
-    control->addActions({m_start, m_pause, m_resume, m_manual, m_expert});
-    control->addSeparator();
-    m_vent = control->addAction(tr("&Vent chambers"), this, &MainWindow::ventRequested);
-    m_vent->setObjectName(QStringLiteral("vent"));
-    m_vent->setToolTip(tr("Every chamber to zero at the controller's safe rate (the robot at rest)"));
-    QMenu *viewMenu = menuBar()->addMenu(tr("&View"));
-    viewMenu->addActions({front, top, along});
-    QAction *reset = viewMenu->addAction(tr("&Reset view"), m_sceneView, &SceneView::frameScene);
-    reset->setShortcut(QKeySequence(Qt::Key_Home));
-    reset->setEnabled(m_sceneView->isAvailable());
-    QMenu *help = menuBar()->addMenu(tr("&Help"));
-    help->addAction(tr("&Keyboard"), this, [this] {
-        QMessageBox::information(this, tr("Keyboard"),
-                                 tr("<table>"
-                                    "<tr><td><b>Esc</b></td><td>E-stop, from any state</td></tr>"
-                                    "<tr><td><b>F5 / Space / F6</b></td><td>start, pause, resume tracing</td></tr>"
-                                    "<tr><td><b>M</b></td><td>manual contact on or off</td></tr>"
-                                    "<tr><td><b>← → ↑ ↓</b></td><td>jog the tip across the tool, in the view's frame</td></tr>"
-                                    "<tr><td><b>Page Up / Down</b></td><td>jog along the tool, toward / away from the tissue</td></tr>"
-                                    "<tr><td><b>+ / −</b></td><td>jog step larger / smaller</td></tr>"
-                                    "<tr><td><b>X</b>, then <b>Q/A W/S E/D</b></td><td>expert: chamber 1, 2, 3 up / down</td></tr>"
-                                    "</table><p>Motion stops when the key is released or the window loses focus.</p>"));
-    });
-    help->addAction(tr("&About CoilPilot"), this, [this] {
-        QMessageBox::about(this, tr("About CoilPilot"),
-                           tr("<b>CoilPilot %1</b><p>Bench console for a soft robotic catheter "
-                              "that implants coiled anchors into the beating heart.</p>")
-                               .arg(QApplication::applicationVersion()));
-    });
-
+    buildMenus();
     buildDocks();
+    retranslate();
 
     m_modeIndicator->setObjectName(QStringLiteral("modeIndicator"));
     m_bench->setObjectName(QStringLiteral("benchLabel"));
@@ -274,22 +156,229 @@ MainWindow::MainWindow(const GlProbe &probe, QWidget *parent)
     statusBar()->addPermanentWidget(m_trackerRate);
     statusBar()->addPermanentWidget(m_fps);
     statusBar()->addPermanentWidget(m_sessionTime);
-    if (!m_sceneView->isAvailable())
-        statusBar()->addPermanentWidget(new QLabel(tr("3D view unavailable"), this));
-    m_loopRate->setText(tr("loop — Hz"));
-    m_trackerRate->setText(tr("tracker — Hz"));
+    if (!m_sceneView->isAvailable()) {
+        m_viewUnavailable = new QLabel(this);
+        statusBar()->addPermanentWidget(m_viewUnavailable);
+    }
     m_sessionTime->setText(QStringLiteral("00:00"));
-    m_jogStepLabel->setText(tr("step %1 mm").arg(jogStepMm(), 0, 'f', 2));
-    updateModeIndicator();
+    retranslate();
     updateActions();
 }
 
 MainWindow::~MainWindow() = default;
 
+void MainWindow::buildMenus()
+{
+    // Actions, in the toolbar and the menus; their texts come from retranslate().
+    m_start = new QAction(icon("start"), QString(), this);
+    m_start->setShortcut(QKeySequence(Qt::Key_F5));
+    m_pause = new QAction(icon("pause"), QString(), this);
+    m_pause->setShortcut(QKeySequence(Qt::Key_Space));
+    m_resume = new QAction(icon("resume"), QString(), this);
+    m_resume->setShortcut(QKeySequence(Qt::Key_F6));
+    m_manual = new QAction(icon("manual"), QString(), this);
+    m_manual->setCheckable(true);
+    m_manual->setShortcut(QKeySequence(Qt::Key_M));
+    m_expert = new QAction(this);
+    m_expert->setCheckable(true);
+    m_expert->setShortcut(QKeySequence(Qt::Key_X));
+    m_start->setObjectName(QStringLiteral("startTrace"));
+    m_pause->setObjectName(QStringLiteral("pause"));
+    m_resume->setObjectName(QStringLiteral("resume"));
+    m_manual->setObjectName(QStringLiteral("manual"));
+    m_expert->setObjectName(QStringLiteral("expert"));
+    connect(m_start, &QAction::triggered, this, &MainWindow::startTraceRequested);
+    connect(m_pause, &QAction::triggered, this, &MainWindow::pauseRequested);
+    connect(m_resume, &QAction::triggered, this, &MainWindow::resumeRequested);
+    connect(m_manual, &QAction::triggered, this, [this](bool on) { emit manualRequested(on); });
+    connect(m_expert, &QAction::triggered, this, [this](bool on) { emit expertRequested(on); });
+
+    QToolBar *tools = addToolBar(QString());
+    m_controlToolBar = tools;
+    tools->setObjectName(QStringLiteral("controlToolBar"));
+    tools->setMovable(false);
+    tools->setIconSize(QSize(28, 28));
+    tools->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
+    tools->addAction(m_start);
+    tools->addAction(m_pause);
+    tools->addAction(m_resume);
+    tools->addSeparator();
+    tools->addAction(m_manual);
+    tools->addAction(m_expert);
+    tools->addSeparator();
+    auto view = [this, tools](const char *iconName, CameraRig::Preset preset) {
+        QAction *a = tools->addAction(icon(iconName), QString());
+        a->setEnabled(m_sceneView->isAvailable());
+        connect(a, &QAction::triggered, this, [this, preset] { m_sceneView->showPreset(preset); });
+        return a;
+    };
+    m_frontView = view("view-front", CameraRig::Preset::Front);
+    m_topView = view("view-top", CameraRig::Preset::Top);
+    m_alongView = view("view-tool", CameraRig::Preset::AlongTool);
+
+    m_fileMenu = menuBar()->addMenu(QString());
+    m_fileMenu->setObjectName(QStringLiteral("fileMenu"));
+    m_importLandmarks = m_fileMenu->addAction(QString(), this, [this] {
+        const QString path = QFileDialog::getOpenFileName(
+            this, tr("Import landmarks"), QString(),
+            tr("Landmarks (*.mrk.json *.json *.fcsv *.vtp *.vtk *.csv *.txt *.xyz);;All files (*)"));
+        if (!path.isEmpty())
+            emit importLandmarksRequested(path);
+    });
+    m_importLandmarks->setObjectName(QStringLiteral("importLandmarks"));
+    m_importLandmarks->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_L));
+    m_importAnatomy = m_fileMenu->addAction(QString(), this, [this] {
+        const QString path = QFileDialog::getOpenFileName(
+            this, tr("Import anatomy"), QString(),
+            tr("Meshes and CT volumes (*.stl *.ply *.obj *.vtp *.vtk *.nrrd *.nhdr *.mha *.mhd *.nii *.nii.gz);;"
+               "All files (*)"));
+        if (!path.isEmpty())
+            emit importAnatomyRequested(path);
+    });
+    m_importAnatomy->setObjectName(QStringLiteral("importAnatomy"));
+    m_fileMenu->addSeparator();
+    m_measure = m_fileMenu->addAction(QString(), this, &MainWindow::measureDialogRequested);
+    m_measure->setObjectName(QStringLiteral("measureImplants"));
+    m_replaySession = m_fileMenu->addAction(QString(), this, [this] {
+        const QString path = QFileDialog::getOpenFileName(this, tr("Replay session"), QString(),
+                                                          tr("CoilPilot sessions (*.coilsession);;All files (*)"));
+        if (!path.isEmpty())
+            emit replaySessionRequested(path);
+    });
+    m_replaySession->setObjectName(QStringLiteral("replaySession"));
+    m_replaySession->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_O));
+    m_fileMenu->addSeparator();
+    m_quit = m_fileMenu->addAction(QString(), this, &QWidget::close);
+    m_quit->setShortcut(QKeySequence::Quit);
+    m_controlMenu = menuBar()->addMenu(QString());
+    m_controlMenu->setObjectName(QStringLiteral("controlMenu"));
+    m_controlMenu->addActions({m_start, m_pause, m_resume, m_manual, m_expert});
+    m_controlMenu->addSeparator();
+    m_vent = m_controlMenu->addAction(QString(), this, &MainWindow::ventRequested);
+    m_vent->setObjectName(QStringLiteral("vent"));
+    m_viewMenu = menuBar()->addMenu(QString());
+    m_viewMenu->setObjectName(QStringLiteral("viewMenu"));
+    m_viewMenu->addActions({m_frontView, m_topView, m_alongView});
+    m_resetView = m_viewMenu->addAction(QString(), m_sceneView, &SceneView::frameScene);
+    m_resetView->setShortcut(QKeySequence(Qt::Key_Home));
+    m_resetView->setEnabled(m_sceneView->isAvailable());
+    m_viewMenu->addSeparator();
+    // Each language by its own name, so that one can find one's way back from any of them.
+    m_languageMenu = m_viewMenu->addMenu(QString());
+    m_languageMenu->setObjectName(QStringLiteral("languageMenu"));
+    auto *languageGroup = new QActionGroup(this);
+    for (const Language &language : languages()) {
+        QAction *a = m_languageMenu->addAction(language.name);
+        a->setObjectName(QStringLiteral("language_") + language.code);
+        a->setCheckable(true);
+        a->setChecked(language.code == currentLanguage());
+        languageGroup->addAction(a);
+        connect(a, &QAction::triggered, this, [this, code = language.code] {
+            if (applyLanguage(code))
+                emit languageChanged(code);
+        });
+        m_languageActions.push_back(a);
+    }
+    m_helpMenu = menuBar()->addMenu(QString());
+    m_helpMenu->setObjectName(QStringLiteral("helpMenu"));
+    m_keyboardHelp = m_helpMenu->addAction(QString(), this, [this] {
+        QMessageBox::information(this, tr("Keyboard"),
+                                 tr("<table>"
+                                    "<tr><td><b>Esc</b></td><td>E-stop, from any state</td></tr>"
+                                    "<tr><td><b>F5 / Space / F6</b></td><td>start, pause, resume tracing</td></tr>"
+                                    "<tr><td><b>M</b></td><td>manual contact on or off</td></tr>"
+                                    "<tr><td><b>← → ↑ ↓</b></td><td>jog the tip across the tool, in the view's frame</td></tr>"
+                                    "<tr><td><b>Page Up / Down</b></td><td>jog along the tool, toward / away from the tissue</td></tr>"
+                                    "<tr><td><b>+ / −</b></td><td>jog step larger / smaller</td></tr>"
+                                    "<tr><td><b>X</b>, then <b>Q/A W/S E/D</b></td><td>expert: chamber 1, 2, 3 up / down</td></tr>"
+                                    "</table><p>Motion stops when the key is released or the window loses focus.</p>"));
+    });
+    m_about = m_helpMenu->addAction(QString(), this, [this] {
+        QMessageBox::about(this, tr("About CoilPilot"),
+                           tr("<b>CoilPilot %1</b><p>Bench console for a soft robotic catheter "
+                              "that implants coiled anchors into the beating heart.</p>")
+                               .arg(QApplication::applicationVersion()));
+    });
+}
+
+void MainWindow::retranslate()
+{
+    setWindowTitle(m_replay ? tr("CoilPilot — replay of %1").arg(m_replaySessionName) : tr("CoilPilot"));
+    m_estopButton->setText(tr("E-STOP", "the emergency stop button: large, at most two short lines"));
+    m_estopButton->setToolTip(tr("Stop every pump now (Esc), from any state"));
+    m_resetButton->setText(tr("Reset E-stop"));
+    m_estopBanner->setText(tr("E-STOP — pumps stopped and latched · make the bench safe, then Reset E-stop"));
+
+    m_start->setText(tr("&Start tracing"));
+    m_pause->setText(tr("&Pause"));
+    m_resume->setText(tr("&Resume"));
+    m_manual->setText(tr("&Manual contact"));
+    m_expert->setText(tr("E&xpert: chambers"));
+    m_controlToolBar->setWindowTitle(tr("Control"));
+    m_frontView->setText(tr("Front"));
+    m_topView->setText(tr("Top"));
+    m_alongView->setText(tr("Along tool"));
+    m_fileMenu->setTitle(tr("&File"));
+    m_importLandmarks->setText(tr("Import &landmarks…"));
+    m_importAnatomy->setText(tr("Import &anatomy…"));
+    m_measure->setText(tr("&Measure implants…"));
+    m_replaySession->setText(tr("&Replay session…"));
+    m_quit->setText(tr("&Quit"));
+    m_controlMenu->setTitle(tr("&Control"));
+    m_vent->setText(tr("&Vent chambers"));
+    m_vent->setToolTip(tr("Every chamber to zero at the controller's safe rate (the robot at rest)"));
+    m_viewMenu->setTitle(tr("&View"));
+    m_resetView->setText(tr("&Reset view"));
+    m_languageMenu->setTitle(tr("&Language"));
+    for (QAction *a : m_languageActions)
+        a->setChecked(a->objectName() == QStringLiteral("language_") + currentLanguage());
+    m_helpMenu->setTitle(tr("&Help"));
+    m_keyboardHelp->setText(tr("&Keyboard"));
+    m_about->setText(tr("&About CoilPilot"));
+
+    for (const auto &[label, source] : m_captions)
+        label->setText(tr(source));
+    for (std::size_t i = 0; i < m_targetButtons.size(); ++i) {
+        m_targetButtons[i]->setText(tr("Target %1").arg(i + 1));
+        m_targetButtons[i]->setToolTip(tr("Close the loop on projected target %1, then contact by keyboard").arg(i + 1));
+    }
+    m_procedureAbort->setText(tr("Abort"));
+    m_procedureAbort->setToolTip(tr("Stop the procedure: SAFE HOLD, no motion until checked again"));
+    m_turnHandle->setText(tr("Turn handle (sim)"));
+    m_turnHandle->setToolTip(tr("On the simulated bench: the operator's hands turning the delivery handle"));
+    m_devices->setHorizontalHeaderLabels({tr("Device"), tr("State"), tr("Detail")});
+    m_procedureDock->setWindowTitle(tr("Procedure"));
+    m_devicesDock->setWindowTitle(tr("Devices"));
+    m_pressureDock->setWindowTitle(tr("Chamber pressures"));
+    m_errorDock->setWindowTitle(tr("Tip error"));
+    m_torqueDock->setWindowTitle(tr("Handle torque"));
+    m_messageDock->setWindowTitle(tr("Messages"));
+    m_pressureChart->setTexts(tr("kPa"), {tr("set 1"), tr("set 2"), tr("set 3"), tr("chamber 1"), tr("chamber 2"),
+                                          tr("chamber 3")});
+    m_errorChart->setTexts(tr("mm"), {tr("tip error")});
+    m_torqueChart->setTexts(tr("N·mm"), {tr("torque"), tr("preload"), tr("expected peak")});
+    m_messages->retranslate();
+    if (m_viewUnavailable)
+        m_viewUnavailable->setText(tr("3D view unavailable"));
+    if (m_replayBanner) {
+        m_replayBanner->setText(
+            tr("REPLAY — %1 · a recorded session: nothing here moves the robot").arg(m_replaySessionName));
+        m_replayToolBar->setWindowTitle(tr("Replay"));
+    }
+
+    updatePathText();
+    updateJogStepText();
+    updateModeIndicator();
+    setBenchDescription(m_benchName);
+    setLoopRateHz(m_loopRateHz);
+    setDevices(m_deviceStates);
+    updateSampleTexts();
+}
+
 void MainWindow::buildDocks()
 {
-    auto dock = [this](const QString &title, const char *name, QWidget *content, Qt::DockWidgetArea area) {
-        auto *d = new QDockWidget(title, this);
+    auto dock = [this](const char *name, QWidget *content, Qt::DockWidgetArea area) {
+        auto *d = new QDockWidget(this);
         d->setObjectName(QLatin1String(name));
         d->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable);
         d->setWidget(content);
@@ -300,6 +389,12 @@ void MainWindow::buildDocks()
     // Procedure: the path, the current step, the next action, the targets.
     auto *procedure = new QWidget(this);
     auto *grid = new QGridLayout(procedure);
+    auto caption = [this, procedure](const char *source) {
+        auto *label = new QLabel(procedure);
+        label->setProperty("role", QStringLiteral("caption"));
+        m_captions.emplace_back(label, source);
+        return label;
+    };
     m_pathLabel = valueLabel(procedure);
     m_pathLabel->setObjectName(QStringLiteral("pathSummary"));
     m_progress = new QProgressBar(procedure);
@@ -311,27 +406,26 @@ void MainWindow::buildDocks()
     m_nextLabel->setObjectName(QStringLiteral("nextLabel"));
     m_tipLabel = valueLabel(procedure);
     m_tipLabel->setObjectName(QStringLiteral("tipLabel"));
-    grid->addWidget(caption(tr("Path"), procedure), 0, 0);
+    grid->addWidget(caption(QT_TR_NOOP("Path")), 0, 0);
     grid->addWidget(m_pathLabel, 0, 1);
-    grid->addWidget(caption(tr("Goals"), procedure), 1, 0);
+    grid->addWidget(caption(QT_TR_NOOP("Goals")), 1, 0);
     grid->addWidget(m_progress, 1, 1);
-    grid->addWidget(caption(tr("Step"), procedure), 2, 0);
+    grid->addWidget(caption(QT_TR_NOOP("Step")), 2, 0);
     grid->addWidget(m_stepLabel, 2, 1);
-    grid->addWidget(caption(tr("Next"), procedure), 3, 0);
+    grid->addWidget(caption(QT_TR_NOOP("Next")), 3, 0);
     grid->addWidget(m_nextLabel, 3, 1);
-    grid->addWidget(caption(tr("Tip"), procedure), 4, 0);
+    grid->addWidget(caption(QT_TR_NOOP("Tip")), 4, 0);
     grid->addWidget(m_tipLabel, 4, 1);
     auto *targets = new QHBoxLayout;
     for (int i = 0; i < 3; ++i) {
-        auto *b = new QPushButton(icon("target"), tr("Target %1").arg(i + 1), procedure);
+        auto *b = new QPushButton(icon("target"), QString(), procedure);
         b->setObjectName(QStringLiteral("goToTarget%1").arg(i + 1));
-        b->setToolTip(tr("Close the loop on projected target %1, then contact by keyboard").arg(i + 1));
         b->setFocusPolicy(Qt::NoFocus);
         connect(b, &QPushButton::clicked, this, [this, i] { emit goToTargetRequested(i); });
         targets->addWidget(b);
         m_targetButtons.push_back(b);
     }
-    grid->addWidget(caption(tr("Go to"), procedure), 5, 0);
+    grid->addWidget(caption(QT_TR_NOOP("Go to")), 5, 0);
     grid->addLayout(targets, 5, 1);
 
     // The anchor procedure: where it is, the one next step it allows, Abort.
@@ -339,67 +433,60 @@ void MainWindow::buildDocks()
     m_anchorLabel->setObjectName(QStringLiteral("anchorStep"));
     m_contactLabel = valueLabel(procedure);
     m_contactLabel->setObjectName(QStringLiteral("contactState"));
-    m_procedureNext = new QPushButton(tr("Check bench"), procedure);
+    m_procedureNext = new QPushButton(procedure);
     m_procedureNext->setObjectName(QStringLiteral("procedureNext"));
     m_procedureNext->setFocusPolicy(Qt::NoFocus);
     connect(m_procedureNext, &QPushButton::clicked, this, [this] { emit procedureRequested(m_nextProcedureStep); });
-    m_procedureAbort = new QPushButton(tr("Abort"), procedure);
+    m_procedureAbort = new QPushButton(procedure);
     m_procedureAbort->setObjectName(QStringLiteral("procedureAbort"));
     m_procedureAbort->setFocusPolicy(Qt::NoFocus);
-    m_procedureAbort->setToolTip(tr("Stop the procedure: SAFE HOLD, no motion until checked again"));
     connect(m_procedureAbort, &QPushButton::clicked, this, &MainWindow::procedureAbortRequested);
-    m_turnHandle = new QPushButton(tr("Turn handle (sim)"), procedure);
+    m_turnHandle = new QPushButton(procedure);
     m_turnHandle->setObjectName(QStringLiteral("turnHandle"));
     m_turnHandle->setCheckable(true);
     m_turnHandle->setFocusPolicy(Qt::NoFocus);
-    m_turnHandle->setToolTip(tr("On the simulated bench: the operator's hands turning the delivery handle"));
     connect(m_turnHandle, &QPushButton::toggled, this, [this](bool on) { emit handleTurnRequested(on); });
     auto *actions = new QHBoxLayout;
     actions->addWidget(m_procedureNext, 2);
     actions->addWidget(m_turnHandle, 2);
     actions->addWidget(m_procedureAbort, 1);
-    grid->addWidget(caption(tr("Anchor"), procedure), 6, 0);
+    grid->addWidget(caption(QT_TR_NOOP("Anchor")), 6, 0);
     grid->addWidget(m_anchorLabel, 6, 1);
-    grid->addWidget(caption(tr("Contact"), procedure), 7, 0);
+    grid->addWidget(caption(QT_TR_NOOP("Contact")), 7, 0);
     grid->addWidget(m_contactLabel, 7, 1);
     grid->addLayout(actions, 8, 1);
     grid->setRowStretch(9, 1);
     procedure->setMinimumWidth(330);
-    QDockWidget *procedureDock = dock(tr("Procedure"), "procedureDock", procedure, Qt::RightDockWidgetArea);
+    m_procedureDock = dock("procedureDock", procedure, Qt::RightDockWidgetArea);
 
     m_devices = new QTableWidget(0, 3, this);
     m_devices->setObjectName(QStringLiteral("devicesTable"));
-    m_devices->setHorizontalHeaderLabels({tr("Device"), tr("State"), tr("Detail")});
     m_devices->horizontalHeader()->setStretchLastSection(true);
     m_devices->verticalHeader()->hide();
     m_devices->setEditTriggers(QAbstractItemView::NoEditTriggers);
     m_devices->setFocusPolicy(Qt::NoFocus);
-    QDockWidget *devicesDock = dock(tr("Devices"), "devicesDock", m_devices, Qt::RightDockWidgetArea);
-    m_procedureDock = procedureDock;
-    m_devicesDock = devicesDock;
+    m_devicesDock = dock("devicesDock", m_devices, Qt::RightDockWidgetArea);
 
-    m_pressureChart = new StripChart(tr("kPa"),
-                                     {{tr("set 1"), QColor(0xe5, 0x48, 0x48), true},
-                                      {tr("set 2"), QColor(0x4c, 0xd1, 0x5c), true},
-                                      {tr("set 3"), QColor(0x4a, 0x9d, 0xf0), true},
-                                      {tr("chamber 1"), QColor(0xe5, 0x48, 0x48), false},
-                                      {tr("chamber 2"), QColor(0x4c, 0xd1, 0x5c), false},
-                                      {tr("chamber 3"), QColor(0x4a, 0x9d, 0xf0), false}},
+    // The series' names and units come from retranslate().
+    m_pressureChart = new StripChart({{QColor(0xe5, 0x48, 0x48), true},
+                                      {QColor(0x4c, 0xd1, 0x5c), true},
+                                      {QColor(0x4a, 0x9d, 0xf0), true},
+                                      {QColor(0xe5, 0x48, 0x48), false},
+                                      {QColor(0x4c, 0xd1, 0x5c), false},
+                                      {QColor(0x4a, 0x9d, 0xf0), false}},
                                      0.0, 100.0, 15.0, this);
     m_pressureChart->setObjectName(QStringLiteral("pressureChart"));
-    m_errorChart = new StripChart(tr("mm"), {{tr("tip error"), QColor(0x2e, 0xc4, 0xd6), false}}, 0.0, 2.0,
-                                  15.0, this);
+    m_errorChart = new StripChart({{QColor(0x2e, 0xc4, 0xd6), false}}, 0.0, 2.0, 15.0, this);
     m_errorChart->setObjectName(QStringLiteral("errorChart"));
-    m_torqueChart = new StripChart(tr("N·mm"),
-                                   {{tr("torque"), QColor(0xf2, 0xb1, 0x34), false},
-                                    {tr("preload"), QColor(0x9a, 0xa4, 0xb1), true},
-                                    {tr("expected peak"), QColor(0xd9, 0x5d, 0xc8), true}},
+    m_torqueChart = new StripChart({{QColor(0xf2, 0xb1, 0x34), false},
+                                    {QColor(0x9a, 0xa4, 0xb1), true},
+                                    {QColor(0xd9, 0x5d, 0xc8), true}},
                                    0.0, 5.0, 15.0, this);
     m_torqueChart->setObjectName(QStringLiteral("torqueChart"));
-    QDockWidget *pressures = dock(tr("Chamber pressures"), "pressureDock", m_pressureChart, Qt::BottomDockWidgetArea);
-    QDockWidget *errors = dock(tr("Tip error"), "errorDock", m_errorChart, Qt::BottomDockWidgetArea);
-    m_torqueDock = dock(tr("Handle torque"), "torqueDock", m_torqueChart, Qt::BottomDockWidgetArea);
-    splitDockWidget(pressures, errors, Qt::Horizontal);
+    m_pressureDock = dock("pressureDock", m_pressureChart, Qt::BottomDockWidgetArea);
+    m_errorDock = dock("errorDock", m_errorChart, Qt::BottomDockWidgetArea);
+    m_torqueDock = dock("torqueDock", m_torqueChart, Qt::BottomDockWidgetArea);
+    splitDockWidget(m_pressureDock, m_errorDock, Qt::Horizontal);
 
     m_messages = new MessageLogModel(this);
     m_messageView = new QTableView(this);
@@ -409,17 +496,17 @@ void MainWindow::buildDocks()
     m_messageView->verticalHeader()->hide();
     m_messageView->setFocusPolicy(Qt::NoFocus);
     m_messageView->setSelectionBehavior(QAbstractItemView::SelectRows);
-    QDockWidget *log = dock(tr("Messages"), "messageDock", m_messageView, Qt::BottomDockWidgetArea);
-    splitDockWidget(errors, log, Qt::Horizontal);
+    m_messageDock = dock("messageDock", m_messageView, Qt::BottomDockWidgetArea);
+    splitDockWidget(m_errorDock, m_messageDock, Qt::Horizontal);
     // Tip error and torque share a place: the torque comes forward while the handle works.
-    tabifyDockWidget(errors, m_torqueDock);
-    errors->raise();
-    resizeDocks({pressures, errors, log}, {420, 300, 560}, Qt::Horizontal);
+    tabifyDockWidget(m_errorDock, m_torqueDock);
+    m_errorDock->raise();
 }
 
 void MainWindow::setBenchDescription(const QString &text)
 {
-    m_bench->setText(text);
+    m_benchName = text;
+    m_bench->setText(m_replay && !text.isEmpty() ? tr("%1 (recorded)").arg(text) : text);
 }
 
 void MainWindow::setAnatomyMesh(const std::vector<Eigen::Vector3d> &verticesMm,
@@ -434,11 +521,9 @@ void MainWindow::setAnatomyMesh(const std::vector<Eigen::Vector3d> &verticesMm,
 void MainWindow::setPath(const std::vector<Eigen::Vector3d> &pathMm, const std::vector<Eigen::Vector3d> &landmarksMm)
 {
     m_pathPoints = pathMm.size();
+    m_landmarkCount = landmarksMm.size();
     m_pathPerimeterMm = closedPathSpacing(pathMm).perimeterMm;
-    m_pathLabel->setText(tr("%1 landmarks, %2 points, %3 mm")
-                             .arg(landmarksMm.size())
-                             .arg(pathMm.size())
-                             .arg(m_pathPerimeterMm, 0, 'f', 1));
+    updatePathText();
     m_progress->setRange(0, int(pathMm.size()));
     m_progress->setValue(0);
     updateActions();
@@ -446,6 +531,67 @@ void MainWindow::setPath(const std::vector<Eigen::Vector3d> &pathMm, const std::
         scene->setPath(pathMm, landmarksMm);
         m_sceneView->frameScene();
     }
+}
+
+void MainWindow::updatePathText()
+{
+    if (m_pathPoints == 0) {
+        m_pathLabel->setText(tr("no path"));
+        return;
+    }
+    m_pathLabel->setText(tr("%L1 landmarks, %L2 points, %L3 mm")
+                             .arg(m_landmarkCount)
+                             .arg(m_pathPoints)
+                             .arg(m_pathPerimeterMm, 0, 'f', 1));
+}
+
+void MainWindow::updateJogStepText()
+{
+    m_jogStepLabel->setText(tr("step %L1 mm").arg(jogStepMm(), 0, 'f', 2));
+}
+
+QString MainWindow::modeText(LoopMode mode)
+{
+    switch (mode) {
+    case LoopMode::Idle: return tr("IDLE");
+    case LoopMode::Auto: return tr("AUTO");
+    case LoopMode::Manual: return tr("MANUAL");
+    case LoopMode::Hold: return tr("HOLD");
+    case LoopMode::SafeHold: return tr("SAFE HOLD");
+    case LoopMode::EStop: return tr("E-STOP");
+    }
+    return {};
+}
+
+QString MainWindow::procedureText(ProcedureState state)
+{
+    using S = ProcedureState;
+    switch (state) {
+    case S::Idle: return tr("Idle", "anchor procedure state");
+    case S::Ready: return tr("Ready", "anchor procedure state");
+    case S::Planned: return tr("Planned", "anchor procedure state");
+    case S::Load: return tr("Load", "anchor procedure state");
+    case S::Navigate: return tr("Navigate", "anchor procedure state");
+    case S::Contact: return tr("Contact", "anchor procedure state");
+    case S::Implant: return tr("Implant", "anchor procedure state");
+    case S::Verify: return tr("Verify", "anchor procedure state");
+    case S::Done: return tr("Done", "anchor procedure state");
+    case S::SafeHold: return tr("Safe hold", "anchor procedure state");
+    }
+    return {};
+}
+
+QString MainWindow::deviceStateText(const std::string &state)
+{
+    if (state == "disconnected")
+        return tr("disconnected");
+    if (state == "connected")
+        return tr("connected");
+    if (state == "streaming")
+        return tr("streaming");
+    if (state == "fault")
+        return tr("fault");
+    return QString::fromStdString(state);
 }
 
 void MainWindow::updateProcedure(const LoopSample &s)
@@ -493,17 +639,17 @@ void MainWindow::updateProcedure(const LoopSample &s)
         m_turnHandle->setChecked(s.handleTurning);
     }
 
-    QString where = QString::fromLatin1(toString(s.procedureState));
+    QString where = procedureText(s.procedureState);
     if (s.anchor >= 0 && s.procedureState != S::Done)
         where = tr("%1 of %2 → target %3 · %4").arg(anchor).arg(s.anchorsPlanned).arg(s.anchorTarget + 1).arg(where);
     else if (s.procedureState == S::Done)
-        where = tr("Done · %1 anchors implanted").arg(s.anchorsMm.size());
+        where = tr("Done · anchors implanted: %1").arg(s.anchorsMm.size());
     if (s.procedureState == S::Load)
-        where += s.preloadReached ? tr(" · preload reached") : tr(" · %1 N·mm").arg(s.torqueNmm, 0, 'f', 2);
+        where += s.preloadReached ? tr(" · preload reached") : tr(" · %L1 N·mm").arg(s.torqueNmm, 0, 'f', 2);
     m_anchorLabel->setText(where);
     m_contactLabel->setText(!s.plateValid ? tr("plate not tracked")
-                            : s.inContact ? tr("in contact · about %1 N").arg(s.contactForceEstimateN, 0, 'f', 2)
-                                          : tr("%1 mm clear").arg(s.plateGapMm, 0, 'f', 1));
+                            : s.inContact ? tr("in contact · about %L1 N").arg(s.contactForceEstimateN, 0, 'f', 2)
+                                          : tr("%L1 mm clear").arg(s.plateGapMm, 0, 'f', 1));
     m_contactLabel->setProperty("severity", s.inContact ? QStringLiteral("ok") : QString());
 
     // The torque plot while the handle matters, and a clear event when an anchor is in.
@@ -539,17 +685,10 @@ void MainWindow::showSample(const LoopSample &s, const RobotView &robot)
         m_errorChart->addSample(t, {s.errorMm});
     m_torqueChart->addSample(t, {s.torqueNmm, m_procedureState == ProcedureState::Load ? s.preloadNmm : std::nan(""),
                                  m_procedureState == ProcedureState::Implant ? s.expectedPeakNmm : std::nan("")});
-    updateProcedure(s);
-    m_sessionTime->setText(QStringLiteral("%1:%2").arg(int(t) / 60, 2, 10, QLatin1Char('0')).arg(int(t) % 60, 2, 10, QLatin1Char('0')));
-    m_trackerRate->setText(tr("tracker %1 Hz").arg(s.trackerRateHz, 0, 'f', 0));
-    m_fps->setText(m_sceneView->isAvailable() ? tr("%1 fps").arg(m_sceneView->framesPerSecond()) : QString());
+    m_lastSample = s;
+    m_haveSample = true;
+    updateSampleTexts(); // the procedure panel with it
     m_progress->setValue(int(std::min(s.goalIndex, s.goalCount)));
-    m_tipLabel->setText(s.tipValid ? tr("(%1, %2, %3) mm, error %4 mm")
-                                         .arg(s.tipMm.x(), 0, 'f', 1)
-                                         .arg(s.tipMm.y(), 0, 'f', 1)
-                                         .arg(s.tipMm.z(), 0, 'f', 1)
-                                         .arg(s.errorMm, 0, 'f', 2)
-                                   : tr("no tracker data"));
     for (std::size_t i = 0; i < m_targetButtons.size(); ++i)
         m_targetButtons[i]->setEnabled(i < s.projectedTargetsMm.size() && s.procedureState != ProcedureState::Implant
                                        && (m_mode == LoopMode::Idle || m_mode == LoopMode::Hold
@@ -580,6 +719,29 @@ void MainWindow::showSample(const LoopSample &s, const RobotView &robot)
     m_sceneView->setToolPose(QVector3D(float(tip.x()), float(tip.y()), float(tip.z())),
                              QVector3D(float(m_toolAxis.x()), float(m_toolAxis.y()), float(m_toolAxis.z())));
 
+}
+
+void MainWindow::updateSampleTexts()
+{
+    const LoopSample &s = m_lastSample;
+    updateProcedure(s); // before the first snapshot: the procedure as it starts, idle
+    if (!m_haveSample) {
+        m_trackerRate->setText(tr("tracker — Hz"));
+        m_stepLabel->setText(tr("Ready"));
+        m_nextLabel->setText(tr("Start tracing, or go to a target"));
+        m_tipLabel->setText(tr("no tracker data"));
+        return;
+    }
+    const double t = seconds(s.time);
+    m_sessionTime->setText(QStringLiteral("%1:%2").arg(int(t) / 60, 2, 10, QLatin1Char('0')).arg(int(t) % 60, 2, 10, QLatin1Char('0')));
+    m_trackerRate->setText(tr("tracker %L1 Hz").arg(s.trackerRateHz, 0, 'f', 0));
+    m_fps->setText(m_sceneView->isAvailable() ? tr("%L1 fps").arg(m_sceneView->framesPerSecond()) : QString());
+    m_tipLabel->setText(s.tipValid ? tr("(%L1, %L2, %L3) mm, error %L4 mm")
+                                         .arg(s.tipMm.x(), 0, 'f', 1)
+                                         .arg(s.tipMm.y(), 0, 'f', 1)
+                                         .arg(s.tipMm.z(), 0, 'f', 1)
+                                         .arg(s.errorMm, 0, 'f', 2)
+                                   : tr("no tracker data"));
     switch (m_mode) {
     case LoopMode::Idle:
         m_stepLabel->setText(tr("Ready"));
@@ -623,10 +785,12 @@ void MainWindow::appendMessage(const LoopMessage &message)
 
 void MainWindow::setDevices(const std::vector<DeviceStatus> &devices)
 {
+    if (&devices != &m_deviceStates)
+        m_deviceStates = devices;
     m_devices->setRowCount(int(devices.size()));
     for (int r = 0; r < int(devices.size()); ++r) {
         const DeviceStatus &d = devices[std::size_t(r)];
-        const QString texts[3] = {QString::fromStdString(d.name), QString::fromStdString(d.state),
+        const QString texts[3] = {QString::fromStdString(d.name), deviceStateText(d.state),
                                   QString::fromStdString(d.detail)};
         for (int c = 0; c < 3; ++c) {
             auto *item = m_devices->item(r, c);
@@ -644,12 +808,13 @@ void MainWindow::setDevices(const std::vector<DeviceStatus> &devices)
 
 void MainWindow::setLoopRateHz(double hz)
 {
-    m_loopRate->setText(tr("loop %1 Hz").arg(hz, 0, 'f', 0));
+    m_loopRateHz = hz;
+    m_loopRate->setText(hz < 0.0 ? tr("loop — Hz") : tr("loop %L1 Hz").arg(hz, 0, 'f', 0));
 }
 
 void MainWindow::updateModeIndicator()
 {
-    QString text = QString::fromLatin1(toString(m_mode));
+    QString text = modeText(m_mode);
     if (m_mode == LoopMode::Manual && m_expertOn)
         text += tr(" · EXPERT");
     m_modeIndicator->setText(text);
@@ -665,14 +830,15 @@ void MainWindow::updateModeIndicator()
 void MainWindow::setReplayMode(QWidget *bar, const QString &session)
 {
     m_replay = true;
-    setWindowTitle(tr("CoilPilot — replay of %1").arg(session));
-    m_replayBanner = new QLabel(tr("REPLAY — %1 · a recorded session: nothing here moves the robot").arg(session), this);
+    m_replaySessionName = session;
+    m_replayBanner = new QLabel(this);
     m_replayBanner->setObjectName(QStringLiteral("replayBanner"));
     m_replayBanner->setAlignment(Qt::AlignCenter);
     m_replayBanner->setWordWrap(true);
     if (auto *column = qobject_cast<QVBoxLayout *>(m_sceneView->parentWidget()->layout()->itemAt(0)->layout()))
         column->insertWidget(0, m_replayBanner);
-    auto *transport = new QToolBar(tr("Replay"), this);
+    auto *transport = new QToolBar(this);
+    m_replayToolBar = transport;
     transport->setObjectName(QStringLiteral("replayToolBar"));
     transport->setMovable(false);
     transport->addWidget(bar);
@@ -683,6 +849,7 @@ void MainWindow::setReplayMode(QWidget *bar, const QString &session)
     m_resetButton->hide();
     m_controlMenu->setEnabled(false);
     m_importLandmarks->setEnabled(false);
+    retranslate();
     lockForReplay();
 }
 
@@ -757,7 +924,7 @@ void MainWindow::keyPressEvent(QKeyEvent *event)
     if (key == Qt::Key_Plus || key == Qt::Key_Equal || key == Qt::Key_Minus) {
         const int n = int(std::size(kJogStepsMm));
         m_jogStep = std::clamp(m_jogStep + (key == Qt::Key_Minus ? -1 : 1), 0, n - 1);
-        m_jogStepLabel->setText(tr("step %1 mm").arg(jogStepMm(), 0, 'f', 2));
+        updateJogStepText();
         return;
     }
     if (m_mode != LoopMode::Manual || m_replay) {
@@ -797,10 +964,14 @@ void MainWindow::showEvent(QShowEvent *event)
 {
     QMainWindow::showEvent(event);
     if (!m_docksSized) {
-        // Once the window has its size: every device's row in view, the procedure panel
-        // only as tall as it needs.
+        // Once the window has its size and the panels their texts (sizes asked for before
+        // would fix the docks to empty panels): every device's row in view, the procedure
+        // panel only as tall as it needs.
         m_docksSized = true;
+        resizeDocks({m_pressureDock, m_errorDock, m_messageDock}, {420, 300, 560}, Qt::Horizontal);
         resizeDocks({m_procedureDock, m_devicesDock}, {310, 190}, Qt::Vertical);
+        // Wide enough for the procedure's longest lines on one line each, in any language.
+        resizeDocks({m_procedureDock}, {std::max(440, m_procedureDock->sizeHint().width())}, Qt::Horizontal);
     }
 }
 
@@ -808,6 +979,8 @@ void MainWindow::changeEvent(QEvent *event)
 {
     if (event->type() == QEvent::ActivationChange && !isActiveWindow())
         stopJogging(); // focus lost: whatever key was held, motion stops
+    if (event->type() == QEvent::LanguageChange)
+        retranslate();
     QMainWindow::changeEvent(event);
 }
 

@@ -52,7 +52,7 @@ public:
     StripChart *torqueChart() const { return m_torqueChart; }
     MessageLogModel *messages() const { return m_messages; }
 
-    /// The bench the console is attached to and what it shows, for the status bar.
+    /// The bench the console is attached to (the profile's name), for the status bar.
     void setBenchDescription(const QString &text);
     /// The path being traced and its landmarks, in {B}.
     void setPath(const std::vector<Eigen::Vector3d> &pathMm, const std::vector<Eigen::Vector3d> &landmarksMm);
@@ -106,6 +106,8 @@ signals:
     void measureDialogRequested();
     /// File → Replay session: the operator chose a session file.
     void replaySessionRequested(const QString &path);
+    /// View → Language: the application now speaks `code` (the app keeps the choice).
+    void languageChanged(const QString &code);
 
 protected:
     void keyPressEvent(QKeyEvent *event) override;
@@ -114,12 +116,23 @@ protected:
     void showEvent(QShowEvent *event) override;
 
 private:
+    void buildMenus();
     void buildDocks();
+    /// Every text that does not come from a snapshot, in the language of the moment: from
+    /// the constructor, and again on each LanguageChange.
+    void retranslate();
+    /// The texts that come from the last snapshot, the path and the rates.
+    void updateSampleTexts();
+    void updatePathText();
+    void updateJogStepText();
     void updateActions();
     void updateModeIndicator();
     void updateProcedure(const LoopSample &s);
     void stopJogging();
     void lockForReplay();
+    static QString modeText(LoopMode mode);
+    static QString procedureText(ProcedureState state);
+    static QString deviceStateText(const std::string &state);
 
     static constexpr double kJogStepsMm[] = {0.05, 0.1, 0.2, 0.5, 1.0};
 
@@ -141,6 +154,12 @@ private:
     QDockWidget *m_torqueDock = nullptr;
     QDockWidget *m_procedureDock = nullptr;
     QDockWidget *m_devicesDock = nullptr;
+    QDockWidget *m_pressureDock = nullptr;
+    QDockWidget *m_errorDock = nullptr;
+    QDockWidget *m_messageDock = nullptr;
+    /// The procedure panel's captions, each with its source text (QT_TR_NOOP).
+    std::vector<std::pair<QLabel *, const char *>> m_captions;
+    QLabel *m_viewUnavailable = nullptr;
     bool m_docksSized = false;
     QLabel *m_anchorLabel;
     QLabel *m_contactLabel;
@@ -168,13 +187,36 @@ private:
     QAction *m_vent;
     QAction *m_importLandmarks;
     QAction *m_importAnatomy;
+    QAction *m_measure;
+    QAction *m_replaySession;
+    QAction *m_quit;
+    QAction *m_frontView;
+    QAction *m_topView;
+    QAction *m_alongView;
+    QAction *m_resetView;
+    QAction *m_keyboardHelp;
+    QAction *m_about;
+    QMenu *m_fileMenu;
+    QMenu *m_viewMenu;
+    QMenu *m_languageMenu;
+    QMenu *m_helpMenu;
+    std::vector<QAction *> m_languageActions;
 
     QShortcut *m_escape = nullptr;
     QWidget *m_stopColumn = nullptr;
     QToolBar *m_controlToolBar = nullptr;
     QMenu *m_controlMenu = nullptr;
     QLabel *m_replayBanner = nullptr;
+    QToolBar *m_replayToolBar = nullptr;
+    QString m_replaySessionName;
     bool m_replay = false;
+    QString m_benchName;
+
+    LoopSample m_lastSample;
+    bool m_haveSample = false;
+    double m_loopRateHz = -1.0; ///< negative: not known yet
+    std::size_t m_landmarkCount = 0;
+    std::vector<DeviceStatus> m_deviceStates;
 
     LoopMode m_mode = LoopMode::Idle;
     bool m_expertOn = false;

@@ -3,6 +3,7 @@
 
 #include <QDialogButtonBox>
 #include <QDoubleSpinBox>
+#include <QEvent>
 #include <QFileDialog>
 #include <QFormLayout>
 #include <QHBoxLayout>
@@ -28,7 +29,7 @@ QTableWidgetItem *cell(const QString &text)
 
 QString mm(double v, int decimals = 2)
 {
-    return QString::number(v, 'f', decimals);
+    return QLocale().toString(v, 'f', decimals);
 }
 
 } // namespace
@@ -36,44 +37,40 @@ QString mm(double v, int decimals = 2)
 MeasureDialog::MeasureDialog(QWidget *parent) : QDialog(parent)
 {
     setObjectName(QStringLiteral("measureDialog"));
-    setWindowTitle(tr("Measure implants"));
     auto *layout = new QVBoxLayout(this);
     auto *form = new QFormLayout;
-    auto fileRow = [&](QLineEdit *&edit, const char *name, const QString &filter, const QString &placeholder) {
+    // The filter is asked for when the button is pressed: in the language of that moment.
+    auto fileRow = [&](const char *name, QString (*filter)()) {
         auto *row = new QHBoxLayout;
-        edit = new QLineEdit;
-        edit->setObjectName(QLatin1String(name));
-        edit->setPlaceholderText(placeholder);
-        auto *browse = new QPushButton(tr("Open…"));
-        connect(browse, &QPushButton::clicked, this, [this, edit, filter] {
-            const QString path = QFileDialog::getOpenFileName(this, tr("Open"), edit->text(), filter);
+        FileRow r{new QLabel, new QLineEdit, new QPushButton};
+        r.edit->setObjectName(QLatin1String(name));
+        connect(r.browse, &QPushButton::clicked, this, [this, edit = r.edit, filter] {
+            const QString path = QFileDialog::getOpenFileName(this, tr("Open"), edit->text(), filter());
             if (!path.isEmpty())
                 edit->setText(path);
         });
-        row->addWidget(edit, 1);
-        row->addWidget(browse);
-        return row;
+        row->addWidget(r.edit, 1);
+        row->addWidget(r.browse);
+        form->addRow(r.label, row);
+        return r;
     };
-    form->addRow(tr("Photo"), fileRow(m_image, "measureImage", tr("Images (*.png *.jpg *.jpeg *.tif *.tiff *.bmp)"),
-                                      tr("a top view of the plate with the ArUco marker")));
+    m_image = fileRow("measureImage", [] { return tr("Images (*.png *.jpg *.jpeg *.tif *.tiff *.bmp)"); });
     m_marker = new QDoubleSpinBox;
     m_marker->setObjectName(QStringLiteral("markerSide"));
     m_marker->setRange(1.0, 500.0);
     m_marker->setDecimals(2);
     m_marker->setValue(20.0);
-    m_marker->setSuffix(tr(" mm"));
-    form->addRow(tr("Marker side"), m_marker);
-    form->addRow(tr("Plan targets"), fileRow(m_targets, "measureTargets", tr("Targets (*.json)"),
-                                             tr("optional: targets from the plan (coilpilot.targets/1)")));
-    form->addRow(tr("Calibration"), fileRow(m_calibration, "measureCalibration", tr("Calibration (*.json)"),
-                                            tr("optional: the camera's calibration (coilpilot.camera/1)")));
+    m_markerLabel = new QLabel;
+    form->addRow(m_markerLabel, m_marker);
+    m_targets = fileRow("measureTargets", [] { return tr("Targets (*.json)"); });
+    m_calibration = fileRow("measureCalibration", [] { return tr("Calibration (*.json)"); });
     layout->addLayout(form);
-    m_measure = new QPushButton(tr("Measure"));
+    m_measure = new QPushButton;
     m_measure->setObjectName(QStringLiteral("measureButton"));
     connect(m_measure, &QPushButton::clicked, this, [this] { measure(request()); });
     layout->addWidget(m_measure, 0, Qt::AlignLeft);
 
-    m_overlay = new QLabel(tr("No photo measured yet."));
+    m_overlay = new QLabel;
     m_overlay->setObjectName(QStringLiteral("measureOverlay"));
     m_overlay->setAlignment(Qt::AlignCenter);
     auto *scroll = new QScrollArea;
@@ -92,17 +89,15 @@ MeasureDialog::MeasureDialog(QWidget *parent) : QDialog(parent)
     layout->addWidget(m_session);
     m_table = new QTableWidget(0, 5);
     m_table->setObjectName(QStringLiteral("measureTable"));
-    m_table->setHorizontalHeaderLabels(
-        {tr("Anchor"), tr("Target"), tr("Error (mm)"), tr("Anchor x, y (mm)"), tr("Target x, y (mm)")});
     m_table->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
     m_table->verticalHeader()->hide();
     m_table->setMinimumHeight(140);
     layout->addWidget(m_table, 1);
 
     auto *buttons = new QDialogButtonBox(QDialogButtonBox::Close);
-    m_saveReport = buttons->addButton(tr("Save report…"), QDialogButtonBox::ActionRole);
+    m_saveReport = buttons->addButton(QString(), QDialogButtonBox::ActionRole);
     m_saveReport->setObjectName(QStringLiteral("saveMeasureReport"));
-    m_saveOverlay = buttons->addButton(tr("Save overlay…"), QDialogButtonBox::ActionRole);
+    m_saveOverlay = buttons->addButton(QString(), QDialogButtonBox::ActionRole);
     m_saveOverlay->setObjectName(QStringLiteral("saveMeasureOverlay"));
     m_saveReport->setEnabled(false);
     m_saveOverlay->setEnabled(false);
@@ -120,13 +115,47 @@ MeasureDialog::MeasureDialog(QWidget *parent) : QDialog(parent)
             emit saveOverlayRequested(path);
     });
     layout->addWidget(buttons);
+    retranslate();
     resize(900, 860);
+}
+
+void MeasureDialog::retranslate()
+{
+    setWindowTitle(tr("Measure implants"));
+    m_image.label->setText(tr("Photo"));
+    m_image.edit->setPlaceholderText(tr("a top view of the plate with the ArUco marker"));
+    m_markerLabel->setText(tr("Marker side"));
+    m_marker->setSuffix(tr(" mm"));
+    m_targets.label->setText(tr("Plan targets"));
+    m_targets.edit->setPlaceholderText(tr("optional: targets from the plan (coilpilot.targets/1)"));
+    m_calibration.label->setText(tr("Calibration"));
+    m_calibration.edit->setPlaceholderText(tr("optional: the camera's calibration (coilpilot.camera/1)"));
+    for (QPushButton *browse : {m_image.browse, m_targets.browse, m_calibration.browse})
+        browse->setText(tr("Open…"));
+    m_measure->setText(m_busy ? tr("Measuring…") : tr("Measure"));
+    m_table->setHorizontalHeaderLabels(
+        {tr("Anchor"), tr("Target"), tr("Error (mm)"), tr("Anchor x, y (mm)"), tr("Target x, y (mm)")});
+    m_saveReport->setText(tr("Save report…"));
+    m_saveOverlay->setText(tr("Save overlay…"));
+    if (m_implanted > 0)
+        m_session->setText(tr("Anchors implanted in this session: %1. The measurement is kept with them.")
+                               .arg(m_implanted));
+    else if (m_implanted == 0)
+        m_session->setText(tr("No anchors implanted in this session yet."));
+    showSummary();
+}
+
+void MeasureDialog::changeEvent(QEvent *event)
+{
+    if (event->type() == QEvent::LanguageChange)
+        retranslate();
+    QDialog::changeEvent(event);
 }
 
 MeasureRequestView MeasureDialog::request() const
 {
-    return {m_image->text().trimmed(), m_marker->value(), m_targets->text().trimmed(),
-            m_calibration->text().trimmed()};
+    return {m_image.edit->text().trimmed(), m_marker->value(), m_targets.edit->text().trimmed(),
+            m_calibration.edit->text().trimmed()};
 }
 
 void MeasureDialog::setBusy(bool busy)
@@ -138,10 +167,10 @@ void MeasureDialog::setBusy(bool busy)
 
 void MeasureDialog::measure(const MeasureRequestView &r)
 {
-    m_image->setText(r.imagePath);
+    m_image.edit->setText(r.imagePath);
     m_marker->setValue(r.markerSideMm);
-    m_targets->setText(r.targetsPath);
-    m_calibration->setText(r.calibrationPath);
+    m_targets.edit->setText(r.targetsPath);
+    m_calibration.edit->setText(r.calibrationPath);
     if (r.imagePath.isEmpty()) {
         showError(tr("Choose a photo of the plate first."));
         return;
@@ -153,11 +182,39 @@ void MeasureDialog::measure(const MeasureRequestView &r)
 void MeasureDialog::showResult(const MeasurementView &view)
 {
     setBusy(false);
+    m_result = view;
+    m_error.clear();
     m_overlay->setPixmap(QPixmap::fromImage(view.overlay.scaledToWidth(std::min(view.overlay.width(), 860),
                                                                         Qt::SmoothTransformation)));
+    showSummary();
+    m_saveReport->setEnabled(true);
+    m_saveOverlay->setEnabled(true);
+}
+
+void MeasureDialog::showError(const QString &message)
+{
+    setBusy(false);
+    m_result.reset();
+    m_error = message;
+    m_overlay->setPixmap({});
+    showSummary();
+    m_saveReport->setEnabled(false);
+    m_saveOverlay->setEnabled(false);
+}
+
+void MeasureDialog::showSummary()
+{
+    if (!m_result) {
+        m_summary->setProperty("severity", m_error.isEmpty() ? QString() : QStringLiteral("warning"));
+        m_summary->setText(m_error);
+        m_table->setRowCount(0);
+        m_overlay->setText(m_error.isEmpty() ? tr("No photo measured yet.") : tr("No measurement."));
+        return;
+    }
+    const MeasurementView &view = *m_result;
     m_summary->setProperty("severity", QString());
-    m_summary->setText(tr("%1 anchors and %2 targets (%3). Error mean %4 mm, median %5, min %6, max %7; "
-                          "%8 anchors unmatched.")
+    m_summary->setText(tr("Anchors: %1 · targets: %2 (%3). Error mean %4 mm, median %5, min %6, max %7. "
+                          "Anchors unmatched: %8.")
                            .arg(view.anchorsFound)
                            .arg(view.targetsFound)
                            .arg(view.targetsFromPlan ? tr("targets from the plan") : tr("targets from the photo"))
@@ -166,31 +223,20 @@ void MeasureDialog::showResult(const MeasurementView &view)
     m_table->setRowCount(int(view.rows.size()));
     for (int i = 0; i < int(view.rows.size()); ++i) {
         const auto &r = view.rows[std::size_t(i)];
+        //: a point on the plate, x and y; German and Spanish write decimal commas, so not ", "
+        const QString point = tr("%1, %2", "x, y");
         m_table->setItem(i, 0, cell(QString::number(r.anchor)));
         m_table->setItem(i, 1, cell(QStringLiteral("T%1").arg(r.target)));
         m_table->setItem(i, 2, cell(mm(r.errorMm, 3)));
-        m_table->setItem(i, 3, cell(mm(r.anchorXMm) + QStringLiteral(", ") + mm(r.anchorYMm)));
-        m_table->setItem(i, 4, cell(mm(r.targetXMm) + QStringLiteral(", ") + mm(r.targetYMm)));
+        m_table->setItem(i, 3, cell(point.arg(mm(r.anchorXMm), mm(r.anchorYMm))));
+        m_table->setItem(i, 4, cell(point.arg(mm(r.targetXMm), mm(r.targetYMm))));
     }
-    m_saveReport->setEnabled(true);
-    m_saveOverlay->setEnabled(true);
 }
 
-void MeasureDialog::showError(const QString &message)
+void MeasureDialog::setImplantedAnchors(int count)
 {
-    setBusy(false);
-    m_summary->setProperty("severity", QStringLiteral("warning"));
-    m_summary->setText(message);
-    m_table->setRowCount(0);
-    m_overlay->setPixmap({});
-    m_overlay->setText(tr("No measurement."));
-    m_saveReport->setEnabled(false);
-    m_saveOverlay->setEnabled(false);
-}
-
-void MeasureDialog::setSessionNote(const QString &text)
-{
-    m_session->setText(text);
+    m_implanted = count;
+    retranslate();
 }
 
 } // namespace coil::ui

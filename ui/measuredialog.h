@@ -5,6 +5,8 @@
 #include <QImage>
 #include <QString>
 
+#include <optional>
+
 #include <vector>
 
 class QDoubleSpinBox;
@@ -53,8 +55,9 @@ public:
     void measure(const MeasureRequestView &request);
     void showResult(const MeasurementView &view);
     void showError(const QString &message);
-    /// A line under the summary: what the session recorded of these anchors.
-    void setSessionNote(const QString &text);
+    /// A line under the summary: how many anchors this session implanted (the measurement
+    /// is kept with them).
+    void setImplantedAnchors(int count);
     bool busy() const { return m_busy; }
 
 signals:
@@ -62,14 +65,26 @@ signals:
     void saveReportRequested(const QString &path);
     void saveOverlayRequested(const QString &path);
 
+protected:
+    void changeEvent(QEvent *event) override;
+
 private:
     MeasureRequestView request() const;
     void setBusy(bool busy);
+    void retranslate();
+    void showSummary();
 
-    QLineEdit *m_image;
+    struct FileRow {
+        QLabel *label;
+        QLineEdit *edit;
+        QPushButton *browse;
+    };
+
+    FileRow m_image;
+    QLabel *m_markerLabel;
     QDoubleSpinBox *m_marker;
-    QLineEdit *m_targets;
-    QLineEdit *m_calibration;
+    FileRow m_targets;
+    FileRow m_calibration;
     QPushButton *m_measure;
     QLabel *m_overlay;
     QLabel *m_summary;
@@ -78,6 +93,9 @@ private:
     QPushButton *m_saveReport;
     QPushButton *m_saveOverlay;
     bool m_busy = false;
+    int m_implanted = -1; ///< negative: not told
+    std::optional<MeasurementView> m_result; ///< what the summary and the table show
+    QString m_error;                         ///< or why there is no result
 };
 
 } // namespace coil::ui

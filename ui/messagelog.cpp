@@ -25,6 +25,13 @@ void MessageLogModel::clear()
     endResetModel();
 }
 
+void MessageLogModel::retranslate()
+{
+    emit headerDataChanged(Qt::Horizontal, 0, ColumnCount - 1);
+    if (!m_rows.empty())
+        emit dataChanged(index(0, SeverityColumn), index(int(m_rows.size()) - 1, SeverityColumn), {Qt::DisplayRole});
+}
+
 int MessageLogModel::rowCount(const QModelIndex &parent) const
 {
     return parent.isValid() ? 0 : int(m_rows.size());
@@ -46,7 +53,13 @@ QVariant MessageLogModel::data(const QModelIndex &index, int role) const
             const double s = seconds(m.time);
             return QStringLiteral("%1:%2").arg(int(s) / 60, 2, 10, QLatin1Char('0')).arg(s - 60 * (int(s) / 60), 6, 'f', 3, QLatin1Char('0'));
         }
-        case SeverityColumn: return QString::fromLatin1(toString(m.severity));
+        case SeverityColumn:
+            switch (m.severity) {
+            case Severity::Info: return tr("info");
+            case Severity::Warning: return tr("warning");
+            case Severity::Error: return tr("error");
+            }
+            return {};
         case TextColumn: return QString::fromStdString(m.text);
         }
     }

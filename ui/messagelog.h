@@ -21,6 +21,9 @@ public:
 
     void append(const LoopMessage &message);
     void clear();
+    /// The language changed: the headers and the severities are shown anew. The messages
+    /// themselves stay as the session recorded them (English), like any log.
+    void retranslate();
     const LoopMessage &message(int row) const { return m_rows.at(std::size_t(row)); }
 
     int rowCount(const QModelIndex &parent = {}) const override;

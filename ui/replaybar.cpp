@@ -2,6 +2,7 @@
 #include "replaybar.h"
 
 #include <QComboBox>
+#include <QEvent>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QPushButton>
@@ -25,9 +26,9 @@ constexpr qint64 kNsPerMs = 1'000'000;
 } // namespace
 
 ReplayBar::ReplayBar(QWidget *parent)
-    : QWidget(parent), m_play(new QPushButton(tr("Play"), this)), m_timeline(new QSlider(Qt::Horizontal, this)),
+    : QWidget(parent), m_play(new QPushButton(this)), m_timeline(new QSlider(Qt::Horizontal, this)),
       m_time(new QLabel(this)), m_speed(new QComboBox(this)), m_events(new QComboBox(this)),
-      m_previous(new QPushButton(tr("◀ Event"), this)), m_next(new QPushButton(tr("Event ▶"), this))
+      m_previous(new QPushButton(this)), m_next(new QPushButton(this))
 {
     setObjectName(QStringLiteral("replayBar"));
     m_play->setObjectName(QStringLiteral("replayPlay"));
@@ -38,15 +39,11 @@ ReplayBar::ReplayBar(QWidget *parent)
     m_previous->setObjectName(QStringLiteral("replayPreviousEvent"));
     m_next->setObjectName(QStringLiteral("replayNextEvent"));
     m_play->setShortcut(QKeySequence(Qt::Key_Space));
-    m_play->setToolTip(tr("Play or pause (Space)"));
-    m_timeline->setToolTip(tr("Drag to scrub through the session"));
-    m_events->setToolTip(tr("Jump to a recorded event"));
     m_events->setMinimumContentsLength(26);
     m_events->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
-    for (double s : kSpeeds)
-        m_speed->addItem(QStringLiteral("%1×").arg(s));
+    for (std::size_t i = 0; i < std::size(kSpeeds); ++i)
+        m_speed->addItem(QString());
     m_speed->setCurrentIndex(2);
-    m_speed->setToolTip(tr("Playback speed; the session's own time runs at this rate"));
 
     auto *row = new QHBoxLayout(this);
     row->setContentsMargins(6, 2, 6, 2);
@@ -69,6 +66,27 @@ ReplayBar::ReplayBar(QWidget *parent)
     connect(m_previous, &QPushButton::clicked, this, [this] { jump(-1); });
     connect(m_next, &QPushButton::clicked, this, [this] { jump(+1); });
     setPosition({});
+    retranslate();
+}
+
+void ReplayBar::retranslate()
+{
+    m_play->setText(m_playing ? tr("Pause") : tr("Play"));
+    m_play->setToolTip(tr("Play or pause (Space)"));
+    m_previous->setText(tr("◀ Event"));
+    m_next->setText(tr("Event ▶"));
+    m_timeline->setToolTip(tr("Drag to scrub through the session"));
+    m_events->setToolTip(tr("Jump to a recorded event"));
+    for (int i = 0; i < int(std::size(kSpeeds)); ++i)
+        m_speed->setItemText(i, tr("%L1×", "playback speed").arg(kSpeeds[i]));
+    m_speed->setToolTip(tr("Playback speed; the session's own time runs at this rate"));
+}
+
+void ReplayBar::changeEvent(QEvent *event)
+{
+    if (event->type() == QEvent::LanguageChange)
+        retranslate();
+    QWidget::changeEvent(event);
 }
 
 void ReplayBar::setSpan(Timestamp first, Timestamp last)
@@ -105,7 +123,7 @@ void ReplayBar::setPosition(Timestamp t)
 void ReplayBar::setPlaying(bool playing)
 {
     m_playing = playing;
-    m_play->setText(playing ? tr("Pause") : tr("Play"));
+    retranslate();
 }
 
 double ReplayBar::speed() const

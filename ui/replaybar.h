@@ -42,8 +42,12 @@ signals:
     void seekRequested(coil::Timestamp t);
     void speedChanged(double speed);
 
+protected:
+    void changeEvent(QEvent *event) override;
+
 private:
     void jump(int direction);
+    void retranslate();
 
     QPushButton *m_play;
     QSlider *m_timeline;

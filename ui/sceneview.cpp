@@ -32,15 +32,13 @@ SceneView::SceneView(const GlProbe &probe, QWidget *parent)
     auto *layout = new QVBoxLayout(this);
     layout->setContentsMargins(0, 0, 0, 0);
     if (!probe.available) {
-        auto *panel = new QLabel(tr("<h2>3D view unavailable</h2><p>%1.</p><p>The console works "
-                                    "without it; run it on a display with OpenGL (for example "
-                                    "under Xvfb with Mesa) to see the robot.</p>")
-                                     .arg(probe.reason.toHtmlEscaped()),
-                                 this);
-        panel->setObjectName(QStringLiteral("sceneUnavailable"));
-        panel->setAlignment(Qt::AlignCenter);
-        panel->setWordWrap(true);
-        layout->addWidget(panel);
+        m_unavailable = new QLabel(this);
+        m_unavailable->setObjectName(QStringLiteral("sceneUnavailable"));
+        m_unavailable->setAlignment(Qt::AlignCenter);
+        m_unavailable->setWordWrap(true);
+        layout->addWidget(m_unavailable);
+        m_probe = probe;
+        retranslate();
         frameScene(); // the camera rig still gives jogging its frame
         return;
     }
@@ -135,6 +133,21 @@ void SceneView::applyRig()
         cam->setUpVector(m_rig.up());
     }
     emit cameraChanged();
+}
+
+void SceneView::retranslate()
+{
+    if (m_unavailable)
+        m_unavailable->setText(tr("<h2>3D view unavailable</h2><p>%1.</p><p>The console works without it; run it "
+                                  "on a display with OpenGL (for example under Xvfb with Mesa) to see the robot.</p>")
+                                   .arg(m_probe.reason().toHtmlEscaped()));
+}
+
+void SceneView::changeEvent(QEvent *event)
+{
+    if (event->type() == QEvent::LanguageChange)
+        retranslate();
+    QWidget::changeEvent(event);
 }
 
 bool SceneView::eventFilter(QObject *watched, QEvent *event)

@@ -20,6 +20,8 @@ class QCamera;
 class QRenderCapture;
 } // namespace Qt3DRender
 
+class QLabel;
+
 namespace coil::ui {
 
 class SceneController;
@@ -60,10 +62,14 @@ signals:
 
 protected:
     bool eventFilter(QObject *watched, QEvent *event) override;
+    void changeEvent(QEvent *event) override;
 
 private:
     void applyRig();
+    void retranslate();
 
+    GlProbe m_probe;
+    QLabel *m_unavailable = nullptr; ///< what is shown instead of the 3D view, and why
     Qt3DExtras::Qt3DWindow *m_window = nullptr;
     Qt3DCore::QEntity *m_root = nullptr;
     Qt3DRender::QRenderCapture *m_capture = nullptr;

@@ -3,8 +3,10 @@
 
 #include <QChart>
 #include <QChartView>
+#include <QEvent>
 #include <QFont>
 #include <QLineSeries>
+#include <QLocale>
 #include <QPen>
 #include <QValueAxis>
 #include <QVBoxLayout>
@@ -14,8 +16,8 @@
 
 namespace coil::ui {
 
-StripChart::StripChart(const QString &yTitle, const std::vector<SeriesSpec> &series, double yMin,
-                       double yMax, double windowS, QWidget *parent)
+StripChart::StripChart(const std::vector<SeriesSpec> &series, double yMin, double yMax, double windowS,
+                       QWidget *parent)
     : QWidget(parent)
     , m_chart(new QChart)
     , m_x(new QValueAxis)
@@ -29,7 +31,7 @@ StripChart::StripChart(const QString &yTitle, const std::vector<SeriesSpec> &ser
     m_chart->setMargins(QMargins(4, 4, 4, 4));
     m_chart->legend()->setAlignment(Qt::AlignTop);
     m_chart->legend()->setLabelColor(QColor(0xe8, 0xed, 0xf2));
-    m_x->setTitleText(tr("last %1 s").arg(windowS, 0, 'f', 0));
+    m_chart->setLocalizeNumbers(true); // the y axis in the locale's format
     m_x->setLabelsVisible(false); // scrolling seconds since the start say nothing at a glance
     m_x->setRange(0.0, windowS);
     m_x->setLabelFormat(QStringLiteral("%.0f"));
@@ -41,13 +43,11 @@ StripChart::StripChart(const QString &yTitle, const std::vector<SeriesSpec> &ser
     m_y->setLabelsFont(small);
     m_x->setTitleFont(small);
     m_y->setTitleFont(small);
-    m_y->setTitleText(yTitle);
     m_y->setRange(yMin, yMax);
     m_chart->addAxis(m_x, Qt::AlignBottom);
     m_chart->addAxis(m_y, Qt::AlignLeft);
     for (const SeriesSpec &spec : series) {
         auto *s = new QLineSeries;
-        s->setName(spec.name);
         QPen pen(spec.color);
         pen.setWidthF(2.0);
         if (spec.dashed)
@@ -64,6 +64,27 @@ StripChart::StripChart(const QString &yTitle, const std::vector<SeriesSpec> &ser
     auto *layout = new QVBoxLayout(this);
     layout->setContentsMargins(0, 0, 0, 0);
     layout->addWidget(view);
+    retranslate();
+}
+
+void StripChart::setTexts(const QString &yTitle, const QStringList &seriesNames)
+{
+    m_y->setTitleText(yTitle);
+    for (std::size_t i = 0; i < m_series.size() && i < std::size_t(seriesNames.size()); ++i)
+        m_series[i]->setName(seriesNames[qsizetype(i)]);
+}
+
+void StripChart::retranslate()
+{
+    m_chart->setLocale(QLocale());
+    m_x->setTitleText(tr("last %L1 s").arg(m_windowS, 0, 'f', 0));
+}
+
+void StripChart::changeEvent(QEvent *event)
+{
+    if (event->type() == QEvent::LanguageChange || event->type() == QEvent::LocaleChange)
+        retranslate();
+    QWidget::changeEvent(event);
 }
 
 void StripChart::addSample(double tS, const std::vector<double> &values)

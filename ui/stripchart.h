@@ -20,13 +20,15 @@ class StripChart : public QWidget {
     Q_OBJECT
 public:
     struct SeriesSpec {
-        QString name;
         QColor color;
         bool dashed = false;
     };
 
-    StripChart(const QString &yTitle, const std::vector<SeriesSpec> &series, double yMin, double yMax,
-               double windowS = 15.0, QWidget *parent = nullptr);
+    StripChart(const std::vector<SeriesSpec> &series, double yMin, double yMax, double windowS = 15.0,
+               QWidget *parent = nullptr);
+
+    /// The y axis's title (the unit) and the series' names, in the language in use.
+    void setTexts(const QString &yTitle, const QStringList &seriesNames);
 
     /// One value per series at time tS (seconds); older points scroll out.
     void addSample(double tS, const std::vector<double> &values);
@@ -37,7 +39,12 @@ public:
     double lastValue(int i) const;
     int pointCount(int i) const;
 
+protected:
+    void changeEvent(QEvent *event) override;
+
 private:
+    void retranslate();
+
     std::vector<QLineSeries *> m_series;
     QChart *m_chart;
     QValueAxis *m_x;

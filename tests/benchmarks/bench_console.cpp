@@ -23,7 +23,7 @@ int main(int argc, char **argv)
     QApplication app(argc, argv);
     const coil::ui::GlProbe probe = coil::ui::probeOpenGl();
     if (!probe.available) {
-        std::fprintf(stderr, "bench_console: no OpenGL: %s\n", qPrintable(probe.reason));
+        std::fprintf(stderr, "bench_console: no OpenGL: %s\n", qPrintable(probe.reason()));
         return 2;
     }
     coil::ui::applyConsoleTheme(app);

@@ -15,9 +15,10 @@ deb=$(ls "$work"/out/*.deb 2> /dev/null | head -1)
 dpkg-deb --info "$deb" > "$work/info" || fail "dpkg-deb cannot read $deb"
 grep -q "Package: coilpilot" "$work/info" || fail "package name"
 # dpkg-shlibdeps computed the libraries the binary links.
-for lib in libqt6core6 libqt6widgets6 libqt63dcore6 libopencv-imgproc406 libvtk9.1; do
+for lib in libqt6core6 libqt6widgets6 libqt63dcore6 libopencv-imgproc406 libvtk9.1 libqt6sql6-sqlite; do
     grep -q "Depends:.*$lib" "$work/info" || fail "Depends lacks $lib: $(grep Depends "$work/info")"
 done
+grep -q "Recommends:.*qt6-translations-l10n" "$work/info" || fail "Recommends lacks Qt's translations"
 dpkg-deb -x "$deb" "$work/root" || fail "unpack"
 for f in usr/bin/coilpilot usr/share/applications/coilpilot.desktop \
          usr/share/icons/hicolor/scalable/apps/coilpilot.svg \
@@ -39,4 +40,13 @@ for landmarks in sample-annulus.csv annulus-slicer5.mrk.json annulus-v52.fcsv; d
     out=$("$bin" fit "$work/root/usr/share/coilpilot/landmarks/$landmarks") || fail "fit $landmarks"
     echo "$out" | grep -q "^fit: 15 landmarks -> 500 points, perimeter 75.629 mm" || fail "fit $landmarks printed: $out"
 done
-echo "PASS: $(basename "$deb"), $(du -h "$deb" | cut -f1); $version; fit works from the unpacked root"
+# The translations are in the binary: German starts (and the next error is the profile's),
+# a language it does not have is refused by name.
+export QT_QPA_PLATFORM=offscreen
+if "$bin" --language de --no-session --profile "$work/none.json" > /dev/null 2> "$work/de.err"; then
+    fail "a missing profile was accepted"
+fi
+grep -q "none.json" "$work/de.err" || fail "--language de: $(cat "$work/de.err")"
+if "$bin" --language fr --no-session > /dev/null 2> "$work/fr.err"; then fail "--language fr was accepted"; fi
+grep -q -- "--language fr: not one of en, de, es" "$work/fr.err" || fail "--language fr: $(cat "$work/fr.err")"
+echo "PASS: $(basename "$deb"), $(du -h "$deb" | cut -f1); $version; fit and the languages work from the unpacked root"

@@ -50,3 +50,11 @@ add_dependencies(tst_replaywindow coilpilot)
 add_test(NAME ui.replaywindow COMMAND tst_replaywindow)
 set_tests_properties(ui.replaywindow PROPERTIES LABELS gui TIMEOUT 180 ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
                      ENVIRONMENT_MODIFICATION "DISPLAY=unset:")
+
+add_executable(tst_language tst_language.cpp)
+target_link_libraries(tst_language PRIVATE coilpilot_app CoilPilot::ui Qt6::Charts Qt6::Test)
+target_include_directories(tst_language PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(tst_language PRIVATE COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME ui.language COMMAND tst_language)
+set_tests_properties(ui.language PROPERTIES LABELS gui TIMEOUT 180 ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
+                     ENVIRONMENT_MODIFICATION "DISPLAY=unset:")

@@ -112,7 +112,7 @@ private slots:
         // THEN the fit uses 14 and says so
         QCOMPARE(dialog.registration()->usedPoints, 14);
         const QString fre = dialog.findChild<QLabel *>(QStringLiteral("freLabel"))->text();
-        QVERIFY2(fre.contains(QStringLiteral("over 14 fiducials (1 left out)")), qPrintable(fre));
+        QVERIFY2(fre.contains(QStringLiteral("fiducials used: 14, left out: 1")), qPrintable(fre));
 
         // A base file that cannot be paired (3 points, no labels) leaves OK disabled.
         QTemporaryDir dir;

@@ -63,7 +63,7 @@ private slots:
     {
         const ui::GlProbe probe = ui::probeOpenGl();
         QVERIFY(!probe.available);
-        QVERIFY2(probe.reason.contains(QStringLiteral("offscreen")), qPrintable(probe.reason));
+        QVERIFY2(probe.reason().contains(QStringLiteral("offscreen")), qPrintable(probe.reason()));
     }
 
     void windowShowsWhyThe3dViewIsMissingAndStillWorks()

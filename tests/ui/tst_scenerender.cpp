@@ -177,7 +177,7 @@ private slots:
         QVERIFY2(QGuiApplication::platformName() == QStringLiteral("xcb"),
                  "render tests need an X display: run them under xvfb-run (README)");
         const coil::ui::GlProbe probe = coil::ui::probeOpenGl();
-        QVERIFY2(probe.available, qPrintable(QStringLiteral("no OpenGL: ") + probe.reason));
+        QVERIFY2(probe.available, qPrintable(QStringLiteral("no OpenGL: ") + probe.reason()));
     }
 
     void robotPathLandmarksAndTargetsAppearWhereTheyProject()

@@ -1,0 +1,989 @@
+<?xml version="1.0" encoding="utf-8"?>
+<!DOCTYPE TS>
+<TS version="2.1" language="de_DE">
+<context>
+    <name>coil::app::ConsoleController</name>
+    <message>
+        <source>Import</source>
+        <translation>Import</translation>
+    </message>
+    <message>
+        <source>Save registration to bench profile</source>
+        <translation>Registrierung im Bench-Profil speichern</translation>
+    </message>
+    <message>
+        <source>Bench profile (*.json)</source>
+        <translation>Bench-Profil (*.json)</translation>
+    </message>
+</context>
+<context>
+    <name>coil::ui::GlProbe</name>
+    <message>
+        <source>no OpenGL context can be created on the &quot;%1&quot; display platform</source>
+        <translation>auf der Anzeigeplattform „%1“ lässt sich kein OpenGL-Kontext anlegen</translation>
+    </message>
+    <message>
+        <source>an OpenGL context was created on &quot;%1&quot; but cannot be made current</source>
+        <translation>auf „%1“ wurde ein OpenGL-Kontext angelegt, lässt sich aber nicht aktivieren</translation>
+    </message>
+</context>
+<context>
+    <name>coil::ui::LandmarkImportDialog</name>
+    <message>
+        <source>not stated in the file; %1 assumed</source>
+        <translation>in der Datei nicht angegeben; %1 angenommen</translation>
+    </message>
+    <message>
+        <source>LPS, as stated in the file</source>
+        <translation>LPS, wie in der Datei angegeben</translation>
+    </message>
+    <message>
+        <source>%1, as stated in the file; converted to LPS</source>
+        <translation>%1, wie in der Datei angegeben; nach LPS umgerechnet</translation>
+    </message>
+    <message>
+        <source>CT fiducials: %1, base fiducials: %2, and their labels do not pair them</source>
+        <translation>CT-Passermarken: %1, Basis-Passermarken: %2, und ihre Bezeichnungen ordnen sie einander nicht zu</translation>
+    </message>
+    <message>
+        <source>Import landmarks</source>
+        <translation>Landmarken importieren</translation>
+    </message>
+    <message>
+        <source>&lt;b&gt;%1&lt;/b&gt;&lt;br&gt;%2%3 · points: %L4&lt;br&gt;Coordinate system: %5</source>
+        <translation>&lt;b&gt;%1&lt;/b&gt;&lt;br&gt;%2%3 · Punkte: %L4&lt;br&gt;Koordinatensystem: %5</translation>
+    </message>
+    <message>
+        <source>Label</source>
+        <translation>Bezeichnung</translation>
+    </message>
+    <message>
+        <source>L (mm)</source>
+        <translation>L (mm)</translation>
+    </message>
+    <message>
+        <source>P (mm)</source>
+        <translation>P (mm)</translation>
+    </message>
+    <message>
+        <source>S (mm)</source>
+        <translation>S (mm)</translation>
+    </message>
+    <message>
+        <source>CT → base registration</source>
+        <translation>Registrierung CT → Basis</translation>
+    </message>
+    <message>
+        <source>The bench profile&apos;s: %1</source>
+        <translation>Die des Bench-Profils: %1</translation>
+    </message>
+    <message>
+        <source>From paired fiducials (CT and base frame):</source>
+        <translation>Aus gepaarten Passermarken (CT und Basisrahmen):</translation>
+    </message>
+    <message>
+        <source>none</source>
+        <translation>keine</translation>
+    </message>
+    <message>
+        <source>Fiducials</source>
+        <translation>Passermarken</translation>
+    </message>
+    <message>
+        <source>Landmarks (*.mrk.json *.json *.fcsv *.vtp *.vtk *.csv *.txt)</source>
+        <translation>Landmarken (*.mrk.json *.json *.fcsv *.vtp *.vtk *.csv *.txt)</translation>
+    </message>
+    <message>
+        <source>CT fiducials…</source>
+        <translation>CT-Passermarken…</translation>
+    </message>
+    <message>
+        <source>Base fiducials…</source>
+        <translation>Basis-Passermarken…</translation>
+    </message>
+    <message>
+        <source>Fit a uniform scale too (similarity)</source>
+        <translation>Auch einen einheitlichen Maßstab anpassen (Ähnlichkeit)</translation>
+    </message>
+    <message>
+        <source>Use</source>
+        <translation>Verwenden</translation>
+    </message>
+    <message>
+        <source>Fiducial</source>
+        <translation>Passermarke</translation>
+    </message>
+    <message>
+        <source>Residual (mm)</source>
+        <translation>Residuum (mm)</translation>
+    </message>
+    <message>
+        <source>Save to bench profile…</source>
+        <translation>Im Bench-Profil speichern…</translation>
+    </message>
+    <message>
+        <source>Use as the path</source>
+        <translation>Als Pfad verwenden</translation>
+    </message>
+    <message>
+        <source>identity (the landmarks are in the base frame)</source>
+        <translation>Identität (die Landmarken sind im Basisrahmen)</translation>
+    </message>
+    <message>
+        <source>rotation %L1°, translation (%2, %3, %4) mm%5</source>
+        <translation>Drehung %L1°, Verschiebung (%2; %3; %4) mm%5</translation>
+    </message>
+    <message>
+        <source>, scale %L1</source>
+        <translation>, Maßstab %L1</translation>
+    </message>
+    <message>
+        <source>%1 · points: %2 (%3)</source>
+        <translation>%1 · Punkte: %2 (%3)</translation>
+    </message>
+    <message>
+        <source>%1 · points: %2 (the numbers as written, in the base frame)</source>
+        <translation>%1 · Punkte: %2 (die Zahlen wie geschrieben, im Basisrahmen)</translation>
+    </message>
+    <message>
+        <source>Choose the CT fiducials and the same fiducials in the base frame.</source>
+        <translation>Wählen Sie die CT-Passermarken und dieselben Passermarken im Basisrahmen.</translation>
+    </message>
+    <message>
+        <source>FRE %L1 mm · fiducials used: %2%3. %4</source>
+        <translation>FRE %L1 mm · verwendete Passermarken: %2%3. %4</translation>
+    </message>
+    <message>
+        <source>, left out: %1</source>
+        <translation>, ausgelassen: %1</translation>
+    </message>
+</context>
+<context>
+    <name>coil::ui::MainWindow</name>
+    <message>
+        <source>Import landmarks</source>
+        <translation>Landmarken importieren</translation>
+    </message>
+    <message>
+        <source>Landmarks (*.mrk.json *.json *.fcsv *.vtp *.vtk *.csv *.txt *.xyz);;All files (*)</source>
+        <translation>Landmarken (*.mrk.json *.json *.fcsv *.vtp *.vtk *.csv *.txt *.xyz);;Alle Dateien (*)</translation>
+    </message>
+    <message>
+        <source>Import anatomy</source>
+        <translation>Anatomie importieren</translation>
+    </message>
+    <message>
+        <source>Meshes and CT volumes (*.stl *.ply *.obj *.vtp *.vtk *.nrrd *.nhdr *.mha *.mhd *.nii *.nii.gz);;All files (*)</source>
+        <translation>Netze und CT-Volumen (*.stl *.ply *.obj *.vtp *.vtk *.nrrd *.nhdr *.mha *.mhd *.nii *.nii.gz);;Alle Dateien (*)</translation>
+    </message>
+    <message>
+        <source>Replay session</source>
+        <translation>Sitzung wiedergeben</translation>
+    </message>
+    <message>
+        <source>CoilPilot sessions (*.coilsession);;All files (*)</source>
+        <translation>CoilPilot-Sitzungen (*.coilsession);;Alle Dateien (*)</translation>
+    </message>
+    <message>
+        <source>Keyboard</source>
+        <translation>Tastatur</translation>
+    </message>
+    <message>
+        <source>&lt;table&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Esc&lt;/b&gt;&lt;/td&gt;&lt;td&gt;E-stop, from any state&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;F5 / Space / F6&lt;/b&gt;&lt;/td&gt;&lt;td&gt;start, pause, resume tracing&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;M&lt;/b&gt;&lt;/td&gt;&lt;td&gt;manual contact on or off&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;← → ↑ ↓&lt;/b&gt;&lt;/td&gt;&lt;td&gt;jog the tip across the tool, in the view&apos;s frame&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Page Up / Down&lt;/b&gt;&lt;/td&gt;&lt;td&gt;jog along the tool, toward / away from the tissue&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;+ / −&lt;/b&gt;&lt;/td&gt;&lt;td&gt;jog step larger / smaller&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;X&lt;/b&gt;, then &lt;b&gt;Q/A W/S E/D&lt;/b&gt;&lt;/td&gt;&lt;td&gt;expert: chamber 1, 2, 3 up / down&lt;/td&gt;&lt;/tr&gt;&lt;/table&gt;&lt;p&gt;Motion stops when the key is released or the window loses focus.&lt;/p&gt;</source>
+        <translation>&lt;table&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Esc&lt;/b&gt;&lt;/td&gt;&lt;td&gt;Not-Aus, aus jedem Zustand&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;F5 / Leertaste / F6&lt;/b&gt;&lt;/td&gt;&lt;td&gt;Nachfahren starten, pausieren, fortsetzen&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;M&lt;/b&gt;&lt;/td&gt;&lt;td&gt;manuellen Kontakt ein- oder ausschalten&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;← → ↑ ↓&lt;/b&gt;&lt;/td&gt;&lt;td&gt;die Spitze quer zum Werkzeug verfahren, im Bezugssystem der Ansicht&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Bild auf / ab&lt;/b&gt;&lt;/td&gt;&lt;td&gt;längs des Werkzeugs verfahren, zum Gewebe hin / davon weg&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;+ / −&lt;/b&gt;&lt;/td&gt;&lt;td&gt;Schrittweite größer / kleiner&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;X&lt;/b&gt;, dann &lt;b&gt;Q/A W/S E/D&lt;/b&gt;&lt;/td&gt;&lt;td&gt;Experte: Kammer 1, 2, 3 auf / ab&lt;/td&gt;&lt;/tr&gt;&lt;/table&gt;&lt;p&gt;Die Bewegung stoppt, sobald die Taste losgelassen wird oder das Fenster den Fokus verliert.&lt;/p&gt;</translation>
+    </message>
+    <message>
+        <source>About CoilPilot</source>
+        <translation>Über CoilPilot</translation>
+    </message>
+    <message>
+        <source>&lt;b&gt;CoilPilot %1&lt;/b&gt;&lt;p&gt;Bench console for a soft robotic catheter that implants coiled anchors into the beating heart.&lt;/p&gt;</source>
+        <translation>&lt;b&gt;CoilPilot %1&lt;/b&gt;&lt;p&gt;Bench-Konsole für einen weichen Roboterkatheter, der spiralförmige Anker in das schlagende Herz implantiert.&lt;/p&gt;</translation>
+    </message>
+    <message>
+        <source>CoilPilot — replay of %1</source>
+        <translation>CoilPilot — Wiedergabe von %1</translation>
+    </message>
+    <message>
+        <source>CoilPilot</source>
+        <translation>CoilPilot</translation>
+    </message>
+    <message>
+        <source>E-STOP</source>
+        <translation>NOT-AUS</translation>
+    </message>
+    <message>
+        <source>Stop every pump now (Esc), from any state</source>
+        <translation>Alle Pumpen sofort stoppen (Esc), aus jedem Zustand</translation>
+    </message>
+    <message>
+        <source>Reset E-stop</source>
+        <translation>Not-Aus zurücksetzen</translation>
+    </message>
+    <message>
+        <source>E-STOP — pumps stopped and latched · make the bench safe, then Reset E-stop</source>
+        <translation>NOT-AUS — Pumpen gestoppt und verriegelt · den Aufbau sichern, dann „Not-Aus zurücksetzen“</translation>
+    </message>
+    <message>
+        <source>&amp;Start tracing</source>
+        <translation>Nachfahren &amp;starten</translation>
+    </message>
+    <message>
+        <source>&amp;Pause</source>
+        <translation>&amp;Pause</translation>
+    </message>
+    <message>
+        <source>&amp;Resume</source>
+        <translation>&amp;Fortsetzen</translation>
+    </message>
+    <message>
+        <source>&amp;Manual contact</source>
+        <translation>&amp;Manueller Kontakt</translation>
+    </message>
+    <message>
+        <source>E&amp;xpert: chambers</source>
+        <translation>E&amp;xperte: Kammern</translation>
+    </message>
+    <message>
+        <source>Control</source>
+        <translation>Steuerung</translation>
+    </message>
+    <message>
+        <source>Front</source>
+        <translation>Vorne</translation>
+    </message>
+    <message>
+        <source>Top</source>
+        <translation>Oben</translation>
+    </message>
+    <message>
+        <source>Along tool</source>
+        <translation>Werkzeugachse</translation>
+    </message>
+    <message>
+        <source>&amp;File</source>
+        <translation>&amp;Datei</translation>
+    </message>
+    <message>
+        <source>Import &amp;landmarks…</source>
+        <translation>&amp;Landmarken importieren…</translation>
+    </message>
+    <message>
+        <source>Import &amp;anatomy…</source>
+        <translation>&amp;Anatomie importieren…</translation>
+    </message>
+    <message>
+        <source>&amp;Measure implants…</source>
+        <translation>Implantate &amp;vermessen…</translation>
+    </message>
+    <message>
+        <source>&amp;Replay session…</source>
+        <translation>Sitzung &amp;wiedergeben…</translation>
+    </message>
+    <message>
+        <source>&amp;Quit</source>
+        <translation>&amp;Beenden</translation>
+    </message>
+    <message>
+        <source>&amp;Control</source>
+        <translation>&amp;Steuerung</translation>
+    </message>
+    <message>
+        <source>&amp;Vent chambers</source>
+        <translation>Kammern &amp;entlüften</translation>
+    </message>
+    <message>
+        <source>Every chamber to zero at the controller&apos;s safe rate (the robot at rest)</source>
+        <translation>Alle Kammern mit der sicheren Rate der Steuerung auf null (der Roboter in Ruhe)</translation>
+    </message>
+    <message>
+        <source>&amp;View</source>
+        <translation>&amp;Ansicht</translation>
+    </message>
+    <message>
+        <source>&amp;Reset view</source>
+        <translation>Ansicht &amp;zurücksetzen</translation>
+    </message>
+    <message>
+        <source>&amp;Language</source>
+        <translation>&amp;Sprache</translation>
+    </message>
+    <message>
+        <source>&amp;Help</source>
+        <translation>&amp;Hilfe</translation>
+    </message>
+    <message>
+        <source>&amp;Keyboard</source>
+        <translation>&amp;Tastatur</translation>
+    </message>
+    <message>
+        <source>&amp;About CoilPilot</source>
+        <translation>Ü&amp;ber CoilPilot</translation>
+    </message>
+    <message>
+        <source>Target %1</source>
+        <translation>Ziel %1</translation>
+    </message>
+    <message>
+        <source>Close the loop on projected target %1, then contact by keyboard</source>
+        <translation>Den Regelkreis auf das projizierte Ziel %1 schließen, dann Kontakt per Tastatur</translation>
+    </message>
+    <message>
+        <source>Abort</source>
+        <translation>Abbrechen</translation>
+    </message>
+    <message>
+        <source>Stop the procedure: SAFE HOLD, no motion until checked again</source>
+        <translation>Den Ablauf stoppen: SICHERER HALT, keine Bewegung bis zur erneuten Prüfung</translation>
+    </message>
+    <message>
+        <source>Turn handle (sim)</source>
+        <translation>Griff drehen (Sim.)</translation>
+    </message>
+    <message>
+        <source>On the simulated bench: the operator&apos;s hands turning the delivery handle</source>
+        <translation>Am simulierten Aufbau: die Hände des Bedieners drehen den Einführgriff</translation>
+    </message>
+    <message>
+        <source>Device</source>
+        <translation>Gerät</translation>
+    </message>
+    <message>
+        <source>State</source>
+        <translation>Zustand</translation>
+    </message>
+    <message>
+        <source>Detail</source>
+        <translation>Detail</translation>
+    </message>
+    <message>
+        <source>Procedure</source>
+        <translation>Ablauf</translation>
+    </message>
+    <message>
+        <source>Devices</source>
+        <translation>Geräte</translation>
+    </message>
+    <message>
+        <source>Chamber pressures</source>
+        <translation>Kammerdrücke</translation>
+    </message>
+    <message>
+        <source>Tip error</source>
+        <translation>Spitzenfehler</translation>
+    </message>
+    <message>
+        <source>Handle torque</source>
+        <translation>Drehmoment am Griff</translation>
+    </message>
+    <message>
+        <source>Messages</source>
+        <translation>Meldungen</translation>
+    </message>
+    <message>
+        <source>kPa</source>
+        <translation>kPa</translation>
+    </message>
+    <message>
+        <source>set 1</source>
+        <translation>Soll 1</translation>
+    </message>
+    <message>
+        <source>set 2</source>
+        <translation>Soll 2</translation>
+    </message>
+    <message>
+        <source>set 3</source>
+        <translation>Soll 3</translation>
+    </message>
+    <message>
+        <source>chamber 1</source>
+        <translation>Kammer 1</translation>
+    </message>
+    <message>
+        <source>chamber 2</source>
+        <translation>Kammer 2</translation>
+    </message>
+    <message>
+        <source>chamber 3</source>
+        <translation>Kammer 3</translation>
+    </message>
+    <message>
+        <source>mm</source>
+        <translation>mm</translation>
+    </message>
+    <message>
+        <source>tip error</source>
+        <translation>Spitzenfehler</translation>
+    </message>
+    <message>
+        <source>N·mm</source>
+        <translation>N·mm</translation>
+    </message>
+    <message>
+        <source>torque</source>
+        <translation>Drehmoment</translation>
+    </message>
+    <message>
+        <source>preload</source>
+        <translation>Vorspannung</translation>
+    </message>
+    <message>
+        <source>expected peak</source>
+        <translation>erwartete Spitze</translation>
+    </message>
+    <message>
+        <source>3D view unavailable</source>
+        <translation>3D-Ansicht nicht verfügbar</translation>
+    </message>
+    <message>
+        <source>REPLAY — %1 · a recorded session: nothing here moves the robot</source>
+        <translation>WIEDERGABE — %1 · eine aufgezeichnete Sitzung: nichts hier bewegt den Roboter</translation>
+    </message>
+    <message>
+        <source>Replay</source>
+        <translation>Wiedergabe</translation>
+    </message>
+    <message>
+        <source>Path</source>
+        <translation>Pfad</translation>
+    </message>
+    <message>
+        <source>Goals</source>
+        <translation>Sollpunkte</translation>
+    </message>
+    <message>
+        <source>Step</source>
+        <translation>Schritt</translation>
+    </message>
+    <message>
+        <source>Next</source>
+        <translation>Als Nächstes</translation>
+    </message>
+    <message>
+        <source>Tip</source>
+        <translation>Spitze</translation>
+    </message>
+    <message>
+        <source>Go to</source>
+        <translation>Anfahren</translation>
+    </message>
+    <message>
+        <source>Anchor</source>
+        <translation>Anker</translation>
+    </message>
+    <message>
+        <source>Contact</source>
+        <translation>Kontakt</translation>
+    </message>
+    <message>
+        <source>%1 (recorded)</source>
+        <translation>%1 (aufgezeichnet)</translation>
+    </message>
+    <message>
+        <source>no path</source>
+        <translation>kein Pfad</translation>
+    </message>
+    <message>
+        <source>step %L1 mm</source>
+        <translation>Schritt %L1 mm</translation>
+    </message>
+    <message>
+        <source>IDLE</source>
+        <translation>LEERLAUF</translation>
+    </message>
+    <message>
+        <source>AUTO</source>
+        <translation>AUTO</translation>
+    </message>
+    <message>
+        <source>MANUAL</source>
+        <translation>MANUELL</translation>
+    </message>
+    <message>
+        <source>HOLD</source>
+        <translation>HALTEN</translation>
+    </message>
+    <message>
+        <source>SAFE HOLD</source>
+        <translation>SICHERER HALT</translation>
+    </message>
+    <message>
+        <source>Idle</source>
+        <comment>anchor procedure state</comment>
+        <translation>Leerlauf</translation>
+    </message>
+    <message>
+        <source>Ready</source>
+        <comment>anchor procedure state</comment>
+        <translation>Bereit</translation>
+    </message>
+    <message>
+        <source>Planned</source>
+        <comment>anchor procedure state</comment>
+        <translation>Geplant</translation>
+    </message>
+    <message>
+        <source>Load</source>
+        <comment>anchor procedure state</comment>
+        <translation>Laden</translation>
+    </message>
+    <message>
+        <source>Navigate</source>
+        <comment>anchor procedure state</comment>
+        <translation>Navigieren</translation>
+    </message>
+    <message>
+        <source>Contact</source>
+        <comment>anchor procedure state</comment>
+        <translation>Kontakt</translation>
+    </message>
+    <message>
+        <source>Implant</source>
+        <comment>anchor procedure state</comment>
+        <translation>Implantieren</translation>
+    </message>
+    <message>
+        <source>Verify</source>
+        <comment>anchor procedure state</comment>
+        <translation>Prüfen</translation>
+    </message>
+    <message>
+        <source>Done</source>
+        <comment>anchor procedure state</comment>
+        <translation>Fertig</translation>
+    </message>
+    <message>
+        <source>Safe hold</source>
+        <comment>anchor procedure state</comment>
+        <translation>Sicherer Halt</translation>
+    </message>
+    <message>
+        <source>disconnected</source>
+        <translation>getrennt</translation>
+    </message>
+    <message>
+        <source>connected</source>
+        <translation>verbunden</translation>
+    </message>
+    <message>
+        <source>streaming</source>
+        <translation>sendet</translation>
+    </message>
+    <message>
+        <source>fault</source>
+        <translation>Fehler</translation>
+    </message>
+    <message>
+        <source>Check bench</source>
+        <translation>Aufbau prüfen</translation>
+    </message>
+    <message>
+        <source>Plan anchors</source>
+        <translation>Anker planen</translation>
+    </message>
+    <message>
+        <source>Load anchor 1</source>
+        <translation>Anker 1 laden</translation>
+    </message>
+    <message>
+        <source>Navigate</source>
+        <translation>Navigieren</translation>
+    </message>
+    <message>
+        <source>Navigating…</source>
+        <translation>Navigiert…</translation>
+    </message>
+    <message>
+        <source>Implant</source>
+        <translation>Implantieren</translation>
+    </message>
+    <message>
+        <source>Turn the handle…</source>
+        <translation>Griff drehen…</translation>
+    </message>
+    <message>
+        <source>Finish</source>
+        <translation>Abschließen</translation>
+    </message>
+    <message>
+        <source>Load anchor %1</source>
+        <translation>Anker %1 laden</translation>
+    </message>
+    <message>
+        <source>New run</source>
+        <translation>Neuer Durchlauf</translation>
+    </message>
+    <message>
+        <source>%1 of %2 → target %3 · %4</source>
+        <translation>%1 von %2 → Ziel %3 · %4</translation>
+    </message>
+    <message>
+        <source>Done · anchors implanted: %1</source>
+        <translation>Fertig · implantierte Anker: %1</translation>
+    </message>
+    <message>
+        <source> · preload reached</source>
+        <translation> · Vorspannung erreicht</translation>
+    </message>
+    <message>
+        <source> · %L1 N·mm</source>
+        <translation> · %L1 N·mm</translation>
+    </message>
+    <message>
+        <source>plate not tracked</source>
+        <translation>Platte nicht erfasst</translation>
+    </message>
+    <message>
+        <source>in contact · about %L1 N</source>
+        <translation>in Kontakt · etwa %L1 N</translation>
+    </message>
+    <message>
+        <source>%L1 mm clear</source>
+        <translation>%L1 mm Abstand</translation>
+    </message>
+    <message>
+        <source>ANCHOR %1 IMPLANTED</source>
+        <translation>ANKER %1 IMPLANTIERT</translation>
+    </message>
+    <message>
+        <source>tracker — Hz</source>
+        <translation>Tracker — Hz</translation>
+    </message>
+    <message>
+        <source>Ready</source>
+        <translation>Bereit</translation>
+    </message>
+    <message>
+        <source>Start tracing, or go to a target</source>
+        <translation>Nachfahren starten oder ein Ziel anfahren</translation>
+    </message>
+    <message>
+        <source>no tracker data</source>
+        <translation>keine Trackerdaten</translation>
+    </message>
+    <message>
+        <source>tracker %L1 Hz</source>
+        <translation>Tracker %L1 Hz</translation>
+    </message>
+    <message>
+        <source>%L1 fps</source>
+        <translation>%L1 B/s</translation>
+    </message>
+    <message>
+        <source>(%L1, %L2, %L3) mm, error %L4 mm</source>
+        <translation>(%L1; %L2; %L3) mm, Fehler %L4 mm</translation>
+    </message>
+    <message>
+        <source>Closing on target %1</source>
+        <translation>Regelt auf Ziel %1</translation>
+    </message>
+    <message>
+        <source>Manual contact follows on arrival</source>
+        <translation>Bei Ankunft folgt der manuelle Kontakt</translation>
+    </message>
+    <message>
+        <source>Tracing goal %1 of %2</source>
+        <translation>Fährt Sollpunkt %1 von %2 nach</translation>
+    </message>
+    <message>
+        <source>Pause (Space) to stop</source>
+        <translation>Pause (Leertaste) zum Anhalten</translation>
+    </message>
+    <message>
+        <source>Expert: single chambers</source>
+        <translation>Experte: einzelne Kammern</translation>
+    </message>
+    <message>
+        <source>Manual contact</source>
+        <translation>Manueller Kontakt</translation>
+    </message>
+    <message>
+        <source>Q/A, W/S, E/D drive chambers 1, 2, 3</source>
+        <translation>Q/A, W/S, E/D steuern die Kammern 1, 2, 3</translation>
+    </message>
+    <message>
+        <source>Jog: arrows, Page Up/Down</source>
+        <translation>Verfahren: Pfeiltasten, Bild auf/ab</translation>
+    </message>
+    <message>
+        <source>Holding</source>
+        <translation>Hält</translation>
+    </message>
+    <message>
+        <source>Resume (F6) when it is safe</source>
+        <translation>Fortsetzen (F6), wenn es sicher ist</translation>
+    </message>
+    <message>
+        <source>Safe hold</source>
+        <translation>Sicherer Halt</translation>
+    </message>
+    <message>
+        <source>See the messages, fix the cause, then Reset</source>
+        <translation>Meldungen lesen, die Ursache beheben, dann zurücksetzen</translation>
+    </message>
+    <message>
+        <source>Make the bench safe, then Reset E-stop</source>
+        <translation>Den Aufbau sichern, dann „Not-Aus zurücksetzen“</translation>
+    </message>
+    <message>
+        <source>loop — Hz</source>
+        <translation>Regelung — Hz</translation>
+    </message>
+    <message>
+        <source>loop %L1 Hz</source>
+        <translation>Regelung %L1 Hz</translation>
+    </message>
+    <message>
+        <source> · EXPERT</source>
+        <translation> · EXPERTE</translation>
+    </message>
+    <message>
+        <source>MANUAL · EXPERT — Q/A W/S E/D: chambers 1–3 · Esc: E-STOP</source>
+        <translation>MANUELL · EXPERTE — Q/A W/S E/D: Kammern 1–3 · Esc: NOT-AUS</translation>
+    </message>
+    <message>
+        <source>MANUAL CONTACT — arrows: across the tool · PgUp/PgDn: along it · +/−: step · Esc: E-STOP</source>
+        <translation>MANUELLER KONTAKT — Pfeile: quer zum Werkzeug · Bild auf/ab: längs · +/−: Schritt · Esc: NOT-AUS</translation>
+    </message>
+    <message>
+        <source>E-STOP</source>
+        <comment>the emergency stop button: large, at most two short lines</comment>
+        <translation>NOT-AUS</translation>
+    </message>
+    <message>
+        <source>%L1 landmarks, %L2 points, %L3 mm</source>
+        <translation>%L1 Landmarken · %L2 Punkte · %L3 mm</translation>
+    </message>
+</context>
+<context>
+    <name>coil::ui::MeasureDialog</name>
+    <message>
+        <source>Open</source>
+        <translation>Öffnen</translation>
+    </message>
+    <message>
+        <source>Images (*.png *.jpg *.jpeg *.tif *.tiff *.bmp)</source>
+        <translation>Bilder (*.png *.jpg *.jpeg *.tif *.tiff *.bmp)</translation>
+    </message>
+    <message>
+        <source>Targets (*.json)</source>
+        <translation>Ziele (*.json)</translation>
+    </message>
+    <message>
+        <source>Calibration (*.json)</source>
+        <translation>Kalibrierung (*.json)</translation>
+    </message>
+    <message>
+        <source>Save report</source>
+        <translation>Bericht speichern</translation>
+    </message>
+    <message>
+        <source>JSON (*.json)</source>
+        <translation>JSON (*.json)</translation>
+    </message>
+    <message>
+        <source>Save overlay</source>
+        <translation>Überlagerung speichern</translation>
+    </message>
+    <message>
+        <source>PNG (*.png)</source>
+        <translation>PNG (*.png)</translation>
+    </message>
+    <message>
+        <source>Measure implants</source>
+        <translation>Implantate vermessen</translation>
+    </message>
+    <message>
+        <source>Photo</source>
+        <translation>Foto</translation>
+    </message>
+    <message>
+        <source>a top view of the plate with the ArUco marker</source>
+        <translation>eine Draufsicht der Platte mit dem ArUco-Marker</translation>
+    </message>
+    <message>
+        <source>Marker side</source>
+        <translation>Markerseite</translation>
+    </message>
+    <message>
+        <source> mm</source>
+        <translation> mm</translation>
+    </message>
+    <message>
+        <source>Plan targets</source>
+        <translation>Geplante Ziele</translation>
+    </message>
+    <message>
+        <source>optional: targets from the plan (coilpilot.targets/1)</source>
+        <translation>optional: Ziele aus dem Plan (coilpilot.targets/1)</translation>
+    </message>
+    <message>
+        <source>Calibration</source>
+        <translation>Kalibrierung</translation>
+    </message>
+    <message>
+        <source>optional: the camera&apos;s calibration (coilpilot.camera/1)</source>
+        <translation>optional: die Kalibrierung der Kamera (coilpilot.camera/1)</translation>
+    </message>
+    <message>
+        <source>Open…</source>
+        <translation>Öffnen…</translation>
+    </message>
+    <message>
+        <source>Measuring…</source>
+        <translation>Misst…</translation>
+    </message>
+    <message>
+        <source>Measure</source>
+        <translation>Messen</translation>
+    </message>
+    <message>
+        <source>Anchor</source>
+        <translation>Anker</translation>
+    </message>
+    <message>
+        <source>Target</source>
+        <translation>Ziel</translation>
+    </message>
+    <message>
+        <source>Error (mm)</source>
+        <translation>Fehler (mm)</translation>
+    </message>
+    <message>
+        <source>Anchor x, y (mm)</source>
+        <translation>Anker x; y (mm)</translation>
+    </message>
+    <message>
+        <source>Target x, y (mm)</source>
+        <translation>Ziel x; y (mm)</translation>
+    </message>
+    <message>
+        <source>Save report…</source>
+        <translation>Bericht speichern…</translation>
+    </message>
+    <message>
+        <source>Save overlay…</source>
+        <translation>Überlagerung speichern…</translation>
+    </message>
+    <message>
+        <source>Anchors implanted in this session: %1. The measurement is kept with them.</source>
+        <translation>In dieser Sitzung implantierte Anker: %1. Die Messung wird mit ihnen gespeichert.</translation>
+    </message>
+    <message>
+        <source>No anchors implanted in this session yet.</source>
+        <translation>In dieser Sitzung wurden noch keine Anker implantiert.</translation>
+    </message>
+    <message>
+        <source>Choose a photo of the plate first.</source>
+        <translation>Wählen Sie zuerst ein Foto der Platte.</translation>
+    </message>
+    <message>
+        <source>No photo measured yet.</source>
+        <translation>Noch kein Foto vermessen.</translation>
+    </message>
+    <message>
+        <source>No measurement.</source>
+        <translation>Keine Messung.</translation>
+    </message>
+    <message>
+        <source>Anchors: %1 · targets: %2 (%3). Error mean %4 mm, median %5, min %6, max %7. Anchors unmatched: %8.</source>
+        <translation>Anker: %1 · Ziele: %2 (%3). Fehler Mittel %4 mm, Median %5, Min. %6, Max. %7. Nicht zugeordnete Anker: %8.</translation>
+    </message>
+    <message>
+        <source>targets from the plan</source>
+        <translation>Ziele aus dem Plan</translation>
+    </message>
+    <message>
+        <source>targets from the photo</source>
+        <translation>Ziele aus dem Foto</translation>
+    </message>
+    <message>
+        <source>%1, %2</source>
+        <comment>x, y</comment>
+        <extracomment>a point on the plate, x and y; German and Spanish write decimal commas, so not &quot;, &quot;</extracomment>
+        <translation>%1; %2</translation>
+    </message>
+</context>
+<context>
+    <name>coil::ui::MessageLogModel</name>
+    <message>
+        <source>info</source>
+        <translation>Info</translation>
+    </message>
+    <message>
+        <source>warning</source>
+        <translation>Warnung</translation>
+    </message>
+    <message>
+        <source>error</source>
+        <translation>Fehler</translation>
+    </message>
+    <message>
+        <source>Time</source>
+        <translation>Zeit</translation>
+    </message>
+    <message>
+        <source>Level</source>
+        <translation>Stufe</translation>
+    </message>
+    <message>
+        <source>Message</source>
+        <translation>Meldung</translation>
+    </message>
+</context>
+<context>
+    <name>coil::ui::ReplayBar</name>
+    <message>
+        <source>Pause</source>
+        <translation>Pause</translation>
+    </message>
+    <message>
+        <source>Play</source>
+        <translation>Abspielen</translation>
+    </message>
+    <message>
+        <source>Play or pause (Space)</source>
+        <translation>Abspielen oder pausieren (Leertaste)</translation>
+    </message>
+    <message>
+        <source>◀ Event</source>
+        <translation>◀ Ereignis</translation>
+    </message>
+    <message>
+        <source>Event ▶</source>
+        <translation>Ereignis ▶</translation>
+    </message>
+    <message>
+        <source>Drag to scrub through the session</source>
+        <translation>Ziehen, um durch die Sitzung zu spulen</translation>
+    </message>
+    <message>
+        <source>Jump to a recorded event</source>
+        <translation>Zu einem aufgezeichneten Ereignis springen</translation>
+    </message>
+    <message>
+        <source>%L1×</source>
+        <comment>playback speed</comment>
+        <translation>%L1×</translation>
+    </message>
+    <message>
+        <source>Playback speed; the session&apos;s own time runs at this rate</source>
+        <translation>Wiedergabegeschwindigkeit; die Zeit der Sitzung läuft mit diesem Faktor</translation>
+    </message>
+</context>
+<context>
+    <name>coil::ui::SceneView</name>
+    <message>
+        <source>&lt;h2&gt;3D view unavailable&lt;/h2&gt;&lt;p&gt;%1.&lt;/p&gt;&lt;p&gt;The console works without it; run it on a display with OpenGL (for example under Xvfb with Mesa) to see the robot.&lt;/p&gt;</source>
+        <translation>&lt;h2&gt;3D-Ansicht nicht verfügbar&lt;/h2&gt;&lt;p&gt;%1.&lt;/p&gt;&lt;p&gt;Die Konsole funktioniert auch ohne sie; starten Sie sie auf einer Anzeige mit OpenGL (zum Beispiel unter Xvfb mit Mesa), um den Roboter zu sehen.&lt;/p&gt;</translation>
+    </message>
+</context>
+<context>
+    <name>coil::ui::StripChart</name>
+    <message>
+        <source>last %L1 s</source>
+        <translation>letzte %L1 s</translation>
+    </message>
+</context>
+</TS>

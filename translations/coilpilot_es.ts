@@ -1,0 +1,990 @@
+<?xml version="1.0" encoding="utf-8"?>
+<!DOCTYPE TS>
+<TS version="2.1" language="es_ES">
+<context>
+    <name>coil::app::ConsoleController</name>
+    <message>
+        <source>Import</source>
+        <translation>Importación</translation>
+    </message>
+    <message>
+        <source>Save registration to bench profile</source>
+        <translation>Guardar el registro en el perfil del banco</translation>
+    </message>
+    <message>
+        <source>Bench profile (*.json)</source>
+        <translation>Perfil del banco (*.json)</translation>
+    </message>
+</context>
+<context>
+    <name>coil::ui::GlProbe</name>
+    <message>
+        <source>no OpenGL context can be created on the &quot;%1&quot; display platform</source>
+        <translation>no se puede crear un contexto OpenGL en la plataforma de pantalla «%1»</translation>
+    </message>
+    <message>
+        <source>an OpenGL context was created on &quot;%1&quot; but cannot be made current</source>
+        <translation>se creó un contexto OpenGL en «%1», pero no se puede activar</translation>
+    </message>
+</context>
+<context>
+    <name>coil::ui::LandmarkImportDialog</name>
+    <message>
+        <source>not stated in the file; %1 assumed</source>
+        <translation>no indicado en el archivo; se supone %1</translation>
+    </message>
+    <message>
+        <source>LPS, as stated in the file</source>
+        <translation>LPS, según indica el archivo</translation>
+    </message>
+    <message>
+        <source>%1, as stated in the file; converted to LPS</source>
+        <translation>%1, según indica el archivo; convertido a LPS</translation>
+    </message>
+    <message>
+        <source>CT fiducials: %1, base fiducials: %2, and their labels do not pair them</source>
+        <translation>Fiduciales de TC: %1, fiduciales de la base: %2, y sus etiquetas no los emparejan</translation>
+    </message>
+    <message>
+        <source>Import landmarks</source>
+        <translation>Importar puntos de referencia</translation>
+    </message>
+    <message>
+        <source>&lt;b&gt;%1&lt;/b&gt;&lt;br&gt;%2%3 · points: %L4&lt;br&gt;Coordinate system: %5</source>
+        <translation>&lt;b&gt;%1&lt;/b&gt;&lt;br&gt;%2%3 · puntos: %L4&lt;br&gt;Sistema de coordenadas: %5</translation>
+    </message>
+    <message>
+        <source>Label</source>
+        <translation>Etiqueta</translation>
+    </message>
+    <message>
+        <source>L (mm)</source>
+        <translation>L (mm)</translation>
+    </message>
+    <message>
+        <source>P (mm)</source>
+        <translation>P (mm)</translation>
+    </message>
+    <message>
+        <source>S (mm)</source>
+        <translation>S (mm)</translation>
+    </message>
+    <message>
+        <source>CT → base registration</source>
+        <translation>Registro TC → base</translation>
+    </message>
+    <message>
+        <source>The bench profile&apos;s: %1</source>
+        <translation>La del perfil del banco: %1</translation>
+    </message>
+    <message>
+        <source>From paired fiducials (CT and base frame):</source>
+        <translation>A partir de fiduciales emparejados (TC y sistema de la base):</translation>
+    </message>
+    <message>
+        <source>none</source>
+        <translation>ninguno</translation>
+    </message>
+    <message>
+        <source>Fiducials</source>
+        <translation>Fiduciales</translation>
+    </message>
+    <message>
+        <source>Landmarks (*.mrk.json *.json *.fcsv *.vtp *.vtk *.csv *.txt)</source>
+        <translation>Puntos de referencia (*.mrk.json *.json *.fcsv *.vtp *.vtk *.csv *.txt)</translation>
+    </message>
+    <message>
+        <source>CT fiducials…</source>
+        <translation>Fiduciales de TC…</translation>
+    </message>
+    <message>
+        <source>Base fiducials…</source>
+        <translation>Fiduciales de la base…</translation>
+    </message>
+    <message>
+        <source>Fit a uniform scale too (similarity)</source>
+        <translation>Ajustar también una escala uniforme (semejanza)</translation>
+    </message>
+    <message>
+        <source>Use</source>
+        <translation>Usar</translation>
+    </message>
+    <message>
+        <source>Fiducial</source>
+        <translation>Fiducial</translation>
+    </message>
+    <message>
+        <source>Residual (mm)</source>
+        <translation>Residuo (mm)</translation>
+    </message>
+    <message>
+        <source>Save to bench profile…</source>
+        <translation>Guardar en el perfil del banco…</translation>
+    </message>
+    <message>
+        <source>Use as the path</source>
+        <translation>Usar como trayectoria</translation>
+    </message>
+    <message>
+        <source>identity (the landmarks are in the base frame)</source>
+        <translation>identidad (los puntos de referencia están en el sistema de la base)</translation>
+    </message>
+    <message>
+        <source>rotation %L1°, translation (%2, %3, %4) mm%5</source>
+        <translation>rotación %L1°, traslación (%2; %3; %4) mm%5</translation>
+    </message>
+    <message>
+        <source>, scale %L1</source>
+        <translation>, escala %L1</translation>
+    </message>
+    <message>
+        <source>%1 · points: %2 (%3)</source>
+        <translation>%1 · puntos: %2 (%3)</translation>
+    </message>
+    <message>
+        <source>%1 · points: %2 (the numbers as written, in the base frame)</source>
+        <translation>%1 · puntos: %2 (los números tal como están escritos, en el sistema de la base)</translation>
+    </message>
+    <message>
+        <source>Choose the CT fiducials and the same fiducials in the base frame.</source>
+        <translation>Elija los fiduciales de TC y los mismos fiduciales en el sistema de la base.</translation>
+    </message>
+    <message>
+        <source>FRE %L1 mm · fiducials used: %2%3. %4</source>
+        <translation>FRE %L1 mm · fiduciales usados: %2%3. %4</translation>
+    </message>
+    <message>
+        <source>, left out: %1</source>
+        <translation>, excluidos: %1</translation>
+    </message>
+</context>
+<context>
+    <name>coil::ui::MainWindow</name>
+    <message>
+        <source>Import landmarks</source>
+        <translation>Importar puntos de referencia</translation>
+    </message>
+    <message>
+        <source>Landmarks (*.mrk.json *.json *.fcsv *.vtp *.vtk *.csv *.txt *.xyz);;All files (*)</source>
+        <translation>Puntos de referencia (*.mrk.json *.json *.fcsv *.vtp *.vtk *.csv *.txt *.xyz);;Todos los archivos (*)</translation>
+    </message>
+    <message>
+        <source>Import anatomy</source>
+        <translation>Importar anatomía</translation>
+    </message>
+    <message>
+        <source>Meshes and CT volumes (*.stl *.ply *.obj *.vtp *.vtk *.nrrd *.nhdr *.mha *.mhd *.nii *.nii.gz);;All files (*)</source>
+        <translation>Mallas y volúmenes de TC (*.stl *.ply *.obj *.vtp *.vtk *.nrrd *.nhdr *.mha *.mhd *.nii *.nii.gz);;Todos los archivos (*)</translation>
+    </message>
+    <message>
+        <source>Replay session</source>
+        <translation>Reproducir sesión</translation>
+    </message>
+    <message>
+        <source>CoilPilot sessions (*.coilsession);;All files (*)</source>
+        <translation>Sesiones de CoilPilot (*.coilsession);;Todos los archivos (*)</translation>
+    </message>
+    <message>
+        <source>Keyboard</source>
+        <translation>Teclado</translation>
+    </message>
+    <message>
+        <source>&lt;table&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Esc&lt;/b&gt;&lt;/td&gt;&lt;td&gt;E-stop, from any state&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;F5 / Space / F6&lt;/b&gt;&lt;/td&gt;&lt;td&gt;start, pause, resume tracing&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;M&lt;/b&gt;&lt;/td&gt;&lt;td&gt;manual contact on or off&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;← → ↑ ↓&lt;/b&gt;&lt;/td&gt;&lt;td&gt;jog the tip across the tool, in the view&apos;s frame&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Page Up / Down&lt;/b&gt;&lt;/td&gt;&lt;td&gt;jog along the tool, toward / away from the tissue&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;+ / −&lt;/b&gt;&lt;/td&gt;&lt;td&gt;jog step larger / smaller&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;X&lt;/b&gt;, then &lt;b&gt;Q/A W/S E/D&lt;/b&gt;&lt;/td&gt;&lt;td&gt;expert: chamber 1, 2, 3 up / down&lt;/td&gt;&lt;/tr&gt;&lt;/table&gt;&lt;p&gt;Motion stops when the key is released or the window loses focus.&lt;/p&gt;</source>
+        <translation>&lt;table&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Esc&lt;/b&gt;&lt;/td&gt;&lt;td&gt;parada de emergencia, desde cualquier estado&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;F5 / Espacio / F6&lt;/b&gt;&lt;/td&gt;&lt;td&gt;iniciar, pausar, reanudar el trazado&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;M&lt;/b&gt;&lt;/td&gt;&lt;td&gt;activar o desactivar el contacto manual&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;← → ↑ ↓&lt;/b&gt;&lt;/td&gt;&lt;td&gt;mover la punta transversalmente a la herramienta, en el sistema de la vista&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Re Pág / Av Pág&lt;/b&gt;&lt;/td&gt;&lt;td&gt;mover a lo largo de la herramienta, hacia el tejido / alejándose de él&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;+ / −&lt;/b&gt;&lt;/td&gt;&lt;td&gt;paso mayor / menor&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;X&lt;/b&gt;, luego &lt;b&gt;Q/A W/S E/D&lt;/b&gt;&lt;/td&gt;&lt;td&gt;experto: cámara 1, 2, 3 arriba / abajo&lt;/td&gt;&lt;/tr&gt;&lt;/table&gt;&lt;p&gt;El movimiento se detiene al soltar la tecla o cuando la ventana pierde el foco.&lt;/p&gt;</translation>
+    </message>
+    <message>
+        <source>About CoilPilot</source>
+        <translation>Acerca de CoilPilot</translation>
+    </message>
+    <message>
+        <source>&lt;b&gt;CoilPilot %1&lt;/b&gt;&lt;p&gt;Bench console for a soft robotic catheter that implants coiled anchors into the beating heart.&lt;/p&gt;</source>
+        <translation>&lt;b&gt;CoilPilot %1&lt;/b&gt;&lt;p&gt;Consola de banco para un catéter robótico blando que implanta anclajes en espiral en el corazón latiente.&lt;/p&gt;</translation>
+    </message>
+    <message>
+        <source>CoilPilot — replay of %1</source>
+        <translation>CoilPilot — reproducción de %1</translation>
+    </message>
+    <message>
+        <source>CoilPilot</source>
+        <translation>CoilPilot</translation>
+    </message>
+    <message>
+        <source>E-STOP</source>
+        <translation>PARADA DE EMERGENCIA</translation>
+    </message>
+    <message>
+        <source>Stop every pump now (Esc), from any state</source>
+        <translation>Detener todas las bombas ya (Esc), desde cualquier estado</translation>
+    </message>
+    <message>
+        <source>Reset E-stop</source>
+        <translation>Rearmar la parada</translation>
+    </message>
+    <message>
+        <source>E-STOP — pumps stopped and latched · make the bench safe, then Reset E-stop</source>
+        <translation>PARADA DE EMERGENCIA — bombas detenidas y bloqueadas · asegure el banco y luego «Rearmar la parada»</translation>
+    </message>
+    <message>
+        <source>&amp;Start tracing</source>
+        <translation>&amp;Iniciar trazado</translation>
+    </message>
+    <message>
+        <source>&amp;Pause</source>
+        <translation>&amp;Pausa</translation>
+    </message>
+    <message>
+        <source>&amp;Resume</source>
+        <translation>&amp;Reanudar</translation>
+    </message>
+    <message>
+        <source>&amp;Manual contact</source>
+        <translation>Contacto &amp;manual</translation>
+    </message>
+    <message>
+        <source>E&amp;xpert: chambers</source>
+        <translation>E&amp;xperto: cámaras</translation>
+    </message>
+    <message>
+        <source>Control</source>
+        <translation>Control</translation>
+    </message>
+    <message>
+        <source>Front</source>
+        <translation>Frontal</translation>
+    </message>
+    <message>
+        <source>Top</source>
+        <translation>Superior</translation>
+    </message>
+    <message>
+        <source>Along tool</source>
+        <translation>Eje de la herramienta</translation>
+    </message>
+    <message>
+        <source>&amp;File</source>
+        <translation>&amp;Archivo</translation>
+    </message>
+    <message>
+        <source>Import &amp;landmarks…</source>
+        <translation>Importar &amp;puntos de referencia…</translation>
+    </message>
+    <message>
+        <source>Import &amp;anatomy…</source>
+        <translation>Importar &amp;anatomía…</translation>
+    </message>
+    <message>
+        <source>&amp;Measure implants…</source>
+        <translation>&amp;Medir implantes…</translation>
+    </message>
+    <message>
+        <source>&amp;Replay session…</source>
+        <translation>&amp;Reproducir sesión…</translation>
+    </message>
+    <message>
+        <source>&amp;Quit</source>
+        <translation>&amp;Salir</translation>
+    </message>
+    <message>
+        <source>&amp;Control</source>
+        <translation>&amp;Control</translation>
+    </message>
+    <message>
+        <source>&amp;Vent chambers</source>
+        <translation>&amp;Vaciar cámaras</translation>
+    </message>
+    <message>
+        <source>Every chamber to zero at the controller&apos;s safe rate (the robot at rest)</source>
+        <translation>Todas las cámaras a cero al ritmo seguro del controlador (el robot en reposo)</translation>
+    </message>
+    <message>
+        <source>&amp;View</source>
+        <translation>&amp;Ver</translation>
+    </message>
+    <message>
+        <source>&amp;Reset view</source>
+        <translation>&amp;Restablecer vista</translation>
+    </message>
+    <message>
+        <source>&amp;Language</source>
+        <translation>&amp;Idioma</translation>
+    </message>
+    <message>
+        <source>&amp;Help</source>
+        <translation>Ay&amp;uda</translation>
+    </message>
+    <message>
+        <source>&amp;Keyboard</source>
+        <translation>&amp;Teclado</translation>
+    </message>
+    <message>
+        <source>&amp;About CoilPilot</source>
+        <translation>&amp;Acerca de CoilPilot</translation>
+    </message>
+    <message>
+        <source>Target %1</source>
+        <translation>Objetivo %1</translation>
+    </message>
+    <message>
+        <source>Close the loop on projected target %1, then contact by keyboard</source>
+        <translation>Cerrar el lazo sobre el objetivo proyectado %1 y luego hacer contacto con el teclado</translation>
+    </message>
+    <message>
+        <source>Abort</source>
+        <translation>Abortar</translation>
+    </message>
+    <message>
+        <source>Stop the procedure: SAFE HOLD, no motion until checked again</source>
+        <translation>Detener el procedimiento: RETENCIÓN SEGURA, sin movimiento hasta volver a comprobar</translation>
+    </message>
+    <message>
+        <source>Turn handle (sim)</source>
+        <translation>Girar el mango (sim.)</translation>
+    </message>
+    <message>
+        <source>On the simulated bench: the operator&apos;s hands turning the delivery handle</source>
+        <translation>En el banco simulado: las manos del operador girando el mango de liberación</translation>
+    </message>
+    <message>
+        <source>Device</source>
+        <translation>Dispositivo</translation>
+    </message>
+    <message>
+        <source>State</source>
+        <translation>Estado</translation>
+    </message>
+    <message>
+        <source>Detail</source>
+        <translation>Detalle</translation>
+    </message>
+    <message>
+        <source>Procedure</source>
+        <translation>Procedimiento</translation>
+    </message>
+    <message>
+        <source>Devices</source>
+        <translation>Dispositivos</translation>
+    </message>
+    <message>
+        <source>Chamber pressures</source>
+        <translation>Presiones de las cámaras</translation>
+    </message>
+    <message>
+        <source>Tip error</source>
+        <translation>Error de la punta</translation>
+    </message>
+    <message>
+        <source>Handle torque</source>
+        <translation>Par en el mango</translation>
+    </message>
+    <message>
+        <source>Messages</source>
+        <translation>Mensajes</translation>
+    </message>
+    <message>
+        <source>kPa</source>
+        <translation>kPa</translation>
+    </message>
+    <message>
+        <source>set 1</source>
+        <translation>consigna 1</translation>
+    </message>
+    <message>
+        <source>set 2</source>
+        <translation>consigna 2</translation>
+    </message>
+    <message>
+        <source>set 3</source>
+        <translation>consigna 3</translation>
+    </message>
+    <message>
+        <source>chamber 1</source>
+        <translation>cámara 1</translation>
+    </message>
+    <message>
+        <source>chamber 2</source>
+        <translation>cámara 2</translation>
+    </message>
+    <message>
+        <source>chamber 3</source>
+        <translation>cámara 3</translation>
+    </message>
+    <message>
+        <source>mm</source>
+        <translation>mm</translation>
+    </message>
+    <message>
+        <source>tip error</source>
+        <translation>error de la punta</translation>
+    </message>
+    <message>
+        <source>N·mm</source>
+        <translation>N·mm</translation>
+    </message>
+    <message>
+        <source>torque</source>
+        <translation>par</translation>
+    </message>
+    <message>
+        <source>preload</source>
+        <translation>precarga</translation>
+    </message>
+    <message>
+        <source>expected peak</source>
+        <translation>pico esperado</translation>
+    </message>
+    <message>
+        <source>3D view unavailable</source>
+        <translation>Vista 3D no disponible</translation>
+    </message>
+    <message>
+        <source>REPLAY — %1 · a recorded session: nothing here moves the robot</source>
+        <translation>REPRODUCCIÓN — %1 · una sesión grabada: nada de aquí mueve el robot</translation>
+    </message>
+    <message>
+        <source>Replay</source>
+        <translation>Reproducción</translation>
+    </message>
+    <message>
+        <source>Path</source>
+        <translation>Trayectoria</translation>
+    </message>
+    <message>
+        <source>Goals</source>
+        <translation>Metas</translation>
+    </message>
+    <message>
+        <source>Step</source>
+        <translation>Paso</translation>
+    </message>
+    <message>
+        <source>Next</source>
+        <translation>Siguiente</translation>
+    </message>
+    <message>
+        <source>Tip</source>
+        <translation>Punta</translation>
+    </message>
+    <message>
+        <source>Go to</source>
+        <translation>Ir a</translation>
+    </message>
+    <message>
+        <source>Anchor</source>
+        <translation>Anclaje</translation>
+    </message>
+    <message>
+        <source>Contact</source>
+        <translation>Contacto</translation>
+    </message>
+    <message>
+        <source>%1 (recorded)</source>
+        <translation>%1 (grabado)</translation>
+    </message>
+    <message>
+        <source>no path</source>
+        <translation>sin trayectoria</translation>
+    </message>
+    <message>
+        <source>step %L1 mm</source>
+        <translation>paso %L1 mm</translation>
+    </message>
+    <message>
+        <source>IDLE</source>
+        <translation>INACTIVO</translation>
+    </message>
+    <message>
+        <source>AUTO</source>
+        <translation>AUTO</translation>
+    </message>
+    <message>
+        <source>MANUAL</source>
+        <translation>MANUAL</translation>
+    </message>
+    <message>
+        <source>HOLD</source>
+        <translation>RETENCIÓN</translation>
+    </message>
+    <message>
+        <source>SAFE HOLD</source>
+        <translation>RETENCIÓN SEGURA</translation>
+    </message>
+    <message>
+        <source>Idle</source>
+        <comment>anchor procedure state</comment>
+        <translation>Inactivo</translation>
+    </message>
+    <message>
+        <source>Ready</source>
+        <comment>anchor procedure state</comment>
+        <translation>Listo</translation>
+    </message>
+    <message>
+        <source>Planned</source>
+        <comment>anchor procedure state</comment>
+        <translation>Planificado</translation>
+    </message>
+    <message>
+        <source>Load</source>
+        <comment>anchor procedure state</comment>
+        <translation>Carga</translation>
+    </message>
+    <message>
+        <source>Navigate</source>
+        <comment>anchor procedure state</comment>
+        <translation>Navegación</translation>
+    </message>
+    <message>
+        <source>Contact</source>
+        <comment>anchor procedure state</comment>
+        <translation>Contacto</translation>
+    </message>
+    <message>
+        <source>Implant</source>
+        <comment>anchor procedure state</comment>
+        <translation>Implantación</translation>
+    </message>
+    <message>
+        <source>Verify</source>
+        <comment>anchor procedure state</comment>
+        <translation>Verificación</translation>
+    </message>
+    <message>
+        <source>Done</source>
+        <comment>anchor procedure state</comment>
+        <translation>Terminado</translation>
+    </message>
+    <message>
+        <source>Safe hold</source>
+        <comment>anchor procedure state</comment>
+        <translation>Retención segura</translation>
+    </message>
+    <message>
+        <source>disconnected</source>
+        <translation>desconectado</translation>
+    </message>
+    <message>
+        <source>connected</source>
+        <translation>conectado</translation>
+    </message>
+    <message>
+        <source>streaming</source>
+        <translation>transmitiendo</translation>
+    </message>
+    <message>
+        <source>fault</source>
+        <translation>fallo</translation>
+    </message>
+    <message>
+        <source>Check bench</source>
+        <translation>Comprobar el banco</translation>
+    </message>
+    <message>
+        <source>Plan anchors</source>
+        <translation>Planificar anclajes</translation>
+    </message>
+    <message>
+        <source>Load anchor 1</source>
+        <translation>Cargar el anclaje 1</translation>
+    </message>
+    <message>
+        <source>Navigate</source>
+        <translation>Navegar</translation>
+    </message>
+    <message>
+        <source>Navigating…</source>
+        <translation>Navegando…</translation>
+    </message>
+    <message>
+        <source>Implant</source>
+        <translation>Implantar</translation>
+    </message>
+    <message>
+        <source>Turn the handle…</source>
+        <translation>Gire el mango…</translation>
+    </message>
+    <message>
+        <source>Finish</source>
+        <translation>Finalizar</translation>
+    </message>
+    <message>
+        <source>Load anchor %1</source>
+        <translation>Cargar el anclaje %1</translation>
+    </message>
+    <message>
+        <source>New run</source>
+        <translation>Nueva serie</translation>
+    </message>
+    <message>
+        <source>%1 of %2 → target %3 · %4</source>
+        <translation>%1 de %2 → objetivo %3 · %4</translation>
+    </message>
+    <message>
+        <source>Done · anchors implanted: %1</source>
+        <translation>Terminado · anclajes implantados: %1</translation>
+    </message>
+    <message>
+        <source> · preload reached</source>
+        <translation> · precarga alcanzada</translation>
+    </message>
+    <message>
+        <source> · %L1 N·mm</source>
+        <translation> · %L1 N·mm</translation>
+    </message>
+    <message>
+        <source>plate not tracked</source>
+        <translation>placa no seguida</translation>
+    </message>
+    <message>
+        <source>in contact · about %L1 N</source>
+        <translation>en contacto · unos %L1 N</translation>
+    </message>
+    <message>
+        <source>%L1 mm clear</source>
+        <translation>%L1 mm de separación</translation>
+    </message>
+    <message>
+        <source>ANCHOR %1 IMPLANTED</source>
+        <translation>ANCLAJE %1 IMPLANTADO</translation>
+    </message>
+    <message>
+        <source>tracker — Hz</source>
+        <translation>seguimiento — Hz</translation>
+    </message>
+    <message>
+        <source>Ready</source>
+        <translation>Listo</translation>
+    </message>
+    <message>
+        <source>Start tracing, or go to a target</source>
+        <translation>Inicie el trazado o vaya a un objetivo</translation>
+    </message>
+    <message>
+        <source>no tracker data</source>
+        <translation>sin datos de seguimiento</translation>
+    </message>
+    <message>
+        <source>tracker %L1 Hz</source>
+        <translation>seguimiento %L1 Hz</translation>
+    </message>
+    <message>
+        <source>%L1 fps</source>
+        <translation>%L1 fps</translation>
+    </message>
+    <message>
+        <source>(%L1, %L2, %L3) mm, error %L4 mm</source>
+        <translation>(%L1; %L2; %L3) mm, error %L4 mm</translation>
+    </message>
+    <message>
+        <source>Closing on target %1</source>
+        <translation>Acercándose al objetivo %1</translation>
+    </message>
+    <message>
+        <source>Manual contact follows on arrival</source>
+        <translation>Al llegar sigue el contacto manual</translation>
+    </message>
+    <message>
+        <source>Tracing goal %1 of %2</source>
+        <translation>Trazando la meta %1 de %2</translation>
+    </message>
+    <message>
+        <source>Pause (Space) to stop</source>
+        <translation>Pausa (Espacio) para detener</translation>
+    </message>
+    <message>
+        <source>Expert: single chambers</source>
+        <translation>Experto: cámaras individuales</translation>
+    </message>
+    <message>
+        <source>Manual contact</source>
+        <translation>Contacto manual</translation>
+    </message>
+    <message>
+        <source>Q/A, W/S, E/D drive chambers 1, 2, 3</source>
+        <translation>Q/A, W/S, E/D mueven las cámaras 1, 2, 3</translation>
+    </message>
+    <message>
+        <source>Jog: arrows, Page Up/Down</source>
+        <translation>Mover: flechas, Re Pág/Av Pág</translation>
+    </message>
+    <message>
+        <source>Holding</source>
+        <translation>Retenido</translation>
+    </message>
+    <message>
+        <source>Resume (F6) when it is safe</source>
+        <translation>Reanude (F6) cuando sea seguro</translation>
+    </message>
+    <message>
+        <source>Safe hold</source>
+        <translation>Retención segura</translation>
+    </message>
+    <message>
+        <source>See the messages, fix the cause, then Reset</source>
+        <translation>Lea los mensajes, corrija la causa y luego rearme</translation>
+    </message>
+    <message>
+        <source>Make the bench safe, then Reset E-stop</source>
+        <translation>Asegure el banco y luego «Rearmar la parada»</translation>
+    </message>
+    <message>
+        <source>loop — Hz</source>
+        <translation>lazo — Hz</translation>
+    </message>
+    <message>
+        <source>loop %L1 Hz</source>
+        <translation>lazo %L1 Hz</translation>
+    </message>
+    <message>
+        <source> · EXPERT</source>
+        <translation> · EXPERTO</translation>
+    </message>
+    <message>
+        <source>MANUAL · EXPERT — Q/A W/S E/D: chambers 1–3 · Esc: E-STOP</source>
+        <translation>MANUAL · EXPERTO — Q/A W/S E/D: cámaras 1–3 · Esc: PARADA DE EMERGENCIA</translation>
+    </message>
+    <message>
+        <source>MANUAL CONTACT — arrows: across the tool · PgUp/PgDn: along it · +/−: step · Esc: E-STOP</source>
+        <translation>CONTACTO MANUAL — flechas: transversal a la herramienta · Re Pág/Av Pág: a lo largo · +/−: paso · Esc: PARADA DE EMERGENCIA</translation>
+    </message>
+    <message>
+        <source>E-STOP</source>
+        <comment>the emergency stop button: large, at most two short lines</comment>
+        <translation>PARADA DE
+EMERGENCIA</translation>
+    </message>
+    <message>
+        <source>%L1 landmarks, %L2 points, %L3 mm</source>
+        <translation>%L1 puntos de referencia · %L2 puntos · %L3 mm</translation>
+    </message>
+</context>
+<context>
+    <name>coil::ui::MeasureDialog</name>
+    <message>
+        <source>Open</source>
+        <translation>Abrir</translation>
+    </message>
+    <message>
+        <source>Images (*.png *.jpg *.jpeg *.tif *.tiff *.bmp)</source>
+        <translation>Imágenes (*.png *.jpg *.jpeg *.tif *.tiff *.bmp)</translation>
+    </message>
+    <message>
+        <source>Targets (*.json)</source>
+        <translation>Objetivos (*.json)</translation>
+    </message>
+    <message>
+        <source>Calibration (*.json)</source>
+        <translation>Calibración (*.json)</translation>
+    </message>
+    <message>
+        <source>Save report</source>
+        <translation>Guardar el informe</translation>
+    </message>
+    <message>
+        <source>JSON (*.json)</source>
+        <translation>JSON (*.json)</translation>
+    </message>
+    <message>
+        <source>Save overlay</source>
+        <translation>Guardar la superposición</translation>
+    </message>
+    <message>
+        <source>PNG (*.png)</source>
+        <translation>PNG (*.png)</translation>
+    </message>
+    <message>
+        <source>Measure implants</source>
+        <translation>Medir implantes</translation>
+    </message>
+    <message>
+        <source>Photo</source>
+        <translation>Foto</translation>
+    </message>
+    <message>
+        <source>a top view of the plate with the ArUco marker</source>
+        <translation>una vista superior de la placa con el marcador ArUco</translation>
+    </message>
+    <message>
+        <source>Marker side</source>
+        <translation>Lado del marcador</translation>
+    </message>
+    <message>
+        <source> mm</source>
+        <translation> mm</translation>
+    </message>
+    <message>
+        <source>Plan targets</source>
+        <translation>Objetivos del plan</translation>
+    </message>
+    <message>
+        <source>optional: targets from the plan (coilpilot.targets/1)</source>
+        <translation>opcional: objetivos del plan (coilpilot.targets/1)</translation>
+    </message>
+    <message>
+        <source>Calibration</source>
+        <translation>Calibración</translation>
+    </message>
+    <message>
+        <source>optional: the camera&apos;s calibration (coilpilot.camera/1)</source>
+        <translation>opcional: la calibración de la cámara (coilpilot.camera/1)</translation>
+    </message>
+    <message>
+        <source>Open…</source>
+        <translation>Abrir…</translation>
+    </message>
+    <message>
+        <source>Measuring…</source>
+        <translation>Midiendo…</translation>
+    </message>
+    <message>
+        <source>Measure</source>
+        <translation>Medir</translation>
+    </message>
+    <message>
+        <source>Anchor</source>
+        <translation>Anclaje</translation>
+    </message>
+    <message>
+        <source>Target</source>
+        <translation>Objetivo</translation>
+    </message>
+    <message>
+        <source>Error (mm)</source>
+        <translation>Error (mm)</translation>
+    </message>
+    <message>
+        <source>Anchor x, y (mm)</source>
+        <translation>Anclaje x; y (mm)</translation>
+    </message>
+    <message>
+        <source>Target x, y (mm)</source>
+        <translation>Objetivo x; y (mm)</translation>
+    </message>
+    <message>
+        <source>Save report…</source>
+        <translation>Guardar el informe…</translation>
+    </message>
+    <message>
+        <source>Save overlay…</source>
+        <translation>Guardar la superposición…</translation>
+    </message>
+    <message>
+        <source>Anchors implanted in this session: %1. The measurement is kept with them.</source>
+        <translation>Anclajes implantados en esta sesión: %1. La medición se guarda con ellos.</translation>
+    </message>
+    <message>
+        <source>No anchors implanted in this session yet.</source>
+        <translation>Todavía no se ha implantado ningún anclaje en esta sesión.</translation>
+    </message>
+    <message>
+        <source>Choose a photo of the plate first.</source>
+        <translation>Elija primero una foto de la placa.</translation>
+    </message>
+    <message>
+        <source>No photo measured yet.</source>
+        <translation>Todavía no se ha medido ninguna foto.</translation>
+    </message>
+    <message>
+        <source>No measurement.</source>
+        <translation>Sin medición.</translation>
+    </message>
+    <message>
+        <source>Anchors: %1 · targets: %2 (%3). Error mean %4 mm, median %5, min %6, max %7. Anchors unmatched: %8.</source>
+        <translation>Anclajes: %1 · objetivos: %2 (%3). Error medio %4 mm, mediana %5, mín. %6, máx. %7. Anclajes sin emparejar: %8.</translation>
+    </message>
+    <message>
+        <source>targets from the plan</source>
+        <translation>objetivos del plan</translation>
+    </message>
+    <message>
+        <source>targets from the photo</source>
+        <translation>objetivos de la foto</translation>
+    </message>
+    <message>
+        <source>%1, %2</source>
+        <comment>x, y</comment>
+        <extracomment>a point on the plate, x and y; German and Spanish write decimal commas, so not &quot;, &quot;</extracomment>
+        <translation>%1; %2</translation>
+    </message>
+</context>
+<context>
+    <name>coil::ui::MessageLogModel</name>
+    <message>
+        <source>info</source>
+        <translation>info</translation>
+    </message>
+    <message>
+        <source>warning</source>
+        <translation>aviso</translation>
+    </message>
+    <message>
+        <source>error</source>
+        <translation>error</translation>
+    </message>
+    <message>
+        <source>Time</source>
+        <translation>Tiempo</translation>
+    </message>
+    <message>
+        <source>Level</source>
+        <translation>Nivel</translation>
+    </message>
+    <message>
+        <source>Message</source>
+        <translation>Mensaje</translation>
+    </message>
+</context>
+<context>
+    <name>coil::ui::ReplayBar</name>
+    <message>
+        <source>Pause</source>
+        <translation>Pausa</translation>
+    </message>
+    <message>
+        <source>Play</source>
+        <translation>Reproducir</translation>
+    </message>
+    <message>
+        <source>Play or pause (Space)</source>
+        <translation>Reproducir o pausar (Espacio)</translation>
+    </message>
+    <message>
+        <source>◀ Event</source>
+        <translation>◀ Evento</translation>
+    </message>
+    <message>
+        <source>Event ▶</source>
+        <translation>Evento ▶</translation>
+    </message>
+    <message>
+        <source>Drag to scrub through the session</source>
+        <translation>Arrastre para recorrer la sesión</translation>
+    </message>
+    <message>
+        <source>Jump to a recorded event</source>
+        <translation>Saltar a un evento grabado</translation>
+    </message>
+    <message>
+        <source>%L1×</source>
+        <comment>playback speed</comment>
+        <translation>%L1×</translation>
+    </message>
+    <message>
+        <source>Playback speed; the session&apos;s own time runs at this rate</source>
+        <translation>Velocidad de reproducción; el tiempo propio de la sesión avanza a este ritmo</translation>
+    </message>
+</context>
+<context>
+    <name>coil::ui::SceneView</name>
+    <message>
+        <source>&lt;h2&gt;3D view unavailable&lt;/h2&gt;&lt;p&gt;%1.&lt;/p&gt;&lt;p&gt;The console works without it; run it on a display with OpenGL (for example under Xvfb with Mesa) to see the robot.&lt;/p&gt;</source>
+        <translation>&lt;h2&gt;Vista 3D no disponible&lt;/h2&gt;&lt;p&gt;%1.&lt;/p&gt;&lt;p&gt;La consola funciona sin ella; ejecútela en una pantalla con OpenGL (por ejemplo, con Xvfb y Mesa) para ver el robot.&lt;/p&gt;</translation>
+    </message>
+</context>
+<context>
+    <name>coil::ui::StripChart</name>
+    <message>
+        <source>last %L1 s</source>
+        <translation>últimos %L1 s</translation>
+    </message>
+</context>
+</TS>
