@@ -684,7 +684,7 @@
     </message>
     <message>
         <source>Tracing goal %1 of %2</source>
-        <translation>Fährt Sollpunkt %1 von %2 nach</translation>
+        <translation>Nachfahren: Sollpunkt %1 von %2</translation>
     </message>
     <message>
         <source>Pause (Space) to stop</source>

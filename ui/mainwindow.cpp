@@ -68,6 +68,13 @@ QString modeColor(LoopMode mode)
     return {};
 }
 
+/// v as it is shown with `decimals` places: rounded first, so that −0.04 reads 0.0, not −0.0.
+double shown(double v, int decimals)
+{
+    const double scale = std::pow(10.0, decimals);
+    return std::round(v * scale) / scale + 0.0;
+}
+
 Eigen::Vector3d toEigen(const QVector3D &v)
 {
     return {v.x(), v.y(), v.z()};
@@ -737,9 +744,9 @@ void MainWindow::updateSampleTexts()
     m_trackerRate->setText(tr("tracker %L1 Hz").arg(s.trackerRateHz, 0, 'f', 0));
     m_fps->setText(m_sceneView->isAvailable() ? tr("%L1 fps").arg(m_sceneView->framesPerSecond()) : QString());
     m_tipLabel->setText(s.tipValid ? tr("(%L1, %L2, %L3) mm, error %L4 mm")
-                                         .arg(s.tipMm.x(), 0, 'f', 1)
-                                         .arg(s.tipMm.y(), 0, 'f', 1)
-                                         .arg(s.tipMm.z(), 0, 'f', 1)
+                                         .arg(shown(s.tipMm.x(), 1), 0, 'f', 1)
+                                         .arg(shown(s.tipMm.y(), 1), 0, 'f', 1)
+                                         .arg(shown(s.tipMm.z(), 1), 0, 'f', 1)
                                          .arg(s.errorMm, 0, 'f', 2)
                                    : tr("no tracker data"));
     switch (m_mode) {
@@ -970,17 +977,27 @@ void MainWindow::showEvent(QShowEvent *event)
         m_docksSized = true;
         resizeDocks({m_pressureDock, m_errorDock, m_messageDock}, {420, 300, 560}, Qt::Horizontal);
         resizeDocks({m_procedureDock, m_devicesDock}, {310, 190}, Qt::Vertical);
-        // Wide enough for the procedure's longest lines on one line each, in any language.
-        resizeDocks({m_procedureDock}, {std::max(440, m_procedureDock->sizeHint().width())}, Qt::Horizontal);
+        fitProcedureDock();
     }
+}
+
+void MainWindow::fitProcedureDock()
+{
+    // Wide enough for the procedure's lines and buttons in the language in use; never
+    // narrower than the operator made it.
+    const int width = std::max({440, m_procedureDock->sizeHint().width(), m_docksSized ? m_procedureDock->width() : 0});
+    resizeDocks({m_procedureDock}, {width}, Qt::Horizontal);
 }
 
 void MainWindow::changeEvent(QEvent *event)
 {
     if (event->type() == QEvent::ActivationChange && !isActiveWindow())
         stopJogging(); // focus lost: whatever key was held, motion stops
-    if (event->type() == QEvent::LanguageChange)
+    if (event->type() == QEvent::LanguageChange) {
         retranslate();
+        if (m_docksSized) // once the panels have laid out their new texts
+            QTimer::singleShot(0, this, &MainWindow::fitProcedureDock);
+    }
     QMainWindow::changeEvent(event);
 }
 

@@ -125,6 +125,7 @@ private:
     void updateSampleTexts();
     void updatePathText();
     void updateJogStepText();
+    void fitProcedureDock();
     void updateActions();
     void updateModeIndicator();
     void updateProcedure(const LoopSample &s);

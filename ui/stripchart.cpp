@@ -32,7 +32,9 @@ StripChart::StripChart(const std::vector<SeriesSpec> &series, double yMin, doubl
     m_chart->legend()->setAlignment(Qt::AlignTop);
     m_chart->legend()->setLabelColor(QColor(0xe8, 0xed, 0xf2));
     m_chart->setLocalizeNumbers(true); // the y axis in the locale's format
-    m_x->setLabelsVisible(false); // scrolling seconds since the start say nothing at a glance
+    // Scrolling seconds since the start say nothing at a glance: the labels are drawn in no
+    // colour rather than hidden, as Qt Charts 6.4 elides the axis title to "..." without them.
+    m_x->setLabelsColor(Qt::transparent);
     m_x->setRange(0.0, windowS);
     m_x->setLabelFormat(QStringLiteral("%.0f"));
     m_x->setTickCount(4);

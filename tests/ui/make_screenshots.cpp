@@ -77,6 +77,10 @@ int main(int argc, char **argv)
     window.findChild<QAction *>(QStringLiteral("startTrace"))->trigger();
     QTest::qWait(9000);
     ok = shoot("console-tracing.png") && ok;
+    // The same moment in German, switched from View → Language as an operator would.
+    window.findChild<QAction *>(QStringLiteral("language_de"))->trigger();
+    ok = shoot("console-tracing-de.png") && ok;
+    window.findChild<QAction *>(QStringLiteral("language_en"))->trigger();
     window.findChild<QAction *>(QStringLiteral("pause"))->trigger();
     QTest::qWait(500);
     // The procedure starts vented (Control → Vent chambers).
