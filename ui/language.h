@@ -28,7 +28,12 @@ QLocale localeFor(const QString &code);
 /// Qt's own (standard buttons, file dialogs) when Debian's qt6-translations-l10n is there,
 /// and the locale's number format as the default (QLocale(), `%L1`). Every window then gets
 /// a LanguageChange event and builds its texts again; that is done before this returns.
-/// False, and nothing changed, for a code not in languages(). Needs a QApplication.
+/// False, and nothing changed, for a code not in languages(). GUI thread.
+///
+/// Qt warns that QLocale::setDefault is not safe while other threads read the default
+/// locale. Nothing off the GUI thread here does: the control thread, the recorder and the
+/// import and measurement jobs format with std::format, QString::number and arg() without
+/// %L, all in the C locale. Keep it so: QLocale() and %L1 belong to the GUI thread.
 bool applyLanguage(const QString &code);
 
 /// The language to start in: `requested` (the command line, or the saved choice) when it is

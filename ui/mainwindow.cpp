@@ -148,7 +148,6 @@ MainWindow::MainWindow(const GlProbe &probe, QWidget *parent)
 
     buildMenus();
     buildDocks();
-    retranslate();
 
     m_modeIndicator->setObjectName(QStringLiteral("modeIndicator"));
     m_bench->setObjectName(QStringLiteral("benchLabel"));
