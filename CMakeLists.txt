@@ -21,7 +21,7 @@ add_compile_definitions(QT_NO_CAST_FROM_ASCII QT_NO_CAST_TO_ASCII QT_USE_QSTRING
                         QT_NO_FOREACH)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(Qt6 6.4 REQUIRED COMPONENTS Core Concurrent Gui Sql Widgets Charts 3DCore 3DRender 3DExtras 3DLogic
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core Concurrent Gui Sql SerialPort Widgets Charts 3DCore 3DRender 3DExtras 3DLogic
              LinguistTools)
 qt_standard_project_setup()
 

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: BSD-3-Clause
-# Device interfaces, the bench profile, the registry, the simulated bench, the session
-# file and the replay devices that play it.
+# Device interfaces, the bench profile, the registry, the simulated bench, the real
+# drivers (serial/), the session file and the replay devices that play it.
 add_library(coilpilot_devices STATIC
     benchprofile.cpp benchprofile.h
     device.cpp device.h
@@ -13,10 +13,13 @@ add_library(coilpilot_devices STATIC
     posetracker.h
     pressurecontroller.h
     torquehandle.h
+    ndi/combinedapi.cpp ndi/combinedapi.h
+    serial/pumpprotocol.cpp serial/pumpprotocol.h
+    serial/serialpumpcontroller.cpp serial/serialpumpcontroller.h
     sim/simbench.cpp sim/simbench.h
     sim/simdevices.cpp sim/simdevices.h
     sim/simhandle.cpp sim/simhandle.h
 )
 add_library(CoilPilot::devices ALIAS coilpilot_devices)
 target_include_directories(coilpilot_devices PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(coilpilot_devices PUBLIC CoilPilot::core Qt6::Core PRIVATE Qt6::Sql)
+target_link_libraries(coilpilot_devices PUBLIC CoilPilot::core Qt6::Core PRIVATE Qt6::Sql Qt6::SerialPort)

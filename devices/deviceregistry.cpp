@@ -2,6 +2,7 @@
 #include "deviceregistry.h"
 
 #include "replay/replaydevices.h"
+#include "serial/serialpumpcontroller.h"
 #include "session/sessionfile.h"
 #include "sim/simbench.h"
 #include "sim/simdevices.h"
@@ -95,6 +96,12 @@ DeviceRegistry::DeviceRegistry()
     add("stage", "sim", simFactory<SimMotionStage>());
     add("pressure", "replay", replayFactory<ReplayPressureController>());
     add("tracker", "replay", replayFactory<ReplayPoseTracker>());
+    add("pressure", "serial", [](const Context &c) -> Result<std::unique_ptr<Device>> {
+        auto settings = SerialPumpController::settingsFrom(c.spec.settings);
+        if (!settings)
+            return Error{settings.error()};
+        return std::unique_ptr<Device>(std::make_unique<SerialPumpController>(std::move(settings).value()));
+    });
     add("torque", "replay", replayFactory<ReplayTorqueHandle>());
 }
 

@@ -105,7 +105,7 @@ TEST(BenchProfile, MissingFileAndUnknownDriver)
     ASSERT_TRUE(profile.ok()) << profile.error();
     const auto bench = DeviceRegistry::instance().create(profile.value(), 1);
     ASSERT_FALSE(bench.ok());
-    EXPECT_NE(bench.error().find("devices.pressure.driver \"teensy\" is not available (this build has: replay, sim)"),
+    EXPECT_NE(bench.error().find("devices.pressure.driver \"teensy\" is not available (this build has: replay, serial, sim)"),
               std::string::npos)
         << bench.error();
 }
