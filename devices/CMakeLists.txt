@@ -13,6 +13,9 @@ add_library(coilpilot_devices STATIC
     posetracker.h
     pressurecontroller.h
     torquehandle.h
+    handle/handlepayload.cpp handle/handlepayload.h
+    handle/serialtorquehandle.cpp handle/serialtorquehandle.h
+    ndi/auroratracker.cpp ndi/auroratracker.h
     ndi/combinedapi.cpp ndi/combinedapi.h
     serial/pumpprotocol.cpp serial/pumpprotocol.h
     serial/serialpumpcontroller.cpp serial/serialpumpcontroller.h

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "deviceregistry.h"
 
+#include "handle/serialtorquehandle.h"
+#include "ndi/auroratracker.h"
 #include "replay/replaydevices.h"
 #include "serial/serialpumpcontroller.h"
 #include "session/sessionfile.h"
@@ -96,6 +98,18 @@ DeviceRegistry::DeviceRegistry()
     add("stage", "sim", simFactory<SimMotionStage>());
     add("pressure", "replay", replayFactory<ReplayPressureController>());
     add("tracker", "replay", replayFactory<ReplayPoseTracker>());
+    add("tracker", "aurora", [](const Context &c) -> Result<std::unique_ptr<Device>> {
+        auto settings = AuroraTracker::settingsFrom(c.spec.settings, {c.profile.tipTool, c.profile.referenceTool});
+        if (!settings)
+            return Error{settings.error()};
+        return std::unique_ptr<Device>(std::make_unique<AuroraTracker>(std::move(settings).value()));
+    });
+    add("torque", "serial", [](const Context &c) -> Result<std::unique_ptr<Device>> {
+        auto settings = SerialTorqueHandle::settingsFrom(c.spec.settings);
+        if (!settings)
+            return Error{settings.error()};
+        return std::unique_ptr<Device>(std::make_unique<SerialTorqueHandle>(std::move(settings).value()));
+    });
     add("pressure", "serial", [](const Context &c) -> Result<std::unique_ptr<Device>> {
         auto settings = SerialPumpController::settingsFrom(c.spec.settings);
         if (!settings)

@@ -1,0 +1,44 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include "devices/handle/handlepayload.h"
+
+#include <atomic>
+#include <cstdint>
+#include <mutex>
+#include <string>
+#include <thread>
+
+namespace coil::test {
+
+/// The torque handle's serial fallback behind a pseudo-terminal: framed samples at 100 Hz
+/// (a torque ramp, its Hall counts, a battery), and on request samples that never leave
+/// (sequence gaps), frames with a wrong CRC, noise, silence, unplugging. Thread-safe.
+class HandleFirmware {
+public:
+    HandleFirmware();
+    ~HandleFirmware();
+    const std::string &portName() const { return m_slaveName; }
+
+    /// The next `n` samples are counted but never sent (lost in the air).
+    void drop(int n) { m_drop = n; }
+    /// The next `n` frames go out with a wrong CRC.
+    void corrupt(int n) { m_corrupt = n; }
+    void inject(const std::string &raw);
+    void setSilent(bool silent) { m_silent = silent; }
+    void unplug();
+    /// Samples made so far (sent or not).
+    int made() const { return m_made; }
+
+private:
+    void run();
+
+    int m_master = -1;
+    std::string m_slaveName;
+    std::thread m_thread;
+    std::atomic<bool> m_stop{false}, m_silent{false};
+    std::atomic<int> m_drop{0}, m_corrupt{0}, m_made{0};
+    std::mutex m_mutex;
+};
+
+} // namespace coil::test
