@@ -5,6 +5,7 @@
 #include "fitcommand.h"
 #include "implantcommand.h"
 #include "measurecommand.h"
+#include "probecommand.h"
 #include "replaycommand.h"
 #include "replaycontroller.h"
 #include "sessionrecorder.h"
@@ -45,7 +46,8 @@ constexpr const char *kUsage =
     "                         [--profile P] [--seed S] [--report R.json] [--session OUT.coilsession]\n"
     "       coilpilot measure IMAGE [--marker-mm M] [--targets T.json] [--calibration C.json]\n"
     "                         [--report R.json] [--overlay OUT.png]\n"
-    "       coilpilot replay SESSION [--report R.json] [--csv DIR] [--sequence OUT.seq.nrrd|OUT.seq.mha]\n";
+    "       coilpilot replay SESSION [--report R.json] [--csv DIR] [--sequence OUT.seq.nrrd|OUT.seq.mha]\n"
+    "       coilpilot probe PROFILE [--seconds S] [--report R.json]\n";
 
 constexpr const char *kLanguageKey = "language";
 
@@ -231,7 +233,8 @@ int main(int argc, char **argv)
                                     std::pair<const char *, Command>{"trace", coil::app::runTraceCommand},
                                     std::pair<const char *, Command>{"implant", coil::app::runImplantCommand},
                                     std::pair<const char *, Command>{"measure", coil::app::runMeasureCommand},
-                                    std::pair<const char *, Command>{"replay", coil::app::runReplayCommand}}) {
+                                    std::pair<const char *, Command>{"replay", coil::app::runReplayCommand},
+                                    std::pair<const char *, Command>{"probe", coil::app::runProbeCommand}}) {
         if (argc >= 2 && std::strcmp(argv[1], name) == 0) {
             QCoreApplication app(argc, argv);
             QCoreApplication::setApplicationName(QStringLiteral("CoilPilot"));
@@ -250,7 +253,7 @@ int main(int argc, char **argv)
         return 0;
     }
     if (argc >= 2 && argv[1][0] != '-') {
-        std::fprintf(stderr, "coilpilot: '%s' is not a command (fit, trace, implant, measure, replay; see coilpilot --help)\n", argv[1]);
+        std::fprintf(stderr, "coilpilot: '%s' is not a command (fit, trace, implant, measure, replay, probe; see coilpilot --help)\n", argv[1]);
         return 2;
     }
     return runConsole(argc, argv);

@@ -5,9 +5,18 @@
 
 #include "core/result.h"
 
+#include <cstdint>
 #include <string>
 
 namespace coil::devices {
+
+/// What a device's link refused or lost, for `coilpilot probe` and the devices panel.
+struct LinkHealth {
+    std::uint64_t corrupt = 0; ///< frames or lines refused: a wrong CRC, garbled, truncated, noise
+    std::uint64_t lost = 0;    ///< frames that never came: sequence gaps, requests left unanswered
+    std::uint64_t refused = 0; ///< commands the device refused (ERR, ERRORnn)
+    std::string lastProblem;
+};
 
 /// Base of every device. One non-virtual lifecycle — connect, start, stop, disconnect —
 /// over protected hooks, so that every driver moves through the same states.
@@ -38,6 +47,8 @@ public:
     const std::string &name() const { return m_name; }
     /// Why the device went to Fault, for a person.
     const std::string &faultReason() const { return m_faultReason; }
+    /// Its link's counts since connect(); all zero for a device without a wire.
+    virtual LinkHealth linkHealth() const { return {}; }
 
 protected:
     explicit Device(std::string name) : m_name(std::move(name)) {}

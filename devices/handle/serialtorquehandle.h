@@ -37,6 +37,11 @@ public:
     std::uint64_t lostSamples() const override { return m_loss.lost(); }
     std::uint64_t corruptFrames() const { return m_deframer.corruptFrames(); }
     std::uint64_t droppedBytes() const { return m_deframer.droppedBytes(); }
+    LinkHealth linkHealth() const override
+    {
+        return {m_deframer.corruptFrames(), m_loss.lost(), 0,
+                m_deframer.droppedBytes() ? std::to_string(m_deframer.droppedBytes()) + " bytes of noise skipped" : std::string()};
+    }
 
 protected:
     Status onConnect() override;

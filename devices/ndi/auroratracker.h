@@ -57,6 +57,10 @@ public:
     ToolPose latest(const std::string &tool) const override;
     double nominalRateHz() const override { return m_settings.rateHz; }
     const LinkStats &stats() const { return m_stats; }
+    LinkHealth linkHealth() const override
+    {
+        return {m_stats.crcErrors + m_stats.badReplies, m_stats.timeouts, m_stats.errorReplies, m_stats.lastProblem};
+    }
     /// Tracking: the bring-up is done and frames come.
     bool tracking() const { return m_phase == Phase::Tracking; }
 

@@ -60,6 +60,7 @@ public:
     PressureTelemetry telemetry() const override { return m_telemetry; }
 
     const LinkStats &stats() const { return m_stats; }
+    LinkHealth linkHealth() const override { return {m_stats.badLines, 0, m_stats.refusals, m_stats.lastProblem}; }
 
 protected:
     Status onConnect() override;

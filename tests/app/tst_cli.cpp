@@ -2,6 +2,10 @@
 // The coilpilot executable's headless command line, run as a user would run it.
 #include "clirun.h"
 
+#include "emulators/aurorafirmware.h"
+#include "emulators/handlefirmware.h"
+#include "emulators/pumpfirmware.h"
+
 #include "core/landmarkcsv.h"
 
 #include <QFile>
@@ -13,6 +17,8 @@
 #include <QProcess>
 #include <QTemporaryDir>
 #include <QtTest>
+
+#include <map>
 
 class TestCli : public QObject {
     Q_OBJECT
@@ -29,7 +35,120 @@ private:
         return QStringLiteral(COILPILOT_SOURCE_DIR "/resources/landmarks/sample-annulus.csv");
     }
 
+    /// The default profile with its devices replaced.
+    static QString profileWith(const QTemporaryDir &dir, const QJsonObject &devices)
+    {
+        QFile in(QStringLiteral(COILPILOT_SOURCE_DIR "/resources/profiles/sim.json"));
+        if (!in.open(QIODevice::ReadOnly))
+            return {};
+        QJsonObject profile = QJsonDocument::fromJson(in.readAll()).object();
+        profile[QStringLiteral("devices")] = devices;
+        const QString path = dir.filePath(QStringLiteral("bench.json"));
+        QFile out(path);
+        if (!out.open(QIODevice::WriteOnly))
+            return {};
+        out.write(QJsonDocument(profile).toJson());
+        return path;
+    }
+    static QJsonObject device(const char *driver, const std::string &port = {}, const char *extraKey = nullptr,
+                              const char *extraValue = nullptr)
+    {
+        QJsonObject o{{QStringLiteral("driver"), QString::fromLatin1(driver)}};
+        if (!port.empty())
+            o[QStringLiteral("port")] = QString::fromStdString(port);
+        if (extraKey)
+            o[QString::fromLatin1(extraKey)] = QString::fromLatin1(extraValue);
+        return o;
+    }
+    static QJsonObject readJson(const QString &path)
+    {
+        QFile f(path);
+        return f.open(QIODevice::ReadOnly) ? QJsonDocument::fromJson(f.readAll()).object() : QJsonObject{};
+    }
+
 private slots:
+    void probeTheSimulatedBench()
+    {
+        QTemporaryDir dir;
+        const QString report = dir.filePath(QStringLiteral("probe.json"));
+        const Run r = run({QStringLiteral("probe"), QStringLiteral(COILPILOT_SOURCE_DIR "/resources/profiles/sim.json"),
+                           QStringLiteral("--seconds"), QStringLiteral("1"), QStringLiteral("--report"), report});
+        QVERIFY2(r.exitCode == 0, qPrintable(r.out + r.err));
+        QVERIFY2(r.out.contains(QStringLiteral("probe: 4 of 4 devices streaming")), qPrintable(r.out));
+        const QJsonArray devices = readJson(report)[QStringLiteral("devices")].toArray();
+        QCOMPARE(devices.size(), 4);
+        const std::map<QString, std::pair<double, double>> rates = {
+            {QStringLiteral("pressure"), {80, 120}}, {QStringLiteral("tracker"), {30, 50}},
+            {QStringLiteral("torque"), {80, 120}}, {QStringLiteral("stage"), {30, 50}}};
+        for (const QJsonValue &d : devices) {
+            const QJsonObject o = d.toObject();
+            const auto [lo, hi] = rates.at(o[QStringLiteral("role")].toString());
+            const double rate = o[QStringLiteral("ratePerS")].toDouble();
+            QVERIFY2(rate > lo && rate < hi, qPrintable(o[QStringLiteral("role")].toString() + QString::number(rate)));
+        }
+    }
+
+    void probeTheRealDriversAgainstTheirEmulators()
+    {
+        // The pump controller, the Aurora and the handle's serial fallback, each behind a
+        // pseudo-terminal; the plate stays simulated.
+        coil::test::PumpFirmware pump;
+        coil::test::AuroraFirmware aurora;
+        coil::test::HandleFirmware handle;
+        handle.corruptEvery(25);
+        QTemporaryDir dir;
+        const QString profile = profileWith(dir, {{QStringLiteral("pressure"), device("serial", pump.portName())},
+                                                  {QStringLiteral("tracker"), device("aurora", aurora.portName(), "reset", "nul")},
+                                                  {QStringLiteral("torque"), device("serial", handle.portName())},
+                                                  {QStringLiteral("stage"), device("sim")}});
+        const QString report = dir.filePath(QStringLiteral("probe.json"));
+        const Run r = run({QStringLiteral("probe"), profile, QStringLiteral("--seconds"), QStringLiteral("2"),
+                           QStringLiteral("--report"), report});
+        QVERIFY2(r.exitCode == 0, qPrintable(r.out + r.err));
+        QVERIFY2(r.out.contains(QStringLiteral("probe: 4 of 4 devices streaming")), qPrintable(r.out));
+        QVERIFY2(r.out.contains(QStringLiteral("NDI Aurora ")), qPrintable(r.out));
+        qInfo().noquote() << r.out; // the figures, in the test's log
+        for (const QJsonValue &d : readJson(report)[QStringLiteral("devices")].toArray()) {
+            const QJsonObject o = d.toObject();
+            const QString role = o[QStringLiteral("role")].toString();
+            const double rate = o[QStringLiteral("ratePerS")].toDouble();
+            if (role == QLatin1String("pressure"))
+                QVERIFY2(rate > 70 && rate < 130, qPrintable(QString::number(rate)));
+            if (role == QLatin1String("tracker")) // the bring-up takes part of the two seconds
+                QVERIFY2(rate > 15 && rate < 50, qPrintable(QString::number(rate)));
+            if (role == QLatin1String("torque")) {
+                QVERIFY2(rate > 70 && rate < 130, qPrintable(QString::number(rate)));
+                // A frame in 25 is corrupt: refused, and its sample counted lost.
+                const int corrupt = o[QStringLiteral("corrupt")].toInt();
+                QVERIFY2(corrupt >= 4 && corrupt <= 10, qPrintable(QString::number(corrupt)));
+                QCOMPARE(o[QStringLiteral("lost")].toInt(), corrupt);
+            }
+        }
+        QVERIFY(pump.heartbeats() > 20); // the probe kept the watchdog fed
+        QCOMPARE(pump.watchdogTrips(), 0);
+    }
+
+    void probeNamesTheDeviceThatIsNotThere()
+    {
+        QTemporaryDir dir;
+        const QString profile = profileWith(dir, {{QStringLiteral("pressure"), device("serial", "/dev/coilpilot-no-pump")},
+                                                  {QStringLiteral("tracker"), device("sim")}});
+        const Run r = run({QStringLiteral("probe"), profile, QStringLiteral("--seconds"), QStringLiteral("0.5")});
+        QCOMPARE(r.exitCode, 1);
+        QVERIFY2(r.out.contains(QStringLiteral("not connected: pump controller /dev/coilpilot-no-pump: cannot open "
+                                               "/dev/coilpilot-no-pump")),
+                 qPrintable(r.out));
+        QVERIFY2(r.out.contains(QStringLiteral("probe: 1 of 2 devices streaming")), qPrintable(r.out));
+        const Run bad = run({QStringLiteral("probe"), dir.filePath(QStringLiteral("none.json"))});
+        QCOMPARE(bad.exitCode, 2);
+        QVERIFY2(bad.err.contains(QStringLiteral("none.json")), qPrintable(bad.err));
+        const Run setting = run({QStringLiteral("probe"),
+                                 profileWith(dir, {{QStringLiteral("pressure"), device("serial")},
+                                                   {QStringLiteral("tracker"), device("sim")}})});
+        QCOMPARE(setting.exitCode, 2);
+        QVERIFY2(setting.err.contains(QStringLiteral("devices.pressure.port")), qPrintable(setting.err));
+    }
+
     void version()
     {
         const Run r = run({QStringLiteral("--version")});

@@ -69,8 +69,10 @@ void HandleFirmware::run()
             continue;
         }
         auto bytes = devices::handle::frame(p);
-        if (m_corrupt > 0) {
-            --m_corrupt;
+        const int every = m_corruptEvery;
+        if (m_corrupt > 0 || (every > 0 && p.sequence % every == 0)) {
+            if (m_corrupt > 0)
+                --m_corrupt;
             bytes.back() ^= 0x5A;
         }
         const std::lock_guard lock(m_mutex);

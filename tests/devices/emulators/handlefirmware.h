@@ -24,6 +24,8 @@ public:
     void drop(int n) { m_drop = n; }
     /// The next `n` frames go out with a wrong CRC.
     void corrupt(int n) { m_corrupt = n; }
+    /// Every `n`th frame goes out with a wrong CRC, from now on (0: none).
+    void corruptEvery(int n) { m_corruptEvery = n; }
     void inject(const std::string &raw);
     void setSilent(bool silent) { m_silent = silent; }
     void unplug();
@@ -37,7 +39,7 @@ private:
     std::string m_slaveName;
     std::thread m_thread;
     std::atomic<bool> m_stop{false}, m_silent{false};
-    std::atomic<int> m_drop{0}, m_corrupt{0}, m_made{0};
+    std::atomic<int> m_drop{0}, m_corrupt{0}, m_corruptEvery{0}, m_made{0};
     std::mutex m_mutex;
 };
 
