@@ -126,6 +126,7 @@ Status AuroraTracker::onConnect()
     m_pending.clear();
     for (ToolPose &p : m_poses)
         p = ToolPose{};
+    std::fill(m_frameSeen.begin(), m_frameSeen.end(), Timestamp{});
     if (m_settings.resetByNul) {
         m_port->write("\0", 1);
         m_port->flush();
@@ -222,6 +223,35 @@ std::optional<std::string> AuroraTracker::nextReply()
     return std::nullopt;
 }
 
+void AuroraTracker::applyFrame(const ndi::TrackingFrame &frame, Timestamp now)
+{
+    ++m_stats.frames;
+    m_lastFrameAt = now;
+    for (const ndi::HandleFrame &h : frame.handles) {
+        const auto at = std::find(m_handles.begin(), m_handles.end(), h.handle);
+        if (at == m_handles.end())
+            continue;
+        const std::size_t i = std::size_t(at - m_handles.begin());
+        if (i >= m_poses.size())
+            continue;
+        ToolPose &p = m_poses[i];
+        if (h.frame != p.frame || m_frameSeen[i] == Timestamp{})
+            m_frameSeen[i] = now;
+        p.time = m_frameSeen[i];
+        p.status = h.status;
+        p.frame = h.frame;
+        p.rmsErrorMm = h.rmsError;
+        p.positionMm = Eigen::Vector3d(h.positionMm[0], h.positionMm[1], h.positionMm[2]);
+        const Eigen::Quaterniond q(h.q[0], h.q[1], h.q[2], h.q[3]);
+        p.orientation = q.norm() > 0.5 ? q.normalized() : Eigen::Quaterniond::Identity();
+        if (p.status == PoseStatus::Valid && q.norm() <= 0.5) {
+            p.status = PoseStatus::Missing; // not a rotation: the frame is not believed
+            ++m_stats.badReplies;
+            m_stats.lastProblem = format("handle {}: a quaternion of norm {}", hex2(h.handle), q.norm());
+        }
+    }
+}
+
 void AuroraTracker::onReply(const std::string &raw, Timestamp now)
 {
     const bool binary = !raw.empty() && std::uint8_t(raw[0]) == 0xC4;
@@ -237,25 +267,7 @@ void AuroraTracker::onReply(const std::string &raw, Timestamp now)
             m_stats.lastProblem = frame.error();
             return;
         }
-        ++m_stats.frames;
-        m_lastFrameAt = now;
-        for (const ndi::HandleFrame &h : frame.value().handles) {
-            const auto at = std::find(m_handles.begin(), m_handles.end(), h.handle);
-            if (at == m_handles.end())
-                continue;
-            const std::size_t i = std::size_t(at - m_handles.begin());
-            if (i >= m_poses.size())
-                continue;
-            ToolPose &p = m_poses[i];
-            if (h.frame != p.frame || m_frameSeen[i] == Timestamp{})
-                m_frameSeen[i] = now;
-            p.time = m_frameSeen[i];
-            p.status = h.status;
-            p.frame = h.frame;
-            p.rmsErrorMm = h.rmsError;
-            p.positionMm = Eigen::Vector3d(h.positionMm[0], h.positionMm[1], h.positionMm[2]);
-            p.orientation = Eigen::Quaterniond(h.q[0], h.q[1], h.q[2], h.q[3]).normalized();
-        }
+        applyFrame(frame.value(), now);
         return;
     }
     auto checked = ndi::checkedReply(raw);
@@ -365,9 +377,7 @@ void AuroraTracker::onReply(const std::string &raw, Timestamp now)
             m_stats.lastProblem = frame.error();
             return;
         }
-        // The same as a binary frame, once parsed.
-        const auto bytes = ndi::encodeBx(frame.value());
-        onReply(std::string(bytes.begin(), bytes.end()), now);
+        applyFrame(frame.value(), now);
         return;
     }
     }

@@ -75,6 +75,8 @@ private:
     /// The next whole reply in the buffer, if any: text up to '\r', or a whole BX.
     std::optional<std::string> nextReply();
     void onReply(const std::string &reply, Timestamp now);
+    /// A tracking frame, from BX or TX: the poses it gives, their frame numbers' ages.
+    void applyFrame(const ndi::TrackingFrame &frame, Timestamp now);
     void fail(const std::string &why);
     void enter(Phase phase, Timestamp now);
 
