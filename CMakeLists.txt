@@ -21,7 +21,13 @@ add_compile_definitions(QT_NO_CAST_FROM_ASCII QT_NO_CAST_TO_ASCII QT_USE_QSTRING
                         QT_NO_FOREACH)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(Qt6 6.4 REQUIRED COMPONENTS Core Concurrent Gui Sql SerialPort Widgets Charts 3DCore 3DRender 3DExtras 3DLogic
+# Debian's OpenIGTLink 1.11 ships an old-style config (variables, no target): wrap it.
+find_package(OpenIGTLink REQUIRED)
+find_library(COILPILOT_OPENIGTLINK_LIBRARY OpenIGTLink HINTS ${OpenIGTLink_LIBRARY_DIRS} REQUIRED)
+add_library(OpenIGTLink::OpenIGTLink UNKNOWN IMPORTED)
+set_target_properties(OpenIGTLink::OpenIGTLink PROPERTIES IMPORTED_LOCATION "${COILPILOT_OPENIGTLINK_LIBRARY}"
+                      INTERFACE_INCLUDE_DIRECTORIES "${OpenIGTLink_INCLUDE_DIRS}")
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core Concurrent Gui Network Sql SerialPort Widgets Charts 3DCore 3DRender 3DExtras 3DLogic
              LinguistTools)
 qt_standard_project_setup()
 

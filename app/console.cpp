@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "console.h"
 
+#include "devices/igtl/igtlserver.h"
+
 #include "replaycontroller.h"
 #include "report.h"
 #include "sessionjson.h"
@@ -378,8 +380,21 @@ ui::MeasureDialog *ConsoleController::openMeasureDialog()
 void ConsoleController::onSnapshot(const LoopSample &sample)
 {
     m_lastSample = sample;
-    m_window.showSample(sample, robotFor(sample));
+    const ui::RobotView robot = robotFor(sample);
+    m_window.showSample(sample, robot);
     m_window.setLoopRateHz(m_control.loop()->timing().rateHz);
+    if (m_broadcast) {
+        // The measured tip, oriented as the model has the tool: the tracker's tip sensor
+        // gives the position the loop closes on.
+        devices::RobotBroadcast b;
+        b.tipToBase.linear() = robot.shape.toolTip.rotation;
+        b.tipToBase.translation() = sample.tipMm;
+        b.tipValid = sample.tipValid;
+        b.goalMm = sample.goalMm;
+        b.haveGoal = sample.haveGoal;
+        b.mode = sample.mode;
+        m_broadcast->publish(b, std::chrono::duration_cast<Timestamp>(std::chrono::steady_clock::now().time_since_epoch()));
+    }
 }
 
 } // namespace coil::app

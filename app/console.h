@@ -23,6 +23,10 @@ class MainWindow;
 struct RobotView;
 } // namespace coil::ui
 
+namespace coil::devices {
+class IgtlServer;
+} // namespace coil::devices
+
 namespace coil::app {
 
 class SessionRecorder;
@@ -73,6 +77,9 @@ public:
     /// (whose E-stop and Esc stay live). A bad file is refused with a message naming it.
     ui::MainWindow *openReplay(const QString &path);
     const std::optional<MeasureResult> &lastMeasurement() const { return m_lastMeasurement; }
+    /// Streams each snapshot's tip, goal and mode to OpenIGTLink clients (3D Slicer); not
+    /// owned, may be null.
+    void setBroadcast(devices::IgtlServer *server) { m_broadcast = server; }
     /// The CT → base registration in use (the profile's until the operator chooses another).
     const Eigen::Affine3d &ctToBase() const { return m_ctToBase; }
     /// The open import dialog, if any (for tests and for the window to keep on top).
@@ -106,6 +113,7 @@ private:
     std::optional<MeasureResult> m_lastMeasurement;
     MeasureRequest m_lastMeasureRequest;
     LoopSample m_lastSample; ///< the newest snapshot, for the session's anchors
+    devices::IgtlServer *m_broadcast = nullptr;
 };
 
 } // namespace coil::app

@@ -12,6 +12,7 @@
 #include "tracecommand.h"
 
 #include "devices/benchprofile.h"
+#include "devices/igtl/igtlserver.h"
 #include "ui/glprobe.h"
 #include "ui/language.h"
 #include "ui/mainwindow.h"
@@ -38,6 +39,7 @@ namespace {
 constexpr const char *kUsage =
     "usage: coilpilot [--profile BENCH.json] [--seed S] [--landmarks FILE] [--anatomy FILE]   the console\n"
     "                 [--session OUT.coilsession | --no-session] [--replay SESSION] [--language en|de|es]\n"
+    "                 [--igtl PORT]\n"
     "       coilpilot --version | --help\n"
     "       coilpilot fit LANDMARKS [--points N] [--knots uniform|chord|centripetal] [--out PATH.csv]\n"
     "       coilpilot trace LANDMARKS [--points N] [--profile P] [--seed S] [--report R.json]\n"
@@ -128,8 +130,12 @@ int runConsole(int argc, char **argv)
                                             QStringLiteral("The console's language: en, de or es (default: the last "
                                                            "one chosen, else the system's)."),
                                             QStringLiteral("CODE"));
+    const QCommandLineOption igtlOption(QStringLiteral("igtl"),
+                                        QStringLiteral("Stream the tip, the goal and the mode to 3D Slicer over "
+                                                       "OpenIGTLink on this port (Slicer's default is 18944)."),
+                                        QStringLiteral("PORT"));
     parser.addOptions({profileOption, seedOption, landmarksOption, anatomyOption, sessionOption, noSessionOption,
-                       replayOption, languageOption});
+                       replayOption, languageOption, igtlOption});
     if (!parser.parse(arguments)) {
         std::fprintf(stderr, "coilpilot: %s\n", qPrintable(parser.errorText()));
         return 2;
@@ -200,11 +206,23 @@ int runConsole(int argc, char **argv)
     coil::ui::applyConsoleTheme(app);
     coil::ui::MainWindow window(coil::ui::probeOpenGl());
     keepLanguageChoice(window);
+    std::unique_ptr<coil::devices::IgtlServer> broadcast; // outlives the console, which streams to it
     auto console = coil::app::ConsoleController::create(profile.value(), parser.value(seedOption).toULongLong(),
                                                         window, recorder.get());
     if (!console)
         return refuse(console.error());
     console.value()->setProfileSource(parser.value(profileOption));
+    if (parser.isSet(igtlOption)) {
+        bool ok = false;
+        const uint port = parser.value(igtlOption).toUInt(&ok);
+        if (!ok || port < 1 || port > 65535)
+            return refuse("--igtl " + parser.value(igtlOption).toStdString() + ": not a TCP port (1 to 65535)");
+        auto server = coil::devices::IgtlServer::listen(quint16(port));
+        if (!server)
+            return refuse(server.error());
+        broadcast = std::move(server).value();
+        console.value()->setBroadcast(broadcast.get());
+    }
     console.value()->setPath(path.value());
     if (parser.isSet(landmarksOption)) {
         auto landmarks = coil::app::readLandmarkFile(parser.value(landmarksOption));

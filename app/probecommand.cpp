@@ -7,6 +7,7 @@
 #include "devices/deviceregistry.h"
 
 #include <QCommandLineParser>
+#include <QCoreApplication>
 #include <QElapsedTimer>
 #include <QJsonArray>
 #include <QJsonObject>
@@ -125,6 +126,7 @@ int runProbeCommand(const QStringList &arguments, QTextStream &out, QTextStream 
             bench.pressure->sendHeartbeat(++heartbeat);
             nextBeat = now + std::chrono::milliseconds(50);
         }
+        QCoreApplication::processEvents(); // sockets connect in the event loop, as on the control thread
         for (Probe &p : probes) {
             p.device->poll(now);
             count(p, bench);

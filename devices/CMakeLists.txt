@@ -15,6 +15,8 @@ add_library(coilpilot_devices STATIC
     torquehandle.h
     handle/handlepayload.cpp handle/handlepayload.h
     handle/serialtorquehandle.cpp handle/serialtorquehandle.h
+    igtl/igtlserver.cpp igtl/igtlserver.h
+    igtl/igtltracker.cpp igtl/igtltracker.h
     ndi/auroratracker.cpp ndi/auroratracker.h
     ndi/combinedapi.cpp ndi/combinedapi.h
     serial/pumpprotocol.cpp serial/pumpprotocol.h
@@ -25,4 +27,4 @@ add_library(coilpilot_devices STATIC
 )
 add_library(CoilPilot::devices ALIAS coilpilot_devices)
 target_include_directories(coilpilot_devices PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(coilpilot_devices PUBLIC CoilPilot::core Qt6::Core PRIVATE Qt6::Sql Qt6::SerialPort)
+target_link_libraries(coilpilot_devices PUBLIC CoilPilot::core Qt6::Core PRIVATE Qt6::Sql Qt6::SerialPort Qt6::Network OpenIGTLink::OpenIGTLink)

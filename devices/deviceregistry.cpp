@@ -2,6 +2,7 @@
 #include "deviceregistry.h"
 
 #include "handle/serialtorquehandle.h"
+#include "igtl/igtltracker.h"
 #include "ndi/auroratracker.h"
 #include "replay/replaydevices.h"
 #include "serial/serialpumpcontroller.h"
@@ -103,6 +104,12 @@ DeviceRegistry::DeviceRegistry()
         if (!settings)
             return Error{settings.error()};
         return std::unique_ptr<Device>(std::make_unique<AuroraTracker>(std::move(settings).value()));
+    });
+    add("tracker", "openigtlink", [](const Context &c) -> Result<std::unique_ptr<Device>> {
+        auto settings = IgtlTracker::settingsFrom(c.spec.settings, {c.profile.tipTool, c.profile.referenceTool});
+        if (!settings)
+            return Error{settings.error()};
+        return std::unique_ptr<Device>(std::make_unique<IgtlTracker>(std::move(settings).value()));
     });
     add("torque", "serial", [](const Context &c) -> Result<std::unique_ptr<Device>> {
         auto settings = SerialTorqueHandle::settingsFrom(c.spec.settings);

@@ -23,6 +23,7 @@ packages=(
     qt6-tools-dev qt6-tools-dev-tools qt6-l10n-tools qt6-qpa-plugins libqt6opengl6-dev
     libqt6sql6-sqlite libqt6svg6 qt6-translations-l10n libeigen3-dev libopencv-dev libvtk9-dev
     libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev
+    libopenigtlink-dev openigtlink-examples
     xvfb xauth libgl1-mesa-dri fonts-dejavu-core desktop-file-utils file
 )
 

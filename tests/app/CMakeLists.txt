@@ -3,12 +3,13 @@
 add_executable(tst_cli tst_cli.cpp
     ../devices/emulators/pumpfirmware.cpp ../devices/emulators/aurorafirmware.cpp ../devices/emulators/handlefirmware.cpp)
 target_include_directories(tst_cli PRIVATE ${PROJECT_SOURCE_DIR}/tests/devices)
-target_link_libraries(tst_cli PRIVATE CoilPilot::core CoilPilot::devices Qt6::Gui Qt6::Test)
+target_link_libraries(tst_cli PRIVATE CoilPilot::core CoilPilot::devices Qt6::Gui Qt6::Network Qt6::Test)
 target_compile_definitions(tst_cli PRIVATE
     COILPILOT_EXECUTABLE="$<TARGET_FILE:coilpilot>"
     COILPILOT_TEST_DATA_DIR="${COILPILOT_TEST_DATA_DIR}"
     COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(tst_cli coilpilot)
+target_compile_definitions(tst_cli PRIVATE COILPILOT_IGTL_RECEIVE_CLIENT="$<TARGET_FILE:igtl_receive_client>")
+add_dependencies(tst_cli coilpilot igtl_receive_client)
 add_test(NAME app.cli COMMAND tst_cli)
 set_tests_properties(app.cli PROPERTIES LABELS unit)
 

@@ -15,6 +15,7 @@
 #include <QJsonArray>
 #include <QJsonObject>
 #include <QProcess>
+#include <QTcpServer>
 #include <QTemporaryDir>
 #include <QtTest>
 
@@ -121,7 +122,10 @@ private slots:
                 // A frame in 25 is corrupt: refused, and its sample counted lost.
                 const int corrupt = o[QStringLiteral("corrupt")].toInt();
                 QVERIFY2(corrupt >= 4 && corrupt <= 10, qPrintable(QString::number(corrupt)));
-                QCOMPARE(o[QStringLiteral("lost")].toInt(), corrupt);
+                // Each corrupt frame's sample is lost, found when the next one comes: the last
+                // corrupt frame of the run (or the first, before any sample) may not count yet.
+                const int lost = o[QStringLiteral("lost")].toInt();
+                QVERIFY2(lost >= corrupt - 1 && lost <= corrupt, qPrintable(QStringLiteral("%1 lost").arg(lost)));
             }
         }
         QVERIFY(pump.heartbeats() > 20); // the probe kept the watchdog fed
@@ -147,6 +151,51 @@ private slots:
                                                    {QStringLiteral("tracker"), device("sim")}})});
         QCOMPARE(setting.exitCode, 2);
         QVERIFY2(setting.err.contains(QStringLiteral("devices.pressure.port")), qPrintable(setting.err));
+    }
+
+    void theConsoleStreamsTheRobotToSlicerOverOpenIgtLink()
+    {
+        quint16 port = 0;
+        {
+            QTcpServer probe;
+            QVERIFY(probe.listen(QHostAddress::LocalHost, 0));
+            port = probe.serverPort();
+        }
+        QProcess console;
+        QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+        env.insert(QStringLiteral("QT_QPA_PLATFORM"), QStringLiteral("offscreen"));
+        env.remove(QStringLiteral("DISPLAY"));
+        console.setProcessEnvironment(env);
+        console.setProcessChannelMode(QProcess::ForwardedChannels);
+        console.start(QStringLiteral(COILPILOT_EXECUTABLE),
+                      {QStringLiteral("--no-session"), QStringLiteral("--igtl"), QString::number(port)});
+        QVERIFY(console.waitForStarted());
+        // Debian's example client, as a stand-in for Slicer's OpenIGTLinkIF, once the console listens.
+        QProcess client;
+        client.setProcessChannelMode(QProcess::MergedChannels);
+        QString out;
+        for (int attempt = 0; attempt < 50 && !out.contains(QStringLiteral("Receiving TRANSFORM")); ++attempt) {
+            QTest::qWait(200);
+            if (client.state() == QProcess::NotRunning)
+                client.start(QStringLiteral(COILPILOT_IGTL_RECEIVE_CLIENT), {QStringLiteral("127.0.0.1"), QString::number(port)});
+            client.waitForReadyRead(100);
+            out += QString::fromLocal8Bit(client.readAll());
+        }
+        QTest::qWait(500);
+        console.terminate(); // the console closes its server; the client sees the hang-up and leaves
+        QVERIFY(console.waitForFinished(15000));
+        QVERIFY(client.waitForFinished(5000));
+        out += QString::fromLocal8Bit(client.readAll());
+        QVERIFY2(out.contains(QStringLiteral("Receiving TRANSFORM data type.")), qPrintable(out.left(300)));
+        QVERIFY2(out.contains(QStringLiteral(" Status    : IDLE")), qPrintable(out.left(300)));
+
+        QProcess bad;
+        bad.setProcessEnvironment(env);
+        bad.start(QStringLiteral(COILPILOT_EXECUTABLE), {QStringLiteral("--no-session"), QStringLiteral("--igtl"), QStringLiteral("port")});
+        QVERIFY(bad.waitForFinished(30000));
+        QCOMPARE(bad.exitCode(), 2);
+        const QString why = QString::fromLocal8Bit(bad.readAllStandardError());
+        QVERIFY2(why.contains(QStringLiteral("--igtl port: not a TCP port")), qPrintable(why));
     }
 
     void version()

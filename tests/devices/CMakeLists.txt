@@ -8,10 +8,21 @@ add_executable(tst_sessionfile tst_sessionfile.cpp)
 target_link_libraries(tst_sessionfile PRIVATE CoilPilot::devices Qt6::Sql GTest::gtest)
 gtest_discover_tests(tst_sessionfile DISCOVERY_MODE PRE_TEST PROPERTIES LABELS unit)
 
-# The real drivers against emulators of the other side, over pseudo-terminals.
-add_executable(tst_serialdevices tst_serialpump.cpp tst_combinedapi.cpp tst_aurora.cpp tst_serialhandle.cpp
+# The real drivers against emulators of the other side (over pseudo-terminals) and, for
+# OpenIGTLink, Debian's own example server built from openigtlink-examples.
+set(igtl_examples /usr/share/doc/openigtlink-examples/examples)
+add_executable(igtl_tracker_server ${igtl_examples}/Tracker/TrackerServer.cxx)
+add_executable(igtl_receive_client ${igtl_examples}/Receiver/ReceiveClient.cxx)
+foreach(peer igtl_tracker_server igtl_receive_client)
+    target_link_libraries(${peer} PRIVATE OpenIGTLink::OpenIGTLink)
+    target_compile_options(${peer} PRIVATE -w) # upstream's examples, as they are
+endforeach()
+add_executable(tst_drivers tst_serialpump.cpp tst_combinedapi.cpp tst_aurora.cpp tst_serialhandle.cpp tst_igtl.cpp
     emulators/pumpfirmware.cpp emulators/pumpfirmware.h emulators/aurorafirmware.cpp emulators/aurorafirmware.h
     emulators/handlefirmware.cpp emulators/handlefirmware.h)
-target_link_libraries(tst_serialdevices PRIVATE CoilPilot::devices Qt6::Core GTest::gtest)
-target_include_directories(tst_serialdevices PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-gtest_discover_tests(tst_serialdevices DISCOVERY_MODE PRE_TEST PROPERTIES LABELS unit)
+target_link_libraries(tst_drivers PRIVATE CoilPilot::devices Qt6::Core Qt6::Network OpenIGTLink::OpenIGTLink GTest::gtest)
+target_include_directories(tst_drivers PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(tst_drivers PRIVATE COILPILOT_IGTL_TRACKER_SERVER="$<TARGET_FILE:igtl_tracker_server>"
+                                               COILPILOT_IGTL_RECEIVE_CLIENT="$<TARGET_FILE:igtl_receive_client>")
+add_dependencies(tst_drivers igtl_tracker_server igtl_receive_client)
+gtest_discover_tests(tst_drivers DISCOVERY_MODE PRE_TEST PROPERTIES LABELS unit)

@@ -1,0 +1,78 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include "devices/posetracker.h"
+
+#include <QJsonObject>
+#include <QString>
+
+#include <map>
+#include <memory>
+#include <vector>
+
+class QTcpSocket;
+
+namespace coil::devices {
+
+/// Tracking over OpenIGTLink (protocols/openigtlink.md), as PLUS Server or 3D Slicer send
+/// it: TRANSFORM and POSITION messages whose device names the profile maps to tools
+/// ("TipToTracker" → "Tip"). Debian's libopenigtlink packs and checks the messages (its
+/// CRC-64 included); the socket is Qt's, read without waiting every tick. A server that
+/// goes away, refuses, or says nothing for a second is reconnected with back-off (100 ms
+/// doubling to 2 s) while the poses age into Missing: the loop holds on stale data, as it
+/// does for any tracker outage. Threads: the control thread, which makes the socket; the
+/// connection itself progresses in that thread's event loop (ControlLoop runs one between
+/// ticks; `coilpilot probe` and the tests process events as they poll).
+class IgtlTracker final : public PoseTracker {
+public:
+    struct Settings {
+        QString host = QStringLiteral("localhost");
+        quint16 port = 18944;
+        std::map<std::string, std::string> tools; ///< device name → tool name
+        double rateHz = 40.0;
+        int staleMs = 100;
+        int silenceMs = 1000;
+    };
+    /// From `devices.tracker`: `host`, `port`, `tools` ({"TipToTracker": "Tip", …}; by
+    /// default "<tool>ToTracker" for the profile's tools), `rateHz`; errors name the field.
+    static Result<Settings> settingsFrom(const QJsonObject &json, const std::vector<std::string> &defaultTools);
+
+    explicit IgtlTracker(Settings settings);
+    ~IgtlTracker() override;
+
+    std::vector<std::string> tools() const override;
+    ToolPose latest(const std::string &tool) const override;
+    double nominalRateHz() const override { return m_settings.rateHz; }
+    LinkHealth linkHealth() const override { return m_health; }
+    bool linked() const;
+    /// Connections lost (and made again) since connect().
+    std::uint64_t reconnects() const { return m_reconnects; }
+    std::uint64_t messages() const { return m_messages; }
+
+protected:
+    Status onConnect() override;
+    void onDisconnect() override;
+    void onPoll(Timestamp now) override;
+
+private:
+    void dial(Timestamp now);
+    void drop(const std::string &why, Timestamp now);
+    /// Takes every whole message from the buffer; false when the stream cannot be trusted.
+    bool readMessages(Timestamp now);
+
+    Settings m_settings;
+    std::unique_ptr<QTcpSocket> m_socket;
+    std::string m_buffer;
+    std::map<std::string, ToolPose> m_poses; ///< by tool name
+    LinkHealth m_health;
+    Timestamp m_now{};
+    Timestamp m_nextDial{};
+    Timestamp m_lastMessage{};
+    std::chrono::milliseconds m_backoff{100};
+    bool m_wasLinked = false;
+    std::uint64_t m_reconnects = 0;
+    std::uint64_t m_messages = 0;
+    std::uint32_t m_frame = 0;
+};
+
+} // namespace coil::devices
