@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "console.h"
+#include "probe.h"
 
+#include "devices/deviceregistry.h"
 #include "devices/igtl/igtlserver.h"
 
 #include "replaycontroller.h"
@@ -109,6 +111,7 @@ ConsoleController::ConsoleController(const devices::BenchProfile &profile, std::
     connect(&window, &MainWindow::importLandmarksRequested, this, &ConsoleController::importLandmarks);
     connect(&window, &MainWindow::importAnatomyRequested, this, &ConsoleController::importAnatomy);
     connect(&window, &MainWindow::replaySessionRequested, this, &ConsoleController::openReplay);
+    connect(&window, &MainWindow::deviceSetupRequested, this, [this] { openDeviceSetup(); });
 
     // State, control thread → GUI (thread-bridging: queued signals carrying values).
     connect(loop, &ControlLoop::snapshotReady, this, [this] { onSnapshot(m_control.loop()->latestSnapshot()); },
@@ -305,6 +308,65 @@ ui::MainWindow *ConsoleController::openReplay(const QString &path)
     window->resize(1280, 800);
     window->show();
     return window;
+}
+
+ui::DeviceSetupDialog *ConsoleController::openDeviceSetup()
+{
+    if (m_deviceSetup) {
+        m_deviceSetup->raise();
+        return m_deviceSetup;
+    }
+    QFile source(m_profileSource);
+    if (!source.open(QIODevice::ReadOnly)) {
+        report(Severity::Error, "devices", m_profileSource.toStdString() + ": cannot read: " + source.errorString().toStdString());
+        return nullptr;
+    }
+    std::map<QString, QStringList> drivers;
+    for (const QString &role : ui::DeviceSetupDialog::roles())
+        for (const std::string &d : devices::DeviceRegistry::instance().drivers(role.toStdString()))
+            if (d != "replay") // a recording is replayed from File → Replay session
+                drivers[role] << QString::fromStdString(d);
+    // The whole profile, and every driver's settings: the devices are made (not connected).
+    auto check = [](const QByteArray &json) -> Status {
+        auto parsed = devices::parseBenchProfile(json, "the edited profile");
+        if (!parsed)
+            return Error{parsed.error()};
+        if (auto bench = devices::DeviceRegistry::instance().create(parsed.value(), 1); !bench)
+            return Error{bench.error()};
+        return {};
+    };
+    auto *dialog = new ui::DeviceSetupDialog(source.readAll(), std::move(drivers), check, &m_window);
+    dialog->setAttribute(Qt::WA_DeleteOnClose);
+    m_deviceSetup = dialog;
+    connect(dialog, &ui::DeviceSetupDialog::testRequested, this, [this](const QString &role, const QByteArray &json) {
+        // That device alone, on a worker thread: the bench the console runs is not touched.
+        auto *watcher = new QFutureWatcher<std::pair<QString, bool>>(this);
+        connect(watcher, &QFutureWatcherBase::finished, this, [this, watcher, role] {
+            watcher->deleteLater();
+            const auto [text, ok] = watcher->result();
+            if (m_deviceSetup)
+                m_deviceSetup->showTestResult(role, text, ok);
+        });
+        watcher->setFuture(QtConcurrent::run([role, json]() -> std::pair<QString, bool> {
+            auto profile = devices::parseBenchProfile(json, "the edited profile");
+            if (!profile)
+                return {QString::fromStdString(profile.error()), false};
+            devices::BenchProfile one = profile.value();
+            const auto spec = one.devices.find(role.toStdString());
+            if (spec == one.devices.end())
+                return {tr("no device set for this role"), false};
+            one.devices = {*spec};
+            auto bench = devices::DeviceRegistry::instance().create(one, 1);
+            if (!bench)
+                return {QString::fromStdString(bench.error()), false};
+            const auto probes = probeBench(bench.value(), 1.0);
+            if (probes.empty())
+                return {tr("no device was made"), false};
+            return {describe(probes.front()), probes.front().streamed()};
+        }));
+    });
+    dialog->show();
+    return dialog;
 }
 
 ui::MeasureDialog *ConsoleController::openMeasureDialog()

@@ -8,6 +8,7 @@
 #include "core/kinematics.h"
 #include "core/result.h"
 #include "devices/benchprofile.h"
+#include "ui/devicesetupdialog.h"
 #include "ui/landmarkimportdialog.h"
 #include "ui/measuredialog.h"
 #include "measurement.h"
@@ -73,6 +74,10 @@ public:
     /// thread; the newest request wins (a job id drops stale results). The last result is
     /// kept with the session's anchors and announced on the message channel.
     ui::MeasureDialog *openMeasureDialog();
+    /// File → Set up devices: the profile's devices to edit, test one by one (each alone, on
+    /// a worker thread, for a second) and save as a new profile. The running bench is left
+    /// as it is.
+    ui::DeviceSetupDialog *openDeviceSetup();
     /// File → Replay session: the session in a window of its own, beside the live console
     /// (whose E-stop and Esc stay live). A bad file is refused with a message naming it.
     ui::MainWindow *openReplay(const QString &path);
@@ -114,6 +119,7 @@ private:
     MeasureRequest m_lastMeasureRequest;
     LoopSample m_lastSample; ///< the newest snapshot, for the session's anchors
     devices::IgtlServer *m_broadcast = nullptr;
+    QPointer<ui::DeviceSetupDialog> m_deviceSetup;
 };
 
 } // namespace coil::app

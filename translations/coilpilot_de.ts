@@ -15,6 +15,81 @@
         <source>Bench profile (*.json)</source>
         <translation>Bench-Profil (*.json)</translation>
     </message>
+    <message>
+        <source>no device set for this role</source>
+        <translation>für diese Rolle ist kein Gerät gesetzt</translation>
+    </message>
+    <message>
+        <source>no device was made</source>
+        <translation>es wurde kein Gerät angelegt</translation>
+    </message>
+</context>
+<context>
+    <name>coil::ui::DeviceSetupDialog</name>
+    <message>
+        <source>Pump controller</source>
+        <translation>Pumpensteuerung</translation>
+    </message>
+    <message>
+        <source>Tracker</source>
+        <translation>Tracker</translation>
+    </message>
+    <message>
+        <source>Torque handle</source>
+        <translation>Drehmomentgriff</translation>
+    </message>
+    <message>
+        <source>Motile plate</source>
+        <translation>Bewegliche Platte</translation>
+    </message>
+    <message>
+        <source>Testing…</source>
+        <translation>Prüft…</translation>
+    </message>
+    <message>
+        <source>Save bench profile</source>
+        <translation>Bench-Profil speichern</translation>
+    </message>
+    <message>
+        <source>Bench profile (*.json)</source>
+        <translation>Bench-Profil (*.json)</translation>
+    </message>
+    <message>
+        <source>Set up devices</source>
+        <translation>Geräte einrichten</translation>
+    </message>
+    <message>
+        <source>Test</source>
+        <translation>Testen</translation>
+    </message>
+    <message>
+        <source>Connect this device alone and stream it for a second</source>
+        <translation>Nur dieses Gerät verbinden und eine Sekunde lang Daten empfangen</translation>
+    </message>
+    <message>
+        <source>settings, as JSON: {&quot;port&quot;: &quot;/dev/ttyACM0&quot;}</source>
+        <translation>Einstellungen als JSON: {&quot;port&quot;: &quot;/dev/ttyACM0&quot;}</translation>
+    </message>
+    <message>
+        <source>The console keeps the bench it started with. A saved profile is used from the next start (coilpilot --profile FILE); run coilpilot probe FILE to check the whole bench first.</source>
+        <translation>Die Konsole behält den Aufbau, mit dem sie gestartet wurde. Ein gespeichertes Profil gilt ab dem nächsten Start (coilpilot --profile DATEI); prüfen Sie vorher den ganzen Aufbau mit coilpilot probe DATEI.</translation>
+    </message>
+    <message>
+        <source>Save as…</source>
+        <translation>Speichern unter…</translation>
+    </message>
+    <message>
+        <source>Close</source>
+        <translation>Schließen</translation>
+    </message>
+    <message>
+        <source>%1: cannot write: %2</source>
+        <translation>%1: kann nicht geschrieben werden: %2</translation>
+    </message>
+    <message>
+        <source>Saved to %1. Start the console with it to use these devices.</source>
+        <translation>Gespeichert in %1. Starten Sie die Konsole damit, um diese Geräte zu verwenden.</translation>
+    </message>
 </context>
 <context>
     <name>coil::ui::GlProbe</name>
@@ -754,6 +829,10 @@
     <message>
         <source>%L1 landmarks, %L2 points, %L3 mm</source>
         <translation>%L1 Landmarken · %L2 Punkte · %L3 mm</translation>
+    </message>
+    <message>
+        <source>Set up &amp;devices…</source>
+        <translation>&amp;Geräte einrichten…</translation>
     </message>
 </context>
 <context>

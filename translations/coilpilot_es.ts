@@ -15,6 +15,81 @@
         <source>Bench profile (*.json)</source>
         <translation>Perfil del banco (*.json)</translation>
     </message>
+    <message>
+        <source>no device set for this role</source>
+        <translation>no hay ningún dispositivo para esta función</translation>
+    </message>
+    <message>
+        <source>no device was made</source>
+        <translation>no se creó ningún dispositivo</translation>
+    </message>
+</context>
+<context>
+    <name>coil::ui::DeviceSetupDialog</name>
+    <message>
+        <source>Pump controller</source>
+        <translation>Controlador de bombas</translation>
+    </message>
+    <message>
+        <source>Tracker</source>
+        <translation>Sistema de seguimiento</translation>
+    </message>
+    <message>
+        <source>Torque handle</source>
+        <translation>Mango de par</translation>
+    </message>
+    <message>
+        <source>Motile plate</source>
+        <translation>Placa móvil</translation>
+    </message>
+    <message>
+        <source>Testing…</source>
+        <translation>Probando…</translation>
+    </message>
+    <message>
+        <source>Save bench profile</source>
+        <translation>Guardar el perfil del banco</translation>
+    </message>
+    <message>
+        <source>Bench profile (*.json)</source>
+        <translation>Perfil del banco (*.json)</translation>
+    </message>
+    <message>
+        <source>Set up devices</source>
+        <translation>Configurar dispositivos</translation>
+    </message>
+    <message>
+        <source>Test</source>
+        <translation>Probar</translation>
+    </message>
+    <message>
+        <source>Connect this device alone and stream it for a second</source>
+        <translation>Conectar solo este dispositivo y recibir datos durante un segundo</translation>
+    </message>
+    <message>
+        <source>settings, as JSON: {&quot;port&quot;: &quot;/dev/ttyACM0&quot;}</source>
+        <translation>ajustes, en JSON: {&quot;port&quot;: &quot;/dev/ttyACM0&quot;}</translation>
+    </message>
+    <message>
+        <source>The console keeps the bench it started with. A saved profile is used from the next start (coilpilot --profile FILE); run coilpilot probe FILE to check the whole bench first.</source>
+        <translation>La consola mantiene el banco con el que se inició. Un perfil guardado se usa a partir del próximo inicio (coilpilot --profile ARCHIVO); compruebe antes todo el banco con coilpilot probe ARCHIVO.</translation>
+    </message>
+    <message>
+        <source>Save as…</source>
+        <translation>Guardar como…</translation>
+    </message>
+    <message>
+        <source>Close</source>
+        <translation>Cerrar</translation>
+    </message>
+    <message>
+        <source>%1: cannot write: %2</source>
+        <translation>%1: no se puede escribir: %2</translation>
+    </message>
+    <message>
+        <source>Saved to %1. Start the console with it to use these devices.</source>
+        <translation>Guardado en %1. Inicie la consola con él para usar estos dispositivos.</translation>
+    </message>
 </context>
 <context>
     <name>coil::ui::GlProbe</name>
@@ -755,6 +830,10 @@ EMERGENCIA</translation>
     <message>
         <source>%L1 landmarks, %L2 points, %L3 mm</source>
         <translation>%L1 puntos de referencia · %L2 puntos · %L3 mm</translation>
+    </message>
+    <message>
+        <source>Set up &amp;devices…</source>
+        <translation>Configurar &amp;dispositivos…</translation>
     </message>
 </context>
 <context>

@@ -4,6 +4,7 @@
 add_library(coilpilot_ui STATIC
     camerarig.cpp camerarig.h
     glprobe.cpp glprobe.h
+    devicesetupdialog.cpp devicesetupdialog.h
     landmarkimportdialog.cpp landmarkimportdialog.h
     language.cpp language.h
     measuredialog.cpp measuredialog.h

@@ -245,6 +245,8 @@ void MainWindow::buildMenus()
     m_fileMenu->addSeparator();
     m_measure = m_fileMenu->addAction(QString(), this, &MainWindow::measureDialogRequested);
     m_measure->setObjectName(QStringLiteral("measureImplants"));
+    m_deviceSetup = m_fileMenu->addAction(QString(), this, &MainWindow::deviceSetupRequested);
+    m_deviceSetup->setObjectName(QStringLiteral("deviceSetup"));
     m_replaySession = m_fileMenu->addAction(QString(), this, [this] {
         const QString path = QFileDialog::getOpenFileName(this, tr("Replay session"), QString(),
                                                           tr("CoilPilot sessions (*.coilsession);;All files (*)"));
@@ -328,6 +330,7 @@ void MainWindow::retranslate()
     m_importLandmarks->setText(tr("Import &landmarks…"));
     m_importAnatomy->setText(tr("Import &anatomy…"));
     m_measure->setText(tr("&Measure implants…"));
+    m_deviceSetup->setText(tr("Set up &devices…"));
     m_replaySession->setText(tr("&Replay session…"));
     m_quit->setText(tr("&Quit"));
     m_controlMenu->setTitle(tr("&Control"));

@@ -104,6 +104,8 @@ signals:
     void importAnatomyRequested(const QString &path);
     /// File → Measure implants.
     void measureDialogRequested();
+    /// File → Set up devices.
+    void deviceSetupRequested();
     /// File → Replay session: the operator chose a session file.
     void replaySessionRequested(const QString &path);
     /// View → Language: the application now speaks `code` (the app keeps the choice).
@@ -189,6 +191,7 @@ private:
     QAction *m_importLandmarks;
     QAction *m_importAnatomy;
     QAction *m_measure;
+    QAction *m_deviceSetup;
     QAction *m_replaySession;
     QAction *m_quit;
     QAction *m_frontView;

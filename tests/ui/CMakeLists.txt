@@ -58,3 +58,9 @@ target_compile_definitions(tst_language PRIVATE COILPILOT_SOURCE_DIR="${PROJECT_
 add_test(NAME ui.language COMMAND tst_language)
 set_tests_properties(ui.language PROPERTIES LABELS gui TIMEOUT 180 ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
                      ENVIRONMENT_MODIFICATION "DISPLAY=unset:")
+
+add_executable(tst_devicesetup tst_devicesetup.cpp)
+target_link_libraries(tst_devicesetup PRIVATE coilpilot_app CoilPilot::ui CoilPilot::devices Qt6::Test)
+add_test(NAME ui.devicesetup COMMAND tst_devicesetup)
+set_tests_properties(ui.devicesetup PROPERTIES LABELS gui TIMEOUT 120 ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
+                     ENVIRONMENT_MODIFICATION "DISPLAY=unset:")

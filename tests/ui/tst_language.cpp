@@ -202,6 +202,7 @@ private slots:
         }
         QVERIFY2(left.isEmpty(), qPrintable(QStringLiteral("not translated:\n  ") + left.join(QStringLiteral("\n  "))));
         QVERIFY2(checked > 120, qPrintable(QString::number(checked))); // the walk saw the whole console
+        qInfo("%s: %d texts on screen checked, %zu in the walk", qPrintable(code), checked, english.size());
         QCOMPARE(measure->windowTitle(), *translations.at(QStringLiteral("Measure implants")).begin());
 
         // AND numbers are written the locale's way

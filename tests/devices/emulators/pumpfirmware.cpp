@@ -114,7 +114,8 @@ void PumpFirmware::handle(const std::string &line, Clock::time_point now)
         reply("ERR 1 " + command.error());
         return;
     }
-    m_lastValid = now; // any valid line feeds the watchdog
+    m_lastValid = now; // any valid line feeds the watchdog, and the first arms it
+    m_armed = true;
     const auto &c = command.value();
     switch (c.kind) {
     case K::Hello: reply("ID coilpump 1.4.0 3"); return;
@@ -218,7 +219,7 @@ void PumpFirmware::run()
                 m_pressure[i] += (m_setpoint[i] - m_pressure[i]) * (1.0 - std::exp(-dt / kTimeConstantS));
             }
         }
-        if (m_state != PumpState::Fault && now - m_lastValid > kWatchdog) {
+        if (m_armed && m_state != PumpState::Fault && now - m_lastValid > kWatchdog) {
             ++m_watchdogTrips;
             latchFault("WATCHDOG", "no valid line for 500 ms");
         }

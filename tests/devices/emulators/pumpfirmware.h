@@ -14,7 +14,8 @@ namespace coil::test {
 
 /// The pump controller's firmware, emulated behind a pseudo-terminal for the driver's
 /// tests: the line protocol (protocols/pump-controller.md), a first-order pressure plant
-/// per channel, telemetry at RATE Hz, the 500 ms watchdog (no valid line: latched FAULT),
+/// per channel, telemetry at RATE Hz, the 500 ms watchdog (no valid line: latched FAULT;
+/// armed by the first valid line),
 /// the refusal of set points above the ceiling (ERR, latched FAULT), ESTOP and CLEAR.
 /// It also misbehaves on request: raw bytes injected, silence, unplugging. Runs on a
 /// thread of its own; every public member is thread-safe.
@@ -60,6 +61,7 @@ private:
     std::array<double, 3> m_setpoint{};
     std::array<double, 3> m_target{}; ///< where the set point ramps to while venting
     bool m_venting = false;
+    bool m_armed = false; ///< the watchdog runs from the first valid line: before, nobody is there to lose
     double m_rateHz = 100.0;
     std::chrono::steady_clock::time_point m_lastValid;
     std::atomic<int> m_heartbeats{0}, m_watchdogTrips{0}, m_refusals{0}, m_estops{0}, m_malformed{0};

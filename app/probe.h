@@ -1,0 +1,38 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include "devices/device.h"
+
+#include <QString>
+
+#include <string>
+#include <vector>
+
+namespace coil::devices {
+struct Bench;
+} // namespace coil::devices
+
+namespace coil::app {
+
+/// What one device delivered while probed.
+struct DeviceProbe {
+    std::string role; ///< "pressure", "tracker", "torque", "stage"
+    std::string name;
+    std::string connectError; ///< empty when it connected
+    devices::DeviceState state = devices::DeviceState::Disconnected;
+    std::string faultReason;
+    double ratePerS = 0.0;
+    std::string unit; ///< what the rate counts
+    devices::LinkHealth health;
+    bool streamed() const { return connectError.empty() && state == devices::DeviceState::Streaming && ratePerS > 0.0; }
+};
+
+/// Connects every device of `bench`, streams for `seconds` (the pump controller's watchdog
+/// fed, no set point sent), counts what each delivers, and disconnects them. Runs on the
+/// calling thread, processing its events (sockets connect in the event loop).
+std::vector<DeviceProbe> probeBench(devices::Bench &bench, double seconds);
+
+/// One line for a person: "pressure sim pump controller: streaming, 100.0 telemetry frames/s, …".
+QString describe(const DeviceProbe &probe);
+
+} // namespace coil::app
