@@ -13,6 +13,7 @@ add_library(coilpilot_devices STATIC
     posetracker.h
     pressurecontroller.h
     torquehandle.h
+    handle/bletorquehandle.cpp handle/bletorquehandle.h
     handle/handlepayload.cpp handle/handlepayload.h
     handle/serialtorquehandle.cpp handle/serialtorquehandle.h
     igtl/igtlserver.cpp igtl/igtlserver.h
@@ -20,6 +21,7 @@ add_library(coilpilot_devices STATIC
     ndi/auroratracker.cpp ndi/auroratracker.h
     ndi/combinedapi.cpp ndi/combinedapi.h
     serial/pumpprotocol.cpp serial/pumpprotocol.h
+    serial/serialport.cpp serial/serialport.h
     serial/serialpumpcontroller.cpp serial/serialpumpcontroller.h
     sim/simbench.cpp sim/simbench.h
     sim/simdevices.cpp sim/simdevices.h
@@ -27,4 +29,4 @@ add_library(coilpilot_devices STATIC
 )
 add_library(CoilPilot::devices ALIAS coilpilot_devices)
 target_include_directories(coilpilot_devices PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(coilpilot_devices PUBLIC CoilPilot::core Qt6::Core PRIVATE Qt6::Sql Qt6::SerialPort Qt6::Network OpenIGTLink::OpenIGTLink)
+target_link_libraries(coilpilot_devices PUBLIC CoilPilot::core Qt6::Core PRIVATE Qt6::Sql Qt6::SerialPort Qt6::Network Qt6::Bluetooth OpenIGTLink::OpenIGTLink)

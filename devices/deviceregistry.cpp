@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "deviceregistry.h"
 
+#include "handle/bletorquehandle.h"
 #include "handle/serialtorquehandle.h"
 #include "igtl/igtltracker.h"
 #include "ndi/auroratracker.h"
@@ -110,6 +111,12 @@ DeviceRegistry::DeviceRegistry()
         if (!settings)
             return Error{settings.error()};
         return std::unique_ptr<Device>(std::make_unique<IgtlTracker>(std::move(settings).value()));
+    });
+    add("torque", "ble", [](const Context &c) -> Result<std::unique_ptr<Device>> {
+        auto settings = BleTorqueHandle::settingsFrom(c.spec.settings);
+        if (!settings)
+            return Error{settings.error()};
+        return std::unique_ptr<Device>(std::make_unique<BleTorqueHandle>(std::move(settings).value()));
     });
     add("torque", "serial", [](const Context &c) -> Result<std::unique_ptr<Device>> {
         auto settings = SerialTorqueHandle::settingsFrom(c.spec.settings);

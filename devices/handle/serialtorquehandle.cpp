@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "serialtorquehandle.h"
 
+#include "devices/serial/serialport.h"
+
 #include "core/format.h"
 
 #include <QSerialPort>
@@ -54,15 +56,10 @@ SerialTorqueHandle::~SerialTorqueHandle()
 Status SerialTorqueHandle::onConnect()
 {
     onDisconnect();
-    m_port = std::make_unique<QSerialPort>();
-    m_port->setPortName(m_settings.port);
-    m_port->setBaudRate(m_settings.baud);
-    if (!m_port->open(QIODevice::ReadOnly)) {
-        const std::string why = m_port->errorString().toStdString();
-        m_port.reset();
-        return Error{"cannot open " + m_settings.port.toStdString() + ": " + why};
-    }
-    m_port->clear();
+    auto port = openSerialPort(m_settings.port, m_settings.baud, QIODevice::ReadOnly);
+    if (!port)
+        return Error{port.error()};
+    m_port = std::move(port).value();
     m_deframer = {};
     m_started = false;
     return {};

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "auroratracker.h"
 
+#include "devices/serial/serialport.h"
+
 #include "core/format.h"
 
 #include <QJsonArray>
@@ -108,19 +110,10 @@ AuroraTracker::~AuroraTracker()
 Status AuroraTracker::onConnect()
 {
     onDisconnect();
-    m_port = std::make_unique<QSerialPort>();
-    m_port->setPortName(m_settings.port);
-    m_port->setBaudRate(9600); // the Aurora's rate after a reset
-    m_port->setDataBits(QSerialPort::Data8);
-    m_port->setParity(QSerialPort::NoParity);
-    m_port->setStopBits(QSerialPort::OneStop);
-    m_port->setFlowControl(QSerialPort::NoFlowControl);
-    if (!m_port->open(QIODevice::ReadWrite)) {
-        const std::string why = m_port->errorString().toStdString();
-        m_port.reset();
-        return Error{"cannot open " + m_settings.port.toStdString() + ": " + why};
-    }
-    m_port->clear();
+    auto port = openSerialPort(m_settings.port, 9600); // the Aurora's rate after a reset
+    if (!port)
+        return Error{port.error()};
+    m_port = std::move(port).value();
     m_buffer.clear();
     m_handles.clear();
     m_pending.clear();

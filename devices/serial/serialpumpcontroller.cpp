@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "serialpumpcontroller.h"
 
+#include "serialport.h"
+
 #include "core/format.h"
 
 #include <QElapsedTimer>
@@ -80,19 +82,10 @@ SerialPumpController::~SerialPumpController()
 Status SerialPumpController::onConnect()
 {
     onDisconnect();
-    m_port = std::make_unique<QSerialPort>();
-    m_port->setPortName(m_settings.port);
-    m_port->setBaudRate(m_settings.baud);
-    m_port->setDataBits(QSerialPort::Data8);
-    m_port->setParity(QSerialPort::NoParity);
-    m_port->setStopBits(QSerialPort::OneStop);
-    m_port->setFlowControl(QSerialPort::NoFlowControl);
-    if (!m_port->open(QIODevice::ReadWrite)) {
-        const std::string why = m_port->errorString().toStdString();
-        m_port.reset();
-        return Error{"cannot open " + m_settings.port.toStdString() + ": " + why};
-    }
-    m_port->clear(); // whatever was left from before is not an answer to us
+    auto port = openSerialPort(m_settings.port, m_settings.baud);
+    if (!port)
+        return Error{port.error()};
+    m_port = std::move(port).value();
     m_partial.clear();
     m_overlong = false;
 

@@ -17,10 +17,10 @@ foreach(peer igtl_tracker_server igtl_receive_client)
     target_link_libraries(${peer} PRIVATE OpenIGTLink::OpenIGTLink)
     target_compile_options(${peer} PRIVATE -w) # upstream's examples, as they are
 endforeach()
-add_executable(tst_drivers tst_serialpump.cpp tst_combinedapi.cpp tst_aurora.cpp tst_serialhandle.cpp tst_igtl.cpp
+add_executable(tst_drivers tst_serialpump.cpp tst_combinedapi.cpp tst_aurora.cpp tst_serialhandle.cpp tst_blehandle.cpp tst_igtl.cpp
     emulators/pumpfirmware.cpp emulators/pumpfirmware.h emulators/aurorafirmware.cpp emulators/aurorafirmware.h
-    emulators/handlefirmware.cpp emulators/handlefirmware.h)
-target_link_libraries(tst_drivers PRIVATE CoilPilot::devices Qt6::Core Qt6::Network OpenIGTLink::OpenIGTLink GTest::gtest)
+    emulators/handlefirmware.cpp emulators/handlefirmware.h emulators/pseudoterminal.cpp emulators/pseudoterminal.h)
+target_link_libraries(tst_drivers PRIVATE CoilPilot::devices Qt6::Core Qt6::Network Qt6::Bluetooth OpenIGTLink::OpenIGTLink GTest::gtest)
 target_include_directories(tst_drivers PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(tst_drivers PRIVATE COILPILOT_IGTL_TRACKER_SERVER="$<TARGET_FILE:igtl_tracker_server>"
                                                COILPILOT_IGTL_RECEIVE_CLIENT="$<TARGET_FILE:igtl_receive_client>")

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The NDI Aurora driver against the tracker's emulator over a pseudo-terminal: the real
 // QSerialPort, the Combined API with its CRCs, real time.
+#include "drivertest.h"
 #include "emulators/aurorafirmware.h"
 
 #include "devices/ndi/auroratracker.h"
@@ -20,12 +21,8 @@ using namespace std::chrono_literals;
 
 namespace {
 
-constexpr auto kStall = 50ms; // as in tst_serialpump.cpp: a poll that waited would take far longer
-
-Timestamp now()
-{
-    return std::chrono::duration_cast<Timestamp>(std::chrono::steady_clock::now().time_since_epoch());
-}
+using test::kStall;
+using test::now;
 
 struct Poller {
     AuroraTracker &tracker;

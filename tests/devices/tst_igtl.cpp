@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The OpenIGTLink tracker against real peers: Debian's example TrackerServer (built from
 // openigtlink-examples), and a server made here that sends damaged messages.
+#include "drivertest.h"
 #include "devices/igtl/igtlserver.h"
 #include "devices/igtl/igtltracker.h"
 
@@ -25,10 +26,8 @@ using namespace std::chrono_literals;
 
 namespace {
 
-Timestamp now()
-{
-    return std::chrono::duration_cast<Timestamp>(std::chrono::steady_clock::now().time_since_epoch());
-}
+using test::kStall;
+using test::now;
 
 bool pollUntil(IgtlTracker &t, const std::function<bool()> &done, std::chrono::milliseconds limit,
                const std::function<void()> &alongside = {})

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The torque handle's payload, and its serial fallback against the handle's emulator over
 // a pseudo-terminal: samples, lost samples, corrupt frames, silence, a port that goes.
+#include "drivertest.h"
 #include "emulators/handlefirmware.h"
 
 #include "devices/handle/handlepayload.h"
@@ -18,12 +19,8 @@ using namespace std::chrono_literals;
 
 namespace {
 
-constexpr auto kStall = 50ms;
-
-Timestamp now()
-{
-    return std::chrono::duration_cast<Timestamp>(std::chrono::steady_clock::now().time_since_epoch());
-}
+using test::kStall;
+using test::now;
 
 struct Poller {
     explicit Poller(SerialTorqueHandle &h) : handle(h) {}

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The serial pump-controller driver against the firmware's emulator over a
 // pseudo-terminal: the real QSerialPort, the real line protocol, real time.
+#include "drivertest.h"
 #include "emulators/pumpfirmware.h"
 
 #include "devices/deviceregistry.h"
@@ -23,15 +24,8 @@ using namespace std::chrono_literals;
 
 namespace {
 
-/// A poll that waited for the wire would take hundreds of milliseconds (a line's end, a
-/// timeout); one that reads what is there takes microseconds. The bound between is loose
-/// enough for a loaded machine.
-constexpr auto kStall = 50ms;
-
-Timestamp now()
-{
-    return std::chrono::duration_cast<Timestamp>(std::chrono::steady_clock::now().time_since_epoch());
-}
+using test::kStall;
+using test::now;
 
 /// The control loop in miniature: polls every millisecond and, when asked, feeds the
 /// watchdog every 50 ms, until `done` or `limit`. Returns the longest poll.
@@ -259,9 +253,11 @@ TEST(SerialPump, EmergencyStopFromAnotherThreadReachesTheControllerWithoutThePol
     EXPECT_LT(std::chrono::steady_clock::now() - pressed, 250ms);
     EXPECT_GE(firmware.estops(), 1);
     pump.emergencyStop(); // idempotent
-    loop.runUntil([&] { return pump.telemetry().state == PumpState::Fault; }, 500ms);
+    // Two direct lines, and the one sent in order by the next poll (the two requests made
+    // before it are one): three ESTOPs reach the controller, each latching what is latched.
+    loop.runUntil([&] { return pump.telemetry().state == PumpState::Fault && firmware.estops() >= 3; }, 1000ms);
     EXPECT_EQ(pump.telemetry().state, PumpState::Fault);
-    EXPECT_GE(firmware.estops(), 2); // the direct line, then once more in order
+    EXPECT_EQ(firmware.estops(), 3);
 }
 
 TEST(SerialPump, BadWireDataIsCountedAndNeverStallsTheLoop)

@@ -61,6 +61,7 @@ set_tests_properties(ui.language PROPERTIES LABELS gui TIMEOUT 180 ENVIRONMENT "
 
 add_executable(tst_devicesetup tst_devicesetup.cpp)
 target_link_libraries(tst_devicesetup PRIVATE coilpilot_app CoilPilot::ui CoilPilot::devices Qt6::Test)
+target_compile_definitions(tst_devicesetup PRIVATE COILPILOT_ARTIFACT_DIR="${PROJECT_BINARY_DIR}/test-artifacts")
 add_test(NAME ui.devicesetup COMMAND tst_devicesetup)
 set_tests_properties(ui.devicesetup PROPERTIES LABELS gui TIMEOUT 120 ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
                      ENVIRONMENT_MODIFICATION "DISPLAY=unset:")

@@ -10,6 +10,7 @@
 
 #include <QAction>
 #include <QComboBox>
+#include <QDir>
 #include <QFile>
 #include <QLabel>
 #include <QLineEdit>
@@ -53,6 +54,9 @@ private slots:
         auto *pressureResult = qobject_cast<QLabel *>(child("result_", "pressure"));
         qobject_cast<QPushButton *>(child("test_", "pressure"))->click();
         QTRY_VERIFY_WITH_TIMEOUT(pressureResult->text().contains(QStringLiteral("cannot open /dev/coilpilot-no-pump")), 5000);
+        dialog->resize(900, 420);
+        QDir().mkpath(QStringLiteral(COILPILOT_ARTIFACT_DIR));
+        QVERIFY(dialog->grab().save(QStringLiteral(COILPILOT_ARTIFACT_DIR "/device-setup.png")));
 
         // Bad settings are named, and nothing is written.
         QTemporaryDir dir;

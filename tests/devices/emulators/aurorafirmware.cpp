@@ -1,15 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "aurorafirmware.h"
 
-#include <fcntl.h>
-#include <poll.h>
-#include <pty.h>
-#include <termios.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 
 namespace coil::test {
 
@@ -23,17 +17,6 @@ constexpr double kFrameRateHz = 40.0;
 
 AuroraFirmware::AuroraFirmware()
 {
-    int slave = -1;
-    char name[128] = {};
-    if (::openpty(&m_master, &slave, name, nullptr, nullptr) != 0)
-        throw std::runtime_error("openpty failed");
-    termios raw{};
-    ::tcgetattr(slave, &raw);
-    ::cfmakeraw(&raw);
-    ::tcsetattr(slave, TCSANOW, &raw);
-    ::close(slave);
-    m_slaveName = name;
-    ::fcntl(m_master, F_SETFL, ::fcntl(m_master, F_GETFL) | O_NONBLOCK);
     m_start = Clock::now();
     m_thread = std::thread([this] { run(); });
 }
@@ -42,7 +25,6 @@ AuroraFirmware::~AuroraFirmware()
 {
     m_stop = true;
     m_thread.join();
-    unplug();
 }
 
 std::array<double, 3> AuroraFirmware::tipAt(std::uint32_t frame)
@@ -76,17 +58,12 @@ void AuroraFirmware::setDeaf(bool deaf) { m_deaf = deaf; }
 
 void AuroraFirmware::inject(const std::string &raw)
 {
-    const std::lock_guard lock(m_mutex);
-    if (m_master >= 0)
-        (void)!::write(m_master, raw.data(), raw.size());
+    m_pty.write(raw);
 }
 
 void AuroraFirmware::unplug()
 {
-    const std::lock_guard lock(m_mutex);
-    if (m_master >= 0)
-        ::close(m_master);
-    m_master = -1;
+    m_pty.close();
 }
 
 std::vector<std::string> AuroraFirmware::commands() const
@@ -104,14 +81,14 @@ std::string AuroraFirmware::comm() const
 void AuroraFirmware::send(const std::string &bytes)
 {
     // m_mutex held
-    if (m_master < 0 || m_silent)
+    if (m_silent)
         return;
     std::string out = bytes;
     if (m_corrupt > 0 && out.size() > 3) {
         --m_corrupt;
         out[out.size() - 2] ^= 0x01; // the CRC's last byte (text) or the body CRC (binary)
     }
-    (void)!::write(m_master, out.data(), out.size());
+    m_pty.write(out);
 }
 
 ndi::TrackingFrame AuroraFirmware::frame() const
@@ -212,40 +189,25 @@ void AuroraFirmware::run()
 {
     std::string partial;
     while (!m_stop) {
-        int fd;
-        {
-            const std::lock_guard lock(m_mutex);
-            fd = m_master;
-        }
-        if (fd < 0) {
-            std::this_thread::sleep_for(std::chrono::milliseconds(1));
-            continue;
-        }
-        pollfd p{fd, POLLIN, 0};
-        ::poll(&p, 1, 1);
+        m_pty.waitReadable(1);
+        const std::string bytes = m_pty.read();
         const std::lock_guard lock(m_mutex);
-        if (m_master < 0)
-            continue;
-        char buffer[256];
-        for (ssize_t n; (n = ::read(m_master, buffer, sizeof buffer)) > 0;) {
-            for (ssize_t i = 0; i < n; ++i) {
-                const char c = buffer[i];
-                if (c == '\0') { // the emulator's BREAK: a reset to 9600 baud, nothing enabled
-                    partial.clear();
-                    if (m_deaf)
-                        continue;
-                    m_initialised.clear();
-                    m_enabled.clear();
-                    m_tracking = false;
-                    m_comm.clear();
-                    send("RESETBE6F\r");
-                } else if (c == '\r') {
-                    if (!m_deaf)
-                        handle(partial);
-                    partial.clear();
-                } else if (partial.size() < 128) {
-                    partial.push_back(c);
-                }
+        for (const char c : bytes) {
+            if (c == '\0') { // the emulator's BREAK: a reset to 9600 baud, nothing enabled
+                partial.clear();
+                if (m_deaf)
+                    continue;
+                m_initialised.clear();
+                m_enabled.clear();
+                m_tracking = false;
+                m_comm.clear();
+                send("RESETBE6F\r");
+            } else if (c == '\r') {
+                if (!m_deaf)
+                    handle(partial);
+                partial.clear();
+            } else if (partial.size() < 128) {
+                partial.push_back(c);
             }
         }
     }

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 
+#include "pseudoterminal.h"
+
 #include "devices/ndi/combinedapi.h"
 
 #include <array>
@@ -27,7 +29,7 @@ public:
     AuroraFirmware();
     ~AuroraFirmware();
 
-    const std::string &portName() const { return m_slaveName; }
+    const std::string &portName() const { return m_pty.slaveName(); }
 
     /// Where handle 0x0A is at the tracker's frame `frame`, in mm.
     static std::array<double, 3> tipAt(std::uint32_t frame);
@@ -55,13 +57,12 @@ private:
     void send(const std::string &bytes);
     ndi::TrackingFrame frame() const;
 
-    int m_master = -1;
-    std::string m_slaveName;
+    PseudoTerminal m_pty;
     std::thread m_thread;
     std::atomic<bool> m_stop{false}, m_silent{false}, m_deaf{false}, m_frozen{false};
     std::atomic<int> m_corrupt{0}, m_badCrc{0};
 
-    mutable std::mutex m_mutex; // guards below and writes to m_master
+    mutable std::mutex m_mutex; // guards below
     std::vector<std::string> m_commands;
     std::map<int, bool> m_missing, m_outOfVolume;
     std::vector<int> m_initialised, m_enabled;

@@ -1,29 +1,13 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "handlefirmware.h"
 
-#include <fcntl.h>
-#include <pty.h>
-#include <termios.h>
-#include <unistd.h>
 
 #include <chrono>
-#include <stdexcept>
 
 namespace coil::test {
 
 HandleFirmware::HandleFirmware()
 {
-    int slave = -1;
-    char name[128] = {};
-    if (::openpty(&m_master, &slave, name, nullptr, nullptr) != 0)
-        throw std::runtime_error("openpty failed");
-    termios raw{};
-    ::tcgetattr(slave, &raw);
-    ::cfmakeraw(&raw);
-    ::tcsetattr(slave, TCSANOW, &raw);
-    ::close(slave);
-    m_slaveName = name;
-    ::fcntl(m_master, F_SETFL, ::fcntl(m_master, F_GETFL) | O_NONBLOCK);
     m_thread = std::thread([this] { run(); });
 }
 
@@ -31,22 +15,6 @@ HandleFirmware::~HandleFirmware()
 {
     m_stop = true;
     m_thread.join();
-    unplug();
-}
-
-void HandleFirmware::inject(const std::string &raw)
-{
-    const std::lock_guard lock(m_mutex);
-    if (m_master >= 0)
-        (void)!::write(m_master, raw.data(), raw.size());
-}
-
-void HandleFirmware::unplug()
-{
-    const std::lock_guard lock(m_mutex);
-    if (m_master >= 0)
-        ::close(m_master);
-    m_master = -1;
 }
 
 void HandleFirmware::run()
@@ -75,9 +43,8 @@ void HandleFirmware::run()
                 --m_corrupt;
             bytes.back() ^= 0x5A;
         }
-        const std::lock_guard lock(m_mutex);
-        if (m_master >= 0 && !m_silent)
-            (void)!::write(m_master, bytes.data(), bytes.size());
+        if (!m_silent)
+            m_pty.write(std::string_view(reinterpret_cast<const char *>(bytes.data()), bytes.size()));
     }
 }
 

@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 
+#include "pseudoterminal.h"
+
 #include "devices/handle/handlepayload.h"
 
 #include <atomic>
 #include <cstdint>
-#include <mutex>
 #include <string>
 #include <thread>
 
@@ -18,7 +19,7 @@ class HandleFirmware {
 public:
     HandleFirmware();
     ~HandleFirmware();
-    const std::string &portName() const { return m_slaveName; }
+    const std::string &portName() const { return m_pty.slaveName(); }
 
     /// The next `n` samples are counted but never sent (lost in the air).
     void drop(int n) { m_drop = n; }
@@ -26,21 +27,19 @@ public:
     void corrupt(int n) { m_corrupt = n; }
     /// Every `n`th frame goes out with a wrong CRC, from now on (0: none).
     void corruptEvery(int n) { m_corruptEvery = n; }
-    void inject(const std::string &raw);
+    void inject(const std::string &raw) { m_pty.write(raw); }
     void setSilent(bool silent) { m_silent = silent; }
-    void unplug();
+    void unplug() { m_pty.close(); }
     /// Samples made so far (sent or not).
     int made() const { return m_made; }
 
 private:
     void run();
 
-    int m_master = -1;
-    std::string m_slaveName;
+    PseudoTerminal m_pty;
     std::thread m_thread;
     std::atomic<bool> m_stop{false}, m_silent{false};
     std::atomic<int> m_drop{0}, m_corrupt{0}, m_corruptEvery{0}, m_made{0};
-    std::mutex m_mutex;
 };
 
 } // namespace coil::test

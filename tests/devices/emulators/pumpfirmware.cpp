@@ -3,14 +3,8 @@
 
 #include "core/format.h"
 
-#include <fcntl.h>
-#include <poll.h>
-#include <pty.h>
-#include <termios.h>
-#include <unistd.h>
 
 #include <cmath>
-#include <stdexcept>
 
 namespace coil::test {
 
@@ -26,17 +20,6 @@ constexpr double kUlPerKPa = 12.0;
 
 PumpFirmware::PumpFirmware()
 {
-    int slave = -1;
-    char name[128] = {};
-    if (::openpty(&m_master, &slave, name, nullptr, nullptr) != 0)
-        throw std::runtime_error("openpty failed");
-    termios raw{};
-    ::tcgetattr(slave, &raw);
-    ::cfmakeraw(&raw);
-    ::tcsetattr(slave, TCSANOW, &raw);
-    ::close(slave); // the driver opens it by name
-    m_slaveName = name;
-    ::fcntl(m_master, F_SETFL, ::fcntl(m_master, F_GETFL) | O_NONBLOCK);
     m_lastValid = Clock::now();
     m_thread = std::thread([this] { run(); });
 }
@@ -45,14 +28,11 @@ PumpFirmware::~PumpFirmware()
 {
     m_stop = true;
     m_thread.join();
-    unplug();
 }
 
 void PumpFirmware::inject(const std::string &raw)
 {
-    const std::lock_guard lock(m_mutex);
-    if (m_master >= 0)
-        (void)!::write(m_master, raw.data(), raw.size());
+    m_pty.write(raw);
 }
 
 void PumpFirmware::setSilent(bool silent)
@@ -62,10 +42,7 @@ void PumpFirmware::setSilent(bool silent)
 
 void PumpFirmware::unplug()
 {
-    const std::lock_guard lock(m_mutex);
-    if (m_master >= 0)
-        ::close(m_master);
-    m_master = -1;
+    m_pty.close();
 }
 
 PumpState PumpFirmware::state() const
@@ -89,10 +66,8 @@ std::array<double, 3> PumpFirmware::setpointsKPa() const
 void PumpFirmware::reply(const std::string &line)
 {
     // m_mutex held
-    if (m_master < 0 || m_silent)
-        return;
-    const std::string out = line + "\n";
-    (void)!::write(m_master, out.data(), out.size());
+    if (!m_silent)
+        m_pty.write(line + "\n");
 }
 
 void PumpFirmware::latchFault(const char *event, const std::string &detail)
@@ -182,31 +157,17 @@ void PumpFirmware::run()
     auto nextTelemetry = last;
     const auto start = last;
     while (!m_stop) {
-        int fd;
-        {
-            const std::lock_guard lock(m_mutex);
-            fd = m_master;
-        }
-        if (fd >= 0) {
-            pollfd p{fd, POLLIN, 0};
-            ::poll(&p, 1, 1);
-        } else {
-            std::this_thread::sleep_for(std::chrono::milliseconds(1));
-        }
+        m_pty.waitReadable(1);
+        const std::string bytes = m_pty.read();
         const auto now = Clock::now();
         const std::lock_guard lock(m_mutex);
-        if (m_master >= 0) {
-            char buffer[512];
-            for (ssize_t n; (n = ::read(m_master, buffer, sizeof buffer)) > 0;) {
-                for (ssize_t i = 0; i < n; ++i) {
-                    if (buffer[i] == '\n') {
-                        if (!m_silent)
-                            handle(partial, now);
-                        partial.clear();
-                    } else if (partial.size() < 256) {
-                        partial.push_back(buffer[i]);
-                    }
-                }
+        for (const char c : bytes) {
+            if (c == '\n') {
+                if (!m_silent)
+                    handle(partial, now);
+                partial.clear();
+            } else if (partial.size() < 256) {
+                partial.push_back(c);
             }
         }
         // The plant: each chamber follows its set point; venting ramps the set points down.

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 
+#include "pseudoterminal.h"
+
 #include "devices/serial/pumpprotocol.h"
 
 #include <array>
@@ -25,7 +27,7 @@ public:
     ~PumpFirmware();
 
     /// The port the driver opens (the pseudo-terminal's slave side, /dev/pts/N).
-    const std::string &portName() const { return m_slaveName; }
+    const std::string &portName() const { return m_pty.slaveName(); }
 
     /// Bytes written to the host as they are, between whole lines.
     void inject(const std::string &raw);
@@ -49,13 +51,12 @@ private:
     void reply(const std::string &line);
     void latchFault(const char *event, const std::string &detail);
 
-    int m_master = -1;
-    std::string m_slaveName;
+    PseudoTerminal m_pty;
     std::thread m_thread;
     std::atomic<bool> m_stop{false};
     std::atomic<bool> m_silent{false};
 
-    mutable std::mutex m_mutex; // guards everything below and writes to m_master
+    mutable std::mutex m_mutex; // guards everything below
     PumpState m_state = PumpState::Idle;
     std::array<double, 3> m_pressure{};
     std::array<double, 3> m_setpoint{};
