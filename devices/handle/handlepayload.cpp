@@ -2,6 +2,7 @@
 #include "handlepayload.h"
 
 #include "devices/ndi/combinedapi.h"
+#include "devices/wirebytes.h"
 
 #include "core/format.h"
 
@@ -14,21 +15,6 @@ namespace {
 constexpr std::uint8_t kHeader[2] = {0xA5, 0x5A};
 constexpr std::size_t kFrameBytes = 2 + kPayloadBytes + 2;
 
-template <typename T>
-T little(std::span<const std::uint8_t> b, std::size_t at)
-{
-    T v;
-    std::memcpy(&v, b.data() + at, sizeof v);
-    return v;
-}
-
-template <typename T>
-void put(std::vector<std::uint8_t> &out, T v)
-{
-    const auto *p = reinterpret_cast<const std::uint8_t *>(&v);
-    out.insert(out.end(), p, p + sizeof v);
-}
-
 } // namespace
 
 Result<std::vector<Payload>> decode(std::span<const std::uint8_t> bytes)
@@ -39,10 +25,10 @@ Result<std::vector<Payload>> decode(std::span<const std::uint8_t> bytes)
     std::vector<Payload> out;
     for (std::size_t at = 0; at < bytes.size(); at += kPayloadBytes) {
         Payload p;
-        p.ms = little<std::uint32_t>(bytes, at);
-        p.sequence = little<std::uint16_t>(bytes, at + 4);
-        p.raw = little<std::uint16_t>(bytes, at + 6);
-        p.torqueNmm = little<float>(bytes, at + 8);
+        p.ms = wire::readLittle<std::uint32_t>(bytes, at);
+        p.sequence = wire::readLittle<std::uint16_t>(bytes, at + 4);
+        p.raw = wire::readLittle<std::uint16_t>(bytes, at + 6);
+        p.torqueNmm = wire::readLittle<float>(bytes, at + 8);
         p.battery = bytes[at + 12];
         p.flags = bytes[at + 13];
         if (p.battery > 100)
@@ -55,10 +41,10 @@ Result<std::vector<Payload>> decode(std::span<const std::uint8_t> bytes)
 std::vector<std::uint8_t> encode(const Payload &p)
 {
     std::vector<std::uint8_t> out;
-    put(out, p.ms);
-    put(out, p.sequence);
-    put(out, p.raw);
-    put(out, p.torqueNmm);
+    wire::appendLittle(out, p.ms);
+    wire::appendLittle(out, p.sequence);
+    wire::appendLittle(out, p.raw);
+    wire::appendLittle(out, p.torqueNmm);
     out.push_back(p.battery);
     out.push_back(p.flags);
     return out;
@@ -69,7 +55,7 @@ std::vector<std::uint8_t> frame(const Payload &p)
     std::vector<std::uint8_t> out = encode(p);
     const std::uint16_t crc = ndi::crc16(std::span(out));
     out.insert(out.begin(), {kHeader[0], kHeader[1]});
-    put(out, crc);
+    wire::appendLittle(out, crc);
     return out;
 }
 
@@ -96,7 +82,7 @@ std::vector<Payload> Deframer::push(std::span<const std::uint8_t> bytes)
         if (m_buffer.size() < kFrameBytes)
             continue;
         const auto payload = std::span(m_buffer).subspan(2, kPayloadBytes);
-        const auto crc = little<std::uint16_t>(std::span(m_buffer), 2 + kPayloadBytes);
+        const auto crc = wire::readLittle<std::uint16_t>(std::span(m_buffer), 2 + kPayloadBytes);
         auto decoded = crc == ndi::crc16(payload) ? decode(payload) : Result<std::vector<Payload>>(Error{"CRC"});
         if (decoded) {
             out.push_back(decoded.value().front());

@@ -2,6 +2,7 @@
 #include "auroratracker.h"
 
 #include "devices/serial/serialport.h"
+#include "devices/wirebytes.h"
 
 #include "core/format.h"
 
@@ -35,12 +36,6 @@ std::optional<char> commDigit(qint32 baud)
     case 230400: return 'A';
     default: return std::nullopt;
     }
-}
-
-std::string hex2(int v)
-{
-    static constexpr char kDigits[] = "0123456789ABCDEF";
-    return {kDigits[(v >> 4) & 0xF], kDigits[v & 0xF]};
 }
 
 } // namespace
@@ -196,7 +191,7 @@ std::optional<std::string> AuroraTracker::nextReply()
         }
         if (first < 0x20 || first > 0x7E) {
             ++m_stats.badReplies; // noise between replies
-            m_stats.lastProblem = format("byte 0x{} between replies", hex2(first));
+            m_stats.lastProblem = format("byte 0x{} between replies", wire::hex(std::uint32_t(first), 2));
             m_buffer.erase(0, 1);
             continue;
         }
@@ -240,7 +235,7 @@ void AuroraTracker::applyFrame(const ndi::TrackingFrame &frame, Timestamp now)
         if (p.status == PoseStatus::Valid && q.norm() <= 0.5) {
             p.status = PoseStatus::Missing; // not a rotation: the frame is not believed
             ++m_stats.badReplies;
-            m_stats.lastProblem = format("handle {}: a quaternion of norm {}", hex2(h.handle), q.norm());
+            m_stats.lastProblem = format("handle {}: a quaternion of norm {}", wire::hex(std::uint32_t(h.handle), 2), q.norm());
         }
     }
 }
@@ -282,7 +277,7 @@ void AuroraTracker::onReply(const std::string &raw, Timestamp now)
     m_waiting = false;
     if (auto code = ndi::errorCode(payload)) {
         ++m_stats.errorReplies;
-        m_stats.lastProblem = format("{} answered ERROR{}", m_asking, hex2(*code));
+        m_stats.lastProblem = format("{} answered ERROR{}", m_asking, wire::hex(std::uint32_t(*code), 2));
         if (m_phase != Phase::Tracking)
             fail("bring-up: " + m_stats.lastProblem);
         return;
@@ -293,7 +288,7 @@ void AuroraTracker::onReply(const std::string &raw, Timestamp now)
             m_pending.erase(m_pending.begin());
             if (verb == "PENA:")
                 m_handles.push_back(h);
-            request(verb + hex2(h) + suffix, now);
+            request(verb + wire::hex(std::uint32_t(h), 2) + suffix, now);
         } else {
             request(again, now);
         }

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "combinedapi.h"
 
+#include "devices/wirebytes.h"
+
 #include "core/format.h"
 
 #include <charconv>
@@ -10,15 +12,6 @@
 namespace coil::devices::ndi {
 
 namespace {
-
-std::string hex(std::uint32_t v, int digits)
-{
-    static constexpr char kDigits[] = "0123456789ABCDEF";
-    std::string out(std::size_t(digits), '0');
-    for (int i = digits - 1; i >= 0; --i, v >>= 4)
-        out[std::size_t(i)] = kDigits[v & 0xF];
-    return out;
-}
 
 std::optional<std::uint32_t> fromHex(std::string_view text)
 {
@@ -53,21 +46,6 @@ std::string signedText(double v, double scale, int digits)
     return (v < 0 && n != 0 ? "-" : "+") + d.substr(d.size() - std::size_t(digits));
 }
 
-template <typename T>
-T little(std::span<const std::uint8_t> b, std::size_t at)
-{
-    T v;
-    std::memcpy(&v, b.data() + at, sizeof v); // the Aurora and x86 are both little-endian
-    return v;
-}
-
-template <typename T>
-void put(std::vector<std::uint8_t> &out, T v)
-{
-    const auto *p = reinterpret_cast<const std::uint8_t *>(&v);
-    out.insert(out.end(), p, p + sizeof v);
-}
-
 Result<std::string> splitCrc(std::string_view line, const char *what)
 {
     if (!line.empty() && line.back() == '\r')
@@ -80,7 +58,7 @@ Result<std::string> splitCrc(std::string_view line, const char *what)
         return Error{format("{} ends in '{}', not a four-hex CRC", what, line.substr(line.size() - 4))};
     const std::uint16_t computed = crc16(body);
     if (*crc != computed)
-        return Error{format("{} CRC is {}, its bytes give {}", what, hex(*crc, 4), hex(computed, 4))};
+        return Error{format("{} CRC is {}, its bytes give {}", what, wire::hex(*crc, 4), wire::hex(computed, 4))};
     return std::string(body);
 }
 
@@ -103,7 +81,7 @@ std::uint16_t crc16(std::string_view text, std::uint16_t crc)
 
 std::string command(std::string_view commandAndArgs)
 {
-    return std::string(commandAndArgs) + hex(crc16(commandAndArgs), 4) + "\r";
+    return std::string(commandAndArgs) + wire::hex(crc16(commandAndArgs), 4) + "\r";
 }
 
 Result<std::string> checkedCommand(std::string_view line)
@@ -118,7 +96,7 @@ Result<std::string> checkedReply(std::string_view line)
 
 std::string reply(std::string_view payload)
 {
-    return std::string(payload) + hex(crc16(payload), 4) + "\r";
+    return std::string(payload) + wire::hex(crc16(payload), 4) + "\r";
 }
 
 std::optional<int> errorCode(std::string_view payload)
@@ -230,9 +208,9 @@ Result<TrackingFrame> parseTx(std::string_view payload)
 
 std::string encodeTx(const TrackingFrame &frame)
 {
-    std::string out = hex(std::uint32_t(frame.handles.size()), 2);
+    std::string out = wire::hex(std::uint32_t(frame.handles.size()), 2);
     for (const HandleFrame &f : frame.handles) {
-        out += hex(std::uint32_t(f.handle), 2);
+        out += wire::hex(std::uint32_t(f.handle), 2);
         if (f.status == PoseStatus::Missing)
             out += "MISSING";
         else if (f.status == PoseStatus::Disabled)
@@ -245,10 +223,10 @@ std::string encodeTx(const TrackingFrame &frame)
             out += signedText(f.rmsError, 1e-4, 5);
         }
         if (f.status != PoseStatus::Disabled)
-            out += hex(f.portStatus, 8) + hex(f.frame, 8);
+            out += wire::hex(f.portStatus, 8) + wire::hex(f.frame, 8);
         out += "\n";
     }
-    return out + hex(frame.systemStatus, 4);
+    return out + wire::hex(frame.systemStatus, 4);
 }
 
 Result<std::optional<std::size_t>> bxLength(std::span<const std::uint8_t> bytes)
@@ -256,11 +234,11 @@ Result<std::optional<std::size_t>> bxLength(std::span<const std::uint8_t> bytes)
     if (bytes.size() < 6)
         return std::optional<std::size_t>();
     if (bytes[0] != 0xC4 || bytes[1] != 0xA5)
-        return Error{format("a BX reply starts {} {}, not C4 A5", hex(bytes[0], 2), hex(bytes[1], 2))};
-    const auto crc = little<std::uint16_t>(bytes, 4);
+        return Error{format("a BX reply starts {} {}, not C4 A5", wire::hex(bytes[0], 2), wire::hex(bytes[1], 2))};
+    const auto crc = wire::readLittle<std::uint16_t>(bytes, 4);
     if (crc != crc16(bytes.first(4)))
         return Error{"the BX header's CRC does not match"};
-    return std::optional<std::size_t>(6 + std::size_t(little<std::uint16_t>(bytes, 2)) + 2);
+    return std::optional<std::size_t>(6 + std::size_t(wire::readLittle<std::uint16_t>(bytes, 2)) + 2);
 }
 
 Result<TrackingFrame> parseBx(std::span<const std::uint8_t> bytes)
@@ -272,7 +250,7 @@ Result<TrackingFrame> parseBx(std::span<const std::uint8_t> bytes)
         return Error{format("the BX reply is {} bytes, shorter than its header says", bytes.size())};
     const std::size_t bodyLength = *length.value() - 8;
     const auto body = bytes.subspan(6, bodyLength);
-    if (little<std::uint16_t>(bytes, 6 + bodyLength) != crc16(body))
+    if (wire::readLittle<std::uint16_t>(bytes, 6 + bodyLength) != crc16(body))
         return Error{"the BX body's CRC does not match"};
     TrackingFrame out;
     std::size_t at = 0;
@@ -290,10 +268,10 @@ Result<TrackingFrame> parseBx(std::span<const std::uint8_t> bytes)
             if (!need(32))
                 return Error{"the BX body ends inside a transform"};
             for (int i = 0; i < 4; ++i, at += 4)
-                f.q[i] = little<float>(body, at);
+                f.q[i] = wire::readLittle<float>(body, at);
             for (int i = 0; i < 3; ++i, at += 4)
-                f.positionMm[i] = little<float>(body, at);
-            f.rmsError = little<float>(body, at);
+                f.positionMm[i] = wire::readLittle<float>(body, at);
+            f.rmsError = wire::readLittle<float>(body, at);
             at += 4;
             f.status = PoseStatus::Valid;
         } else if (status == 2) {
@@ -306,8 +284,8 @@ Result<TrackingFrame> parseBx(std::span<const std::uint8_t> bytes)
         if (f.status != PoseStatus::Disabled) {
             if (!need(8))
                 return Error{"the BX body ends inside a port status"};
-            f.portStatus = little<std::uint32_t>(body, at);
-            f.frame = little<std::uint32_t>(body, at + 4);
+            f.portStatus = wire::readLittle<std::uint32_t>(body, at);
+            f.frame = wire::readLittle<std::uint32_t>(body, at + 4);
             at += 8;
             if (f.status == PoseStatus::Valid && (f.portStatus & kPortOutOfVolume))
                 f.status = PoseStatus::OutOfVolume;
@@ -319,7 +297,7 @@ Result<TrackingFrame> parseBx(std::span<const std::uint8_t> bytes)
     }
     if (!need(2))
         return Error{"the BX body ends before the system status"};
-    out.systemStatus = little<std::uint16_t>(body, at);
+    out.systemStatus = wire::readLittle<std::uint16_t>(body, at);
     return out;
 }
 
@@ -333,19 +311,19 @@ std::vector<std::uint8_t> encodeBx(const TrackingFrame &frame)
         body.push_back(valid ? 1 : f.status == PoseStatus::Missing ? 2 : 4);
         if (valid) {
             for (double v : {f.q[0], f.q[1], f.q[2], f.q[3], f.positionMm[0], f.positionMm[1], f.positionMm[2], f.rmsError})
-                put(body, float(v));
+                wire::appendLittle(body, float(v));
         }
         if (f.status != PoseStatus::Disabled) {
-            put(body, f.portStatus);
-            put(body, f.frame);
+            wire::appendLittle(body, f.portStatus);
+            wire::appendLittle(body, f.frame);
         }
     }
-    put(body, frame.systemStatus);
+    wire::appendLittle(body, frame.systemStatus);
     std::vector<std::uint8_t> out{0xC4, 0xA5};
-    put(out, std::uint16_t(body.size()));
-    put(out, crc16(out));
+    wire::appendLittle(out, std::uint16_t(body.size()));
+    wire::appendLittle(out, crc16(out));
     out.insert(out.end(), body.begin(), body.end());
-    put(out, crc16(body));
+    wire::appendLittle(out, crc16(body));
     return out;
 }
 

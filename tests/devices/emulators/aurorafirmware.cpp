@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "aurorafirmware.h"
 
+#include "devices/wirebytes.h"
+
 
 #include <algorithm>
 #include <cmath>
@@ -135,14 +137,9 @@ void AuroraFirmware::handle(const std::string &line)
     const std::string args = colon == std::string::npos ? std::string() : command.substr(colon + 1);
     const auto handleArg = [&] { return int(std::stoul(args.substr(0, 2), nullptr, 16)); };
     const auto phsr = [&](const std::vector<int> &handles) {
-        char head[3];
-        std::snprintf(head, sizeof head, "%02X", unsigned(handles.size()));
-        std::string out = head;
-        for (int h : handles) {
-            char entry[6];
-            std::snprintf(entry, sizeof entry, "%02X001", unsigned(h));
-            out += entry;
-        }
+        std::string out = devices::wire::hex(std::uint32_t(handles.size()), 2);
+        for (int h : handles)
+            out += devices::wire::hex(std::uint32_t(h), 2) + "001";
         return out;
     };
     if (verb == "INIT" || verb == "COMM" || verb == "TSTOP") {
