@@ -23,25 +23,7 @@ namespace {
 
 using test::kStall;
 using test::now;
-
-struct Poller {
-    AuroraTracker &tracker;
-    Timestamp longestPoll{};
-    bool runUntil(const std::function<bool()> &done, std::chrono::milliseconds limit)
-    {
-        const auto end = std::chrono::steady_clock::now() + limit;
-        while (std::chrono::steady_clock::now() < end) {
-            const Timestamp before = now();
-            tracker.poll(now());
-            longestPoll = std::max(longestPoll, now() - before);
-            if (done && done())
-                return true;
-            std::this_thread::sleep_for(1ms);
-        }
-        return done ? done() : true;
-    }
-    void run(std::chrono::milliseconds t) { runUntil({}, t); }
-};
+using test::Poller;
 
 AuroraTracker::Settings settingsFor(const test::AuroraFirmware &firmware, bool binary = true)
 {

@@ -32,17 +32,8 @@ using test::now;
 bool pollUntil(IgtlTracker &t, const std::function<bool()> &done, std::chrono::milliseconds limit,
                const std::function<void()> &alongside = {})
 {
-    const auto end = std::chrono::steady_clock::now() + limit;
-    while (std::chrono::steady_clock::now() < end) {
-        QCoreApplication::processEvents(); // the control thread's event loop, in miniature
-        t.poll(now());
-        if (alongside)
-            alongside();
-        if (done())
-            return true;
-        std::this_thread::sleep_for(1ms);
-    }
-    return done();
+    test::Poller poller{t, alongside};
+    return poller.runUntil(done, limit);
 }
 
 quint16 freePort()

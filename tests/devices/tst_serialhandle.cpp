@@ -22,24 +22,17 @@ namespace {
 using test::kStall;
 using test::now;
 
-struct Poller {
-    explicit Poller(SerialTorqueHandle &h) : handle(h) {}
-    SerialTorqueHandle &handle;
-    std::vector<TorqueSample> samples;
-    Timestamp longestPoll{};
-    void runUntil(const std::function<bool()> &done, std::chrono::milliseconds limit)
+/// The poller, and the samples it takes from the handle after every poll.
+struct Collecting {
+    explicit Collecting(SerialTorqueHandle &handle)
+        : poller{handle, [this, &handle] {
+              for (const auto &s : handle.takeSamples())
+                  samples.push_back(s);
+          }}
     {
-        const auto end = std::chrono::steady_clock::now() + limit;
-        while (std::chrono::steady_clock::now() < end && !(done && done())) {
-            const Timestamp before = now();
-            handle.poll(now());
-            longestPoll = std::max(longestPoll, now() - before);
-            for (const auto &s : handle.takeSamples())
-                samples.push_back(s);
-            std::this_thread::sleep_for(1ms);
-        }
     }
-    void run(std::chrono::milliseconds t) { runUntil({}, t); }
+    std::vector<TorqueSample> samples;
+    test::Poller poller;
 };
 
 } // namespace
@@ -102,12 +95,14 @@ TEST(SerialHandle, SamplesArriveAndLostOnesAreCounted)
     SerialTorqueHandle handle(s);
     ASSERT_TRUE(handle.connect());
     handle.start();
-    Poller poller(handle);
+    Collecting collecting(handle);
+    auto &poller = collecting.poller;
+    auto &samples = collecting.samples;
     poller.run(500ms);
-    EXPECT_GT(poller.samples.size(), 35u);
+    EXPECT_GT(samples.size(), 35u);
     EXPECT_EQ(handle.batteryPercent(), 87.0);
-    ASSERT_FALSE(poller.samples.empty());
-    const TorqueSample &last = poller.samples.back();
+    ASSERT_FALSE(samples.empty());
+    const TorqueSample &last = samples.back();
     EXPECT_NEAR(last.torqueNmm, 0.001 * (last.sequence % 3000), 1e-6);
     EXPECT_EQ(last.hallCounts, int(512 + 15 * float(0.001 * (last.sequence % 3000))));
 
@@ -121,8 +116,8 @@ TEST(SerialHandle, SamplesArriveAndLostOnesAreCounted)
     EXPECT_GE(handle.corruptFrames() * 16 + handle.droppedBytes(), 28u);
     EXPECT_EQ(handle.state(), DeviceState::Streaming);
     EXPECT_LT(poller.longestPoll, kStall);
-    for (std::size_t i = 1; i < poller.samples.size(); ++i)
-        EXPECT_NE(poller.samples[i].sequence, poller.samples[i - 1].sequence);
+    for (std::size_t i = 1; i < samples.size(); ++i)
+        EXPECT_NE(samples[i].sequence, samples[i - 1].sequence);
 }
 
 TEST(SerialHandle, SilenceAndAVanishedPortAreFaults)
@@ -132,7 +127,8 @@ TEST(SerialHandle, SilenceAndAVanishedPortAreFaults)
         SerialTorqueHandle handle({QString::fromStdString(firmware.portName())});
         ASSERT_TRUE(handle.connect());
         handle.start();
-        Poller poller(handle);
+        Collecting collecting(handle);
+    auto &poller = collecting.poller;
         poller.run(100ms);
         firmware.setSilent(true);
         poller.runUntil([&] { return handle.state() == DeviceState::Fault; }, 2000ms);
@@ -144,7 +140,8 @@ TEST(SerialHandle, SilenceAndAVanishedPortAreFaults)
         SerialTorqueHandle handle({QString::fromStdString(firmware.portName())});
         ASSERT_TRUE(handle.connect());
         handle.start();
-        Poller poller(handle);
+        Collecting collecting(handle);
+    auto &poller = collecting.poller;
         poller.run(100ms);
         firmware.unplug();
         poller.runUntil([&] { return handle.state() == DeviceState::Fault; }, 2000ms);

@@ -37,21 +37,16 @@ struct Loop {
 
     bool runUntil(const std::function<bool()> &done, std::chrono::milliseconds limit)
     {
-        const auto end = std::chrono::steady_clock::now() + limit;
         auto nextBeat = std::chrono::steady_clock::now();
-        while (std::chrono::steady_clock::now() < end) {
-            const Timestamp before = now();
+        test::Poller poller{pump, [&] {
             if (heartbeats && std::chrono::steady_clock::now() >= nextBeat) {
                 pump.sendHeartbeat(++sequence);
                 nextBeat += 50ms;
             }
-            pump.poll(now());
-            longestPoll = std::max(longestPoll, now() - before);
-            if (done && done())
-                return true;
-            std::this_thread::sleep_for(1ms);
-        }
-        return done ? done() : true;
+        }};
+        const bool reached = poller.runUntil(done, limit);
+        longestPoll = std::max(longestPoll, poller.longestPoll);
+        return reached;
     }
     void run(std::chrono::milliseconds time) { runUntil({}, time); }
 };
