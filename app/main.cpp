@@ -167,6 +167,24 @@ int runConsole(int argc, char **argv)
         return 2;
     }
 
+    // The stream to 3D Slicer, before anything is recorded: a port that is wrong or taken is
+    // refused with nothing left behind. It outlives the console, which streams to it.
+    std::unique_ptr<coil::devices::IgtlServer> broadcast;
+    if (parser.isSet(igtlOption)) {
+        bool ok = false;
+        const uint port = parser.value(igtlOption).toUInt(&ok);
+        if (!ok || port < 1 || port > 65535) {
+            std::fprintf(stderr, "coilpilot: --igtl %s: not a TCP port (1 to 65535)\n", qPrintable(parser.value(igtlOption)));
+            return 2;
+        }
+        auto server = coil::devices::IgtlServer::listen(quint16(port));
+        if (!server) {
+            std::fprintf(stderr, "coilpilot: %s\n", server.error().c_str());
+            return 2;
+        }
+        broadcast = std::move(server).value();
+    }
+
     // Every session is recorded unless the operator says not to: a file of its own, never
     // over another. A recording that cannot start is refused before anything moves.
     std::unique_ptr<coil::app::SessionRecorder> recorder;
@@ -206,23 +224,12 @@ int runConsole(int argc, char **argv)
     coil::ui::applyConsoleTheme(app);
     coil::ui::MainWindow window(coil::ui::probeOpenGl());
     keepLanguageChoice(window);
-    std::unique_ptr<coil::devices::IgtlServer> broadcast; // outlives the console, which streams to it
     auto console = coil::app::ConsoleController::create(profile.value(), parser.value(seedOption).toULongLong(),
                                                         window, recorder.get());
     if (!console)
         return refuse(console.error());
     console.value()->setProfileSource(parser.value(profileOption));
-    if (parser.isSet(igtlOption)) {
-        bool ok = false;
-        const uint port = parser.value(igtlOption).toUInt(&ok);
-        if (!ok || port < 1 || port > 65535)
-            return refuse("--igtl " + parser.value(igtlOption).toStdString() + ": not a TCP port (1 to 65535)");
-        auto server = coil::devices::IgtlServer::listen(quint16(port));
-        if (!server)
-            return refuse(server.error());
-        broadcast = std::move(server).value();
-        console.value()->setBroadcast(broadcast.get());
-    }
+    console.value()->setBroadcast(broadcast.get());
     console.value()->setPath(path.value());
     if (parser.isSet(landmarksOption)) {
         auto landmarks = coil::app::readLandmarkFile(parser.value(landmarksOption));
