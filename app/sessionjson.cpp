@@ -6,6 +6,7 @@
 #include <QJsonObject>
 
 #include <cmath>
+#include <optional>
 
 namespace coil::app {
 
@@ -27,6 +28,14 @@ double numberFrom(const QJsonValue &v)
     return v.isDouble() ? v.toDouble() : std::nan("");
 }
 
+/// Three numbers, or nothing: a damaged coordinate is never read as 0.
+std::optional<Eigen::Vector3d> pointFrom(const QJsonArray &a)
+{
+    if (a.size() != 3 || !a[0].isDouble() || !a[1].isDouble() || !a[2].isDouble())
+        return std::nullopt;
+    return Eigen::Vector3d(numberFrom(a[0]), numberFrom(a[1]), numberFrom(a[2]));
+}
+
 } // namespace
 
 std::string pointsJson(const std::vector<Eigen::Vector3d> &pointsMm)
@@ -42,10 +51,10 @@ std::vector<Eigen::Vector3d> pointsFromJson(const std::string &json)
     std::vector<Eigen::Vector3d> out;
     const QJsonDocument doc = QJsonDocument::fromJson(QByteArray::fromStdString(json));
     for (const QJsonValue &v : doc.array()) {
-        const QJsonArray a = v.toArray();
-        if (a.size() != 3)
+        const auto p = pointFrom(v.toArray());
+        if (!p)
             return {};
-        out.emplace_back(a[0].toDouble(), a[1].toDouble(), a[2].toDouble());
+        out.push_back(*p);
     }
     return out;
 }
@@ -73,8 +82,8 @@ bool anchorFromJson(const std::string &json, AnchorRecord &a)
     if (!doc.isObject())
         return false;
     const QJsonObject o = doc.object();
-    const QJsonArray at = o.value(QLatin1String("anchorPlateMm")).toArray();
-    if (!o.value(QLatin1String("anchor")).isDouble() || at.size() != 3)
+    const auto at = pointFrom(o.value(QLatin1String("anchorPlateMm")).toArray());
+    if (!o.value(QLatin1String("anchor")).isDouble() || !at)
         return false;
     a.anchor = o.value(QLatin1String("anchor")).toInt();
     a.target = o.value(QLatin1String("target")).toInt();
@@ -82,7 +91,7 @@ bool anchorFromJson(const std::string &json, AnchorRecord &a)
     a.peakNmm = numberFrom(o.value(QLatin1String("peakNmm")));
     a.releaseAfterS = numberFrom(o.value(QLatin1String("releaseAfterS")));
     a.implantedAt = Timestamp(o.value(QLatin1String("implantedAtNs")).toString().toLongLong());
-    a.anchorPlateMm = {at[0].toDouble(), at[1].toDouble(), at[2].toDouble()};
+    a.anchorPlateMm = *at;
     a.trackedErrorMm = numberFrom(o.value(QLatin1String("trackedErrorMm")));
     a.trueErrorMm = numberFrom(o.value(QLatin1String("trueErrorMm")));
     a.contactForceMeanN = numberFrom(o.value(QLatin1String("contactForceMeanN")));

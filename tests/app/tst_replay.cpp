@@ -6,6 +6,7 @@
 
 #include "app/controlengine.h"
 #include "app/landmarkfile.h"
+#include "app/sessionjson.h"
 #include "app/sessionrecorder.h"
 
 #include "devices/benchprofile.h"
@@ -77,6 +78,21 @@ std::vector<LoopSample> runLoop(devices::Bench bench, const devices::BenchProfil
 }
 
 } // namespace
+
+TEST(Replay, RecordedPointsWithDamagedCoordinatesAreRefusedNotReadAsZero)
+{
+    const std::vector<Eigen::Vector3d> path = {{1, 2, 3}, {4.5, -5, 6}};
+    EXPECT_EQ(coil::app::pointsFromJson(coil::app::pointsJson(path)), path);
+    EXPECT_TRUE(coil::app::pointsFromJson(R"([[1, 2, 3], [4, "x", 6]])").empty());
+    EXPECT_TRUE(coil::app::pointsFromJson(R"([[1, 2]])").empty());
+    coil::app::AnchorRecord anchor;
+    anchor.anchor = 2;
+    anchor.anchorPlateMm = {7, 8, 9};
+    coil::app::AnchorRecord back;
+    ASSERT_TRUE(coil::app::anchorFromJson(coil::app::anchorJson(anchor), back));
+    EXPECT_EQ(back.anchorPlateMm, anchor.anchorPlateMm);
+    EXPECT_FALSE(coil::app::anchorFromJson(R"({"anchor": 1, "anchorPlateMm": [1, null, 3]})", back));
+}
 
 TEST(Replay, TheLoopOnARecordingSeesWhatItSawLive)
 {
