@@ -48,6 +48,9 @@ Result<FittedPath> fitLandmarks(anatomy::LandmarkSet landmarks, const std::strin
     auto resampled = spline.value().resample(points);
     if (!resampled)
         return Error{source + ": " + resampled.error()};
+    for (std::size_t i = 0; i < resampled.value().size(); ++i)
+        if (!resampled.value()[i].allFinite())
+            return Error{source + ": path point " + std::to_string(i + 1) + " is not finite"};
     return FittedPath{std::move(inBase), std::move(resampled).value(), std::move(landmarks)};
 }
 

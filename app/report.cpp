@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "report.h"
 
+#include <QJsonArray>
 #include <QJsonDocument>
 #include <QSaveFile>
 
@@ -31,8 +32,35 @@ ErrorStats errorStats(std::vector<double> e)
     return s;
 }
 
+namespace {
+
+// Qt writes a NaN or an infinity as null: a report that would say "null" where a figure
+// belongs is a failed computation, not a result.
+Status checkFinite(const QJsonValue &value, const QString &where)
+{
+    if (value.isDouble() && !std::isfinite(value.toDouble()))
+        return Error{where.toStdString() + " is not a finite number"};
+    if (value.isArray()) {
+        const QJsonArray array = value.toArray();
+        for (qsizetype i = 0; i < array.size(); ++i)
+            if (auto ok = checkFinite(array[i], where + QLatin1Char('[') + QString::number(i) + QLatin1Char(']')); !ok)
+                return ok;
+    }
+    if (value.isObject()) {
+        const QJsonObject object = value.toObject();
+        for (auto it = object.begin(); it != object.end(); ++it)
+            if (auto ok = checkFinite(it.value(), where.isEmpty() ? it.key() : where + QLatin1Char('.') + it.key()); !ok)
+                return ok;
+    }
+    return {};
+}
+
+} // namespace
+
 Status writeJsonReport(const QString &path, const QJsonObject &report)
 {
+    if (auto ok = checkFinite(report, {}); !ok)
+        return Error{path.toStdString() + ": not written: " + ok.error()};
     QSaveFile file(path);
     const QByteArray json = QJsonDocument(report).toJson(QJsonDocument::Indented);
     if (!file.open(QIODevice::WriteOnly) || file.write(json) != json.size() || !file.commit())

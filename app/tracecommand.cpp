@@ -7,6 +7,7 @@
 #include "sessionrecorder.h"
 #include "simrun.h"
 
+#include "core/closedspline.h"
 #include "core/workspace.h"
 #include "devices/benchprofile.h"
 #include "devices/deviceregistry.h"
@@ -69,6 +70,31 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
         err << "coilpilot trace: warning: " << QString::fromStdString(warning) << Qt::endl;
     const auto &path = fitted.value().pathMm;
     const auto &landmarks = fitted.value().landmarksMm;
+
+    // A path of few points is a polygon whose chords cut across the annulus: its goals are
+    // all reached while the tip never follows the curve between them. Refuse a resampling
+    // whose chords stray from the curve by more than the goal tolerance, and say how many
+    // points would do.
+    const double toleranceMm = profile.planner.goalToleranceMm;
+    const auto spline = ClosedSpline::fit(landmarks);
+    auto deviation = spline ? spline.value().chordDeviationMm(points) : Result<double>(Error{spline.error()});
+    if (!deviation)
+        return badInput(err, file + QStringLiteral(": ") + QString::fromStdString(deviation.error()));
+    if (deviation.value() > toleranceMm) {
+        int enough = points;
+        for (int round = 0; round < 20 && deviation && deviation.value() > toleranceMm; ++round) {
+            // The chord's sagitta falls with the square of the spacing.
+            enough = std::min(100000, int(std::ceil(enough * std::sqrt(deviation.value() / toleranceMm) * 1.05)) + 1);
+            deviation = spline.value().chordDeviationMm(enough);
+        }
+        return badInput(err, QStringLiteral("--points %1: the path's chords cut the annulus by up to %2 mm, more "
+                                            "than the goal tolerance (%3 mm): the tip would trace a polygon, not "
+                                            "the curve; use --points %4 or more")
+                                 .arg(points)
+                                 .arg(spline.value().chordDeviationMm(points).value(), 0, 'f', 2)
+                                 .arg(toleranceMm, 0, 'f', 2)
+                                 .arg(enough));
+    }
 
     // Refuse, naming them, landmarks and path points the robot cannot reach: a run that
     // wanders at the workspace's edge proves nothing.

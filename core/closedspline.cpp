@@ -3,6 +3,8 @@
 
 #include "format.h"
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -54,6 +56,52 @@ Eigen::MatrixX3d solveCyclic(const Eigen::VectorXd &sub, const Eigen::VectorXd &
 
 } // namespace
 
+Status checkLandmarkGeometry(std::span<const Eigen::Vector3d> p)
+{
+    const std::size_t n = p.size();
+    double meanSpacingMm = 0.0;
+    for (std::size_t i = 0; i < n; ++i)
+        meanSpacingMm += (p[(i + 1) % n] - p[i]).norm() / double(n);
+    // Two landmarks closer than 1 % of the mean spacing are one point placed twice, not a
+    // curve: the spline would turn on the spot between them.
+    const double coincidentMm = std::max(1e-6, 0.01 * meanSpacingMm);
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::size_t j = (i + 1) % n;
+        const double d = (p[j] - p[i]).norm();
+        if (d >= coincidentMm)
+            continue;
+        if (j == 0)
+            return Error{format("the last landmark ({}) repeats the first ({} mm apart): a closed curve "
+                                "lists each point once", n, d)};
+        return Error{format("landmarks {} and {} are at the same place ({} mm apart, where landmarks are {} mm "
+                            "apart on average): a point placed twice?", i + 1, j + 1, d, meanSpacingMm)};
+    }
+    // Landmarks on (or almost on) a line have no inside: the closed spline through them
+    // doubles back on itself at both ends and overshoots. Measure how far they stray from
+    // their principal axis against how long they are along it.
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    for (const auto &q : p)
+        centroid += q / double(n);
+    Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+    for (const auto &q : p)
+        scatter += (q - centroid) * (q - centroid).transpose();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(scatter);
+    const Eigen::Vector3d axis = eigen.eigenvectors().col(2);
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo, offAxisMm = 0.0;
+    for (const auto &q : p) {
+        const double along = (q - centroid).dot(axis);
+        lo = std::min(lo, along);
+        hi = std::max(hi, along);
+        offAxisMm = std::max(offAxisMm, ((q - centroid) - along * axis).norm());
+    }
+    constexpr double kMinWidthOfLength = 0.05;
+    if (offAxisMm < kMinWidthOfLength * (hi - lo))
+        return Error{format("the {} landmarks lie on a line (at most {} mm from it along {} mm): a closed path "
+                            "needs landmarks around the annulus, at least {}% as wide as long",
+                            n, offAxisMm, hi - lo, 100 * kMinWidthOfLength)};
+    return {};
+}
+
 Result<KnotSpacing> parseKnotSpacing(std::string_view name)
 {
     if (name == "uniform")
@@ -73,18 +121,12 @@ Result<ClosedSpline> ClosedSpline::fit(std::span<const Eigen::Vector3d> p, KnotS
     for (std::size_t i = 0; i < n; ++i) {
         if (!p[i].allFinite())
             return Error{format("landmark {} is not a finite point", i + 1)};
+        if (p[i].cwiseAbs().maxCoeff() > kMaxLandmarkCoordinateMm)
+            return Error{format("landmark {} ({}, {}, {}) mm is beyond ±{} mm: not a coordinate in mm", i + 1,
+                                p[i].x(), p[i].y(), p[i].z(), kMaxLandmarkCoordinateMm)};
     }
-    // Two landmarks closer than this are the same point typed twice, not a curve.
-    constexpr double kCoincidentMm = 1e-6;
-    for (std::size_t i = 0; i < n; ++i) {
-        const std::size_t j = (i + 1) % n;
-        if ((p[j] - p[i]).norm() < kCoincidentMm) {
-            if (j == 0)
-                return Error{format("the last landmark ({}) repeats the first: a closed curve "
-                                    "lists each point once", n)};
-            return Error{format("landmarks {} and {} are at the same place", i + 1, j + 1)};
-        }
-    }
+    if (auto ok = checkLandmarkGeometry(p); !ok)
+        return Error{ok.error()};
 
     ClosedSpline spline;
     spline.m_knots.resize(n + 1);
@@ -136,6 +178,8 @@ Result<ClosedSpline> ClosedSpline::fit(std::span<const Eigen::Vector3d> p, KnotS
         }
         spline.m_segmentStartMm[i + 1] = spline.m_segmentStartMm[i] + s.cumulativeMm[kSubSteps];
     }
+    if (!std::isfinite(spline.lengthMm()) || !(spline.lengthMm() > 0.0))
+        return Error{format("the curve through the landmarks has no finite length ({} mm)", spline.lengthMm())};
     return spline;
 }
 
@@ -233,6 +277,33 @@ Result<std::vector<Eigen::Vector3d>> ClosedSpline::resample(int count) const
         out.push_back(s.c0 + u * (s.c1 + u * (s.c2 + u * s.c3)));
     }
     return out;
+}
+
+Result<double> ClosedSpline::chordDeviationMm(int count) const
+{
+    constexpr int kBetween = 8;
+    if (count < 3 || count > std::numeric_limits<int>::max() / kBetween)
+        return Error{format("a resampled closed path needs from 3 to {} points, got {}",
+                            std::numeric_limits<int>::max() / kBetween, count)};
+    // Points equally spaced in arc length at kBetween times the density: every kBetween-th
+    // is a path point, those between lie on the curve between two path points.
+    const auto fine = resample(count * kBetween);
+    if (!fine)
+        return Error{fine.error()};
+    const auto &f = fine.value();
+    double worst = 0.0;
+    for (std::size_t j = 0; j < std::size_t(count); ++j) {
+        const Eigen::Vector3d a = f[j * kBetween];
+        const Eigen::Vector3d b = f[(j + 1) * kBetween % f.size()];
+        const Eigen::Vector3d ab = b - a;
+        const double ab2 = ab.squaredNorm();
+        for (int m = 1; m < kBetween; ++m) {
+            const Eigen::Vector3d q = f[j * kBetween + std::size_t(m)];
+            const double t = ab2 > 0.0 ? std::clamp((q - a).dot(ab) / ab2, 0.0, 1.0) : 0.0;
+            worst = std::max(worst, (a + t * ab - q).norm());
+        }
+    }
+    return worst;
 }
 
 PathSpacing closedPathSpacing(std::span<const Eigen::Vector3d> points)

@@ -22,14 +22,22 @@ enum class KnotSpacing {
 /// "uniform", "chord" or "centripetal".
 Result<KnotSpacing> parseKnotSpacing(std::string_view name);
 
+/// A landmark coordinate beyond ±100 m is a unit or typing mistake (and would overflow).
+inline constexpr double kMaxLandmarkCoordinateMm = 1.0e5;
+
+/// The shape checks a closed curve's landmarks must pass: no two consecutive ones (the last
+/// and the first included) closer than 1 % of their mean spacing, and not all on a line (at
+/// least 5 % as wide as long). The error says which landmarks and by how much.
+Status checkLandmarkGeometry(std::span<const Eigen::Vector3d> landmarksMm);
+
 /// A closed, C²-continuous cubic spline through landmarks: the periodic cubic interpolant
 /// on the chosen knots (the curve of scipy's CubicSpline(t, P + [P0], bc_type='periodic')).
 /// A closed curve of N landmarks has N segments, the seam from the last landmark back to
 /// the first included. Coordinates in mm, in whatever frame the landmarks are.
 class ClosedSpline {
 public:
-    /// At least three landmarks, all finite, no two consecutive ones (the last and the
-    /// first included) at the same place.
+    /// At least three landmarks, all finite and within ±kMaxLandmarkCoordinateMm, that pass
+    /// checkLandmarkGeometry.
     static Result<ClosedSpline> fit(std::span<const Eigen::Vector3d> landmarksMm,
                                     KnotSpacing spacing = KnotSpacing::Uniform);
 
@@ -47,6 +55,11 @@ public:
     /// `count` ≥ 3 points equally spaced in arc length, the first on the first landmark,
     /// the spacing from the last back to the first the same as every other.
     Result<std::vector<Eigen::Vector3d>> resample(int count) const;
+
+    /// How far the curve strays from the closed polyline through resample(count): the
+    /// largest distance of a curve point from the chord it lies between (sampled at 8
+    /// points a chord). A path of too few points cuts the annulus short by this much.
+    Result<double> chordDeviationMm(int count) const;
 
 private:
     ClosedSpline() = default;

@@ -122,6 +122,9 @@ namespace {
 // Deep enough for any real document; shallow enough that hostile input cannot overflow
 // the stack.
 constexpr int kMaxDepth = 200;
+// A parsed value takes about 140 bytes: a bound on the count bounds the memory a document
+// can make the parser take (4 million values, about 600 MB) whatever its size.
+constexpr std::size_t kMaxValues = 4'000'000;
 
 class Parser {
 public:
@@ -168,6 +171,8 @@ private:
     {
         if (depth > kMaxDepth)
             return fail(format("nested deeper than {} levels", kMaxDepth));
+        if (++m_values > kMaxValues)
+            return fail(format("more than {} values: too large a document", kMaxValues));
         if (atEnd())
             return fail("the document ends where a value was expected");
         const int line = m_line;
@@ -427,6 +432,7 @@ private:
     std::string_view m_text;
     std::size_t m_at = 0;
     std::size_t m_lineStart = 0;
+    std::size_t m_values = 0;
     int m_line = 1;
 };
 

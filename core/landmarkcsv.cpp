@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "landmarkcsv.h"
 
+#include "closedspline.h"
 #include "format.h"
 
 #include <algorithm>
@@ -11,9 +12,6 @@
 namespace coil {
 
 namespace {
-
-// Anatomy fits in a metre; anything beyond is a unit or typing mistake.
-constexpr double kMaxCoordinateMm = 1.0e5;
 
 std::string_view trimmed(std::string_view s)
 {
@@ -47,7 +45,7 @@ bool parseDouble(std::string_view field, double &value)
 
 } // namespace
 
-Result<std::vector<Eigen::Vector3d>> parseLandmarkCsv(std::string_view text)
+Result<std::vector<Eigen::Vector3d>> parseLandmarkCsv(std::string_view text, std::size_t maxRows)
 {
     // A spreadsheet's UTF-8 byte-order mark is not part of the first field.
     if (text.substr(0, 3) == "\xEF\xBB\xBF")
@@ -80,6 +78,8 @@ Result<std::vector<Eigen::Vector3d>> parseLandmarkCsv(std::string_view text)
             if (!anyNumber)
                 continue;
         }
+        if (points.size() == maxRows)
+            return Error{format("line {}: more than {} points: not a set of landmarks", lineNumber, maxRows)};
         if (fields.size() != 3)
             return Error{format("line {}: expected 3 fields x,y,z in mm, found {}", lineNumber,
                                 fields.size())};
@@ -92,9 +92,9 @@ Result<std::vector<Eigen::Vector3d>> parseLandmarkCsv(std::string_view text)
             if (!std::isfinite(value))
                 return Error{format("line {}: {} is '{}', not a finite number", lineNumber,
                                     kAxis[axis], fields[axis])};
-            if (std::abs(value) > kMaxCoordinateMm)
+            if (std::abs(value) > kMaxLandmarkCoordinateMm)
                 return Error{format("line {}: {} is {} mm, beyond ±{} mm: not a coordinate in mm",
-                                    lineNumber, kAxis[axis], value, kMaxCoordinateMm)};
+                                    lineNumber, kAxis[axis], value, kMaxLandmarkCoordinateMm)};
             point(axis) = value;
         }
         points.push_back(point);

@@ -14,8 +14,9 @@ namespace coil {
 /// Parses landmark text as x,y,z rows in mm: one point a line, comma separated (blanks
 /// around fields allowed), an optional header line of names before the first point, blank
 /// lines and lines starting with '#' ignored. A message names the line and the field:
-/// "line 7: y is 'abc', not a number". The caller adds the file name.
-Result<std::vector<Eigen::Vector3d>> parseLandmarkCsv(std::string_view text);
+/// "line 7: y is 'abc', not a number". The caller adds the file name. At most `maxRows`
+/// points: the row after them is an error, so that memory stays bounded.
+Result<std::vector<Eigen::Vector3d>> parseLandmarkCsv(std::string_view text, std::size_t maxRows = 1'000'000);
 
 /// Writes points as x,y,z rows in mm with a header line, at 0.1 µm resolution.
 std::string writePointsCsv(const std::vector<Eigen::Vector3d> &pointsMm);

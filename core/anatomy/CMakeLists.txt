@@ -9,9 +9,10 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
 add_library(coilpilot_landmarktext STATIC
     coordinatesystem.cpp coordinatesystem.h
     csvlandmarkreader.cpp
+    declaredsizes.cpp declaredsizes.h
     fcsvreader.cpp
     filebytes.cpp filebytes.h
-    landmarkset.h
+    landmarkset.cpp landmarkset.h
     markupsjsonreader.cpp
 )
 target_link_libraries(coilpilot_landmarktext PUBLIC CoilPilot::core)

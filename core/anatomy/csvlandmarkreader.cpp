@@ -24,7 +24,7 @@ Result<LandmarkSet> CsvLandmarkReader::parse(std::string_view text, const std::s
 {
     if (text.find('\0') != std::string_view::npos)
         return Error{source + ": is a binary file, not x,y,z text"};
-    auto points = parseLandmarkCsv(text);
+    auto points = parseLandmarkCsv(text, kMaxLandmarks);
     if (!points)
         return Error{source + ": " + points.error()};
     if (points.value().size() < 3)
@@ -34,6 +34,8 @@ Result<LandmarkSet> CsvLandmarkReader::parse(std::string_view text, const std::s
     set.formatName = "x,y,z text (.csv)";
     set.pointsLpsMm = std::move(points).value();
     set.labels.assign(set.pointsLpsMm.size(), std::string());
+    if (auto ok = checkLandmarkSet(set, source); !ok)
+        return Error{ok.error()};
     return set;
 }
 

@@ -167,6 +167,8 @@ Result<LandmarkSet> FcsvReader::parse(std::string_view text, const std::string &
         if (version.empty())
             return fail(lineNumber, "a point comes before the \"# Markups fiducial file version\" line: "
                                     "not a 3D Slicer .fcsv");
+        if (set.pointsLpsMm.size() == kMaxLandmarks)
+            return fail(lineNumber, format("more than {} points: not a set of landmarks", kMaxLandmarks));
         const auto fields = splitRow(line);
         if (fields.size() < xColumn + 3)
             return fail(lineNumber, format("has {} fields; a point needs x, y and z in columns {} to {}", fields.size(),
@@ -187,6 +189,8 @@ Result<LandmarkSet> FcsvReader::parse(std::string_view text, const std::string &
         p = toLps(p, set.source.system);
     if (set.pointsLpsMm.size() < 3)
         return fail(0, format("has {} points; at least 3 are needed", set.pointsLpsMm.size()));
+    if (auto ok = checkLandmarkSet(set, source); !ok)
+        return Error{ok.error()};
     return set;
 }
 

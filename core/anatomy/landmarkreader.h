@@ -12,8 +12,8 @@
 
 namespace coil::anatomy {
 
-/// Landmark files are tens of points; a 1-million-point point set is about 100 MiB of text.
-inline constexpr std::uintmax_t kMaxLandmarkFileBytes = 256ull * 1024 * 1024;
+/// Landmark files are tens of points; a million x,y,z rows are about 30 MiB of text.
+inline constexpr std::uintmax_t kMaxLandmarkFileBytes = 64ull * 1024 * 1024;
 
 /// One landmark file format. canRead() looks at the name only; read() checks that the
 /// content is what the name says and returns every point or an error, never a part.

@@ -3,6 +3,8 @@
 
 #include "coordinatesystem.h"
 
+#include "core/result.h"
+
 #include <Eigen/Core>
 
 #include <string>
@@ -20,5 +22,15 @@ struct LandmarkSet {
     std::string curveType;            ///< markups type ("ClosedCurve", "Curve", "Fiducial") or empty
     std::vector<std::string> warnings; ///< points skipped and why, for the message channel
 };
+
+/// Landmark sets are tens of points; a point set of a million (a dense curve, a model's
+/// points) is still read, in about 0.5 s and 100 MB. More is not a set of landmarks.
+inline constexpr std::size_t kMaxLandmarks = 1'000'000;
+
+/// The limits every landmark reader applies to what it returns: at most kMaxLandmarks
+/// points, each finite and within ±100 m (kMaxLandmarkCoordinateMm) on every axis — beyond that a
+/// coordinate is a unit or typing mistake, and the spline's arithmetic would overflow. The
+/// error names `source`, the point (1-based, with its label) and the value.
+Status checkLandmarkSet(const LandmarkSet &set, const std::string &source);
 
 } // namespace coil::anatomy

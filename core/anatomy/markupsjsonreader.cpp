@@ -161,6 +161,9 @@ Result<LandmarkSet> MarkupsJsonReader::parse(std::string_view text, const std::s
         return fail(format("{} is {}; expected an array", where(base + ".controlPoints", *points),
                            json::typeName(points->type())));
     const std::size_t count = points ? points->array().size() : 0;
+    if (count > kMaxLandmarks)
+        return fail(format("{} has {} points, more than the {} a landmark set may have",
+                           where(base + ".controlPoints", *points), count, kMaxLandmarks));
     for (std::size_t i = 0; i < count; ++i) {
         const Value &point = points->array()[i];
         const std::string path = format("{}.controlPoints[{}]", base, i);
@@ -208,6 +211,8 @@ Result<LandmarkSet> MarkupsJsonReader::parse(std::string_view text, const std::s
     }
     if (set.pointsLpsMm.size() < 3)
         return fail(format("{} has {} defined control points; at least 3 are needed", base, set.pointsLpsMm.size()));
+    if (auto ok = checkLandmarkSet(set, source); !ok)
+        return Error{ok.error()};
     return set;
 }
 

@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "polydatafile.h"
 
+#include "declaredsizes.h"
 #include "filebytes.h"
 #include "vtkerrors.h"
 
+#include "core/closedspline.h"
 #include "core/format.h"
 
 #include <vtkAbstractArray.h>
@@ -73,8 +75,14 @@ Status sniff(const std::string &path, PolyDataFormat format, std::uintmax_t size
         if (size >= 84) {
             std::uint32_t triangles = 0;
             std::memcpy(&triangles, start.data() + 80, 4);
-            if (84 + 50 * std::uintmax_t(triangles) == size)
-                return triangles > 0 ? Status{} : Status{Error{path + ": is a binary STL with no triangles"}};
+            if (84 + 50 * std::uintmax_t(triangles) == size) {
+                if (triangles == 0)
+                    return Error{path + ": is a binary STL with no triangles"};
+                if (triangles > kMaxDeclaredCells)
+                    return Error{coil::format("{}: holds {} triangles, more than the {} CoilPilot reads", path, triangles,
+                                        kMaxDeclaredCells)};
+                return {};
+            }
         }
         if (body.starts_with("solid") && start.find("facet") != std::string::npos)
             return {};
@@ -111,6 +119,15 @@ Result<PolyDataFile> readPolyDataFile(const std::string &path, PolyDataFormat fo
     const auto size = std::filesystem::file_size(path, ec);
     if (auto ok = sniff(path, format, size); !ok)
         return Error{ok.error()};
+    // VTK allocates what a header declares before it reads a byte of data: check first.
+    if (format == PolyDataFormat::Vtp || format == PolyDataFormat::LegacyVtk || format == PolyDataFormat::Ply) {
+        std::ifstream in(path, std::ios::binary);
+        const auto declaring = format == PolyDataFormat::Vtp         ? DeclaringFormat::VtkXml
+                               : format == PolyDataFormat::LegacyVtk ? DeclaringFormat::VtkLegacy
+                                                                     : DeclaringFormat::Ply;
+        if (auto ok = checkDeclaredSizes(in, size, declaring, path); !ok)
+            return Error{ok.error()};
+    }
 
     VtkMessages messages;
     PolyDataFile out;
@@ -240,6 +257,9 @@ Result<Surface> extractSurface(vtkPolyData *data, const Eigen::Matrix4d &toLpsMm
         const Eigen::Vector4d q = toLpsMm * Eigen::Vector4d(p[0], p[1], p[2], 1.0);
         if (!q.allFinite())
             return Error{format("{}: vertex {} is not finite", path, i)};
+        if (q.head<3>().cwiseAbs().maxCoeff() > kMaxLandmarkCoordinateMm)
+            return Error{format("{}: vertex {} ({}, {}, {}) is beyond ±{} mm: not a coordinate in mm", path, i,
+                                q.x(), q.y(), q.z(), kMaxLandmarkCoordinateMm)};
         out.verticesLpsMm[std::size_t(i)] = q.head<3>();
     }
     out.triangles.reserve(std::size_t(mesh->GetNumberOfPolys()) * 3);

@@ -27,6 +27,9 @@ Result<LandmarkSet> VtkPointSetReader::read(const std::string &path) const
     const vtkIdType count = points->GetNumberOfPoints();
     if (count < 3)
         return Error{format("{}: has {} points; at least 3 are needed", path, count)};
+    if (std::size_t(count) > kMaxLandmarks)
+        return Error{format("{}: has {} points, more than the {} a landmark set may have", path, count,
+                            kMaxLandmarks)};
 
     LandmarkSet set;
     set.formatName = xml ? "VTK XML poly data (.vtp)" : "VTK legacy poly data (.vtk)";
@@ -40,6 +43,8 @@ Result<LandmarkSet> VtkPointSetReader::read(const std::string &path) const
             return Error{format("{}: point {} is not finite ({}, {}, {})", path, i, p[0], p[1], p[2])};
         set.pointsLpsMm[std::size_t(i)] = toLps(Eigen::Vector3d(p[0], p[1], p[2]), set.source.system);
     }
+    if (auto ok = checkLandmarkSet(set, path); !ok)
+        return Error{ok.error()};
     return set;
 }
 } // namespace coil::anatomy

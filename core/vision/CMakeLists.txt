@@ -13,6 +13,7 @@ add_library(coilpilot_vision STATIC
     calibrationfile.cpp calibrationfile.h
     cameracalibration.cpp cameracalibration.h
     circlefit.cpp circlefit.h
+    imageheader.cpp imageheader.h
     implantmeasurement.h
     jsonfile.cpp jsonfile.h
     markerframe.cpp markerframe.h

@@ -3,6 +3,7 @@
 
 #include "blobcandidates.h"
 #include "blobrefine.h"
+#include "imageheader.h"
 #include "markerframe.h"
 #include "topview.h"
 
@@ -14,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <numeric>
 
 namespace coil::vision {
@@ -243,6 +245,9 @@ Result<ImplantMeasurement> measure(const cv::Mat &photo, const MeasureOptions &o
     return m;
 }
 
+// A 64 MP photo stored uncompressed (TIFF, BMP) is 192 MB.
+constexpr std::uintmax_t kMaxPhotoFileBytes = 256ull << 20;
+
 } // namespace
 
 Result<ImplantMeasurement> measureImplants(const cv::Mat &photo, const MeasureOptions &options)
@@ -264,12 +269,24 @@ Result<cv::Mat> readPlatePhoto(const std::string &path)
             return Error{format("{}: no such file", path)};
         if (std::filesystem::is_directory(path, ec))
             return Error{format("{}: is a directory, not a photo", path)};
-        if (std::filesystem::file_size(path, ec) == 0)
+        if (!std::filesystem::is_regular_file(path, ec))
+            return Error{format("{}: is not a regular file (a device or a FIFO?), not a photo", path)};
+        const auto size = std::filesystem::file_size(path, ec);
+        if (ec || size == 0)
             return Error{format("{}: the file is empty", path)};
-        if (!cv::haveImageReader(path))
-            return Error{format("{}: not an image file (no PNG, JPEG, TIFF, BMP or other signature that "
-                                "OpenCV reads)", path)};
-        cv::Mat photo = cv::imread(path, cv::IMREAD_COLOR);
+        if (size > kMaxPhotoFileBytes)
+            return Error{format("{}: {} MiB is larger than a photo CoilPilot reads ({} MiB)", path,
+                                size >> 20, kMaxPhotoFileBytes >> 20)};
+        std::ifstream in(path, std::ios::binary);
+        std::string bytes(size, '\0');
+        if (!in || !in.read(bytes.data(), std::streamsize(size)))
+            return Error{format("{}: cannot read it", path)};
+        // The declared size and the JPEG's completeness are checked before the decoder
+        // allocates a pixel: decoders trust headers and only warn about a cut-short JPEG.
+        if (auto header = readImageHeader(bytes, path); !header)
+            return Error{header.error()};
+        const cv::Mat buffer(1, int(bytes.size()), CV_8U, bytes.data());
+        cv::Mat photo = cv::imdecode(buffer, cv::IMREAD_COLOR);
         if (photo.empty())
             return Error{format("{}: the image data is corrupt or truncated, or the file is unreadable", path)};
         return photo;

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: BSD-3-Clause
 find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOLegacy IOGeometry IOPLY IOImage
              FiltersSources)
-add_executable(tst_anatomy tst_landmarkreaders.cpp tst_meshreaders.cpp)
+add_executable(tst_anatomy tst_hostilefiles.cpp tst_landmarkreaders.cpp tst_meshreaders.cpp)
 target_link_libraries(tst_anatomy PRIVATE CoilPilot::anatomy GTest::gtest_main
     VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOLegacy VTK::IOGeometry VTK::IOPLY VTK::IOImage
     VTK::FiltersSources)

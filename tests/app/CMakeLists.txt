@@ -52,3 +52,12 @@ add_dependencies(tst_replay coilpilot)
 # Serial: the kill -9 test measures how much of a real-time recording a crash loses, and a
 # loop starved by a parallel test would be counted as loss.
 gtest_discover_tests(tst_replay DISCOVERY_MODE PRE_TEST PROPERTIES LABELS integration RUN_SERIAL TRUE)
+
+add_executable(tst_hostileinput tst_hostileinput.cpp)
+target_link_libraries(tst_hostileinput PRIVATE Qt6::Gui Qt6::Test)
+target_compile_definitions(tst_hostileinput PRIVATE
+    COILPILOT_EXECUTABLE="$<TARGET_FILE:coilpilot>"
+    COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(tst_hostileinput coilpilot)
+add_test(NAME app.hostileinput COMMAND tst_hostileinput)
+set_tests_properties(app.hostileinput PROPERTIES LABELS unit)

@@ -185,3 +185,63 @@ TEST(ClosedSpline, KnotSpacingNames)
     ASSERT_FALSE(bad.ok());
     EXPECT_NE(bad.error().find("'bezier'"), std::string::npos);
 }
+
+TEST(ClosedSpline, RefusesLandmarksOnALineOrPlacedTwiceOrOutOfRange)
+{
+    // Three (or fifteen) landmarks on a line: the closed spline doubles back at both ends.
+    std::vector<Eigen::Vector3d> line{{-5, 0, 37}, {0, 0, 37}, {5, 0, 37}};
+    auto fit = ClosedSpline::fit(line);
+    ASSERT_FALSE(fit.ok());
+    EXPECT_NE(fit.error().find("lie on a line"), std::string::npos) << fit.error();
+    std::vector<Eigen::Vector3d> almost;
+    for (int i = 0; i < 15; ++i)
+        almost.emplace_back(i * 5.0, 0.03 * (i % 3), 37.0);
+    fit = ClosedSpline::fit(almost);
+    ASSERT_FALSE(fit.ok());
+    EXPECT_NE(fit.error().find("15 landmarks lie on a line"), std::string::npos) << fit.error();
+    // A thin but real loop (10 % as wide as long) is a curve.
+    std::vector<Eigen::Vector3d> thin;
+    for (int i = 0; i < 12; ++i) {
+        const double a = 2 * M_PI * i / 12;
+        thin.emplace_back(20 * std::cos(a), 2 * std::sin(a), 37);
+    }
+    EXPECT_TRUE(ClosedSpline::fit(thin).ok());
+
+    // A landmark placed twice, 0.01 mm apart where they are 5 mm apart on average.
+    auto twice = landmarks("annulus15");
+    twice.insert(twice.begin() + 5, twice[4] + Eigen::Vector3d(0.01, 0, 0));
+    fit = ClosedSpline::fit(twice);
+    ASSERT_FALSE(fit.ok());
+    EXPECT_NE(fit.error().find("landmarks 5 and 6 are at the same place"), std::string::npos) << fit.error();
+
+    for (double far : {1e308, 1e6, -2e5}) {
+        auto out = landmarks("annulus15");
+        out[3].y() = far;
+        fit = ClosedSpline::fit(out);
+        ASSERT_FALSE(fit.ok());
+        EXPECT_NE(fit.error().find("landmark 4"), std::string::npos) << fit.error();
+        EXPECT_NE(fit.error().find("beyond"), std::string::npos) << fit.error();
+    }
+}
+
+TEST(ClosedSpline, ChordDeviationSaysHowFarAFewPointPathCutsTheCurve)
+{
+    // A circle of radius r resampled at n points: the chords' sagitta is r (1 − cos(π/n)).
+    std::vector<Eigen::Vector3d> circle;
+    const double r = 12.0;
+    for (int i = 0; i < 24; ++i) {
+        const double a = 2 * M_PI * i / 24;
+        circle.emplace_back(r * std::cos(a), r * std::sin(a), 40);
+    }
+    const auto spline = ClosedSpline::fit(circle);
+    ASSERT_TRUE(spline.ok());
+    for (int n : {3, 6, 50, 500}) {
+        const auto deviation = spline.value().chordDeviationMm(n);
+        ASSERT_TRUE(deviation.ok());
+        const double sagitta = r * (1 - std::cos(M_PI / n));
+        // The midpoint is among the 8 samples a chord; the spline's curvature is the
+        // circle's to within its interpolation error (under 1 % at 24 landmarks).
+        EXPECT_NEAR(deviation.value(), sagitta, 0.03 * sagitta) << n;
+    }
+    EXPECT_FALSE(spline.value().chordDeviationMm(2).ok());
+}

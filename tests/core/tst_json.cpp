@@ -64,3 +64,20 @@ TEST(Json, BoundsNestingInsteadOfOverflowingTheStack)
     ASSERT_FALSE(doc.ok());
     EXPECT_NE(doc.error().find("nested deeper"), std::string::npos) << doc.error();
 }
+
+TEST(Json, ADocumentOfMoreValuesThanTheBudgetIsRefusedNotParsedIntoGigabytes)
+{
+    // "[0,0,0,...]": two bytes a value, 140 bytes a parsed value. 4 million values parse;
+    // one more is refused with the place.
+    std::string text = "[";
+    text.reserve(2 * 4'000'001 + 2);
+    for (int i = 0; i < 4'000'000; ++i)
+        text += "0,";
+    text += "0]";
+    const auto parsed = coil::json::parse(text);
+    ASSERT_FALSE(parsed.ok());
+    EXPECT_NE(parsed.error().find("more than 4000000 values"), std::string::npos) << parsed.error();
+    text.erase(text.size() - 4, 2); // 4 000 000 values with the array itself: within
+    text.replace(1, 2, "");
+    EXPECT_TRUE(coil::json::parse(text).ok());
+}

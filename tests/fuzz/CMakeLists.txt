@@ -22,14 +22,17 @@ add_library(parsers STATIC
     ${root}/core/landmarkcsv.cpp
     ${root}/core/anatomy/coordinatesystem.cpp
     ${root}/core/anatomy/csvlandmarkreader.cpp
+    ${root}/core/anatomy/declaredsizes.cpp
     ${root}/core/anatomy/fcsvreader.cpp
     ${root}/core/anatomy/filebytes.cpp
+    ${root}/core/anatomy/landmarkset.cpp
     ${root}/core/anatomy/markupsjsonreader.cpp
+    ${root}/core/vision/imageheader.cpp
 )
 target_include_directories(parsers PUBLIC ${root})
 target_link_libraries(parsers PUBLIC Eigen3::Eigen)
 
-foreach(name json markups fcsv csv)
+foreach(name json markups fcsv csv declaredsizes imageheader)
     add_executable(fuzz_${name} fuzz_${name}.cpp)
     target_link_libraries(fuzz_${name} PRIVATE parsers)
 endforeach()

@@ -19,9 +19,11 @@ declare -A corpus=(
     [markups]="$seeds/anatomy/*.mrk.json"
     [fcsv]="$seeds/anatomy/*.fcsv"
     [csv]="$seeds/landmarks/*.csv $src/resources/landmarks/*.csv"
+    [declaredsizes]="$seeds/anatomy/*.vtk $seeds/anatomy/*.vtp $seeds/anatomy/*.ply"
+    [imageheader]="$src/resources/photos/*.png $src/resources/photos/*.jpg $seeds/photos/*"
 )
 status=0
-for name in json markups fcsv csv; do
+for name in json markups fcsv csv declaredsizes imageheader; do
     work=$(mktemp -d)
     # shellcheck disable=SC2086 # the globs are meant to expand
     cp ${corpus[$name]} "$work/" 2> /dev/null || true
