@@ -25,5 +25,6 @@ target_include_directories(coilpilot_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(coilpilot_core PUBLIC Eigen3::Eigen)
 target_compile_features(coilpilot_core PUBLIC cxx_std_20)
 
+add_subdirectory(files)
 add_subdirectory(anatomy)
 add_subdirectory(vision)

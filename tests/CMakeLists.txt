@@ -5,6 +5,7 @@ include(GoogleTest)
 set(COILPILOT_TEST_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 add_subdirectory(core)
+add_subdirectory(files)
 add_subdirectory(vision)
 add_subdirectory(anatomy)
 add_subdirectory(devices)

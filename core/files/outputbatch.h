@@ -1,0 +1,78 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include "core/result.h"
+
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace coil::files {
+
+/// The files one command writes, put in place together or not at all.
+///
+/// Each output is checked when it is added, before the work that makes it: its folder
+/// exists and can be written to, and it is not a directory, a block device or a socket.
+/// What each kind of output becomes:
+/// - a regular file, or a name that does not exist yet: written to a temporary file beside
+///   it (".NAME.XXXXXX"), synced, and renamed over it by commit(). A symlink is followed:
+///   the file it points to is replaced, the link stays. Never a device node or a FIFO.
+/// - a character device (/dev/null, a terminal, /dev/full) or a pipe (/dev/stdout into
+///   `| jq`, a FIFO with a reader): written in place by commit(), since it cannot be
+///   replaced and is what the user asked for. A FIFO with no reader is an error, never a
+///   wait.
+/// - a folder of outputs (a CSV per table): one that exists gets its files as above; one
+///   that does not is made as a temporary folder beside it and renamed by commit().
+///
+/// commit() renames first, then writes the streams; if any step fails, the outputs already
+/// in place are taken back (a new file or folder removed, a replaced file restored from a
+/// hard link taken before the rename, where the file system has them) and the error names
+/// the output and the cause ("no space left on device"). A batch not committed removes its
+/// temporary files when it is destroyed.
+///
+/// Threads: one thread at a time.
+class OutputBatch {
+public:
+    using Id = std::size_t;
+
+    OutputBatch();
+    ~OutputBatch();
+    OutputBatch(const OutputBatch &) = delete;
+    OutputBatch &operator=(const OutputBatch &) = delete;
+
+    /// Checks `path` as an output file. The error is "PATH: cannot write: why".
+    Result<Id> addFile(const std::string &path);
+    /// Checks `dir` as a folder of outputs: an existing folder that can be written to, or a
+    /// new one in such a folder. The error is "DIR: cannot write: why".
+    Result<Id> addFolder(const std::string &dir);
+    /// The file `name` in the folder `folder` (from addFolder), checked as addFile checks.
+    Result<Id> addFileIn(Id folder, const std::string &name);
+
+    /// Appends to an output file: to its temporary file at once (a stream's bytes wait for
+    /// commit()). The error names the file and the cause.
+    Status append(Id file, std::string_view bytes);
+
+    /// Puts every output in place, or none (see above). An output never appended to is an
+    /// empty file. Once only.
+    Status commit();
+
+    /// The path of an output as it was given (for messages).
+    const std::string &path(Id output) const;
+
+private:
+    struct Output;
+    Status open(Output &o);
+    Status placeOne(Output &o);
+    void rollBack();
+    void discard();
+
+    std::vector<std::unique_ptr<Output>> m_outputs;
+    bool m_done = false;
+};
+
+/// One output file written whole or not at all: an OutputBatch of one.
+Status writeFileAtomically(const std::string &path, std::string_view bytes);
+
+} // namespace coil::files
