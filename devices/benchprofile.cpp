@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "benchprofile.h"
 
+#include "core/files/pathcheck.h"
+
 #include <QFile>
-#include <QFileInfo>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonParseError>
@@ -416,8 +417,9 @@ Result<BenchProfile> loadBenchProfile(const QString &path)
 {
     const std::string name = path.toStdString();
     QFile file(path);
-    if (!QFileInfo(path).isFile())
-        return Error{name + ": no such file"};
+    // stat only, before open: a FIFO given as the profile must not block the start.
+    if (auto why = files::whyNotReadableFile(QFile::encodeName(path).toStdString()))
+        return Error{name + ": " + *why};
     if (file.size() > kMaxProfileBytes)
         return Error{name + ": too large for a bench profile (" + std::to_string(file.size())
                      + " bytes)"};

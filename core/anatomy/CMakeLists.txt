@@ -14,7 +14,7 @@ add_library(coilpilot_landmarktext STATIC
     landmarkset.h
     markupsjsonreader.cpp
 )
-target_link_libraries(coilpilot_landmarktext PUBLIC CoilPilot::core)
+target_link_libraries(coilpilot_landmarktext PUBLIC CoilPilot::core PRIVATE CoilPilot::files)
 
 add_library(coilpilot_anatomy STATIC
     landmarkreader.cpp landmarkreader.h

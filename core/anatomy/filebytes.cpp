@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "filebytes.h"
 
+#include "core/files/pathcheck.h"
 #include "core/format.h"
 
 #include <algorithm>
@@ -22,12 +23,9 @@ std::string describeBytes(std::uintmax_t bytes)
 
 Status checkReadableFile(const std::string &path, std::uintmax_t maxBytes)
 {
+    if (auto why = files::whyNotReadableFile(path))
+        return Error{path + ": " + *why};
     std::error_code ec;
-    const auto status = fs::status(path, ec);
-    if (ec || !fs::exists(status))
-        return Error{path + ": no such file"};
-    if (!fs::is_regular_file(status))
-        return Error{path + ": is not a regular file"};
     const auto size = fs::file_size(path, ec);
     if (ec)
         return Error{path + ": cannot read its size: " + ec.message()};

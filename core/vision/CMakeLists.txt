@@ -24,5 +24,5 @@ add_library(coilpilot_vision STATIC
     topview.cpp topview.h
 )
 add_library(CoilPilot::vision ALIAS coilpilot_vision)
-target_link_libraries(coilpilot_vision PUBLIC CoilPilot::core ${OpenCV_LIBS})
+target_link_libraries(coilpilot_vision PUBLIC CoilPilot::core ${OpenCV_LIBS} PRIVATE CoilPilot::files)
 target_compile_features(coilpilot_vision PUBLIC cxx_std_20)

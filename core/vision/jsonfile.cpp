@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "jsonfile.h"
 
+#include "core/files/pathcheck.h"
 #include "core/format.h"
 
 #include <fstream>
@@ -10,6 +11,9 @@ namespace coil::vision {
 
 Result<json::Value> readJsonFile(const std::string &path)
 {
+    // stat first: a folder or a FIFO given as a plan or a calibration is named, never read.
+    if (auto why = files::whyNotReadableFile(path))
+        return Error{format("{}: {}", path, *why)};
     std::ifstream in(path, std::ios::binary);
     if (!in)
         return Error{format("{}: cannot open the file for reading", path)};

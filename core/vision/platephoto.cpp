@@ -6,6 +6,7 @@
 #include "markerframe.h"
 #include "topview.h"
 
+#include "core/files/pathcheck.h"
 #include "core/format.h"
 
 #include <opencv2/imgcodecs.hpp>
@@ -260,10 +261,8 @@ Result<cv::Mat> readPlatePhoto(const std::string &path)
 {
     try {
         std::error_code ec;
-        if (!std::filesystem::exists(path, ec))
-            return Error{format("{}: no such file", path)};
-        if (std::filesystem::is_directory(path, ec))
-            return Error{format("{}: is a directory, not a photo", path)};
+        if (auto why = files::whyNotReadableFile(path))
+            return Error{format("{}: {}", path, *why)};
         if (std::filesystem::file_size(path, ec) == 0)
             return Error{format("{}: the file is empty", path)};
         if (!cv::haveImageReader(path))

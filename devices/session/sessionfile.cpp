@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "sessionfile.h"
 
+#include "core/files/pathcheck.h"
+
 #include <QFile>
 #include <QFileInfo>
 #include <QJsonArray>
@@ -10,6 +12,7 @@
 #include <QSqlError>
 #include <QSqlQuery>
 #include <QSqlRecord>
+#include <QUrl>
 #include <QVariant>
 
 #include <atomic>
@@ -211,10 +214,27 @@ Status SessionWriter::exec(const char *sql)
 Result<std::unique_ptr<SessionWriter>> SessionWriter::create(const QString &path, const SessionInfo &info)
 {
     const std::string name = path.toStdString();
-    if (QFileInfo::exists(path))
+    // A dangling symlink "exists" too: a session is never written through a link.
+    if (QFileInfo::exists(path) || QFileInfo(path).isSymLink())
         return Error{name + ": already exists; a session is never written over another (choose a new name)"};
+    const QFileInfo folder(QFileInfo(path).absolutePath());
+    if (!folder.isDir())
+        return Error{name + ": cannot create: the folder " + folder.filePath().toStdString() + " does not exist"};
     if (!QSqlDatabase::isDriverAvailable(QStringLiteral("QSQLITE")))
         return Error{name + ": Qt's SQLite driver is not installed (Debian: libqt6sql6-sqlite)"};
+    auto made = build(path, info);
+    if (!made) {
+        // Nothing half-made is left: the file (a full disk leaves it empty or cut short) and
+        // SQLite's companions go; none of them was there before.
+        for (const char *suffix : {"", "-wal", "-shm", "-journal"})
+            QFile::remove(path + QLatin1String(suffix));
+    }
+    return made;
+}
+
+Result<std::unique_ptr<SessionWriter>> SessionWriter::build(const QString &path, const SessionInfo &info)
+{
+    const std::string name = path.toStdString();
     const QString connection = nextConnection("writer");
     std::unique_ptr<SessionWriter> w(new SessionWriter(path, connection));
     {
@@ -544,8 +564,9 @@ std::optional<std::string> truncation(const QString &path)
 Result<std::unique_ptr<SessionReader>> SessionReader::open(const QString &path)
 {
     const std::string name = path.toStdString();
-    if (!QFileInfo(path).isFile())
-        return Error{name + ": no such file"};
+    // stat only, before anything opens it: a FIFO must not block, a folder is not "missing".
+    if (auto why = files::whyNotReadableFile(QFile::encodeName(path).toStdString()))
+        return Error{name + ": " + *why};
     if (QFileInfo(path).size() == 0)
         return Error{name + ": empty, not a session file"};
     if (auto cut = truncation(path))
@@ -555,15 +576,37 @@ Result<std::unique_ptr<SessionReader>> SessionReader::open(const QString &path)
     const QString connection = nextConnection("reader");
     std::unique_ptr<SessionReader> r(new SessionReader(path, connection));
     QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), connection);
-    db.setDatabaseName(path);
-    db.setConnectOptions(QStringLiteral("QSQLITE_BUSY_TIMEOUT=2000"));
+    // Read-only, always: replay never changes a session, and a session in a read-only
+    // folder (an archive, a CD, another user's) opens as well as any. A finished session
+    // (its writer closed, so no -wal beside it) opens immutable: SQLite then makes no -wal
+    // or -shm beside it and takes no lock. A session with a -wal is being written, or its
+    // writer stopped without closing (a crash, kill -9): the -wal holds committed batches, so
+    // it is read as WAL, which needs the -shm and thus a folder SQLite can write to.
+    const QString absolute = QFileInfo(path).absoluteFilePath();
+    const bool live = QFileInfo::exists(absolute + QStringLiteral("-wal"));
+    if (live && !QFileInfo::exists(absolute + QStringLiteral("-shm"))
+        && !QFileInfo(QFileInfo(absolute).absolutePath()).isWritable())
+        return r->fail("has a -wal file (still being written, or its recording was cut short) and its folder is "
+                       "read-only: SQLite cannot read the -wal there; copy the session and its -wal to a "
+                       "writable folder");
+    db.setDatabaseName(QUrl::fromLocalFile(absolute).toString(QUrl::FullyEncoded)
+                       + (live ? QStringLiteral("?mode=ro") : QStringLiteral("?mode=ro&immutable=1")));
+    db.setConnectOptions(QStringLiteral("QSQLITE_OPEN_URI;QSQLITE_OPEN_READONLY;QSQLITE_BUSY_TIMEOUT=2000"));
+    // SQLite's "attempt to write a readonly database" is not the file's fault: say so.
+    auto readOnlyNote = [&](const QSqlError &e) {
+        return e.text().contains(QLatin1String("readonly"), Qt::CaseInsensitive)
+                   ? std::string(" (the session or its folder is read-only)")
+                   : std::string();
+    };
     if (!db.open())
-        return r->fail("cannot open: " + sqlError(db.lastError()));
+        return r->fail("cannot open: " + sqlError(db.lastError()) + readOnlyNote(db.lastError()));
 
     QSqlQuery q(db);
     if (!q.exec(QStringLiteral("SELECT key, value FROM meta")))
         return r->fail(q.lastError().text().contains(QLatin1String("no such table"))
                            ? std::string("not a CoilPilot session (it has no meta table)")
+                       : !readOnlyNote(q.lastError()).empty()
+                           ? "cannot read: " + sqlError(q.lastError()) + readOnlyNote(q.lastError())
                            : "not a CoilPilot session: " + sqlError(q.lastError()));
     std::map<std::string, QString> meta;
     while (q.next())

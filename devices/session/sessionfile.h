@@ -58,7 +58,7 @@ struct DeviceChange {
 class SessionWriter {
 public:
     /// Creates `path` (never overwrites: an existing file is an error naming it) and writes
-    /// the schema and `info`.
+    /// the schema and `info`. On an error (a full disk, a read-only folder) no file is left.
     static Result<std::unique_ptr<SessionWriter>> create(const QString &path, const SessionInfo &info);
     ~SessionWriter();
     SessionWriter(const SessionWriter &) = delete;
@@ -75,6 +75,8 @@ public:
 
 private:
     SessionWriter(QString path, QString connection);
+    /// create() after its checks: makes the file; on an error the caller removes it.
+    static Result<std::unique_ptr<SessionWriter>> build(const QString &path, const SessionInfo &info);
     Status exec(const char *sql);
 
     QString m_path;

@@ -4,8 +4,12 @@
 #include "devices/replay/replaydevices.h"
 #include "devices/session/sessionfile.h"
 
+#include "../files/smalldisk.h"
+
 #include <QCoreApplication>
+#include <QDir>
 #include <QFile>
+#include <QFileInfo>
 #include <QSqlDatabase>
 #include <QSqlQuery>
 #include <QTemporaryDir>
@@ -13,6 +17,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+
+#include <sys/stat.h>
+#include <unistd.h>
 
 using namespace coil;
 using namespace coil::devices;
@@ -313,6 +320,101 @@ TEST(SessionFile, ForeignFilesAreNotSessions)
     ASSERT_FALSE(o);
     EXPECT_NE(o.error().find("not a CoilPilot session"), std::string::npos) << o.error();
     EXPECT_NE(SessionReader::open(dir.filePath(QStringLiteral("missing"))).error().find("no such file"), std::string::npos);
+}
+
+TEST(SessionFile, AFinishedSessionIsReadWithoutWalOrShm)
+{
+    // A replay only reads: it makes no -wal or -shm beside the session, not even while open.
+    QTemporaryDir dir;
+    const QString path = writeSession(dir);
+    ASSERT_FALSE(QFileInfo::exists(path + QStringLiteral("-wal")));
+    {
+        auto reader = SessionReader::open(path);
+        ASSERT_TRUE(reader) << reader.error();
+        ASSERT_TRUE(reader.value()->check());
+        EXPECT_FALSE(QFileInfo::exists(path + QStringLiteral("-wal")));
+        EXPECT_FALSE(QFileInfo::exists(path + QStringLiteral("-shm")));
+    }
+    EXPECT_EQ(QDir(dir.path()).entryList(QDir::Files | QDir::Hidden), QStringList{QStringLiteral("s.coilsession")});
+}
+
+TEST(SessionFile, ASessionInAReadOnlyFolderOpens)
+{
+    // Root writes through any permission bits: a read-only mount is read-only for root too.
+    testsupport::SmallDisk disk("1m");
+    if (!disk.mounted())
+        GTEST_SKIP() << "SKIPPED, the read-only folder is not tested: " << disk.why();
+    QTemporaryDir dir;
+    const QString made = writeSession(dir);
+    const QString path = QString::fromStdString(disk / "s.coilsession");
+    ASSERT_TRUE(QFile::copy(made, path));
+    ASSERT_TRUE(disk.remountReadOnly());
+    ASSERT_NE(::access(disk.path().c_str(), W_OK), 0);
+    auto reader = SessionReader::open(path);
+    ASSERT_TRUE(reader) << reader.error();
+    EXPECT_EQ(reader.value()->info().command, "trace");
+    EXPECT_TRUE(reader.value()->check());
+    EXPECT_TRUE(reader.value()->sampleAt(milliseconds(50)));
+}
+
+TEST(SessionFile, ACutShortSessionInAReadOnlyFolderSaysReadOnly)
+{
+    // A -wal beside it (the recording was killed) needs a -shm SQLite cannot make here.
+    testsupport::SmallDisk disk("1m");
+    if (!disk.mounted())
+        GTEST_SKIP() << "SKIPPED, the read-only folder is not tested: " << disk.why();
+    QTemporaryDir dir;
+    const QString path = QString::fromStdString(disk / "s.coilsession");
+    ASSERT_TRUE(QFile::copy(writeSession(dir), path));
+    {
+        QFile wal(path + QStringLiteral("-wal"));
+        ASSERT_TRUE(wal.open(QIODevice::WriteOnly));
+    }
+    ASSERT_TRUE(disk.remountReadOnly());
+    auto reader = SessionReader::open(path);
+    ASSERT_FALSE(reader);
+    EXPECT_NE(reader.error().find(path.toStdString() + ": "), std::string::npos) << reader.error();
+    EXPECT_NE(reader.error().find("read-only"), std::string::npos) << reader.error();
+}
+
+TEST(SessionFile, AFullDiskLeavesNoSessionBehind)
+{
+    testsupport::SmallDisk disk("12k");
+    if (!disk.mounted())
+        GTEST_SKIP() << "SKIPPED, the full disk is not tested: " << disk.why();
+    const QString path = QString::fromStdString(disk / "s.coilsession");
+    auto writer = SessionWriter::create(path, info());
+    ASSERT_FALSE(writer);
+    EXPECT_NE(writer.error().find(path.toStdString()), std::string::npos) << writer.error();
+    EXPECT_TRUE(QDir(QString::fromStdString(disk.path())).entryList(QDir::AllEntries | QDir::Hidden | QDir::NoDotAndDotDot).isEmpty());
+}
+
+TEST(SessionFile, AWriterIntoAMissingFolderSaysSo)
+{
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("none/s.coilsession"));
+    auto writer = SessionWriter::create(path, info());
+    ASSERT_FALSE(writer);
+    EXPECT_NE(writer.error().find("does not exist"), std::string::npos) << writer.error();
+}
+
+TEST(SessionFile, WhatIsNotAFileIsNamedNotMissing)
+{
+    QTemporaryDir dir;
+    const QString fifo = dir.filePath(QStringLiteral("fifo"));
+    ASSERT_EQ(::mkfifo(QFile::encodeName(fifo).constData(), 0600), 0);
+    const QString loop = dir.filePath(QStringLiteral("loop"));
+    ASSERT_TRUE(QFile::link(loop, loop));
+    struct Case {
+        QString path;
+        const char *said;
+    };
+    for (const Case &c : {Case{dir.path(), "is a directory"}, Case{fifo, "is a FIFO, not a file"},
+                          Case{QStringLiteral("/dev/zero"), "is a device, not a file"}, Case{loop, "symlink loop"}}) {
+        auto r = SessionReader::open(c.path); // a FIFO must not block here
+        ASSERT_FALSE(r);
+        EXPECT_EQ(r.error(), c.path.toStdString() + ": " + c.said);
+    }
 }
 
 int main(int argc, char **argv)

@@ -4,6 +4,8 @@
 #include "core/files/outputbatch.h"
 #include "core/files/pathcheck.h"
 
+#include "smalldisk.h"
+
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -12,7 +14,6 @@
 #include <iterator>
 #include <string>
 
-#include <sys/mount.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -38,19 +39,26 @@ public:
     }
     std::string operator/(const std::string &name) const { return m_path + "/" + name; }
     const std::string &path() const { return m_path; }
-    /// Every entry of the folder, hidden ones too, by name.
-    std::vector<std::string> entries() const
-    {
-        std::vector<std::string> names;
-        for (const auto &e : fs::directory_iterator(m_path))
-            names.push_back(e.path().filename().string());
-        std::sort(names.begin(), names.end());
-        return names;
-    }
+    std::vector<std::string> entries() const;
 
 private:
     std::string m_path;
 };
+
+/// Every entry of the folder, hidden ones too, by name.
+std::vector<std::string> entries(const std::string &dir)
+{
+    std::vector<std::string> names;
+    for (const auto &e : fs::directory_iterator(dir))
+        names.push_back(e.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+std::vector<std::string> TempDir::entries() const
+{
+    return ::entries(m_path);
+}
 
 std::string readAll(const std::string &path)
 {
@@ -67,27 +75,6 @@ bool contains(const std::string &text, const std::string &part)
 {
     return text.find(part) != std::string::npos;
 }
-
-/// A 12 KiB tmpfs: a disk that fills. Root can mount one; where that is refused the test
-/// says so and skips.
-class SmallDisk {
-public:
-    SmallDisk() : m_dir()
-    {
-        m_mounted = ::mount("tmpfs", m_dir.path().c_str(), "tmpfs", 0, "size=12k") == 0;
-    }
-    ~SmallDisk()
-    {
-        if (m_mounted)
-            ::umount(m_dir.path().c_str());
-    }
-    bool mounted() const { return m_mounted; }
-    const TempDir &dir() const { return m_dir; }
-
-private:
-    TempDir m_dir;
-    bool m_mounted = false;
-};
 
 } // namespace
 
@@ -269,18 +256,18 @@ TEST(OutputBatch, AnUncommittedBatchLeavesNothing)
 
 TEST(OutputBatch, AFullDiskLeavesTheOldFileAndNoPart)
 {
-    SmallDisk disk;
+    coil::testsupport::SmallDisk disk;
     if (!disk.mounted())
-        GTEST_SKIP() << "cannot mount a 12 KiB tmpfs here (needs root): the full-disk case is not tested";
-    const std::string path = disk.dir() / "path.csv";
+        GTEST_SKIP() << "SKIPPED, the full-disk case is not tested: " << disk.why();
+    const std::string path = disk / "path.csv";
     writeText(path, "old");
     const Status s = writeFileAtomically(path, std::string(64 * 1024, 'x'));
     ASSERT_FALSE(s.ok());
     EXPECT_EQ(s.error(), path + ": cannot write: no space left on device");
     EXPECT_EQ(readAll(path), "old");
-    EXPECT_EQ(disk.dir().entries(), std::vector<std::string>{"path.csv"});
+    EXPECT_EQ(entries(disk.path()), std::vector<std::string>{"path.csv"});
     // A new file on the full disk: none at all.
-    const Status fresh = writeFileAtomically(disk.dir() / "new.csv", std::string(64 * 1024, 'x'));
+    const Status fresh = writeFileAtomically(disk / "new.csv", std::string(64 * 1024, 'x'));
     EXPECT_FALSE(fresh.ok());
-    EXPECT_EQ(disk.dir().entries(), std::vector<std::string>{"path.csv"});
+    EXPECT_EQ(entries(disk.path()), std::vector<std::string>{"path.csv"});
 }
