@@ -12,6 +12,7 @@ add_library(coilpilot_app STATIC
     loopdata.h
     measurecommand.cpp measurecommand.h
     measurement.cpp measurement.h
+    outputdevice.cpp outputdevice.h
     probe.cpp probe.h
     probecommand.cpp probecommand.h
     replaycommand.cpp replaycommand.h
@@ -25,7 +26,7 @@ add_library(coilpilot_app STATIC
 )
 target_include_directories(coilpilot_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(coilpilot_app
-    PUBLIC CoilPilot::core CoilPilot::anatomy CoilPilot::vision CoilPilot::devices Qt6::Core
+    PUBLIC CoilPilot::core CoilPilot::files CoilPilot::anatomy CoilPilot::vision CoilPilot::devices Qt6::Core
     PRIVATE CoilPilot::ui Qt6::Widgets Qt6::Concurrent
 )
 qt_add_resources(coilpilot_app "coilpilot_look"

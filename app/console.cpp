@@ -24,7 +24,6 @@
 #include <QFutureWatcher>
 #include <QMessageBox>
 #include <QMetaObject>
-#include <QSaveFile>
 #include <QtConcurrent/QtConcurrentRun>
 
 namespace coil::app {
@@ -238,9 +237,11 @@ void ConsoleController::saveRegistration(const Eigen::Affine3d &ctToBase)
         report(Severity::Error, "registration", updated.error());
         return;
     }
-    QSaveFile out(target);
-    if (!out.open(QIODevice::WriteOnly) || out.write(updated.value()) != updated.value().size() || !out.commit()) {
-        report(Severity::Error, "registration", target.toStdString() + ": cannot write: " + out.errorString().toStdString());
+    // core/files: synced and renamed into place, never over a device node or a folder.
+    const QByteArray &bytes = updated.value();
+    if (Status s = files::writeFileAtomically(localPath(target), std::string_view(bytes.constData(), std::size_t(bytes.size())));
+        !s) {
+        report(Severity::Error, "registration", s.error());
         return;
     }
     report(Severity::Info, "registration", "ctToBase saved to " + target.toStdString());

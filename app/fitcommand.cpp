@@ -2,13 +2,15 @@
 #include "fitcommand.h"
 
 #include "landmarkfile.h"
+#include "report.h"
 
 #include "core/closedspline.h"
 #include "core/landmarkcsv.h"
 
 #include <QCommandLineParser>
-#include <QSaveFile>
 #include <QTextStream>
+
+#include <optional>
 
 namespace coil::app {
 
@@ -55,6 +57,17 @@ int runFitCommand(const QStringList &arguments, QTextStream &out, QTextStream &e
     if (!spacing)
         return badInput(err, QStringLiteral("--knots: ") + QString::fromStdString(spacing.error()));
 
+    // The output is checked before the work: a folder that is not there, or a directory or
+    // device given as the file, is refused before anything is read.
+    files::OutputBatch outputs;
+    std::optional<files::OutputBatch::Id> csvOutput;
+    if (parser.isSet(outPath)) {
+        auto added = addOutput(outputs, parser.value(outPath));
+        if (!added)
+            return badInput(err, QString::fromStdString(added.error()));
+        csvOutput = added.value();
+    }
+
     const auto fitted = fitLandmarkFile(positional.front(), count, spacing.value());
     if (!fitted)
         return badInput(err, QString::fromStdString(fitted.error()));
@@ -63,14 +76,13 @@ int runFitCommand(const QStringList &arguments, QTextStream &out, QTextStream &e
     for (const auto &warning : imported.warnings)
         err << "coilpilot fit: warning: " << QString::fromStdString(warning) << Qt::endl;
 
-    if (parser.isSet(outPath)) {
-        // QSaveFile writes beside the target and renames at the end: no half-written path.
-        QSaveFile save(parser.value(outPath));
-        const std::string csv = writePointsCsv(path);
-        if (!save.open(QIODevice::WriteOnly)
-            || save.write(csv.data(), qint64(csv.size())) != qint64(csv.size()) || !save.commit())
-            return badInput(err, parser.value(outPath) + QStringLiteral(": cannot write: ")
-                                     + save.errorString());
+    if (csvOutput) {
+        // Written beside the target, synced and renamed: a full disk leaves no half a path.
+        Status s = outputs.append(*csvOutput, writePointsCsv(path));
+        if (s)
+            s = outputs.commit();
+        if (!s)
+            return badInput(err, QString::fromStdString(s.error()));
     }
 
     const PathSpacing s = closedPathSpacing(path);

@@ -30,6 +30,7 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 namespace coil::app {
 
@@ -77,14 +78,22 @@ Result<std::vector<Eigen::Vector3d>> annulusTargets(const FittedPath &path)
     return out;
 }
 
+/// Where the photo's plan goes: OUT.targets.json beside OUT.png.
+QString plateTargetsPath(const QString &photo)
+{
+    const QFileInfo info(photo);
+    return info.dir().filePath(info.completeBaseName()) + QStringLiteral(".targets.json");
+}
+
 /// The plate after each round of targets as the bench camera photographs it (core/vision's
 /// conventions): the ArUco marker beside the targets, the target dots, an anchor head where
 /// each anchor of the round truly went in; a slight tilt, blur, noise and uneven light. A
 /// round is one anchor per target: as in the paper's trials, each round is on a fresh plate
 /// (two anchors cannot share a spot). One round: OUT.png; more: OUT-round1.png, ... The
-/// plan's targets, in the marker's frame, go to OUT.targets.json.
-Status writePlatePhotos(const QString &path, const std::vector<Eigen::Vector3d> &targetsMm,
-                        const std::vector<AnchorRecord> &anchors, std::uint64_t seed)
+/// plan's targets, in the marker's frame, go to OUT.targets.json. Written into `outputs`,
+/// put in place with the run's other outputs.
+Status addPlatePhotos(files::OutputBatch &outputs, const QString &path, const std::vector<Eigen::Vector3d> &targetsMm,
+                      const std::vector<AnchorRecord> &anchors, std::uint64_t seed)
 {
     const QFileInfo info(path);
     const QString stem = info.dir().filePath(info.completeBaseName());
@@ -110,15 +119,25 @@ Status writePlatePhotos(const QString &path, const std::vector<Eigen::Vector3d> 
             return Error{path.toStdString() + ": " + photo.error()};
         const QString file = rounds <= 1 ? path
                                          : QStringLiteral("%1-round%2.%3").arg(stem).arg(round + 1).arg(info.suffix());
-        if (Status s = writeOverlay(file, photo.value().image); !s)
+        auto image = encodeOverlay(file, photo.value().image);
+        if (!image)
+            return Error{image.error()};
+        auto added = addOutput(outputs, file);
+        if (!added)
+            return Error{added.error()};
+        const auto &bytes = image.value();
+        if (Status s = outputs.append(added.value(), std::string_view(reinterpret_cast<const char *>(bytes.data()), bytes.size())); !s)
             return s;
     }
     QJsonArray plan;
     for (const auto &t : targetsMm)
         plan.append(QJsonArray{t.x() + shift.x, t.y() + shift.y});
-    return writeJsonReport(stem + QStringLiteral(".targets.json"),
-                           QJsonObject{{QStringLiteral("schema"), QStringLiteral("coilpilot.targets/1")},
-                                       {QStringLiteral("targetsMm"), plan}});
+    auto added = addOutput(outputs, plateTargetsPath(path));
+    if (!added)
+        return Error{added.error()};
+    return appendOutput(outputs, added.value(),
+                        reportBytes(QJsonObject{{QStringLiteral("schema"), QStringLiteral("coilpilot.targets/1")},
+                                                {QStringLiteral("targetsMm"), plan}}));
 }
 
 } // namespace
@@ -194,6 +213,24 @@ int runImplantCommand(const QStringList &arguments, QTextStream &out, QTextStrea
             return badInput(err, QStringLiteral("target%1 beyond the robot's reach at the plate: %2")
                                      .arg(unreachable.size() > 1 ? QStringLiteral("s") : QString(),
                                           unreachable.join(QStringLiteral(", "))));
+    }
+
+    // Every output is checked before the run, and all are written together after it: a
+    // photo that cannot be written leaves no report either (and no session).
+    files::OutputBatch outputs;
+    std::optional<files::OutputBatch::Id> reportOutput;
+    if (parser.isSet(run.report)) {
+        auto added = addOutput(outputs, parser.value(run.report));
+        if (!added)
+            return badInput(err, QString::fromStdString(added.error()));
+        reportOutput = added.value();
+    }
+    if (parser.isSet(photoOption)) {
+        // The photos' names (one per round) are known after the run; their folder now.
+        const QString photo = parser.value(photoOption);
+        for (Status s : {checkOverlayName(photo), checkOutput(photo), checkOutput(plateTargetsPath(photo))})
+            if (!s)
+                return badInput(err, QString::fromStdString(s.error()));
     }
 
     auto bench = makeSimRunBench(input.value(), parser, run, "implant");
@@ -314,12 +351,17 @@ int runImplantCommand(const QStringList &arguments, QTextStream &out, QTextStrea
                              {QStringLiteral("wallDurationS"), wallS},
                              {QStringLiteral("perAnchor"), perAnchor},
                              {QStringLiteral("transitions"), transitions}};
-    if (parser.isSet(run.report))
-        if (Status s = writeJsonReport(parser.value(run.report), report); !s)
-            return badInput(err, QString::fromStdString(s.error()));
-    if (parser.isSet(photoOption))
-        if (Status s = writePlatePhotos(parser.value(photoOption), profile.plate.targetsMm, records, seed); !s)
-            return badInput(err, QString::fromStdString(s.error()));
+    Status written;
+    if (reportOutput)
+        written = appendOutput(outputs, *reportOutput, reportBytes(report));
+    if (written && parser.isSet(photoOption))
+        written = addPlatePhotos(outputs, parser.value(photoOption), profile.plate.targetsMm, records, seed);
+    if (written)
+        written = outputs.commit();
+    if (!written) {
+        discardRecording(bench.value(), loop);
+        return badInput(err, QString::fromStdString(written.error()));
+    }
 
     out << QStringLiteral("implant: %1 of %2 anchors implanted (%3); true error mean %4 mm, min %5, max %6; "
                           "contact force max %7 N; %8 s virtual in %9 s")

@@ -7,6 +7,8 @@
 #include <QCommandLineParser>
 #include <QTextStream>
 
+#include <optional>
+
 namespace coil::app {
 
 namespace {
@@ -46,16 +48,43 @@ int runMeasureCommand(const QStringList &arguments, QTextStream &out, QTextStrea
     request.targetsPath = parser.value(targetsOption);
     request.calibrationPath = parser.value(calibrationOption);
 
+    // Both outputs are checked before the photo is read, and written together at the end:
+    // an overlay is never left without its report.
+    files::OutputBatch outputs;
+    std::optional<files::OutputBatch::Id> overlayOutput, reportOutput;
+    if (parser.isSet(overlayOption)) {
+        if (Status s = checkOverlayName(parser.value(overlayOption)); !s)
+            return badInput(err, QString::fromStdString(s.error()));
+        auto added = addOutput(outputs, parser.value(overlayOption));
+        if (!added)
+            return badInput(err, QString::fromStdString(added.error()));
+        overlayOutput = added.value();
+    }
+    if (parser.isSet(reportOption)) {
+        auto added = addOutput(outputs, parser.value(reportOption));
+        if (!added)
+            return badInput(err, QString::fromStdString(added.error()));
+        reportOutput = added.value();
+    }
+
     auto result = measurePhoto(request);
     if (!result)
         return badInput(err, QString::fromStdString(result.error()));
     const vision::ImplantMeasurement &m = result.value().measurement;
-    if (parser.isSet(overlayOption))
-        if (Status s = writeOverlay(parser.value(overlayOption), result.value().overlay); !s)
+    if (overlayOutput) {
+        auto image = encodeOverlay(parser.value(overlayOption), result.value().overlay);
+        if (!image)
+            return badInput(err, QString::fromStdString(image.error()));
+        const auto &bytes = image.value();
+        if (Status s = outputs.append(*overlayOutput, std::string_view(reinterpret_cast<const char *>(bytes.data()), bytes.size())); !s)
             return badInput(err, QString::fromStdString(s.error()));
-    if (parser.isSet(reportOption))
-        if (Status s = writeJsonReport(parser.value(reportOption), measurementReport(request, m)); !s)
+    }
+    if (reportOutput) {
+        if (Status s = appendOutput(outputs, *reportOutput, reportBytes(measurementReport(request, m))); !s)
             return badInput(err, QString::fromStdString(s.error()));
+    }
+    if (Status s = outputs.commit(); !s)
+        return badInput(err, QString::fromStdString(s.error()));
     out << QStringLiteral("measure: %1 anchors, %2 targets (%3); error mean %4 mm, median %5, min %6, max %7; "
                           "%8 unmatched anchors")
                .arg(m.anchors.size())

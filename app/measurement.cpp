@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "measurement.h"
 
+#include "core/files/outputbatch.h"
 #include "core/vision/calibrationfile.h"
 #include "core/vision/overlay.h"
 #include "core/vision/platephoto.h"
 #include "core/vision/targetsfile.h"
 
-#include <QDir>
 #include <QFile>
 #include <QFileInfo>
 #include <QJsonArray>
@@ -93,32 +93,40 @@ QJsonObject measurementReport(const MeasureRequest &request, const vision::Impla
                        {QStringLiteral("maxErrorMm"), m.maxErrorMm}};
 }
 
-Status writeOverlay(const QString &path, const cv::Mat &overlay)
+Status checkOverlayName(const QString &path)
 {
-    const QFileInfo info(path);
-    const QString suffix = info.suffix().toLower();
+    const QString suffix = QFileInfo(path).suffix().toLower();
     if (suffix != QLatin1String("png") && suffix != QLatin1String("jpg") && suffix != QLatin1String("jpeg"))
         return Error{path.toStdString() + ": the overlay is written as .png or .jpg"};
-    if (!info.absoluteDir().exists())
-        return Error{path.toStdString() + ": cannot write: no such directory"};
-    const QString part = info.absoluteDir().filePath(QStringLiteral(".") + info.completeBaseName()
-                                                     + QStringLiteral(".part.") + suffix);
-    bool written = false;
-    try {
-        written = cv::imwrite(part.toStdString(), overlay);
-    } catch (const cv::Exception &e) {
-        written = false;
-    }
-    if (!written) {
-        QFile::remove(part);
-        return Error{path.toStdString() + ": cannot write the overlay"};
-    }
-    QFile::remove(path);
-    if (!QFile::rename(part, path)) {
-        QFile::remove(part);
-        return Error{path.toStdString() + ": cannot write the overlay"};
-    }
     return {};
+}
+
+Result<std::vector<uchar>> encodeOverlay(const QString &path, const cv::Mat &overlay)
+{
+    if (Status s = checkOverlayName(path); !s)
+        return Error{s.error()};
+    // Encoded in memory, then written by core/files: imwrite() would write in place and say
+    // nothing of a full disk.
+    std::vector<uchar> bytes;
+    bool encoded = false;
+    try {
+        encoded = cv::imencode(QStringLiteral(".%1").arg(QFileInfo(path).suffix().toLower()).toStdString(), overlay, bytes);
+    } catch (const cv::Exception &) {
+        encoded = false;
+    }
+    if (!encoded)
+        return Error{path.toStdString() + ": cannot encode the overlay"};
+    return bytes;
+}
+
+Status writeOverlay(const QString &path, const cv::Mat &overlay)
+{
+    auto bytes = encodeOverlay(path, overlay);
+    if (!bytes)
+        return Error{bytes.error()};
+    return files::writeFileAtomically(QFile::encodeName(path).toStdString(),
+                                      std::string_view(reinterpret_cast<const char *>(bytes.value().data()),
+                                                       bytes.value().size()));
 }
 
 } // namespace coil::app

@@ -10,6 +10,8 @@
 
 #include <opencv2/core.hpp>
 
+#include <vector>
+
 namespace coil::app {
 
 /// What `coilpilot measure` and the Measure dialog ask for.
@@ -33,8 +35,12 @@ Result<MeasureResult> measurePhoto(const MeasureRequest &request);
 /// The report: every field of the measurement, units in the names.
 QJsonObject measurementReport(const MeasureRequest &request, const vision::ImplantMeasurement &m);
 
-/// Writes an image (.png or .jpg) whole or not at all (a temporary file renamed); the error
-/// names it.
+/// An overlay's name must end in .png or .jpg: the error names it.
+Status checkOverlayName(const QString &path);
+/// The image encoded as its name's suffix says (.png, .jpg), for an OutputBatch.
+Result<std::vector<uchar>> encodeOverlay(const QString &path, const cv::Mat &overlay);
+/// Writes an image (.png or .jpg) whole or not at all (files::writeFileAtomically); the
+/// error names it.
 Status writeOverlay(const QString &path, const cv::Mat &overlay);
 
 } // namespace coil::app

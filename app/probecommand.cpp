@@ -12,6 +12,8 @@
 #include <QJsonObject>
 #include <QTextStream>
 
+#include <optional>
+
 
 namespace coil::app {
 
@@ -43,6 +45,16 @@ int runProbeCommand(const QStringList &arguments, QTextStream &out, QTextStream 
     const double seconds = parser.value(secondsOption).toDouble(&ok);
     if (!ok || seconds < 0.5 || seconds > 60.0)
         return badInput(err, QStringLiteral("--seconds '%1' is not a number from 0.5 to 60").arg(parser.value(secondsOption)));
+    // The report is checked before the bench is opened: seconds of probing are not spent
+    // for a report that cannot be written.
+    files::OutputBatch outputs;
+    std::optional<files::OutputBatch::Id> reportOutput;
+    if (parser.isSet(reportOption)) {
+        auto added = addOutput(outputs, parser.value(reportOption));
+        if (!added)
+            return badInput(err, QString::fromStdString(added.error()));
+        reportOutput = added.value();
+    }
     const QString profilePath = parser.positionalArguments().front();
     auto profile = loadBenchProfile(profilePath);
     if (!profile)
@@ -74,11 +86,14 @@ int runProbeCommand(const QStringList &arguments, QTextStream &out, QTextStream 
     }
     out << QStringLiteral("probe: %1 of %2 devices streaming over %3 s").arg(streaming).arg(probes.size()).arg(seconds, 0, 'f', 1)
         << Qt::endl;
-    if (parser.isSet(reportOption)) {
+    if (reportOutput) {
         const QJsonObject json{{QStringLiteral("profile"), profilePath},
                                {QStringLiteral("seconds"), seconds},
                                {QStringLiteral("devices"), report}};
-        if (Status s = writeJsonReport(parser.value(reportOption), json); !s)
+        Status s = appendOutput(outputs, *reportOutput, reportBytes(json));
+        if (s)
+            s = outputs.commit();
+        if (!s)
             return badInput(err, QString::fromStdString(s.error()));
     }
     return streaming == int(probes.size()) ? 0 : 1;

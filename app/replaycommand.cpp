@@ -2,6 +2,7 @@
 #include "replaycommand.h"
 
 #include "anchorprocedure.h"
+#include "outputdevice.h"
 #include "report.h"
 #include "sessionjson.h"
 
@@ -9,10 +10,7 @@
 #include "devices/session/sessionfile.h"
 
 #include <QCommandLineParser>
-#include <QDir>
-#include <QFileInfo>
 #include <QJsonArray>
-#include <QSaveFile>
 #include <QTextStream>
 
 #include <algorithm>
@@ -203,37 +201,56 @@ Result<QJsonObject> sessionReport(devices::SessionReader &session)
     };
 }
 
-Status writeSessionCsv(devices::SessionReader &session, const QString &dir)
+Result<SessionCsvOutputs> addSessionCsv(files::OutputBatch &batch, const QString &dir)
 {
-    if (!QDir().mkpath(dir))
-        return Error{dir.toStdString() + ": cannot make the folder"};
+    auto folder = batch.addFolder(localPath(dir));
+    if (!folder)
+        return Error{folder.error()};
+    SessionCsvOutputs csv;
     for (const std::string &table : devices::SessionReader::tableNames()) {
-        const QString path = QDir(dir).filePath(QString::fromStdString(table) + QStringLiteral(".csv"));
-        QSaveFile file(path);
-        if (!file.open(QIODevice::WriteOnly))
-            return Error{path.toStdString() + ": cannot write: " + file.errorString().toStdString()};
+        auto file = batch.addFileIn(folder.value(), table + ".csv");
+        if (!file)
+            return Error{file.error()};
+        csv.files.push_back(file.value());
+    }
+    return csv;
+}
+
+Status writeSessionCsv(devices::SessionReader &session, files::OutputBatch &batch, const SessionCsvOutputs &csv)
+{
+    const auto &tables = devices::SessionReader::tableNames();
+    for (std::size_t t = 0; t < tables.size() && t < csv.files.size(); ++t) {
+        OutputDevice file(batch, csv.files[t]);
         QTextStream out(&file);
         auto line = [&](const std::vector<QString> &fields) {
             for (std::size_t i = 0; i < fields.size(); ++i)
                 out << (i ? "," : "") << csvField(fields[i]);
             out << '\n';
         };
-        if (Status s = session.forEachRow(table, line, line); !s)
+        if (Status s = session.forEachRow(tables[t], line, line); !s)
             return s;
         out.flush();
-        if (out.status() != QTextStream::Ok || !file.commit())
-            return Error{path.toStdString() + ": cannot write: " + file.errorString().toStdString()};
+        if (!file.error().empty())
+            return Error{file.error()};
+        if (out.status() != QTextStream::Ok)
+            return Error{batch.path(csv.files[t]) + ": cannot write"};
     }
     return {};
 }
 
-Status writeSessionSequence(devices::SessionReader &session, const QString &path)
+Result<files::OutputBatch::Id> addSessionSequence(files::OutputBatch &batch, const QString &path)
 {
-    const std::string name = path.toStdString();
     const bool nrrd = path.endsWith(QLatin1String(".nrrd"), Qt::CaseInsensitive);
     const bool mha = path.endsWith(QLatin1String(".mha"), Qt::CaseInsensitive);
     if (!nrrd && !mha)
-        return Error{name + ": a sequence file is .seq.nrrd, .igs.nrrd or .seq.mha"};
+        return Error{path.toStdString() + ": a sequence file is .seq.nrrd, .igs.nrrd or .seq.mha"};
+    return addOutput(batch, path);
+}
+
+Status writeSessionSequence(devices::SessionReader &session, files::OutputBatch &batch, files::OutputBatch::Id sequence)
+{
+    const std::string &name = batch.path(sequence);
+    const bool nrrd = QString::fromStdString(name).endsWith(QLatin1String(".nrrd"), Qt::CaseInsensitive);
     auto profile = devices::parseBenchProfile(QByteArray::fromStdString(session.info().profileJson),
                                               session.path().toStdString() + ": meta.profile");
     if (!profile)
@@ -258,9 +275,7 @@ Status writeSessionSequence(devices::SessionReader &session, const QString &path
     if (frames.empty())
         return Error{session.path().toStdString() + ": the session has no tracker frames to export"};
 
-    QSaveFile file(path);
-    if (!file.open(QIODevice::WriteOnly))
-        return Error{name + ": cannot write: " + file.errorString().toStdString()};
+    OutputDevice file(batch, sequence);
     QTextStream out(&file);
     const QString n = QString::number(frames.size());
     if (nrrd) {
@@ -311,8 +326,10 @@ Status writeSessionSequence(devices::SessionReader &session, const QString &path
     else
         out << "ElementDataFile = LOCAL\n";
     out.flush();
-    if (out.status() != QTextStream::Ok || !file.commit())
-        return Error{name + ": cannot write: " + file.errorString().toStdString()};
+    if (!file.error().empty())
+        return Error{file.error()};
+    if (out.status() != QTextStream::Ok)
+        return Error{name + ": cannot write"};
     return {};
 }
 
@@ -330,6 +347,31 @@ int runReplayCommand(const QStringList &arguments, QTextStream &out, QTextStream
         return badInput(err, parser.errorText());
     if (parser.positionalArguments().size() != 1)
         return badInput(err, QStringLiteral("expected one SESSION file"));
+
+    // Every output is checked before the session is read, and all are written together at
+    // the end: a failure (a full disk, a folder given as the sequence) leaves none of them.
+    files::OutputBatch outputs;
+    std::optional<files::OutputBatch::Id> reportOutput, sequenceOutput;
+    std::optional<SessionCsvOutputs> csvOutputs;
+    if (parser.isSet(reportOption)) {
+        auto added = addOutput(outputs, parser.value(reportOption));
+        if (!added)
+            return badInput(err, QString::fromStdString(added.error()));
+        reportOutput = added.value();
+    }
+    if (parser.isSet(csvOption)) {
+        auto added = addSessionCsv(outputs, parser.value(csvOption));
+        if (!added)
+            return badInput(err, QString::fromStdString(added.error()));
+        csvOutputs = std::move(added).value();
+    }
+    if (parser.isSet(sequenceOption)) {
+        auto added = addSessionSequence(outputs, parser.value(sequenceOption));
+        if (!added)
+            return badInput(err, QString::fromStdString(added.error()));
+        sequenceOutput = added.value();
+    }
+
     auto opened = devices::SessionReader::open(parser.positionalArguments().front());
     if (!opened)
         return badInput(err, QString::fromStdString(opened.error()));
@@ -339,21 +381,22 @@ int runReplayCommand(const QStringList &arguments, QTextStream &out, QTextStream
     auto report = sessionReport(session);
     if (!report)
         return badInput(err, QString::fromStdString(report.error()));
-    if (parser.isSet(reportOption))
-        if (Status s = writeJsonReport(parser.value(reportOption), report.value()); !s)
+    if (reportOutput)
+        if (Status s = appendOutput(outputs, *reportOutput, reportBytes(report.value())); !s)
             return badInput(err, QString::fromStdString(s.error()));
-    if (parser.isSet(csvOption))
-        if (Status s = writeSessionCsv(session, parser.value(csvOption)); !s)
+    if (csvOutputs)
+        if (Status s = writeSessionCsv(session, outputs, *csvOutputs); !s)
             return badInput(err, QString::fromStdString(s.error()));
-    if (parser.isSet(sequenceOption)) {
-        const QString sequence = parser.value(sequenceOption);
-        if (sequence.endsWith(QLatin1String(".seq.nrrd"), Qt::CaseInsensitive))
+    if (sequenceOutput) {
+        if (parser.value(sequenceOption).endsWith(QLatin1String(".seq.nrrd"), Qt::CaseInsensitive))
             err << "coilpilot replay: note: 3D Slicer opens .seq.nrrd as a volume sequence; for these transforms "
                    "use .igs.nrrd (SlicerIGSIO) or .seq.mha (same content)"
                 << Qt::endl;
-        if (Status s = writeSessionSequence(session, sequence); !s)
+        if (Status s = writeSessionSequence(session, outputs, *sequenceOutput); !s)
             return badInput(err, QString::fromStdString(s.error()));
     }
+    if (Status s = outputs.commit(); !s)
+        return badInput(err, QString::fromStdString(s.error()));
 
     const QJsonObject &r = report.value();
     QString summary = QStringLiteral("replay: %1 session, %2 samples over %3 s")

@@ -1,10 +1,13 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 
+#include "core/files/outputbatch.h"
 #include "core/result.h"
 
 #include <QJsonObject>
 #include <QStringList>
+
+#include <vector>
 
 class QTextStream;
 
@@ -20,13 +23,24 @@ namespace coil::app {
 /// the safety events. Field names as `coilpilot trace` and `implant` report them.
 Result<QJsonObject> sessionReport(devices::SessionReader &session);
 
-/// One CSV file per table of the session in `dir` (made if missing).
-Status writeSessionCsv(devices::SessionReader &session, const QString &dir);
+/// The CSV files of a session, one per table, as outputs of a batch.
+struct SessionCsvOutputs {
+    std::vector<files::OutputBatch::Id> files; ///< in SessionReader::tableNames() order
+};
+/// One CSV file per table in `dir` (made if missing, at commit), checked now: the error
+/// names the folder or the file.
+Result<SessionCsvOutputs> addSessionCsv(files::OutputBatch &batch, const QString &dir);
+/// Writes the tables into the outputs of addSessionCsv (put in place by the batch's commit).
+Status writeSessionCsv(devices::SessionReader &session, files::OutputBatch &batch, const SessionCsvOutputs &csv);
 
+/// A sequence file `path` (.seq.nrrd, .igs.nrrd, .seq.mha) checked as an output of `batch`.
+Result<files::OutputBatch::Id> addSessionSequence(files::OutputBatch &batch, const QString &path);
 /// A PLUS-style sequence file of the tracker's frames (TipToTracker, PlateToTracker, with
 /// their status) and, per frame, TrackerToBase and GoalToBase, that 3D Slicer opens:
 /// NRRD for `.nrrd` names (SlicerIGSIO's layout, `sizes: 0 0 N`), MetaImage for `.mha`.
-Status writeSessionSequence(devices::SessionReader &session, const QString &path);
+/// Written into the output of addSessionSequence.
+Status writeSessionSequence(devices::SessionReader &session, files::OutputBatch &batch,
+                            files::OutputBatch::Id sequence);
 
 /// `coilpilot replay SESSION [--report R.json] [--csv DIR] [--sequence OUT.seq.nrrd]`.
 /// Exit 0 done, 2 bad input (the file named, what is wrong).

@@ -2,7 +2,7 @@
 #include "report.h"
 
 #include <QJsonDocument>
-#include <QSaveFile>
+#include <QFile>
 
 #include <algorithm>
 #include <cmath>
@@ -31,12 +31,37 @@ ErrorStats errorStats(std::vector<double> e)
     return s;
 }
 
+QByteArray reportBytes(const QJsonObject &report)
+{
+    return QJsonDocument(report).toJson(QJsonDocument::Indented);
+}
+
 Status writeJsonReport(const QString &path, const QJsonObject &report)
 {
-    QSaveFile file(path);
-    const QByteArray json = QJsonDocument(report).toJson(QJsonDocument::Indented);
-    if (!file.open(QIODevice::WriteOnly) || file.write(json) != json.size() || !file.commit())
-        return Error{path.toStdString() + ": cannot write: " + file.errorString().toStdString()};
+    const QByteArray json = reportBytes(report);
+    return files::writeFileAtomically(localPath(path), std::string_view(json.constData(), std::size_t(json.size())));
+}
+
+std::string localPath(const QString &path)
+{
+    return QFile::encodeName(path).toStdString();
+}
+
+Result<files::OutputBatch::Id> addOutput(files::OutputBatch &batch, const QString &path)
+{
+    return batch.addFile(localPath(path));
+}
+
+Status appendOutput(files::OutputBatch &batch, files::OutputBatch::Id output, const QByteArray &bytes)
+{
+    return batch.append(output, std::string_view(bytes.constData(), std::size_t(bytes.size())));
+}
+
+Status checkOutput(const QString &path)
+{
+    files::OutputBatch scratch; // makes nothing until a byte is appended
+    if (auto id = scratch.addFile(localPath(path)); !id)
+        return Error{id.error()};
     return {};
 }
 

@@ -1,11 +1,14 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 
+#include "core/files/outputbatch.h"
 #include "core/result.h"
 
+#include <QByteArray>
 #include <QJsonObject>
 #include <QString>
 
+#include <string>
 #include <vector>
 
 namespace coil::app {
@@ -20,7 +23,25 @@ struct ErrorStats {
 };
 ErrorStats errorStats(std::vector<double> errorsMm);
 
-/// Writes a report whole or not at all (QSaveFile); the error names the file.
+/// A report as it is written: indented JSON.
+QByteArray reportBytes(const QJsonObject &report);
+
+/// Writes a report whole or not at all (files::writeFileAtomically); the error names the
+/// file. A command with more than one output uses an OutputBatch instead.
 Status writeJsonReport(const QString &path, const QJsonObject &report);
+
+/// A path as core/files takes it (the local 8-bit name).
+std::string localPath(const QString &path);
+
+/// `path` checked as an output of `batch`, before the work that makes it.
+Result<files::OutputBatch::Id> addOutput(files::OutputBatch &batch, const QString &path);
+
+/// Appends `bytes` to an output of `batch`.
+Status appendOutput(files::OutputBatch &batch, files::OutputBatch::Id output, const QByteArray &bytes);
+
+/// Nothing but the checks of addOutput, for an output whose final names are known only
+/// after the work (the implant photos, one per round): its folder can be written to and
+/// the name is not a directory, FIFO or device.
+Status checkOutput(const QString &path);
 
 } // namespace coil::app

@@ -4,6 +4,7 @@
 #include "controlengine.h"
 
 #include <QCommandLineParser>
+#include <QFile>
 
 namespace coil::app {
 
@@ -49,6 +50,17 @@ Result<SimRunBench> makeSimRunBench(const SimRunInput &input, const QCommandLine
         run.recorder = std::move(started).value();
     }
     return run;
+}
+
+void discardRecording(SimRunBench &run, ControlEngine &loop)
+{
+    if (!run.recorder)
+        return;
+    loop.setRecorder(nullptr);
+    const QString path = run.recorder->path();
+    run.recorder.reset(); // writes what is queued and closes the file
+    for (const char *suffix : {"", "-wal", "-shm"})
+        QFile::remove(path + QLatin1String(suffix));
 }
 
 Timestamp ventAndShutDown(ControlEngine &loop, Timestamp now)

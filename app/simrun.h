@@ -48,6 +48,11 @@ struct SimRunBench {
 Result<SimRunBench> makeSimRunBench(const SimRunInput &input, const QCommandLineParser &parser,
                                     const SimRunOptions &options, const char *command);
 
+/// Removes the run's recording (after its outputs could not be written: all or none). The
+/// loop stops recording first; the file was made by this run (a session is never written
+/// over another), so nothing of anyone else's goes.
+void discardRecording(SimRunBench &run, ControlEngine &loop);
+
 /// Vents every chamber (ticking 1 ms of virtual time, at most 10 s), then shuts the bench
 /// down. Returns the time reached.
 Timestamp ventAndShutDown(ControlEngine &loop, Timestamp now);

@@ -21,6 +21,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 namespace coil::app {
 
@@ -94,6 +95,17 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
                                  .arg(badPath.size())
                                  .arg(path.size())
                                  .arg(point(path[badPath.front()])));
+
+    // The report is checked before the run (and the session made): a report that cannot be
+    // written is refused with nothing recorded.
+    files::OutputBatch outputs;
+    std::optional<files::OutputBatch::Id> reportOutput;
+    if (parser.isSet(run.report)) {
+        auto added = addOutput(outputs, parser.value(run.report));
+        if (!added)
+            return badInput(err, QString::fromStdString(added.error()));
+        reportOutput = added.value();
+    }
 
     auto bench = makeSimRunBench(input.value(), parser, run, "trace");
     if (!bench)
@@ -183,9 +195,14 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
                        {QStringLiteral("virtualDurationS"), virtualS},
                        {QStringLiteral("wallDurationS"), wallS},
                        {QStringLiteral("errorMmPerGoal"), perGoal}};
-    if (parser.isSet(run.report)) {
-        if (Status s = writeJsonReport(parser.value(run.report), report); !s)
+    if (reportOutput) {
+        Status s = appendOutput(outputs, *reportOutput, reportBytes(report));
+        if (s)
+            s = outputs.commit();
+        if (!s) {
+            discardRecording(bench.value(), loop); // all outputs or none
             return badInput(err, QString::fromStdString(s.error()));
+        }
     }
 
     out << QStringLiteral("trace: %1 goals, %2 reached, %3 skipped; true tip error median %4 mm, "

@@ -8,6 +8,9 @@
 
 #include "core/landmarkcsv.h"
 
+#include "../files/smalldisk.h"
+
+#include <QDir>
 #include <QFile>
 #include <QFileInfo>
 #include <QImage>
@@ -20,6 +23,11 @@
 #include <QtTest>
 
 #include <map>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
+#include <unistd.h>
 
 class TestCli : public QObject {
     Q_OBJECT
@@ -65,6 +73,45 @@ private:
     {
         QFile f(path);
         return f.open(QIODevice::ReadOnly) ? QJsonDocument::fromJson(f.readAll()).object() : QJsonObject{};
+    }
+
+    /// Every entry of a folder, hidden ones too (a temporary left behind shows).
+    static QStringList entries(const QString &dir)
+    {
+        return QDir(dir).entryList(QDir::AllEntries | QDir::Hidden | QDir::System | QDir::NoDotAndDotDot, QDir::Name);
+    }
+    static bool isCharDevice(const QString &path)
+    {
+        struct stat st {};
+        return ::lstat(QFile::encodeName(path).constData(), &st) == 0 && S_ISCHR(st.st_mode);
+    }
+    /// Writes into `path` until the disk is full.
+    static void fillDisk(const std::string &path)
+    {
+        const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        const std::string block(1024, 'x');
+        while (fd >= 0 && ::write(fd, block.data(), block.size()) > 0) {
+        }
+        ::close(fd);
+    }
+    /// One implant run's session and photo, made once for the tests that read them.
+    QTemporaryDir m_made;
+    QString m_session, m_photo;
+    bool implantOutputs()
+    {
+        if (!m_session.isEmpty())
+            return true;
+        const QString session = m_made.filePath(QStringLiteral("run.coilsession"));
+        const QString photo = m_made.filePath(QStringLiteral("plate.png"));
+        const Run r = run({QStringLiteral("implant"), QStringLiteral("--anchors"), QStringLiteral("1"), QStringLiteral("--seed"),
+                           QStringLiteral("3"), QStringLiteral("--session"), session, QStringLiteral("--photo"), photo});
+        if (r.exitCode != 0) {
+            qWarning().noquote() << r.out << r.err;
+            return false;
+        }
+        m_session = session;
+        m_photo = photo;
+        return true;
     }
 
 private slots:
@@ -464,6 +511,153 @@ private slots:
             else
                 QCOMPARE(json, first);
         }
+    }
+
+    void aFullDiskIsAnErrorAndLeavesNothing()
+    {
+        coil::testsupport::SmallDisk disk("12k");
+        if (!disk.mounted())
+            QSKIP(qPrintable(QStringLiteral("SKIPPED, full disks are not tested: ") + QString::fromStdString(disk.why())));
+        const QString root = QString::fromStdString(disk.path());
+        // --out: a 500-point path does not fit in 12 KiB
+        const QString csv = root + QStringLiteral("/path.csv");
+        Run r = run({QStringLiteral("fit"), sample(), QStringLiteral("--out"), csv});
+        QCOMPARE(r.exitCode, 2);
+        QVERIFY2(r.err.contains(csv + QStringLiteral(": cannot write: no space left on device")), qPrintable(r.err));
+        QCOMPARE(entries(root), QStringList{});
+        // --report on a disk already full: an error, and no empty report
+        fillDisk(disk / "filler");
+        const QString report = root + QStringLiteral("/probe.json");
+        r = run({QStringLiteral("probe"), QStringLiteral(COILPILOT_SOURCE_DIR "/resources/profiles/sim.json"),
+                 QStringLiteral("--seconds"), QStringLiteral("0.5"), QStringLiteral("--report"), report});
+        QCOMPARE(r.exitCode, 2);
+        QVERIFY2(r.err.contains(report + QStringLiteral(": cannot write: no space left on device")), qPrintable(r.err));
+        QCOMPARE(entries(root), QStringList{QStringLiteral("filler")});
+        // --session: refused, and no empty session file left
+        const QString session = root + QStringLiteral("/run.coilsession");
+        r = run({QStringLiteral("trace"), sample(), QStringLiteral("--session"), session});
+        QCOMPARE(r.exitCode, 2);
+        QVERIFY2(r.err.contains(session), qPrintable(r.err));
+        QCOMPARE(entries(root), QStringList{QStringLiteral("filler")});
+    }
+
+    void outputsNeverReplaceADeviceNodeOrAFolder()
+    {
+        // Private device nodes (root can make them): the old code renamed a temporary file
+        // over /dev/full itself.
+        QTemporaryDir dir;
+        const QString full = dir.filePath(QStringLiteral("full"));
+        const QString null = dir.filePath(QStringLiteral("null"));
+        if (::mknod(QFile::encodeName(full).constData(), S_IFCHR | 0666, makedev(1, 7)) != 0
+            || ::mknod(QFile::encodeName(null).constData(), S_IFCHR | 0666, makedev(1, 3)) != 0)
+            QSKIP("SKIPPED, device nodes are not tested: mknod needs root");
+        Run r = run({QStringLiteral("fit"), sample(), QStringLiteral("--out"), full});
+        QCOMPARE(r.exitCode, 2);
+        QVERIFY2(r.err.contains(full + QStringLiteral(": cannot write: no space left on device")), qPrintable(r.err));
+        QVERIFY(isCharDevice(full));
+        r = run({QStringLiteral("fit"), sample(), QStringLiteral("--out"), null});
+        QCOMPARE(r.exitCode, 0); // written in place: what a user means by /dev/null
+        QVERIFY(isCharDevice(null));
+        r = run({QStringLiteral("fit"), sample(), QStringLiteral("--out"), dir.path()});
+        QCOMPARE(r.exitCode, 2);
+        QVERIFY2(r.err.contains(dir.path() + QStringLiteral(": cannot write: is a directory")), qPrintable(r.err));
+        const QString fifo = dir.filePath(QStringLiteral("fifo"));
+        QCOMPARE(::mkfifo(QFile::encodeName(fifo).constData(), 0600), 0);
+        r = coil::clitest::runCoilpilot({QStringLiteral("fit"), sample(), QStringLiteral("--out"), fifo}, 20000);
+        QCOMPARE(r.exitCode, 2); // at once: a FIFO nobody reads is not waited on
+        QVERIFY2(r.err.contains(fifo + QStringLiteral(": cannot write: is a FIFO with no reader")), qPrintable(r.err));
+        QCOMPARE(entries(dir.path()), (QStringList{QStringLiteral("fifo"), QStringLiteral("full"), QStringLiteral("null")}));
+    }
+
+    void aFailedOutputLeavesNoneOfTheOthers()
+    {
+        QVERIFY(implantOutputs());
+        QTemporaryDir dir;
+        const QString none = dir.filePath(QStringLiteral("none"));
+        const QString file = dir.filePath(QStringLiteral("notes.txt"));
+        QFile notes(file);
+        QVERIFY(notes.open(QIODevice::WriteOnly));
+        notes.close();
+        struct Case {
+            QStringList arguments;
+            QString message;
+        };
+        for (const Case &c : {
+                 Case{{QStringLiteral("implant"), QStringLiteral("--anchors"), QStringLiteral("1"), QStringLiteral("--report"),
+                       dir.filePath(QStringLiteral("implant.json")), QStringLiteral("--session"), dir.filePath(QStringLiteral("i.coilsession")),
+                       QStringLiteral("--photo"), none + QStringLiteral("/p.png")},
+                      none + QStringLiteral("/p.png: cannot write: the folder ") + none + QStringLiteral(" does not exist")},
+                 Case{{QStringLiteral("replay"), m_session, QStringLiteral("--report"), dir.filePath(QStringLiteral("replay.json")),
+                       QStringLiteral("--csv"), file},
+                      file + QStringLiteral(": cannot write: is a file, not a folder")},
+                 Case{{QStringLiteral("replay"), m_session, QStringLiteral("--csv"), dir.filePath(QStringLiteral("csv")),
+                       QStringLiteral("--sequence"), none + QStringLiteral("/s.seq.mha")},
+                      none + QStringLiteral("/s.seq.mha: cannot write: the folder")},
+                 Case{{QStringLiteral("measure"), m_photo, QStringLiteral("--overlay"), dir.filePath(QStringLiteral("overlay.png")),
+                       QStringLiteral("--report"), none + QStringLiteral("/m.json")},
+                      none + QStringLiteral("/m.json: cannot write: the folder")},
+                 Case{{QStringLiteral("trace"), sample(), QStringLiteral("--session"), dir.filePath(QStringLiteral("t.coilsession")),
+                       QStringLiteral("--report"), none + QStringLiteral("/t.json")},
+                      none + QStringLiteral("/t.json: cannot write: the folder")},
+             }) {
+            const Run r = run(c.arguments);
+            QCOMPARE(entries(dir.path()), QStringList{QStringLiteral("notes.txt")}); // nothing left behind
+            QCOMPARE(r.exitCode, 2);
+            QVERIFY2(r.err.contains(c.message), qPrintable(r.err));
+            QCOMPARE(r.err.count(QLatin1Char('\n')), 1);
+        }
+        // One that can write everything writes everything.
+        const QString csv = dir.filePath(QStringLiteral("csv"));
+        const Run r = run({QStringLiteral("replay"), m_session, QStringLiteral("--report"), dir.filePath(QStringLiteral("replay.json")),
+                           QStringLiteral("--csv"), csv, QStringLiteral("--sequence"), dir.filePath(QStringLiteral("s.seq.mha"))});
+        QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+        QCOMPARE(entries(dir.path()), (QStringList{QStringLiteral("csv"), QStringLiteral("notes.txt"), QStringLiteral("replay.json"),
+                                                   QStringLiteral("s.seq.mha")}));
+        QVERIFY(entries(csv).contains(QStringLiteral("samples.csv")));
+        QVERIFY(QFileInfo(csv + QStringLiteral("/samples.csv")).size() > 1000);
+    }
+
+    void readersSayWhatAPathIsInsteadOfNoSuchFile()
+    {
+        QTemporaryDir dir;
+        const QString fifo = dir.filePath(QStringLiteral("fifo"));
+        QCOMPARE(::mkfifo(QFile::encodeName(fifo).constData(), 0600), 0);
+        const QString fifoCsv = dir.filePath(QStringLiteral("landmarks.csv"));
+        QCOMPARE(::mkfifo(QFile::encodeName(fifoCsv).constData(), 0600), 0);
+        const QString loop = dir.filePath(QStringLiteral("loop.json"));
+        QVERIFY(QFile::link(loop, loop));
+        struct Case {
+            QStringList arguments;
+            QString message;
+        };
+        for (const Case &c : {Case{{QStringLiteral("replay"), dir.path()}, dir.path() + QStringLiteral(": is a directory")},
+                              Case{{QStringLiteral("replay"), fifo}, fifo + QStringLiteral(": is a FIFO, not a file")},
+                              Case{{QStringLiteral("probe"), QStringLiteral("/dev/zero")}, QStringLiteral("/dev/zero: is a device, not a file")},
+                              Case{{QStringLiteral("probe"), fifo}, fifo + QStringLiteral(": is a FIFO, not a file")},
+                              Case{{QStringLiteral("trace"), sample(), QStringLiteral("--profile"), loop}, loop + QStringLiteral(": symlink loop")},
+                              Case{{QStringLiteral("fit"), fifoCsv}, fifoCsv + QStringLiteral(": is a FIFO, not a file")},
+                              Case{{QStringLiteral("measure"), fifo}, fifo + QStringLiteral(": is a FIFO, not a file")},
+                              Case{{QStringLiteral("measure"), dir.path()}, dir.path() + QStringLiteral(": is a directory")}}) {
+            const Run r = coil::clitest::runCoilpilot(c.arguments, 30000); // a FIFO read would hang
+            QCOMPARE(r.exitCode, 2);
+            QVERIFY2(r.err.contains(c.message), qPrintable(c.arguments.join(QLatin1Char(' ')) + QStringLiteral(": ") + r.err));
+            QCOMPARE(r.err.count(QLatin1Char('\n')), 1);
+        }
+    }
+
+    void replayReadsASessionOnAReadOnlyDisk()
+    {
+        QVERIFY(implantOutputs());
+        coil::testsupport::SmallDisk disk("256m"); // room for the session; only what is used takes memory
+        if (!disk.mounted())
+            QSKIP(qPrintable(QStringLiteral("SKIPPED, read-only disks are not tested: ") + QString::fromStdString(disk.why())));
+        const QString session = QString::fromStdString(disk / "run.coilsession");
+        QVERIFY(QFile::copy(m_session, session));
+        QVERIFY(disk.remountReadOnly()); // read-only for root too, unlike chmod
+        const Run r = run({QStringLiteral("replay"), session});
+        QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+        QVERIFY2(r.out.startsWith(QStringLiteral("replay: implant session")), qPrintable(r.out));
+        QCOMPARE(entries(QString::fromStdString(disk.path())), QStringList{QStringLiteral("run.coilsession")});
     }
 
     void badInput_data()

@@ -24,6 +24,7 @@ add_library(parsers STATIC
     ${root}/core/anatomy/csvlandmarkreader.cpp
     ${root}/core/anatomy/fcsvreader.cpp
     ${root}/core/anatomy/filebytes.cpp
+    ${root}/core/files/pathcheck.cpp
     ${root}/core/anatomy/markupsjsonreader.cpp
 )
 target_include_directories(parsers PUBLIC ${root})
