@@ -79,7 +79,11 @@ TEST(TargetsFile, FileErrorsStartWithThePath)
 
     const auto missing = readTargetsFile("/nonexistent/targets.json");
     ASSERT_FALSE(missing.ok());
-    EXPECT_NE(missing.error().find("/nonexistent/targets.json: cannot open"), std::string::npos) << missing.error();
+    EXPECT_EQ(missing.error(), "/nonexistent/targets.json: no such file");
+    // Named for what it is (core/files), not "cannot open".
+    const auto folder = readTargetsFile("/tmp");
+    ASSERT_FALSE(folder.ok());
+    EXPECT_EQ(folder.error(), "/tmp: is a directory");
 
     const std::string good = tempFile("targets-good.json", R"({"schema": "coilpilot.targets/1", "targetsMm": [[1, -2]]})");
     const auto plan = readTargetsFile(good);
