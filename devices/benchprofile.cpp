@@ -417,9 +417,14 @@ Result<BenchProfile> loadBenchProfile(const QString &path)
 {
     const std::string name = path.toStdString();
     QFile file(path);
-    // stat only, before open: a FIFO given as the profile must not block the start.
-    if (auto why = files::whyNotReadableFile(QFile::encodeName(path).toStdString()))
+    // stat only, before open: a FIFO given as the profile must not block the start. The
+    // built-in profiles are Qt resources (":/profiles/sim.json"), not on the disk.
+    if (path.startsWith(QLatin1Char(':'))) {
+        if (!file.exists())
+            return Error{name + ": no such file"};
+    } else if (auto why = files::whyNotReadableFile(QFile::encodeName(path).toStdString())) {
         return Error{name + ": " + *why};
+    }
     if (file.size() > kMaxProfileBytes)
         return Error{name + ": too large for a bench profile (" + std::to_string(file.size())
                      + " bytes)"};

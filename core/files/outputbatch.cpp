@@ -160,13 +160,24 @@ Result<OutputBatch::Id> OutputBatch::addFile(const std::string &path)
     const std::string prefix = path + ": cannot write: ";
     if (path.empty())
         return Error{"cannot write: no file name given"};
+    auto o = std::make_unique<Output>();
+    o->path = path;
+    struct stat st {};
+    // A device or a pipe, however it is reached: /dev/stdout into a pipe is a link to
+    // "pipe:[N]", which only the kernel can follow; open() will.
+    if (::stat(path.c_str(), &st) == 0 && (S_ISCHR(st.st_mode) || S_ISFIFO(st.st_mode))) {
+        o->kind = Kind::Stream;
+        o->target = path;
+        for (const auto &other : m_outputs)
+            if (other->kind == Kind::Stream && other->target == o->target)
+                return Error{prefix + "the same file is given for two outputs"};
+        m_outputs.push_back(std::move(o));
+        return m_outputs.size() - 1;
+    }
     auto followed = followLinks(path);
     if (!followed)
         return Error{prefix + followed.error()};
-    auto o = std::make_unique<Output>();
-    o->path = path;
     o->target = followed.value();
-    struct stat st {};
     if (::lstat(o->target.c_str(), &st) == 0) {
         if (S_ISCHR(st.st_mode) || S_ISFIFO(st.st_mode)) {
             o->kind = Kind::Stream;

@@ -558,6 +558,10 @@ private slots:
         r = run({QStringLiteral("fit"), sample(), QStringLiteral("--out"), null});
         QCOMPARE(r.exitCode, 0); // written in place: what a user means by /dev/null
         QVERIFY(isCharDevice(null));
+        // /dev/stdout into a pipe (as `| head` has it): a link to "pipe:[N]", written in place
+        r = run({QStringLiteral("fit"), sample(), QStringLiteral("--out"), QStringLiteral("/dev/stdout")});
+        QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+        QCOMPARE(r.out.count(QLatin1Char('\n')), 502); // the header, 500 rows, then the summary
         r = run({QStringLiteral("fit"), sample(), QStringLiteral("--out"), dir.path()});
         QCOMPARE(r.exitCode, 2);
         QVERIFY2(r.err.contains(dir.path() + QStringLiteral(": cannot write: is a directory")), qPrintable(r.err));
