@@ -17,6 +17,12 @@ namespace coil::anatomy {
 namespace {
 
 constexpr std::size_t kChunkBytes = 1 << 20;
+
+/// The chunk a file is read in: 1 MiB, or less for a smaller file.
+std::size_t chunkBytes(std::uint64_t fileBytes)
+{
+    return std::size_t(std::clamp<std::uint64_t>(fileBytes + 1, 4096, kChunkBytes));
+}
 // Only a line's start can declare anything; the rest of a long (binary) line is skipped.
 constexpr std::size_t kLinePrefixBytes = 512;
 
@@ -75,9 +81,10 @@ std::string shown(std::string_view line)
 
 /// Calls `onLine(number, first bytes of the line)` for every line of `in`, in bounded memory.
 /// `onLine` returns false to stop early.
-void forEachLine(std::istream &in, const std::function<bool(std::uint64_t, std::string_view)> &onLine)
+void forEachLine(std::istream &in, std::uint64_t fileBytes,
+                 const std::function<bool(std::uint64_t, std::string_view)> &onLine)
 {
-    std::vector<char> chunk(kChunkBytes);
+    std::vector<char> chunk(chunkBytes(fileBytes));
     std::string line;
     bool truncated = false;
     std::uint64_t number = 1;
@@ -141,7 +148,7 @@ Status checkLegacy(std::istream &in, std::uint64_t fileBytes, const std::string 
     Limits limits{fileBytes, true, path};
     std::uint64_t attributeTuples = 0; // the count of the last POINT_DATA or CELL_DATA
     Status result;
-    forEachLine(in, [&](std::uint64_t number, std::string_view line) {
+    forEachLine(in, fileBytes, [&](std::uint64_t number, std::string_view line) {
         const auto t = tokens(line);
         if (t.empty() || number == 2) // line 2 is the file's title: free text
             return true;
@@ -237,7 +244,7 @@ Status checkPly(std::istream &in, std::uint64_t fileBytes, const std::string &pa
     std::vector<Element> elements;
     Status result;
     bool ended = false;
-    forEachLine(in, [&](std::uint64_t number, std::string_view line) {
+    forEachLine(in, fileBytes, [&](std::uint64_t number, std::string_view line) {
         const auto t = tokens(line);
         if (number > 10000)
             return false; // a header of 10 000 lines is not a PLY header
@@ -303,7 +310,7 @@ Status checkXml(std::istream &in, std::uint64_t fileBytes, const std::string &pa
     bool compressed = false;
     bool first = true;
     std::string buffer;
-    std::vector<char> chunk(kChunkBytes);
+    std::vector<char> chunk(chunkBytes(fileBytes));
     while (in) {
         in.read(chunk.data(), std::streamsize(chunk.size()));
         buffer.append(chunk.data(), std::size_t(in.gcount()));

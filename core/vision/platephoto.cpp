@@ -7,6 +7,7 @@
 #include "markerframe.h"
 #include "topview.h"
 
+#include "core/files/pathcheck.h"
 #include "core/format.h"
 
 #include <opencv2/imgcodecs.hpp>
@@ -265,12 +266,8 @@ Result<cv::Mat> readPlatePhoto(const std::string &path)
 {
     try {
         std::error_code ec;
-        if (!std::filesystem::exists(path, ec))
-            return Error{format("{}: no such file", path)};
-        if (std::filesystem::is_directory(path, ec))
-            return Error{format("{}: is a directory, not a photo", path)};
-        if (!std::filesystem::is_regular_file(path, ec))
-            return Error{format("{}: is not a regular file (a device or a FIFO?), not a photo", path)};
+        if (auto why = files::whyNotReadableFile(path))
+            return Error{format("{}: {}", path, *why)};
         const auto size = std::filesystem::file_size(path, ec);
         if (ec || size == 0)
             return Error{format("{}: the file is empty", path)};

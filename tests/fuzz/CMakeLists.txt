@@ -26,6 +26,7 @@ add_library(parsers STATIC
     ${root}/core/anatomy/fcsvreader.cpp
     ${root}/core/anatomy/filebytes.cpp
     ${root}/core/anatomy/landmarkset.cpp
+    ${root}/core/files/pathcheck.cpp
     ${root}/core/anatomy/markupsjsonreader.cpp
     ${root}/core/vision/imageheader.cpp
 )
