@@ -17,6 +17,7 @@ add_library(coilpilot_devices STATIC
     handle/bletorquehandle.cpp handle/bletorquehandle.h
     handle/handlepayload.cpp handle/handlepayload.h
     handle/serialtorquehandle.cpp handle/serialtorquehandle.h
+    igtl/igtlframe.cpp igtl/igtlframe.h
     igtl/igtlserver.cpp igtl/igtlserver.h
     igtl/igtltracker.cpp igtl/igtltracker.h
     ndi/auroratracker.cpp ndi/auroratracker.h

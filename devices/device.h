@@ -16,6 +16,7 @@ struct LinkHealth {
     std::uint64_t lost = 0;    ///< frames that never came: sequence gaps, requests left unanswered
     std::uint64_t refused = 0; ///< commands the device refused (ERR, ERRORnn)
     std::string lastProblem;
+    std::uint64_t disconnects = 0; ///< links that went down while streaming (a connection lost), dialled again
 };
 
 /// Base of every device. One non-virtual lifecycle — connect, start, stop, disconnect —

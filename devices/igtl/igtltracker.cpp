@@ -3,24 +3,22 @@
 
 #include "core/format.h"
 
-#include <igtlMessageHeader.h>
-#include <igtlPositionMessage.h>
-#include <igtlTransformMessage.h>
-#include <igtl_header.h>
+#include "igtlframe.h"
 
 #include <QJsonArray>
 #include <QTcpSocket>
 
+#include <algorithm>
 #include <cmath>
-#include <cstring>
 
 namespace coil::devices {
 
 namespace {
 
 using namespace std::chrono_literals;
+constexpr auto kFirstBackoff = 100ms;
 constexpr auto kMaxBackoff = 2000ms;
-constexpr std::uint64_t kMaxBodyBytes = 16u << 20; // a tracking message is tens of bytes
+constexpr auto kSteadyLink = 1000ms; // a connection up this long, delivering, ends the back-off
 
 } // namespace
 
@@ -96,7 +94,8 @@ Status IgtlTracker::onConnect()
     m_health = {};
     m_poses.clear();
     m_reconnects = 0;
-    m_backoff = 100ms;
+    m_unmapped.clear();
+    m_backoff = kFirstBackoff;
     m_nextDial = Timestamp::min(); // dial on the first poll
     return {};
 }
@@ -108,6 +107,7 @@ void IgtlTracker::onDisconnect()
         m_socket.reset();
     }
     m_buffer.clear();
+    m_wasLinked = false;
 }
 
 void IgtlTracker::dial(Timestamp now)
@@ -128,79 +128,69 @@ void IgtlTracker::drop(const std::string &why, Timestamp now)
         m_socket.reset();
     }
     m_buffer.clear();
+    m_wasLinked = false;
     m_nextDial = now + m_backoff;
     m_backoff = std::min<std::chrono::milliseconds>(m_backoff * 2, kMaxBackoff);
 }
 
 bool IgtlTracker::readMessages(Timestamp now)
 {
-    while (m_buffer.size() >= IGTL_HEADER_SIZE) {
-        igtl::MessageHeader::Pointer header = igtl::MessageHeader::New();
-        header->InitPack();
-        std::memcpy(header->GetPackPointer(), m_buffer.data(), IGTL_HEADER_SIZE);
-        header->Unpack();
-        const std::uint64_t body = std::uint64_t(header->GetBodySizeToRead());
-        if (body > kMaxBodyBytes) {
+    std::size_t at = 0;
+    for (;;) {
+        const IgtlFrame frame = parseIgtlFrame(std::string_view(m_buffer).substr(at));
+        if (frame.outcome == IgtlFrame::Outcome::Incomplete)
+            break; // the rest is on its way
+        if (frame.outcome == IgtlFrame::Outcome::OutOfStep) {
             ++m_health.corrupt;
-            drop(format("a message announcing {} bytes: not OpenIGTLink, or out of step", body), now);
+            drop(frame.error, now); // nothing after it can be trusted: hang up, dial again
             return false;
         }
-        if (m_buffer.size() < IGTL_HEADER_SIZE + body)
-            return true; // the rest is on its way
-        const std::string type = header->GetDeviceType();
-        const std::string device = header->GetDeviceName();
-        const char *bodyBytes = m_buffer.data() + IGTL_HEADER_SIZE;
-        const auto tool = m_settings.tools.find(device);
-        bool understood = true;
-        if (tool != m_settings.tools.end() && (type == "TRANSFORM" || type == "POSITION")) {
-            ToolPose pose;
-            pose.time = now;
-            pose.status = PoseStatus::Valid;
-            pose.frame = ++m_frame;
-            if (type == "TRANSFORM") {
-                igtl::TransformMessage::Pointer m = igtl::TransformMessage::New();
-                m->SetMessageHeader(header);
-                m->AllocatePack();
-                std::memcpy(m->GetPackBodyPointer(), bodyBytes, body);
-                understood = (m->Unpack(1) & igtl::MessageHeader::UNPACK_BODY) != 0;
-                igtl::Matrix4x4 t;
-                m->GetMatrix(t);
-                Eigen::Matrix3d r;
-                for (int i = 0; i < 3; ++i)
-                    for (int j = 0; j < 3; ++j)
-                        r(i, j) = t[i][j];
-                pose.positionMm = {t[0][3], t[1][3], t[2][3]};
-                const Eigen::Quaterniond q(r);
-                pose.orientation = q.normalized();
-                understood = understood && std::abs(r.determinant() - 1.0) < 0.05;
-            } else {
-                igtl::PositionMessage::Pointer m = igtl::PositionMessage::New();
-                m->SetMessageHeader(header);
-                m->AllocatePack();
-                std::memcpy(m->GetPackBodyPointer(), bodyBytes, body);
-                understood = (m->Unpack(1) & igtl::MessageHeader::UNPACK_BODY) != 0;
-                float p[3], q[4];
-                m->GetPosition(p);
-                m->GetQuaternion(q); // ox oy oz w
-                pose.positionMm = {p[0], p[1], p[2]};
-                pose.orientation = Eigen::Quaterniond(q[3], q[0], q[1], q[2]);
-                understood = understood && std::abs(pose.orientation.norm() - 1.0) < 0.05;
-                pose.orientation.normalize();
-            }
-            understood = understood && pose.positionMm.allFinite();
-            if (understood)
-                m_poses[tool->second] = pose;
+        if (frame.outcome == IgtlFrame::Outcome::Refused) {
+            ++m_health.corrupt; // a wrong CRC-64, a version-2 layout that does not add up, a transform that is not one
+            m_health.lastProblem = frame.error + ", dropped";
+        } else {
+            take(frame, now);
         }
-        m_buffer.erase(0, IGTL_HEADER_SIZE + body);
-        if (!understood) {
-            ++m_health.corrupt; // a wrong CRC-64, or a transform that is not one
-            m_health.lastProblem = format("{} from {}: its CRC or its contents are wrong, dropped", type, device);
-            continue;
-        }
-        ++m_messages;
-        m_lastMessage = now;
+        at += frame.size;
     }
+    m_buffer.erase(0, at);
     return true;
+}
+
+void IgtlTracker::take(const IgtlFrame &frame, Timestamp now)
+{
+    ++m_messages;
+    m_lastMessage = now;
+    m_goodOnLink = true;
+    const auto tool = m_settings.tools.find(frame.device);
+    if (tool == m_settings.tools.end()) {
+        if (!frame.pose)
+            return; // a STATUS, a STRING, an IMAGE: not for a tracker
+        // A pose under a name the profile does not map: say which names came, or a
+        // misnamed tool would stream nothing with no hint why.
+        const bool fresh = std::find(m_unmapped.begin(), m_unmapped.end(), frame.device) == m_unmapped.end();
+        if (fresh && m_unmapped.size() < 8)
+            m_unmapped.push_back(frame.device);
+        if (fresh || m_poses.empty()) {
+            std::string received, mapped;
+            for (const std::string &name : m_unmapped)
+                received += (received.empty() ? "" : ", ") + name;
+            for (const auto &[device, toolName] : m_settings.tools)
+                mapped += (mapped.empty() ? "" : ", ") + device;
+            m_health.lastProblem = format("received {} from {}, not mapped; the profile maps {}", frame.type,
+                                          received, mapped);
+        }
+        return;
+    }
+    if (!frame.pose)
+        return;
+    ToolPose pose;
+    pose.time = now;
+    pose.status = PoseStatus::Valid;
+    pose.frame = ++m_frame;
+    pose.positionMm = frame.pose->positionMm;
+    pose.orientation = frame.pose->orientation;
+    m_poses[tool->second] = pose;
 }
 
 void IgtlTracker::onPoll(Timestamp now)
@@ -211,35 +201,41 @@ void IgtlTracker::onPoll(Timestamp now)
             dial(now);
         return;
     }
-    if (m_socket->state() == QAbstractSocket::UnconnectedState) {
-        return drop(format("{}:{}: {}", m_settings.host.toStdString(), m_settings.port,
-                           m_socket->errorString().toStdString()),
-                    now);
-    }
-    if (m_socket->state() != QAbstractSocket::ConnectedState) {
-        if (now - m_lastMessage > std::chrono::milliseconds(m_settings.silenceMs))
-            drop(format("{}:{}: no answer", m_settings.host.toStdString(), m_settings.port), now);
-        return;
-    }
     if (!m_wasLinked) {
+        if (m_socket->state() == QAbstractSocket::UnconnectedState) {
+            return drop(format("{}:{}: {}", m_settings.host.toStdString(), m_settings.port,
+                               m_socket->errorString().toStdString()),
+                        now);
+        }
+        if (m_socket->state() != QAbstractSocket::ConnectedState) {
+            if (now - m_lastMessage > std::chrono::milliseconds(m_settings.silenceMs))
+                drop(format("{}:{}: no answer", m_settings.host.toStdString(), m_settings.port), now);
+            return;
+        }
         m_wasLinked = true;
+        m_goodOnLink = false;
+        m_linkedAt = now;
         m_lastMessage = now;
     }
-    m_socket->waitForReadyRead(0);
+    // Linked, or linked until just now: what the server sent before it went still counts.
+    if (m_socket->state() == QAbstractSocket::ConnectedState)
+        m_socket->waitForReadyRead(0);
     const QByteArray bytes = m_socket->readAll();
     m_buffer.append(bytes.constData(), std::size_t(bytes.size()));
     if (!readMessages(now))
         return;
-    if (m_socket->state() != QAbstractSocket::ConnectedState || now - m_lastMessage > std::chrono::milliseconds(m_settings.silenceMs)) {
+    const bool closed = m_socket->state() != QAbstractSocket::ConnectedState;
+    if (closed || now - m_lastMessage > std::chrono::milliseconds(m_settings.silenceMs)) {
         ++m_reconnects;
-        ++m_health.lost;
-        m_wasLinked = false;
-        drop(m_socket->state() != QAbstractSocket::ConnectedState ? "the server closed the connection"
-                                                                   : format("nothing for {} ms", m_settings.silenceMs),
-             now);
+        ++m_health.lost; // a connection lost: whatever it would have carried never came
+        ++m_health.disconnects;
+        drop(closed ? "the server closed the connection" : format("nothing for {} ms", m_settings.silenceMs), now);
         return;
     }
-    m_backoff = 100ms; // linked and talking: the next loss starts the back-off afresh
+    // The back-off starts afresh only after a connection that carried valid messages and
+    // stayed up: a peer that accepts and hangs up at once is dialled ever more slowly.
+    if (m_goodOnLink && now - m_linkedAt >= kSteadyLink)
+        m_backoff = kFirstBackoff;
 }
 
 ToolPose IgtlTracker::latest(const std::string &tool) const

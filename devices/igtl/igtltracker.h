@@ -14,13 +14,20 @@ class QTcpSocket;
 
 namespace coil::devices {
 
+struct IgtlFrame;
+
 /// Tracking over OpenIGTLink (protocols/openigtlink.md), as PLUS Server or 3D Slicer send
 /// it: TRANSFORM and POSITION messages whose device names the profile maps to tools
-/// ("TipToTracker" → "Tip"). Debian's libopenigtlink packs and checks the messages (its
-/// CRC-64 included); the socket is Qt's, read without waiting every tick. A server that
-/// goes away, refuses, or says nothing for a second is reconnected with back-off (100 ms
-/// doubling to 2 s) while the poses age into Missing: the loop holds on stale data, as it
-/// does for any tracker outage. Threads: the control thread, which makes the socket; the
+/// ("TipToTracker" → "Tip"), in header version 1 or 2 (OpenIGTLink 3). parseIgtlFrame()
+/// takes each message apart and checks it (CRC-64, sizes, a rotation that is one); a
+/// damaged message is counted corrupt and skipped, a stream out of step (garbage, an
+/// unknown header version, an absurd size) is counted corrupt and hung up. Pose messages
+/// under names the profile does not map are named in the link's last problem. The socket
+/// is Qt's, read without waiting every tick. A server that goes away (counted lost),
+/// refuses, or says nothing for a second is reconnected with back-off (100 ms doubling to
+/// 2 s; back to 100 ms only after a connection that delivered valid messages for a second)
+/// while the poses age into Missing: the loop holds on stale data, as it does for any
+/// tracker outage. Threads: the control thread, which makes the socket; the
 /// connection itself progresses in that thread's event loop (ControlLoop runs one between
 /// ticks; `coilpilot probe` and the tests process events as they poll).
 class IgtlTracker final : public PoseTracker {
@@ -48,6 +55,10 @@ public:
     /// Connections lost (and made again) since connect().
     std::uint64_t reconnects() const { return m_reconnects; }
     std::uint64_t messages() const { return m_messages; }
+    /// Device names of pose messages that arrived but that the profile does not map (at most 8).
+    const std::vector<std::string> &unmappedDevices() const { return m_unmapped; }
+    /// The wait before the next dial after a loss (100 ms to 2 s).
+    std::chrono::milliseconds backoff() const { return m_backoff; }
 
 protected:
     Status onConnect() override;
@@ -59,6 +70,7 @@ private:
     void drop(const std::string &why, Timestamp now);
     /// Takes every whole message from the buffer; false when the stream cannot be trusted.
     bool readMessages(Timestamp now);
+    void take(const IgtlFrame &frame, Timestamp now);
 
     Settings m_settings;
     std::unique_ptr<QTcpSocket> m_socket;
@@ -69,7 +81,10 @@ private:
     Timestamp m_nextDial{};
     Timestamp m_lastMessage{};
     std::chrono::milliseconds m_backoff{100};
-    bool m_wasLinked = false;
+    bool m_wasLinked = false;  ///< this socket reached ConnectedState
+    bool m_goodOnLink = false; ///< and delivered a valid message
+    Timestamp m_linkedAt{};
+    std::vector<std::string> m_unmapped;
     std::uint64_t m_reconnects = 0;
     std::uint64_t m_messages = 0;
     std::uint32_t m_frame = 0;
