@@ -53,5 +53,5 @@ qt_add_resources(coilpilot_app "coilpilot_data"
 
 qt_add_executable(coilpilot main.cpp)
 target_compile_definitions(coilpilot PRIVATE COILPILOT_VERSION="${PROJECT_VERSION}")
-target_link_libraries(coilpilot PRIVATE coilpilot_app CoilPilot::ui CoilPilot::devices Qt6::Widgets)
+target_link_libraries(coilpilot PRIVATE coilpilot_app CoilPilot::ui CoilPilot::devices Qt6::Widgets Qt6::Network)
 install(TARGETS coilpilot RUNTIME DESTINATION bin)

@@ -455,6 +455,12 @@ void ConsoleController::onSnapshot(const LoopSample &sample)
         b.goalMm = sample.goalMm;
         b.haveGoal = sample.haveGoal;
         b.mode = sample.mode;
+        // Stamped by the wall clock, as Slicer expects: the snapshot is a few ms old at
+        // most; the tip's reading was older by the tracker's age.
+        b.sampledAt = std::chrono::system_clock::now();
+        if (sample.trackerAgeMs > 0.0)
+            b.tipAge = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                std::chrono::duration<double, std::milli>(sample.trackerAgeMs));
         m_broadcast->publish(b, std::chrono::duration_cast<Timestamp>(std::chrono::steady_clock::now().time_since_epoch()));
     }
 }

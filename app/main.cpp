@@ -25,6 +25,7 @@
 #include <QDir>
 #include <QFile>
 #include <QFileInfo>
+#include <QHostAddress>
 #include <QSettings>
 #include <QStandardPaths>
 #include <QTextStream>
@@ -39,7 +40,7 @@ namespace {
 constexpr const char *kUsage =
     "usage: coilpilot [--profile BENCH.json] [--seed S] [--landmarks FILE] [--anatomy FILE]   the console\n"
     "                 [--session OUT.coilsession | --no-session] [--replay SESSION] [--language en|de|es]\n"
-    "                 [--igtl PORT]\n"
+    "                 [--igtl PORT [--igtl-bind ADDRESS]]\n"
     "       coilpilot --version | --help\n"
     "       coilpilot fit LANDMARKS [--points N] [--knots uniform|chord|centripetal] [--out PATH.csv]\n"
     "       coilpilot trace LANDMARKS [--points N] [--profile P] [--seed S] [--report R.json]\n"
@@ -134,8 +135,13 @@ int runConsole(int argc, char **argv)
                                         QStringLiteral("Stream the tip, the goal and the mode to 3D Slicer over "
                                                        "OpenIGTLink on this port (Slicer's default is 18944)."),
                                         QStringLiteral("PORT"));
+    const QCommandLineOption igtlBindOption(
+        QStringLiteral("igtl-bind"),
+        QStringLiteral("The address the OpenIGTLink server listens on (default 127.0.0.1, this computer only; "
+                       "0.0.0.0 lets every network reach it)."),
+        QStringLiteral("ADDRESS"));
     parser.addOptions({profileOption, seedOption, landmarksOption, anatomyOption, sessionOption, noSessionOption,
-                       replayOption, languageOption, igtlOption});
+                       replayOption, languageOption, igtlOption, igtlBindOption});
     if (!parser.parse(arguments)) {
         std::fprintf(stderr, "coilpilot: %s\n", qPrintable(parser.errorText()));
         return 2;
@@ -170,14 +176,26 @@ int runConsole(int argc, char **argv)
     // The stream to 3D Slicer, before anything is recorded: a port that is wrong or taken is
     // refused with nothing left behind. It outlives the console, which streams to it.
     std::unique_ptr<coil::devices::IgtlServer> broadcast;
+    if (parser.isSet(igtlBindOption) && !parser.isSet(igtlOption)) {
+        std::fprintf(stderr, "coilpilot: --igtl-bind needs --igtl PORT\n");
+        return 2;
+    }
     if (parser.isSet(igtlOption)) {
+        // Loopback unless the operator opens it up: whoever connects sees the robot.
+        QHostAddress bind(QHostAddress::LocalHost);
+        if (parser.isSet(igtlBindOption) && !bind.setAddress(parser.value(igtlBindOption))) {
+            std::fprintf(stderr, "coilpilot: --igtl-bind %s: not an IP address (127.0.0.1 this computer only, "
+                                 "0.0.0.0 every network)\n",
+                         qPrintable(parser.value(igtlBindOption).left(60)));
+            return 2;
+        }
         bool ok = false;
         const uint port = parser.value(igtlOption).toUInt(&ok);
         if (!ok || port < 1 || port > 65535) {
             std::fprintf(stderr, "coilpilot: --igtl %s: not a TCP port (1 to 65535)\n", qPrintable(parser.value(igtlOption)));
             return 2;
         }
-        auto server = coil::devices::IgtlServer::listen(quint16(port));
+        auto server = coil::devices::IgtlServer::listen(quint16(port), bind);
         if (!server) {
             std::fprintf(stderr, "coilpilot: %s\n", server.error().c_str());
             return 2;
