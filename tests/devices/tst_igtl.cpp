@@ -2,14 +2,19 @@
 // The OpenIGTLink tracker against real peers: Debian's example TrackerServer (built from
 // openigtlink-examples), and a server made here that sends damaged messages.
 #include "drivertest.h"
+#include "devices/igtl/igtlframe.h"
 #include "devices/igtl/igtlserver.h"
 #include "devices/igtl/igtltracker.h"
 
+#include <igtlMessageHeader.h>
 #include <igtlTransformMessage.h>
+#include <igtl_header.h>
+#include <igtl_util.h>
 
 #include <QCoreApplication>
 #include <QJsonDocument>
 #include <QJsonObject>
+#include <QNetworkInterface>
 #include <QProcess>
 #include <QTcpServer>
 #include <QTcpSocket>
@@ -17,7 +22,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <functional>
+#include <map>
 #include <thread>
 
 using namespace coil;
@@ -55,6 +62,127 @@ std::string transform(const char *device, double x, double y, double z)
     m->SetMatrix(t);
     m->Pack();
     return std::string(static_cast<const char *>(m->GetPackPointer()), std::size_t(m->GetPackSize()));
+}
+
+void putBigEndian(std::string &out, std::uint64_t v, int bytes)
+{
+    for (int i = bytes - 1; i >= 0; --i)
+        out.push_back(char((v >> (8 * i)) & 0xFF));
+}
+
+void putFloat(std::string &out, float f)
+{
+    std::uint32_t bits;
+    std::memcpy(&bits, &f, sizeof bits);
+    putBigEndian(out, bits, 4);
+}
+
+/// A message made by hand: the 58-byte header, then `body`, its CRC-64 by the library.
+std::string message(std::uint16_t version, const char *type, const char *device, const std::string &body)
+{
+    std::string out;
+    putBigEndian(out, version, 2);
+    std::string name(12, '\0');
+    std::memcpy(name.data(), type, std::min<std::size_t>(std::strlen(type), 12));
+    out += name;
+    std::string dev(20, '\0');
+    std::memcpy(dev.data(), device, std::min<std::size_t>(std::strlen(device), 20));
+    out += dev;
+    putBigEndian(out, 0, 8); // time stamp: unused
+    putBigEndian(out, body.size(), 8);
+    putBigEndian(out, crc64(reinterpret_cast<unsigned char *>(const_cast<char *>(body.data())), body.size(), 0), 8);
+    return out + body;
+}
+
+/// A TRANSFORM's content: the 3×3 column by column, then the translation.
+std::string transformContent(const Eigen::Matrix3d &r, const Eigen::Vector3d &t)
+{
+    std::string out;
+    for (int j = 0; j < 3; ++j)
+        for (int i = 0; i < 3; ++i)
+            putFloat(out, float(r(i, j)));
+    for (int i = 0; i < 3; ++i)
+        putFloat(out, float(t(i)));
+    return out;
+}
+
+/// An OpenIGTLink 3 body: extended header (size 12, metadata header size, metadata size,
+/// message id), the content, then the metadata header (count; key size, encoding, value
+/// size per entry) and the keys and values.
+std::string version2Body(const std::string &content, const std::vector<std::pair<std::string, std::string>> &meta,
+                         std::uint32_t id = 7)
+{
+    std::string header, data;
+    putBigEndian(header, meta.size(), 2);
+    for (const auto &[key, value] : meta) {
+        putBigEndian(header, key.size(), 2);
+        putBigEndian(header, 3, 2); // US-ASCII
+        putBigEndian(header, value.size(), 4);
+        data += key + value;
+    }
+    std::string out;
+    putBigEndian(out, 12, 2);
+    putBigEndian(out, header.size(), 2);
+    putBigEndian(out, data.size(), 4);
+    putBigEndian(out, id, 4);
+    return out + content + header + data;
+}
+
+/// A tracker dialling a QTcpServer made here, the test playing the other side.
+struct HandMadePeer {
+    QTcpServer server;
+    std::unique_ptr<IgtlTracker> tracker;
+    QTcpSocket *peer = nullptr;
+    int accepted = 0;
+
+    explicit HandMadePeer(std::map<std::string, std::string> tools = {{"TipToTracker", "Tip"}})
+    {
+        server.listen(QHostAddress::LocalHost, 0);
+        IgtlTracker::Settings s;
+        s.host = QStringLiteral("127.0.0.1");
+        s.port = server.serverPort();
+        s.tools = std::move(tools);
+        tracker = std::make_unique<IgtlTracker>(s);
+    }
+    void accept()
+    {
+        if (server.waitForNewConnection(0)) {
+            peer = server.nextPendingConnection();
+            ++accepted;
+        }
+    }
+    bool start()
+    {
+        if (!tracker->connect())
+            return false;
+        tracker->start();
+        return ::pollUntil(*tracker, [&] { return peer != nullptr; }, 3000ms, [&] { accept(); });
+    }
+    void send(const std::string &bytes)
+    {
+        peer->write(bytes.data(), qint64(bytes.size()));
+        peer->waitForBytesWritten(1000);
+    }
+    bool pollUntil(const std::function<bool()> &done, std::chrono::milliseconds limit)
+    {
+        return ::pollUntil(*tracker, done, limit, [&] { accept(); });
+    }
+};
+
+/// An IPv4 address of this machine that is not loopback, if it has one.
+QHostAddress outwardAddress()
+{
+    for (const QHostAddress &a : QNetworkInterface::allAddresses())
+        if (a.protocol() == QAbstractSocket::IPv4Protocol && !a.isLoopback())
+            return a;
+    return {};
+}
+
+bool reachable(const QHostAddress &address, quint16 port)
+{
+    QTcpSocket s;
+    s.connectToHost(address, port);
+    return s.waitForConnected(1000);
 }
 
 } // namespace
@@ -215,4 +343,215 @@ TEST(OpenIgtLink, StreamsTheRobotToDebiansReceiveClient)
     EXPECT_TRUE(out.contains(QStringLiteral(" Code      : 3"))); // panic, in E-STOP
     EXPECT_TRUE(out.contains(QStringLiteral("40.25"))) << out.left(600).toStdString(); // the tip's z, in the matrix
     EXPECT_FALSE(out.contains(QStringLiteral("CRC"))); // nothing the client had to refuse
+}
+
+TEST(OpenIgtLink, TheServerListensOnLoopbackUnlessOpenedUp)
+{
+    auto closed = IgtlServer::listen(0);
+    ASSERT_TRUE(closed) << closed.error();
+    EXPECT_EQ(closed.value()->address(), QHostAddress(QHostAddress::LocalHost));
+    EXPECT_TRUE(reachable(QHostAddress(QHostAddress::LocalHost), closed.value()->port()));
+    auto open = IgtlServer::listen(0, QHostAddress(QHostAddress::AnyIPv4)); // --igtl-bind 0.0.0.0
+    ASSERT_TRUE(open) << open.error();
+    EXPECT_EQ(open.value()->address(), QHostAddress(QHostAddress::AnyIPv4));
+    const QHostAddress outward = outwardAddress();
+    if (outward.isNull()) {
+        GTEST_SKIP() << "no network interface but loopback: the outward connection is not tried";
+    }
+    EXPECT_FALSE(reachable(outward, closed.value()->port())) << outward.toString().toStdString();
+    EXPECT_TRUE(reachable(outward, open.value()->port())) << outward.toString().toStdString();
+}
+
+TEST(OpenIgtLink, EveryMessageIsStampedWithTheWallClockOfItsSample)
+{
+    auto server = IgtlServer::listen(0);
+    ASSERT_TRUE(server) << server.error();
+    QTcpSocket client;
+    client.connectToHost(QHostAddress(QHostAddress::LocalHost), server.value()->port());
+    ASSERT_TRUE(client.waitForConnected(2000));
+    RobotBroadcast robot;
+    robot.tipValid = true;
+    robot.haveGoal = true;
+    robot.goalMm = {1, 2, 3};
+    robot.tipAge = 250ms; // the tip's reading was this old when the loop sampled it
+    QByteArray bytes;
+    const auto start = std::chrono::steady_clock::now();
+    while (std::chrono::steady_clock::now() - start < 600ms) {
+        QCoreApplication::processEvents();
+        robot.mode = std::chrono::steady_clock::now() - start > 300ms ? LoopMode::Auto : LoopMode::Idle;
+        server.value()->publish(robot, now());
+        client.waitForReadyRead(2);
+        bytes += client.readAll();
+    }
+    const double wallNow = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+    // As a client unpacks them: the library's header, one message after the other.
+    std::map<std::string, std::vector<double>> stamps;
+    std::size_t at = 0;
+    while (bytes.size() - qsizetype(at) >= IGTL_HEADER_SIZE) {
+        igtl::MessageHeader::Pointer header = igtl::MessageHeader::New();
+        header->InitPack();
+        std::memcpy(header->GetPackPointer(), bytes.constData() + at, IGTL_HEADER_SIZE);
+        ASSERT_NE(header->Unpack(), 0);
+        igtl::TimeStamp::Pointer ts = igtl::TimeStamp::New();
+        header->GetTimeStamp(ts);
+        stamps[header->GetDeviceName()].push_back(ts->GetTimeStamp());
+        at += IGTL_HEADER_SIZE + std::size_t(header->GetBodySizeToRead());
+    }
+    ASSERT_GE(stamps["TipToBase"].size(), 10u);
+    ASSERT_GE(stamps["GoalToBase"].size(), 10u);
+    ASSERT_GE(stamps["CoilPilot"].size(), 2u); // the first, and the mode's change
+    for (const auto &[device, times] : stamps) {
+        for (std::size_t i = 0; i < times.size(); ++i) {
+            EXPECT_LT(std::abs(times[i] - wallNow), 1.0) << device << " " << std::fixed << times[i];
+            if (i > 0) {
+                EXPECT_GT(times[i], times[i - 1]) << device << " message " << i;
+            }
+        }
+    }
+    // The tip is stamped with its reading's time, the goal with the sample's.
+    EXPECT_NEAR(stamps["GoalToBase"].back() - stamps["TipToBase"].back(), 0.25, 0.02);
+}
+
+TEST(OpenIgtLink, FramesArePureFunctionsOfTheirBytes)
+{
+    // Version 1 as the library packs it, cut anywhere: Incomplete, until whole.
+    const std::string v1 = transform("TipToTracker", 1, 2, 3);
+    for (std::size_t n = 0; n < v1.size(); ++n)
+        EXPECT_EQ(parseIgtlFrame(std::string_view(v1).substr(0, n)).outcome, IgtlFrame::Outcome::Incomplete) << n;
+    const IgtlFrame whole = parseIgtlFrame(v1 + "next");
+    ASSERT_EQ(whole.outcome, IgtlFrame::Outcome::Message) << whole.error;
+    EXPECT_EQ(whole.size, v1.size());
+    EXPECT_EQ(whole.device, "TipToTracker");
+    ASSERT_TRUE(whole.pose);
+    EXPECT_EQ(whole.pose->positionMm, Eigen::Vector3d(1, 2, 3));
+
+    // Version 2: extended header, content, metadata header, metadata.
+    const Eigen::Matrix3d r = Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+    const std::string v2 = message(2, "TRANSFORM", "TipToTracker",
+                                   version2Body(transformContent(r, Eigen::Vector3d(4, 5, 6)), {{"Status", "OK"}, {"Units", "mm"}}, 42));
+    const IgtlFrame three = parseIgtlFrame(v2);
+    ASSERT_EQ(three.outcome, IgtlFrame::Outcome::Message) << three.error;
+    EXPECT_EQ(three.version, 2);
+    EXPECT_EQ(three.messageId, 42u);
+    EXPECT_EQ(three.metadataEntries, 2u);
+    ASSERT_TRUE(three.pose);
+    EXPECT_TRUE(three.pose->positionMm.isApprox(Eigen::Vector3d(4, 5, 6)));
+    EXPECT_TRUE(three.pose->orientation.toRotationMatrix().isApprox(r, 1e-6));
+    EXPECT_EQ(parseIgtlFrame(message(2, "TRANSFORM", "T", version2Body(transformContent(r, Eigen::Vector3d::Zero()), {}))).outcome,
+              IgtlFrame::Outcome::Message);
+
+    // A shear or a scale whose determinant is 1 is not a rotation.
+    Eigen::Matrix3d shear = Eigen::Matrix3d::Identity();
+    shear(0, 1) = 0.2;
+    const Eigen::Matrix3d scale = Eigen::Vector3d(2.0, 0.5, 1.0).asDiagonal();
+    for (const Eigen::Matrix3d &m : {shear, scale}) {
+        ASSERT_NEAR(m.determinant(), 1.0, 1e-12);
+        const IgtlFrame f = parseIgtlFrame(message(1, "TRANSFORM", "TipToTracker", transformContent(m, Eigen::Vector3d::Zero())));
+        EXPECT_EQ(f.outcome, IgtlFrame::Outcome::Refused);
+        EXPECT_NE(f.error.find("not a rotation"), std::string::npos) << f.error;
+    }
+
+    // Version-2 sizes that do not add up are refused, the stream kept (the body size holds).
+    std::string tooBig = version2Body(transformContent(r, Eigen::Vector3d::Zero()), {{"k", "v"}});
+    tooBig[7] = char(0x7F); // metadata size
+    EXPECT_EQ(parseIgtlFrame(message(2, "TRANSFORM", "TipToTracker", tooBig)).outcome, IgtlFrame::Outcome::Refused);
+    std::string badCount = version2Body(transformContent(r, Eigen::Vector3d::Zero()), {{"k", "v"}});
+    badCount[12 + 48 + 1] = 3; // three entries announced, one there
+    const IgtlFrame counted = parseIgtlFrame(message(2, "TRANSFORM", "TipToTracker", badCount));
+    EXPECT_EQ(counted.outcome, IgtlFrame::Outcome::Refused);
+    EXPECT_NE(counted.error.find("metadata header"), std::string::npos) << counted.error;
+    EXPECT_EQ(parseIgtlFrame(message(2, "TRANSFORM", "TipToTracker", "short")).outcome, IgtlFrame::Outcome::Refused);
+
+    // Garbage: an unknown version, no type name, an absurd size.
+    EXPECT_EQ(parseIgtlFrame(message(3, "TRANSFORM", "TipToTracker", transformContent(r, Eigen::Vector3d::Zero()))).outcome,
+              IgtlFrame::Outcome::OutOfStep);
+    EXPECT_EQ(parseIgtlFrame(std::string(58, '\0')).outcome, IgtlFrame::Outcome::OutOfStep);
+    EXPECT_EQ(parseIgtlFrame("GET / HTTP/1.1\r\nHost: localhost:18944\r\nUser-Agent: curl/7.88\r\n\r\n").outcome,
+              IgtlFrame::Outcome::OutOfStep);
+}
+
+TEST(OpenIgtLink, TakesHeaderVersion2FromAnOpenIgtLink3Peer)
+{
+    HandMadePeer p;
+    ASSERT_TRUE(p.start());
+    const Eigen::Matrix3d r = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    std::string inconsistent = version2Body(transformContent(r, Eigen::Vector3d(9, 9, 9)), {{"Status", "OK"}});
+    inconsistent[2] = char(0x40); // a metadata header larger than the body
+    p.send(message(2, "TRANSFORM", "TipToTracker", inconsistent)
+           + message(2, "TRANSFORM", "TipToTracker",
+                     version2Body(transformContent(r, Eigen::Vector3d(10, 20, 30)), {{"Status", "OK"}, {"Units", "mm"}})));
+    ASSERT_TRUE(p.pollUntil([&] { return p.tracker->latest("Tip").valid(); }, 2000ms)) << p.tracker->linkHealth().lastProblem;
+    const ToolPose tip = p.tracker->latest("Tip");
+    EXPECT_TRUE(tip.positionMm.isApprox(Eigen::Vector3d(10, 20, 30)));
+    EXPECT_TRUE(tip.orientation.toRotationMatrix().isApprox(r, 1e-6));
+    EXPECT_EQ(p.tracker->linkHealth().corrupt, 1u); // the inconsistent one, refused and counted
+    EXPECT_NE(p.tracker->linkHealth().lastProblem.find("exceed the body"), std::string::npos)
+        << p.tracker->linkHealth().lastProblem;
+    EXPECT_EQ(p.accepted, 1); // the stream kept its place: no need to dial again
+}
+
+TEST(OpenIgtLink, GarbageIsCountedCorruptAndTheStreamHungUp)
+{
+    const std::vector<std::string> garbage = {
+        std::string(58, '\0'), // no version, no type: what a half-open link may read
+        message(3, "TRANSFORM", "TipToTracker", transformContent(Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero())),
+        "GET / HTTP/1.1\r\nHost: localhost:18944\r\nUser-Agent: curl/7.88\r\n\r\n"};
+    for (const std::string &bytes : garbage) {
+        HandMadePeer p;
+        ASSERT_TRUE(p.start());
+        p.send(transform("TipToTracker", 1, 2, 3) + bytes + transform("TipToTracker", 4, 5, 6));
+        ASSERT_TRUE(p.pollUntil([&] { return p.tracker->linkHealth().corrupt >= 1; }, 2000ms))
+            << bytes.substr(0, 20);
+        EXPECT_NE(p.tracker->linkHealth().lastProblem.find("not OpenIGTLink"), std::string::npos)
+            << p.tracker->linkHealth().lastProblem;
+        EXPECT_EQ(p.tracker->latest("Tip").positionMm, Eigen::Vector3d(1, 2, 3)); // nothing after it believed
+        ASSERT_TRUE(p.pollUntil([&] { return p.accepted >= 2; }, 3000ms)); // dialled again
+    }
+}
+
+TEST(OpenIgtLink, APeerThatHangsUpAtOnceIsDialledWithBackOff)
+{
+    HandMadePeer p;
+    ASSERT_TRUE(p.tracker->connect());
+    p.tracker->start();
+    // It accepts and closes straight away, again and again.
+    ::pollUntil(*p.tracker, [] { return false; }, 2500ms, [&] {
+        p.accept();
+        if (p.peer) {
+            p.peer->close();
+            p.peer = nullptr;
+        }
+    });
+    // 100, 200, 400, 800, 1600 ms apart: six dials at most, not one every 100 ms.
+    EXPECT_GE(p.accepted, 3);
+    EXPECT_LE(p.accepted, 7);
+    EXPECT_GE(p.tracker->backoff(), 800ms);
+}
+
+TEST(OpenIgtLink, PosesUnderNamesTheProfileDoesNotMapAreNamed)
+{
+    HandMadePeer p({{"TipToTracker", "Tip"}, {"PlateToTracker", "Plate"}});
+    ASSERT_TRUE(p.start());
+    p.send(transform("ProbeToTracker", 1, 2, 3) + transform("StylusToTracker", 1, 2, 3));
+    ASSERT_TRUE(p.pollUntil([&] { return p.tracker->unmappedDevices().size() == 2; }, 2000ms));
+    const std::string problem = p.tracker->linkHealth().lastProblem;
+    EXPECT_NE(problem.find("received TRANSFORM from ProbeToTracker, StylusToTracker, not mapped; the profile maps "
+                           "PlateToTracker, TipToTracker"),
+              std::string::npos)
+        << problem;
+    EXPECT_FALSE(p.tracker->latest("Tip").valid());
+    EXPECT_EQ(p.tracker->linkHealth().corrupt, 0u);
+}
+
+TEST(OpenIgtLink, AServerThatGoesAwayIsCountedLost)
+{
+    HandMadePeer p;
+    ASSERT_TRUE(p.start());
+    p.send(transform("TipToTracker", 1, 2, 3));
+    ASSERT_TRUE(p.pollUntil([&] { return p.tracker->latest("Tip").valid(); }, 2000ms));
+    p.peer->close(); // the server dies
+    ASSERT_TRUE(p.pollUntil([&] { return p.tracker->linkHealth().disconnects >= 1; }, 2000ms))
+        << p.tracker->linkHealth().lastProblem;
+    EXPECT_EQ(p.tracker->linkHealth().lost, 1u);
+    EXPECT_EQ(p.tracker->reconnects(), 1u);
 }
