@@ -3,10 +3,14 @@
 
 #include "devices/deviceregistry.h"
 
+#include "core/format.h"
+
 #include <QCoreApplication>
 #include <QElapsedTimer>
 #include <QThread>
 
+#include <algorithm>
+#include <cmath>
 #include <map>
 
 namespace coil::app {
@@ -20,6 +24,7 @@ struct Counting {
     DeviceProbe result;
     Device *device = nullptr;
     std::uint64_t items = 0;
+    Timestamp lastItem{}; ///< when `items` last grew
     std::map<std::string, std::uint32_t> lastFrame; ///< tracker: per tool
     std::uint64_t lastSequence = 0;
     Timestamp lastStage{};
@@ -94,11 +99,17 @@ std::vector<DeviceProbe> probeBench(Bench &bench, double seconds)
         QCoreApplication::processEvents(); // sockets connect in the event loop, as on the control thread
         for (Counting &c : counting) {
             c.device->poll(now);
+            const std::uint64_t before = c.items;
             count(c, bench);
+            if (c.items != before)
+                c.lastItem = now;
         }
         QThread::usleep(1000);
     }
-    const double elapsed = double(clock.nsecsElapsed()) * 1e-9;
+    const Timestamp finished(clock.nsecsElapsed());
+    const double elapsed = double(finished.count()) * 1e-9;
+    // The last part of the probe, in which a device that streams must still deliver.
+    const Timestamp tail = std::min(finished, std::max<Timestamp>(std::chrono::milliseconds(500), finished / 4));
 
     std::vector<DeviceProbe> out;
     for (Counting &c : counting) {
@@ -106,6 +117,13 @@ std::vector<DeviceProbe> probeBench(Bench &bench, double seconds)
         c.result.faultReason = c.device->faultReason();
         c.result.health = c.device->linkHealth();
         c.result.ratePerS = double(c.items) / elapsed;
+        if (c.result.connectError.empty() && c.items > 0) {
+            if (c.result.health.disconnects > 0)
+                c.result.stopped = format("its link went down {} time(s)", c.result.health.disconnects);
+            if (finished - c.lastItem > tail)
+                c.result.stopped += format("{}nothing for the last {} s", c.result.stopped.empty() ? "" : ", ",
+                                           std::round(coil::seconds(finished - c.lastItem) * 10) / 10);
+        }
         c.device->stop();
         c.device->disconnect();
         out.push_back(std::move(c.result));
@@ -125,6 +143,8 @@ QString describe(const DeviceProbe &p)
                 .arg(p.health.corrupt)
                 .arg(p.health.lost)
                 .arg(p.health.refused);
+    if (!p.stopped.empty())
+        line += QStringLiteral("; stopped streaming: ") + QString::fromStdString(p.stopped);
     if (p.state == DeviceState::Fault)
         line += QStringLiteral(": ") + QString::fromStdString(p.faultReason);
     else if (!p.health.lastProblem.empty())

@@ -24,11 +24,19 @@ struct DeviceProbe {
     double ratePerS = 0.0;
     std::string unit; ///< what the rate counts
     devices::LinkHealth health;
-    bool streamed() const { return connectError.empty() && state == devices::DeviceState::Streaming && ratePerS > 0.0; }
+    /// Why it did not stream to the end, though it streamed: its link went down, or it
+    /// delivered nothing during the last part of the probe. Empty when it streamed throughout.
+    std::string stopped;
+    bool streamed() const
+    {
+        return connectError.empty() && state == devices::DeviceState::Streaming && ratePerS > 0.0 && stopped.empty();
+    }
 };
 
 /// Connects every device of `bench`, streams for `seconds` (the pump controller's watchdog
-/// fed, no set point sent), counts what each delivers, and disconnects them. Runs on the
+/// fed, no set point sent), counts what each delivers, and disconnects them. A device whose
+/// link went down, or that delivered nothing during the last quarter (at least 0.5 s), is
+/// `stopped`: a server that dies mid-probe is not a device that streams. Runs on the
 /// calling thread, processing its events (sockets connect in the event loop).
 std::vector<DeviceProbe> probeBench(devices::Bench &bench, double seconds);
 

@@ -69,6 +69,8 @@ int runProbeCommand(const QStringList &arguments, QTextStream &out, QTextStream 
             {QStringLiteral("corrupt"), double(p.health.corrupt)},
             {QStringLiteral("lost"), double(p.health.lost)},
             {QStringLiteral("refused"), double(p.health.refused)},
+            {QStringLiteral("disconnects"), double(p.health.disconnects)},
+            {QStringLiteral("stopped"), QString::fromStdString(p.stopped)},
             {QStringLiteral("lastProblem"), QString::fromStdString(p.health.lastProblem)},
         });
     }

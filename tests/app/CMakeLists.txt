@@ -9,8 +9,9 @@ target_compile_definitions(tst_cli PRIVATE
     COILPILOT_EXECUTABLE="$<TARGET_FILE:coilpilot>"
     COILPILOT_TEST_DATA_DIR="${COILPILOT_TEST_DATA_DIR}"
     COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_compile_definitions(tst_cli PRIVATE COILPILOT_IGTL_RECEIVE_CLIENT="$<TARGET_FILE:igtl_receive_client>")
-add_dependencies(tst_cli coilpilot igtl_receive_client)
+target_compile_definitions(tst_cli PRIVATE COILPILOT_IGTL_RECEIVE_CLIENT="$<TARGET_FILE:igtl_receive_client>"
+                                           COILPILOT_IGTL_TRACKER_SERVER="$<TARGET_FILE:igtl_tracker_server>")
+add_dependencies(tst_cli coilpilot igtl_receive_client igtl_tracker_server)
 add_test(NAME app.cli COMMAND tst_cli)
 set_tests_properties(app.cli PROPERTIES LABELS unit)
 

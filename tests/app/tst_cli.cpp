@@ -14,8 +14,10 @@
 #include <QJsonDocument>
 #include <QJsonArray>
 #include <QJsonObject>
+#include <QNetworkInterface>
 #include <QProcess>
 #include <QTcpServer>
+#include <QTcpSocket>
 #include <QTemporaryDir>
 #include <QtTest>
 
@@ -60,6 +62,12 @@ private:
         if (extraKey)
             o[QString::fromLatin1(extraKey)] = QString::fromLatin1(extraValue);
         return o;
+    }
+    static quint16 freePort()
+    {
+        QTcpServer probe;
+        probe.listen(QHostAddress::LocalHost, 0);
+        return probe.serverPort();
     }
     static QJsonObject readJson(const QString &path)
     {
@@ -153,6 +161,60 @@ private slots:
         QVERIFY2(setting.err.contains(QStringLiteral("devices.pressure.port")), qPrintable(setting.err));
     }
 
+    void probeSaysWhenTheOpenIgtLinkServerStopsMidRun()
+    {
+        // Debian's example TrackerServer sends "Tracker" at 40 Hz; `timeout` ends it 1.2 s
+        // into a 3 s probe. The tracker holds on stale data, as it should in the loop; the
+        // probe must not call that streaming.
+        const quint16 port = freePort();
+        QProcess server;
+        server.setStandardOutputFile(QProcess::nullDevice());
+        server.start(QStringLiteral("timeout"), {QStringLiteral("1.2"), QStringLiteral(COILPILOT_IGTL_TRACKER_SERVER),
+                                                 QString::number(port), QStringLiteral("40")});
+        QVERIFY(server.waitForStarted());
+        QTemporaryDir dir;
+        const QJsonObject tracker{{QStringLiteral("driver"), QStringLiteral("openigtlink")},
+                                  {QStringLiteral("host"), QStringLiteral("127.0.0.1")},
+                                  {QStringLiteral("port"), port},
+                                  {QStringLiteral("tools"), QJsonObject{{QStringLiteral("Tracker"), QStringLiteral("Tip")}}}};
+        const QString report = dir.filePath(QStringLiteral("probe.json"));
+        const Run r = run({QStringLiteral("probe"), profileWith(dir, {{QStringLiteral("pressure"), device("sim")}, {QStringLiteral("tracker"), tracker}}),
+                           QStringLiteral("--seconds"), QStringLiteral("3"), QStringLiteral("--report"), report});
+        server.waitForFinished(5000);
+        QVERIFY2(r.exitCode == 1, qPrintable(r.out + r.err));
+        qInfo().noquote() << r.out;
+        QVERIFY2(r.out.contains(QStringLiteral("probe: 1 of 2 devices streaming")), qPrintable(r.out));
+        QVERIFY2(r.out.contains(QStringLiteral("stopped streaming: its link went down 1 time(s)")), qPrintable(r.out));
+        const QJsonObject o = readJson(report)[QStringLiteral("devices")].toArray().at(1).toObject();
+        QCOMPARE(o[QStringLiteral("role")].toString(), QStringLiteral("tracker"));
+        QVERIFY2(o[QStringLiteral("lost")].toInt() >= 1, qPrintable(r.out));
+        QCOMPARE(o[QStringLiteral("disconnects")].toInt(), 1);
+        QVERIFY2(!o[QStringLiteral("stopped")].toString().isEmpty(), qPrintable(r.out));
+    }
+
+    void probeNamesTheOpenIgtLinkDevicesThatCameUnmapped()
+    {
+        // The example server calls its tool "Tracker"; the profile maps the default names.
+        const quint16 port = freePort();
+        QProcess server;
+        server.setStandardOutputFile(QProcess::nullDevice());
+        server.start(QStringLiteral(COILPILOT_IGTL_TRACKER_SERVER), {QString::number(port), QStringLiteral("40")});
+        QVERIFY(server.waitForStarted());
+        QTemporaryDir dir;
+        const QJsonObject tracker{{QStringLiteral("driver"), QStringLiteral("openigtlink")},
+                                  {QStringLiteral("host"), QStringLiteral("127.0.0.1")},
+                                  {QStringLiteral("port"), port}};
+        const Run r = run({QStringLiteral("probe"), profileWith(dir, {{QStringLiteral("pressure"), device("sim")}, {QStringLiteral("tracker"), tracker}}),
+                           QStringLiteral("--seconds"), QStringLiteral("1")});
+        server.kill();
+        server.waitForFinished();
+        QVERIFY2(r.exitCode == 1, qPrintable(r.out + r.err));
+        qInfo().noquote() << r.out;
+        QVERIFY2(r.out.contains(QStringLiteral("received TRANSFORM from Tracker, not mapped; the profile maps "
+                                               "PlateToTracker, TipToTracker")),
+                 qPrintable(r.out));
+    }
+
     void theConsoleStreamsTheRobotToSlicerOverOpenIgtLink()
     {
         quint16 port = 0;
@@ -181,6 +243,15 @@ private slots:
             client.waitForReadyRead(100);
             out += QString::fromLocal8Bit(client.readAll());
         }
+        // It listens on loopback only: from this machine's outward address nobody gets in.
+        for (const QHostAddress &a : QNetworkInterface::allAddresses()) {
+            if (a.protocol() != QAbstractSocket::IPv4Protocol || a.isLoopback())
+                continue;
+            QTcpSocket outside;
+            outside.connectToHost(a, port);
+            QVERIFY2(!outside.waitForConnected(1000), qPrintable(a.toString()));
+            break;
+        }
         QTest::qWait(500);
         console.terminate(); // the console closes its server; the client sees the hang-up and leaves
         QVERIFY(console.waitForFinished(15000));
@@ -196,6 +267,23 @@ private slots:
         QCOMPARE(bad.exitCode(), 2);
         const QString why = QString::fromLocal8Bit(bad.readAllStandardError());
         QVERIFY2(why.contains(QStringLiteral("--igtl port: not a TCP port")), qPrintable(why));
+
+        // --igtl-bind opens it up, to an address that must be one.
+        for (const auto &[arguments, expected] :
+             std::initializer_list<std::pair<QStringList, QString>>{
+                 {{QStringLiteral("--igtl"), QString::number(port), QStringLiteral("--igtl-bind"), QStringLiteral("nowhere")},
+                  QStringLiteral("--igtl-bind nowhere: not an IP address")},
+                 {{QStringLiteral("--igtl-bind"), QStringLiteral("0.0.0.0")}, QStringLiteral("--igtl-bind needs --igtl PORT")},
+                 {{QStringLiteral("--igtl"), QString::number(port), QStringLiteral("--igtl-bind"), QStringLiteral("192.0.2.1")},
+                  QStringLiteral("cannot listen on 192.0.2.1 port ")}}) {
+            QProcess wrong;
+            wrong.setProcessEnvironment(env);
+            wrong.start(QStringLiteral(COILPILOT_EXECUTABLE), QStringList{QStringLiteral("--no-session")} + arguments);
+            QVERIFY(wrong.waitForFinished(30000));
+            QCOMPARE(wrong.exitCode(), 2);
+            const QString message = QString::fromLocal8Bit(wrong.readAllStandardError());
+            QVERIFY2(message.contains(expected), qPrintable(message));
+        }
     }
 
     void version()
