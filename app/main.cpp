@@ -40,7 +40,7 @@ namespace {
 constexpr const char *kUsage =
     "usage: coilpilot [--profile BENCH.json] [--seed S] [--landmarks FILE] [--anatomy FILE]   the console\n"
     "                 [--session OUT.coilsession | --no-session] [--replay SESSION] [--language en|de|es]\n"
-    "                 [--igtl PORT [--igtl-bind ADDRESS]]\n"
+    "                 [--igtl PORT [--igtl-bind ADDR]]\n"
     "       coilpilot --version | --help\n"
     "       coilpilot fit LANDMARKS [--points N] [--knots uniform|chord|centripetal] [--out PATH.csv]\n"
     "       coilpilot trace LANDMARKS [--points N] [--profile P] [--seed S] [--report R.json]\n"
@@ -139,7 +139,7 @@ int runConsole(int argc, char **argv)
         QStringLiteral("igtl-bind"),
         QStringLiteral("The address the OpenIGTLink server listens on (default 127.0.0.1, this computer only; "
                        "0.0.0.0 lets every network reach it)."),
-        QStringLiteral("ADDRESS"));
+        QStringLiteral("ADDR"));
     parser.addOptions({profileOption, seedOption, landmarksOption, anatomyOption, sessionOption, noSessionOption,
                        replayOption, languageOption, igtlOption, igtlBindOption});
     if (!parser.parse(arguments)) {

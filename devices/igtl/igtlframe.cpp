@@ -77,7 +77,8 @@ IgtlFrame transform(IgtlFrame f, std::string_view content)
     // orthonormal, not only the volume.
     const double offOrthonormal = (r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
     const double det = r.determinant();
-    if (offOrthonormal > kIgtlRotationTolerance || std::abs(det - 1.0) > kIgtlRotationTolerance)
+    // Written so that a NaN (finite elements whose products overflow) fails too.
+    if (!(offOrthonormal <= kIgtlRotationTolerance) || !(std::abs(det - 1.0) <= kIgtlRotationTolerance))
         return refused(std::move(f), format("not a rotation (max |RtR - I| {}, det {})", offOrthonormal, det));
     IgtlPose pose;
     pose.positionMm = t;
@@ -105,7 +106,7 @@ IgtlFrame position(IgtlFrame f, std::string_view content)
     }
     if (!pose.positionMm.allFinite() || !q.allFinite())
         return refused(std::move(f), "a coordinate is not a number");
-    if (std::abs(q.norm() - 1.0) > 0.05)
+    if (!(std::abs(q.norm() - 1.0) <= 0.05))
         return refused(std::move(f), format("a quaternion of norm {}, not 1", q.norm()));
     pose.orientation = Eigen::Quaterniond(q(3), q(0), q(1), q(2)).normalized();
     f.pose = pose;

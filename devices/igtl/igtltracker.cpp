@@ -202,12 +202,14 @@ void IgtlTracker::onPoll(Timestamp now)
         return;
     }
     if (!m_wasLinked) {
-        if (m_socket->state() == QAbstractSocket::UnconnectedState) {
+        // A server that sent and closed between two polls still sent: read it below.
+        const bool sentAndClosed = m_socket->state() == QAbstractSocket::UnconnectedState && m_socket->bytesAvailable() > 0;
+        if (m_socket->state() == QAbstractSocket::UnconnectedState && !sentAndClosed) {
             return drop(format("{}:{}: {}", m_settings.host.toStdString(), m_settings.port,
                                m_socket->errorString().toStdString()),
                         now);
         }
-        if (m_socket->state() != QAbstractSocket::ConnectedState) {
+        if (m_socket->state() != QAbstractSocket::ConnectedState && !sentAndClosed) {
             if (now - m_lastMessage > std::chrono::milliseconds(m_settings.silenceMs))
                 drop(format("{}:{}: no answer", m_settings.host.toStdString(), m_settings.port), now);
             return;

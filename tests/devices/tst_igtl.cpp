@@ -24,6 +24,7 @@
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <iostream>
 #include <map>
 #include <thread>
 
@@ -514,15 +515,17 @@ TEST(OpenIgtLink, APeerThatHangsUpAtOnceIsDialledWithBackOff)
     HandMadePeer p;
     ASSERT_TRUE(p.tracker->connect());
     p.tracker->start();
-    // It accepts and closes straight away, again and again.
+    // It accepts and closes straight away (once the tracker has seen the connection up),
+    // again and again.
     ::pollUntil(*p.tracker, [] { return false; }, 2500ms, [&] {
         p.accept();
-        if (p.peer) {
+        if (p.peer && p.tracker->linked()) {
             p.peer->close();
             p.peer = nullptr;
         }
     });
     // 100, 200, 400, 800, 1600 ms apart: six dials at most, not one every 100 ms.
+    std::cout << "accepted and hung up: " << p.accepted << " dials in 2.5 s\n";
     EXPECT_GE(p.accepted, 3);
     EXPECT_LE(p.accepted, 7);
     EXPECT_GE(p.tracker->backoff(), 800ms);
