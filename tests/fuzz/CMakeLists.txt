@@ -1,9 +1,10 @@
 # SPDX-License-Identifier: BSD-3-Clause
-# libFuzzer targets for the text parsers, a project of its own because libFuzzer needs clang
+# libFuzzer targets for the text parsers and the OpenIGTLink frame parser, a project of its own because libFuzzer needs clang
 # while the console builds with GCC:
 #   cmake -S tests/fuzz -B build/fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++ && cmake --build build/fuzz
 #   build/fuzz/fuzz_markups corpus/ -max_total_time=60
-# The test suite runs each one briefly (run_fuzzers.sh). The parsers are Qt- and VTK-free.
+# The test suite runs each one briefly (run_fuzzers.sh). The parsers are Qt- and VTK-free;
+# the frame parser takes its CRC-64 from Debian's libOpenIGTLink (not instrumented).
 cmake_minimum_required(VERSION 3.25)
 project(CoilPilotFuzz LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 20)
@@ -33,3 +34,12 @@ foreach(name json markups fcsv csv)
     add_executable(fuzz_${name} fuzz_${name}.cpp)
     target_link_libraries(fuzz_${name} PRIVATE parsers)
 endforeach()
+
+# Debian's OpenIGTLink 1.11 ships an old-style config (variables, no target).
+find_package(OpenIGTLink REQUIRED)
+find_library(FUZZ_OPENIGTLINK_LIBRARY OpenIGTLink HINTS ${OpenIGTLink_LIBRARY_DIRS} REQUIRED)
+add_library(igtlframe STATIC ${root}/devices/igtl/igtlframe.cpp)
+target_include_directories(igtlframe PUBLIC ${root} ${OpenIGTLink_INCLUDE_DIRS})
+target_link_libraries(igtlframe PUBLIC Eigen3::Eigen ${FUZZ_OPENIGTLINK_LIBRARY})
+add_executable(fuzz_igtl fuzz_igtl.cpp)
+target_link_libraries(fuzz_igtl PRIVATE igtlframe)

@@ -1,6 +1,6 @@
 #!/bin/bash
 # SPDX-License-Identifier: BSD-3-Clause
-# A short, bounded fuzz run of every text parser (ctest: fuzz_parsers). Builds the libFuzzer
+# A short, bounded fuzz run of every text parser and the OpenIGTLink frame parser (ctest: fuzz_parsers). Builds the libFuzzer
 # targets with clang (once; incremental afterwards), seeds each with the fixtures, and fails
 # on any crash, sanitizer report or leak.
 #   run_fuzzers.sh SOURCE_DIR BUILD_DIR SECONDS_PER_TARGET
@@ -19,9 +19,10 @@ declare -A corpus=(
     [markups]="$seeds/anatomy/*.mrk.json"
     [fcsv]="$seeds/anatomy/*.fcsv"
     [csv]="$seeds/landmarks/*.csv $src/resources/landmarks/*.csv"
+    [igtl]="$seeds/igtl/*.igtl"
 )
 status=0
-for name in json markups fcsv csv; do
+for name in json markups fcsv csv igtl; do
     work=$(mktemp -d)
     # shellcheck disable=SC2086 # the globs are meant to expand
     cp ${corpus[$name]} "$work/" 2> /dev/null || true
