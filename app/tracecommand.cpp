@@ -81,7 +81,7 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
     auto deviation = spline ? spline.value().chordDeviationMm(points) : Result<double>(Error{spline.error()});
     if (!deviation)
         return badInput(err, file + QStringLiteral(": ") + QString::fromStdString(deviation.error()));
-    if (deviation.value() > toleranceMm) {
+    if (const double cutMm = deviation.value(); cutMm > toleranceMm) {
         int enough = points;
         for (int round = 0; round < 20 && deviation && deviation.value() > toleranceMm; ++round) {
             // The chord's sagitta falls with the square of the spacing.
@@ -92,7 +92,7 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
                                             "than the goal tolerance (%3 mm): the tip would trace a polygon, not "
                                             "the curve; use --points %4 or more")
                                  .arg(points)
-                                 .arg(spline.value().chordDeviationMm(points).value(), 0, 'f', 2)
+                                 .arg(cutMm, 0, 'f', 2)
                                  .arg(toleranceMm, 0, 'f', 2)
                                  .arg(enough));
     }
