@@ -140,10 +140,46 @@ public:
     }
 
 private:
-    Error fail(const std::string &what) const
+    Error fail(const std::string &what) const { return failAt(m_line, column(), what); }
+
+    /// "line L, column C: limits.maxPressureKPa: what": where, and in which member.
+    Error failAt(int line, int column, const std::string &what) const
     {
-        return Error{format("line {}, column {}: {}", m_line, column(), what)};
+        const std::string path = pathText();
+        return Error{format("line {}, column {}: {}{}", line, column, path.empty() ? "" : path + ": ", what)};
     }
+
+    /// The member being read, as "limits.maxPressureKPa" or "markups[0].controlPoints[2]";
+    /// long names quoted and cut, and only the innermost part of a deep path.
+    std::string pathText() const
+    {
+        constexpr std::size_t kMaxPathChars = 120;
+        std::string out;
+        for (auto s = m_path.rbegin(); s != m_path.rend(); ++s) {
+            std::string part;
+            if (s->isIndex) {
+                part = "[" + std::to_string(s->index) + "]";
+            } else {
+                const bool plain = !s->key.empty() && s->key.size() <= kQuotedChars
+                                   && s->key.find_first_of(" .[]\"") == std::string_view::npos;
+                part = (std::next(s) == m_path.rend() ? "" : ".") + (plain ? std::string(s->key) : quote(s->key));
+            }
+            if (out.size() + part.size() > kMaxPathChars) {
+                out = "…" + (out[0] == '.' ? out.substr(1) : out);
+                break;
+            }
+            out = part + out;
+        }
+        if (!out.empty() && out[0] == '.')
+            out.erase(0, 1);
+        return out;
+    }
+
+    struct PathStep {
+        std::string_view key; ///< valid while its member is being read
+        std::size_t index = 0;
+        bool isIndex = false;
+    };
 
     int column() const { return int(m_at - m_lineStart) + 1; }
     bool atEnd() const { return m_at >= m_text.size(); }
@@ -247,9 +283,9 @@ private:
         double value = 0.0;
         const auto [end, ec] = std::from_chars(m_text.data() + start, m_text.data() + i, value);
         if (ec == std::errc::result_out_of_range || !std::isfinite(value))
-            return fail(format("{} is out of range", m_text.substr(start, i - start)));
+            return fail(format("{} is out of range", quote(m_text.substr(start, i - start), '\'')));
         if (ec != std::errc() || end != m_text.data() + i)
-            return fail(format("'{}' is not a number", m_text.substr(start, i - start)));
+            return fail(format("{} is not a number", quote(m_text.substr(start, i - start), '\'')));
         m_at = i;
         return Value::makeNumber(value, line);
     }
@@ -363,7 +399,9 @@ private:
         }
         while (true) {
             skipSpace();
+            m_path.push_back(PathStep{{}, items.size(), true});
             auto item = parseValue(depth + 1);
+            m_path.pop_back();
             if (!item)
                 return item;
             items.push_back(std::move(item).value());
@@ -397,17 +435,22 @@ private:
                 return fail("the document ends inside an object");
             if (peek() != '"')
                 return fail(format("expected a quoted member name, found '{}'", excerpt()));
+            // A repeated member is reported where its second name starts.
+            const int keyLine = m_line;
+            const int keyColumn = column();
             auto key = parseString();
             if (!key)
                 return Error{key.error()};
             if (!names.insert(key.value()).second)
-                return fail(format("the member \"{}\" appears twice", key.value()));
+                return failAt(keyLine, keyColumn, format("the member {} appears twice", quote(key.value())));
             skipSpace();
             if (atEnd() || peek() != ':')
-                return fail(format("expected ':' after \"{}\"", key.value()));
+                return fail(format("expected ':' after {}", quote(key.value())));
             ++m_at;
             skipSpace();
+            m_path.push_back(PathStep{key.value(), 0, false});
             auto value = parseValue(depth + 1);
+            m_path.pop_back();
             if (!value)
                 return value;
             members.emplace_back(std::move(key).value(), std::move(value).value());
@@ -425,6 +468,7 @@ private:
     }
 
     std::string_view m_text;
+    std::vector<PathStep> m_path;
     std::size_t m_at = 0;
     std::size_t m_lineStart = 0;
     int m_line = 1;
@@ -442,7 +486,7 @@ Status rejectUnknownMembers(const Value &object, std::initializer_list<std::stri
         std::string list;
         for (const auto k : known)
             list += (list.empty() ? "" : ", ") + std::string(k);
-        return Error{format("unknown field \"{}\" (the fields are {})", member.first, list)};
+        return Error{format("unknown field {} (the fields are {})", quote(member.first), list)};
     }
     return {};
 }

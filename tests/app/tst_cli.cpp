@@ -150,7 +150,34 @@ private slots:
                                  profileWith(dir, {{QStringLiteral("pressure"), device("serial")},
                                                    {QStringLiteral("tracker"), device("sim")}})});
         QCOMPARE(setting.exitCode, 2);
-        QVERIFY2(setting.err.contains(QStringLiteral("devices.pressure.port")), qPrintable(setting.err));
+        // The file, then the field, once: "<file>: devices.pressure.port: what is wrong".
+        QVERIFY2(setting.err.contains(QStringLiteral("bench.json: devices.pressure.port: missing;")), qPrintable(setting.err));
+        QVERIFY2(!setting.err.contains(QStringLiteral("devices.pressure: devices.pressure")), qPrintable(setting.err));
+    }
+
+    void aHugeOptionValueMakesAShortMessage()
+    {
+        // A 309-digit number and a 100 000-character word (the kernel takes up to 128 KiB an
+        // argument): each message names the option and shows only the start of the value.
+        const QString digits = QStringLiteral("1") + QString(309, QLatin1Char('0'));
+        const QString word(100000, QLatin1Char('w'));
+        const QString fit = QStringLiteral("fit");
+        const QString trace = QStringLiteral("trace");
+        const std::pair<QStringList, QString> cases[] = {
+            {{fit, sample(), QStringLiteral("--points"), digits}, QStringLiteral("--points '1000")},
+            {{fit, sample(), QStringLiteral("--points"), word}, QStringLiteral("--points 'wwww")},
+            {{trace, sample(), QStringLiteral("--seed"), word}, QStringLiteral("--seed 'wwww")},
+            {{QStringLiteral("implant"), QStringLiteral("--anchors"), digits}, QStringLiteral("--anchors '1000")},
+            {{fit, sample(), QStringLiteral("--knots"), word}, QStringLiteral("knot spacing 'wwww")},
+            {{word}, QStringLiteral("'wwww")},
+        };
+        for (const auto &[arguments, message] : cases) {
+            const Run r = run(arguments);
+            QCOMPARE(r.exitCode, 2);
+            QVERIFY2(r.err.contains(message), qPrintable(r.err.left(400)));
+            QVERIFY2(r.err.contains(QStringLiteral(" characters)")), qPrintable(r.err.left(400)));
+            QVERIFY2(r.err.size() < 300, qPrintable(r.err.left(400)));
+        }
     }
 
     void theConsoleStreamsTheRobotToSlicerOverOpenIgtLink()
@@ -195,7 +222,7 @@ private slots:
         QVERIFY(bad.waitForFinished(30000));
         QCOMPARE(bad.exitCode(), 2);
         const QString why = QString::fromLocal8Bit(bad.readAllStandardError());
-        QVERIFY2(why.contains(QStringLiteral("--igtl port: not a TCP port")), qPrintable(why));
+        QVERIFY2(why.contains(QStringLiteral("--igtl 'port': not a TCP port")), qPrintable(why));
     }
 
     void version()
@@ -515,7 +542,7 @@ private slots:
         QTest::newRow("implant anchors") << QStringList{implant, QStringLiteral("--anchors"), QStringLiteral("0")}
                                          << QStringLiteral("--anchors '0' is not a whole number from 1 to 64");
         QTest::newRow("mrk.json NaN") << QStringList{fit, data(QStringLiteral("anatomy/bad-nan.mrk.json"))}
-                                      << QStringLiteral("bad-nan.mrk.json: not valid JSON: line 6, column 36: expected a value, found 'NaN'");
+                                      << QStringLiteral("bad-nan.mrk.json: not valid JSON: line 6, column 36: markups[0].controlPoints[3].position[0]: expected a value, found 'NaN'");
         QTest::newRow("fcsv letters") << QStringList{fit, data(QStringLiteral("anatomy/bad-letters.fcsv"))}
                                       << QStringLiteral("bad-letters.fcsv: line 5: y is 'twelve', not a number");
         QTest::newRow("unknown format") << QStringList{fit, data(QStringLiteral("anatomy/make_fixtures.py"))}

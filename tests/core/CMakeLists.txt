@@ -3,6 +3,7 @@ add_executable(tst_core
     tst_balloon.cpp
     tst_closedspline.cpp
     tst_dls.cpp
+    tst_format.cpp
     tst_json.cpp
     tst_kinematics.cpp
     tst_landmarkcsv.cpp

@@ -64,3 +64,43 @@ TEST(Json, BoundsNestingInsteadOfOverflowingTheStack)
     ASSERT_FALSE(doc.ok());
     EXPECT_NE(doc.error().find("nested deeper"), std::string::npos) << doc.error();
 }
+
+TEST(Json, ADuplicateMemberIsNamedWhereItsSecondNameStarts)
+{
+    auto doc = parse("{\n  \"limits\": {\"maxPressureKPa\": 1,\n    \"maxPressureKPa\": 100}\n}");
+    ASSERT_FALSE(doc.ok());
+    EXPECT_EQ(doc.error(), "line 3, column 5: limits: the member \"maxPressureKPa\" appears twice");
+}
+
+TEST(Json, MessagesCapWhatTheyQuote)
+{
+    // A 10 MB member name repeated, and a 400-digit number: the message names them, short.
+    const std::string key(10 * 1024 * 1024, 'k');
+    auto twice = parse("{\"" + key + "\": 1, \"" + key + "\": 2}");
+    ASSERT_FALSE(twice.ok());
+    EXPECT_LT(twice.error().size(), 200u) << twice.error().substr(0, 300);
+    EXPECT_NE(twice.error().find("appears twice"), std::string::npos);
+    EXPECT_NE(twice.error().find("(10485760 characters)"), std::string::npos) << twice.error();
+
+    auto huge = parse("[1" + std::string(400, '0') + "]");
+    ASSERT_FALSE(huge.ok());
+    EXPECT_LT(huge.error().size(), 200u) << huge.error();
+    EXPECT_NE(huge.error().find("out of range"), std::string::npos) << huge.error();
+    EXPECT_NE(huge.error().find("(401 characters)"), std::string::npos) << huge.error();
+}
+
+TEST(Json, AnErrorNamesTheMemberItIsIn)
+{
+    auto doc = parse("{\"markups\": [{\"position\": [1, NaN]}]}");
+    ASSERT_FALSE(doc.ok());
+    EXPECT_EQ(doc.error(), "line 1, column 31: markups[0].position[1]: expected a value, found 'NaN'");
+    // A deep path keeps its innermost part, and stays short.
+    std::string deep;
+    for (int i = 0; i < 150; ++i)
+        deep += "{\"level\": ";
+    auto nested = parse(deep + "tru");
+    ASSERT_FALSE(nested.ok());
+    EXPECT_LT(nested.error().size(), 200u) << nested.error();
+    EXPECT_EQ(nested.error().rfind("line 1, column 1501: …level.level.", 0), 0u) << nested.error();
+    EXPECT_NE(nested.error().find(".level: expected a value"), std::string::npos) << nested.error();
+}
