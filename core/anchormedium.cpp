@@ -27,7 +27,7 @@ Result<AnchorMedium> parseAnchorMedium(std::string_view text)
         return AnchorMedium::EF30;
     if (lower == "tissue")
         return AnchorMedium::Tissue;
-    return Error{format("unknown anchor medium \"{}\": expected \"ef30\" or \"tissue\"", text)};
+    return Error{format("unknown anchor medium {}: expected \"ef30\" or \"tissue\"", quote(text))};
 }
 
 MediumPreset mediumPreset(AnchorMedium medium)

@@ -62,7 +62,7 @@ Result<KnotSpacing> parseKnotSpacing(std::string_view name)
         return KnotSpacing::ChordLength;
     if (name == "centripetal")
         return KnotSpacing::Centripetal;
-    return Error{format("knot spacing '{}' is not one of uniform, chord, centripetal", name)};
+    return Error{format("knot spacing {} is not one of uniform, chord, centripetal", quote(name, '\''))};
 }
 
 Result<ClosedSpline> ClosedSpline::fit(std::span<const Eigen::Vector3d> p, KnotSpacing spacing)

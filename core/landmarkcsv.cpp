@@ -87,11 +87,11 @@ Result<std::vector<Eigen::Vector3d>> parseLandmarkCsv(std::string_view text)
         for (int axis = 0; axis < 3; ++axis) {
             double value = 0.0;
             if (!parseDouble(fields[axis], value))
-                return Error{format("line {}: {} is '{}', not a number", lineNumber, kAxis[axis],
-                                    fields[axis])};
+                return Error{format("line {}: {} is {}, not a number", lineNumber, kAxis[axis],
+                                    quote(fields[axis], '\''))};
             if (!std::isfinite(value))
-                return Error{format("line {}: {} is '{}', not a finite number", lineNumber,
-                                    kAxis[axis], fields[axis])};
+                return Error{format("line {}: {} is {}, not a finite number", lineNumber,
+                                    kAxis[axis], quote(fields[axis], '\''))};
             if (std::abs(value) > kMaxCoordinateMm)
                 return Error{format("line {}: {} is {} mm, beyond ±{} mm: not a coordinate in mm",
                                     lineNumber, kAxis[axis], value, kMaxCoordinateMm)};

@@ -79,10 +79,7 @@ bool parseDouble(std::string_view text, double &value)
 
 std::string shown(std::string_view field)
 {
-    field = trim(field);
-    if (field.size() > 24)
-        return "'" + std::string(field.substr(0, 24)) + "...'";
-    return "'" + std::string(field) + "'";
+    return quote(trim(field), '\'');
 }
 
 } // namespace

@@ -3,6 +3,8 @@
 
 #include "filebytes.h"
 
+#include "core/format.h"
+
 namespace coil::anatomy {
 
 const std::vector<std::unique_ptr<LandmarkReader>> &landmarkReaders()
@@ -32,7 +34,7 @@ Result<LandmarkSet> readLandmarks(const std::string &path)
     for (const auto &reader : landmarkReaders())
         known += (known.empty() ? "" : ", ") + std::string(reader->formatName());
     const std::string ext = lowerExtension(path);
-    return Error{path + ": " + (ext.empty() ? std::string("has no extension") : "'" + ext + "' is not a landmark format")
+    return Error{path + ": " + (ext.empty() ? std::string("has no extension") : quote(ext, '\'') + " is not a landmark format")
                  + "; expected one of: " + known};
 }
 

@@ -39,8 +39,8 @@ Result<double> unitToMm(const Value &units, const std::string &path)
     if (units.isString()) {
         const double scale = scaleOf(units.string());
         if (scale == 0.0)
-            return Error{format("{} is \"{}\"; expected a length unit: mm, um, cm or m",
-                                where(path, units), units.string())};
+            return Error{format("{} is {}; expected a length unit: mm, um, cm or m",
+                                where(path, units), quote(units.string()))};
         return scale;
     }
     if (units.isArray()) {
@@ -102,8 +102,8 @@ Result<LandmarkSet> MarkupsJsonReader::parse(std::string_view text, const std::s
     if (!schema || !schema->isString())
         return fail("has no \"@schema\" string: not a 3D Slicer markups file");
     if (schema->string().find(kSchemaStem) == std::string::npos)
-        return fail(format("{} is \"{}\"; this reader takes markups schema 1.0.x", where("@schema", *schema),
-                           schema->string()));
+        return fail(format("{} is {}; this reader takes markups schema 1.0.x", where("@schema", *schema),
+                           quote(schema->string())));
 
     const Value *markups = root.find("markups");
     if (!markups || !markups->isArray())
@@ -145,7 +145,7 @@ Result<LandmarkSet> MarkupsJsonReader::parse(std::string_view text, const std::s
         const auto parsed = system->isString() ? parseCoordinateSystem(system->string()) : std::nullopt;
         if (!parsed)
             return fail(format("{} is {}; expected \"LPS\" or \"RAS\"", where(base + ".coordinateSystem", *system),
-                               system->isString() ? "\"" + system->string() + "\"" : json::typeName(system->type())));
+                               system->isString() ? quote(system->string()) : json::typeName(system->type())));
         set.source = {*parsed, true};
     }
     double scaleToMm = 1.0;
@@ -169,7 +169,7 @@ Result<LandmarkSet> MarkupsJsonReader::parse(std::string_view text, const std::s
         std::string label;
         if (const Value *l = point.find("label"); l && l->isString())
             label = l->string();
-        const std::string name = label.empty() ? path : format("{} \"{}\"", path, label);
+        const std::string name = label.empty() ? path : format("{} {}", path, quote(label));
 
         if (const Value *status = point.find("positionStatus")) {
             if (!status->isString())
@@ -178,8 +178,8 @@ Result<LandmarkSet> MarkupsJsonReader::parse(std::string_view text, const std::s
             const std::string &s = status->string();
             if (s != "defined") {
                 if (s != "undefined" && s != "preview" && s != "missing")
-                    return fail(format("{} is \"{}\"; expected defined, undefined, preview or missing",
-                                       where(path + ".positionStatus", *status), s));
+                    return fail(format("{} is {}; expected defined, undefined, preview or missing",
+                                       where(path + ".positionStatus", *status), quote(s)));
                 set.warnings.push_back(format("{}: skipped {}: its position is {}", source, name, s));
                 continue;
             }
@@ -198,7 +198,7 @@ Result<LandmarkSet> MarkupsJsonReader::parse(std::string_view text, const std::s
             const Value &c = position->array()[std::size_t(axis)];
             if (!c.isNumber())
                 return fail(format("{}[{}] is {}, not a number", where(path + ".position", *position), axis,
-                                   c.isString() ? "\"" + c.string() + "\"" : json::typeName(c.type())));
+                                   c.isString() ? quote(c.string()) : json::typeName(c.type())));
             p[axis] = c.number() * scaleToMm;
             if (!std::isfinite(p[axis]))
                 return fail(format("{}[{}] is out of range", where(path + ".position", *position), axis));

@@ -2,6 +2,8 @@
 #include "meshreader.h"
 
 #include "filebytes.h"
+
+#include "core/format.h"
 #include "polydatafile.h"
 
 #include <exception>
@@ -105,7 +107,7 @@ Result<SurfaceMesh> readAnatomy(const std::string &path, const AnatomyOptions &o
     for (const auto &reader : meshReaders())
         known += (known.empty() ? "" : ", ") + std::string(reader->formatName());
     const std::string ext = lowerExtension(path);
-    return Error{path + ": " + (ext.empty() ? std::string("has no extension") : "'" + ext + "' is not an anatomy format")
+    return Error{path + ": " + (ext.empty() ? std::string("has no extension") : quote(ext, '\'') + " is not an anatomy format")
                  + "; expected one of: " + known};
 }
 

@@ -132,7 +132,7 @@ Result<Geometry> nrrdGeometry(const std::string &path)
         else if (space == "right-anterior-superior" || space == "RAS")
             g.source = {CoordinateSystem::RAS, true};
         else
-            return Error{format("{}: NRRD space '{}' is not one this reader takes (LPS or RAS)", path, space)};
+            return Error{format("{}: NRRD space {} is not one this reader takes (LPS or RAS)", path, quote(space, '\''))};
     }
     if (const auto it = fields.find("space directions"); it != fields.end()) {
         const auto v = numbers(it->second);
@@ -149,7 +149,7 @@ Result<Geometry> nrrdGeometry(const std::string &path)
     if (const auto it = fields.find("space origin"); it != fields.end()) {
         const auto v = numbers(it->second);
         if (v.size() != 3)
-            return Error{format("{}: NRRD 'space origin' is '{}'; expected (x,y,z)", path, it->second)};
+            return Error{format("{}: NRRD 'space origin' is {}; expected (x,y,z)", path, quote(it->second, '\''))};
         origin << v[0], v[1], v[2];
     }
     g.indexToLpsMm.topLeftCorner<3, 3>() = directions;

@@ -42,7 +42,7 @@ Result<CameraCalibration> fromJson(const json::Value &root)
     const json::Value *schema = root.find("schema");
     if (!schema->isString() || schema->string() != kSchema)
         return Error{format("schema: expected \"{}\", found {}", kSchema,
-                            schema->isString() ? "\"" + schema->string() + "\"" : json::typeName(schema->type()))};
+                            schema->isString() ? quote(schema->string()) : json::typeName(schema->type()))};
 
     CameraCalibration camera;
     const auto size = numbers(root.find("imageSize"), "imageSize");

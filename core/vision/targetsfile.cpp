@@ -28,7 +28,7 @@ Result<TargetPlan> fromJson(const json::Value &root)
         return Error{format("schema: missing (expected \"{}\")", kSchema)};
     if (!schema->isString() || schema->string() != kSchema)
         return Error{format("schema: expected \"{}\", found {}", kSchema,
-                            schema->isString() ? "\"" + schema->string() + "\"" : json::typeName(schema->type()))};
+                            schema->isString() ? quote(schema->string()) : json::typeName(schema->type()))};
 
     const json::Value *targets = root.find("targetsMm");
     if (!targets)

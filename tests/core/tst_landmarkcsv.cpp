@@ -59,3 +59,23 @@ TEST(LandmarkCsv, WrittenPointsReadBack)
     ASSERT_EQ(back.value().size(), 2u);
     EXPECT_LT((back.value()[0] - points[0]).norm(), 1e-7);
 }
+
+TEST(LandmarkCsv, AHugeFieldMakesAShortMessage)
+{
+    // A 10 MB field and a 309-digit number: the message names the line and the axis, and
+    // shows the start of the value and its length, not the whole of it.
+    const std::string big(10 * 1024 * 1024, 'a');
+    const std::string digits = "1" + std::string(309, '0');
+    struct Case {
+        std::string text;
+        const char *message;
+    };
+    for (const Case &c : {Case{"1,2,3\n4," + big + ",6\n", "line 2: y is 'aaaa"},
+                          Case{"1,2,3\n4,5," + digits + "\n", "line 2: z is '1000"}}) {
+        const auto points = parseLandmarkCsv(c.text);
+        ASSERT_FALSE(points.ok());
+        EXPECT_LT(points.error().size(), 300u) << points.error().substr(0, 400);
+        EXPECT_EQ(points.error().rfind(c.message, 0), 0u) << points.error().substr(0, 400);
+        EXPECT_NE(points.error().find(" characters)"), std::string::npos) << points.error().substr(0, 400);
+    }
+}
