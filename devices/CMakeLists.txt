@@ -6,6 +6,7 @@ add_library(coilpilot_devices STATIC
     device.cpp device.h
     deviceregistry.cpp deviceregistry.h
     devicetypes.cpp devicetypes.h
+    settingtext.cpp settingtext.h
     wirebytes.h
     motionstage.h
     replay/replaydevices.cpp replay/replaydevices.h

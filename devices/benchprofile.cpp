@@ -1,6 +1,11 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "benchprofile.h"
 
+#include "settingtext.h"
+
+#include "core/format.h"
+#include "core/json.h"
+
 #include <QFile>
 #include <QFileInfo>
 #include <QJsonArray>
@@ -42,7 +47,7 @@ public:
         const double value = v.toDouble(std::numeric_limits<double>::quiet_NaN());
         if (!v.isDouble() || !std::isfinite(value) || value < min || value > max) {
             fail(field(key) + " must be a number from " + text(min) + " to " + text(max)
-                 + ", got " + shown(v));
+                 + ", got " + shownValue(v));
             return;
         }
         out = value;
@@ -64,7 +69,7 @@ public:
         if (v.isUndefined() || !m_error.empty())
             return;
         if (!v.isString() || v.toString().isEmpty()) {
-            fail(field(key) + " must be a non-empty string, got " + shown(v));
+            fail(field(key) + " must be a non-empty string, got " + shownValue(v));
             return;
         }
         out = v.toString().toStdString();
@@ -84,13 +89,13 @@ public:
         const QJsonArray array = v.toArray();
         if (!v.isArray() || array.size() != size) {
             fail(field(key) + " must be an array of " + std::to_string(size) + " numbers, got "
-                 + shown(v));
+                 + shownValue(v));
             return;
         }
         for (int i = 0; i < size; ++i) {
             if (!array[i].isDouble()) {
                 fail(field(key) + "[" + std::to_string(i) + "] must be a number, got "
-                     + shown(array[i]));
+                     + shownValue(array[i]));
                 return;
             }
             set(i, array[i].toDouble());
@@ -105,7 +110,7 @@ public:
         if (v.isUndefined() || !m_error.empty())
             return;
         if (!v.isObject()) {
-            fail(field(key) + " must be an object, got " + shown(v));
+            fail(field(key) + " must be an object, got " + shownValue(v));
             return;
         }
         Reader inner(v.toObject(), field(key), m_error);
@@ -120,7 +125,7 @@ public:
             return;
         for (auto it = m_object.begin(); it != m_object.end(); ++it) {
             if (!m_seen.contains(it.key())) {
-                fail(field(it.key().toStdString().c_str()) + " is not a known field");
+                fail(fieldName(m_path, it.key()) + " is not a known field");
                 return;
             }
         }
@@ -139,20 +144,6 @@ private:
     static std::string text(double v)
     {
         return QString::number(v, 'g', 10).toStdString();
-    }
-    static std::string shown(const QJsonValue &v)
-    {
-        if (v.isString())
-            return "\"" + v.toString().toStdString() + "\"";
-        if (v.isDouble())
-            return text(v.toDouble());
-        if (v.isBool())
-            return v.toBool() ? "true" : "false";
-        if (v.isNull())
-            return "null";
-        if (v.isArray())
-            return "an array of " + std::to_string(v.toArray().size());
-        return "an object";
     }
 
     QJsonObject m_object;
@@ -299,12 +290,34 @@ void readDevices(Reader &r, std::map<std::string, DeviceSpec> &devices)
         devices[role] = DeviceSpec{o.value(QLatin1String("driver")).toString().toStdString(), o};
     }
     r.finish();
+    if (r.failed())
+        return;
+    // One serial port cannot serve two devices: each would read the other's bytes (a pump
+    // report parsed as torque samples, or worse, the pump taking the handle's bytes as
+    // commands). A "port" that is a number is a TCP port, not a serial one.
+    for (auto a = devices.begin(); a != devices.end(); ++a) {
+        const QJsonValue portA = a->second.settings.value(QLatin1String("port"));
+        if (!portA.isString() || portA.toString().isEmpty())
+            continue;
+        for (auto b = std::next(a); b != devices.end(); ++b) {
+            if (b->second.settings.value(QLatin1String("port")) != portA)
+                continue;
+            r.fail(r.field(a->first.c_str()) + ".port and " + r.field(b->first.c_str()) + ".port are both "
+                   + shownValue(portA) + ": one serial port cannot serve two devices");
+            return;
+        }
+    }
 }
 
 } // namespace
 
 Result<BenchProfile> parseBenchProfile(const QByteArray &json, const std::string &source)
 {
+    // The strict reader first: QJsonDocument keeps the last of two members of the same name,
+    // so that "maxPressureKPa": 1, "maxPressureKPa": 100 would run at 100 kPa. The strict
+    // reader refuses that (and NaN, comments, trailing commas) with the line and column.
+    if (auto strict = json::parse(std::string_view(json.constData(), std::size_t(json.size()))); !strict)
+        return Error{source + ": " + strict.error()};
     QJsonParseError parseError;
     const QJsonDocument doc = QJsonDocument::fromJson(json, &parseError);
     if (parseError.error != QJsonParseError::NoError)
@@ -314,6 +327,7 @@ Result<BenchProfile> parseBenchProfile(const QByteArray &json, const std::string
         return Error{source + ": a bench profile is a JSON object"};
 
     BenchProfile profile;
+    profile.source = source;
     profile.sourceJson = json;
     std::string error;
     Reader root(doc.object(), {}, error);
@@ -373,6 +387,10 @@ Result<BenchProfile> parseBenchProfile(const QByteArray &json, const std::string
     root.object("tools", [&](Reader &r) {
         r.string("tip", profile.tipTool);
         r.string("reference", profile.referenceTool);
+        // One sensor in both roles: tracing would follow the plate and report every goal reached.
+        if (!r.failed() && profile.tipTool == profile.referenceTool)
+            r.fail("tools.tip and tools.reference are both " + quote(profile.tipTool)
+                   + ": the tip and the plate need two sensors");
     });
     root.markSeen("devices");
     const QJsonValue devices = doc.object().value(QLatin1String("devices"));

@@ -138,6 +138,8 @@ struct BenchProfile {
     TorqueCalibrationSpec torqueCalibration;
     std::map<std::string, DeviceSpec> devices;
     SimParams sim;
+    /// Where the profile was read from (a file name, "the edited profile"), for messages.
+    std::string source;
     /// The JSON the profile was read from, for the session file.
     QByteArray sourceJson;
 };

@@ -11,6 +11,8 @@
 #include "sim/simbench.h"
 #include "sim/simdevices.h"
 
+#include "core/format.h"
+
 namespace coil::devices {
 
 Bench::Bench() = default;
@@ -59,7 +61,7 @@ Result<SessionReader *> replayOf(const DeviceRegistry::Context &c)
     if (!c.bench.replay) {
         const QString path = c.spec.settings.value(QStringLiteral("session")).toString();
         if (path.isEmpty())
-            return Error{"the replay driver needs settings.session, the session file to play"};
+            return Error{"devices." + c.role + ".session: the replay driver needs the session file to play"};
         auto reader = SessionReader::open(path);
         if (!reader)
             return Error{reader.error()};
@@ -156,6 +158,9 @@ std::vector<std::string> DeviceRegistry::drivers(const std::string &role) const
 
 Result<Bench> DeviceRegistry::create(const BenchProfile &profile, std::uint64_t seed) const
 {
+    const auto inProfile = [&](const std::string &what) {
+        return Error{profile.source.empty() ? what : profile.source + ": " + what};
+    };
     Bench bench;
     for (const auto &[role, spec] : profile.devices) {
         const Factory *factory = nullptr;
@@ -167,18 +172,23 @@ Result<Bench> DeviceRegistry::create(const BenchProfile &profile, std::uint64_t 
             std::string known;
             for (const auto &name : drivers(role))
                 known += (known.empty() ? "" : ", ") + name;
-            return Error{profile.name + ": devices." + role + ".driver \"" + spec.driver
-                         + "\" is not available (this build has: " + known + ")"};
+            return inProfile("devices." + role + ".driver " + quote(spec.driver)
+                             + " is not available (this build has: " + known + ")");
         }
-        auto device = (*factory)(Context{profile, spec, seed, bench});
-        if (!device)
-            return Error{"devices." + role + ": " + device.error()};
+        auto device = (*factory)(Context{profile, spec, role, seed, bench});
+        if (!device) {
+            // "<file>: devices.torque.address: what is wrong". A driver names the setting it
+            // refuses, and the simulated bench its sim.* field; anything else is the role's.
+            const std::string &what = device.error();
+            const bool named = what.rfind("devices." + role + ".", 0) == 0 || what.rfind("sim.", 0) == 0;
+            return inProfile(named ? what : "devices." + role + ": " + what);
+        }
         Status placed = role == "pressure" ? take(std::move(device).value(), bench.pressure, role)
                         : role == "tracker" ? take(std::move(device).value(), bench.tracker, role)
                         : role == "torque"  ? take(std::move(device).value(), bench.torque, role)
                                             : take(std::move(device).value(), bench.stage, role);
         if (!placed)
-            return Error{placed.error()};
+            return inProfile(placed.error());
     }
     return bench;
 }

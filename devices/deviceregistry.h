@@ -51,6 +51,7 @@ public:
     struct Context {
         const BenchProfile &profile;
         const DeviceSpec &spec;
+        const std::string &role; ///< "pressure", "tracker", "torque" or "stage"
         std::uint64_t seed;
         Bench &bench; ///< the bench being built (its sim, once made)
     };

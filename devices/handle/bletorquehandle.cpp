@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "bletorquehandle.h"
 
+#include "devices/settingtext.h"
+
 #include "core/format.h"
 
 #include <QBluetoothAddress>
@@ -31,19 +33,20 @@ Result<BleTorqueHandle::Settings> BleTorqueHandle::settingsFrom(const QJsonObjec
             continue;
         if (key == "address") {
             if (!v.isString() || QBluetoothAddress(v.toString()).isNull())
-                return Error{"devices.torque.address must be the handle's Bluetooth address, for example "
-                             "\"C4:4F:33:12:34:56\""};
+                return Error{"devices.torque.address: must be the handle's Bluetooth address, for example "
+                             "\"C4:4F:33:12:34:56\", got " + shownValue(v)};
             s.address = v.toString();
         } else if (key == "silenceMs") {
             if (!v.isDouble() || v.toDouble() != std::floor(v.toDouble()) || v.toDouble() < 50 || v.toDouble() > 5000)
-                return Error{"devices.torque.silenceMs must be a whole number from 50 to 5000"};
+                return Error{"devices.torque.silenceMs: must be a whole number from 50 to 5000, got " + shownValue(v)};
             s.silenceMs = int(v.toDouble());
         } else {
-            return Error{"devices.torque." + key + " is not a setting of the Bluetooth handle (address, silenceMs)"};
+            return Error{fieldName("devices.torque", it.key()) + ": not a setting of the Bluetooth handle (address, silenceMs)"};
         }
     }
     if (s.address.isEmpty())
-        return Error{"devices.torque.address must be the handle's Bluetooth address, for example \"C4:4F:33:12:34:56\""};
+        return Error{"devices.torque.address: missing; it is the handle's Bluetooth address, for example "
+                     "\"C4:4F:33:12:34:56\""};
     return s;
 }
 

@@ -2,6 +2,7 @@
 #include "serialtorquehandle.h"
 
 #include "devices/serial/serialport.h"
+#include "devices/settingtext.h"
 
 #include "core/format.h"
 
@@ -24,22 +25,23 @@ Result<SerialTorqueHandle::Settings> SerialTorqueHandle::settingsFrom(const QJso
             continue;
         if (key == "port") {
             if (!v.isString() || v.toString().isEmpty())
-                return Error{"devices.torque.port must name the serial port, for example \"/dev/rfcomm0\""};
+                return Error{"devices.torque.port: must name the serial port, for example \"/dev/rfcomm0\", got "
+                             + shownValue(v)};
             s.port = v.toString();
         } else if (key == "baud") {
             if (!whole(1200, 4000000))
-                return Error{"devices.torque.baud must be a whole number from 1200 to 4000000"};
+                return Error{"devices.torque.baud: must be a whole number from 1200 to 4000000, got " + shownValue(v)};
             s.baud = qint32(v.toDouble());
         } else if (key == "silenceMs") {
             if (!whole(50, 5000))
-                return Error{"devices.torque.silenceMs must be a whole number from 50 to 5000"};
+                return Error{"devices.torque.silenceMs: must be a whole number from 50 to 5000, got " + shownValue(v)};
             s.silenceMs = int(v.toDouble());
         } else {
-            return Error{"devices.torque." + key + " is not a setting of the serial handle (port, baud, silenceMs)"};
+            return Error{fieldName("devices.torque", it.key()) + ": not a setting of the serial handle (port, baud, silenceMs)"};
         }
     }
     if (s.port.isEmpty())
-        return Error{"devices.torque.port must name the serial port, for example \"/dev/rfcomm0\""};
+        return Error{"devices.torque.port: missing; it names the serial port, for example \"/dev/rfcomm0\""};
     return s;
 }
 

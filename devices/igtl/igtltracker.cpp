@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "igtltracker.h"
 
+#include "devices/settingtext.h"
+
 #include "core/format.h"
 
 #include <igtlMessageHeader.h>
@@ -37,31 +39,40 @@ Result<IgtlTracker::Settings> IgtlTracker::settingsFrom(const QJsonObject &json,
             continue;
         if (key == "host") {
             if (!v.isString() || v.toString().isEmpty())
-                return Error{"devices.tracker.host must name the OpenIGTLink server, for example \"localhost\""};
+                return Error{"devices.tracker.host: must name the OpenIGTLink server, for example \"localhost\", got "
+                             + shownValue(v)};
             s.host = v.toString();
         } else if (key == "port") {
             if (!v.isDouble() || v.toDouble() != std::floor(v.toDouble()) || v.toDouble() < 1 || v.toDouble() > 65535)
-                return Error{"devices.tracker.port must be a TCP port, 1 to 65535 (18944 is OpenIGTLink's)"};
+                return Error{"devices.tracker.port: must be a TCP port, 1 to 65535 (18944 is OpenIGTLink's), got "
+                             + shownValue(v)};
             s.port = quint16(v.toDouble());
         } else if (key == "tools") {
             if (!v.isObject() || v.toObject().isEmpty())
-                return Error{"devices.tracker.tools must map device names to tools, for example {\"TipToTracker\": \"Tip\"}"};
+                return Error{"devices.tracker.tools: must map device names to tools, for example {\"TipToTracker\": \"Tip\"}, "
+                             "got " + shownValue(v)};
             s.tools.clear();
             const QJsonObject tools = v.toObject();
             for (auto t = tools.begin(); t != tools.end(); ++t) {
+                const std::string field = fieldName("devices.tracker.tools", t.key());
                 if (!t.value().isString() || t.value().toString().isEmpty())
-                    return Error{"devices.tracker.tools." + t.key().toStdString() + " must name a tool"};
+                    return Error{field + ": must name a tool, got " + shownValue(t.value())};
                 if (t.key().toUtf8().size() > 20)
-                    return Error{"devices.tracker.tools." + t.key().toStdString()
-                                 + ": an OpenIGTLink device name has at most 20 characters"};
-                s.tools[t.key().toStdString()] = t.value().toString().toStdString();
+                    return Error{field + ": an OpenIGTLink device name has at most 20 characters"};
+                const std::string tool = t.value().toString().toStdString();
+                // Two devices feeding one tool: its pose would jump between two sensors.
+                for (const auto &[device, named] : s.tools)
+                    if (named == tool)
+                        return Error{field + ": " + quote(tool) + " is already the tool of " + quote(device)};
+                s.tools[t.key().toStdString()] = tool;
             }
         } else if (key == "rateHz") {
             if (!v.isDouble() || v.toDouble() < 1 || v.toDouble() > 1000)
-                return Error{"devices.tracker.rateHz must be a number from 1 to 1000"};
+                return Error{"devices.tracker.rateHz: must be a number from 1 to 1000, got " + shownValue(v)};
             s.rateHz = v.toDouble();
         } else {
-            return Error{"devices.tracker." + key + " is not a setting of the OpenIGTLink tracker (host, port, tools, rateHz)"};
+            return Error{fieldName("devices.tracker", it.key())
+                         + ": not a setting of the OpenIGTLink tracker (host, port, tools, rateHz)"};
         }
     }
     return s;

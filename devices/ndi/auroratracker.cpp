@@ -2,6 +2,7 @@
 #include "auroratracker.h"
 
 #include "devices/serial/serialport.h"
+#include "devices/settingtext.h"
 #include "devices/wirebytes.h"
 
 #include "core/format.h"
@@ -9,6 +10,7 @@
 #include <QJsonArray>
 #include <QSerialPort>
 
+#include <algorithm>
 #include <cmath>
 
 namespace coil::devices {
@@ -53,40 +55,48 @@ Result<AuroraTracker::Settings> AuroraTracker::settingsFrom(const QJsonObject &j
             continue;
         if (key == "port") {
             if (!v.isString() || v.toString().isEmpty())
-                return Error{"devices.tracker.port must name the serial port, for example \"/dev/ttyUSB0\""};
+                return Error{"devices.tracker.port: must name the serial port, for example \"/dev/ttyUSB0\", got "
+                             + shownValue(v)};
             s.port = v.toString();
         } else if (key == "baud") {
             if (!v.isDouble() || !commDigit(qint32(v.toDouble())) || v.toDouble() != std::floor(v.toDouble()))
-                return Error{"devices.tracker.baud must be one the Aurora has: 9600, 14400, 19200, 38400, 57600, "
-                             "115200, 230400, 921600 or 1228739"};
+                return Error{"devices.tracker.baud: must be one the Aurora has: 9600, 14400, 19200, 38400, 57600, "
+                             "115200, 230400, 921600 or 1228739, got " + shownValue(v)};
             s.baud = qint32(v.toDouble());
         } else if (key == "mode") {
             if (v.toString() != QLatin1String("bx") && v.toString() != QLatin1String("tx"))
-                return Error{"devices.tracker.mode must be \"bx\" (binary) or \"tx\" (text)"};
+                return Error{"devices.tracker.mode: must be \"bx\" (binary) or \"tx\" (text), got " + shownValue(v)};
             s.binary = v.toString() == QLatin1String("bx");
         } else if (key == "reset") {
             if (v.toString() != QLatin1String("break") && v.toString() != QLatin1String("nul"))
-                return Error{"devices.tracker.reset must be \"break\" or \"nul\" (an emulator behind a pseudo-terminal)"};
+                return Error{"devices.tracker.reset: must be \"break\" or \"nul\" (an emulator behind a pseudo-terminal), got "
+                             + shownValue(v)};
             s.resetByNul = v.toString() == QLatin1String("nul");
         } else if (key == "tools") {
             if (!v.isArray() || v.toArray().isEmpty())
-                return Error{"devices.tracker.tools must list the tool names, in the order the tracker enables them"};
+                return Error{"devices.tracker.tools: must list the tool names, in the order the tracker enables them, got "
+                             + shownValue(v)};
             s.tools.clear();
             for (const QJsonValue &t : v.toArray()) {
                 if (!t.isString() || t.toString().isEmpty())
-                    return Error{"devices.tracker.tools must list names (strings)"};
-                s.tools.push_back(t.toString().toStdString());
+                    return Error{"devices.tracker.tools: must list names (strings), got " + shownValue(t)};
+                const std::string tool = t.toString().toStdString();
+                // Two handles under one name: one of them would never be read.
+                if (std::find(s.tools.begin(), s.tools.end(), tool) != s.tools.end())
+                    return Error{"devices.tracker.tools: " + quote(tool) + " is listed twice"};
+                s.tools.push_back(tool);
             }
         } else if (key == "rateHz") {
             if (!v.isDouble() || v.toDouble() < 1 || v.toDouble() > 100)
-                return Error{"devices.tracker.rateHz must be a number from 1 to 100"};
+                return Error{"devices.tracker.rateHz: must be a number from 1 to 100, got " + shownValue(v)};
             s.rateHz = v.toDouble();
         } else {
-            return Error{"devices.tracker." + key + " is not a setting of the Aurora (port, baud, mode, reset, tools, rateHz)"};
+            return Error{fieldName("devices.tracker", it.key())
+                         + ": not a setting of the Aurora (port, baud, mode, reset, tools, rateHz)"};
         }
     }
     if (s.port.isEmpty())
-        return Error{"devices.tracker.port must name the serial port, for example \"/dev/ttyUSB0\""};
+        return Error{"devices.tracker.port: missing; it names the serial port, for example \"/dev/ttyUSB0\""};
     return s;
 }
 

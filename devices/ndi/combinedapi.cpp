@@ -51,11 +51,11 @@ Result<std::string> splitCrc(std::string_view line, const char *what)
     if (!line.empty() && line.back() == '\r')
         line.remove_suffix(1);
     if (line.size() < 4)
-        return Error{format("{} '{}' is too short to carry a CRC", what, line)};
+        return Error{format("{} {} is too short to carry a CRC", what, quote(line, '\''))};
     const std::string_view body = line.substr(0, line.size() - 4);
     const auto crc = fromHex(line.substr(line.size() - 4));
     if (!crc)
-        return Error{format("{} ends in '{}', not a four-hex CRC", what, line.substr(line.size() - 4))};
+        return Error{format("{} ends in {}, not a four-hex CRC", what, quote(line.substr(line.size() - 4), '\''))};
     const std::uint16_t computed = crc16(body);
     if (*crc != computed)
         return Error{format("{} CRC is {}, its bytes give {}", what, wire::hex(*crc, 4), wire::hex(computed, 4))};
@@ -124,7 +124,7 @@ Result<TrackingFrame> parseTx(std::string_view payload)
         return truncated();
     const auto n = fromHex(*count);
     if (!n)
-        return Error{format("the TX handle count is '{}', not hex", *count)};
+        return Error{format("the TX handle count is {}, not hex", quote(*count, '\''))};
     for (std::uint32_t h = 0; h < *n; ++h) {
         HandleFrame f;
         const auto handle = take(2);
@@ -132,7 +132,7 @@ Result<TrackingFrame> parseTx(std::string_view payload)
             return truncated();
         const auto id = fromHex(*handle);
         if (!id)
-            return Error{format("handle '{}' is not hex", *handle)};
+            return Error{format("handle {} is not hex", quote(*handle, '\''))};
         f.handle = int(*id);
         bool hasPose = true;
         for (const auto &[word, status] : {std::pair{std::string_view("MISSING"), PoseStatus::Missing},
@@ -153,7 +153,7 @@ Result<TrackingFrame> parseTx(std::string_view payload)
                     return truncated();
                 const auto v = signedField(*text, 1e-4);
                 if (!v)
-                    return Error{format("handle {}: quaternion field '{}' is not a signed number", *handle, *text)};
+                    return Error{format("handle {}: quaternion field {} is not a signed number", *handle, quote(*text, '\''))};
                 f.q[i] = *v;
             }
             for (int i = 0; i < 3; ++i) {
@@ -162,7 +162,7 @@ Result<TrackingFrame> parseTx(std::string_view payload)
                     return truncated();
                 const auto v = signedField(*text, 1e-2);
                 if (!v)
-                    return Error{format("handle {}: position field '{}' is not a signed number", *handle, *text)};
+                    return Error{format("handle {}: position field {} is not a signed number", *handle, quote(*text, '\''))};
                 f.positionMm[i] = *v;
             }
             const auto rms = take(6);
@@ -170,7 +170,7 @@ Result<TrackingFrame> parseTx(std::string_view payload)
                 return truncated();
             const auto v = signedField(*rms, 1e-4);
             if (!v)
-                return Error{format("handle {}: RMS error '{}' is not a signed number", *handle, *rms)};
+                return Error{format("handle {}: RMS error {} is not a signed number", *handle, quote(*rms, '\''))};
             f.rmsError = *v;
         }
         if (f.status != PoseStatus::Disabled) {
@@ -191,7 +191,7 @@ Result<TrackingFrame> parseTx(std::string_view payload)
         if (!newline)
             return truncated();
         if (*newline != "\n")
-            return Error{format("handle {}: '{}' where the line should end", *handle, *newline)};
+            return Error{format("handle {}: {} where the line should end", *handle, quote(*newline, '\''))};
         out.handles.push_back(f);
     }
     const auto system = take(4);
@@ -199,7 +199,7 @@ Result<TrackingFrame> parseTx(std::string_view payload)
         return truncated();
     const auto s = fromHex(*system);
     if (!s)
-        return Error{format("the system status '{}' is not hex", *system)};
+        return Error{format("the system status {} is not hex", quote(*system, '\''))};
     out.systemStatus = std::uint16_t(*s);
     if (at != payload.size())
         return Error{format("{} characters after the system status", payload.size() - at)};
@@ -333,7 +333,7 @@ Result<std::vector<std::pair<int, int>>> parsePhsr(std::string_view payload)
         return Error{"the PHSR reply is empty"};
     const auto n = fromHex(payload.substr(0, 2));
     if (!n || payload.size() != 2 + 5 * std::size_t(*n))
-        return Error{format("the PHSR reply '{}' is not NN then NN five-hex entries", payload.substr(0, 40))};
+        return Error{format("the PHSR reply {} is not NN then NN five-hex entries", quote(payload, '\''))};
     std::vector<std::pair<int, int>> out;
     for (std::size_t i = 0; i < *n; ++i) {
         const auto h = fromHex(payload.substr(2 + 5 * i, 2));

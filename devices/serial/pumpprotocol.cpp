@@ -49,7 +49,7 @@ std::optional<T> number(std::string_view text)
 
 Error notANumber(std::string_view field, std::string_view text)
 {
-    return Error{format("{} is '{}', not a number", field, text.substr(0, 20))};
+    return Error{format("{} is {}, not a number", field, quote(text, '\''))};
 }
 
 /// A number with `decimals` places, whatever the process's C locale (QCoreApplication sets
@@ -99,7 +99,7 @@ Result<Report> parseReport(std::string_view line)
         }
         const auto state = pumpStateFrom(f[11]);
         if (!state)
-            return Error{format("the state is '{}', not IDLE, RUN or FAULT", f[11])};
+            return Error{format("the state is {}, not IDLE, RUN or FAULT", quote(f[11], '\''))};
         r.telemetry.state = *state;
         return r;
     }
@@ -114,7 +114,7 @@ Result<Report> parseReport(std::string_view line)
     };
     if (w[0] == "ID") {
         if (w.size() != 4 || w[1] != "coilpump")
-            return Error{format("'{}' is not a coilpump identity (ID coilpump <version> <channels>)", line)};
+            return Error{format("{} is not a coilpump identity (ID coilpump <version> <channels>)", quote(line, '\''))};
         r.kind = Report::Kind::Identity;
         r.word = std::string(w[2]);
         r.detail = std::string(w[3]);
@@ -138,7 +138,7 @@ Result<Report> parseReport(std::string_view line)
         r.detail = rest(2);
         return r;
     }
-    return Error{format("'{}' is not a controller report", line.substr(0, 40))};
+    return Error{format("{} is not a controller report", quote(line, '\''))};
 }
 
 std::string formatTelemetry(const Telemetry &t)
@@ -183,7 +183,7 @@ Result<Command> parseCommand(std::string_view line)
     const auto channel = [&](std::size_t i) -> Status {
         const auto ch = number<int>(w[i]);
         if (!ch || *ch < 1 || *ch > 3)
-            return Error{format("channel '{}' is not 1, 2 or 3", w[i])};
+            return Error{format("channel {} is not 1, 2 or 3", quote(w[i], '\''))};
         c.channel = *ch;
         return {};
     };
@@ -236,7 +236,7 @@ Result<Command> parseCommand(std::string_view line)
         c.sequence = *v;
         return c;
     }
-    return Error{format("'{}' is not a command", verb.substr(0, 20))};
+    return Error{format("{} is not a command", quote(verb, '\''))};
 }
 
 } // namespace coil::devices::pump

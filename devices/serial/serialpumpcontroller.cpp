@@ -3,6 +3,8 @@
 
 #include "serialport.h"
 
+#include "devices/settingtext.h"
+
 #include "core/format.h"
 
 #include <QElapsedTimer>
@@ -31,12 +33,14 @@ Result<SerialPumpController::Settings> SerialPumpController::settingsFrom(const 
         const auto integer = [&](int lo, int hi) -> Result<int> {
             const double v = it.value().toDouble(std::nan(""));
             if (!it.value().isDouble() || v != std::floor(v) || v < lo || v > hi)
-                return Error{format("devices.pressure.{} must be a whole number from {} to {}", key.toStdString(), lo, hi)};
+                return Error{format("{}: must be a whole number from {} to {}, got {}", fieldName("devices.pressure", key), lo,
+                                    hi, shownValue(it.value()))};
             return int(v);
         };
         if (key == QLatin1String("port")) {
             if (!it.value().isString() || it.value().toString().isEmpty())
-                return Error{"devices.pressure.port must name the serial port, for example \"/dev/ttyACM0\""};
+                return Error{"devices.pressure.port: must name the serial port, for example \"/dev/ttyACM0\", got "
+                             + shownValue(it.value())};
             s.port = it.value().toString();
         } else if (key == QLatin1String("baud")) {
             auto v = integer(1200, 4000000);
@@ -59,13 +63,13 @@ Result<SerialPumpController::Settings> SerialPumpController::settingsFrom(const 
                 return Error{v.error()};
             s.silenceMs = v.value();
         } else {
-            return Error{format("devices.pressure.{} is not a setting of the serial pump controller (port, baud, "
+            return Error{format("{}: not a setting of the serial pump controller (port, baud, "
                                 "telemetryRateHz, handshakeMs, silenceMs)",
-                                key.toStdString())};
+                                fieldName("devices.pressure", key))};
         }
     }
     if (s.port.isEmpty())
-        return Error{"devices.pressure.port must name the serial port, for example \"/dev/ttyACM0\""};
+        return Error{"devices.pressure.port: missing; it names the serial port, for example \"/dev/ttyACM0\""};
     return s;
 }
 

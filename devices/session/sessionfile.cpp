@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "sessionfile.h"
 
+#include "core/format.h"
+
 #include <QFile>
 #include <QFileInfo>
 #include <QJsonArray>
@@ -575,7 +577,7 @@ Result<std::unique_ptr<SessionReader>> SessionReader::open(const QString &path)
     bool ok = false;
     const int schema = meta["schema"].toInt(&ok);
     if (!ok || schema < 1)
-        return r->fail("meta.schema \"" + meta["schema"].toStdString() + "\" is not a schema version");
+        return r->fail("meta.schema " + quote(meta["schema"].toStdString()) + " is not a schema version");
     if (schema > kSessionSchema)
         return r->fail("written by a newer CoilPilot (session schema " + std::to_string(schema)
                        + "; this one reads up to " + std::to_string(kSessionSchema) + ")");

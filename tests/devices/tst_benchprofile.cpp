@@ -18,7 +18,7 @@ QByteArray defaultProfileJson()
 }
 
 /// The default profile with one field replaced: "limits.maxPressureKPa" → value.
-QByteArray withField(const char *section, const char *key, const char *value)
+QByteArray withField(const char *section, const char *key, const QByteArray &value)
 {
     QByteArray json = defaultProfileJson();
     const QByteArray pattern = QByteArray(QByteArray("\"") + key + "\":");
@@ -79,7 +79,7 @@ TEST(BenchProfile, ErrorsNameTheField)
         {QByteArray("{\"schema\": 1, \"devices\": {\"tracker\": {\"driver\": \"sim\"}}}"),
          "devices.pressure is missing"},
         {QByteArray("{\"schema\": 2}"), "schema must be a number from 1 to 1"},
-        {QByteArray("{\"schema\": 1, "), "bench.json: not valid JSON at byte"},
+        {QByteArray("{\"schema\": 1, "), "bench.json: line 1, column 15: the document ends inside an object"},
         {QByteArray("[1, 2]"), "a bench profile is a JSON object"},
     };
     for (const Bad &bad : cases) {
@@ -194,4 +194,142 @@ TEST(BenchProfile, TorqueCalibrationPairsMustFitAMonotonicCurve)
     ASSERT_FALSE(text.ok());
     EXPECT_NE(text.error().find("torqueCalibration.pairsCountsNmm[1] must be [counts, N·mm]"), std::string::npos)
         << text.error();
+}
+
+TEST(BenchProfile, ARepeatedFieldIsRefusedWhereItIsNotTheLastOneRead)
+{
+    // "maxPressureKPa": 1, "maxPressureKPa": 100 used to run at 100 kPa: the last one won.
+    QByteArray ceiling = defaultProfileJson();
+    ceiling.replace("\"maxPressureKPa\": 100,", "\"maxPressureKPa\": 1, \"maxPressureKPa\": 100,");
+    auto twice = parseBenchProfile(ceiling, "bench.json");
+    ASSERT_FALSE(twice.ok());
+    EXPECT_EQ(twice.error(), "bench.json: line 12, column 26: limits: the member \"maxPressureKPa\" appears twice");
+
+    QByteArray limits = defaultProfileJson();
+    limits.replace("\"tools\":", "\"limits\": {\"maxPressureKPa\": 100},\n  \"tools\":");
+    auto block = parseBenchProfile(limits, "bench.json");
+    ASSERT_FALSE(block.ok());
+    EXPECT_EQ(block.error(), "bench.json: line 18, column 3: the member \"limits\" appears twice");
+
+    QByteArray pressure = defaultProfileJson();
+    pressure.replace("\"tracker\": { \"driver\": \"sim\" },",
+                     "\"tracker\": { \"driver\": \"sim\" },\n    \"pressure\": { \"driver\": \"serial\", \"port\": \"/dev/ttyACM0\" },");
+    auto role = parseBenchProfile(pressure, "bench.json");
+    ASSERT_FALSE(role.ok());
+    EXPECT_EQ(role.error(), "bench.json: line 23, column 5: devices: the member \"pressure\" appears twice");
+}
+
+TEST(BenchProfile, WhatQtWouldReadTheStrictReaderRefusesToo)
+{
+    QByteArray comma = defaultProfileJson();
+    comma.replace("\"standOffMm\": 6 }", "\"standOffMm\": 6, }");
+    auto trailing = parseBenchProfile(comma, "bench.json");
+    ASSERT_FALSE(trailing.ok());
+    EXPECT_EQ(trailing.error().rfind("bench.json: line 19, column ", 0), 0u) << trailing.error();
+    EXPECT_NE(trailing.error().find("plate: expected a quoted member name"), std::string::npos) << trailing.error();
+
+    auto nan = parseBenchProfile(withField("limits", "maxPressureKPa", "NaN"), "bench.json");
+    ASSERT_FALSE(nan.ok());
+    EXPECT_NE(nan.error().find("bench.json: line 12, column 23: limits.maxPressureKPa: expected a value, found 'NaN'"),
+              std::string::npos)
+        << nan.error();
+}
+
+TEST(BenchProfile, TheTipAndTheReferenceAreTwoSensors)
+{
+    // The trace would follow the plate and report each goal reached.
+    auto same = parseBenchProfile(withField("tools", "tip", "\"Plate\""), "bench.json");
+    ASSERT_FALSE(same.ok());
+    EXPECT_EQ(same.error(),
+              "bench.json: tools.tip and tools.reference are both \"Plate\": the tip and the plate need two sensors");
+}
+
+TEST(BenchProfile, TwoDevicesOnOneSerialPortAreRefused)
+{
+    QByteArray json = defaultProfileJson();
+    json.replace("\"pressure\": { \"driver\": \"sim\" }", "\"pressure\": { \"driver\": \"serial\", \"port\": \"/dev/ttyACM0\" }");
+    json.replace("\"torque\": { \"driver\": \"sim\" }", "\"torque\": { \"driver\": \"serial\", \"port\": \"/dev/ttyACM0\" }");
+    auto shared = parseBenchProfile(json, "bench.json");
+    ASSERT_FALSE(shared.ok());
+    EXPECT_EQ(shared.error(), "bench.json: devices.pressure.port and devices.torque.port are both \"/dev/ttyACM0\": "
+                              "one serial port cannot serve two devices");
+    json.replace("\"torque\": { \"driver\": \"serial\", \"port\": \"/dev/ttyACM0\" }",
+                 "\"torque\": { \"driver\": \"serial\", \"port\": \"/dev/ttyACM1\" }");
+    EXPECT_TRUE(parseBenchProfile(json, "bench.json").ok());
+}
+
+TEST(BenchProfile, ADeviceSettingErrorNamesTheFileAndTheFieldOnce)
+{
+    struct Bad {
+        const char *role;
+        const char *device;
+        const char *message;
+    };
+    const Bad cases[] = {
+        {"torque", R"({ "driver": "ble", "address": "xyz" })",
+         "bench.json: devices.torque.address: must be the handle's Bluetooth address, for example "
+         "\"C4:4F:33:12:34:56\", got \"xyz\""},
+        {"torque", R"({ "driver": "serial", "port": "/dev/rfcomm0", "baud": 7 })",
+         "bench.json: devices.torque.baud: must be a whole number from 1200 to 4000000, got 7"},
+        {"pressure", R"({ "driver": "serial" })",
+         "bench.json: devices.pressure.port: missing; it names the serial port, for example \"/dev/ttyACM0\""},
+        {"pressure", R"({ "driver": "serial", "port": "/dev/ttyACM0", "speed": 3 })",
+         "bench.json: devices.pressure.speed: not a setting of the serial pump controller (port, baud, "
+         "telemetryRateHz, handshakeMs, silenceMs)"},
+        {"tracker", R"({ "driver": "aurora", "port": "/dev/ttyUSB0", "mode": "fast" })",
+         "bench.json: devices.tracker.mode: must be \"bx\" (binary) or \"tx\" (text), got \"fast\""},
+        {"tracker", R"({ "driver": "aurora", "port": "/dev/ttyUSB0", "tools": ["Tip", "Plate", "Tip"] })",
+         "bench.json: devices.tracker.tools: \"Tip\" is listed twice"},
+        {"tracker", R"({ "driver": "openigtlink", "port": 0 })",
+         "bench.json: devices.tracker.port: must be a TCP port, 1 to 65535 (18944 is OpenIGTLink's), got 0"},
+        {"tracker", R"({ "driver": "openigtlink", "tools": {"TipToTracker": "Tip", "PlateToTracker": "Tip"} })",
+         "bench.json: devices.tracker.tools.TipToTracker: \"Tip\" is already the tool of \"PlateToTracker\""},
+        {"tracker", R"({ "driver": "replay" })",
+         "bench.json: devices.tracker.session: the replay driver needs the session file to play"},
+    };
+    for (const Bad &bad : cases) {
+        QByteArray json = defaultProfileJson();
+        const QByteArray simRole = QByteArray("\"") + bad.role + "\": { \"driver\": \"sim\" }";
+        ASSERT_TRUE(json.contains(simRole)) << bad.role;
+        json.replace(simRole, QByteArray(QByteArray("\"") + bad.role + "\": " + bad.device));
+        const auto profile = parseBenchProfile(json, "bench.json");
+        ASSERT_TRUE(profile.ok()) << profile.error();
+        const auto bench = DeviceRegistry::instance().create(profile.value(), 1);
+        ASSERT_FALSE(bench.ok()) << bad.device;
+        EXPECT_EQ(bench.error(), bad.message);
+    }
+}
+
+TEST(BenchProfile, AHugeValueMakesAShortMessageThatStillNamesTheField)
+{
+    const std::string big(10 * 1024 * 1024, 'a');
+    struct Case {
+        QByteArray json;
+        const char *field;
+    };
+    const Case cases[] = {
+        {withField("limits", "maxPressureKPa", ("\"" + big + "\"").c_str()), "limits.maxPressureKPa"},
+        {withField("limits", "maxPressureKPa", ("1" + std::string(309, '0')).c_str()), "limits.maxPressureKPa"},
+        {withField("limits", "maxPressureKPa", ("1" + std::string(308, '0')).c_str()), "limits.maxPressureKPa"},
+        {withField("geometry", "chamberOffsetMm", ("\"" + big + "\"").c_str()), "geometry.chamberOffsetMm"},
+        {withField("plate", "standOffMm", "1, \"" + QByteArray::fromStdString(big) + "\": 2"), "plate"},
+    };
+    for (const Case &c : cases) {
+        const auto profile = parseBenchProfile(c.json, "bench.json");
+        ASSERT_FALSE(profile.ok()) << c.field;
+        EXPECT_LT(profile.error().size(), 300u) << profile.error().substr(0, 400);
+        EXPECT_EQ(profile.error().rfind("bench.json: ", 0), 0u) << profile.error().substr(0, 400);
+        EXPECT_NE(profile.error().find(c.field), std::string::npos) << profile.error().substr(0, 400);
+    }
+    // A device setting: the registry's message is as short.
+    QByteArray json = defaultProfileJson();
+    json.replace("\"torque\": { \"driver\": \"sim\" }",
+                 QByteArray::fromStdString("\"torque\": { \"driver\": \"ble\", \"address\": \"" + big + "\" }"));
+    const auto profile = parseBenchProfile(json, "bench.json");
+    ASSERT_TRUE(profile.ok()) << profile.error().substr(0, 400);
+    const auto bench = DeviceRegistry::instance().create(profile.value(), 1);
+    ASSERT_FALSE(bench.ok());
+    EXPECT_LT(bench.error().size(), 300u) << bench.error().substr(0, 400);
+    EXPECT_NE(bench.error().find("bench.json: devices.torque.address: "), std::string::npos);
+    EXPECT_NE(bench.error().find("(10485760 characters)"), std::string::npos);
 }
