@@ -12,6 +12,7 @@ add_library(coilpilot_app STATIC
     loopdata.h
     measurecommand.cpp measurecommand.h
     measurement.cpp measurement.h
+    optiontext.h
     probe.cpp probe.h
     probecommand.cpp probecommand.h
     replaycommand.cpp replaycommand.h

@@ -2,6 +2,7 @@
 #include "fitcommand.h"
 
 #include "landmarkfile.h"
+#include "optiontext.h"
 
 #include "core/closedspline.h"
 #include "core/landmarkcsv.h"
@@ -48,8 +49,8 @@ int runFitCommand(const QStringList &arguments, QTextStream &out, QTextStream &e
     bool numeric = false;
     const int count = parser.value(points).toInt(&numeric);
     if (!numeric || count < 3 || count > kMaxPathPoints)
-        return badInput(err, QStringLiteral("--points '%1' is not a whole number from 3 to %2")
-                                 .arg(parser.value(points))
+        return badInput(err, QStringLiteral("--points %1 is not a whole number from 3 to %2")
+                                 .arg(quotedOption(parser.value(points)))
                                  .arg(kMaxPathPoints));
     const auto spacing = parseKnotSpacing(parser.value(knots).toStdString());
     if (!spacing)

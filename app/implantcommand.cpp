@@ -3,6 +3,7 @@
 
 #include "controlengine.h"
 #include "landmarkfile.h"
+#include "optiontext.h"
 #include "measurement.h"
 #include "report.h"
 #include "scriptedoperator.h"
@@ -148,12 +149,12 @@ int runImplantCommand(const QStringList &arguments, QTextStream &out, QTextStrea
     bool ok = false;
     const double radiusMm = parser.value(radiusOption).toDouble(&ok);
     if (!ok || !(radiusMm > 0.0 && radiusMm <= 30.0))
-        return badInput(err, QStringLiteral("--circle-radius-mm '%1' is not a radius from 0 to 30 mm")
-                                 .arg(parser.value(radiusOption)));
+        return badInput(err, QStringLiteral("--circle-radius-mm %1 is not a radius from 0 to 30 mm")
+                                 .arg(quotedOption(parser.value(radiusOption))));
     const int anchors = parser.value(anchorsOption).toInt(&ok);
     if (!ok || anchors < 1 || anchors > 64)
-        return badInput(err, QStringLiteral("--anchors '%1' is not a whole number from 1 to 64")
-                                 .arg(parser.value(anchorsOption)));
+        return badInput(err, QStringLiteral("--anchors %1 is not a whole number from 1 to 64")
+                                 .arg(quotedOption(parser.value(anchorsOption))));
     const auto medium = parseAnchorMedium(parser.value(mediumOption).toStdString());
     if (!medium)
         return badInput(err, QStringLiteral("--medium: ") + QString::fromStdString(medium.error()));

@@ -5,6 +5,7 @@
 #include "fitcommand.h"
 #include "implantcommand.h"
 #include "measurecommand.h"
+#include "optiontext.h"
 #include "probecommand.h"
 #include "replaycommand.h"
 #include "replaycontroller.h"
@@ -174,7 +175,8 @@ int runConsole(int argc, char **argv)
         bool ok = false;
         const uint port = parser.value(igtlOption).toUInt(&ok);
         if (!ok || port < 1 || port > 65535) {
-            std::fprintf(stderr, "coilpilot: --igtl %s: not a TCP port (1 to 65535)\n", qPrintable(parser.value(igtlOption)));
+            std::fprintf(stderr, "coilpilot: --igtl %s: not a TCP port (1 to 65535)\n",
+                         qPrintable(coil::app::quotedOption(parser.value(igtlOption))));
             return 2;
         }
         auto server = coil::devices::IgtlServer::listen(quint16(port));
@@ -278,7 +280,8 @@ int main(int argc, char **argv)
         return 0;
     }
     if (argc >= 2 && argv[1][0] != '-') {
-        std::fprintf(stderr, "coilpilot: '%s' is not a command (fit, trace, implant, measure, replay, probe; see coilpilot --help)\n", argv[1]);
+        std::fprintf(stderr, "coilpilot: %s is not a command (fit, trace, implant, measure, replay, probe; see coilpilot --help)\n",
+                     coil::quote(argv[1], '\'').c_str());
         return 2;
     }
     return runConsole(argc, argv);

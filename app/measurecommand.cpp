@@ -2,6 +2,7 @@
 #include "measurecommand.h"
 
 #include "measurement.h"
+#include "optiontext.h"
 #include "report.h"
 
 #include <QCommandLineParser>
@@ -42,7 +43,7 @@ int runMeasureCommand(const QStringList &arguments, QTextStream &out, QTextStrea
     request.imagePath = parser.positionalArguments().front();
     request.markerSideMm = parser.value(markerOption).toDouble(&ok);
     if (!ok || !(request.markerSideMm >= 1.0 && request.markerSideMm <= 500.0))
-        return badInput(err, QStringLiteral("--marker-mm '%1' is not a side from 1 to 500 mm").arg(parser.value(markerOption)));
+        return badInput(err, QStringLiteral("--marker-mm %1 is not a side from 1 to 500 mm").arg(quotedOption(parser.value(markerOption))));
     request.targetsPath = parser.value(targetsOption);
     request.calibrationPath = parser.value(calibrationOption);
 

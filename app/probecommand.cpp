@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "probecommand.h"
 
+#include "optiontext.h"
 #include "probe.h"
 #include "report.h"
 
@@ -42,7 +43,7 @@ int runProbeCommand(const QStringList &arguments, QTextStream &out, QTextStream 
     bool ok = false;
     const double seconds = parser.value(secondsOption).toDouble(&ok);
     if (!ok || seconds < 0.5 || seconds > 60.0)
-        return badInput(err, QStringLiteral("--seconds '%1' is not a number from 0.5 to 60").arg(parser.value(secondsOption)));
+        return badInput(err, QStringLiteral("--seconds %1 is not a number from 0.5 to 60").arg(quotedOption(parser.value(secondsOption))));
     const QString profilePath = parser.positionalArguments().front();
     auto profile = loadBenchProfile(profilePath);
     if (!profile)

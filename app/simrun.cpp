@@ -3,6 +3,8 @@
 
 #include "controlengine.h"
 
+#include "core/format.h"
+
 #include <QCommandLineParser>
 
 namespace coil::app {
@@ -22,14 +24,14 @@ Result<SimRunInput> readSimRun(const QCommandLineParser &parser, const SimRunOpt
     bool ok = false;
     const qulonglong seed = parser.value(options.seed).toULongLong(&ok);
     if (!ok)
-        return Error{"--seed '" + parser.value(options.seed).toStdString() + "' is not a whole number"};
+        return Error{"--seed " + quote(parser.value(options.seed).toStdString(), '\'') + " is not a whole number"};
     auto profile = devices::loadBenchProfile(parser.value(options.profile));
     if (!profile)
         return Error{profile.error()};
     for (const auto &[role, spec] : profile.value().devices)
         if (spec.driver != "sim")
-            return Error{std::string(command) + " runs on the simulated bench, but devices." + role + " is \""
-                         + spec.driver + "\""};
+            return Error{std::string(command) + " runs on the simulated bench, but devices." + role + " is "
+                         + quote(spec.driver)};
     return SimRunInput{std::move(profile).value(), parser.value(options.profile), seed};
 }
 

@@ -3,6 +3,7 @@
 
 #include "controlengine.h"
 #include "landmarkfile.h"
+#include "optiontext.h"
 #include "report.h"
 #include "sessionrecorder.h"
 #include "simrun.h"
@@ -53,8 +54,8 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
     bool ok = false;
     const int points = parser.value(pointsOption).toInt(&ok);
     if (!ok || points < 3 || points > 100000)
-        return badInput(err, QStringLiteral("--points '%1' is not a whole number from 3 to 100000")
-                                 .arg(parser.value(pointsOption)));
+        return badInput(err, QStringLiteral("--points %1 is not a whole number from 3 to 100000")
+                                 .arg(quotedOption(parser.value(pointsOption))));
     auto input = readSimRun(parser, run, "trace");
     if (!input)
         return badInput(err, QString::fromStdString(input.error()));
