@@ -290,7 +290,8 @@ Result<TrackingFrame> parseBx(std::span<const std::uint8_t> bytes)
             if (f.status == PoseStatus::Valid && (f.portStatus & kPortOutOfVolume))
                 f.status = PoseStatus::OutOfVolume;
         }
-        for (double v : {f.q[0], f.q[1], f.q[2], f.q[3], f.positionMm[0], f.positionMm[1], f.positionMm[2]})
+        // The RMS error too (found by fuzz_combinedapi): it is shown and recorded with the pose.
+        for (double v : {f.q[0], f.q[1], f.q[2], f.q[3], f.positionMm[0], f.positionMm[1], f.positionMm[2], f.rmsError})
             if (!std::isfinite(v))
                 return Error{format("handle {}: a transform value is not finite", f.handle)};
         out.handles.push_back(f);

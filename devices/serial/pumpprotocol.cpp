@@ -56,7 +56,9 @@ Error notANumber(std::string_view field, std::string_view text)
 /// it from the environment: printf would write "1,50" under LANG=de_DE on the wire).
 std::string fixed(double v, int decimals)
 {
-    char buffer[64];
+    // Room for the largest double in fixed notation (309 digits) and its decimals: a smaller
+    // buffer made to_chars fail, and a finite value went on the wire as "nan".
+    char buffer[400];
     const auto [end, error] = std::to_chars(buffer, buffer + sizeof buffer, v, std::chars_format::fixed, decimals);
     return error == std::errc() ? std::string(buffer, end) : std::string("nan");
 }

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 using namespace coil::devices;
 using namespace coil::devices::ndi;
 
@@ -85,6 +87,16 @@ TEST(CombinedApi, BxRoundTripsAndRefusesWhatIsDamaged)
     wrongStart[0] = 0x00;
     EXPECT_NE(bxLength(wrongStart).error().find("not C4 A5"), std::string::npos);
     EXPECT_FALSE(parseBx(std::span(bytes).first(bytes.size() - 3)));
+}
+
+TEST(CombinedApi, ABxPoseWhoseRmsErrorIsNotFiniteIsRefused)
+{
+    // Found by fuzz_combinedapi: the transform was checked, its RMS error was not.
+    TrackingFrame f;
+    f.handles.push_back({0x0A, PoseStatus::Valid, {1, 0, 0, 0}, {1, 2, 3}, std::nan(""), 0x01, 5});
+    auto parsed = parseBx(encodeBx(f));
+    ASSERT_FALSE(parsed);
+    EXPECT_NE(parsed.error().find("handle 10: a transform value is not finite"), std::string::npos) << parsed.error();
 }
 
 TEST(CombinedApi, DamagedTextRepliesSayWhatIsWrong)

@@ -97,6 +97,19 @@ TEST(PumpProtocol, TheWireIsTheSameWhateverTheLocale)
     std::setlocale(LC_ALL, "C");
 }
 
+TEST(PumpProtocol, ALargeNumberIsWrittenAsANumberNotNan)
+{
+    // Found by fuzz_pump: a gain of 8.9e82 needs 83 digits in fixed notation; the codec's
+    // 64-byte buffer made to_chars fail and "nan" went on the wire.
+    auto pid = pump::parseCommand("PID 1 250.0000 600.0000 0" + std::string(83, '8') + ".0000");
+    ASSERT_TRUE(pid) << pid.error();
+    const std::string written = pump::formatCommand(pid.value());
+    EXPECT_EQ(written.find("nan"), std::string::npos) << written;
+    auto again = pump::parseCommand(written);
+    ASSERT_TRUE(again) << again.error();
+    EXPECT_EQ(again.value().gains[2], pid.value().gains[2]);
+}
+
 TEST(PumpProtocol, BadLinesSayWhatIsWrong)
 {
     const std::pair<const char *, const char *> cases[] = {

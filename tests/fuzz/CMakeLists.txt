@@ -3,7 +3,10 @@
 # while the console builds with GCC:
 #   cmake -S tests/fuzz -B build/fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++ && cmake --build build/fuzz
 #   build/fuzz/fuzz_markups corpus/ -max_total_time=60
-# The test suite runs each one briefly (run_fuzzers.sh). The parsers are Qt- and VTK-free.
+# The test suite runs each one briefly (run_fuzzers.sh). The parsers are VTK-free; all but
+# the bench profile's are Qt-free too. The profile's target links Debian's Qt6Core (built by
+# GCC, not instrumented): what the fuzzer sees and sanitizes is our code and Qt's inline
+# code in it, which is the part of the profile reader that can be wrong.
 cmake_minimum_required(VERSION 3.25)
 project(CoilPilotFuzz LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 20)
@@ -33,3 +36,35 @@ foreach(name json markups fcsv csv)
     add_executable(fuzz_${name} fuzz_${name}.cpp)
     target_link_libraries(fuzz_${name} PRIVATE parsers)
 endforeach()
+
+# The wire codecs of the pump controller and of the Aurora (NDI Combined API).
+add_library(wire STATIC
+    ${root}/core/loopstate.cpp
+    ${root}/devices/devicetypes.cpp
+    ${root}/devices/serial/pumpprotocol.cpp
+    ${root}/devices/ndi/combinedapi.cpp
+)
+target_include_directories(wire PUBLIC ${root})
+target_link_libraries(wire PUBLIC Eigen3::Eigen)
+foreach(name pump combinedapi)
+    add_executable(fuzz_${name} fuzz_${name}.cpp)
+    target_link_libraries(fuzz_${name} PRIVATE wire)
+endforeach()
+
+# The bench profile: the strict JSON reader, then the profile's fields.
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core)
+add_library(profile STATIC
+    ${root}/core/balloon.cpp
+    ${root}/core/dls.cpp
+    ${root}/core/json.cpp
+    ${root}/core/kinematics.cpp
+    ${root}/core/planner.cpp
+    ${root}/core/torquecalibration.cpp
+    ${root}/devices/benchprofile.cpp
+    ${root}/devices/settingtext.cpp
+)
+target_include_directories(profile PUBLIC ${root})
+target_link_libraries(profile PUBLIC Eigen3::Eigen Qt6::Core)
+target_compile_definitions(profile PUBLIC QT_NO_CAST_FROM_ASCII QT_NO_CAST_TO_ASCII QT_USE_QSTRINGBUILDER)
+add_executable(fuzz_profile fuzz_profile.cpp)
+target_link_libraries(fuzz_profile PRIVATE profile)

@@ -19,9 +19,12 @@ declare -A corpus=(
     [markups]="$seeds/anatomy/*.mrk.json"
     [fcsv]="$seeds/anatomy/*.fcsv"
     [csv]="$seeds/landmarks/*.csv $src/resources/landmarks/*.csv"
+    [profile]="$seeds/profiles/*.json $src/resources/profiles/*.json"
+    [pump]="$src/tests/fuzz/seeds/pump/*"
+    [combinedapi]="$src/tests/fuzz/seeds/combinedapi/*"
 )
 status=0
-for name in json markups fcsv csv; do
+for name in json markups fcsv csv profile pump combinedapi; do
     work=$(mktemp -d)
     # shellcheck disable=SC2086 # the globs are meant to expand
     cp ${corpus[$name]} "$work/" 2> /dev/null || true
