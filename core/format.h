@@ -45,31 +45,38 @@ std::string format(std::string_view pattern, const Args &...args)
 /// How many characters of a value a message shows.
 inline constexpr std::size_t kQuotedChars = 60;
 
-/// `text` between two `mark`s, for a message that shows a value the user gave. A
-/// longer text than kQuotedChars characters (UTF-8 code points) is cut there, at a character
+/// `text` between two `mark`s, for a message that shows a value the user gave. A text
+/// longer than kQuotedChars characters (UTF-8 code points) is cut there, at a character
 /// boundary, and followed by an ellipsis and its full length — `"aaaa…" (10485760
 /// characters)` — so that a 10 MB field or a 309-digit number cannot make a 10 MB message.
-/// Control characters are shown as '?' so that the message stays on one line.
+/// Control characters, and bytes that are not UTF-8 (each one character), are shown as '?',
+/// so that the message stays one line of text.
 /// (Not "quoted": std::quoted would win overload resolution for a std::string argument.)
 inline std::string quote(std::string_view text, char mark = '"')
 {
-    const auto isLead = [](char c) { return (static_cast<unsigned char>(c) & 0xC0) != 0x80; };
+    const auto byte = [&](std::size_t i) { return static_cast<unsigned char>(text[i]); };
     std::string out(1, mark);
-    std::size_t shown = 0;
-    std::size_t i = 0;
-    for (; i < text.size(); ++i) {
-        const char c = text[i];
-        if (isLead(c) && shown++ == kQuotedChars)
-            break;
-        const auto u = static_cast<unsigned char>(c);
-        out += (u < 0x20 || u == 0x7F) ? '?' : c;
+    std::size_t characters = 0;
+    for (std::size_t i = 0; i < text.size(); ++characters) {
+        const unsigned char u = byte(i);
+        std::size_t length = u >= 0xC2 && u <= 0xDF ? 2 : u >= 0xE0 && u <= 0xEF ? 3 : u >= 0xF0 && u <= 0xF4 ? 4 : 1;
+        for (std::size_t k = 1; k < length; ++k) {
+            if (i + k >= text.size() || (byte(i + k) & 0xC0) != 0x80) {
+                length = 1; // a sequence cut short: its first byte is one bad character
+                break;
+            }
+        }
+        if (characters < kQuotedChars) {
+            if (length > 1)
+                out.append(text, i, length);
+            else
+                out += (u >= 0x20 && u < 0x7F) ? char(u) : '?'; // control, or not UTF-8
+        }
+        i += length == 1 && u >= 0x80 ? 1 : length;
     }
-    if (i == text.size())
+    if (characters <= kQuotedChars)
         return out + mark;
-    std::size_t length = shown - 1;
-    for (; i < text.size(); ++i)
-        length += isLead(text[i]) ? 1 : 0;
-    return out + "…" + mark + " (" + std::to_string(length) + " characters)";
+    return out + "…" + mark + " (" + std::to_string(characters) + " characters)";
 }
 
 } // namespace coil

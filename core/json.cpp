@@ -160,8 +160,12 @@ private:
             if (s->isIndex) {
                 part = "[" + std::to_string(s->index) + "]";
             } else {
+                // A name of letters, digits and punctuation as it is; any other quoted, so that
+                // a line break or a dot in a member's name cannot garble the message.
                 const bool plain = !s->key.empty() && s->key.size() <= kQuotedChars
-                                   && s->key.find_first_of(" .[]\"") == std::string_view::npos;
+                                   && std::all_of(s->key.begin(), s->key.end(), [](char c) {
+                                          return c > ' ' && c < 0x7F && c != '.' && c != '[' && c != ']' && c != '"';
+                                      });
                 part = (std::next(s) == m_path.rend() ? "" : ".") + (plain ? std::string(s->key) : quote(s->key));
             }
             if (out.size() + part.size() > kMaxPathChars) {
@@ -382,7 +386,7 @@ private:
                 appendUtf8(out, cp);
                 break;
             }
-            default: return fail(format("'\\{}' is not a JSON escape", e));
+            default: return fail(format("{} is not a JSON escape", quote(std::string{'\\', e}, '\'')));
             }
         }
     }

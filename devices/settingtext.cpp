@@ -5,13 +5,19 @@
 
 #include <QJsonArray>
 
+#include <algorithm>
+
 namespace coil::devices {
 
 std::string fieldName(std::string_view parent, const QString &key)
 {
     const std::string name = key.toStdString();
-    const bool plain = key.size() <= qsizetype(kQuotedChars) && !name.empty()
-                       && name.find_first_of(" .\"\t\n\r") == std::string::npos;
+    // Letters, digits and punctuation as they are; any other name quoted (and cut), so that
+    // a line break or a dot in a key cannot garble the message.
+    const bool plain = name.size() <= kQuotedChars && !name.empty()
+                       && std::all_of(name.begin(), name.end(), [](char c) {
+                              return c > ' ' && c < 0x7F && c != '.' && c != '[' && c != ']' && c != '"';
+                          });
     std::string out(parent);
     if (!out.empty())
         out += '.';

@@ -34,3 +34,13 @@ TEST(Quoted, KeepsTheMessageOnOneLine)
 {
     EXPECT_EQ(quote("a\nb\tc\x7F"), "\"a?b?c?\"");
 }
+
+TEST(Quoted, CutsBytesThatAreNotUtf8AsWell)
+{
+    // Found by fuzz_combinedapi: 400 continuation bytes were no characters, and all shown.
+    const std::string stray(400, '\x98');
+    EXPECT_EQ(quote(stray), "\"" + std::string(60, '?') + "…\" (400 characters)");
+    // A sequence cut short is one bad character; the character after it is kept.
+    EXPECT_EQ(quote("a\xC3" "b\xE2\x82"), "\"a?b??\"");
+    EXPECT_EQ(quote("\xE2\x82\xAC"), "\"\xE2\x82\xAC\""); // €
+}

@@ -104,3 +104,22 @@ TEST(Json, AnErrorNamesTheMemberItIsIn)
     EXPECT_EQ(nested.error().rfind("line 1, column 1501: …level.level.", 0), 0u) << nested.error();
     EXPECT_NE(nested.error().find(".level: expected a value"), std::string::npos) << nested.error();
 }
+
+TEST(Json, AnErrorIsOneLineWhateverTheInput)
+{
+    // Found by fuzz_profile: a backslash before a line break put the break in the message.
+    for (const char *text : {"{\"name\": \"a\\\n\"}", "[\"\\\x01\"]"}) {
+        auto doc = parse(text);
+        ASSERT_FALSE(doc.ok());
+        EXPECT_EQ(doc.error().find('\n'), std::string::npos) << doc.error();
+        EXPECT_NE(doc.error().find("is not a JSON escape"), std::string::npos) << doc.error();
+    }
+}
+
+TEST(Json, AMemberNameThatIsNotPlainIsQuotedInThePath)
+{
+    // Found by fuzz_profile: a member name with a control character went into the path raw.
+    auto doc = parse("{\"a\\nb\": {\"c d\": [x]}}");
+    ASSERT_FALSE(doc.ok());
+    EXPECT_EQ(doc.error(), "line 1, column 19: \"a?b\".\"c d\"[0]: expected a value, found 'x'");
+}
