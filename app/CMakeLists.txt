@@ -13,6 +13,7 @@ add_library(coilpilot_app STATIC
     measurecommand.cpp measurecommand.h
     measurement.cpp measurement.h
     outputdevice.cpp outputdevice.h
+    optiontext.h
     probe.cpp probe.h
     probecommand.cpp probecommand.h
     replaycommand.cpp replaycommand.h

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "probecommand.h"
 
+#include "optiontext.h"
 #include "probe.h"
 #include "report.h"
 
@@ -44,7 +45,7 @@ int runProbeCommand(const QStringList &arguments, QTextStream &out, QTextStream 
     bool ok = false;
     const double seconds = parser.value(secondsOption).toDouble(&ok);
     if (!ok || seconds < 0.5 || seconds > 60.0)
-        return badInput(err, QStringLiteral("--seconds '%1' is not a number from 0.5 to 60").arg(parser.value(secondsOption)));
+        return badInput(err, QStringLiteral("--seconds %1 is not a number from 0.5 to 60").arg(quotedOption(parser.value(secondsOption))));
     // The report is checked before the bench is opened: seconds of probing are not spent
     // for a report that cannot be written.
     files::OutputBatch outputs;

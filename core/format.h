@@ -3,8 +3,9 @@
 
 // GCC 12's libstdc++ has no <format>; this is the small part of it that messages need:
 // each "{}" is replaced by the next argument as an ostream prints it (doubles with six
-// significant digits).
+// significant digits). And quote(), the one way a message shows a value the user gave.
 
+#include <cstddef>
 #include <sstream>
 #include <string>
 #include <string_view>
@@ -39,6 +40,43 @@ std::string format(std::string_view pattern, const Args &...args)
     std::ostringstream out;
     detail::formatRest(out, pattern, args...);
     return out.str();
+}
+
+/// How many characters of a value a message shows.
+inline constexpr std::size_t kQuotedChars = 60;
+
+/// `text` between two `mark`s, for a message that shows a value the user gave. A text
+/// longer than kQuotedChars characters (UTF-8 code points) is cut there, at a character
+/// boundary, and followed by an ellipsis and its full length — `"aaaa…" (10485760
+/// characters)` — so that a 10 MB field or a 309-digit number cannot make a 10 MB message.
+/// Control characters, and bytes that are not UTF-8 (each one character), are shown as '?',
+/// so that the message stays one line of text.
+/// (Not "quoted": std::quoted would win overload resolution for a std::string argument.)
+inline std::string quote(std::string_view text, char mark = '"')
+{
+    const auto byte = [&](std::size_t i) { return static_cast<unsigned char>(text[i]); };
+    std::string out(1, mark);
+    std::size_t characters = 0;
+    for (std::size_t i = 0; i < text.size(); ++characters) {
+        const unsigned char u = byte(i);
+        std::size_t length = u >= 0xC2 && u <= 0xDF ? 2 : u >= 0xE0 && u <= 0xEF ? 3 : u >= 0xF0 && u <= 0xF4 ? 4 : 1;
+        for (std::size_t k = 1; k < length; ++k) {
+            if (i + k >= text.size() || (byte(i + k) & 0xC0) != 0x80) {
+                length = 1; // a sequence cut short: its first byte is one bad character
+                break;
+            }
+        }
+        if (characters < kQuotedChars) {
+            if (length > 1)
+                out.append(text, i, length);
+            else
+                out += (u >= 0x20 && u < 0x7F) ? char(u) : '?'; // control, or not UTF-8
+        }
+        i += length == 1 && u >= 0x80 ? 1 : length;
+    }
+    if (characters <= kQuotedChars)
+        return out + mark;
+    return out + "…" + mark + " (" + std::to_string(characters) + " characters)";
 }
 
 } // namespace coil

@@ -6,11 +6,13 @@ add_library(coilpilot_devices STATIC
     device.cpp device.h
     deviceregistry.cpp deviceregistry.h
     devicetypes.cpp devicetypes.h
+    settingtext.cpp settingtext.h
     wirebytes.h
     motionstage.h
     replay/replaydevices.cpp replay/replaydevices.h
     session/sessiondata.h
     session/sessionfile.cpp session/sessionfile.h
+    session/sessionpoints.cpp session/sessionpoints.h
     posetracker.h
     pressurecontroller.h
     torquehandle.h

@@ -49,14 +49,16 @@ std::optional<T> number(std::string_view text)
 
 Error notANumber(std::string_view field, std::string_view text)
 {
-    return Error{format("{} is '{}', not a number", field, text.substr(0, 20))};
+    return Error{format("{} is {}, not a number", field, quote(text, '\''))};
 }
 
 /// A number with `decimals` places, whatever the process's C locale (QCoreApplication sets
 /// it from the environment: printf would write "1,50" under LANG=de_DE on the wire).
 std::string fixed(double v, int decimals)
 {
-    char buffer[64];
+    // Room for the largest double in fixed notation (309 digits) and its decimals: a smaller
+    // buffer made to_chars fail, and a finite value went on the wire as "nan".
+    char buffer[400];
     const auto [end, error] = std::to_chars(buffer, buffer + sizeof buffer, v, std::chars_format::fixed, decimals);
     return error == std::errc() ? std::string(buffer, end) : std::string("nan");
 }
@@ -99,7 +101,7 @@ Result<Report> parseReport(std::string_view line)
         }
         const auto state = pumpStateFrom(f[11]);
         if (!state)
-            return Error{format("the state is '{}', not IDLE, RUN or FAULT", f[11])};
+            return Error{format("the state is {}, not IDLE, RUN or FAULT", quote(f[11], '\''))};
         r.telemetry.state = *state;
         return r;
     }
@@ -114,7 +116,7 @@ Result<Report> parseReport(std::string_view line)
     };
     if (w[0] == "ID") {
         if (w.size() != 4 || w[1] != "coilpump")
-            return Error{format("'{}' is not a coilpump identity (ID coilpump <version> <channels>)", line)};
+            return Error{format("{} is not a coilpump identity (ID coilpump <version> <channels>)", quote(line, '\''))};
         r.kind = Report::Kind::Identity;
         r.word = std::string(w[2]);
         r.detail = std::string(w[3]);
@@ -138,7 +140,7 @@ Result<Report> parseReport(std::string_view line)
         r.detail = rest(2);
         return r;
     }
-    return Error{format("'{}' is not a controller report", line.substr(0, 40))};
+    return Error{format("{} is not a controller report", quote(line, '\''))};
 }
 
 std::string formatTelemetry(const Telemetry &t)
@@ -183,7 +185,7 @@ Result<Command> parseCommand(std::string_view line)
     const auto channel = [&](std::size_t i) -> Status {
         const auto ch = number<int>(w[i]);
         if (!ch || *ch < 1 || *ch > 3)
-            return Error{format("channel '{}' is not 1, 2 or 3", w[i])};
+            return Error{format("channel {} is not 1, 2 or 3", quote(w[i], '\''))};
         c.channel = *ch;
         return {};
     };
@@ -236,7 +238,7 @@ Result<Command> parseCommand(std::string_view line)
         c.sequence = *v;
         return c;
     }
-    return Error{format("'{}' is not a command", verb.substr(0, 20))};
+    return Error{format("{} is not a command", quote(verb, '\''))};
 }
 
 } // namespace coil::devices::pump

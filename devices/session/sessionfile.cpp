@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "sessionfile.h"
+#include "sessionpoints.h"
 
 #include "core/files/pathcheck.h"
+#include "core/format.h"
 
 #include <QFile>
 #include <QFileInfo>
@@ -135,27 +137,10 @@ const std::vector<Column> &sampleColumns()
 #undef COIL_TEXT
 #undef COIL_TRUTH
 
-QString pointsText(const std::vector<Eigen::Vector3d> &points)
+/// A shapes column back as points; nullopt for a damaged one (see pointsFromText).
+std::optional<std::vector<Eigen::Vector3d>> pointsColumn(const QVariant &value)
 {
-    QString s;
-    for (const auto &p : points) {
-        if (!s.isEmpty())
-            s += QLatin1Char(';');
-        s += QString::number(p.x(), 'g', 17) + QLatin1Char(' ') + QString::number(p.y(), 'g', 17) + QLatin1Char(' ')
-             + QString::number(p.z(), 'g', 17);
-    }
-    return s;
-}
-
-std::vector<Eigen::Vector3d> pointsFromText(const QString &text)
-{
-    std::vector<Eigen::Vector3d> out;
-    for (const QString &p : text.split(QLatin1Char(';'), Qt::SkipEmptyParts)) {
-        const QStringList xyz = p.split(QLatin1Char(' '));
-        if (xyz.size() == 3)
-            out.emplace_back(xyz[0].toDouble(), xyz[1].toDouble(), xyz[2].toDouble());
-    }
-    return out;
+    return pointsFromText(value.toString().toStdString());
 }
 
 constexpr const char *kTables[] = {"meta", "samples", "shapes", "telemetry", "poses", "torque", "battery", "devices", "events"};
@@ -390,9 +375,9 @@ Status SessionWriter::append(const std::vector<TickRecord> &ticks, const std::ve
             l.anchors = x.anchorsMm;
             QSqlQuery &q = *l.shapes;
             q.addBindValue(t);
-            q.addBindValue(pointsText(l.targets));
-            q.addBindValue(pointsText(l.projected));
-            q.addBindValue(pointsText(l.anchors));
+            q.addBindValue(QString::fromStdString(pointsText(l.targets)));
+            q.addBindValue(QString::fromStdString(pointsText(l.projected)));
+            q.addBindValue(QString::fromStdString(pointsText(l.anchors)));
             if (Status st = run(q); !st)
                 return fail(st);
         }
@@ -618,7 +603,7 @@ Result<std::unique_ptr<SessionReader>> SessionReader::open(const QString &path)
     bool ok = false;
     const int schema = meta["schema"].toInt(&ok);
     if (!ok || schema < 1)
-        return r->fail("meta.schema \"" + meta["schema"].toStdString() + "\" is not a schema version");
+        return r->fail("meta.schema " + quote(meta["schema"].toStdString()) + " is not a schema version");
     if (schema > kSessionSchema)
         return r->fail("written by a newer CoilPilot (session schema " + std::to_string(schema)
                        + "; this one reads up to " + std::to_string(kSessionSchema) + ")");
@@ -755,9 +740,13 @@ Result<TickRecord> SessionReader::sampleAt(Timestamp t)
     if (!s.exec())
         return fail(sqlError(s.lastError()));
     if (s.next()) {
-        r.sample.targetsMm = pointsFromText(s.value(0).toString());
-        r.sample.projectedTargetsMm = pointsFromText(s.value(1).toString());
-        r.sample.anchorsMm = pointsFromText(s.value(2).toString());
+        auto targets = pointsColumn(s.value(0)), projected = pointsColumn(s.value(1)), anchors = pointsColumn(s.value(2));
+        if (!targets || !projected || !anchors)
+            return fail(format("the shapes row before {} s holds points that are not three numbers each",
+                               double(r.sample.time.count()) * 1e-9));
+        r.sample.targetsMm = std::move(*targets);
+        r.sample.projectedTargetsMm = std::move(*projected);
+        r.sample.anchorsMm = std::move(*anchors);
     }
     s.finish();
     return r;
@@ -778,9 +767,14 @@ Status SessionReader::forEachSample(const std::function<bool(const LoopSample &,
     while (q.next()) {
         readSampleRow(q, r);
         while (moreShapes && shapes.value(0).toLongLong() <= r.sample.time.count()) {
-            r.sample.targetsMm = pointsFromText(shapes.value(1).toString());
-            r.sample.projectedTargetsMm = pointsFromText(shapes.value(2).toString());
-            r.sample.anchorsMm = pointsFromText(shapes.value(3).toString());
+            auto targets = pointsColumn(shapes.value(1)), projected = pointsColumn(shapes.value(2)),
+                 anchors = pointsColumn(shapes.value(3));
+            if (!targets || !projected || !anchors)
+                return fail(format("the shapes row at {} s holds points that are not three numbers each",
+                                   double(shapes.value(0).toLongLong()) * 1e-9));
+            r.sample.targetsMm = std::move(*targets);
+            r.sample.projectedTargetsMm = std::move(*projected);
+            r.sample.anchorsMm = std::move(*anchors);
             moreShapes = shapes.next();
         }
         if (!visit(r.sample, r.truth))

@@ -205,19 +205,47 @@ private slots:
                                  profileWith(dir, {{QStringLiteral("pressure"), device("serial")},
                                                    {QStringLiteral("tracker"), device("sim")}})});
         QCOMPARE(setting.exitCode, 2);
-        QVERIFY2(setting.err.contains(QStringLiteral("devices.pressure.port")), qPrintable(setting.err));
+        // The file, then the field, once: "<file>: devices.pressure.port: what is wrong".
+        QVERIFY2(setting.err.contains(QStringLiteral("bench.json: devices.pressure.port: missing;")), qPrintable(setting.err));
+        QVERIFY2(!setting.err.contains(QStringLiteral("devices.pressure: devices.pressure")), qPrintable(setting.err));
+    }
+
+    void aHugeOptionValueMakesAShortMessage()
+    {
+        // A 309-digit number and a 100 000-character word (the kernel takes up to 128 KiB an
+        // argument): each message names the option and shows only the start of the value.
+        const QString digits = QStringLiteral("1") + QString(309, QLatin1Char('0'));
+        const QString word(100000, QLatin1Char('w'));
+        const QString fit = QStringLiteral("fit");
+        const QString trace = QStringLiteral("trace");
+        const std::pair<QStringList, QString> cases[] = {
+            {{fit, sample(), QStringLiteral("--points"), digits}, QStringLiteral("--points '1000")},
+            {{fit, sample(), QStringLiteral("--points"), word}, QStringLiteral("--points 'wwww")},
+            {{trace, sample(), QStringLiteral("--seed"), word}, QStringLiteral("--seed 'wwww")},
+            {{QStringLiteral("implant"), QStringLiteral("--anchors"), digits}, QStringLiteral("--anchors '1000")},
+            {{fit, sample(), QStringLiteral("--knots"), word}, QStringLiteral("knot spacing 'wwww")},
+            {{word}, QStringLiteral("'wwww")},
+        };
+        for (const auto &[arguments, message] : cases) {
+            const Run r = run(arguments);
+            QCOMPARE(r.exitCode, 2);
+            QVERIFY2(r.err.contains(message), qPrintable(r.err.left(400)));
+            QVERIFY2(r.err.contains(QStringLiteral(" characters)")), qPrintable(r.err.left(400)));
+            QVERIFY2(r.err.size() < 300, qPrintable(r.err.left(400)));
+        }
     }
 
     void probeSaysWhenTheOpenIgtLinkServerStopsMidRun()
     {
-        // Debian's example TrackerServer sends "Tracker" at 40 Hz; `timeout` ends it 1.2 s
-        // into a 3 s probe. The tracker holds on stale data, as it should in the loop; the
-        // probe must not call that streaming.
+        // Debian's example TrackerServer sends "Tracker" at 40 Hz and is ended 0.8 s after
+        // the probe's tracker has connected to it (seen in /proc/net/tcp: the start of a
+        // process takes seconds on a loaded machine, so a fixed delay would race it). The
+        // tracker holds on stale data, as it should in the loop; the probe must not call
+        // that streaming.
         const quint16 port = freePort();
         QProcess server;
         server.setStandardOutputFile(QProcess::nullDevice());
-        server.start(QStringLiteral("timeout"), {QStringLiteral("1.2"), QStringLiteral(COILPILOT_IGTL_TRACKER_SERVER),
-                                                 QString::number(port), QStringLiteral("40")});
+        server.start(QStringLiteral(COILPILOT_IGTL_TRACKER_SERVER), {QString::number(port), QStringLiteral("40")});
         QVERIFY(server.waitForStarted());
         QTemporaryDir dir;
         const QJsonObject tracker{{QStringLiteral("driver"), QStringLiteral("openigtlink")},
@@ -225,8 +253,29 @@ private slots:
                                   {QStringLiteral("port"), port},
                                   {QStringLiteral("tools"), QJsonObject{{QStringLiteral("Tracker"), QStringLiteral("Tip")}}}};
         const QString report = dir.filePath(QStringLiteral("probe.json"));
-        const Run r = run({QStringLiteral("probe"), profileWith(dir, {{QStringLiteral("pressure"), device("sim")}, {QStringLiteral("tracker"), tracker}}),
-                           QStringLiteral("--seconds"), QStringLiteral("3"), QStringLiteral("--report"), report});
+        QProcess probe;
+        probe.start(QStringLiteral(COILPILOT_EXECUTABLE),
+                    {QStringLiteral("probe"), profileWith(dir, {{QStringLiteral("pressure"), device("sim")}, {QStringLiteral("tracker"), tracker}}),
+                     QStringLiteral("--seconds"), QStringLiteral("4"), QStringLiteral("--report"), report});
+        QVERIFY(probe.waitForStarted());
+        auto connected = [port] {
+            QFile tcp(QStringLiteral("/proc/net/tcp"));
+            if (!tcp.open(QIODevice::ReadOnly))
+                return false;
+            const QByteArray local = ':' + QByteArray::number(port, 16).toUpper().rightJustified(4, '0') + ' ';
+            for (const QByteArray &line : tcp.readAll().split('\n')) {
+                const QList<QByteArray> f = line.simplified().split(' ');
+                if (f.size() > 3 && QByteArray(f[1] + ' ').endsWith(local) && f[3] == "01")
+                    return true; // the server's end of an established connection
+            }
+            return false;
+        };
+        QTRY_VERIFY_WITH_TIMEOUT(connected(), 60000);
+        QTest::qWait(800);
+        server.kill();
+        QVERIFY(probe.waitForFinished(120000));
+        const Run r{probe.exitCode(), QString::fromUtf8(probe.readAllStandardOutput()),
+                    QString::fromUtf8(probe.readAllStandardError())};
         server.waitForFinished(5000);
         QVERIFY2(r.exitCode == 1, qPrintable(r.out + r.err));
         qInfo().noquote() << r.out;
@@ -313,7 +362,7 @@ private slots:
         QVERIFY(bad.waitForFinished(30000));
         QCOMPARE(bad.exitCode(), 2);
         const QString why = QString::fromLocal8Bit(bad.readAllStandardError());
-        QVERIFY2(why.contains(QStringLiteral("--igtl port: not a TCP port")), qPrintable(why));
+        QVERIFY2(why.contains(QStringLiteral("--igtl 'port': not a TCP port")), qPrintable(why));
 
         // --igtl-bind opens it up, to an address that must be one.
         for (const auto &[arguments, expected] :
@@ -801,7 +850,7 @@ private slots:
         QTest::newRow("implant anchors") << QStringList{implant, QStringLiteral("--anchors"), QStringLiteral("0")}
                                          << QStringLiteral("--anchors '0' is not a whole number from 1 to 64");
         QTest::newRow("mrk.json NaN") << QStringList{fit, data(QStringLiteral("anatomy/bad-nan.mrk.json"))}
-                                      << QStringLiteral("bad-nan.mrk.json: not valid JSON: line 6, column 36: expected a value, found 'NaN'");
+                                      << QStringLiteral("bad-nan.mrk.json: not valid JSON: line 6, column 36: markups[0].controlPoints[3].position[0]: expected a value, found 'NaN'");
         QTest::newRow("fcsv letters") << QStringList{fit, data(QStringLiteral("anatomy/bad-letters.fcsv"))}
                                       << QStringLiteral("bad-letters.fcsv: line 5: y is 'twelve', not a number");
         QTest::newRow("unknown format") << QStringList{fit, data(QStringLiteral("anatomy/make_fixtures.py"))}

@@ -3,6 +3,7 @@
 // are refused with a message that names them; replay devices give back what was recorded.
 #include "devices/replay/replaydevices.h"
 #include "devices/session/sessionfile.h"
+#include "devices/session/sessionpoints.h"
 
 #include "../files/smalldisk.h"
 
@@ -422,4 +423,22 @@ int main(int argc, char **argv)
     QCoreApplication app(argc, argv);
     testing::InitGoogleTest(&argc, argv);
     return RUN_ALL_TESTS();
+}
+
+TEST(SessionPoints, ADamagedListIsRefusedWholeNotReadAsPointsAtZero)
+{
+    using coil::devices::pointsFromText;
+    using coil::devices::pointsText;
+    // Written and read back exactly, whatever the values.
+    const std::vector<Eigen::Vector3d> points{{0.1, -2.5, 40.0}, {1e-300, 12345.678901234567, -0.0}};
+    const auto back = pointsFromText(pointsText(points));
+    ASSERT_TRUE(back.has_value());
+    ASSERT_EQ(back->size(), points.size());
+    for (std::size_t i = 0; i < points.size(); ++i)
+        EXPECT_EQ((*back)[i], points[i]);
+    EXPECT_TRUE(pointsFromText("").has_value() && pointsFromText("")->empty());
+    // A field that is not a number used to be read as 0, and a short entry dropped.
+    for (const char *damaged : {"1 abc 3", "1 2", "1 2 3;4 5", "1 2 3 4", "nan 1 2", "1e999 0 0", "1  2 3", " 1 2 3",
+                                "1 2 3x"})
+        EXPECT_FALSE(pointsFromText(damaged).has_value()) << damaged;
 }

@@ -22,9 +22,13 @@ declare -A corpus=(
     [declaredsizes]="$seeds/anatomy/*.vtk $seeds/anatomy/*.vtp $seeds/anatomy/*.ply"
     [imageheader]="$seeds/photos/*"
     [igtl]="$seeds/igtl/*.igtl"
+    [profile]="$seeds/profiles/*.json $src/resources/profiles/*.json"
+    [pump]="$src/tests/fuzz/seeds/pump/*"
+    [combinedapi]="$src/tests/fuzz/seeds/combinedapi/*"
+    [sessionrows]="$src/tests/fuzz/seeds/sessionrows/*"
 )
 status=0
-for name in json markups fcsv csv declaredsizes imageheader igtl; do
+for name in json markups fcsv csv declaredsizes imageheader igtl profile pump combinedapi sessionrows; do
     work=$(mktemp -d)
     # shellcheck disable=SC2086 # the globs are meant to expand
     cp ${corpus[$name]} "$work/" 2> /dev/null || true

@@ -1,0 +1,44 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "settingtext.h"
+
+#include "core/format.h"
+
+#include <QJsonArray>
+
+#include <algorithm>
+
+namespace coil::devices {
+
+std::string fieldName(std::string_view parent, const QString &key)
+{
+    const std::string name = key.toStdString();
+    // Letters, digits and punctuation as they are; any other name quoted (and cut), so that
+    // a line break or a dot in a key cannot garble the message.
+    const bool plain = name.size() <= kQuotedChars && !name.empty()
+                       && std::all_of(name.begin(), name.end(), [](char c) {
+                              return c > ' ' && c < 0x7F && c != '.' && c != '[' && c != ']' && c != '"';
+                          });
+    std::string out(parent);
+    if (!out.empty())
+        out += '.';
+    return out + (plain ? name : quote(name));
+}
+
+std::string shownValue(const QJsonValue &value)
+{
+    if (value.isString())
+        return quote(value.toString().toStdString());
+    if (value.isDouble())
+        return QString::number(value.toDouble(), 'g', 10).toStdString();
+    if (value.isBool())
+        return value.toBool() ? "true" : "false";
+    if (value.isNull())
+        return "null";
+    if (value.isArray())
+        return "an array of " + std::to_string(value.toArray().size());
+    if (value.isUndefined())
+        return "nothing";
+    return "an object";
+}
+
+} // namespace coil::devices
