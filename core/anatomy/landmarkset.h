@@ -24,8 +24,8 @@ struct LandmarkSet {
 };
 
 /// Landmark sets are tens of points; a point set of a million (a dense curve, a model's
-/// points) is still read, in about 0.5 s and 100 MB. More is not a set of landmarks.
-inline constexpr std::size_t kMaxLandmarks = 1'000'000;
+/// points) is still read, in about 0.5 s and 100 MB. More than 2^20 is not a set of landmarks.
+inline constexpr std::size_t kMaxLandmarks = 1u << 20;
 
 /// The limits every landmark reader applies to what it returns: at most kMaxLandmarks
 /// points, each finite and within ±100 m (kMaxLandmarkCoordinateMm) on every axis — beyond that a
