@@ -26,3 +26,10 @@ add_library(coilpilot_vision STATIC
 add_library(CoilPilot::vision ALIAS coilpilot_vision)
 target_link_libraries(coilpilot_vision PUBLIC CoilPilot::core ${OpenCV_LIBS})
 target_compile_features(coilpilot_vision PUBLIC cxx_std_20)
+
+# OpenCV single-threaded under ThreadSanitizer (opencvthreads.cpp says why; empty otherwise).
+# An object on every consumer's link line, not a member of the archive: a linker takes from
+# an archive only the members that resolve a symbol, and nothing calls this one.
+add_library(coilpilot_vision_threads OBJECT opencvthreads.cpp)
+target_link_libraries(coilpilot_vision_threads PRIVATE opencv_core)
+target_link_libraries(coilpilot_vision INTERFACE $<TARGET_OBJECTS:coilpilot_vision_threads>)

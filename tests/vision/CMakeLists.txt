@@ -3,6 +3,7 @@ add_executable(tst_vision
     scenes.cpp scenes.h
     tst_assignment.cpp
     tst_cameracalibration.cpp
+    tst_opencvthreads.cpp
     tst_planfiles.cpp
     tst_platephoto.cpp
     tst_syntheticplatephoto.cpp
