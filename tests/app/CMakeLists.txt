@@ -2,7 +2,7 @@
 # The devices' emulators stand in for the real bench behind `coilpilot probe`.
 add_executable(tst_cli tst_cli.cpp
     ../devices/emulators/pumpfirmware.cpp ../devices/emulators/aurorafirmware.cpp ../devices/emulators/handlefirmware.cpp
-    ../devices/emulators/pseudoterminal.cpp)
+    ../devices/emulators/pseudoterminal.cpp ../support/tsanvfork.cpp)
 target_include_directories(tst_cli PRIVATE ${PROJECT_SOURCE_DIR}/tests/devices)
 target_link_libraries(tst_cli PRIVATE CoilPilot::core CoilPilot::devices Qt6::Gui Qt6::Network Qt6::Test)
 target_compile_definitions(tst_cli PRIVATE

@@ -42,7 +42,7 @@ set_tests_properties(ui.procedurepanel PROPERTIES LABELS gui TIMEOUT 180 ENVIRON
 add_executable(make_screenshots make_screenshots.cpp)
 target_link_libraries(make_screenshots PRIVATE coilpilot_app CoilPilot::ui Qt6::Test)
 
-add_executable(tst_replaywindow tst_replaywindow.cpp)
+add_executable(tst_replaywindow tst_replaywindow.cpp ../support/tsanvfork.cpp)
 target_link_libraries(tst_replaywindow PRIVATE coilpilot_app CoilPilot::ui CoilPilot::devices Qt6::Test)
 target_compile_definitions(tst_replaywindow PRIVATE COILPILOT_EXECUTABLE="$<TARGET_FILE:coilpilot>"
                                                     COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
