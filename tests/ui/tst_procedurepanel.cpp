@@ -26,6 +26,13 @@ private slots:
     {
         ui::MainWindow window{ui::probeOpenGl()};
         auto profile = devices::loadBenchProfile(QString::fromLatin1(devices::kDefaultProfilePath));
+#if defined(__SANITIZE_THREAD__)
+        // Under ThreadSanitizer, on a loaded machine, the process can stall for longer than the
+        // simulated pump's 500 ms watchdog: the pump latches FAULT and the bench goes to SAFE
+        // HOLD, right for a stalled bench but not what this test is about (the watchdog has its
+        // own tests: SimBench, Engine). The steps, timeouts and checks stay as they are.
+        profile.value().sim.pump.watchdogMs = 5000.0;
+#endif
         auto controller = app::ConsoleController::create(profile.value(), 3, window).value();
         controller->setPath(app::loadSampleAnnulus().value());
         LoopSample last;
