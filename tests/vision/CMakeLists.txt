@@ -4,6 +4,7 @@ add_executable(tst_vision
     tst_assignment.cpp
     tst_cameracalibration.cpp
     tst_imageheader.cpp
+    tst_opencvthreads.cpp
     tst_planfiles.cpp
     tst_platephoto.cpp
     tst_syntheticplatephoto.cpp
