@@ -24,6 +24,7 @@ add_library(coilpilot_app STATIC
     sessionrecorder.cpp sessionrecorder.h
     simrun.cpp simrun.h
     tracecommand.cpp tracecommand.h
+    tracefigures.cpp tracefigures.h
 )
 target_include_directories(coilpilot_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(coilpilot_app

@@ -6,6 +6,7 @@
 #include "sessionrecorder.h"
 
 #include "core/format.h"
+#include "core/workspace.h"
 
 #include <algorithm>
 #include <chrono>
@@ -141,6 +142,7 @@ void ControlEngine::enterMode(LoopMode mode, Severity severity, const char *caus
         return;
     if (mode != LoopMode::Hold)
         m_staleHold = false;
+    m_pendingTrace.reset(); // any change of mode overrides a trace still waiting for the plate
     if (mode == LoopMode::Hold || mode == LoopMode::SafeHold)
         freezeSetpoints();
     m_mode = mode;
@@ -235,7 +237,7 @@ void ControlEngine::shutdown()
     }
 }
 
-Status ControlEngine::setPath(std::vector<Eigen::Vector3d> goalsMm)
+Status ControlEngine::setPath(std::vector<Eigen::Vector3d> goalsMm, std::vector<Eigen::Vector3d> landmarksMm)
 {
     if (m_recorder)
         m_recorder->event({m_now, "path", Severity::Info, "path", format("{} goals", goalsMm.size()), pointsJson(goalsMm)});
@@ -243,7 +245,11 @@ Status ControlEngine::setPath(std::vector<Eigen::Vector3d> goalsMm)
         return Error{"pause the trace before changing the path"};
     if (goalsMm.empty())
         return Error{"the path has no points"};
-    m_path = std::move(goalsMm);
+    m_pendingTrace.reset();
+    m_drawnPath = std::move(goalsMm);
+    m_path = m_drawnPath;
+    m_landmarks = std::move(landmarksMm);
+    m_pathShiftMm.setZero();
     m_staleHold = false;
     m_plannerState = {};
     m_traceFinished = false;
@@ -269,9 +275,107 @@ Status ControlEngine::anchorEngaged() const
     return {};
 }
 
-Status ControlEngine::startTrace()
+Status ControlEngine::setStandOffMm(double mm)
 {
-    recordCommand("start-trace");
+    recordCommand("stand-off", format("{} mm", mm));
+    if (m_mode == LoopMode::Auto && m_target < 0)
+        return Error{"pause the trace before changing the stand-off"};
+    if (!std::isfinite(mm) || mm < 0.0 || mm > 50.0)
+        return Error{format("stand-off {} mm: give a distance from 0 to 50 mm", mm)};
+    m_standOffMm = mm;
+    return {};
+}
+
+Result<std::vector<Eigen::Vector3d>> ControlEngine::pathAtStandOff() const
+{
+    std::vector<Eigen::Vector3d> path = m_drawnPath;
+    if (m_standOffMm <= 0.0)
+        return path;
+    if (!m_tissue.valid)
+        return Error{format("a stand-off of {} mm needs the plate's swept volume, and {}", m_standOffMm,
+                            m_plateValid ? "the plate has not been watched long enough yet"
+                                         : "the plate's reference sensor is not tracked")};
+    const Eigen::Vector3d shift = m_tissue.normal * standOffShiftMm(m_tissue, path, m_standOffMm);
+    for (auto &p : path)
+        p += shift;
+    const auto unreachable = unreachablePoints(m_kinematics, m_balloon, path);
+    if (!unreachable.empty())
+        return Error{format("at a stand-off of {} mm (the path moved {} mm), {} of {} path points are beyond the "
+                            "robot's reach, the first point {}",
+                            m_standOffMm, std::round(shift.norm() * 10.0) / 10.0, unreachable.size(), path.size(),
+                            unreachable.front() + 1)};
+    return path;
+}
+
+PathClearance ControlEngine::pathClearance() const
+{
+    auto path = pathAtStandOff();
+    return checkPathClearance(m_tissue, path ? path.value() : m_drawnPath, m_landmarks,
+                              m_profile.limits.minTissueClearanceMm);
+}
+
+Status ControlEngine::checkTissue(std::span<const Eigen::Vector3d> pointsMm, ContactPolicy policy,
+                                  const std::string &what)
+{
+    const bool plateFresh = m_plateValid && seconds(m_now - m_plateTime) * 1000.0 <= m_profile.limits.trackerTimeoutMs;
+    if (!plateFresh) {
+        post(Severity::Warning, "clearance-unchecked",
+             format("no clearance check was possible: the plate's reference sensor \"{}\" is not tracked",
+                    m_profile.referenceTool));
+        return {};
+    }
+    if (!m_tissue.valid)
+        return Error{format("the plate's motion has been watched for {} s of the {} s its swept volume needs: "
+                            "try again in a moment",
+                            std::round(m_tissue.observedS * 10.0) / 10.0, kMinTissueObservationS)};
+    const PathClearance c = checkPathClearance(m_tissue, pointsMm, m_landmarks, m_profile.limits.minTissueClearanceMm);
+    if (c.clear())
+        return {};
+    const std::string facts = pointsMm.size() == 1
+                                  ? format("{} is {} mm from the plate's swept volume, closer than {} mm", what,
+                                           std::round(c.minClearanceMm * 10.0) / 10.0, c.marginMm)
+                                  : describe(c, pointsMm.size());
+    if (policy == ContactPolicy::AllowContact) {
+        post(Severity::Warning, "contact-allowed", facts + ": contact allowed by the operator");
+        return {};
+    }
+    m_refusedForClearance = true;
+    const std::string refusal = facts + ": refused (allow contact to go on anyway)";
+    post(Severity::Warning, "clearance", refusal);
+    return Error{refusal};
+}
+
+Status ControlEngine::preparePath(ContactPolicy policy)
+{
+    auto path = pathAtStandOff();
+    if (!path)
+        return Error{path.error()};
+    if (Status s = checkTissue(path.value(), policy, "the path"); !s)
+        return s;
+    const Eigen::Vector3d shift = m_drawnPath.empty() ? Eigen::Vector3d::Zero()
+                                                      : Eigen::Vector3d(path.value().front() - m_drawnPath.front());
+    if (m_standOffMm > 0.0)
+        post(Severity::Info, "stand-off",
+             shift.norm() > 0.0 ? format("path moved {} mm along the plate's normal to stand {} mm clear of its "
+                                         "swept volume",
+                                         std::round(shift.norm() * 100.0) / 100.0, m_standOffMm)
+                                : format("the path already stands {} mm or more clear of the plate's swept volume: "
+                                         "not moved",
+                                         m_standOffMm));
+    m_path = std::move(path).value();
+    m_pathShiftMm = shift;
+    // The path as traced is the one the session's figures are taken against.
+    if (m_recorder && shift.norm() > 0.0)
+        m_recorder->event({m_now, "path", Severity::Info, "stand-off",
+                           format("{} goals at a stand-off of {} mm", m_path.size(), m_standOffMm), pointsJson(m_path)});
+    return {};
+}
+
+Status ControlEngine::startTrace(ContactPolicy policy)
+{
+    recordCommand("start-trace", policy == ContactPolicy::AllowContact ? "contact allowed" : "");
+    m_refusedForClearance = false;
+    m_pendingTrace.reset();
     if (m_path.empty())
         return Error{"no path to trace: load landmarks first"};
     if (m_mode != LoopMode::Idle && m_mode != LoopMode::Hold && m_mode != LoopMode::Manual)
@@ -281,9 +385,26 @@ Status ControlEngine::startTrace()
     m_target = -1;
     if (!m_sample.tipValid)
         return Error{"no fresh tip data from the tracker: check that the tip sensor is seen"};
+    const bool plateFresh = m_plateValid && seconds(m_now - m_plateTime) * 1000.0 <= m_profile.limits.trackerTimeoutMs;
+    if (plateFresh && !m_tissue.valid) {
+        // Just connected: the trace starts (or is refused) once the plate's motion is known.
+        m_pendingTrace = policy;
+        post(Severity::Info, "trace-waiting",
+             format("watching the plate's motion before tracing: its swept volume needs {} s of it",
+                    kMinTissueObservationS));
+        return {};
+    }
+    return beginTrace(policy);
+}
+
+Status ControlEngine::beginTrace(ContactPolicy policy)
+{
+    if (Status s = preparePath(policy); !s)
+        return s;
     m_plannerState = freshPlannerState();
     m_venting = false;
     m_traceFinished = false;
+    m_traceContact = false;
     m_goalsReached = m_goalsSkipped = 0;
     m_goalStarted = m_now;
     m_targetKPa = m_sentKPa;
@@ -296,6 +417,7 @@ void ControlEngine::pause()
 {
     recordCommand("pause");
     m_staleHold = false;
+    m_pendingTrace.reset();
     if (m_mode == LoopMode::Auto)
         enterMode(LoopMode::Hold, Severity::Info, "pause", "paused by the operator");
 }
@@ -401,9 +523,9 @@ Eigen::Vector3d ControlEngine::estimatedTipMm() const
 void ControlEngine::updateTargets()
 {
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (const auto &p : m_plateWindowMm)
-        mean += p;
-    mean /= double(m_plateWindowMm.size());
+    for (const auto &p : m_plateWindow)
+        mean += p.originMm;
+    mean /= double(m_plateWindow.size());
     Eigen::Isometry3d meanPlate = m_plateToBase;
     meanPlate.translation() = mean;
     m_targetsNowMm.clear();
@@ -414,9 +536,11 @@ void ControlEngine::updateTargets()
     }
 }
 
-Status ControlEngine::goToTarget(int n)
+Status ControlEngine::goToTarget(int n, ContactPolicy policy)
 {
     recordCommand("go-to-target", format("target {}", n + 1));
+    m_refusedForClearance = false;
+    m_pendingTrace.reset();
     if (m_mode != LoopMode::Idle && m_mode != LoopMode::Hold && m_mode != LoopMode::Manual)
         return Error{format("cannot go to a target in {}", toString(m_mode))};
     if (m_projectedMm.empty())
@@ -427,6 +551,9 @@ Status ControlEngine::goToTarget(int n)
         return Error{"no fresh tip data from the tracker: check that the tip sensor is seen"};
     if (auto engaged = anchorEngaged(); !engaged)
         return engaged;
+    const std::array<Eigen::Vector3d, 1> goal{m_projectedMm[std::size_t(n)]};
+    if (Status s = checkTissue(goal, policy, format("projected target {}", n + 1)); !s)
+        return s;
     m_target = n;
     m_venting = false;
     m_arrivedAtTarget = false;
@@ -564,10 +691,12 @@ void ControlEngine::readPlate()
     m_plateToBase = m_profile.trackerToBase * plateToTracker;
     m_plateValid = true;
     m_plateTime = pose.time;
-    m_plateWindowMm.push_back(m_plateToBase.translation());
-    const auto keep = std::size_t(kPlateWindowS * m_bench.tracker->nominalRateHz());
-    while (m_plateWindowMm.size() > std::max<std::size_t>(keep, 1))
-        m_plateWindowMm.pop_front();
+    m_plateWindow.push_back({seconds(pose.time), m_plateToBase.translation(), m_plateToBase.linear().col(2)});
+    const auto keep = std::max<std::size_t>(std::size_t(kPlateWindowS * m_bench.tracker->nominalRateHz()), 1);
+    if (m_plateWindow.size() > keep)
+        m_plateWindow.erase(m_plateWindow.begin(), m_plateWindow.end() - std::ptrdiff_t(keep));
+    m_tissue = sweptSurface(m_plateWindow);
+    m_tissue.valid = m_tissue.valid && m_tissue.observedS >= kMinTissueObservationS;
     updateTargets();
 }
 
@@ -588,6 +717,7 @@ void ControlEngine::updateContact()
         m_sample.inContact = false;
         m_sample.contactForceEstimateN = 0.0;
         m_sample.plateGapMm = std::nan("");
+        reportTraceContact();
         return;
     }
     m_plateWasFresh = true;
@@ -622,6 +752,25 @@ void ControlEngine::updateContact()
     }
     m_sample.inContact = m_inContact;
     m_sample.contactForceEstimateN = m_contactForceN;
+    reportTraceContact();
+}
+
+void ControlEngine::reportTraceContact()
+{
+    const bool tracing = m_mode == LoopMode::Auto && m_target < 0 && !m_path.empty();
+    if (m_inContact && !m_traceContact && tracing) {
+        m_traceContact = true;
+        m_traceContactSince = m_now;
+        post(Severity::Warning, "contact-start",
+             format("the tip touches the plate at goal {} (about {} N sensed)", m_plannerState.goalIndex + 1,
+                    std::round(m_contactForceN * 100.0) / 100.0));
+    } else if (m_traceContact && (!m_inContact || !tracing)) {
+        m_traceContact = false;
+        post(Severity::Info, "contact-end",
+             format("the tip is off the plate again after {} s, at goal {}",
+                    std::round(seconds(m_now - m_traceContactSince) * 100.0) / 100.0,
+                    std::min(m_plannerState.goalIndex + 1, m_path.size())));
+    }
 }
 
 void ControlEngine::checkDevices()
@@ -796,6 +945,15 @@ void ControlEngine::tick(Timestamp now)
     readTracker();
     if (m_newFrame)
         updateContact();
+    if (m_pendingTrace && m_tissue.valid) {
+        const ContactPolicy policy = *m_pendingTrace;
+        m_pendingTrace.reset();
+        const bool tipFresh = m_haveTip && seconds(now - m_tipTime) * 1000.0 <= m_profile.limits.trackerTimeoutMs;
+        const Status begun = tipFresh ? beginTrace(policy)
+                                      : Status(Error{"no fresh tip data from the tracker: check that the tip sensor is seen"});
+        if (!begun && !m_refusedForClearance)
+            post(Severity::Warning, "refused", "start: " + begun.error());
+    }
     const double ageMs = m_haveTip ? seconds(now - m_tipTime) * 1000.0
                                    : std::numeric_limits<double>::infinity();
     if (m_mode == LoopMode::Auto) {
@@ -870,6 +1028,9 @@ void ControlEngine::tick(Timestamp now)
     m_sample.projectedTargetsMm = m_projectedMm; // assignment reuses the sample's storage
     m_sample.plateValid = m_plateValid;
     m_sample.plateToBase = m_plateToBase;
+    m_sample.tissue = m_tissue;
+    m_sample.tissueMarginMm = m_profile.limits.minTissueClearanceMm;
+    m_sample.pathShiftMm = m_pathShiftMm;
     m_sample.targetsMm = m_targetsNowMm;
     if (m_mode == LoopMode::Manual && !m_expertChambers) {
         m_sample.haveGoal = true;

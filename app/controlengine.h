@@ -5,6 +5,7 @@
 #include "loopdata.h"
 
 #include "core/planner.h"
+#include "core/tissue.h"
 #include "devices/benchprofile.h"
 #include "devices/deviceregistry.h"
 #include "devices/session/sessiondata.h"
@@ -13,11 +14,18 @@
 #include <deque>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace coil::app {
 
 class SessionRecorder;
+
+/// Whether automatic motion may come closer to the tissue than limits.minTissueClearanceMm.
+enum class ContactPolicy {
+    KeepClear,    ///< refuse a path or target within the margin of the plate's swept volume
+    AllowContact, ///< the operator has seen the clearance and goes on anyway
+};
 
 /// The closed loop, one tick at a time: polls the devices, enforces the safety rules,
 /// runs the planner on every new tracker frame, slews and sends the set points, feeds the
@@ -64,10 +72,22 @@ public:
     /// Stops and disconnects every device. Vent first (startVent) unless in E-stop.
     void shutdown();
 
-    /// The path to trace, in {B}; refused while tracing.
-    Status setPath(std::vector<Eigen::Vector3d> goalsMm);
-    /// Starts tracing from the first goal (Idle or Hold).
-    Status startTrace();
+    /// The path to trace, in {B}, and the landmarks it was fitted through (they name where
+    /// a path comes too close; may be empty); refused while tracing.
+    Status setPath(std::vector<Eigen::Vector3d> goalsMm, std::vector<Eigen::Vector3d> landmarksMm = {});
+    /// Trace at a stand-off: at the start the path moves along the plate's normal until
+    /// every point is `mm` clear of the swept volume (never toward the tissue). 0: as drawn.
+    Status setStandOffMm(double mm);
+    double standOffMm() const { return m_standOffMm; }
+    /// The drawn path moved to the stand-off (as drawn at 0); the error says why it cannot be
+    /// (no swept volume yet, points beyond the reach).
+    Result<std::vector<Eigen::Vector3d>> pathAtStandOff() const;
+    /// Starts tracing from the first goal (Idle or Hold). With the plate tracked, a path
+    /// closer than limits.minTissueClearanceMm to its swept volume is refused (a
+    /// "clearance" message says where) unless `policy` allows contact; without a tracked
+    /// plate a "clearance-unchecked" warning says no check was possible. Asked before the
+    /// plate has been watched kMinTissueObservationS, the trace waits for it ("trace-waiting").
+    Status startTrace(ContactPolicy policy = ContactPolicy::KeepClear);
     /// Operator pause: Auto → Hold.
     void pause();
     /// Hold → Auto, when the tracker is fresh again.
@@ -77,7 +97,16 @@ public:
 
     /// Closed loop to projected target n (Idle, Hold or Manual); on arrival the loop hands
     /// over to Manual for the operator to close contact.
-    Status goToTarget(int n);
+    Status goToTarget(int n, ContactPolicy policy = ContactPolicy::KeepClear);
+    /// The plate's surface over the motion observed so far (valid once watched for
+    /// kMinTissueObservationS), and the path (as it would be traced now) against it.
+    const SweptSurface &tissue() const { return m_tissue; }
+    PathClearance pathClearance() const;
+    /// The last startTrace() or goToTarget() was refused for the tissue's clearance, and a
+    /// "clearance" message has said so (the console asks whether to go on anyway).
+    bool refusedForClearance() const { return m_refusedForClearance; }
+    /// A swept volume needs this long a look at the plate: two beats at 60 per minute.
+    static constexpr double kMinTissueObservationS = 1.8;
     /// Keyboard control (Idle, Hold or Auto): the tip goal moves with jog().
     Status enterManual();
     /// Manual → Idle, holding where it is.
@@ -178,7 +207,22 @@ private:
     bool m_ticked = false;
     std::atomic<bool> m_estopRequested{false};
 
-    std::vector<Eigen::Vector3d> m_path;
+    std::vector<Eigen::Vector3d> m_path;      ///< as traced: the drawn path + m_pathShiftMm
+    std::vector<Eigen::Vector3d> m_drawnPath; ///< as given to setPath
+    std::vector<Eigen::Vector3d> m_landmarks;
+    double m_standOffMm = 0.0;
+    Eigen::Vector3d m_pathShiftMm = Eigen::Vector3d::Zero();
+    /// Checks the drawn path at the stand-off against the swept volume and, when it may
+    /// go, sets m_path. The refusal names the points.
+    Status preparePath(ContactPolicy policy);
+    Status beginTrace(ContactPolicy policy);
+    /// A trace asked for before the plate had been watched long enough: it begins (or is
+    /// refused) as soon as the swept volume is known; any other command cancels it.
+    std::optional<ContactPolicy> m_pendingTrace;
+    bool m_refusedForClearance = false;
+    Status checkTissue(std::span<const Eigen::Vector3d> pointsMm, ContactPolicy policy, const std::string &what);
+    /// During a trace: a message when contact with the plate starts and when it ends.
+    void reportTraceContact();
     PlannerState m_plannerState;
     Timestamp m_goalStarted{};
     bool m_traceFinished = false;
@@ -219,7 +263,10 @@ private:
     int m_target = -1; ///< the projected target being approached in Auto, or −1
     PlannerState m_singleGoalState;
 
-    std::deque<Eigen::Vector3d> m_plateWindowMm; ///< plate origin over the last 2 s, in {B}
+    std::vector<PlateObservation> m_plateWindow; ///< the plate over the last 2 s, in {B}
+    SweptSurface m_tissue;
+    bool m_traceContact = false;  ///< in contact during a trace, for its start and end messages
+    Timestamp m_traceContactSince{};
     std::uint32_t m_lastPlateFrame = 0;
     bool m_plateValid = false;
     Eigen::Isometry3d m_plateToBase = Eigen::Isometry3d::Identity();

@@ -271,8 +271,11 @@ void ControlLoop::setPath(const std::vector<Eigen::Vector3d> &goalsMm)
 
 void ControlLoop::startTrace()
 {
-    if (m_engine)
-        refuse("start", m_engine->startTrace());
+    if (!m_engine)
+        return;
+    const Status s = m_engine->startTrace();
+    if (!m_engine->refusedForClearance()) // that refusal has its own message
+        refuse("start", s);
 }
 
 void ControlLoop::pause()
@@ -301,8 +304,11 @@ void ControlLoop::resetEmergencyStop()
 
 void ControlLoop::goToTarget(int n)
 {
-    if (m_engine)
-        refuse("go to target", m_engine->goToTarget(n));
+    if (!m_engine)
+        return;
+    const Status s = m_engine->goToTarget(n);
+    if (!m_engine->refusedForClearance())
+        refuse("go to target", s);
 }
 
 void ControlLoop::requestProcedure(ProcedureState to)

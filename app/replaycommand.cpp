@@ -5,6 +5,7 @@
 #include "outputdevice.h"
 #include "report.h"
 #include "sessionjson.h"
+#include "tracefigures.h"
 
 #include "devices/benchprofile.h"
 #include "devices/session/sessionfile.h"
@@ -84,8 +85,8 @@ Result<QJsonObject> sessionReport(devices::SessionReader &session)
     const SessionEvent *runEnd = lastEvent(session, "run", "end");
     const Timestamp end = runEnd ? runEnd->time : session.lastTime();
 
-    std::vector<double> errorsMm(path.size(), std::nan(""));
-    std::size_t reached = 0, skipped = 0, samples = 0, withTruth = 0;
+    TraceFigures figures;
+    std::size_t samples = 0, withTruth = 0;
     double maxForceN = 0.0, maxForceEstimateN = 0.0, maxPressureKPa = 0.0;
     std::map<std::string, double> modeSeconds;
     Timestamp previous{};
@@ -104,38 +105,14 @@ Result<QJsonObject> sessionReport(devices::SessionReader &session)
         }
         maxForceEstimateN = std::max(maxForceEstimateN, s.contactForceEstimateN);
         maxPressureKPa = std::max(maxPressureKPa, s.measuredKPa.maxCoeff());
-        if (s.skippedGoal >= 0)
-            ++skipped;
-        if (s.reachedGoal >= 0) {
-            ++reached;
-            const auto goal = std::size_t(s.reachedGoal);
-            if (goal < path.size())
-                errorsMm[goal] = ((truth ? truth->tipMm : s.tipMm) - path[goal]).norm();
-        }
+        figures.add(s, truth);
         return true;
     });
     if (!walked)
         return Error{walked.error()};
 
-    std::vector<double> found;
-    QJsonArray perGoal;
-    for (double e : errorsMm) {
-        perGoal.append(std::isfinite(e) ? QJsonValue(e) : QJsonValue());
-        if (std::isfinite(e))
-            found.push_back(e);
-    }
-    const ErrorStats traceStats = errorStats(found);
-    const bool traced = !path.empty() && (reached + skipped) > 0;
-    QJsonObject trace{{QStringLiteral("goals"), qint64(path.size())},
-                      {QStringLiteral("goalsReached"), qint64(reached)},
-                      {QStringLiteral("goalsSkipped"), qint64(skipped)},
-                      {QStringLiteral("finished"), !path.empty() && reached + skipped >= path.size()},
-                      {QStringLiteral("medianErrorMm"), figure(!found.empty(), traceStats.medianMm)},
-                      {QStringLiteral("p95ErrorMm"), figure(!found.empty(), traceStats.p95Mm)},
-                      {QStringLiteral("maxErrorMm"), figure(!found.empty(), traceStats.maxMm)},
-                      {QStringLiteral("minErrorMm"), figure(!found.empty(), traceStats.minMm)},
-                      {QStringLiteral("meanErrorMm"), figure(!found.empty(), traceStats.meanMm)},
-                      {QStringLiteral("errorMmPerGoal"), perGoal}};
+    const QJsonObject trace = figures.json(path);
+    const bool traced = !path.empty() && (figures.reached() + figures.skipped()) > 0;
 
     std::vector<double> anchorErrors;
     QJsonArray perAnchor;

@@ -7,8 +7,10 @@
 #include "report.h"
 #include "sessionrecorder.h"
 #include "simrun.h"
+#include "tracefigures.h"
 
 #include "core/closedspline.h"
+#include "core/tissue.h"
 #include "core/workspace.h"
 #include "devices/benchprofile.h"
 #include "devices/deviceregistry.h"
@@ -47,8 +49,15 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
     QCommandLineParser parser;
     const QCommandLineOption pointsOption(QStringLiteral("points"), QStringLiteral("Path points."),
                                           QStringLiteral("N"), QStringLiteral("500"));
+    const QCommandLineOption allowContactOption(QStringLiteral("allow-contact"),
+                                                QStringLiteral("Trace even where the path comes closer to the plate "
+                                                               "than limits.minTissueClearanceMm."));
+    const QCommandLineOption standOffOption(QStringLiteral("standoff-mm"),
+                                            QStringLiteral("Move the path along the plate's normal until it stands "
+                                                           "S mm clear of the plate's swept volume."),
+                                            QStringLiteral("S"));
     const SimRunOptions run;
-    parser.addOptions(QList<QCommandLineOption>{pointsOption} + run.all());
+    parser.addOptions(QList<QCommandLineOption>{pointsOption, allowContactOption, standOffOption} + run.all());
     if (!parser.parse(QStringList{QStringLiteral("trace")} + arguments))
         return badInput(err, parser.errorText());
     if (parser.positionalArguments().size() != 1)
@@ -58,6 +67,15 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
     if (!ok || points < 3 || points > 100000)
         return badInput(err, QStringLiteral("--points %1 is not a whole number from 3 to 100000")
                                  .arg(quotedOption(parser.value(pointsOption))));
+    double standOffMm = 0.0;
+    if (parser.isSet(standOffOption)) {
+        standOffMm = parser.value(standOffOption).toDouble(&ok);
+        if (!ok || !std::isfinite(standOffMm) || standOffMm < 0.0 || standOffMm > 50.0)
+            return badInput(err, QStringLiteral("--standoff-mm %1 is not a distance from 0 to 50 mm")
+                                     .arg(quotedOption(parser.value(standOffOption))));
+    }
+    const ContactPolicy policy = parser.isSet(allowContactOption) ? ContactPolicy::AllowContact
+                                                                  : ContactPolicy::KeepClear;
     auto input = readSimRun(parser, run, "trace");
     if (!input)
         return badInput(err, QString::fromStdString(input.error()));
@@ -140,17 +158,19 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
     devices::SimBench *sim = bench.value().bench.sim.get();
     SessionRecorder *recorder = bench.value().recorder.get();
 
-    std::vector<double> errorsMm(path.size(), std::nan(""));
     std::vector<std::string> problems;
+    TraceFigures figures;
     auto engine = ControlEngine::create(
         std::move(bench.value().bench), profile,
         [&](const LoopMessage &m) {
             if (m.severity != Severity::Info)
                 problems.push_back(m.text);
+            // Say how the path stands to the tissue; contact during the run is summed up below.
+            if (m.cause == "clearance-unchecked" || m.cause == "contact-allowed" || m.cause == "stand-off")
+                err << "coilpilot trace: " << QString::fromStdString(m.text) << Qt::endl;
         },
         [&](const LoopSample &s) {
-            if (s.reachedGoal >= 0)
-                errorsMm[std::size_t(s.reachedGoal)] = (sim->trueToolTipBaseMm() - path[std::size_t(s.reachedGoal)]).norm();
+            figures.add(s, devices::GroundTruth{sim->trueToolTipBaseMm(), sim->contactForceN()});
         });
     if (!engine)
         return badInput(err, QString::fromStdString(engine.error()));
@@ -165,14 +185,34 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
     nanoseconds now{};
     if (Status s = loop.connect(now); !s)
         return badInput(err, QString::fromStdString(s.error()));
-    if (Status s = loop.setPath(path); !s)
+    if (Status s = loop.setPath(path, landmarks); !s)
         return badInput(err, QString::fromStdString(s.error()));
-    // Let the tracker deliver its first frames before the loop closes on them.
-    while (!loop.sample().tipValid && now < std::chrono::seconds(2)) {
+    if (Status s = loop.setStandOffMm(standOffMm); !s)
+        return badInput(err, QString::fromStdString(s.error()));
+    // Let the tracker deliver its first frames before the loop closes on them, and watch the
+    // plate long enough to know the volume it sweeps.
+    const auto watchLimit = duration_cast<nanoseconds>(duration<double>(ControlEngine::kMinTissueObservationS + 2.0));
+    while ((!loop.sample().tipValid || (loop.sample().plateValid && !loop.tissue().valid)) && now < watchLimit) {
         now += kTick;
         loop.tick(now);
     }
-    if (Status s = loop.startTrace(); !s) {
+    // A path the plate's motion comes too close to is bad input, like an unreachable one.
+    auto traced = loop.pathAtStandOff();
+    if (!traced) {
+        discardRecording(bench.value(), loop);
+        return badInput(err, file + QStringLiteral(": ") + QString::fromStdString(traced.error()));
+    }
+    if (loop.sample().plateValid && policy == ContactPolicy::KeepClear) {
+        const PathClearance clearance = loop.pathClearance();
+        if (!clearance.clear()) {
+            discardRecording(bench.value(), loop);
+            return badInput(err, file + QStringLiteral(": ")
+                                     + QString::fromStdString(describe(clearance, traced.value().size()))
+                                     + QStringLiteral("; move it, trace it at a stand-off (--standoff-mm) or "
+                                                      "allow contact (--allow-contact)"));
+        }
+    }
+    if (Status s = loop.startTrace(policy); !s) {
         err << "coilpilot trace: " << QString::fromStdString(s.error()) << Qt::endl;
         return 1;
     }
@@ -196,32 +236,20 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
         }
     }
 
-    std::vector<double> reached;
-    for (double e : errorsMm) {
-        if (std::isfinite(e))
-            reached.push_back(e);
-    }
-    const ErrorStats stats = errorStats(reached);
-    // With nothing reached there are no figures: null, not a made-up 0.
-    auto figure = [&](double v) { return reached.empty() ? QJsonValue() : QJsonValue(v); };
-    QJsonArray perGoal;
-    for (double e : errorsMm)
-        perGoal.append(std::isfinite(e) ? QJsonValue(e) : QJsonValue());
+    const std::vector<Eigen::Vector3d> &tracedPath = traced.value();
     QJsonObject report{{QStringLiteral("landmarks"), file},
                        {QStringLiteral("profile"), input.value().profileSource},
                        {QStringLiteral("seed"), QString::number(seed)},
-                       {QStringLiteral("goals"), qint64(path.size())},
-                       {QStringLiteral("goalsReached"), qint64(loop.goalsReached())},
-                       {QStringLiteral("goalsSkipped"), qint64(loop.goalsSkipped())},
-                       {QStringLiteral("finished"), loop.traceFinished()},
-                       {QStringLiteral("medianErrorMm"), figure(stats.medianMm)},
-                       {QStringLiteral("p95ErrorMm"), figure(stats.p95Mm)},
-                       {QStringLiteral("maxErrorMm"), figure(stats.maxMm)},
-                       {QStringLiteral("minErrorMm"), figure(stats.minMm)},
-                       {QStringLiteral("meanErrorMm"), figure(stats.meanMm)},
+                       {QStringLiteral("standOffMm"), standOffMm},
+                       {QStringLiteral("pathShiftMm"), (tracedPath.front() - path.front()).norm()},
+                       {QStringLiteral("contactAllowed"), policy == ContactPolicy::AllowContact},
                        {QStringLiteral("virtualDurationS"), virtualS},
-                       {QStringLiteral("wallDurationS"), wallS},
-                       {QStringLiteral("errorMmPerGoal"), perGoal}};
+                       {QStringLiteral("wallDurationS"), wallS}};
+    const QJsonObject traceFigures = figures.json(tracedPath);
+    for (auto i = traceFigures.begin(); i != traceFigures.end(); ++i)
+        report.insert(i.key(), i.value());
+    report.insert(QStringLiteral("finished"), loop.traceFinished());
+    auto number = [&](const char *key) { return traceFigures.value(QLatin1String(key)).toDouble(); };
     if (reportOutput) {
         Status s = appendReport(outputs, *reportOutput, report);
         if (s)
@@ -237,13 +265,23 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
                .arg(path.size())
                .arg(loop.goalsReached())
                .arg(loop.goalsSkipped())
-               .arg(stats.medianMm, 0, 'f', 3)
-               .arg(stats.p95Mm, 0, 'f', 3)
-               .arg(stats.maxMm, 0, 'f', 3)
-               .arg(stats.minMm, 0, 'f', 3)
+               .arg(number("medianErrorMm"), 0, 'f', 3)
+               .arg(number("p95ErrorMm"), 0, 'f', 3)
+               .arg(number("maxErrorMm"), 0, 'f', 3)
+               .arg(number("minErrorMm"), 0, 'f', 3)
                .arg(virtualS, 0, 'f', 1)
                .arg(wallS, 0, 'f', 2)
         << Qt::endl;
+    if (figures.contactGoals() > 0)
+        out << QStringLiteral("trace: the tip touched the plate on %1 of %2 goals, %3 s in contact, up to %4 N sensed; "
+                              "in free space median %5 mm, max %6")
+                   .arg(figures.contactGoals())
+                   .arg(path.size())
+                   .arg(figures.timeInContactS(), 0, 'f', 2)
+                   .arg(figures.maxSensedForceN(), 0, 'f', 2)
+                   .arg(number("freeSpaceMedianErrorMm"), 0, 'f', 3)
+                   .arg(number("freeSpaceMaxErrorMm"), 0, 'f', 3)
+            << Qt::endl;
     if (!loop.traceFinished()) {
         const std::string why = endMode == LoopMode::Auto || endMode == LoopMode::Hold
                                     ? "the time limit was reached"

@@ -4,6 +4,8 @@
 // Value types of the running console: what the control loop publishes and the views
 // render. Plain data: no Qt, no clock (times are given), no devices.
 
+#include "tissue.h"
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -107,6 +109,12 @@ struct LoopSample {
     bool inContact = false;
     /// Contact force sensed through the SBA's compliance (deflection × stiffness), N.
     double contactForceEstimateN = 0.0;
+    /// The plate's surface over the motion the tracker has shown (valid once it has been
+    /// watched long enough), and the clearance automatic motion keeps from it.
+    SweptSurface tissue;
+    double tissueMarginMm = 0.0;
+    /// How far the traced path stands moved from the drawn one (a stand-off), in {B}.
+    Eigen::Vector3d pathShiftMm = Eigen::Vector3d::Zero();
     // The anchor procedure.
     ProcedureState procedureState = ProcedureState::Idle;
     int anchor = -1;         ///< the anchor in work, 0-based; −1 before the first

@@ -189,6 +189,7 @@ void readLimits(Reader &r, SafetyLimits &l)
     r.number("trackerAutoResumeMs", l.trackerAutoResumeMs, 0.0, 5000.0);
     r.number("maxContactForceN", l.maxContactForceN, 0.1, 5.5);
     r.number("contactStiffnessNPerMm", l.contactStiffnessNPerMm, 0.01, 100.0);
+    r.number("minTissueClearanceMm", l.minTissueClearanceMm, 0.0, 50.0);
 }
 
 void readTrackerToBase(Reader &r, Eigen::Isometry3d &t)

@@ -36,6 +36,9 @@ struct SafetyLimits {
     /// goal backs off and jogs toward the plate are refused (tissue damage: 5.5 N).
     double maxContactForceN = 2.5;
     double contactStiffnessNPerMm = 0.25;
+    /// Automatic motion (a trace, going to a target) keeps at least this far from the
+    /// plate's surface over its observed motion; a path that comes closer is refused.
+    double minTissueClearanceMm = 2.0;
 };
 
 /// The motile plate's anchor targets, in the plate's frame (z along its normal, toward the
@@ -44,7 +47,7 @@ struct PlateTargets {
     std::vector<Eigen::Vector3d> targetsMm{{12.0, 0.0, 0.0},
                                            {-6.0, 10.392304845413264, 0.0},
                                            {-6.0, -10.392304845413264, 0.0}}; ///< a 24 mm circle
-    double standOffMm = 6.0;
+    double standOffMm = 8.0; ///< from the mean plate: clear of its 8 mm stroke by 4 mm
 };
 
 /// The torque handle's calibration: Hall counts against a reference torque (an F/T sensor),
@@ -89,7 +92,7 @@ struct SimTrackerParams {
 };
 
 struct SimPlateParams {
-    Eigen::Vector3d centreMm{0.0, 0.0, 44.0}; ///< in {B}
+    Eigen::Vector3d centreMm{0.0, 0.0, 46.0}; ///< in {B}
     Eigen::Vector3d normal{0.0, 0.0, -1.0};   ///< toward the robot
     double strokeMm = 8.0;                    ///< peak to peak along the normal
     double beatsPerMinute = 60.0;

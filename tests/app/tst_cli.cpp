@@ -464,6 +464,96 @@ private slots:
         QCOMPARE(o.value(QStringLiteral("errorMmPerGoal")).toArray().size(), 500);
     }
 
+    void traceRefusesAPathThroughTheTissue()
+    {
+        // The sample annulus raised 5 mm runs through the volume the plate's surface sweeps
+        // (z 42–50 on the default bench): refused, naming where, with nothing recorded.
+        QTemporaryDir dir;
+        const QString session = dir.filePath(QStringLiteral("t.coilsession"));
+        const QString report = dir.filePath(QStringLiteral("t.json"));
+        const Run r = run({QStringLiteral("trace"), data(QStringLiteral("landmarks/through-tissue.csv")),
+                           QStringLiteral("--session"), session, QStringLiteral("--report"), report});
+        QCOMPARE(r.exitCode, 2);
+        QVERIFY2(r.err.contains(QStringLiteral("through-tissue.csv: ")), qPrintable(r.err));
+        QVERIFY2(r.err.contains(QStringLiteral("path points come closer than 2 mm to the plate's swept volume")), qPrintable(r.err));
+        QVERIFY2(r.err.contains(QStringLiteral("the first is point ")), qPrintable(r.err));
+        QVERIFY2(r.err.contains(QStringLiteral("the worst is point ")), qPrintable(r.err));
+        QVERIFY2(r.err.contains(QStringLiteral("(nearest landmark ")), qPrintable(r.err));
+        QVERIFY2(r.err.contains(QStringLiteral("--allow-contact")), qPrintable(r.err));
+        QCOMPARE(r.err.count(QLatin1Char('\n')), 1);
+        QVERIFY(!QFileInfo::exists(session));
+        QVERIFY(!QFileInfo::exists(report));
+    }
+
+    void traceWithContactAllowedCountsTheContact()
+    {
+        QTemporaryDir dir;
+        const QString report = dir.filePath(QStringLiteral("t.json"));
+        const Run r = run({QStringLiteral("trace"), data(QStringLiteral("landmarks/through-tissue.csv")),
+                           QStringLiteral("--allow-contact"), QStringLiteral("--report"), report});
+        QVERIFY2(r.exitCode == 0 || r.exitCode == 1, qPrintable(r.err));
+        QVERIFY2(r.err.contains(QStringLiteral("contact allowed by the operator")), qPrintable(r.err));
+        QVERIFY2(r.out.contains(QStringLiteral("trace: the tip touched the plate on ")), qPrintable(r.out));
+        QFile file(report);
+        QVERIFY(file.open(QIODevice::ReadOnly));
+        const QJsonObject o = QJsonDocument::fromJson(file.readAll()).object();
+        const int contactGoals = o.value(QStringLiteral("contactGoals")).toInt();
+        QVERIFY2(contactGoals > 20 && contactGoals < 500, qPrintable(QString::number(contactGoals)));
+        QVERIFY(o.value(QStringLiteral("timeInContactS")).toDouble() > 0.5);
+        QVERIFY(o.value(QStringLiteral("maxSensedContactForceN")).toDouble() > 0.0);
+        QVERIFY(o.value(QStringLiteral("maxTrueContactForceN")).toDouble() > 0.0);
+        QVERIFY(o.value(QStringLiteral("contactAllowed")).toBool());
+        const QJsonArray flags = o.value(QStringLiteral("contactPerGoal")).toArray();
+        QCOMPARE(flags.size(), 500);
+        int flagged = 0;
+        for (const auto &f : flags)
+            flagged += f.toBool() ? 1 : 0;
+        QCOMPARE(flagged, contactGoals);
+        // Free space is the reached goals without contact.
+        const QJsonArray errors = o.value(QStringLiteral("errorMmPerGoal")).toArray();
+        int reachedInFreeSpace = 0;
+        for (int i = 0; i < 500; ++i)
+            reachedInFreeSpace += !errors[i].isNull() && !flags[i].toBool() ? 1 : 0;
+        QCOMPARE(o.value(QStringLiteral("freeSpaceGoals")).toInt(), reachedInFreeSpace);
+        QVERIFY(o.value(QStringLiteral("freeSpaceMaxErrorMm")).toDouble() <= o.value(QStringLiteral("maxErrorMm")).toDouble());
+    }
+
+    void traceAtAStandOffKeepsClearOfTheTissue()
+    {
+        QTemporaryDir dir;
+        const QString report = dir.filePath(QStringLiteral("t.json"));
+        const Run r = run({QStringLiteral("trace"), data(QStringLiteral("landmarks/through-tissue.csv")),
+                           QStringLiteral("--standoff-mm"), QStringLiteral("3"), QStringLiteral("--report"), report});
+        QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+        QVERIFY2(r.err.contains(QStringLiteral("along the plate's normal to stand 3 mm clear")), qPrintable(r.err));
+        QFile file(report);
+        QVERIFY(file.open(QIODevice::ReadOnly));
+        const QJsonObject o = QJsonDocument::fromJson(file.readAll()).object();
+        QVERIFY(o.value(QStringLiteral("pathShiftMm")).toDouble() > 3.0);
+        QCOMPARE(o.value(QStringLiteral("contactGoals")).toInt(), 0);
+        QCOMPARE(o.value(QStringLiteral("goalsReached")).toInt(), 500);
+        QVERIFY(o.value(QStringLiteral("medianErrorMm")).toDouble() <= 0.25);
+        QVERIFY(o.value(QStringLiteral("maxErrorMm")).toDouble() <= 1.0);
+    }
+
+    void traceRefusesABadStandOff_data()
+    {
+        QTest::addColumn<QString>("value");
+        QTest::addColumn<QString>("says");
+        for (const char *v : {"-1", "nan", "1e308", "inf", "3mm", ""})
+            QTest::newRow(v) << QString::fromLatin1(v) << QStringLiteral("is not a distance from 0 to 50 mm");
+        QTest::newRow("beyond the reach") << QStringLiteral("40") << QStringLiteral("beyond the robot's reach");
+    }
+    void traceRefusesABadStandOff()
+    {
+        QFETCH(QString, value);
+        QFETCH(QString, says);
+        const Run r = run({QStringLiteral("trace"), sample(), QStringLiteral("--standoff-mm"), value});
+        QCOMPARE(r.exitCode, 2);
+        QVERIFY2(r.err.contains(says), qPrintable(r.err));
+        QVERIFY2(r.err.startsWith(QStringLiteral("coilpilot trace: ")), qPrintable(r.err));
+    }
+
     void fitTakesEverySlicerFormat_data()
     {
         QTest::addColumn<QString>("file");

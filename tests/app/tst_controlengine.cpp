@@ -56,10 +56,32 @@ protected:
         auto fitted = fitLandmarkFile(QStringLiteral(COILPILOT_SOURCE_DIR "/resources/landmarks/sample-annulus.csv"), 500);
         ASSERT_TRUE(fitted.ok());
         ASSERT_TRUE(loop->setPath(fitted.value().pathMm).ok());
-        runFor(200ms);
+        runFor(2s); // the plate watched for its swept volume
         ASSERT_TRUE(loop->startTrace().ok());
         runFor(1500ms);
         ASSERT_EQ(loop->mode(), LoopMode::Auto);
+    }
+
+    /// The sample annulus raised by `upMm` (its landmarks too).
+    void setRaisedAnnulus(double upMm)
+    {
+        auto fitted = fitLandmarkFile(QStringLiteral(COILPILOT_SOURCE_DIR "/resources/landmarks/sample-annulus.csv"), 500);
+        ASSERT_TRUE(fitted.ok());
+        auto path = fitted.value().pathMm;
+        auto landmarks = fitted.value().landmarksMm;
+        for (auto &p : path)
+            p.z() += upMm;
+        for (auto &p : landmarks)
+            p.z() += upMm;
+        ASSERT_TRUE(loop->setPath(path, landmarks).ok());
+    }
+
+    const LoopMessage *lastMessage(const char *cause) const
+    {
+        const LoopMessage *found = nullptr;
+        for (const auto &m : messages)
+            found = m.cause == cause ? &m : found;
+        return found;
     }
 
     int count(const char *cause) const
@@ -335,7 +357,7 @@ TEST_F(Engine, GoToProjectedTargetHandsOverToManual)
     ASSERT_EQ(last.projectedTargetsMm.size(), 3u);
     // The projected target sits the stand-off before the target on the mean plate.
     const Eigen::Vector3d mean = m_profile.sim.plate.centreMm;
-    EXPECT_LT((last.projectedTargetsMm[0] - (mean + 6.0 * m_profile.sim.plate.normal)).norm() - 12.0, 0.5);
+    EXPECT_LT((last.projectedTargetsMm[0] - (mean + m_profile.plate.standOffMm * m_profile.sim.plate.normal)).norm() - 12.0, 0.5);
     ASSERT_TRUE(loop->goToTarget(0).ok());
     EXPECT_EQ(loop->mode(), LoopMode::Auto);
     for (int i = 0; i < 15000 && loop->mode() == LoopMode::Auto; ++i)
@@ -426,4 +448,135 @@ TEST_F(Engine, GarbledPressureReadingsMeanSafeHold)
     runFor(30ms);
     EXPECT_EQ(loop->mode(), LoopMode::SafeHold);
     EXPECT_EQ(count("pump-telemetry"), 1);
+}
+
+// The sample annulus tops out at z = 37.9; the plate's surface sweeps z 42–50 on the default
+// bench. Raised 6 mm, the annulus runs through the swept volume.
+TEST_F(Engine, APathThroughTheSweptVolumeIsRefusedNamingItsPoints)
+{
+    setRaisedAnnulus(6.0);
+    runFor(2500ms); // two beats of plate poses
+    ASSERT_TRUE(loop->tissue().valid);
+    const Status refused = loop->startTrace();
+    ASSERT_FALSE(refused.ok());
+    EXPECT_EQ(loop->mode(), LoopMode::Idle);
+    EXPECT_NE(refused.error().find("the first is point"), std::string::npos) << refused.error();
+    EXPECT_NE(refused.error().find("nearest landmark"), std::string::npos) << refused.error();
+    EXPECT_NE(refused.error().find("inside it"), std::string::npos) << refused.error();
+    EXPECT_EQ(count("clearance"), 1);
+    const PathClearance c = loop->pathClearance();
+    EXPECT_FALSE(c.clear());
+    EXPECT_LT(c.minClearanceMm, 0.0);
+}
+
+TEST_F(Engine, AllowedContactTracesAndSaysWhenContactStartsAndEnds)
+{
+    setRaisedAnnulus(5.0);
+    runFor(2500ms);
+    ASSERT_TRUE(loop->startTrace(ContactPolicy::AllowContact).ok());
+    EXPECT_EQ(count("contact-allowed"), 1);
+    EXPECT_EQ(loop->mode(), LoopMode::Auto);
+    runFor(8s);
+    EXPECT_GE(count("contact-start"), 1);
+    EXPECT_GE(count("contact-end"), 1);
+    ASSERT_NE(lastMessage("contact-start"), nullptr);
+    EXPECT_NE(lastMessage("contact-start")->text.find("at goal"), std::string::npos);
+}
+
+TEST_F(Engine, TheSampleAnnulusIsClearOnTheDefaultBench)
+{
+    setRaisedAnnulus(0.0);
+    runFor(2500ms);
+    const PathClearance c = loop->pathClearance();
+    EXPECT_TRUE(c.clear()) << describe(c, 500);
+    EXPECT_GT(c.minClearanceMm, 2.5);
+    ASSERT_TRUE(loop->startTrace().ok());
+    EXPECT_EQ(count("clearance"), 0);
+}
+
+TEST_F(Engine, WithoutATrackedPlateNoClearanceCheckIsPossibleAndTheLoopSaysSo)
+{
+    sim->hidePlate();
+    setRaisedAnnulus(6.0);
+    runFor(2500ms);
+    EXPECT_FALSE(loop->tissue().valid);
+    ASSERT_TRUE(loop->startTrace().ok());
+    EXPECT_EQ(count("clearance-unchecked"), 1);
+    ASSERT_NE(lastMessage("clearance-unchecked"), nullptr);
+    EXPECT_NE(lastMessage("clearance-unchecked")->text.find("no clearance check was possible"), std::string::npos);
+}
+
+TEST_F(Engine, ATraceAskedForEarlyWaitsForTwoBeatsOfPlatePoses)
+{
+    setRaisedAnnulus(6.0);
+    runFor(500ms);
+    ASSERT_TRUE(last.plateValid);
+    EXPECT_FALSE(loop->tissue().valid);
+    ASSERT_TRUE(loop->startTrace().ok());
+    EXPECT_EQ(count("trace-waiting"), 1);
+    EXPECT_EQ(loop->mode(), LoopMode::Idle);
+    runFor(2s);
+    // Then checked as any other: this path runs through the tissue.
+    EXPECT_TRUE(loop->tissue().valid);
+    EXPECT_EQ(count("clearance"), 1);
+    EXPECT_TRUE(loop->refusedForClearance());
+    EXPECT_EQ(loop->mode(), LoopMode::Idle);
+
+    // A clear path waits and goes; a pause meanwhile cancels it.
+    m_profile.sim.plate.strokeMm = 8.0;
+    build();
+    setRaisedAnnulus(0.0);
+    runFor(300ms);
+    ASSERT_TRUE(loop->startTrace().ok());
+    loop->pause();
+    runFor(2s);
+    EXPECT_EQ(loop->mode(), LoopMode::Idle);
+    ASSERT_TRUE(loop->startTrace().ok());
+    runFor(10ms);
+    EXPECT_EQ(loop->mode(), LoopMode::Auto);
+}
+
+TEST_F(Engine, AStandOffMovesThePathClearOfTheSweptVolume)
+{
+    setRaisedAnnulus(6.0);
+    runFor(2500ms);
+    EXPECT_FALSE(loop->setStandOffMm(-1.0).ok());
+    EXPECT_FALSE(loop->setStandOffMm(std::nan("")).ok());
+    EXPECT_FALSE(loop->setStandOffMm(1e308).ok());
+    ASSERT_TRUE(loop->setStandOffMm(3.0).ok());
+    const PathClearance c = loop->pathClearance();
+    EXPECT_TRUE(c.clear());
+    EXPECT_NEAR(c.minClearanceMm, 3.0, 1e-9);
+    ASSERT_TRUE(loop->startTrace().ok()) << (messages.empty() ? "" : messages.back().text);
+    EXPECT_EQ(count("stand-off"), 1);
+    runFor(1ms);
+    // Moved along the plate's normal (toward the robot: down), by more than the 6 mm raise less 3.
+    EXPECT_LT(last.pathShiftMm.z(), -3.0);
+    EXPECT_NEAR(last.pathShiftMm.head<2>().norm(), 0.0, 0.2);
+    EXPECT_TRUE(last.tissue.valid);
+    EXPECT_EQ(last.tissueMarginMm, m_profile.limits.minTissueClearanceMm);
+}
+
+TEST_F(Engine, AStandOffBeyondTheReachIsRefusedNamingIt)
+{
+    setRaisedAnnulus(0.0);
+    runFor(2500ms);
+    ASSERT_TRUE(loop->setStandOffMm(40.0).ok());
+    const Status refused = loop->startTrace();
+    ASSERT_FALSE(refused.ok());
+    EXPECT_NE(refused.error().find("beyond the robot's reach"), std::string::npos) << refused.error();
+    EXPECT_EQ(loop->mode(), LoopMode::Idle);
+}
+
+TEST_F(Engine, GoingToATargetTooCloseToTheTissueIsRefusedUnlessAllowed)
+{
+    m_profile.plate.standOffMm = 3.0; // 1 mm inside the 4 mm half stroke
+    build();
+    runFor(2500ms);
+    const Status refused = loop->goToTarget(0);
+    ASSERT_FALSE(refused.ok());
+    EXPECT_NE(refused.error().find("projected target 1"), std::string::npos) << refused.error();
+    EXPECT_EQ(loop->mode(), LoopMode::Idle);
+    ASSERT_TRUE(loop->goToTarget(0, ContactPolicy::AllowContact).ok());
+    EXPECT_EQ(loop->mode(), LoopMode::Auto);
 }

@@ -194,6 +194,34 @@ TEST(Replay, ReportRecomputesTheTraceFiguresExactly)
     EXPECT_GT(frames, 1000); // 35 s at 40 Hz
 }
 
+TEST(Replay, ReportRecomputesTheContactFiguresExactly)
+{
+    // A trace allowed through the tissue, and one at a stand-off (the session holds the
+    // moved path): replay gives back every contact figure the live run reported.
+    const QString through = QStringLiteral(COILPILOT_SOURCE_DIR "/tests/data/landmarks/through-tissue.csv");
+    for (const QString &option : {QStringLiteral("--allow-contact"), QStringLiteral("--standoff-mm=2.5")}) {
+        QTemporaryDir dir;
+        const QString session = dir.filePath(QStringLiteral("trace.coilsession"));
+        const CliRun trace = coilpilot({QStringLiteral("trace"), through, option, QStringLiteral("--seed"), QStringLiteral("3"),
+                                        QStringLiteral("--session"), session, QStringLiteral("--report"),
+                                        dir.filePath(QStringLiteral("live.json"))});
+        ASSERT_TRUE(trace.exitCode == 0 || trace.exitCode == 1) << trace.err.toStdString();
+        const CliRun replay = coilpilot({QStringLiteral("replay"), session, QStringLiteral("--report"),
+                                         dir.filePath(QStringLiteral("replay.json"))});
+        ASSERT_EQ(replay.exitCode, 0) << replay.err.toStdString();
+        const QJsonObject live = readJson(dir.filePath(QStringLiteral("live.json")));
+        const QJsonObject t = readJson(dir.filePath(QStringLiteral("replay.json"))).value(QLatin1String("trace")).toObject();
+        for (const char *key : {"contactGoals", "timeInContactS", "maxSensedContactForceN", "maxTrueContactForceN",
+                                "contactPerGoal", "freeSpaceGoals", "freeSpaceMedianErrorMm", "freeSpaceMaxErrorMm",
+                                "medianErrorMm", "maxErrorMm", "errorMmPerGoal"})
+            EXPECT_EQ(t.value(QLatin1String(key)), live.value(QLatin1String(key))) << key << " with " << option.toStdString();
+        if (option == QStringLiteral("--allow-contact"))
+            EXPECT_GT(live.value(QLatin1String("contactGoals")).toInt(), 0);
+        else
+            EXPECT_EQ(live.value(QLatin1String("contactGoals")).toInt(), 0);
+    }
+}
+
 TEST(Replay, ReportRecomputesTheImplantFiguresExactly)
 {
     QTemporaryDir dir;

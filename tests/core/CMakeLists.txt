@@ -10,6 +10,7 @@ add_executable(tst_core
     tst_planner.cpp
     tst_procedure.cpp
     tst_registration.cpp
+    tst_tissue.cpp
     tst_torquecalibration.cpp
     tst_torquedeployment.cpp
     tst_torqueloading.cpp
