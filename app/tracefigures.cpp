@@ -25,7 +25,9 @@ void TraceFigures::add(const LoopSample &s, const std::optional<devices::GroundT
     const bool onPath = s.mode == LoopMode::Auto && s.target < 0 && s.goalCount > 0;
     if (onPath)
         m_tracing = true;
-    const bool contact = s.inContact || (truth && truth->contactForceN > 0.0);
+    // The simulator's truth when it is there (the loop's sense of contact also takes in a
+    // near miss within its 1 mm band), what the loop sensed on a real bench.
+    const bool contact = truth ? truth->contactForceN > 0.0 : s.inContact;
     if (m_tracing) {
         if (contact && m_havePrevious)
             m_contactS += seconds(s.time - m_previous);

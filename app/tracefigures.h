@@ -16,8 +16,9 @@ namespace coil::app {
 /// `coilpilot trace`, from the session in `replay --report` — the same samples give the
 /// same figures. A goal's error is the true tip's (the tracker's reading on a real bench)
 /// distance from it when it was reached. A goal counts as in contact when, since the
-/// previous goal, the loop sensed contact with the plate or (on the simulator) the true
-/// contact force was above zero; the free-space figures leave those goals out.
+/// previous goal, the true contact force was above zero (on the simulator) or the loop
+/// sensed contact with the plate (on a real bench); the free-space figures leave those
+/// goals out.
 class TraceFigures {
 public:
     void add(const LoopSample &sample, const std::optional<devices::GroundTruth> &truth);

@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include <optional>
+
 #include <chrono>
 #include <numeric>
 
@@ -27,6 +29,8 @@ protected:
     {
         auto profile = devices::loadBenchProfile(QStringLiteral(COILPILOT_SOURCE_DIR "/resources/profiles/sim.json"));
         ASSERT_TRUE(profile.ok());
+        if (plateCentreZMm)
+            profile.value().sim.plate.centreMm.z() = *plateCentreZMm;
         auto bench = devices::DeviceRegistry::instance().create(profile.value(), seed);
         ASSERT_TRUE(bench.ok());
         sim = bench.value().sim.get();
@@ -65,6 +69,7 @@ protected:
         return std::any_of(messages.begin(), messages.end(), [&](const LoopMessage &m) { return m.cause == cause; });
     }
 
+    std::optional<double> plateCentreZMm; ///< the simulated plate's centre, when not the profile's
     devices::SimBench *sim = nullptr;
     std::unique_ptr<ControlEngine> loop;
     std::vector<LoopMessage> messages;
@@ -306,7 +311,9 @@ TEST_F(Procedure, LosingThePlateInContactHoldsAndNothingCountsAsContact)
 
 TEST_F(Procedure, PushingHardIntoThePlateIsLimitedBelowTissueDamage)
 {
-    // GIVEN the tip at a target, in Manual
+    // GIVEN the tip at a target, in Manual, with the plate 2 mm nearer than on the default
+    // bench, well within the robot's reach, so that it can press past the force limit
+    plateCentreZMm = 44.0;
     build();
     operate([this] { return loop->procedure().state() == S::Contact; });
     ASSERT_EQ(loop->procedure().state(), S::Contact);
