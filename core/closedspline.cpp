@@ -6,6 +6,7 @@
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -13,13 +14,29 @@ namespace coil {
 
 namespace {
 
-// 5-point Gauss–Legendre on [−1, 1]. On 1/16 of a cubic segment the speed is so smooth
-// that this is exact to ~1e-13 of the segment length.
-constexpr double kGaussX[5] = {-0.9061798459386640, -0.5384693101056831, 0.0,
-                               0.5384693101056831, 0.9061798459386640};
-constexpr double kGaussW[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889,
-                               0.4786286704993665, 0.2369268850561891};
-constexpr int kSubSteps = 16;
+// 8-point Gauss–Legendre on [−1, 1] (exact for polynomials of degree 15).
+constexpr double kGaussX[4] = {0.1834346424956498049, 0.5255324099163289858, 0.7966664774136267396,
+                               0.9602898564975362317};
+constexpr double kGaussW[4] = {0.3626837833783619830, 0.3137066458778872873, 0.2223810344533744705,
+                               0.1012285362903762592};
+
+// The arc-length table: each segment starts as kStartIntervals equal intervals; an interval
+// whose 8-point value differs from the sum of its halves' by more than kRelativeTolerance of
+// that sum (or kAbsoluteToleranceMm) is halved again, down to kMaxDepth halvings. The halves
+// of an accepted interval are the table's pieces. The 8-point rule's error shrinks by 2^16 a
+// halving where |S'| is smooth, so a piece is good to about 1/65536 of the difference
+// accepted: the difference alone bounds the table to 1e-14 of the length, 1e-9 mm on a
+// 1e5 mm curve. The relative tolerance is ~3 times the rounding noise of that difference
+// (15 speeds of ~1e-16 relative error each), so halving always ends where |S'| is smooth;
+// where it is not (a cusp: |S'| ≈ |S''| |u − u*|, whose relative error no halving shrinks)
+// the absolute tolerance ends it after ~27 halvings, on an interval of ~1e-8 of the segment.
+constexpr int kStartIntervals = 4;
+constexpr double kRelativeTolerance = 1e-14;
+constexpr double kAbsoluteToleranceMm = 1e-15;
+constexpr int kMaxDepth = 48;
+// The inverse's Newton iteration stops at a residual of kNewtonToleranceMm (or the rounding
+// of the arc length itself, on very long curves).
+constexpr double kNewtonToleranceMm = 1e-12;
 
 /// Solves the cyclic tridiagonal system sub(i) x(i−1) + diag(i) x(i) + sup(i) x(i+1) = rhs(i),
 /// indices modulo n, for three right-hand sides at once (Sherman–Morrison on Thomas).
@@ -158,7 +175,6 @@ Result<ClosedSpline> ClosedSpline::fit(std::span<const Eigen::Vector3d> p, KnotS
     const Eigen::MatrixX3d m = solveCyclic(sub, diag, sup, rhs);
 
     spline.m_segments.resize(n);
-    spline.m_segmentStartMm.assign(n + 1, 0.0);
     for (Eigen::Index i = 0; i < ni; ++i) {
         Segment &s = spline.m_segments[i];
         const Eigen::Vector3d mi = m.row(i).transpose();
@@ -168,16 +184,12 @@ Result<ClosedSpline> ClosedSpline::fit(std::span<const Eigen::Vector3d> p, KnotS
         s.c1 = slope.row(i).transpose() - h(i) * (2.0 * mi + mj) / 6.0;
         s.c2 = mi / 2.0;
         s.c3 = (mj - mi) / (6.0 * h(i));
-        s.cumulativeMm[0] = 0.0;
-        for (int k = 0; k <= kSubSteps; ++k)
-            s.speedMm[k] = spline.speed(s, s.h * k / kSubSteps);
-        for (int k = 0; k < kSubSteps; ++k) {
-            const double u0 = s.h * k / kSubSteps;
-            const double u1 = s.h * (k + 1) / kSubSteps;
-            s.cumulativeMm[k + 1] = s.cumulativeMm[k] + spline.lengthBetween(s, u0, u1);
-        }
-        spline.m_segmentStartMm[i + 1] = spline.m_segmentStartMm[i] + s.cumulativeMm[kSubSteps];
     }
+    spline.m_pieces.reserve(n * 2 * kStartIntervals);
+    long double runningMm = 0.0L;
+    for (int i = 0; i < int(n); ++i)
+        spline.integrateSegment(i, runningMm);
+    spline.m_lengthMm = double(runningMm);
     if (!std::isfinite(spline.lengthMm()) || !(spline.lengthMm() > 0.0))
         return Error{format("the curve through the landmarks has no finite length ({} mm)", spline.lengthMm())};
     return spline;
@@ -206,19 +218,135 @@ Eigen::Vector3d ClosedSpline::derivativeMm(double t) const
     return s.c1 + t * (2.0 * s.c2 + t * 3.0 * s.c3);
 }
 
-double ClosedSpline::speed(const Segment &s, double u) const
+double ClosedSpline::speed(const Segment &s, double u)
 {
     return (s.c1 + u * (2.0 * s.c2 + u * 3.0 * s.c3)).norm();
 }
 
-double ClosedSpline::lengthBetween(const Segment &s, double u0, double u1) const
+double ClosedSpline::gauss8(const Segment &s, double u0, double u1)
 {
     const double mid = 0.5 * (u0 + u1);
     const double half = 0.5 * (u1 - u0);
     double sum = 0.0;
-    for (int k = 0; k < 5; ++k)
-        sum += kGaussW[k] * speed(s, mid + half * kGaussX[k]);
+    for (int k = 0; k < 4; ++k)
+        sum += kGaussW[k] * (speed(s, mid - half * kGaussX[k]) + speed(s, mid + half * kGaussX[k]));
     return sum * half;
+}
+
+void ClosedSpline::integrateSegment(int index, long double &runningMm)
+{
+    const Segment &s = m_segments[std::size_t(index)];
+    struct Interval {
+        double u0, u1, wholeMm;
+        int depth;
+    };
+    // Depth first, the left half on top: pieces come out in order along the segment. The
+    // stack never holds more than the start intervals and one interval a level.
+    std::array<Interval, kStartIntervals + kMaxDepth + 1> stack;
+    int top = 0;
+    for (int k = kStartIntervals - 1; k >= 0; --k) {
+        const double u0 = s.h * k / kStartIntervals;
+        const double u1 = k + 1 == kStartIntervals ? s.h : s.h * (k + 1) / kStartIntervals;
+        stack[std::size_t(top++)] = {u0, u1, gauss8(s, u0, u1), 0};
+    }
+    double speedAtStart = speed(s, 0.0);
+    auto emit = [&](double u0, double u1, double lengthMm) {
+        Piece piece;
+        piece.segment = index;
+        piece.u0 = u0;
+        piece.u1 = u1;
+        piece.startMm = double(runningMm);
+        runningMm += lengthMm;
+        piece.endMm = double(runningMm);
+        piece.speed0 = speedAtStart;
+        piece.speed1 = speed(s, u1);
+        speedAtStart = piece.speed1;
+        m_pieces.push_back(piece);
+    };
+    while (top > 0) {
+        const Interval interval = stack[std::size_t(--top)];
+        const double mid = 0.5 * (interval.u0 + interval.u1);
+        const double left = gauss8(s, interval.u0, mid);
+        const double right = gauss8(s, mid, interval.u1);
+        const double difference = std::abs(left + right - interval.wholeMm);
+        const bool accepted = difference <= std::max(kAbsoluteToleranceMm, kRelativeTolerance * (left + right));
+        // A depth of 48 halvings is ~1e-15 of the segment: the parameter's own resolution.
+        if (accepted || interval.depth >= kMaxDepth || !(mid > interval.u0 && mid < interval.u1)) {
+            emit(interval.u0, mid, left);
+            emit(mid, interval.u1, right);
+            continue;
+        }
+        stack[std::size_t(top++)] = {mid, interval.u1, right, interval.depth + 1};
+        stack[std::size_t(top++)] = {interval.u0, mid, left, interval.depth + 1};
+    }
+}
+
+double ClosedSpline::inversePiece(const Piece &p, double target) const
+{
+    const Segment &s = m_segments[std::size_t(p.segment)];
+    double lo = p.u0, hi = p.u1;
+    const double span = p.endMm - p.startMm;
+    // First guess: the cubic Hermite interpolant of the inverse u(L), whose slopes at the
+    // ends are 1/speed: good to ~1e-7 mm on a smooth piece, so one Newton step finishes.
+    double u = lo;
+    if (span > 0.0) {
+        const double x = std::clamp((target - p.startMm) / span, 0.0, 1.0);
+        if (p.speed0 > 0.0 && p.speed1 > 0.0) {
+            const double x2 = x * x, x3 = x2 * x;
+            u = (2 * x3 - 3 * x2 + 1) * lo + (x3 - 2 * x2 + x) * span / p.speed0 + (-2 * x3 + 3 * x2) * hi
+                + (x3 - x2) * span / p.speed1;
+        } else {
+            u = lo + (hi - lo) * x;
+        }
+        u = std::clamp(u, lo, hi);
+    }
+    const double tolerance = std::max(kNewtonToleranceMm, 8.0 * std::numeric_limits<double>::epsilon() * target);
+    // Newton on L(u) = target, bracketed: L rises with u, so the residual's sign says which
+    // side of the root u is on, and a step that would leave the bracket bisects instead.
+    for (int iter = 0; iter < 200; ++iter) {
+        const double f = (p.startMm - target) + gauss8(s, p.u0, u);
+        if (std::abs(f) <= tolerance)
+            return u;
+        if (f > 0.0)
+            hi = u;
+        else
+            lo = u;
+        const Eigen::Vector3d d1 = s.c1 + u * (2.0 * s.c2 + u * 3.0 * s.c3);
+        const double v = d1.norm();
+        if (v > 0.0) {
+            const double next = u - f / v;
+            if (next > lo && next < hi) {
+                // What this step leaves is the next Taylor term, ½ |S'|' Δu²: if that is far
+                // below the tolerance, the integral that would check it is not needed.
+                const Eigen::Vector3d d2 = 2.0 * s.c2 + u * 6.0 * s.c3;
+                const double dv = d1.dot(d2) / v;
+                const double step = f / v;
+                if (0.5 * std::abs(dv) * step * step <= 0.01 * tolerance)
+                    return next;
+                u = next;
+                continue;
+            }
+        }
+        const double mid = 0.5 * (lo + hi);
+        if (!(mid > lo && mid < hi))
+            return mid; // the bracket is two adjacent doubles
+        u = mid;
+    }
+    return u;
+}
+
+double ClosedSpline::parameterAtLengthMm(double arcLengthMm) const
+{
+    if (!std::isfinite(arcLengthMm))
+        return std::numeric_limits<double>::quiet_NaN();
+    double target = std::fmod(arcLengthMm, m_lengthMm);
+    if (target < 0.0)
+        target += m_lengthMm;
+    const auto it = std::upper_bound(m_pieces.begin(), m_pieces.end(), target,
+                                     [](double s, const Piece &p) { return s < p.startMm; });
+    const Piece &p = m_pieces[std::size_t(std::max<std::ptrdiff_t>(0, it - m_pieces.begin() - 1))];
+    const double t = m_knots[std::size_t(p.segment)] + inversePiece(p, target);
+    return t < period() ? t : t - period();
 }
 
 Result<std::vector<Eigen::Vector3d>> ClosedSpline::resample(int count) const
@@ -226,54 +354,16 @@ Result<std::vector<Eigen::Vector3d>> ClosedSpline::resample(int count) const
     if (count < 3)
         return Error{format("a resampled closed path needs at least 3 points, got {}", count)};
     std::vector<Eigen::Vector3d> out;
-    out.reserve(count);
+    out.reserve(std::size_t(count));
     const double total = lengthMm();
-    std::size_t seg = 0;
+    std::size_t piece = 0;
     for (int k = 0; k < count; ++k) {
         const double target = total * k / count;
-        while (seg + 1 < m_segments.size() && m_segmentStartMm[seg + 1] <= target)
-            ++seg;
-        const Segment &s = m_segments[seg];
-        const double local = target - m_segmentStartMm[seg];
-        const auto sub = std::upper_bound(s.cumulativeMm.begin() + 1, s.cumulativeMm.end(), local);
-        const int j = std::clamp(int(sub - s.cumulativeMm.begin()) - 1, 0, kSubSteps - 1);
-
-        // Newton on L(u) = local within the sub-step [ua, ub]; a step that would leave the
-        // bracket bisects instead. The first guess is the cubic Hermite interpolant of the
-        // inverse u(L), whose slopes at the ends are 1/speed: good to ~1e-8 mm, so one
-        // Newton step usually finishes.
-        double ua = s.h * j / kSubSteps;
-        double ub = s.h * (j + 1) / kSubSteps;
-        const double la = s.cumulativeMm[j];
-        const double span = s.cumulativeMm[j + 1] - la;
-        double u = ua;
-        if (span > 0.0 && s.speedMm[j] > 0.0 && s.speedMm[j + 1] > 0.0) {
-            const double x = (local - la) / span;
-            const double x2 = x * x, x3 = x2 * x;
-            u = (2 * x3 - 3 * x2 + 1) * ua + (x3 - 2 * x2 + x) * span / s.speedMm[j]
-                + (-2 * x3 + 3 * x2) * ub + (x3 - x2) * span / s.speedMm[j + 1];
-            u = std::clamp(u, ua, ub);
-        } else if (span > 0.0) {
-            u = ua + (ub - ua) * (local - la) / span;
-        }
-        for (int iter = 0; iter < 30; ++iter) {
-            const double f = la + lengthBetween(s, s.h * j / kSubSteps, u) - local;
-            if (std::abs(f) < 1e-12)
-                break;
-            if (f > 0.0)
-                ub = u;
-            else
-                ua = u;
-            const double v = speed(s, u);
-            double next = v > 0.0 ? u - f / v : 0.5 * (ua + ub);
-            if (!(next > ua && next < ub))
-                next = 0.5 * (ua + ub);
-            u = next;
-            // Newton converges quadratically here: from a residual below 1e-8 mm this last
-            // step lands within ~1e-15 mm, so the check would cost an integral for nothing.
-            if (std::abs(f) < 1e-8 && v > 0.0)
-                break;
-        }
+        while (piece + 1 < m_pieces.size() && m_pieces[piece + 1].startMm <= target)
+            ++piece;
+        const Piece &p = m_pieces[piece];
+        const Segment &s = m_segments[std::size_t(p.segment)];
+        const double u = inversePiece(p, target);
         out.push_back(s.c0 + u * (s.c1 + u * (s.c2 + u * s.c3)));
     }
     return out;

@@ -5,7 +5,6 @@
 
 #include <Eigen/Core>
 
-#include <array>
 #include <span>
 #include <string_view>
 #include <vector>
@@ -49,8 +48,17 @@ public:
     Eigen::Vector3d pointMm(double t) const;
     Eigen::Vector3d derivativeMm(double t) const;
 
-    /// Arc length of the whole closed curve.
-    double lengthMm() const { return m_segmentStartMm.back(); }
+    /// Arc length of the whole closed curve, within 1e-9 mm of the exact integral of |S'|
+    /// (see parameterAtLengthMm).
+    double lengthMm() const { return m_lengthMm; }
+
+    /// The parameter t in [0, period) at which the arc length from t = 0 is `arcLengthMm`
+    /// (taken modulo the length). The arc length is integrated adaptively (8-point
+    /// Gauss–Legendre, halved until the halves agree with the whole to 1e-14 of their length
+    /// or 1e-15 mm), so that the table and this inverse are within 1e-9 mm of the exact arc
+    /// length on any curve fit accepts up to 1e5 mm long (beyond, within ~1e-14 of the
+    /// length), hard bends and near-cusps included.
+    double parameterAtLengthMm(double arcLengthMm) const;
 
     /// `count` ≥ 3 points equally spaced in arc length, the first on the first landmark,
     /// the spacing from the last back to the first the same as every other.
@@ -67,17 +75,27 @@ private:
     struct Segment {
         Eigen::Vector3d c0, c1, c2, c3; ///< S(u) = c0 + c1 u + c2 u² + c3 u³, u = t − t_i
         double h = 0.0;
-        std::array<double, 17> cumulativeMm{}; ///< arc length at 16 equal sub-steps of u
-        std::array<double, 17> speedMm{};      ///< |S'(u)| at the same places
+    };
+    /// One interval [u0, u1] of a segment on which the 8-point rule is known accurate: the
+    /// cumulative arc-length table, in order along the curve.
+    struct Piece {
+        int segment = 0;
+        double u0 = 0.0, u1 = 0.0;
+        double startMm = 0.0, endMm = 0.0; ///< arc length from t = 0 at u0 and u1
+        double speed0 = 0.0, speed1 = 0.0; ///< |S'| at u0 and u1
     };
 
     int segmentAt(double &t) const;
-    double speed(const Segment &segment, double u) const;
-    double lengthBetween(const Segment &segment, double u0, double u1) const;
+    static double speed(const Segment &segment, double u);
+    static double gauss8(const Segment &segment, double u0, double u1);
+    void integrateSegment(int index, long double &runningMm);
+    /// Local parameter u in piece p at which the arc length from t = 0 is `arcLengthMm`.
+    double inversePiece(const Piece &p, double arcLengthMm) const;
 
     std::vector<double> m_knots;
     std::vector<Segment> m_segments;
-    std::vector<double> m_segmentStartMm; ///< size N + 1, the last is the total length
+    std::vector<Piece> m_pieces;
+    double m_lengthMm = 0.0;
 };
 
 /// Spacing figures of a closed polyline (the seam included), for summaries.

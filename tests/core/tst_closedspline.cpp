@@ -75,7 +75,11 @@ TEST_P(SplineReference, EvaluationMatchesScipy)
     }
 }
 
-TEST_P(SplineReference, ResamplingMatchesScipyToAMicrometreFraction)
+// To 1e-9 mm: scipy's points are good to ~1e-12 mm (quad at 1e-13 between |S'|'s minima,
+// brentq at 1e-14), the adaptive table and its inverse to ~1e-13 mm on these curves. The
+// near-cusp case (cusp16, uniform knots) was 6.7e-5 mm off with the fixed 5-point rule on
+// sixteenths of a segment.
+TEST_P(SplineReference, ResamplingMatchesScipyToAPicometre)
 {
     const Case c = GetParam();
     const auto spline = ClosedSpline::fit(landmarks(c.input), c.spacing);
@@ -89,7 +93,7 @@ TEST_P(SplineReference, ResamplingMatchesScipyToAMicrometreFraction)
         const Eigen::Vector3d expected(rows[i][0], rows[i][1], rows[i][2]);
         worst = std::max(worst, (path.value()[i] - expected).norm());
     }
-    EXPECT_LT(worst, 1e-6);
+    EXPECT_LT(worst, 1e-9);
     RecordProperty("worstResampleErrorMm", ::testing::PrintToString(worst));
 }
 
@@ -103,7 +107,10 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"irregular7", "centripetal", KnotSpacing::Centripetal, 37},
                       Case{"triangle3", "uniform", KnotSpacing::Uniform, 12},
                       Case{"triangle3", "chord", KnotSpacing::ChordLength, 12},
-                      Case{"triangle3", "centripetal", KnotSpacing::Centripetal, 12}),
+                      Case{"triangle3", "centripetal", KnotSpacing::Centripetal, 12},
+                      Case{"cusp16", "uniform", KnotSpacing::Uniform, 500},
+                      Case{"cusp16", "chord", KnotSpacing::ChordLength, 500},
+                      Case{"cusp16", "centripetal", KnotSpacing::Centripetal, 500}),
     [](const auto &info) {
         return std::string(info.param.input) + "_" + info.param.knots;
     });

@@ -4,7 +4,12 @@
 
 Run once from this folder with Debian's python3-scipy (`/usr/bin/python3 make_reference.py`);
 the outputs are committed beside it and tests/core/tst_closedspline.cpp compares against
-them to 1e-6 mm.
+them to 1e-9 mm.
+
+The arc length is scipy's adaptive quadrature (quad, 1e-13 absolute and relative), taken
+piecewise between the places where |S'| has a minimum within a segment, so that a near-cusp
+(cusp16: |S'| falls to ~0.007 of a knot step) is an endpoint of quad's intervals, not a spike
+inside one. The script prints the largest error quad estimates for each case.
 
 For each input and knot spacing it writes
   <input>_<knots>_eval.csv       t,x,y,z at 7 parameter values per segment
@@ -17,7 +22,7 @@ from scipy.interpolate import CubicSpline
 from scipy.integrate import quad
 from scipy.optimize import brentq
 
-INPUTS = {"annulus15": 500, "irregular7": 37, "triangle3": 12}
+INPUTS = {"annulus15": 500, "irregular7": 37, "triangle3": 12, "cusp16": 500}
 
 
 def read(name):
@@ -29,6 +34,16 @@ def read(name):
                 continue
             rows.append([float(v) for v in line.split(",")])
     return np.array(rows)
+
+
+def speed_minima(d, a, b):
+    """Where |S'|² (a quartic on the segment [a, b]) has a local minimum inside it."""
+    c = d.c[:, d.x.searchsorted(0.5 * (a + b), side="right") - 1, :]  # highest power first
+    square = sum(np.convolve(c[:, k], c[:, k]) for k in range(c.shape[1]))
+    slope = np.polyder(square)
+    curvature = np.polyder(slope)
+    roots = [r.real for r in np.roots(slope) if abs(r.imag) < 1e-12]
+    return sorted(a + r for r in roots if 0.0 < r < b - a and np.polyval(curvature, r) > 0.0)
 
 
 def knots(p, kind):
@@ -44,6 +59,17 @@ for name, count in INPUTS.items():
         spline = CubicSpline(t, np.vstack([p, p[:1]]), bc_type="periodic")
         d = spline.derivative()
         speed = lambda u: np.linalg.norm(d(u))
+        worst_estimate = [0.0]
+
+        def arc(a, b):
+            """Arc length from a to b within one segment, split at |S'|'s minima."""
+            cuts = [a] + [m for m in speed_minima(d, a, b) if a < m < b] + [b]
+            total = 0.0
+            for lo, hi in zip(cuts, cuts[1:]):
+                value, estimate = quad(speed, lo, hi, epsabs=1e-13, epsrel=1e-13, limit=500)
+                worst_estimate[0] = max(worst_estimate[0], estimate)
+                total += value
+            return total
 
         with open(f"{name}_{kind}_eval.csv", "w", newline="") as f:
             w = csv.writer(f)
@@ -53,8 +79,7 @@ for name, count in INPUTS.items():
                     u = t[i] + frac * (t[i + 1] - t[i])
                     w.writerow([repr(float(u))] + [repr(float(v)) for v in spline(u)])
 
-        seg = [quad(speed, t[i], t[i + 1], epsabs=1e-13, epsrel=1e-13, limit=200)[0]
-               for i in range(len(p))]
+        seg = [arc(t[i], t[i + 1]) for i in range(len(p))]
         start = np.concatenate([[0.0], np.cumsum(seg)])
         total = start[-1]
         with open(f"{name}_{kind}_resampled.csv", "w", newline="") as f:
@@ -67,8 +92,7 @@ for name, count in INPUTS.items():
                 if local <= 0.0:
                     u = t[i]
                 else:
-                    f_ = lambda u: quad(speed, t[i], u, epsabs=1e-13, epsrel=1e-13,
-                                        limit=200)[0] - local
+                    f_ = lambda u: arc(t[i], u) - local
                     u = brentq(f_, t[i], t[i + 1], xtol=1e-14, rtol=1e-15)
                 w.writerow([repr(float(v)) for v in spline(u)])
-        print(name, kind, "length", repr(total))
+        print(name, kind, "length", repr(total), "largest quad error estimate", worst_estimate[0])
