@@ -71,6 +71,73 @@ Eigen::MatrixX3d solveCyclic(const Eigen::VectorXd &sub, const Eigen::VectorXd &
     return x.leftCols<3>() - x.col(3) * factor;
 }
 
+/// Real roots of a + b x + c x² strictly inside (lo, hi), ascending.
+int quadraticRootsIn(double a, double b, double c, double lo, double hi, double roots[2])
+{
+    int count = 0;
+    auto keep = [&](double x) {
+        if (x > lo && x < hi && (count == 0 || x > roots[0]))
+            roots[count++] = x;
+    };
+    if (c == 0.0) {
+        if (b != 0.0)
+            keep(-a / b);
+        return count;
+    }
+    const double disc = b * b - 4.0 * a * c;
+    if (disc < 0.0)
+        return 0;
+    // The stable pair of formulas: no cancellation between b and the root of the discriminant.
+    const double q = -0.5 * (b + std::copysign(std::sqrt(disc), b));
+    double x1 = q / c, x2 = q != 0.0 ? a / q : x1;
+    if (x1 > x2)
+        std::swap(x1, x2);
+    keep(x1);
+    keep(x2);
+    return count;
+}
+
+/// Where |S'(u)|² has a local minimum inside (0, h): the roots of its derivative
+/// 2 S'·S'' = 2 (p0 + p1 u + p2 u² + p3 u³) at which that cubic turns from negative to
+/// positive, found on the intervals where the cubic is monotone (between the roots of its
+/// derivative) by Newton kept inside a bracket. A cusp (S' = 0) is such a minimum.
+int speedMinimaIn(const Eigen::Vector3d &c1, const Eigen::Vector3d &c2, const Eigen::Vector3d &c3, double h,
+                  double minima[2])
+{
+    const double p0 = 2.0 * c1.dot(c2);
+    const double p1 = 6.0 * c1.dot(c3) + 4.0 * c2.squaredNorm();
+    const double p2 = 18.0 * c2.dot(c3);
+    const double p3 = 18.0 * c3.squaredNorm();
+    auto p = [&](double u) { return p0 + u * (p1 + u * (p2 + u * p3)); };
+    auto dp = [&](double u) { return p1 + u * (2.0 * p2 + u * 3.0 * p3); };
+    double breaks[4] = {0.0};
+    const int turns = quadraticRootsIn(p1, 2.0 * p2, 3.0 * p3, 0.0, h, breaks + 1);
+    breaks[turns + 1] = h;
+    int count = 0;
+    for (int k = 0; k <= turns; ++k) {
+        double lo = breaks[k], hi = breaks[k + 1];
+        if (!(p(lo) < 0.0 && p(hi) > 0.0))
+            continue;
+        double u = 0.5 * (lo + hi);
+        for (int iter = 0; iter < 100; ++iter) {
+            const double f = p(u);
+            if (f == 0.0)
+                break;
+            (f < 0.0 ? lo : hi) = u;
+            const double slope = dp(u);
+            double next = slope > 0.0 ? u - f / slope : 0.5 * (lo + hi);
+            if (!(next > lo && next < hi))
+                next = 0.5 * (lo + hi);
+            if (next == u || !(lo < next && next < hi))
+                break;
+            u = next;
+        }
+        if (count < 2)
+            minima[count++] = u;
+    }
+    return count;
+}
+
 } // namespace
 
 Status checkLandmarkGeometry(std::span<const Eigen::Vector3d> p)
@@ -242,13 +309,31 @@ void ClosedSpline::integrateSegment(int index, long double &runningMm)
     };
     // Depth first, the left half on top: pieces come out in order along the segment. The
     // stack never holds more than the start intervals and one interval a level.
-    std::array<Interval, kStartIntervals + kMaxDepth + 1> stack;
-    int top = 0;
-    for (int k = kStartIntervals - 1; k >= 0; --k) {
-        const double u0 = s.h * k / kStartIntervals;
-        const double u1 = k + 1 == kStartIntervals ? s.h : s.h * (k + 1) / kStartIntervals;
-        stack[std::size_t(top++)] = {u0, u1, gauss8(s, u0, u1), 0};
+    // The start intervals are the segment's quarters, cut again where |S'| has a minimum:
+    // a cusp or near-cusp is a minimum of |S'|, and one inside an interval but between its
+    // end and the outermost Gauss points of both the interval and its halves would be seen
+    // by neither, the two agreeing on a wrong value. At the end of an interval it cannot
+    // hide: the halving closes in on it.
+    double cuts[kStartIntervals + 3];
+    int cutCount = 0;
+    double minima[2];
+    const int minimumCount = speedMinimaIn(s.c1, s.c2, s.c3, s.h, minima);
+    int nextMinimum = 0;
+    for (int k = 0; k <= kStartIntervals; ++k) {
+        const double u = k == kStartIntervals ? s.h : s.h * k / kStartIntervals;
+        while (nextMinimum < minimumCount && minima[nextMinimum] <= u) {
+            if (minima[nextMinimum] > cuts[cutCount - 1] && minima[nextMinimum] < u)
+                cuts[cutCount++] = minima[nextMinimum];
+            ++nextMinimum;
+        }
+        cuts[cutCount++] = u;
     }
+    // Depth first, the left half on top: pieces come out in order along the segment. The
+    // stack never holds more than the start intervals and one interval a level.
+    std::array<Interval, kStartIntervals + 2 + kMaxDepth + 1> stack;
+    int top = 0;
+    for (int k = cutCount - 2; k >= 0; --k)
+        stack[std::size_t(top++)] = {cuts[k], cuts[k + 1], gauss8(s, cuts[k], cuts[k + 1]), 0};
     double speedAtStart = speed(s, 0.0);
     auto emit = [&](double u0, double u1, double lengthMm) {
         Piece piece;
