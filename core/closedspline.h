@@ -53,11 +53,12 @@ public:
     double lengthMm() const { return m_lengthMm; }
 
     /// The parameter t in [0, period) at which the arc length from t = 0 is `arcLengthMm`
-    /// (taken modulo the length). The arc length is integrated adaptively (8-point
-    /// Gauss–Legendre, halved until the halves agree with the whole to 1e-14 of their length
-    /// or 1e-15 mm), so that the table and this inverse are within 1e-9 mm of the exact arc
-    /// length on any curve fit accepts up to 1e5 mm long (beyond, within ~1e-14 of the
-    /// length), hard bends and near-cusps included.
+    /// (taken modulo the length). The arc length is integrated adaptively: each segment cut
+    /// into quarters and where |S'| has a minimum (so that a cusp is an interval's end), then
+    /// 8-point Gauss–Legendre halved until the halves agree with the whole to 1e-14 of their
+    /// length or 1e-15 mm; the inverse is Newton, bracketed, on that table. Length and inverse
+    /// are within 1e-9 mm of the exact arc length on any curve fit accepts up to 1e5 mm long
+    /// (beyond, within ~1e-14 of the length), hard bends, near-cusps and cusps included.
     double parameterAtLengthMm(double arcLengthMm) const;
 
     /// `count` ≥ 3 points equally spaced in arc length, the first on the first landmark,
