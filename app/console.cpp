@@ -136,7 +136,7 @@ void ConsoleController::start()
 
 void ConsoleController::setPath(const FittedPath &path)
 {
-    m_window.setPath(path.pathMm, path.landmarksMm);
+    m_window.setPath(path.pathMm, path.landmarksMm, path.curveLengthMm);
     QMetaObject::invokeMethod(m_control.loop(), "setPath", Qt::QueuedConnection,
                               Q_ARG(std::vector<Eigen::Vector3d>, path.pathMm));
 }

@@ -91,9 +91,13 @@ int runFitCommand(const QStringList &arguments, QTextStream &out, QTextStream &e
     const QString convention = imported.source.stated
                                    ? QString::fromLatin1(anatomy::toString(imported.source.system))
                                    : QStringLiteral("no convention stated, LPS assumed");
-    out << QStringLiteral("fit: %1 landmarks -> %2 points, perimeter %3 mm, spacing %4 to %5 mm (%6 knots; %7, %8)")
+    // The curve's length, and the polygon's through the path points (shorter by the chords'
+    // cut across the bends: 0.06 mm at 50 points on the sample annulus).
+    out << QStringLiteral("fit: %1 landmarks -> %2 points, curve length %3 mm, polygon %4 mm, spacing %5 to %6 mm "
+                          "(%7 knots; %8, %9)")
                .arg(fitted.value().landmarksMm.size())
                .arg(path.size())
+               .arg(fitted.value().curveLengthMm, 0, 'f', 3)
                .arg(s.perimeterMm, 0, 'f', 3)
                .arg(s.minSpacingMm, 0, 'f', 4)
                .arg(s.maxSpacingMm, 0, 'f', 4)

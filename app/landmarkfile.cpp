@@ -51,7 +51,7 @@ Result<FittedPath> fitLandmarks(anatomy::LandmarkSet landmarks, const std::strin
     for (std::size_t i = 0; i < resampled.value().size(); ++i)
         if (!resampled.value()[i].allFinite())
             return Error{source + ": path point " + std::to_string(i + 1) + " is not finite"};
-    return FittedPath{std::move(inBase), std::move(resampled).value(), std::move(landmarks)};
+    return FittedPath{std::move(inBase), std::move(resampled).value(), spline.value().lengthMm(), std::move(landmarks)};
 }
 
 Result<FittedPath> fitLandmarkFile(const QString &path, int points, KnotSpacing spacing,

@@ -22,6 +22,7 @@ Result<anatomy::LandmarkSet> readLandmarkFile(const QString &path);
 struct FittedPath {
     std::vector<Eigen::Vector3d> landmarksMm;
     std::vector<Eigen::Vector3d> pathMm; ///< equally spaced in arc length
+    double curveLengthMm = 0.0;          ///< the spline's arc length, not the polygon's through pathMm
     anatomy::LandmarkSet imported;       ///< as read (CT frame), with its labels and warnings
 };
 

@@ -527,11 +527,19 @@ void MainWindow::setAnatomyMesh(const std::vector<Eigen::Vector3d> &verticesMm,
     }
 }
 
-void MainWindow::setPath(const std::vector<Eigen::Vector3d> &pathMm, const std::vector<Eigen::Vector3d> &landmarksMm)
+void MainWindow::setPath(const std::vector<Eigen::Vector3d> &pathMm, const std::vector<Eigen::Vector3d> &landmarksMm,
+                         double curveLengthMm)
 {
     m_pathPoints = pathMm.size();
     m_landmarkCount = landmarksMm.size();
-    m_pathPerimeterMm = closedPathSpacing(pathMm).perimeterMm;
+    if (std::isfinite(curveLengthMm)) {
+        m_pathLengthMm = curveLengthMm;
+    } else {
+        // Through points equally spaced on a smooth curve, the spline is that curve to far
+        // below the 0.1 mm shown; the polygon cuts every bend short.
+        const auto spline = ClosedSpline::fit(pathMm);
+        m_pathLengthMm = spline ? spline.value().lengthMm() : closedPathSpacing(pathMm).perimeterMm;
+    }
     updatePathText();
     m_progress->setRange(0, int(pathMm.size()));
     m_progress->setValue(0);
@@ -551,7 +559,7 @@ void MainWindow::updatePathText()
     m_pathLabel->setText(tr("%L1 landmarks, %L2 points, %L3 mm")
                              .arg(m_landmarkCount)
                              .arg(m_pathPoints)
-                             .arg(m_pathPerimeterMm, 0, 'f', 1));
+                             .arg(m_pathLengthMm, 0, 'f', 1));
 }
 
 void MainWindow::updateJogStepText()

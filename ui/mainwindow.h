@@ -11,6 +11,7 @@
 #include <QMainWindow>
 
 #include <deque>
+#include <limits>
 #include <vector>
 
 class QAction;
@@ -54,8 +55,11 @@ public:
 
     /// The bench the console is attached to (the profile's name), for the status bar.
     void setBenchDescription(const QString &text);
-    /// The path being traced and its landmarks, in {B}.
-    void setPath(const std::vector<Eigen::Vector3d> &pathMm, const std::vector<Eigen::Vector3d> &landmarksMm);
+    /// The path being traced and its landmarks, in {B}, and the length of the curve it was
+    /// resampled from (shown; the polygon through the points is shorter). Without it (NaN: a
+    /// recorded path), the length of the closed spline through the path's own points.
+    void setPath(const std::vector<Eigen::Vector3d> &pathMm, const std::vector<Eigen::Vector3d> &landmarksMm,
+                 double curveLengthMm = std::numeric_limits<double>::quiet_NaN());
     /// A snapshot of the loop and the robot as the core computes it from that snapshot.
     void showSample(const LoopSample &sample, const RobotView &robot);
     void appendMessage(const LoopMessage &message);
@@ -231,7 +235,7 @@ private:
     Eigen::Vector3d m_toolAxis = Eigen::Vector3d::UnitZ();
     std::deque<Eigen::Vector3d> m_trail;
     Timestamp m_lastSceneUpdate{-std::chrono::seconds(1)};
-    double m_pathPerimeterMm = 0.0;
+    double m_pathLengthMm = 0.0; ///< the curve's, not the polygon's
     std::size_t m_pathPoints = 0;
 };
 

@@ -6,6 +6,7 @@
 #include "emulators/handlefirmware.h"
 #include "emulators/pumpfirmware.h"
 
+#include "core/closedspline.h"
 #include "core/landmarkcsv.h"
 
 #include "../files/smalldisk.h"
@@ -396,7 +397,7 @@ private slots:
         const Run r = run({QStringLiteral("fit"), sample(), QStringLiteral("--out"), out});
         QCOMPARE(r.exitCode, 0);
         QCOMPARE(r.out.count(QLatin1Char('\n')), 1); // one summary line
-        QVERIFY2(r.out.startsWith(QStringLiteral("fit: 15 landmarks -> 500 points, perimeter 75.6")),
+        QVERIFY2(r.out.startsWith(QStringLiteral("fit: 15 landmarks -> 500 points, curve length 75.629 mm, polygon 75.6")),
                  qPrintable(r.out));
         QVERIFY(r.out.contains(QStringLiteral("(uniform knots; x,y,z text (.csv), no convention stated, LPS assumed)")));
 
@@ -426,6 +427,30 @@ private slots:
         const Run r = run(QStringList{QStringLiteral("fit"), sample()} + options);
         QCOMPARE(r.exitCode, 0);
         QVERIFY2(r.out.contains(expected), qPrintable(r.out));
+    }
+
+    void fitPrintsTheCurvesLengthNotThePolygons()
+    {
+        // At 40 points the polygon through the path cuts the bends: its perimeter is shorter
+        // than the curve. "perimeter" used to be the polygon's, printed as the path's length.
+        const Run r = run({QStringLiteral("fit"), sample(), QStringLiteral("--points"), QStringLiteral("40")});
+        QCOMPARE(r.exitCode, 0);
+        QFile file(sample());
+        QVERIFY(file.open(QIODevice::ReadOnly));
+        const QByteArray text = file.readAll();
+        const auto landmarks = coil::parseLandmarkCsv(std::string_view(text.constData(), text.size()));
+        QVERIFY(landmarks.ok());
+        const auto spline = coil::ClosedSpline::fit(landmarks.value());
+        QVERIFY(spline.ok());
+        const auto path = spline.value().resample(40);
+        QVERIFY(path.ok());
+        const double polygon = coil::closedPathSpacing(path.value()).perimeterMm;
+        QVERIFY2(spline.value().lengthMm() - polygon > 0.05, qPrintable(QString::number(polygon)));
+        const QString expected = QStringLiteral("-> 40 points, curve length %1 mm, polygon %2 mm, spacing")
+                                     .arg(spline.value().lengthMm(), 0, 'f', 3)
+                                     .arg(polygon, 0, 'f', 3);
+        QVERIFY2(r.out.contains(expected), qPrintable(r.out + QStringLiteral(" / ") + expected));
+        QVERIFY(!r.out.contains(QStringLiteral("perimeter")));
     }
 
     void traceReachesEveryGoal_data()
@@ -481,7 +506,7 @@ private slots:
         QFETCH(QString, says);
         const Run r = run({QStringLiteral("fit"), data(QStringLiteral("anatomy/") + file)});
         QCOMPARE(r.exitCode, 0);
-        QVERIFY2(r.out.startsWith(QStringLiteral("fit: 15 landmarks -> 500 points, perimeter 75.629 mm")), qPrintable(r.out));
+        QVERIFY2(r.out.startsWith(QStringLiteral("fit: 15 landmarks -> 500 points, curve length 75.629 mm")), qPrintable(r.out));
         QVERIFY2(r.out.contains(says), qPrintable(r.out));
     }
 
