@@ -38,7 +38,7 @@ version=$("$bin" --version) || fail "--version"
 echo "$version" | grep -q "^coilpilot [0-9]" || fail "--version printed: $version"
 for landmarks in sample-annulus.csv annulus-slicer5.mrk.json annulus-v52.fcsv; do
     out=$("$bin" fit "$work/root/usr/share/coilpilot/landmarks/$landmarks") || fail "fit $landmarks"
-    echo "$out" | grep -q "^fit: 15 landmarks -> 500 points, perimeter 75.629 mm" || fail "fit $landmarks printed: $out"
+    echo "$out" | grep -q "^fit: 15 landmarks -> 500 points, curve length 75.629 mm, polygon 75.629 mm" || fail "fit $landmarks printed: $out"
 done
 # The translations are in the binary: German starts (and the next error is the profile's),
 # a language it does not have is refused by name.
