@@ -13,12 +13,14 @@
 #include <QActionGroup>
 #include <QApplication>
 #include <QDockWidget>
+#include <QEvent>
 #include <QGridLayout>
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QIcon>
 #include <QKeyEvent>
 #include <QKeySequence>
+#include <QLayout>
 #include <QLabel>
 #include <QFileDialog>
 #include <QMenuBar>
@@ -46,6 +48,35 @@ QIcon icon(const char *name)
 {
     return QIcon(QStringLiteral(":/icons/%1.svg").arg(QLatin1String(name)));
 }
+
+/// A panel at least as tall as its lines need at its width. A dock asks its content for a
+/// minimum size but never for a height at a width, so a word-wrapped line (the procedure's
+/// "Next" in E-stop, wrapping into two) was squeezed into one line's height, its two lines
+/// drawn over each other. Whenever the layout or the width changes, the minimum height
+/// follows the layout's height for that width.
+class FittingPanel : public QWidget {
+public:
+    using QWidget::QWidget;
+
+protected:
+    bool event(QEvent *event) override
+    {
+        const bool handled = QWidget::event(event);
+        if (event->type() == QEvent::LayoutRequest || event->type() == QEvent::Resize)
+            fitHeight();
+        return handled;
+    }
+
+private:
+    void fitHeight()
+    {
+        if (!layout() || !layout()->hasHeightForWidth())
+            return;
+        const int needed = layout()->totalHeightForWidth(width());
+        if (needed > 0 && needed != minimumHeight())
+            setMinimumHeight(needed);
+    }
+};
 
 QLabel *valueLabel(QWidget *parent)
 {
@@ -396,7 +427,7 @@ void MainWindow::buildDocks()
     };
 
     // Procedure: the path, the current step, the next action, the targets.
-    auto *procedure = new QWidget(this);
+    auto *procedure = new FittingPanel(this);
     auto *grid = new QGridLayout(procedure);
     auto caption = [this, procedure](const char *source) {
         auto *label = new QLabel(procedure);
@@ -465,7 +496,8 @@ void MainWindow::buildDocks()
     grid->addWidget(m_contactLabel, 7, 1);
     grid->addLayout(actions, 8, 1);
     grid->setRowStretch(9, 1);
-    procedure->setMinimumWidth(330);
+    // No fixed minimum width: the layout's keeps every button's text whole (a fixed 330 px
+    // let the dock squeeze "Check bench" and its German "Aufbau prüfen" to a clipped middle).
     m_procedureDock = dock("procedureDock", procedure, Qt::RightDockWidgetArea);
 
     m_devices = new QTableWidget(0, 3, this);

@@ -54,7 +54,8 @@ set_tests_properties(ui.replaywindow PROPERTIES LABELS gui TIMEOUT 180 ENVIRONME
 add_executable(tst_language tst_language.cpp)
 target_link_libraries(tst_language PRIVATE coilpilot_app CoilPilot::ui Qt6::Charts Qt6::Test)
 target_include_directories(tst_language PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(tst_language PRIVATE COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(tst_language PRIVATE COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                COILPILOT_ARTIFACT_DIR="${PROJECT_BINARY_DIR}/test-artifacts")
 add_test(NAME ui.language COMMAND tst_language)
 set_tests_properties(ui.language PROPERTIES LABELS gui TIMEOUT 180 ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
                      ENVIRONMENT_MODIFICATION "DISPLAY=unset:")

@@ -12,13 +12,16 @@
 #include "ui/mainwindow.h"
 #include "ui/measuredialog.h"
 #include "ui/replaybar.h"
+#include "ui/theme.h"
 
 #include <QAbstractButton>
 #include <QAbstractSpinBox>
 #include <QAction>
 #include <QChart>
 #include <QChartView>
+#include <QApplication>
 #include <QComboBox>
+#include <QDir>
 #include <QDockWidget>
 #include <QHeaderView>
 #include <QLabel>
@@ -253,6 +256,63 @@ private slots:
             QTRY_VERIFY_WITH_TIMEOUT(reset->isEnabled(), 2000);
             reset->click();
             QTRY_VERIFY_WITH_TIMEOUT(c.controller->loop()->latestSnapshot().mode != LoopMode::EStop, 2000);
+        }
+    }
+
+    void theNextLineIsWhollyShownInEStop()
+    {
+        // In E-stop the procedure panel's "Next" line is the longest it gets; it wraps, and in
+        // a panel as narrow as the window lets it be, its wrapped lines were squeezed into one
+        // line's height and drawn over each other (English and German alike). With the
+        // console's own theme (its bold, larger values), as the operator sees it.
+        ui::applyConsoleTheme(*qApp);
+        Console c;
+        QVERIFY(QTest::qWaitForWindowActive(&c.window));
+        QTRY_VERIFY_WITH_TIMEOUT(c.label("modeIndicator") == QStringLiteral("IDLE"), 3000);
+        QTest::keyClick(&c.window, Qt::Key_Escape);
+        QTRY_COMPARE_WITH_TIMEOUT(c.controller->loop()->latestSnapshot().mode, LoopMode::EStop, 2000);
+        auto *dock = c.child<QDockWidget>("procedureDock");
+        QVERIFY(dock);
+        QDir().mkpath(QStringLiteral(COILPILOT_ARTIFACT_DIR));
+        for (const char *language : {"language_en", "language_de"}) {
+            c.choose(language);
+            const QString expected = QCoreApplication::translate("coil::ui::MainWindow",
+                                                                 "Make the bench safe, then Reset E-stop");
+            QTRY_COMPARE_WITH_TIMEOUT(c.label("nextLabel"), expected, 2000);
+            for (const QSize size : {QSize(1280, 800), QSize(c.window.minimumSizeHint().width(), 800)}) {
+                c.window.resize(size);
+                QApplication::processEvents();
+                QTest::qWait(50);
+                QApplication::processEvents();
+                QVERIFY(dock->grab().save(QStringLiteral(COILPILOT_ARTIFACT_DIR "/procedure-estop-%1-%2.png")
+                                              .arg(QLatin1String(language + 9))
+                                              .arg(size.width())));
+                // Every line of the panel as tall as its text needs at its width: none of them
+                // wrapped into fewer pixels than its lines take.
+                for (QLabel *label : dock->widget()->findChildren<QLabel *>()) {
+                    if (!label->isVisible() || label->text().isEmpty())
+                        continue;
+                    const int needed = label->wordWrap() ? label->heightForWidth(label->contentsRect().width())
+                                                         : label->sizeHint().height();
+                    QVERIFY2(label->height() >= needed,
+                             qPrintable(QStringLiteral("%1 at %2 px wide (%3): \"%4\" is %5 px tall, needs %6")
+                                            .arg(QLatin1String(language), QString::number(c.window.width()),
+                                                 label->objectName(), label->text())
+                                            .arg(label->height())
+                                            .arg(needed)));
+                }
+                // and every button as wide as its text: a button does not wrap, it clips.
+                for (QPushButton *button : dock->widget()->findChildren<QPushButton *>()) {
+                    if (!button->isVisible() || button->text().isEmpty())
+                        continue;
+                    QVERIFY2(button->width() >= button->sizeHint().width(),
+                             qPrintable(QStringLiteral("%1 at %2 px wide (%3): \"%4\" is %5 px wide, needs %6")
+                                            .arg(QLatin1String(language), QString::number(c.window.width()),
+                                                 button->objectName(), button->text())
+                                            .arg(button->width())
+                                            .arg(button->sizeHint().width())));
+                }
+            }
         }
     }
 };

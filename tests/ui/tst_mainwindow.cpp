@@ -18,6 +18,8 @@
 #include <QSignalSpy>
 #include <QtTest>
 
+#include <cmath>
+
 using namespace coil;
 
 namespace {
@@ -205,6 +207,26 @@ private slots:
         // The operator's reset is the only way out.
         reset->click();
         QTRY_COMPARE_WITH_TIMEOUT(c.modeText(), QStringLiteral("IDLE"), 3000);
+    }
+
+    void thePathLineShowsTheCurvesLengthNotThePolygons()
+    {
+        // A 12-point path on a circle of radius 10: the curve is 62.8 mm long, the polygon
+        // through the points 62.1 mm. The panel used to show the polygon's.
+        ui::MainWindow window{ui::probeOpenGl()};
+        std::vector<Eigen::Vector3d> path, landmarks;
+        for (int i = 0; i < 12; ++i) {
+            const double a = 2 * M_PI * i / 12;
+            path.emplace_back(10 * std::cos(a), 10 * std::sin(a), 40);
+        }
+        landmarks = {path[0], path[4], path[8]};
+        auto *summary = window.findChild<QLabel *>(QStringLiteral("pathSummary"));
+        QVERIFY(summary);
+        window.setPath(path, landmarks, 2 * M_PI * 10);
+        QCOMPARE(summary->text(), QStringLiteral("3 landmarks, 12 points, 62.8 mm"));
+        // A recorded path (no curve given): the spline through its own points, not the polygon.
+        window.setPath(path, landmarks);
+        QCOMPARE(summary->text(), QStringLiteral("3 landmarks, 12 points, 62.8 mm"));
     }
 
     void messageLogIsAWellBehavedModel()
