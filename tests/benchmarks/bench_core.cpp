@@ -118,6 +118,20 @@ void BM_FitAndResample(benchmark::State &state)
 }
 BENCHMARK(BM_FitAndResample)->Arg(500);
 
+// The near-cusp case of the spline tests (tests/data/spline/cusp16.csv): the sample annulus
+// with a 16th landmark a tenth of the way from the 8th to the next, where the adaptive arc
+// length halves its intervals down towards |S'| ≈ 0.007.
+void BM_FitAndResampleNearCusp(benchmark::State &state)
+{
+    auto landmarks = sampleAnnulus();
+    landmarks.insert(landmarks.begin() + 8, landmarks[7] + 0.1 * (landmarks[8] - landmarks[7]));
+    for (auto _ : state) {
+        auto path = ClosedSpline::fit(landmarks).value().resample(int(state.range(0)));
+        benchmark::DoNotOptimize(path);
+    }
+}
+BENCHMARK(BM_FitAndResampleNearCusp)->Arg(500);
+
 } // namespace
 
 BENCHMARK_MAIN();
