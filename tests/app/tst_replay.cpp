@@ -104,7 +104,8 @@ TEST(Replay, TheLoopOnARecordingSeesWhatItSawLive)
     QTemporaryDir dir;
     const QString file = dir.filePath(QStringLiteral("live.coilsession"));
     std::vector<Timestamp> times;
-    for (int i = 1; i <= 6000; ++i)
+    // 8 s: the trace, asked for at 0.3 s, begins once the plate has been watched for 1.8 s.
+    for (int i = 1; i <= 8000; ++i)
         times.push_back(Timestamp(i * 1'000'000LL + (i % 7) * 13'000)); // uneven, as real ticks are
     std::vector<LoopSample> live;
     {
