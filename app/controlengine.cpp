@@ -26,6 +26,11 @@ constexpr double kTelemetryTimeoutMs = 250; // the controller reports at 100 Hz
 // Within this of the plate surface the tip counts as in contact: the tracker's noise
 // (0.3 mm) and latency would otherwise flicker the decision at first touch.
 constexpr double kContactGapMm = 1.0;
+// Automatic motion closes on its first goal (the path's first point, a projected target)
+// along a straight line at this speed, not in one jump: from rest, the chambers' lag
+// through the stiction band would otherwise be learnt as model error and the tip overshoot
+// by 6 mm, into the plate's swept volume.
+constexpr double kApproachSpeedMmPerS = 10.0;
 
 } // namespace
 
@@ -143,6 +148,13 @@ void ControlEngine::enterMode(LoopMode mode, Severity severity, const char *caus
     if (mode != LoopMode::Hold)
         m_staleHold = false;
     m_pendingTrace.reset(); // any change of mode overrides a trace still waiting for the plate
+    if (mode == LoopMode::Auto && m_approaching) {
+        // (Re)starting the approach: from where the tip is now, not from where it was.
+        m_approachGoalMm = m_tipMm;
+        m_approachUpdated = m_now;
+    } else if (mode != LoopMode::Hold) {
+        m_approaching = false;
+    }
     if (mode == LoopMode::Hold || mode == LoopMode::SafeHold)
         freezeSetpoints();
     m_mode = mode;
@@ -402,6 +414,7 @@ Status ControlEngine::beginTrace(ContactPolicy policy)
     if (Status s = preparePath(policy); !s)
         return s;
     m_plannerState = freshPlannerState();
+    startApproach();
     m_venting = false;
     m_traceFinished = false;
     m_traceContact = false;
@@ -558,6 +571,7 @@ Status ControlEngine::goToTarget(int n, ContactPolicy policy)
     m_venting = false;
     m_arrivedAtTarget = false;
     m_singleGoalState = freshPlannerState();
+    startApproach();
     m_goalStarted = m_now;
     m_targetKPa = m_sentKPa;
     enterMode(LoopMode::Auto, Severity::Info, "target-go", format("closing on projected target {}", n + 1));
@@ -837,6 +851,32 @@ void ControlEngine::readTracker()
     readPlate();
 }
 
+void ControlEngine::startApproach()
+{
+    m_approaching = true;
+    m_approachGoalMm = m_tipMm;
+    m_approachUpdated = m_now;
+}
+
+Eigen::Vector3d ControlEngine::approach(const Eigen::Vector3d &goalMm)
+{
+    if (!m_approaching)
+        return goalMm;
+    const double stepMm = kApproachSpeedMmPerS * seconds(m_now - m_approachUpdated);
+    m_approachUpdated = m_now;
+    const Eigen::Vector3d left = goalMm - m_approachGoalMm;
+    if (left.norm() > stepMm) {
+        m_approachGoalMm += left.normalized() * stepMm;
+        return m_approachGoalMm;
+    }
+    // There: the goal's own test and its timeout start now.
+    m_approaching = false;
+    m_goalStarted = m_now;
+    m_plannerState.stepsWithin = 0;
+    m_singleGoalState.stepsWithin = 0;
+    return goalMm;
+}
+
 void ControlEngine::runPlanner()
 {
     if (m_mode == LoopMode::Manual || m_target >= 0) {
@@ -845,7 +885,7 @@ void ControlEngine::runPlanner()
         if (m_target >= 0) {
             if (m_target >= int(m_projectedMm.size()))
                 return;
-            goal[0] = m_projectedMm[std::size_t(m_target)];
+            goal[0] = approach(m_projectedMm[std::size_t(m_target)]);
         }
         const auto step = m_planner.step({goal, m_tipMm, m_sentKPa, m_singleGoalState, m_inContact});
         if (!step) {
@@ -861,7 +901,7 @@ void ControlEngine::runPlanner()
         m_singleGoalState.goalIndex = 0; // the single goal is held, not passed
         m_sample.estimatedTipMm = step.value().estimatedTipMm;
         m_sample.errorMm = step.value().filteredErrorMm;
-        if (m_target >= 0 && step.value().goalReached) {
+        if (m_target >= 0 && step.value().goalReached && !m_approaching) {
             const int reached = m_target;
             m_target = -1;
             m_arrivedAtTarget = true;
@@ -870,6 +910,27 @@ void ControlEngine::runPlanner()
             enterMode(LoopMode::Manual, Severity::Info, "target-reached",
                       format("projected target {} reached: MANUAL, close the contact by keyboard", reached + 1));
         }
+        return;
+    }
+    if (m_approaching) {
+        // On the way to the path's first point: one goal, moving; the estimate carries on.
+        const std::array<Eigen::Vector3d, 1> goal{approach(m_path.front())};
+        PlannerState state = m_plannerState;
+        state.goalIndex = 0;
+        const auto step = m_planner.step({goal, m_tipMm, m_sentKPa, state, m_inContact});
+        if (!step) {
+            enterMode(LoopMode::Hold, Severity::Error, "planner", "planner refused to step: " + step.error());
+            return;
+        }
+        m_targetKPa = step.value().pressureSetpointsKPa;
+        m_plannerState.offsetMm = step.value().state.offsetMm;
+        m_plannerState.filterPrimed = step.value().state.filterPrimed;
+        if (!m_inContact) {
+            m_freeOffsetMm = m_plannerState.offsetMm;
+            m_haveFreeOffset = m_plannerState.filterPrimed;
+        }
+        m_sample.estimatedTipMm = step.value().estimatedTipMm;
+        m_sample.errorMm = step.value().filteredErrorMm;
         return;
     }
     const auto step = m_planner.step({m_path, m_tipMm, m_sentKPa, m_plannerState, m_inContact});
@@ -991,7 +1052,7 @@ void ControlEngine::tick(Timestamp now)
                       format("tip data back after a {} ms outage: tracing resumed", std::lround(outageMs)));
         }
     }
-    if (m_mode == LoopMode::Auto && m_target < 0
+    if (m_mode == LoopMode::Auto && m_target < 0 && !m_approaching
         && seconds(now - m_goalStarted) > m_profile.limits.goalTimeoutS) {
         post(Severity::Warning, "goal-skipped",
              format("goal {} not reached within {} s: skipped", m_plannerState.goalIndex + 1,
@@ -1035,6 +1096,9 @@ void ControlEngine::tick(Timestamp now)
     if (m_mode == LoopMode::Manual && !m_expertChambers) {
         m_sample.haveGoal = true;
         m_sample.goalMm = m_manualGoalMm;
+    } else if (m_approaching && m_mode == LoopMode::Auto) {
+        m_sample.haveGoal = true;
+        m_sample.goalMm = m_approachGoalMm;
     } else if (m_target >= 0 && m_target < int(m_sample.projectedTargetsMm.size())) {
         m_sample.haveGoal = true;
         m_sample.goalMm = m_sample.projectedTargetsMm[std::size_t(m_target)];

@@ -246,6 +246,13 @@ private:
     int m_freshFrames = 0;              ///< fresh frames since then
 
     void updateContact();
+    /// Automatic motion starts by closing on its first goal at a bounded speed: the goal
+    /// the planner sees moves from the tip to it (kApproachSpeedMmPerS).
+    void startApproach();
+    Eigen::Vector3d approach(const Eigen::Vector3d &goalMm);
+    bool m_approaching = false;
+    Eigen::Vector3d m_approachGoalMm = Eigen::Vector3d::Zero();
+    Timestamp m_approachUpdated{};
     PlannerState freshPlannerState() const;
     /// While an anchor is driven nothing may move the robot but a retreat from the plate.
     Status anchorEngaged() const;

@@ -580,3 +580,39 @@ TEST_F(Engine, GoingToATargetTooCloseToTheTissueIsRefusedUnlessAllowed)
     ASSERT_TRUE(loop->goToTarget(0, ContactPolicy::AllowContact).ok());
     EXPECT_EQ(loop->mode(), LoopMode::Auto);
 }
+
+TEST_F(Engine, TheApproachFromRestDoesNotOvershootTowardTheTissue)
+{
+    // From rest the chambers lag through the stiction band; closed on in one jump, the first
+    // goal was overshot by 6 mm, into the plate's swept volume. At a bounded speed the tip
+    // stays within the clearance margin of the path.
+    auto fitted = fitLandmarkFile(QStringLiteral(COILPILOT_SOURCE_DIR "/resources/landmarks/sample-annulus.csv"), 500);
+    ASSERT_TRUE(fitted.ok());
+    const Eigen::Vector3d first = fitted.value().pathMm.front();
+    ASSERT_TRUE(loop->setPath(fitted.value().pathMm).ok());
+    runFor(2s);
+    ASSERT_TRUE(loop->startTrace().ok());
+    double overshootMm = 0.0;
+    for (int i = 0; i < 8000; ++i) {
+        runFor(1ms);
+        overshootMm = std::max(overshootMm, sim->trueToolTipBaseMm().z() - first.z());
+    }
+    EXPECT_LT(overshootMm, m_profile.limits.minTissueClearanceMm);
+    EXPECT_GT(loop->goalsReached(), 10u);
+    EXPECT_EQ(loop->goalsSkipped(), 0u);
+}
+
+TEST_F(Engine, GoingToATargetDoesNotOvershootTowardThePlate)
+{
+    runFor(2500ms);
+    ASSERT_TRUE(loop->goToTarget(0).ok());
+    const Eigen::Vector3d normal = last.plateToBase.linear().col(2); // toward the robot
+    const double targetHeight = -normal.dot(last.projectedTargetsMm[0]);
+    double overshootMm = 0.0;
+    for (int i = 0; i < 15000 && loop->mode() == LoopMode::Auto; ++i) {
+        runFor(1ms);
+        overshootMm = std::max(overshootMm, -normal.dot(sim->trueToolTipBaseMm()) - targetHeight);
+    }
+    EXPECT_EQ(loop->mode(), LoopMode::Manual);
+    EXPECT_LT(overshootMm, m_profile.limits.minTissueClearanceMm);
+}
