@@ -25,6 +25,9 @@ constexpr double kTelemetryTimeoutMs = 250; // the controller reports at 100 Hz
 // Within this of the plate surface the tip counts as in contact: the tracker's noise
 // (0.3 mm) and latency would otherwise flicker the decision at first touch.
 constexpr double kContactGapMm = 1.0;
+// After a short tracker outage, tracing resumes once the tip data has been fresh this long:
+// three frames at the Aurora's 40 Hz, two at 20 Hz (a time, not a count of frames).
+constexpr double kFreshBeforeResumeS = 0.05;
 
 } // namespace
 
@@ -678,6 +681,13 @@ void ControlEngine::readTracker()
     if (pose.valid() && pose.frame != m_lastFrame && pose.positionMm.allFinite()) {
         m_lastFrame = pose.frame;
         m_newFrame = true;
+        // The planner's dt: the time since the frame before, at most the tracker timeout
+        // (older data stops the loop); for the first frame, the tracker's nominal period.
+        const double nominalHz = m_bench.tracker->nominalRateHz();
+        const double timeoutS = m_profile.limits.trackerTimeoutMs * 1e-3;
+        m_frameDtS = m_haveTip ? std::clamp(seconds(m_now - m_frameArrived), 1e-3, timeoutS)
+                               : std::min(nominalHz > 0.0 ? 1.0 / nominalHz : timeoutS, timeoutS);
+        m_frameArrived = m_now;
         m_haveTip = true;
         m_tipTime = pose.time;
         m_tipMm = m_profile.trackerToBase * pose.positionMm;
@@ -698,7 +708,7 @@ void ControlEngine::runPlanner()
                 return;
             goal[0] = m_projectedMm[std::size_t(m_target)];
         }
-        const auto step = m_planner.step({goal, m_tipMm, m_sentKPa, m_singleGoalState, m_inContact});
+        const auto step = m_planner.step({goal, m_tipMm, m_sentKPa, m_singleGoalState, m_inContact, m_frameDtS});
         if (!step) {
             enterMode(LoopMode::Hold, Severity::Error, "planner", "planner refused to step: " + step.error());
             return;
@@ -723,7 +733,7 @@ void ControlEngine::runPlanner()
         }
         return;
     }
-    const auto step = m_planner.step({m_path, m_tipMm, m_sentKPa, m_plannerState, m_inContact});
+    const auto step = m_planner.step({m_path, m_tipMm, m_sentKPa, m_plannerState, m_inContact, m_frameDtS});
     if (!step) {
         enterMode(LoopMode::Hold, Severity::Error, "planner", "planner refused to step: " + step.error());
         return;
@@ -825,7 +835,9 @@ void ControlEngine::tick(Timestamp now)
             m_staleHold = false;
             post(Severity::Warning, "tracker-back",
                  format("tip data is back after {} ms: resume by hand when it is safe", std::lround(outageMs)));
-        } else if (++m_freshFrames >= 3) {
+        } else if (m_freshFrames++ == 0) {
+            m_freshSince = now;
+        } else if (seconds(now - m_freshSince) >= kFreshBeforeResumeS - 1e-9) {
             m_staleHold = false;
             m_goalStarted = now;
             m_targetKPa = m_sentKPa;

@@ -200,6 +200,9 @@ private:
     bool m_staleHold = false;           ///< Hold because the tracker went stale
     Timestamp m_staleSince{};  ///< when the data went stale
     int m_freshFrames = 0;              ///< fresh frames since then
+    Timestamp m_freshSince{};           ///< the first of them
+    Timestamp m_frameArrived{};         ///< when the newest tip frame came
+    double m_frameDtS = 0.0;            ///< the time between it and the one before (planner's dt)
 
     void updateContact();
     PlannerState freshPlannerState() const;

@@ -8,23 +8,50 @@
 
 namespace coil {
 
+namespace {
+
+// The longest dt a step takes at face value: the loop holds on tip data older than 100 ms
+// (limits.trackerTimeoutMs), so that a longer gap is the first step after a hold.
+constexpr double kMaxStepDtS = 1.0;
+// Sums of frame intervals are not exact: 29 steps of 25 ms may add up to 0.72499999 s.
+constexpr double kSettleSlackS = 1e-9;
+
+} // namespace
+
+double stepFraction(double timeConstantS, double dtS)
+{
+    if (!(timeConstantS > 0.0))
+        return 1.0;
+    return -std::expm1(-dtS / timeConstantS);
+}
+
+double timeConstantOfStepFraction(double fraction, double rateHz)
+{
+    if (fraction >= 1.0)
+        return 0.0;
+    return -1.0 / (rateHz * std::log1p(-fraction));
+}
+
 Result<PathPlanner> PathPlanner::create(const BalloonModel &balloon, const Kinematics &kinematics,
                                         const PlannerConfig &config)
 {
-    if (!(config.gain > 0.0 && config.gain < 1.0))
-        return Error{format("planner gain must be in (0, 1), got {}", config.gain)};
+    if (!(config.gainTimeConstantS > 0.0) || !std::isfinite(config.gainTimeConstantS))
+        return Error{format("planner gainTimeConstantS must be a positive time in s, got {}",
+                            config.gainTimeConstantS)};
     if (!(config.goalToleranceMm > 0.0) || !std::isfinite(config.goalToleranceMm))
         return Error{format("planner goalToleranceMm must be positive, got {}",
                             config.goalToleranceMm)};
-    if (!(config.tipFilterWeight > 0.0 && config.tipFilterWeight <= 1.0))
-        return Error{format("planner tipFilterWeight must be in (0, 1], got {}",
-                            config.tipFilterWeight)};
-    if (!(config.dls.maxStepMm > 0.0) || !(config.dls.singularThreshold > 0.0)
-        || !(config.dls.maxDamping >= 0.0))
-        return Error{"planner dls settings must be positive (maxStepMm, singularThreshold, maxDamping)"};
-    if (config.firstGoalSettleSteps < 1)
-        return Error{format("planner firstGoalSettleSteps must be at least 1, got {}",
-                            config.firstGoalSettleSteps)};
+    if (!(config.tipFilterTimeConstantS >= 0.0) || !std::isfinite(config.tipFilterTimeConstantS))
+        return Error{format("planner tipFilterTimeConstantS must be a time of 0 s or more, got {}",
+                            config.tipFilterTimeConstantS)};
+    if (!(config.firstGoalSettleS >= 0.0) || !std::isfinite(config.firstGoalSettleS))
+        return Error{format("planner firstGoalSettleS must be a time of 0 s or more, got {}",
+                            config.firstGoalSettleS)};
+    if (!(config.maxChamberSpeedMmPerS > 0.0) || !std::isfinite(config.maxChamberSpeedMmPerS))
+        return Error{format("planner maxChamberSpeedMmPerS must be positive, got {}",
+                            config.maxChamberSpeedMmPerS)};
+    if (!(config.dls.singularThreshold > 0.0) || !(config.dls.maxDamping >= 0.0))
+        return Error{"planner dls settings must be positive (singularThreshold, maxDamping)"};
     return PathPlanner(balloon, kinematics, config);
 }
 
@@ -46,6 +73,9 @@ Result<PlannerStep> PathPlanner::step(const PlannerInput &in) const
         return Error{format("goal {} is not a finite point", in.state.goalIndex)};
     if (!in.measuredTipMm.allFinite())
         return Error{"the tip measurement is not a finite point"};
+    if (!(in.dtS > 0.0 && in.dtS <= kMaxStepDtS))
+        return Error{format("dtS, the time since the last step, is {} s: not in (0, {}] s", in.dtS,
+                            kMaxStepDtS)};
     const double maxKPa = m_balloon.params().maxPressureKPa;
     for (int i = 0; i < 3; ++i) {
         const double p = in.pressuresKPa(i);
@@ -68,7 +98,7 @@ Result<PlannerStep> PathPlanner::step(const PlannerInput &in) const
         out.state.offsetMm = offset;
         out.state.filterPrimed = true;
     } else if (!in.holdOffset) {
-        out.state.offsetMm += m_config.tipFilterWeight * (offset - out.state.offsetMm);
+        out.state.offsetMm += stepFraction(m_config.tipFilterTimeConstantS, in.dtS) * (offset - out.state.offsetMm);
     }
     out.estimatedTipMm = modelTipMm + out.state.offsetMm;
 
@@ -77,10 +107,18 @@ Result<PlannerStep> PathPlanner::step(const PlannerInput &in) const
     out.filteredErrorMm = error.norm();
     out.pressureSetpointsKPa = in.pressuresKPa;
 
-    const int settle = out.state.goalIndex == 0 ? std::max(1, m_config.firstGoalSettleSteps) : 1;
-    out.state.stepsWithin = out.filteredErrorMm < m_config.goalToleranceMm ? out.state.stepsWithin + 1 : 0;
-    if (out.state.stepsWithin >= settle) {
-        out.state.stepsWithin = 0;
+    // The first goal is settled on for a time; the others count at the first step within ε.
+    const double settleS = out.state.goalIndex == 0 ? m_config.firstGoalSettleS : 0.0;
+    if (out.filteredErrorMm < m_config.goalToleranceMm) {
+        out.state.withinS = out.state.within ? out.state.withinS + in.dtS : 0.0;
+        out.state.within = true;
+    } else {
+        out.state.within = false;
+        out.state.withinS = 0.0;
+    }
+    if (out.state.within && out.state.withinS >= settleS - kSettleSlackS) {
+        out.state.within = false;
+        out.state.withinS = 0.0;
         out.goalReached = true;
         ++out.state.goalIndex;
         out.finished = out.state.goalIndex == in.goalsMm.size();
@@ -89,8 +127,10 @@ Result<PlannerStep> PathPlanner::step(const PlannerInput &in) const
 
     const Eigen::Vector3d qMin = Eigen::Vector3d::Constant(m_balloon.minLengthMm());
     const Eigen::Vector3d qMax = Eigen::Vector3d::Constant(m_balloon.maxLengthMm());
-    const DlsStep dls = dampedLeastSquaresStep(jacobian, m_config.gain * error, q, qMin, qMax,
-                                               m_config.dls);
+    DlsConfig dlsConfig = m_config.dls;
+    dlsConfig.maxStepMm = m_config.maxChamberSpeedMmPerS * in.dtS;
+    const double gain = stepFraction(m_config.gainTimeConstantS, in.dtS);
+    const DlsStep dls = dampedLeastSquaresStep(jacobian, gain * error, q, qMin, qMax, dlsConfig);
     out.chamberAtLimit = dls.atLimit;
     for (int i = 0; i < 3; ++i)
         out.pressureSetpointsKPa(i) = m_balloon.pressureKPaClamped(q(i) + dls.deltaMm(i));

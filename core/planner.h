@@ -10,27 +10,51 @@
 
 #include <array>
 #include <cstddef>
+#include <limits>
 #include <span>
 
 namespace coil {
 
-/// Tuning of the path-tracing loop (paper, Algorithm 1).
+/// The tracker rate at which the step counts of schema-1 profiles are converted to times:
+/// the Aurora's 40 Hz (devices/README.md, "Schema 1 profiles").
+inline constexpr double kNominalTrackerRateHz = 40.0;
+
+/// The fraction of the way a first-order lag with time constant `timeConstantS` goes in
+/// `dtS`: 1 − exp(−dt/τ); 1 for τ = 0 (no lag).
+double stepFraction(double timeConstantS, double dtS);
+/// The time constant whose stepFraction over one frame at `rateHz` is `fraction`, in (0, 1]:
+/// τ = −1/(f·ln(1 − w)); 0 for w = 1. The inverse of stepFraction, for converting
+/// per-frame weights and gains.
+double timeConstantOfStepFraction(double fraction, double rateHz);
+
+/// Tuning of the path-tracing loop (paper, Algorithm 1). Every setting is a time or a
+/// speed, not a count of steps: the loop steps once per tracker frame, and trackers run at
+/// 20 to 60 Hz, so that a count of frames would mean a different time on each.
 struct PlannerConfig {
-    double gain = 0.5;              ///< k < 1 in Δq = k J⁺ e
+    /// The error e closes as a first-order lag with this time constant: each step moves by
+    /// Δq = k J⁺ e with k = 1 − exp(−dt/τ). 0.036 s is k = 0.5 at 40 Hz. The step acts
+    /// on the model's tip at the commanded lengths, which has no tracker latency, so that
+    /// the larger k of a slow tracker (0.75 at 20 Hz) does not make the loop ring.
+    double gainTimeConstantS = 0.025 / 0.69314718055994530942;
     /// ε: a goal counts as reached when the estimated tip is closer than this. The 500 path
     /// points lie ~0.16 mm apart, closer than the tracker's noise, so the test is made on a
     /// filtered estimate rather than a single reading (DESIGN.md).
     double goalToleranceMm = 0.3;
-    /// Weight of a new reading in the estimator, in (0, 1]; 1 is no filtering. What is
-    /// filtered is the offset between the reading and the nominal model's tip at the
-    /// commanded lengths: it changes slowly (model error), while the tip itself moves,
-    /// so heavy filtering costs no lag in following the path.
-    double tipFilterWeight = 0.35;
-    /// Steps in a row within ε before the first goal counts as reached. The approach from
-    /// rest crosses the stiction band, where the model is far off; settling on the first
-    /// goal lets the estimate catch up before the path is timed (the paper too starts
-    /// measuring once the first point is reached).
-    int firstGoalSettleSteps = 1;
+    /// Time constant of the estimator; 0 is no filtering. A reading enters with weight
+    /// 1 − exp(−dt/τ). What is filtered is the offset between the reading and the nominal
+    /// model's tip at the commanded lengths: it changes slowly (model error), while the tip
+    /// itself moves, so heavy filtering costs no lag in following the path.
+    double tipFilterTimeConstantS = 0.058;
+    /// How long the estimate must stay within ε before the first goal counts as reached
+    /// (0: at once). The approach from rest crosses the stiction band, where the model is
+    /// far off; settling on the first goal lets the estimate catch up before the path is
+    /// timed (the paper too starts measuring once the first point is reached).
+    double firstGoalSettleS = 0.0;
+    /// The fastest any one chamber's length is changed (the step is scaled down to
+    /// speed × dt); 20 mm/s is 0.5 mm a step at 40 Hz.
+    double maxChamberSpeedMmPerS = 20.0;
+    /// Damping of the least-squares step; its maxStepMm is set on each step from
+    /// maxChamberSpeedMmPerS.
     DlsConfig dls;
 };
 
@@ -39,7 +63,8 @@ struct PlannerState {
     std::size_t goalIndex = 0;
     Eigen::Vector3d offsetMm = Eigen::Vector3d::Zero(); ///< filtered reading − model tip
     bool filterPrimed = false;
-    int stepsWithin = 0; ///< consecutive steps within ε of the current goal
+    bool within = false; ///< the last step was within ε of the current goal
+    double withinS = 0.0; ///< for how long the steps have been within ε, since the first
 };
 
 /// Inputs of one step, all in the base frame {B}.
@@ -53,6 +78,10 @@ struct PlannerInput {
     /// estimate then stays where the model puts the tip, and reading − estimate is the
     /// SBA's deflection.
     bool holdOffset = false;
+    /// The time since the last step (since the reading before this one), in seconds: the
+    /// filter's weight, the gain and the settling are reckoned from it. Not given (NaN) is
+    /// an error, not a guess.
+    double dtS = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Outputs of one step.
@@ -79,7 +108,7 @@ public:
 
     const PlannerConfig &config() const { return m_config; }
 
-    /// The message of an error names the bad input (goal index, chamber, value).
+    /// The message of an error names the bad input (goal index, chamber, dtS, value).
     Result<PlannerStep> step(const PlannerInput &input) const;
 
 private:

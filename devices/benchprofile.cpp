@@ -132,6 +132,7 @@ public:
     }
 
     void markSeen(const char *key) { m_seen.insert(QString::fromLatin1(key)); }
+    bool has(const char *key) const { return m_object.contains(QLatin1String(key)); }
     const QJsonObject &json() const { return m_object; }
     void fail(const std::string &message)
     {
@@ -168,13 +169,76 @@ void readBalloon(Reader &r, BalloonParams &b)
     r.number("deflatedLengthMm", b.deflatedLengthMm, 0.5, 200.0);
 }
 
-void readPlanner(Reader &r, PlannerConfig &p)
+/// A setting that schema 1 gave as a count of frames or steps and schema 2 gives as a
+/// time: the schema-1 field is read only in a schema-1 profile, and converted.
+struct RenamedField {
+    const char *oldKey;
+    const char *newKey;
+};
+
+/// Refuses a profile that gives both fields of a pair, an old one in schema 2 or a new one
+/// in schema 1. True if the old field is given (and may be read).
+bool oldFieldGiven(Reader &r, int schema, const RenamedField &f)
 {
-    r.number("gain", p.gain, 0.01, 0.99);
+    if (r.failed())
+        return false;
+    const bool old = r.has(f.oldKey);
+    if (old && r.has(f.newKey)) {
+        r.fail(r.field(f.oldKey) + " and " + r.field(f.newKey)
+               + " both set the same thing: give only " + r.field(f.newKey));
+        return false;
+    }
+    if (old && schema >= 2) {
+        r.fail(r.field(f.oldKey) + " is a schema-1 field: a schema-2 profile gives " + r.field(f.newKey)
+               + " instead (devices/README.md, \"Schema 1 profiles\")");
+        return false;
+    }
+    if (r.has(f.newKey) && schema < 2) {
+        r.fail(r.field(f.newKey) + " needs \"schema\": 2 (a schema-1 profile gives " + r.field(f.oldKey) + ")");
+        return false;
+    }
+    return old;
+}
+
+void readPlanner(Reader &r, PlannerConfig &p, int schema)
+{
+    // Schema 1 counted in tracker frames; its values are converted at the Aurora's 40 Hz,
+    // so that an old profile behaves as before on a 40 Hz tracker.
+    constexpr double f = kNominalTrackerRateHz;
     r.number("goalToleranceMm", p.goalToleranceMm, 0.01, 10.0);
-    r.number("tipFilterWeight", p.tipFilterWeight, 0.001, 1.0);
-    r.number("maxStepMm", p.dls.maxStepMm, 0.01, 10.0);
-    r.integer("firstGoalSettleSteps", p.firstGoalSettleSteps, 1, 1000);
+    if (oldFieldGiven(r, schema, {"gain", "gainTimeConstantS"})) {
+        double gain = 0.5;
+        r.number("gain", gain, 0.01, 0.99);
+        p.gainTimeConstantS = timeConstantOfStepFraction(gain, f);
+    } else {
+        r.markSeen("gain");
+        r.number("gainTimeConstantS", p.gainTimeConstantS, 0.001, 10.0);
+    }
+    if (oldFieldGiven(r, schema, {"tipFilterWeight", "tipFilterTimeConstantS"})) {
+        double weight = 1.0;
+        r.number("tipFilterWeight", weight, 0.001, 1.0);
+        p.tipFilterTimeConstantS = timeConstantOfStepFraction(weight, f);
+    } else {
+        r.markSeen("tipFilterWeight");
+        r.number("tipFilterTimeConstantS", p.tipFilterTimeConstantS, 0.0, 60.0);
+    }
+    if (oldFieldGiven(r, schema, {"maxStepMm", "maxChamberSpeedMmPerS"})) {
+        double stepMm = 0.5;
+        r.number("maxStepMm", stepMm, 0.01, 10.0);
+        p.maxChamberSpeedMmPerS = stepMm * f;
+    } else {
+        r.markSeen("maxStepMm");
+        r.number("maxChamberSpeedMmPerS", p.maxChamberSpeedMmPerS, 0.1, 1000.0);
+    }
+    if (oldFieldGiven(r, schema, {"firstGoalSettleSteps", "firstGoalSettleS"})) {
+        // n steps in a row within ε span n − 1 frame intervals.
+        int steps = 1;
+        r.integer("firstGoalSettleSteps", steps, 1, 1000);
+        p.firstGoalSettleS = (steps - 1) / f;
+    } else {
+        r.markSeen("firstGoalSettleSteps");
+        r.number("firstGoalSettleS", p.firstGoalSettleS, 0.0, 60.0);
+    }
 }
 
 void readLimits(Reader &r, SafetyLimits &l)
@@ -222,7 +286,7 @@ void readCtToBase(Reader &r, Eigen::Affine3d &t)
     t.translation() = rigid.translation();
 }
 
-void readSim(Reader &r, SimParams &s)
+void readSim(Reader &r, SimParams &s, int schema)
 {
     r.object("plant", [&](Reader &p) {
         p.number("openEndCorrectionScale", s.plant.openEndCorrectionScale, 0.5, 1.5);
@@ -251,7 +315,16 @@ void readSim(Reader &r, SimParams &s)
         p.number("rateHz", s.tracker.rateHz, 1.0, 1000.0);
         p.number("noiseMm", s.tracker.noiseMm, 0.0, 10.0);
         p.number("orientationNoiseDeg", s.tracker.orientationNoiseDeg, 0.0, 10.0);
-        p.integer("latencyFrames", s.tracker.latencyFrames, 0, 10);
+        // Schema 1's latency in frames is converted at the simulated tracker's own rate:
+        // the same delay as before, at whichever rate the profile gives.
+        if (oldFieldGiven(p, schema, {"latencyFrames", "latencyMs"})) {
+            int frames = 1;
+            p.integer("latencyFrames", frames, 0, 10);
+            s.tracker.latencyMs = frames * 1000.0 / s.tracker.rateHz;
+        } else {
+            p.markSeen("latencyFrames");
+            p.number("latencyMs", s.tracker.latencyMs, 0.0, 1000.0);
+        }
         p.number("missingProbability", s.tracker.missingProbability, 0.0, 0.5);
     });
     r.object("contact", [&](Reader &c) {
@@ -331,12 +404,14 @@ Result<BenchProfile> parseBenchProfile(const QByteArray &json, const std::string
     profile.sourceJson = json;
     std::string error;
     Reader root(doc.object(), {}, error);
+    // Schema 2 gives the loop's settings in seconds; schema 1 (in tracker frames) is read
+    // and converted (devices/README.md, "Schema 1 profiles").
     int schema = 1;
-    root.integer("schema", schema, 1, 1);
+    root.integer("schema", schema, 1, 2);
     root.string("name", profile.name);
     root.object("geometry", [&](Reader &r) { readGeometry(r, profile.geometry); });
     root.object("balloon", [&](Reader &r) { readBalloon(r, profile.balloon); });
-    root.object("planner", [&](Reader &r) { readPlanner(r, profile.planner); });
+    root.object("planner", [&](Reader &r) { readPlanner(r, profile.planner, schema); });
     root.object("limits", [&](Reader &r) { readLimits(r, profile.limits); });
     root.object("trackerToBase", [&](Reader &r) { readTrackerToBase(r, profile.trackerToBase); });
     root.object("ctToBase", [&](Reader &r) { readCtToBase(r, profile.ctToBase); });
@@ -400,7 +475,7 @@ Result<BenchProfile> parseBenchProfile(const QByteArray &json, const std::string
     } else if (!devices.isUndefined()) {
         root.fail("devices must be an object");
     }
-    root.object("sim", [&](Reader &r) { readSim(r, profile.sim); });
+    root.object("sim", [&](Reader &r) { readSim(r, profile.sim, schema); });
     root.finish();
     if (devices.isUndefined())
         root.fail("devices is missing: a profile names a driver for pressure and tracker");

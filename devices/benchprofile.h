@@ -28,8 +28,9 @@ struct SafetyLimits {
     double trackerTimeoutMs = 100.0;        ///< older tip data stops automatic motion
     double heartbeatPeriodMs = 50.0;        ///< to the pump controller
     double goalTimeoutS = 4.0;              ///< a goal not reached in this time is skipped
-    /// A tracker outage shorter than this resumes tracing by itself once three fresh
-    /// frames have come; a longer one waits for the operator. 0: always the operator.
+    /// A tracker outage shorter than this resumes tracing by itself once the tip data has
+    /// been fresh for 50 ms (three frames at 40 Hz, two at 20 Hz); a longer one waits for
+    /// the operator. 0: always the operator.
     double trackerAutoResumeMs = 1000.0;
     /// Contact is sensed through the SBA's compliance: force ≈ stiffness × how far the
     /// plate holds the tip back from where the model puts it. Above the limit the manual
@@ -84,7 +85,9 @@ struct SimTrackerParams {
     double rateHz = 40.0;
     double noiseMm = 0.3;             ///< per axis, one sigma
     double orientationNoiseDeg = 0.2;
-    int latencyFrames = 1;
+    /// A frame is reported this long after it was captured (the Aurora's is about a
+    /// frame, 25 ms at 40 Hz).
+    double latencyMs = 25.0;
     double missingProbability = 0.01;
 };
 

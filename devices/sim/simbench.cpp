@@ -192,6 +192,8 @@ void SimBench::step(double dt)
     if (m_now >= m_nextFrame) {
         m_nextFrame += fromSeconds(1.0 / m_params.tracker.rateHz);
         captureTrackerFrame();
+    } else {
+        publishTrackerFrames();
     }
 
     m_handle.setContactForceN(m_contact.forceN);
@@ -207,14 +209,28 @@ void SimBench::captureTrackerFrame()
     tipToBase.translation() = m_contact.tipMm;
     const Eigen::Isometry3d plateToBase = plateToBaseAt(m_now);
 
-    m_frames.push_back({m_now, m_baseToTracker * tipToBase, m_baseToTracker * plateToBase});
-    while (int(m_frames.size()) > m_params.tracker.latencyFrames + 1)
-        m_frames.pop_front();
-    if (m_trackerSilent || int(m_frames.size()) <= m_params.tracker.latencyFrames)
-        return;
+    m_newestFrame = {m_now, m_baseToTracker * tipToBase, m_baseToTracker * plateToBase};
+    m_haveFrame = true;
+    m_frames.push_back(m_newestFrame);
+    publishTrackerFrames();
+}
 
-    // Report the frame captured latencyFrames ago, with noise, or MISSING.
-    const Frame &f = m_frames.front();
+void SimBench::publishTrackerFrames()
+{
+    // Each frame is reported latencyMs after its capture (to the nearest pump step).
+    const Timestamp latency = fromSeconds(m_params.tracker.latencyMs * 1e-3);
+    while (!m_frames.empty() && m_frames.front().time + latency <= m_now + m_step / 2) {
+        const Frame f = m_frames.front();
+        m_frames.pop_front();
+        publishTrackerFrame(f);
+    }
+}
+
+void SimBench::publishTrackerFrame(const Frame &f)
+{
+    // The frame as reported, with noise, or MISSING.
+    if (m_trackerSilent)
+        return;
     ++m_frameNumber;
     auto report = [&](const Eigen::Isometry3d &truth, ToolPose &pose) {
         pose.time = f.time;
@@ -293,10 +309,10 @@ ToolPose SimBench::trackerPose(const std::string &tool) const
 StagePose SimBench::platePose() const
 {
     StagePose pose;
-    if (m_frames.empty())
+    if (!m_haveFrame)
         return pose;
-    pose.time = m_frames.back().time;
-    pose.plateToTracker = m_frames.back().plateToTracker;
+    pose.time = m_newestFrame.time;
+    pose.plateToTracker = m_newestFrame.plateToTracker;
     pose.valid = true;
     return pose;
 }

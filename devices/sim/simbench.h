@@ -23,7 +23,7 @@ namespace coil::devices {
 /// torque handle and motile plate. It is deliberately not the controller's model: the
 /// plant's c, ℓ0 and d differ from the nominal ones, the films stick below 5 kPa, the
 /// syringe pumps have a flow limit and their own PID at 1 kHz, the pressure sensors and
-/// the tracker are noisy, the tracker lags a frame and drops frames.
+/// the tracker are noisy, the tracker lags (latencyMs) and drops frames.
 ///
 /// Seeded and deterministic; it advances only when told the time (advanceTo), so headless
 /// runs go as fast as the CPU allows. Threads: the control thread, except
@@ -119,6 +119,7 @@ private:
     double volumeOf(double pressureKPa) const;
     double pressureOfVolume(double volumeUl, double guessKPa) const;
     void captureTrackerFrame();
+    void publishTrackerFrames();
     Eigen::Isometry3d plateToBaseAt(Timestamp t) const;
     void updateContact();
 
@@ -149,13 +150,16 @@ private:
     bool m_handleUnplugged = false;
     bool m_telemetryCorrupt = false;
 
-    /// Truth captured at each tracker frame, reported latencyFrames later.
+    /// Truth captured at each tracker frame, reported latencyMs later.
     struct Frame {
         Timestamp time;
         Eigen::Isometry3d tipToTracker;
         Eigen::Isometry3d plateToTracker;
     };
-    std::deque<Frame> m_frames;
+    std::deque<Frame> m_frames; ///< captured, not yet reported
+    Frame m_newestFrame;         ///< the stage's pose: no tracker latency
+    bool m_haveFrame = false;
+    void publishTrackerFrame(const Frame &f);
     Timestamp m_nextFrame{};
     std::uint32_t m_frameNumber = 0;
     ToolPose m_tipPose;

@@ -62,3 +62,9 @@ target_compile_definitions(tst_hostileinput PRIVATE
 add_dependencies(tst_hostileinput coilpilot)
 add_test(NAME app.hostileinput COMMAND tst_hostileinput)
 set_tests_properties(app.hostileinput PROPERTIES LABELS unit)
+
+# Tracker rates 20/40/60 Hz and bench variants, traced in virtual time (a few seconds).
+add_executable(tst_trackerrates tst_trackerrates.cpp)
+target_link_libraries(tst_trackerrates PRIVATE coilpilot_app GTest::gtest_main)
+target_compile_definitions(tst_trackerrates PRIVATE COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(tst_trackerrates DISCOVERY_MODE PRE_TEST PROPERTIES LABELS unit TIMEOUT 120)

@@ -101,7 +101,7 @@ void BM_PlannerStep(benchmark::State &state)
     std::size_t i = 0;
     for (auto _ : state) {
         plannerState.goalIndex = i % 500;
-        auto step = planner.step({path, readings[i & 1023], pressures, plannerState});
+        auto step = planner.step({path, readings[i & 1023], pressures, plannerState, false, 0.025});
         benchmark::DoNotOptimize(step);
         ++i;
     }
