@@ -109,12 +109,16 @@ Result<PlannerStep> PathPlanner::step(const PlannerInput &in) const
 
     // The first goal is settled on for a time; the others count at the first step within ε.
     const double settleS = out.state.goalIndex == 0 ? m_config.firstGoalSettleS : 0.0;
+    // Time within ε counts up and time outside counts down (not to 0 at once): the noise of
+    // a slow tracker's estimate (each reading weighs more) must not restart the settling at
+    // every brief excursion, while an estimate still drifting away never settles.
     if (out.filteredErrorMm < m_config.goalToleranceMm) {
-        out.state.withinS = out.state.within ? out.state.withinS + in.dtS : 0.0;
+        if (out.state.within)
+            out.state.withinS += in.dtS;
         out.state.within = true;
     } else {
         out.state.within = false;
-        out.state.withinS = 0.0;
+        out.state.withinS = std::max(0.0, out.state.withinS - in.dtS);
     }
     if (out.state.within && out.state.withinS >= settleS - kSettleSlackS) {
         out.state.within = false;

@@ -46,7 +46,7 @@ struct PlannerConfig {
     /// itself moves, so heavy filtering costs no lag in following the path.
     double tipFilterTimeConstantS = 0.058;
     /// How long the estimate must stay within ε before the first goal counts as reached
-    /// (0: at once). The approach from rest crosses the stiction band, where the model is
+    /// (0: at once); time outside ε meanwhile counts against it. The approach from rest crosses the stiction band, where the model is
     /// far off; settling on the first goal lets the estimate catch up before the path is
     /// timed (the paper too starts measuring once the first point is reached).
     double firstGoalSettleS = 0.0;
@@ -63,8 +63,8 @@ struct PlannerState {
     std::size_t goalIndex = 0;
     Eigen::Vector3d offsetMm = Eigen::Vector3d::Zero(); ///< filtered reading − model tip
     bool filterPrimed = false;
-    bool within = false; ///< the last step was within ε of the current goal
-    double withinS = 0.0; ///< for how long the steps have been within ε, since the first
+    bool within = false;  ///< the last step was within ε of the current goal
+    double withinS = 0.0; ///< time within ε less time outside since (not below 0)
 };
 
 /// Inputs of one step, all in the base frame {B}.

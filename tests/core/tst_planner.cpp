@@ -12,6 +12,8 @@ using namespace coil;
 
 namespace {
 
+constexpr double kDt = 1.0 / 40.0; // one frame of a 40 Hz tracker
+
 struct Fixture {
     BalloonModel balloon = BalloonModel::create(BalloonParams{}).value();
     Kinematics kinematics = Kinematics::create(RobotGeometry{}).value();
@@ -46,7 +48,7 @@ TEST(Planner, ReachingAGoalAdvancesAndKeepsTheSetpoints)
     const Fixture f;
     const Eigen::Vector3d pressures(20.0, 20.0, 20.0);
     const std::vector<Eigen::Vector3d> goals{f.tipAt(pressures), {5.0, 0.0, 40.0}};
-    PlannerInput in{goals, goals[0] + Eigen::Vector3d(0.1, 0.0, 0.0), pressures, {}};
+    PlannerInput in{goals, goals[0] + Eigen::Vector3d(0.1, 0.0, 0.0), pressures, {}, false, kDt};
     const auto step = f.planner().step(in);
     ASSERT_TRUE(step.ok()) << step.error();
     EXPECT_TRUE(step.value().goalReached);
@@ -61,7 +63,7 @@ TEST(Planner, OtherwiseStepsTowardTheGoal)
     const Eigen::Vector3d pressures(20.0, 20.0, 20.0);
     const Eigen::Vector3d start = f.tipAt(pressures);
     const std::vector<Eigen::Vector3d> goals{start + Eigen::Vector3d(2.0, 0.0, 0.0)};
-    const auto step = f.planner().step({goals, start, pressures, {}});
+    const auto step = f.planner().step({goals, start, pressures, {}, false, kDt});
     ASSERT_TRUE(step.ok());
     EXPECT_FALSE(step.value().goalReached);
     EXPECT_EQ(step.value().state.goalIndex, 0u);
@@ -81,7 +83,7 @@ std::vector<double> traceOnPerfectPlant(const Fixture &f, const PlannerConfig &c
     Eigen::Vector3d pressures = Eigen::Vector3d::Zero();
     std::vector<double> errorsMm;
     for (int steps = 0; steps < 20000; ++steps) {
-        const auto step = planner.step({goals, f.tipAt(pressures), pressures, state});
+        const auto step = planner.step({goals, f.tipAt(pressures), pressures, state, false, kDt});
         EXPECT_TRUE(step.ok()) << step.error();
         if (!step.ok())
             break;
@@ -102,7 +104,7 @@ TEST(Planner, TracesAClosedPathOnAPerfectPlantWithinEpsilon)
     // GIVEN a 200-point circle inside the workspace, a plant equal to the model, no filter
     const Fixture f;
     PlannerConfig config;
-    config.tipFilterWeight = 1.0;
+    config.tipFilterTimeConstantS = 0.0; // weight 1
     const auto goals = circle(10.0, 38.0, 200);
     // WHEN the planner runs until it reports the path done
     const auto errors = traceOnPerfectPlant(f, config, goals);
@@ -133,19 +135,19 @@ TEST(Planner, FilterAveragesTheOffsetFromTheModel)
 {
     const Fixture f;
     PlannerConfig config;
-    config.tipFilterWeight = 0.25;
+    config.tipFilterTimeConstantS = timeConstantOfStepFraction(0.25, 40.0);
     const Eigen::Vector3d pressures(30.0, 30.0, 30.0);
     const Eigen::Vector3d tip = f.tipAt(pressures);
     const std::vector<Eigen::Vector3d> goals{tip + Eigen::Vector3d(0.0, 0.0, 3.0)};
     // The first reading sits 0.4 mm off the model: the estimate takes it whole.
     const Eigen::Vector3d bias(0.4, 0.0, 0.0);
-    const auto first = f.planner(config).step({goals, tip + bias, pressures, {}});
+    const auto first = f.planner(config).step({goals, tip + bias, pressures, {}, false, kDt});
     ASSERT_TRUE(first.ok());
     EXPECT_LT((first.value().state.offsetMm - bias).norm(), 1e-12);
     EXPECT_LT((first.value().estimatedTipMm - (tip + bias)).norm(), 1e-12);
     // A second reading 1 mm further moves the offset by a quarter of that.
     const auto second = f.planner(config).step(
-        {goals, tip + bias + Eigen::Vector3d(1.0, 0.0, 0.0), pressures, first.value().state});
+        {goals, tip + bias + Eigen::Vector3d(1.0, 0.0, 0.0), pressures, first.value().state, false, kDt});
     ASSERT_TRUE(second.ok());
     EXPECT_NEAR(second.value().state.offsetMm.x(), 0.4 + 0.25, 1e-12);
     EXPECT_NEAR(second.value().errorMm, std::hypot(1.4, 3.0), 1e-12);
@@ -156,7 +158,7 @@ TEST(Planner, OffsetEstimateFollowsAMovingRobotWithoutLag)
     // GIVEN a plant whose tip sits a constant 0.5 mm off the model, and noisy readings
     const Fixture f;
     PlannerConfig config;
-    config.tipFilterWeight = 0.05; // heavy filtering
+    config.tipFilterTimeConstantS = timeConstantOfStepFraction(0.05, 40.0); // heavy filtering
     const auto goals = circle(10.0, 38.0, 100);
     const PathPlanner planner = f.planner(config);
     const Eigen::Vector3d bias(0.5, -0.3, 0.2);
@@ -169,7 +171,7 @@ TEST(Planner, OffsetEstimateFollowsAMovingRobotWithoutLag)
     for (int steps = 0; steps < 20000 && reached < int(goals.size()); ++steps) {
         const Eigen::Vector3d truth = f.tipAt(pressures) + bias;
         const Eigen::Vector3d reading = truth + Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
-        const auto step = planner.step({goals, reading, pressures, state});
+        const auto step = planner.step({goals, reading, pressures, state, false, kDt});
         ASSERT_TRUE(step.ok());
         if (step.value().goalReached) {
             // THEN after the first goals, the true tip is where the estimate says, within
@@ -189,7 +191,7 @@ TEST(Planner, LastGoalFinishes)
     const Fixture f;
     const Eigen::Vector3d pressures(25.0, 25.0, 25.0);
     const std::vector<Eigen::Vector3d> goals{f.tipAt(pressures)};
-    const auto step = f.planner().step({goals, goals[0], pressures, {}});
+    const auto step = f.planner().step({goals, goals[0], pressures, {}, false, kDt});
     ASSERT_TRUE(step.ok());
     EXPECT_TRUE(step.value().finished);
 }
@@ -203,32 +205,41 @@ TEST(Planner, BadInputIsAnErrorNotANaN)
     const Eigen::Vector3d tip(0.0, 0.0, 36.0);
     const double nan = std::nan("");
 
-    auto step = planner.step({{}, tip, ok, {}});
+    auto step = planner.step({{}, tip, ok, {}, false, kDt});
     ASSERT_FALSE(step.ok());
     EXPECT_NE(step.error().find("no goals"), std::string::npos);
 
-    step = planner.step({goals, {nan, 0.0, 0.0}, ok, {}});
+    step = planner.step({goals, {nan, 0.0, 0.0}, ok, {}, false, kDt});
     ASSERT_FALSE(step.ok());
     EXPECT_NE(step.error().find("tip measurement"), std::string::npos);
 
-    step = planner.step({goals, tip, {20.0, 120.0, 20.0}, {}});
+    step = planner.step({goals, tip, {20.0, 120.0, 20.0}, {}, false, kDt});
     ASSERT_FALSE(step.ok());
     EXPECT_NE(step.error().find("chamber 2"), std::string::npos);
 
-    step = planner.step({goals, tip, {20.0, 20.0, nan}, {}});
+    step = planner.step({goals, tip, {20.0, 20.0, nan}, {}, false, kDt});
     ASSERT_FALSE(step.ok());
     EXPECT_NE(step.error().find("chamber 3"), std::string::npos);
 
     PlannerState past;
     past.goalIndex = 1;
-    step = planner.step({goals, tip, ok, past});
+    step = planner.step({goals, tip, ok, past, false, kDt});
     ASSERT_FALSE(step.ok());
     EXPECT_NE(step.error().find("goal index 1"), std::string::npos);
 
     const std::vector<Eigen::Vector3d> badGoal{{0.0, nan, 40.0}};
-    step = planner.step({badGoal, tip, ok, {}});
+    step = planner.step({badGoal, tip, ok, {}, false, kDt});
     ASSERT_FALSE(step.ok());
     EXPECT_NE(step.error().find("goal 0"), std::string::npos);
+
+    // The time since the last step is an input, never guessed.
+    for (double dt : {nan, 0.0, -0.025, 5.0}) {
+        step = planner.step({goals, tip, ok, {}, false, dt});
+        ASSERT_FALSE(step.ok()) << dt;
+        EXPECT_NE(step.error().find("dtS"), std::string::npos) << step.error();
+    }
+    step = planner.step({goals, tip, ok, {}});
+    ASSERT_FALSE(step.ok()) << "dtS left out";
 }
 
 TEST(Planner, UnreachableGoalKeepsSetpointsInRange)
@@ -238,7 +249,7 @@ TEST(Planner, UnreachableGoalKeepsSetpointsInRange)
     Eigen::Vector3d pressures(90.0, 95.0, 99.0);
     PlannerState state;
     for (int i = 0; i < 200; ++i) {
-        const auto step = f.planner().step({goals, f.tipAt(pressures), pressures, state});
+        const auto step = f.planner().step({goals, f.tipAt(pressures), pressures, state, false, kDt});
         ASSERT_TRUE(step.ok()) << step.error();
         pressures = step.value().pressureSetpointsKPa;
         state = step.value().state;
@@ -252,13 +263,176 @@ TEST(Planner, BadConfigurationIsRefused)
 {
     const Fixture f;
     PlannerConfig config;
-    config.gain = 1.5;
+    config.gainTimeConstantS = 0.0;
     auto planner = PathPlanner::create(f.balloon, f.kinematics, config);
     ASSERT_FALSE(planner.ok());
-    EXPECT_NE(planner.error().find("gain"), std::string::npos);
+    EXPECT_NE(planner.error().find("gainTimeConstantS"), std::string::npos);
+    for (double bad : {-0.1, std::nan("")}) {
+        config = {};
+        config.tipFilterTimeConstantS = bad;
+        planner = PathPlanner::create(f.balloon, f.kinematics, config);
+        ASSERT_FALSE(planner.ok());
+        EXPECT_NE(planner.error().find("tipFilterTimeConstantS"), std::string::npos);
+        config = {};
+        config.firstGoalSettleS = bad;
+        planner = PathPlanner::create(f.balloon, f.kinematics, config);
+        ASSERT_FALSE(planner.ok());
+        EXPECT_NE(planner.error().find("firstGoalSettleS"), std::string::npos);
+    }
+    config = {};
+    config.maxChamberSpeedMmPerS = 0.0;
+    planner = PathPlanner::create(f.balloon, f.kinematics, config);
+    ASSERT_FALSE(planner.ok());
+    EXPECT_NE(planner.error().find("maxChamberSpeedMmPerS"), std::string::npos);
     config = {};
     config.goalToleranceMm = 0.0;
     planner = PathPlanner::create(f.balloon, f.kinematics, config);
     ASSERT_FALSE(planner.ok());
     EXPECT_NE(planner.error().find("goalToleranceMm"), std::string::npos);
+}
+
+// Time, not frames: the same settings do the same per second at 20, 40 and 60 Hz.
+
+TEST(PlannerTiming, ConversionOfPerFrameWeightsIsExactAt40Hz)
+{
+    for (double w : {0.06, 0.35, 0.5, 0.99}) {
+        const double tau = timeConstantOfStepFraction(w, 40.0);
+        EXPECT_NEAR(stepFraction(tau, 1.0 / 40.0), w, 1e-14) << w;
+    }
+    EXPECT_EQ(timeConstantOfStepFraction(1.0, 40.0), 0.0);
+    EXPECT_EQ(stepFraction(0.0, 0.025), 1.0);
+    // Two frames at 40 Hz weigh what one frame at 20 Hz does.
+    const double tau = timeConstantOfStepFraction(0.06, 40.0);
+    EXPECT_NEAR(1.0 - (1.0 - stepFraction(tau, 0.025)) * (1.0 - stepFraction(tau, 0.025)), stepFraction(tau, 0.05), 1e-15);
+}
+
+namespace {
+
+/// The offset filter's response, after `seconds`, to a step of 1 mm in the reading's offset.
+double filterStepResponse(const Fixture &f, const PlannerConfig &config, double rateHz, double seconds)
+{
+    const PathPlanner planner = f.planner(config);
+    const Eigen::Vector3d pressures(30.0, 30.0, 30.0);
+    const Eigen::Vector3d tip = f.tipAt(pressures);
+    const std::vector<Eigen::Vector3d> goals{tip + Eigen::Vector3d(0.0, 0.0, 5.0)};
+    PlannerState state;
+    auto step = planner.step({goals, tip, pressures, state, false, 1.0 / rateHz}); // primes at 0
+    EXPECT_TRUE(step.ok());
+    state = step.value().state;
+    const int frames = int(std::lround(seconds * rateHz));
+    for (int i = 0; i < frames; ++i) {
+        step = planner.step({goals, tip + Eigen::Vector3d(1.0, 0.0, 0.0), pressures, state, false, 1.0 / rateHz});
+        EXPECT_TRUE(step.ok());
+        state = step.value().state;
+    }
+    return state.offsetMm.x();
+}
+
+/// Steps on a goal held within ε until it counts; returns the time that took.
+double settleTime(const Fixture &f, const PlannerConfig &config, double rateHz)
+{
+    const PathPlanner planner = f.planner(config);
+    const Eigen::Vector3d pressures(30.0, 30.0, 30.0);
+    const Eigen::Vector3d tip = f.tipAt(pressures);
+    const std::vector<Eigen::Vector3d> goals{tip, tip + Eigen::Vector3d(1.0, 0.0, 0.0)};
+    PlannerState state;
+    for (int i = 0; i < 100000; ++i) {
+        // The reading stays on the model's tip: the estimate is within ε from the start.
+        const auto step = planner.step({goals, tip, pressures, state, false, 1.0 / rateHz});
+        EXPECT_TRUE(step.ok());
+        if (step.value().goalReached)
+            return i / rateHz; // the first step is at time 0
+        state = step.value().state;
+    }
+    return -1.0;
+}
+
+} // namespace
+
+TEST(PlannerTiming, FilterFollowsTheSameCurveInTimeAt20To60Hz)
+{
+    const Fixture f;
+    PlannerConfig config;
+    config.tipFilterTimeConstantS = 0.4;
+    for (double t : {0.1, 0.3, 0.6, 1.2}) {
+        const double expected = 1.0 - std::exp(-t / 0.4);
+        for (double rate : {20.0, 40.0, 60.0})
+            EXPECT_NEAR(filterStepResponse(f, config, rate, t), expected, 1e-9) << rate << " Hz at " << t << " s";
+    }
+}
+
+TEST(PlannerTiming, FirstGoalSettlesForTheSameTimeAt20To60Hz)
+{
+    const Fixture f;
+    PlannerConfig config;
+    config.firstGoalSettleS = 0.6;
+    for (double rate : {20.0, 40.0, 60.0})
+        EXPECT_NEAR(settleTime(f, config, rate), 0.6, 1e-9) << rate << " Hz";
+    // A schema-1 count of 30 steps is (30 − 1) frame intervals at 40 Hz, as before.
+    config.firstGoalSettleS = 29.0 / 40.0;
+    EXPECT_NEAR(settleTime(f, config, 40.0), 29.0 / 40.0, 1e-12);
+    config.firstGoalSettleS = 0.0;
+    for (double rate : {20.0, 40.0, 60.0})
+        EXPECT_EQ(settleTime(f, config, rate), 0.0) << rate << " Hz";
+}
+
+TEST(PlannerTiming, ABriefExcursionDelaysTheSettlingByItsLengthNotFromScratch)
+{
+    const Fixture f;
+    PlannerConfig config;
+    config.firstGoalSettleS = 0.5;
+    const PathPlanner planner = f.planner(config);
+    const Eigen::Vector3d pressures(30.0, 30.0, 30.0);
+    const Eigen::Vector3d tip = f.tipAt(pressures);
+    const std::vector<Eigen::Vector3d> goals{tip, tip + Eigen::Vector3d(1.0, 0.0, 0.0)};
+    PlannerState state;
+    // Primed on the tip, then 10 frames within, then one 1 mm out, then within again.
+    int reachedAt = -1;
+    for (int i = 0; i < 200 && reachedAt < 0; ++i) {
+        const Eigen::Vector3d reading = tip + (i == 11 ? Eigen::Vector3d(30.0, 0.0, 0.0) : Eigen::Vector3d::Zero());
+        const auto step = planner.step({goals, reading, pressures, state, false, 0.025});
+        ASSERT_TRUE(step.ok());
+        state = step.value().state;
+        state.offsetMm.setZero(); // keep the estimate on the model: only the test is looked at
+        if (step.value().goalReached)
+            reachedAt = i;
+    }
+    // 20 intervals within are needed; the excursion costs its own frame and one more.
+    EXPECT_GT(reachedAt, 20);
+    EXPECT_LE(reachedAt, 24);
+}
+
+TEST(PlannerTiming, GainClosesTheSameShareOfTheErrorPerSecondAt20To60Hz)
+{
+    // On a perfect plant with no filter, the model error left after t seconds is the same.
+    const Fixture f;
+    PlannerConfig config;
+    config.tipFilterTimeConstantS = 0.0;
+    config.maxChamberSpeedMmPerS = 1000.0;
+    config.goalToleranceMm = 0.01;
+    const PathPlanner planner = f.planner(config);
+    const Eigen::Vector3d start(30.0, 30.0, 30.0);
+    const Eigen::Vector3d goal = f.tipAt(start) + Eigen::Vector3d(0.6, -0.4, 0.3);
+    const std::vector<Eigen::Vector3d> goals{goal};
+    auto errorAfter = [&](double rate, double seconds) {
+        Eigen::Vector3d p = start;
+        PlannerState state;
+        const int frames = int(std::lround(seconds * rate));
+        for (int i = 0; i < frames; ++i) {
+            const auto step = planner.step({goals, f.tipAt(p), p, state, false, 1.0 / rate});
+            EXPECT_TRUE(step.ok());
+            if (step.value().goalReached)
+                break;
+            p = step.value().pressureSetpointsKPa;
+            state = step.value().state;
+        }
+        return (f.tipAt(p) - goal).norm();
+    };
+    const double e0 = 0.6 * 0.6 + 0.4 * 0.4 + 0.3 * 0.3;
+    for (double t : {0.05, 0.1}) {
+        const double at40 = errorAfter(40.0, t);
+        EXPECT_LT(at40, std::sqrt(e0) * 0.6) << t;
+        for (double rate : {20.0, 60.0})
+            EXPECT_NEAR(errorAfter(rate, t), at40, 0.15 * std::sqrt(e0)) << rate << " Hz at " << t << " s";
+    }
 }

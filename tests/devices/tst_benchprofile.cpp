@@ -50,7 +50,9 @@ TEST(BenchProfile, DefaultProfileParses)
     EXPECT_DOUBLE_EQ(p.limits.trackerTimeoutMs, 100.0);
     EXPECT_DOUBLE_EQ(p.geometry.chamberOffsetMm, 6.0);
     EXPECT_DOUBLE_EQ(p.sim.tracker.noiseMm, 0.3);
-    EXPECT_EQ(p.planner.firstGoalSettleSteps, 30);
+    EXPECT_DOUBLE_EQ(p.planner.firstGoalSettleS, 0.725);
+    EXPECT_DOUBLE_EQ(p.planner.tipFilterTimeConstantS, 0.404);
+    EXPECT_DOUBLE_EQ(p.sim.tracker.latencyMs, 25.0);
     // The field generator 200 mm above the base, looking down.
     EXPECT_LT((p.trackerToBase * Eigen::Vector3d(0, 0, 150) - Eigen::Vector3d(0, 0, 50)).norm(), 1e-9);
 }
@@ -66,7 +68,12 @@ TEST(BenchProfile, ErrorsNameTheField)
          "bench.json: limits.maxPressureKPa must be a number from 1 to 100, got 250"},
         {withField("limits", "trackerTimeoutMs", "\"fast\""),
          "limits.trackerTimeoutMs must be a number from 10 to 100, got \"fast\""},
-        {withField("planner", "gain", "1.5"), "planner.gain must be a number from 0.01 to 0.99"},
+        {withField("planner", "gainTimeConstantS", "0"), "planner.gainTimeConstantS must be a number from 0.001 to 10, got 0"},
+        {withField("planner", "gainTimeConstantS", "-0.5"), "planner.gainTimeConstantS must be a number from 0.001"},
+        {withField("planner", "tipFilterTimeConstantS", "-1"), "planner.tipFilterTimeConstantS must be a number from 0 to 60, got -1"},
+        {withField("planner", "firstGoalSettleS", "\"NaN\""), "planner.firstGoalSettleS must be a number from 0 to 60, got \"NaN\""},
+        {withField("planner", "maxChamberSpeedMmPerS", "0"), "planner.maxChamberSpeedMmPerS must be a number from 0.1 to 1000, got 0"},
+        {withField("tracker", "latencyMs", "-25"), "sim.tracker.latencyMs must be a number from 0 to 1000, got -25"},
         {withField("balloon", "balloonsPerStack", "20.5"), "balloon.balloonsPerStack must be a whole number"},
         {withField("trackerToBase", "translationMm", "[0, 0]"),
          "trackerToBase.translationMm must be an array of 3 numbers"},
@@ -78,7 +85,7 @@ TEST(BenchProfile, ErrorsNameTheField)
         {QByteArray("{\"schema\": 1, \"limts\": {}}"), "limts is not a known field"},
         {QByteArray("{\"schema\": 1, \"devices\": {\"tracker\": {\"driver\": \"sim\"}}}"),
          "devices.pressure is missing"},
-        {QByteArray("{\"schema\": 2}"), "schema must be a number from 1 to 1"},
+        {QByteArray("{\"schema\": 3}"), "schema must be a number from 1 to 2"},
         {QByteArray("{\"schema\": 1, "), "bench.json: line 1, column 15: the document ends inside an object"},
         {QByteArray("[1, 2]"), "a bench profile is a JSON object"},
     };
@@ -332,4 +339,76 @@ TEST(BenchProfile, AHugeValueMakesAShortMessageThatStillNamesTheField)
     EXPECT_LT(bench.error().size(), 300u) << bench.error().substr(0, 400);
     EXPECT_NE(bench.error().find("bench.json: devices.torque.address: "), std::string::npos);
     EXPECT_NE(bench.error().find("(10485760 characters)"), std::string::npos);
+}
+
+namespace {
+
+QByteArray registeredJson()
+{
+    QFile file(QStringLiteral(COILPILOT_SOURCE_DIR "/tests/data/profiles/registered.json"));
+    EXPECT_TRUE(file.open(QIODevice::ReadOnly));
+    return file.readAll();
+}
+
+} // namespace
+
+TEST(BenchProfile, Schema1CountsOfFramesAreConvertedToTimesAt40Hz)
+{
+    // GIVEN a schema-1 profile: gain 0.5, weight 0.06, 0.5 mm a step, 30 steps, 1 frame
+    const QByteArray json = registeredJson();
+    ASSERT_TRUE(json.contains("\"schema\": 1")) << "the fixture must stay a schema-1 profile";
+    ASSERT_TRUE(json.contains("\"firstGoalSettleSteps\": 30"));
+    const auto profile = parseBenchProfile(json, "registered.json");
+    ASSERT_TRUE(profile.ok()) << profile.error();
+    const coil::PlannerConfig &p = profile.value().planner;
+    // THEN τ = −1/(f·ln(1 − w)) at f = 40 Hz, so that one 40 Hz frame weighs as before
+    EXPECT_NEAR(p.gainTimeConstantS, -1.0 / (40.0 * std::log(0.5)), 1e-15);
+    EXPECT_NEAR(coil::stepFraction(p.gainTimeConstantS, 0.025), 0.5, 1e-15);
+    EXPECT_NEAR(p.tipFilterTimeConstantS, -1.0 / (40.0 * std::log(0.94)), 1e-15);
+    EXPECT_NEAR(coil::stepFraction(p.tipFilterTimeConstantS, 0.025), 0.06, 1e-15);
+    EXPECT_DOUBLE_EQ(p.maxChamberSpeedMmPerS, 20.0);
+    EXPECT_DOUBLE_EQ(p.firstGoalSettleS, 29.0 / 40.0); // 30 steps in a row span 29 intervals
+    // AND the simulated tracker's latency of 1 frame is one frame at its own rate
+    EXPECT_DOUBLE_EQ(profile.value().sim.tracker.latencyMs, 1000.0 / profile.value().sim.tracker.rateHz);
+    // AND weight 1 is no filter, 1 step no settling
+    QByteArray unfiltered = json;
+    unfiltered.replace("\"tipFilterWeight\": 0.06", "\"tipFilterWeight\": 1");
+    unfiltered.replace("\"firstGoalSettleSteps\": 30", "\"firstGoalSettleSteps\": 1");
+    const auto bare = parseBenchProfile(unfiltered, "registered.json");
+    ASSERT_TRUE(bare.ok()) << bare.error();
+    EXPECT_EQ(bare.value().planner.tipFilterTimeConstantS, 0.0);
+    EXPECT_EQ(bare.value().planner.firstGoalSettleS, 0.0);
+}
+
+TEST(BenchProfile, OldAndNewFieldsForTheSameSettingAreRefusedNamingBoth)
+{
+    struct Bad {
+        QByteArray json;
+        const char *message;
+    };
+    QByteArray both1 = registeredJson();
+    both1.replace("\"tipFilterWeight\": 0.06", "\"tipFilterWeight\": 0.06, \"tipFilterTimeConstantS\": 0.4");
+    QByteArray both2 = defaultProfileJson();
+    both2.replace("\"gainTimeConstantS\": 0.036", "\"gainTimeConstantS\": 0.036, \"gain\": 0.5");
+    QByteArray old2 = defaultProfileJson();
+    old2.replace("\"firstGoalSettleS\": 0.725", "\"firstGoalSettleSteps\": 30");
+    QByteArray oldLatency2 = defaultProfileJson();
+    oldLatency2.replace("\"latencyMs\": 25", "\"latencyFrames\": 1");
+    QByteArray new1 = registeredJson();
+    new1.replace("\"maxStepMm\": 0.5", "\"maxChamberSpeedMmPerS\": 20");
+    QByteArray schema3 = defaultProfileJson();
+    schema3.replace("\"schema\": 2", "\"schema\": 3");
+    const Bad cases[] = {
+        {both1, "registered.json: planner.tipFilterWeight and planner.tipFilterTimeConstantS both set the same thing"},
+        {both2, "planner.gain and planner.gainTimeConstantS both set the same thing: give only planner.gainTimeConstantS"},
+        {old2, "planner.firstGoalSettleSteps is a schema-1 field: a schema-2 profile gives planner.firstGoalSettleS"},
+        {oldLatency2, "sim.tracker.latencyFrames is a schema-1 field: a schema-2 profile gives sim.tracker.latencyMs"},
+        {new1, "planner.maxChamberSpeedMmPerS needs \"schema\": 2"},
+        {schema3, "schema must be a number from 1 to 2, got 3"},
+    };
+    for (const Bad &c : cases) {
+        const auto profile = parseBenchProfile(c.json, "registered.json");
+        ASSERT_FALSE(profile.ok()) << c.message;
+        EXPECT_NE(profile.error().find(c.message), std::string::npos) << profile.error();
+    }
 }
