@@ -778,6 +778,25 @@ void ControlEngine::sendSetpoints(double dt)
     }
 }
 
+double ControlEngine::goalTimeoutS() const
+{
+    // limits.goalTimeoutS is for a goal that cannot be reached. The first goal is also
+    // approached from rest, which does not count against it: at most the longest pressure
+    // ramp (0 to the ceiling at the rate limit) and the longest chamber stroke at the
+    // planner's chamber speed, then five of the estimator's time constants at this
+    // tracker's rate for the offset, far off after the stiction band, to come within ε,
+    // and the settling time.
+    if (m_plannerState.goalIndex != 0)
+        return m_profile.limits.goalTimeoutS;
+    const PlannerConfig &planner = m_profile.planner;
+    const double rampS = m_profile.limits.maxPressureKPa / m_profile.limits.maxPressureRateKPaPerS;
+    const double strokeS = m_balloon.strokeMm() / planner.maxChamberSpeedMmPerS;
+    const double rateHz = m_bench.tracker->nominalRateHz();
+    const double filterS = planner.tipFilterTimeConstantS
+                           * (rateHz > 0.0 ? std::sqrt(kNominalTrackerRateHz / rateHz) : 1.0);
+    return m_profile.limits.goalTimeoutS + rampS + strokeS + 5.0 * filterS + planner.firstGoalSettleS;
+}
+
 void ControlEngine::tick(Timestamp now)
 {
     const auto workStart = std::chrono::steady_clock::now();
@@ -845,11 +864,9 @@ void ControlEngine::tick(Timestamp now)
                       format("tip data back after a {} ms outage: tracing resumed", std::lround(outageMs)));
         }
     }
-    if (m_mode == LoopMode::Auto && m_target < 0
-        && seconds(now - m_goalStarted) > m_profile.limits.goalTimeoutS) {
+    if (m_mode == LoopMode::Auto && m_target < 0 && seconds(now - m_goalStarted) > goalTimeoutS()) {
         post(Severity::Warning, "goal-skipped",
-             format("goal {} not reached within {} s: skipped", m_plannerState.goalIndex + 1,
-                    m_profile.limits.goalTimeoutS));
+             format("goal {} not reached within {} s: skipped", m_plannerState.goalIndex + 1, goalTimeoutS()));
         m_sample.skippedGoal = long(m_plannerState.goalIndex);
         ++m_goalsSkipped;
         ++m_plannerState.goalIndex;

@@ -205,6 +205,8 @@ private:
     double m_frameDtS = 0.0;            ///< the time between it and the one before (planner's dt)
 
     void updateContact();
+    /// How long the current goal may take before it is skipped.
+    double goalTimeoutS() const;
     PlannerState freshPlannerState() const;
     /// While an anchor is driven nothing may move the robot but a retreat from the plate.
     Status anchorEngaged() const;

@@ -25,6 +25,16 @@ double stepFraction(double timeConstantS, double dtS)
     return -std::expm1(-dtS / timeConstantS);
 }
 
+double offsetFilterWeight(double timeConstantS, double dtS)
+{
+    if (!(timeConstantS > 0.0))
+        return 1.0;
+    // Steady-state Kalman gain of a slowly wandering offset (a random walk) read with
+    // white noise of a fixed size per frame: K ≈ √(q·dt/R), ∝ √dt. As a lag, the time
+    // constant is τ·√(dt/dt₀), τ at the nominal dt₀ = 1/40 s.
+    return -std::expm1(-std::sqrt(dtS / kNominalTrackerRateHz) / timeConstantS);
+}
+
 double timeConstantOfStepFraction(double fraction, double rateHz)
 {
     if (fraction >= 1.0)
@@ -98,7 +108,7 @@ Result<PlannerStep> PathPlanner::step(const PlannerInput &in) const
         out.state.offsetMm = offset;
         out.state.filterPrimed = true;
     } else if (!in.holdOffset) {
-        out.state.offsetMm += stepFraction(m_config.tipFilterTimeConstantS, in.dtS) * (offset - out.state.offsetMm);
+        out.state.offsetMm += offsetFilterWeight(m_config.tipFilterTimeConstantS, in.dtS) * (offset - out.state.offsetMm);
     }
     out.estimatedTipMm = modelTipMm + out.state.offsetMm;
 

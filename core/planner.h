@@ -22,6 +22,14 @@ inline constexpr double kNominalTrackerRateHz = 40.0;
 /// The fraction of the way a first-order lag with time constant `timeConstantS` goes in
 /// `dtS`: 1 − exp(−dt/τ); 1 for τ = 0 (no lag).
 double stepFraction(double timeConstantS, double dtS);
+/// The weight of a new reading in the offset estimator, for its time constant at the
+/// nominal rate (kNominalTrackerRateHz) and the time `dtS` since the reading before:
+/// 1 − exp(−√(dt·dt₀)/τ), dt₀ = 1/40 s; 1 for τ = 0. It is the steady-state Kalman gain
+/// of an offset that wanders slowly, read with noise of a fixed size per frame: the gain
+/// goes as √dt, so the estimate's lag is τ·√(dt/dt₀) — τ at 40 Hz, τ·√2 at 20 Hz — and
+/// a slower tracker's fewer readings are averaged over longer (noise ∝ (dt/dt₀)^¼ instead
+/// of (dt/dt₀)^½ with a fixed time constant), the best trade of noise against lag.
+double offsetFilterWeight(double timeConstantS, double dtS);
 /// The time constant whose stepFraction over one frame at `rateHz` is `fraction`, in (0, 1]:
 /// τ = −1/(f·ln(1 − w)); 0 for w = 1. The inverse of stepFraction, for converting
 /// per-frame weights and gains.
@@ -40,8 +48,9 @@ struct PlannerConfig {
     /// points lie ~0.16 mm apart, closer than the tracker's noise, so the test is made on a
     /// filtered estimate rather than a single reading (DESIGN.md).
     double goalToleranceMm = 0.3;
-    /// Time constant of the estimator; 0 is no filtering. A reading enters with weight
-    /// 1 − exp(−dt/τ). What is filtered is the offset between the reading and the nominal
+    /// Time constant of the estimator at the nominal 40 Hz; 0 is no filtering. A reading
+    /// enters with weight offsetFilterWeight(τ, dt): 1 − exp(−dt/τ) at 40 Hz, and a time
+    /// constant of τ·√(40 Hz/f) at f (0.57 s at 20 Hz, 0.33 s at 60 Hz for τ = 0.404 s). What is filtered is the offset between the reading and the nominal
     /// model's tip at the commanded lengths: it changes slowly (model error), while the tip
     /// itself moves, so heavy filtering costs no lag in following the path.
     double tipFilterTimeConstantS = 0.058;

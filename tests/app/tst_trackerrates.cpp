@@ -165,7 +165,9 @@ const std::vector<Variant> &variants()
         {"tracker 40 Hz", [](devices::BenchProfile &p) { p.sim.tracker.rateHz = 40.0; }},
         {"tracker 60 Hz", [](devices::BenchProfile &p) { p.sim.tracker.rateHz = 60.0; }},
         // Not here: the plant's c +15 % or -15 %, or its l0 +15 %, which miss the bounds at
-        // 40 Hz with the frame-counted loop as well (a model error, not the loop's timing).
+        // 40 Hz with the frame-counted loop as well (c -15 %: median 0.26-0.28 mm; c +15 %
+        // and l0 +15 %: max 1.2-2.6 mm on the annuli's low side, where the short chambers
+        // are in the films' stiction band), a model error, not the loop's timing.
         {"plant l0 -15 %", [](devices::BenchProfile &p) { p.sim.plant.deflatedLengthScale = 0.85; }},
         {"plant d +15 %", [](devices::BenchProfile &p) { p.sim.plant.chamberOffsetScale = 1.15; }},
         {"plant d -15 %", [](devices::BenchProfile &p) { p.sim.plant.chamberOffsetScale = 0.85; }},
@@ -180,6 +182,18 @@ const std::vector<Variant> &variants()
          [](devices::BenchProfile &p) {
              p.sim.tracker.noiseMm = 0.5;
              p.sim.tracker.latencyMs = 50.0;
+         }},
+        {"noisy and late tracker, 20 Hz",
+         [](devices::BenchProfile &p) {
+             p.sim.tracker.noiseMm = 0.5;
+             p.sim.tracker.latencyMs = 50.0;
+             p.sim.tracker.rateHz = 20.0;
+         }},
+        {"noisy and late tracker, 60 Hz",
+         [](devices::BenchProfile &p) {
+             p.sim.tracker.noiseMm = 0.5;
+             p.sim.tracker.latencyMs = 50.0;
+             p.sim.tracker.rateHz = 60.0;
          }},
     };
     return all;
@@ -215,7 +229,10 @@ TEST(TrackerRates, HeldOutAnnuliTraceAlikeAt20To60HzAndUnderBenchVariants)
     std::string worst;
     double worstBadness = -1.0;
     int failures = 0;
+    const char *only = std::getenv("COILPILOT_VARIANT");
     for (const Variant &variant : variants()) {
+        if (only && std::string(variant.name).find(only) == std::string::npos)
+            continue;
         devices::BenchProfile profile = base;
         variant.apply(profile);
         for (int i = 0; i < kAnnuli; ++i) {
@@ -243,4 +260,25 @@ TEST(TrackerRates, HeldOutAnnuliTraceAlikeAt20To60HzAndUnderBenchVariants)
     }
     std::cout << table.str();
     EXPECT_EQ(failures, 0) << "worst case: " << worst;
+}
+
+TEST(TrackerRates, FirstGoalTimeoutIsForAnUnreachableGoalNotForTheApproach)
+{
+    // GIVEN a short goal timeout (1 s) on the default bench: longer than any goal after the
+    // first takes, shorter than the approach from rest plus the first goal's settling
+    devices::BenchProfile profile = defaultProfile();
+    profile.limits.goalTimeoutS = 1.0;
+    const auto model = devices::nominalModel(profile);
+    ASSERT_TRUE(model.ok()) << model.error();
+    std::mt19937_64 rng(20240518);
+    const Annulus annulus = randomAnnulus(rng, model.value());
+    ASSERT_FALSE(annulus.pathMm.empty());
+    // WHEN it is traced
+    const TraceResult r = trace(profile, annulus.pathMm, 100);
+    // THEN nothing is skipped, the first goal included
+    EXPECT_TRUE(r.finished);
+    EXPECT_EQ(r.skipped, 0u);
+    EXPECT_EQ(r.reached, std::size_t(kPathPoints));
+    EXPECT_LE(r.medianMm, 0.25);
+    EXPECT_LE(r.maxMm, 1.0);
 }

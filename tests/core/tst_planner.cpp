@@ -349,16 +349,34 @@ double settleTime(const Fixture &f, const PlannerConfig &config, double rateHz)
 
 } // namespace
 
-TEST(PlannerTiming, FilterFollowsTheSameCurveInTimeAt20To60Hz)
+TEST(PlannerTiming, FilterLagGoesAsTheRootOfTheFrameIntervalAt20To60Hz)
 {
+    // A steady-state Kalman filter of a wandering offset: the time constant is τ at 40 Hz
+    // and τ·√(40 Hz/f) at f, so that a slower tracker's readings are averaged longer.
     const Fixture f;
     PlannerConfig config;
     config.tipFilterTimeConstantS = 0.4;
     for (double t : {0.1, 0.3, 0.6, 1.2}) {
-        const double expected = 1.0 - std::exp(-t / 0.4);
-        for (double rate : {20.0, 40.0, 60.0})
+        for (double rate : {20.0, 40.0, 60.0}) {
+            const double expected = 1.0 - std::exp(-t / (0.4 * std::sqrt(40.0 / rate)));
             EXPECT_NEAR(filterStepResponse(f, config, rate, t), expected, 1e-9) << rate << " Hz at " << t << " s";
+        }
     }
+    EXPECT_NEAR(offsetFilterWeight(0.4, 0.025), stepFraction(0.4, 0.025), 1e-15);
+    EXPECT_EQ(offsetFilterWeight(0.0, 0.05), 1.0);
+}
+
+TEST(PlannerTiming, FilterNoiseGrowsOnlyAsTheFourthRootOfTheFrameInterval)
+{
+    // The estimate's noise for white noise of one size per reading: at 20 Hz 2^¼ times
+    // that at 40 Hz (a fixed time constant would give √2), at 60 Hz (2/3)^¼ times.
+    auto noiseRatio = [](double rate) {
+        const double w = offsetFilterWeight(0.4, 1.0 / rate);
+        const double w40 = offsetFilterWeight(0.4, 1.0 / 40.0);
+        return std::sqrt((w / (2.0 - w)) / (w40 / (2.0 - w40)));
+    };
+    EXPECT_NEAR(noiseRatio(20.0), std::pow(2.0, 0.25), 0.01);
+    EXPECT_NEAR(noiseRatio(60.0), std::pow(2.0 / 3.0, 0.25), 0.01);
 }
 
 TEST(PlannerTiming, FirstGoalSettlesForTheSameTimeAt20To60Hz)
