@@ -31,6 +31,9 @@ constexpr double kContactGapMm = 1.0;
 // through the stiction band would otherwise be learnt as model error and the tip overshoot
 // by 6 mm, into the plate's swept volume.
 constexpr double kApproachSpeedMmPerS = 10.0;
+// After a short tracker outage, tracing resumes once the tip data has been fresh this long:
+// three frames at the Aurora's 40 Hz, two at 20 Hz (a time, not a count of frames).
+constexpr double kFreshBeforeResumeS = 0.05;
 
 } // namespace
 
@@ -841,6 +844,13 @@ void ControlEngine::readTracker()
     if (pose.valid() && pose.frame != m_lastFrame && pose.positionMm.allFinite()) {
         m_lastFrame = pose.frame;
         m_newFrame = true;
+        // The planner's dt: the time since the frame before, at most the tracker timeout
+        // (older data stops the loop); for the first frame, the tracker's nominal period.
+        const double nominalHz = m_bench.tracker->nominalRateHz();
+        const double timeoutS = m_profile.limits.trackerTimeoutMs * 1e-3;
+        m_frameDtS = m_haveTip ? std::clamp(seconds(m_now - m_frameArrived), 1e-3, timeoutS)
+                               : std::min(nominalHz > 0.0 ? 1.0 / nominalHz : timeoutS, timeoutS);
+        m_frameArrived = m_now;
         m_haveTip = true;
         m_tipTime = pose.time;
         m_tipMm = m_profile.trackerToBase * pose.positionMm;
@@ -872,8 +882,8 @@ Eigen::Vector3d ControlEngine::approach(const Eigen::Vector3d &goalMm)
     // There: the goal's own test and its timeout start now.
     m_approaching = false;
     m_goalStarted = m_now;
-    m_plannerState.stepsWithin = 0;
-    m_singleGoalState.stepsWithin = 0;
+    m_plannerState.within = m_singleGoalState.within = false;
+    m_plannerState.withinS = m_singleGoalState.withinS = 0.0;
     return goalMm;
 }
 
@@ -887,7 +897,7 @@ void ControlEngine::runPlanner()
                 return;
             goal[0] = approach(m_projectedMm[std::size_t(m_target)]);
         }
-        const auto step = m_planner.step({goal, m_tipMm, m_sentKPa, m_singleGoalState, m_inContact});
+        const auto step = m_planner.step({goal, m_tipMm, m_sentKPa, m_singleGoalState, m_inContact, m_frameDtS});
         if (!step) {
             enterMode(LoopMode::Hold, Severity::Error, "planner", "planner refused to step: " + step.error());
             return;
@@ -917,7 +927,7 @@ void ControlEngine::runPlanner()
         const std::array<Eigen::Vector3d, 1> goal{approach(m_path.front())};
         PlannerState state = m_plannerState;
         state.goalIndex = 0;
-        const auto step = m_planner.step({goal, m_tipMm, m_sentKPa, state, m_inContact});
+        const auto step = m_planner.step({goal, m_tipMm, m_sentKPa, state, m_inContact, m_frameDtS});
         if (!step) {
             enterMode(LoopMode::Hold, Severity::Error, "planner", "planner refused to step: " + step.error());
             return;
@@ -933,7 +943,7 @@ void ControlEngine::runPlanner()
         m_sample.errorMm = step.value().filteredErrorMm;
         return;
     }
-    const auto step = m_planner.step({m_path, m_tipMm, m_sentKPa, m_plannerState, m_inContact});
+    const auto step = m_planner.step({m_path, m_tipMm, m_sentKPa, m_plannerState, m_inContact, m_frameDtS});
     if (!step) {
         enterMode(LoopMode::Hold, Severity::Error, "planner", "planner refused to step: " + step.error());
         return;
@@ -976,6 +986,25 @@ void ControlEngine::sendSetpoints(double dt)
         m_bench.pressure->setSetpoints(m_sentKPa);
         m_lastSend = m_now;
     }
+}
+
+double ControlEngine::goalTimeoutS() const
+{
+    // limits.goalTimeoutS is for a goal that cannot be reached. The first goal is also
+    // approached from rest, which does not count against it: at most the longest pressure
+    // ramp (0 to the ceiling at the rate limit) and the longest chamber stroke at the
+    // planner's chamber speed, then five of the estimator's time constants at this
+    // tracker's rate for the offset, far off after the stiction band, to come within ε,
+    // and the settling time.
+    if (m_plannerState.goalIndex != 0)
+        return m_profile.limits.goalTimeoutS;
+    const PlannerConfig &planner = m_profile.planner;
+    const double rampS = m_profile.limits.maxPressureKPa / m_profile.limits.maxPressureRateKPaPerS;
+    const double strokeS = m_balloon.strokeMm() / planner.maxChamberSpeedMmPerS;
+    const double rateHz = m_bench.tracker->nominalRateHz();
+    const double filterS = planner.tipFilterTimeConstantS
+                           * (rateHz > 0.0 ? std::sqrt(kNominalTrackerRateHz / rateHz) : 1.0);
+    return m_profile.limits.goalTimeoutS + rampS + strokeS + 5.0 * filterS + planner.firstGoalSettleS;
 }
 
 void ControlEngine::tick(Timestamp now)
@@ -1044,7 +1073,9 @@ void ControlEngine::tick(Timestamp now)
             m_staleHold = false;
             post(Severity::Warning, "tracker-back",
                  format("tip data is back after {} ms: resume by hand when it is safe", std::lround(outageMs)));
-        } else if (++m_freshFrames >= 3) {
+        } else if (m_freshFrames++ == 0) {
+            m_freshSince = now;
+        } else if (seconds(now - m_freshSince) >= kFreshBeforeResumeS - 1e-9) {
             m_staleHold = false;
             m_goalStarted = now;
             m_targetKPa = m_sentKPa;
@@ -1052,11 +1083,9 @@ void ControlEngine::tick(Timestamp now)
                       format("tip data back after a {} ms outage: tracing resumed", std::lround(outageMs)));
         }
     }
-    if (m_mode == LoopMode::Auto && m_target < 0 && !m_approaching
-        && seconds(now - m_goalStarted) > m_profile.limits.goalTimeoutS) {
+    if (m_mode == LoopMode::Auto && m_target < 0 && !m_approaching && seconds(now - m_goalStarted) > goalTimeoutS()) {
         post(Severity::Warning, "goal-skipped",
-             format("goal {} not reached within {} s: skipped", m_plannerState.goalIndex + 1,
-                    m_profile.limits.goalTimeoutS));
+             format("goal {} not reached within {} s: skipped", m_plannerState.goalIndex + 1, goalTimeoutS()));
         m_sample.skippedGoal = long(m_plannerState.goalIndex);
         ++m_goalsSkipped;
         ++m_plannerState.goalIndex;

@@ -244,6 +244,9 @@ private:
     bool m_staleHold = false;           ///< Hold because the tracker went stale
     Timestamp m_staleSince{};  ///< when the data went stale
     int m_freshFrames = 0;              ///< fresh frames since then
+    Timestamp m_freshSince{};           ///< the first of them
+    Timestamp m_frameArrived{};         ///< when the newest tip frame came
+    double m_frameDtS = 0.0;            ///< the time between it and the one before (planner's dt)
 
     void updateContact();
     /// Automatic motion starts by closing on its first goal at a bounded speed: the goal
@@ -253,6 +256,8 @@ private:
     bool m_approaching = false;
     Eigen::Vector3d m_approachGoalMm = Eigen::Vector3d::Zero();
     Timestamp m_approachUpdated{};
+    /// How long the current goal may take before it is skipped.
+    double goalTimeoutS() const;
     PlannerState freshPlannerState() const;
     /// While an anchor is driven nothing may move the robot but a retreat from the plate.
     Status anchorEngaged() const;
