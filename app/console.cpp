@@ -96,6 +96,15 @@ ConsoleController::ConsoleController(const devices::BenchProfile &profile, std::
     connect(&window, &MainWindow::goToTargetRequested, this, [loop](int n) {
         QMetaObject::invokeMethod(loop, [loop, n] { loop->goToTarget(n); }, Qt::QueuedConnection);
     });
+    // The operator has read a clearance refusal and confirmed: the same, allowing contact.
+    connect(&window, &MainWindow::startTraceAllowingContactRequested, this,
+            queued(&ControlLoop::startTraceAllowingContact));
+    connect(&window, &MainWindow::goToTargetAllowingContactRequested, this, [loop](int n) {
+        QMetaObject::invokeMethod(loop, [loop, n] { loop->goToTargetAllowingContact(n); }, Qt::QueuedConnection);
+    });
+    connect(&window, &MainWindow::standOffRequested, this, [loop](double mm) {
+        QMetaObject::invokeMethod(loop, [loop, mm] { loop->setStandOffMm(mm); }, Qt::QueuedConnection);
+    });
     // The E-stop does not queue behind anything: a direct, thread-safe call.
     connect(&window, &MainWindow::emergencyStopRequested, this, [loop] { loop->emergencyStop(); });
     connect(&window, &MainWindow::procedureRequested, this, [loop](ProcedureState to) {
@@ -137,8 +146,10 @@ void ConsoleController::start()
 void ConsoleController::setPath(const FittedPath &path)
 {
     m_window.setPath(path.pathMm, path.landmarksMm);
-    QMetaObject::invokeMethod(m_control.loop(), "setPath", Qt::QueuedConnection,
-                              Q_ARG(std::vector<Eigen::Vector3d>, path.pathMm));
+    ControlLoop *loop = m_control.loop();
+    QMetaObject::invokeMethod(loop, [loop, goals = path.pathMm, landmarks = path.landmarksMm] {
+        loop->setPathAndLandmarks(goals, landmarks);
+    }, Qt::QueuedConnection);
 }
 
 void ConsoleController::record(const std::string &kind, const std::string &cause, const std::string &text,

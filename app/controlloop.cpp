@@ -147,9 +147,12 @@ void ControlLoop::start()
             m_engine->requestEmergencyStop();
     }
     if (!m_pendingPath.empty()) {
-        refuse("path", m_engine->setPath(std::move(m_pendingPath)));
+        refuse("path", m_engine->setPath(std::move(m_pendingPath), std::move(m_pendingLandmarks)));
         m_pendingPath.clear();
+        m_pendingLandmarks.clear();
     }
+    if (m_pendingStandOffMm != 0.0)
+        refuse("stand-off", m_engine->setStandOffMm(m_pendingStandOffMm));
     // A zero-interval timer runs whenever this thread's queue is empty; tick() sleeps up
     // to the next 1 ms deadline (never longer, so queued calls wait less than a tick) and
     // then ticks. Deadlines advance by exactly 1 ms: the rate is 1 kHz, not 1 kHz less
@@ -263,19 +266,45 @@ void ControlLoop::refuse(const char *what, const Status &status)
 
 void ControlLoop::setPath(const std::vector<Eigen::Vector3d> &goalsMm)
 {
+    setPathAndLandmarks(goalsMm, {});
+}
+
+void ControlLoop::setPathAndLandmarks(const std::vector<Eigen::Vector3d> &goalsMm,
+                                      const std::vector<Eigen::Vector3d> &landmarksMm)
+{
+    if (m_engine) {
+        refuse("path", m_engine->setPath(goalsMm, landmarksMm));
+    } else { // kept for start(): a path loaded before the bench is up
+        m_pendingPath = goalsMm;
+        m_pendingLandmarks = landmarksMm;
+    }
+}
+
+void ControlLoop::setStandOffMm(double mm)
+{
     if (m_engine)
-        refuse("path", m_engine->setPath(goalsMm));
+        refuse("stand-off", m_engine->setStandOffMm(mm));
     else
-        m_pendingPath = goalsMm; // kept for start(): a path loaded before the bench is up
+        m_pendingStandOffMm = mm;
+}
+
+void ControlLoop::traceWith(ContactPolicy policy)
+{
+    if (!m_engine)
+        return;
+    const Status s = m_engine->startTrace(policy);
+    if (!m_engine->refusedForClearance()) // that refusal has its own message
+        refuse("start", s);
 }
 
 void ControlLoop::startTrace()
 {
-    if (!m_engine)
-        return;
-    const Status s = m_engine->startTrace();
-    if (!m_engine->refusedForClearance()) // that refusal has its own message
-        refuse("start", s);
+    traceWith(ContactPolicy::KeepClear);
+}
+
+void ControlLoop::startTraceAllowingContact()
+{
+    traceWith(ContactPolicy::AllowContact);
 }
 
 void ControlLoop::pause()
@@ -302,13 +331,23 @@ void ControlLoop::resetEmergencyStop()
         refuse("reset", m_engine->resetEmergencyStop());
 }
 
-void ControlLoop::goToTarget(int n)
+void ControlLoop::goToTargetWith(int n, ContactPolicy policy)
 {
     if (!m_engine)
         return;
-    const Status s = m_engine->goToTarget(n);
+    const Status s = m_engine->goToTarget(n, policy);
     if (!m_engine->refusedForClearance())
         refuse("go to target", s);
+}
+
+void ControlLoop::goToTarget(int n)
+{
+    goToTargetWith(n, ContactPolicy::KeepClear);
+}
+
+void ControlLoop::goToTargetAllowingContact(int n)
+{
+    goToTargetWith(n, ContactPolicy::AllowContact);
 }
 
 void ControlLoop::requestProcedure(ProcedureState to)

@@ -60,12 +60,23 @@ public slots:
     /// Stops ticking, vents and disconnects. Blocking-queued by ControlThread on exit.
     void stop();
     void setPath(const std::vector<Eigen::Vector3d> &goalsMm);
+    /// The path and the landmarks it was fitted through (they name where a path comes too
+    /// close to the tissue).
+    void setPathAndLandmarks(const std::vector<Eigen::Vector3d> &goalsMm,
+                             const std::vector<Eigen::Vector3d> &landmarksMm);
     void startTrace();
+    /// The operator has seen the "clearance" refusal and traces anyway.
+    void startTraceAllowingContact();
+    /// Trace at a stand-off from the plate's swept volume (0: as drawn); before start() it
+    /// is kept and applied at start. Refusals come back as messages.
+    void setStandOffMm(double mm);
     void pause();
     void resume();
     void requestSetpoints(const Eigen::Vector3d &pressuresKPa);
     void resetEmergencyStop();
     void goToTarget(int n);
+    /// The operator has seen the "clearance" refusal and goes to target n anyway.
+    void goToTargetAllowingContact(int n);
     /// The anchor procedure: the next state, Abort, and (sim only) the operator turning
     /// the handle. Refusals come back as messages saying why.
     void requestProcedure(coil::ProcedureState to);
@@ -105,6 +116,8 @@ signals:
 private:
     void tick();
     void refuse(const char *what, const Status &status);
+    void traceWith(ContactPolicy policy);
+    void goToTargetWith(int n, ContactPolicy policy);
     void post(const LoopMessage &message);
 
     devices::BenchProfile m_profile;
@@ -113,6 +126,8 @@ private:
     SessionRecorder *m_recorder = nullptr;
     std::unique_ptr<ControlEngine> m_engine;
     std::vector<Eigen::Vector3d> m_pendingPath; ///< a path given before start()
+    std::vector<Eigen::Vector3d> m_pendingLandmarks;
+    double m_pendingStandOffMm = 0.0; ///< a stand-off given before start()
     mutable QMutex m_engineMutex; ///< guards m_engine's lifetime for emergencyStop()
     std::atomic<bool> m_estopBeforeStart{false};
     QTimer *m_timer = nullptr;

@@ -13,6 +13,7 @@
 #include <QActionGroup>
 #include <QApplication>
 #include <QDockWidget>
+#include <QDoubleSpinBox>
 #include <QGridLayout>
 #include <QHBoxLayout>
 #include <QHeaderView>
@@ -28,13 +29,16 @@
 #include <QProgressBar>
 #include <QPushButton>
 #include <QShortcut>
+#include <QStyle>
 #include <QStatusBar>
 #include <QTableView>
 #include <QTableWidget>
 #include <QToolBar>
 #include <QVBoxLayout>
 
+#include <array>
 #include <cmath>
+#include <limits>
 
 namespace coil::ui {
 
@@ -193,7 +197,10 @@ void MainWindow::buildMenus()
     m_resume->setObjectName(QStringLiteral("resume"));
     m_manual->setObjectName(QStringLiteral("manual"));
     m_expert->setObjectName(QStringLiteral("expert"));
-    connect(m_start, &QAction::triggered, this, &MainWindow::startTraceRequested);
+    connect(m_start, &QAction::triggered, this, [this] {
+        m_ask = Ask::Trace; // a clearance refusal of this asks the operator
+        emit startTraceRequested();
+    });
     connect(m_pause, &QAction::triggered, this, &MainWindow::pauseRequested);
     connect(m_resume, &QAction::triggered, this, &MainWindow::resumeRequested);
     connect(m_manual, &QAction::triggered, this, [this](bool on) { emit manualRequested(on); });
@@ -351,6 +358,11 @@ void MainWindow::retranslate()
         m_targetButtons[i]->setText(tr("Target %1").arg(i + 1));
         m_targetButtons[i]->setToolTip(tr("Close the loop on projected target %1, then contact by keyboard").arg(i + 1));
     }
+    m_standOff->setPrefix(tr("stand-off "));
+    m_standOff->setSuffix(tr(" mm"));
+    m_standOff->setSpecialValueText(tr("stand-off: as drawn"));
+    m_standOff->setToolTip(tr("Trace this far clear of the plate's swept volume: the path moves along the plate's "
+                              "normal at Start (0: as drawn)"));
     m_procedureAbort->setText(tr("Abort"));
     m_procedureAbort->setToolTip(tr("Stop the procedure: SAFE HOLD, no motion until checked again"));
     m_turnHandle->setText(tr("Turn handle (sim)"));
@@ -376,6 +388,7 @@ void MainWindow::retranslate()
     }
 
     updatePathText();
+    updateClearanceText();
     updateJogStepText();
     updateModeIndicator();
     setBenchDescription(m_benchName);
@@ -417,25 +430,54 @@ void MainWindow::buildDocks()
     m_tipLabel->setObjectName(QStringLiteral("tipLabel"));
     grid->addWidget(caption(QT_TR_NOOP("Path")), 0, 0);
     grid->addWidget(m_pathLabel, 0, 1);
-    grid->addWidget(caption(QT_TR_NOOP("Goals")), 1, 0);
-    grid->addWidget(m_progress, 1, 1);
-    grid->addWidget(caption(QT_TR_NOOP("Step")), 2, 0);
-    grid->addWidget(m_stepLabel, 2, 1);
-    grid->addWidget(caption(QT_TR_NOOP("Next")), 3, 0);
-    grid->addWidget(m_nextLabel, 3, 1);
-    grid->addWidget(caption(QT_TR_NOOP("Tip")), 4, 0);
-    grid->addWidget(m_tipLabel, 4, 1);
+    // The path's clearance from the plate's swept volume, in the view's colours, and the
+    // stand-off a trace keeps from it.
+    m_clearanceLabel = valueLabel(procedure);
+    m_clearanceLabel->setObjectName(QStringLiteral("pathClearance"));
+    m_clearanceLabel->setTextFormat(Qt::RichText);
+    m_standOff = new QDoubleSpinBox(procedure);
+    m_standOff->setObjectName(QStringLiteral("standOff"));
+    m_standOff->setRange(0.0, 50.0);
+    m_standOff->setSingleStep(0.5);
+    m_standOff->setDecimals(1);
+    m_standOff->setKeyboardTracking(false); // one request per value, not per digit typed
+    // Typed into, then the keys go back to the window (jogging, E-stop).
+    m_standOff->setFocusPolicy(Qt::ClickFocus);
+    connect(m_standOff, &QDoubleSpinBox::valueChanged, this, [this](double mm) {
+        m_clearanceStale = true;
+        if (m_haveSample)
+            updateClearance(m_lastSample);
+        emit standOffRequested(mm);
+    });
+    connect(m_standOff, &QDoubleSpinBox::editingFinished, this, [this] { setFocus(); });
+    auto *clearanceRow = new QHBoxLayout;
+    clearanceRow->addWidget(m_clearanceLabel, 1);
+    clearanceRow->addWidget(m_standOff);
+    grid->addWidget(caption(QT_TR_NOOP("Clearance")), 1, 0);
+    grid->addLayout(clearanceRow, 1, 1);
+    grid->addWidget(caption(QT_TR_NOOP("Goals")), 2, 0);
+    grid->addWidget(m_progress, 2, 1);
+    grid->addWidget(caption(QT_TR_NOOP("Step")), 3, 0);
+    grid->addWidget(m_stepLabel, 3, 1);
+    grid->addWidget(caption(QT_TR_NOOP("Next")), 4, 0);
+    grid->addWidget(m_nextLabel, 4, 1);
+    grid->addWidget(caption(QT_TR_NOOP("Tip")), 5, 0);
+    grid->addWidget(m_tipLabel, 5, 1);
     auto *targets = new QHBoxLayout;
     for (int i = 0; i < 3; ++i) {
         auto *b = new QPushButton(icon("target"), QString(), procedure);
         b->setObjectName(QStringLiteral("goToTarget%1").arg(i + 1));
         b->setFocusPolicy(Qt::NoFocus);
-        connect(b, &QPushButton::clicked, this, [this, i] { emit goToTargetRequested(i); });
+        connect(b, &QPushButton::clicked, this, [this, i] {
+            m_ask = Ask::Target;
+            m_askTarget = i;
+            emit goToTargetRequested(i);
+        });
         targets->addWidget(b);
         m_targetButtons.push_back(b);
     }
-    grid->addWidget(caption(QT_TR_NOOP("Go to")), 5, 0);
-    grid->addLayout(targets, 5, 1);
+    grid->addWidget(caption(QT_TR_NOOP("Go to")), 6, 0);
+    grid->addLayout(targets, 6, 1);
 
     // The anchor procedure: where it is, the one next step it allows, Abort.
     m_anchorLabel = valueLabel(procedure);
@@ -445,7 +487,10 @@ void MainWindow::buildDocks()
     m_procedureNext = new QPushButton(procedure);
     m_procedureNext->setObjectName(QStringLiteral("procedureNext"));
     m_procedureNext->setFocusPolicy(Qt::NoFocus);
-    connect(m_procedureNext, &QPushButton::clicked, this, [this] { emit procedureRequested(m_nextProcedureStep); });
+    connect(m_procedureNext, &QPushButton::clicked, this, [this] {
+        m_ask = Ask::None; // the procedure's own refusals are not asked about
+        emit procedureRequested(m_nextProcedureStep);
+    });
     m_procedureAbort = new QPushButton(procedure);
     m_procedureAbort->setObjectName(QStringLiteral("procedureAbort"));
     m_procedureAbort->setFocusPolicy(Qt::NoFocus);
@@ -459,12 +504,12 @@ void MainWindow::buildDocks()
     actions->addWidget(m_procedureNext, 2);
     actions->addWidget(m_turnHandle, 2);
     actions->addWidget(m_procedureAbort, 1);
-    grid->addWidget(caption(QT_TR_NOOP("Anchor")), 6, 0);
-    grid->addWidget(m_anchorLabel, 6, 1);
-    grid->addWidget(caption(QT_TR_NOOP("Contact")), 7, 0);
-    grid->addWidget(m_contactLabel, 7, 1);
-    grid->addLayout(actions, 8, 1);
-    grid->setRowStretch(9, 1);
+    grid->addWidget(caption(QT_TR_NOOP("Anchor")), 7, 0);
+    grid->addWidget(m_anchorLabel, 7, 1);
+    grid->addWidget(caption(QT_TR_NOOP("Contact")), 8, 0);
+    grid->addWidget(m_contactLabel, 8, 1);
+    grid->addLayout(actions, 9, 1);
+    grid->setRowStretch(10, 1);
     procedure->setMinimumWidth(330);
     m_procedureDock = dock("procedureDock", procedure, Qt::RightDockWidgetArea);
 
@@ -530,6 +575,10 @@ void MainWindow::setAnatomyMesh(const std::vector<Eigen::Vector3d> &verticesMm,
 void MainWindow::setPath(const std::vector<Eigen::Vector3d> &pathMm, const std::vector<Eigen::Vector3d> &landmarksMm)
 {
     m_pathPoints = pathMm.size();
+    m_pathMm = pathMm;
+    m_clearance.assign(pathMm.size(), ClearanceClass::Clear);
+    m_clearanceShiftMm.setZero();
+    m_clearanceStale = true;
     m_landmarkCount = landmarksMm.size();
     m_pathPerimeterMm = closedPathSpacing(pathMm).perimeterMm;
     updatePathText();
@@ -540,6 +589,139 @@ void MainWindow::setPath(const std::vector<Eigen::Vector3d> &pathMm, const std::
         scene->setPath(pathMm, landmarksMm);
         m_sceneView->frameScene();
     }
+    if (m_haveSample)
+        updateClearance(m_lastSample);
+    else
+        updateClearanceText();
+}
+
+void MainWindow::updateClearance(const LoopSample &s)
+{
+    // Where the path is traced: while a trace is under way, where the loop moved it; before
+    // one, where Start would move it at the stand-off set here.
+    Eigen::Vector3d shift = Eigen::Vector3d::Zero();
+    const bool tracing = (s.mode == LoopMode::Auto && s.target < 0) || s.mode == LoopMode::Hold;
+    if (tracing || m_replay)
+        shift = s.pathShiftMm;
+    else if (s.tissue.valid && m_standOff->value() > 0.0 && !m_pathMm.empty())
+        shift = s.tissue.normal * standOffShiftMm(s.tissue, m_pathMm, m_standOff->value());
+    const bool plateChanged = s.plateValid != m_plateTracked;
+    m_plateTracked = s.plateValid;
+    if (!m_clearanceStale && s.tissueMarginMm == m_clearanceMarginMm && (shift - m_clearanceShiftMm).norm() < 0.01
+        && !sweptSurfaceMoved(s.tissue, m_clearanceTissue, 0.05)) {
+        if (plateChanged)
+            updateClearanceText();
+        return;
+    }
+    m_clearanceStale = false;
+    m_clearanceTissue = s.tissue;
+    m_clearanceMarginMm = s.tissueMarginMm;
+    m_clearanceShiftMm = shift;
+    m_clearance = ui::pathClearanceClasses(s.tissue, m_pathMm, shift, s.tissueMarginMm);
+    m_minClearanceMm = std::numeric_limits<double>::infinity();
+    if (s.tissue.valid)
+        for (const auto &p : m_pathMm)
+            m_minClearanceMm = std::min(m_minClearanceMm, clearanceMm(s.tissue, p + shift));
+    updateClearanceText();
+}
+
+void MainWindow::updateClearanceText()
+{
+    if (!m_clearanceLabel)
+        return;
+    QString text;
+    bool warn = false;
+    if (m_pathPoints == 0) {
+        text = tr("no path");
+    } else if (!m_clearanceTissue.valid) {
+        text = m_plateTracked ? tr("watching the plate's motion…") : tr("not checked: the plate is not tracked");
+        warn = !m_plateTracked;
+    } else {
+        std::array<int, 3> counts{};
+        for (ClearanceClass c : m_clearance)
+            ++counts[c == ClearanceClass::Clear ? 0 : c == ClearanceClass::WithinMargin ? 1 : 2];
+        // Each count behind a swatch of its colour in the view: the view's legend.
+        auto swatch = [](ClearanceClass c, const QString &what) {
+            return QStringLiteral("<span style=\"color:%1\">■</span>&nbsp;%2").arg(clearanceColor(c).name(),
+                                                                                  what.toHtmlEscaped());
+        };
+        QStringList parts;
+        if (counts[1] == 0 && counts[2] == 0)
+            parts << swatch(ClearanceClass::Clear, tr("clear, %L1 mm at the closest").arg(shown(m_minClearanceMm, 1), 0, 'f', 1));
+        else if (counts[0] > 0)
+            parts << swatch(ClearanceClass::Clear, tr("%L1 clear").arg(counts[0]));
+        if (counts[1] > 0)
+            parts << swatch(ClearanceClass::WithinMargin, tr("%L1 within %L2 mm").arg(counts[1]).arg(m_clearanceMarginMm, 0, 'f', 1));
+        if (counts[2] > 0)
+            parts << swatch(ClearanceClass::Inside, tr("%L1 inside").arg(counts[2]));
+        text = parts.join(QStringLiteral(" · "));
+        warn = counts[1] > 0 || counts[2] > 0;
+    }
+    m_clearanceLabel->setText(text);
+    const QString severity = warn ? QStringLiteral("warning") : QString();
+    if (m_clearanceLabel->property("severity").toString() != severity) {
+        m_clearanceLabel->setProperty("severity", severity);
+        m_clearanceLabel->style()->unpolish(m_clearanceLabel);
+        m_clearanceLabel->style()->polish(m_clearanceLabel);
+    }
+}
+
+QMessageBox *MainWindow::clearanceConfirmation() const
+{
+    return m_clearanceBox.data();
+}
+
+void MainWindow::askToAllowContact(const LoopMessage &refusal)
+{
+    if (m_replay || m_ask == Ask::None)
+        return; // not the answer to a request made here
+    const Ask ask = m_ask;
+    const int target = m_askTarget;
+    m_ask = Ask::None;
+    if (m_clearanceBox)
+        m_clearanceBox->close();
+    const bool trace = ask == Ask::Trace;
+    auto *box = new QMessageBox(QMessageBox::Warning, tr("Too close to the tissue"),
+                                trace ? tr("Tracing was refused: the path comes too close to the plate's swept volume. "
+                                           "Trace anyway, allowing contact?")
+                                      : tr("Going to target %1 was refused: it is too close to the plate's swept "
+                                           "volume. Go anyway, allowing contact?")
+                                            .arg(target + 1),
+                                QMessageBox::Yes | QMessageBox::Cancel, this);
+    box->setObjectName(QStringLiteral("clearanceConfirmation"));
+    box->setInformativeText(QString::fromStdString(refusal.text));
+    box->button(QMessageBox::Yes)->setText(trace ? tr("Trace anyway") : tr("Go anyway"));
+    box->setDefaultButton(QMessageBox::Cancel);
+    box->setEscapeButton(QMessageBox::Cancel);
+    box->setAttribute(Qt::WA_DeleteOnClose);
+    // Not modal: the E-stop, the view and the messages stay live behind it.
+    box->setWindowModality(Qt::NonModal);
+    connect(box, &QMessageBox::buttonClicked, this, [this, box, trace, target](QAbstractButton *button) {
+        if (box->standardButton(button) != QMessageBox::Yes)
+            return;
+        if (trace)
+            emit startTraceAllowingContactRequested();
+        else
+            emit goToTargetAllowingContactRequested(target);
+    });
+    // A message box takes Esc for its escape button before the application's shortcut sees
+    // it: in front of the console, Esc must still be the E-stop.
+    box->installEventFilter(this);
+    m_clearanceBox = box;
+    box->show();
+}
+
+bool MainWindow::eventFilter(QObject *watched, QEvent *event)
+{
+    if (watched == m_clearanceBox.data()
+        && (event->type() == QEvent::ShortcutOverride || event->type() == QEvent::KeyPress)
+        && static_cast<QKeyEvent *>(event)->key() == Qt::Key_Escape) {
+        if (event->type() == QEvent::KeyPress && !m_replay)
+            emit emergencyStopRequested();
+        event->accept();
+        return true;
+    }
+    return QMainWindow::eventFilter(watched, event);
 }
 
 void MainWindow::updatePathText()
@@ -682,6 +864,10 @@ void MainWindow::showSample(const LoopSample &s, const RobotView &robot)
     if (changed) {
         if (m_mode != LoopMode::Manual)
             stopJogging();
+        if (m_mode == LoopMode::Auto)
+            m_ask = Ask::None; // the request went
+        if ((m_mode == LoopMode::EStop || m_mode == LoopMode::SafeHold) && m_clearanceBox)
+            m_clearanceBox->close(); // whatever it asked is moot now
         updateModeIndicator();
         updateActions();
     }
@@ -696,6 +882,7 @@ void MainWindow::showSample(const LoopSample &s, const RobotView &robot)
                                  m_procedureState == ProcedureState::Implant ? s.expectedPeakNmm : std::nan("")});
     m_lastSample = s;
     m_haveSample = true;
+    updateClearance(s);
     updateSampleTexts(); // the procedure panel with it
     m_progress->setValue(int(std::min(s.goalIndex, s.goalCount)));
     for (std::size_t i = 0; i < m_targetButtons.size(); ++i)
@@ -717,6 +904,8 @@ void MainWindow::showSample(const LoopSample &s, const RobotView &robot)
         scene->setMeasuredTip(s.tipValid, s.tipMm);
         scene->setTrail({m_trail.begin(), m_trail.end()});
         scene->setPlate(s.plateValid, s.plateToBase, s.targetsMm, s.projectedTargetsMm, s.target);
+        scene->setSweptVolume(s.tissue);
+        scene->setPathClearance(m_clearance, m_clearanceShiftMm);
         if (scene->anchorCount() != int(s.anchorsMm.size()) || !s.anchorsMm.empty())
             scene->setAnchors(s.anchorsMm);
         if (s.plateValid && !m_framedPlate) {
@@ -790,6 +979,10 @@ void MainWindow::appendMessage(const LoopMessage &message)
     // The log only: a status-bar message would cover the mode indicator.
     m_messages->append(message);
     m_messageView->scrollToBottom();
+    if (message.cause == "clearance")
+        askToAllowContact(message);
+    else if (message.cause == "refused" || message.cause == "trace-start" || message.cause == "contact-allowed")
+        m_ask = Ask::None; // answered otherwise
 }
 
 void MainWindow::setDevices(const std::vector<DeviceStatus> &devices)
@@ -872,6 +1065,7 @@ void MainWindow::lockForReplay()
         b->setEnabled(false);
     for (QPushButton *b : m_targetButtons)
         b->setEnabled(false);
+    m_standOff->setEnabled(false);
 }
 
 void MainWindow::timeJumped()
@@ -897,6 +1091,8 @@ void MainWindow::updateActions()
     // A new path only while nothing follows the old one.
     m_importLandmarks->setEnabled(m_mode != LoopMode::Auto && m_mode != LoopMode::Manual);
     m_vent->setEnabled((m_mode == LoopMode::Idle || m_mode == LoopMode::Hold) && !engaged);
+    // The stand-off applies at Start: not while a trace, a target or the keyboard moves the tip.
+    m_standOff->setEnabled(m_mode == LoopMode::Idle || m_mode == LoopMode::Hold);
     lockForReplay();
 }
 

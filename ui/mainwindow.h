@@ -9,12 +9,15 @@
 #include <Eigen/Core>
 
 #include <QMainWindow>
+#include <QPointer>
 
 #include <deque>
 #include <vector>
 
 class QAction;
+class QDoubleSpinBox;
 class QMenu;
+class QMessageBox;
 class QShortcut;
 class QToolBar;
 class QDockWidget;
@@ -74,6 +77,14 @@ public:
     void timeJumped();
 
     LoopMode mode() const { return m_mode; }
+    /// The confirmation asked after a clearance refusal of the operator's own request, while
+    /// it is open (null otherwise). Not modal: the E-stop stays live behind it.
+    QMessageBox *clearanceConfirmation() const;
+    /// The path's clearance classes as drawn and summarised now (one per path point).
+    const std::vector<ClearanceClass> &clearanceClasses() const { return m_clearance; }
+    /// Where the path is drawn now relative to how it was given: the stand-off.
+    Eigen::Vector3d shownPathShiftMm() const { return m_clearanceShiftMm; }
+
     /// The jog step, mm per key press (changed with + and −).
     double jogStepMm() const { return kJogStepsMm[m_jogStep]; }
     /// The chamber step in expert mode, kPa per key press.
@@ -94,6 +105,12 @@ signals:
     void jogStopped();
     void chamberStepRequested(int chamber, double deltaKPa);
     void goToTargetRequested(int target);
+    /// The operator read a clearance refusal of their Start (or Go to target) and confirmed
+    /// it in the dialog: the same, allowing contact with the tissue.
+    void startTraceAllowingContactRequested();
+    void goToTargetAllowingContactRequested(int target);
+    /// The stand-off control: trace this far clear of the plate's swept volume (0: as drawn).
+    void standOffRequested(double mm);
     /// The anchor procedure: the next step, Abort, and the simulated handle's turning.
     void procedureRequested(coil::ProcedureState to);
     void procedureAbortRequested();
@@ -116,6 +133,7 @@ protected:
     void keyReleaseEvent(QKeyEvent *event) override;
     void changeEvent(QEvent *event) override;
     void showEvent(QShowEvent *event) override;
+    bool eventFilter(QObject *watched, QEvent *event) override;
 
 private:
     void buildMenus();
@@ -126,6 +144,12 @@ private:
     /// The texts that come from the last snapshot, the path and the rates.
     void updateSampleTexts();
     void updatePathText();
+    /// The path's clearance classes, again when the swept volume, the margin or the shift
+    /// has changed; the clearance line with them.
+    void updateClearance(const LoopSample &s);
+    void updateClearanceText();
+    /// A clearance refusal after the operator's own Start or Go to target: ask whether to go on.
+    void askToAllowContact(const LoopMessage &refusal);
     void updateJogStepText();
     void fitProcedureDock();
     void updateActions();
@@ -181,6 +205,8 @@ private:
     QLabel *m_stepLabel;
     QLabel *m_nextLabel;
     QLabel *m_tipLabel;
+    QDoubleSpinBox *m_standOff = nullptr;
+    QLabel *m_clearanceLabel = nullptr;
     std::vector<QPushButton *> m_targetButtons;
     QAction *m_start;
     QAction *m_pause;
@@ -233,6 +259,21 @@ private:
     Timestamp m_lastSceneUpdate{-std::chrono::seconds(1)};
     double m_pathPerimeterMm = 0.0;
     std::size_t m_pathPoints = 0;
+    std::vector<Eigen::Vector3d> m_pathMm;
+    /// The path's clearance, computed for the swept volume, margin and shift beside it.
+    std::vector<ClearanceClass> m_clearance;
+    SweptSurface m_clearanceTissue;
+    double m_clearanceMarginMm = -1.0;
+    Eigen::Vector3d m_clearanceShiftMm = Eigen::Vector3d::Zero();
+    bool m_clearanceStale = true;
+    double m_minClearanceMm = 0.0;
+    bool m_plateTracked = false;
+    /// The operator's last Start (−1) or Go to target (n), until the loop has answered it;
+    /// a clearance refusal of it asks whether to allow contact.
+    enum class Ask { None, Trace, Target };
+    Ask m_ask = Ask::None;
+    int m_askTarget = -1;
+    QPointer<QMessageBox> m_clearanceBox;
 };
 
 } // namespace coil::ui

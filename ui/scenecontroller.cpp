@@ -35,6 +35,21 @@ constexpr float kChannelRadiusMm = 1.6f; // the 3.2 mm working channel
 constexpr float kBalloonRadiusMm = 3.2f;
 constexpr float kPathRadiusMm = 0.35f;
 constexpr float kLandmarkRadiusMm = 1.0f;
+constexpr float kPlateRadiusMm = 22.0f;
+constexpr double kSlabToleranceMm = 0.05;
+
+int classIndex(ClearanceClass c)
+{
+    return c == ClearanceClass::Clear ? 0 : c == ClearanceClass::WithinMargin ? 1 : 2;
+}
+
+void appendMesh(TubeMesh &into, const TubeMesh &mesh)
+{
+    const auto offset = quint32(into.vertices.size() / 6);
+    into.vertices.insert(into.vertices.end(), mesh.vertices.begin(), mesh.vertices.end());
+    for (quint32 i : mesh.indices)
+        into.indices.push_back(offset + i);
+}
 
 } // namespace
 
@@ -43,6 +58,39 @@ QColor pressureColor(double pressureKPa, double maxPressureKPa)
     const double t = std::clamp(maxPressureKPa > 0.0 ? pressureKPa / maxPressureKPa : 0.0, 0.0, 1.0);
     // Hue from 220° (blue) down to 0° (red), full saturation, bright enough on a dark ground.
     return QColor::fromHsvF(float((1.0 - t) * 220.0 / 360.0), 0.85f, 0.95f);
+}
+
+QColor clearanceColor(ClearanceClass c)
+{
+    switch (c) {
+    case ClearanceClass::Clear: return sceneColors::path;
+    case ClearanceClass::WithinMargin: return sceneColors::pathNear;
+    case ClearanceClass::Inside: return sceneColors::pathInside;
+    }
+    return sceneColors::path;
+}
+
+std::vector<ClearanceClass> pathClearanceClasses(const SweptSurface &tissue, const std::vector<Eigen::Vector3d> &pathMm,
+                                                 const Eigen::Vector3d &shiftMm, double marginMm)
+{
+    std::vector<ClearanceClass> classes(pathMm.size(), ClearanceClass::Clear);
+    if (!tissue.valid)
+        return classes;
+    for (std::size_t i = 0; i < pathMm.size(); ++i)
+        classes[i] = classifyClearance(clearanceMm(tissue, pathMm[i] + shiftMm), marginMm);
+    return classes;
+}
+
+bool sweptSurfaceMoved(const SweptSurface &a, const SweptSurface &b, double toleranceMm)
+{
+    if (a.valid != b.valid)
+        return true;
+    if (!a.valid)
+        return false;
+    // A tilt of the normal moves the disc's rim by about the radius times the angle.
+    return std::abs(a.nearMm - b.nearMm) > toleranceMm || std::abs(a.farMm - b.farMm) > toleranceMm
+           || (a.normal - b.normal).norm() * kPlateRadiusMm > toleranceMm
+           || (a.centreMm - b.centreMm).norm() > 10.0 * toleranceMm;
 }
 
 SceneController::SceneController(Qt3DCore::QEntity *root, QObject *parent)
@@ -71,6 +119,14 @@ SceneController::SceneController(Qt3DCore::QEntity *root, QObject *parent)
     m_tipAxes = {makeTube(QColor(0xe5, 0x48, 0x48)), makeTube(QColor(0x4c, 0xd1, 0x5c)),
                  makeTube(QColor(0x4a, 0x7d, 0xf0))};
     m_path = makeTube(sceneColors::path);
+    m_pathNear = makeTube(sceneColors::pathNear);
+    m_pathInside = makeTube(sceneColors::pathInside);
+    m_drawnPath = makeTube(sceneColors::path.darker(260));
+    m_drawnPath.entity->setEnabled(false);
+    m_path.entity->setObjectName(QStringLiteral("pathClear"));
+    m_pathNear.entity->setObjectName(QStringLiteral("pathWithinMargin"));
+    m_pathInside.entity->setObjectName(QStringLiteral("pathInside"));
+    m_drawnPath.entity->setObjectName(QStringLiteral("pathAsDrawn"));
     for (int i = 0; i < int(m_trail.size()); ++i) // newest brightest
         m_trail[i] = makeTube(sceneColors::trail.darker(100 + 90 * i));
     m_goal = makeMarker(1.1f, sceneColors::goal);
@@ -94,6 +150,24 @@ SceneController::SceneController(Qt3DCore::QEntity *root, QObject *parent)
     m_plate->addComponent(plateGlass);
     m_plate->setEnabled(false);
 
+    // The plate's swept volume: a disc the plate's size, as thick as the observed stroke.
+    m_slab = new Qt3DCore::QEntity(m_root);
+    m_slab->setObjectName(QStringLiteral("sweptVolume"));
+    m_slabMesh = new Qt3DExtras::QCylinderMesh(m_slab);
+    m_slabMesh->setRadius(kPlateRadiusMm);
+    m_slabMesh->setLength(1.0f);
+    m_slabMesh->setSlices(64);
+    m_slabTransform = new Qt3DCore::QTransform(m_slab);
+    auto *slabGlass = new Qt3DExtras::QPhongAlphaMaterial(m_slab);
+    slabGlass->setDiffuse(sceneColors::sweptVolume);
+    slabGlass->setAmbient(sceneColors::sweptVolume.darker(180));
+    slabGlass->setSpecular(QColor(0, 0, 0));
+    slabGlass->setAlpha(0.2f);
+    m_slab->addComponent(m_slabMesh);
+    m_slab->addComponent(m_slabTransform);
+    m_slab->addComponent(slabGlass);
+    m_slab->setEnabled(false);
+
     m_anatomy = new Qt3DCore::QEntity(m_root);
     auto *anatomyRenderer = new Qt3DRender::QGeometryRenderer(m_anatomy);
     m_anatomyGeometry = new TubeGeometry(anatomyRenderer);
@@ -106,7 +180,8 @@ SceneController::SceneController(Qt3DCore::QEntity *root, QObject *parent)
     m_anatomy->addComponent(anatomyGlass);
     m_anatomy->setEnabled(false);
     // The path is thin: light it mostly by its own colour so that it reads from a metre away.
-    m_path.material->setAmbient(sceneColors::path.darker(200));
+    for (Tube *t : {&m_path, &m_pathNear, &m_pathInside})
+        t->material->setAmbient(t->material->diffuse().darker(200));
 
     // The SBA's tip plate, where the tool guide is threaded.
     auto *plate = new Qt3DCore::QEntity(m_root);
@@ -344,11 +419,14 @@ void SceneController::setRobot(const RobotShape &shape, const Eigen::Vector3d &p
 void SceneController::setPath(const std::vector<Eigen::Vector3d> &pathMm,
                               const std::vector<Eigen::Vector3d> &landmarksMm)
 {
+    m_pathMm = pathMm;
+    m_pathClasses.assign(pathMm.size(), ClearanceClass::Clear);
+    m_pathShiftMm.setZero();
+    rebuildPath();
     std::vector<QVector3D> centres;
     centres.reserve(pathMm.size());
     for (const auto &p : pathMm)
         centres.push_back(toQt(p));
-    m_path.geometry->setMesh(buildTubeMesh(centres, {kPathRadiusMm}, {}, 8, true));
 
     for (auto *entity : m_landmarks)
         delete entity;
@@ -362,6 +440,108 @@ void SceneController::setPath(const std::vector<Eigen::Vector3d> &pathMm,
     }
     for (const QVector3D &p : centres)
         extendBounds(p);
+}
+
+void SceneController::setPathClearance(const std::vector<ClearanceClass> &classes, const Eigen::Vector3d &shiftMm)
+{
+    std::vector<ClearanceClass> shown = classes;
+    if (shown.size() != m_pathMm.size())
+        shown.assign(m_pathMm.size(), ClearanceClass::Clear);
+    if (shown == m_pathClasses && (shiftMm - m_pathShiftMm).norm() < 0.01)
+        return;
+    m_pathClasses = std::move(shown);
+    m_pathShiftMm = shiftMm;
+    rebuildPath();
+}
+
+void SceneController::rebuildPath()
+{
+    // The closed path in runs of one class, each tube joined to the next run's first point;
+    // a run starts at a change of class so that none wraps past the path's start.
+    const std::size_t n = m_pathMm.size();
+    std::array<TubeMesh, 3> meshes;
+    const QVector3D shift = toQt(m_pathShiftMm);
+    auto at = [&](std::size_t i) { return toQt(m_pathMm[i % n]) + shift; };
+    std::size_t start = 0;
+    for (std::size_t i = 1; i < n; ++i)
+        if (m_pathClasses[i] != m_pathClasses[i - 1]) {
+            start = i;
+            break;
+        }
+    if (n >= 2 && start == 0 && m_pathClasses.front() == m_pathClasses.back()) {
+        std::vector<QVector3D> centres;
+        centres.reserve(n);
+        for (std::size_t i = 0; i < n; ++i)
+            centres.push_back(at(i));
+        meshes[std::size_t(classIndex(m_pathClasses.front()))] = buildTubeMesh(centres, {kPathRadiusMm}, {}, 8, true);
+    } else if (n >= 2) {
+        std::size_t i = 0;
+        while (i < n) {
+            const ClearanceClass c = m_pathClasses[(start + i) % n];
+            std::vector<QVector3D> centres{at(start + i)};
+            std::size_t j = i + 1;
+            while (j < n && m_pathClasses[(start + j) % n] == c)
+                centres.push_back(at(start + j++));
+            centres.push_back(at(start + j)); // to the next run's first point: no gap
+            appendMesh(meshes[std::size_t(classIndex(c))], buildTubeMesh(centres, {kPathRadiusMm}, {}, 8, false));
+            i = j;
+        }
+    }
+    const std::array<Tube *, 3> tubes{&m_path, &m_pathNear, &m_pathInside};
+    for (std::size_t k = 0; k < 3; ++k) {
+        m_pathTriangles[k] = int(meshes[k].indices.size() / 3);
+        tubes[k]->geometry->setMesh(meshes[k]);
+        tubes[k]->entity->setEnabled(m_pathTriangles[k] > 0);
+    }
+
+    const bool moved = m_pathShiftMm.norm() >= 0.01;
+    if (moved) {
+        std::vector<QVector3D> drawn;
+        drawn.reserve(n);
+        for (const auto &p : m_pathMm)
+            drawn.push_back(toQt(p));
+        m_drawnPath.geometry->setMesh(buildTubeMesh(drawn, {0.6f * kPathRadiusMm}, {}, 6, true));
+        for (std::size_t i = 0; i < n; i += std::max<std::size_t>(1, n / 8))
+            extendBounds(at(i));
+    }
+    m_drawnPath.entity->setEnabled(moved && n >= 2);
+}
+
+int SceneController::pathTriangles(ClearanceClass c) const
+{
+    return m_pathTriangles[std::size_t(classIndex(c))];
+}
+
+bool SceneController::drawnPathShown() const
+{
+    return m_drawnPath.entity->isEnabled();
+}
+
+void SceneController::setSweptVolume(const SweptSurface &tissue)
+{
+    if (!sweptSurfaceMoved(tissue, m_slabShown, kSlabToleranceMm))
+        return;
+    m_slabShown = tissue;
+    m_slab->setEnabled(tissue.valid);
+    if (!tissue.valid)
+        return;
+    const Eigen::Vector3d n = tissue.normal.normalized();
+    // At least a film: a plate that has not moved still has a surface to show.
+    const double thickness = std::max(tissue.nearMm - tissue.farMm, 0.1);
+    const Eigen::Vector3d centre = tissue.centreMm + (0.5 * (tissue.nearMm + tissue.farMm) - n.dot(tissue.centreMm)) * n;
+    m_slabMesh->setLength(float(thickness));
+    m_slabTransform->setRotation(QQuaternion::rotationTo(QVector3D(0, 1, 0), toQt(n)));
+    m_slabTransform->setTranslation(toQt(centre));
+}
+
+double SceneController::sweptVolumeThicknessMm() const
+{
+    return m_slabMesh->length();
+}
+
+QVector3D SceneController::sweptVolumeCentre() const
+{
+    return m_slabTransform->translation();
 }
 
 void SceneController::extendBounds(const QVector3D &p)

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "core/kinematics.h"
+#include "core/tissue.h"
 
 #include <QColor>
 #include <QObject>
@@ -18,6 +19,9 @@ namespace Qt3DCore {
 class QEntity;
 class QTransform;
 } // namespace Qt3DCore
+namespace Qt3DExtras {
+class QCylinderMesh;
+} // namespace Qt3DExtras
 
 
 namespace coil::ui {
@@ -39,7 +43,25 @@ inline const QColor target{0xe5, 0x2b, 0x2b};
 inline const QColor projected{0xff, 0x5c, 0xa8};
 inline const QColor anchor{0xb8, 0xbe, 0xc8};
 inline const QColor anatomy{0xd9, 0x8c, 0x7a};
+/// The path by its clearance from the plate's swept volume: clear (the path colour), within
+/// the margin, inside.
+inline const QColor pathNear{0xff, 0xd8, 0x3a};
+inline const QColor pathInside{0xff, 0x30, 0x30};
+/// The plate's swept volume, drawn translucent.
+inline const QColor sweptVolume{0xff, 0x9e, 0x7a};
 } // namespace sceneColors
+
+/// The colour the view draws a path point of this clearance class in.
+QColor clearanceColor(ClearanceClass c);
+
+/// Each point of `pathMm`, moved by `shiftMm`, classified against the swept volume grown by
+/// `marginMm`; all Clear while the swept volume is not known.
+std::vector<ClearanceClass> pathClearanceClasses(const SweptSurface &tissue, const std::vector<Eigen::Vector3d> &pathMm,
+                                                 const Eigen::Vector3d &shiftMm, double marginMm);
+
+/// Whether the swept volume as drawn would move by more than `toleranceMm` anywhere on
+/// the plate's disc (or appear, or go).
+bool sweptSurfaceMoved(const SweptSurface &a, const SweptSurface &b, double toleranceMm);
 
 /// Colour of a chamber at a pressure, from blue (deflated) through green and yellow to red
 /// (the ceiling).
@@ -78,6 +100,25 @@ public:
     void setAnatomyMesh(const std::vector<Eigen::Vector3d> &verticesMm,
                         const std::vector<std::uint32_t> &triangles);
 
+    /// The path coloured by clearance: one class per path point (as given to setPath; any
+    /// other count draws it all clear), drawn moved by `shiftMm` (a stand-off). A moved path
+    /// leaves the path as drawn faintly in place. Unchanged input costs nothing.
+    void setPathClearance(const std::vector<ClearanceClass> &classes, const Eigen::Vector3d &shiftMm);
+    /// The plate's swept volume as a translucent slab the size of the plate, between the
+    /// planes n·x = farMm and n·x = nearMm; hidden while not valid. Redrawn only when it moves
+    /// by more than 0.05 mm.
+    void setSweptVolume(const SweptSurface &tissue);
+
+    /// For the tests: what is drawn of the path and the swept volume.
+    const std::vector<ClearanceClass> &pathClasses() const { return m_pathClasses; }
+    /// Triangles of the path drawn in this class's colour.
+    int pathTriangles(ClearanceClass c) const;
+    bool drawnPathShown() const;
+    Qt3DCore::QEntity *sweptVolumeEntity() const { return m_slab; }
+    /// The slab's thickness (along the normal) and its centre, as drawn.
+    double sweptVolumeThicknessMm() const;
+    QVector3D sweptVolumeCentre() const;
+
     /// Centre and radius of a sphere around everything drawn, for framing the camera.
     QVector3D boundsCentre() const;
     float boundsRadius() const;
@@ -103,12 +144,25 @@ private:
     /// Keeps `markers` at `count` spheres of this size and colour.
     void resizeMarkers(std::vector<Marker> &markers, std::size_t count, float radiusMm, const QColor &color);
 
+    void rebuildPath();
+
     Qt3DCore::QEntity *m_root;
     std::array<Tube, 3> m_chambers;
     Tube m_channel;
     Tube m_toolGuide;
     std::array<Tube, 3> m_tipAxes;
-    Tube m_path;
+    Tube m_path;      ///< clear (all of it, without a swept volume)
+    Tube m_pathNear;  ///< within the margin
+    Tube m_pathInside;
+    Tube m_drawnPath; ///< the path as drawn, faint, when a stand-off moves it
+    std::vector<Eigen::Vector3d> m_pathMm;
+    std::vector<ClearanceClass> m_pathClasses;
+    Eigen::Vector3d m_pathShiftMm = Eigen::Vector3d::Zero();
+    std::array<int, 3> m_pathTriangles{};
+    Qt3DCore::QEntity *m_slab = nullptr;
+    Qt3DExtras::QCylinderMesh *m_slabMesh = nullptr;
+    Qt3DCore::QTransform *m_slabTransform = nullptr;
+    SweptSurface m_slabShown;
     Qt3DCore::QTransform *m_tipPlate = nullptr;
     std::array<Tube, 4> m_trail;
     std::size_t m_trailCount = 0;

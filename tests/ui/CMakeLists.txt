@@ -65,3 +65,10 @@ target_compile_definitions(tst_devicesetup PRIVATE COILPILOT_ARTIFACT_DIR="${PRO
 add_test(NAME ui.devicesetup COMMAND tst_devicesetup)
 set_tests_properties(ui.devicesetup PROPERTIES LABELS gui TIMEOUT 120 ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
                      ENVIRONMENT_MODIFICATION "DISPLAY=unset:")
+
+add_executable(tst_tissueview tst_tissueview.cpp)
+target_link_libraries(tst_tissueview PRIVATE coilpilot_app CoilPilot::ui Qt6::Test)
+target_compile_definitions(tst_tissueview PRIVATE COILPILOT_TEST_DATA_DIR="${COILPILOT_TEST_DATA_DIR}")
+add_test(NAME ui.tissueview COMMAND tst_tissueview)
+set_tests_properties(ui.tissueview PROPERTIES LABELS gui TIMEOUT 180 ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
+                     ENVIRONMENT_MODIFICATION "DISPLAY=unset:")
