@@ -834,6 +834,70 @@
         <source>Set up &amp;devices…</source>
         <translation>&amp;Geräte einrichten…</translation>
     </message>
+    <message>
+        <source>stand-off </source>
+        <translation>Abstand </translation>
+    </message>
+    <message>
+        <source> mm</source>
+        <translation> mm</translation>
+    </message>
+    <message>
+        <source>stand-off: as drawn</source>
+        <translation>Abstand: wie geplant</translation>
+    </message>
+    <message>
+        <source>Trace this far clear of the plate&apos;s swept volume: the path moves along the plate&apos;s normal at Start (0: as drawn)</source>
+        <translation>Mit diesem Abstand zum überstrichenen Volumen der Platte nachfahren: der Pfad wird beim Start entlang der Plattennormale verschoben (0: wie geplant)</translation>
+    </message>
+    <message>
+        <source>Clearance</source>
+        <translation>Freiraum</translation>
+    </message>
+    <message>
+        <source>watching the plate&apos;s motion…</source>
+        <translation>Bewegung der Platte wird beobachtet…</translation>
+    </message>
+    <message>
+        <source>not checked: the plate is not tracked</source>
+        <translation>nicht geprüft: Platte nicht erfasst</translation>
+    </message>
+    <message>
+        <source>clear, %L1 mm at the closest</source>
+        <translation>frei, %L1 mm an der engsten Stelle</translation>
+    </message>
+    <message>
+        <source>%L1 clear</source>
+        <translation>%L1 frei</translation>
+    </message>
+    <message>
+        <source>%L1 within %L2 mm</source>
+        <translation>%L1 näher als %L2 mm</translation>
+    </message>
+    <message>
+        <source>%L1 inside</source>
+        <translation>%L1 im Volumen</translation>
+    </message>
+    <message>
+        <source>Too close to the tissue</source>
+        <translation>Zu nah am Gewebe</translation>
+    </message>
+    <message>
+        <source>Tracing was refused: the path comes too close to the plate&apos;s swept volume. Trace anyway, allowing contact?</source>
+        <translation>Nachfahren abgelehnt: der Pfad kommt dem von der Platte überstrichenen Volumen zu nahe. Trotzdem nachfahren und Kontakt zulassen?</translation>
+    </message>
+    <message>
+        <source>Going to target %1 was refused: it is too close to the plate&apos;s swept volume. Go anyway, allowing contact?</source>
+        <translation>Anfahren von Ziel %1 abgelehnt: es liegt zu nah am von der Platte überstrichenen Volumen. Trotzdem anfahren und Kontakt zulassen?</translation>
+    </message>
+    <message>
+        <source>Trace anyway</source>
+        <translation>Trotzdem nachfahren</translation>
+    </message>
+    <message>
+        <source>Go anyway</source>
+        <translation>Trotzdem anfahren</translation>
+    </message>
 </context>
 <context>
     <name>coil::ui::MeasureDialog</name>

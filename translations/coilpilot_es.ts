@@ -835,6 +835,70 @@ EMERGENCIA</translation>
         <source>Set up &amp;devices…</source>
         <translation>Configurar &amp;dispositivos…</translation>
     </message>
+    <message>
+        <source>stand-off </source>
+        <translation>separación </translation>
+    </message>
+    <message>
+        <source> mm</source>
+        <translation> mm</translation>
+    </message>
+    <message>
+        <source>stand-off: as drawn</source>
+        <translation>separación: según el plan</translation>
+    </message>
+    <message>
+        <source>Trace this far clear of the plate&apos;s swept volume: the path moves along the plate&apos;s normal at Start (0: as drawn)</source>
+        <translation>Trazar a esta distancia del volumen barrido por la placa: la trayectoria se desplaza a lo largo de la normal de la placa al iniciar (0: según el plan)</translation>
+    </message>
+    <message>
+        <source>Clearance</source>
+        <translation>Holgura</translation>
+    </message>
+    <message>
+        <source>watching the plate&apos;s motion…</source>
+        <translation>observando el movimiento de la placa…</translation>
+    </message>
+    <message>
+        <source>not checked: the plate is not tracked</source>
+        <translation>sin comprobar: placa no seguida</translation>
+    </message>
+    <message>
+        <source>clear, %L1 mm at the closest</source>
+        <translation>libre, %L1 mm en el punto más cercano</translation>
+    </message>
+    <message>
+        <source>%L1 clear</source>
+        <translation>%L1 libres</translation>
+    </message>
+    <message>
+        <source>%L1 within %L2 mm</source>
+        <translation>%L1 a menos de %L2 mm</translation>
+    </message>
+    <message>
+        <source>%L1 inside</source>
+        <translation>%L1 dentro</translation>
+    </message>
+    <message>
+        <source>Too close to the tissue</source>
+        <translation>Demasiado cerca del tejido</translation>
+    </message>
+    <message>
+        <source>Tracing was refused: the path comes too close to the plate&apos;s swept volume. Trace anyway, allowing contact?</source>
+        <translation>Trazado rechazado: la trayectoria se acerca demasiado al volumen barrido por la placa. ¿Trazar de todos modos, permitiendo el contacto?</translation>
+    </message>
+    <message>
+        <source>Going to target %1 was refused: it is too close to the plate&apos;s swept volume. Go anyway, allowing contact?</source>
+        <translation>Ir al objetivo %1 rechazado: está demasiado cerca del volumen barrido por la placa. ¿Ir de todos modos, permitiendo el contacto?</translation>
+    </message>
+    <message>
+        <source>Trace anyway</source>
+        <translation>Trazar de todos modos</translation>
+    </message>
+    <message>
+        <source>Go anyway</source>
+        <translation>Ir de todos modos</translation>
+    </message>
 </context>
 <context>
     <name>coil::ui::MeasureDialog</name>
