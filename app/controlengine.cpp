@@ -757,18 +757,24 @@ void ControlEngine::updateContact()
 
 void ControlEngine::reportTraceContact()
 {
+    // The gap is read through the tracker's noise: at the threshold the contact flag
+    // flickers within one touch. A touch ends for the log once the tip has been off the
+    // plate for kContactEndHoldS (or the trace stops); it lasted until the tip was last on.
     const bool tracing = m_mode == LoopMode::Auto && m_target < 0 && !m_path.empty();
+    if (m_inContact && tracing)
+        m_traceContactSeen = m_now;
     if (m_inContact && !m_traceContact && tracing) {
         m_traceContact = true;
         m_traceContactSince = m_now;
         post(Severity::Warning, "contact-start",
              format("the tip touches the plate at goal {} (about {} N sensed)", m_plannerState.goalIndex + 1,
                     std::round(m_contactForceN * 100.0) / 100.0));
-    } else if (m_traceContact && (!m_inContact || !tracing)) {
+    } else if (m_traceContact
+               && (!tracing || (!m_inContact && seconds(m_now - m_traceContactSeen) >= kContactEndHoldS))) {
         m_traceContact = false;
         post(Severity::Info, "contact-end",
              format("the tip is off the plate again after {} s, at goal {}",
-                    std::round(seconds(m_now - m_traceContactSince) * 100.0) / 100.0,
+                    std::round(std::max(seconds(m_traceContactSeen - m_traceContactSince), 0.01) * 100.0) / 100.0,
                     std::min(m_plannerState.goalIndex + 1, m_path.size())));
     }
 }

@@ -267,6 +267,10 @@ private:
     SweptSurface m_tissue;
     bool m_traceContact = false;  ///< in contact during a trace, for its start and end messages
     Timestamp m_traceContactSince{};
+    Timestamp m_traceContactSeen{}; ///< the last tick in contact during the touch being reported
+    /// Off the plate this long before a touch's end is reported: the contact flag flickers
+    /// with the tracker's noise at the threshold.
+    static constexpr double kContactEndHoldS = 0.3;
     std::uint32_t m_lastPlateFrame = 0;
     bool m_plateValid = false;
     Eigen::Isometry3d m_plateToBase = Eigen::Isometry3d::Identity();

@@ -855,16 +855,16 @@
         <translation>Freiraum</translation>
     </message>
     <message>
-        <source>watching the plate&apos;s motion…</source>
-        <translation>Bewegung der Platte wird beobachtet…</translation>
+        <source>watching the plate…</source>
+        <translation>Platte wird beobachtet…</translation>
     </message>
     <message>
-        <source>not checked: the plate is not tracked</source>
-        <translation>nicht geprüft: Platte nicht erfasst</translation>
+        <source>unchecked: no plate</source>
+        <translation>ungeprüft: keine Platte</translation>
     </message>
     <message>
-        <source>clear, %L1 mm at the closest</source>
-        <translation>frei, %L1 mm an der engsten Stelle</translation>
+        <source>clear by %L1 mm</source>
+        <translation>frei mit %L1 mm</translation>
     </message>
     <message>
         <source>%L1 clear</source>

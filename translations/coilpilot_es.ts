@@ -856,16 +856,16 @@ EMERGENCIA</translation>
         <translation>Holgura</translation>
     </message>
     <message>
-        <source>watching the plate&apos;s motion…</source>
-        <translation>observando el movimiento de la placa…</translation>
+        <source>watching the plate…</source>
+        <translation>observando la placa…</translation>
     </message>
     <message>
-        <source>not checked: the plate is not tracked</source>
-        <translation>sin comprobar: placa no seguida</translation>
+        <source>unchecked: no plate</source>
+        <translation>sin comprobar: sin placa</translation>
     </message>
     <message>
-        <source>clear, %L1 mm at the closest</source>
-        <translation>libre, %L1 mm en el punto más cercano</translation>
+        <source>clear by %L1 mm</source>
+        <translation>libre por %L1 mm</translation>
     </message>
     <message>
         <source>%L1 clear</source>

@@ -630,34 +630,38 @@ void MainWindow::updateClearanceText()
     if (!m_clearanceLabel)
         return;
     QString text;
+    QString tooltip;
     bool warn = false;
     if (m_pathPoints == 0) {
         text = tr("no path");
     } else if (!m_clearanceTissue.valid) {
-        text = m_plateTracked ? tr("watching the plate's motion…") : tr("not checked: the plate is not tracked");
+        text = m_plateTracked ? tr("watching the plate…") : tr("unchecked: no plate");
         warn = !m_plateTracked;
     } else {
         std::array<int, 3> counts{};
         for (ClearanceClass c : m_clearance)
             ++counts[c == ClearanceClass::Clear ? 0 : c == ClearanceClass::WithinMargin ? 1 : 2];
-        // Each count behind a swatch of its colour in the view: the view's legend.
+        // A swatch of the view's colour before each count: the line is the view's legend.
         auto swatch = [](ClearanceClass c, const QString &what) {
             return QStringLiteral("<span style=\"color:%1\">■</span>&nbsp;%2").arg(clearanceColor(c).name(),
                                                                                   what.toHtmlEscaped());
         };
-        QStringList parts;
-        if (counts[1] == 0 && counts[2] == 0)
-            parts << swatch(ClearanceClass::Clear, tr("clear, %L1 mm at the closest").arg(shown(m_minClearanceMm, 1), 0, 'f', 1));
-        else if (counts[0] > 0)
-            parts << swatch(ClearanceClass::Clear, tr("%L1 clear").arg(counts[0]));
-        if (counts[1] > 0)
-            parts << swatch(ClearanceClass::WithinMargin, tr("%L1 within %L2 mm").arg(counts[1]).arg(m_clearanceMarginMm, 0, 'f', 1));
-        if (counts[2] > 0)
-            parts << swatch(ClearanceClass::Inside, tr("%L1 inside").arg(counts[2]));
-        text = parts.join(QStringLiteral(" · "));
+        const QString clear = counts[1] == 0 && counts[2] == 0
+                                  ? tr("clear by %L1 mm").arg(shown(m_minClearanceMm, 1), 0, 'f', 1)
+                                  : tr("%L1 clear").arg(counts[0]);
+        const QString near = tr("%L1 within %L2 mm").arg(counts[1]).arg(m_clearanceMarginMm, 0, 'f', 1);
+        const QString inside = tr("%L1 inside").arg(counts[2]);
+        // One short line beside the stand-off (the worst there is), every class in the tooltip.
+        text = counts[2] > 0   ? swatch(ClearanceClass::Inside, inside)
+               : counts[1] > 0 ? swatch(ClearanceClass::WithinMargin, near)
+                               : swatch(ClearanceClass::Clear, clear);
+        tooltip = swatch(ClearanceClass::Clear, clear) + QStringLiteral("<br>")
+                  + swatch(ClearanceClass::WithinMargin, near) + QStringLiteral("<br>")
+                  + swatch(ClearanceClass::Inside, inside);
         warn = counts[1] > 0 || counts[2] > 0;
     }
     m_clearanceLabel->setText(text);
+    m_clearanceLabel->setToolTip(tooltip);
     const QString severity = warn ? QStringLiteral("warning") : QString();
     if (m_clearanceLabel->property("severity").toString() != severity) {
         m_clearanceLabel->setProperty("severity", severity);

@@ -45,7 +45,7 @@ inline const QColor anchor{0xb8, 0xbe, 0xc8};
 inline const QColor anatomy{0xd9, 0x8c, 0x7a};
 /// The path by its clearance from the plate's swept volume: clear (the path colour), within
 /// the margin, inside.
-inline const QColor pathNear{0xff, 0xd8, 0x3a};
+inline const QColor pathNear{0xea, 0xf2, 0x5a}; // yellow, apart from the landmarks' amber
 inline const QColor pathInside{0xff, 0x30, 0x30};
 /// The plate's swept volume, drawn translucent.
 inline const QColor sweptVolume{0xff, 0x9e, 0x7a};

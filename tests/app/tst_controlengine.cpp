@@ -483,6 +483,33 @@ TEST_F(Engine, AllowedContactTracesAndSaysWhenContactStartsAndEnds)
     EXPECT_NE(lastMessage("contact-start")->text.find("at goal"), std::string::npos);
 }
 
+TEST_F(Engine, ContactMessagesDoNotChatterWithTrackerNoise)
+{
+    // The gap to the plate is read through 0.3 mm of tracker noise: at the contact threshold
+    // the flag flickers within one touch. The log says once per touch, not per flicker —
+    // eight beats are at most a start and an end each.
+    setRaisedAnnulus(5.0);
+    runFor(2500ms);
+    ASSERT_TRUE(loop->startTrace(ContactPolicy::AllowContact).ok());
+    runFor(8s);
+    EXPECT_GE(count("contact-start"), 1);
+    EXPECT_LE(count("contact-start"), 9);
+    // A touch is over for the log once the tip has been off for 0.3 s: no two starts closer,
+    // and none lasts "0 s".
+    double lastStartS = -1.0;
+    for (const auto &m : messages) {
+        if (m.cause == "contact-start") {
+            if (lastStartS >= 0.0)
+                EXPECT_GE(seconds(m.time) - lastStartS, 0.3) << m.text;
+            lastStartS = seconds(m.time);
+        }
+        if (m.cause == "contact-end")
+            EXPECT_EQ(m.text.find("after 0 s"), std::string::npos) << m.text;
+    }
+    EXPECT_LE(count("contact-end"), count("contact-start"));
+    EXPECT_GE(count("contact-end"), count("contact-start") - 1);
+}
+
 TEST_F(Engine, TheSampleAnnulusIsClearOnTheDefaultBench)
 {
     setRaisedAnnulus(0.0);

@@ -202,16 +202,22 @@ private slots:
         QCOMPARE(standOff->text(), QStringLiteral("stand-off: as drawn"));
 
         window.showSample(sampleWith(SweptSurface{}), {});
-        QVERIFY2(line->text().contains(QStringLiteral("not tracked")), qPrintable(line->text()));
+        QVERIFY2(line->text().contains(QStringLiteral("no plate")), qPrintable(line->text()));
 
         window.showSample(sampleWith(plateSweep()), {});
         const auto &classes = window.clearanceClasses();
         QCOMPARE(classes.size(), path.size());
         for (std::size_t i = 0; i < path.size(); ++i)
             QCOMPARE(int(classes[i]), int(expectedClass(path[i].z())));
-        QVERIFY2(line->text().contains(QStringLiteral("inside")), qPrintable(line->text()));
-        QVERIFY2(line->text().contains(QStringLiteral("within 2.0 mm")), qPrintable(line->text()));
-        QVERIFY(line->text().contains(ui::sceneColors::pathInside.name())); // the view's colours, as a legend
+        // The worst class on the line, every class in its tooltip, in the view's colours: a legend.
+        QVERIFY2(line->text().contains(QStringLiteral("%1 inside").arg(std::count(classes.begin(), classes.end(),
+                                                                                  ClearanceClass::Inside))),
+                 qPrintable(line->text()));
+        QVERIFY(line->text().contains(ui::sceneColors::pathInside.name()));
+        QVERIFY2(line->toolTip().contains(QStringLiteral("within 2.0 mm")), qPrintable(line->toolTip()));
+        for (ClearanceClass c : {ClearanceClass::Clear, ClearanceClass::WithinMargin, ClearanceClass::Inside})
+            QVERIFY(line->toolTip().contains(ui::clearanceColor(c).name()));
+        QCOMPARE(line->property("severity").toString(), QStringLiteral("warning"));
 
         // The stand-off asks the loop, and the path is shown where Start would trace it: 8 mm
         // clear of the sweep means 10 mm down from the highest point at z 44.
@@ -222,7 +228,7 @@ private slots:
         QVERIFY((window.shownPathShiftMm() - Eigen::Vector3d(0, 0, -10)).norm() < 1e-9);
         QVERIFY(std::all_of(window.clearanceClasses().begin(), window.clearanceClasses().end(),
                             [](ClearanceClass c) { return c == ClearanceClass::Clear; }));
-        QVERIFY2(line->text().contains(QStringLiteral("clear, 8.0 mm")), qPrintable(line->text()));
+        QVERIFY2(line->text().contains(QStringLiteral("clear by 8.0 mm")), qPrintable(line->text()));
 
         // While tracing, the path is where the loop moved it, and the stand-off is locked.
         LoopSample tracing = sampleWith(plateSweep(), LoopMode::Auto);
@@ -360,7 +366,7 @@ private slots:
         window.show();
         window.showSample(sampleWith(SweptSurface{}), {});
         auto *line = window.findChild<QLabel *>(QStringLiteral("pathClearance"));
-        QVERIFY2(line->text().contains(QStringLiteral("not checked")), qPrintable(line->text()));
+        QVERIFY2(line->text().contains(QStringLiteral("unchecked: no plate")), qPrintable(line->text()));
         QCOMPARE(line->property("severity").toString(), QStringLiteral("warning"));
         window.findChild<QAction *>(QStringLiteral("startTrace"))->trigger();
         window.appendMessage({std::chrono::seconds(3), Severity::Warning, "clearance-unchecked",
