@@ -61,12 +61,18 @@ std::optional<double> peakCentre(const std::vector<double> &slope, int from, int
     return moment / sum;
 }
 
-double median(std::vector<double> v)
+double quantile(std::vector<double> v, double q)
 {
     if (v.empty())
         return 0;
-    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-    return v[v.size() / 2];
+    const auto k = static_cast<std::ptrdiff_t>(q * (v.size() - 1));
+    std::nth_element(v.begin(), v.begin() + k, v.end());
+    return v[k];
+}
+
+double median(std::vector<double> v)
+{
+    return quantile(std::move(v), 0.5);
 }
 
 // Grey values on rings between rMin and rMax around the centre (plate mm).
@@ -98,31 +104,43 @@ bool insideAny(const std::vector<PlateDisc> &masks, cv::Point2d p)
 std::optional<RefinedBlob> refineBlob(const cv::Mat &grayFull, const MarkerFrame &frame,
                                       cv::Point2d roughMm, BlobKind kind, double diameterMm,
                                       double boreDiameterMm, const std::vector<PlateDisc> &masks,
-                                      std::optional<double> knownRadiusMm)
+                                      std::optional<double> knownRadiusMm, const char **whyNot)
 {
     static const auto kernel = derivativeKernel();
+    auto reject = [&](const char *why) -> std::optional<RefinedBlob> {
+        if (whyNot)
+            *whyNot = why;
+        return std::nullopt;
+    };
     const bool dark = kind == BlobKind::DarkDot;
-    const double nominal = diameterMm / 2;
-    // Outward, a dot's edge gets brighter, a head's rim darker. The head's search starts
-    // beyond its bore, whose edge rises the other way.
-    const int polarity = dark ? 1 : -1;
-    const double rhoMin = (dark ? 0.2 : 0.65) * nominal;
-    const double rhoMax = 1.6 * nominal;
+    const double headRadius = diameterMm / 2;
+    const double boreRadius = dark ? 0.0 : boreDiameterMm / 2;
+    const bool onBore = boreRadius > 0;
+    // The edge fitted: a dot's rim, a head's bore, or the outer edge of a head without one.
+    const double nominal = onBore ? boreRadius : headRadius;
+    // Outward, a dot's and a bore's edge get brighter, a head's outer edge darker. The search
+    // for a bore's edge stops halfway to the head's outer edge (a steel rim, the plate); the
+    // search for a head's outer edge starts beyond where a bore would be.
+    const int polarity = dark || onBore ? 1 : -1;
+    const double rhoMin = (dark || onBore ? 0.2 : 0.65) * nominal;
+    const double rhoMax = onBore ? std::min(1.6 * nominal, 0.5 * (boreRadius + headRadius)) : 1.6 * nominal;
 
     cv::Point2d centre = roughMm;
     std::optional<CircleFit> fit;
+    std::vector<cv::Point2d> edges;
     int covered = 0;
+    double toleranceMm = 0;
     for (int pass = 0; pass < 3; ++pass) {
         const double pxPerMm = frame.pxPerMmAt(centre);
         if (!(pxPerMm > 0) || !frame.inFront(centre))
-            return std::nullopt;
+            return reject("outside the photo");
         const double stepMm = 1.0 / (kSamplesPerPx * pxPerMm);
         const int inner = static_cast<int>(std::ceil((rhoMax - rhoMin) / stepMm)) + 1;
         const int samples = inner + 2 * kKernelHalf;
-        // An edge must rise by a couple of grey levels per pixel: below that it is noise.
-        const double minSlope = 2.0 / kSamplesPerPx;
+        // An edge must rise by a grey level per pixel: below that it is noise.
+        const double minSlope = 1.0 / kSamplesPerPx;
 
-        std::vector<cv::Point2d> edges;
+        edges.clear();
         covered = 0;
         std::vector<double> profile(samples), slope(samples);
         for (int a = 0; a < kRays; ++a) {
@@ -159,38 +177,62 @@ std::optional<RefinedBlob> refineBlob(const cv::Mat &grayFull, const MarkerFrame
         }
         // Tight: a rim's edges scatter by a fraction of a pixel, while the edge of an occluder
         // across the blob strays from any circle of the blob's size by more.
-        const double toleranceMm = std::max(0.6 / pxPerMm, 0.04);
+        toleranceMm = std::max(0.6 / pxPerMm, 0.04);
         fit = knownRadiusMm ? fitCircleOfRadius(edges, *knownRadiusMm, toleranceMm)
                             : fitCircleRobust(edges, 0.6 * nominal, 1.4 * nominal, toleranceMm);
         if (!fit)
-            return std::nullopt;
+            return reject(onBore ? "no round bore edge" : "no round edge");
         centre = fit->centre;
     }
 
     // Of the rim not under a masked disc, this much must lie on the circle.
     const double inlierFraction = static_cast<double>(fit->inliers) / std::max(1, kRays - covered);
     if (inlierFraction < (dark ? 0.4 : 0.5))
-        return std::nullopt;
-
-    const double r = fit->radius;
-    const double outside = median(ringValues(grayFull, frame, centre, 1.3 * r, 1.7 * r));
-    if (dark) {
-        const double inside = median(ringValues(grayFull, frame, centre, 0.0, 0.5 * r));
-        if (!(inside < 0.75 * outside))
-            return std::nullopt;
-    } else {
-        const double bore = boreDiameterMm / 2;
-        const double rimFrom = bore > 0 ? bore + 0.25 * (r - bore) : 0.2 * r;
-        const double rim = median(ringValues(grayFull, frame, centre, rimFrom, 0.85 * r));
-        if (!(rim > 1.15 * outside))
-            return std::nullopt;
-        if (bore > 0) {
-            const double hole = median(ringValues(grayFull, frame, centre, 0.0, 0.6 * bore));
-            if (!(hole < 0.8 * rim))
-                return std::nullopt;
+        return reject("too little of the edge on the circle");
+    double squares = 0;
+    int inliers = 0;
+    for (const auto &e : edges) {
+        const double d = cv::norm(e - centre) - fit->radius;
+        if (std::abs(d) <= toleranceMm) {
+            squares += d * d;
+            ++inliers;
         }
     }
-    return RefinedBlob{centre, r, inlierFraction};
+
+    RefinedBlob blob{centre, fit->radius, inlierFraction};
+    blob.residualMm = inliers > 0 ? std::sqrt(squares / inliers) : 0.0;
+    const double r = dark ? fit->radius : (onBore ? headRadius : fit->radius);
+    const std::vector<double> around = ringValues(grayFull, frame, centre, 1.3 * r, 1.7 * r);
+    const double outside = median(around);
+    std::vector<double> deviations;
+    for (const double v : around)
+        deviations.push_back(std::abs(v - outside));
+    blob.plateSigma = 1.4826 * median(deviations);
+    // Below 3 grey levels a difference is quantisation and JPEG ringing.
+    const double minLevels = std::max(3.0, blob.plateSigma);
+    if (dark) {
+        const double inside = median(ringValues(grayFull, frame, centre, 0.0, 0.5 * r));
+        blob.contrastLevels = outside - inside;
+        if (!(inside < 0.75 * outside) || blob.contrastLevels < minLevels)
+            return reject("not darker than the plate around it");
+        return blob;
+    }
+    // The face must be bright all round (its lower quartile), which a dot beside a head or
+    // under its edge is not: the middle of the face between the bore and the outer edge (or
+    // a steel rim), clear of both when blurred.
+    const double faceFrom = onBore ? fit->radius + 0.2 * (headRadius - fit->radius) : 0.2 * r;
+    const double faceTo = onBore ? fit->radius + 0.6 * (headRadius - fit->radius) : 0.85 * r;
+    const double face = quantile(ringValues(grayFull, frame, centre, faceFrom, faceTo), 0.25);
+    blob.contrastLevels = face - outside;
+    if (blob.contrastLevels < minLevels)
+        return reject("the face is not brighter than the plate around it");
+    if (onBore) {
+        const double hole = median(ringValues(grayFull, frame, centre, 0.0, 0.6 * fit->radius));
+        blob.boreFound = hole < 0.8 * face && face - hole > minLevels;
+        if (!blob.boreFound)
+            return reject("no dark bore in the face");
+    }
+    return blob;
 }
 
 } // namespace coil::vision

@@ -153,12 +153,20 @@ Result<ImplantMeasurement> measure(const cv::Mat &photo, const MeasureOptions &o
     const TopView view = makeTopView(level, levelScale, frame);
 
     // Anchor heads first: they may cover part of a target dot, and their bores are dark dots
-    // that are not targets.
+    // that are not targets. A head is a candidate where its face stands out from the plate
+    // by the noise (on a pale plate that may be 20 grey levels) or where its bore is a dark
+    // hole (which it is on every plate but a dark one, where the face stands out instead).
+    const CandidateContrast headContrast{0.0, 4.0};
     std::vector<cv::Point2d> headCandidates;
-    for (const cv::Point2d rough : findBlobCandidatesMm(view, BlobKind::BrightDisc, options.anchorHeadDiameterMm)) {
-        if (!onMarkerPaper(rough, options))
-            headCandidates.push_back(rough);
-    }
+    auto addHeadCandidates = [&](const std::vector<cv::Point2d> &found) {
+        for (const cv::Point2d rough : found) {
+            if (!onMarkerPaper(rough, options))
+                headCandidates.push_back(rough);
+        }
+    };
+    addHeadCandidates(findBlobCandidatesMm(view, BlobKind::BrightDisc, options.anchorHeadDiameterMm, headContrast));
+    if (options.anchorBoreDiameterMm > 0)
+        addHeadCandidates(findBlobCandidatesMm(view, BlobKind::DarkDot, options.anchorBoreDiameterMm));
     const std::vector<RefinedBlob> heads = locateBlobs(gray, frame, headCandidates, BlobKind::BrightDisc,
                                                        options.anchorHeadDiameterMm,
                                                        options.anchorBoreDiameterMm, {});
@@ -173,8 +181,9 @@ Result<ImplantMeasurement> measure(const cv::Mat &photo, const MeasureOptions &o
         targetsMm = *options.planTargetsMm;
     } else {
         std::vector<PlateDisc> headDiscs;
+        // A head fitted on its bore covers its nominal size (and a steel rim a little more).
         for (const auto &h : heads)
-            headDiscs.push_back({h.centreMm, h.radiusMm});
+            headDiscs.push_back({h.centreMm, options.anchorBoreDiameterMm > 0 ? options.anchorHeadDiameterMm / 2 : h.radiusMm});
         std::vector<cv::Point2d> dotCandidates;
         for (const cv::Point2d rough : findBlobCandidatesMm(view, BlobKind::DarkDot, options.targetDotDiameterMm)) {
             const bool onHead = std::any_of(headDiscs.begin(), headDiscs.end(), [&](const PlateDisc &h) {
