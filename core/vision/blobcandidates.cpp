@@ -79,49 +79,57 @@ std::vector<cv::Point2d> findBlobCandidatesMm(const TopView &view, BlobKind kind
         *noiseSigma = sigma;
     const int noiseFloor = offset + std::max(kMinContrastLevels, static_cast<int>(std::ceil(contrast.noiseSigmas * sigma)));
 
-    // One pass in 8 bits: float temporaries of the whole view would cost more than the rest.
-    cv::Mat mask(view.image.size(), CV_8UC1);
-    for (int y = 0; y < mask.rows; ++y) {
-        const short *d = difference.ptr<short>(y);
-        const uchar *background = plate.ptr<uchar>(y);
-        uchar *out = mask.ptr<uchar>(y);
-        for (int x = 0; x < mask.cols; ++x) {
-            const double relative = contrast.relative * std::max<int>(background[x], 1);
-            out[x] = d[x] > noiseFloor && d[x] > relative ? 255 : 0;
-        }
-    }
-
-    cv::Mat labels, stats, centroids;
-    const int count = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
-    const double discAreaPx = std::numbers::pi * diameterPx * diameterPx / 4;
-    std::vector<double> peak;
-    if (considered) {
-        peak.assign(count, 0.0);
-        for (int y = 0; y < labels.rows; ++y) {
-            const int *l = labels.ptr<int>(y);
-            const short *d = difference.ptr<short>(y);
-            for (int x = 0; x < labels.cols; ++x)
-                peak[l[x]] = std::max<double>(peak[l[x]], d[x] - offset);
-        }
-    }
+    // The mask at the noise floor, then at 3 and 9 times it: a low threshold finds faint
+    // blobs, a higher one separates bright blobs that nearly touch (two heads 0.4 mm apart,
+    // whose blurred skirts join at the floor). Candidates from every level; the sub-pixel step
+    // merges duplicates.
     std::vector<cv::Point2d> out;
-    for (int label = 1; label < count; ++label) {
-        const double area = stats.at<int>(label, cv::CC_STAT_AREA);
-        const double width = stats.at<int>(label, cv::CC_STAT_WIDTH);
-        const double height = stats.at<int>(label, cv::CC_STAT_HEIGHT);
-        const cv::Point2d centre = view.toPlateMm({centroids.at<double>(label, 0), centroids.at<double>(label, 1)});
-        const char *rejected = nullptr;
-        // A quarter of a dot still gives a centre to start from; twice a dot is something else.
-        if (area < 0.25 * discAreaPx)
-            rejected = "smaller than a quarter of the mark";
-        else if (area > 1.8 * discAreaPx)
-            rejected = "larger than the mark";
-        else if (width > 1.6 * diameterPx + 2 || height > 1.6 * diameterPx + 2)
-            rejected = "too elongated for the mark";
-        if (considered && area >= 0.05 * discAreaPx)
-            considered->push_back({centre, area * view.mmPerPx * view.mmPerPx, peak[label], rejected});
-        if (!rejected)
-            out.push_back(centre);
+    for (int level = 0; level < 3; ++level) {
+        const int floor = offset + (noiseFloor - offset) * (level == 0 ? 1 : level == 1 ? 3 : 9);
+        if (level > 0 && floor > 255)
+            break;
+        cv::Mat mask(view.image.size(), CV_8UC1);
+        for (int y = 0; y < mask.rows; ++y) {
+            const short *d = difference.ptr<short>(y);
+            const uchar *background = plate.ptr<uchar>(y);
+            uchar *m = mask.ptr<uchar>(y);
+            for (int x = 0; x < mask.cols; ++x) {
+                const double relative = contrast.relative * std::max<int>(background[x], 1);
+                m[x] = d[x] > floor && d[x] > relative ? 255 : 0;
+            }
+        }
+        cv::Mat labels, stats, centroids;
+        const int count = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+        const double discAreaPx = std::numbers::pi * diameterPx * diameterPx / 4;
+        std::vector<double> peak;
+        const bool record = considered && level == 0;
+        if (record) {
+            peak.assign(count, 0.0);
+            for (int y = 0; y < labels.rows; ++y) {
+                const int *l = labels.ptr<int>(y);
+                const short *d = difference.ptr<short>(y);
+                for (int x = 0; x < labels.cols; ++x)
+                    peak[l[x]] = std::max<double>(peak[l[x]], d[x] - offset);
+            }
+        }
+        for (int label = 1; label < count; ++label) {
+            const double area = stats.at<int>(label, cv::CC_STAT_AREA);
+            const double width = stats.at<int>(label, cv::CC_STAT_WIDTH);
+            const double height = stats.at<int>(label, cv::CC_STAT_HEIGHT);
+            const cv::Point2d centre = view.toPlateMm({centroids.at<double>(label, 0), centroids.at<double>(label, 1)});
+            const char *rejected = nullptr;
+            // A quarter of a dot still gives a centre to start from; twice a dot is something else.
+            if (area < 0.25 * discAreaPx)
+                rejected = "smaller than a quarter of the mark";
+            else if (area > 1.8 * discAreaPx)
+                rejected = "larger than the mark";
+            else if (width > 1.6 * diameterPx + 2 || height > 1.6 * diameterPx + 2)
+                rejected = "too elongated for the mark";
+            if (record && area >= 0.05 * discAreaPx)
+                considered->push_back({centre, area * view.mmPerPx * view.mmPerPx, peak[label], rejected});
+            if (!rejected)
+                out.push_back(centre);
+        }
     }
     return out;
 }

@@ -217,15 +217,55 @@ std::optional<RefinedBlob> refineBlob(const cv::Mat &grayFull, const MarkerFrame
             return reject("not darker than the plate around it");
         return blob;
     }
-    // The face must be bright all round (its lower quartile), which a dot beside a head or
-    // under its edge is not: the middle of the face between the bore and the outer edge (or
-    // a steel rim), clear of both when blurred.
-    const double faceFrom = onBore ? fit->radius + 0.2 * (headRadius - fit->radius) : 0.2 * r;
-    const double faceTo = onBore ? fit->radius + 0.6 * (headRadius - fit->radius) : 0.85 * r;
-    const double face = quantile(ringValues(grayFull, frame, centre, faceFrom, faceTo), 0.25);
+    // The face's brightness: on each of 32 rays the brightest point between the bore and the
+    // outer edge (the least blurred part of the face, wherever a steel rim begins), smoothed
+    // across three neighbouring angles against noise; then the median over the rays, which a
+    // glare spot does not move; the lower quartile, so that the face must be bright nearly all
+    // round, which a dot between heads, seen in their gaps, is not.
+    const double faceFrom = onBore ? fit->radius + 0.15 * (headRadius - fit->radius) : 0.2 * r;
+    const double facePxPerMm = frame.pxPerMmAt(centre);
+    // Beyond the brightest point, out to a little past the head's edge, the darkest: a steel
+    // rim, when the head has one.
+    std::vector<double> rayPeaks, rayRims;
+    for (int a = 0; a < 32; ++a) {
+        const double t = 2 * std::numbers::pi * a / 32;
+        double best = -1, darkest = 1e9;
+        for (double rho = faceFrom; rho <= 1.15 * headRadius; rho += 0.7 / facePxPerMm) {
+            const double dt = 0.7 / (facePxPerMm * rho);
+            double sum = 0;
+            int n = 0;
+            for (const double u : {t - dt, t, t + dt}) {
+                double v = 0;
+                if (sampleBilinear(grayFull, frame.toPhotoPx(centre + rho * cv::Point2d(std::cos(u), std::sin(u))), v)) {
+                    sum += v;
+                    ++n;
+                }
+            }
+            if (n < 3)
+                continue;
+            if (rho <= 0.95 * headRadius && sum / 3 > best) {
+                best = sum / 3;
+                darkest = 1e9;
+            } else if (best >= 0) {
+                darkest = std::min(darkest, sum / 3);
+            }
+        }
+        if (best >= 0) {
+            rayPeaks.push_back(best);
+            if (darkest < 1e9)
+                rayRims.push_back(darkest);
+        }
+    }
+    const double face = quantile(rayPeaks, 0.25);
     blob.contrastLevels = face - outside;
-    if (blob.contrastLevels < minLevels)
-        return reject("the face is not brighter than the plate around it");
+    // The brightest of a few noisy samples is biased upward (the darkest downward) by about
+    // the noise of their mean. On a pale plate a blurred face between a dark bore and a steel
+    // rim darker than the plate may look no brighter than the plate: the dark rim around it
+    // then tells the head from the plate.
+    const double minHeadLevels = std::max(3.0, 1.5 * blob.plateSigma);
+    blob.rimBelowPlate = rayRims.size() > rayPeaks.size() / 2 ? outside - quantile(rayRims, 0.75) : 0.0;
+    if (blob.contrastLevels < minHeadLevels && blob.rimBelowPlate < minHeadLevels)
+        return reject("the face is not brighter than the plate around it, nor ringed by a darker rim");
     if (onBore) {
         const double hole = median(ringValues(grayFull, frame, centre, 0.0, 0.6 * fit->radius));
         blob.boreFound = hole < 0.8 * face && face - hole > minLevels;

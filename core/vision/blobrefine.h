@@ -30,6 +30,8 @@ struct RefinedBlob {
     /// below it, grey levels (medians of rings), and the plate's robust spread there.
     double contrastLevels = 0.0;
     double plateSigma = 0.0;
+    /// A head: how much darker than the plate its steel rim is, grey levels (0: no dark rim).
+    double rimBelowPlate = 0.0;
     /// A head: whether its dark bore was seen (always, when the head has one).
     bool boreFound = false;
 };

@@ -184,8 +184,12 @@ Result<ImplantMeasurement> measure(const cv::Mat &photo, const MeasureOptions &o
         // A head fitted on its bore covers its nominal size (and a steel rim a little more).
         for (const auto &h : heads)
             headDiscs.push_back({h.centreMm, options.anchorBoreDiameterMm > 0 ? options.anchorHeadDiameterMm / 2 : h.radiusMm});
+        // Ink a lab would choose is at most about 60 % of the plate's brightness in grey (black
+        // on any plate; blue, red or green on a pale one or on tissue); the refinement then asks
+        // for 75 %. A grainy plate (tissue) raises the noise, hence only 3 sigmas.
+        const CandidateContrast dotContrast{0.2, 3.0};
         std::vector<cv::Point2d> dotCandidates;
-        for (const cv::Point2d rough : findBlobCandidatesMm(view, BlobKind::DarkDot, options.targetDotDiameterMm)) {
+        for (const cv::Point2d rough : findBlobCandidatesMm(view, BlobKind::DarkDot, options.targetDotDiameterMm, dotContrast)) {
             const bool onHead = std::any_of(headDiscs.begin(), headDiscs.end(), [&](const PlateDisc &h) {
                 return cv::norm(rough - h.centreMm) < h.radiusMm;
             });

@@ -6,12 +6,14 @@
 #include "core/format.h"
 
 #include <opencv2/aruco.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <cstdio>
 
 namespace coil::vision {
 
@@ -120,6 +122,39 @@ double discCoverage(cv::Point2d p, cv::Point2d centre, double radius, const cv::
     return coverage(r - radius, d / r, mmPerPx);
 }
 
+// The plate's blotches and grain, over the whole photo (the marks are painted over them).
+void paintPlateTexture(std::array<cv::Mat1f, 3> &reflect, const PlateAppearance &look, const SyntheticPlateScene &s)
+{
+    cv::RNG rng(s.seed * 0xD1B54A32D192ED03ull + 7);
+    const cv::Size size = s.imageSize;
+    cv::Mat1f weight(size, 0.0f), grain(size, 0.0f);
+    if (look.blotchAmount > 0) {
+        // Random values on a coarse grid, smoothly interpolated: patches of about the size.
+        const double cellPx = std::max(4.0, look.blotchSizeMm * s.pxPerMm);
+        cv::Mat1f coarse(static_cast<int>(size.height / cellPx) + 3, static_cast<int>(size.width / cellPx) + 3);
+        rng.fill(coarse, cv::RNG::UNIFORM, 0.0, 1.0);
+        cv::Mat1f fine;
+        cv::resize(coarse, fine, cv::Size(static_cast<int>(coarse.cols * cellPx), static_cast<int>(coarse.rows * cellPx)),
+                   0, 0, cv::INTER_CUBIC);
+        weight = fine(cv::Rect(cv::Point(0, 0), size)).clone();
+        weight = (weight - 0.45) * (look.blotchAmount / 0.55);
+        cv::max(weight, 0.0, weight);
+        cv::min(weight, look.blotchAmount, weight);
+    }
+    if (look.textureAmplitude > 0) {
+        rng.fill(grain, cv::RNG::NORMAL, 0.0, 1.0);
+        const double sigmaPx = std::max(0.5, 0.5 * look.textureSizeMm * s.pxPerMm);
+        cv::GaussianBlur(grain, grain, cv::Size(0, 0), sigmaPx);
+        cv::Scalar mean, sd;
+        cv::meanStdDev(grain, mean, sd);
+        grain *= look.textureAmplitude / std::max(sd[0], 1e-9);
+    }
+    for (int c = 0; c < 3; ++c) {
+        cv::Mat1f blotched = look.plateBgr[c] + weight * (look.blotchBgr[c] - look.plateBgr[c]);
+        reflect[c] = blotched.mul(1.0f + grain);
+    }
+}
+
 Status checkScene(const SyntheticPlateScene &s)
 {
     if (s.imageSize.width < 32 || s.imageSize.height < 32 || s.imageSize.area() > 100'000'000)
@@ -136,6 +171,10 @@ Status checkScene(const SyntheticPlateScene &s)
         return Error{"blur, noise and glare must be >= 0; gradient and vignetting below 1"};
     if (s.occludedTarget >= static_cast<int>(s.targetsMm.size()))
         return Error{format("occludedTarget {} is not one of the {} targets", s.occludedTarget, s.targetsMm.size())};
+    if (s.appearance && (!(s.appearance->exposure > 0) || s.appearance->jpegQuality < 0
+                         || s.appearance->jpegQuality > 100 || !(s.appearance->rimWidthMm >= 0)
+                         || !(s.appearance->rimWidthMm < s.anchorHeadDiameterMm / 2 - s.anchorBoreDiameterMm / 2)))
+        return Error{"the appearance needs an exposure > 0, a JPEG quality of 0-100 and a rim narrower than the face"};
     const std::size_t n = s.distCoeffs.size();
     if (n != 0 && n != 4 && n != 5 && n != 8)
         return Error{"distCoeffs needs 0, 4, 5 or 8 values"};
@@ -196,12 +235,22 @@ Result<SyntheticPlatePhoto> renderSyntheticPlatePhoto(const SyntheticPlateScene 
         const double headReflectance = uniform(0.85, 0.95);
         const double boreReflectance = uniform(0.08, 0.15);
         const double paper = 0.92, ink = 0.05, strip = 0.78;
+        const std::optional<PlateAppearance> &look = s.appearance;
+        auto grey = [](double v) { return cv::Vec3d(v, v, v); };
 
-        cv::Mat1f reflect(s.imageSize, static_cast<float>(plate));
+        // One reflectance plane for a grey scene, three (B, G, R) for a coloured one.
+        const int planes = look ? 3 : 1;
+        std::array<cv::Mat1f, 3> reflect;
+        for (int c = 0; c < planes; ++c)
+            reflect[c] = cv::Mat1f(s.imageSize, static_cast<float>(look ? look->plateBgr[c] : plate));
+        if (look && (look->textureAmplitude > 0 || look->blotchAmount > 0))
+            paintPlateTexture(reflect, *look, s);
         cv::Mat1f specular(s.imageSize, 0.0f);
-        auto paint = [&](int x, int y, double alpha, double value) {
-            float &v = reflect(y, x);
-            v = static_cast<float>(v * (1 - alpha) + value * alpha);
+        auto paint = [&](int x, int y, double alpha, const cv::Vec3d &value) {
+            for (int c = 0; c < planes; ++c) {
+                float &v = reflect[c](y, x);
+                v = static_cast<float>(v * (1 - alpha) + value[c] * alpha);
+            }
         };
 
         // The marker on its paper, 4x4 supersampled through the exact mapping at each pixel.
@@ -234,7 +283,7 @@ Result<SyntheticPlatePhoto> renderSyntheticPlatePhoto(const SyntheticPlateScene 
                         }
                     }
                     if (onPaper > 0)
-                        paint(x, y, onPaper / 16.0, sum / onPaper);
+                        paint(x, y, onPaper / 16.0, grey(sum / onPaper));
                 }
             }
         });
@@ -254,7 +303,7 @@ Result<SyntheticPlatePhoto> renderSyntheticPlatePhoto(const SyntheticPlateScene 
             forDisc(t, dotRadius, [&](int x, int y, cv::Point2d p, const cv::Matx22d &j) {
                 const double a = discCoverage(p, t, dotRadius, j);
                 if (a > 0)
-                    paint(x, y, a, dotReflectance);
+                    paint(x, y, a, look ? look->dotBgr : grey(dotReflectance));
             });
         }
 
@@ -269,9 +318,18 @@ Result<SyntheticPlatePhoto> renderSyntheticPlatePhoto(const SyntheticPlateScene 
                 const double bore = boreRadius > 0 ? discCoverage(p, h, boreRadius, j) : 0.0;
                 if (head <= 0)
                     return;
-                paint(x, y, head, headReflectance);
+                if (!look) {
+                    paint(x, y, head, grey(headReflectance));
+                } else if (look->rimWidthMm > 0) {
+                    paint(x, y, head, grey(look->headRim));
+                    const double face = discCoverage(p, h, headRadius - look->rimWidthMm, j);
+                    if (face > 0)
+                        paint(x, y, face, grey(look->headFace));
+                } else {
+                    paint(x, y, head, grey(look->headFace));
+                }
                 if (bore > 0)
-                    paint(x, y, bore, boreReflectance);
+                    paint(x, y, bore, grey(look ? look->bore : boreReflectance));
                 if (s.glare > 0) {
                     const double d2 = (p - glareAt).dot(p - glareAt);
                     specular(y, x) += static_cast<float>(s.glare / 0.85 * std::exp(-d2 / (2 * glareSigma * glareSigma))
@@ -291,7 +349,7 @@ Result<SyntheticPlatePhoto> renderSyntheticPlatePhoto(const SyntheticPlateScene 
                 const double a = coverage(std::abs(u) - st.halfAcross, st.across * (u < 0 ? -1 : 1), j)
                                  * coverage(std::abs(v) - st.halfAlong, along * (v < 0 ? -1 : 1), j);
                 if (a > 0)
-                    paint(x, y, a, strip);
+                    paint(x, y, a, grey(strip));
             });
             for (const double su : {-1.0, 1.0}) {
                 for (const double sv : {-1.0, 1.0})
@@ -300,25 +358,33 @@ Result<SyntheticPlatePhoto> renderSyntheticPlatePhoto(const SyntheticPlateScene 
         }
 
         // Light: a linear gradient and a vignette over the photo; the highlight is lit too.
-        cv::Mat1f radiance(s.imageSize);
+        const double exposure = kExposure * (look ? look->exposure : 1.0);
+        std::array<cv::Mat1f, 3> radiance;
+        for (int c = 0; c < planes; ++c)
+            radiance[c] = cv::Mat1f(s.imageSize);
         const double cx = (s.imageSize.width - 1) / 2.0, cy = (s.imageSize.height - 1) / 2.0;
         const double gx = std::cos(s.lightingAzimuthDeg * kDeg), gy = std::sin(s.lightingAzimuthDeg * kDeg);
         const double halfWidth = s.imageSize.width / 2.0, corner2 = cx * cx + cy * cy;
         cv::parallel_for_(cv::Range(0, s.imageSize.height), [&](const cv::Range &rows) {
             for (int y = rows.start; y < rows.end; ++y) {
-                const float *r = reflect.ptr<float>(y);
                 const float *g = specular.ptr<float>(y);
-                float *out = radiance.ptr<float>(y);
-                for (int x = 0; x < s.imageSize.width; ++x) {
-                    const double dx = x - cx, dy = y - cy;
-                    const double light = (1 + s.lightingGradient * (dx * gx + dy * gy) / halfWidth)
-                                         * (1 - s.vignetting * (dx * dx + dy * dy) / corner2);
-                    out[x] = static_cast<float>(kExposure * light * (r[x] + g[x]));
+                for (int c = 0; c < planes; ++c) {
+                    const float *r = reflect[c].ptr<float>(y);
+                    float *out = radiance[c].ptr<float>(y);
+                    for (int x = 0; x < s.imageSize.width; ++x) {
+                        const double dx = x - cx, dy = y - cy;
+                        const double light = (1 + s.lightingGradient * (dx * gx + dy * gy) / halfWidth)
+                                             * (1 - s.vignetting * (dx * dx + dy * dy) / corner2);
+                        out[x] = static_cast<float>(exposure * light * (r[x] + g[x]));
+                    }
                 }
             }
         });
-        if (s.blurSigmaPx > 0)
-            cv::GaussianBlur(radiance, radiance, cv::Size(0, 0), s.blurSigmaPx, s.blurSigmaPx, cv::BORDER_REPLICATE);
+        if (s.blurSigmaPx > 0) {
+            for (int c = 0; c < planes; ++c)
+                cv::GaussianBlur(radiance[c], radiance[c], cv::Size(0, 0), s.blurSigmaPx, s.blurSigmaPx,
+                                 cv::BORDER_REPLICATE);
+        }
 
         // A slightly warm white balance, independent noise per channel, then 8 bits (clipping
         // what the highlight overexposes).
@@ -327,7 +393,7 @@ Result<SyntheticPlatePhoto> renderSyntheticPlatePhoto(const SyntheticPlateScene 
         std::vector<cv::Mat> channels(3);
         cv::Mat1f noise(s.imageSize);
         for (int c = 0; c < 3; ++c) {
-            cv::Mat1f channel = radiance * tint[c];
+            cv::Mat1f channel = radiance[std::min(c, planes - 1)] * tint[c];
             if (s.noiseSigma > 0) {
                 noiseRng.fill(noise, cv::RNG::NORMAL, 0.0, s.noiseSigma);
                 channel += noise;
@@ -336,6 +402,11 @@ Result<SyntheticPlatePhoto> renderSyntheticPlatePhoto(const SyntheticPlateScene 
         }
         SyntheticPlatePhoto photo;
         cv::merge(channels, photo.image);
+        if (look && look->jpegQuality > 0) {
+            std::vector<uchar> bytes;
+            cv::imencode(".jpg", photo.image, bytes, {cv::IMWRITE_JPEG_QUALITY, look->jpegQuality});
+            photo.image = cv::imdecode(bytes, cv::IMREAD_COLOR);
+        }
         photo.camera = camera.lens();
         photo.plateToUndistortedPx = camera.plateToPx();
         const auto cornersMm = markerCornersMm(s.markerSideMm);
@@ -350,6 +421,161 @@ Result<SyntheticPlatePhoto> renderSyntheticPlatePhoto(const SyntheticPlateScene 
     } catch (const cv::Exception &e) {
         return Error{format("rendering the synthetic photo failed: {}", e.what())};
     }
+}
+
+namespace {
+
+cv::Point2d polar(double radius, double angle)
+{
+    return {radius * std::cos(angle), radius * std::sin(angle)};
+}
+
+double luma(const cv::Vec3d &bgr)
+{
+    return 0.114 * bgr[0] + 0.587 * bgr[1] + 0.299 * bgr[2];
+}
+
+} // namespace
+
+RandomPlateScene randomPlateScene(std::uint64_t seed, cv::Size imageSize)
+{
+    std::mt19937_64 rng(seed * 0x2545F4914F6CDD1Dull + 17);
+    auto uniform = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+    auto chance = [&](double p) { return uniform(0, 1) < p; };
+    auto jitter = [&](cv::Vec3d bgr, double by) {
+        for (int c = 0; c < 3; ++c)
+            bgr[c] = std::clamp(bgr[c] * uniform(1 - by, 1 + by), 0.0, 1.0);
+        return bgr;
+    };
+
+    RandomPlateScene r;
+    SyntheticPlateScene &s = r.scene;
+    s.imageSize = imageSize;
+    s.seed = seed;
+    PlateAppearance look;
+
+    // Exposure first: it turns the grey levels the kinds are known by into reflectances.
+    // kExposure * exposure is the grey level of reflectance 1.
+    look.exposure = uniform(0.95, 1.15);
+    const double dim = chance(0.25) ? uniform(0.35, 0.5) : 1.0; // the whole photo at ~40 %
+    const double levels = kExposure * look.exposure;
+    const int kind = static_cast<int>(uniform(0, 4));
+    double faceAbovePlate = 0; // grey levels at normal exposure
+    switch (kind) {
+    case 0: { // pale translucent silicone (Ecoflex): grey 195-235, heads 20-45 levels brighter
+        r.plateKind = "pale";
+        const double plateGrey = uniform(195, 235);
+        look.plateBgr = jitter(cv::Vec3d(1, 1, 1) * (plateGrey / levels), 0.03);
+        faceAbovePlate = uniform(20, std::min(45.0, 254 - plateGrey));
+        look.headFace = luma(look.plateBgr) + faceAbovePlate / levels;
+        look.textureAmplitude = uniform(0, 0.015);
+        break;
+    }
+    case 1: // mid-grey silicone
+        r.plateKind = "grey";
+        look.plateBgr = jitter(cv::Vec3d(1, 1, 1) * uniform(0.35, 0.6), 0.05);
+        look.headFace = uniform(0.8, 0.95);
+        look.textureAmplitude = uniform(0, 0.03);
+        break;
+    case 2: // dark (black-dyed) silicone
+        r.plateKind = "dark";
+        look.plateBgr = jitter(cv::Vec3d(1, 1, 1) * uniform(0.15, 0.25), 0.05);
+        look.headFace = uniform(0.7, 0.95);
+        look.textureAmplitude = uniform(0, 0.03);
+        break;
+    default: // porcine tissue: pink-red, blotches of blood or fat, a fine grain
+        r.plateKind = "tissue";
+        look.plateBgr = jitter({0.38, 0.32, 0.72}, 0.12);
+        look.blotchBgr = chance(0.5) ? jitter({0.2, 0.15, 0.5}, 0.1) : jitter({0.7, 0.68, 0.8}, 0.08);
+        look.blotchAmount = uniform(0.3, 0.8);
+        look.blotchSizeMm = uniform(3, 10);
+        look.textureAmplitude = uniform(0.03, 0.08);
+        look.textureSizeMm = uniform(0.1, 0.3);
+        look.headFace = uniform(0.8, 0.95);
+        break;
+    }
+    look.headFace = std::min(look.headFace, 254.0 / levels);
+    // A steel rim darker than the face (on a pale plate darker than the plate too), or none.
+    if (chance(0.5)) {
+        look.headRim = uniform(0.45, 0.75);
+        look.rimWidthMm = uniform(0.08, 0.2);
+    }
+    look.bore = uniform(0.05, 0.2);
+    // Black ink anywhere (on a dark plate the darkest, as a lab would print to see the dots);
+    // coloured ink (blue, red, green) where it is clearly darker than the plate in grey.
+    look.dotBgr = jitter(cv::Vec3d(1, 1, 1) * uniform(0.03, std::min(0.1, 0.4 * luma(look.plateBgr))), 0.1);
+    if (chance(0.4)) {
+        const cv::Vec3d inks[3] = {{0.45, 0.18, 0.08}, {0.1, 0.1, 0.5}, {0.15, 0.33, 0.1}};
+        const cv::Vec3d colour = jitter(inks[static_cast<int>(uniform(0, 3))], 0.1);
+        if (luma(colour) < 0.6 * luma(look.plateBgr))
+            look.dotBgr = colour;
+    }
+    look.exposure *= dim;
+    look.jpegQuality = chance(0.6) ? static_cast<int>(uniform(80, 101)) : 0;
+    s.markerSideMm = uniform(12, 25);
+
+    // Layout: nine targets on a ring beside the marker, one anchor 1.9-3 mm from each, the
+    // dots found in the photo; or the paper's three targets, three anchors 0.3-3 mm from each,
+    // the targets from the plan.
+    r.targetsFromPlan = chance(0.5);
+    const double paperHalf = s.markerSideMm / 2 + s.markerSideMm / 6;
+    const double ring = r.targetsFromPlan ? 12.0 : uniform(18, 24);
+    const double turn = uniform(0, 2 * std::numbers::pi);
+    const cv::Point2d centre(paperHalf + ring + uniform(5, 8), uniform(-4, 4));
+    const int targets = r.targetsFromPlan ? 3 : 9;
+    for (int i = 0; i < targets; ++i)
+        s.targetsMm.push_back(centre + polar(ring, turn + 2 * std::numbers::pi * i / targets));
+    const double minError = r.targetsFromPlan ? 0.3 : 1.9;
+    for (int t = 0; t < targets; ++t) {
+        for (int k = 0; k < (r.targetsFromPlan ? 3 : 1); ++k) {
+            for (int attempt = 0; attempt < 500; ++attempt) {
+                const cv::Point2d a = s.targetsMm[t] + polar(uniform(minError, 3.0), uniform(0, 2 * std::numbers::pi));
+                const bool clear = std::all_of(s.anchorsMm.begin(), s.anchorsMm.end(), [&](cv::Point2d b) {
+                    return cv::norm(a - b) >= s.anchorHeadDiameterMm + 0.4;
+                });
+                if (clear) {
+                    s.anchorsMm.push_back(a);
+                    r.intendedTarget.push_back(t);
+                    break;
+                }
+            }
+        }
+    }
+
+    // The camera sees the marker's paper and every mark with a margin.
+    cv::Point2d lo(-paperHalf - 2, -paperHalf - 2), hi(paperHalf + 2, paperHalf + 2);
+    for (const auto &p : s.targetsMm) {
+        lo = {std::min(lo.x, p.x - 5), std::min(lo.y, p.y - 5)};
+        hi = {std::max(hi.x, p.x + 5), std::max(hi.y, p.y + 5)};
+    }
+    s.viewCentreMm = (lo + hi) / 2;
+    s.pxPerMm = 0.8 * std::min(imageSize.width / (hi.x - lo.x), imageSize.height / (hi.y - lo.y));
+    s.distanceMm = uniform(250, 450);
+    s.tiltDeg = uniform(0, 15);
+    s.tiltAzimuthDeg = uniform(0, 360);
+    s.rollDeg = uniform(-10, 10);
+    s.blurSigmaPx = uniform(0.6, 1.8);
+    // Sensor noise; a dim photo has the gain up, hence more.
+    s.noiseSigma = dim < 1 ? uniform(2, 5) : uniform(0.5, 3);
+    s.lightingGradient = uniform(0, 0.35);
+    s.lightingAzimuthDeg = uniform(0, 360);
+    s.vignetting = uniform(0, 0.35);
+    s.glare = chance(0.7) ? uniform(0.3, 2.0) : 0.0;
+    s.appearance = look;
+
+    char text[512];
+    std::snprintf(text, sizeof text,
+                  "seed %llu: %s plate BGR %.2f %.2f %.2f (face +%.0f), blotches %.2f, texture %.3f; face %.2f "
+                  "rim %.2f/%.2f mm bore %.2f; ink BGR %.2f %.2f %.2f; exposure %.2f%s, noise %.1f, blur %.1f px, "
+                  "JPEG q%d; marker %.1f mm, %.1f px/mm, tilt %.1f; gradient %.2f vignette %.2f glare %.1f; %s",
+                  static_cast<unsigned long long>(seed), r.plateKind.c_str(), look.plateBgr[0], look.plateBgr[1],
+                  look.plateBgr[2], faceAbovePlate, look.blotchAmount, look.textureAmplitude, look.headFace,
+                  look.headRim, look.rimWidthMm, look.bore, look.dotBgr[0], look.dotBgr[1], look.dotBgr[2],
+                  look.exposure, dim < 1 ? " (dim)" : "", s.noiseSigma, s.blurSigmaPx, look.jpegQuality,
+                  s.markerSideMm, s.pxPerMm, s.tiltDeg, s.lightingGradient, s.vignetting, s.glare,
+                  r.targetsFromPlan ? "3 targets x 3 anchors, from the plan" : "9 targets x 1 anchor, from the photo");
+    r.description = text;
+    return r;
 }
 
 } // namespace coil::vision

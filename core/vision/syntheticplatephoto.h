@@ -9,9 +9,37 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
+#include <string>
 #include <vector>
 
 namespace coil::vision {
+
+/// How the plate and its marks look, beyond the fixed scenes' plain grey plate: reflectances
+/// 0..1 (BGR for the plate and the ink, grey for the metal) as lit by unit illumination.
+struct PlateAppearance {
+    cv::Vec3d plateBgr{0.5, 0.5, 0.5};
+    /// Low-frequency blotches (tissue: blood, fat): up to blotchAmount of the way toward
+    /// blotchBgr, in patches about blotchSizeMm across.
+    cv::Vec3d blotchBgr{0.5, 0.5, 0.5};
+    double blotchAmount = 0.0;
+    double blotchSizeMm = 6.0;
+    /// Fine texture: the plate's brightness varies by this fraction (sigma) over grains of
+    /// textureSizeMm.
+    double textureAmplitude = 0.0;
+    double textureSizeMm = 0.15;
+    cv::Vec3d dotBgr{0.08, 0.08, 0.08};
+    /// A head's polished face, its steel rim (rimWidthMm wide at the outer edge; 0: none) and
+    /// its bore.
+    double headFace = 0.9;
+    double headRim = 0.6;
+    double rimWidthMm = 0.0;
+    double bore = 0.1;
+    /// Multiplies the camera's exposure (0.4: a dim photo).
+    double exposure = 1.0;
+    /// Stored as JPEG of this quality (1-100); 0: not compressed.
+    int jpegQuality = 0;
+};
 
 /// A simulated top-view photo of the plate: what is on it (plate frame, mm) and how the
 /// camera, lens and lighting see it.
@@ -60,7 +88,29 @@ struct SyntheticPlateScene {
 
     /// Seeds the noise and the small random choices (reflectances, glare spots).
     std::uint64_t seed = 1;
+
+    /// The plate's look; unset: a grey plate of reflectance 0.45-0.55 with dark dots and
+    /// bright heads (the fixed scenes).
+    std::optional<PlateAppearance> appearance;
 };
+
+/// A random scene of seed `seed` (the same seed, the same scene): a plate of one of the kinds
+/// labs use (pale translucent silicone, mid-grey, dark, porcine tissue), photographed from
+/// above with a small tilt, under a random light (gradient, vignette, glare, dim exposure
+/// with its sensor noise), blurred, maybe stored as JPEG of quality 80-100; nine targets on a
+/// ring with one anchor 1.9-3 mm from each (dots visible: targetsFromPlan false) or the
+/// paper's three targets with three anchors 0.3-3 mm from each (dots may be covered: from
+/// the plan).
+struct RandomPlateScene {
+    SyntheticPlateScene scene;
+    std::string plateKind; ///< "pale", "grey", "dark" or "tissue"
+    /// Per anchor, the target it was aimed at.
+    std::vector<int> intendedTarget;
+    bool targetsFromPlan = false;
+    /// One line with the seed and every random parameter, to re-render or report it.
+    std::string description;
+};
+RandomPlateScene randomPlateScene(std::uint64_t seed, cv::Size imageSize = {1280, 960});
 
 /// The photo and its exact ground truth.
 struct SyntheticPlatePhoto {
