@@ -2,6 +2,7 @@
 #include "scenes.h"
 
 #include "core/vision/overlay.h"
+#include "core/json.h"
 #include "core/vision/platephoto.h"
 
 #include <opencv2/imgcodecs.hpp>
@@ -13,6 +14,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 using namespace coil::vision;
 using namespace coil::vision::testing;
@@ -379,4 +381,37 @@ TEST(PlatePhoto, GreySixteenBitAndColourPhotosMeasureAlike)
     ASSERT_TRUE(colour.ok() && g8.ok() && g16.ok());
     EXPECT_NEAR(colour.value().meanErrorMm, g8.value().meanErrorMm, 1e-9);
     EXPECT_NEAR(g16.value().meanErrorMm, g8.value().meanErrorMm, 1e-9);
+}
+
+// GIVEN the user's photo of issue 17: a pale silicone plate (grey about 210), heads with a
+//       bright face inside a steel rim darker than the plate, a 12 mm marker, and its truth
+// WHEN it is measured with the default options (only the marker's side given)
+// THEN all nine anchors are found and each error is within 0.05 mm of the truth.
+TEST(PlatePhoto, PalePlateReportMeasuresWithinTheTruth)
+{
+    const std::string dir = std::string(COILPILOT_TEST_DATA_DIR) + "/reports/";
+    std::ifstream in(dir + "pale-plate-truth.json");
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const auto truth = coil::json::parse(text);
+    ASSERT_TRUE(truth.ok()) << truth.error();
+    MeasureOptions options;
+    options.markerSideMm = truth.value().find("markerMm")->number();
+    const auto m = measureImplantPhoto(dir + "pale-plate.jpg", options);
+    ASSERT_TRUE(m.ok()) << m.error();
+    const auto &anchors = truth.value().find("anchors")->array();
+    EXPECT_EQ(m.value().anchors.size(), anchors.size());
+    std::vector<double> deltas;
+    for (const auto &a : anchors) {
+        const auto &p = a.find("anchorMm")->array();
+        const cv::Point2d anchor(p[0].number(), p[1].number());
+        const auto e = std::find_if(m.value().errors.begin(), m.value().errors.end(),
+                                    [&](const AnchorError &x) { return cv::norm(x.anchorMm - anchor) < 0.5; });
+        ASSERT_NE(e, m.value().errors.end()) << "anchor at " << anchor << " not measured";
+        const double delta = std::abs(e->errorMm - a.find("errorMm")->number());
+        std::printf("anchor (%6.2f, %6.2f): error %.4f mm, true %.4f mm, |delta| %.4f mm\n", anchor.x, anchor.y,
+                    e->errorMm, a.find("errorMm")->number(), delta);
+        deltas.push_back(delta);
+    }
+    EXPECT_LE(*std::max_element(deltas.begin(), deltas.end()), 0.05);
+    EXPECT_LE(median(deltas), 0.02);
 }
