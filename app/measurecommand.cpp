@@ -96,7 +96,11 @@ int runMeasureCommand(const QStringList &arguments, QTextStream &out, QTextStrea
                .arg(m.minErrorMm, 0, 'f', 3)
                .arg(m.maxErrorMm, 0, 'f', 3)
                .arg(m.unmatchedAnchors.size())
+        << (m.uncertainCount > 0 ? QStringLiteral("; %1 uncertain anchors, not in the figures").arg(m.uncertainCount)
+                                 : QString())
         << Qt::endl;
+    for (const auto &w : m.warnings)
+        err << "coilpilot measure: warning: " << QString::fromStdString(w) << Qt::endl;
     return 0;
 }
 

@@ -36,6 +36,8 @@ Result<MeasureResult> measurePhoto(const MeasureRequest &request)
         if (plan.value().anchorsPerTarget) {
             options.matching = vision::MatchRule::OptimalAssignment;
             options.anchorsPerTarget = *plan.value().anchorsPerTarget;
+            options.plannedAnchorCount =
+                static_cast<int>(plan.value().targetsMm.size()) * *plan.value().anchorsPerTarget;
         }
     }
     if (!request.calibrationPath.isEmpty()) {
@@ -59,14 +61,36 @@ Result<MeasureResult> measurePhoto(const MeasureRequest &request)
 QJsonObject measurementReport(const MeasureRequest &request, const vision::ImplantMeasurement &m)
 {
     QJsonArray anchors, targets, errors, unmatchedAnchors, unmatchedTargets, corners;
-    for (const auto &a : m.anchors)
-        anchors.append(QJsonObject{{QStringLiteral("centrePx"), pair(a.centrePx)}, {QStringLiteral("centreMm"), pair(a.centreMm)}});
+    for (std::size_t i = 0; i < m.anchors.size(); ++i) {
+        const auto &a = m.anchors[i];
+        QJsonObject anchor{{QStringLiteral("centrePx"), pair(a.centrePx)}, {QStringLiteral("centreMm"), pair(a.centreMm)}};
+        if (i < m.anchorConfidence.size()) {
+            const auto &c = m.anchorConfidence[i];
+            QJsonArray reasons;
+            for (const auto &r : c.reasons)
+                reasons.append(QString::fromStdString(r));
+            anchor.insert(QStringLiteral("fitResidualPx"), c.fitResidualPx);
+            anchor.insert(QStringLiteral("fitResidualMm"), c.fitResidualMm);
+            anchor.insert(QStringLiteral("contrastLevels"), c.contrastLevels);
+            anchor.insert(QStringLiteral("contrastSigmas"), c.contrastSigmas);
+            anchor.insert(QStringLiteral("rimBelowPlateLevels"), c.rimBelowPlateLevels);
+            anchor.insert(QStringLiteral("edgeInlierFraction"), c.edgeInlierFraction);
+            anchor.insert(QStringLiteral("boreFound"), c.boreFound);
+            anchor.insert(QStringLiteral("uncertain"), c.uncertain);
+            anchor.insert(QStringLiteral("uncertainReasons"), reasons);
+        }
+        anchors.append(anchor);
+    }
+    QJsonArray warnings;
+    for (const auto &w : m.warnings)
+        warnings.append(QString::fromStdString(w));
     for (const auto &t : m.targets)
         targets.append(QJsonObject{{QStringLiteral("centrePx"), pair(t.centrePx)}, {QStringLiteral("centreMm"), pair(t.centreMm)}});
     for (const auto &e : m.errors)
         errors.append(QJsonObject{{QStringLiteral("anchor"), e.anchorIndex + 1},
                                   {QStringLiteral("target"), e.targetIndex + 1},
                                   {QStringLiteral("errorMm"), e.errorMm},
+                                  {QStringLiteral("uncertain"), e.uncertain},
                                   {QStringLiteral("anchorPx"), pair(e.anchorPx)},
                                   {QStringLiteral("anchorMm"), pair(e.anchorMm)},
                                   {QStringLiteral("targetPx"), pair(e.targetPx)},
@@ -90,7 +114,11 @@ QJsonObject measurementReport(const MeasureRequest &request, const vision::Impla
                        {QStringLiteral("meanErrorMm"), m.meanErrorMm},
                        {QStringLiteral("medianErrorMm"), m.medianErrorMm},
                        {QStringLiteral("minErrorMm"), m.minErrorMm},
-                       {QStringLiteral("maxErrorMm"), m.maxErrorMm}};
+                       {QStringLiteral("maxErrorMm"), m.maxErrorMm},
+                       {QStringLiteral("certainAnchors"), m.certainCount},
+                       {QStringLiteral("uncertainAnchors"), m.uncertainCount},
+                       {QStringLiteral("plannedAnchors"), m.plannedAnchorCount},
+                       {QStringLiteral("warnings"), warnings}};
 }
 
 Status checkOverlayName(const QString &path)

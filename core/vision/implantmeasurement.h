@@ -4,6 +4,7 @@
 #include <opencv2/core.hpp>
 
 #include <array>
+#include <string>
 #include <vector>
 
 namespace coil::vision {
@@ -15,6 +16,25 @@ struct MeasuredPoint {
     cv::Point2d centreMm;
 };
 
+/// How sure the measurement is of one anchor head.
+struct AnchorConfidence {
+    /// RMS distance of the bore's (or outer) edge points from the fitted circle.
+    double fitResidualPx = 0.0;
+    double fitResidualMm = 0.0;
+    /// The face above the plate around the head, grey levels and in units of the plate's
+    /// noise there (robust sigma); a head told apart by a darker steel rim has rimBelowPlate > 0.
+    double contrastLevels = 0.0;
+    double contrastSigmas = 0.0;
+    double rimBelowPlateLevels = 0.0;
+    /// Of the edge rays, the fraction on the fitted circle.
+    double edgeInlierFraction = 0.0;
+    bool boreFound = false;
+    /// Set when a reading is doubtful; `reasons` says why (one short phrase each). An
+    /// uncertain anchor is not in the summary figures.
+    bool uncertain = false;
+    std::vector<std::string> reasons;
+};
+
 /// One anchor paired with its target.
 struct AnchorError {
     int anchorIndex = -1; ///< into ImplantMeasurement::anchors
@@ -23,6 +43,9 @@ struct AnchorError {
     cv::Point2d targetPx, targetMm;
     /// The anchor's distance from its target on the plate, mm.
     double errorMm = 0.0;
+    /// A copy of the anchor's confidence flag: an uncertain anchor's error is reported but not
+    /// counted in the summary.
+    bool uncertain = false;
 };
 
 /// The result of measuring one plate photo.
@@ -35,6 +58,8 @@ struct ImplantMeasurement {
 
     /// Anchor heads and targets, ordered by plate x then y (plan targets: in the plan's order).
     std::vector<MeasuredPoint> anchors;
+    /// Per anchor (same order), how sure the measurement is of it.
+    std::vector<AnchorConfidence> anchorConfidence;
     std::vector<MeasuredPoint> targets;
     bool targetsFromPlan = false;
 
@@ -44,11 +69,20 @@ struct ImplantMeasurement {
     /// Targets no anchor was paired with.
     std::vector<int> unmatchedTargets;
 
-    /// Over errors (there is at least one), mm.
+    /// When the plan says how many anchors were aimed at each target: the count it implies
+    /// (targets x anchorsPerTarget), else 0; a photo with another number of heads says so in
+    /// `warnings` rather than being accepted silently.
+    int plannedAnchorCount = 0;
+    std::vector<std::string> warnings;
+
+    /// Over the errors of the certain anchors (all of them when none is), mm.
     double meanErrorMm = 0.0;
     double medianErrorMm = 0.0;
     double minErrorMm = 0.0;
     double maxErrorMm = 0.0;
+    /// How many matched anchors are certain (in the figures above) and uncertain (not).
+    int certainCount = 0;
+    int uncertainCount = 0;
 };
 
 } // namespace coil::vision

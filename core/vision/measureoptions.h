@@ -41,6 +41,10 @@ struct MeasureOptions {
     /// rather than a measurement of what could be seen.
     int expectedTargetCount = 0;
     int expectedAnchorCount = 0;
+
+    /// The count of anchors the plan implies (its targets x anchorsPerTarget), 0: unknown. A
+    /// photo showing another number of heads is measured, with a warning.
+    int plannedAnchorCount = 0;
 };
 
 } // namespace coil::vision

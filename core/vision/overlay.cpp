@@ -18,6 +18,8 @@ const cv::Scalar kTarget(255, 200, 0);
 const cv::Scalar kAnchor(0, 220, 255);
 const cv::Scalar kLink(255, 0, 255);
 const cv::Scalar kUnmatched(0, 0, 255);
+// Amber (orange, BGR): an anchor whose reading is doubtful, kept out of the figures.
+const cv::Scalar kUncertain(0, 128, 255);
 
 std::string mm(double v)
 {
@@ -123,7 +125,8 @@ Result<cv::Mat> drawImplantOverlay(const cv::Mat &photo, const ImplantMeasuremen
         }
         for (std::size_t a = 0; a < m.anchors.size(); ++a) {
             const cv::Point2d p = m.anchors[a].centrePx;
-            const cv::Scalar colour = matched[a] ? kAnchor : kUnmatched;
+            const bool uncertain = a < m.anchorConfidence.size() && m.anchorConfidence[a].uncertain;
+            const cv::Scalar colour = !matched[a] ? kUnmatched : uncertain ? kUncertain : kAnchor;
             const int ring = ringAt(m.anchors[a].centreMm);
             cv::circle(out, pt(p), ring << shift, colour, thick, cv::LINE_AA, shift);
             std::string label = std::to_string(a + 1);
@@ -139,11 +142,18 @@ Result<cv::Mat> drawImplantOverlay(const cv::Mat &photo, const ImplantMeasuremen
             }
             if (!matched[a])
                 label += ": unmatched";
+            else if (uncertain)
+                label += " (uncertain)";
             placeLabel(label, p, away / cv::norm(away), ring, colour);
         }
 
-        const std::string summary = format("{} anchors, {} matched: mean {}, min {}, max {}", m.anchors.size(),
-                                           m.errors.size(), mm(m.meanErrorMm), mm(m.minErrorMm), mm(m.maxErrorMm));
+        const std::string summary =
+            m.uncertainCount > 0
+                ? format("{} anchors, {} matched, {} uncertain (not in the figures): mean {}, min {}, max {}",
+                         m.anchors.size(), m.errors.size(), m.uncertainCount, mm(m.meanErrorMm), mm(m.minErrorMm),
+                         mm(m.maxErrorMm))
+                : format("{} anchors, {} matched: mean {}, min {}, max {}", m.anchors.size(), m.errors.size(),
+                         mm(m.meanErrorMm), mm(m.minErrorMm), mm(m.maxErrorMm));
         int baseline = 0;
         const cv::Size text = cv::getTextSize(summary, cv::FONT_HERSHEY_SIMPLEX, font, thick, &baseline);
         cv::rectangle(out, cv::Rect(0, 0, text.width + 20, text.height + baseline + 20), cv::Scalar(0, 0, 0),

@@ -111,6 +111,43 @@ std::vector<RefinedBlob> locateBlobs(const cv::Mat &gray, const MarkerFrame &fra
     return distinct(std::move(blobs), 0.5 * diameterMm);
 }
 
+// Limits past which an anchor's reading is doubtful (flagged, and kept out of the figures):
+// - the edge strays from a circle by more than half a pixel RMS (a sharp bore's edge points
+//   scatter by about a tenth): blur, a damaged or tilted head, a mark across it;
+// - less than 70 % of the edge lies on the circle: glare, a neighbour or an occluder takes much of it;
+// - the face stands out from the plate by less than 3 sigmas of its noise, and no darker rim
+//   rings it: a faint head that noise could move.
+constexpr double kMaxResidualPx = 0.5;
+constexpr double kMinInlierFraction = 0.7;
+constexpr double kMinContrastSigmas = 3.0;
+
+// Two decimals are enough for a reason's figure.
+double rounded(double v)
+{
+    return std::round(v * 100) / 100;
+}
+
+AnchorConfidence confidenceOf(const RefinedBlob &h, double pxPerMm)
+{
+    AnchorConfidence c;
+    c.fitResidualMm = h.residualMm;
+    c.fitResidualPx = h.residualMm * pxPerMm;
+    c.contrastLevels = h.contrastLevels;
+    c.contrastSigmas = h.contrastLevels / std::max(h.plateSigma, 0.5);
+    c.rimBelowPlateLevels = h.rimBelowPlate;
+    c.edgeInlierFraction = h.inlierFraction;
+    c.boreFound = h.boreFound;
+    if (c.fitResidualPx > kMaxResidualPx)
+        c.reasons.push_back(format("edge off a circle by {} px RMS", rounded(c.fitResidualPx)));
+    if (c.edgeInlierFraction < kMinInlierFraction)
+        c.reasons.push_back(format("only {} % of the edge on the circle", std::lround(100 * c.edgeInlierFraction)));
+    if (c.contrastSigmas < kMinContrastSigmas && h.rimBelowPlate < kMinContrastSigmas * std::max(h.plateSigma, 0.5))
+        c.reasons.push_back(format("faint: {} grey levels ({} sigma) above the plate", rounded(c.contrastLevels),
+                                   rounded(c.contrastSigmas)));
+    c.uncertain = !c.reasons.empty();
+    return c;
+}
+
 std::vector<cv::Point2d> sortedByPlateXY(std::vector<cv::Point2d> points)
 {
     std::sort(points.begin(), points.end(), [](cv::Point2d a, cv::Point2d b) {
@@ -212,17 +249,27 @@ Result<ImplantMeasurement> measure(const cv::Mat &photo, const MeasureOptions &o
                                 ? " (a dot under an anchor head cannot be seen: give the targets from the plan)"
                                 : "")};
 
+    std::vector<RefinedBlob> sortedHeads = heads;
+    std::sort(sortedHeads.begin(), sortedHeads.end(), [](const RefinedBlob &a, const RefinedBlob &b) {
+        return a.centreMm.x != b.centreMm.x ? a.centreMm.x < b.centreMm.x : a.centreMm.y < b.centreMm.y;
+    });
     std::vector<cv::Point2d> anchorsMm;
-    for (const auto &h : heads)
+    for (const auto &h : sortedHeads)
         anchorsMm.push_back(h.centreMm);
-    anchorsMm = sortedByPlateXY(std::move(anchorsMm));
 
     ImplantMeasurement m;
     m.markerCornersPx = frame.cornersPx();
     m.plateToUndistortedPx = frame.plateToUndistortedPx();
     m.targetsFromPlan = options.planTargetsMm.has_value();
-    for (const auto &p : anchorsMm)
-        m.anchors.push_back({frame.toPhotoPx(p), p});
+    for (const auto &h : sortedHeads) {
+        m.anchors.push_back({frame.toPhotoPx(h.centreMm), h.centreMm});
+        m.anchorConfidence.push_back(confidenceOf(h, frame.pxPerMmAt(h.centreMm)));
+    }
+    m.plannedAnchorCount = options.plannedAnchorCount;
+    if (options.plannedAnchorCount > 0 && static_cast<int>(anchorsMm.size()) != options.plannedAnchorCount)
+        m.warnings.push_back(format("the photo shows {} anchor heads, the plan {} ({} targets x {})", anchorsMm.size(),
+                                    options.plannedAnchorCount, targetsMm.size(),
+                                    options.plannedAnchorCount / std::max<std::size_t>(targetsMm.size(), 1)));
     for (const auto &p : targetsMm)
         m.targets.push_back({frame.toPhotoPx(p), p});
 
@@ -237,7 +284,8 @@ Result<ImplantMeasurement> measure(const cv::Mat &photo, const MeasureOptions &o
         }
         targetUsed[t] = true;
         m.errors.push_back({a, t, m.anchors[a].centrePx, m.anchors[a].centreMm, m.targets[t].centrePx,
-                            m.targets[t].centreMm, cv::norm(anchorsMm[a] - targetsMm[t])});
+                            m.targets[t].centreMm, cv::norm(anchorsMm[a] - targetsMm[t]),
+                            m.anchorConfidence[a].uncertain});
     }
     for (int t = 0; t < static_cast<int>(targetsMm.size()); ++t) {
         if (!targetUsed[t])
@@ -247,9 +295,21 @@ Result<ImplantMeasurement> measure(const cv::Mat &photo, const MeasureOptions &o
         return Error{format("none of the {} anchor heads lies within {} mm of one of the {} targets",
                             anchorsMm.size(), options.maxMatchDistanceMm, targetsMm.size())};
 
+    // The figures are over the certain anchors; the uncertain ones are counted apart (all
+    // of them are in the figures only when none is certain, and then every one is flagged).
     std::vector<double> errors;
-    for (const auto &e : m.errors)
-        errors.push_back(e.errorMm);
+    for (const auto &e : m.errors) {
+        if (!e.uncertain)
+            errors.push_back(e.errorMm);
+    }
+    m.certainCount = static_cast<int>(errors.size());
+    m.uncertainCount = static_cast<int>(m.errors.size()) - m.certainCount;
+    if (errors.empty()) {
+        for (const auto &e : m.errors)
+            errors.push_back(e.errorMm);
+        m.warnings.push_back(format("every one of the {} matched anchors is uncertain: the figures are over all of them",
+                                    m.errors.size()));
+    }
     std::sort(errors.begin(), errors.end());
     m.minErrorMm = errors.front();
     m.maxErrorMm = errors.back();

@@ -51,7 +51,7 @@ TEST(PhotoSweep, RandomPlatesLightsAndCameras)
     const auto [first, last] = sweepSeeds();
     const char *writeTo = std::getenv("COILPILOT_SWEEP_WRITE");
     std::vector<double> deltas;
-    int missedAnchors = 0, falseAnchors = 0, missedTargets = 0, failed = 0;
+    int missedAnchors = 0, falseAnchors = 0, missedTargets = 0, failed = 0, uncertain = 0;
     double worstDelta = -1;
     std::string worstScene;
     std::map<std::string, std::vector<double>> byKind;
@@ -71,6 +71,7 @@ TEST(PhotoSweep, RandomPlatesLightsAndCameras)
             ADD_FAILURE() << r.description << ": " << m.error();
             continue;
         }
+        uncertain += m.value().uncertainCount;
         std::string problems;
         for (const auto &a : m.value().anchors) {
             const bool real = std::any_of(r.scene.anchorsMm.begin(), r.scene.anchorsMm.end(),
@@ -117,9 +118,9 @@ TEST(PhotoSweep, RandomPlatesLightsAndCameras)
         std::printf("%-6s %3zu errors: median |delta| %.4f mm, worst %.4f mm\n", kind.c_str(), d.size(), median(d),
                     *std::max_element(d.begin(), d.end()));
     std::printf("seeds %llu-%llu: %zu errors, median |delta| %.4f mm, worst %.4f mm (%s); %d failed photos, "
-                "%d missed anchors, %d false anchors, %d missed targets\n",
+                "%d missed anchors, %d false anchors, %d missed targets; %d anchors flagged uncertain\n",
                 static_cast<unsigned long long>(first), static_cast<unsigned long long>(last), deltas.size(),
-                median(deltas), worstDelta, worstScene.c_str(), failed, missedAnchors, falseAnchors, missedTargets);
+                median(deltas), worstDelta, worstScene.c_str(), failed, missedAnchors, falseAnchors, missedTargets, uncertain);
     EXPECT_EQ(failed + missedAnchors + falseAnchors + missedTargets, 0);
     EXPECT_LE(median(deltas), 0.02);
     EXPECT_LE(worstDelta, 0.1) << "worst scene: " << worstScene;
