@@ -86,14 +86,27 @@ std::vector<RefinedBlob> distinct(std::vector<RefinedBlob> blobs, double minSepa
     return kept;
 }
 
+// The candidates of one blob found by several searches and thresholds lie within a pixel or
+// two of each other and start the same fit: the first of them is enough.
+std::vector<cv::Point2d> withoutNearDuplicates(const std::vector<cv::Point2d> &candidatesMm, double minSeparationMm)
+{
+    std::vector<cv::Point2d> kept;
+    for (const cv::Point2d c : candidatesMm) {
+        if (std::none_of(kept.begin(), kept.end(), [&](cv::Point2d k) { return cv::norm(k - c) < minSeparationMm; }))
+            kept.push_back(c);
+    }
+    return kept;
+}
+
 // Locates the blobs at the candidates in two rounds: free circle fits give the blobs' radius
 // in this photo (the median, robust to a few bad fits), then every candidate is fitted again
 // with that radius, which holds the centre of a partly covered blob in place.
 std::vector<RefinedBlob> locateBlobs(const cv::Mat &gray, const MarkerFrame &frame,
-                                     const std::vector<cv::Point2d> &candidatesMm, BlobKind kind,
+                                     const std::vector<cv::Point2d> &allCandidatesMm, BlobKind kind,
                                      double diameterMm, double boreDiameterMm,
                                      const std::vector<PlateDisc> &masks)
 {
+    const std::vector<cv::Point2d> candidatesMm = withoutNearDuplicates(allCandidatesMm, 0.15 * diameterMm);
     std::vector<double> radii;
     for (const cv::Point2d rough : candidatesMm) {
         if (auto blob = refineBlob(gray, frame, rough, kind, diameterMm, boreDiameterMm, masks))
