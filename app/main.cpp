@@ -49,7 +49,7 @@ constexpr const char *kUsage =
     "       coilpilot implant [LANDMARKS] [--circle-radius-mm R] [--anchors N] [--medium ef30|tissue]\n"
     "                         [--profile P] [--seed S] [--report R.json] [--session OUT.coilsession]\n"
     "       coilpilot measure IMAGE [--marker-mm M] [--targets T.json] [--calibration C.json]\n"
-    "                         [--report R.json] [--overlay OUT.png]\n"
+    "                         [--report R.json] [--overlay OUT.png] [--debug DIR]\n"
     "       coilpilot replay SESSION [--report R.json] [--csv DIR] [--sequence OUT.seq.nrrd|OUT.seq.mha]\n"
     "       coilpilot probe PROFILE [--seconds S] [--report R.json]\n";
 

@@ -8,6 +8,8 @@
 #include <QCommandLineParser>
 #include <QTextStream>
 
+#include <opencv2/imgcodecs.hpp>
+
 #include <optional>
 
 namespace coil::app {
@@ -18,6 +20,30 @@ int badInput(QTextStream &err, const QString &message)
 {
     err << "coilpilot measure: " << message << Qt::endl;
     return 2;
+}
+
+// The debug folder's files: the top view, the candidate map and every candidate with its
+// verdict (candidates.json), added to `batch` and written there.
+Status addDebugOutputs(files::OutputBatch &batch, const QString &dir, const vision::MeasureDiagnostics &d)
+{
+    auto folder = batch.addFolder(localPath(dir));
+    if (!folder)
+        return Error{folder.error()};
+    const DiagnosticImages images = diagnosticImages(d);
+    for (const auto &[name, image] : {std::pair{"topview.png", images.topView}, std::pair{"candidates.png", images.candidateMap}}) {
+        std::vector<uchar> bytes;
+        if (image.empty() || !cv::imencode(".png", image, bytes))
+            return Error{dir.toStdString() + "/" + name + ": cannot encode the image"};
+        auto file = batch.addFileIn(folder.value(), name);
+        if (!file)
+            return Error{file.error()};
+        if (Status s = batch.append(file.value(), std::string_view(reinterpret_cast<const char *>(bytes.data()), bytes.size())); !s)
+            return s;
+    }
+    auto file = batch.addFileIn(folder.value(), "candidates.json");
+    if (!file)
+        return Error{file.error()};
+    return appendReport(batch, file.value(), candidatesReport(d));
 }
 
 } // namespace
@@ -35,7 +61,11 @@ int runMeasureCommand(const QStringList &arguments, QTextStream &out, QTextStrea
                                           QStringLiteral("R.json"));
     const QCommandLineOption overlayOption(QStringLiteral("overlay"), QStringLiteral("Overlay image (.png)."),
                                            QStringLiteral("OUT.png"));
-    parser.addOptions({markerOption, targetsOption, calibrationOption, reportOption, overlayOption});
+    const QCommandLineOption debugOption(QStringLiteral("debug"),
+                                         QStringLiteral("Folder for the top view, the candidate map and the rejected "
+                                                        "candidates with their reasons (also when the measurement fails)."),
+                                         QStringLiteral("DIR"));
+    parser.addOptions({markerOption, targetsOption, calibrationOption, reportOption, overlayOption, debugOption});
     if (!parser.parse(QStringList{QStringLiteral("measure")} + arguments))
         return badInput(err, parser.errorText());
     if (parser.positionalArguments().size() != 1)
@@ -68,9 +98,33 @@ int runMeasureCommand(const QStringList &arguments, QTextStream &out, QTextStrea
         reportOutput = added.value();
     }
 
-    auto result = measurePhoto(request);
-    if (!result)
+    // The debug folder is checked now too; its files are written with the other outputs, or
+    // alone when the measurement fails after the marker was found (nothing to show before).
+    std::optional<QString> debugDir;
+    if (parser.isSet(debugOption)) {
+        files::OutputBatch probe;
+        if (auto added = probe.addFolder(localPath(parser.value(debugOption))); !added)
+            return badInput(err, QString::fromStdString(added.error()));
+        debugDir = parser.value(debugOption);
+    }
+
+    vision::MeasureDiagnostics diagnostics;
+    auto result = measurePhoto(request, &diagnostics);
+    if (!result) {
+        if (debugDir && diagnostics.markerFound) {
+            files::OutputBatch debug;
+            Status s = addDebugOutputs(debug, *debugDir, diagnostics);
+            if (s)
+                s = debug.commit();
+            if (!s)
+                return badInput(err, QString::fromStdString(result.error() + " (and the debug folder: " + s.error() + ")"));
+        }
         return badInput(err, QString::fromStdString(result.error()));
+    }
+    if (debugDir) {
+        if (Status s = addDebugOutputs(outputs, *debugDir, diagnostics); !s)
+            return badInput(err, QString::fromStdString(s.error()));
+    }
     const vision::ImplantMeasurement &m = result.value().measurement;
     if (overlayOutput) {
         auto image = encodeOverlay(parser.value(overlayOption), result.value().overlay);
@@ -81,7 +135,7 @@ int runMeasureCommand(const QStringList &arguments, QTextStream &out, QTextStrea
             return badInput(err, QString::fromStdString(s.error()));
     }
     if (reportOutput) {
-        if (Status s = appendReport(outputs, *reportOutput, measurementReport(request, m)); !s)
+        if (Status s = appendReport(outputs, *reportOutput, measurementReport(request, m, &diagnostics)); !s)
             return badInput(err, QString::fromStdString(s.error()));
     }
     if (Status s = outputs.commit(); !s)

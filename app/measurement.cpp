@@ -24,8 +24,10 @@ QJsonArray pair(const cv::Point2d &p)
 
 } // namespace
 
-Result<MeasureResult> measurePhoto(const MeasureRequest &request)
+Result<MeasureResult> measurePhoto(const MeasureRequest &request, vision::MeasureDiagnostics *diagnostics)
 {
+    if (diagnostics)
+        *diagnostics = {};
     vision::MeasureOptions options;
     options.markerSideMm = request.markerSideMm;
     if (!request.targetsPath.isEmpty()) {
@@ -49,7 +51,7 @@ Result<MeasureResult> measurePhoto(const MeasureRequest &request)
     auto photo = vision::readPlatePhoto(request.imagePath.toStdString());
     if (!photo)
         return Error{photo.error()};
-    auto measured = vision::measureImplants(photo.value(), options);
+    auto measured = vision::measureImplants(photo.value(), options, diagnostics);
     if (!measured)
         return Error{request.imagePath.toStdString() + ": " + measured.error()};
     auto overlay = vision::drawImplantOverlay(photo.value(), measured.value());
@@ -58,7 +60,79 @@ Result<MeasureResult> measurePhoto(const MeasureRequest &request)
     return MeasureResult{std::move(measured).value(), std::move(overlay).value()};
 }
 
-QJsonObject measurementReport(const MeasureRequest &request, const vision::ImplantMeasurement &m)
+namespace {
+
+const char *searchName(vision::CandidateDiagnostic::Search s)
+{
+    switch (s) {
+    case vision::CandidateDiagnostic::Search::Head: return "head";
+    case vision::CandidateDiagnostic::Search::Bore: return "bore";
+    case vision::CandidateDiagnostic::Search::Dot: return "dot";
+    }
+    return "head";
+}
+
+QJsonObject stageCounts(const vision::StageCounts &c)
+{
+    return QJsonObject{{QStringLiteral("regions"), c.regions},
+                       {QStringLiteral("candidates"), c.candidates},
+                       {QStringLiteral("roundEdge"), c.roundEdge},
+                       {QStringLiteral("standOut"), c.contrast},
+                       {QStringLiteral("found"), c.found}};
+}
+
+} // namespace
+
+QJsonObject diagnosticsSummary(const vision::MeasureDiagnostics &d)
+{
+    QJsonObject o{{QStringLiteral("markerFound"), d.markerFound},
+                  {QStringLiteral("summary"), QString::fromStdString(d.summary())}};
+    if (!d.markerFound)
+        return o;
+    o.insert(QStringLiteral("markerSidePx"), d.markerSidePx);
+    o.insert(QStringLiteral("markerEdgeResidualPx"), d.markerEdgeResidualPx);
+    o.insert(QStringLiteral("topViewMmPerPx"), d.topViewMmPerPx);
+    o.insert(QStringLiteral("topViewOriginMm"), pair(d.topViewOriginMm));
+    o.insert(QStringLiteral("plateNoiseLevels"), d.plateNoiseLevels);
+    o.insert(QStringLiteral("heads"), stageCounts(d.heads));
+    if (d.dotsSearched)
+        o.insert(QStringLiteral("dots"), stageCounts(d.dots));
+    return o;
+}
+
+QJsonObject candidatesReport(const vision::MeasureDiagnostics &d)
+{
+    QJsonArray candidates;
+    int rejected = 0;
+    for (const auto &c : d.candidates) {
+        QJsonObject o{{QStringLiteral("search"), QLatin1String(searchName(c.search))},
+                      {QStringLiteral("centrePx"), pair(c.centreViewPx)},
+                      {QStringLiteral("centreMm"), pair(c.centreMm)},
+                      {QStringLiteral("areaMm2"), c.areaMm2},
+                      {QStringLiteral("contrastLevels"), c.contrastLevels},
+                      {QStringLiteral("accepted"), c.accepted}};
+        if (!c.accepted) {
+            o.insert(QStringLiteral("reason"), QString::fromStdString(c.reason));
+            o.insert(QStringLiteral("rejectedBy"), c.rejectedBySearch ? QStringLiteral("search") : QStringLiteral("fit"));
+            ++rejected;
+        }
+        candidates.append(o);
+    }
+    QJsonObject o = diagnosticsSummary(d);
+    o.insert(QStringLiteral("note"), QStringLiteral("centrePx is in topview.png"));
+    o.insert(QStringLiteral("rejectedCount"), rejected);
+    o.insert(QStringLiteral("candidates"), candidates);
+    return o;
+}
+
+DiagnosticImages diagnosticImages(const vision::MeasureDiagnostics &d)
+{
+    const vision::MeasureOptions defaults;
+    return {d.topView, vision::drawCandidateMap(d, defaults.anchorHeadDiameterMm, defaults.targetDotDiameterMm)};
+}
+
+QJsonObject measurementReport(const MeasureRequest &request, const vision::ImplantMeasurement &m,
+                              const vision::MeasureDiagnostics *diagnostics)
 {
     QJsonArray anchors, targets, errors, unmatchedAnchors, unmatchedTargets, corners;
     for (std::size_t i = 0; i < m.anchors.size(); ++i) {
@@ -101,7 +175,7 @@ QJsonObject measurementReport(const MeasureRequest &request, const vision::Impla
         unmatchedTargets.append(i + 1);
     for (const auto &c : m.markerCornersPx)
         corners.append(pair(c));
-    return QJsonObject{{QStringLiteral("image"), request.imagePath},
+    QJsonObject report{{QStringLiteral("image"), request.imagePath},
                        {QStringLiteral("markerSideMm"), request.markerSideMm},
                        {QStringLiteral("targetsFromPlan"), m.targetsFromPlan},
                        {QStringLiteral("calibrated"), !request.calibrationPath.isEmpty()},
@@ -119,6 +193,9 @@ QJsonObject measurementReport(const MeasureRequest &request, const vision::Impla
                        {QStringLiteral("uncertainAnchors"), m.uncertainCount},
                        {QStringLiteral("plannedAnchors"), m.plannedAnchorCount},
                        {QStringLiteral("warnings"), warnings}};
+    if (diagnostics)
+        report.insert(QStringLiteral("diagnostics"), diagnosticsSummary(*diagnostics));
+    return report;
 }
 
 Status checkOverlayName(const QString &path)

@@ -17,6 +17,7 @@ add_library(coilpilot_vision STATIC
     implantmeasurement.h
     jsonfile.cpp jsonfile.h
     markerframe.cpp markerframe.h
+    measurediagnostics.cpp measurediagnostics.h
     measureoptions.h
     overlay.cpp overlay.h
     platephoto.cpp platephoto.h

@@ -86,7 +86,8 @@ std::optional<Line> fitLine(const std::vector<cv::Point2d> &points)
 std::optional<std::array<cv::Point2d, 4>> refineCornersOnEdges(const cv::Mat &gray,
                                                                 const std::array<cv::Point2d, 4> &coarse,
                                                                 double searchPx,
-                                                                const std::optional<CameraCalibration> &lens)
+                                                                const std::optional<CameraCalibration> &lens,
+                                                                double *residualPx)
 {
     double sidePx = 0;
     for (int i = 0; i < 4; ++i)
@@ -107,6 +108,8 @@ std::optional<std::array<cv::Point2d, 4>> refineCornersOnEdges(const cv::Mat &gr
     const int samples = 2 * static_cast<int>(std::ceil(reach / step)) + 1 + 2 * half;
 
     std::array<Line, 4> lines;
+    double squares = 0;
+    int keptCount = 0;
     for (int side = 0; side < 4; ++side) {
         const cv::Point2d a = coarse[side], b = coarse[(side + 1) % 4];
         const cv::Point2d along = (b - a) / cv::norm(b - a);
@@ -166,6 +169,11 @@ std::optional<std::array<cv::Point2d, 4>> refineCornersOnEdges(const cv::Mat &gr
             return std::nullopt;
         line = fitLine(kept);
         lines[side] = *line;
+        for (const auto &p : kept) {
+            const double r = cross(p - line->point, line->direction);
+            squares += r * r;
+        }
+        keptCount += static_cast<int>(kept.size());
     }
 
     std::array<cv::Point2d, 4> corners;
@@ -178,6 +186,7 @@ std::optional<std::array<cv::Point2d, 4>> refineCornersOnEdges(const cv::Mat &gr
         if (cv::norm(corners[i] - coarse[i]) > reach + 2.0)
             return std::nullopt;
     }
+    *residualPx = std::sqrt(squares / std::max(keptCount, 1));
     return corners;
 }
 
@@ -257,7 +266,7 @@ std::optional<cv::Matx33d> homographyFrom4(const std::array<cv::Point2d, 4> &fro
 
 Result<MarkerFrame> locateMarker(const cv::Mat &grayFull, const cv::Mat &grayLevel, double levelScale,
                                  int markerId, double markerSideMm,
-                                 const std::optional<CameraCalibration> &lens)
+                                 const std::optional<CameraCalibration> &lens, MarkerFit *fit)
 {
     const auto dictionary = cv::aruco::getPredefinedDictionary(cv::aruco::DICT_4X4_50);
     const auto parameters = cv::aruco::DetectorParameters::create();
@@ -295,7 +304,8 @@ Result<MarkerFrame> locateMarker(const cv::Mat &grayFull, const cv::Mat &grayLev
     for (int i = 0; i < 4; ++i)
         sidePx += cv::norm(coarse[(i + 1) % 4] - coarse[i]) / 4;
 
-    const auto refined = refineCornersOnEdges(grayFull, coarse, 2.0 / scale + 2.0, lens);
+    double residualPx = 0;
+    const auto refined = refineCornersOnEdges(grayFull, coarse, 2.0 / scale + 2.0, lens, &residualPx);
     if (!refined)
         return Error{format("the edges of ArUco marker {} could not be located precisely (blurred, glared "
                             "or covered)", markerId)};
@@ -304,6 +314,8 @@ Result<MarkerFrame> locateMarker(const cv::Mat &grayFull, const cv::Mat &grayLev
         return Error{format("ArUco marker {} is too small or too oblique in the photo", markerId)};
     if (!homographyFrom4(markerCornersMm(markerSideMm), cornersPx))
         return Error{format("ArUco marker {} gives a degenerate plate frame", markerId)};
+    if (fit)
+        *fit = {sidePx, residualPx};
     return MarkerFrame(cornersPx, markerSideMm, lens);
 }
 

@@ -55,13 +55,21 @@ std::array<cv::Point2d, 4> markerCornersMm(double markerSideMm);
 std::optional<cv::Matx33d> homographyFrom4(const std::array<cv::Point2d, 4> &from,
                                            const std::array<cv::Point2d, 4> &to);
 
+/// How the marker was seen: its mean side in the photo and how straight its edges are (the
+/// RMS distance of the edge points from the four fitted lines, px).
+struct MarkerFit {
+    double sidePx = 0.0;
+    double edgeResidualPx = 0.0;
+};
+
 /// Finds ArUco marker markerId (DICT_4X4_50) and builds its frame. Detection runs on
 /// grayLevel, a copy of grayFull downscaled by levelScale (<= 1, cv::INTER_AREA), with a
 /// fall-back to grayFull; the corners are then refined on grayFull as the intersections of
 /// straight lines fitted to the marker's four outer edges (in undistorted px when there is a
-/// lens model). Errors say what was (not) found.
+/// lens model). Errors say what was (not) found. `fit`, when given, receives how the marker
+/// was seen (on success).
 Result<MarkerFrame> locateMarker(const cv::Mat &grayFull, const cv::Mat &grayLevel, double levelScale,
                                  int markerId, double markerSideMm,
-                                 const std::optional<CameraCalibration> &lens);
+                                 const std::optional<CameraCalibration> &lens, MarkerFit *fit = nullptr);
 
 } // namespace coil::vision

@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numeric>
+#include <string_view>
 
 namespace coil::vision {
 
@@ -88,40 +89,116 @@ std::vector<RefinedBlob> distinct(std::vector<RefinedBlob> blobs, double minSepa
 
 // The candidates of one blob found by several searches and thresholds lie within a pixel or
 // two of each other and start the same fit: the first of them is enough.
-std::vector<cv::Point2d> withoutNearDuplicates(const std::vector<cv::Point2d> &candidatesMm, double minSeparationMm)
+std::vector<std::size_t> withoutNearDuplicates(const std::vector<cv::Point2d> &candidatesMm, double minSeparationMm)
 {
-    std::vector<cv::Point2d> kept;
-    for (const cv::Point2d c : candidatesMm) {
-        if (std::none_of(kept.begin(), kept.end(), [&](cv::Point2d k) { return cv::norm(k - c) < minSeparationMm; }))
-            kept.push_back(c);
+    std::vector<std::size_t> kept;
+    for (std::size_t i = 0; i < candidatesMm.size(); ++i) {
+        if (std::none_of(kept.begin(), kept.end(),
+                         [&](std::size_t k) { return cv::norm(candidatesMm[k] - candidatesMm[i]) < minSeparationMm; }))
+            kept.push_back(i);
     }
     return kept;
+}
+
+// The blobs found, and what became of each candidate.
+struct LocatedBlobs {
+    std::vector<RefinedBlob> blobs;     ///< distinct
+    std::vector<std::size_t> fitted;    ///< the candidates fitted (indices), one per group of near duplicates
+    std::vector<const char *> whyNot;   ///< per fitted candidate: nullptr when it gave a blob
+};
+
+// Whether a refineBlob reason is the edge fit's (the tests after it are the contrast's).
+bool isEdgeFitReason(const char *why)
+{
+    return why && (std::string_view(why) == "outside the photo" || std::string_view(why) == "no round bore edge"
+                   || std::string_view(why) == "no round edge"
+                   || std::string_view(why) == "too little of the edge on the circle");
+}
+
+void countStages(const LocatedBlobs &located, StageCounts &counts)
+{
+    counts.candidates = static_cast<int>(located.fitted.size());
+    counts.roundEdge = static_cast<int>(std::count_if(located.whyNot.begin(), located.whyNot.end(),
+                                                      [](const char *w) { return !isEdgeFitReason(w); }));
+    counts.contrast = static_cast<int>(std::count(located.whyNot.begin(), located.whyNot.end(), nullptr));
+    counts.found = static_cast<int>(located.blobs.size());
 }
 
 // Locates the blobs at the candidates in two rounds: free circle fits give the blobs' radius
 // in this photo (the median, robust to a few bad fits), then every candidate is fitted again
 // with that radius, which holds the centre of a partly covered blob in place.
-std::vector<RefinedBlob> locateBlobs(const cv::Mat &gray, const MarkerFrame &frame,
-                                     const std::vector<cv::Point2d> &allCandidatesMm, BlobKind kind,
-                                     double diameterMm, double boreDiameterMm,
-                                     const std::vector<PlateDisc> &masks)
+LocatedBlobs locateBlobs(const cv::Mat &gray, const MarkerFrame &frame, const std::vector<cv::Point2d> &candidatesMm,
+                         BlobKind kind, double diameterMm, double boreDiameterMm, const std::vector<PlateDisc> &masks)
 {
-    const std::vector<cv::Point2d> candidatesMm = withoutNearDuplicates(allCandidatesMm, 0.15 * diameterMm);
+    LocatedBlobs located;
+    located.fitted = withoutNearDuplicates(candidatesMm, 0.15 * diameterMm);
+    located.whyNot.assign(located.fitted.size(), nullptr);
     std::vector<double> radii;
-    for (const cv::Point2d rough : candidatesMm) {
-        if (auto blob = refineBlob(gray, frame, rough, kind, diameterMm, boreDiameterMm, masks))
+    for (std::size_t i = 0; i < located.fitted.size(); ++i) {
+        if (auto blob = refineBlob(gray, frame, candidatesMm[located.fitted[i]], kind, diameterMm, boreDiameterMm,
+                                   masks, std::nullopt, &located.whyNot[i]))
             radii.push_back(blob->radiusMm);
     }
     if (radii.empty())
-        return {};
+        return located;
     std::nth_element(radii.begin(), radii.begin() + radii.size() / 2, radii.end());
     const double radiusMm = radii[radii.size() / 2];
     std::vector<RefinedBlob> blobs;
-    for (const cv::Point2d rough : candidatesMm) {
-        if (auto blob = refineBlob(gray, frame, rough, kind, diameterMm, boreDiameterMm, masks, radiusMm))
+    for (std::size_t i = 0; i < located.fitted.size(); ++i) {
+        located.whyNot[i] = nullptr;
+        if (auto blob = refineBlob(gray, frame, candidatesMm[located.fitted[i]], kind, diameterMm, boreDiameterMm,
+                                   masks, radiusMm, &located.whyNot[i]))
             blobs.push_back(*blob);
     }
-    return distinct(std::move(blobs), 0.5 * diameterMm);
+    located.blobs = distinct(std::move(blobs), 0.5 * diameterMm);
+    return located;
+}
+
+// Records the regions a search considered that its size and shape rules rejected.
+void recordCandidates(MeasureDiagnostics &d, const TopView &view, const std::vector<BlobCandidate> &regions,
+                      CandidateDiagnostic::Search search)
+{
+    for (const auto &r : regions) {
+        if (!r.rejected)
+            continue;
+        CandidateDiagnostic c;
+        c.search = search;
+        c.centreMm = r.centreMm;
+        c.centreViewPx = (r.centreMm - view.originMm) / view.mmPerPx;
+        c.areaMm2 = r.areaMm2;
+        c.contrastLevels = r.contrast;
+        c.rejectedBySearch = true;
+        c.reason = r.rejected;
+        d.candidates.push_back(c);
+    }
+}
+
+// Records what became of the candidates fitted (`searches`: which search gave each), with the
+// size and contrast of the first-threshold region each came from.
+void recordFitted(MeasureDiagnostics &d, const TopView &view, const LocatedBlobs &located,
+                  const std::vector<cv::Point2d> &candidatesMm, const std::vector<CandidateDiagnostic::Search> &searches,
+                  const std::vector<BlobCandidate> &regions, const std::vector<BlobCandidate> &boreRegions,
+                  double diameterMm)
+{
+    for (std::size_t i = 0; i < located.fitted.size(); ++i) {
+        CandidateDiagnostic c;
+        c.search = searches[located.fitted[i]];
+        c.centreMm = candidatesMm[located.fitted[i]];
+        c.centreViewPx = (c.centreMm - view.originMm) / view.mmPerPx;
+        // The region it came from, when the search's first threshold gave it whole.
+        double nearest = 0.5 * diameterMm;
+        for (const auto &r : c.search == CandidateDiagnostic::Search::Bore ? boreRegions : regions) {
+            if (!r.rejected && cv::norm(r.centreMm - c.centreMm) < nearest) {
+                nearest = cv::norm(r.centreMm - c.centreMm);
+                c.areaMm2 = r.areaMm2;
+                c.contrastLevels = r.contrast;
+            }
+        }
+        c.accepted = located.whyNot[i] == nullptr;
+        if (!c.accepted)
+            c.reason = located.whyNot[i];
+        d.candidates.push_back(c);
+    }
 }
 
 // Limits past which an anchor's reading is doubtful (flagged, and kept out of the figures):
@@ -169,7 +246,7 @@ std::vector<cv::Point2d> sortedByPlateXY(std::vector<cv::Point2d> points)
     return points;
 }
 
-Result<ImplantMeasurement> measure(const cv::Mat &photo, const MeasureOptions &options)
+Result<ImplantMeasurement> measure(const cv::Mat &photo, const MeasureOptions &options, MeasureDiagnostics &d)
 {
     if (Status valid = checkOptions(options); !valid)
         return Error{valid.error()};
@@ -195,72 +272,112 @@ Result<ImplantMeasurement> measure(const cv::Mat &photo, const MeasureOptions &o
         levelScale = static_cast<double>(level.cols) / gray.cols;
     }
 
+    MarkerFit markerFit;
     const auto frameResult = locateMarker(gray, level, levelScale, options.markerId, options.markerSideMm,
-                                          options.calibration);
+                                          options.calibration, &markerFit);
     if (!frameResult)
         return Error{frameResult.error()};
     const MarkerFrame &frame = frameResult.value();
+    d.markerFound = true;
+    d.markerSidePx = markerFit.sidePx;
+    d.markerEdgeResidualPx = markerFit.edgeResidualPx;
     const TopView view = makeTopView(level, levelScale, frame);
+    d.topView = view.image;
+    d.topViewOriginMm = view.originMm;
+    d.topViewMmPerPx = view.mmPerPx;
+    // What was found, after the reason, when the marker was.
+    auto failed = [&](const std::string &why) { return Error{why + "; found: " + d.summary()}; };
 
     // Anchor heads first: they may cover part of a target dot, and their bores are dark dots
     // that are not targets. A head is a candidate where its face stands out from the plate
     // by the noise (on a pale plate that may be 20 grey levels) or where its bore is a dark
     // hole (which it is on every plate but a dark one, where the face stands out instead).
+    using Search = CandidateDiagnostic::Search;
     const CandidateContrast headContrast{0.0, 4.0};
     std::vector<cv::Point2d> headCandidates;
-    auto addHeadCandidates = [&](const std::vector<cv::Point2d> &found) {
+    std::vector<Search> headSearches;
+    std::vector<BlobCandidate> headRegions, boreRegions;
+    auto addHeadCandidates = [&](const std::vector<cv::Point2d> &found, Search search) {
         for (const cv::Point2d rough : found) {
-            if (!onMarkerPaper(rough, options))
-                headCandidates.push_back(rough);
+            if (onMarkerPaper(rough, options))
+                continue;
+            headCandidates.push_back(rough);
+            headSearches.push_back(search);
         }
     };
-    addHeadCandidates(findBlobCandidatesMm(view, BlobKind::BrightDisc, options.anchorHeadDiameterMm, headContrast));
+    addHeadCandidates(findBlobCandidatesMm(view, BlobKind::BrightDisc, options.anchorHeadDiameterMm, headContrast,
+                                           &headRegions, &d.plateNoiseLevels),
+                      Search::Head);
     if (options.anchorBoreDiameterMm > 0)
-        addHeadCandidates(findBlobCandidatesMm(view, BlobKind::DarkDot, options.anchorBoreDiameterMm));
-    const std::vector<RefinedBlob> heads = locateBlobs(gray, frame, headCandidates, BlobKind::BrightDisc,
-                                                       options.anchorHeadDiameterMm,
-                                                       options.anchorBoreDiameterMm, {});
+        addHeadCandidates(findBlobCandidatesMm(view, BlobKind::DarkDot, options.anchorBoreDiameterMm, {}, &boreRegions),
+                          Search::Bore);
+    auto offPaper = [&](std::vector<BlobCandidate> regions) {
+        std::erase_if(regions, [&](const BlobCandidate &r) { return onMarkerPaper(r.centreMm, options); });
+        return regions;
+    };
+    headRegions = offPaper(std::move(headRegions));
+    boreRegions = offPaper(std::move(boreRegions));
+    d.heads.regions = static_cast<int>(headRegions.size() + boreRegions.size());
+    const LocatedBlobs locatedHeads = locateBlobs(gray, frame, headCandidates, BlobKind::BrightDisc,
+                                                  options.anchorHeadDiameterMm, options.anchorBoreDiameterMm, {});
+    const std::vector<RefinedBlob> &heads = locatedHeads.blobs;
+    countStages(locatedHeads, d.heads);
+    recordCandidates(d, view, headRegions, Search::Head);
+    recordCandidates(d, view, boreRegions, Search::Bore);
+    recordFitted(d, view, locatedHeads, headCandidates, headSearches, headRegions, boreRegions,
+                 options.anchorHeadDiameterMm);
     if (heads.empty())
-        return Error{format("no anchor heads found: no bright {} mm disc with a dark {} mm bore off the marker",
-                            options.anchorHeadDiameterMm, options.anchorBoreDiameterMm)};
+        return failed(format("no anchor heads found: no bright {} mm disc with a dark {} mm bore off the marker",
+                             options.anchorHeadDiameterMm, options.anchorBoreDiameterMm));
     if (options.expectedAnchorCount > 0 && static_cast<int>(heads.size()) != options.expectedAnchorCount)
-        return Error{format("found {} anchor heads, expected {}", heads.size(), options.expectedAnchorCount)};
+        return failed(format("found {} anchor heads, expected {}", heads.size(), options.expectedAnchorCount));
 
     std::vector<cv::Point2d> targetsMm;
     if (options.planTargetsMm) {
         targetsMm = *options.planTargetsMm;
     } else {
+        d.dotsSearched = true;
         std::vector<PlateDisc> headDiscs;
         // A head fitted on its bore covers its nominal size (and a steel rim a little more).
         for (const auto &h : heads)
             headDiscs.push_back({h.centreMm, options.anchorBoreDiameterMm > 0 ? options.anchorHeadDiameterMm / 2 : h.radiusMm});
+        auto onHead = [&](cv::Point2d p) {
+            return std::any_of(headDiscs.begin(), headDiscs.end(),
+                               [&](const PlateDisc &h) { return cv::norm(p - h.centreMm) < h.radiusMm; });
+        };
         // Ink a lab would choose is at most about 60 % of the plate's brightness in grey (black
         // on any plate; blue, red or green on a pale one or on tissue); the refinement then asks
         // for 75 %. A grainy plate (tissue) raises the noise, hence only 3 sigmas.
         const CandidateContrast dotContrast{0.2, 3.0};
         std::vector<cv::Point2d> dotCandidates;
-        for (const cv::Point2d rough : findBlobCandidatesMm(view, BlobKind::DarkDot, options.targetDotDiameterMm, dotContrast)) {
-            const bool onHead = std::any_of(headDiscs.begin(), headDiscs.end(), [&](const PlateDisc &h) {
-                return cv::norm(rough - h.centreMm) < h.radiusMm;
-            });
-            if (!onHead && !onMarkerPaper(rough, options))
+        std::vector<BlobCandidate> dotRegions;
+        for (const cv::Point2d rough :
+             findBlobCandidatesMm(view, BlobKind::DarkDot, options.targetDotDiameterMm, dotContrast, &dotRegions)) {
+            if (!onHead(rough) && !onMarkerPaper(rough, options))
                 dotCandidates.push_back(rough);
         }
-        const std::vector<RefinedBlob> dots = locateBlobs(gray, frame, dotCandidates, BlobKind::DarkDot,
-                                                          options.targetDotDiameterMm, 0.0, headDiscs);
+        std::erase_if(dotRegions, [&](const BlobCandidate &r) { return onHead(r.centreMm) || onMarkerPaper(r.centreMm, options); });
+        d.dots.regions = static_cast<int>(dotRegions.size());
+        const LocatedBlobs locatedDots = locateBlobs(gray, frame, dotCandidates, BlobKind::DarkDot,
+                                                     options.targetDotDiameterMm, 0.0, headDiscs);
+        countStages(locatedDots, d.dots);
+        recordCandidates(d, view, dotRegions, Search::Dot);
+        recordFitted(d, view, locatedDots, dotCandidates, std::vector<Search>(dotCandidates.size(), Search::Dot),
+                     dotRegions, {}, options.targetDotDiameterMm);
+        const std::vector<RefinedBlob> &dots = locatedDots.blobs;
         if (dots.empty())
-            return Error{format("no target dots found: no dark {} mm dot off the marker and the anchor heads "
-                                "(a dot under a head cannot be seen: give the targets from the plan)",
-                                options.targetDotDiameterMm)};
-        for (const auto &d : dots)
-            targetsMm.push_back(d.centreMm);
+            return failed(format("no target dots found: no dark {} mm dot off the marker and the anchor heads "
+                                 "(a dot under a head cannot be seen: give the targets from the plan)",
+                                 options.targetDotDiameterMm));
+        for (const auto &dot : dots)
+            targetsMm.push_back(dot.centreMm);
         targetsMm = sortedByPlateXY(std::move(targetsMm));
     }
     if (options.expectedTargetCount > 0 && static_cast<int>(targetsMm.size()) != options.expectedTargetCount)
-        return Error{format("found {} target dots, expected {}{}", targetsMm.size(), options.expectedTargetCount,
+        return failed(format("found {} target dots, expected {}{}", targetsMm.size(), options.expectedTargetCount,
                             static_cast<int>(targetsMm.size()) < options.expectedTargetCount
                                 ? " (a dot under an anchor head cannot be seen: give the targets from the plan)"
-                                : "")};
+                                : ""));
 
     std::vector<RefinedBlob> sortedHeads = heads;
     std::sort(sortedHeads.begin(), sortedHeads.end(), [](const RefinedBlob &a, const RefinedBlob &b) {
@@ -305,8 +422,8 @@ Result<ImplantMeasurement> measure(const cv::Mat &photo, const MeasureOptions &o
             m.unmatchedTargets.push_back(t);
     }
     if (m.errors.empty())
-        return Error{format("none of the {} anchor heads lies within {} mm of one of the {} targets",
-                            anchorsMm.size(), options.maxMatchDistanceMm, targetsMm.size())};
+        return failed(format("none of the {} anchor heads lies within {} mm of one of the {} targets",
+                             anchorsMm.size(), options.maxMatchDistanceMm, targetsMm.size()));
 
     // The figures are over the certain anchors; the uncertain ones are counted apart (all
     // of them are in the figures only when none is certain, and then every one is flagged).
@@ -337,10 +454,14 @@ constexpr std::uintmax_t kMaxPhotoFileBytes = 256ull << 20;
 
 } // namespace
 
-Result<ImplantMeasurement> measureImplants(const cv::Mat &photo, const MeasureOptions &options)
+Result<ImplantMeasurement> measureImplants(const cv::Mat &photo, const MeasureOptions &options,
+                                           MeasureDiagnostics *diagnostics)
 {
+    MeasureDiagnostics local;
+    MeasureDiagnostics &d = diagnostics ? *diagnostics : local;
+    d = {};
     try {
-        return measure(photo, options);
+        return measure(photo, options, d);
     } catch (const cv::Exception &e) {
         return Error{format("OpenCV failed while measuring the photo: {}", e.what())};
     } catch (const std::exception &e) {

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "implantmeasurement.h"
+#include "measurediagnostics.h"
 #include "measureoptions.h"
 
 #include "core/result.h"
@@ -18,8 +19,11 @@ namespace coil::vision {
 /// are found, located to sub-pixel accuracy on the full-resolution photo and paired by the
 /// options' rule. An error, never a guess, when the photo is empty, the marker or every
 /// anchor is missing, no target is found, no anchor lies near a target, or the counts differ
-/// from the expected ones. Does not throw.
-Result<ImplantMeasurement> measureImplants(const cv::Mat &photo, const MeasureOptions &options);
+/// from the expected ones; such an error ends with what was found ("; found: ",
+/// MeasureDiagnostics::summary). `diagnostics`, when given, receives what the measurement
+/// found on its way, whether it succeeded or not. Does not throw.
+Result<ImplantMeasurement> measureImplants(const cv::Mat &photo, const MeasureOptions &options,
+                                           MeasureDiagnostics *diagnostics = nullptr);
 
 /// Reads a photo file (any format imgcodecs reads) as 8-bit BGR. Errors name the file and
 /// say whether it is missing, not an image, or corrupt.

@@ -630,6 +630,82 @@ private slots:
         }
     }
 
+    // GIVEN the pale-plate photo (tests/data/reports), measured with its marker's size and
+    //       with a wrong one (12 mm, 20 mm: at 20 mm no head is of the size)
+    // WHEN `measure --debug DIR` runs
+    // THEN both write the top view, the candidate map and candidates.json (every candidate
+    //      with its position, size, contrast and reason); the failure exits 2 with one line
+    //      that says what it found; a DIR that is a file, a FIFO, a device or in no folder
+    //      is refused (exit 2, naming it) before anything is written.
+    void measureDebugWritesWhatWasFound()
+    {
+        QTemporaryDir dir;
+        const QString photo = QStringLiteral(COILPILOT_SOURCE_DIR "/tests/data/reports/pale-plate.jpg");
+        const QString report = dir.filePath(QStringLiteral("r.json"));
+        const QString good = dir.filePath(QStringLiteral("good"));
+        Run r = run({QStringLiteral("measure"), photo, QStringLiteral("--marker-mm"), QStringLiteral("12"),
+                     QStringLiteral("--report"), report, QStringLiteral("--debug"), good});
+        QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+        auto readJson = [](const QString &path) {
+            QFile f(path);
+            return f.open(QIODevice::ReadOnly) ? QJsonDocument::fromJson(f.readAll()).object() : QJsonObject();
+        };
+        for (const char *name : {"topview.png", "candidates.png"}) {
+            QImage image(good + QLatin1Char('/') + QLatin1String(name));
+            QVERIFY2(!image.isNull() && image.width() > 100, name);
+        }
+        QJsonObject candidates = readJson(good + QStringLiteral("/candidates.json"));
+        QCOMPARE(candidates.value(QStringLiteral("heads")).toObject().value(QStringLiteral("found")).toInt(), 9);
+        QVERIFY(candidates.value(QStringLiteral("markerSidePx")).toDouble() > 100);
+        QVERIFY(candidates.value(QStringLiteral("candidates")).toArray().size() >= 18);
+        QCOMPARE(readJson(report).value(QStringLiteral("diagnostics")).toObject().value(QStringLiteral("heads")).toObject()
+                     .value(QStringLiteral("found")).toInt(), 9);
+
+        const QString bad = dir.filePath(QStringLiteral("bad"));
+        r = run({QStringLiteral("measure"), photo, QStringLiteral("--marker-mm"), QStringLiteral("20"),
+                 QStringLiteral("--debug"), bad});
+        QCOMPARE(r.exitCode, 2);
+        QVERIFY2(r.out.isEmpty(), qPrintable(r.out));
+        QCOMPARE(r.err.count(QLatin1Char('\n')), 1);
+        for (const char *part : {"no anchor heads found", "; found: marker ", " px, edge fit ", "heads: ", " 0 kept",
+                                 "grey levels above the plate"})
+            QVERIFY2(r.err.contains(QLatin1String(part)), qPrintable(r.err));
+        candidates = readJson(bad + QStringLiteral("/candidates.json"));
+        const QJsonArray list = candidates.value(QStringLiteral("candidates")).toArray();
+        QVERIFY(!list.isEmpty());
+        for (const auto &c : list) {
+            const QJsonObject o = c.toObject();
+            QVERIFY(!o.value(QStringLiteral("accepted")).toBool());
+            QVERIFY(!o.value(QStringLiteral("reason")).toString().isEmpty());
+            QCOMPARE(o.value(QStringLiteral("centrePx")).toArray().size(), 2);
+            QCOMPARE(o.value(QStringLiteral("centreMm")).toArray().size(), 2);
+            QVERIFY(o.contains(QStringLiteral("areaMm2")) && o.contains(QStringLiteral("contrastLevels")));
+        }
+        QVERIFY(QFileInfo::exists(bad + QStringLiteral("/topview.png")));
+        QVERIFY(QFileInfo::exists(bad + QStringLiteral("/candidates.png")));
+
+        const QString file = dir.filePath(QStringLiteral("a-file"));
+        QFile f(file);
+        QVERIFY(f.open(QIODevice::WriteOnly));
+        f.close();
+        const QString fifo = dir.filePath(QStringLiteral("fifo"));
+        QCOMPARE(::mkfifo(QFile::encodeName(fifo).constData(), 0644), 0);
+        const QString nowhere = dir.filePath(QStringLiteral("no/such/folder"));
+        const QString refusedReport = dir.filePath(QStringLiteral("refused.json"));
+        for (const QString &debug : {file, fifo, QStringLiteral("/dev/null"), nowhere}) {
+            r = coil::clitest::runCoilpilot({QStringLiteral("measure"), photo, QStringLiteral("--marker-mm"),
+                                             QStringLiteral("12"), QStringLiteral("--report"), refusedReport,
+                                             QStringLiteral("--debug"), debug}, 30000);
+            QCOMPARE(r.exitCode, 2);
+            QVERIFY2(r.err.startsWith(QStringLiteral("coilpilot measure: ") + debug + QStringLiteral(": cannot write: ")),
+                     qPrintable(r.err));
+            QCOMPARE(r.err.count(QLatin1Char('\n')), 1);
+            QVERIFY(!QFileInfo::exists(refusedReport));
+        }
+        QCOMPARE(QFileInfo(file).size(), 0);
+        QVERIFY(!QFileInfo::exists(dir.filePath(QStringLiteral("no"))));
+    }
+
     void traceIsDeterministicForASeed()
     {
         QTemporaryDir dir;

@@ -415,3 +415,67 @@ TEST(PlatePhoto, PalePlateReportMeasuresWithinTheTruth)
     EXPECT_LE(*std::max_element(deltas.begin(), deltas.end()), 0.05);
     EXPECT_LE(median(deltas), 0.02);
 }
+
+// GIVEN a photo whose marker is seen but that has no anchor heads, and one that measures
+// WHEN each is measured with diagnostics
+// THEN the failure's error ends with what was found (the marker's side and edge fit, the
+//      heads' counts through the tests, the brightest candidates against the plate's noise),
+//      and the diagnostics hold the top view and the candidates with their verdicts; the
+//      measured photo's nine heads are accepted candidates, its counts end in nine heads and
+//      six dots, and the candidate map shows them in green.
+TEST(PlatePhoto, DiagnosticsSayWhatWasFound)
+{
+    TruthScene empty = makeTruthScene(4);
+    empty.scene.anchorsMm.clear();
+    empty.intendedTarget.clear();
+    const auto blank = renderSyntheticPlatePhoto(empty.scene);
+    ASSERT_TRUE(blank.ok()) << blank.error();
+    MeasureDiagnostics d;
+    const auto failed = measureImplants(blank.value().image, MeasureOptions{}, &d);
+    ASSERT_FALSE(failed.ok());
+    const std::string &why = failed.error();
+    EXPECT_NE(why.find("no anchor heads found"), std::string::npos) << why;
+    EXPECT_NE(why.find("; found: marker "), std::string::npos) << why;
+    EXPECT_NE(why.find(" px, edge fit "), std::string::npos) << why;
+    EXPECT_NE(why.find("heads: "), std::string::npos) << why;
+    EXPECT_NE(why.find(" 0 kept"), std::string::npos) << why;
+    EXPECT_EQ(why.find('\n'), std::string::npos);
+    std::printf("%s\n", why.c_str());
+    EXPECT_TRUE(d.markerFound);
+    EXPECT_GT(d.markerSidePx, 50);
+    EXPECT_LT(d.markerEdgeResidualPx, 0.5);
+    EXPECT_FALSE(d.topView.empty());
+    EXPECT_EQ(d.heads.found, 0);
+    EXPECT_FALSE(d.dotsSearched);
+    EXPECT_TRUE(std::none_of(d.candidates.begin(), d.candidates.end(), [](const CandidateDiagnostic &c) { return c.accepted; }));
+
+    TruthScene truth = makeTruthScene(4);
+    const SyntheticPlatePhoto photo = renderTruthScene(truth);
+    const auto m = measureImplants(photo.image, MeasureOptions{}, &d);
+    ASSERT_TRUE(m.ok()) << m.error();
+    EXPECT_EQ(d.heads.found, static_cast<int>(truth.scene.anchorsMm.size()));
+    EXPECT_GE(d.heads.candidates, d.heads.roundEdge);
+    EXPECT_GE(d.heads.roundEdge, d.heads.contrast);
+    EXPECT_GE(d.heads.contrast, d.heads.found);
+    EXPECT_TRUE(d.dotsSearched);
+    EXPECT_EQ(d.dots.found, static_cast<int>(m.value().targets.size()));
+    for (const cv::Point2d a : truth.scene.anchorsMm) {
+        EXPECT_TRUE(std::any_of(d.candidates.begin(), d.candidates.end(), [&](const CandidateDiagnostic &c) {
+            return c.accepted && c.search != CandidateDiagnostic::Search::Dot && cv::norm(c.centreMm - a) < 0.5;
+        })) << "no accepted candidate at " << a;
+    }
+    for (const auto &c : d.candidates)
+        EXPECT_EQ(c.accepted, c.reason.empty()) << c.reason;
+    const cv::Mat map = drawCandidateMap(d, 2.0, 1.5);
+    ASSERT_EQ(map.size(), d.topView.size());
+    ASSERT_EQ(map.type(), CV_8UC3);
+    const cv::Point2d head = (truth.scene.anchorsMm[0] - d.topViewOriginMm) / d.topViewMmPerPx;
+    const int r = static_cast<int>(std::lround(1.0 / d.topViewMmPerPx));
+    bool green = false;
+    for (int a = 0; a < 360 && !green; a += 5) {
+        const cv::Point p(static_cast<int>(head.x + r * std::cos(a * CV_PI / 180)), static_cast<int>(head.y + r * std::sin(a * CV_PI / 180)));
+        const cv::Vec3b v = map.at<cv::Vec3b>(p);
+        green = v[1] > 150 && v[2] < 100 && v[0] < 100;
+    }
+    EXPECT_TRUE(green) << "no green circle around the first head";
+}
