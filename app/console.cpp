@@ -30,6 +30,30 @@ namespace coil::app {
 
 namespace {
 
+// What the diagnostics show: the images, the summary line, the rejected candidates.
+ui::MeasureDiagnosticsView diagnosticsView(const vision::MeasureDiagnostics &d)
+{
+    ui::MeasureDiagnosticsView view;
+    const DiagnosticImages images = diagnosticImages(d);
+    if (!images.topView.empty())
+        view.topView = QImage(images.topView.data, images.topView.cols, images.topView.rows, int(images.topView.step),
+                              QImage::Format_Grayscale8).copy();
+    if (!images.candidateMap.empty())
+        view.candidateMap = QImage(images.candidateMap.data, images.candidateMap.cols, images.candidateMap.rows,
+                                   int(images.candidateMap.step), QImage::Format_BGR888).copy();
+    view.summary = QString::fromStdString(d.summary());
+    for (const auto &c : d.candidates) {
+        if (c.accepted)
+            continue;
+        const char *search = c.search == vision::CandidateDiagnostic::Search::Dot    ? "dot"
+                             : c.search == vision::CandidateDiagnostic::Search::Bore ? "bore"
+                                                                                     : "head";
+        view.rejected.push_back({QLatin1String(search), c.centreViewPx.x, c.centreViewPx.y, c.centreMm.x, c.centreMm.y,
+                                 c.areaMm2, c.contrastLevels, QString::fromStdString(c.reason)});
+    }
+    return view;
+}
+
 constexpr int kPathPoints = 500;
 
 /// A CT → base transform for the session: the rows of its linear part, then its translation.
@@ -383,12 +407,16 @@ ui::MeasureDialog *ConsoleController::openMeasureDialog()
     connect(dialog, &ui::MeasureDialog::measureRequested, this, [this](const ui::MeasureRequestView &view) {
         const MeasureRequest request{view.imagePath, view.markerSideMm, view.targetsPath, view.calibrationPath};
         const std::uint64_t job = ++m_measureJob;
-        auto *watcher = new QFutureWatcher<Result<MeasureResult>>(this);
+        using Measured = std::pair<Result<MeasureResult>, vision::MeasureDiagnostics>;
+        auto *watcher = new QFutureWatcher<Measured>(this);
         connect(watcher, &QFutureWatcherBase::finished, this, [this, watcher, job, request] {
             watcher->deleteLater();
             if (job != m_measureJob)
                 return; // a newer photo replaced this one
-            Result<MeasureResult> result = watcher->result();
+            Measured measured = watcher->result();
+            Result<MeasureResult> &result = measured.first;
+            if (m_measureDialog && measured.second.markerFound)
+                m_measureDialog->setDiagnostics(diagnosticsView(measured.second));
             if (!result) {
                 if (m_measureDialog)
                     m_measureDialog->showError(QString::fromStdString(result.error()));
@@ -422,7 +450,11 @@ ui::MeasureDialog *ConsoleController::openMeasureDialog()
             m_lastMeasurement = std::move(result).value(); // `m` refers into it: last
             m_lastMeasureRequest = request;
         });
-        watcher->setFuture(QtConcurrent::run([request] { return measurePhoto(request); }));
+        watcher->setFuture(QtConcurrent::run([request] {
+            vision::MeasureDiagnostics diagnostics;
+            auto result = measurePhoto(request, &diagnostics);
+            return Measured{std::move(result), std::move(diagnostics)};
+        }));
     });
     connect(dialog, &ui::MeasureDialog::saveReportRequested, this, [this](const QString &path) {
         if (!m_lastMeasurement)

@@ -983,6 +983,50 @@
         <extracomment>a point on the plate, x and y; German and Spanish write decimal commas, so not &quot;, &quot;</extracomment>
         <translation>%1; %2</translation>
     </message>
+    <message>
+        <source>Show diagnostics…</source>
+        <translation>Diagnose anzeigen…</translation>
+    </message>
+    <message>
+        <source>Measurement diagnostics</source>
+        <translation>Diagnose der Messung</translation>
+    </message>
+    <message>
+        <source>Candidates</source>
+        <translation>Kandidaten</translation>
+    </message>
+    <message>
+        <source>Top view</source>
+        <translation>Draufsicht</translation>
+    </message>
+    <message>
+        <source>Search</source>
+        <translation>Suche</translation>
+    </message>
+    <message>
+        <source>Top view (px)</source>
+        <translation>Draufsicht (px)</translation>
+    </message>
+    <message>
+        <source>Plate (mm)</source>
+        <translation>Platte (mm)</translation>
+    </message>
+    <message>
+        <source>Area (mm²)</source>
+        <translation>Fläche (mm²)</translation>
+    </message>
+    <message>
+        <source>Contrast (grey levels)</source>
+        <translation>Kontrast (Graustufen)</translation>
+    </message>
+    <message>
+        <source>Reason</source>
+        <translation>Grund</translation>
+    </message>
+    <message>
+        <source>Rejected (%1)</source>
+        <translation>Verworfen (%1)</translation>
+    </message>
 </context>
 <context>
     <name>coil::ui::MessageLogModel</name>

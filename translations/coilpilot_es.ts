@@ -984,6 +984,50 @@ EMERGENCIA</translation>
         <extracomment>a point on the plate, x and y; German and Spanish write decimal commas, so not &quot;, &quot;</extracomment>
         <translation>%1; %2</translation>
     </message>
+    <message>
+        <source>Show diagnostics…</source>
+        <translation>Mostrar diagnóstico…</translation>
+    </message>
+    <message>
+        <source>Measurement diagnostics</source>
+        <translation>Diagnóstico de la medición</translation>
+    </message>
+    <message>
+        <source>Candidates</source>
+        <translation>Candidatos</translation>
+    </message>
+    <message>
+        <source>Top view</source>
+        <translation>Vista superior</translation>
+    </message>
+    <message>
+        <source>Search</source>
+        <translation>Búsqueda</translation>
+    </message>
+    <message>
+        <source>Top view (px)</source>
+        <translation>Vista superior (px)</translation>
+    </message>
+    <message>
+        <source>Plate (mm)</source>
+        <translation>Placa (mm)</translation>
+    </message>
+    <message>
+        <source>Area (mm²)</source>
+        <translation>Área (mm²)</translation>
+    </message>
+    <message>
+        <source>Contrast (grey levels)</source>
+        <translation>Contraste (niveles de gris)</translation>
+    </message>
+    <message>
+        <source>Reason</source>
+        <translation>Motivo</translation>
+    </message>
+    <message>
+        <source>Rejected (%1)</source>
+        <translation>Descartados (%1)</translation>
+    </message>
 </context>
 <context>
     <name>coil::ui::MessageLogModel</name>

@@ -12,6 +12,7 @@
 #include <QLineEdit>
 #include <QPushButton>
 #include <QScrollArea>
+#include <QTabWidget>
 #include <QTableWidget>
 #include <QVBoxLayout>
 
@@ -99,6 +100,10 @@ MeasureDialog::MeasureDialog(QWidget *parent) : QDialog(parent)
     m_saveReport->setObjectName(QStringLiteral("saveMeasureReport"));
     m_saveOverlay = buttons->addButton(QString(), QDialogButtonBox::ActionRole);
     m_saveOverlay->setObjectName(QStringLiteral("saveMeasureOverlay"));
+    m_showDiagnostics = buttons->addButton(QString(), QDialogButtonBox::ActionRole);
+    m_showDiagnostics->setObjectName(QStringLiteral("showMeasureDiagnostics"));
+    m_showDiagnostics->setEnabled(false);
+    connect(m_showDiagnostics, &QPushButton::clicked, this, [this] { showDiagnostics(); });
     m_saveReport->setEnabled(false);
     m_saveOverlay->setEnabled(false);
     connect(buttons, &QDialogButtonBox::rejected, this, &QDialog::reject);
@@ -137,6 +142,7 @@ void MeasureDialog::retranslate()
         {tr("Anchor"), tr("Target"), tr("Error (mm)"), tr("Anchor x, y (mm)"), tr("Target x, y (mm)")});
     m_saveReport->setText(tr("Save report…"));
     m_saveOverlay->setText(tr("Save overlay…"));
+    m_showDiagnostics->setText(tr("Show diagnostics…"));
     if (m_implanted > 0)
         m_session->setText(tr("Anchors implanted in this session: %1. The measurement is kept with them.")
                                .arg(m_implanted));
@@ -175,6 +181,8 @@ void MeasureDialog::measure(const MeasureRequestView &r)
         showError(tr("Choose a photo of the plate first."));
         return;
     }
+    m_diagnostics.reset();
+    m_showDiagnostics->setEnabled(false);
     setBusy(true);
     emit measureRequested(r);
 }
@@ -231,6 +239,69 @@ void MeasureDialog::showSummary()
         m_table->setItem(i, 3, cell(point.arg(mm(r.anchorXMm), mm(r.anchorYMm))));
         m_table->setItem(i, 4, cell(point.arg(mm(r.targetXMm), mm(r.targetYMm))));
     }
+}
+
+void MeasureDialog::setDiagnostics(const MeasureDiagnosticsView &view)
+{
+    m_diagnostics = view;
+    m_showDiagnostics->setEnabled(true);
+}
+
+QDialog *MeasureDialog::showDiagnostics()
+{
+    if (!m_diagnostics)
+        return nullptr;
+    const MeasureDiagnosticsView &d = *m_diagnostics;
+    auto *dialog = new QDialog(this);
+    dialog->setObjectName(QStringLiteral("measureDiagnostics"));
+    dialog->setAttribute(Qt::WA_DeleteOnClose);
+    dialog->setWindowTitle(tr("Measurement diagnostics"));
+    auto *layout = new QVBoxLayout(dialog);
+    auto *summary = new QLabel(d.summary);
+    summary->setObjectName(QStringLiteral("diagnosticsSummary"));
+    summary->setWordWrap(true);
+    summary->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    layout->addWidget(summary);
+    auto *tabs = new QTabWidget;
+    tabs->setObjectName(QStringLiteral("diagnosticsTabs"));
+    auto imageTab = [&](const QImage &image, const char *name) {
+        auto *label = new QLabel;
+        label->setObjectName(QLatin1String(name));
+        label->setAlignment(Qt::AlignCenter);
+        label->setPixmap(QPixmap::fromImage(image));
+        auto *scroll = new QScrollArea;
+        scroll->setWidget(label);
+        return scroll;
+    };
+    tabs->addTab(imageTab(d.candidateMap, "diagnosticsCandidateMap"), tr("Candidates"));
+    tabs->addTab(imageTab(d.topView, "diagnosticsTopView"), tr("Top view"));
+    auto *table = new QTableWidget(int(d.rejected.size()), 6);
+    table->setObjectName(QStringLiteral("diagnosticsRejected"));
+    table->setHorizontalHeaderLabels({tr("Search"), tr("Top view (px)"), tr("Plate (mm)"), tr("Area (mm²)"),
+                                      tr("Contrast (grey levels)"), tr("Reason")});
+    table->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+    table->horizontalHeader()->setStretchLastSection(true);
+    table->verticalHeader()->hide();
+    const QString point = tr("%1, %2", "x, y");
+    for (int i = 0; i < int(d.rejected.size()); ++i) {
+        const auto &r = d.rejected[std::size_t(i)];
+        table->setItem(i, 0, cell(r.search));
+        table->setItem(i, 1, cell(point.arg(mm(r.xPx, 1), mm(r.yPx, 1))));
+        table->setItem(i, 2, cell(point.arg(mm(r.xMm), mm(r.yMm))));
+        table->setItem(i, 3, cell(mm(r.areaMm2)));
+        table->setItem(i, 4, cell(mm(r.contrastLevels, 1)));
+        auto *reason = cell(r.reason);
+        reason->setTextAlignment(Qt::AlignLeft | Qt::AlignVCenter);
+        table->setItem(i, 5, reason);
+    }
+    tabs->addTab(table, tr("Rejected (%1)").arg(d.rejected.size()));
+    layout->addWidget(tabs, 1);
+    auto *buttons = new QDialogButtonBox(QDialogButtonBox::Close);
+    connect(buttons, &QDialogButtonBox::rejected, dialog, &QDialog::reject);
+    layout->addWidget(buttons);
+    dialog->resize(900, 760);
+    dialog->show();
+    return dialog;
 }
 
 void MeasureDialog::setImplantedAnchors(int count)

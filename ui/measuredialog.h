@@ -43,6 +43,23 @@ struct MeasurementView {
     double meanErrorMm = 0.0, medianErrorMm = 0.0, minErrorMm = 0.0, maxErrorMm = 0.0;
 };
 
+/// What a measurement found on its way, as the diagnostics show it (value type; the app
+/// fills it from core/vision).
+struct MeasureDiagnosticsView {
+    struct Rejected {
+        QString search; ///< "head", "bore" or "dot"
+        double xPx = 0.0, yPx = 0.0; ///< in the top view
+        double xMm = 0.0, yMm = 0.0;
+        double areaMm2 = 0.0;
+        double contrastLevels = 0.0;
+        QString reason;
+    };
+    QImage topView;
+    QImage candidateMap; ///< green accepted, red rejected after the search, grey by it
+    QString summary;     ///< the one line a failure's error ends with
+    std::vector<Rejected> rejected;
+};
+
 /// Measure implants: opens a top-view photo of the plate, asks the app to measure it
 /// (signals; the measurement runs off the GUI thread), and shows the overlay with the
 /// numbered matches and the table of errors. GUI thread.
@@ -58,6 +75,11 @@ public:
     /// A line under the summary: how many anchors this session implanted (the measurement
     /// is kept with them).
     void setImplantedAnchors(int count);
+    /// What the last measurement found (its top view, candidate map and rejected
+    /// candidates): "Show diagnostics" opens them. Cleared by each measure().
+    void setDiagnostics(const MeasureDiagnosticsView &view);
+    /// Opens the diagnostics (what "Show diagnostics" does); nullptr when there are none.
+    QDialog *showDiagnostics();
     bool busy() const { return m_busy; }
 
 signals:
@@ -92,6 +114,8 @@ private:
     QTableWidget *m_table;
     QPushButton *m_saveReport;
     QPushButton *m_saveOverlay;
+    QPushButton *m_showDiagnostics;
+    std::optional<MeasureDiagnosticsView> m_diagnostics;
     bool m_busy = false;
     int m_implanted = -1; ///< negative: not told
     std::optional<MeasurementView> m_result; ///< what the summary and the table show

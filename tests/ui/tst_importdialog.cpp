@@ -206,6 +206,61 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(summary->text().contains(QStringLiteral("notes.png")), 5000);
     }
 
+    // GIVEN a plate photo that measures and the same photo measured with a wrong marker size
+    //       (no head is of the size then)
+    // WHEN each is measured in the Measure dialog and "Show diagnostics" is pressed
+    // THEN a dialog shows the candidate map, the top view and the rejected candidates with
+    //      their reasons; for the failure, its summary says what was found and every head
+    //      candidate is listed as rejected.
+    void measureDialogShowsDiagnostics()
+    {
+        Console c;
+        QTemporaryDir dir;
+        vision::SyntheticPlateScene scene;
+        scene.targetsMm = {{30.0, 0.0}, {24.0, 10.0}, {24.0, -10.0}};
+        scene.anchorsMm = {{31.4, 0.0}, {24.0, 12.0}, {21.4, -10.0}};
+        scene.viewCentreMm = {18.0, 0.0};
+        scene.pxPerMm = 20.0;
+        auto photo = vision::renderSyntheticPlatePhoto(scene);
+        QVERIFY(photo.ok());
+        const QString path = dir.filePath(QStringLiteral("plate.png"));
+        QVERIFY(app::writeOverlay(path, photo.value().image).ok());
+        ui::MeasureDialog *dialog = c.controller->openMeasureDialog();
+        QVERIFY(dialog);
+        auto *show = dialog->findChild<QPushButton *>(QStringLiteral("showMeasureDiagnostics"));
+        QVERIFY(show);
+        QVERIFY(!show->isEnabled());
+        for (const double markerMm : {20.0, 35.0}) {
+            dialog->measure({path, markerMm, QString(), QString()});
+            QVERIFY(!show->isEnabled());
+            QTRY_VERIFY_WITH_TIMEOUT(!dialog->busy(), 20000);
+            QTRY_VERIFY_WITH_TIMEOUT(show->isEnabled(), 5000);
+            show->click();
+            auto *diagnostics = dialog->findChild<QDialog *>(QStringLiteral("measureDiagnostics"));
+            QVERIFY(diagnostics);
+            QVERIFY(!diagnostics->findChild<QLabel *>(QStringLiteral("diagnosticsCandidateMap"))->pixmap().isNull());
+            QVERIFY(!diagnostics->findChild<QLabel *>(QStringLiteral("diagnosticsTopView"))->pixmap().isNull());
+            const QString summary = diagnostics->findChild<QLabel *>(QStringLiteral("diagnosticsSummary"))->text();
+            QVERIFY2(summary.startsWith(QStringLiteral("marker ")), qPrintable(summary));
+            auto *rejected = diagnostics->findChild<QTableWidget *>(QStringLiteral("diagnosticsRejected"));
+            QVERIFY(rejected);
+            for (int i = 0; i < rejected->rowCount(); ++i)
+                QVERIFY(!rejected->item(i, 5)->text().isEmpty());
+            if (markerMm == 20.0) {
+                QVERIFY2(summary.contains(QStringLiteral("3 kept")), qPrintable(summary));
+                QVERIFY(c.controller->lastMeasurement().has_value());
+            } else {
+                QVERIFY2(summary.contains(QStringLiteral(" 0 kept")), qPrintable(summary));
+                QVERIFY(rejected->rowCount() > 0);
+                QVERIFY(dialog->findChild<QLabel *>(QStringLiteral("measureSummary"))->text().contains(QStringLiteral("; found: marker")));
+                QDir().mkpath(QStringLiteral(COILPILOT_ARTIFACT_DIR));
+                diagnostics->grab().save(QStringLiteral(COILPILOT_ARTIFACT_DIR "/measure-diagnostics.png"));
+            }
+            diagnostics->close();
+            QTRY_VERIFY(!dialog->findChild<QDialog *>(QStringLiteral("measureDiagnostics")));
+        }
+    }
+
     void anatomyIsReadInTheBackgroundAndReported()
     {
         Console c;
