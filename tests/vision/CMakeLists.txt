@@ -12,4 +12,5 @@ add_executable(tst_vision
 )
 target_link_libraries(tst_vision PRIVATE CoilPilot::vision GTest::gtest_main)
 gtest_discover_tests(tst_vision DISCOVERY_MODE PRE_TEST PROPERTIES LABELS unit)
-target_compile_definitions(tst_vision PRIVATE COILPILOT_TEST_DATA_DIR="${COILPILOT_TEST_DATA_DIR}")
+target_compile_definitions(tst_vision PRIVATE COILPILOT_TEST_DATA_DIR="${COILPILOT_TEST_DATA_DIR}"
+                                            COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -478,4 +479,135 @@ TEST(PlatePhoto, DiagnosticsSayWhatWasFound)
         green = v[1] > 150 && v[2] < 100 && v[0] < 100;
     }
     EXPECT_TRUE(green) << "no green circle around the first head";
+}
+
+// GIVEN random plate scene 13 (tissue, blotchy and grainy), one of whose heads the fit doubts
+// WHEN it is measured
+// THEN that head is flagged uncertain with its reasons, counted apart (uncertainCount), its
+//      error marked uncertain and kept out of the figures (which are over the certain ones),
+//      and the overlay draws it amber while the certain heads are not.
+TEST(PlatePhoto, UncertainAnchorIsFlaggedAndKeptOutOfTheFigures)
+{
+    const RandomPlateScene r = randomPlateScene(13);
+    const auto photo = renderSyntheticPlatePhoto(r.scene);
+    ASSERT_TRUE(photo.ok()) << photo.error();
+    MeasureOptions options;
+    options.markerSideMm = r.scene.markerSideMm;
+    if (r.targetsFromPlan)
+        options.planTargetsMm = r.scene.targetsMm;
+    const auto m = measureImplants(photo.value().image, options);
+    ASSERT_TRUE(m.ok()) << m.error();
+    const ImplantMeasurement &v = m.value();
+    ASSERT_EQ(v.anchorConfidence.size(), v.anchors.size());
+    const auto uncertain = static_cast<int>(std::count_if(v.anchorConfidence.begin(), v.anchorConfidence.end(),
+                                                          [](const AnchorConfidence &c) { return c.uncertain; }));
+    ASSERT_GE(uncertain, 1);
+    EXPECT_EQ(v.uncertainCount, uncertain);
+    EXPECT_EQ(v.certainCount + v.uncertainCount, static_cast<int>(v.errors.size()));
+    std::vector<double> certain;
+    for (const auto &e : v.errors) {
+        EXPECT_EQ(e.uncertain, v.anchorConfidence[e.anchorIndex].uncertain);
+        if (!e.uncertain)
+            certain.push_back(e.errorMm);
+    }
+    ASSERT_FALSE(certain.empty());
+    EXPECT_DOUBLE_EQ(v.maxErrorMm, *std::max_element(certain.begin(), certain.end()));
+    EXPECT_DOUBLE_EQ(v.minErrorMm, *std::min_element(certain.begin(), certain.end()));
+    EXPECT_NEAR(v.medianErrorMm, median(certain), 1e-12);
+
+    const auto overlay = drawImplantOverlay(photo.value().image, v);
+    ASSERT_TRUE(overlay.ok()) << overlay.error();
+    // Amber (BGR 0, 128, 255) on the ring around an anchor, within a few px of its centre.
+    auto amberNear = [&](cv::Point2d centre) {
+        const int reach = 40;
+        for (int y = std::max(0, int(centre.y) - reach); y < std::min(overlay.value().rows, int(centre.y) + reach); ++y)
+            for (int x = std::max(0, int(centre.x) - reach); x < std::min(overlay.value().cols, int(centre.x) + reach); ++x) {
+                const cv::Vec3b p = overlay.value().at<cv::Vec3b>(y, x);
+                if (p[0] < 60 && std::abs(p[1] - 128) < 40 && p[2] > 215)
+                    return true;
+            }
+        return false;
+    };
+    for (std::size_t a = 0; a < v.anchors.size(); ++a) {
+        std::string why;
+        for (const auto &reason : v.anchorConfidence[a].reasons)
+            why += reason + "; ";
+        if (v.anchorConfidence[a].uncertain) {
+            EXPECT_FALSE(why.empty());
+            EXPECT_TRUE(amberNear(v.anchors[a].centrePx)) << "uncertain anchor " << a + 1 << " (" << why << ") not amber";
+        }
+    }
+}
+
+// GIVEN a plan of 3 targets x 3 anchors (anchorsPerTarget) and a photo of its 9 heads
+// WHEN the plan is said to want 4 per target, then 3
+// THEN the first measurement warns that the photo shows 9 heads and the plan 12 (3 targets
+//      x 4) and records the planned count; the second warns of nothing.
+TEST(PlatePhoto, HeadCountOtherThanThePlansIsAWarning)
+{
+    TruthScene truth = makeTruthScene(6);
+    const SyntheticPlatePhoto photo = renderTruthScene(truth);
+    MeasureOptions options;
+    options.planTargetsMm = truth.scene.targetsMm;
+    options.matching = MatchRule::OptimalAssignment;
+    const int targets = static_cast<int>(truth.scene.targetsMm.size());
+    const int heads = static_cast<int>(truth.scene.anchorsMm.size());
+    ASSERT_EQ(heads % targets, 0);
+    options.anchorsPerTarget = heads / targets + 1;
+    options.plannedAnchorCount = targets * options.anchorsPerTarget;
+    const auto more = measureImplants(photo.image, options);
+    ASSERT_TRUE(more.ok()) << more.error();
+    EXPECT_EQ(more.value().plannedAnchorCount, targets * options.anchorsPerTarget);
+    ASSERT_EQ(more.value().warnings.size(), 1u);
+    EXPECT_EQ(more.value().warnings[0], "the photo shows " + std::to_string(heads) + " anchor heads, the plan " +
+                                            std::to_string(options.plannedAnchorCount) + " (" + std::to_string(targets) +
+                                            " targets x " + std::to_string(options.anchorsPerTarget) + ")");
+    options.anchorsPerTarget = heads / targets;
+    options.plannedAnchorCount = heads;
+    const auto same = measureImplants(photo.image, options);
+    ASSERT_TRUE(same.ok()) << same.error();
+    EXPECT_TRUE(same.value().warnings.empty());
+}
+
+// The example photos in resources/photos/ (README, photo conventions): random plate scenes
+// at fixed seeds, stored as JPEG of quality 90. COILPILOT_WRITE_EXAMPLES=DIR renders them
+// into DIR again.
+// GIVEN each example photo
+// WHEN it is measured with its marker's side
+// THEN every anchor is found and each error is within 0.02 mm of its truth.
+TEST(PlatePhoto, ExamplePhotosMeasureWithinTheirTruth)
+{
+    struct Example {
+        const char *name;
+        std::uint64_t seed;
+    };
+    const char *writeTo = std::getenv("COILPILOT_WRITE_EXAMPLES");
+    for (const Example &x : {Example{"pale-silicone", 20}, Example{"tissue", 24}, Example{"dim", 29}, Example{"dark", 27}}) {
+        const RandomPlateScene r = randomPlateScene(x.seed);
+        const std::string path = std::string(COILPILOT_SOURCE_DIR "/resources/photos/") + x.name + ".jpg";
+        if (writeTo) {
+            const auto photo = renderSyntheticPlatePhoto(r.scene);
+            ASSERT_TRUE(photo.ok()) << photo.error();
+            ASSERT_TRUE(cv::imwrite(std::string(writeTo) + "/" + x.name + ".jpg", photo.value().image,
+                                    {cv::IMWRITE_JPEG_QUALITY, 90}));
+            continue;
+        }
+        MeasureOptions options;
+        options.markerSideMm = r.scene.markerSideMm;
+        if (r.targetsFromPlan)
+            options.planTargetsMm = r.scene.targetsMm;
+        const auto m = measureImplantPhoto(path, options);
+        ASSERT_TRUE(m.ok()) << x.name << ": " << m.error();
+        EXPECT_EQ(m.value().anchors.size(), r.scene.anchorsMm.size()) << x.name;
+        for (std::size_t i = 0; i < r.scene.anchorsMm.size(); ++i) {
+            const cv::Point2d truth = r.scene.anchorsMm[i];
+            const cv::Point2d target = r.scene.targetsMm[r.intendedTarget[i]];
+            const auto e = std::find_if(m.value().errors.begin(), m.value().errors.end(), [&](const AnchorError &a) {
+                return cv::norm(a.anchorMm - truth) < 0.75 && cv::norm(a.targetMm - target) < 0.75;
+            });
+            ASSERT_NE(e, m.value().errors.end()) << x.name << ": anchor " << i + 1 << " not measured";
+            EXPECT_LE(std::abs(e->errorMm - cv::norm(truth - target)), 0.02) << x.name << ": anchor " << i + 1;
+        }
+        std::printf("%s (seed %llu): %s\n", x.name, static_cast<unsigned long long>(x.seed), r.description.c_str());
+    }
 }
