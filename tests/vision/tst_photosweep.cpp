@@ -13,8 +13,11 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <atomic>
 #include <map>
+#include <optional>
 #include <string>
+#include <thread>
 
 using namespace coil::vision;
 
@@ -29,6 +32,51 @@ std::pair<std::uint64_t, std::uint64_t> sweepSeeds()
     const auto dash = s.find('-');
     const std::uint64_t first = std::stoull(s.substr(0, dash));
     return {first, dash == std::string::npos ? first : std::stoull(s.substr(dash + 1))};
+}
+
+// One scene rendered and measured.
+struct SweepResult {
+    RandomPlateScene scene;
+    std::string renderError;
+    std::optional<coil::Result<ImplantMeasurement>> measured;
+};
+
+SweepResult renderAndMeasure(std::uint64_t seed, const char *writeTo)
+{
+    SweepResult out{randomPlateScene(seed), {}, std::nullopt};
+    const RandomPlateScene &r = out.scene;
+    const auto photo = renderSyntheticPlatePhoto(r.scene);
+    if (!photo.ok()) {
+        out.renderError = photo.error();
+        return out;
+    }
+    if (writeTo)
+        cv::imwrite(std::string(writeTo) + "/sweep-" + std::to_string(seed) + ".png", photo.value().image);
+    MeasureOptions options;
+    options.markerSideMm = r.scene.markerSideMm;
+    if (r.targetsFromPlan)
+        options.planTargetsMm = r.scene.targetsMm;
+    out.measured = measureImplants(photo.value().image, options);
+    return out;
+}
+
+// The scenes are independent: rendered and measured on every core (the checks that follow
+// run on the test's thread, in seed order).
+std::vector<SweepResult> sweep(std::uint64_t first, std::uint64_t last, const char *writeTo)
+{
+    std::vector<SweepResult> results(last - first + 1);
+    std::atomic<std::uint64_t> next{first};
+    std::vector<std::thread> workers;
+    const unsigned n = std::max(1u, std::thread::hardware_concurrency());
+    for (unsigned w = 0; w < n; ++w) {
+        workers.emplace_back([&] {
+            for (std::uint64_t seed = next++; seed <= last; seed = next++)
+                results[seed - first] = renderAndMeasure(seed, writeTo);
+        });
+    }
+    for (auto &t : workers)
+        t.join();
+    return results;
 }
 
 double median(std::vector<double> v)
@@ -55,17 +103,10 @@ TEST(PhotoSweep, RandomPlatesLightsAndCameras)
     double worstDelta = -1;
     std::string worstScene;
     std::map<std::string, std::vector<double>> byKind;
-    for (std::uint64_t seed = first; seed <= last; ++seed) {
-        const RandomPlateScene r = randomPlateScene(seed);
-        const auto photo = renderSyntheticPlatePhoto(r.scene);
-        ASSERT_TRUE(photo.ok()) << r.description << ": " << photo.error();
-        if (writeTo)
-            cv::imwrite(std::string(writeTo) + "/sweep-" + std::to_string(seed) + ".png", photo.value().image);
-        MeasureOptions options;
-        options.markerSideMm = r.scene.markerSideMm;
-        if (r.targetsFromPlan)
-            options.planTargetsMm = r.scene.targetsMm;
-        const auto m = measureImplants(photo.value().image, options);
+    for (const SweepResult &result : sweep(first, last, writeTo)) {
+        const RandomPlateScene &r = result.scene;
+        ASSERT_TRUE(result.renderError.empty()) << r.description << ": " << result.renderError;
+        const auto &m = *result.measured;
         if (!m.ok()) {
             ++failed;
             ADD_FAILURE() << r.description << ": " << m.error();
