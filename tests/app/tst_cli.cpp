@@ -706,6 +706,42 @@ private slots:
         QVERIFY(!QFileInfo::exists(dir.filePath(QStringLiteral("no"))));
     }
 
+    // GIVEN the pale-plate photo's nine targets (its truth) as a plan of 2 anchors per target
+    // WHEN it is measured with --targets
+    // THEN it measures (exit 0) and warns that the photo shows 9 heads and the plan 18
+    //      (9 targets x 2); the report records plannedAnchors 18 and the warning.
+    void measureWarnsOfAHeadCountOtherThanThePlans()
+    {
+        QTemporaryDir dir;
+        QFile truthFile(QStringLiteral(COILPILOT_SOURCE_DIR "/tests/data/reports/pale-plate-truth.json"));
+        QVERIFY(truthFile.open(QIODevice::ReadOnly));
+        QJsonArray targets;
+        for (const auto &a : QJsonDocument::fromJson(truthFile.readAll()).object().value(QStringLiteral("anchors")).toArray())
+            targets.append(a.toObject().value(QStringLiteral("targetMm")));
+        QCOMPARE(targets.size(), 9);
+        const QString plan = dir.filePath(QStringLiteral("plan.json"));
+        QFile f(plan);
+        QVERIFY(f.open(QIODevice::WriteOnly));
+        f.write(QJsonDocument(QJsonObject{{QStringLiteral("schema"), QStringLiteral("coilpilot.targets/1")},
+                                          {QStringLiteral("targetsMm"), targets},
+                                          {QStringLiteral("anchorsPerTarget"), 2}})
+                    .toJson());
+        f.close();
+        const QString report = dir.filePath(QStringLiteral("r.json"));
+        const Run r = run({QStringLiteral("measure"), QStringLiteral(COILPILOT_SOURCE_DIR "/tests/data/reports/pale-plate.jpg"),
+                           QStringLiteral("--marker-mm"), QStringLiteral("12"), QStringLiteral("--targets"), plan,
+                           QStringLiteral("--report"), report});
+        QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+        QVERIFY2(r.out.startsWith(QStringLiteral("measure: 9 anchors, 9 targets (from the plan)")), qPrintable(r.out));
+        const QString warning = QStringLiteral("the photo shows 9 anchor heads, the plan 18 (9 targets x 2)");
+        QVERIFY2(r.err.contains(QStringLiteral("coilpilot measure: warning: ") + warning), qPrintable(r.err));
+        QFile written(report);
+        QVERIFY(written.open(QIODevice::ReadOnly));
+        const QJsonObject o = QJsonDocument::fromJson(written.readAll()).object();
+        QCOMPARE(o.value(QStringLiteral("plannedAnchors")).toInt(), 18);
+        QCOMPARE(o.value(QStringLiteral("warnings")).toArray().first().toString(), warning);
+    }
+
     void traceIsDeterministicForASeed()
     {
         QTemporaryDir dir;
