@@ -6,8 +6,11 @@ add_executable(tst_vision
     tst_imageheader.cpp
     tst_opencvthreads.cpp
     tst_planfiles.cpp
+    tst_photosweep.cpp
     tst_platephoto.cpp
     tst_syntheticplatephoto.cpp
 )
 target_link_libraries(tst_vision PRIVATE CoilPilot::vision GTest::gtest_main)
 gtest_discover_tests(tst_vision DISCOVERY_MODE PRE_TEST PROPERTIES LABELS unit)
+target_compile_definitions(tst_vision PRIVATE COILPILOT_TEST_DATA_DIR="${COILPILOT_TEST_DATA_DIR}"
+                                            COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
