@@ -121,7 +121,8 @@ TraceResult trace(const devices::BenchProfile &profile, const std::vector<Eigen:
     Timestamp now{};
     EXPECT_TRUE(loop.connect(now).ok());
     EXPECT_TRUE(loop.setPath(path).ok());
-    while (!loop.sample().tipValid && now < 2s) {
+    // The tracker's first frames, and the plate watched long enough for its swept volume.
+    while ((!loop.sample().tipValid || !loop.tissue().valid) && now < 4s) {
         now += 1ms;
         loop.tick(now);
     }

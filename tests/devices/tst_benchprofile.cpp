@@ -216,23 +216,23 @@ TEST(BenchProfile, ARepeatedFieldIsRefusedWhereItIsNotTheLastOneRead)
     limits.replace("\"tools\":", "\"limits\": {\"maxPressureKPa\": 100},\n  \"tools\":");
     auto block = parseBenchProfile(limits, "bench.json");
     ASSERT_FALSE(block.ok());
-    EXPECT_EQ(block.error(), "bench.json: line 18, column 3: the member \"limits\" appears twice");
+    EXPECT_EQ(block.error(), "bench.json: line 19, column 3: the member \"limits\" appears twice");
 
     QByteArray pressure = defaultProfileJson();
     pressure.replace("\"tracker\": { \"driver\": \"sim\" },",
                      "\"tracker\": { \"driver\": \"sim\" },\n    \"pressure\": { \"driver\": \"serial\", \"port\": \"/dev/ttyACM0\" },");
     auto role = parseBenchProfile(pressure, "bench.json");
     ASSERT_FALSE(role.ok());
-    EXPECT_EQ(role.error(), "bench.json: line 23, column 5: devices: the member \"pressure\" appears twice");
+    EXPECT_EQ(role.error(), "bench.json: line 24, column 5: devices: the member \"pressure\" appears twice");
 }
 
 TEST(BenchProfile, WhatQtWouldReadTheStrictReaderRefusesToo)
 {
     QByteArray comma = defaultProfileJson();
-    comma.replace("\"standOffMm\": 6 }", "\"standOffMm\": 6, }");
+    comma.replace("\"standOffMm\": 8 }", "\"standOffMm\": 8, }");
     auto trailing = parseBenchProfile(comma, "bench.json");
     ASSERT_FALSE(trailing.ok());
-    EXPECT_EQ(trailing.error().rfind("bench.json: line 19, column ", 0), 0u) << trailing.error();
+    EXPECT_EQ(trailing.error().rfind("bench.json: line 20, column ", 0), 0u) << trailing.error();
     EXPECT_NE(trailing.error().find("plate: expected a quoted member name"), std::string::npos) << trailing.error();
 
     auto nan = parseBenchProfile(withField("limits", "maxPressureKPa", "NaN"), "bench.json");

@@ -270,11 +270,13 @@ ContactRun pushIntoThePlate(const Eigen::Vector3d &pressuresKPa, std::uint64_t s
 
 TEST(SimBench, ContactForceIsAResultOfPlateStiffnessAndTheSbasCompliance)
 {
-    // GIVEN the straight robot extended to touch the plate at its farthest point (z = 48)
+    // GIVEN the straight robot extended to touch the plate at its farthest point (z = 50 on
+    // the default bench: centre 46 mm, 8 mm stroke)
     const BenchProfile profile = defaultProfile();
     auto probe = makeBench();
     const double guideMm = profile.geometry.toolGuideMm;
-    const double lengthMm = 48.0 - guideMm;
+    const double farthestMm = profile.sim.plate.centreMm.z() + 0.5 * profile.sim.plate.strokeMm;
+    const double lengthMm = farthestMm - guideMm;
     const double kPa = probe->plantBalloon().pressureKPa(lengthMm).value();
     // WHEN the plate beats against it
     const ContactRun straight = pushIntoThePlate({kPa, kPa, kPa});
