@@ -30,6 +30,30 @@ namespace coil::app {
 
 namespace {
 
+// What the diagnostics show: the images, the summary line, the rejected candidates.
+ui::MeasureDiagnosticsView diagnosticsView(const vision::MeasureDiagnostics &d)
+{
+    ui::MeasureDiagnosticsView view;
+    const DiagnosticImages images = diagnosticImages(d);
+    if (!images.topView.empty())
+        view.topView = QImage(images.topView.data, images.topView.cols, images.topView.rows, int(images.topView.step),
+                              QImage::Format_Grayscale8).copy();
+    if (!images.candidateMap.empty())
+        view.candidateMap = QImage(images.candidateMap.data, images.candidateMap.cols, images.candidateMap.rows,
+                                   int(images.candidateMap.step), QImage::Format_BGR888).copy();
+    view.summary = QString::fromStdString(d.summary());
+    for (const auto &c : d.candidates) {
+        if (c.accepted)
+            continue;
+        const char *search = c.search == vision::CandidateDiagnostic::Search::Dot    ? "dot"
+                             : c.search == vision::CandidateDiagnostic::Search::Bore ? "bore"
+                                                                                     : "head";
+        view.rejected.push_back({QLatin1String(search), c.centreViewPx.x, c.centreViewPx.y, c.centreMm.x, c.centreMm.y,
+                                 c.areaMm2, c.contrastLevels, QString::fromStdString(c.reason)});
+    }
+    return view;
+}
+
 constexpr int kPathPoints = 500;
 
 /// A CT → base transform for the session: the rows of its linear part, then its translation.
@@ -96,6 +120,15 @@ ConsoleController::ConsoleController(const devices::BenchProfile &profile, std::
     connect(&window, &MainWindow::goToTargetRequested, this, [loop](int n) {
         QMetaObject::invokeMethod(loop, [loop, n] { loop->goToTarget(n); }, Qt::QueuedConnection);
     });
+    // The operator has read a clearance refusal and confirmed: the same, allowing contact.
+    connect(&window, &MainWindow::startTraceAllowingContactRequested, this,
+            queued(&ControlLoop::startTraceAllowingContact));
+    connect(&window, &MainWindow::goToTargetAllowingContactRequested, this, [loop](int n) {
+        QMetaObject::invokeMethod(loop, [loop, n] { loop->goToTargetAllowingContact(n); }, Qt::QueuedConnection);
+    });
+    connect(&window, &MainWindow::standOffRequested, this, [loop](double mm) {
+        QMetaObject::invokeMethod(loop, [loop, mm] { loop->setStandOffMm(mm); }, Qt::QueuedConnection);
+    });
     // The E-stop does not queue behind anything: a direct, thread-safe call.
     connect(&window, &MainWindow::emergencyStopRequested, this, [loop] { loop->emergencyStop(); });
     connect(&window, &MainWindow::procedureRequested, this, [loop](ProcedureState to) {
@@ -136,9 +169,11 @@ void ConsoleController::start()
 
 void ConsoleController::setPath(const FittedPath &path)
 {
-    m_window.setPath(path.pathMm, path.landmarksMm);
-    QMetaObject::invokeMethod(m_control.loop(), "setPath", Qt::QueuedConnection,
-                              Q_ARG(std::vector<Eigen::Vector3d>, path.pathMm));
+    m_window.setPath(path.pathMm, path.landmarksMm, path.curveLengthMm);
+    ControlLoop *loop = m_control.loop();
+    QMetaObject::invokeMethod(loop, [loop, goals = path.pathMm, landmarks = path.landmarksMm] {
+        loop->setPathAndLandmarks(goals, landmarks);
+    }, Qt::QueuedConnection);
 }
 
 void ConsoleController::record(const std::string &kind, const std::string &cause, const std::string &text,
@@ -383,12 +418,16 @@ ui::MeasureDialog *ConsoleController::openMeasureDialog()
     connect(dialog, &ui::MeasureDialog::measureRequested, this, [this](const ui::MeasureRequestView &view) {
         const MeasureRequest request{view.imagePath, view.markerSideMm, view.targetsPath, view.calibrationPath};
         const std::uint64_t job = ++m_measureJob;
-        auto *watcher = new QFutureWatcher<Result<MeasureResult>>(this);
+        using Measured = std::pair<Result<MeasureResult>, vision::MeasureDiagnostics>;
+        auto *watcher = new QFutureWatcher<Measured>(this);
         connect(watcher, &QFutureWatcherBase::finished, this, [this, watcher, job, request] {
             watcher->deleteLater();
             if (job != m_measureJob)
                 return; // a newer photo replaced this one
-            Result<MeasureResult> result = watcher->result();
+            Measured measured = watcher->result();
+            Result<MeasureResult> &result = measured.first;
+            if (m_measureDialog && measured.second.markerFound)
+                m_measureDialog->setDiagnostics(diagnosticsView(measured.second));
             if (!result) {
                 if (m_measureDialog)
                     m_measureDialog->showError(QString::fromStdString(result.error()));
@@ -422,7 +461,11 @@ ui::MeasureDialog *ConsoleController::openMeasureDialog()
             m_lastMeasurement = std::move(result).value(); // `m` refers into it: last
             m_lastMeasureRequest = request;
         });
-        watcher->setFuture(QtConcurrent::run([request] { return measurePhoto(request); }));
+        watcher->setFuture(QtConcurrent::run([request] {
+            vision::MeasureDiagnostics diagnostics;
+            auto result = measurePhoto(request, &diagnostics);
+            return Measured{std::move(result), std::move(diagnostics)};
+        }));
     });
     connect(dialog, &ui::MeasureDialog::saveReportRequested, this, [this](const QString &path) {
         if (!m_lastMeasurement)

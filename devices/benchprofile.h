@@ -28,14 +28,18 @@ struct SafetyLimits {
     double trackerTimeoutMs = 100.0;        ///< older tip data stops automatic motion
     double heartbeatPeriodMs = 50.0;        ///< to the pump controller
     double goalTimeoutS = 4.0;              ///< a goal not reached in this time is skipped
-    /// A tracker outage shorter than this resumes tracing by itself once three fresh
-    /// frames have come; a longer one waits for the operator. 0: always the operator.
+    /// A tracker outage shorter than this resumes tracing by itself once the tip data has
+    /// been fresh for 50 ms (three frames at 40 Hz, two at 20 Hz); a longer one waits for
+    /// the operator. 0: always the operator.
     double trackerAutoResumeMs = 1000.0;
     /// Contact is sensed through the SBA's compliance: force ≈ stiffness × how far the
     /// plate holds the tip back from where the model puts it. Above the limit the manual
     /// goal backs off and jogs toward the plate are refused (tissue damage: 5.5 N).
     double maxContactForceN = 2.5;
     double contactStiffnessNPerMm = 0.25;
+    /// Automatic motion (a trace, going to a target) keeps at least this far from the
+    /// plate's surface over its observed motion; a path that comes closer is refused.
+    double minTissueClearanceMm = 2.0;
 };
 
 /// The motile plate's anchor targets, in the plate's frame (z along its normal, toward the
@@ -44,7 +48,7 @@ struct PlateTargets {
     std::vector<Eigen::Vector3d> targetsMm{{12.0, 0.0, 0.0},
                                            {-6.0, 10.392304845413264, 0.0},
                                            {-6.0, -10.392304845413264, 0.0}}; ///< a 24 mm circle
-    double standOffMm = 6.0;
+    double standOffMm = 8.0; ///< from the mean plate: clear of its 8 mm stroke by 4 mm
 };
 
 /// The torque handle's calibration: Hall counts against a reference torque (an F/T sensor),
@@ -84,12 +88,14 @@ struct SimTrackerParams {
     double rateHz = 40.0;
     double noiseMm = 0.3;             ///< per axis, one sigma
     double orientationNoiseDeg = 0.2;
-    int latencyFrames = 1;
+    /// A frame is reported this long after it was captured (the Aurora's is about a
+    /// frame, 25 ms at 40 Hz).
+    double latencyMs = 25.0;
     double missingProbability = 0.01;
 };
 
 struct SimPlateParams {
-    Eigen::Vector3d centreMm{0.0, 0.0, 44.0}; ///< in {B}
+    Eigen::Vector3d centreMm{0.0, 0.0, 46.0}; ///< in {B}
     Eigen::Vector3d normal{0.0, 0.0, -1.0};   ///< toward the robot
     double strokeMm = 8.0;                    ///< peak to peak along the normal
     double beatsPerMinute = 60.0;

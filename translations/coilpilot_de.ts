@@ -834,6 +834,70 @@
         <source>Set up &amp;devices…</source>
         <translation>&amp;Geräte einrichten…</translation>
     </message>
+    <message>
+        <source>stand-off </source>
+        <translation>Abstand </translation>
+    </message>
+    <message>
+        <source> mm</source>
+        <translation> mm</translation>
+    </message>
+    <message>
+        <source>stand-off: as drawn</source>
+        <translation>Abstand: wie geplant</translation>
+    </message>
+    <message>
+        <source>Trace this far clear of the plate&apos;s swept volume: the path moves along the plate&apos;s normal at Start (0: as drawn)</source>
+        <translation>Mit diesem Abstand zum überstrichenen Volumen der Platte nachfahren: der Pfad wird beim Start entlang der Plattennormale verschoben (0: wie geplant)</translation>
+    </message>
+    <message>
+        <source>Clearance</source>
+        <translation>Freiraum</translation>
+    </message>
+    <message>
+        <source>watching the plate…</source>
+        <translation>Platte wird beobachtet…</translation>
+    </message>
+    <message>
+        <source>unchecked: no plate</source>
+        <translation>ungeprüft: keine Platte</translation>
+    </message>
+    <message>
+        <source>clear by %L1 mm</source>
+        <translation>frei mit %L1 mm</translation>
+    </message>
+    <message>
+        <source>%L1 clear</source>
+        <translation>%L1 frei</translation>
+    </message>
+    <message>
+        <source>%L1 within %L2 mm</source>
+        <translation>%L1 näher als %L2 mm</translation>
+    </message>
+    <message>
+        <source>%L1 inside</source>
+        <translation>%L1 im Volumen</translation>
+    </message>
+    <message>
+        <source>Too close to the tissue</source>
+        <translation>Zu nah am Gewebe</translation>
+    </message>
+    <message>
+        <source>Tracing was refused: the path comes too close to the plate&apos;s swept volume. Trace anyway, allowing contact?</source>
+        <translation>Nachfahren abgelehnt: der Pfad kommt dem von der Platte überstrichenen Volumen zu nahe. Trotzdem nachfahren und Kontakt zulassen?</translation>
+    </message>
+    <message>
+        <source>Going to target %1 was refused: it is too close to the plate&apos;s swept volume. Go anyway, allowing contact?</source>
+        <translation>Anfahren von Ziel %1 abgelehnt: es liegt zu nah am von der Platte überstrichenen Volumen. Trotzdem anfahren und Kontakt zulassen?</translation>
+    </message>
+    <message>
+        <source>Trace anyway</source>
+        <translation>Trotzdem nachfahren</translation>
+    </message>
+    <message>
+        <source>Go anyway</source>
+        <translation>Trotzdem anfahren</translation>
+    </message>
 </context>
 <context>
     <name>coil::ui::MeasureDialog</name>
@@ -982,6 +1046,50 @@
         <comment>x, y</comment>
         <extracomment>a point on the plate, x and y; German and Spanish write decimal commas, so not &quot;, &quot;</extracomment>
         <translation>%1; %2</translation>
+    </message>
+    <message>
+        <source>Show diagnostics…</source>
+        <translation>Diagnose anzeigen…</translation>
+    </message>
+    <message>
+        <source>Measurement diagnostics</source>
+        <translation>Diagnose der Messung</translation>
+    </message>
+    <message>
+        <source>Candidates</source>
+        <translation>Kandidaten</translation>
+    </message>
+    <message>
+        <source>Top view</source>
+        <translation>Draufsicht</translation>
+    </message>
+    <message>
+        <source>Search</source>
+        <translation>Suche</translation>
+    </message>
+    <message>
+        <source>Top view (px)</source>
+        <translation>Draufsicht (px)</translation>
+    </message>
+    <message>
+        <source>Plate (mm)</source>
+        <translation>Platte (mm)</translation>
+    </message>
+    <message>
+        <source>Area (mm²)</source>
+        <translation>Fläche (mm²)</translation>
+    </message>
+    <message>
+        <source>Contrast (grey levels)</source>
+        <translation>Kontrast (Graustufen)</translation>
+    </message>
+    <message>
+        <source>Reason</source>
+        <translation>Grund</translation>
+    </message>
+    <message>
+        <source>Rejected (%1)</source>
+        <translation>Verworfen (%1)</translation>
     </message>
 </context>
 <context>

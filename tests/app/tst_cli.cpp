@@ -6,6 +6,7 @@
 #include "emulators/handlefirmware.h"
 #include "emulators/pumpfirmware.h"
 
+#include "core/closedspline.h"
 #include "core/landmarkcsv.h"
 
 #include "../files/smalldisk.h"
@@ -396,7 +397,7 @@ private slots:
         const Run r = run({QStringLiteral("fit"), sample(), QStringLiteral("--out"), out});
         QCOMPARE(r.exitCode, 0);
         QCOMPARE(r.out.count(QLatin1Char('\n')), 1); // one summary line
-        QVERIFY2(r.out.startsWith(QStringLiteral("fit: 15 landmarks -> 500 points, perimeter 75.6")),
+        QVERIFY2(r.out.startsWith(QStringLiteral("fit: 15 landmarks -> 500 points, curve length 75.629 mm, polygon 75.6")),
                  qPrintable(r.out));
         QVERIFY(r.out.contains(QStringLiteral("(uniform knots; x,y,z text (.csv), no convention stated, LPS assumed)")));
 
@@ -426,6 +427,30 @@ private slots:
         const Run r = run(QStringList{QStringLiteral("fit"), sample()} + options);
         QCOMPARE(r.exitCode, 0);
         QVERIFY2(r.out.contains(expected), qPrintable(r.out));
+    }
+
+    void fitPrintsTheCurvesLengthNotThePolygons()
+    {
+        // At 40 points the polygon through the path cuts the bends: its perimeter is shorter
+        // than the curve. "perimeter" used to be the polygon's, printed as the path's length.
+        const Run r = run({QStringLiteral("fit"), sample(), QStringLiteral("--points"), QStringLiteral("40")});
+        QCOMPARE(r.exitCode, 0);
+        QFile file(sample());
+        QVERIFY(file.open(QIODevice::ReadOnly));
+        const QByteArray text = file.readAll();
+        const auto landmarks = coil::parseLandmarkCsv(std::string_view(text.constData(), text.size()));
+        QVERIFY(landmarks.ok());
+        const auto spline = coil::ClosedSpline::fit(landmarks.value());
+        QVERIFY(spline.ok());
+        const auto path = spline.value().resample(40);
+        QVERIFY(path.ok());
+        const double polygon = coil::closedPathSpacing(path.value()).perimeterMm;
+        QVERIFY2(spline.value().lengthMm() - polygon > 0.05, qPrintable(QString::number(polygon)));
+        const QString expected = QStringLiteral("-> 40 points, curve length %1 mm, polygon %2 mm, spacing")
+                                     .arg(spline.value().lengthMm(), 0, 'f', 3)
+                                     .arg(polygon, 0, 'f', 3);
+        QVERIFY2(r.out.contains(expected), qPrintable(r.out + QStringLiteral(" / ") + expected));
+        QVERIFY(!r.out.contains(QStringLiteral("perimeter")));
     }
 
     void traceReachesEveryGoal_data()
@@ -464,6 +489,96 @@ private slots:
         QCOMPARE(o.value(QStringLiteral("errorMmPerGoal")).toArray().size(), 500);
     }
 
+    void traceRefusesAPathThroughTheTissue()
+    {
+        // The sample annulus raised 5 mm runs through the volume the plate's surface sweeps
+        // (z 42–50 on the default bench): refused, naming where, with nothing recorded.
+        QTemporaryDir dir;
+        const QString session = dir.filePath(QStringLiteral("t.coilsession"));
+        const QString report = dir.filePath(QStringLiteral("t.json"));
+        const Run r = run({QStringLiteral("trace"), data(QStringLiteral("landmarks/through-tissue.csv")),
+                           QStringLiteral("--session"), session, QStringLiteral("--report"), report});
+        QCOMPARE(r.exitCode, 2);
+        QVERIFY2(r.err.contains(QStringLiteral("through-tissue.csv: ")), qPrintable(r.err));
+        QVERIFY2(r.err.contains(QStringLiteral("path points come closer than 2 mm to the plate's swept volume")), qPrintable(r.err));
+        QVERIFY2(r.err.contains(QStringLiteral("the first is point ")), qPrintable(r.err));
+        QVERIFY2(r.err.contains(QStringLiteral("the worst is point ")), qPrintable(r.err));
+        QVERIFY2(r.err.contains(QStringLiteral("(nearest landmark ")), qPrintable(r.err));
+        QVERIFY2(r.err.contains(QStringLiteral("--allow-contact")), qPrintable(r.err));
+        QCOMPARE(r.err.count(QLatin1Char('\n')), 1);
+        QVERIFY(!QFileInfo::exists(session));
+        QVERIFY(!QFileInfo::exists(report));
+    }
+
+    void traceWithContactAllowedCountsTheContact()
+    {
+        QTemporaryDir dir;
+        const QString report = dir.filePath(QStringLiteral("t.json"));
+        const Run r = run({QStringLiteral("trace"), data(QStringLiteral("landmarks/through-tissue.csv")),
+                           QStringLiteral("--allow-contact"), QStringLiteral("--report"), report});
+        QVERIFY2(r.exitCode == 0 || r.exitCode == 1, qPrintable(r.err));
+        QVERIFY2(r.err.contains(QStringLiteral("contact allowed by the operator")), qPrintable(r.err));
+        QVERIFY2(r.out.contains(QStringLiteral("trace: the tip touched the plate on ")), qPrintable(r.out));
+        QFile file(report);
+        QVERIFY(file.open(QIODevice::ReadOnly));
+        const QJsonObject o = QJsonDocument::fromJson(file.readAll()).object();
+        const int contactGoals = o.value(QStringLiteral("contactGoals")).toInt();
+        QVERIFY2(contactGoals > 20 && contactGoals < 500, qPrintable(QString::number(contactGoals)));
+        QVERIFY(o.value(QStringLiteral("timeInContactS")).toDouble() > 0.5);
+        QVERIFY(o.value(QStringLiteral("maxSensedContactForceN")).toDouble() > 0.0);
+        QVERIFY(o.value(QStringLiteral("maxTrueContactForceN")).toDouble() > 0.0);
+        QVERIFY(o.value(QStringLiteral("contactAllowed")).toBool());
+        const QJsonArray flags = o.value(QStringLiteral("contactPerGoal")).toArray();
+        QCOMPARE(flags.size(), 500);
+        int flagged = 0;
+        for (const auto &f : flags)
+            flagged += f.toBool() ? 1 : 0;
+        QCOMPARE(flagged, contactGoals);
+        // Free space is the reached goals without contact.
+        const QJsonArray errors = o.value(QStringLiteral("errorMmPerGoal")).toArray();
+        int reachedInFreeSpace = 0;
+        for (int i = 0; i < 500; ++i)
+            reachedInFreeSpace += !errors[i].isNull() && !flags[i].toBool() ? 1 : 0;
+        QCOMPARE(o.value(QStringLiteral("freeSpaceGoals")).toInt(), reachedInFreeSpace);
+        QVERIFY(o.value(QStringLiteral("freeSpaceMaxErrorMm")).toDouble() <= o.value(QStringLiteral("maxErrorMm")).toDouble());
+    }
+
+    void traceAtAStandOffKeepsClearOfTheTissue()
+    {
+        QTemporaryDir dir;
+        const QString report = dir.filePath(QStringLiteral("t.json"));
+        const Run r = run({QStringLiteral("trace"), data(QStringLiteral("landmarks/through-tissue.csv")),
+                           QStringLiteral("--standoff-mm"), QStringLiteral("3"), QStringLiteral("--report"), report});
+        QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+        QVERIFY2(r.err.contains(QStringLiteral("along the plate's normal to stand 3 mm clear")), qPrintable(r.err));
+        QFile file(report);
+        QVERIFY(file.open(QIODevice::ReadOnly));
+        const QJsonObject o = QJsonDocument::fromJson(file.readAll()).object();
+        QVERIFY(o.value(QStringLiteral("pathShiftMm")).toDouble() > 3.0);
+        QCOMPARE(o.value(QStringLiteral("contactGoals")).toInt(), 0);
+        QCOMPARE(o.value(QStringLiteral("goalsReached")).toInt(), 500);
+        QVERIFY(o.value(QStringLiteral("medianErrorMm")).toDouble() <= 0.25);
+        QVERIFY(o.value(QStringLiteral("maxErrorMm")).toDouble() <= 1.0);
+    }
+
+    void traceRefusesABadStandOff_data()
+    {
+        QTest::addColumn<QString>("value");
+        QTest::addColumn<QString>("says");
+        for (const char *v : {"-1", "nan", "1e308", "inf", "3mm", ""})
+            QTest::newRow(v) << QString::fromLatin1(v) << QStringLiteral("is not a distance from 0 to 50 mm");
+        QTest::newRow("beyond the reach") << QStringLiteral("40") << QStringLiteral("beyond the robot's reach");
+    }
+    void traceRefusesABadStandOff()
+    {
+        QFETCH(QString, value);
+        QFETCH(QString, says);
+        const Run r = run({QStringLiteral("trace"), sample(), QStringLiteral("--standoff-mm"), value});
+        QCOMPARE(r.exitCode, 2);
+        QVERIFY2(r.err.contains(says), qPrintable(r.err));
+        QVERIFY2(r.err.startsWith(QStringLiteral("coilpilot trace: ")), qPrintable(r.err));
+    }
+
     void fitTakesEverySlicerFormat_data()
     {
         QTest::addColumn<QString>("file");
@@ -481,7 +596,7 @@ private slots:
         QFETCH(QString, says);
         const Run r = run({QStringLiteral("fit"), data(QStringLiteral("anatomy/") + file)});
         QCOMPARE(r.exitCode, 0);
-        QVERIFY2(r.out.startsWith(QStringLiteral("fit: 15 landmarks -> 500 points, perimeter 75.629 mm")), qPrintable(r.out));
+        QVERIFY2(r.out.startsWith(QStringLiteral("fit: 15 landmarks -> 500 points, curve length 75.629 mm")), qPrintable(r.out));
         QVERIFY2(r.out.contains(says), qPrintable(r.out));
     }
 
@@ -628,6 +743,118 @@ private slots:
             QVERIFY2(r.out.isEmpty(), qPrintable(r.out));
             QCOMPARE(r.err.count(QLatin1Char('\n')), 1);
         }
+    }
+
+    // GIVEN the pale-plate photo (tests/data/reports), measured with its marker's size and
+    //       with a wrong one (12 mm, 20 mm: at 20 mm no head is of the size)
+    // WHEN `measure --debug DIR` runs
+    // THEN both write the top view, the candidate map and candidates.json (every candidate
+    //      with its position, size, contrast and reason); the failure exits 2 with one line
+    //      that says what it found; a DIR that is a file, a FIFO, a device or in no folder
+    //      is refused (exit 2, naming it) before anything is written.
+    void measureDebugWritesWhatWasFound()
+    {
+        QTemporaryDir dir;
+        const QString photo = QStringLiteral(COILPILOT_SOURCE_DIR "/tests/data/reports/pale-plate.jpg");
+        const QString report = dir.filePath(QStringLiteral("r.json"));
+        const QString good = dir.filePath(QStringLiteral("good"));
+        Run r = run({QStringLiteral("measure"), photo, QStringLiteral("--marker-mm"), QStringLiteral("12"),
+                     QStringLiteral("--report"), report, QStringLiteral("--debug"), good});
+        QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+        auto readJson = [](const QString &path) {
+            QFile f(path);
+            return f.open(QIODevice::ReadOnly) ? QJsonDocument::fromJson(f.readAll()).object() : QJsonObject();
+        };
+        for (const char *name : {"topview.png", "candidates.png"}) {
+            QImage image(good + QLatin1Char('/') + QLatin1String(name));
+            QVERIFY2(!image.isNull() && image.width() > 100, name);
+        }
+        QJsonObject candidates = readJson(good + QStringLiteral("/candidates.json"));
+        QCOMPARE(candidates.value(QStringLiteral("heads")).toObject().value(QStringLiteral("found")).toInt(), 9);
+        QVERIFY(candidates.value(QStringLiteral("markerSidePx")).toDouble() > 100);
+        QVERIFY(candidates.value(QStringLiteral("candidates")).toArray().size() >= 18);
+        QCOMPARE(readJson(report).value(QStringLiteral("diagnostics")).toObject().value(QStringLiteral("heads")).toObject()
+                     .value(QStringLiteral("found")).toInt(), 9);
+
+        const QString bad = dir.filePath(QStringLiteral("bad"));
+        r = run({QStringLiteral("measure"), photo, QStringLiteral("--marker-mm"), QStringLiteral("20"),
+                 QStringLiteral("--debug"), bad});
+        QCOMPARE(r.exitCode, 2);
+        QVERIFY2(r.out.isEmpty(), qPrintable(r.out));
+        QCOMPARE(r.err.count(QLatin1Char('\n')), 1);
+        for (const char *part : {"no anchor heads found", "; found: marker ", " px, edge fit ", "heads: ", " 0 kept",
+                                 "grey levels above the plate"})
+            QVERIFY2(r.err.contains(QLatin1String(part)), qPrintable(r.err));
+        candidates = readJson(bad + QStringLiteral("/candidates.json"));
+        const QJsonArray list = candidates.value(QStringLiteral("candidates")).toArray();
+        QVERIFY(!list.isEmpty());
+        for (const auto &c : list) {
+            const QJsonObject o = c.toObject();
+            QVERIFY(!o.value(QStringLiteral("accepted")).toBool());
+            QVERIFY(!o.value(QStringLiteral("reason")).toString().isEmpty());
+            QCOMPARE(o.value(QStringLiteral("centrePx")).toArray().size(), 2);
+            QCOMPARE(o.value(QStringLiteral("centreMm")).toArray().size(), 2);
+            QVERIFY(o.contains(QStringLiteral("areaMm2")) && o.contains(QStringLiteral("contrastLevels")));
+        }
+        QVERIFY(QFileInfo::exists(bad + QStringLiteral("/topview.png")));
+        QVERIFY(QFileInfo::exists(bad + QStringLiteral("/candidates.png")));
+
+        const QString file = dir.filePath(QStringLiteral("a-file"));
+        QFile f(file);
+        QVERIFY(f.open(QIODevice::WriteOnly));
+        f.close();
+        const QString fifo = dir.filePath(QStringLiteral("fifo"));
+        QCOMPARE(::mkfifo(QFile::encodeName(fifo).constData(), 0644), 0);
+        const QString nowhere = dir.filePath(QStringLiteral("no/such/folder"));
+        const QString refusedReport = dir.filePath(QStringLiteral("refused.json"));
+        for (const QString &debug : {file, fifo, QStringLiteral("/dev/null"), nowhere}) {
+            r = coil::clitest::runCoilpilot({QStringLiteral("measure"), photo, QStringLiteral("--marker-mm"),
+                                             QStringLiteral("12"), QStringLiteral("--report"), refusedReport,
+                                             QStringLiteral("--debug"), debug}, 30000);
+            QCOMPARE(r.exitCode, 2);
+            QVERIFY2(r.err.startsWith(QStringLiteral("coilpilot measure: ") + debug + QStringLiteral(": cannot write: ")),
+                     qPrintable(r.err));
+            QCOMPARE(r.err.count(QLatin1Char('\n')), 1);
+            QVERIFY(!QFileInfo::exists(refusedReport));
+        }
+        QCOMPARE(QFileInfo(file).size(), 0);
+        QVERIFY(!QFileInfo::exists(dir.filePath(QStringLiteral("no"))));
+    }
+
+    // GIVEN the pale-plate photo's nine targets (its truth) as a plan of 2 anchors per target
+    // WHEN it is measured with --targets
+    // THEN it measures (exit 0) and warns that the photo shows 9 heads and the plan 18
+    //      (9 targets x 2); the report records plannedAnchors 18 and the warning.
+    void measureWarnsOfAHeadCountOtherThanThePlans()
+    {
+        QTemporaryDir dir;
+        QFile truthFile(QStringLiteral(COILPILOT_SOURCE_DIR "/tests/data/reports/pale-plate-truth.json"));
+        QVERIFY(truthFile.open(QIODevice::ReadOnly));
+        QJsonArray targets;
+        for (const auto &a : QJsonDocument::fromJson(truthFile.readAll()).object().value(QStringLiteral("anchors")).toArray())
+            targets.append(a.toObject().value(QStringLiteral("targetMm")));
+        QCOMPARE(targets.size(), 9);
+        const QString plan = dir.filePath(QStringLiteral("plan.json"));
+        QFile f(plan);
+        QVERIFY(f.open(QIODevice::WriteOnly));
+        f.write(QJsonDocument(QJsonObject{{QStringLiteral("schema"), QStringLiteral("coilpilot.targets/1")},
+                                          {QStringLiteral("targetsMm"), targets},
+                                          {QStringLiteral("anchorsPerTarget"), 2}})
+                    .toJson());
+        f.close();
+        const QString report = dir.filePath(QStringLiteral("r.json"));
+        const Run r = run({QStringLiteral("measure"), QStringLiteral(COILPILOT_SOURCE_DIR "/tests/data/reports/pale-plate.jpg"),
+                           QStringLiteral("--marker-mm"), QStringLiteral("12"), QStringLiteral("--targets"), plan,
+                           QStringLiteral("--report"), report});
+        QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+        QVERIFY2(r.out.startsWith(QStringLiteral("measure: 9 anchors, 9 targets (from the plan)")), qPrintable(r.out));
+        const QString warning = QStringLiteral("the photo shows 9 anchor heads, the plan 18 (9 targets x 2)");
+        QVERIFY2(r.err.contains(QStringLiteral("coilpilot measure: warning: ") + warning), qPrintable(r.err));
+        QFile written(report);
+        QVERIFY(written.open(QIODevice::ReadOnly));
+        const QJsonObject o = QJsonDocument::fromJson(written.readAll()).object();
+        QCOMPARE(o.value(QStringLiteral("plannedAnchors")).toInt(), 18);
+        QCOMPARE(o.value(QStringLiteral("warnings")).toArray().first().toString(), warning);
     }
 
     void traceIsDeterministicForASeed()

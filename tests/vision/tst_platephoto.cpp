@@ -2,6 +2,7 @@
 #include "scenes.h"
 
 #include "core/vision/overlay.h"
+#include "core/json.h"
 #include "core/vision/platephoto.h"
 
 #include <opencv2/imgcodecs.hpp>
@@ -11,8 +12,10 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 using namespace coil::vision;
 using namespace coil::vision::testing;
@@ -379,4 +382,232 @@ TEST(PlatePhoto, GreySixteenBitAndColourPhotosMeasureAlike)
     ASSERT_TRUE(colour.ok() && g8.ok() && g16.ok());
     EXPECT_NEAR(colour.value().meanErrorMm, g8.value().meanErrorMm, 1e-9);
     EXPECT_NEAR(g16.value().meanErrorMm, g8.value().meanErrorMm, 1e-9);
+}
+
+// GIVEN the user's photo of issue 17: a pale silicone plate (grey about 210), heads with a
+//       bright face inside a steel rim darker than the plate, a 12 mm marker, and its truth
+// WHEN it is measured with the default options (only the marker's side given)
+// THEN all nine anchors are found and each error is within 0.05 mm of the truth.
+TEST(PlatePhoto, PalePlateReportMeasuresWithinTheTruth)
+{
+    const std::string dir = std::string(COILPILOT_TEST_DATA_DIR) + "/reports/";
+    std::ifstream in(dir + "pale-plate-truth.json");
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const auto truth = coil::json::parse(text);
+    ASSERT_TRUE(truth.ok()) << truth.error();
+    MeasureOptions options;
+    options.markerSideMm = truth.value().find("markerMm")->number();
+    const auto m = measureImplantPhoto(dir + "pale-plate.jpg", options);
+    ASSERT_TRUE(m.ok()) << m.error();
+    const auto &anchors = truth.value().find("anchors")->array();
+    EXPECT_EQ(m.value().anchors.size(), anchors.size());
+    std::vector<double> deltas;
+    for (const auto &a : anchors) {
+        const auto &p = a.find("anchorMm")->array();
+        const cv::Point2d anchor(p[0].number(), p[1].number());
+        const auto e = std::find_if(m.value().errors.begin(), m.value().errors.end(),
+                                    [&](const AnchorError &x) { return cv::norm(x.anchorMm - anchor) < 0.5; });
+        ASSERT_NE(e, m.value().errors.end()) << "anchor at " << anchor << " not measured";
+        const double delta = std::abs(e->errorMm - a.find("errorMm")->number());
+        std::printf("anchor (%6.2f, %6.2f): error %.4f mm, true %.4f mm, |delta| %.4f mm\n", anchor.x, anchor.y,
+                    e->errorMm, a.find("errorMm")->number(), delta);
+        deltas.push_back(delta);
+    }
+    EXPECT_LE(*std::max_element(deltas.begin(), deltas.end()), 0.05);
+    EXPECT_LE(median(deltas), 0.02);
+}
+
+// GIVEN a photo whose marker is seen but that has no anchor heads, and one that measures
+// WHEN each is measured with diagnostics
+// THEN the failure's error ends with what was found (the marker's side and edge fit, the
+//      heads' counts through the tests, the brightest candidates against the plate's noise),
+//      and the diagnostics hold the top view and the candidates with their verdicts; the
+//      measured photo's nine heads are accepted candidates, its counts end in nine heads and
+//      six dots, and the candidate map shows them in green.
+TEST(PlatePhoto, DiagnosticsSayWhatWasFound)
+{
+    TruthScene empty = makeTruthScene(4);
+    empty.scene.anchorsMm.clear();
+    empty.intendedTarget.clear();
+    const auto blank = renderSyntheticPlatePhoto(empty.scene);
+    ASSERT_TRUE(blank.ok()) << blank.error();
+    MeasureDiagnostics d;
+    const auto failed = measureImplants(blank.value().image, MeasureOptions{}, &d);
+    ASSERT_FALSE(failed.ok());
+    const std::string &why = failed.error();
+    EXPECT_NE(why.find("no anchor heads found"), std::string::npos) << why;
+    EXPECT_NE(why.find("; found: marker "), std::string::npos) << why;
+    EXPECT_NE(why.find(" px, edge fit "), std::string::npos) << why;
+    EXPECT_NE(why.find("heads: "), std::string::npos) << why;
+    EXPECT_NE(why.find(" 0 kept"), std::string::npos) << why;
+    EXPECT_EQ(why.find('\n'), std::string::npos);
+    std::printf("%s\n", why.c_str());
+    EXPECT_TRUE(d.markerFound);
+    EXPECT_GT(d.markerSidePx, 50);
+    EXPECT_LT(d.markerEdgeResidualPx, 0.5);
+    EXPECT_FALSE(d.topView.empty());
+    EXPECT_EQ(d.heads.found, 0);
+    EXPECT_FALSE(d.dotsSearched);
+    EXPECT_TRUE(std::none_of(d.candidates.begin(), d.candidates.end(), [](const CandidateDiagnostic &c) { return c.accepted; }));
+
+    TruthScene truth = makeTruthScene(4);
+    const SyntheticPlatePhoto photo = renderTruthScene(truth);
+    const auto m = measureImplants(photo.image, MeasureOptions{}, &d);
+    ASSERT_TRUE(m.ok()) << m.error();
+    EXPECT_EQ(d.heads.found, static_cast<int>(truth.scene.anchorsMm.size()));
+    EXPECT_GE(d.heads.candidates, d.heads.roundEdge);
+    EXPECT_GE(d.heads.roundEdge, d.heads.contrast);
+    EXPECT_GE(d.heads.contrast, d.heads.found);
+    EXPECT_TRUE(d.dotsSearched);
+    EXPECT_EQ(d.dots.found, static_cast<int>(m.value().targets.size()));
+    for (const cv::Point2d a : truth.scene.anchorsMm) {
+        EXPECT_TRUE(std::any_of(d.candidates.begin(), d.candidates.end(), [&](const CandidateDiagnostic &c) {
+            return c.accepted && c.search != CandidateDiagnostic::Search::Dot && cv::norm(c.centreMm - a) < 0.5;
+        })) << "no accepted candidate at " << a;
+    }
+    for (const auto &c : d.candidates)
+        EXPECT_EQ(c.accepted, c.reason.empty()) << c.reason;
+    const cv::Mat map = drawCandidateMap(d, 2.0, 1.5);
+    ASSERT_EQ(map.size(), d.topView.size());
+    ASSERT_EQ(map.type(), CV_8UC3);
+    const cv::Point2d head = (truth.scene.anchorsMm[0] - d.topViewOriginMm) / d.topViewMmPerPx;
+    const int r = static_cast<int>(std::lround(1.0 / d.topViewMmPerPx));
+    bool green = false;
+    for (int a = 0; a < 360 && !green; a += 5) {
+        const cv::Point p(static_cast<int>(head.x + r * std::cos(a * CV_PI / 180)), static_cast<int>(head.y + r * std::sin(a * CV_PI / 180)));
+        const cv::Vec3b v = map.at<cv::Vec3b>(p);
+        green = v[1] > 150 && v[2] < 100 && v[0] < 100;
+    }
+    EXPECT_TRUE(green) << "no green circle around the first head";
+}
+
+// GIVEN random plate scene 13 (tissue, blotchy and grainy), one of whose heads the fit doubts
+// WHEN it is measured
+// THEN that head is flagged uncertain with its reasons, counted apart (uncertainCount), its
+//      error marked uncertain and kept out of the figures (which are over the certain ones),
+//      and the overlay draws it amber while the certain heads are not.
+TEST(PlatePhoto, UncertainAnchorIsFlaggedAndKeptOutOfTheFigures)
+{
+    const RandomPlateScene r = randomPlateScene(13);
+    const auto photo = renderSyntheticPlatePhoto(r.scene);
+    ASSERT_TRUE(photo.ok()) << photo.error();
+    MeasureOptions options;
+    options.markerSideMm = r.scene.markerSideMm;
+    if (r.targetsFromPlan)
+        options.planTargetsMm = r.scene.targetsMm;
+    const auto m = measureImplants(photo.value().image, options);
+    ASSERT_TRUE(m.ok()) << m.error();
+    const ImplantMeasurement &v = m.value();
+    ASSERT_EQ(v.anchorConfidence.size(), v.anchors.size());
+    const auto uncertain = static_cast<int>(std::count_if(v.anchorConfidence.begin(), v.anchorConfidence.end(),
+                                                          [](const AnchorConfidence &c) { return c.uncertain; }));
+    ASSERT_GE(uncertain, 1);
+    EXPECT_EQ(v.uncertainCount, uncertain);
+    EXPECT_EQ(v.certainCount + v.uncertainCount, static_cast<int>(v.errors.size()));
+    std::vector<double> certain;
+    for (const auto &e : v.errors) {
+        EXPECT_EQ(e.uncertain, v.anchorConfidence[e.anchorIndex].uncertain);
+        if (!e.uncertain)
+            certain.push_back(e.errorMm);
+    }
+    ASSERT_FALSE(certain.empty());
+    EXPECT_DOUBLE_EQ(v.maxErrorMm, *std::max_element(certain.begin(), certain.end()));
+    EXPECT_DOUBLE_EQ(v.minErrorMm, *std::min_element(certain.begin(), certain.end()));
+    EXPECT_NEAR(v.medianErrorMm, median(certain), 1e-12);
+
+    const auto overlay = drawImplantOverlay(photo.value().image, v);
+    ASSERT_TRUE(overlay.ok()) << overlay.error();
+    // Amber (BGR 0, 128, 255) on the ring around an anchor, within a few px of its centre.
+    auto amberNear = [&](cv::Point2d centre) {
+        const int reach = 40;
+        for (int y = std::max(0, int(centre.y) - reach); y < std::min(overlay.value().rows, int(centre.y) + reach); ++y)
+            for (int x = std::max(0, int(centre.x) - reach); x < std::min(overlay.value().cols, int(centre.x) + reach); ++x) {
+                const cv::Vec3b p = overlay.value().at<cv::Vec3b>(y, x);
+                if (p[0] < 60 && std::abs(p[1] - 128) < 40 && p[2] > 215)
+                    return true;
+            }
+        return false;
+    };
+    for (std::size_t a = 0; a < v.anchors.size(); ++a) {
+        std::string why;
+        for (const auto &reason : v.anchorConfidence[a].reasons)
+            why += reason + "; ";
+        if (v.anchorConfidence[a].uncertain) {
+            EXPECT_FALSE(why.empty());
+            EXPECT_TRUE(amberNear(v.anchors[a].centrePx)) << "uncertain anchor " << a + 1 << " (" << why << ") not amber";
+        }
+    }
+}
+
+// GIVEN a plan of 3 targets x 3 anchors (anchorsPerTarget) and a photo of its 9 heads
+// WHEN the plan is said to want 4 per target, then 3
+// THEN the first measurement warns that the photo shows 9 heads and the plan 12 (3 targets
+//      x 4) and records the planned count; the second warns of nothing.
+TEST(PlatePhoto, HeadCountOtherThanThePlansIsAWarning)
+{
+    TruthScene truth = makeTruthScene(6);
+    const SyntheticPlatePhoto photo = renderTruthScene(truth);
+    MeasureOptions options;
+    options.planTargetsMm = truth.scene.targetsMm;
+    options.matching = MatchRule::OptimalAssignment;
+    const int targets = static_cast<int>(truth.scene.targetsMm.size());
+    const int heads = static_cast<int>(truth.scene.anchorsMm.size());
+    ASSERT_EQ(heads % targets, 0);
+    options.anchorsPerTarget = heads / targets + 1;
+    options.plannedAnchorCount = targets * options.anchorsPerTarget;
+    const auto more = measureImplants(photo.image, options);
+    ASSERT_TRUE(more.ok()) << more.error();
+    EXPECT_EQ(more.value().plannedAnchorCount, targets * options.anchorsPerTarget);
+    ASSERT_EQ(more.value().warnings.size(), 1u);
+    EXPECT_EQ(more.value().warnings[0], "the photo shows " + std::to_string(heads) + " anchor heads, the plan " +
+                                            std::to_string(options.plannedAnchorCount) + " (" + std::to_string(targets) +
+                                            " targets x " + std::to_string(options.anchorsPerTarget) + ")");
+    options.anchorsPerTarget = heads / targets;
+    options.plannedAnchorCount = heads;
+    const auto same = measureImplants(photo.image, options);
+    ASSERT_TRUE(same.ok()) << same.error();
+    EXPECT_TRUE(same.value().warnings.empty());
+}
+
+// The example photos in resources/photos/ (README, photo conventions): random plate scenes
+// at fixed seeds, stored as JPEG of quality 90. COILPILOT_WRITE_EXAMPLES=DIR renders them
+// into DIR again.
+// GIVEN each example photo
+// WHEN it is measured with its marker's side
+// THEN every anchor is found and each error is within 0.02 mm of its truth.
+TEST(PlatePhoto, ExamplePhotosMeasureWithinTheirTruth)
+{
+    struct Example {
+        const char *name;
+        std::uint64_t seed;
+    };
+    const char *writeTo = std::getenv("COILPILOT_WRITE_EXAMPLES");
+    for (const Example &x : {Example{"pale-silicone", 20}, Example{"tissue", 24}, Example{"dim", 29}, Example{"dark", 27}}) {
+        const RandomPlateScene r = randomPlateScene(x.seed);
+        const std::string path = std::string(COILPILOT_SOURCE_DIR "/resources/photos/") + x.name + ".jpg";
+        if (writeTo) {
+            const auto photo = renderSyntheticPlatePhoto(r.scene);
+            ASSERT_TRUE(photo.ok()) << photo.error();
+            ASSERT_TRUE(cv::imwrite(std::string(writeTo) + "/" + x.name + ".jpg", photo.value().image,
+                                    {cv::IMWRITE_JPEG_QUALITY, 90}));
+            continue;
+        }
+        MeasureOptions options;
+        options.markerSideMm = r.scene.markerSideMm;
+        if (r.targetsFromPlan)
+            options.planTargetsMm = r.scene.targetsMm;
+        const auto m = measureImplantPhoto(path, options);
+        ASSERT_TRUE(m.ok()) << x.name << ": " << m.error();
+        EXPECT_EQ(m.value().anchors.size(), r.scene.anchorsMm.size()) << x.name;
+        for (std::size_t i = 0; i < r.scene.anchorsMm.size(); ++i) {
+            const cv::Point2d truth = r.scene.anchorsMm[i];
+            const cv::Point2d target = r.scene.targetsMm[r.intendedTarget[i]];
+            const auto e = std::find_if(m.value().errors.begin(), m.value().errors.end(), [&](const AnchorError &a) {
+                return cv::norm(a.anchorMm - truth) < 0.75 && cv::norm(a.targetMm - target) < 0.75;
+            });
+            ASSERT_NE(e, m.value().errors.end()) << x.name << ": anchor " << i + 1 << " not measured";
+            EXPECT_LE(std::abs(e->errorMm - cv::norm(truth - target)), 0.02) << x.name << ": anchor " << i + 1;
+        }
+        std::printf("%s (seed %llu): %s\n", x.name, static_cast<unsigned long long>(x.seed), r.description.c_str());
+    }
 }
