@@ -332,7 +332,7 @@ PathClearance ControlEngine::pathClearance() const
 Status ControlEngine::checkTissue(std::span<const Eigen::Vector3d> pointsMm, ContactPolicy policy,
                                   const std::string &what)
 {
-    const bool plateFresh = m_plateValid && seconds(m_now - m_plateTime) * 1000.0 <= m_profile.limits.trackerTimeoutMs;
+    const bool plateFresh = plateIsFresh();
     if (!plateFresh) {
         post(Severity::Warning, "clearance-unchecked",
              format("no clearance check was possible: the plate's reference sensor \"{}\" is not tracked",
@@ -400,7 +400,7 @@ Status ControlEngine::startTrace(ContactPolicy policy)
     m_target = -1;
     if (!m_sample.tipValid)
         return Error{"no fresh tip data from the tracker: check that the tip sensor is seen"};
-    const bool plateFresh = m_plateValid && seconds(m_now - m_plateTime) * 1000.0 <= m_profile.limits.trackerTimeoutMs;
+    const bool plateFresh = plateIsFresh();
     if (plateFresh && !m_tissue.valid) {
         // Just connected: the trace starts (or is refused) once the plate's motion is known.
         m_pendingTrace = policy;
@@ -717,9 +717,14 @@ void ControlEngine::readPlate()
     updateTargets();
 }
 
+bool ControlEngine::plateIsFresh() const
+{
+    return m_plateValid && seconds(m_now - m_plateTime) * 1000.0 <= m_profile.limits.trackerTimeoutMs;
+}
+
 void ControlEngine::updateContact()
 {
-    const bool plateFresh = m_plateValid && seconds(m_now - m_plateTime) * 1000.0 <= m_profile.limits.trackerTimeoutMs;
+    const bool plateFresh = plateIsFresh();
     if (!plateFresh || !m_haveTip) {
         // Without a fresh plate pose there is no telling where the beating plate is or how
         // hard the tip presses: manual jogging stops; nothing counts as in contact, or as

@@ -248,6 +248,8 @@ private:
     Timestamp m_frameArrived{};         ///< when the newest tip frame came
     double m_frameDtS = 0.0;            ///< the time between it and the one before (planner's dt)
 
+    /// A plate pose no older than the tracker timeout.
+    bool plateIsFresh() const;
     void updateContact();
     /// Automatic motion starts by closing on its first goal at a bounded speed: the goal
     /// the planner sees moves from the tip to it (kApproachSpeedMmPerS).
