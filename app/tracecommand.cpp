@@ -203,7 +203,8 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
         return badInput(err, file + QStringLiteral(": ") + QString::fromStdString(traced.error()));
     }
     if (loop.sample().plateValid && policy == ContactPolicy::KeepClear) {
-        const PathClearance clearance = loop.pathClearance();
+        const PathClearance clearance = checkPathClearance(loop.tissue(), traced.value(), landmarks,
+                                                           profile.limits.minTissueClearanceMm);
         if (!clearance.clear()) {
             discardRecording(bench.value(), loop);
             return badInput(err, file + QStringLiteral(": ")
