@@ -900,6 +900,25 @@ Eigen::Vector3d ControlEngine::approach(const Eigen::Vector3d &goalMm)
     return goalMm;
 }
 
+std::optional<PlannerStep> ControlEngine::plannerStep(std::span<const Eigen::Vector3d> goalsMm,
+                                                     const PlannerState &state)
+{
+    auto step = m_planner.step({goalsMm, m_tipMm, m_sentKPa, state, m_inContact, m_frameDtS});
+    if (!step) {
+        enterMode(LoopMode::Hold, Severity::Error, "planner", "planner refused to step: " + step.error());
+        return std::nullopt;
+    }
+    const PlannerStep &s = step.value();
+    m_targetKPa = s.pressureSetpointsKPa;
+    m_sample.estimatedTipMm = s.estimatedTipMm;
+    m_sample.errorMm = s.filteredErrorMm;
+    if (!m_inContact) {
+        m_freeOffsetMm = s.state.offsetMm;
+        m_haveFreeOffset = s.state.filterPrimed;
+    }
+    return std::move(step).value();
+}
+
 void ControlEngine::runPlanner()
 {
     if (m_mode == LoopMode::Manual || m_target >= 0) {
@@ -910,25 +929,16 @@ void ControlEngine::runPlanner()
                 return;
             goal[0] = approach(m_projectedMm[std::size_t(m_target)]);
         }
-        const auto step = m_planner.step({goal, m_tipMm, m_sentKPa, m_singleGoalState, m_inContact, m_frameDtS});
-        if (!step) {
-            enterMode(LoopMode::Hold, Severity::Error, "planner", "planner refused to step: " + step.error());
+        const auto step = plannerStep(goal, m_singleGoalState);
+        if (!step)
             return;
-        }
-        m_targetKPa = step.value().pressureSetpointsKPa;
-        m_singleGoalState = step.value().state;
-        if (!m_inContact) {
-            m_freeOffsetMm = m_singleGoalState.offsetMm;
-            m_haveFreeOffset = m_singleGoalState.filterPrimed;
-        }
+        m_singleGoalState = step->state;
         m_singleGoalState.goalIndex = 0; // the single goal is held, not passed
-        m_sample.estimatedTipMm = step.value().estimatedTipMm;
-        m_sample.errorMm = step.value().filteredErrorMm;
-        if (m_target >= 0 && step.value().goalReached && !m_approaching) {
+        if (m_target >= 0 && step->goalReached && !m_approaching) {
             const int reached = m_target;
             m_target = -1;
             m_arrivedAtTarget = true;
-            m_manualGoalMm = step.value().estimatedTipMm;
+            m_manualGoalMm = step->estimatedTipMm;
             m_expertChambers = false;
             enterMode(LoopMode::Manual, Severity::Info, "target-reached",
                       format("projected target {} reached: MANUAL, close the contact by keyboard", reached + 1));
@@ -940,42 +950,22 @@ void ControlEngine::runPlanner()
         const std::array<Eigen::Vector3d, 1> goal{approach(m_path.front())};
         PlannerState state = m_plannerState;
         state.goalIndex = 0;
-        const auto step = m_planner.step({goal, m_tipMm, m_sentKPa, state, m_inContact, m_frameDtS});
-        if (!step) {
-            enterMode(LoopMode::Hold, Severity::Error, "planner", "planner refused to step: " + step.error());
-            return;
+        if (const auto step = plannerStep(goal, state)) {
+            m_plannerState.offsetMm = step->state.offsetMm;
+            m_plannerState.filterPrimed = step->state.filterPrimed;
         }
-        m_targetKPa = step.value().pressureSetpointsKPa;
-        m_plannerState.offsetMm = step.value().state.offsetMm;
-        m_plannerState.filterPrimed = step.value().state.filterPrimed;
-        if (!m_inContact) {
-            m_freeOffsetMm = m_plannerState.offsetMm;
-            m_haveFreeOffset = m_plannerState.filterPrimed;
-        }
-        m_sample.estimatedTipMm = step.value().estimatedTipMm;
-        m_sample.errorMm = step.value().filteredErrorMm;
         return;
     }
-    const auto step = m_planner.step({m_path, m_tipMm, m_sentKPa, m_plannerState, m_inContact, m_frameDtS});
-    if (!step) {
-        enterMode(LoopMode::Hold, Severity::Error, "planner", "planner refused to step: " + step.error());
+    const auto step = plannerStep(m_path, m_plannerState);
+    if (!step)
         return;
-    }
-    const PlannerStep &s = step.value();
-    if (!m_inContact) {
-        m_freeOffsetMm = s.state.offsetMm;
-        m_haveFreeOffset = s.state.filterPrimed;
-    }
-    m_targetKPa = s.pressureSetpointsKPa;
-    m_sample.estimatedTipMm = s.estimatedTipMm;
-    m_sample.errorMm = s.filteredErrorMm;
-    if (s.goalReached) {
+    if (step->goalReached) {
         m_sample.reachedGoal = long(m_plannerState.goalIndex);
         ++m_goalsReached;
         m_goalStarted = m_now;
     }
-    m_plannerState = s.state;
-    if (s.finished) {
+    m_plannerState = step->state;
+    if (step->finished) {
         m_traceFinished = true;
         enterMode(LoopMode::Idle, Severity::Info, "trace-done",
                   format("trace done: {} goals reached, {} skipped", m_goalsReached, m_goalsSkipped));

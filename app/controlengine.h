@@ -185,6 +185,9 @@ private:
     void checkDevices();
     void readTracker();
     void runPlanner();
+    /// One planner step from the tip now: the set points, the estimate and the free-space
+    /// offset taken; a refusal holds the loop and gives nothing.
+    std::optional<PlannerStep> plannerStep(std::span<const Eigen::Vector3d> goalsMm, const PlannerState &state);
     void readPlate();
     Eigen::Vector3d estimatedTipMm() const;
     void updateTargets();
