@@ -317,9 +317,7 @@ ui::RobotView robotView(const LoopSample &sample, const BalloonModel &balloon, c
 {
     // Drawn at the set points, not the measured pressures: near 0 kPa the model's cube
     // root turns 0.15 kPa of sensor noise into millimetres of imaginary bending.
-    Eigen::Vector3d lengths;
-    for (int i = 0; i < 3; ++i)
-        lengths(i) = balloon.lengthMmClamped(sample.setpointKPa(i));
+    const Eigen::Vector3d lengths = balloon.lengthsMmClamped(sample.setpointKPa);
     return {kinematics.shape(lengths, kBackboneSamples), balloon.params().maxPressureKPa,
             balloon.params().balloonsPerStack};
 }

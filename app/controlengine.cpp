@@ -530,9 +530,7 @@ Eigen::Vector3d ControlEngine::estimatedTipMm() const
     const PlannerState &s = m_target >= 0 || m_mode == LoopMode::Manual ? m_singleGoalState : m_plannerState;
     if (!s.filterPrimed)
         return m_tipMm;
-    Eigen::Vector3d lengths;
-    for (int i = 0; i < 3; ++i)
-        lengths(i) = m_balloon.lengthMmClamped(m_sentKPa(i));
+    const Eigen::Vector3d lengths = m_balloon.lengthsMmClamped(m_sentKPa);
     return m_kinematics.toolTip(lengths).positionMm + s.offsetMm;
 }
 
@@ -1003,7 +1001,7 @@ double ControlEngine::goalTimeoutS() const
         return m_profile.limits.goalTimeoutS;
     const PlannerConfig &planner = m_profile.planner;
     const double rampS = m_profile.limits.maxPressureKPa / m_profile.limits.maxPressureRateKPaPerS;
-    const double strokeS = m_balloon.strokeMm() / planner.maxChamberSpeedMmPerS;
+    const double strokeS = m_balloon.maxStrokeMm() / planner.maxChamberSpeedMmPerS;
     const double rateHz = m_bench.tracker->nominalRateHz();
     const double filterS = planner.tipFilterTimeConstantS
                            * (rateHz > 0.0 ? std::sqrt(kNominalTrackerRateHz / rateHz) : 1.0);

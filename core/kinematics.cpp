@@ -56,9 +56,11 @@ Eigen::Matrix3d arcRotation(const Eigen::Vector2d &bend, const ArcFunctions &a)
 
 Result<Kinematics> Kinematics::create(const RobotGeometry &geometry)
 {
-    if (!std::isfinite(geometry.chamberOffsetMm) || geometry.chamberOffsetMm <= 0.0)
-        return Error{format("geometry chamberOffsetMm must be a positive number, got {}",
-                            geometry.chamberOffsetMm)};
+    for (int i = 0; i < 3; ++i) {
+        if (!std::isfinite(geometry.chamberOffsetMm[i]) || geometry.chamberOffsetMm[i] <= 0.0)
+            return Error{format("geometry chamberOffsetMm of chamber {} must be a positive number, got {}",
+                                i + 1, geometry.chamberOffsetMm[i])};
+    }
     if (!std::isfinite(geometry.toolGuideMm) || geometry.toolGuideMm < 0.0)
         return Error{format("geometry toolGuideMm must be zero or positive, got {}",
                             geometry.toolGuideMm)};
@@ -68,34 +70,60 @@ Result<Kinematics> Kinematics::create(const RobotGeometry &geometry)
 Kinematics::Kinematics(const RobotGeometry &geometry)
     : m_geometry(geometry)
 {
-    // From ℓi = s − θ d cos(βi − φ): Σ ℓi (cos βi, sin βi) = −(3/2) d ω.
-    for (int i = 0; i < 3; ++i) {
-        m_lengthsToBend(0, i) = -2.0 / (3.0 * geometry.chamberOffsetMm) * kCosBeta[i];
-        m_lengthsToBend(1, i) = -2.0 / (3.0 * geometry.chamberOffsetMm) * kSinBeta[i];
+    // ℓ = A (s, ωx, ωy) with row i = (1, −d_i cos βi, −d_i sin βi); the chambers are never
+    // collinear, so A is invertible. With equal offsets this is s = mean ℓ and
+    // Σ ℓi (cos βi, sin βi) = −(3/2) d ω.
+    const auto &d = geometry.chamberOffsetMm;
+    if (d[0] == d[1] && d[1] == d[2]) {
+        // Written out, so that an equal change of the three lengths is exactly an extension.
+        for (int i = 0; i < 3; ++i) {
+            m_lengthsToArcLength(i) = 1.0 / 3.0;
+            m_lengthsToBend(0, i) = -2.0 / (3.0 * d[i]) * kCosBeta[i];
+            m_lengthsToBend(1, i) = -2.0 / (3.0 * d[i]) * kSinBeta[i];
+        }
+        return;
     }
+    Eigen::Matrix3d a;
+    for (int i = 0; i < 3; ++i)
+        a.row(i) << 1.0, -d[i] * kCosBeta[i], -d[i] * kSinBeta[i];
+    const Eigen::Matrix3d inverse = a.inverse();
+    m_lengthsToArcLength = inverse.row(0);
+    m_lengthsToBend = inverse.bottomRows<2>();
+}
+
+double Kinematics::arcLengthMm(const Eigen::Vector3d &lengthsMm) const
+{
+    const Eigen::Vector3d relative = lengthsMm.array() - lengthsMm(0);
+    return lengthsMm(0) + m_lengthsToArcLength.dot(relative);
+}
+
+Eigen::Vector2d Kinematics::bend(const Eigen::Vector3d &lengthsMm) const
+{
+    const Eigen::Vector3d relative = lengthsMm.array() - lengthsMm(0);
+    return m_lengthsToBend * relative;
 }
 
 ArcParams Kinematics::arc(const Eigen::Vector3d &lengthsMm) const
 {
-    const double s = lengthsMm.mean();
-    const Eigen::Vector2d bend = m_lengthsToBend * lengthsMm;
-    const double theta = bend.norm();
+    const double s = arcLengthMm(lengthsMm);
+    const Eigen::Vector2d w = bend(lengthsMm);
+    const double theta = w.norm();
     ArcParams arc;
     arc.arcLengthMm = s;
     arc.bendAngleRad = theta;
     arc.curvaturePerMm = s > 0.0 ? theta / s : 0.0;
-    arc.bendingPlaneRad = theta > 0.0 ? std::atan2(bend.y(), bend.x()) : 0.0;
+    arc.bendingPlaneRad = theta > 0.0 ? std::atan2(w.y(), w.x()) : 0.0;
     return arc;
 }
 
 Pose Kinematics::backbonePose(const Eigen::Vector3d &lengthsMm, double fraction) const
 {
-    const double s = fraction * lengthsMm.mean();
-    const Eigen::Vector2d bend = fraction * (m_lengthsToBend * lengthsMm);
-    const ArcFunctions a = arcFunctions(bend.squaredNorm());
+    const double s = fraction * arcLengthMm(lengthsMm);
+    const Eigen::Vector2d w = fraction * bend(lengthsMm);
+    const ArcFunctions a = arcFunctions(w.squaredNorm());
     Pose pose;
-    pose.positionMm = s * Eigen::Vector3d(a.f * bend.x(), a.f * bend.y(), a.g);
-    pose.rotation = arcRotation(bend, a);
+    pose.positionMm = s * Eigen::Vector3d(a.f * w.x(), a.f * w.y(), a.g);
+    pose.rotation = arcRotation(w, a);
     return pose;
 }
 
@@ -109,9 +137,9 @@ Pose Kinematics::toolTip(const Eigen::Vector3d &lengthsMm) const
 void Kinematics::toolTipWithJacobian(const Eigen::Vector3d &lengthsMm, Eigen::Vector3d &tipMm,
                                      Eigen::Matrix3d &jacobian) const
 {
-    const double s = lengthsMm.mean();
+    const double s = arcLengthMm(lengthsMm);
     const double guide = m_geometry.toolGuideMm;
-    const Eigen::Vector2d w = m_lengthsToBend * lengthsMm;
+    const Eigen::Vector2d w = bend(lengthsMm);
     const double x = w.squaredNorm();
     const ArcFunctions a = arcFunctions(x);
 
@@ -130,14 +158,13 @@ void Kinematics::toolTipWithJacobian(const Eigen::Vector3d &lengthsMm, Eigen::Ve
     dTipDw(0, 0) += lateral;
     dTipDw(1, 1) += lateral;
 
-    jacobian = dTipDw * m_lengthsToBend;
-    jacobian.colwise() += dTipDs / 3.0;
+    jacobian = dTipDw * m_lengthsToBend + dTipDs * m_lengthsToArcLength;
 }
 
 Eigen::Vector3d Kinematics::chamberOffsetMm(int chamber) const
 {
-    return {m_geometry.chamberOffsetMm * kCosBeta[chamber],
-            m_geometry.chamberOffsetMm * kSinBeta[chamber], 0.0};
+    return {m_geometry.chamberOffsetMm[chamber] * kCosBeta[chamber],
+            m_geometry.chamberOffsetMm[chamber] * kSinBeta[chamber], 0.0};
 }
 
 Eigen::Vector3d Kinematics::chamberPointMm(const Eigen::Vector3d &lengthsMm, int chamber,

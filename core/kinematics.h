@@ -14,7 +14,7 @@ namespace coil {
 /// the centre of the SBA base, z along the axis at rest, x toward chamber 1. Chambers sit
 /// at 0°, 120° and 240° about z.
 struct RobotGeometry {
-    double chamberOffsetMm = 6.0; ///< d, chamber axis to robot axis
+    std::array<double, 3> chamberOffsetMm{6.0, 6.0, 6.0}; ///< d_i, chamber i's axis to the robot's axis
     double toolGuideMm = 6.0;     ///< rigid guide beyond the SBA tip; the EM sensor at its end
 };
 
@@ -41,7 +41,8 @@ struct RobotShape {
 };
 
 /// Constant-curvature kinematics of the SBA (Webster & Jones 2010) in the bending-vector
-/// form: ω = θ (cos φ, sin φ) is linear in the chamber lengths, and the map uses the
+/// form: ℓi = s − d_i (ωx cos βi + ωy sin βi), so s and ω = θ (cos φ, sin φ) are linear
+/// in the chamber lengths, with each chamber's own offset d_i; the map uses the
 /// smooth functions (1 − cos θ)/θ² and sin θ/θ with series near θ = 0, so position and
 /// Jacobian are exact and finite in the straight pose. Lengths in mm; the caller keeps
 /// them positive (the planner checks them against the balloon model's range).
@@ -74,9 +75,14 @@ public:
 
 private:
     Eigen::Vector3d chamberOffsetMm(int chamber) const;
+    /// s and ω from the lengths, in differences from chamber 1's so that equal lengths give
+    /// ω = 0 exactly, whatever the offsets.
+    double arcLengthMm(const Eigen::Vector3d &lengthsMm) const;
+    Eigen::Vector2d bend(const Eigen::Vector3d &lengthsMm) const;
     explicit Kinematics(const RobotGeometry &geometry);
 
     RobotGeometry m_geometry;
+    Eigen::RowVector3d m_lengthsToArcLength; ///< s = this · ℓ (sums to 1)
     Eigen::Matrix<double, 2, 3> m_lengthsToBend; ///< ω = m_lengthsToBend · ℓ, rad per mm
 };
 

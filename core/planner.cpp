@@ -94,9 +94,7 @@ Result<PlannerStep> PathPlanner::step(const PlannerInput &in) const
                                 maxKPa)};
     }
 
-    Eigen::Vector3d q;
-    for (int i = 0; i < 3; ++i)
-        q(i) = m_balloon.lengthMmClamped(in.pressuresKPa(i));
+    const Eigen::Vector3d q = m_balloon.lengthsMmClamped(in.pressuresKPa);
     Eigen::Vector3d modelTipMm;
     Eigen::Matrix3d jacobian;
     m_kinematics.toolTipWithJacobian(q, modelTipMm, jacobian);
@@ -139,15 +137,14 @@ Result<PlannerStep> PathPlanner::step(const PlannerInput &in) const
         return out;
     }
 
-    const Eigen::Vector3d qMin = Eigen::Vector3d::Constant(m_balloon.minLengthMm());
-    const Eigen::Vector3d qMax = Eigen::Vector3d::Constant(m_balloon.maxLengthMm());
+    const Eigen::Vector3d qMin = m_balloon.minLengthsMm();
+    const Eigen::Vector3d qMax = m_balloon.maxLengthsMm();
     DlsConfig dlsConfig = m_config.dls;
     dlsConfig.maxStepMm = m_config.maxChamberSpeedMmPerS * in.dtS;
     const double gain = stepFraction(m_config.gainTimeConstantS, in.dtS);
     const DlsStep dls = dampedLeastSquaresStep(jacobian, gain * error, q, qMin, qMax, dlsConfig);
     out.chamberAtLimit = dls.atLimit;
-    for (int i = 0; i < 3; ++i)
-        out.pressureSetpointsKPa(i) = m_balloon.pressureKPaClamped(q(i) + dls.deltaMm(i));
+    out.pressureSetpointsKPa = m_balloon.pressuresKPaClamped(q + dls.deltaMm);
     return out;
 }
 

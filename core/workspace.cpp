@@ -8,8 +8,8 @@ namespace coil {
 IkSolution solveToolTip(const Kinematics &kinematics, const BalloonModel &balloon,
                         const Eigen::Vector3d &targetMm, const Eigen::Vector3d &startLengthsMm)
 {
-    const Eigen::Vector3d lo = Eigen::Vector3d::Constant(balloon.minLengthMm());
-    const Eigen::Vector3d hi = Eigen::Vector3d::Constant(balloon.maxLengthMm());
+    const Eigen::Vector3d lo = balloon.minLengthsMm();
+    const Eigen::Vector3d hi = balloon.maxLengthsMm();
     DlsConfig config;
     config.maxStepMm = 2.0;
     IkSolution s{startLengthsMm.cwiseMax(lo).cwiseMin(hi), 0.0};
@@ -35,8 +35,7 @@ std::vector<std::size_t> unreachablePoints(const Kinematics &kinematics, const B
                                            double toleranceMm)
 {
     std::vector<std::size_t> out;
-    const Eigen::Vector3d middle = Eigen::Vector3d::Constant(
-        0.5 * (balloon.minLengthMm() + balloon.maxLengthMm()));
+    const Eigen::Vector3d middle = 0.5 * (balloon.minLengthsMm() + balloon.maxLengthsMm());
     Eigen::Vector3d start = middle;
     for (std::size_t i = 0; i < pointsMm.size(); ++i) {
         IkSolution s = solveToolTip(kinematics, balloon, pointsMm[i], start);

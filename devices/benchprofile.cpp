@@ -75,6 +75,32 @@ public:
         out = v.toString().toStdString();
     }
 
+    /// A value each chamber has: one number for the three, or an array of three.
+    void perChamber(const char *key, std::array<double, 3> &out, double min, double max)
+    {
+        const QJsonValue v = m_object.value(QLatin1String(key));
+        if (!v.isArray()) {
+            double value = out[0];
+            number(key, value, min, max);
+            if (!v.isUndefined() && !failed())
+                out.fill(value);
+            return;
+        }
+        std::array<double, 3> values = out;
+        fixedArray(key, 3, [&](int i, double x) { values[i] = x; });
+        if (failed())
+            return;
+        for (int i = 0; i < 3; ++i) {
+            if (!std::isfinite(values[i]) || values[i] < min || values[i] > max) {
+                fail(field(key) + "[" + std::to_string(i) + "] (chamber " + std::to_string(i + 1)
+                     + ") must be a number from " + text(min) + " to " + text(max) + ", got "
+                     + text(values[i]));
+                return;
+            }
+        }
+        out = values;
+    }
+
     void vector(const char *key, Eigen::Vector3d &out)
     {
         fixedArray(key, 3, [&](int i, double v) { out(i) = v; });
@@ -155,7 +181,7 @@ private:
 
 void readGeometry(Reader &r, RobotGeometry &g)
 {
-    r.number("chamberOffsetMm", g.chamberOffsetMm, 1.0, 30.0);
+    r.perChamber("chamberOffsetMm", g.chamberOffsetMm, 1.0, 30.0);
     r.number("toolGuideMm", g.toolGuideMm, 0.0, 50.0);
 }
 
@@ -164,9 +190,9 @@ void readBalloon(Reader &r, BalloonParams &b)
     r.number("radiusMm", b.radiusMm, 0.5, 20.0);
     r.number("filmThicknessMm", b.filmThicknessMm, 0.001, 1.0);
     r.number("youngsModulusNPerMm2", b.youngsModulusNPerMm2, 0.01, 10000.0);
-    r.number("openEndCorrection", b.openEndCorrection, 0.01, 1.0);
+    r.perChamber("openEndCorrection", b.openEndCorrection, 0.01, 1.0);
     r.integer("balloonsPerStack", b.balloonsPerStack, 1, 200);
-    r.number("deflatedLengthMm", b.deflatedLengthMm, 0.5, 200.0);
+    r.perChamber("deflatedLengthMm", b.deflatedLengthMm, 0.5, 200.0);
 }
 
 /// A setting that schema 1 gave as a count of frames or steps and schema 2 gives as a
@@ -290,8 +316,8 @@ void readCtToBase(Reader &r, Eigen::Affine3d &t)
 void readSim(Reader &r, SimParams &s, int schema)
 {
     r.object("plant", [&](Reader &p) {
-        p.number("openEndCorrectionScale", s.plant.openEndCorrectionScale, 0.5, 1.5);
-        p.number("deflatedLengthScale", s.plant.deflatedLengthScale, 0.5, 1.5);
+        p.perChamber("openEndCorrectionScale", s.plant.openEndCorrectionScale, 0.5, 1.5);
+        p.perChamber("deflatedLengthScale", s.plant.deflatedLengthScale, 0.5, 1.5);
         p.number("chamberOffsetScale", s.plant.chamberOffsetScale, 0.5, 1.5);
         p.number("stictionBelowKPa", s.plant.stictionBelowKPa, 0.0, 50.0);
         p.number("stictionExponent", s.plant.stictionExponent, 1.0, 10.0);
@@ -327,6 +353,13 @@ void readSim(Reader &r, SimParams &s, int schema)
             p.number("latencyMs", s.tracker.latencyMs, 0.0, 1000.0);
         }
         p.number("missingProbability", s.tracker.missingProbability, 0.0, 0.5);
+    });
+    // The tracker's true mounting: what the top-level trackerToBase believes it to be is the
+    // loop's, this is the world's (a bench calibration finds the difference).
+    r.object("trackerToBase", [&](Reader &t) {
+        Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
+        readTrackerToBase(t, truth);
+        s.trackerToBase = truth;
     });
     r.object("contact", [&](Reader &c) {
         c.number("plateStiffnessNPerMm", s.contact.plateStiffnessNPerMm, 0.01, 100.0);
@@ -533,22 +566,35 @@ namespace coil::devices {
 Result<QByteArray> withCtToBase(const QByteArray &profileJson, const Eigen::Affine3d &ctToBase,
                                 const std::string &source)
 {
-    // Parse first: a registration is never written into a profile that would not load.
-    auto parsed = parseBenchProfile(profileJson, source);
-    if (!parsed)
-        return Error{parsed.error()};
     const Eigen::Matrix3d linear = ctToBase.linear();
     const double scale = std::cbrt(linear.determinant());
     if (!(scale >= 0.5 && scale <= 2.0))
         return Error{source + ": ctToBase scale " + std::to_string(scale) + " is outside 0.5 to 2"};
-    const Eigen::Quaterniond q(linear / scale);
-    const Eigen::Vector3d t = ctToBase.translation();
-    QJsonObject section;
-    section.insert(QStringLiteral("translationMm"), QJsonArray{t.x(), t.y(), t.z()});
-    section.insert(QStringLiteral("rotationQuaternionWxyz"), QJsonArray{q.w(), q.x(), q.y(), q.z()});
+    Eigen::Isometry3d rigid = Eigen::Isometry3d::Identity();
+    rigid.linear() = linear / scale;
+    rigid.translation() = ctToBase.translation();
+    QJsonObject section = rigidTransformJson(rigid);
     section.insert(QStringLiteral("scale"), scale);
+    return withSections(profileJson, QJsonObject{{QStringLiteral("ctToBase"), section}}, source);
+}
+
+QJsonObject rigidTransformJson(const Eigen::Isometry3d &transform)
+{
+    const Eigen::Quaterniond q(transform.linear());
+    const Eigen::Vector3d t = transform.translation();
+    return {{QStringLiteral("translationMm"), QJsonArray{t.x(), t.y(), t.z()}},
+            {QStringLiteral("rotationQuaternionWxyz"), QJsonArray{q.w(), q.x(), q.y(), q.z()}}};
+}
+
+Result<QByteArray> withSections(const QByteArray &profileJson, const QJsonObject &sections,
+                                const std::string &source)
+{
+    // Parse first: nothing is ever written into a profile that would not load.
+    if (auto parsed = parseBenchProfile(profileJson, source); !parsed)
+        return Error{parsed.error()};
     QJsonObject root = QJsonDocument::fromJson(profileJson).object();
-    root.insert(QStringLiteral("ctToBase"), section);
+    for (auto it = sections.begin(); it != sections.end(); ++it)
+        root.insert(it.key(), it.value());
     const QByteArray out = QJsonDocument(root).toJson(QJsonDocument::Indented);
     if (auto check = parseBenchProfile(out, source); !check)
         return Error{check.error()};

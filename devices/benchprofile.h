@@ -15,6 +15,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -60,8 +61,8 @@ struct TorqueCalibrationSpec {
 
 /// The simulated plant: deliberately not the controller's nominal model.
 struct SimPlantParams {
-    double openEndCorrectionScale = 1.04; ///< plant c = nominal c × this
-    double deflatedLengthScale = 0.97;    ///< plant ℓ0 = nominal ℓ0 × this
+    std::array<double, 3> openEndCorrectionScale{1.04, 1.04, 1.04}; ///< plant c_i = nominal c_i × this
+    std::array<double, 3> deflatedLengthScale{0.97, 0.97, 0.97};    ///< plant ℓ0,i = nominal ℓ0,i × this
     double chamberOffsetScale = 1.03;     ///< plant d = nominal d × this
     double stictionBelowKPa = 5.0;        ///< below this the films stick
     double stictionExponent = 2.5;        ///< how flat the curve is in that band
@@ -117,6 +118,8 @@ struct SimParams {
     SimTrackerParams tracker;
     SimPlateParams plate;
     SimContactParams contact;
+    /// The tracker's true mounting, {T} in {B}; absent: the profile's trackerToBase is right.
+    std::optional<Eigen::Isometry3d> trackerToBase;
 };
 
 /// Which driver plays a role ("pressure", "tracker", "torque", "stage"), with the
@@ -157,6 +160,16 @@ struct NominalModel {
 };
 /// The error names the profile section ("balloon: …", "geometry: …").
 Result<NominalModel> nominalModel(const BenchProfile &profile);
+
+/// A rigid transform as the profile writes one: {"translationMm", "rotationQuaternionWxyz"}.
+QJsonObject rigidTransformJson(const Eigen::Isometry3d &transform);
+
+/// `profileJson` with the given top-level sections replaced (or added) and every other field
+/// kept as it was; checked by parsing the result, so a profile that would not load is never
+/// returned. For nested edits, change the original section and pass it whole. For saving a
+/// calibration into a new profile.
+Result<QByteArray> withSections(const QByteArray &profileJson, const QJsonObject &sections,
+                                const std::string &source);
 
 /// `profileJson` with its "ctToBase" section replaced by `ctToBase` (rotation, translation
 /// and uniform scale); every other field is kept as it was. For saving a registration.

@@ -21,15 +21,18 @@ Timestamp fromSeconds(double s)
 Result<std::unique_ptr<SimBench>> SimBench::create(const BenchProfile &profile, std::uint64_t seed)
 {
     BalloonParams plant = profile.balloon;
-    plant.openEndCorrection *= profile.sim.plant.openEndCorrectionScale;
-    plant.deflatedLengthMm *= profile.sim.plant.deflatedLengthScale;
+    for (int i = 0; i < 3; ++i) {
+        plant.openEndCorrection[i] *= profile.sim.plant.openEndCorrectionScale[i];
+        plant.deflatedLengthMm[i] *= profile.sim.plant.deflatedLengthScale[i];
+    }
     // The plant's films take more than the ceiling; the firmware refuses more than that.
     plant.maxPressureKPa = std::max(150.0, profile.limits.maxPressureKPa * 1.5);
     auto balloon = BalloonModel::create(plant);
     if (!balloon)
         return Error{"sim.plant: " + balloon.error()};
     RobotGeometry geometry = profile.geometry;
-    geometry.chamberOffsetMm *= profile.sim.plant.chamberOffsetScale;
+    for (double &d : geometry.chamberOffsetMm)
+        d *= profile.sim.plant.chamberOffsetScale;
     auto kinematics = Kinematics::create(geometry);
     if (!kinematics)
         return Error{"sim.plant: " + kinematics.error()};
@@ -42,16 +45,16 @@ SimBench::SimBench(const BenchProfile &profile, const BalloonModel &plantBalloon
     , m_limits(profile.limits)
     , m_plantBalloon(plantBalloon)
     , m_plantKinematics(plantKinematics)
-    , m_baseToTracker(profile.trackerToBase.inverse())
+    , m_baseToTracker(profile.sim.trackerToBase.value_or(profile.trackerToBase).inverse())
     , m_tipTool(profile.tipTool)
     , m_referenceTool(profile.referenceTool)
     , m_rng(seed)
     , m_step(fromSeconds(1.0 / profile.sim.pump.pidRateHz))
     , m_handle(seed ^ 0x68616e646c65ull) // its own stream: the handle does not shift the tracker's noise
 {
-    for (auto &c : m_chambers) {
-        c.lengthMm = m_plantBalloon.minLengthMm();
-        c.playLengthMm = c.lengthMm;
+    for (int i = 0; i < 3; ++i) {
+        m_chambers[i].lengthMm = m_plantBalloon.minLengthMm(i);
+        m_chambers[i].playLengthMm = m_chambers[i].lengthMm;
     }
     m_tipPose.status = PoseStatus::Missing;
     m_platePose.status = PoseStatus::Missing;
@@ -60,32 +63,32 @@ SimBench::SimBench(const BenchProfile &profile, const BalloonModel &plantBalloon
     m_nextFrame = fromSeconds(1.0 / m_params.tracker.rateHz);
 }
 
-double SimBench::staticLengthMm(double pressureKPa) const
+double SimBench::staticLengthMm(int chamber, double pressureKPa) const
 {
     // Below the stiction pressure the films stick: the curve flattens (paper, Fig. 3c).
     const double ps = m_params.plant.stictionBelowKPa;
     const double p = std::max(pressureKPa, 0.0);
     const double effective = (ps > 0.0 && p < ps) ? ps * std::pow(p / ps, m_params.plant.stictionExponent) : p;
-    return m_plantBalloon.lengthMmClamped(effective);
+    return m_plantBalloon.lengthMmClamped(chamber, effective);
 }
 
-double SimBench::volumeOf(double pressureKPa) const
+double SimBench::volumeOf(int chamber, double pressureKPa) const
 {
-    return m_params.pump.chamberUlPerMm * (staticLengthMm(pressureKPa) - m_plantBalloon.minLengthMm())
+    return m_params.pump.chamberUlPerMm * (staticLengthMm(chamber, pressureKPa) - m_plantBalloon.minLengthMm(chamber))
            + m_params.pump.complianceUlPerKPa * std::max(pressureKPa, 0.0);
 }
 
-double SimBench::pressureOfVolume(double volumeUl, double guessKPa) const
+double SimBench::pressureOfVolume(int chamber, double volumeUl, double guessKPa) const
 {
     // V(p) is increasing. Bracket the root next to the last pressure (it moves little in
     // one 1 ms step), then Illinois regula falsi: a handful of evaluations.
     const double maxKPa = m_plantBalloon.params().maxPressureKPa;
     if (volumeUl <= 0.0)
         return 0.0;
-    if (volumeUl >= volumeOf(maxKPa))
+    if (volumeUl >= volumeOf(chamber, maxKPa))
         return maxKPa;
     double lo = std::clamp(guessKPa, 0.0, maxKPa);
-    double flo = volumeOf(lo) - volumeUl;
+    double flo = volumeOf(chamber, lo) - volumeUl;
     if (flo == 0.0)
         return lo;
     const double direction = flo < 0.0 ? 1.0 : -1.0;
@@ -95,13 +98,13 @@ double SimBench::pressureOfVolume(double volumeUl, double guessKPa) const
         lo = hi;
         flo = fhi;
         hi = std::clamp(lo + direction * step, 0.0, maxKPa);
-        fhi = volumeOf(hi) - volumeUl;
+        fhi = volumeOf(chamber, hi) - volumeUl;
     }
     int side = 0;
     double x = lo;
     for (int i = 0; i < 60; ++i) {
         x = (lo * fhi - hi * flo) / (fhi - flo);
-        const double fx = volumeOf(x) - volumeUl;
+        const double fx = volumeOf(chamber, x) - volumeUl;
         if (std::abs(fx) < 1e-9 || std::abs(hi - lo) < 1e-12)
             break;
         if (fx * fhi > 0.0) {
@@ -143,7 +146,8 @@ void SimBench::step(double dt)
     }
 
     const SimPumpParams &pump = m_params.pump;
-    for (Chamber &c : m_chambers) {
+    for (int i = 0; i < 3; ++i) {
+        Chamber &c = m_chambers[i];
         if (m_venting)
             c.setpointKPa = std::max(0.0, c.setpointKPa - pump.ventRateKPaPerS * dt);
         double flow = 0.0;
@@ -157,19 +161,19 @@ void SimBench::step(double dt)
                               pump.maxFlowUlPerS);
         }
         c.volumeUl = std::clamp(c.volumeUl + flow * dt, 0.0, pump.syringeUl);
-        c.pressureKPa = pressureOfVolume(c.volumeUl, std::max(0.0, c.pressureKPa - c.externalKPa))
+        c.pressureKPa = pressureOfVolume(i, c.volumeUl, std::max(0.0, c.pressureKPa - c.externalKPa))
                         + c.externalKPa;
 
         // The stack follows its pressure through play (films sticking and sliding), wide
         // in the stiction band and narrow above it, then a first-order lag.
-        const double target = staticLengthMm(c.pressureKPa);
+        const double target = staticLengthMm(i, c.pressureKPa);
         const double ps = m_params.plant.stictionBelowKPa;
         const double band = ps > 0.0 ? std::clamp(1.0 - c.pressureKPa / ps, 0.0, 1.0) : 0.0;
         double play = m_params.plant.hysteresisAboveMm
                       + (m_params.plant.hysteresisMm - m_params.plant.hysteresisAboveMm) * band;
         play *= std::min(1.0, c.pressureKPa / 0.5); // a deflated stack springs back to ℓ0
         c.playLengthMm = std::clamp(c.playLengthMm, target - 0.5 * play, target + 0.5 * play);
-        c.playLengthMm = std::max(c.playLengthMm, m_plantBalloon.minLengthMm());
+        c.playLengthMm = std::max(c.playLengthMm, m_plantBalloon.minLengthMm(i));
         c.lengthMm += (c.playLengthMm - c.lengthMm) * std::min(1.0, dt / m_params.plant.lengthTimeConstantS);
     }
     updateContact();

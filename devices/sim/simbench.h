@@ -115,9 +115,9 @@ private:
     };
 
     void step(double dt);
-    double staticLengthMm(double pressureKPa) const;
-    double volumeOf(double pressureKPa) const;
-    double pressureOfVolume(double volumeUl, double guessKPa) const;
+    double staticLengthMm(int chamber, double pressureKPa) const;
+    double volumeOf(int chamber, double pressureKPa) const;
+    double pressureOfVolume(int chamber, double volumeUl, double guessKPa) const;
     void captureTrackerFrame();
     void publishTrackerFrames();
     Eigen::Isometry3d plateToBaseAt(Timestamp t) const;

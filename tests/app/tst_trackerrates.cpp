@@ -153,8 +153,8 @@ struct Variant {
 
 void scalePlant(devices::BenchProfile &p, double factor)
 {
-    p.sim.plant.openEndCorrectionScale = factor;
-    p.sim.plant.deflatedLengthScale = factor;
+    p.sim.plant.openEndCorrectionScale.fill(factor);
+    p.sim.plant.deflatedLengthScale.fill(factor);
     p.sim.plant.chamberOffsetScale = factor;
     p.sim.plant.lengthTimeConstantS *= factor;
 }
@@ -169,7 +169,7 @@ const std::vector<Variant> &variants()
         // 40 Hz with the frame-counted loop as well (c -15 %: median 0.26-0.28 mm; c +15 %
         // and l0 +15 %: max 1.2-2.6 mm on the annuli's low side, where the short chambers
         // are in the films' stiction band), a model error, not the loop's timing.
-        {"plant l0 -15 %", [](devices::BenchProfile &p) { p.sim.plant.deflatedLengthScale = 0.85; }},
+        {"plant l0 -15 %", [](devices::BenchProfile &p) { p.sim.plant.deflatedLengthScale.fill(0.85); }},
         {"plant d +15 %", [](devices::BenchProfile &p) { p.sim.plant.chamberOffsetScale = 1.15; }},
         {"plant d -15 %", [](devices::BenchProfile &p) { p.sim.plant.chamberOffsetScale = 0.85; }},
         {"plant lag +15 %", [](devices::BenchProfile &p) { p.sim.plant.lengthTimeConstantS *= 1.15; }},

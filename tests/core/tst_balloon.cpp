@@ -26,16 +26,16 @@ TEST(Balloon, MatchesThePaperFormulaWrittenOut)
         // d(p) = 1.324 c cbrt(p a^4 / (E h)), p in N/mm^2; l = n d + l0.
         const double p = pKPa / 1000.0;
         const double d = 1.324 * 0.41 * std::cbrt(p * 256.0 / (13.4 * 0.038));
-        EXPECT_NEAR(model.lengthMm(pKPa).value(), 20.0 * d + 10.0, 1e-12) << pKPa;
+        EXPECT_NEAR(model.lengthMm(0, pKPa).value(), 20.0 * d + 10.0, 1e-12) << pKPa;
     }
 }
 
 TEST(Balloon, DefaultStrokeIsAboutFortyMillimetresAtTheCeiling)
 {
     const BalloonModel model = defaultModel();
-    EXPECT_DOUBLE_EQ(model.lengthMm(0.0).value(), 10.0);
-    EXPECT_NEAR(model.strokeMm(), 40.0, 0.2); // c = 0.41 gives 97.7 c = 40.08 mm
-    EXPECT_DOUBLE_EQ(model.maxLengthMm(), model.lengthMm(100.0).value());
+    EXPECT_DOUBLE_EQ(model.lengthMm(0, 0.0).value(), 10.0);
+    EXPECT_NEAR(model.strokeMm(0), 40.0, 0.2); // c = 0.41 gives 97.7 c = 40.08 mm
+    EXPECT_DOUBLE_EQ(model.maxLengthMm(0), model.lengthMm(0, 100.0).value());
 }
 
 TEST(Balloon, InverseIsExactOverTheWholeRange)
@@ -43,21 +43,21 @@ TEST(Balloon, InverseIsExactOverTheWholeRange)
     const BalloonModel model = defaultModel();
     for (int i = 0; i <= 1000; ++i) {
         const double p = 100.0 * i / 1000.0;
-        const double length = model.lengthMm(p).value();
-        EXPECT_NEAR(model.pressureKPa(length).value(), p, 1e-9 * (1.0 + p));
+        const double length = model.lengthMm(0, p).value();
+        EXPECT_NEAR(model.pressureKPa(0, length).value(), p, 1e-9 * (1.0 + p));
     }
 }
 
 TEST(Balloon, ConfigurableConstantsChangeTheCurve)
 {
     BalloonParams params;
-    params.openEndCorrection = 0.3;
+    params.openEndCorrection.fill(0.3);
     params.balloonsPerStack = 10;
-    params.deflatedLengthMm = 12.0;
+    params.deflatedLengthMm.fill(12.0);
     const auto model = BalloonModel::create(params);
     ASSERT_TRUE(model.ok());
     const double expected = 12.0 + 10 * 1.324 * 0.3 * std::cbrt(0.1 * 256.0 / (13.4 * 0.038));
-    EXPECT_NEAR(model.value().maxLengthMm(), expected, 1e-12);
+    EXPECT_NEAR(model.value().maxLengthMm(0), expected, 1e-12);
 }
 
 TEST(Balloon, RejectsOutOfRangeAndNonFiniteInput)
@@ -65,12 +65,12 @@ TEST(Balloon, RejectsOutOfRangeAndNonFiniteInput)
     const BalloonModel model = defaultModel();
     const double nan = std::numeric_limits<double>::quiet_NaN();
     for (double p : {-0.1, 100.5, nan, std::numeric_limits<double>::infinity()}) {
-        const auto length = model.lengthMm(p);
+        const auto length = model.lengthMm(0, p);
         ASSERT_FALSE(length.ok()) << p;
         EXPECT_NE(length.error().find("kPa"), std::string::npos);
     }
     for (double l : {9.99, 50.2, nan}) {
-        const auto pressure = model.pressureKPa(l);
+        const auto pressure = model.pressureKPa(0, l);
         ASSERT_FALSE(pressure.ok()) << l;
         EXPECT_NE(pressure.error().find("mm"), std::string::npos);
     }
@@ -94,8 +94,43 @@ TEST(Balloon, BadParametersNameTheField)
 TEST(Balloon, ClampedVariantsStayInRange)
 {
     const BalloonModel model = defaultModel();
-    EXPECT_DOUBLE_EQ(model.lengthMmClamped(-5.0), model.minLengthMm());
-    EXPECT_DOUBLE_EQ(model.lengthMmClamped(500.0), model.maxLengthMm());
-    EXPECT_DOUBLE_EQ(model.pressureKPaClamped(0.0), 0.0);
-    EXPECT_DOUBLE_EQ(model.pressureKPaClamped(99.0), 100.0);
+    EXPECT_DOUBLE_EQ(model.lengthMmClamped(0, -5.0), model.minLengthMm(0));
+    EXPECT_DOUBLE_EQ(model.lengthMmClamped(0, 500.0), model.maxLengthMm(0));
+    EXPECT_DOUBLE_EQ(model.pressureKPaClamped(0, 0.0), 0.0);
+    EXPECT_DOUBLE_EQ(model.pressureKPaClamped(0, 99.0), 100.0);
+}
+
+TEST(Balloon, EachChamberHasItsOwnCorrectionAndDeflatedLength)
+{
+    BalloonParams params;
+    params.openEndCorrection = {0.40, 0.41, 0.43};
+    params.deflatedLengthMm = {9.5, 10.0, 10.4};
+    const auto model = BalloonModel::create(params);
+    ASSERT_TRUE(model.ok());
+    for (int i = 0; i < 3; ++i) {
+        BalloonParams one;
+        one.openEndCorrection.fill(params.openEndCorrection[i]);
+        one.deflatedLengthMm.fill(params.deflatedLengthMm[i]);
+        const BalloonModel single = BalloonModel::create(one).value();
+        for (double p : {0.0, 3.0, 27.0, 100.0}) {
+            EXPECT_DOUBLE_EQ(model.value().lengthMm(i, p).value(), single.lengthMm(0, p).value()) << i << " " << p;
+            const double l = single.lengthMm(0, p).value();
+            EXPECT_DOUBLE_EQ(model.value().pressureKPa(i, l).value(), single.pressureKPa(0, l).value());
+        }
+        EXPECT_DOUBLE_EQ(model.value().minLengthsMm()(i), params.deflatedLengthMm[i]);
+        EXPECT_DOUBLE_EQ(model.value().maxLengthsMm()(i), single.maxLengthMm(0));
+    }
+    const Eigen::Vector3d p(4.0, 20.0, 60.0);
+    const Eigen::Vector3d l = model.value().lengthsMmClamped(p);
+    EXPECT_LT((model.value().pressuresKPaClamped(l) - p).norm(), 1e-9);
+    EXPECT_DOUBLE_EQ(model.value().maxStrokeMm(), model.value().strokeMm(2));
+}
+
+TEST(Balloon, ABadChamberValueNamesTheChamber)
+{
+    BalloonParams params;
+    params.deflatedLengthMm[1] = -1.0;
+    const auto model = BalloonModel::create(params);
+    ASSERT_FALSE(model.ok());
+    EXPECT_NE(model.error().find("deflatedLengthMm of chamber 2"), std::string::npos) << model.error();
 }

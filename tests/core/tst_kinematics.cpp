@@ -196,10 +196,55 @@ TEST(Kinematics, BackboneAndChambersAreConsistent)
 
 TEST(Kinematics, BadGeometryNamesTheField)
 {
-    auto k = Kinematics::create({0.0, 6.0});
+    auto k = Kinematics::create({.chamberOffsetMm = {6.0, 0.0, 6.0}, .toolGuideMm = 6.0});
     ASSERT_FALSE(k.ok());
-    EXPECT_NE(k.error().find("chamberOffsetMm"), std::string::npos);
-    k = Kinematics::create({6.0, std::nan("")});
+    EXPECT_NE(k.error().find("chamberOffsetMm of chamber 2"), std::string::npos) << k.error();
+    k = Kinematics::create({.chamberOffsetMm = {6.0, 6.0, 6.0}, .toolGuideMm = std::nan("")});
     ASSERT_FALSE(k.ok());
     EXPECT_NE(k.error().find("toolGuideMm"), std::string::npos);
+}
+
+TEST(Kinematics, EachChamberHasItsOwnOffset)
+{
+    const RobotGeometry geometry{.chamberOffsetMm = {5.6, 6.0, 6.5}, .toolGuideMm = 6.0};
+    const Kinematics k = Kinematics::create(geometry).value();
+    std::mt19937_64 rng(5);
+    for (int n = 0; n < 500; ++n) {
+        const Eigen::Vector3d l = randomLengths(rng);
+        // Every chamber lies at its own offset: l_i = s (1 − κ d_i cos(β_i − φ)).
+        const ArcParams a = k.arc(l);
+        for (int i = 0; i < 3; ++i) {
+            const double li = a.arcLengthMm
+                              * (1.0 - a.curvaturePerMm * geometry.chamberOffsetMm[i]
+                                           * std::cos(2.0 * kPi * i / 3.0 - a.bendingPlaneRad));
+            EXPECT_NEAR(li, l(i), 1e-9) << i;
+        }
+        // And the Jacobian is still the derivative.
+        Eigen::Vector3d tip;
+        Eigen::Matrix3d analytic;
+        k.toolTipWithJacobian(l, tip, analytic);
+        EXPECT_LT((tip - k.toolTip(l).positionMm).norm(), 1e-9);
+        for (int i = 0; i < 3; ++i) {
+            Eigen::Vector3d plus = l, minus = l;
+            plus(i) += 1e-5;
+            minus(i) -= 1e-5;
+            const Eigen::Vector3d numeric = (k.toolTip(plus).positionMm - k.toolTip(minus).positionMm) / 2e-5;
+            EXPECT_LT((analytic.col(i) - numeric).cwiseAbs().maxCoeff(), 1e-6);
+        }
+    }
+    // Equal lengths are straight, exactly, whatever the offsets.
+    const Pose straight = k.toolTip(Eigen::Vector3d::Constant(20.0));
+    EXPECT_EQ(straight.positionMm, Eigen::Vector3d(0.0, 0.0, 26.0));
+    EXPECT_TRUE(straight.rotation.isIdentity(0.0));
+}
+
+TEST(Kinematics, EqualOffsetsGivenPerChamberAreTheSharedOffset)
+{
+    const Kinematics shared = defaultKinematics();
+    const Kinematics perChamber = Kinematics::create({.chamberOffsetMm = {6.0, 6.0, 6.0}, .toolGuideMm = 6.0}).value();
+    std::mt19937_64 rng(9);
+    for (int n = 0; n < 100; ++n) {
+        const Eigen::Vector3d l = randomLengths(rng);
+        EXPECT_EQ(shared.toolTip(l).positionMm, perChamber.toolTip(l).positionMm);
+    }
 }

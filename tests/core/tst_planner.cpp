@@ -24,10 +24,7 @@ struct Fixture {
     }
     Eigen::Vector3d tipAt(const Eigen::Vector3d &pressures) const
     {
-        Eigen::Vector3d l;
-        for (int i = 0; i < 3; ++i)
-            l(i) = balloon.lengthMmClamped(pressures(i));
-        return kinematics.toolTip(l).positionMm;
+        return kinematics.toolTip(balloon.lengthsMmClamped(pressures)).positionMm;
     }
 };
 
@@ -453,4 +450,50 @@ TEST(PlannerTiming, GainClosesTheSameShareOfTheErrorPerSecondAt20To60Hz)
         for (double rate : {20.0, 60.0})
             EXPECT_NEAR(errorAfter(rate, t), at40, 0.15 * std::sqrt(e0)) << rate << " Hz at " << t << " s";
     }
+}
+
+TEST(Planner, PerChamberConstantsThatAreEqualKeepTheStraightPoseExact)
+{
+    BalloonParams params;
+    params.openEndCorrection = {0.43, 0.43, 0.43};
+    params.deflatedLengthMm = {9.7, 9.7, 9.7};
+    Fixture f;
+    f.balloon = BalloonModel::create(params).value();
+    f.kinematics = Kinematics::create({.chamberOffsetMm = {6.2, 6.2, 6.2}, .toolGuideMm = 6.0}).value();
+    const Eigen::Vector3d pressures(30.0, 30.0, 30.0);
+    const Eigen::Vector3d tip = f.tipAt(pressures);
+    EXPECT_EQ(tip.x(), 0.0);
+    EXPECT_EQ(tip.y(), 0.0);
+    // A goal straight ahead moves the three chambers alike.
+    const std::vector<Eigen::Vector3d> goals{tip + Eigen::Vector3d(0.0, 0.0, 3.0)};
+    PlannerInput in{goals, tip, pressures, {}, false, kDt};
+    const auto step = f.planner().step(in);
+    ASSERT_TRUE(step.ok()) << step.error();
+    const Eigen::Vector3d out = step.value().pressureSetpointsKPa;
+    EXPECT_GT(out(0), 30.0);
+    EXPECT_EQ(out(0), out(1));
+    EXPECT_EQ(out(1), out(2));
+}
+
+TEST(Planner, UnequalChambersAreInvertedChamberByChamber)
+{
+    BalloonParams params;
+    params.openEndCorrection = {0.40, 0.42, 0.44};
+    params.deflatedLengthMm = {9.6, 10.0, 10.3};
+    Fixture f;
+    f.balloon = BalloonModel::create(params).value();
+    f.kinematics = Kinematics::create({.chamberOffsetMm = {5.8, 6.0, 6.3}, .toolGuideMm = 6.0}).value();
+    // The loop closes on a goal the per-chamber model says is reachable, from a pose apart.
+    const std::vector<Eigen::Vector3d> goals{f.tipAt({25.0, 35.0, 45.0})};
+    Eigen::Vector3d pressures(30.0, 30.0, 30.0);
+    PlannerState state;
+    for (int n = 0; n < 400 && state.goalIndex == 0; ++n) {
+        PlannerInput in{goals, f.tipAt(pressures), pressures, state, false, kDt};
+        const auto step = f.planner().step(in);
+        ASSERT_TRUE(step.ok()) << step.error();
+        state = step.value().state;
+        pressures = step.value().pressureSetpointsKPa;
+    }
+    EXPECT_EQ(state.goalIndex, 1u);
+    EXPECT_LT((f.tipAt(pressures) - goals[0]).norm(), PlannerConfig{}.goalToleranceMm);
 }

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <QFile>
+#include <QJsonArray>
+#include <QJsonDocument>
 
 using namespace coil::devices;
 
@@ -48,7 +50,7 @@ TEST(BenchProfile, DefaultProfileParses)
     EXPECT_EQ(p.devices.at("pressure").driver, "sim");
     EXPECT_DOUBLE_EQ(p.limits.maxPressureKPa, 100.0);
     EXPECT_DOUBLE_EQ(p.limits.trackerTimeoutMs, 100.0);
-    EXPECT_DOUBLE_EQ(p.geometry.chamberOffsetMm, 6.0);
+    EXPECT_EQ(p.geometry.chamberOffsetMm, (std::array<double, 3>{6.0, 6.0, 6.0}));
     EXPECT_DOUBLE_EQ(p.sim.tracker.noiseMm, 0.3);
     EXPECT_DOUBLE_EQ(p.planner.firstGoalSettleS, 0.725);
     EXPECT_DOUBLE_EQ(p.planner.tipFilterTimeConstantS, 0.404);
@@ -411,4 +413,74 @@ TEST(BenchProfile, OldAndNewFieldsForTheSameSettingAreRefusedNamingBoth)
         ASSERT_FALSE(profile.ok()) << c.message;
         EXPECT_NE(profile.error().find(c.message), std::string::npos) << profile.error();
     }
+}
+
+TEST(BenchProfile, ChamberConstantsAreANumberOrAnArrayOfThree)
+{
+    auto profile = parseBenchProfile(withField("balloon", "openEndCorrection", "[0.40, 0.41, 0.43]"), "bench.json");
+    ASSERT_TRUE(profile.ok()) << profile.error();
+    EXPECT_EQ(profile.value().balloon.openEndCorrection, (std::array<double, 3>{0.40, 0.41, 0.43}));
+    profile = parseBenchProfile(withField("balloon", "deflatedLengthMm", "9.5"), "bench.json");
+    ASSERT_TRUE(profile.ok()) << profile.error();
+    EXPECT_EQ(profile.value().balloon.deflatedLengthMm, (std::array<double, 3>{9.5, 9.5, 9.5}));
+    profile = parseBenchProfile(withField("geometry", "chamberOffsetMm", "[5.9, 6.0, 6.1]"), "bench.json");
+    ASSERT_TRUE(profile.ok()) << profile.error();
+    EXPECT_EQ(profile.value().geometry.chamberOffsetMm, (std::array<double, 3>{5.9, 6.0, 6.1}));
+    profile = parseBenchProfile(withField("plant", "deflatedLengthScale", "[0.97, 1.0, 1.02]"), "bench.json");
+    ASSERT_TRUE(profile.ok()) << profile.error();
+    EXPECT_EQ(profile.value().sim.plant.deflatedLengthScale, (std::array<double, 3>{0.97, 1.0, 1.02}));
+
+    const std::pair<QByteArray, std::string> bad[] = {
+        {withField("balloon", "openEndCorrection", "[0.40, 0.41]"),
+         "balloon.openEndCorrection must be an array of 3 numbers, got an array of 2"},
+        {withField("balloon", "openEndCorrection", "[0.40, 0.41, 0.42, 0.43]"), "balloon.openEndCorrection must be an array of 3"},
+        {withField("balloon", "deflatedLengthMm", "[10, \"x\", 10]"), "balloon.deflatedLengthMm[1] must be a number, got \"x\""},
+        {withField("balloon", "deflatedLengthMm", "[10, 10, 1e308]"),
+         "balloon.deflatedLengthMm[2] (chamber 3) must be a number from 0.5 to 200, got 1e+308"},
+        {withField("geometry", "chamberOffsetMm", "[6, 0, 6]"), "geometry.chamberOffsetMm[1] (chamber 2) must be a number from 1 to 30, got 0"},
+        {withField("plant", "openEndCorrectionScale", "[1, 1]"), "sim.plant.openEndCorrectionScale must be an array of 3"},
+        {withField("balloon", "openEndCorrection", "[]"), "balloon.openEndCorrection must be an array of 3"},
+    };
+    for (const auto &[json, message] : bad) {
+        const auto p = parseBenchProfile(json, "bench.json");
+        ASSERT_FALSE(p.ok()) << message;
+        EXPECT_NE(p.error().find(message), std::string::npos) << p.error();
+        EXPECT_EQ(p.error().rfind("bench.json: ", 0), 0u) << p.error();
+    }
+}
+
+TEST(BenchProfile, TheSimulatorHasItsOwnTrueTrackerMounting)
+{
+    QByteArray json = defaultProfileJson();
+    auto base = parseBenchProfile(json, "sim.json");
+    ASSERT_TRUE(base.ok()) << base.error();
+    EXPECT_FALSE(base.value().sim.trackerToBase.has_value());
+    QJsonObject root = QJsonDocument::fromJson(json).object();
+    QJsonObject sim = root.value(QStringLiteral("sim")).toObject();
+    sim.insert(QStringLiteral("trackerToBase"), QJsonObject{{QStringLiteral("translationMm"), QJsonArray{3.0, 0.0, 0.0}},
+                                            {QStringLiteral("rotationQuaternionWxyz"), QJsonArray{1.0, 0.0, 0.0, 0.0}}});
+    root.insert(QStringLiteral("sim"), sim);
+    auto withTruth = parseBenchProfile(QJsonDocument(root).toJson(), "sim.json");
+    ASSERT_TRUE(withTruth.ok()) << withTruth.error();
+    ASSERT_TRUE(withTruth.value().sim.trackerToBase.has_value());
+    EXPECT_EQ(withTruth.value().sim.trackerToBase->translation(), Eigen::Vector3d(3.0, 0.0, 0.0));
+    EXPECT_EQ(withTruth.value().trackerToBase.translation(), base.value().trackerToBase.translation());
+}
+
+TEST(BenchProfile, WithSectionsReplacesSectionsAndNeverWritesAProfileThatWouldNotLoad)
+{
+    const QByteArray json = defaultProfileJson();
+    QJsonObject balloon = QJsonDocument::fromJson(json).object().value(QStringLiteral("balloon")).toObject();
+    balloon.insert(QStringLiteral("openEndCorrection"), QJsonArray{0.42, 0.43, 0.44});
+    const auto out = withSections(json, QJsonObject{{QStringLiteral("balloon"), balloon}}, "new.json");
+    ASSERT_TRUE(out.ok()) << out.error();
+    const auto parsed = parseBenchProfile(out.value(), "new.json");
+    ASSERT_TRUE(parsed.ok()) << parsed.error();
+    EXPECT_EQ(parsed.value().balloon.openEndCorrection, (std::array<double, 3>{0.42, 0.43, 0.44}));
+    EXPECT_EQ(parsed.value().name, parseBenchProfile(json, "sim.json").value().name);
+
+    balloon.insert(QStringLiteral("openEndCorrection"), QJsonArray{0.42, 0.43});
+    const auto bad = withSections(json, QJsonObject{{QStringLiteral("balloon"), balloon}}, "new.json");
+    ASSERT_FALSE(bad.ok());
+    EXPECT_NE(bad.error().find("balloon.openEndCorrection"), std::string::npos) << bad.error();
 }

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <numbers>
 #include <numeric>
 
 using namespace coil;
@@ -49,13 +50,15 @@ TEST(SimBench, PlantIsNotTheNominalModel)
     const BenchProfile profile = defaultProfile();
     const auto nominal = BalloonModel::create(profile.balloon).value();
     auto b = makeBench();
-    EXPECT_NEAR(b->plantBalloon().params().openEndCorrection, 0.41 * 1.04, 1e-12);
-    EXPECT_NEAR(b->plantBalloon().minLengthMm(), 10.0 * 0.97, 1e-12);
-    EXPECT_NEAR(b->plantKinematics().geometry().chamberOffsetMm, 6.0 * 1.03, 1e-12);
+    for (int i = 0; i < 3; ++i) {
+        EXPECT_NEAR(b->plantBalloon().params().openEndCorrection[i], 0.41 * 1.04, 1e-12);
+        EXPECT_NEAR(b->plantBalloon().minLengthMm(i), 10.0 * 0.97, 1e-12);
+        EXPECT_NEAR(b->plantKinematics().geometry().chamberOffsetMm[i], 6.0 * 1.03, 1e-12);
+    }
     // At 40 kPa the plant's stack is longer than the model says (c 4 % higher).
     ASSERT_TRUE(b->setSetpoints({40, 40, 40}));
     run(*b, 3s);
-    EXPECT_GT(b->trueLengthsMm()(0) - nominal.lengthMmClamped(b->truePressuresKPa()(0)), 0.5);
+    EXPECT_GT(b->trueLengthsMm()(0) - nominal.lengthMmClamped(0, b->truePressuresKPa()(0)), 0.5);
 }
 
 TEST(SimBench, StictionFlattensTheCurveBelowFiveKPa)
@@ -73,7 +76,7 @@ TEST(SimBench, StictionFlattensTheCurveBelowFiveKPa)
         b->advanceTo(Timestamp(std::chrono::milliseconds(ms)));
         if (ms == 5000) {
             upMm = b->trueLengthsMm()(0);
-            modelMm = nominal.lengthMmClamped(b->truePressuresKPa()(0));
+            modelMm = nominal.lengthMmClamped(0, b->truePressuresKPa()(0));
         }
         if (ms == 15000)
             downMm = b->trueLengthsMm()(0);
@@ -277,7 +280,7 @@ TEST(SimBench, ContactForceIsAResultOfPlateStiffnessAndTheSbasCompliance)
     const double guideMm = profile.geometry.toolGuideMm;
     const double farthestMm = profile.sim.plate.centreMm.z() + 0.5 * profile.sim.plate.strokeMm;
     const double lengthMm = farthestMm - guideMm;
-    const double kPa = probe->plantBalloon().pressureKPa(lengthMm).value();
+    const double kPa = probe->plantBalloon().pressureKPa(0, lengthMm).value();
     // WHEN the plate beats against it
     const ContactRun straight = pushIntoThePlate({kPa, kPa, kPa});
     // THEN the force follows the plate's 8 mm stroke through the springs in series
@@ -300,7 +303,7 @@ TEST(SimBench, ContactPushesTheTipBackAndTheTrackerSeesIt)
 {
     const BenchProfile profile = defaultProfile();
     auto b = makeBench();
-    const double kPa = b->plantBalloon().pressureKPa(50.0 - profile.geometry.toolGuideMm).value();
+    const double kPa = b->plantBalloon().pressureKPa(0, 50.0 - profile.geometry.toolGuideMm).value();
     ASSERT_TRUE(b->setSetpoints({kPa, kPa, kPa}));
     run(*b, 4s);
     // The tip never goes through the plate: at most the plate's own indentation beyond it.
@@ -313,4 +316,36 @@ TEST(SimBench, ContactPushesTheTipBackAndTheTrackerSeesIt)
         EXPECT_NEAR(gap, -indentation, 1e-9);
         EXPECT_NEAR(b->contactPointPlateMm().z(), gap, 1e-9);
     }
+}
+
+TEST(SimBench, PerChamberPlantScalesAndATrueTrackerMountingTheLoopDoesNotKnow)
+{
+    BenchProfile profile = defaultProfile();
+    profile.sim.plant.openEndCorrectionScale = {1.02, 1.05, 0.97};
+    profile.sim.plant.deflatedLengthScale = {0.98, 1.01, 0.96};
+    Eigen::Isometry3d truth = profile.trackerToBase;
+    truth.translate(Eigen::Vector3d(3.0, -1.0, 0.5));
+    truth.rotate(Eigen::AngleAxisd(2.0 * std::numbers::pi / 180.0, Eigen::Vector3d::UnitX()));
+    profile.sim.trackerToBase = truth;
+    profile.sim.tracker.noiseMm = 0.0;
+    profile.sim.tracker.orientationNoiseDeg = 0.0;
+    profile.sim.tracker.missingProbability = 0.0;
+    auto b = makeBench(2, profile);
+    for (int i = 0; i < 3; ++i) {
+        EXPECT_NEAR(b->plantBalloon().params().openEndCorrection[i],
+                    profile.balloon.openEndCorrection[i] * profile.sim.plant.openEndCorrectionScale[i], 1e-12);
+        EXPECT_NEAR(b->plantBalloon().minLengthMm(i),
+                    profile.balloon.deflatedLengthMm[i] * profile.sim.plant.deflatedLengthScale[i], 1e-12);
+    }
+    // Equal pressures bend a plant whose chambers differ.
+    ASSERT_TRUE(b->setSetpoints({30, 30, 30}));
+    run(*b, 3s);
+    EXPECT_GT(std::hypot(b->trueToolTipBaseMm().x(), b->trueToolTipBaseMm().y()), 0.5);
+    // The tracker reports the tip through the true mounting: read through the profile's
+    // (the loop's belief), it is off by the mounting error.
+    const ToolPose pose = b->trackerPose("Tip");
+    ASSERT_TRUE(pose.valid());
+    const Eigen::Vector3d truthTip = b->trueToolTipBaseMm();
+    EXPECT_LT((truth * pose.positionMm - truthTip).norm(), 0.05); // the tip moves less than this in a frame at rest
+    EXPECT_GT((profile.trackerToBase * pose.positionMm - truthTip).norm(), 2.5);
 }

@@ -119,7 +119,7 @@ struct Scene {
     {
         Eigen::Vector3d l;
         for (int i = 0; i < 3; ++i)
-            l(i) = balloon.lengthMmClamped(sample.setpointKPa(i));
+            l(i) = balloon.lengthMmClamped(i, sample.setpointKPa(i));
         return l;
     }
     void show()
@@ -289,7 +289,7 @@ private slots:
         QVERIFY2(near(image, along(tip, 0), 2, isRedAxis), "tip frame x axis not where the tip is");
         QVERIFY2(near(image, along(tip, 2), 2, isBlueAxis), "tip frame z axis not where the tip is");
         // Where the straight robot's tip frame was, there is none of it now.
-        const coil::Pose restTip = s.kinematics.toolTip(Eigen::Vector3d::Constant(s.balloon.minLengthMm()));
+        const coil::Pose restTip = s.kinematics.toolTip(s.balloon.minLengthsMm());
         QVERIFY(!near(image, along(restTip, 0), 2, isRedAxis));
     }
 };
