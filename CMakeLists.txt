@@ -27,7 +27,7 @@ find_library(COILPILOT_OPENIGTLINK_LIBRARY OpenIGTLink HINTS ${OpenIGTLink_LIBRA
 add_library(OpenIGTLink::OpenIGTLink UNKNOWN IMPORTED)
 set_target_properties(OpenIGTLink::OpenIGTLink PROPERTIES IMPORTED_LOCATION "${COILPILOT_OPENIGTLINK_LIBRARY}"
                       INTERFACE_INCLUDE_DIRECTORIES "${OpenIGTLink_INCLUDE_DIRS}")
-find_package(Qt6 6.4 REQUIRED COMPONENTS Core Concurrent Gui Network Sql SerialPort Bluetooth Widgets Charts 3DCore 3DRender 3DExtras 3DLogic
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core Concurrent Gui Network Sql SerialPort Bluetooth Widgets Charts Svg 3DCore 3DRender 3DExtras 3DLogic
              LinguistTools)
 qt_standard_project_setup()
 

@@ -3,6 +3,11 @@
 # can drive the same code; the executable is main() alone.
 add_library(coilpilot_app STATIC
     anchorprocedure.cpp anchorprocedure.h
+    benchcalibration.cpp benchcalibration.h
+    calibrateactuatorcommand.cpp calibrateactuatorcommand.h
+    calibratecommand.cpp calibratecommand.h
+    calibrationrun.cpp calibrationrun.h
+    calibratetrackercommand.cpp calibratetrackercommand.h
     console.cpp console.h
     controlengine.cpp controlengine.h
     controlloop.cpp controlloop.h
@@ -22,6 +27,7 @@ add_library(coilpilot_app STATIC
     scriptedoperator.cpp scriptedoperator.h
     sessionjson.cpp sessionjson.h
     sessionrecorder.cpp sessionrecorder.h
+    simcalibration.cpp simcalibration.h
     simrun.cpp simrun.h
     tracecommand.cpp tracecommand.h
     tracefigures.cpp tracefigures.h

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // coilpilot: the console, or a headless subcommand (DESIGN.md, Command line).
 
+#include "calibratecommand.h"
 #include "console.h"
 #include "fitcommand.h"
 #include "implantcommand.h"
@@ -24,6 +25,7 @@
 #include <QCoreApplication>
 #include <QDateTime>
 #include <QDir>
+#include <QGuiApplication>
 #include <QFile>
 #include <QFileInfo>
 #include <QHostAddress>
@@ -33,6 +35,7 @@
 
 #include <cstdio>
 #include <cstring>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -51,7 +54,11 @@ constexpr const char *kUsage =
     "       coilpilot measure IMAGE [--marker-mm M] [--targets T.json] [--calibration C.json]\n"
     "                         [--report R.json] [--overlay OUT.png] [--debug DIR]\n"
     "       coilpilot replay SESSION [--report R.json] [--csv DIR] [--sequence OUT.seq.nrrd|OUT.seq.mha]\n"
-    "       coilpilot probe PROFILE [--seconds S] [--report R.json]\n";
+    "       coilpilot probe PROFILE [--seconds S] [--report R.json]\n"
+    "       coilpilot calibrate actuator [--profile P] [--seed S] [--max-kpa K] [--session OUT]\n"
+    "                         [--report R.json] [--plot OUT.png|.svg] --out NEW.json\n"
+    "       coilpilot calibrate tracker [--profile P] [--seed S] [--poses N] [--session OUT]\n"
+    "                         [--report R.json] --out NEW.json\n";
 
 constexpr const char *kLanguageKey = "language";
 
@@ -279,9 +286,16 @@ int main(int argc, char **argv)
                                     std::pair<const char *, Command>{"implant", coil::app::runImplantCommand},
                                     std::pair<const char *, Command>{"measure", coil::app::runMeasureCommand},
                                     std::pair<const char *, Command>{"replay", coil::app::runReplayCommand},
-                                    std::pair<const char *, Command>{"probe", coil::app::runProbeCommand}}) {
+                                    std::pair<const char *, Command>{"probe", coil::app::runProbeCommand},
+                                    std::pair<const char *, Command>{"calibrate", coil::app::runCalibrateCommand}}) {
         if (argc >= 2 && std::strcmp(argv[1], name) == 0) {
-            QCoreApplication app(argc, argv);
+            // Commands that draw figures paint with fonts, which needs a QGuiApplication; they
+            // need no display (the offscreen platform).
+            const bool paints = std::strcmp(name, "calibrate") == 0;
+            if (paints && qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM"))
+                qputenv("QT_QPA_PLATFORM", "offscreen");
+            std::unique_ptr<QCoreApplication> application = paints ? std::make_unique<QGuiApplication>(argc, argv)
+                                                                   : std::make_unique<QCoreApplication>(argc, argv);
             QCoreApplication::setApplicationName(QStringLiteral("CoilPilot"));
             QCoreApplication::setApplicationVersion(QStringLiteral(COILPILOT_VERSION));
             QTextStream out(stdout);
@@ -298,7 +312,7 @@ int main(int argc, char **argv)
         return 0;
     }
     if (argc >= 2 && argv[1][0] != '-') {
-        std::fprintf(stderr, "coilpilot: %s is not a command (fit, trace, implant, measure, replay, probe; see coilpilot --help)\n",
+        std::fprintf(stderr, "coilpilot: %s is not a command (fit, trace, implant, measure, replay, probe, calibrate; see coilpilot --help)\n",
                      coil::quote(argv[1], '\'').c_str());
         return 2;
     }

@@ -2,6 +2,7 @@
 # Widgets and the Qt3D scene: renders core value snapshots and emits intents; knows no
 # device and no thread.
 add_library(coilpilot_ui STATIC
+    calibrationplot.cpp calibrationplot.h
     camerarig.cpp camerarig.h
     glprobe.cpp glprobe.h
     devicesetupdialog.cpp devicesetupdialog.h
@@ -22,5 +23,5 @@ add_library(CoilPilot::ui ALIAS coilpilot_ui)
 target_include_directories(coilpilot_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(coilpilot_ui
     PUBLIC CoilPilot::core coilpilot_landmarktext Qt6::Widgets Qt6::3DCore Qt6::3DRender
-    PRIVATE Qt6::3DExtras Qt6::3DLogic Qt6::Charts Qt6::Gui
+    PRIVATE Qt6::3DExtras Qt6::3DLogic Qt6::Charts Qt6::Gui Qt6::Svg
 )

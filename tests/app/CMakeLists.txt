@@ -68,3 +68,9 @@ add_executable(tst_trackerrates tst_trackerrates.cpp)
 target_link_libraries(tst_trackerrates PRIVATE coilpilot_app GTest::gtest_main)
 target_compile_definitions(tst_trackerrates PRIVATE COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(tst_trackerrates DISCOVERY_MODE PRE_TEST PROPERTIES LABELS unit TIMEOUT 120)
+
+# The bench calibrations on the simulator: runs, refusals and the issue's figures.
+add_executable(tst_calibration tst_calibration.cpp)
+target_link_libraries(tst_calibration PRIVATE coilpilot_app GTest::gtest_main)
+target_compile_definitions(tst_calibration PRIVATE COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(tst_calibration DISCOVERY_MODE PRE_TEST PROPERTIES LABELS unit TIMEOUT 300)

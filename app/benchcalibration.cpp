@@ -1,0 +1,112 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "benchcalibration.h"
+
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QString>
+
+#include <algorithm>
+
+namespace coil::app {
+
+namespace {
+
+QJsonArray array3(const std::array<double, 3> &v)
+{
+    return QJsonArray{v[0], v[1], v[2]};
+}
+
+} // namespace
+
+Result<ActuatorCalibration> calibrateActuator(const devices::BenchProfile &profile,
+                                              const std::vector<BenchObservation> &holds)
+{
+    BenchFitOptions options;
+    options.stictionBelowKPa = kStictionBelowKPa;
+    auto fit = fitBench(profile.balloon, profile.geometry, profile.trackerToBase, holds, options);
+    if (!fit)
+        return Error{fit.error()};
+    ActuatorCalibration c;
+    c.fit = std::move(fit).value();
+    c.before = actuatorConstants(profile.balloon, profile.geometry);
+    c.balloon = profile.balloon;
+    c.geometry = profile.geometry;
+    applyActuatorConstants(c.fit.constants, c.balloon, c.geometry);
+    c.beforeFigures = actuatorFigures(profile.balloon, profile.geometry, profile.trackerToBase, holds, kStictionBelowKPa);
+    c.afterFigures = actuatorFigures(c.balloon, c.geometry, c.fit.trackerToBase, holds, kStictionBelowKPa);
+    c.mountingOffset = poseDifference(c.fit.trackerToBase, profile.trackerToBase);
+    return c;
+}
+
+double worstOf(const ActuatorFigures &figures, double ChamberErrorFigures::*field)
+{
+    double worst = 0.0;
+    for (const ChamberErrorFigures &e : figures.chambers)
+        worst = std::max(worst, e.*field);
+    return worst;
+}
+
+QJsonObject figuresJson(const ActuatorConstants &constants, const ActuatorFigures &figures)
+{
+    QJsonArray chambers;
+    for (const ChamberErrorFigures &e : figures.chambers)
+        chambers.append(QJsonObject{{QStringLiteral("maxAboveMm"), e.maxAboveMm},
+                                    {QStringLiteral("rmsAboveMm"), e.rmsAboveMm},
+                                    {QStringLiteral("maxAbovePercent"), e.maxAbovePercent},
+                                    {QStringLiteral("rmsAbovePercent"), e.rmsAbovePercent},
+                                    {QStringLiteral("maxBelowMm"), e.maxBelowMm},
+                                    {QStringLiteral("rmsBelowMm"), e.rmsBelowMm},
+                                    {QStringLiteral("maxBelowPercent"), e.maxBelowPercent},
+                                    {QStringLiteral("rmsBelowPercent"), e.rmsBelowPercent},
+                                    {QStringLiteral("holdsAbove"), e.holdsAbove},
+                                    {QStringLiteral("holdsBelow"), e.holdsBelow}});
+    return {{QStringLiteral("openEndCorrection"), array3(constants.openEndCorrection)},
+            {QStringLiteral("deflatedLengthMm"), array3(constants.deflatedLengthMm)},
+            {QStringLiteral("chamberOffsetMm"), constants.chamberOffsetMm},
+            {QStringLiteral("chambers"), chambers}};
+}
+
+ui::ActuatorPlot actuatorPlot(const devices::BenchProfile &profile, const ActuatorCalibration &calibration,
+                              const std::vector<BenchObservation> &holds, double maxKPa)
+{
+    ui::ActuatorPlot plot;
+    plot.maxKPa = maxKPa;
+    plot.stictionBelowKPa = kStictionBelowKPa;
+    plot.title = QStringLiteral("Pressure against displacement per chamber: %1 holds, the model before and after the fit")
+                     .arg(holds.size());
+    const auto before = BalloonModel::create(profile.balloon);
+    const auto after = BalloonModel::create(calibration.balloon);
+    for (int i = 0; i < 3; ++i) {
+        ui::ChamberPanel &panel = plot.chambers[i];
+        for (std::size_t k = 0; k < holds.size() && k < calibration.afterFigures.measuredDisplacementMm.size(); ++k)
+            panel.measured.push_back({holds[k].pressuresKPa(i), calibration.afterFigures.measuredDisplacementMm[k](i),
+                                      holds[k].rising});
+        if (before)
+            panel.before = [m = before.value(), i](double kPa) { return m.lengthMmClamped(i, kPa) - m.minLengthMm(i); };
+        if (after)
+            panel.after = [m = after.value(), i](double kPa) { return m.lengthMmClamped(i, kPa) - m.minLengthMm(i); };
+    }
+    return plot;
+}
+
+Result<QByteArray> withActuatorConstants(const QByteArray &profileJson, const ActuatorConstants &constants,
+                                         const std::string &source)
+{
+    const QJsonObject root = QJsonDocument::fromJson(profileJson).object();
+    QJsonObject balloon = root.value(QStringLiteral("balloon")).toObject();
+    balloon.insert(QStringLiteral("openEndCorrection"), array3(constants.openEndCorrection));
+    balloon.insert(QStringLiteral("deflatedLengthMm"), array3(constants.deflatedLengthMm));
+    QJsonObject geometry = root.value(QStringLiteral("geometry")).toObject();
+    geometry.insert(QStringLiteral("chamberOffsetMm"), constants.chamberOffsetMm);
+    return devices::withSections(profileJson,
+                                 {{QStringLiteral("balloon"), balloon}, {QStringLiteral("geometry"), geometry}}, source);
+}
+
+Result<QByteArray> withTrackerToBase(const QByteArray &profileJson, const Eigen::Isometry3d &trackerToBase,
+                                     const std::string &source)
+{
+    return devices::withSections(profileJson,
+                                 {{QStringLiteral("trackerToBase"), devices::rigidTransformJson(trackerToBase)}}, source);
+}
+
+} // namespace coil::app
