@@ -3,6 +3,7 @@
 add_library(coilpilot_core STATIC
     anchormedium.cpp anchormedium.h
     balloon.cpp balloon.h
+    benchfit.cpp benchfit.h
     closedspline.cpp closedspline.h
     deploymentmonitor.cpp deploymentmonitor.h
     dls.cpp dls.h
