@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: BSD-3-Clause
 add_executable(tst_core
     tst_balloon.cpp
+    tst_benchfit.cpp
     tst_closedspline.cpp
     tst_dls.cpp
     tst_format.cpp
