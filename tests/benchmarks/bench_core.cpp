@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Core hot paths (README, Performance). Built by the dev and release presets, not run by ctest:
 //   build/release/tests/benchmarks/bench_core --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include "core/benchfit.h"
 #include "core/closedspline.h"
 #include "core/dls.h"
 #include "core/kinematics.h"
@@ -131,6 +132,80 @@ void BM_FitAndResampleNearCusp(benchmark::State &state)
     }
 }
 BENCHMARK(BM_FitAndResampleNearCusp)->Arg(500);
+
+// A bench calibration's holds, from a plant whose constants are off nominal (per chamber) and
+// a tracker mounted 3 mm and 2° from where the profile says, with 0.3 mm tracker noise over
+// 40 frames (tests/core/tst_benchfit.cpp has the full plant, play and stiction included).
+struct BenchData {
+    Eigen::Isometry3d believed = Eigen::Isometry3d::Identity();
+    std::vector<BenchObservation> sweep, poses;
+};
+
+BenchData benchData()
+{
+    BalloonParams plant;
+    plant.openEndCorrection = {0.41 * 1.04, 0.41 * 1.07, 0.41 * 1.01};
+    plant.deflatedLengthMm = {9.7, 9.5, 10.2};
+    RobotGeometry geometry;
+    geometry.chamberOffsetMm = {6.18, 6.18, 6.18};
+    const BalloonModel balloon = BalloonModel::create(plant).value();
+    const Kinematics kinematics = Kinematics::create(geometry).value();
+    BenchData d;
+    d.believed.linear() = Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    d.believed.translation() = Eigen::Vector3d(0.0, 0.0, 200.0);
+    Eigen::Isometry3d error = Eigen::Isometry3d::Identity();
+    error.linear() = Eigen::AngleAxisd(2.0 * std::numbers::pi / 180.0, Eigen::Vector3d(0.3, -0.8, 0.5).normalized())
+                         .toRotationMatrix();
+    error.translation() = Eigen::Vector3d(1.8, 1.4, -1.9);
+    const Eigen::Isometry3d baseToTracker = (error * d.believed).inverse();
+    std::mt19937_64 rng(3);
+    std::normal_distribution<double> noise(0.0, 0.3 / std::sqrt(40.0));
+    auto hold = [&](const Eigen::Vector3d &p, int group) {
+        BenchObservation o;
+        o.pressuresKPa = p;
+        o.tipTrackerMm = baseToTracker * kinematics.toolTip(balloon.lengthsMmClamped(p)).positionMm
+                         + Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+        o.frames = 40;
+        o.group = group;
+        return o;
+    };
+    for (int pass = 0; pass < 2; ++pass) // 150 holds: together and each chamber alone, up and down, twice
+        for (int g = 0; g < 4; ++g)
+            for (int j = 0; j < 19; ++j) {
+                const double p = 8.0 + 52.0 * (j < 10 ? j : 18 - j) / 9.0;
+                Eigen::Vector3d pressures = Eigen::Vector3d::Constant(g == 0 ? p : 8.0);
+                if (g > 0)
+                    pressures(g - 1) = p;
+                if (d.sweep.size() < 150)
+                    d.sweep.push_back(hold(pressures, g));
+            }
+    for (const Eigen::Vector3d &p : trackerPosePressures(BalloonParams{}, RobotGeometry{}, 20, 9.0, 60.0, 38.0))
+        d.poses.push_back(hold(p, int(d.poses.size())));
+    return d;
+}
+
+void BM_FitBench(benchmark::State &state)
+{
+    const BenchData d = benchData();
+    int iterations = 0;
+    for (auto _ : state) {
+        auto fit = fitBench(BalloonParams{}, RobotGeometry{}, d.believed, d.sweep);
+        iterations = fit.value().iterations;
+        benchmark::DoNotOptimize(fit);
+    }
+    state.counters["holds"] = double(d.sweep.size());
+    state.counters["iterations"] = iterations;
+}
+BENCHMARK(BM_FitBench)->Unit(benchmark::kMillisecond);
+
+void BM_RegisterTrackerWithLeaveOneOut(benchmark::State &state)
+{
+    const BenchData d = benchData();
+    for (auto _ : state)
+        benchmark::DoNotOptimize(registerTracker(BalloonParams{}, RobotGeometry{}, d.believed, d.poses));
+    state.counters["poses"] = double(d.poses.size());
+}
+BENCHMARK(BM_RegisterTrackerWithLeaveOneOut)->Unit(benchmark::kMillisecond);
 
 } // namespace
 
