@@ -395,7 +395,7 @@ Result<BenchFit> fitBench(const BalloonParams &nominal, const RobotGeometry &geo
             int worst = 0;
             svd.matrixV().col(n - 1).cwiseAbs().maxCoeff(&worst);
             return Error{format("the {} holds used do not determine {}: add holds that move it "
-                                "(for the actuator, each chamber alone and the chambers together)",
+                                "(each chamber alone and the chambers together, up and down)",
                                 fit.usedHolds, problem.name(worst))};
         }
     }
@@ -610,11 +610,15 @@ Result<TrackerRegistration> registerTracker(const BalloonParams &nominal, const 
     if (!model)
         return Error{"nominal model: " + model.error()};
 
+    // An excluded pose may hold anything (a dropped-out tracker's NaN): it stands at the origin
+    // for the rigid start, which leaves it out anyway.
     std::vector<Eigen::Vector3d> tracked, modelTips;
     for (const BenchObservation &pose : poses) {
-        tracked.push_back(pose.tipTrackerMm);
-        modelTips.push_back(
-            model.value().kinematics.toolTip(model.value().balloon.lengthsMmClamped(pose.pressuresKPa)).positionMm);
+        const bool finitePose = pose.pressuresKPa.allFinite() && pose.tipTrackerMm.allFinite();
+        tracked.push_back(finitePose ? pose.tipTrackerMm : Eigen::Vector3d::Zero());
+        modelTips.push_back(finitePose ? model.value().kinematics.toolTip(
+                                             model.value().balloon.lengthsMmClamped(pose.pressuresKPa)).positionMm
+                                       : Eigen::Vector3d::Zero());
     }
 
     // Nearly coplanar poses: the smallest principal spread of the used model tips. A rigid

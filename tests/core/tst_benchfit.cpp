@@ -665,6 +665,13 @@ TEST(BenchFit, LeaveOneOutTreSinglesOutABadPose)
     EXPECT_TRUE(std::isnan(without.value().looTreMm[7]));
     EXPECT_EQ(without.value().usedPoses, 19);
     EXPECT_GT(without.value().residualsMm[7], 2.0);
+    // An excluded pose that the tracker lost (NaN, no frames) is no reason to refuse
+    poses[7].tipTrackerMm = Eigen::Vector3d::Constant(std::nan(""));
+    poses[7].frames = 0;
+    auto lost = registerTracker(BalloonParams{}, RobotGeometry{}, believedMounting(), poses, excluded);
+    ASSERT_TRUE(lost.ok()) << lost.error();
+    EXPECT_TRUE(std::isnan(lost.value().residualsMm[7]));
+    EXPECT_LT(poseDifference(lost.value().trackerToBase, without.value().trackerToBase, kWorkspaceMm).translationMm, 1e-6);
     const PoseDifference m = poseDifference(without.value().trackerToBase, plant.trackerToBase, kWorkspaceMm);
     EXPECT_LT(m.translationMm, 0.3);
     EXPECT_LT(m.rotationDeg, 0.3);
