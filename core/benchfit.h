@@ -163,8 +163,9 @@ Result<TrackerRegistration> registerTracker(const BalloonParams &nominal, const 
 /// a time, each the one that most lowers the joint fit's predicted mounting variance (the
 /// trace of the mounting's block of (JᵀJ)⁻¹ in benchfit's scaled units, A-optimal), so that
 /// the poses separate the mounting's tilt from the chambers' differences as well as the
-/// workspace allows. Random poses do this unevenly: over 24 random sets of 20, the predicted
-/// rotation error varied by 2.6×. Empty if fewer than `count` grid points qualify.
+/// workspace allows. Random poses do this unevenly: 24 random sets of 20 (z ≤ 38 mm, 20 frames
+/// a pose) predicted 0.17° to 0.39° (1σ) for the mounting's rotation, the designed set 0.09°
+/// to 0.15°. Empty if fewer than `count` grid points qualify.
 std::vector<Eigen::Vector3d> trackerPosePressures(const BalloonParams &nominal, const RobotGeometry &geometry,
                                                   int count, double biasKPa, double maxKPa, double maxTipZMm);
 
