@@ -5,6 +5,7 @@
 #include "app/benchcalibration.h"
 #include "app/calibrationrun.h"
 #include "app/controlengine.h"
+#include "app/landmarkfile.h"
 
 #include "core/closedspline.h"
 #include "core/workspace.h"
@@ -54,6 +55,8 @@ devices::BenchProfile miscalibratedBench()
     p.sim.plant.deflatedLengthScale = {0.97, 1.02, 0.99};
     p.sim.plant.chamberOffsetScale = 1.03;
     p.sim.trackerToBase = offBy(p.trackerToBase, {2.0, -2.0, 1.0}, {1.0, 2.0, 0.5}, 2.0);
+    if (qEnvironmentVariableIsSet("XNOMOUNT")) p.sim.trackerToBase.reset();
+    if (qEnvironmentVariableIsSet("XFARPLATE")) p.sim.plate.centreMm.z() = 90.0;
     return p;
 }
 
@@ -311,7 +314,7 @@ TEST(Calibration, AnEStopEndsTheRunWithNothingKept)
             rig.engine->requestEmergencyStop();
     });
     ASSERT_TRUE(run.failed());
-    EXPECT_NE(run.failure().find("EStop"), std::string::npos) << run.failure();
+    EXPECT_NE(run.failure().find("E-STOP"), std::string::npos) << run.failure();
     EXPECT_NE(run.failure().find("hold 11 of"), std::string::npos) << run.failure();
     EXPECT_EQ(rig.engine->mode(), LoopMode::EStop);
 }
@@ -349,4 +352,90 @@ TEST(Calibration, ATrackedTipNearTheTissueEndsThatSweepsWayUp)
     });
     ASSERT_NE(stopped, run.notes().end());
     EXPECT_GT(closest, 0.0); // never into the swept volume
+}
+
+namespace {
+
+struct TraceOutcome {
+    double firstGoalS = -1.0;    ///< from the start to the first goal reached
+    double medianTrueErrorMm = 0.0;
+    std::size_t reached = 0;
+};
+
+/// The sample annulus traced on `bench` with what `profile` believes of it.
+TraceOutcome traceSample(const devices::BenchProfile &profile, std::uint64_t seed)
+{
+    auto path = fitLandmarkFile(QStringLiteral(COILPILOT_SOURCE_DIR "/resources/landmarks/sample-annulus.csv"), 500);
+    EXPECT_TRUE(path.ok()) << (path ? "" : path.error());
+    Rig rig(profile, seed);
+    TraceOutcome out;
+    std::vector<double> errors;
+    double startS = 0.0;
+    EXPECT_TRUE(rig.engine->setPath(path.value().pathMm, path.value().landmarksMm).ok());
+    while ((!rig.engine->sample().tipValid || !rig.engine->tissue().valid) && rig.now < 4s)
+        rig.tick();
+    // With the mounting off, the plate is seen where it is not: the clearance check is the
+    // loop's (and may refuse); here only the accuracy is compared, so contact is allowed.
+    EXPECT_TRUE(rig.engine->startTrace(ContactPolicy::AllowContact).ok());
+    startS = devices::seconds(rig.now);
+    while (!rig.engine->traceFinished() && rig.now < 200s && rig.engine->mode() == LoopMode::Auto) {
+        rig.tick();
+        const LoopSample &s = rig.engine->sample();
+        if (s.reachedGoal >= 0) {
+            errors.push_back((rig.sim->trueToolTipBaseMm() - path.value().pathMm[std::size_t(s.reachedGoal)]).norm());
+            if (out.firstGoalS < 0.0)
+                out.firstGoalS = devices::seconds(rig.now) - startS;
+        }
+    }
+    out.reached = rig.engine->goalsReached();
+    std::sort(errors.begin(), errors.end());
+    if (!errors.empty())
+        out.medianTrueErrorMm = errors[errors.size() / 2];
+    return out;
+}
+
+} // namespace
+
+TEST(Calibration, AfterCalibrationATraceReachesItsFirstGoalSoonerAndTracesTrue)
+{
+    const devices::BenchProfile bench = miscalibratedBench();
+    const auto actuator = calibrateActuator(bench, sweep(bench, 8));
+    ASSERT_TRUE(actuator.ok()) << actuator.error();
+    devices::BenchProfile calibrated = withCalibration(bench, actuator.value().fit.constants);
+    const auto tracker = registerTracker(calibrated.balloon, calibrated.geometry, calibrated.trackerToBase,
+                                         poses(calibrated, 8));
+    ASSERT_TRUE(tracker.ok()) << tracker.error();
+    calibrated.trackerToBase = tracker.value().trackerToBase;
+
+    const TraceOutcome before = traceSample(bench, 9);
+    const TraceOutcome after = traceSample(calibrated, 9);
+    EXPECT_EQ(after.reached, 500u);
+    EXPECT_LT(after.firstGoalS, before.firstGoalS);
+    // The loop closes on the tracked tip: with the mounting 3 mm off, so is every goal.
+    EXPECT_GT(before.medianTrueErrorMm, 2.0);
+    EXPECT_LT(after.medianTrueErrorMm, 0.3);
+    RecordProperty("firstGoalS", std::to_string(before.firstGoalS) + " -> " + std::to_string(after.firstGoalS));
+    RecordProperty("medianTrueErrorMm",
+                   std::to_string(before.medianTrueErrorMm) + " -> " + std::to_string(after.medianTrueErrorMm));
+}
+
+TEST(CalibrationExperiment, DISABLED_Variants)
+{
+    for (std::uint64_t seed : {1u, 2u}) {
+        devices::BenchProfile bench = miscalibratedBench();
+        const auto holds = sweep(bench, seed, 60.0);
+        const PlantTruth truth = plantOf(bench);
+        for (int variant = 0; variant < 4; ++variant) {
+            BenchFitOptions o;
+            o.fitMounting = variant & 1;
+            o.fitPlay = variant & 2;
+            const auto fit = fitBench(bench.balloon, bench.geometry, bench.trackerToBase, holds, o);
+            if (!fit) { printf("seed %d variant %d: %s\n", int(seed), variant, fit.error().c_str()); continue; }
+            const auto &c = fit.value().constants;
+            printf("seed %d mount %d play %d: c %.4f %.4f %.4f  l0 %+.3f %+.3f %+.3f  d %.4f rms %.3f cond %.1f play %.3f\n", int(seed), variant & 1, (variant & 2) / 2,
+                   c.openEndCorrection[0] / truth.c[0], c.openEndCorrection[1] / truth.c[1], c.openEndCorrection[2] / truth.c[2],
+                   c.deflatedLengthMm[0] - truth.l0[0], c.deflatedLengthMm[1] - truth.l0[1], c.deflatedLengthMm[2] - truth.l0[2],
+                   c.chamberOffsetMm / truth.d, fit.value().rmsMm, fit.value().conditionNumber, fit.value().playMm);
+        }
+    }
 }
