@@ -83,7 +83,8 @@ struct PlayedLengths {
 /// h/2 behind; a chamber whose pressure did not move keeps its place relative to its curve (so
 /// that the hold-to-hold noise of a measured pressure cannot ratchet it). A hold in the
 /// stiction band (or with no finite pressure) forgets it: the stack next comes up from below,
-/// as it does first from deflated. The derivatives are carried along (forward mode).
+/// as it does first from deflated. A recorded overshoot (approachExtremeKPa) is passed through
+/// on the way. The derivatives are carried along (forward mode).
 std::vector<PlayedLengths> playedLengths(const BalloonModel &balloon, const ActuatorConstants &k, double playMm,
                                          const std::vector<BenchObservation> &holds, double stictionBelowKPa)
 {
@@ -115,14 +116,21 @@ std::vector<PlayedLengths> playedLengths(const BalloonModel &balloon, const Actu
                 o.perPlay(i) = offsetPerH(i);
                 continue;
             }
-            const double lo = target - 0.5 * playMm, hi = target + 0.5 * playMm;
-            if (!known[i] || state.lengthsMm(i) < lo || state.lengthsMm(i) > hi) {
-                const bool below = !known[i] || state.lengthsMm(i) < lo;
-                state.lengthsMm(i) = below ? lo : hi;
-                state.perOpenEndCorrection(i) = perC;
-                state.perDeflatedLength(i) = 1.0;
-                state.perPlay(i) = below ? -0.5 : 0.5;
-                known[i] = true;
+            // Through the overshoot first, if there was one, then to the hold.
+            const double extreme = holds[h].approachExtremeKPa(i);
+            const bool overshot = std::isfinite(extreme);
+            for (int pass = overshot ? 0 : 1; pass < 2; ++pass) {
+                const double t = pass == 0 ? balloon.lengthMmClamped(i, std::max(extreme, 0.0)) : target;
+                const double tPerC = pass == 0 ? (t - k.deflatedLengthMm[i]) / k.openEndCorrection[i] : perC;
+                const double lo = t - 0.5 * playMm, hi = t + 0.5 * playMm;
+                if (!known[i] || state.lengthsMm(i) < lo || state.lengthsMm(i) > hi) {
+                    const bool below = !known[i] || state.lengthsMm(i) < lo;
+                    state.lengthsMm(i) = below ? lo : hi;
+                    state.perOpenEndCorrection(i) = tPerC;
+                    state.perDeflatedLength(i) = 1.0;
+                    state.perPlay(i) = below ? -0.5 : 0.5;
+                    known[i] = true;
+                }
             }
             lastKPa(i) = p;
             offset(i) = state.lengthsMm(i) - target;

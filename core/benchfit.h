@@ -18,6 +18,7 @@
 #include <Eigen/Geometry>
 
 #include <array>
+#include <limits>
 #include <vector>
 
 namespace coil {
@@ -40,6 +41,12 @@ struct BenchObservation {
     int frames = 0;                ///< tracker frames averaged
     int group = 0;                 ///< actuator sweep: 0 all chambers together, 1..3 chamber i alone; tracker: the pose index
     bool rising = true;            ///< on the way up (the sweeps' hysteresis)
+    /// Per chamber, the measured pressure farthest past this hold's that the chamber reached on
+    /// its way here (the pump's overshoot: the maximum after a rise, the minimum after a
+    /// fall), or NaN if not recorded. The play follows the whole way: an overshoot larger than
+    /// the play leaves a risen stack above its curve, not below. Take it from smoothed
+    /// telemetry (the maximum of raw samples is biased by the sensor's noise).
+    Eigen::Vector3d approachExtremeKPa = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
 };
 
 struct BenchFitOptions {

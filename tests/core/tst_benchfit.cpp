@@ -37,6 +37,8 @@ struct Plant {
     double pressureNoiseKPa = 0.15;  ///< per sample
     int frames = 20;                 ///< tracker frames per hold (40 Hz, 0.5 s)
     double pressureSamplesPerFrame = 2.5; ///< telemetry at 100 Hz, the tracker at 40 Hz
+    double overshoot = 0.0;          ///< the pump's overshoot past a new set point, of the step
+    bool recordOvershoot = false;    ///< the holds say how far it went (approachExtremeKPa)
 };
 
 /// The profile's mounting, as resources/profiles/sim.json has it: the field generator 200 mm
@@ -113,17 +115,26 @@ public:
     BenchObservation hold(const Eigen::Vector3d &p, int group)
     {
         Eigen::Vector3d lengths;
+        BenchObservation o;
         for (int i = 0; i < 3; ++i) {
-            const double ps = m_plant.stictionBelowKPa;
-            const double target = staticLengthMm(i, p(i));
-            const double band = ps > 0.0 ? std::clamp(1.0 - p(i) / ps, 0.0, 1.0) : 0.0;
-            double play = m_plant.playAboveMm + (m_plant.playBandMm - m_plant.playAboveMm) * band;
-            play *= std::min(1.0, p(i) / 0.5);
-            m_playLengthMm(i) = std::clamp(m_playLengthMm(i), target - 0.5 * play, target + 0.5 * play);
-            m_playLengthMm(i) = std::max(m_playLengthMm(i), m_balloon.minLengthMm(i));
+            auto follow = [&](double kPa) {
+                const double ps = m_plant.stictionBelowKPa;
+                const double target = staticLengthMm(i, kPa);
+                const double band = ps > 0.0 ? std::clamp(1.0 - kPa / ps, 0.0, 1.0) : 0.0;
+                double play = m_plant.playAboveMm + (m_plant.playBandMm - m_plant.playAboveMm) * band;
+                play *= std::min(1.0, kPa / 0.5);
+                m_playLengthMm(i) = std::clamp(m_playLengthMm(i), target - 0.5 * play, target + 0.5 * play);
+                m_playLengthMm(i) = std::max(m_playLengthMm(i), m_balloon.minLengthMm(i));
+            };
+            if (m_plant.overshoot > 0.0 && std::abs(p(i) - m_previousCommand(i)) > 0.5) {
+                const double extreme = p(i) + m_plant.overshoot * (p(i) - m_previousCommand(i));
+                follow(std::max(extreme, 0.0));
+                if (m_plant.recordOvershoot)
+                    o.approachExtremeKPa(i) = extreme;
+            }
+            follow(p(i));
             lengths(i) = m_playLengthMm(i);
         }
-        BenchObservation o;
         o.frames = m_plant.frames;
         o.group = group;
         o.rising = (p - m_previousCommand).sum() >= 0.0;
@@ -312,6 +323,31 @@ TEST(BenchFit, EqualPerChamberValuesReproduceTheScalarModel)
         EXPECT_NEAR(tip.y(), 0.0, 1e-12);
         EXPECT_NEAR(tip.z(), scalar + geometry.toolGuideMm, 1e-8);
     }
+}
+
+TEST(BenchFit, ThePlayFollowsThePumpsOvershootWhenTheHoldsRecordIt)
+{
+    // GIVEN a noise-free plant with its play, and a pump that overshoots each new set point by
+    // 5 % of the step: past the play where the curve is steep (a risen stack ends above its
+    // curve, not below), within it where it is flat
+    Plant plant = noiseFree(defaultPlant());
+    plant.playAboveMm = 0.15;
+    plant.overshoot = 0.05;
+    Bench blind(plant, 11);
+    auto unrecorded = fitBench(BalloonParams{}, RobotGeometry{}, believedMounting(), blind.actuatorSweep());
+    ASSERT_TRUE(unrecorded.ok()) << unrecorded.error();
+    plant.recordOvershoot = true;
+    Bench bench(plant, 11);
+    auto recorded = fitBench(BalloonParams{}, RobotGeometry{}, believedMounting(), bench.actuatorSweep());
+    ASSERT_TRUE(recorded.ok()) << recorded.error();
+    // THEN with the overshoot recorded the fit is exact; without it the play comes out too
+    // small and the fit is not exact (an overshoot past the play on every step would be
+    // absorbed whole, as a play of the other sign)
+    EXPECT_LT(recorded.value().rmsMm, 1e-9);
+    EXPECT_NEAR(recorded.value().playMm, 0.15, 1e-9);
+    EXPECT_LT(errorsOf(recorded.value().constants, plant).l0Mm, 1e-8);
+    EXPECT_LT(unrecorded.value().playMm, 0.1);
+    EXPECT_GT(unrecorded.value().rmsMm, 1e-3);
 }
 
 TEST(BenchFit, ActuatorFitRecoversThePlantWithAMountingErrorOverSeeds)
