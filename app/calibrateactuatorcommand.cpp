@@ -100,7 +100,8 @@ int runCalibrateActuatorCommand(const QStringList &arguments, QTextStream &out, 
     }
 
     auto sweep = runCalibrationOnSim(input.value(), parser, run, kCommand,
-                                     [maxKPa](const SweptSurface &) { return actuatorSweepPlan(maxKPa, kBiasKPa); }, err);
+                                     [maxKPa](const SweptSurface &) { return actuatorSweepPlan(maxKPa, kBiasKPa); },
+                                     HoldTiming::actuator(), 0, err);
     if (!sweep)
         return badInput(err, QString::fromStdString(sweep.error()) + QStringLiteral("; no profile written"));
     const SimCalibration &done = sweep.value();

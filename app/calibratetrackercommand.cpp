@@ -80,14 +80,12 @@ int runCalibrateTrackerCommand(const QStringList &arguments, QTextStream &out, Q
     }
 
     const double maxKPa = std::min(kMaxKPa, profile.limits.maxPressureKPa);
-    const double clearMm = profile.limits.minTissueClearanceMm + CalibrationRun::kModelAllowanceMm;
+    const double clearMm = profile.limits.minTissueClearanceMm + CalibrationRun::kPoseAllowanceMm;
     const std::uint64_t seed = input.value().seed;
     auto moved = runCalibrationOnSim(
         input.value(), parser, run, kCommand,
-        [&, nominal = model.value()](const SweptSurface &tissue) {
-            return trackerPosePlan(poses, maxKPa, kBiasKPa, seed, nominal, tissue, clearMm);
-        },
-        err);
+        [&](const SweptSurface &tissue) { return trackerPosePlan(poses + poses / 2, maxKPa, kBiasKPa, profile, tissue, clearMm); },
+        HoldTiming::tracker(), std::size_t(poses), err);
     if (!moved)
         return badInput(err, QString::fromStdString(moved.error()) + QStringLiteral("; no profile written"));
     const SimCalibration &done = moved.value();

@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <random>
 
 namespace coil::app {
 
@@ -36,7 +35,11 @@ Eigen::Vector3d modelTipMm(const devices::NominalModel &model, const Eigen::Vect
 
 std::string groupName(int group)
 {
-    return group == 0 ? std::string("all chambers together") : format("chamber {} alone", group);
+    if (group == 0)
+        return "all chambers together";
+    if (group <= 3)
+        return format("chamber {} alone", group);
+    return format("chambers {} and {} together", group == 4 ? 2 : 1, group == 6 ? 2 : 3);
 }
 
 } // namespace
@@ -46,58 +49,42 @@ std::vector<PlannedHold> actuatorSweepPlan(double maxKPa, double biasKPa)
     constexpr double kStictionKPa = 5.0;
     std::vector<PlannedHold> plan;
     // All together: the stiction band in 1 kPa steps, then at most 3 kPa apart.
-    std::vector<double> levels{1.0, 2.0, 3.0, 4.0};
+    std::vector<double> levels{0.0, 1.0, 2.0, 3.0, 4.0};
     for (double p : steps(kStictionKPa, maxKPa, stepCount(kStictionKPa, maxKPa, 3.0)))
         levels.push_back(p);
     for (double p : levels)
         plan.push_back({Eigen::Vector3d::Constant(p), 0, true});
     for (auto p = levels.rbegin() + 1; p != levels.rend(); ++p)
         plan.push_back({Eigen::Vector3d::Constant(*p), 0, false});
-    // Each alone, the others at the bias, at most 4 kPa apart.
-    const std::vector<double> single = steps(biasKPa, maxKPa, stepCount(biasKPa, maxKPa, 4.0));
-    for (int chamber = 0; chamber < 3; ++chamber) {
-        for (std::size_t i = 0; i < single.size(); ++i) {
-            Eigen::Vector3d p = Eigen::Vector3d::Constant(biasKPa);
-            p(chamber) = single[i];
-            plan.push_back({p, chamber + 1, true});
-        }
-        for (std::size_t i = single.size() - 1; i-- > 0;) {
-            Eigen::Vector3d p = Eigen::Vector3d::Constant(biasKPa);
-            p(chamber) = single[i];
-            plan.push_back({p, chamber + 1, false});
+    // Each alone, the others at the bias; then each pair together, the third at the bias (it
+    // bends the other way). At most 6 kPa apart.
+    const std::vector<double> single = steps(biasKPa, maxKPa, stepCount(biasKPa, maxKPa, 6.0));
+    for (bool pair : {false, true}) {
+        for (int chamber = 0; chamber < 3; ++chamber) {
+            const int group = pair ? chamber + 4 : chamber + 1;
+            auto at = [&](double kPa) {
+                Eigen::Vector3d p = Eigen::Vector3d::Constant(pair ? kPa : biasKPa);
+                p(chamber) = pair ? biasKPa : kPa;
+                return p;
+            };
+            for (std::size_t i = 0; i < single.size(); ++i)
+                plan.push_back({at(single[i]), group, true});
+            for (std::size_t i = single.size() - 1; i-- > 0;)
+                plan.push_back({at(single[i]), group, false});
         }
     }
     return plan;
 }
 
-std::vector<PlannedHold> trackerPosePlan(int poses, double maxKPa, double biasKPa, std::uint64_t seed,
-                                         const devices::NominalModel &model, const SweptSurface &tissue,
-                                         double clearMm)
+std::vector<PlannedHold> trackerPosePlan(int poses, double maxKPa, double biasKPa, const devices::BenchProfile &profile,
+                                         const SweptSurface &tissue, double clearMm)
 {
-    std::mt19937_64 rng(seed ^ 0x747261636b6572ull);
-    std::uniform_real_distribution<double> pressure(biasKPa, maxKPa);
-    std::vector<Eigen::Vector3d> candidates, tips;
-    for (int n = 0; n < 40 * std::max(poses, 1); ++n) {
-        const Eigen::Vector3d p(pressure(rng), pressure(rng), pressure(rng));
-        const Eigen::Vector3d tip = modelTipMm(model, p);
-        if (tissue.valid && clearanceMm(tissue, tip) < clearMm)
-            continue;
-        candidates.push_back(p);
-        tips.push_back(tip);
-    }
-    // Farthest-point selection: each pose is the candidate farthest from those chosen.
+    const auto pressures = trackerPosePressures(
+        profile.balloon, profile.geometry, poses, biasKPa, maxKPa,
+        [&](const Eigen::Vector3d &tipMm) { return !tissue.valid || clearanceMm(tissue, tipMm) >= clearMm; });
     std::vector<PlannedHold> plan;
-    std::vector<double> nearest(candidates.size(), std::numeric_limits<double>::infinity());
-    std::size_t next = 0;
-    while (!candidates.empty() && int(plan.size()) < poses) {
-        plan.push_back({candidates[next], int(plan.size()), true});
-        const Eigen::Vector3d chosen = tips[next];
-        for (std::size_t i = 0; i < candidates.size(); ++i)
-            nearest[i] = std::min(nearest[i], (tips[i] - chosen).norm());
-        next = std::size_t(std::max_element(nearest.begin(), nearest.end()) - nearest.begin());
-        if (nearest[next] == 0.0)
-            break; // every candidate is taken
-    }
+    for (const Eigen::Vector3d &p : pressures)
+        plan.push_back({p, int(plan.size()), true, true});
     return plan;
 }
 
@@ -127,10 +114,12 @@ ClearedPlan clearOfTissue(const std::vector<PlannedHold> &plan, const devices::N
     return out;
 }
 
-CalibrationRun::CalibrationRun(PlanMaker plan, const devices::BenchProfile &profile, HoldTiming timing)
+CalibrationRun::CalibrationRun(PlanMaker plan, const devices::BenchProfile &profile, HoldTiming timing,
+                               std::size_t enough)
     : m_makePlan(std::move(plan))
     , m_profile(profile)
     , m_timing(timing)
+    , m_enough(enough)
     , m_baseToTracker(profile.trackerToBase.inverse())
 {
 }
@@ -138,8 +127,9 @@ CalibrationRun::CalibrationRun(PlanMaker plan, const devices::BenchProfile &prof
 std::string CalibrationRun::holdName() const
 {
     const PlannedHold &h = m_plan[m_hold];
-    return format("hold {} of {} ({}, {} {} {} kPa)", m_hold + 1, m_plan.size(), groupName(h.group),
-                  h.pressuresKPa(0), h.pressuresKPa(1), h.pressuresKPa(2));
+    return format("hold {} of {} ({}, {} {} {} kPa)", m_hold + 1, m_plan.size(),
+                  h.pose ? format("pose {}", h.group + 1) : groupName(h.group), h.pressuresKPa(0), h.pressuresKPa(1),
+                  h.pressuresKPa(2));
 }
 
 void CalibrationRun::fail(ControlEngine &engine, const std::string &why)
@@ -149,19 +139,64 @@ void CalibrationRun::fail(ControlEngine &engine, const std::string &why)
     engine.note({{}, "calibration", Severity::Warning, "calibration-failed", why, {}});
 }
 
+void CalibrationRun::dropHold(ControlEngine &engine, const char *why)
+{
+    const PlannedHold here = m_plan[m_hold];
+    m_notes.push_back(format("{}: {} {} mm of the plate's swept volume; {}", holdName(), why,
+                             m_profile.limits.minTissueClearanceMm,
+                             here.pose ? "the pose is left out" : "the sweep went no higher"));
+    engine.note({{}, "calibration", Severity::Warning, "clearance", m_notes.back(), {}});
+    // The rest of the sweep's way up goes, and so does its way down above this hold.
+    const auto notBelow = [&](const PlannedHold &h) {
+        return ((h.pressuresKPa - here.pressuresKPa).array() >= -1e-9).all();
+    };
+    m_plan.erase(std::remove_if(m_plan.begin() + std::ptrdiff_t(m_hold) + 1, m_plan.end(),
+                                [&](const PlannedHold &h) {
+                                    return !h.pose && h.group == here.group && (h.rising || notBelow(h));
+                                }),
+                 m_plan.end());
+    m_plan.erase(m_plan.begin() + std::ptrdiff_t(m_hold));
+    if (m_hold >= m_plan.size()) {
+        m_phase = Phase::Done;
+        return;
+    }
+    startHold(engine);
+}
+
 void CalibrationRun::startHold(ControlEngine &engine)
 {
-    if (Status s = engine.requestSetpoints(m_plan[m_hold].pressuresKPa); !s) {
+    // Where the next hold takes the tip: the tracked tip moved by the model's step. A step
+    // that would end within the margin is not taken (the model's error on a small step is a
+    // fraction of the step; on the whole plan it was allowed for when the plan was made).
+    const LoopSample &s = engine.sample();
+    if (m_model && s.tissue.valid && s.tipValid && !m_plan[m_hold].pressuresKPa.isZero()) {
+        const auto tip = [&](const Eigen::Vector3d &kPa) {
+            return m_model->kinematics.toolTip(m_model->balloon.lengthsMmClamped(kPa)).positionMm;
+        };
+        const Eigen::Vector3d predicted = s.tipMm + tip(m_plan[m_hold].pressuresKPa) - tip(s.setpointKPa);
+        if (clearanceMm(s.tissue, predicted) < m_profile.limits.minTissueClearanceMm) {
+            dropHold(engine, "the step would bring the tracked tip within");
+            return;
+        }
+    }
+
+    // A hold at 0 kPa is taken vented: the controller empties the chambers, and the stacks are
+    // at their deflated lengths (a set point of 0 leaves the pumps dithering about it, and a
+    // tenth of a kPa is a millimetre of stack).
+    const bool vent = m_plan[m_hold].pressuresKPa.isZero();
+    if (Status s = vent ? engine.ventChambers() : engine.requestSetpoints(m_plan[m_hold].pressuresKPa); !s) {
         fail(engine, holdName() + ": " + s.error());
         return;
     }
     m_phase = Phase::Moving;
     m_holdStartS = m_benchTimeS;
+    m_extremeKPa = m_smoothedKPa;
 }
 
 void CalibrationRun::nextHold(ControlEngine &engine)
 {
-    if (++m_hold >= m_plan.size()) {
+    m_fromKPa = m_plan[m_hold].pressuresKPa;
+    if (++m_hold >= m_plan.size() || (m_enough > 0 && m_observations.size() >= m_enough)) {
         m_phase = Phase::Done;
         return;
     }
@@ -179,6 +214,8 @@ void CalibrationRun::tick(ControlEngine &engine, Timestamp now)
         m_lastFreshS = t;
     }
     m_benchTimeS = t - m_startS;
+    const double lastTickS = m_lastTickS;
+    m_lastTickS = t;
 
     if (s.mode == LoopMode::EStop || s.mode == LoopMode::SafeHold) {
         fail(engine, format("the run was stopped at {}: the loop is in {}",
@@ -206,11 +243,12 @@ void CalibrationRun::tick(ControlEngine &engine, Timestamp now)
         if (!fresh || !plateKnown)
             return;
         m_clearanceChecked = s.tissue.valid;
-        const auto model = devices::nominalModel(m_profile);
+        auto model = devices::nominalModel(m_profile);
         if (!model) {
             fail(engine, model.error());
             return;
         }
+        m_model = model.value();
         ClearedPlan cleared = clearOfTissue(m_makePlan(s.tissue), model.value(), s.tissue,
                                             m_profile.limits.minTissueClearanceMm + kModelAllowanceMm);
         m_plan = std::move(cleared.holds);
@@ -227,29 +265,33 @@ void CalibrationRun::tick(ControlEngine &engine, Timestamp now)
 
     // The tracked tip too close to the tissue: this hold goes, and with it the rest of its
     // sweep's way up.
-    if (s.tissue.valid && s.tipValid && clearanceMm(s.tissue, s.tipMm) < m_profile.limits.minTissueClearanceMm) {
-        const PlannedHold here = m_plan[m_hold];
-        m_notes.push_back(format("{}: the tracked tip came within {} mm of the plate's swept volume; the sweep "
-                                 "went no higher",
-                                 holdName(), m_profile.limits.minTissueClearanceMm));
-        engine.note({{}, "calibration", Severity::Warning, "clearance", m_notes.back(), {}});
-        m_plan.erase(std::remove_if(m_plan.begin() + std::ptrdiff_t(m_hold) + 1, m_plan.end(),
-                                    [&](const PlannedHold &h) { return h.group == here.group && h.rising; }),
-                     m_plan.end());
-        m_plan.erase(m_plan.begin() + std::ptrdiff_t(m_hold));
-        if (m_hold >= m_plan.size()) {
-            m_phase = Phase::Done;
-            return;
-        }
-        startHold(engine);
+    // Once tripped, the guard re-arms when the tip is clear again (the next hold moves it
+    // away: the plan is clear of the tissue by the model's allowance).
+    const double tipClearanceMm = s.tissue.valid && s.tipValid ? clearanceMm(s.tissue, s.tipMm)
+                                                                : std::numeric_limits<double>::infinity();
+    if (m_guardTripped && tipClearanceMm >= m_profile.limits.minTissueClearanceMm)
+        m_guardTripped = false;
+    if (!m_guardTripped && tipClearanceMm < m_profile.limits.minTissueClearanceMm) {
+        m_guardTripped = true;
+        dropHold(engine, "the tracked tip came within");
         return;
     }
 
+    // The measured pressures smoothed over about 30 ms (three telemetry frames), and their
+    // extreme on the way into the hold: the pump's overshoot, which the stacks' play follows.
     const Eigen::Vector3d &target = m_plan[m_hold].pressuresKPa;
+    m_smoothedKPa += (s.measuredKPa - m_smoothedKPa) * (1.0 - std::exp(-std::max(t - lastTickS, 0.0) / 0.03));
+    if (m_phase == Phase::Moving || m_phase == Phase::Settling) {
+        for (int i = 0; i < 3; ++i)
+            m_extremeKPa(i) = target(i) >= m_fromKPa(i) ? std::max(m_extremeKPa(i), m_smoothedKPa(i))
+                                                          : std::min(m_extremeKPa(i), m_smoothedKPa(i));
+    }
     switch (m_phase) {
     case Phase::Moving: {
-        const bool arrived = (s.setpointKPa - target).cwiseAbs().maxCoeff() < 1e-9
-                             && (s.measuredKPa - target).cwiseAbs().maxCoeff() <= m_timing.pressureToleranceKPa;
+        const bool arrived = target.isZero()
+                                 ? engine.ventDone() && s.measuredKPa.maxCoeff() < kDeflatedBelowKPa
+                                 : (s.setpointKPa - target).cwiseAbs().maxCoeff() < 1e-9
+                                       && (s.measuredKPa - target).cwiseAbs().maxCoeff() <= m_timing.pressureToleranceKPa;
         if (arrived) {
             m_phase = Phase::Settling;
             m_phaseStartS = m_benchTimeS;
@@ -262,7 +304,8 @@ void CalibrationRun::tick(ControlEngine &engine, Timestamp now)
         return;
     }
     case Phase::Settling:
-        if (m_benchTimeS - m_phaseStartS >= m_timing.settleS) {
+        // A vent runs on until the syringes are empty: give it longer.
+        if (m_benchTimeS - m_phaseStartS >= m_timing.settleS + (target.isZero() ? 0.5 : 0.0)) {
             m_phase = Phase::Averaging;
             m_phaseStartS = m_benchTimeS;
             m_tipSum.setZero();
@@ -283,8 +326,18 @@ void CalibrationRun::tick(ControlEngine &engine, Timestamp now)
         }
         if (m_benchTimeS - m_phaseStartS >= m_timing.averageS && m_frames >= m_timing.minFrames) {
             const PlannedHold &h = m_plan[m_hold];
-            m_observations.push_back(
-                {m_pressureSum / m_pressureTicks, m_tipSum / m_frames, m_frames, h.group, h.rising});
+            BenchObservation o{m_pressureSum / m_pressureTicks, m_tipSum / m_frames, m_frames, h.group, h.rising};
+            o.deflated = h.pressuresKPa.isZero() && s.measuredKPa.maxCoeff() < kDeflatedBelowKPa
+                         && o.pressuresKPa.maxCoeff() < kDeflatedBelowKPa;
+            // A chamber that did not move has no way in; one that did records its extreme
+            // only if it went past the hold (an overshoot).
+            for (int i = 0; i < 3; ++i) {
+                const double step = h.pressuresKPa(i) - m_fromKPa(i);
+                const double past = step >= 0.0 ? m_extremeKPa(i) - o.pressuresKPa(i) : o.pressuresKPa(i) - m_extremeKPa(i);
+                if (std::abs(step) > kPlayStillKPa && past > 0.0)
+                    o.approachExtremeKPa(i) = m_extremeKPa(i);
+            }
+            m_observations.push_back(o);
             nextHold(engine);
         } else if (m_benchTimeS - m_holdStartS > m_timing.maxHoldS + m_timing.averageS + 2.0) {
             fail(engine, format("{}: only {} tracker frames in {} s", holdName(), m_frames,

@@ -15,6 +15,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,23 +26,27 @@ class ControlEngine;
 /// One planned hold: the pressures to hold, and the sweep or pose it belongs to.
 struct PlannedHold {
     Eigen::Vector3d pressuresKPa = Eigen::Vector3d::Zero();
-    int group = 0;      ///< actuator: 0 all chambers together, i = 1..3 chamber i alone; tracker: the pose
+    int group = 0;      ///< actuator: 0 all together, 1–3 chamber i alone, 4–6 the other two; tracker: the pose
     bool rising = true; ///< on the way up
+    bool pose = false;  ///< a tracker pose (one of its own), not a step of a sweep
 };
 
-/// The sweep of an actuator calibration (the paper's protocol, Fig. 3c): all chambers
-/// together up to maxKPa and down again, with holds at 1–4 kPa in the stiction band for its
-/// figures; then each chamber alone from biasKPa to maxKPa and back, the other two held at
-/// biasKPa, above the stiction band, so that every hold of the single-chamber sweeps is one
-/// the model can be fitted to.
+/// The sweep of an actuator calibration (the paper's protocol, Fig. 3c, and more): all chambers
+/// together from deflated (vented) up to maxKPa and down again, with holds at 1–4 kPa in the
+/// stiction band for its figures; then each chamber alone from biasKPa to maxKPa and back, the
+/// other two held at biasKPa, above the stiction band, so that every such hold is one the model
+/// can be fitted to; then each pair of chambers together the same way, the third at biasKPa.
+/// The pairs bend the robot the other way: with them the chambers' constants part from the
+/// tracker's tilt (ℓ0 comes out within 0.04 mm, without them 0.2; README, Calibration). Groups:
+/// 0 all together, 1–3 chamber i alone, 4–6 all but chamber i − 3.
 std::vector<PlannedHold> actuatorSweepPlan(double maxKPa, double biasKPa);
 
-/// The poses of a tracker calibration: `poses` pressure triples in [biasKPa, maxKPa],
-/// chosen from seeded candidates so that the model's tips spread over the workspace
-/// (farthest-point selection) and stay `clearMm` from the tissue when it is known.
-std::vector<PlannedHold> trackerPosePlan(int poses, double maxKPa, double biasKPa, std::uint64_t seed,
-                                         const devices::NominalModel &model, const SweptSurface &tissue,
-                                         double clearMm);
+/// The poses of a tracker calibration: `poses` pressure triples in [biasKPa, maxKPa], each the
+/// one that most sharpens the registration (core's trackerPosePressures), among those whose
+/// tip the nominal model keeps `clearMm` from the tissue when it is known. Empty when too few
+/// poses qualify.
+std::vector<PlannedHold> trackerPosePlan(int poses, double maxKPa, double biasKPa, const devices::BenchProfile &profile,
+                                         const SweptSurface &tissue, double clearMm);
 
 /// What is lost of a plan to the tissue: the holds whose tip, as the nominal model places
 /// it, comes within `clearMm` of the swept volume are dropped, and with them the rest of
@@ -53,13 +58,21 @@ struct ClearedPlan {
 ClearedPlan clearOfTissue(const std::vector<PlannedHold> &plan, const devices::NominalModel &model,
                           const SweptSurface &tissue, double clearMm);
 
-/// How a hold is waited out and averaged.
+/// How a hold is waited out and averaged. A hold's mean tip has the tracker's noise over
+/// √frames: the frames are what the fit's accuracy is bought with (core/benchfit.h).
 struct HoldTiming {
-    double settleS = 0.25;             ///< after the set points arrive and the pressures agree
+    double settleS = 0.1;              ///< after the set points arrive and the pressures agree
     double averageS = 0.3;             ///< then at least this long, and
-    int minFrames = 12;                ///< at least this many tracker frames
+    int minFrames = 24;                ///< at least this many tracker frames
     double pressureToleranceKPa = 0.6; ///< measured against set, each chamber
     double maxHoldS = 6.0;             ///< a hold that has not settled by then ends the run
+
+    /// The actuator sweep's small steps settle within 0.1 s: 24 frames a hold, 135 holds in
+    /// about 106 s at 40 Hz (more frames a hold or more holds miss the 2 minutes; fewer miss
+    /// ℓ0 to 0.1 mm).
+    static HoldTiming actuator() { return {0.1, 0.3, 24, 0.6, 6.0}; }
+    /// A tracker pose is a jump across the workspace: 2 s to settle, 80 frames.
+    static HoldTiming tracker() { return {2.0, 0.3, 80, 0.6, 8.0}; }
 };
 
 /// The run. Call tick() after every ControlEngine::tick(), on the same thread. It moves the
@@ -75,10 +88,16 @@ public:
     /// How far, beyond limits.minTissueClearanceMm, a planned tip must stay from the swept
     /// volume: the nominal model's error before calibration.
     static constexpr double kModelAllowanceMm = 3.0;
+    /// The same for a tracker pose: a jump to the far corners of the workspace, where an
+    /// uncalibrated model is off most (3 mm at 60 kPa for a chamber 6 % longer than its model).
+    static constexpr double kPoseAllowanceMm = 6.0;
 
     /// The plan is made once the tissue is known (the tracker's poses are chosen clear of it).
     using PlanMaker = std::function<std::vector<PlannedHold>(const SweptSurface &tissue)>;
-    CalibrationRun(PlanMaker plan, const devices::BenchProfile &profile, HoldTiming timing = {});
+    /// `enough`: the run is done once it has this many holds (0: the whole plan). A tracker
+    /// calibration plans spare poses, for those the tissue leaves out.
+    CalibrationRun(PlanMaker plan, const devices::BenchProfile &profile, HoldTiming timing = {},
+                   std::size_t enough = 0);
 
     void tick(ControlEngine &engine, Timestamp now);
 
@@ -102,12 +121,16 @@ private:
     void fail(ControlEngine &engine, const std::string &why);
     void startHold(ControlEngine &engine);
     void nextHold(ControlEngine &engine);
+    /// Leaves out the hold in hand (and, in a sweep, the rest of its way up), saying why.
+    void dropHold(ControlEngine &engine, const char *why);
     std::string holdName() const;
 
     PlanMaker m_makePlan;
     std::vector<PlannedHold> m_plan;
     devices::BenchProfile m_profile;
+    std::optional<devices::NominalModel> m_model; ///< once the plate has been watched
     HoldTiming m_timing;
+    std::size_t m_enough = 0;
     Eigen::Isometry3d m_baseToTracker;
     Phase m_phase = Phase::Watching;
     std::string m_failure;
@@ -115,12 +138,17 @@ private:
     std::vector<BenchObservation> m_observations;
     std::size_t m_hold = 0;
     bool m_clearanceChecked = false;
+    bool m_guardTripped = false; ///< the tracked tip came too close; cleared when it is clear again
 
     double m_startS = -1.0;
+    double m_lastTickS = 0.0;
     double m_benchTimeS = 0.0;
     double m_phaseStartS = 0.0;
     double m_holdStartS = 0.0;
     double m_lastFrameS = -1.0; ///< when the newest tip frame counted was taken
+    Eigen::Vector3d m_fromKPa = Eigen::Vector3d::Zero();   ///< the previous hold's set points
+    Eigen::Vector3d m_smoothedKPa = Eigen::Vector3d::Zero(); ///< the measured pressures, smoothed
+    Eigen::Vector3d m_extremeKPa = Eigen::Vector3d::Zero();  ///< their extreme on the way in
     double m_lastFreshS = 0.0;  ///< when a fresh tip frame was last seen
     Eigen::Vector3d m_tipSum = Eigen::Vector3d::Zero();
     Eigen::Vector3d m_pressureSum = Eigen::Vector3d::Zero();

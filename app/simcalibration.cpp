@@ -51,7 +51,8 @@ private:
 
 Result<SimCalibration> runCalibrationOnSim(const SimRunInput &input, const QCommandLineParser &parser,
                                            const SimRunOptions &options, const char *command,
-                                           CalibrationRun::PlanMaker plan, QTextStream &err)
+                                           CalibrationRun::PlanMaker plan, const HoldTiming &timing,
+                                           std::size_t enough, QTextStream &err)
 {
     auto bench = makeSimRunBench(input, parser, options, command);
     if (!bench)
@@ -78,7 +79,7 @@ Result<SimCalibration> runCalibrationOnSim(const SimRunInput &input, const QComm
     const StopSignals stopOnSignals;
     QElapsedTimer wall;
     wall.start();
-    CalibrationRun run(std::move(plan), input.profile);
+    CalibrationRun run(std::move(plan), input.profile, timing, enough);
     // Generous: every hold at its longest.
     const nanoseconds limit = hours(1);
     while (!run.finished() && now < limit) {

@@ -32,7 +32,8 @@ struct SimCalibration {
 /// outage, …); the session, if any, is then kept and readable.
 Result<SimCalibration> runCalibrationOnSim(const SimRunInput &input, const QCommandLineParser &parser,
                                            const SimRunOptions &options, const char *command,
-                                           CalibrationRun::PlanMaker plan, QTextStream &err);
+                                           CalibrationRun::PlanMaker plan, const HoldTiming &timing,
+                                           std::size_t enough, QTextStream &err);
 
 /// --out NEW.json: required, and never the input profile, by any spelling of its path (the
 /// input is never overwritten).

@@ -97,7 +97,7 @@ std::vector<PlayedLengths> playedLengths(const BalloonModel &balloon, const Actu
     std::array<bool, 3> known{};
     for (std::size_t h = 0; h < holds.size(); ++h) {
         for (int i = 0; i < 3; ++i) {
-            const double p = holds[h].pressuresKPa(i);
+            const double p = holds[h].deflated ? 0.0 : holds[h].pressuresKPa(i);
             const double target = balloon.lengthMmClamped(i, std::isfinite(p) ? p : 0.0);
             const double perC = (target - k.deflatedLengthMm[i]) / k.openEndCorrection[i];
             PlayedLengths &o = out[h];
@@ -367,7 +367,7 @@ Result<BenchFit> fitBench(const BalloonParams &nominal, const RobotGeometry &geo
             return Error{format("hold {}: pressuresKPa has a value that is not a finite number", k + 1)};
         if (!hold.tipTrackerMm.allFinite())
             return Error{format("hold {}: tipTrackerMm has a value that is not a finite number", k + 1)};
-        if (hold.pressuresKPa.minCoeff() < options.stictionBelowKPa) {
+        if (!hold.deflated && hold.pressuresKPa.minCoeff() < options.stictionBelowKPa) {
             ++stiction;
             continue;
         }
@@ -535,7 +535,7 @@ ActuatorFigures actuatorFigures(const BalloonParams &balloonParams, const RobotG
             measuredLengths.push_back(nan);
             continue;
         }
-        const Eigen::Vector3d model = balloon.value().lengthsMmClamped(hold.pressuresKPa);
+        const Eigen::Vector3d model = hold.deflated ? deflated : balloon.value().lengthsMmClamped(hold.pressuresKPa);
         Eigen::Vector3d measured = model;
         if (!lengthsFromTip(kinematics.value(), trackerToBase * hold.tipTrackerMm, measured))
             measured = nan;
@@ -714,8 +714,18 @@ Result<TrackerRegistration> registerTracker(const BalloonParams &nominal, const 
 std::vector<Eigen::Vector3d> trackerPosePressures(const BalloonParams &nominal, const RobotGeometry &geometry,
                                                   int count, double biasKPa, double maxKPa, double maxTipZMm)
 {
+    if (!std::isfinite(maxTipZMm))
+        return {};
+    return trackerPosePressures(nominal, geometry, count, biasKPa, maxKPa,
+                                [maxTipZMm](const Eigen::Vector3d &tipMm) { return tipMm.z() <= maxTipZMm; });
+}
+
+std::vector<Eigen::Vector3d> trackerPosePressures(const BalloonParams &nominal, const RobotGeometry &geometry,
+                                                  int count, double biasKPa, double maxKPa,
+                                                  const std::function<bool(const Eigen::Vector3d &tipMm)> &allowed)
+{
     auto model = makeModel(nominal, geometry, actuatorConstants(nominal, geometry));
-    if (!model || count < 1 || !(maxKPa > biasKPa) || !std::isfinite(biasKPa) || !std::isfinite(maxTipZMm))
+    if (!model || count < 1 || !(maxKPa > biasKPa) || !std::isfinite(biasKPa))
         return {};
     constexpr int kLevels = 8;
     std::vector<BenchObservation> candidates;
@@ -728,7 +738,7 @@ std::vector<Eigen::Vector3d> trackerPosePressures(const BalloonParams &nominal, 
                 o.tipTrackerMm = model.value().kinematics.toolTip(
                     model.value().balloon.lengthsMmClamped(o.pressuresKPa)).positionMm;
                 o.frames = kMinFramesPerPose;
-                if (o.tipTrackerMm.z() <= maxTipZMm)
+                if (allowed(o.tipTrackerMm))
                     candidates.push_back(o);
             }
     if (int(candidates.size()) < count)

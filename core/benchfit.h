@@ -18,6 +18,7 @@
 #include <Eigen/Geometry>
 
 #include <array>
+#include <functional>
 #include <limits>
 #include <vector>
 
@@ -47,7 +48,15 @@ struct BenchObservation {
     /// the play leaves a risen stack above its curve, not below. Take it from smoothed
     /// telemetry (the maximum of raw samples is biased by the sensor's noise).
     Eigen::Vector3d approachExtremeKPa = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+    /// Taken vented (every set point 0, every chamber measured below kDeflatedBelowKPa): the
+    /// stacks at their deflated lengths ℓ0,i, exactly, whatever the sensors' noise says. The fit
+    /// uses it although it is below the stiction band: it is the one pose where the lengths are
+    /// known without the model's cube root, and it ties each ℓ0,i to the stroke.
+    bool deflated = false;
 };
+
+/// A vented chamber reads below this (the sensor's noise is 0.15 kPa).
+inline constexpr double kDeflatedBelowKPa = 0.5;
 
 struct BenchFitOptions {
     bool fitActuator = true;       ///< c_i, ℓ0,i, d
@@ -175,6 +184,11 @@ Result<TrackerRegistration> registerTracker(const BalloonParams &nominal, const 
 /// to 0.15°. Empty if fewer than `count` grid points qualify.
 std::vector<Eigen::Vector3d> trackerPosePressures(const BalloonParams &nominal, const RobotGeometry &geometry,
                                                   int count, double biasKPa, double maxKPa, double maxTipZMm);
+/// The same, with the poses allowed where `allowed` says of the nominal model's tip in {B}
+/// (clear of the tissue's swept volume, say).
+std::vector<Eigen::Vector3d> trackerPosePressures(const BalloonParams &nominal, const RobotGeometry &geometry,
+                                                  int count, double biasKPa, double maxKPa,
+                                                  const std::function<bool(const Eigen::Vector3d &tipMm)> &allowed);
 
 /// A rigid transform's difference: translation in mm, rotation angle in degrees.
 struct PoseDifference { double translationMm = 0, rotationDeg = 0; };

@@ -55,8 +55,6 @@ devices::BenchProfile miscalibratedBench()
     p.sim.plant.deflatedLengthScale = {0.97, 1.02, 0.99};
     p.sim.plant.chamberOffsetScale = 1.03;
     p.sim.trackerToBase = offBy(p.trackerToBase, {2.0, -2.0, 1.0}, {1.0, 2.0, 0.5}, 2.0);
-    if (qEnvironmentVariableIsSet("XNOMOUNT")) p.sim.trackerToBase.reset();
-    if (qEnvironmentVariableIsSet("XFARPLATE")) p.sim.plate.centreMm.z() = 90.0;
     return p;
 }
 
@@ -118,7 +116,7 @@ std::vector<BenchObservation> sweep(const devices::BenchProfile &profile, std::u
                                     double *benchTimeS = nullptr)
 {
     Rig rig(profile, seed);
-    CalibrationRun run([maxKPa](const SweptSurface &) { return actuatorSweepPlan(maxKPa, kBiasKPa); }, profile);
+    CalibrationRun run([maxKPa](const SweptSurface &) { return actuatorSweepPlan(maxKPa, kBiasKPa); }, profile, HoldTiming::actuator());
     rig.run(run);
     EXPECT_TRUE(run.done()) << run.failure();
     if (benchTimeS)
@@ -130,11 +128,12 @@ std::vector<BenchObservation> poses(const devices::BenchProfile &profile, std::u
                                     double *benchTimeS = nullptr)
 {
     Rig rig(profile, seed);
-    const auto model = devices::nominalModel(profile).value();
-    const double clearMm = profile.limits.minTissueClearanceMm + CalibrationRun::kModelAllowanceMm;
+    const double clearMm = profile.limits.minTissueClearanceMm + CalibrationRun::kPoseAllowanceMm;
     CalibrationRun run(
-        [&](const SweptSurface &tissue) { return trackerPosePlan(count, 60.0, kBiasKPa, seed, model, tissue, clearMm); },
-        profile);
+        [&](const SweptSurface &tissue) {
+            return trackerPosePlan(count + count / 2, 60.0, kBiasKPa, profile, tissue, clearMm);
+        },
+        profile, HoldTiming::tracker(), std::size_t(count));
     rig.run(run);
     EXPECT_TRUE(run.done()) << run.failure();
     if (benchTimeS)
@@ -166,10 +165,11 @@ SweptSurface defaultTissue(const devices::BenchProfile &p)
 TEST(Calibration, TheActuatorSweepFollowsThePapersProtocol)
 {
     const auto plan = actuatorSweepPlan(60.0, kBiasKPa);
-    // All together: 1–4 kPa in the stiction band, up to 60 at most 3 kPa apart, and down.
+    // All together: from deflated, 1–4 kPa in the stiction band, up to 60 at most 3 kPa
+    // apart, and down to deflated again.
     ASSERT_GT(plan.size(), 20u);
-    for (int k = 0; k < 4; ++k)
-        EXPECT_EQ(plan[k].pressuresKPa, Eigen::Vector3d::Constant(k + 1.0));
+    for (int k = 0; k < 5; ++k)
+        EXPECT_EQ(plan[k].pressuresKPa, Eigen::Vector3d::Constant(k));
     double top = 0.0;
     std::size_t together = 0;
     for (std::size_t k = 0; k < plan.size() && plan[k].group == 0; ++k, ++together) {
@@ -180,7 +180,7 @@ TEST(Calibration, TheActuatorSweepFollowsThePapersProtocol)
             EXPECT_LE(std::abs(plan[k].pressuresKPa(0) - plan[k - 1].pressuresKPa(0)), 3.0 + 1e-9);
     }
     EXPECT_DOUBLE_EQ(top, 60.0);
-    EXPECT_EQ(plan[together - 1].pressuresKPa(0), 1.0);
+    EXPECT_EQ(plan[together - 1].pressuresKPa(0), 0.0);
     EXPECT_FALSE(plan[together - 1].rising);
     // Then each alone, the others at the bias, bias → 60 → bias.
     for (int chamber = 1; chamber <= 3; ++chamber) {
@@ -246,6 +246,15 @@ TEST(Calibration, ActuatorCalibrationRecoversEachChambersConstantsDespiteAMounti
             EXPECT_NEAR(c.deflatedLengthMm[i], truth.l0[i], 0.1) << "seed " << seed << " chamber " << i + 1;
         }
         EXPECT_NEAR(c.chamberOffsetMm / truth.d, 1.0, 0.02) << seed;
+        double worstC = 0.0, worstL0 = 0.0;
+        for (int i = 0; i < 3; ++i) {
+            worstC = std::max(worstC, std::abs(c.openEndCorrection[i] / truth.c[i] - 1.0) * 100.0);
+            worstL0 = std::max(worstL0, std::abs(c.deflatedLengthMm[i] - truth.l0[i]));
+        }
+        RecordProperty("seed" + std::to_string(seed) + "Errors",
+                       "c " + std::to_string(worstC) + " %, l0 " + std::to_string(worstL0) + " mm, d "
+                           + std::to_string((c.chamberOffsetMm / truth.d - 1.0) * 100.0) + " %, bench "
+                           + std::to_string(benchTimeS) + " s, holds " + std::to_string(holds.size()));
         const double before = worstOf(calibrated.value().beforeFigures, &ChamberErrorFigures::maxAboveMm);
         const double after = worstOf(calibrated.value().afterFigures, &ChamberErrorFigures::maxAboveMm);
         EXPECT_LT(after, before / 3.0) << "seed " << seed << ": " << before << " -> " << after;
@@ -261,12 +270,19 @@ TEST(Calibration, TrackerCalibrationFindsTheMountingDespiteModelError)
         double benchTimeS = 0.0;
         const auto observed = poses(bench, seed, 20, &benchTimeS);
         EXPECT_LT(benchTimeS, 120.0);
+        // Poses the tissue leaves out are made up from the spares.
         ASSERT_EQ(observed.size(), 20u);
         const auto registration = registerTracker(bench.balloon, bench.geometry, bench.trackerToBase, observed);
         ASSERT_TRUE(registration.ok()) << registration.error();
-        const PoseDifference left = poseDifference(registration.value().trackerToBase, *bench.sim.trackerToBase);
+        // At the workspace, where a tracked tip is off by it (the tracker's origin is far away).
+        const PoseDifference left = poseDifference(registration.value().trackerToBase, *bench.sim.trackerToBase,
+                                                   Eigen::Vector3d(0.0, 0.0, 32.0));
         EXPECT_LT(left.translationMm, 0.3) << seed;
         EXPECT_LT(left.rotationDeg, 0.3) << seed;
+        RecordProperty("seed" + std::to_string(seed) + "MountingError",
+                       std::to_string(left.translationMm) + " mm, " + std::to_string(left.rotationDeg) + " deg, FRE "
+                           + std::to_string(registration.value().freMm) + ", TRE " + std::to_string(registration.value().treMm)
+                           + ", bench " + std::to_string(benchTimeS) + " s");
     }
 }
 
@@ -348,7 +364,7 @@ TEST(Calibration, ATrackedTipNearTheTissueEndsThatSweepsWayUp)
     });
     ASSERT_TRUE(run.done()) << run.failure();
     const auto stopped = std::find_if(run.notes().begin(), run.notes().end(), [](const std::string &n) {
-        return n.find("the tracked tip came within") != std::string::npos;
+        return n.find("tracked tip") != std::string::npos;
     });
     ASSERT_NE(stopped, run.notes().end());
     EXPECT_GT(closest, 0.0); // never into the swept volume
@@ -417,25 +433,4 @@ TEST(Calibration, AfterCalibrationATraceReachesItsFirstGoalSoonerAndTracesTrue)
     RecordProperty("firstGoalS", std::to_string(before.firstGoalS) + " -> " + std::to_string(after.firstGoalS));
     RecordProperty("medianTrueErrorMm",
                    std::to_string(before.medianTrueErrorMm) + " -> " + std::to_string(after.medianTrueErrorMm));
-}
-
-TEST(CalibrationExperiment, DISABLED_Variants)
-{
-    for (std::uint64_t seed : {1u, 2u}) {
-        devices::BenchProfile bench = miscalibratedBench();
-        const auto holds = sweep(bench, seed, 60.0);
-        const PlantTruth truth = plantOf(bench);
-        for (int variant = 0; variant < 4; ++variant) {
-            BenchFitOptions o;
-            o.fitMounting = variant & 1;
-            o.fitPlay = variant & 2;
-            const auto fit = fitBench(bench.balloon, bench.geometry, bench.trackerToBase, holds, o);
-            if (!fit) { printf("seed %d variant %d: %s\n", int(seed), variant, fit.error().c_str()); continue; }
-            const auto &c = fit.value().constants;
-            printf("seed %d mount %d play %d: c %.4f %.4f %.4f  l0 %+.3f %+.3f %+.3f  d %.4f rms %.3f cond %.1f play %.3f\n", int(seed), variant & 1, (variant & 2) / 2,
-                   c.openEndCorrection[0] / truth.c[0], c.openEndCorrection[1] / truth.c[1], c.openEndCorrection[2] / truth.c[2],
-                   c.deflatedLengthMm[0] - truth.l0[0], c.deflatedLengthMm[1] - truth.l0[1], c.deflatedLengthMm[2] - truth.l0[2],
-                   c.chamberOffsetMm / truth.d, fit.value().rmsMm, fit.value().conditionNumber, fit.value().playMm);
-        }
-    }
 }
