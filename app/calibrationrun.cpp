@@ -105,10 +105,10 @@ ClearedPlan clearOfTissue(const std::vector<PlannedHold> &plan, const devices::N
         }
         if (!capped) {
             cappedGroups.push_back(hold.group);
-            out.notes.push_back(format("{}: stopped below {} {} {} kPa: from there on the model puts the tip within "
+            const double kPa = std::round(hold.pressuresKPa.maxCoeff() * 10.0) / 10.0;
+            out.notes.push_back(format("{}: stopped below {} kPa: from there on the model puts the tip within "
                                        "{} mm of the plate's swept volume",
-                                       groupName(hold.group), hold.pressuresKPa(0), hold.pressuresKPa(1),
-                                       hold.pressuresKPa(2), clearMm));
+                                       groupName(hold.group), kPa, clearMm));
         }
     }
     return out;

@@ -278,6 +278,14 @@ int runConsole(int argc, char **argv)
 
 } // namespace
 
+/// Every message but QStandardPaths' XDG_RUNTIME_DIR warning, as Qt would print it.
+static void quietRuntimeDirWarning(QtMsgType type, const QMessageLogContext &context, const QString &message)
+{
+    if (message.startsWith(QLatin1String("QStandardPaths: XDG_RUNTIME_DIR not set")))
+        return;
+    std::fprintf(stderr, "%s\n", qPrintable(qFormatLogMessage(type, context, message)));
+}
+
 int main(int argc, char **argv)
 {
     using Command = int (*)(const QStringList &, QTextStream &, QTextStream &);
@@ -292,15 +300,25 @@ int main(int argc, char **argv)
             // Commands that draw figures paint with fonts, which needs a QGuiApplication; they
             // need no display (the offscreen platform).
             const bool paints = std::strcmp(name, "calibrate") == 0;
+            // The arguments as given: QGuiApplication takes its own (-session, -platform, …)
+            // out of argv, and --session is ours.
+            QStringList arguments;
+            for (int i = 2; i < argc; ++i)
+                arguments << QString::fromLocal8Bit(argv[i]);
             if (paints && qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM"))
                 qputenv("QT_QPA_PLATFORM", "offscreen");
+            // Off a desktop session the platform plugin warns that XDG_RUNTIME_DIR is not set
+            // (and uses a private folder in /tmp): nothing a command's user needs to read.
+            const QtMessageHandler previous = paints ? qInstallMessageHandler(quietRuntimeDirWarning) : nullptr;
             std::unique_ptr<QCoreApplication> application = paints ? std::make_unique<QGuiApplication>(argc, argv)
                                                                    : std::make_unique<QCoreApplication>(argc, argv);
+            if (paints)
+                qInstallMessageHandler(previous);
             QCoreApplication::setApplicationName(QStringLiteral("CoilPilot"));
             QCoreApplication::setApplicationVersion(QStringLiteral(COILPILOT_VERSION));
             QTextStream out(stdout);
             QTextStream err(stderr);
-            return run(QCoreApplication::arguments().mid(2), out, err);
+            return run(arguments, out, err);
         }
     }
     if (argc >= 2 && (std::strcmp(argv[1], "--version") == 0 || std::strcmp(argv[1], "-v") == 0)) {

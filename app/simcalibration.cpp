@@ -52,7 +52,8 @@ private:
 Result<SimCalibration> runCalibrationOnSim(const SimRunInput &input, const QCommandLineParser &parser,
                                            const SimRunOptions &options, const char *command,
                                            CalibrationRun::PlanMaker plan, const HoldTiming &timing,
-                                           std::size_t enough, QTextStream &err)
+                                           std::size_t enough, QTextStream &err,
+                                           const std::function<void(const CalibrationRun &)> &afterTick)
 {
     auto bench = makeSimRunBench(input, parser, options, command);
     if (!bench)
@@ -88,6 +89,8 @@ Result<SimCalibration> runCalibrationOnSim(const SimRunInput &input, const QComm
         now += kTick;
         loop.tick(now);
         run.tick(loop, now);
+        if (afterTick)
+            afterTick(run);
     }
     SimCalibration out{run.observations(), run.plan(), run.notes(), run.clearanceChecked(), run.benchTimeS(),
                        double(wall.nsecsElapsed()) * 1e-9};

@@ -9,6 +9,8 @@
 
 #include <QString>
 
+#include <functional>
+
 #include <string>
 #include <vector>
 
@@ -28,12 +30,14 @@ struct SimCalibration {
 
 /// Runs `plan` on the bench of `input` (every device simulated) in virtual time, the chambers
 /// vented at the end; with --session the run is recorded. SIGINT and SIGTERM press the
-/// E-stop. The error says why the run ended without its holds (an E-stop, a tracker
+/// E-stop. `afterTick` is called after every tick (tests press buttons there). The error
+/// says why the run ended without its holds (an E-stop, a tracker
 /// outage, …); the session, if any, is then kept and readable.
 Result<SimCalibration> runCalibrationOnSim(const SimRunInput &input, const QCommandLineParser &parser,
                                            const SimRunOptions &options, const char *command,
                                            CalibrationRun::PlanMaker plan, const HoldTiming &timing,
-                                           std::size_t enough, QTextStream &err);
+                                           std::size_t enough, QTextStream &err,
+                                           const std::function<void(const CalibrationRun &)> &afterTick = {});
 
 /// --out NEW.json: required, and never the input profile, by any spelling of its path (the
 /// input is never overwritten).

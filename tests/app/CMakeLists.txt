@@ -71,6 +71,8 @@ gtest_discover_tests(tst_trackerrates DISCOVERY_MODE PRE_TEST PROPERTIES LABELS 
 
 # The bench calibrations on the simulator: runs, refusals and the issue's figures.
 add_executable(tst_calibration tst_calibration.cpp)
-target_link_libraries(tst_calibration PRIVATE coilpilot_app GTest::gtest_main)
-target_compile_definitions(tst_calibration PRIVATE COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(tst_calibration PRIVATE coilpilot_app Qt6::Gui GTest::gtest_main)
+target_compile_definitions(tst_calibration PRIVATE COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    COILPILOT_EXECUTABLE="$<TARGET_FILE:coilpilot>")
+add_dependencies(tst_calibration coilpilot)
 gtest_discover_tests(tst_calibration DISCOVERY_MODE PRE_TEST PROPERTIES LABELS unit TIMEOUT 300)

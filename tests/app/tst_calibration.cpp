@@ -6,6 +6,8 @@
 #include "app/calibrationrun.h"
 #include "app/controlengine.h"
 #include "app/landmarkfile.h"
+#include "app/simcalibration.h"
+#include "clirun.h"
 
 #include "core/closedspline.h"
 #include "core/workspace.h"
@@ -14,6 +16,18 @@
 #include "devices/sim/simbench.h"
 
 #include <gtest/gtest.h>
+
+#include <QCommandLineParser>
+#include <QFile>
+#include <QImage>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QTemporaryDir>
+#include <QTextStream>
+#include <QXmlStreamReader>
+
+#include <csignal>
 
 #include <algorithm>
 #include <chrono>
@@ -433,4 +447,193 @@ TEST(Calibration, AfterCalibrationATraceReachesItsFirstGoalSoonerAndTracesTrue)
     RecordProperty("firstGoalS", std::to_string(before.firstGoalS) + " -> " + std::to_string(after.firstGoalS));
     RecordProperty("medianTrueErrorMm",
                    std::to_string(before.medianTrueErrorMm) + " -> " + std::to_string(after.medianTrueErrorMm));
+}
+
+namespace {
+
+using clitest::runCoilpilot;
+
+QString q(const char *text)
+{
+    return QString::fromUtf8(text);
+}
+
+QString writeProfile(const QTemporaryDir &dir, const QString &name, const std::function<void(QJsonObject &)> &edit)
+{
+    QFile in(QStringLiteral(COILPILOT_SOURCE_DIR "/resources/profiles/sim.json"));
+    EXPECT_TRUE(in.open(QIODevice::ReadOnly));
+    QJsonObject root = QJsonDocument::fromJson(in.readAll()).object();
+    edit(root);
+    const QString path = dir.filePath(name);
+    QFile out(path);
+    EXPECT_TRUE(out.open(QIODevice::WriteOnly));
+    out.write(QJsonDocument(root).toJson());
+    return path;
+}
+
+QJsonObject readJson(const QString &path)
+{
+    QFile f(path);
+    EXPECT_TRUE(f.open(QIODevice::ReadOnly)) << path.toStdString();
+    return QJsonDocument::fromJson(f.readAll()).object();
+}
+
+} // namespace
+
+TEST(CalibrateCli, ActuatorWritesANewProfileAReportThePlotAndTheSession)
+{
+    QTemporaryDir dir;
+    const auto run = runCoilpilot({q("calibrate"), q("actuator"), q("--plot"), dir.filePath(q("fig.svg")),
+                                   q("--report"), dir.filePath(q("r.json")), q("--session"), dir.filePath(q("s.coilsession")),
+                                   q("--out"), dir.filePath(q("new.json"))});
+    ASSERT_EQ(run.exitCode, 0) << run.err.toStdString();
+    EXPECT_TRUE(run.out.contains(QLatin1String("calibrate actuator: "))) << run.out.toStdString();
+    // The new profile loads, with each chamber's constants; the input is untouched.
+    const auto fitted = devices::loadBenchProfile(dir.filePath(q("new.json")));
+    ASSERT_TRUE(fitted.ok()) << fitted.error();
+    const auto truth = plantOf(defaultProfile());
+    for (int i = 0; i < 3; ++i) {
+        EXPECT_NEAR(fitted.value().balloon.openEndCorrection[i] / truth.c[i], 1.0, 0.01);
+        EXPECT_NEAR(fitted.value().balloon.deflatedLengthMm[i], truth.l0[i], 0.1);
+    }
+    EXPECT_TRUE(readJson(dir.filePath(q("new.json"))).value(QLatin1String("balloon")).toObject().value(QLatin1String("openEndCorrection")).isArray());
+    // The report: before and after per chamber, every hold.
+    const QJsonObject report = readJson(dir.filePath(q("r.json")));
+    EXPECT_EQ(report.value(QLatin1String("after")).toObject().value(QLatin1String("chambers")).toArray().size(), 3);
+    EXPECT_GT(report.value(QLatin1String("holds")).toArray().size(), 60);
+    EXPECT_LT(report.value(QLatin1String("after")).toObject().value(QLatin1String("chambers")).toArray()[0].toObject().value(QLatin1String("maxAboveMm")).toDouble(),
+              report.value(QLatin1String("before")).toObject().value(QLatin1String("chambers")).toArray()[0].toObject().value(QLatin1String("maxAboveMm")).toDouble());
+    // The figure is SVG that parses, with the three panels.
+    QFile svg(dir.filePath(q("fig.svg")));
+    ASSERT_TRUE(svg.open(QIODevice::ReadOnly));
+    const QByteArray svgBytes = svg.readAll();
+    QXmlStreamReader xml(svgBytes);
+    int elements = 0;
+    while (!xml.atEnd())
+        if (xml.readNext() == QXmlStreamReader::StartElement)
+            ++elements;
+    EXPECT_FALSE(xml.hasError()) << xml.errorString().toStdString();
+    EXPECT_GT(elements, 50);
+    for (const char *panel : {"Chamber 1", "Chamber 2", "Chamber 3", "pressure (kPa)", "displacement (mm)"})
+        EXPECT_TRUE(svgBytes.contains(panel)) << panel;
+    // The session replays.
+    const auto replay = runCoilpilot({q("replay"), dir.filePath(q("s.coilsession")), q("--report"), dir.filePath(q("replay.json"))});
+    EXPECT_EQ(replay.exitCode, 0) << replay.err.toStdString();
+}
+
+TEST(CalibrateCli, ThePlotIsAPngWhenAskedFor)
+{
+    QTemporaryDir dir;
+    const auto run = runCoilpilot({q("calibrate"), q("actuator"), q("--plot"), dir.filePath(q("fig.png")), q("--out"), dir.filePath(q("new.json"))});
+    ASSERT_EQ(run.exitCode, 0) << run.err.toStdString();
+    const QImage image(dir.filePath(q("fig.png")));
+    ASSERT_FALSE(image.isNull());
+    EXPECT_GE(image.width(), 1200);
+    // The model after the fit is drawn in vermilion (#D55E00) somewhere in each panel.
+    int vermilion = 0;
+    for (int y = 0; y < image.height(); ++y)
+        for (int x = 0; x < image.width(); ++x)
+            if (image.pixel(x, y) == qRgb(0xD5, 0x5E, 0x00))
+                ++vermilion;
+    EXPECT_GT(vermilion, 300);
+}
+
+TEST(CalibrateCli, TrackerWritesTheMounting)
+{
+    QTemporaryDir dir;
+    // The tracker mounted 3 mm along the base's x from where the profile says.
+    const Eigen::Isometry3d believed = defaultProfile().trackerToBase;
+    const Eigen::Isometry3d truth = offBy(believed, {3.0, 0.0, 0.0}, {0.0, 0.0, 1.0}, 0.0);
+    const QString profile = writeProfile(dir, q("bench.json"), [&](QJsonObject &root) {
+        QJsonObject sim = root.value(QLatin1String("sim")).toObject();
+        sim.insert(QLatin1String("trackerToBase"), devices::rigidTransformJson(truth));
+        root.insert(QLatin1String("sim"), sim);
+    });
+    const auto run = runCoilpilot({q("calibrate"), q("tracker"), q("--profile"), profile, q("--report"), dir.filePath(q("r.json")),
+                                   q("--out"), dir.filePath(q("new.json"))});
+    ASSERT_EQ(run.exitCode, 0) << run.err.toStdString();
+    const auto fitted = devices::loadBenchProfile(dir.filePath(q("new.json")));
+    ASSERT_TRUE(fitted.ok()) << fitted.error();
+    const PoseDifference left = poseDifference(fitted.value().trackerToBase, truth, Eigen::Vector3d(0.0, 0.0, 32.0));
+    EXPECT_LT(left.translationMm, 0.3);
+    EXPECT_LT(left.rotationDeg, 0.3);
+    const QJsonObject report = readJson(dir.filePath(q("r.json")));
+    EXPECT_EQ(report.value(QLatin1String("poses")).toArray().size(), 20);
+    EXPECT_GT(report.value(QLatin1String("treMm")).toDouble(), 0.0);
+    EXPECT_LT(report.value(QLatin1String("treMm")).toDouble(), 0.5);
+    // The input profile is as it was.
+    EXPECT_EQ(readJson(profile).value(QLatin1String("trackerToBase")), QJsonValue(devices::rigidTransformJson(believed)));
+}
+
+TEST(CalibrateCli, BadInputIsRefusedNamingItAndNothingIsWritten)
+{
+    QTemporaryDir dir;
+    const QString shortArray = writeProfile(dir, q("short.json"), [](QJsonObject &root) {
+        QJsonObject balloon = root.value(QLatin1String("balloon")).toObject();
+        balloon.insert(QLatin1String("openEndCorrection"), QJsonArray{0.40, 0.41});
+        root.insert(QLatin1String("balloon"), balloon);
+    });
+    const QString input = writeProfile(dir, q("input.json"), [](QJsonObject &) {});
+    const QString out = dir.filePath(q("new.json"));
+    const struct {
+        QStringList arguments;
+        QString message;
+    } rows[] = {
+        {{q("calibrate")}, q("actuator, tracker or torque")},
+        {{q("calibrate"), q("wobble")}, q("'wobble'")},
+        {{q("calibrate"), q("actuator"), q("--max-kpa"), q("120"), q("--out"), out}, q("--max-kpa 120 is above the ceiling, limits.maxPressureKPa 100 kPa")},
+        {{q("calibrate"), q("actuator"), q("--max-kpa"), q("nan"), q("--out"), out}, q("--max-kpa 'nan' is not a pressure")},
+        {{q("calibrate"), q("actuator"), q("--max-kpa"), q("sixty"), q("--out"), out}, q("--max-kpa 'sixty' is not a pressure")},
+        {{q("calibrate"), q("actuator"), q("--max-kpa"), q("1e308"), q("--out"), out}, q("is above the ceiling")},
+        {{q("calibrate"), q("actuator"), q("--max-kpa"), q("10"), q("--out"), out}, q("too little of the curve")},
+        {{q("calibrate"), q("actuator")}, q("--out NEW.json is required")},
+        {{q("calibrate"), q("actuator"), q("--profile"), input, q("--out"), input}, q("is the input profile")},
+        {{q("calibrate"), q("actuator"), q("--profile"), input, q("--out"), dir.path() + q("/./input.json")}, q("is the input profile")},
+        {{q("calibrate"), q("actuator"), q("--profile"), shortArray, q("--out"), out},
+         q("balloon.openEndCorrection must be an array of 3 numbers, got an array of 2")},
+        {{q("calibrate"), q("actuator"), q("--plot"), dir.filePath(q("fig.gif")), q("--out"), out}, q("a plot is .png or .svg")},
+        {{q("calibrate"), q("actuator"), q("--out"), dir.filePath(q("missing/new.json"))}, q("cannot write")},
+        {{q("calibrate"), q("tracker"), q("--poses"), q("5"), q("--out"), out}, q("--poses '5' is not a whole number from 6 to 200")},
+        {{q("calibrate"), q("tracker"), q("--poses"), q("lots"), q("--out"), out}, q("--poses 'lots'")},
+    };
+    for (const auto &row : rows) {
+        const auto run = runCoilpilot(row.arguments);
+        EXPECT_EQ(run.exitCode, 2) << row.arguments.join(QLatin1Char(' ')).toStdString() << "\n" << run.err.toStdString();
+        EXPECT_TRUE(run.err.contains(row.message)) << run.err.toStdString() << "\nwanted: " << row.message.toStdString();
+        EXPECT_EQ(run.err.count(QLatin1Char('\n')), 1) << run.err.toStdString();
+        EXPECT_FALSE(QFile::exists(out)) << row.arguments.join(QLatin1Char(' ')).toStdString();
+    }
+    EXPECT_EQ(readJson(input), readJson(writeProfile(dir, q("again.json"), [](QJsonObject &) {})));
+}
+
+TEST(CalibrateCli, CtrlCIsTheEStopAndTheSessionKeepsWhatWasDone)
+{
+    const auto profile = defaultProfile();
+    QTemporaryDir dir;
+    QCommandLineParser parser;
+    const SimRunOptions options;
+    parser.addOptions(options.all());
+    ASSERT_TRUE(parser.parse({q("calibrate"), q("--session"), dir.filePath(q("s.coilsession"))}));
+    auto input = readSimRun(parser, options, "calibrate actuator");
+    ASSERT_TRUE(input.ok()) << input.error();
+    QString errText;
+    QTextStream err(&errText);
+    bool raised = false;
+    const auto run = runCalibrationOnSim(
+        input.value(), parser, options, "calibrate actuator",
+        [](const SweptSurface &) { return actuatorSweepPlan(60.0, kBiasKPa); }, HoldTiming::actuator(), 0, err,
+        [&](const CalibrationRun &r) {
+            if (!raised && r.holdIndex() == 12) {
+                raised = true;
+                std::raise(SIGINT); // the operator's Ctrl-C
+            }
+        });
+    ASSERT_FALSE(run.ok());
+    EXPECT_NE(run.error().find("stopped by the E-stop"), std::string::npos) << run.error();
+    EXPECT_NE(run.error().find("hold 13 of"), std::string::npos) << run.error();
+    EXPECT_NE(run.error().find("keeps what was done"), std::string::npos) << run.error();
+    // The handler is gone with the run: Ctrl-C is Qt's default again.
+    EXPECT_EQ(std::signal(SIGINT, SIG_DFL), SIG_DFL);
+    const auto replay = runCoilpilot({q("replay"), dir.filePath(q("s.coilsession")), q("--report"), dir.filePath(q("replay.json"))});
+    EXPECT_EQ(replay.exitCode, 0) << replay.err.toStdString();
 }
