@@ -23,8 +23,7 @@ namespace coil::app {
 namespace {
 
 constexpr const char *kCommand = "calibrate actuator";
-/// The other chambers' pressure while one is swept alone: above the stiction band.
-constexpr double kBiasKPa = 8.0;
+constexpr double kBiasKPa = kCalibrationBiasKPa;
 
 int badInput(QTextStream &err, const QString &message)
 {
@@ -69,11 +68,11 @@ int runCalibrateActuatorCommand(const QStringList &arguments, QTextStream &out, 
                                  .arg(maxKPa)
                                  .arg(ceiling)
                                  .arg(input.value().profileSource));
-    if (maxKPa < 2.0 * kBiasKPa)
+    if (maxKPa < kMinActuatorSweepKPa)
         return badInput(err, QStringLiteral("--max-kpa %1 leaves too little of the curve above the stiction band: "
                                             "sweep to %2 kPa or more")
                                  .arg(maxKPa)
-                                 .arg(2.0 * kBiasKPa));
+                                 .arg(kMinActuatorSweepKPa));
     auto outPath = newProfilePath(parser, outOption, input.value().profileSource);
     if (!outPath)
         return badInput(err, QString::fromStdString(outPath.error()));
@@ -99,8 +98,7 @@ int runCalibrateActuatorCommand(const QStringList &arguments, QTextStream &out, 
         *id = added.value();
     }
 
-    auto sweep = runCalibrationOnSim(input.value(), parser, run, kCommand,
-                                     [maxKPa](const SweptSurface &) { return actuatorSweepPlan(maxKPa, kBiasKPa); }, err);
+    auto sweep = runCalibrationOnSim(input.value(), parser, run, kCommand, actuatorPlanMaker(maxKPa), err);
     if (!sweep)
         return badInput(err, QString::fromStdString(sweep.error()) + QStringLiteral("; no profile written"));
     const SimCalibration &done = sweep.value();

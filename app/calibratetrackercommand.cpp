@@ -21,8 +21,6 @@ namespace coil::app {
 namespace {
 
 constexpr const char *kCommand = "calibrate tracker";
-constexpr double kBiasKPa = 8.0;
-constexpr double kMaxKPa = 60.0;
 
 int badInput(QTextStream &err, const QString &message)
 {
@@ -60,9 +58,9 @@ int runCalibrateTrackerCommand(const QStringList &arguments, QTextStream &out, Q
     if (!input)
         return badInput(err, QString::fromStdString(input.error()));
     const devices::BenchProfile &profile = input.value().profile;
-    auto model = devices::nominalModel(profile);
-    if (!model)
-        return badInput(err, input.value().profileSource + QStringLiteral(": ") + QString::fromStdString(model.error()));
+    auto planMaker = trackerPlanMaker(profile, poses, input.value().seed);
+    if (!planMaker)
+        return badInput(err, input.value().profileSource + QStringLiteral(": ") + QString::fromStdString(planMaker.error()));
     auto outPath = newProfilePath(parser, outOption, input.value().profileSource);
     if (!outPath)
         return badInput(err, QString::fromStdString(outPath.error()));
@@ -79,15 +77,8 @@ int runCalibrateTrackerCommand(const QStringList &arguments, QTextStream &out, Q
         reportOutput = added.value();
     }
 
-    const double maxKPa = std::min(kMaxKPa, profile.limits.maxPressureKPa);
-    const double clearMm = profile.limits.minTissueClearanceMm + CalibrationRun::kModelAllowanceMm;
     const std::uint64_t seed = input.value().seed;
-    auto moved = runCalibrationOnSim(
-        input.value(), parser, run, kCommand,
-        [&, nominal = model.value()](const SweptSurface &tissue) {
-            return trackerPosePlan(poses, maxKPa, kBiasKPa, seed, nominal, tissue, clearMm);
-        },
-        err);
+    auto moved = runCalibrationOnSim(input.value(), parser, run, kCommand, planMaker.value(), err);
     if (!moved)
         return badInput(err, QString::fromStdString(moved.error()) + QStringLiteral("; no profile written"));
     const SimCalibration &done = moved.value();

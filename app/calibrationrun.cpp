@@ -299,4 +299,23 @@ void CalibrationRun::tick(ControlEngine &engine, Timestamp now)
     }
 }
 
+CalibrationRun::PlanMaker actuatorPlanMaker(double maxKPa)
+{
+    return [maxKPa](const SweptSurface &) { return actuatorSweepPlan(maxKPa, kCalibrationBiasKPa); };
+}
+
+Result<CalibrationRun::PlanMaker> trackerPlanMaker(const devices::BenchProfile &profile, int poses,
+                                                   std::uint64_t seed)
+{
+    auto model = devices::nominalModel(profile);
+    if (!model)
+        return Error{model.error()};
+    const double maxKPa = std::min(kTrackerPoseMaxKPa, profile.limits.maxPressureKPa);
+    const double clearMm = profile.limits.minTissueClearanceMm + CalibrationRun::kModelAllowanceMm;
+    return CalibrationRun::PlanMaker(
+        [poses, maxKPa, clearMm, seed, nominal = model.value()](const SweptSurface &tissue) {
+            return trackerPosePlan(poses, maxKPa, kCalibrationBiasKPa, seed, nominal, tissue, clearMm);
+        });
+}
+
 } // namespace coil::app

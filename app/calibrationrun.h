@@ -128,4 +128,23 @@ private:
     int m_pressureTicks = 0;
 };
 
+/// The pressure the other chambers hold while one is swept alone, and a tracker pose's
+/// least: above the stiction band. The CLI and the console's wizards alike.
+inline constexpr double kCalibrationBiasKPa = 8.0;
+/// A tracker pose's highest chamber pressure (or the ceiling, if that is lower).
+inline constexpr double kTrackerPoseMaxKPa = 60.0;
+/// An actuator sweep's top must leave this much of the curve above the stiction band.
+inline constexpr double kMinActuatorSweepKPa = 2.0 * kCalibrationBiasKPa;
+
+/// The actuator calibration's plan, as `coilpilot calibrate actuator` and File → Calibrate →
+/// Actuator run it: actuatorSweepPlan(maxKPa, kCalibrationBiasKPa), whatever the tissue
+/// (clearOfTissue trims it).
+CalibrationRun::PlanMaker actuatorPlanMaker(double maxKPa);
+/// The tracker calibration's plan, as `coilpilot calibrate tracker` and File → Calibrate →
+/// Tracker run it: `poses` poses of trackerPosePlan up to kTrackerPoseMaxKPa (or the
+/// ceiling), clear of the tissue by limits.minTissueClearanceMm + the model allowance. The
+/// error: the profile's nominal model does not build.
+Result<CalibrationRun::PlanMaker> trackerPlanMaker(const devices::BenchProfile &profile, int poses,
+                                                   std::uint64_t seed);
+
 } // namespace coil::app

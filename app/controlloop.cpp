@@ -3,6 +3,7 @@
 
 #include "sessionrecorder.h"
 
+#include "core/format.h"
 #include "devices/deviceregistry.h"
 
 #include <QDateTime>
@@ -11,6 +12,7 @@
 #include <QTimer>
 
 #include <algorithm>
+#include <cmath>
 
 namespace coil::app {
 
@@ -20,6 +22,13 @@ constexpr qint64 kSnapshotPeriodNs = 16'000'000; // ~60 Hz to the GUI
 constexpr qint64 kTickNs = 1'000'000;            // 1 kHz
 constexpr qint64 kDevicesPeriodNs = 500'000'000; // the devices panel, twice a second
 constexpr qint64 kRenotifyNs = 250'000'000;       // an unread announcement is repeated after this
+constexpr qint64 kCalibrationPeriodNs = 100'000'000; // a run's bench time, ten times a second
+constexpr int kMaxTrackerPoses = 200;
+
+const char *calibrationName(CalibrationRequest::Kind kind)
+{
+    return kind == CalibrationRequest::Kind::Actuator ? "actuator calibration" : "tracker calibration";
+}
 
 double percentile(std::vector<double> v, double q)
 {
@@ -39,6 +48,7 @@ void registerLoopMetaTypes()
     qRegisterMetaType<std::vector<Eigen::Vector3d>>();
     qRegisterMetaType<Eigen::Vector3d>();
     qRegisterMetaType<std::vector<DeviceStatus>>();
+    qRegisterMetaType<CalibrationRequest>();
 }
 
 ControlLoop::ControlLoop(devices::BenchProfile profile, std::uint64_t seed)
@@ -77,6 +87,13 @@ std::vector<DeviceStatus> ControlLoop::latestDevices() const
     QMutexLocker lock(&m_mailboxMutex);
     const_cast<ControlLoop *>(this)->m_devicesNotified.store(false);
     return m_devices;
+}
+
+CalibrationProgress ControlLoop::latestCalibration() const
+{
+    QMutexLocker lock(&m_mailboxMutex);
+    const_cast<ControlLoop *>(this)->m_calibrationNotified.store(false);
+    return m_calibration;
 }
 
 void ControlLoop::post(const LoopMessage &message)
@@ -173,6 +190,7 @@ void ControlLoop::stop()
         delete m_timer;
         m_timer = nullptr;
     }
+    m_calibrationRun.reset();
     if (!m_engine)
         return;
     // Vent before letting go: the heartbeat must go on meanwhile, or the controller's
@@ -207,6 +225,7 @@ void ControlLoop::tick()
     // After a stall (the machine was busy) start afresh rather than tick in a burst.
     m_nextTickNs = now - m_nextTickNs > 5 * kTickNs ? now + kTickNs : m_nextTickNs + kTickNs;
     m_engine->tick(devices::Timestamp(now));
+    tickCalibration(now);
     const LoopSample &sample = m_engine->sample();
     m_workMicros.push_back(sample.tickMicros);
     if (now - m_windowStartNs >= 1'000'000'000) {
@@ -290,7 +309,7 @@ void ControlLoop::setStandOffMm(double mm)
 
 void ControlLoop::traceWith(ContactPolicy policy)
 {
-    if (!m_engine)
+    if (!m_engine || refusedForCalibration("start"))
         return;
     const Status s = m_engine->startTrace(policy);
     if (!m_engine->refusedForClearance()) // that refusal has its own message
@@ -315,13 +334,13 @@ void ControlLoop::pause()
 
 void ControlLoop::resume()
 {
-    if (m_engine)
+    if (m_engine && !refusedForCalibration("resume"))
         refuse("resume", m_engine->resume());
 }
 
 void ControlLoop::requestSetpoints(const Eigen::Vector3d &pressuresKPa)
 {
-    if (m_engine)
+    if (m_engine && !refusedForCalibration("set points"))
         refuse("set points", m_engine->requestSetpoints(pressuresKPa));
 }
 
@@ -333,7 +352,7 @@ void ControlLoop::resetEmergencyStop()
 
 void ControlLoop::goToTargetWith(int n, ContactPolicy policy)
 {
-    if (!m_engine)
+    if (!m_engine || refusedForCalibration("go to target"))
         return;
     const Status s = m_engine->goToTarget(n, policy);
     if (!m_engine->refusedForClearance())
@@ -352,13 +371,13 @@ void ControlLoop::goToTargetAllowingContact(int n)
 
 void ControlLoop::requestProcedure(ProcedureState to)
 {
-    if (m_engine)
+    if (m_engine && !refusedForCalibration("procedure"))
         refuse("procedure", m_engine->requestProcedure(to));
 }
 
 void ControlLoop::ventChambers()
 {
-    if (m_engine)
+    if (m_engine && !refusedForCalibration("vent"))
         refuse("vent", m_engine->ventChambers());
 }
 
@@ -376,7 +395,7 @@ void ControlLoop::turnSimulatedHandle(bool turning)
 
 void ControlLoop::enterManual()
 {
-    if (m_engine)
+    if (m_engine && !refusedForCalibration("manual"))
         refuse("manual", m_engine->enterManual());
 }
 
@@ -388,7 +407,7 @@ void ControlLoop::leaveManual()
 
 void ControlLoop::jog(const Eigen::Vector3d &deltaMm)
 {
-    if (m_engine)
+    if (m_engine && !refusedForCalibration("jog"))
         refuse("jog", m_engine->jog(deltaMm));
 }
 
@@ -400,14 +419,152 @@ void ControlLoop::stopJog()
 
 void ControlLoop::setExpertChambers(bool on)
 {
-    if (m_engine)
+    if (m_engine && !refusedForCalibration("expert"))
         refuse("expert", m_engine->setExpertChambers(on));
 }
 
 void ControlLoop::stepChamber(int chamber, double deltaKPa)
 {
-    if (m_engine)
+    if (m_engine && !refusedForCalibration("chamber"))
         refuse("chamber", m_engine->stepChamber(chamber, deltaKPa));
+}
+
+bool ControlLoop::refusedForCalibration(const char *what)
+{
+    if (!m_calibrationRun)
+        return false;
+    refuse(what, Error{format("refused while the {} runs (cancel it in its window first)",
+                              calibrationName(m_calibrationState.request.kind))});
+    return true;
+}
+
+void ControlLoop::startCalibration(const CalibrationRequest &request)
+{
+    auto refused = [this](const std::string &why) { refuse("calibration", Error{why}); };
+    if (!m_engine)
+        return refused("the bench is not running");
+    if (m_calibrationRun)
+        return refused(format("the {} is already running", calibrationName(m_calibrationState.request.kind)));
+    switch (m_engine->mode()) {
+    case LoopMode::Auto:
+        return refused("a trace or a target is under way: let it finish first");
+    case LoopMode::Hold:
+        return refused("a trace or a target is paused (Hold): let it finish, or E-stop and reset, first");
+    case LoopMode::Manual:
+        return refused("manual control is on: leave it first");
+    case LoopMode::EStop:
+    case LoopMode::SafeHold:
+        return refused(format("the loop is in {}: make the bench safe and reset first", toString(m_engine->mode())));
+    case LoopMode::Idle:
+        break;
+    }
+    if (const ProcedureState p = m_engine->procedure().state(); p != ProcedureState::Idle)
+        return refused(format("the anchor procedure is in {}: finish or abort it first", toString(p)));
+    const double ceiling = m_profile.limits.maxPressureKPa;
+    CalibrationRun::PlanMaker plan;
+    std::string what;
+    if (request.kind == CalibrationRequest::Kind::Actuator) {
+        if (!std::isfinite(request.maxKPa) || request.maxKPa > ceiling || request.maxKPa < kMinActuatorSweepKPa)
+            return refused(format("a sweep to {} kPa: it must be from {} kPa up to the ceiling, {} kPa",
+                                  request.maxKPa, kMinActuatorSweepKPa, ceiling));
+        plan = actuatorPlanMaker(request.maxKPa);
+        what = format("actuator calibration: all chambers together, then each alone, up to {} kPa", request.maxKPa);
+    } else {
+        if (request.poses < kMinTrackerPoses || request.poses > kMaxTrackerPoses)
+            return refused(format("{} poses: a registration takes {} to {}", request.poses, kMinTrackerPoses,
+                                  kMaxTrackerPoses));
+        auto made = trackerPlanMaker(m_profile, request.poses, m_seed);
+        if (!made)
+            return refused(made.error());
+        plan = made.value();
+        what = format("tracker calibration: {} poses", request.poses);
+    }
+    m_calibrationRun = std::make_unique<CalibrationRun>(std::move(plan), m_profile);
+    const std::uint64_t id = m_calibrationState.id + 1;
+    m_calibrationState = {};
+    m_calibrationState.id = id;
+    m_calibrationState.request = request;
+    m_calibrationState.state = CalibrationProgress::State::Watching;
+    m_calibrationPublishedHolds = 0;
+    m_engine->note({{}, "run", Severity::Info, "start", what, {}});
+    post(LoopMessage{devices::Timestamp(m_clock.nsecsElapsed()), Severity::Info, "calibration",
+                     what + ": watching the plate first"});
+    publishCalibration(m_clock.nsecsElapsed());
+}
+
+void ControlLoop::cancelCalibration()
+{
+    if (!m_calibrationRun)
+        return;
+    const CalibrationRun &run = *m_calibrationRun;
+    m_calibrationState.state = CalibrationProgress::State::Cancelled;
+    m_calibrationState.failure = run.plan().empty()
+                                     ? std::string("cancelled before the first hold")
+                                     : format("cancelled at hold {} of {}", run.holdIndex() + 1, run.plan().size());
+    const std::string text = format("{}: {}; the chambers hold their pressures (Control → Vent chambers lets them "
+                                    "down); nothing was written",
+                                    calibrationName(m_calibrationState.request.kind), m_calibrationState.failure);
+    m_engine->note({{}, "run", Severity::Info, "end", text, {}});
+    post(LoopMessage{devices::Timestamp(m_clock.nsecsElapsed()), Severity::Info, "calibration", text});
+    m_calibrationRun.reset();
+    publishCalibration(m_clock.nsecsElapsed());
+}
+
+void ControlLoop::tickCalibration(qint64 now)
+{
+    if (!m_calibrationRun)
+        return;
+    CalibrationRun &run = *m_calibrationRun;
+    run.tick(*m_engine, devices::Timestamp(now));
+    using State = CalibrationProgress::State;
+    CalibrationProgress &p = m_calibrationState;
+    const State was = p.state;
+    p.state = run.done() ? State::Done : run.failed() ? State::Failed : run.plan().empty() ? State::Watching
+                                                                                           : State::Running;
+    p.holdIndex = run.holdIndex();
+    p.holdCount = run.plan().size();
+    p.benchTimeS = run.benchTimeS();
+    const bool changed = p.state != was || run.observations().size() != m_calibrationPublishedHolds
+                         || run.notes().size() != p.notes.size() || run.plan().size() != p.plan.size();
+    if (!changed && !run.finished() && now - m_calibrationPublishedNs < kCalibrationPeriodNs)
+        return;
+    p.observations = run.observations();
+    p.plan = run.plan();
+    p.notes = run.notes();
+    p.clearanceChecked = run.clearanceChecked();
+    m_calibrationPublishedHolds = p.observations.size();
+    if (run.finished()) {
+        const char *name = calibrationName(p.request.kind);
+        std::string text;
+        if (run.done()) {
+            text = format("{} done: {} holds in {} s of bench time; the chambers vent", name, p.observations.size(),
+                          p.benchTimeS);
+        } else {
+            p.stoppedByEStop = m_engine->mode() == LoopMode::EStop;
+            p.failure = run.failure();
+            text = format("{} {}: {}; nothing was written", name, p.stoppedByEStop ? "stopped" : "failed", p.failure);
+        }
+        m_engine->note({{}, "run", Severity::Info, "end", text, {}});
+        post(LoopMessage{devices::Timestamp(now), run.done() ? Severity::Info : Severity::Warning, "calibration", text});
+        m_calibrationRun.reset();
+        if (p.state == State::Done)
+            refuse("vent", m_engine->ventChambers());
+    }
+    publishCalibration(now);
+}
+
+void ControlLoop::publishCalibration(qint64 now)
+{
+    m_calibrationPublishedNs = now;
+    {
+        QMutexLocker lock(&m_mailboxMutex);
+        m_calibration = m_calibrationState;
+    }
+    // As the snapshots: announced once until read, again if unread for a while.
+    if (!m_calibrationNotified.exchange(true) || now - m_calibrationNotifiedNs > kRenotifyNs) {
+        m_calibrationNotifiedNs = now;
+        emit calibrationReady();
+    }
 }
 
 ControlThread::ControlThread(devices::BenchProfile profile, std::uint64_t seed)

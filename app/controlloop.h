@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 
+#include "calibrationrun.h"
 #include "controlengine.h"
 #include "loopdata.h"
 
@@ -28,6 +29,39 @@ struct LoopTiming {
     double p99WorkMicros = 0.0;
     double maxWorkMicros = 0.0;
     std::size_t ticks = 0;
+};
+
+/// A bench calibration the console asks the loop to run (File → Calibrate).
+struct CalibrationRequest {
+    enum class Kind { Actuator, Tracker };
+    Kind kind = Kind::Actuator;
+    double maxKPa = 60.0; ///< actuator: the sweep's top, kMinActuatorSweepKPa up to the ceiling
+    int poses = 20;       ///< tracker: kMinTrackerPoses to 200
+};
+
+/// A calibration run as the GUI reads it from ControlLoop::latestCalibration(): a copy.
+struct CalibrationProgress {
+    enum class State {
+        None,      ///< no run yet
+        Watching,  ///< watching the plate before the first hold (the plan is not made yet)
+        Running,   ///< holding, one after another
+        Done,      ///< every hold taken: the observations are the run's result
+        Failed,    ///< ended early (failure says why): nothing of it is a result
+        Cancelled, ///< the operator cancelled it: the chambers hold where they were
+    };
+    std::uint64_t id = 0; ///< each start counts up: a reader drops a run it did not start
+    CalibrationRequest request;
+    State state = State::None;
+    std::string failure;       ///< Failed: why; Cancelled: where
+    bool stoppedByEStop = false;
+    std::size_t holdIndex = 0; ///< the hold under way (holdCount when done)
+    std::size_t holdCount = 0; ///< of the plan as run (0 while watching)
+    double benchTimeS = 0.0;
+    std::vector<BenchObservation> observations; ///< the holds taken so far, in order
+    std::vector<PlannedHold> plan;              ///< as run (after clearOfTissue)
+    std::vector<std::string> notes;             ///< sweeps shortened by the tissue
+    bool clearanceChecked = false;              ///< a plate was tracked and the plan checked against it
+    bool active() const { return state == State::Watching || state == State::Running; }
 };
 
 /// The control loop as a worker: lives on the control thread (ControlThread moves it
@@ -90,6 +124,14 @@ public slots:
     void stopJog();
     void setExpertChambers(bool on);
     void stepChamber(int chamber, double deltaKPa);
+    /// A bench calibration (CalibrationRun) on this thread, ticked after every engine tick:
+    /// the plans are the CLI's (actuatorPlanMaker, trackerPlanMaker with the loop's seed).
+    /// Refused, with a message, while a trace, a target, Manual or the anchor procedure is
+    /// active, in E-stop or SafeHold, or while another run is under way; and while one is,
+    /// every other motion command is refused. When it is done the chambers vent.
+    void startCalibration(const coil::app::CalibrationRequest &request);
+    /// Ends the run where it is; the chambers hold their pressures (a message says so).
+    void cancelCalibration();
 
     /// The newest snapshot (about 60 a second are published). Thread-safe.
     LoopSample latestSnapshot() const;
@@ -97,6 +139,9 @@ public slots:
     std::vector<LoopMessage> takeMessages();
     /// The devices and their state (published about twice a second). Thread-safe.
     std::vector<DeviceStatus> latestDevices() const;
+    /// The newest calibration run's progress (published on each hold, on each change of
+    /// state and about ten times a second meanwhile). Thread-safe.
+    CalibrationProgress latestCalibration() const;
 
 signals:
     void started();
@@ -112,6 +157,8 @@ signals:
     void messagesReady();
     /// A new device list is in latestDevices().
     void devicesReady();
+    /// A calibration run's progress is in latestCalibration().
+    void calibrationReady();
 
 private:
     void tick();
@@ -119,6 +166,10 @@ private:
     void traceWith(ContactPolicy policy);
     void goToTargetWith(int n, ContactPolicy policy);
     void post(const LoopMessage &message);
+    /// While a calibration runs: refuses `what` with a message and returns true.
+    bool refusedForCalibration(const char *what);
+    void tickCalibration(qint64 now);
+    void publishCalibration(qint64 now);
 
     devices::BenchProfile m_profile;
     std::uint64_t m_seed;
@@ -141,16 +192,24 @@ private:
     mutable QMutex m_timingMutex;
     LoopTiming m_timing;
 
-    mutable QMutex m_mailboxMutex; ///< guards the three mailboxes
+    std::unique_ptr<CalibrationRun> m_calibrationRun; ///< the run under way, control thread only
+    CalibrationProgress m_calibrationState;           ///< its progress as last published
+    std::size_t m_calibrationPublishedHolds = 0;
+    qint64 m_calibrationPublishedNs = 0;
+
+    mutable QMutex m_mailboxMutex; ///< guards the four mailboxes
     LoopSample m_snapshot;
     std::vector<LoopMessage> m_messages;
     std::vector<DeviceStatus> m_devices;
+    CalibrationProgress m_calibration;
     std::atomic<bool> m_snapshotNotified{false};
     std::atomic<bool> m_messagesNotified{false};
     std::atomic<bool> m_devicesNotified{false};
+    std::atomic<bool> m_calibrationNotified{false};
     qint64 m_snapshotNotifiedNs = 0;
     qint64 m_messagesNotifiedNs = 0;
     qint64 m_devicesNotifiedNs = 0;
+    qint64 m_calibrationNotifiedNs = 0;
 };
 
 /// Owns the control thread and the ControlLoop on it: starts it named
@@ -178,3 +237,4 @@ void registerLoopMetaTypes();
 } // namespace coil::app
 
 Q_DECLARE_METATYPE(std::vector<Eigen::Vector3d>)
+Q_DECLARE_METATYPE(coil::app::CalibrationRequest)
