@@ -127,7 +127,7 @@ int runCalibrateActuatorCommand(const QStringList &arguments, QTextStream &out, 
         err << "coilpilot calibrate actuator: " << QString::fromStdString(written.error()) << Qt::endl;
         return 1;
     }
-    if (Status s = outputs.append(*profileOutput, std::string_view(written.value().constData(), written.value().size())); !s)
+    if (Status s = outputs.append(profileOutput.value(), std::string_view(written.value().constData(), written.value().size())); !s)
         return badInput(err, QString::fromStdString(s.error()));
 
     if (plotOutput) {

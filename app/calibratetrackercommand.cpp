@@ -94,7 +94,7 @@ int runCalibrateTrackerCommand(const QStringList &arguments, QTextStream &out, Q
     auto written = withTrackerToBase(profile.sourceJson, r.trackerToBase, outPath.value().toStdString());
     if (!written)
         return badInput(err, QString::fromStdString(written.error()));
-    if (Status s = outputs.append(*profileOutput, std::string_view(written.value().constData(), written.value().size())); !s)
+    if (Status s = outputs.append(profileOutput.value(), std::string_view(written.value().constData(), written.value().size())); !s)
         return badInput(err, QString::fromStdString(s.error()));
 
     std::size_t worstPose = 0;

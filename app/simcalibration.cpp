@@ -75,7 +75,7 @@ Result<SimCalibration> runCalibrationOnSim(const SimRunInput &input, const QComm
     nanoseconds now{};
     if (Status s = loop.connect(now); !s)
         return Error{s.error()};
-    const StopSignals signals;
+    const StopSignals stopSignals;
     QElapsedTimer wall;
     wall.start();
     CalibrationRun run(std::move(plan), input.profile);
