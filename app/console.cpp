@@ -11,6 +11,7 @@
 #include "sessionrecorder.h"
 
 #include "core/anatomy/meshreader.h"
+#include "core/files/outputbatch.h"
 #include "core/format.h"
 #include "core/workspace.h"
 #include "ui/landmarkimportdialog.h"
@@ -86,7 +87,8 @@ ConsoleController::ConsoleController(const devices::BenchProfile &profile, std::
                                      ui::MainWindow &window, BalloonModel balloon, Kinematics kinematics,
                                      SessionRecorder *recorder)
     : m_window(window), m_recorder(recorder), m_balloon(std::move(balloon)), m_kinematics(std::move(kinematics)), m_control(profile, seed),
-      m_profileSource(QString::fromLatin1(devices::kDefaultProfilePath)), m_ctToBase(profile.ctToBase)
+      m_profileSource(QString::fromLatin1(devices::kDefaultProfilePath)), m_ctToBase(profile.ctToBase),
+      m_profile(profile)
 {
     ControlLoop *loop = m_control.loop();
     loop->setRecorder(recorder);
@@ -144,6 +146,8 @@ ConsoleController::ConsoleController(const devices::BenchProfile &profile, std::
     connect(&window, &MainWindow::importAnatomyRequested, this, &ConsoleController::importAnatomy);
     connect(&window, &MainWindow::replaySessionRequested, this, &ConsoleController::openReplay);
     connect(&window, &MainWindow::deviceSetupRequested, this, [this] { openDeviceSetup(); });
+    connect(&window, &MainWindow::actuatorCalibrationRequested, this, [this] { openActuatorCalibration(); });
+    connect(&window, &MainWindow::trackerCalibrationRequested, this, [this] { openTrackerCalibration(); });
 
     // State, control thread → GUI (thread-bridging: queued signals carrying values).
     connect(loop, &ControlLoop::snapshotReady, this, [this] { onSnapshot(m_control.loop()->latestSnapshot()); },
@@ -152,6 +156,8 @@ ConsoleController::ConsoleController(const devices::BenchProfile &profile, std::
         for (const LoopMessage &m : m_control.loop()->takeMessages())
             m_window.appendMessage(m);
     }, Qt::QueuedConnection);
+    connect(loop, &ControlLoop::calibrationReady, this, [this] { onCalibration(m_control.loop()->latestCalibration()); },
+            Qt::QueuedConnection);
     connect(loop, &ControlLoop::devicesReady, this, [this] { m_window.setDevices(m_control.loop()->latestDevices()); },
             Qt::QueuedConnection);
     connect(loop, &ControlLoop::startFailed, this, [this](const QString &reason) {
@@ -505,6 +511,273 @@ void ConsoleController::onSnapshot(const LoopSample &sample)
                 std::chrono::duration<double, std::milli>(sample.trackerAgeMs));
         m_broadcast->publish(b, std::chrono::duration_cast<Timestamp>(std::chrono::steady_clock::now().time_since_epoch()));
     }
+}
+
+namespace {
+
+ui::CalibrationProgressView progressView(const CalibrationProgress &p, const devices::BenchProfile &profile,
+                                         const BalloonModel &balloon, const Kinematics &kinematics)
+{
+    using State = CalibrationProgress::State;
+    using ViewState = ui::CalibrationProgressView::State;
+    ui::CalibrationProgressView v;
+    switch (p.state) {
+    case State::None:
+    case State::Watching: v.state = ViewState::Watching; break;
+    case State::Running: v.state = ViewState::Running; break;
+    case State::Done: v.state = ViewState::Done; break;
+    case State::Failed: v.state = p.stoppedByEStop ? ViewState::Stopped : ViewState::Failed; break;
+    case State::Cancelled: v.state = ViewState::Cancelled; break;
+    }
+    v.failure = QString::fromStdString(p.failure);
+    v.hold = int(p.holdIndex);
+    v.holds = int(p.holdCount);
+    v.benchTimeS = p.benchTimeS;
+    v.observations = p.observations;
+    for (const std::string &note : p.notes)
+        v.notes << QString::fromStdString(note);
+    v.clearanceChecked = p.clearanceChecked;
+    if (p.request.kind == CalibrationRequest::Kind::Tracker) {
+        auto modelTip = [&](const Eigen::Vector3d &kPa) {
+            return kinematics.toolTip(balloon.lengthsMmClamped(kPa)).positionMm;
+        };
+        for (const PlannedHold &h : p.plan)
+            v.plannedTipsMm.push_back(modelTip(h.pressuresKPa));
+        for (const BenchObservation &o : p.observations) {
+            v.modelTipsMm.push_back(modelTip(o.pressuresKPa));
+            v.trackedTipsMm.push_back(profile.trackerToBase * o.tipTrackerMm);
+        }
+    }
+    return v;
+}
+
+/// The file the console was started with, by any spelling of its path.
+bool sameFile(const QString &a, const QString &b)
+{
+    const QFileInfo x(a), y(b);
+    return x.absoluteFilePath() == y.absoluteFilePath()
+           || (x.exists() && y.exists() && x.canonicalFilePath() == y.canonicalFilePath());
+}
+
+} // namespace
+
+ui::ActuatorWizard *ConsoleController::openActuatorCalibration()
+{
+    if (m_actuatorWizard) {
+        m_actuatorWizard->raise();
+        m_actuatorWizard->activateWindow();
+        return m_actuatorWizard;
+    }
+    const double ceiling = m_profile.limits.maxPressureKPa;
+    auto *wizard = new ui::ActuatorWizard(ceiling, kMinActuatorSweepKPa, kCalibrationBiasKPa, [](double maxKPa) {
+        return int(actuatorSweepPlan(maxKPa, kCalibrationBiasKPa).size());
+    }, &m_window);
+    wizard->setAttribute(Qt::WA_DeleteOnClose);
+    m_actuatorWizard = wizard;
+    connect(wizard, &ui::ActuatorWizard::startRequested, this, [this](double maxKPa) {
+        CalibrationRequest r;
+        r.kind = CalibrationRequest::Kind::Actuator;
+        r.maxKPa = maxKPa;
+        startCalibration(r);
+    });
+    connect(wizard, &ui::CalibrationWizard::saveRequested, this,
+            [this](const QString &path) { saveCalibration(CalibrationRequest::Kind::Actuator, path); });
+    connect(wizard, &ui::CalibrationWizard::cancelRequested, this, [loop = m_control.loop()] {
+        QMetaObject::invokeMethod(loop, &ControlLoop::cancelCalibration, Qt::QueuedConnection);
+    });
+    // The E-stop does not queue behind anything: a direct, thread-safe call.
+    connect(wizard, &ui::CalibrationWizard::emergencyStopRequested, this,
+            [loop = m_control.loop()] { loop->emergencyStop(); });
+    wizard->show();
+    return wizard;
+}
+
+ui::TrackerWizard *ConsoleController::openTrackerCalibration()
+{
+    if (m_trackerWizard) {
+        m_trackerWizard->raise();
+        m_trackerWizard->activateWindow();
+        return m_trackerWizard;
+    }
+    auto *wizard = new ui::TrackerWizard(kMinTrackerPoses, kCalibrationBiasKPa,
+                                         std::min(kTrackerPoseMaxKPa, m_profile.limits.maxPressureKPa), &m_window);
+    wizard->setAttribute(Qt::WA_DeleteOnClose);
+    m_trackerWizard = wizard;
+    connect(wizard, &ui::TrackerWizard::startRequested, this, [this](int poses) {
+        CalibrationRequest r;
+        r.kind = CalibrationRequest::Kind::Tracker;
+        r.poses = poses;
+        startCalibration(r);
+    });
+    connect(wizard, &ui::TrackerWizard::poseExclusionChanged, this, [this](int pose, bool excluded) {
+        if (pose >= 0 && std::size_t(pose) < m_excludedPoses.size()) {
+            m_excludedPoses[std::size_t(pose)] = excluded;
+            registerTrackerPoses();
+        }
+    });
+    connect(wizard, &ui::CalibrationWizard::saveRequested, this,
+            [this](const QString &path) { saveCalibration(CalibrationRequest::Kind::Tracker, path); });
+    connect(wizard, &ui::CalibrationWizard::cancelRequested, this, [loop = m_control.loop()] {
+        QMetaObject::invokeMethod(loop, &ControlLoop::cancelCalibration, Qt::QueuedConnection);
+    });
+    connect(wizard, &ui::CalibrationWizard::emergencyStopRequested, this,
+            [loop = m_control.loop()] { loop->emergencyStop(); });
+    wizard->show();
+    return wizard;
+}
+
+ui::CalibrationWizard *ConsoleController::wizardFor(CalibrationRequest::Kind kind) const
+{
+    if (kind == CalibrationRequest::Kind::Actuator)
+        return m_actuatorWizard.data();
+    return m_trackerWizard.data();
+}
+
+void ConsoleController::startCalibration(const CalibrationRequest &request)
+{
+    if (m_calibration.active()) {
+        // The other wizard's run: the loop would refuse it too.
+        if (ui::CalibrationWizard *wizard = wizardFor(request.kind)) {
+            ui::CalibrationProgressView refused;
+            refused.state = ui::CalibrationProgressView::State::Failed;
+            refused.failure = QStringLiteral("another calibration is running: wait for it or cancel it");
+            wizard->showProgress(refused);
+        }
+        return;
+    }
+    m_startedKind = request.kind;
+    ControlLoop *loop = m_control.loop();
+    QMetaObject::invokeMethod(loop, [loop, request] { loop->startCalibration(request); }, Qt::QueuedConnection);
+}
+
+void ConsoleController::onCalibration(const CalibrationProgress &progress)
+{
+    if (progress.id == 0)
+        return;
+    if (progress.id > m_calibration.id) {
+        // A new run: a wizard's, if one asked for this kind.
+        m_ownedRun = m_startedKind == progress.request.kind ? progress.id : 0;
+        m_startedKind.reset();
+    }
+    m_calibration = progress;
+    if (progress.id != m_ownedRun)
+        return;
+    ui::CalibrationWizard *wizard = wizardFor(progress.request.kind);
+    if (wizard)
+        wizard->showProgress(progressView(progress, m_profile, m_balloon, m_kinematics));
+    if (progress.state != CalibrationProgress::State::Done || progress.id == m_fittedRun)
+        return;
+    m_fittedRun = progress.id;
+    m_calibrationHolds = progress.observations;
+    m_actuatorResult.reset();
+    m_trackerResult.reset();
+    if (progress.request.kind == CalibrationRequest::Kind::Actuator) {
+        fitActuator(progress);
+    } else {
+        m_excludedPoses.assign(m_calibrationHolds.size(), false);
+        registerTrackerPoses();
+    }
+}
+
+void ConsoleController::fitActuator(const CalibrationProgress &progress)
+{
+    ui::ActuatorResultView view;
+    view.holds = int(m_calibrationHolds.size());
+    view.benchTimeS = progress.benchTimeS;
+    view.stictionBelowKPa = kStictionBelowKPa;
+    auto calibrated = calibrateActuator(m_profile, m_calibrationHolds);
+    if (!calibrated) {
+        view.error = QString::fromStdString(calibrated.error());
+        report(Severity::Warning, "calibration", "the actuator fit failed: " + calibrated.error());
+    } else {
+        const ActuatorCalibration &c = calibrated.value();
+        view.plot = actuatorPlot(m_profile, c, m_calibrationHolds, progress.request.maxKPa);
+        view.before = c.beforeFigures;
+        view.after = c.afterFigures;
+        view.constantsBefore = c.before;
+        view.constantsAfter = c.fit.constants;
+        view.mountingOffsetMm = c.mountingOffset.translationMm;
+        view.mountingOffsetDeg = c.mountingOffset.rotationDeg;
+        report(Severity::Info, "calibration",
+               format("actuator fit: above {} kPa max error {} -> {} mm, RMS {} -> {} mm", kStictionBelowKPa,
+                      worstOf(c.beforeFigures, &ChamberErrorFigures::maxAboveMm),
+                      worstOf(c.afterFigures, &ChamberErrorFigures::maxAboveMm),
+                      worstOf(c.beforeFigures, &ChamberErrorFigures::rmsAboveMm),
+                      worstOf(c.afterFigures, &ChamberErrorFigures::rmsAboveMm)));
+        m_actuatorResult = c;
+    }
+    if (m_actuatorWizard)
+        m_actuatorWizard->showResult(view);
+}
+
+void ConsoleController::registerTrackerPoses()
+{
+    ui::TrackerResultView view;
+    view.benchTimeS = m_calibration.benchTimeS;
+    auto registration = registerTracker(m_profile.balloon, m_profile.geometry, m_profile.trackerToBase,
+                                        m_calibrationHolds, m_excludedPoses);
+    m_trackerResult.reset();
+    for (std::size_t k = 0; k < m_calibrationHolds.size(); ++k) {
+        ui::TrackerResultView::Pose pose;
+        pose.pressuresKPa = m_calibrationHolds[k].pressuresKPa;
+        pose.frames = m_calibrationHolds[k].frames;
+        pose.excluded = k < m_excludedPoses.size() && m_excludedPoses[k];
+        pose.residualMm = pose.looTreMm = std::numeric_limits<double>::quiet_NaN();
+        if (registration) {
+            pose.residualMm = registration.value().residualsMm[k];
+            pose.looTreMm = registration.value().looTreMm[k];
+        }
+        view.poses.push_back(pose);
+    }
+    if (!registration) {
+        view.refusal = QString::fromStdString(registration.error());
+    } else {
+        const TrackerRegistration &r = registration.value();
+        view.freMm = r.freMm;
+        view.treMm = r.treMm;
+        view.usedPoses = r.usedPoses;
+        const PoseDifference change = poseDifference(r.trackerToBase, m_profile.trackerToBase);
+        view.changeMm = change.translationMm;
+        view.changeDeg = change.rotationDeg;
+        Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+        for (const BenchObservation &o : m_calibrationHolds)
+            centroid += r.trackerToBase * o.tipTrackerMm;
+        centroid /= double(std::max<std::size_t>(m_calibrationHolds.size(), 1));
+        view.changeAtTipsMm = poseDifference(r.trackerToBase, m_profile.trackerToBase, centroid).translationMm;
+        m_trackerResult = r;
+    }
+    if (m_trackerWizard)
+        m_trackerWizard->showResult(view);
+}
+
+void ConsoleController::saveCalibration(CalibrationRequest::Kind kind, const QString &path)
+{
+    ui::CalibrationWizard *wizard = wizardFor(kind);
+    auto fail = [&](const std::string &why) {
+        report(Severity::Warning, "calibration", why);
+        if (wizard)
+            wizard->showSaveError(QString::fromStdString(why));
+    };
+    if (sameFile(path, m_profileSource))
+        return fail(quote(path.toStdString())
+                    + " is the profile the console was started with: save the calibration to a new file");
+    const std::string target = path.toStdString();
+    Result<QByteArray> bytes = Error{"nothing to save: no calibration has been done"};
+    if (kind == CalibrationRequest::Kind::Actuator && m_actuatorResult)
+        bytes = withActuatorConstants(m_profile.sourceJson, m_actuatorResult->fit.constants, target);
+    else if (kind == CalibrationRequest::Kind::Tracker && m_trackerResult)
+        bytes = withTrackerToBase(m_profile.sourceJson, m_trackerResult->trackerToBase, target);
+    if (!bytes)
+        return fail(bytes.error());
+    const QByteArray &b = bytes.value();
+    if (Status s = files::writeFileAtomically(localPath(path), std::string_view(b.constData(), std::size_t(b.size())));
+        !s)
+        return fail(s.error());
+    const std::string what = kind == CalibrationRequest::Kind::Actuator ? "actuator" : "tracker";
+    report(Severity::Info, "calibration", "the " + what + " calibration saved to " + target);
+    record("calibration", "saved", "the " + what + " calibration saved to " + target);
+    if (wizard)
+        wizard->showSaved(path);
 }
 
 } // namespace coil::app

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 
+#include "benchcalibration.h"
 #include "controlloop.h"
 #include "landmarkfile.h"
 
@@ -8,9 +9,11 @@
 #include "core/kinematics.h"
 #include "core/result.h"
 #include "devices/benchprofile.h"
+#include "ui/actuatorwizard.h"
 #include "ui/devicesetupdialog.h"
 #include "ui/landmarkimportdialog.h"
 #include "ui/measuredialog.h"
+#include "ui/trackerwizard.h"
 #include "measurement.h"
 
 #include <QObject>
@@ -78,6 +81,14 @@ public:
     /// a worker thread, for a second) and save as a new profile. The running bench is left
     /// as it is.
     ui::DeviceSetupDialog *openDeviceSetup();
+    /// File → Calibrate → Actuator… / Tracker…: the wizard (one of each at a time; not
+    /// modal). Start and Cancel go to the loop (queued), its progress comes back from the
+    /// mailbox; when a run is done the fit (calibrateActuator) or the registration
+    /// (registerTracker, again on each exclusion) runs here, in milliseconds. Save as…
+    /// writes a new profile (withActuatorConstants / withTrackerToBase) atomically, never
+    /// over the profile the console was started with.
+    ui::ActuatorWizard *openActuatorCalibration();
+    ui::TrackerWizard *openTrackerCalibration();
     /// File → Replay session: the session in a window of its own, beside the live console
     /// (whose E-stop and Esc stay live). A bad file is refused with a message naming it.
     ui::MainWindow *openReplay(const QString &path);
@@ -103,6 +114,13 @@ private:
     void acceptLandmarks(const QString &path, anatomy::LandmarkSet landmarks, const Eigen::Affine3d &ctToBase);
     void saveRegistration(const Eigen::Affine3d &ctToBase);
     void report(Severity severity, const std::string &cause, const std::string &text);
+    void startCalibration(const CalibrationRequest &request);
+    void onCalibration(const CalibrationProgress &progress);
+    ui::CalibrationWizard *wizardFor(CalibrationRequest::Kind kind) const;
+    void fitActuator(const CalibrationProgress &progress);
+    /// The tracker's poses registered with the excluded ones left out, to the wizard.
+    void registerTrackerPoses();
+    void saveCalibration(CalibrationRequest::Kind kind, const QString &path);
 
     ui::MainWindow &m_window;
     SessionRecorder *m_recorder;
@@ -120,6 +138,17 @@ private:
     LoopSample m_lastSample; ///< the newest snapshot, for the session's anchors
     devices::IgtlServer *m_broadcast = nullptr;
     QPointer<ui::DeviceSetupDialog> m_deviceSetup;
+    devices::BenchProfile m_profile; ///< as the console was started: what a calibration starts from
+    QPointer<ui::ActuatorWizard> m_actuatorWizard;
+    QPointer<ui::TrackerWizard> m_trackerWizard;
+    CalibrationProgress m_calibration;        ///< the newest progress read
+    std::optional<CalibrationRequest::Kind> m_startedKind; ///< a start sent, its run not seen yet
+    std::uint64_t m_ownedRun = 0;             ///< the run a wizard started (0: none)
+    std::uint64_t m_fittedRun = 0;            ///< the run whose result was computed
+    std::vector<BenchObservation> m_calibrationHolds; ///< that run's holds
+    std::optional<ActuatorCalibration> m_actuatorResult;
+    std::optional<TrackerRegistration> m_trackerResult;
+    std::vector<bool> m_excludedPoses;
 };
 
 } // namespace coil::app

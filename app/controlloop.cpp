@@ -440,7 +440,19 @@ bool ControlLoop::refusedForCalibration(const char *what)
 
 void ControlLoop::startCalibration(const CalibrationRequest &request)
 {
-    auto refused = [this](const std::string &why) { refuse("calibration", Error{why}); };
+    // A refusal is a run that failed at once (the wizard says why), unless one is under way.
+    auto refused = [this, &request](const std::string &why) {
+        refuse("calibration", Error{why});
+        if (m_calibrationRun)
+            return;
+        const std::uint64_t id = m_calibrationState.id + 1;
+        m_calibrationState = {};
+        m_calibrationState.id = id;
+        m_calibrationState.request = request;
+        m_calibrationState.state = CalibrationProgress::State::Failed;
+        m_calibrationState.failure = "refused: " + why;
+        publishCalibration(m_clock.nsecsElapsed());
+    };
     if (!m_engine)
         return refused("the bench is not running");
     if (m_calibrationRun)

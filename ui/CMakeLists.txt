@@ -2,7 +2,11 @@
 # Widgets and the Qt3D scene: renders core value snapshots and emits intents; knows no
 # device and no thread.
 add_library(coilpilot_ui STATIC
+    actuatorplotview.cpp actuatorplotview.h
+    actuatorwizard.cpp actuatorwizard.h
     calibrationplot.cpp calibrationplot.h
+    calibrationview.h
+    calibrationwizard.cpp calibrationwizard.h
     camerarig.cpp camerarig.h
     glprobe.cpp glprobe.h
     devicesetupdialog.cpp devicesetupdialog.h
@@ -11,7 +15,11 @@ add_library(coilpilot_ui STATIC
     measuredialog.cpp measuredialog.h
     messagelog.cpp messagelog.h
     replaybar.cpp replaybar.h
+    plotaxes.h
     stripchart.cpp stripchart.h
+    sweepplot.cpp sweepplot.h
+    tipmap.cpp tipmap.h
+    trackerwizard.cpp trackerwizard.h
     mainwindow.cpp mainwindow.h
     scenecontroller.cpp scenecontroller.h
     sceneview.cpp sceneview.h

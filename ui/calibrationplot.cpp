@@ -172,6 +172,16 @@ void draw(QPainter &p, const ActuatorPlot &plot)
 
 } // namespace
 
+QSize actuatorPlotSize()
+{
+    return {kWidth, kHeight};
+}
+
+void paintActuatorPlot(QPainter &painter, const ActuatorPlot &plot)
+{
+    draw(painter, plot);
+}
+
 Result<QByteArray> renderActuatorPlot(const ActuatorPlot &plot, const QString &format)
 {
     QByteArray bytes;

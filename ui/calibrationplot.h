@@ -9,11 +9,14 @@
 #include "core/result.h"
 
 #include <QByteArray>
+#include <QSize>
 #include <QString>
 
 #include <array>
 #include <functional>
 #include <vector>
+
+class QPainter;
 
 namespace coil::ui {
 
@@ -35,6 +38,12 @@ struct ActuatorPlot {
     double stictionBelowKPa = 5.0;
     QString title;
 };
+
+/// The figure's size in the painter's units (pixels of the PNG).
+QSize actuatorPlotSize();
+/// Paints the figure into `painter` over (0, 0)–actuatorPlotSize(): scale the painter to
+/// draw it at another size (the wizard's result page does).
+void paintActuatorPlot(QPainter &painter, const ActuatorPlot &plot);
 
 /// The figure as PNG or SVG bytes, by `format` ("png" or "svg").
 Result<QByteArray> renderActuatorPlot(const ActuatorPlot &plot, const QString &format);

@@ -285,6 +285,13 @@ void MainWindow::buildMenus()
     m_measure->setObjectName(QStringLiteral("measureImplants"));
     m_deviceSetup = m_fileMenu->addAction(QString(), this, &MainWindow::deviceSetupRequested);
     m_deviceSetup->setObjectName(QStringLiteral("deviceSetup"));
+    // One wizard per kind of bench calibration (the torque handle's joins them here).
+    m_calibrateMenu = m_fileMenu->addMenu(QString());
+    m_calibrateMenu->setObjectName(QStringLiteral("calibrateMenu"));
+    m_calibrateActuator = m_calibrateMenu->addAction(QString(), this, &MainWindow::actuatorCalibrationRequested);
+    m_calibrateActuator->setObjectName(QStringLiteral("calibrateActuator"));
+    m_calibrateTracker = m_calibrateMenu->addAction(QString(), this, &MainWindow::trackerCalibrationRequested);
+    m_calibrateTracker->setObjectName(QStringLiteral("calibrateTracker"));
     m_replaySession = m_fileMenu->addAction(QString(), this, [this] {
         const QString path = QFileDialog::getOpenFileName(this, tr("Replay session"), QString(),
                                                           tr("CoilPilot sessions (*.coilsession);;All files (*)"));
@@ -369,6 +376,12 @@ void MainWindow::retranslate()
     m_importAnatomy->setText(tr("Import &anatomy…"));
     m_measure->setText(tr("&Measure implants…"));
     m_deviceSetup->setText(tr("Set up &devices…"));
+    m_calibrateMenu->setTitle(tr("&Calibrate"));
+    m_calibrateActuator->setText(tr("&Actuator…"));
+    m_calibrateActuator->setToolTip(tr("Sweep the chambers with the tip tracked and fit the balloon constants "
+                                       "(the paper's Fig. 3c)"));
+    m_calibrateTracker->setText(tr("&Tracker…"));
+    m_calibrateTracker->setToolTip(tr("Move through poses and register the tracker to the robot (trackerToBase)"));
     m_replaySession->setText(tr("&Replay session…"));
     m_quit->setText(tr("&Quit"));
     m_controlMenu->setTitle(tr("&Control"));
@@ -1095,6 +1108,7 @@ void MainWindow::setReplayMode(QWidget *bar, const QString &session)
     m_resetButton->hide();
     m_controlMenu->setEnabled(false);
     m_importLandmarks->setEnabled(false);
+    m_calibrateMenu->setEnabled(false); // a recording moves no robot
     retranslate();
     lockForReplay();
 }
@@ -1103,7 +1117,8 @@ void MainWindow::lockForReplay()
 {
     if (!m_replay)
         return;
-    for (QAction *a : {m_start, m_pause, m_resume, m_manual, m_expert, m_vent, m_importLandmarks})
+    for (QAction *a : {m_start, m_pause, m_resume, m_manual, m_expert, m_vent, m_importLandmarks,
+                       m_calibrateActuator, m_calibrateTracker})
         a->setEnabled(false);
     for (QPushButton *b : {m_procedureNext, m_procedureAbort, m_turnHandle})
         b->setEnabled(false);

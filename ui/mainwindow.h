@@ -127,6 +127,9 @@ signals:
     void measureDialogRequested();
     /// File → Set up devices.
     void deviceSetupRequested();
+    /// File → Calibrate → Actuator… and Tracker…: the wizards.
+    void actuatorCalibrationRequested();
+    void trackerCalibrationRequested();
     /// File → Replay session: the operator chose a session file.
     void replaySessionRequested(const QString &path);
     /// View → Language: the application now speaks `code` (the app keeps the choice).
@@ -222,6 +225,9 @@ private:
     QAction *m_importAnatomy;
     QAction *m_measure;
     QAction *m_deviceSetup;
+    QMenu *m_calibrateMenu;
+    QAction *m_calibrateActuator;
+    QAction *m_calibrateTracker;
     QAction *m_replaySession;
     QAction *m_quit;
     QAction *m_frontView;
