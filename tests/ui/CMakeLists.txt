@@ -73,3 +73,9 @@ target_compile_definitions(tst_tissueview PRIVATE COILPILOT_TEST_DATA_DIR="${COI
 add_test(NAME ui.tissueview COMMAND tst_tissueview)
 set_tests_properties(ui.tissueview PROPERTIES LABELS gui TIMEOUT 180 ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
                      ENVIRONMENT_MODIFICATION "DISPLAY=unset:")
+
+add_executable(tst_calibrationwizard tst_calibrationwizard.cpp)
+target_link_libraries(tst_calibrationwizard PRIVATE coilpilot_app CoilPilot::ui CoilPilot::devices Qt6::Test)
+add_test(NAME ui.calibrationwizard COMMAND tst_calibrationwizard)
+set_tests_properties(ui.calibrationwizard PROPERTIES LABELS gui TIMEOUT 300 ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
+                     ENVIRONMENT_MODIFICATION "DISPLAY=unset:")
