@@ -25,6 +25,188 @@
     </message>
 </context>
 <context>
+    <name>coil::ui::ActuatorWizard</name>
+    <message>
+        <source>&lt;p&gt;&lt;b&gt;What will move:&lt;/b&gt; all three chambers inflate together from 1 kPa up to %L1 kPa and back down, then each chamber alone from %L2 kPa up to %L1 kPa and back, the other two held at %L2 kPa: %3 holds, each waited out and averaged over the tracked tip. The robot bends as far as the sweep takes it: keep the workspace clear.&lt;/p&gt;&lt;p&gt;With a plate tracked, the sweep stops short of its swept volume. The sweep never goes above the ceiling, %L4 kPa. Esc or the E-STOP stops everything at once.&lt;/p&gt;</source>
+        <translation>&lt;p&gt;&lt;b&gt;Was sich bewegt:&lt;/b&gt; Alle drei Kammern werden gemeinsam von 1 kPa bis %L1 kPa aufgeblasen und wieder abgelassen, dann jede Kammer allein von %L2 kPa bis %L1 kPa und zurück, während die anderen beiden %L2 kPa halten: %3 Haltepunkte, jeder abgewartet und über die getrackte Spitze gemittelt. Der Roboter biegt sich so weit, wie der Durchlauf ihn führt: Halten Sie den Arbeitsraum frei.&lt;/p&gt;&lt;p&gt;Wird eine Platte getrackt, endet der Durchlauf vor ihrem überstrichenen Volumen. Der Durchlauf geht nie über die Obergrenze von %L4 kPa. Esc oder der NOT-HALT stoppt sofort alles.&lt;/p&gt;</translation>
+    </message>
+    <message>
+        <source>Actuator sweep to %L1 kPa: all chambers together, then each alone</source>
+        <translation>Aktor-Durchlauf bis %L1 kPa: alle Kammern gemeinsam, dann jede allein</translation>
+    </message>
+    <message>
+        <source>Calibrate the actuator</source>
+        <translation>Aktor kalibrieren</translation>
+    </message>
+    <message>
+        <source>Sweep up to</source>
+        <translation>Durchlauf bis</translation>
+    </message>
+    <message>
+        <source> kPa</source>
+        <translation> kPa</translation>
+    </message>
+    <message>
+        <source>The sweep&apos;s top: from %L1 kPa (enough of the curve above the stiction band) up to the ceiling, %L2 kPa</source>
+        <translation>Das obere Ende des Durchlaufs: von %L1 kPa (genug Kurve oberhalb des Haftreibungsbands) bis zur Obergrenze von %L2 kPa</translation>
+    </message>
+    <message>
+        <source>Chamber</source>
+        <translation>Kammer</translation>
+    </message>
+    <message>
+        <source>Model</source>
+        <translation>Modell</translation>
+    </message>
+    <message>
+        <source>above %L1 kPa</source>
+        <translation>über %L1 kPa</translation>
+    </message>
+    <message>
+        <source>below %L1 kPa</source>
+        <translation>unter %L1 kPa</translation>
+    </message>
+    <message>
+        <source>%1
+max (mm)</source>
+        <translation>%1
+max. (mm)</translation>
+    </message>
+    <message>
+        <source>%1
+max (%)</source>
+        <translation>%1
+max. (%)</translation>
+    </message>
+    <message>
+        <source>%1
+RMS (mm)</source>
+        <translation>%1
+RMS (mm)</translation>
+    </message>
+    <message>
+        <source>%1
+RMS (%)</source>
+        <translation>%1
+RMS (%)</translation>
+    </message>
+    <message>
+        <source>Chamber %1</source>
+        <translation>Kammer %1</translation>
+    </message>
+    <message>
+        <source>before the fit</source>
+        <translation>vor der Anpassung</translation>
+    </message>
+    <message>
+        <source>after the fit</source>
+        <translation>nach der Anpassung</translation>
+    </message>
+    <message>
+        <source>The fit failed: %1. Nothing can be saved.</source>
+        <translation>Die Anpassung ist fehlgeschlagen: %1. Es kann nichts gespeichert werden.</translation>
+    </message>
+    <message>
+        <source>%1 holds in %L2 s of bench time; the chambers vented.</source>
+        <translation>%1 Haltepunkte in %L2 s Prüfstandszeit; die Kammern wurden entlüftet.</translation>
+    </message>
+    <message>
+        <source>Open-end correction c per chamber: %1 → %2</source>
+        <translation>Offene-Enden-Korrektur c je Kammer: %1 → %2</translation>
+    </message>
+    <message>
+        <source>Deflated length ℓ0 per chamber: %1 → %2 mm</source>
+        <translation>Länge entleert ℓ0 je Kammer: %1 → %2 mm</translation>
+    </message>
+    <message>
+        <source>Chamber offset d: %L1 → %L2 mm</source>
+        <translation>Kammerabstand d: %L1 → %L2 mm</translation>
+    </message>
+    <message>
+        <source>The tracker&apos;s mounting looks %L1 mm and %L2° off the profile&apos;s trackerToBase: calibrate the tracker too.</source>
+        <translation>Die Montage des Trackers scheint %L1 mm und %L2° vom trackerToBase des Profils abzuweichen: Kalibrieren Sie auch den Tracker.</translation>
+    </message>
+</context>
+<context>
+    <name>coil::ui::CalibrationWizard</name>
+    <message>
+        <source>Starting…</source>
+        <translation>Wird gestartet…</translation>
+    </message>
+    <message>
+        <source>Watching the plate before the first hold (%L1 s)…</source>
+        <translation>Beobachte die Platte vor dem ersten Haltepunkt (%L1 s)…</translation>
+    </message>
+    <message>
+        <source>Hold %1 of %2 · %L3 s of bench time</source>
+        <translation>Haltepunkt %1 von %2 · %L3 s Prüfstandszeit</translation>
+    </message>
+    <message>
+        <source>All %1 holds taken in %L2 s of bench time.</source>
+        <translation>Alle %1 Haltepunkte in %L2 s Prüfstandszeit aufgenommen.</translation>
+    </message>
+    <message>
+        <source>Stopped by the E-stop: %1. Nothing was written.</source>
+        <translation>Durch den NOT-HALT gestoppt: %1. Es wurde nichts geschrieben.</translation>
+    </message>
+    <message>
+        <source>The run failed: %1. Nothing was written.</source>
+        <translation>Der Lauf ist fehlgeschlagen: %1. Es wurde nichts geschrieben.</translation>
+    </message>
+    <message>
+        <source>Cancelled (%1): the chambers hold their pressures. Nothing was written.</source>
+        <translation>Abgebrochen (%1): Die Kammern halten ihren Druck. Es wurde nichts geschrieben.</translation>
+    </message>
+    <message>
+        <source>No plate is tracked: the clearance from the tissue was not checked.</source>
+        <translation>Keine Platte wird getrackt: Der Abstand zum Gewebe wurde nicht geprüft.</translation>
+    </message>
+    <message>
+        <source>Not saved yet: Save as… writes a new bench profile (never the one the console was started with).</source>
+        <translation>Noch nicht gespeichert: Speichern unter… schreibt ein neues Prüfstandsprofil (nie das, mit dem die Konsole gestartet wurde).</translation>
+    </message>
+    <message>
+        <source>Save the calibrated bench profile</source>
+        <translation>Kalibriertes Prüfstandsprofil speichern</translation>
+    </message>
+    <message>
+        <source>Bench profile (*.json)</source>
+        <translation>Prüfstandsprofil (*.json)</translation>
+    </message>
+    <message>
+        <source>Saved to %1. Start the console with it (--profile) to use it.</source>
+        <translation>Gespeichert unter %1. Starten Sie die Konsole damit (--profile), um es zu verwenden.</translation>
+    </message>
+    <message>
+        <source>Not saved: %1</source>
+        <translation>Nicht gespeichert: %1</translation>
+    </message>
+    <message>
+        <source>&amp;Start</source>
+        <translation>&amp;Starten</translation>
+    </message>
+    <message>
+        <source>&amp;Cancel run</source>
+        <translation>Lauf a&amp;bbrechen</translation>
+    </message>
+    <message>
+        <source>End the run where it is: the chambers hold their pressures</source>
+        <translation>Den Lauf hier beenden: Die Kammern halten ihren Druck</translation>
+    </message>
+    <message>
+        <source>&amp;Run again</source>
+        <translation>&amp;Erneut ausführen</translation>
+    </message>
+    <message>
+        <source>Save &amp;as…</source>
+        <translation>Speichern &amp;unter…</translation>
+    </message>
+    <message>
+        <source>C&amp;lose</source>
+        <translation>Schl&amp;ießen</translation>
+    </message>
+</context>
+<context>
     <name>coil::ui::DeviceSetupDialog</name>
     <message>
         <source>Pump controller</source>
@@ -898,6 +1080,26 @@
         <source>Go anyway</source>
         <translation>Trotzdem anfahren</translation>
     </message>
+    <message>
+        <source>&amp;Calibrate</source>
+        <translation>&amp;Kalibrieren</translation>
+    </message>
+    <message>
+        <source>&amp;Actuator…</source>
+        <translation>&amp;Aktor…</translation>
+    </message>
+    <message>
+        <source>Sweep the chambers with the tip tracked and fit the balloon constants (the paper&apos;s Fig. 3c)</source>
+        <translation>Die Kammern bei getrackter Spitze durchfahren und die Ballonkonstanten anpassen (Abb. 3c der Veröffentlichung)</translation>
+    </message>
+    <message>
+        <source>&amp;Tracker…</source>
+        <translation>&amp;Tracker…</translation>
+    </message>
+    <message>
+        <source>Move through poses and register the tracker to the robot (trackerToBase)</source>
+        <translation>Posen anfahren und den Tracker zum Roboter registrieren (trackerToBase)</translation>
+    </message>
 </context>
 <context>
     <name>coil::ui::MeasureDialog</name>
@@ -1171,6 +1373,113 @@
     <message>
         <source>last %L1 s</source>
         <translation>letzte %L1 s</translation>
+    </message>
+</context>
+<context>
+    <name>coil::ui::SweepPlot</name>
+    <message>
+        <source>swept pressure (kPa)</source>
+        <translation>durchfahrener Druck (kPa)</translation>
+    </message>
+    <message>
+        <source>tip displacement (mm)</source>
+        <translation>Auslenkung der Spitze (mm)</translation>
+    </message>
+    <message>
+        <source>all chambers</source>
+        <translation>alle Kammern</translation>
+    </message>
+    <message>
+        <source>chamber 1</source>
+        <translation>Kammer 1</translation>
+    </message>
+    <message>
+        <source>chamber 2</source>
+        <translation>Kammer 2</translation>
+    </message>
+    <message>
+        <source>chamber 3</source>
+        <translation>Kammer 3</translation>
+    </message>
+</context>
+<context>
+    <name>coil::ui::TipMap</name>
+    <message>
+        <source>x in the base frame (mm)</source>
+        <translation>x im Basis-Koordinatensystem (mm)</translation>
+    </message>
+    <message>
+        <source>y (mm)</source>
+        <translation>y (mm)</translation>
+    </message>
+    <message>
+        <source>planned (model)</source>
+        <translation>geplant (Modell)</translation>
+    </message>
+    <message>
+        <source>model tip</source>
+        <translation>Spitze laut Modell</translation>
+    </message>
+    <message>
+        <source>tracked tip</source>
+        <translation>getrackte Spitze</translation>
+    </message>
+</context>
+<context>
+    <name>coil::ui::TrackerWizard</name>
+    <message>
+        <source>&lt;p&gt;&lt;b&gt;What will move:&lt;/b&gt; the robot goes through %1 poses spread over its workspace, the chambers between %L2 and %L3 kPa (clear of the plate&apos;s swept volume when a plate is tracked), and holds each until the tracker has averaged at least 10 frames of the tip.&lt;/p&gt;&lt;p&gt;The model&apos;s tips are then registered to the tracked tips (with the actuator&apos;s constants fitted alongside, so that the model&apos;s error does not bias the mounting): the new trackerToBase. A registration needs at least %4 usable poses that are not nearly coplanar. Esc or the E-STOP stops everything at once.&lt;/p&gt;</source>
+        <translation>&lt;p&gt;&lt;b&gt;Was sich bewegt:&lt;/b&gt; Der Roboter fährt %1 über seinen Arbeitsraum verteilte Posen an, die Kammern zwischen %L2 und %L3 kPa (mit Abstand zum überstrichenen Volumen der Platte, wenn eine getrackt wird), und hält jede, bis der Tracker mindestens 10 Bilder der Spitze gemittelt hat.&lt;/p&gt;&lt;p&gt;Dann werden die Spitzen des Modells auf die getrackten Spitzen registriert (die Konstanten des Aktors werden mit angepasst, damit der Modellfehler die Montage nicht verfälscht): das neue trackerToBase. Eine Registrierung braucht mindestens %4 brauchbare Posen, die nicht fast in einer Ebene liegen. Esc oder der NOT-HALT stoppt sofort alles.&lt;/p&gt;</translation>
+    </message>
+    <message>
+        <source>Tracker registration: %1 poses</source>
+        <translation>Tracker-Registrierung: %1 Posen</translation>
+    </message>
+    <message>
+        <source>Exclude</source>
+        <translation>Ausschließen</translation>
+    </message>
+    <message>
+        <source>Not registered: %1. Nothing can be saved; include poses again, or run again.</source>
+        <translation>Nicht registriert: %1. Es kann nichts gespeichert werden; nehmen Sie Posen wieder auf oder führen Sie den Lauf erneut aus.</translation>
+    </message>
+    <message>
+        <source>%1 of %2 poses registered. FRE %L3 mm, leave-one-out TRE %L4 mm.
+The new trackerToBase moves %L5 mm and %L6° from the profile&apos;s (a tip at the poses moves %L7 mm).</source>
+        <translation>%1 von %2 Posen registriert. FRE %L3 mm, Leave-one-out-TRE %L4 mm.
+Das neue trackerToBase weicht %L5 mm und %L6° von dem des Profils ab (eine Spitze bei den Posen verschiebt sich um %L7 mm).</translation>
+    </message>
+    <message>
+        <source>Calibrate the tracker</source>
+        <translation>Tracker kalibrieren</translation>
+    </message>
+    <message>
+        <source>Poses</source>
+        <translation>Posen</translation>
+    </message>
+    <message>
+        <source>How many poses to register: at least %1</source>
+        <translation>Wie viele Posen registriert werden: mindestens %1</translation>
+    </message>
+    <message>
+        <source>Pose</source>
+        <translation>Pose</translation>
+    </message>
+    <message>
+        <source>Pressures (kPa)</source>
+        <translation>Drücke (kPa)</translation>
+    </message>
+    <message>
+        <source>Frames</source>
+        <translation>Bilder</translation>
+    </message>
+    <message>
+        <source>Residual (mm)</source>
+        <translation>Residuum (mm)</translation>
+    </message>
+    <message>
+        <source>Leave-one-out TRE (mm)</source>
+        <translation>Leave-one-out-TRE (mm)</translation>
     </message>
 </context>
 </TS>

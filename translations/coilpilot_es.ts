@@ -25,6 +25,188 @@
     </message>
 </context>
 <context>
+    <name>coil::ui::ActuatorWizard</name>
+    <message>
+        <source>&lt;p&gt;&lt;b&gt;What will move:&lt;/b&gt; all three chambers inflate together from 1 kPa up to %L1 kPa and back down, then each chamber alone from %L2 kPa up to %L1 kPa and back, the other two held at %L2 kPa: %3 holds, each waited out and averaged over the tracked tip. The robot bends as far as the sweep takes it: keep the workspace clear.&lt;/p&gt;&lt;p&gt;With a plate tracked, the sweep stops short of its swept volume. The sweep never goes above the ceiling, %L4 kPa. Esc or the E-STOP stops everything at once.&lt;/p&gt;</source>
+        <translation>&lt;p&gt;&lt;b&gt;Qué se moverá:&lt;/b&gt; las tres cámaras se inflan juntas desde 1 kPa hasta %L1 kPa y vuelven a bajar; después cada cámara sola desde %L2 kPa hasta %L1 kPa y de vuelta, con las otras dos a %L2 kPa: %3 posiciones de espera, cada una estabilizada y promediada sobre la punta rastreada. El robot se curva tanto como lo lleve el barrido: mantenga libre el espacio de trabajo.&lt;/p&gt;&lt;p&gt;Si se rastrea una placa, el barrido se detiene antes de su volumen barrido. El barrido nunca supera el límite de %L4 kPa. Esc o la PARADA DE EMERGENCIA lo detienen todo al instante.&lt;/p&gt;</translation>
+    </message>
+    <message>
+        <source>Actuator sweep to %L1 kPa: all chambers together, then each alone</source>
+        <translation>Barrido del actuador hasta %L1 kPa: todas las cámaras juntas y después cada una sola</translation>
+    </message>
+    <message>
+        <source>Calibrate the actuator</source>
+        <translation>Calibrar el actuador</translation>
+    </message>
+    <message>
+        <source>Sweep up to</source>
+        <translation>Barrer hasta</translation>
+    </message>
+    <message>
+        <source> kPa</source>
+        <translation> kPa</translation>
+    </message>
+    <message>
+        <source>The sweep&apos;s top: from %L1 kPa (enough of the curve above the stiction band) up to the ceiling, %L2 kPa</source>
+        <translation>El máximo del barrido: desde %L1 kPa (suficiente curva por encima de la banda de adherencia) hasta el límite de %L2 kPa</translation>
+    </message>
+    <message>
+        <source>Chamber</source>
+        <translation>Cámara</translation>
+    </message>
+    <message>
+        <source>Model</source>
+        <translation>Modelo</translation>
+    </message>
+    <message>
+        <source>above %L1 kPa</source>
+        <translation>por encima de %L1 kPa</translation>
+    </message>
+    <message>
+        <source>below %L1 kPa</source>
+        <translation>por debajo de %L1 kPa</translation>
+    </message>
+    <message>
+        <source>%1
+max (mm)</source>
+        <translation>%1
+máx. (mm)</translation>
+    </message>
+    <message>
+        <source>%1
+max (%)</source>
+        <translation>%1
+máx. (%)</translation>
+    </message>
+    <message>
+        <source>%1
+RMS (mm)</source>
+        <translation>%1
+RMS (mm)</translation>
+    </message>
+    <message>
+        <source>%1
+RMS (%)</source>
+        <translation>%1
+RMS (%)</translation>
+    </message>
+    <message>
+        <source>Chamber %1</source>
+        <translation>Cámara %1</translation>
+    </message>
+    <message>
+        <source>before the fit</source>
+        <translation>antes del ajuste</translation>
+    </message>
+    <message>
+        <source>after the fit</source>
+        <translation>después del ajuste</translation>
+    </message>
+    <message>
+        <source>The fit failed: %1. Nothing can be saved.</source>
+        <translation>El ajuste ha fallado: %1. No se puede guardar nada.</translation>
+    </message>
+    <message>
+        <source>%1 holds in %L2 s of bench time; the chambers vented.</source>
+        <translation>%1 posiciones de espera en %L2 s de tiempo de banco; las cámaras se han vaciado.</translation>
+    </message>
+    <message>
+        <source>Open-end correction c per chamber: %1 → %2</source>
+        <translation>Corrección de extremo abierto c por cámara: %1 → %2</translation>
+    </message>
+    <message>
+        <source>Deflated length ℓ0 per chamber: %1 → %2 mm</source>
+        <translation>Longitud desinflada ℓ0 por cámara: %1 → %2 mm</translation>
+    </message>
+    <message>
+        <source>Chamber offset d: %L1 → %L2 mm</source>
+        <translation>Desplazamiento de cámara d: %L1 → %L2 mm</translation>
+    </message>
+    <message>
+        <source>The tracker&apos;s mounting looks %L1 mm and %L2° off the profile&apos;s trackerToBase: calibrate the tracker too.</source>
+        <translation>El montaje del rastreador parece desviarse %L1 mm y %L2° del trackerToBase del perfil: calibre también el rastreador.</translation>
+    </message>
+</context>
+<context>
+    <name>coil::ui::CalibrationWizard</name>
+    <message>
+        <source>Starting…</source>
+        <translation>Iniciando…</translation>
+    </message>
+    <message>
+        <source>Watching the plate before the first hold (%L1 s)…</source>
+        <translation>Observando la placa antes de la primera posición (%L1 s)…</translation>
+    </message>
+    <message>
+        <source>Hold %1 of %2 · %L3 s of bench time</source>
+        <translation>Posición %1 de %2 · %L3 s de tiempo de banco</translation>
+    </message>
+    <message>
+        <source>All %1 holds taken in %L2 s of bench time.</source>
+        <translation>Las %1 posiciones tomadas en %L2 s de tiempo de banco.</translation>
+    </message>
+    <message>
+        <source>Stopped by the E-stop: %1. Nothing was written.</source>
+        <translation>Detenido por la parada de emergencia: %1. No se ha escrito nada.</translation>
+    </message>
+    <message>
+        <source>The run failed: %1. Nothing was written.</source>
+        <translation>La ejecución ha fallado: %1. No se ha escrito nada.</translation>
+    </message>
+    <message>
+        <source>Cancelled (%1): the chambers hold their pressures. Nothing was written.</source>
+        <translation>Cancelado (%1): las cámaras mantienen su presión. No se ha escrito nada.</translation>
+    </message>
+    <message>
+        <source>No plate is tracked: the clearance from the tissue was not checked.</source>
+        <translation>No se rastrea ninguna placa: no se ha comprobado la distancia al tejido.</translation>
+    </message>
+    <message>
+        <source>Not saved yet: Save as… writes a new bench profile (never the one the console was started with).</source>
+        <translation>Aún sin guardar: Guardar como… escribe un perfil de banco nuevo (nunca aquel con el que se inició la consola).</translation>
+    </message>
+    <message>
+        <source>Save the calibrated bench profile</source>
+        <translation>Guardar el perfil de banco calibrado</translation>
+    </message>
+    <message>
+        <source>Bench profile (*.json)</source>
+        <translation>Perfil de banco (*.json)</translation>
+    </message>
+    <message>
+        <source>Saved to %1. Start the console with it (--profile) to use it.</source>
+        <translation>Guardado en %1. Inicie la consola con él (--profile) para usarlo.</translation>
+    </message>
+    <message>
+        <source>Not saved: %1</source>
+        <translation>No guardado: %1</translation>
+    </message>
+    <message>
+        <source>&amp;Start</source>
+        <translation>&amp;Iniciar</translation>
+    </message>
+    <message>
+        <source>&amp;Cancel run</source>
+        <translation>&amp;Cancelar la ejecución</translation>
+    </message>
+    <message>
+        <source>End the run where it is: the chambers hold their pressures</source>
+        <translation>Terminar la ejecución donde está: las cámaras mantienen su presión</translation>
+    </message>
+    <message>
+        <source>&amp;Run again</source>
+        <translation>&amp;Repetir</translation>
+    </message>
+    <message>
+        <source>Save &amp;as…</source>
+        <translation>Guardar &amp;como…</translation>
+    </message>
+    <message>
+        <source>C&amp;lose</source>
+        <translation>C&amp;errar</translation>
+    </message>
+</context>
+<context>
     <name>coil::ui::DeviceSetupDialog</name>
     <message>
         <source>Pump controller</source>
@@ -899,6 +1081,26 @@ EMERGENCIA</translation>
         <source>Go anyway</source>
         <translation>Ir de todos modos</translation>
     </message>
+    <message>
+        <source>&amp;Calibrate</source>
+        <translation>&amp;Calibrar</translation>
+    </message>
+    <message>
+        <source>&amp;Actuator…</source>
+        <translation>&amp;Actuador…</translation>
+    </message>
+    <message>
+        <source>Sweep the chambers with the tip tracked and fit the balloon constants (the paper&apos;s Fig. 3c)</source>
+        <translation>Barrer las cámaras con la punta rastreada y ajustar las constantes del balón (la Fig. 3c del artículo)</translation>
+    </message>
+    <message>
+        <source>&amp;Tracker…</source>
+        <translation>&amp;Rastreador…</translation>
+    </message>
+    <message>
+        <source>Move through poses and register the tracker to the robot (trackerToBase)</source>
+        <translation>Recorrer posturas y registrar el rastreador con el robot (trackerToBase)</translation>
+    </message>
 </context>
 <context>
     <name>coil::ui::MeasureDialog</name>
@@ -1172,6 +1374,113 @@ EMERGENCIA</translation>
     <message>
         <source>last %L1 s</source>
         <translation>últimos %L1 s</translation>
+    </message>
+</context>
+<context>
+    <name>coil::ui::SweepPlot</name>
+    <message>
+        <source>swept pressure (kPa)</source>
+        <translation>presión barrida (kPa)</translation>
+    </message>
+    <message>
+        <source>tip displacement (mm)</source>
+        <translation>desplazamiento de la punta (mm)</translation>
+    </message>
+    <message>
+        <source>all chambers</source>
+        <translation>todas las cámaras</translation>
+    </message>
+    <message>
+        <source>chamber 1</source>
+        <translation>cámara 1</translation>
+    </message>
+    <message>
+        <source>chamber 2</source>
+        <translation>cámara 2</translation>
+    </message>
+    <message>
+        <source>chamber 3</source>
+        <translation>cámara 3</translation>
+    </message>
+</context>
+<context>
+    <name>coil::ui::TipMap</name>
+    <message>
+        <source>x in the base frame (mm)</source>
+        <translation>x en el sistema de la base (mm)</translation>
+    </message>
+    <message>
+        <source>y (mm)</source>
+        <translation>y (mm)</translation>
+    </message>
+    <message>
+        <source>planned (model)</source>
+        <translation>prevista (modelo)</translation>
+    </message>
+    <message>
+        <source>model tip</source>
+        <translation>punta según el modelo</translation>
+    </message>
+    <message>
+        <source>tracked tip</source>
+        <translation>punta rastreada</translation>
+    </message>
+</context>
+<context>
+    <name>coil::ui::TrackerWizard</name>
+    <message>
+        <source>&lt;p&gt;&lt;b&gt;What will move:&lt;/b&gt; the robot goes through %1 poses spread over its workspace, the chambers between %L2 and %L3 kPa (clear of the plate&apos;s swept volume when a plate is tracked), and holds each until the tracker has averaged at least 10 frames of the tip.&lt;/p&gt;&lt;p&gt;The model&apos;s tips are then registered to the tracked tips (with the actuator&apos;s constants fitted alongside, so that the model&apos;s error does not bias the mounting): the new trackerToBase. A registration needs at least %4 usable poses that are not nearly coplanar. Esc or the E-STOP stops everything at once.&lt;/p&gt;</source>
+        <translation>&lt;p&gt;&lt;b&gt;Qué se moverá:&lt;/b&gt; el robot recorre %1 posturas repartidas por su espacio de trabajo, con las cámaras entre %L2 y %L3 kPa (lejos del volumen barrido de la placa si se rastrea una), y mantiene cada una hasta que el rastreador ha promediado al menos 10 imágenes de la punta.&lt;/p&gt;&lt;p&gt;Después las puntas del modelo se registran con las puntas rastreadas (ajustando a la vez las constantes del actuador, para que el error del modelo no sesgue el montaje): el nuevo trackerToBase. Un registro necesita al menos %4 posturas útiles que no sean casi coplanares. Esc o la PARADA DE EMERGENCIA lo detienen todo al instante.&lt;/p&gt;</translation>
+    </message>
+    <message>
+        <source>Tracker registration: %1 poses</source>
+        <translation>Registro del rastreador: %1 posturas</translation>
+    </message>
+    <message>
+        <source>Exclude</source>
+        <translation>Excluir</translation>
+    </message>
+    <message>
+        <source>Not registered: %1. Nothing can be saved; include poses again, or run again.</source>
+        <translation>Sin registrar: %1. No se puede guardar nada; vuelva a incluir posturas o repita la ejecución.</translation>
+    </message>
+    <message>
+        <source>%1 of %2 poses registered. FRE %L3 mm, leave-one-out TRE %L4 mm.
+The new trackerToBase moves %L5 mm and %L6° from the profile&apos;s (a tip at the poses moves %L7 mm).</source>
+        <translation>%1 de %2 posturas registradas. FRE %L3 mm, TRE dejando una fuera %L4 mm.
+El nuevo trackerToBase se desplaza %L5 mm y %L6° respecto al del perfil (una punta en las posturas se desplaza %L7 mm).</translation>
+    </message>
+    <message>
+        <source>Calibrate the tracker</source>
+        <translation>Calibrar el rastreador</translation>
+    </message>
+    <message>
+        <source>Poses</source>
+        <translation>Posturas</translation>
+    </message>
+    <message>
+        <source>How many poses to register: at least %1</source>
+        <translation>Cuántas posturas registrar: al menos %1</translation>
+    </message>
+    <message>
+        <source>Pose</source>
+        <translation>Postura</translation>
+    </message>
+    <message>
+        <source>Pressures (kPa)</source>
+        <translation>Presiones (kPa)</translation>
+    </message>
+    <message>
+        <source>Frames</source>
+        <translation>Imágenes</translation>
+    </message>
+    <message>
+        <source>Residual (mm)</source>
+        <translation>Residuo (mm)</translation>
+    </message>
+    <message>
+        <source>Leave-one-out TRE (mm)</source>
+        <translation>TRE dejando una fuera (mm)</translation>
     </message>
 </context>
 </TS>
