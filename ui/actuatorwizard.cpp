@@ -72,7 +72,11 @@ ActuatorWizard::ActuatorWizard(double ceilingKPa, double minKPa, double biasKPa,
     m_table->setObjectName(QStringLiteral("figuresTable"));
     m_table->verticalHeader()->setVisible(false);
     m_table->setEditTriggers(QAbstractItemView::NoEditTriggers);
-    m_table->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+    m_table->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
+    m_table->horizontalHeader()->setSectionResizeMode(0, QHeaderView::ResizeToContents);
+    m_table->horizontalHeader()->setSectionResizeMode(1, QHeaderView::ResizeToContents);
+    m_table->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    m_table->setMinimumHeight(270); // the six rows and the two-line header, without scrolling
     auto *result = new QWidget(this);
     auto *resultLayout = new QVBoxLayout(result);
     resultLayout->setContentsMargins(0, 0, 0, 0);
@@ -81,7 +85,7 @@ ActuatorWizard::ActuatorWizard(double ceilingKPa, double minKPa, double biasKPa,
     resultLayout->addWidget(m_table, 1);
 
     setPages(settings, m_sweep, result);
-    resize(1080, 820);
+    resize(1180, 860);
 }
 
 double ActuatorWizard::maxKPa() const

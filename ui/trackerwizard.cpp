@@ -36,6 +36,7 @@ TrackerWizard::TrackerWizard(int minPoses, double poseMinKPa, double poseMaxKPa,
     , m_poses(new QSpinBox(this))
     , m_settingsText(new QLabel(this))
     , m_map(new TipMap(this))
+    , m_resultMap(new TipMap(this))
     , m_summary(new QLabel(this))
     , m_table(new QTableWidget(0, ColumnCount, this))
 {
@@ -65,15 +66,23 @@ TrackerWizard::TrackerWizard(int minPoses, double poseMinKPa, double poseMaxKPa,
     m_table->verticalHeader()->setVisible(false);
     m_table->setEditTriggers(QAbstractItemView::NoEditTriggers);
     m_table->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
-    m_table->horizontalHeader()->setStretchLastSection(true);
+    // The console's dark palette leaves an unticked box all but invisible: draw its frame.
+    m_table->setStyleSheet(QStringLiteral("QCheckBox::indicator { width: 12px; height: 12px; border: 1px solid #8a939e; "
+                                          "border-radius: 2px; background: #161a20; }"
+                                          "QCheckBox::indicator:checked { background: #e69f00; border-color: #e69f00; }"));
+    m_resultMap->setObjectName(QStringLiteral("resultTipMap"));
+    m_resultMap->setMaximumWidth(420);
     auto *result = new QWidget(this);
     auto *resultLayout = new QVBoxLayout(result);
     resultLayout->setContentsMargins(0, 0, 0, 0);
     resultLayout->addWidget(m_summary);
-    resultLayout->addWidget(m_table, 1);
+    auto *row2 = new QHBoxLayout;
+    row2->addWidget(m_table, 3);
+    row2->addWidget(m_resultMap, 2);
+    resultLayout->addLayout(row2, 1);
 
     setPages(settings, m_map, result);
-    resize(760, 720);
+    resize(1180, 720);
 }
 
 int TrackerWizard::poses() const
@@ -111,6 +120,7 @@ void TrackerWizard::start()
 {
     m_haveResult = false;
     m_map->setTips({}, {}, {});
+    m_resultMap->setTips({}, {}, {});
     setRunTitle(tr("Tracker registration: %1 poses").arg(m_poses->value()));
     emit startRequested(m_poses->value());
 }
@@ -118,6 +128,7 @@ void TrackerWizard::start()
 void TrackerWizard::progressChanged(const CalibrationProgressView &view)
 {
     m_map->setTips(view.plannedTipsMm, view.modelTipsMm, view.trackedTipsMm);
+    m_resultMap->setTips(view.plannedTipsMm, view.modelTipsMm, view.trackedTipsMm);
 }
 
 void TrackerWizard::showResult(const TrackerResultView &view)

@@ -54,6 +54,7 @@ private:
     QSpinBox *m_poses;
     QLabel *m_settingsText;
     TipMap *m_map;
+    TipMap *m_resultMap; ///< the run's tips beside the table
     QLabel *m_summary;
     QTableWidget *m_table;
     TrackerResultView m_result;

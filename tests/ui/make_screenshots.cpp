@@ -2,11 +2,14 @@
 // The README's screenshots: the real console on the simulated bench, driven through its
 // widgets as an operator would, the screen grabbed at each step. Run by
 // packaging/screenshots.sh under Xvfb (Mesa's llvmpipe draws the 3D view).
-//   make_screenshots OUTPUT_DIR
+//   make_screenshots OUTPUT_DIR             the console, tracing and in the procedure
+//   make_screenshots OUTPUT_DIR calibrate   File → Calibrate: the actuator and tracker wizards
 #include "app/console.h"
 #include "devices/benchprofile.h"
+#include "ui/actuatorwizard.h"
 #include "ui/glprobe.h"
 #include "ui/mainwindow.h"
+#include "ui/trackerwizard.h"
 
 #include "keyboardcontact.h"
 #include "ui/theme.h"
@@ -16,6 +19,9 @@
 #include <QDir>
 #include <QDockWidget>
 #include <QElapsedTimer>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QLabel>
 #include <QPushButton>
 #include <QScreen>
@@ -36,6 +42,54 @@ bool waitFor(const std::function<bool()> &condition, int ms)
     return condition();
 }
 
+/// The wizards' result pages after real runs: the actuator swept to 30 kPa, the tracker on
+/// 12 poses. The simulated plate is raised out of reach (z 80 mm) so that no tracker pose is
+/// cut short by it.
+int calibrationScreenshots(QApplication &app, const QString &out)
+{
+    auto profile = devices::loadBenchProfile(QString::fromLatin1(devices::kDefaultProfilePath)).value();
+    QJsonObject root = QJsonDocument::fromJson(profile.sourceJson).object();
+    QJsonObject sim = root.value(QStringLiteral("sim")).toObject();
+    QJsonObject plate = sim.value(QStringLiteral("plate")).toObject();
+    plate.insert(QStringLiteral("centreMm"), QJsonArray{0.0, 0.0, 80.0});
+    sim.insert(QStringLiteral("plate"), plate);
+    root.insert(QStringLiteral("sim"), sim);
+    profile = devices::parseBenchProfile(QJsonDocument(root).toJson(), "the screenshots' profile").value();
+    ui::MainWindow window(ui::probeOpenGl());
+    auto controller = app::ConsoleController::create(profile, 3, window).value();
+    LoopSample last;
+    QObject::connect(controller->loop(), &app::ControlLoop::snapshotReady, &app,
+                     [&] { last = controller->loop()->latestSnapshot(); }, Qt::QueuedConnection);
+    controller->start();
+    window.resize(1280, 800);
+    window.move(0, 0);
+    window.show();
+    bool ok = waitFor([&] { return last.tipValid; }, 10000);
+    auto shoot = [&](QWidget *w, const char *name) {
+        QTest::qWait(300);
+        const QString file = out + QLatin1Char('/') + QLatin1String(name);
+        const bool saved = w->grab().save(file);
+        std::printf("%s %s\n", saved ? "wrote" : "FAILED", qPrintable(file));
+        return saved;
+    };
+    auto *actuator = controller->openActuatorCalibration();
+    actuator->move(60, 40);
+    actuator->setMaxKPa(30.0);
+    actuator->findChild<QPushButton *>(QStringLiteral("startCalibration"))->click();
+    ok = waitFor([&] { return actuator->page() == ui::CalibrationWizard::Page::Result; }, 120000) && ok;
+    ok = shoot(actuator, "calibrate-actuator.png") && ok;
+    actuator->close();
+    QTest::qWait(300);
+    auto *tracker = controller->openTrackerCalibration();
+    tracker->move(60, 40);
+    tracker->setPoses(12);
+    tracker->findChild<QPushButton *>(QStringLiteral("startCalibration"))->click();
+    ok = waitFor([&] { return tracker->page() == ui::CalibrationWizard::Page::Result; }, 120000) && ok;
+    tracker->setPoseExcluded(4, true);
+    ok = shoot(tracker, "calibrate-tracker.png") && ok;
+    return ok ? 0 : 1;
+}
+
 } // namespace
 
 int main(int argc, char **argv)
@@ -49,6 +103,8 @@ int main(int argc, char **argv)
     QDir().mkpath(out);
     app::registerLoopMetaTypes();
     ui::applyConsoleTheme(app);
+    if (argc > 2 && QLatin1String(argv[2]) == QLatin1String("calibrate"))
+        return calibrationScreenshots(app, out);
     ui::MainWindow window(ui::probeOpenGl());
     auto profile = devices::loadBenchProfile(QString::fromLatin1(devices::kDefaultProfilePath));
     auto controller = app::ConsoleController::create(profile.value(), 3, window).value();
