@@ -21,8 +21,6 @@ namespace coil::app {
 namespace {
 
 constexpr const char *kCommand = "calibrate tracker";
-constexpr double kBiasKPa = 8.0;
-constexpr double kMaxKPa = 60.0;
 
 int badInput(QTextStream &err, const QString &message)
 {
@@ -60,8 +58,7 @@ int runCalibrateTrackerCommand(const QStringList &arguments, QTextStream &out, Q
     if (!input)
         return badInput(err, QString::fromStdString(input.error()));
     const devices::BenchProfile &profile = input.value().profile;
-    auto model = devices::nominalModel(profile);
-    if (!model)
+    if (auto model = devices::nominalModel(profile); !model)
         return badInput(err, input.value().profileSource + QStringLiteral(": ") + QString::fromStdString(model.error()));
     auto outPath = newProfilePath(parser, outOption, input.value().profileSource);
     if (!outPath)
@@ -79,13 +76,8 @@ int runCalibrateTrackerCommand(const QStringList &arguments, QTextStream &out, Q
         reportOutput = added.value();
     }
 
-    const double maxKPa = std::min(kMaxKPa, profile.limits.maxPressureKPa);
-    const double clearMm = profile.limits.minTissueClearanceMm + CalibrationRun::kPoseAllowanceMm;
     const std::uint64_t seed = input.value().seed;
-    auto moved = runCalibrationOnSim(
-        input.value(), parser, run, kCommand,
-        [&](const SweptSurface &tissue) { return trackerPosePlan(poses + poses / 2, maxKPa, kBiasKPa, profile, tissue, clearMm); },
-        HoldTiming::tracker(), std::size_t(poses), err);
+    auto moved = runCalibrationOnSim(input.value(), parser, run, kCommand, trackerCalibrationSetup(profile, poses), err);
     if (!moved)
         return badInput(err, QString::fromStdString(moved.error()) + QStringLiteral("; no profile written"));
     const SimCalibration &done = moved.value();

@@ -352,4 +352,20 @@ void CalibrationRun::tick(ControlEngine &engine, Timestamp now)
     }
 }
 
+CalibrationSetup actuatorCalibrationSetup(double maxKPa)
+{
+    return {[maxKPa](const SweptSurface &) { return actuatorSweepPlan(maxKPa, kCalibrationBiasKPa); },
+            HoldTiming::actuator(), 0};
+}
+
+CalibrationSetup trackerCalibrationSetup(const devices::BenchProfile &profile, int poses)
+{
+    const double maxKPa = std::min(kTrackerPoseMaxKPa, profile.limits.maxPressureKPa);
+    const double clearMm = profile.limits.minTissueClearanceMm + CalibrationRun::kPoseAllowanceMm;
+    return {[poses, maxKPa, clearMm, profile](const SweptSurface &tissue) {
+                return trackerPosePlan(poses + poses / 2, maxKPa, kCalibrationBiasKPa, profile, tissue, clearMm);
+            },
+            HoldTiming::tracker(), std::size_t(poses)};
+}
+
 } // namespace coil::app

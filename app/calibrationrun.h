@@ -156,4 +156,29 @@ private:
     int m_pressureTicks = 0;
 };
 
+/// The pressure the other chambers hold while one is swept alone, and a tracker pose's
+/// least: above the stiction band. The CLI and the console's wizards alike.
+inline constexpr double kCalibrationBiasKPa = 8.0;
+/// A tracker pose's highest chamber pressure (or the ceiling, if that is lower).
+inline constexpr double kTrackerPoseMaxKPa = 60.0;
+/// An actuator sweep's top must leave this much of the curve above the stiction band.
+inline constexpr double kMinActuatorSweepKPa = 2.0 * kCalibrationBiasKPa;
+
+/// How a calibration is run: its plan, its holds' timing, and how many holds are enough.
+struct CalibrationSetup {
+    CalibrationRun::PlanMaker plan;
+    HoldTiming timing;
+    std::size_t enough = 0; ///< 0: the whole plan
+};
+
+/// The actuator calibration, as `coilpilot calibrate actuator` and File → Calibrate → Actuator
+/// run it: actuatorSweepPlan(maxKPa, kCalibrationBiasKPa), whatever the tissue (clearOfTissue
+/// trims it), with HoldTiming::actuator().
+CalibrationSetup actuatorCalibrationSetup(double maxKPa);
+/// The tracker calibration, as `coilpilot calibrate tracker` and File → Calibrate → Tracker run
+/// it: half as many poses again of trackerPosePlan as spares, up to kTrackerPoseMaxKPa (or the
+/// ceiling), clear of the tissue by limits.minTissueClearanceMm + kPoseAllowanceMm, with
+/// HoldTiming::tracker(); done at `poses` poses.
+CalibrationSetup trackerCalibrationSetup(const devices::BenchProfile &profile, int poses);
+
 } // namespace coil::app

@@ -51,8 +51,7 @@ private:
 
 Result<SimCalibration> runCalibrationOnSim(const SimRunInput &input, const QCommandLineParser &parser,
                                            const SimRunOptions &options, const char *command,
-                                           CalibrationRun::PlanMaker plan, const HoldTiming &timing,
-                                           std::size_t enough, QTextStream &err,
+                                           const CalibrationSetup &setup, QTextStream &err,
                                            const std::function<void(const CalibrationRun &)> &afterTick)
 {
     auto bench = makeSimRunBench(input, parser, options, command);
@@ -80,7 +79,7 @@ Result<SimCalibration> runCalibrationOnSim(const SimRunInput &input, const QComm
     const StopSignals stopOnSignals;
     QElapsedTimer wall;
     wall.start();
-    CalibrationRun run(std::move(plan), input.profile, timing, enough);
+    CalibrationRun run(setup.plan, input.profile, setup.timing, setup.enough);
     // Generous: every hold at its longest.
     const nanoseconds limit = hours(1);
     while (!run.finished() && now < limit) {

@@ -28,15 +28,14 @@ struct SimCalibration {
     double wallS = 0.0;
 };
 
-/// Runs `plan` on the bench of `input` (every device simulated) in virtual time, the chambers
+/// Runs the calibration of `setup` on the bench of `input` (every device simulated) in virtual time, the chambers
 /// vented at the end; with --session the run is recorded. SIGINT and SIGTERM press the
 /// E-stop. `afterTick` is called after every tick (tests press buttons there). The error
 /// says why the run ended without its holds (an E-stop, a tracker
 /// outage, …); the session, if any, is then kept and readable.
 Result<SimCalibration> runCalibrationOnSim(const SimRunInput &input, const QCommandLineParser &parser,
                                            const SimRunOptions &options, const char *command,
-                                           CalibrationRun::PlanMaker plan, const HoldTiming &timing,
-                                           std::size_t enough, QTextStream &err,
+                                           const CalibrationSetup &setup, QTextStream &err,
                                            const std::function<void(const CalibrationRun &)> &afterTick = {});
 
 /// --out NEW.json: required, and never the input profile, by any spelling of its path (the

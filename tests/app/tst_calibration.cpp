@@ -621,7 +621,7 @@ TEST(CalibrateCli, CtrlCIsTheEStopAndTheSessionKeepsWhatWasDone)
     bool raised = false;
     const auto run = runCalibrationOnSim(
         input.value(), parser, options, "calibrate actuator",
-        [](const SweptSurface &) { return actuatorSweepPlan(60.0, kBiasKPa); }, HoldTiming::actuator(), 0, err,
+        actuatorCalibrationSetup(60.0), err,
         [&](const CalibrationRun &r) {
             if (!raised && r.holdIndex() == 12) {
                 raised = true;
