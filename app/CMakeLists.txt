@@ -3,6 +3,8 @@
 # can drive the same code; the executable is main() alone.
 add_library(coilpilot_app STATIC
     anchorprocedure.cpp anchorprocedure.h
+    calibratecommand.cpp calibratecommand.h
+    calibratetorquecommand.cpp calibratetorquecommand.h
     console.cpp console.h
     controlengine.cpp controlengine.h
     controlloop.cpp controlloop.h
@@ -24,6 +26,7 @@ add_library(coilpilot_app STATIC
     sessionrecorder.cpp sessionrecorder.h
     simrun.cpp simrun.h
     tracecommand.cpp tracecommand.h
+    torquecalibrate.cpp torquecalibrate.h
     tracefigures.cpp tracefigures.h
 )
 target_include_directories(coilpilot_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)

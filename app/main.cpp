@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // coilpilot: the console, or a headless subcommand (DESIGN.md, Command line).
 
+#include "calibratecommand.h"
 #include "console.h"
 #include "fitcommand.h"
 #include "implantcommand.h"
@@ -51,7 +52,9 @@ constexpr const char *kUsage =
     "       coilpilot measure IMAGE [--marker-mm M] [--targets T.json] [--calibration C.json]\n"
     "                         [--report R.json] [--overlay OUT.png] [--debug DIR]\n"
     "       coilpilot replay SESSION [--report R.json] [--csv DIR] [--sequence OUT.seq.nrrd|OUT.seq.mha]\n"
-    "       coilpilot probe PROFILE [--seconds S] [--report R.json]\n";
+    "       coilpilot probe PROFILE [--seconds S] [--report R.json]\n"
+    "       coilpilot calibrate torque PAIRS.csv | COUNTS_LOG.csv REFERENCE_LOG.csv [--profile P] [--degree D]\n"
+    "                         [--report R.json] --out NEW.json\n";
 
 constexpr const char *kLanguageKey = "language";
 
@@ -279,7 +282,8 @@ int main(int argc, char **argv)
                                     std::pair<const char *, Command>{"implant", coil::app::runImplantCommand},
                                     std::pair<const char *, Command>{"measure", coil::app::runMeasureCommand},
                                     std::pair<const char *, Command>{"replay", coil::app::runReplayCommand},
-                                    std::pair<const char *, Command>{"probe", coil::app::runProbeCommand}}) {
+                                    std::pair<const char *, Command>{"probe", coil::app::runProbeCommand},
+                                    std::pair<const char *, Command>{"calibrate", coil::app::runCalibrateCommand}}) {
         if (argc >= 2 && std::strcmp(argv[1], name) == 0) {
             QCoreApplication app(argc, argv);
             QCoreApplication::setApplicationName(QStringLiteral("CoilPilot"));
@@ -298,7 +302,7 @@ int main(int argc, char **argv)
         return 0;
     }
     if (argc >= 2 && argv[1][0] != '-') {
-        std::fprintf(stderr, "coilpilot: %s is not a command (fit, trace, implant, measure, replay, probe; see coilpilot --help)\n",
+        std::fprintf(stderr, "coilpilot: %s is not a command (fit, trace, implant, measure, replay, probe, calibrate; see coilpilot --help)\n",
                      coil::quote(argv[1], '\'').c_str());
         return 2;
     }

@@ -16,6 +16,7 @@ add_library(coilpilot_core STATIC
     procedure.cpp procedure.h
     registration.cpp registration.h
     torquecalibration.cpp torquecalibration.h
+    torquepairs.cpp torquepairs.h
     tissue.cpp tissue.h
     torquefilter.cpp torquefilter.h
     workspace.cpp workspace.h

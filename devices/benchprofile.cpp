@@ -444,8 +444,9 @@ Result<BenchProfile> parseBenchProfile(const QByteArray &json, const std::string
         if (v.isUndefined())
             return;
         const QJsonArray pairs = v.toArray();
-        if (!v.isArray() || pairs.size() > 1000) {
-            r.fail("torqueCalibration.pairsCountsNmm must be an array of up to 1000 [counts, N·mm] pairs");
+        if (!v.isArray() || std::size_t(pairs.size()) > kMaxProfileTorquePairs) {
+            r.fail("torqueCalibration.pairsCountsNmm must be an array of up to " + std::to_string(kMaxProfileTorquePairs)
+                   + " [counts, N·mm] pairs");
             return;
         }
         for (qsizetype i = 0; i < pairs.size(); ++i) {

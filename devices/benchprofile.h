@@ -13,6 +13,7 @@
 #include <QJsonObject>
 #include <QString>
 
+#include <cstddef>
 #include <cstdint>
 #include <map>
 #include <string>
@@ -53,6 +54,9 @@ struct PlateTargets {
 
 /// The torque handle's calibration: Hall counts against a reference torque (an F/T sensor),
 /// fitted by least squares. Without pairs the handle's own estimate is used.
+/// The most pairs `torqueCalibration.pairsCountsNmm` holds.
+inline constexpr std::size_t kMaxProfileTorquePairs = 1000;
+
 struct TorqueCalibrationSpec {
     int degree = 2;
     std::vector<CalibrationPair> pairs;

@@ -1,0 +1,34 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "calibratecommand.h"
+
+#include "calibratetorquecommand.h"
+#include "optiontext.h"
+
+#include <QTextStream>
+
+#include <utility>
+
+namespace coil::app {
+
+int runCalibrateCommand(const QStringList &arguments, QTextStream &out, QTextStream &err)
+{
+    using Command = int (*)(const QStringList &, QTextStream &, QTextStream &);
+    // One row per kind; each kind's command lives in its own calibrate*command.cpp.
+    // actuator and tracker (issue 19) are added here beside torque.
+    static const std::pair<const char *, Command> kinds[] = {
+        {"torque", runCalibrateTorqueCommand},
+    };
+    const QString kind = arguments.value(0);
+    for (const auto &[name, run] : kinds) {
+        if (kind == QLatin1String(name))
+            return run(arguments.mid(1), out, err);
+    }
+    if (kind.isEmpty())
+        err << "coilpilot calibrate: expected the kind of calibration first: actuator, tracker or torque" << Qt::endl;
+    else
+        err << "coilpilot calibrate: " << quotedOption(kind)
+            << " is not a kind of calibration (actuator, tracker or torque; it comes first)" << Qt::endl;
+    return 2;
+}
+
+} // namespace coil::app

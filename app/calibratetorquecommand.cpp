@@ -1,0 +1,126 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "calibratetorquecommand.h"
+
+#include "optiontext.h"
+#include "torquecalibrate.h"
+
+#include "devices/benchprofile.h"
+
+#include <QCommandLineParser>
+#include <QTextStream>
+
+namespace coil::app {
+
+namespace {
+
+int badInput(QTextStream &err, const QString &message)
+{
+    err << "coilpilot calibrate torque: " << message << Qt::endl;
+    return 2;
+}
+
+QString figures(double rms, double max)
+{
+    return QStringLiteral("RMS %1 N·mm, max %2 N·mm").arg(rms, 0, 'f', 4).arg(max, 0, 'f', 4);
+}
+
+} // namespace
+
+int runCalibrateTorqueCommand(const QStringList &arguments, QTextStream &out, QTextStream &err)
+{
+    QCommandLineParser parser;
+    parser.setSingleDashWordOptionMode(QCommandLineParser::ParseAsLongOptions);
+    const QCommandLineOption profileOption(QStringLiteral("profile"), QStringLiteral("Bench profile (JSON)."),
+                                           QStringLiteral("P"), QString::fromLatin1(devices::kDefaultProfilePath));
+    const QCommandLineOption degreeOption(QStringLiteral("degree"), QStringLiteral("Polynomial degree, 1 to 3."),
+                                          QStringLiteral("D"),
+                                          QString::number(TorqueCalibration::defaultDegree));
+    const QCommandLineOption reportOption(QStringLiteral("report"), QStringLiteral("JSON report."),
+                                          QStringLiteral("R.json"));
+    const QCommandLineOption outOption(QStringLiteral("out"),
+                                       QStringLiteral("The new profile (never the input profile)."),
+                                       QStringLiteral("NEW.json"));
+    parser.addOptions({profileOption, degreeOption, reportOption, outOption});
+    if (!parser.parse(QStringList{QStringLiteral("torque")} + arguments))
+        return badInput(err, parser.errorText());
+    const QStringList positional = parser.positionalArguments();
+    if (positional.size() != 1 && positional.size() != 2)
+        return badInput(err, QStringLiteral("expected PAIRS.csv, or COUNTS_LOG.csv REFERENCE_LOG.csv; got %1 arguments")
+                                 .arg(positional.size()));
+    bool ok = false;
+    const int degree = parser.value(degreeOption).toInt(&ok);
+    if (!ok || degree < 1 || degree > 3)
+        return badInput(err, QStringLiteral("--degree %1 is not 1, 2 or 3").arg(quotedOption(parser.value(degreeOption))));
+    if (!parser.isSet(outOption))
+        return badInput(err, QStringLiteral("--out NEW.json is required: the calibrated profile is written to a new "
+                                            "file, the input profile is never overwritten"));
+
+    // The outputs are checked before anything is read; nothing is written unless all is well.
+    const QString profilePath = parser.value(profileOption);
+    auto outputs = TorqueCalibrationOutputs::prepare(parser.value(outOption), profilePath, parser.value(reportOption));
+    if (!outputs)
+        return badInput(err, QString::fromStdString(outputs.error()));
+    auto profile = devices::loadBenchProfile(profilePath);
+    if (!profile)
+        return badInput(err, QString::fromStdString(profile.error()));
+
+    std::vector<CalibrationPair> pairs;
+    QString from;
+    std::string source;
+    if (positional.size() == 1) {
+        auto read = readTorquePairsFile(positional[0]);
+        if (!read)
+            return badInput(err, QString::fromStdString(read.error()));
+        pairs = std::move(read).value();
+        source = positional[0].toStdString();
+        from = QStringLiteral("%1 pairs").arg(pairs.size());
+    } else {
+        auto aligned = readTorqueLogs(positional[0], positional[1]);
+        if (!aligned)
+            return badInput(err, QString::fromStdString(aligned.error()));
+        const AlignedTorquePairs &a = aligned.value();
+        source = positional[0].toStdString() + " and " + positional[1].toStdString();
+        from = QStringLiteral("%1 pairs aligned by time (of %2 counts samples, %3 outside the reference's span; "
+                              "%4 to %5 s)")
+                   .arg(a.pairs.size())
+                   .arg(a.countsSamples)
+                   .arg(a.outsideReferenceSpan)
+                   .arg(a.fromS, 0, 'f', 3)
+                   .arg(a.toS, 0, 'f', 3);
+        pairs = std::move(aligned).value().pairs;
+    }
+
+    auto calibrated = calibrateTorque(profile.value(), std::move(pairs), degree, source);
+    if (!calibrated)
+        return badInput(err, QString::fromStdString(calibrated.error()));
+    const TorqueCalibrationOutcome &o = calibrated.value();
+    if (Status s = outputs.value()->commit(o); !s)
+        return badInput(err, QString::fromStdString(s.error()));
+
+    const TorqueCalibration &c = o.calibration;
+    QString before = QStringLiteral("before: none in the profile (the handle's own estimate)");
+    if (o.before)
+        before = QStringLiteral("before (the profile's degree-%1 fit): ").arg(o.beforeDegree)
+                 + figures(o.before->rmsErrorNmm, o.before->maxErrorNmm);
+    out << QStringLiteral("calibrate torque: %1; degree %2, monotonic, %3 over the pairs, mean %4 %; counts %5 to %6 "
+                          "-> %7 to %8 N·mm (covers the tissue preload %9 N·mm); %10; wrote %11")
+               .arg(from)
+               .arg(c.degree())
+               .arg(figures(o.figures.rmsErrorNmm, o.figures.maxErrorNmm))
+               .arg(o.figures.meanAbsPercentError, 0, 'f', 2)
+               .arg(c.minCounts(), 0, 'f', 1)
+               .arg(c.maxCounts(), 0, 'f', 1)
+               .arg(o.rangeFromNmm, 0, 'f', 3)
+               .arg(o.rangeToNmm, 0, 'f', 3)
+               .arg(o.preloadNmm)
+               .arg(before, parser.value(outOption))
+        << (o.profilePairs.size() < o.pairs.size()
+                ? QStringLiteral(" (%1 group means of the pairs in the profile)").arg(o.profilePairs.size())
+                : QString())
+        << Qt::endl;
+    for (const auto &w : o.warnings)
+        err << "coilpilot calibrate torque: warning: " << QString::fromStdString(w) << Qt::endl;
+    return 0;
+}
+
+} // namespace coil::app
