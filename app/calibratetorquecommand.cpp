@@ -80,11 +80,12 @@ int runCalibrateTorqueCommand(const QStringList &arguments, QTextStream &out, QT
             return badInput(err, QString::fromStdString(aligned.error()));
         const AlignedTorquePairs &a = aligned.value();
         source = positional[0].toStdString() + " and " + positional[1].toStdString();
-        from = QStringLiteral("%1 pairs aligned by time (of %2 counts samples, %3 outside the reference's span; "
-                              "%4 to %5 s)")
+        from = QStringLiteral("%1 pairs aligned by time (of %2 counts samples, %3 outside the reference's span, "
+                              "%4 spikes left out; %5 to %6 s)")
                    .arg(a.pairs.size())
                    .arg(a.countsSamples)
                    .arg(a.outsideReferenceSpan)
+                   .arg(a.spikesLeftOut)
                    .arg(a.fromS, 0, 'f', 3)
                    .arg(a.toS, 0, 'f', 3);
         pairs = std::move(aligned).value().pairs;

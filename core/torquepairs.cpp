@@ -168,6 +168,41 @@ Result<std::vector<TimedValue>> parseLog(std::string_view text, std::size_t maxR
     return log;
 }
 
+double median(std::vector<double> v)
+{
+    const auto mid = v.begin() + std::ptrdiff_t(v.size() / 2);
+    std::nth_element(v.begin(), mid, v.end());
+    if (v.size() % 2 == 1)
+        return *mid;
+    const double upper = *mid;
+    return 0.5 * (upper + *std::max_element(v.begin(), mid));
+}
+
+/// Which counts samples are spikes: far from the median of the five around them.
+std::vector<bool> countsSpikes(const std::vector<TimedValue> &counts)
+{
+    const std::size_t n = counts.size();
+    std::vector<bool> spike(n, false);
+    if (n < 5)
+        return spike;
+    std::vector<double> residual(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::size_t from = std::min(i >= 2 ? i - 2 : 0, n - 5);
+        std::vector<double> window;
+        for (std::size_t k = from; k < from + 5; ++k)
+            window.push_back(counts[k].value);
+        residual[i] = counts[i].value - median(window);
+    }
+    std::vector<double> magnitudes;
+    for (double r : residual)
+        magnitudes.push_back(std::abs(r));
+    const double sigma = std::max(0.5, 1.4826 * median(magnitudes));
+    const double limit = std::max(3.0, 8.0 * sigma);
+    for (std::size_t i = 0; i < n; ++i)
+        spike[i] = std::abs(residual[i]) > limit;
+    return spike;
+}
+
 } // namespace
 
 Result<std::vector<CalibrationPair>> parseTorquePairsCsv(std::string_view text, std::size_t maxRows)
@@ -201,10 +236,16 @@ Result<AlignedTorquePairs> alignTorqueLogs(const std::vector<TimedValue> &counts
     aligned.countsSamples = counts.size();
     const double from = reference.front().timeS;
     const double to = reference.back().timeS;
+    const std::vector<bool> spikes = countsSpikes(counts);
     std::size_t k = 0; // reference[k].timeS <= t < reference[k + 1].timeS
-    for (const TimedValue &c : counts) {
+    for (std::size_t i = 0; i < counts.size(); ++i) {
+        const TimedValue &c = counts[i];
         if (c.timeS < from || c.timeS > to) {
             ++aligned.outsideReferenceSpan;
+            continue;
+        }
+        if (spikes[i]) {
+            ++aligned.spikesLeftOut;
             continue;
         }
         while (k + 1 < reference.size() && reference[k + 1].timeS <= c.timeS)
@@ -248,6 +289,38 @@ TorqueFitFigures evaluateTorqueCalibration(const TorqueCalibration &calibration,
     f.meanAbsPercentError = f.percentErrorPairs > 0 ? sumPercent / double(f.percentErrorPairs)
                                                     : std::numeric_limits<double>::quiet_NaN();
     return f;
+}
+
+Result<SteadyHold> steadyHold(std::vector<double> values, double maxStdDev, double minOutlier)
+{
+    if (values.size() < 3)
+        return Error{format("{} readings in the hold: at least 3 are needed", values.size())};
+    for (double v : values)
+        if (!std::isfinite(v))
+            return Error{format("a reading of the hold is {}, not a finite number", v)};
+    const double centre = median(values);
+    std::vector<double> deviations;
+    for (double v : values)
+        deviations.push_back(std::abs(v - centre));
+    const double limit = std::max(minOutlier, 8.0 * 1.4826 * median(deviations));
+    SteadyHold hold;
+    double sum = 0.0;
+    double sumSquares = 0.0;
+    for (double v : values) {
+        if (std::abs(v - centre) > limit) {
+            ++hold.outliers;
+            continue;
+        }
+        ++hold.readings;
+        sum += v;
+        sumSquares += v * v;
+    }
+    hold.mean = sum / double(hold.readings);
+    hold.stdDev = std::sqrt(std::max(0.0, sumSquares / double(hold.readings) - hold.mean * hold.mean));
+    if (!(hold.stdDev <= maxStdDev))
+        return Error{format("the hold was not steady: its readings spread by {} (standard deviation), more than {}",
+                            hold.stdDev, maxStdDev)};
+    return hold;
 }
 
 std::vector<CalibrationPair> reduceCalibrationPairs(std::vector<CalibrationPair> pairs, std::size_t maxPairs)

@@ -53,13 +53,18 @@ struct AlignedTorquePairs {
     std::vector<CalibrationPair> pairs; ///< one per counts sample inside the reference's span
     std::size_t countsSamples = 0;      ///< in the counts log
     std::size_t outsideReferenceSpan = 0; ///< counts samples before or after the reference
+    /// Counts samples left out as spikes (a radio burst corrupting one ADC reading): far
+    /// from the median of the five around them.
+    std::size_t spikesLeftOut = 0;
     double fromS = 0.0;                 ///< the time the pairs span
     double toS = 0.0;
 };
 
 /// Pairs each counts sample inside the reference log's time span with the reference
 /// torque interpolated linearly at its time (the logs need not share their clocks' ticks,
-/// only the clock). Refuses logs that do not overlap in time, naming both spans.
+/// only the clock). A counts sample farther than 8 robust standard deviations (and 3
+/// counts) from the median of the five samples around it is a spike and left out. Refuses
+/// logs that do not overlap in time, naming both spans.
 Result<AlignedTorquePairs> alignTorqueLogs(const std::vector<TimedValue> &counts,
                                            const std::vector<TimedValue> &reference);
 
@@ -79,6 +84,21 @@ TorqueFitFigures evaluateTorqueCalibration(const TorqueCalibration &calibration,
                                            const std::vector<CalibrationPair> &pairs,
                                            double percentErrorFloorNmm
                                            = TorqueCalibration::defaultPercentErrorFloorNmm);
+
+/// A steady hold's readings (the handle's counts, or the reference's torque) reduced to one
+/// value: the mean, with outliers (spikes) left out.
+struct SteadyHold {
+    double mean = 0.0;
+    double stdDev = 0.0;          ///< of the readings kept
+    std::size_t readings = 0;     ///< kept
+    std::size_t outliers = 0;     ///< left out
+};
+
+/// The mean of `values`, leaving out those farther than 8 robust standard deviations (and
+/// `minOutlier`) from the median. Refuses fewer than 3 readings, and a hold that was not
+/// steady: a standard deviation of the kept readings above `maxStdDev` (the message says
+/// both).
+Result<SteadyHold> steadyHold(std::vector<double> values, double maxStdDev, double minOutlier);
 
 /// At most `maxPairs` pairs that stand for `pairs` in a least-squares fit: the pairs
 /// themselves when there are few enough; else, in order of counts, `maxPairs` groups of

@@ -32,6 +32,9 @@ SimHandle::SimHandle(std::uint64_t seed, const SimHandleParams &params)
     : m_params(params)
     , m_rng(seed)
     , m_period(std::chrono::nanoseconds(std::llround(1e9 / std::max(1.0, params.sampleRateHz))))
+    , m_referenceRng(seed ^ 0x9e3779b97f4a7c15ull)
+    , m_referencePeriod(std::chrono::nanoseconds(std::llround(1e9 / std::max(1.0, params.referenceRateHz))))
+    , m_nextReference(std::chrono::nanoseconds(std::llround(1e9 * std::max(0.0, params.referencePhaseS))))
 {
     const SimHandleParams &p = m_params;
     m_gainCountsPerNmm = p.countsPerNmm * (1.0 + uniform(-p.gainSpread, p.gainSpread));
@@ -57,11 +60,49 @@ double SimHandle::uniform(double low, double high)
 void SimHandle::advanceTo(Timestamp now)
 {
     while (m_nextSample <= now) {
+        // The reference reads the torque as it is between two of the handle's steps.
+        sampleReference(m_nextSample, false);
         const double dt = seconds(m_period);
         m_now = m_nextSample;
         step(m_now, dt);
         m_nextSample += m_period;
     }
+    sampleReference(now, true);
+}
+
+void SimHandle::sampleReference(Timestamp limit, bool inclusive)
+{
+    std::normal_distribution<double> noise(0.0, 1.0);
+    while (m_nextReference < limit || (inclusive && m_nextReference == limit)) {
+        if (m_mode == Mode::Fixture) {
+            const double q = m_params.referenceResolutionNmm;
+            const double read = m_torqueNmm + m_params.referenceNoiseNmm * noise(m_referenceRng);
+            m_referenceNmm = q > 0.0 ? q * std::round(read / q) : read;
+            m_referenceSamples.push_back({m_nextReference, m_referenceNmm});
+            if (m_referenceSamples.size() > 50000)
+                m_referenceSamples.erase(m_referenceSamples.begin(), m_referenceSamples.begin() + 25000);
+        }
+        m_nextReference += m_referencePeriod;
+    }
+}
+
+std::vector<ReferenceTorqueSample> SimHandle::takeReferenceSamples()
+{
+    std::vector<ReferenceTorqueSample> out;
+    out.swap(m_referenceSamples);
+    return out;
+}
+
+void SimHandle::applyFixtureTorque(double torqueNmm)
+{
+    m_mode = Mode::Fixture;
+    m_turning = false;
+    m_fixtureNmm = torqueNmm;
+}
+
+void SimHandle::releaseFixture()
+{
+    setIdle();
 }
 
 std::vector<TorqueSample> SimHandle::takeSamples()
@@ -219,6 +260,9 @@ void SimHandle::step(Timestamp time, double dt)
         break;
     case Mode::Deployment:
         target = deploymentTarget(time, dt, lagS);
+        break;
+    case Mode::Fixture:
+        target = m_fixtureNmm;
         break;
     }
     m_smoothNmm += (target - m_smoothNmm) * (1.0 - std::exp(-dt / lagS));

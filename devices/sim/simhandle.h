@@ -55,6 +55,20 @@ struct SimHandleParams {
     double regripProbability = 0.15;     ///< per deployment: one re-grip dip before the peak
 
     double batteryDrainPercentPerHour = 10.0;
+
+    // The calibration fixture: the handle clamped in series with a reference torque sensor
+    // (the paper's ATI Nano17, resolution 0.03 N·mm), sampled on its own clock.
+    double referenceRateHz = 500.0;        ///< at least 1
+    double referenceResolutionNmm = 0.03;  ///< its readings are whole multiples of this
+    double referenceNoiseNmm = 0.012;      ///< rms, before the rounding
+    /// Its first sample's time, s: its ticks fall between the handle's.
+    double referencePhaseS = 0.0007;
+};
+
+/// One reading of the calibration fixture's reference torque sensor.
+struct ReferenceTorqueSample {
+    Timestamp time{};
+    double torqueNmm = 0.0;
 };
 
 /// A physics-ish model of the torque-sensing delivery handle: the operator's turning, the
@@ -73,8 +87,17 @@ struct SimHandleParams {
 ///   anchors see one re-grip dip on the way (the torque falls by 35–70 % for 40–100 ms).
 ///   When the operator stops turning, their torque eases off to zero.
 ///
+/// - Fixture (applyFixtureTorque): the handle clamped in a calibration fixture in series
+///   with a reference torque sensor. The fixture holds a steady torque (no hand on the
+///   handle); the torque follows a new setting within about 0.1 s. The reference sensor
+///   reads the same torque with its own noise and resolution, at its own rate
+///   (takeReferenceSamples); the handle's samples go on as always. What a calibration
+///   captures; the control loop never reads the reference.
+///
 /// Seeded and deterministic for a given seed and command sequence; advances only in the
-/// virtual time it is given. Not thread-safe: one thread (the bench's) drives it.
+/// virtual time it is given. The reference sensor draws from a generator of its own, so a
+/// handle's samples are the same with or without it. Not thread-safe: one thread (the
+/// bench's) drives it.
 class SimHandle {
 public:
     explicit SimHandle(std::uint64_t seed, const SimHandleParams &params = {});
@@ -95,6 +118,17 @@ public:
     /// The operator turns the handle at their (seeded) rate / lets go.
     void startTurning();
     void stopTurning();
+    /// Clamps the handle in the calibration fixture (if it is not yet) and sets the torque
+    /// the fixture holds, N·mm. Any loading or deployment ends; the operator's hands are off.
+    void applyFixtureTorque(double torqueNmm);
+    /// Takes the handle out of the fixture: idle.
+    void releaseFixture();
+    bool inFixture() const { return m_mode == Mode::Fixture; }
+    /// The reference sensor's readings since the last call, oldest first (made only while
+    /// the handle is in the fixture).
+    std::vector<ReferenceTorqueSample> takeReferenceSamples();
+    /// The reference sensor's newest reading, N·mm (0 before the first).
+    double referenceTorqueNmm() const { return m_referenceNmm; }
     /// The force pressing the coil on the medium, N; the bench sets it every step.
     void setContactForceN(double forceN) { m_contactForceN = forceN; }
 
@@ -119,9 +153,11 @@ public:
     double trueCounts(double torqueNmm) const;
 
 private:
-    enum class Mode { Idle, Loading, Deployment };
+    enum class Mode { Idle, Loading, Deployment, Fixture };
 
     void step(Timestamp time, double dt);
+    /// Reference samples due before `limit` (or at it, when `inclusive`).
+    void sampleReference(Timestamp limit, bool inclusive);
     double loadingTarget(double dt);
     double deploymentTarget(Timestamp time, double dt, double &lagS);
     double embeddedTorqueNmm() const;
@@ -178,6 +214,14 @@ private:
     Timestamp m_nextSample{};
     std::uint32_t m_sequence = 0;
     std::vector<TorqueSample> m_samples;
+
+    // The calibration fixture.
+    double m_fixtureNmm = 0.0;
+    std::mt19937_64 m_referenceRng;
+    Timestamp m_referencePeriod;
+    Timestamp m_nextReference{};
+    double m_referenceNmm = 0.0;
+    std::vector<ReferenceTorqueSample> m_referenceSamples;
 };
 
 } // namespace coil::devices

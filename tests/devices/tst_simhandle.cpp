@@ -4,6 +4,7 @@
 #include "core/deploymentmonitor.h"
 #include "core/loadingcheck.h"
 #include "core/torquecalibration.h"
+#include "core/torquepairs.h"
 
 #include <gtest/gtest.h>
 
@@ -380,4 +381,74 @@ TEST(SimHandle, BatteryDrainsSlowly)
     handle.advanceTo(std::chrono::minutes(30));
     EXPECT_NEAR(handle.batteryPercent(), start - 5.0, 1e-9);
     (void)handle.takeSamples();
+}
+
+// The calibration fixture: the handle clamped in series with the reference sensor (the
+// paper's ATI Nano17) holds a steady torque; both read it.
+TEST(SimHandle, FixtureHoldsASteadyTorqueThatTheHandleAndTheReferenceBothRead)
+{
+    SimHandle handle(5);
+    EXPECT_FALSE(handle.inFixture());
+    handle.advanceTo(Timestamp(1s));
+    handle.takeSamples();
+    EXPECT_TRUE(handle.takeReferenceSamples().empty()) << "the reference reads only in the fixture";
+
+    Timestamp now(1s);
+    for (double torqueNmm : {0.0, 1.5, 4.2, 7.0}) {
+        handle.applyFixtureTorque(torqueNmm);
+        EXPECT_TRUE(handle.inFixture());
+        // Settle, then a 0.5 s hold.
+        now += 500ms;
+        handle.advanceTo(now);
+        handle.takeSamples();
+        handle.takeReferenceSamples();
+        now += 500ms;
+        handle.advanceTo(now);
+        const auto samples = handle.takeSamples();
+        const auto reference = handle.takeReferenceSamples();
+        ASSERT_EQ(samples.size(), 50u);
+        ASSERT_NEAR(double(reference.size()), 250.0, 1.0) << "500 Hz, its own clock";
+        EXPECT_NEAR(handle.trueTorqueNmm(), torqueNmm, 1e-6) << "no hand on the handle: steady";
+
+        std::vector<double> counts;
+        for (const TorqueSample &s : samples)
+            counts.push_back(double(s.hallCounts));
+        const auto hold = steadyHold(counts, 3.0, 3.0);
+        ASSERT_TRUE(hold.ok()) << hold.error();
+        EXPECT_NEAR(hold.value().mean, handle.trueCounts(torqueNmm), 0.25);
+
+        double sum = 0.0;
+        for (const ReferenceTorqueSample &r : reference) {
+            const double steps = r.torqueNmm / 0.03;
+            EXPECT_NEAR(steps, std::round(steps), 1e-9) << "the Nano17 reads in 0.03 N·mm steps";
+            sum += r.torqueNmm;
+        }
+        EXPECT_NEAR(sum / double(reference.size()), torqueNmm, 0.005);
+        EXPECT_DOUBLE_EQ(handle.referenceTorqueNmm(), reference.back().torqueNmm);
+        // The two clocks tick apart: the reference's samples fall between the handle's.
+        EXPECT_NE(reference.front().time, samples.front().time);
+    }
+    handle.releaseFixture();
+    EXPECT_FALSE(handle.inFixture());
+    handle.advanceTo(Timestamp(20s));
+    EXPECT_TRUE(handle.takeReferenceSamples().empty());
+}
+
+// The reference draws from a generator of its own: a deployment's samples are the same
+// whether or not the handle was in the fixture before (the sequence of the handle's own
+// noise is untouched by the reference's).
+TEST(SimHandle, FixtureReferenceLeavesTheHandlesOwnNoiseAlone)
+{
+    SimHandleParams quiet;
+    quiet.glitchProbability = 0.0;
+    SimHandle plain(8, quiet), fixtured(8, quiet);
+    fixtured.applyFixtureTorque(0.0);
+    plain.advanceTo(Timestamp(1s));
+    fixtured.advanceTo(Timestamp(1s));
+    const auto a = plain.takeSamples();
+    const auto b = fixtured.takeSamples();
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i)
+        ASSERT_EQ(a[i].hallCounts, b[i].hallCounts) << "sample " << i;
+    EXPECT_FALSE(fixtured.takeReferenceSamples().empty());
 }
