@@ -68,3 +68,13 @@ add_executable(tst_trackerrates tst_trackerrates.cpp)
 target_link_libraries(tst_trackerrates PRIVATE coilpilot_app GTest::gtest_main)
 target_compile_definitions(tst_trackerrates PRIVATE COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(tst_trackerrates DISCOVERY_MODE PRE_TEST PROPERTIES LABELS unit TIMEOUT 120)
+
+# calibrate torque end to end: pairs and logs from the simulated handle in its fixture.
+add_executable(tst_calibratetorque tst_calibratetorque.cpp)
+target_link_libraries(tst_calibratetorque PRIVATE CoilPilot::core CoilPilot::devices Qt6::Test)
+target_compile_definitions(tst_calibratetorque PRIVATE
+    COILPILOT_EXECUTABLE="$<TARGET_FILE:coilpilot>"
+    COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(tst_calibratetorque coilpilot)
+add_test(NAME app.calibratetorque COMMAND tst_calibratetorque)
+set_tests_properties(app.calibratetorque PROPERTIES LABELS unit)
