@@ -9,6 +9,8 @@
 #include <QCommandLineParser>
 #include <QTextStream>
 
+#include <cmath>
+
 namespace coil::app {
 
 namespace {
@@ -57,7 +59,8 @@ int runCalibrateTorqueCommand(const QStringList &arguments, QTextStream &out, QT
 
     // The outputs are checked before anything is read; nothing is written unless all is well.
     const QString profilePath = parser.value(profileOption);
-    auto outputs = TorqueCalibrationOutputs::prepare(parser.value(outOption), profilePath, parser.value(reportOption));
+    auto outputs = TorqueCalibrationOutputs::prepare(parser.value(outOption), profilePath, parser.value(reportOption),
+                                                     positional);
     if (!outputs)
         return badInput(err, QString::fromStdString(outputs.error()));
     auto profile = devices::loadBenchProfile(profilePath);
@@ -108,7 +111,9 @@ int runCalibrateTorqueCommand(const QStringList &arguments, QTextStream &out, QT
                .arg(from)
                .arg(c.degree())
                .arg(figures(o.figures.rmsErrorNmm, o.figures.maxErrorNmm))
-               .arg(o.figures.meanAbsPercentError, 0, 'f', 2)
+               .arg(std::isfinite(o.figures.meanAbsPercentError)
+                        ? QString::number(o.figures.meanAbsPercentError, 'f', 2)
+                        : QStringLiteral("(no pair at 0.2 N·mm or more)"))
                .arg(c.minCounts(), 0, 'f', 1)
                .arg(c.maxCounts(), 0, 'f', 1)
                .arg(o.rangeFromNmm, 0, 'f', 3)

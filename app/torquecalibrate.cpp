@@ -172,7 +172,8 @@ QJsonObject torqueCalibrationReport(const TorqueCalibrationOutcome &o)
 
 Result<std::unique_ptr<TorqueCalibrationOutputs>> TorqueCalibrationOutputs::prepare(const QString &outPath,
                                                                                     const QString &profilePath,
-                                                                                    const QString &reportPath)
+                                                                                    const QString &reportPath,
+                                                                                    const QStringList &otherInputs)
 {
     if (outPath.isEmpty())
         return Error{"no output profile given (--out NEW.json): the input profile is never overwritten"};
@@ -180,8 +181,22 @@ Result<std::unique_ptr<TorqueCalibrationOutputs>> TorqueCalibrationOutputs::prep
     if (!profilePath.startsWith(QLatin1Char(':')) && sameFile(out, localPath(profilePath)))
         return Error{format("{}: is the input profile {}: write the calibrated profile to a new file",
                             outPath.toStdString(), profilePath.toStdString())};
-    if (!reportPath.isEmpty() && (localPath(reportPath) == out || sameFile(localPath(reportPath), out)))
-        return Error{format("{}: is both the report and the profile", reportPath.toStdString())};
+    for (const QString &input : otherInputs)
+        if (sameFile(out, localPath(input)))
+            return Error{format("{}: is the input {}: write the calibrated profile to a new file",
+                                outPath.toStdString(), input.toStdString())};
+    if (!reportPath.isEmpty()) {
+        const std::string report = localPath(reportPath);
+        if (report == out || sameFile(report, out))
+            return Error{format("{}: is both the report and the new profile", reportPath.toStdString())};
+        QStringList inputs = otherInputs;
+        if (!profilePath.startsWith(QLatin1Char(':')))
+            inputs.prepend(profilePath);
+        for (const QString &input : inputs)
+            if (sameFile(report, localPath(input)))
+                return Error{format("{}: is the input {}: write the report to a new file", reportPath.toStdString(),
+                                    input.toStdString())};
+    }
     std::unique_ptr<TorqueCalibrationOutputs> outputs(new TorqueCalibrationOutputs);
     auto profile = outputs->m_batch.addFile(out);
     if (!profile)

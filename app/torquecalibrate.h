@@ -14,6 +14,7 @@
 #include <QByteArray>
 #include <QJsonObject>
 #include <QString>
+#include <QStringList>
 
 #include <memory>
 #include <optional>
@@ -73,10 +74,13 @@ QJsonObject torqueCalibrationReport(const TorqueCalibrationOutcome &outcome);
 class TorqueCalibrationOutputs {
 public:
     /// Refuses an `out` that is the input profile's file under any spelling (a symlink, a
-    /// hard link, "./", ".."), and outputs that cannot be written. `reportPath` may be empty.
+    /// hard link, "./", ".."), a report that is the profile, the new profile or one of
+    /// `otherInputs` (the pairs' files), and outputs that cannot be written. `reportPath`
+    /// may be empty.
     static Result<std::unique_ptr<TorqueCalibrationOutputs>> prepare(const QString &outPath,
                                                                      const QString &profilePath,
-                                                                     const QString &reportPath = {});
+                                                                     const QString &reportPath = {},
+                                                                     const QStringList &otherInputs = {});
     /// Writes both; once only.
     Status commit(const TorqueCalibrationOutcome &outcome);
 

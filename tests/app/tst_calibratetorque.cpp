@@ -384,6 +384,18 @@ private slots:
             QVERIFY(again.open(QIODevice::ReadOnly));
             QCOMPARE(again.readAll(), original);
         }
+        // Nor the report over the profile or the pairs.
+        for (const QString &report : {profile, pairs}) {
+            const QString out = dir.filePath(QStringLiteral("new.json"));
+            const Run r = run({QStringLiteral("calibrate"), QStringLiteral("torque"), pairs, QStringLiteral("--profile"),
+                               profile, QStringLiteral("--report"), report, QStringLiteral("--out"), out});
+            QCOMPARE(r.exitCode, 2);
+            QVERIFY2(r.err.contains(report + QStringLiteral(": is the input ")), qPrintable(r.err));
+            QVERIFY(!QFileInfo::exists(out));
+        }
+        QFile again(profile);
+        QVERIFY(again.open(QIODevice::ReadOnly));
+        QCOMPARE(again.readAll(), original);
         const Run missing = run({QStringLiteral("calibrate"), QStringLiteral("torque"), pairs});
         QCOMPARE(missing.exitCode, 2);
         QVERIFY2(missing.err.contains(QStringLiteral("--out NEW.json is required")), qPrintable(missing.err));
