@@ -531,21 +531,6 @@ Result<BenchProfile> loadBenchProfile(const QString &path)
 
 namespace coil::devices {
 
-Result<QByteArray> withSections(const QByteArray &profileJson, const QJsonObject &sections,
-                                const std::string &source)
-{
-    auto parsed = parseBenchProfile(profileJson, source);
-    if (!parsed)
-        return Error{parsed.error()};
-    QJsonObject root = QJsonDocument::fromJson(profileJson).object();
-    for (auto it = sections.begin(); it != sections.end(); ++it)
-        root.insert(it.key(), it.value());
-    const QByteArray out = QJsonDocument(root).toJson(QJsonDocument::Indented);
-    if (auto check = parseBenchProfile(out, source); !check)
-        return Error{check.error()};
-    return out;
-}
-
 Result<QByteArray> withCtToBase(const QByteArray &profileJson, const Eigen::Affine3d &ctToBase,
                                 const std::string &source)
 {

@@ -167,13 +167,6 @@ Result<NominalModel> nominalModel(const BenchProfile &profile);
 Result<QByteArray> withCtToBase(const QByteArray &profileJson, const Eigen::Affine3d &ctToBase,
                                 const std::string &source);
 
-/// `profileJson` with the given top-level `sections` replaced (or inserted); everything else
-/// kept as it was. The result is parsed again: a profile that would not load is never
-/// returned (the error names `source` and the field). For nested edits, take the original
-/// section object, change fields, pass it in.
-Result<QByteArray> withSections(const QByteArray &profileJson, const QJsonObject &sections,
-                                const std::string &source);
-
 /// Parses a profile. Every error names the source and the field:
 /// "bench.json: limits.maxPressureKPa must be a number from 1 to 100, got 250".
 Result<BenchProfile> parseBenchProfile(const QByteArray &json, const std::string &source);
