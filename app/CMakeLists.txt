@@ -6,8 +6,9 @@ add_library(coilpilot_app STATIC
     benchcalibration.cpp benchcalibration.h
     calibrateactuatorcommand.cpp calibrateactuatorcommand.h
     calibratecommand.cpp calibratecommand.h
-    calibrationrun.cpp calibrationrun.h
+    calibratetorquecommand.cpp calibratetorquecommand.h
     calibratetrackercommand.cpp calibratetrackercommand.h
+    calibrationrun.cpp calibrationrun.h
     console.cpp console.h
     controlengine.cpp controlengine.h
     controlloop.cpp controlloop.h
@@ -30,6 +31,7 @@ add_library(coilpilot_app STATIC
     simcalibration.cpp simcalibration.h
     simrun.cpp simrun.h
     tracecommand.cpp tracecommand.h
+    torquecalibrate.cpp torquecalibrate.h
     tracefigures.cpp tracefigures.h
 )
 target_include_directories(coilpilot_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)

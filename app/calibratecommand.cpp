@@ -2,23 +2,35 @@
 #include "calibratecommand.h"
 
 #include "calibrateactuatorcommand.h"
+#include "calibratetorquecommand.h"
 #include "calibratetrackercommand.h"
 #include "optiontext.h"
 
 #include <QTextStream>
 
+#include <utility>
+
 namespace coil::app {
 
 int runCalibrateCommand(const QStringList &arguments, QTextStream &out, QTextStream &err)
 {
-    const QString kind = arguments.isEmpty() ? QString() : arguments.front();
-    if (kind == QLatin1String("actuator"))
-        return runCalibrateActuatorCommand(arguments.mid(1), out, err);
-    if (kind == QLatin1String("tracker"))
-        return runCalibrateTrackerCommand(arguments.mid(1), out, err);
-    err << "coilpilot calibrate: "
-        << (kind.isEmpty() ? QStringLiteral("which calibration?") : quotedOption(kind) + QStringLiteral(" is not one"))
-        << " (actuator, tracker or torque)" << Qt::endl;
+    using Command = int (*)(const QStringList &, QTextStream &, QTextStream &);
+    // One row per kind; each kind's command lives in its own calibrate*command.cpp.
+    static const std::pair<const char *, Command> kinds[] = {
+        {"actuator", runCalibrateActuatorCommand},
+        {"tracker", runCalibrateTrackerCommand},
+        {"torque", runCalibrateTorqueCommand},
+    };
+    const QString kind = arguments.value(0);
+    for (const auto &[name, run] : kinds) {
+        if (kind == QLatin1String(name))
+            return run(arguments.mid(1), out, err);
+    }
+    if (kind.isEmpty())
+        err << "coilpilot calibrate: expected the kind of calibration first: actuator, tracker or torque" << Qt::endl;
+    else
+        err << "coilpilot calibrate: " << quotedOption(kind)
+            << " is not a kind of calibration (actuator, tracker or torque; it comes first)" << Qt::endl;
     return 2;
 }
 

@@ -58,6 +58,8 @@ constexpr const char *kUsage =
     "       coilpilot calibrate actuator [--profile P] [--seed S] [--max-kpa K] [--session OUT]\n"
     "                         [--report R.json] [--plot OUT.png|.svg] --out NEW.json\n"
     "       coilpilot calibrate tracker [--profile P] [--seed S] [--poses N] [--session OUT]\n"
+    "                         [--report R.json] --out NEW.json\n"
+    "       coilpilot calibrate torque PAIRS.csv | COUNTS_LOG.csv REFERENCE_LOG.csv [--profile P] [--degree D]\n"
     "                         [--report R.json] --out NEW.json\n";
 
 constexpr const char *kLanguageKey = "language";

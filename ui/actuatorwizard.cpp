@@ -113,8 +113,9 @@ void ActuatorWizard::updateSettingsText()
     const double top = m_max->value();
     const int holds = m_holdsFor ? m_holdsFor(top) : 0;
     m_settingsText->setText(
-        tr("<p><b>What will move:</b> all three chambers inflate together from 1 kPa up to %L1 kPa and back "
-           "down, then each chamber alone from %L2 kPa up to %L1 kPa and back, the other two held at %L2 kPa: "
+        tr("<p><b>What will move:</b> all three chambers inflate together from deflated up to %L1 kPa and back "
+           "down, then each chamber alone and then each pair from %L2 kPa up to %L1 kPa and back, the others held "
+           "at %L2 kPa: "
            "%3 holds, each waited out and averaged over the tracked tip. The robot bends as far as the sweep "
            "takes it: keep the workspace clear.</p>"
            "<p>With a plate tracked, the sweep stops short of its swept volume. The sweep never goes above the "
@@ -130,7 +131,7 @@ void ActuatorWizard::start()
     m_haveResult = false;
     m_sweep->setMaxKPa(m_max->value());
     m_sweep->setObservations({});
-    setRunTitle(tr("Actuator sweep to %L1 kPa: all chambers together, then each alone").arg(m_max->value(), 0, 'f', 1));
+    setRunTitle(tr("Actuator sweep to %L1 kPa: all chambers together, then each alone and in pairs").arg(m_max->value(), 0, 'f', 1));
     emit startRequested(m_max->value());
 }
 

@@ -105,7 +105,7 @@ void TrackerWizard::updateSettingsText()
     m_settingsText->setText(
         tr("<p><b>What will move:</b> the robot goes through %1 poses spread over its workspace, the chambers "
            "between %L2 and %L3 kPa (clear of the plate's swept volume when a plate is tracked), and holds each "
-           "until the tracker has averaged at least 10 frames of the tip.</p>"
+           "until the tracker has averaged at least 80 frames of the tip.</p>"
            "<p>The model's tips are then registered to the tracked tips (with the actuator's constants fitted "
            "alongside, so that the model's error does not bias the mounting): the new trackerToBase. A "
            "registration needs at least %4 usable poses that are not nearly coplanar. Esc or the E-STOP stops "

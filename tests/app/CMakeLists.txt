@@ -76,3 +76,12 @@ target_compile_definitions(tst_calibration PRIVATE COILPILOT_SOURCE_DIR="${PROJE
     COILPILOT_EXECUTABLE="$<TARGET_FILE:coilpilot>")
 add_dependencies(tst_calibration coilpilot)
 gtest_discover_tests(tst_calibration DISCOVERY_MODE PRE_TEST PROPERTIES LABELS unit TIMEOUT 300)
+# calibrate torque end to end: pairs and logs from the simulated handle in its fixture.
+add_executable(tst_calibratetorque tst_calibratetorque.cpp)
+target_link_libraries(tst_calibratetorque PRIVATE CoilPilot::core CoilPilot::devices Qt6::Test)
+target_compile_definitions(tst_calibratetorque PRIVATE
+    COILPILOT_EXECUTABLE="$<TARGET_FILE:coilpilot>"
+    COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(tst_calibratetorque coilpilot)
+add_test(NAME app.calibratetorque COMMAND tst_calibratetorque)
+set_tests_properties(app.calibratetorque PROPERTIES LABELS unit)

@@ -4,6 +4,7 @@
 // per-chamber constants (never over the profile the console was started with); the tracker
 // wizard on 7 poses, a pose excluded (FRE and TRE change) and too many excluded (refused,
 // Save off); Esc inside a wizard trips the E-stop and the run ends stopped, nothing saved.
+#include "app/calibrationrun.h"
 #include "app/console.h"
 #include "devices/benchprofile.h"
 #include "ui/actuatorplotview.h"
@@ -108,7 +109,7 @@ private slots:
         auto *max = wizard->findChild<QDoubleSpinBox *>(QStringLiteral("maxKPa"));
         QCOMPARE(max->maximum(), 100.0); // the ceiling of the simulated bench
         wizard->setMaxKPa(20.0);
-        QVERIFY(wizard->settingsText().contains(QStringLiteral("40 holds")));
+        QVERIFY(wizard->settingsText().contains(QStringLiteral("%1 holds").arg(app::actuatorSweepPlan(20.0, app::kCalibrationBiasKPa).size())));
         QSignalSpy started_(wizard, &ui::ActuatorWizard::startRequested);
         wizard->findChild<QPushButton *>(QStringLiteral("startCalibration"))->click();
         QCOMPARE(started_.count(), 1);
