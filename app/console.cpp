@@ -148,6 +148,7 @@ ConsoleController::ConsoleController(const devices::BenchProfile &profile, std::
     connect(&window, &MainWindow::deviceSetupRequested, this, [this] { openDeviceSetup(); });
     connect(&window, &MainWindow::actuatorCalibrationRequested, this, [this] { openActuatorCalibration(); });
     connect(&window, &MainWindow::trackerCalibrationRequested, this, [this] { openTrackerCalibration(); });
+    connect(&window, &MainWindow::torqueCalibrationRequested, this, [this] { openTorqueCalibration(); });
 
     // State, control thread → GUI (thread-bridging: queued signals carrying values).
     connect(loop, &ControlLoop::snapshotReady, this, [this] { onSnapshot(m_control.loop()->latestSnapshot()); },
@@ -158,6 +159,8 @@ ConsoleController::ConsoleController(const devices::BenchProfile &profile, std::
     }, Qt::QueuedConnection);
     connect(loop, &ControlLoop::calibrationReady, this, [this] { onCalibration(m_control.loop()->latestCalibration()); },
             Qt::QueuedConnection);
+    connect(loop, &ControlLoop::torqueCaptureReady, this,
+            [this] { onTorqueCapture(m_control.loop()->latestTorqueCapture()); }, Qt::QueuedConnection);
     connect(loop, &ControlLoop::devicesReady, this, [this] { m_window.setDevices(m_control.loop()->latestDevices()); },
             Qt::QueuedConnection);
     connect(loop, &ControlLoop::startFailed, this, [this](const QString &reason) {
@@ -778,6 +781,167 @@ void ConsoleController::saveCalibration(CalibrationRequest::Kind kind, const QSt
     record("calibration", "saved", "the " + what + " calibration saved to " + target);
     if (wizard)
         wizard->showSaved(path);
+}
+
+ui::TorqueWizard *ConsoleController::openTorqueCalibration()
+{
+    if (m_torqueWizard) {
+        m_torqueWizard->raise();
+        m_torqueWizard->activateWindow();
+        return m_torqueWizard;
+    }
+    const auto torque = m_profile.devices.find("torque");
+    const bool simulated = torque != m_profile.devices.end() && torque->second.driver == "sim";
+    auto *wizard = new ui::TorqueWizard(simulated, kMaxFixtureTorqueNmm, mediumPreset(AnchorMedium::Tissue).preloadNmm,
+                                        &m_window);
+    wizard->setAttribute(Qt::WA_DeleteOnClose);
+    m_torqueWizard = wizard;
+    m_torquePairs.clear();
+    m_pendingCapture.reset();
+    m_torqueDegree = wizard->degree();
+    connect(wizard, &ui::TorqueWizard::captureRequested, this, [this](const ui::TorqueCaptureIntent &intent) {
+        using Reference = ui::TorqueCaptureIntent::Reference;
+        m_pendingReferenceNmm = m_pendingReferenceSpreadNmm = std::numeric_limits<double>::quiet_NaN();
+        if (intent.reference == Reference::Typed) {
+            m_pendingReferenceNmm = intent.typedNmm;
+        } else if (intent.reference == Reference::File) {
+            auto hold = readReferenceHold(intent.filePath);
+            if (!hold) {
+                report(Severity::Warning, "calibration", "torque hold not captured: " + hold.error());
+                if (m_torqueWizard)
+                    m_torqueWizard->captureFailed(QString::fromStdString(hold.error()));
+                return;
+            }
+            m_pendingReferenceNmm = hold.value().mean;
+            m_pendingReferenceSpreadNmm = hold.value().stdDev;
+        }
+        m_pendingCapture = intent;
+        m_torqueCaptureAsked = true;
+        TorqueCaptureRequest request;
+        request.applyFixture = intent.reference == Reference::Simulated;
+        request.fixtureNmm = intent.fixtureNmm;
+        ControlLoop *loop = m_control.loop();
+        QMetaObject::invokeMethod(loop, [loop, request] { loop->captureTorqueHold(request); }, Qt::QueuedConnection);
+    });
+    connect(wizard, &ui::TorqueWizard::deletePairRequested, this, [this](int pair) {
+        if (pair < 0 || pair >= int(m_torquePairs.size()))
+            return;
+        m_torquePairs.erase(m_torquePairs.begin() + pair);
+        fitTorquePairs();
+    });
+    connect(wizard, &ui::TorqueWizard::degreeChanged, this, [this](int degree) {
+        m_torqueDegree = degree;
+        fitTorquePairs();
+    });
+    connect(wizard, &ui::TorqueWizard::saveRequested, this, &ConsoleController::saveTorqueCalibration);
+    connect(wizard, &ui::TorqueWizard::closed, this, [this, loop = m_control.loop()] {
+        m_pendingCapture.reset();
+        QMetaObject::invokeMethod(loop, &ControlLoop::releaseTorqueFixture, Qt::QueuedConnection);
+    });
+    // The E-stop does not queue behind anything: a direct, thread-safe call.
+    connect(wizard, &ui::TorqueWizard::emergencyStopRequested, this,
+            [loop = m_control.loop()] { loop->emergencyStop(); });
+    fitTorquePairs();
+    wizard->show();
+    return wizard;
+}
+
+void ConsoleController::onTorqueCapture(const TorqueCapture &capture)
+{
+    // A capture is announced when it starts and when it ends; only its end matters here.
+    if (capture.id <= m_torqueCaptureSeen || capture.state == TorqueCapture::State::Capturing
+        || capture.state == TorqueCapture::State::None)
+        return;
+    m_torqueCaptureSeen = capture.id;
+    // Only the capture this wizard asked for: the one after its request.
+    if (!m_torqueCaptureAsked || !m_pendingCapture)
+        return;
+    m_torqueCaptureAsked = false;
+    const ui::TorqueCaptureIntent intent = *m_pendingCapture;
+    m_pendingCapture.reset();
+    if (!m_torqueWizard)
+        return;
+    if (capture.state == TorqueCapture::State::Failed)
+        return m_torqueWizard->captureFailed(QString::fromStdString(capture.failure));
+    ui::TorqueResultView::Pair pair;
+    pair.counts = capture.countsMean;
+    pair.countsSpread = capture.countsSpread;
+    pair.reference = intent.reference;
+    if (intent.reference == ui::TorqueCaptureIntent::Reference::Simulated) {
+        if (!std::isfinite(capture.referenceNmm))
+            return m_torqueWizard->captureFailed(QStringLiteral("the simulated reference sensor gave no reading"));
+        pair.torqueNmm = capture.referenceNmm;
+        pair.torqueSpreadNmm = capture.referenceSpreadNmm;
+    } else {
+        pair.torqueNmm = m_pendingReferenceNmm;
+        pair.torqueSpreadNmm = m_pendingReferenceSpreadNmm;
+    }
+    m_torquePairs.push_back(pair);
+    fitTorquePairs();
+}
+
+void ConsoleController::fitTorquePairs()
+{
+    if (!m_torqueWizard)
+        return;
+    ui::TorqueResultView view;
+    view.degree = m_torqueDegree;
+    view.preloadNmm = mediumPreset(AnchorMedium::Tissue).preloadNmm;
+    view.pairs = m_torquePairs;
+    std::vector<CalibrationPair> pairs;
+    for (const auto &p : m_torquePairs)
+        pairs.push_back({p.counts, p.torqueNmm});
+    for (auto &p : view.pairs)
+        p.residualNmm = std::numeric_limits<double>::quiet_NaN();
+    if (auto fit = TorqueCalibration::fit(pairs, m_torqueDegree); !fit) {
+        view.fitError = QString::fromStdString(fit.error());
+        view.refusal = view.fitError;
+    } else {
+        const TorqueCalibration &c = fit.value();
+        view.fitted = true;
+        view.rmsNmm = c.rmsErrorNmm();
+        view.maxNmm = c.maxErrorNmm();
+        view.rangeFromNmm = std::min(c.torqueNmm(c.minCounts()), c.torqueNmm(c.maxCounts()));
+        view.rangeToNmm = std::max(c.torqueNmm(c.minCounts()), c.torqueNmm(c.maxCounts()));
+        for (auto &p : view.pairs)
+            p.residualNmm = c.torqueNmm(p.counts) - p.torqueNmm;
+        constexpr int kCurvePoints = 64;
+        for (int k = 0; k <= kCurvePoints; ++k) {
+            const double counts = c.minCounts() + (c.maxCounts() - c.minCounts()) * k / kCurvePoints;
+            view.curve.emplace_back(counts, c.torqueNmm(counts));
+        }
+        // The CLI's checks, on exactly what the profile would store.
+        if (auto outcome = calibrateTorque(m_profile, pairs, m_torqueDegree, "the captured pairs"); !outcome)
+            view.refusal = QString::fromStdString(outcome.error());
+    }
+    m_torqueWizard->showResult(view);
+}
+
+void ConsoleController::saveTorqueCalibration(const QString &path)
+{
+    auto fail = [&](const std::string &why) {
+        report(Severity::Warning, "calibration", why);
+        if (m_torqueWizard)
+            m_torqueWizard->showSaveError(QString::fromStdString(why));
+    };
+    if (sameFile(path, m_profileSource))
+        return fail(quote(path.toStdString())
+                    + " is the profile the console was started with: save the calibration to a new file");
+    std::vector<CalibrationPair> pairs;
+    for (const auto &p : m_torquePairs)
+        pairs.push_back({p.counts, p.torqueNmm});
+    const std::string what = format("the {} captured pairs", pairs.size());
+    auto saved = calibrateTorqueAndSave(m_profile, m_profileSource, std::move(pairs), m_torqueDegree, what,
+                                        path);
+    if (!saved)
+        return fail(saved.error());
+    const TorqueFitFigures &f = saved.value().figures;
+    const std::string text = format("the torque calibration (degree {}, {} pairs, RMS {} N·mm, max {} N·mm) saved to {}",
+                                    m_torqueDegree, f.pairs, f.rmsErrorNmm, f.maxErrorNmm, path.toStdString());
+    report(Severity::Info, "calibration", text);
+    record("calibration", "saved", text);
+    if (m_torqueWizard)
+        m_torqueWizard->showSaved(path);
 }
 
 } // namespace coil::app

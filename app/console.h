@@ -15,6 +15,8 @@
 #include "ui/measuredialog.h"
 #include "ui/trackerwizard.h"
 #include "measurement.h"
+#include "torquecalibrate.h"
+#include "ui/torquewizard.h"
 
 #include <QObject>
 #include <QPointer>
@@ -89,6 +91,14 @@ public:
     /// over the profile the console was started with.
     ui::ActuatorWizard *openActuatorCalibration();
     ui::TrackerWizard *openTrackerCalibration();
+    /// File → Calibrate → Torque…: the wizard (one at a time; not modal). Capture asks the
+    /// loop for a hold (ControlLoop::captureTorqueHold, queued; on the simulator with the
+    /// fixture set first), the reference typed or read from a file here (readReferenceHold);
+    /// the pairs are fitted here on every change (TorqueCalibration::fit, calibrateTorque:
+    /// the CLI's checks). Save as… writes through calibrateTorqueAndSave, as the CLI, never
+    /// over the profile the console was started with. Closing it takes the simulated handle
+    /// out of the fixture.
+    ui::TorqueWizard *openTorqueCalibration();
     /// File → Replay session: the session in a window of its own, beside the live console
     /// (whose E-stop and Esc stay live). A bad file is refused with a message naming it.
     ui::MainWindow *openReplay(const QString &path);
@@ -121,6 +131,10 @@ private:
     /// The tracker's poses registered with the excluded ones left out, to the wizard.
     void registerTrackerPoses();
     void saveCalibration(CalibrationRequest::Kind kind, const QString &path);
+    void onTorqueCapture(const TorqueCapture &capture);
+    /// The captured pairs fitted at the wizard's degree, to the wizard.
+    void fitTorquePairs();
+    void saveTorqueCalibration(const QString &path);
 
     ui::MainWindow &m_window;
     SessionRecorder *m_recorder;
@@ -149,6 +163,14 @@ private:
     std::optional<ActuatorCalibration> m_actuatorResult;
     std::optional<TrackerRegistration> m_trackerResult;
     std::vector<bool> m_excludedPoses;
+    QPointer<ui::TorqueWizard> m_torqueWizard;
+    std::vector<ui::TorqueResultView::Pair> m_torquePairs; ///< captured, in order
+    int m_torqueDegree = TorqueCalibration::defaultDegree;
+    /// A capture asked for and not yet seen, with its reference when typed or from a file.
+    std::optional<ui::TorqueCaptureIntent> m_pendingCapture;
+    double m_pendingReferenceNmm = 0.0, m_pendingReferenceSpreadNmm = 0.0;
+    std::uint64_t m_torqueCaptureSeen = 0; ///< the newest capture id read
+    bool m_torqueCaptureAsked = false;     ///< a request sent, its capture not seen yet
 };
 
 } // namespace coil::app

@@ -155,6 +155,9 @@ public:
     /// The simulated operator's hands on the handle (sim only): turning or not.
     Status turnSimulatedHandle(bool turning);
     bool hasTorqueHandle() const { return m_bench.torque != nullptr; }
+    /// The torque handle's samples of the last tick (empty unless it streams): its raw
+    /// counts, for a calibration's hold capture.
+    const std::vector<devices::TorqueSample> &torqueSamples() const { return m_torqueSamples; }
     /// The anchor targets in the plate's frame {S}, from the profile.
     const std::vector<Eigen::Vector3d> &plateTargetsMm() const { return m_profile.plate.targetsMm; }
     /// The simulated bench, when there is one: ground truth for reports.

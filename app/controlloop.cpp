@@ -3,8 +3,12 @@
 
 #include "sessionrecorder.h"
 
+#include "torquecalibrate.h"
+
 #include "core/format.h"
+#include "core/torquepairs.h"
 #include "devices/deviceregistry.h"
+#include "devices/sim/simbench.h"
 
 #include <QDateTime>
 
@@ -13,6 +17,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace coil::app {
 
@@ -24,6 +29,11 @@ constexpr qint64 kDevicesPeriodNs = 500'000'000; // the devices panel, twice a s
 constexpr qint64 kRenotifyNs = 250'000'000;       // an unread announcement is repeated after this
 constexpr qint64 kCalibrationPeriodNs = 100'000'000; // a run's bench time, ten times a second
 constexpr int kMaxTrackerPoses = 200;
+// A steady hold: the handle's counts (ADC noise about 0.5 counts rms, one count 0.07 N·mm)
+// may spread this much; readings this far beyond 8 robust SDs are spikes (a radio burst),
+// as in alignTorqueLogs. The reference's: torquecalibrate.h.
+constexpr double kMaxHoldCountsSpread = 4.0;
+constexpr double kMinCountsOutlier = 3.0;
 
 const char *calibrationName(CalibrationRequest::Kind kind)
 {
@@ -49,6 +59,7 @@ void registerLoopMetaTypes()
     qRegisterMetaType<Eigen::Vector3d>();
     qRegisterMetaType<std::vector<DeviceStatus>>();
     qRegisterMetaType<CalibrationRequest>();
+    qRegisterMetaType<TorqueCaptureRequest>();
 }
 
 ControlLoop::ControlLoop(devices::BenchProfile profile, std::uint64_t seed)
@@ -94,6 +105,13 @@ CalibrationProgress ControlLoop::latestCalibration() const
     QMutexLocker lock(&m_mailboxMutex);
     const_cast<ControlLoop *>(this)->m_calibrationNotified.store(false);
     return m_calibration;
+}
+
+TorqueCapture ControlLoop::latestTorqueCapture() const
+{
+    QMutexLocker lock(&m_mailboxMutex);
+    const_cast<ControlLoop *>(this)->m_captureNotified.store(false);
+    return m_capture;
 }
 
 void ControlLoop::post(const LoopMessage &message)
@@ -226,6 +244,7 @@ void ControlLoop::tick()
     m_nextTickNs = now - m_nextTickNs > 5 * kTickNs ? now + kTickNs : m_nextTickNs + kTickNs;
     m_engine->tick(devices::Timestamp(now));
     tickCalibration(now);
+    tickTorqueCapture(now);
     const LoopSample &sample = m_engine->sample();
     m_workMicros.push_back(sample.tickMicros);
     if (now - m_windowStartNs >= 1'000'000'000) {
@@ -574,6 +593,141 @@ void ControlLoop::publishCalibration(qint64 now)
     if (!m_calibrationNotified.exchange(true) || now - m_calibrationNotifiedNs > kRenotifyNs) {
         m_calibrationNotifiedNs = now;
         emit calibrationReady();
+    }
+}
+
+void ControlLoop::captureTorqueHold(const TorqueCaptureRequest &request)
+{
+    const qint64 now = m_clock.isValid() ? m_clock.nsecsElapsed() : 0;
+    auto refused = [this, &request, now](const std::string &why) {
+        refuse("torque capture", Error{why});
+        if (m_captureState.state == TorqueCapture::State::Capturing)
+            return; // that capture goes on
+        const std::uint64_t id = m_captureState.id + 1;
+        m_captureState = {};
+        m_captureState.id = id;
+        m_captureState.request = request;
+        m_captureState.state = TorqueCapture::State::Failed;
+        m_captureState.failure = "refused: " + why;
+        publishTorqueCapture(now);
+    };
+    if (!m_engine)
+        return refused("the bench is not running");
+    if (m_captureState.state == TorqueCapture::State::Capturing)
+        return refused("a hold is already being captured: wait for it");
+    if (!m_engine->hasTorqueHandle())
+        return refused("the bench has no torque handle");
+    if (m_calibrationRun)
+        return refused(format("the {} is running: wait for it or cancel it", calibrationName(m_calibrationState.request.kind)));
+    if (const ProcedureState p = m_engine->procedure().state(); p != ProcedureState::Idle)
+        return refused(format("the anchor procedure is in {}: the handle is in use", toString(p)));
+    devices::SimBench *sim = m_engine->simulation();
+    if (request.applyFixture) {
+        if (!sim)
+            return refused("a fixture torque is set by hand on a real bench: give the reference typed or from a file");
+        if (!std::isfinite(request.fixtureNmm) || std::abs(request.fixtureNmm) > kMaxFixtureTorqueNmm)
+            return refused(format("a fixture torque of {} N·mm: it must be within ±{} N·mm", request.fixtureNmm,
+                                  kMaxFixtureTorqueNmm));
+        sim->handle().applyFixtureTorque(request.fixtureNmm);
+    }
+    if (sim)
+        sim->handle().takeReferenceSamples(); // what came before the hold is not of it
+    const std::uint64_t id = m_captureState.id + 1;
+    m_captureState = {};
+    m_captureState.id = id;
+    m_captureState.request = request;
+    m_captureState.state = TorqueCapture::State::Capturing;
+    m_captureStartNs = now;
+    m_captureCounts.clear();
+    m_captureReference.clear();
+    m_engine->note({{}, "command", Severity::Info, "torque-capture",
+                    request.applyFixture ? format("fixture at {} N·mm", request.fixtureNmm) : std::string("hold"), {}});
+    publishTorqueCapture(now);
+}
+
+void ControlLoop::releaseTorqueFixture()
+{
+    if (!m_engine)
+        return;
+    const qint64 now = m_clock.nsecsElapsed();
+    if (m_captureState.state == TorqueCapture::State::Capturing)
+        finishTorqueCapture(now, "the handle was taken out of the fixture");
+    if (devices::SimBench *sim = m_engine->simulation(); sim && sim->handle().inFixture()) {
+        sim->handle().releaseFixture();
+        sim->handle().takeReferenceSamples();
+    }
+}
+
+void ControlLoop::tickTorqueCapture(qint64 now)
+{
+    devices::SimBench *sim = m_engine->simulation();
+    std::vector<devices::ReferenceTorqueSample> reference;
+    if (sim && sim->handle().inFixture())
+        reference = sim->handle().takeReferenceSamples(); // drained on every tick: bounded
+    if (m_captureState.state != TorqueCapture::State::Capturing)
+        return;
+    const qint64 settleNs = qint64(kTorqueCaptureSettleS * 1e9);
+    const qint64 endNs = settleNs + qint64(kTorqueCaptureHoldS * 1e9);
+    if (now - m_captureStartNs < settleNs)
+        return;
+    for (const devices::TorqueSample &s : m_engine->torqueSamples())
+        m_captureCounts.push_back(double(s.hallCounts));
+    for (const devices::ReferenceTorqueSample &r : reference)
+        m_captureReference.push_back(r.torqueNmm);
+    if (now - m_captureStartNs >= endNs)
+        finishTorqueCapture(now);
+}
+
+void ControlLoop::finishTorqueCapture(qint64 now, std::string failure)
+{
+    TorqueCapture &c = m_captureState;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    c.referenceNmm = c.referenceSpreadNmm = nan;
+    if (failure.empty()) {
+        if (auto counts = steadyHold(m_captureCounts, kMaxHoldCountsSpread, kMinCountsOutlier); !counts) {
+            failure = "the handle's counts: " + counts.error();
+        } else {
+            c.countsMean = counts.value().mean;
+            c.countsSpread = counts.value().stdDev;
+            c.countsReadings = counts.value().readings;
+            c.countsOutliers = counts.value().outliers;
+        }
+    }
+    if (failure.empty() && m_engine->simulation() && m_engine->simulation()->handle().inFixture()) {
+        if (auto ref = steadyHold(m_captureReference, kMaxReferenceHoldSpreadNmm, kMinReferenceOutlierNmm); !ref) {
+            failure = "the reference sensor: " + ref.error();
+        } else {
+            c.referenceNmm = ref.value().mean;
+            c.referenceSpreadNmm = ref.value().stdDev;
+            c.referenceReadings = ref.value().readings;
+        }
+    }
+    c.state = failure.empty() ? TorqueCapture::State::Done : TorqueCapture::State::Failed;
+    c.failure = failure;
+    const std::string text
+        = failure.empty()
+              ? format("torque hold captured: {} ± {} counts ({} readings, {} spikes left out){}", c.countsMean,
+                       c.countsSpread, c.countsReadings, c.countsOutliers,
+                       std::isnan(c.referenceNmm) ? std::string()
+                                                  : format(", reference {} ± {} N·mm", c.referenceNmm,
+                                                           c.referenceSpreadNmm))
+              : "torque hold not captured: " + failure;
+    m_engine->note({{}, "run", Severity::Info, "torque-capture", text, {}});
+    post(LoopMessage{devices::Timestamp(now), failure.empty() ? Severity::Info : Severity::Warning, "calibration", text});
+    m_captureCounts.clear();
+    m_captureReference.clear();
+    publishTorqueCapture(now);
+}
+
+void ControlLoop::publishTorqueCapture(qint64 now)
+{
+    {
+        QMutexLocker lock(&m_mailboxMutex);
+        m_capture = m_captureState;
+    }
+    if (!m_captureNotified.exchange(true) || now - m_captureNotifiedNs > kRenotifyNs) {
+        m_captureNotifiedNs = now;
+        emit torqueCaptureReady();
     }
 }
 

@@ -64,6 +64,34 @@ struct CalibrationProgress {
     bool active() const { return state == State::Watching || state == State::Running; }
 };
 
+/// A hold of the torque handle the console asks the loop to capture (File → Calibrate →
+/// Torque): on the simulator the calibration fixture may first be set to a torque.
+struct TorqueCaptureRequest {
+    bool applyFixture = false; ///< sim only: clamp the handle and hold fixtureNmm
+    double fixtureNmm = 0.0;   ///< within ±kMaxFixtureTorqueNmm
+};
+
+/// The most torque the simulated fixture is asked to hold, N·mm (the Nano17 reads 120).
+inline constexpr double kMaxFixtureTorqueNmm = 50.0;
+/// A capture waits this long for the torque to settle, then averages this long.
+inline constexpr double kTorqueCaptureSettleS = 0.3;
+inline constexpr double kTorqueCaptureHoldS = 0.5;
+
+/// A captured hold, as the GUI reads it from ControlLoop::latestTorqueCapture(): each
+/// reading averaged with steadyHold (spikes left out). The reference is NaN without a
+/// simulated reference sensor (a real bench's comes typed or from a file).
+struct TorqueCapture {
+    enum class State { None, Capturing, Done, Failed };
+    std::uint64_t id = 0; ///< each request counts up
+    TorqueCaptureRequest request;
+    State state = State::None;
+    std::string failure; ///< Failed: why
+    double countsMean = 0.0, countsSpread = 0.0; ///< the handle's raw Hall counts (spread: SD)
+    std::size_t countsReadings = 0, countsOutliers = 0;
+    double referenceNmm = 0.0, referenceSpreadNmm = 0.0; ///< NaN without a simulated reference
+    std::size_t referenceReadings = 0;
+};
+
 /// The control loop as a worker: lives on the control thread (ControlThread moves it
 /// there), owns the bench through its ControlEngine and ticks it at 1 kHz in real time.
 /// The GUI talks to it through queued slots and hears from it through signals carrying
@@ -132,6 +160,17 @@ public slots:
     void startCalibration(const coil::app::CalibrationRequest &request);
     /// Ends the run where it is; the chambers hold their pressures (a message says so).
     void cancelCalibration();
+    /// Captures a hold of the torque handle on this thread: (sim, when asked) sets the
+    /// fixture's torque, waits kTorqueCaptureSettleS, then collects kTorqueCaptureHoldS of
+    /// the handle's raw counts and (sim) the reference sensor's readings and averages each
+    /// (steadyHold). Refused (a Failed capture saying why) without a torque handle, while
+    /// the anchor procedure or a bench calibration runs, with a fixture torque on a real
+    /// bench or beyond ±kMaxFixtureTorqueNmm, and while another capture is under way.
+    /// Moves no chamber: the E-stop has nothing to stop here, and does not end it.
+    void captureTorqueHold(const coil::app::TorqueCaptureRequest &request);
+    /// Takes the simulated handle out of the fixture (the wizard closed); a capture under
+    /// way fails.
+    void releaseTorqueFixture();
 
     /// The newest snapshot (about 60 a second are published). Thread-safe.
     LoopSample latestSnapshot() const;
@@ -142,6 +181,8 @@ public slots:
     /// The newest calibration run's progress (published on each hold, on each change of
     /// state and about ten times a second meanwhile). Thread-safe.
     CalibrationProgress latestCalibration() const;
+    /// The newest torque capture (published when it starts and when it ends). Thread-safe.
+    TorqueCapture latestTorqueCapture() const;
 
 signals:
     void started();
@@ -159,6 +200,8 @@ signals:
     void devicesReady();
     /// A calibration run's progress is in latestCalibration().
     void calibrationReady();
+    /// A torque capture is in latestTorqueCapture().
+    void torqueCaptureReady();
 
 private:
     void tick();
@@ -170,6 +213,9 @@ private:
     bool refusedForCalibration(const char *what);
     void tickCalibration(qint64 now);
     void publishCalibration(qint64 now);
+    void tickTorqueCapture(qint64 now);
+    void finishTorqueCapture(qint64 now, std::string failure = {});
+    void publishTorqueCapture(qint64 now);
 
     devices::BenchProfile m_profile;
     std::uint64_t m_seed;
@@ -197,19 +243,27 @@ private:
     std::size_t m_calibrationPublishedHolds = 0;
     qint64 m_calibrationPublishedNs = 0;
 
-    mutable QMutex m_mailboxMutex; ///< guards the four mailboxes
+    TorqueCapture m_captureState;        ///< control thread only
+    qint64 m_captureStartNs = 0;
+    std::vector<double> m_captureCounts;  ///< the hold's readings so far
+    std::vector<double> m_captureReference;
+
+    mutable QMutex m_mailboxMutex; ///< guards the five mailboxes
     LoopSample m_snapshot;
     std::vector<LoopMessage> m_messages;
     std::vector<DeviceStatus> m_devices;
     CalibrationProgress m_calibration;
+    TorqueCapture m_capture;
     std::atomic<bool> m_snapshotNotified{false};
     std::atomic<bool> m_messagesNotified{false};
     std::atomic<bool> m_devicesNotified{false};
     std::atomic<bool> m_calibrationNotified{false};
+    std::atomic<bool> m_captureNotified{false};
     qint64 m_snapshotNotifiedNs = 0;
     qint64 m_messagesNotifiedNs = 0;
     qint64 m_devicesNotifiedNs = 0;
     qint64 m_calibrationNotifiedNs = 0;
+    qint64 m_captureNotifiedNs = 0;
 };
 
 /// Owns the control thread and the ControlLoop on it: starts it named
@@ -238,3 +292,4 @@ void registerLoopMetaTypes();
 
 Q_DECLARE_METATYPE(std::vector<Eigen::Vector3d>)
 Q_DECLARE_METATYPE(coil::app::CalibrationRequest)
+Q_DECLARE_METATYPE(coil::app::TorqueCaptureRequest)

@@ -83,6 +83,24 @@ Result<AlignedTorquePairs> readTorqueLogs(const QString &countsPath, const QStri
     return aligned;
 }
 
+Result<SteadyHold> readReferenceHold(const QString &path)
+{
+    auto bytes = readCalibrationFile(path);
+    if (!bytes)
+        return Error{bytes.error()};
+    auto log = parseReferenceLogCsv(bytes.value());
+    if (!log)
+        return Error{path.toStdString() + ": " + log.error()};
+    std::vector<double> values;
+    values.reserve(log.value().size());
+    for (const TimedValue &v : log.value())
+        values.push_back(v.value);
+    auto hold = steadyHold(std::move(values), kMaxReferenceHoldSpreadNmm, kMinReferenceOutlierNmm);
+    if (!hold)
+        return Error{path.toStdString() + ": " + hold.error()};
+    return hold;
+}
+
 Result<TorqueCalibrationOutcome> calibrateTorque(const devices::BenchProfile &profile,
                                                  std::vector<CalibrationPair> pairs, int degree,
                                                  const std::string &source)

@@ -33,6 +33,16 @@ Result<std::vector<CalibrationPair>> readTorquePairsFile(const QString &path);
 /// read, parsed and aligned by time; the error names the file.
 Result<AlignedTorquePairs> readTorqueLogs(const QString &countsPath, const QString &referencePath);
 
+/// A steady hold of the reference sensor may spread this much (its noise is about
+/// 0.01 N·mm); a reading farther than 8 robust SDs and this from the median is a spike.
+inline constexpr double kMaxReferenceHoldSpreadNmm = 0.1;
+inline constexpr double kMinReferenceOutlierNmm = 0.05;
+
+/// A reference log (`timeS,torqueNmm`, core/torquepairs.h) recorded over one steady hold,
+/// reduced to its mean (steadyHold: spikes left out, a hold that was not steady refused);
+/// the error names the file.
+Result<SteadyHold> readReferenceHold(const QString &path);
+
 /// What calibrating the handle gives: the fit the new profile holds, its figures, and the
 /// input profile's calibration on the same pairs.
 struct TorqueCalibrationOutcome {

@@ -18,6 +18,8 @@ add_library(coilpilot_ui STATIC
     plotaxes.h
     stripchart.cpp stripchart.h
     sweepplot.cpp sweepplot.h
+    torqueplot.cpp torqueplot.h
+    torquewizard.cpp torquewizard.h
     tipmap.cpp tipmap.h
     trackerwizard.cpp trackerwizard.h
     mainwindow.cpp mainwindow.h

@@ -11,6 +11,8 @@
 
 #include <Eigen/Core>
 
+#include <QPointF>
+
 #include <QString>
 #include <QStringList>
 
@@ -70,6 +72,40 @@ struct TrackerResultView {
     double changeMm = 0.0, changeDeg = 0.0; ///< the new trackerToBase against the profile's
     double changeAtTipsMm = 0.0;             ///< how far that moves a tip at the poses' centroid
     double benchTimeS = 0.0;
+};
+
+/// Where a torque hold's reference value comes from (File → Calibrate → Torque).
+struct TorqueCaptureIntent {
+    enum class Reference {
+        Simulated, ///< the simulator's reference sensor, the fixture set to fixtureNmm first
+        Typed,     ///< typedNmm, read off the reference sensor by the operator
+        File,      ///< the mean of a reference log's rows (`timeS,torqueNmm`) at filePath
+    };
+    Reference reference = Reference::Typed;
+    double fixtureNmm = 0.0;
+    double typedNmm = 0.0;
+    QString filePath;
+};
+
+/// The torque calibration's captured pairs and their live fit (again after each change).
+struct TorqueResultView {
+    struct Pair {
+        double counts = 0.0;            ///< the handle's raw Hall counts, the hold's mean
+        double countsSpread = 0.0;      ///< their standard deviation over the hold
+        double torqueNmm = 0.0;         ///< the reference, N·mm
+        double torqueSpreadNmm = 0.0;   ///< NaN for a typed value
+        double residualNmm = 0.0;       ///< fit − reference; NaN without a fit
+        TorqueCaptureIntent::Reference reference = TorqueCaptureIntent::Reference::Typed;
+    };
+    std::vector<Pair> pairs;
+    int degree = 2;
+    bool fitted = false;          ///< the polynomial fitted and is monotonic over the range
+    QString fitError;             ///< not fitted: why (too few pairs, not monotonic, …)
+    QString refusal;              ///< the CLI's refusal, if any: Save is off
+    double rmsNmm = 0.0, maxNmm = 0.0;
+    double rangeFromNmm = 0.0, rangeToNmm = 0.0; ///< the fit at the counts range's ends
+    double preloadNmm = 4.2;      ///< the tissue preload the range must cover
+    std::vector<QPointF> curve;   ///< the fit: (counts, N·mm) over the range
 };
 
 } // namespace coil::ui

@@ -292,6 +292,8 @@ void MainWindow::buildMenus()
     m_calibrateActuator->setObjectName(QStringLiteral("calibrateActuator"));
     m_calibrateTracker = m_calibrateMenu->addAction(QString(), this, &MainWindow::trackerCalibrationRequested);
     m_calibrateTracker->setObjectName(QStringLiteral("calibrateTracker"));
+    m_calibrateTorque = m_calibrateMenu->addAction(QString(), this, &MainWindow::torqueCalibrationRequested);
+    m_calibrateTorque->setObjectName(QStringLiteral("calibrateTorque"));
     m_replaySession = m_fileMenu->addAction(QString(), this, [this] {
         const QString path = QFileDialog::getOpenFileName(this, tr("Replay session"), QString(),
                                                           tr("CoilPilot sessions (*.coilsession);;All files (*)"));
@@ -382,6 +384,9 @@ void MainWindow::retranslate()
                                        "(the paper's Fig. 3c)"));
     m_calibrateTracker->setText(tr("&Tracker…"));
     m_calibrateTracker->setToolTip(tr("Move through poses and register the tracker to the robot (trackerToBase)"));
+    m_calibrateTorque->setText(tr("T&orque…"));
+    m_calibrateTorque->setToolTip(tr("Capture the handle's counts against a reference torque and fit the "
+                                     "counts-to-torque calibration"));
     m_replaySession->setText(tr("&Replay session…"));
     m_quit->setText(tr("&Quit"));
     m_controlMenu->setTitle(tr("&Control"));

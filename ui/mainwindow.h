@@ -130,6 +130,7 @@ signals:
     /// File → Calibrate → Actuator… and Tracker…: the wizards.
     void actuatorCalibrationRequested();
     void trackerCalibrationRequested();
+    void torqueCalibrationRequested();
     /// File → Replay session: the operator chose a session file.
     void replaySessionRequested(const QString &path);
     /// View → Language: the application now speaks `code` (the app keeps the choice).
@@ -228,6 +229,7 @@ private:
     QMenu *m_calibrateMenu;
     QAction *m_calibrateActuator;
     QAction *m_calibrateTracker;
+    QAction *m_calibrateTorque;
     QAction *m_replaySession;
     QAction *m_quit;
     QAction *m_frontView;

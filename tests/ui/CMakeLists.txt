@@ -79,3 +79,9 @@ target_link_libraries(tst_calibrationwizard PRIVATE coilpilot_app CoilPilot::ui 
 add_test(NAME ui.calibrationwizard COMMAND tst_calibrationwizard)
 set_tests_properties(ui.calibrationwizard PROPERTIES LABELS gui TIMEOUT 300 ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
                      ENVIRONMENT_MODIFICATION "DISPLAY=unset:")
+
+add_executable(tst_torquewizard tst_torquewizard.cpp)
+target_link_libraries(tst_torquewizard PRIVATE coilpilot_app CoilPilot::ui CoilPilot::devices Qt6::Test)
+add_test(NAME ui.torquewizard COMMAND tst_torquewizard)
+set_tests_properties(ui.torquewizard PROPERTIES LABELS gui TIMEOUT 120 ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
+                     ENVIRONMENT_MODIFICATION "DISPLAY=unset:")
