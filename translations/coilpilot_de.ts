@@ -1100,6 +1100,14 @@ RMS (%)</translation>
         <source>Move through poses and register the tracker to the robot (trackerToBase)</source>
         <translation>Posen anfahren und den Tracker zum Roboter registrieren (trackerToBase)</translation>
     </message>
+    <message>
+        <source>T&amp;orque…</source>
+        <translation>Dreh&amp;moment…</translation>
+    </message>
+    <message>
+        <source>Capture the handle&apos;s counts against a reference torque and fit the counts-to-torque calibration</source>
+        <translation>Die Zählwerte des Griffs gegen ein Referenzdrehmoment aufnehmen und die Kalibrierung von Zählwerten zu Drehmoment anpassen</translation>
+    </message>
 </context>
 <context>
     <name>coil::ui::MeasureDialog</name>
@@ -1423,6 +1431,192 @@ RMS (%)</translation>
     <message>
         <source>tracked tip</source>
         <translation>getrackte Spitze</translation>
+    </message>
+</context>
+<context>
+    <name>coil::ui::TorquePlot</name>
+    <message>
+        <source>Hall counts (ADC counts)</source>
+        <translation>Hall-Zählwerte (ADC-Zählwerte)</translation>
+    </message>
+    <message>
+        <source>reference torque (N·mm)</source>
+        <translation>Referenzdrehmoment (N·mm)</translation>
+    </message>
+    <message>
+        <source>captured pairs</source>
+        <translation>aufgenommene Paare</translation>
+    </message>
+    <message>
+        <source>fit, degree %1</source>
+        <translation>Anpassung, Grad %1</translation>
+    </message>
+    <message>
+        <source>tissue preload</source>
+        <translation>Vorspannung im Gewebe</translation>
+    </message>
+</context>
+<context>
+    <name>coil::ui::TorqueWizard</name>
+    <message>
+        <source>choose the reference file first</source>
+        <translation>wählen Sie zuerst die Referenzdatei</translation>
+    </message>
+    <message>
+        <source>Capturing: the handle settles, then its counts are averaged over a steady hold…</source>
+        <translation>Aufnahme läuft: Der Griff kommt zur Ruhe, dann werden seine Zählwerte über einen ruhigen Haltepunkt gemittelt…</translation>
+    </message>
+    <message>
+        <source>Not captured: %1</source>
+        <translation>Nicht aufgenommen: %1</translation>
+    </message>
+    <message>
+        <source>Captured: %1 ± %2 counts at %3 N·mm.</source>
+        <translation>Aufgenommen: %1 ± %2 Zählwerte bei %3 N·mm.</translation>
+    </message>
+    <message>
+        <source>sensor</source>
+        <translation>Sensor</translation>
+    </message>
+    <message>
+        <source>file</source>
+        <translation>Datei</translation>
+    </message>
+    <message>
+        <source>typed</source>
+        <translation>eingegeben</translation>
+    </message>
+    <message>
+        <source>Degree %1 over %2 pairs: RMS residual %3 N·mm, max %4 N·mm; monotonic over the range.</source>
+        <translation>Grad %1 über %2 Paare: RMS-Residuum %3 N·mm, max. %4 N·mm; monoton über den Bereich.</translation>
+    </message>
+    <message>
+        <source>The range, %1 to %2 N·mm, covers the tissue preload (%3 N·mm).</source>
+        <translation>Der Bereich, %1 bis %2 N·mm, deckt die Vorspannung im Gewebe (%3 N·mm) ab.</translation>
+    </message>
+    <message>
+        <source>The range, %1 to %2 N·mm, does not cover the tissue preload (%3 N·mm).</source>
+        <translation>Der Bereich, %1 bis %2 N·mm, deckt die Vorspannung im Gewebe (%3 N·mm) nicht ab.</translation>
+    </message>
+    <message>
+        <source>No pairs yet: capture holds from no torque to past the tissue preload (%1 N·mm).</source>
+        <translation>Noch keine Paare: Nehmen Sie Haltepunkte von null Drehmoment bis über die Vorspannung im Gewebe (%1 N·mm) auf.</translation>
+    </message>
+    <message>
+        <source>Cannot save: %1</source>
+        <translation>Speichern nicht möglich: %1</translation>
+    </message>
+    <message>
+        <source>The reference sensor&apos;s log</source>
+        <translation>Das Protokoll des Referenzsensors</translation>
+    </message>
+    <message>
+        <source>Reference log (timeS,torqueNmm) (*.csv);;All files (*)</source>
+        <translation>Referenzprotokoll (timeS,torqueNmm) (*.csv);;Alle Dateien (*)</translation>
+    </message>
+    <message>
+        <source>Save the calibrated bench profile</source>
+        <translation>Kalibriertes Prüfstandsprofil speichern</translation>
+    </message>
+    <message>
+        <source>Bench profile (*.json)</source>
+        <translation>Prüfstandsprofil (*.json)</translation>
+    </message>
+    <message>
+        <source>Saved to %1. Start the console with it (--profile) to use it.</source>
+        <translation>Gespeichert unter %1. Starten Sie die Konsole damit (--profile), um es zu verwenden.</translation>
+    </message>
+    <message>
+        <source>Not saved: %1</source>
+        <translation>Nicht gespeichert: %1</translation>
+    </message>
+    <message>
+        <source>Calibrate the torque handle</source>
+        <translation>Drehmomentgriff kalibrieren</translation>
+    </message>
+    <message>
+        <source>Capture a hold</source>
+        <translation>Haltepunkt aufnehmen</translation>
+    </message>
+    <message>
+        <source>Simulated reference sensor</source>
+        <translation>Simulierter Referenzsensor</translation>
+    </message>
+    <message>
+        <source>The simulator&apos;s fixture holds the torque below; its reference sensor reads it</source>
+        <translation>Die Vorrichtung des Simulators hält das unten angegebene Drehmoment; ihr Referenzsensor misst es</translation>
+    </message>
+    <message>
+        <source>Fixture torque:</source>
+        <translation>Drehmoment der Vorrichtung:</translation>
+    </message>
+    <message>
+        <source>Typed value</source>
+        <translation>Eingegebener Wert</translation>
+    </message>
+    <message>
+        <source>Reference reads:</source>
+        <translation>Referenz zeigt:</translation>
+    </message>
+    <message>
+        <source>Reference file</source>
+        <translation>Referenzdatei</translation>
+    </message>
+    <message>
+        <source>a log of timeS,torqueNmm rows: their mean</source>
+        <translation>ein Protokoll mit Zeilen timeS,torqueNmm: ihr Mittelwert</translation>
+    </message>
+    <message>
+        <source>&amp;Browse…</source>
+        <translation>&amp;Durchsuchen…</translation>
+    </message>
+    <message>
+        <source>&amp;Capture</source>
+        <translation>&amp;Aufnehmen</translation>
+    </message>
+    <message>
+        <source>Let the handle settle for 0.3 s, then average its counts over 0.5 s</source>
+        <translation>Den Griff 0,3 s zur Ruhe kommen lassen, dann seine Zählwerte über 0,5 s mitteln</translation>
+    </message>
+    <message>
+        <source>Counts</source>
+        <translation>Zählwerte</translation>
+    </message>
+    <message>
+        <source>± counts</source>
+        <translation>± Zählwerte</translation>
+    </message>
+    <message>
+        <source>Reference (N·mm)</source>
+        <translation>Referenz (N·mm)</translation>
+    </message>
+    <message>
+        <source>± N·mm</source>
+        <translation>± N·mm</translation>
+    </message>
+    <message>
+        <source>Residual (N·mm)</source>
+        <translation>Residuum (N·mm)</translation>
+    </message>
+    <message>
+        <source>Source</source>
+        <translation>Quelle</translation>
+    </message>
+    <message>
+        <source>&amp;Delete pair</source>
+        <translation>Paar &amp;löschen</translation>
+    </message>
+    <message>
+        <source>Degree:</source>
+        <translation>Grad:</translation>
+    </message>
+    <message>
+        <source>Save &amp;as…</source>
+        <translation>Speichern &amp;unter…</translation>
+    </message>
+    <message>
+        <source>C&amp;lose</source>
+        <translation>Schl&amp;ießen</translation>
     </message>
 </context>
 <context>

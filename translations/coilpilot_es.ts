@@ -1101,6 +1101,14 @@ EMERGENCIA</translation>
         <source>Move through poses and register the tracker to the robot (trackerToBase)</source>
         <translation>Recorrer posturas y registrar el rastreador con el robot (trackerToBase)</translation>
     </message>
+    <message>
+        <source>T&amp;orque…</source>
+        <translation>&amp;Par…</translation>
+    </message>
+    <message>
+        <source>Capture the handle&apos;s counts against a reference torque and fit the counts-to-torque calibration</source>
+        <translation>Capturar las cuentas del mango frente a un par de referencia y ajustar la calibración de cuentas a par</translation>
+    </message>
 </context>
 <context>
     <name>coil::ui::MeasureDialog</name>
@@ -1424,6 +1432,192 @@ EMERGENCIA</translation>
     <message>
         <source>tracked tip</source>
         <translation>punta rastreada</translation>
+    </message>
+</context>
+<context>
+    <name>coil::ui::TorquePlot</name>
+    <message>
+        <source>Hall counts (ADC counts)</source>
+        <translation>cuentas Hall (cuentas del ADC)</translation>
+    </message>
+    <message>
+        <source>reference torque (N·mm)</source>
+        <translation>par de referencia (N·mm)</translation>
+    </message>
+    <message>
+        <source>captured pairs</source>
+        <translation>pares capturados</translation>
+    </message>
+    <message>
+        <source>fit, degree %1</source>
+        <translation>ajuste, grado %1</translation>
+    </message>
+    <message>
+        <source>tissue preload</source>
+        <translation>precarga en tejido</translation>
+    </message>
+</context>
+<context>
+    <name>coil::ui::TorqueWizard</name>
+    <message>
+        <source>choose the reference file first</source>
+        <translation>elija primero el archivo de referencia</translation>
+    </message>
+    <message>
+        <source>Capturing: the handle settles, then its counts are averaged over a steady hold…</source>
+        <translation>Capturando: el mango se estabiliza y luego se promedian sus cuentas durante una retención estable…</translation>
+    </message>
+    <message>
+        <source>Not captured: %1</source>
+        <translation>No capturado: %1</translation>
+    </message>
+    <message>
+        <source>Captured: %1 ± %2 counts at %3 N·mm.</source>
+        <translation>Capturado: %1 ± %2 cuentas a %3 N·mm.</translation>
+    </message>
+    <message>
+        <source>sensor</source>
+        <translation>sensor</translation>
+    </message>
+    <message>
+        <source>file</source>
+        <translation>archivo</translation>
+    </message>
+    <message>
+        <source>typed</source>
+        <translation>tecleado</translation>
+    </message>
+    <message>
+        <source>Degree %1 over %2 pairs: RMS residual %3 N·mm, max %4 N·mm; monotonic over the range.</source>
+        <translation>Grado %1 sobre %2 pares: residuo RMS %3 N·mm, máx. %4 N·mm; monótono en todo el rango.</translation>
+    </message>
+    <message>
+        <source>The range, %1 to %2 N·mm, covers the tissue preload (%3 N·mm).</source>
+        <translation>El rango, de %1 a %2 N·mm, cubre la precarga en tejido (%3 N·mm).</translation>
+    </message>
+    <message>
+        <source>The range, %1 to %2 N·mm, does not cover the tissue preload (%3 N·mm).</source>
+        <translation>El rango, de %1 a %2 N·mm, no cubre la precarga en tejido (%3 N·mm).</translation>
+    </message>
+    <message>
+        <source>No pairs yet: capture holds from no torque to past the tissue preload (%1 N·mm).</source>
+        <translation>Aún no hay pares: capture retenciones desde par nulo hasta más allá de la precarga en tejido (%1 N·mm).</translation>
+    </message>
+    <message>
+        <source>Cannot save: %1</source>
+        <translation>No se puede guardar: %1</translation>
+    </message>
+    <message>
+        <source>The reference sensor&apos;s log</source>
+        <translation>El registro del sensor de referencia</translation>
+    </message>
+    <message>
+        <source>Reference log (timeS,torqueNmm) (*.csv);;All files (*)</source>
+        <translation>Registro de referencia (timeS,torqueNmm) (*.csv);;Todos los archivos (*)</translation>
+    </message>
+    <message>
+        <source>Save the calibrated bench profile</source>
+        <translation>Guardar el perfil de banco calibrado</translation>
+    </message>
+    <message>
+        <source>Bench profile (*.json)</source>
+        <translation>Perfil de banco (*.json)</translation>
+    </message>
+    <message>
+        <source>Saved to %1. Start the console with it (--profile) to use it.</source>
+        <translation>Guardado en %1. Inicie la consola con él (--profile) para usarlo.</translation>
+    </message>
+    <message>
+        <source>Not saved: %1</source>
+        <translation>No guardado: %1</translation>
+    </message>
+    <message>
+        <source>Calibrate the torque handle</source>
+        <translation>Calibrar el mango de par</translation>
+    </message>
+    <message>
+        <source>Capture a hold</source>
+        <translation>Capturar una retención</translation>
+    </message>
+    <message>
+        <source>Simulated reference sensor</source>
+        <translation>Sensor de referencia simulado</translation>
+    </message>
+    <message>
+        <source>The simulator&apos;s fixture holds the torque below; its reference sensor reads it</source>
+        <translation>El útil del simulador mantiene el par indicado abajo; su sensor de referencia lo mide</translation>
+    </message>
+    <message>
+        <source>Fixture torque:</source>
+        <translation>Par del útil:</translation>
+    </message>
+    <message>
+        <source>Typed value</source>
+        <translation>Valor tecleado</translation>
+    </message>
+    <message>
+        <source>Reference reads:</source>
+        <translation>La referencia marca:</translation>
+    </message>
+    <message>
+        <source>Reference file</source>
+        <translation>Archivo de referencia</translation>
+    </message>
+    <message>
+        <source>a log of timeS,torqueNmm rows: their mean</source>
+        <translation>un registro de filas timeS,torqueNmm: su media</translation>
+    </message>
+    <message>
+        <source>&amp;Browse…</source>
+        <translation>E&amp;xaminar…</translation>
+    </message>
+    <message>
+        <source>&amp;Capture</source>
+        <translation>Ca&amp;pturar</translation>
+    </message>
+    <message>
+        <source>Let the handle settle for 0.3 s, then average its counts over 0.5 s</source>
+        <translation>Dejar que el mango se estabilice 0,3 s y luego promediar sus cuentas durante 0,5 s</translation>
+    </message>
+    <message>
+        <source>Counts</source>
+        <translation>Cuentas</translation>
+    </message>
+    <message>
+        <source>± counts</source>
+        <translation>± cuentas</translation>
+    </message>
+    <message>
+        <source>Reference (N·mm)</source>
+        <translation>Referencia (N·mm)</translation>
+    </message>
+    <message>
+        <source>± N·mm</source>
+        <translation>± N·mm</translation>
+    </message>
+    <message>
+        <source>Residual (N·mm)</source>
+        <translation>Residuo (N·mm)</translation>
+    </message>
+    <message>
+        <source>Source</source>
+        <translation>Origen</translation>
+    </message>
+    <message>
+        <source>&amp;Delete pair</source>
+        <translation>&amp;Borrar par</translation>
+    </message>
+    <message>
+        <source>Degree:</source>
+        <translation>Grado:</translation>
+    </message>
+    <message>
+        <source>Save &amp;as…</source>
+        <translation>Guardar &amp;como…</translation>
+    </message>
+    <message>
+        <source>C&amp;lose</source>
+        <translation>C&amp;errar</translation>
     </message>
 </context>
 <context>

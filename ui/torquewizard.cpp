@@ -15,6 +15,7 @@
 #include <QKeyEvent>
 #include <QLabel>
 #include <QLineEdit>
+#include <QLocale>
 #include <QPushButton>
 #include <QRadioButton>
 #include <QSpinBox>
@@ -37,7 +38,8 @@ QPushButton *button(const char *name, QWidget *parent)
 
 QString number(double v, int decimals)
 {
-    return std::isfinite(v) ? QString::number(v, 'f', decimals) : QStringLiteral("–");
+    // In the locale of the moment (a decimal comma in German and Spanish).
+    return std::isfinite(v) ? QLocale().toString(v, 'f', decimals) : QStringLiteral("–");
 }
 
 } // namespace
