@@ -75,7 +75,7 @@ void TorquePlot::paintEvent(QPaintEvent *)
         p.setPen(Qt::black);
         const int w = p.fontMetrics().horizontalAdvance(names[k]);
         p.drawText(QRectF(x + 16, 4, w + 4, 20), Qt::AlignLeft | Qt::AlignVCenter, names[k]);
-        x += w + 36;
+        x += w + 28;
     }
 
     p.save();

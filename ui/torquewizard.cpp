@@ -38,8 +38,12 @@ QPushButton *button(const char *name, QWidget *parent)
 
 QString number(double v, int decimals)
 {
-    // In the locale of the moment (a decimal comma in German and Spanish).
-    return std::isfinite(v) ? QLocale().toString(v, 'f', decimals) : QStringLiteral("–");
+    // In the locale of the moment (a decimal comma in German and Spanish); never "-0.000".
+    if (!std::isfinite(v))
+        return QStringLiteral("–");
+    if (std::abs(v) < 0.5 * std::pow(10.0, -decimals))
+        v = 0.0;
+    return QLocale().toString(v, 'f', decimals);
 }
 
 } // namespace
@@ -102,6 +106,7 @@ TorqueWizard::TorqueWizard(bool simulatedReference, double maxFixtureNmm, double
     m_table->setEditTriggers(QAbstractItemView::NoEditTriggers);
     m_table->verticalHeader()->setVisible(false);
     m_table->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+    m_table->horizontalHeader()->setSectionResizeMode(5, QHeaderView::Stretch);
     m_degree->setObjectName(QStringLiteral("degree"));
     m_degree->setRange(1, 3);
     m_degree->setValue(2);
@@ -139,8 +144,8 @@ TorqueWizard::TorqueWizard(bool simulatedReference, double maxFixtureNmm, double
     right->addWidget(m_plot, 1);
     right->addWidget(m_fit);
     auto *body = new QHBoxLayout;
-    body->addLayout(left, 3);
-    body->addLayout(right, 2);
+    body->addLayout(left, 5);
+    body->addLayout(right, 4);
 
     auto *layout = new QVBoxLayout(this);
     layout->addLayout(body, 1);
@@ -168,7 +173,7 @@ TorqueWizard::TorqueWizard(bool simulatedReference, double maxFixtureNmm, double
     m_plot->setResult(m_result);
     retranslate();
     updateReferenceWidgets();
-    resize(980, 600);
+    resize(1200, 640);
 }
 
 TorqueCaptureIntent::Reference TorqueWizard::reference() const

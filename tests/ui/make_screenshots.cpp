@@ -3,12 +3,14 @@
 // widgets as an operator would, the screen grabbed at each step. Run by
 // packaging/screenshots.sh under Xvfb (Mesa's llvmpipe draws the 3D view).
 //   make_screenshots OUTPUT_DIR             the console, tracing and in the procedure
-//   make_screenshots OUTPUT_DIR calibrate   File → Calibrate: the actuator and tracker wizards
+//   make_screenshots OUTPUT_DIR calibrate [actuator|tracker|torque]
+//                                           File → Calibrate: the wizards (all three, or one)
 #include "app/console.h"
 #include "devices/benchprofile.h"
 #include "ui/actuatorwizard.h"
 #include "ui/glprobe.h"
 #include "ui/mainwindow.h"
+#include "ui/torquewizard.h"
 #include "ui/trackerwizard.h"
 
 #include "keyboardcontact.h"
@@ -25,6 +27,7 @@
 #include <QLabel>
 #include <QPushButton>
 #include <QScreen>
+#include <QTableWidget>
 #include <QTest>
 
 #include <cstdio>
@@ -43,9 +46,10 @@ bool waitFor(const std::function<bool()> &condition, int ms)
 }
 
 /// The wizards' result pages after real runs: the actuator swept to 30 kPa, the tracker on
-/// 12 poses. The simulated plate is raised out of reach (z 80 mm) so that no tracker pose is
-/// cut short by it.
-int calibrationScreenshots(QApplication &app, const QString &out)
+/// 12 poses, the torque handle on 8 holds through the simulated fixture from 0 to 7 N·mm.
+/// The simulated plate is raised out of reach (z 80 mm) so that no tracker pose is cut
+/// short by it. `only`: one of the three, or empty for all.
+int calibrationScreenshots(QApplication &app, const QString &out, const QString &only)
 {
     auto profile = devices::loadBenchProfile(QString::fromLatin1(devices::kDefaultProfilePath)).value();
     QJsonObject root = QJsonDocument::fromJson(profile.sourceJson).object();
@@ -72,21 +76,40 @@ int calibrationScreenshots(QApplication &app, const QString &out)
         std::printf("%s %s\n", saved ? "wrote" : "FAILED", qPrintable(file));
         return saved;
     };
-    auto *actuator = controller->openActuatorCalibration();
-    actuator->move(60, 40);
-    actuator->setMaxKPa(30.0);
-    actuator->findChild<QPushButton *>(QStringLiteral("startCalibration"))->click();
-    ok = waitFor([&] { return actuator->page() == ui::CalibrationWizard::Page::Result; }, 120000) && ok;
-    ok = shoot(actuator, "calibrate-actuator.png") && ok;
-    actuator->close();
-    QTest::qWait(300);
-    auto *tracker = controller->openTrackerCalibration();
-    tracker->move(60, 40);
-    tracker->setPoses(12);
-    tracker->findChild<QPushButton *>(QStringLiteral("startCalibration"))->click();
-    ok = waitFor([&] { return tracker->page() == ui::CalibrationWizard::Page::Result; }, 120000) && ok;
-    tracker->setPoseExcluded(4, true);
-    ok = shoot(tracker, "calibrate-tracker.png") && ok;
+    auto wanted = [&](const char *kind) { return only.isEmpty() || only == QLatin1String(kind); };
+    if (wanted("actuator")) {
+        auto *actuator = controller->openActuatorCalibration();
+        actuator->move(60, 40);
+        actuator->setMaxKPa(30.0);
+        actuator->findChild<QPushButton *>(QStringLiteral("startCalibration"))->click();
+        ok = waitFor([&] { return actuator->page() == ui::CalibrationWizard::Page::Result; }, 120000) && ok;
+        ok = shoot(actuator, "calibrate-actuator.png") && ok;
+        actuator->close();
+        QTest::qWait(300);
+    }
+    if (wanted("tracker")) {
+        auto *tracker = controller->openTrackerCalibration();
+        tracker->move(60, 40);
+        tracker->setPoses(12);
+        tracker->findChild<QPushButton *>(QStringLiteral("startCalibration"))->click();
+        ok = waitFor([&] { return tracker->page() == ui::CalibrationWizard::Page::Result; }, 120000) && ok;
+        tracker->setPoseExcluded(4, true);
+        ok = shoot(tracker, "calibrate-tracker.png") && ok;
+        tracker->close();
+        QTest::qWait(300);
+    }
+    if (wanted("torque")) {
+        auto *torque = controller->openTorqueCalibration();
+        torque->move(60, 40);
+        torque->setReference(ui::TorqueCaptureIntent::Reference::Simulated);
+        for (double nmm : {0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0}) {
+            torque->setFixtureNmm(nmm);
+            torque->capture();
+            ok = waitFor([&] { return !torque->captureActive(); }, 5000) && ok;
+        }
+        torque->pairsTable()->selectRow(4);
+        ok = shoot(torque, "calibrate-torque.png") && ok;
+    }
     return ok ? 0 : 1;
 }
 
@@ -104,7 +127,7 @@ int main(int argc, char **argv)
     app::registerLoopMetaTypes();
     ui::applyConsoleTheme(app);
     if (argc > 2 && QLatin1String(argv[2]) == QLatin1String("calibrate"))
-        return calibrationScreenshots(app, out);
+        return calibrationScreenshots(app, out, argc > 3 ? QString::fromLocal8Bit(argv[3]) : QString());
     ui::MainWindow window(ui::probeOpenGl());
     auto profile = devices::loadBenchProfile(QString::fromLatin1(devices::kDefaultProfilePath));
     auto controller = app::ConsoleController::create(profile.value(), 3, window).value();
