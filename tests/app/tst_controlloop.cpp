@@ -103,6 +103,68 @@ private slots:
         QVERIFY(last.measuredKPa.minCoeff() > 5.0);
     }
 
+    void torqueCaptureAveragesAHoldOfRawCountsAndTheReference()
+    {
+        ControlThread control(profile(), 4);
+        Received started(control.loop(), &ControlLoop::started);
+        control.start();
+        QTRY_COMPARE_WITH_TIMEOUT(started.count, 1, 5000);
+        ControlLoop *loop = control.loop();
+        auto request = [loop](bool fixture, double nmm) {
+            TorqueCaptureRequest r;
+            r.applyFixture = fixture;
+            r.fixtureNmm = nmm;
+            QMetaObject::invokeMethod(loop, [loop, r] { loop->captureTorqueHold(r); }, Qt::QueuedConnection);
+        };
+        auto ended = [loop](std::uint64_t id) {
+            const TorqueCapture c = loop->latestTorqueCapture();
+            return c.id == id && c.state != TorqueCapture::State::Capturing;
+        };
+
+        // A fixture torque beyond the bound is refused, and says so
+        request(true, kMaxFixtureTorqueNmm + 1.0);
+        QTRY_VERIFY_WITH_TIMEOUT(ended(1), 3000);
+        TorqueCapture c = loop->latestTorqueCapture();
+        QCOMPARE(c.state, TorqueCapture::State::Failed);
+        QVERIFY2(QString::fromStdString(c.failure).contains(QStringLiteral("within ±")), c.failure.c_str());
+
+        // The fixture at 3 N·mm: settled, then 0.5 s of the handle's counts (100 Hz) and the
+        // reference's readings (500 Hz), each averaged
+        QElapsedTimer clock;
+        clock.start();
+        request(true, 3.0);
+        QTRY_VERIFY_WITH_TIMEOUT(loop->latestTorqueCapture().id == 2, 3000);
+        request(true, 5.0); // while it runs: refused, and the capture under way goes on
+        QTRY_VERIFY_WITH_TIMEOUT(ended(2), 3000);
+        QVERIFY(clock.elapsed() >= qint64((kTorqueCaptureSettleS + kTorqueCaptureHoldS) * 1000) - 20);
+        c = loop->latestTorqueCapture();
+        QVERIFY2(c.state == TorqueCapture::State::Done, c.failure.c_str());
+        QVERIFY2(std::abs(c.referenceNmm - 3.0) < 0.02, qPrintable(QString::number(c.referenceNmm)));
+        QVERIFY(c.referenceSpreadNmm < 0.05);
+        QVERIFY2(c.referenceReadings >= 200 && c.referenceReadings <= 260, qPrintable(QString::number(c.referenceReadings)));
+        QVERIFY2(c.countsReadings >= 40 && c.countsReadings <= 55, qPrintable(QString::number(c.countsReadings)));
+        QVERIFY2(c.countsMean > 512.0 + 30.0 && c.countsMean < 512.0 + 60.0, qPrintable(QString::number(c.countsMean)));
+        QVERIFY(c.countsSpread < 2.0);
+        const double at3 = c.countsMean;
+
+        // A hold without setting the fixture: it still holds 3 N·mm
+        request(false, 0.0);
+        QTRY_VERIFY_WITH_TIMEOUT(ended(3), 3000);
+        c = loop->latestTorqueCapture();
+        QCOMPARE(c.state, TorqueCapture::State::Done);
+        QVERIFY(std::abs(c.countsMean - at3) < 1.0);
+        QVERIFY(std::abs(c.referenceNmm - 3.0) < 0.02);
+
+        // Out of the fixture: the handle at rest, and no reference
+        QMetaObject::invokeMethod(loop, &ControlLoop::releaseTorqueFixture, Qt::QueuedConnection);
+        request(false, 0.0);
+        QTRY_VERIFY_WITH_TIMEOUT(ended(4), 3000);
+        c = loop->latestTorqueCapture();
+        QCOMPARE(c.state, TorqueCapture::State::Done);
+        QVERIFY(std::isnan(c.referenceNmm));
+        QVERIFY2(std::abs(c.countsMean - 512.0) < 5.0, qPrintable(QString::number(c.countsMean)));
+    }
+
     void emergencyStopFromTheGuiThreadStopsEverything()
     {
         ControlThread control(profile(), 3);
