@@ -163,6 +163,15 @@ private slots:
         QCOMPARE(c.state, TorqueCapture::State::Done);
         QVERIFY(std::isnan(c.referenceNmm));
         QVERIFY2(std::abs(c.countsMean - 512.0) < 5.0, qPrintable(QString::number(c.countsMean)));
+
+        // While the anchor procedure has the handle, a capture is refused
+        QMetaObject::invokeMethod(loop, [loop] { loop->requestProcedure(ProcedureState::Ready); }, Qt::QueuedConnection);
+        QTRY_VERIFY_WITH_TIMEOUT(loop->latestSnapshot().procedureState == ProcedureState::Ready, 3000);
+        request(true, 2.0);
+        QTRY_VERIFY_WITH_TIMEOUT(ended(5), 3000);
+        c = loop->latestTorqueCapture();
+        QCOMPARE(c.state, TorqueCapture::State::Failed);
+        QVERIFY2(QString::fromStdString(c.failure).contains(QStringLiteral("anchor procedure")), c.failure.c_str());
     }
 
     void emergencyStopFromTheGuiThreadStopsEverything()
