@@ -1401,6 +1401,18 @@ RMS (%)</translation>
         <source>chamber 3</source>
         <translation>Kammer 3</translation>
     </message>
+    <message>
+        <source>chambers 2+3</source>
+        <translation>Kammern 2+3</translation>
+    </message>
+    <message>
+        <source>chambers 1+3</source>
+        <translation>Kammern 1+3</translation>
+    </message>
+    <message>
+        <source>chambers 1+2</source>
+        <translation>Kammern 1+2</translation>
+    </message>
 </context>
 <context>
     <name>coil::ui::TipMap</name>

@@ -1402,6 +1402,18 @@ EMERGENCIA</translation>
         <source>chamber 3</source>
         <translation>cámara 3</translation>
     </message>
+    <message>
+        <source>chambers 2+3</source>
+        <translation>cámaras 2+3</translation>
+    </message>
+    <message>
+        <source>chambers 1+3</source>
+        <translation>cámaras 1+3</translation>
+    </message>
+    <message>
+        <source>chambers 1+2</source>
+        <translation>cámaras 1+2</translation>
+    </message>
 </context>
 <context>
     <name>coil::ui::TipMap</name>

@@ -12,12 +12,19 @@ namespace coil::ui {
 
 namespace {
 
-const std::array<QColor, 4> kGroupColours{plot::kBlue, plot::kVermilion, plot::kGreen, plot::kPurple};
+constexpr int kGroups = 7; ///< all together, each alone, each pair (app/calibrationrun.h)
+const std::array<QColor, kGroups> kGroupColours{plot::kBlue,   plot::kVermilion, plot::kGreen, plot::kPurple,
+                                                plot::kOrange, plot::kSky,       Qt::black};
 
-/// The pressure a group sweeps: all together, their mean; chamber i alone, its own.
+/// The pressure a group sweeps: all together, their mean; chamber i alone, its own; a pair,
+/// the mean of the two (the third holds the bias).
 double sweptKPa(const BenchObservation &o)
 {
-    return o.group >= 1 && o.group <= 3 ? o.pressuresKPa(o.group - 1) : o.pressuresKPa.mean();
+    if (o.group >= 1 && o.group <= 3)
+        return o.pressuresKPa(o.group - 1);
+    if (o.group >= 4 && o.group <= 6)
+        return (o.pressuresKPa.sum() - o.pressuresKPa(o.group - 4)) / 2.0;
+    return o.pressuresKPa.mean();
 }
 
 } // namespace
@@ -42,10 +49,10 @@ void SweepPlot::setObservations(const std::vector<BenchObservation> &observation
 
 std::vector<std::vector<QPointF>> SweepPlot::points() const
 {
-    std::vector<std::vector<QPointF>> out(4);
-    std::array<const BenchObservation *, 4> first{};
+    std::vector<std::vector<QPointF>> out(kGroups);
+    std::array<const BenchObservation *, kGroups> first{};
     for (const BenchObservation &o : m_observations) {
-        if (o.group < 0 || o.group > 3)
+        if (o.group < 0 || o.group >= kGroups)
             continue;
         if (!first[o.group])
             first[o.group] = &o;
@@ -66,33 +73,44 @@ void SweepPlot::paintEvent(QPaintEvent *)
     for (const auto &g : groups)
         for (const QPointF &q : g)
             yMax = std::max(yMax, q.y());
+    // The legend, across the top, in as many rows as it takes.
+    const QString names[kGroups] = {tr("all chambers"), tr("chamber 1"),    tr("chamber 2"),   tr("chamber 3"),
+                                    tr("chambers 2+3"), tr("chambers 1+3"), tr("chambers 1+2")};
+    std::array<QPointF, kGroups> legendAt;
+    double x = 64.0, y = 14.0;
+    for (int g = 0; g < kGroups; ++g) {
+        const int w = p.fontMetrics().horizontalAdvance(names[g]);
+        if (x + w + 20 > width() - 14 && x > 64.0) {
+            x = 64.0;
+            y += 16.0;
+        }
+        legendAt[g] = QPointF(x, y);
+        x += w + 34;
+    }
     plot::Axes a;
-    a.frame = QRectF(rect()).adjusted(64, 30, -14, -42);
+    a.frame = QRectF(rect()).adjusted(64, y + 16, -14, -42);
     a.x1 = m_maxKPa;
     a.y1 = yMax;
     const double xStep = plot::roundOut(a.x0, a.x1, 6);
     const double yStep = plot::roundOut(a.y0, a.y1, 5);
     plot::drawAxes(p, a, xStep, yStep, tr("swept pressure (kPa)"), tr("tip displacement (mm)"));
 
-    // The legend, across the top.
-    const QString names[] = {tr("all chambers"), tr("chamber 1"), tr("chamber 2"), tr("chamber 3")};
     p.setRenderHint(QPainter::Antialiasing);
-    double x = a.frame.left();
-    for (int g = 0; g < 4; ++g) {
+    for (int g = 0; g < kGroups; ++g) {
+        const QPointF at = legendAt[g];
         p.setPen(QPen(kGroupColours[g], 1.4));
         p.setBrush(kGroupColours[g]);
-        p.drawEllipse(QPointF(x + 6, 14), 3.5, 3.5);
+        p.drawEllipse(at + QPointF(6, 0), 3.5, 3.5);
         p.setPen(Qt::black);
         const int w = p.fontMetrics().horizontalAdvance(names[g]);
-        p.drawText(QRectF(x + 14, 4, w + 4, 20), Qt::AlignLeft | Qt::AlignVCenter, names[g]);
-        x += w + 34;
+        p.drawText(QRectF(at.x() + 14, at.y() - 10, w + 4, 20), Qt::AlignLeft | Qt::AlignVCenter, names[g]);
     }
 
     p.save();
     p.setClipRect(a.frame.adjusted(-4, -4, 4, 4));
-    std::array<std::size_t, 4> seen{};
+    std::array<std::size_t, kGroups> seen{};
     for (const BenchObservation &o : m_observations) {
-        if (o.group < 0 || o.group > 3)
+        if (o.group < 0 || o.group >= kGroups)
             continue;
         const QPointF here = a.at(groups[o.group][seen[o.group]].x(), groups[o.group][seen[o.group]].y());
         if (seen[o.group] > 0) {
