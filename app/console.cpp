@@ -580,14 +580,7 @@ ui::ActuatorWizard *ConsoleController::openActuatorCalibration()
         r.maxKPa = maxKPa;
         startCalibration(r);
     });
-    connect(wizard, &ui::CalibrationWizard::saveRequested, this,
-            [this](const QString &path) { saveCalibration(CalibrationRequest::Kind::Actuator, path); });
-    connect(wizard, &ui::CalibrationWizard::cancelRequested, this, [loop = m_control.loop()] {
-        QMetaObject::invokeMethod(loop, &ControlLoop::cancelCalibration, Qt::QueuedConnection);
-    });
-    // The E-stop does not queue behind anything: a direct, thread-safe call.
-    connect(wizard, &ui::CalibrationWizard::emergencyStopRequested, this,
-            [loop = m_control.loop()] { loop->emergencyStop(); });
+    connectCalibrationWizard(wizard, CalibrationRequest::Kind::Actuator);
     wizard->show();
     return wizard;
 }
@@ -615,15 +608,21 @@ ui::TrackerWizard *ConsoleController::openTrackerCalibration()
             registerTrackerPoses();
         }
     });
+    connectCalibrationWizard(wizard, CalibrationRequest::Kind::Tracker);
+    wizard->show();
+    return wizard;
+}
+
+void ConsoleController::connectCalibrationWizard(ui::CalibrationWizard *wizard, CalibrationRequest::Kind kind)
+{
     connect(wizard, &ui::CalibrationWizard::saveRequested, this,
-            [this](const QString &path) { saveCalibration(CalibrationRequest::Kind::Tracker, path); });
+            [this, kind](const QString &path) { saveCalibration(kind, path); });
     connect(wizard, &ui::CalibrationWizard::cancelRequested, this, [loop = m_control.loop()] {
         QMetaObject::invokeMethod(loop, &ControlLoop::cancelCalibration, Qt::QueuedConnection);
     });
+    // The E-stop does not queue behind anything: a direct, thread-safe call.
     connect(wizard, &ui::CalibrationWizard::emergencyStopRequested, this,
             [loop = m_control.loop()] { loop->emergencyStop(); });
-    wizard->show();
-    return wizard;
 }
 
 ui::CalibrationWizard *ConsoleController::wizardFor(CalibrationRequest::Kind kind) const

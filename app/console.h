@@ -116,6 +116,8 @@ private:
     void report(Severity severity, const std::string &cause, const std::string &text);
     void startCalibration(const CalibrationRequest &request);
     void onCalibration(const CalibrationProgress &progress);
+    /// The save, cancel and E-stop intents every calibration wizard has.
+    void connectCalibrationWizard(ui::CalibrationWizard *wizard, CalibrationRequest::Kind kind);
     ui::CalibrationWizard *wizardFor(CalibrationRequest::Kind kind) const;
     void fitActuator(const CalibrationProgress &progress);
     /// The tracker's poses registered with the excluded ones left out, to the wizard.

@@ -17,6 +17,7 @@ add_library(coilpilot_core STATIC
     procedure.cpp procedure.h
     registration.cpp registration.h
     torquecalibration.cpp torquecalibration.h
+    csvfields.h
     torquepairs.cpp torquepairs.h
     tissue.cpp tissue.h
     torquefilter.cpp torquefilter.h

@@ -2,6 +2,7 @@
 #include "landmarkcsv.h"
 
 #include "closedspline.h"
+#include "csvfields.h"
 #include "format.h"
 
 #include <algorithm>
@@ -12,28 +13,6 @@
 namespace coil {
 
 namespace {
-
-std::string_view trimmed(std::string_view s)
-{
-    const auto first = s.find_first_not_of(" \t\r");
-    if (first == std::string_view::npos)
-        return {};
-    const auto last = s.find_last_not_of(" \t\r");
-    return s.substr(first, last - first + 1);
-}
-
-std::vector<std::string_view> splitFields(std::string_view line)
-{
-    std::vector<std::string_view> fields;
-    std::size_t start = 0;
-    while (true) {
-        const auto comma = line.find(',', start);
-        fields.push_back(trimmed(line.substr(start, comma - start)));
-        if (comma == std::string_view::npos)
-            return fields;
-        start = comma + 1;
-    }
-}
 
 bool parseDouble(std::string_view field, double &value)
 {
@@ -59,13 +38,13 @@ Result<std::vector<Eigen::Vector3d>> parseLandmarkCsv(std::string_view text, std
         auto end = text.find('\n', start);
         if (end == std::string_view::npos)
             end = text.size();
-        const std::string_view line = trimmed(text.substr(start, end - start));
+        const std::string_view line = trimmedField(text.substr(start, end - start));
         start = end + 1;
         ++lineNumber;
         if (line.empty() || line.front() == '#')
             continue;
 
-        const auto fields = splitFields(line);
+        const auto fields = csvFields(line);
         if (headerAllowed) {
             headerAllowed = false;
             // A line of names before the first point: no field of it is a number. A row

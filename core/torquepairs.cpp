@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "torquepairs.h"
 
+#include "csvfields.h"
 #include "format.h"
 
 #include <algorithm>
@@ -14,28 +15,6 @@
 namespace coil {
 
 namespace {
-
-std::string_view trimmed(std::string_view s)
-{
-    const auto first = s.find_first_not_of(" \t\r");
-    if (first == std::string_view::npos)
-        return {};
-    const auto last = s.find_last_not_of(" \t\r");
-    return s.substr(first, last - first + 1);
-}
-
-std::vector<std::string_view> splitFields(std::string_view line)
-{
-    std::vector<std::string_view> fields;
-    std::size_t start = 0;
-    while (true) {
-        const auto comma = line.find(',', start);
-        fields.push_back(trimmed(line.substr(start, comma - start)));
-        if (comma == std::string_view::npos)
-            return fields;
-        start = comma + 1;
-    }
-}
 
 enum class Parsed { Number, OutOfRange, NotANumber };
 
@@ -96,12 +75,12 @@ Result<std::vector<Row>> parseTwoColumns(std::string_view text, std::size_t maxR
         auto end = text.find('\n', start);
         if (end == std::string_view::npos)
             end = text.size();
-        const std::string_view line = trimmed(text.substr(start, end - start));
+        const std::string_view line = trimmedField(text.substr(start, end - start));
         start = end + 1;
         ++lineNumber;
         if (line.empty() || line.front() == '#')
             continue;
-        const auto fields = splitFields(line);
+        const auto fields = csvFields(line);
         if (headerAllowed) {
             headerAllowed = false;
             // A header is a line with no number in it; a row with a mistyped number is an

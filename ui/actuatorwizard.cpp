@@ -51,27 +51,10 @@ ActuatorWizard::ActuatorWizard(double ceilingKPa, double minKPa, double biasKPa,
     m_max->setSingleStep(1.0);
     m_max->setRange(std::min(minKPa, ceilingKPa), ceilingKPa);
     m_max->setValue(std::min(60.0, ceilingKPa));
-    m_maxLabel->setBuddy(m_max);
-    m_settingsText->setObjectName(QStringLiteral("settingsText"));
-    m_settingsText->setWordWrap(true);
     connect(m_max, &QDoubleSpinBox::valueChanged, this, [this] { updateSettingsText(); });
+    QWidget *settings = settingsPage(m_maxLabel, m_max, m_settingsText);
 
-    auto *settings = new QWidget(this);
-    auto *form = new QVBoxLayout(settings);
-    auto *row = new QHBoxLayout;
-    row->addWidget(m_maxLabel);
-    row->addWidget(m_max);
-    row->addStretch(1);
-    form->addLayout(row);
-    form->addWidget(m_settingsText);
-    form->addStretch(1);
-
-    m_summary->setObjectName(QStringLiteral("resultSummary"));
-    m_summary->setWordWrap(true);
-    m_summary->setTextInteractionFlags(Qt::TextSelectableByMouse);
-    m_table->setObjectName(QStringLiteral("figuresTable"));
-    m_table->verticalHeader()->setVisible(false);
-    m_table->setEditTriggers(QAbstractItemView::NoEditTriggers);
+    setUpResult(m_summary, m_table, QStringLiteral("figuresTable"));
     m_table->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
     m_table->horizontalHeader()->setSectionResizeMode(0, QHeaderView::ResizeToContents);
     m_table->horizontalHeader()->setSectionResizeMode(1, QHeaderView::ResizeToContents);

@@ -5,11 +5,13 @@
 #include <QEvent>
 #include <QFileDialog>
 #include <QHBoxLayout>
+#include <QHeaderView>
 #include <QKeyEvent>
 #include <QLabel>
 #include <QProgressBar>
 #include <QPushButton>
 #include <QStackedWidget>
+#include <QTableWidget>
 #include <QVBoxLayout>
 
 namespace coil::ui {
@@ -78,6 +80,33 @@ CalibrationWizard::CalibrationWizard(QWidget *parent)
     connect(m_again, &QPushButton::clicked, this, [this] { setPage(Page::Settings); });
     connect(m_save, &QPushButton::clicked, this, &CalibrationWizard::chooseFile);
     connect(m_close, &QPushButton::clicked, this, &QWidget::close);
+}
+
+QWidget *CalibrationWizard::settingsPage(QLabel *label, QWidget *field, QLabel *explanation)
+{
+    label->setBuddy(field);
+    explanation->setObjectName(QStringLiteral("settingsText"));
+    explanation->setWordWrap(true);
+    auto *settings = new QWidget(this);
+    auto *form = new QVBoxLayout(settings);
+    auto *row = new QHBoxLayout;
+    row->addWidget(label);
+    row->addWidget(field);
+    row->addStretch(1);
+    form->addLayout(row);
+    form->addWidget(explanation);
+    form->addStretch(1);
+    return settings;
+}
+
+void CalibrationWizard::setUpResult(QLabel *summary, QTableWidget *table, const QString &tableName)
+{
+    summary->setObjectName(QStringLiteral("resultSummary"));
+    summary->setWordWrap(true);
+    summary->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    table->setObjectName(tableName);
+    table->verticalHeader()->setVisible(false);
+    table->setEditTriggers(QAbstractItemView::NoEditTriggers);
 }
 
 void CalibrationWizard::setPages(QWidget *settings, QWidget *live, QWidget *result)

@@ -6,6 +6,7 @@
 #include <QDialog>
 
 class QLabel;
+class QTableWidget;
 class QProgressBar;
 class QPushButton;
 class QStackedWidget;
@@ -49,6 +50,10 @@ protected:
     /// Built by the subclass's constructor: its settings form, the run page's live plot, and
     /// the result page's content.
     void setPages(QWidget *settings, QWidget *live, QWidget *result);
+    /// A settings page: the setting's label and field on one row, the explanation below.
+    QWidget *settingsPage(QLabel *label, QWidget *field, QLabel *explanation);
+    /// The result page's summary (selectable, wrapped) and its read-only table.
+    static void setUpResult(QLabel *summary, QTableWidget *table, const QString &tableName);
     /// The Start button: the subclass emits its startRequested with its settings.
     virtual void start() = 0;
     /// Each progress, for the live plot.

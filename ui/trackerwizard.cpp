@@ -44,27 +44,10 @@ TrackerWizard::TrackerWizard(int minPoses, double poseMinKPa, double poseMaxKPa,
     m_poses->setObjectName(QStringLiteral("poses"));
     m_poses->setRange(minPoses, 200);
     m_poses->setValue(20);
-    m_posesLabel->setBuddy(m_poses);
-    m_settingsText->setObjectName(QStringLiteral("settingsText"));
-    m_settingsText->setWordWrap(true);
     connect(m_poses, &QSpinBox::valueChanged, this, [this] { updateSettingsText(); });
+    QWidget *settings = settingsPage(m_posesLabel, m_poses, m_settingsText);
 
-    auto *settings = new QWidget(this);
-    auto *form = new QVBoxLayout(settings);
-    auto *row = new QHBoxLayout;
-    row->addWidget(m_posesLabel);
-    row->addWidget(m_poses);
-    row->addStretch(1);
-    form->addLayout(row);
-    form->addWidget(m_settingsText);
-    form->addStretch(1);
-
-    m_summary->setObjectName(QStringLiteral("resultSummary"));
-    m_summary->setWordWrap(true);
-    m_summary->setTextInteractionFlags(Qt::TextSelectableByMouse);
-    m_table->setObjectName(QStringLiteral("posesTable"));
-    m_table->verticalHeader()->setVisible(false);
-    m_table->setEditTriggers(QAbstractItemView::NoEditTriggers);
+    setUpResult(m_summary, m_table, QStringLiteral("posesTable"));
     m_table->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
     // The console's dark palette leaves an unticked box all but invisible: draw its frame.
     m_table->setStyleSheet(QStringLiteral("QCheckBox::indicator { width: 12px; height: 12px; border: 1px solid #8a939e; "
