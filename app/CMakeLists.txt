@@ -3,6 +3,12 @@
 # can drive the same code; the executable is main() alone.
 add_library(coilpilot_app STATIC
     anchorprocedure.cpp anchorprocedure.h
+    benchcalibration.cpp benchcalibration.h
+    calibrateactuatorcommand.cpp calibrateactuatorcommand.h
+    calibratecommand.cpp calibratecommand.h
+    calibratetorquecommand.cpp calibratetorquecommand.h
+    calibratetrackercommand.cpp calibratetrackercommand.h
+    calibrationrun.cpp calibrationrun.h
     console.cpp console.h
     controlengine.cpp controlengine.h
     controlloop.cpp controlloop.h
@@ -22,8 +28,10 @@ add_library(coilpilot_app STATIC
     scriptedoperator.cpp scriptedoperator.h
     sessionjson.cpp sessionjson.h
     sessionrecorder.cpp sessionrecorder.h
+    simcalibration.cpp simcalibration.h
     simrun.cpp simrun.h
     tracecommand.cpp tracecommand.h
+    torquecalibrate.cpp torquecalibrate.h
     tracefigures.cpp tracefigures.h
 )
 target_include_directories(coilpilot_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 
+#include "benchcalibration.h"
 #include "controlloop.h"
 #include "landmarkfile.h"
 
@@ -8,10 +9,14 @@
 #include "core/kinematics.h"
 #include "core/result.h"
 #include "devices/benchprofile.h"
+#include "ui/actuatorwizard.h"
 #include "ui/devicesetupdialog.h"
 #include "ui/landmarkimportdialog.h"
 #include "ui/measuredialog.h"
+#include "ui/trackerwizard.h"
 #include "measurement.h"
+#include "torquecalibrate.h"
+#include "ui/torquewizard.h"
 
 #include <QObject>
 #include <QPointer>
@@ -78,6 +83,22 @@ public:
     /// a worker thread, for a second) and save as a new profile. The running bench is left
     /// as it is.
     ui::DeviceSetupDialog *openDeviceSetup();
+    /// File → Calibrate → Actuator… / Tracker…: the wizard (one of each at a time; not
+    /// modal). Start and Cancel go to the loop (queued), its progress comes back from the
+    /// mailbox; when a run is done the fit (calibrateActuator) or the registration
+    /// (registerTracker, again on each exclusion) runs here, in milliseconds. Save as…
+    /// writes a new profile (withActuatorConstants / withTrackerToBase) atomically, never
+    /// over the profile the console was started with.
+    ui::ActuatorWizard *openActuatorCalibration();
+    ui::TrackerWizard *openTrackerCalibration();
+    /// File → Calibrate → Torque…: the wizard (one at a time; not modal). Capture asks the
+    /// loop for a hold (ControlLoop::captureTorqueHold, queued; on the simulator with the
+    /// fixture set first), the reference typed or read from a file here (readReferenceHold);
+    /// the pairs are fitted here on every change (TorqueCalibration::fit, calibrateTorque:
+    /// the CLI's checks). Save as… writes through calibrateTorqueAndSave, as the CLI, never
+    /// over the profile the console was started with. Closing it takes the simulated handle
+    /// out of the fixture.
+    ui::TorqueWizard *openTorqueCalibration();
     /// File → Replay session: the session in a window of its own, beside the live console
     /// (whose E-stop and Esc stay live). A bad file is refused with a message naming it.
     ui::MainWindow *openReplay(const QString &path);
@@ -103,6 +124,19 @@ private:
     void acceptLandmarks(const QString &path, anatomy::LandmarkSet landmarks, const Eigen::Affine3d &ctToBase);
     void saveRegistration(const Eigen::Affine3d &ctToBase);
     void report(Severity severity, const std::string &cause, const std::string &text);
+    void startCalibration(const CalibrationRequest &request);
+    void onCalibration(const CalibrationProgress &progress);
+    /// The save, cancel and E-stop intents every calibration wizard has.
+    void connectCalibrationWizard(ui::CalibrationWizard *wizard, CalibrationRequest::Kind kind);
+    ui::CalibrationWizard *wizardFor(CalibrationRequest::Kind kind) const;
+    void fitActuator(const CalibrationProgress &progress);
+    /// The tracker's poses registered with the excluded ones left out, to the wizard.
+    void registerTrackerPoses();
+    void saveCalibration(CalibrationRequest::Kind kind, const QString &path);
+    void onTorqueCapture(const TorqueCapture &capture);
+    /// The captured pairs fitted at the wizard's degree, to the wizard.
+    void fitTorquePairs();
+    void saveTorqueCalibration(const QString &path);
 
     ui::MainWindow &m_window;
     SessionRecorder *m_recorder;
@@ -120,6 +154,25 @@ private:
     LoopSample m_lastSample; ///< the newest snapshot, for the session's anchors
     devices::IgtlServer *m_broadcast = nullptr;
     QPointer<ui::DeviceSetupDialog> m_deviceSetup;
+    devices::BenchProfile m_profile; ///< as the console was started: what a calibration starts from
+    QPointer<ui::ActuatorWizard> m_actuatorWizard;
+    QPointer<ui::TrackerWizard> m_trackerWizard;
+    CalibrationProgress m_calibration;        ///< the newest progress read
+    std::optional<CalibrationRequest::Kind> m_startedKind; ///< a start sent, its run not seen yet
+    std::uint64_t m_ownedRun = 0;             ///< the run a wizard started (0: none)
+    std::uint64_t m_fittedRun = 0;            ///< the run whose result was computed
+    std::vector<BenchObservation> m_calibrationHolds; ///< that run's holds
+    std::optional<ActuatorCalibration> m_actuatorResult;
+    std::optional<TrackerRegistration> m_trackerResult;
+    std::vector<bool> m_excludedPoses;
+    QPointer<ui::TorqueWizard> m_torqueWizard;
+    std::vector<ui::TorqueResultView::Pair> m_torquePairs; ///< captured, in order
+    int m_torqueDegree = TorqueCalibration::defaultDegree;
+    /// A capture asked for and not yet seen, with its reference when typed or from a file.
+    std::optional<ui::TorqueCaptureIntent> m_pendingCapture;
+    double m_pendingReferenceNmm = 0.0, m_pendingReferenceSpreadNmm = 0.0;
+    std::uint64_t m_torqueCaptureSeen = 0; ///< the newest capture id read
+    bool m_torqueCaptureAsked = false;     ///< a request sent, its capture not seen yet
 };
 
 } // namespace coil::app

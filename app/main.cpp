@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // coilpilot: the console, or a headless subcommand (DESIGN.md, Command line).
 
+#include "calibratecommand.h"
 #include "console.h"
 #include "fitcommand.h"
 #include "implantcommand.h"
@@ -24,6 +25,7 @@
 #include <QCoreApplication>
 #include <QDateTime>
 #include <QDir>
+#include <QGuiApplication>
 #include <QFile>
 #include <QFileInfo>
 #include <QHostAddress>
@@ -33,6 +35,7 @@
 
 #include <cstdio>
 #include <cstring>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -51,7 +54,13 @@ constexpr const char *kUsage =
     "       coilpilot measure IMAGE [--marker-mm M] [--targets T.json] [--calibration C.json]\n"
     "                         [--report R.json] [--overlay OUT.png] [--debug DIR]\n"
     "       coilpilot replay SESSION [--report R.json] [--csv DIR] [--sequence OUT.seq.nrrd|OUT.seq.mha]\n"
-    "       coilpilot probe PROFILE [--seconds S] [--report R.json]\n";
+    "       coilpilot probe PROFILE [--seconds S] [--report R.json]\n"
+    "       coilpilot calibrate actuator [--profile P] [--seed S] [--max-kpa K] [--session OUT]\n"
+    "                         [--report R.json] [--plot OUT.png|.svg] --out NEW.json\n"
+    "       coilpilot calibrate tracker [--profile P] [--seed S] [--poses N] [--session OUT]\n"
+    "                         [--report R.json] --out NEW.json\n"
+    "       coilpilot calibrate torque PAIRS.csv | COUNTS_LOG.csv REFERENCE_LOG.csv [--profile P] [--degree D]\n"
+    "                         [--report R.json] --out NEW.json\n";
 
 constexpr const char *kLanguageKey = "language";
 
@@ -271,6 +280,14 @@ int runConsole(int argc, char **argv)
 
 } // namespace
 
+/// Every message but QStandardPaths' XDG_RUNTIME_DIR warning, as Qt would print it.
+static void quietRuntimeDirWarning(QtMsgType type, const QMessageLogContext &context, const QString &message)
+{
+    if (message.startsWith(QLatin1String("QStandardPaths: XDG_RUNTIME_DIR not set")))
+        return;
+    std::fprintf(stderr, "%s\n", qPrintable(qFormatLogMessage(type, context, message)));
+}
+
 int main(int argc, char **argv)
 {
     using Command = int (*)(const QStringList &, QTextStream &, QTextStream &);
@@ -279,14 +296,31 @@ int main(int argc, char **argv)
                                     std::pair<const char *, Command>{"implant", coil::app::runImplantCommand},
                                     std::pair<const char *, Command>{"measure", coil::app::runMeasureCommand},
                                     std::pair<const char *, Command>{"replay", coil::app::runReplayCommand},
-                                    std::pair<const char *, Command>{"probe", coil::app::runProbeCommand}}) {
+                                    std::pair<const char *, Command>{"probe", coil::app::runProbeCommand},
+                                    std::pair<const char *, Command>{"calibrate", coil::app::runCalibrateCommand}}) {
         if (argc >= 2 && std::strcmp(argv[1], name) == 0) {
-            QCoreApplication app(argc, argv);
+            // Commands that draw figures paint with fonts, which needs a QGuiApplication; they
+            // need no display (the offscreen platform).
+            const bool paints = std::strcmp(name, "calibrate") == 0;
+            // The arguments as given: QGuiApplication takes its own (-session, -platform, …)
+            // out of argv, and --session is ours.
+            QStringList arguments;
+            for (int i = 2; i < argc; ++i)
+                arguments << QString::fromLocal8Bit(argv[i]);
+            if (paints && qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM"))
+                qputenv("QT_QPA_PLATFORM", "offscreen");
+            // Off a desktop session the platform plugin warns that XDG_RUNTIME_DIR is not set
+            // (and uses a private folder in /tmp): nothing a command's user needs to read.
+            const QtMessageHandler previous = paints ? qInstallMessageHandler(quietRuntimeDirWarning) : nullptr;
+            std::unique_ptr<QCoreApplication> application = paints ? std::make_unique<QGuiApplication>(argc, argv)
+                                                                   : std::make_unique<QCoreApplication>(argc, argv);
+            if (paints)
+                qInstallMessageHandler(previous);
             QCoreApplication::setApplicationName(QStringLiteral("CoilPilot"));
             QCoreApplication::setApplicationVersion(QStringLiteral(COILPILOT_VERSION));
             QTextStream out(stdout);
             QTextStream err(stderr);
-            return run(QCoreApplication::arguments().mid(2), out, err);
+            return run(arguments, out, err);
         }
     }
     if (argc >= 2 && (std::strcmp(argv[1], "--version") == 0 || std::strcmp(argv[1], "-v") == 0)) {
@@ -298,7 +332,7 @@ int main(int argc, char **argv)
         return 0;
     }
     if (argc >= 2 && argv[1][0] != '-') {
-        std::fprintf(stderr, "coilpilot: %s is not a command (fit, trace, implant, measure, replay, probe; see coilpilot --help)\n",
+        std::fprintf(stderr, "coilpilot: %s is not a command (fit, trace, implant, measure, replay, probe, calibrate; see coilpilot --help)\n",
                      coil::quote(argv[1], '\'').c_str());
         return 2;
     }

@@ -3,6 +3,7 @@
 add_library(coilpilot_core STATIC
     anchormedium.cpp anchormedium.h
     balloon.cpp balloon.h
+    benchfit.cpp benchfit.h
     closedspline.cpp closedspline.h
     deploymentmonitor.cpp deploymentmonitor.h
     dls.cpp dls.h
@@ -16,6 +17,8 @@ add_library(coilpilot_core STATIC
     procedure.cpp procedure.h
     registration.cpp registration.h
     torquecalibration.cpp torquecalibration.h
+    csvfields.h
+    torquepairs.cpp torquepairs.h
     tissue.cpp tissue.h
     torquefilter.cpp torquefilter.h
     workspace.cpp workspace.h

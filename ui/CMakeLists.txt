@@ -2,6 +2,11 @@
 # Widgets and the Qt3D scene: renders core value snapshots and emits intents; knows no
 # device and no thread.
 add_library(coilpilot_ui STATIC
+    actuatorplotview.cpp actuatorplotview.h
+    actuatorwizard.cpp actuatorwizard.h
+    calibrationplot.cpp calibrationplot.h
+    calibrationview.h
+    calibrationwizard.cpp calibrationwizard.h
     camerarig.cpp camerarig.h
     glprobe.cpp glprobe.h
     devicesetupdialog.cpp devicesetupdialog.h
@@ -10,7 +15,13 @@ add_library(coilpilot_ui STATIC
     measuredialog.cpp measuredialog.h
     messagelog.cpp messagelog.h
     replaybar.cpp replaybar.h
+    plotaxes.h
     stripchart.cpp stripchart.h
+    sweepplot.cpp sweepplot.h
+    torqueplot.cpp torqueplot.h
+    torquewizard.cpp torquewizard.h
+    tipmap.cpp tipmap.h
+    trackerwizard.cpp trackerwizard.h
     mainwindow.cpp mainwindow.h
     scenecontroller.cpp scenecontroller.h
     sceneview.cpp sceneview.h
@@ -22,5 +33,5 @@ add_library(CoilPilot::ui ALIAS coilpilot_ui)
 target_include_directories(coilpilot_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(coilpilot_ui
     PUBLIC CoilPilot::core coilpilot_landmarktext Qt6::Widgets Qt6::3DCore Qt6::3DRender
-    PRIVATE Qt6::3DExtras Qt6::3DLogic Qt6::Charts Qt6::Gui
+    PRIVATE Qt6::3DExtras Qt6::3DLogic Qt6::Charts Qt6::Gui Qt6::Svg
 )

@@ -68,3 +68,20 @@ add_executable(tst_trackerrates tst_trackerrates.cpp)
 target_link_libraries(tst_trackerrates PRIVATE coilpilot_app GTest::gtest_main)
 target_compile_definitions(tst_trackerrates PRIVATE COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(tst_trackerrates DISCOVERY_MODE PRE_TEST PROPERTIES LABELS unit TIMEOUT 120)
+
+# The bench calibrations on the simulator: runs, refusals and the issue's figures.
+add_executable(tst_calibration tst_calibration.cpp)
+target_link_libraries(tst_calibration PRIVATE coilpilot_app Qt6::Gui GTest::gtest_main)
+target_compile_definitions(tst_calibration PRIVATE COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    COILPILOT_EXECUTABLE="$<TARGET_FILE:coilpilot>")
+add_dependencies(tst_calibration coilpilot)
+gtest_discover_tests(tst_calibration DISCOVERY_MODE PRE_TEST PROPERTIES LABELS unit TIMEOUT 300)
+# calibrate torque end to end: pairs and logs from the simulated handle in its fixture.
+add_executable(tst_calibratetorque tst_calibratetorque.cpp)
+target_link_libraries(tst_calibratetorque PRIVATE CoilPilot::core CoilPilot::devices Qt6::Test)
+target_compile_definitions(tst_calibratetorque PRIVATE
+    COILPILOT_EXECUTABLE="$<TARGET_FILE:coilpilot>"
+    COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(tst_calibratetorque coilpilot)
+add_test(NAME app.calibratetorque COMMAND tst_calibratetorque)
+set_tests_properties(app.calibratetorque PROPERTIES LABELS unit)
