@@ -26,25 +26,13 @@ bool parseDouble(std::string_view field, double &value)
 
 Result<std::vector<Eigen::Vector3d>> parseLandmarkCsv(std::string_view text, std::size_t maxRows)
 {
-    // A spreadsheet's UTF-8 byte-order mark is not part of the first field.
-    if (text.substr(0, 3) == "\xEF\xBB\xBF")
-        text.remove_prefix(3);
     static constexpr const char *kAxis[3] = {"x", "y", "z"};
     std::vector<Eigen::Vector3d> points;
     bool headerAllowed = true;
-    std::size_t lineNumber = 0;
-    std::size_t start = 0;
-    while (start < text.size()) {
-        auto end = text.find('\n', start);
-        if (end == std::string_view::npos)
-            end = text.size();
-        const std::string_view line = trimmedField(text.substr(start, end - start));
-        start = end + 1;
-        ++lineNumber;
-        if (line.empty() || line.front() == '#')
-            continue;
-
-        const auto fields = csvFields(line);
+    CsvLines lines(text);
+    while (lines.next()) {
+        const std::size_t lineNumber = lines.lineNumber();
+        const auto &fields = lines.fields();
         if (headerAllowed) {
             headerAllowed = false;
             // A line of names before the first point: no field of it is a number. A row

@@ -63,24 +63,15 @@ Result<std::vector<Row>> parseTwoColumns(std::string_view text, std::size_t maxR
                                                                const Column &a, const Column &b,
                                                                const char *what)
 {
-    if (text.substr(0, 3) == "\xEF\xBB\xBF") // a spreadsheet's UTF-8 byte-order mark
-        text.remove_prefix(3);
     const Column columns[2] = {a, b};
     const std::string expected = std::string(a.name) + "," + b.name;
     std::vector<Row> rows;
     bool headerAllowed = true;
-    std::size_t lineNumber = 0;
-    std::size_t start = 0;
-    while (start < text.size()) {
-        auto end = text.find('\n', start);
-        if (end == std::string_view::npos)
-            end = text.size();
-        const std::string_view line = trimmedField(text.substr(start, end - start));
-        start = end + 1;
-        ++lineNumber;
-        if (line.empty() || line.front() == '#')
-            continue;
-        const auto fields = csvFields(line);
+    CsvLines lines(text);
+    while (lines.next()) {
+        const std::size_t lineNumber = lines.lineNumber();
+        const std::string_view line = lines.line();
+        const auto &fields = lines.fields();
         if (headerAllowed) {
             headerAllowed = false;
             // A header is a line with no number in it; a row with a mistyped number is an
