@@ -12,6 +12,7 @@
 
 #include "core/anatomy/meshreader.h"
 #include "core/files/outputbatch.h"
+#include "core/files/pathcheck.h"
 #include "core/format.h"
 #include "core/workspace.h"
 #include "ui/landmarkimportdialog.h"
@@ -554,14 +555,6 @@ ui::CalibrationProgressView progressView(const CalibrationProgress &p, const dev
     return v;
 }
 
-/// The file the console was started with, by any spelling of its path.
-bool sameFile(const QString &a, const QString &b)
-{
-    const QFileInfo x(a), y(b);
-    return x.absoluteFilePath() == y.absoluteFilePath()
-           || (x.exists() && y.exists() && x.canonicalFilePath() == y.canonicalFilePath());
-}
-
 } // namespace
 
 ui::ActuatorWizard *ConsoleController::openActuatorCalibration()
@@ -760,7 +753,7 @@ void ConsoleController::saveCalibration(CalibrationRequest::Kind kind, const QSt
         if (wizard)
             wizard->showSaveError(QString::fromStdString(why));
     };
-    if (sameFile(path, m_profileSource))
+    if (files::sameFile(QFile::encodeName(path).toStdString(), QFile::encodeName(m_profileSource).toStdString()))
         return fail(quote(path.toStdString())
                     + " is the profile the console was started with: save the calibration to a new file");
     const std::string target = path.toStdString();
@@ -923,7 +916,7 @@ void ConsoleController::saveTorqueCalibration(const QString &path)
         if (m_torqueWizard)
             m_torqueWizard->showSaveError(QString::fromStdString(why));
     };
-    if (sameFile(path, m_profileSource))
+    if (files::sameFile(QFile::encodeName(path).toStdString(), QFile::encodeName(m_profileSource).toStdString()))
         return fail(quote(path.toStdString())
                     + " is the profile the console was started with: save the calibration to a new file");
     std::vector<CalibrationPair> pairs;

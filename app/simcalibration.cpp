@@ -3,11 +3,12 @@
 
 #include "controlengine.h"
 
+#include "core/files/pathcheck.h"
 #include "core/format.h"
 
 #include <QCommandLineParser>
 #include <QElapsedTimer>
-#include <QFileInfo>
+#include <QFile>
 #include <QTextStream>
 
 #include <atomic>
@@ -115,10 +116,7 @@ Result<QString> newProfilePath(const QCommandLineParser &parser, const QCommandL
     if (!parser.isSet(out) || parser.value(out).isEmpty())
         return Error{"--out NEW.json is required: the calibrated profile is written there, never over the input"};
     const QString path = parser.value(out);
-    const QFileInfo target(path), source(profileSource);
-    const bool same = target.exists() && source.exists()
-                      && target.canonicalFilePath() == source.canonicalFilePath();
-    if (same || target.absoluteFilePath() == source.absoluteFilePath())
+    if (files::sameFile(QFile::encodeName(path).toStdString(), QFile::encodeName(profileSource).toStdString()))
         return Error{"--out " + quote(path.toStdString()) + " is the input profile: write the calibration to a new file"};
     return path;
 }

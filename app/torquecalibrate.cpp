@@ -5,6 +5,7 @@
 
 #include "core/anatomy/filebytes.h"
 #include "core/anchormedium.h"
+#include "core/files/pathcheck.h"
 #include "core/format.h"
 
 #include <QFile>
@@ -14,7 +15,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include <sys/stat.h>
 
 namespace coil::app {
 
@@ -36,13 +36,6 @@ QJsonObject figuresJson(const TorqueFitFigures &f)
     o.insert(QStringLiteral("meanAbsPercentError"),
              std::isfinite(f.meanAbsPercentError) ? QJsonValue(f.meanAbsPercentError) : QJsonValue());
     return o;
-}
-
-bool sameFile(const std::string &a, const std::string &b)
-{
-    struct stat sa {}, sb {};
-    return ::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0 && sa.st_dev == sb.st_dev
-           && sa.st_ino == sb.st_ino;
 }
 
 } // namespace
@@ -196,22 +189,22 @@ Result<std::unique_ptr<TorqueCalibrationOutputs>> TorqueCalibrationOutputs::prep
     if (outPath.isEmpty())
         return Error{"no output profile given (--out NEW.json): the input profile is never overwritten"};
     const std::string out = localPath(outPath);
-    if (!profilePath.startsWith(QLatin1Char(':')) && sameFile(out, localPath(profilePath)))
+    if (!profilePath.startsWith(QLatin1Char(':')) && files::sameFile(out, localPath(profilePath)))
         return Error{format("{}: is the input profile {}: write the calibrated profile to a new file",
                             outPath.toStdString(), profilePath.toStdString())};
     for (const QString &input : otherInputs)
-        if (sameFile(out, localPath(input)))
+        if (files::sameFile(out, localPath(input)))
             return Error{format("{}: is the input {}: write the calibrated profile to a new file",
                                 outPath.toStdString(), input.toStdString())};
     if (!reportPath.isEmpty()) {
         const std::string report = localPath(reportPath);
-        if (report == out || sameFile(report, out))
+        if (report == out || files::sameFile(report, out))
             return Error{format("{}: is both the report and the new profile", reportPath.toStdString())};
         QStringList inputs = otherInputs;
         if (!profilePath.startsWith(QLatin1Char(':')))
             inputs.prepend(profilePath);
         for (const QString &input : inputs)
-            if (sameFile(report, localPath(input)))
+            if (files::sameFile(report, localPath(input)))
                 return Error{format("{}: is the input {}: write the report to a new file", reportPath.toStdString(),
                                     input.toStdString())};
     }

@@ -63,4 +63,11 @@ Status checkReadableRegularFile(const std::string &path)
     return {};
 }
 
+bool sameFile(const std::string &a, const std::string &b)
+{
+    struct stat sa {}, sb {};
+    return ::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0 && sa.st_dev == sb.st_dev
+           && sa.st_ino == sb.st_ino;
+}
+
 } // namespace coil::files

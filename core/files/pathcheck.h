@@ -23,6 +23,10 @@ std::optional<std::string> whyNotReadableFile(const std::string &path);
 /// whyNotReadableFile as a Status: the error is "PATH: why".
 Status checkReadableRegularFile(const std::string &path);
 
+/// `a` and `b` name one existing file, however spelt: `./`, `..`, a symlink or a hard link
+/// (the same device and inode, by stat(2)). For refusing to write over an input.
+bool sameFile(const std::string &a, const std::string &b);
+
 /// Strerror-style words for `errnum` in lower case ("no space left on device",
 /// "read-only file system").
 std::string errorText(int errnum);
