@@ -23,6 +23,8 @@ add_compile_definitions(QT_NO_CAST_FROM_ASCII QT_NO_CAST_TO_ASCII QT_USE_QSTRING
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # Debian's OpenIGTLink 1.11 ships an old-style config (variables, no target): wrap it.
 find_package(OpenIGTLink REQUIRED)
+# The session reader walks long recordings through SQLite itself (the library under Qt's driver).
+find_package(SQLite3 REQUIRED)
 find_library(COILPILOT_OPENIGTLINK_LIBRARY OpenIGTLink HINTS ${OpenIGTLink_LIBRARY_DIRS} REQUIRED)
 add_library(OpenIGTLink::OpenIGTLink UNKNOWN IMPORTED)
 set_target_properties(OpenIGTLink::OpenIGTLink PROPERTIES IMPORTED_LOCATION "${COILPILOT_OPENIGTLINK_LIBRARY}"

@@ -1,36 +1,28 @@
 # SPDX-License-Identifier: BSD-3-Clause
-# The composition root. coilpilot_app holds what main() wires together, so that the tests
-# can drive the same code; the executable is main() alone.
+# The composition root. coilpilot_app holds the runtime main() wires together (the engine
+# and its thread, the recorder, the procedure, the replay, the console), so that the tests
+# can drive the same code; commands/ holds the command line, one file per command; the
+# executable is main() alone.
 add_library(coilpilot_app STATIC
     anchorprocedure.cpp anchorprocedure.h
     benchcalibration.cpp benchcalibration.h
-    calibrateactuatorcommand.cpp calibrateactuatorcommand.h
-    calibratecommand.cpp calibratecommand.h
-    calibratetorquecommand.cpp calibratetorquecommand.h
-    calibratetrackercommand.cpp calibratetrackercommand.h
     calibrationrun.cpp calibrationrun.h
     console.cpp console.h
     controlengine.cpp controlengine.h
     controlloop.cpp controlloop.h
-    fitcommand.cpp fitcommand.h
-    implantcommand.cpp implantcommand.h
+    experimentreport.cpp experimentreport.h
     landmarkfile.cpp landmarkfile.h
     loopdata.h
-    measurecommand.cpp measurecommand.h
     measurement.cpp measurement.h
     outputdevice.cpp outputdevice.h
-    optiontext.h
     probe.cpp probe.h
-    probecommand.cpp probecommand.h
-    replaycommand.cpp replaycommand.h
     replaycontroller.cpp replaycontroller.h
+    reportfigures.cpp reportfigures.h
     report.cpp report.h
     scriptedoperator.cpp scriptedoperator.h
     sessionjson.cpp sessionjson.h
+    sessionreport.cpp sessionreport.h
     sessionrecorder.cpp sessionrecorder.h
-    simcalibration.cpp simcalibration.h
-    simrun.cpp simrun.h
-    tracecommand.cpp tracecommand.h
     torquecalibrate.cpp torquecalibrate.h
     tracefigures.cpp tracefigures.h
 )
@@ -62,7 +54,9 @@ qt_add_resources(coilpilot_app "coilpilot_data"
           "${PROJECT_SOURCE_DIR}/resources/profiles/sim.json"
 )
 
+add_subdirectory(commands)
+
 qt_add_executable(coilpilot main.cpp)
 target_compile_definitions(coilpilot PRIVATE COILPILOT_VERSION="${PROJECT_VERSION}")
-target_link_libraries(coilpilot PRIVATE coilpilot_app CoilPilot::ui CoilPilot::devices Qt6::Widgets Qt6::Network)
+target_link_libraries(coilpilot PRIVATE coilpilot_commands coilpilot_app CoilPilot::ui CoilPilot::devices Qt6::Widgets Qt6::Network)
 install(TARGETS coilpilot RUNTIME DESTINATION bin)

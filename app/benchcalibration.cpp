@@ -6,6 +6,7 @@
 #include <QString>
 
 #include <algorithm>
+#include <cmath>
 
 namespace coil::app {
 
@@ -107,6 +108,63 @@ Result<QByteArray> withTrackerToBase(const QByteArray &profileJson, const Eigen:
 {
     return devices::withSections(profileJson,
                                  {{QStringLiteral("trackerToBase"), devices::rigidTransformJson(trackerToBase)}}, source);
+}
+
+Result<SessionCalibration> sessionCalibration(const devices::BenchProfile &profile, const std::string &holdsJson)
+{
+    auto recorded = holdsFromJson(holdsJson);
+    if (!recorded)
+        return Error{recorded.error()};
+    SessionCalibration out{std::move(recorded).value(), {}, {}, {}};
+    const std::vector<BenchObservation> &holds = out.recorded.holds;
+    if (out.recorded.kind == "actuator") {
+        auto fitted = calibrateActuator(profile, holds);
+        if (fitted)
+            out.actuator = std::move(fitted).value();
+        else
+            out.failure = fitted.error();
+    } else {
+        auto registered = registerTracker(profile.balloon, profile.geometry, profile.trackerToBase, holds);
+        if (registered)
+            out.tracker = std::move(registered).value();
+        else
+            out.failure = registered.error();
+    }
+    return out;
+}
+
+QJsonObject sessionCalibrationJson(const SessionCalibration &calibration)
+{
+    QJsonObject out{{QStringLiteral("kind"), QString::fromStdString(calibration.recorded.kind)},
+                    {QStringLiteral("holds"), qint64(calibration.recorded.holds.size())}};
+    if (!calibration.failure.empty())
+        out.insert(QStringLiteral("failure"), QString::fromStdString(calibration.failure));
+    if (const auto &a = calibration.actuator) {
+        QJsonArray residuals;
+        for (std::size_t k = 0; k < a->fit.residualsMm.size(); ++k)
+            residuals.append(std::isfinite(a->fit.residualsMm[k]) ? QJsonValue(a->fit.residualsMm[k]) : QJsonValue());
+        out.insert(QStringLiteral("stictionBelowKPa"), kStictionBelowKPa);
+        out.insert(QStringLiteral("before"), figuresJson(a->before, a->beforeFigures));
+        out.insert(QStringLiteral("after"), figuresJson(a->fit.constants, a->afterFigures));
+        out.insert(QStringLiteral("fitRmsMm"), a->fit.rmsMm);
+        out.insert(QStringLiteral("mountingOffsetMm"), a->mountingOffset.translationMm);
+        out.insert(QStringLiteral("mountingOffsetDeg"), a->mountingOffset.rotationDeg);
+        out.insert(QStringLiteral("residualMmPerHold"), residuals);
+    }
+    if (const auto &r = calibration.tracker) {
+        QJsonArray residuals, tre;
+        for (double v : r->residualsMm)
+            residuals.append(std::isfinite(v) ? QJsonValue(v) : QJsonValue());
+        for (double v : r->looTreMm)
+            tre.append(std::isfinite(v) ? QJsonValue(v) : QJsonValue());
+        out.insert(QStringLiteral("usedPoses"), r->usedPoses);
+        out.insert(QStringLiteral("freMm"), r->freMm);
+        out.insert(QStringLiteral("treMm"), r->treMm);
+        out.insert(QStringLiteral("trackerToBase"), devices::rigidTransformJson(r->trackerToBase));
+        out.insert(QStringLiteral("residualMmPerPose"), residuals);
+        out.insert(QStringLiteral("leaveOneOutTreMmPerPose"), tre);
+    }
+    return out;
 }
 
 } // namespace coil::app

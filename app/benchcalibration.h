@@ -4,6 +4,8 @@
 // What a bench calibration makes of its holds, for `coilpilot calibrate` and the console's
 // wizards alike: the fit, the figures before and after, the figure, and the new profile.
 
+#include "calibrationrun.h"
+
 #include "core/benchfit.h"
 #include "devices/benchprofile.h"
 #include "ui/calibrationplot.h"
@@ -11,6 +13,7 @@
 #include <QByteArray>
 #include <QJsonObject>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -52,5 +55,19 @@ Result<QByteArray> withActuatorConstants(const QByteArray &profileJson, const Ac
 /// `profileJson` with a new trackerToBase; nothing else changes.
 Result<QByteArray> withTrackerToBase(const QByteArray &profileJson, const Eigen::Isometry3d &trackerToBase,
                                      const std::string &source);
+
+/// A calibration as its session recorded it (CalibrationRun's "holds" event), worked out
+/// again against the session's profile: the same holds and profile give the same figures as
+/// the run that made it.
+struct SessionCalibration {
+    RecordedHolds recorded;
+    std::optional<ActuatorCalibration> actuator; ///< an actuator calibration whose fit converged
+    std::optional<TrackerRegistration> tracker;  ///< a tracker calibration that registered
+    std::string failure;                         ///< why neither, when the fit or registration refused
+};
+Result<SessionCalibration> sessionCalibration(const devices::BenchProfile &profile, const std::string &holdsJson);
+
+/// Its figures, as replay --report and report.json give them.
+QJsonObject sessionCalibrationJson(const SessionCalibration &calibration);
 
 } // namespace coil::app

@@ -5,6 +5,10 @@
 
 #include "core/format.h"
 
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -115,8 +119,9 @@ ClearedPlan clearOfTissue(const std::vector<PlannedHold> &plan, const devices::N
 }
 
 CalibrationRun::CalibrationRun(PlanMaker plan, const devices::BenchProfile &profile, HoldTiming timing,
-                               std::size_t enough)
+                               std::size_t enough, std::string kind)
     : m_makePlan(std::move(plan))
+    , m_kind(std::move(kind))
     , m_profile(profile)
     , m_timing(timing)
     , m_enough(enough)
@@ -157,7 +162,7 @@ void CalibrationRun::dropHold(ControlEngine &engine, const char *why)
                  m_plan.end());
     m_plan.erase(m_plan.begin() + std::ptrdiff_t(m_hold));
     if (m_hold >= m_plan.size()) {
-        m_phase = Phase::Done;
+        finish(engine);
         return;
     }
     startHold(engine);
@@ -197,10 +202,18 @@ void CalibrationRun::nextHold(ControlEngine &engine)
 {
     m_fromKPa = m_plan[m_hold].pressuresKPa;
     if (++m_hold >= m_plan.size() || (m_enough > 0 && m_observations.size() >= m_enough)) {
-        m_phase = Phase::Done;
+        finish(engine);
         return;
     }
     startHold(engine);
+}
+
+void CalibrationRun::finish(ControlEngine &engine)
+{
+    m_phase = Phase::Done;
+    if (!m_kind.empty())
+        engine.note({{}, "calibration", Severity::Info, "holds",
+                     format("{} calibration: {} holds", m_kind, m_observations.size()), holdsJson(m_kind, m_observations)});
 }
 
 void CalibrationRun::tick(ControlEngine &engine, Timestamp now)
@@ -355,7 +368,7 @@ void CalibrationRun::tick(ControlEngine &engine, Timestamp now)
 CalibrationSetup actuatorCalibrationSetup(double maxKPa)
 {
     return {[maxKPa](const SweptSurface &) { return actuatorSweepPlan(maxKPa, kCalibrationBiasKPa); },
-            HoldTiming::actuator(), 0};
+            HoldTiming::actuator(), 0, "actuator"};
 }
 
 CalibrationSetup trackerCalibrationSetup(const devices::BenchProfile &profile, int poses)
@@ -365,7 +378,84 @@ CalibrationSetup trackerCalibrationSetup(const devices::BenchProfile &profile, i
     return {[poses, maxKPa, clearMm, profile](const SweptSurface &tissue) {
                 return trackerPosePlan(poses + poses / 2, maxKPa, kCalibrationBiasKPa, profile, tissue, clearMm);
             },
-            HoldTiming::tracker(), std::size_t(poses)};
+            HoldTiming::tracker(), std::size_t(poses), "tracker"};
+}
+
+namespace {
+
+QJsonArray array3(const Eigen::Vector3d &v)
+{
+    return {v.x(), v.y(), v.z()};
+}
+
+bool vector3(const QJsonValue &value, Eigen::Vector3d &v)
+{
+    const QJsonArray a = value.toArray();
+    if (a.size() != 3)
+        return false;
+    for (int i = 0; i < 3; ++i) {
+        if (!a[i].isDouble() || !std::isfinite(a[i].toDouble()))
+            return false;
+        v[i] = a[i].toDouble();
+    }
+    return true;
+}
+
+} // namespace
+
+std::string holdsJson(const std::string &kind, const std::vector<BenchObservation> &holds)
+{
+    QJsonArray list;
+    for (const BenchObservation &o : holds) {
+        QJsonArray extreme; // per chamber: a chamber's extreme may be unrecorded (NaN) alone
+        for (int i = 0; i < 3; ++i)
+            extreme.append(std::isfinite(o.approachExtremeKPa[i]) ? QJsonValue(o.approachExtremeKPa[i]) : QJsonValue());
+        list.append(QJsonObject{{QStringLiteral("pressuresKPa"), array3(o.pressuresKPa)},
+                                {QStringLiteral("tipTrackerMm"), array3(o.tipTrackerMm)},
+                                {QStringLiteral("frames"), o.frames},
+                                {QStringLiteral("group"), o.group},
+                                {QStringLiteral("rising"), o.rising},
+                                {QStringLiteral("approachExtremeKPa"), extreme},
+                                {QStringLiteral("deflated"), o.deflated}});
+    }
+    const QJsonObject root{{QStringLiteral("kind"), QString::fromStdString(kind)}, {QStringLiteral("holds"), list}};
+    return QJsonDocument(root).toJson(QJsonDocument::Compact).toStdString();
+}
+
+Result<RecordedHolds> holdsFromJson(const std::string &json)
+{
+    QJsonParseError parseError{};
+    const QJsonDocument document = QJsonDocument::fromJson(QByteArray::fromStdString(json), &parseError);
+    if (parseError.error != QJsonParseError::NoError || !document.isObject())
+        return Error{"the calibration's holds are not a JSON object"};
+    const QJsonObject root = document.object();
+    RecordedHolds out;
+    out.kind = root.value(QLatin1String("kind")).toString().toStdString();
+    if (out.kind != "actuator" && out.kind != "tracker")
+        return Error{"the calibration's kind " + quote(out.kind) + " is not actuator or tracker"};
+    const QJsonArray list = root.value(QLatin1String("holds")).toArray();
+    for (qsizetype k = 0; k < list.size(); ++k) {
+        const QJsonObject h = list[k].toObject();
+        BenchObservation o;
+        const QJsonArray extreme = h.value(QLatin1String("approachExtremeKPa")).toArray();
+        bool ok = vector3(h.value(QLatin1String("pressuresKPa")), o.pressuresKPa)
+                  && vector3(h.value(QLatin1String("tipTrackerMm")), o.tipTrackerMm)
+                  && h.value(QLatin1String("frames")).isDouble() && h.value(QLatin1String("group")).isDouble()
+                  && h.value(QLatin1String("rising")).isBool() && h.value(QLatin1String("deflated")).isBool()
+                  && extreme.size() == 3;
+        for (int i = 0; ok && i < 3; ++i) {
+            ok = extreme[i].isNull() || (extreme[i].isDouble() && std::isfinite(extreme[i].toDouble()));
+            o.approachExtremeKPa[i] = extreme[i].isNull() ? std::numeric_limits<double>::quiet_NaN() : extreme[i].toDouble();
+        }
+        if (!ok)
+            return Error{format("the calibration's hold {} is not a complete record", k + 1)};
+        o.frames = h.value(QLatin1String("frames")).toInt();
+        o.group = h.value(QLatin1String("group")).toInt();
+        o.rising = h.value(QLatin1String("rising")).toBool();
+        o.deflated = h.value(QLatin1String("deflated")).toBool();
+        out.holds.push_back(o);
+    }
+    return out;
 }
 
 } // namespace coil::app

@@ -95,9 +95,11 @@ public:
     /// The plan is made once the tissue is known (the tracker's poses are chosen clear of it).
     using PlanMaker = std::function<std::vector<PlannedHold>(const SweptSurface &tissue)>;
     /// `enough`: the run is done once it has this many holds (0: the whole plan). A tracker
-    /// calibration plans spare poses, for those the tissue leaves out.
+    /// calibration plans spare poses, for those the tissue leaves out. A run with a `kind`
+    /// ("actuator", "tracker") notes its holds when it is done (a "calibration" event,
+    /// cause "holds", holdsJson()), so that its session alone gives its figures again.
     CalibrationRun(PlanMaker plan, const devices::BenchProfile &profile, HoldTiming timing = {},
-                   std::size_t enough = 0);
+                   std::size_t enough = 0, std::string kind = {});
 
     void tick(ControlEngine &engine, Timestamp now);
 
@@ -121,11 +123,13 @@ private:
     void fail(ControlEngine &engine, const std::string &why);
     void startHold(ControlEngine &engine);
     void nextHold(ControlEngine &engine);
+    void finish(ControlEngine &engine);
     /// Leaves out the hold in hand (and, in a sweep, the rest of its way up), saying why.
     void dropHold(ControlEngine &engine, const char *why);
     std::string holdName() const;
 
     PlanMaker m_makePlan;
+    std::string m_kind;
     std::vector<PlannedHold> m_plan;
     devices::BenchProfile m_profile;
     std::optional<devices::NominalModel> m_model; ///< once the plate has been watched
@@ -169,7 +173,19 @@ struct CalibrationSetup {
     CalibrationRun::PlanMaker plan;
     HoldTiming timing;
     std::size_t enough = 0; ///< 0: the whole plan
+    std::string kind;       ///< "actuator" or "tracker"
 };
+
+/// A calibration's holds as its session keeps them: {"kind": …, "holds": [{"pressuresKPa",
+/// "tipTrackerMm", "frames", "group", "rising", "approachExtremeKPa" (a chamber's null when
+/// not recorded), "deflated"}]}. Numbers are written to round-trip exactly.
+std::string holdsJson(const std::string &kind, const std::vector<BenchObservation> &holds);
+struct RecordedHolds {
+    std::string kind;
+    std::vector<BenchObservation> holds;
+};
+/// The holds back from holdsJson(); the error names what is wrong with them.
+Result<RecordedHolds> holdsFromJson(const std::string &json);
 
 /// The actuator calibration, as `coilpilot calibrate actuator` and File → Calibrate → Actuator
 /// run it: actuatorSweepPlan(maxKPa, kCalibrationBiasKPa), whatever the tissue (clearOfTissue

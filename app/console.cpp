@@ -5,6 +5,7 @@
 #include "devices/deviceregistry.h"
 #include "devices/igtl/igtlserver.h"
 
+#include "experimentreport.h"
 #include "replaycontroller.h"
 #include "report.h"
 #include "sessionjson.h"
@@ -146,6 +147,17 @@ ConsoleController::ConsoleController(const devices::BenchProfile &profile, std::
     connect(&window, &MainWindow::importLandmarksRequested, this, &ConsoleController::importLandmarks);
     connect(&window, &MainWindow::importAnatomyRequested, this, &ConsoleController::importAnatomy);
     connect(&window, &MainWindow::replaySessionRequested, this, &ConsoleController::openReplay);
+    // The report of the session so far: what is queued is written first.
+    window.setExportReportEnabled(m_recorder != nullptr);
+    connect(&window, &MainWindow::exportReportRequested, this, [this](const QString &folder) {
+        if (!m_recorder)
+            return;
+        if (Status s = m_recorder->flush(); !s) {
+            report(Severity::Warning, "report", "no report written: " + s.error());
+            return;
+        }
+        exportReportFromWindow(m_window, m_recorder->path(), folder);
+    });
     connect(&window, &MainWindow::deviceSetupRequested, this, [this] { openDeviceSetup(); });
     connect(&window, &MainWindow::actuatorCalibrationRequested, this, [this] { openActuatorCalibration(); });
     connect(&window, &MainWindow::trackerCalibrationRequested, this, [this] { openTrackerCalibration(); });

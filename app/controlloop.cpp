@@ -508,7 +508,7 @@ void ControlLoop::startCalibration(const CalibrationRequest &request)
         setup = trackerCalibrationSetup(m_profile, request.poses);
         what = format("tracker calibration: {} poses", request.poses);
     }
-    m_calibrationRun = std::make_unique<CalibrationRun>(setup.plan, m_profile, setup.timing, setup.enough);
+    m_calibrationRun = std::make_unique<CalibrationRun>(setup.plan, m_profile, setup.timing, setup.enough, setup.kind);
     const std::uint64_t id = m_calibrationState.id + 1;
     m_calibrationState = {};
     m_calibrationState.id = id;

@@ -1,17 +1,19 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // coilpilot: the console, or a headless subcommand (DESIGN.md, Command line).
 
-#include "calibratecommand.h"
 #include "console.h"
-#include "fitcommand.h"
-#include "implantcommand.h"
-#include "measurecommand.h"
-#include "optiontext.h"
-#include "probecommand.h"
-#include "replaycommand.h"
 #include "replaycontroller.h"
 #include "sessionrecorder.h"
-#include "tracecommand.h"
+
+#include "commands/calibratecommand.h"
+#include "commands/commandline.h"
+#include "commands/fitcommand.h"
+#include "commands/implantcommand.h"
+#include "commands/measurecommand.h"
+#include "commands/probecommand.h"
+#include "commands/replaycommand.h"
+#include "commands/reportcommand.h"
+#include "commands/tracecommand.h"
 
 #include "devices/benchprofile.h"
 #include "devices/igtl/igtlserver.h"
@@ -54,6 +56,7 @@ constexpr const char *kUsage =
     "       coilpilot measure IMAGE [--marker-mm M] [--targets T.json] [--calibration C.json]\n"
     "                         [--report R.json] [--overlay OUT.png] [--debug DIR]\n"
     "       coilpilot replay SESSION [--report R.json] [--csv DIR] [--sequence OUT.seq.nrrd|OUT.seq.mha]\n"
+    "       coilpilot report SESSION... [--out DIR] [--format html|pdf]\n"
     "       coilpilot probe PROFILE [--seconds S] [--report R.json]\n"
     "       coilpilot calibrate actuator [--profile P] [--seed S] [--max-kpa K] [--session OUT]\n"
     "                         [--report R.json] [--plot OUT.png|.svg] --out NEW.json\n"
@@ -218,20 +221,31 @@ int runConsole(int argc, char **argv)
     // over another. A recording that cannot start is refused before anything moves.
     std::unique_ptr<coil::app::SessionRecorder> recorder;
     if (!parser.isSet(noSessionOption)) {
+        const coil::devices::SessionInfo info = coil::app::sessionInfo(
+            profile.value(), parser.value(profileOption), "console", false, parser.value(seedOption).toULongLong(), 0.0);
         QString sessionPath = parser.value(sessionOption);
+        coil::Result<std::unique_ptr<coil::app::SessionRecorder>> started = coil::Error{};
         if (sessionPath.isEmpty()) {
             const QString folder = QStandardPaths::writableLocation(QStandardPaths::AppLocalDataLocation)
                                    + QStringLiteral("/sessions");
             QDir().mkpath(folder);
             const QString stem = folder + QStringLiteral("/")
                                  + QDateTime::currentDateTime().toString(QStringLiteral("yyyyMMdd-HHmmss"));
-            sessionPath = stem + QStringLiteral(".coilsession");
-            for (int n = 2; QFileInfo::exists(sessionPath); ++n) // two consoles started in one second
-                sessionPath = stem + QStringLiteral("-%1.coilsession").arg(n);
+            // Two consoles started in one second: the recorder takes a name by creating its
+            // file exclusively, so the one that finds its name taken tries the next.
+            started = coil::Error{stem.toStdString() + "*.coilsession: no free name (100 taken this second)"};
+            for (int n = 1; n <= 100; ++n) {
+                sessionPath = n == 1 ? stem + QStringLiteral(".coilsession")
+                                     : stem + QStringLiteral("-%1.coilsession").arg(n);
+                if (QFileInfo::exists(sessionPath))
+                    continue;
+                started = coil::app::SessionRecorder::start(sessionPath, info);
+                if (started || !QFileInfo::exists(sessionPath))
+                    break;
+            }
+        } else {
+            started = coil::app::SessionRecorder::start(sessionPath, info);
         }
-        auto started = coil::app::SessionRecorder::start(
-            sessionPath, coil::app::sessionInfo(profile.value(), parser.value(profileOption), "console", false,
-                                                parser.value(seedOption).toULongLong(), 0.0));
         if (!started) {
             std::fprintf(stderr, "coilpilot: %s\n", started.error().c_str());
             return 2;
@@ -296,12 +310,13 @@ int main(int argc, char **argv)
                                     std::pair<const char *, Command>{"implant", coil::app::runImplantCommand},
                                     std::pair<const char *, Command>{"measure", coil::app::runMeasureCommand},
                                     std::pair<const char *, Command>{"replay", coil::app::runReplayCommand},
+                                    std::pair<const char *, Command>{"report", coil::app::runReportCommand},
                                     std::pair<const char *, Command>{"probe", coil::app::runProbeCommand},
                                     std::pair<const char *, Command>{"calibrate", coil::app::runCalibrateCommand}}) {
         if (argc >= 2 && std::strcmp(argv[1], name) == 0) {
             // Commands that draw figures paint with fonts, which needs a QGuiApplication; they
             // need no display (the offscreen platform).
-            const bool paints = std::strcmp(name, "calibrate") == 0;
+            const bool paints = std::strcmp(name, "calibrate") == 0 || std::strcmp(name, "report") == 0;
             // The arguments as given: QGuiApplication takes its own (-session, -platform, …)
             // out of argv, and --session is ours.
             QStringList arguments;
@@ -332,7 +347,7 @@ int main(int argc, char **argv)
         return 0;
     }
     if (argc >= 2 && argv[1][0] != '-') {
-        std::fprintf(stderr, "coilpilot: %s is not a command (fit, trace, implant, measure, replay, probe, calibrate; see coilpilot --help)\n",
+        std::fprintf(stderr, "coilpilot: %s is not a command (fit, trace, implant, measure, replay, report, probe, calibrate; see coilpilot --help)\n",
                      coil::quote(argv[1], '\'').c_str());
         return 2;
     }

@@ -2,6 +2,7 @@
 #include "replaycontroller.h"
 
 #include "console.h"
+#include "experimentreport.h"
 #include "sessionjson.h"
 
 #include "devices/benchprofile.h"
@@ -84,6 +85,9 @@ ReplayController::ReplayController(std::unique_ptr<devices::SessionReader> sessi
     connect(m_bar, &ui::ReplayBar::speedChanged, this, &ReplayController::setSpeed);
     m_timer.setInterval(kFrameMs);
     connect(&m_timer, &QTimer::timeout, this, &ReplayController::frame);
+    window.setExportReportEnabled(true);
+    connect(&window, &ui::MainWindow::exportReportRequested, this,
+            [this](const QString &folder) { exportReportFromWindow(m_window, m_session->path(), folder); });
 }
 
 void ReplayController::play(bool on)

@@ -33,4 +33,4 @@ add_library(coilpilot_devices STATIC
 )
 add_library(CoilPilot::devices ALIAS coilpilot_devices)
 target_include_directories(coilpilot_devices PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(coilpilot_devices PUBLIC CoilPilot::core Qt6::Core PRIVATE CoilPilot::files Qt6::Sql Qt6::SerialPort Qt6::Network Qt6::Bluetooth OpenIGTLink::OpenIGTLink)
+target_link_libraries(coilpilot_devices PUBLIC CoilPilot::core Qt6::Core PRIVATE CoilPilot::files Qt6::Sql SQLite::SQLite3 Qt6::SerialPort Qt6::Network Qt6::Bluetooth OpenIGTLink::OpenIGTLink)

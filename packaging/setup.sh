@@ -21,7 +21,7 @@ packages=(
     build-essential cmake ninja-build ccache pkg-config
     qt6-base-dev qt6-3d-dev qt6-charts-dev qt6-serialport-dev qt6-connectivity-dev
     qt6-tools-dev qt6-tools-dev-tools qt6-l10n-tools qt6-qpa-plugins libqt6opengl6-dev
-    libqt6sql6-sqlite qt6-svg-dev qt6-translations-l10n libeigen3-dev libopencv-dev libvtk9-dev
+    libqt6sql6-sqlite libsqlite3-dev qt6-svg-dev qt6-translations-l10n libeigen3-dev libopencv-dev libvtk9-dev
     libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev
     libopenigtlink-dev openigtlink-examples
     xvfb xauth libgl1-mesa-dri fonts-dejavu-core desktop-file-utils file

@@ -1108,6 +1108,18 @@ RMS (%)</translation>
         <source>Capture the handle&apos;s counts against a reference torque and fit the counts-to-torque calibration</source>
         <translation>Die Zählwerte des Griffs gegen ein Referenzdrehmoment aufnehmen und die Kalibrierung von Zählwerten zu Drehmoment anpassen</translation>
     </message>
+    <message>
+        <source>Export report into</source>
+        <translation>Bericht exportieren nach</translation>
+    </message>
+    <message>
+        <source>&amp;Export report…</source>
+        <translation>Be&amp;richt exportieren…</translation>
+    </message>
+    <message>
+        <source>A page of the session&apos;s figures (HTML, PNG, SVG and JSON) in a folder of its own</source>
+        <translation>Eine Seite mit den Abbildungen der Sitzung (HTML, PNG, SVG und JSON) in einem eigenen Ordner</translation>
+    </message>
 </context>
 <context>
     <name>coil::ui::MeasureDialog</name>

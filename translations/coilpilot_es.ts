@@ -1109,6 +1109,18 @@ EMERGENCIA</translation>
         <source>Capture the handle&apos;s counts against a reference torque and fit the counts-to-torque calibration</source>
         <translation>Capturar las cuentas del mango frente a un par de referencia y ajustar la calibración de cuentas a par</translation>
     </message>
+    <message>
+        <source>Export report into</source>
+        <translation>Exportar el informe en</translation>
+    </message>
+    <message>
+        <source>&amp;Export report…</source>
+        <translation>&amp;Exportar informe…</translation>
+    </message>
+    <message>
+        <source>A page of the session&apos;s figures (HTML, PNG, SVG and JSON) in a folder of its own</source>
+        <translation>Una página con las figuras de la sesión (HTML, PNG, SVG y JSON) en una carpeta propia</translation>
+    </message>
 </context>
 <context>
     <name>coil::ui::MeasureDialog</name>

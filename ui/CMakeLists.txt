@@ -10,6 +10,7 @@ add_library(coilpilot_ui STATIC
     camerarig.cpp camerarig.h
     glprobe.cpp glprobe.h
     devicesetupdialog.cpp devicesetupdialog.h
+    figure.cpp figure.h figurestyle.h
     landmarkimportdialog.cpp landmarkimportdialog.h
     language.cpp language.h
     measuredialog.cpp measuredialog.h

@@ -1,212 +1,120 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "calibrationplot.h"
 
-#include <QBuffer>
-#include <QImage>
-#include <QPainter>
-#include <QPainterPath>
-#include <QSvgGenerator>
+#include "figure.h"
+#include "figurestyle.h"
 
 #include <algorithm>
-#include <cmath>
 
 namespace coil::ui {
 
 namespace {
 
-// Okabe–Ito: told apart with every common colour-vision deficiency.
-const QColor kRising(0x00, 0x72, 0xB2);  // blue
-const QColor kFalling(0xE6, 0x9F, 0x00); // orange
-const QColor kBefore(0x99, 0x99, 0x99);  // grey
-const QColor kAfter(0xD5, 0x5E, 0x00);   // vermilion
-const QColor kBand(0xF0, 0xE4, 0x42, 60); // yellow, faint
-
 constexpr int kWidth = 1500;
 constexpr int kHeight = 520;
+constexpr int kModelSamples = 200; // per curve, over 0..maxKPa
+constexpr double kLinePx = 2.2; // the models' lines; the markers are 3× this across
 
-/// A tick step of 1, 2 or 5 × 10^k giving about `count` ticks over `span`.
-double niceStep(double span, int count)
+QColor bandColour()
 {
-    const double raw = span / std::max(count, 1);
-    const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
-    for (double m : {1.0, 2.0, 5.0, 10.0})
-        if (raw <= m * magnitude)
-            return m * magnitude;
-    return 10.0 * magnitude;
+    QColor c = style::kYellow;
+    c.setAlpha(60); // faint, over the grid and the points
+    return c;
 }
 
-void drawPanel(QPainter &p, const QRectF &area, int chamber, const ChamberPanel &panel, const ActuatorPlot &plot)
+figure::Series measured(const ChamberPanel &chamber, bool rising)
 {
-    const QRectF frame = area.adjusted(62, 34, -12, -46);
-    double yMax = 1.0;
-    for (const auto &m : panel.measured)
-        yMax = std::max(yMax, m.displacementMm);
-    for (double kPa = 0.0; kPa <= plot.maxKPa; kPa += plot.maxKPa / 50.0) {
-        if (panel.before)
-            yMax = std::max(yMax, panel.before(kPa));
-        if (panel.after)
-            yMax = std::max(yMax, panel.after(kPa));
-    }
-    const double yStep = niceStep(yMax, 6);
-    yMax = std::ceil(yMax / yStep) * yStep;
-    const double xStep = niceStep(plot.maxKPa, 6);
-    const double xMax = std::ceil(plot.maxKPa / xStep) * xStep;
-    auto at = [&](double kPa, double mm) {
-        return QPointF(frame.left() + frame.width() * kPa / xMax, frame.bottom() - frame.height() * mm / yMax);
-    };
+    figure::Series s;
+    s.kind = figure::Series::Kind::Points;
+    s.colour = rising ? style::kBlue : style::kOrange;
+    s.widthPx = kLinePx;
+    for (const DisplacementPoint &m : chamber.measured)
+        if (m.rising == rising)
+            s.points.emplace_back(m.pressureKPa, m.displacementMm);
+    return s;
+}
 
-    p.fillRect(QRectF(at(0.0, yMax), at(std::min(plot.stictionBelowKPa, xMax), 0.0)), kBand);
-    QFont font = p.font();
-    font.setPixelSize(13);
-    p.setFont(font);
-    p.setPen(QPen(QColor(0xDD, 0xDD, 0xDD), 1.0));
-    for (double x = 0.0; x <= xMax + 1e-9; x += xStep)
-        p.drawLine(at(x, 0.0), at(x, yMax));
-    for (double y = 0.0; y <= yMax + 1e-9; y += yStep)
-        p.drawLine(at(0.0, y), at(xMax, y));
-    p.setPen(QPen(Qt::black, 1.2));
-    p.drawRect(frame);
-    for (double x = 0.0; x <= xMax + 1e-9; x += xStep)
-        p.drawText(QRectF(at(x, 0.0) + QPointF(-30, 4), QSizeF(60, 18)), Qt::AlignHCenter | Qt::AlignTop,
-                   QString::number(x, 'g', 4));
-    for (double y = 0.0; y <= yMax + 1e-9; y += yStep)
-        p.drawText(QRectF(at(0.0, y) + QPointF(-58, -9), QSizeF(52, 18)), Qt::AlignRight | Qt::AlignVCenter,
-                   QString::number(y, 'g', 4));
-    p.drawText(QRectF(frame.left(), frame.bottom() + 22, frame.width(), 20), Qt::AlignHCenter,
-               QStringLiteral("chamber %1 pressure (kPa)").arg(chamber + 1));
-    p.save();
-    p.translate(area.left() + 14, frame.center().y());
-    p.rotate(-90);
-    p.drawText(QRectF(-frame.height() / 2, -10, frame.height(), 20), Qt::AlignHCenter,
-               QStringLiteral("displacement (mm)"));
-    p.restore();
-    font.setBold(true);
-    p.setFont(font);
-    p.drawText(QRectF(frame.left(), area.top() + 8, frame.width(), 20), Qt::AlignHCenter,
-               QStringLiteral("Chamber %1").arg(chamber + 1));
-    font.setBold(false);
-    p.setFont(font);
-
-    p.save();
-    p.setClipRect(frame);
-    p.setRenderHint(QPainter::Antialiasing);
-    auto curve = [&](const std::function<double(double)> &f, const QColor &colour, Qt::PenStyle style) {
-        if (!f)
-            return;
-        QPainterPath path;
-        for (int i = 0; i <= 200; ++i) {
-            const double kPa = plot.maxKPa * i / 200.0;
-            i == 0 ? path.moveTo(at(kPa, f(kPa))) : path.lineTo(at(kPa, f(kPa)));
+figure::Series model(const std::function<double(double)> &displacementMm, double maxKPa,
+                     const QColor &colour, bool dashed)
+{
+    figure::Series s;
+    s.colour = colour;
+    s.dashed = dashed;
+    s.widthPx = kLinePx;
+    if (displacementMm)
+        for (int i = 0; i <= kModelSamples; ++i) {
+            const double kPa = maxKPa * i / kModelSamples;
+            s.points.emplace_back(kPa, displacementMm(kPa));
         }
-        p.setPen(QPen(colour, 2.2, style));
-        p.setBrush(Qt::NoBrush);
-        p.drawPath(path);
-    };
-    curve(panel.before, kBefore, Qt::DashLine);
-    curve(panel.after, kAfter, Qt::SolidLine);
-    for (const auto &m : panel.measured) {
-        const QColor colour = m.rising ? kRising : kFalling;
-        p.setPen(QPen(colour, 1.4));
-        p.setBrush(m.rising ? QBrush(colour) : QBrush(Qt::white));
-        p.drawEllipse(at(m.pressureKPa, m.displacementMm), 3.4, 3.4);
-    }
-    p.restore();
+    return s;
 }
 
-void drawLegend(QPainter &p, const QRectF &area)
+figure::Panel chamberPanel(int chamber, const ActuatorPlot &plot)
 {
-    struct Entry {
-        QString text;
-        QColor colour;
-        bool point;
-        bool filled;
-        Qt::PenStyle style;
-    };
-    const Entry entries[] = {
-        {QStringLiteral("measured, rising"), kRising, true, true, Qt::SolidLine},
-        {QStringLiteral("measured, falling"), kFalling, true, false, Qt::SolidLine},
-        {QStringLiteral("model before"), kBefore, false, false, Qt::DashLine},
-        {QStringLiteral("model after"), kAfter, false, false, Qt::SolidLine},
-        {QStringLiteral("stiction band"), kBand, false, false, Qt::NoPen},
-    };
-    QFont font = p.font();
-    font.setPixelSize(13);
-    p.setFont(font);
-    double x = area.left();
-    for (const Entry &e : entries) {
-        const QPointF mid(x + 14, area.center().y());
-        p.setRenderHint(QPainter::Antialiasing);
-        if (e.point) {
-            p.setPen(QPen(e.colour, 1.4));
-            p.setBrush(e.filled ? QBrush(e.colour) : QBrush(Qt::white));
-            p.drawEllipse(mid, 3.4, 3.4);
-        } else if (e.style == Qt::NoPen) {
-            p.fillRect(QRectF(mid - QPointF(12, 7), QSizeF(24, 14)), e.colour);
-        } else {
-            p.setPen(QPen(e.colour, 2.2, e.style));
-            p.drawLine(mid - QPointF(12, 0), mid + QPointF(12, 0));
-        }
-        p.setPen(Qt::black);
-        const QRectF text(x + 32, area.top(), 170, area.height());
-        p.drawText(text, Qt::AlignLeft | Qt::AlignVCenter, e.text);
-        x += 34 + p.fontMetrics().horizontalAdvance(e.text) + 24;
-    }
-}
-
-void draw(QPainter &p, const ActuatorPlot &plot)
-{
-    p.fillRect(QRect(0, 0, kWidth, kHeight), Qt::white);
-    QFont font(QStringLiteral("DejaVu Sans"));
-    font.setPixelSize(15);
-    font.setBold(true);
-    p.setFont(font);
-    p.setPen(Qt::black);
-    p.drawText(QRectF(0, 6, kWidth, 22), Qt::AlignHCenter, plot.title);
-    font.setBold(false);
-    p.setFont(font);
-    const double panelWidth = kWidth / 3.0;
-    for (int i = 0; i < 3; ++i)
-        drawPanel(p, QRectF(i * panelWidth, 26, panelWidth, kHeight - 70), i, plot.chambers[i], plot);
-    drawLegend(p, QRectF(70, kHeight - 38, kWidth - 80, 30));
+    const ChamberPanel &c = plot.chambers[std::size_t(chamber)];
+    figure::Panel panel;
+    panel.title = QStringLiteral("Chamber %1").arg(chamber + 1);
+    panel.xTitle = QStringLiteral("pressure (kPa)");
+    panel.yTitle = QStringLiteral("tip displacement (mm)");
+    panel.series
+        = { measured(c, true), measured(c, false), model(c.before, plot.maxKPa, style::kGrey, true),
+            model(c.after, plot.maxKPa, style::kVermilion, false) };
+    panel.spans.push_back({ 0.0, plot.stictionBelowKPa, QStringLiteral("stiction"), bandColour() });
+    panel.xMin = 0.0;
+    // Displacement from the deflated length: the axis starts at 0 unless something dips below.
+    double lowest = 0.0;
+    for (const figure::Series &s : panel.series)
+        for (const QPointF &p : s.points)
+            lowest = std::min(lowest, p.y());
+    if (lowest >= 0.0)
+        panel.yMin = 0.0;
+    return panel;
 }
 
 } // namespace
 
+figure::Figure actuatorPlotFigure(const ActuatorPlot &plot)
+{
+    figure::Figure fig;
+    fig.name = QStringLiteral("actuator-calibration");
+    fig.title = plot.title;
+    fig.size = QSize(kWidth, kHeight);
+    fig.columns = 3;
+    for (int i = 0; i < 3; ++i)
+        fig.panels.push_back(chamberPanel(i, plot));
+    // One legend, in the first panel, says it for all three. The band gets an entry of its
+    // own (a series with no points, drawn as a broad stroke of its colour): "stiction" rarely
+    // fits inside a band a few kPa wide.
+    std::vector<figure::Series> &first = fig.panels.front().series;
+    first[0].label = QStringLiteral("measured, rising");
+    first[1].label = QStringLiteral("measured, falling");
+    first[2].label = QStringLiteral("model before");
+    first[3].label = QStringLiteral("model after");
+    figure::Series band;
+    band.label = QStringLiteral("stiction band");
+    band.colour = bandColour();
+    band.widthPx = 10.0;
+    first.push_back(band);
+    return fig;
+}
+
 QSize actuatorPlotSize()
 {
-    return {kWidth, kHeight};
+    return { kWidth, kHeight };
 }
 
 void paintActuatorPlot(QPainter &painter, const ActuatorPlot &plot)
 {
-    draw(painter, plot);
+    figure::paint(painter, actuatorPlotFigure(plot));
 }
 
 Result<QByteArray> renderActuatorPlot(const ActuatorPlot &plot, const QString &format)
 {
-    QByteArray bytes;
-    QBuffer buffer(&bytes);
-    buffer.open(QIODevice::WriteOnly);
-    if (format == QLatin1String("svg")) {
-        QSvgGenerator svg;
-        svg.setOutputDevice(&buffer);
-        svg.setSize(QSize(kWidth, kHeight));
-        svg.setViewBox(QRect(0, 0, kWidth, kHeight));
-        svg.setTitle(plot.title);
-        QPainter painter(&svg);
-        draw(painter, plot);
-        painter.end();
-        return bytes;
-    }
-    if (format != QLatin1String("png"))
-        return Error{"a plot is .png or .svg, not ." + format.toStdString()};
-    QImage image(kWidth, kHeight, QImage::Format_RGB32);
-    QPainter painter(&image);
-    draw(painter, plot);
-    painter.end();
-    if (!image.save(&buffer, "PNG"))
-        return Error{"the plot could not be encoded as PNG"};
-    return bytes;
+    if (format == QLatin1String("svg"))
+        return figure::svg(actuatorPlotFigure(plot));
+    if (format == QLatin1String("png"))
+        return figure::png(actuatorPlotFigure(plot));
+    return Error { "a plot is .png or .svg, not ." + format.toStdString() };
 }
 
 } // namespace coil::ui

@@ -7,6 +7,7 @@
 // (the offscreen platform will do).
 
 #include "core/result.h"
+#include "figure.h"
 
 #include <QByteArray>
 #include <QSize>
@@ -38,6 +39,9 @@ struct ActuatorPlot {
     double stictionBelowKPa = 5.0;
     QString title;
 };
+
+/// The figure itself (ui/figure.h), for a report's page.
+figure::Figure actuatorPlotFigure(const ActuatorPlot &plot);
 
 /// The figure's size in the painter's units (pixels of the PNG).
 QSize actuatorPlotSize();

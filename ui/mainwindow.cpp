@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "mainwindow.h"
 
+#include "figurestyle.h"
 #include "language.h"
 #include "messagelog.h"
 #include "scenecontroller.h"
@@ -302,6 +303,13 @@ void MainWindow::buildMenus()
     });
     m_replaySession->setObjectName(QStringLiteral("replaySession"));
     m_replaySession->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_O));
+    m_exportReport = m_fileMenu->addAction(QString(), this, [this] {
+        const QString folder = QFileDialog::getExistingDirectory(this, tr("Export report into"));
+        if (!folder.isEmpty())
+            emit exportReportRequested(folder);
+    });
+    m_exportReport->setObjectName(QStringLiteral("exportReport"));
+    m_exportReport->setEnabled(false);
     m_fileMenu->addSeparator();
     m_quit = m_fileMenu->addAction(QString(), this, &QWidget::close);
     m_quit->setShortcut(QKeySequence::Quit);
@@ -388,6 +396,8 @@ void MainWindow::retranslate()
     m_calibrateTorque->setToolTip(tr("Capture the handle's counts against a reference torque and fit the "
                                      "counts-to-torque calibration"));
     m_replaySession->setText(tr("&Replay session…"));
+    m_exportReport->setText(tr("&Export report…"));
+    m_exportReport->setToolTip(tr("A page of the session's figures (HTML, PNG, SVG and JSON) in a folder of its own"));
     m_quit->setText(tr("&Quit"));
     m_controlMenu->setTitle(tr("&Control"));
     m_vent->setText(tr("&Vent chambers"));
@@ -572,19 +582,20 @@ void MainWindow::buildDocks()
     m_devicesDock = dock("devicesDock", m_devices, Qt::RightDockWidgetArea);
 
     // The series' names and units come from retranslate().
-    m_pressureChart = new StripChart({{QColor(0xe5, 0x48, 0x48), true},
-                                      {QColor(0x4c, 0xd1, 0x5c), true},
-                                      {QColor(0x4a, 0x9d, 0xf0), true},
-                                      {QColor(0xe5, 0x48, 0x48), false},
-                                      {QColor(0x4c, 0xd1, 0x5c), false},
-                                      {QColor(0x4a, 0x9d, 0xf0), false}},
+    // The report's figures' colours (ui/figurestyle.h): each chamber keeps its colour.
+    m_pressureChart = new StripChart({{style::chamberColour(0), true},
+                                      {style::chamberColour(1), true},
+                                      {style::chamberColour(2), true},
+                                      {style::chamberColour(0), false},
+                                      {style::chamberColour(1), false},
+                                      {style::chamberColour(2), false}},
                                      0.0, 100.0, 15.0, this);
     m_pressureChart->setObjectName(QStringLiteral("pressureChart"));
-    m_errorChart = new StripChart({{QColor(0x2e, 0xc4, 0xd6), false}}, 0.0, 2.0, 15.0, this);
+    m_errorChart = new StripChart({{style::kError, false}}, 0.0, 2.0, 15.0, this);
     m_errorChart->setObjectName(QStringLiteral("errorChart"));
-    m_torqueChart = new StripChart({{QColor(0xf2, 0xb1, 0x34), false},
-                                    {QColor(0x9a, 0xa4, 0xb1), true},
-                                    {QColor(0xd9, 0x5d, 0xc8), true}},
+    m_torqueChart = new StripChart({{style::kTorque, false},
+                                    {style::kGrey, true},
+                                    {style::kContact, true}},
                                    0.0, 5.0, 15.0, this);
     m_torqueChart->setObjectName(QStringLiteral("torqueChart"));
     m_pressureDock = dock("pressureDock", m_pressureChart, Qt::BottomDockWidgetArea);
@@ -1089,6 +1100,11 @@ void MainWindow::updateModeIndicator()
                                        : tr("MANUAL CONTACT — arrows: across the tool · PgUp/PgDn: along it · "
                                             "+/−: step · Esc: E-STOP"));
     m_estopBanner->setVisible(m_mode == LoopMode::EStop);
+}
+
+void MainWindow::setExportReportEnabled(bool enabled)
+{
+    m_exportReport->setEnabled(enabled);
 }
 
 void MainWindow::setReplayMode(QWidget *bar, const QString &session)

@@ -76,6 +76,8 @@ public:
     /// left to the live console (two application-wide Esc shortcuts would cancel out).
     void setReplayMode(QWidget *bar, const QString &session);
     bool isReplay() const { return m_replay; }
+    /// File → Export report is offered (a session to report, no report being made).
+    void setExportReportEnabled(bool enabled);
     /// The session time jumped (a replay was scrubbed): the message log and the tip's trail
     /// start afresh, and the next snapshot is drawn whatever its time.
     void timeJumped();
@@ -133,6 +135,8 @@ signals:
     void torqueCalibrationRequested();
     /// File → Replay session: the operator chose a session file.
     void replaySessionRequested(const QString &path);
+    /// File → Export report: the operator chose the folder the report's own folder goes in.
+    void exportReportRequested(const QString &folder);
     /// View → Language: the application now speaks `code` (the app keeps the choice).
     void languageChanged(const QString &code);
 
@@ -231,6 +235,7 @@ private:
     QAction *m_calibrateTracker;
     QAction *m_calibrateTorque;
     QAction *m_replaySession;
+    QAction *m_exportReport;
     QAction *m_quit;
     QAction *m_frontView;
     QAction *m_topView;

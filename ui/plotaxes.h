@@ -4,6 +4,8 @@
 // What the calibration wizards' small plots share: nice tick steps and a framed pair of axes
 // with their titles and units, drawn with QPainter on white (as ui/calibrationplot.cpp).
 
+#include "figurestyle.h"
+
 #include <QColor>
 #include <QPainter>
 #include <QRectF>
@@ -14,14 +16,14 @@
 
 namespace coil::ui::plot {
 
-// Okabe–Ito: told apart with every common colour-vision deficiency.
-inline const QColor kBlue(0x00, 0x72, 0xB2);
-inline const QColor kOrange(0xE6, 0x9F, 0x00);
-inline const QColor kVermilion(0xD5, 0x5E, 0x00);
-inline const QColor kGreen(0x00, 0x9E, 0x73);
-inline const QColor kPurple(0xCC, 0x79, 0xA7);
-inline const QColor kSky(0x56, 0xB4, 0xE9);
-inline const QColor kGrey(0x99, 0x99, 0x99);
+// The figures' one palette (ui/figurestyle.h).
+inline const QColor kBlue = style::kBlue;
+inline const QColor kOrange = style::kOrange;
+inline const QColor kVermilion = style::kVermilion;
+inline const QColor kGreen = style::kGreen;
+inline const QColor kPurple = style::kPurple;
+inline const QColor kSky = style::kSky;
+inline const QColor kGrey = style::kGrey;
 
 /// A tick step of 1, 2 or 5 × 10^k giving about `count` ticks over `span`.
 inline double niceStep(double span, int count)

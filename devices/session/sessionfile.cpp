@@ -11,15 +11,24 @@
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QSqlDatabase>
+#include <QSqlDriver>
 #include <QSqlError>
 #include <QSqlQuery>
 #include <QSqlRecord>
 #include <QUrl>
 #include <QVariant>
 
+#include <sqlite3.h>
+
+#include <algorithm>
 #include <atomic>
-#include <string_view>
+#include <cerrno>
 #include <map>
+#include <memory>
+#include <string_view>
+
+#include <fcntl.h>
+#include <unistd.h>
 
 namespace coil::devices {
 
@@ -207,6 +216,18 @@ Result<std::unique_ptr<SessionWriter>> SessionWriter::create(const QString &path
         return Error{name + ": cannot create: the folder " + folder.filePath().toStdString() + " does not exist"};
     if (!QSqlDatabase::isDriverAvailable(QStringLiteral("QSQLITE")))
         return Error{name + ": Qt's SQLite driver is not installed (Debian: libqt6sql6-sqlite)"};
+    // The name is taken by creating the file, exclusively: of two recorders that both found
+    // it free (two consoles started in one second), one gets it and the other is told. An
+    // empty file is a new database to SQLite.
+    const QByteArray native = QFile::encodeName(path);
+    const int fd = ::open(native.constData(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+    if (fd < 0) {
+        const int errnum = errno;
+        if (errnum == EEXIST)
+            return Error{name + ": already exists; a session is never written over another (choose a new name)"};
+        return Error{name + ": cannot create: " + files::errorText(errnum)};
+    }
+    ::close(fd);
     auto made = build(path, info);
     if (!made) {
         // Nothing half-made is left: the file (a full disk leaves it empty or cut short) and
@@ -702,8 +723,22 @@ void readSampleRow(const QSqlQuery &q, TickRecord &r)
 
 Status SessionReader::check()
 {
+    return quickCheck(QStringLiteral("PRAGMA quick_check"));
+}
+
+Status SessionReader::checkAllButSamples()
+{
+    for (const char *table : kTables)
+        if (std::string_view(table) != "samples")
+            if (Status s = quickCheck(QStringLiteral("PRAGMA quick_check(%1)").arg(QLatin1String(table))); !s)
+                return s;
+    return {};
+}
+
+Status SessionReader::quickCheck(const QString &pragma)
+{
     QSqlQuery q(QSqlDatabase::database(m_connection, false));
-    if (!q.exec(QStringLiteral("PRAGMA quick_check")))
+    if (!q.exec(pragma))
         return fail(sqlError(q.lastError()));
     std::string problems;
     while (q.next()) {
@@ -783,6 +818,57 @@ Status SessionReader::forEachSample(const std::function<bool(const LoopSample &,
     }
     if (q.lastError().isValid())
         return fail(sqlError(q.lastError()));
+    return {};
+}
+
+Status SessionReader::forEachSample(const std::vector<std::string> &columns,
+                                    const std::function<bool(const LoopSample &, const std::optional<GroundTruth> &)> &visit)
+{
+    std::vector<const Column *> chosen;
+    QString select = QStringLiteral("SELECT t");
+    for (const std::string &name : columns) {
+        const auto &all = sampleColumns();
+        const auto found = std::find_if(all.begin(), all.end(), [&](const Column &c) { return name == c.name; });
+        // The plate's orientation is set from its four columns together (readSampleRow).
+        if (found == all.end() || name.rfind("plate_q", 0) == 0)
+            return fail("the samples table has no column " + quote(name) + " to read alone");
+        chosen.push_back(&*found);
+        select += QStringLiteral(", ") + QLatin1String(found->name);
+    }
+    select += QStringLiteral(" FROM samples ORDER BY t");
+    // Through SQLite itself on the connection Qt opened: QtSql's row cache costs as much as
+    // SQLite's own work, and an hour is 3.6 million rows.
+    const QVariant handle = QSqlDatabase::database(m_connection, false).driver()->handle();
+    if (!handle.isValid() || qstrcmp(handle.typeName(), "sqlite3*") != 0)
+        return fail("Qt's SQLite driver gives no handle to read through");
+    sqlite3 *db = *static_cast<sqlite3 *const *>(handle.constData());
+    sqlite3_stmt *statement = nullptr;
+    const QByteArray sql = select.toUtf8();
+    if (sqlite3_prepare_v2(db, sql.constData(), int(sql.size()), &statement, nullptr) != SQLITE_OK)
+        return fail(sqlite3_errmsg(db));
+    const std::unique_ptr<sqlite3_stmt, int (*)(sqlite3_stmt *)> finalize(statement, sqlite3_finalize);
+    TickRecord r;
+    int step = SQLITE_ROW;
+    while ((step = sqlite3_step(statement)) == SQLITE_ROW) {
+        r.sample.time = Timestamp(sqlite3_column_int64(statement, 0));
+        for (std::size_t i = 0; i < chosen.size(); ++i) {
+            const int column = int(i) + 1;
+            switch (sqlite3_column_type(statement, column)) {
+            case SQLITE_INTEGER: chosen[i]->set(r, QVariant(qlonglong(sqlite3_column_int64(statement, column)))); break;
+            case SQLITE_FLOAT: chosen[i]->set(r, QVariant(sqlite3_column_double(statement, column))); break;
+            case SQLITE_TEXT:
+                chosen[i]->set(r, QVariant(QString::fromUtf8(reinterpret_cast<const char *>(sqlite3_column_text(statement, column)),
+                                                             sqlite3_column_bytes(statement, column))));
+                break;
+            default: chosen[i]->set(r, QVariant()); break;
+            }
+        }
+        if (!visit(r.sample, r.truth))
+            return {};
+        r.truth.reset();
+    }
+    if (step != SQLITE_DONE)
+        return fail(sqlite3_errmsg(db));
     return {};
 }
 

@@ -109,12 +109,21 @@ public:
 
     /// SQLite's own check of the whole file (reads every page: seconds for a long session).
     Status check();
+    /// The same check of every table but the samples, for a reader that walks every sample
+    /// anyway (a damaged page of them fails the walk): half the time over an hour.
+    Status checkAllButSamples();
 
     /// The newest sample at or before `t` (the first one before the first), with its
     /// ground truth when the bench was simulated.
     Result<TickRecord> sampleAt(Timestamp t);
     /// Every sample in order; `visit` returns false to stop. The error names the file.
     Status forEachSample(const std::function<bool(const LoopSample &, const std::optional<GroundTruth> &)> &visit);
+    /// The same with only the named columns of the samples table read (devices/README.md,
+    /// "Session files"); every other field keeps its default, the plate's shapes too. A walk
+    /// that needs a third of the columns takes well under half the time over a long session.
+    /// A name that is not a column is an error.
+    Status forEachSample(const std::vector<std::string> &columns,
+                         const std::function<bool(const LoopSample &, const std::optional<GroundTruth> &)> &visit);
 
     // The device streams, for the replay devices.
     /// The telemetry the loop had at `t`; none before the first frame.
@@ -139,6 +148,7 @@ public:
 private:
     SessionReader(QString path, QString connection);
     Error fail(const std::string &what) const;
+    Status quickCheck(const QString &pragma);
     /// Runs a prepared query and decodes its first row; none when it has no row.
     template <typename T, typename Decode>
     Result<std::optional<T>> first(QSqlQuery &q, Decode decode) const;

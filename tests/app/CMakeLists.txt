@@ -71,7 +71,7 @@ gtest_discover_tests(tst_trackerrates DISCOVERY_MODE PRE_TEST PROPERTIES LABELS 
 
 # The bench calibrations on the simulator: runs, refusals and the issue's figures.
 add_executable(tst_calibration tst_calibration.cpp)
-target_link_libraries(tst_calibration PRIVATE coilpilot_app Qt6::Gui GTest::gtest_main)
+target_link_libraries(tst_calibration PRIVATE coilpilot_commands coilpilot_app Qt6::Gui GTest::gtest_main)
 target_compile_definitions(tst_calibration PRIVATE COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     COILPILOT_EXECUTABLE="$<TARGET_FILE:coilpilot>")
 add_dependencies(tst_calibration coilpilot)
@@ -85,3 +85,13 @@ target_compile_definitions(tst_calibratetorque PRIVATE
 add_dependencies(tst_calibratetorque coilpilot)
 add_test(NAME app.calibratetorque COMMAND tst_calibratetorque)
 set_tests_properties(app.calibratetorque PROPERTIES LABELS unit)
+
+# coilpilot report end to end: trace, implant, calibration and measurement sessions, several
+# sessions compared, the PDF, and damaged or foreign sessions refused.
+add_executable(tst_report tst_report.cpp)
+target_link_libraries(tst_report PRIVATE CoilPilot::devices Qt6::Gui Qt6::Svg Qt6::Sql GTest::gtest)
+target_compile_definitions(tst_report PRIVATE COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    COILPILOT_EXECUTABLE="$<TARGET_FILE:coilpilot>")
+add_dependencies(tst_report coilpilot)
+gtest_discover_tests(tst_report DISCOVERY_MODE PRE_TEST
+    PROPERTIES LABELS integration TIMEOUT 300 ENVIRONMENT "QT_QPA_PLATFORM=offscreen")

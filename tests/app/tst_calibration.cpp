@@ -6,7 +6,7 @@
 #include "app/calibrationrun.h"
 #include "app/controlengine.h"
 #include "app/landmarkfile.h"
-#include "app/simcalibration.h"
+#include "app/commands/simcalibration.h"
 #include "clirun.h"
 
 #include "core/closedspline.h"

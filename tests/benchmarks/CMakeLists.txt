@@ -24,3 +24,7 @@ vtk_module_autoinit(TARGETS bench_anatomy MODULES VTK::IOXML VTK::FiltersSources
 
 add_executable(bench_session bench_session.cpp)
 target_link_libraries(bench_session PRIVATE coilpilot_app CoilPilot::devices benchmark::benchmark)
+
+add_executable(bench_report bench_report.cpp)
+target_link_libraries(bench_report PRIVATE coilpilot_commands coilpilot_app CoilPilot::devices Qt6::Gui benchmark::benchmark)
+target_compile_definitions(bench_report PRIVATE COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -17,7 +17,9 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
+#include <thread>
 
 #include <sys/stat.h>
 #include <unistd.h>
@@ -222,6 +224,45 @@ TEST(SessionFile, ReplayDevicesGiveBackTheRecordingAndFailWhenTheRecordedDeviceF
     tracker.poll(milliseconds(80));
     EXPECT_EQ(tracker.state(), DeviceState::Fault);
     EXPECT_NE(tracker.faultReason().find("cable pulled"), std::string::npos) << tracker.faultReason();
+}
+
+TEST(SessionFile, OfWritersRacingForOneNameExactlyOneGetsIt)
+{
+    // Two consoles started in the same second both found the default name free; the one
+    // that lost used to open the winner's database and fail half-way ("table meta already
+    // exists"). Now the name is taken by creating the file exclusively.
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("race.coilsession"));
+    constexpr int writers = 8;
+    std::atomic<int> ready = 0;
+    std::atomic<int> won = 0;
+    std::vector<std::string> errors(writers);
+    std::vector<std::thread> threads;
+    for (int i = 0; i < writers; ++i)
+        threads.emplace_back([&, i] {
+            ++ready;
+            while (ready < writers) {
+            }
+            auto w = SessionWriter::create(path, info());
+            if (w) {
+                ++won;
+                std::vector<TickRecord> batch{tick(0), tick(1)};
+                EXPECT_TRUE(w.value()->append(batch, {}));
+            } else {
+                errors[i] = w.error();
+            }
+        });
+    for (std::thread &t : threads)
+        t.join();
+    EXPECT_EQ(won, 1);
+    for (const std::string &e : errors) {
+        if (!e.empty()) {
+            EXPECT_NE(e.find("already exists"), std::string::npos) << e;
+        }
+    }
+    auto reader = SessionReader::open(path);
+    ASSERT_TRUE(reader) << reader.error();
+    EXPECT_EQ(reader.value()->info().command, "trace");
 }
 
 TEST(SessionFile, NeverWritesOverAnotherSession)

@@ -85,3 +85,8 @@ target_link_libraries(tst_torquewizard PRIVATE coilpilot_app CoilPilot::ui CoilP
 add_test(NAME ui.torquewizard COMMAND tst_torquewizard)
 set_tests_properties(ui.torquewizard PROPERTIES LABELS gui TIMEOUT 120 ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
                      ENVIRONMENT_MODIFICATION "DISPLAY=unset:")
+
+add_executable(tst_figure tst_figure.cpp)
+target_link_libraries(tst_figure PRIVATE CoilPilot::ui Qt6::Svg Qt6::Test)
+add_test(NAME ui.figure COMMAND tst_figure)
+set_tests_properties(ui.figure PROPERTIES LABELS unit TIMEOUT 120 ENVIRONMENT "QT_QPA_PLATFORM=offscreen")

@@ -3,6 +3,7 @@
 // QT_QPA_PLATFORM=offscreen, where there is no OpenGL: driven by actions and key events
 // as an operator would.
 #include "app/console.h"
+#include "app/sessionrecorder.h"
 #include "devices/benchprofile.h"
 #include "ui/camerarig.h"
 #include "ui/glprobe.h"
@@ -15,7 +16,11 @@
 #include <QAction>
 #include <QLabel>
 #include <QPushButton>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QSignalSpy>
+#include <QTemporaryDir>
 #include <QtTest>
 
 #include <cmath>
@@ -239,6 +244,46 @@ private slots:
         QCOMPARE(model.rowCount(), ui::MessageLogModel::kMaxRows);
         QCOMPARE(model.data(model.index(0, ui::MessageLogModel::TextColumn)).toString(), QStringLiteral("message 20"));
         QCOMPARE(model.data(model.index(0, ui::MessageLogModel::TimeColumn)).toString(), QStringLiteral("00:00.020"));
+    }
+
+    void exportsTheReportOfTheSessionSoFar()
+    {
+        // GIVEN a console recording its session, tracing for a moment
+        QTemporaryDir dir;
+        const auto profile = devices::loadBenchProfile(QString::fromLatin1(devices::kDefaultProfilePath));
+        auto recorder = app::SessionRecorder::start(
+            dir.filePath(QStringLiteral("live.coilsession")),
+            app::sessionInfo(profile.value(), QString::fromLatin1(devices::kDefaultProfilePath), "console", false, 1, 0.0));
+        QVERIFY2(recorder, recorder ? "" : recorder.error().c_str());
+        ui::MainWindow window{ui::probeOpenGl()};
+        auto controller = app::ConsoleController::create(profile.value(), 1, window, recorder.value().get()).value();
+        controller->setPath(app::loadSampleAnnulus().value());
+        controller->start();
+        window.show();
+        auto *exportReport = window.findChild<QAction *>(QStringLiteral("exportReport"));
+        QVERIFY(exportReport->isEnabled());
+        window.findChild<QAction *>(QStringLiteral("startTrace"))->trigger();
+        QTest::qWait(1500);
+        // WHEN File → Export report is chosen
+        emit window.exportReportRequested(dir.path());
+        // THEN the report of the session so far is made while the console goes on
+        QVERIFY(!exportReport->isEnabled());
+        QTRY_VERIFY_WITH_TIMEOUT(exportReport->isEnabled(), 60000);
+        const QString folder = dir.filePath(QStringLiteral("live-report"));
+        QFile json(folder + QStringLiteral("/report.json"));
+        QVERIFY2(json.open(QIODevice::ReadOnly), qPrintable(folder));
+        const QJsonObject report = QJsonDocument::fromJson(json.readAll()).object();
+        const QJsonObject session = report.value(QStringLiteral("sessions")).toArray()[0].toObject();
+        QCOMPARE(session.value(QStringLiteral("header")).toObject().value(QStringLiteral("command")).toString(),
+                 QStringLiteral("console"));
+        QVERIFY(session.value(QStringLiteral("report")).toObject().value(QStringLiteral("samples")).toInteger() > 1000);
+        QVERIFY(QFileInfo::exists(folder + QStringLiteral("/pressures.png")));
+        controller.reset();
+
+        // A console that records nothing has nothing to report.
+        ui::MainWindow unrecorded{ui::probeOpenGl()};
+        auto quiet = app::ConsoleController::create(profile.value(), 1, unrecorded).value();
+        QVERIFY(!unrecorded.findChild<QAction *>(QStringLiteral("exportReport"))->isEnabled());
     }
 
     void cameraPresetsGiveAnOrthonormalViewFrame()

@@ -17,6 +17,7 @@
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QSlider>
+#include <QTableView>
 #include <QTemporaryDir>
 #include <QtTest>
 
@@ -168,6 +169,46 @@ private slots:
         QTest::keyClick(&w, Qt::Key_Escape);
         // THEN the live console's E-stop fires (once: the replay's own Esc is off, not ambiguous)
         QTRY_COMPARE_WITH_TIMEOUT(estop.count(), 1, 2000);
+    }
+
+    static QString lastReportMessage(ui::MainWindow &w)
+    {
+        const auto *log = qobject_cast<const ui::MessageLogModel *>(
+            w.findChild<QTableView *>(QStringLiteral("messageLog"))->model());
+        for (int row = log->rowCount() - 1; row >= 0; --row)
+            if (log->message(row).cause == "report")
+                return QString::fromStdString(log->message(row).text);
+        return {};
+    }
+
+    void exportsTheReportOfTheReplayedSession()
+    {
+        ui::MainWindow w(ui::probeOpenGl());
+        auto replay = app::ReplayController::open(m_session, w);
+        QVERIFY2(replay, replay ? "" : replay.error().c_str());
+        w.show();
+        auto *action = w.findChild<QAction *>(QStringLiteral("exportReport"));
+        QVERIFY(action->isEnabled());
+        // File → Export report, the folder chosen: made off the GUI thread, told in the log.
+        QTemporaryDir parent;
+        emit w.exportReportRequested(parent.path());
+        QVERIFY(!action->isEnabled());
+        QElapsedTimer responsive;
+        responsive.start();
+        QTest::qWait(20); // the window keeps painting and taking input meanwhile
+        QVERIFY(responsive.elapsed() < 1000);
+        QTRY_VERIFY_WITH_TIMEOUT(action->isEnabled(), 60000);
+        const QString folder = parent.filePath(QStringLiteral("trace-report"));
+        QVERIFY2(lastReportMessage(w).startsWith(QStringLiteral("report written: 5 figures in ") + folder),
+                 qPrintable(lastReportMessage(w)));
+        for (const char *file : {"report.html", "report.json", "trace-path.png", "trace-path.svg"})
+            QVERIFY2(QFileInfo::exists(folder + QLatin1Char('/') + QLatin1String(file)), file);
+
+        // A folder that cannot be written: said so, nothing made.
+        emit w.exportReportRequested(QStringLiteral("/proc"));
+        QTRY_VERIFY_WITH_TIMEOUT(action->isEnabled(), 60000);
+        QVERIFY2(lastReportMessage(w).startsWith(QStringLiteral("no report written: /proc/trace-report")),
+                 qPrintable(lastReportMessage(w)));
     }
 
     void damagedSessionIsRefusedWithItsName()

@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "tracecommand.h"
 
-#include "controlengine.h"
-#include "landmarkfile.h"
-#include "optiontext.h"
-#include "report.h"
-#include "sessionrecorder.h"
+#include "app/controlengine.h"
+#include "app/landmarkfile.h"
+#include "commandline.h"
+#include "app/report.h"
+#include "app/sessionrecorder.h"
 #include "simrun.h"
-#include "tracefigures.h"
+#include "app/tracefigures.h"
 
 #include "core/closedspline.h"
 #include "core/tissue.h"
@@ -31,11 +31,7 @@ namespace coil::app {
 
 namespace {
 
-int badInput(QTextStream &err, const QString &message)
-{
-    err << "coilpilot trace: " << message << Qt::endl;
-    return 2;
-}
+constexpr const char *kCommand = "trace";
 
 QString point(const Eigen::Vector3d &p)
 {
@@ -59,33 +55,33 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
     const SimRunOptions run;
     parser.addOptions(QList<QCommandLineOption>{pointsOption, allowContactOption, standOffOption} + run.all());
     if (!parser.parse(QStringList{QStringLiteral("trace")} + arguments))
-        return badInput(err, parser.errorText());
+        return badInput(err, kCommand, parser.errorText());
     if (parser.positionalArguments().size() != 1)
-        return badInput(err, QStringLiteral("expected one LANDMARKS file"));
+        return badInput(err, kCommand, QStringLiteral("expected one LANDMARKS file"));
     bool ok = false;
     const int points = parser.value(pointsOption).toInt(&ok);
     if (!ok || points < 3 || points > 100000)
-        return badInput(err, QStringLiteral("--points %1 is not a whole number from 3 to 100000")
+        return badInput(err, kCommand, QStringLiteral("--points %1 is not a whole number from 3 to 100000")
                                  .arg(quotedOption(parser.value(pointsOption))));
     double standOffMm = 0.0;
     if (parser.isSet(standOffOption)) {
         standOffMm = parser.value(standOffOption).toDouble(&ok);
         if (!ok || !std::isfinite(standOffMm) || standOffMm < 0.0 || standOffMm > 50.0)
-            return badInput(err, QStringLiteral("--standoff-mm %1 is not a distance from 0 to 50 mm")
+            return badInput(err, kCommand, QStringLiteral("--standoff-mm %1 is not a distance from 0 to 50 mm")
                                      .arg(quotedOption(parser.value(standOffOption))));
     }
     const ContactPolicy policy = parser.isSet(allowContactOption) ? ContactPolicy::AllowContact
                                                                   : ContactPolicy::KeepClear;
     auto input = readSimRun(parser, run, "trace");
     if (!input)
-        return badInput(err, QString::fromStdString(input.error()));
+        return badInput(err, kCommand, QString::fromStdString(input.error()));
     const devices::BenchProfile &profile = input.value().profile;
     const std::uint64_t seed = input.value().seed;
 
     const QString file = parser.positionalArguments().front();
     auto fitted = fitLandmarkFile(file, points, KnotSpacing::Uniform, profile.ctToBase);
     if (!fitted)
-        return badInput(err, QString::fromStdString(fitted.error()));
+        return badInput(err, kCommand, QString::fromStdString(fitted.error()));
     for (const auto &warning : fitted.value().imported.warnings)
         err << "coilpilot trace: warning: " << QString::fromStdString(warning) << Qt::endl;
     const auto &path = fitted.value().pathMm;
@@ -99,7 +95,7 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
     const auto spline = ClosedSpline::fit(landmarks);
     auto deviation = spline ? spline.value().chordDeviationMm(points) : Result<double>(Error{spline.error()});
     if (!deviation)
-        return badInput(err, file + QStringLiteral(": ") + QString::fromStdString(deviation.error()));
+        return badInput(err, kCommand, file + QStringLiteral(": ") + QString::fromStdString(deviation.error()));
     if (const double cutMm = deviation.value(); cutMm > toleranceMm) {
         int enough = points;
         for (int round = 0; round < 20 && deviation && deviation.value() > toleranceMm; ++round) {
@@ -107,7 +103,7 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
             enough = std::min(100000, int(std::ceil(enough * std::sqrt(deviation.value() / toleranceMm) * 1.05)) + 1);
             deviation = spline.value().chordDeviationMm(enough);
         }
-        return badInput(err, QStringLiteral("--points %1: the path's chords cut the annulus by up to %2 mm, more "
+        return badInput(err, kCommand, QStringLiteral("--points %1: the path's chords cut the annulus by up to %2 mm, more "
                                             "than the goal tolerance (%3 mm): the tip would trace a polygon, not "
                                             "the curve; use --points %4 or more")
                                  .arg(points)
@@ -120,7 +116,7 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
     // wanders at the workspace's edge proves nothing.
     const auto model = devices::nominalModel(profile);
     if (!model)
-        return badInput(err, input.value().profileSource + QStringLiteral(": ") + QString::fromStdString(model.error()));
+        return badInput(err, kCommand, input.value().profileSource + QStringLiteral(": ") + QString::fromStdString(model.error()));
     const Kinematics &kinematics = model.value().kinematics;
     const BalloonModel &balloon = model.value().balloon;
     const auto badLandmarks = unreachablePoints(kinematics, balloon, landmarks);
@@ -128,13 +124,13 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
         QStringList names;
         for (std::size_t i : badLandmarks)
             names << QStringLiteral("%1 %2").arg(i + 1).arg(point(landmarks[i]));
-        return badInput(err, QStringLiteral("%1: landmark%2 outside the robot's workspace: %3")
+        return badInput(err, kCommand, QStringLiteral("%1: landmark%2 outside the robot's workspace: %3")
                                  .arg(file, badLandmarks.size() > 1 ? QStringLiteral("s") : QString(),
                                       names.join(QStringLiteral(", "))));
     }
     const auto badPath = unreachablePoints(kinematics, balloon, path);
     if (!badPath.empty())
-        return badInput(err, QStringLiteral("%1: %2 of %3 path points between the landmarks are outside "
+        return badInput(err, kCommand, QStringLiteral("%1: %2 of %3 path points between the landmarks are outside "
                                             "the robot's workspace, the first %4")
                                  .arg(file)
                                  .arg(badPath.size())
@@ -148,13 +144,13 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
     if (parser.isSet(run.report)) {
         auto added = addOutput(outputs, parser.value(run.report));
         if (!added)
-            return badInput(err, QString::fromStdString(added.error()));
+            return badInput(err, kCommand, QString::fromStdString(added.error()));
         reportOutput = added.value();
     }
 
     auto bench = makeSimRunBench(input.value(), parser, run, "trace");
     if (!bench)
-        return badInput(err, QString::fromStdString(bench.error()));
+        return badInput(err, kCommand, QString::fromStdString(bench.error()));
     devices::SimBench *sim = bench.value().bench.sim.get();
     SessionRecorder *recorder = bench.value().recorder.get();
 
@@ -173,7 +169,7 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
             figures.add(s, devices::GroundTruth{sim->trueToolTipBaseMm(), sim->contactForceN()});
         });
     if (!engine)
-        return badInput(err, QString::fromStdString(engine.error()));
+        return badInput(err, kCommand, QString::fromStdString(engine.error()));
     ControlEngine &loop = *engine.value();
     loop.setRecorder(recorder);
     loop.note({{}, "run", Severity::Info, "start", "trace " + file.toStdString(), {}});
@@ -184,11 +180,11 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
     constexpr nanoseconds kTick = milliseconds(1);
     nanoseconds now{};
     if (Status s = loop.connect(now); !s)
-        return badInput(err, QString::fromStdString(s.error()));
+        return badInput(err, kCommand, QString::fromStdString(s.error()));
     if (Status s = loop.setPath(path, landmarks); !s)
-        return badInput(err, QString::fromStdString(s.error()));
+        return badInput(err, kCommand, QString::fromStdString(s.error()));
     if (Status s = loop.setStandOffMm(standOffMm); !s)
-        return badInput(err, QString::fromStdString(s.error()));
+        return badInput(err, kCommand, QString::fromStdString(s.error()));
     // Let the tracker deliver its first frames before the loop closes on them, and watch the
     // plate long enough to know the volume it sweeps.
     const auto watchLimit = duration_cast<nanoseconds>(duration<double>(ControlEngine::kMinTissueObservationS + 2.0));
@@ -200,14 +196,14 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
     auto traced = loop.pathAtStandOff();
     if (!traced) {
         discardRecording(bench.value(), loop);
-        return badInput(err, file + QStringLiteral(": ") + QString::fromStdString(traced.error()));
+        return badInput(err, kCommand, file + QStringLiteral(": ") + QString::fromStdString(traced.error()));
     }
     if (loop.sample().plateValid && policy == ContactPolicy::KeepClear) {
         const PathClearance clearance = checkPathClearance(loop.tissue(), traced.value(), landmarks,
                                                            profile.limits.minTissueClearanceMm);
         if (!clearance.clear()) {
             discardRecording(bench.value(), loop);
-            return badInput(err, file + QStringLiteral(": ")
+            return badInput(err, kCommand, file + QStringLiteral(": ")
                                      + QString::fromStdString(describe(clearance, traced.value().size()))
                                      + QStringLiteral("; move it, trace it at a stand-off (--standoff-mm) or "
                                                       "allow contact (--allow-contact)"));
@@ -257,7 +253,7 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
             s = outputs.commit();
         if (!s) {
             discardRecording(bench.value(), loop); // all outputs or none
-            return badInput(err, QString::fromStdString(s.error()));
+            return badInput(err, kCommand, QString::fromStdString(s.error()));
         }
     }
 

@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "simrun.h"
 
-#include "controlengine.h"
+#include "commandline.h"
+
+#include "app/controlengine.h"
 
 #include "core/format.h"
 
@@ -11,12 +13,7 @@
 namespace coil::app {
 
 SimRunOptions::SimRunOptions()
-    : profile(QStringLiteral("profile"), QStringLiteral("Bench profile."), QStringLiteral("P"),
-              QString::fromLatin1(devices::kDefaultProfilePath)),
-      seed(QStringLiteral("seed"), QStringLiteral("Simulation seed."), QStringLiteral("S"), QStringLiteral("1")),
-      report(QStringLiteral("report"), QStringLiteral("JSON report."), QStringLiteral("R.json")),
-      session(QStringLiteral("session"), QStringLiteral("Record the run to this session file."),
-              QStringLiteral("OUT.coilsession"))
+    : profile(option::profile()), seed(option::seed()), report(option::report()), session(option::session())
 {
 }
 

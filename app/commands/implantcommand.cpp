@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "implantcommand.h"
 
-#include "controlengine.h"
-#include "landmarkfile.h"
-#include "optiontext.h"
-#include "measurement.h"
-#include "report.h"
-#include "scriptedoperator.h"
-#include "sessionrecorder.h"
+#include "app/controlengine.h"
+#include "app/landmarkfile.h"
+#include "commandline.h"
+#include "app/measurement.h"
+#include "app/report.h"
+#include "app/scriptedoperator.h"
+#include "app/sessionrecorder.h"
 #include "simrun.h"
 
 #include "core/closedspline.h"
@@ -41,11 +41,7 @@ constexpr double kTissueDamageN = 5.5; // the contact force the paper cites as h
 constexpr double kMaxMeanErrorMm = 1.0;
 constexpr int kTargets = 3;
 
-int badInput(QTextStream &err, const QString &message)
-{
-    err << "coilpilot implant: " << message << Qt::endl;
-    return 2;
-}
+constexpr const char *kCommand = "implant";
 
 std::vector<Eigen::Vector3d> circleTargets(double radiusMm)
 {
@@ -160,32 +156,32 @@ int runImplantCommand(const QStringList &arguments, QTextStream &out, QTextStrea
     const SimRunOptions run;
     parser.addOptions(QList<QCommandLineOption>{radiusOption, anchorsOption, mediumOption, photoOption} + run.all());
     if (!parser.parse(QStringList{QStringLiteral("implant")} + arguments))
-        return badInput(err, parser.errorText());
+        return badInput(err, kCommand, parser.errorText());
     if (parser.positionalArguments().size() > 1)
-        return badInput(err, QStringLiteral("expected at most one LANDMARKS file"));
+        return badInput(err, kCommand, QStringLiteral("expected at most one LANDMARKS file"));
     if (parser.positionalArguments().size() == 1 && parser.isSet(radiusOption))
-        return badInput(err, QStringLiteral("give LANDMARKS or --circle-radius-mm, not both"));
+        return badInput(err, kCommand, QStringLiteral("give LANDMARKS or --circle-radius-mm, not both"));
     bool ok = false;
     const double radiusMm = parser.value(radiusOption).toDouble(&ok);
     if (!ok || !(radiusMm > 0.0 && radiusMm <= 30.0))
-        return badInput(err, QStringLiteral("--circle-radius-mm %1 is not a radius from 0 to 30 mm")
+        return badInput(err, kCommand, QStringLiteral("--circle-radius-mm %1 is not a radius from 0 to 30 mm")
                                  .arg(quotedOption(parser.value(radiusOption))));
     const int anchors = parser.value(anchorsOption).toInt(&ok);
     if (!ok || anchors < 1 || anchors > 64)
-        return badInput(err, QStringLiteral("--anchors %1 is not a whole number from 1 to 64")
+        return badInput(err, kCommand, QStringLiteral("--anchors %1 is not a whole number from 1 to 64")
                                  .arg(quotedOption(parser.value(anchorsOption))));
     const auto medium = parseAnchorMedium(parser.value(mediumOption).toStdString());
     if (!medium)
-        return badInput(err, QStringLiteral("--medium: ") + QString::fromStdString(medium.error()));
+        return badInput(err, kCommand, QStringLiteral("--medium: ") + QString::fromStdString(medium.error()));
     auto input = readSimRun(parser, run, "implant");
     if (!input)
-        return badInput(err, QString::fromStdString(input.error()));
+        return badInput(err, kCommand, QString::fromStdString(input.error()));
     devices::BenchProfile &profile = input.value().profile;
     const std::uint64_t seed = input.value().seed;
     if (parser.positionalArguments().size() == 1) {
         auto fitted = fitLandmarkFile(parser.positionalArguments().front(), 300);
         if (!fitted)
-            return badInput(err, QString::fromStdString(fitted.error()));
+            return badInput(err, kCommand, QString::fromStdString(fitted.error()));
         profile.plate.targetsMm = annulusTargets(fitted.value()).value();
     } else {
         profile.plate.targetsMm = circleTargets(radiusMm);
@@ -196,7 +192,7 @@ int runImplantCommand(const QStringList &arguments, QTextStream &out, QTextStrea
     {
         const auto model = devices::nominalModel(profile);
         if (!model)
-            return badInput(err, QString::fromStdString(model.error()));
+            return badInput(err, kCommand, QString::fromStdString(model.error()));
         const devices::SimPlateParams &plate = profile.sim.plate;
         Eigen::Isometry3d meanPlate = Eigen::Isometry3d::Identity();
         meanPlate.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), plate.normal).toRotationMatrix();
@@ -211,7 +207,7 @@ int runImplantCommand(const QStringList &arguments, QTextStream &out, QTextStrea
                 unreachable << QStringLiteral("%1 (%2, %3) mm").arg(i + 1).arg(targets[i].x(), 0, 'f', 1).arg(targets[i].y(), 0, 'f', 1);
         }
         if (!unreachable.isEmpty())
-            return badInput(err, QStringLiteral("target%1 beyond the robot's reach at the plate: %2")
+            return badInput(err, kCommand, QStringLiteral("target%1 beyond the robot's reach at the plate: %2")
                                      .arg(unreachable.size() > 1 ? QStringLiteral("s") : QString(),
                                           unreachable.join(QStringLiteral(", "))));
     }
@@ -223,7 +219,7 @@ int runImplantCommand(const QStringList &arguments, QTextStream &out, QTextStrea
     if (parser.isSet(run.report)) {
         auto added = addOutput(outputs, parser.value(run.report));
         if (!added)
-            return badInput(err, QString::fromStdString(added.error()));
+            return badInput(err, kCommand, QString::fromStdString(added.error()));
         reportOutput = added.value();
     }
     if (parser.isSet(photoOption)) {
@@ -231,12 +227,12 @@ int runImplantCommand(const QStringList &arguments, QTextStream &out, QTextStrea
         const QString photo = parser.value(photoOption);
         for (Status s : {checkOverlayName(photo), checkOutput(photo), checkOutput(plateTargetsPath(photo))})
             if (!s)
-                return badInput(err, QString::fromStdString(s.error()));
+                return badInput(err, kCommand, QString::fromStdString(s.error()));
     }
 
     auto bench = makeSimRunBench(input.value(), parser, run, "implant");
     if (!bench)
-        return badInput(err, QString::fromStdString(bench.error()));
+        return badInput(err, kCommand, QString::fromStdString(bench.error()));
     SessionRecorder *recorder = bench.value().recorder.get();
     std::vector<std::string> problems;
     auto engine = ControlEngine::create(std::move(bench.value().bench), profile,
@@ -246,15 +242,15 @@ int runImplantCommand(const QStringList &arguments, QTextStream &out, QTextStrea
                                         },
                                         {});
     if (!engine)
-        return badInput(err, QString::fromStdString(engine.error()));
+        return badInput(err, kCommand, QString::fromStdString(engine.error()));
     ControlEngine &loop = *engine.value();
     loop.setRecorder(recorder);
     loop.note({{}, "run", Severity::Info, "start",
                "implant " + std::to_string(anchors) + " anchors, " + toString(medium.value()), {}});
     if (Status s = loop.procedure().setAnchorsPlanned(anchors); !s)
-        return badInput(err, QString::fromStdString(s.error()));
+        return badInput(err, kCommand, QString::fromStdString(s.error()));
     if (Status s = loop.procedure().setMedium(medium.value()); !s)
-        return badInput(err, QString::fromStdString(s.error()));
+        return badInput(err, kCommand, QString::fromStdString(s.error()));
 
     QElapsedTimer wall;
     wall.start();
@@ -262,7 +258,7 @@ int runImplantCommand(const QStringList &arguments, QTextStream &out, QTextStrea
     constexpr nanoseconds kTick = milliseconds(1);
     nanoseconds now{};
     if (Status s = loop.connect(now); !s)
-        return badInput(err, QString::fromStdString(s.error()));
+        return badInput(err, kCommand, QString::fromStdString(s.error()));
     devices::SimBench *sim = loop.simulation();
     ScriptedOperator user;
     double maxForceN = 0.0;
@@ -361,7 +357,7 @@ int runImplantCommand(const QStringList &arguments, QTextStream &out, QTextStrea
         written = outputs.commit();
     if (!written) {
         discardRecording(bench.value(), loop);
-        return badInput(err, QString::fromStdString(written.error()));
+        return badInput(err, kCommand, QString::fromStdString(written.error()));
     }
 
     out << QStringLiteral("implant: %1 of %2 anchors implanted (%3); true error mean %4 mm, min %5, max %6; "

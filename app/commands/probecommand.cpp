@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "probecommand.h"
 
-#include "optiontext.h"
-#include "probe.h"
-#include "report.h"
+#include "commandline.h"
+#include "app/probe.h"
+#include "app/report.h"
 
 #include "devices/benchprofile.h"
 #include "devices/deviceregistry.h"
@@ -22,11 +22,7 @@ namespace {
 
 using namespace devices;
 
-int badInput(QTextStream &err, const QString &message)
-{
-    err << "coilpilot probe: " << message << Qt::endl;
-    return 2;
-}
+constexpr const char *kCommand = "probe";
 
 } // namespace
 
@@ -35,17 +31,16 @@ int runProbeCommand(const QStringList &arguments, QTextStream &out, QTextStream 
     QCommandLineParser parser;
     const QCommandLineOption secondsOption(QStringLiteral("seconds"), QStringLiteral("How long to stream."),
                                            QStringLiteral("S"), QStringLiteral("3"));
-    const QCommandLineOption reportOption(QStringLiteral("report"), QStringLiteral("Write the figures as JSON."),
-                                          QStringLiteral("R.json"));
+    const QCommandLineOption reportOption = option::report();
     parser.addOptions({secondsOption, reportOption});
     if (!parser.parse(QStringList{QStringLiteral("probe")} + arguments))
-        return badInput(err, parser.errorText());
+        return badInput(err, kCommand, parser.errorText());
     if (parser.positionalArguments().size() != 1)
-        return badInput(err, QStringLiteral("expected one bench PROFILE"));
+        return badInput(err, kCommand, QStringLiteral("expected one bench PROFILE"));
     bool ok = false;
     const double seconds = parser.value(secondsOption).toDouble(&ok);
     if (!ok || seconds < 0.5 || seconds > 60.0)
-        return badInput(err, QStringLiteral("--seconds %1 is not a number from 0.5 to 60").arg(quotedOption(parser.value(secondsOption))));
+        return badInput(err, kCommand, QStringLiteral("--seconds %1 is not a number from 0.5 to 60").arg(quotedOption(parser.value(secondsOption))));
     // The report is checked before the bench is opened: seconds of probing are not spent
     // for a report that cannot be written.
     files::OutputBatch outputs;
@@ -53,16 +48,16 @@ int runProbeCommand(const QStringList &arguments, QTextStream &out, QTextStream 
     if (parser.isSet(reportOption)) {
         auto added = addOutput(outputs, parser.value(reportOption));
         if (!added)
-            return badInput(err, QString::fromStdString(added.error()));
+            return badInput(err, kCommand, QString::fromStdString(added.error()));
         reportOutput = added.value();
     }
     const QString profilePath = parser.positionalArguments().front();
     auto profile = loadBenchProfile(profilePath);
     if (!profile)
-        return badInput(err, QString::fromStdString(profile.error()));
+        return badInput(err, kCommand, QString::fromStdString(profile.error()));
     auto created = DeviceRegistry::instance().create(profile.value(), 1);
     if (!created)
-        return badInput(err, QString::fromStdString(created.error()));
+        return badInput(err, kCommand, QString::fromStdString(created.error()));
     Bench bench = std::move(created).value();
 
     const std::vector<DeviceProbe> probes = probeBench(bench, seconds);
@@ -97,7 +92,7 @@ int runProbeCommand(const QStringList &arguments, QTextStream &out, QTextStream 
         if (s)
             s = outputs.commit();
         if (!s)
-            return badInput(err, QString::fromStdString(s.error()));
+            return badInput(err, kCommand, QString::fromStdString(s.error()));
     }
     return streaming == int(probes.size()) ? 0 : 1;
 }

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "measurecommand.h"
 
-#include "measurement.h"
-#include "optiontext.h"
-#include "report.h"
+#include "app/measurement.h"
+#include "commandline.h"
+#include "app/report.h"
 
 #include <QCommandLineParser>
 #include <QTextStream>
@@ -16,11 +16,7 @@ namespace coil::app {
 
 namespace {
 
-int badInput(QTextStream &err, const QString &message)
-{
-    err << "coilpilot measure: " << message << Qt::endl;
-    return 2;
-}
+constexpr const char *kCommand = "measure";
 
 // The debug folder's files: the top view, the candidate map and every candidate with its
 // verdict (candidates.json), added to `batch` and written there.
@@ -57,8 +53,7 @@ int runMeasureCommand(const QStringList &arguments, QTextStream &out, QTextStrea
                                            QStringLiteral("T.json"));
     const QCommandLineOption calibrationOption(QStringLiteral("calibration"),
                                                QStringLiteral("Camera calibration (JSON)."), QStringLiteral("C.json"));
-    const QCommandLineOption reportOption(QStringLiteral("report"), QStringLiteral("JSON report."),
-                                          QStringLiteral("R.json"));
+    const QCommandLineOption reportOption = option::report();
     const QCommandLineOption overlayOption(QStringLiteral("overlay"), QStringLiteral("Overlay image (.png)."),
                                            QStringLiteral("OUT.png"));
     const QCommandLineOption debugOption(QStringLiteral("debug"),
@@ -67,15 +62,15 @@ int runMeasureCommand(const QStringList &arguments, QTextStream &out, QTextStrea
                                          QStringLiteral("DIR"));
     parser.addOptions({markerOption, targetsOption, calibrationOption, reportOption, overlayOption, debugOption});
     if (!parser.parse(QStringList{QStringLiteral("measure")} + arguments))
-        return badInput(err, parser.errorText());
+        return badInput(err, kCommand, parser.errorText());
     if (parser.positionalArguments().size() != 1)
-        return badInput(err, QStringLiteral("expected one IMAGE, got %1 arguments").arg(parser.positionalArguments().size()));
+        return badInput(err, kCommand, QStringLiteral("expected one IMAGE, got %1 arguments").arg(parser.positionalArguments().size()));
     bool ok = false;
     MeasureRequest request;
     request.imagePath = parser.positionalArguments().front();
     request.markerSideMm = parser.value(markerOption).toDouble(&ok);
     if (!ok || !(request.markerSideMm >= 1.0 && request.markerSideMm <= 500.0))
-        return badInput(err, QStringLiteral("--marker-mm %1 is not a side from 1 to 500 mm").arg(quotedOption(parser.value(markerOption))));
+        return badInput(err, kCommand, QStringLiteral("--marker-mm %1 is not a side from 1 to 500 mm").arg(quotedOption(parser.value(markerOption))));
     request.targetsPath = parser.value(targetsOption);
     request.calibrationPath = parser.value(calibrationOption);
 
@@ -85,16 +80,16 @@ int runMeasureCommand(const QStringList &arguments, QTextStream &out, QTextStrea
     std::optional<files::OutputBatch::Id> overlayOutput, reportOutput;
     if (parser.isSet(overlayOption)) {
         if (Status s = checkOverlayName(parser.value(overlayOption)); !s)
-            return badInput(err, QString::fromStdString(s.error()));
+            return badInput(err, kCommand, QString::fromStdString(s.error()));
         auto added = addOutput(outputs, parser.value(overlayOption));
         if (!added)
-            return badInput(err, QString::fromStdString(added.error()));
+            return badInput(err, kCommand, QString::fromStdString(added.error()));
         overlayOutput = added.value();
     }
     if (parser.isSet(reportOption)) {
         auto added = addOutput(outputs, parser.value(reportOption));
         if (!added)
-            return badInput(err, QString::fromStdString(added.error()));
+            return badInput(err, kCommand, QString::fromStdString(added.error()));
         reportOutput = added.value();
     }
 
@@ -104,7 +99,7 @@ int runMeasureCommand(const QStringList &arguments, QTextStream &out, QTextStrea
     if (parser.isSet(debugOption)) {
         files::OutputBatch probe;
         if (auto added = probe.addFolder(localPath(parser.value(debugOption))); !added)
-            return badInput(err, QString::fromStdString(added.error()));
+            return badInput(err, kCommand, QString::fromStdString(added.error()));
         debugDir = parser.value(debugOption);
     }
 
@@ -117,29 +112,29 @@ int runMeasureCommand(const QStringList &arguments, QTextStream &out, QTextStrea
             if (s)
                 s = debug.commit();
             if (!s)
-                return badInput(err, QString::fromStdString(result.error() + " (and the debug folder: " + s.error() + ")"));
+                return badInput(err, kCommand, QString::fromStdString(result.error() + " (and the debug folder: " + s.error() + ")"));
         }
-        return badInput(err, QString::fromStdString(result.error()));
+        return badInput(err, kCommand, QString::fromStdString(result.error()));
     }
     if (debugDir) {
         if (Status s = addDebugOutputs(outputs, *debugDir, diagnostics); !s)
-            return badInput(err, QString::fromStdString(s.error()));
+            return badInput(err, kCommand, QString::fromStdString(s.error()));
     }
     const vision::ImplantMeasurement &m = result.value().measurement;
     if (overlayOutput) {
         auto image = encodeOverlay(parser.value(overlayOption), result.value().overlay);
         if (!image)
-            return badInput(err, QString::fromStdString(image.error()));
+            return badInput(err, kCommand, QString::fromStdString(image.error()));
         const auto &bytes = image.value();
         if (Status s = outputs.append(*overlayOutput, std::string_view(reinterpret_cast<const char *>(bytes.data()), bytes.size())); !s)
-            return badInput(err, QString::fromStdString(s.error()));
+            return badInput(err, kCommand, QString::fromStdString(s.error()));
     }
     if (reportOutput) {
         if (Status s = appendReport(outputs, *reportOutput, measurementReport(request, m, &diagnostics)); !s)
-            return badInput(err, QString::fromStdString(s.error()));
+            return badInput(err, kCommand, QString::fromStdString(s.error()));
     }
     if (Status s = outputs.commit(); !s)
-        return badInput(err, QString::fromStdString(s.error()));
+        return badInput(err, kCommand, QString::fromStdString(s.error()));
     out << QStringLiteral("measure: %1 anchors, %2 targets (%3); error mean %4 mm, median %5, min %6, max %7; "
                           "%8 unmatched anchors")
                .arg(m.anchors.size())

@@ -17,12 +17,6 @@ class SessionReader;
 
 namespace coil::app {
 
-/// The run's figures recomputed from a session file alone: the trace metrics (the tip's
-/// error at every goal reached, from the simulation's ground truth when there is one, the
-/// tracker otherwise), the implant metrics (anchors, their errors, the contact force) and
-/// the safety events. Field names as `coilpilot trace` and `implant` report them.
-Result<QJsonObject> sessionReport(devices::SessionReader &session);
-
 /// The CSV files of a session, one per table, as outputs of a batch.
 struct SessionCsvOutputs {
     std::vector<files::OutputBatch::Id> files; ///< in SessionReader::tableNames() order

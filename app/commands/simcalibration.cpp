@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "simcalibration.h"
 
-#include "controlengine.h"
+#include "app/controlengine.h"
 
 #include "core/files/pathcheck.h"
 #include "core/format.h"
@@ -80,7 +80,7 @@ Result<SimCalibration> runCalibrationOnSim(const SimRunInput &input, const QComm
     const StopSignals stopOnSignals;
     QElapsedTimer wall;
     wall.start();
-    CalibrationRun run(setup.plan, input.profile, setup.timing, setup.enough);
+    CalibrationRun run(setup.plan, input.profile, setup.timing, setup.enough, setup.kind);
     // Generous: every hold at its longest.
     const nanoseconds limit = hours(1);
     while (!run.finished() && now < limit) {

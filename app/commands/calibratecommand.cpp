@@ -4,7 +4,7 @@
 #include "calibrateactuatorcommand.h"
 #include "calibratetorquecommand.h"
 #include "calibratetrackercommand.h"
-#include "optiontext.h"
+#include "commandline.h"
 
 #include <QTextStream>
 

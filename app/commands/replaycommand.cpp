@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "replaycommand.h"
 
-#include "anchorprocedure.h"
-#include "outputdevice.h"
-#include "report.h"
-#include "sessionjson.h"
-#include "tracefigures.h"
+#include "commandline.h"
+
+#include "app/outputdevice.h"
+#include "app/report.h"
+#include "app/sessionjson.h"
+#include "app/sessionreport.h"
 
 #include "devices/benchprofile.h"
 #include "devices/session/sessionfile.h"
@@ -23,27 +24,7 @@ namespace coil::app {
 
 namespace {
 
-int badInput(QTextStream &err, const QString &message)
-{
-    err << "coilpilot replay: " << message << Qt::endl;
-    return 2;
-}
-
-QJsonValue figure(bool have, double v)
-{
-    return have ? QJsonValue(v) : QJsonValue();
-}
-
-/// The last event of `kind` (with `cause`, when given).
-const devices::SessionEvent *lastEvent(const devices::SessionReader &session, const std::string &kind,
-                                       const std::string &cause = {})
-{
-    const devices::SessionEvent *found = nullptr;
-    for (const auto &e : session.events())
-        if (e.kind == kind && (cause.empty() || e.cause == cause))
-            found = &e;
-    return found;
-}
+constexpr const char *kCommand = "replay";
 
 QString csvField(const QString &v)
 {
@@ -75,108 +56,6 @@ QString matrixText(const Eigen::Matrix4d &m)
 }
 
 } // namespace
-
-Result<QJsonObject> sessionReport(devices::SessionReader &session)
-{
-    using devices::SessionEvent;
-    const devices::SessionInfo &info = session.info();
-    const SessionEvent *pathEvent = lastEvent(session, "path");
-    const std::vector<Eigen::Vector3d> path = pathEvent ? pointsFromJson(pathEvent->data) : std::vector<Eigen::Vector3d>{};
-    const SessionEvent *runEnd = lastEvent(session, "run", "end");
-    const Timestamp end = runEnd ? runEnd->time : session.lastTime();
-
-    TraceFigures figures;
-    std::size_t samples = 0, withTruth = 0;
-    double maxForceN = 0.0, maxForceEstimateN = 0.0, maxPressureKPa = 0.0;
-    std::map<std::string, double> modeSeconds;
-    Timestamp previous{};
-    bool first = true;
-    Status walked = session.forEachSample([&](const LoopSample &s, const std::optional<devices::GroundTruth> &truth) {
-        if (s.time > end)
-            return false;
-        ++samples;
-        if (!first)
-            modeSeconds[toString(s.mode)] += seconds(s.time - previous);
-        first = false;
-        previous = s.time;
-        if (truth) {
-            ++withTruth;
-            maxForceN = std::max(maxForceN, truth->contactForceN);
-        }
-        maxForceEstimateN = std::max(maxForceEstimateN, s.contactForceEstimateN);
-        maxPressureKPa = std::max(maxPressureKPa, s.measuredKPa.maxCoeff());
-        figures.add(s, truth);
-        return true;
-    });
-    if (!walked)
-        return Error{walked.error()};
-
-    const QJsonObject trace = figures.json(path);
-    const bool traced = !path.empty() && (figures.reached() + figures.skipped()) > 0;
-
-    std::vector<double> anchorErrors;
-    QJsonArray perAnchor;
-    QJsonArray transitions;
-    QJsonArray safety;
-    for (const SessionEvent &e : session.events()) {
-        if (e.time > end)
-            break;
-        if (e.kind == "anchor") {
-            AnchorRecord a;
-            if (!anchorFromJson(e.data, a))
-                return Error{session.path().toStdString() + ": the anchor event at "
-                             + std::to_string(seconds(e.time)) + " s has no valid record"};
-            anchorErrors.push_back(std::isfinite(a.trueErrorMm) ? a.trueErrorMm : a.trackedErrorMm);
-            perAnchor.append(QJsonObject{{QStringLiteral("anchor"), a.anchor + 1},
-                                         {QStringLiteral("target"), a.target + 1},
-                                         {QStringLiteral("implanted"), true},
-                                         {QStringLiteral("errorMm"), figure(std::isfinite(a.trueErrorMm), a.trueErrorMm)},
-                                         {QStringLiteral("trackedErrorMm"), a.trackedErrorMm},
-                                         {QStringLiteral("contactForceMeanN"), figure(std::isfinite(a.contactForceMeanN), a.contactForceMeanN)},
-                                         {QStringLiteral("contactForceMaxN"), figure(std::isfinite(a.contactForceMaxN), a.contactForceMaxN)},
-                                         {QStringLiteral("preloadNmm"), a.preloadNmm},
-                                         {QStringLiteral("torquePeakNmm"), a.peakNmm},
-                                         {QStringLiteral("releaseTimeS"), a.releaseAfterS}});
-        } else if (e.kind == "transition") {
-            transitions.append(QJsonObject{{QStringLiteral("timeS"), seconds(e.time)},
-                                           {QStringLiteral("text"), QString::fromStdString(e.text)}});
-        } else if (e.kind == "message" && e.severity == Severity::Error) {
-            safety.append(QJsonObject{{QStringLiteral("timeS"), seconds(e.time)},
-                                      {QStringLiteral("cause"), QString::fromStdString(e.cause)},
-                                      {QStringLiteral("text"), QString::fromStdString(e.text)}});
-        }
-    }
-    const ErrorStats anchorStats = errorStats(anchorErrors);
-    const bool haveAnchors = !anchorErrors.empty();
-    QJsonObject implant{{QStringLiteral("anchorsImplanted"), qint64(anchorErrors.size())},
-                        {QStringLiteral("meanErrorMm"), figure(haveAnchors, anchorStats.meanMm)},
-                        {QStringLiteral("minErrorMm"), figure(haveAnchors, anchorStats.minMm)},
-                        {QStringLiteral("maxErrorMm"), figure(haveAnchors, anchorStats.maxMm)},
-                        {QStringLiteral("maxContactForceN"), figure(withTruth > 0, maxForceN)},
-                        {QStringLiteral("maxContactForceEstimateN"), maxForceEstimateN},
-                        {QStringLiteral("perAnchor"), perAnchor},
-                        {QStringLiteral("transitions"), transitions}};
-    QJsonObject modes;
-    for (const auto &[mode, s] : modeSeconds)
-        modes.insert(QString::fromStdString(mode), s);
-    return QJsonObject{
-        {QStringLiteral("session"), session.path()},
-        {QStringLiteral("schema"), info.schema},
-        {QStringLiteral("command"), QString::fromStdString(info.command)},
-        {QStringLiteral("clock"), QString::fromStdString(info.clock)},
-        {QStringLiteral("seed"), QString::number(info.seed)},
-        {QStringLiteral("profile"), QString::fromStdString(info.profileSource)},
-        {QStringLiteral("samples"), qint64(samples)},
-        {QStringLiteral("durationS"), seconds(end - session.firstTime())},
-        {QStringLiteral("virtualDurationS"), seconds(end)},
-        {QStringLiteral("errorSource"), withTruth > 0 ? QStringLiteral("ground truth") : QStringLiteral("tracker")},
-        {QStringLiteral("maxMeasuredPressureKPa"), maxPressureKPa},
-        {QStringLiteral("secondsPerMode"), modes},
-        {QStringLiteral("safetyEvents"), safety},
-        {QStringLiteral("trace"), traced ? QJsonValue(trace) : QJsonValue()},
-        {QStringLiteral("implant"), haveAnchors || info.command == "implant" ? QJsonValue(implant) : QJsonValue()},
-    };
-}
 
 Result<SessionCsvOutputs> addSessionCsv(files::OutputBatch &batch, const QString &dir)
 {
@@ -313,7 +192,7 @@ Status writeSessionSequence(devices::SessionReader &session, files::OutputBatch 
 int runReplayCommand(const QStringList &arguments, QTextStream &out, QTextStream &err)
 {
     QCommandLineParser parser;
-    const QCommandLineOption reportOption(QStringLiteral("report"), QStringLiteral("JSON report."), QStringLiteral("R.json"));
+    const QCommandLineOption reportOption = option::report();
     const QCommandLineOption csvOption(QStringLiteral("csv"), QStringLiteral("A CSV file per stream, in this folder."),
                                        QStringLiteral("DIR"));
     const QCommandLineOption sequenceOption(QStringLiteral("sequence"),
@@ -321,9 +200,9 @@ int runReplayCommand(const QStringList &arguments, QTextStream &out, QTextStream
                                             QStringLiteral("OUT"));
     parser.addOptions({reportOption, csvOption, sequenceOption});
     if (!parser.parse(QStringList{QStringLiteral("replay")} + arguments))
-        return badInput(err, parser.errorText());
+        return badInput(err, kCommand, parser.errorText());
     if (parser.positionalArguments().size() != 1)
-        return badInput(err, QStringLiteral("expected one SESSION file"));
+        return badInput(err, kCommand, QStringLiteral("expected one SESSION file"));
 
     // Every output is checked before the session is read, and all are written together at
     // the end: a failure (a full disk, a folder given as the sequence) leaves none of them.
@@ -333,47 +212,47 @@ int runReplayCommand(const QStringList &arguments, QTextStream &out, QTextStream
     if (parser.isSet(reportOption)) {
         auto added = addOutput(outputs, parser.value(reportOption));
         if (!added)
-            return badInput(err, QString::fromStdString(added.error()));
+            return badInput(err, kCommand, QString::fromStdString(added.error()));
         reportOutput = added.value();
     }
     if (parser.isSet(csvOption)) {
         auto added = addSessionCsv(outputs, parser.value(csvOption));
         if (!added)
-            return badInput(err, QString::fromStdString(added.error()));
+            return badInput(err, kCommand, QString::fromStdString(added.error()));
         csvOutputs = std::move(added).value();
     }
     if (parser.isSet(sequenceOption)) {
         auto added = addSessionSequence(outputs, parser.value(sequenceOption));
         if (!added)
-            return badInput(err, QString::fromStdString(added.error()));
+            return badInput(err, kCommand, QString::fromStdString(added.error()));
         sequenceOutput = added.value();
     }
 
     auto opened = devices::SessionReader::open(parser.positionalArguments().front());
     if (!opened)
-        return badInput(err, QString::fromStdString(opened.error()));
+        return badInput(err, kCommand, QString::fromStdString(opened.error()));
     devices::SessionReader &session = *opened.value();
     if (Status s = session.check(); !s)
-        return badInput(err, QString::fromStdString(s.error()));
+        return badInput(err, kCommand, QString::fromStdString(s.error()));
     auto report = sessionReport(session);
     if (!report)
-        return badInput(err, QString::fromStdString(report.error()));
+        return badInput(err, kCommand, QString::fromStdString(report.error()));
     if (reportOutput)
         if (Status s = appendReport(outputs, *reportOutput, report.value()); !s)
-            return badInput(err, QString::fromStdString(s.error()));
+            return badInput(err, kCommand, QString::fromStdString(s.error()));
     if (csvOutputs)
         if (Status s = writeSessionCsv(session, outputs, *csvOutputs); !s)
-            return badInput(err, QString::fromStdString(s.error()));
+            return badInput(err, kCommand, QString::fromStdString(s.error()));
     if (sequenceOutput) {
         if (parser.value(sequenceOption).endsWith(QLatin1String(".seq.nrrd"), Qt::CaseInsensitive))
             err << "coilpilot replay: note: 3D Slicer opens .seq.nrrd as a volume sequence; for these transforms "
                    "use .igs.nrrd (SlicerIGSIO) or .seq.mha (same content)"
                 << Qt::endl;
         if (Status s = writeSessionSequence(session, outputs, *sequenceOutput); !s)
-            return badInput(err, QString::fromStdString(s.error()));
+            return badInput(err, kCommand, QString::fromStdString(s.error()));
     }
     if (Status s = outputs.commit(); !s)
-        return badInput(err, QString::fromStdString(s.error()));
+        return badInput(err, kCommand, QString::fromStdString(s.error()));
 
     const QJsonObject &r = report.value();
     QString summary = QStringLiteral("replay: %1 session, %2 samples over %3 s")

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "calibrateactuatorcommand.h"
 
-#include "benchcalibration.h"
-#include "optiontext.h"
-#include "report.h"
+#include "app/benchcalibration.h"
+#include "commandline.h"
+#include "app/report.h"
 #include "simcalibration.h"
 
 #include "core/benchfit.h"
@@ -25,12 +25,6 @@ namespace {
 constexpr const char *kCommand = "calibrate actuator";
 constexpr double kBiasKPa = kCalibrationBiasKPa;
 
-int badInput(QTextStream &err, const QString &message)
-{
-    err << "coilpilot calibrate actuator: " << message << Qt::endl;
-    return 2;
-}
-
 QJsonArray array3(const Eigen::Vector3d &v)
 {
     return QJsonArray{v(0), v(1), v(2)};
@@ -51,56 +45,56 @@ int runCalibrateActuatorCommand(const QStringList &arguments, QTextStream &out, 
     const SimRunOptions run;
     parser.addOptions(QList<QCommandLineOption>{maxOption, plotOption, outOption} + run.all());
     if (!parser.parse(QStringList{QStringLiteral("calibrate")} + arguments))
-        return badInput(err, parser.errorText());
+        return badInput(err, kCommand, parser.errorText());
     if (!parser.positionalArguments().isEmpty())
-        return badInput(err, QStringLiteral("unexpected argument %1").arg(quotedOption(parser.positionalArguments().front())));
+        return badInput(err, kCommand, QStringLiteral("unexpected argument %1").arg(quotedOption(parser.positionalArguments().front())));
     auto input = readSimRun(parser, run, kCommand);
     if (!input)
-        return badInput(err, QString::fromStdString(input.error()));
+        return badInput(err, kCommand, QString::fromStdString(input.error()));
     const devices::BenchProfile &profile = input.value().profile;
     const double ceiling = profile.limits.maxPressureKPa;
     bool ok = false;
     const double maxKPa = parser.value(maxOption).toDouble(&ok);
     if (!ok || !std::isfinite(maxKPa))
-        return badInput(err, QStringLiteral("--max-kpa %1 is not a pressure in kPa").arg(quotedOption(parser.value(maxOption))));
+        return badInput(err, kCommand, QStringLiteral("--max-kpa %1 is not a pressure in kPa").arg(quotedOption(parser.value(maxOption))));
     if (maxKPa > ceiling)
-        return badInput(err, QStringLiteral("--max-kpa %1 is above the ceiling, limits.maxPressureKPa %2 kPa of %3")
+        return badInput(err, kCommand, QStringLiteral("--max-kpa %1 is above the ceiling, limits.maxPressureKPa %2 kPa of %3")
                                  .arg(maxKPa)
                                  .arg(ceiling)
                                  .arg(input.value().profileSource));
     if (maxKPa < kMinActuatorSweepKPa)
-        return badInput(err, QStringLiteral("--max-kpa %1 leaves too little of the curve above the stiction band: "
+        return badInput(err, kCommand, QStringLiteral("--max-kpa %1 leaves too little of the curve above the stiction band: "
                                             "sweep to %2 kPa or more")
                                  .arg(maxKPa)
                                  .arg(kMinActuatorSweepKPa));
     auto outPath = newProfilePath(parser, outOption, input.value().profileSource);
     if (!outPath)
-        return badInput(err, QString::fromStdString(outPath.error()));
+        return badInput(err, kCommand, QString::fromStdString(outPath.error()));
     QString plotFormat;
     if (parser.isSet(plotOption)) {
         plotFormat = QFileInfo(parser.value(plotOption)).suffix().toLower();
         if (plotFormat != QLatin1String("png") && plotFormat != QLatin1String("svg"))
-            return badInput(err, QStringLiteral("--plot %1: a plot is .png or .svg").arg(quotedOption(parser.value(plotOption))));
+            return badInput(err, kCommand, QStringLiteral("--plot %1: a plot is .png or .svg").arg(quotedOption(parser.value(plotOption))));
     }
 
     // Every output is checked before anything moves, and written together or not at all.
     files::OutputBatch outputs;
     auto profileOutput = addOutput(outputs, outPath.value());
     if (!profileOutput)
-        return badInput(err, QString::fromStdString(profileOutput.error()));
+        return badInput(err, kCommand, QString::fromStdString(profileOutput.error()));
     std::optional<files::OutputBatch::Id> reportOutput, plotOutput;
     for (auto [option, id] : {std::pair{&run.report, &reportOutput}, std::pair{&plotOption, &plotOutput}}) {
         if (!parser.isSet(*option))
             continue;
         auto added = addOutput(outputs, parser.value(*option));
         if (!added)
-            return badInput(err, QString::fromStdString(added.error()));
+            return badInput(err, kCommand, QString::fromStdString(added.error()));
         *id = added.value();
     }
 
     auto sweep = runCalibrationOnSim(input.value(), parser, run, kCommand, actuatorCalibrationSetup(maxKPa), err);
     if (!sweep)
-        return badInput(err, QString::fromStdString(sweep.error()) + QStringLiteral("; no profile written"));
+        return badInput(err, kCommand, QString::fromStdString(sweep.error()) + QStringLiteral("; no profile written"));
     const SimCalibration &done = sweep.value();
     for (const std::string &note : done.notes)
         err << "coilpilot calibrate actuator: " << QString::fromStdString(note) << Qt::endl;
@@ -128,14 +122,14 @@ int runCalibrateActuatorCommand(const QStringList &arguments, QTextStream &out, 
         return 1;
     }
     if (Status s = outputs.append(profileOutput.value(), std::string_view(written.value().constData(), written.value().size())); !s)
-        return badInput(err, QString::fromStdString(s.error()));
+        return badInput(err, kCommand, QString::fromStdString(s.error()));
 
     if (plotOutput) {
         auto bytes = ui::renderActuatorPlot(actuatorPlot(profile, cal, done.observations, maxKPa), plotFormat);
         if (!bytes)
-            return badInput(err, QString::fromStdString(bytes.error()));
+            return badInput(err, kCommand, QString::fromStdString(bytes.error()));
         if (Status s = outputs.append(*plotOutput, std::string_view(bytes.value().constData(), bytes.value().size())); !s)
-            return badInput(err, QString::fromStdString(s.error()));
+            return badInput(err, kCommand, QString::fromStdString(s.error()));
     }
 
     if (reportOutput) {
@@ -174,10 +168,10 @@ int runCalibrateActuatorCommand(const QStringList &arguments, QTextStream &out, 
             {QStringLiteral("mountingOffsetDeg"), mounting.rotationDeg},
             {QStringLiteral("holds"), holds}};
         if (Status s = appendReport(outputs, *reportOutput, report); !s)
-            return badInput(err, QString::fromStdString(s.error()));
+            return badInput(err, kCommand, QString::fromStdString(s.error()));
     }
     if (Status s = outputs.commit(); !s)
-        return badInput(err, QString::fromStdString(s.error()));
+        return badInput(err, kCommand, QString::fromStdString(s.error()));
 
     const ActuatorConstants &c = fit.constants;
     out << QStringLiteral("calibrate actuator: %1 holds in %2 s of bench time; c %3 %4 %5, l0 %6 %7 %8 mm, d %9 mm")

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "calibratetorquecommand.h"
 
-#include "optiontext.h"
-#include "torquecalibrate.h"
+#include "commandline.h"
+#include "app/torquecalibrate.h"
 
 #include "devices/benchprofile.h"
 
@@ -15,11 +15,7 @@ namespace coil::app {
 
 namespace {
 
-int badInput(QTextStream &err, const QString &message)
-{
-    err << "coilpilot calibrate torque: " << message << Qt::endl;
-    return 2;
-}
+constexpr const char *kCommand = "calibrate torque";
 
 QString figures(double rms, double max)
 {
@@ -32,29 +28,27 @@ int runCalibrateTorqueCommand(const QStringList &arguments, QTextStream &out, QT
 {
     QCommandLineParser parser;
     parser.setSingleDashWordOptionMode(QCommandLineParser::ParseAsLongOptions);
-    const QCommandLineOption profileOption(QStringLiteral("profile"), QStringLiteral("Bench profile (JSON)."),
-                                           QStringLiteral("P"), QString::fromLatin1(devices::kDefaultProfilePath));
+    const QCommandLineOption profileOption = option::profile();
     const QCommandLineOption degreeOption(QStringLiteral("degree"), QStringLiteral("Polynomial degree, 1 to 3."),
                                           QStringLiteral("D"),
                                           QString::number(TorqueCalibration::defaultDegree));
-    const QCommandLineOption reportOption(QStringLiteral("report"), QStringLiteral("JSON report."),
-                                          QStringLiteral("R.json"));
+    const QCommandLineOption reportOption = option::report();
     const QCommandLineOption outOption(QStringLiteral("out"),
                                        QStringLiteral("The new profile (never the input profile)."),
                                        QStringLiteral("NEW.json"));
     parser.addOptions({profileOption, degreeOption, reportOption, outOption});
     if (!parser.parse(QStringList{QStringLiteral("torque")} + arguments))
-        return badInput(err, parser.errorText());
+        return badInput(err, kCommand, parser.errorText());
     const QStringList positional = parser.positionalArguments();
     if (positional.size() != 1 && positional.size() != 2)
-        return badInput(err, QStringLiteral("expected PAIRS.csv, or COUNTS_LOG.csv REFERENCE_LOG.csv; got %1 arguments")
+        return badInput(err, kCommand, QStringLiteral("expected PAIRS.csv, or COUNTS_LOG.csv REFERENCE_LOG.csv; got %1 arguments")
                                  .arg(positional.size()));
     bool ok = false;
     const int degree = parser.value(degreeOption).toInt(&ok);
     if (!ok || degree < 1 || degree > 3)
-        return badInput(err, QStringLiteral("--degree %1 is not 1, 2 or 3").arg(quotedOption(parser.value(degreeOption))));
+        return badInput(err, kCommand, QStringLiteral("--degree %1 is not 1, 2 or 3").arg(quotedOption(parser.value(degreeOption))));
     if (!parser.isSet(outOption))
-        return badInput(err, QStringLiteral("--out NEW.json is required: the calibrated profile is written to a new "
+        return badInput(err, kCommand, QStringLiteral("--out NEW.json is required: the calibrated profile is written to a new "
                                             "file, the input profile is never overwritten"));
 
     // The outputs are checked before anything is read; nothing is written unless all is well.
@@ -62,10 +56,10 @@ int runCalibrateTorqueCommand(const QStringList &arguments, QTextStream &out, QT
     auto outputs = TorqueCalibrationOutputs::prepare(parser.value(outOption), profilePath, parser.value(reportOption),
                                                      positional);
     if (!outputs)
-        return badInput(err, QString::fromStdString(outputs.error()));
+        return badInput(err, kCommand, QString::fromStdString(outputs.error()));
     auto profile = devices::loadBenchProfile(profilePath);
     if (!profile)
-        return badInput(err, QString::fromStdString(profile.error()));
+        return badInput(err, kCommand, QString::fromStdString(profile.error()));
 
     std::vector<CalibrationPair> pairs;
     QString from;
@@ -73,14 +67,14 @@ int runCalibrateTorqueCommand(const QStringList &arguments, QTextStream &out, QT
     if (positional.size() == 1) {
         auto read = readTorquePairsFile(positional[0]);
         if (!read)
-            return badInput(err, QString::fromStdString(read.error()));
+            return badInput(err, kCommand, QString::fromStdString(read.error()));
         pairs = std::move(read).value();
         source = positional[0].toStdString();
         from = QStringLiteral("%1 pairs").arg(pairs.size());
     } else {
         auto aligned = readTorqueLogs(positional[0], positional[1]);
         if (!aligned)
-            return badInput(err, QString::fromStdString(aligned.error()));
+            return badInput(err, kCommand, QString::fromStdString(aligned.error()));
         const AlignedTorquePairs &a = aligned.value();
         source = positional[0].toStdString() + " and " + positional[1].toStdString();
         from = QStringLiteral("%1 pairs aligned by time (of %2 counts samples, %3 outside the reference's span, "
@@ -96,10 +90,10 @@ int runCalibrateTorqueCommand(const QStringList &arguments, QTextStream &out, QT
 
     auto calibrated = calibrateTorque(profile.value(), std::move(pairs), degree, source);
     if (!calibrated)
-        return badInput(err, QString::fromStdString(calibrated.error()));
+        return badInput(err, kCommand, QString::fromStdString(calibrated.error()));
     const TorqueCalibrationOutcome &o = calibrated.value();
     if (Status s = outputs.value()->commit(o); !s)
-        return badInput(err, QString::fromStdString(s.error()));
+        return badInput(err, kCommand, QString::fromStdString(s.error()));
 
     const TorqueCalibration &c = o.calibration;
     QString before = QStringLiteral("before: none in the profile (the handle's own estimate)");

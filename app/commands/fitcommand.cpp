@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "fitcommand.h"
 
-#include "landmarkfile.h"
-#include "optiontext.h"
-#include "report.h"
+#include "app/landmarkfile.h"
+#include "commandline.h"
+#include "app/report.h"
 
 #include "core/closedspline.h"
 #include "core/landmarkcsv.h"
@@ -19,11 +19,7 @@ namespace {
 
 constexpr int kMaxPathPoints = 1'000'000;
 
-int badInput(QTextStream &err, const QString &message)
-{
-    err << "coilpilot fit: " << message << Qt::endl;
-    return 2;
-}
+constexpr const char *kCommand = "fit";
 
 } // namespace
 
@@ -42,21 +38,21 @@ int runFitCommand(const QStringList &arguments, QTextStream &out, QTextStream &e
                                      QStringLiteral("PATH.csv"));
     parser.addOptions({points, knots, outPath});
     if (!parser.parse(QStringList{QStringLiteral("fit")} + arguments))
-        return badInput(err, parser.errorText());
+        return badInput(err, kCommand, parser.errorText());
     const QStringList positional = parser.positionalArguments();
     if (positional.size() != 1)
-        return badInput(err, QStringLiteral("expected one LANDMARKS file, got %1 arguments")
+        return badInput(err, kCommand, QStringLiteral("expected one LANDMARKS file, got %1 arguments")
                                  .arg(positional.size()));
 
     bool numeric = false;
     const int count = parser.value(points).toInt(&numeric);
     if (!numeric || count < 3 || count > kMaxPathPoints)
-        return badInput(err, QStringLiteral("--points %1 is not a whole number from 3 to %2")
+        return badInput(err, kCommand, QStringLiteral("--points %1 is not a whole number from 3 to %2")
                                  .arg(quotedOption(parser.value(points)))
                                  .arg(kMaxPathPoints));
     const auto spacing = parseKnotSpacing(parser.value(knots).toStdString());
     if (!spacing)
-        return badInput(err, QStringLiteral("--knots: ") + QString::fromStdString(spacing.error()));
+        return badInput(err, kCommand, QStringLiteral("--knots: ") + QString::fromStdString(spacing.error()));
 
     // The output is checked before the work: a folder that is not there, or a directory or
     // device given as the file, is refused before anything is read.
@@ -65,13 +61,13 @@ int runFitCommand(const QStringList &arguments, QTextStream &out, QTextStream &e
     if (parser.isSet(outPath)) {
         auto added = addOutput(outputs, parser.value(outPath));
         if (!added)
-            return badInput(err, QString::fromStdString(added.error()));
+            return badInput(err, kCommand, QString::fromStdString(added.error()));
         csvOutput = added.value();
     }
 
     const auto fitted = fitLandmarkFile(positional.front(), count, spacing.value());
     if (!fitted)
-        return badInput(err, QString::fromStdString(fitted.error()));
+        return badInput(err, kCommand, QString::fromStdString(fitted.error()));
     const std::vector<Eigen::Vector3d> &path = fitted.value().pathMm;
     const anatomy::LandmarkSet &imported = fitted.value().imported;
     for (const auto &warning : imported.warnings)
@@ -83,7 +79,7 @@ int runFitCommand(const QStringList &arguments, QTextStream &out, QTextStream &e
         if (s)
             s = outputs.commit();
         if (!s)
-            return badInput(err, QString::fromStdString(s.error()));
+            return badInput(err, kCommand, QString::fromStdString(s.error()));
     }
 
     const PathSpacing s = closedPathSpacing(path);

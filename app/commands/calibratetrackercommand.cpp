@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "calibratetrackercommand.h"
 
-#include "benchcalibration.h"
-#include "optiontext.h"
-#include "report.h"
+#include "app/benchcalibration.h"
+#include "commandline.h"
+#include "app/report.h"
 #include "simcalibration.h"
 
 #include "core/benchfit.h"
@@ -22,11 +22,6 @@ namespace {
 
 constexpr const char *kCommand = "calibrate tracker";
 
-int badInput(QTextStream &err, const QString &message)
-{
-    err << "coilpilot calibrate tracker: " << message << Qt::endl;
-    return 2;
-}
 
 QJsonArray array3(const Eigen::Vector3d &v)
 {
@@ -45,56 +40,56 @@ int runCalibrateTrackerCommand(const QStringList &arguments, QTextStream &out, Q
     const SimRunOptions run;
     parser.addOptions(QList<QCommandLineOption>{posesOption, outOption} + run.all());
     if (!parser.parse(QStringList{QStringLiteral("calibrate")} + arguments))
-        return badInput(err, parser.errorText());
+        return badInput(err, kCommand, parser.errorText());
     if (!parser.positionalArguments().isEmpty())
-        return badInput(err, QStringLiteral("unexpected argument %1").arg(quotedOption(parser.positionalArguments().front())));
+        return badInput(err, kCommand, QStringLiteral("unexpected argument %1").arg(quotedOption(parser.positionalArguments().front())));
     bool ok = false;
     const int poses = parser.value(posesOption).toInt(&ok);
     if (!ok || poses < 6 || poses > 200)
-        return badInput(err, QStringLiteral("--poses %1 is not a whole number from 6 to 200 (a registration needs at "
+        return badInput(err, kCommand, QStringLiteral("--poses %1 is not a whole number from 6 to 200 (a registration needs at "
                                             "least 6 poses)")
                                  .arg(quotedOption(parser.value(posesOption))));
     auto input = readSimRun(parser, run, kCommand);
     if (!input)
-        return badInput(err, QString::fromStdString(input.error()));
+        return badInput(err, kCommand, QString::fromStdString(input.error()));
     const devices::BenchProfile &profile = input.value().profile;
     if (auto model = devices::nominalModel(profile); !model)
-        return badInput(err, input.value().profileSource + QStringLiteral(": ") + QString::fromStdString(model.error()));
+        return badInput(err, kCommand, input.value().profileSource + QStringLiteral(": ") + QString::fromStdString(model.error()));
     auto outPath = newProfilePath(parser, outOption, input.value().profileSource);
     if (!outPath)
-        return badInput(err, QString::fromStdString(outPath.error()));
+        return badInput(err, kCommand, QString::fromStdString(outPath.error()));
 
     files::OutputBatch outputs;
     auto profileOutput = addOutput(outputs, outPath.value());
     if (!profileOutput)
-        return badInput(err, QString::fromStdString(profileOutput.error()));
+        return badInput(err, kCommand, QString::fromStdString(profileOutput.error()));
     std::optional<files::OutputBatch::Id> reportOutput;
     if (parser.isSet(run.report)) {
         auto added = addOutput(outputs, parser.value(run.report));
         if (!added)
-            return badInput(err, QString::fromStdString(added.error()));
+            return badInput(err, kCommand, QString::fromStdString(added.error()));
         reportOutput = added.value();
     }
 
     const std::uint64_t seed = input.value().seed;
     auto moved = runCalibrationOnSim(input.value(), parser, run, kCommand, trackerCalibrationSetup(profile, poses), err);
     if (!moved)
-        return badInput(err, QString::fromStdString(moved.error()) + QStringLiteral("; no profile written"));
+        return badInput(err, kCommand, QString::fromStdString(moved.error()) + QStringLiteral("; no profile written"));
     const SimCalibration &done = moved.value();
     for (const std::string &note : done.notes)
         err << "coilpilot calibrate tracker: " << QString::fromStdString(note) << Qt::endl;
 
     const auto registration = registerTracker(profile.balloon, profile.geometry, profile.trackerToBase, done.observations);
     if (!registration)
-        return badInput(err, QString::fromStdString(registration.error()) + QStringLiteral("; no profile written"));
+        return badInput(err, kCommand, QString::fromStdString(registration.error()) + QStringLiteral("; no profile written"));
     const TrackerRegistration &r = registration.value();
     const PoseDifference moveBy = poseDifference(r.trackerToBase, profile.trackerToBase);
 
     auto written = withTrackerToBase(profile.sourceJson, r.trackerToBase, outPath.value().toStdString());
     if (!written)
-        return badInput(err, QString::fromStdString(written.error()));
+        return badInput(err, kCommand, QString::fromStdString(written.error()));
     if (Status s = outputs.append(profileOutput.value(), std::string_view(written.value().constData(), written.value().size())); !s)
-        return badInput(err, QString::fromStdString(s.error()));
+        return badInput(err, kCommand, QString::fromStdString(s.error()));
 
     std::size_t worstPose = 0;
     for (std::size_t k = 0; k < r.looTreMm.size(); ++k)
@@ -133,10 +128,10 @@ int runCalibrateTrackerCommand(const QStringList &arguments, QTextStream &out, Q
             {QStringLiteral("fittedChamberOffsetMm"), r.constants.chamberOffsetMm},
             {QStringLiteral("poses"), posesJson}};
         if (Status s = appendReport(outputs, *reportOutput, report); !s)
-            return badInput(err, QString::fromStdString(s.error()));
+            return badInput(err, kCommand, QString::fromStdString(s.error()));
     }
     if (Status s = outputs.commit(); !s)
-        return badInput(err, QString::fromStdString(s.error()));
+        return badInput(err, kCommand, QString::fromStdString(s.error()));
 
     out << QStringLiteral("calibrate tracker: %1 poses in %2 s of bench time; trackerToBase moved %3 mm and %4 deg; "
                           "FRE %5 mm, leave-one-out TRE %6 mm (worst: pose %7, %8 mm)")

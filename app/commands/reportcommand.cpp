@@ -1,0 +1,73 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "reportcommand.h"
+
+#include "commandline.h"
+
+#include "app/experimentreport.h"
+#include "app/report.h"
+
+#include <QCommandLineParser>
+#include <QCoreApplication>
+#include <QDir>
+#include <QElapsedTimer>
+#include <QFileInfo>
+
+namespace coil::app {
+
+namespace {
+
+constexpr const char *kCommand = "report";
+
+} // namespace
+
+int runReportCommand(const QStringList &arguments, QTextStream &out, QTextStream &err)
+{
+    QCommandLineParser parser;
+    const QCommandLineOption outOption =
+        option::out(QStringLiteral("The report's folder (default: SESSION-report beside the first session)."),
+                    QStringLiteral("DIR"));
+    const QCommandLineOption formatOption(QStringLiteral("format"), QStringLiteral("html (default) or pdf."),
+                                          QStringLiteral("html|pdf"), QStringLiteral("html"));
+    parser.addOptions({outOption, formatOption});
+    if (!parser.parse(QStringList{QStringLiteral("report")} + arguments))
+        return badInput(err, kCommand, parser.errorText());
+    const QStringList sessions = parser.positionalArguments();
+    if (sessions.isEmpty())
+        return badInput(err, kCommand, QStringLiteral("expected one or more SESSION files"));
+    const QString format = parser.value(formatOption);
+    if (format != QLatin1String("html") && format != QLatin1String("pdf"))
+        return badInput(err, kCommand, QStringLiteral("--format %1 is not html or pdf").arg(quotedOption(format)));
+
+    QString dir = parser.value(outOption);
+    if (dir.isEmpty())
+        dir = reportFolderFor(sessions.front(), QFileInfo(sessions.front()).path());
+    // The folder is checked before the sessions are read: one that cannot be written is
+    // refused before the work.
+    {
+        files::OutputBatch check;
+        if (auto folder = check.addFolder(localPath(dir)); !folder)
+            return badInput(err, kCommand, folder.error());
+    }
+
+    QElapsedTimer timer;
+    timer.start();
+    ReportRequest request;
+    request.sessions = sessions;
+    request.pdf = format == QLatin1String("pdf");
+    request.softwareVersion = QCoreApplication::applicationVersion();
+    auto report = makeReport(request);
+    if (!report)
+        return badInput(err, kCommand, report.error() + "; no report written");
+    if (Status s = writeReport(dir, report.value()); !s)
+        return badInput(err, kCommand, s.error() + "; no report written");
+    out << QStringLiteral("report: %1 session%2, %3 figures in %4 s: %5")
+               .arg(sessions.size())
+               .arg(sessions.size() == 1 ? QString() : QStringLiteral("s"))
+               .arg(report.value().figures)
+               .arg(double(timer.elapsed()) / 1000.0, 0, 'f', 2)
+               .arg(QDir(dir).filePath(request.pdf ? QStringLiteral("report.pdf") : QStringLiteral("report.html")))
+        << Qt::endl;
+    return 0;
+}
+
+} // namespace coil::app
