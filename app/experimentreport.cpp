@@ -121,7 +121,7 @@ Result<QByteArray> fileHash(const QString &path)
     return hash.result().toHex();
 }
 
-Result<SessionPage> sessionPage(const QString &path, int index, bool several, const std::atomic<bool> *cancel)
+Result<SessionPage> sessionPage(const QString &path, int index, bool several)
 {
     // SQLite's check of every table the walk does not read, then the file's hash, on a
     // thread of their own (seconds for an hour-long session) while this one walks the
@@ -153,8 +153,6 @@ Result<SessionPage> sessionPage(const QString &path, int index, bool several, co
         return Error{hash.error()};
     if (!report)
         return Error{report.error()};
-    if (cancel && cancel->load())
-        return Error{"cancelled"};
 
     SessionPage page;
     page.path = path;
@@ -405,7 +403,7 @@ Result<Report> makeReport(const ReportRequest &request)
     const bool several = request.sessions.size() > 1;
     std::vector<SessionPage> pages;
     for (qsizetype k = 0; k < request.sessions.size(); ++k) {
-        auto page = sessionPage(request.sessions[k], int(k), several, request.cancel);
+        auto page = sessionPage(request.sessions[k], int(k), several);
         if (!page)
             return Error{page.error()};
         pages.push_back(std::move(page).value());
@@ -420,8 +418,6 @@ Result<Report> makeReport(const ReportRequest &request)
     std::map<QString, QByteArray> pngs;
     std::vector<std::pair<QString, QImage>> images;
     auto render = [&](const ReportFigure &f, QJsonArray &list) -> Status {
-        if (request.cancel && request.cancel->load())
-            return Error{"cancelled"};
         auto png = fig::png(f.figure, kReportPngScale);
         if (!png)
             return Error{f.figure.name.toStdString() + ": " + png.error()};

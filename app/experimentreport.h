@@ -17,7 +17,6 @@
 #include <QString>
 #include <QStringList>
 
-#include <atomic>
 #include <string>
 #include <vector>
 
@@ -31,8 +30,6 @@ struct ReportRequest {
     QStringList sessions;
     bool pdf = false;        ///< report.pdf instead of report.html
     QString softwareVersion; ///< the CoilPilot that makes the report
-    /// Set from another thread to give up early (the console's Cancel).
-    const std::atomic<bool> *cancel = nullptr;
 };
 
 struct ReportFile {

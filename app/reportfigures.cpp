@@ -359,6 +359,8 @@ std::vector<ReportFigure> traceFigures(const QString &prefix, const QJsonObject 
         fig::Panel p;
         p.xTitle = QStringLiteral("goal");
         p.yTitle = QStringLiteral("error (mm)");
+        p.xMin = 0.0;
+        p.xMax = double(std::max<std::size_t>(errors.size(), 1));
         p.yMin = 0.0;
         p.series.push_back(series(QStringLiteral("error"), style::kError, all, fig::Series::Kind::Line));
         if (!inContact.empty())
@@ -548,6 +550,7 @@ std::vector<ReportFigure> implantFigures(const QString &prefix, const QJsonObjec
             p.bars.push_back({double(a.anchor + 1), error, std::nullopt, std::nullopt, style::kBlue});
             tracked.emplace_back(double(a.anchor + 1), a.trackedErrorMm);
         }
+        p.series.push_back(series(QStringLiteral("error"), style::kBlue, {}, fig::Series::Kind::Line, false, 10.0));
         p.series.push_back(series(QStringLiteral("tracked"), style::kOrange, tracked, fig::Series::Kind::Points, false, 2.4));
         const double mean = implant.value(QLatin1String("meanErrorMm")).toDouble(kNaN);
         if (std::isfinite(mean))
@@ -662,6 +665,7 @@ std::vector<ReportFigure> calibrationFigures(const QString &prefix, const device
         fig::Panel p;
         p.xTitle = QStringLiteral("highest chamber pressure (kPa)");
         p.yTitle = QStringLiteral("residual (mm)");
+        p.xMin = 0.0; // a vented chamber reads a little below 0 (the sensor's noise)
         p.yMin = 0.0;
         std::vector<QPointF> used, unused;
         for (std::size_t k = 0; k < holds.size() && k < a->fit.residualsMm.size(); ++k)
@@ -693,11 +697,20 @@ std::vector<ReportFigure> calibrationFigures(const QString &prefix, const device
             if (k < t->looTreMm.size())
                 tre.emplace_back(double(k + 1), t->looTreMm[k]);
         }
+        // The bars' legend entry: a series with no points, drawn as a broad stroke.
+        p.series.push_back(series(QStringLiteral("residual"), style::kBlue, {}, fig::Series::Kind::Line, false, 10.0));
         p.series.push_back(series(QStringLiteral("leave-one-out TRE"), style::kOrange, tre, fig::Series::Kind::Points, false, 2.4));
         p.rules.push_back(rule(Qt::Horizontal, t->freMm, QStringLiteral("FRE %1 mm").arg(number(t->freMm, 3)), style::kBlack));
         p.rules.push_back(rule(Qt::Horizontal, t->treMm, QStringLiteral("TRE %1 mm").arg(number(t->treMm, 3)), style::kGrey));
         p.xMin = 0.4;
         p.xMax = double(t->residualsMm.size()) + 0.6;
+        // Headroom over the largest, so that its marker is not cut by the frame.
+        double top = 0.0;
+        for (double v : t->residualsMm)
+            top = std::max(top, std::isfinite(v) ? v : 0.0);
+        for (double v : t->looTreMm)
+            top = std::max(top, std::isfinite(v) ? v : 0.0);
+        p.yMax = 1.1 * std::max(top, std::max(t->freMm, t->treMm));
         f.figure.panels.push_back(std::move(p));
         f.numbers = {{QStringLiteral("freMm"), t->freMm},
                      {QStringLiteral("treMm"), t->treMm},

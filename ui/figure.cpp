@@ -2,6 +2,7 @@
 #include "figure.h"
 
 #include "figurestyle.h"
+#include "plotaxes.h"
 
 #include <QBuffer>
 #include <QFontMetricsF>
@@ -113,17 +114,6 @@ struct Interval {
     double span() const { return hi - lo; }
 };
 
-/// A tick step of 1, 2 or 5 × 10^k giving about `count` ticks over `span`.
-double niceStep(double span, int count)
-{
-    const double raw = std::max(span, 1e-300) / std::max(count, 1);
-    const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
-    for (double m : { 1.0, 2.0, 5.0 })
-        if (raw <= m * magnitude * (1.0 + 1e-9))
-            return m * magnitude;
-    return 10.0 * magnitude;
-}
-
 /// The nice step after `step`: 1 → 2 → 5 → 10.
 double nextStep(double step)
 {
@@ -214,7 +204,7 @@ Interval resolve(const Extent &content, std::optional<double> fixedLo,
             hi += 0.5;
         }
     }
-    const double step = niceStep(hi - lo, kTicks);
+    const double step = plot::niceStep(hi - lo, kTicks);
     if (!hasLo)
         lo = std::floor(lo / step + 1e-9) * step;
     if (!hasHi)
@@ -287,7 +277,7 @@ std::vector<Tick> ticksAt(const Interval &range, double step)
 std::vector<Tick> chooseTicks(const Interval &range, double lengthPx, Qt::Orientation along,
                               const QFontMetricsF &fm)
 {
-    double step = niceStep(range.span(), kTicks);
+    double step = plot::niceStep(range.span(), kTicks);
     std::vector<Tick> ticks;
     for (int attempt = 0; attempt < 16; ++attempt, step = nextStep(step)) {
         ticks = ticksAt(range, step);

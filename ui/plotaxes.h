@@ -25,13 +25,14 @@ inline const QColor kPurple = style::kPurple;
 inline const QColor kSky = style::kSky;
 inline const QColor kGrey = style::kGrey;
 
-/// A tick step of 1, 2 or 5 × 10^k giving about `count` ticks over `span`.
+/// A tick step of 1, 2 or 5 × 10^k giving about `count` ticks over `span` (the figures'
+/// too: ui/figure.cpp).
 inline double niceStep(double span, int count)
 {
-    const double raw = std::max(span, 1e-9) / std::max(count, 1);
+    const double raw = std::max(span, 1e-300) / std::max(count, 1);
     const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
-    for (double m : {1.0, 2.0, 5.0, 10.0})
-        if (raw <= m * magnitude)
+    for (double m : {1.0, 2.0, 5.0})
+        if (raw <= m * magnitude * (1.0 + 1e-9))
             return m * magnitude;
     return 10.0 * magnitude;
 }
