@@ -29,6 +29,8 @@
 #include <QMetaObject>
 #include <QtConcurrent/QtConcurrentRun>
 
+#include <limits>
+
 namespace coil::app {
 
 namespace {
@@ -146,6 +148,11 @@ ConsoleController::ConsoleController(const devices::BenchProfile &profile, std::
     connect(&window, &MainWindow::measureDialogRequested, this, [this] { openMeasureDialog(); });
     connect(&window, &MainWindow::importLandmarksRequested, this, &ConsoleController::importLandmarks);
     connect(&window, &MainWindow::importAnatomyRequested, this, &ConsoleController::importAnatomy);
+    connect(&window, &MainWindow::anatomyDetailRequested, this, [this](bool full) {
+        m_anatomyFull = full;
+        if (!m_anatomyPath.isEmpty())
+            importAnatomy(m_anatomyPath); // the same file, read again at the detail asked for
+    });
     connect(&window, &MainWindow::replaySessionRequested, this, &ConsoleController::openReplay);
     // The report of the session so far: what is queued is written first.
     window.setExportReportEnabled(m_recorder != nullptr);
@@ -309,7 +316,11 @@ void ConsoleController::saveRegistration(const Eigen::Affine3d &ctToBase)
 void ConsoleController::importAnatomy(const QString &path)
 {
     const std::uint64_t job = ++m_anatomyJob;
+    m_anatomyPath = path;
     const std::string file = path.toStdString();
+    anatomy::AnatomyOptions options;
+    if (m_anatomyFull)
+        options.maxTriangles = std::numeric_limits<std::size_t>::max();
     m_window.appendMessage(LoopMessage{{}, Severity::Info, "import", file + ": reading…"});
     auto *watcher = new QFutureWatcher<Result<anatomy::SurfaceMesh>>(this);
     connect(watcher, &QFutureWatcherBase::finished, this, [this, watcher, job, file] {
@@ -330,9 +341,10 @@ void ConsoleController::importAnatomy(const QString &path)
         m_window.setAnatomyMesh(inBase, mesh.value().triangles);
         report(Severity::Info, "import",
                file + ": " + std::to_string(mesh.value().triangleCount()) + " triangles (" + mesh.value().formatName
-                   + ", " + anatomy::toString(mesh.value().source.system) + ")");
+                   + ", " + anatomy::toString(mesh.value().source.system) + (m_anatomyFull ? ", full detail" : "")
+                   + ")");
     });
-    watcher->setFuture(QtConcurrent::run([file] { return anatomy::readAnatomy(file); }));
+    watcher->setFuture(QtConcurrent::run([file, options] { return anatomy::readAnatomy(file, options); }));
 }
 
 ui::RobotView robotView(const LoopSample &sample, const BalloonModel &balloon, const Kinematics &kinematics)

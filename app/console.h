@@ -147,6 +147,8 @@ private:
     Eigen::Affine3d m_ctToBase;
     QPointer<ui::LandmarkImportDialog> m_importDialog;
     std::uint64_t m_anatomyJob = 0;
+    QString m_anatomyPath;      ///< the anatomy shown, read again for View → Anatomy in full detail
+    bool m_anatomyFull = false; ///< every triangle, not reduced for display
     QPointer<ui::MeasureDialog> m_measureDialog;
     std::uint64_t m_measureJob = 0;
     std::optional<MeasureResult> m_lastMeasurement;

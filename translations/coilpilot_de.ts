@@ -622,10 +622,6 @@ RMS (%)</translation>
         <translation>Geräte</translation>
     </message>
     <message>
-        <source>Chamber pressures</source>
-        <translation>Kammerdrücke</translation>
-    </message>
-    <message>
         <source>Tip error</source>
         <translation>Spitzenfehler</translation>
     </message>
@@ -1119,6 +1115,18 @@ RMS (%)</translation>
     <message>
         <source>A page of the session&apos;s figures (HTML, PNG, SVG and JSON) in a folder of its own</source>
         <translation>Eine Seite mit den Abbildungen der Sitzung (HTML, PNG, SVG und JSON) in einem eigenen Ordner</translation>
+    </message>
+    <message>
+        <source>Anatomy in &amp;full detail</source>
+        <translation>Anatomie in &amp;voller Auflösung</translation>
+    </message>
+    <message>
+        <source>Draw every triangle of the anatomy mesh (the frames per second in the status bar show what it costs); off: reduced for display on import</source>
+        <translation>Jedes Dreieck des Anatomienetzes zeichnen (die Bilder pro Sekunde in der Statusleiste zeigen, was es kostet); aus: beim Import für die Anzeige reduziert</translation>
+    </message>
+    <message>
+        <source>Chamber pressures (dashed: set point)</source>
+        <translation>Kammerdrücke (gestrichelt: Sollwert)</translation>
     </message>
 </context>
 <context>

@@ -622,10 +622,6 @@ RMS (%)</translation>
         <translation>Dispositivos</translation>
     </message>
     <message>
-        <source>Chamber pressures</source>
-        <translation>Presiones de las cámaras</translation>
-    </message>
-    <message>
         <source>Tip error</source>
         <translation>Error de la punta</translation>
     </message>
@@ -1120,6 +1116,18 @@ EMERGENCIA</translation>
     <message>
         <source>A page of the session&apos;s figures (HTML, PNG, SVG and JSON) in a folder of its own</source>
         <translation>Una página con las figuras de la sesión (HTML, PNG, SVG y JSON) en una carpeta propia</translation>
+    </message>
+    <message>
+        <source>Anatomy in &amp;full detail</source>
+        <translation>Anatomía con &amp;todo detalle</translation>
+    </message>
+    <message>
+        <source>Draw every triangle of the anatomy mesh (the frames per second in the status bar show what it costs); off: reduced for display on import</source>
+        <translation>Dibujar cada triángulo de la malla anatómica (los fotogramas por segundo de la barra de estado muestran lo que cuesta); desactivado: reducida para la visualización al importar</translation>
+    </message>
+    <message>
+        <source>Chamber pressures (dashed: set point)</source>
+        <translation>Presiones de las cámaras (discontinua: consigna)</translation>
     </message>
 </context>
 <context>

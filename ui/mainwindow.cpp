@@ -325,6 +325,12 @@ void MainWindow::buildMenus()
     m_resetView = m_viewMenu->addAction(QString(), m_sceneView, &SceneView::frameScene);
     m_resetView->setShortcut(QKeySequence(Qt::Key_Home));
     m_resetView->setEnabled(m_sceneView->isAvailable());
+    // A CT mesh is reduced for display on import; this draws every triangle instead, where
+    // the machine can afford it (the status bar's frames per second say what it costs).
+    m_anatomyFullDetail = m_viewMenu->addAction(QString(), this, &MainWindow::anatomyDetailRequested);
+    m_anatomyFullDetail->setObjectName(QStringLiteral("anatomyFullDetail"));
+    m_anatomyFullDetail->setCheckable(true);
+    m_anatomyFullDetail->setEnabled(false);
     m_viewMenu->addSeparator();
     // Each language by its own name, so that one can find one's way back from any of them.
     m_languageMenu = m_viewMenu->addMenu(QString());
@@ -404,6 +410,9 @@ void MainWindow::retranslate()
     m_vent->setToolTip(tr("Every chamber to zero at the controller's safe rate (the robot at rest)"));
     m_viewMenu->setTitle(tr("&View"));
     m_resetView->setText(tr("&Reset view"));
+    m_anatomyFullDetail->setText(tr("Anatomy in &full detail"));
+    m_anatomyFullDetail->setToolTip(tr("Draw every triangle of the anatomy mesh (the frames per second in the status "
+                                       "bar show what it costs); off: reduced for display on import"));
     m_languageMenu->setTitle(tr("&Language"));
     for (QAction *a : m_languageActions)
         a->setChecked(a->objectName() == QStringLiteral("language_") + currentLanguage());
@@ -429,7 +438,7 @@ void MainWindow::retranslate()
     m_devices->setHorizontalHeaderLabels({tr("Device"), tr("State"), tr("Detail")});
     m_procedureDock->setWindowTitle(tr("Procedure"));
     m_devicesDock->setWindowTitle(tr("Devices"));
-    m_pressureDock->setWindowTitle(tr("Chamber pressures"));
+    m_pressureDock->setWindowTitle(tr("Chamber pressures (dashed: set point)"));
     m_errorDock->setWindowTitle(tr("Tip error"));
     m_torqueDock->setWindowTitle(tr("Handle torque"));
     m_messageDock->setWindowTitle(tr("Messages"));
@@ -583,9 +592,11 @@ void MainWindow::buildDocks()
 
     // The series' names and units come from retranslate().
     // The report's figures' colours (ui/figurestyle.h): each chamber keeps its colour.
-    m_pressureChart = new StripChart({{style::chamberColour(0), true},
-                                      {style::chamberColour(1), true},
-                                      {style::chamberColour(2), true},
+    // The set points dashed in each chamber's colour, unnamed in the legend (the dock's title
+    // says what dashed is): six names did not fit the dock at 1280 px ("cham…").
+    m_pressureChart = new StripChart({{style::chamberColour(0), true, false},
+                                      {style::chamberColour(1), true, false},
+                                      {style::chamberColour(2), true, false},
                                       {style::chamberColour(0), false},
                                       {style::chamberColour(1), false},
                                       {style::chamberColour(2), false}},
@@ -630,6 +641,7 @@ void MainWindow::setAnatomyMesh(const std::vector<Eigen::Vector3d> &verticesMm,
     if (SceneController *scene = m_sceneView->scene()) {
         scene->setAnatomyMesh(verticesMm, triangles);
         m_sceneView->frameScene();
+        m_anatomyFullDetail->setEnabled(scene->hasAnatomy() && !m_replay);
     }
 }
 

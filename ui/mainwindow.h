@@ -137,6 +137,8 @@ signals:
     void replaySessionRequested(const QString &path);
     /// File → Export report: the operator chose the folder the report's own folder goes in.
     void exportReportRequested(const QString &folder);
+    /// View → Anatomy in full detail: every triangle of the file (true) or reduced for display.
+    void anatomyDetailRequested(bool full);
     /// View → Language: the application now speaks `code` (the app keeps the choice).
     void languageChanged(const QString &code);
 
@@ -236,6 +238,7 @@ private:
     QAction *m_calibrateTorque;
     QAction *m_replaySession;
     QAction *m_exportReport;
+    QAction *m_anatomyFullDetail;
     QAction *m_quit;
     QAction *m_frontView;
     QAction *m_topView;

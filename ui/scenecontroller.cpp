@@ -172,10 +172,12 @@ SceneController::SceneController(Qt3DCore::QEntity *root, QObject *parent)
     auto *anatomyRenderer = new Qt3DRender::QGeometryRenderer(m_anatomy);
     m_anatomyGeometry = new TubeGeometry(anatomyRenderer);
     anatomyRenderer->setGeometry(m_anatomyGeometry);
-    auto *anatomyGlass = new Qt3DExtras::QPhongAlphaMaterial(m_anatomy);
+    // Lit per vertex, front faces only, writing no depth (ui/vertexlitmaterial.h): a
+    // CT-sized mesh around the robot fills the view, and per-pixel Phong over both of its
+    // faces held the console at 22 frames per second on llvmpipe.
+    auto *anatomyGlass = new VertexLitMaterial(m_anatomy, 0.3f);
     anatomyGlass->setDiffuse(sceneColors::anatomy);
     anatomyGlass->setAmbient(sceneColors::anatomy.darker(220));
-    anatomyGlass->setAlpha(0.3f);
     m_anatomy->addComponent(anatomyRenderer);
     m_anatomy->addComponent(anatomyGlass);
     m_anatomy->setEnabled(false);

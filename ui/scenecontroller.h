@@ -125,6 +125,7 @@ public:
 
     int anchorCount() const { return int(m_anchors.size()); }
     bool hasAnatomy() const { return m_anatomyTriangles > 0; }
+    int anatomyTriangles() const { return m_anatomyTriangles; }
 
 private:
     struct Tube {

@@ -5,6 +5,7 @@
 #include <QChartView>
 #include <QEvent>
 #include <QFont>
+#include <QLegendMarker>
 #include <QLineSeries>
 #include <QLocale>
 #include <QPen>
@@ -32,9 +33,11 @@ StripChart::StripChart(const std::vector<SeriesSpec> &series, double yMin, doubl
     m_chart->legend()->setAlignment(Qt::AlignTop);
     m_chart->legend()->setLabelColor(QColor(0xe8, 0xed, 0xf2));
     m_chart->setLocalizeNumbers(true); // the y axis in the locale's format
-    // Scrolling seconds since the start say nothing at a glance: the labels are drawn in no
-    // colour rather than hidden, as Qt Charts 6.4 elides the axis title to "..." without them.
-    m_x->setLabelsColor(Qt::transparent);
+    // Scrolling seconds since the start say nothing at a glance, and in a short dock Qt
+    // Charts 6.4 elides the axis title to "...": no x labels or title; the window the chart
+    // shows is its title instead ("last 15 s").
+    m_x->setLabelsVisible(false);
+    m_x->setTitleVisible(false);
     m_x->setRange(0.0, windowS);
     m_x->setLabelFormat(QStringLiteral("%.0f"));
     m_x->setTickCount(4);
@@ -45,6 +48,8 @@ StripChart::StripChart(const std::vector<SeriesSpec> &series, double yMin, doubl
     m_y->setLabelsFont(small);
     m_x->setTitleFont(small);
     m_y->setTitleFont(small);
+    m_chart->setTitleFont(small);
+    m_chart->setTitleBrush(QColor(0x9a, 0xa4, 0xb1));
     m_y->setRange(yMin, yMax);
     m_chart->addAxis(m_x, Qt::AlignBottom);
     m_chart->addAxis(m_y, Qt::AlignLeft);
@@ -58,6 +63,8 @@ StripChart::StripChart(const std::vector<SeriesSpec> &series, double yMin, doubl
         m_chart->addSeries(s);
         s->attachAxis(m_x);
         s->attachAxis(m_y);
+        for (QLegendMarker *marker : m_chart->legend()->markers(s))
+            marker->setVisible(spec.inLegend);
         m_series.push_back(s);
     }
     auto *view = new QChartView(m_chart, this);
@@ -79,7 +86,7 @@ void StripChart::setTexts(const QString &yTitle, const QStringList &seriesNames)
 void StripChart::retranslate()
 {
     m_chart->setLocale(QLocale());
-    m_x->setTitleText(tr("last %L1 s").arg(m_windowS, 0, 'f', 0));
+    m_chart->setTitle(tr("last %L1 s").arg(m_windowS, 0, 'f', 0));
 }
 
 void StripChart::changeEvent(QEvent *event)

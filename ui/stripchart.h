@@ -22,6 +22,7 @@ public:
     struct SeriesSpec {
         QColor color;
         bool dashed = false;
+        bool inLegend = true; ///< false: drawn, but not named in the legend
     };
 
     StripChart(const std::vector<SeriesSpec> &series, double yMin, double yMax, double windowS = 15.0,

@@ -1,15 +1,22 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vertexlitmaterial.h"
 
+#include <Qt3DRender/QBlendEquation>
+#include <Qt3DRender/QBlendEquationArguments>
+#include <Qt3DRender/QCullFace>
 #include <Qt3DRender/QEffect>
 #include <Qt3DRender/QFilterKey>
 #include <Qt3DRender/QGraphicsApiFilter>
+#include <Qt3DRender/QNoDepthMask>
 #include <Qt3DRender/QParameter>
 #include <Qt3DRender/QRenderPass>
 #include <Qt3DRender/QShaderProgram>
 #include <Qt3DRender/QTechnique>
 
 #include <QVector4D>
+
+#include <algorithm>
+#include <initializer_list>
 
 namespace coil::ui {
 
@@ -38,9 +45,10 @@ void main()
 constexpr const char *kFragmentShader = R"(#version 150 core
 in vec3 litColor;
 out vec4 fragColor;
+uniform float alpha;
 void main()
 {
-    fragColor = vec4(min(litColor, vec3(1.0)), 1.0);
+    fragColor = vec4(min(litColor, vec3(1.0)), alpha);
 }
 )";
 
@@ -51,7 +59,7 @@ QVector4D rgba(const QColor &c)
 
 } // namespace
 
-VertexLitMaterial::VertexLitMaterial(Qt3DCore::QNode *parent)
+VertexLitMaterial::VertexLitMaterial(Qt3DCore::QNode *parent, float alpha)
     : Qt3DRender::QMaterial(parent)
     , m_diffuse(new Qt3DRender::QParameter(QStringLiteral("diffuseColor"), QVector4D(0.7f, 0.7f, 0.7f, 1.0f)))
     , m_ambient(new Qt3DRender::QParameter(QStringLiteral("ambientColor"), QVector4D(0.1f, 0.1f, 0.1f, 1.0f)))
@@ -72,9 +80,22 @@ VertexLitMaterial::VertexLitMaterial(Qt3DCore::QNode *parent)
     program->setFragmentShaderCode(QByteArray(kFragmentShader));
     auto *pass = new Qt3DRender::QRenderPass(technique);
     pass->setShaderProgram(program);
+    if (alpha < 1.0f) {
+        auto *blend = new Qt3DRender::QBlendEquationArguments(pass);
+        blend->setSourceRgba(Qt3DRender::QBlendEquationArguments::SourceAlpha);
+        blend->setDestinationRgba(Qt3DRender::QBlendEquationArguments::OneMinusSourceAlpha);
+        auto *equation = new Qt3DRender::QBlendEquation(pass);
+        equation->setBlendFunction(Qt3DRender::QBlendEquation::Add);
+        auto *cull = new Qt3DRender::QCullFace(pass);
+        cull->setMode(Qt3DRender::QCullFace::Back);
+        for (Qt3DRender::QRenderState *state :
+             std::initializer_list<Qt3DRender::QRenderState *>{blend, equation, new Qt3DRender::QNoDepthMask(pass), cull})
+            pass->addRenderState(state);
+    }
     technique->addRenderPass(pass);
     effect->addTechnique(technique);
     effect->addParameter(new Qt3DRender::QParameter(QStringLiteral("lightDirection"), lightDirection(), effect));
+    effect->addParameter(new Qt3DRender::QParameter(QStringLiteral("alpha"), std::min(alpha, 1.0f), effect));
     addParameter(m_diffuse);
     addParameter(m_ambient);
     setEffect(effect);

@@ -17,10 +17,16 @@ namespace coil::ui {
 /// pixels; with the light computed per vertex the pixel shader only passes a colour on,
 /// which on these finely tessellated tubes and spheres looks the same as per-pixel Phong
 /// and draws the console at 1280×800 well above 30 frames per second (bench_console).
+///
+/// With an `alpha` below 1 it is glass, for a closed surface seen around the robot (an
+/// anatomy mesh): blended, writing no depth (it never hides what is inside it), and only
+/// its faces toward the camera drawn (a closed surface is then one layer, not two; its
+/// triangles wind outward, as VTK, Slicer and STL write them). That costs llvmpipe a
+/// fraction of QPhongAlphaMaterial's per-pixel Phong over both faces (bench_console).
 class VertexLitMaterial : public Qt3DRender::QMaterial {
     Q_OBJECT
 public:
-    explicit VertexLitMaterial(Qt3DCore::QNode *parent = nullptr);
+    explicit VertexLitMaterial(Qt3DCore::QNode *parent = nullptr, float alpha = 1.0f);
 
     void setDiffuse(const QColor &color);
     void setAmbient(const QColor &color);

@@ -32,7 +32,7 @@ struct AnatomyOptions {
     std::optional<double> isoValue;
     /// Meshes with more triangles are reduced for display by vertex clustering (the scene
     /// draws every triangle).
-    std::size_t maxTriangles = 150'000;
+    std::size_t maxTriangles = 60'000;
 };
 
 /// One anatomy format. canRead() looks at the name; read() checks the content, and returns

@@ -112,6 +112,7 @@ Texts readableTexts(const QList<QWidget *> &roots)
             const QList<QAbstractAxis *> axes = view->chart()->axes();
             for (int i = 0; i < axes.size(); ++i)
                 put(view, "axis", axes[i]->titleText(), i);
+            put(view, "title", view->chart()->title(), 0);
         }
     };
     for (QWidget *root : roots) {

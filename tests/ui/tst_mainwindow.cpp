@@ -7,6 +7,7 @@
 #include "devices/benchprofile.h"
 #include "ui/camerarig.h"
 #include "ui/glprobe.h"
+#include "ui/language.h"
 #include "ui/mainwindow.h"
 #include "ui/messagelog.h"
 #include "ui/sceneview.h"
@@ -14,6 +15,9 @@
 
 #include <QAbstractItemModelTester>
 #include <QAction>
+#include <QGraphicsSimpleTextItem>
+#include <QGraphicsTextItem>
+#include <QGraphicsView>
 #include <QLabel>
 #include <QPushButton>
 #include <QJsonArray>
@@ -244,6 +248,44 @@ private slots:
         QCOMPARE(model.rowCount(), ui::MessageLogModel::kMaxRows);
         QCOMPARE(model.data(model.index(0, ui::MessageLogModel::TextColumn)).toString(), QStringLiteral("message 20"));
         QCOMPARE(model.data(model.index(0, ui::MessageLogModel::TimeColumn)).toString(), QStringLiteral("00:00.020"));
+    }
+
+    void chartLegendsAndTitlesAreNotCutShort()
+    {
+        // At 1280×800 in each language, no legend entry or axis title of the strip charts is
+        // elided ("cham…" was: six names in the pressure dock).
+        Console c;
+        QVERIFY(QTest::qWaitForWindowExposed(&c.window));
+        int charts = 0;
+        for (const char *code : {"en", "de", "es"}) {
+            QVERIFY(ui::applyLanguage(QString::fromLatin1(code)));
+            QTest::qWait(200);
+            for (const char *chart : {"pressureChart", "errorChart", "torqueChart"}) {
+                auto *view = c.window.findChild<QWidget *>(QLatin1String(chart))->findChild<QGraphicsView *>();
+                QVERIFY(view);
+                if (!view->isVisible())
+                    continue; // a dock behind another's tab
+                view->viewport()->repaint();
+                int texts = 0;
+                for (QGraphicsItem *item : view->scene()->items()) {
+                    QString text;
+                    if (auto *t = dynamic_cast<QGraphicsSimpleTextItem *>(item))
+                        text = t->text();
+                    else if (auto *t = dynamic_cast<QGraphicsTextItem *>(item))
+                        text = t->toPlainText();
+                    if (text.isEmpty() || !item->isVisible())
+                        continue;
+                    ++texts;
+                    QVERIFY2(!text.contains(QChar(0x2026)) && !text.contains(QStringLiteral("...")),
+                             qPrintable(QStringLiteral("%1 in %2: '%3' is cut short").arg(QLatin1String(chart),
+                                                                                          QLatin1String(code), text)));
+                }
+                QVERIFY(texts > 0);
+                ++charts;
+            }
+        }
+        QVERIFY(charts >= 6); // the pressure and the error chart at least, in each language
+        QVERIFY(ui::applyLanguage(QStringLiteral("en")));
     }
 
     void exportsTheReportOfTheSessionSoFar()

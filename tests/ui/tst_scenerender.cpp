@@ -3,19 +3,27 @@
 // frame graph's render capture, and checks that what the core computed shows where its 3D
 // position projects. Without an X display or OpenGL this fails: it never passes silently.
 #include "app/console.h"
+#include "core/anatomy/meshreader.h"
 #include "core/balloon.h"
 #include "core/kinematics.h"
 #include "core/loopstate.h"
+#include "devices/benchprofile.h"
 #include "ui/glprobe.h"
 #include "ui/mainwindow.h"
+#include "ui/messagelog.h"
 #include "ui/scenecontroller.h"
 #include "ui/sceneview.h"
-#include "ui/scenecontroller.h"
 
+#include <QAction>
 #include <QDir>
+#include <QLabel>
+#include <QTableView>
+#include <QFile>
+#include <QTemporaryDir>
 #include <QSignalSpy>
 #include <QtTest>
 
+#include <array>
 #include <cmath>
 #include <functional>
 
@@ -97,6 +105,49 @@ bool near(const QImage &image, QPointF at, int radius, const PixelTest &test)
 QVector3D toQt(const Eigen::Vector3d &v)
 {
     return {float(v.x()), float(v.y()), float(v.z())};
+}
+
+/// A closed sphere as 3D Slicer exports a segmentation: a binary STL in RAS (its header says
+/// so), its triangles wound outward; 2·slices·(stacks − 1) triangles.
+bool writeSphereStl(const QString &path, const Eigen::Vector3d &centreRas, double radiusMm, int slices, int stacks)
+{
+    std::vector<Eigen::Vector3d> v;
+    for (int i = 0; i <= stacks; ++i) {
+        const double polar = M_PI * i / stacks;
+        for (int j = 0; j < slices; ++j) {
+            const double azimuth = 2 * M_PI * j / slices;
+            v.push_back(centreRas + radiusMm * Eigen::Vector3d(std::sin(polar) * std::cos(azimuth),
+                                                               std::sin(polar) * std::sin(azimuth), std::cos(polar)));
+        }
+    }
+    std::vector<std::array<Eigen::Vector3d, 3>> faces;
+    for (int i = 0; i < stacks; ++i)
+        for (int j = 0; j < slices; ++j) {
+            const int a = i * slices + j, b = i * slices + (j + 1) % slices, c = a + slices, d = b + slices;
+            if (i > 0)
+                faces.push_back({v[a], v[c], v[b]});
+            if (i < stacks - 1)
+                faces.push_back({v[b], v[c], v[d]});
+        }
+    QFile f(path);
+    if (!f.open(QIODevice::WriteOnly))
+        return false;
+    QByteArray header("CoilPilot render test sphere SPACE=RAS");
+    header.resize(80, ' ');
+    f.write(header);
+    const quint32 count = quint32(faces.size());
+    f.write(reinterpret_cast<const char *>(&count), 4);
+    for (const auto &t : faces) {
+        const Eigen::Vector3f n = ((t[1] - t[0]).cross(t[2] - t[0])).normalized().cast<float>();
+        f.write(reinterpret_cast<const char *>(n.data()), 12);
+        for (const auto &p : t) {
+            const Eigen::Vector3f q = p.cast<float>();
+            f.write(reinterpret_cast<const char *>(q.data()), 12);
+        }
+        const quint16 attributes = 0;
+        f.write(reinterpret_cast<const char *>(&attributes), 2);
+    }
+    return f.error() == QFile::NoError;
 }
 
 } // namespace
@@ -265,6 +316,113 @@ private slots:
         QVERIFY2(near(image, patch, 2, isAnatomy), "anatomy mesh not drawn");
         scene->setAnatomyMesh({}, {});
         QVERIFY(!scene->hasAnatomy());
+    }
+
+    void theRobotPathAndTargetsShowThroughAnAnatomyMeshAroundThem()
+    {
+        // GIVEN a closed CT-sized surface imported around the whole workspace, as a Slicer STL
+        QTemporaryDir dir;
+        const QString stl = dir.filePath(QStringLiteral("atrium.stl"));
+        QVERIFY(writeSphereStl(stl, {0, 0, 30}, 45.0, 160, 80));
+        const auto mesh = coil::anatomy::readAnatomy(stl.toStdString());
+        QVERIFY2(mesh, mesh ? "" : mesh.error().c_str());
+        QCOMPARE(mesh.value().triangleCount(), std::size_t(2 * 160 * 79));
+        Scene s;
+        s.addPlate();
+        s.show();
+        s.window.setAnatomyMesh(mesh.value().verticesLpsMm, mesh.value().triangles);
+        s.window.sceneView()->frameScene();
+        QVERIFY(QTest::qWaitForWindowExposed(&s.window));
+        coil::ui::SceneView *view = s.window.sceneView();
+        QVERIFY(view->scene()->hasAnatomy());
+
+        // WHEN a frame is rendered and grabbed
+        const QImage image = renderedFrame(view);
+        QVERIFY(image.save(artifact(QStringLiteral("scene-through-anatomy.png"))));
+
+        // THEN the tissue is drawn over the view
+        QVERIFY2(near(image, view->projectToView({-40.0f, 0.0f, 30.0f}), 2, isAnatomy), "the mesh is not drawn");
+        // AND through it every landmark, the path, the targets and the robot, where they project
+        int landmarks = 0;
+        for (std::size_t i = 0; i < s.path.landmarksMm.size(); ++i) {
+            if (s.path.landmarksMm[i].y() > -2.0)
+                continue; // behind the translucent plate as well from this view
+            QVERIFY2(near(image, view->projectToView(toQt(s.path.landmarksMm[i])), 3, isLandmark),
+                     qPrintable(QStringLiteral("landmark %1 not drawn through the mesh").arg(i + 1)));
+            ++landmarks;
+        }
+        QVERIFY(landmarks >= 5);
+        int checked = 0;
+        for (std::size_t i = 0; i < s.path.pathMm.size(); i += 7) {
+            if (s.path.pathMm[i].y() > -2.0)
+                continue; // behind the translucent plate from this view
+            const QPointF at = view->projectToView(toQt(s.path.pathMm[i]));
+            bool clear = true;
+            for (const auto &l : s.path.landmarksMm)
+                clear = clear && QLineF(at, view->projectToView(toQt(l))).length() > 11.0;
+            for (const auto &p : s.sample.projectedTargetsMm)
+                clear = clear && QLineF(at, view->projectToView(toQt(p))).length() > 14.0;
+            if (!clear)
+                continue;
+            QVERIFY2(near(image, at, 2, isPath),
+                     qPrintable(QStringLiteral("path point %1 not drawn through the mesh").arg(i)));
+            ++checked;
+        }
+        QVERIFY(checked >= 8);
+        for (std::size_t i = 0; i < s.sample.targetsMm.size(); ++i) {
+            QVERIFY2(near(image, view->projectToView(toQt(s.sample.targetsMm[i])), 3, isTarget),
+                     qPrintable(QStringLiteral("plate target %1 not drawn through the mesh").arg(i + 1)));
+            QVERIFY2(near(image, view->projectToView(toQt(s.sample.projectedTargetsMm[i])), 3, isProjected),
+                     qPrintable(QStringLiteral("projected target %1 not drawn through the mesh").arg(i + 1)));
+        }
+        const Eigen::Vector3d rest = s.lengths();
+        QVERIFY2(near(image,
+                      view->projectToView(toQt(0.5 * (s.kinematics.sbaTip(rest).positionMm
+                                                      + s.kinematics.toolTip(rest).positionMm))),
+                      2, isToolGuide),
+                 "tool guide not drawn through the mesh");
+        QVERIFY2(near(image, view->projectToView(toQt(s.kinematics.chamberPointMm(rest, 0, 0.5))), 3, isDeflatedChamber),
+                 "chamber 1 not drawn through the mesh");
+    }
+
+    void anAnatomyIsReducedForDisplayAndDrawnInFullDetailOnRequest()
+    {
+        // GIVEN the console, and a mesh above the display budget imported through File →
+        // Import anatomy's own path (off the GUI thread)
+        QTemporaryDir dir;
+        const QString stl = dir.filePath(QStringLiteral("heart.stl"));
+        QVERIFY(writeSphereStl(stl, {0, 0, 30}, 45.0, 400, 200));
+        const int full = 2 * 400 * 199;
+        auto profile = coil::devices::loadBenchProfile(QString::fromLatin1(coil::devices::kDefaultProfilePath));
+        coil::ui::MainWindow window(coil::ui::probeOpenGl());
+        auto console = coil::app::ConsoleController::create(profile.value(), 1, window).value();
+        console->start();
+        window.resize(1280, 800);
+        window.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&window));
+        coil::ui::SceneController *scene = window.sceneView()->scene();
+        auto *fullDetail = window.findChild<QAction *>(QStringLiteral("anatomyFullDetail"));
+        QVERIFY(!fullDetail->isEnabled());
+        console->importAnatomy(stl);
+        // THEN it is drawn reduced, and the log says from how many to how many triangles
+        QTRY_VERIFY_WITH_TIMEOUT(scene->hasAnatomy(), 60000);
+        QVERIFY2(scene->anatomyTriangles() <= 60000, qPrintable(QString::number(scene->anatomyTriangles())));
+        const auto *log = qobject_cast<const coil::ui::MessageLogModel *>(
+            window.findChild<QTableView *>(QStringLiteral("messageLog"))->model());
+        bool said = false;
+        for (int row = 0; row < log->rowCount(); ++row)
+            said = said || QString::fromStdString(log->message(row).text)
+                               .contains(QStringLiteral("reduced from %1 to %2 triangles").arg(full).arg(scene->anatomyTriangles()));
+        QVERIFY(said);
+        // WHEN View → Anatomy in full detail is chosen, every triangle is drawn
+        QVERIFY(fullDetail->isEnabled());
+        fullDetail->trigger();
+        QTRY_COMPARE_WITH_TIMEOUT(scene->anatomyTriangles(), full, 60000);
+        // AND the status bar says what it costs in frames per second
+        QTRY_VERIFY_WITH_TIMEOUT(window.findChild<QLabel *>(QStringLiteral("framesPerSecond"))->text().endsWith(QStringLiteral(" fps")), 5000);
+        // AND back to the display budget
+        fullDetail->trigger();
+        QTRY_VERIFY_WITH_TIMEOUT(scene->anatomyTriangles() <= 60000, 60000);
     }
 
     void bentRobotMovesWhereTheKinematicsSay()
