@@ -13,7 +13,7 @@ add_executable(bench_control bench_control.cpp)
 target_link_libraries(bench_control PRIVATE coilpilot_app benchmark::benchmark)
 target_compile_definitions(bench_control PRIVATE COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOGeometry FiltersSources)
+find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOGeometry FiltersCore FiltersSources)
 add_executable(bench_console bench_console.cpp)
 target_link_libraries(bench_console PRIVATE coilpilot_app CoilPilot::ui CoilPilot::devices Qt6::Widgets
     VTK::IOGeometry VTK::FiltersSources)
@@ -21,7 +21,7 @@ vtk_module_autoinit(TARGETS bench_console MODULES VTK::IOGeometry VTK::FiltersSo
 
 add_executable(bench_anatomy bench_anatomy.cpp)
 target_link_libraries(bench_anatomy PRIVATE CoilPilot::anatomy benchmark::benchmark
-    VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::FiltersSources)
+    VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::FiltersCore VTK::FiltersSources)
 vtk_module_autoinit(TARGETS bench_anatomy MODULES VTK::IOXML VTK::FiltersSources)
 
 add_executable(bench_session bench_session.cpp)

@@ -7,8 +7,11 @@
 #include "core/anatomy/landmarkreader.h"
 #include "core/anatomy/meshreader.h"
 
+#include <vtkBinnedDecimation.h>
 #include <vtkFieldData.h>
 #include <vtkNew.h>
+#include <vtkPolyData.h>
+#include <vtkQuadricClustering.h>
 #include <vtkSphereSource.h>
 #include <vtkStringArray.h>
 #include <vtkXMLPolyDataWriter.h>
@@ -81,6 +84,60 @@ void BM_ImportVtpMesh1M(benchmark::State &state)
 }
 // The display budget (150k), and no reduction at all (every one of the 2 million triangles).
 BENCHMARK(BM_ImportVtpMesh1M)->Arg(150'000)->Arg(100'000'000)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+// The two reductions the console could use, on the same 2-million-triangle surface (the
+// sphere above, 40 mm) to about the console's 60,000-triangle display budget: a grid of 98³
+// cells of 0.82 mm (about two triangles per occupied cell). Binning is what the import uses
+// (core/anatomy/polydatafile.cpp); quadric clustering places each cell's vertex where it
+// best keeps the surface's shape.
+vtkPolyData *twoMillionTriangles()
+{
+    static vtkNew<vtkSphereSource> sphere;
+    static bool made = false;
+    if (!made) {
+        sphere->SetRadius(40.0);
+        sphere->SetThetaResolution(1000);
+        sphere->SetPhiResolution(1002);
+        sphere->Update();
+        made = true;
+    }
+    return sphere->GetOutput();
+}
+
+void BM_ReduceByBinning2M(benchmark::State &state)
+{
+    vtkPolyData *mesh = twoMillionTriangles();
+    double triangles = 0;
+    for (auto _ : state) {
+        vtkNew<vtkBinnedDecimation> binning;
+        binning->SetInputData(mesh);
+        binning->AutoAdjustNumberOfDivisionsOff();
+        binning->SetNumberOfDivisions(98, 98, 98);
+        binning->SetPointGenerationModeToBinAverages();
+        binning->ProducePointDataOff();
+        binning->Update();
+        triangles = double(binning->GetOutput()->GetNumberOfPolys());
+    }
+    state.counters["triangles"] = triangles;
+}
+BENCHMARK(BM_ReduceByBinning2M)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+void BM_ReduceByQuadricClustering2M(benchmark::State &state)
+{
+    vtkPolyData *mesh = twoMillionTriangles();
+    double triangles = 0;
+    for (auto _ : state) {
+        vtkNew<vtkQuadricClustering> clustering;
+        clustering->SetInputData(mesh);
+        clustering->AutoAdjustNumberOfDivisionsOff();
+        clustering->SetNumberOfDivisions(98, 98, 98);
+        clustering->UseInputPointsOff();
+        clustering->Update();
+        triangles = double(clustering->GetOutput()->GetNumberOfPolys());
+    }
+    state.counters["triangles"] = triangles;
+}
+BENCHMARK(BM_ReduceByQuadricClustering2M)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 } // namespace
 

@@ -2,7 +2,10 @@
 // Frames per second of the whole console at 1280×800 on the simulated bench, at rest and
 // while it traces the sample annulus, with no anatomy or with a CT-sized anatomy mesh
 // around the robot (README, Performance). Run under Xvfb with Mesa's llvmpipe:
-//   xvfb-run -a -s "-screen 0 1280x1024x24" build/dev/tests/benchmarks/bench_console [--mesh none|150k|640k] [SECONDS]
+//   xvfb-run -a -s "-screen 0 1280x1024x24" build/dev/tests/benchmarks/bench_console [--mesh none|150k|640k]
+//       [--full-detail] [SECONDS]
+// --full-detail draws every triangle (View → Anatomy in full detail) instead of the display
+// budget: what that costs.
 // The mesh is made here, as 3D Slicer exports a segmentation: a closed surface (a sphere of
 // 45 mm about the workspace) in a binary STL whose header says SPACE=RAS, imported through
 // File → Import anatomy's own path (off the GUI thread, reduced for display).
@@ -67,9 +70,12 @@ int main(int argc, char **argv)
     QApplication app(argc, argv);
     std::string mesh = "none";
     int measureS = 15;
+    bool fullDetail = false;
     for (int i = 1; i < argc; ++i) {
         if (std::strcmp(argv[i], "--mesh") == 0 && i + 1 < argc)
             mesh = argv[++i];
+        else if (std::strcmp(argv[i], "--full-detail") == 0)
+            fullDetail = true;
         else
             measureS = std::max(1, std::atoi(argv[i]));
     }
@@ -105,6 +111,8 @@ int main(int argc, char **argv)
             std::fprintf(stderr, "bench_console: cannot write %s\n", qPrintable(stl));
             return 2;
         }
+        if (fullDetail)
+            emit window.anatomyDetailRequested(true); // as View → Anatomy in full detail does
         console.value()->importAnatomy(stl);
     }
     coil::ui::SceneController *scene = window.sceneView()->scene();
