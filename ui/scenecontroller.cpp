@@ -8,6 +8,7 @@
 #include <Qt3DCore/QTransform>
 #include <Qt3DExtras/QCylinderMesh>
 #include <Qt3DExtras/QPhongAlphaMaterial>
+#include <Qt3DRender/QLayer>
 #include <Qt3DExtras/QSphereMesh>
 #include <Qt3DRender/QGeometryRenderer>
 
@@ -178,8 +179,10 @@ SceneController::SceneController(Qt3DCore::QEntity *root, QObject *parent)
     auto *anatomyGlass = new VertexLitMaterial(m_anatomy, 0.3f);
     anatomyGlass->setDiffuse(sceneColors::anatomy);
     anatomyGlass->setAmbient(sceneColors::anatomy.darker(220));
+    m_anatomyLayer = new Qt3DRender::QLayer(m_anatomy);
     m_anatomy->addComponent(anatomyRenderer);
     m_anatomy->addComponent(anatomyGlass);
+    m_anatomy->addComponent(m_anatomyLayer);
     m_anatomy->setEnabled(false);
     // The path is thin: light it mostly by its own colour so that it reads from a metre away.
     for (Tube *t : {&m_path, &m_pathNear, &m_pathInside})

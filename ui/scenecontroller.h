@@ -22,6 +22,9 @@ class QTransform;
 namespace Qt3DExtras {
 class QCylinderMesh;
 } // namespace Qt3DExtras
+namespace Qt3DRender {
+class QLayer;
+} // namespace Qt3DRender
 
 
 namespace coil::ui {
@@ -125,6 +128,8 @@ public:
 
     int anchorCount() const { return int(m_anchors.size()); }
     bool hasAnatomy() const { return m_anatomyTriangles > 0; }
+    /// The anatomy's layer: the view draws it before everything else (SceneView).
+    Qt3DRender::QLayer *anatomyLayer() const { return m_anatomyLayer; }
     int anatomyTriangles() const { return m_anatomyTriangles; }
 
 private:
@@ -179,6 +184,7 @@ private:
     std::vector<Marker> m_projected;
     std::vector<Marker> m_anchors;
     Qt3DCore::QEntity *m_anatomy = nullptr;
+    Qt3DRender::QLayer *m_anatomyLayer = nullptr;
     TubeGeometry *m_anatomyGeometry = nullptr;
     int m_anatomyTriangles = 0;
     std::vector<Qt3DCore::QEntity *> m_landmarks;

@@ -6,9 +6,17 @@
 
 #include <Qt3DCore/QEntity>
 #include <Qt3DCore/QTransform>
-#include <Qt3DExtras/QForwardRenderer>
 #include <Qt3DExtras/Qt3DWindow>
 #include <Qt3DRender/QCamera>
+#include <Qt3DRender/QCameraSelector>
+#include <Qt3DRender/QClearBuffers>
+#include <Qt3DRender/QFilterKey>
+#include <Qt3DRender/QFrustumCulling>
+#include <Qt3DRender/QLayerFilter>
+#include <Qt3DRender/QNoDraw>
+#include <Qt3DRender/QRenderSurfaceSelector>
+#include <Qt3DRender/QTechniqueFilter>
+#include <Qt3DRender/QViewport>
 #include <Qt3DRender/QDirectionalLight>
 #include <Qt3DRender/QRenderCapture>
 #include <Qt3DLogic/QFrameAction>
@@ -54,15 +62,36 @@ SceneView::SceneView(const GlProbe &probe, QWidget *parent)
     QSurfaceFormat format = m_window->format();
     format.setSamples(0);
     m_window->setFormat(format);
-    m_window->defaultFrameGraph()->setClearColor(sceneColors::background);
-
-    // The capture node sits above the default forward renderer in the frame graph.
-    m_capture = new Qt3DRender::QRenderCapture();
-    m_window->activeFrameGraph()->setParent(m_capture);
-    m_window->setActiveFrameGraph(m_capture);
-
     m_root = new Qt3DCore::QEntity();
     m_scene = new SceneController(m_root, this);
+
+    // The frame graph: the forward renderer's, with the anatomy drawn first. The mesh writes
+    // no depth, so everything drawn after it (the robot, the path, the plate, the targets)
+    // covers it whole, untinted, whatever order Qt3D would otherwise pick for blended
+    // surfaces; then the rest. The capture node is the last branch's leaf, so that the frame
+    // it grabs (for the tests) is the whole of it.
+    auto *forward = new Qt3DRender::QTechniqueFilter();
+    auto *style = new Qt3DRender::QFilterKey(forward);
+    style->setName(QStringLiteral("renderingStyle"));
+    style->setValue(QStringLiteral("forward"));
+    forward->addMatch(style);
+    auto *surface = new Qt3DRender::QRenderSurfaceSelector(forward);
+    surface->setSurface(m_window);
+    auto *viewport = new Qt3DRender::QViewport(surface);
+    viewport->setNormalizedRect(QRectF(0.0, 0.0, 1.0, 1.0));
+    auto *cameraSelector = new Qt3DRender::QCameraSelector(viewport);
+    cameraSelector->setCamera(m_window->camera());
+    auto *clear = new Qt3DRender::QClearBuffers(cameraSelector);
+    clear->setBuffers(Qt3DRender::QClearBuffers::ColorDepthBuffer);
+    clear->setClearColor(sceneColors::background);
+    new Qt3DRender::QNoDraw(clear);
+    auto *anatomyFirst = new Qt3DRender::QLayerFilter(cameraSelector);
+    anatomyFirst->addLayer(m_scene->anatomyLayer());
+    auto *rest = new Qt3DRender::QLayerFilter(cameraSelector);
+    rest->addLayer(m_scene->anatomyLayer());
+    rest->setFilterMode(Qt3DRender::QLayerFilter::DiscardAnyMatchingLayers);
+    m_capture = new Qt3DRender::QRenderCapture(new Qt3DRender::QFrustumCulling(rest));
+    m_window->setActiveFrameGraph(forward);
 
     Qt3DRender::QCamera *cam = m_window->camera();
     cam->lens()->setPerspectiveProjection(35.0f, 16.0f / 10.0f, 1.0f, 2000.0f);

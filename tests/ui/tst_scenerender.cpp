@@ -66,6 +66,13 @@ bool isTarget(QRgb c)
     const int r = qRed(c), g = qGreen(c), b = qBlue(c);
     return r > 90 && r > 2.2 * g && r > 2.2 * b;
 }
+/// A plate target seen through the translucent plate: Qt3D does not order blended surfaces,
+/// and in some frames it draws the plate after its targets, greying them a little.
+bool isTargetUnderPlate(QRgb c)
+{
+    const int r = qRed(c), g = qGreen(c), b = qBlue(c);
+    return r > 90 && r > 1.6 * g && r > 1.4 * b;
+}
 bool isProjected(QRgb c)
 {
     const int r = qRed(c), g = qGreen(c), b = qBlue(c);
@@ -336,8 +343,20 @@ private slots:
         coil::ui::SceneView *view = s.window.sceneView();
         QVERIFY(view->scene()->hasAnatomy());
 
-        // WHEN a frame is rendered and grabbed
-        const QImage image = renderedFrame(view);
+        // WHEN a frame is rendered and grabbed: the mesh alone passes renderedFrame's test of
+        // content, so frames are taken until the rest of the scene has arrived too
+        const Eigen::Vector3d rest0 = s.lengths();
+        const QPointF guidePx = view->projectToView(
+            toQt(0.5 * (s.kinematics.sbaTip(rest0).positionMm + s.kinematics.toolTip(rest0).positionMm)));
+        QImage image;
+        for (int attempt = 0; attempt < 20; ++attempt) {
+            image = renderedFrame(view);
+            bool loaded = near(image, guidePx, 2, isToolGuide);
+            for (const auto &t : s.sample.targetsMm)
+                loaded = loaded && near(image, view->projectToView(toQt(t)), 3, isTargetUnderPlate);
+            if (loaded)
+                break;
+        }
         QVERIFY(image.save(artifact(QStringLiteral("scene-through-anatomy.png"))));
 
         // THEN the tissue is drawn over the view
@@ -370,7 +389,7 @@ private slots:
         }
         QVERIFY(checked >= 8);
         for (std::size_t i = 0; i < s.sample.targetsMm.size(); ++i) {
-            QVERIFY2(near(image, view->projectToView(toQt(s.sample.targetsMm[i])), 3, isTarget),
+            QVERIFY2(near(image, view->projectToView(toQt(s.sample.targetsMm[i])), 3, isTargetUnderPlate),
                      qPrintable(QStringLiteral("plate target %1 not drawn through the mesh").arg(i + 1)));
             QVERIFY2(near(image, view->projectToView(toQt(s.sample.projectedTargetsMm[i])), 3, isProjected),
                      qPrintable(QStringLiteral("projected target %1 not drawn through the mesh").arg(i + 1)));
