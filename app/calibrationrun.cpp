@@ -2,6 +2,7 @@
 #include "calibrationrun.h"
 
 #include "controlengine.h"
+#include "sessionjson.h"
 
 #include "core/format.h"
 
@@ -383,11 +384,6 @@ CalibrationSetup trackerCalibrationSetup(const devices::BenchProfile &profile, i
 
 namespace {
 
-QJsonArray array3(const Eigen::Vector3d &v)
-{
-    return {v.x(), v.y(), v.z()};
-}
-
 bool vector3(const QJsonValue &value, Eigen::Vector3d &v)
 {
     const QJsonArray a = value.toArray();
@@ -410,8 +406,8 @@ std::string holdsJson(const std::string &kind, const std::vector<BenchObservatio
         QJsonArray extreme; // per chamber: a chamber's extreme may be unrecorded (NaN) alone
         for (int i = 0; i < 3; ++i)
             extreme.append(std::isfinite(o.approachExtremeKPa[i]) ? QJsonValue(o.approachExtremeKPa[i]) : QJsonValue());
-        list.append(QJsonObject{{QStringLiteral("pressuresKPa"), array3(o.pressuresKPa)},
-                                {QStringLiteral("tipTrackerMm"), array3(o.tipTrackerMm)},
+        list.append(QJsonObject{{QStringLiteral("pressuresKPa"), vectorJson(o.pressuresKPa)},
+                                {QStringLiteral("tipTrackerMm"), vectorJson(o.tipTrackerMm)},
                                 {QStringLiteral("frames"), o.frames},
                                 {QStringLiteral("group"), o.group},
                                 {QStringLiteral("rising"), o.rising},

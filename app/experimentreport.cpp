@@ -288,7 +288,7 @@ QString pageHtml(const ReportRequest &request, const std::vector<SessionPage> &p
         ++figureNumber;
         const int width = print ? std::min(kPrintWidthPx, f.figure.size.width() * kPrintWidthPx / 1200)
                                 : f.figure.size.width();
-        // One arg() for all: a value is never scanned for another's placeholder.
+        // All the values in one arg() call, so that no value is scanned for another's placeholder.
         const QString markup = print ? QStringLiteral("<p><a name=\"%1\"></a><img src=\"%2\" width=\"%3\" alt=\"%4\"/></p>\n"
                                                       "<p class=\"caption\">Figure %5. %6 (%1.png, %1.svg)</p>\n")
                                      : QStringLiteral("<figure id=\"%1\"><img src=\"%2\" width=\"%3\" alt=\"%4\"/>\n"

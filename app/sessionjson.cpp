@@ -38,6 +38,11 @@ std::optional<Eigen::Vector3d> pointFrom(const QJsonArray &a)
 
 } // namespace
 
+QJsonArray vectorJson(const Eigen::Vector3d &v)
+{
+    return {v.x(), v.y(), v.z()};
+}
+
 std::string pointsJson(const std::vector<Eigen::Vector3d> &pointsMm)
 {
     QJsonArray points;

@@ -7,10 +7,15 @@
 
 #include <Eigen/Core>
 
+#include <QJsonArray>
+
 #include <string>
 #include <vector>
 
 namespace coil::app {
+
+/// [x, y, z], as every report and event gives a vector.
+QJsonArray vectorJson(const Eigen::Vector3d &v);
 
 std::string pointsJson(const std::vector<Eigen::Vector3d> &pointsMm);
 /// Empty on malformed data.

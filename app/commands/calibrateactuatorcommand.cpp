@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "calibrateactuatorcommand.h"
 
-#include "app/benchcalibration.h"
 #include "commandline.h"
-#include "app/report.h"
 #include "simcalibration.h"
+
+#include "app/benchcalibration.h"
+#include "app/report.h"
+#include "app/sessionjson.h"
 
 #include "core/benchfit.h"
 #include "core/format.h"
@@ -24,11 +26,6 @@ namespace {
 
 constexpr const char *kCommand = "calibrate actuator";
 constexpr double kBiasKPa = kCalibrationBiasKPa;
-
-QJsonArray array3(const Eigen::Vector3d &v)
-{
-    return QJsonArray{v(0), v(1), v(2)};
-}
 
 } // namespace
 
@@ -136,14 +133,14 @@ int runCalibrateActuatorCommand(const QStringList &arguments, QTextStream &out, 
         QJsonArray holds;
         for (std::size_t k = 0; k < done.observations.size(); ++k) {
             const BenchObservation &o = done.observations[k];
-            holds.append(QJsonObject{{QStringLiteral("pressuresKPa"), array3(o.pressuresKPa)},
-                                     {QStringLiteral("tipTrackerMm"), array3(o.tipTrackerMm)},
+            holds.append(QJsonObject{{QStringLiteral("pressuresKPa"), vectorJson(o.pressuresKPa)},
+                                     {QStringLiteral("tipTrackerMm"), vectorJson(o.tipTrackerMm)},
                                      {QStringLiteral("frames"), o.frames},
                                      {QStringLiteral("group"), o.group},
                                      {QStringLiteral("rising"), o.rising},
                                      {QStringLiteral("usedInFit"), bool(fit.used[k])},
                                      {QStringLiteral("residualMm"), fit.residualsMm[k]},
-                                     {QStringLiteral("measuredDisplacementMm"), array3(after.measuredDisplacementMm[k])}});
+                                     {QStringLiteral("measuredDisplacementMm"), vectorJson(after.measuredDisplacementMm[k])}});
         }
         QJsonArray notes;
         for (const std::string &note : done.notes)

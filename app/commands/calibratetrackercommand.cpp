@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "calibratetrackercommand.h"
 
-#include "app/benchcalibration.h"
 #include "commandline.h"
-#include "app/report.h"
 #include "simcalibration.h"
+
+#include "app/benchcalibration.h"
+#include "app/report.h"
+#include "app/sessionjson.h"
 
 #include "core/benchfit.h"
 
@@ -21,12 +23,6 @@ namespace coil::app {
 namespace {
 
 constexpr const char *kCommand = "calibrate tracker";
-
-
-QJsonArray array3(const Eigen::Vector3d &v)
-{
-    return QJsonArray{v(0), v(1), v(2)};
-}
 
 } // namespace
 
@@ -99,8 +95,8 @@ int runCalibrateTrackerCommand(const QStringList &arguments, QTextStream &out, Q
         QJsonArray posesJson;
         for (std::size_t k = 0; k < done.observations.size(); ++k) {
             const BenchObservation &o = done.observations[k];
-            posesJson.append(QJsonObject{{QStringLiteral("pressuresKPa"), array3(o.pressuresKPa)},
-                                         {QStringLiteral("tipTrackerMm"), array3(o.tipTrackerMm)},
+            posesJson.append(QJsonObject{{QStringLiteral("pressuresKPa"), vectorJson(o.pressuresKPa)},
+                                         {QStringLiteral("tipTrackerMm"), vectorJson(o.tipTrackerMm)},
                                          {QStringLiteral("frames"), o.frames},
                                          {QStringLiteral("residualMm"), r.residualsMm[k]},
                                          {QStringLiteral("leaveOneOutTreMm"), r.looTreMm[k]}});
@@ -120,7 +116,7 @@ int runCalibrateTrackerCommand(const QStringList &arguments, QTextStream &out, Q
             {QStringLiteral("trackerToBase"), devices::rigidTransformJson(r.trackerToBase)},
             {QStringLiteral("changeMm"), moveBy.translationMm},
             {QStringLiteral("changeDeg"), moveBy.rotationDeg},
-            {QStringLiteral("translationMm"), array3(t)},
+            {QStringLiteral("translationMm"), vectorJson(t)},
             {QStringLiteral("fittedOpenEndCorrection"),
              QJsonArray{r.constants.openEndCorrection[0], r.constants.openEndCorrection[1], r.constants.openEndCorrection[2]}},
             {QStringLiteral("fittedDeflatedLengthMm"),
