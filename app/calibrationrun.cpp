@@ -5,6 +5,7 @@
 #include "sessionjson.h"
 
 #include "core/format.h"
+#include "core/tissue.h"
 
 #include <QJsonArray>
 #include <QJsonDocument>
@@ -254,6 +255,12 @@ void CalibrationRun::tick(ControlEngine &engine, Timestamp now)
         // Watch the plate long enough to know the volume it sweeps (or that there is none).
         const bool plateKnown = s.plateValid ? s.tissue.valid
                                              : m_benchTimeS >= ControlEngine::kMinTissueObservationS + 0.2;
+        if (const double frameS = t - s.trackerAgeMs / 1000.0; fresh && frameS > m_lastFrameS + 1e-6) {
+            m_lastFrameS = frameS;
+            m_watchTipSum += s.tipMm;
+            m_watchKPaSum += s.measuredKPa;
+            ++m_watchFrames;
+        }
         if (!fresh || !plateKnown)
             return;
         m_clearanceChecked = s.tissue.valid;
@@ -263,10 +270,24 @@ void CalibrationRun::tick(ControlEngine &engine, Timestamp now)
             return;
         }
         m_model = model.value();
-        ClearedPlan cleared = clearOfTissue(m_makePlan(s.tissue), model.value(), s.tissue,
+        // The plan is the model's, so it is cleared against the plate where it is relative to
+        // the tip, as the tracker sees both: the plate moved by the model's tip less the
+        // tracked tip at rest. A tracker mounted a few mm and degrees off (what the tracker
+        // calibration is for) moves the plate as seen in {B} by as much, but the tip with it.
+        SweptSurface tissue = s.tissue;
+        if (tissue.valid && m_watchFrames >= kMinFramesPerPose) {
+            const Eigen::Vector3d offsetMm
+                = modelTipMm(model.value(), m_watchKPaSum / m_watchFrames) - m_watchTipSum / m_watchFrames;
+            tissue = shifted(tissue, offsetMm);
+            if (offsetMm.norm() > 1.0)
+                m_notes.push_back(format("the tracked tip is {} mm from the model's at the start: the plan "
+                                         "is cleared against the plate as placed relative to the tracked tip",
+                                         std::round(offsetMm.norm() * 10.0) / 10.0));
+        }
+        ClearedPlan cleared = clearOfTissue(m_makePlan(tissue), model.value(), tissue,
                                             m_profile.limits.minTissueClearanceMm + kModelAllowanceMm);
         m_plan = std::move(cleared.holds);
-        m_notes = std::move(cleared.notes);
+        m_notes.insert(m_notes.end(), cleared.notes.begin(), cleared.notes.end());
         if (m_plan.empty()) {
             fail(engine, format("every hold of the plan brings the tip within {} mm of the plate's swept volume",
                                 m_profile.limits.minTissueClearanceMm + kModelAllowanceMm));
@@ -338,7 +359,8 @@ void CalibrationRun::tick(ControlEngine &engine, Timestamp now)
             m_tipSum += m_baseToTracker * s.tipMm;
             ++m_frames;
         }
-        if (m_benchTimeS - m_phaseStartS >= m_timing.averageS && m_frames >= m_timing.minFrames) {
+        const double averageS = target.isZero() ? std::max(m_timing.averageS, m_timing.ventedAverageS) : m_timing.averageS;
+        if (m_benchTimeS - m_phaseStartS >= averageS && m_frames >= m_timing.minFrames) {
             const PlannedHold &h = m_plan[m_hold];
             BenchObservation o{m_pressureSum / m_pressureTicks, m_tipSum / m_frames, m_frames, h.group, h.rising};
             o.deflated = h.pressuresKPa.isZero() && s.measuredKPa.maxCoeff() < kDeflatedBelowKPa
@@ -353,7 +375,7 @@ void CalibrationRun::tick(ControlEngine &engine, Timestamp now)
             }
             m_observations.push_back(o);
             nextHold(engine);
-        } else if (m_benchTimeS - m_holdStartS > m_timing.maxHoldS + m_timing.averageS + 2.0) {
+        } else if (m_benchTimeS - m_holdStartS > m_timing.maxHoldS + averageS + 2.0) {
             fail(engine, format("{}: only {} tracker frames in {} s", holdName(), m_frames,
                                 m_benchTimeS - m_phaseStartS));
         }

@@ -66,13 +66,17 @@ struct HoldTiming {
     int minFrames = 24;                ///< at least this many tracker frames
     double pressureToleranceKPa = 0.6; ///< measured against set, each chamber
     double maxHoldS = 6.0;             ///< a hold that has not settled by then ends the run
+    double ventedAverageS = 0.3;       ///< a vented hold (every set point 0) averages at least this long
 
-    /// The actuator sweep's small steps settle within 0.1 s: 24 frames a hold, 135 holds in
-    /// about 106 s at 40 Hz (more frames a hold or more holds miss the 2 minutes; fewer miss
-    /// ℓ0 to 0.1 mm).
-    static HoldTiming actuator() { return {0.1, 0.3, 24, 0.6, 6.0}; }
+    /// The actuator sweep's small steps settle within 0.1 s: 21 frames a hold. The two vented
+    /// holds are averaged for 8 s each: they are the one pose whose lengths are known (ℓ0,i)
+    /// without the model, and what pins ℓ0 against the tracker's mounting (the fit weighs a
+    /// hold by its frames). Over 30 benches drawn at random (tst_calibration) the worst ℓ0
+    /// went from 0.165 mm (24 frames, vented holds like any other; 4 beyond 0.1 mm) to
+    /// 0.095 mm, in 111–114 s at 40 Hz; more frames a hold or more holds miss the 2 minutes.
+    static HoldTiming actuator() { return {0.1, 0.3, 21, 0.6, 6.0, 8.0}; }
     /// A tracker pose is a jump across the workspace: 2 s to settle, 80 frames.
-    static HoldTiming tracker() { return {2.0, 0.3, 80, 0.6, 8.0}; }
+    static HoldTiming tracker() { return {2.0, 0.3, 80, 0.6, 8.0, 0.3}; }
 };
 
 /// The run. Call tick() after every ControlEngine::tick(), on the same thread. It moves the
@@ -154,6 +158,9 @@ private:
     Eigen::Vector3d m_smoothedKPa = Eigen::Vector3d::Zero(); ///< the measured pressures, smoothed
     Eigen::Vector3d m_extremeKPa = Eigen::Vector3d::Zero();  ///< their extreme on the way in
     double m_lastFreshS = 0.0;  ///< when a fresh tip frame was last seen
+    Eigen::Vector3d m_watchTipSum = Eigen::Vector3d::Zero();   ///< the tracked tip in {B} while watching
+    Eigen::Vector3d m_watchKPaSum = Eigen::Vector3d::Zero();   ///< and the measured pressures meanwhile
+    int m_watchFrames = 0;
     Eigen::Vector3d m_tipSum = Eigen::Vector3d::Zero();
     Eigen::Vector3d m_pressureSum = Eigen::Vector3d::Zero();
     int m_frames = 0;

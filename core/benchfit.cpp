@@ -163,6 +163,17 @@ public:
                 m_parameters.push_back(j);
         if (options.fitPlay)
             m_parameters.push_back(13);
+        // Each hold weighs as its mean's noise says: the tracker's noise over the frames it
+        // averaged (relative to the holds' mean count; equal counts, equal weights).
+        double meanFrames = 0.0;
+        bool counted = true;
+        for (int k : m_used) {
+            meanFrames += m_holds[k].frames;
+            counted = counted && m_holds[k].frames > 0;
+        }
+        meanFrames /= std::max<std::size_t>(m_used.size(), 1);
+        for (int k : m_used)
+            m_weights.push_back(counted ? std::sqrt(m_holds[k].frames / meanFrames) : 1.0);
     }
 
     int parameterCount() const { return int(m_parameters.size()); }
@@ -199,7 +210,8 @@ public:
             Eigen::Matrix3d dTipDl;
             kinematics.toolTipWithJacobian(lengths, tip, dTipDl);
             const Eigen::Vector3d q = trackerToBase * hold.tipTrackerMm;
-            r.segment<3>(3 * row) = tip - q;
+            const double w = m_weights[row];
+            r.segment<3>(3 * row) = w * (tip - q);
             if (!jacobian)
                 continue;
             // ∂ℓi/∂ci, ∂ℓi/∂ℓ0,i and ∂ℓi/∂h through the play (playedLengths); a common offset
@@ -223,7 +235,7 @@ public:
                     d = -Eigen::Vector3d::Unit(j - 10) * kTranslationUnitMm;
                 else
                     d = dTipDl * l.perPlay * kPlayUnitMm;
-                jacobian->block<3, 1>(3 * row, column) = d;
+                jacobian->block<3, 1>(3 * row, column) = w * d;
             }
         }
         return true;
@@ -284,6 +296,7 @@ private:
     ActuatorConstants m_nominal;
     const std::vector<BenchObservation> &m_holds;
     std::vector<int> m_used;
+    std::vector<double> m_weights; ///< per used hold, √(frames / the used holds' mean frames)
     bool m_fitActuator, m_fitMounting;
     double m_stictionBelowKPa;
     std::vector<int> m_parameters; ///< which of the 14 (kParameterNames) are fitted, in order

@@ -108,8 +108,9 @@ struct BenchFit {
     double playSigmaMm = 0.0;
 };
 /// Least squares (Levenberg–Marquardt, scaled parameters) of the model tip FK(ℓ(p) ± h/2) against
-/// trackerToBase · tracked tip, unweighted, over the used holds. Starts from the given nominal
-/// constants (d: the mean of the geometry's offsets) and mounting; the rotation is updated
+/// trackerToBase · tracked tip over the used holds, each weighted by √frames (its mean's noise:
+/// all 1 if a hold has none). Starts from the given nominal constants (d: the mean of the
+/// geometry's offsets) and mounting; the rotation is updated
 /// about the tips' centroid so that it does not trade against the translation. The tool guide
 /// and the films' shared constants (a, h, E, n) are known, not fitted. Errors (message names
 /// the value): too few used holds for the parameters fitted, non-finite input, holds that do

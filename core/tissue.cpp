@@ -40,6 +40,15 @@ SweptSurface sweptSurface(std::span<const PlateObservation> observations)
     return s;
 }
 
+SweptSurface shifted(SweptSurface tissue, const Eigen::Vector3d &byMm)
+{
+    const double along = tissue.normal.dot(byMm);
+    tissue.nearMm += along;
+    tissue.farMm += along;
+    tissue.centreMm += byMm;
+    return tissue;
+}
+
 double clearanceMm(const SweptSurface &tissue, const Eigen::Vector3d &pointMm)
 {
     return tissue.normal.dot(pointMm) - tissue.nearMm;

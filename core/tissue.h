@@ -40,6 +40,9 @@ struct PlateObservation {
 /// without observations.
 SweptSurface sweptSurface(std::span<const PlateObservation> observations);
 
+/// The same volume moved by `byMm`.
+SweptSurface shifted(SweptSurface tissue, const Eigen::Vector3d &byMm);
+
 /// Signed distance of `pointMm` from the swept volume, on the robot's side: negative
 /// inside the slab or beyond it.
 double clearanceMm(const SweptSurface &tissue, const Eigen::Vector3d &pointMm);

@@ -28,6 +28,8 @@
 #include <QXmlStreamReader>
 
 #include <csignal>
+#include <cstdio>
+#include <cstdlib>
 
 #include <algorithm>
 #include <chrono>
@@ -334,6 +336,120 @@ TEST(Calibration, AfterCalibrationTheOpenLoopTipErrorDropsThreefold)
     RecordProperty("openLoopMeanErrorMm", std::to_string(before) + " -> " + std::to_string(after));
 }
 
+namespace {
+
+/// A bench no other test has: each chamber's plant and the tracker's mounting drawn from
+/// `seed` — c ±8 %, ℓ0 ±5 %, d ±5 %, and a mounting off by 1–5 mm and 0.5–3° about any axis.
+/// (The tracker is the profile's 40 Hz Aurora: at 20 Hz the same frames take half as long
+/// again, about 3 minutes for the actuator's sweep.)
+struct RandomBench {
+    devices::BenchProfile bench;
+    std::string text;
+};
+
+RandomBench randomBench(std::uint64_t seed)
+{
+    std::mt19937_64 rng(seed);
+    const auto u = [&rng](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+    const auto direction = [&] {
+        Eigen::Vector3d v;
+        do
+            v = {std::normal_distribution<double>()(rng), std::normal_distribution<double>()(rng),
+                 std::normal_distribution<double>()(rng)};
+        while (v.norm() < 1e-3);
+        return v.normalized();
+    };
+    RandomBench out{defaultProfile(), {}};
+    devices::SimParams &sim = out.bench.sim;
+    for (int i = 0; i < 3; ++i) {
+        sim.plant.openEndCorrectionScale[std::size_t(i)] = u(0.92, 1.08);
+        sim.plant.deflatedLengthScale[std::size_t(i)] = u(0.95, 1.05);
+    }
+    sim.plant.chamberOffsetScale = u(0.95, 1.05);
+    const double mm = u(1.0, 5.0), deg = u(0.5, 3.0);
+    sim.trackerToBase = offBy(out.bench.trackerToBase, direction() * mm, direction(), deg);
+    char text[320];
+    std::snprintf(text, sizeof text,
+                  "bench %llu: c x%.3f/%.3f/%.3f, l0 x%.3f/%.3f/%.3f, d x%.3f, mounting %.2f mm %.2f deg",
+                  static_cast<unsigned long long>(seed), sim.plant.openEndCorrectionScale[0],
+                  sim.plant.openEndCorrectionScale[1], sim.plant.openEndCorrectionScale[2],
+                  sim.plant.deflatedLengthScale[0], sim.plant.deflatedLengthScale[1], sim.plant.deflatedLengthScale[2],
+                  sim.plant.chamberOffsetScale, mm, deg);
+    out.text = text;
+    return out;
+}
+
+} // namespace
+
+TEST(Calibration, BothCalibrationsMeetTheirFiguresOnBenchesDrawnAtRandom)
+{
+    // COILPILOT_BENCHES=60 for a longer sweep (README's figures).
+    const int benches = std::getenv("COILPILOT_BENCHES") ? std::max(1, std::atoi(std::getenv("COILPILOT_BENCHES"))) : 8;
+    for (int n = 1; n <= benches; ++n) {
+        const RandomBench variant = randomBench(std::uint64_t(1000 + n));
+        const devices::BenchProfile &bench = variant.bench;
+        SCOPED_TRACE(variant.text);
+        double actuatorS = 0.0, trackerS = 0.0;
+        const auto actuator = calibrateActuator(bench, sweep(bench, std::uint64_t(n), 60.0, &actuatorS));
+        ASSERT_TRUE(actuator.ok()) << actuator.error();
+        const ActuatorConstants &c = actuator.value().fit.constants;
+        const PlantTruth truth = plantOf(bench);
+        double worstC = 0.0, worstL0 = 0.0;
+        for (int i = 0; i < 3; ++i) {
+            worstC = std::max(worstC, std::abs(c.openEndCorrection[i] / truth.c[i] - 1.0) * 100.0);
+            worstL0 = std::max(worstL0, std::abs(c.deflatedLengthMm[i] - truth.l0[i]));
+        }
+        EXPECT_LT(worstC, 1.0);
+        EXPECT_LT(worstL0, 0.1);
+        EXPECT_LT(actuatorS, 120.0);
+
+        // The tracker calibration on its own, with the actuator's model error still in the profile.
+        const auto observed = poses(bench, std::uint64_t(n), 20, &trackerS);
+        const auto tracker = registerTracker(bench.balloon, bench.geometry, bench.trackerToBase, observed);
+        ASSERT_TRUE(tracker.ok()) << tracker.error();
+        const PoseDifference left = poseDifference(tracker.value().trackerToBase, *bench.sim.trackerToBase,
+                                                   Eigen::Vector3d(0.0, 0.0, 32.0));
+        EXPECT_LT(left.translationMm, 0.3);
+        EXPECT_LT(left.rotationDeg, 0.3);
+        EXPECT_LT(trackerS, 120.0);
+        char figures[200];
+        std::snprintf(figures, sizeof figures, "c %.3f %%, l0 %.3f mm, d %.3f %%, mounting %.3f mm %.3f deg, bench %.0f + %.0f s",
+                      worstC, worstL0, (c.chamberOffsetMm / truth.d - 1.0) * 100.0, left.translationMm, left.rotationDeg,
+                      actuatorS, trackerS);
+        RecordProperty("bench" + std::to_string(n), variant.text + ": " + figures);
+        std::printf("%s\n  %s\n", variant.text.c_str(), figures);
+    }
+}
+
+TEST(Calibration, TheSweepIsPlannedAgainstThePlateWhereItIsRelativeToTheTip)
+{
+    // The tracker mounted off: the plate and the tip, as the loop sees them in {B}, are both
+    // moved. Planned against the plate as seen, a sweep would stop at once when it looks
+    // nearer, and run on into it when it looks farther, until the tracked tip stopped it.
+    for (const double mmFarther : {-6.0, 6.0}) {
+        devices::BenchProfile bench = defaultProfile();
+        // Seen = believed · true⁻¹ · p: a true mounting moved by v shows every point moved by −v.
+        bench.sim.trackerToBase = offBy(bench.trackerToBase, {0.0, 0.0, -mmFarther}, {0.0, 0.0, 1.0}, 0.0);
+        Rig rig(bench, 21);
+        const SweptSurface truth = defaultTissue(bench);
+        double closest = 1e9;
+        CalibrationRun run([](const SweptSurface &) { return actuatorSweepPlan(60.0, kBiasKPa); }, bench,
+                           HoldTiming::actuator());
+        rig.run(run, [&] { closest = std::min(closest, clearanceMm(truth, rig.sim->trueToolTipBaseMm())); });
+        ASSERT_TRUE(run.done()) << run.failure();
+        std::string notes;
+        for (const std::string &n : run.notes())
+            notes += n + "\n";
+        EXPECT_NE(notes.find("mm from the model's at the start: the plan is cleared against the plate as placed relative to"), std::string::npos) << notes;
+        // Only the sweep of all chambers together comes near the plate, as on a bench mounted
+        // right; the tracked tip never had to stop a sweep; the true tip stayed clear.
+        EXPECT_EQ(run.notes().size(), 2u) << notes;
+        EXPECT_EQ(notes.find("tracked tip came within"), std::string::npos) << notes;
+        EXPECT_GE(closest, bench.limits.minTissueClearanceMm) << mmFarther;
+        EXPECT_GT(run.observations().size(), 110u) << notes;
+    }
+}
+
 TEST(Calibration, AnEStopEndsTheRunWithNothingKept)
 {
     const auto profile = defaultProfile();
@@ -637,3 +753,4 @@ TEST(CalibrateCli, CtrlCIsTheEStopAndTheSessionKeepsWhatWasDone)
     const auto replay = runCoilpilot({q("replay"), dir.filePath(q("s.coilsession")), q("--report"), dir.filePath(q("replay.json"))});
     EXPECT_EQ(replay.exitCode, 0) << replay.err.toStdString();
 }
+
