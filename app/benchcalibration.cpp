@@ -35,7 +35,13 @@ Result<ActuatorCalibration> calibrateActuator(const devices::BenchProfile &profi
     applyActuatorConstants(c.fit.constants, c.balloon, c.geometry);
     c.beforeFigures = actuatorFigures(profile.balloon, profile.geometry, profile.trackerToBase, holds, kStictionBelowKPa);
     c.afterFigures = actuatorFigures(c.balloon, c.geometry, c.fit.trackerToBase, holds, kStictionBelowKPa);
-    c.mountingOffset = poseDifference(c.fit.trackerToBase, profile.trackerToBase);
+    // Where it matters, at the holds' tips: at the tracker's origin, some 200 mm away, a
+    // rotation within the fit's noise (0.3°) alone moves the mounting by a millimetre.
+    Eigen::Vector3d tipsMm = Eigen::Vector3d::Zero();
+    for (const BenchObservation &h : holds)
+        tipsMm += c.fit.trackerToBase * h.tipTrackerMm;
+    tipsMm /= double(std::max<std::size_t>(holds.size(), 1));
+    c.mountingOffset = poseDifference(c.fit.trackerToBase, profile.trackerToBase, tipsMm);
     return c;
 }
 

@@ -27,7 +27,7 @@ struct ActuatorCalibration {
     ActuatorConstants before;         ///< the profile's
     ActuatorFigures beforeFigures;    ///< the profile's model and mounting
     ActuatorFigures afterFigures;     ///< the fitted ones
-    PoseDifference mountingOffset;    ///< the fitted mounting against the profile's
+    PoseDifference mountingOffset;    ///< the fitted mounting against the profile's, at the holds' tips
     BalloonParams balloon;            ///< the profile's, with the fitted constants
     RobotGeometry geometry;
 };

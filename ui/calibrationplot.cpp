@@ -85,6 +85,8 @@ figure::Figure actuatorPlotFigure(const ActuatorPlot &plot)
     // One legend, in the first panel, says it for all three. The band gets an entry of its
     // own (a series with no points, drawn as a broad stroke of its colour): "stiction" rarely
     // fits inside a band a few kPa wide.
+    // The curves rise to the right: the legend goes where they are not, bottom right.
+    fig.panels.front().legendBelow = true;
     std::vector<figure::Series> &first = fig.panels.front().series;
     first[0].label = QStringLiteral("measured, rising");
     first[1].label = QStringLiteral("measured, falling");

@@ -331,8 +331,8 @@ struct Arrangement {
     std::vector<PanelGeometry> panels;
 };
 
-/// The legend in the frame's top-right corner: its type shrinks, and labels wrap, until it
-/// fits; a label is never cut short.
+/// The legend in the frame's top-right corner (bottom-right: legendBelow): its type shrinks,
+/// and labels wrap, until it fits; a label is never cut short.
 Legend arrangeLegend(const Panel &panel, const QRectF &frame)
 {
     Legend legend;
@@ -377,9 +377,10 @@ Legend arrangeLegend(const Panel &panel, const QRectF &frame)
     }
     const QSizeF size(2 * kLegendPadPx + kLegendSamplePx + kLegendGapPx + textWidth,
                       2 * kLegendPadPx + height);
-    legend.box = QRectF(
-        QPointF(frame.right() - kLegendMarginPx - size.width(), frame.top() + kLegendMarginPx),
-        size);
+    legend.box = QRectF(QPointF(frame.right() - kLegendMarginPx - size.width(),
+                                panel.legendBelow ? frame.bottom() - kLegendMarginPx - size.height()
+                                                  : frame.top() + kLegendMarginPx),
+                        size);
     const QPointF textOrigin = legend.box.topLeft()
         + QPointF(kLegendPadPx + kLegendSamplePx + kLegendGapPx, kLegendPadPx);
     const QPointF sampleOrigin

@@ -86,6 +86,7 @@ struct Panel {
     bool equalAspect = false; ///< one mm is as long across as up (top and side views)
     bool flipX = false, flipY = false;
     bool yNumbers = true;     ///< false: no y ticks or grid (a strip of spans: the mode over time)
+    bool legendBelow = false; ///< the legend in the frame's bottom-right corner, not its top-right (data that rise to the right)
     QImage photo;             ///< a photo panel: the image fills the panel, no axes
 };
 

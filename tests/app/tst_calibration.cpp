@@ -262,6 +262,9 @@ TEST(Calibration, ActuatorCalibrationRecoversEachChambersConstantsDespiteAMounti
             EXPECT_NEAR(c.deflatedLengthMm[i], truth.l0[i], 0.1) << "seed " << seed << " chamber " << i + 1;
         }
         EXPECT_NEAR(c.chamberOffsetMm / truth.d, 1.0, 0.02) << seed;
+        // The mounting, fitted as a nuisance, is seen to be off (the run says to calibrate the
+        // tracker): the tracker is mounted 3 mm and 2° from where the profile says.
+        EXPECT_GT(calibrated.value().mountingOffset.translationMm, 1.0) << seed;
         double worstC = 0.0, worstL0 = 0.0;
         for (int i = 0; i < 3; ++i) {
             worstC = std::max(worstC, std::abs(c.openEndCorrection[i] / truth.c[i] - 1.0) * 100.0);
@@ -604,6 +607,8 @@ TEST(CalibrateCli, ActuatorWritesANewProfileAReportThePlotAndTheSession)
                                    q("--out"), dir.filePath(q("new.json"))});
     ASSERT_EQ(run.exitCode, 0) << run.err.toStdString();
     EXPECT_TRUE(run.out.contains(QLatin1String("calibrate actuator: "))) << run.out.toStdString();
+    // The default bench's tracker is mounted where its profile says: no warning that it is not.
+    EXPECT_FALSE(run.err.contains(QLatin1String("mounting looks"))) << run.err.toStdString();
     // The new profile loads, with each chamber's constants; the input is untouched.
     const auto fitted = devices::loadBenchProfile(dir.filePath(q("new.json")));
     ASSERT_TRUE(fitted.ok()) << fitted.error();

@@ -566,6 +566,31 @@ private slots:
             QCOMPARE(image.pixel(int(axes.frame.right()) + 2, y), qRgb(255, 255, 255));
     }
 
+    void aLegendBelowSitsInTheBottomRightCorner()
+    {
+        // GIVEN a curve rising to the top right, its legend asked for below
+        Panel panel;
+        panel.series.push_back(line(style::kBlue, { { 0, 0 }, { 1, 1 } }));
+        panel.series.back().label = QStringLiteral("rising");
+        for (const bool below : { false, true }) {
+            panel.legendBelow = below;
+            const Figure fig = onePanel(panel, { 400, 300 });
+            const figure::PanelLayout axes = figure::layout(fig)[0];
+            const QImage image = render(fig, QStringLiteral("png"));
+            // WHEN the legend's edge is looked for in the frame's upper and lower right quarters
+            int upper = 0, lower = 0;
+            for (int y = int(axes.frame.top()) + 1; y < int(axes.frame.bottom()) - 1; ++y)
+                for (int x = int(axes.frame.center().x()); x < int(axes.frame.right()) - 1; ++x)
+                    if (const QColor c = image.pixelColor(x, y); // the edge's grey, anti-aliased
+                        std::abs(c.red() - c.green()) < 4 && std::abs(c.green() - c.blue()) < 4 && c.red() >= 0xA8
+                        && c.red() <= 0xCC)
+                        (y < axes.frame.center().y() ? upper : lower) += 1;
+            // THEN it is in the corner asked for, and only there
+            QVERIFY2(below ? (lower > 8 && upper == 0) : (upper > 8 && lower == 0),
+                     qPrintable(QStringLiteral("below %1: upper %2, lower %3").arg(below).arg(upper).arg(lower)));
+        }
+    }
+
     void layoutJsonIsLayout()
     {
         Figure fig;
