@@ -85,7 +85,7 @@ struct HoldTiming {
 /// on an E-stop or SafeHold, a refused set point, a tracker outage or a hold that will not
 /// settle. Before the first hold it watches the plate long enough to know its swept volume
 /// and drops the holds that would come too close (clearOfTissue, with an allowance for the
-/// model's error); while holding, a tracked tip within limits.minTissueClearanceMm of the
+/// model's error, against the plate placed relative to the tracked tip); while holding, a tracked tip within limits.minTissueClearanceMm of the
 /// volume ends that sweep's way up.
 class CalibrationRun {
 public:
