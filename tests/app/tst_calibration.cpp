@@ -343,8 +343,8 @@ namespace {
 
 /// A bench no other test has: each chamber's plant and the tracker's mounting drawn from
 /// `seed` — c ±8 %, ℓ0 ±5 %, d ±5 %, and a mounting off by 1–5 mm and 0.5–3° about any axis.
-/// (The tracker is the profile's 40 Hz Aurora: at 20 Hz the same frames take half as long
-/// again, about 3 minutes for the actuator's sweep.)
+/// (The tracker is the profile's 40 Hz Aurora: at 20 Hz the same frames take twice as long,
+/// and the actuator's sweep about 3 minutes.)
 struct RandomBench {
     devices::BenchProfile bench;
     std::string text;
