@@ -5,6 +5,7 @@
 #include "figurestyle.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace coil::ui {
 
@@ -60,14 +61,21 @@ figure::Panel chamberPanel(int chamber, const ActuatorPlot &plot)
         = { measured(c, true), measured(c, false), model(c.before, plot.maxKPa, style::kGrey, true),
             model(c.after, plot.maxKPa, style::kVermilion, false) };
     panel.spans.push_back({ 0.0, plot.stictionBelowKPa, QStringLiteral("stiction"), bandColour() });
-    panel.xMin = 0.0;
     // Displacement from the deflated length: the axis starts at 0 unless something dips below.
-    double lowest = 0.0;
+    // The pressure axis ends at the next 5 kPa past the sweep's top, not at the next whole
+    // tick (80 kPa for a sweep to 60 whose pump overshot a little left a quarter of each panel
+    // empty).
+    double lowest = 0.0, highestKPa = plot.maxKPa;
     for (const figure::Series &s : panel.series)
-        for (const QPointF &p : s.points)
+        for (const QPointF &p : s.points) {
             lowest = std::min(lowest, p.y());
-    if (lowest >= 0.0)
-        panel.yMin = 0.0;
+            highestKPa = std::max(highestKPa, p.x());
+        }
+    panel.xMin = 0.0;
+    panel.xMax = std::ceil(highestKPa / 5.0) * 5.0;
+    // A dip below (a stack a little shorter than its fitted ℓ0) moves it to the whole mm below
+    // that, not to the next whole tick (−10 mm for a dip of a tenth).
+    panel.yMin = std::floor(lowest);
     return panel;
 }
 

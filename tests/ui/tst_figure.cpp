@@ -651,6 +651,16 @@ private slots:
             QCOMPARE(axes.x1, 60.0);
             QCOMPARE(axes.y0, 0.0);
         }
+        // A pump that overshot the sweep's top a little: the axis ends at the next 5 kPa, not
+        // at the next whole tick (80).
+        ActuatorPlot overshot = plot;
+        overshot.chambers[0].measured.push_back({ 60.3, 4.9, true });
+        overshot.chambers[1].measured.push_back({ 0.0, -0.2, false }); // and a stack a little short
+        const auto overshotAxes = figure::layout(actuatorPlotFigure(overshot));
+        QCOMPARE(overshotAxes[0].x1, 65.0);
+        QCOMPARE(overshotAxes[1].x1, 60.0);
+        QCOMPARE(overshotAxes[0].y0, 0.0);
+        QCOMPARE(overshotAxes[1].y0, -1.0);
         const auto png = renderActuatorPlot(plot, QStringLiteral("png"));
         QVERIFY(png.ok());
         QImage image;
