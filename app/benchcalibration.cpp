@@ -37,11 +37,8 @@ Result<ActuatorCalibration> calibrateActuator(const devices::BenchProfile &profi
     c.afterFigures = actuatorFigures(c.balloon, c.geometry, c.fit.trackerToBase, holds, kStictionBelowKPa);
     // Where it matters, at the holds' tips: at the tracker's origin, some 200 mm away, a
     // rotation within the fit's noise (0.3°) alone moves the mounting by a millimetre.
-    Eigen::Vector3d tipsMm = Eigen::Vector3d::Zero();
-    for (const BenchObservation &h : holds)
-        tipsMm += c.fit.trackerToBase * h.tipTrackerMm;
-    tipsMm /= double(std::max<std::size_t>(holds.size(), 1));
-    c.mountingOffset = poseDifference(c.fit.trackerToBase, profile.trackerToBase, tipsMm);
+    c.mountingOffset = poseDifference(c.fit.trackerToBase, profile.trackerToBase,
+                                      meanTrackedTipMm(c.fit.trackerToBase, holds));
     return c;
 }
 

@@ -5,7 +5,6 @@
 #include "sessionjson.h"
 
 #include "core/format.h"
-#include "core/tissue.h"
 
 #include <QJsonArray>
 #include <QJsonDocument>
@@ -210,6 +209,15 @@ void CalibrationRun::nextHold(ControlEngine &engine)
     startHold(engine);
 }
 
+bool CalibrationRun::newFrame(const LoopSample &s, double nowS, bool fresh)
+{
+    const double frameS = nowS - s.trackerAgeMs / 1000.0;
+    if (!fresh || frameS <= m_lastFrameS + 1e-6)
+        return false;
+    m_lastFrameS = frameS;
+    return true;
+}
+
 void CalibrationRun::finish(ControlEngine &engine)
 {
     m_phase = Phase::Done;
@@ -255,8 +263,7 @@ void CalibrationRun::tick(ControlEngine &engine, Timestamp now)
         // Watch the plate long enough to know the volume it sweeps (or that there is none).
         const bool plateKnown = s.plateValid ? s.tissue.valid
                                              : m_benchTimeS >= ControlEngine::kMinTissueObservationS + 0.2;
-        if (const double frameS = t - s.trackerAgeMs / 1000.0; fresh && frameS > m_lastFrameS + 1e-6) {
-            m_lastFrameS = frameS;
+        if (newFrame(s, t, fresh)) {
             m_watchTipSum += s.tipMm;
             m_watchKPaSum += s.measuredKPa;
             ++m_watchFrames;
@@ -352,10 +359,7 @@ void CalibrationRun::tick(ControlEngine &engine, Timestamp now)
     case Phase::Averaging: {
         m_pressureSum += s.measuredKPa;
         ++m_pressureTicks;
-        // A new tracker frame: its capture time moved on.
-        const double frameS = t - s.trackerAgeMs / 1000.0;
-        if (fresh && frameS > m_lastFrameS + 1e-6) {
-            m_lastFrameS = frameS;
+        if (newFrame(s, t, fresh)) {
             m_tipSum += m_baseToTracker * s.tipMm;
             ++m_frames;
         }

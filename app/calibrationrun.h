@@ -85,8 +85,8 @@ struct HoldTiming {
 /// on an E-stop or SafeHold, a refused set point, a tracker outage or a hold that will not
 /// settle. Before the first hold it watches the plate long enough to know its swept volume
 /// and drops the holds that would come too close (clearOfTissue, with an allowance for the
-/// model's error, against the plate placed relative to the tracked tip); while holding, a tracked tip within limits.minTissueClearanceMm of the
-/// volume ends that sweep's way up.
+/// model's error, against the plate placed relative to the tracked tip); while holding, a
+/// tracked tip within limits.minTissueClearanceMm of the volume ends that sweep's way up.
 class CalibrationRun {
 public:
     /// How far, beyond limits.minTissueClearanceMm, a planned tip must stay from the swept
@@ -127,6 +127,9 @@ private:
     void fail(ControlEngine &engine, const std::string &why);
     void startHold(ControlEngine &engine);
     void nextHold(ControlEngine &engine);
+    /// Whether `s` brings a tracker frame not counted yet (its capture time moved on); if so,
+    /// it is counted from now on.
+    bool newFrame(const LoopSample &s, double nowS, bool fresh);
     void finish(ControlEngine &engine);
     /// Leaves out the hold in hand (and, in a sweep, the rest of its way up), saying why.
     void dropHold(ControlEngine &engine, const char *why);

@@ -758,11 +758,9 @@ void ConsoleController::registerTrackerPoses()
         const PoseDifference change = poseDifference(r.trackerToBase, m_profile.trackerToBase);
         view.changeMm = change.translationMm;
         view.changeDeg = change.rotationDeg;
-        Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-        for (const BenchObservation &o : m_calibrationHolds)
-            centroid += r.trackerToBase * o.tipTrackerMm;
-        centroid /= double(std::max<std::size_t>(m_calibrationHolds.size(), 1));
-        view.changeAtTipsMm = poseDifference(r.trackerToBase, m_profile.trackerToBase, centroid).translationMm;
+        view.changeAtTipsMm = poseDifference(r.trackerToBase, m_profile.trackerToBase,
+                                             meanTrackedTipMm(r.trackerToBase, m_calibrationHolds))
+                                  .translationMm;
         m_trackerResult = r;
     }
     if (m_trackerWizard)

@@ -812,4 +812,12 @@ PoseDifference poseDifference(const Eigen::Isometry3d &a, const Eigen::Isometry3
     return d;
 }
 
+Eigen::Vector3d meanTrackedTipMm(const Eigen::Isometry3d &trackerToBase, const std::vector<BenchObservation> &holds)
+{
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (const BenchObservation &h : holds)
+        sum += trackerToBase * h.tipTrackerMm;
+    return holds.empty() ? sum : Eigen::Vector3d(sum / double(holds.size()));
+}
+
 } // namespace coil

@@ -199,5 +199,8 @@ PoseDifference poseDifference(const Eigen::Isometry3d &a, const Eigen::Isometry3
 /// plain translation is the tracker origin's, some 200 mm from the robot, where 0.1° of
 /// rotation alone moves it 0.35 mm; at the workspace it is what a tracked tip is off by.
 PoseDifference poseDifference(const Eigen::Isometry3d &a, const Eigen::Isometry3d &b, const Eigen::Vector3d &atMm);
+/// Where a calibration's tips are: the mean of the holds' tracked tips mapped into {B} by
+/// trackerToBase (the point to measure a change of mounting at); the origin if there are none.
+Eigen::Vector3d meanTrackedTipMm(const Eigen::Isometry3d &trackerToBase, const std::vector<BenchObservation> &holds);
 
 } // namespace coil
