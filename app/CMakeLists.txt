@@ -4,27 +4,27 @@
 # can drive the same code; commands/ holds the command line, one file per command; the
 # executable is main() alone.
 add_library(coilpilot_app STATIC
-    anchorprocedure.cpp anchorprocedure.h
-    benchcalibration.cpp benchcalibration.h
-    calibrationrun.cpp calibrationrun.h
+    calibration/benchcalibration.cpp calibration/benchcalibration.h
+    calibration/calibrationrun.cpp calibration/calibrationrun.h
+    calibration/torquecalibrate.cpp calibration/torquecalibrate.h
     console.cpp console.h
-    controlengine.cpp controlengine.h
-    controlloop.cpp controlloop.h
-    experimentreport.cpp experimentreport.h
-    landmarkfile.cpp landmarkfile.h
-    loopdata.h
-    measurement.cpp measurement.h
-    outputdevice.cpp outputdevice.h
-    probe.cpp probe.h
     replaycontroller.cpp replaycontroller.h
-    reportfigures.cpp reportfigures.h
-    report.cpp report.h
-    scriptedoperator.cpp scriptedoperator.h
-    sessionjson.cpp sessionjson.h
-    sessionreport.cpp sessionreport.h
-    sessionrecorder.cpp sessionrecorder.h
-    torquecalibrate.cpp torquecalibrate.h
-    tracefigures.cpp tracefigures.h
+    reports/experimentreport.cpp reports/experimentreport.h
+    reports/outputdevice.cpp reports/outputdevice.h
+    reports/report.cpp reports/report.h
+    reports/reportfigures.cpp reports/reportfigures.h
+    reports/sessionreport.cpp reports/sessionreport.h
+    reports/tracefigures.cpp reports/tracefigures.h
+    runtime/anchorprocedure.cpp runtime/anchorprocedure.h
+    runtime/controlengine.cpp runtime/controlengine.h
+    runtime/controlloop.cpp runtime/controlloop.h
+    runtime/landmarkfile.cpp runtime/landmarkfile.h
+    runtime/loopdata.h
+    runtime/measurement.cpp runtime/measurement.h
+    runtime/probe.cpp runtime/probe.h
+    runtime/scriptedoperator.cpp runtime/scriptedoperator.h
+    runtime/sessionjson.cpp runtime/sessionjson.h
+    runtime/sessionrecorder.cpp runtime/sessionrecorder.h
 )
 target_include_directories(coilpilot_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(coilpilot_app

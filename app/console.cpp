@@ -1,24 +1,24 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "console.h"
-#include "probe.h"
+#include "app/runtime/probe.h"
 
 #include "devices/deviceregistry.h"
 #include "devices/igtl/igtlserver.h"
 
-#include "experimentreport.h"
+#include "app/reports/experimentreport.h"
 #include "replaycontroller.h"
-#include "report.h"
-#include "sessionjson.h"
-#include "sessionrecorder.h"
+#include "app/reports/report.h"
+#include "app/runtime/sessionjson.h"
+#include "app/runtime/sessionrecorder.h"
 
 #include "core/anatomy/meshreader.h"
 #include "core/files/outputbatch.h"
 #include "core/files/pathcheck.h"
 #include "core/format.h"
-#include "core/workspace.h"
-#include "ui/landmarkimportdialog.h"
-#include "ui/glprobe.h"
-#include "ui/mainwindow.h"
+#include "core/model/workspace.h"
+#include "ui/panels/landmarkimportdialog.h"
+#include "ui/scene/glprobe.h"
+#include "ui/panels/mainwindow.h"
 
 #include <QFile>
 #include <QJsonDocument>

@@ -1,22 +1,22 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 
-#include "benchcalibration.h"
-#include "controlloop.h"
-#include "landmarkfile.h"
+#include "app/calibration/benchcalibration.h"
+#include "app/runtime/controlloop.h"
+#include "app/runtime/landmarkfile.h"
 
-#include "core/balloon.h"
-#include "core/kinematics.h"
+#include "core/model/balloon.h"
+#include "core/model/kinematics.h"
 #include "core/result.h"
 #include "devices/benchprofile.h"
-#include "ui/actuatorwizard.h"
-#include "ui/devicesetupdialog.h"
-#include "ui/landmarkimportdialog.h"
-#include "ui/measuredialog.h"
-#include "ui/trackerwizard.h"
-#include "measurement.h"
-#include "torquecalibrate.h"
-#include "ui/torquewizard.h"
+#include "ui/wizards/actuatorwizard.h"
+#include "ui/panels/devicesetupdialog.h"
+#include "ui/panels/landmarkimportdialog.h"
+#include "ui/panels/measuredialog.h"
+#include "ui/wizards/trackerwizard.h"
+#include "app/runtime/measurement.h"
+#include "app/calibration/torquecalibrate.h"
+#include "ui/wizards/torquewizard.h"
 
 #include <QObject>
 #include <QPointer>

@@ -3,7 +3,7 @@
 
 #include "console.h"
 #include "replaycontroller.h"
-#include "sessionrecorder.h"
+#include "app/runtime/sessionrecorder.h"
 
 #include "commands/calibratecommand.h"
 #include "commands/commandline.h"
@@ -17,9 +17,9 @@
 
 #include "devices/benchprofile.h"
 #include "devices/igtl/igtlserver.h"
-#include "ui/glprobe.h"
+#include "ui/scene/glprobe.h"
 #include "ui/language.h"
-#include "ui/mainwindow.h"
+#include "ui/panels/mainwindow.h"
 #include "ui/theme.h"
 
 #include <QApplication>

@@ -2,12 +2,12 @@
 #include "replaycontroller.h"
 
 #include "console.h"
-#include "experimentreport.h"
-#include "sessionjson.h"
+#include "app/reports/experimentreport.h"
+#include "app/runtime/sessionjson.h"
 
 #include "devices/benchprofile.h"
-#include "ui/mainwindow.h"
-#include "ui/replaybar.h"
+#include "ui/panels/mainwindow.h"
+#include "ui/panels/replaybar.h"
 
 #include <algorithm>
 #include <map>

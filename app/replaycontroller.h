@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 
-#include "core/balloon.h"
-#include "core/kinematics.h"
+#include "core/model/balloon.h"
+#include "core/model/kinematics.h"
 #include "core/result.h"
 #include "devices/session/sessionfile.h"
 

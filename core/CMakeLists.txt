@@ -1,27 +1,27 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # The Qt-free core: models, kinematics, planner, splines. Eigen only.
 add_library(coilpilot_core STATIC
-    anchormedium.cpp anchormedium.h
-    balloon.cpp balloon.h
-    benchfit.cpp benchfit.h
-    closedspline.cpp closedspline.h
-    deploymentmonitor.cpp deploymentmonitor.h
-    dls.cpp dls.h
+    csvfields.h
     format.h
     json.cpp json.h
-    kinematics.cpp kinematics.h
-    landmarkcsv.cpp landmarkcsv.h
-    loadingcheck.cpp loadingcheck.h
     loopstate.cpp loopstate.h
-    planner.cpp planner.h
-    procedure.cpp procedure.h
-    registration.cpp registration.h
-    torquecalibration.cpp torquecalibration.h
-    csvfields.h
-    torquepairs.cpp torquepairs.h
-    tissue.cpp tissue.h
-    torquefilter.cpp torquefilter.h
-    workspace.cpp workspace.h
+    model/balloon.cpp model/balloon.h
+    model/benchfit.cpp model/benchfit.h
+    model/dls.cpp model/dls.h
+    model/kinematics.cpp model/kinematics.h
+    model/planner.cpp model/planner.h
+    model/workspace.cpp model/workspace.h
+    path/closedspline.cpp path/closedspline.h
+    path/landmarkcsv.cpp path/landmarkcsv.h
+    path/registration.cpp path/registration.h
+    path/tissue.cpp path/tissue.h
+    procedure/anchormedium.cpp procedure/anchormedium.h
+    procedure/deploymentmonitor.cpp procedure/deploymentmonitor.h
+    procedure/loadingcheck.cpp procedure/loadingcheck.h
+    procedure/procedure.cpp procedure/procedure.h
+    procedure/torquecalibration.cpp procedure/torquecalibration.h
+    procedure/torquefilter.cpp procedure/torquefilter.h
+    procedure/torquepairs.cpp procedure/torquepairs.h
     result.h
 )
 add_library(CoilPilot::core ALIAS coilpilot_core)

@@ -4,7 +4,7 @@
 // Value types of the running console: what the control loop publishes and the views
 // render. Plain data: no Qt, no clock (times are given), no devices.
 
-#include "tissue.h"
+#include "core/path/tissue.h"
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -52,7 +52,7 @@ struct LoopMessage {
     std::string text;  ///< for a person
 };
 
-/// The anchor procedure's states (core/procedure.h has the machine).
+/// The anchor procedure's states (core/procedure/procedure.h has the machine).
 enum class ProcedureState {
     Idle,     ///< nothing checked yet
     Ready,    ///< devices connected, chambers at zero

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 
-#include "core/balloon.h"
-#include "core/torquecalibration.h"
-#include "core/kinematics.h"
-#include "core/planner.h"
+#include "core/model/balloon.h"
+#include "core/procedure/torquecalibration.h"
+#include "core/model/kinematics.h"
+#include "core/model/planner.h"
 #include "core/result.h"
 
 #include <Eigen/Geometry>

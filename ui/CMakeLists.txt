@@ -2,33 +2,33 @@
 # Widgets and the Qt3D scene: renders core value snapshots and emits intents; knows no
 # device and no thread.
 add_library(coilpilot_ui STATIC
-    actuatorplotview.cpp actuatorplotview.h
-    actuatorwizard.cpp actuatorwizard.h
-    calibrationplot.cpp calibrationplot.h
-    calibrationview.h
-    calibrationwizard.cpp calibrationwizard.h
-    camerarig.cpp camerarig.h
-    glprobe.cpp glprobe.h
-    devicesetupdialog.cpp devicesetupdialog.h
-    figure.cpp figure.h figurestyle.h
-    landmarkimportdialog.cpp landmarkimportdialog.h
+    figures/calibrationplot.cpp figures/calibrationplot.h
+    figures/figure.cpp figures/figure.h figures/figurestyle.h
+    figures/plotaxes.h
     language.cpp language.h
-    measuredialog.cpp measuredialog.h
-    messagelog.cpp messagelog.h
-    replaybar.cpp replaybar.h
-    plotaxes.h
-    stripchart.cpp stripchart.h
-    sweepplot.cpp sweepplot.h
-    torqueplot.cpp torqueplot.h
-    torquewizard.cpp torquewizard.h
-    tipmap.cpp tipmap.h
-    trackerwizard.cpp trackerwizard.h
-    mainwindow.cpp mainwindow.h
-    scenecontroller.cpp scenecontroller.h
-    sceneview.cpp sceneview.h
-    tubegeometry.cpp tubegeometry.h
-    vertexlitmaterial.cpp vertexlitmaterial.h
+    panels/devicesetupdialog.cpp panels/devicesetupdialog.h
+    panels/landmarkimportdialog.cpp panels/landmarkimportdialog.h
+    panels/mainwindow.cpp panels/mainwindow.h
+    panels/measuredialog.cpp panels/measuredialog.h
+    panels/messagelog.cpp panels/messagelog.h
+    panels/replaybar.cpp panels/replaybar.h
+    panels/stripchart.cpp panels/stripchart.h
+    scene/camerarig.cpp scene/camerarig.h
+    scene/glprobe.cpp scene/glprobe.h
+    scene/scenecontroller.cpp scene/scenecontroller.h
+    scene/sceneview.cpp scene/sceneview.h
+    scene/tubegeometry.cpp scene/tubegeometry.h
+    scene/vertexlitmaterial.cpp scene/vertexlitmaterial.h
     theme.cpp theme.h
+    wizards/actuatorplotview.cpp wizards/actuatorplotview.h
+    wizards/actuatorwizard.cpp wizards/actuatorwizard.h
+    wizards/calibrationview.h
+    wizards/calibrationwizard.cpp wizards/calibrationwizard.h
+    wizards/sweepplot.cpp wizards/sweepplot.h
+    wizards/tipmap.cpp wizards/tipmap.h
+    wizards/torqueplot.cpp wizards/torqueplot.h
+    wizards/torquewizard.cpp wizards/torquewizard.h
+    wizards/trackerwizard.cpp wizards/trackerwizard.h
 )
 add_library(CoilPilot::ui ALIAS coilpilot_ui)
 target_include_directories(coilpilot_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)

@@ -4,11 +4,11 @@
 #include "commandline.h"
 #include "simcalibration.h"
 
-#include "app/benchcalibration.h"
-#include "app/report.h"
-#include "app/sessionjson.h"
+#include "app/calibration/benchcalibration.h"
+#include "app/reports/report.h"
+#include "app/runtime/sessionjson.h"
 
-#include "core/benchfit.h"
+#include "core/model/benchfit.h"
 #include "core/format.h"
 
 #include <QCommandLineParser>

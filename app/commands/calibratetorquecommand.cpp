@@ -2,7 +2,7 @@
 #include "calibratetorquecommand.h"
 
 #include "commandline.h"
-#include "app/torquecalibrate.h"
+#include "app/calibration/torquecalibrate.h"
 
 #include "devices/benchprofile.h"
 

@@ -12,7 +12,7 @@ namespace coil::app {
 /// (default 20) spread over the workspace and clear of the tissue, pairs the model's tip with
 /// the tracked tip (the mean of at least 12 frames per pose) and registers them into
 /// `trackerToBase`, jointly with the actuator's constants so that their error does not bias
-/// the mounting (core/benchfit.h). Reports per-pose residuals, FRE and leave-one-out TRE, and
+/// the mounting (core/model/benchfit.h). Reports per-pose residuals, FRE and leave-one-out TRE, and
 /// writes a new profile with the mounting. Exit 0 done, 2 bad input or a refused registration
 /// (fewer than 6 usable poses, nearly coplanar poses, a tracker that dropped out); no profile
 /// then.

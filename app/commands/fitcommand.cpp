@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "fitcommand.h"
 
-#include "app/landmarkfile.h"
+#include "app/runtime/landmarkfile.h"
 #include "commandline.h"
-#include "app/report.h"
+#include "app/reports/report.h"
 
-#include "core/closedspline.h"
-#include "core/landmarkcsv.h"
+#include "core/path/closedspline.h"
+#include "core/path/landmarkcsv.h"
 
 #include <QCommandLineParser>
 #include <QTextStream>

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "measurecommand.h"
 
-#include "app/measurement.h"
+#include "app/runtime/measurement.h"
 #include "commandline.h"
-#include "app/report.h"
+#include "app/reports/report.h"
 
 #include <QCommandLineParser>
 #include <QTextStream>

@@ -2,8 +2,8 @@
 #include "probecommand.h"
 
 #include "commandline.h"
-#include "app/probe.h"
-#include "app/report.h"
+#include "app/runtime/probe.h"
+#include "app/reports/report.h"
 
 #include "devices/benchprofile.h"
 #include "devices/deviceregistry.h"

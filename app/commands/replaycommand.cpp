@@ -3,10 +3,10 @@
 
 #include "commandline.h"
 
-#include "app/outputdevice.h"
-#include "app/report.h"
-#include "app/sessionjson.h"
-#include "app/sessionreport.h"
+#include "app/reports/outputdevice.h"
+#include "app/reports/report.h"
+#include "app/runtime/sessionjson.h"
+#include "app/reports/sessionreport.h"
 
 #include "devices/benchprofile.h"
 #include "devices/session/sessionfile.h"

@@ -3,8 +3,8 @@
 
 #include "commandline.h"
 
-#include "app/experimentreport.h"
-#include "app/report.h"
+#include "app/reports/experimentreport.h"
+#include "app/reports/report.h"
 
 #include <QCommandLineParser>
 #include <QCoreApplication>

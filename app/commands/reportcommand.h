@@ -8,7 +8,7 @@ class QTextStream;
 namespace coil::app {
 
 /// `coilpilot report SESSION... [--out DIR] [--format html|pdf]`: the experiment's report
-/// (app/experimentreport.h) into DIR (default: SESSION-report beside the first session).
+/// (app/reports/experimentreport.h) into DIR (default: SESSION-report beside the first session).
 /// Returns the exit status: 0 written, 2 bad input (a damaged or foreign session, a folder
 /// that cannot be written: named, and no report folder made).
 int runReportCommand(const QStringList &arguments, QTextStream &out, QTextStream &err);

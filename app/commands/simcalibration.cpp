@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "simcalibration.h"
 
-#include "app/controlengine.h"
+#include "app/runtime/controlengine.h"
 
 #include "core/files/pathcheck.h"
 #include "core/format.h"

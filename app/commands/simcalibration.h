@@ -4,7 +4,7 @@
 // What `coilpilot calibrate actuator` and `calibrate tracker` share: the run on the
 // simulated bench in virtual time, recorded as a session, with Ctrl-C as the E-stop.
 
-#include "app/calibrationrun.h"
+#include "app/calibration/calibrationrun.h"
 #include "simrun.h"
 
 #include <QString>

@@ -3,7 +3,7 @@
 
 #include "commandline.h"
 
-#include "app/controlengine.h"
+#include "app/runtime/controlengine.h"
 
 #include "core/format.h"
 

@@ -4,7 +4,7 @@
 // What `coilpilot trace` and `implant` share: the options of a headless run on the
 // simulated bench, their checks, the bench and the run's recording, and the vent at the end.
 
-#include "app/sessionrecorder.h"
+#include "app/runtime/sessionrecorder.h"
 
 #include "core/loopstate.h"
 #include "core/result.h"

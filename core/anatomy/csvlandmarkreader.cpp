@@ -2,7 +2,7 @@
 #include "filebytes.h"
 #include "landmarkreader.h"
 
-#include "core/landmarkcsv.h"
+#include "core/path/landmarkcsv.h"
 
 namespace coil::anatomy {
 

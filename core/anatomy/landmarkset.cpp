@@ -2,7 +2,7 @@
 #include "landmarkset.h"
 
 #include "core/format.h"
-#include "core/closedspline.h"
+#include "core/path/closedspline.h"
 
 #include <cmath>
 

@@ -5,7 +5,7 @@
 #include "filebytes.h"
 #include "vtkerrors.h"
 
-#include "core/closedspline.h"
+#include "core/path/closedspline.h"
 #include "core/format.h"
 
 #include <vtkAbstractArray.h>

@@ -5,8 +5,8 @@
 #include "devices/devicetypes.h"
 #include "devices/sim/simhandle.h"
 
-#include "core/balloon.h"
-#include "core/kinematics.h"
+#include "core/model/balloon.h"
+#include "core/model/kinematics.h"
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>

@@ -3,7 +3,7 @@
 
 #include "devices/devicetypes.h"
 
-#include "core/anchormedium.h"
+#include "core/procedure/anchormedium.h"
 
 #include <cstdint>
 #include <optional>

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The anchor procedure on the simulated bench in virtual time: the paper's protocol with
 // the scripted operator, and each of its safety rules tripped.
-#include "app/controlengine.h"
-#include "app/scriptedoperator.h"
+#include "app/runtime/controlengine.h"
+#include "app/runtime/scriptedoperator.h"
 
 #include "devices/benchprofile.h"
 #include "devices/deviceregistry.h"

@@ -4,8 +4,8 @@
 // runs it, the written profile loaded and its map checked against the handle's truth.
 #include "clirun.h"
 
-#include "core/torquecalibration.h"
-#include "core/torquepairs.h"
+#include "core/procedure/torquecalibration.h"
+#include "core/procedure/torquepairs.h"
 #include "devices/benchprofile.h"
 #include "devices/sim/simhandle.h"
 

@@ -2,15 +2,15 @@
 // The bench calibrations on the simulator: the runs (plans, holds, the tissue, E-stop and
 // tracker outages) and the figures the issue asks for, on benches whose plant and tracker
 // mounting are off in ways the profile does not know.
-#include "app/benchcalibration.h"
-#include "app/calibrationrun.h"
-#include "app/controlengine.h"
-#include "app/landmarkfile.h"
+#include "app/calibration/benchcalibration.h"
+#include "app/calibration/calibrationrun.h"
+#include "app/runtime/controlengine.h"
+#include "app/runtime/landmarkfile.h"
 #include "app/commands/simcalibration.h"
 #include "clirun.h"
 
-#include "core/closedspline.h"
-#include "core/workspace.h"
+#include "core/path/closedspline.h"
+#include "core/model/workspace.h"
 #include "devices/benchprofile.h"
 #include "devices/deviceregistry.h"
 #include "devices/sim/simbench.h"

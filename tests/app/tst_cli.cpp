@@ -6,8 +6,8 @@
 #include "emulators/handlefirmware.h"
 #include "emulators/pumpfirmware.h"
 
-#include "core/closedspline.h"
-#include "core/landmarkcsv.h"
+#include "core/path/closedspline.h"
+#include "core/path/landmarkcsv.h"
 
 #include "../files/smalldisk.h"
 

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The control loop's safety rules, each tripped on the simulated bench in virtual time.
-#include "app/controlengine.h"
-#include "app/landmarkfile.h"
+#include "app/runtime/controlengine.h"
+#include "app/runtime/landmarkfile.h"
 
 #include "devices/benchprofile.h"
 #include "devices/deviceregistry.h"

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The control loop on its own thread, in real time, driven from this (the GUI) thread.
-#include "app/controlloop.h"
-#include "app/landmarkfile.h"
+#include "app/runtime/controlloop.h"
+#include "app/runtime/landmarkfile.h"
 
 #include "devices/benchprofile.h"
 

@@ -4,10 +4,10 @@
 // message, not a crash; a recording killed with SIGKILL stays readable and lost ≤ 250 ms.
 #include "clirun.h"
 
-#include "app/controlengine.h"
-#include "app/landmarkfile.h"
-#include "app/sessionjson.h"
-#include "app/sessionrecorder.h"
+#include "app/runtime/controlengine.h"
+#include "app/runtime/landmarkfile.h"
+#include "app/runtime/sessionjson.h"
+#include "app/runtime/sessionrecorder.h"
 
 #include "devices/benchprofile.h"
 #include "devices/deviceregistry.h"

@@ -184,7 +184,7 @@ std::vector<Eigen::Vector3d> tracedPath(const QString &session)
     return path;
 }
 
-const QColor kPathGrey(0x99, 0x99, 0x99);      // ui/figurestyle.h: kPath
+const QColor kPathGrey(0x99, 0x99, 0x99);      // ui/figures/figurestyle.h: kPath
 const QColor kTrueTipBlue(0x00, 0x72, 0xB2);   // kTrueTip
 const QColor kLimitVermilion(0xD5, 0x5E, 0x00); // kLimit
 const QColor kBlack(0x00, 0x00, 0x00);

@@ -2,10 +2,10 @@
 // The loop's timing is in seconds, not tracker frames: held-out-like annuli traced on the
 // simulated bench with trackers at 20, 40 and 60 Hz, a plant 15 % off the model, and a
 // noisy, late tracker. Seeded, in virtual time (1 ms ticks, as `coilpilot trace` runs).
-#include "app/controlengine.h"
+#include "app/runtime/controlengine.h"
 
-#include "core/closedspline.h"
-#include "core/workspace.h"
+#include "core/path/closedspline.h"
+#include "core/model/workspace.h"
 #include "devices/benchprofile.h"
 #include "devices/deviceregistry.h"
 #include "devices/sim/simbench.h"

@@ -11,10 +11,10 @@
 // File → Import anatomy's own path (off the GUI thread, reduced for display).
 #include "app/console.h"
 #include "devices/benchprofile.h"
-#include "ui/glprobe.h"
-#include "ui/mainwindow.h"
-#include "ui/scenecontroller.h"
-#include "ui/sceneview.h"
+#include "ui/scene/glprobe.h"
+#include "ui/panels/mainwindow.h"
+#include "ui/scene/scenecontroller.h"
+#include "ui/scene/sceneview.h"
 #include "ui/theme.h"
 
 #include <QApplication>

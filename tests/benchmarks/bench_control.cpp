@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The control loop (README, Performance). Built by the dev and release presets, not run by ctest:
 //   build/release/tests/benchmarks/bench_control --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
-#include "app/controlengine.h"
-#include "app/controlloop.h"
-#include "app/sessionrecorder.h"
-#include "app/landmarkfile.h"
+#include "app/runtime/controlengine.h"
+#include "app/runtime/controlloop.h"
+#include "app/runtime/sessionrecorder.h"
+#include "app/runtime/landmarkfile.h"
 
 #include "devices/benchprofile.h"
 #include "devices/deviceregistry.h"

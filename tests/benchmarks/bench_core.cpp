@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Core hot paths (README, Performance). Built by the dev and release presets, not run by ctest:
 //   build/release/tests/benchmarks/bench_core --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
-#include "core/benchfit.h"
-#include "core/closedspline.h"
-#include "core/dls.h"
-#include "core/kinematics.h"
-#include "core/landmarkcsv.h"
-#include "core/planner.h"
+#include "core/model/benchfit.h"
+#include "core/path/closedspline.h"
+#include "core/model/dls.h"
+#include "core/model/kinematics.h"
+#include "core/path/landmarkcsv.h"
+#include "core/model/planner.h"
 
 #include <benchmark/benchmark.h>
 

@@ -2,7 +2,7 @@
 // coilpilot report: a 500-goal trace as `coilpilot trace` records it, and a one-hour console
 // session (3.6 M samples at 1 kHz, tracing lap after lap), each made into its report —
 // read, figured, drawn (PNG and SVG), the page and report.json written.
-#include "app/experimentreport.h"
+#include "app/reports/experimentreport.h"
 #include "app/commands/tracecommand.h"
 
 #include "devices/session/sessionfile.h"

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Session files: how fast the recorder takes samples, how fast an hour-long session opens
 // and how fast it scrubs (a sample looked up at a random time, as the timeline does).
-#include "app/sessionrecorder.h"
+#include "app/runtime/sessionrecorder.h"
 
 #include "devices/session/sessionfile.h"
 

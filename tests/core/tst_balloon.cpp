@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "core/balloon.h"
+#include "core/model/balloon.h"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "core/benchfit.h"
-#include "core/workspace.h"
+#include "core/model/benchfit.h"
+#include "core/model/workspace.h"
 
 #include <gtest/gtest.h>
 

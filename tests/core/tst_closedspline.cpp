@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "core/closedspline.h"
-#include "core/landmarkcsv.h"
+#include "core/path/closedspline.h"
+#include "core/path/landmarkcsv.h"
 
 #include <gtest/gtest.h>
 

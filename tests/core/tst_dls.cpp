@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "core/dls.h"
-#include "core/kinematics.h"
+#include "core/model/dls.h"
+#include "core/model/kinematics.h"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "core/kinematics.h"
+#include "core/model/kinematics.h"
 
 #include <gtest/gtest.h>
 

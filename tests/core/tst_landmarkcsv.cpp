@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "core/landmarkcsv.h"
+#include "core/path/landmarkcsv.h"
 
 #include <gtest/gtest.h>
 

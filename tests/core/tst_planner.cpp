@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "core/planner.h"
+#include "core/model/planner.h"
 
 #include <gtest/gtest.h>
 

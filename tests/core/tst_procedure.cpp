@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "core/procedure.h"
+#include "core/procedure/procedure.h"
 
 #include <gtest/gtest.h>
 

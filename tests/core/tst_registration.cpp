@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "core/registration.h"
+#include "core/path/registration.h"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The tissue's swept volume and a path's clearance from it.
-#include "core/tissue.h"
+#include "core/path/tissue.h"
 
 #include <gtest/gtest.h>
 

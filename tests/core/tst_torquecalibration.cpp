@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "core/torquecalibration.h"
+#include "core/procedure/torquecalibration.h"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "core/anchormedium.h"
-#include "core/deploymentmonitor.h"
+#include "core/procedure/anchormedium.h"
+#include "core/procedure/deploymentmonitor.h"
 
 #include <gtest/gtest.h>
 

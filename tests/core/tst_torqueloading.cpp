@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "core/anchormedium.h"
-#include "core/loadingcheck.h"
+#include "core/procedure/anchormedium.h"
+#include "core/procedure/loadingcheck.h"
 
 #include <gtest/gtest.h>
 

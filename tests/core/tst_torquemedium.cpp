@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "core/anchormedium.h"
+#include "core/procedure/anchormedium.h"
 
 #include <gtest/gtest.h>
 

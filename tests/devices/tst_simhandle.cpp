@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "devices/sim/simhandle.h"
 
-#include "core/deploymentmonitor.h"
-#include "core/loadingcheck.h"
-#include "core/torquecalibration.h"
-#include "core/torquepairs.h"
+#include "core/procedure/deploymentmonitor.h"
+#include "core/procedure/loadingcheck.h"
+#include "core/procedure/torquecalibration.h"
+#include "core/procedure/torquepairs.h"
 
 #include <gtest/gtest.h>
 

@@ -24,7 +24,7 @@ add_link_options(-fsanitize=fuzzer,address,undefined)
 
 add_library(parsers STATIC
     ${root}/core/json.cpp
-    ${root}/core/landmarkcsv.cpp
+    ${root}/core/path/landmarkcsv.cpp
     ${root}/core/anatomy/coordinatesystem.cpp
     ${root}/core/anatomy/csvlandmarkreader.cpp
     ${root}/core/anatomy/declaredsizes.cpp
@@ -71,12 +71,12 @@ endforeach()
 # The bench profile: the strict JSON reader, then the profile's fields.
 find_package(Qt6 6.4 REQUIRED COMPONENTS Core)
 add_library(profile STATIC
-    ${root}/core/balloon.cpp
-    ${root}/core/dls.cpp
+    ${root}/core/model/balloon.cpp
+    ${root}/core/model/dls.cpp
     ${root}/core/json.cpp
-    ${root}/core/kinematics.cpp
-    ${root}/core/planner.cpp
-    ${root}/core/torquecalibration.cpp
+    ${root}/core/model/kinematics.cpp
+    ${root}/core/model/planner.cpp
+    ${root}/core/procedure/torquecalibration.cpp
     ${root}/devices/benchprofile.cpp
     ${root}/devices/settingtext.cpp
     ${root}/core/files/pathcheck.cpp

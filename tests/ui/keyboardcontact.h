@@ -7,7 +7,7 @@
 // test and the screenshot maker, which both drive the real console through its keys.
 
 #include "core/loopstate.h"
-#include "ui/mainwindow.h"
+#include "ui/panels/mainwindow.h"
 
 #include <QElapsedTimer>
 #include <QTest>

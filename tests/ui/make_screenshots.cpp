@@ -7,11 +7,11 @@
 //                                           File → Calibrate: the wizards (all three, or one)
 #include "app/console.h"
 #include "devices/benchprofile.h"
-#include "ui/actuatorwizard.h"
-#include "ui/glprobe.h"
-#include "ui/mainwindow.h"
-#include "ui/torquewizard.h"
-#include "ui/trackerwizard.h"
+#include "ui/wizards/actuatorwizard.h"
+#include "ui/scene/glprobe.h"
+#include "ui/panels/mainwindow.h"
+#include "ui/wizards/torquewizard.h"
+#include "ui/wizards/trackerwizard.h"
 
 #include "keyboardcontact.h"
 #include "ui/theme.h"

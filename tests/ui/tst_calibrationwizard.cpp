@@ -4,15 +4,15 @@
 // per-chamber constants (never over the profile the console was started with); the tracker
 // wizard on 7 poses, a pose excluded (FRE and TRE change) and too many excluded (refused,
 // Save off); Esc inside a wizard trips the E-stop and the run ends stopped, nothing saved.
-#include "app/calibrationrun.h"
+#include "app/calibration/calibrationrun.h"
 #include "app/console.h"
 #include "devices/benchprofile.h"
-#include "ui/actuatorplotview.h"
-#include "ui/actuatorwizard.h"
-#include "ui/glprobe.h"
-#include "ui/mainwindow.h"
-#include "ui/sweepplot.h"
-#include "ui/trackerwizard.h"
+#include "ui/wizards/actuatorplotview.h"
+#include "ui/wizards/actuatorwizard.h"
+#include "ui/scene/glprobe.h"
+#include "ui/panels/mainwindow.h"
+#include "ui/wizards/sweepplot.h"
+#include "ui/wizards/trackerwizard.h"
 
 #include <QAction>
 #include <QDoubleSpinBox>

@@ -4,9 +4,9 @@
 // profile saved whole, loading again with the devices as edited.
 #include "app/console.h"
 #include "devices/benchprofile.h"
-#include "ui/devicesetupdialog.h"
-#include "ui/glprobe.h"
-#include "ui/mainwindow.h"
+#include "ui/panels/devicesetupdialog.h"
+#include "ui/scene/glprobe.h"
+#include "ui/panels/mainwindow.h"
 
 #include <QAction>
 #include <QComboBox>

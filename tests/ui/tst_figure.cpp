@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The report's figures (ui/figure.h), checked by their pixels: a series is drawn where
+// The report's figures (ui/figures/figure.h), checked by their pixels: a series is drawn where
 // layout() says its points are and nowhere outside its frame, in the PNG and in the SVG as
 // QSvgRenderer draws it; equal aspect keeps circles round; 400,000 points decimate without
 // losing a spike; non-finite points break a line; a long legend wraps rather than being cut;
 // and the actuator calibration's figure, now drawn by it, still renders.
-#include "ui/calibrationplot.h"
-#include "ui/figure.h"
-#include "ui/figurestyle.h"
+#include "ui/figures/calibrationplot.h"
+#include "ui/figures/figure.h"
+#include "ui/figures/figurestyle.h"
 
 #include <QElapsedTimer>
 #include <QJsonArray>

@@ -3,12 +3,12 @@
 // registration, bad files, unreachable paths, and an anatomy mesh read in the background.
 #include "app/console.h"
 #include "devices/benchprofile.h"
-#include "ui/glprobe.h"
-#include "ui/landmarkimportdialog.h"
-#include "ui/measuredialog.h"
+#include "ui/scene/glprobe.h"
+#include "ui/panels/landmarkimportdialog.h"
+#include "ui/panels/measuredialog.h"
 #include "core/vision/syntheticplatephoto.h"
-#include "ui/mainwindow.h"
-#include "ui/messagelog.h"
+#include "ui/panels/mainwindow.h"
+#include "ui/panels/messagelog.h"
 
 #include <QAbstractButton>
 #include <QCheckBox>

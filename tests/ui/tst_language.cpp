@@ -7,11 +7,11 @@
 
 #include "app/console.h"
 #include "devices/benchprofile.h"
-#include "ui/glprobe.h"
+#include "ui/scene/glprobe.h"
 #include "ui/language.h"
-#include "ui/mainwindow.h"
-#include "ui/measuredialog.h"
-#include "ui/replaybar.h"
+#include "ui/panels/mainwindow.h"
+#include "ui/panels/measuredialog.h"
+#include "ui/panels/replaybar.h"
 #include "ui/theme.h"
 
 #include <QAbstractButton>

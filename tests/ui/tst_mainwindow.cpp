@@ -3,15 +3,15 @@
 // QT_QPA_PLATFORM=offscreen, where there is no OpenGL: driven by actions and key events
 // as an operator would.
 #include "app/console.h"
-#include "app/sessionrecorder.h"
+#include "app/runtime/sessionrecorder.h"
 #include "devices/benchprofile.h"
-#include "ui/camerarig.h"
-#include "ui/glprobe.h"
+#include "ui/scene/camerarig.h"
+#include "ui/scene/glprobe.h"
 #include "ui/language.h"
-#include "ui/mainwindow.h"
-#include "ui/messagelog.h"
-#include "ui/sceneview.h"
-#include "ui/stripchart.h"
+#include "ui/panels/mainwindow.h"
+#include "ui/panels/messagelog.h"
+#include "ui/scene/sceneview.h"
+#include "ui/panels/stripchart.h"
 
 #include <QAbstractItemModelTester>
 #include <QAction>

@@ -4,12 +4,12 @@
 // the last millimetres by Page Up, the torque plot, and the "anchor implanted" event.
 #include "app/console.h"
 #include "devices/benchprofile.h"
-#include "ui/glprobe.h"
-#include "ui/mainwindow.h"
+#include "ui/scene/glprobe.h"
+#include "ui/panels/mainwindow.h"
 
 #include "keyboardcontact.h"
-#include "ui/messagelog.h"
-#include "ui/stripchart.h"
+#include "ui/panels/messagelog.h"
+#include "ui/panels/stripchart.h"
 
 #include <QLabel>
 #include <QPushButton>

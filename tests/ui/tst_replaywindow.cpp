@@ -4,10 +4,10 @@
 #include "app/replaycontroller.h"
 
 #include "devices/session/sessionfile.h"
-#include "ui/glprobe.h"
-#include "ui/mainwindow.h"
-#include "ui/messagelog.h"
-#include "ui/replaybar.h"
+#include "ui/scene/glprobe.h"
+#include "ui/panels/mainwindow.h"
+#include "ui/panels/messagelog.h"
+#include "ui/panels/replaybar.h"
 
 #include <QAction>
 #include <QComboBox>

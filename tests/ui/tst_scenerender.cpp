@@ -4,15 +4,15 @@
 // position projects. Without an X display or OpenGL this fails: it never passes silently.
 #include "app/console.h"
 #include "core/anatomy/meshreader.h"
-#include "core/balloon.h"
-#include "core/kinematics.h"
+#include "core/model/balloon.h"
+#include "core/model/kinematics.h"
 #include "core/loopstate.h"
 #include "devices/benchprofile.h"
-#include "ui/glprobe.h"
-#include "ui/mainwindow.h"
-#include "ui/messagelog.h"
-#include "ui/scenecontroller.h"
-#include "ui/sceneview.h"
+#include "ui/scene/glprobe.h"
+#include "ui/panels/mainwindow.h"
+#include "ui/panels/messagelog.h"
+#include "ui/scene/scenecontroller.h"
+#include "ui/scene/sceneview.h"
 
 #include <QAction>
 #include <QDir>

@@ -4,12 +4,12 @@
 // a renderer), the clearance line and the stand-off control, and the confirmation asked after
 // a clearance refusal — on a window fed by hand and on the real console with a simulated bench.
 #include "app/console.h"
-#include "app/landmarkfile.h"
+#include "app/runtime/landmarkfile.h"
 #include "devices/benchprofile.h"
-#include "ui/glprobe.h"
-#include "ui/mainwindow.h"
-#include "ui/messagelog.h"
-#include "ui/scenecontroller.h"
+#include "ui/scene/glprobe.h"
+#include "ui/panels/mainwindow.h"
+#include "ui/panels/messagelog.h"
+#include "ui/scene/scenecontroller.h"
 
 #include <Qt3DCore/QEntity>
 

@@ -7,10 +7,10 @@
 // a reference file and a bad one; Esc inside the wizard trips the E-stop.
 #include "app/console.h"
 #include "devices/benchprofile.h"
-#include "ui/glprobe.h"
-#include "ui/mainwindow.h"
-#include "ui/torqueplot.h"
-#include "ui/torquewizard.h"
+#include "ui/scene/glprobe.h"
+#include "ui/panels/mainwindow.h"
+#include "ui/wizards/torqueplot.h"
+#include "ui/wizards/torquewizard.h"
 
 #include <QAction>
 #include <QDoubleSpinBox>

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "ui/scenecontroller.h"
-#include "ui/tubegeometry.h"
+#include "ui/scene/scenecontroller.h"
+#include "ui/scene/tubegeometry.h"
 
 #include <QtTest>
 

@@ -1,0 +1,173 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "app/calibration/benchcalibration.h"
+
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QString>
+
+#include <algorithm>
+#include <cmath>
+
+namespace coil::app {
+
+namespace {
+
+QJsonArray array3(const std::array<double, 3> &v)
+{
+    return QJsonArray{v[0], v[1], v[2]};
+}
+
+} // namespace
+
+Result<ActuatorCalibration> calibrateActuator(const devices::BenchProfile &profile,
+                                              const std::vector<BenchObservation> &holds)
+{
+    BenchFitOptions options;
+    options.stictionBelowKPa = kStictionBelowKPa;
+    auto fit = fitBench(profile.balloon, profile.geometry, profile.trackerToBase, holds, options);
+    if (!fit)
+        return Error{fit.error()};
+    ActuatorCalibration c;
+    c.fit = std::move(fit).value();
+    c.before = actuatorConstants(profile.balloon, profile.geometry);
+    c.balloon = profile.balloon;
+    c.geometry = profile.geometry;
+    applyActuatorConstants(c.fit.constants, c.balloon, c.geometry);
+    c.beforeFigures = actuatorFigures(profile.balloon, profile.geometry, profile.trackerToBase, holds, kStictionBelowKPa);
+    c.afterFigures = actuatorFigures(c.balloon, c.geometry, c.fit.trackerToBase, holds, kStictionBelowKPa);
+    // Where it matters, at the holds' tips: at the tracker's origin, some 200 mm away, a
+    // rotation within the fit's noise (0.3°) alone moves the mounting by a millimetre.
+    c.mountingOffset = poseDifference(c.fit.trackerToBase, profile.trackerToBase,
+                                      meanTrackedTipMm(c.fit.trackerToBase, holds));
+    return c;
+}
+
+double worstOf(const ActuatorFigures &figures, double ChamberErrorFigures::*field)
+{
+    double worst = 0.0;
+    for (const ChamberErrorFigures &e : figures.chambers)
+        worst = std::max(worst, e.*field);
+    return worst;
+}
+
+QJsonObject figuresJson(const ActuatorConstants &constants, const ActuatorFigures &figures)
+{
+    QJsonArray chambers;
+    for (const ChamberErrorFigures &e : figures.chambers)
+        chambers.append(QJsonObject{{QStringLiteral("maxAboveMm"), e.maxAboveMm},
+                                    {QStringLiteral("rmsAboveMm"), e.rmsAboveMm},
+                                    {QStringLiteral("maxAbovePercent"), e.maxAbovePercent},
+                                    {QStringLiteral("rmsAbovePercent"), e.rmsAbovePercent},
+                                    {QStringLiteral("maxBelowMm"), e.maxBelowMm},
+                                    {QStringLiteral("rmsBelowMm"), e.rmsBelowMm},
+                                    {QStringLiteral("maxBelowPercent"), e.maxBelowPercent},
+                                    {QStringLiteral("rmsBelowPercent"), e.rmsBelowPercent},
+                                    {QStringLiteral("holdsAbove"), e.holdsAbove},
+                                    {QStringLiteral("holdsBelow"), e.holdsBelow}});
+    return {{QStringLiteral("openEndCorrection"), array3(constants.openEndCorrection)},
+            {QStringLiteral("deflatedLengthMm"), array3(constants.deflatedLengthMm)},
+            {QStringLiteral("chamberOffsetMm"), constants.chamberOffsetMm},
+            {QStringLiteral("chambers"), chambers}};
+}
+
+ui::ActuatorPlot actuatorPlot(const devices::BenchProfile &profile, const ActuatorCalibration &calibration,
+                              const std::vector<BenchObservation> &holds, double maxKPa)
+{
+    ui::ActuatorPlot plot;
+    plot.maxKPa = maxKPa;
+    plot.stictionBelowKPa = kStictionBelowKPa;
+    plot.title = QStringLiteral("Pressure against displacement per chamber: %1 holds, the model before and after the fit")
+                     .arg(holds.size());
+    const auto before = BalloonModel::create(profile.balloon);
+    const auto after = BalloonModel::create(calibration.balloon);
+    for (int i = 0; i < 3; ++i) {
+        ui::ChamberPanel &panel = plot.chambers[i];
+        for (std::size_t k = 0; k < holds.size() && k < calibration.afterFigures.measuredDisplacementMm.size(); ++k)
+            panel.measured.push_back({holds[k].pressuresKPa(i), calibration.afterFigures.measuredDisplacementMm[k](i),
+                                      holds[k].rising});
+        if (before)
+            panel.before = [m = before.value(), i](double kPa) { return m.lengthMmClamped(i, kPa) - m.minLengthMm(i); };
+        if (after)
+            panel.after = [m = after.value(), i](double kPa) { return m.lengthMmClamped(i, kPa) - m.minLengthMm(i); };
+    }
+    return plot;
+}
+
+Result<QByteArray> withActuatorConstants(const QByteArray &profileJson, const ActuatorConstants &constants,
+                                         const std::string &source)
+{
+    const QJsonObject root = QJsonDocument::fromJson(profileJson).object();
+    QJsonObject balloon = root.value(QStringLiteral("balloon")).toObject();
+    balloon.insert(QStringLiteral("openEndCorrection"), array3(constants.openEndCorrection));
+    balloon.insert(QStringLiteral("deflatedLengthMm"), array3(constants.deflatedLengthMm));
+    QJsonObject geometry = root.value(QStringLiteral("geometry")).toObject();
+    geometry.insert(QStringLiteral("chamberOffsetMm"), constants.chamberOffsetMm);
+    return devices::withSections(profileJson,
+                                 {{QStringLiteral("balloon"), balloon}, {QStringLiteral("geometry"), geometry}}, source);
+}
+
+Result<QByteArray> withTrackerToBase(const QByteArray &profileJson, const Eigen::Isometry3d &trackerToBase,
+                                     const std::string &source)
+{
+    return devices::withSections(profileJson,
+                                 {{QStringLiteral("trackerToBase"), devices::rigidTransformJson(trackerToBase)}}, source);
+}
+
+Result<SessionCalibration> sessionCalibration(const devices::BenchProfile &profile, const std::string &holdsJson)
+{
+    auto recorded = holdsFromJson(holdsJson);
+    if (!recorded)
+        return Error{recorded.error()};
+    SessionCalibration out{std::move(recorded).value(), {}, {}, {}};
+    const std::vector<BenchObservation> &holds = out.recorded.holds;
+    if (out.recorded.kind == "actuator") {
+        auto fitted = calibrateActuator(profile, holds);
+        if (fitted)
+            out.actuator = std::move(fitted).value();
+        else
+            out.failure = fitted.error();
+    } else {
+        auto registered = registerTracker(profile.balloon, profile.geometry, profile.trackerToBase, holds);
+        if (registered)
+            out.tracker = std::move(registered).value();
+        else
+            out.failure = registered.error();
+    }
+    return out;
+}
+
+QJsonObject sessionCalibrationJson(const SessionCalibration &calibration)
+{
+    QJsonObject out{{QStringLiteral("kind"), QString::fromStdString(calibration.recorded.kind)},
+                    {QStringLiteral("holds"), qint64(calibration.recorded.holds.size())}};
+    if (!calibration.failure.empty())
+        out.insert(QStringLiteral("failure"), QString::fromStdString(calibration.failure));
+    if (const auto &a = calibration.actuator) {
+        QJsonArray residuals;
+        for (std::size_t k = 0; k < a->fit.residualsMm.size(); ++k)
+            residuals.append(std::isfinite(a->fit.residualsMm[k]) ? QJsonValue(a->fit.residualsMm[k]) : QJsonValue());
+        out.insert(QStringLiteral("stictionBelowKPa"), kStictionBelowKPa);
+        out.insert(QStringLiteral("before"), figuresJson(a->before, a->beforeFigures));
+        out.insert(QStringLiteral("after"), figuresJson(a->fit.constants, a->afterFigures));
+        out.insert(QStringLiteral("fitRmsMm"), a->fit.rmsMm);
+        out.insert(QStringLiteral("mountingOffsetMm"), a->mountingOffset.translationMm);
+        out.insert(QStringLiteral("mountingOffsetDeg"), a->mountingOffset.rotationDeg);
+        out.insert(QStringLiteral("residualMmPerHold"), residuals);
+    }
+    if (const auto &r = calibration.tracker) {
+        QJsonArray residuals, tre;
+        for (double v : r->residualsMm)
+            residuals.append(std::isfinite(v) ? QJsonValue(v) : QJsonValue());
+        for (double v : r->looTreMm)
+            tre.append(std::isfinite(v) ? QJsonValue(v) : QJsonValue());
+        out.insert(QStringLiteral("usedPoses"), r->usedPoses);
+        out.insert(QStringLiteral("freMm"), r->freMm);
+        out.insert(QStringLiteral("treMm"), r->treMm);
+        out.insert(QStringLiteral("trackerToBase"), devices::rigidTransformJson(r->trackerToBase));
+        out.insert(QStringLiteral("residualMmPerPose"), residuals);
+        out.insert(QStringLiteral("leaveOneOutTreMmPerPose"), tre);
+    }
+    return out;
+}
+
+} // namespace coil::app

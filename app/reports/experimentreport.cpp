@@ -1,0 +1,557 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "app/reports/experimentreport.h"
+
+#include "app/runtime/anchorprocedure.h"
+#include "app/calibration/benchcalibration.h"
+#include "app/runtime/loopdata.h"
+#include "app/reports/report.h"
+#include "app/reports/reportfigures.h"
+#include "app/runtime/sessionjson.h"
+#include "app/reports/sessionreport.h"
+
+#include "core/format.h"
+#include "devices/benchprofile.h"
+#include "devices/session/sessionfile.h"
+#include "ui/figures/figure.h"
+#include "ui/figures/figurestyle.h"
+#include "ui/panels/mainwindow.h"
+
+#include <QBuffer>
+#include <QCoreApplication>
+#include <QCryptographicHash>
+#include <QDateTime>
+#include <QDir>
+#include <QFile>
+#include <QFileInfo>
+#include <QFutureWatcher>
+#include <QImage>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QPageLayout>
+#include <QPageSize>
+#include <QPdfWriter>
+#include <QTextDocument>
+#include <QUrl>
+#include <QtConcurrent/QtConcurrentRun>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <future>
+#include <limits>
+#include <map>
+#include <optional>
+
+namespace coil::app {
+
+namespace fig = ui::figure;
+namespace style = ui::style;
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+QString number(double v, int decimals = 2)
+{
+    return std::isfinite(v) ? QString::number(v, 'f', decimals) : QStringLiteral("–");
+}
+
+QString escaped(const QString &text)
+{
+    return text.toHtmlEscaped();
+}
+
+QString escaped(const std::string &text)
+{
+    return QString::fromStdString(text).toHtmlEscaped();
+}
+
+/// One session's part of the report.
+struct SessionPage {
+    QString path;
+    QString title;
+    QJsonObject header;
+    QJsonObject report; ///< replay --report's
+    std::vector<ReportFigure> figures;
+    QString tables;     ///< HTML: the per-anchor, calibration and measurement tables
+};
+
+QString headlineRow(const QString &name, const QString &value)
+{
+    return QStringLiteral("<tr><th>%1</th><td>%2</td></tr>").arg(escaped(name), value);
+}
+
+QJsonObject headline(const QJsonObject &report)
+{
+    const QJsonObject trace = report.value(QLatin1String("trace")).toObject();
+    const QJsonObject implant = report.value(QLatin1String("implant")).toObject();
+    return {{QStringLiteral("command"), report.value(QLatin1String("command"))},
+            {QStringLiteral("seed"), report.value(QLatin1String("seed"))},
+            {QStringLiteral("durationS"), report.value(QLatin1String("durationS"))},
+            {QStringLiteral("goals"), trace.value(QLatin1String("goals"))},
+            {QStringLiteral("goalsReached"), trace.value(QLatin1String("goalsReached"))},
+            {QStringLiteral("medianErrorMm"), trace.value(QLatin1String("medianErrorMm"))},
+            {QStringLiteral("p95ErrorMm"), trace.value(QLatin1String("p95ErrorMm"))},
+            {QStringLiteral("maxErrorMm"), trace.value(QLatin1String("maxErrorMm"))},
+            {QStringLiteral("anchorsImplanted"), implant.value(QLatin1String("anchorsImplanted"))},
+            {QStringLiteral("meanAnchorErrorMm"), implant.value(QLatin1String("meanErrorMm"))},
+            {QStringLiteral("maxContactForceN"), implant.value(QLatin1String("maxContactForceN"))},
+            {QStringLiteral("safetyEvents"), qint64(report.value(QLatin1String("safetyEvents")).toArray().size())}};
+}
+
+QString cell(const QJsonValue &v, int decimals)
+{
+    if (v.isDouble())
+        return number(v.toDouble(), decimals);
+    if (v.isString())
+        return escaped(v.toString());
+    return QStringLiteral("–");
+}
+
+/// The file's BLAKE2b-256, as `b2sum -l 256` gives it: 2.0 s a GB here, where Qt's SHA-256
+/// takes 4.6 s (measured on a 1 GB session).
+Result<QByteArray> fileHash(const QString &path)
+{
+    QFile file(path);
+    if (!file.open(QIODevice::ReadOnly))
+        return Error{path.toStdString() + ": cannot read: " + file.errorString().toStdString()};
+    QCryptographicHash hash(QCryptographicHash::Blake2b_256);
+    if (!hash.addData(&file))
+        return Error{path.toStdString() + ": cannot read: " + file.errorString().toStdString()};
+    return hash.result().toHex();
+}
+
+Result<SessionPage> sessionPage(const QString &path, int index, bool several)
+{
+    // SQLite's check of every table the walk does not read, then the file's hash, on a
+    // thread of their own (seconds for an hour-long session) while this one walks the
+    // samples (a damaged page of them fails the walk). One thread: two cores are two.
+    auto integrity = std::async(std::launch::async, [path]() -> Result<QByteArray> {
+        auto reader = devices::SessionReader::open(path);
+        if (!reader)
+            return Error{reader.error()};
+        if (Status s = reader.value()->checkAllButSamples(); !s)
+            return Error{s.error()};
+        reader.value().reset();
+        return fileHash(path);
+    });
+    auto opened = devices::SessionReader::open(path);
+    if (!opened)
+        return Error{opened.error()};
+    devices::SessionReader &session = *opened.value();
+    const devices::SessionInfo &info = session.info();
+    auto profile = devices::parseBenchProfile(QByteArray::fromStdString(info.profileJson), path.toStdString() + ": meta.profile");
+    if (!profile)
+        return Error{profile.error()};
+
+    SampleSeries samples(seconds(session.firstTime()), seconds(session.lastTime()));
+    SessionReportExtras extras;
+    extras.visit = [&](const LoopSample &s, const std::optional<devices::GroundTruth> &truth) { samples.add(s, truth); };
+    auto report = sessionReport(session, &extras);
+    auto hash = integrity.get(); // a damaged file's check says best what is wrong with it
+    if (!hash)
+        return Error{hash.error()};
+    if (!report)
+        return Error{report.error()};
+
+    SessionPage page;
+    page.path = path;
+    page.report = report.value();
+    const QString prefix = several ? QStringLiteral("s%1-").arg(index + 1) : QString();
+    const QString started = info.startUtcMs > 0
+                                ? QDateTime::fromMSecsSinceEpoch(info.startUtcMs, Qt::UTC).toString(Qt::ISODate)
+                                : QStringLiteral("unknown");
+    page.title = QStringLiteral("%1%2 session: %3")
+                     .arg(several ? QStringLiteral("%1. ").arg(index + 1) : QString())
+                     .arg(QString::fromStdString(info.command), QFileInfo(path).fileName());
+    page.header = {{QStringLiteral("session"), path},
+                   {QStringLiteral("blake2b256"), QString::fromLatin1(hash.value())},
+                   {QStringLiteral("profileName"), QString::fromStdString(profile.value().name)},
+                   {QStringLiteral("profileSource"), QString::fromStdString(info.profileSource)},
+                   {QStringLiteral("startedUtc"), started},
+                   {QStringLiteral("seed"), QString::number(info.seed)},
+                   {QStringLiteral("recordedBy"), QString::fromStdString(info.appVersion)},
+                   {QStringLiteral("command"), QString::fromStdString(info.command)},
+                   {QStringLiteral("clock"), QString::fromStdString(info.clock)},
+                   {QStringLiteral("trackerRateHz"), info.trackerRateHz}};
+
+    const QJsonObject &r = page.report;
+    const std::vector<Eigen::Vector3d> path3 = [&] {
+        std::vector<Eigen::Vector3d> out;
+        for (const devices::SessionEvent &e : session.events())
+            if (e.kind == "path")
+                out = pointsFromJson(e.data);
+        return out;
+    }();
+    if (r.value(QLatin1String("trace")).isObject())
+        for (ReportFigure &f : traceFigures(prefix, r.value(QLatin1String("trace")).toObject(), path3, samples))
+            page.figures.push_back(std::move(f));
+    if (r.value(QLatin1String("implant")).isObject()) {
+        std::vector<AnchorRecord> anchors;
+        for (const devices::SessionEvent &e : session.events()) {
+            AnchorRecord a;
+            if (e.kind == "anchor" && anchorFromJson(e.data, a))
+                anchors.push_back(a);
+        }
+        const std::vector<Eigen::Vector3d> targets =
+            info.plateTargetsMm.empty() ? profile.value().plate.targetsMm : info.plateTargetsMm;
+        for (ReportFigure &f : implantFigures(prefix, r.value(QLatin1String("implant")).toObject(), anchors, targets, samples))
+            page.figures.push_back(std::move(f));
+        QString rows;
+        for (const AnchorRecord &a : anchors)
+            rows += QStringLiteral("<tr><td>%1</td><td>%2</td><td>%3</td><td>%4</td><td>%5</td><td>%6</td><td>%7</td></tr>")
+                        .arg(a.anchor + 1)
+                        .arg(a.target + 1)
+                        .arg(number(a.trueErrorMm), number(a.trackedErrorMm), number(a.preloadNmm), number(a.peakNmm),
+                             number(a.contactForceMaxN));
+        if (!anchors.empty())
+            page.tables += QStringLiteral("<h3>Anchors</h3><table><tr><th>anchor</th><th>target</th><th>error (mm)</th>"
+                                          "<th>tracked error (mm)</th><th>preload (N·mm)</th><th>peak (N·mm)</th>"
+                                          "<th>max force (N)</th></tr>%1</table>")
+                               .arg(rows);
+    }
+    if (extras.calibration) {
+        for (ReportFigure &f : calibrationFigures(prefix, profile.value(), *extras.calibration))
+            page.figures.push_back(std::move(f));
+        const SessionCalibration &cal = *extras.calibration;
+        if (!cal.failure.empty())
+            page.tables += QStringLiteral("<p class=\"warning\">The %1 calibration's fit refused its holds: %2</p>")
+                               .arg(escaped(cal.recorded.kind), escaped(cal.failure));
+        if (const auto &a = cal.actuator) {
+            QString rows;
+            for (int i = 0; i < 3; ++i) {
+                const ChamberErrorFigures &b = a->beforeFigures.chambers[std::size_t(i)];
+                const ChamberErrorFigures &f = a->afterFigures.chambers[std::size_t(i)];
+                rows += QStringLiteral("<tr><td>%1</td><td>%2 → %3</td><td>%4 → %5</td><td>%6 → %7</td><td>%8 → %9</td></tr>")
+                            .arg(i + 1)
+                            .arg(number(a->before.openEndCorrection[i], 4), number(a->fit.constants.openEndCorrection[i], 4),
+                                 number(a->before.deflatedLengthMm[i], 3), number(a->fit.constants.deflatedLengthMm[i], 3),
+                                 number(b.maxAboveMm), number(f.maxAboveMm), number(b.rmsAboveMm), number(f.rmsAboveMm));
+            }
+            page.tables += QStringLiteral("<h3>Actuator calibration</h3><table><tr><th>chamber</th><th>c</th>"
+                                          "<th>ℓ0 (mm)</th><th>max error above %1 kPa (mm)</th><th>RMS above (mm)</th></tr>"
+                                          "%2</table>")
+                               .arg(kStictionBelowKPa)
+                               .arg(rows);
+        }
+    }
+    for (ReportFigure &f : measureFigures(prefix, session.events())) {
+        // The measurement's table beside its figure.
+        QString rows;
+        for (const QJsonValue &v : f.numbers.value(QLatin1String("errors")).toArray()) {
+            const QJsonObject err = v.toObject();
+            rows += QStringLiteral("<tr><td>%1</td><td>%2</td><td>%3</td><td>%4</td></tr>")
+                        .arg(err.value(QLatin1String("anchor")).toInt())
+                        .arg(err.value(QLatin1String("target")).toInt())
+                        .arg(number(err.value(QLatin1String("errorMm")).toDouble(kNaN), 2),
+                             err.value(QLatin1String("uncertain")).toBool() ? QStringLiteral("uncertain") : QString());
+        }
+        page.tables += QStringLiteral("<h3>%1</h3><table><tr><th>anchor</th><th>target</th><th>error (mm)</th><th></th></tr>"
+                                      "%2</table>")
+                           .arg(escaped(f.figure.title), rows);
+        page.figures.push_back(std::move(f));
+    }
+    for (ReportFigure &f : runFigures(prefix, r, samples))
+        page.figures.push_back(std::move(f));
+    return page;
+}
+
+constexpr const char *kCss =
+    "body{font-family:'DejaVu Sans',sans-serif;max-width:1240px;margin:24px auto;color:#111;}"
+    "h1{font-size:22px;}h2{font-size:18px;border-top:1px solid #999;padding-top:12px;}h3{font-size:15px;}"
+    "table{border-collapse:collapse;margin:8px 0 16px 0;font-size:13px;}"
+    "th,td{border:1px solid #ccc;padding:3px 8px;text-align:left;}th{background:#f2f2f2;}"
+    "figure{margin:16px 0;}img{max-width:100%;height:auto;}figcaption{font-size:13px;color:#333;}"
+    ".warning{color:#a04000;}.caption{font-size:12px;color:#333;}";
+
+/// An A4 page's text width (inside print()'s 2 cm and the writer's 15 mm margins) at the
+/// 96 dpi QTextDocument's print() scales from: a figure 1200 px wide is printed this wide.
+constexpr int kPrintWidthPx = 520;
+
+/// The page. `source(figureName)` gives an image's src: a data URL in the HTML file, a
+/// resource name for the PDF. `print`: the markup QTextDocument lays out (no <figure>), the
+/// figures scaled to the printed page.
+QString pageHtml(const ReportRequest &request, const std::vector<SessionPage> &pages,
+                 const std::vector<ReportFigure> &comparison, const std::function<QString(const fig::Figure &)> &source,
+                 bool print)
+{
+    QString html;
+    html += QStringLiteral("<!DOCTYPE html>\n<html xmlns=\"http://www.w3.org/1999/xhtml\" lang=\"en\">\n<head>\n"
+                           "<meta charset=\"utf-8\"/>\n<title>CoilPilot report</title>\n<style>%1</style>\n</head>\n<body>\n")
+                .arg(QLatin1String(kCss));
+    html += QStringLiteral("<h1>CoilPilot experiment report</h1>\n<p>%1 session%2, reported by CoilPilot %3.</p>\n")
+                .arg(pages.size())
+                .arg(pages.size() == 1 ? QString() : QStringLiteral("s"))
+                .arg(escaped(request.softwareVersion));
+    int figureNumber = 0;
+    auto figureHtml = [&](const ReportFigure &f) {
+        ++figureNumber;
+        const int width = print ? std::min(kPrintWidthPx, f.figure.size.width() * kPrintWidthPx / 1200)
+                                : f.figure.size.width();
+        // All the values in one arg() call, so that no value is scanned for another's placeholder.
+        const QString markup = print ? QStringLiteral("<p><a name=\"%1\"></a><img src=\"%2\" width=\"%3\" alt=\"%4\"/></p>\n"
+                                                      "<p class=\"caption\">Figure %5. %6 (%1.png, %1.svg)</p>\n")
+                                     : QStringLiteral("<figure id=\"%1\"><img src=\"%2\" width=\"%3\" alt=\"%4\"/>\n"
+                                                      "<figcaption>Figure %5. %6 (%1.png, %1.svg)</figcaption></figure>\n");
+        return markup.arg(escaped(f.figure.name), source(f.figure), QString::number(width), escaped(f.figure.title),
+                          QString::number(figureNumber), escaped(f.figure.caption));
+    };
+    if (pages.size() > 1) {
+        html += QStringLiteral("<h2>Comparison</h2>\n<table><tr><th>session</th><th>command</th><th>seed</th>"
+                               "<th>duration (s)</th><th>goals reached</th><th>median error (mm)</th><th>p95 (mm)</th>"
+                               "<th>max (mm)</th><th>anchors</th><th>mean anchor error (mm)</th><th>max force (N)</th>"
+                               "<th>safety events</th></tr>\n");
+        for (std::size_t k = 0; k < pages.size(); ++k) {
+            const QJsonObject h = headline(pages[k].report);
+            html += QStringLiteral("<tr><td>%1. %2</td><td>%3</td><td>%4</td><td>%5</td><td>%6 of %7</td><td>%8</td><td>%9</td>")
+                        .arg(k + 1)
+                        .arg(escaped(QFileInfo(pages[k].path).fileName()), cell(h.value(QLatin1String("command")), 0),
+                             cell(h.value(QLatin1String("seed")), 0), cell(h.value(QLatin1String("durationS")), 1),
+                             cell(h.value(QLatin1String("goalsReached")), 0), cell(h.value(QLatin1String("goals")), 0),
+                             cell(h.value(QLatin1String("medianErrorMm")), 3), cell(h.value(QLatin1String("p95ErrorMm")), 3));
+            html += QStringLiteral("<td>%1</td><td>%2</td><td>%3</td><td>%4</td><td>%5</td></tr>\n")
+                        .arg(cell(h.value(QLatin1String("maxErrorMm")), 3), cell(h.value(QLatin1String("anchorsImplanted")), 0),
+                             cell(h.value(QLatin1String("meanAnchorErrorMm")), 2),
+                             cell(h.value(QLatin1String("maxContactForceN")), 2), cell(h.value(QLatin1String("safetyEvents")), 0));
+        }
+        html += QStringLiteral("</table>\n");
+        for (const ReportFigure &f : comparison)
+            html += figureHtml(f);
+    }
+    for (const SessionPage &page : pages) {
+        const QJsonObject &h = page.header;
+        html += QStringLiteral("<h2>%1</h2>\n<table>\n").arg(escaped(page.title));
+        html += headlineRow(QStringLiteral("bench profile"),
+                            escaped(h.value(QLatin1String("profileName")).toString()) + QStringLiteral(" (")
+                                + escaped(h.value(QLatin1String("profileSource")).toString()) + QStringLiteral(")"));
+        html += headlineRow(QStringLiteral("started (UTC)"), escaped(h.value(QLatin1String("startedUtc")).toString()));
+        html += headlineRow(QStringLiteral("seed"), escaped(h.value(QLatin1String("seed")).toString()));
+        html += headlineRow(QStringLiteral("recorded by"), QStringLiteral("CoilPilot ")
+                                                              + escaped(h.value(QLatin1String("recordedBy")).toString())
+                                                              + QStringLiteral(" (%1 clock)").arg(escaped(h.value(QLatin1String("clock")).toString())));
+        html += headlineRow(QStringLiteral("session file"), escaped(page.path));
+        html += headlineRow(QStringLiteral("BLAKE2b-256 (b2sum -l 256)"),
+                            QStringLiteral("<code>%1</code>").arg(h.value(QLatin1String("blake2b256")).toString()));
+        const QJsonObject hl = headline(page.report);
+        html += headlineRow(QStringLiteral("duration"), cell(hl.value(QLatin1String("durationS")), 1) + QStringLiteral(" s"));
+        if (page.report.value(QLatin1String("trace")).isObject())
+            html += headlineRow(QStringLiteral("trace"),
+                                QStringLiteral("%1 of %2 goals reached; error median %3 mm, p95 %4 mm, max %5 mm (%6)")
+                                    .arg(cell(hl.value(QLatin1String("goalsReached")), 0), cell(hl.value(QLatin1String("goals")), 0),
+                                         cell(hl.value(QLatin1String("medianErrorMm")), 3), cell(hl.value(QLatin1String("p95ErrorMm")), 3),
+                                         cell(hl.value(QLatin1String("maxErrorMm")), 3),
+                                         escaped(page.report.value(QLatin1String("errorSource")).toString())));
+        if (page.report.value(QLatin1String("implant")).isObject())
+            html += headlineRow(QStringLiteral("implant"), QStringLiteral("%1 anchors; mean error %2 mm; max contact force %3 N")
+                                                               .arg(cell(hl.value(QLatin1String("anchorsImplanted")), 0),
+                                                                    cell(hl.value(QLatin1String("meanAnchorErrorMm")), 2),
+                                                                    cell(hl.value(QLatin1String("maxContactForceN")), 2)));
+        html += headlineRow(QStringLiteral("safety events"), cell(hl.value(QLatin1String("safetyEvents")), 0));
+        html += QStringLiteral("</table>\n");
+        for (const ReportFigure &f : page.figures)
+            html += figureHtml(f);
+        html += page.tables;
+        const QJsonArray safety = page.report.value(QLatin1String("safetyEvents")).toArray();
+        if (!safety.isEmpty()) {
+            html += QStringLiteral("<h3>Safety events</h3><table><tr><th>time (s)</th><th>cause</th><th>message</th></tr>");
+            for (const QJsonValue &v : safety) {
+                const QJsonObject e = v.toObject();
+                html += QStringLiteral("<tr><td>%1</td><td>%2</td><td>%3</td></tr>")
+                            .arg(number(e.value(QLatin1String("timeS")).toDouble(), 2),
+                                 escaped(e.value(QLatin1String("cause")).toString()),
+                                 escaped(e.value(QLatin1String("text")).toString()));
+            }
+            html += QStringLiteral("</table>\n");
+        }
+    }
+    html += QStringLiteral("</body>\n</html>\n");
+    return html;
+}
+
+Result<QByteArray> printedPdf(const QString &html, const std::vector<std::pair<QString, QImage>> &images)
+{
+    QTextDocument document;
+    for (const auto &[name, image] : images)
+        document.addResource(QTextDocument::ImageResource, QUrl(name), image);
+    document.setDefaultFont(style::figureFont(13));
+    document.setHtml(html);
+    QByteArray bytes;
+    QBuffer buffer(&bytes);
+    buffer.open(QIODevice::WriteOnly);
+    {
+        QPdfWriter pdf(&buffer);
+        pdf.setPageSize(QPageSize(QPageSize::A4));
+        pdf.setPageMargins(QMarginsF(15, 15, 15, 15), QPageLayout::Millimeter);
+        pdf.setResolution(300);
+        pdf.setTitle(QStringLiteral("CoilPilot report"));
+        pdf.setCreator(QStringLiteral("CoilPilot"));
+        // No page size of its own: print() lays the page out at the screen's 96 dpi and
+        // scales it to the paper (kPrintWidthPx).
+        document.print(&pdf);
+    }
+    if (bytes.size() < 5 || !bytes.startsWith("%PDF"))
+        return Error{"the PDF writer made nothing"};
+    return bytes;
+}
+
+} // namespace
+
+Result<Report> makeReport(const ReportRequest &request)
+{
+    if (request.sessions.isEmpty())
+        return Error{"no session to report"};
+    const bool several = request.sessions.size() > 1;
+    std::vector<SessionPage> pages;
+    for (qsizetype k = 0; k < request.sessions.size(); ++k) {
+        auto page = sessionPage(request.sessions[k], int(k), several);
+        if (!page)
+            return Error{page.error()};
+        pages.push_back(std::move(page).value());
+    }
+    std::vector<QJsonObject> reports;
+    for (const SessionPage &page : pages)
+        reports.push_back(page.report);
+    const std::vector<ReportFigure> comparison = several ? comparisonFigures(reports) : std::vector<ReportFigure>{};
+
+    Report report;
+    QJsonArray sessionsJson;
+    std::map<QString, QByteArray> pngs;
+    std::vector<std::pair<QString, QImage>> images;
+    auto render = [&](const ReportFigure &f, QJsonArray &list) -> Status {
+        auto png = fig::png(f.figure, kReportPngScale);
+        if (!png)
+            return Error{f.figure.name.toStdString() + ": " + png.error()};
+        auto svg = fig::svg(f.figure);
+        if (!svg)
+            return Error{f.figure.name.toStdString() + ": " + svg.error()};
+        const QString pngName = f.figure.name + QStringLiteral(".png");
+        const QString svgName = f.figure.name + QStringLiteral(".svg");
+        report.files.push_back({pngName.toStdString(), png.value()});
+        report.files.push_back({svgName.toStdString(), svg.value()});
+        if (request.pdf)
+            images.emplace_back(pngName, QImage::fromData(png.value(), "PNG"));
+        pngs[f.figure.name] = png.value();
+        ++report.figures;
+        list.append(QJsonObject{{QStringLiteral("name"), f.figure.name},
+                                {QStringLiteral("title"), f.figure.title},
+                                {QStringLiteral("files"), QJsonArray{pngName, svgName}},
+                                {QStringLiteral("size"), QJsonArray{f.figure.size.width(), f.figure.size.height()}},
+                                {QStringLiteral("layout"), fig::layoutJson(f.figure)},
+                                {QStringLiteral("numbers"), f.numbers}});
+        return {};
+    };
+    for (const SessionPage &page : pages) {
+        QJsonArray figures;
+        for (const ReportFigure &f : page.figures)
+            if (Status s = render(f, figures); !s)
+                return Error{s.error()};
+        sessionsJson.append(QJsonObject{{QStringLiteral("header"), page.header},
+                                        {QStringLiteral("report"), page.report},
+                                        {QStringLiteral("figures"), figures}});
+    }
+    QJsonArray comparisonJson;
+    for (const ReportFigure &f : comparison)
+        if (Status s = render(f, comparisonJson); !s)
+            return Error{s.error()};
+    QJsonArray table;
+    for (const SessionPage &page : pages)
+        table.append(headline(page.report));
+
+    report.json = {{QStringLiteral("generator"), QString(QStringLiteral("CoilPilot ") + request.softwareVersion)},
+                   {QStringLiteral("format"), request.pdf ? QStringLiteral("pdf") : QStringLiteral("html")},
+                   {QStringLiteral("pngScale"), kReportPngScale},
+                   {QStringLiteral("sessions"), sessionsJson},
+                   {QStringLiteral("comparison"), several ? QJsonValue(QJsonObject{{QStringLiteral("table"), table},
+                                                                                  {QStringLiteral("figures"), comparisonJson}})
+                                                          : QJsonValue()}};
+    if (request.pdf) {
+        const QString html = pageHtml(
+            request, pages, comparison, [](const fig::Figure &f) -> QString { return f.name + QStringLiteral(".png"); },
+            true);
+        auto pdf = printedPdf(html, images);
+        if (!pdf)
+            return Error{pdf.error()};
+        report.files.push_back({"report.pdf", pdf.value()});
+    } else {
+        const QString html = pageHtml(
+            request, pages, comparison,
+            [&](const fig::Figure &f) -> QString {
+                return QStringLiteral("data:image/png;base64,") + QString::fromLatin1(pngs[f.name].toBase64());
+            },
+            false);
+        report.files.push_back({"report.html", html.toUtf8()});
+    }
+    report.files.push_back({"report.json", reportBytes(report.json)});
+    return report;
+}
+
+Status writeReport(const QString &dir, const Report &report)
+{
+    files::OutputBatch batch;
+    auto folder = batch.addFolder(localPath(dir));
+    if (!folder)
+        return Error{folder.error()};
+    for (const ReportFile &f : report.files) {
+        auto file = batch.addFileIn(folder.value(), f.name);
+        if (!file)
+            return Error{file.error()};
+        if (f.name == "report.json") {
+            if (Status s = appendReport(batch, file.value(), report.json); !s)
+                return s;
+        } else if (Status s = appendOutput(batch, file.value(), f.bytes); !s) {
+            return s;
+        }
+    }
+    return batch.commit();
+}
+
+QString reportFolderFor(const QString &session, const QString &parent)
+{
+    return QDir(parent).filePath(QFileInfo(session).completeBaseName() + QStringLiteral("-report"));
+}
+
+void exportReportFromWindow(ui::MainWindow &window, const QString &session, const QString &parent)
+{
+    struct Outcome {
+        QString folder;
+        QString error;
+        int figures = 0;
+    };
+    window.setExportReportEnabled(false);
+    window.appendMessage(LoopMessage{{}, Severity::Info, "report", "making the report of " + session.toStdString()});
+    auto *watcher = new QFutureWatcher<Outcome>(&window);
+    QObject::connect(watcher, &QFutureWatcherBase::finished, &window, [watcher, &window] {
+        watcher->deleteLater();
+        const Outcome out = watcher->result();
+        window.setExportReportEnabled(true);
+        if (out.error.isEmpty())
+            window.appendMessage(LoopMessage{{}, Severity::Info, "report",
+                                             format("report written: {} figures in {}", out.figures,
+                                                    out.folder.toStdString())});
+        else
+            window.appendMessage(LoopMessage{{}, Severity::Warning, "report",
+                                             "no report written: " + out.error.toStdString()});
+    });
+    const QString version = QCoreApplication::applicationVersion();
+    watcher->setFuture(QtConcurrent::run([session, parent, version] {
+        Outcome out;
+        ReportRequest request;
+        request.sessions = {session};
+        request.softwareVersion = version;
+        auto report = makeReport(request);
+        if (!report) {
+            out.error = QString::fromStdString(report.error());
+            return out;
+        }
+        const QString folder = reportFolderFor(session, parent);
+        if (Status s = writeReport(folder, report.value()); !s) {
+            out.error = QString::fromStdString(s.error());
+            return out;
+        }
+        out.folder = folder;
+        out.figures = report.value().figures;
+        return out;
+    }));
+}
+
+} // namespace coil::app

@@ -1,0 +1,313 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include "app/runtime/anchorprocedure.h"
+#include "app/runtime/loopdata.h"
+
+#include "core/model/planner.h"
+#include "core/path/tissue.h"
+#include "devices/benchprofile.h"
+#include "devices/deviceregistry.h"
+#include "devices/session/sessiondata.h"
+
+#include <atomic>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <vector>
+
+namespace coil::app {
+
+class SessionRecorder;
+
+/// Whether automatic motion may come closer to the tissue than limits.minTissueClearanceMm.
+enum class ContactPolicy {
+    KeepClear,    ///< refuse a path or target within the margin of the plate's swept volume
+    AllowContact, ///< the operator has seen the clearance and goes on anyway
+};
+
+/// The closed loop, one tick at a time: polls the devices, enforces the safety rules,
+/// runs the planner on every new tracker frame, slews and sends the set points, feeds the
+/// pump controller's heartbeat, and reports a LoopSample. No thread and no clock of its own:
+/// ControlLoop drives it on the control thread in real time, `coilpilot trace` in virtual
+/// time. All members on the driving thread, except requestEmergencyStop().
+///
+/// Safety rules, each with a test (README, Hazards):
+/// - set points clamped to the ceiling and slewed at the rate limit, per chamber;
+/// - a measured pressure above ceiling + margin: SafeHold and vent;
+/// - tip data older than the tracker timeout: automatic motion stops (Hold); after a
+///   short outage it resumes on three fresh frames, after a long one the operator decides;
+/// - a device in Fault or gone, or the pump controller in FAULT: SafeHold;
+/// - the pump controller's heartbeat at the profile's period;
+/// - E-stop from every mode, idempotent, left only by resetEmergencyStop();
+/// - in Manual, motion only while a jog is held: the goal never leads the tip by more
+///   than kMaxJogLeadMm, and stopJog() (key release, focus lost) stops it where it is;
+/// - in contact with the plate, the deflection is not fed back as model error, and above
+///   the contact force limit the goal backs off (Manual), the chambers hold (expert) or the
+///   loop holds (Auto), and jogs toward the plate are refused;
+/// - while an anchor is driven (procedure in Implant) nothing moves the robot but a jog
+///   straight away from the plate; Abort puts the loop in SafeHold.
+class ControlEngine {
+public:
+    using MessageSink = std::function<void(const LoopMessage &)>;
+    using SampleSink = std::function<void(const LoopSample &)>;
+
+    /// Takes the bench. Messages and samples are delivered on the driving thread.
+    static Result<std::unique_ptr<ControlEngine>> create(devices::Bench bench,
+                                                         const devices::BenchProfile &profile,
+                                                         MessageSink messages, SampleSink samples);
+    ~ControlEngine();
+
+    /// Connects and starts every device. On failure, nothing is left connected.
+    Status connect(devices::Timestamp now);
+    /// Starts venting every chamber at the controller's safe rate (not in E-stop, where the
+    /// pumps hold). Keep ticking — the heartbeat must go on — until ventDone().
+    void startVent();
+    /// The operator's vent (Idle or Hold, no anchor engaged): every chamber to zero at the
+    /// controller's safe rate; the next motion command sends set points again.
+    Status ventChambers();
+    /// Every chamber below 1 kPa, or venting impossible (E-stop, controller lost).
+    bool ventDone() const;
+    /// Stops and disconnects every device. Vent first (startVent) unless in E-stop.
+    void shutdown();
+
+    /// The path to trace, in {B}, and the landmarks it was fitted through (they name where
+    /// a path comes too close; may be empty); refused while tracing.
+    Status setPath(std::vector<Eigen::Vector3d> goalsMm, std::vector<Eigen::Vector3d> landmarksMm = {});
+    /// Trace at a stand-off: at the start the path moves along the plate's normal until
+    /// every point is `mm` clear of the swept volume (never toward the tissue). 0: as drawn.
+    Status setStandOffMm(double mm);
+    double standOffMm() const { return m_standOffMm; }
+    /// The drawn path moved to the stand-off (as drawn at 0); the error says why it cannot be
+    /// (no swept volume yet, points beyond the reach).
+    Result<std::vector<Eigen::Vector3d>> pathAtStandOff() const;
+    /// Starts tracing from the first goal (Idle or Hold). With the plate tracked, a path
+    /// closer than limits.minTissueClearanceMm to its swept volume is refused (a
+    /// "clearance" message says where) unless `policy` allows contact; without a tracked
+    /// plate a "clearance-unchecked" warning says no check was possible. Asked before the
+    /// plate has been watched kMinTissueObservationS, the trace waits for it ("trace-waiting").
+    Status startTrace(ContactPolicy policy = ContactPolicy::KeepClear);
+    /// Operator pause: Auto → Hold.
+    void pause();
+    /// Hold → Auto, when the tracker is fresh again.
+    Status resume();
+    /// Chamber set points by hand (Idle, Hold or Manual), through the same ceiling and rate limit.
+    Status requestSetpoints(const Eigen::Vector3d &pressuresKPa);
+
+    /// Closed loop to projected target n (Idle, Hold or Manual); on arrival the loop hands
+    /// over to Manual for the operator to close contact.
+    Status goToTarget(int n, ContactPolicy policy = ContactPolicy::KeepClear);
+    /// The plate's surface over the motion observed so far (valid once watched for
+    /// kMinTissueObservationS), and the path (as it would be traced now) against it.
+    const SweptSurface &tissue() const { return m_tissue; }
+    PathClearance pathClearance() const;
+    /// The last startTrace() or goToTarget() was refused for the tissue's clearance, and a
+    /// "clearance" message has said so (the console asks whether to go on anyway).
+    bool refusedForClearance() const { return m_refusedForClearance; }
+    /// A swept volume needs this long a look at the plate: two beats at 60 per minute.
+    static constexpr double kMinTissueObservationS = 1.8;
+    /// Keyboard control (Idle, Hold or Auto): the tip goal moves with jog().
+    Status enterManual();
+    /// Manual → Idle, holding where it is.
+    void leaveManual();
+    /// Moves the manual goal by deltaMm in {B}; the goal leads the tip by at most
+    /// kMaxJogLeadMm, so a held key cannot run ahead of the robot.
+    Status jog(const Eigen::Vector3d &deltaMm);
+    /// Stops a jog: the goal becomes where the tip is now.
+    void stopJog();
+    /// In Manual: keys drive single chambers instead of the tip.
+    Status setExpertChambers(bool on);
+    /// In Manual with expert chambers: one chamber's set point by deltaKPa.
+    Status stepChamber(int chamber, double deltaKPa);
+
+    /// Devices and their state, for the devices panel.
+    std::vector<DeviceStatus> deviceStatuses() const;
+
+    static constexpr double kMaxJogLeadMm = 2.0;
+    /// Thread-safe, idempotent: stops the pumps now and latches E-stop on the next tick.
+    void requestEmergencyStop();
+    /// The operator's reset: EStop or SafeHold → Idle, lost devices reconnected. The
+    /// present pressures are held, except after an over-pressure, when venting goes on.
+    Status resetEmergencyStop();
+
+    void tick(Timestamp now);
+
+    /// Records every tick (sample, device readings, the simulation's ground truth) and every
+    /// message, command, procedure transition and implanted anchor to `recorder` (not owned;
+    /// null stops recording). Set between ticks.
+    void setRecorder(SessionRecorder *recorder) { m_recorder = recorder; }
+    /// An event from outside the loop (the console's imports, a run's start and end) into
+    /// the session, with the loop's present time.
+    void note(devices::SessionEvent event);
+
+    /// The anchor procedure: the operator's request for its next state (the error says why
+    /// not), and Abort (SafeHold, motion stopped).
+    Status requestProcedure(ProcedureState to);
+    void abortProcedure(const std::string &cause);
+    AnchorProcedure &procedure() { return m_procedure; }
+    const AnchorProcedure &procedure() const { return m_procedure; }
+    /// The procedure's Abort: the loop to SafeHold (set points frozen, any pending resume or
+    /// target dropped); the operator's reset is needed before anything moves again.
+    void holdForProcedure(const std::string &cause);
+    /// The tip reached the projected target it was sent to (and the loop handed over).
+    bool arrivedAtTarget() const { return m_arrivedAtTarget; }
+    /// The simulated operator's hands on the handle (sim only): turning or not.
+    Status turnSimulatedHandle(bool turning);
+    bool hasTorqueHandle() const { return m_bench.torque != nullptr; }
+    /// The torque handle's samples of the last tick (empty unless it streams): its raw
+    /// counts, for a calibration's hold capture.
+    const std::vector<devices::TorqueSample> &torqueSamples() const { return m_torqueSamples; }
+    /// The anchor targets in the plate's frame {S}, from the profile.
+    const std::vector<Eigen::Vector3d> &plateTargetsMm() const { return m_profile.plate.targetsMm; }
+    /// The simulated bench, when there is one: ground truth for reports.
+    devices::SimBench *simulation() const { return m_bench.sim.get(); }
+
+    /// The tracker's nominal frame rate (0 without a tracker).
+    double trackerRateHz() const { return m_bench.tracker ? m_bench.tracker->nominalRateHz() : 0.0; }
+    LoopMode mode() const { return m_mode; }
+    const LoopSample &sample() const { return m_sample; }
+    bool traceFinished() const { return m_traceFinished; }
+    /// Held for a tracker outage that may still resume by itself.
+    bool awaitingTracker() const { return m_mode == LoopMode::Hold && m_staleHold; }
+    std::size_t goalsReached() const { return m_goalsReached; }
+    std::size_t goalsSkipped() const { return m_goalsSkipped; }
+
+private:
+    ControlEngine(devices::Bench bench, const devices::BenchProfile &profile, PathPlanner planner,
+                  BalloonModel balloon, Kinematics kinematics, MessageSink messages, SampleSink samples);
+
+    void post(Severity severity, const char *cause, std::string text);
+    void recordCommand(const char *command, std::string detail = {});
+    void recordTick();
+    void recordProcedure();
+    /// A safety event: SafeHold with its cause, or, in E-stop, the cause recorded once.
+    void safetyEvent(const char *cause, std::string text);
+    void freezeSetpoints();
+    void enterMode(LoopMode mode, Severity severity, const char *cause, std::string text);
+    void checkDevices();
+    void readTracker();
+    void runPlanner();
+    /// One planner step from the tip now: the set points, the estimate and the free-space
+    /// offset taken; a refusal holds the loop and gives nothing.
+    std::optional<PlannerStep> plannerStep(std::span<const Eigen::Vector3d> goalsMm, const PlannerState &state);
+    void readPlate();
+    Eigen::Vector3d estimatedTipMm() const;
+    void updateTargets();
+    void sendSetpoints(double dt);
+
+    devices::Bench m_bench;
+    devices::BenchProfile m_profile;
+    PathPlanner m_planner;
+    BalloonModel m_balloon;
+    Kinematics m_kinematics;
+    MessageSink m_messages;
+    SampleSink m_samples;
+
+    LoopMode m_mode = LoopMode::Idle;
+    std::string m_modeCause;         ///< the cause of the present mode, for de-duplication
+    bool m_venting = false;
+    bool m_overPressureVent = false; ///< SafeHold for over-pressure: a reset keeps venting
+    Timestamp m_now{};
+    Timestamp m_lastTick{};
+    bool m_ticked = false;
+    std::atomic<bool> m_estopRequested{false};
+
+    std::vector<Eigen::Vector3d> m_path;      ///< as traced: the drawn path + m_pathShiftMm
+    std::vector<Eigen::Vector3d> m_drawnPath; ///< as given to setPath
+    std::vector<Eigen::Vector3d> m_landmarks;
+    double m_standOffMm = 0.0;
+    Eigen::Vector3d m_pathShiftMm = Eigen::Vector3d::Zero();
+    /// Checks the drawn path at the stand-off against the swept volume and, when it may
+    /// go, sets m_path. The refusal names the points.
+    Status preparePath(ContactPolicy policy);
+    Status beginTrace(ContactPolicy policy);
+    /// A trace asked for before the plate had been watched long enough: it begins (or is
+    /// refused) as soon as the swept volume is known; any other command cancels it.
+    std::optional<ContactPolicy> m_pendingTrace;
+    bool m_refusedForClearance = false;
+    Status checkTissue(std::span<const Eigen::Vector3d> pointsMm, ContactPolicy policy, const std::string &what);
+    /// During a trace: a message when contact with the plate starts and when it ends.
+    void reportTraceContact();
+    PlannerState m_plannerState;
+    Timestamp m_goalStarted{};
+    bool m_traceFinished = false;
+    std::size_t m_goalsReached = 0;
+    std::size_t m_goalsSkipped = 0;
+
+    Eigen::Vector3d m_targetKPa = Eigen::Vector3d::Zero(); ///< what the planner or operator asks
+    Eigen::Vector3d m_sentKPa = Eigen::Vector3d::Zero();   ///< after ceiling and slew
+    Timestamp m_lastSend{};
+    Timestamp m_lastHeartbeat{};
+    Timestamp m_faultClearedAt{-1};
+    std::uint32_t m_heartbeatSequence = 0;
+
+    std::uint32_t m_lastFrame = 0;
+    bool m_haveTip = false;
+    Timestamp m_tipTime{};
+    Eigen::Vector3d m_tipMm = Eigen::Vector3d::Zero();
+    bool m_newFrame = false;
+    bool m_staleHold = false;           ///< Hold because the tracker went stale
+    Timestamp m_staleSince{};  ///< when the data went stale
+    int m_freshFrames = 0;              ///< fresh frames since then
+    Timestamp m_freshSince{};           ///< the first of them
+    Timestamp m_frameArrived{};         ///< when the newest tip frame came
+    double m_frameDtS = 0.0;            ///< the time between it and the one before (planner's dt)
+
+    /// A plate pose no older than the tracker timeout.
+    bool plateIsFresh() const;
+    void updateContact();
+    /// Automatic motion starts by closing on its first goal at a bounded speed: the goal
+    /// the planner sees moves from the tip to it (kApproachSpeedMmPerS).
+    void startApproach();
+    Eigen::Vector3d approach(const Eigen::Vector3d &goalMm);
+    bool m_approaching = false;
+    Eigen::Vector3d m_approachGoalMm = Eigen::Vector3d::Zero();
+    Timestamp m_approachUpdated{};
+    /// How long the current goal may take before it is skipped.
+    double goalTimeoutS() const;
+    PlannerState freshPlannerState() const;
+    /// While an anchor is driven nothing may move the robot but a retreat from the plate.
+    Status anchorEngaged() const;
+
+    Eigen::Vector3d m_manualGoalMm = Eigen::Vector3d::Zero();
+    bool m_inContact = false;
+    double m_contactForceN = 0.0;
+    bool m_forceLimited = false; ///< at the contact force limit: no jog toward the plate
+    Timestamp m_plateTime{};
+    bool m_plateWasFresh = false;
+    Eigen::Vector3d m_freeOffsetMm = Eigen::Vector3d::Zero(); ///< model error learnt out of contact
+    bool m_haveFreeOffset = false;
+    bool m_arrivedAtTarget = false;
+    bool m_expertChambers = false;
+    int m_target = -1; ///< the projected target being approached in Auto, or −1
+    PlannerState m_singleGoalState;
+
+    std::vector<PlateObservation> m_plateWindow; ///< the plate over the last 2 s, in {B}
+    SweptSurface m_tissue;
+    bool m_traceContact = false;  ///< in contact during a trace, for its start and end messages
+    Timestamp m_traceContactSince{};
+    Timestamp m_traceContactSeen{}; ///< the last tick in contact during the touch being reported
+    /// Off the plate this long before a touch's end is reported: the contact flag flickers
+    /// with the tracker's noise at the threshold.
+    static constexpr double kContactEndHoldS = 0.3;
+    std::uint32_t m_lastPlateFrame = 0;
+    bool m_plateValid = false;
+    Eigen::Isometry3d m_plateToBase = Eigen::Isometry3d::Identity();
+    /// The plate's targets now and their projections on the mean plate, recomputed when a
+    /// plate frame arrives (40 Hz), not on every tick.
+    std::vector<Eigen::Vector3d> m_targetsNowMm;
+    std::vector<Eigen::Vector3d> m_projectedMm;
+    std::deque<Timestamp> m_frameTimes; ///< fresh tip frames in the last second
+
+    AnchorProcedure m_procedure;
+    std::vector<devices::TorqueSample> m_torqueSamples;
+
+    LoopSample m_sample;
+
+    SessionRecorder *m_recorder = nullptr;
+    std::size_t m_recordedTransitions = 0;
+    std::size_t m_recordedAnchors = 0;
+};
+
+} // namespace coil::app

@@ -1,0 +1,155 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "app/runtime/probe.h"
+
+#include "devices/deviceregistry.h"
+
+#include "core/format.h"
+
+#include <QCoreApplication>
+#include <QElapsedTimer>
+#include <QThread>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+namespace coil::app {
+
+namespace {
+
+using namespace devices;
+
+/// One device under probe, and how to count what it delivers.
+struct Counting {
+    DeviceProbe result;
+    Device *device = nullptr;
+    std::uint64_t items = 0;
+    Timestamp lastItem{}; ///< when `items` last grew
+    std::map<std::string, std::uint32_t> lastFrame; ///< tracker: per tool
+    std::uint64_t lastSequence = 0;
+    Timestamp lastStage{};
+};
+
+void count(Counting &c, const Bench &bench)
+{
+    const std::string &role = c.result.role;
+    if (role == "pressure") {
+        const auto t = bench.pressure->telemetry();
+        if (t.sequence != c.lastSequence) {
+            c.items += t.sequence - c.lastSequence;
+            c.lastSequence = t.sequence;
+        }
+    } else if (role == "tracker") {
+        // A frame is a new frame number on any tool that is seen.
+        bool fresh = false;
+        for (const std::string &tool : bench.tracker->tools()) {
+            const ToolPose pose = bench.tracker->latest(tool);
+            if (pose.status != PoseStatus::Disabled && pose.frame != c.lastFrame[tool]) {
+                fresh = true;
+                c.lastFrame[tool] = pose.frame;
+            }
+        }
+        c.items += fresh ? 1 : 0;
+    } else if (role == "torque") {
+        c.items += bench.torque->takeSamples().size();
+    } else if (role == "stage") {
+        const StagePose pose = bench.stage->latest();
+        if (pose.valid && pose.time != c.lastStage) {
+            ++c.items;
+            c.lastStage = pose.time;
+        }
+    }
+}
+
+} // namespace
+
+std::vector<DeviceProbe> probeBench(Bench &bench, double seconds)
+{
+    std::vector<Counting> counting;
+    for (const auto &[role, device] : std::initializer_list<std::pair<const char *, Device *>>{
+             {"pressure", bench.pressure.get()}, {"tracker", bench.tracker.get()},
+             {"torque", bench.torque.get()}, {"stage", bench.stage.get()}}) {
+        if (!device)
+            continue;
+        Counting c;
+        c.device = device;
+        c.result.role = role;
+        c.result.name = device->name();
+        c.result.unit = c.result.role == "pressure" ? "telemetry frames"
+                        : c.result.role == "tracker" ? "frames"
+                        : c.result.role == "torque"  ? "samples"
+                                                     : "poses";
+        if (Status s = device->connect(); !s)
+            c.result.connectError = s.error();
+        else
+            device->start();
+        counting.push_back(std::move(c));
+    }
+
+    QElapsedTimer clock;
+    clock.start();
+    std::uint32_t heartbeat = 0;
+    Timestamp nextBeat{};
+    const Timestamp end = std::chrono::duration_cast<Timestamp>(std::chrono::duration<double>(seconds));
+    for (Timestamp now{}; now < end; now = Timestamp(clock.nsecsElapsed())) {
+        if (bench.pressure && now >= nextBeat) {
+            bench.pressure->sendHeartbeat(++heartbeat);
+            nextBeat = now + std::chrono::milliseconds(50);
+        }
+        QCoreApplication::processEvents(); // sockets connect in the event loop, as on the control thread
+        for (Counting &c : counting) {
+            c.device->poll(now);
+            const std::uint64_t before = c.items;
+            count(c, bench);
+            if (c.items != before)
+                c.lastItem = now;
+        }
+        QThread::usleep(1000);
+    }
+    const Timestamp finished(clock.nsecsElapsed());
+    const double elapsed = double(finished.count()) * 1e-9;
+    // The last part of the probe, in which a device that streams must still deliver.
+    const Timestamp tail = std::min(finished, std::max<Timestamp>(std::chrono::milliseconds(500), finished / 4));
+
+    std::vector<DeviceProbe> out;
+    for (Counting &c : counting) {
+        c.result.state = c.device->state();
+        c.result.faultReason = c.device->faultReason();
+        c.result.health = c.device->linkHealth();
+        c.result.ratePerS = double(c.items) / elapsed;
+        if (c.result.connectError.empty() && c.items > 0) {
+            if (c.result.health.disconnects > 0)
+                c.result.stopped = format("its link went down {} time(s)", c.result.health.disconnects);
+            if (finished - c.lastItem > tail)
+                c.result.stopped += format("{}nothing for the last {} s", c.result.stopped.empty() ? "" : ", ",
+                                           std::round(coil::seconds(finished - c.lastItem) * 10) / 10);
+        }
+        c.device->stop();
+        c.device->disconnect();
+        out.push_back(std::move(c.result));
+    }
+    return out;
+}
+
+QString describe(const DeviceProbe &p)
+{
+    QString line = QStringLiteral("%1 %2: ").arg(QString::fromStdString(p.role), -8).arg(QString::fromStdString(p.name));
+    if (!p.connectError.empty())
+        return line + QStringLiteral("not connected: ") + QString::fromStdString(p.connectError);
+    line += QStringLiteral("%1, %2 %3/s, %4 corrupt, %5 lost, %6 refused")
+                .arg(QString::fromLatin1(toString(p.state)))
+                .arg(p.ratePerS, 0, 'f', 1)
+                .arg(QString::fromStdString(p.unit))
+                .arg(p.health.corrupt)
+                .arg(p.health.lost)
+                .arg(p.health.refused);
+    if (!p.stopped.empty())
+        line += QStringLiteral("; stopped streaming: ") + QString::fromStdString(p.stopped);
+    if (p.state == DeviceState::Fault)
+        line += QStringLiteral(": ") + QString::fromStdString(p.faultReason);
+    else if (!p.health.lastProblem.empty())
+        line += QStringLiteral("; last: ") + QString::fromStdString(p.health.lastProblem);
+    return line;
+}
+
+} // namespace coil::app

@@ -1,0 +1,52 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "core/model/workspace.h"
+
+#include "core/model/dls.h"
+
+namespace coil {
+
+IkSolution solveToolTip(const Kinematics &kinematics, const BalloonModel &balloon,
+                        const Eigen::Vector3d &targetMm, const Eigen::Vector3d &startLengthsMm)
+{
+    const Eigen::Vector3d lo = balloon.minLengthsMm();
+    const Eigen::Vector3d hi = balloon.maxLengthsMm();
+    DlsConfig config;
+    config.maxStepMm = 2.0;
+    IkSolution s{startLengthsMm.cwiseMax(lo).cwiseMin(hi), 0.0};
+    Eigen::Vector3d tip;
+    Eigen::Matrix3d jacobian;
+    for (int i = 0; i < 200; ++i) {
+        kinematics.toolTipWithJacobian(s.lengthsMm, tip, jacobian);
+        const Eigen::Vector3d error = targetMm - tip;
+        s.residualMm = error.norm();
+        if (s.residualMm < 1e-6)
+            break;
+        const DlsStep step = dampedLeastSquaresStep(jacobian, error, s.lengthsMm, lo, hi, config);
+        if (step.deltaMm.norm() < 1e-9)
+            break; // held on the limits: this is as close as it gets
+        s.lengthsMm += step.deltaMm;
+    }
+    s.residualMm = (targetMm - kinematics.toolTip(s.lengthsMm).positionMm).norm();
+    return s;
+}
+
+std::vector<std::size_t> unreachablePoints(const Kinematics &kinematics, const BalloonModel &balloon,
+                                           std::span<const Eigen::Vector3d> pointsMm,
+                                           double toleranceMm)
+{
+    std::vector<std::size_t> out;
+    const Eigen::Vector3d middle = 0.5 * (balloon.minLengthsMm() + balloon.maxLengthsMm());
+    Eigen::Vector3d start = middle;
+    for (std::size_t i = 0; i < pointsMm.size(); ++i) {
+        IkSolution s = solveToolTip(kinematics, balloon, pointsMm[i], start);
+        if (s.residualMm >= toleranceMm) // a bad start can strand the solver: try the middle
+            s = solveToolTip(kinematics, balloon, pointsMm[i], middle);
+        if (s.residualMm >= toleranceMm || !pointsMm[i].allFinite())
+            out.push_back(i);
+        else
+            start = s.lengthsMm;
+    }
+    return out;
+}
+
+} // namespace coil

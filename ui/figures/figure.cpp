@@ -1,0 +1,1173 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "ui/figures/figure.h"
+
+#include "ui/figures/figurestyle.h"
+#include "ui/figures/plotaxes.h"
+
+#include <QBuffer>
+#include <QFontMetricsF>
+#include <QJsonArray>
+#include <QLocale>
+#include <QPainter>
+#include <QSvgGenerator>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <utility>
+
+namespace coil::ui::figure {
+
+namespace {
+
+const QColor kGrid(0xDD, 0xDD, 0xDD);
+const QColor kLegendGround(0xFF, 0xFF, 0xFF, 0xD8);
+const QColor kLegendEdge(0xBB, 0xBB, 0xBB);
+const QColor kLabelInk(0x33, 0x33, 0x33);
+
+constexpr double kPadPx = 6.0; // around each panel's cell and the figure's title
+constexpr double kTickPx = 4.0; // a tick mark's length, outside the frame
+constexpr double kTickGapPx = 3.0; // between a tick mark and its number
+constexpr int kTicks = 6; // about this many ticks per axis
+constexpr int kSpanAlpha = 50; // a span's band over the data
+constexpr double kBarFill = 0.6; // of the least spacing between bars
+constexpr double kCapFill = 0.4; // an error whisker's caps, of the bar's width
+constexpr double kPointsPerColumn = 4.0; // more than this per frame pixel: decimate
+constexpr double kMinStepPx = 0.5; // a path's kept points are at least this far apart
+constexpr double kPieceLengthPx = 200.0; // a path is drawn in pieces of about this length
+constexpr std::size_t kPiecePoints = 128; // or of this many points
+constexpr int kLegendMinPx = 7; // the legend's type shrinks to this before it overflows
+constexpr double kLegendMarginPx = 6.0;
+constexpr double kLegendPadPx = 5.0;
+constexpr double kLegendSamplePx = 22.0;
+constexpr double kLegendGapPx = 6.0;
+constexpr double kLegendRowGapPx = 2.0;
+
+const std::array<QColor, 7> kCycle { style::kBlue,      style::kOrange, style::kGreen,
+                                     style::kVermilion, style::kPurple, style::kSky,
+                                     style::kGrey };
+
+QFont headingFont()
+{
+    QFont f = style::figureFont(style::kHeadingPx);
+    f.setBold(true);
+    return f;
+}
+
+QFont panelTitleFont()
+{
+    QFont f = style::figureFont(style::kTitlePx);
+    f.setBold(true);
+    return f;
+}
+
+QFont axisTitleFont()
+{
+    return style::figureFont(style::kTitlePx);
+}
+
+QFont tickFont()
+{
+    return style::figureFont(style::kTickPx);
+}
+
+bool isFinite(const QPointF &p)
+{
+    return std::isfinite(p.x()) && std::isfinite(p.y());
+}
+
+QColor orDefault(const QColor &colour, const QColor &fallback)
+{
+    return colour.isValid() ? colour : fallback;
+}
+
+QColor seriesColour(const Panel &panel, std::size_t i)
+{
+    return orDefault(panel.series[i].colour, kCycle[i % kCycle.size()]);
+}
+
+QPen seriesPen(const Series &s, const QColor &colour)
+{
+    return QPen(colour, s.widthPx, s.dashed ? Qt::DashLine : Qt::SolidLine,
+                s.dashed ? Qt::FlatCap : Qt::RoundCap, Qt::RoundJoin);
+}
+
+/// What a panel's content covers, finite values only.
+struct Extent {
+    double lo = std::numeric_limits<double>::infinity();
+    double hi = -std::numeric_limits<double>::infinity();
+    void add(double v)
+    {
+        if (std::isfinite(v)) {
+            lo = std::min(lo, v);
+            hi = std::max(hi, v);
+        }
+    }
+    bool empty() const { return !(hi >= lo); }
+};
+
+struct Interval {
+    double lo = 0.0;
+    double hi = 1.0;
+    double span() const { return hi - lo; }
+};
+
+/// The nice step after `step`: 1 → 2 → 5 → 10.
+double nextStep(double step)
+{
+    const double magnitude = std::pow(10.0, std::floor(std::log10(step) + 1e-9));
+    const double m = step / magnitude;
+    return (m < 1.5 ? 2.0 : m < 3.5 ? 5.0 : 10.0) * magnitude;
+}
+
+/// The width of a panel's bars in data units.
+double barWidth(const std::vector<Bar> &bars)
+{
+    std::vector<double> xs;
+    for (const Bar &b : bars)
+        if (std::isfinite(b.x))
+            xs.push_back(b.x);
+    std::sort(xs.begin(), xs.end());
+    double least = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 1; i < xs.size(); ++i)
+        if (xs[i] > xs[i - 1])
+            least = std::min(least, xs[i] - xs[i - 1]);
+    return kBarFill * (std::isfinite(least) ? least : 1.0);
+}
+
+std::pair<Extent, Extent> contentExtent(const Panel &panel)
+{
+    Extent x, y;
+    for (const Series &s : panel.series)
+        for (const QPointF &p : s.points)
+            if (isFinite(p)) {
+                x.add(p.x());
+                y.add(p.y());
+            }
+    for (const Circle &c : panel.circles)
+        if (isFinite(c.centre) && std::isfinite(c.radius)) {
+            const double r = std::abs(c.radius);
+            x.add(c.centre.x() - r);
+            x.add(c.centre.x() + r);
+            y.add(c.centre.y() - r);
+            y.add(c.centre.y() + r);
+        }
+    const double halfBar = barWidth(panel.bars) / 2.0;
+    for (const Bar &b : panel.bars) {
+        if (!std::isfinite(b.x))
+            continue;
+        x.add(b.x - halfBar);
+        x.add(b.x + halfBar);
+        y.add(0.0);
+        y.add(b.value);
+        if (b.low)
+            y.add(*b.low);
+        if (b.high)
+            y.add(*b.high);
+    }
+    for (const Rule &r : panel.rules)
+        (r.orientation == Qt::Vertical ? x : y).add(r.at);
+    for (const Span &s : panel.spans) {
+        x.add(s.x0);
+        x.add(s.x1);
+    }
+    return { x, y };
+}
+
+/// The axis' range: the caller's fixed ends, the rest from the content rounded out to whole
+/// ticks; never empty.
+Interval resolve(const Extent &content, std::optional<double> fixedLo,
+                 std::optional<double> fixedHi)
+{
+    const bool hasLo = fixedLo && std::isfinite(*fixedLo);
+    const bool hasHi = fixedHi && std::isfinite(*fixedHi);
+    if (!hasLo && !hasHi && content.empty())
+        return { 0.0, 1.0 };
+    double lo = hasLo ? *fixedLo : content.lo;
+    double hi = hasHi ? *fixedHi : content.hi;
+    if (!std::isfinite(lo))
+        lo = hi - 1.0;
+    if (!std::isfinite(hi))
+        hi = lo + 1.0;
+    if (hasLo && hasHi && lo > hi)
+        std::swap(lo, hi);
+    if (!(hi > lo)) {
+        // All content at one value, or all of it beyond the one fixed end.
+        if (hasLo && !hasHi) {
+            hi = lo + 1.0;
+        } else if (hasHi && !hasLo) {
+            lo = hi - 1.0;
+        } else {
+            lo -= 0.5;
+            hi += 0.5;
+        }
+    }
+    const double step = plot::niceStep(hi - lo, kTicks);
+    if (!hasLo)
+        lo = std::floor(lo / step + 1e-9) * step;
+    if (!hasHi)
+        hi = std::ceil(hi / step - 1e-9) * step;
+    return { lo, hi };
+}
+
+/// Grows the smaller range about its centre so that a unit is as long across as up.
+void fitAspect(Interval &x, Interval &y, const QRectF &frame)
+{
+    const double xPerUnit = frame.width() / x.span();
+    const double yPerUnit = frame.height() / y.span();
+    auto grow = [](Interval &r, double span) {
+        const double centre = (r.lo + r.hi) / 2.0;
+        r = { centre - span / 2.0, centre + span / 2.0 };
+    };
+    if (xPerUnit > yPerUnit)
+        grow(x, frame.width() / yPerUnit);
+    else if (yPerUnit > xPerUnit)
+        grow(y, frame.height() / xPerUnit);
+}
+
+struct Tick {
+    double at = 0.0;
+    QString label;
+};
+
+/// The ticks at multiples of `step` in `range`, numbered compactly (no "-0", no trailing
+/// zeros: "0", "0.5", "1").
+std::vector<Tick> ticksAt(const Interval &range, double step)
+{
+    std::vector<Tick> ticks;
+    const double first = std::ceil(range.lo / step - 1e-9);
+    const double last = std::floor(range.hi / step + 1e-9);
+    if (!(last - first < 1000.0))
+        return ticks;
+    double largest = 0.0;
+    for (double k = first; k <= last; k += 1.0) {
+        double at = k * step;
+        if (std::abs(at) < step * 1e-6)
+            at = 0.0;
+        largest = std::max(largest, std::abs(at));
+        ticks.push_back({ at, {} });
+    }
+    QLocale c = QLocale::c();
+    c.setNumberOptions(QLocale::OmitGroupSeparator);
+    const bool fixed = step >= 1e-4 && largest < 1e7;
+    const int decimals = std::max(0, int(std::ceil(-std::log10(step) - 1e-9)));
+    const int digits = std::clamp(
+        int(std::floor(std::log10(std::max(largest, step))) - std::floor(std::log10(step) + 1e-9))
+            + 1,
+        1, 15);
+    for (Tick &t : ticks) {
+        if (!fixed) {
+            t.label = c.toString(t.at, 'g', digits);
+            continue;
+        }
+        t.label = c.toString(t.at, 'f', decimals);
+        if (t.label.contains(QLatin1Char('.'))) {
+            while (t.label.endsWith(QLatin1Char('0')))
+                t.label.chop(1);
+            if (t.label.endsWith(QLatin1Char('.')))
+                t.label.chop(1);
+        }
+    }
+    return ticks;
+}
+
+/// The ticks for an axis `lengthPx` long, their numbers not overlapping.
+std::vector<Tick> chooseTicks(const Interval &range, double lengthPx, Qt::Orientation along,
+                              const QFontMetricsF &fm)
+{
+    double step = plot::niceStep(range.span(), kTicks);
+    std::vector<Tick> ticks;
+    for (int attempt = 0; attempt < 16; ++attempt, step = nextStep(step)) {
+        ticks = ticksAt(range, step);
+        double needPx = fm.height() + 2.0;
+        if (along == Qt::Horizontal) {
+            needPx = 0.0;
+            for (const Tick &t : ticks)
+                needPx = std::max(needPx, fm.horizontalAdvance(t.label) + 8.0);
+        }
+        if (ticks.size() <= 2 || lengthPx * step / range.span() >= needPx)
+            break;
+    }
+    return ticks;
+}
+
+double widest(const std::vector<Tick> &ticks, const QFontMetricsF &fm)
+{
+    double w = 0.0;
+    for (const Tick &t : ticks)
+        w = std::max(w, fm.horizontalAdvance(t.label));
+    return w;
+}
+
+struct LegendEntry {
+    std::size_t series = 0;
+    QRectF text; // where its label goes, wrapped as `flags` says
+    int flags = 0;
+    QPointF sample; // the centre of its sample line or marker
+};
+
+struct Legend {
+    QRectF box;
+    int fontPx = style::kTickPx;
+    std::vector<LegendEntry> entries;
+};
+
+/// Where everything of a panel goes: what paint() draws and layout() reports.
+struct PanelGeometry {
+    PanelLayout axes;
+    QRectF inner; // the cell less its padding
+    QRectF title;
+    std::vector<Tick> xTicks, yTicks;
+    double yLabelsPx = 0.0; // the y numbers' column width
+    QRectF xTitle;
+    QRectF yTitle; // before its turn by -90° about its left-centre: x along the frame
+    Legend legend;
+};
+
+struct Arrangement {
+    QRectF title;
+    std::vector<PanelGeometry> panels;
+};
+
+/// The legend in the frame's top-right corner (bottom-right: legendBelow): its type shrinks,
+/// and labels wrap, until it fits; a label is never cut short.
+Legend arrangeLegend(const Panel &panel, const QRectF &frame)
+{
+    Legend legend;
+    std::vector<std::size_t> labelled;
+    for (std::size_t i = 0; i < panel.series.size(); ++i)
+        if (!panel.series[i].label.isEmpty())
+            labelled.push_back(i);
+    if (labelled.empty())
+        return legend;
+    const double textRoom = std::max(1.0,
+                                     frame.width() - 2 * kLegendMarginPx - 2 * kLegendPadPx
+                                         - kLegendSamplePx - kLegendGapPx);
+    const double heightRoom = frame.height() - 2 * kLegendMarginPx - 2 * kLegendPadPx;
+    double textWidth = 0.0, height = 0.0;
+    for (int px = style::kTickPx; px >= kLegendMinPx; --px) {
+        const QFontMetricsF fm(style::figureFont(px));
+        legend.fontPx = px;
+        legend.entries.clear();
+        textWidth = height = 0.0;
+        bool fits = true;
+        for (std::size_t i : labelled) {
+            const QString &label = panel.series[i].label;
+            const double room = std::min(fm.horizontalAdvance(label) + 1.0, textRoom);
+            int flags = Qt::AlignLeft | Qt::AlignTop | Qt::TextWordWrap;
+            QRectF r = fm.boundingRect(QRectF(0, 0, room, 1e6), flags, label);
+            if (r.width() > room + 0.5) {
+                // A word wider than the room: break it anywhere rather than cut it.
+                flags = Qt::AlignLeft | Qt::AlignTop | Qt::TextWrapAnywhere;
+                r = fm.boundingRect(QRectF(0, 0, room, 1e6), flags, label);
+            }
+            fits = fits && r.width() <= textRoom + 0.5;
+            if (!legend.entries.empty())
+                height += kLegendRowGapPx;
+            const double rowHeight = std::max(r.height(), fm.height());
+            legend.entries.push_back({ i, QRectF(0, height, room, rowHeight), flags,
+                                       QPointF(0, height + fm.height() / 2.0) });
+            height += rowHeight;
+            textWidth = std::max(textWidth, std::min(r.width(), room));
+        }
+        if (fits && height <= heightRoom)
+            break;
+    }
+    const QSizeF size(2 * kLegendPadPx + kLegendSamplePx + kLegendGapPx + textWidth,
+                      2 * kLegendPadPx + height);
+    legend.box = QRectF(QPointF(frame.right() - kLegendMarginPx - size.width(),
+                                panel.legendBelow ? frame.bottom() - kLegendMarginPx - size.height()
+                                                  : frame.top() + kLegendMarginPx),
+                        size);
+    const QPointF textOrigin = legend.box.topLeft()
+        + QPointF(kLegendPadPx + kLegendSamplePx + kLegendGapPx, kLegendPadPx);
+    const QPointF sampleOrigin
+        = legend.box.topLeft() + QPointF(kLegendPadPx + kLegendSamplePx / 2.0, kLegendPadPx);
+    for (LegendEntry &e : legend.entries) {
+        e.text.translate(textOrigin);
+        e.sample += sampleOrigin;
+    }
+    return legend;
+}
+
+PanelGeometry arrangePhoto(const Panel &panel, const QRectF &cell)
+{
+    PanelGeometry g;
+    g.inner = cell.adjusted(kPadPx, kPadPx, -kPadPx, -kPadPx);
+    QRectF room = g.inner;
+    if (!panel.title.isEmpty()) {
+        const QFontMetricsF fm(panelTitleFont());
+        g.title = QRectF(room.left(), room.top(), room.width(), fm.height());
+        room.setTop(g.title.bottom() + 4.0);
+    }
+    const QSizeF size = QSizeF(panel.photo.size())
+                            .scaled(room.size().expandedTo(QSizeF(1, 1)), Qt::KeepAspectRatio);
+    g.axes.frame = QRectF(room.center() - QPointF(size.width() / 2.0, size.height() / 2.0), size);
+    g.axes.x0 = 0.0;
+    g.axes.x1 = panel.photo.width();
+    g.axes.y0 = 0.0;
+    g.axes.y1 = panel.photo.height();
+    g.axes.flipY = true; // an image's rows run down
+    return g;
+}
+
+PanelGeometry arrangeAxes(const Panel &panel, const QRectF &cell)
+{
+    const QFontMetricsF titleFm(panelTitleFont());
+    const QFontMetricsF axisFm(axisTitleFont());
+    const QFontMetricsF tickFm(tickFont());
+    PanelGeometry g;
+    g.inner = cell.adjusted(kPadPx, kPadPx, -kPadPx, -kPadPx);
+    const double titlePx = panel.title.isEmpty() ? 0.0 : titleFm.height() + 4.0;
+    // The top y number stands half above the frame.
+    const double top = g.inner.top() + std::max(titlePx, tickFm.height() / 2.0 + 1.0);
+    const double bottom = g.inner.bottom() - kTickPx - kTickGapPx - tickFm.height()
+        - (panel.xTitle.isEmpty() ? 0.0 : 4.0 + axisFm.height());
+    const double yTitlePx = panel.yTitle.isEmpty() ? 0.0 : axisFm.height() + 6.0;
+
+    const auto [xContent, yContent] = contentExtent(panel);
+    const Interval xRounded = resolve(xContent, panel.xMin, panel.xMax);
+    const Interval yRounded = resolve(yContent, panel.yMin, panel.yMax);
+
+    // The y numbers' width sets the frame's left, the frame's size the ticks (and, with
+    // equal aspect, the ranges): settle the margins in a few passes, only ever widening.
+    double labelsPx = 0.0, rightPx = 4.0;
+    QRectF frame;
+    Interval xRange, yRange;
+    for (int pass = 0; pass < 4; ++pass) {
+        const double left = std::round(g.inner.left() + yTitlePx + labelsPx + kTickGapPx + kTickPx);
+        const double right = std::round(g.inner.right() - rightPx);
+        frame = QRectF(QPointF(left, std::round(top)),
+                       QPointF(std::max(right, left + 1.0),
+                               std::max(std::round(bottom), std::round(top) + 1.0)));
+        xRange = xRounded;
+        yRange = yRounded;
+        if (panel.equalAspect)
+            fitAspect(xRange, yRange, frame);
+        g.xTicks = chooseTicks(xRange, frame.width(), Qt::Horizontal, tickFm);
+        g.yTicks = panel.yNumbers ? chooseTicks(yRange, frame.height(), Qt::Vertical, tickFm) : std::vector<Tick>{};
+        const double needLabels = widest(g.yTicks, tickFm);
+        const double needRight = std::max(4.0, widest(g.xTicks, tickFm) / 2.0 + 1.0);
+        if (needLabels <= labelsPx + 0.5 && needRight <= rightPx + 0.5)
+            break;
+        labelsPx = std::max(labelsPx, needLabels);
+        rightPx = std::max(rightPx, needRight);
+    }
+    g.yLabelsPx = labelsPx;
+    g.axes.frame = frame;
+    g.axes.x0 = xRange.lo;
+    g.axes.x1 = xRange.hi;
+    g.axes.y0 = yRange.lo;
+    g.axes.y1 = yRange.hi;
+    g.axes.flipX = panel.flipX;
+    g.axes.flipY = panel.flipY;
+    if (!panel.title.isEmpty())
+        g.title = QRectF(frame.left(), g.inner.top(), frame.width(), titleFm.height());
+    g.xTitle = QRectF(frame.left(), frame.bottom() + kTickPx + kTickGapPx + tickFm.height() + 4.0,
+                      frame.width(), axisFm.height());
+    g.yTitle = QRectF(g.inner.left(), frame.center().y(), frame.height(), axisFm.height());
+    g.legend = arrangeLegend(panel, frame);
+    return g;
+}
+
+Arrangement arrange(const Figure &figure)
+{
+    Arrangement a;
+    const double width = figure.size.width();
+    const double height = figure.size.height();
+    double top = 0.0;
+    if (!figure.title.isEmpty()) {
+        a.title = QRectF(0.0, kPadPx, width, QFontMetricsF(headingFont()).height());
+        top = a.title.bottom();
+    }
+    const int count = int(figure.panels.size());
+    if (count == 0)
+        return a;
+    const int columns = figure.columns > 0 ? std::min(figure.columns, count) : count;
+    const int rows = (count + columns - 1) / columns;
+    const QSizeF cell(width / columns, (height - top) / rows);
+    for (int i = 0; i < count; ++i) {
+        const QRectF r(QPointF((i % columns) * cell.width(), top + (i / columns) * cell.height()),
+                       cell);
+        const Panel &panel = figure.panels[std::size_t(i)];
+        a.panels.push_back(panel.photo.isNull() ? arrangeAxes(panel, r) : arrangePhoto(panel, r));
+    }
+    return a;
+}
+
+/// Clips the segment a–b to `r` (Liang–Barsky); false when none of it is inside.
+bool clipSegment(const QRectF &r, QPointF &a, QPointF &b)
+{
+    const QPointF d = b - a;
+    double t0 = 0.0, t1 = 1.0;
+    auto edge = [&](double p, double q) { // inside where p·t <= q
+        if (p == 0.0)
+            return q >= 0.0;
+        const double t = q / p;
+        if (p < 0.0) {
+            if (t > t1)
+                return false;
+            t0 = std::max(t0, t);
+        } else {
+            if (t < t0)
+                return false;
+            t1 = std::min(t1, t);
+        }
+        return true;
+    };
+    if (!edge(-d.x(), a.x() - r.left()) || !edge(d.x(), r.right() - a.x())
+        || !edge(-d.y(), a.y() - r.top()) || !edge(d.y(), r.bottom() - a.y()))
+        return false;
+    const QPointF start = a;
+    if (t1 < 1.0)
+        b = start + t1 * d;
+    if (t0 > 0.0)
+        a = start + t0 * d;
+    return true;
+}
+
+/// Collects a path's vertices (in pixels) as polylines clipped to the frame. The clipping
+/// is ours, not the painter's, because QSvgGenerator writes no clip paths.
+class PolylineSink {
+public:
+    explicit PolylineSink(const QRectF &frame)
+        : m_frame(frame)
+    {
+    }
+
+    void add(const QPointF &p)
+    {
+        if (!m_pen) {
+            m_last = p;
+            m_pen = true;
+            return;
+        }
+        QPointF a = m_last, b = p;
+        m_last = p;
+        if (!clipSegment(m_frame, a, b)) {
+            flush();
+            return;
+        }
+        if (m_run.empty() || m_run.back() != a) {
+            flush();
+            m_run.push_back(a);
+        }
+        m_run.push_back(b);
+        if (b != p)
+            flush();
+    }
+
+    /// The pen up: the next vertex starts a new line.
+    void lift()
+    {
+        flush();
+        m_pen = false;
+    }
+
+    const std::vector<std::vector<QPointF>> &runs()
+    {
+        flush();
+        return m_runs;
+    }
+
+private:
+    void flush()
+    {
+        if (m_run.size() >= 2)
+            m_runs.push_back(std::move(m_run));
+        m_run.clear();
+    }
+
+    QRectF m_frame;
+    QPointF m_last;
+    bool m_pen = false;
+    std::vector<QPointF> m_run;
+    std::vector<std::vector<QPointF>> m_runs;
+};
+
+double squared(const QPointF &d)
+{
+    return d.x() * d.x() + d.y() * d.y();
+}
+
+/// Drops the vertices that would not show. By pixel column when x only ever grows (or only
+/// shrinks): each column keeps its first, lowest, highest and last vertex, in their order, so
+/// every spike still reaches its pixel. Otherwise (a path in x–y) a vertex closer than half a
+/// pixel to the one kept before it goes, the last of a run stays.
+class Reducer {
+public:
+    enum class Mode { Keep, Columns, Distance };
+
+    Reducer(PolylineSink &sink, Mode mode)
+        : m_sink(sink)
+        , m_mode(mode)
+    {
+    }
+
+    void add(const QPointF &p)
+    {
+        switch (m_mode) {
+        case Mode::Keep:
+            m_sink.add(p);
+            break;
+        case Mode::Columns: {
+            const double column = std::floor(p.x());
+            if (!m_open || column != m_column) {
+                emitColumn();
+                m_open = true;
+                m_column = column;
+                m_first = m_low = m_high = m_latest = { p, m_seq };
+            } else {
+                if (p.y() < m_low.p.y())
+                    m_low = { p, m_seq };
+                if (p.y() > m_high.p.y())
+                    m_high = { p, m_seq };
+                m_latest = { p, m_seq };
+            }
+            ++m_seq;
+            break;
+        }
+        case Mode::Distance:
+            if (!m_open || squared(p - m_kept) >= kMinStepPx * kMinStepPx) {
+                m_sink.add(p);
+                m_kept = p;
+                m_open = true;
+                m_pending = false;
+            } else {
+                m_skipped = p;
+                m_pending = true;
+            }
+            break;
+        }
+    }
+
+    void lift()
+    {
+        if (m_mode == Mode::Columns)
+            emitColumn();
+        if (m_mode == Mode::Distance && m_pending)
+            m_sink.add(m_skipped);
+        m_open = m_pending = false;
+        m_sink.lift();
+    }
+
+private:
+    struct Kept {
+        QPointF p;
+        long long seq = 0;
+    };
+
+    void emitColumn()
+    {
+        if (!m_open)
+            return;
+        std::array<Kept, 4> kept { m_first, m_low, m_high, m_latest };
+        std::sort(kept.begin(), kept.end(),
+                  [](const Kept &a, const Kept &b) { return a.seq < b.seq; });
+        for (std::size_t i = 0; i < kept.size(); ++i)
+            if (i == 0 || kept[i].seq != kept[i - 1].seq)
+                m_sink.add(kept[i].p);
+        m_open = false;
+    }
+
+    PolylineSink &m_sink;
+    Mode m_mode;
+    bool m_open = false;
+    // Columns
+    double m_column = 0.0;
+    long long m_seq = 0;
+    Kept m_first, m_low, m_high, m_latest;
+    // Distance
+    QPointF m_kept, m_skipped;
+    bool m_pending = false;
+};
+
+bool monotonicInX(const std::vector<QPointF> &points)
+{
+    bool up = false, down = false;
+    double previous = std::numeric_limits<double>::quiet_NaN();
+    for (const QPointF &p : points) {
+        if (!isFinite(p))
+            continue;
+        if (p.x() > previous)
+            up = true;
+        else if (p.x() < previous)
+            down = true;
+        if (up && down)
+            return false;
+        previous = p.x();
+    }
+    return true;
+}
+
+void drawRuns(QPainter &painter, PolylineSink &sink)
+{
+    // The raster engine fills a stroke's whole outline at once, in bands that it halves while
+    // the outline has more cells than its pool: a long polyline, or a decimated one's tall
+    // zigzags, costs about the square of its length. So a path goes in short pieces: their
+    // round caps meet as a round join would, and a dashed one's dashes run on from piece to
+    // piece by their offset.
+    QPen pen = painter.pen();
+    const bool dashed = pen.style() != Qt::SolidLine;
+    const double dashUnitPx = std::max(pen.widthF(), 1.0); // Qt measures dashes in pen widths
+    double travelledPx = 0.0;
+    for (const std::vector<QPointF> &run : sink.runs()) {
+        std::size_t from = 0;
+        double piecePx = 0.0;
+        for (std::size_t i = 1; i < run.size(); ++i) {
+            piecePx += std::hypot(run[i].x() - run[i - 1].x(), run[i].y() - run[i - 1].y());
+            if (piecePx < kPieceLengthPx && i - from < kPiecePoints && i + 1 < run.size())
+                continue;
+            if (dashed) {
+                pen.setDashOffset(travelledPx / dashUnitPx);
+                painter.setPen(pen);
+            }
+            painter.drawPolyline(run.data() + from, int(i - from + 1));
+            travelledPx += piecePx;
+            from = i;
+            piecePx = 0.0;
+        }
+    }
+}
+
+void paintPath(QPainter &painter, const Series &s, const QColor &colour, const PanelLayout &axes)
+{
+    PolylineSink sink(axes.frame);
+    Reducer::Mode mode = Reducer::Mode::Keep;
+    if (double(s.points.size()) > kPointsPerColumn * axes.frame.width())
+        mode = monotonicInX(s.points) ? Reducer::Mode::Columns : Reducer::Mode::Distance;
+    Reducer reducer(sink, mode);
+    const bool steps = s.kind == Series::Kind::Steps;
+    bool held = false;
+    double heldY = 0.0;
+    for (const QPointF &p : s.points) {
+        const QPointF at = axes.toPixel(p.x(), p.y());
+        // A number too large for the pixels (1e308 on an axis of 1) breaks the line as NaN does.
+        if (!isFinite(p) || !isFinite(at)) {
+            reducer.lift();
+            held = false;
+            continue;
+        }
+        if (steps && held)
+            reducer.add(axes.toPixel(p.x(), heldY));
+        reducer.add(at);
+        held = true;
+        heldY = p.y();
+    }
+    reducer.lift();
+    painter.setPen(seriesPen(s, colour));
+    painter.setBrush(Qt::NoBrush);
+    drawRuns(painter, sink);
+}
+
+void paintPoints(QPainter &painter, const Series &s, const QColor &colour, const PanelLayout &axes)
+{
+    const QRectF &frame = axes.frame;
+    const int columns = std::max(1, int(std::ceil(frame.width())));
+    const int rows = std::max(1, int(std::ceil(frame.height())));
+    // One marker per pixel: a later one on the same pixel would not show.
+    std::vector<bool> taken(std::size_t(columns) * std::size_t(rows), false);
+    const double radius = 1.5 * s.widthPx;
+    painter.setPen(Qt::NoPen);
+    painter.setBrush(colour);
+    for (const QPointF &p : s.points) {
+        if (!isFinite(p))
+            continue;
+        const QPointF at = axes.toPixel(p.x(), p.y());
+        if (!frame.contains(at))
+            continue;
+        const int column = std::clamp(int(at.x() - frame.left()), 0, columns - 1);
+        const int row = std::clamp(int(at.y() - frame.top()), 0, rows - 1);
+        const std::size_t index = std::size_t(row) * std::size_t(columns) + std::size_t(column);
+        if (taken[index])
+            continue;
+        taken[index] = true;
+        painter.drawEllipse(at, radius, radius);
+    }
+}
+
+void paintSpans(QPainter &painter, const Panel &panel, const PanelLayout &axes)
+{
+    const QRectF &frame = axes.frame;
+    const QFont font = tickFont();
+    const QFontMetricsF fm(font);
+    painter.setFont(font);
+    for (const Span &s : panel.spans) {
+        if (!std::isfinite(s.x0) || !std::isfinite(s.x1))
+            continue;
+        QColor fill = orDefault(s.colour, style::kYellow);
+        if (fill.alpha() == 255)
+            fill.setAlpha(kSpanAlpha);
+        const QRectF band = QRectF(QPointF(axes.toPixel(s.x0, axes.y0).x(), frame.top()),
+                                   QPointF(axes.toPixel(s.x1, axes.y0).x(), frame.bottom()))
+                                .normalized()
+                                .intersected(frame);
+        if (band.isEmpty())
+            continue;
+        painter.fillRect(band, fill);
+        if (!s.label.isEmpty() && fm.horizontalAdvance(s.label) + 6.0 <= band.width()) {
+            painter.setPen(kLabelInk);
+            painter.drawText(QRectF(band.left(), band.top() + 4.0, band.width(), fm.height()),
+                             Qt::AlignHCenter | Qt::AlignTop | Qt::TextDontClip, s.label);
+        }
+    }
+}
+
+void paintBars(QPainter &painter, const Panel &panel, const PanelLayout &axes)
+{
+    const double width = barWidth(panel.bars);
+    for (std::size_t i = 0; i < panel.bars.size(); ++i) {
+        const Bar &b = panel.bars[i];
+        if (!std::isfinite(b.x) || !std::isfinite(b.value))
+            continue;
+        const QRectF bar
+            = QRectF(axes.toPixel(b.x - width / 2.0, 0.0), axes.toPixel(b.x + width / 2.0, b.value))
+                  .normalized()
+                  .intersected(axes.frame);
+        if (!bar.isEmpty())
+            painter.fillRect(bar, orDefault(b.colour, style::kBlue));
+        if (!b.low && !b.high)
+            continue;
+        const double low = b.low.value_or(b.value);
+        const double high = b.high.value_or(b.value);
+        if (!std::isfinite(low) || !std::isfinite(high))
+            continue;
+        const double cap = kCapFill * width / 2.0;
+        PolylineSink sink(axes.frame);
+        for (const auto &[from, to] :
+             { std::pair { QPointF(b.x, low), QPointF(b.x, high) },
+               std::pair { QPointF(b.x - cap, low), QPointF(b.x + cap, low) },
+               std::pair { QPointF(b.x - cap, high), QPointF(b.x + cap, high) } }) {
+            sink.add(axes.toPixel(from.x(), from.y()));
+            sink.add(axes.toPixel(to.x(), to.y()));
+            sink.lift();
+        }
+        painter.setPen(QPen(style::kBlack, 1.2, Qt::SolidLine, Qt::FlatCap));
+        drawRuns(painter, sink);
+    }
+}
+
+void paintCircles(QPainter &painter, const Panel &panel, const PanelLayout &axes)
+{
+    const double xPerUnit = axes.frame.width() / (axes.x1 - axes.x0);
+    const double yPerUnit = axes.frame.height() / (axes.y1 - axes.y0);
+    for (std::size_t i = 0; i < panel.circles.size(); ++i) {
+        const Circle &c = panel.circles[i];
+        if (!isFinite(c.centre) || !std::isfinite(c.radius))
+            continue;
+        const QPointF centre = axes.toPixel(c.centre.x(), c.centre.y());
+        const double rx = std::abs(c.radius) * xPerUnit;
+        const double ry = std::abs(c.radius) * yPerUnit;
+        // A polygon, so that it clips as a path does; a vertex every 2 px or so.
+        const int sides
+            = std::clamp(int(std::ceil(2.0 * std::numbers::pi * std::max(rx, ry) / 2.0)), 32, 2048);
+        PolylineSink sink(axes.frame);
+        for (int k = 0; k <= sides; ++k) {
+            const double angle = 2.0 * std::numbers::pi * k / sides;
+            sink.add(centre + QPointF(rx * std::cos(angle), ry * std::sin(angle)));
+        }
+        painter.setPen(QPen(orDefault(c.colour, kCycle[i % kCycle.size()]), 1.6,
+                            c.dashed ? Qt::DashLine : Qt::SolidLine, Qt::FlatCap, Qt::RoundJoin));
+        painter.setBrush(Qt::NoBrush);
+        drawRuns(painter, sink);
+    }
+}
+
+/// `legend`: where the legend will be, which a label keeps clear of.
+void paintRules(QPainter &painter, const Panel &panel, const PanelLayout &axes,
+                const QRectF &legend)
+{
+    const QRectF &frame = axes.frame;
+    const QFont font = tickFont();
+    const QFontMetricsF fm(font);
+    painter.setFont(font);
+    for (const Rule &r : panel.rules) {
+        if (!std::isfinite(r.at))
+            continue;
+        const QColor colour = orDefault(r.colour, style::kBlack);
+        painter.setPen(QPen(colour, 1.2, r.dashed ? Qt::DashLine : Qt::SolidLine, Qt::FlatCap));
+        const double labelWidth = fm.horizontalAdvance(r.label) + 1.0;
+        QRectF label;
+        if (r.orientation == Qt::Vertical) {
+            const double x = axes.toPixel(r.at, axes.y0).x();
+            if (x < frame.left() || x > frame.right())
+                continue;
+            painter.drawLine(QPointF(x, frame.top()), QPointF(x, frame.bottom()));
+            // By its top end, on the side with room; by its bottom end if the legend is there.
+            const double left
+                = x + 4.0 + labelWidth <= frame.right() - 2.0 ? x + 4.0 : x - 4.0 - labelWidth;
+            label = QRectF(left, frame.top() + 3.0, labelWidth, fm.height());
+            if (label.intersects(legend))
+                label.moveBottom(frame.bottom() - 3.0);
+        } else {
+            const double y = axes.toPixel(axes.x0, r.at).y();
+            if (y < frame.top() || y > frame.bottom())
+                continue;
+            painter.drawLine(QPointF(frame.left(), y), QPointF(frame.right(), y));
+            // By its right end, above it if there is room; by its left end if the legend is there.
+            const double top
+                = y - 2.0 - fm.height() >= frame.top() + 1.0 ? y - 2.0 - fm.height() : y + 2.0;
+            label = QRectF(frame.right() - 4.0 - labelWidth, top, labelWidth, fm.height());
+            if (label.intersects(legend))
+                label.moveLeft(frame.left() + 4.0);
+        }
+        if (!r.label.isEmpty()) {
+            painter.setPen(colour);
+            painter.drawText(label, Qt::AlignLeft | Qt::AlignTop | Qt::TextDontClip, r.label);
+        }
+    }
+}
+
+void paintLegend(QPainter &painter, const Panel &panel, const Legend &legend)
+{
+    if (legend.entries.empty())
+        return;
+    painter.setPen(QPen(kLegendEdge, 1.0));
+    painter.setBrush(kLegendGround);
+    painter.drawRect(legend.box);
+    painter.setFont(style::figureFont(legend.fontPx));
+    for (std::size_t k = 0; k < legend.entries.size(); ++k) {
+        const LegendEntry &e = legend.entries[k];
+        const Series &s = panel.series[e.series];
+        const QColor colour = seriesColour(panel, e.series);
+        if (s.kind == Series::Kind::Points) {
+            const double radius = std::min(1.5 * s.widthPx, kLegendSamplePx / 2.0);
+            painter.setPen(Qt::NoPen);
+            painter.setBrush(colour);
+            painter.drawEllipse(e.sample, radius, radius);
+        } else {
+            QPen pen = seriesPen(s, colour);
+            pen.setCapStyle(Qt::FlatCap); // a broad one stays within its sample's width
+            painter.setPen(pen);
+            painter.drawLine(e.sample - QPointF(kLegendSamplePx / 2.0, 0.0),
+                             e.sample + QPointF(kLegendSamplePx / 2.0, 0.0));
+        }
+        painter.setPen(style::kBlack);
+        painter.drawText(e.text, e.flags | Qt::TextDontClip, s.label);
+    }
+}
+
+/// The centre of the pixel that `v` falls in, in [lo, hi): a 1 px line there is crisp, and a
+/// line at the frame's far edge lies on the frame's last pixel, as the frame's own line does.
+double crisp(double v, double lo, double hi)
+{
+    return std::floor(std::clamp(v, lo, hi - 0.5)) + 0.5;
+}
+
+void paintAxes(QPainter &painter, const Panel &panel, const PanelGeometry &g)
+{
+    const PanelLayout &axes = g.axes;
+    const QRectF &frame = axes.frame;
+    const QFont ticks = tickFont();
+    const QFontMetricsF tickFm(ticks);
+    painter.setBrush(Qt::NoBrush);
+    painter.setPen(QPen(style::kBlack, 1.0, Qt::SolidLine, Qt::FlatCap));
+    painter.drawRect(frame.adjusted(0.5, 0.5, -0.5, -0.5));
+    painter.setFont(ticks);
+    for (const Tick &t : g.xTicks) {
+        const double x = crisp(axes.toPixel(t.at, axes.y0).x(), frame.left(), frame.right());
+        painter.drawLine(QPointF(x, frame.bottom()), QPointF(x, frame.bottom() + kTickPx));
+        const double w = tickFm.horizontalAdvance(t.label) + 2.0;
+        painter.drawText(
+            QRectF(x - w / 2.0, frame.bottom() + kTickPx + kTickGapPx, w, tickFm.height()),
+            Qt::AlignHCenter | Qt::AlignTop | Qt::TextDontClip, t.label);
+    }
+    for (const Tick &t : g.yTicks) {
+        const double y = crisp(axes.toPixel(axes.x0, t.at).y(), frame.top(), frame.bottom());
+        painter.drawLine(QPointF(frame.left() - kTickPx, y), QPointF(frame.left(), y));
+        const double right = frame.left() - kTickPx - kTickGapPx;
+        painter.drawText(QRectF(right - g.yLabelsPx - 2.0, y - tickFm.height() / 2.0,
+                                g.yLabelsPx + 2.0, tickFm.height()),
+                         Qt::AlignRight | Qt::AlignVCenter | Qt::TextDontClip, t.label);
+    }
+    painter.setFont(axisTitleFont());
+    if (!panel.xTitle.isEmpty())
+        painter.drawText(g.xTitle, Qt::AlignHCenter | Qt::AlignTop | Qt::TextDontClip,
+                         panel.xTitle);
+    if (!panel.yTitle.isEmpty()) {
+        painter.save();
+        painter.translate(g.yTitle.topLeft());
+        painter.rotate(-90.0);
+        painter.drawText(QRectF(-g.yTitle.width() / 2.0, 0.0, g.yTitle.width(), g.yTitle.height()),
+                         Qt::AlignHCenter | Qt::AlignTop | Qt::TextDontClip, panel.yTitle);
+        painter.restore();
+    }
+}
+
+void paintGrid(QPainter &painter, const PanelGeometry &g)
+{
+    const PanelLayout &axes = g.axes;
+    const QRectF &frame = axes.frame;
+    painter.setPen(QPen(kGrid, 1.0, Qt::SolidLine, Qt::FlatCap));
+    for (const Tick &t : g.xTicks) {
+        const double x = crisp(axes.toPixel(t.at, axes.y0).x(), frame.left(), frame.right());
+        painter.drawLine(QPointF(x, frame.top()), QPointF(x, frame.bottom()));
+    }
+    for (const Tick &t : g.yTicks) {
+        const double y = crisp(axes.toPixel(axes.x0, t.at).y(), frame.top(), frame.bottom());
+        painter.drawLine(QPointF(frame.left(), y), QPointF(frame.right(), y));
+    }
+}
+
+void paintPhoto(QPainter &painter, const Panel &panel, const PanelGeometry &g)
+{
+    const QRectF &frame = g.axes.frame;
+    // Scale it down here once, to what the device shows, rather than embed or resample
+    // a camera's full frame.
+    const QTransform device = painter.deviceTransform();
+    const double scale = std::max(1.0, std::hypot(device.m11(), device.m12()));
+    const QSize want = (frame.size() * scale).toSize().expandedTo(QSize(1, 1));
+    const QImage image = panel.photo.width() > want.width() || panel.photo.height() > want.height()
+        ? panel.photo.scaled(want, Qt::KeepAspectRatio, Qt::SmoothTransformation)
+        : panel.photo;
+    painter.drawImage(frame, image);
+}
+
+void paintPanel(QPainter &painter, const Panel &panel, const PanelGeometry &g)
+{
+    if (!panel.title.isEmpty()) {
+        painter.setFont(panelTitleFont());
+        painter.setPen(style::kBlack);
+        painter.drawText(g.title, Qt::AlignHCenter | Qt::AlignTop | Qt::TextDontClip, panel.title);
+    }
+    if (!panel.photo.isNull()) {
+        paintPhoto(painter, panel, g);
+        return;
+    }
+    paintGrid(painter, g);
+    painter.save();
+    painter.setClipRect(g.axes.frame);
+    paintSpans(painter, panel, g.axes);
+    paintBars(painter, panel, g.axes);
+    paintCircles(painter, panel, g.axes);
+    for (std::size_t i = 0; i < panel.series.size(); ++i) {
+        const Series &s = panel.series[i];
+        if (s.kind == Series::Kind::Points)
+            paintPoints(painter, s, seriesColour(panel, i), g.axes);
+        else
+            paintPath(painter, s, seriesColour(panel, i), g.axes);
+    }
+    paintRules(painter, panel, g.axes, g.legend.box);
+    painter.restore();
+    paintAxes(painter, panel, g);
+    paintLegend(painter, panel, g.legend);
+}
+
+std::string nameOf(const Figure &figure)
+{
+    return figure.name.isEmpty() ? std::string("the figure")
+                                 : "the figure " + figure.name.toStdString();
+}
+
+} // namespace
+
+QPointF PanelLayout::toPixel(double x, double y) const
+{
+    double fx = (x - x0) / (x1 - x0);
+    double fy = (y - y0) / (y1 - y0);
+    if (flipX)
+        fx = 1.0 - fx;
+    if (flipY)
+        fy = 1.0 - fy;
+    return { frame.left() + fx * frame.width(), frame.bottom() - fy * frame.height() };
+}
+
+std::vector<PanelLayout> layout(const Figure &figure)
+{
+    std::vector<PanelLayout> layouts;
+    for (const PanelGeometry &g : arrange(figure).panels)
+        layouts.push_back(g.axes);
+    return layouts;
+}
+
+void paint(QPainter &painter, const Figure &figure)
+{
+    const Arrangement a = arrange(figure);
+    painter.save();
+    painter.setRenderHint(QPainter::Antialiasing);
+    painter.setRenderHint(QPainter::TextAntialiasing);
+    painter.setRenderHint(QPainter::SmoothPixmapTransform);
+    painter.fillRect(QRectF(QPointF(0, 0), QSizeF(figure.size)), Qt::white);
+    if (!figure.title.isEmpty()) {
+        painter.setFont(headingFont());
+        painter.setPen(style::kBlack);
+        painter.drawText(a.title, Qt::AlignHCenter | Qt::AlignTop | Qt::TextDontClip, figure.title);
+    }
+    for (std::size_t i = 0; i < a.panels.size(); ++i)
+        paintPanel(painter, figure.panels[i], a.panels[i]);
+    painter.restore();
+}
+
+Result<QByteArray> png(const Figure &figure, double scale)
+{
+    if (!(scale > 0.0) || !std::isfinite(scale))
+        return Error { nameOf(figure) + ": a scale must be above 0, not " + std::to_string(scale) };
+    const QSize pixels(int(std::lround(figure.size.width() * scale)),
+                       int(std::lround(figure.size.height() * scale)));
+    if (pixels.isEmpty())
+        return Error { nameOf(figure) + " has no pixels (" + std::to_string(figure.size.width())
+                       + " × " + std::to_string(figure.size.height()) + ")" };
+    QImage image(pixels, QImage::Format_RGB32);
+    if (image.isNull())
+        return Error { nameOf(figure) + ": no memory for an image of "
+                       + std::to_string(pixels.width()) + " × " + std::to_string(pixels.height())
+                       + " pixels" };
+    image.fill(Qt::white);
+    QPainter painter(&image);
+    painter.scale(scale, scale);
+    paint(painter, figure);
+    painter.end();
+    QByteArray bytes;
+    QBuffer buffer(&bytes);
+    buffer.open(QIODevice::WriteOnly);
+    if (!image.save(&buffer, "PNG"))
+        return Error { nameOf(figure) + " could not be encoded as PNG" };
+    return bytes;
+}
+
+Result<QByteArray> svg(const Figure &figure)
+{
+    if (figure.size.isEmpty())
+        return Error { nameOf(figure) + " has no size (" + std::to_string(figure.size.width())
+                       + " × " + std::to_string(figure.size.height()) + ")" };
+    QByteArray bytes;
+    QBuffer buffer(&bytes);
+    buffer.open(QIODevice::WriteOnly);
+    QSvgGenerator generator;
+    generator.setOutputDevice(&buffer);
+    // At the CSS pixel's 96 dpi, a browser shows it at figure.size (the size is written in mm).
+    generator.setResolution(96);
+    generator.setSize(figure.size);
+    generator.setViewBox(QRect(QPoint(0, 0), figure.size));
+    generator.setTitle(figure.title);
+    generator.setDescription(figure.caption);
+    QPainter painter;
+    if (!painter.begin(&generator))
+        return Error { nameOf(figure) + " could not be written as SVG" };
+    paint(painter, figure);
+    painter.end();
+    return bytes;
+}
+
+QJsonObject layoutJson(const Figure &figure)
+{
+    const Arrangement a = arrange(figure);
+    QJsonArray panels;
+    for (std::size_t i = 0; i < a.panels.size(); ++i) {
+        const PanelLayout &p = a.panels[i].axes;
+        panels.append(QJsonObject {
+            { QStringLiteral("title"), figure.panels[i].title },
+            { QStringLiteral("frame"),
+              QJsonArray { p.frame.left(), p.frame.top(), p.frame.width(), p.frame.height() } },
+            { QStringLiteral("x"), QJsonArray { p.x0, p.x1 } },
+            { QStringLiteral("y"), QJsonArray { p.y0, p.y1 } },
+            { QStringLiteral("flipX"), p.flipX },
+            { QStringLiteral("flipY"), p.flipY },
+        });
+    }
+    return { { QStringLiteral("panels"), panels } };
+}
+
+} // namespace coil::ui::figure

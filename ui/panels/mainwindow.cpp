@@ -1,0 +1,1302 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "ui/panels/mainwindow.h"
+
+#include "ui/figures/figurestyle.h"
+#include "ui/language.h"
+#include "ui/panels/messagelog.h"
+#include "ui/scene/scenecontroller.h"
+#include "ui/scene/sceneview.h"
+#include "ui/panels/stripchart.h"
+
+#include "core/path/closedspline.h"
+
+#include <QAction>
+#include <QActionGroup>
+#include <QApplication>
+#include <QDockWidget>
+#include <QEvent>
+#include <QDoubleSpinBox>
+#include <QGridLayout>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QIcon>
+#include <QKeyEvent>
+#include <QKeySequence>
+#include <QLayout>
+#include <QLabel>
+#include <QFileDialog>
+#include <QMenuBar>
+#include <QSignalBlocker>
+#include <QTimer>
+#include <QMessageBox>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QShortcut>
+#include <QStyle>
+#include <QStatusBar>
+#include <QTableView>
+#include <QTableWidget>
+#include <QToolBar>
+#include <QVBoxLayout>
+
+#include <array>
+#include <cmath>
+#include <limits>
+
+namespace coil::ui {
+
+namespace {
+
+constexpr std::size_t kTrailSamples = 240; // 4 s of snapshots at 60 Hz
+
+QIcon icon(const char *name)
+{
+    return QIcon(QStringLiteral(":/icons/%1.svg").arg(QLatin1String(name)));
+}
+
+/// A panel at least as tall as its lines need at its width. A dock asks its content for a
+/// minimum size but never for a height at a width, so a word-wrapped line (the procedure's
+/// "Next" in E-stop, wrapping into two) was squeezed into one line's height, its two lines
+/// drawn over each other. Whenever the layout or the width changes, the minimum height
+/// follows the layout's height for that width.
+class FittingPanel : public QWidget {
+public:
+    using QWidget::QWidget;
+
+protected:
+    bool event(QEvent *event) override
+    {
+        const bool handled = QWidget::event(event);
+        if (event->type() == QEvent::LayoutRequest || event->type() == QEvent::Resize)
+            fitHeight();
+        return handled;
+    }
+
+private:
+    void fitHeight()
+    {
+        if (!layout() || !layout()->hasHeightForWidth())
+            return;
+        const int needed = layout()->totalHeightForWidth(width());
+        if (needed > 0 && needed != minimumHeight())
+            setMinimumHeight(needed);
+    }
+};
+
+QLabel *valueLabel(QWidget *parent)
+{
+    auto *label = new QLabel(parent);
+    label->setProperty("role", QStringLiteral("value"));
+    label->setWordWrap(true);
+    return label;
+}
+
+QString modeColor(LoopMode mode)
+{
+    switch (mode) {
+    case LoopMode::Idle: return QStringLiteral("background:#3d4651; color:#e8edf2;");
+    case LoopMode::Auto: return QStringLiteral("background:#1f8f4a; color:#ffffff;");
+    case LoopMode::Manual: return QStringLiteral("background:#ffb020; color:#1b2027;");
+    case LoopMode::Hold: return QStringLiteral("background:#2d5f9a; color:#ffffff;");
+    case LoopMode::SafeHold: return QStringLiteral("background:#e0701b; color:#ffffff;");
+    case LoopMode::EStop: return QStringLiteral("background:#c8171f; color:#ffffff;");
+    }
+    return {};
+}
+
+/// v as it is shown with `decimals` places: rounded first, so that −0.04 reads 0.0, not −0.0.
+double shown(double v, int decimals)
+{
+    const double scale = std::pow(10.0, decimals);
+    return std::round(v * scale) / scale + 0.0;
+}
+
+Eigen::Vector3d toEigen(const QVector3D &v)
+{
+    return {v.x(), v.y(), v.z()};
+}
+
+} // namespace
+
+MainWindow::MainWindow(const GlProbe &probe, QWidget *parent)
+    : QMainWindow(parent)
+    , m_sceneView(new SceneView(probe, this))
+    , m_manualBanner(new QLabel(this))
+    , m_estopBanner(new QLabel(this))
+    , m_estopButton(new QPushButton(this))
+    , m_resetButton(new QPushButton(icon("reset"), QString(), this))
+    , m_bench(new QLabel(this))
+    , m_modeIndicator(new QLabel(this))
+    , m_loopRate(new QLabel(this))
+    , m_trackerRate(new QLabel(this))
+    , m_fps(new QLabel(this))
+    , m_sessionTime(new QLabel(this))
+    , m_jogStepLabel(new QLabel(this))
+{
+    setWindowIcon(icon("coilpilot"));
+    setObjectName(QStringLiteral("mainWindow"));
+    setFocusPolicy(Qt::StrongFocus);
+
+    // The centre: banners over the 3D view, and the E-stop column that nothing can hide.
+    auto *central = new QWidget(this);
+    auto *row = new QHBoxLayout(central);
+    row->setContentsMargins(0, 0, 0, 0);
+    auto *viewColumn = new QVBoxLayout;
+    m_manualBanner->setObjectName(QStringLiteral("manualBanner"));
+    m_manualBanner->setAlignment(Qt::AlignCenter);
+    m_manualBanner->setWordWrap(true); // never wider than the view: the docks keep their room
+    m_manualBanner->hide();
+    m_implantedBanner = new QLabel(this);
+    m_implantedBanner->setObjectName(QStringLiteral("implantedBanner"));
+    m_implantedBanner->setAlignment(Qt::AlignCenter);
+    m_implantedBanner->hide();
+    m_estopBanner->setObjectName(QStringLiteral("estopBanner"));
+    m_estopBanner->setAlignment(Qt::AlignCenter);
+    m_estopBanner->setWordWrap(true);
+    m_estopBanner->hide();
+    viewColumn->addWidget(m_manualBanner);
+    viewColumn->addWidget(m_estopBanner);
+    viewColumn->addWidget(m_implantedBanner);
+    viewColumn->addWidget(m_sceneView, 1);
+    row->addLayout(viewColumn, 1);
+    auto *stopColumn = new QVBoxLayout;
+    m_estopButton->setObjectName(QStringLiteral("emergencyStop"));
+    m_estopButton->setFocusPolicy(Qt::NoFocus);
+    // Large whatever the style: the style sheet colours it, it does not make it big.
+    m_estopButton->setMinimumSize(150, 150);
+    QFont estopFont = m_estopButton->font();
+    estopFont.setPointSize(22);
+    estopFont.setBold(true);
+    m_estopButton->setFont(estopFont);
+    m_resetButton->setObjectName(QStringLiteral("resetEmergencyStop"));
+    m_resetButton->setFocusPolicy(Qt::NoFocus);
+    stopColumn->addWidget(m_estopButton);
+    stopColumn->addWidget(m_resetButton);
+    stopColumn->addStretch(1);
+    row->addLayout(stopColumn);
+    setCentralWidget(central);
+    // On press, not on release: an E-stop must not wait for the finger to lift.
+    connect(m_estopButton, &QPushButton::pressed, this, &MainWindow::emergencyStopRequested);
+    connect(m_resetButton, &QPushButton::clicked, this, &MainWindow::resetRequested);
+    m_escape = new QShortcut(QKeySequence(Qt::Key_Escape), this);
+    m_escape->setContext(Qt::ApplicationShortcut);
+    connect(m_escape, &QShortcut::activated, this, &MainWindow::emergencyStopRequested);
+
+    buildMenus();
+    buildDocks();
+
+    m_modeIndicator->setObjectName(QStringLiteral("modeIndicator"));
+    m_bench->setObjectName(QStringLiteral("benchLabel"));
+    m_loopRate->setObjectName(QStringLiteral("loopRate"));
+    m_trackerRate->setObjectName(QStringLiteral("trackerRate"));
+    m_sessionTime->setObjectName(QStringLiteral("sessionTime"));
+    m_fps->setObjectName(QStringLiteral("framesPerSecond"));
+    statusBar()->addWidget(m_modeIndicator);
+    statusBar()->addWidget(m_bench, 1);
+    statusBar()->addPermanentWidget(m_jogStepLabel);
+    statusBar()->addPermanentWidget(m_loopRate);
+    statusBar()->addPermanentWidget(m_trackerRate);
+    statusBar()->addPermanentWidget(m_fps);
+    statusBar()->addPermanentWidget(m_sessionTime);
+    if (!m_sceneView->isAvailable()) {
+        m_viewUnavailable = new QLabel(this);
+        statusBar()->addPermanentWidget(m_viewUnavailable);
+    }
+    m_sessionTime->setText(QStringLiteral("00:00"));
+    retranslate();
+    updateActions();
+}
+
+MainWindow::~MainWindow() = default;
+
+void MainWindow::buildMenus()
+{
+    // Actions, in the toolbar and the menus; their texts come from retranslate().
+    m_start = new QAction(icon("start"), QString(), this);
+    m_start->setShortcut(QKeySequence(Qt::Key_F5));
+    m_pause = new QAction(icon("pause"), QString(), this);
+    m_pause->setShortcut(QKeySequence(Qt::Key_Space));
+    m_resume = new QAction(icon("resume"), QString(), this);
+    m_resume->setShortcut(QKeySequence(Qt::Key_F6));
+    m_manual = new QAction(icon("manual"), QString(), this);
+    m_manual->setCheckable(true);
+    m_manual->setShortcut(QKeySequence(Qt::Key_M));
+    m_expert = new QAction(this);
+    m_expert->setCheckable(true);
+    m_expert->setShortcut(QKeySequence(Qt::Key_X));
+    m_start->setObjectName(QStringLiteral("startTrace"));
+    m_pause->setObjectName(QStringLiteral("pause"));
+    m_resume->setObjectName(QStringLiteral("resume"));
+    m_manual->setObjectName(QStringLiteral("manual"));
+    m_expert->setObjectName(QStringLiteral("expert"));
+    connect(m_start, &QAction::triggered, this, [this] {
+        m_ask = Ask::Trace; // a clearance refusal of this asks the operator
+        emit startTraceRequested();
+    });
+    connect(m_pause, &QAction::triggered, this, &MainWindow::pauseRequested);
+    connect(m_resume, &QAction::triggered, this, &MainWindow::resumeRequested);
+    connect(m_manual, &QAction::triggered, this, [this](bool on) { emit manualRequested(on); });
+    connect(m_expert, &QAction::triggered, this, [this](bool on) { emit expertRequested(on); });
+
+    QToolBar *tools = addToolBar(QString());
+    m_controlToolBar = tools;
+    tools->setObjectName(QStringLiteral("controlToolBar"));
+    tools->setMovable(false);
+    tools->setIconSize(QSize(28, 28));
+    tools->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
+    tools->addAction(m_start);
+    tools->addAction(m_pause);
+    tools->addAction(m_resume);
+    tools->addSeparator();
+    tools->addAction(m_manual);
+    tools->addAction(m_expert);
+    tools->addSeparator();
+    auto view = [this, tools](const char *iconName, CameraRig::Preset preset) {
+        QAction *a = tools->addAction(icon(iconName), QString());
+        a->setEnabled(m_sceneView->isAvailable());
+        connect(a, &QAction::triggered, this, [this, preset] { m_sceneView->showPreset(preset); });
+        return a;
+    };
+    m_frontView = view("view-front", CameraRig::Preset::Front);
+    m_topView = view("view-top", CameraRig::Preset::Top);
+    m_alongView = view("view-tool", CameraRig::Preset::AlongTool);
+
+    m_fileMenu = menuBar()->addMenu(QString());
+    m_fileMenu->setObjectName(QStringLiteral("fileMenu"));
+    m_importLandmarks = m_fileMenu->addAction(QString(), this, [this] {
+        const QString path = QFileDialog::getOpenFileName(
+            this, tr("Import landmarks"), QString(),
+            tr("Landmarks (*.mrk.json *.json *.fcsv *.vtp *.vtk *.csv *.txt *.xyz);;All files (*)"));
+        if (!path.isEmpty())
+            emit importLandmarksRequested(path);
+    });
+    m_importLandmarks->setObjectName(QStringLiteral("importLandmarks"));
+    m_importLandmarks->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_L));
+    m_importAnatomy = m_fileMenu->addAction(QString(), this, [this] {
+        const QString path = QFileDialog::getOpenFileName(
+            this, tr("Import anatomy"), QString(),
+            tr("Meshes and CT volumes (*.stl *.ply *.obj *.vtp *.vtk *.nrrd *.nhdr *.mha *.mhd *.nii *.nii.gz);;"
+               "All files (*)"));
+        if (!path.isEmpty())
+            emit importAnatomyRequested(path);
+    });
+    m_importAnatomy->setObjectName(QStringLiteral("importAnatomy"));
+    m_fileMenu->addSeparator();
+    m_measure = m_fileMenu->addAction(QString(), this, &MainWindow::measureDialogRequested);
+    m_measure->setObjectName(QStringLiteral("measureImplants"));
+    m_deviceSetup = m_fileMenu->addAction(QString(), this, &MainWindow::deviceSetupRequested);
+    m_deviceSetup->setObjectName(QStringLiteral("deviceSetup"));
+    // One wizard per kind of bench calibration (the torque handle's joins them here).
+    m_calibrateMenu = m_fileMenu->addMenu(QString());
+    m_calibrateMenu->setObjectName(QStringLiteral("calibrateMenu"));
+    m_calibrateActuator = m_calibrateMenu->addAction(QString(), this, &MainWindow::actuatorCalibrationRequested);
+    m_calibrateActuator->setObjectName(QStringLiteral("calibrateActuator"));
+    m_calibrateTracker = m_calibrateMenu->addAction(QString(), this, &MainWindow::trackerCalibrationRequested);
+    m_calibrateTracker->setObjectName(QStringLiteral("calibrateTracker"));
+    m_calibrateTorque = m_calibrateMenu->addAction(QString(), this, &MainWindow::torqueCalibrationRequested);
+    m_calibrateTorque->setObjectName(QStringLiteral("calibrateTorque"));
+    m_replaySession = m_fileMenu->addAction(QString(), this, [this] {
+        const QString path = QFileDialog::getOpenFileName(this, tr("Replay session"), QString(),
+                                                          tr("CoilPilot sessions (*.coilsession);;All files (*)"));
+        if (!path.isEmpty())
+            emit replaySessionRequested(path);
+    });
+    m_replaySession->setObjectName(QStringLiteral("replaySession"));
+    m_replaySession->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_O));
+    m_exportReport = m_fileMenu->addAction(QString(), this, [this] {
+        const QString folder = QFileDialog::getExistingDirectory(this, tr("Export report into"));
+        if (!folder.isEmpty())
+            emit exportReportRequested(folder);
+    });
+    m_exportReport->setObjectName(QStringLiteral("exportReport"));
+    m_exportReport->setEnabled(false);
+    m_fileMenu->addSeparator();
+    m_quit = m_fileMenu->addAction(QString(), this, &QWidget::close);
+    m_quit->setShortcut(QKeySequence::Quit);
+    m_controlMenu = menuBar()->addMenu(QString());
+    m_controlMenu->setObjectName(QStringLiteral("controlMenu"));
+    m_controlMenu->addActions({m_start, m_pause, m_resume, m_manual, m_expert});
+    m_controlMenu->addSeparator();
+    m_vent = m_controlMenu->addAction(QString(), this, &MainWindow::ventRequested);
+    m_vent->setObjectName(QStringLiteral("vent"));
+    m_viewMenu = menuBar()->addMenu(QString());
+    m_viewMenu->setObjectName(QStringLiteral("viewMenu"));
+    m_viewMenu->addActions({m_frontView, m_topView, m_alongView});
+    m_resetView = m_viewMenu->addAction(QString(), m_sceneView, &SceneView::frameScene);
+    m_resetView->setShortcut(QKeySequence(Qt::Key_Home));
+    m_resetView->setEnabled(m_sceneView->isAvailable());
+    // A CT mesh is reduced for display on import; this draws every triangle instead, where
+    // the machine can afford it (the status bar's frames per second say what it costs).
+    m_anatomyFullDetail = m_viewMenu->addAction(QString(), this, &MainWindow::anatomyDetailRequested);
+    m_anatomyFullDetail->setObjectName(QStringLiteral("anatomyFullDetail"));
+    m_anatomyFullDetail->setCheckable(true);
+    m_anatomyFullDetail->setEnabled(false);
+    m_viewMenu->addSeparator();
+    // Each language by its own name, so that one can find one's way back from any of them.
+    m_languageMenu = m_viewMenu->addMenu(QString());
+    m_languageMenu->setObjectName(QStringLiteral("languageMenu"));
+    auto *languageGroup = new QActionGroup(this);
+    for (const Language &language : languages()) {
+        QAction *a = m_languageMenu->addAction(language.name);
+        a->setObjectName(QStringLiteral("language_") + language.code);
+        a->setCheckable(true);
+        a->setChecked(language.code == currentLanguage());
+        languageGroup->addAction(a);
+        connect(a, &QAction::triggered, this, [this, code = language.code] {
+            if (applyLanguage(code))
+                emit languageChanged(code);
+        });
+        m_languageActions.push_back(a);
+    }
+    m_helpMenu = menuBar()->addMenu(QString());
+    m_helpMenu->setObjectName(QStringLiteral("helpMenu"));
+    m_keyboardHelp = m_helpMenu->addAction(QString(), this, [this] {
+        QMessageBox::information(this, tr("Keyboard"),
+                                 tr("<table>"
+                                    "<tr><td><b>Esc</b></td><td>E-stop, from any state</td></tr>"
+                                    "<tr><td><b>F5 / Space / F6</b></td><td>start, pause, resume tracing</td></tr>"
+                                    "<tr><td><b>M</b></td><td>manual contact on or off</td></tr>"
+                                    "<tr><td><b>← → ↑ ↓</b></td><td>jog the tip across the tool, in the view's frame</td></tr>"
+                                    "<tr><td><b>Page Up / Down</b></td><td>jog along the tool, toward / away from the tissue</td></tr>"
+                                    "<tr><td><b>+ / −</b></td><td>jog step larger / smaller</td></tr>"
+                                    "<tr><td><b>X</b>, then <b>Q/A W/S E/D</b></td><td>expert: chamber 1, 2, 3 up / down</td></tr>"
+                                    "</table><p>Motion stops when the key is released or the window loses focus.</p>"));
+    });
+    m_about = m_helpMenu->addAction(QString(), this, [this] {
+        QMessageBox::about(this, tr("About CoilPilot"),
+                           tr("<b>CoilPilot %1</b><p>Bench console for a soft robotic catheter "
+                              "that implants coiled anchors into the beating heart.</p>")
+                               .arg(QApplication::applicationVersion()));
+    });
+}
+
+void MainWindow::retranslate()
+{
+    setWindowTitle(m_replay ? tr("CoilPilot — replay of %1").arg(m_replaySessionName) : tr("CoilPilot"));
+    m_estopButton->setText(tr("E-STOP", "the emergency stop button: large, at most two short lines"));
+    m_estopButton->setToolTip(tr("Stop every pump now (Esc), from any state"));
+    m_resetButton->setText(tr("Reset E-stop"));
+    m_estopBanner->setText(tr("E-STOP — pumps stopped and latched · make the bench safe, then Reset E-stop"));
+
+    m_start->setText(tr("&Start tracing"));
+    m_pause->setText(tr("&Pause"));
+    m_resume->setText(tr("&Resume"));
+    m_manual->setText(tr("&Manual contact"));
+    m_expert->setText(tr("E&xpert: chambers"));
+    m_controlToolBar->setWindowTitle(tr("Control"));
+    m_frontView->setText(tr("Front"));
+    m_topView->setText(tr("Top"));
+    m_alongView->setText(tr("Along tool"));
+    m_fileMenu->setTitle(tr("&File"));
+    m_importLandmarks->setText(tr("Import &landmarks…"));
+    m_importAnatomy->setText(tr("Import &anatomy…"));
+    m_measure->setText(tr("&Measure implants…"));
+    m_deviceSetup->setText(tr("Set up &devices…"));
+    m_calibrateMenu->setTitle(tr("&Calibrate"));
+    m_calibrateActuator->setText(tr("&Actuator…"));
+    m_calibrateActuator->setToolTip(tr("Sweep the chambers with the tip tracked and fit the balloon constants "
+                                       "(the paper's Fig. 3c)"));
+    m_calibrateTracker->setText(tr("&Tracker…"));
+    m_calibrateTracker->setToolTip(tr("Move through poses and register the tracker to the robot (trackerToBase)"));
+    m_calibrateTorque->setText(tr("T&orque…"));
+    m_calibrateTorque->setToolTip(tr("Capture the handle's counts against a reference torque and fit the "
+                                     "counts-to-torque calibration"));
+    m_replaySession->setText(tr("&Replay session…"));
+    m_exportReport->setText(tr("&Export report…"));
+    m_exportReport->setToolTip(tr("A page of the session's figures (HTML, PNG, SVG and JSON) in a folder of its own"));
+    m_quit->setText(tr("&Quit"));
+    m_controlMenu->setTitle(tr("&Control"));
+    m_vent->setText(tr("&Vent chambers"));
+    m_vent->setToolTip(tr("Every chamber to zero at the controller's safe rate (the robot at rest)"));
+    m_viewMenu->setTitle(tr("&View"));
+    m_resetView->setText(tr("&Reset view"));
+    m_anatomyFullDetail->setText(tr("Anatomy in &full detail"));
+    m_anatomyFullDetail->setToolTip(tr("Draw every triangle of the anatomy mesh (the frames per second in the status "
+                                       "bar show what it costs); off: reduced for display on import"));
+    m_languageMenu->setTitle(tr("&Language"));
+    for (QAction *a : m_languageActions)
+        a->setChecked(a->objectName() == QStringLiteral("language_") + currentLanguage());
+    m_helpMenu->setTitle(tr("&Help"));
+    m_keyboardHelp->setText(tr("&Keyboard"));
+    m_about->setText(tr("&About CoilPilot"));
+
+    for (const auto &[label, source] : m_captions)
+        label->setText(tr(source));
+    for (std::size_t i = 0; i < m_targetButtons.size(); ++i) {
+        m_targetButtons[i]->setText(tr("Target %1").arg(i + 1));
+        m_targetButtons[i]->setToolTip(tr("Close the loop on projected target %1, then contact by keyboard").arg(i + 1));
+    }
+    m_standOff->setPrefix(tr("stand-off "));
+    m_standOff->setSuffix(tr(" mm"));
+    m_standOff->setSpecialValueText(tr("stand-off: as drawn"));
+    m_standOff->setToolTip(tr("Trace this far clear of the plate's swept volume: the path moves along the plate's "
+                              "normal at Start (0: as drawn)"));
+    m_procedureAbort->setText(tr("Abort"));
+    m_procedureAbort->setToolTip(tr("Stop the procedure: SAFE HOLD, no motion until checked again"));
+    m_turnHandle->setText(tr("Turn handle (sim)"));
+    m_turnHandle->setToolTip(tr("On the simulated bench: the operator's hands turning the delivery handle"));
+    m_devices->setHorizontalHeaderLabels({tr("Device"), tr("State"), tr("Detail")});
+    m_procedureDock->setWindowTitle(tr("Procedure"));
+    m_devicesDock->setWindowTitle(tr("Devices"));
+    m_pressureDock->setWindowTitle(tr("Chamber pressures (dashed: set point)"));
+    m_errorDock->setWindowTitle(tr("Tip error"));
+    m_torqueDock->setWindowTitle(tr("Handle torque"));
+    m_messageDock->setWindowTitle(tr("Messages"));
+    m_pressureChart->setTexts(tr("kPa"), {tr("set 1"), tr("set 2"), tr("set 3"), tr("chamber 1"), tr("chamber 2"),
+                                          tr("chamber 3")});
+    m_errorChart->setTexts(tr("mm"), {tr("tip error")});
+    m_torqueChart->setTexts(tr("N·mm"), {tr("torque"), tr("preload"), tr("expected peak")});
+    m_messages->retranslate();
+    if (m_viewUnavailable)
+        m_viewUnavailable->setText(tr("3D view unavailable"));
+    if (m_replayBanner) {
+        m_replayBanner->setText(
+            tr("REPLAY — %1 · a recorded session: nothing here moves the robot").arg(m_replaySessionName));
+        m_replayToolBar->setWindowTitle(tr("Replay"));
+    }
+
+    updatePathText();
+    updateClearanceText();
+    updateJogStepText();
+    updateModeIndicator();
+    setBenchDescription(m_benchName);
+    setLoopRateHz(m_loopRateHz);
+    setDevices(m_deviceStates);
+    updateSampleTexts();
+}
+
+void MainWindow::buildDocks()
+{
+    auto dock = [this](const char *name, QWidget *content, Qt::DockWidgetArea area) {
+        auto *d = new QDockWidget(this);
+        d->setObjectName(QLatin1String(name));
+        d->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable);
+        d->setWidget(content);
+        addDockWidget(area, d);
+        return d;
+    };
+
+    // Procedure: the path, the current step, the next action, the targets.
+    auto *procedure = new FittingPanel(this);
+    auto *grid = new QGridLayout(procedure);
+    auto caption = [this, procedure](const char *source) {
+        auto *label = new QLabel(procedure);
+        label->setProperty("role", QStringLiteral("caption"));
+        m_captions.emplace_back(label, source);
+        return label;
+    };
+    m_pathLabel = valueLabel(procedure);
+    m_pathLabel->setObjectName(QStringLiteral("pathSummary"));
+    m_progress = new QProgressBar(procedure);
+    m_progress->setObjectName(QStringLiteral("goalProgress"));
+    m_progress->setFormat(QStringLiteral("%v / %m"));
+    m_stepLabel = valueLabel(procedure);
+    m_stepLabel->setObjectName(QStringLiteral("stepLabel"));
+    m_nextLabel = valueLabel(procedure);
+    m_nextLabel->setObjectName(QStringLiteral("nextLabel"));
+    m_tipLabel = valueLabel(procedure);
+    m_tipLabel->setObjectName(QStringLiteral("tipLabel"));
+    grid->addWidget(caption(QT_TR_NOOP("Path")), 0, 0);
+    grid->addWidget(m_pathLabel, 0, 1);
+    // The path's clearance from the plate's swept volume, in the view's colours, and the
+    // stand-off a trace keeps from it.
+    m_clearanceLabel = valueLabel(procedure);
+    m_clearanceLabel->setObjectName(QStringLiteral("pathClearance"));
+    m_clearanceLabel->setTextFormat(Qt::RichText);
+    m_standOff = new QDoubleSpinBox(procedure);
+    m_standOff->setObjectName(QStringLiteral("standOff"));
+    m_standOff->setRange(0.0, 50.0);
+    m_standOff->setSingleStep(0.5);
+    m_standOff->setDecimals(1);
+    m_standOff->setKeyboardTracking(false); // one request per value, not per digit typed
+    // Typed into, then the keys go back to the window (jogging, E-stop).
+    m_standOff->setFocusPolicy(Qt::ClickFocus);
+    connect(m_standOff, &QDoubleSpinBox::valueChanged, this, [this](double mm) {
+        m_clearanceStale = true;
+        if (m_haveSample)
+            updateClearance(m_lastSample);
+        emit standOffRequested(mm);
+    });
+    connect(m_standOff, &QDoubleSpinBox::editingFinished, this, [this] { setFocus(); });
+    auto *clearanceRow = new QHBoxLayout;
+    clearanceRow->addWidget(m_clearanceLabel, 1);
+    clearanceRow->addWidget(m_standOff);
+    grid->addWidget(caption(QT_TR_NOOP("Clearance")), 1, 0);
+    grid->addLayout(clearanceRow, 1, 1);
+    grid->addWidget(caption(QT_TR_NOOP("Goals")), 2, 0);
+    grid->addWidget(m_progress, 2, 1);
+    grid->addWidget(caption(QT_TR_NOOP("Step")), 3, 0);
+    grid->addWidget(m_stepLabel, 3, 1);
+    grid->addWidget(caption(QT_TR_NOOP("Next")), 4, 0);
+    grid->addWidget(m_nextLabel, 4, 1);
+    grid->addWidget(caption(QT_TR_NOOP("Tip")), 5, 0);
+    grid->addWidget(m_tipLabel, 5, 1);
+    auto *targets = new QHBoxLayout;
+    for (int i = 0; i < 3; ++i) {
+        auto *b = new QPushButton(icon("target"), QString(), procedure);
+        b->setObjectName(QStringLiteral("goToTarget%1").arg(i + 1));
+        b->setFocusPolicy(Qt::NoFocus);
+        connect(b, &QPushButton::clicked, this, [this, i] {
+            m_ask = Ask::Target;
+            m_askTarget = i;
+            emit goToTargetRequested(i);
+        });
+        targets->addWidget(b);
+        m_targetButtons.push_back(b);
+    }
+    grid->addWidget(caption(QT_TR_NOOP("Go to")), 6, 0);
+    grid->addLayout(targets, 6, 1);
+
+    // The anchor procedure: where it is, the one next step it allows, Abort.
+    m_anchorLabel = valueLabel(procedure);
+    m_anchorLabel->setObjectName(QStringLiteral("anchorStep"));
+    m_contactLabel = valueLabel(procedure);
+    m_contactLabel->setObjectName(QStringLiteral("contactState"));
+    m_procedureNext = new QPushButton(procedure);
+    m_procedureNext->setObjectName(QStringLiteral("procedureNext"));
+    m_procedureNext->setFocusPolicy(Qt::NoFocus);
+    connect(m_procedureNext, &QPushButton::clicked, this, [this] {
+        m_ask = Ask::None; // the procedure's own refusals are not asked about
+        emit procedureRequested(m_nextProcedureStep);
+    });
+    m_procedureAbort = new QPushButton(procedure);
+    m_procedureAbort->setObjectName(QStringLiteral("procedureAbort"));
+    m_procedureAbort->setFocusPolicy(Qt::NoFocus);
+    connect(m_procedureAbort, &QPushButton::clicked, this, &MainWindow::procedureAbortRequested);
+    m_turnHandle = new QPushButton(procedure);
+    m_turnHandle->setObjectName(QStringLiteral("turnHandle"));
+    m_turnHandle->setCheckable(true);
+    m_turnHandle->setFocusPolicy(Qt::NoFocus);
+    connect(m_turnHandle, &QPushButton::toggled, this, [this](bool on) { emit handleTurnRequested(on); });
+    auto *actions = new QHBoxLayout;
+    actions->addWidget(m_procedureNext, 2);
+    actions->addWidget(m_turnHandle, 2);
+    actions->addWidget(m_procedureAbort, 1);
+    grid->addWidget(caption(QT_TR_NOOP("Anchor")), 7, 0);
+    grid->addWidget(m_anchorLabel, 7, 1);
+    grid->addWidget(caption(QT_TR_NOOP("Contact")), 8, 0);
+    grid->addWidget(m_contactLabel, 8, 1);
+    grid->addLayout(actions, 9, 1);
+    grid->setRowStretch(10, 1);
+    // No fixed minimum width: the layout's keeps every button's text whole (a fixed 330 px
+    // let the dock squeeze "Check bench" and its German "Aufbau prüfen" to a clipped middle).
+    m_procedureDock = dock("procedureDock", procedure, Qt::RightDockWidgetArea);
+
+    m_devices = new QTableWidget(0, 3, this);
+    m_devices->setObjectName(QStringLiteral("devicesTable"));
+    m_devices->horizontalHeader()->setStretchLastSection(true);
+    m_devices->verticalHeader()->hide();
+    m_devices->setEditTriggers(QAbstractItemView::NoEditTriggers);
+    m_devices->setFocusPolicy(Qt::NoFocus);
+    m_devicesDock = dock("devicesDock", m_devices, Qt::RightDockWidgetArea);
+
+    // The series' names and units come from retranslate().
+    // The report's figures' colours (ui/figures/figurestyle.h): each chamber keeps its colour.
+    // The set points dashed in each chamber's colour, unnamed in the legend (the dock's title
+    // says what dashed is): six names did not fit the dock at 1280 px ("cham…").
+    m_pressureChart = new StripChart({{style::chamberColour(0), true, false},
+                                      {style::chamberColour(1), true, false},
+                                      {style::chamberColour(2), true, false},
+                                      {style::chamberColour(0), false},
+                                      {style::chamberColour(1), false},
+                                      {style::chamberColour(2), false}},
+                                     0.0, 100.0, 15.0, this);
+    m_pressureChart->setObjectName(QStringLiteral("pressureChart"));
+    m_errorChart = new StripChart({{style::kError, false}}, 0.0, 2.0, 15.0, this);
+    m_errorChart->setObjectName(QStringLiteral("errorChart"));
+    m_torqueChart = new StripChart({{style::kTorque, false},
+                                    {style::kGrey, true},
+                                    {style::kContact, true}},
+                                   0.0, 5.0, 15.0, this);
+    m_torqueChart->setObjectName(QStringLiteral("torqueChart"));
+    m_pressureDock = dock("pressureDock", m_pressureChart, Qt::BottomDockWidgetArea);
+    m_errorDock = dock("errorDock", m_errorChart, Qt::BottomDockWidgetArea);
+    m_torqueDock = dock("torqueDock", m_torqueChart, Qt::BottomDockWidgetArea);
+    splitDockWidget(m_pressureDock, m_errorDock, Qt::Horizontal);
+
+    m_messages = new MessageLogModel(this);
+    m_messageView = new QTableView(this);
+    m_messageView->setObjectName(QStringLiteral("messageLog"));
+    m_messageView->setModel(m_messages);
+    m_messageView->horizontalHeader()->setStretchLastSection(true);
+    m_messageView->verticalHeader()->hide();
+    m_messageView->setFocusPolicy(Qt::NoFocus);
+    m_messageView->setSelectionBehavior(QAbstractItemView::SelectRows);
+    m_messageDock = dock("messageDock", m_messageView, Qt::BottomDockWidgetArea);
+    splitDockWidget(m_errorDock, m_messageDock, Qt::Horizontal);
+    // Tip error and torque share a place: the torque comes forward while the handle works.
+    tabifyDockWidget(m_errorDock, m_torqueDock);
+    m_errorDock->raise();
+}
+
+void MainWindow::setBenchDescription(const QString &text)
+{
+    m_benchName = text;
+    m_bench->setText(m_replay && !text.isEmpty() ? tr("%1 (recorded)").arg(text) : text);
+}
+
+void MainWindow::setAnatomyMesh(const std::vector<Eigen::Vector3d> &verticesMm,
+                                const std::vector<std::uint32_t> &triangles)
+{
+    if (SceneController *scene = m_sceneView->scene()) {
+        scene->setAnatomyMesh(verticesMm, triangles);
+        m_sceneView->frameScene();
+        m_anatomyFullDetail->setEnabled(scene->hasAnatomy() && !m_replay);
+    }
+}
+
+void MainWindow::setPath(const std::vector<Eigen::Vector3d> &pathMm, const std::vector<Eigen::Vector3d> &landmarksMm,
+                         double curveLengthMm)
+{
+    m_pathPoints = pathMm.size();
+    m_pathMm = pathMm;
+    m_clearance.assign(pathMm.size(), ClearanceClass::Clear);
+    m_clearanceShiftMm.setZero();
+    m_clearanceStale = true;
+    m_landmarkCount = landmarksMm.size();
+    if (std::isfinite(curveLengthMm)) {
+        m_pathLengthMm = curveLengthMm;
+    } else {
+        // Through points equally spaced on a smooth curve, the spline is that curve to far
+        // below the 0.1 mm shown; the polygon cuts every bend short.
+        const auto spline = ClosedSpline::fit(pathMm);
+        m_pathLengthMm = spline ? spline.value().lengthMm() : closedPathSpacing(pathMm).perimeterMm;
+    }
+    updatePathText();
+    m_progress->setRange(0, int(pathMm.size()));
+    m_progress->setValue(0);
+    updateActions();
+    if (SceneController *scene = m_sceneView->scene()) {
+        scene->setPath(pathMm, landmarksMm);
+        m_sceneView->frameScene();
+    }
+    if (m_haveSample)
+        updateClearance(m_lastSample);
+    else
+        updateClearanceText();
+}
+
+void MainWindow::updateClearance(const LoopSample &s)
+{
+    // Where the path is traced: while a trace is under way, where the loop moved it; before
+    // one, where Start would move it at the stand-off set here.
+    Eigen::Vector3d shift = Eigen::Vector3d::Zero();
+    const bool tracing = (s.mode == LoopMode::Auto && s.target < 0) || s.mode == LoopMode::Hold;
+    if (tracing || m_replay)
+        shift = s.pathShiftMm;
+    else if (s.tissue.valid && m_standOff->value() > 0.0 && !m_pathMm.empty())
+        shift = s.tissue.normal * standOffShiftMm(s.tissue, m_pathMm, m_standOff->value());
+    const bool plateChanged = s.plateValid != m_plateTracked;
+    m_plateTracked = s.plateValid;
+    if (!m_clearanceStale && s.tissueMarginMm == m_clearanceMarginMm && (shift - m_clearanceShiftMm).norm() < 0.01
+        && !sweptSurfaceMoved(s.tissue, m_clearanceTissue, 0.05)) {
+        if (plateChanged)
+            updateClearanceText();
+        return;
+    }
+    m_clearanceStale = false;
+    m_clearanceTissue = s.tissue;
+    m_clearanceMarginMm = s.tissueMarginMm;
+    m_clearanceShiftMm = shift;
+    m_clearance = ui::pathClearanceClasses(s.tissue, m_pathMm, shift, s.tissueMarginMm);
+    m_minClearanceMm = std::numeric_limits<double>::infinity();
+    if (s.tissue.valid)
+        for (const auto &p : m_pathMm)
+            m_minClearanceMm = std::min(m_minClearanceMm, clearanceMm(s.tissue, p + shift));
+    updateClearanceText();
+}
+
+void MainWindow::updateClearanceText()
+{
+    if (!m_clearanceLabel)
+        return;
+    QString text;
+    QString tooltip;
+    bool warn = false;
+    if (m_pathPoints == 0) {
+        text = tr("no path");
+    } else if (!m_clearanceTissue.valid) {
+        text = m_plateTracked ? tr("watching the plate…") : tr("unchecked: no plate");
+        warn = !m_plateTracked;
+    } else {
+        std::array<int, 3> counts{};
+        for (ClearanceClass c : m_clearance)
+            ++counts[c == ClearanceClass::Clear ? 0 : c == ClearanceClass::WithinMargin ? 1 : 2];
+        // A swatch of the view's colour before each count: the line is the view's legend.
+        auto swatch = [](ClearanceClass c, const QString &what) {
+            return QStringLiteral("<span style=\"color:%1\">■</span>&nbsp;%2").arg(clearanceColor(c).name(),
+                                                                                  what.toHtmlEscaped());
+        };
+        const QString clear = counts[1] == 0 && counts[2] == 0
+                                  ? tr("clear by %L1 mm").arg(shown(m_minClearanceMm, 1), 0, 'f', 1)
+                                  : tr("%L1 clear").arg(counts[0]);
+        const QString near = tr("%L1 within %L2 mm").arg(counts[1]).arg(m_clearanceMarginMm, 0, 'f', 1);
+        const QString inside = tr("%L1 inside").arg(counts[2]);
+        // One short line beside the stand-off (the worst there is), every class in the tooltip.
+        text = counts[2] > 0   ? swatch(ClearanceClass::Inside, inside)
+               : counts[1] > 0 ? swatch(ClearanceClass::WithinMargin, near)
+                               : swatch(ClearanceClass::Clear, clear);
+        tooltip = swatch(ClearanceClass::Clear, clear) + QStringLiteral("<br>")
+                  + swatch(ClearanceClass::WithinMargin, near) + QStringLiteral("<br>")
+                  + swatch(ClearanceClass::Inside, inside);
+        warn = counts[1] > 0 || counts[2] > 0;
+    }
+    m_clearanceLabel->setText(text);
+    m_clearanceLabel->setToolTip(tooltip);
+    const QString severity = warn ? QStringLiteral("warning") : QString();
+    if (m_clearanceLabel->property("severity").toString() != severity) {
+        m_clearanceLabel->setProperty("severity", severity);
+        m_clearanceLabel->style()->unpolish(m_clearanceLabel);
+        m_clearanceLabel->style()->polish(m_clearanceLabel);
+    }
+}
+
+QMessageBox *MainWindow::clearanceConfirmation() const
+{
+    return m_clearanceBox.data();
+}
+
+void MainWindow::askToAllowContact(const LoopMessage &refusal)
+{
+    if (m_replay || m_ask == Ask::None)
+        return; // not the answer to a request made here
+    const Ask ask = m_ask;
+    const int target = m_askTarget;
+    m_ask = Ask::None;
+    if (m_clearanceBox)
+        m_clearanceBox->close();
+    const bool trace = ask == Ask::Trace;
+    auto *box = new QMessageBox(QMessageBox::Warning, tr("Too close to the tissue"),
+                                trace ? tr("Tracing was refused: the path comes too close to the plate's swept volume. "
+                                           "Trace anyway, allowing contact?")
+                                      : tr("Going to target %1 was refused: it is too close to the plate's swept "
+                                           "volume. Go anyway, allowing contact?")
+                                            .arg(target + 1),
+                                QMessageBox::Yes | QMessageBox::Cancel, this);
+    box->setObjectName(QStringLiteral("clearanceConfirmation"));
+    box->setInformativeText(QString::fromStdString(refusal.text));
+    box->button(QMessageBox::Yes)->setText(trace ? tr("Trace anyway") : tr("Go anyway"));
+    box->setDefaultButton(QMessageBox::Cancel);
+    box->setEscapeButton(QMessageBox::Cancel);
+    box->setAttribute(Qt::WA_DeleteOnClose);
+    // Not modal: the E-stop, the view and the messages stay live behind it.
+    box->setWindowModality(Qt::NonModal);
+    connect(box, &QMessageBox::buttonClicked, this, [this, box, trace, target](QAbstractButton *button) {
+        if (box->standardButton(button) != QMessageBox::Yes)
+            return;
+        if (trace)
+            emit startTraceAllowingContactRequested();
+        else
+            emit goToTargetAllowingContactRequested(target);
+    });
+    // A message box takes Esc for its escape button before the application's shortcut sees
+    // it: in front of the console, Esc must still be the E-stop.
+    box->installEventFilter(this);
+    m_clearanceBox = box;
+    box->show();
+}
+
+bool MainWindow::eventFilter(QObject *watched, QEvent *event)
+{
+    if (watched == m_clearanceBox.data()
+        && (event->type() == QEvent::ShortcutOverride || event->type() == QEvent::KeyPress)
+        && static_cast<QKeyEvent *>(event)->key() == Qt::Key_Escape) {
+        if (event->type() == QEvent::KeyPress && !m_replay)
+            emit emergencyStopRequested();
+        event->accept();
+        return true;
+    }
+    return QMainWindow::eventFilter(watched, event);
+}
+
+void MainWindow::updatePathText()
+{
+    if (m_pathPoints == 0) {
+        m_pathLabel->setText(tr("no path"));
+        return;
+    }
+    m_pathLabel->setText(tr("%L1 landmarks, %L2 points, %L3 mm")
+                             .arg(m_landmarkCount)
+                             .arg(m_pathPoints)
+                             .arg(m_pathLengthMm, 0, 'f', 1));
+}
+
+void MainWindow::updateJogStepText()
+{
+    m_jogStepLabel->setText(tr("step %L1 mm").arg(jogStepMm(), 0, 'f', 2));
+}
+
+QString MainWindow::modeText(LoopMode mode)
+{
+    switch (mode) {
+    case LoopMode::Idle: return tr("IDLE");
+    case LoopMode::Auto: return tr("AUTO");
+    case LoopMode::Manual: return tr("MANUAL");
+    case LoopMode::Hold: return tr("HOLD");
+    case LoopMode::SafeHold: return tr("SAFE HOLD");
+    case LoopMode::EStop: return tr("E-STOP");
+    }
+    return {};
+}
+
+QString MainWindow::procedureText(ProcedureState state)
+{
+    using S = ProcedureState;
+    switch (state) {
+    case S::Idle: return tr("Idle", "anchor procedure state");
+    case S::Ready: return tr("Ready", "anchor procedure state");
+    case S::Planned: return tr("Planned", "anchor procedure state");
+    case S::Load: return tr("Load", "anchor procedure state");
+    case S::Navigate: return tr("Navigate", "anchor procedure state");
+    case S::Contact: return tr("Contact", "anchor procedure state");
+    case S::Implant: return tr("Implant", "anchor procedure state");
+    case S::Verify: return tr("Verify", "anchor procedure state");
+    case S::Done: return tr("Done", "anchor procedure state");
+    case S::SafeHold: return tr("Safe hold", "anchor procedure state");
+    }
+    return {};
+}
+
+QString MainWindow::deviceStateText(const std::string &state)
+{
+    if (state == "disconnected")
+        return tr("disconnected");
+    if (state == "connected")
+        return tr("connected");
+    if (state == "streaming")
+        return tr("streaming");
+    if (state == "fault")
+        return tr("fault");
+    return QString::fromStdString(state);
+}
+
+void MainWindow::updateProcedure(const LoopSample &s)
+{
+    using S = ProcedureState;
+    const bool entered = s.procedureState != m_procedureState;
+    m_procedureState = s.procedureState;
+    if (entered)
+        updateActions();
+    const int anchor = s.anchor + 1;
+    const bool allIn = int(s.anchorsMm.size()) >= s.anchorsPlanned;
+    QString next;
+    bool enabled = true;
+    switch (s.procedureState) {
+    case S::Idle: m_nextProcedureStep = S::Ready; next = tr("Check bench"); break;
+    case S::Ready: m_nextProcedureStep = S::Planned; next = tr("Plan anchors"); break;
+    case S::Planned: m_nextProcedureStep = S::Load; next = tr("Load anchor 1"); break;
+    case S::Load:
+        m_nextProcedureStep = S::Navigate;
+        next = tr("Navigate");
+        enabled = s.preloadReached;
+        break;
+    case S::Navigate: m_nextProcedureStep = S::Contact; next = tr("Navigating…"); enabled = false; break;
+    case S::Contact:
+        m_nextProcedureStep = S::Implant;
+        next = tr("Implant");
+        enabled = s.inContact;
+        break;
+    case S::Implant: m_nextProcedureStep = S::Verify; next = tr("Turn the handle…"); enabled = false; break;
+    case S::Verify:
+        m_nextProcedureStep = allIn ? S::Done : S::Load;
+        next = allIn ? tr("Finish") : tr("Load anchor %1").arg(anchor + 1);
+        break;
+    case S::Done: m_nextProcedureStep = S::Planned; next = tr("New run"); break;
+    case S::SafeHold: m_nextProcedureStep = S::Ready; next = tr("Check bench"); break;
+    }
+    m_procedureNext->setText(next);
+    m_procedureNext->setEnabled(enabled);
+    m_procedureAbort->setEnabled(s.procedureState != S::Idle && s.procedureState != S::SafeHold
+                                 && s.procedureState != S::Done);
+    const bool handleStep = s.procedureState == S::Load || s.procedureState == S::Implant;
+    m_turnHandle->setEnabled(handleStep);
+    if (m_turnHandle->isChecked() != s.handleTurning) {
+        const QSignalBlocker blocker(m_turnHandle);
+        m_turnHandle->setChecked(s.handleTurning);
+    }
+
+    QString where = procedureText(s.procedureState);
+    if (s.anchor >= 0 && s.procedureState != S::Done)
+        where = tr("%1 of %2 → target %3 · %4").arg(anchor).arg(s.anchorsPlanned).arg(s.anchorTarget + 1).arg(where);
+    else if (s.procedureState == S::Done)
+        where = tr("Done · anchors implanted: %1").arg(s.anchorsMm.size());
+    if (s.procedureState == S::Load)
+        where += s.preloadReached ? tr(" · preload reached") : tr(" · %L1 N·mm").arg(s.torqueNmm, 0, 'f', 2);
+    m_anchorLabel->setText(where);
+    m_contactLabel->setText(!s.plateValid ? tr("plate not tracked")
+                            : s.inContact ? tr("in contact · about %L1 N").arg(s.contactForceEstimateN, 0, 'f', 2)
+                                          : tr("%L1 mm clear").arg(s.plateGapMm, 0, 'f', 1));
+    m_contactLabel->setProperty("severity", s.inContact ? QStringLiteral("ok") : QString());
+
+    // The torque plot while the handle matters, and a clear event when an anchor is in.
+    if (entered && handleStep && m_torqueDock)
+        m_torqueDock->raise();
+    if (s.anchorsMm.size() > m_anchorsShown) {
+        m_implantedBanner->setText(tr("ANCHOR %1 IMPLANTED").arg(s.anchorsMm.size()));
+        m_implantedBanner->show();
+        m_implantedBanner->raise();
+        QTimer::singleShot(4000, m_implantedBanner, &QWidget::hide);
+    }
+    m_anchorsShown = s.anchorsMm.size();
+}
+
+void MainWindow::showSample(const LoopSample &s, const RobotView &robot)
+{
+    const bool changed = s.mode != m_mode || s.expertChambers != m_expertOn || s.target != m_target;
+    m_mode = s.mode;
+    m_expertOn = s.expertChambers;
+    m_target = s.target;
+    if (changed) {
+        if (m_mode != LoopMode::Manual)
+            stopJogging();
+        if (m_mode == LoopMode::Auto)
+            m_ask = Ask::None; // the request went
+        if ((m_mode == LoopMode::EStop || m_mode == LoopMode::SafeHold) && m_clearanceBox)
+            m_clearanceBox->close(); // whatever it asked is moot now
+        updateModeIndicator();
+        updateActions();
+    }
+    m_toolAxis = robot.shape.toolTip.rotation.col(2);
+
+    const double t = seconds(s.time);
+    m_pressureChart->addSample(t, {s.setpointKPa(0), s.setpointKPa(1), s.setpointKPa(2), s.measuredKPa(0),
+                                   s.measuredKPa(1), s.measuredKPa(2)});
+    if (s.haveGoal)
+        m_errorChart->addSample(t, {s.errorMm});
+    m_torqueChart->addSample(t, {s.torqueNmm, m_procedureState == ProcedureState::Load ? s.preloadNmm : std::nan(""),
+                                 m_procedureState == ProcedureState::Implant ? s.expectedPeakNmm : std::nan("")});
+    m_lastSample = s;
+    m_haveSample = true;
+    updateClearance(s);
+    updateSampleTexts(); // the procedure panel with it
+    m_progress->setValue(int(std::min(s.goalIndex, s.goalCount)));
+    for (std::size_t i = 0; i < m_targetButtons.size(); ++i)
+        m_targetButtons[i]->setEnabled(i < s.projectedTargetsMm.size() && s.procedureState != ProcedureState::Implant
+                                       && (m_mode == LoopMode::Idle || m_mode == LoopMode::Hold
+                                           || m_mode == LoopMode::Manual));
+    lockForReplay();
+
+    if (s.tipValid) {
+        m_trail.push_back(s.tipMm);
+        while (m_trail.size() > kTrailSamples)
+            m_trail.pop_front();
+    }
+    SceneController *scene = m_sceneView->scene();
+    if (scene && s.time - m_lastSceneUpdate >= std::chrono::milliseconds(33)) {
+        m_lastSceneUpdate = s.time; // 30 Hz is what the eye needs; the renderer gets the rest
+        scene->setRobot(robot.shape, s.measuredKPa, robot.maxPressureKPa, robot.balloonsPerStack);
+        scene->setGoal(s.haveGoal, s.goalMm);
+        scene->setMeasuredTip(s.tipValid, s.tipMm);
+        scene->setTrail({m_trail.begin(), m_trail.end()});
+        scene->setPlate(s.plateValid, s.plateToBase, s.targetsMm, s.projectedTargetsMm, s.target);
+        scene->setSweptVolume(s.tissue);
+        scene->setPathClearance(m_clearance, m_clearanceShiftMm);
+        if (scene->anchorCount() != int(s.anchorsMm.size()) || !s.anchorsMm.empty())
+            scene->setAnchors(s.anchorsMm);
+        if (s.plateValid && !m_framedPlate) {
+            m_framedPlate = true; // the plate came into the bounds: frame everything once more
+            m_sceneView->frameScene();
+        }
+    }
+    const Eigen::Vector3d tip = robot.shape.toolTip.positionMm;
+    m_sceneView->setToolPose(QVector3D(float(tip.x()), float(tip.y()), float(tip.z())),
+                             QVector3D(float(m_toolAxis.x()), float(m_toolAxis.y()), float(m_toolAxis.z())));
+
+}
+
+void MainWindow::updateSampleTexts()
+{
+    const LoopSample &s = m_lastSample;
+    updateProcedure(s); // before the first snapshot: the procedure as it starts, idle
+    if (!m_haveSample) {
+        m_trackerRate->setText(tr("tracker — Hz"));
+        m_stepLabel->setText(tr("Ready"));
+        m_nextLabel->setText(tr("Start tracing, or go to a target"));
+        m_tipLabel->setText(tr("no tracker data"));
+        return;
+    }
+    const double t = seconds(s.time);
+    m_sessionTime->setText(QStringLiteral("%1:%2").arg(int(t) / 60, 2, 10, QLatin1Char('0')).arg(int(t) % 60, 2, 10, QLatin1Char('0')));
+    m_trackerRate->setText(tr("tracker %L1 Hz").arg(s.trackerRateHz, 0, 'f', 0));
+    m_fps->setText(m_sceneView->isAvailable() ? tr("%L1 fps").arg(m_sceneView->framesPerSecond()) : QString());
+    m_tipLabel->setText(s.tipValid ? tr("(%L1, %L2, %L3) mm, error %L4 mm")
+                                         .arg(shown(s.tipMm.x(), 1), 0, 'f', 1)
+                                         .arg(shown(s.tipMm.y(), 1), 0, 'f', 1)
+                                         .arg(shown(s.tipMm.z(), 1), 0, 'f', 1)
+                                         .arg(s.errorMm, 0, 'f', 2)
+                                   : tr("no tracker data"));
+    switch (m_mode) {
+    case LoopMode::Idle:
+        m_stepLabel->setText(tr("Ready"));
+        m_nextLabel->setText(tr("Start tracing, or go to a target"));
+        break;
+    case LoopMode::Auto:
+        if (s.target >= 0) {
+            m_stepLabel->setText(tr("Closing on target %1").arg(s.target + 1));
+            m_nextLabel->setText(tr("Manual contact follows on arrival"));
+        } else {
+            m_stepLabel->setText(tr("Tracing goal %1 of %2").arg(s.goalIndex + 1).arg(s.goalCount));
+            m_nextLabel->setText(tr("Pause (Space) to stop"));
+        }
+        break;
+    case LoopMode::Manual:
+        m_stepLabel->setText(s.expertChambers ? tr("Expert: single chambers") : tr("Manual contact"));
+        m_nextLabel->setText(s.expertChambers ? tr("Q/A, W/S, E/D drive chambers 1, 2, 3")
+                                              : tr("Jog: arrows, Page Up/Down"));
+        break;
+    case LoopMode::Hold:
+        m_stepLabel->setText(tr("Holding"));
+        m_nextLabel->setText(tr("Resume (F6) when it is safe"));
+        break;
+    case LoopMode::SafeHold:
+        m_stepLabel->setText(tr("Safe hold"));
+        m_nextLabel->setText(tr("See the messages, fix the cause, then Reset"));
+        break;
+    case LoopMode::EStop:
+        m_stepLabel->setText(tr("E-STOP"));
+        m_nextLabel->setText(tr("Make the bench safe, then Reset E-stop"));
+        break;
+    }
+}
+
+void MainWindow::appendMessage(const LoopMessage &message)
+{
+    // The log only: a status-bar message would cover the mode indicator.
+    m_messages->append(message);
+    m_messageView->scrollToBottom();
+    if (message.cause == "clearance")
+        askToAllowContact(message);
+    else if (message.cause == "refused" || message.cause == "trace-start" || message.cause == "contact-allowed")
+        m_ask = Ask::None; // answered otherwise
+}
+
+void MainWindow::setDevices(const std::vector<DeviceStatus> &devices)
+{
+    if (&devices != &m_deviceStates)
+        m_deviceStates = devices;
+    m_devices->setRowCount(int(devices.size()));
+    for (int r = 0; r < int(devices.size()); ++r) {
+        const DeviceStatus &d = devices[std::size_t(r)];
+        const QString texts[3] = {QString::fromStdString(d.name), deviceStateText(d.state),
+                                  QString::fromStdString(d.detail)};
+        for (int c = 0; c < 3; ++c) {
+            auto *item = m_devices->item(r, c);
+            if (!item) {
+                item = new QTableWidgetItem;
+                m_devices->setItem(r, c, item);
+            }
+            item->setText(texts[c]);
+            if (c == 1)
+                item->setForeground(d.state == "streaming" ? QColor(0x3c, 0xcf, 0x6e) : QColor(0xff, 0x6b, 0x6b));
+        }
+    }
+    m_devices->resizeColumnsToContents();
+}
+
+void MainWindow::setLoopRateHz(double hz)
+{
+    m_loopRateHz = hz;
+    m_loopRate->setText(hz < 0.0 ? tr("loop — Hz") : tr("loop %L1 Hz").arg(hz, 0, 'f', 0));
+}
+
+void MainWindow::updateModeIndicator()
+{
+    QString text = modeText(m_mode);
+    if (m_mode == LoopMode::Manual && m_expertOn)
+        text += tr(" · EXPERT");
+    m_modeIndicator->setText(text);
+    m_modeIndicator->setStyleSheet(modeColor(m_mode));
+    const bool manual = m_mode == LoopMode::Manual;
+    m_manualBanner->setVisible(manual);
+    m_manualBanner->setText(m_expertOn ? tr("MANUAL · EXPERT — Q/A W/S E/D: chambers 1–3 · Esc: E-STOP")
+                                       : tr("MANUAL CONTACT — arrows: across the tool · PgUp/PgDn: along it · "
+                                            "+/−: step · Esc: E-STOP"));
+    m_estopBanner->setVisible(m_mode == LoopMode::EStop);
+}
+
+void MainWindow::setExportReportEnabled(bool enabled)
+{
+    m_exportReport->setEnabled(enabled);
+}
+
+void MainWindow::setReplayMode(QWidget *bar, const QString &session)
+{
+    m_replay = true;
+    m_replaySessionName = session;
+    m_replayBanner = new QLabel(this);
+    m_replayBanner->setObjectName(QStringLiteral("replayBanner"));
+    m_replayBanner->setAlignment(Qt::AlignCenter);
+    m_replayBanner->setWordWrap(true);
+    if (auto *column = qobject_cast<QVBoxLayout *>(m_sceneView->parentWidget()->layout()->itemAt(0)->layout()))
+        column->insertWidget(0, m_replayBanner);
+    auto *transport = new QToolBar(this);
+    m_replayToolBar = transport;
+    transport->setObjectName(QStringLiteral("replayToolBar"));
+    transport->setMovable(false);
+    transport->addWidget(bar);
+    addToolBar(Qt::BottomToolBarArea, transport);
+    // The live console's Esc must still reach its E-stop: this window gives up its own.
+    m_escape->setEnabled(false);
+    m_estopButton->hide();
+    m_resetButton->hide();
+    m_controlMenu->setEnabled(false);
+    m_importLandmarks->setEnabled(false);
+    m_calibrateMenu->setEnabled(false); // a recording moves no robot
+    retranslate();
+    lockForReplay();
+}
+
+void MainWindow::lockForReplay()
+{
+    if (!m_replay)
+        return;
+    for (QAction *a : {m_start, m_pause, m_resume, m_manual, m_expert, m_vent, m_importLandmarks,
+                       m_calibrateActuator, m_calibrateTracker})
+        a->setEnabled(false);
+    for (QPushButton *b : {m_procedureNext, m_procedureAbort, m_turnHandle})
+        b->setEnabled(false);
+    for (QPushButton *b : m_targetButtons)
+        b->setEnabled(false);
+    m_standOff->setEnabled(false);
+}
+
+void MainWindow::timeJumped()
+{
+    m_messages->clear();
+    m_trail.clear();
+    m_lastSceneUpdate = Timestamp::min() / 2;
+}
+
+void MainWindow::updateActions()
+{
+    const bool idleLike = m_mode == LoopMode::Idle || m_mode == LoopMode::Hold || m_mode == LoopMode::Manual;
+    const bool engaged = m_procedureState == ProcedureState::Implant; // an anchor is being driven
+    m_start->setEnabled(idleLike && m_pathPoints > 0 && !engaged);
+    m_pause->setEnabled(m_mode == LoopMode::Auto);
+    m_resume->setEnabled(m_mode == LoopMode::Hold);
+    m_manual->setEnabled(m_mode == LoopMode::Idle || m_mode == LoopMode::Hold || m_mode == LoopMode::Auto
+                         || m_mode == LoopMode::Manual);
+    m_manual->setChecked(m_mode == LoopMode::Manual);
+    m_expert->setEnabled(m_mode == LoopMode::Manual && !engaged);
+    m_expert->setChecked(m_mode == LoopMode::Manual && m_expertOn);
+    m_resetButton->setEnabled(m_mode == LoopMode::EStop || m_mode == LoopMode::SafeHold);
+    // A new path only while nothing follows the old one.
+    m_importLandmarks->setEnabled(m_mode != LoopMode::Auto && m_mode != LoopMode::Manual);
+    m_vent->setEnabled((m_mode == LoopMode::Idle || m_mode == LoopMode::Hold) && !engaged);
+    // The stand-off applies at Start: not while a trace, a target or the keyboard moves the tip.
+    m_standOff->setEnabled(m_mode == LoopMode::Idle || m_mode == LoopMode::Hold);
+    lockForReplay();
+}
+
+Eigen::Vector3d MainWindow::jogForKey(int key) const
+{
+    // Sideways is across the tool: the view's right and up with their part along the
+    // tool taken out, so that arrows never push the tip into or out of the tissue.
+    const CameraRig &rig = m_sceneView->rig();
+    const Eigen::Vector3d axis = m_toolAxis.normalized();
+    auto across = [&](const QVector3D &v) {
+        Eigen::Vector3d d = toEigen(v);
+        d -= d.dot(axis) * axis;
+        return d.norm() > 1e-6 ? Eigen::Vector3d(d.normalized()) : Eigen::Vector3d::Zero();
+    };
+    Eigen::Vector3d right = across(rig.viewRight());
+    Eigen::Vector3d up = across(rig.viewUp());
+    if (up.isZero())
+        up = axis.cross(right).normalized(); // looking straight across the tool
+    const double step = jogStepMm();
+    switch (key) {
+    case Qt::Key_Right: return step * right;
+    case Qt::Key_Left: return -step * right;
+    case Qt::Key_Up: return step * up;
+    case Qt::Key_Down: return -step * up;
+    case Qt::Key_PageUp: return step * axis;
+    case Qt::Key_PageDown: return -step * axis;
+    default: return Eigen::Vector3d::Zero();
+    }
+}
+
+void MainWindow::keyPressEvent(QKeyEvent *event)
+{
+    const int key = event->key();
+    if (key == Qt::Key_Plus || key == Qt::Key_Equal || key == Qt::Key_Minus) {
+        const int n = int(std::size(kJogStepsMm));
+        m_jogStep = std::clamp(m_jogStep + (key == Qt::Key_Minus ? -1 : 1), 0, n - 1);
+        updateJogStepText();
+        return;
+    }
+    if (m_mode != LoopMode::Manual || m_replay) {
+        QMainWindow::keyPressEvent(event);
+        return;
+    }
+    if (m_expertOn) {
+        static const std::pair<int, std::pair<int, double>> chambers[] = {
+            {Qt::Key_Q, {0, 1.0}}, {Qt::Key_A, {0, -1.0}}, {Qt::Key_W, {1, 1.0}},
+            {Qt::Key_S, {1, -1.0}}, {Qt::Key_E, {2, 1.0}}, {Qt::Key_D, {2, -1.0}}};
+        for (const auto &[k, step] : chambers) {
+            if (key == k) {
+                emit chamberStepRequested(step.first, step.second * kChamberStepKPa);
+                return;
+            }
+        }
+    }
+    const Eigen::Vector3d jog = m_expertOn ? Eigen::Vector3d::Zero() : jogForKey(key);
+    if (!jog.isZero()) {
+        m_jogging = true;
+        emit jogRequested(jog);
+        return;
+    }
+    QMainWindow::keyPressEvent(event);
+}
+
+void MainWindow::keyReleaseEvent(QKeyEvent *event)
+{
+    // Auto-repeat sends release and press pairs while a key is held: only the real
+    // release stops the motion.
+    if (!event->isAutoRepeat() && m_jogging && !jogForKey(event->key()).isZero())
+        stopJogging();
+    QMainWindow::keyReleaseEvent(event);
+}
+
+void MainWindow::showEvent(QShowEvent *event)
+{
+    QMainWindow::showEvent(event);
+    if (!m_docksSized) {
+        // Once the window has its size and the panels their texts (sizes asked for before
+        // would fix the docks to empty panels): every device's row in view, the procedure
+        // panel only as tall as it needs.
+        m_docksSized = true;
+        resizeDocks({m_pressureDock, m_errorDock, m_messageDock}, {420, 300, 560}, Qt::Horizontal);
+        resizeDocks({m_procedureDock, m_devicesDock}, {310, 190}, Qt::Vertical);
+        fitProcedureDock();
+    }
+}
+
+void MainWindow::fitProcedureDock()
+{
+    // Wide enough for the procedure's lines and buttons in the language in use; never
+    // narrower than the operator made it.
+    const int width = std::max({440, m_procedureDock->sizeHint().width(), m_docksSized ? m_procedureDock->width() : 0});
+    resizeDocks({m_procedureDock}, {width}, Qt::Horizontal);
+}
+
+void MainWindow::changeEvent(QEvent *event)
+{
+    if (event->type() == QEvent::ActivationChange && !isActiveWindow())
+        stopJogging(); // focus lost: whatever key was held, motion stops
+    if (event->type() == QEvent::LanguageChange) {
+        retranslate();
+        if (m_docksSized) // once the panels have laid out their new texts
+            QTimer::singleShot(0, this, &MainWindow::fitProcedureDock);
+    }
+    QMainWindow::changeEvent(event);
+}
+
+void MainWindow::stopJogging()
+{
+    if (!m_jogging)
+        return;
+    m_jogging = false;
+    emit jogStopped();
+}
+
+} // namespace coil::ui
