@@ -25,6 +25,7 @@
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QFutureWatcher>
+#include <QAbstractButton>
 #include <QMessageBox>
 #include <QMetaObject>
 #include <QtConcurrent/QtConcurrentRun>
@@ -116,9 +117,10 @@ ConsoleController::ConsoleController(const devices::BenchProfile &profile, std::
     connect(&window, &MainWindow::expertRequested, this, [loop](bool on) {
         QMetaObject::invokeMethod(loop, [loop, on] { loop->setExpertChambers(on); }, Qt::QueuedConnection);
     });
-    connect(&window, &MainWindow::jogRequested, this, [loop](const Eigen::Vector3d &delta) {
-        QMetaObject::invokeMethod(loop, [loop, delta] { loop->jog(delta); }, Qt::QueuedConnection);
+    connect(&window, &MainWindow::jogStarted, this, [loop](const Eigen::Vector3d &step) {
+        QMetaObject::invokeMethod(loop, [loop, step] { loop->startJog(step); }, Qt::QueuedConnection);
     });
+    connect(&window, &MainWindow::quitRequested, this, &ConsoleController::onQuitRequested);
     connect(&window, &MainWindow::chamberStepRequested, this, [loop](int chamber, double kPa) {
         QMetaObject::invokeMethod(loop, [loop, chamber, kPa] { loop->stepChamber(chamber, kPa); },
                                   Qt::QueuedConnection);
@@ -183,6 +185,16 @@ ConsoleController::ConsoleController(const devices::BenchProfile &profile, std::
             [this] { onTorqueCapture(m_control.loop()->latestTorqueCapture()); }, Qt::QueuedConnection);
     connect(loop, &ControlLoop::devicesReady, this, [this] { m_window.setDevices(m_control.loop()->latestDevices()); },
             Qt::QueuedConnection);
+    connect(loop, &ControlLoop::stopped, this, [this] {
+        m_loopStopped = true;
+        if (!m_quitting)
+            return;
+        // The messages of the vent (its failure, if any) are in the log; now the window goes.
+        for (const LoopMessage &m : m_control.loop()->takeMessages())
+            m_window.appendMessage(m);
+        m_window.allowClose();
+        m_window.close();
+    }, Qt::QueuedConnection);
     connect(loop, &ControlLoop::startFailed, this, [this](const QString &reason) {
         m_window.appendMessage(LoopMessage{{}, Severity::Error, "start", reason.toStdString()});
     }, Qt::QueuedConnection);
@@ -515,9 +527,56 @@ ui::MeasureDialog *ConsoleController::openMeasureDialog()
     return dialog;
 }
 
+void ConsoleController::onQuitRequested()
+{
+    if (m_quitting)
+        return; // already stopping: the window closes when the loop has
+    if (!m_control.thread()->isRunning() || m_loopStopped) {
+        m_window.allowClose();
+        m_window.close();
+        return;
+    }
+    auto *box = new QMessageBox(QMessageBox::Warning, tr("Quit"),
+                                tr("The bench is live (%1). Quitting stops the robot and vents every chamber "
+                                   "first; the E-STOP stays live until the window closes.")
+                                    .arg(ui::MainWindow::modeName(m_lastSample.mode)),
+                                QMessageBox::Yes | QMessageBox::Cancel, &m_window);
+    box->setObjectName(QStringLiteral("quitConfirmation"));
+    box->button(QMessageBox::Yes)->setText(tr("Stop, vent and quit"));
+    box->setDefaultButton(QMessageBox::Cancel);
+    box->setAttribute(Qt::WA_DeleteOnClose);
+    box->setWindowModality(Qt::NonModal);
+    connect(box, &QMessageBox::buttonClicked, this, [this, box](QAbstractButton *button) {
+        if (box->standardButton(button) != QMessageBox::Yes || m_quitting)
+            return;
+        m_quitting = true;
+        m_window.showQuitting(tr("Quitting: stopping the robot and venting every chamber before the window "
+                                 "closes. Esc or the E-STOP stops the pumps at once."));
+        ControlLoop *loop = m_control.loop();
+        QMetaObject::invokeMethod(loop, &ControlLoop::stopForQuit, Qt::QueuedConnection);
+    });
+    box->show();
+}
+
+QString ConsoleController::calibrationBlockedReason(const LoopSample &sample) const
+{
+    if (m_quitting || m_loopStopped)
+        return tr("the bench is stopping");
+    return QString::fromStdString(
+        calibrationRefusal(sample.mode, sample.procedureState, sample.measuredKPa.maxCoeff()));
+}
+
 void ConsoleController::onSnapshot(const LoopSample &sample)
 {
     m_lastSample = sample;
+    if (!m_calibration.active()) {
+        // A wizard says before Start what would refuse it, not after, over an empty plot.
+        const QString blocked = calibrationBlockedReason(sample);
+        for (ui::CalibrationWizard *wizard : {static_cast<ui::CalibrationWizard *>(m_actuatorWizard.data()),
+                                              static_cast<ui::CalibrationWizard *>(m_trackerWizard.data())})
+            if (wizard)
+                wizard->setStartBlocked(blocked);
+    }
     const ui::RobotView robot = robotFor(sample);
     m_window.showSample(sample, robot);
     m_window.setLoopRateHz(m_control.loop()->timing().rateHz);

@@ -121,6 +121,13 @@ private:
     /// Into the session, at the newest snapshot's time.
     void record(const std::string &kind, const std::string &cause, const std::string &text, std::string data = {});
     void onSnapshot(const LoopSample &sample);
+    /// The window asked to close: with the bench live, ask, then stop and vent with the
+    /// window up and the E-STOP live, and close when the loop has stopped.
+    void onQuitRequested();
+    bool m_quitting = false;
+    bool m_loopStopped = false;
+    /// Why a calibration cannot start now (empty: it can), from the last snapshot.
+    QString calibrationBlockedReason(const LoopSample &sample) const;
     void acceptLandmarks(const QString &path, anatomy::LandmarkSet landmarks, const Eigen::Affine3d &ctToBase);
     void saveRegistration(const Eigen::Affine3d &ctToBase);
     void report(Severity severity, const std::string &cause, const std::string &text);

@@ -68,6 +68,14 @@ enum class ProcedureState {
 
 const char *toString(ProcedureState state);
 
+/// What resume (F6) would go back to: the run and the mode that were paused, or nothing.
+enum class ResumeKind {
+    None,   ///< nothing paused (an E-stop or reset discarded it, or it ended)
+    Trace,  ///< the trace, at the goal it was paused at
+    Target, ///< closing on the projected target it was paused on
+    Manual, ///< manual control, where it was held
+};
+
 /// How one device is doing, for the devices panel.
 struct DeviceStatus {
     std::string role;  ///< "pressure", "tracker", "torque", "stage"
@@ -99,6 +107,12 @@ struct LoopSample {
     long reachedGoal = -1;       ///< the path goal reached in this tick, or −1
     long skippedGoal = -1;       ///< the path goal skipped (timed out) in this tick, or −1
     int target = -1;             ///< the projected target being approached, or −1
+    /// In Hold: what resume() would do now (None also while the procedure forbids it).
+    ResumeKind resumable = ResumeKind::None;
+    int resumeTarget = -1;       ///< the target a ResumeKind::Target goes back to
+    /// A jog key held: the tip moves at jogSpeedMmPerS until it is released.
+    bool jogHeld = false;
+    double jogSpeedMmPerS = 0.0;
     bool plateValid = false;
     Eigen::Isometry3d plateToBase = Eigen::Isometry3d::Identity(); ///< the plate now
     std::vector<Eigen::Vector3d> targetsMm;          ///< anchor targets on the plate, now
@@ -109,6 +123,11 @@ struct LoopSample {
     bool inContact = false;
     /// Contact force sensed through the SBA's compliance (deflection × stiffness), N.
     double contactForceEstimateN = 0.0;
+    /// The one contact decision the panel and Implant share: in contact at some time over
+    /// the last beat (the plate moves), the closest gap and the largest force over it.
+    bool contactHeld = false;
+    double beatMinGapMm = 0.0;
+    double beatPeakForceN = 0.0;
     /// The plate's surface over the motion the tracker has shown (valid once it has been
     /// watched long enough), and the clearance automatic motion keeps from it.
     SweptSurface tissue;

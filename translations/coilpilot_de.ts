@@ -23,6 +23,26 @@
         <source>no device was made</source>
         <translation>es wurde kein Gerät angelegt</translation>
     </message>
+    <message>
+        <source>Quit</source>
+        <translation>Beenden</translation>
+    </message>
+    <message>
+        <source>The bench is live (%1). Quitting stops the robot and vents every chamber first; the E-STOP stays live until the window closes.</source>
+        <translation>Der Prüfstand ist aktiv (%1). Beim Beenden wird zuerst der Roboter gestoppt und jede Kammer entlüftet; der NOT-AUS bleibt aktiv, bis sich das Fenster schließt.</translation>
+    </message>
+    <message>
+        <source>Stop, vent and quit</source>
+        <translation>Stoppen, entlüften, beenden</translation>
+    </message>
+    <message>
+        <source>Quitting: stopping the robot and venting every chamber before the window closes. Esc or the E-STOP stops the pumps at once.</source>
+        <translation>Beenden: der Roboter wird gestoppt und jede Kammer entlüftet, bevor sich das Fenster schließt. Esc oder NOT-AUS stoppt die Pumpen sofort.</translation>
+    </message>
+    <message>
+        <source>the bench is stopping</source>
+        <translation>der Prüfstand wird gestoppt</translation>
+    </message>
 </context>
 <context>
     <name>coil::ui::ActuatorWizard</name>
@@ -204,6 +224,19 @@ RMS (%)</translation>
     <message>
         <source>C&amp;lose</source>
         <translation>Schl&amp;ießen</translation>
+    </message>
+    <message>
+        <source>Start is not possible now: %1.</source>
+        <translation>Start ist jetzt nicht möglich: %1.</translation>
+    </message>
+    <message>
+        <source>E-STOP</source>
+        <comment>the emergency stop button: large, at most two short lines</comment>
+        <translation>NOT-AUS</translation>
+    </message>
+    <message>
+        <source>Stop every pump now (Esc), from any state</source>
+        <translation>Alle Pumpen sofort stoppen (Esc), aus jedem Zustand</translation>
     </message>
 </context>
 <context>
@@ -964,10 +997,6 @@ RMS (%)</translation>
         <translation>Hält</translation>
     </message>
     <message>
-        <source>Resume (F6) when it is safe</source>
-        <translation>Fortsetzen (F6), wenn es sicher ist</translation>
-    </message>
-    <message>
         <source>Safe hold</source>
         <translation>Sicherer Halt</translation>
     </message>
@@ -1127,6 +1156,26 @@ RMS (%)</translation>
     <message>
         <source>Chamber pressures (dashed: set point)</source>
         <translation>Kammerdrücke (gestrichelt: Sollwert)</translation>
+    </message>
+    <message>
+        <source>Jog: arrows; Page Up/Down along the tool, %L1 mm sideways on the plate per mm</source>
+        <translation>Verfahren: Pfeiltasten; Bild auf/ab entlang des Werkzeugs, %L1 mm seitlich auf der Platte je mm</translation>
+    </message>
+    <message>
+        <source>Resume (F6): tracing from goal %1 of %2</source>
+        <translation>Fortsetzen (F6): Nachfahren ab Sollpunkt %1 von %2</translation>
+    </message>
+    <message>
+        <source>Resume (F6): closing on target %1</source>
+        <translation>Fortsetzen (F6): Anfahren von Ziel %1</translation>
+    </message>
+    <message>
+        <source>Resume (F6): back to manual contact</source>
+        <translation>Fortsetzen (F6): zurück zum manuellen Kontakt</translation>
+    </message>
+    <message>
+        <source>Nothing to resume: start again, or go to a target</source>
+        <translation>Nichts fortzusetzen: neu starten oder ein Ziel anfahren</translation>
     </message>
 </context>
 <context>
@@ -1649,6 +1698,15 @@ RMS (%)</translation>
     <message>
         <source>C&amp;lose</source>
         <translation>Schl&amp;ießen</translation>
+    </message>
+    <message>
+        <source>E-STOP</source>
+        <comment>the emergency stop button: large, at most two short lines</comment>
+        <translation>NOT-AUS</translation>
+    </message>
+    <message>
+        <source>Stop every pump now (Esc), from any state</source>
+        <translation>Alle Pumpen sofort stoppen (Esc), aus jedem Zustand</translation>
     </message>
 </context>
 <context>

@@ -23,6 +23,26 @@
         <source>no device was made</source>
         <translation>no se creó ningún dispositivo</translation>
     </message>
+    <message>
+        <source>Quit</source>
+        <translation>Salir</translation>
+    </message>
+    <message>
+        <source>The bench is live (%1). Quitting stops the robot and vents every chamber first; the E-STOP stays live until the window closes.</source>
+        <translation>El banco está activo (%1). Al salir, primero se detiene el robot y se vacía cada cámara; la PARADA DE EMERGENCIA sigue activa hasta que se cierre la ventana.</translation>
+    </message>
+    <message>
+        <source>Stop, vent and quit</source>
+        <translation>Detener, vaciar y salir</translation>
+    </message>
+    <message>
+        <source>Quitting: stopping the robot and venting every chamber before the window closes. Esc or the E-STOP stops the pumps at once.</source>
+        <translation>Saliendo: se detiene el robot y se vacía cada cámara antes de cerrar la ventana. Esc o la PARADA DE EMERGENCIA detiene las bombas al instante.</translation>
+    </message>
+    <message>
+        <source>the bench is stopping</source>
+        <translation>el banco se está deteniendo</translation>
+    </message>
 </context>
 <context>
     <name>coil::ui::ActuatorWizard</name>
@@ -204,6 +224,19 @@ RMS (%)</translation>
     <message>
         <source>C&amp;lose</source>
         <translation>C&amp;errar</translation>
+    </message>
+    <message>
+        <source>Start is not possible now: %1.</source>
+        <translation>No se puede iniciar ahora: %1.</translation>
+    </message>
+    <message>
+        <source>E-STOP</source>
+        <comment>the emergency stop button: large, at most two short lines</comment>
+        <translation>PARADA DE EMERGENCIA</translation>
+    </message>
+    <message>
+        <source>Stop every pump now (Esc), from any state</source>
+        <translation>Detener todas las bombas ya (Esc), desde cualquier estado</translation>
     </message>
 </context>
 <context>
@@ -964,10 +997,6 @@ RMS (%)</translation>
         <translation>Retenido</translation>
     </message>
     <message>
-        <source>Resume (F6) when it is safe</source>
-        <translation>Reanude (F6) cuando sea seguro</translation>
-    </message>
-    <message>
         <source>Safe hold</source>
         <translation>Retención segura</translation>
     </message>
@@ -1128,6 +1157,26 @@ EMERGENCIA</translation>
     <message>
         <source>Chamber pressures (dashed: set point)</source>
         <translation>Presiones de las cámaras (discontinua: consigna)</translation>
+    </message>
+    <message>
+        <source>Jog: arrows; Page Up/Down along the tool, %L1 mm sideways on the plate per mm</source>
+        <translation>Mover: flechas; Re Pág/Av Pág a lo largo de la herramienta, %L1 mm de deriva lateral sobre la placa por mm</translation>
+    </message>
+    <message>
+        <source>Resume (F6): tracing from goal %1 of %2</source>
+        <translation>Reanudar (F6): trazado desde la meta %1 de %2</translation>
+    </message>
+    <message>
+        <source>Resume (F6): closing on target %1</source>
+        <translation>Reanudar (F6): acercamiento al objetivo %1</translation>
+    </message>
+    <message>
+        <source>Resume (F6): back to manual contact</source>
+        <translation>Reanudar (F6): volver al contacto manual</translation>
+    </message>
+    <message>
+        <source>Nothing to resume: start again, or go to a target</source>
+        <translation>Nada que reanudar: empiece de nuevo o vaya a un objetivo</translation>
     </message>
 </context>
 <context>
@@ -1650,6 +1699,15 @@ EMERGENCIA</translation>
     <message>
         <source>C&amp;lose</source>
         <translation>C&amp;errar</translation>
+    </message>
+    <message>
+        <source>E-STOP</source>
+        <comment>the emergency stop button: large, at most two short lines</comment>
+        <translation>PARADA DE EMERGENCIA</translation>
+    </message>
+    <message>
+        <source>Stop every pump now (Esc), from any state</source>
+        <translation>Detener todas las bombas ya (Esc), desde cualquier estado</translation>
     </message>
 </context>
 <context>

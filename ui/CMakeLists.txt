@@ -7,6 +7,7 @@ add_library(coilpilot_ui STATIC
     figures/plotaxes.h
     language.cpp language.h
     panels/devicesetupdialog.cpp panels/devicesetupdialog.h
+    panels/emergencystopkeys.cpp panels/emergencystopkeys.h
     panels/landmarkimportdialog.cpp panels/landmarkimportdialog.h
     panels/mainwindow.cpp panels/mainwindow.h
     panels/measuredialog.cpp panels/measuredialog.h

@@ -186,9 +186,10 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
     if (Status s = loop.setStandOffMm(standOffMm); !s)
         return badInput(err, kCommand, QString::fromStdString(s.error()));
     // Let the tracker deliver its first frames before the loop closes on them, and watch the
-    // plate long enough to know the volume it sweeps.
-    const auto watchLimit = duration_cast<nanoseconds>(duration<double>(ControlEngine::kMinTissueObservationS + 2.0));
-    while ((!loop.sample().tipValid || (loop.sample().plateValid && !loop.tissue().valid)) && now < watchLimit) {
+    // plate long enough to know the volume it sweeps: the plate's first frame may come after
+    // the tip's, so the wait is for the swept volume itself, whenever the profile tracks one.
+    const auto watchLimit = duration_cast<nanoseconds>(duration<double>(ControlEngine::kTissueWaitS));
+    while ((!loop.sample().tipValid || (loop.tracksPlate() && !loop.tissue().valid)) && now < watchLimit) {
         now += kTick;
         loop.tick(now);
     }
@@ -198,7 +199,14 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
         discardRecording(bench.value(), loop);
         return badInput(err, kCommand, file + QStringLiteral(": ") + QString::fromStdString(traced.error()));
     }
-    if (loop.sample().plateValid && policy == ContactPolicy::KeepClear) {
+    if (loop.tracksPlate() && !loop.tissue().valid && policy == ContactPolicy::KeepClear) {
+        discardRecording(bench.value(), loop);
+        err << "coilpilot trace: " << file << ": no clearance check is possible: the plate's reference sensor \""
+            << QString::fromStdString(profile.referenceTool) << "\" gave no swept volume within "
+            << ControlEngine::kTissueWaitS << " s; refused (--allow-contact to trace anyway)" << Qt::endl;
+        return 1;
+    }
+    if (loop.tissue().valid && policy == ContactPolicy::KeepClear) {
         const PathClearance clearance = checkPathClearance(loop.tissue(), traced.value(), landmarks,
                                                            profile.limits.minTissueClearanceMm);
         if (!clearance.clear()) {

@@ -129,8 +129,10 @@ Status AnchorProcedure::request(ProcedureState to, ControlEngine &engine, Timest
             return Error{format("the loop is in {}: implant from manual contact", toString(mode))};
         if (!s.tipValid || !s.plateValid || std::isnan(s.plateGapMm))
             return Error{"the tip or the plate is not tracked: contact cannot be confirmed"};
-        if (!s.inContact)
-            return Error{format("no contact with the plate ({} mm away): close it by keyboard first", s.plateGapMm)};
+        if (!s.contactHeld)
+            return Error{format("no contact with the plate over the last beat (the closest {} mm away): close it by "
+                                "keyboard first",
+                                std::round(s.beatMinGapMm * 100.0) / 100.0)};
         // Over the target, within what the paper's worst anchor missed by.
         const int target = targetOf(m_machine.anchor(), targets);
         if (target >= 0 && s.plateValid) {

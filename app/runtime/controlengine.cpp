@@ -150,7 +150,14 @@ void ControlEngine::enterMode(LoopMode mode, Severity severity, const char *caus
         return;
     if (mode != LoopMode::Hold)
         m_staleHold = false;
-    m_pendingTrace.reset(); // any change of mode overrides a trace still waiting for the plate
+    m_pending.reset(); // any change of mode overrides a run still waiting for the plate
+    // A Hold keeps what it paused; every other mode discards it (an E-stop, a reset, a new run).
+    if (mode == LoopMode::Hold && !m_paused && (m_mode == LoopMode::Auto || m_mode == LoopMode::Manual))
+        m_paused = PausedRun{m_mode, m_mode == LoopMode::Auto ? m_target : -1};
+    else if (mode != LoopMode::Hold)
+        m_paused.reset();
+    if (mode != LoopMode::Manual)
+        m_jogHold.reset();
     if (mode == LoopMode::Auto && m_approaching) {
         // (Re)starting the approach: from where the tip is now, not from where it was.
         m_approachGoalMm = m_tipMm;
@@ -260,7 +267,8 @@ Status ControlEngine::setPath(std::vector<Eigen::Vector3d> goalsMm, std::vector<
         return Error{"pause the trace before changing the path"};
     if (goalsMm.empty())
         return Error{"the path has no points"};
-    m_pendingTrace.reset();
+    m_pending.reset();
+    m_paused.reset(); // a new path: nothing of the old trace is resumed
     m_drawnPath = std::move(goalsMm);
     m_path = m_drawnPath;
     m_landmarks = std::move(landmarksMm);
@@ -332,17 +340,16 @@ PathClearance ControlEngine::pathClearance() const
 Status ControlEngine::checkTissue(std::span<const Eigen::Vector3d> pointsMm, ContactPolicy policy,
                                   const std::string &what)
 {
-    const bool plateFresh = plateIsFresh();
-    if (!plateFresh) {
+    if (!m_tissue.valid) {
+        // Unknown tissue: automatic motion only where the profile tracks no plate, or where
+        // the operator has allowed contact.
+        if (tracksPlate() && policy != ContactPolicy::AllowContact)
+            return Error{tissueUnknown() + ": refused (allow contact to go on anyway)"};
         post(Severity::Warning, "clearance-unchecked",
-             format("no clearance check was possible: the plate's reference sensor \"{}\" is not tracked",
-                    m_profile.referenceTool));
+             format("no clearance check was possible: {}{}", tissueUnknown(),
+                    policy == ContactPolicy::AllowContact ? "; contact allowed by the operator" : ""));
         return {};
     }
-    if (!m_tissue.valid)
-        return Error{format("the plate's motion has been watched for {} s of the {} s its swept volume needs: "
-                            "try again in a moment",
-                            std::round(m_tissue.observedS * 10.0) / 10.0, kMinTissueObservationS)};
     const PathClearance c = checkPathClearance(m_tissue, pointsMm, m_landmarks, m_profile.limits.minTissueClearanceMm);
     if (c.clear())
         return {};
@@ -386,11 +393,23 @@ Status ControlEngine::preparePath(ContactPolicy policy)
     return {};
 }
 
+std::string ControlEngine::tissueUnknown() const
+{
+    if (!tracksPlate())
+        return "the profile tracks no plate";
+    if (!plateIsFresh())
+        return format("the plate's swept volume is not known: its reference sensor \"{}\" is not tracked",
+                      m_profile.referenceTool);
+    return format("the plate's swept volume is not known: its motion has been watched for {} s of the {} s "
+                  "it needs",
+                  std::round(m_tissue.observedS * 10.0) / 10.0, kMinTissueObservationS);
+}
+
 Status ControlEngine::startTrace(ContactPolicy policy)
 {
     recordCommand("start-trace", policy == ContactPolicy::AllowContact ? "contact allowed" : "");
     m_refusedForClearance = false;
-    m_pendingTrace.reset();
+    m_pending.reset();
     if (m_path.empty())
         return Error{"no path to trace: load landmarks first"};
     if (m_mode != LoopMode::Idle && m_mode != LoopMode::Hold && m_mode != LoopMode::Manual)
@@ -400,16 +419,38 @@ Status ControlEngine::startTrace(ContactPolicy policy)
     m_target = -1;
     if (!m_sample.tipValid)
         return Error{"no fresh tip data from the tracker: check that the tip sensor is seen"};
-    const bool plateFresh = plateIsFresh();
-    if (plateFresh && !m_tissue.valid) {
-        // Just connected: the trace starts (or is refused) once the plate's motion is known.
-        m_pendingTrace = policy;
+    if (m_sample.contactHeld && policy != ContactPolicy::AllowContact)
+        return Error{"the tip is in contact with the plate: back it off (Page Down) before automatic motion"};
+    if (tracksPlate() && !m_tissue.valid) {
+        // The trace starts once the plate's motion is known, or is refused at the deadline.
+        m_pending = PendingRun{-1, policy, m_now + std::chrono::duration_cast<Timestamp>(
+                                                          std::chrono::duration<double>(kTissueWaitS))};
         post(Severity::Info, "trace-waiting",
-             format("watching the plate's motion before tracing: its swept volume needs {} s of it",
-                    kMinTissueObservationS));
+             format("watching the plate's motion before tracing: its swept volume needs {} s of it (waiting up "
+                    "to {} s)",
+                    kMinTissueObservationS, kTissueWaitS));
         return {};
     }
     return beginTrace(policy);
+}
+
+void ControlEngine::startPending()
+{
+    const PendingRun run = *m_pending;
+    m_pending.reset();
+    const char *what = run.target < 0 ? "start" : "go to target";
+    if (!m_tissue.valid && run.policy != ContactPolicy::AllowContact) {
+        post(Severity::Warning, "tissue-unknown",
+             format("{}: {} after waiting {} s: refused (allow contact to go on anyway)", what, tissueUnknown(),
+                    kTissueWaitS));
+        return;
+    }
+    const bool tipFresh = m_haveTip && seconds(m_now - m_tipTime) * 1000.0 <= m_profile.limits.trackerTimeoutMs;
+    const Status begun = !tipFresh ? Status(Error{"no fresh tip data from the tracker: check that the tip sensor is seen"})
+                         : run.target < 0 ? beginTrace(run.policy)
+                                          : beginTarget(run.target, run.policy);
+    if (!begun && !m_refusedForClearance)
+        post(Severity::Warning, "refused", std::string(what) + ": " + begun.error());
 }
 
 Status ControlEngine::beginTrace(ContactPolicy policy)
@@ -433,7 +474,7 @@ void ControlEngine::pause()
 {
     recordCommand("pause");
     m_staleHold = false;
-    m_pendingTrace.reset();
+    m_pending.reset();
     if (m_mode == LoopMode::Auto)
         enterMode(LoopMode::Hold, Severity::Info, "pause", "paused by the operator");
 }
@@ -443,18 +484,53 @@ Status ControlEngine::resume()
     recordCommand("resume");
     if (m_mode != LoopMode::Hold)
         return Error{format("nothing to resume in {}", toString(m_mode))};
-    if (m_target < 0 && (m_path.empty() || m_traceFinished))
+    if (!m_paused)
+        return Error{"nothing paused to resume: the run was ended (an E-stop, a reset or a new command); "
+                     "start it again"};
+    const ProcedureState procedure = m_procedure.state();
+    if (m_paused->mode == LoopMode::Auto
+        && (procedure == ProcedureState::Contact || procedure == ProcedureState::Implant))
+        return Error{format("the anchor procedure is in {}: automatic motion does not resume there",
+                            toString(procedure))};
+    if (m_paused->mode == LoopMode::Auto && m_paused->target < 0 && (m_path.empty() || m_traceFinished))
         return Error{"no trace to resume"};
     const double ageMs = m_haveTip ? seconds(m_now - m_tipTime) * 1000.0
                                    : std::numeric_limits<double>::infinity();
     if (ageMs > m_profile.limits.trackerTimeoutMs)
         return Error{format("tip data is {} ms old (limit {} ms): check the tracker", ageMs,
                             m_profile.limits.trackerTimeoutMs)};
-    m_goalStarted = m_now;
+    const PausedRun paused = *m_paused;
     m_targetKPa = m_sentKPa;
+    if (paused.mode == LoopMode::Manual) {
+        if (tracksPlate() && !plateIsFresh())
+            return Error{format("the plate's reference sensor \"{}\" is not tracked: manual contact needs it",
+                                m_profile.referenceTool)};
+        m_manualGoalMm = estimatedTipMm();
+        m_expertChambers = false;
+        m_target = -1;
+        enterMode(LoopMode::Manual, Severity::Info, "resume", "manual control resumed");
+        return {};
+    }
+    m_target = paused.target;
+    m_goalStarted = m_now;
     enterMode(LoopMode::Auto, Severity::Info, "resume",
-              format("resumed at goal {}", m_plannerState.goalIndex + 1));
+              paused.target >= 0 ? format("resumed closing on projected target {}", paused.target + 1)
+                                 : format("resumed at goal {}", m_plannerState.goalIndex + 1));
     return {};
+}
+
+ResumeKind ControlEngine::resumable() const
+{
+    if (m_mode != LoopMode::Hold || !m_paused)
+        return ResumeKind::None;
+    if (m_paused->mode == LoopMode::Manual)
+        return ResumeKind::Manual;
+    const ProcedureState procedure = m_procedure.state();
+    if (procedure == ProcedureState::Contact || procedure == ProcedureState::Implant)
+        return ResumeKind::None;
+    if (m_paused->target >= 0)
+        return ResumeKind::Target;
+    return m_path.empty() || m_traceFinished ? ResumeKind::None : ResumeKind::Trace;
 }
 
 Status ControlEngine::requestSetpoints(const Eigen::Vector3d &pressuresKPa)
@@ -516,6 +592,11 @@ Status ControlEngine::resetEmergencyStop()
     m_lastHeartbeat = m_now;
     m_overPressureVent = false;
     m_staleHold = false;
+    // The reset discards whatever the E-stop interrupted: nothing resumes from here.
+    m_paused.reset();
+    m_pending.reset();
+    m_jogHold.reset();
+    m_target = -1;
     m_modeCause.clear();
     m_mode = LoopMode::Idle;
     post(Severity::Info, "reset", m_targetKPa.isZero() ? "reset by the operator: venting"
@@ -554,7 +635,7 @@ Status ControlEngine::goToTarget(int n, ContactPolicy policy)
 {
     recordCommand("go-to-target", format("target {}", n + 1));
     m_refusedForClearance = false;
-    m_pendingTrace.reset();
+    m_pending.reset();
     if (m_mode != LoopMode::Idle && m_mode != LoopMode::Hold && m_mode != LoopMode::Manual)
         return Error{format("cannot go to a target in {}", toString(m_mode))};
     if (m_projectedMm.empty())
@@ -565,6 +646,21 @@ Status ControlEngine::goToTarget(int n, ContactPolicy policy)
         return Error{"no fresh tip data from the tracker: check that the tip sensor is seen"};
     if (auto engaged = anchorEngaged(); !engaged)
         return engaged;
+    if (m_sample.contactHeld && policy != ContactPolicy::AllowContact)
+        return Error{"the tip is in contact with the plate: back it off (Page Down) before automatic motion"};
+    if (tracksPlate() && !m_tissue.valid) {
+        m_pending = PendingRun{n, policy, m_now + std::chrono::duration_cast<Timestamp>(
+                                                         std::chrono::duration<double>(kTissueWaitS))};
+        post(Severity::Info, "target-waiting",
+             format("watching the plate's motion before going to target {}: its swept volume needs {} s of it",
+                    n + 1, kMinTissueObservationS));
+        return {};
+    }
+    return beginTarget(n, policy);
+}
+
+Status ControlEngine::beginTarget(int n, ContactPolicy policy)
+{
     const std::array<Eigen::Vector3d, 1> goal{m_projectedMm[std::size_t(n)]};
     if (Status s = checkTissue(goal, policy, format("projected target {}", n + 1)); !s)
         return s;
@@ -609,9 +705,8 @@ void ControlEngine::leaveManual()
     enterMode(LoopMode::Idle, Severity::Info, "manual-end", "manual control ended: holding");
 }
 
-Status ControlEngine::jog(const Eigen::Vector3d &deltaMm)
+Status ControlEngine::jogAllowed(const Eigen::Vector3d &deltaMm) const
 {
-    recordCommand("jog", format("{} {} {} mm", deltaMm.x(), deltaMm.y(), deltaMm.z()));
     if (m_mode != LoopMode::Manual || m_expertChambers)
         return Error{"jogging needs manual mode"};
     if (!deltaMm.allFinite() || deltaMm.norm() > kMaxJogLeadMm)
@@ -622,19 +717,67 @@ Status ControlEngine::jog(const Eigen::Vector3d &deltaMm)
     if (m_forceLimited && deltaMm.dot(m_plateToBase.linear().col(2)) < 0.0)
         return Error{format("contact force about {} N, at the limit ({} N): jog away from the plate", m_contactForceN,
                             m_profile.limits.maxContactForceN)};
+    return {};
+}
+
+void ControlEngine::moveManualGoal(const Eigen::Vector3d &deltaMm)
+{
     const Eigen::Vector3d tip = estimatedTipMm();
     Eigen::Vector3d goal = m_manualGoalMm + deltaMm;
     const Eigen::Vector3d lead = goal - tip;
     if (lead.norm() > kMaxJogLeadMm)
         goal = tip + lead.normalized() * kMaxJogLeadMm;
     m_manualGoalMm = goal;
+}
+
+Status ControlEngine::jog(const Eigen::Vector3d &deltaMm)
+{
+    recordCommand("jog", format("{} {} {} mm", deltaMm.x(), deltaMm.y(), deltaMm.z()));
+    if (Status s = jogAllowed(deltaMm); !s)
+        return s;
+    m_jogHold.reset();
+    moveManualGoal(deltaMm);
     return {};
+}
+
+double ControlEngine::jogSpeedMmPerS(double stepMm)
+{
+    return std::min(2.0 * stepMm, kMaxJogSpeedMmPerS);
+}
+
+Status ControlEngine::startJog(const Eigen::Vector3d &stepMm)
+{
+    recordCommand("jog-hold", format("{} {} {} mm", stepMm.x(), stepMm.y(), stepMm.z()));
+    if (Status s = jogAllowed(stepMm); !s)
+        return s;
+    if (stepMm.norm() <= 0.0)
+        return Error{"a jog needs a direction"};
+    moveManualGoal(stepMm);
+    m_jogHold = JogHold{stepMm, m_now};
+    return {};
+}
+
+void ControlEngine::advanceHeldJog(double dt)
+{
+    if (seconds(m_now - m_jogHold->since) < kJogDwellS)
+        return; // a tap's one step; the motion goes on only for a key held past the dwell
+    const double stepMm = m_jogHold->stepMm.norm();
+    const Eigen::Vector3d delta = m_jogHold->stepMm / stepMm * jogSpeedMmPerS(stepMm) * dt;
+    if (!jogAllowed(delta)) {
+        // The force limit or the procedure forbids this direction now: stop where the tip is.
+        m_jogHold.reset();
+        m_manualGoalMm = estimatedTipMm();
+        return;
+    }
+    moveManualGoal(delta);
 }
 
 void ControlEngine::stopJog()
 {
     recordCommand("stop-jog");
-    if (m_mode == LoopMode::Manual)
+    const bool tap = m_jogHold && seconds(m_now - m_jogHold->since) < kJogDwellS;
+    m_jogHold.reset();
+    if (m_mode == LoopMode::Manual && !tap)
         m_manualGoalMm = estimatedTipMm();
 }
 
@@ -737,6 +880,10 @@ void ControlEngine::updateContact()
         m_sample.inContact = false;
         m_sample.contactForceEstimateN = 0.0;
         m_sample.plateGapMm = std::nan("");
+        m_contactWindow.clear();
+        m_sample.contactHeld = false;
+        m_sample.beatMinGapMm = std::nan("");
+        m_sample.beatPeakForceN = 0.0;
         reportTraceContact();
         return;
     }
@@ -772,6 +919,20 @@ void ControlEngine::updateContact()
     }
     m_sample.inContact = m_inContact;
     m_sample.contactForceEstimateN = m_contactForceN;
+    // The plate beats under the tip: contact is judged over the last beat, one way for the
+    // panel and for Implant.
+    m_contactWindow.push_back({m_now, m_sample.plateGapMm, m_contactForceN});
+    while (!m_contactWindow.empty() && seconds(m_now - m_contactWindow.front().time) > kContactWindowS)
+        m_contactWindow.pop_front();
+    double minGap = std::numeric_limits<double>::infinity();
+    double peakForce = 0.0;
+    for (const ContactReading &r : m_contactWindow) {
+        minGap = std::min(minGap, r.gapMm);
+        peakForce = std::max(peakForce, r.forceN);
+    }
+    m_sample.beatMinGapMm = minGap;
+    m_sample.beatPeakForceN = peakForce;
+    m_sample.contactHeld = minGap < kContactGapMm;
     reportTraceContact();
 }
 
@@ -1036,15 +1197,8 @@ void ControlEngine::tick(Timestamp now)
     readTracker();
     if (m_newFrame)
         updateContact();
-    if (m_pendingTrace && m_tissue.valid) {
-        const ContactPolicy policy = *m_pendingTrace;
-        m_pendingTrace.reset();
-        const bool tipFresh = m_haveTip && seconds(now - m_tipTime) * 1000.0 <= m_profile.limits.trackerTimeoutMs;
-        const Status begun = tipFresh ? beginTrace(policy)
-                                      : Status(Error{"no fresh tip data from the tracker: check that the tip sensor is seen"});
-        if (!begun && !m_refusedForClearance)
-            post(Severity::Warning, "refused", "start: " + begun.error());
-    }
+    if (m_pending && (m_tissue.valid || now >= m_pending->deadline))
+        startPending();
     const double ageMs = m_haveTip ? seconds(now - m_tipTime) * 1000.0
                                    : std::numeric_limits<double>::infinity();
     if (m_mode == LoopMode::Auto) {
@@ -1076,6 +1230,8 @@ void ControlEngine::tick(Timestamp now)
                  format("tip data is back after {} ms: resume by hand when it is safe", std::lround(outageMs)));
         } else if (m_freshFrames++ == 0) {
             m_freshSince = now;
+        } else if (seconds(now - m_freshSince) >= kFreshBeforeResumeS - 1e-9 && resumable() == ResumeKind::None) {
+            m_staleHold = false; // what was paused is gone: the operator decides
         } else if (seconds(now - m_freshSince) >= kFreshBeforeResumeS - 1e-9) {
             m_staleHold = false;
             m_goalStarted = now;
@@ -1097,6 +1253,8 @@ void ControlEngine::tick(Timestamp now)
                       format("trace done: {} goals reached, {} skipped", m_goalsReached, m_goalsSkipped));
         }
     }
+    if (m_mode == LoopMode::Manual && m_jogHold)
+        advanceHeldJog(dt);
     sendSetpoints(dt);
 
     const devices::PressureTelemetry t = m_bench.pressure->telemetry();
@@ -1116,6 +1274,10 @@ void ControlEngine::tick(Timestamp now)
     m_sample.goalCount = m_path.size();
     m_sample.goalIndex = std::min(m_plannerState.goalIndex, m_path.empty() ? 0 : m_path.size() - 1);
     m_sample.target = m_target;
+    m_sample.resumable = resumable();
+    m_sample.resumeTarget = m_paused ? m_paused->target : -1;
+    m_sample.jogHeld = m_jogHold.has_value();
+    m_sample.jogSpeedMmPerS = m_jogHold ? jogSpeedMmPerS(m_jogHold->stepMm.norm()) : 0.0;
     m_sample.projectedTargetsMm = m_projectedMm; // assignment reuses the sample's storage
     m_sample.plateValid = m_plateValid;
     m_sample.plateToBase = m_plateToBase;

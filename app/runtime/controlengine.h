@@ -41,8 +41,14 @@ enum class ContactPolicy {
 /// - a device in Fault or gone, or the pump controller in FAULT: SafeHold;
 /// - the pump controller's heartbeat at the profile's period;
 /// - E-stop from every mode, idempotent, left only by resetEmergencyStop();
-/// - in Manual, motion only while a jog is held: the goal never leads the tip by more
-///   than kMaxJogLeadMm, and stopJog() (key release, focus lost) stops it where it is;
+/// - in Manual, motion only while a jog is held: a press moves one step, a key held on
+///   moves at jogSpeedMmPerS(step); the goal never leads the tip by more than
+///   kMaxJogLeadMm, and stopJog() (key release, focus lost) stops it where it is;
+/// - resume() goes back only to the run and the mode that were paused (never to a run an
+///   E-stop or reset discarded), and never into automatic motion while the procedure is in
+///   Contact or Implant;
+/// - with the plate tracked, no automatic motion starts until its swept volume is known:
+///   a trace or target waits up to kTissueWaitS and is then refused, unless contact is allowed;
 /// - in contact with the plate, the deflection is not fed back as model error, and above
 ///   the contact force limit the goal backs off (Manual), the chambers hold (expert) or the
 ///   loop holds (Auto), and jogs toward the plate are refused;
@@ -90,8 +96,11 @@ public:
     Status startTrace(ContactPolicy policy = ContactPolicy::KeepClear);
     /// Operator pause: Auto → Hold.
     void pause();
-    /// Hold → Auto, when the tracker is fresh again.
+    /// Hold → the run and mode that were paused (Auto on the trace or target, or Manual),
+    /// when the tracker is fresh again; refused when nothing paused is left.
     Status resume();
+    /// What resume() would do now.
+    ResumeKind resumable() const;
     /// Chamber set points by hand (Idle, Hold or Manual), through the same ceiling and rate limit.
     Status requestSetpoints(const Eigen::Vector3d &pressuresKPa);
 
@@ -107,6 +116,11 @@ public:
     bool refusedForClearance() const { return m_refusedForClearance; }
     /// A swept volume needs this long a look at the plate: two beats at 60 per minute.
     static constexpr double kMinTissueObservationS = 1.8;
+    /// How long a trace or target asked for waits for the swept volume before it is
+    /// refused: the observation and two more beats.
+    static constexpr double kTissueWaitS = kMinTissueObservationS + 2.0;
+    /// The profile names a plate sensor: automatic motion needs its swept volume.
+    bool tracksPlate() const { return !m_profile.referenceTool.empty(); }
     /// Keyboard control (Idle, Hold or Auto): the tip goal moves with jog().
     Status enterManual();
     /// Manual → Idle, holding where it is.
@@ -114,8 +128,18 @@ public:
     /// Moves the manual goal by deltaMm in {B}; the goal leads the tip by at most
     /// kMaxJogLeadMm, so a held key cannot run ahead of the robot.
     Status jog(const Eigen::Vector3d &deltaMm);
-    /// Stops a jog: the goal becomes where the tip is now.
+    /// A jog key pressed (Manual): one step of stepMm at once; held past kJogDwellS, the
+    /// goal moves on along it at jogSpeedMmPerS(|stepMm|) until stopJog().
+    Status startJog(const Eigen::Vector3d &stepMm);
+    /// Stops a jog: the goal becomes where the tip is now; a tap (released within
+    /// kJogDwellS of its press) keeps its one step.
     void stopJog();
+    static constexpr double kJogDwellS = 0.4;
+    /// A held jog's speed: two steps a second, at most kMaxJogSpeedMmPerS.
+    static double jogSpeedMmPerS(double stepMm);
+    static constexpr double kMaxJogSpeedMmPerS = 2.0;
+    /// The contact decision looks back one beat at 60 per minute.
+    static constexpr double kContactWindowS = 1.0;
     /// In Manual: keys drive single chambers instead of the tip.
     Status setExpertChambers(bool on);
     /// In Manual with expert chambers: one chamber's set point by deltaKPa.
@@ -222,9 +246,41 @@ private:
     /// go, sets m_path. The refusal names the points.
     Status preparePath(ContactPolicy policy);
     Status beginTrace(ContactPolicy policy);
-    /// A trace asked for before the plate had been watched long enough: it begins (or is
-    /// refused) as soon as the swept volume is known; any other command cancels it.
-    std::optional<ContactPolicy> m_pendingTrace;
+    /// A trace (target −1) or target asked for before the plate's swept volume was known:
+    /// it begins (or is refused) as soon as it is, or is refused at the deadline unless
+    /// contact is allowed; any other command cancels it.
+    struct PendingRun {
+        int target = -1;
+        ContactPolicy policy = ContactPolicy::KeepClear;
+        Timestamp deadline{};
+    };
+    std::optional<PendingRun> m_pending;
+    void startPending();
+    std::string tissueUnknown() const;
+    Status beginTarget(int n, ContactPolicy policy);
+    /// What a Hold paused: the mode it came from and the target (−1: the trace). Cleared
+    /// by every mode but Hold, so an E-stop or reset discards it.
+    struct PausedRun {
+        LoopMode mode = LoopMode::Auto;
+        int target = -1;
+    };
+    std::optional<PausedRun> m_paused;
+    /// A jog key held: its step, and when it was pressed.
+    struct JogHold {
+        Eigen::Vector3d stepMm = Eigen::Vector3d::Zero();
+        Timestamp since{};
+    };
+    std::optional<JogHold> m_jogHold;
+    Status jogAllowed(const Eigen::Vector3d &deltaMm) const;
+    void moveManualGoal(const Eigen::Vector3d &deltaMm);
+    void advanceHeldJog(double dt);
+    /// In-contact readings over the last kContactWindowS: time, gap, force.
+    struct ContactReading {
+        Timestamp time{};
+        double gapMm = 0.0;
+        double forceN = 0.0;
+    };
+    std::deque<ContactReading> m_contactWindow;
     bool m_refusedForClearance = false;
     Status checkTissue(std::span<const Eigen::Vector3d> pointsMm, ContactPolicy policy, const std::string &what);
     /// During a trace: a message when contact with the plate starts and when it ends.

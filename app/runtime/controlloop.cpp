@@ -29,6 +29,7 @@ constexpr qint64 kDevicesPeriodNs = 500'000'000; // the devices panel, twice a s
 constexpr qint64 kRenotifyNs = 250'000'000;       // an unread announcement is repeated after this
 constexpr qint64 kCalibrationPeriodNs = 100'000'000; // a run's bench time, ten times a second
 constexpr int kMaxTrackerPoses = 200;
+constexpr double kVentedKPa = 1.0;             // as the anchor procedure judges a vented robot
 // A steady hold: the handle's counts (ADC noise about 0.5 counts rms, one count 0.07 N·mm)
 // may spread this much; readings this far beyond 8 robust SDs are spikes (a radio burst),
 // as in alignTorqueLogs. The reference's: torquecalibrate.h.
@@ -430,6 +431,22 @@ void ControlLoop::jog(const Eigen::Vector3d &deltaMm)
         refuse("jog", m_engine->jog(deltaMm));
 }
 
+void ControlLoop::startJog(const Eigen::Vector3d &stepMm)
+{
+    if (m_engine && !refusedForCalibration("jog"))
+        refuse("jog", m_engine->startJog(stepMm));
+}
+
+void ControlLoop::stopForQuit()
+{
+    if (m_engine)
+        m_engine->note({{}, "quit", Severity::Warning, "quit",
+                        format("quit with the bench live, in {}: stopping and venting before closing",
+                               toString(m_engine->mode())),
+                        {}});
+    stop();
+}
+
 void ControlLoop::stopJog()
 {
     if (m_engine)
@@ -457,6 +474,34 @@ bool ControlLoop::refusedForCalibration(const char *what)
     return true;
 }
 
+std::string calibrationRefusal(LoopMode mode, ProcedureState procedure, double maxMeasuredKPa)
+{
+    switch (mode) {
+    case LoopMode::Auto: return "a trace or a target is under way: let it finish first";
+    case LoopMode::Hold: return "a trace or a target is paused (Hold): let it finish, or E-stop and reset, first";
+    case LoopMode::Manual: return "manual control is on: leave it first";
+    case LoopMode::EStop:
+    case LoopMode::SafeHold: return format("the loop is in {}: make the bench safe and reset first", toString(mode));
+    case LoopMode::Idle: break;
+    }
+    // Between anchors (or after an Abort, once reset) the robot is free; during one it is not.
+    switch (procedure) {
+    case ProcedureState::Idle:
+    case ProcedureState::Ready:
+    case ProcedureState::Planned:
+    case ProcedureState::Verify:
+    case ProcedureState::Done: return {};
+    case ProcedureState::SafeHold:
+        // After an Abort the tip may still be on the plate, an anchor in it: vented first.
+        if (maxMeasuredKPa > kVentedKPa)
+            return format("the anchor procedure was aborted with the chambers at up to {} kPa: vent them (Vent) "
+                          "first",
+                          std::round(maxMeasuredKPa * 10.0) / 10.0);
+        return {};
+    default: return format("the anchor procedure is in {}: finish this anchor or abort it first", toString(procedure));
+    }
+}
+
 void ControlLoop::startCalibration(const CalibrationRequest &request)
 {
     // A refusal is a run that failed at once (the wizard says why), unless one is under way.
@@ -476,21 +521,9 @@ void ControlLoop::startCalibration(const CalibrationRequest &request)
         return refused("the bench is not running");
     if (m_calibrationRun)
         return refused(format("the {} is already running", calibrationName(m_calibrationState.request.kind)));
-    switch (m_engine->mode()) {
-    case LoopMode::Auto:
-        return refused("a trace or a target is under way: let it finish first");
-    case LoopMode::Hold:
-        return refused("a trace or a target is paused (Hold): let it finish, or E-stop and reset, first");
-    case LoopMode::Manual:
-        return refused("manual control is on: leave it first");
-    case LoopMode::EStop:
-    case LoopMode::SafeHold:
-        return refused(format("the loop is in {}: make the bench safe and reset first", toString(m_engine->mode())));
-    case LoopMode::Idle:
-        break;
-    }
-    if (const ProcedureState p = m_engine->procedure().state(); p != ProcedureState::Idle)
-        return refused(format("the anchor procedure is in {}: finish or abort it first", toString(p)));
+    if (const std::string why = calibrationRefusal(m_engine->mode(), m_engine->procedure().state(),
+                                                   m_engine->sample().measuredKPa.maxCoeff()); !why.empty())
+        return refused(why);
     const double ceiling = m_profile.limits.maxPressureKPa;
     CalibrationSetup setup;
     std::string what;

@@ -97,6 +97,11 @@ struct TorqueCapture {
 /// The GUI talks to it through queued slots and hears from it through signals carrying
 /// value types; snapshots are coalesced to about 60 Hz, every sample goes to the sample
 /// sink on the control thread. emergencyStop() is the one member any thread may call.
+/// Why a bench calibration may not start with the loop in `mode`, the procedure in
+/// `procedure` and the highest measured chamber pressure (empty: it may). The loop refuses
+/// with it; the wizards show it before Start.
+std::string calibrationRefusal(LoopMode mode, ProcedureState procedure, double maxMeasuredKPa);
+
 class ControlLoop : public QObject {
     Q_OBJECT
 public:
@@ -149,7 +154,17 @@ public slots:
     void enterManual();
     void leaveManual();
     void jog(const Eigen::Vector3d &deltaMm);
+    /// A jog key held: one step now, then on at the step's speed until stopJog().
+    void startJog(const Eigen::Vector3d &stepMm);
     void stopJog();
+    /// Quit with the bench live: recorded in the session, then stop() (vent, the E-stop
+    /// reachable meanwhile); stopped() follows.
+    void stopForQuit();
+    /// The loop's clock now: the time base of its samples (thread-safe).
+    devices::Timestamp clockNow() const
+    {
+        return devices::Timestamp(m_clock.isValid() ? m_clock.nsecsElapsed() : 0);
+    }
     void setExpertChambers(bool on);
     void stepChamber(int chamber, double deltaKPa);
     /// A bench calibration (CalibrationRun) on this thread, ticked after every engine tick:

@@ -2,6 +2,7 @@
 // The anchor procedure on the simulated bench in virtual time: the paper's protocol with
 // the scripted operator, and each of its safety rules tripped.
 #include "app/runtime/controlengine.h"
+#include "app/runtime/landmarkfile.h"
 #include "app/runtime/scriptedoperator.h"
 
 #include "devices/benchprofile.h"
@@ -330,4 +331,63 @@ TEST_F(Procedure, PushingHardIntoThePlateIsLimitedBelowTissueDamage)
     EXPECT_TRUE(said("contact-force"));
     EXPECT_LT(maxForceN, 5.5);
     EXPECT_GT(maxForceN, 1.0); // it did press
+}
+
+TEST_F(Procedure, ResumeInContactNeverTracesAStaleRunAgain)
+{
+    // The scenario of issue 27: a trace E-stopped and reset, then the anchor procedure to
+    // Contact, then a Hold because the plate's pose was not fresh; F6 resumed the old trace.
+    build();
+    auto fitted = fitLandmarkFile(QStringLiteral(COILPILOT_SOURCE_DIR "/resources/landmarks/sample-annulus.csv"), 500);
+    ASSERT_TRUE(fitted.ok());
+    ASSERT_TRUE(loop->setPath(fitted.value().pathMm).ok());
+    runFor(2s);
+    ASSERT_TRUE(loop->startTrace().ok());
+    runFor(3s);
+    ASSERT_EQ(loop->mode(), LoopMode::Auto);
+    loop->requestEmergencyStop();
+    runFor(10ms);
+    ASSERT_TRUE(loop->resetEmergencyStop().ok());
+    ASSERT_TRUE(loop->ventChambers().ok());
+    runFor(3s);
+    operate([this] { return loop->procedure().state() == S::Contact; });
+    ASSERT_EQ(loop->procedure().state(), S::Contact);
+    ASSERT_EQ(loop->mode(), LoopMode::Manual);
+    sim->hidePlate();
+    runFor(300ms);
+    ASSERT_EQ(loop->mode(), LoopMode::Hold);
+    sim->hidePlate(false);
+    runFor(300ms);
+    EXPECT_EQ(loop->sample().resumable, ResumeKind::Manual);
+    ASSERT_TRUE(loop->resume().ok());
+    EXPECT_EQ(loop->mode(), LoopMode::Manual);
+    for (int i = 0; i < 1000; ++i) {
+        runFor(1ms);
+        ASSERT_NE(loop->mode(), LoopMode::Auto);
+    }
+    EXPECT_EQ(loop->procedure().state(), S::Contact);
+}
+
+TEST_F(Procedure, ImplantAndThePanelJudgeContactOverTheLastBeat)
+{
+    build();
+    operate([this] { return loop->procedure().state() == S::Contact; });
+    const Eigen::Vector3d normal = loop->sample().plateToBase.linear().col(2);
+    // Close until the beating plate touches the tip at some point of each beat.
+    for (int i = 0; i < 200 && !loop->sample().contactHeld; ++i) {
+        static_cast<void>(loop->jog(-normal * 0.2));
+        runFor(50ms);
+    }
+    ASSERT_TRUE(loop->sample().contactHeld);
+    // WHEN Implant is asked for at an instant the beating plate has moved off the tip
+    bool apart = false;
+    for (int i = 0; i < 2000 && !apart; ++i) {
+        runFor(1ms);
+        apart = loop->sample().contactHeld && !loop->sample().inContact;
+    }
+    ASSERT_TRUE(apart) << "the plate never left the tip within a beat";
+    // THEN it is taken on the panel's decision (contact over the last beat), not refused
+    // for a gap of this instant
+    const Status implant = loop->requestProcedure(S::Implant);
+    EXPECT_TRUE(implant.ok()) << implant.error();
 }

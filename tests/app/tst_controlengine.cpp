@@ -521,16 +521,131 @@ TEST_F(Engine, TheSampleAnnulusIsClearOnTheDefaultBench)
     EXPECT_EQ(count("clearance"), 0);
 }
 
-TEST_F(Engine, WithoutATrackedPlateNoClearanceCheckIsPossibleAndTheLoopSaysSo)
+TEST_F(Engine, WithThePlateNotSeenATraceWaitsAndIsRefusedUnlessContactIsAllowed)
 {
+    // GIVEN a profile that tracks the plate, whose sensor is not seen
     sim->hidePlate();
     setRaisedAnnulus(6.0);
     runFor(2500ms);
     EXPECT_FALSE(loop->tissue().valid);
+    // WHEN the operator starts: it waits a few beats for the swept volume…
     ASSERT_TRUE(loop->startTrace().ok());
-    EXPECT_EQ(count("clearance-unchecked"), 1);
+    EXPECT_EQ(count("trace-waiting"), 1);
+    runFor(std::chrono::milliseconds(int(ControlEngine::kTissueWaitS * 1000) - 100));
+    EXPECT_EQ(loop->mode(), LoopMode::Idle);
+    // …and THEN refuses, naming why; nothing moved automatically
+    runFor(200ms);
+    EXPECT_EQ(loop->mode(), LoopMode::Idle);
+    ASSERT_NE(lastMessage("tissue-unknown"), nullptr);
+    EXPECT_NE(lastMessage("tissue-unknown")->text.find("reference sensor \"Plate\" is not tracked"), std::string::npos)
+        << lastMessage("tissue-unknown")->text;
+    EXPECT_EQ(count("clearance-unchecked"), 0);
+    // A target too
+    static_cast<void>(loop->goToTarget(0));
+    runFor(4s);
+    EXPECT_NE(loop->mode(), LoopMode::Auto);
+    // With contact allowed the operator may go on, warned that nothing was checked.
+    ASSERT_TRUE(loop->startTrace(ContactPolicy::AllowContact).ok());
+    runFor(4s);
+    EXPECT_EQ(loop->mode(), LoopMode::Auto);
     ASSERT_NE(lastMessage("clearance-unchecked"), nullptr);
     EXPECT_NE(lastMessage("clearance-unchecked")->text.find("no clearance check was possible"), std::string::npos);
+}
+
+TEST_F(Engine, APlateSeenAfterTheTipCannotLetATraceThroughUnchecked)
+{
+    // The race of issue 27: the tip's first frame came before the plate's, and the trace
+    // started with no clearance check through a path inside the swept volume.
+    sim->hidePlate();
+    setRaisedAnnulus(6.0); // inside the plate's swept volume
+    while (!last.tipValid)
+        runFor(1ms);
+    ASSERT_FALSE(last.plateValid);
+    ASSERT_TRUE(loop->startTrace().ok());
+    runFor(300ms);
+    sim->hidePlate(false); // the plate appears a moment later
+    for (int i = 0; i < 4000; ++i) {
+        runFor(1ms);
+        ASSERT_NE(loop->mode(), LoopMode::Auto) << "automatic motion before the swept volume was known";
+    }
+    EXPECT_TRUE(loop->tissue().valid);
+    EXPECT_EQ(count("clearance"), 1); // checked, and refused: the path runs through the tissue
+    EXPECT_EQ(count("clearance-unchecked"), 0);
+}
+
+TEST_F(Engine, AResetDiscardsTheRunTheEStopInterrupted)
+{
+    startTracing();
+    loop->requestEmergencyStop();
+    runFor(10ms);
+    ASSERT_EQ(loop->mode(), LoopMode::EStop);
+    ASSERT_TRUE(loop->resetEmergencyStop().ok());
+    runFor(10ms);
+    EXPECT_EQ(last.resumable, ResumeKind::None);
+    // Manual, then a Hold (the tracker goes silent): F6 goes back to manual, not to the trace.
+    ASSERT_TRUE(loop->enterManual().ok());
+    sim->silenceTracker();
+    runFor(300ms);
+    ASSERT_EQ(loop->mode(), LoopMode::Hold);
+    sim->silenceTracker(false);
+    runFor(300ms);
+    EXPECT_EQ(last.resumable, ResumeKind::Manual);
+    ASSERT_TRUE(loop->resume().ok());
+    EXPECT_EQ(loop->mode(), LoopMode::Manual);
+    EXPECT_EQ(lastMessage("resume")->text, "manual control resumed");
+    // A pause, then an E-stop and reset: nothing left to resume.
+    loop->leaveManual();
+    ASSERT_TRUE(loop->startTrace().ok());
+    runFor(200ms);
+    ASSERT_EQ(loop->mode(), LoopMode::Auto);
+    loop->pause();
+    runFor(10ms);
+    EXPECT_EQ(last.resumable, ResumeKind::Trace);
+    loop->requestEmergencyStop();
+    runFor(10ms);
+    ASSERT_TRUE(loop->resetEmergencyStop().ok());
+    // (a Hold that paused nothing)
+    const Status s = loop->resume();
+    ASSERT_FALSE(s.ok());
+    EXPECT_EQ(loop->mode(), LoopMode::Idle);
+}
+
+TEST_F(Engine, AHeldJogMovesAtTheStepsSpeedAndATapMovesOneStep)
+{
+    auto fitted = fitLandmarkFile(QStringLiteral(COILPILOT_SOURCE_DIR "/resources/landmarks/sample-annulus.csv"), 500);
+    ASSERT_TRUE(fitted.ok());
+    ASSERT_TRUE(loop->setPath(fitted.value().pathMm).ok());
+    ASSERT_TRUE(loop->requestSetpoints({20.0, 20.0, 20.0}).ok());
+    runFor(4s);
+    ASSERT_TRUE(loop->enterManual().ok());
+    runFor(500ms);
+    const Eigen::Vector3d side(1.0, 0.0, 0.0);
+    // A tap: pressed and released at once, one whole step (0.5 mm) of the goal; the tip
+    // follows it to within the loop's goal tolerance.
+    Eigen::Vector3d start = sim->trueToolTipBaseMm();
+    const Eigen::Vector3d goalBefore = last.goalMm;
+    ASSERT_TRUE(loop->startJog(0.5 * side).ok());
+    runFor(30ms);
+    loop->stopJog();
+    runFor(2s);
+    EXPECT_NEAR((last.goalMm - goalBefore).dot(side), 0.5, 0.05);
+    EXPECT_GT((sim->trueToolTipBaseMm() - start).dot(side), 0.1);
+    // Held for 3 s: the step at once, then 1 mm/s after the dwell; stops on release.
+    start = sim->trueToolTipBaseMm();
+    ASSERT_TRUE(loop->startJog(0.5 * side).ok());
+    EXPECT_DOUBLE_EQ(ControlEngine::jogSpeedMmPerS(0.5), 1.0);
+    runFor(3s);
+    EXPECT_TRUE(last.jogHeld);
+    loop->stopJog();
+    const double atRelease = (sim->trueToolTipBaseMm() - start).dot(side);
+    runFor(2s);
+    const double moved = (sim->trueToolTipBaseMm() - start).dot(side);
+    const double expected = 0.5 + 1.0 * (3.0 - ControlEngine::kJogDwellS);
+    EXPECT_NEAR(moved, expected, 0.5);
+    EXPECT_LT(moved - atRelease, 0.6) << "it ran on after the release";
+    EXPECT_FALSE(last.jogHeld);
+    // The fastest jog is bounded whatever the step.
+    EXPECT_DOUBLE_EQ(ControlEngine::jogSpeedMmPerS(5.0), ControlEngine::kMaxJogSpeedMmPerS);
 }
 
 TEST_F(Engine, ATraceAskedForEarlyWaitsForTwoBeatsOfPlatePoses)

@@ -50,6 +50,24 @@ private:
     }
 
 private slots:
+    void calibrationIsReachableBetweenAnchorsAndAfterAnAbort()
+    {
+        using app::calibrationRefusal;
+        QVERIFY(calibrationRefusal(LoopMode::Idle, ProcedureState::Idle, 0.0).empty());
+        QVERIFY(calibrationRefusal(LoopMode::Idle, ProcedureState::Verify, 0.0).empty());
+        QVERIFY(calibrationRefusal(LoopMode::Idle, ProcedureState::Done, 0.0).empty());
+        // After an Abort, once reset: free once vented; until then the tip may be in the plate.
+        QVERIFY(calibrationRefusal(LoopMode::Idle, ProcedureState::SafeHold, 0.5).empty());
+        QVERIFY(QString::fromStdString(calibrationRefusal(LoopMode::Idle, ProcedureState::SafeHold, 12.0))
+                    .contains(QStringLiteral("vent")));
+        // During an anchor, and in any mode but Idle, it is refused with the reason.
+        for (ProcedureState p : {ProcedureState::Load, ProcedureState::Navigate, ProcedureState::Contact,
+                                 ProcedureState::Implant})
+            QVERIFY(QString::fromStdString(calibrationRefusal(LoopMode::Idle, p, 0.0)).contains(QStringLiteral("anchor")));
+        for (LoopMode m : {LoopMode::Auto, LoopMode::Hold, LoopMode::Manual, LoopMode::EStop, LoopMode::SafeHold})
+            QVERIFY(!calibrationRefusal(m, ProcedureState::Idle, 0.0).empty());
+    }
+
     void initTestCase() { registerLoopMetaTypes(); }
 
     void startsOnANamedThreadStreamsAndStopsCleanly()

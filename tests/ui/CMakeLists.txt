@@ -90,3 +90,10 @@ add_executable(tst_figure tst_figure.cpp)
 target_link_libraries(tst_figure PRIVATE CoilPilot::ui Qt6::Svg Qt6::Test)
 add_test(NAME ui.figure COMMAND tst_figure)
 set_tests_properties(ui.figure PROPERTIES LABELS unit TIMEOUT 120 ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+
+# A random operator at the real console, its invariants checked on every tick recorded.
+add_executable(tst_randomoperator tst_randomoperator.cpp)
+target_link_libraries(tst_randomoperator PRIVATE coilpilot_app CoilPilot::ui CoilPilot::devices Qt6::Test)
+add_test(NAME ui.randomoperator COMMAND tst_randomoperator)
+set_tests_properties(ui.randomoperator PROPERTIES LABELS gui TIMEOUT 600 ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
+                     ENVIRONMENT_MODIFICATION "DISPLAY=unset:")

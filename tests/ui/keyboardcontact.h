@@ -3,13 +3,16 @@
 
 // The operator closing the last millimetres by keyboard, as a person at the console does:
 // arrows across the tool toward the anchor's target, Page Up held along the tool until the
-// plate holds the tip, over the target, for a whole beat. Shared by the procedure-panel
+// plate holds the tip, over the target, for a whole beat. A key held down repeats as a
+// keyboard does. Shared by the procedure-panel
 // test and the screenshot maker, which both drive the real console through its keys.
 
 #include "core/loopstate.h"
 #include "ui/panels/mainwindow.h"
 
+#include <QApplication>
 #include <QElapsedTimer>
+#include <QKeyEvent>
 #include <QTest>
 
 namespace coil::uitest {
@@ -42,8 +45,13 @@ inline void closeContactByKeyboard(ui::MainWindow &window, const LoopSample &las
         }
         if (key != pressed && pressed != 0)
             QTest::keyRelease(&window, Qt::Key(pressed));
-        if (key != 0)
+        if (key != 0 && key == pressed) {
+            // Still held: the keyboard's auto-repeat, which adds nothing to the held jog.
+            QKeyEvent repeat(QEvent::KeyPress, key, Qt::NoModifier, QString(), true);
+            QApplication::sendEvent(&window, &repeat);
+        } else if (key != 0) {
             QTest::keyPress(&window, Qt::Key(key));
+        }
         pressed = key;
         QTest::qWait(40);
         inContactFor = last.inContact && last.plateGapMm < 0.0 && toTarget.norm() < 1.5 ? inContactFor + 1 : 0;

@@ -173,9 +173,10 @@ int main(int argc, char **argv)
     QTest::qWait(500);
     click("procedureNext"); // Load anchor 1
     QTest::qWait(500);
-    click("turnHandle");
+    auto *turn = window.findChild<QPushButton *>(QStringLiteral("turnHandle"));
+    QTest::mousePress(turn, Qt::LeftButton); // the handle turns while held
     ok = waitFor([&] { return last.preloadReached; }, 20000) && ok;
-    click("turnHandle");
+    QTest::mouseRelease(turn, Qt::LeftButton);
     QTest::qWait(500);
     click("procedureNext"); // Navigate
     ok = waitFor([&] { return last.procedureState == ProcedureState::Contact; }, 20000) && ok;
@@ -188,8 +189,9 @@ int main(int argc, char **argv)
     waitFor([&] { return window.findChild<QPushButton *>(QStringLiteral("procedureNext"))->isEnabled(); }, 5000);
     click("procedureNext"); // Implant
     QTest::qWait(500);
-    click("turnHandle");
+    QTest::mousePress(turn, Qt::LeftButton);
     ok = waitFor([&] { return window.findChild<QLabel *>(QStringLiteral("implantedBanner"))->isVisible(); }, 30000) && ok;
+    QTest::mouseRelease(turn, Qt::LeftButton);
     ok = shoot("procedure-implanted.png") && ok;
     return ok ? 0 : 1;
 }

@@ -233,18 +233,19 @@ private slots:
         QVERIFY(wizard->isVisible()); // Esc never closes it
         QTRY_VERIFY_WITH_TIMEOUT(c.last.mode == LoopMode::EStop, 5000);
 
-        // A start in E-stop is refused, and says why.
+        // In E-stop the wizard says before Start why it cannot start, and Start is off.
         wizard->setMaxKPa(20.0);
-        wizard->findChild<QPushButton *>(QStringLiteral("startCalibration"))->click();
-        QTRY_VERIFY_WITH_TIMEOUT(wizard->runStatusText().contains(QStringLiteral("reset first")), 5000);
-        QVERIFY(wizard->runStatusText().contains(QStringLiteral("Nothing was written")));
+        auto *start = wizard->findChild<QPushButton *>(QStringLiteral("startCalibration"));
+        QTRY_VERIFY_WITH_TIMEOUT(wizard->startBlockedText().contains(QStringLiteral("reset first")), 5000);
+        QVERIFY(!start->isEnabled());
+        QCOMPARE(wizard->page(), ui::CalibrationWizard::Page::Settings);
 
         // Reset, then the run: Esc in the wizard mid-run stops it.
         c.window.findChild<QPushButton *>(QStringLiteral("resetEmergencyStop"))->click();
         QTRY_VERIFY_WITH_TIMEOUT(c.last.mode == LoopMode::Idle, 5000);
-        wizard->findChild<QPushButton *>(QStringLiteral("runAgain"))->click();
-        QCOMPARE(wizard->page(), ui::CalibrationWizard::Page::Settings);
-        wizard->findChild<QPushButton *>(QStringLiteral("startCalibration"))->click();
+        QTRY_VERIFY_WITH_TIMEOUT(start->isEnabled(), 3000);
+        QVERIFY(wizard->startBlockedText().isEmpty());
+        start->click();
         QTRY_VERIFY_WITH_TIMEOUT(c.controller->loop()->latestCalibration().observations.size() >= 2, 20000);
         QTest::keyClick(wizard, Qt::Key_Escape);
         QCOMPARE(estop.count(), 2);

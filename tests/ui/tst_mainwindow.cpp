@@ -26,6 +26,9 @@
 #include <QSignalSpy>
 #include <QTemporaryDir>
 #include <QtTest>
+#include <QMenu>
+#include <QMessageBox>
+#include <QTimer>
 
 #include <cmath>
 
@@ -121,13 +124,16 @@ private slots:
         QTest::qWait(600);
         const Eigen::Vector3d before = c.last.goalMm;
 
-        // WHEN the operator holds → for a while (key auto-repeat)
-        for (int i = 0; i < 10; ++i) {
-            QTest::keyPress(&c.window, Qt::Key_Right);
-            QTest::qWait(30);
+        // WHEN the operator holds → for two seconds (the key auto-repeats meanwhile)
+        QTest::keyPress(&c.window, Qt::Key_Right);
+        for (int i = 0; i < 60; ++i) {
+            QKeyEvent repeat(QEvent::KeyPress, Qt::Key_Right, Qt::NoModifier, QString(), true);
+            QApplication::sendEvent(&c.window, &repeat);
+            QTest::qWait(33);
         }
-        QTest::qWait(100);
         const Eigen::Vector3d moved = c.last.goalMm - before;
+        // (one step of 0.2 mm, then 0.4 mm/s after the dwell: the 60 repeats added nothing)
+        QVERIFY2(moved.norm() < 0.2 + 0.4 * 2.0 + 0.3, qPrintable(QString::number(moved.norm())));
 
         // THEN the commanded tip moved to the right of the view, across the tool
         const ui::CameraRig &rig = c.window.sceneView()->rig();
@@ -152,6 +158,79 @@ private slots:
         QVERIFY(std::abs(along.norm() - 0.5) < 1e-9);
         const Eigen::Vector3d toolAxis = c.controller->robotFor(c.last).shape.toolTip.rotation.col(2);
         QVERIFY(along.normalized().dot(toolAxis.normalized()) > 0.99);
+    }
+
+    void escapeInEveryWindowIsTheEStopAndNoBoxCoversIt()
+    {
+        Console c;
+        QTRY_VERIFY_WITH_TIMEOUT(c.last.tipValid, 5000);
+        QSignalSpy stops(&c.window, &ui::MainWindow::emergencyStopRequested);
+        const QRect estop = c.window.emergencyStopRect();
+        QVERIFY(!estop.isEmpty());
+        // Help → Keyboard: not modal, clear of the E-STOP, and its Esc is the E-stop.
+        c.window.findChild<QMenu *>(QStringLiteral("helpMenu"))->actions().front()->trigger();
+        auto *box = c.window.findChild<QMessageBox *>(QStringLiteral("keyboardHelp"));
+        QVERIFY(box && box->isVisible());
+        QVERIFY2(!box->frameGeometry().intersects(estop), "the keyboard box covers the E-STOP");
+        QTest::keyClick(box, Qt::Key_Escape);
+        QCOMPARE(stops.count(), 1);
+        QVERIFY(box->isVisible()); // Esc stops the robot; it does not dismiss the box
+        // A file dialog (File → Export report's folder): the same.
+        bool sawDialog = false, covers = true, stillOpen = false;
+        int stopsInDialog = 0;
+        QTimer::singleShot(500, [&] {
+            auto *modal = qobject_cast<QDialog *>(QApplication::activeModalWidget());
+            if (!modal)
+                return;
+            sawDialog = true;
+            covers = modal->frameGeometry().intersects(estop);
+            QTest::keyClick(modal->focusWidget() ? modal->focusWidget() : modal, Qt::Key_Escape);
+            stopsInDialog = int(stops.count());
+            stillOpen = modal->isVisible();
+            modal->reject();
+        });
+        c.window.findChild<QAction *>(QStringLiteral("exportReport"))->setEnabled(true);
+        c.window.findChild<QAction *>(QStringLiteral("exportReport"))->trigger();
+        QVERIFY(sawDialog);
+        QVERIFY2(!covers, "the file dialog covers the E-STOP");
+        QCOMPARE(stopsInDialog, 2);
+        QVERIFY(stillOpen);
+        // The calibration wizard is larger than the space beside the E-STOP: it has its own.
+        ui::ActuatorWizard *wizard = c.controller->openActuatorCalibration();
+        auto *own = wizard->findChild<QPushButton *>(QStringLiteral("emergencyStop"));
+        QVERIFY(own && own->isVisible());
+        QTest::mousePress(own, Qt::LeftButton);
+        QTRY_COMPARE_WITH_TIMEOUT(c.modeText(), QStringLiteral("E-STOP"), 2000);
+        QTest::keyClick(wizard, Qt::Key_Escape);
+        QCOMPARE(stops.count(), 3);
+        // The wizard says before Start why it cannot start now (not over an empty plot after it).
+        QTRY_VERIFY_WITH_TIMEOUT(wizard->startBlockedText().contains(QStringLiteral("reset first")), 2000);
+        QVERIFY(!wizard->findChild<QPushButton *>(QStringLiteral("startCalibration"))->isEnabled());
+        c.window.findChild<QPushButton *>(QStringLiteral("resetEmergencyStop"))->click();
+        QTRY_VERIFY_WITH_TIMEOUT(wizard->startBlockedText().isEmpty(), 3000);
+        QVERIFY(wizard->findChild<QPushButton *>(QStringLiteral("startCalibration"))->isEnabled());
+        wizard->close();
+    }
+
+    void afterAResetF6HasNothingToResume()
+    {
+        Console c;
+        QTRY_VERIFY_WITH_TIMEOUT(c.last.tipValid, 5000);
+        QTest::qWait(2200); // the plate watched
+        c.action("startTrace")->trigger();
+        QTRY_COMPARE_WITH_TIMEOUT(c.modeText(), QStringLiteral("AUTO"), 8000);
+        c.action("pause")->trigger();
+        QTRY_COMPARE_WITH_TIMEOUT(c.modeText(), QStringLiteral("HOLD"), 3000);
+        auto *next = c.window.findChild<QLabel *>(QStringLiteral("nextLabel"));
+        QTRY_VERIFY_WITH_TIMEOUT(next->text().startsWith(QStringLiteral("Resume (F6): tracing from goal")), 2000);
+        QTest::keyClick(&c.window, Qt::Key_Escape);
+        QTRY_COMPARE_WITH_TIMEOUT(c.modeText(), QStringLiteral("E-STOP"), 2000);
+        c.window.findChild<QPushButton *>(QStringLiteral("resetEmergencyStop"))->click();
+        QTRY_COMPARE_WITH_TIMEOUT(c.modeText(), QStringLiteral("IDLE"), 3000);
+        QVERIFY(!c.action("resume")->isEnabled());
+        QTest::keyClick(&c.window, Qt::Key_F6);
+        QTest::qWait(500);
+        QCOMPARE(c.modeText(), QStringLiteral("IDLE"));
     }
 
     void focusLossStopsTheJog()

@@ -67,11 +67,12 @@ private slots:
         QVERIFY(abort->isEnabled());
         QVERIFY(!next->isEnabled()); // Navigate waits for the preload
 
-        // Load: turn until the preload, as the panel says.
+        // Load: the handle turns while the button is held, until the preload, as the panel says.
         QVERIFY(turn->isEnabled());
-        turn->click();
+        QTest::mousePress(turn, Qt::LeftButton);
+        QTRY_VERIFY_WITH_TIMEOUT(last.handleTurning, 2000);
         QTRY_VERIFY_WITH_TIMEOUT(last.preloadReached, 15000);
-        turn->click();
+        QTest::mouseRelease(turn, Qt::LeftButton);
         QTRY_VERIFY_WITH_TIMEOUT(!last.handleTurning, 2000);
         QVERIFY(maxTorqueNmm > 2.0);                             // the preload, seen live
         QCOMPARE(window.torqueChart()->lastValue(1), 2.5);       // and its dashed line (EF30)
@@ -93,10 +94,11 @@ private slots:
         next->click();
         QTRY_COMPARE_WITH_TIMEOUT(last.procedureState, ProcedureState::Implant, 2000);
 
-        // Implant: turn until the self-release; the console says so plainly.
-        turn->click();
+        // Implant: turn (held) until the self-release; the console says so plainly.
+        QTest::mousePress(turn, Qt::LeftButton);
         auto *banner = window.findChild<QLabel *>(QStringLiteral("implantedBanner"));
         QTRY_VERIFY_WITH_TIMEOUT(banner->isVisible(), 20000);
+        QTest::mouseRelease(turn, Qt::LeftButton);
         QCOMPARE(banner->text(), QStringLiteral("ANCHOR 1 IMPLANTED"));
         QTRY_COMPARE_WITH_TIMEOUT(last.procedureState, ProcedureState::Verify, 2000);
         QCOMPARE(last.anchorsMm.size(), std::size_t(1));

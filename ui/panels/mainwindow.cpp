@@ -3,6 +3,7 @@
 
 #include "ui/figures/figurestyle.h"
 #include "ui/language.h"
+#include "ui/panels/emergencystopkeys.h"
 #include "ui/panels/messagelog.h"
 #include "ui/scene/scenecontroller.h"
 #include "ui/scene/sceneview.h"
@@ -11,6 +12,7 @@
 #include "core/path/closedspline.h"
 
 #include <QAction>
+#include <QCloseEvent>
 #include <QActionGroup>
 #include <QApplication>
 #include <QDockWidget>
@@ -154,6 +156,12 @@ MainWindow::MainWindow(const GlProbe &probe, QWidget *parent)
     m_estopBanner->setAlignment(Qt::AlignCenter);
     m_estopBanner->setWordWrap(true);
     m_estopBanner->hide();
+    m_quittingBanner = new QLabel(this);
+    m_quittingBanner->setObjectName(QStringLiteral("quittingBanner"));
+    m_quittingBanner->setAlignment(Qt::AlignCenter);
+    m_quittingBanner->setWordWrap(true);
+    m_quittingBanner->hide();
+    viewColumn->addWidget(m_quittingBanner);
     viewColumn->addWidget(m_manualBanner);
     viewColumn->addWidget(m_estopBanner);
     viewColumn->addWidget(m_implantedBanner);
@@ -178,9 +186,9 @@ MainWindow::MainWindow(const GlProbe &probe, QWidget *parent)
     // On press, not on release: an E-stop must not wait for the finger to lift.
     connect(m_estopButton, &QPushButton::pressed, this, &MainWindow::emergencyStopRequested);
     connect(m_resetButton, &QPushButton::clicked, this, &MainWindow::resetRequested);
-    m_escape = new QShortcut(QKeySequence(Qt::Key_Escape), this);
-    m_escape->setContext(Qt::ApplicationShortcut);
-    connect(m_escape, &QShortcut::activated, this, &MainWindow::emergencyStopRequested);
+    // Esc is the E-stop in every window of the application, not only in this one.
+    m_stopKeys = new EmergencyStopKeys(this, [this] { return emergencyStopRect(); }, this);
+    connect(m_stopKeys, &EmergencyStopKeys::emergencyStop, this, &MainWindow::emergencyStopRequested);
 
     buildMenus();
     buildDocks();
@@ -350,8 +358,17 @@ void MainWindow::buildMenus()
     }
     m_helpMenu = menuBar()->addMenu(QString());
     m_helpMenu->setObjectName(QStringLiteral("helpMenu"));
-    m_keyboardHelp = m_helpMenu->addAction(QString(), this, [this] {
-        QMessageBox::information(this, tr("Keyboard"),
+    // Not modal, like every box the live console opens: the E-stop, the view and the
+    // messages stay live behind it (and it opens clear of the E-STOP).
+    auto showBox = [this](const char *name, QMessageBox::Icon icon, const QString &title, const QString &text) {
+        auto *box = new QMessageBox(icon, title, text, QMessageBox::Ok, this);
+        box->setObjectName(QLatin1String(name));
+        box->setAttribute(Qt::WA_DeleteOnClose);
+        box->setWindowModality(Qt::NonModal);
+        box->show();
+    };
+    m_keyboardHelp = m_helpMenu->addAction(QString(), this, [this, showBox] {
+        showBox("keyboardHelp", QMessageBox::Information, tr("Keyboard"),
                                  tr("<table>"
                                     "<tr><td><b>Esc</b></td><td>E-stop, from any state</td></tr>"
                                     "<tr><td><b>F5 / Space / F6</b></td><td>start, pause, resume tracing</td></tr>"
@@ -362,11 +379,11 @@ void MainWindow::buildMenus()
                                     "<tr><td><b>X</b>, then <b>Q/A W/S E/D</b></td><td>expert: chamber 1, 2, 3 up / down</td></tr>"
                                     "</table><p>Motion stops when the key is released or the window loses focus.</p>"));
     });
-    m_about = m_helpMenu->addAction(QString(), this, [this] {
-        QMessageBox::about(this, tr("About CoilPilot"),
-                           tr("<b>CoilPilot %1</b><p>Bench console for a soft robotic catheter "
-                              "that implants coiled anchors into the beating heart.</p>")
-                               .arg(QApplication::applicationVersion()));
+    m_about = m_helpMenu->addAction(QString(), this, [this, showBox] {
+        showBox("aboutBox", QMessageBox::NoIcon, tr("About CoilPilot"),
+                tr("<b>CoilPilot %1</b><p>Bench console for a soft robotic catheter "
+                   "that implants coiled anchors into the beating heart.</p>")
+                    .arg(QApplication::applicationVersion()));
     });
 }
 
@@ -565,9 +582,10 @@ void MainWindow::buildDocks()
     connect(m_procedureAbort, &QPushButton::clicked, this, &MainWindow::procedureAbortRequested);
     m_turnHandle = new QPushButton(procedure);
     m_turnHandle->setObjectName(QStringLiteral("turnHandle"));
-    m_turnHandle->setCheckable(true);
     m_turnHandle->setFocusPolicy(Qt::NoFocus);
-    connect(m_turnHandle, &QPushButton::toggled, this, [this](bool on) { emit handleTurnRequested(on); });
+    // Turns while held, as the real handle does under the operator's hands.
+    connect(m_turnHandle, &QPushButton::pressed, this, [this] { emit handleTurnRequested(true); });
+    connect(m_turnHandle, &QPushButton::released, this, [this] { emit handleTurnRequested(false); });
     auto *actions = new QHBoxLayout;
     actions->addWidget(m_procedureNext, 2);
     actions->addWidget(m_turnHandle, 2);
@@ -894,7 +912,7 @@ void MainWindow::updateProcedure(const LoopSample &s)
     case S::Contact:
         m_nextProcedureStep = S::Implant;
         next = tr("Implant");
-        enabled = s.inContact;
+        enabled = s.contactHeld;
         break;
     case S::Implant: m_nextProcedureStep = S::Verify; next = tr("Turn the handle…"); enabled = false; break;
     case S::Verify:
@@ -909,11 +927,9 @@ void MainWindow::updateProcedure(const LoopSample &s)
     m_procedureAbort->setEnabled(s.procedureState != S::Idle && s.procedureState != S::SafeHold
                                  && s.procedureState != S::Done);
     const bool handleStep = s.procedureState == S::Load || s.procedureState == S::Implant;
+    if (!handleStep && m_turnHandle->isDown())
+        m_turnHandle->setDown(false); // released by the step's end, not by the finger
     m_turnHandle->setEnabled(handleStep);
-    if (m_turnHandle->isChecked() != s.handleTurning) {
-        const QSignalBlocker blocker(m_turnHandle);
-        m_turnHandle->setChecked(s.handleTurning);
-    }
 
     QString where = procedureText(s.procedureState);
     if (s.anchor >= 0 && s.procedureState != S::Done)
@@ -923,10 +939,11 @@ void MainWindow::updateProcedure(const LoopSample &s)
     if (s.procedureState == S::Load)
         where += s.preloadReached ? tr(" · preload reached") : tr(" · %L1 N·mm").arg(s.torqueNmm, 0, 'f', 2);
     m_anchorLabel->setText(where);
+    // The same decision Implant takes: contact over the last beat, its largest force.
     m_contactLabel->setText(!s.plateValid ? tr("plate not tracked")
-                            : s.inContact ? tr("in contact · about %L1 N").arg(s.contactForceEstimateN, 0, 'f', 2)
-                                          : tr("%L1 mm clear").arg(s.plateGapMm, 0, 'f', 1));
-    m_contactLabel->setProperty("severity", s.inContact ? QStringLiteral("ok") : QString());
+                            : s.contactHeld ? tr("in contact · about %L1 N").arg(s.beatPeakForceN, 0, 'f', 2)
+                                            : tr("%L1 mm clear").arg(s.plateGapMm, 0, 'f', 1));
+    m_contactLabel->setProperty("severity", s.contactHeld ? QStringLiteral("ok") : QString());
 
     // The torque plot while the handle matters, and a clear event when an anchor is in.
     if (entered && handleStep && m_torqueDock)
@@ -942,8 +959,10 @@ void MainWindow::updateProcedure(const LoopSample &s)
 
 void MainWindow::showSample(const LoopSample &s, const RobotView &robot)
 {
-    const bool changed = s.mode != m_mode || s.expertChambers != m_expertOn || s.target != m_target;
+    const bool changed = s.mode != m_mode || s.expertChambers != m_expertOn || s.target != m_target
+                         || s.resumable != m_resumable;
     m_mode = s.mode;
+    m_resumable = s.resumable;
     m_expertOn = s.expertChambers;
     m_target = s.target;
     if (changed) {
@@ -1041,12 +1060,32 @@ void MainWindow::updateSampleTexts()
         break;
     case LoopMode::Manual:
         m_stepLabel->setText(s.expertChambers ? tr("Expert: single chambers") : tr("Manual contact"));
-        m_nextLabel->setText(s.expertChambers ? tr("Q/A, W/S, E/D drive chambers 1, 2, 3")
-                                              : tr("Jog: arrows, Page Up/Down"));
+        if (s.expertChambers) {
+            m_nextLabel->setText(tr("Q/A, W/S, E/D drive chambers 1, 2, 3"));
+        } else if (s.plateValid) {
+            // Along the tool is not along the plate's normal: say how far it slides sideways.
+            const Eigen::Vector3d n = s.plateToBase.linear().col(2);
+            const Eigen::Vector3d axis = m_toolAxis.normalized();
+            const double sideways = (axis - axis.dot(n) * n).norm();
+            m_nextLabel->setText(tr("Jog: arrows; Page Up/Down along the tool, %L1 mm sideways on the plate per mm")
+                                     .arg(sideways, 0, 'f', 2));
+        } else {
+            m_nextLabel->setText(tr("Jog: arrows, Page Up/Down"));
+        }
         break;
     case LoopMode::Hold:
         m_stepLabel->setText(tr("Holding"));
-        m_nextLabel->setText(tr("Resume (F6) when it is safe"));
+        // Exactly what F6 would do, or that it would do nothing.
+        switch (s.resumable) {
+        case ResumeKind::Trace:
+            m_nextLabel->setText(tr("Resume (F6): tracing from goal %1 of %2").arg(s.goalIndex + 1).arg(s.goalCount));
+            break;
+        case ResumeKind::Target:
+            m_nextLabel->setText(tr("Resume (F6): closing on target %1").arg(s.resumeTarget + 1));
+            break;
+        case ResumeKind::Manual: m_nextLabel->setText(tr("Resume (F6): back to manual contact")); break;
+        case ResumeKind::None: m_nextLabel->setText(tr("Nothing to resume: start again, or go to a target")); break;
+        }
         break;
     case LoopMode::SafeHold:
         m_stepLabel->setText(tr("Safe hold"));
@@ -1136,7 +1175,8 @@ void MainWindow::setReplayMode(QWidget *bar, const QString &session)
     transport->addWidget(bar);
     addToolBar(Qt::BottomToolBarArea, transport);
     // The live console's Esc must still reach its E-stop: this window gives up its own.
-    m_escape->setEnabled(false);
+    delete m_stopKeys;
+    m_stopKeys = nullptr;
     m_estopButton->hide();
     m_resetButton->hide();
     m_controlMenu->setEnabled(false);
@@ -1173,7 +1213,7 @@ void MainWindow::updateActions()
     const bool engaged = m_procedureState == ProcedureState::Implant; // an anchor is being driven
     m_start->setEnabled(idleLike && m_pathPoints > 0 && !engaged);
     m_pause->setEnabled(m_mode == LoopMode::Auto);
-    m_resume->setEnabled(m_mode == LoopMode::Hold);
+    m_resume->setEnabled(m_mode == LoopMode::Hold && m_resumable != ResumeKind::None);
     m_manual->setEnabled(m_mode == LoopMode::Idle || m_mode == LoopMode::Hold || m_mode == LoopMode::Auto
                          || m_mode == LoopMode::Manual);
     m_manual->setChecked(m_mode == LoopMode::Manual);
@@ -1241,8 +1281,11 @@ void MainWindow::keyPressEvent(QKeyEvent *event)
     }
     const Eigen::Vector3d jog = m_expertOn ? Eigen::Vector3d::Zero() : jogForKey(key);
     if (!jog.isZero()) {
+        // The key's auto-repeat adds nothing: the loop moves on by itself while it is held.
+        if (event->isAutoRepeat())
+            return;
         m_jogging = true;
-        emit jogRequested(jog);
+        emit jogStarted(jog);
         return;
     }
     QMainWindow::keyPressEvent(event);
@@ -1255,6 +1298,33 @@ void MainWindow::keyReleaseEvent(QKeyEvent *event)
     if (!event->isAutoRepeat() && m_jogging && !jogForKey(event->key()).isZero())
         stopJogging();
     QMainWindow::keyReleaseEvent(event);
+}
+
+QRect MainWindow::emergencyStopRect() const
+{
+    if (!m_estopButton->isVisible())
+        return {};
+    return QRect(m_estopButton->mapToGlobal(QPoint(0, 0)), m_estopButton->size());
+}
+
+void MainWindow::closeEvent(QCloseEvent *event)
+{
+    // A replay moves no robot; the live console lets the bench stop and vent first.
+    if (m_replay || m_closeAllowed) {
+        QMainWindow::closeEvent(event);
+        return;
+    }
+    event->ignore();
+    emit quitRequested();
+}
+
+void MainWindow::showQuitting(const QString &text)
+{
+    m_quittingBanner->setText(text);
+    m_quittingBanner->show();
+    // Nothing but the E-STOP is asked of the operator now.
+    for (QAction *a : {m_start, m_pause, m_resume, m_manual, m_expert, m_vent, m_quit})
+        a->setEnabled(false);
 }
 
 void MainWindow::showEvent(QShowEvent *event)

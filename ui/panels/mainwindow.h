@@ -76,6 +76,15 @@ public:
     /// left to the live console (two application-wide Esc shortcuts would cancel out).
     void setReplayMode(QWidget *bar, const QString &session);
     bool isReplay() const { return m_replay; }
+    /// The mode as the status bar names it, in the language of the moment.
+    static QString modeName(LoopMode mode) { return modeText(mode); }
+    /// The E-STOP button's place on the screen (empty when hidden): nothing may cover it.
+    QRect emergencyStopRect() const;
+    /// Closing was asked for while the bench is live: the console stops and vents first,
+    /// then calls allowClose() and closes the window again.
+    void allowClose() { m_closeAllowed = true; }
+    /// The window stays up, E-STOP live, while the bench vents before quitting.
+    void showQuitting(const QString &text);
     /// File → Export report is offered (a session to report, no report being made).
     void setExportReportEnabled(bool enabled);
     /// The session time jumped (a replay was scrubbed): the message log and the tip's trail
@@ -107,8 +116,11 @@ signals:
     void resetRequested();
     void manualRequested(bool on);
     void expertRequested(bool on);
-    void jogRequested(const Eigen::Vector3d &deltaMm);
+    /// A jog key went down (its auto-repeat does not count): one step, then on while held.
+    void jogStarted(const Eigen::Vector3d &stepMm);
     void jogStopped();
+    /// Quit or the window's close while the bench may be live: the console decides.
+    void quitRequested();
     void chamberStepRequested(int chamber, double deltaKPa);
     void goToTargetRequested(int target);
     /// The operator read a clearance refusal of their Start (or Go to target) and confirmed
@@ -147,6 +159,7 @@ protected:
     void keyReleaseEvent(QKeyEvent *event) override;
     void changeEvent(QEvent *event) override;
     void showEvent(QShowEvent *event) override;
+    void closeEvent(QCloseEvent *event) override;
     bool eventFilter(QObject *watched, QEvent *event) override;
 
 private:
@@ -252,7 +265,6 @@ private:
     QMenu *m_helpMenu;
     std::vector<QAction *> m_languageActions;
 
-    QShortcut *m_escape = nullptr;
     QWidget *m_stopColumn = nullptr;
     QToolBar *m_controlToolBar = nullptr;
     QMenu *m_controlMenu = nullptr;
@@ -273,6 +285,11 @@ private:
     int m_target = -1;
     int m_jogStep = 2;
     bool m_jogging = false;
+    bool m_closeAllowed = false;
+    ResumeKind m_resumable = ResumeKind::None;
+    QLabel *m_quittingBanner = nullptr;
+    /// Esc in any of the application's windows is the E-stop; dialogs open clear of the E-STOP.
+    class EmergencyStopKeys *m_stopKeys = nullptr;
     bool m_framedPlate = false;
     Eigen::Vector3d m_toolAxis = Eigen::Vector3d::UnitZ();
     std::deque<Eigen::Vector3d> m_trail;

@@ -28,6 +28,20 @@ QPushButton *button(const char *name, QWidget *parent)
 
 } // namespace
 
+QPushButton *emergencyStopButton(QWidget *parent)
+{
+    auto *b = new QPushButton(parent);
+    b->setObjectName(QStringLiteral("emergencyStop"));
+    b->setAutoDefault(false);
+    b->setFocusPolicy(Qt::NoFocus);
+    b->setMinimumSize(140, 56);
+    QFont font = b->font();
+    font.setPointSize(14);
+    font.setBold(true);
+    b->setFont(font);
+    return b;
+}
+
 CalibrationWizard::CalibrationWizard(QWidget *parent)
     : QDialog(parent)
     , m_pages(new QStackedWidget(this))
@@ -41,6 +55,8 @@ CalibrationWizard::CalibrationWizard(QWidget *parent)
     , m_again(button("runAgain", this))
     , m_save(button("saveProfile", this))
     , m_close(button("closeWizard", this))
+    , m_estop(emergencyStopButton(this))
+    , m_blocked(new QLabel(this))
 {
     // Not modal: the console's E-stop and its Esc stay live while this is open.
     setModal(false);
@@ -57,9 +73,16 @@ CalibrationWizard::CalibrationWizard(QWidget *parent)
     title.setBold(true);
     m_runTitle->setFont(title);
 
+    m_blocked->setObjectName(QStringLiteral("startBlocked"));
+    m_blocked->setWordWrap(true);
+    m_blocked->setStyleSheet(QStringLiteral("color:#e69f00;"));
+    m_blocked->hide();
     auto *layout = new QVBoxLayout(this);
     layout->addWidget(m_pages, 1);
+    layout->addWidget(m_blocked);
     auto *buttons = new QHBoxLayout;
+    // This window is large enough to cover the console's E-STOP: it carries its own.
+    buttons->addWidget(m_estop);
     buttons->addWidget(m_start);
     buttons->addWidget(m_cancel);
     buttons->addWidget(m_again);
@@ -76,6 +99,7 @@ CalibrationWizard::CalibrationWizard(QWidget *parent)
         updateRunStatus();
         start();
     });
+    connect(m_estop, &QPushButton::pressed, this, &CalibrationWizard::emergencyStopRequested);
     connect(m_cancel, &QPushButton::clicked, this, &CalibrationWizard::cancelRequested);
     connect(m_again, &QPushButton::clicked, this, [this] { setPage(Page::Settings); });
     connect(m_save, &QPushButton::clicked, this, &CalibrationWizard::chooseFile);
@@ -139,6 +163,8 @@ void CalibrationWizard::setPage(Page page)
     m_pages->setCurrentIndex(int(page));
     const bool ended = m_haveProgress && m_last.ended();
     m_start->setVisible(page == Page::Settings);
+    m_start->setEnabled(m_blockedReason.isEmpty());
+    m_blocked->setVisible(page == Page::Settings && !m_blockedReason.isEmpty());
     m_cancel->setVisible(page == Page::Run && !ended);
     m_again->setVisible(page == Page::Result || (page == Page::Run && ended));
     m_save->setVisible(page == Page::Result);
@@ -159,6 +185,20 @@ void CalibrationWizard::showProgress(const CalibrationProgressView &view)
     progressChanged(view);
     updateRunStatus();
     setPage(Page::Run); // the buttons follow the state
+}
+
+void CalibrationWizard::setStartBlocked(const QString &reason)
+{
+    if (reason == m_blockedReason)
+        return;
+    m_blockedReason = reason;
+    m_blocked->setText(tr("Start is not possible now: %1.").arg(reason));
+    setPage(page());
+}
+
+QString CalibrationWizard::startBlockedText() const
+{
+    return m_blocked->isVisible() ? m_blocked->text() : QString();
 }
 
 QString CalibrationWizard::runStatusText() const
@@ -279,6 +319,10 @@ void CalibrationWizard::retranslate()
     m_again->setText(tr("&Run again"));
     m_save->setText(tr("Save &as…"));
     m_close->setText(tr("C&lose"));
+    m_estop->setText(tr("E-STOP", "the emergency stop button: large, at most two short lines"));
+    m_estop->setToolTip(tr("Stop every pump now (Esc), from any state"));
+    if (!m_blockedReason.isEmpty())
+        m_blocked->setText(tr("Start is not possible now: %1.").arg(m_blockedReason));
     updateRunStatus();
 }
 

@@ -20,6 +20,10 @@ namespace coil::ui {
 /// here never closes the dialog: it is the E-stop); a run that ends early says why and that
 /// nothing was written; closing the window cancels a run. It knows no device: it shows the
 /// values it is given and emits intents. GUI thread.
+/// The E-STOP a window carries when it may cover the console's (the wizards): the same
+/// red button, named "emergencyStop", acting on press.
+QPushButton *emergencyStopButton(QWidget *parent);
+
 class CalibrationWizard : public QDialog {
     Q_OBJECT
 public:
@@ -33,6 +37,9 @@ public:
     void showSaved(const QString &path);
     void showSaveError(const QString &message);
     bool runActive() const { return m_running; }
+    /// Why a run cannot start now (empty: it can): shown on the settings page, Start off.
+    void setStartBlocked(const QString &reason);
+    QString startBlockedText() const;
     bool saveEnabled() const;
     /// The line under the run (state, holds, bench time, why it ended).
     QString runStatusText() const;
@@ -42,7 +49,7 @@ public:
 signals:
     void cancelRequested();
     void saveRequested(const QString &path);
-    /// Esc pressed in here and not taken by the console's own shortcut: the E-stop all the same.
+    /// The wizard's own E-STOP (it covers the console's), or Esc in here.
     void emergencyStopRequested();
 
 protected:
@@ -86,6 +93,9 @@ private:
     QPushButton *m_again;
     QPushButton *m_save;
     QPushButton *m_close;
+    QPushButton *m_estop;
+    QLabel *m_blocked;
+    QString m_blockedReason;
     CalibrationProgressView m_last;
     bool m_haveProgress = false;
     bool m_running = false;

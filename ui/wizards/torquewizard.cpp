@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "ui/wizards/torquewizard.h"
 
+#include "ui/wizards/calibrationwizard.h"
 #include "ui/wizards/torqueplot.h"
 
 #include <QButtonGroup>
@@ -74,6 +75,7 @@ TorqueWizard::TorqueWizard(bool simulatedReference, double maxFixtureNmm, double
     , m_resultStatus(new QLabel(this))
     , m_save(button("saveProfile", this))
     , m_close(button("closeWizard", this))
+    , m_estop(emergencyStopButton(this))
 {
     // Not modal: the console's E-stop and its Esc stay live while this is open.
     setModal(false);
@@ -154,6 +156,7 @@ TorqueWizard::TorqueWizard(bool simulatedReference, double maxFixtureNmm, double
     buttons->addWidget(m_save);
     buttons->addStretch(1);
     buttons->addWidget(m_close);
+    buttons->insertWidget(0, m_estop); // it may cover the console's E-STOP: it carries its own
     layout->addLayout(buttons);
 
     connect(m_referenceGroup, &QButtonGroup::idToggled, this, [this](int, bool on) {
@@ -167,6 +170,7 @@ TorqueWizard::TorqueWizard(bool simulatedReference, double maxFixtureNmm, double
     connect(m_degree, &QSpinBox::valueChanged, this, &TorqueWizard::degreeChanged);
     connect(m_save, &QPushButton::clicked, this, &TorqueWizard::chooseSaveFile);
     connect(m_close, &QPushButton::clicked, this, &QWidget::close);
+    connect(m_estop, &QPushButton::pressed, this, &TorqueWizard::emergencyStopRequested);
 
     m_result.degree = m_degree->value();
     m_result.preloadNmm = m_preloadNmm;
@@ -428,6 +432,8 @@ void TorqueWizard::retranslate()
     m_degreeLabel->setText(tr("Degree:"));
     m_save->setText(tr("Save &as…"));
     m_close->setText(tr("C&lose"));
+    m_estop->setText(tr("E-STOP", "the emergency stop button: large, at most two short lines"));
+    m_estop->setToolTip(tr("Stop every pump now (Esc), from any state"));
     if (m_captureFailedLast)
         setStatus(m_captureStatus, tr("Not captured: %1").arg(m_captureError), true);
     fillTable();

@@ -114,6 +114,7 @@ private:
     QLabel *m_resultStatus;
     QPushButton *m_save;
     QPushButton *m_close;
+    QPushButton *m_estop;
     TorqueResultView m_result;
     bool m_capturing = false;
     bool m_captureFailedLast = false;
