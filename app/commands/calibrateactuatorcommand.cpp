@@ -88,6 +88,8 @@ int runCalibrateActuatorCommand(const QStringList &arguments, QTextStream &out, 
             return badInput(err, kCommand, QString::fromStdString(added.error()));
         *id = added.value();
     }
+    if (Status s = addInputs(outputs, {input.value().profileSource}); !s)
+        return badInput(err, kCommand, QString::fromStdString(s.error()));
 
     auto sweep = runCalibrationOnSim(input.value(), parser, run, kCommand, actuatorCalibrationSetup(maxKPa), err);
     if (!sweep)

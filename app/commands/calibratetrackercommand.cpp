@@ -66,6 +66,8 @@ int runCalibrateTrackerCommand(const QStringList &arguments, QTextStream &out, Q
             return badInput(err, kCommand, QString::fromStdString(added.error()));
         reportOutput = added.value();
     }
+    if (Status s = addInputs(outputs, {input.value().profileSource}); !s)
+        return badInput(err, kCommand, QString::fromStdString(s.error()));
 
     const std::uint64_t seed = input.value().seed;
     auto moved = runCalibrationOnSim(input.value(), parser, run, kCommand, trackerCalibrationSetup(profile, poses), err);

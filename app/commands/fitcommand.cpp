@@ -64,6 +64,8 @@ int runFitCommand(const QStringList &arguments, QTextStream &out, QTextStream &e
             return badInput(err, kCommand, QString::fromStdString(added.error()));
         csvOutput = added.value();
     }
+    if (Status s = addInputs(outputs, {positional.front()}); !s)
+        return badInput(err, kCommand, QString::fromStdString(s.error()));
 
     const auto fitted = fitLandmarkFile(positional.front(), count, spacing.value());
     if (!fitted)

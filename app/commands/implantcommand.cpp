@@ -222,6 +222,8 @@ int runImplantCommand(const QStringList &arguments, QTextStream &out, QTextStrea
             return badInput(err, kCommand, QString::fromStdString(added.error()));
         reportOutput = added.value();
     }
+    if (Status s = addInputs(outputs, {input.value().profileSource}); !s)
+        return badInput(err, kCommand, QString::fromStdString(s.error()));
     if (parser.isSet(photoOption)) {
         // The photos' names (one per round) are known after the run; their folder now.
         const QString photo = parser.value(photoOption);

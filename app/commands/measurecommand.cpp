@@ -92,6 +92,8 @@ int runMeasureCommand(const QStringList &arguments, QTextStream &out, QTextStrea
             return badInput(err, kCommand, QString::fromStdString(added.error()));
         reportOutput = added.value();
     }
+    if (Status s = addInputs(outputs, {request.imagePath, request.targetsPath, request.calibrationPath}); !s)
+        return badInput(err, kCommand, QString::fromStdString(s.error()));
 
     // The debug folder is checked now too; its files are written with the other outputs, or
     // alone when the measurement fails after the marker was found (nothing to show before).

@@ -52,6 +52,8 @@ int runProbeCommand(const QStringList &arguments, QTextStream &out, QTextStream 
         reportOutput = added.value();
     }
     const QString profilePath = parser.positionalArguments().front();
+    if (Status s = addInputs(outputs, {profilePath}); !s)
+        return badInput(err, kCommand, QString::fromStdString(s.error()));
     auto profile = loadBenchProfile(profilePath);
     if (!profile)
         return badInput(err, kCommand, QString::fromStdString(profile.error()));

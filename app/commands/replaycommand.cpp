@@ -227,6 +227,8 @@ int runReplayCommand(const QStringList &arguments, QTextStream &out, QTextStream
             return badInput(err, kCommand, QString::fromStdString(added.error()));
         sequenceOutput = added.value();
     }
+    if (Status s = addInputs(outputs, {parser.positionalArguments().front()}); !s)
+        return badInput(err, kCommand, QString::fromStdString(s.error()));
 
     auto opened = devices::SessionReader::open(parser.positionalArguments().front());
     if (!opened)

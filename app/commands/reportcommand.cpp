@@ -39,6 +39,8 @@ int runReportCommand(const QStringList &arguments, QTextStream &out, QTextStream
         return badInput(err, kCommand, QStringLiteral("--format %1 is not html or pdf").arg(quotedOption(format)));
 
     QString dir = parser.value(outOption);
+    if (parser.isSet(outOption) && dir.isEmpty())
+        return badInput(err, kCommand, QStringLiteral("--out '': give the report's folder"));
     if (dir.isEmpty())
         dir = reportFolderFor(sessions.front(), QFileInfo(sessions.front()).path());
     // The folder is checked before the sessions are read: one that cannot be written is
@@ -58,7 +60,7 @@ int runReportCommand(const QStringList &arguments, QTextStream &out, QTextStream
     auto report = makeReport(request);
     if (!report)
         return badInput(err, kCommand, report.error() + "; no report written");
-    if (Status s = writeReport(dir, report.value()); !s)
+    if (Status s = writeReport(dir, report.value(), sessions); !s)
         return badInput(err, kCommand, s.error() + "; no report written");
     out << QStringLiteral("report: %1 session%2, %3 figures in %4 s: %5")
                .arg(sessions.size())

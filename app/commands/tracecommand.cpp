@@ -147,6 +147,8 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
             return badInput(err, kCommand, QString::fromStdString(added.error()));
         reportOutput = added.value();
     }
+    if (Status s = addInputs(outputs, {file, input.value().profileSource}); !s)
+        return badInput(err, kCommand, QString::fromStdString(s.error()));
 
     auto bench = makeSimRunBench(input.value(), parser, run, "trace");
     if (!bench)

@@ -485,9 +485,12 @@ Result<Report> makeReport(const ReportRequest &request)
     return report;
 }
 
-Status writeReport(const QString &dir, const Report &report)
+Status writeReport(const QString &dir, const Report &report, const QStringList &inputs)
 {
     files::OutputBatch batch;
+    for (const QString &input : inputs)
+        if (Status s = batch.addInput(localPath(input)); !s)
+            return s;
     auto folder = batch.addFolder(localPath(dir));
     if (!folder)
         return Error{folder.error()};

@@ -54,7 +54,8 @@ Result<Report> makeReport(const ReportRequest &request);
 /// Writes `report` into the folder `dir` (made if missing; in one that exists, the files of
 /// the same names are replaced: a report made again), all of it or none: the error names the
 /// file that could not be written and the cause.
-Status writeReport(const QString &dir, const Report &report);
+/// `inputs` (the sessions) are never written over, whatever their names.
+Status writeReport(const QString &dir, const Report &report, const QStringList &inputs = {});
 
 /// The default folder of a session's report: SESSION-report (without the extension) in `parent`.
 QString reportFolderFor(const QString &session, const QString &parent);

@@ -80,6 +80,15 @@ Result<files::OutputBatch::Id> addOutput(files::OutputBatch &batch, const QStrin
     return batch.addFile(localPath(path));
 }
 
+Status addInputs(files::OutputBatch &batch, std::initializer_list<QString> inputs)
+{
+    for (const QString &input : inputs)
+        if (!input.isEmpty())
+            if (Status s = batch.addInput(localPath(input)); !s)
+                return s;
+    return {};
+}
+
 Status appendReport(files::OutputBatch &batch, files::OutputBatch::Id output, const QJsonObject &report)
 {
     if (auto ok = checkFinite(report, {}); !ok)

@@ -35,6 +35,8 @@ std::string localPath(const QString &path);
 
 /// `path` checked as an output of `batch`, before the work that makes it.
 Result<files::OutputBatch::Id> addOutput(files::OutputBatch &batch, const QString &path);
+/// The command's input files: no output of `batch` may be one of them (empty names skipped).
+Status addInputs(files::OutputBatch &batch, std::initializer_list<QString> inputs);
 
 /// Appends a report to an output of `batch`, refusing one that holds a non-finite number
 /// (Qt would write it as null where a figure belongs).

@@ -652,8 +652,14 @@ void ControlLoop::captureTorqueHold(const TorqueCaptureRequest &request)
         return refused("the bench has no torque handle");
     if (m_calibrationRun)
         return refused(format("the {} is running: wait for it or cancel it", calibrationName(m_calibrationState.request.kind)));
-    if (const ProcedureState p = m_engine->procedure().state(); p != ProcedureState::Idle)
-        return refused(format("the anchor procedure is in {}: the handle is in use", toString(p)));
+    // The handle drives an anchor from its loading until it is in; between anchors, after
+    // the last and after an Abort it is free for the fixture.
+    if (const ProcedureState p = m_engine->procedure().state();
+        p == ProcedureState::Load || p == ProcedureState::Navigate || p == ProcedureState::Contact
+        || p == ProcedureState::Implant || p == ProcedureState::Verify)
+        return refused(format("the anchor procedure is in {}: the handle is in use (finish this anchor or abort "
+                              "it first)",
+                              toString(p)));
     devices::SimBench *sim = m_engine->simulation();
     if (request.applyFixture) {
         if (!sim)

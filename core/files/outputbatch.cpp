@@ -155,6 +155,30 @@ const std::string &OutputBatch::path(Id output) const
     return m_outputs.at(output)->path;
 }
 
+Status OutputBatch::addInput(const std::string &path)
+{
+    struct stat st {};
+    if (path.empty() || ::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode))
+        return {};
+    m_inputs.push_back({path, std::uint64_t(st.st_dev), std::uint64_t(st.st_ino)});
+    for (const auto &o : m_outputs)
+        if (o->kind == Kind::File && o->existed)
+            if (std::string why = whyAnInput(o->target); !why.empty())
+                return Error{o->path + ": cannot write: " + why};
+    return {};
+}
+
+std::string OutputBatch::whyAnInput(const std::string &target) const
+{
+    struct stat st {};
+    if (::stat(target.c_str(), &st) != 0)
+        return {};
+    for (const Input &in : m_inputs)
+        if (in.device == std::uint64_t(st.st_dev) && in.inode == std::uint64_t(st.st_ino))
+            return "it is the input " + in.path + " (the same file): give the output another name";
+    return {};
+}
+
 Result<OutputBatch::Id> OutputBatch::addFile(const std::string &path)
 {
     const std::string prefix = path + ": cannot write: ";
@@ -182,6 +206,8 @@ Result<OutputBatch::Id> OutputBatch::addFile(const std::string &path)
         if (S_ISCHR(st.st_mode) || S_ISFIFO(st.st_mode)) {
             o->kind = Kind::Stream;
         } else if (S_ISREG(st.st_mode)) {
+            if (std::string why = whyAnInput(o->target); !why.empty())
+                return Error{prefix + why};
             o->existed = true;
             o->mode = st.st_mode & 07777;
             if (::access(o->target.c_str(), W_OK) != 0)

@@ -4,6 +4,7 @@
 #include "core/result.h"
 
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -42,6 +43,11 @@ public:
     OutputBatch(const OutputBatch &) = delete;
     OutputBatch &operator=(const OutputBatch &) = delete;
 
+    /// An input of the command: no output may be the same file, however it is reached
+    /// (device and inode: through symlinks and hard links). Refused if an output already
+    /// added is it; an input that does not exist (a resource, a name to be made) is no file
+    /// to protect.
+    Status addInput(const std::string &path);
     /// Checks `path` as an output file. The error is "PATH: cannot write: why".
     Result<Id> addFile(const std::string &path);
     /// Checks `dir` as a folder of outputs: an existing folder that can be written to, or a
@@ -68,7 +74,15 @@ private:
     void rollBack();
     void discard();
 
+    struct Input {
+        std::string path;
+        std::uint64_t device = 0;
+        std::uint64_t inode = 0;
+    };
+    /// Why `target` (an output's file) may not be written: it is an input (empty: it may).
+    std::string whyAnInput(const std::string &target) const;
     std::vector<std::unique_ptr<Output>> m_outputs;
+    std::vector<Input> m_inputs;
     bool m_done = false;
 };
 

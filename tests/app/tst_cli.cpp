@@ -489,6 +489,93 @@ private slots:
         QCOMPARE(o.value(QStringLiteral("errorMmPerGoal")).toArray().size(), 500);
     }
 
+    void noOutputIsEverWrittenOverAnInput()
+    {
+        // Issue 28: `fit L --out L` replaced the landmarks, `replay S --report S` the session,
+        // `measure P --overlay P` the photo, `--report PROFILE` the bench profile; exit 0.
+        QTemporaryDir dir;
+        auto copy = [&](const QString &from, const QString &name) {
+            const QString to = dir.filePath(name);
+            QFile::remove(to);
+            QFile::copy(from, to);
+            QFile::setPermissions(to, QFile::ReadOwner | QFile::WriteOwner);
+            return to;
+        };
+        const QString landmarks = copy(sample(), QStringLiteral("L.csv"));
+        QVERIFY(QFile::link(landmarks, dir.filePath(QStringLiteral("link.csv"))));
+        const QString profile = copy(QStringLiteral(COILPILOT_SOURCE_DIR "/resources/profiles/sim.json"),
+                                     QStringLiteral("bench.json"));
+        const QString photo = copy(data(QStringLiteral("photos/seed.png")), QStringLiteral("P.png"));
+        const QString session = dir.filePath(QStringLiteral("S.coilsession"));
+        QCOMPARE(run({QStringLiteral("trace"), landmarks, QStringLiteral("--points"), QStringLiteral("60"),
+                      QStringLiteral("--session"), session}).exitCode, 0);
+        struct Case {
+            QStringList arguments;
+            QString input;
+        };
+        const QString link = dir.filePath(QStringLiteral("link.csv"));
+        const QString sessionReport = dir.filePath(QStringLiteral("S-report"));
+        const Case cases[] = {
+            {{QStringLiteral("fit"), landmarks, QStringLiteral("--out"), landmarks}, landmarks},
+            {{QStringLiteral("fit"), landmarks, QStringLiteral("--out"), link}, landmarks},
+            {{QStringLiteral("replay"), session, QStringLiteral("--report"), session}, session},
+            {{QStringLiteral("measure"), photo, QStringLiteral("--overlay"), photo}, photo},
+            {{QStringLiteral("measure"), photo, QStringLiteral("--report"), photo}, photo},
+            {{QStringLiteral("probe"), profile, QStringLiteral("--report"), profile}, profile},
+            {{QStringLiteral("trace"), landmarks, QStringLiteral("--profile"), profile, QStringLiteral("--report"), profile}, profile},
+            {{QStringLiteral("trace"), landmarks, QStringLiteral("--report"), link}, landmarks},
+            {{QStringLiteral("implant"), QStringLiteral("--profile"), profile, QStringLiteral("--report"), profile}, profile},
+            {{QStringLiteral("calibrate"), QStringLiteral("actuator"), QStringLiteral("--profile"), profile,
+              QStringLiteral("--out"), dir.filePath(QStringLiteral("new.json")), QStringLiteral("--report"), profile}, profile},
+            {{QStringLiteral("calibrate"), QStringLiteral("tracker"), QStringLiteral("--profile"), profile,
+              QStringLiteral("--out"), dir.filePath(QStringLiteral("new.json")), QStringLiteral("--report"), profile}, profile},
+            {{QStringLiteral("report"), session, QStringLiteral("--out"), QString()}, session},
+        };
+        for (const Case &c : cases) {
+            QFile f(c.input);
+            QVERIFY(f.open(QIODevice::ReadOnly));
+            const QByteArray before = f.readAll();
+            f.close();
+            const Run r = run(c.arguments);
+            const QString what = c.arguments.join(QLatin1Char(' ')) + QStringLiteral(": ") + r.err;
+            QVERIFY2(r.exitCode == 2, qPrintable(what));
+            QVERIFY2(r.err.contains(QStringLiteral("it is the input")) || r.err.contains(QStringLiteral("--out ''")),
+                     qPrintable(what));
+            QVERIFY(f.open(QIODevice::ReadOnly));
+            QVERIFY2(f.readAll() == before, qPrintable(QStringLiteral("written over: ") + what));
+            f.close();
+        }
+        QVERIFY(!QFileInfo::exists(sessionReport));
+        QVERIFY(!QFileInfo::exists(dir.filePath(QStringLiteral("new.json"))));
+    }
+
+    void aLateFirstPlateFrameNeverLetsATraceThroughTheTissue()
+    {
+        // Issue 27: with 50 ms of tracker latency the plate's first frame could come after the
+        // tip's, and `trace` stopped waiting for it: 1 seed in 30 traced this path unchecked.
+        QTemporaryDir dir;
+        QFile in(QStringLiteral(COILPILOT_SOURCE_DIR "/resources/profiles/sim.json"));
+        QVERIFY(in.open(QIODevice::ReadOnly));
+        QJsonObject profile = QJsonDocument::fromJson(in.readAll()).object();
+        QJsonObject sim = profile.value(QStringLiteral("sim")).toObject();
+        QJsonObject tracker = sim.value(QStringLiteral("tracker")).toObject();
+        tracker[QStringLiteral("latencyMs")] = 50;
+        sim[QStringLiteral("tracker")] = tracker;
+        profile[QStringLiteral("sim")] = sim;
+        const QString path = dir.filePath(QStringLiteral("late.json"));
+        QFile out(path);
+        QVERIFY(out.open(QIODevice::WriteOnly));
+        out.write(QJsonDocument(profile).toJson());
+        out.close();
+        for (int seed = 1; seed <= 30; ++seed) {
+            const Run r = run({QStringLiteral("trace"), data(QStringLiteral("landmarks/through-tissue.csv")),
+                               QStringLiteral("--profile"), path, QStringLiteral("--seed"), QString::number(seed)});
+            QVERIFY2(r.exitCode == 2, qPrintable(QStringLiteral("seed %1: exit %2, %3").arg(seed).arg(r.exitCode).arg(r.err)));
+            QVERIFY2(r.err.contains(QStringLiteral("swept volume")), qPrintable(r.err));
+            QVERIFY2(!r.err.contains(QStringLiteral("no clearance check")), qPrintable(r.err));
+        }
+    }
+
     void traceRefusesAPathThroughTheTissue()
     {
         // The sample annulus raised 5 mm runs through the volume the plate's surface sweeps

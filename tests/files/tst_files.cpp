@@ -113,6 +113,36 @@ TEST(OutputBatch, ReplacesAFileWholeAndKeepsItsPermissions)
     EXPECT_EQ(dir.entries(), std::vector<std::string>{"report.json"}); // no temporary left
 }
 
+TEST(OutputBatch, NeverWritesOverAnInputHoweverItIsReached)
+{
+    TempDir dir;
+    writeText(dir / "landmarks.csv", "the input");
+    fs::create_symlink("landmarks.csv", dir / "link.csv");
+    ASSERT_EQ(::link((dir / "landmarks.csv").c_str(), (dir / "hard.csv").c_str()), 0);
+    for (const std::string out : {dir / "landmarks.csv", dir / "link.csv", dir / "hard.csv", dir / "./landmarks.csv"}) {
+        SCOPED_TRACE(out);
+        // The input first, then the output…
+        coil::files::OutputBatch batch;
+        ASSERT_TRUE(batch.addInput(dir / "landmarks.csv").ok());
+        auto added = batch.addFile(out);
+        ASSERT_FALSE(added.ok());
+        EXPECT_NE(added.error().find(out + ": cannot write: it is the input " + (dir / "landmarks.csv")), std::string::npos)
+            << added.error();
+        // …or the output first: refused all the same.
+        coil::files::OutputBatch reversed;
+        ASSERT_TRUE(reversed.addFile(out).ok());
+        const Status input = reversed.addInput(dir / "link.csv");
+        ASSERT_FALSE(input.ok());
+        EXPECT_NE(input.error().find("(the same file)"), std::string::npos) << input.error();
+    }
+    EXPECT_EQ(readAll(dir / "landmarks.csv"), "the input");
+    // Another file, and an input that is not a file (a resource), are no obstacle.
+    coil::files::OutputBatch other;
+    ASSERT_TRUE(other.addInput(dir / "landmarks.csv").ok());
+    ASSERT_TRUE(other.addInput(":/profiles/sim.json").ok());
+    EXPECT_TRUE(other.addFile(dir / "path.csv").ok());
+}
+
 TEST(OutputBatch, FollowsASymlinkAndKeepsIt)
 {
     TempDir dir;

@@ -1105,7 +1105,8 @@ void MainWindow::appendMessage(const LoopMessage &message)
     m_messageView->scrollToBottom();
     if (message.cause == "clearance")
         askToAllowContact(message);
-    else if (message.cause == "refused" || message.cause == "trace-start" || message.cause == "contact-allowed")
+    else if (message.cause == "refused" || message.cause == "tissue-unknown" || message.cause == "trace-start"
+             || message.cause == "contact-allowed")
         m_ask = Ask::None; // answered otherwise
 }
 
