@@ -558,6 +558,24 @@ void ConsoleController::onQuitRequested()
     box->show();
 }
 
+void ConsoleController::quitNow(const QString &why)
+{
+    if (m_quitting)
+        return;
+    if (!m_control.thread()->isRunning() || m_loopStopped) {
+        m_window.allowClose();
+        m_window.close();
+        return;
+    }
+    m_quitting = true;
+    record("quit", "signal", why.toStdString());
+    m_window.appendMessage(LoopMessage{m_lastSample.time, Severity::Warning, "quit", why.toStdString()});
+    m_window.showQuitting(tr("Quitting: stopping the robot and venting every chamber before the window "
+                             "closes. Esc or the E-STOP stops the pumps at once."));
+    ControlLoop *loop = m_control.loop();
+    QMetaObject::invokeMethod(loop, &ControlLoop::stopForQuit, Qt::QueuedConnection);
+}
+
 QString ConsoleController::calibrationBlockedReason(const LoopSample &sample) const
 {
     if (m_quitting || m_loopStopped)

@@ -58,6 +58,9 @@ public:
 
     /// Starts the control thread and, on it, the bench.
     void start();
+    /// Quit without asking (SIGTERM, SIGINT, SIGHUP): stop and vent with the window up and
+    /// the E-STOP live, record why, and close the window when the loop has stopped.
+    void quitNow(const QString &why);
     /// The path to trace, in {B}: to the window and the loop.
     void setPath(const FittedPath &path);
 

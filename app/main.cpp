@@ -15,6 +15,7 @@
 #include "commands/reportcommand.h"
 #include "commands/tracecommand.h"
 
+#include "core/files/outputbatch.h"
 #include "devices/benchprofile.h"
 #include "devices/igtl/igtlserver.h"
 #include "ui/scene/glprobe.h"
@@ -32,16 +33,55 @@
 #include <QFileInfo>
 #include <QHostAddress>
 #include <QSettings>
+#include <QSocketNotifier>
 #include <QStandardPaths>
 #include <QTextStream>
 
+#include <csignal>
 #include <cstdio>
 #include <cstring>
+#include <functional>
+
+#include <sys/socket.h>
+#include <unistd.h>
 #include <memory>
 #include <utility>
 #include <vector>
 
 namespace {
+
+/// SIGTERM, SIGINT and SIGHUP to the console: what Quit does, without asking, on the GUI
+/// thread. The handler only writes the signal's number to a socket the GUI thread reads.
+class QuitSignals : public QObject {
+public:
+    explicit QuitSignals(std::function<void(int)> onSignal) : m_onSignal(std::move(onSignal))
+    {
+        if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, s_fds) != 0)
+            return;
+        auto *notifier = new QSocketNotifier(s_fds[1], QSocketNotifier::Read, this);
+        connect(notifier, &QSocketNotifier::activated, this, [this] {
+            unsigned char n = 0;
+            if (::read(s_fds[1], &n, 1) == 1)
+                m_onSignal(n);
+        });
+        struct sigaction action {};
+        action.sa_handler = handler;
+        sigemptyset(&action.sa_mask);
+        action.sa_flags = SA_RESTART;
+        for (int s : {SIGTERM, SIGINT, SIGHUP})
+            ::sigaction(s, &action, nullptr);
+    }
+
+private:
+    static void handler(int signal)
+    {
+        const unsigned char n = static_cast<unsigned char>(signal);
+        [[maybe_unused]] const ssize_t written = ::write(s_fds[0], &n, 1);
+    }
+
+    static inline int s_fds[2] = {-1, -1};
+    std::function<void(int)> m_onSignal;
+};
 
 constexpr const char *kUsage =
     "usage: coilpilot [--profile BENCH.json] [--seed S] [--landmarks FILE] [--anatomy FILE]   the console\n"
@@ -289,6 +329,13 @@ int runConsole(int argc, char **argv)
     console.value()->start();
     window.resize(1280, 800);
     window.show();
+    // Killed politely (a shutdown, the terminal closed, Ctrl-C): the robot is made safe and the
+    // session closed before the process goes.
+    QuitSignals quitSignals([&console](int signal) {
+        console.value()->quitNow(QStringLiteral("quit on signal %1 (%2): stopping and venting")
+                                     .arg(signal)
+                                     .arg(QString::fromLocal8Bit(::strsignal(signal))));
+    });
     return QApplication::exec();
 }
 
@@ -300,6 +347,15 @@ static void quietRuntimeDirWarning(QtMsgType type, const QMessageLogContext &con
     if (message.startsWith(QLatin1String("QStandardPaths: XDG_RUNTIME_DIR not set")))
         return;
     std::fprintf(stderr, "%s\n", qPrintable(qFormatLogMessage(type, context, message)));
+}
+
+/// A command killed politely leaves no half-written temporary output behind; then it dies
+/// of the signal as it would have (calibrate handles its own: the E-stop, then the vent).
+extern "C" void removeTemporariesAndDie(int signal)
+{
+    coil::files::removeTemporaryOutputs();
+    std::signal(signal, SIG_DFL);
+    std::raise(signal);
 }
 
 int main(int argc, char **argv)
@@ -333,6 +389,9 @@ int main(int argc, char **argv)
                 qInstallMessageHandler(previous);
             QCoreApplication::setApplicationName(QStringLiteral("CoilPilot"));
             QCoreApplication::setApplicationVersion(QStringLiteral(COILPILOT_VERSION));
+            if (std::strcmp(name, "calibrate") != 0)
+                for (int s : {SIGTERM, SIGINT, SIGHUP})
+                    std::signal(s, removeTemporariesAndDie);
             QTextStream out(stdout);
             QTextStream err(stderr);
             return run(arguments, out, err);

@@ -4,8 +4,13 @@
 // GCC 12's libstdc++ has no <format>; this is the small part of it that messages need:
 // each "{}" is replaced by the next argument as an ostream prints it (doubles with six
 // significant digits). And quote(), the one way a message shows a value the user gave.
+// Numbers are written in the C locale whatever the process's: Qt sets the environment's
+// (LC_NUMERIC=de_DE writes "14,5" through printf and std::to_string), and files and
+// messages must not change with it.
 
+#include <charconv>
 #include <cstddef>
+#include <locale>
 #include <sstream>
 #include <string>
 #include <string_view>
@@ -38,8 +43,25 @@ template <typename... Args>
 std::string format(std::string_view pattern, const Args &...args)
 {
     std::ostringstream out;
+    out.imbue(std::locale::classic());
     detail::formatRest(out, pattern, args...);
     return out.str();
+}
+
+/// `value` with `digits` after the point ("-1.3327000"), in the C locale.
+inline std::string fixed(double value, int digits)
+{
+    char text[400]; // 1e308 written out whole, and the digits
+    const auto [end, ec] = std::to_chars(text, text + sizeof text, value, std::chars_format::fixed, digits);
+    return ec == std::errc{} ? std::string(text, end) : std::string("nan");
+}
+
+/// `value` in the shortest form that reads back exactly ("0.1", "1e+300"), in the C locale.
+inline std::string number(double value)
+{
+    char text[64];
+    const auto [end, ec] = std::to_chars(text, text + sizeof text, value);
+    return ec == std::errc{} ? std::string(text, end) : std::string("nan");
 }
 
 /// How many characters of a value a message shows.

@@ -7,7 +7,9 @@
 #include "core/format.h"
 #include "core/json.h"
 
+#include <QDir>
 #include <QFile>
+#include <QFileInfo>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonParseError>
@@ -17,6 +19,8 @@
 #include <initializer_list>
 #include <limits>
 #include <set>
+
+#include <sys/stat.h>
 
 namespace coil::devices {
 
@@ -292,7 +296,7 @@ void readTrackerToBase(Reader &r, Eigen::Isometry3d &t)
         return;
     if (std::abs(q.norm() - 1.0) > 1e-3) {
         r.fail(r.field("rotationQuaternionWxyz") + " must be a unit quaternion, its norm is "
-               + std::to_string(q.norm()));
+               + number(q.norm()));
         return;
     }
     t = Eigen::Isometry3d::Identity();
@@ -377,6 +381,23 @@ void readSim(Reader &r, SimParams &s, int schema)
     });
 }
 
+/// Whether two serial ports name one device, however written: "/dev//ttyACM0", a by-id
+/// link, two nodes of the same device.
+bool samePort(const QString &a, const QString &b)
+{
+    if (QDir::cleanPath(a) == QDir::cleanPath(b))
+        return true;
+    const QString ca = QFileInfo(a).canonicalFilePath(), cb = QFileInfo(b).canonicalFilePath();
+    if (!ca.isEmpty() && ca == cb)
+        return true;
+    struct stat sa {}, sb {};
+    if (::stat(QFile::encodeName(a).constData(), &sa) != 0 || ::stat(QFile::encodeName(b).constData(), &sb) != 0)
+        return false;
+    if (S_ISCHR(sa.st_mode) && S_ISCHR(sb.st_mode))
+        return sa.st_rdev == sb.st_rdev;
+    return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+}
+
 void readDevices(Reader &r, std::map<std::string, DeviceSpec> &devices)
 {
     for (const char *role : {"pressure", "tracker", "torque", "stage"}) {
@@ -407,10 +428,13 @@ void readDevices(Reader &r, std::map<std::string, DeviceSpec> &devices)
         if (!portA.isString() || portA.toString().isEmpty())
             continue;
         for (auto b = std::next(a); b != devices.end(); ++b) {
-            if (b->second.settings.value(QLatin1String("port")) != portA)
+            const QJsonValue portB = b->second.settings.value(QLatin1String("port"));
+            if (!portB.isString() || !samePort(portA.toString(), portB.toString()))
                 continue;
-            r.fail(r.field(a->first.c_str()) + ".port and " + r.field(b->first.c_str()) + ".port are both "
-                   + shownValue(portA) + ": one serial port cannot serve two devices");
+            r.fail(r.field(a->first.c_str()) + ".port and " + r.field(b->first.c_str()) + ".port "
+                   + (portA == portB ? "are both " + shownValue(portA)
+                                     : "are " + shownValue(portA) + " and " + shownValue(portB) + ", the same device")
+                   + ": one serial port cannot serve two devices");
             return;
         }
     }
@@ -570,7 +594,7 @@ Result<QByteArray> withCtToBase(const QByteArray &profileJson, const Eigen::Affi
     const Eigen::Matrix3d linear = ctToBase.linear();
     const double scale = std::cbrt(linear.determinant());
     if (!(scale >= 0.5 && scale <= 2.0))
-        return Error{source + ": ctToBase scale " + std::to_string(scale) + " is outside 0.5 to 2"};
+        return Error{source + ": ctToBase scale " + number(scale) + " is outside 0.5 to 2"};
     Eigen::Isometry3d rigid = Eigen::Isometry3d::Identity();
     rigid.linear() = linear / scale;
     rigid.translation() = ctToBase.translation();

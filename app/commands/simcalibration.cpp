@@ -26,7 +26,8 @@ extern "C" void requestStop(int)
     g_stopRequested.store(true);
 }
 
-/// SIGINT and SIGTERM set the stop flag while it lives; the previous handlers come back after.
+/// SIGINT, SIGTERM and SIGHUP (the terminal closed) set the stop flag while it lives; the
+/// previous handlers come back after.
 class StopSignals {
 public:
     StopSignals()
@@ -34,11 +35,13 @@ public:
         g_stopRequested.store(false);
         m_int = std::signal(SIGINT, requestStop);
         m_term = std::signal(SIGTERM, requestStop);
+        m_hup = std::signal(SIGHUP, requestStop);
     }
     ~StopSignals()
     {
         std::signal(SIGINT, m_int);
         std::signal(SIGTERM, m_term);
+        std::signal(SIGHUP, m_hup);
     }
     StopSignals(const StopSignals &) = delete;
     StopSignals &operator=(const StopSignals &) = delete;
@@ -46,6 +49,7 @@ public:
 private:
     void (*m_int)(int) = nullptr;
     void (*m_term)(int) = nullptr;
+    void (*m_hup)(int) = nullptr;
 };
 
 } // namespace

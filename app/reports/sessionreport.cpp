@@ -103,7 +103,7 @@ Result<QJsonObject> sessionReport(devices::SessionReader &session, SessionReport
             AnchorRecord a;
             if (!anchorFromJson(e.data, a))
                 return Error{session.path().toStdString() + ": the anchor event at "
-                             + std::to_string(seconds(e.time)) + " s has no valid record"};
+                             + number(seconds(e.time)) + " s has no valid record"};
             anchorErrors.push_back(std::isfinite(a.trueErrorMm) ? a.trueErrorMm : a.trackedErrorMm);
             perAnchor.append(QJsonObject{{QStringLiteral("anchor"), a.anchor + 1},
                                          {QStringLiteral("target"), a.target + 1},

@@ -459,6 +459,7 @@ Status ControlEngine::beginTrace(ContactPolicy policy)
         return s;
     m_plannerState = freshPlannerState();
     startApproach();
+    m_runPolicy = policy;
     m_venting = false;
     m_traceFinished = false;
     m_traceContact = false;
@@ -665,6 +666,7 @@ Status ControlEngine::beginTarget(int n, ContactPolicy policy)
     if (Status s = checkTissue(goal, policy, format("projected target {}", n + 1)); !s)
         return s;
     m_target = n;
+    m_runPolicy = policy;
     m_venting = false;
     m_arrivedAtTarget = false;
     m_singleGoalState = freshPlannerState();
@@ -892,6 +894,11 @@ void ControlEngine::updateContact()
     const Eigen::Vector3d normal = m_plateToBase.linear().col(2);
     m_sample.plateGapMm = (m_tipMm - m_plateToBase.translation()).dot(normal);
     m_inContact = m_sample.plateGapMm < kContactGapMm;
+    if (m_inContact && m_mode == LoopMode::Auto && m_runPolicy == ContactPolicy::KeepClear)
+        enterMode(LoopMode::Hold, Severity::Warning, "unplanned-contact",
+                  format("the tip touched the plate ({} mm from its surface) in automatic motion that was to keep "
+                         "clear: holding; back it off, or allow contact",
+                         std::round(m_sample.plateGapMm * 100.0) / 100.0));
     // With the offset held in contact, the estimate (the model at the sent set points plus
     // the free-space offset) is where the tip would be without the plate; the reading is
     // where the plate holds it. Their difference along the normal is the SBA's deflection.

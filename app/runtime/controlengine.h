@@ -47,6 +47,8 @@ enum class ContactPolicy {
 /// - resume() goes back only to the run and the mode that were paused (never to a run an
 ///   E-stop or reset discarded), and never into automatic motion while the procedure is in
 ///   Contact or Implant;
+/// - a touch of the plate in automatic motion that was to keep clear is a Hold, whatever
+///   the tuning or the plant made the tip stray;
 /// - with the plate tracked, no automatic motion starts until its swept volume is known:
 ///   a trace or target waits up to kTissueWaitS and is then refused, unless contact is allowed;
 /// - in contact with the plate, the deflection is not fed back as model error, and above
@@ -265,6 +267,8 @@ private:
         int target = -1;
     };
     std::optional<PausedRun> m_paused;
+    /// The contact policy of the automatic motion under way: keeping clear, a touch holds.
+    ContactPolicy m_runPolicy = ContactPolicy::KeepClear;
     /// A jog key held: its step, and when it was pressed.
     struct JogHold {
         Eigen::Vector3d stepMm = Eigen::Vector3d::Zero();

@@ -169,7 +169,7 @@ void ControlLoop::start()
         engine.value()->setRecorder(m_recorder);
         m_recorder->setMeta("start_utc_ms", std::to_string(QDateTime::currentMSecsSinceEpoch()));
         if (engine.value()->trackerRateHz() > 0.0)
-            m_recorder->setMeta("tracker_rate_hz", std::to_string(engine.value()->trackerRateHz()));
+            m_recorder->setMeta("tracker_rate_hz", number(engine.value()->trackerRateHz()));
     }
     m_clock.start();
     if (Status s = engine.value()->connect(devices::Timestamp(m_clock.nsecsElapsed())); !s) {

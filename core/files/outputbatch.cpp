@@ -3,12 +3,15 @@
 
 #include "pathcheck.h"
 
+#include <atomic>
 #include <cassert>
+#include <charconv>
 #include <cerrno>
 #include <filesystem>
 #include <optional>
 #include <random>
 
+#include <csignal>
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -37,6 +40,10 @@ std::string nameOf(const std::string &path)
     return fs::path(path).filename().string();
 }
 
+/// A temporary output's name ends ".coilpilot-PID-xxxxxx": whose it is, so that the next
+/// write beside it can take away what a killed process left.
+constexpr std::string_view kTemporaryMark = ".coilpilot-";
+
 std::string randomSuffix()
 {
     static thread_local std::mt19937_64 random{std::random_device{}()};
@@ -44,7 +51,57 @@ std::string randomSuffix()
     std::string s(6, '0');
     for (char &c : s)
         c = kDigits[random() % 36];
-    return s;
+    return std::string(kTemporaryMark.substr(1)) + std::to_string(::getpid()) + "-" + s;
+}
+
+/// The temporary files and folders of this process's batches, for a signal handler to take
+/// away (removeTemporaryOutputs): pointers to their paths, set and cleared by the batches.
+constexpr std::size_t kMaxTemporaries = 512;
+std::atomic<const char *> g_temporaries[kMaxTemporaries];
+
+void track(const std::string &path)
+{
+    for (auto &slot : g_temporaries) {
+        const char *expected = nullptr;
+        if (slot.compare_exchange_strong(expected, path.c_str()))
+            return;
+    }
+}
+
+/// Forgets `path` (placed, removed, or about to change) and clears it.
+void untrack(std::string &path)
+{
+    if (path.empty())
+        return;
+    for (auto &slot : g_temporaries) {
+        const char *expected = path.c_str();
+        if (slot.compare_exchange_strong(expected, nullptr))
+            break;
+    }
+    path.clear();
+}
+
+/// Takes away, beside `folder/name`, the temporary outputs of processes that are gone (a
+/// kill -9, a crash, a power cut).
+void removeLeftovers(const std::string &folder, const std::string &name)
+{
+    const std::string prefix = "." + name + std::string(kTemporaryMark);
+    std::error_code ec;
+    for (const auto &entry : fs::directory_iterator(folder, ec)) {
+        const std::string file = entry.path().filename().string();
+        if (file.compare(0, prefix.size(), prefix) != 0)
+            continue;
+        const std::size_t dash = file.find('-', prefix.size());
+        if (dash == std::string::npos)
+            continue;
+        long pid = 0;
+        const auto [end, parsed] = std::from_chars(file.data() + prefix.size(), file.data() + dash, pid);
+        if (parsed != std::errc{} || end != file.data() + dash || pid <= 0)
+            continue;
+        if (::kill(pid_t(pid), 0) == 0 || errno != ESRCH)
+            continue; // its writer is alive (or not ours to ask): not a leftover
+        fs::remove_all(entry.path(), ec);
+    }
 }
 
 /// The path with every symlink of its last part followed (the folders are left to the
@@ -140,6 +197,15 @@ struct OutputBatch::Output {
     bool placed = false;   ///< commit(): renamed into place
     std::string backup;    ///< commit(): a hard link to the file that was replaced
     std::string error;     ///< the first failure; the output takes no more bytes
+
+    Output() = default;
+    Output(const Output &) = delete;
+    Output &operator=(const Output &) = delete;
+    ~Output()
+    {
+        untrack(temp);
+        untrack(backup);
+    }
 };
 
 OutputBatch::OutputBatch() = default;
@@ -202,6 +268,7 @@ Result<OutputBatch::Id> OutputBatch::addFile(const std::string &path)
     if (!followed)
         return Error{prefix + followed.error()};
     o->target = followed.value();
+    removeLeftovers(folderOf(o->target), nameOf(o->target));
     if (::lstat(o->target.c_str(), &st) == 0) {
         if (S_ISCHR(st.st_mode) || S_ISFIFO(st.st_mode)) {
             o->kind = Kind::Stream;
@@ -255,6 +322,7 @@ Result<OutputBatch::Id> OutputBatch::addFolder(const std::string &dir)
     } else if (errno == ENOENT) {
         if (auto why = whyNotWritableFolder(folderOf(o->target)))
             return Error{prefix + *why};
+        removeLeftovers(folderOf(o->target), nameOf(o->target));
     } else {
         return Error{prefix + (errno == ELOOP ? std::string("symlink loop") : errorText(errno))};
     }
@@ -299,8 +367,10 @@ Status OutputBatch::open(Output &o)
         if (f.temp.empty()) {
             for (int attempt = 0; attempt < 100 && f.temp.empty(); ++attempt) {
                 const std::string temp = folderOf(f.target) + "/." + nameOf(f.target) + "." + randomSuffix();
-                if (::mkdir(temp.c_str(), 0777) == 0)
+                if (::mkdir(temp.c_str(), 0777) == 0) {
                     f.temp = temp;
+                    track(f.temp);
+                }
                 else if (errno != EEXIST)
                     return Error{f.path + ": cannot write: " + errorText(errno)};
             }
@@ -313,6 +383,7 @@ Status OutputBatch::open(Output &o)
             o.temp.clear();
             return Error{o.path + ": cannot write: " + errorText(errno)};
         }
+        track(o.temp);
         return {};
     }
     for (int attempt = 0; attempt < 100; ++attempt) {
@@ -320,6 +391,7 @@ Status OutputBatch::open(Output &o)
         o.fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
         if (o.fd >= 0) {
             o.temp = temp;
+            track(o.temp);
             if (o.existed)
                 ::fchmod(o.fd, o.mode);
             return {};
@@ -364,8 +436,10 @@ Status OutputBatch::placeOne(Output &o)
             return Error{prefix + notAFile(st.st_mode)};
         for (int attempt = 0; attempt < 100 && o.backup.empty(); ++attempt) {
             const std::string backup = folderOf(o.target) + "/." + nameOf(o.target) + "." + randomSuffix() + ".old";
-            if (::link(o.target.c_str(), backup.c_str()) == 0)
+            if (::link(o.target.c_str(), backup.c_str()) == 0) {
                 o.backup = backup;
+                track(o.backup);
+            }
             else if (errno != EEXIST)
                 break; // no hard links here: the replace is still atomic, only not undoable
         }
@@ -374,11 +448,15 @@ Status OutputBatch::placeOne(Output &o)
         const int e = errno;
         if (!o.backup.empty()) {
             ::unlink(o.backup.c_str());
-            o.backup.clear();
+            untrack(o.backup);
         }
         return Error{prefix + errorText(e)};
     }
-    o.temp.clear();
+    untrack(o.temp); // it is the output now: a signal must not take it away
+    if (o.kind == Kind::Folder)
+        for (auto &p : m_outputs)
+            if (p->kind == Kind::InNewFolder && &*m_outputs[p->folder] == &o)
+                untrack(p->temp);
     o.placed = true;
     return {};
 }
@@ -446,10 +524,23 @@ Status OutputBatch::commit()
             return fail(s);
     }
     for (auto &p : m_outputs)
-        if (!p->backup.empty())
+        if (!p->backup.empty()) {
             ::unlink(p->backup.c_str());
+            untrack(p->backup);
+        }
     m_done = true;
     return {};
+}
+
+void removeTemporaryOutputs() noexcept
+{
+    // Files first (those in a temporary folder among them), then the folders, now empty.
+    for (auto &slot : g_temporaries)
+        if (const char *path = slot.load())
+            ::unlink(path);
+    for (auto &slot : g_temporaries)
+        if (const char *path = slot.load())
+            ::rmdir(path);
 }
 
 void OutputBatch::rollBack()
@@ -465,7 +556,7 @@ void OutputBatch::rollBack()
             ::rmdir(o.target.c_str());
         } else if (!o.backup.empty()) {
             ::rename(o.backup.c_str(), o.target.c_str());
-            o.backup.clear();
+            untrack(o.backup);
         } else {
             ::unlink(o.target.c_str());
         }
@@ -481,16 +572,20 @@ void OutputBatch::discard()
             ::close(o.fd);
             o.fd = -1;
         }
-        if (o.kind == Kind::File && !o.temp.empty())
+        if ((o.kind == Kind::File || o.kind == Kind::InNewFolder) && !o.temp.empty()) {
             ::unlink(o.temp.c_str());
-        if (o.kind == Kind::InNewFolder && !o.temp.empty())
-            ::unlink(o.temp.c_str());
-        if (!o.backup.empty())
+            untrack(o.temp);
+        }
+        if (!o.backup.empty()) {
             ::unlink(o.backup.c_str());
+            untrack(o.backup);
+        }
     }
     for (auto &p : m_outputs)
-        if (p->kind == Kind::Folder && !p->temp.empty() && !p->placed)
+        if (p->kind == Kind::Folder && !p->temp.empty() && !p->placed) {
             ::rmdir(p->temp.c_str());
+            untrack(p->temp);
+        }
 }
 
 Status writeFileAtomically(const std::string &path, std::string_view bytes)

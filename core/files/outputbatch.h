@@ -86,6 +86,11 @@ private:
     bool m_done = false;
 };
 
+/// Takes away every temporary file and folder of this process's batches, now: for a
+/// signal handler (SIGTERM, SIGINT, SIGHUP) before the process goes. Async-signal-safe.
+/// Those a kill -9 leaves are taken away by the next batch that writes beside them.
+void removeTemporaryOutputs() noexcept;
+
 /// One output file written whole or not at all: an OutputBatch of one.
 Status writeFileAtomically(const std::string &path, std::string_view bytes);
 

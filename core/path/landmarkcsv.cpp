@@ -75,12 +75,8 @@ std::string writePointsCsv(const std::vector<Eigen::Vector3d> &points)
 {
     std::string out = "x,y,z\n";
     out.reserve(points.size() * 40 + 8);
-    char line[128];
-    for (const auto &p : points) {
-        const int n = std::snprintf(line, sizeof line, "%.7f,%.7f,%.7f\n", p.x(), p.y(), p.z());
-        // Coordinates are bounded on the way in, so this always fits; never read past it.
-        out.append(line, std::size_t(std::clamp(n, 0, int(sizeof line) - 1)));
-    }
+    for (const auto &p : points)
+        out += fixed(p.x(), 7) + ',' + fixed(p.y(), 7) + ',' + fixed(p.z(), 7) + '\n';
     return out;
 }
 

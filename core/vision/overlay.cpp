@@ -23,9 +23,7 @@ const cv::Scalar kUncertain(0, 128, 255);
 
 std::string mm(double v)
 {
-    char text[32];
-    std::snprintf(text, sizeof text, "%.2f mm", v);
-    return text;
+    return fixed(v, 2) + " mm";
 }
 
 cv::Point2d apply(const cv::Matx33d &h, cv::Point2d p)

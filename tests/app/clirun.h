@@ -4,6 +4,7 @@
 // The coilpilot executable run as a user runs it, for the command-line tests.
 
 #include <QProcess>
+#include <QProcessEnvironment>
 #include <QString>
 #include <QStringList>
 
@@ -15,9 +16,11 @@ struct CliRun {
     QString err;
 };
 
-inline CliRun runCoilpilot(const QStringList &arguments, int timeoutMs = 300000)
+inline CliRun runCoilpilot(const QStringList &arguments, int timeoutMs = 300000,
+                           const QProcessEnvironment &environment = QProcessEnvironment::systemEnvironment())
 {
     QProcess process;
+    process.setProcessEnvironment(environment);
     process.start(QStringLiteral(COILPILOT_EXECUTABLE), arguments);
     if (!process.waitForFinished(timeoutMs)) {
         process.kill();

@@ -469,6 +469,34 @@ TEST_F(Engine, APathThroughTheSweptVolumeIsRefusedNamingItsPoints)
     EXPECT_LT(c.minClearanceMm, 0.0);
 }
 
+TEST_F(Engine, AnUnplannedTouchInAutomaticMotionIsAHold)
+{
+    // Issue 28: a trace that was to keep clear drifted into the plate (a badly tuned
+    // profile) and carried on over 100 goals in contact. Here an outside load pushes every
+    // chamber up into the plate while the trace keeps clear of it.
+    startTracing();
+    ASSERT_EQ(count("unplanned-contact"), 0);
+    for (int i = 0; i < 3; ++i)
+        sim->setExternalPressure(i, 60.0);
+    for (int i = 0; i < 6000 && loop->mode() == LoopMode::Auto; ++i)
+        runFor(1ms);
+    EXPECT_EQ(loop->mode(), LoopMode::Hold);
+    ASSERT_EQ(count("unplanned-contact"), 1);
+    EXPECT_NE(lastMessage("unplanned-contact")->text.find("to keep clear: holding"), std::string::npos);
+    // With contact allowed by the operator, a touch is no reason to stop.
+    for (int i = 0; i < 3; ++i)
+        sim->setExternalPressure(i, 0.0);
+    loop->requestEmergencyStop();
+    runFor(10ms);
+    ASSERT_TRUE(loop->resetEmergencyStop().ok());
+    setRaisedAnnulus(5.0);
+    runFor(500ms);
+    ASSERT_TRUE(loop->startTrace(ContactPolicy::AllowContact).ok());
+    runFor(8s);
+    EXPECT_GE(count("contact-start"), 1);
+    EXPECT_EQ(count("unplanned-contact"), 1);
+}
+
 TEST_F(Engine, AllowedContactTracesAndSaysWhenContactStartsAndEnds)
 {
     setRaisedAnnulus(5.0);

@@ -182,11 +182,19 @@ private slots:
         QVERIFY(std::isnan(c.referenceNmm));
         QVERIFY2(std::abs(c.countsMean - 512.0) < 5.0, qPrintable(QString::number(c.countsMean)));
 
-        // While the anchor procedure has the handle, a capture is refused
-        QMetaObject::invokeMethod(loop, [loop] { loop->requestProcedure(ProcedureState::Ready); }, Qt::QueuedConnection);
-        QTRY_VERIFY_WITH_TIMEOUT(loop->latestSnapshot().procedureState == ProcedureState::Ready, 3000);
-        request(true, 2.0);
+        // Checked and planned, the handle is still free for the fixture…
+        for (ProcedureState to : {ProcedureState::Ready, ProcedureState::Planned}) {
+            QMetaObject::invokeMethod(loop, [loop, to] { loop->requestProcedure(to); }, Qt::QueuedConnection);
+            QTRY_VERIFY_WITH_TIMEOUT(loop->latestSnapshot().procedureState == to, 3000);
+        }
+        request(false, 0.0);
         QTRY_VERIFY_WITH_TIMEOUT(ended(5), 3000);
+        QCOMPARE(loop->latestTorqueCapture().state, TorqueCapture::State::Done);
+        // …but once an anchor is loaded the procedure has it, and a capture is refused
+        QMetaObject::invokeMethod(loop, [loop] { loop->requestProcedure(ProcedureState::Load); }, Qt::QueuedConnection);
+        QTRY_VERIFY_WITH_TIMEOUT(loop->latestSnapshot().procedureState == ProcedureState::Load, 3000);
+        request(true, 2.0);
+        QTRY_VERIFY_WITH_TIMEOUT(ended(6), 3000);
         c = loop->latestTorqueCapture();
         QCOMPARE(c.state, TorqueCapture::State::Failed);
         QVERIFY2(QString::fromStdString(c.failure).contains(QStringLiteral("anchor procedure")), c.failure.c_str());

@@ -2,6 +2,8 @@
 #include "devices/benchprofile.h"
 #include "devices/deviceregistry.h"
 
+#include <QTemporaryDir>
+
 #include <gtest/gtest.h>
 
 #include <QFile>
@@ -265,6 +267,29 @@ TEST(BenchProfile, TwoDevicesOnOneSerialPortAreRefused)
     json.replace("\"torque\": { \"driver\": \"serial\", \"port\": \"/dev/ttyACM0\" }",
                  "\"torque\": { \"driver\": \"serial\", \"port\": \"/dev/ttyACM1\" }");
     EXPECT_TRUE(parseBenchProfile(json, "bench.json").ok());
+}
+
+TEST(BenchProfile, OnePortWrittenTwoWaysIsStillOnePort)
+{
+    // Issue 28: "/dev//ttyACM0" (or a by-id link) beside "/dev/ttyACM0" was taken as two ports.
+    QTemporaryDir dir;
+    const QString link = dir.filePath(QStringLiteral("usb-Teensy-if00"));
+    ASSERT_TRUE(QFile::link(QStringLiteral("/dev/null"), link));
+    const std::pair<QString, QString> cases[] = {{QStringLiteral("/dev/ttyACM0"), QStringLiteral("/dev//ttyACM0")},
+                                                 {QStringLiteral("/dev/ttyACM0"), QStringLiteral("/dev/./ttyACM0")},
+                                                 {QStringLiteral("/dev/null"), link}};
+    for (const auto &[a, b] : cases) {
+        SCOPED_TRACE(b.toStdString());
+        const QByteArray pressure = QByteArray("\"pressure\": { \"driver\": \"serial\", \"port\": \"") + a.toUtf8() + "\" }";
+        const QByteArray torque = QByteArray("\"torque\": { \"driver\": \"serial\", \"port\": \"") + b.toUtf8() + "\" }";
+        QByteArray json = defaultProfileJson();
+        json.replace("\"pressure\": { \"driver\": \"sim\" }", pressure);
+        json.replace("\"torque\": { \"driver\": \"sim\" }", torque);
+        auto shared = parseBenchProfile(json, "bench.json");
+        ASSERT_FALSE(shared.ok());
+        EXPECT_NE(shared.error().find("the same device: one serial port cannot serve two devices"), std::string::npos)
+            << shared.error();
+    }
 }
 
 TEST(BenchProfile, ADeviceSettingErrorNamesTheFileAndTheFieldOnce)

@@ -14,7 +14,10 @@
 #include <iterator>
 #include <string>
 
+#include <csignal>
+
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 namespace fs = std::filesystem;
@@ -119,7 +122,7 @@ TEST(OutputBatch, NeverWritesOverAnInputHoweverItIsReached)
     writeText(dir / "landmarks.csv", "the input");
     fs::create_symlink("landmarks.csv", dir / "link.csv");
     ASSERT_EQ(::link((dir / "landmarks.csv").c_str(), (dir / "hard.csv").c_str()), 0);
-    for (const std::string out : {dir / "landmarks.csv", dir / "link.csv", dir / "hard.csv", dir / "./landmarks.csv"}) {
+    for (const std::string &out : {dir / "landmarks.csv", dir / "link.csv", dir / "hard.csv", dir / "./landmarks.csv"}) {
         SCOPED_TRACE(out);
         // The input first, then the output…
         coil::files::OutputBatch batch;
@@ -141,6 +144,61 @@ TEST(OutputBatch, NeverWritesOverAnInputHoweverItIsReached)
     ASSERT_TRUE(other.addInput(dir / "landmarks.csv").ok());
     ASSERT_TRUE(other.addInput(":/profiles/sim.json").ok());
     EXPECT_TRUE(other.addFile(dir / "path.csv").ok());
+}
+
+TEST(OutputBatch, WhatAKilledWriterLeftIsTakenAwayByTheNextBesideIt)
+{
+    // Issue 28: kill -9 (or SIGTERM) during `report` or `replay --csv` left hidden
+    // .OUT.xxxxxx folders and files that nothing ever cleaned.
+    TempDir dir;
+    const pid_t dead = ::fork();
+    if (dead == 0)
+        ::_exit(0);
+    ASSERT_GT(dead, 0);
+    ASSERT_EQ(::waitpid(dead, nullptr, 0), dead);
+    const std::string deadFile = dir / (".out.csv.coilpilot-" + std::to_string(dead) + "-a1b2c3");
+    const std::string deadFolder = dir / (".report.coilpilot-" + std::to_string(dead) + "-d4e5f6");
+    const std::string alive = dir / (".out.csv.coilpilot-" + std::to_string(::getpid()) + "-g7h8i9");
+    writeText(deadFile, "half");
+    fs::create_directory(deadFolder);
+    writeText(deadFolder + "/report.json", "half");
+    writeText(alive, "another batch of this process, at work");
+    writeText(dir / ".out.csv.mine", "not ours");
+    OutputBatch batch;
+    ASSERT_TRUE(batch.addFile(dir / "out.csv").ok());
+    ASSERT_TRUE(batch.addFolder(dir / "report").ok());
+    EXPECT_FALSE(fs::exists(deadFile));
+    EXPECT_FALSE(fs::exists(deadFolder));
+    EXPECT_TRUE(fs::exists(alive));
+    EXPECT_TRUE(fs::exists(dir / ".out.csv.mine"));
+}
+
+TEST(OutputBatch, ASignalTakesAwayTheTemporariesBeforeTheProcessGoes)
+{
+    TempDir dir;
+    const pid_t child = ::fork();
+    if (child == 0) {
+        OutputBatch batch;
+        auto file = batch.addFile(dir / "out.csv");
+        auto folder = batch.addFolder(dir / "tables");
+        if (!file || !folder)
+            ::_exit(3);
+        auto table = batch.addFileIn(folder.value(), "samples.csv");
+        if (!table || !batch.append(file.value(), "x,y\n") || !batch.append(table.value(), "t\n"))
+            ::_exit(4);
+        std::signal(SIGTERM, [](int s) {
+            coil::files::removeTemporaryOutputs();
+            std::signal(s, SIG_DFL);
+            std::raise(s);
+        });
+        std::raise(SIGTERM);
+        ::_exit(5);
+    }
+    int status = 0;
+    ASSERT_EQ(::waitpid(child, &status, 0), child);
+    ASSERT_TRUE(WIFSIGNALED(status)) << "exit " << WEXITSTATUS(status);
+    EXPECT_EQ(WTERMSIG(status), SIGTERM);
+    EXPECT_EQ(dir.entries(), std::vector<std::string>{});
 }
 
 TEST(OutputBatch, FollowsASymlinkAndKeepsIt)

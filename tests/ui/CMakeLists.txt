@@ -77,7 +77,10 @@ set_tests_properties(ui.tissueview PROPERTIES LABELS gui TIMEOUT 180 ENVIRONMENT
 add_executable(tst_calibrationwizard tst_calibrationwizard.cpp)
 target_link_libraries(tst_calibrationwizard PRIVATE coilpilot_app CoilPilot::ui CoilPilot::devices Qt6::Test)
 add_test(NAME ui.calibrationwizard COMMAND tst_calibrationwizard)
-set_tests_properties(ui.calibrationwizard PROPERTIES LABELS gui TIMEOUT 300 ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
+# The wizards run the calibration in real time on the control thread: until the holds are
+# judged by their frames rather than the clock (issue 31), this test runs alone, never
+# beside another that takes the second core.
+set_tests_properties(ui.calibrationwizard PROPERTIES LABELS gui TIMEOUT 300 RUN_SERIAL ON ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
                      ENVIRONMENT_MODIFICATION "DISPLAY=unset:")
 
 add_executable(tst_torquewizard tst_torquewizard.cpp)

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "ui/figures/figure.h"
 
+#include "core/format.h"
+
 #include "ui/figures/figurestyle.h"
 #include "ui/figures/plotaxes.h"
 
@@ -1103,7 +1105,7 @@ void paint(QPainter &painter, const Figure &figure)
 Result<QByteArray> png(const Figure &figure, double scale)
 {
     if (!(scale > 0.0) || !std::isfinite(scale))
-        return Error { nameOf(figure) + ": a scale must be above 0, not " + std::to_string(scale) };
+        return Error { nameOf(figure) + ": a scale must be above 0, not " + number(scale) };
     const QSize pixels(int(std::lround(figure.size.width() * scale)),
                        int(std::lround(figure.size.height() * scale)));
     if (pixels.isEmpty())
