@@ -542,6 +542,7 @@ void ConsoleController::onQuitRequested()
                                     .arg(ui::MainWindow::modeName(m_lastSample.mode)),
                                 QMessageBox::Yes | QMessageBox::Cancel, &m_window);
     box->setObjectName(QStringLiteral("quitConfirmation"));
+    m_quitBox = box;
     box->button(QMessageBox::Yes)->setText(tr("Stop, vent and quit"));
     box->setDefaultButton(QMessageBox::Cancel);
     box->setAttribute(Qt::WA_DeleteOnClose);
@@ -568,6 +569,8 @@ void ConsoleController::quitNow(const QString &why)
         return;
     }
     m_quitting = true;
+    if (m_quitBox)
+        m_quitBox->close(); // the question is answered
     record("quit", "signal", why.toStdString());
     m_window.appendMessage(LoopMessage{m_lastSample.time, Severity::Warning, "quit", why.toStdString()});
     m_window.showQuitting(tr("Quitting: stopping the robot and venting every chamber before the window "

@@ -128,6 +128,7 @@ private:
     /// window up and the E-STOP live, and close when the loop has stopped.
     void onQuitRequested();
     bool m_quitting = false;
+    QPointer<QWidget> m_quitBox;
     bool m_loopStopped = false;
     /// Why a calibration cannot start now (empty: it can), from the last snapshot.
     QString calibrationBlockedReason(const LoopSample &sample) const;

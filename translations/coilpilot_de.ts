@@ -1177,6 +1177,10 @@ RMS (%)</translation>
         <source>Nothing to resume: start again, or go to a target</source>
         <translation>Nichts fortzusetzen: neu starten oder ein Ziel anfahren</translation>
     </message>
+    <message>
+        <source>Venting: the window closes when every chamber is at rest</source>
+        <translation>Entlüften: das Fenster schließt sich, wenn alle Kammern in Ruhe sind</translation>
+    </message>
 </context>
 <context>
     <name>coil::ui::MeasureDialog</name>

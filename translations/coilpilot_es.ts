@@ -1178,6 +1178,10 @@ EMERGENCIA</translation>
         <source>Nothing to resume: start again, or go to a target</source>
         <translation>Nada que reanudar: empiece de nuevo o vaya a un objetivo</translation>
     </message>
+    <message>
+        <source>Venting: the window closes when every chamber is at rest</source>
+        <translation>Vaciando: la ventana se cierra cuando todas las cámaras estén en reposo</translation>
+    </message>
 </context>
 <context>
     <name>coil::ui::MeasureDialog</name>

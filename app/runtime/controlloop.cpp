@@ -219,7 +219,9 @@ void ControlLoop::stop()
     const qint64 started = m_clock.nsecsElapsed();
     while (!m_engine->ventDone() && m_clock.nsecsElapsed() - started < kVentLimitNs) {
         QThread::usleep(1000);
-        m_engine->tick(devices::Timestamp(m_clock.nsecsElapsed()));
+        const qint64 now = m_clock.nsecsElapsed();
+        m_engine->tick(devices::Timestamp(now));
+        publishSnapshot(now, m_engine->sample()); // the vent in the window, as it goes
     }
     if (!m_engine->ventDone())
         post(LoopMessage{devices::Timestamp(m_clock.nsecsElapsed()), Severity::Error, "vent",
@@ -277,18 +279,23 @@ void ControlLoop::tick()
             emit devicesReady();
         }
     }
-    if (now - m_lastSnapshotNs >= kSnapshotPeriodNs) {
-        m_lastSnapshotNs = now;
-        {
-            QMutexLocker lock(&m_mailboxMutex);
-            m_snapshot = sample;
-        }
-        // Announce again when the last announcement has gone unread for a while: a reader
-        // that connected late must still hear of new snapshots. At most 4 a second then.
-        if (!m_snapshotNotified.exchange(true) || now - m_snapshotNotifiedNs > kRenotifyNs) {
-            m_snapshotNotifiedNs = now;
-            emit snapshotReady();
-        }
+    publishSnapshot(now, sample);
+}
+
+void ControlLoop::publishSnapshot(qint64 now, const LoopSample &sample)
+{
+    if (now - m_lastSnapshotNs < kSnapshotPeriodNs)
+        return;
+    m_lastSnapshotNs = now;
+    {
+        QMutexLocker lock(&m_mailboxMutex);
+        m_snapshot = sample;
+    }
+    // Announce again when the last announcement has gone unread for a while: a reader
+    // that connected late must still hear of new snapshots. At most 4 a second then.
+    if (!m_snapshotNotified.exchange(true) || now - m_snapshotNotifiedNs > kRenotifyNs) {
+        m_snapshotNotifiedNs = now;
+        emit snapshotReady();
     }
 }
 

@@ -230,6 +230,8 @@ private:
     void publishCalibration(qint64 now);
     void tickTorqueCapture(qint64 now);
     void finishTorqueCapture(qint64 now, std::string failure = {});
+    /// The newest sample to the GUI's mailbox, at most at the display rate.
+    void publishSnapshot(qint64 now, const LoopSample &sample);
     void publishTorqueCapture(qint64 now);
 
     devices::BenchProfile m_profile;

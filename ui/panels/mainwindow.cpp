@@ -1096,6 +1096,8 @@ void MainWindow::updateSampleTexts()
         m_nextLabel->setText(tr("Make the bench safe, then Reset E-stop"));
         break;
     }
+    if (m_quittingBanner->isVisible() && s.mode != LoopMode::EStop)
+        m_nextLabel->setText(tr("Venting: the window closes when every chamber is at rest"));
 }
 
 void MainWindow::appendMessage(const LoopMessage &message)
@@ -1226,6 +1228,12 @@ void MainWindow::updateActions()
     m_vent->setEnabled((m_mode == LoopMode::Idle || m_mode == LoopMode::Hold) && !engaged);
     // The stand-off applies at Start: not while a trace, a target or the keyboard moves the tip.
     m_standOff->setEnabled(m_mode == LoopMode::Idle || m_mode == LoopMode::Hold);
+    if (m_quittingBanner->isVisible()) {
+        // Quitting: nothing but the E-STOP is asked of the operator now.
+        for (QAction *a : {m_start, m_pause, m_resume, m_manual, m_expert, m_vent, m_quit, m_importLandmarks})
+            a->setEnabled(false);
+        m_standOff->setEnabled(false);
+    }
     lockForReplay();
 }
 
@@ -1323,9 +1331,7 @@ void MainWindow::showQuitting(const QString &text)
 {
     m_quittingBanner->setText(text);
     m_quittingBanner->show();
-    // Nothing but the E-STOP is asked of the operator now.
-    for (QAction *a : {m_start, m_pause, m_resume, m_manual, m_expert, m_vent, m_quit})
-        a->setEnabled(false);
+    updateActions();
 }
 
 void MainWindow::showEvent(QShowEvent *event)
