@@ -26,6 +26,13 @@ namespace coil::devices {
 
 namespace {
 
+/// No frame of a bench (a tracker's mounting, a CT's registration, the plate) is farther
+/// from the robot's base than this.
+constexpr double kMaxFrameOffsetMm = 2000.0;
+/// A Hall sensor's counts (16 bits and then some) and a delivery handle's torque.
+constexpr double kMaxTorqueCounts = 1e6;
+constexpr double kMaxPairTorqueNmm = 1000.0;
+
 constexpr qint64 kMaxProfileBytes = 4 * 1024 * 1024;
 
 /// Walks one JSON object, remembering the dotted path for messages and which keys were
@@ -299,6 +306,12 @@ void readTrackerToBase(Reader &r, Eigen::Isometry3d &t)
                + number(q.norm()));
         return;
     }
+    // A tracker or a CT frame kilometres from the robot is a typing error, not a bench.
+    if (translation.norm() > kMaxFrameOffsetMm) {
+        r.fail(r.field("translationMm") + " is " + number(translation.norm()) + " mm from the base: more than "
+               + number(kMaxFrameOffsetMm) + " mm, no bench is that large");
+        return;
+    }
     t = Eigen::Isometry3d::Identity();
     t.linear() = Eigen::Quaterniond(q(0), q(1), q(2), q(3)).normalized().toRotationMatrix();
     t.translation() = translation;
@@ -352,6 +365,10 @@ void readSim(Reader &r, SimParams &s, int schema)
             int frames = 1;
             p.integer("latencyFrames", frames, 0, 10);
             s.tracker.latencyMs = frames * 1000.0 / s.tracker.rateHz;
+            // Converted, it is held to the range a latency in ms has.
+            if (!p.failed() && s.tracker.latencyMs > 1000.0)
+                p.fail(p.field("latencyFrames") + " " + std::to_string(frames) + " at " + number(s.tracker.rateHz)
+                       + " Hz is " + number(s.tracker.latencyMs) + " ms: more than 1000 ms");
         } else {
             p.markSeen("latencyFrames");
             p.number("latencyMs", s.tracker.latencyMs, 0.0, 1000.0);
@@ -377,6 +394,12 @@ void readSim(Reader &r, SimParams &s, int schema)
         p.number("beatsPerMinute", s.plate.beatsPerMinute, 0.0, 240.0);
         if (!p.failed() && s.plate.normal.norm() < 1e-9)
             p.fail(p.field("normal") + " must not be the zero vector");
+        // Its length is no matter, but it must have one: 1e300 squared is infinite.
+        if (!p.failed() && !(std::isfinite(s.plate.normal.norm()) && s.plate.normal.norm() < 1e100))
+            p.fail(p.field("normal") + " is no direction (its length is not a number)");
+        if (!p.failed() && s.plate.centreMm.norm() > kMaxFrameOffsetMm)
+            p.fail(p.field("centreMm") + " is " + number(s.plate.centreMm.norm()) + " mm from the base: more than "
+                   + number(kMaxFrameOffsetMm) + " mm");
         s.plate.normal.normalize();
     });
 }
@@ -512,6 +535,13 @@ Result<BenchProfile> parseBenchProfile(const QByteArray &json, const std::string
                 r.fail("torqueCalibration.pairsCountsNmm[" + std::to_string(i) + "] must be [counts, N·mm]");
                 return;
             }
+            // A Hall sensor's counts and a handle's torque, not any number JSON can hold.
+            if (std::abs(p[0].toDouble()) > kMaxTorqueCounts || std::abs(p[1].toDouble()) > kMaxPairTorqueNmm) {
+                r.fail("torqueCalibration.pairsCountsNmm[" + std::to_string(i) + "] is [" + number(p[0].toDouble())
+                       + ", " + number(p[1].toDouble()) + "]: counts within ±" + number(kMaxTorqueCounts)
+                       + " and torque within ±" + number(kMaxPairTorqueNmm) + " N·mm");
+                return;
+            }
             profile.torqueCalibration.pairs.push_back({p[0].toDouble(), p[1].toDouble()});
         }
         if (auto fitted = TorqueCalibration::fit(profile.torqueCalibration.pairs, profile.torqueCalibration.degree);
@@ -545,6 +575,17 @@ Result<BenchProfile> parseBenchProfile(const QByteArray &json, const std::string
                 break;
             }
         }
+    }
+    // A simulated tracker whose frames come later than the timeout (its latency and one
+    // frame period) would never be fresh: nothing would ever start, or finish.
+    const auto tracker = profile.devices.find("tracker");
+    if (error.empty() && tracker != profile.devices.end() && tracker->second.driver == "sim") {
+        const double periodMs = 1000.0 / profile.sim.tracker.rateHz;
+        if (profile.sim.tracker.latencyMs + periodMs >= profile.limits.trackerTimeoutMs)
+            error = "sim.tracker.latencyMs " + number(profile.sim.tracker.latencyMs) + " ms and its frame period "
+                    + number(std::round(periodMs * 100.0) / 100.0) + " ms (" + number(profile.sim.tracker.rateHz)
+                    + " Hz) reach limits.trackerTimeoutMs " + number(profile.limits.trackerTimeoutMs)
+                    + " ms: no frame would ever be fresh; raise the timeout or lower the latency";
     }
     // The nominal model's range is the enforced ceiling, so the planner never plans past it.
     profile.balloon.maxPressureKPa = profile.limits.maxPressureKPa;

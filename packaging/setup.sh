@@ -41,6 +41,9 @@ if ((${#missing[@]} > 0)); then
 fi
 
 preset=dev
+# One compiler cache for every checkout of the tree: paths inside it are hashed relative to
+# it, so a fresh clone elsewhere (CI's) builds from what an earlier build compiled.
+export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=true
 [ -f "build/$preset/build.ninja" ] || cmake --preset "$preset"
 cmake --build --preset "$preset" -j "$(nproc)"
 

@@ -39,7 +39,7 @@ int runProbeCommand(const QStringList &arguments, QTextStream &out, QTextStream 
         return badInput(err, kCommand, QStringLiteral("expected one bench PROFILE"));
     bool ok = false;
     const double seconds = parser.value(secondsOption).toDouble(&ok);
-    if (!ok || seconds < 0.5 || seconds > 60.0)
+    if (!ok || !(seconds >= 0.5 && seconds <= 60.0)) // NaN too
         return badInput(err, kCommand, QStringLiteral("--seconds %1 is not a number from 0.5 to 60").arg(quotedOption(parser.value(secondsOption))));
     // The report is checked before the bench is opened: seconds of probing are not spent
     // for a report that cannot be written.

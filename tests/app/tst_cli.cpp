@@ -1220,6 +1220,10 @@ private slots:
                                      << QStringLiteral("--points 'many' is not a whole number");
         QTest::newRow("points two") << QStringList{fit, sample(), QStringLiteral("--points"), QStringLiteral("2")}
                                     << QStringLiteral("--points '2'");
+        QTest::newRow("probe seconds nan")
+            << QStringList{QStringLiteral("probe"), QStringLiteral(COILPILOT_SOURCE_DIR "/resources/profiles/sim.json"),
+                           QStringLiteral("--seconds"), QStringLiteral("nan")}
+            << QStringLiteral("--seconds 'nan' is not a number from 0.5 to 60");
         QTest::newRow("knots") << QStringList{fit, sample(), QStringLiteral("--knots"), QStringLiteral("bezier")}
                                << QStringLiteral("knot spacing 'bezier' is not one of");
         QTest::newRow("option") << QStringList{fit, sample(), QStringLiteral("--speed")}

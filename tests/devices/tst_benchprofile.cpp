@@ -269,6 +269,48 @@ TEST(BenchProfile, TwoDevicesOnOneSerialPortAreRefused)
     EXPECT_TRUE(parseBenchProfile(json, "bench.json").ok());
 }
 
+TEST(BenchProfile, ValuesInTheirRangesThatMakeNoSenseTogetherAreRefused)
+{
+    // Issue 28: a normal of 1e300, a tracker kilometres away, torque pairs of 1e300 and a
+    // schema-1 latency converted to 10 s were all taken.
+    struct Case {
+        QByteArray json;
+        std::string says;
+    };
+    // A schema-1 profile (its latency in frames) at 1 Hz: 10 frames are 10 s.
+    QFile old(QStringLiteral(COILPILOT_SOURCE_DIR "/tests/data/profiles/registered.json"));
+    ASSERT_TRUE(old.open(QIODevice::ReadOnly));
+    QByteArray schema1 = old.readAll();
+    ASSERT_TRUE(schema1.contains("\"latencyFrames\": 1,"));
+    schema1.replace("\"latencyFrames\": 1,", "\"latencyFrames\": 10,");
+    schema1.replace("\"rateHz\": 40,", "\"rateHz\": 1,");
+    QJsonObject profile = QJsonDocument::fromJson(defaultProfileJson()).object();
+    QJsonObject torque = profile.value(QStringLiteral("torqueCalibration")).toObject();
+    torque[QStringLiteral("pairsCountsNmm")] = QJsonArray{QJsonArray{512.0, 0.0}, QJsonArray{1e300, 1e300},
+                                                          QJsonArray{530.0, 1.0}};
+    profile[QStringLiteral("torqueCalibration")] = torque;
+    const QByteArray hugeTorquePair = QJsonDocument(profile).toJson();
+    const Case cases[] = {
+        {withField("plate", "normal", "[1e300, 0, 1e300]"), "sim.plate.normal is no direction"},
+        {withField("trackerToBase", "translationMm", "[3000000, 0, 0]"), "trackerToBase.translationMm is 3e+06 mm from the base"},
+        {hugeTorquePair, "torqueCalibration.pairsCountsNmm[1] is [1e+300, 1e+300]"},
+        {withField("tracker", "latencyMs", "80"), "sim.tracker.latencyMs 80 ms and its frame period 25 ms (40 Hz) reach "
+                                                  "limits.trackerTimeoutMs 100 ms"},
+    };
+    for (const Case &c : cases) {
+        SCOPED_TRACE(c.says);
+        auto parsed = parseBenchProfile(c.json, "bench.json");
+        ASSERT_FALSE(parsed.ok());
+        EXPECT_NE(parsed.error().find(c.says), std::string::npos) << parsed.error();
+    }
+    auto parsed = parseBenchProfile(schema1, "bench.json");
+    ASSERT_FALSE(parsed.ok());
+    EXPECT_NE(parsed.error().find("sim.tracker.latencyFrames 10 at 1 Hz is 10000 ms: more than 1000 ms"), std::string::npos)
+        << parsed.error();
+    // The default bench is well inside every one of these.
+    EXPECT_TRUE(parseBenchProfile(defaultProfileJson(), "bench.json").ok());
+}
+
 TEST(BenchProfile, OnePortWrittenTwoWaysIsStillOnePort)
 {
     // Issue 28: "/dev//ttyACM0" (or a by-id link) beside "/dev/ttyACM0" was taken as two ports.
