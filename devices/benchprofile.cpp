@@ -179,10 +179,8 @@ public:
     bool failed() const { return !m_error.empty(); }
 
 private:
-    static std::string text(double v)
-    {
-        return QString::number(v, 'g', 10).toStdString();
-    }
+    /// As given, to the last digit: "100.00000000001", not "100".
+    static std::string text(double v) { return coil::number(v); }
 
     QJsonObject m_object;
     std::string m_path;

@@ -29,7 +29,7 @@ std::string shownValue(const QJsonValue &value)
     if (value.isString())
         return quote(value.toString().toStdString());
     if (value.isDouble())
-        return QString::number(value.toDouble(), 'g', 10).toStdString();
+        return number(value.toDouble()); // to its last digit: 100.00000000001, not 100
     if (value.isBool())
         return value.toBool() ? "true" : "false";
     if (value.isNull())

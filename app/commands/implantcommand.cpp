@@ -362,14 +362,14 @@ int runImplantCommand(const QStringList &arguments, QTextStream &out, QTextStrea
         return badInput(err, kCommand, QString::fromStdString(written.error()));
     }
 
+    // With no anchor in, there is no error to give: "—", as the report's null.
+    auto shown = [&](double mm) { return errors.empty() ? QStringLiteral("—") : QString::number(mm, 'f', 2); };
     out << QStringLiteral("implant: %1 of %2 anchors implanted (%3); true error mean %4 mm, min %5, max %6; "
                           "contact force max %7 N; %8 s virtual in %9 s")
                .arg(records.size())
                .arg(anchors)
                .arg(QString::fromLatin1(toString(medium.value())))
-               .arg(stats.meanMm, 0, 'f', 2)
-               .arg(stats.minMm, 0, 'f', 2)
-               .arg(stats.maxMm, 0, 'f', 2)
+               .arg(shown(stats.meanMm), shown(stats.minMm), shown(stats.maxMm))
                .arg(maxForceN, 0, 'f', 2)
                .arg(virtualS, 0, 'f', 1)
                .arg(wallS, 0, 'f', 2)

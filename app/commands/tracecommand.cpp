@@ -267,15 +267,17 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
         }
     }
 
+    // A figure the report gives as null (no goal was reached) is no figure here either.
+    auto figure = [&](const char *key) {
+        const QJsonValue v = traceFigures.value(QLatin1String(key));
+        return v.isDouble() ? QString::number(v.toDouble(), 'f', 3) : QStringLiteral("—");
+    };
     out << QStringLiteral("trace: %1 goals, %2 reached, %3 skipped; true tip error median %4 mm, "
                           "p95 %5, max %6, min %7; %8 s virtual in %9 s")
                .arg(path.size())
                .arg(loop.goalsReached())
                .arg(loop.goalsSkipped())
-               .arg(number("medianErrorMm"), 0, 'f', 3)
-               .arg(number("p95ErrorMm"), 0, 'f', 3)
-               .arg(number("maxErrorMm"), 0, 'f', 3)
-               .arg(number("minErrorMm"), 0, 'f', 3)
+               .arg(figure("medianErrorMm"), figure("p95ErrorMm"), figure("maxErrorMm"), figure("minErrorMm"))
                .arg(virtualS, 0, 'f', 1)
                .arg(wallS, 0, 'f', 2)
         << Qt::endl;

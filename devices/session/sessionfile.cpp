@@ -209,6 +209,9 @@ Result<std::unique_ptr<SessionWriter>> SessionWriter::create(const QString &path
 {
     const std::string name = path.toStdString();
     // A dangling symlink "exists" too: a session is never written through a link.
+    if (QFileInfo(path).isSymLink() && !QFileInfo::exists(path))
+        return Error{name + ": is a symlink to a missing file; a session is never written through a link (choose "
+                            "a new name)"};
     if (QFileInfo::exists(path) || QFileInfo(path).isSymLink())
         return Error{name + ": already exists; a session is never written over another (choose a new name)"};
     const QFileInfo folder(QFileInfo(path).absolutePath());

@@ -311,6 +311,14 @@ TEST(BenchProfile, ValuesInTheirRangesThatMakeNoSenseTogetherAreRefused)
     EXPECT_TRUE(parseBenchProfile(defaultProfileJson(), "bench.json").ok());
 }
 
+TEST(BenchProfile, AValueOutOfRangeIsQuotedToItsLastDigit)
+{
+    // Issue 28: 100.00000000001 was quoted as "got 100".
+    auto parsed = parseBenchProfile(withField("limits", "maxPressureKPa", "100.00000000001"), "bench.json");
+    ASSERT_FALSE(parsed.ok());
+    EXPECT_NE(parsed.error().find("100.00000000001"), std::string::npos) << parsed.error();
+}
+
 TEST(BenchProfile, OnePortWrittenTwoWaysIsStillOnePort)
 {
     // Issue 28: "/dev//ttyACM0" (or a by-id link) beside "/dev/ttyACM0" was taken as two ports.

@@ -276,6 +276,18 @@ TEST(SessionFile, NeverWritesOverAnotherSession)
     EXPECT_EQ(QFileInfo(path).size(), size);
 }
 
+TEST(SessionFile, ADanglingSymlinkIsNamedForWhatItIs)
+{
+    // Issue 28: a session name that is a symlink to a missing file was "already exists".
+    QTemporaryDir dir;
+    const QString link = dir.filePath(QStringLiteral("link.coilsession"));
+    ASSERT_TRUE(QFile::link(dir.filePath(QStringLiteral("gone.coilsession")), link));
+    auto w = SessionWriter::create(link, info());
+    ASSERT_FALSE(w);
+    EXPECT_NE(w.error().find("link.coilsession: is a symlink to a missing file"), std::string::npos) << w.error();
+    EXPECT_FALSE(QFileInfo::exists(dir.filePath(QStringLiteral("gone.coilsession"))));
+}
+
 TEST(SessionFile, NewerSchemaIsRefusedWithTheVersions)
 {
     QTemporaryDir dir;
