@@ -536,6 +536,10 @@ void ConsoleController::onQuitRequested()
         m_window.close();
         return;
     }
+    if (m_quitBox) {
+        m_quitBox->raise(); // asked already
+        return;
+    }
     auto *box = new QMessageBox(QMessageBox::Warning, tr("Quit"),
                                 tr("The bench is live (%1). Quitting stops the robot and vents every chamber "
                                    "first; the E-STOP stays live until the window closes.")

@@ -927,8 +927,12 @@ void MainWindow::updateProcedure(const LoopSample &s)
     m_procedureAbort->setEnabled(s.procedureState != S::Idle && s.procedureState != S::SafeHold
                                  && s.procedureState != S::Done);
     const bool handleStep = s.procedureState == S::Load || s.procedureState == S::Implant;
-    if (!handleStep && m_turnHandle->isDown())
-        m_turnHandle->setDown(false); // released by the step's end, not by the finger
+    if (!handleStep && m_turnHandle->isDown()) {
+        // The step ended under the finger: the hands stop (the button's own release will not
+        // come for a button no longer down).
+        m_turnHandle->setDown(false);
+        emit handleTurnRequested(false);
+    }
     m_turnHandle->setEnabled(handleStep);
 
     QString where = procedureText(s.procedureState);
