@@ -277,6 +277,10 @@ int runReplayCommand(const QStringList &arguments, QTextStream &out, QTextStream
     }
     summary += QStringLiteral("; %1 safety events").arg(r.value(QLatin1String("safetyEvents")).toArray().size());
     out << summary << Qt::endl;
+    if (session.info().closed == false)
+        err << "coilpilot replay: note: the recording was cut short (its recorder never closed it: a crash, a kill "
+               "or a power cut); it ends at "
+            << QString::number(devices::seconds(session.lastTime()), 'f', 1) << " s" << Qt::endl;
     return 0;
 }
 

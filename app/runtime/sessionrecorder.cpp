@@ -124,6 +124,11 @@ void SessionRecorder::run(devices::SessionInfo info)
     if (!created)
         return;
     std::unique_ptr<devices::SessionWriter> writer = std::move(created).value();
+    // Open until the last batch is written: a file that still says so was cut short.
+    if (Status s = writer->setMeta("closed", "false"); !s) {
+        std::lock_guard lock(m_mutex);
+        m_error = "recording stopped: " + s.error();
+    }
 
     std::vector<devices::TickRecord> ticks;
     std::vector<devices::SessionEvent> events;
@@ -170,6 +175,11 @@ void SessionRecorder::run(devices::SessionInfo info)
         if (stop)
             break;
     }
+    if (!m_error)
+        if (Status s = writer->setMeta("closed", "true"); !s) {
+            std::lock_guard lock(m_mutex);
+            m_error = "recording stopped: " + s.error();
+        }
 }
 
 } // namespace coil::app

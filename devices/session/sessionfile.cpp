@@ -641,6 +641,8 @@ Result<std::unique_ptr<SessionReader>> SessionReader::open(const QString &path)
     info.trackerRateHz = meta["tracker_rate_hz"].toDouble();
     info.profileSource = meta["profile_source"].toStdString();
     info.profileJson = meta["profile"].toStdString();
+    if (meta.count("closed"))
+        info.closed = meta["closed"] == QLatin1String("true");
     for (const QJsonValue &v : QJsonDocument::fromJson(meta["plate_targets_mm"].toUtf8()).array()) {
         const QJsonArray a = v.toArray();
         info.plateTargetsMm.emplace_back(a.at(0).toDouble(), a.at(1).toDouble(), a.at(2).toDouble());

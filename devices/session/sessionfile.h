@@ -37,6 +37,9 @@ struct SessionInfo {
     double trackerRateHz = 0.0;      ///< the tracker's nominal frame rate
     std::string profileSource;       ///< where the bench profile came from
     std::string profileJson;         ///< the bench profile as it was read
+    /// The recorder closed the file (true) or never did: a crash, a kill, a power cut
+    /// (false); none in a session older than the mark.
+    std::optional<bool> closed;
     std::vector<Eigen::Vector3d> plateTargetsMm; ///< the targets in use, in {S}
 };
 

@@ -310,6 +310,26 @@ TEST(Replay, DamagedNewerAndForeignFilesGetAMessageNotACrash)
     }
 }
 
+TEST(Replay, ARecordingClosedByItsRecorderSaysSo)
+{
+    QTemporaryDir dir;
+    const QString file = dir.filePath(QStringLiteral("closed.coilsession"));
+    auto profile = devices::loadBenchProfile(kProfile);
+    ASSERT_TRUE(profile);
+    {
+        auto recorder = SessionRecorder::start(file, sessionInfo(profile.value(), kProfile, "test", true, 1, 40.0));
+        ASSERT_TRUE(recorder) << recorder.error();
+        recorder.value()->event({Timestamp(0), "run", Severity::Info, "start", "test", {}});
+        ASSERT_TRUE(recorder.value()->flush());
+        auto open = devices::SessionReader::open(file);
+        ASSERT_TRUE(open) << open.error();
+        EXPECT_EQ(open.value()->info().closed, std::optional<bool>(false)); // still being written
+    }
+    auto closed = devices::SessionReader::open(file);
+    ASSERT_TRUE(closed) << closed.error();
+    EXPECT_EQ(closed.value()->info().closed, std::optional<bool>(true));
+}
+
 TEST(Replay, AKilledRecordingIsReadableAndLostAtMostTheLastBatch)
 {
     // GIVEN the console recording in real time, in a process of its own
@@ -351,6 +371,13 @@ TEST(Replay, AKilledRecordingIsReadableAndLostAtMostTheLastBatch)
     std::printf("killed after %.2f s recorded: %zu samples, the last %lld ms before the kill\n",
                 devices::seconds(r.value()->lastTime()), samples, static_cast<long long>(lostMs));
     EXPECT_LE(lostMs, 250);
+    // AND it says it was cut short, as replay does
+    EXPECT_EQ(r.value()->info().closed, std::optional<bool>(false));
+    QProcess replay;
+    replay.start(QStringLiteral(COILPILOT_EXECUTABLE), {QStringLiteral("replay"), session});
+    ASSERT_TRUE(replay.waitForFinished(60000));
+    EXPECT_EQ(replay.exitCode(), 0);
+    EXPECT_TRUE(QString::fromUtf8(replay.readAllStandardError()).contains(QStringLiteral("the recording was cut short")));
     EXPECT_GE(lostMs, -20) << "the clocks disagree";
     EXPECT_GT(samples, 2500u);
 }
