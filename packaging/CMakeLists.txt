@@ -18,6 +18,8 @@ install(FILES ${PROJECT_SOURCE_DIR}/resources/landmarks/sample-annulus.csv
               ${PROJECT_SOURCE_DIR}/tests/data/anatomy/annulus-v52.fcsv
         DESTINATION ${CMAKE_INSTALL_DATADIR}/coilpilot/landmarks)
 install(FILES ${PROJECT_SOURCE_DIR}/LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/coilpilot RENAME copyright)
+install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/coilpilot)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/resources/guide/ DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/coilpilot/guide)
 
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME coilpilot)

@@ -33,7 +33,7 @@ enum class ContactPolicy {
 /// ControlLoop drives it on the control thread in real time, `coilpilot trace` in virtual
 /// time. All members on the driving thread, except requestEmergencyStop().
 ///
-/// Safety rules, each with a test (README, Hazards):
+/// Safety rules, each with a test (resources/guide/hazards.md):
 /// - set points clamped to the ceiling and slewed at the rate limit, per chamber;
 /// - a measured pressure above ceiling + margin: SafeHold and vent;
 /// - tip data older than the tracker timeout: automatic motion stops (Hold); after a

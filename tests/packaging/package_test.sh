@@ -24,7 +24,8 @@ for f in usr/bin/coilpilot usr/share/applications/coilpilot.desktop \
          usr/share/icons/hicolor/scalable/apps/coilpilot.svg \
          usr/share/metainfo/io.coilpilot.CoilPilot.metainfo.xml \
          usr/share/coilpilot/profiles/sim.json usr/share/coilpilot/landmarks/sample-annulus.csv \
-         usr/share/doc/coilpilot/copyright; do
+         usr/share/doc/coilpilot/copyright usr/share/doc/coilpilot/README.md \
+         usr/share/doc/coilpilot/guide/README.md usr/share/doc/coilpilot/guide/hazards.md; do
     [ -e "$work/root/$f" ] || fail "missing /$f"
 done
 grep -q "<release version=\"[0-9]" "$work/root/usr/share/metainfo/io.coilpilot.CoilPilot.metainfo.xml" \
