@@ -292,7 +292,7 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
                    .arg(number("freeSpaceMaxErrorMm"), 0, 'f', 3)
             << Qt::endl;
     if (!loop.traceFinished()) {
-        const std::string why = endMode == LoopMode::Auto || endMode == LoopMode::Hold
+        const std::string why = endMode == LoopMode::Auto
                                     ? "the time limit was reached"
                                     : std::string("the loop stopped in ") + toString(endMode)
                                           + (problems.empty() ? std::string() : ": " + problems.back());

@@ -58,6 +58,9 @@ Result<QJsonObject> sessionReport(devices::SessionReader &session, SessionReport
     const devices::SessionInfo &info = session.info();
     const SessionEvent *pathEvent = lastEvent(session, "path");
     const std::vector<Eigen::Vector3d> path = pathEvent ? pointsFromJson(pathEvent->data) : std::vector<Eigen::Vector3d>{};
+    if (pathEvent && path.empty())
+        return Error{session.path().toStdString() + ": the path event at " + number(seconds(pathEvent->time))
+                     + " s holds no path (its data is not a list of points of three numbers each)"};
     const SessionEvent *runEnd = lastEvent(session, "run", "end");
     const Timestamp end = runEnd ? runEnd->time : session.lastTime();
 
@@ -88,6 +91,9 @@ Result<QJsonObject> sessionReport(devices::SessionReader &session, SessionReport
     });
     if (!walked)
         return Error{walked.error()};
+    if (samples == 0)
+        return Error{session.path().toStdString()
+                     + ": the session has no samples (its recording stopped before its first batch): nothing to report"};
 
     const QJsonObject trace = figures.json(path);
     const bool traced = !path.empty() && (figures.reached() + figures.skipped()) > 0;

@@ -276,7 +276,7 @@ Status ControlEngine::setPath(std::vector<Eigen::Vector3d> goalsMm, std::vector<
     m_staleHold = false;
     m_plannerState = {};
     m_traceFinished = false;
-    m_goalsReached = m_goalsSkipped = 0;
+    m_goalsReached = m_goalsSkipped = m_skippedInARow = 0;
     return {};
 }
 
@@ -463,7 +463,7 @@ Status ControlEngine::beginTrace(ContactPolicy policy)
     m_venting = false;
     m_traceFinished = false;
     m_traceContact = false;
-    m_goalsReached = m_goalsSkipped = 0;
+    m_goalsReached = m_goalsSkipped = m_skippedInARow = 0;
     m_goalStarted = m_now;
     m_targetKPa = m_sentKPa;
     enterMode(LoopMode::Auto, Severity::Info, "trace-start",
@@ -1128,6 +1128,7 @@ void ControlEngine::runPlanner()
     if (step->goalReached) {
         m_sample.reachedGoal = long(m_plannerState.goalIndex);
         ++m_goalsReached;
+        m_skippedInARow = 0;
         m_goalStarted = m_now;
     }
     m_plannerState = step->state;
@@ -1258,6 +1259,13 @@ void ControlEngine::tick(Timestamp now)
             m_traceFinished = true;
             enterMode(LoopMode::Idle, Severity::Info, "trace-done",
                       format("trace done: {} goals reached, {} skipped", m_goalsReached, m_goalsSkipped));
+        } else if (++m_skippedInARow >= kMaxSkippedInARow) {
+            m_skippedInARow = 0;
+            enterMode(LoopMode::Hold, Severity::Warning, "goals-failing",
+                      format("{} goals in a row not reached in time: the robot is not following its model; "
+                             "automatic motion stopped (calibrate the actuator, or check the pumps and the "
+                             "profile's balloon model)",
+                             kMaxSkippedInARow));
         }
     }
     if (m_mode == LoopMode::Manual && m_jogHold)

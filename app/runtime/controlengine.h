@@ -49,6 +49,8 @@ enum class ContactPolicy {
 ///   Contact or Implant;
 /// - a touch of the plate in automatic motion that was to keep clear is a Hold, whatever
 ///   the tuning or the plant made the tip stray;
+/// - kMaxSkippedInARow goals skipped one after another are a Hold: the robot is not
+///   following the model, and a trace that goes on only times out goal after goal;
 /// - with the plate tracked, no automatic motion starts until its swept volume is known:
 ///   a trace or target waits up to kTissueWaitS and is then refused, unless contact is allowed;
 /// - in contact with the plate, the deflection is not fed back as model error, and above
@@ -140,6 +142,8 @@ public:
     /// A held jog's speed: two steps a second, at most kMaxJogSpeedMmPerS.
     static double jogSpeedMmPerS(double stepMm);
     static constexpr double kMaxJogSpeedMmPerS = 2.0;
+    /// Goals skipped one after another before automatic motion stops (a Hold).
+    static constexpr std::size_t kMaxSkippedInARow = 10;
     /// The contact decision looks back one beat at 60 per minute.
     static constexpr double kContactWindowS = 1.0;
     /// In Manual: keys drive single chambers instead of the tip.
@@ -294,6 +298,7 @@ private:
     bool m_traceFinished = false;
     std::size_t m_goalsReached = 0;
     std::size_t m_goalsSkipped = 0;
+    std::size_t m_skippedInARow = 0;
 
     Eigen::Vector3d m_targetKPa = Eigen::Vector3d::Zero(); ///< what the planner or operator asks
     Eigen::Vector3d m_sentKPa = Eigen::Vector3d::Zero();   ///< after ceiling and slew

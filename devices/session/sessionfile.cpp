@@ -23,6 +23,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
+#include <limits>
 #include <map>
 #include <memory>
 #include <string_view>
@@ -50,45 +51,92 @@ std::optional<E> enumFromString(const std::string &name, E last)
     return std::nullopt;
 }
 
+// What a stored value may be. A REAL column holds a number, or NULL, which is how SQLite
+// stores NaN; an INTEGER column an integer in its range; a TEXT column one of its names.
+std::optional<double> realOf(const QVariant &v)
+{
+    if (v.isNull())
+        return std::numeric_limits<double>::quiet_NaN();
+    if (v.typeId() == QMetaType::Double || v.typeId() == QMetaType::LongLong || v.typeId() == QMetaType::Int)
+        return v.toDouble();
+    return std::nullopt;
+}
+
+std::optional<long long> integerOf(const QVariant &v, long long lo, long long hi)
+{
+    if (v.isNull() || (v.typeId() != QMetaType::LongLong && v.typeId() != QMetaType::Int))
+        return std::nullopt;
+    const long long n = v.toLongLong();
+    return n >= lo && n <= hi ? std::optional<long long>(n) : std::nullopt;
+}
+
 // One column of the samples table: its name, how a tick gives its value and how a value
-// goes back into a tick. The list below is the schema, the insert and the select at once.
+// goes back into a tick (false: the value is not one this column can hold, `expects` says
+// what it can). The list below is the schema, the insert and the select at once.
 struct Column {
     const char *name;
     const char *type;
     QVariant (*get)(const TickRecord &);
-    void (*set)(TickRecord &, const QVariant &);
+    bool (*set)(TickRecord &, const QVariant &);
+    const char *expects;
 };
 
 #define COIL_REAL(NAME, FIELD)                                                                              \
     Column{NAME, "REAL", [](const TickRecord &r) { return QVariant(r.FIELD); },                             \
-           [](TickRecord &r, const QVariant &v) { r.FIELD = v.toDouble(); }}
-#define COIL_INT(NAME, FIELD, TYPE)                                                                         \
+           [](TickRecord &r, const QVariant &v) {                                                           \
+               const auto x = realOf(v);                                                                    \
+               if (x)                                                                                       \
+                   r.FIELD = *x;                                                                            \
+               return bool(x);                                                                              \
+           },                                                                                               \
+           "a number"}
+#define COIL_INT(NAME, FIELD, TYPE, LO, HI)                                                                 \
     Column{NAME, "INTEGER", [](const TickRecord &r) { return QVariant(qlonglong(r.FIELD)); },               \
-           [](TickRecord &r, const QVariant &v) { r.FIELD = TYPE(v.toLongLong()); }}
+           [](TickRecord &r, const QVariant &v) {                                                           \
+               const auto n = integerOf(v, LO, HI);                                                         \
+               if (n)                                                                                       \
+                   r.FIELD = TYPE(*n);                                                                      \
+               return bool(n);                                                                              \
+           },                                                                                               \
+           "an integer from " #LO " to " #HI}
+#define COIL_BOOL(NAME, FIELD) COIL_INT(NAME, FIELD, bool, 0, 1)
 #define COIL_VEC(PREFIX, FIELD)                                                                             \
     COIL_REAL(PREFIX "_x", FIELD.x()), COIL_REAL(PREFIX "_y", FIELD.y()), COIL_REAL(PREFIX "_z", FIELD.z())
 #define COIL_TEXT(NAME, FIELD, PARSE)                                                                       \
     Column{NAME, "TEXT", [](const TickRecord &r) { return QVariant(QString::fromLatin1(toString(r.FIELD))); }, \
            [](TickRecord &r, const QVariant &v) {                                                           \
-               if (auto e = PARSE(v.toString().toStdString()))                                               \
+               const auto e = v.typeId() == QMetaType::QString && !v.isNull()                               \
+                                  ? PARSE(v.toString().toStdString())                                       \
+                                  : std::nullopt;                                                           \
+               if (e)                                                                                       \
                    r.FIELD = *e;                                                                            \
-           }}
+               return bool(e);                                                                              \
+           },                                                                                               \
+           "a name this CoilPilot knows"}
+// The ground truth is there when its columns are not NULL; a row with some of them NULL is
+// found by readRowProblem.
 #define COIL_TRUTH(NAME, EXPR)                                                                              \
     Column{NAME, "REAL",                                                                                    \
            [](const TickRecord &r) { return r.truth ? QVariant(r.truth->EXPR) : QVariant(); },               \
            [](TickRecord &r, const QVariant &v) {                                                           \
                if (v.isNull())                                                                              \
-                   return;                                                                                  \
+                   return true;                                                                             \
+               const auto x = realOf(v);                                                                    \
+               if (!x)                                                                                      \
+                   return false;                                                                            \
                if (!r.truth)                                                                                \
-                   r.truth.emplace();                                                                       \
-               r.truth->EXPR = v.toDouble();                                                                \
-           }}
+                   r.truth = GroundTruth{Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()),   \
+                                         std::numeric_limits<double>::quiet_NaN()};                         \
+               r.truth->EXPR = *x;                                                                          \
+               return true;                                                                                 \
+           },                                                                                               \
+           "a number or NULL"}
 
 const std::vector<Column> &sampleColumns()
 {
     static const std::vector<Column> columns{
         COIL_TEXT("mode", sample.mode, loopModeFromString),
-        COIL_INT("expert", sample.expertChambers, bool),
+        COIL_BOOL("expert", sample.expertChambers),
         COIL_TEXT("pump", sample.pumpState, pumpStateFromString),
         COIL_REAL("sp1_kpa", sample.setpointKPa(0)), COIL_REAL("sp2_kpa", sample.setpointKPa(1)),
         COIL_REAL("sp3_kpa", sample.setpointKPa(2)),
@@ -96,43 +144,43 @@ const std::vector<Column> &sampleColumns()
         COIL_REAL("p3_kpa", sample.measuredKPa(2)),
         COIL_REAL("v1_ul", sample.volumeUl(0)), COIL_REAL("v2_ul", sample.volumeUl(1)),
         COIL_REAL("v3_ul", sample.volumeUl(2)),
-        COIL_INT("tip_valid", sample.tipValid, bool),
+        COIL_BOOL("tip_valid", sample.tipValid),
         COIL_VEC("tip_mm", sample.tipMm),
         COIL_VEC("est_mm", sample.estimatedTipMm),
         COIL_REAL("tracker_age_ms", sample.trackerAgeMs),
         COIL_REAL("tracker_rate_hz", sample.trackerRateHz),
-        COIL_INT("goal_index", sample.goalIndex, std::size_t),
-        COIL_INT("goal_count", sample.goalCount, std::size_t),
-        COIL_INT("have_goal", sample.haveGoal, bool),
+        COIL_INT("goal_index", sample.goalIndex, std::size_t, 0, 1000000000),
+        COIL_INT("goal_count", sample.goalCount, std::size_t, 0, 1000000000),
+        COIL_BOOL("have_goal", sample.haveGoal),
         COIL_VEC("goal_mm", sample.goalMm),
         COIL_REAL("error_mm", sample.errorMm),
-        COIL_INT("reached", sample.reachedGoal, long),
-        COIL_INT("skipped", sample.skippedGoal, long),
-        COIL_INT("target", sample.target, int),
-        COIL_INT("plate_valid", sample.plateValid, bool),
+        COIL_INT("reached", sample.reachedGoal, long, -1, 1000000000),
+        COIL_INT("skipped", sample.skippedGoal, long, -1, 1000000000),
+        COIL_INT("target", sample.target, int, -1, 1000000),
+        COIL_BOOL("plate_valid", sample.plateValid),
         COIL_VEC("plate_mm", sample.plateToBase.translation()),
         // The plate's orientation as a unit quaternion (w, x, y, z): readable, and within
         // 1e-15 of the matrix it came from.
         Column{"plate_qw", "REAL", [](const TickRecord &r) { return QVariant(Eigen::Quaterniond(r.sample.plateToBase.linear()).w()); },
-               [](TickRecord &, const QVariant &) {}},
+               [](TickRecord &, const QVariant &v) { return bool(realOf(v)); }, "a number"},
         Column{"plate_qx", "REAL", [](const TickRecord &r) { return QVariant(Eigen::Quaterniond(r.sample.plateToBase.linear()).x()); },
-               [](TickRecord &, const QVariant &) {}},
+               [](TickRecord &, const QVariant &v) { return bool(realOf(v)); }, "a number"},
         Column{"plate_qy", "REAL", [](const TickRecord &r) { return QVariant(Eigen::Quaterniond(r.sample.plateToBase.linear()).y()); },
-               [](TickRecord &, const QVariant &) {}},
+               [](TickRecord &, const QVariant &v) { return bool(realOf(v)); }, "a number"},
         Column{"plate_qz", "REAL", [](const TickRecord &r) { return QVariant(Eigen::Quaterniond(r.sample.plateToBase.linear()).z()); },
-               [](TickRecord &, const QVariant &) {}}, // readSampleRow sets the rotation from all four
+               [](TickRecord &, const QVariant &v) { return bool(realOf(v)); }, "a number"}, // readSampleRow sets the rotation from all four
         COIL_REAL("plate_gap_mm", sample.plateGapMm),
-        COIL_INT("contact", sample.inContact, bool),
+        COIL_BOOL("contact", sample.inContact),
         COIL_REAL("contact_force_n", sample.contactForceEstimateN),
         COIL_TEXT("procedure", sample.procedureState, procedureStateFromString),
-        COIL_INT("anchor", sample.anchor, int),
-        COIL_INT("anchors_planned", sample.anchorsPlanned, int),
-        COIL_INT("anchor_target", sample.anchorTarget, int),
+        COIL_INT("anchor", sample.anchor, int, -1, 1000000),
+        COIL_INT("anchors_planned", sample.anchorsPlanned, int, 0, 1000000),
+        COIL_INT("anchor_target", sample.anchorTarget, int, -1, 1000000),
         COIL_REAL("torque_nmm", sample.torqueNmm),
         COIL_REAL("preload_nmm", sample.preloadNmm),
         COIL_REAL("expected_peak_nmm", sample.expectedPeakNmm),
-        COIL_INT("preload_reached", sample.preloadReached, bool),
-        COIL_INT("handle_turning", sample.handleTurning, bool),
+        COIL_BOOL("preload_reached", sample.preloadReached),
+        COIL_BOOL("handle_turning", sample.handleTurning),
         COIL_REAL("tick_us", sample.tickMicros),
         COIL_TRUTH("true_tip_x_mm", tipMm.x()), COIL_TRUTH("true_tip_y_mm", tipMm.y()),
         COIL_TRUTH("true_tip_z_mm", tipMm.z()), COIL_TRUTH("true_force_n", contactForceN),
@@ -142,6 +190,7 @@ const std::vector<Column> &sampleColumns()
 
 #undef COIL_REAL
 #undef COIL_INT
+#undef COIL_BOOL
 #undef COIL_VEC
 #undef COIL_TEXT
 #undef COIL_TRUTH
@@ -152,7 +201,139 @@ std::optional<std::vector<Eigen::Vector3d>> pointsColumn(const QVariant &value)
     return pointsFromText(value.toString().toStdString());
 }
 
+constexpr int kMaxValueBytes = 16 << 20;                              // one field
+constexpr std::int64_t kMaxSpanNs = 7LL * 86'400'000'000'000LL;        // one session's time
+constexpr qint64 kMaxHeldRows = 1'000'000;                           // events, device changes
+constexpr int kMaxTools = 64;
+
 constexpr const char *kTables[] = {"meta", "samples", "shapes", "telemetry", "poses", "torque", "battery", "devices", "events"};
+
+/// The statements that make a session's tables: what the writer runs, and what a file read
+/// as a session must match (expectedColumns).
+const std::vector<std::string> &schemaStatements()
+{
+    static const std::vector<std::string> statements = [] {
+        std::string samples = "CREATE TABLE samples(t INTEGER PRIMARY KEY";
+        for (const Column &c : sampleColumns())
+            samples += std::string(", ") + c.name + " " + c.type;
+        samples += ")";
+        return std::vector<std::string>{
+            "CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL)",
+            samples,
+            "CREATE TABLE shapes(t INTEGER PRIMARY KEY, targets_mm TEXT, projected_targets_mm TEXT, anchors_mm TEXT)",
+            "CREATE TABLE telemetry(t INTEGER PRIMARY KEY, time INTEGER, seq INTEGER, state TEXT, "
+            "sp1_kpa REAL, sp2_kpa REAL, sp3_kpa REAL, p1_kpa REAL, p2_kpa REAL, p3_kpa REAL, "
+            "v1_ul REAL, v2_ul REAL, v3_ul REAL)",
+            "CREATE TABLE poses(tool TEXT, t INTEGER, time INTEGER, frame INTEGER, status TEXT, x_mm REAL, "
+            "y_mm REAL, z_mm REAL, qw REAL, qx REAL, qy REAL, qz REAL, rms_mm REAL, PRIMARY KEY(tool, t)) WITHOUT ROWID",
+            "CREATE TABLE torque(id INTEGER PRIMARY KEY, t INTEGER, time INTEGER, seq INTEGER, torque_nmm REAL, "
+            "hall_counts INTEGER)",
+            "CREATE INDEX torque_t ON torque(t)",
+            "CREATE TABLE battery(t INTEGER PRIMARY KEY, percent REAL)",
+            "CREATE TABLE devices(id INTEGER PRIMARY KEY, t INTEGER, role TEXT, state TEXT, reason TEXT)",
+            "CREATE TABLE events(id INTEGER PRIMARY KEY, t INTEGER, kind TEXT, severity TEXT, cause TEXT, "
+            "text TEXT, data TEXT)",
+            "CREATE INDEX events_t ON events(t)",
+        };
+    }();
+    return statements;
+}
+
+using Statement = std::unique_ptr<sqlite3_stmt, int (*)(sqlite3_stmt *)>;
+
+Statement prepared(sqlite3 *db, const char *sql)
+{
+    sqlite3_stmt *statement = nullptr;
+    if (sqlite3_prepare_v2(db, sql, -1, &statement, nullptr) != SQLITE_OK)
+        statement = nullptr;
+    return Statement(statement, sqlite3_finalize);
+}
+
+std::string columnText(sqlite3_stmt *statement, int column)
+{
+    const auto *text = reinterpret_cast<const char *>(sqlite3_column_text(statement, column));
+    return text ? std::string(text, std::size_t(sqlite3_column_bytes(statement, column))) : std::string();
+}
+
+/// A table's columns as "name TYPE", in order.
+std::vector<std::string> columnsOf(sqlite3 *db, const char *table)
+{
+    std::vector<std::string> out;
+    Statement q = prepared(db, "SELECT name, type FROM pragma_table_info(?1)");
+    if (!q)
+        return out;
+    sqlite3_bind_text(q.get(), 1, table, -1, SQLITE_STATIC);
+    while (sqlite3_step(q.get()) == SQLITE_ROW)
+        out.push_back(columnText(q.get(), 0) + " " + columnText(q.get(), 1));
+    return out;
+}
+
+/// Each table's columns as the writer makes them, asked of SQLite itself.
+const std::map<std::string, std::vector<std::string>> &expectedColumns()
+{
+    static const auto columns = [] {
+        std::map<std::string, std::vector<std::string>> out;
+        sqlite3 *db = nullptr;
+        if (sqlite3_open(":memory:", &db) == SQLITE_OK) {
+            for (const std::string &sql : schemaStatements())
+                sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr);
+            for (const char *table : kTables)
+                out[table] = columnsOf(db, table);
+        }
+        sqlite3_close(db);
+        return out;
+    }();
+    return columns;
+}
+
+/// Why a file's tables are not the ones a CoilPilot session has, or nullopt. Only real
+/// tables are read: a view (or a virtual table) is a query that can be made to run forever
+/// or to make gigabytes. With `columns`, each table's columns must be the writer's too.
+std::optional<std::string> tablesProblem(sqlite3 *db, bool columns)
+{
+    Statement q = prepared(db, "SELECT type, sql FROM sqlite_master WHERE name = ?1 COLLATE NOCASE "
+                               "AND type IN ('table', 'view')");
+    if (!q)
+        return std::string(sqlite3_errmsg(db));
+    for (const char *table : kTables) {
+        sqlite3_reset(q.get());
+        sqlite3_bind_text(q.get(), 1, table, -1, SQLITE_STATIC);
+        const int step = sqlite3_step(q.get());
+        if (step == SQLITE_DONE)
+            return std::string_view(table) == "meta"
+                       ? std::string("not a CoilPilot session (it has no meta table)")
+                       : "not a whole CoilPilot session: it has no " + std::string(table) + " table";
+        if (step != SQLITE_ROW)
+            return std::string(sqlite3_errmsg(db));
+        const std::string type = columnText(q.get(), 0), sql = columnText(q.get(), 1);
+        if (type != "table" || sql.rfind("CREATE VIRTUAL", 0) == 0)
+            return "not a session CoilPilot wrote: its " + std::string(table) + " is a "
+                   + (type == "table" ? "virtual table" : type) + ", not a table";
+        if (columns) {
+            const std::vector<std::string> found = columnsOf(db, table), &expected = expectedColumns().at(table);
+            if (found != expected) {
+                std::size_t i = 0;
+                while (i < found.size() && i < expected.size() && found[i] == expected[i])
+                    ++i;
+                return "not a session CoilPilot wrote: the " + std::string(table) + " table's column "
+                       + std::to_string(i + 1) + " is "
+                       + (i < found.size() ? quote(found[i]) : std::string("missing")) + " where session schema "
+                       + std::to_string(kSessionSchema) + " has "
+                       + (i < expected.size() ? quote(expected[i]) : std::string("none"));
+            }
+        }
+    }
+    return std::nullopt;
+}
+
+/// The SQLite connection under a QtSql one, or nullptr.
+sqlite3 *sqliteOf(const QSqlDatabase &db)
+{
+    const QVariant handle = db.driver() ? db.driver()->handle() : QVariant();
+    if (!handle.isValid() || qstrcmp(handle.typeName(), "sqlite3*") != 0)
+        return nullptr;
+    return *static_cast<sqlite3 *const *>(handle.constData());
+}
 
 std::string sqlError(const QSqlError &e)
 {
@@ -258,30 +439,8 @@ Result<std::unique_ptr<SessionWriter>> SessionWriter::build(const QString &path,
         if (Status s = w->exec(pragma); !s)
             return Error{s.error()};
 
-    QString samples = QStringLiteral("CREATE TABLE samples(t INTEGER PRIMARY KEY");
-    for (const Column &c : sampleColumns())
-        samples += QStringLiteral(", %1 %2").arg(QLatin1String(c.name), QLatin1String(c.type));
-    samples += QLatin1Char(')');
-    const std::string samplesSql = samples.toStdString();
-    for (const char *sql : {
-             "CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL)",
-             samplesSql.c_str(),
-             "CREATE TABLE shapes(t INTEGER PRIMARY KEY, targets_mm TEXT, projected_targets_mm TEXT, anchors_mm TEXT)",
-             "CREATE TABLE telemetry(t INTEGER PRIMARY KEY, time INTEGER, seq INTEGER, state TEXT, "
-             "sp1_kpa REAL, sp2_kpa REAL, sp3_kpa REAL, p1_kpa REAL, p2_kpa REAL, p3_kpa REAL, "
-             "v1_ul REAL, v2_ul REAL, v3_ul REAL)",
-             "CREATE TABLE poses(tool TEXT, t INTEGER, time INTEGER, frame INTEGER, status TEXT, x_mm REAL, "
-             "y_mm REAL, z_mm REAL, qw REAL, qx REAL, qy REAL, qz REAL, rms_mm REAL, PRIMARY KEY(tool, t)) WITHOUT ROWID",
-             "CREATE TABLE torque(id INTEGER PRIMARY KEY, t INTEGER, time INTEGER, seq INTEGER, torque_nmm REAL, "
-             "hall_counts INTEGER)",
-             "CREATE INDEX torque_t ON torque(t)",
-             "CREATE TABLE battery(t INTEGER PRIMARY KEY, percent REAL)",
-             "CREATE TABLE devices(id INTEGER PRIMARY KEY, t INTEGER, role TEXT, state TEXT, reason TEXT)",
-             "CREATE TABLE events(id INTEGER PRIMARY KEY, t INTEGER, kind TEXT, severity TEXT, cause TEXT, "
-             "text TEXT, data TEXT)",
-             "CREATE INDEX events_t ON events(t)",
-         })
-        if (Status s = w->exec(sql); !s)
+    for (const std::string &sql : schemaStatements())
+        if (Status s = w->exec(sql.c_str()); !s)
             return Error{s.error()};
 
     QJsonArray targets;
@@ -523,6 +682,8 @@ Error SessionReader::fail(const std::string &what) const
     // SQLite's words for a damaged file, said plainly.
     if (what.find("malformed") != std::string::npos || what.find("not a database") != std::string::npos)
         message += " (the file is truncated or corrupt)";
+    if (what.find("string or blob too big") != std::string::npos)
+        message += format(" (a value in it is larger than the {} MiB any CoilPilot session holds)", kMaxValueBytes >> 20);
     return Error{message};
 }
 
@@ -609,6 +770,14 @@ Result<std::unique_ptr<SessionReader>> SessionReader::open(const QString &path)
     };
     if (!db.open())
         return r->fail("cannot open: " + sqlError(db.lastError()) + readOnlyNote(db.lastError()));
+    sqlite3 *handle = sqliteOf(db);
+    if (!handle)
+        return r->fail("Qt's SQLite driver gives no handle to read through");
+    // A session is a file people send each other: no value in it is read whole if it is
+    // larger than any CoilPilot writes (SQLite then says "string or blob too big").
+    sqlite3_limit(handle, SQLITE_LIMIT_LENGTH, kMaxValueBytes);
+    if (auto problem = tablesProblem(handle, false))
+        return r->fail(*problem);
 
     QSqlQuery q(db);
     if (!q.exec(QStringLiteral("SELECT key, value FROM meta")))
@@ -631,6 +800,8 @@ Result<std::unique_ptr<SessionReader>> SessionReader::open(const QString &path)
     if (schema > kSessionSchema)
         return r->fail("written by a newer CoilPilot (session schema " + std::to_string(schema)
                        + "; this one reads up to " + std::to_string(kSessionSchema) + ")");
+    if (auto problem = tablesProblem(handle, true))
+        return r->fail(*problem);
     SessionInfo &info = r->m_info;
     info.schema = schema;
     info.appVersion = meta["app_version"].toStdString();
@@ -643,40 +814,94 @@ Result<std::unique_ptr<SessionReader>> SessionReader::open(const QString &path)
     info.profileJson = meta["profile"].toStdString();
     if (meta.count("closed"))
         info.closed = meta["closed"] == QLatin1String("true");
-    for (const QJsonValue &v : QJsonDocument::fromJson(meta["plate_targets_mm"].toUtf8()).array()) {
-        const QJsonArray a = v.toArray();
-        info.plateTargetsMm.emplace_back(a.at(0).toDouble(), a.at(1).toDouble(), a.at(2).toDouble());
+    for (const char *key : {"start_utc_ms", "seed", "tracker_rate_hz"})
+        if (meta.count(key) && !meta[key].isEmpty()) {
+            bool number = false;
+            meta[key].toDouble(&number);
+            if (!number)
+                return r->fail("meta." + std::string(key) + " " + quote(meta[key].toStdString()) + " is not a number");
+        }
+    if (meta.count("plate_targets_mm")) {
+        const QJsonDocument targets = QJsonDocument::fromJson(meta["plate_targets_mm"].toUtf8());
+        for (const QJsonValue &v : targets.array()) {
+            const QJsonArray a = v.toArray();
+            const Eigen::Vector3d p(a.at(0).toDouble(qQNaN()), a.at(1).toDouble(qQNaN()), a.at(2).toDouble(qQNaN()));
+            if (a.size() != 3 || !p.allFinite())
+                break;
+            info.plateTargetsMm.push_back(p);
+        }
+        if (!targets.isArray() || info.plateTargetsMm.size() != std::size_t(targets.array().size()))
+            return r->fail("meta.plate_targets_mm " + quote(meta["plate_targets_mm"].toStdString())
+                           + " is not a list of targets of three numbers each");
     }
 
     if (!q.exec(QStringLiteral("SELECT min(t), max(t) FROM samples")) || !q.next())
         return r->fail(sqlError(q.lastError()));
     r->m_first = Timestamp(q.value(0).toLongLong());
     r->m_last = Timestamp(q.value(1).toLongLong());
+    // Times are nanoseconds of a clock that starts at or after 0; a session spans days at most.
+    auto badTime = [&](std::int64_t t) {
+        return t < 0 || (r->m_last > r->m_first && (t < r->m_first.count() - kMaxSpanNs || t > r->m_last.count() + kMaxSpanNs));
+    };
+    if (r->m_first.count() < 0 || r->m_last.count() - r->m_first.count() > kMaxSpanNs)
+        return r->fail(format("the samples run from {} s to {} s: not the times of one session (at most {} days, from 0)",
+                              double(r->m_first.count()) * 1e-9, double(r->m_last.count()) * 1e-9,
+                              kMaxSpanNs / 86'400'000'000'000LL));
 
-    if (!q.exec(QStringLiteral("SELECT t, kind, severity, cause, text, data FROM events ORDER BY t, id")))
+    // Everything below is held in memory: at most so many rows of it.
+    for (const char *table : {"events", "devices"}) {
+        if (!q.exec(QStringLiteral("SELECT count(*) FROM %1").arg(QLatin1String(table))) || !q.next())
+            return r->fail(sqlError(q.lastError()));
+        if (q.value(0).toLongLong() > kMaxHeldRows)
+            return r->fail(format("its {} table has {} rows; a session has at most {}", table,
+                                  q.value(0).toLongLong(), kMaxHeldRows));
+    }
+    if (!q.exec(QStringLiteral("SELECT t, kind, severity, cause, text, data, id FROM events ORDER BY t, id")))
         return r->fail(sqlError(q.lastError()));
+    int openRuns = 0;
     while (q.next()) {
         SessionEvent e;
         e.time = Timestamp(q.value(0).toLongLong());
         e.kind = q.value(1).toString().toStdString();
-        e.severity = severityFromString(q.value(2).toString().toStdString()).value_or(Severity::Info);
+        const std::string severity = q.value(2).toString().toStdString();
+        const auto known = severityFromString(severity);
         e.cause = q.value(3).toString().toStdString();
         e.text = q.value(4).toString().toStdString();
         e.data = q.value(5).toString().toStdString();
+        const std::string where = "the event " + q.value(6).toString().toStdString();
+        if (badTime(e.time.count()))
+            return r->fail(format("{} is at {} s, outside the session's time", where, double(e.time.count()) * 1e-9));
+        if (!known)
+            return r->fail(where + " has the severity " + quote(severity) + ", which is none of info, warning, error");
+        e.severity = *known;
+        if (e.kind == "run" && e.cause == "start")
+            ++openRuns;
+        if (e.kind == "run" && e.cause == "end" && openRuns-- <= 0)
+            return r->fail(format("{} ends a run at {} s that never started", where, double(e.time.count()) * 1e-9));
         r->m_events.push_back(std::move(e));
     }
     if (q.lastError().isValid())
         return r->fail(sqlError(q.lastError()));
-    if (!q.exec(QStringLiteral("SELECT t, role, state, reason FROM devices ORDER BY t, id")))
+    if (!q.exec(QStringLiteral("SELECT t, role, state, reason, id FROM devices ORDER BY t, id")))
         return r->fail(sqlError(q.lastError()));
-    while (q.next())
-        r->m_deviceChanges.push_back({Timestamp(q.value(0).toLongLong()), q.value(1).toString().toStdString(),
-                                      deviceStateFromString(q.value(2).toString().toStdString()).value_or(DeviceState::Fault),
+    while (q.next()) {
+        const std::string state = q.value(2).toString().toStdString();
+        const auto known = deviceStateFromString(state);
+        if (!known || badTime(q.value(0).toLongLong()))
+            return r->fail("the device change " + q.value(4).toString().toStdString() + " has "
+                           + (known ? format("the time {} s, outside the session's", q.value(0).toLongLong() * 1e-9)
+                                    : "the state " + quote(state) + ", which this CoilPilot does not know"));
+        r->m_deviceChanges.push_back({Timestamp(q.value(0).toLongLong()), q.value(1).toString().toStdString(), *known,
                                       q.value(3).toString().toStdString()});
-    if (!q.exec(QStringLiteral("SELECT DISTINCT tool FROM poses")))
+    }
+    if (q.lastError().isValid())
+        return r->fail(sqlError(q.lastError()));
+    if (!q.exec(QStringLiteral("SELECT DISTINCT tool FROM poses LIMIT %1").arg(kMaxTools + 1)))
         return r->fail(sqlError(q.lastError()));
     while (q.next())
         r->m_tools.push_back(q.value(0).toString().toStdString());
+    if (r->m_tools.size() > std::size_t(kMaxTools))
+        return r->fail(format("its poses table names more than {} tools", kMaxTools));
 
     Queries &qs = *r->m_q;
     auto prepare = [&](std::optional<QSqlQuery> &slot, const char *sql) -> Status {
@@ -711,17 +936,51 @@ int sampleColumnIndex(const char *name)
     return -1;
 }
 
-void readSampleRow(const QSqlQuery &q, TickRecord &r)
+/// A stored value as a message shows it.
+std::string shown(const QVariant &v)
+{
+    if (v.isNull())
+        return "NULL";
+    if (v.typeId() == QMetaType::QString)
+        return quote(v.toString().toStdString());
+    if (v.typeId() == QMetaType::QByteArray)
+        return format("a blob of {} bytes", v.toByteArray().size());
+    return v.toString().toStdString();
+}
+
+/// Why a row read into `r` is not one a recorder wrote, or nullopt: its columns each held a
+/// value of their kind (else `column` names the first that did not), and together they agree.
+/// `truth` and `goals`: whether every ground-truth column, and goal_count, were read.
+std::optional<std::string> rowProblem(const TickRecord &r, const Column *column, const QVariant &value, bool truth,
+                                      bool goals)
+{
+    const std::string at = format("the samples row at {} s", double(r.sample.time.count()) * 1e-9);
+    if (column)
+        return at + ": " + column->name + " holds " + shown(value) + " where " + column->expects + " belongs";
+    if (truth && r.truth && !(r.truth->tipMm.allFinite() && std::isfinite(r.truth->contactForceN)))
+        return at + " has part of a ground truth: true_tip_x_mm, _y_mm, _z_mm and true_force_n are all numbers or "
+                    "all NULL";
+    const LoopSample &s = r.sample;
+    if (goals && (s.goalIndex > s.goalCount || s.reachedGoal >= long(s.goalCount) || s.skippedGoal >= long(s.goalCount)))
+        return at + format(" names goal {} of a path of {} goals", std::max<long long>({(long long)s.goalIndex, s.reachedGoal, s.skippedGoal}),
+                           s.goalCount);
+    return std::nullopt;
+}
+
+std::optional<std::string> readSampleRow(const QSqlQuery &q, TickRecord &r)
 {
     r.sample.time = Timestamp(q.value(0).toLongLong());
+    r.truth.reset();
     const auto &columns = sampleColumns();
     for (std::size_t i = 0; i < columns.size(); ++i)
-        columns[i].set(r, q.value(int(i) + 1));
+        if (const QVariant v = q.value(int(i) + 1); !columns[i].set(r, v))
+            return rowProblem(r, &columns[i], v, true, true);
     static const int qw = sampleColumnIndex("plate_qw");
     const Eigen::Quaterniond rotation(q.value(qw).toDouble(), q.value(qw + 1).toDouble(), q.value(qw + 2).toDouble(),
                                       q.value(qw + 3).toDouble());
     r.sample.plateToBase.linear() = rotation.squaredNorm() > 0.0 ? rotation.normalized().toRotationMatrix()
                                                                  : Eigen::Matrix3d::Identity();
+    return rowProblem(r, nullptr, {}, true, true);
 }
 
 } // namespace
@@ -760,9 +1019,10 @@ Status SessionReader::quickCheck(const QString &pragma)
 
 Result<TickRecord> SessionReader::sampleAt(Timestamp t)
 {
-    auto decode = [](const QSqlQuery &row) {
+    std::optional<std::string> problem;
+    auto decode = [&](const QSqlQuery &row) {
         TickRecord r;
-        readSampleRow(row, r);
+        problem = readSampleRow(row, r);
         return r;
     };
     QSqlQuery &q = *m_q->sampleAt;
@@ -774,6 +1034,8 @@ Result<TickRecord> SessionReader::sampleAt(Timestamp t)
         return Error{at.error()};
     if (!at.value())
         return fail("the session has no samples");
+    if (problem)
+        return fail(*problem);
     TickRecord r = std::move(*at.value());
     QSqlQuery &s = *m_q->shapesAt;
     s.addBindValue(qlonglong(r.sample.time.count()));
@@ -805,7 +1067,8 @@ Status SessionReader::forEachSample(const std::function<bool(const LoopSample &,
     bool moreShapes = shapes.next();
     TickRecord r;
     while (q.next()) {
-        readSampleRow(q, r);
+        if (auto problem = readSampleRow(q, r))
+            return fail(*problem);
         while (moreShapes && shapes.value(0).toLongLong() <= r.sample.time.count()) {
             auto targets = pointsColumn(shapes.value(1)), projected = pointsColumn(shapes.value(2)),
                  anchors = pointsColumn(shapes.value(3));
@@ -819,7 +1082,6 @@ Status SessionReader::forEachSample(const std::function<bool(const LoopSample &,
         }
         if (!visit(r.sample, r.truth))
             return {};
-        r.truth.reset();
     }
     if (q.lastError().isValid())
         return fail(sqlError(q.lastError()));
@@ -841,36 +1103,44 @@ Status SessionReader::forEachSample(const std::vector<std::string> &columns,
         select += QStringLiteral(", ") + QLatin1String(found->name);
     }
     select += QStringLiteral(" FROM samples ORDER BY t");
+    auto chose = [&](const char *name) {
+        return std::any_of(chosen.begin(), chosen.end(), [&](const Column *c) { return std::string_view(c->name) == name; });
+    };
+    const bool truth = chose("true_tip_x_mm") && chose("true_tip_y_mm") && chose("true_tip_z_mm") && chose("true_force_n");
+    const bool goals = chose("goal_count");
     // Through SQLite itself on the connection Qt opened: QtSql's row cache costs as much as
     // SQLite's own work, and an hour is 3.6 million rows.
-    const QVariant handle = QSqlDatabase::database(m_connection, false).driver()->handle();
-    if (!handle.isValid() || qstrcmp(handle.typeName(), "sqlite3*") != 0)
+    sqlite3 *db = sqliteOf(QSqlDatabase::database(m_connection, false));
+    if (!db)
         return fail("Qt's SQLite driver gives no handle to read through");
-    sqlite3 *db = *static_cast<sqlite3 *const *>(handle.constData());
-    sqlite3_stmt *statement = nullptr;
     const QByteArray sql = select.toUtf8();
-    if (sqlite3_prepare_v2(db, sql.constData(), int(sql.size()), &statement, nullptr) != SQLITE_OK)
+    const Statement statement = prepared(db, sql.constData());
+    if (!statement)
         return fail(sqlite3_errmsg(db));
-    const std::unique_ptr<sqlite3_stmt, int (*)(sqlite3_stmt *)> finalize(statement, sqlite3_finalize);
     TickRecord r;
     int step = SQLITE_ROW;
-    while ((step = sqlite3_step(statement)) == SQLITE_ROW) {
-        r.sample.time = Timestamp(sqlite3_column_int64(statement, 0));
+    while ((step = sqlite3_step(statement.get())) == SQLITE_ROW) {
+        r.sample.time = Timestamp(sqlite3_column_int64(statement.get(), 0));
+        r.truth.reset();
         for (std::size_t i = 0; i < chosen.size(); ++i) {
             const int column = int(i) + 1;
-            switch (sqlite3_column_type(statement, column)) {
-            case SQLITE_INTEGER: chosen[i]->set(r, QVariant(qlonglong(sqlite3_column_int64(statement, column)))); break;
-            case SQLITE_FLOAT: chosen[i]->set(r, QVariant(sqlite3_column_double(statement, column))); break;
-            case SQLITE_TEXT:
-                chosen[i]->set(r, QVariant(QString::fromUtf8(reinterpret_cast<const char *>(sqlite3_column_text(statement, column)),
-                                                             sqlite3_column_bytes(statement, column))));
+            QVariant value;
+            switch (sqlite3_column_type(statement.get(), column)) {
+            case SQLITE_INTEGER: value = QVariant(qlonglong(sqlite3_column_int64(statement.get(), column))); break;
+            case SQLITE_FLOAT: value = QVariant(sqlite3_column_double(statement.get(), column)); break;
+            case SQLITE_TEXT: value = QVariant(QString::fromStdString(columnText(statement.get(), column))); break;
+            case SQLITE_BLOB: value = QVariant(QByteArray(static_cast<const char *>(sqlite3_column_blob(statement.get(), column)),
+                                                          sqlite3_column_bytes(statement.get(), column)));
                 break;
-            default: chosen[i]->set(r, QVariant()); break;
+            default: break;
             }
+            if (!chosen[i]->set(r, value))
+                return fail(*rowProblem(r, chosen[i], value, truth, goals));
         }
+        if (auto problem = rowProblem(r, nullptr, {}, truth, goals))
+            return fail(*problem);
         if (!visit(r.sample, r.truth))
             return {};
-        r.truth.reset();
     }
     if (step != SQLITE_DONE)
         return fail(sqlite3_errmsg(db));

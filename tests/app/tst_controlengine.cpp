@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+
 #include <chrono>
 
 using namespace coil;
@@ -495,6 +496,29 @@ TEST_F(Engine, AnUnplannedTouchInAutomaticMotionIsAHold)
     runFor(8s);
     EXPECT_GE(count("contact-start"), 1);
     EXPECT_EQ(count("unplanned-contact"), 1);
+}
+
+TEST_F(Engine, GoalsThatKeepFailingAreAHold)
+{
+    // Issue 28: on a weak plant every goal timed out in turn and a trace ran on for hours of
+    // virtual time. Here pumps a hundredth as strong as the profile says cannot move the
+    // tip to any goal in the time allowed.
+    m_profile.sim.pump.maxFlowUlPerS = 12.0;
+    m_profile.limits.goalTimeoutS = 0.2;
+    build();
+    startTracing();
+    for (int i = 0; i < 20000 && loop->mode() == LoopMode::Auto; ++i)
+        runFor(1ms);
+    EXPECT_EQ(loop->mode(), LoopMode::Hold);
+    ASSERT_EQ(count("goals-failing"), 1);
+    EXPECT_NE(lastMessage("goals-failing")->text.find("10 goals in a row not reached"), std::string::npos)
+        << lastMessage("goals-failing")->text;
+    EXPECT_LE(loop->goalsSkipped(), ControlEngine::kMaxSkippedInARow + 1);
+    EXPECT_FALSE(loop->traceFinished());
+    // A resumed trace gets as many again before it stops again, not one.
+    ASSERT_TRUE(loop->resume().ok());
+    runFor(200ms);
+    EXPECT_EQ(loop->mode(), LoopMode::Auto);
 }
 
 TEST_F(Engine, AllowedContactTracesAndSaysWhenContactStartsAndEnds)

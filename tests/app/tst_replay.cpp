@@ -310,6 +310,73 @@ TEST(Replay, DamagedNewerAndForeignFilesGetAMessageNotACrash)
     }
 }
 
+// A session is a file people send each other: each of these edits makes one that no
+// recorder wrote, and each is refused with the row, column or table named, never read as
+// values (a text in a number column used to be 0, a partial truth a tip at 0, an unknown
+// mode the previous one) nor allowed to cost gigabytes or run forever.
+TEST(Replay, HostileSessionsAreRefusedNamingWhatIsWrong)
+{
+    QTemporaryDir dir;
+    const QString good = dir.filePath(QStringLiteral("good.coilsession"));
+    ASSERT_EQ(coilpilot({QStringLiteral("trace"), kAnnulus, QStringLiteral("--points"), QStringLiteral("60"),
+                         QStringLiteral("--session"), good}).exitCode, 0);
+    ASSERT_EQ(coilpilot({QStringLiteral("replay"), good, QStringLiteral("--report"), dir.filePath(QStringLiteral("ok.json"))}).exitCode, 0);
+    const char *aRow = "t = (SELECT t FROM samples ORDER BY t LIMIT 1 OFFSET 50)";
+    const std::vector<std::pair<QString, QString>> cases{
+        {QStringLiteral("UPDATE samples SET true_tip_x_mm = 'abc' WHERE %1").arg(QLatin1String(aRow)),
+         QStringLiteral("true_tip_x_mm holds \"abc\" where a number or NULL belongs")},
+        {QStringLiteral("UPDATE samples SET true_tip_y_mm = NULL WHERE %1").arg(QLatin1String(aRow)),
+         QStringLiteral("has part of a ground truth")},
+        {QStringLiteral("UPDATE samples SET goal_count = 40"), QStringLiteral("of a path of 40 goals")},
+        {QStringLiteral("UPDATE samples SET mode = 'Warp' WHERE %1").arg(QLatin1String(aRow)),
+         QStringLiteral("mode holds \"Warp\" where a name this CoilPilot knows belongs")},
+        {QStringLiteral("UPDATE samples SET reached = 2.5 WHERE %1").arg(QLatin1String(aRow)),
+         QStringLiteral("reached holds 2.5 where an integer from -1 to 1000000000 belongs")},
+        {QStringLiteral("UPDATE samples SET t = -9223372036854775000 WHERE t = (SELECT min(t) FROM samples)"),
+         QStringLiteral("not the times of one session")},
+        {QStringLiteral("UPDATE events SET t = t + 20000000000 WHERE kind = 'run' AND cause = 'start'"),
+         QStringLiteral("s that never started")},
+        {QStringLiteral("UPDATE events SET severity = 'fatal'"), QStringLiteral("the severity \"fatal\"")},
+        {QStringLiteral("UPDATE events SET t = 9000000000000000000"), QStringLiteral("outside the session's time")},
+        {QStringLiteral("UPDATE events SET data = '[[1,2]]' WHERE kind = 'path'"), QStringLiteral("holds no path")},
+        {QStringLiteral("DELETE FROM samples"), QStringLiteral("has no samples")},
+        {QStringLiteral("INSERT OR REPLACE INTO meta VALUES('plate_targets_mm', '[[1,2,\"x\"]]')"),
+         QStringLiteral("is not a list of targets of three numbers each")},
+        {QStringLiteral("UPDATE events SET text = zeroblob(20000000) WHERE id = (SELECT max(id) FROM events)"),
+         QStringLiteral("larger than the 16 MiB any CoilPilot session holds")},
+        {QStringLiteral("ALTER TABLE meta RENAME TO real_meta; CREATE VIEW meta AS WITH RECURSIVE c(x) AS "
+                        "(SELECT 1 UNION ALL SELECT x + 1 FROM c) SELECT 'schema' AS key, x AS value FROM c"),
+         QStringLiteral("its meta is a view, not a table")},
+        {QStringLiteral("ALTER TABLE samples RENAME TO s2; CREATE VIEW samples AS SELECT * FROM s2, s2 AS b, s2 AS c"),
+         QStringLiteral("its samples is a view, not a table")},
+        {QStringLiteral("ALTER TABLE samples ADD COLUMN evil TEXT"), QStringLiteral("column 58 is \"evil TEXT\" where session schema 1 has none")},
+        {QStringLiteral("DROP TABLE torque"), QStringLiteral("it has no torque table")},
+    };
+    int n = 0;
+    for (const auto &[sql, words] : cases) {
+        const QString path = dir.filePath(QStringLiteral("hostile%1.coilsession").arg(++n));
+        ASSERT_TRUE(QFile::copy(good, path));
+        {
+            QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), QStringLiteral("hostile"));
+            db.setDatabaseName(path);
+            ASSERT_TRUE(db.open());
+            for (const QString &statement : sql.split(QStringLiteral("; ")))
+                ASSERT_TRUE(QSqlQuery(db).exec(statement)) << statement.toStdString();
+            db.close();
+        }
+        QSqlDatabase::removeDatabase(QStringLiteral("hostile"));
+        const QString out = dir.filePath(QStringLiteral("r%1.json").arg(n));
+        const CliRun r = coilpilot({QStringLiteral("replay"), path, QStringLiteral("--report"), out});
+        EXPECT_EQ(r.exitCode, 2) << sql.toStdString() << ": " << r.err.toStdString();
+        EXPECT_TRUE(r.err.startsWith(QStringLiteral("coilpilot replay: ") + path)) << r.err.toStdString();
+        EXPECT_TRUE(r.err.contains(words)) << sql.toStdString() << "\n  said: " << r.err.toStdString();
+        EXPECT_FALSE(QFileInfo::exists(out)) << "no report from a hostile file";
+        const CliRun report = coilpilot({QStringLiteral("report"), path, QStringLiteral("--out"), dir.filePath(QStringLiteral("rep%1").arg(n))});
+        EXPECT_EQ(report.exitCode, 2) << sql.toStdString() << ": " << report.err.toStdString();
+        EXPECT_TRUE(report.err.contains(words)) << sql.toStdString() << "\n  said: " << report.err.toStdString();
+    }
+}
+
 TEST(Replay, ARecordingClosedByItsRecorderSaysSo)
 {
     QTemporaryDir dir;
