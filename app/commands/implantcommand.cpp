@@ -12,6 +12,7 @@
 
 #include "core/path/closedspline.h"
 #include "core/model/workspace.h"
+#include "core/vision/measureoptions.h"
 #include "core/vision/syntheticplatephoto.h"
 #include "devices/benchprofile.h"
 #include "devices/deviceregistry.h"
@@ -185,6 +186,22 @@ int runImplantCommand(const QStringList &arguments, QTextStream &out, QTextStrea
         profile.plate.targetsMm = annulusTargets(fitted.value()).value();
     } else {
         profile.plate.targetsMm = circleTargets(radiusMm);
+    }
+
+    // Targets closer than two heads' width (a head and the error of placing it) put one
+    // anchor on another: a run over them implants nothing anyone could measure.
+    {
+        const auto &targets = profile.plate.targetsMm;
+        const double minApartMm = 2.0 * vision::MeasureOptions{}.anchorHeadDiameterMm;
+        for (std::size_t i = 0; i < targets.size(); ++i)
+            for (std::size_t j = i + 1; j < targets.size(); ++j)
+                if (const double apartMm = (targets[i] - targets[j]).norm(); apartMm < minApartMm)
+                    return badInput(err, kCommand, QStringLiteral("targets %1 and %2 are %3 mm apart, closer than two "
+                                                                  "anchor heads (%4 mm): their anchors would overlap")
+                                                       .arg(i + 1)
+                                                       .arg(j + 1)
+                                                       .arg(apartMm, 0, 'f', 2)
+                                                       .arg(minApartMm));
     }
 
     // Refuse targets the robot cannot reach: the projected goal before each, and the spot

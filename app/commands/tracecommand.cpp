@@ -96,6 +96,7 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
     auto deviation = spline ? spline.value().chordDeviationMm(points) : Result<double>(Error{spline.error()});
     if (!deviation)
         return badInput(err, kCommand, file + QStringLiteral(": ") + QString::fromStdString(deviation.error()));
+    const int enoughApart = int(std::ceil(fitted.value().curveLengthMm / kMaxGoalSpacingMm));
     if (const double cutMm = deviation.value(); cutMm > toleranceMm) {
         int enough = points;
         for (int round = 0; round < 20 && deviation && deviation.value() > toleranceMm; ++round) {
@@ -109,8 +110,16 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
                                  .arg(points)
                                  .arg(cutMm, 0, 'f', 2)
                                  .arg(toleranceMm, 0, 'f', 2)
-                                 .arg(enough));
+                                 .arg(std::max(enough, enoughApart)));
     }
+
+    if (const double spacingMm = fitted.value().curveLengthMm / points; spacingMm > kMaxGoalSpacingMm)
+        return badInput(err, kCommand, QStringLiteral("--points %1: the path's points are %2 mm apart, more than the %3 mm "
+                                                      "at which the tip settles on each goal; use --points %4 or more")
+                                           .arg(points)
+                                           .arg(spacingMm, 0, 'f', 3)
+                                           .arg(kMaxGoalSpacingMm)
+                                           .arg(enoughApart));
 
     // Refuse, naming them, landmarks and path points the robot cannot reach: a run that
     // wanders at the workspace's edge proves nothing.

@@ -4,7 +4,12 @@
 #include "core/anatomy/filebytes.h"
 #include "core/anatomy/landmarkreader.h"
 
+#include "core/format.h"
+
 #include <QFile>
+
+#include <algorithm>
+#include <charconv>
 
 namespace coil::app {
 
@@ -42,6 +47,18 @@ Result<FittedPath> fitLandmarks(anatomy::LandmarkSet landmarks, const std::strin
     inBase.reserve(landmarks.pointsLpsMm.size());
     for (const auto &p : landmarks.pointsLpsMm)
         inBase.push_back(ctToBase * p);
+    // An annulus is tens of millimetres across; one of a few is a file in other units (metres,
+    // centimetres given as millimetres) and would be traced within the tracker's noise.
+    double acrossMm = 0.0;
+    for (std::size_t i = 0; i < inBase.size(); ++i)
+        for (std::size_t j = i + 1; j < inBase.size(); ++j)
+            acrossMm = std::max(acrossMm, (inBase[i] - inBase[j]).norm());
+    if (inBase.size() >= 3 && acrossMm < kMinAnnulusAcrossMm) {
+        char shown[32];
+        const auto end = std::to_chars(shown, shown + sizeof shown, acrossMm, std::chars_format::general, 3).ptr;
+        return Error{source + ": the landmarks are " + std::string(shown, end) + " mm across at most, smaller than any annulus ("
+                     + number(kMinAnnulusAcrossMm) + " mm or more): are their units millimetres?"};
+    }
     const auto spline = ClosedSpline::fit(inBase, spacing);
     if (!spline)
         return Error{source + ": " + spline.error()};

@@ -549,7 +549,7 @@ private slots:
                                      QStringLiteral("bench.json"));
         const QString photo = copy(data(QStringLiteral("photos/seed.png")), QStringLiteral("P.png"));
         const QString session = dir.filePath(QStringLiteral("S.coilsession"));
-        QCOMPARE(run({QStringLiteral("trace"), landmarks, QStringLiteral("--points"), QStringLiteral("60"),
+        QCOMPARE(run({QStringLiteral("trace"), landmarks, QStringLiteral("--points"), QStringLiteral("200"),
                       QStringLiteral("--session"), session}).exitCode, 0);
         struct Case {
             QStringList arguments;

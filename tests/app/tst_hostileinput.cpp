@@ -8,6 +8,8 @@
 #include <QDir>
 #include <QFile>
 #include <QImage>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QRegularExpression>
 #include <QTemporaryDir>
 #include <QtTest>
@@ -169,6 +171,58 @@ private slots:
             const int named = match.captured(1).toInt();
             QVERIFY2(named > 12 && named < 400, qPrintable(r.err));
         }
+    }
+
+    void goalsTooFarApartToSettleOnAreRefusedWithTheCountThatWouldDo()
+    {
+        // Issue 28: --points 30 gave median 0.99 mm, max 1.45 mm with exit 0: far-apart goals
+        // are passed at speed, not settled on. The count named is then traced within bounds.
+        QTemporaryDir dir;
+        const QString sample = QStringLiteral(COILPILOT_SOURCE_DIR "/resources/landmarks/sample-annulus.csv");
+        const Run coarse = coil::clitest::runCoilpilot({QStringLiteral("trace"), sample, QStringLiteral("--points"),
+                                                        QStringLiteral("30")});
+        QCOMPARE(coarse.exitCode, 2);
+        QVERIFY2(coarse.err.contains(QStringLiteral("--points 30: the path's points are 2.5")), qPrintable(coarse.err));
+        const auto match = QRegularExpression(QStringLiteral("use --points (\\d+) or more")).match(coarse.err);
+        QVERIFY2(match.hasMatch(), qPrintable(coarse.err));
+        const QString report = dir.filePath(QStringLiteral("r.json"));
+        const Run enough = coil::clitest::runCoilpilot({QStringLiteral("trace"), sample, QStringLiteral("--points"),
+                                                        match.captured(1), QStringLiteral("--report"), report});
+        QCOMPARE(enough.exitCode, 0);
+        QFile file(report);
+        QVERIFY(file.open(QIODevice::ReadOnly));
+        const QJsonObject o = QJsonDocument::fromJson(file.readAll()).object();
+        QVERIFY2(o.value(QStringLiteral("medianErrorMm")).toDouble() <= 0.25, qPrintable(enough.out));
+        QVERIFY2(o.value(QStringLiteral("maxErrorMm")).toDouble() <= 1.0, qPrintable(enough.out));
+    }
+
+    void anAnnulusOfAFewMicrometresIsAFileInOtherUnits()
+    {
+        // Issue 28: an annulus 0.002 mm across traced "500 reached, median 0.099 mm".
+        QTemporaryDir dir;
+        const QString tiny = dir.filePath(QStringLiteral("metres.csv"));
+        {
+            QFile f(tiny);
+            QVERIFY(f.open(QIODevice::WriteOnly));
+            f.write("x,y,z\n0.012,0,0.044\n-0.006,0.0104,0.044\n-0.006,-0.0104,0.044\n");
+        }
+        for (const char *command : {"fit", "trace"}) {
+            const Run r = coil::clitest::runCoilpilot({QString::fromLatin1(command), tiny});
+            QCOMPARE(r.exitCode, 2);
+            QVERIFY2(r.err.contains(QStringLiteral("metres.csv: the landmarks are 0.0208 mm across at most, smaller "
+                                                   "than any annulus (5 mm or more): are their units millimetres?")),
+                     qPrintable(r.err));
+        }
+    }
+
+    void targetsCloserThanTwoHeadsAreRefused()
+    {
+        // Issue 28: "3 of 3" implanted on targets 0.87 mm apart with 2 mm heads.
+        const Run r = coil::clitest::runCoilpilot({QStringLiteral("implant"), QStringLiteral("--anchors"), QStringLiteral("3"),
+                                                   QStringLiteral("--circle-radius-mm"), QStringLiteral("0.5")});
+        QCOMPARE(r.exitCode, 2);
+        QVERIFY2(r.err.contains(QStringLiteral("targets 1 and 2 are 0.87 mm apart, closer than two anchor heads (4 mm)")),
+                 qPrintable(r.err));
     }
 
     void photosThatDeclareTooMuchOrAreCutShortAreRefused()

@@ -258,7 +258,7 @@ TEST(Replay, DamagedNewerAndForeignFilesGetAMessageNotACrash)
 {
     QTemporaryDir dir;
     const QString good = dir.filePath(QStringLiteral("good.coilsession"));
-    ASSERT_EQ(coilpilot({QStringLiteral("trace"), kAnnulus, QStringLiteral("--points"), QStringLiteral("100"),
+    ASSERT_EQ(coilpilot({QStringLiteral("trace"), kAnnulus, QStringLiteral("--points"), QStringLiteral("200"),
                          QStringLiteral("--session"), good}).exitCode, 0);
     // A session is never written over.
     const qint64 size = QFileInfo(good).size();
@@ -318,7 +318,7 @@ TEST(Replay, HostileSessionsAreRefusedNamingWhatIsWrong)
 {
     QTemporaryDir dir;
     const QString good = dir.filePath(QStringLiteral("good.coilsession"));
-    ASSERT_EQ(coilpilot({QStringLiteral("trace"), kAnnulus, QStringLiteral("--points"), QStringLiteral("60"),
+    ASSERT_EQ(coilpilot({QStringLiteral("trace"), kAnnulus, QStringLiteral("--points"), QStringLiteral("200"),
                          QStringLiteral("--session"), good}).exitCode, 0);
     ASSERT_EQ(coilpilot({QStringLiteral("replay"), good, QStringLiteral("--report"), dir.filePath(QStringLiteral("ok.json"))}).exitCode, 0);
     const char *aRow = "t = (SELECT t FROM samples ORDER BY t LIMIT 1 OFFSET 50)";
@@ -334,7 +334,7 @@ TEST(Replay, HostileSessionsAreRefusedNamingWhatIsWrong)
          QStringLiteral("reached holds 2.5 where an integer from -1 to 1000000000 belongs")},
         {QStringLiteral("UPDATE samples SET t = -9223372036854775000 WHERE t = (SELECT min(t) FROM samples)"),
          QStringLiteral("not the times of one session")},
-        {QStringLiteral("UPDATE events SET t = t + 20000000000 WHERE kind = 'run' AND cause = 'start'"),
+        {QStringLiteral("UPDATE events SET t = t + 600000000000 WHERE kind = 'run' AND cause = 'start'"),
          QStringLiteral("s that never started")},
         {QStringLiteral("UPDATE events SET severity = 'fatal'"), QStringLiteral("the severity \"fatal\"")},
         {QStringLiteral("UPDATE events SET t = 9000000000000000000"), QStringLiteral("outside the session's time")},

@@ -374,8 +374,8 @@ TEST(Report, OfAPhotoMeasurementShowsTheOverlayAndTheTable)
 TEST(Report, SeveralSessionsAreCompared)
 {
     QTemporaryDir dir;
-    const QString a = recordTrace(dir, "a.coilsession", 80, 1);
-    const QString b = recordTrace(dir, "b.coilsession", 80, 2);
+    const QString a = recordTrace(dir, "a.coilsession", 200, 1);
+    const QString b = recordTrace(dir, "b.coilsession", 200, 2);
     const QString folder = dir.filePath(q("out"));
     const auto run = runCoilpilot({q("report"), a, b, q("--out"), folder});
     ASSERT_EQ(run.exitCode, 0) << run.err.toStdString();
@@ -396,7 +396,7 @@ TEST(Report, SeveralSessionsAreCompared)
 TEST(Report, PdfPrintsThePage)
 {
     QTemporaryDir dir;
-    const QString session = recordTrace(dir, "trace.coilsession", 60, 1);
+    const QString session = recordTrace(dir, "trace.coilsession", 200, 1);
     const QString folder = dir.filePath(q("out"));
     const auto run = runCoilpilot({q("report"), session, q("--out"), folder, q("--format"), q("pdf")});
     ASSERT_EQ(run.exitCode, 0) << run.err.toStdString();
@@ -410,7 +410,7 @@ TEST(Report, PdfPrintsThePage)
 TEST(Report, ADamagedOrForeignSessionGetsExitTwoAndNoFolder)
 {
     QTemporaryDir dir;
-    const QString good = recordTrace(dir, "good.coilsession", 60, 1);
+    const QString good = recordTrace(dir, "good.coilsession", 200, 1);
     const QByteArray bytes = readBytes(good);
 
     const QString truncated = dir.filePath(q("truncated.coilsession"));

@@ -46,7 +46,7 @@ private slots:
         QProcess trace;
         trace.start(QStringLiteral(COILPILOT_EXECUTABLE),
                     {QStringLiteral("trace"), QStringLiteral(COILPILOT_SOURCE_DIR "/resources/landmarks/sample-annulus.csv"),
-                     QStringLiteral("--points"), QStringLiteral("100"), QStringLiteral("--session"), m_session});
+                     QStringLiteral("--points"), QStringLiteral("200"), QStringLiteral("--session"), m_session});
         QVERIFY(trace.waitForFinished(120000));
         QCOMPARE(trace.exitCode(), 0);
     }
