@@ -88,7 +88,8 @@ QString plateTargetsPath(const QString &photo)
 /// each anchor of the round truly went in; a slight tilt, blur, noise and uneven light. A
 /// round is one anchor per target: as in the paper's trials, each round is on a fresh plate
 /// (two anchors cannot share a spot). One round: OUT.png; more: OUT-round1.png, ... The
-/// plan's targets, in the marker's frame, go to OUT.targets.json. Written into `outputs`,
+/// plan's targets, in the marker's frame, go to OUT.targets.json with one anchor per target
+/// (a round's photo that shows fewer is measured with a warning). Written into `outputs`,
 /// put in place with the run's other outputs.
 Status addPlatePhotos(files::OutputBatch &outputs, const QString &path, const std::vector<Eigen::Vector3d> &targetsMm,
                       const std::vector<AnchorRecord> &anchors, std::uint64_t seed)
@@ -135,7 +136,8 @@ Status addPlatePhotos(files::OutputBatch &outputs, const QString &path, const st
         return Error{added.error()};
     return appendOutput(outputs, added.value(),
                         reportBytes(QJsonObject{{QStringLiteral("schema"), QStringLiteral("coilpilot.targets/1")},
-                                                {QStringLiteral("targetsMm"), plan}}));
+                                                {QStringLiteral("targetsMm"), plan},
+                                                {QStringLiteral("anchorsPerTarget"), 1}}));
 }
 
 } // namespace

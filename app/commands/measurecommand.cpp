@@ -147,6 +147,9 @@ int runMeasureCommand(const QStringList &arguments, QTextStream &out, QTextStrea
                .arg(m.minErrorMm, 0, 'f', 3)
                .arg(m.maxErrorMm, 0, 'f', 3)
                .arg(m.unmatchedAnchors.size())
+        << (m.targetsFromPlan && !m.unmatchedTargets.empty()
+                ? QStringLiteral("; %1 planned targets without an anchor").arg(m.unmatchedTargets.size())
+                : QString())
         << (m.uncertainCount > 0 ? QStringLiteral("; %1 uncertain anchors, not in the figures").arg(m.uncertainCount)
                                  : QString())
         << Qt::endl;

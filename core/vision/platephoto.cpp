@@ -421,6 +421,15 @@ Result<ImplantMeasurement> measure(const cv::Mat &photo, const MeasureOptions &o
         if (!targetUsed[t])
             m.unmatchedTargets.push_back(t);
     }
+    // A planned target with no anchor is a finding (an anchor lost, or never set), not a
+    // detail: the figures are over the anchors that are there.
+    if (m.targetsFromPlan && !m.unmatchedTargets.empty()) {
+        std::string names;
+        for (int t : m.unmatchedTargets)
+            names += (names.empty() ? "" : ", ") + std::to_string(t + 1);
+        m.warnings.push_back(format("no anchor at planned target{} {} (of {}): the figures are over the anchors found",
+                                    m.unmatchedTargets.size() > 1 ? "s" : "", names, targetsMm.size()));
+    }
     if (m.errors.empty())
         return failed(format("none of the {} anchor heads lies within {} mm of one of the {} targets",
                              anchorsMm.size(), options.maxMatchDistanceMm, targetsMm.size()));

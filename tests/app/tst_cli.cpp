@@ -879,6 +879,27 @@ private slots:
             QVERIFY2(std::abs(seen[i] - truth[i]) < 0.1, qPrintable(QStringLiteral("%1 vs %2").arg(seen[i]).arg(truth[i])));
     }
 
+    void aPlannedAnchorMissingFromThePhotoIsSaid()
+    {
+        // Issue 28: "2 anchors, 3 targets, mean 0.119 mm" and no word of the missing anchor.
+        QTemporaryDir dir;
+        const QString photo = dir.filePath(QStringLiteral("plate.png"));
+        QCOMPARE(run({QStringLiteral("implant"), QStringLiteral("--anchors"), QStringLiteral("2"), QStringLiteral("--seed"),
+                      QStringLiteral("7"), QStringLiteral("--photo"), photo}).exitCode, 0);
+        QFile planFile(dir.filePath(QStringLiteral("plate.targets.json")));
+        QVERIFY(planFile.open(QIODevice::ReadOnly));
+        QCOMPARE(QJsonDocument::fromJson(planFile.readAll()).object().value(QStringLiteral("anchorsPerTarget")).toInt(), 1);
+        const QString measured = dir.filePath(QStringLiteral("measure.json"));
+        const Run m = run({QStringLiteral("measure"), photo, QStringLiteral("--targets"),
+                           dir.filePath(QStringLiteral("plate.targets.json")), QStringLiteral("--report"), measured});
+        QCOMPARE(m.exitCode, 0);
+        QVERIFY2(m.out.startsWith(QStringLiteral("measure: 2 anchors, 3 targets (from the plan)")), qPrintable(m.out));
+        QVERIFY2(m.out.contains(QStringLiteral("; 1 planned targets without an anchor")), qPrintable(m.out));
+        QVERIFY2(m.err.contains(QStringLiteral("warning: the photo shows 2 anchor heads, the plan 3 (3 targets x 1)")),
+                 qPrintable(m.err));
+        QVERIFY2(m.err.contains(QStringLiteral("warning: no anchor at planned target 3 (of 3)")), qPrintable(m.err));
+    }
+
     void measureRefusesWhatIsNotAPlatePhoto()
     {
         QTemporaryDir dir;
