@@ -86,9 +86,12 @@ int runFitCommand(const QStringList &arguments, QTextStream &out, QTextStream &e
 
     const PathSpacing s = closedPathSpacing(path);
     // The path is in the landmarks' own frame, converted to LPS if the file was RAS.
-    const QString convention = imported.source.stated
-                                   ? QString::fromLatin1(anatomy::toString(imported.source.system))
-                                   : QStringLiteral("no convention stated, LPS assumed");
+    const QString system = QString::fromLatin1(anatomy::toString(imported.source.system));
+    const QString convention =
+        imported.source.stated ? system
+        : imported.source.system == anatomy::CoordinateSystem::RAS
+            ? QStringLiteral("no convention stated, RAS assumed (as 3D Slicer before 4.11 wrote), converted to LPS")
+            : QStringLiteral("no convention stated, %1 assumed").arg(system);
     // The curve's length, and the polygon's through the path points (shorter by the chords'
     // cut across the bends: 0.06 mm at 50 points on the sample annulus).
     out << QStringLiteral("fit: %1 landmarks -> %2 points, curve length %3 mm, polygon %4 mm, spacing %5 to %6 mm "

@@ -115,7 +115,7 @@ Result<LandmarkSet> FcsvReader::parse(std::string_view text, const std::string &
     std::string version;
     std::size_t xColumn = 1, labelColumn = 11; // Slicer's fixed columns, unless a columns line says
 
-    int lineNumber = 0;
+    int lineNumber = 0, coordinateLine = 0;
     while (!text.empty()) {
         const auto newline = text.find('\n');
         const std::string_view raw = text.substr(0, newline);
@@ -137,14 +137,18 @@ Result<LandmarkSet> FcsvReader::parse(std::string_view text, const std::string &
                     return fail(lineNumber, format("file version {} is not one this reader knows (4.x or 5.x)",
                                                    shown(value)));
             } else if (key == "CoordinateSystem") {
-                if (value == "0")
-                    set.source = {CoordinateSystem::RAS, true};
-                else if (value == "1")
-                    set.source = {CoordinateSystem::LPS, true};
-                else if (const auto parsed = parseCoordinateSystem(value))
-                    set.source = {*parsed, true};
-                else
+                std::optional<CoordinateSystem> stated = value == "0"   ? std::optional(CoordinateSystem::RAS)
+                                                         : value == "1" ? std::optional(CoordinateSystem::LPS)
+                                                                        : parseCoordinateSystem(value);
+                if (!stated)
                     return fail(lineNumber, format("CoordinateSystem is {}; expected RAS, LPS, 0 or 1", shown(value)));
+                // Two lines that disagree: one of them was edited by hand, and which is not known.
+                if (coordinateLine > 0 && *stated != set.source.system)
+                    return fail(lineNumber, format("CoordinateSystem is {} here and {} on line {}: which one the points "
+                                                   "are in is not clear",
+                                                   toString(*stated), toString(set.source.system), coordinateLine));
+                set.source = {*stated, true};
+                coordinateLine = lineNumber;
             } else if (key == "columns") {
                 const auto names = splitRow(value);
                 xColumn = names.size();

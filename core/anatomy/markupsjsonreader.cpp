@@ -7,6 +7,7 @@
 #include "core/format.h"
 #include "core/json.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace coil::anatomy {
@@ -111,12 +112,17 @@ Result<LandmarkSet> MarkupsJsonReader::parse(std::string_view text, const std::s
     if (markups->array().empty())
         return fail(where("markups", *markups) + " is empty");
 
-    // The first closed curve, curve or point list is the annulus; other markups in the same
-    // file (lines, planes) are not landmarks and are named in a warning.
+    // The annulus is the file's closed curve; without one, its open curve; without either,
+    // its point list. Two of the best kind are two annuli, or an annulus and something
+    // else, and which is which is not for a reader to guess. Other markups (lines, planes,
+    // registration fiducials beside a curve) are named in a warning.
     LandmarkSet set;
     set.formatName = "3D Slicer markups (.mrk.json)";
-    int chosen = -1;
-    std::string otherTypes;
+    auto rank = [](const std::string &type) {
+        return type == "ClosedCurve" ? 3 : type == "Curve" ? 2 : isSupportedType(type) ? 1 : 0;
+    };
+    int chosen = -1, best = 0;
+    std::vector<int> ofBest;
     for (std::size_t m = 0; m < markups->array().size(); ++m) {
         const Value &markup = markups->array()[m];
         const std::string path = format("markups[{}]", m);
@@ -125,15 +131,35 @@ Result<LandmarkSet> MarkupsJsonReader::parse(std::string_view text, const std::s
         const Value *type = markup.find("type");
         if (!type || !type->isString())
             return fail(where(path, markup) + " has no \"type\" string");
-        if (chosen < 0 && isSupportedType(type->string()))
+        const int r = rank(type->string());
+        if (r > best) {
+            best = r;
             chosen = int(m);
-        else
-            otherTypes += (otherTypes.empty() ? "" : ", ") + type->string();
+            ofBest.clear();
+        }
+        if (r == best && r > 0)
+            ofBest.push_back(int(m));
     }
+    std::string otherTypes;
+    for (std::size_t m = 0; m < markups->array().size(); ++m)
+        if (int(m) != chosen)
+            otherTypes += (otherTypes.empty() ? "" : ", ") + format("markups[{}] {}", m, markups->array()[m].find("type")->string());
     if (chosen < 0)
         return fail(format("holds only {} markups; expected a ClosedCurve, Curve or Fiducial list", otherTypes));
+    if (ofBest.size() > 1) {
+        std::string names;
+        for (int m : ofBest) {
+            const Value *label = markups->array()[std::size_t(m)].find("label");
+            names += (names.empty() ? "" : ", ") + format("markups[{}]", m)
+                     + (label && label->isString() ? " " + quote(label->string()) : std::string());
+        }
+        return fail(format("holds {} {} markups ({}): which is the annulus is not clear; keep only the annulus in the "
+                           "file (in 3D Slicer: export that markup alone)",
+                           ofBest.size(), markups->array()[std::size_t(chosen)].find("type")->string(), names));
+    }
     if (!otherTypes.empty())
-        set.warnings.push_back(format("{}: used markups[{}]; ignored the other markups ({})", source, chosen, otherTypes));
+        set.warnings.push_back(format("{}: used markups[{}] ({}); ignored the other markups ({})", source, chosen,
+                                      markups->array()[std::size_t(chosen)].find("type")->string(), otherTypes));
 
     const Value &markup = markups->array()[std::size_t(chosen)];
     const std::string base = format("markups[{}]", chosen);
@@ -211,6 +237,23 @@ Result<LandmarkSet> MarkupsJsonReader::parse(std::string_view text, const std::s
     }
     if (set.pointsLpsMm.size() < 3)
         return fail(format("{} has {} defined control points; at least 3 are needed", base, set.pointsLpsMm.size()));
+    // An open curve is closed between its last point and its first: fine when its ends
+    // nearly meet, a chord across the annulus when it is part of one.
+    if (set.curveType == "Curve") {
+        const auto &p = set.pointsLpsMm;
+        std::vector<double> steps;
+        for (std::size_t i = 1; i < p.size(); ++i)
+            steps.push_back((p[i] - p[i - 1]).norm());
+        std::nth_element(steps.begin(), steps.begin() + std::ptrdiff_t(steps.size() / 2), steps.end());
+        const double medianStepMm = steps[steps.size() / 2];
+        const double gapMm = (p.back() - p.front()).norm();
+        if (gapMm > 3.0 * medianStepMm)
+            return fail(format("{} is an open Curve whose ends are {} mm apart, its points {} mm: closing it would cut "
+                               "across the annulus; mark the whole annulus (a ClosedCurve in 3D Slicer)",
+                               base, fixed(gapMm, 1), fixed(medianStepMm, 1)));
+        set.warnings.push_back(format("{}: {} is an open Curve: closed between its last and first points, {} mm apart",
+                                      source, base, fixed(gapMm, 1)));
+    }
     if (auto ok = checkLandmarkSet(set, source); !ok)
         return Error{ok.error()};
     return set;

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <tuple>
 
 using namespace coil::anatomy;
 
@@ -225,4 +226,88 @@ TEST(LandmarkFiles, ATruncatedVtpIsAnErrorNotAnEmptySet)
     auto cut = readLandmarks(writeTemp("cut.vtp", xml));
     ASSERT_FALSE(cut.ok());
     EXPECT_NE(cut.error().find("cut.vtp"), std::string::npos) << cut.error();
+}
+
+namespace {
+
+/// A markups file of the given markups, each {type, label, points}.
+std::string markupsJson(const std::vector<std::tuple<std::string, std::string, std::vector<Eigen::Vector3d>>> &markups)
+{
+    std::string out = R"({"@schema": "https://raw.githubusercontent.com/slicer/slicer/master/Modules/Loadable/Markups/Resources/Schema/markups-schema-v1.0.3.json#", "markups": [)";
+    for (std::size_t m = 0; m < markups.size(); ++m) {
+        const auto &[type, label, points] = markups[m];
+        out += (m ? ", " : "") + std::string(R"({"type": ")") + type + R"(", "label": ")" + label
+               + R"(", "coordinateSystem": "LPS", "controlPoints": [)";
+        for (std::size_t i = 0; i < points.size(); ++i)
+            out += (i ? ", " : "") + std::string(R"({"label": "P)") + std::to_string(i + 1) + R"(", "position": [)"
+                   + std::to_string(points[i].x()) + ", " + std::to_string(points[i].y()) + ", "
+                   + std::to_string(points[i].z()) + "]}";
+        out += "]}";
+    }
+    return out + "]}";
+}
+
+} // namespace
+
+// Issue 28: an open half-annulus Curve was closed into a 68 mm loop without a word.
+TEST(MarkupsJson, AnOpenCurveThatIsPartOfAnAnnulusIsRefusedAndANearlyClosedOneSaysItWasClosed)
+{
+    const auto annulus = sampleAnnulus();
+    ASSERT_GE(annulus.size(), 12u);
+    const std::vector<Eigen::Vector3d> half(annulus.begin(), annulus.begin() + std::ptrdiff_t(annulus.size() / 2 + 1));
+    auto refused = readLandmarks(writeTemp("half.mrk.json", markupsJson({{"Curve", "half", half}})));
+    ASSERT_FALSE(refused.ok());
+    EXPECT_NE(refused.error().find("markups[0] is an open Curve whose ends are"), std::string::npos) << refused.error();
+    EXPECT_NE(refused.error().find("closing it would cut across the annulus"), std::string::npos) << refused.error();
+
+    auto whole = readLandmarks(writeTemp("whole.mrk.json", markupsJson({{"Curve", "whole", annulus}})));
+    ASSERT_TRUE(whole.ok()) << whole.error();
+    ASSERT_EQ(whole.value().warnings.size(), 1u);
+    EXPECT_NE(whole.value().warnings[0].find("is an open Curve: closed between its last and first points"), std::string::npos)
+        << whole.value().warnings[0];
+}
+
+// Issue 28: three registration fiducials and a closed curve fitted the path through the
+// fiducials, with a warning only.
+TEST(MarkupsJson, TheClosedCurveIsTheAnnulusWhateverComesFirstAndTwoOfThemAreRefused)
+{
+    const auto annulus = sampleAnnulus();
+    const std::vector<Eigen::Vector3d> fiducials{{0, 0, 0}, {50, 0, 0}, {0, 50, 0}};
+    auto set = readLandmarks(writeTemp("both.mrk.json", markupsJson({{"Fiducial", "registration", fiducials},
+                                                                     {"ClosedCurve", "annulus", annulus}})));
+    ASSERT_TRUE(set.ok()) << set.error();
+    EXPECT_EQ(set.value().curveType, "ClosedCurve");
+    EXPECT_EQ(set.value().pointsLpsMm.size(), annulus.size());
+    ASSERT_EQ(set.value().warnings.size(), 1u);
+    EXPECT_NE(set.value().warnings[0].find("used markups[1] (ClosedCurve); ignored the other markups (markups[0] Fiducial)"),
+              std::string::npos)
+        << set.value().warnings[0];
+
+    auto two = readLandmarks(writeTemp("two.mrk.json", markupsJson({{"ClosedCurve", "annulus", annulus},
+                                                                    {"ClosedCurve", "other", annulus}})));
+    ASSERT_FALSE(two.ok());
+    EXPECT_NE(two.error().find("holds 2 ClosedCurve markups (markups[0] \"annulus\", markups[1] \"other\")"),
+              std::string::npos)
+        << two.error();
+}
+
+// Issue 28: a .fcsv with two CoordinateSystem lines took the last (x and y mirrored); one
+// of version 4 with none is RAS, as Slicer before 4.11 wrote it.
+TEST(Fcsv, ContradictoryCoordinateSystemLinesAreRefusedAndAnOldFileWithNoneIsRas)
+{
+    const std::string header = "# Markups fiducial file version = 4.10\n";
+    const std::string points = "vtkMRMLMarkupsFiducialNode_0,10,0,0,0,0,0,1,1,1,0,F-1,,\n"
+                               "vtkMRMLMarkupsFiducialNode_1,0,10,0,0,0,0,1,1,1,0,F-2,,\n"
+                               "vtkMRMLMarkupsFiducialNode_2,-10,0,0,0,0,0,1,1,1,0,F-3,,\n";
+    auto two = readLandmarks(writeTemp("two.fcsv", header + "# CoordinateSystem = RAS\n" + points + "# CoordinateSystem = LPS\n"));
+    ASSERT_FALSE(two.ok());
+    EXPECT_NE(two.error().find("line 6: CoordinateSystem is LPS here and RAS on line 2"), std::string::npos) << two.error();
+    auto same = readLandmarks(writeTemp("same.fcsv", header + "# CoordinateSystem = LPS\n" + points + "# CoordinateSystem = 1\n"));
+    EXPECT_TRUE(same.ok()) << same.error();
+
+    auto old = readLandmarks(writeTemp("old.fcsv", header + points));
+    ASSERT_TRUE(old.ok()) << old.error();
+    EXPECT_EQ(old.value().source.system, CoordinateSystem::RAS);
+    EXPECT_FALSE(old.value().source.stated);
+    EXPECT_NEAR(old.value().pointsLpsMm[0].x(), -10.0, 1e-12); // RAS x is LPS −x
 }
