@@ -4,11 +4,16 @@
 #include "core/json.h"
 #include "core/result.h"
 
+#include <cstddef>
 #include <string>
 
 namespace coil::vision {
 
-/// Reads and parses a JSON file (core/json.h, strict); every error starts with the path.
+/// The largest plan (--targets) or camera calibration (--calibration) file read.
+inline constexpr std::size_t kMaxJsonFileBytes = 1 << 20;
+
+/// Reads and parses a JSON file (core/json.h, strict) of at most kMaxJsonFileBytes; every
+/// error starts with the path.
 Result<json::Value> readJsonFile(const std::string &path);
 
 } // namespace coil::vision

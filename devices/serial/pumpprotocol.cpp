@@ -5,6 +5,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <tuple>
 #include <vector>
 
 namespace coil::devices::pump {
@@ -95,6 +96,12 @@ Result<Report> parseReport(std::string_view line)
                 const auto v = number<double>(text);
                 if (!v)
                     return notANumber(names[group][ch], text);
+                // A reading no syringe pump's sensor gives is a garbled line, not a pressure.
+                const auto [low, high, unit] = group == 2 ? std::tuple(-kMaxPlausibleVolumeUl, kMaxPlausibleVolumeUl, "µL")
+                                                          : std::tuple(kMinPlausibleKPa, kMaxPlausibleKPa, "kPa");
+                if (!(*v >= low && *v <= high))
+                    return Error{format("{} is {} {}, beyond any reading ({} to {} {})", names[group][ch],
+                                        quote(text, '\''), unit, low, high, unit)};
                 ChamberReading &c = r.telemetry.chambers[std::size_t(ch)];
                 (group == 0 ? c.measuredKPa : group == 1 ? c.setpointKPa : c.volumeUl) = *v;
             }

@@ -19,6 +19,11 @@ namespace coil::devices::pump {
 
 /// The longest line either side accepts; a longer one is garbage (counted, dropped).
 constexpr std::size_t kMaxLineBytes = 160;
+/// The readings a telemetry line may carry: gauge pressure from a vacuum to ten bar, and
+/// volumes within a litre. Beyond them a line is garbled, and refused as such.
+constexpr double kMinPlausibleKPa = -110.0;
+constexpr double kMaxPlausibleKPa = 1000.0;
+constexpr double kMaxPlausibleVolumeUl = 1e6;
 /// The firmware's ceiling: set points above it are refused with ERR.
 constexpr double kCeilingKPa = 100.0;
 

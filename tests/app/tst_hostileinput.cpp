@@ -225,6 +225,35 @@ private slots:
                  qPrintable(r.err));
     }
 
+    void plansAndCalibrationsOfGigabytesAreRefusedUnread()
+    {
+        // Issue 28: a 6 GB sparse --targets file took 4.2 GB before measure aborted; 300 MB of
+        // spaces took 680 MB.
+        QTemporaryDir dir;
+        const QString photo = QStringLiteral(COILPILOT_SOURCE_DIR "/tests/data/photos/seed.png");
+        const QString sparse = dir.filePath(QStringLiteral("sparse.json"));
+        {
+            QFile f(sparse);
+            QVERIFY(f.open(QIODevice::WriteOnly));
+            QVERIFY(f.resize(6LL << 30));
+        }
+        const QString spaces = dir.filePath(QStringLiteral("spaces.json"));
+        {
+            QFile f(spaces);
+            QVERIFY(f.open(QIODevice::WriteOnly));
+            f.write(QByteArray(3 << 20, ' '));
+        }
+        for (const QString &option : {QStringLiteral("--targets"), QStringLiteral("--calibration")}) {
+            for (const QString &file : {sparse, spaces}) {
+                const Run r = coil::clitest::runCoilpilot({QStringLiteral("measure"), photo, option, file});
+                QCOMPARE(r.exitCode, 2);
+                QVERIFY2(r.err.contains(file + QStringLiteral(": is ")), qPrintable(r.err));
+                QVERIFY2(r.err.contains(QStringLiteral("larger than the 1024 KiB a plan or a calibration file holds")),
+                         qPrintable(r.err));
+            }
+        }
+    }
+
     void photosThatDeclareTooMuchOrAreCutShortAreRefused()
     {
         QTemporaryDir dir;

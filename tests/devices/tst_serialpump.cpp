@@ -117,6 +117,11 @@ TEST(PumpProtocol, BadLinesSayWhatIsWrong)
         {"TEL,1,x,0,0,0,0,0,0,0,0,RUN", "p1 is 'x'"},
         {"TEL,1,0,0,nan,0,0,0,0,0,0,RUN", "p3 is 'nan'"},
         {"TEL,-5,0,0,0,0,0,0,0,0,0,RUN", "the time is '-5'"},
+        // Issue 28: a pump reporting 1e308 kPa passed probe.
+        {"TEL,1,1e308,0,0,0,0,0,0,0,0,RUN", "p1 is '1e308' kPa, beyond any reading (-110 to 1000 kPa)"},
+        {"TEL,1,0,-200,0,0,0,0,0,0,0,RUN", "p2 is '-200' kPa"},
+        {"TEL,1,0,0,0,0,0,5000,0,0,0,RUN", "sp3 is '5000' kPa"},
+        {"TEL,1,0,0,0,0,0,0,0,0,1e9,RUN", "v3 is '1e9' µL"},
         {"TEL,1,0,0,0,0,0,0,0,0,0,BUSY", "'BUSY', not IDLE"},
         {"ID pump 1.0 3", "not a coilpump identity"},
         {"\x01\x02zz", "not a controller report"},
