@@ -23,6 +23,7 @@ add_library(coilpilot_core STATIC
     procedure/torquefilter.cpp procedure/torquefilter.h
     procedure/torquepairs.cpp procedure/torquepairs.h
     result.h
+    textencoding.h
 )
 add_library(CoilPilot::core ALIAS coilpilot_core)
 target_include_directories(coilpilot_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "json.h"
+#include "textencoding.h"
 
 #include "format.h"
 
@@ -503,6 +504,8 @@ Status rejectUnknownMembers(const Value &object, std::initializer_list<std::stri
 
 Result<Value> parse(std::string_view text)
 {
+    if (auto wide = wideTextProblem(text))
+        return Error{"the document " + *wide};
     // A UTF-8 byte-order mark is not JSON, but editors on Windows write one.
     if (text.substr(0, 3) == "\xEF\xBB\xBF")
         text.remove_prefix(3);

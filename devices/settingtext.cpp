@@ -21,7 +21,16 @@ std::string fieldName(std::string_view parent, const QString &key)
     std::string out(parent);
     if (!out.empty())
         out += '.';
-    return out + (plain ? name : quote(name));
+    if (plain)
+        return out + name;
+    // A key that looks like a known one but is not (a Cyrillic "і" in "limіts") says which
+    // of its characters are not ASCII.
+    std::string foreign;
+    int shown = 0;
+    for (const char32_t c : key.toUcs4())
+        if (c >= 0x80 && shown++ < 3)
+            foreign += format("{}U+{}", foreign.empty() ? "" : ", ", QString::number(uint(c), 16).toUpper().rightJustified(4, QLatin1Char('0')).toStdString());
+    return out + quote(name) + (foreign.empty() ? std::string() : " (with " + foreign + ", not ASCII)");
 }
 
 std::string shownValue(const QJsonValue &value)

@@ -42,7 +42,7 @@ int runCalibrateActuatorCommand(const QStringList &arguments, QTextStream &out, 
     const SimRunOptions run;
     parser.addOptions(QList<QCommandLineOption>{maxOption, plotOption, outOption} + run.all());
     if (!parser.parse(QStringList{QStringLiteral("calibrate")} + arguments))
-        return badInput(err, kCommand, parser.errorText());
+        return badInput(err, kCommand, parseErrorText(parser, arguments));
     if (!parser.positionalArguments().isEmpty())
         return badInput(err, kCommand, QStringLiteral("unexpected argument %1").arg(quotedOption(parser.positionalArguments().front())));
     auto input = readSimRun(parser, run, kCommand);

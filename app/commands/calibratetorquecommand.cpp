@@ -38,7 +38,7 @@ int runCalibrateTorqueCommand(const QStringList &arguments, QTextStream &out, QT
                                        QStringLiteral("NEW.json"));
     parser.addOptions({profileOption, degreeOption, reportOption, outOption});
     if (!parser.parse(QStringList{QStringLiteral("torque")} + arguments))
-        return badInput(err, kCommand, parser.errorText());
+        return badInput(err, kCommand, parseErrorText(parser, arguments));
     const QStringList positional = parser.positionalArguments();
     if (positional.size() != 1 && positional.size() != 2)
         return badInput(err, kCommand, QStringLiteral("expected PAIRS.csv, or COUNTS_LOG.csv REFERENCE_LOG.csv; got %1 arguments")

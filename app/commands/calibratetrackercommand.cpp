@@ -36,7 +36,7 @@ int runCalibrateTrackerCommand(const QStringList &arguments, QTextStream &out, Q
     const SimRunOptions run;
     parser.addOptions(QList<QCommandLineOption>{posesOption, outOption} + run.all());
     if (!parser.parse(QStringList{QStringLiteral("calibrate")} + arguments))
-        return badInput(err, kCommand, parser.errorText());
+        return badInput(err, kCommand, parseErrorText(parser, arguments));
     if (!parser.positionalArguments().isEmpty())
         return badInput(err, kCommand, QStringLiteral("unexpected argument %1").arg(quotedOption(parser.positionalArguments().front())));
     bool ok = false;

@@ -33,3 +33,16 @@ QCommandLineOption out(const QString &description, const QString &valueName)
 }
 
 } // namespace coil::app::option
+
+namespace coil::app {
+
+QString parseErrorText(const QCommandLineParser &parser, const QStringList &arguments)
+{
+    for (const QString &a : arguments)
+        if (a.startsWith(QLatin1Char('-')) && !a.startsWith(QLatin1String("--")) && a.size() > 2
+            && (a.contains(QLatin1Char('.')) || a.contains(QLatin1Char('/'))))
+            return QStringLiteral("%1 is read as options; a file whose name starts with '-' is given as ./%1").arg(a);
+    return parser.errorText();
+}
+
+} // namespace coil::app

@@ -7,6 +7,7 @@
 #include "core/format.h"
 
 #include <QCommandLineOption>
+#include <QCommandLineParser>
 #include <QString>
 #include <QTextStream>
 
@@ -30,6 +31,10 @@ inline int badInput(QTextStream &err, const char *command, const std::string &me
 
 /// A command-line value in a message, capped as coil::quote() caps every value a message
 /// shows: "--points '1e309000…' (400 characters) is not a whole number".
+/// The parser's error, or, for an argument like "-x.coilsession" (a file whose name starts
+/// with '-', which Qt reads as the options -x, -., -c, ...), what to type instead.
+QString parseErrorText(const QCommandLineParser &parser, const QStringList &arguments);
+
 inline QString quotedOption(const QString &value)
 {
     return QString::fromStdString(quote(value.toStdString(), '\''));

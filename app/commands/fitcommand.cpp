@@ -38,7 +38,7 @@ int runFitCommand(const QStringList &arguments, QTextStream &out, QTextStream &e
                                      QStringLiteral("PATH.csv"));
     parser.addOptions({points, knots, outPath});
     if (!parser.parse(QStringList{QStringLiteral("fit")} + arguments))
-        return badInput(err, kCommand, parser.errorText());
+        return badInput(err, kCommand, parseErrorText(parser, arguments));
     const QStringList positional = parser.positionalArguments();
     if (positional.size() != 1)
         return badInput(err, kCommand, QStringLiteral("expected one LANDMARKS file, got %1 arguments")

@@ -159,7 +159,7 @@ int runImplantCommand(const QStringList &arguments, QTextStream &out, QTextStrea
     const SimRunOptions run;
     parser.addOptions(QList<QCommandLineOption>{radiusOption, anchorsOption, mediumOption, photoOption} + run.all());
     if (!parser.parse(QStringList{QStringLiteral("implant")} + arguments))
-        return badInput(err, kCommand, parser.errorText());
+        return badInput(err, kCommand, parseErrorText(parser, arguments));
     if (parser.positionalArguments().size() > 1)
         return badInput(err, kCommand, QStringLiteral("expected at most one LANDMARKS file"));
     if (parser.positionalArguments().size() == 1 && parser.isSet(radiusOption))

@@ -62,7 +62,7 @@ int runMeasureCommand(const QStringList &arguments, QTextStream &out, QTextStrea
                                          QStringLiteral("DIR"));
     parser.addOptions({markerOption, targetsOption, calibrationOption, reportOption, overlayOption, debugOption});
     if (!parser.parse(QStringList{QStringLiteral("measure")} + arguments))
-        return badInput(err, kCommand, parser.errorText());
+        return badInput(err, kCommand, parseErrorText(parser, arguments));
     if (parser.positionalArguments().size() != 1)
         return badInput(err, kCommand, QStringLiteral("expected one IMAGE, got %1 arguments").arg(parser.positionalArguments().size()));
     bool ok = false;

@@ -34,7 +34,7 @@ int runProbeCommand(const QStringList &arguments, QTextStream &out, QTextStream 
     const QCommandLineOption reportOption = option::report();
     parser.addOptions({secondsOption, reportOption});
     if (!parser.parse(QStringList{QStringLiteral("probe")} + arguments))
-        return badInput(err, kCommand, parser.errorText());
+        return badInput(err, kCommand, parseErrorText(parser, arguments));
     if (parser.positionalArguments().size() != 1)
         return badInput(err, kCommand, QStringLiteral("expected one bench PROFILE"));
     bool ok = false;

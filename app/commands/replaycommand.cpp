@@ -200,7 +200,7 @@ int runReplayCommand(const QStringList &arguments, QTextStream &out, QTextStream
                                             QStringLiteral("OUT"));
     parser.addOptions({reportOption, csvOption, sequenceOption});
     if (!parser.parse(QStringList{QStringLiteral("replay")} + arguments))
-        return badInput(err, kCommand, parser.errorText());
+        return badInput(err, kCommand, parseErrorText(parser, arguments));
     if (parser.positionalArguments().size() != 1)
         return badInput(err, kCommand, QStringLiteral("expected one SESSION file"));
 

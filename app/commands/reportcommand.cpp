@@ -30,7 +30,7 @@ int runReportCommand(const QStringList &arguments, QTextStream &out, QTextStream
                                           QStringLiteral("html|pdf"), QStringLiteral("html"));
     parser.addOptions({outOption, formatOption});
     if (!parser.parse(QStringList{QStringLiteral("report")} + arguments))
-        return badInput(err, kCommand, parser.errorText());
+        return badInput(err, kCommand, parseErrorText(parser, arguments));
     const QStringList sessions = parser.positionalArguments();
     if (sessions.isEmpty())
         return badInput(err, kCommand, QStringLiteral("expected one or more SESSION files"));

@@ -55,7 +55,7 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
     const SimRunOptions run;
     parser.addOptions(QList<QCommandLineOption>{pointsOption, allowContactOption, standOffOption} + run.all());
     if (!parser.parse(QStringList{QStringLiteral("trace")} + arguments))
-        return badInput(err, kCommand, parser.errorText());
+        return badInput(err, kCommand, parseErrorText(parser, arguments));
     if (parser.positionalArguments().size() != 1)
         return badInput(err, kCommand, QStringLiteral("expected one LANDMARKS file"));
     bool ok = false;

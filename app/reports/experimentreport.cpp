@@ -58,12 +58,19 @@ QString number(double v, int decimals = 2)
 
 QString escaped(const QString &text)
 {
-    return text.toHtmlEscaped();
+    // Control characters (a file name may hold any byte but '/' and NUL) are not allowed in
+    // HTML or XML text: each is shown as U+FFFD, so the page stays well-formed.
+    QString printable = text;
+    for (QChar &c : printable)
+        if ((c.unicode() < 0x20 && c != QLatin1Char('\n') && c != QLatin1Char('\t'))
+            || (c.unicode() >= 0x7F && c.unicode() < 0xA0))
+            c = QChar(QChar::ReplacementCharacter);
+    return printable.toHtmlEscaped();
 }
 
 QString escaped(const std::string &text)
 {
-    return QString::fromStdString(text).toHtmlEscaped();
+    return escaped(QString::fromStdString(text));
 }
 
 /// One session's part of the report.

@@ -2,6 +2,7 @@
 #include "filebytes.h"
 #include "landmarkreader.h"
 
+#include "core/textencoding.h"
 #include "core/path/landmarkcsv.h"
 
 namespace coil::anatomy {
@@ -22,6 +23,8 @@ Result<LandmarkSet> CsvLandmarkReader::read(const std::string &path) const
 
 Result<LandmarkSet> CsvLandmarkReader::parse(std::string_view text, const std::string &source)
 {
+    if (auto wide = wideTextProblem(text))
+        return Error{source + ": " + *wide};
     if (text.find('\0') != std::string_view::npos)
         return Error{source + ": is a binary file, not x,y,z text"};
     auto points = parseLandmarkCsv(text, kMaxLandmarks);

@@ -5,6 +5,7 @@
 #include "landmarkreader.h"
 
 #include "core/format.h"
+#include "core/textencoding.h"
 
 #include <charconv>
 #include <cmath>
@@ -102,6 +103,8 @@ Result<LandmarkSet> FcsvReader::parse(std::string_view text, const std::string &
     auto fail = [&](int line, const std::string &what) {
         return Error{line > 0 ? format("{}: line {}: {}", source, line, what) : source + ": " + what};
     };
+    if (auto wide = wideTextProblem(text))
+        return fail(0, *wide);
     if (text.find('\0') != std::string_view::npos)
         return fail(0, "is a binary file, not a 3D Slicer .fcsv");
     if (text.substr(0, 3) == "\xEF\xBB\xBF")

@@ -4,6 +4,7 @@
 #include "filebytes.h"
 #include "landmarkreader.h"
 
+#include "core/textencoding.h"
 #include "core/format.h"
 #include "core/json.h"
 
@@ -90,6 +91,8 @@ Result<LandmarkSet> MarkupsJsonReader::read(const std::string &path) const
 Result<LandmarkSet> MarkupsJsonReader::parse(std::string_view text, const std::string &source)
 {
     auto fail = [&](const std::string &what) { return Error{source + ": " + what}; };
+    if (auto wide = wideTextProblem(text))
+        return fail(*wide);
     if (text.find('\0') != std::string_view::npos)
         return fail("is a binary file, not 3D Slicer markups JSON");
     auto document = json::parse(text);

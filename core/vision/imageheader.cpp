@@ -26,6 +26,21 @@ Result<ImageHeader> png(std::string_view b, const std::string &path)
 {
     if (b.size() < 33 || b.substr(12, 4) != "IHDR")
         return Error{path + ": is a PNG without its IHDR header: truncated or damaged"};
+    // Walk the chunks to IEND: a PNG cut short is named here, not by libpng's own words on
+    // stderr and a decoder's empty image.
+    std::size_t at = 8;
+    while (true) {
+        if (at + 12 > b.size())
+            return Error{format("{}: is a PNG cut short at byte {} of its chunks (no IEND): truncated", path, b.size())};
+        const std::uint64_t length = be32(b, at);
+        const std::string_view type = b.substr(at + 4, 4);
+        if (at + 12 + length > b.size())
+            return Error{format("{}: is a PNG cut short inside its {} chunk ({} of {} bytes there): truncated", path,
+                                quote(type, '\''), b.size() - at - 8, length)};
+        if (type == "IEND")
+            break;
+        at += 12 + std::size_t(length);
+    }
     return ImageHeader{"PNG", be32(b, 16), be32(b, 20)};
 }
 
@@ -195,6 +210,9 @@ Result<ImageHeader> readImageHeader(std::string_view bytes, const std::string &p
     if (h.width == 0 || h.height == 0)
         return Error{format("{}: is a {} image of {} × {} pixels: nothing to measure", path, h.formatName, h.width,
                             h.height)};
+    if (h.width < kMinPhotoSidePx || h.height < kMinPhotoSidePx)
+        return Error{format("{}: is a {} image of {} × {} pixels; a photo of the plate is at least {} pixels a side",
+                            path, h.formatName, h.width, h.height, kMinPhotoSidePx)};
     if (h.width > kMaxPhotoPixels || h.height > kMaxPhotoPixels || h.width * h.height > kMaxPhotoPixels)
         return Error{format("{}: is a {} image of {} × {} pixels, more than the {} megapixels CoilPilot measures", path,
                             h.formatName, h.width, h.height, kMaxPhotoPixels / 1'000'000)};

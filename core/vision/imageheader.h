@@ -17,6 +17,8 @@ namespace coil::vision {
 /// A 12 MP camera is the usual; 64 MP covers any camera a lab mounts over a plate, and keeps
 /// the measurement's peak memory under 1 GB.
 inline constexpr std::uint64_t kMaxPhotoPixels = 64'000'000;
+/// The least side of a plate photo: the marker and the anchors need some pixels each.
+inline constexpr std::uint64_t kMinPhotoSidePx = 200;
 
 struct ImageHeader {
     std::string formatName; ///< "PNG", "JPEG", "TIFF", "BMP", "PNM", "WebP"

@@ -311,3 +311,17 @@ TEST(Fcsv, ContradictoryCoordinateSystemLinesAreRefusedAndAnOldFileWithNoneIsRas
     EXPECT_FALSE(old.value().source.stated);
     EXPECT_NEAR(old.value().pointsLpsMm[0].x(), -10.0, 1e-12); // RAS x is LPS −x
 }
+
+TEST(LandmarkFiles, UnicodeTextSavedByWindowsIsNamedNotCalledBinary)
+{
+    std::string utf16 = "\xFF\xFE";
+    for (char c : std::string("x,y,z\n1,2,3\n4,5,6\n7,8,10\n"))
+        utf16 += std::string{c, '\0'};
+    for (const char *name : {"wide.csv", "wide.fcsv", "wide.mrk.json"}) {
+        auto set = readLandmarks(writeTemp(name, utf16));
+        ASSERT_FALSE(set.ok()) << name;
+        EXPECT_NE(set.error().find(std::string(name) + ": is UTF-16 (little-endian) text; CoilPilot reads UTF-8"),
+                  std::string::npos)
+            << set.error();
+    }
+}

@@ -1245,6 +1245,10 @@ private slots:
             << QStringList{QStringLiteral("probe"), QStringLiteral(COILPILOT_SOURCE_DIR "/resources/profiles/sim.json"),
                            QStringLiteral("--seconds"), QStringLiteral("nan")}
             << QStringLiteral("--seconds 'nan' is not a number from 0.5 to 60");
+        QTest::newRow("file like options")
+            << QStringList{QStringLiteral("replay"), QStringLiteral("-x.coilsession")}
+            << QStringLiteral("-x.coilsession is read as options; a file whose name starts with '-' is given as "
+                              "./-x.coilsession");
         QTest::newRow("knots") << QStringList{fit, sample(), QStringLiteral("--knots"), QStringLiteral("bezier")}
                                << QStringLiteral("knot spacing 'bezier' is not one of");
         QTest::newRow("option") << QStringList{fit, sample(), QStringLiteral("--speed")}

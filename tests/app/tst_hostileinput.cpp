@@ -285,6 +285,36 @@ private slots:
         const QString cut = write(dir, QStringLiteral("cut.jpg"), jpeg.left(jpeg.size() * 9 / 10));
         expectRefused(dir, {QStringLiteral("measure"), cut, QStringLiteral("--overlay"), overlay},
                       QStringLiteral("cut.jpg: is a JPEG cut short"), 2);
+
+        // Issue 28: libpng's and OpenCV's own words ("libpng error: PNG input buffer is
+        // incomplete", "Assertion failed) inv_scale_x > 0") instead of ours.
+        QByteArray fullPng;
+        {
+            QBuffer buffer(&fullPng);
+            buffer.open(QIODevice::WriteOnly);
+            QVERIFY(photo.save(&buffer, "PNG"));
+        }
+        const QString cutPng = write(dir, QStringLiteral("cut.png"), fullPng.left(fullPng.size() / 2));
+        expectRefused(dir, {QStringLiteral("measure"), cutPng, QStringLiteral("--overlay"), overlay},
+                      QStringLiteral("cut.png: is a PNG cut short inside its 'IDAT' chunk"), 3);
+        int inputs = 3;
+        for (const QSize size : {QSize(1, 3000), QSize(65535, 1)}) {
+            QImage thin(size, QImage::Format_RGB888);
+            thin.fill(Qt::gray);
+            QByteArray bytes;
+            QBuffer buffer(&bytes);
+            buffer.open(QIODevice::WriteOnly);
+            QVERIFY(thin.save(&buffer, "PNG"));
+            const QString name = QStringLiteral("thin%1.png").arg(size.width());
+            write(dir, name, bytes);
+            expectRefused(dir, {QStringLiteral("measure"), dir.filePath(name)},
+                          QStringLiteral("%1: is a PNG image of %2 × %3 pixels; a photo of the plate is at least 200 "
+                                         "pixels a side")
+                              .arg(name)
+                              .arg(size.width())
+                              .arg(size.height()),
+                          ++inputs);
+        }
     }
 };
 

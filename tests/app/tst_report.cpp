@@ -407,6 +407,20 @@ TEST(Report, PdfPrintsThePage)
     EXPECT_EQ(readReport(folder).json.value(q("format")).toString(), q("pdf"));
 }
 
+// Issue 28: a file name with control characters made report.html ill-formed.
+TEST(Report, AFileNameWithControlCharactersLeavesThePageWellFormed)
+{
+    QTemporaryDir dir;
+    const QString session = recordTrace(dir, "bell\x07tab\x01.coilsession", 200, 1);
+    const QString folder = dir.filePath(q("out"));
+    const auto run = runCoilpilot({q("report"), session, q("--out"), folder});
+    ASSERT_EQ(run.exitCode, 0) << run.err.toStdString();
+    const QByteArray html = readBytes(folder + q("/report.html"));
+    EXPECT_FALSE(html.contains('\x07') || html.contains('\x01'));
+    EXPECT_TRUE(QString::fromUtf8(html).contains(QStringLiteral("bell\uFFFDtab\uFFFD.coilsession")));
+    readReport(folder); // parses as XHTML, every figure decodes
+}
+
 TEST(Report, ADamagedOrForeignSessionGetsExitTwoAndNoFolder)
 {
     QTemporaryDir dir;

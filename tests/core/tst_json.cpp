@@ -3,6 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+#include <tuple>
+#include <vector>
+
 using coil::json::parse;
 using coil::json::Value;
 
@@ -139,4 +143,35 @@ TEST(Json, AMemberNameThatIsNotPlainIsQuotedInThePath)
     auto doc = parse("{\"a\\nb\": {\"c d\": [x]}}");
     ASSERT_FALSE(doc.ok());
     EXPECT_EQ(doc.error(), "line 1, column 19: \"a?b\".\"c d\"[0]: expected a value, found 'x'");
+}
+
+// Issue 28: a profile saved as "Unicode" by a Windows editor was "found '��{?'".
+TEST(Json, WideUnicodeTextIsNamedForWhatItIs)
+{
+    auto wide = [](std::string_view ascii, int width, bool little, bool mark) {
+        std::string out;
+        auto put = [&](char32_t c) {
+            for (int b = 0; b < width; ++b) {
+                const int shift = 8 * (little ? b : width - 1 - b);
+                out += char((c >> shift) & 0xFF);
+            }
+        };
+        if (mark)
+            put(0xFEFF);
+        for (char c : ascii)
+            put(char32_t(c));
+        return out;
+    };
+    const std::string_view doc = R"({"name": "bench", "limits": {"maxPressureKPa": 90}})";
+    for (const auto &[width, little, mark, name] :
+         std::vector<std::tuple<int, bool, bool, const char *>>{{2, true, true, "UTF-16 (little-endian)"},
+                                                                {2, false, true, "UTF-16 (big-endian)"},
+                                                                {2, true, false, "UTF-16 (little-endian)"},
+                                                                {4, true, true, "UTF-32 (little-endian)"},
+                                                                {4, false, false, "UTF-32 (big-endian)"}}) {
+        auto r = coil::json::parse(wide(doc, width, little, mark));
+        ASSERT_FALSE(r.ok()) << name;
+        EXPECT_EQ(r.error(), std::string("the document is ") + name + " text; CoilPilot reads UTF-8 (save it as UTF-8)");
+    }
+    EXPECT_TRUE(coil::json::parse(doc).ok());
 }

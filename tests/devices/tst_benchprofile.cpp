@@ -87,6 +87,8 @@ TEST(BenchProfile, ErrorsNameTheField)
         {withField("plate", "normal", "[0, 0, 0]"), "sim.plate.normal must not be the zero vector"},
         {withField("pressure", "driver", "\"\""), "devices.pressure.driver must name a driver"},
         {QByteArray("{\"schema\": 1, \"limts\": {}}"), "limts is not a known field"},
+        // Issue 28: a Cyrillic look-alike key printed the same as the real one.
+        {QByteArray("{\"schema\": 1, \"lim\xd1\x96ts\": {}}"), "\"lim\xd1\x96ts\" (with U+0456, not ASCII) is not a known field"},
         {QByteArray("{\"schema\": 1, \"devices\": {\"tracker\": {\"driver\": \"sim\"}}}"),
          "devices.pressure is missing"},
         {QByteArray("{\"schema\": 3}"), "schema must be a number from 1 to 2"},

@@ -341,7 +341,7 @@ TEST(PlatePhoto, BadFilesAreErrorsNamingTheFile)
     writeFile(truncated, std::string(png.begin(), png.begin() + png.size() / 2));
     const auto cut = measureImplantPhoto(truncated, MeasureOptions{});
     ASSERT_FALSE(cut.ok());
-    EXPECT_NE(cut.error().find(truncated + ": the image data is corrupt or truncated"), std::string::npos)
+    EXPECT_NE(cut.error().find(truncated + ": is a PNG cut short inside its 'IDAT' chunk"), std::string::npos)
         << cut.error();
 }
 
