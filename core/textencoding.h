@@ -55,4 +55,15 @@ inline std::optional<std::string> wideTextProblem(std::string_view bytes)
     return std::nullopt;
 }
 
+/// `text` for one line of a table or a message: each control character (a newline, a bell,
+/// an escape sequence's ESC) becomes '?'. Labels in files people send are shown this way.
+inline std::string printableLine(std::string_view text)
+{
+    std::string out(text);
+    for (char &c : out)
+        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F)
+            c = '?';
+    return out;
+}
+
 } // namespace coil

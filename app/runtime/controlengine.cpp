@@ -169,7 +169,31 @@ void ControlEngine::enterMode(LoopMode mode, Severity severity, const char *caus
         freezeSetpoints();
     m_mode = mode;
     m_modeCause = cause;
+    m_modeText = text;
     post(severity, cause, std::move(text));
+}
+
+std::string ControlEngine::whyNoTip() const
+{
+    const std::string prefix = "no fresh tip data from the tracker: ";
+    devices::Device &tracker = *m_bench.tracker;
+    if (tracker.state() != DeviceState::Streaming)
+        return prefix + "the tracker is " + toString(tracker.state())
+               + (tracker.faultReason().empty() ? std::string() : " (" + tracker.faultReason() + ")");
+    const devices::ToolPose pose = m_bench.tracker->latest(m_profile.tipTool);
+    const std::string tool = "the tip sensor \"" + m_profile.tipTool + "\"";
+    switch (pose.status) {
+    case devices::PoseStatus::Missing: return prefix + tool + " is not seen (out of view, or its cable is unplugged)";
+    case devices::PoseStatus::OutOfVolume: return prefix + tool + " is outside the tracker's measurement volume";
+    case devices::PoseStatus::Disabled: return prefix + tool + " is not reported by the tracker (check the profile's tipTool)";
+    case devices::PoseStatus::Valid: break;
+    }
+    if (!pose.positionMm.allFinite())
+        return prefix + tool + " is reported at a position that is not a number";
+    if (!m_haveTip)
+        return prefix + tool + " has given no pose yet";
+    return prefix + format("the last pose of {} is {} ms old (the limit is {} ms)", tool,
+                           std::lround(seconds(m_now - m_tipTime) * 1000.0), m_profile.limits.trackerTimeoutMs);
 }
 
 void ControlEngine::freezeSetpoints()
@@ -413,12 +437,13 @@ Status ControlEngine::startTrace(ContactPolicy policy)
     if (m_path.empty())
         return Error{"no path to trace: load landmarks first"};
     if (m_mode != LoopMode::Idle && m_mode != LoopMode::Hold && m_mode != LoopMode::Manual)
-        return Error{format("cannot start tracing in {}", toString(m_mode))};
+        return Error{format("cannot start tracing in {}{}", toString(m_mode),
+                            m_modeText.empty() ? std::string() : ": " + m_modeText)};
     if (auto engaged = anchorEngaged(); !engaged)
         return engaged;
     m_target = -1;
     if (!m_sample.tipValid)
-        return Error{"no fresh tip data from the tracker: check that the tip sensor is seen"};
+        return Error{whyNoTip()};
     if (m_sample.contactHeld && policy != ContactPolicy::AllowContact)
         return Error{"the tip is in contact with the plate: back it off (Page Down) before automatic motion"};
     if (tracksPlate() && !m_tissue.valid) {
@@ -446,7 +471,7 @@ void ControlEngine::startPending()
         return;
     }
     const bool tipFresh = m_haveTip && seconds(m_now - m_tipTime) * 1000.0 <= m_profile.limits.trackerTimeoutMs;
-    const Status begun = !tipFresh ? Status(Error{"no fresh tip data from the tracker: check that the tip sensor is seen"})
+    const Status begun = !tipFresh ? Status(Error{whyNoTip()})
                          : run.target < 0 ? beginTrace(run.policy)
                                           : beginTarget(run.target, run.policy);
     if (!begun && !m_refusedForClearance)
@@ -644,7 +669,7 @@ Status ControlEngine::goToTarget(int n, ContactPolicy policy)
     if (n < 0 || n >= int(m_projectedMm.size()))
         return Error{format("there is no target {} (the plate has {})", n + 1, m_projectedMm.size())};
     if (!m_sample.tipValid)
-        return Error{"no fresh tip data from the tracker: check that the tip sensor is seen"};
+        return Error{whyNoTip()};
     if (auto engaged = anchorEngaged(); !engaged)
         return engaged;
     if (m_sample.contactHeld && policy != ContactPolicy::AllowContact)

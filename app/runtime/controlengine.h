@@ -236,6 +236,7 @@ private:
 
     LoopMode m_mode = LoopMode::Idle;
     std::string m_modeCause;         ///< the cause of the present mode, for de-duplication
+    std::string m_modeText;          ///< and what was said when the loop entered it
     bool m_venting = false;
     bool m_overPressureVent = false; ///< SafeHold for over-pressure: a reset keeps venting
     Timestamp m_now{};
@@ -291,6 +292,8 @@ private:
     std::deque<ContactReading> m_contactWindow;
     bool m_refusedForClearance = false;
     Status checkTissue(std::span<const Eigen::Vector3d> pointsMm, ContactPolicy policy, const std::string &what);
+    /// Why there is no fresh tip pose: the tracker's state, the tip tool's status or its age.
+    std::string whyNoTip() const;
     /// During a trace: a message when contact with the plate starts and when it ends.
     void reportTraceContact();
     PlannerState m_plannerState;

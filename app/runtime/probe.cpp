@@ -28,6 +28,7 @@ struct Counting {
     std::map<std::string, std::uint32_t> lastFrame; ///< tracker: per tool
     std::uint64_t lastSequence = 0;
     Timestamp lastStage{};
+    std::map<std::string, std::uint64_t> toolStatuses; ///< tracker: "Tip Missing" → polls
 };
 
 void count(Counting &c, const Bench &bench)
@@ -40,16 +41,20 @@ void count(Counting &c, const Bench &bench)
             c.lastSequence = t.sequence;
         }
     } else if (role == "tracker") {
-        // A frame is a new frame number on any tool that is seen.
+        // A frame is a new frame number on any tool that is seen: frames in which every tool
+        // is missing or out of the volume track nothing.
         bool fresh = false;
         for (const std::string &tool : bench.tracker->tools()) {
             const ToolPose pose = bench.tracker->latest(tool);
-            if (pose.status != PoseStatus::Disabled && pose.frame != c.lastFrame[tool]) {
+            if (pose.valid() && pose.frame != c.lastFrame[tool]) {
                 fresh = true;
                 c.lastFrame[tool] = pose.frame;
             }
         }
         c.items += fresh ? 1 : 0;
+        // What the tools were while no frame came: the reason a tracker that streams gives 0 frames/s.
+        for (const std::string &tool : bench.tracker->tools())
+            ++c.toolStatuses[tool + " " + toString(bench.tracker->latest(tool).status)];
     } else if (role == "torque") {
         c.items += bench.torque->takeSamples().size();
     } else if (role == "stage") {
@@ -124,6 +129,17 @@ std::vector<DeviceProbe> probeBench(Bench &bench, double seconds)
                 c.result.stopped += format("{}nothing for the last {} s", c.result.stopped.empty() ? "" : ", ",
                                            std::round(coil::seconds(finished - c.lastItem) * 10) / 10);
         }
+        if (c.result.connectError.empty() && c.items == 0) {
+            // Nothing delivered: say what was there instead.
+            std::string unseen;
+            for (const auto &[status, polls] : c.toolStatuses)
+                if (status.find(" Valid") == std::string::npos)
+                    unseen += (unseen.empty() ? "" : ", ") + status;
+            c.result.silence = c.result.health.corrupt > 0
+                                   ? format("every one of the {} messages it sent was damaged", c.result.health.corrupt)
+                               : !unseen.empty() ? "no tool seen in any frame (" + unseen + ")"
+                               : format("nothing received in {} s", std::round(elapsed * 10) / 10);
+        }
         c.device->stop();
         c.device->disconnect();
         out.push_back(std::move(c.result));
@@ -143,6 +159,8 @@ QString describe(const DeviceProbe &p)
                 .arg(p.health.corrupt)
                 .arg(p.health.lost)
                 .arg(p.health.refused);
+    if (!p.silence.empty())
+        line += QStringLiteral("; ") + QString::fromStdString(p.silence);
     if (!p.stopped.empty())
         line += QStringLiteral("; stopped streaming: ") + QString::fromStdString(p.stopped);
     if (p.state == DeviceState::Fault)

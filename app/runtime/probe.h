@@ -27,6 +27,9 @@ struct DeviceProbe {
     /// Why it did not stream to the end, though it streamed: its link went down, or it
     /// delivered nothing during the last part of the probe. Empty when it streamed throughout.
     std::string stopped;
+    /// Why it delivered nothing though it connected: nothing came, or (a tracker) no tool
+    /// was seen, naming each tool's status; with damaged messages, how many. Empty otherwise.
+    std::string silence;
     bool streamed() const
     {
         return connectError.empty() && state == devices::DeviceState::Streaming && ratePerS > 0.0 && stopped.empty();

@@ -184,7 +184,7 @@ Result<LandmarkSet> FcsvReader::parse(std::string_view text, const std::string &
                 return fail(lineNumber, format("{} is {}, not a number", kAxis[axis],
                                                shown(fields[xColumn + std::size_t(axis)])));
         set.pointsLpsMm.push_back(p);
-        set.labels.push_back(labelColumn < fields.size() ? fields[labelColumn] : std::string());
+        set.labels.push_back(labelColumn < fields.size() ? printableLine(fields[labelColumn]) : std::string());
     }
     if (version.empty())
         return fail(0, "has no \"# Markups fiducial file version\" line: not a 3D Slicer .fcsv");

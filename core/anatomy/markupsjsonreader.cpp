@@ -200,7 +200,7 @@ Result<LandmarkSet> MarkupsJsonReader::parse(std::string_view text, const std::s
             return fail(format("{} is {}; expected an object", where(path, point), json::typeName(point.type())));
         std::string label;
         if (const Value *l = point.find("label"); l && l->isString())
-            label = l->string();
+            label = printableLine(l->string());
         const std::string name = label.empty() ? path : format("{} {}", path, quote(label));
 
         if (const Value *status = point.find("positionStatus")) {

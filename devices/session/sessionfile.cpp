@@ -743,6 +743,20 @@ Result<std::unique_ptr<SessionReader>> SessionReader::open(const QString &path)
         return Error{name + ": " + *cut};
     if (!QSqlDatabase::isDriverAvailable(QStringLiteral("QSQLITE")))
         return Error{name + ": Qt's SQLite driver is not installed (Debian: libqt6sql6-sqlite)"};
+    const QString wal = QFileInfo(path).absoluteFilePath() + QStringLiteral("-wal");
+    const bool live = QFileInfo::exists(wal);
+    auto opened = openAs(path, live);
+    // A -wal beside a session is applied over it. One that came from another file (copied
+    // with the wrong session, left by an older one of the same name) makes a good session
+    // read as damaged or foreign: when the file reads as a session without it, say so.
+    if (!opened && live && openAs(path, false))
+        return Error{name + ": the -wal file beside it (" + wal.toStdString()
+                     + ") is not this session's: the session reads whole without it; move that file away"};
+    return opened;
+}
+
+Result<std::unique_ptr<SessionReader>> SessionReader::openAs(const QString &path, bool live)
+{
     const QString connection = nextConnection("reader");
     std::unique_ptr<SessionReader> r(new SessionReader(path, connection));
     QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), connection);
@@ -753,7 +767,6 @@ Result<std::unique_ptr<SessionReader>> SessionReader::open(const QString &path)
     // writer stopped without closing (a crash, kill -9): the -wal holds committed batches, so
     // it is read as WAL, which needs the -shm and thus a folder SQLite can write to.
     const QString absolute = QFileInfo(path).absoluteFilePath();
-    const bool live = QFileInfo::exists(absolute + QStringLiteral("-wal"));
     if (live && !QFileInfo::exists(absolute + QStringLiteral("-shm"))
         && !QFileInfo(QFileInfo(absolute).absolutePath()).isWritable())
         return r->fail("has a -wal file (still being written, or its recording was cut short) and its folder is "

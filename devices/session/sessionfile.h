@@ -150,6 +150,8 @@ public:
 
 private:
     SessionReader(QString path, QString connection);
+    /// open() with its -wal read (`live`) or not (immutable).
+    static Result<std::unique_ptr<SessionReader>> openAs(const QString &path, bool live);
     Error fail(const std::string &what) const;
     Status quickCheck(const QString &pragma);
     /// Runs a prepared query and decodes its first row; none when it has no row.

@@ -325,3 +325,15 @@ TEST(LandmarkFiles, UnicodeTextSavedByWindowsIsNamedNotCalledBinary)
             << set.error();
     }
 }
+
+// Issue 28: a markup label's control codes and newline were printed raw.
+TEST(MarkupsJson, ControlCharactersInLabelsAreShownAsQuestionMarks)
+{
+    auto annulus = sampleAnnulus();
+    std::string json = markupsJson({{"ClosedCurve", "annulus", annulus}});
+    const std::string first = R"("label": "P1")";
+    json.replace(json.find(first), first.size(), R"("label": "P1\nrm -rf\u001b[2J\u0007")");
+    auto set = readLandmarks(writeTemp("labels.mrk.json", json));
+    ASSERT_TRUE(set.ok()) << set.error();
+    EXPECT_EQ(set.value().labels[0], "P1?rm -rf?[2J?");
+}

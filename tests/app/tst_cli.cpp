@@ -293,6 +293,29 @@ private slots:
         QVERIFY2(!o[QStringLiteral("stopped")].toString().isEmpty(), qPrintable(r.out));
     }
 
+    void probeSaysWhyADeviceDeliveredNothing()
+    {
+        // Issue 28: "streaming, 0.0 frames/s, 0 corrupt" and no reason, for a tracker that
+        // sees no tool and for a device that sends nothing.
+        coil::test::AuroraFirmware aurora;
+        aurora.setMissing(0x0A, true);
+        aurora.setMissing(0x0B, true);
+        coil::test::HandleFirmware handle;
+        handle.setSilent(true);
+        QTemporaryDir dir;
+        const QString profile = profileWith(dir, {{QStringLiteral("pressure"), device("sim")},
+                                                  {QStringLiteral("tracker"), device("aurora", aurora.portName(), "reset", "nul")},
+                                                  {QStringLiteral("torque"), device("serial", handle.portName())}});
+        const Run r = run({QStringLiteral("probe"), profile, QStringLiteral("--seconds"), QStringLiteral("2")});
+        QVERIFY2(r.exitCode == 1, qPrintable(r.out + r.err));
+        qInfo().noquote() << r.out;
+        QVERIFY2(r.out.contains(QStringLiteral("0.0 frames/s")) && r.out.contains(QStringLiteral("; no tool seen in any frame (")),
+                 qPrintable(r.out));
+        QVERIFY2(r.out.contains(QStringLiteral("Tip MISSING")), qPrintable(r.out));
+        QVERIFY2(r.out.contains(QStringLiteral("0.0 samples/s")) && r.out.contains(QStringLiteral("; nothing received in 2")),
+                 qPrintable(r.out));
+    }
+
     void probeNamesTheOpenIgtLinkDevicesThatCameUnmapped()
     {
         // The example server calls its tool "Tracker"; the profile maps the default names.

@@ -295,6 +295,33 @@ TEST_F(Engine, TraceWithoutTrackerDataIsRefused)
     EXPECT_NE(s.error().find("no fresh tip data"), std::string::npos);
 }
 
+// Issue 28: "cannot start tracing in SAFE HOLD" and "check that the tip sensor is seen",
+// without the real reason.
+TEST_F(Engine, ARefusedStartSaysTheRealReason)
+{
+    auto fitted = fitLandmarkFile(QStringLiteral(COILPILOT_SOURCE_DIR "/resources/landmarks/sample-annulus.csv"), 500);
+    ASSERT_TRUE(fitted.ok());
+    ASSERT_TRUE(loop->setPath(fitted.value().pathMm).ok());
+    runFor(2s);
+    sim->silenceTracker();
+    runFor(300ms);
+    const Status stale = loop->startTrace();
+    ASSERT_FALSE(stale.ok());
+    EXPECT_NE(stale.error().find("no fresh tip data from the tracker: the tip sensor \"Tip\" is not seen"),
+              std::string::npos)
+        << stale.error();
+    sim->silenceTracker(false);
+    runFor(300ms);
+    sim->unplugPump();
+    runFor(10ms);
+    ASSERT_EQ(loop->mode(), LoopMode::SafeHold);
+    const Status held = loop->startTrace();
+    ASSERT_FALSE(held.ok());
+    EXPECT_NE(held.error().find("cannot start tracing in SAFE HOLD: sim pump controller lost (USB link lost"),
+              std::string::npos)
+        << held.error();
+}
+
 TEST_F(Engine, ManualJogMovesTheTipAndStopsWhereItIs)
 {
     // Raised to about 37 mm: clear of the beating plate (its surface comes down to 40 mm),

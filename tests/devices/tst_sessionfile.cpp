@@ -495,3 +495,34 @@ TEST(SessionPoints, ADamagedListIsRefusedWholeNotReadAsPointsAtZero)
                                 "1 2 3x"})
         EXPECT_FALSE(pointsFromText(damaged).has_value()) << damaged;
 }
+
+// Issue 28: a -wal that came from another database made a good session read as foreign.
+TEST(SessionFile, AForeignWalBesideASessionIsNamed)
+{
+    QTemporaryDir dir;
+    const QString path = writeSession(dir);
+    ASSERT_TRUE(SessionReader::open(path));
+    // Another database's -wal, left where this session's would be.
+    const QString other = dir.filePath(QStringLiteral("other.db"));
+    {
+        QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), QStringLiteral("other"));
+        db.setDatabaseName(other);
+        ASSERT_TRUE(db.open());
+        QSqlQuery q(db);
+        ASSERT_TRUE(q.exec(QStringLiteral("PRAGMA journal_mode=WAL")));
+        ASSERT_TRUE(q.exec(QStringLiteral("PRAGMA wal_autocheckpoint=0")));
+        ASSERT_TRUE(q.exec(QStringLiteral("CREATE TABLE t(x)")));
+        ASSERT_TRUE(q.exec(QStringLiteral("INSERT INTO t VALUES(1)")));
+        ASSERT_TRUE(QFile::copy(other + QStringLiteral("-wal"), path + QStringLiteral("-wal")));
+        q.finish();
+        db.close();
+    }
+    QSqlDatabase::removeDatabase(QStringLiteral("other"));
+    QFile::remove(path + QStringLiteral("-shm"));
+    auto r = SessionReader::open(path);
+    ASSERT_FALSE(r);
+    EXPECT_NE(r.error().find("the -wal file beside it"), std::string::npos) << r.error();
+    EXPECT_NE(r.error().find("is not this session's: the session reads whole without it; move that file away"),
+              std::string::npos)
+        << r.error();
+}
