@@ -749,7 +749,12 @@ Result<std::unique_ptr<SessionReader>> SessionReader::open(const QString &path)
     // A -wal beside a session is applied over it. One that came from another file (copied
     // with the wrong session, left by an older one of the same name) makes a good session
     // read as damaged or foreign: when the file reads as a session without it, say so.
-    if (!opened && live && openAs(path, false))
+    auto foreignLooking = [](const std::string &e) {
+        return e.find("not a CoilPilot session") != std::string::npos || e.find("not a whole CoilPilot session") != std::string::npos
+               || e.find("not a session CoilPilot wrote") != std::string::npos
+               || e.find("truncated or corrupt") != std::string::npos;
+    };
+    if (!opened && live && foreignLooking(opened.error()) && openAs(path, false))
         return Error{name + ": the -wal file beside it (" + wal.toStdString()
                      + ") is not this session's: the session reads whole without it; move that file away"};
     return opened;
