@@ -196,6 +196,33 @@ private slots:
         QVERIFY2(o.value(QStringLiteral("maxErrorMm")).toDouble() <= 1.0, qPrintable(enough.out));
     }
 
+    void aWeakPlantStopsATraceInsteadOfTimingOutEveryGoal()
+    {
+        // Issue 28: a weak plant's goal timeouts added up to 300,630 s of virtual time and
+        // trace ran for minutes; with nothing reached, stdout said "median 0.000 mm".
+        QTemporaryDir dir;
+        QFile base(QStringLiteral(COILPILOT_SOURCE_DIR "/resources/profiles/sim.json"));
+        QVERIFY(base.open(QIODevice::ReadOnly));
+        QJsonObject profile = QJsonDocument::fromJson(base.readAll()).object();
+        QJsonObject sim = profile.value(QStringLiteral("sim")).toObject();
+        QJsonObject pump = sim.value(QStringLiteral("pump")).toObject();
+        pump.insert(QStringLiteral("maxFlowUlPerS"), 12); // a hundredth of the nominal
+        sim.insert(QStringLiteral("pump"), pump);
+        profile.insert(QStringLiteral("sim"), sim);
+        QJsonObject limits = profile.value(QStringLiteral("limits")).toObject();
+        limits.insert(QStringLiteral("goalTimeoutS"), 0.5);
+        profile.insert(QStringLiteral("limits"), limits);
+        const QString weak = write(dir, QStringLiteral("weak.json"), QJsonDocument(profile).toJson());
+        const Run r = coil::clitest::runCoilpilot({QStringLiteral("trace"),
+                                                   QStringLiteral(COILPILOT_SOURCE_DIR "/resources/landmarks/sample-annulus.csv"),
+                                                   QStringLiteral("--profile"), weak});
+        QCOMPARE(r.exitCode, 1);
+        QVERIFY2(r.out.contains(QStringLiteral("0 reached, 10 skipped; true tip error median \u2014 mm, p95 \u2014")),
+                 qPrintable(r.out));
+        QVERIFY2(r.err.contains(QStringLiteral("the loop stopped in HOLD: 10 goals in a row not reached in time")),
+                 qPrintable(r.err));
+    }
+
     void anAnnulusOfAFewMicrometresIsAFileInOtherUnits()
     {
         // Issue 28: an annulus 0.002 mm across traced "500 reached, median 0.099 mm".
