@@ -114,7 +114,7 @@ struct Column {
            },                                                                                               \
            "a name this CoilPilot knows"}
 // The ground truth is there when its columns are not NULL; a row with some of them NULL is
-// found by readRowProblem.
+// found by rowProblem.
 #define COIL_TRUTH(NAME, EXPR)                                                                              \
     Column{NAME, "REAL",                                                                                    \
            [](const TickRecord &r) { return r.truth ? QVariant(r.truth->EXPR) : QVariant(); },               \
@@ -972,15 +972,16 @@ std::string shown(const QVariant &v)
 std::optional<std::string> rowProblem(const TickRecord &r, const Column *column, const QVariant &value, bool truth,
                                       bool goals)
 {
-    const std::string at = format("the samples row at {} s", double(r.sample.time.count()) * 1e-9);
+    // Every row is checked, and nearly all pass: the words are made only for one that fails.
+    auto where = [&] { return format("the samples row at {} s", double(r.sample.time.count()) * 1e-9); };
     if (column)
-        return at + ": " + column->name + " holds " + shown(value) + " where " + column->expects + " belongs";
+        return where() + ": " + column->name + " holds " + shown(value) + " where " + column->expects + " belongs";
     if (truth && r.truth && !(r.truth->tipMm.allFinite() && std::isfinite(r.truth->contactForceN)))
-        return at + " has part of a ground truth: true_tip_x_mm, _y_mm, _z_mm and true_force_n are all numbers or "
+        return where() + " has part of a ground truth: true_tip_x_mm, _y_mm, _z_mm and true_force_n are all numbers or "
                     "all NULL";
     const LoopSample &s = r.sample;
     if (goals && (s.goalIndex > s.goalCount || s.reachedGoal >= long(s.goalCount) || s.skippedGoal >= long(s.goalCount)))
-        return at + format(" names goal {} of a path of {} goals", std::max<long long>({(long long)s.goalIndex, s.reachedGoal, s.skippedGoal}),
+        return where() + format(" names goal {} of a path of {} goals", std::max<long long>({(long long)s.goalIndex, s.reachedGoal, s.skippedGoal}),
                            s.goalCount);
     return std::nullopt;
 }
@@ -1106,6 +1107,26 @@ Status SessionReader::forEachSample(const std::function<bool(const LoopSample &,
     return {};
 }
 
+namespace {
+
+/// One stored value as QtSql would give it: qlonglong, double, QString, QByteArray or null.
+QVariant storedValue(sqlite3_stmt *statement, int column)
+{
+    switch (sqlite3_column_type(statement, column)) {
+    case SQLITE_INTEGER: return QVariant(qlonglong(sqlite3_column_int64(statement, column)));
+    case SQLITE_FLOAT: return QVariant(sqlite3_column_double(statement, column));
+    case SQLITE_TEXT:
+        return QVariant(QString::fromUtf8(reinterpret_cast<const char *>(sqlite3_column_text(statement, column)),
+                                          sqlite3_column_bytes(statement, column)));
+    case SQLITE_BLOB:
+        return QVariant(QByteArray(static_cast<const char *>(sqlite3_column_blob(statement, column)),
+                                   sqlite3_column_bytes(statement, column)));
+    default: return QVariant();
+    }
+}
+
+} // namespace
+
 Status SessionReader::forEachSample(const std::vector<std::string> &columns,
                                     const std::function<bool(const LoopSample &, const std::optional<GroundTruth> &)> &visit)
 {
@@ -1141,17 +1162,7 @@ Status SessionReader::forEachSample(const std::vector<std::string> &columns,
         r.sample.time = Timestamp(sqlite3_column_int64(statement.get(), 0));
         r.truth.reset();
         for (std::size_t i = 0; i < chosen.size(); ++i) {
-            const int column = int(i) + 1;
-            QVariant value;
-            switch (sqlite3_column_type(statement.get(), column)) {
-            case SQLITE_INTEGER: value = QVariant(qlonglong(sqlite3_column_int64(statement.get(), column))); break;
-            case SQLITE_FLOAT: value = QVariant(sqlite3_column_double(statement.get(), column)); break;
-            case SQLITE_TEXT: value = QVariant(QString::fromStdString(columnText(statement.get(), column))); break;
-            case SQLITE_BLOB: value = QVariant(QByteArray(static_cast<const char *>(sqlite3_column_blob(statement.get(), column)),
-                                                          sqlite3_column_bytes(statement.get(), column)));
-                break;
-            default: break;
-            }
+            const QVariant value = storedValue(statement.get(), int(i) + 1);
             if (!chosen[i]->set(r, value))
                 return fail(*rowProblem(r, chosen[i], value, truth, goals));
         }
