@@ -678,12 +678,16 @@ SessionReader::~SessionReader()
 
 Error SessionReader::fail(const std::string &what) const
 {
+    // SQLite's words for a value over the length limit, said plainly and alone.
+    if (what.find("string or blob too big") != std::string::npos)
+        return Error{m_path.toStdString()
+                     + format(": a value in it is larger than the {} MiB any CoilPilot session holds (SQLite: string or "
+                              "blob too big)",
+                              kMaxValueBytes >> 20)};
     std::string message = m_path.toStdString() + ": " + what;
     // SQLite's words for a damaged file, said plainly.
     if (what.find("malformed") != std::string::npos || what.find("not a database") != std::string::npos)
         message += " (the file is truncated or corrupt)";
-    if (what.find("string or blob too big") != std::string::npos)
-        message += format(" (a value in it is larger than the {} MiB any CoilPilot session holds)", kMaxValueBytes >> 20);
     return Error{message};
 }
 
