@@ -203,6 +203,7 @@ std::optional<std::vector<Eigen::Vector3d>> pointsColumn(const QVariant &value)
 
 constexpr int kMaxValueBytes = 16 << 20;                              // one field
 constexpr std::int64_t kMaxSpanNs = 7LL * 86'400'000'000'000LL;        // one session's time
+constexpr std::int64_t kMaxTimeNs = std::int64_t(1) << 62;            // a clock's reading (146 years)
 constexpr qint64 kMaxHeldRows = 1'000'000;                           // events, device changes
 constexpr int kMaxTools = 64;
 
@@ -865,7 +866,7 @@ Result<std::unique_ptr<SessionReader>> SessionReader::openAs(const QString &path
     auto badTime = [&](std::int64_t t) {
         return t < 0 || (r->m_last > r->m_first && (t < r->m_first.count() - kMaxSpanNs || t > r->m_last.count() + kMaxSpanNs));
     };
-    if (r->m_first.count() < 0 || r->m_last.count() - r->m_first.count() > kMaxSpanNs)
+    if (r->m_first.count() < 0 || r->m_last.count() > kMaxTimeNs || r->m_last.count() - r->m_first.count() > kMaxSpanNs)
         return r->fail(format("the samples run from {} s to {} s: not the times of one session (at most {} days, from 0)",
                               double(r->m_first.count()) * 1e-9, double(r->m_last.count()) * 1e-9,
                               kMaxSpanNs / 86'400'000'000'000LL));

@@ -334,6 +334,7 @@ TEST(Replay, HostileSessionsAreRefusedNamingWhatIsWrong)
          QStringLiteral("reached holds 2.5 where an integer from -1 to 1000000000 belongs")},
         {QStringLiteral("UPDATE samples SET t = -9223372036854775000 WHERE t = (SELECT min(t) FROM samples)"),
          QStringLiteral("not the times of one session")},
+        {QStringLiteral("UPDATE samples SET t = t + 9200000000000000000"), QStringLiteral("not the times of one session")},
         {QStringLiteral("UPDATE events SET t = t + 600000000000 WHERE kind = 'run' AND cause = 'start'"),
          QStringLiteral("s that never started")},
         {QStringLiteral("UPDATE events SET severity = 'fatal'"), QStringLiteral("the severity \"fatal\"")},
