@@ -8,7 +8,6 @@
 
 #include <QFile>
 
-#include <algorithm>
 #include <charconv>
 
 namespace coil::app {
@@ -49,10 +48,21 @@ Result<FittedPath> fitLandmarks(anatomy::LandmarkSet landmarks, const std::strin
         inBase.push_back(ctToBase * p);
     // An annulus is tens of millimetres across; one of a few is a file in other units (metres,
     // centimetres given as millimetres) and would be traced within the tracker's noise.
+    // How far across: the landmark farthest from the first, then the one farthest from that
+    // (within a factor of two of the greatest distance, and that distance itself on a ring),
+    // in two passes: a file may hold a million landmarks.
+    auto farthestFrom = [&](const Eigen::Vector3d &p) {
+        std::size_t best = 0;
+        for (std::size_t i = 1; i < inBase.size(); ++i)
+            if ((inBase[i] - p).squaredNorm() > (inBase[best] - p).squaredNorm())
+                best = i;
+        return best;
+    };
     double acrossMm = 0.0;
-    for (std::size_t i = 0; i < inBase.size(); ++i)
-        for (std::size_t j = i + 1; j < inBase.size(); ++j)
-            acrossMm = std::max(acrossMm, (inBase[i] - inBase[j]).norm());
+    if (!inBase.empty()) {
+        const Eigen::Vector3d &end = inBase[farthestFrom(inBase.front())];
+        acrossMm = (inBase[farthestFrom(end)] - end).norm();
+    }
     if (inBase.size() >= 3 && acrossMm < kMinAnnulusAcrossMm) {
         char shown[32];
         const auto end = std::to_chars(shown, shown + sizeof shown, acrossMm, std::chars_format::general, 3).ptr;

@@ -28,7 +28,7 @@ struct Counting {
     std::map<std::string, std::uint32_t> lastFrame; ///< tracker: per tool
     std::uint64_t lastSequence = 0;
     Timestamp lastStage{};
-    std::map<std::string, std::uint64_t> toolStatuses; ///< tracker: "Tip Missing" → polls
+    std::map<std::string, PoseStatus> lastStatus; ///< tracker: each tool's status when last polled
 };
 
 void count(Counting &c, const Bench &bench)
@@ -52,9 +52,9 @@ void count(Counting &c, const Bench &bench)
             }
         }
         c.items += fresh ? 1 : 0;
-        // What the tools were while no frame came: the reason a tracker that streams gives 0 frames/s.
+        // What each tool was last: the reason a tracker that streams gives 0 frames/s.
         for (const std::string &tool : bench.tracker->tools())
-            ++c.toolStatuses[tool + " " + toString(bench.tracker->latest(tool).status)];
+            c.lastStatus[tool] = bench.tracker->latest(tool).status;
     } else if (role == "torque") {
         c.items += bench.torque->takeSamples().size();
     } else if (role == "stage") {
@@ -132,9 +132,9 @@ std::vector<DeviceProbe> probeBench(Bench &bench, double seconds)
         if (c.result.connectError.empty() && c.items == 0) {
             // Nothing delivered: say what was there instead.
             std::string unseen;
-            for (const auto &[status, polls] : c.toolStatuses)
-                if (status.find(" Valid") == std::string::npos)
-                    unseen += (unseen.empty() ? "" : ", ") + status;
+            for (const auto &[tool, status] : c.lastStatus)
+                if (status != PoseStatus::Valid)
+                    unseen += (unseen.empty() ? "" : ", ") + tool + " " + toString(status);
             c.result.silence = c.result.health.corrupt > 0
                                    ? format("every one of the {} messages it sent was damaged", c.result.health.corrupt)
                                : !unseen.empty() ? "no tool seen in any frame (" + unseen + ")"
