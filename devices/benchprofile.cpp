@@ -202,6 +202,8 @@ void readBalloon(Reader &r, BalloonParams &b)
     r.perChamber("openEndCorrection", b.openEndCorrection, 0.01, 1.0);
     r.integer("balloonsPerStack", b.balloonsPerStack, 1, 200);
     r.perChamber("deflatedLengthMm", b.deflatedLengthMm, 0.5, 200.0);
+    r.perChamber("stictionBelowKPa", b.stictionBelowKPa, 0.0, 50.0);
+    r.perChamber("stictionExponent", b.stictionExponent, 1.0, 6.0);
 }
 
 /// A setting that schema 1 gave as a count of frames or steps and schema 2 gives as a
@@ -282,7 +284,8 @@ void readLimits(Reader &r, SafetyLimits &l)
     r.number("maxPressureKPa", l.maxPressureKPa, 1.0, 100.0);
     r.number("maxPressureRateKPaPerS", l.maxPressureRateKPaPerS, 0.1, 1000.0);
     r.number("overPressureMarginKPa", l.overPressureMarginKPa, 0.5, 20.0);
-    r.number("trackerTimeoutMs", l.trackerTimeoutMs, 10.0, 100.0);
+    // A 20 Hz tracker 75 ms late needs 150 ms; beyond 250 ms the loop would move blind too long.
+    r.number("trackerTimeoutMs", l.trackerTimeoutMs, 10.0, 250.0);
     r.number("heartbeatPeriodMs", l.heartbeatPeriodMs, 5.0, 100.0);
     r.number("goalTimeoutS", l.goalTimeoutS, 0.1, 600.0);
     r.number("trackerAutoResumeMs", l.trackerAutoResumeMs, 0.0, 5000.0);

@@ -36,6 +36,15 @@ Result<BalloonModel> BalloonModel::create(const BalloonParams &p)
                                     field, i + 1, value)};
         }
     }
+    for (int i = 0; i < 3; ++i) {
+        if (!std::isfinite(p.stictionBelowKPa[i]) || p.stictionBelowKPa[i] < 0.0
+            || p.stictionBelowKPa[i] > p.maxPressureKPa)
+            return Error{format("balloon parameter stictionBelowKPa of chamber {} must be from 0 to {} kPa, got {}",
+                                i + 1, p.maxPressureKPa, p.stictionBelowKPa[i])};
+        if (!std::isfinite(p.stictionExponent[i]) || p.stictionExponent[i] < 1.0 || p.stictionExponent[i] > 6.0)
+            return Error{format("balloon parameter stictionExponent of chamber {} must be from 1 to 6, got {}",
+                                i + 1, p.stictionExponent[i])};
+    }
     if (p.balloonsPerStack < 1)
         return Error{format("balloon parameter balloonsPerStack must be at least 1, got {}",
                             p.balloonsPerStack)};
@@ -87,14 +96,30 @@ Result<double> BalloonModel::pressureKPa(int chamber, double lengthMm) const
 double BalloonModel::lengthMmClamped(int chamber, double pressureKPa) const
 {
     const double p = std::clamp(pressureKPa, 0.0, m_params.maxPressureKPa);
-    return m_params.deflatedLengthMm[chamber] + m_strokePerCbrtKPa[chamber] * std::cbrt(p);
+    return m_params.deflatedLengthMm[chamber] + m_strokePerCbrtKPa[chamber] * std::cbrt(effectivePressureKPa(chamber, p));
+}
+
+double BalloonModel::effectivePressureKPa(int chamber, double p) const
+{
+    const double ps = m_params.stictionBelowKPa[chamber];
+    if (!(p < ps) || p <= 0.0)
+        return p;
+    return ps * std::pow(p / ps, m_params.stictionExponent[chamber]);
+}
+
+double BalloonModel::pressureOfEffectiveKPa(int chamber, double sigma) const
+{
+    const double ps = m_params.stictionBelowKPa[chamber];
+    if (!(sigma < ps) || sigma <= 0.0)
+        return sigma;
+    return ps * std::pow(sigma / ps, 1.0 / m_params.stictionExponent[chamber]);
 }
 
 double BalloonModel::pressureKPaClamped(int chamber, double lengthMm) const
 {
     const double stroke = std::clamp(lengthMm, minLengthMm(chamber), maxLengthMm(chamber)) - minLengthMm(chamber);
     const double r = stroke / m_strokePerCbrtKPa[chamber];
-    return std::min(r * r * r, m_params.maxPressureKPa);
+    return std::min(pressureOfEffectiveKPa(chamber, r * r * r), m_params.maxPressureKPa);
 }
 
 Eigen::Vector3d BalloonModel::lengthsMmClamped(const Eigen::Vector3d &pressuresKPa) const

@@ -20,13 +20,19 @@ struct BalloonParams {
     int balloonsPerStack = 20;         ///< n
     std::array<double, 3> deflatedLengthMm{10.0, 10.0, 10.0}; ///< ℓ0,i
     double maxPressureKPa = 100.0;     ///< the saline ceiling
+    /// The films' stiction band, per chamber, as a bench calibration measures it: below
+    /// ps_i the stack responds to the pressure σ(p) = ps_i (p/ps_i)^e_i, flatter than the
+    /// films' law (paper, Fig. 3c). 0: no band in the model.
+    std::array<double, 3> stictionBelowKPa{0.0, 0.0, 0.0};
+    std::array<double, 3> stictionExponent{1.0, 1.0, 1.0};
 };
 
 /// The stack length model ℓi(p) = n d_i(p) + ℓ0,i with d_i(p) = 1.324 c_i (p a⁴ / (E h))^(1/3),
 /// p in N/mm² (1 kPa = 0.001 N/mm²), and its closed-form inverse, for each chamber i = 0, 1, 2.
 ///
-/// The model is known to be off below about 5 kPa, where stiction between the films makes
-/// the real stack lag (DESIGN.md); it is the controller's nominal model, not the plant.
+/// Below about 5 kPa stiction between the films makes the real stack lag (DESIGN.md); with
+/// a band given (BalloonParams::stictionBelowKPa), p is replaced by σ(p) there, and the
+/// inverse by σ⁻¹. It is the controller's nominal model, not the plant.
 class BalloonModel {
 public:
     /// Checks the parameters; the message names the first bad field (and chamber).
@@ -55,6 +61,9 @@ public:
     /// The three chambers at once.
     Eigen::Vector3d lengthsMmClamped(const Eigen::Vector3d &pressuresKPa) const;
     Eigen::Vector3d pressuresKPaClamped(const Eigen::Vector3d &lengthsMm) const;
+    /// The pressure the stack responds to, σ_i(p), and its inverse.
+    double effectivePressureKPa(int chamber, double pressureKPa) const;
+    double pressureOfEffectiveKPa(int chamber, double effectiveKPa) const;
 
 private:
     explicit BalloonModel(const BalloonParams &params);

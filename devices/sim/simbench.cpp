@@ -21,6 +21,9 @@ Timestamp fromSeconds(double s)
 Result<std::unique_ptr<SimBench>> SimBench::create(const BenchProfile &profile, std::uint64_t seed)
 {
     BalloonParams plant = profile.balloon;
+    // The plant's stiction is sim.plant's (staticLengthMm), not the model's band.
+    plant.stictionBelowKPa.fill(0.0);
+    plant.stictionExponent.fill(1.0);
     for (int i = 0; i < 3; ++i) {
         plant.openEndCorrection[i] *= profile.sim.plant.openEndCorrectionScale[i];
         plant.deflatedLengthMm[i] *= profile.sim.plant.deflatedLengthScale[i];

@@ -1,4 +1,9 @@
 # SPDX-License-Identifier: BSD-3-Clause
+# Benches the loop was not tuned on (issue 35), for bench_tracking and the tests.
+add_library(coilpilot_benchtrace STATIC benchtrace.cpp)
+target_link_libraries(coilpilot_benchtrace PUBLIC coilpilot_app)
+target_compile_definitions(coilpilot_benchtrace PRIVATE COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 # The devices' emulators stand in for the real bench behind `coilpilot probe`.
 add_executable(tst_cli tst_cli.cpp
     ../devices/emulators/pumpfirmware.cpp ../devices/emulators/aurorafirmware.cpp ../devices/emulators/handlefirmware.cpp
@@ -65,7 +70,7 @@ set_tests_properties(app.hostileinput PROPERTIES LABELS unit)
 
 # Tracker rates 20/40/60 Hz and bench variants, traced in virtual time (a few seconds).
 add_executable(tst_trackerrates tst_trackerrates.cpp)
-target_link_libraries(tst_trackerrates PRIVATE coilpilot_app GTest::gtest_main)
+target_link_libraries(tst_trackerrates PRIVATE coilpilot_benchtrace GTest::gtest_main)
 target_compile_definitions(tst_trackerrates PRIVATE COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(tst_trackerrates DISCOVERY_MODE PRE_TEST PROPERTIES LABELS unit TIMEOUT 120)
 
@@ -95,3 +100,7 @@ target_compile_definitions(tst_report PRIVATE COILPILOT_SOURCE_DIR="${PROJECT_SO
 add_dependencies(tst_report coilpilot)
 gtest_discover_tests(tst_report DISCOVERY_MODE PRE_TEST
     PROPERTIES LABELS integration TIMEOUT 300 ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+
+add_executable(tst_stictionband tst_stictionband.cpp)
+target_link_libraries(tst_stictionband PRIVATE coilpilot_benchtrace GTest::gtest_main)
+gtest_discover_tests(tst_stictionband DISCOVERY_MODE PRE_TEST PROPERTIES LABELS unit TIMEOUT 300)

@@ -2,6 +2,8 @@
 // The loop's timing is in seconds, not tracker frames: held-out-like annuli traced on the
 // simulated bench with trackers at 20, 40 and 60 Hz, a plant 15 % off the model, and a
 // noisy, late tracker. Seeded, in virtual time (1 ms ticks, as `coilpilot trace` runs).
+#include "benchtrace.h"
+
 #include "app/runtime/controlengine.h"
 
 #include "core/path/closedspline.h"
@@ -26,6 +28,9 @@
 
 using namespace coil;
 using namespace coil::app;
+using coil::testing::defaultProfile;
+using coil::testing::trace;
+using coil::testing::TraceResult;
 using namespace std::chrono_literals;
 using devices::Timestamp;
 
@@ -34,13 +39,6 @@ namespace {
 constexpr int kPathPoints = 500;    // `coilpilot trace`'s default
 constexpr double kPlateNearMm = 40.0; // the plate's swept surface nearest the robot (44 − 8/2)
 constexpr double kClearanceMm = 4.0;
-
-devices::BenchProfile defaultProfile()
-{
-    auto profile = devices::loadBenchProfile(QStringLiteral(COILPILOT_SOURCE_DIR "/resources/profiles/sim.json"));
-    EXPECT_TRUE(profile.ok()) << (profile ? "" : profile.error());
-    return profile.value();
-}
 
 /// A random closed curve like a held-out annulus: 12 to 20 landmarks about 5 mm apart on
 /// a saddle of radius 10 to 16 mm, centred near the sample annulus, every landmark and path
@@ -88,62 +86,6 @@ Annulus randomAnnulus(std::mt19937_64 &rng, const devices::NominalModel &model)
     }
     ADD_FAILURE() << "no reachable annulus drawn in 100 attempts";
     return {};
-}
-
-struct TraceResult {
-    std::size_t reached = 0;
-    std::size_t skipped = 0;
-    bool finished = false;
-    double medianMm = std::nan("");
-    double maxMm = std::nan("");
-    double virtualS = 0.0;
-};
-
-/// Traces `path` as `coilpilot trace` does: 1 ms ticks, true error |true tip − goal| at
-/// each goal reached.
-TraceResult trace(const devices::BenchProfile &profile, const std::vector<Eigen::Vector3d> &path, std::uint64_t seed)
-{
-    TraceResult result;
-    auto bench = devices::DeviceRegistry::instance().create(profile, seed);
-    EXPECT_TRUE(bench.ok()) << (bench ? "" : bench.error());
-    if (!bench)
-        return result;
-    devices::SimBench *sim = bench.value().sim.get();
-    std::vector<double> errorsMm;
-    auto engine = ControlEngine::create(std::move(bench).value(), profile, {}, [&](const LoopSample &s) {
-        if (s.reachedGoal >= 0)
-            errorsMm.push_back((sim->trueToolTipBaseMm() - path[std::size_t(s.reachedGoal)]).norm());
-    });
-    EXPECT_TRUE(engine.ok()) << (engine ? "" : engine.error());
-    if (!engine)
-        return result;
-    ControlEngine &loop = *engine.value();
-    Timestamp now{};
-    EXPECT_TRUE(loop.connect(now).ok());
-    EXPECT_TRUE(loop.setPath(path).ok());
-    // The tracker's first frames, and the plate watched long enough for its swept volume.
-    while ((!loop.sample().tipValid || !loop.tissue().valid) && now < 4s) {
-        now += 1ms;
-        loop.tick(now);
-    }
-    EXPECT_TRUE(loop.startTrace().ok());
-    const Timestamp limit = std::chrono::duration_cast<Timestamp>(
-        std::chrono::duration<double>(profile.limits.goalTimeoutS * double(path.size() + 1) + 30.0));
-    while (!loop.traceFinished() && now < limit && (loop.mode() == LoopMode::Auto || loop.awaitingTracker())) {
-        now += 1ms;
-        loop.tick(now);
-    }
-    result.reached = loop.goalsReached();
-    result.skipped = loop.goalsSkipped();
-    result.finished = loop.traceFinished();
-    result.virtualS = devices::seconds(now);
-    if (!errorsMm.empty()) {
-        std::sort(errorsMm.begin(), errorsMm.end());
-        result.medianMm = errorsMm[errorsMm.size() / 2];
-        result.maxMm = errorsMm.back();
-    }
-    loop.shutdown();
-    return result;
 }
 
 struct Variant {

@@ -30,3 +30,7 @@ target_link_libraries(bench_session PRIVATE coilpilot_app CoilPilot::devices ben
 add_executable(bench_report bench_report.cpp)
 target_link_libraries(bench_report PRIVATE coilpilot_commands coilpilot_app CoilPilot::devices Qt6::Gui benchmark::benchmark)
 target_compile_definitions(bench_report PRIVATE COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Issue 35's matrix of benches, on the tests' own bench harness (tests/app/benchtrace.h).
+add_executable(bench_tracking bench_tracking.cpp)
+target_link_libraries(bench_tracking PRIVATE coilpilot_benchtrace)

@@ -134,3 +134,40 @@ TEST(Balloon, ABadChamberValueNamesTheChamber)
     ASSERT_FALSE(model.ok());
     EXPECT_NE(model.error().find("deflatedLengthMm of chamber 2"), std::string::npos) << model.error();
 }
+
+TEST(Balloon, AStictionBandFlattensTheCurveBelowItsPressureAndInvertsExactly)
+{
+    // GIVEN each chamber's own band (issue 35: a calibration measures them per chamber)
+    BalloonParams params;
+    params.stictionBelowKPa = {4.0, 7.0, 10.0};
+    params.stictionExponent = {2.0, 2.5, 3.5};
+    const BalloonModel band = BalloonModel::create(params).value();
+    const BalloonModel plain = defaultModel();
+    for (int i = 0; i < 3; ++i) {
+        const double ps = params.stictionBelowKPa[std::size_t(i)];
+        // THEN above the band it is the films' law, at its edge it is continuous, below it
+        // the stack is shorter (it sticks), deflated it is ℓ0
+        EXPECT_DOUBLE_EQ(band.lengthMmClamped(i, ps + 5.0), plain.lengthMmClamped(i, ps + 5.0));
+        EXPECT_NEAR(band.lengthMmClamped(i, ps * (1.0 - 1e-9)), plain.lengthMmClamped(i, ps), 1e-6);
+        EXPECT_LT(band.lengthMmClamped(i, 0.5 * ps), plain.lengthMmClamped(i, 0.5 * ps) - 0.5);
+        EXPECT_DOUBLE_EQ(band.lengthMmClamped(i, 0.0), params.deflatedLengthMm[std::size_t(i)]);
+        // and the inverse gives back the pressure, in the band and above it
+        for (double p : {0.05, 0.3 * ps, 0.99 * ps, ps, 1.5 * ps, 60.0, 100.0})
+            EXPECT_NEAR(band.pressureKPaClamped(i, band.lengthMmClamped(i, p)), p, 1e-9 * std::max(1.0, p))
+                << "chamber " << i + 1 << " at " << p << " kPa";
+    }
+}
+
+TEST(Balloon, RefusesABandPastTheCeilingOrAnExponentBelowOne)
+{
+    BalloonParams params;
+    params.stictionBelowKPa = {5.0, 5.0, 150.0};
+    auto model = BalloonModel::create(params);
+    ASSERT_FALSE(model.ok());
+    EXPECT_NE(model.error().find("stictionBelowKPa of chamber 3"), std::string::npos) << model.error();
+    params.stictionBelowKPa = {5.0, 5.0, 5.0};
+    params.stictionExponent = {1.0, 0.5, 1.0};
+    model = BalloonModel::create(params);
+    ASSERT_FALSE(model.ok());
+    EXPECT_NE(model.error().find("stictionExponent of chamber 2"), std::string::npos) << model.error();
+}

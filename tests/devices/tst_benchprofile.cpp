@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include <QFile>
 #include <QJsonArray>
 #include <QJsonDocument>
@@ -22,6 +24,16 @@ QByteArray defaultProfileJson()
 }
 
 /// The default profile with one field replaced: "limits.maxPressureKPa" → value.
+/// The default profile with one more field in its balloon section.
+QByteArray withBalloonField(const QByteArray &field)
+{
+    QByteArray json = defaultProfileJson();
+    const qsizetype at = json.indexOf("\"balloon\": {");
+    EXPECT_GE(at, 0);
+    json.insert(at + qsizetype(std::strlen("\"balloon\": {")), " " + field + ",");
+    return json;
+}
+
 QByteArray withField(const char *section, const char *key, const QByteArray &value)
 {
     QByteArray json = defaultProfileJson();
@@ -71,7 +83,7 @@ TEST(BenchProfile, ErrorsNameTheField)
         {withField("limits", "maxPressureKPa", "250"),
          "bench.json: limits.maxPressureKPa must be a number from 1 to 100, got 250"},
         {withField("limits", "trackerTimeoutMs", "\"fast\""),
-         "limits.trackerTimeoutMs must be a number from 10 to 100, got \"fast\""},
+         "limits.trackerTimeoutMs must be a number from 10 to 250, got \"fast\""},
         {withField("planner", "gainTimeConstantS", "0"), "planner.gainTimeConstantS must be a number from 0.001 to 10, got 0"},
         {withField("planner", "gainTimeConstantS", "-0.5"), "planner.gainTimeConstantS must be a number from 0.001"},
         {withField("planner", "tipFilterTimeConstantS", "-1"), "planner.tipFilterTimeConstantS must be a number from 0 to 60, got -1"},
@@ -506,8 +518,16 @@ TEST(BenchProfile, ChamberConstantsAreANumberOrAnArrayOfThree)
     profile = parseBenchProfile(withField("plant", "deflatedLengthScale", "[0.97, 1.0, 1.02]"), "bench.json");
     ASSERT_TRUE(profile.ok()) << profile.error();
     EXPECT_EQ(profile.value().sim.plant.deflatedLengthScale, (std::array<double, 3>{0.97, 1.0, 1.02}));
+    // The stiction band of the controller's model (issue 35): none unless given.
+    EXPECT_EQ(profile.value().balloon.stictionBelowKPa, (std::array<double, 3>{0.0, 0.0, 0.0}));
+    profile = parseBenchProfile(withBalloonField("\"stictionBelowKPa\": [4.5, 6, 9.5]"), "bench.json");
+    ASSERT_TRUE(profile.ok()) << profile.error();
+    EXPECT_EQ(profile.value().balloon.stictionBelowKPa, (std::array<double, 3>{4.5, 6.0, 9.5}));
 
     const std::pair<QByteArray, std::string> bad[] = {
+        {withBalloonField("\"stictionBelowKPa\": [5, 5, -1]"),
+         "balloon.stictionBelowKPa[2] (chamber 3) must be a number from 0 to 50, got -1"},
+        {withBalloonField("\"stictionExponent\": 0.5"), "balloon.stictionExponent must be a number from 1 to 6, got 0.5"},
         {withField("balloon", "openEndCorrection", "[0.40, 0.41]"),
          "balloon.openEndCorrection must be an array of 3 numbers, got an array of 2"},
         {withField("balloon", "openEndCorrection", "[0.40, 0.41, 0.42, 0.43]"), "balloon.openEndCorrection must be an array of 3"},

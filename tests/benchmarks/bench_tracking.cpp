@@ -1,0 +1,99 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Issue 35's matrix: the loop's tracking on benches whose plant is off the profile's model,
+// cell by cell (README, Performance). Built by the dev and release presets, not run by ctest:
+//   build/release/tests/benchmarks/bench_tracking [annuli per cell, default 6]
+// Each cell traces its own seeded annuli (drawn where the cell's plant and the model both
+// reach) with the plate out of the way; errors are the simulator's ground truth at each goal
+// reached. The "random" rows draw the whole bench (tests/app/benchtrace.h, randomBench).
+#include "../app/benchtrace.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <string>
+#include <vector>
+
+using namespace coil;
+using namespace coil::testing;
+
+namespace {
+
+struct Cell {
+    const char *name;
+    std::function<BenchDraw(const BenchDraw &nominal, std::mt19937_64 &rng)> bench;
+};
+
+double at(std::vector<double> v, double q)
+{
+    if (v.empty())
+        return std::nan("");
+    std::sort(v.begin(), v.end());
+    return v[std::size_t(q * double(v.size() - 1))];
+}
+
+} // namespace
+
+int main(int argc, char **argv)
+{
+    const int annuli = argc > 1 ? std::max(1, std::atoi(argv[1])) : 6;
+    const devices::BenchProfile base = defaultProfile();
+    const BenchDraw nominal = profileBench(base);
+    auto with = [](std::function<void(BenchDraw &)> f) {
+        return [f](const BenchDraw &n, std::mt19937_64 &) {
+            BenchDraw b = n;
+            f(b);
+            return b;
+        };
+    };
+    const std::vector<Cell> cells{
+        {"nominal", with([](BenchDraw &) {})},
+        {"c x0.85, every chamber", with([](BenchDraw &b) { b.openEndCorrectionScale = {0.85, 0.85, 0.85}; })},
+        {"c x1.15", with([](BenchDraw &b) { b.openEndCorrectionScale = {1.15, 1.15, 1.15}; })},
+        {"c per chamber [0.85, 1.15, 1.0]", with([](BenchDraw &b) { b.openEndCorrectionScale = {0.85, 1.15, 1.0}; })},
+        {"l0 x1.15", with([](BenchDraw &b) { b.deflatedLengthScale = {1.15, 1.15, 1.15}; })},
+        {"stiction band 10 kPa", with([](BenchDraw &b) { b.stictionBelowKPa = 10.0; })},
+        {"stiction band 10 kPa, in the model", with([](BenchDraw &b) {
+             b.stictionBelowKPa = 10.0;
+             b.modelStictionBelowKPa = {10.0, 10.0, 10.0};
+             b.modelStictionExponent = {b.stictionExponent, b.stictionExponent, b.stictionExponent};
+         })},
+        {"c x1.15, 20 Hz, noise 0.6 mm", with([](BenchDraw &b) {
+             b.openEndCorrectionScale = {1.15, 1.15, 1.15};
+             b.rateHz = 20.0;
+             b.noiseMm = 0.6;
+         })},
+        {"random benches (issue 35's ranges)", [](const BenchDraw &, std::mt19937_64 &rng) { return randomBench(rng); }},
+    };
+    std::printf("| bench | annuli | median | p95 | max | skipped | unfinished | time to last goal |\n");
+    std::printf("|---|---|---|---|---|---|---|---|\n");
+    for (const Cell &cell : cells) {
+        std::mt19937_64 rng(3500);
+        std::vector<double> medians, p95s, maxes, times;
+        std::size_t skipped = 0;
+        int unfinished = 0;
+        for (int i = 0; i < annuli; ++i) {
+            const BenchDraw bench = cell.bench(nominal, rng);
+            devices::BenchProfile profile = bench.applyTo(base);
+            plateOutOfTheWay(profile);
+            const Annulus annulus = randomAnnulus(rng, profile, bench, 90.0);
+            if (annulus.pathMm.empty())
+                continue;
+            const TraceResult r = trace(profile, annulus.pathMm, bench.seed + std::uint64_t(i));
+            skipped += r.skipped;
+            if (!r.finished) {
+                ++unfinished;
+                continue;
+            }
+            medians.push_back(r.medianMm);
+            p95s.push_back(r.p95Mm);
+            maxes.push_back(r.maxMm);
+            times.push_back(r.virtualS);
+        }
+        std::printf("| %s | %d | %.2f–%.2f | %.2f–%.2f | %.2f–%.2f | %zu | %d | %.0f–%.0f s |\n", cell.name, annuli,
+                    at(medians, 0.0), at(medians, 1.0), at(p95s, 0.0), at(p95s, 1.0), at(maxes, 0.0), at(maxes, 1.0),
+                    skipped, unfinished, at(times, 0.0), at(times, 1.0));
+        std::fflush(stdout);
+    }
+    return 0;
+}
