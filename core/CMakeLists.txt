@@ -10,6 +10,7 @@ add_library(coilpilot_core STATIC
     model/dls.cpp model/dls.h
     model/kinematics.cpp model/kinematics.h
     model/planner.cpp model/planner.h
+    model/adaptation.cpp model/adaptation.h
     model/workspace.cpp model/workspace.h
     path/closedspline.cpp path/closedspline.h
     path/landmarkcsv.cpp path/landmarkcsv.h

@@ -73,6 +73,19 @@ public:
         out = int(value);
     }
 
+    void boolean(const char *key, bool &out)
+    {
+        m_seen.insert(QString::fromLatin1(key));
+        const QJsonValue v = m_object.value(QLatin1String(key));
+        if (v.isUndefined() || !m_error.empty())
+            return;
+        if (!v.isBool()) {
+            fail(field(key) + " must be true or false, got " + shownValue(v));
+            return;
+        }
+        out = v.toBool();
+    }
+
     void string(const char *key, std::string &out)
     {
         m_seen.insert(QString::fromLatin1(key));
@@ -204,6 +217,8 @@ void readBalloon(Reader &r, BalloonParams &b)
     r.perChamber("deflatedLengthMm", b.deflatedLengthMm, 0.5, 200.0);
     r.perChamber("stictionBelowKPa", b.stictionBelowKPa, 0.0, 50.0);
     r.perChamber("stictionExponent", b.stictionExponent, 1.0, 6.0);
+    r.perChamber("playMm", b.playMm, 0.0, 10.0);
+    r.perChamber("stictionPlayMm", b.stictionPlayMm, 0.0, 10.0);
 }
 
 /// A setting that schema 1 gave as a count of frames or steps and schema 2 gives as a
@@ -276,6 +291,14 @@ void readPlanner(Reader &r, PlannerConfig &p, int schema)
         r.markSeen("firstGoalSettleSteps");
         r.number("firstGoalSettleS", p.firstGoalSettleS, 0.0, 60.0);
     }
+    r.object("adaptation", [&](Reader &a) {
+        AdaptationConfig &c = p.adaptation;
+        a.boolean("enabled", c.enabled);
+        a.number("readingNoiseMm", c.readingNoiseMm, 0.01, 5.0);
+        a.number("modelNoiseMm", c.modelNoiseMm, 0.0, 20.0);
+        a.number("maxBiasMm", c.maxBiasMm, 0.1, 20.0);
+        a.number("maxLargeInnovationS", c.maxLargeInnovationS, 0.05, 60.0);
+    });
 }
 
 void readLimits(Reader &r, SafetyLimits &l)

@@ -31,6 +31,29 @@ namespace coil::app {
 
 namespace {
 
+/// The model as the trace left it beside the profile's: per chamber c_i and ℓ0,i, the tip
+/// offset, and how many readings the estimate took and weighed down as outliers.
+QJsonObject adaptedModelJson(const ModelEstimate &e, const BalloonParams &profile)
+{
+    QJsonArray c, cProfile, l0, l0Profile, gain;
+    for (int i = 0; i < 3; ++i) {
+        c.append(profile.openEndCorrection[std::size_t(i)] * e.gain(i));
+        cProfile.append(profile.openEndCorrection[std::size_t(i)]);
+        l0.append(profile.deflatedLengthMm[std::size_t(i)] + e.shiftMm(i));
+        l0Profile.append(profile.deflatedLengthMm[std::size_t(i)]);
+        gain.append(e.gain(i));
+    }
+    const Eigen::Vector3d b = e.offsetMm();
+    return {{QStringLiteral("openEndCorrection"), c},
+            {QStringLiteral("profileOpenEndCorrection"), cProfile},
+            {QStringLiteral("strokeGain"), gain},
+            {QStringLiteral("deflatedLengthMm"), l0},
+            {QStringLiteral("profileDeflatedLengthMm"), l0Profile},
+            {QStringLiteral("offsetMm"), QJsonArray{b.x(), b.y(), b.z()}},
+            {QStringLiteral("readings"), double(e.updates)},
+            {QStringLiteral("outliers"), double(e.outliers)}};
+}
+
 constexpr const char *kCommand = "trace";
 
 QString point(const Eigen::Vector3d &p)
@@ -265,6 +288,8 @@ int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream 
     for (auto i = traceFigures.begin(); i != traceFigures.end(); ++i)
         report.insert(i.key(), i.value());
     report.insert(QStringLiteral("finished"), loop.traceFinished());
+    if (profile.planner.adaptation.enabled && loop.adaptedModel() && loop.adaptedModel()->primed)
+        report.insert(QStringLiteral("adaptedModel"), adaptedModelJson(*loop.adaptedModel(), profile.balloon));
     auto number = [&](const char *key) { return traceFigures.value(QLatin1String(key)).toDouble(); };
     if (reportOutput) {
         Status s = appendReport(outputs, *reportOutput, report);

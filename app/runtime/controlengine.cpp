@@ -298,7 +298,7 @@ Status ControlEngine::setPath(std::vector<Eigen::Vector3d> goalsMm, std::vector<
     m_landmarks = std::move(landmarksMm);
     m_pathShiftMm.setZero();
     m_staleHold = false;
-    m_plannerState = {};
+    m_plannerState = freshPlannerState();
     m_traceFinished = false;
     m_goalsReached = m_goalsSkipped = m_skippedInARow = 0;
     return {};
@@ -309,9 +309,9 @@ PlannerState ControlEngine::freshPlannerState() const
     // A new goal restarts the goal test, not the estimate: the offset is the model error
     // learnt in free space. Restarting it from a reading taken while the plate holds the
     // tip back would read the deflection as model error, and the contact force as zero.
-    PlannerState s;
-    s.offsetMm = m_freeOffsetMm;
-    s.filterPrimed = m_haveFreeOffset;
+    PlannerState s = m_planner.initialState();
+    if (m_freeModel)
+        s.model = *m_freeModel;
     return s;
 }
 
@@ -410,11 +410,39 @@ Status ControlEngine::preparePath(ContactPolicy policy)
                                          m_standOffMm));
     m_path = std::move(path).value();
     m_pathShiftMm = shift;
+    warnOfStictionBand();
     // The path as traced is the one the session's figures are taken against.
     if (m_recorder && shift.norm() > 0.0)
         m_recorder->event({m_now, "path", Severity::Info, "stand-off",
                            format("{} goals at a stand-off of {} mm", m_path.size(), m_standOffMm), pointsJson(m_path)});
     return {};
+}
+
+void ControlEngine::warnOfStictionBand()
+{
+    // Said before the trace: where the path needs a chamber in the films' stiction band, the
+    // stacks stick and slip and the model is least sure (issue 35; README, Performance).
+    const std::vector<BandStretch> stretches = stictionBandStretches(m_kinematics, m_balloon, m_path);
+    if (stretches.empty())
+        return;
+    std::string where;
+    std::size_t points = 0;
+    for (std::size_t i = 0; i < stretches.size(); ++i) {
+        const BandStretch &b = stretches[i];
+        points += b.last - b.first + 1;
+        if (i < 3)
+            where += format("{}goals {}–{} need chamber {} at {} kPa, below its band at {} kPa", i == 0 ? "" : "; ",
+                            b.first + 1, b.last + 1, b.chamber + 1, std::round(b.lowestKPa * 10.0) / 10.0,
+                            b.bandKPa);
+    }
+    if (stretches.size() > 3)
+        where += format("; and {} more stretches", stretches.size() - 3);
+    post(Severity::Warning, "path-in-band",
+         format("{} ({} goal{} in all): the films stick there; expect errors of 1 to 2 mm at those goals{}", where,
+                points, points == 1 ? "" : "s",
+                m_balloon.params().stictionBelowKPa == std::array<double, 3>{0.0, 0.0, 0.0}
+                    ? " (the profile's model has no band: `calibrate actuator` measures it)"
+                    : ""));
 }
 
 std::string ControlEngine::tissueUnknown() const
@@ -635,10 +663,9 @@ Eigen::Vector3d ControlEngine::estimatedTipMm() const
     // The planner's estimate (model tip at the commanded lengths plus the filtered offset)
     // once it has one; the newest reading before that.
     const PlannerState &s = m_target >= 0 || m_mode == LoopMode::Manual ? m_singleGoalState : m_plannerState;
-    if (!s.filterPrimed)
+    if (!s.model.primed)
         return m_tipMm;
-    const Eigen::Vector3d lengths = m_balloon.lengthsMmClamped(m_sentKPa);
-    return m_kinematics.toolTip(lengths).positionMm + s.offsetMm;
+    return m_planner.model().tipMm(s.model, m_sentKPa);
 }
 
 void ControlEngine::updateTargets()
@@ -1039,6 +1066,43 @@ void ControlEngine::checkDevices()
     }
 }
 
+void ControlEngine::recordPressures()
+{
+    const devices::PressureTelemetry t = m_bench.pressure->telemetry();
+    if (t.sequence == m_lastTelemetrySequence || t.sequence == 0)
+        return;
+    m_lastTelemetrySequence = t.sequence;
+    const Eigen::Vector3d p(t.chambers[0].measuredKPa, t.chambers[1].measuredKPa, t.chambers[2].measuredKPa);
+    if (p.allFinite())
+        m_pressureHistory.emplace_back(t.time, p);
+    while (!m_pressureHistory.empty() && t.time - m_pressureHistory.front().first > std::chrono::seconds(1))
+        m_pressureHistory.pop_front();
+}
+
+Eigen::Vector3d ControlEngine::measuredPressuresAt(Timestamp t) const
+{
+    // The mean of the readings within a telemetry period of t (the sensors' noise, 0.15 kPa,
+    // is large next to the low pressures' stroke); the nearest if none is that close.
+    constexpr auto kWindow = std::chrono::milliseconds(10);
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    int count = 0;
+    const std::pair<Timestamp, Eigen::Vector3d> *nearest = nullptr;
+    for (const auto &entry : m_pressureHistory) {
+        const auto distance = entry.first > t ? entry.first - t : t - entry.first;
+        if (distance <= kWindow) {
+            sum += entry.second;
+            ++count;
+        }
+        if (!nearest || distance < (nearest->first > t ? nearest->first - t : t - nearest->first))
+            nearest = &entry;
+    }
+    if (count > 0)
+        return sum / count;
+    if (nearest && (nearest->first > t ? nearest->first - t : t - nearest->first) < std::chrono::milliseconds(100))
+        return nearest->second;
+    return Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+}
+
 void ControlEngine::readTracker()
 {
     m_newFrame = false;
@@ -1058,6 +1122,7 @@ void ControlEngine::readTracker()
         m_haveTip = true;
         m_tipTime = pose.time;
         m_tipMm = m_profile.trackerToBase * pose.positionMm;
+        m_tipRmsMm = pose.rmsErrorMm > 0.0 ? pose.rmsErrorMm : std::numeric_limits<double>::quiet_NaN();
         m_frameTimes.push_back(m_now);
     }
     while (!m_frameTimes.empty() && m_now - m_frameTimes.front() > std::chrono::seconds(1))
@@ -1094,19 +1159,33 @@ Eigen::Vector3d ControlEngine::approach(const Eigen::Vector3d &goalMm)
 std::optional<PlannerStep> ControlEngine::plannerStep(std::span<const Eigen::Vector3d> goalsMm,
                                                      const PlannerState &state)
 {
-    auto step = m_planner.step({goalsMm, m_tipMm, m_sentKPa, state, m_inContact, m_frameDtS});
+    PlannerInput input{goalsMm, m_tipMm, m_sentKPa};
+    input.capturePressuresKPa = measuredPressuresAt(m_tipTime);
+    input.readingNoiseMm = m_tipRmsMm;
+    input.state = state;
+    input.holdOffset = m_inContact;
+    input.dtS = m_frameDtS;
+    auto step = m_planner.step(input);
     if (!step) {
         enterMode(LoopMode::Hold, Severity::Error, "planner", "planner refused to step: " + step.error());
         return std::nullopt;
     }
     const PlannerStep &s = step.value();
+    if (s.adaptation == UpdateOutcome::Lost) {
+        m_targetKPa = m_sentKPa;
+        enterMode(LoopMode::Hold, Severity::Error, "model-lost",
+                  format("the tip has been {} mm from where the model puts it for {} s: the robot no longer "
+                         "follows its model (a kinked line, a leak, a loose sensor?); automatic motion stopped",
+                         std::round(s.state.model.biasMm.norm() * 100.0) / 100.0,
+                         std::round(s.state.model.largeS * 10.0) / 10.0));
+        m_freeModel.reset(); // the estimate that lost the robot is not carried on
+        return std::nullopt;
+    }
     m_targetKPa = s.pressureSetpointsKPa;
     m_sample.estimatedTipMm = s.estimatedTipMm;
     m_sample.errorMm = s.filteredErrorMm;
-    if (!m_inContact) {
-        m_freeOffsetMm = s.state.offsetMm;
-        m_haveFreeOffset = s.state.filterPrimed;
-    }
+    if (!m_inContact)
+        m_freeModel = s.state.model;
     return std::move(step).value();
 }
 
@@ -1142,8 +1221,7 @@ void ControlEngine::runPlanner()
         PlannerState state = m_plannerState;
         state.goalIndex = 0;
         if (const auto step = plannerStep(goal, state)) {
-            m_plannerState.offsetMm = step->state.offsetMm;
-            m_plannerState.filterPrimed = step->state.filterPrimed;
+            m_plannerState.model = step->state.model;
         }
         return;
     }
@@ -1220,6 +1298,7 @@ void ControlEngine::tick(Timestamp now)
     for (devices::Device *d : m_bench.all())
         d->poll(now);
     checkDevices();
+    recordPressures();
 
     if (m_bench.pressure->state() == DeviceState::Streaming
         && seconds(now - m_lastHeartbeat) * 1000.0 >= m_profile.limits.heartbeatPeriodMs) {

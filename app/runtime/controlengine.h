@@ -12,6 +12,7 @@
 
 #include <atomic>
 #include <deque>
+#include <limits>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -198,6 +199,9 @@ public:
     LoopMode mode() const { return m_mode; }
     const LoopSample &sample() const { return m_sample; }
     bool traceFinished() const { return m_traceFinished; }
+    /// The model's estimate as learnt out of contact (planner.adaptation), if the loop has
+    /// one: its gains, shifts and offset.
+    const std::optional<ModelEstimate> &adaptedModel() const { return m_freeModel; }
     /// Held for a tracker outage that may still resume by itself.
     bool awaitingTracker() const { return m_mode == LoopMode::Hold && m_staleHold; }
     std::size_t goalsReached() const { return m_goalsReached; }
@@ -313,6 +317,7 @@ private:
     std::uint32_t m_lastFrame = 0;
     bool m_haveTip = false;
     Timestamp m_tipTime{};
+    double m_tipRmsMm = std::numeric_limits<double>::quiet_NaN(); ///< the tracker's RMS for the reading
     Eigen::Vector3d m_tipMm = Eigen::Vector3d::Zero();
     bool m_newFrame = false;
     bool m_staleHold = false;           ///< Hold because the tracker went stale
@@ -344,8 +349,16 @@ private:
     bool m_forceLimited = false; ///< at the contact force limit: no jog toward the plate
     Timestamp m_plateTime{};
     bool m_plateWasFresh = false;
-    Eigen::Vector3d m_freeOffsetMm = Eigen::Vector3d::Zero(); ///< model error learnt out of contact
-    bool m_haveFreeOffset = false;
+    std::optional<ModelEstimate> m_freeModel; ///< the model's error as learnt out of contact
+    /// The measured pressures of the last second (telemetry), to compare a reading with the
+    /// pressures of its capture time.
+    std::deque<std::pair<Timestamp, Eigen::Vector3d>> m_pressureHistory;
+    std::uint64_t m_lastTelemetrySequence = 0;
+    void recordPressures();
+    /// Warns ("path-in-band") of the stretches of the path to trace that need a chamber in
+    /// its stiction band.
+    void warnOfStictionBand();
+    Eigen::Vector3d measuredPressuresAt(Timestamp t) const;
     bool m_arrivedAtTarget = false;
     bool m_expertChambers = false;
     int m_target = -1; ///< the projected target being approached in Auto, or −1

@@ -41,6 +41,10 @@ Result<BalloonModel> BalloonModel::create(const BalloonParams &p)
             || p.stictionBelowKPa[i] > p.maxPressureKPa)
             return Error{format("balloon parameter stictionBelowKPa of chamber {} must be from 0 to {} kPa, got {}",
                                 i + 1, p.maxPressureKPa, p.stictionBelowKPa[i])};
+        if (!std::isfinite(p.playMm[i]) || p.playMm[i] < 0.0 || p.playMm[i] > 10.0
+            || !std::isfinite(p.stictionPlayMm[i]) || p.stictionPlayMm[i] < 0.0 || p.stictionPlayMm[i] > 10.0)
+            return Error{format("balloon parameters playMm and stictionPlayMm of chamber {} must be from 0 to 10 mm, "
+                                "got {} and {}", i + 1, p.playMm[i], p.stictionPlayMm[i])};
         if (!std::isfinite(p.stictionExponent[i]) || p.stictionExponent[i] < 1.0 || p.stictionExponent[i] > 6.0)
             return Error{format("balloon parameter stictionExponent of chamber {} must be from 1 to 6, got {}",
                                 i + 1, p.stictionExponent[i])};
@@ -105,6 +109,16 @@ double BalloonModel::effectivePressureKPa(int chamber, double p) const
     if (!(p < ps) || p <= 0.0)
         return p;
     return ps * std::pow(p / ps, m_params.stictionExponent[chamber]);
+}
+
+double BalloonModel::playMm(int chamber, double p) const
+{
+    const double above = m_params.playMm[chamber];
+    const double ps = m_params.stictionBelowKPa[chamber];
+    if (!(ps > 0.0) || !(p < ps))
+        return above;
+    const double depth = std::clamp(1.0 - p / ps, 0.0, 1.0);
+    return above + (m_params.stictionPlayMm[chamber] - above) * depth;
 }
 
 double BalloonModel::pressureOfEffectiveKPa(int chamber, double sigma) const

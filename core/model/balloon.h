@@ -25,6 +25,11 @@ struct BalloonParams {
     /// films' law (paper, Fig. 3c). 0: no band in the model.
     std::array<double, 3> stictionBelowKPa{0.0, 0.0, 0.0};
     std::array<double, 3> stictionExponent{1.0, 1.0, 1.0};
+    /// The stacks' play (backlash), mm: a stack's length stays put until its curve ℓ_i(p)
+    /// has moved half the play past it. playMm above the band, growing linearly to
+    /// stictionPlayMm at 0 kPa within it. 0: no play in the model.
+    std::array<double, 3> playMm{0.0, 0.0, 0.0};
+    std::array<double, 3> stictionPlayMm{0.0, 0.0, 0.0};
 };
 
 /// The stack length model ℓi(p) = n d_i(p) + ℓ0,i with d_i(p) = 1.324 c_i (p a⁴ / (E h))^(1/3),
@@ -64,6 +69,8 @@ public:
     /// The pressure the stack responds to, σ_i(p), and its inverse.
     double effectivePressureKPa(int chamber, double pressureKPa) const;
     double pressureOfEffectiveKPa(int chamber, double effectiveKPa) const;
+    /// The play of chamber i's stack at pressure p, mm.
+    double playMm(int chamber, double pressureKPa) const;
 
 private:
     explicit BalloonModel(const BalloonParams &params);

@@ -15,6 +15,8 @@ namespace {
 constexpr double kMaxStepDtS = 1.0;
 // Sums of frame intervals are not exact: 29 steps of 25 ms may add up to 0.72499999 s.
 constexpr double kSettleSlackS = 1e-9;
+// The least step the other way that reverses a chamber through its play.
+constexpr double kReversalMm = 0.01;
 
 } // namespace
 
@@ -68,7 +70,15 @@ Result<PathPlanner> PathPlanner::create(const BalloonModel &balloon, const Kinem
 PathPlanner::PathPlanner(const BalloonModel &balloon, const Kinematics &kinematics,
                          const PlannerConfig &config)
     : m_balloon(balloon), m_kinematics(kinematics), m_config(config)
+    , m_model(balloon, kinematics, config.adaptation)
 {
+}
+
+PlannerState PathPlanner::initialState() const
+{
+    PlannerState s;
+    s.model = ModelEstimate(m_config.adaptation, m_balloon.params());
+    return s;
 }
 
 Result<PlannerStep> PathPlanner::step(const PlannerInput &in) const
@@ -78,8 +88,7 @@ Result<PlannerStep> PathPlanner::step(const PlannerInput &in) const
     if (in.state.goalIndex >= in.goalsMm.size())
         return Error{format("goal index {} is past the last of {} goals", in.state.goalIndex,
                             in.goalsMm.size())};
-    const Eigen::Vector3d &goal = in.goalsMm[in.state.goalIndex];
-    if (!goal.allFinite())
+    if (!in.goalsMm[in.state.goalIndex].allFinite())
         return Error{format("goal {} is not a finite point", in.state.goalIndex)};
     if (!in.measuredTipMm.allFinite())
         return Error{"the tip measurement is not a finite point"};
@@ -94,27 +103,67 @@ Result<PlannerStep> PathPlanner::step(const PlannerInput &in) const
                                 maxKPa)};
     }
 
-    const Eigen::Vector3d q = m_balloon.lengthsMmClamped(in.pressuresKPa);
-    Eigen::Vector3d modelTipMm;
-    Eigen::Matrix3d jacobian;
-    m_kinematics.toolTipWithJacobian(q, modelTipMm, jacobian);
-
     PlannerStep out;
     out.state = in.state;
-    const Eigen::Vector3d offset = in.measuredTipMm - modelTipMm;
-    if (!out.state.filterPrimed || !out.state.offsetMm.allFinite()) {
-        out.state.offsetMm = offset;
-        out.state.filterPrimed = true;
-    } else if (!in.holdOffset) {
-        out.state.offsetMm += offsetFilterWeight(m_config.tipFilterTimeConstantS, in.dtS) * (offset - out.state.offsetMm);
+    ModelEstimate &model = out.state.model;
+    const bool adapt = m_config.adaptation.enabled;
+    // The adaptation compares a reading with the pressures measured when it was captured;
+    // the offset filter, with the set points, as it was tuned (its lag absorbs the pumps').
+    const Eigen::Vector3d capture = adapt && in.capturePressuresKPa.allFinite() ? in.capturePressuresKPa : in.pressuresKPa;
+    // The offset filter: what the model at the set points does not explain is low-passed.
+    // With the adaptation on, the model learns the plant from the measured pressures, and
+    // the filter follows the rest; off, the filter carries the whole model error.
+    // The stacks through their play: each stays put until its curve has moved half the play
+    // past it.
+    const Eigen::Vector3d curve = m_model.lengthsMm(model, in.pressuresKPa);
+    Eigen::Vector3d play;
+    for (int i = 0; i < 3; ++i) {
+        play(i) = m_balloon.playMm(i, in.pressuresKPa(i));
+        const double was = out.state.stackMm(i);
+        out.state.stackMm(i) = std::isfinite(was) ? std::clamp(was, curve(i) - 0.5 * play(i), curve(i) + 0.5 * play(i))
+                                                  : curve(i);
     }
-    out.estimatedTipMm = modelTipMm + out.state.offsetMm;
+    const Eigen::Vector3d stack = out.state.stackMm;
+    auto stackTip = [&](Eigen::Vector3d &tip, Eigen::Matrix3d &jacobian) { m_model.tipAtLengths(model, stack, tip, jacobian); };
+    auto follow = [&](Eigen::Vector3d &offset, const Eigen::Vector3d &residual, bool first) {
+        if (first || !offset.allFinite())
+            offset = residual;
+        else if (!in.holdOffset)
+            offset += offsetFilterWeight(m_config.tipFilterTimeConstantS, in.dtS) * (residual - offset);
+    };
+    if (adapt) {
+        const bool first = !model.primed;
+        out.adaptation = m_model.update(model, in.measuredTipMm, capture, in.readingNoiseMm, in.dtS, !in.holdOffset);
+        Eigen::Vector3d tip;
+        Eigen::Matrix3d unused;
+        stackTip(tip, unused);
+        follow(out.state.followMm, in.measuredTipMm - tip, first);
+    } else {
+        const bool first = !model.primed;
+        Eigen::Vector3d offset = model.offsetMm();
+        Eigen::Vector3d tip;
+        Eigen::Matrix3d unused;
+        stackTip(tip, unused);
+        follow(offset, in.measuredTipMm - tip + model.offsetMm(), first);
+        model.theta.tail<3>() = offset;
+        model.primed = true;
+        out.adaptation = in.holdOffset ? UpdateOutcome::Frozen : UpdateOutcome::Used;
+    }
 
+    Eigen::Vector3d modelTipMm;
+    Eigen::Matrix3d jacobian;
+    stackTip(modelTipMm, jacobian);
+    out.estimatedTipMm = adapt ? Eigen::Vector3d(modelTipMm + out.state.followMm) : modelTipMm;
+    out.pressureSetpointsKPa = in.pressuresKPa;
+
+    // The goal test. A goal reached costs the step its motion: stepping on toward the next
+    // goal at once was measured (issue 35) to trace 20–40 % faster and to cost accuracy
+    // (median 0.12–0.52 → 0.13–0.59 mm over bench_tracking's random benches), since the
+    // estimate's lag is then not waited out at any goal.
+    const Eigen::Vector3d &goal = in.goalsMm[out.state.goalIndex];
     const Eigen::Vector3d error = goal - out.estimatedTipMm;
     out.errorMm = (goal - in.measuredTipMm).norm();
     out.filteredErrorMm = error.norm();
-    out.pressureSetpointsKPa = in.pressuresKPa;
-
     // The first goal is settled on for a time; the others count at the first step within ε.
     const double settleS = out.state.goalIndex == 0 ? m_config.firstGoalSettleS : 0.0;
     // Time within ε counts up and time outside counts down (not to 0 at once): the noise of
@@ -137,14 +186,28 @@ Result<PlannerStep> PathPlanner::step(const PlannerInput &in) const
         return out;
     }
 
-    const Eigen::Vector3d qMin = m_balloon.minLengthsMm();
-    const Eigen::Vector3d qMax = m_balloon.maxLengthsMm();
+    const Eigen::Vector3d &q = stack;
     DlsConfig dlsConfig = m_config.dls;
     dlsConfig.maxStepMm = m_config.maxChamberSpeedMmPerS * in.dtS;
     const double gain = stepFraction(m_config.gainTimeConstantS, in.dtS);
-    const DlsStep dls = dampedLeastSquaresStep(jacobian, gain * error, q, qMin, qMax, dlsConfig);
+    const DlsStep dls = dampedLeastSquaresStep(jacobian, gain * error, q, m_model.minLengthsMm(model),
+                                               m_model.maxLengthsMm(model), dlsConfig);
     out.chamberAtLimit = dls.atLimit;
-    out.pressureSetpointsKPa = m_balloon.pressuresKPaClamped(q + dls.deltaMm);
+    // The curve to command: the stack moves with it once the play is taken up, so that a
+    // chamber driven the way it was last driven leads its stack by half the play, and one
+    // reversed jumps the play first. A reversal smaller than kReversalMm is not made (the
+    // estimate's noise would chatter the play back and forth).
+    Eigen::Vector3d wanted = curve;
+    for (int i = 0; i < 3; ++i) {
+        const double dq = dls.deltaMm(i);
+        const int way = dq > 0.0 ? 1 : dq < 0.0 ? -1 : 0;
+        int &driven = out.state.driven[std::size_t(i)];
+        if (way == 0 || (driven != 0 && way != driven && std::abs(dq) < kReversalMm))
+            continue;
+        driven = way;
+        wanted(i) = q(i) + dq + 0.5 * play(i) * way;
+    }
+    out.pressureSetpointsKPa = m_model.pressuresKPa(model, wanted);
     return out;
 }
 

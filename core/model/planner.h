@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 
+#include "core/model/adaptation.h"
 #include "core/model/balloon.h"
 #include "core/model/dls.h"
 #include "core/model/kinematics.h"
@@ -65,13 +66,26 @@ struct PlannerConfig {
     /// Damping of the least-squares step; its maxStepMm is set on each step from
     /// maxChamberSpeedMmPerS.
     DlsConfig dls;
+    /// The model's online adaptation (adaptation.h). Off: the nominal model with the
+    /// offset low-passed at tipFilterTimeConstantS.
+    AdaptationConfig adaptation;
 };
 
 /// What the planner carries from one step to the next. Value type: the caller keeps it.
 struct PlannerState {
     std::size_t goalIndex = 0;
-    Eigen::Vector3d offsetMm = Eigen::Vector3d::Zero(); ///< filtered reading − model tip
-    bool filterPrimed = false;
+    /// The model's estimated error: per-chamber gains and shifts, and the tip offset
+    /// (reading − model tip), primed by the first reading.
+    ModelEstimate model;
+    /// With the adaptation on: the readings' residual from the adapted model's tip at the
+    /// set points, low-passed as the offset filter does (tipFilterTimeConstantS). It holds
+    /// what the model cannot: the tip's lag behind its set points (pumps, stacks, tracker
+    /// latency) while it moves, and what of the model error is still being learnt.
+    Eigen::Vector3d followMm = Eigen::Vector3d::Zero();
+    /// The stacks' lengths through their play (BalloonParams::playMm), and the way each was
+    /// last driven (+1 out, −1 in, 0 not yet): a reversal first takes up the play.
+    Eigen::Vector3d stackMm = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+    std::array<int, 3> driven{};
     bool within = false;  ///< the last step was within ε of the current goal
     double withinS = 0.0; ///< time within ε less time outside since (not below 0)
 };
@@ -91,6 +105,11 @@ struct PlannerInput {
     /// filter's weight, the gain and the settling are reckoned from it. Not given (NaN) is
     /// an error, not a guess.
     double dtS = std::numeric_limits<double>::quiet_NaN();
+    /// The chambers' measured pressures when the reading was captured (the tracker's
+    /// latency before now), which the reading is compared with; NaN: the set points.
+    Eigen::Vector3d capturePressuresKPa = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+    /// The tracker's noise for this reading (its RMS), mm; NaN: the adaptation's default.
+    double readingNoiseMm = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Outputs of one step.
@@ -100,6 +119,9 @@ struct PlannerStep {
     Eigen::Vector3d estimatedTipMm;       ///< r̂ = model tip + filtered offset
     bool goalReached = false;             ///< this step advanced past a goal
     bool finished = false;                ///< every goal has been reached
+    /// The reading's outcome in the model's adaptation; Lost: the innovation has stayed too
+    /// large, the model no longer follows the robot (the caller stops: HOLD).
+    UpdateOutcome adaptation = UpdateOutcome::Frozen;
     double errorMm = 0.0;                 ///< |g_n − r| of the raw reading
     double filteredErrorMm = 0.0;         ///< |g_n − r̂| of the filtered estimate
     std::array<bool, 3> chamberAtLimit{};
@@ -116,6 +138,9 @@ public:
                                       const PlannerConfig &config);
 
     const PlannerConfig &config() const { return m_config; }
+    const AdaptedModel &model() const { return m_model; }
+    /// The state a run starts from: the goal test fresh, the model's estimate at its prior.
+    PlannerState initialState() const;
 
     /// The message of an error names the bad input (goal index, chamber, dtS, value).
     Result<PlannerStep> step(const PlannerInput &input) const;
@@ -127,6 +152,7 @@ private:
     BalloonModel m_balloon;
     Kinematics m_kinematics;
     PlannerConfig m_config;
+    AdaptedModel m_model;
 };
 
 } // namespace coil

@@ -3,6 +3,10 @@
 
 #include "core/model/dls.h"
 
+#include <algorithm>
+#include <array>
+#include <optional>
+
 namespace coil {
 
 IkSolution solveToolTip(const Kinematics &kinematics, const BalloonModel &balloon,
@@ -46,6 +50,44 @@ std::vector<std::size_t> unreachablePoints(const Kinematics &kinematics, const B
         else
             start = s.lengthsMm;
     }
+    return out;
+}
+
+std::vector<BandStretch> stictionBandStretches(const Kinematics &kinematics, const BalloonModel &balloon,
+                                               std::span<const Eigen::Vector3d> pointsMm)
+{
+    std::vector<BandStretch> out;
+    std::array<std::optional<BandStretch>, 3> open;
+    Eigen::Vector3d start = 0.5 * (balloon.minLengthsMm() + balloon.maxLengthsMm());
+    auto close = [&](int i) {
+        if (open[std::size_t(i)])
+            out.push_back(*open[std::size_t(i)]);
+        open[std::size_t(i)].reset();
+    };
+    for (std::size_t k = 0; k < pointsMm.size(); ++k) {
+        const IkSolution s = solveToolTip(kinematics, balloon, pointsMm[k], start);
+        start = s.lengthsMm;
+        const bool reached = s.residualMm <= 0.05;
+        const Eigen::Vector3d p = balloon.pressuresKPaClamped(s.lengthsMm);
+        for (int i = 0; i < 3; ++i) {
+            const double given = balloon.params().stictionBelowKPa[std::size_t(i)];
+            const double band = given > 0.0 ? given : kDefaultStictionBelowKPa;
+            if (!reached || !(p(i) < band)) {
+                close(i);
+                continue;
+            }
+            auto &o = open[std::size_t(i)];
+            if (!o)
+                o = BandStretch{k, k, i, p(i), band};
+            o->last = k;
+            o->lowestKPa = std::min(o->lowestKPa, p(i));
+        }
+    }
+    for (int i = 0; i < 3; ++i)
+        close(i);
+    std::sort(out.begin(), out.end(), [](const BandStretch &a, const BandStretch &b) {
+        return a.first != b.first ? a.first < b.first : a.chamber < b.chamber;
+    });
     return out;
 }
 

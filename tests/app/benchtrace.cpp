@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <numbers>
 #include <sstream>
 
@@ -55,7 +56,10 @@ devices::BenchProfile BenchDraw::applyTo(devices::BenchProfile p) const
     plant.hysteresisMm = bandPlayMm;
     plant.hysteresisAboveMm = playMm;
     plant.lengthTimeConstantS = lagS;
+    p.planner.adaptation.enabled = adaptation;
     p.balloon.stictionBelowKPa = modelStictionBelowKPa;
+    p.balloon.playMm = modelPlayMm;
+    p.balloon.stictionPlayMm = modelStictionPlayMm;
     p.balloon.stictionExponent = modelStictionExponent;
     p.sim.tracker.rateHz = rateHz;
     p.sim.tracker.latencyMs = latencyMs;
@@ -106,6 +110,8 @@ BenchDraw randomBench(std::mt19937_64 &rng)
     for (int i = 0; i < 3; ++i) {
         b.modelStictionBelowKPa[i] = b.stictionBelowKPa * in(0.85, 1.15);
         b.modelStictionExponent[i] = std::max(1.0, b.stictionExponent + in(-0.4, 0.4));
+        b.modelPlayMm[i] = b.playMm * in(0.7, 1.3);
+        b.modelStictionPlayMm[i] = b.bandPlayMm * in(0.7, 1.3);
     }
     return b;
 }

@@ -27,6 +27,8 @@
 #include <QTemporaryDir>
 #include <QtTest>
 
+#include <cstring>
+
 #include <csignal>
 #include <map>
 
@@ -514,6 +516,49 @@ private slots:
         QVERIFY(o.value(QStringLiteral("virtualDurationS")).toDouble() > 5.0);
         QVERIFY(o.contains(QStringLiteral("wallDurationS")));
         QCOMPARE(o.value(QStringLiteral("errorMmPerGoal")).toArray().size(), 500);
+        QVERIFY(!o.contains(QStringLiteral("adaptedModel"))); // the adaptation is off by default
+    }
+
+    void traceReportsTheAdaptedModelBesideTheProfiles()
+    {
+        // GIVEN a profile with the model's adaptation on (issue 35)
+        QTemporaryDir dir;
+        QFile shipped(QStringLiteral(COILPILOT_SOURCE_DIR "/resources/profiles/sim.json"));
+        QVERIFY(shipped.open(QIODevice::ReadOnly));
+        QByteArray json = shipped.readAll();
+        const qsizetype planner = json.indexOf("\"planner\": {");
+        QVERIFY(planner >= 0);
+        json.insert(planner + qsizetype(std::strlen("\"planner\": {")), " \"adaptation\": {\"enabled\": true},");
+        const QString profile = dir.filePath(QStringLiteral("adaptive.json"));
+        QFile out(profile);
+        QVERIFY(out.open(QIODevice::WriteOnly) && out.write(json) == json.size());
+        out.close();
+        const QString report = dir.filePath(QStringLiteral("trace.json"));
+        // WHEN the sample annulus is traced
+        const Run r = run({QStringLiteral("trace"), sample(), QStringLiteral("--profile"), profile,
+                           QStringLiteral("--report"), report});
+        QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+        QFile file(report);
+        QVERIFY(file.open(QIODevice::ReadOnly));
+        const QJsonObject o = QJsonDocument::fromJson(file.readAll()).object();
+        // THEN the report has the model as the trace left it, beside the profile's, within
+        // the adaptation's bounds
+        const QJsonObject m = o.value(QStringLiteral("adaptedModel")).toObject();
+        QVERIFY2(!m.isEmpty(), QJsonDocument(o).toJson().constData());
+        const QJsonArray c = m.value(QStringLiteral("openEndCorrection")).toArray();
+        const QJsonArray c0 = m.value(QStringLiteral("profileOpenEndCorrection")).toArray();
+        const QJsonArray l0 = m.value(QStringLiteral("deflatedLengthMm")).toArray();
+        QCOMPARE(c.size(), 3);
+        QCOMPARE(c0.size(), 3);
+        QCOMPARE(l0.size(), 3);
+        for (int i = 0; i < 3; ++i) {
+            QCOMPARE(c0.at(i).toDouble(), 0.41);
+            QVERIFY2(c.at(i).toDouble() >= 0.6 * 0.41 && c.at(i).toDouble() <= 1.6 * 0.41, qPrintable(QString::number(c.at(i).toDouble())));
+            QVERIFY(std::abs(l0.at(i).toDouble() - 10.0) <= 3.0 + 1e-9);
+        }
+        QCOMPARE(m.value(QStringLiteral("offsetMm")).toArray().size(), 3);
+        QVERIFY(m.value(QStringLiteral("readings")).toDouble() > 100.0);
+        QCOMPARE(o.value(QStringLiteral("goalsReached")).toInt(), 500);
     }
 
     void numbersSurviveAGermanOrTurkishLocale()

@@ -837,3 +837,55 @@ TEST_F(Engine, GoingToATargetDoesNotOvershootTowardThePlate)
     EXPECT_EQ(loop->mode(), LoopMode::Manual);
     EXPECT_LT(overshootMm, m_profile.limits.minTissueClearanceMm);
 }
+
+TEST_F(Engine, AModelThatLosesTheRobotHoldsWithAMessage)
+{
+    // GIVEN the adaptation on, and a tip sensor that reads 30 mm from where the robot is (a
+    // sensor come loose in its sheath, a wrong mounting): no gain or shift explains it
+    m_profile.planner.adaptation.enabled = true;
+    Eigen::Isometry3d shifted = m_profile.trackerToBase;
+    shifted.pretranslate(Eigen::Vector3d(30.0, 0.0, 0.0));
+    m_profile.sim.trackerToBase = shifted;
+    build();
+    auto fitted = fitLandmarkFile(QStringLiteral(COILPILOT_SOURCE_DIR "/resources/landmarks/sample-annulus.csv"), 500);
+    ASSERT_TRUE(fitted.ok());
+    ASSERT_TRUE(loop->setPath(fitted.value().pathMm).ok());
+    runFor(2s);
+    ASSERT_TRUE(loop->startTrace().ok());
+    // WHEN it traces
+    for (int i = 0; i < 200 && loop->mode() == LoopMode::Auto; ++i)
+        runFor(50ms);
+    // THEN it holds, saying why, and commands nothing more
+    EXPECT_EQ(loop->mode(), LoopMode::Hold);
+    const LoopMessage *lost = lastMessage("model-lost");
+    ASSERT_NE(lost, nullptr);
+    EXPECT_NE(lost->text.find("no longer follows its model"), std::string::npos) << lost->text;
+    const Eigen::Vector3d held = last.setpointKPa;
+    runFor(1s);
+    EXPECT_EQ(last.setpointKPa, held);
+}
+
+TEST_F(Engine, APathThatNeedsAChamberInItsStictionBandIsSaidBeforeTheTrace)
+{
+    // GIVEN the sample annulus 12 mm lower, where the short chambers are nearly deflated
+    setRaisedAnnulus(-12.0);
+    runFor(2s);
+    // WHEN the trace starts
+    ASSERT_TRUE(loop->startTrace().ok());
+    // THEN the operator is told where, which chamber, and what to expect, before any motion
+    const LoopMessage *band = lastMessage("path-in-band");
+    ASSERT_NE(band, nullptr);
+    EXPECT_EQ(band->severity, Severity::Warning);
+    EXPECT_NE(band->text.find("goals "), std::string::npos) << band->text;
+    EXPECT_NE(band->text.find("need chamber "), std::string::npos) << band->text;
+    EXPECT_NE(band->text.find("expect errors of 1 to 2 mm"), std::string::npos) << band->text;
+    EXPECT_NE(band->text.find("calibrate actuator"), std::string::npos) << band->text; // sim.json's model has no band
+    // AND the sample annulus where it is needs none
+    loop->shutdown();
+    messages.clear();
+    build();
+    setRaisedAnnulus(0.0);
+    runFor(2s);
+    ASSERT_TRUE(loop->startTrace().ok());
+    EXPECT_EQ(lastMessage("path-in-band"), nullptr);
+}

@@ -86,28 +86,34 @@ void BM_DlsStep(benchmark::State &state)
 }
 BENCHMARK(BM_DlsStep);
 
+/// One step of Algorithm 1; range(0) 1: with the model's adaptation (a 9-parameter
+/// Kalman update per reading), 0: the offset filter.
 void BM_PlannerStep(benchmark::State &state)
 {
     const auto balloon = BalloonModel::create(BalloonParams{}).value();
     const auto kinematics = Kinematics::create(RobotGeometry{}).value();
-    const auto planner = PathPlanner::create(balloon, kinematics, PlannerConfig{}).value();
+    PlannerConfig config;
+    config.adaptation.enabled = state.range(0) != 0;
+    const auto planner = PathPlanner::create(balloon, kinematics, config).value();
     const auto path = ClosedSpline::fit(sampleAnnulus()).value().resample(500).value();
     std::mt19937_64 rng(3);
     std::normal_distribution<double> noise(0.0, 0.3);
     std::vector<Eigen::Vector3d> readings(1024);
     for (int i = 0; i < 1024; ++i)
         readings[i] = path[i % 500] + Eigen::Vector3d(2.0 + noise(rng), noise(rng), noise(rng));
-    PlannerState plannerState;
+    PlannerState plannerState = planner.initialState();
     const Eigen::Vector3d pressures(35.0, 30.0, 28.0);
     std::size_t i = 0;
     for (auto _ : state) {
         plannerState.goalIndex = i % 500;
         auto step = planner.step({path, readings[i & 1023], pressures, plannerState, false, 0.025});
         benchmark::DoNotOptimize(step);
+        if (step)
+            plannerState.model = step.value().state.model; // the estimate carries on, as in the loop
         ++i;
     }
 }
-BENCHMARK(BM_PlannerStep);
+BENCHMARK(BM_PlannerStep)->Arg(0)->Arg(1);
 
 void BM_FitAndResample(benchmark::State &state)
 {

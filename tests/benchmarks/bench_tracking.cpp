@@ -2,7 +2,8 @@
 // Issue 35's matrix: the loop's tracking on benches whose plant is off the profile's model,
 // cell by cell (README, Performance). Built by the dev and release presets, not run by ctest:
 //   build/release/tests/benchmarks/bench_tracking [annuli per cell, default 6]
-// Each cell traces its own seeded annuli (drawn where the cell's plant and the model both
+// Each cell traces its own seeded annuli, with the offset filter and with the adaptation
+// (planner.adaptation), the same annuli and benches for both (drawn where the cell's plant and the model both
 // reach) with the plate out of the way; errors are the simulator's ground truth at each goal
 // reached. The "random" rows draw the whole bench (tests/app/benchtrace.h, randomBench).
 #include "../app/benchtrace.h"
@@ -65,15 +66,17 @@ int main(int argc, char **argv)
          })},
         {"random benches (issue 35's ranges)", [](const BenchDraw &, std::mt19937_64 &rng) { return randomBench(rng); }},
     };
-    std::printf("| bench | annuli | median | p95 | max | skipped | unfinished | time to last goal |\n");
+    std::printf("| bench | loop | median | p95 | max | skipped | unfinished | time to last goal |\n");
     std::printf("|---|---|---|---|---|---|---|---|\n");
-    for (const Cell &cell : cells) {
+    for (const Cell &cell : cells)
+    for (const bool adapt : {false, true}) {
         std::mt19937_64 rng(3500);
         std::vector<double> medians, p95s, maxes, times;
         std::size_t skipped = 0;
         int unfinished = 0;
         for (int i = 0; i < annuli; ++i) {
-            const BenchDraw bench = cell.bench(nominal, rng);
+            BenchDraw bench = cell.bench(nominal, rng);
+            bench.adaptation = adapt;
             devices::BenchProfile profile = bench.applyTo(base);
             plateOutOfTheWay(profile);
             const Annulus annulus = randomAnnulus(rng, profile, bench, 90.0);
@@ -90,7 +93,7 @@ int main(int argc, char **argv)
             maxes.push_back(r.maxMm);
             times.push_back(r.virtualS);
         }
-        std::printf("| %s | %d | %.2f–%.2f | %.2f–%.2f | %.2f–%.2f | %zu | %d | %.0f–%.0f s |\n", cell.name, annuli,
+        std::printf("| %s | %s | %.2f–%.2f | %.2f–%.2f | %.2f–%.2f | %zu | %d | %.0f–%.0f s |\n", cell.name, adapt ? "adaptive" : "offset filter",
                     at(medians, 0.0), at(medians, 1.0), at(p95s, 0.0), at(p95s, 1.0), at(maxes, 0.0), at(maxes, 1.0),
                     skipped, unfinished, at(times, 0.0), at(times, 1.0));
         std::fflush(stdout);

@@ -9,6 +9,7 @@ add_executable(tst_core
     tst_kinematics.cpp
     tst_landmarkcsv.cpp
     tst_planner.cpp
+    tst_adaptation.cpp
     tst_procedure.cpp
     tst_registration.cpp
     tst_tissue.cpp

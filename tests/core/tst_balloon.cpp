@@ -171,3 +171,67 @@ TEST(Balloon, RefusesABandPastTheCeilingOrAnExponentBelowOne)
     ASSERT_FALSE(model.ok());
     EXPECT_NE(model.error().find("stictionExponent of chamber 2"), std::string::npos) << model.error();
 }
+
+TEST(Balloon, PlayIsItsOwnAboveTheBandAndGrowsToTheBandsAtZero)
+{
+    BalloonParams params;
+    params.stictionBelowKPa = {8.0, 8.0, 0.0};
+    params.playMm = {0.1, 0.2, 0.3};
+    params.stictionPlayMm = {2.0, 1.0, 5.0};
+    const BalloonModel model = BalloonModel::create(params).value();
+    EXPECT_DOUBLE_EQ(model.playMm(0, 30.0), 0.1);
+    EXPECT_DOUBLE_EQ(model.playMm(0, 8.0), 0.1);
+    EXPECT_DOUBLE_EQ(model.playMm(0, 4.0), 0.1 + 0.5 * (2.0 - 0.1));
+    EXPECT_DOUBLE_EQ(model.playMm(0, 0.0), 2.0);
+    EXPECT_DOUBLE_EQ(model.playMm(1, 0.0), 1.0);
+    EXPECT_DOUBLE_EQ(model.playMm(2, 0.0), 0.3); // no band: the play above it everywhere
+    params.playMm = {0.1, -0.1, 0.1};
+    const auto bad = BalloonModel::create(params);
+    ASSERT_FALSE(bad.ok());
+    EXPECT_NE(bad.error().find("playMm and stictionPlayMm of chamber 2"), std::string::npos) << bad.error();
+}
+
+#include "core/model/workspace.h"
+
+TEST(StictionBandStretches, NameTheGoalsThatNeedAChamberInItsBand)
+{
+    // GIVEN a path along which chamber 2 goes from 20 kPa down to 1 kPa and back
+    const BalloonModel plain = defaultModel();
+    const Kinematics kinematics = Kinematics::create(RobotGeometry{}).value();
+    std::vector<Eigen::Vector3d> path;
+    std::vector<double> chamber2;
+    for (int k = 0; k <= 80; ++k) {
+        const double p = 1.0 + 19.0 * std::abs(k - 40) / 40.0;
+        chamber2.push_back(p);
+        path.push_back(kinematics.toolTip(plain.lengthsMmClamped(Eigen::Vector3d(30.0, p, 25.0))).positionMm);
+    }
+    auto expected = [&](double band) {
+        std::size_t first = path.size(), last = 0;
+        for (std::size_t k = 0; k < path.size(); ++k)
+            if (chamber2[k] < band) {
+                first = std::min(first, k);
+                last = k;
+            }
+        return std::pair{first, last};
+    };
+    // WHEN the model has no band: THEN the 5 kPa of DESIGN.md is the band
+    auto stretches = stictionBandStretches(kinematics, plain, path);
+    ASSERT_EQ(stretches.size(), 1u);
+    EXPECT_EQ(stretches[0].chamber, 1);
+    EXPECT_EQ(std::pair(stretches[0].first, stretches[0].last), expected(kDefaultStictionBelowKPa));
+    EXPECT_NEAR(stretches[0].lowestKPa, 1.0, 0.05);
+    // WHEN the model has its own band at 9 kPa: THEN that is the band
+    BalloonParams params;
+    params.stictionBelowKPa = {9.0, 9.0, 9.0};
+    params.stictionExponent = {2.5, 2.5, 2.5};
+    const BalloonModel band = BalloonModel::create(params).value();
+    std::vector<Eigen::Vector3d> bandPath;
+    for (double p : chamber2)
+        bandPath.push_back(kinematics.toolTip(band.lengthsMmClamped(Eigen::Vector3d(30.0, p, 25.0))).positionMm);
+    stretches = stictionBandStretches(kinematics, band, bandPath);
+    ASSERT_EQ(stretches.size(), 1u);
+    EXPECT_EQ(std::pair(stretches[0].first, stretches[0].last), expected(9.0));
+    EXPECT_EQ(stretches[0].bandKPa, 9.0);
+    // AND a path clear of the band has no stretch
+    EXPECT_TRUE(stictionBandStretches(kinematics, plain, std::vector<Eigen::Vector3d>(path.begin(), path.begin() + 5)).empty());
+}

@@ -140,13 +140,13 @@ TEST(Planner, FilterAveragesTheOffsetFromTheModel)
     const Eigen::Vector3d bias(0.4, 0.0, 0.0);
     const auto first = f.planner(config).step({goals, tip + bias, pressures, {}, false, kDt});
     ASSERT_TRUE(first.ok());
-    EXPECT_LT((first.value().state.offsetMm - bias).norm(), 1e-12);
+    EXPECT_LT((first.value().state.model.offsetMm() - bias).norm(), 1e-12);
     EXPECT_LT((first.value().estimatedTipMm - (tip + bias)).norm(), 1e-12);
     // A second reading 1 mm further moves the offset by a quarter of that.
     const auto second = f.planner(config).step(
         {goals, tip + bias + Eigen::Vector3d(1.0, 0.0, 0.0), pressures, first.value().state, false, kDt});
     ASSERT_TRUE(second.ok());
-    EXPECT_NEAR(second.value().state.offsetMm.x(), 0.4 + 0.25, 1e-12);
+    EXPECT_NEAR(second.value().state.model.offsetMm().x(), 0.4 + 0.25, 1e-12);
     EXPECT_NEAR(second.value().errorMm, std::hypot(1.4, 3.0), 1e-12);
 }
 
@@ -322,7 +322,7 @@ double filterStepResponse(const Fixture &f, const PlannerConfig &config, double 
         EXPECT_TRUE(step.ok());
         state = step.value().state;
     }
-    return state.offsetMm.x();
+    return state.model.offsetMm().x();
 }
 
 /// Steps on a goal held within ε until it counts; returns the time that took.
@@ -408,7 +408,7 @@ TEST(PlannerTiming, ABriefExcursionDelaysTheSettlingByItsLengthNotFromScratch)
         const auto step = planner.step({goals, reading, pressures, state, false, 0.025});
         ASSERT_TRUE(step.ok());
         state = step.value().state;
-        state.offsetMm.setZero(); // keep the estimate on the model: only the test is looked at
+        state.model.theta.tail<3>().setZero(); // keep the estimate on the model: only the test is looked at
         if (step.value().goalReached)
             reachedAt = i;
     }
@@ -496,4 +496,33 @@ TEST(Planner, UnequalChambersAreInvertedChamberByChamber)
     }
     EXPECT_EQ(state.goalIndex, 1u);
     EXPECT_LT((f.tipAt(pressures) - goals[0]).norm(), PlannerConfig{}.goalToleranceMm);
+}
+
+TEST(Planner, AReversalTakesUpThePlayFirst)
+{
+    // GIVEN a model whose stacks have 1 mm of play
+    BalloonParams params;
+    params.playMm = {1.0, 1.0, 1.0};
+    const BalloonModel balloon = BalloonModel::create(params).value();
+    const Kinematics kinematics = Kinematics::create(RobotGeometry{}).value();
+    const PathPlanner planner = PathPlanner::create(balloon, kinematics, {}).value();
+    const Eigen::Vector3d p0(30.0, 30.0, 30.0);
+    const Eigen::Vector3d tip = kinematics.toolTip(balloon.lengthsMmClamped(p0)).positionMm;
+    // WHEN it is driven out (every chamber longer), then back in
+    const std::vector<Eigen::Vector3d> up{tip + Eigen::Vector3d(0.0, 0.0, 3.0)};
+    const auto out = planner.step({up, tip, p0, planner.initialState(), false, kDt});
+    ASSERT_TRUE(out.ok()) << out.error();
+    const Eigen::Vector3d p1 = out.value().pressureSetpointsKPa;
+    const std::vector<Eigen::Vector3d> down{tip - Eigen::Vector3d(0.0, 0.0, 3.0)};
+    const auto back = planner.step({down, tip, p1, out.value().state, false, kDt});
+    ASSERT_TRUE(back.ok()) << back.error();
+    const Eigen::Vector3d p2 = back.value().pressureSetpointsKPa;
+    // THEN out, each chamber's curve leads its stack by half the play; back, the curve
+    // drops by the whole play and the step (each step is at most 0.5 mm at 40 Hz)
+    for (int i = 0; i < 3; ++i) {
+        const double stack = out.value().state.stackMm(i);
+        EXPECT_GT(balloon.lengthMmClamped(i, p1(i)) - stack, 0.5) << "chamber " << i + 1;
+        EXPECT_GT(balloon.lengthMmClamped(i, p1(i)) - balloon.lengthMmClamped(i, p2(i)), 1.0) << "chamber " << i + 1;
+        EXPECT_LT(balloon.lengthMmClamped(i, p1(i)) - balloon.lengthMmClamped(i, p2(i)), 1.5 + 1e-9) << "chamber " << i + 1;
+    }
 }

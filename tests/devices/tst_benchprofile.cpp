@@ -24,14 +24,20 @@ QByteArray defaultProfileJson()
 }
 
 /// The default profile with one field replaced: "limits.maxPressureKPa" → value.
-/// The default profile with one more field in its balloon section.
-QByteArray withBalloonField(const QByteArray &field)
+/// The default profile with one more field in one of its sections.
+QByteArray withNewField(const char *section, const QByteArray &field)
 {
     QByteArray json = defaultProfileJson();
-    const qsizetype at = json.indexOf("\"balloon\": {");
-    EXPECT_GE(at, 0);
-    json.insert(at + qsizetype(std::strlen("\"balloon\": {")), " " + field + ",");
+    const QByteArray opening = QByteArray("\"") + section + "\": {";
+    const qsizetype at = json.indexOf(opening);
+    EXPECT_GE(at, 0) << section;
+    json.insert(at + opening.size(), " " + field + ",");
     return json;
+}
+
+QByteArray withBalloonField(const QByteArray &field)
+{
+    return withNewField("balloon", field);
 }
 
 QByteArray withField(const char *section, const char *key, const QByteArray &value)
@@ -524,7 +530,22 @@ TEST(BenchProfile, ChamberConstantsAreANumberOrAnArrayOfThree)
     ASSERT_TRUE(profile.ok()) << profile.error();
     EXPECT_EQ(profile.value().balloon.stictionBelowKPa, (std::array<double, 3>{4.5, 6.0, 9.5}));
 
+    profile = parseBenchProfile(withBalloonField("\"playMm\": [0.1, 0.2, 0.15], \"stictionPlayMm\": 2"), "bench.json");
+    ASSERT_TRUE(profile.ok()) << profile.error();
+    EXPECT_EQ(profile.value().balloon.playMm, (std::array<double, 3>{0.1, 0.2, 0.15}));
+    EXPECT_EQ(profile.value().balloon.stictionPlayMm, (std::array<double, 3>{2.0, 2.0, 2.0}));
+    // The model's adaptation: off unless a profile turns it on.
+    EXPECT_FALSE(profile.value().planner.adaptation.enabled);
+    profile = parseBenchProfile(withNewField("planner", "\"adaptation\": {\"enabled\": true, \"modelNoiseMm\": 1.5}"),
+                                "bench.json");
+    ASSERT_TRUE(profile.ok()) << profile.error();
+    EXPECT_TRUE(profile.value().planner.adaptation.enabled);
+    EXPECT_EQ(profile.value().planner.adaptation.modelNoiseMm, 1.5);
+
     const std::pair<QByteArray, std::string> bad[] = {
+        {withNewField("planner", "\"adaptation\": {\"enabled\": 1}"), "planner.adaptation.enabled must be true or false, got 1"},
+        {withNewField("planner", "\"adaptation\": {\"enable\": true}"), "planner.adaptation.enable"},
+        {withBalloonField("\"stictionPlayMm\": 12"), "balloon.stictionPlayMm must be a number from 0 to 10, got 12"},
         {withBalloonField("\"stictionBelowKPa\": [5, 5, -1]"),
          "balloon.stictionBelowKPa[2] (chamber 3) must be a number from 0 to 50, got -1"},
         {withBalloonField("\"stictionExponent\": 0.5"), "balloon.stictionExponent must be a number from 1 to 6, got 0.5"},

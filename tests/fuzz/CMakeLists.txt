@@ -76,6 +76,7 @@ add_library(profile STATIC
     ${root}/core/json.cpp
     ${root}/core/model/kinematics.cpp
     ${root}/core/model/planner.cpp
+    ${root}/core/model/adaptation.cpp
     ${root}/core/procedure/torquecalibration.cpp
     ${root}/devices/benchprofile.cpp
     ${root}/devices/settingtext.cpp
