@@ -22,11 +22,11 @@ constexpr double kMaxLengthStepMm = 0.05;
 } // namespace
 
 ModelEstimate::ModelEstimate()
-    : ModelEstimate(AdaptationConfig{}, BalloonParams{})
+    : ModelEstimate(AdaptationConfig{})
 {
 }
 
-ModelEstimate::ModelEstimate(const AdaptationConfig &config, const BalloonParams &)
+ModelEstimate::ModelEstimate(const AdaptationConfig &config)
 {
     theta.setZero();
     theta.head<3>().setOnes();

@@ -91,7 +91,7 @@ struct ModelEstimate {
     std::uint64_t outliers = 0;
 
     ModelEstimate();
-    explicit ModelEstimate(const AdaptationConfig &config, const BalloonParams &nominal);
+    explicit ModelEstimate(const AdaptationConfig &config); ///< at its prior: gains 1, shifts and offset 0
     double gain(int chamber) const { return theta(chamber); }
     double shiftMm(int chamber) const { return theta(3 + chamber); }
     Eigen::Vector3d offsetMm() const { return theta.tail<3>(); }

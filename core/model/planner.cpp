@@ -77,7 +77,7 @@ PathPlanner::PathPlanner(const BalloonModel &balloon, const Kinematics &kinemati
 PlannerState PathPlanner::initialState() const
 {
     PlannerState s;
-    s.model = ModelEstimate(m_config.adaptation, m_balloon.params());
+    s.model = ModelEstimate(m_config.adaptation);
     return s;
 }
 
@@ -110,9 +110,6 @@ Result<PlannerStep> PathPlanner::step(const PlannerInput &in) const
     // The adaptation compares a reading with the pressures measured when it was captured;
     // the offset filter, with the set points, as it was tuned (its lag absorbs the pumps').
     const Eigen::Vector3d capture = adapt && in.capturePressuresKPa.allFinite() ? in.capturePressuresKPa : in.pressuresKPa;
-    // The offset filter: what the model at the set points does not explain is low-passed.
-    // With the adaptation on, the model learns the plant from the measured pressures, and
-    // the filter follows the rest; off, the filter carries the whole model error.
     // The stacks through their play: each stays put until its curve has moved half the play
     // past it.
     const Eigen::Vector3d curve = m_model.lengthsMm(model, in.pressuresKPa);
@@ -124,36 +121,34 @@ Result<PlannerStep> PathPlanner::step(const PlannerInput &in) const
                                                   : curve(i);
     }
     const Eigen::Vector3d stack = out.state.stackMm;
-    auto stackTip = [&](Eigen::Vector3d &tip, Eigen::Matrix3d &jacobian) { m_model.tipAtLengths(model, stack, tip, jacobian); };
-    auto follow = [&](Eigen::Vector3d &offset, const Eigen::Vector3d &residual, bool first) {
-        if (first || !offset.allFinite())
-            offset = residual;
-        else if (!in.holdOffset)
-            offset += offsetFilterWeight(m_config.tipFilterTimeConstantS, in.dtS) * (residual - offset);
-    };
-    if (adapt) {
-        const bool first = !model.primed;
-        out.adaptation = m_model.update(model, in.measuredTipMm, capture, in.readingNoiseMm, in.dtS, !in.holdOffset);
-        Eigen::Vector3d tip;
-        Eigen::Matrix3d unused;
-        stackTip(tip, unused);
-        follow(out.state.followMm, in.measuredTipMm - tip, first);
-    } else {
-        const bool first = !model.primed;
-        Eigen::Vector3d offset = model.offsetMm();
-        Eigen::Vector3d tip;
-        Eigen::Matrix3d unused;
-        stackTip(tip, unused);
-        follow(offset, in.measuredTipMm - tip + model.offsetMm(), first);
-        model.theta.tail<3>() = offset;
-        model.primed = true;
-        out.adaptation = in.holdOffset ? UpdateOutcome::Frozen : UpdateOutcome::Used;
-    }
 
+    // The model learns the plant from the pressures measured at the reading's capture (with
+    // the adaptation on); what the model at the set points still does not explain is
+    // low-passed, as the offset filter does: with the adaptation, into followMm (the tip's
+    // lag behind its set points, what is still being learnt); without, into the offset,
+    // which then carries the whole model error.
+    const bool first = !model.primed;
+    if (adapt)
+        out.adaptation = m_model.update(model, in.measuredTipMm, capture, in.readingNoiseMm, in.dtS, !in.holdOffset);
+    else
+        out.adaptation = in.holdOffset ? UpdateOutcome::Frozen : UpdateOutcome::Used;
     Eigen::Vector3d modelTipMm;
     Eigen::Matrix3d jacobian;
-    stackTip(modelTipMm, jacobian);
-    out.estimatedTipMm = adapt ? Eigen::Vector3d(modelTipMm + out.state.followMm) : modelTipMm;
+    m_model.tipAtLengths(model, stack, modelTipMm, jacobian);
+    const Eigen::Vector3d base = adapt ? modelTipMm : Eigen::Vector3d(modelTipMm - model.offsetMm());
+    Eigen::Vector3d filtered = adapt ? out.state.followMm : model.offsetMm();
+    const Eigen::Vector3d residual = in.measuredTipMm - base;
+    if (first || !filtered.allFinite())
+        filtered = residual;
+    else if (!in.holdOffset)
+        filtered += offsetFilterWeight(m_config.tipFilterTimeConstantS, in.dtS) * (residual - filtered);
+    out.estimatedTipMm = base + filtered;
+    if (adapt) {
+        out.state.followMm = filtered;
+    } else {
+        model.theta.tail<3>() = filtered;
+        model.primed = true;
+    }
     out.pressureSetpointsKPa = in.pressuresKPa;
 
     // The goal test. A goal reached costs the step its motion: stepping on toward the next

@@ -50,7 +50,7 @@ TEST(Adaptation, LearnsEachChambersGainAndShiftFromATrace)
     // GIVEN a plant whose chambers are off the model each by its own gain and ℓ0 shift
     const Plant plant;
     const AdaptedModel model(plant.nominal, plant.kinematics, enabled());
-    ModelEstimate e(enabled(), BalloonParams{});
+    ModelEstimate e(enabled());
     std::mt19937_64 rng(35);
     std::normal_distribution<double> noise(0.0, 0.3);
     const Eigen::Vector3d atStart = tracePressures(0.0);
@@ -80,7 +80,7 @@ TEST(Adaptation, StaysWithinPhysicalBounds)
     plant.gain = {3.0, 1.0, 1.0};
     const AdaptationConfig config = enabled();
     const AdaptedModel model(plant.nominal, plant.kinematics, config);
-    ModelEstimate e(config, BalloonParams{});
+    ModelEstimate e(config);
     for (int k = 0; k < 800; ++k) {
         const Eigen::Vector3d p = tracePressures(k * kDt);
         (void)model.update(e, plant.tipMm(p), p, 0.3, kDt, true);
@@ -98,7 +98,7 @@ TEST(Adaptation, FrozenReadingsChangeNothingButTheUncertainty)
 {
     const Plant plant;
     const AdaptedModel model(plant.nominal, plant.kinematics, enabled());
-    ModelEstimate e(enabled(), BalloonParams{});
+    ModelEstimate e(enabled());
     const Eigen::Vector3d p = tracePressures(0.0);
     (void)model.update(e, plant.tipMm(p), p, 0.3, kDt, true);
     const ModelEstimate before = e;
@@ -115,7 +115,7 @@ TEST(Adaptation, OneWildReadingMovesTheEstimateLittle)
 {
     const Plant plant;
     const AdaptedModel model(plant.nominal, plant.kinematics, enabled());
-    ModelEstimate e(enabled(), BalloonParams{});
+    ModelEstimate e(enabled());
     for (int k = 0; k < 400; ++k) {
         const Eigen::Vector3d p = tracePressures(k * kDt);
         (void)model.update(e, plant.tipMm(p), p, 0.3, kDt, true);
@@ -135,7 +135,7 @@ TEST(Adaptation, APlantThatLeavesTheModelIsLostNotFollowed)
     const Plant plant;
     const AdaptationConfig config = enabled();
     const AdaptedModel model(plant.nominal, plant.kinematics, config);
-    ModelEstimate e(config, BalloonParams{});
+    ModelEstimate e(config);
     int k = 0;
     for (; k < 400; ++k) {
         const Eigen::Vector3d p = tracePressures(k * kDt);
@@ -159,7 +159,7 @@ TEST(Adaptation, AChamberInTheStictionBandKeepsItsGain)
 {
     const Plant plant;
     const AdaptedModel model(plant.nominal, plant.kinematics, enabled());
-    ModelEstimate e(enabled(), BalloonParams{});
+    ModelEstimate e(enabled());
     // WHEN chamber 1 stays at 2 kPa (in the band) while the others move
     for (int k = 0; k < 400; ++k) {
         Eigen::Vector3d p = tracePressures(k * kDt);
