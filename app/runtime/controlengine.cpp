@@ -421,7 +421,7 @@ Status ControlEngine::preparePath(ContactPolicy policy)
 void ControlEngine::warnOfStictionBand()
 {
     // Said before the trace: where the path needs a chamber in the films' stiction band, the
-    // stacks stick and slip and the model is least sure (issue 35; README, Performance).
+    // stacks stick and slip and the model is least sure (issue 35; resources/guide/performance.md).
     const std::vector<BandStretch> stretches = stictionBandStretches(m_kinematics, m_balloon, m_path);
     if (stretches.empty())
         return;
@@ -1160,7 +1160,8 @@ std::optional<PlannerStep> ControlEngine::plannerStep(std::span<const Eigen::Vec
                                                      const PlannerState &state)
 {
     PlannerInput input{goalsMm, m_tipMm, m_sentKPa};
-    input.capturePressuresKPa = measuredPressuresAt(m_tipTime);
+    if (m_profile.planner.adaptation.enabled) // only the adaptation compares with them
+        input.capturePressuresKPa = measuredPressuresAt(m_tipTime);
     input.readingNoiseMm = m_tipRmsMm;
     input.state = state;
     input.holdOffset = m_inContact;

@@ -34,7 +34,7 @@ inline constexpr int kAdaptedParameters = 9; ///< g_1..3, δ_1..3, b_x,y,z
 /// Tuning and bounds of the adaptation. Lengths in mm, times in s.
 struct AdaptationConfig {
     /// Off by default until it meets issue 35's targets on every bench of its range
-    /// (README, Performance, "bench_tracking"); a profile turns it on with
+    /// (resources/guide/performance.md, "bench_tracking"); a profile turns it on with
     /// planner.adaptation.enabled.
     bool enabled = false;
     /// Prior 1σ of each parameter: what a bench's plant is off a nominal profile by.

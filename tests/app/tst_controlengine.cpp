@@ -51,14 +51,20 @@ protected:
         }
     }
 
-    /// Starts tracing the sample annulus once the tracker streams.
-    void startTracing()
+    /// Asks for a trace of the sample annulus once the plate has been watched.
+    void askToTraceTheSample()
     {
         auto fitted = fitLandmarkFile(QStringLiteral(COILPILOT_SOURCE_DIR "/resources/landmarks/sample-annulus.csv"), 500);
         ASSERT_TRUE(fitted.ok());
         ASSERT_TRUE(loop->setPath(fitted.value().pathMm).ok());
         runFor(2s); // the plate watched for its swept volume
         ASSERT_TRUE(loop->startTrace().ok());
+    }
+
+    /// Starts tracing the sample annulus once the tracker streams.
+    void startTracing()
+    {
+        askToTraceTheSample();
         runFor(1500ms);
         ASSERT_EQ(loop->mode(), LoopMode::Auto);
     }
@@ -847,11 +853,7 @@ TEST_F(Engine, AModelThatLosesTheRobotHoldsWithAMessage)
     shifted.pretranslate(Eigen::Vector3d(30.0, 0.0, 0.0));
     m_profile.sim.trackerToBase = shifted;
     build();
-    auto fitted = fitLandmarkFile(QStringLiteral(COILPILOT_SOURCE_DIR "/resources/landmarks/sample-annulus.csv"), 500);
-    ASSERT_TRUE(fitted.ok());
-    ASSERT_TRUE(loop->setPath(fitted.value().pathMm).ok());
-    runFor(2s);
-    ASSERT_TRUE(loop->startTrace().ok());
+    askToTraceTheSample();
     // WHEN it traces
     for (int i = 0; i < 200 && loop->mode() == LoopMode::Auto; ++i)
         runFor(50ms);

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # Benchmarks: built with COILPILOT_BUILD_BENCHMARKS (dev and release presets), never run by
-# ctest; their figures go into README's Performance section.
+# ctest; their figures go into resources/guide/performance.md.
 add_executable(bench_core bench_core.cpp)
 target_link_libraries(bench_core PRIVATE CoilPilot::core benchmark::benchmark)
 

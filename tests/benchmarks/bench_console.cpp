@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Frames per second of the whole console at 1280×800 on the simulated bench, at rest and
 // while it traces the sample annulus, with no anatomy or with a CT-sized anatomy mesh
-// around the robot (README, Performance). Run under Xvfb with Mesa's llvmpipe:
+// around the robot (resources/guide/performance.md). Run under Xvfb with Mesa's llvmpipe:
 //   xvfb-run -a -s "-screen 0 1280x1024x24" build/dev/tests/benchmarks/bench_console [--mesh none|150k|640k]
 //       [--full-detail] [SECONDS]
 // --full-detail draws every triangle (View → Anatomy in full detail) instead of the display

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The control loop (README, Performance). Built by the dev and release presets, not run by ctest:
+// The control loop (resources/guide/performance.md). Built by the dev and release presets, not run by ctest:
 //   build/release/tests/benchmarks/bench_control --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include "app/runtime/controlengine.h"
 #include "app/runtime/controlloop.h"

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Core hot paths (README, Performance). Built by the dev and release presets, not run by ctest:
+// Core hot paths (resources/guide/performance.md). Built by the dev and release presets, not run by ctest:
 //   build/release/tests/benchmarks/bench_core --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include "core/model/benchfit.h"
 #include "core/path/closedspline.h"

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Issue 35's matrix: the loop's tracking on benches whose plant is off the profile's model,
-// cell by cell (README, Performance). Built by the dev and release presets, not run by ctest:
+// cell by cell (resources/guide/performance.md). Built by the dev and release presets, not run by ctest:
 //   build/release/tests/benchmarks/bench_tracking [annuli per cell, default 6]
 // Each cell traces its own seeded annuli, with the offset filter and with the adaptation
 // (planner.adaptation), the same annuli and benches for both (drawn where the cell's plant and the model both

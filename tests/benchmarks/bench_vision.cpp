@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Implant measurement on plate photos (README, Performance). Not run by ctest:
+// Implant measurement on plate photos (resources/guide/performance.md). Not run by ctest:
 //   build/release/tests/benchmarks/bench_vision --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include "core/vision/anchormatching.h"
 #include "core/vision/platephoto.h"
