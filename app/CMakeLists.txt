@@ -22,6 +22,7 @@ add_library(coilpilot_app STATIC
     runtime/loopdata.h
     runtime/measurement.cpp runtime/measurement.h
     runtime/probe.cpp runtime/probe.h
+    runtime/realtime.cpp runtime/realtime.h
     runtime/scriptedoperator.cpp runtime/scriptedoperator.h
     runtime/sessionjson.cpp runtime/sessionjson.h
     runtime/sessionrecorder.cpp runtime/sessionrecorder.h

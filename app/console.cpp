@@ -604,7 +604,9 @@ void ConsoleController::onSnapshot(const LoopSample &sample)
     }
     const ui::RobotView robot = robotFor(sample);
     m_window.showSample(sample, robot);
-    m_window.setLoopRateHz(m_control.loop()->timing().rateHz);
+    if (const LoopTiming t = m_control.loop()->timing(); t.measured)
+        m_window.setLoopTiming({t.rateHz, t.deadlines.lateP99Us / 1000.0, t.deadlines.missedPerMinute,
+                                QString::fromStdString(describeTiming(t))});
     if (m_broadcast) {
         // The measured tip, oriented as the model has the tool: the tracker's tip sensor
         // gives the position the loop closes on.
@@ -801,6 +803,10 @@ void ConsoleController::fitActuator(const CalibrationProgress &progress)
         view.constantsAfter = c.fit.constants;
         view.mountingOffsetMm = c.mountingOffset.translationMm;
         view.mountingOffsetDeg = c.mountingOffset.rotationDeg;
+        view.mountingLooksOff = c.mountingLooksOff;
+        view.refusal = QString::fromStdString(c.undetermined);
+        if (!c.undetermined.empty())
+            report(Severity::Warning, "calibration", "the actuator fit is not offered for saving: " + c.undetermined);
         report(Severity::Info, "calibration",
                format("actuator fit: above {} kPa max error {} -> {} mm, RMS {} -> {} mm", kStictionBelowKPa,
                       worstOf(c.beforeFigures, &ChamberErrorFigures::maxAboveMm),

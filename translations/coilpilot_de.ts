@@ -146,6 +146,10 @@ RMS (%)</translation>
         <source>The tracker&apos;s mounting looks %L1 mm and %L2° off the profile&apos;s trackerToBase: calibrate the tracker too.</source>
         <translation>Die Montage des Trackers scheint %L1 mm und %L2° vom trackerToBase des Profils abzuweichen: Kalibrieren Sie auch den Tracker.</translation>
     </message>
+    <message>
+        <source>Not offered for saving: %1.</source>
+        <translation>Nicht zum Speichern angeboten: %1.</translation>
+    </message>
 </context>
 <context>
     <name>coil::ui::CalibrationWizard</name>
@@ -1013,10 +1017,6 @@ RMS (%)</translation>
         <translation>Regelung — Hz</translation>
     </message>
     <message>
-        <source>loop %L1 Hz</source>
-        <translation>Regelung %L1 Hz</translation>
-    </message>
-    <message>
         <source> · EXPERT</source>
         <translation> · EXPERTE</translation>
     </message>
@@ -1180,6 +1180,10 @@ RMS (%)</translation>
     <message>
         <source>Venting: the window closes when every chamber is at rest</source>
         <translation>Entlüften: das Fenster schließt sich, wenn alle Kammern in Ruhe sind</translation>
+    </message>
+    <message>
+        <source>loop %L1 Hz · p99 %L2 ms · %L3 missed/min</source>
+        <translation>Regelung %L1 Hz · p99 %L2 ms · %L3 verpasst/min</translation>
     </message>
 </context>
 <context>

@@ -146,6 +146,10 @@ RMS (%)</translation>
         <source>The tracker&apos;s mounting looks %L1 mm and %L2° off the profile&apos;s trackerToBase: calibrate the tracker too.</source>
         <translation>El montaje del rastreador parece desviarse %L1 mm y %L2° del trackerToBase del perfil: calibre también el rastreador.</translation>
     </message>
+    <message>
+        <source>Not offered for saving: %1.</source>
+        <translation>No se ofrece para guardar: %1.</translation>
+    </message>
 </context>
 <context>
     <name>coil::ui::CalibrationWizard</name>
@@ -1013,10 +1017,6 @@ RMS (%)</translation>
         <translation>lazo — Hz</translation>
     </message>
     <message>
-        <source>loop %L1 Hz</source>
-        <translation>lazo %L1 Hz</translation>
-    </message>
-    <message>
         <source> · EXPERT</source>
         <translation> · EXPERTO</translation>
     </message>
@@ -1181,6 +1181,10 @@ EMERGENCIA</translation>
     <message>
         <source>Venting: the window closes when every chamber is at rest</source>
         <translation>Vaciando: la ventana se cierra cuando todas las cámaras estén en reposo</translation>
+    </message>
+    <message>
+        <source>loop %L1 Hz · p99 %L2 ms · %L3 missed/min</source>
+        <translation>bucle %L1 Hz · p99 %L2 ms · %L3 perdidos/min</translation>
     </message>
 </context>
 <context>

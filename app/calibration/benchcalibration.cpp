@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "app/calibration/benchcalibration.h"
 
+#include "core/format.h"
+
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QString>
@@ -39,7 +41,41 @@ Result<ActuatorCalibration> calibrateActuator(const devices::BenchProfile &profi
     // rotation within the fit's noise (0.3°) alone moves the mounting by a millimetre.
     c.mountingOffset = poseDifference(c.fit.trackerToBase, profile.trackerToBase,
                                       meanTrackedTipMm(c.fit.trackerToBase, holds));
+    // The rotation's error moves the holds' tips by about its angle times their distance
+    // from the rotation's centre (their centroid): the translation's error is the bound.
+    c.mountingLooksOff = (c.mountingOffset.translationMm > 1.0
+                          && c.mountingOffset.translationMm > 3.0 * c.fit.translationSigmaMm)
+                         || (c.mountingOffset.rotationDeg > 1.0 && c.mountingOffset.rotationDeg > 3.0 * c.fit.rotationSigmaDeg);
+    c.undetermined = undeterminedConstants(c.fit);
     return c;
+}
+
+std::string undeterminedConstants(const BenchFit &fit)
+{
+    const ActuatorConstants &v = fit.constants;
+    const ActuatorConstants &s = fit.constantsSigma;
+    double cPercent = 0.0, l0Mm = 0.0;
+    for (int i = 0; i < 3; ++i) {
+        cPercent = std::max(cPercent, 100.0 * s.openEndCorrection[i] / v.openEndCorrection[i]);
+        l0Mm = std::max(l0Mm, s.deflatedLengthMm[i]);
+    }
+    const double dPercent = 100.0 * s.chamberOffsetMm / v.chamberOffsetMm;
+    std::vector<std::string> parts;
+    auto check = [&](double sigma, double target, const char *name, const char *unit) {
+        if (!(sigma <= kMaxSigmaOfTarget * target)) // NaN too
+            parts.push_back(format("{} to ±{} {} (1σ; it must be within {} {})", name, std::round(sigma * 1000.0) / 1000.0,
+                                   unit, target, unit));
+    };
+    check(cPercent, kTargetOpenEndCorrectionPercent, "c", "%");
+    check(l0Mm, kTargetDeflatedLengthMm, "ℓ0", "mm");
+    check(dPercent, kTargetChamberOffsetPercent, "d", "%");
+    if (parts.empty())
+        return {};
+    std::string text = "the holds determine ";
+    for (std::size_t k = 0; k < parts.size(); ++k)
+        text += (k == 0 ? "" : k + 1 == parts.size() ? " and " : ", ") + parts[k];
+    return text + ": sweep higher (the default sweep to 60 kPa determines ℓ0 to about ±0.05 mm) or hold longer; "
+                  "nothing can be saved from this run";
 }
 
 double worstOf(const ActuatorFigures &figures, double ChamberErrorFigures::*field)

@@ -19,8 +19,14 @@
 
 namespace coil::app {
 
-/// The holds of a sweep from stictionBelowKPa up are the fit's; below, the figures'.
-inline constexpr double kStictionBelowKPa = 5.0;
+
+/// What the actuator calibration promises (issue 19): c within 1 %, ℓ0 within 0.1 mm, d
+/// within 2 %. A fit is offered for saving only when its standard errors are at most
+/// kMaxSigmaOfTarget of these: the target at 1.65σ, nine fits in ten within it.
+inline constexpr double kTargetOpenEndCorrectionPercent = 1.0;
+inline constexpr double kTargetDeflatedLengthMm = 0.1;
+inline constexpr double kTargetChamberOffsetPercent = 2.0;
+inline constexpr double kMaxSigmaOfTarget = 0.6;
 
 struct ActuatorCalibration {
     BenchFit fit;                     ///< the constants and, as a nuisance, the tracker's mounting
@@ -28,6 +34,12 @@ struct ActuatorCalibration {
     ActuatorFigures beforeFigures;    ///< the profile's model and mounting
     ActuatorFigures afterFigures;     ///< the fitted ones
     PoseDifference mountingOffset;    ///< the fitted mounting against the profile's, at the holds' tips
+    /// The mounting is off by more than 1 mm or 1° and by more than three of its standard
+    /// errors: the tracker wants calibrating too (not said of a fit that cannot tell).
+    bool mountingLooksOff = false;
+    /// Which constants the holds do not determine to their targets, with their standard
+    /// errors and what to do; empty when they all are. Nothing is saved unless it is empty.
+    std::string undetermined;
     BalloonParams balloon;            ///< the profile's, with the fitted constants
     RobotGeometry geometry;
 };
@@ -35,6 +47,9 @@ struct ActuatorCalibration {
 /// Fits the actuator's constants to a sweep's holds. The error names why the fit failed.
 Result<ActuatorCalibration> calibrateActuator(const devices::BenchProfile &profile,
                                               const std::vector<BenchObservation> &holds);
+
+/// ActuatorCalibration::undetermined for a fit.
+std::string undeterminedConstants(const BenchFit &fit);
 
 /// The worst of the three chambers' figure, e.g. worstOf(f, &ChamberErrorFigures::maxAboveMm).
 double worstOf(const ActuatorFigures &figures, double ChamberErrorFigures::*field);

@@ -209,6 +209,34 @@ void CalibrationRun::nextHold(ControlEngine &engine)
     startHold(engine);
 }
 
+std::string unsteadyHold(const std::vector<Eigen::Vector3d> &tipsMm)
+{
+    const std::size_t n = tipsMm.size();
+    if (n < 4)
+        return {};
+    // The tracker's noise from successive differences, which a steady drift hardly moves
+    // (von Neumann): the RMS of a frame about the tip, over the three axes.
+    double differences = 0.0;
+    for (std::size_t k = 1; k < n; ++k)
+        differences += (tipsMm[k] - tipsMm[k - 1]).squaredNorm();
+    const double noiseMm = std::sqrt(differences / (2.0 * double(n - 1)));
+    if (noiseMm > kMaxHoldSpreadMm)
+        return format("its {} frames spread {} mm RMS (at most {} mm)", n, std::round(noiseMm * 100.0) / 100.0,
+                      kMaxHoldSpreadMm);
+    // The halves' means differ by noise of about noise·2/√n: beyond four times that, the tip moved.
+    Eigen::Vector3d first = Eigen::Vector3d::Zero(), second = Eigen::Vector3d::Zero();
+    for (std::size_t k = 0; k < n; ++k)
+        (k < n / 2 ? first : second) += tipsMm[k];
+    first /= double(n / 2);
+    second /= double(n - n / 2);
+    const double driftMm = (second - first).norm();
+    const double limitMm = std::max(kMinHoldDriftMm, 4.0 * noiseMm * 2.0 / std::sqrt(double(n)));
+    if (driftMm > limitMm)
+        return format("the tip moved {} mm while held (its noise allows {} mm)", std::round(driftMm * 100.0) / 100.0,
+                      std::round(limitMm * 100.0) / 100.0);
+    return {};
+}
+
 bool CalibrationRun::newFrame(const LoopSample &s, double nowS, bool fresh)
 {
     const double frameS = nowS - s.trackerAgeMs / 1000.0;
@@ -237,8 +265,6 @@ void CalibrationRun::tick(ControlEngine &engine, Timestamp now)
         m_lastFreshS = t;
     }
     m_benchTimeS = t - m_startS;
-    const double lastTickS = m_lastTickS;
-    m_lastTickS = t;
 
     if (s.mode == LoopMode::EStop || s.mode == LoopMode::SafeHold) {
         fail(engine, format("the run was stopped at {}: the loop is in {}",
@@ -319,14 +345,25 @@ void CalibrationRun::tick(ControlEngine &engine, Timestamp now)
         return;
     }
 
-    // The measured pressures smoothed over about 30 ms (three telemetry frames), and their
-    // extreme on the way into the hold: the pump's overshoot, which the stacks' play follows.
+    // Every telemetry frame since the last tick, however many ticks a busy machine lost: the
+    // measured pressures smoothed over about 30 ms (three frames), their extreme on the way
+    // into the hold (the pump's overshoot, which the stacks' play follows), and, while
+    // averaging, their sum over the frames taken during it.
     const Eigen::Vector3d &target = m_plan[m_hold].pressuresKPa;
-    m_smoothedKPa += (s.measuredKPa - m_smoothedKPa) * (1.0 - std::exp(-std::max(t - lastTickS, 0.0) / 0.03));
-    if (m_phase == Phase::Moving || m_phase == Phase::Settling) {
-        for (int i = 0; i < 3; ++i)
-            m_extremeKPa(i) = target(i) >= m_fromKPa(i) ? std::max(m_extremeKPa(i), m_smoothedKPa(i))
-                                                          : std::min(m_extremeKPa(i), m_smoothedKPa(i));
+    for (const auto &[time, kPa] : engine.pressureHistory()) {
+        if (time <= m_lastTelemetry)
+            continue;
+        const double dt = m_lastTelemetry.count() > 0 ? devices::seconds(time - m_lastTelemetry) : 0.0;
+        m_lastTelemetry = time;
+        m_smoothedKPa += (kPa - m_smoothedKPa) * (1.0 - std::exp(-dt / 0.03));
+        if (m_phase == Phase::Moving || m_phase == Phase::Settling) {
+            for (int i = 0; i < 3; ++i)
+                m_extremeKPa(i) = target(i) >= m_fromKPa(i) ? std::max(m_extremeKPa(i), m_smoothedKPa(i))
+                                                              : std::min(m_extremeKPa(i), m_smoothedKPa(i));
+        } else if (m_phase == Phase::Averaging && devices::seconds(time) - m_startS >= m_phaseStartS - 1e-9) {
+            m_pressureSum += kPa;
+            ++m_pressureFrames;
+        }
     }
     switch (m_phase) {
     case Phase::Moving: {
@@ -350,23 +387,43 @@ void CalibrationRun::tick(ControlEngine &engine, Timestamp now)
         if (m_benchTimeS - m_phaseStartS >= m_timing.settleS + (target.isZero() ? 0.5 : 0.0)) {
             m_phase = Phase::Averaging;
             m_phaseStartS = m_benchTimeS;
+            m_averagedAgain = false;
+            m_holdTips.clear();
             m_tipSum.setZero();
             m_pressureSum.setZero();
             m_frames = 0;
-            m_pressureTicks = 0;
+            m_pressureFrames = 0;
         }
         return;
     case Phase::Averaging: {
-        m_pressureSum += s.measuredKPa;
-        ++m_pressureTicks;
         if (newFrame(s, t, fresh)) {
             m_tipSum += m_baseToTracker * s.tipMm;
+            m_holdTips.push_back(m_baseToTracker * s.tipMm);
             ++m_frames;
         }
         const double averageS = target.isZero() ? std::max(m_timing.averageS, m_timing.ventedAverageS) : m_timing.averageS;
-        if (m_benchTimeS - m_phaseStartS >= averageS && m_frames >= m_timing.minFrames) {
+        if (m_benchTimeS - m_phaseStartS >= averageS && m_frames >= m_timing.minFrames && m_pressureFrames > 0) {
+            // Judged by its frames, not the clock: a tip that still moved, or frames spread
+            // wider than a tracker's noise, is averaged again, and a hold that stays so ends the run.
+            const bool fitted = target.isZero() || target.minCoeff() >= kStictionBelowKPa;
+            if (const std::string unsteady = fitted ? unsteadyHold(m_holdTips) : std::string(); !unsteady.empty()) {
+                if (m_averagedAgain) {
+                    fail(engine, format("{} would not hold steady: {}", holdName(), unsteady));
+                    return;
+                }
+                m_averagedAgain = true;
+                m_notes.push_back(format("{}: averaged again, {}", holdName(), unsteady));
+                engine.note({{}, "calibration", Severity::Info, "unsteady", m_notes.back(), {}});
+                m_phaseStartS = m_benchTimeS;
+                m_tipSum.setZero();
+                m_pressureSum.setZero();
+                m_holdTips.clear();
+                m_frames = 0;
+                m_pressureFrames = 0;
+                return;
+            }
             const PlannedHold &h = m_plan[m_hold];
-            BenchObservation o{m_pressureSum / m_pressureTicks, m_tipSum / m_frames, m_frames, h.group, h.rising};
+            BenchObservation o{m_pressureSum / m_pressureFrames, m_tipSum / m_frames, m_frames, h.group, h.rising};
             o.deflated = h.pressuresKPa.isZero() && s.measuredKPa.maxCoeff() < kDeflatedBelowKPa
                          && o.pressuresKPa.maxCoeff() < kDeflatedBelowKPa;
             // A chamber that did not move has no way in; one that did records its extreme
@@ -379,7 +436,7 @@ void CalibrationRun::tick(ControlEngine &engine, Timestamp now)
             }
             m_observations.push_back(o);
             nextHold(engine);
-        } else if (m_benchTimeS - m_holdStartS > m_timing.maxHoldS + averageS + 2.0) {
+        } else if (m_benchTimeS - m_phaseStartS > m_timing.maxHoldS + averageS) {
             fail(engine, format("{}: only {} tracker frames in {} s", holdName(), m_frames,
                                 m_benchTimeS - m_phaseStartS));
         }

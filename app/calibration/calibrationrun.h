@@ -79,11 +79,26 @@ struct HoldTiming {
     static HoldTiming tracker() { return {2.0, 0.3, 80, 0.6, 8.0, 0.3}; }
 };
 
+/// The holds of a sweep from stictionBelowKPa up are the fit's; below, the figures'. A hold
+/// with a chamber in that band creeps by nature: it is recorded as it is, not judged steady.
+inline constexpr double kStictionBelowKPa = 5.0;
+
+/// A hold's frames spread wider than this (RMS about their mean) are not a steady tip:
+/// an EM tracker's noise is 0.2–0.6 mm.
+inline constexpr double kMaxHoldSpreadMm = 2.0;
+/// The least drift between a hold's halves that counts as the tip moving.
+inline constexpr double kMinHoldDriftMm = 0.05;
+/// Why the tips of a hold's frames (in their order) are not a steady hold: a noise (from
+/// successive frames) above kMaxHoldSpreadMm, or the second half's mean moved from the
+/// first's by more than four times what that noise allows. Empty when steady.
+std::string unsteadyHold(const std::vector<Eigen::Vector3d> &tipsMm);
+
 /// The run. Call tick() after every ControlEngine::tick(), on the same thread. It moves the
 /// robot only through requestSetpoints() (the ceiling, the rate limit and every other safety
 /// rule stay the engine's), never in Auto, and ends — nothing half-done is kept as a result —
 /// on an E-stop or SafeHold, a refused set point, a tracker outage or a hold that will not
-/// settle. Before the first hold it watches the plate long enough to know its swept volume
+/// settle. A hold is judged by its frames: captured after it settled, enough of them, and
+/// steady (unsteadyHold); an unsteady one is averaged once again, then ends the run. Before the first hold it watches the plate long enough to know its swept volume
 /// and drops the holds that would come too close (clearOfTissue, with an allowance for the
 /// model's error, against the plate placed relative to the tracked tip); while holding, a
 /// tracked tip within limits.minTissueClearanceMm of the volume ends that sweep's way up.
@@ -152,7 +167,6 @@ private:
     bool m_guardTripped = false; ///< the tracked tip came too close; cleared when it is clear again
 
     double m_startS = -1.0;
-    double m_lastTickS = 0.0;
     double m_benchTimeS = 0.0;
     double m_phaseStartS = 0.0;
     double m_holdStartS = 0.0;
@@ -165,9 +179,12 @@ private:
     Eigen::Vector3d m_watchKPaSum = Eigen::Vector3d::Zero();   ///< and the measured pressures meanwhile
     int m_watchFrames = 0;
     Eigen::Vector3d m_tipSum = Eigen::Vector3d::Zero();
-    Eigen::Vector3d m_pressureSum = Eigen::Vector3d::Zero();
+    bool m_averagedAgain = false; ///< the hold was unsteady once: a second time ends the run
+    std::vector<Eigen::Vector3d> m_holdTips; ///< the hold's tracked tips in {T}, in order
+    Eigen::Vector3d m_pressureSum = Eigen::Vector3d::Zero(); ///< over the telemetry frames of the hold
+    Timestamp m_lastTelemetry{};                             ///< the newest telemetry frame taken
     int m_frames = 0;
-    int m_pressureTicks = 0;
+    int m_pressureFrames = 0; ///< telemetry frames summed
 };
 
 /// The pressure the other chambers hold while one is swept alone, and a tracker pose's

@@ -110,6 +110,11 @@ int runCalibrateActuatorCommand(const QStringList &arguments, QTextStream &out, 
         return 1;
     }
     const ActuatorCalibration &cal = calibrated.value();
+    if (!cal.undetermined.empty()) {
+        err << "coilpilot calibrate actuator: " << QString::fromStdString(cal.undetermined) << "; no profile written"
+            << Qt::endl;
+        return 1;
+    }
     const BenchFit &fit = cal.fit;
     const ActuatorFigures &before = cal.beforeFigures;
     const ActuatorFigures &after = cal.afterFigures;
@@ -196,7 +201,7 @@ int runCalibrateActuatorCommand(const QStringList &arguments, QTextStream &out, 
                .arg(worstOf(before, &ChamberErrorFigures::maxBelowMm), 0, 'f', 2)
                .arg(worstOf(after, &ChamberErrorFigures::maxBelowMm), 0, 'f', 2)
         << Qt::endl;
-    if (mounting.translationMm > 1.0 || mounting.rotationDeg > 1.0)
+    if (cal.mountingLooksOff)
         err << QStringLiteral("coilpilot calibrate actuator: warning: the tracker's mounting looks %1 mm and %2 deg "
                               "off the profile's trackerToBase; run coilpilot calibrate tracker")
                    .arg(mounting.translationMm, 0, 'f', 1)

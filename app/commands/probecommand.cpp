@@ -62,7 +62,8 @@ int runProbeCommand(const QStringList &arguments, QTextStream &out, QTextStream 
         return badInput(err, kCommand, QString::fromStdString(created.error()));
     Bench bench = std::move(created).value();
 
-    const std::vector<DeviceProbe> probes = probeBench(bench, seconds);
+    ProbeLoop loop;
+    const std::vector<DeviceProbe> probes = probeBench(bench, seconds, profile.value().limits.heartbeatPeriodMs, &loop);
     int streaming = 0;
     QJsonArray report;
     for (const DeviceProbe &p : probes) {
@@ -87,17 +88,29 @@ int runProbeCommand(const QStringList &arguments, QTextStream &out, QTextStream 
     }
     out << QStringLiteral("probe: %1 of %2 devices streaming over %3 s").arg(streaming).arg(probes.size()).arg(seconds, 0, 'f', 1)
         << Qt::endl;
+    out << QStringLiteral("probe: ") << describe(loop) << Qt::endl;
+    const DeadlineFigures &d = loop.deadlines;
+    const QJsonObject loopJson{{QStringLiteral("rateHz"), d.rateHz},
+                               {QStringLiteral("lateP50Us"), d.lateP50Us},
+                               {QStringLiteral("lateP99Us"), d.lateP99Us},
+                               {QStringLiteral("lateMaxUs"), d.lateMaxUs},
+                               {QStringLiteral("missed"), double(d.missed)},
+                               {QStringLiteral("worstGapMs"), loop.worstGapMs},
+                               {QStringLiteral("realtime"), QString::fromStdString(loop.realtime.describe())},
+                               {QStringLiteral("tooLate"), QString::fromStdString(loop.tooLate)}};
     if (reportOutput) {
         const QJsonObject json{{QStringLiteral("profile"), profilePath},
                                {QStringLiteral("seconds"), seconds},
-                               {QStringLiteral("devices"), report}};
+                               {QStringLiteral("devices"), report},
+                               {QStringLiteral("loop"), loopJson}};
         Status s = appendReport(outputs, *reportOutput, json);
         if (s)
             s = outputs.commit();
         if (!s)
             return badInput(err, kCommand, QString::fromStdString(s.error()));
     }
-    return streaming == int(probes.size()) ? 0 : 1;
+    // A computer that cannot keep the loop's time is not a bench to run on, whatever streams.
+    return streaming == int(probes.size()) && loop.tooLate.empty() ? 0 : 1;
 }
 
 } // namespace coil::app

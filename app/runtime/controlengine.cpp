@@ -1159,11 +1159,10 @@ Eigen::Vector3d ControlEngine::approach(const Eigen::Vector3d &goalMm)
 std::optional<PlannerStep> ControlEngine::plannerStep(std::span<const Eigen::Vector3d> goalsMm,
                                                      const PlannerState &state)
 {
-    PlannerInput input{goalsMm, m_tipMm, m_sentKPa};
+    PlannerInput input{goalsMm, m_tipMm, m_sentKPa, state};
     if (m_profile.planner.adaptation.enabled) // only the adaptation compares with them
         input.capturePressuresKPa = measuredPressuresAt(m_tipTime);
     input.readingNoiseMm = m_tipRmsMm;
-    input.state = state;
     input.holdOffset = m_inContact;
     input.dtS = m_frameDtS;
     auto step = m_planner.step(input);
@@ -1281,10 +1280,45 @@ double ControlEngine::goalTimeoutS() const
     return m_profile.limits.goalTimeoutS + rampS + strokeS + 5.0 * filterS + planner.firstGoalSettleS;
 }
 
+void ControlEngine::checkLoopTiming(Timestamp now)
+{
+    if (!m_ticked)
+        return;
+    const std::int64_t gapNs = std::chrono::duration_cast<std::chrono::nanoseconds>(now - m_lastTick).count();
+    // A tick is due every period: a gap of k periods (to the nearest) missed k − 1 deadlines.
+    const std::int64_t periods = (gapNs + kTickPeriodNs / 2) / kTickPeriodNs;
+    if (periods > 1) {
+        const auto missed = std::uint64_t(periods - 1);
+        m_missedWindow.emplace_back(now, missed);
+        m_missedInLastS += missed;
+        m_missedTicksTotal += missed;
+    }
+    while (!m_missedWindow.empty() && now - m_missedWindow.front().first > std::chrono::seconds(1)) {
+        m_missedInLastS -= m_missedWindow.front().second;
+        m_missedWindow.pop_front();
+    }
+    if (m_mode != LoopMode::Auto && m_mode != LoopMode::Manual)
+        return;
+    const double gapMs = double(gapNs) * 1e-6;
+    if (gapMs <= maxTickGapMs() && m_missedInLastS <= kMaxMissedTicksPerS)
+        return;
+    const std::string what
+        = gapMs > maxTickGapMs()
+              ? format("{} ms without a tick (limit {} ms, the heartbeat's period)", std::round(gapMs * 10.0) / 10.0,
+                       maxTickGapMs())
+              : format("{} of its 1 ms ticks missed in the last second (limit {})", m_missedInLastS,
+                       kMaxMissedTicksPerS);
+    enterMode(LoopMode::Hold, Severity::Warning, "loop-late",
+              format("the control loop fell behind: {}; {} stopped. The computer is too busy: close other "
+                     "programs or allow real-time scheduling (guide: Real time), then resume",
+                     what, m_mode == LoopMode::Auto ? "automatic motion" : "jogging"));
+}
+
 void ControlEngine::tick(Timestamp now)
 {
     const auto workStart = std::chrono::steady_clock::now();
     const double dt = m_ticked ? std::clamp(seconds(now - m_lastTick), 0.0, kMaxTickS) : 0.0;
+    checkLoopTiming(now);
     m_ticked = true;
     m_lastTick = now;
     m_now = now;

@@ -50,6 +50,9 @@ enum class ContactPolicy {
 ///   Contact or Implant;
 /// - a touch of the plate in automatic motion that was to keep clear is a Hold, whatever
 ///   the tuning or the plant made the tip stray;
+/// - a loop that falls behind (no tick for a heartbeat period, or more than
+///   kMaxMissedTicksPerS of its 1 ms ticks missed within a second): automatic motion and
+///   jogging stop (Hold); the operator resumes;
 /// - kMaxSkippedInARow goals skipped one after another are a Hold: the robot is not
 ///   following the model, and a trace that goes on only times out goal after goal;
 /// - with the plate tracked, no automatic motion starts until its swept volume is known:
@@ -145,6 +148,16 @@ public:
     static constexpr double kMaxJogSpeedMmPerS = 2.0;
     /// Goals skipped one after another before automatic motion stops (a Hold).
     static constexpr std::size_t kMaxSkippedInARow = 10;
+    /// The loop's period, and how far behind it may fall before motion stops: no tick for
+    /// a whole heartbeat period (limits.heartbeatPeriodMs: the heartbeat, the set points and
+    /// every safety check came a period late), or half of its ticks missed within a second
+    /// (a loop that no longer keeps its time: the next stall is near).
+    static constexpr std::int64_t kTickPeriodNs = 1'000'000;
+    static constexpr std::uint64_t kMaxMissedTicksPerS = 500;
+    double maxTickGapMs() const { return m_profile.limits.heartbeatPeriodMs; }
+    /// Ticks missed (1 ms deadlines that passed with no tick) in the last second, and in all.
+    std::uint64_t missedTicksInLastSecond() const { return m_missedInLastS; }
+    std::uint64_t missedTicks() const { return m_missedTicksTotal; }
     /// The contact decision looks back one beat at 60 per minute.
     static constexpr double kContactWindowS = 1.0;
     /// In Manual: keys drive single chambers instead of the tip.
@@ -246,6 +259,11 @@ private:
     Timestamp m_now{};
     Timestamp m_lastTick{};
     bool m_ticked = false;
+    std::deque<std::pair<Timestamp, std::uint64_t>> m_missedWindow; ///< the last second's gaps, as missed ticks
+    std::uint64_t m_missedInLastS = 0;
+    std::uint64_t m_missedTicksTotal = 0;
+    /// Counts the deadlines missed before this tick and stops motion when the loop is too late.
+    void checkLoopTiming(Timestamp now);
     std::atomic<bool> m_estopRequested{false};
 
     std::vector<Eigen::Vector3d> m_path;      ///< as traced: the drawn path + m_pathShiftMm
@@ -359,6 +377,11 @@ private:
     /// its stiction band.
     void warnOfStictionBand();
     Eigen::Vector3d measuredPressuresAt(Timestamp t) const;
+public:
+    /// The last second of the pump controller's telemetry, every frame (time, measured
+    /// pressures), oldest first: what a reader that ticks late has missed.
+    const std::deque<std::pair<Timestamp, Eigen::Vector3d>> &pressureHistory() const { return m_pressureHistory; }
+private:
     bool m_arrivedAtTarget = false;
     bool m_expertChambers = false;
     int m_target = -1; ///< the projected target being approached in Auto, or −1

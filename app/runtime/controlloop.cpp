@@ -27,6 +27,7 @@ constexpr qint64 kSnapshotPeriodNs = 16'000'000; // ~60 Hz to the GUI
 constexpr qint64 kTickNs = 1'000'000;            // 1 kHz
 constexpr qint64 kDevicesPeriodNs = 500'000'000; // the devices panel, twice a second
 constexpr qint64 kRenotifyNs = 250'000'000;       // an unread announcement is repeated after this
+constexpr qint64 kTimingNotePeriodNs = 60'000'000'000; // the loop's timing into the session, once a minute
 constexpr qint64 kCalibrationPeriodNs = 100'000'000; // a run's bench time, ten times a second
 constexpr int kMaxTrackerPoses = 200;
 constexpr double kVentedKPa = 1.0;             // as the anchor procedure judges a vented robot
@@ -51,6 +52,15 @@ double percentile(std::vector<double> v, double q)
 }
 
 } // namespace
+
+std::string describeTiming(const LoopTiming &t)
+{
+    const DeadlineFigures &d = t.deadlines;
+    return format("loop {} Hz, ticks late by p50 {} / p99 {} / max {} ms, {} missed in the last minute "
+                  "({} in all); {}",
+                  std::round(d.rateHz), std::round(d.lateP50Us / 10.0) / 100.0, std::round(d.lateP99Us / 10.0) / 100.0,
+                  std::round(d.lateMaxUs / 10.0) / 100.0, d.missedPerMinute, d.missedTotal, t.realtime.describe());
+}
 
 void registerLoopMetaTypes()
 {
@@ -80,14 +90,14 @@ ControlLoop::~ControlLoop()
 
 LoopSample ControlLoop::latestSnapshot() const
 {
-    QMutexLocker lock(&m_mailboxMutex);
+    std::lock_guard lock(m_mailboxMutex);
     const_cast<ControlLoop *>(this)->m_snapshotNotified.store(false);
     return m_snapshot;
 }
 
 std::vector<LoopMessage> ControlLoop::takeMessages()
 {
-    QMutexLocker lock(&m_mailboxMutex);
+    std::lock_guard lock(m_mailboxMutex);
     m_messagesNotified.store(false);
     std::vector<LoopMessage> out;
     out.swap(m_messages);
@@ -96,21 +106,21 @@ std::vector<LoopMessage> ControlLoop::takeMessages()
 
 std::vector<DeviceStatus> ControlLoop::latestDevices() const
 {
-    QMutexLocker lock(&m_mailboxMutex);
+    std::lock_guard lock(m_mailboxMutex);
     const_cast<ControlLoop *>(this)->m_devicesNotified.store(false);
     return m_devices;
 }
 
 CalibrationProgress ControlLoop::latestCalibration() const
 {
-    QMutexLocker lock(&m_mailboxMutex);
+    std::lock_guard lock(m_mailboxMutex);
     const_cast<ControlLoop *>(this)->m_calibrationNotified.store(false);
     return m_calibration;
 }
 
 TorqueCapture ControlLoop::latestTorqueCapture() const
 {
-    QMutexLocker lock(&m_mailboxMutex);
+    std::lock_guard lock(m_mailboxMutex);
     const_cast<ControlLoop *>(this)->m_captureNotified.store(false);
     return m_capture;
 }
@@ -118,7 +128,7 @@ TorqueCapture ControlLoop::latestTorqueCapture() const
 void ControlLoop::post(const LoopMessage &message)
 {
     {
-        QMutexLocker lock(&m_mailboxMutex);
+        std::lock_guard lock(m_mailboxMutex);
         m_messages.push_back(message);
     }
     const qint64 now = m_clock.isValid() ? m_clock.nsecsElapsed() : 0;
@@ -139,7 +149,7 @@ void ControlLoop::emergencyStop()
 
 LoopTiming ControlLoop::timing() const
 {
-    QMutexLocker lock(&m_timingMutex);
+    std::lock_guard lock(m_timingMutex);
     return m_timing;
 }
 
@@ -171,7 +181,14 @@ void ControlLoop::start()
         if (engine.value()->trackerRateHz() > 0.0)
             m_recorder->setMeta("tracker_rate_hz", number(engine.value()->trackerRateHz()));
     }
+    // On this thread, before anything runs on it: the loop's scheduling and memory.
+    m_realtime = requestRealtime();
+    {
+        std::lock_guard lock(m_timingMutex);
+        m_timing.realtime = m_realtime;
+    }
     m_clock.start();
+    m_clockBaseNs = monotonicNs() - m_clock.nsecsElapsed();
     if (Status s = engine.value()->connect(devices::Timestamp(m_clock.nsecsElapsed())); !s) {
         emit startFailed(QString::fromStdString(s.error()));
         return;
@@ -189,16 +206,22 @@ void ControlLoop::start()
     }
     if (m_pendingStandOffMm != 0.0)
         refuse("stand-off", m_engine->setStandOffMm(m_pendingStandOffMm));
-    // A zero-interval timer runs whenever this thread's queue is empty; tick() sleeps up
-    // to the next 1 ms deadline (never longer, so queued calls wait less than a tick) and
-    // then ticks. Deadlines advance by exactly 1 ms: the rate is 1 kHz, not 1 kHz less
-    // whatever a millisecond timer loses to rounding.
+    const bool granted = m_realtime.fifo && m_realtime.memoryLocked;
+    const std::string scheduling = "control loop: " + m_realtime.describe();
+    if (m_recorder)
+        m_recorder->setMeta("realtime", m_realtime.describe());
+    m_engine->note({{}, "timing", granted ? Severity::Info : Severity::Warning, "realtime", scheduling, {}});
+    post(LoopMessage{devices::Timestamp(m_clock.nsecsElapsed()), granted ? Severity::Info : Severity::Warning,
+                     "realtime", scheduling});
+    // A zero-interval timer runs whenever this thread's queue is empty; tick() sleeps to
+    // the next 1 ms deadline by the absolute clock (never more than a tick, so queued calls
+    // wait less than one) and then ticks. Deadlines advance by exactly 1 ms: the rate is
+    // 1 kHz, not 1 kHz less whatever a relative sleep loses to rounding and work.
     m_timer = new QTimer(this);
     m_timer->setInterval(0);
     connect(m_timer, &QTimer::timeout, this, &ControlLoop::tick);
     m_timer->start();
-    m_windowStartNs = m_clock.nsecsElapsed();
-    m_nextTickNs = m_windowStartNs + kTickNs;
+    m_nextTickNs = m_clock.nsecsElapsed() + kTickNs;
     emit started();
 }
 
@@ -212,6 +235,8 @@ void ControlLoop::stop()
     m_calibrationRun.reset();
     if (!m_engine)
         return;
+    if (const LoopTiming t = timing(); t.measured)
+        noteTiming(t); // the session's last word on the loop's time
     // Vent before letting go: the heartbeat must go on meanwhile, or the controller's
     // watchdog would halt and hold the chambers half-full. The E-stop stays reachable.
     m_engine->startVent();
@@ -238,31 +263,40 @@ void ControlLoop::tick()
 {
     qint64 now = m_clock.nsecsElapsed();
     if (now < m_nextTickNs) {
-        QThread::usleep(std::uint64_t(std::min<qint64>(m_nextTickNs - now, kTickNs) / 1000));
+        sleepUntilNs(m_clockBaseNs + std::min(m_nextTickNs, now + kTickNs));
         now = m_clock.nsecsElapsed();
         if (now < m_nextTickNs)
             return;
     }
-    // After a stall (the machine was busy) start afresh rather than tick in a burst.
-    m_nextTickNs = now - m_nextTickNs > 5 * kTickNs ? now + kTickNs : m_nextTickNs + kTickNs;
+    // Deadlines that passed with no tick are missed, not made up in a burst: the next is
+    // the first one still ahead, in phase with those before.
+    const qint64 deadline = m_nextTickNs;
+    const qint64 missed = (now - deadline) / kTickNs;
+    m_nextTickNs = deadline + (missed + 1) * kTickNs;
     m_engine->tick(devices::Timestamp(now));
     tickCalibration(now);
     tickTorqueCapture(now);
     const LoopSample &sample = m_engine->sample();
     m_workMicros.push_back(sample.tickMicros);
-    if (now - m_windowStartNs >= 1'000'000'000) {
+    if (m_deadlines.record(m_clockBaseNs + deadline, m_clockBaseNs + now, std::uint64_t(missed))) {
         LoopTiming t;
-        t.rateHz = double(m_workMicros.size()) * 1e9 / double(now - m_windowStartNs);
+        t.deadlines = m_deadlines.figures();
+        t.rateHz = t.deadlines.rateHz;
         t.p50WorkMicros = percentile(m_workMicros, 0.5);
         t.p99WorkMicros = percentile(m_workMicros, 0.99);
         t.maxWorkMicros = *std::max_element(m_workMicros.begin(), m_workMicros.end());
+        t.ticks = t.deadlines.ticks;
+        t.realtime = m_realtime;
+        t.measured = true;
         {
-            QMutexLocker lock(&m_timingMutex);
-            t.ticks = m_timing.ticks + m_workMicros.size();
+            std::lock_guard lock(m_timingMutex);
             m_timing = t;
         }
         m_workMicros.clear();
-        m_windowStartNs = now;
+        if (now - m_timingNotedNs >= kTimingNotePeriodNs) {
+            m_timingNotedNs = now;
+            noteTiming(t);
+        }
     }
     if (now - m_lastDevicesNs >= kDevicesPeriodNs) {
         m_lastDevicesNs = now;
@@ -271,7 +305,7 @@ void ControlLoop::tick()
                 post(LoopMessage{devices::Timestamp(now), Severity::Error, "recording", *error});
         std::vector<DeviceStatus> devices = m_engine->deviceStatuses();
         {
-            QMutexLocker lock(&m_mailboxMutex);
+            std::lock_guard lock(m_mailboxMutex);
             m_devices = std::move(devices);
         }
         if (!m_devicesNotified.exchange(true) || now - m_devicesNotifiedNs > kRenotifyNs) {
@@ -282,13 +316,24 @@ void ControlLoop::tick()
     publishSnapshot(now, sample);
 }
 
+void ControlLoop::noteTiming(const LoopTiming &t)
+{
+    const DeadlineFigures &d = t.deadlines;
+    const std::string json = format("{{\"rateHz\": {}, \"lateP50Us\": {}, \"lateP99Us\": {}, \"lateMaxUs\": {}, "
+                                    "\"missed\": {}, \"missedPerMinute\": {}, \"missedTotal\": {}, \"ticks\": {}, "
+                                    "\"workP99Us\": {}}}",
+                                    d.rateHz, d.lateP50Us, d.lateP99Us, d.lateMaxUs, d.missed, d.missedPerMinute,
+                                    d.missedTotal, d.ticks, t.p99WorkMicros);
+    m_engine->note({{}, "timing", Severity::Info, "loop", describeTiming(t), json});
+}
+
 void ControlLoop::publishSnapshot(qint64 now, const LoopSample &sample)
 {
     if (now - m_lastSnapshotNs < kSnapshotPeriodNs)
         return;
     m_lastSnapshotNs = now;
     {
-        QMutexLocker lock(&m_mailboxMutex);
+        std::lock_guard lock(m_mailboxMutex);
         m_snapshot = sample;
     }
     // Announce again when the last announcement has gone unread for a while: a reader
@@ -626,7 +671,7 @@ void ControlLoop::publishCalibration(qint64 now)
 {
     m_calibrationPublishedNs = now;
     {
-        QMutexLocker lock(&m_mailboxMutex);
+        std::lock_guard lock(m_mailboxMutex);
         m_calibration = m_calibrationState;
     }
     // As the snapshots: announced once until read, again if unread for a while.
@@ -768,7 +813,7 @@ void ControlLoop::finishTorqueCapture(qint64 now, std::string failure)
 void ControlLoop::publishTorqueCapture(qint64 now)
 {
     {
-        QMutexLocker lock(&m_mailboxMutex);
+        std::lock_guard lock(m_mailboxMutex);
         m_capture = m_captureState;
     }
     if (!m_captureNotified.exchange(true) || now - m_captureNotifiedNs > kRenotifyNs) {

@@ -4,6 +4,7 @@
 #include "app/calibration/calibrationrun.h"
 #include "app/runtime/controlengine.h"
 #include "app/runtime/loopdata.h"
+#include "app/runtime/realtime.h"
 
 #include "devices/benchprofile.h"
 
@@ -22,14 +23,22 @@ namespace coil::app {
 
 class SessionRecorder;
 
-/// Timing of the real-time loop, for the status bar and the benchmarks.
+/// Timing of the real-time loop over the last second, for the status bar, the session and
+/// the benchmarks: how long a tick's work took, how late ticks started (jitter) and how
+/// many deadlines passed with none.
 struct LoopTiming {
-    double rateHz = 0.0;       ///< ticks per second over the last second
+    double rateHz = 0.0;       ///< ticks per second
     double p50WorkMicros = 0.0;
     double p99WorkMicros = 0.0;
     double maxWorkMicros = 0.0;
+    DeadlineFigures deadlines;
     std::size_t ticks = 0;
+    RealtimeGrant realtime;    ///< what the control thread was granted
+    bool measured = false;     ///< a whole second has been measured
 };
+
+/// One line for a person: the rate, the ticks' lateness, the misses and the scheduling.
+std::string describeTiming(const LoopTiming &t);
 
 /// A bench calibration the console asks the loop to run (File → Calibrate).
 struct CalibrationRequest {
@@ -246,13 +255,17 @@ private:
     std::atomic<bool> m_estopBeforeStart{false};
     QTimer *m_timer = nullptr;
     QElapsedTimer m_clock;
+    std::int64_t m_clockBaseNs = 0; ///< CLOCK_MONOTONIC at m_clock's zero: the deadlines' base
+    RealtimeGrant m_realtime;
+    DeadlineMonitor m_deadlines{1'000'000};
+    qint64 m_timingNotedNs = 0;     ///< the session's last timing event
+    void noteTiming(const LoopTiming &t);
     qint64 m_lastSnapshotNs = 0;
     qint64 m_nextTickNs = 0;
     qint64 m_lastDevicesNs = 0;
 
     std::vector<double> m_workMicros; ///< the last second of tick work
-    qint64 m_windowStartNs = 0;
-    mutable QMutex m_timingMutex;
+    mutable PiMutex m_timingMutex;
     LoopTiming m_timing;
 
     std::unique_ptr<CalibrationRun> m_calibrationRun; ///< the run under way, control thread only
@@ -265,7 +278,7 @@ private:
     std::vector<double> m_captureCounts;  ///< the hold's readings so far
     std::vector<double> m_captureReference;
 
-    mutable QMutex m_mailboxMutex; ///< guards the five mailboxes
+    mutable PiMutex m_mailboxMutex; ///< guards the five mailboxes
     LoopSample m_snapshot;
     std::vector<LoopMessage> m_messages;
     std::vector<DeviceStatus> m_devices;

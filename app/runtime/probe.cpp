@@ -1,17 +1,19 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "app/runtime/probe.h"
 
+#include "app/runtime/controlengine.h"
 #include "devices/deviceregistry.h"
 
 #include "core/format.h"
 
 #include <QCoreApplication>
-#include <QElapsedTimer>
-#include <QThread>
 
 #include <algorithm>
 #include <cmath>
 #include <map>
+
+#include <pthread.h>
+#include <sched.h>
 
 namespace coil::app {
 
@@ -68,7 +70,7 @@ void count(Counting &c, const Bench &bench)
 
 } // namespace
 
-std::vector<DeviceProbe> probeBench(Bench &bench, double seconds)
+std::vector<DeviceProbe> probeBench(Bench &bench, double seconds, double heartbeatPeriodMs, ProbeLoop *loop)
 {
     std::vector<Counting> counting;
     for (const auto &[role, device] : std::initializer_list<std::pair<const char *, Device *>>{
@@ -91,12 +93,22 @@ std::vector<DeviceProbe> probeBench(Bench &bench, double seconds)
         counting.push_back(std::move(c));
     }
 
-    QElapsedTimer clock;
-    clock.start();
+    // The calling thread keeps the loop's time: its scheduling is given back at the end.
+    int policy = SCHED_OTHER;
+    sched_param param{};
+    pthread_getschedparam(pthread_self(), &policy, &param);
+    if (loop)
+        loop->realtime = requestRealtime();
+    constexpr std::int64_t kPeriodNs = 1'000'000;
+    DeadlineMonitor monitor(kPeriodNs, seconds + 1.0); // one window: the whole probe
+    std::int64_t worstGapNs = 0;
+    const std::int64_t base = monotonicNs();
+    std::int64_t deadline = kPeriodNs;
+    std::int64_t previous = 0;
     std::uint32_t heartbeat = 0;
     Timestamp nextBeat{};
     const Timestamp end = std::chrono::duration_cast<Timestamp>(std::chrono::duration<double>(seconds));
-    for (Timestamp now{}; now < end; now = Timestamp(clock.nsecsElapsed())) {
+    for (Timestamp now{}; now < end;) {
         if (bench.pressure && now >= nextBeat) {
             bench.pressure->sendHeartbeat(++heartbeat);
             nextBeat = now + std::chrono::milliseconds(50);
@@ -109,9 +121,30 @@ std::vector<DeviceProbe> probeBench(Bench &bench, double seconds)
             if (c.items != before)
                 c.lastItem = now;
         }
-        QThread::usleep(1000);
+        sleepUntilNs(base + deadline);
+        const std::int64_t started = monotonicNs() - base;
+        const std::int64_t missed = (started - deadline) / kPeriodNs;
+        monitor.record(deadline, started, std::uint64_t(missed));
+        worstGapNs = std::max(worstGapNs, started - previous);
+        previous = started;
+        deadline += (missed + 1) * kPeriodNs;
+        now = Timestamp(started);
     }
-    const Timestamp finished(clock.nsecsElapsed());
+    const Timestamp finished(monotonicNs() - base);
+    if (loop) {
+        monitor.finish(finished.count());
+        loop->deadlines = monitor.figures();
+        loop->worstGapMs = double(worstGapNs) * 1e-6;
+        const double perS = double(loop->deadlines.missed) / std::max(loop->deadlines.windowS, 1e-9);
+        if (loop->worstGapMs > heartbeatPeriodMs)
+            loop->tooLate = format("{} ms between two ticks (the loop stops motion beyond the heartbeat's period, "
+                                   "{} ms)",
+                                   std::round(loop->worstGapMs * 10.0) / 10.0, heartbeatPeriodMs);
+        else if (perS > double(ControlEngine::kMaxMissedTicksPerS))
+            loop->tooLate = format("{} ticks missed a second (the loop stops motion beyond {})", std::round(perS),
+                                   ControlEngine::kMaxMissedTicksPerS);
+        pthread_setschedparam(pthread_self(), policy, &param);
+    }
     const double elapsed = double(finished.count()) * 1e-9;
     // The last part of the probe, in which a device that streams must still deliver.
     const Timestamp tail = std::min(finished, std::max<Timestamp>(std::chrono::milliseconds(500), finished / 4));
@@ -145,6 +178,18 @@ std::vector<DeviceProbe> probeBench(Bench &bench, double seconds)
         out.push_back(std::move(c.result));
     }
     return out;
+}
+
+QString describe(const ProbeLoop &loop)
+{
+    const DeadlineFigures &d = loop.deadlines;
+    std::string text = format("loop {} Hz, ticks late by p50 {} / p99 {} / max {} ms, {} missed ({} a minute); {}",
+                              std::round(d.rateHz), std::round(d.lateP50Us / 10.0) / 100.0,
+                              std::round(d.lateP99Us / 10.0) / 100.0, std::round(d.lateMaxUs / 10.0) / 100.0, d.missed,
+                              std::round(double(d.missed) * 60.0 / std::max(d.windowS, 1e-9)), loop.realtime.describe());
+    if (!loop.tooLate.empty())
+        text += "; too late for the bench: " + loop.tooLate;
+    return QString::fromStdString(text);
 }
 
 QString describe(const DeviceProbe &p)

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 
+#include "app/runtime/realtime.h"
 #include "devices/device.h"
 
 #include <QString>
@@ -36,12 +37,29 @@ struct DeviceProbe {
     }
 };
 
+/// How the probe's own 1 ms polling loop kept time (the control loop's way: an absolute
+/// clock, real-time scheduling where allowed): whether this computer can run the bench.
+struct ProbeLoop {
+    DeadlineFigures deadlines; ///< over the whole probe
+    double worstGapMs = 0.0;   ///< the longest time between two polls
+    RealtimeGrant realtime;
+    /// Why the control loop would stop motion on this computer (ControlEngine's limits);
+    /// empty when it would not.
+    std::string tooLate;
+};
+
+/// One line for a person: "loop: 1000 Hz, late p50 0.01 / p99 0.05 / max 0.3 ms, …".
+QString describe(const ProbeLoop &loop);
+
 /// Connects every device of `bench`, streams for `seconds` (the pump controller's watchdog
 /// fed, no set point sent), counts what each delivers, and disconnects them. A device whose
 /// link went down, or that delivered nothing during the last quarter (at least 0.5 s), is
 /// `stopped`: a server that dies mid-probe is not a device that streams. Runs on the
 /// calling thread, processing its events (sockets connect in the event loop).
-std::vector<DeviceProbe> probeBench(devices::Bench &bench, double seconds);
+/// `loop`, when given, gets the polling loop's timing, judged by the control loop's limits
+/// (the profile's heartbeat period); real-time scheduling is asked for (and given back) only then.
+std::vector<DeviceProbe> probeBench(devices::Bench &bench, double seconds, double heartbeatPeriodMs = 50.0,
+                                    ProbeLoop *loop = nullptr);
 
 /// One line for a person: "pressure sim pump controller: streaming, 100.0 telemetry frames/s, …".
 QString describe(const DeviceProbe &probe);

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 
+#include "app/runtime/realtime.h"
 #include "devices/session/sessionfile.h"
 
 #include "core/result.h"
@@ -12,6 +13,7 @@ class QThread;
 #include <condition_variable>
 #include <memory>
 #include <mutex>
+
 #include <optional>
 #include <string>
 #include <vector>
@@ -72,9 +74,9 @@ private:
 
     QString m_path;
     std::unique_ptr<QThread> m_thread;
-    mutable std::mutex m_mutex;
-    std::condition_variable m_wake;     ///< to the thread: stop, or flush now
-    std::condition_variable m_written;  ///< from the thread: a batch is on disk
+    mutable PiMutex m_mutex;                ///< the control thread records under it: no inversion
+    std::condition_variable_any m_wake;     ///< to the thread: stop, or flush now
+    std::condition_variable_any m_written;  ///< from the thread: a batch is on disk
     std::vector<devices::TickRecord> m_ticks;
     std::vector<devices::SessionEvent> m_events;
     std::vector<std::pair<std::string, std::string>> m_meta;

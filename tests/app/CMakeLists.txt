@@ -69,6 +69,10 @@ add_test(NAME app.hostileinput COMMAND tst_hostileinput)
 set_tests_properties(app.hostileinput PROPERTIES LABELS unit)
 
 # Tracker rates 20/40/60 Hz and bench variants, traced in virtual time (a few seconds).
+add_executable(tst_realtime tst_realtime.cpp)
+target_link_libraries(tst_realtime PRIVATE coilpilot_app GTest::gtest_main)
+gtest_discover_tests(tst_realtime DISCOVERY_MODE PRE_TEST PROPERTIES LABELS unit)
+
 add_executable(tst_trackerrates tst_trackerrates.cpp)
 target_link_libraries(tst_trackerrates PRIVATE coilpilot_benchtrace GTest::gtest_main)
 target_compile_definitions(tst_trackerrates PRIVATE COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -111,9 +111,11 @@ struct Rig {
         engine = std::move(created).value();
         EXPECT_TRUE(engine->connect(now).ok());
     }
+    /// The time to the next tick: 1 ms, or what a busy machine gives (starved()).
+    std::function<Timestamp()> period = [] { return Timestamp(1ms); };
     void tick()
     {
-        now += 1ms;
+        now += period();
         engine->tick(now);
     }
     /// Runs `run` to its end; `during` is called after every tick.
@@ -246,6 +248,102 @@ TEST(Calibration, HoldsTooCloseToTheTissueGoWithTheRestOfTheirWayUp)
     EXPECT_EQ(clearOfTissue(plan, model, SweptSurface{}, clearMm).holds.size(), plan.size());
 }
 
+namespace {
+
+/// What a busy machine gives the loop: ticks 1–3 ms apart, and 3 % of them after a stall
+/// of 5–55 ms (another program had the core).
+std::function<Timestamp()> starved(std::uint64_t seed)
+{
+    return [rng = std::mt19937_64(seed)]() mutable {
+        std::uniform_real_distribution<double> u(0.0, 1.0);
+        const double ms = u(rng) < 0.03 ? 5.0 + 50.0 * u(rng) : 1.0 + 2.0 * u(rng);
+        return Timestamp(std::chrono::nanoseconds(std::int64_t(ms * 1e6)));
+    };
+}
+
+ActuatorCalibration sweepAndFit(const devices::BenchProfile &bench, std::uint64_t seed, double maxKPa, bool starve)
+{
+    Rig rig(bench, seed);
+    if (starve)
+        rig.period = starved(seed);
+    CalibrationRun run([maxKPa](const SweptSurface &) { return actuatorSweepPlan(maxKPa, kBiasKPa); }, bench,
+                       HoldTiming::actuator());
+    rig.run(run);
+    EXPECT_TRUE(run.done()) << run.failure();
+    auto c = calibrateActuator(bench, run.observations());
+    EXPECT_TRUE(c.ok()) << (c ? "" : c.error());
+    return c ? c.value() : ActuatorCalibration{};
+}
+
+} // namespace
+
+TEST(Calibration, OnAStarvedLoopTheSweepMeetsItsFiguresAsOnAnIdleOne)
+{
+    // The bench's physics run on its own clock: a loop that ticks late sees fewer frames
+    // and ticks, never a different bench (issue 31).
+    for (std::uint64_t seed : {1u, 2u, 3u}) {
+        const devices::BenchProfile bench = miscalibratedBench();
+        const PlantTruth truth = plantOf(bench);
+        const ActuatorCalibration c = sweepAndFit(bench, seed, 60.0, true);
+        EXPECT_TRUE(c.undetermined.empty()) << c.undetermined;
+        for (int i = 0; i < 3; ++i) {
+            EXPECT_NEAR(c.fit.constants.openEndCorrection[i] / truth.c[i], 1.0, 0.01) << seed;
+            EXPECT_NEAR(c.fit.constants.deflatedLengthMm[i], truth.l0[i], 0.1) << seed;
+        }
+    }
+}
+
+TEST(Calibration, ASweepTooLowToDetermineL0IsNotOfferedAndNoFalseMountingWarning)
+{
+    // A sweep to 20 kPa pins c but not ℓ0 (±0.3–0.5 mm), nor the mounting: said, not saved.
+    for (std::uint64_t seed : {1u, 2u, 3u}) {
+        const ActuatorCalibration c = sweepAndFit(defaultProfile(), seed, 20.0, seed == 2);
+        EXPECT_NE(c.undetermined.find("ℓ0 to ±"), std::string::npos) << c.undetermined;
+        EXPECT_EQ(c.undetermined.find("c to ±"), std::string::npos) << c.undetermined;
+        EXPECT_NE(c.undetermined.find("sweep higher"), std::string::npos) << c.undetermined;
+        EXPECT_FALSE(c.mountingLooksOff) << seed << ": " << c.mountingOffset.translationMm << " mm, "
+                                         << c.mountingOffset.rotationDeg << " deg";
+    }
+    // The default sweep determines all three, and sees a mounting that is off.
+    const ActuatorCalibration full = sweepAndFit(miscalibratedBench(), 1, 60.0, false);
+    EXPECT_TRUE(full.undetermined.empty()) << full.undetermined;
+    EXPECT_TRUE(full.mountingLooksOff);
+}
+
+TEST(Calibration, AHoldIsJudgedByItsFrames)
+{
+    std::mt19937_64 rng(5);
+    std::normal_distribution<double> noise(0.0, 0.3);
+    auto frames = [&](int n, const Eigen::Vector3d &driftMm, double sigmaScale) {
+        std::vector<Eigen::Vector3d> tips;
+        for (int k = 0; k < n; ++k)
+            tips.push_back(driftMm * double(k) / double(n - 1)
+                           + sigmaScale * Eigen::Vector3d(noise(rng), noise(rng), noise(rng)));
+        return tips;
+    };
+    EXPECT_EQ(unsteadyHold(frames(21, Eigen::Vector3d::Zero(), 1.0)), "");
+    EXPECT_EQ(unsteadyHold(frames(320, Eigen::Vector3d::Zero(), 1.0)), "");
+    const std::string moving = unsteadyHold(frames(21, {0.0, 0.0, 2.0}, 1.0));
+    EXPECT_NE(moving.find("the tip moved"), std::string::npos) << moving;
+    const std::string creeping = unsteadyHold(frames(320, {0.0, 0.6, 0.0}, 1.0)); // 8 s vented, creeping
+    EXPECT_NE(creeping.find("the tip moved"), std::string::npos) << creeping;
+    const std::string noisy = unsteadyHold(frames(21, Eigen::Vector3d::Zero(), 10.0));
+    EXPECT_NE(noisy.find("spread"), std::string::npos) << noisy;
+}
+
+TEST(Calibration, ARunWhoseHoldsWillNotSteadyEndsSayingWhy)
+{
+    devices::BenchProfile bench = defaultProfile();
+    bench.sim.tracker.noiseMm = 2.5; // a tracker next to a motor
+    Rig rig(bench, 1);
+    CalibrationRun run([](const SweptSurface &) { return actuatorSweepPlan(20.0, kBiasKPa); }, bench,
+                       HoldTiming::actuator());
+    rig.run(run);
+    ASSERT_TRUE(run.failed());
+    EXPECT_NE(run.failure().find("would not hold steady: its"), std::string::npos) << run.failure();
+    EXPECT_TRUE(run.observations().empty());
+}
+
 TEST(Calibration, ActuatorCalibrationRecoversEachChambersConstantsDespiteAMountingError)
 {
     for (std::uint64_t seed : {1u, 2u, 3u}) {
@@ -265,6 +363,8 @@ TEST(Calibration, ActuatorCalibrationRecoversEachChambersConstantsDespiteAMounti
         // The mounting, fitted as a nuisance, is seen to be off (the run says to calibrate the
         // tracker): the tracker is mounted 3 mm and 2° from where the profile says.
         EXPECT_GT(calibrated.value().mountingOffset.translationMm, 1.0) << seed;
+        EXPECT_TRUE(calibrated.value().mountingLooksOff) << seed;
+        EXPECT_TRUE(calibrated.value().undetermined.empty()) << calibrated.value().undetermined;
         double worstC = 0.0, worstL0 = 0.0;
         for (int i = 0; i < 3; ++i) {
             worstC = std::max(worstC, std::abs(c.openEndCorrection[i] / truth.c[i] - 1.0) * 100.0);
@@ -445,8 +545,12 @@ TEST(Calibration, TheSweepIsPlannedAgainstThePlateWhereItIsRelativeToTheTip)
             notes += n + "\n";
         EXPECT_NE(notes.find("mm from the model's at the start: the plan is cleared against the plate as placed relative to"), std::string::npos) << notes;
         // Only the sweep of all chambers together comes near the plate, as on a bench mounted
-        // right; the tracked tip never had to stop a sweep; the true tip stayed clear.
-        EXPECT_EQ(run.notes().size(), 2u) << notes;
+        // right; the tracked tip never had to stop a sweep; the true tip stayed clear. (A hold
+        // at the stiction band's edge that crept is averaged again: a note, not of the plate.)
+        EXPECT_EQ(std::count_if(run.notes().begin(), run.notes().end(),
+                                [](const std::string &n) { return n.find("averaged again") == std::string::npos; }),
+                  2)
+            << notes;
         EXPECT_EQ(notes.find("tracked tip came within"), std::string::npos) << notes;
         EXPECT_GE(closest, bench.limits.minTissueClearanceMm) << mmFarther;
         EXPECT_GT(run.observations().size(), 110u) << notes;
@@ -640,6 +744,18 @@ TEST(CalibrateCli, ActuatorWritesANewProfileAReportThePlotAndTheSession)
     // The session replays.
     const auto replay = runCoilpilot({q("replay"), dir.filePath(q("s.coilsession")), q("--report"), dir.filePath(q("replay.json"))});
     EXPECT_EQ(replay.exitCode, 0) << replay.err.toStdString();
+}
+
+TEST(CalibrateCli, ASweepThatCannotDetermineTheConstantsWritesNoProfile)
+{
+    QTemporaryDir dir;
+    const auto run = runCoilpilot({q("calibrate"), q("actuator"), q("--max-kpa"), q("20"), q("--out"),
+                                   dir.filePath(q("new.json"))});
+    EXPECT_EQ(run.exitCode, 1) << run.err.toStdString();
+    EXPECT_TRUE(run.err.contains(QStringLiteral("the holds determine ℓ0 to ±"))) << run.err.toStdString();
+    EXPECT_TRUE(run.err.contains(QLatin1String("no profile written"))) << run.err.toStdString();
+    EXPECT_FALSE(run.err.contains(QLatin1String("mounting looks"))) << run.err.toStdString();
+    EXPECT_FALSE(QFile::exists(dir.filePath(q("new.json"))));
 }
 
 TEST(CalibrateCli, ThePlotIsAPngWhenAskedFor)

@@ -437,6 +437,75 @@ TEST_F(Engine, AStallDoesNotBuyABiggerSlewStep)
     EXPECT_LE(last.setpointKPa(0) - before, m_profile.limits.maxPressureRateKPaPerS * 0.005 + 1e-9);
 }
 
+TEST_F(Engine, ALoopThatStallsStopsAutomaticMotionUntilTheOperatorResumes)
+{
+    startTracing();
+    runFor(200ms);
+    ASSERT_EQ(count("loop-late"), 0);
+    const Eigen::Vector3d sent = last.setpointKPa;
+    now += 40ms; // a busy machine, but within the heartbeat's period (50 ms): counted only
+    loop->tick(now);
+    EXPECT_EQ(loop->mode(), LoopMode::Auto);
+    EXPECT_EQ(loop->missedTicks(), 39u);
+    runFor(5ms);
+    now += 60ms; // past it: 59 deadlines, and a heartbeat, passed without a tick
+    loop->tick(now);
+    EXPECT_EQ(loop->mode(), LoopMode::Hold);
+    ASSERT_EQ(count("loop-late"), 1);
+    EXPECT_NE(lastMessage("loop-late")->text.find("60 ms without a tick (limit 50 ms, the heartbeat's period)"),
+              std::string::npos)
+        << lastMessage("loop-late")->text;
+    EXPECT_EQ(loop->missedTicks(), 98u);
+    runFor(1s);
+    EXPECT_EQ(loop->mode(), LoopMode::Hold); // never on by itself
+    EXPECT_TRUE(last.setpointKPa.isApprox(sent, 0.5)) << last.setpointKPa.transpose();
+    ASSERT_TRUE(loop->resume().ok());
+    runFor(100ms);
+    EXPECT_EQ(loop->mode(), LoopMode::Auto);
+}
+
+TEST_F(Engine, ALoopThatMissesHalfItsTicksStopsAndOneThatMissesAFewDoesNot)
+{
+    startTracing();
+    // A late tick now and then (a 4 ms gap five times a second): counted, motion goes on.
+    for (int i = 0; i < 1000; ++i) {
+        now += i % 200 == 100 ? 4ms : 1ms;
+        loop->tick(now);
+    }
+    EXPECT_EQ(loop->mode(), LoopMode::Auto);
+    EXPECT_EQ(loop->missedTicksInLastSecond(), 15u);
+    // Two deadlines of every three missed: 3 ms between ticks, each far short of the stall limit.
+    for (int i = 0; i < 400 && loop->mode() == LoopMode::Auto; ++i) {
+        now += 3ms;
+        loop->tick(now);
+    }
+    EXPECT_EQ(loop->mode(), LoopMode::Hold);
+    ASSERT_EQ(count("loop-late"), 1);
+    EXPECT_NE(lastMessage("loop-late")->text.find("missed in the last second (limit 500)"), std::string::npos)
+        << lastMessage("loop-late")->text;
+}
+
+TEST_F(Engine, AStallInManualStopsJogging)
+{
+    runFor(1500ms);
+    ASSERT_TRUE(loop->enterManual().ok());
+    runFor(100ms);
+    now += 80ms;
+    loop->tick(now);
+    EXPECT_EQ(loop->mode(), LoopMode::Hold);
+    EXPECT_NE(lastMessage("loop-late")->text.find("jogging stopped"), std::string::npos);
+}
+
+TEST_F(Engine, AStallWhileIdleMovesNothingAndHoldsNothing)
+{
+    runFor(500ms);
+    now += 200ms;
+    loop->tick(now);
+    EXPECT_EQ(loop->mode(), LoopMode::Idle);
+    EXPECT_EQ(count("loop-late"), 0);
+    EXPECT_EQ(loop->missedTicks(), 199u);
+}
+
 TEST_F(Engine, SafetyEventsDuringEmergencyStopAreStillRecorded)
 {
     runFor(300ms);

@@ -10,6 +10,7 @@
 // 45 mm about the workspace) in a binary STL whose header says SPACE=RAS, imported through
 // File → Import anatomy's own path (off the GUI thread, reduced for display).
 #include "app/console.h"
+#include "app/runtime/controlloop.h"
 #include "devices/benchprofile.h"
 #include "ui/scene/glprobe.h"
 #include "ui/panels/mainwindow.h"
@@ -120,6 +121,10 @@ int main(int argc, char **argv)
     // Phases, a second each step: wait for the mesh, warm up 3 s, at rest, then tracing.
     enum class Phase { Loading, Warming, Rest, Tracing } phase = theta > 0 ? Phase::Loading : Phase::Warming;
     std::vector<int> rest, tracing;
+    // The control loop beside the GUI while tracing: the worst second's rate and lateness.
+    double loopRate = 1e9, lateP99 = 0.0, lateMax = 0.0;
+    std::uint64_t missed = 0;
+    std::string scheduling;
     int inPhase = 0;
     QTimer second;
     QObject::connect(&second, &QTimer::timeout, [&] {
@@ -148,10 +153,17 @@ int main(int argc, char **argv)
             }
             break;
         case Phase::Tracing:
-            if (inPhase > 1) // the first second is the change
+            if (inPhase > 1) { // the first second is the change
                 tracing.push_back(fps);
-            if (inPhase > measureS)
-                app.quit();
+                const coil::app::LoopTiming t = console.value()->loop()->timing();
+                loopRate = std::min(loopRate, t.rateHz);
+                lateP99 = std::max(lateP99, t.deadlines.lateP99Us);
+                lateMax = std::max(lateMax, t.deadlines.lateMaxUs);
+                missed = t.deadlines.missedTotal;
+                scheduling = t.realtime.describe();
+            }
+            if (inPhase > measureS) // as a signal quits it: the robot stopped and vented first
+                console.value()->quitNow(QStringLiteral("bench_console: measured"));
             break;
         }
     });
@@ -165,5 +177,9 @@ int main(int argc, char **argv)
     std::printf("console at 1280x800, anatomy %s (%d triangles shown): frames per second over %d s: "
                 "at rest median %d, min %d; tracing median %d, min %d\n",
                 mesh.c_str(), scene ? scene->anatomyTriangles() : 0, measureS, r.median, r.min, t.median, t.min);
+    std::printf("control loop while tracing: worst second %.0f Hz, ticks late p99 %.3f ms, max %.3f ms, %llu missed "
+                "since start; %s\n",
+                loopRate, lateP99 / 1000.0, lateMax / 1000.0, static_cast<unsigned long long>(missed),
+                scheduling.c_str());
     return 0;
 }

@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The control loop (resources/guide/performance.md). Built by the dev and release presets, not run by ctest:
 //   build/release/tests/benchmarks/bench_control --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+// --load N runs N busy threads beside it (a bench PC running Slicer and a browser too);
+// COILPILOT_REALTIME=off runs the loop without real-time scheduling:
+//   build/release/tests/benchmarks/bench_control --load 4 --benchmark_filter=RealTime
 #include "app/runtime/controlengine.h"
 #include "app/runtime/controlloop.h"
 #include "app/runtime/sessionrecorder.h"
@@ -17,13 +20,18 @@
 #include <QTimer>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <cstring>
+#include <thread>
 
 using namespace coil;
 using namespace coil::app;
 using namespace std::chrono_literals;
 
 namespace {
+
+int g_load = 0; ///< busy threads beside the loop (--load N)
 
 devices::BenchProfile profile()
 {
@@ -122,10 +130,27 @@ std::size_t runRealTimeLoop(benchmark::State &state, SessionRecorder *recorder)
         const auto path = samplePath();
         QMetaObject::invokeMethod(control.loop(), [&] { control.loop()->setPath(path); }, Qt::BlockingQueuedConnection);
         QMetaObject::invokeMethod(control.loop(), &ControlLoop::startTrace, Qt::BlockingQueuedConnection);
-        QThread::msleep(5000);
-        const LoopTiming timing = control.loop()->timing();
+        // Five windows of a second each: the worst of them, and the misses over all.
+        double rate = 1e9, lateP50 = 0.0, lateP99 = 0.0, lateMax = 0.0;
+        std::uint64_t missed = 0;
+        for (int second = 0; second < 5; ++second) {
+            QThread::msleep(1000);
+            const LoopTiming t = control.loop()->timing();
+            rate = std::min(rate, t.rateHz);
+            lateP50 = std::max(lateP50, t.deadlines.lateP50Us);
+            lateP99 = std::max(lateP99, t.deadlines.lateP99Us);
+            lateMax = std::max(lateMax, t.deadlines.lateMaxUs);
+            missed = t.deadlines.missedTotal;
+            if (second == 4 && !t.realtime.fifo)
+                state.SetLabel(t.realtime.describe());
+        }
         QMetaObject::invokeMethod(control.loop(), &ControlLoop::stop, Qt::BlockingQueuedConnection);
-        state.counters["rateHz"] = timing.rateHz;
+        state.counters["rateHz"] = rate;
+        state.counters["lateP50us"] = lateP50;
+        state.counters["lateP99us"] = lateP99;
+        state.counters["lateMaxus"] = lateMax;
+        state.counters["missed"] = double(missed);
+        state.counters["load"] = double(g_load);
     }
     state.counters["p50us"] = percentile(micros, 0.5);
     state.counters["p99us"] = percentile(micros, 0.99);
@@ -171,9 +196,30 @@ BENCHMARK(BM_RealTimeLoopRecording)->Iterations(1)->Unit(benchmark::kSecond)->Us
 
 int main(int argc, char **argv)
 {
+    // --load N (ours, taken out before the benchmark library reads the rest)
+    for (int i = 1; i < argc; ++i) {
+        if (std::strcmp(argv[i], "--load") == 0 && i + 1 < argc) {
+            g_load = std::max(0, std::atoi(argv[i + 1]));
+            for (int j = i; j + 2 <= argc; ++j)
+                argv[j] = argv[j + 2];
+            argc -= 2;
+            break;
+        }
+    }
+    std::atomic<bool> stop{false};
+    std::vector<std::thread> load;
+    for (int i = 0; i < g_load; ++i)
+        load.emplace_back([&stop] {
+            volatile std::uint64_t spin = 0;
+            while (!stop.load(std::memory_order_relaxed))
+                spin = spin + 1;
+        });
     QCoreApplication app(argc, argv); // the real-time loop's thread needs Qt's event machinery
     benchmark::Initialize(&argc, argv);
     benchmark::RunSpecifiedBenchmarks();
     benchmark::Shutdown();
+    stop.store(true);
+    for (std::thread &t : load)
+        t.join();
     return 0;
 }

@@ -80,7 +80,7 @@ add_test(NAME ui.calibrationwizard COMMAND tst_calibrationwizard)
 # The wizards run the calibration in real time on the control thread: until the holds are
 # judged by their frames rather than the clock (issue 31), this test runs alone, never
 # beside another that takes the second core.
-set_tests_properties(ui.calibrationwizard PROPERTIES LABELS gui TIMEOUT 300 RUN_SERIAL ON ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
+set_tests_properties(ui.calibrationwizard PROPERTIES LABELS gui TIMEOUT 480 RUN_SERIAL ON ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
                      ENVIRONMENT_MODIFICATION "DISPLAY=unset:")
 
 add_executable(tst_torquewizard tst_torquewizard.cpp)

@@ -99,7 +99,8 @@ private slots:
         QVERIFY(menu);
         QCOMPARE(menu->title(), QStringLiteral("&Calibrate"));
 
-        // WHEN the operator opens File → Calibrate → Actuator… and sweeps to 20 kPa
+        // WHEN the operator opens File → Calibrate → Actuator… and sweeps to 60 kPa (the
+        // default: what determines ℓ0 to its 0.1 mm)
         auto *wizard = c.open<ui::ActuatorWizard>("calibrateActuator");
         QVERIFY(wizard);
         QVERIFY(wizard->isVisible());
@@ -108,8 +109,7 @@ private slots:
         QVERIFY(wizard->settingsText().contains(QStringLiteral("60")));
         auto *max = wizard->findChild<QDoubleSpinBox *>(QStringLiteral("maxKPa"));
         QCOMPARE(max->maximum(), 100.0); // the ceiling of the simulated bench
-        wizard->setMaxKPa(20.0);
-        QVERIFY(wizard->settingsText().contains(QStringLiteral("%1 holds").arg(app::actuatorSweepPlan(20.0, app::kCalibrationBiasKPa).size())));
+        QVERIFY(wizard->settingsText().contains(QStringLiteral("%1 holds").arg(app::actuatorSweepPlan(60.0, app::kCalibrationBiasKPa).size())));
         QSignalSpy started_(wizard, &ui::ActuatorWizard::startRequested);
         wizard->findChild<QPushButton *>(QStringLiteral("startCalibration"))->click();
         QCOMPARE(started_.count(), 1);
@@ -122,7 +122,7 @@ private slots:
         QCOMPARE(c.controller->loop()->latestCalibration().state, app::CalibrationProgress::State::Running);
 
         // AND the result page shows Fig. 3c and the figures before and after
-        QTRY_COMPARE_WITH_TIMEOUT(wizard->page(), ui::CalibrationWizard::Page::Result, 90000);
+        QTRY_COMPARE_WITH_TIMEOUT(wizard->page(), ui::CalibrationWizard::Page::Result, 240000);
         std::size_t points = 0;
         for (const auto &group : wizard->sweepPlot()->points())
             points += group.size();
@@ -167,8 +167,38 @@ private slots:
         const QJsonObject balloon = root.value(QStringLiteral("balloon")).toObject();
         QCOMPARE(balloon.value(QStringLiteral("openEndCorrection")).toArray().size(), 3);
         QCOMPARE(balloon.value(QStringLiteral("deflatedLengthMm")).toArray().size(), 3);
+        // AND the constants are the simulated plant's within the calibration's targets, as
+        // the CLI's are, however busy the machine (1 % on c, 0.1 mm on ℓ0)
+        const auto nominal = devices::loadBenchProfile(QString::fromLatin1(devices::kDefaultProfilePath)).value();
+        for (int i = 0; i < 3; ++i) {
+            const double c = nominal.balloon.openEndCorrection[i] * nominal.sim.plant.openEndCorrectionScale[i];
+            const double l0 = nominal.balloon.deflatedLengthMm[i] * nominal.sim.plant.deflatedLengthScale[i];
+            QVERIFY2(std::abs(loaded.value().balloon.openEndCorrection[i] / c - 1.0) < 0.01,
+                     qPrintable(wizard->summaryText()));
+            QVERIFY2(std::abs(loaded.value().balloon.deflatedLengthMm[i] - l0) < 0.1, qPrintable(wizard->summaryText()));
+        }
         // AND the chambers vented after the run
         QTRY_VERIFY_WITH_TIMEOUT(c.last.setpointKPa.maxCoeff() < 0.5, 10000);
+    }
+
+    void aFitThatDoesNotDetermineItsConstantsIsShownAndNotOfferedForSaving()
+    {
+        ui::ActuatorWizard wizard(100.0, 16.0, 8.0, [](double) { return 50; });
+        wizard.show();
+        ui::ActuatorResultView view;
+        view.holds = 50;
+        view.benchTimeS = 54.3;
+        view.mountingLooksOff = true; // not said over a refusal: the fit cannot tell
+        view.refusal = QStringLiteral("the holds determine ℓ0 to ±0.41 mm (1σ; it must be within 0.1 mm): sweep higher");
+        wizard.showResult(view);
+        QCOMPARE(wizard.page(), ui::CalibrationWizard::Page::Result);
+        QVERIFY(!wizard.saveEnabled());
+        QVERIFY2(wizard.summaryText().contains(QStringLiteral("Not offered for saving: the holds determine ℓ0")),
+                 qPrintable(wizard.summaryText()));
+        QVERIFY(!wizard.summaryText().contains(QStringLiteral("mounting looks")));
+        const QString never = QDir::temp().filePath(QStringLiteral("never-written-actuator.json"));
+        wizard.saveTo(never);
+        QVERIFY(!QFile::exists(never));
     }
 
     void trackerWizardRegistersAndAPoseCanBeExcluded()

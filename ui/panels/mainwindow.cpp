@@ -477,7 +477,7 @@ void MainWindow::retranslate()
     updateJogStepText();
     updateModeIndicator();
     setBenchDescription(m_benchName);
-    setLoopRateHz(m_loopRateHz);
+    setLoopTiming(m_loopTiming);
     setDevices(m_deviceStates);
     updateSampleTexts();
 }
@@ -1139,10 +1139,25 @@ void MainWindow::setDevices(const std::vector<DeviceStatus> &devices)
     m_devices->resizeColumnsToContents();
 }
 
-void MainWindow::setLoopRateHz(double hz)
+void MainWindow::setLoopTiming(const LoopTimingView &timing)
 {
-    m_loopRateHz = hz;
-    m_loopRate->setText(hz < 0.0 ? tr("loop — Hz") : tr("loop %L1 Hz").arg(hz, 0, 'f', 0));
+    m_loopTiming = timing;
+    if (timing.rateHz < 0.0) {
+        m_loopRate->setText(tr("loop — Hz"));
+        m_loopRate->setToolTip(timing.details);
+        return;
+    }
+    m_loopRate->setText(tr("loop %L1 Hz · p99 %L2 ms · %L3 missed/min")
+                            .arg(timing.rateHz, 0, 'f', 0)
+                            .arg(timing.lateP99Ms, 0, 'f', 2)
+                            .arg(qulonglong(timing.missedPerMinute)));
+    m_loopRate->setToolTip(timing.details);
+    const QString severity = timing.missedPerMinute > 0 ? QStringLiteral("warning") : QString();
+    if (m_loopRate->property("severity").toString() != severity) {
+        m_loopRate->setProperty("severity", severity);
+        m_loopRate->style()->unpolish(m_loopRate);
+        m_loopRate->style()->polish(m_loopRate);
+    }
 }
 
 void MainWindow::updateModeIndicator()

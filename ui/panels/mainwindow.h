@@ -67,7 +67,15 @@ public:
     void showSample(const LoopSample &sample, const RobotView &robot);
     void appendMessage(const LoopMessage &message);
     void setDevices(const std::vector<DeviceStatus> &devices);
-    void setLoopRateHz(double hz);
+    /// The control loop's timing over the last second (rateHz < 0: not measured yet), and
+    /// its whole description for the tooltip.
+    struct LoopTimingView {
+        double rateHz = -1.0;
+        double lateP99Ms = 0.0;
+        std::uint64_t missedPerMinute = 0;
+        QString details;
+    };
+    void setLoopTiming(const LoopTimingView &timing);
     /// An anatomy surface in {B} (CT-derived, registered), drawn translucent; empty clears.
     void setAnatomyMesh(const std::vector<Eigen::Vector3d> &verticesMm, const std::vector<std::uint32_t> &triangles);
 
@@ -276,7 +284,7 @@ private:
 
     LoopSample m_lastSample;
     bool m_haveSample = false;
-    double m_loopRateHz = -1.0; ///< negative: not known yet
+    LoopTimingView m_loopTiming;
     std::size_t m_landmarkCount = 0;
     std::vector<DeviceStatus> m_deviceStates;
 

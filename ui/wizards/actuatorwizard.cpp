@@ -135,7 +135,7 @@ void ActuatorWizard::showResult(const ActuatorResultView &view)
         fillTable();
     }
     retranslate();
-    showResultPage(ok);
+    showResultPage(ok && view.refusal.isEmpty());
 }
 
 void ActuatorWizard::fillTable()
@@ -206,7 +206,9 @@ void ActuatorWizard::retranslate()
               << tr("Chamber offset d: %L1 → %L2 mm")
                      .arg(v.constantsBefore.chamberOffsetMm, 0, 'f', 3)
                      .arg(v.constantsAfter.chamberOffsetMm, 0, 'f', 3);
-        if (v.mountingOffsetMm > 1.0 || v.mountingOffsetDeg > 1.0)
+        if (!v.refusal.isEmpty())
+            lines << tr("Not offered for saving: %1.").arg(v.refusal);
+        else if (v.mountingLooksOff)
             lines << tr("The tracker's mounting looks %L1 mm and %L2° off the profile's trackerToBase: calibrate the "
                         "tracker too.")
                          .arg(v.mountingOffsetMm, 0, 'f', 1)

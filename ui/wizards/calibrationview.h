@@ -52,6 +52,8 @@ struct ActuatorResultView {
     ActuatorConstants constantsBefore, constantsAfter;
     double stictionBelowKPa = 5.0;
     double mountingOffsetMm = 0.0, mountingOffsetDeg = 0.0; ///< the fitted mounting against the profile's
+    bool mountingLooksOff = false; ///< by more than its standard errors allow: say to calibrate the tracker
+    QString refusal; ///< the holds do not determine the constants to their targets: why; Save is off
     int holds = 0;
     double benchTimeS = 0.0;
 };
