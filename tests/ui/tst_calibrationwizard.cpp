@@ -142,6 +142,7 @@ private slots:
             QVERIFY2(table->item(2 * i + 1, 4)->text().toDouble() < table->item(2 * i, 4)->text().toDouble(),
                      qPrintable(table->item(2 * i, 4)->text() + QStringLiteral(" -> ") + table->item(2 * i + 1, 4)->text()));
         QVERIFY(wizard->summaryText().contains(QStringLiteral("Open-end correction")));
+        qInfo().noquote() << "the actuator wizard's fit:" << wizard->summaryText();
         // The simulated bench's tracker is mounted where the profile says: no warning.
         QVERIFY2(!wizard->summaryText().contains(QStringLiteral("mounting looks")), qPrintable(wizard->summaryText()));
         QVERIFY(wizard->saveEnabled());
