@@ -152,8 +152,13 @@ bool IgtlTracker::readMessages(Timestamp now)
         if (frame.outcome == IgtlFrame::Outcome::Incomplete)
             break; // the rest is on its way
         if (frame.outcome == IgtlFrame::Outcome::OutOfStep) {
+            // Nothing after it can be trusted: hang up and dial again. A link given up is a
+            // link lost, whoever ended it (probe fails a device that lost its link).
             ++m_health.corrupt;
-            drop(frame.error, now); // nothing after it can be trusted: hang up, dial again
+            ++m_reconnects;
+            ++m_health.lost;
+            ++m_health.disconnects;
+            drop(frame.error, now);
             return false;
         }
         if (frame.outcome == IgtlFrame::Outcome::Refused) {

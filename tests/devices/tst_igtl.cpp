@@ -269,6 +269,9 @@ TEST(OpenIgtLink, DamagedMessagesAreCountedAndAnOutOfStepStreamIsDialledAgain)
     peer->waitForBytesWritten(1000);
     ASSERT_TRUE(pollUntil(tracker, [&] { return tracker.linkHealth().corrupt >= 2; }, 2000ms));
     EXPECT_NE(tracker.linkHealth().lastProblem.find("out of step"), std::string::npos) << tracker.linkHealth().lastProblem;
+    // Hanging up is losing the link, as when the server closes it.
+    EXPECT_EQ(tracker.linkHealth().lost, 1u);
+    EXPECT_EQ(tracker.linkHealth().disconnects, 1u);
     QTcpSocket *second = nullptr;
     ASSERT_TRUE(pollUntil(tracker, [&] { return second != nullptr; }, 3000ms, [&] {
         if (server.waitForNewConnection(0))
