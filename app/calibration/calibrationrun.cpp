@@ -237,6 +237,14 @@ std::string unsteadyHold(const std::vector<Eigen::Vector3d> &tipsMm)
     return {};
 }
 
+void CalibrationRun::startAveraging()
+{
+    m_phaseStartS = m_benchTimeS;
+    m_holdTips.clear();
+    m_pressureSum.setZero();
+    m_pressureFrames = 0;
+}
+
 bool CalibrationRun::newFrame(const LoopSample &s, double nowS, bool fresh)
 {
     const double frameS = nowS - s.trackerAgeMs / 1000.0;
@@ -386,23 +394,16 @@ void CalibrationRun::tick(ControlEngine &engine, Timestamp now)
         // A vent runs on until the syringes are empty: give it longer.
         if (m_benchTimeS - m_phaseStartS >= m_timing.settleS + (target.isZero() ? 0.5 : 0.0)) {
             m_phase = Phase::Averaging;
-            m_phaseStartS = m_benchTimeS;
             m_averagedAgain = false;
-            m_holdTips.clear();
-            m_tipSum.setZero();
-            m_pressureSum.setZero();
-            m_frames = 0;
-            m_pressureFrames = 0;
+            startAveraging();
         }
         return;
     case Phase::Averaging: {
-        if (newFrame(s, t, fresh)) {
-            m_tipSum += m_baseToTracker * s.tipMm;
+        if (newFrame(s, t, fresh))
             m_holdTips.push_back(m_baseToTracker * s.tipMm);
-            ++m_frames;
-        }
+        const int frames = int(m_holdTips.size());
         const double averageS = target.isZero() ? std::max(m_timing.averageS, m_timing.ventedAverageS) : m_timing.averageS;
-        if (m_benchTimeS - m_phaseStartS >= averageS && m_frames >= m_timing.minFrames && m_pressureFrames > 0) {
+        if (m_benchTimeS - m_phaseStartS >= averageS && frames >= m_timing.minFrames && m_pressureFrames > 0) {
             // Judged by its frames, not the clock: a tip that still moved, or frames spread
             // wider than a tracker's noise, is averaged again, and a hold that stays so ends the run.
             const bool fitted = target.isZero() || target.minCoeff() >= kStictionBelowKPa;
@@ -414,16 +415,14 @@ void CalibrationRun::tick(ControlEngine &engine, Timestamp now)
                 m_averagedAgain = true;
                 m_notes.push_back(format("{}: averaged again, {}", holdName(), unsteady));
                 engine.note({{}, "calibration", Severity::Info, "unsteady", m_notes.back(), {}});
-                m_phaseStartS = m_benchTimeS;
-                m_tipSum.setZero();
-                m_pressureSum.setZero();
-                m_holdTips.clear();
-                m_frames = 0;
-                m_pressureFrames = 0;
+                startAveraging();
                 return;
             }
             const PlannedHold &h = m_plan[m_hold];
-            BenchObservation o{m_pressureSum / m_pressureFrames, m_tipSum / m_frames, m_frames, h.group, h.rising};
+            Eigen::Vector3d tipSum = Eigen::Vector3d::Zero();
+            for (const Eigen::Vector3d &tip : m_holdTips)
+                tipSum += tip;
+            BenchObservation o{m_pressureSum / m_pressureFrames, tipSum / frames, frames, h.group, h.rising};
             o.deflated = h.pressuresKPa.isZero() && s.measuredKPa.maxCoeff() < kDeflatedBelowKPa
                          && o.pressuresKPa.maxCoeff() < kDeflatedBelowKPa;
             // A chamber that did not move has no way in; one that did records its extreme
@@ -437,7 +436,7 @@ void CalibrationRun::tick(ControlEngine &engine, Timestamp now)
             m_observations.push_back(o);
             nextHold(engine);
         } else if (m_benchTimeS - m_phaseStartS > m_timing.maxHoldS + averageS) {
-            fail(engine, format("{}: only {} tracker frames in {} s", holdName(), m_frames,
+            fail(engine, format("{}: only {} tracker frames in {} s", holdName(), frames,
                                 m_benchTimeS - m_phaseStartS));
         }
         return;

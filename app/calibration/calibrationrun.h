@@ -146,6 +146,8 @@ private:
     /// it is counted from now on.
     bool newFrame(const LoopSample &s, double nowS, bool fresh);
     void finish(ControlEngine &engine);
+    /// Averaging (again) from now: the hold's frames and telemetry so far are dropped.
+    void startAveraging();
     /// Leaves out the hold in hand (and, in a sweep, the rest of its way up), saying why.
     void dropHold(ControlEngine &engine, const char *why);
     std::string holdName() const;
@@ -178,12 +180,10 @@ private:
     Eigen::Vector3d m_watchTipSum = Eigen::Vector3d::Zero();   ///< the tracked tip in {B} while watching
     Eigen::Vector3d m_watchKPaSum = Eigen::Vector3d::Zero();   ///< and the measured pressures meanwhile
     int m_watchFrames = 0;
-    Eigen::Vector3d m_tipSum = Eigen::Vector3d::Zero();
     bool m_averagedAgain = false; ///< the hold was unsteady once: a second time ends the run
     std::vector<Eigen::Vector3d> m_holdTips; ///< the hold's tracked tips in {T}, in order
     Eigen::Vector3d m_pressureSum = Eigen::Vector3d::Zero(); ///< over the telemetry frames of the hold
     Timestamp m_lastTelemetry{};                             ///< the newest telemetry frame taken
-    int m_frames = 0;
     int m_pressureFrames = 0; ///< telemetry frames summed
 };
 

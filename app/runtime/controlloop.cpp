@@ -42,15 +42,6 @@ const char *calibrationName(CalibrationRequest::Kind kind)
     return kind == CalibrationRequest::Kind::Actuator ? "actuator calibration" : "tracker calibration";
 }
 
-double percentile(std::vector<double> v, double q)
-{
-    if (v.empty())
-        return 0.0;
-    const auto at = std::size_t(q * double(v.size() - 1));
-    std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(at), v.end());
-    return v[at];
-}
-
 } // namespace
 
 std::string describeTiming(const LoopTiming &t)

@@ -19,15 +19,6 @@ namespace coil::app {
 
 namespace {
 
-double percentile(std::vector<double> &v, double q)
-{
-    if (v.empty())
-        return 0.0;
-    const auto at = std::size_t(q * double(v.size() - 1));
-    std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(at), v.end());
-    return v[at];
-}
-
 constexpr int kCapIpcLock = 14; // linux/capability.h
 
 /// Whether the process holds an effective capability (/proc/self/status: CapEff).
@@ -42,6 +33,15 @@ bool hasCapability(int capability)
 }
 
 } // namespace
+
+double percentile(std::vector<double> &values, double q)
+{
+    if (values.empty())
+        return 0.0;
+    const auto at = std::size_t(q * double(values.size() - 1));
+    std::nth_element(values.begin(), values.begin() + std::ptrdiff_t(at), values.end());
+    return values[at];
+}
 
 std::string RealtimeGrant::describe() const
 {

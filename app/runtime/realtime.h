@@ -58,6 +58,9 @@ private:
     pthread_mutex_t m_mutex;
 };
 
+/// The q-quantile (0–1) of `values` by rank, reordering them; 0 when empty.
+double percentile(std::vector<double> &values, double q);
+
 /// CLOCK_MONOTONIC in ns: the clock the loop's deadlines are kept by.
 std::int64_t monotonicNs();
 
