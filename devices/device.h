@@ -17,6 +17,9 @@ struct LinkHealth {
     std::uint64_t refused = 0; ///< commands the device refused (ERR, ERRORnn)
     std::string lastProblem;
     std::uint64_t disconnects = 0; ///< links that went down while streaming (a connection lost), dialled again
+    /// Tracker: poses the sender marked not seen (invalid, missing, out of view): dropouts,
+    /// not poses to steer by.
+    std::uint64_t unseen = 0;
 };
 
 /// Base of every device. One non-virtual lifecycle — connect, start, stop, disconnect —

@@ -81,6 +81,7 @@ int runProbeCommand(const QStringList &arguments, QTextStream &out, QTextStream 
             {QStringLiteral("lost"), double(p.health.lost)},
             {QStringLiteral("refused"), double(p.health.refused)},
             {QStringLiteral("disconnects"), double(p.health.disconnects)},
+            {QStringLiteral("unseen"), double(p.health.unseen)},
             {QStringLiteral("stopped"), QString::fromStdString(p.stopped)},
             {QStringLiteral("silence"), QString::fromStdString(p.silence)},
             {QStringLiteral("lastProblem"), QString::fromStdString(p.health.lastProblem)},

@@ -880,8 +880,14 @@ std::vector<DeviceStatus> ControlEngine::deviceStatuses() const
         std::string detail = device->faultReason();
         if (detail.empty() && std::string(role) == "pressure")
             detail = std::string("controller ") + toString(m_bench.pressure->telemetry().state);
-        if (detail.empty() && std::string(role) == "tracker")
+        if (detail.empty() && std::string(role) == "tracker") {
+            // While the tip is not seen, why: the sender marks it invalid, a name not mapped, a
+            // message that is not tracking data.
             detail = format("{} Hz", std::lround(m_sample.trackerRateHz));
+            const devices::LinkHealth health = device->linkHealth();
+            if (!m_bench.tracker->latest(m_profile.tipTool).valid() && !health.lastProblem.empty())
+                detail += "; " + health.lastProblem;
+        }
         if (detail.empty() && std::string(role) == "torque")
             detail = format("battery {} %", std::lround(m_bench.torque->batteryPercent()));
         out.push_back({role, device->name(), devices::toString(device->state()), detail});

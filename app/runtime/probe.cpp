@@ -204,6 +204,8 @@ QString describe(const DeviceProbe &p)
                 .arg(p.health.corrupt)
                 .arg(p.health.lost)
                 .arg(p.health.refused);
+    if (p.health.unseen > 0)
+        line += QStringLiteral(", %1 poses marked not seen by the sender").arg(p.health.unseen);
     if (!p.silence.empty())
         line += QStringLiteral("; ") + QString::fromStdString(p.silence);
     if (!p.stopped.empty())

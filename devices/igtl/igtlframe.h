@@ -9,9 +9,10 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 namespace coil::devices {
 
@@ -19,16 +20,28 @@ constexpr std::size_t kIgtlHeaderBytes = 58;
 constexpr std::size_t kIgtlExtendedHeaderBytes = 12; ///< header version 2 (OpenIGTLink 3)
 constexpr std::uint64_t kIgtlMaxBodyBytes = 16u << 20; ///< a tracking message is tens of bytes
 
-/// A TRANSFORM's or a POSITION's pose, as sent (the sender's frame, mm).
+/// A tool's pose, as sent (the sender's frame, mm).
 struct IgtlPose {
     Eigen::Vector3d positionMm = Eigen::Vector3d::Zero();
     Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity(); ///< unit
 };
 
+/// One tool in a tracking message: a TRANSFORM's or a POSITION's (named by the device), or
+/// one element of a TDATA or QTDATA (named by the element).
+struct IgtlTool {
+    std::string name; ///< printable ASCII, others replaced by '?'
+    IgtlPose pose;    ///< when `seen`: finite, a rotation
+    /// False when the sender marks the tool invalid, missing or out of view (version-2
+    /// metadata: PLUS sends `TransformStatus` INVALID with an identity matrix): not a pose.
+    bool seen = true;
+    bool outOfVolume = false; ///< not seen, and the sender says it is out of the volume
+    std::string status;       ///< not seen: "TransformStatus INVALID", as the metadata says it
+};
+
 struct IgtlFrame {
     enum class Outcome {
         Incomplete, ///< not a whole message yet: read more (nothing taken)
-        Message,    ///< a whole message, its CRC-64 right (`pose` for a TRANSFORM or POSITION)
+        Message,    ///< a whole message, its CRC-64 right (`tools` for a tracking message)
         Refused,    ///< a whole message that is wrong (CRC, layout, not a rotation): skip `size` bytes, count it
         OutOfStep,  ///< not OpenIGTLink, or the stream lost its place: nothing after can be trusted
     };
@@ -39,8 +52,10 @@ struct IgtlFrame {
     std::string device;         ///< "TipToTracker"; printable ASCII, others replaced by '?'
     std::uint64_t timestamp = 0; ///< seconds since 1970 in the high 32 bits, fraction × 2³² in the low
     std::uint32_t messageId = 0; ///< version 2
-    std::size_t metadataEntries = 0; ///< version 2: key/value pairs after the content
-    std::optional<IgtlPose> pose; ///< a TRANSFORM or POSITION whose contents are a pose
+    /// Version 2: the key/value pairs after the content, as sent (printable ASCII, others '?').
+    std::vector<std::pair<std::string, std::string>> metadata;
+    /// TRANSFORM and POSITION: one tool, named by the device; TDATA, QTDATA: one per element.
+    std::vector<IgtlTool> tools;
     std::string error;          ///< Refused, OutOfStep: one line naming the field and value
 };
 
@@ -48,9 +63,20 @@ struct IgtlFrame {
 /// the body is extended header (12 bytes: uint16 its size, uint16 metadata header size,
 /// uint32 metadata size, uint32 message id), content, metadata header, metadata). Checks the
 /// CRC-64 of the whole body, the version-2 sizes against the body size, and the content of a
-/// TRANSFORM (12 finite float32, the rotation orthonormal with determinant +1) or POSITION
-/// (12, 24 or 28 bytes; a unit quaternion). Other types are Messages without a pose.
+/// TRANSFORM (12 finite float32, the rotation orthonormal with determinant +1), a POSITION
+/// (12, 24 or 28 bytes; a unit quaternion), a TDATA (70-byte elements: name, type, reserved,
+/// a TRANSFORM's 12 float32; a 3-D instrument's position alone) or a QTDATA (50-byte
+/// elements: name, type, reserved, position, quaternion). A tool the metadata marks not seen
+/// (keys `<name>TransformStatus`, `<name>Status`, `TransformStatus`, `Status`; any value but
+/// OK) is kept, unseen, whatever its matrix. Other types are Messages without tools.
 IgtlFrame parseIgtlFrame(std::string_view bytes);
+
+/// `message` (a whole version-1 message, as libOpenIGTLink 1.11 packs it) in header version 2,
+/// as the upstream library (3.x) writes it: extended header (12 bytes, message id), the
+/// content, the metadata header and the metadata (US-ASCII) at the end, the CRC-64 over the
+/// whole body. Keys longer than 65535 bytes are cut.
+std::string igtlVersion2(std::string_view message, const std::vector<std::pair<std::string, std::string>> &metadata,
+                         std::uint32_t messageId);
 
 /// OpenIGTLink's CRC-64 (ECMA-182) of `bytes`, as the header carries it.
 std::uint64_t igtlCrc64(std::string_view bytes);
@@ -58,5 +84,9 @@ std::uint64_t igtlCrc64(std::string_view bytes);
 /// How far a TRANSFORM's 3×3 may be from a rotation: max |RᵀR − I| and |det R − 1|. A float32
 /// rotation is within 1e-6; a shear or a scale of 0.1 % is not.
 constexpr double kIgtlRotationTolerance = 1e-3;
+/// How far a POSITION's or QTDATA's quaternion may be from unit length; it is normalised. The
+/// library's own example servers send norm 0.88, which its QuaternionToMatrix normalises too;
+/// noise is far off.
+constexpr double kIgtlQuaternionNormTolerance = 0.2;
 
 } // namespace coil::devices

@@ -18,7 +18,10 @@ struct IgtlFrame;
 
 /// Tracking over OpenIGTLink (protocols/openigtlink.md), as PLUS Server or 3D Slicer send
 /// it: TRANSFORM and POSITION messages whose device names the profile maps to tools
-/// ("TipToTracker" → "Tip"), in header version 1 or 2 (OpenIGTLink 3). parseIgtlFrame()
+/// ("TipToTracker" → "Tip"), and TDATA and QTDATA whose elements it maps so (asked for with
+/// STT_TDATA and STT_QTDATA on connecting), in header version 1 or 2 (OpenIGTLink 3). A
+/// tool the sender marks not seen (v2 metadata TransformStatus INVALID …) is a dropout,
+/// counted `unseen`: its pose goes Missing, never to the matrix sent. parseIgtlFrame()
 /// takes each message apart and checks it (CRC-64, sizes, a rotation that is one); a
 /// damaged message is counted corrupt and skipped, a stream out of step (garbage, an
 /// unknown header version, an absurd size) is counted corrupt and hung up. Pose messages
@@ -55,8 +58,10 @@ public:
     /// Connections lost (and made again) since connect().
     std::uint64_t reconnects() const { return m_reconnects; }
     std::uint64_t messages() const { return m_messages; }
-    /// Device names of pose messages that arrived but that the profile does not map (at most 8).
+    /// Device (or TDATA element) names of poses that arrived but that the profile does not map (at most 8).
     const std::vector<std::string> &unmappedDevices() const { return m_unmapped; }
+    /// Types of messages that arrived and are not tracking data (IMAGE, STRING …; at most 8).
+    const std::vector<std::string> &unsupportedTypes() const { return m_unsupported; }
     /// The wait before the next dial after a loss (100 ms to 2 s).
     std::chrono::milliseconds backoff() const { return m_backoff; }
 
@@ -71,6 +76,8 @@ private:
     /// Takes every whole message from the buffer; false when the stream cannot be trusted.
     bool readMessages(Timestamp now);
     void take(const IgtlFrame &frame, Timestamp now);
+    /// STT_TDATA and STT_QTDATA, once the connection is up.
+    void askForTrackingData();
 
     Settings m_settings;
     std::unique_ptr<QTcpSocket> m_socket;
@@ -85,6 +92,8 @@ private:
     bool m_goodOnLink = false; ///< and delivered a valid message
     Timestamp m_linkedAt{};
     std::vector<std::string> m_unmapped;
+    std::vector<std::string> m_unsupported; ///< message types that are not tracking data (at most 8)
+    std::map<std::string, std::uint64_t> m_unseenBy; ///< by tool name as sent
     std::uint64_t m_reconnects = 0;
     std::uint64_t m_messages = 0;
     std::uint32_t m_frame = 0;

@@ -11,6 +11,7 @@
 
 #include "../files/smalldisk.h"
 
+#include "devices/igtl/igtlframe.h"
 #include "devices/session/sessionfile.h"
 
 #include <QDir>
@@ -25,6 +26,7 @@
 #include <QTcpServer>
 #include <QTcpSocket>
 #include <QTemporaryDir>
+#include <QTimer>
 #include <QtTest>
 
 #include <cstring>
@@ -316,6 +318,56 @@ private slots:
         QVERIFY2(r.out.contains(QStringLiteral("Tip MISSING")), qPrintable(r.out));
         QVERIFY2(r.out.contains(QStringLiteral("0.0 samples/s")) && r.out.contains(QStringLiteral("; nothing received in 2")),
                  qPrintable(r.out));
+    }
+
+    void probeFailsATrackerWhoseSenderMarksTheTipNotSeen()
+    {
+        // Issue 32: PLUS, set to send invalid transforms too, sends the identity with
+        // TransformStatus INVALID in its version-2 metadata; the probe said "streaming".
+        QTcpServer server;
+        QVERIFY(server.listen(QHostAddress::LocalHost, 0));
+        std::string v1(58, '\0');
+        v1[1] = 1;
+        std::memcpy(v1.data() + 2, "TRANSFORM", 9);
+        std::memcpy(v1.data() + 14, "TipToTracker", 12);
+        for (float f : {1.f, 0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f}) {
+            std::uint32_t bits;
+            std::memcpy(&bits, &f, 4);
+            for (int i = 3; i >= 0; --i)
+                v1.push_back(char(bits >> (8 * i)));
+        }
+        const std::string invalid = coil::devices::igtlVersion2(v1, {{"TransformStatus", "INVALID"}}, 1);
+        std::vector<QTcpSocket *> peers;
+        connect(&server, &QTcpServer::newConnection, &server, [&] {
+            while (QTcpSocket *s = server.nextPendingConnection())
+                peers.push_back(s);
+        });
+        QTimer stream;
+        connect(&stream, &QTimer::timeout, &server, [&] {
+            for (QTcpSocket *s : peers)
+                if (s->state() == QAbstractSocket::ConnectedState)
+                    s->write(invalid.data(), qint64(invalid.size()));
+        });
+        stream.start(25);
+        QTemporaryDir dir;
+        const QJsonObject tracker{{QStringLiteral("driver"), QStringLiteral("openigtlink")},
+                                  {QStringLiteral("host"), QStringLiteral("127.0.0.1")},
+                                  {QStringLiteral("port"), server.serverPort()}};
+        const QString report = dir.filePath(QStringLiteral("probe.json"));
+        QProcess probe;
+        probe.start(QStringLiteral(COILPILOT_EXECUTABLE),
+                    {QStringLiteral("probe"), profileWith(dir, {{QStringLiteral("pressure"), device("sim")}, {QStringLiteral("tracker"), tracker}}),
+                     QStringLiteral("--seconds"), QStringLiteral("2"), QStringLiteral("--report"), report});
+        QVERIFY(probe.waitForStarted());
+        QTRY_VERIFY_WITH_TIMEOUT(probe.state() == QProcess::NotRunning, 120000); // serving while it probes
+        const QString out = QString::fromUtf8(probe.readAllStandardOutput());
+        qInfo().noquote() << out;
+        QVERIFY2(probe.exitCode() == 1, qPrintable(out));
+        QVERIFY2(out.contains(QStringLiteral("0.0 frames/s")) && out.contains(QStringLiteral("poses marked not seen by the sender")),
+                 qPrintable(out));
+        QVERIFY2(out.contains(QStringLiteral("TipToTracker not seen, its sender says (TransformStatus INVALID)")), qPrintable(out));
+        const QJsonObject o = readJson(report)[QStringLiteral("devices")].toArray().at(1).toObject();
+        QVERIFY2(o[QStringLiteral("unseen")].toInt() >= 20, qPrintable(out));
     }
 
     void probeNamesTheOpenIgtLinkDevicesThatCameUnmapped()

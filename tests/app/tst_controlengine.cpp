@@ -960,3 +960,58 @@ TEST_F(Engine, APathThatNeedsAChamberInItsStictionBandIsSaidBeforeTheTrace)
     ASSERT_TRUE(loop->startTrace().ok());
     EXPECT_EQ(lastMessage("path-in-band"), nullptr);
 }
+
+namespace {
+
+/// A tracker whose sender marks the tip not seen, as PLUS does with TransformStatus INVALID.
+class UnseenTipTracker final : public devices::PoseTracker {
+public:
+    UnseenTipTracker() : PoseTracker("unseen tip") {}
+    std::vector<std::string> tools() const override { return {"Tip", "Plate"}; }
+    devices::ToolPose latest(const std::string &) const override { return {}; } // Missing
+    double nominalRateHz() const override { return 40.0; }
+    devices::LinkHealth linkHealth() const override
+    {
+        devices::LinkHealth h;
+        h.unseen = 12;
+        h.lastProblem = "TipToTracker not seen, its sender says (TransformStatus INVALID): 12 time(s)";
+        return h;
+    }
+
+protected:
+    Status onConnect() override { return {}; }
+    void onPoll(Timestamp) override {}
+};
+
+} // namespace
+
+TEST(EngineDevices, TheDevicesPanelSaysWhyTheTipIsNotSeen)
+{
+    auto profile = devices::loadBenchProfile(QStringLiteral(COILPILOT_SOURCE_DIR "/resources/profiles/sim.json"));
+    ASSERT_TRUE(profile.ok());
+    auto bench = devices::DeviceRegistry::instance().create(profile.value(), 11);
+    ASSERT_TRUE(bench.ok());
+    bench.value().tracker = std::make_unique<UnseenTipTracker>();
+    auto engine = ControlEngine::create(std::move(bench).value(), profile.value(), [](const LoopMessage &) {},
+                                        [](const LoopSample &) {});
+    ASSERT_TRUE(engine.ok()) << engine.error();
+    ASSERT_TRUE(engine.value()->connect(Timestamp{}).ok());
+    for (Timestamp t{}; t < 200ms; t += 1ms)
+        engine.value()->tick(t);
+    bool found = false;
+    for (const DeviceStatus &d : engine.value()->deviceStatuses()) {
+        if (d.role != "tracker")
+            continue;
+        found = true;
+        EXPECT_NE(d.detail.find("TransformStatus INVALID"), std::string::npos) << d.detail;
+        EXPECT_EQ(d.detail.rfind("0 Hz", 0), 0u) << d.detail;
+    }
+    EXPECT_TRUE(found);
+    // And the loop refuses to trace, saying the tip is not seen.
+    auto fitted = fitLandmarkFile(QStringLiteral(COILPILOT_SOURCE_DIR "/resources/landmarks/sample-annulus.csv"), 500);
+    ASSERT_TRUE(fitted.ok());
+    ASSERT_TRUE(engine.value()->setPath(fitted.value().pathMm).ok());
+    const Status refused = engine.value()->startTrace();
+    ASSERT_FALSE(refused.ok());
+    EXPECT_NE(refused.error().find("is not seen"), std::string::npos) << refused.error();
+}

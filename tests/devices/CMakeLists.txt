@@ -13,7 +13,9 @@ gtest_discover_tests(tst_sessionfile DISCOVERY_MODE PRE_TEST PROPERTIES LABELS u
 set(igtl_examples /usr/share/doc/openigtlink-examples/examples)
 add_executable(igtl_tracker_server ${igtl_examples}/Tracker/TrackerServer.cxx)
 add_executable(igtl_receive_client ${igtl_examples}/Receiver/ReceiveClient.cxx)
-foreach(peer igtl_tracker_server igtl_receive_client)
+add_executable(igtl_tdata_server ${igtl_examples}/TrackingData/TrackingDataServer.cxx)
+add_executable(igtl_qtdata_server ${igtl_examples}/QuaternionTrackingData/QuaternionTrackingDataServer.cxx)
+foreach(peer igtl_tracker_server igtl_receive_client igtl_tdata_server igtl_qtdata_server)
     target_link_libraries(${peer} PRIVATE OpenIGTLink::OpenIGTLink)
     target_compile_options(${peer} PRIVATE -w) # upstream's examples, as they are
 endforeach()
@@ -23,6 +25,8 @@ add_executable(tst_drivers tst_serialpump.cpp tst_combinedapi.cpp tst_aurora.cpp
 target_link_libraries(tst_drivers PRIVATE CoilPilot::devices Qt6::Core Qt6::Network Qt6::Bluetooth OpenIGTLink::OpenIGTLink GTest::gtest)
 target_include_directories(tst_drivers PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(tst_drivers PRIVATE COILPILOT_IGTL_TRACKER_SERVER="$<TARGET_FILE:igtl_tracker_server>"
-                                               COILPILOT_IGTL_RECEIVE_CLIENT="$<TARGET_FILE:igtl_receive_client>")
-add_dependencies(tst_drivers igtl_tracker_server igtl_receive_client)
+                                               COILPILOT_IGTL_RECEIVE_CLIENT="$<TARGET_FILE:igtl_receive_client>"
+                                               COILPILOT_IGTL_TDATA_SERVER="$<TARGET_FILE:igtl_tdata_server>"
+                                               COILPILOT_IGTL_QTDATA_SERVER="$<TARGET_FILE:igtl_qtdata_server>")
+add_dependencies(tst_drivers igtl_tracker_server igtl_receive_client igtl_tdata_server igtl_qtdata_server)
 gtest_discover_tests(tst_drivers DISCOVERY_MODE PRE_TEST PROPERTIES LABELS unit)

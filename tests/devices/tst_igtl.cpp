@@ -426,8 +426,9 @@ TEST(OpenIgtLink, FramesArePureFunctionsOfTheirBytes)
     ASSERT_EQ(whole.outcome, IgtlFrame::Outcome::Message) << whole.error;
     EXPECT_EQ(whole.size, v1.size());
     EXPECT_EQ(whole.device, "TipToTracker");
-    ASSERT_TRUE(whole.pose);
-    EXPECT_EQ(whole.pose->positionMm, Eigen::Vector3d(1, 2, 3));
+    ASSERT_EQ(whole.tools.size(), 1u);
+    EXPECT_EQ(whole.tools[0].name, "TipToTracker");
+    EXPECT_EQ(whole.tools[0].pose.positionMm, Eigen::Vector3d(1, 2, 3));
 
     // Version 2: extended header, content, metadata header, metadata.
     const Eigen::Matrix3d r = Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
@@ -437,10 +438,12 @@ TEST(OpenIgtLink, FramesArePureFunctionsOfTheirBytes)
     ASSERT_EQ(three.outcome, IgtlFrame::Outcome::Message) << three.error;
     EXPECT_EQ(three.version, 2);
     EXPECT_EQ(three.messageId, 42u);
-    EXPECT_EQ(three.metadataEntries, 2u);
-    ASSERT_TRUE(three.pose);
-    EXPECT_TRUE(three.pose->positionMm.isApprox(Eigen::Vector3d(4, 5, 6)));
-    EXPECT_TRUE(three.pose->orientation.toRotationMatrix().isApprox(r, 1e-6));
+    ASSERT_EQ(three.metadata.size(), 2u);
+    EXPECT_EQ(three.metadata[1], std::make_pair(std::string("Units"), std::string("mm")));
+    ASSERT_EQ(three.tools.size(), 1u);
+    EXPECT_TRUE(three.tools[0].seen);
+    EXPECT_TRUE(three.tools[0].pose.positionMm.isApprox(Eigen::Vector3d(4, 5, 6)));
+    EXPECT_TRUE(three.tools[0].pose.orientation.toRotationMatrix().isApprox(r, 1e-6));
     EXPECT_EQ(parseIgtlFrame(message(2, "TRANSFORM", "T", version2Body(transformContent(r, Eigen::Vector3d::Zero()), {}))).outcome,
               IgtlFrame::Outcome::Message);
 
@@ -560,4 +563,157 @@ TEST(OpenIgtLink, AServerThatGoesAwayIsCountedLost)
         << p.tracker->linkHealth().lastProblem;
     EXPECT_EQ(p.tracker->linkHealth().lost, 1u);
     EXPECT_EQ(p.tracker->reconnects(), 1u);
+}
+
+namespace {
+
+/// A TDATA element: name[20], type (2: a 6-D instrument, 3: a tip alone), reserved, then
+/// a TRANSFORM's 12 float32.
+std::string tdataElement(const char *name, std::uint8_t type, const Eigen::Matrix3d &r, const Eigen::Vector3d &t)
+{
+    std::string out(20, '\0');
+    std::memcpy(out.data(), name, std::min<std::size_t>(std::strlen(name), 20));
+    out.push_back(char(type));
+    out.push_back('\0');
+    return out + transformContent(r, t);
+}
+
+/// Debian's example program `path` serving on a free port; the tracker maps its "Channel 1".
+struct ExampleServer {
+    QProcess process;
+    quint16 port = freePort();
+    explicit ExampleServer(const char *path)
+    {
+        process.setProcessChannelMode(QProcess::ForwardedErrorChannel);
+        process.setStandardOutputFile(QProcess::nullDevice());
+        process.start(QString::fromLatin1(path), {QString::number(port)});
+    }
+    ~ExampleServer()
+    {
+        process.kill();
+        process.waitForFinished();
+    }
+};
+
+} // namespace
+
+TEST(OpenIgtLink, AToolTheSenderMarksNotSeenIsADropoutNotAPoseAtTheOrigin)
+{
+    HandMadePeer p;
+    ASSERT_TRUE(p.start());
+    const Eigen::Matrix3d r = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    p.send(message(2, "TRANSFORM", "TipToTracker",
+                   version2Body(transformContent(r, Eigen::Vector3d(10, 20, 30)), {{"TransformStatus", "OK"}})));
+    ASSERT_TRUE(p.pollUntil([&] { return p.tracker->latest("Tip").valid(); }, 2000ms)) << p.tracker->linkHealth().lastProblem;
+    const std::uint32_t seenFrame = p.tracker->latest("Tip").frame;
+
+    // PLUS, set to send invalid transforms too: an identity matrix, TransformStatus INVALID.
+    std::string invalid;
+    for (int i = 0; i < 5; ++i)
+        invalid += message(2, "TRANSFORM", "TipToTracker",
+                           version2Body(transformContent(Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero()),
+                                        {{"TransformStatus", "INVALID"}}));
+    p.send(invalid);
+    ASSERT_TRUE(p.pollUntil([&] { return p.tracker->linkHealth().unseen >= 5; }, 2000ms));
+    const ToolPose tip = p.tracker->latest("Tip");
+    EXPECT_FALSE(tip.valid());
+    EXPECT_EQ(tip.status, PoseStatus::Missing);
+    EXPECT_EQ(tip.frame, seenFrame); // no new frame to steer by
+    EXPECT_NE(tip.positionMm, Eigen::Vector3d::Zero());
+    EXPECT_EQ(p.tracker->linkHealth().corrupt, 0u);
+    const std::string problem = p.tracker->linkHealth().lastProblem;
+    EXPECT_NE(problem.find("TipToTracker not seen"), std::string::npos) << problem;
+    EXPECT_NE(problem.find("TransformStatus INVALID"), std::string::npos) << problem;
+
+    // Out of the volume, by the tool's own key, in a TDATA; a status that is not OK, whatever
+    // it says, is not a pose either; and the tool seen again is a pose again.
+    p.send(message(2, "TDATA", "Tracker",
+                   version2Body(tdataElement("TipToTracker", 2, Eigen::Matrix3d::Zero(), Eigen::Vector3d::Zero()),
+                                {{"TipToTrackerTransformStatus", "OUT_OF_VOLUME"}, {"TransformStatus", "OK"}})));
+    ASSERT_TRUE(p.pollUntil([&] { return p.tracker->latest("Tip").status == PoseStatus::OutOfVolume; }, 2000ms));
+    p.send(message(2, "POSITION", "TipToTracker", version2Body(std::string(28, '\0'), {{"Status", "PROCESSING"}})));
+    ASSERT_TRUE(p.pollUntil([&] { return p.tracker->latest("Tip").status == PoseStatus::Missing; }, 2000ms));
+    EXPECT_EQ(p.tracker->linkHealth().unseen, 7u);
+    p.send(message(1, "TRANSFORM", "TipToTracker", transformContent(r, Eigen::Vector3d(11, 21, 31))));
+    ASSERT_TRUE(p.pollUntil([&] { return p.tracker->latest("Tip").valid(); }, 2000ms));
+    EXPECT_TRUE(p.tracker->latest("Tip").positionMm.isApprox(Eigen::Vector3d(11, 21, 31)));
+}
+
+TEST(OpenIgtLink, TrackingDataElementsAreToolsWithTheirOwnStatus)
+{
+    const Eigen::Matrix3d r = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 1, 0).normalized()).toRotationMatrix();
+    // Three elements: a 6-D tool, a tip alone (its matrix no rotation: ignored), one not seen.
+    const std::string content = tdataElement("TipToTracker", 2, r, Eigen::Vector3d(1, 2, 3))
+                                + tdataElement("NeedleToTracker", 3, Eigen::Matrix3d::Zero(), Eigen::Vector3d(4, 5, 6))
+                                + tdataElement("PlateToTracker", 2, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero());
+    const IgtlFrame f = parseIgtlFrame(message(2, "TDATA", "Tracker", version2Body(content, {{"PlateToTrackerStatus", "MISSING"}})));
+    ASSERT_EQ(f.outcome, IgtlFrame::Outcome::Message) << f.error;
+    ASSERT_EQ(f.tools.size(), 3u);
+    EXPECT_EQ(f.tools[0].name, "TipToTracker");
+    EXPECT_TRUE(f.tools[0].pose.orientation.toRotationMatrix().isApprox(r, 1e-6));
+    EXPECT_TRUE(f.tools[1].seen);
+    EXPECT_EQ(f.tools[1].pose.positionMm, Eigen::Vector3d(4, 5, 6));
+    EXPECT_FALSE(f.tools[2].seen);
+    EXPECT_EQ(f.tools[2].status, "PlateToTrackerStatus MISSING");
+
+    // A seen element that is not a rotation refuses the message, naming the element.
+    const IgtlFrame sheared = parseIgtlFrame(
+        message(1, "TDATA", "Tracker",
+                tdataElement("TipToTracker", 2, r, Eigen::Vector3d::Zero())
+                    + tdataElement("PlateToTracker", 2, 2.0 * Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero())));
+    EXPECT_EQ(sheared.outcome, IgtlFrame::Outcome::Refused);
+    EXPECT_NE(sheared.error.find("element 2 (PlateToTracker): not a rotation"), std::string::npos) << sheared.error;
+    EXPECT_TRUE(sheared.tools.empty());
+    // A content that is not whole elements.
+    EXPECT_EQ(parseIgtlFrame(message(1, "TDATA", "Tracker", content + "x")).outcome, IgtlFrame::Outcome::Refused);
+    EXPECT_EQ(parseIgtlFrame(message(1, "QTDATA", "Tracker", std::string(49, '\0'))).outcome, IgtlFrame::Outcome::Refused);
+}
+
+TEST(OpenIgtLink, TakesTdataAndQtdataFromDebiansExampleServers)
+{
+    for (const char *path : {COILPILOT_IGTL_TDATA_SERVER, COILPILOT_IGTL_QTDATA_SERVER}) {
+        SCOPED_TRACE(path);
+        ExampleServer server(path);
+        ASSERT_TRUE(server.process.waitForStarted());
+        IgtlTracker::Settings s;
+        s.host = QStringLiteral("127.0.0.1");
+        s.port = server.port;
+        s.tools = {{"Channel 1", "Tip"}}; // the examples' second element, a 6-D instrument
+        IgtlTracker tracker(s);
+        ASSERT_TRUE(tracker.connect());
+        tracker.start();
+        // They stream only when asked (STT_TDATA, STT_QTDATA), at the resolution asked for.
+        ASSERT_TRUE(pollUntil(tracker, [&] { return tracker.latest("Tip").valid(); }, 5000ms))
+            << tracker.linkHealth().lastProblem;
+        const auto before = tracker.messages();
+        pollUntil(tracker, [] { return false; }, 1000ms);
+        const auto perSecond = tracker.messages() - before;
+        std::cout << path << ": " << perSecond << " messages/s\n";
+        EXPECT_GT(perSecond, 25u);
+        EXPECT_LT(perSecond, 45u);
+        // The examples' path: x = 50 cos φ, y = 50 sin φ, z = 50 cos φ.
+        const ToolPose tip = tracker.latest("Tip");
+        EXPECT_NEAR(tip.positionMm.x(), tip.positionMm.z(), 1e-4);
+        EXPECT_NEAR(std::hypot(tip.positionMm.x(), tip.positionMm.y()), 50.0, 1e-3);
+        EXPECT_EQ(tracker.linkHealth().corrupt, 0u) << tracker.linkHealth().lastProblem;
+        // "Channel 0" and "Channel 2" are not mapped: named.
+        EXPECT_EQ(tracker.unmappedDevices(), (std::vector<std::string>{"Channel 0", "Channel 2"}));
+    }
+}
+
+TEST(OpenIgtLink, MessagesThatAreNotTrackingDataAreNamed)
+{
+    HandMadePeer p;
+    ASSERT_TRUE(p.start());
+    std::string text;
+    putBigEndian(text, 3, 2);
+    putBigEndian(text, 5, 2);
+    text += "hello";
+    p.send(message(1, "STRING", "Console", text) + message(1, "IMAGE", "Image", std::string(72, '\0'))
+           + message(1, "STATUS", "Server", std::string(30, '\0')));
+    ASSERT_TRUE(p.pollUntil([&] { return p.tracker->messages() >= 3; }, 2000ms));
+    EXPECT_EQ(p.tracker->unsupportedTypes(), (std::vector<std::string>{"STRING", "IMAGE"})); // a STATUS is expected
+    const std::string problem = p.tracker->linkHealth().lastProblem;
+    EXPECT_NE(problem.find("received STRING, IMAGE: not tracking data"), std::string::npos) << problem;
+    EXPECT_FALSE(p.tracker->latest("Tip").valid());
 }

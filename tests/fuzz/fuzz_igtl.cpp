@@ -36,27 +36,32 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size
         const IgtlFrame f = coil::devices::parseIgtlFrame(rest);
         switch (f.outcome) {
         case IgtlFrame::Outcome::Incomplete:
-            if (f.size != 0 || f.pose)
+            if (f.size != 0 || !f.tools.empty())
                 __builtin_trap();
             return 0;
         case IgtlFrame::Outcome::OutOfStep:
-            if (f.error.empty() || f.error.size() > 200 || f.pose)
+            if (f.error.empty() || f.error.size() > 200 || !f.tools.empty())
                 __builtin_trap();
             return 0;
         case IgtlFrame::Outcome::Refused:
-            if (f.error.empty() || f.error.size() > 200 || f.pose)
+            if (f.error.empty() || f.error.size() > 200 || !f.tools.empty())
                 __builtin_trap();
             break;
         case IgtlFrame::Outcome::Message:
             if (!f.error.empty())
                 __builtin_trap();
-            if (f.pose) {
-                // A pose that came through is finite, and a rotation.
-                if (!f.pose->positionMm.allFinite() || std::abs(f.pose->orientation.norm() - 1.0) > 1e-9)
+            for (const auto &tool : f.tools) {
+                // A pose that came through is finite, and a rotation; an unseen one says why.
+                if (tool.seen && (!tool.pose.positionMm.allFinite() || std::abs(tool.pose.orientation.norm() - 1.0) > 1e-9))
                     __builtin_trap();
-                if (f.type != "TRANSFORM" && f.type != "POSITION")
+                if (!tool.seen && tool.status.empty())
                     __builtin_trap();
+                for (char c : tool.name)
+                    if (c < 0x20 || c > 0x7E)
+                        __builtin_trap();
             }
+            if (!f.tools.empty() && f.type != "TRANSFORM" && f.type != "POSITION" && f.type != "TDATA" && f.type != "QTDATA")
+                __builtin_trap();
             break;
         }
         // A whole message takes at least its header and never more than there is.
