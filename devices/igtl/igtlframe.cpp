@@ -47,8 +47,7 @@ std::string nameField(std::string_view field, bool clean)
 IgtlFrame refused(IgtlFrame f, const std::string &why)
 {
     f.outcome = IgtlFrame::Outcome::Refused;
-    f.error = format("{} from {}: {}", f.type,
-                     f.device.empty() ? std::string("(no name)") : f.device, why);
+    f.error = format("{} from {}: {}", f.type, f.device.empty() ? std::string("(no name)") : f.device, why);
     f.tools.clear();
     return f;
 }
@@ -73,11 +72,10 @@ std::string upper(std::string s)
 /// OUT_OF_VIEW, OUT_OF_VOLUME, a value we do not know) is not a pose to steer by.
 void applyStatus(const IgtlFrame &f, IgtlTool &tool)
 {
-    for (const std::string &key : { tool.name + "TransformStatus", tool.name + "Status",
-                                    std::string("TransformStatus"), std::string("Status") }) {
-        const auto entry = std::find_if(f.metadata.begin(), f.metadata.end(), [&](const auto &kv) {
-            return upper(kv.first) == upper(key);
-        });
+    for (const std::string &key : {tool.name + "TransformStatus", tool.name + "Status", std::string("TransformStatus"),
+                                   std::string("Status")}) {
+        const auto entry = std::find_if(f.metadata.begin(), f.metadata.end(),
+                                        [&](const auto &kv) { return upper(kv.first) == upper(key); });
         if (entry == f.metadata.end())
             continue;
         std::string value = upper(entry->second);
@@ -87,8 +85,7 @@ void applyStatus(const IgtlFrame &f, IgtlTool &tool)
             return;
         tool.seen = false;
         tool.outOfVolume = value.find("VOLUME") != std::string::npos;
-        tool.status = entry->first + " "
-            + (entry->second.empty() ? std::string("(empty)") : entry->second.substr(0, 40));
+        tool.status = entry->first + " " + (entry->second.empty() ? std::string("(empty)") : entry->second.substr(0, 40));
         return;
     }
 }
@@ -112,12 +109,10 @@ std::string matrixPose(std::string_view content, bool positionOnly, IgtlPose &po
         return {};
     // A shear or a scale with determinant 1 is not a rotation: check the columns are
     // orthonormal, not only the volume.
-    const double offOrthonormal
-        = (r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+    const double offOrthonormal = (r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
     const double det = r.determinant();
     // Written so that a NaN (finite elements whose products overflow) fails too.
-    if (!(offOrthonormal <= kIgtlRotationTolerance)
-        || !(std::abs(det - 1.0) <= kIgtlRotationTolerance))
+    if (!(offOrthonormal <= kIgtlRotationTolerance) || !(std::abs(det - 1.0) <= kIgtlRotationTolerance))
         return format("not a rotation (max |RtR - I| {}, det {})", offOrthonormal, det);
     pose.orientation = Eigen::Quaterniond(r).normalized();
     return {};
@@ -126,14 +121,12 @@ std::string matrixPose(std::string_view content, bool positionOnly, IgtlPose &po
 /// A position, then a quaternion ox oy oz w (`quaternionFloats` 4; 3: w implied; 0: none).
 std::string positionPose(std::string_view content, int quaternionFloats, IgtlPose &pose)
 {
-    pose.positionMm = { float32(content, 0), float32(content, 4), float32(content, 8) };
+    pose.positionMm = {float32(content, 0), float32(content, 4), float32(content, 8)};
     Eigen::Vector4d q(0, 0, 0, 1); // ox oy oz w
     if (quaternionFloats >= 3) {
-        q.head<3>()
-            = Eigen::Vector3d(float32(content, 12), float32(content, 16), float32(content, 20));
+        q.head<3>() = Eigen::Vector3d(float32(content, 12), float32(content, 16), float32(content, 20));
         const double v2 = q.head<3>().squaredNorm();
-        q(3) = quaternionFloats == 4 ? double(float32(content, 24))
-                                     : std::sqrt(std::max(0.0, 1.0 - v2));
+        q(3) = quaternionFloats == 4 ? double(float32(content, 24)) : std::sqrt(std::max(0.0, 1.0 - v2));
         if (quaternionFloats == 3 && v2 > 1.0 + 0.05)
             return format("a 3-element quaternion of norm {}", std::sqrt(v2));
     }
@@ -152,17 +145,12 @@ IgtlFrame tracking(IgtlFrame f, std::string_view content)
     const bool tdata = f.type == "TDATA", qtdata = f.type == "QTDATA";
     const std::size_t element = tdata ? 70 : 50;
     if (f.type == "TRANSFORM" && content.size() != 48)
-        return refused(std::move(f),
-                       format("a TRANSFORM's content is 48 bytes, not {}", content.size()));
-    if (f.type == "POSITION" && content.size() != 12 && content.size() != 24
-        && content.size() != 28)
-        return refused(
-            std::move(f),
-            format("a POSITION's content is 12, 24 or 28 bytes, not {}", content.size()));
+        return refused(std::move(f), format("a TRANSFORM's content is 48 bytes, not {}", content.size()));
+    if (f.type == "POSITION" && content.size() != 12 && content.size() != 24 && content.size() != 28)
+        return refused(std::move(f), format("a POSITION's content is 12, 24 or 28 bytes, not {}", content.size()));
     if ((tdata || qtdata) && content.size() % element != 0)
-        return refused(std::move(f),
-                       format("a {}'s content is a multiple of {} bytes, not {}", f.type, element,
-                              content.size()));
+        return refused(std::move(f), format("a {}'s content is a multiple of {} bytes, not {}", f.type, element,
+                                            content.size()));
     const std::size_t count = (tdata || qtdata) ? content.size() / element : 1;
     for (std::size_t i = 0; i < count; ++i) {
         IgtlTool tool;
@@ -182,14 +170,11 @@ IgtlFrame tracking(IgtlFrame f, std::string_view content)
             continue;
         }
         // TDATA's type 3 is a 3-D instrument: a tip without an orientation.
-        const std::string why = tdata || f.type == "TRANSFORM"
-            ? matrixPose(data, tdata && type == 3, tool.pose)
-            : qtdata ? positionPose(data, 4, tool.pose)
-                     : positionPose(data, int(data.size() - 12) / 4, tool.pose);
+        const std::string why = tdata || f.type == "TRANSFORM" ? matrixPose(data, tdata && type == 3, tool.pose)
+                                : qtdata                       ? positionPose(data, 4, tool.pose)
+                                                               : positionPose(data, int(data.size() - 12) / 4, tool.pose);
         if (!why.empty())
-            return refused(std::move(f),
-                           (tdata || qtdata) ? format("element {} ({}): {}", i + 1, tool.name, why)
-                                             : why);
+            return refused(std::move(f), (tdata || qtdata) ? format("element {} ({}): {}", i + 1, tool.name, why) : why);
         f.tools.push_back(std::move(tool));
     }
     return f;
@@ -200,8 +185,7 @@ IgtlFrame tracking(IgtlFrame f, std::string_view content)
 std::uint64_t igtlCrc64(std::string_view bytes)
 {
     // The library's function reads the bytes and keeps none.
-    return crc64(reinterpret_cast<unsigned char *>(const_cast<char *>(bytes.data())), bytes.size(),
-                 0);
+    return crc64(reinterpret_cast<unsigned char *>(const_cast<char *>(bytes.data())), bytes.size(), 0);
 }
 
 IgtlFrame parseIgtlFrame(std::string_view bytes)
@@ -237,53 +221,43 @@ IgtlFrame parseIgtlFrame(std::string_view bytes)
     std::string_view content = body;
     if (f.version == 2) {
         if (body.size() < kIgtlExtendedHeaderBytes)
-            return refused(
-                std::move(f),
-                format("a version-2 body of {} bytes has no extended header", body.size()));
+            return refused(std::move(f), format("a version-2 body of {} bytes has no extended header", body.size()));
         const std::uint64_t extended = bigEndian(body, 0, 2);
         const std::uint64_t metaHeader = bigEndian(body, 2, 2);
         const std::uint64_t metaData = bigEndian(body, 4, 4);
         f.messageId = std::uint32_t(bigEndian(body, 8, 4));
         if (extended < kIgtlExtendedHeaderBytes)
-            return refused(std::move(f),
-                           format("an extended header of {} bytes (12 at least)", extended));
+            return refused(std::move(f), format("an extended header of {} bytes (12 at least)", extended));
         if (extended + metaHeader + metaData > body.size())
-            return refused(std::move(f),
-                           format("extended header {} + metadata header {} + metadata {} bytes "
-                                  "exceed the body's {}",
-                                  extended, metaHeader, metaData, body.size()));
+            return refused(std::move(f), format("extended header {} + metadata header {} + metadata {} bytes "
+                                                "exceed the body's {}",
+                                                extended, metaHeader, metaData, body.size()));
         const std::size_t contentEnd = body.size() - std::size_t(metaHeader + metaData);
         content = body.substr(std::size_t(extended), contentEnd - std::size_t(extended));
         // The metadata header: uint16 count, then per entry uint16 key size, uint16 value
         // encoding, uint32 value size; the keys and values follow, and must fill the rest.
         if (metaHeader == 0 && metaData != 0)
-            return refused(std::move(f),
-                           format("{} bytes of metadata without a metadata header", metaData));
+            return refused(std::move(f), format("{} bytes of metadata without a metadata header", metaData));
         if (metaHeader > 0) {
             const std::string_view header = body.substr(contentEnd, std::size_t(metaHeader));
             if (header.size() < 2)
                 return refused(std::move(f), "a metadata header of 1 byte");
             const std::size_t count = std::size_t(bigEndian(header, 0, 2));
             if (header.size() != 2 + 8 * count)
-                return refused(std::move(f),
-                               format("a metadata header of {} bytes for {} entries ({} expected)",
-                                      header.size(), count, 2 + 8 * count));
+                return refused(std::move(f), format("a metadata header of {} bytes for {} entries ({} expected)",
+                                                    header.size(), count, 2 + 8 * count));
             std::uint64_t sum = 0;
             for (std::size_t i = 0; i < count; ++i)
                 sum += bigEndian(header, 2 + 8 * i, 2) + bigEndian(header, 2 + 8 * i + 4, 4);
             if (sum != metaData)
-                return refused(
-                    std::move(f),
-                    format("metadata entries of {} bytes in {} bytes of metadata", sum, metaData));
+                return refused(std::move(f), format("metadata entries of {} bytes in {} bytes of metadata", sum, metaData));
             std::size_t at = contentEnd + std::size_t(metaHeader);
             for (std::size_t i = 0; i < count; ++i) {
                 const auto keySize = std::size_t(bigEndian(header, 2 + 8 * i, 2));
                 const auto valueSize = std::size_t(bigEndian(header, 2 + 8 * i + 4, 4));
                 // Kept to a line each: a megabyte of metadata is the sender's business.
-                f.metadata.emplace_back(
-                    nameField(body.substr(at, std::min<std::size_t>(keySize, 256)), true),
-                    nameField(body.substr(at + keySize, std::min<std::size_t>(valueSize, 256)),
-                              true));
+                f.metadata.emplace_back(nameField(body.substr(at, std::min<std::size_t>(keySize, 256)), true),
+                                        nameField(body.substr(at + keySize, std::min<std::size_t>(valueSize, 256)), true));
                 at += keySize + valueSize;
             }
         }
@@ -293,8 +267,7 @@ IgtlFrame parseIgtlFrame(std::string_view bytes)
     return f;
 }
 
-std::string igtlVersion2(std::string_view message,
-                         const std::vector<std::pair<std::string, std::string>> &metadata,
+std::string igtlVersion2(std::string_view message, const std::vector<std::pair<std::string, std::string>> &metadata,
                          std::uint32_t messageId)
 {
     const auto put = [](std::string &out, std::uint64_t v, int bytes) {

@@ -27,8 +27,8 @@ constexpr auto kSteadyLink = 1000ms; // a connection up this long, delivering, e
 
 } // namespace
 
-Result<IgtlTracker::Settings>
-IgtlTracker::settingsFrom(const QJsonObject &json, const std::vector<std::string> &defaultTools)
+Result<IgtlTracker::Settings> IgtlTracker::settingsFrom(const QJsonObject &json,
+                                                        const std::vector<std::string> &defaultTools)
 {
     Settings s;
     for (const std::string &tool : defaultTools)
@@ -40,58 +40,47 @@ IgtlTracker::settingsFrom(const QJsonObject &json, const std::vector<std::string
             continue;
         if (key == "host") {
             if (!v.isString() || v.toString().isEmpty())
-                return Error { "devices.tracker.host: must name the OpenIGTLink server, for "
-                               "example \"localhost\", got "
-                               + shownValue(v) };
+                return Error{"devices.tracker.host: must name the OpenIGTLink server, for example \"localhost\", got "
+                             + shownValue(v)};
             s.host = v.toString();
         } else if (key == "port") {
-            if (!v.isDouble() || v.toDouble() != std::floor(v.toDouble()) || v.toDouble() < 1
-                || v.toDouble() > 65535)
-                return Error { "devices.tracker.port: must be a TCP port, 1 to 65535 (18944 is "
-                               "OpenIGTLink's), got "
-                               + shownValue(v) };
+            if (!v.isDouble() || v.toDouble() != std::floor(v.toDouble()) || v.toDouble() < 1 || v.toDouble() > 65535)
+                return Error{"devices.tracker.port: must be a TCP port, 1 to 65535 (18944 is OpenIGTLink's), got "
+                             + shownValue(v)};
             s.port = quint16(v.toDouble());
         } else if (key == "tools") {
             if (!v.isObject() || v.toObject().isEmpty())
-                return Error { "devices.tracker.tools: must map device names to tools, for example "
-                               "{\"TipToTracker\": \"Tip\"}, "
-                               "got "
-                               + shownValue(v) };
+                return Error{"devices.tracker.tools: must map device names to tools, for example {\"TipToTracker\": \"Tip\"}, "
+                             "got " + shownValue(v)};
             s.tools.clear();
             const QJsonObject tools = v.toObject();
             for (auto t = tools.begin(); t != tools.end(); ++t) {
                 const std::string field = fieldName("devices.tracker.tools", t.key());
                 if (!t.value().isString() || t.value().toString().isEmpty())
-                    return Error { field + ": must name a tool, got " + shownValue(t.value()) };
+                    return Error{field + ": must name a tool, got " + shownValue(t.value())};
                 if (t.key().toUtf8().size() > 20)
-                    return Error { field
-                                   + ": an OpenIGTLink device name has at most 20 characters" };
+                    return Error{field + ": an OpenIGTLink device name has at most 20 characters"};
                 const std::string tool = t.value().toString().toStdString();
                 // Two devices feeding one tool: its pose would jump between two sensors.
                 for (const auto &[device, named] : s.tools)
                     if (named == tool)
-                        return Error { field + ": " + quote(tool) + " is already the tool of "
-                                       + quote(device) };
+                        return Error{field + ": " + quote(tool) + " is already the tool of " + quote(device)};
                 s.tools[t.key().toStdString()] = tool;
             }
         } else if (key == "rateHz") {
             if (!v.isDouble() || v.toDouble() < 1 || v.toDouble() > 1000)
-                return Error { "devices.tracker.rateHz: must be a number from 1 to 1000, got "
-                               + shownValue(v) };
+                return Error{"devices.tracker.rateHz: must be a number from 1 to 1000, got " + shownValue(v)};
             s.rateHz = v.toDouble();
         } else {
-            return Error {
-                fieldName("devices.tracker", it.key())
-                + ": not a setting of the OpenIGTLink tracker (host, port, tools, rateHz)"
-            };
+            return Error{fieldName("devices.tracker", it.key())
+                         + ": not a setting of the OpenIGTLink tracker (host, port, tools, rateHz)"};
         }
     }
     return s;
 }
 
 IgtlTracker::IgtlTracker(Settings settings)
-    : PoseTracker(format("OpenIGTLink {}:{}", settings.host.toStdString(), settings.port))
-    , m_settings(std::move(settings))
+    : PoseTracker(format("OpenIGTLink {}:{}", settings.host.toStdString(), settings.port)), m_settings(std::move(settings))
 {
 }
 
@@ -152,18 +141,17 @@ void IgtlTracker::askForTrackingData()
     // A server that streams TRANSFORM unasked (PLUS, TrackerServer) skips these; one that
     // sends TDATA or QTDATA only when asked (the library's TrackingDataServer and
     // QuaternionTrackingDataServer) starts, at our rate.
+    if (m_socket->state() != QAbstractSocket::ConnectedState)
+        return;
     const auto resolutionMs = igtlInt32(std::lround(1000.0 / m_settings.rateHz));
     igtl::StartTrackingDataMessage::Pointer tdata = igtl::StartTrackingDataMessage::New();
     tdata->SetDeviceName("CoilPilot");
     tdata->SetResolution(resolutionMs);
     tdata->Pack();
-    igtl::StartQuaternionTrackingDataMessage::Pointer qtdata
-        = igtl::StartQuaternionTrackingDataMessage::New();
+    igtl::StartQuaternionTrackingDataMessage::Pointer qtdata = igtl::StartQuaternionTrackingDataMessage::New();
     qtdata->SetDeviceName("CoilPilot");
     qtdata->SetResolution(resolutionMs);
     qtdata->Pack();
-    if (m_socket->state() != QAbstractSocket::ConnectedState)
-        return;
     m_socket->write(static_cast<const char *>(tdata->GetPackPointer()), tdata->GetPackSize());
     m_socket->write(static_cast<const char *>(qtdata->GetPackPointer()), qtdata->GetPackSize());
 }
@@ -199,8 +187,7 @@ bool IgtlTracker::readMessages(Timestamp now)
             return false;
         }
         if (frame.outcome == IgtlFrame::Outcome::Refused) {
-            ++m_health.corrupt; // a wrong CRC-64, a version-2 layout that does not add up, a
-                                // transform that is not one
+            ++m_health.corrupt; // a wrong CRC-64, a version-2 layout that does not add up, a transform that is not one
             m_health.lastProblem = frame.error + ", dropped";
         } else {
             take(frame, now);
@@ -250,10 +237,9 @@ void IgtlTracker::take(const IgtlFrame &frame, Timestamp now)
         // a server set to send something else would stream nothing with no hint why.
         note(m_unsupported, frame.type);
         if (m_poses.empty())
-            m_health.lastProblem
-                = format("received {}: not tracking data (the tracker takes TRANSFORM, POSITION, "
-                         "TDATA and QTDATA)",
-                         joined(m_unsupported));
+            m_health.lastProblem = format("received {}: not tracking data (the tracker takes TRANSFORM, POSITION, "
+                                          "TDATA and QTDATA)",
+                                          joined(m_unsupported));
         return;
     }
     for (const IgtlTool &t : frame.tools) {
@@ -261,15 +247,13 @@ void IgtlTracker::take(const IgtlFrame &frame, Timestamp now)
         if (tool == m_settings.tools.end()) {
             // A pose under a name the profile does not map: say which names came, or a
             // misnamed tool would stream nothing with no hint why.
-            if (note(m_unmapped, t.name) || m_poses.empty())
-                m_health.lastProblem
-                    = format("received {} from {}, not mapped; the profile maps {}", frame.type,
-                             joined(m_unmapped), joined([&] {
-                                 std::vector<std::string> mapped;
-                                 for (const auto &[device, toolName] : m_settings.tools)
-                                     mapped.push_back(device);
-                                 return mapped;
-                             }()));
+            if (note(m_unmapped, t.name) || m_poses.empty()) {
+                std::vector<std::string> mapped;
+                for (const auto &[device, toolName] : m_settings.tools)
+                    mapped.push_back(device);
+                m_health.lastProblem = format("received {} from {}, not mapped; the profile maps {}", frame.type,
+                                              joined(m_unmapped), joined(mapped));
+            }
             continue;
         }
         ToolPose &pose = m_poses[tool->second];
@@ -280,8 +264,7 @@ void IgtlTracker::take(const IgtlFrame &frame, Timestamp now)
             pose.status = t.outOfVolume ? PoseStatus::OutOfVolume : PoseStatus::Missing;
             ++m_health.unseen;
             const std::uint64_t times = ++m_unseenBy[t.name];
-            m_health.lastProblem
-                = format("{} not seen, its sender says ({}): {} time(s)", t.name, t.status, times);
+            m_health.lastProblem = format("{} not seen, its sender says ({}): {} time(s)", t.name, t.status, times);
             continue;
         }
         pose.status = PoseStatus::Valid;
@@ -301,8 +284,7 @@ void IgtlTracker::onPoll(Timestamp now)
     }
     if (!m_wasLinked) {
         // A server that sent and closed between two polls still sent: read it below.
-        const bool sentAndClosed = m_socket->state() == QAbstractSocket::UnconnectedState
-            && m_socket->bytesAvailable() > 0;
+        const bool sentAndClosed = m_socket->state() == QAbstractSocket::UnconnectedState && m_socket->bytesAvailable() > 0;
         if (m_socket->state() == QAbstractSocket::UnconnectedState && !sentAndClosed) {
             return drop(format("{}:{}: {}", m_settings.host.toStdString(), m_settings.port,
                                m_socket->errorString().toStdString()),
@@ -310,8 +292,7 @@ void IgtlTracker::onPoll(Timestamp now)
         }
         if (m_socket->state() != QAbstractSocket::ConnectedState && !sentAndClosed) {
             if (now - m_lastMessage > std::chrono::milliseconds(m_settings.silenceMs))
-                drop(format("{}:{}: no answer", m_settings.host.toStdString(), m_settings.port),
-                     now);
+                drop(format("{}:{}: no answer", m_settings.host.toStdString(), m_settings.port), now);
             return;
         }
         m_wasLinked = true;
@@ -332,9 +313,7 @@ void IgtlTracker::onPoll(Timestamp now)
         ++m_reconnects;
         ++m_health.lost; // a connection lost: whatever it would have carried never came
         ++m_health.disconnects;
-        drop(closed ? "the server closed the connection"
-                    : format("nothing for {} ms", m_settings.silenceMs),
-             now);
+        drop(closed ? "the server closed the connection" : format("nothing for {} ms", m_settings.silenceMs), now);
         return;
     }
     // The back-off starts afresh only after a connection that carried valid messages and
@@ -347,7 +326,7 @@ ToolPose IgtlTracker::latest(const std::string &tool) const
 {
     const auto it = m_poses.find(tool);
     if (it == m_poses.end())
-        return ToolPose {};
+        return ToolPose{};
     ToolPose p = it->second;
     if (p.valid() && m_now - p.time > std::chrono::milliseconds(m_settings.staleMs))
         p.status = PoseStatus::Missing; // old news
