@@ -211,6 +211,8 @@ void ConsoleController::start()
 void ConsoleController::setPath(const FittedPath &path)
 {
     m_window.setPath(path.pathMm, path.landmarksMm, path.curveLengthMm);
+    if (m_broadcast)
+        m_broadcast->setPath(path.pathMm); // Slicer shows it beside the CT
     ControlLoop *loop = m_control.loop();
     QMetaObject::invokeMethod(loop, [loop, goals = path.pathMm, landmarks = path.landmarksMm] {
         loop->setPathAndLandmarks(goals, landmarks);
@@ -617,6 +619,9 @@ void ConsoleController::onSnapshot(const LoopSample &sample)
         b.goalMm = sample.goalMm;
         b.haveGoal = sample.haveGoal;
         b.mode = sample.mode;
+        b.targetsMm = sample.targetsMm;
+        for (const Pose &p : robot.shape.backbone)
+            b.backboneMm.push_back(p.positionMm);
         // Stamped by the wall clock, as Slicer expects: the snapshot is a few ms old at
         // most; the tip's reading was older by the tracker's age.
         b.sampledAt = std::chrono::system_clock::now();

@@ -109,6 +109,8 @@ public:
     /// Streams each snapshot's tip, goal and mode to OpenIGTLink clients (3D Slicer); not
     /// owned, may be null.
     void setBroadcast(devices::IgtlServer *server) { m_broadcast = server; }
+    /// A warning for the operator, in the message log.
+    void warn(const std::string &cause, const std::string &text) { report(Severity::Warning, cause, text); }
     /// The CT → base registration in use (the profile's until the operator chooses another).
     const Eigen::Affine3d &ctToBase() const { return m_ctToBase; }
     /// The open import dialog, if any (for tests and for the window to keep on top).

@@ -313,6 +313,11 @@ int runConsole(int argc, char **argv)
         return refuse(console.error());
     console.value()->setProfileSource(parser.value(profileOption));
     console.value()->setBroadcast(broadcast.get());
+    if (broadcast && !broadcast->reachWarning().empty()) {
+        // Bound where IPv4 clients cannot dial: said before anyone wonders why Slicer waits.
+        std::fprintf(stderr, "coilpilot: warning: %s\n", broadcast->reachWarning().c_str());
+        console.value()->warn("igtl", broadcast->reachWarning());
+    }
     console.value()->setPath(path.value());
     if (parser.isSet(landmarksOption)) {
         auto landmarks = coil::app::readLandmarkFile(parser.value(landmarksOption));

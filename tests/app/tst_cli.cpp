@@ -437,6 +437,31 @@ private slots:
         out += QString::fromLocal8Bit(client.readAll());
         QVERIFY2(out.contains(QStringLiteral("Receiving TRANSFORM data type.")), qPrintable(out.left(300)));
         QVERIFY2(out.contains(QStringLiteral(" Status    : IDLE")), qPrintable(out.left(300)));
+        // The plan beside the CT: the sample annulus's path (POLYDATA, skipped by this client
+        // without losing its place) and the anchor targets on the plate (POINT).
+        QVERIFY2(out.contains(QStringLiteral("Receiving : POLYDATA")), qPrintable(out.left(300)));
+        QVERIFY2(out.contains(QStringLiteral("Receiving POINT data type.")), qPrintable(out.left(300)));
+        QVERIFY2(!out.contains(QStringLiteral("CRC")), qPrintable(out.left(300)));
+
+        // Bound where IPv4 clients cannot dial (::1): it listens, and says so at once.
+        {
+            QProcess v6;
+            v6.setProcessEnvironment(env);
+            v6.start(QStringLiteral(COILPILOT_EXECUTABLE), {QStringLiteral("--no-session"), QStringLiteral("--igtl"),
+                                                            QString::number(port), QStringLiteral("--igtl-bind"),
+                                                            QStringLiteral("::1")});
+            QVERIFY(v6.waitForStarted());
+            QString said;
+            QTRY_VERIFY_WITH_TIMEOUT((said += QString::fromLocal8Bit(v6.readAllStandardError()),
+                                      said.contains(QStringLiteral("warning: the OpenIGTLink server listens on ::1 (IPv6) only"))
+                                          || v6.state() == QProcess::NotRunning),
+                                     60000);
+            v6.terminate();
+            v6.waitForFinished(15000);
+            said += QString::fromLocal8Bit(v6.readAllStandardError());
+            if (!said.contains(QStringLiteral("cannot listen on ::1"))) // no IPv6 loopback on this machine
+                QVERIFY2(said.contains(QStringLiteral("--igtl-bind 127.0.0.1 is this computer over IPv4")), qPrintable(said));
+        }
 
         QProcess bad;
         bad.setProcessEnvironment(env);

@@ -6,7 +6,11 @@
 #include "devices/igtl/igtlserver.h"
 #include "devices/igtl/igtltracker.h"
 
+#include <igtlCapabilityMessage.h>
 #include <igtlMessageHeader.h>
+#include <igtlPointMessage.h>
+#include <igtlPolyDataMessage.h>
+#include <igtlStatusMessage.h>
 #include <igtlTransformMessage.h>
 #include <igtl_header.h>
 #include <igtl_util.h>
@@ -319,6 +323,9 @@ TEST(OpenIgtLink, StreamsTheRobotToDebiansReceiveClient)
     robot.goalMm = {4, 5, 6};
     robot.haveGoal = true;
     robot.mode = LoopMode::Auto;
+    robot.targetsMm = {{10, 0, 40}, {0, 10, 41.5}};
+    robot.backboneMm = {{0, 0, 0}, {0, 0, 20}, {1.5, -2.0, 40.25}};
+    server.value()->setPath({{10, 0, 40}, {0, 10, 40}, {-10, 0, 40}});
     // Two seconds of streaming, the mode changing to E-STOP half-way; then the server goes
     // and the example client, which reads until the server hangs up, leaves.
     const auto start = std::chrono::steady_clock::now();
@@ -346,6 +353,9 @@ TEST(OpenIgtLink, StreamsTheRobotToDebiansReceiveClient)
     EXPECT_TRUE(out.contains(QStringLiteral(" Status    : E-STOP")));
     EXPECT_TRUE(out.contains(QStringLiteral(" Code      : 3"))); // panic, in E-STOP
     EXPECT_TRUE(out.contains(QStringLiteral("40.25"))) << out.left(600).toStdString(); // the tip's z, in the matrix
+    EXPECT_TRUE(out.contains(QStringLiteral("Receiving POINT data type."))) << out.left(600).toStdString(); // the targets
+    EXPECT_TRUE(out.contains(QStringLiteral("Target 2"))) << out.left(600).toStdString();
+    EXPECT_TRUE(out.contains(QStringLiteral("Receiving : POLYDATA"))); // the path and backbone: skipped whole, in step
     EXPECT_FALSE(out.contains(QStringLiteral("CRC"))); // nothing the client had to refuse
 }
 
@@ -716,4 +726,259 @@ TEST(OpenIgtLink, MessagesThatAreNotTrackingDataAreNamed)
     const std::string problem = p.tracker->linkHealth().lastProblem;
     EXPECT_NE(problem.find("received STRING, IMAGE: not tracking data"), std::string::npos) << problem;
     EXPECT_FALSE(p.tracker->latest("Tip").valid());
+}
+
+namespace {
+
+/// A client of the server made here, as the upstream library's clients talk: it sends
+/// queries (in header version 1 or 2) and takes apart what comes back.
+struct QueryingClient {
+    QTcpSocket socket;
+    std::string bytes;
+    explicit QueryingClient(quint16 port)
+    {
+        socket.connectToHost(QHostAddress(QHostAddress::LocalHost), port);
+        socket.waitForConnected(2000);
+    }
+    void ask(const char *type, const char *device, bool version2)
+    {
+        const std::string q = message(1, type, device, "");
+        const std::string out = version2 ? igtlVersion2(q, {{"RequestedBy", "test"}}, 1) : q;
+        socket.write(out.data(), qint64(out.size()));
+        socket.flush();
+    }
+    /// Runs the server's event loop for `span`, publishing `robot` as the console does.
+    void serve(IgtlServer &server, RobotBroadcast *robot, std::chrono::milliseconds span)
+    {
+        const auto start = std::chrono::steady_clock::now();
+        while (std::chrono::steady_clock::now() - start < span) {
+            QCoreApplication::processEvents();
+            if (robot)
+                server.publish(*robot, now());
+            socket.waitForReadyRead(2);
+            const QByteArray got = socket.readAll();
+            bytes.append(got.constData(), std::size_t(got.size()));
+        }
+    }
+    /// Every whole message received, taken apart, and the raw bytes of each.
+    std::vector<std::pair<IgtlFrame, std::string>> messages() const
+    {
+        std::vector<std::pair<IgtlFrame, std::string>> out;
+        std::size_t at = 0;
+        for (;;) {
+            IgtlFrame f = parseIgtlFrame(std::string_view(bytes).substr(at));
+            if (f.outcome == IgtlFrame::Outcome::Incomplete || f.outcome == IgtlFrame::Outcome::OutOfStep)
+                break;
+            EXPECT_EQ(f.outcome, IgtlFrame::Outcome::Message) << f.error;
+            out.emplace_back(f, bytes.substr(at, f.size));
+            at += f.size;
+        }
+        return out;
+    }
+};
+
+std::string metadataValue(const IgtlFrame &f, const std::string &key)
+{
+    for (const auto &[k, v] : f.metadata)
+        if (k == key)
+            return v;
+    return {};
+}
+
+/// A version-1 message unpacked by Debian's library, as its clients read it.
+template <typename Message>
+typename Message::Pointer unpacked(const std::string &bytes)
+{
+    igtl::MessageHeader::Pointer header = igtl::MessageHeader::New();
+    header->InitPack();
+    std::memcpy(header->GetPackPointer(), bytes.data(), IGTL_HEADER_SIZE);
+    header->Unpack();
+    typename Message::Pointer m = Message::New();
+    m->SetMessageHeader(header);
+    m->AllocatePack();
+    std::memcpy(m->GetPackBodyPointer(), bytes.data() + IGTL_HEADER_SIZE, bytes.size() - IGTL_HEADER_SIZE);
+    EXPECT_TRUE(m->Unpack(1) & igtl::MessageHeader::UNPACK_BODY); // the CRC-64 checked
+    return m;
+}
+
+RobotBroadcast aRobot()
+{
+    RobotBroadcast robot;
+    robot.tipToBase = Eigen::Translation3d(1.5, -2.0, 40.25) * Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ());
+    robot.tipValid = true;
+    robot.goalMm = {4, 5, 6};
+    robot.haveGoal = true;
+    robot.mode = LoopMode::Auto;
+    robot.targetsMm = {{10, 0, 40}, {0, 10, 41}, {-10, 0, 42}};
+    robot.backboneMm = {{0, 0, 0}, {0, 0, 10}, {0.5, 0, 20}, {1.5, 0, 30}};
+    return robot;
+}
+
+} // namespace
+
+TEST(OpenIgtLink, TheServerAnswersAVersion2PeerInVersion2AndOthersInVersion1)
+{
+    auto server = IgtlServer::listen(0);
+    ASSERT_TRUE(server) << server.error();
+    QueryingClient three(server.value()->port()), one(server.value()->port());
+    ASSERT_EQ(three.socket.state(), QAbstractSocket::ConnectedState);
+    RobotBroadcast robot = aRobot();
+    three.serve(*server.value(), nullptr, 100ms);
+    one.serve(*server.value(), nullptr, 1ms);
+    three.ask("GET_STATUS", "", true);
+    one.ask("GET_TRANS", "TipToBase", false); // GET_TRANSFORM, as the library names it
+    three.serve(*server.value(), &robot, 200ms);
+    one.serve(*server.value(), &robot, 200ms);
+
+    const auto v2 = three.messages();
+    ASSERT_GE(v2.size(), 5u);
+    std::uint32_t lastId = 0;
+    bool sawStatus = false, sawTip = false;
+    for (const auto &[f, raw] : v2) {
+        if (f.version == 1) {
+            // Before it spoke, what is sent to every newcomer: the mode, in version 1.
+            EXPECT_FALSE(sawStatus) << f.type << " " << f.device;
+            continue;
+        }
+        EXPECT_GT(f.messageId, lastId);
+        lastId = f.messageId;
+        EXPECT_FALSE(metadataValue(f, "Timestamp").empty()) << f.type;
+        if (f.type == "STATUS")
+            sawStatus = true;
+        if (f.type == "TRANSFORM" && f.device == "TipToBase") {
+            sawTip = true;
+            EXPECT_EQ(metadataValue(f, "TransformStatus"), "OK");
+            EXPECT_EQ(metadataValue(f, "Units"), "mm");
+            ASSERT_EQ(f.tools.size(), 1u);
+            EXPECT_TRUE(f.tools[0].pose.positionMm.isApprox(Eigen::Vector3d(1.5, -2.0, 40.25), 1e-6));
+        }
+    }
+    EXPECT_TRUE(sawStatus);
+    EXPECT_TRUE(sawTip);
+
+    // The one that spoke version 1 hears version 1 only, and its answer reads in Debian's library.
+    const auto v1 = one.messages();
+    ASSERT_FALSE(v1.empty());
+    bool answered = false;
+    for (const auto &[f, raw] : v1) {
+        EXPECT_EQ(f.version, 1) << f.type;
+        if (f.type == "TRANSFORM" && f.device == "TipToBase" && !answered) {
+            answered = true;
+            auto m = unpacked<igtl::TransformMessage>(raw);
+            igtl::Matrix4x4 t;
+            m->GetMatrix(t);
+            EXPECT_NEAR(t[2][3], 40.25, 1e-5);
+        }
+    }
+    EXPECT_TRUE(answered);
+    EXPECT_GE(server.value()->answered(), 2u);
+}
+
+TEST(OpenIgtLink, TheServerAnswersQueriesAndNamesWhatItDoesNotHave)
+{
+    auto server = IgtlServer::listen(0);
+    ASSERT_TRUE(server) << server.error();
+    const std::vector<Eigen::Vector3d> path = {{10, 0, 40}, {0, 10, 40}, {-10, 0, 40}, {0, -10, 40}};
+    server.value()->setPath(path);
+    RobotBroadcast robot = aRobot();
+    server.value()->publish(robot, now()); // no client yet: only remembered
+    QueryingClient c(server.value()->port());
+    c.serve(*server.value(), nullptr, 100ms);
+    const std::size_t before = c.messages().size();
+    c.ask("GET_CAPABIL", "", false);
+    c.ask("GET_TRANS", "NeedleToBase", false);
+    c.ask("GET_POLYDATA", "CoilPilotPath", false);
+    c.ask("GET_POINT", "", false);
+    c.serve(*server.value(), nullptr, 300ms); // nothing published: only the answers come
+    const auto all = c.messages();
+    ASSERT_EQ(all.size(), before + 4);
+
+    auto capability = unpacked<igtl::CapabilityMessage>(all[before].second);
+    const std::vector<std::string> types = capability->GetTypes();
+    for (const char *t : {"TRANSFORM", "STATUS", "POLYDATA", "POINT", "GET_TRANS", "GET_STATUS", "GET_CAPABIL"})
+        EXPECT_NE(std::find(types.begin(), types.end(), t), types.end()) << t;
+
+    EXPECT_EQ(all[before + 1].first.type, "STATUS");
+    auto missing = unpacked<igtl::StatusMessage>(all[before + 1].second);
+    EXPECT_EQ(missing->GetCode(), igtl::StatusMessage::STATUS_NOT_FOUND);
+    EXPECT_NE(std::string(missing->GetStatusString()).find("no TRANSFORM NeedleToBase"), std::string::npos)
+        << missing->GetStatusString();
+
+    auto polydata = unpacked<igtl::PolyDataMessage>(all[before + 2].second);
+    EXPECT_EQ(std::string(polydata->GetDeviceName()), "CoilPilotPath");
+    ASSERT_NE(polydata->GetPoints(), nullptr);
+    EXPECT_EQ(polydata->GetPoints()->GetNumberOfPoints(), 4);
+    ASSERT_NE(polydata->GetLines(), nullptr);
+    std::list<igtlUint32> line;
+    polydata->GetLines()->GetCell(0, line);
+    EXPECT_EQ(line, (std::list<igtlUint32>{0, 1, 2, 3, 0})); // closed
+
+    auto points = unpacked<igtl::PointMessage>(all[before + 3].second);
+    ASSERT_EQ(points->GetNumberOfPointElement(), 3);
+    igtl::PointElement::Pointer second;
+    points->GetPointElement(1, second);
+    EXPECT_EQ(std::string(second->GetName()), "Target 2");
+    igtlFloat32 xyz[3];
+    second->GetPosition(xyz);
+    EXPECT_FLOAT_EQ(xyz[2], 41.0f);
+}
+
+TEST(OpenIgtLink, TheServerSendsThePlanOnConnectingAndWhenItChanges)
+{
+    auto server = IgtlServer::listen(0);
+    ASSERT_TRUE(server) << server.error();
+    server.value()->setPath({{10, 0, 40}, {0, 10, 40}, {-10, 0, 40}});
+    RobotBroadcast robot = aRobot();
+    QueryingClient c(server.value()->port());
+    c.serve(*server.value(), &robot, 1000ms);
+    std::map<std::string, int> count;
+    for (const auto &[f, raw] : c.messages())
+        ++count[f.type + " " + f.device];
+    EXPECT_EQ(count["POLYDATA CoilPilotPath"], 1);     // once, on connecting
+    EXPECT_EQ(count["POINT CoilPilotTargets"], 1);     // still: not sent again
+    EXPECT_GE(count["POLYDATA CoilPilotBackbone"], 4); // 5 a second
+    EXPECT_LE(count["POLYDATA CoilPilotBackbone"], 6);
+    EXPECT_GE(count["TRANSFORM TipToBase"], 25);
+
+    // The targets move with the plate; a new path is loaded.
+    for (auto &t : robot.targetsMm)
+        t.z() += 0.5;
+    server.value()->setPath({{10, 0, 40}, {0, 10, 40}, {-10, 0, 40}, {0, -10, 40}});
+    server.value()->setPath({{10, 0, 40}, {0, 10, 40}, {-10, 0, 40}, {0, -10, 40}}); // the same: not sent again
+    c.bytes.clear();
+    c.serve(*server.value(), &robot, 500ms);
+    count.clear();
+    std::string lastPath;
+    for (const auto &[f, raw] : c.messages()) {
+        ++count[f.type + " " + f.device];
+        if (f.device == "CoilPilotPath")
+            lastPath = raw;
+        if (f.device == "CoilPilotTargets") {
+            auto points = unpacked<igtl::PointMessage>(raw);
+            igtl::PointElement::Pointer first;
+            points->GetPointElement(0, first);
+            igtlFloat32 xyz[3];
+            first->GetPosition(xyz);
+            EXPECT_FLOAT_EQ(xyz[2], 40.5f);
+        }
+    }
+    EXPECT_EQ(count["POLYDATA CoilPilotPath"], 1);
+    EXPECT_EQ(count["POINT CoilPilotTargets"], 1);
+    ASSERT_FALSE(lastPath.empty());
+    EXPECT_EQ(unpacked<igtl::PolyDataMessage>(lastPath)->GetPoints()->GetNumberOfPoints(), 4);
+}
+
+TEST(OpenIgtLink, TheServerSaysWhenIpv4ClientsCannotReachIt)
+{
+    auto loopback = IgtlServer::listen(0);
+    ASSERT_TRUE(loopback) << loopback.error();
+    EXPECT_EQ(loopback.value()->reachWarning(), "");
+    auto v6 = IgtlServer::listen(0, QHostAddress(QHostAddress::LocalHostIPv6)); // --igtl-bind ::1
+    if (!v6) {
+        GTEST_SKIP() << "no IPv6 loopback here: " << v6.error();
+    }
+    const std::string warning = v6.value()->reachWarning();
+    EXPECT_NE(warning.find("listens on ::1 (IPv6) only"), std::string::npos) << warning;
+    EXPECT_NE(warning.find("--igtl-bind 127.0.0.1"), std::string::npos) << warning;
+    EXPECT_FALSE(reachable(QHostAddress(QHostAddress::LocalHost), v6.value()->port())); // as it says
 }
