@@ -11,6 +11,7 @@
 #include "app/runtime/sessionjson.h"
 #include "app/runtime/sessionrecorder.h"
 
+#include "core/anatomy/landmarkset.h"
 #include "core/anatomy/meshreader.h"
 #include "core/files/outputbatch.h"
 #include "core/files/pathcheck.h"
@@ -248,17 +249,54 @@ void ConsoleController::importLandmarks(const QString &path)
     }
     for (const auto &warning : landmarks.value().warnings)
         report(Severity::Warning, "import", warning);
+    offerLandmarks(path, std::move(landmarks).value());
+}
+
+void ConsoleController::importSlicerLandmarks(const devices::IgtlLandmarks &received)
+{
+    // Slicer sends its world coordinates, RAS; the landmarks are kept in LPS, as a file's.
+    const std::string source = format("3D Slicer ({} {} from {})", received.type, received.device, received.peer);
+    anatomy::LandmarkSet set;
+    set.source = {anatomy::CoordinateSystem::RAS, true};
+    set.formatName = "3D Slicer over OpenIGTLink (" + received.type + ")";
+    for (const auto &[label, point] : received.points) {
+        set.pointsLpsMm.push_back(anatomy::toLps(point, anatomy::CoordinateSystem::RAS));
+        set.labels.push_back(label);
+    }
+    if (set.pointsLpsMm.empty()) {
+        report(Severity::Error, "import", source + ": no points");
+        return;
+    }
+    if (auto checked = anatomy::checkLandmarkSet(set, source); !checked) {
+        report(Severity::Error, "import", checked.error());
+        return;
+    }
+    report(Severity::Info, "import", format("{}: {} landmarks received; confirm them to make them the path", source,
+                                            set.pointsLpsMm.size()));
+    offerLandmarks(QString::fromStdString(source), std::move(set));
+}
+
+void ConsoleController::offerLandmarks(const QString &source, anatomy::LandmarkSet landmarks)
+{
     if (m_importDialog)
         m_importDialog->close();
-    auto *dialog = new ui::LandmarkImportDialog(path, landmarks.value(), m_ctToBase,
+    auto *dialog = new ui::LandmarkImportDialog(source, landmarks, m_ctToBase,
                                                 [](const QString &file) { return readLandmarkFile(file); }, &m_window);
     dialog->setAttribute(Qt::WA_DeleteOnClose);
     m_importDialog = dialog;
     connect(dialog, &ui::LandmarkImportDialog::saveRegistrationRequested, this, &ConsoleController::saveRegistration);
-    connect(dialog, &QDialog::accepted, this, [this, dialog, path, set = std::move(landmarks).value()] {
-        acceptLandmarks(path, set, dialog->ctToBase());
+    connect(dialog, &QDialog::accepted, this, [this, dialog, source, set = std::move(landmarks)] {
+        acceptLandmarks(source, set, dialog->ctToBase());
     });
     dialog->open();
+}
+
+void ConsoleController::setBroadcast(devices::IgtlServer *server, const std::string &landmarkDevice)
+{
+    m_broadcast = server;
+    if (server)
+        server->takeLandmarks(landmarkDevice,
+                              [this](const devices::IgtlLandmarks &landmarks) { importSlicerLandmarks(landmarks); });
 }
 
 Status ConsoleController::loadLandmarks(const std::string &source, anatomy::LandmarkSet landmarks,

@@ -31,6 +31,7 @@ struct RobotView;
 
 namespace coil::devices {
 class IgtlServer;
+struct IgtlLandmarks;
 } // namespace coil::devices
 
 namespace coil::app {
@@ -71,6 +72,8 @@ public:
     /// system, registration) and, when the operator accepts, makes it the path. Bad files
     /// and unreachable paths are refused with a message naming them; nothing changes.
     void importLandmarks(const QString &path);
+    /// Landmarks sent over OpenIGTLink (by 3D Slicer), offered as importLandmarks() offers a file's.
+    void importSlicerLandmarks(const devices::IgtlLandmarks &landmarks);
     /// Makes landmarks (in the CT frame) the path, placed with `ctToBase`: fitted, checked
     /// against the workspace, then to the window and the loop. On error nothing changes;
     /// the message names the file.
@@ -108,7 +111,10 @@ public:
     const std::optional<MeasureResult> &lastMeasurement() const { return m_lastMeasurement; }
     /// Streams each snapshot's tip, goal and mode to OpenIGTLink clients (3D Slicer); not
     /// owned, may be null.
-    void setBroadcast(devices::IgtlServer *server) { m_broadcast = server; }
+    /// Streams the robot and the plan to `server`'s clients (3D Slicer), and offers the
+    /// landmarks they send under `landmarkDevice` (POINT or POLYDATA, Slicer's RAS) as an
+    /// import, checked, registered and confirmed as a file's.
+    void setBroadcast(devices::IgtlServer *server, const std::string &landmarkDevice = "Annulus");
     /// A warning for the operator, in the message log.
     void warn(const std::string &cause, const std::string &text) { report(Severity::Warning, cause, text); }
     /// The CT → base registration in use (the profile's until the operator chooses another).
@@ -135,6 +141,8 @@ private:
     /// Why a calibration cannot start now (empty: it can), from the last snapshot.
     QString calibrationBlockedReason(const LoopSample &sample) const;
     void acceptLandmarks(const QString &path, anatomy::LandmarkSet landmarks, const Eigen::Affine3d &ctToBase);
+    /// Shows `landmarks` (read from `source`) in the import dialog; the path changes only if the operator accepts.
+    void offerLandmarks(const QString &source, anatomy::LandmarkSet landmarks);
     void saveRegistration(const Eigen::Affine3d &ctToBase);
     void report(Severity severity, const std::string &cause, const std::string &text);
     void startCalibration(const CalibrationRequest &request);

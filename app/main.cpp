@@ -86,7 +86,7 @@ private:
 constexpr const char *kUsage =
     "usage: coilpilot [--profile BENCH.json] [--seed S] [--landmarks FILE] [--anatomy FILE]   the console\n"
     "                 [--session OUT.coilsession | --no-session] [--replay SESSION] [--language en|de|es]\n"
-    "                 [--igtl PORT [--igtl-bind ADDR]]\n"
+    "                 [--igtl PORT [--igtl-bind ADDR] [--igtl-landmarks NAME]]\n"
     "       coilpilot --version | --help\n"
     "       coilpilot fit LANDMARKS [--points N] [--knots uniform|chord|centripetal] [--out PATH.csv]\n"
     "       coilpilot trace LANDMARKS [--points N] [--profile P] [--seed S] [--report R.json]\n"
@@ -193,8 +193,13 @@ int runConsole(int argc, char **argv)
         QStringLiteral("The address the OpenIGTLink server listens on (default 127.0.0.1, this computer only; "
                        "0.0.0.0 lets every network reach it)."),
         QStringLiteral("ADDR"));
+    const QCommandLineOption igtlLandmarksOption(
+        QStringLiteral("igtl-landmarks"),
+        QStringLiteral("The name under which 3D Slicer sends the annulus landmarks over OpenIGTLink (a markups "
+                       "node as POINT, or a curve model as POLYDATA), offered as an import (default Annulus)."),
+        QStringLiteral("NAME"), QStringLiteral("Annulus"));
     parser.addOptions({profileOption, seedOption, landmarksOption, anatomyOption, sessionOption, noSessionOption,
-                       replayOption, languageOption, igtlOption, igtlBindOption});
+                       replayOption, languageOption, igtlOption, igtlBindOption, igtlLandmarksOption});
     if (!parser.parse(arguments)) {
         std::fprintf(stderr, "coilpilot: %s\n", qPrintable(parser.errorText()));
         return 2;
@@ -229,8 +234,15 @@ int runConsole(int argc, char **argv)
     // The stream to 3D Slicer, before anything is recorded: a port that is wrong or taken is
     // refused with nothing left behind. It outlives the console, which streams to it.
     std::unique_ptr<coil::devices::IgtlServer> broadcast;
-    if (parser.isSet(igtlBindOption) && !parser.isSet(igtlOption)) {
-        std::fprintf(stderr, "coilpilot: --igtl-bind needs --igtl PORT\n");
+    for (const QCommandLineOption *needsPort : {&igtlBindOption, &igtlLandmarksOption})
+        if (parser.isSet(*needsPort) && !parser.isSet(igtlOption)) {
+            std::fprintf(stderr, "coilpilot: --%s needs --igtl PORT\n", qPrintable(needsPort->names().first()));
+            return 2;
+        }
+    const QString landmarkDevice = parser.value(igtlLandmarksOption);
+    if (landmarkDevice.isEmpty() || landmarkDevice.toUtf8().size() > 20) {
+        std::fprintf(stderr, "coilpilot: --igtl-landmarks %s: an OpenIGTLink device name has 1 to 20 characters\n",
+                     qPrintable(coil::app::quotedOption(landmarkDevice.left(60))));
         return 2;
     }
     if (parser.isSet(igtlOption)) {
@@ -312,7 +324,7 @@ int runConsole(int argc, char **argv)
     if (!console)
         return refuse(console.error());
     console.value()->setProfileSource(parser.value(profileOption));
-    console.value()->setBroadcast(broadcast.get());
+    console.value()->setBroadcast(broadcast.get(), landmarkDevice.toStdString());
     if (broadcast && !broadcast->reachWarning().empty()) {
         // Bound where IPv4 clients cannot dial: said before anyone wonders why Slicer waits.
         std::fprintf(stderr, "coilpilot: warning: %s\n", broadcast->reachWarning().c_str());

@@ -49,6 +49,7 @@ IgtlFrame refused(IgtlFrame f, const std::string &why)
     f.outcome = IgtlFrame::Outcome::Refused;
     f.error = format("{} from {}: {}", f.type, f.device.empty() ? std::string("(no name)") : f.device, why);
     f.tools.clear();
+    f.points.clear();
     return f;
 }
 
@@ -180,6 +181,66 @@ IgtlFrame tracking(IgtlFrame f, std::string_view content)
     return f;
 }
 
+/// The points of a POINT: name[64], group[32], RGBA u8[4], x y z f32, diameter f32, owner[20].
+IgtlFrame pointList(IgtlFrame f, std::string_view content)
+{
+    constexpr std::size_t element = 136;
+    if (content.size() % element != 0)
+        return refused(std::move(f), format("a POINT's content is a multiple of 136 bytes, not {}", content.size()));
+    if (content.size() / element > kIgtlMaxPoints)
+        return refused(std::move(f), format("{} points (at most {})", content.size() / element, kIgtlMaxPoints));
+    for (std::size_t at = 0; at < content.size(); at += element) {
+        const std::string_view e = content.substr(at, element);
+        f.points.push_back({nameField(e.substr(0, 64), true), {float32(e, 100), float32(e, 104), float32(e, 108)}});
+    }
+    return f;
+}
+
+/// The points of a POLYDATA: ten uint32 (points; vertices, lines, polygons, triangle strips:
+/// each a count and a size in bytes; attributes), the points (x y z f32 each), then the cell
+/// arrays (per cell: uint32 n, then n point ids). A curve's order is its first line's.
+IgtlFrame polyData(IgtlFrame f, std::string_view content)
+{
+    if (content.size() < 40)
+        return refused(std::move(f), format("a POLYDATA's content of {} bytes has no header (40)", content.size()));
+    const auto word = [&](std::size_t at) { return bigEndian(content, at, 4); };
+    const std::uint64_t n = word(0);
+    if (n > kIgtlMaxPoints)
+        return refused(std::move(f), format("{} points (at most {})", n, kIgtlMaxPoints));
+    const std::uint64_t verticesBytes = word(8), linesCount = word(12), linesBytes = word(16);
+    const std::uint64_t cellBytes = verticesBytes + linesBytes + word(24) + word(32);
+    if (40 + 12 * n + cellBytes > content.size())
+        return refused(std::move(f), format("{} points and {} bytes of cells exceed the content's {} bytes", n, cellBytes,
+                                            content.size()));
+    std::vector<Eigen::Vector3d> points;
+    for (std::uint64_t i = 0; i < n; ++i) {
+        const std::size_t at = std::size_t(40 + 12 * i);
+        points.emplace_back(float32(content, at), float32(content, at + 4), float32(content, at + 8));
+    }
+    std::vector<std::size_t> order;
+    const std::size_t lines = std::size_t(40 + 12 * n + verticesBytes);
+    if (linesCount > 0 && linesBytes >= 4) {
+        const std::uint64_t ids = word(lines);
+        if (4 + 4 * ids > linesBytes)
+            return refused(std::move(f), format("its first line of {} points overruns its {} bytes of lines", ids, linesBytes));
+        for (std::uint64_t i = 0; i < ids; ++i) {
+            const std::uint64_t id = word(lines + std::size_t(4 + 4 * i));
+            if (id >= n)
+                return refused(std::move(f), format("its first line names point {} of {}", id, n));
+            order.push_back(std::size_t(id));
+        }
+        // A closed line ends where it began: that point once.
+        if (order.size() > 1 && order.front() == order.back())
+            order.pop_back();
+    } else {
+        for (std::size_t i = 0; i < points.size(); ++i)
+            order.push_back(i);
+    }
+    for (std::size_t i : order)
+        f.points.push_back({std::string(), points[i]});
+    return f;
+}
+
 } // namespace
 
 std::uint64_t igtlCrc64(std::string_view bytes)
@@ -264,6 +325,10 @@ IgtlFrame parseIgtlFrame(std::string_view bytes)
     }
     if (f.type == "TRANSFORM" || f.type == "POSITION" || f.type == "TDATA" || f.type == "QTDATA")
         return tracking(std::move(f), content);
+    if (f.type == "POINT")
+        return pointList(std::move(f), content);
+    if (f.type == "POLYDATA")
+        return polyData(std::move(f), content);
     return f;
 }
 

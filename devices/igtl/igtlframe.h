@@ -19,6 +19,7 @@ namespace coil::devices {
 constexpr std::size_t kIgtlHeaderBytes = 58;
 constexpr std::size_t kIgtlExtendedHeaderBytes = 12; ///< header version 2 (OpenIGTLink 3)
 constexpr std::uint64_t kIgtlMaxBodyBytes = 16u << 20; ///< a tracking message is tens of bytes
+constexpr std::size_t kIgtlMaxPoints = 1u << 20;       ///< in a POINT or a POLYDATA: more is not landmarks
 
 /// A tool's pose, as sent (the sender's frame, mm).
 struct IgtlPose {
@@ -36,6 +37,13 @@ struct IgtlTool {
     bool seen = true;
     bool outOfVolume = false; ///< not seen, and the sender says it is out of the volume
     std::string status;       ///< not seen: "TransformStatus INVALID", as the metadata says it
+};
+
+/// One point of a POINT message (its element's name) or of a POLYDATA (no name), as sent:
+/// not checked for being finite (the landmark import says which one is not).
+struct IgtlPoint {
+    std::string name;
+    Eigen::Vector3d positionMm = Eigen::Vector3d::Zero();
 };
 
 struct IgtlFrame {
@@ -56,6 +64,9 @@ struct IgtlFrame {
     std::vector<std::pair<std::string, std::string>> metadata;
     /// TRANSFORM and POSITION: one tool, named by the device; TDATA, QTDATA: one per element.
     std::vector<IgtlTool> tools;
+    /// POINT: one per element; POLYDATA: its points, in the order of its first line when it
+    /// has one (a curve), else as listed. At most 2^20.
+    std::vector<IgtlPoint> points;
     std::string error;          ///< Refused, OutOfStep: one line naming the field and value
 };
 
@@ -68,7 +79,9 @@ struct IgtlFrame {
 /// a TRANSFORM's 12 float32; a 3-D instrument's position alone) or a QTDATA (50-byte
 /// elements: name, type, reserved, position, quaternion). A tool the metadata marks not seen
 /// (keys `<name>TransformStatus`, `<name>Status`, `TransformStatus`, `Status`; any value but
-/// OK) is kept, unseen, whatever its matrix. Other types are Messages without tools.
+/// OK) is kept, unseen, whatever its matrix. POINT (136-byte elements: name, group, RGBA,
+/// x y z, diameter, owner) and POLYDATA (its points; the cell arrays' sizes checked against
+/// the content) give `points`. Other types are Messages without tools or points.
 IgtlFrame parseIgtlFrame(std::string_view bytes);
 
 /// `message` (a whole version-1 message, as libOpenIGTLink 1.11 packs it) in header version 2,

@@ -218,7 +218,7 @@ void IgtlServer::read(Client &client)
         if (frame.version == 2)
             client.version = 2; // it speaks OpenIGTLink 3: answered in kind from now on
         if (frame.outcome == IgtlFrame::Outcome::Message)
-            answer(client, frame.type, frame.device);
+            answer(client, frame);
         at += frame.size;
     }
     client.buffer.erase(0, at);
@@ -226,8 +226,25 @@ void IgtlServer::read(Client &client)
         client.socket->abort(); // a request that large is not one
 }
 
-void IgtlServer::answer(Client &client, const std::string &type, const std::string &device)
+void IgtlServer::takeLandmarks(std::string device, std::function<void(const IgtlLandmarks &)> sink)
 {
+    m_landmarkDevice = std::move(device);
+    m_landmarkSink = std::move(sink);
+}
+
+void IgtlServer::answer(Client &client, const IgtlFrame &frame)
+{
+    const std::string &type = frame.type, &device = frame.device;
+    if ((type == "POINT" || type == "POLYDATA") && m_landmarkSink && device == m_landmarkDevice) {
+        IgtlLandmarks landmarks{type, device,
+                                format("{}:{}", client.socket->peerAddress().toString().toStdString(),
+                                       client.socket->peerPort()),
+                                {}};
+        for (const IgtlPoint &p : frame.points)
+            landmarks.points.emplace_back(p.name, p.positionMm);
+        m_landmarkSink(landmarks);
+        return;
+    }
     const auto wall = std::chrono::system_clock::now();
     const auto reply = [&](const std::pair<std::string, Metadata> &m) {
         ++m_answered;

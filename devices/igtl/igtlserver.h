@@ -9,6 +9,7 @@
 #include <QObject>
 
 #include <chrono>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -21,6 +22,16 @@ class QTcpServer;
 class QTcpSocket;
 
 namespace coil::devices {
+
+struct IgtlFrame;
+
+/// Landmarks a client sent (3D Slicer pushing a markups node or a model), as received.
+struct IgtlLandmarks {
+    std::string type;   ///< POINT or POLYDATA
+    std::string device; ///< the name they came under
+    std::string peer;   ///< the client's address and port
+    std::vector<std::pair<std::string, Eigen::Vector3d>> points; ///< name (POINT) and position, the sender's frame, mm
+};
 
 /// What the console tells 3D Slicer (OpenIGTLinkIF) about the robot, in {B}.
 struct RobotBroadcast {
@@ -48,7 +59,8 @@ struct RobotBroadcast {
 /// they move, at most 5 times a second; and POLYDATA "CoilPilotBackbone" 5 times a second.
 /// It answers GET_TRANS (GET_TRANSFORM), GET_STATUS, GET_POLYDATA, GET_POINT and GET_CAPABIL (with
 /// CAPABILITY; a peer's own CAPABILITY is answered too), an unknown name with STATUS
-/// NOT_FOUND. A peer that spoke header version 2 (OpenIGTLink 3) is answered and streamed in
+/// NOT_FOUND. POINT or POLYDATA under the configured name are landmarks (takeLandmarks()). A
+/// peer that spoke header version 2 (OpenIGTLink 3) is answered and streamed in
 /// version 2 with metadata (status, units, frame, time stamp); any other in version 1. Each
 /// message is stamped with the sample's wall-clock time (never decreasing per device name).
 /// Nothing a client says can move the robot; still, it listens on loopback unless told
@@ -78,6 +90,10 @@ public:
     void setPath(std::vector<Eigen::Vector3d> pathMm);
     /// Sends what is due at `now` (a steady clock), to every client.
     void publish(const RobotBroadcast &robot, Timestamp now);
+    /// POINT and POLYDATA messages under `device` (from any client) go to `sink`, as they
+    /// come: the console offers them as an import, which the operator confirms. Nothing else
+    /// a client sends is taken.
+    void takeLandmarks(std::string device, std::function<void(const IgtlLandmarks &)> sink);
 
 private:
     struct Client {
@@ -91,7 +107,7 @@ private:
     explicit IgtlServer(std::unique_ptr<QTcpServer> server);
     void accept();
     void read(Client &client);
-    void answer(Client &client, const std::string &type, const std::string &device);
+    void answer(Client &client, const IgtlFrame &frame);
     /// `message` (version 1) to `client`, in its version; false when the client was dropped.
     bool deliver(Client &client, const std::string &message, const Metadata &metadata);
     void send(const std::string &message, const Metadata &metadata);
@@ -119,6 +135,8 @@ private:
     std::optional<LoopMode> m_lastMode;
     std::map<std::string, std::chrono::nanoseconds> m_lastStamp; ///< by device name, since 1970
     std::uint64_t m_answered = 0;
+    std::string m_landmarkDevice;
+    std::function<void(const IgtlLandmarks &)> m_landmarkSink;
 };
 
 } // namespace coil::devices

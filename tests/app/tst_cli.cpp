@@ -477,6 +477,10 @@ private slots:
                  {{QStringLiteral("--igtl"), QString::number(port), QStringLiteral("--igtl-bind"), QStringLiteral("nowhere")},
                   QStringLiteral("--igtl-bind nowhere: not an IP address")},
                  {{QStringLiteral("--igtl-bind"), QStringLiteral("0.0.0.0")}, QStringLiteral("--igtl-bind needs --igtl PORT")},
+                 {{QStringLiteral("--igtl-landmarks"), QStringLiteral("Annulus")}, QStringLiteral("--igtl-landmarks needs --igtl PORT")},
+                 {{QStringLiteral("--igtl"), QString::number(port), QStringLiteral("--igtl-landmarks"),
+                   QStringLiteral("AnnulusFromTheCTScanOfToday")},
+                  QStringLiteral("an OpenIGTLink device name has 1 to 20 characters")},
                  {{QStringLiteral("--igtl"), QString::number(port), QStringLiteral("--igtl-bind"), QStringLiteral("192.0.2.1")},
                   QStringLiteral("cannot listen on 192.0.2.1 port ")}}) {
             QProcess wrong;

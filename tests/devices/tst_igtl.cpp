@@ -982,3 +982,92 @@ TEST(OpenIgtLink, TheServerSaysWhenIpv4ClientsCannotReachIt)
     EXPECT_NE(warning.find("--igtl-bind 127.0.0.1"), std::string::npos) << warning;
     EXPECT_FALSE(reachable(QHostAddress(QHostAddress::LocalHost), v6.value()->port())); // as it says
 }
+
+namespace {
+
+/// A POINT as Debian's library packs it (what Slicer's OpenIGTLinkIF sends for a markups node).
+std::string pointMessage(const char *device, const std::vector<Eigen::Vector3d> &points)
+{
+    igtl::PointMessage::Pointer m = igtl::PointMessage::New();
+    m->SetDeviceName(device);
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        igtl::PointElement::Pointer e = igtl::PointElement::New();
+        e->SetName(("F-" + std::to_string(i + 1)).c_str());
+        e->SetGroupName("Annulus");
+        e->SetPosition(float(points[i].x()), float(points[i].y()), float(points[i].z()));
+        m->AddPointElement(e);
+    }
+    m->Pack();
+    return std::string(static_cast<const char *>(m->GetPackPointer()), std::size_t(m->GetPackSize()));
+}
+
+} // namespace
+
+TEST(OpenIgtLink, PointsAndPolyDataAreTakenApartAndTheirSizesChecked)
+{
+    const std::vector<Eigen::Vector3d> ring = {{10, 0, 40}, {0, 10, 41}, {-10, 0, 42}, {0, -10, 41}};
+    const IgtlFrame points = parseIgtlFrame(pointMessage("Annulus", ring));
+    ASSERT_EQ(points.outcome, IgtlFrame::Outcome::Message) << points.error;
+    ASSERT_EQ(points.points.size(), 4u);
+    EXPECT_EQ(points.points[2].name, "F-3");
+    EXPECT_EQ(points.points[2].positionMm, Eigen::Vector3d(-10, 0, 42));
+
+    // A closed curve as the library packs a POLYDATA: its points out of order, the line in order.
+    igtl::PolyDataMessage::Pointer m = igtl::PolyDataMessage::New();
+    m->SetDeviceName("Annulus");
+    igtl::PolyDataPointArray::Pointer array = igtl::PolyDataPointArray::New();
+    for (int i : {2, 0, 3, 1})
+        array->AddPoint(float(ring[std::size_t(i)].x()), float(ring[std::size_t(i)].y()), float(ring[std::size_t(i)].z()));
+    igtl::PolyDataCellArray::Pointer lines = igtl::PolyDataCellArray::New();
+    lines->AddCell(std::list<igtlUint32>{1, 3, 0, 2, 1});
+    m->SetPoints(array);
+    m->SetLines(lines);
+    m->Pack();
+    const std::string packedPolyData(static_cast<const char *>(m->GetPackPointer()), std::size_t(m->GetPackSize()));
+    const IgtlFrame curve = parseIgtlFrame(packedPolyData);
+    ASSERT_EQ(curve.outcome, IgtlFrame::Outcome::Message) << curve.error;
+    ASSERT_EQ(curve.points.size(), 4u); // the closing point once
+    for (std::size_t i = 0; i < 4; ++i)
+        EXPECT_EQ(curve.points[i].positionMm, ring[i]) << i;
+    // The same in header version 2, as the upstream library writes it.
+    const IgtlFrame three = parseIgtlFrame(igtlVersion2(packedPolyData, {{"Units", "mm"}}, 3));
+    ASSERT_EQ(three.outcome, IgtlFrame::Outcome::Message) << three.error;
+    EXPECT_EQ(three.points.size(), 4u);
+
+    // Sizes that lie: refused, naming what does not add up.
+    std::string content = packedPolyData.substr(58);
+    content[3] = char(200); // 200 points announced
+    IgtlFrame lying = parseIgtlFrame(message(1, "POLYDATA", "Annulus", content));
+    EXPECT_EQ(lying.outcome, IgtlFrame::Outcome::Refused);
+    EXPECT_NE(lying.error.find("exceed the content"), std::string::npos) << lying.error;
+    content = packedPolyData.substr(58);
+    content[40 + 48 + 4 + 3] = char(9); // the line names point 9 of 4
+    lying = parseIgtlFrame(message(1, "POLYDATA", "Annulus", content));
+    EXPECT_EQ(lying.outcome, IgtlFrame::Outcome::Refused);
+    EXPECT_NE(lying.error.find("names point 9 of 4"), std::string::npos) << lying.error;
+    EXPECT_EQ(parseIgtlFrame(message(1, "POINT", "Annulus", std::string(137, '\0'))).outcome, IgtlFrame::Outcome::Refused);
+}
+
+TEST(OpenIgtLink, TheServerTakesLandmarksUnderItsNameOnly)
+{
+    auto server = IgtlServer::listen(0);
+    ASSERT_TRUE(server) << server.error();
+    std::vector<IgtlLandmarks> received;
+    server.value()->takeLandmarks("Annulus", [&](const IgtlLandmarks &l) { received.push_back(l); });
+    QueryingClient slicer(server.value()->port());
+    const std::vector<Eigen::Vector3d> ring = {{10, 0, 40}, {0, 10, 41}, {-10, 0, 42}};
+    const std::string annulus = pointMessage("Annulus", ring);
+    const std::string other = pointMessage("F", ring); // another markups node: not ours
+    const std::string stream = annulus + other + igtlVersion2(annulus, {{"Units", "mm"}}, 1);
+    slicer.socket.write(stream.data(), qint64(stream.size()));
+    slicer.serve(*server.value(), nullptr, 300ms);
+    ASSERT_EQ(received.size(), 2u);
+    for (const IgtlLandmarks &l : received) {
+        EXPECT_EQ(l.type, "POINT");
+        EXPECT_EQ(l.device, "Annulus");
+        EXPECT_EQ(l.peer.rfind("127.0.0.1:", 0), 0u) << l.peer;
+        ASSERT_EQ(l.points.size(), 3u);
+        EXPECT_EQ(l.points[1].first, "F-2");
+        EXPECT_EQ(l.points[1].second, ring[1]);
+    }
+}

@@ -2,6 +2,10 @@
 // File → Import on the real console (offscreen, no OpenGL): the landmark dialog with its
 // registration, bad files, unreachable paths, and an anatomy mesh read in the background.
 #include "app/console.h"
+#include "app/runtime/landmarkfile.h"
+#include "core/anatomy/coordinatesystem.h"
+#include "devices/igtl/igtlframe.h"
+#include "devices/igtl/igtlserver.h"
 #include "devices/benchprofile.h"
 #include "ui/scene/glprobe.h"
 #include "ui/panels/landmarkimportdialog.h"
@@ -18,6 +22,7 @@
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QTableWidget>
+#include <QTcpSocket>
 #include <QTemporaryDir>
 #include <QtTest>
 
@@ -140,6 +145,69 @@ private slots:
         QVERIFY(c.logged(QStringLiteral("15 landmarks, 500 path points")));
         QVERIFY((c.controller->ctToBase().matrix() - fixtureCtToBase().matrix()).norm() < 1e-4);
         QCOMPARE(c.pathSummary(), before); // the same annulus, now from the CT
+    }
+
+    void landmarksSentFromSlicerAreOfferedAndTakenOnlyWhenConfirmed()
+    {
+        // 3D Slicer pushes the annulus markups over OpenIGTLink: a POINT under the configured
+        // name, in Slicer's world coordinates (RAS), the CT's points.
+        Console c;
+        auto server = devices::IgtlServer::listen(0);
+        QVERIFY(server.ok());
+        c.controller->setBroadcast(server.value().get(), "Annulus");
+        const QString before = c.pathSummary();
+        auto ct = app::readLandmarkFile(data("anatomy/annulus-ct-ras.mrk.json"));
+        QVERIFY(ct);
+        const auto pointMessage = [](const char *device, const std::vector<Eigen::Vector3d> &lps) {
+            std::string content;
+            for (std::size_t i = 0; i < lps.size(); ++i) {
+                std::string e(136, '\0');
+                const std::string name = "A-" + std::to_string(i + 1);
+                std::memcpy(e.data(), name.data(), name.size());
+                const Eigen::Vector3d ras = anatomy::toLps(lps[i], anatomy::CoordinateSystem::RAS);
+                for (int k = 0; k < 3; ++k) {
+                    const float f = float(ras[k]);
+                    std::uint32_t bits;
+                    std::memcpy(&bits, &f, 4);
+                    for (int b = 0; b < 4; ++b)
+                        e[std::size_t(100 + 4 * k + b)] = char(bits >> (24 - 8 * b));
+                }
+                content += e;
+            }
+            std::string header(58, '\0');
+            header[1] = 1;
+            std::memcpy(header.data() + 2, "POINT", 5);
+            std::memcpy(header.data() + 14, device, std::strlen(device));
+            for (int b = 0; b < 8; ++b)
+                header[std::size_t(42 + b)] = char(std::uint64_t(content.size()) >> (56 - 8 * b));
+            // The version-2 writer puts the CRC-64 right; the test speaks the upstream library's way.
+            return devices::igtlVersion2(header + content, {{"Units", "mm"}}, 1);
+        };
+        QTcpSocket slicer;
+        slicer.connectToHost(QHostAddress(QHostAddress::LocalHost), server.value()->port());
+        QVERIFY(slicer.waitForConnected(2000));
+        const std::string annulus = pointMessage("Annulus", ct.value().pointsLpsMm);
+        slicer.write(annulus.data(), qint64(annulus.size()));
+        QTRY_VERIFY(c.controller->importDialog());
+        QVERIFY(c.logged(QStringLiteral("3D Slicer (POINT Annulus from 127.0.0.1:")));
+        QVERIFY(c.logged(QStringLiteral("15 landmarks received; confirm them to make them the path")));
+        QCOMPARE(c.pathSummary(), before); // nothing taken before the operator says so
+        ui::LandmarkImportDialog *dialog = c.controller->importDialog();
+        dialog->setCtFiducials(data("anatomy/annulus-ct-ras.mrk.json"));
+        dialog->setBaseFiducials(kSample);
+        dialog->accept();
+        QVERIFY(c.logged(QStringLiteral("15 landmarks, 500 path points")));
+        QVERIFY((c.controller->ctToBase().matrix() - fixtureCtToBase().matrix()).norm() < 1e-4);
+        QCOMPARE(c.pathSummary(), before); // the same annulus, from Slicer
+
+        // A point that is not one: refused, naming it; no dialog, the path kept.
+        auto broken = ct.value().pointsLpsMm;
+        broken[2].y() = std::numeric_limits<double>::quiet_NaN();
+        const std::string bad = pointMessage("Annulus", broken);
+        slicer.write(bad.data(), qint64(bad.size()));
+        QTRY_VERIFY(c.logged(QStringLiteral("3D Slicer (POINT Annulus from 127.0.0.1")) && c.logged(QStringLiteral(": point 3 \"A-3\": y is nan mm")));
+        QVERIFY(!c.controller->importDialog());
+        QCOMPARE(c.pathSummary(), before);
     }
 
     void badFilesAndUnreachablePathsChangeNothing()
