@@ -28,7 +28,6 @@ constexpr auto kStatusPeriod = 1000ms;
 constexpr auto kPlanPeriod = 200ms;  // the backbone and the moving targets: 5 Hz
 constexpr double kTargetMoveMm = 0.05; // targets that moved less are not sent again
 constexpr qint64 kMaxBacklogBytes = 64 * 1024; // about a second of everything: beyond, a stuck client
-constexpr std::size_t kMaxRequestBytes = 64 * 1024; // a query is a header; more is not a peer we serve
 
 using Stamp = std::pair<std::uint32_t, std::uint32_t>; // seconds since 1970, nanoseconds
 
@@ -221,9 +220,7 @@ void IgtlServer::read(Client &client)
             answer(client, frame);
         at += frame.size;
     }
-    client.buffer.erase(0, at);
-    if (client.buffer.size() > kMaxRequestBytes)
-        client.socket->abort(); // a request that large is not one
+    client.buffer.erase(0, at); // what is left is less than one message, at most 16 MB (parseIgtlFrame)
 }
 
 void IgtlServer::takeLandmarks(std::string device, std::function<void(const IgtlLandmarks &)> sink)

@@ -1071,3 +1071,23 @@ TEST(OpenIgtLink, TheServerTakesLandmarksUnderItsNameOnly)
         EXPECT_EQ(l.points[1].second, ring[1]);
     }
 }
+
+TEST(OpenIgtLink, TheServerDropsAClientThatDoesNotSpeakOpenIgtLinkAndServesTheOthers)
+{
+    auto server = IgtlServer::listen(0);
+    ASSERT_TRUE(server) << server.error();
+    QueryingClient browser(server.value()->port()), slicer(server.value()->port());
+    RobotBroadcast robot = aRobot();
+    slicer.serve(*server.value(), &robot, 100ms);
+    ASSERT_EQ(server.value()->clients(), 2);
+    const std::string http = "GET / HTTP/1.1\r\nHost: localhost:18944\r\nUser-Agent: curl/7.88\r\n\r\n";
+    browser.socket.write(http.data(), qint64(http.size()));
+    browser.socket.flush();
+    slicer.bytes.clear();
+    slicer.serve(*server.value(), &robot, 300ms);
+    EXPECT_EQ(server.value()->clients(), 1);
+    browser.socket.waitForDisconnected(1000);
+    EXPECT_EQ(browser.socket.state(), QAbstractSocket::UnconnectedState);
+    EXPECT_GE(slicer.messages().size(), 5u); // still streamed
+    EXPECT_EQ(slicer.socket.state(), QAbstractSocket::ConnectedState);
+}

@@ -36,15 +36,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size
         const IgtlFrame f = coil::devices::parseIgtlFrame(rest);
         switch (f.outcome) {
         case IgtlFrame::Outcome::Incomplete:
-            if (f.size != 0 || !f.tools.empty())
+            if (f.size != 0 || !f.tools.empty() || !f.points.empty())
                 __builtin_trap();
             return 0;
         case IgtlFrame::Outcome::OutOfStep:
-            if (f.error.empty() || f.error.size() > 200 || !f.tools.empty())
+            if (f.error.empty() || f.error.size() > 200 || !f.tools.empty() || !f.points.empty())
                 __builtin_trap();
             return 0;
         case IgtlFrame::Outcome::Refused:
-            if (f.error.empty() || f.error.size() > 200 || !f.tools.empty())
+            if (f.error.empty() || f.error.size() > 200 || !f.tools.empty() || !f.points.empty())
                 __builtin_trap();
             break;
         case IgtlFrame::Outcome::Message:
@@ -60,6 +60,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size
                     if (c < 0x20 || c > 0x7E)
                         __builtin_trap();
             }
+            // POINT and POLYDATA points: never more than the cap, their names printable.
+            if (f.points.size() > coil::devices::kIgtlMaxPoints || (!f.points.empty() && f.type != "POINT" && f.type != "POLYDATA"))
+                __builtin_trap();
+            for (const auto &point : f.points)
+                for (char c : point.name)
+                    if (c < 0x20 || c > 0x7E)
+                        __builtin_trap();
             if (!f.tools.empty() && f.type != "TRANSFORM" && f.type != "POSITION" && f.type != "TDATA" && f.type != "QTDATA")
                 __builtin_trap();
             break;
