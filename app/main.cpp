@@ -6,6 +6,7 @@
 #include "app/runtime/sessionrecorder.h"
 
 #include "commands/calibratecommand.h"
+#include "commands/commandhelp.h"
 #include "commands/commandline.h"
 #include "commands/fitcommand.h"
 #include "commands/implantcommand.h"
@@ -83,27 +84,6 @@ private:
     std::function<void(int)> m_onSignal;
 };
 
-constexpr const char *kUsage =
-    "usage: coilpilot [--profile BENCH.json] [--seed S] [--landmarks FILE] [--anatomy FILE]   the console\n"
-    "                 [--session OUT.coilsession | --no-session] [--replay SESSION] [--language en|de|es]\n"
-    "                 [--igtl PORT [--igtl-bind ADDR] [--igtl-landmarks NAME]]\n"
-    "       coilpilot --version | --help\n"
-    "       coilpilot fit LANDMARKS [--points N] [--knots uniform|chord|centripetal] [--out PATH.csv]\n"
-    "       coilpilot trace LANDMARKS [--points N] [--profile P] [--seed S] [--report R.json]\n"
-    "                         [--session OUT.coilsession]\n"
-    "       coilpilot implant [LANDMARKS] [--circle-radius-mm R] [--anchors N] [--medium ef30|tissue]\n"
-    "                         [--profile P] [--seed S] [--report R.json] [--session OUT.coilsession]\n"
-    "       coilpilot measure IMAGE [--marker-mm M] [--targets T.json] [--calibration C.json]\n"
-    "                         [--report R.json] [--overlay OUT.png] [--debug DIR]\n"
-    "       coilpilot replay SESSION [--report R.json] [--csv DIR] [--sequence OUT.seq.nrrd|OUT.seq.mha]\n"
-    "       coilpilot report SESSION... [--out DIR] [--format html|pdf]\n"
-    "       coilpilot probe PROFILE [--seconds S] [--report R.json]\n"
-    "       coilpilot calibrate actuator [--profile P] [--seed S] [--max-kpa K] [--session OUT]\n"
-    "                         [--report R.json] [--plot OUT.png|.svg] --out NEW.json\n"
-    "       coilpilot calibrate tracker [--profile P] [--seed S] [--poses N] [--session OUT]\n"
-    "                         [--report R.json] --out NEW.json\n"
-    "       coilpilot calibrate torque PAIRS.csv | COUNTS_LOG.csv REFERENCE_LOG.csv [--profile P] [--degree D]\n"
-    "                         [--report R.json] --out NEW.json\n";
 
 constexpr const char *kLanguageKey = "language";
 
@@ -160,46 +140,19 @@ int runConsole(int argc, char **argv)
     QCommandLineParser parser;
     parser.setApplicationDescription(QStringLiteral("CoilPilot, the bench console"));
     parser.addHelpOption();
-    const QCommandLineOption profileOption(QStringLiteral("profile"), QStringLiteral("Bench profile (JSON)."),
-                                           QStringLiteral("BENCH.json"),
-                                           QString::fromLatin1(coil::devices::kDefaultProfilePath));
-    const QCommandLineOption seedOption(QStringLiteral("seed"), QStringLiteral("Simulation seed."),
-                                        QStringLiteral("S"), QStringLiteral("1"));
-    const QCommandLineOption landmarksOption(
-        QStringLiteral("landmarks"), QStringLiteral("Annulus landmarks to trace (.mrk.json, .fcsv, .vtp, .vtk, .csv), "
-                                                    "placed with the profile's ctToBase."),
-        QStringLiteral("FILE"));
-    const QCommandLineOption anatomyOption(
-        QStringLiteral("anatomy"), QStringLiteral("Anatomy to show (.stl, .ply, .obj, .vtp, .vtk, .nrrd, .mha, .nii)."),
-        QStringLiteral("FILE"));
-    const QCommandLineOption sessionOption(
-        QStringLiteral("session"), QStringLiteral("Record the session to this file (default: a new file in the "
-                                                  "sessions folder)."),
-        QStringLiteral("OUT.coilsession"));
-    const QCommandLineOption noSessionOption(QStringLiteral("no-session"), QStringLiteral("Do not record the session."));
-    const QCommandLineOption replayOption(QStringLiteral("replay"),
-                                          QStringLiteral("Replay a recorded session (no bench is connected)."),
-                                          QStringLiteral("SESSION"));
-    const QCommandLineOption languageOption(QStringLiteral("language"),
-                                            QStringLiteral("The console's language: en, de or es (default: the last "
-                                                           "one chosen, else the system's)."),
-                                            QStringLiteral("CODE"));
-    const QCommandLineOption igtlOption(QStringLiteral("igtl"),
-                                        QStringLiteral("Stream the tip, the goal and the mode to 3D Slicer over "
-                                                       "OpenIGTLink on this port (Slicer's default is 18944)."),
-                                        QStringLiteral("PORT"));
-    const QCommandLineOption igtlBindOption(
-        QStringLiteral("igtl-bind"),
-        QStringLiteral("The address the OpenIGTLink server listens on (default 127.0.0.1, this computer only; "
-                       "0.0.0.0 lets every network reach it)."),
-        QStringLiteral("ADDR"));
-    const QCommandLineOption igtlLandmarksOption(
-        QStringLiteral("igtl-landmarks"),
-        QStringLiteral("The name under which 3D Slicer sends the annulus landmarks over OpenIGTLink (a markups "
-                       "node as POINT, or a curve model as POLYDATA), offered as an import (default Annulus)."),
-        QStringLiteral("NAME"), QStringLiteral("Annulus"));
-    parser.addOptions({profileOption, seedOption, landmarksOption, anatomyOption, sessionOption, noSessionOption,
-                       replayOption, languageOption, igtlOption, igtlBindOption, igtlLandmarksOption});
+    const coil::app::CommandSpec consoleOptions = coil::app::consoleSpec();
+    const QCommandLineOption &profileOption = consoleOptions.option(QStringLiteral("profile"));
+    const QCommandLineOption &seedOption = consoleOptions.option(QStringLiteral("seed"));
+    const QCommandLineOption &landmarksOption = consoleOptions.option(QStringLiteral("landmarks"));
+    const QCommandLineOption &anatomyOption = consoleOptions.option(QStringLiteral("anatomy"));
+    const QCommandLineOption &sessionOption = consoleOptions.option(QStringLiteral("session"));
+    const QCommandLineOption &noSessionOption = consoleOptions.option(QStringLiteral("no-session"));
+    const QCommandLineOption &replayOption = consoleOptions.option(QStringLiteral("replay"));
+    const QCommandLineOption &languageOption = consoleOptions.option(QStringLiteral("language"));
+    const QCommandLineOption &igtlOption = consoleOptions.option(QStringLiteral("igtl"));
+    const QCommandLineOption &igtlBindOption = consoleOptions.option(QStringLiteral("igtl-bind"));
+    const QCommandLineOption &igtlLandmarksOption = consoleOptions.option(QStringLiteral("igtl-landmarks"));
+    parser.addOptions(consoleOptions.options);
     if (!parser.parse(arguments)) {
         std::fprintf(stderr, "coilpilot: %s\n", qPrintable(parser.errorText()));
         return 2;
@@ -395,6 +348,15 @@ int main(int argc, char **argv)
             QStringList arguments;
             for (int i = 2; i < argc; ++i)
                 arguments << QString::fromLocal8Bit(argv[i]);
+            // COMMAND --help (calibrate KIND --help): its options, from the same declaration as its parser.
+            if (arguments.contains(QLatin1String("--help")) || arguments.contains(QLatin1String("-h"))) {
+                QString command = QString::fromLatin1(name);
+                if (command == QLatin1String("calibrate") && !arguments.isEmpty()
+                    && coil::app::findCommandSpec(command + QLatin1Char(' ') + arguments.front()))
+                    command += QLatin1Char(' ') + arguments.front();
+                std::fputs(qPrintable(coil::app::commandHelpText(command)), stdout);
+                return 0;
+            }
             if (paints && qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM"))
                 qputenv("QT_QPA_PLATFORM", "offscreen");
             // Off a desktop session the platform plugin warns that XDG_RUNTIME_DIR is not set
@@ -419,11 +381,19 @@ int main(int argc, char **argv)
         return 0;
     }
     if (argc >= 2 && (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0)) {
-        std::fputs(kUsage, stdout);
+        std::fputs(qPrintable(coil::app::usageText()), stdout);
         return 0;
     }
+    if (argc >= 2 && std::strcmp(argv[1], "help") == 0) {
+        QStringList arguments;
+        for (int i = 2; i < argc; ++i)
+            arguments << QString::fromLocal8Bit(argv[i]);
+        QTextStream out(stdout);
+        QTextStream err(stderr);
+        return coil::app::runHelpCommand(arguments, out, err);
+    }
     if (argc >= 2 && argv[1][0] != '-') {
-        std::fprintf(stderr, "coilpilot: %s is not a command (fit, trace, implant, measure, replay, report, probe, calibrate; see coilpilot --help)\n",
+        std::fprintf(stderr, "coilpilot: %s is not a command (fit, trace, implant, measure, replay, report, probe, calibrate, help; see coilpilot --help)\n",
                      coil::quote(argv[1], '\'').c_str());
         return 2;
     }

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # What a bench PC gets: the binary (with its German and Spanish translations built in),
-# its desktop entry, icon and AppStream metadata, the default bench profile and the sample
-# data; a Debian package from CPack, with its
+# its desktop entry, icon and AppStream metadata, the man page and the bash completion, the
+# default bench profile, the sample data and the guide; a Debian package from CPack, with its
 # dependencies computed by dpkg-shlibdeps (`cpack -G DEB` in the build folder).
 include(GNUInstallDirs)
 
@@ -20,6 +20,19 @@ install(FILES ${PROJECT_SOURCE_DIR}/resources/landmarks/sample-annulus.csv
 install(FILES ${PROJECT_SOURCE_DIR}/LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/coilpilot RENAME copyright)
 install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/coilpilot)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/resources/guide/ DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/coilpilot/guide)
+
+# The man page and the bash completion, made by the built binary from the command line's one
+# declaration (app/commands/commandhelp.h), so that they never drift from the parser.
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/coilpilot.1 ${CMAKE_CURRENT_BINARY_DIR}/coilpilot.bash-completion
+    COMMAND coilpilot help --man > ${CMAKE_CURRENT_BINARY_DIR}/coilpilot.1
+    COMMAND coilpilot help --completion > ${CMAKE_CURRENT_BINARY_DIR}/coilpilot.bash-completion
+    DEPENDS coilpilot
+    COMMENT "coilpilot(1) and the bash completion, from the command line's declaration")
+add_custom_target(coilpilot_manual ALL
+    DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/coilpilot.1 ${CMAKE_CURRENT_BINARY_DIR}/coilpilot.bash-completion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/coilpilot.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/coilpilot.bash-completion
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions RENAME coilpilot)
 
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME coilpilot)

@@ -7,6 +7,7 @@ add_library(coilpilot_commands STATIC
     calibratecommand.cpp calibratecommand.h
     calibratetorquecommand.cpp calibratetorquecommand.h
     calibratetrackercommand.cpp calibratetrackercommand.h
+    commandhelp.cpp commandhelp.h
     commandline.cpp commandline.h
     fitcommand.cpp fitcommand.h
     implantcommand.cpp implantcommand.h
@@ -19,6 +20,7 @@ add_library(coilpilot_commands STATIC
     tracecommand.cpp tracecommand.h
 )
 target_include_directories(coilpilot_commands PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(coilpilot_commands PRIVATE COILPILOT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(coilpilot_commands
     PUBLIC coilpilot_app
     PRIVATE CoilPilot::ui Qt6::Gui

@@ -29,18 +29,24 @@ constexpr double kBiasKPa = kCalibrationBiasKPa;
 
 } // namespace
 
+CommandSpec calibrateActuatorSpec()
+{
+    return {QStringLiteral("calibrate actuator"), QStringLiteral(""),
+            QStringLiteral("Sweeps the chambers on the simulated bench of the profile and fits each chamber's open-end correction and deflated length (and the chamber offset); writes the new profile with them."),
+            QList<QCommandLineOption>{QCommandLineOption(QStringLiteral("max-kpa"), QStringLiteral("Sweep to K kPa (default 60, never above the ceiling)."), QStringLiteral("K"), QStringLiteral("60")),
+                 QCommandLineOption(QStringLiteral("plot"), QStringLiteral("Fig. 3c as PNG or SVG."), QStringLiteral("OUT.png|.svg")),
+                 QCommandLineOption(QStringLiteral("out"), QStringLiteral("The new profile (required)."), QStringLiteral("NEW.json"))} + SimRunOptions().all()};
+}
+
 int runCalibrateActuatorCommand(const QStringList &arguments, QTextStream &out, QTextStream &err)
 {
     QCommandLineParser parser;
-    const QCommandLineOption maxOption(QStringLiteral("max-kpa"),
-                                       QStringLiteral("Sweep to K kPa (default 60, never above the ceiling)."),
-                                       QStringLiteral("K"), QStringLiteral("60"));
-    const QCommandLineOption plotOption(QStringLiteral("plot"), QStringLiteral("Fig. 3c as PNG or SVG."),
-                                        QStringLiteral("OUT.png|.svg"));
-    const QCommandLineOption outOption(QStringLiteral("out"), QStringLiteral("The new profile."),
-                                       QStringLiteral("NEW.json"));
-    const SimRunOptions run;
-    parser.addOptions(QList<QCommandLineOption>{maxOption, plotOption, outOption} + run.all());
+    const CommandSpec spec = calibrateActuatorSpec();
+    const QCommandLineOption &maxOption = spec.option(QStringLiteral("max-kpa"));
+    const QCommandLineOption &plotOption = spec.option(QStringLiteral("plot"));
+    const QCommandLineOption &outOption = spec.option(QStringLiteral("out"));
+    const SimRunOptions run; // the same options, for reading them
+    parser.addOptions(spec.options);
     if (!parser.parse(QStringList{QStringLiteral("calibrate")} + arguments))
         return badInput(err, kCommand, parseErrorText(parser, arguments));
     if (!parser.positionalArguments().isEmpty())

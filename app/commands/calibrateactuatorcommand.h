@@ -7,6 +7,10 @@ class QTextStream;
 
 namespace coil::app {
 
+struct CommandSpec;
+/// The command's name, arguments, summary and options, declared once.
+CommandSpec calibrateActuatorSpec();
+
 /// `coilpilot calibrate actuator [--profile P] [--seed S] [--max-kpa K] [--session OUT]
 /// [--report R.json] [--plot OUT.png|.svg] --out NEW.json`: sweeps the chambers on the
 /// simulated bench in virtual time (all together up and down, then each alone), fits each

@@ -24,19 +24,26 @@ QString figures(double rms, double max)
 
 } // namespace
 
+CommandSpec calibrateTorqueSpec()
+{
+    return {QStringLiteral("calibrate torque"), QStringLiteral("PAIRS.csv | COUNTS_LOG.csv REFERENCE_LOG.csv"),
+            QStringLiteral("Fits the handle's torque calibration from pairs of raw counts and reference torques (or two logs); writes the new profile."),
+            QList<QCommandLineOption>{option::profile(),
+                 QCommandLineOption(QStringLiteral("degree"), QStringLiteral("Polynomial degree, 1 to 3."), QStringLiteral("D"), QString::number(TorqueCalibration::defaultDegree)),
+                 option::report(),
+                 QCommandLineOption(QStringLiteral("out"), QStringLiteral("The new profile (required; never the input profile)."), QStringLiteral("NEW.json"))}};
+}
+
 int runCalibrateTorqueCommand(const QStringList &arguments, QTextStream &out, QTextStream &err)
 {
     QCommandLineParser parser;
+    const CommandSpec spec = calibrateTorqueSpec();
     parser.setSingleDashWordOptionMode(QCommandLineParser::ParseAsLongOptions);
-    const QCommandLineOption profileOption = option::profile();
-    const QCommandLineOption degreeOption(QStringLiteral("degree"), QStringLiteral("Polynomial degree, 1 to 3."),
-                                          QStringLiteral("D"),
-                                          QString::number(TorqueCalibration::defaultDegree));
-    const QCommandLineOption reportOption = option::report();
-    const QCommandLineOption outOption(QStringLiteral("out"),
-                                       QStringLiteral("The new profile (never the input profile)."),
-                                       QStringLiteral("NEW.json"));
-    parser.addOptions({profileOption, degreeOption, reportOption, outOption});
+    const QCommandLineOption &profileOption = spec.option(QStringLiteral("profile"));
+    const QCommandLineOption &degreeOption = spec.option(QStringLiteral("degree"));
+    const QCommandLineOption &reportOption = spec.option(QStringLiteral("report"));
+    const QCommandLineOption &outOption = spec.option(QStringLiteral("out"));
+    parser.addOptions(spec.options);
     if (!parser.parse(QStringList{QStringLiteral("torque")} + arguments))
         return badInput(err, kCommand, parseErrorText(parser, arguments));
     const QStringList positional = parser.positionalArguments();

@@ -7,6 +7,10 @@ class QTextStream;
 
 namespace coil::app {
 
+struct CommandSpec;
+/// The command's name, arguments, summary and options, declared once.
+CommandSpec calibrateTorqueSpec();
+
 /// `coilpilot calibrate torque PAIRS.csv [--profile P] [--degree D] [--report R.json] --out NEW.json`,
 /// or with two time-stamped logs `COUNTS_LOG.csv REFERENCE_LOG.csv` in place of PAIRS.csv:
 /// fits the handle's counts-to-torque map (app/calibration/torquecalibrate.h), prints one summary line

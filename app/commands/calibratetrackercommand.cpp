@@ -26,15 +26,22 @@ constexpr const char *kCommand = "calibrate tracker";
 
 } // namespace
 
+CommandSpec calibrateTrackerSpec()
+{
+    return {QStringLiteral("calibrate tracker"), QStringLiteral(""),
+            QStringLiteral("Registers the tracker to the robot from poses of the simulated bench; writes the new profile."),
+            QList<QCommandLineOption>{QCommandLineOption(QStringLiteral("poses"), QStringLiteral("Poses to register (default 20)."), QStringLiteral("N"), QStringLiteral("20")),
+                 QCommandLineOption(QStringLiteral("out"), QStringLiteral("The new profile (required)."), QStringLiteral("NEW.json"))} + SimRunOptions().all()};
+}
+
 int runCalibrateTrackerCommand(const QStringList &arguments, QTextStream &out, QTextStream &err)
 {
     QCommandLineParser parser;
-    const QCommandLineOption posesOption(QStringLiteral("poses"), QStringLiteral("Poses to register (default 20)."),
-                                         QStringLiteral("N"), QStringLiteral("20"));
-    const QCommandLineOption outOption(QStringLiteral("out"), QStringLiteral("The new profile."),
-                                       QStringLiteral("NEW.json"));
-    const SimRunOptions run;
-    parser.addOptions(QList<QCommandLineOption>{posesOption, outOption} + run.all());
+    const CommandSpec spec = calibrateTrackerSpec();
+    const QCommandLineOption &posesOption = spec.option(QStringLiteral("poses"));
+    const QCommandLineOption &outOption = spec.option(QStringLiteral("out"));
+    const SimRunOptions run; // the same options, for reading them
+    parser.addOptions(spec.options);
     if (!parser.parse(QStringList{QStringLiteral("calibrate")} + arguments))
         return badInput(err, kCommand, parseErrorText(parser, arguments));
     if (!parser.positionalArguments().isEmpty())

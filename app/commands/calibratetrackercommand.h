@@ -7,6 +7,10 @@ class QTextStream;
 
 namespace coil::app {
 
+struct CommandSpec;
+/// The command's name, arguments, summary and options, declared once.
+CommandSpec calibrateTrackerSpec();
+
 /// `coilpilot calibrate tracker [--profile P] [--seed S] [--poses N] [--session OUT]
 /// [--report R.json] --out NEW.json`: moves the robot on the simulated bench through N poses
 /// (default 20) spread over the workspace and clear of the tissue, pairs the model's tip with

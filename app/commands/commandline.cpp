@@ -7,7 +7,9 @@ namespace coil::app::option {
 
 QCommandLineOption profile()
 {
-    return {QStringLiteral("profile"), QStringLiteral("Bench profile (JSON)."), QStringLiteral("P"),
+    return {QStringLiteral("profile"),
+            QStringLiteral("Bench profile (JSON; default: the simulated bench, built in as :/profiles/sim.json)."),
+            QStringLiteral("P"),
             QString::fromLatin1(devices::kDefaultProfilePath)};
 }
 
@@ -35,6 +37,14 @@ QCommandLineOption out(const QString &description, const QString &valueName)
 } // namespace coil::app::option
 
 namespace coil::app {
+
+const QCommandLineOption &CommandSpec::option(const QString &optionName) const
+{
+    for (const QCommandLineOption &o : options)
+        if (o.names().contains(optionName))
+            return o;
+    qFatal("coilpilot %s: the command declares no option --%s", qPrintable(name), qPrintable(optionName));
+}
 
 QString parseErrorText(const QCommandLineParser &parser, const QStringList &arguments)
 {

@@ -40,6 +40,18 @@ inline QString quotedOption(const QString &value)
     return QString::fromStdString(quote(value.toStdString(), '\''));
 }
 
+/// One command as its user sees it, declared once: its parser is made from `options`, and
+/// so are `coilpilot --help`, `coilpilot COMMAND --help`, `coilpilot help COMMAND`, the man
+/// page and the bash completion (commandhelp.h).
+struct CommandSpec {
+    QString name;      ///< "trace", "calibrate actuator"; empty for the console
+    QString arguments; ///< the positional arguments as the synopsis shows them: "LANDMARKS", "[LANDMARKS]"
+    QString summary;   ///< what it does, in a sentence or two
+    QList<QCommandLineOption> options;
+    /// The option called `name`; a name the spec does not declare is a programming error (aborts).
+    const QCommandLineOption &option(const QString &name) const;
+};
+
 namespace option {
 
 /// --profile P: the bench profile (default: the simulated bench).

@@ -23,20 +23,24 @@ constexpr const char *kCommand = "fit";
 
 } // namespace
 
+CommandSpec fitSpec()
+{
+    return {QStringLiteral("fit"), QStringLiteral("LANDMARKS"),
+            QStringLiteral("Fits the closed spline through the landmarks (.mrk.json, .fcsv, .vtp, .vtk, .csv) and resamples it; prints the path or writes it."),
+            QList<QCommandLineOption>{QCommandLineOption(QStringLiteral("points"), QStringLiteral("Points in the resampled path (default 500)."), QStringLiteral("N"), QStringLiteral("500")),
+                 QCommandLineOption(QStringLiteral("knots"), QStringLiteral("Knot spacing: uniform, chord or centripetal."), QStringLiteral("SPACING"), QStringLiteral("uniform")),
+                 QCommandLineOption(QStringLiteral("out"), QStringLiteral("Write the path as x,y,z rows (mm)."), QStringLiteral("PATH.csv"))}};
+}
+
 int runFitCommand(const QStringList &arguments, QTextStream &out, QTextStream &err)
 {
     QCommandLineParser parser;
+    const CommandSpec spec = fitSpec();
     parser.setSingleDashWordOptionMode(QCommandLineParser::ParseAsLongOptions);
-    const QCommandLineOption points(QStringLiteral("points"),
-                                    QStringLiteral("Points in the resampled path (default 500)."),
-                                    QStringLiteral("N"), QStringLiteral("500"));
-    const QCommandLineOption knots(QStringLiteral("knots"),
-                                   QStringLiteral("Knot spacing: uniform, chord or centripetal."),
-                                   QStringLiteral("SPACING"), QStringLiteral("uniform"));
-    const QCommandLineOption outPath(QStringLiteral("out"),
-                                     QStringLiteral("Write the path as x,y,z rows (mm)."),
-                                     QStringLiteral("PATH.csv"));
-    parser.addOptions({points, knots, outPath});
+    const QCommandLineOption &points = spec.option(QStringLiteral("points"));
+    const QCommandLineOption &knots = spec.option(QStringLiteral("knots"));
+    const QCommandLineOption &outPath = spec.option(QStringLiteral("out"));
+    parser.addOptions(spec.options);
     if (!parser.parse(QStringList{QStringLiteral("fit")} + arguments))
         return badInput(err, kCommand, parseErrorText(parser, arguments));
     const QStringList positional = parser.positionalArguments();

@@ -142,22 +142,26 @@ Status addPlatePhotos(files::OutputBatch &outputs, const QString &path, const st
 
 } // namespace
 
+CommandSpec implantSpec()
+{
+    return {QStringLiteral("implant"), QStringLiteral("[LANDMARKS]"),
+            QStringLiteral("Runs the anchor procedure on the simulated bench: each target approached, contacted, the anchor driven by the handle and released; reports each anchor's implant error."),
+            QList<QCommandLineOption>{QCommandLineOption(QStringLiteral("circle-radius-mm"), QStringLiteral("Targets on a circle of this radius (mm)."), QStringLiteral("R"), QStringLiteral("12")),
+                 QCommandLineOption(QStringLiteral("anchors"), QStringLiteral("Anchors to implant."), QStringLiteral("N"), QStringLiteral("9")),
+                 QCommandLineOption(QStringLiteral("medium"), QStringLiteral("ef30 or tissue."), QStringLiteral("M"), QStringLiteral("ef30")),
+                 QCommandLineOption(QStringLiteral("photo"), QStringLiteral("A top-view photo of the plate after the run (.png), " "as the bench camera would take it, for `coilpilot measure`."), QStringLiteral("OUT.png"))} + SimRunOptions().all()};
+}
+
 int runImplantCommand(const QStringList &arguments, QTextStream &out, QTextStream &err)
 {
     QCommandLineParser parser;
-    const QCommandLineOption radiusOption(QStringLiteral("circle-radius-mm"),
-                                          QStringLiteral("Targets on a circle of this radius (mm)."),
-                                          QStringLiteral("R"), QStringLiteral("12"));
-    const QCommandLineOption anchorsOption(QStringLiteral("anchors"), QStringLiteral("Anchors to implant."),
-                                           QStringLiteral("N"), QStringLiteral("9"));
-    const QCommandLineOption mediumOption(QStringLiteral("medium"), QStringLiteral("ef30 or tissue."),
-                                          QStringLiteral("M"), QStringLiteral("ef30"));
-    const QCommandLineOption photoOption(QStringLiteral("photo"),
-                                         QStringLiteral("A top-view photo of the plate after the run (.png), "
-                                                        "as the bench camera would take it, for `coilpilot measure`."),
-                                         QStringLiteral("OUT.png"));
-    const SimRunOptions run;
-    parser.addOptions(QList<QCommandLineOption>{radiusOption, anchorsOption, mediumOption, photoOption} + run.all());
+    const CommandSpec spec = implantSpec();
+    const QCommandLineOption &radiusOption = spec.option(QStringLiteral("circle-radius-mm"));
+    const QCommandLineOption &anchorsOption = spec.option(QStringLiteral("anchors"));
+    const QCommandLineOption &mediumOption = spec.option(QStringLiteral("medium"));
+    const QCommandLineOption &photoOption = spec.option(QStringLiteral("photo"));
+    const SimRunOptions run; // the same options, for reading them
+    parser.addOptions(spec.options);
     if (!parser.parse(QStringList{QStringLiteral("implant")} + arguments))
         return badInput(err, kCommand, parseErrorText(parser, arguments));
     if (parser.positionalArguments().size() > 1)

@@ -7,6 +7,10 @@ class QTextStream;
 
 namespace coil::app {
 
+struct CommandSpec;
+/// The command's name, arguments, summary and options, declared once.
+CommandSpec implantSpec();
+
 /// `coilpilot implant [LANDMARKS] [--circle-radius-mm R] [--anchors N] [--medium ef30|tissue]
 /// [--profile P] [--seed S] [--report R.json]`: the paper's anchor experiment on the
 /// simulated bench in virtual time. Three targets on the motile plate (on a circle of

@@ -44,23 +44,29 @@ Status addDebugOutputs(files::OutputBatch &batch, const QString &dir, const visi
 
 } // namespace
 
+CommandSpec measureSpec()
+{
+    return {QStringLiteral("measure"), QStringLiteral("IMAGE"),
+            QStringLiteral("Measures each anchor's implant error from a top-view photo of the plate (ArUco marker for scale and pose)."),
+            QList<QCommandLineOption>{QCommandLineOption(QStringLiteral("marker-mm"), QStringLiteral("ArUco marker side, mm."), QStringLiteral("M"), QStringLiteral("20")),
+                 QCommandLineOption(QStringLiteral("targets"), QStringLiteral("Plan targets (JSON)."), QStringLiteral("T.json")),
+                 QCommandLineOption(QStringLiteral("calibration"), QStringLiteral("Camera calibration (JSON)."), QStringLiteral("C.json")),
+                 option::report(),
+                 QCommandLineOption(QStringLiteral("overlay"), QStringLiteral("Overlay image (.png)."), QStringLiteral("OUT.png")),
+                 QCommandLineOption(QStringLiteral("debug"), QStringLiteral("Folder for the top view, the candidate map and the rejected " "candidates with their reasons (also when the measurement fails)."), QStringLiteral("DIR"))}};
+}
+
 int runMeasureCommand(const QStringList &arguments, QTextStream &out, QTextStream &err)
 {
     QCommandLineParser parser;
-    const QCommandLineOption markerOption(QStringLiteral("marker-mm"), QStringLiteral("ArUco marker side, mm."),
-                                          QStringLiteral("M"), QStringLiteral("20"));
-    const QCommandLineOption targetsOption(QStringLiteral("targets"), QStringLiteral("Plan targets (JSON)."),
-                                           QStringLiteral("T.json"));
-    const QCommandLineOption calibrationOption(QStringLiteral("calibration"),
-                                               QStringLiteral("Camera calibration (JSON)."), QStringLiteral("C.json"));
-    const QCommandLineOption reportOption = option::report();
-    const QCommandLineOption overlayOption(QStringLiteral("overlay"), QStringLiteral("Overlay image (.png)."),
-                                           QStringLiteral("OUT.png"));
-    const QCommandLineOption debugOption(QStringLiteral("debug"),
-                                         QStringLiteral("Folder for the top view, the candidate map and the rejected "
-                                                        "candidates with their reasons (also when the measurement fails)."),
-                                         QStringLiteral("DIR"));
-    parser.addOptions({markerOption, targetsOption, calibrationOption, reportOption, overlayOption, debugOption});
+    const CommandSpec spec = measureSpec();
+    const QCommandLineOption &markerOption = spec.option(QStringLiteral("marker-mm"));
+    const QCommandLineOption &targetsOption = spec.option(QStringLiteral("targets"));
+    const QCommandLineOption &calibrationOption = spec.option(QStringLiteral("calibration"));
+    const QCommandLineOption &reportOption = spec.option(QStringLiteral("report"));
+    const QCommandLineOption &overlayOption = spec.option(QStringLiteral("overlay"));
+    const QCommandLineOption &debugOption = spec.option(QStringLiteral("debug"));
+    parser.addOptions(spec.options);
     if (!parser.parse(QStringList{QStringLiteral("measure")} + arguments))
         return badInput(err, kCommand, parseErrorText(parser, arguments));
     if (parser.positionalArguments().size() != 1)

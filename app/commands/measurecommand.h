@@ -7,6 +7,10 @@ class QTextStream;
 
 namespace coil::app {
 
+struct CommandSpec;
+/// The command's name, arguments, summary and options, declared once.
+CommandSpec measureSpec();
+
 /// `coilpilot measure IMAGE [--marker-mm M] [--targets T.json] [--calibration C.json]
 /// [--report R.json] [--overlay OUT.png]`: each anchor's implant error from a top-view photo
 /// of the plate (core/vision/README.md, photo conventions). One summary line; exit 0 done,

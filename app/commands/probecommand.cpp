@@ -26,13 +26,21 @@ constexpr const char *kCommand = "probe";
 
 } // namespace
 
+CommandSpec probeSpec()
+{
+    return {QStringLiteral("probe"), QStringLiteral("PROFILE"),
+            QStringLiteral("Connects every device of a bench profile, streams them, and says what each delivered and whether this computer keeps the loop's time. Exit 1 when a device did not stream."),
+            QList<QCommandLineOption>{QCommandLineOption(QStringLiteral("seconds"), QStringLiteral("How long to stream."), QStringLiteral("S"), QStringLiteral("3")),
+                 option::report()}};
+}
+
 int runProbeCommand(const QStringList &arguments, QTextStream &out, QTextStream &err)
 {
     QCommandLineParser parser;
-    const QCommandLineOption secondsOption(QStringLiteral("seconds"), QStringLiteral("How long to stream."),
-                                           QStringLiteral("S"), QStringLiteral("3"));
-    const QCommandLineOption reportOption = option::report();
-    parser.addOptions({secondsOption, reportOption});
+    const CommandSpec spec = probeSpec();
+    const QCommandLineOption &secondsOption = spec.option(QStringLiteral("seconds"));
+    const QCommandLineOption &reportOption = spec.option(QStringLiteral("report"));
+    parser.addOptions(spec.options);
     if (!parser.parse(QStringList{QStringLiteral("probe")} + arguments))
         return badInput(err, kCommand, parseErrorText(parser, arguments));
     if (parser.positionalArguments().size() != 1)

@@ -7,6 +7,10 @@ class QTextStream;
 
 namespace coil::app {
 
+struct CommandSpec;
+/// The command's name, arguments, summary and options, declared once.
+CommandSpec probeSpec();
+
 /// `coilpilot probe PROFILE [--seconds S] [--report R.json]`: connects every device the
 /// bench profile names, streams for S seconds (3; the pump controller's watchdog fed, no
 /// set point sent), and reports each device's state, data rate, corrupt and lost frames,

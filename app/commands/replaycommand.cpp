@@ -189,16 +189,23 @@ Status writeSessionSequence(devices::SessionReader &session, files::OutputBatch 
     return {};
 }
 
+CommandSpec replaySpec()
+{
+    return {QStringLiteral("replay"), QStringLiteral("SESSION"),
+            QStringLiteral("Reads a recorded session and reports it: its runs and figures, CSV streams, a sequence for 3D Slicer."),
+            QList<QCommandLineOption>{option::report(),
+                 QCommandLineOption(QStringLiteral("csv"), QStringLiteral("A CSV file per stream, in this folder."), QStringLiteral("DIR")),
+                 QCommandLineOption(QStringLiteral("sequence"), QStringLiteral("A sequence file for 3D Slicer (.seq.nrrd, .igs.nrrd, .seq.mha)."), QStringLiteral("OUT"))}};
+}
+
 int runReplayCommand(const QStringList &arguments, QTextStream &out, QTextStream &err)
 {
     QCommandLineParser parser;
-    const QCommandLineOption reportOption = option::report();
-    const QCommandLineOption csvOption(QStringLiteral("csv"), QStringLiteral("A CSV file per stream, in this folder."),
-                                       QStringLiteral("DIR"));
-    const QCommandLineOption sequenceOption(QStringLiteral("sequence"),
-                                            QStringLiteral("A sequence file for 3D Slicer (.seq.nrrd, .igs.nrrd, .seq.mha)."),
-                                            QStringLiteral("OUT"));
-    parser.addOptions({reportOption, csvOption, sequenceOption});
+    const CommandSpec spec = replaySpec();
+    const QCommandLineOption &reportOption = spec.option(QStringLiteral("report"));
+    const QCommandLineOption &csvOption = spec.option(QStringLiteral("csv"));
+    const QCommandLineOption &sequenceOption = spec.option(QStringLiteral("sequence"));
+    parser.addOptions(spec.options);
     if (!parser.parse(QStringList{QStringLiteral("replay")} + arguments))
         return badInput(err, kCommand, parseErrorText(parser, arguments));
     if (parser.positionalArguments().size() != 1)

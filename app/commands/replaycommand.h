@@ -36,6 +36,10 @@ Result<files::OutputBatch::Id> addSessionSequence(files::OutputBatch &batch, con
 Status writeSessionSequence(devices::SessionReader &session, files::OutputBatch &batch,
                             files::OutputBatch::Id sequence);
 
+struct CommandSpec;
+/// The command's name, arguments, summary and options, declared once.
+CommandSpec replaySpec();
+
 /// `coilpilot replay SESSION [--report R.json] [--csv DIR] [--sequence OUT.seq.nrrd]`.
 /// Exit 0 done, 2 bad input (the file named, what is wrong).
 int runReplayCommand(const QStringList &arguments, QTextStream &out, QTextStream &err);

@@ -20,15 +20,21 @@ constexpr const char *kCommand = "report";
 
 } // namespace
 
+CommandSpec reportSpec()
+{
+    return {QStringLiteral("report"), QStringLiteral("SESSION..."),
+            QStringLiteral("Writes the report of one or more sessions: HTML with figures, or PDF."),
+            QList<QCommandLineOption>{option::out(QStringLiteral("The report's folder (default: SESSION-report beside the first session)."), QStringLiteral("DIR")),
+                 QCommandLineOption(QStringLiteral("format"), QStringLiteral("html (default) or pdf."), QStringLiteral("html|pdf"), QStringLiteral("html"))}};
+}
+
 int runReportCommand(const QStringList &arguments, QTextStream &out, QTextStream &err)
 {
     QCommandLineParser parser;
-    const QCommandLineOption outOption =
-        option::out(QStringLiteral("The report's folder (default: SESSION-report beside the first session)."),
-                    QStringLiteral("DIR"));
-    const QCommandLineOption formatOption(QStringLiteral("format"), QStringLiteral("html (default) or pdf."),
-                                          QStringLiteral("html|pdf"), QStringLiteral("html"));
-    parser.addOptions({outOption, formatOption});
+    const CommandSpec spec = reportSpec();
+    const QCommandLineOption &outOption = spec.option(QStringLiteral("out"));
+    const QCommandLineOption &formatOption = spec.option(QStringLiteral("format"));
+    parser.addOptions(spec.options);
     if (!parser.parse(QStringList{QStringLiteral("report")} + arguments))
         return badInput(err, kCommand, parseErrorText(parser, arguments));
     const QStringList sessions = parser.positionalArguments();

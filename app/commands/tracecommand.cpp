@@ -63,20 +63,24 @@ QString point(const Eigen::Vector3d &p)
 
 } // namespace
 
+CommandSpec traceSpec()
+{
+    return {QStringLiteral("trace"), QStringLiteral("LANDMARKS"),
+            QStringLiteral("Traces the landmarks' path with the closed loop on the simulated bench, in virtual time, and reports the true tip error at each goal. Exit 0 when every goal was reached, 1 when goals were skipped."),
+            QList<QCommandLineOption>{QCommandLineOption(QStringLiteral("points"), QStringLiteral("Path points."), QStringLiteral("N"), QStringLiteral("500")),
+                 QCommandLineOption(QStringLiteral("allow-contact"), QStringLiteral("Trace even where the path comes closer to the plate " "than limits.minTissueClearanceMm.")),
+                 QCommandLineOption(QStringLiteral("standoff-mm"), QStringLiteral("Move the path along the plate's normal until it stands " "S mm clear of the plate's swept volume."), QStringLiteral("S"))} + SimRunOptions().all()};
+}
+
 int runTraceCommand(const QStringList &arguments, QTextStream &out, QTextStream &err)
 {
     QCommandLineParser parser;
-    const QCommandLineOption pointsOption(QStringLiteral("points"), QStringLiteral("Path points."),
-                                          QStringLiteral("N"), QStringLiteral("500"));
-    const QCommandLineOption allowContactOption(QStringLiteral("allow-contact"),
-                                                QStringLiteral("Trace even where the path comes closer to the plate "
-                                                               "than limits.minTissueClearanceMm."));
-    const QCommandLineOption standOffOption(QStringLiteral("standoff-mm"),
-                                            QStringLiteral("Move the path along the plate's normal until it stands "
-                                                           "S mm clear of the plate's swept volume."),
-                                            QStringLiteral("S"));
-    const SimRunOptions run;
-    parser.addOptions(QList<QCommandLineOption>{pointsOption, allowContactOption, standOffOption} + run.all());
+    const CommandSpec spec = traceSpec();
+    const QCommandLineOption &pointsOption = spec.option(QStringLiteral("points"));
+    const QCommandLineOption &allowContactOption = spec.option(QStringLiteral("allow-contact"));
+    const QCommandLineOption &standOffOption = spec.option(QStringLiteral("standoff-mm"));
+    const SimRunOptions run; // the same options, for reading them
+    parser.addOptions(spec.options);
     if (!parser.parse(QStringList{QStringLiteral("trace")} + arguments))
         return badInput(err, kCommand, parseErrorText(parser, arguments));
     if (parser.positionalArguments().size() != 1)

@@ -7,6 +7,10 @@ class QTextStream;
 
 namespace coil::app {
 
+struct CommandSpec;
+/// The command's name, arguments, summary and options, declared once.
+CommandSpec traceSpec();
+
 /// `coilpilot trace LANDMARKS [--points N] [--profile P] [--seed S] [--report R.json]`:
 /// fits the path (landmarks in {B}), starts deflated, and runs the closed loop on the
 /// simulated bench in virtual time over the whole path. Reports the ground-truth tip

@@ -23,6 +23,8 @@
 #include <QJsonObject>
 #include <QNetworkInterface>
 #include <QProcess>
+#include <QRegularExpression>
+#include <QSet>
 #include <QTcpServer>
 #include <QTcpSocket>
 #include <QTemporaryDir>
@@ -491,6 +493,136 @@ private slots:
             const QString message = QString::fromLocal8Bit(wrong.readAllStandardError());
             QVERIFY2(message.contains(expected), qPrintable(message));
         }
+    }
+
+    /// The commands `coilpilot --help` lists ("trace", "calibrate actuator"), and each one's options.
+    static std::map<QString, QStringList> commandsAndOptions()
+    {
+        std::map<QString, QStringList> out;
+        const Run usage = run({QStringLiteral("--help")});
+        const QRegularExpression line(QStringLiteral("^  coilpilot ((?:calibrate )?[a-z]+)"));
+        for (const QString &l : usage.out.split(QLatin1Char('\n'))) {
+            const auto m = line.match(l);
+            if (!m.hasMatch())
+                continue;
+            const Run help = run(QStringList{m.captured(1).split(QLatin1Char(' '))} << QStringLiteral("--help"));
+            QStringList options;
+            const QRegularExpression option(QStringLiteral("^  (--[a-z-]+)"), QRegularExpression::MultilineOption);
+            for (auto it = option.globalMatch(help.out); it.hasNext();)
+                options << it.next().captured(1);
+            out[m.captured(1)] = options;
+        }
+        return out;
+    }
+
+    void everyCommandAnswersItsHelpFromOneDeclaration()
+    {
+        const auto commands = commandsAndOptions();
+        QCOMPARE(int(commands.size()), 10); // fit, trace, implant, measure, replay, report, probe, calibrate ×3
+        for (const auto &[command, options] : commands) {
+            const QStringList words = command.split(QLatin1Char(' '));
+            const Run help = run(words + QStringList{QStringLiteral("--help")});
+            QVERIFY2(help.exitCode == 0, qPrintable(QString(command + help.err)));
+            QVERIFY2(help.out.startsWith(QStringLiteral("usage: coilpilot ") + command), qPrintable(help.out));
+            QVERIFY2(options.contains(QStringLiteral("--help")) && options.size() >= 2, qPrintable(help.out));
+            const Run asked = run(QStringList{QStringLiteral("help")} + words);
+            QCOMPARE(asked.exitCode, 0);
+            QCOMPARE(asked.out, help.out);
+            // Every option the help names is one the parser takes: given with no value, it is
+            // a missing value or accepted, never an unknown option.
+            for (const QString &o : options) {
+                if (o == QLatin1String("--help"))
+                    continue;
+                const Run tried = run(words + QStringList{o});
+                QVERIFY2(!tried.err.contains(QStringLiteral("Unknown option")), qPrintable(QString(command + QStringLiteral(" ") + o + QStringLiteral(": ") + tried.err)));
+            }
+        }
+        const Run calibrate = run({QStringLiteral("calibrate"), QStringLiteral("--help")});
+        QCOMPARE(calibrate.exitCode, 0);
+        QVERIFY(calibrate.out.contains(QStringLiteral("calibrate actuator")) && calibrate.out.contains(QStringLiteral("calibrate torque")));
+        const Run console = run({QStringLiteral("--help")});
+        for (const char *o : {"--standoff-mm", "--allow-contact", "--photo", "--igtl-landmarks", "--igtl-bind"})
+            QVERIFY2(console.out.contains(QLatin1String(o)), o); // once missing from the hand-written usage
+        const Run nope = run({QStringLiteral("help"), QStringLiteral("nope")});
+        QCOMPARE(nope.exitCode, 2);
+        QVERIFY2(nope.err.contains(QStringLiteral("'nope' is not a command")), qPrintable(nope.err));
+    }
+
+    void theGuideListsEveryCommandAndOptionTheParserTakes()
+    {
+        QFile guide(QStringLiteral(COILPILOT_SOURCE_DIR "/resources/guide/command-line.md"));
+        QVERIFY(guide.open(QIODevice::ReadOnly));
+        const QString text = QString::fromUtf8(guide.readAll());
+        QSet<QString> declared{QStringLiteral("--help"), QStringLiteral("--version"), QStringLiteral("--man"),
+                               QStringLiteral("--completion")};
+        const Run console = run({QStringLiteral("help")});
+        const QRegularExpression consoleOption(QStringLiteral("^  (--[a-z-]+)"), QRegularExpression::MultilineOption);
+        for (auto it = consoleOption.globalMatch(console.out.section(QStringLiteral("the console's options:"), 1)); it.hasNext();)
+            declared << it.next().captured(1);
+        for (const auto &[command, options] : commandsAndOptions()) {
+            QVERIFY2(text.contains(QStringLiteral("coilpilot ") + command), qPrintable(command));
+            for (const QString &o : options) {
+                declared << o;
+                QVERIFY2(text.contains(o), qPrintable(QString(command + QStringLiteral(": ") + o + QStringLiteral(" is not in the guide's command line page"))));
+            }
+        }
+        // And nothing the page names is an option no command has.
+        const QRegularExpression named(QStringLiteral("(?<![\\w-])(--[a-z][a-z-]+[a-z])"));
+        for (auto it = named.globalMatch(text); it.hasNext();) {
+            const QString o = it.next().captured(1);
+            QVERIFY2(declared.contains(o) || o == QLatin1String("--preset") || o == QLatin1String("--target"),
+                     qPrintable(QString(o + QStringLiteral(" is in the guide but no command declares it"))));
+        }
+    }
+
+    void theManPageAndTheCompletionAreMadeFromTheSameDeclaration()
+    {
+        const Run man = run({QStringLiteral("help"), QStringLiteral("--man")});
+        QCOMPARE(man.exitCode, 0);
+        QVERIFY(man.out.contains(QStringLiteral(".TH COILPILOT 1")));
+        for (const auto &[command, options] : commandsAndOptions()) {
+            QVERIFY2(man.out.contains(QStringLiteral(".SS coilpilot ") + command), qPrintable(command));
+            for (const QString &o : options)
+                if (o != QLatin1String("--help"))
+                    QVERIFY2(man.out.contains(QString(o).replace(QLatin1Char('-'), QLatin1String("\\-"))), qPrintable(QString(command + QStringLiteral(" ") + o)));
+        }
+        // groff reads it without a warning.
+        QProcess groff;
+        groff.start(QStringLiteral("groff"), {QStringLiteral("-man"), QStringLiteral("-Tutf8"), QStringLiteral("-ww"), QStringLiteral("-z")});
+        if (groff.waitForStarted()) {
+            groff.write(man.out.toUtf8());
+            groff.closeWriteChannel();
+            QVERIFY(groff.waitForFinished(30000));
+            const QString warnings = QString::fromUtf8(groff.readAllStandardError());
+            QVERIFY2(groff.exitCode() == 0 && warnings.isEmpty(), qPrintable(warnings));
+        } else {
+            qWarning("groff is not installed: the man page is not rendered");
+        }
+
+        // The completion, as bash runs it: commands, calibrate's kinds, a command's options.
+        const Run completion = run({QStringLiteral("help"), QStringLiteral("--completion")});
+        QCOMPARE(completion.exitCode, 0);
+        QTemporaryDir dir;
+        QFile script(dir.filePath(QStringLiteral("coilpilot")));
+        QVERIFY(script.open(QIODevice::WriteOnly));
+        script.write(completion.out.toUtf8());
+        script.close();
+        const auto complete = [&](const QString &line) {
+            QProcess bash;
+            bash.start(QStringLiteral("bash"),
+                       {QStringLiteral("-c"),
+                        QStringLiteral("source '%1'; COMP_WORDS=(%2); COMP_CWORD=$((${#COMP_WORDS[@]} - 1)); _coilpilot; "
+                                       "echo \"${COMPREPLY[*]}\"")
+                            .arg(script.fileName(), line)});
+            bash.waitForFinished(10000);
+            return QString::fromUtf8(bash.readAllStandardOutput()).trimmed();
+        };
+        QCOMPARE(complete(QStringLiteral("coilpilot tr")), QStringLiteral("trace"));
+        QCOMPARE(complete(QStringLiteral("coilpilot calibrate a")), QStringLiteral("actuator"));
+        QCOMPARE(complete(QStringLiteral("coilpilot trace sample.csv --st")), QStringLiteral("--standoff-mm"));
+        QCOMPARE(complete(QStringLiteral("coilpilot calibrate torque --deg")), QStringLiteral("--degree"));
+        QCOMPARE(complete(QStringLiteral("coilpilot --igtl-l")), QStringLiteral("--igtl-landmarks"));
+        QCOMPARE(complete(QStringLiteral("coilpilot help calibrate")), QStringLiteral("calibrate"));
     }
 
     void version()
