@@ -322,6 +322,29 @@ RMS (%)</translation>
     </message>
 </context>
 <context>
+    <name>coil::ui::GuideViewer</name>
+    <message>
+        <source>CoilPilot — User guide</source>
+        <translation>CoilPilot — Benutzerhandbuch</translation>
+    </message>
+    <message>
+        <source>Search the guide</source>
+        <translation>Im Handbuch suchen</translation>
+    </message>
+    <message>
+        <source>%1 is not a page of the guide (it is in the source tree)</source>
+        <translation>%1 ist keine Seite des Handbuchs (es liegt im Quellbaum)</translation>
+    </message>
+    <message>
+        <source>Pages: %1</source>
+        <translation>Seiten: %1</translation>
+    </message>
+    <message>
+        <source>Pages with &quot;%1&quot;: %2 (Enter finds the next)</source>
+        <translation>Seiten mit „%1“: %2 (Eingabe findet die nächste Stelle)</translation>
+    </message>
+</context>
+<context>
     <name>coil::ui::LandmarkImportDialog</name>
     <message>
         <source>not stated in the file; %1 assumed</source>
@@ -1184,6 +1207,10 @@ RMS (%)</translation>
     <message>
         <source>loop %L1 Hz · p99 %L2 ms · %L3 missed/min</source>
         <translation>Regelung %L1 Hz · p99 %L2 ms · %L3 verpasst/min</translation>
+    </message>
+    <message>
+        <source>&amp;User guide</source>
+        <translation>Benutzer&amp;handbuch</translation>
     </message>
 </context>
 <context>

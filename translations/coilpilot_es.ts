@@ -322,6 +322,29 @@ RMS (%)</translation>
     </message>
 </context>
 <context>
+    <name>coil::ui::GuideViewer</name>
+    <message>
+        <source>CoilPilot — User guide</source>
+        <translation>CoilPilot — Guía de usuario</translation>
+    </message>
+    <message>
+        <source>Search the guide</source>
+        <translation>Buscar en la guía</translation>
+    </message>
+    <message>
+        <source>%1 is not a page of the guide (it is in the source tree)</source>
+        <translation>%1 no es una página de la guía (está en el árbol de fuentes)</translation>
+    </message>
+    <message>
+        <source>Pages: %1</source>
+        <translation>Páginas: %1</translation>
+    </message>
+    <message>
+        <source>Pages with &quot;%1&quot;: %2 (Enter finds the next)</source>
+        <translation>Páginas con «%1»: %2 (Intro busca la siguiente)</translation>
+    </message>
+</context>
+<context>
     <name>coil::ui::LandmarkImportDialog</name>
     <message>
         <source>not stated in the file; %1 assumed</source>
@@ -1185,6 +1208,10 @@ EMERGENCIA</translation>
     <message>
         <source>loop %L1 Hz · p99 %L2 ms · %L3 missed/min</source>
         <translation>bucle %L1 Hz · p99 %L2 ms · %L3 perdidos/min</translation>
+    </message>
+    <message>
+        <source>&amp;User guide</source>
+        <translation>&amp;Guía de usuario</translation>
     </message>
 </context>
 <context>

@@ -8,6 +8,7 @@ add_library(coilpilot_ui STATIC
     language.cpp language.h
     panels/devicesetupdialog.cpp panels/devicesetupdialog.h
     panels/emergencystopkeys.cpp panels/emergencystopkeys.h
+    panels/guideviewer.cpp panels/guideviewer.h
     panels/landmarkimportdialog.cpp panels/landmarkimportdialog.h
     panels/mainwindow.cpp panels/mainwindow.h
     panels/measuredialog.cpp panels/measuredialog.h
@@ -32,6 +33,12 @@ add_library(coilpilot_ui STATIC
     wizards/trackerwizard.cpp wizards/trackerwizard.h
 )
 add_library(CoilPilot::ui ALIAS coilpilot_ui)
+# The user guide, the same pages the repository and the .deb carry, built in for Help → User guide.
+file(GLOB guide_pages CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/resources/guide/*.md")
+qt_add_resources(coilpilot_ui "coilpilot_guide"
+    PREFIX "/"
+    BASE "${PROJECT_SOURCE_DIR}/resources"
+    FILES ${guide_pages})
 target_include_directories(coilpilot_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(coilpilot_ui
     PUBLIC CoilPilot::core coilpilot_landmarktext Qt6::Widgets Qt6::3DCore Qt6::3DRender

@@ -25,7 +25,8 @@ for f in usr/bin/coilpilot usr/share/applications/coilpilot.desktop \
          usr/share/metainfo/io.coilpilot.CoilPilot.metainfo.xml \
          usr/share/coilpilot/profiles/sim.json usr/share/coilpilot/landmarks/sample-annulus.csv \
          usr/share/doc/coilpilot/copyright usr/share/doc/coilpilot/README.md \
-         usr/share/doc/coilpilot/guide/README.md usr/share/doc/coilpilot/guide/hazards.md; do
+         usr/share/doc/coilpilot/guide/README.md usr/share/doc/coilpilot/guide/hazards.md \
+         usr/share/man/man1/coilpilot.1 usr/share/bash-completion/completions/coilpilot; do
     [ -e "$work/root/$f" ] || fail "missing /$f"
 done
 grep -q "<release version=\"[0-9]" "$work/root/usr/share/metainfo/io.coilpilot.CoilPilot.metainfo.xml" \

@@ -11,6 +11,13 @@ add_test(NAME ui.mainwindow COMMAND tst_mainwindow)
 set_tests_properties(ui.mainwindow PROPERTIES LABELS gui ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
                      ENVIRONMENT_MODIFICATION "DISPLAY=unset:")
 
+add_executable(tst_guideviewer tst_guideviewer.cpp)
+target_link_libraries(tst_guideviewer PRIVATE coilpilot_app CoilPilot::ui Qt6::Test)
+target_compile_definitions(tst_guideviewer PRIVATE COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME ui.guideviewer COMMAND tst_guideviewer)
+set_tests_properties(ui.guideviewer PROPERTIES LABELS gui ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
+                     ENVIRONMENT_MODIFICATION "DISPLAY=unset:")
+
 add_executable(tst_scenerender tst_scenerender.cpp)
 target_link_libraries(tst_scenerender PRIVATE coilpilot_app CoilPilot::ui Qt6::Test)
 target_compile_definitions(tst_scenerender PRIVATE

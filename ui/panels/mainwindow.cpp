@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "ui/panels/mainwindow.h"
+#include "ui/panels/guideviewer.h"
 
 #include "ui/figures/figurestyle.h"
 #include "ui/language.h"
@@ -367,6 +368,10 @@ void MainWindow::buildMenus()
         box->setWindowModality(Qt::NonModal);
         box->show();
     };
+    m_userGuide = m_helpMenu->addAction(QString(), this, [this] { showUserGuide(); });
+    m_userGuide->setObjectName(QStringLiteral("userGuideAction"));
+    m_userGuide->setShortcut(QKeySequence::HelpContents); // F1
+    m_userGuide->setShortcutContext(Qt::ApplicationShortcut);
     m_keyboardHelp = m_helpMenu->addAction(QString(), this, [this, showBox] {
         showBox("keyboardHelp", QMessageBox::Information, tr("Keyboard"),
                                  tr("<table>"
@@ -385,6 +390,18 @@ void MainWindow::buildMenus()
                    "that implants coiled anchors into the beating heart.</p>")
                     .arg(QApplication::applicationVersion()));
     });
+}
+
+GuideViewer *MainWindow::showUserGuide()
+{
+    if (!m_guide) {
+        m_guide = new GuideViewer(this);
+        m_guide->setAttribute(Qt::WA_DeleteOnClose);
+    }
+    m_guide->show();
+    m_guide->raise();
+    m_guide->activateWindow();
+    return m_guide;
 }
 
 void MainWindow::retranslate()
@@ -434,6 +451,7 @@ void MainWindow::retranslate()
     for (QAction *a : m_languageActions)
         a->setChecked(a->objectName() == QStringLiteral("language_") + currentLanguage());
     m_helpMenu->setTitle(tr("&Help"));
+    m_userGuide->setText(tr("&User guide"));
     m_keyboardHelp->setText(tr("&Keyboard"));
     m_about->setText(tr("&About CoilPilot"));
 

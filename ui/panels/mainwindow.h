@@ -30,6 +30,7 @@ class QTableWidget;
 
 namespace coil::ui {
 
+class GuideViewer;
 class MessageLogModel;
 class SceneView;
 class StripChart;
@@ -51,6 +52,8 @@ public:
     ~MainWindow() override;
 
     SceneView *sceneView() const { return m_sceneView; }
+    /// Help → User guide (F1): the guide's window, opened or brought to the front.
+    GuideViewer *showUserGuide();
     StripChart *pressureChart() const { return m_pressureChart; }
     StripChart *errorChart() const { return m_errorChart; }
     StripChart *torqueChart() const { return m_torqueChart; }
@@ -265,6 +268,8 @@ private:
     QAction *m_topView;
     QAction *m_alongView;
     QAction *m_resetView;
+    QAction *m_userGuide;
+    QPointer<GuideViewer> m_guide;
     QAction *m_keyboardHelp;
     QAction *m_about;
     QMenu *m_fileMenu;
