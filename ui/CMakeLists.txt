@@ -34,7 +34,8 @@ add_library(coilpilot_ui STATIC
 )
 add_library(CoilPilot::ui ALIAS coilpilot_ui)
 # The user guide, the same pages the repository and the .deb carry, built in for Help → User guide.
-file(GLOB guide_pages CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/resources/guide/*.md")
+file(GLOB guide_pages CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/resources/guide/*.md"
+                                         "${PROJECT_SOURCE_DIR}/resources/screenshots/*.png")
 qt_add_resources(coilpilot_ui "coilpilot_guide"
     PREFIX "/"
     BASE "${PROJECT_SOURCE_DIR}/resources"

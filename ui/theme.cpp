@@ -23,6 +23,8 @@ void applyConsoleTheme(QApplication &app)
     p.setColor(QPalette::HighlightedText, QColor(0x14, 0x18, 0x1d));
     p.setColor(QPalette::ToolTipBase, QColor(0x23, 0x2a, 0x32));
     p.setColor(QPalette::ToolTipText, QColor(0xe8, 0xed, 0xf2));
+    p.setColor(QPalette::Link, QColor(0x7c, 0xc8, 0xff));        // links (the guide): readable on the dark base
+    p.setColor(QPalette::LinkVisited, QColor(0xb8, 0x9c, 0xff));
     p.setColor(QPalette::Disabled, QPalette::Text, QColor(0x5f, 0x68, 0x73));
     p.setColor(QPalette::Disabled, QPalette::ButtonText, QColor(0x5f, 0x68, 0x73));
     app.setPalette(p);

@@ -7,6 +7,8 @@
 
 #include <QDir>
 #include <QFile>
+#include <QImage>
+#include <QTextFragment>
 #include <QRegularExpression>
 #include <QScrollBar>
 #include <QTextBlock>
@@ -49,6 +51,18 @@ private slots:
         QVERIFY(hazards.contains(QStringLiteral("E-stop")));
         QVERIFY(!hazards.contains(QStringLiteral("|---|"))); // a table, not Markdown source
         QVERIFY(!guide.showPage(QStringLiteral("nope.md")));
+        // The first session's screenshots are there, fitted to the page.
+        QVERIFY(guide.showPage(QStringLiteral("first-session.md")));
+        int images = 0;
+        for (QTextBlock b = guide.browser()->document()->begin(); b.isValid(); b = b.next())
+            for (auto it = b.begin(); !it.atEnd(); ++it)
+                if (it.fragment().charFormat().isImageFormat()) {
+                    const QTextImageFormat f = it.fragment().charFormat().toImageFormat();
+                    QVERIFY2(!QImage(f.name().mid(3)).isNull(), qPrintable(f.name()));
+                    QVERIFY(f.width() <= 640);
+                    ++images;
+                }
+        QVERIFY(images >= 2);
         auto *contents = guide.findChild<QTreeWidget *>(QStringLiteral("guideContents"));
         QCOMPARE(contents->topLevelItemCount(), onDisk.size());
     }

@@ -8,12 +8,15 @@
 #include <QFileInfo>
 #include <QHBoxLayout>
 #include <QHeaderView>
+#include <QImage>
 #include <QLabel>
 #include <QLineEdit>
 #include <QRegularExpression>
 #include <QScrollBar>
 #include <QSplitter>
 #include <QTextBlock>
+#include <QTextCursor>
+#include <QTextFragment>
 #include <QTextBrowser>
 #include <QTextDocument>
 #include <QTreeWidget>
@@ -30,6 +33,30 @@ constexpr const char *kIndex = "README.md";
 QStringList markdownLines(const QString &markdown)
 {
     return markdown.split(QLatin1Char('\n'));
+}
+
+/// Screenshots are 1280 px wide: shown at most kImageWidth wide, in proportion.
+constexpr int kImageWidth = 640;
+
+void fitImages(QTextDocument *document)
+{
+    QTextCursor cursor(document);
+    for (QTextBlock block = document->begin(); block.isValid(); block = block.next()) {
+        for (auto it = block.begin(); !it.atEnd(); ++it) {
+            const QTextFragment fragment = it.fragment();
+            if (!fragment.charFormat().isImageFormat())
+                continue;
+            QTextImageFormat image = fragment.charFormat().toImageFormat();
+            const QImage picture(QString(image.name()).replace(QLatin1String("qrc:"), QLatin1String(":")));
+            if (picture.isNull() || picture.width() <= kImageWidth)
+                continue;
+            image.setWidth(kImageWidth);
+            image.setHeight(double(picture.height()) * kImageWidth / picture.width());
+            cursor.setPosition(fragment.position());
+            cursor.setPosition(fragment.position() + fragment.length(), QTextCursor::KeepAnchor);
+            cursor.setCharFormat(image);
+        }
+    }
 }
 
 } // namespace
@@ -187,7 +214,12 @@ bool GuideViewer::showPage(const QString &file, const QString &anchor)
     if (!p)
         return false;
     if (m_current != file) {
-        m_browser->document()->setMarkdown(p->markdown, QTextDocument::MarkdownDialectGitHub);
+        // The screenshots, as the repository's pages reach them, are built in beside the pages.
+        QString markdown = p->markdown;
+        markdown.replace(QRegularExpression(QStringLiteral("\\]\\((?:\\.\\./)+(?:resources/)?screenshots/")),
+                         QStringLiteral("](qrc:/screenshots/"));
+        m_browser->document()->setMarkdown(markdown, QTextDocument::MarkdownDialectGitHub);
+        fitImages(m_browser->document());
         m_current = file;
     }
     m_browser->verticalScrollBar()->setValue(0);
