@@ -109,11 +109,10 @@ public:
     /// (whose E-stop and Esc stay live). A bad file is refused with a message naming it.
     ui::MainWindow *openReplay(const QString &path);
     const std::optional<MeasureResult> &lastMeasurement() const { return m_lastMeasurement; }
-    /// Streams each snapshot's tip, goal and mode to OpenIGTLink clients (3D Slicer); not
-    /// owned, may be null.
     /// Streams the robot and the plan to `server`'s clients (3D Slicer), and offers the
     /// landmarks they send under `landmarkDevice` (POINT or POLYDATA, Slicer's RAS) as an
-    /// import, checked, registered and confirmed as a file's.
+    /// import, checked, registered and confirmed as a file's. `server` is not owned; null
+    /// stops streaming.
     void setBroadcast(devices::IgtlServer *server, const std::string &landmarkDevice = "Annulus");
     /// A warning for the operator, in the message log.
     void warn(const std::string &cause, const std::string &text) { report(Severity::Warning, cause, text); }

@@ -20,8 +20,8 @@ namespace coil::json {
 class Value;
 using Member = std::pair<std::string, Value>;
 
-/// One parsed JSON value. Accessors of the wrong type are programming errors (asserted);
-/// check the type first, or use the `as...` helpers that return an error naming the field.
+/// One parsed JSON value. Accessors of the wrong type are programming errors (asserted):
+/// check the type first.
 class Value {
 public:
     enum class Type { Null, Bool, Number, String, Array, Object };

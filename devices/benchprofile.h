@@ -53,11 +53,11 @@ struct PlateTargets {
     double standOffMm = 8.0; ///< from the mean plate: clear of its 8 mm stroke by 4 mm
 };
 
-/// The torque handle's calibration: Hall counts against a reference torque (an F/T sensor),
-/// fitted by least squares. Without pairs the handle's own estimate is used.
 /// The most pairs `torqueCalibration.pairsCountsNmm` holds.
 inline constexpr std::size_t kMaxProfileTorquePairs = 1000;
 
+/// The torque handle's calibration: Hall counts against a reference torque (an F/T sensor),
+/// fitted by least squares. Without pairs the handle's own estimate is used.
 struct TorqueCalibrationSpec {
     int degree = 2;
     std::vector<CalibrationPair> pairs;

@@ -57,7 +57,7 @@ public:
     };
     using Factory = std::function<Result<std::unique_ptr<Device>>(const Context &)>;
 
-    /// The registry with the simulated drivers.
+    /// The one registry, with every built-in driver (sim, replay, aurora, openigtlink, ble, serial).
     static DeviceRegistry &instance();
 
     void add(const std::string &role, const std::string &driver, Factory factory);

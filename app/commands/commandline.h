@@ -29,12 +29,12 @@ inline int badInput(QTextStream &err, const char *command, const std::string &me
     return badInput(err, command, QString::fromStdString(message));
 }
 
-/// A command-line value in a message, capped as coil::quote() caps every value a message
-/// shows: "--points '1e309000…' (400 characters) is not a whole number".
 /// The parser's error, or, for an argument like "-x.coilsession" (a file whose name starts
 /// with '-', which Qt reads as the options -x, -., -c, ...), what to type instead.
 QString parseErrorText(const QCommandLineParser &parser, const QStringList &arguments);
 
+/// A command-line value in a message, capped as coil::quote() caps every value a message
+/// shows: "--points '1e309000…' (400 characters) is not a whole number".
 inline QString quotedOption(const QString &value)
 {
     return QString::fromStdString(quote(value.toStdString(), '\''));

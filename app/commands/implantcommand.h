@@ -12,7 +12,7 @@ struct CommandSpec;
 CommandSpec implantSpec();
 
 /// `coilpilot implant [LANDMARKS] [--circle-radius-mm R] [--anchors N] [--medium ef30|tissue]
-/// [--profile P] [--seed S] [--report R.json]`: the paper's anchor experiment on the
+/// [--photo OUT.png] [--profile P] [--seed S] [--report R.json] [--session OUT.coilsession]`: the paper's anchor experiment on the
 /// simulated bench in virtual time. Three targets on the motile plate (on a circle of
 /// radius R, 12 mm by default — the paper's 24 mm circle read as a diameter — or at three
 /// points equally spaced along the LANDMARKS annulus, laid on the plate), N anchors (9)

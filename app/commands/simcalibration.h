@@ -29,8 +29,8 @@ struct SimCalibration {
 };
 
 /// Runs the calibration of `setup` on the bench of `input` (every device simulated) in virtual time, the chambers
-/// vented at the end; with --session the run is recorded. SIGINT and SIGTERM press the
-/// E-stop. `afterTick` is called after every tick (tests press buttons there). The error
+/// vented at the end; with --session the run is recorded. SIGINT, SIGTERM and SIGHUP
+/// press the E-stop. `afterTick` is called after every tick (tests press buttons there). The error
 /// says why the run ended without its holds (an E-stop, a tracker
 /// outage, …); the session, if any, is then kept and readable.
 Result<SimCalibration> runCalibrationOnSim(const SimRunInput &input, const QCommandLineParser &parser,

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 
-// What `coilpilot trace` and `implant` share: the options of a headless run on the
+// What the headless runs on the simulated bench share (trace, implant, calibrate actuator
+// and tracker): the options of a headless run on the
 // simulated bench, their checks, the bench and the run's recording, and the vent at the end.
 
 #include "app/runtime/sessionrecorder.h"

@@ -11,7 +11,8 @@ struct CommandSpec;
 /// The command's name, arguments, summary and options, declared once.
 CommandSpec traceSpec();
 
-/// `coilpilot trace LANDMARKS [--points N] [--profile P] [--seed S] [--report R.json]`:
+/// `coilpilot trace LANDMARKS [--points N] [--allow-contact] [--standoff-mm S] [--profile P]
+/// [--seed S] [--report R.json] [--session OUT.coilsession]`:
 /// fits the path (landmarks in {B}), starts deflated, and runs the closed loop on the
 /// simulated bench in virtual time over the whole path. Reports the ground-truth tip
 /// error (the plant's true tip, not the tracker's reading) at each goal. Exit 0 when every

@@ -38,7 +38,8 @@ enum class ContactPolicy {
 /// - set points clamped to the ceiling and slewed at the rate limit, per chamber;
 /// - a measured pressure above ceiling + margin: SafeHold and vent;
 /// - tip data older than the tracker timeout: automatic motion stops (Hold); after a
-///   short outage it resumes on three fresh frames, after a long one the operator decides;
+///   short outage it resumes once the tip data has been fresh for 50 ms (three frames at
+///   40 Hz), after a long one the operator decides;
 /// - a device in Fault or gone, or the pump controller in FAULT: SafeHold;
 /// - the pump controller's heartbeat at the profile's period;
 /// - E-stop from every mode, idempotent, left only by resetEmergencyStop();

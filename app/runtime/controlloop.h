@@ -101,16 +101,16 @@ struct TorqueCapture {
     std::size_t referenceReadings = 0;
 };
 
-/// The control loop as a worker: lives on the control thread (ControlThread moves it
-/// there), owns the bench through its ControlEngine and ticks it at 1 kHz in real time.
-/// The GUI talks to it through queued slots and hears from it through signals carrying
-/// value types; snapshots are coalesced to about 60 Hz, every sample goes to the sample
-/// sink on the control thread. emergencyStop() is the one member any thread may call.
 /// Why a bench calibration may not start with the loop in `mode`, the procedure in
 /// `procedure` and the highest measured chamber pressure (empty: it may). The loop refuses
 /// with it; the wizards show it before Start.
 std::string calibrationRefusal(LoopMode mode, ProcedureState procedure, double maxMeasuredKPa);
 
+/// The control loop as a worker: lives on the control thread (ControlThread moves it
+/// there), owns the bench through its ControlEngine and ticks it at 1 kHz in real time.
+/// The GUI talks to it through queued slots and hears from it through signals carrying
+/// value types; snapshots are coalesced to about 60 Hz, every sample goes to the sample
+/// sink on the control thread. emergencyStop() is the one member any thread may call.
 class ControlLoop : public QObject {
     Q_OBJECT
 public:
@@ -177,7 +177,7 @@ public slots:
     void setExpertChambers(bool on);
     void stepChamber(int chamber, double deltaKPa);
     /// A bench calibration (CalibrationRun) on this thread, ticked after every engine tick:
-    /// the plans are the CLI's (actuatorPlanMaker, trackerPlanMaker with the loop's seed).
+    /// the setups are the CLI's (actuatorCalibrationSetup, trackerCalibrationSetup).
     /// Refused, with a message, while a trace, a target, Manual or the anchor procedure is
     /// active, in E-stop or SafeHold, or while another run is under way; and while one is,
     /// every other motion command is refused. When it is done the chambers vent.

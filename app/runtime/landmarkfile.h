@@ -18,7 +18,6 @@ namespace coil::app {
 /// Points come back in LPS (the CT frame). Errors name the file and the place.
 Result<anatomy::LandmarkSet> readLandmarkFile(const QString &path);
 
-/// Landmarks and the closed path fitted through them, both in the robot's base frame.
 /// The least an annulus may measure across (its two farthest landmarks); a tricuspid
 /// annulus is 25 to 50 mm across, a phantom's 10 or more.
 inline constexpr double kMinAnnulusAcrossMm = 5.0;
@@ -27,6 +26,7 @@ inline constexpr double kMinAnnulusAcrossMm = 5.0;
 /// median 0.12 mm at 0.15 mm apart, 0.17 at 0.5, 0.49 at 1.25, 0.99 at 2.5).
 inline constexpr double kMaxGoalSpacingMm = 0.5;
 
+/// Landmarks and the closed path fitted through them, both in the robot's base frame.
 struct FittedPath {
     std::vector<Eigen::Vector3d> landmarksMm;
     std::vector<Eigen::Vector3d> pathMm; ///< equally spaced in arc length

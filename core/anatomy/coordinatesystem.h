@@ -25,7 +25,7 @@ inline Eigen::Vector3d toLps(const Eigen::Vector3d &point, CoordinateSystem from
 }
 
 /// Where a file's convention came from: the file said so, or nothing did and the format's
-/// default was assumed (3D Slicer assumes LPS for files that do not say).
+/// default was assumed (RAS for .fcsv, as Slicer reads old files; LPS for the other formats).
 struct SourceConvention {
     CoordinateSystem system = CoordinateSystem::LPS;
     bool stated = false;

@@ -8,8 +8,8 @@
 
 namespace coil::anatomy {
 
-/// The checks every reader makes before it reads: the file exists, is a regular file, is
-/// not larger than `maxBytes`, and opens. Errors name the file.
+/// The checks every reader makes before it reads: the file exists, is a regular, non-empty
+/// file no larger than `maxBytes`, and opens. Errors name the file.
 Status checkReadableFile(const std::string &path, std::uintmax_t maxBytes);
 
 /// The whole file, after checkReadableFile. Errors name the file.
@@ -19,7 +19,7 @@ Result<std::string> readFileBytes(const std::string &path, std::uintmax_t maxByt
 /// ".seq.nrrd" count as one), or "" when there is none.
 std::string lowerExtension(const std::string &path);
 
-/// "12.0 MiB"-style size for messages.
+/// "N bytes" below 1 KiB, else MiB to six significant digits ("1.17737 MiB"), for messages.
 std::string describeBytes(std::uintmax_t bytes);
 
 } // namespace coil::anatomy

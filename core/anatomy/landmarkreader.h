@@ -50,7 +50,7 @@ public:
     static Result<LandmarkSet> parse(std::string_view text, const std::string &source);
 };
 
-/// Plain x,y,z rows in mm (.csv, .txt): no convention is stated, LPS is assumed.
+/// Plain x,y,z rows in mm (.csv, .txt, .xyz): no convention is stated, LPS is assumed.
 class CsvLandmarkReader final : public LandmarkReader {
 public:
     std::string_view formatName() const override { return "x,y,z text (.csv)"; }

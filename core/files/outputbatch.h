@@ -18,7 +18,7 @@ namespace coil::files {
 /// exists and can be written to, and it is not a directory, a block device or a socket.
 /// What each kind of output becomes:
 /// - a regular file, or a name that does not exist yet: written to a temporary file beside
-///   it (".NAME.XXXXXX"), synced, and renamed over it by commit(). A symlink is followed:
+///   it (".NAME.coilpilot-PID-xxxxxx"), synced, and renamed over it by commit(). A symlink is followed:
 ///   the file it points to is replaced, the link stays. Never a device node or a FIFO.
 /// - a character device (/dev/null, a terminal, /dev/full) or a pipe (/dev/stdout into
 ///   `| jq`, a FIFO with a reader): written in place by commit(), since it cannot be

@@ -129,7 +129,7 @@ UpdateOutcome AdaptedModel::update(ModelEstimate &e, const Eigen::Vector3d &read
     double deepest = 0.0;
     for (int i = 0; i < 3; ++i) {
         const double stroke = m_balloon.lengthMmClamped(i, pressuresKPa(i)) - m_balloon.minLengthMm(i);
-        // The band the model has for this chamber, if it has one; else the config's.
+        // The wider of the model's band for this chamber and the config's.
         const double band = std::max(m_balloon.params().stictionBelowKPa[i], c.stictionBelowKPa);
         const double depth = band > 0.0 ? std::clamp(1.0 - pressuresKPa(i) / band, 0.0, 1.0) : 0.0;
         deepest = std::max(deepest, depth);

@@ -44,9 +44,8 @@ struct AdaptationConfig {
     /// Random-walk rates (1σ per √s): how fast each may change while the loop runs.
     double gainWalkPerSqrtS = 0.005;
     double shiftWalkMmPerSqrtS = 0.02;
-    /// The offset is the fast part: it follows what the gains and shifts do not explain
-    /// about as the offset filter did (a steady-state gain of ~0.06 a frame at 40 Hz and
-    /// 0.3 mm noise), while the gains and shifts learn over tens of seconds.
+    /// The offset is the fast part: it follows what the gains and shifts do not explain,
+    /// while the gains and shifts learn over tens of seconds.
     double offsetWalkMmPerSqrtS = 0.12;
     /// Physical bounds: the estimate is held within them.
     double minGain = 0.6;
@@ -71,10 +70,10 @@ struct AdaptationConfig {
     /// to 0 at its edge): a reading taken there weighs less, and a large innovation there
     /// is not an outlier.
     double bandLengthSigmaMm = 1.5;
-    /// Supervision: a reading whose innovation is past this many σ (Mahalanobis, 3 degrees
-    /// of freedom; 4.6σ ≈ p 0.0001) is an outlier and left out; if the innovation's mean
-    /// stays above maxBiasMm, or readings keep being outliers, for longer than
-    /// maxLargeInnovationS, the model has lost the robot.
+    /// Supervision: a reading past this many σ (Mahalanobis, 3 degrees of freedom; 4.6σ ≈
+    /// p 0.0001) is an outlier, taken at a Huber weight. Out of the stiction band, outliers,
+    /// or a mean innovation above maxBiasMm (plus 3× what the estimate's uncertainty
+    /// explains), lasting longer than maxLargeInnovationS mean the model has lost the robot.
     double outlierSigmas = 4.6;
     double maxBiasMm = 2.0;
     double maxLargeInnovationS = 1.0;

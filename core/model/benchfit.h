@@ -61,7 +61,7 @@ inline constexpr double kDeflatedBelowKPa = 0.5;
 struct BenchFitOptions {
     bool fitActuator = true;       ///< c_i, ℓ0,i, d
     bool fitMounting = true;       ///< trackerToBase (6 DOF)
-    double stictionBelowKPa = 5.0; ///< holds with any chamber below this are left out of the fit
+    double stictionBelowKPa = 5.0; ///< holds with any chamber below this are left out of the fit (deflated holds excepted)
     std::vector<bool> excluded;    ///< per observation; empty: none
     /// The stacks' play (hysteresis) h above the stiction band, a backlash about ℓ_i(p_i): a
     /// chamber's length stays put until its model length moves more than h/2 past it, so it

@@ -51,7 +51,8 @@ struct PlannerConfig {
     double goalToleranceMm = 0.3;
     /// Time constant of the estimator at the nominal 40 Hz; 0 is no filtering. A reading
     /// enters with weight offsetFilterWeight(τ, dt): 1 − exp(−dt/τ) at 40 Hz, and a time
-    /// constant of τ·√(40 Hz/f) at f (0.57 s at 20 Hz, 0.33 s at 60 Hz for τ = 0.404 s). What is filtered is the offset between the reading and the nominal
+    /// constant of τ·√(40 Hz/f) at f (for the default 0.058 s: 0.082 s at 20 Hz, 0.047 s at
+    /// 60 Hz; for sim.json's 0.404 s: 0.57 s and 0.33 s). What is filtered is the offset between the reading and the nominal
     /// model's tip at the commanded lengths: it changes slowly (model error), while the tip
     /// itself moves, so heavy filtering costs no lag in following the path.
     double tipFilterTimeConstantS = 0.058;

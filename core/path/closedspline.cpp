@@ -307,8 +307,6 @@ void ClosedSpline::integrateSegment(int index, long double &runningMm)
         double u0, u1, wholeMm;
         int depth;
     };
-    // Depth first, the left half on top: pieces come out in order along the segment. The
-    // stack never holds more than the start intervals and one interval a level.
     // The start intervals are the segment's quarters, cut again where |S'| has a minimum:
     // a cusp or near-cusp is a minimum of |S'|, and one inside an interval but between its
     // end and the outermost Gauss points of both the interval and its halves would be seen

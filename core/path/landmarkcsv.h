@@ -18,7 +18,7 @@ namespace coil {
 /// points: the row after them is an error, so that memory stays bounded.
 Result<std::vector<Eigen::Vector3d>> parseLandmarkCsv(std::string_view text, std::size_t maxRows = 1u << 20);
 
-/// Writes points as x,y,z rows in mm with a header line, at 0.1 µm resolution.
+/// Writes points as x,y,z rows in mm with a header line, 7 decimals (0.1 nm).
 std::string writePointsCsv(const std::vector<Eigen::Vector3d> &pointsMm);
 
 } // namespace coil

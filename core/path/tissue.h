@@ -79,8 +79,8 @@ struct PathClearance {
 PathClearance checkPathClearance(const SweptSurface &tissue, std::span<const Eigen::Vector3d> pathMm,
                                  std::span<const Eigen::Vector3d> landmarksMm, double marginMm);
 
-/// One sentence for a person: "12 of 500 path points come closer than 2.0 mm to the
-/// plate's swept volume: the first is point 88 (nearest landmark 4), 1.2 mm clear; the
+/// One sentence for a person: "12 of 500 path points come closer than 2 mm to the plate's
+/// swept volume (1 inside it): the first is point 88 (nearest landmark 4), 1.2 mm clear; the
 /// worst is point 101 (nearest landmark 4), 0.6 mm inside it".
 std::string describe(const PathClearance &clearance, std::size_t pathSize);
 

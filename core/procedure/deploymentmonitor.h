@@ -24,7 +24,7 @@ const char *toString(DeploymentState state);
 /// preset.
 struct DeploymentSettings {
     /// Window of the median filter every test below works on. 50 ms (five samples at
-    /// 100 Hz) ignores spikes of one or two samples and costs about 25 ms of lag.
+    /// 100 Hz) ignores spikes of one or two samples and lags a ramp by about 20 ms.
     Timestamp filterWindow = std::chrono::milliseconds(50);
     /// Window of the shorter median the reported peak comes from (it decides nothing).
     /// The peak is a sharp corner, which the 50 ms median cuts by about 5 %; a median of
@@ -98,8 +98,8 @@ public:
     static Result<DeploymentMonitor> create(double expectedPeakNmm,
                                             const DeploymentSettings &settings = {});
 
-    /// Adds a sample (torque in N·mm) and updates the state; after Released, samples are
-    /// counted but change nothing. Refuses (returns false, counts it) a non-finite torque
+    /// Adds a sample (torque in N·mm) and updates the state; after Released, samples still
+    /// feed filteredNmm() but no longer change the state or the summary. Refuses (returns false, counts it) a non-finite torque
     /// or a time earlier than the previous sample's.
     bool addSample(Timestamp time, double torqueNmm);
 

@@ -14,7 +14,7 @@
 
 namespace coil {
 
-/// The most rows a calibration file may hold: a minute of a 1 kHz log, and far more pairs
+/// The most rows a calibration file may hold: 100 s of a 1 kHz log, and far more pairs
 /// than a calibration needs; memory stays bounded.
 inline constexpr std::size_t kMaxTorqueCalibrationRows = 100000;
 /// Values a calibration file may hold. Beyond them a field is a mistake (a unit, a column
@@ -62,8 +62,8 @@ struct AlignedTorquePairs {
 
 /// Pairs each counts sample inside the reference log's time span with the reference
 /// torque interpolated linearly at its time (the logs need not share their clocks' ticks,
-/// only the clock). A counts sample farther than 8 robust standard deviations (and 3
-/// counts) from the median of the five samples around it is a spike and left out. Refuses
+/// only the clock). A counts sample farther than 8 robust standard deviations (σ at least
+/// 0.5 counts, so at least 4 counts) from the median of the five samples around it is a spike and left out. Refuses
 /// logs that do not overlap in time, naming both spans.
 Result<AlignedTorquePairs> alignTorqueLogs(const std::vector<TimedValue> &counts,
                                            const std::vector<TimedValue> &reference);

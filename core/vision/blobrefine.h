@@ -46,8 +46,8 @@ struct RefinedBlob {
 /// around the face; a head without one on its outer edge. nullopt unless the blob is a disc
 /// of about its size with the expected contrast: a dark dot darker inside than outside by
 /// a quarter and by the plate's noise; a head's face brighter than the plate around it by
-/// the plate's noise (at least 3 grey levels) and, with a bore, its bore much darker than the
-/// face. `whyNot`, when given, receives the reason for a nullopt.
+/// 1.5× the plate's noise (at least 3 grey levels), or ringed by a rim that much darker, and,
+/// with a bore, its bore much darker than the face. `whyNot`, when given, receives the reason for a nullopt.
 /// knownRadiusMm, when given, is the radius of the circle fitted (the bore's for a head with one).
 std::optional<RefinedBlob> refineBlob(const cv::Mat &grayFull, const MarkerFrame &frame,
                                       cv::Point2d roughMm, BlobKind kind, double diameterMm,

@@ -28,7 +28,7 @@ struct ImageHeader {
 
 /// Reads the size a photo file declares: PNG, JPEG (which must also be complete: its
 /// markers are walked to the end-of-image marker), TIFF, BMP, PNM and WebP. Refuses other
-/// formats, a size of zero, or more than kMaxPhotoPixels. `bytes` is the whole file;
+/// formats, a side under kMinPhotoSidePx, or more than kMaxPhotoPixels. `bytes` is the whole file;
 /// errors name `path`.
 Result<ImageHeader> readImageHeader(std::string_view bytes, const std::string &path);
 

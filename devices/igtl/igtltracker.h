@@ -16,23 +16,16 @@ namespace coil::devices {
 
 struct IgtlFrame;
 
-/// Tracking over OpenIGTLink (protocols/openigtlink.md), as PLUS Server or 3D Slicer send
-/// it: TRANSFORM and POSITION messages whose device names the profile maps to tools
-/// ("TipToTracker" → "Tip"), and TDATA and QTDATA whose elements it maps so (asked for with
-/// STT_TDATA and STT_QTDATA on connecting), in header version 1 or 2 (OpenIGTLink 3). A
-/// tool the sender marks not seen (v2 metadata TransformStatus INVALID …) is a dropout,
-/// counted `unseen`: its pose goes Missing, never to the matrix sent. parseIgtlFrame()
-/// takes each message apart and checks it (CRC-64, sizes, a rotation that is one); a
-/// damaged message is counted corrupt and skipped, a stream out of step (garbage, an
-/// unknown header version, an absurd size) is counted corrupt and hung up. Pose messages
-/// under names the profile does not map are named in the link's last problem. The socket
-/// is Qt's, read without waiting every tick. A server that goes away (counted lost),
-/// refuses, or says nothing for a second is reconnected with back-off (100 ms doubling to
-/// 2 s; back to 100 ms only after a connection that delivered valid messages for a second)
-/// while the poses age into Missing: the loop holds on stale data, as it does for any
-/// tracker outage. Threads: the control thread, which makes the socket; the
-/// connection itself progresses in that thread's event loop (ControlLoop runs one between
-/// ticks; `coilpilot probe` and the tests process events as they poll).
+/// Tracking over OpenIGTLink (protocols/openigtlink.md; devices/README.md) from PLUS Server
+/// or 3D Slicer: TRANSFORM, POSITION, TDATA and QTDATA (asked for with STT_TDATA and
+/// STT_QTDATA on connecting), in header version 1 or 2, their device or element names
+/// mapped to the profile's tools ("TipToTracker" → "Tip"). A tool the sender marks not seen
+/// (v2 metadata TransformStatus INVALID …) is a dropout, counted `unseen`; a damaged message
+/// is counted and skipped, a stream out of step is hung up; names and types that are not
+/// tracked are named in the link's last problem. A lost or silent server is dialled again
+/// with back-off while the poses age into Missing. Threads: the control thread; the socket
+/// progresses in its event loop (ControlLoop runs one between ticks; `probe` and the tests
+/// process events as they poll).
 class IgtlTracker final : public PoseTracker {
 public:
     struct Settings {

@@ -44,7 +44,9 @@ struct TickRecord {
 /// Something that happened, with its session time. Kinds: "message" (the operator
 /// channel), "transition" (procedure), "command" (an operator or script command), "anchor"
 /// (an anchor implanted, `data` its record), "measurement", "landmarks", "path",
-/// "registration", "device" (a lifecycle change), "run" (a headless run's start and end).
+/// "registration", "device" (a lifecycle change), "run" (a headless run's start and end),
+/// "calibration" (a bench calibration's notes and holds), "timing" (the loop's scheduling
+/// and timing), "quit" (a quit and why).
 struct SessionEvent {
     Timestamp time{};
     std::string kind;

@@ -8,6 +8,7 @@
 #include "ui/scene/camerarig.h"
 #include "ui/scene/glprobe.h"
 #include "ui/language.h"
+#include "ui/panels/guideviewer.h"
 #include "ui/panels/mainwindow.h"
 #include "ui/panels/messagelog.h"
 #include "ui/scene/sceneview.h"
@@ -168,13 +169,22 @@ private slots:
         const QRect estop = c.window.emergencyStopRect();
         QVERIFY(!estop.isEmpty());
         // Help → Keyboard: not modal, clear of the E-STOP, and its Esc is the E-stop.
-        c.window.findChild<QMenu *>(QStringLiteral("helpMenu"))->actions().front()->trigger();
+        c.window.findChild<QAction *>(QStringLiteral("keyboardHelpAction"))->trigger();
         auto *box = c.window.findChild<QMessageBox *>(QStringLiteral("keyboardHelp"));
         QVERIFY(box && box->isVisible());
         QVERIFY2(!box->frameGeometry().intersects(estop), "the keyboard box covers the E-STOP");
         QTest::keyClick(box, Qt::Key_Escape);
         QCOMPARE(stops.count(), 1);
         QVERIFY(box->isVisible()); // Esc stops the robot; it does not dismiss the box
+        // Help → User guide (F1): a large window, placed clear of the E-STOP; Esc in it is
+        // the E-stop too, and leaves the guide open.
+        QWidget *guide = c.window.showUserGuide();
+        QTRY_VERIFY(guide->isVisible());
+        QVERIFY2(!guide->frameGeometry().intersects(estop), "the guide covers the E-STOP");
+        QTest::keyClick(guide, Qt::Key_Escape);
+        QCOMPARE(stops.count(), 2);
+        QVERIFY(guide->isVisible());
+        guide->close();
         // A file dialog (File → Export report's folder): the same.
         bool sawDialog = false, covers = true, stillOpen = false;
         int stopsInDialog = 0;
@@ -193,7 +203,7 @@ private slots:
         c.window.findChild<QAction *>(QStringLiteral("exportReport"))->trigger();
         QVERIFY(sawDialog);
         QVERIFY2(!covers, "the file dialog covers the E-STOP");
-        QCOMPARE(stopsInDialog, 2);
+        QCOMPARE(stopsInDialog, 3);
         QVERIFY(stillOpen);
         // The calibration wizard is larger than the space beside the E-STOP: it has its own.
         ui::ActuatorWizard *wizard = c.controller->openActuatorCalibration();
@@ -202,7 +212,7 @@ private slots:
         QTest::mousePress(own, Qt::LeftButton);
         QTRY_COMPARE_WITH_TIMEOUT(c.modeText(), QStringLiteral("E-STOP"), 2000);
         QTest::keyClick(wizard, Qt::Key_Escape);
-        QCOMPARE(stops.count(), 3);
+        QCOMPARE(stops.count(), 4);
         // The wizard says before Start why it cannot start now (not over an empty plot after it).
         QTRY_VERIFY_WITH_TIMEOUT(wizard->startBlockedText().contains(QStringLiteral("reset first")), 2000);
         QVERIFY(!wizard->findChild<QPushButton *>(QStringLiteral("startCalibration"))->isEnabled());

@@ -18,7 +18,7 @@ class QPushButton;
 
 namespace coil::ui {
 
-/// Devices → Set up devices: the bench profile's devices, one row per role — the driver,
+/// File → Set up devices: the bench profile's devices, one row per role — the driver,
 /// its settings (the rest of the device's JSON object), a Test that connects that device
 /// alone and streams it for a second, and what the test found — and Save as…, which writes
 /// the profile with the devices as edited. The console keeps its bench: a saved profile is

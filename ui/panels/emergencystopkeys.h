@@ -25,7 +25,8 @@ public:
     ~EmergencyStopKeys() override;
 
     /// Where `window` (of size `size`, now at `frame`) goes to leave `stop` uncovered within
-    /// `screen`: left of it, right of it, below, above; `frame` itself if it covers nothing.
+    /// `screen`: of left, right, below and above it (each slid onto `screen`), the one that
+    /// shows most of the window; `frame` itself if it covers nothing.
     static QRect placeClear(const QRect &frame, const QRect &stop, const QRect &screen);
 
 signals:

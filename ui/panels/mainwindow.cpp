@@ -384,6 +384,7 @@ void MainWindow::buildMenus()
                                     "<tr><td><b>X</b>, then <b>Q/A W/S E/D</b></td><td>expert: chamber 1, 2, 3 up / down</td></tr>"
                                     "</table><p>Motion stops when the key is released or the window loses focus.</p>"));
     });
+    m_keyboardHelp->setObjectName(QStringLiteral("keyboardHelpAction"));
     m_about = m_helpMenu->addAction(QString(), this, [this, showBox] {
         showBox("aboutBox", QMessageBox::NoIcon, tr("About CoilPilot"),
                 tr("<b>CoilPilot %1</b><p>Bench console for a soft robotic catheter "

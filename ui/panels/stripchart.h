@@ -15,7 +15,7 @@ class QValueAxis;
 namespace coil::ui {
 
 /// A live chart of a few series over the last `windowS` seconds (Qt Charts). Samples are
-/// thinned to at most `maxRateHz`, so the GUI's cost does not grow with the loop's rate.
+/// thinned to at most kMaxRateHz (10 a second), so the GUI's cost does not grow with the loop's rate.
 class StripChart : public QWidget {
     Q_OBJECT
 public:

@@ -2,7 +2,7 @@
 #pragma once
 
 // What the calibration wizards (File → Calibrate) are shown: value types the app fills from
-// the control loop's progress and from core/benchfit. Frames: {B} the robot's base, {T} the
+// the control loop's progress and from core/model/benchfit.h. Frames: {B} the robot's base, {T} the
 // tracker's. Lengths in mm, pressures in kPa.
 
 #include "ui/figures/calibrationplot.h"

@@ -14,16 +14,16 @@ class QVBoxLayout;
 
 namespace coil::ui {
 
+/// The E-STOP a window carries when it may cover the console's (the wizards): the same
+/// red button, named "emergencyStop", acting on press.
+QPushButton *emergencyStopButton(QWidget *parent);
+
 /// What the calibration wizards (File → Calibrate) share: three pages — settings, the run
 /// (progress, the kind's live plot, notes, Cancel), the result (the kind's figures, Save as…)
 /// — and the rules: not modal, so that the console's E-stop button and Esc stay live (Esc
 /// here never closes the dialog: it is the E-stop); a run that ends early says why and that
 /// nothing was written; closing the window cancels a run. It knows no device: it shows the
 /// values it is given and emits intents. GUI thread.
-/// The E-STOP a window carries when it may cover the console's (the wizards): the same
-/// red button, named "emergencyStop", acting on press.
-QPushButton *emergencyStopButton(QWidget *parent);
-
 class CalibrationWizard : public QDialog {
     Q_OBJECT
 public:
