@@ -202,7 +202,11 @@ ConsoleController::ConsoleController(const devices::BenchProfile &profile, std::
     window.setBenchDescription(QString::fromStdString(profile.name));
 }
 
-ConsoleController::~ConsoleController() = default;
+ConsoleController::~ConsoleController()
+{
+    if (m_broadcast)
+        m_broadcast->takeLandmarks({}, {}); // the server outlives the console: nothing may reach it after
+}
 
 void ConsoleController::start()
 {
