@@ -23,12 +23,12 @@ namespace {
 constexpr int kWidth = 100;     // the lines of --help
 constexpr int kOptionColumn = 30; // where an option's description starts
 
-/// `text` cut into lines of at most `width` characters, at spaces.
-QStringList wrapped(const QString &text, int width)
+/// `words` in lines of at most `width` characters, never cut inside a word.
+QStringList wrapped(const QStringList &words, int width)
 {
     QStringList lines;
     QString line;
-    for (const QString &word : text.split(QLatin1Char(' '), Qt::SkipEmptyParts)) {
+    for (const QString &word : words) {
         if (!line.isEmpty() && line.size() + 1 + word.size() > width) {
             lines << line;
             line.clear();
@@ -38,6 +38,11 @@ QStringList wrapped(const QString &text, int width)
     if (!line.isEmpty())
         lines << line;
     return lines;
+}
+
+QStringList wrapped(const QString &text, int width)
+{
+    return wrapped(text.split(QLatin1Char(' '), Qt::SkipEmptyParts), width);
 }
 
 /// "--points N"
@@ -69,21 +74,6 @@ QStringList synopsis(const CommandSpec &spec)
     for (const QCommandLineOption &o : spec.options)
         words << QStringLiteral("[%1]").arg(optionName(o));
     return words;
-}
-
-/// `words` in lines of at most `width`, never cut inside a word; lines after the first
-/// start with `indent`.
-QString joinedLines(const QStringList &words, int width, const QString &indent)
-{
-    QString out, line;
-    for (const QString &word : words) {
-        if (!line.isEmpty() && line.size() + 1 + word.size() > width) {
-            out += line + QLatin1Char('\n');
-            line = indent;
-        }
-        line += (line.isEmpty() || line == indent ? QString() : QStringLiteral(" ")) + word;
-    }
-    return out + line;
 }
 
 void appendOptions(QString &out, const CommandSpec &spec)
@@ -180,7 +170,7 @@ QString usageText()
     for (const CommandSpec &spec : commandSpecs()) {
         if (spec.name.isEmpty())
             continue;
-        out += QStringLiteral("  ") + joinedLines(synopsis(spec), kWidth - 2, QStringLiteral("          "))
+        out += QStringLiteral("  ") + wrapped(synopsis(spec), kWidth - 10).join(QStringLiteral("\n          "))
                + QLatin1Char('\n');
     }
     out += QStringLiteral("\nthe console's options:\n");
@@ -208,7 +198,7 @@ QString commandHelpText(const QString &name)
                                                            : findCommandSpec(name);
     if (!spec)
         return {};
-    QString out = QStringLiteral("usage: ") + joinedLines(synopsis(*spec), kWidth - 7, QStringLiteral("       "))
+    QString out = QStringLiteral("usage: ") + wrapped(synopsis(*spec), kWidth - 7).join(QStringLiteral("\n       "))
                   + QStringLiteral("\n\n") + wrapped(spec->summary, kWidth).join(QLatin1Char('\n'))
                   + QStringLiteral("\n\noptions:\n");
     CommandSpec withHelp = *spec;

@@ -106,12 +106,11 @@ GuideViewer::GuideViewer(QWidget *parent) : QWidget(parent, Qt::Window)
 
     load();
     fillContents();
-    connect(m_contents, &QTreeWidget::itemActivated, this, [this](QTreeWidgetItem *item) {
+    const auto open = [this](QTreeWidgetItem *item) {
         showPage(item->data(0, Qt::UserRole).toString(), item->data(0, Qt::UserRole + 1).toString());
-    });
-    connect(m_contents, &QTreeWidget::itemClicked, this, [this](QTreeWidgetItem *item) {
-        showPage(item->data(0, Qt::UserRole).toString(), item->data(0, Qt::UserRole + 1).toString());
-    });
+    };
+    connect(m_contents, &QTreeWidget::itemActivated, this, open); // Enter
+    connect(m_contents, &QTreeWidget::itemClicked, this, open);
     connect(m_search, &QLineEdit::textChanged, this, [this](const QString &text) { search(text); });
     connect(m_search, &QLineEdit::returnPressed, this, [this] { findNext(); });
     connect(m_browser, &QTextBrowser::anchorClicked, this, &GuideViewer::follow);
