@@ -28,6 +28,7 @@
 #include <QFutureWatcher>
 #include <QAbstractButton>
 #include <QMessageBox>
+#include <QSettings>
 #include <QMetaObject>
 #include <QtConcurrent/QtConcurrentRun>
 
@@ -197,7 +198,7 @@ ConsoleController::ConsoleController(const devices::BenchProfile &profile, std::
         m_window.close();
     }, Qt::QueuedConnection);
     connect(loop, &ControlLoop::startFailed, this, [this](const QString &reason) {
-        m_window.appendMessage(LoopMessage{{}, Severity::Error, "start", reason.toStdString()});
+        post(Severity::Error, "start", reason.toStdString());
     }, Qt::QueuedConnection);
     window.setBenchDescription(QString::fromStdString(profile.name));
 }
@@ -231,9 +232,14 @@ void ConsoleController::record(const std::string &kind, const std::string &cause
         m_recorder->event({m_lastSample.time, kind, Severity::Info, cause, text, std::move(data)});
 }
 
+void ConsoleController::post(Severity severity, const std::string &cause, const std::string &text)
+{
+    m_window.appendMessage(LoopMessage{m_lastSample.time, severity, cause, text});
+}
+
 void ConsoleController::report(Severity severity, const std::string &cause, const std::string &text)
 {
-    m_window.appendMessage(LoopMessage{{}, severity, cause, text});
+    post(severity, cause, text);
     if (severity == Severity::Error) {
         // Not modal: the E-stop and the view stay live behind it.
         auto *box = new QMessageBox(QMessageBox::Warning, tr("Import"), QString::fromStdString(text),
@@ -323,10 +329,9 @@ Status ConsoleController::loadLandmarks(const std::string &source, anatomy::Land
                registrationJson(ctToBase));
     }
     setPath(fitted.value());
-    m_window.appendMessage(LoopMessage{{}, Severity::Info, "import",
-                                       source + ": " + std::to_string(fitted.value().landmarksMm.size())
-                                           + " landmarks, " + std::to_string(fitted.value().pathMm.size())
-                                           + " path points"});
+    post(Severity::Info, "import",
+         source + ": " + std::to_string(fitted.value().landmarksMm.size()) + " landmarks, "
+             + std::to_string(fitted.value().pathMm.size()) + " path points");
     return {};
 }
 
@@ -377,7 +382,7 @@ void ConsoleController::importAnatomy(const QString &path)
     anatomy::AnatomyOptions options;
     if (m_anatomyFull)
         options.maxTriangles = std::numeric_limits<std::size_t>::max();
-    m_window.appendMessage(LoopMessage{{}, Severity::Info, "import", file + ": reading…"});
+    post(Severity::Info, "import", file + ": reading…");
     auto *watcher = new QFutureWatcher<Result<anatomy::SurfaceMesh>>(this);
     connect(watcher, &QFutureWatcherBase::finished, this, [this, watcher, job, file] {
         watcher->deleteLater();
@@ -429,7 +434,7 @@ ui::MainWindow *ConsoleController::openReplay(const QString &path)
         report(Severity::Error, "replay", replay.error());
         return nullptr;
     }
-    window->resize(1280, 800);
+    window->restoreLayout(QSettings());
     window->show();
     return window;
 }
@@ -519,7 +524,7 @@ ui::MeasureDialog *ConsoleController::openMeasureDialog()
             if (!result) {
                 if (m_measureDialog)
                     m_measureDialog->showError(QString::fromStdString(result.error()));
-                m_window.appendMessage(LoopMessage{{}, Severity::Warning, "measure", result.error()});
+                post(Severity::Warning, "measure", result.error());
                 return;
             }
             const vision::ImplantMeasurement &m = result.value().measurement;
@@ -539,11 +544,11 @@ ui::MeasureDialog *ConsoleController::openMeasureDialog()
             view.maxErrorMm = m.maxErrorMm;
             if (m_measureDialog)
                 m_measureDialog->showResult(view);
-            m_window.appendMessage(LoopMessage{
-                {}, Severity::Info, "measure",
+            post(
+                Severity::Info, "measure",
                 format("{}: {} anchors measured, error mean {} mm, min {}, max {} ({} implanted this session)",
-                       request.imagePath.toStdString(), m.errors.size(), m.meanErrorMm, m.minErrorMm, m.maxErrorMm,
-                       m_lastSample.anchorsMm.size())});
+                       request.imagePath.toStdString(), m.errors.size(), fixed(m.meanErrorMm, 2),
+                       fixed(m.minErrorMm, 2), fixed(m.maxErrorMm, 2), m_lastSample.anchorsMm.size()));
             record("measurement", "photo", request.imagePath.toStdString(),
                    QJsonDocument(measurementReport(request, m)).toJson(QJsonDocument::Compact).toStdString());
             m_lastMeasurement = std::move(result).value(); // `m` refers into it: last
@@ -620,7 +625,7 @@ void ConsoleController::quitNow(const QString &why)
     if (m_quitBox)
         m_quitBox->close(); // the question is answered
     record("quit", "signal", why.toStdString());
-    m_window.appendMessage(LoopMessage{m_lastSample.time, Severity::Warning, "quit", why.toStdString()});
+    post(Severity::Warning, "quit", why.toStdString());
     m_window.showQuitting(tr("Quitting: stopping the robot and venting every chamber before the window "
                              "closes. Esc or the E-STOP stops the pumps at once."));
     ControlLoop *loop = m_control.loop();
@@ -856,10 +861,10 @@ void ConsoleController::fitActuator(const CalibrationProgress &progress)
             report(Severity::Warning, "calibration", "the actuator fit is not offered for saving: " + c.undetermined);
         report(Severity::Info, "calibration",
                format("actuator fit: above {} kPa max error {} -> {} mm, RMS {} -> {} mm", kStictionBelowKPa,
-                      worstOf(c.beforeFigures, &ChamberErrorFigures::maxAboveMm),
-                      worstOf(c.afterFigures, &ChamberErrorFigures::maxAboveMm),
-                      worstOf(c.beforeFigures, &ChamberErrorFigures::rmsAboveMm),
-                      worstOf(c.afterFigures, &ChamberErrorFigures::rmsAboveMm)));
+                      fixed(worstOf(c.beforeFigures, &ChamberErrorFigures::maxAboveMm), 2),
+                      fixed(worstOf(c.afterFigures, &ChamberErrorFigures::maxAboveMm), 2),
+                      fixed(worstOf(c.beforeFigures, &ChamberErrorFigures::rmsAboveMm), 2),
+                      fixed(worstOf(c.afterFigures, &ChamberErrorFigures::rmsAboveMm), 2)));
         m_actuatorResult = c;
     }
     if (m_actuatorWizard)
@@ -1088,7 +1093,8 @@ void ConsoleController::saveTorqueCalibration(const QString &path)
         return fail(saved.error());
     const TorqueFitFigures &f = saved.value().figures;
     const std::string text = format("the torque calibration (degree {}, {} pairs, RMS {} N·mm, max {} N·mm) saved to {}",
-                                    m_torqueDegree, f.pairs, f.rmsErrorNmm, f.maxErrorNmm, path.toStdString());
+                                    m_torqueDegree, f.pairs, fixed(f.rmsErrorNmm, 2), fixed(f.maxErrorNmm, 2),
+                                    path.toStdString());
     report(Severity::Info, "calibration", text);
     record("calibration", "saved", text);
     if (m_torqueWizard)

@@ -144,6 +144,8 @@ private:
     void offerLandmarks(const QString &source, anatomy::LandmarkSet landmarks);
     void saveRegistration(const Eigen::Affine3d &ctToBase);
     void report(Severity severity, const std::string &cause, const std::string &text);
+    /// Into the message log, stamped with the newest snapshot's session time.
+    void post(Severity severity, const std::string &cause, const std::string &text);
     void startCalibration(const CalibrationRequest &request);
     void onCalibration(const CalibrationProgress &progress);
     /// The save, cancel and E-stop intents every calibration wizard has.

@@ -169,7 +169,7 @@ int runConsole(int argc, char **argv)
             std::fprintf(stderr, "coilpilot: %s\n", replay.error().c_str());
             return 2;
         }
-        window.resize(1280, 800);
+        window.restoreLayout(QSettings());
         window.show();
         return QApplication::exec();
     }
@@ -297,7 +297,7 @@ int runConsole(int argc, char **argv)
     if (parser.isSet(anatomyOption))
         console.value()->importAnatomy(parser.value(anatomyOption));
     console.value()->start();
-    window.resize(1280, 800);
+    window.restoreLayout(QSettings());
     window.show();
     // Killed politely (a shutdown, the terminal closed, Ctrl-C): the robot is made safe and the
     // session closed before the process goes.
@@ -306,7 +306,10 @@ int runConsole(int argc, char **argv)
                                      .arg(signal)
                                      .arg(QString::fromLocal8Bit(::strsignal(signal))));
     });
-    return QApplication::exec();
+    const int status = QApplication::exec();
+    QSettings settings;
+    window.saveLayout(settings); // the panels as the operator left them, for the next session
+    return status;
 }
 
 } // namespace

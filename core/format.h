@@ -56,6 +56,12 @@ inline std::string fixed(double value, int digits)
     return ec == std::errc{} ? std::string(text, end) : std::string("nan");
 }
 
+/// A duration for a message, to 0.01 s, or to 0.1 s from 10 s on ("2.35", "113.4"), in the C locale.
+inline std::string fixedSeconds(double valueS)
+{
+    return fixed(valueS, valueS > -10.0 && valueS < 10.0 ? 2 : 1);
+}
+
 /// `value` in the shortest form that reads back exactly ("0.1", "1e+300"), in the C locale.
 inline std::string number(double value)
 {

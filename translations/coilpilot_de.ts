@@ -638,10 +638,6 @@ RMS (%)</translation>
         <translation>Ü&amp;ber CoilPilot</translation>
     </message>
     <message>
-        <source>Target %1</source>
-        <translation>Ziel %1</translation>
-    </message>
-    <message>
         <source>Close the loop on projected target %1, then contact by keyboard</source>
         <translation>Den Regelkreis auf das projizierte Ziel %1 schließen, dann Kontakt per Tastatur</translation>
     </message>
@@ -687,7 +683,7 @@ RMS (%)</translation>
     </message>
     <message>
         <source>Handle torque</source>
-        <translation>Drehmoment am Griff</translation>
+        <translation>Griffmoment</translation>
     </message>
     <message>
         <source>Messages</source>
@@ -735,19 +731,15 @@ RMS (%)</translation>
     </message>
     <message>
         <source>torque</source>
-        <translation>Drehmoment</translation>
+        <translation>Moment</translation>
     </message>
     <message>
         <source>preload</source>
-        <translation>Vorspannung</translation>
+        <translation>Vorlast</translation>
     </message>
     <message>
         <source>expected peak</source>
         <translation>erwartete Spitze</translation>
-    </message>
-    <message>
-        <source>3D view unavailable</source>
-        <translation>3D-Ansicht nicht verfügbar</translation>
     </message>
     <message>
         <source>REPLAY — %1 · a recorded session: nothing here moves the robot</source>
@@ -776,10 +768,6 @@ RMS (%)</translation>
     <message>
         <source>Tip</source>
         <translation>Spitze</translation>
-    </message>
-    <message>
-        <source>Go to</source>
-        <translation>Anfahren</translation>
     </message>
     <message>
         <source>Anchor</source>
@@ -984,10 +972,6 @@ RMS (%)</translation>
         <translation>%L1 B/s</translation>
     </message>
     <message>
-        <source>(%L1, %L2, %L3) mm, error %L4 mm</source>
-        <translation>(%L1; %L2; %L3) mm, Fehler %L4 mm</translation>
-    </message>
-    <message>
         <source>Closing on target %1</source>
         <translation>Regelt auf Ziel %1</translation>
     </message>
@@ -1177,10 +1161,6 @@ RMS (%)</translation>
         <translation>Jedes Dreieck des Anatomienetzes zeichnen (die Bilder pro Sekunde in der Statusleiste zeigen, was es kostet); aus: beim Import für die Anzeige reduziert</translation>
     </message>
     <message>
-        <source>Chamber pressures (dashed: set point)</source>
-        <translation>Kammerdrücke (gestrichelt: Sollwert)</translation>
-    </message>
-    <message>
         <source>Jog: arrows; Page Up/Down along the tool, %L1 mm sideways on the plate per mm</source>
         <translation>Verfahren: Pfeiltasten; Bild auf/ab entlang des Werkzeugs, %L1 mm seitlich auf der Platte je mm</translation>
     </message>
@@ -1205,12 +1185,66 @@ RMS (%)</translation>
         <translation>Entlüften: das Fenster schließt sich, wenn alle Kammern in Ruhe sind</translation>
     </message>
     <message>
-        <source>loop %L1 Hz · p99 %L2 ms · %L3 missed/min</source>
-        <translation>Regelung %L1 Hz · p99 %L2 ms · %L3 verpasst/min</translation>
-    </message>
-    <message>
         <source>&amp;User guide</source>
         <translation>Benutzer&amp;handbuch</translation>
+    </message>
+    <message>
+        <source>&amp;Close replay</source>
+        <translation>Wiedergabe &amp;schließen</translation>
+    </message>
+    <message>
+        <source>&amp;Panels</source>
+        <translation>&amp;Bereiche</translation>
+    </message>
+    <message>
+        <source>Re&amp;set layout</source>
+        <translation>&amp;Anordnung zurücksetzen</translation>
+    </message>
+    <message>
+        <source>Every panel back, in its first place and size for this screen</source>
+        <translation>Jeder Bereich wieder an seinem ersten Platz und in seiner ersten Größe für diesen Bildschirm</translation>
+    </message>
+    <message>
+        <source>Chamber pressures</source>
+        <translation>Kammerdrücke</translation>
+    </message>
+    <message>
+        <source>dashed: set point</source>
+        <translation>gestrichelt: Sollwert</translation>
+    </message>
+    <message>
+        <source>Go to target</source>
+        <translation>Ziel anfahren</translation>
+    </message>
+    <message>
+        <source>%v / %m · paused</source>
+        <translation>%v / %m · pausiert</translation>
+    </message>
+    <message>
+        <source>%v / %m · stopped</source>
+        <translation>%v / %m · gestoppt</translation>
+    </message>
+    <message>
+        <source>%v / %m · done</source>
+        <translation>%v / %m · fertig</translation>
+    </message>
+    <message>
+        <source>(%L1, %L2, %L3) mm
+error %L4 mm</source>
+        <translation>(%L1; %L2; %L3) mm
+Fehler %L4 mm</translation>
+    </message>
+    <message>
+        <source>loop %L1 Hz</source>
+        <translation>Regelung %L1 Hz</translation>
+    </message>
+    <message>
+        <source>%1 · %L2 missed/min</source>
+        <translation>%1 · %L2 verpasst/min</translation>
+    </message>
+    <message>
+        <source>p99 lateness %L1 ms</source>
+        <translation>p99-Verspätung %L1 ms</translation>
     </message>
 </context>
 <context>

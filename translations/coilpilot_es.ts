@@ -638,10 +638,6 @@ RMS (%)</translation>
         <translation>&amp;Acerca de CoilPilot</translation>
     </message>
     <message>
-        <source>Target %1</source>
-        <translation>Objetivo %1</translation>
-    </message>
-    <message>
         <source>Close the loop on projected target %1, then contact by keyboard</source>
         <translation>Cerrar el lazo sobre el objetivo proyectado %1 y luego hacer contacto con el teclado</translation>
     </message>
@@ -746,10 +742,6 @@ RMS (%)</translation>
         <translation>pico esperado</translation>
     </message>
     <message>
-        <source>3D view unavailable</source>
-        <translation>Vista 3D no disponible</translation>
-    </message>
-    <message>
         <source>REPLAY — %1 · a recorded session: nothing here moves the robot</source>
         <translation>REPRODUCCIÓN — %1 · una sesión grabada: nada de aquí mueve el robot</translation>
     </message>
@@ -776,10 +768,6 @@ RMS (%)</translation>
     <message>
         <source>Tip</source>
         <translation>Punta</translation>
-    </message>
-    <message>
-        <source>Go to</source>
-        <translation>Ir a</translation>
     </message>
     <message>
         <source>Anchor</source>
@@ -984,10 +972,6 @@ RMS (%)</translation>
         <translation>%L1 fps</translation>
     </message>
     <message>
-        <source>(%L1, %L2, %L3) mm, error %L4 mm</source>
-        <translation>(%L1; %L2; %L3) mm, error %L4 mm</translation>
-    </message>
-    <message>
         <source>Closing on target %1</source>
         <translation>Acercándose al objetivo %1</translation>
     </message>
@@ -1178,10 +1162,6 @@ EMERGENCIA</translation>
         <translation>Dibujar cada triángulo de la malla anatómica (los fotogramas por segundo de la barra de estado muestran lo que cuesta); desactivado: reducida para la visualización al importar</translation>
     </message>
     <message>
-        <source>Chamber pressures (dashed: set point)</source>
-        <translation>Presiones de las cámaras (discontinua: consigna)</translation>
-    </message>
-    <message>
         <source>Jog: arrows; Page Up/Down along the tool, %L1 mm sideways on the plate per mm</source>
         <translation>Mover: flechas; Re Pág/Av Pág a lo largo de la herramienta, %L1 mm de deriva lateral sobre la placa por mm</translation>
     </message>
@@ -1206,12 +1186,66 @@ EMERGENCIA</translation>
         <translation>Vaciando: la ventana se cierra cuando todas las cámaras estén en reposo</translation>
     </message>
     <message>
-        <source>loop %L1 Hz · p99 %L2 ms · %L3 missed/min</source>
-        <translation>bucle %L1 Hz · p99 %L2 ms · %L3 perdidos/min</translation>
-    </message>
-    <message>
         <source>&amp;User guide</source>
         <translation>&amp;Guía de usuario</translation>
+    </message>
+    <message>
+        <source>&amp;Close replay</source>
+        <translation>&amp;Cerrar la reproducción</translation>
+    </message>
+    <message>
+        <source>&amp;Panels</source>
+        <translation>&amp;Paneles</translation>
+    </message>
+    <message>
+        <source>Re&amp;set layout</source>
+        <translation>Restablecer la &amp;disposición</translation>
+    </message>
+    <message>
+        <source>Every panel back, in its first place and size for this screen</source>
+        <translation>Cada panel de vuelta a su lugar y tamaño iniciales para esta pantalla</translation>
+    </message>
+    <message>
+        <source>Chamber pressures</source>
+        <translation>Presiones de las cámaras</translation>
+    </message>
+    <message>
+        <source>dashed: set point</source>
+        <translation>discontinua: consigna</translation>
+    </message>
+    <message>
+        <source>Go to target</source>
+        <translation>Ir al objetivo</translation>
+    </message>
+    <message>
+        <source>%v / %m · paused</source>
+        <translation>%v / %m · en pausa</translation>
+    </message>
+    <message>
+        <source>%v / %m · stopped</source>
+        <translation>%v / %m · detenido</translation>
+    </message>
+    <message>
+        <source>%v / %m · done</source>
+        <translation>%v / %m · terminado</translation>
+    </message>
+    <message>
+        <source>(%L1, %L2, %L3) mm
+error %L4 mm</source>
+        <translation>(%L1; %L2; %L3) mm
+error %L4 mm</translation>
+    </message>
+    <message>
+        <source>loop %L1 Hz</source>
+        <translation>bucle %L1 Hz</translation>
+    </message>
+    <message>
+        <source>%1 · %L2 missed/min</source>
+        <translation>%1 · %L2 perdidos/min</translation>
+    </message>
+    <message>
+        <source>p99 lateness %L1 ms</source>
+        <translation>retraso p99 %L1 ms</translation>
     </message>
 </context>
 <context>

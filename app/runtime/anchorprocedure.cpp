@@ -78,12 +78,12 @@ Status AnchorProcedure::request(ProcedureState to, ControlEngine &engine, Timest
                 return Error{format("{} is {}, not streaming", d.name, d.state)};
         if (state() == ProcedureState::Idle && s.measuredKPa.maxCoeff() > kVentedKPa)
             return Error{format("chambers at up to {} kPa: the procedure starts vented (Control → Vent chambers)",
-                                s.measuredKPa.maxCoeff())};
+                                fixed(s.measuredKPa.maxCoeff(), 1))};
         // After a SafeHold the tip may still be on the plate, an anchor in it.
         if (state() == ProcedureState::SafeHold && s.measuredKPa.maxCoeff() > kVentedKPa
             && (!s.plateValid || std::isnan(s.plateGapMm) || s.plateGapMm < kRetractedGapMm))
-            return Error{format("retract the tip from the plate first ({} mm clear, {} needed)", s.plateGapMm,
-                                kRetractedGapMm)};
+            return Error{format("retract the tip from the plate first ({} mm clear, {} needed)",
+                                fixed(s.plateGapMm, 2), kRetractedGapMm)};
         enter(to, now, "devices streaming", m_sim);
         return {};
     }
@@ -101,8 +101,8 @@ Status AnchorProcedure::request(ProcedureState to, ControlEngine &engine, Timest
             if (int(m_anchors.size()) >= m_anchorsPlanned)
                 return Error{"every planned anchor is in: the procedure is Done"};
             if (!s.plateValid || std::isnan(s.plateGapMm) || s.plateGapMm < kRetractedGapMm)
-                return Error{format("retract the tip from the plate first ({} mm clear, {} needed)", s.plateGapMm,
-                                    kRetractedGapMm)};
+                return Error{format("retract the tip from the plate first ({} mm clear, {} needed)",
+                                    fixed(s.plateGapMm, 2), kRetractedGapMm)};
         }
         auto check = LoadingCheck::create(mediumPreset(m_medium).preloadNmm);
         if (!check)
@@ -114,7 +114,8 @@ Status AnchorProcedure::request(ProcedureState to, ControlEngine &engine, Timest
     }
     case ProcedureState::Navigate: {
         if (state() == ProcedureState::Load && !preloadReached())
-            return Error{format("the preload is not reached ({} of {} N·mm)", m_loading ? m_loading->filteredNmm() : 0.0,
+            return Error{format("the preload is not reached ({} of {} N·mm)",
+                                fixed(m_loading ? m_loading->filteredNmm() : 0.0, 2),
                                 mediumPreset(m_medium).preloadNmm)};
         const int target = targetOf(m_machine.anchor(), targets);
         if (auto ok = engine.goToTarget(target); !ok)
@@ -132,7 +133,7 @@ Status AnchorProcedure::request(ProcedureState to, ControlEngine &engine, Timest
         if (!s.contactHeld)
             return Error{format("no contact with the plate over the last beat (the closest {} mm away): close it by "
                                 "keyboard first",
-                                std::round(s.beatMinGapMm * 100.0) / 100.0)};
+                                fixed(s.beatMinGapMm, 2))};
         // Over the target, within what the paper's worst anchor missed by.
         const int target = targetOf(m_machine.anchor(), targets);
         if (target >= 0 && s.plateValid) {
@@ -141,7 +142,7 @@ Status AnchorProcedure::request(ProcedureState to, ControlEngine &engine, Timest
             const double lateralMm = offset.head<2>().norm();
             if (lateralMm > kMaxImplantOffsetMm)
                 return Error{format("the tip is {} mm from target {} ({} mm at most): move over the target first",
-                                    lateralMm, target + 1, kMaxImplantOffsetMm)};
+                                    fixed(lateralMm, 2), target + 1, kMaxImplantOffsetMm)};
         }
         auto monitor = DeploymentMonitor::create(mediumPreset(m_medium).expectedPeakNmm);
         if (!monitor)
@@ -160,8 +161,8 @@ Status AnchorProcedure::request(ProcedureState to, ControlEngine &engine, Timest
         if (int(m_anchors.size()) < m_anchorsPlanned)
             return Error{format("{} of {} anchors are in", m_anchors.size(), m_anchorsPlanned)};
         if (!s.plateValid || std::isnan(s.plateGapMm) || s.plateGapMm < kRetractedGapMm)
-            return Error{format("retract the tip from the plate first ({} mm clear, {} needed)", s.plateGapMm,
-                                kRetractedGapMm)};
+            return Error{format("retract the tip from the plate first ({} mm clear, {} needed)",
+                                fixed(s.plateGapMm, 2), kRetractedGapMm)};
         enter(to, now, format("{} anchors implanted", m_anchors.size()), m_sim);
         return {};
     case ProcedureState::SafeHold:
@@ -213,8 +214,8 @@ void AnchorProcedure::recordImplant(ControlEngine &engine, Timestamp now, device
     m_anchors.push_back(r);
     m_post(Severity::Info, "anchor-implanted",
            format("anchor {} implanted at target {}: peak {} N·mm, released {} s into deployment, {} mm from the target",
-                  r.anchor + 1, r.target + 1, r.peakNmm, r.releaseAfterS,
-                  std::isnan(r.trueErrorMm) ? r.trackedErrorMm : r.trueErrorMm));
+                  r.anchor + 1, r.target + 1, fixed(r.peakNmm, 2), fixedSeconds(r.releaseAfterS),
+                  fixed(std::isnan(r.trueErrorMm) ? r.trackedErrorMm : r.trueErrorMm, 2)));
 }
 
 void AnchorProcedure::tick(ControlEngine &engine, Timestamp now, const std::vector<devices::TorqueSample> &torque,
@@ -230,7 +231,8 @@ void AnchorProcedure::tick(ControlEngine &engine, Timestamp now, const std::vect
             m_loading->addSample(t.time, torqueNmm);
             if (!before && m_loading->preloadReached())
                 m_post(Severity::Info, "preload",
-                       format("preload reached: {} N·mm — stop turning, then navigate", m_loading->filteredNmm()));
+                       format("preload reached: {} N·mm — stop turning, then navigate",
+                              fixed(m_loading->filteredNmm(), 2)));
         } else if (state() == ProcedureState::Implant && m_deployment) {
             m_deployment->addSample(t.time, torqueNmm);
         }
@@ -238,7 +240,7 @@ void AnchorProcedure::tick(ControlEngine &engine, Timestamp now, const std::vect
     if (state() == ProcedureState::Load && m_loading && m_loading->overshootWarning() && !m_warnedOvershoot) {
         m_warnedOvershoot = true;
         m_post(Severity::Warning, "preload-overshoot",
-               format("loading went {} % past the preload", std::lround(m_loading->overshootPercent())));
+               format("loading went {} % past the preload", fixed(m_loading->overshootPercent(), 1)));
     }
 
     const LoopMode mode = engine.mode();

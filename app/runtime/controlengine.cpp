@@ -349,7 +349,7 @@ Result<std::vector<Eigen::Vector3d>> ControlEngine::pathAtStandOff() const
     if (!unreachable.empty())
         return Error{format("at a stand-off of {} mm (the path moved {} mm), {} of {} path points are beyond the "
                             "robot's reach, the first point {}",
-                            m_standOffMm, std::round(shift.norm() * 10.0) / 10.0, unreachable.size(), path.size(),
+                            m_standOffMm, fixed(shift.norm(), 2), unreachable.size(), path.size(),
                             unreachable.front() + 1)};
     return path;
 }
@@ -379,7 +379,7 @@ Status ControlEngine::checkTissue(std::span<const Eigen::Vector3d> pointsMm, Con
         return {};
     const std::string facts = pointsMm.size() == 1
                                   ? format("{} is {} mm from the plate's swept volume, closer than {} mm", what,
-                                           std::round(c.minClearanceMm * 10.0) / 10.0, c.marginMm)
+                                           fixed(c.minClearanceMm, 2), c.marginMm)
                                   : describe(c, pointsMm.size());
     if (policy == ContactPolicy::AllowContact) {
         post(Severity::Warning, "contact-allowed", facts + ": contact allowed by the operator");
@@ -404,7 +404,7 @@ Status ControlEngine::preparePath(ContactPolicy policy)
         post(Severity::Info, "stand-off",
              shift.norm() > 0.0 ? format("path moved {} mm along the plate's normal to stand {} mm clear of its "
                                          "swept volume",
-                                         std::round(shift.norm() * 100.0) / 100.0, m_standOffMm)
+                                         fixed(shift.norm(), 2), m_standOffMm)
                                 : format("the path already stands {} mm or more clear of the plate's swept volume: "
                                          "not moved",
                                          m_standOffMm));
@@ -432,8 +432,7 @@ void ControlEngine::warnOfStictionBand()
         points += b.last - b.first + 1;
         if (i < 3)
             where += format("{}goals {}–{} need chamber {} at {} kPa, below its band at {} kPa", i == 0 ? "" : "; ",
-                            b.first + 1, b.last + 1, b.chamber + 1, std::round(b.lowestKPa * 10.0) / 10.0,
-                            b.bandKPa);
+                            b.first + 1, b.last + 1, b.chamber + 1, fixed(b.lowestKPa, 1), fixed(b.bandKPa, 1));
     }
     if (stretches.size() > 3)
         where += format("; and {} more stretches", stretches.size() - 3);
@@ -454,7 +453,7 @@ std::string ControlEngine::tissueUnknown() const
                       m_profile.referenceTool);
     return format("the plate's swept volume is not known: its motion has been watched for {} s of the {} s "
                   "it needs",
-                  std::round(m_tissue.observedS * 10.0) / 10.0, kMinTissueObservationS);
+                  fixedSeconds(m_tissue.observedS), kMinTissueObservationS);
 }
 
 Status ControlEngine::startTrace(ContactPolicy policy)
@@ -551,7 +550,7 @@ Status ControlEngine::resume()
     const double ageMs = m_haveTip ? seconds(m_now - m_tipTime) * 1000.0
                                    : std::numeric_limits<double>::infinity();
     if (ageMs > m_profile.limits.trackerTimeoutMs)
-        return Error{format("tip data is {} ms old (limit {} ms): check the tracker", ageMs,
+        return Error{format("tip data is {} ms old (limit {} ms): check the tracker", fixed(ageMs, 0),
                             m_profile.limits.trackerTimeoutMs)};
     const PausedRun paused = *m_paused;
     m_targetKPa = m_sentKPa;
@@ -769,8 +768,8 @@ Status ControlEngine::jogAllowed(const Eigen::Vector3d &deltaMm) const
         && deltaMm.dot(m_plateToBase.linear().col(2)) < 0.8 * deltaMm.norm())
         return Error{"an anchor is being driven: only straight away from the plate"};
     if (m_forceLimited && deltaMm.dot(m_plateToBase.linear().col(2)) < 0.0)
-        return Error{format("contact force about {} N, at the limit ({} N): jog away from the plate", m_contactForceN,
-                            m_profile.limits.maxContactForceN)};
+        return Error{format("contact force about {} N, at the limit ({} N): jog away from the plate",
+                            fixed(m_contactForceN, 2), m_profile.limits.maxContactForceN)};
     return {};
 }
 
@@ -860,8 +859,8 @@ Status ControlEngine::stepChamber(int chamber, double deltaKPa)
     if (auto engaged = anchorEngaged(); !engaged)
         return engaged;
     if (m_forceLimited && deltaKPa > 0.0)
-        return Error{format("contact force about {} N, at the limit ({} N): only deflating steps", m_contactForceN,
-                            m_profile.limits.maxContactForceN)};
+        return Error{format("contact force about {} N, at the limit ({} N): only deflating steps",
+                            fixed(m_contactForceN, 2), m_profile.limits.maxContactForceN)};
     Eigen::Vector3d wanted = m_targetKPa;
     wanted(chamber) = std::clamp(wanted(chamber) + deltaKPa, 0.0, m_profile.limits.maxPressureKPa);
     m_targetKPa = wanted;
@@ -956,7 +955,7 @@ void ControlEngine::updateContact()
         enterMode(LoopMode::Hold, Severity::Warning, "unplanned-contact",
                   format("the tip touched the plate ({} mm from its surface) in automatic motion that was to keep "
                          "clear: holding; back it off, or allow contact",
-                         std::round(m_sample.plateGapMm * 100.0) / 100.0));
+                         fixed(m_sample.plateGapMm, 2)));
     // With the offset held in contact, the estimate (the model at the sent set points plus
     // the free-space offset) is where the tip would be without the plate; the reading is
     // where the plate holds it. Their difference along the normal is the SBA's deflection.
@@ -976,11 +975,13 @@ void ControlEngine::updateContact()
             m_targetKPa = m_sentKPa; // expert chambers: hold, and only deflating steps
         } else if (m_mode == LoopMode::Auto) {
             enterMode(LoopMode::Hold, Severity::Warning, "contact-force",
-                      format("contact force about {} N, above the limit {} N: holding", m_contactForceN, limitN));
+                      format("contact force about {} N, above the limit {} N: holding", fixed(m_contactForceN, 2),
+                             limitN));
         }
         if (!wasLimited && m_mode == LoopMode::Manual)
             post(Severity::Warning, "contact-force",
-                 format("contact force about {} N, above the limit {} N: backing off", m_contactForceN, limitN));
+                 format("contact force about {} N, above the limit {} N: backing off", fixed(m_contactForceN, 2),
+                        limitN));
     }
     m_sample.inContact = m_inContact;
     m_sample.contactForceEstimateN = m_contactForceN;
@@ -1015,14 +1016,14 @@ void ControlEngine::reportTraceContact()
         // At the first touch the sensed force is mostly still below what can be told from noise.
         post(Severity::Warning, "contact-start",
              format("the tip touches the plate at goal {}", m_plannerState.goalIndex + 1)
-                 + (m_contactForceN >= 0.05 ? format(" (about {} N sensed)", std::round(m_contactForceN * 100.0) / 100.0)
+                 + (m_contactForceN >= 0.05 ? format(" (about {} N sensed)", fixed(m_contactForceN, 2))
                                             : std::string()));
     } else if (m_traceContact
                && (!tracing || (!m_inContact && seconds(m_now - m_traceContactSeen) >= kContactEndHoldS))) {
         m_traceContact = false;
         post(Severity::Info, "contact-end",
              format("the tip is off the plate again after {} s, at goal {}",
-                    std::round(std::max(seconds(m_traceContactSeen - m_traceContactSince), 0.01) * 100.0) / 100.0,
+                    fixedSeconds(std::max(seconds(m_traceContactSeen - m_traceContactSince), 0.01)),
                     std::min(m_plannerState.goalIndex + 1, m_path.size())));
     }
 }
@@ -1063,8 +1064,8 @@ void ControlEngine::checkDevices()
                 m_bench.pressure->vent();
                 m_overPressureVent = true;
             }
-            safetyEvent("over-pressure", format("chamber {} measures {} kPa, above {} kPa: {}", i + 1, p, limit,
-                                                m_mode == LoopMode::EStop ? "pumps stopped" : "venting"));
+            safetyEvent("over-pressure", format("chamber {} measures {} kPa, above {} kPa: {}", i + 1, fixed(p, 1),
+                                                limit, m_mode == LoopMode::EStop ? "pumps stopped" : "venting"));
             m_targetKPa.setZero();
             m_sentKPa.setZero();
             return;
@@ -1182,8 +1183,7 @@ std::optional<PlannerStep> ControlEngine::plannerStep(std::span<const Eigen::Vec
         enterMode(LoopMode::Hold, Severity::Error, "model-lost",
                   format("the tip has been {} mm from where the model puts it for {} s: the robot no longer "
                          "follows its model (a kinked line, a leak, a loose sensor?); automatic motion stopped",
-                         std::round(s.state.model.biasMm.norm() * 100.0) / 100.0,
-                         std::round(s.state.model.largeS * 10.0) / 10.0));
+                         fixed(s.state.model.biasMm.norm(), 2), fixedSeconds(s.state.model.largeS)));
         m_freeModel.reset(); // the estimate that lost the robot is not carried on
         return std::nullopt;
     }
@@ -1395,7 +1395,8 @@ void ControlEngine::tick(Timestamp now)
     }
     if (m_mode == LoopMode::Auto && m_target < 0 && !m_approaching && seconds(now - m_goalStarted) > goalTimeoutS()) {
         post(Severity::Warning, "goal-skipped",
-             format("goal {} not reached within {} s: skipped", m_plannerState.goalIndex + 1, goalTimeoutS()));
+             format("goal {} not reached within {} s: skipped", m_plannerState.goalIndex + 1,
+                    fixedSeconds(goalTimeoutS())));
         m_sample.skippedGoal = long(m_plannerState.goalIndex);
         ++m_goalsSkipped;
         ++m_plannerState.goalIndex;

@@ -539,7 +539,7 @@ std::string calibrationRefusal(LoopMode mode, ProcedureState procedure, double m
         if (maxMeasuredKPa > kVentedKPa)
             return format("the anchor procedure was aborted with the chambers at up to {} kPa: vent them (Vent) "
                           "first",
-                          std::round(maxMeasuredKPa * 10.0) / 10.0);
+                          fixed(maxMeasuredKPa, 1));
         return {};
     default: return format("the anchor procedure is in {}: finish this anchor or abort it first", toString(procedure));
     }
@@ -643,7 +643,7 @@ void ControlLoop::tickCalibration(qint64 now)
         std::string text;
         if (run.done()) {
             text = format("{} done: {} holds in {} s of bench time; the chambers vent", name, p.observations.size(),
-                          p.benchTimeS);
+                          fixedSeconds(p.benchTimeS));
         } else {
             p.stoppedByEStop = m_engine->mode() == LoopMode::EStop;
             p.failure = run.failure();
@@ -788,11 +788,11 @@ void ControlLoop::finishTorqueCapture(qint64 now, std::string failure)
     c.failure = failure;
     const std::string text
         = failure.empty()
-              ? format("torque hold captured: {} ± {} counts ({} readings, {} spikes left out){}", c.countsMean,
-                       c.countsSpread, c.countsReadings, c.countsOutliers,
+              ? format("torque hold captured: {} ± {} counts ({} readings, {} spikes left out){}",
+                       fixed(c.countsMean, 1), fixed(c.countsSpread, 1), c.countsReadings, c.countsOutliers,
                        std::isnan(c.referenceNmm) ? std::string()
-                                                  : format(", reference {} ± {} N·mm", c.referenceNmm,
-                                                           c.referenceSpreadNmm))
+                                                  : format(", reference {} ± {} N·mm", fixed(c.referenceNmm, 2),
+                                                           fixed(c.referenceSpreadNmm, 2)))
               : "torque hold not captured: " + failure;
     m_engine->note({{}, "run", Severity::Info, "torque-capture", text, {}});
     post(LoopMessage{devices::Timestamp(now), failure.empty() ? Severity::Info : Severity::Warning, "calibration", text});

@@ -105,7 +105,7 @@ Result<TorqueCalibration> TorqueCalibration::fit(const std::vector<CalibrationPa
         return Error{format("the degree-{} torque calibration is not monotonic over the calibrated "
                             "range {} to {} Hall counts: its slope changes sign near {} counts "
                             "(check the pairs, or fit a lower degree)",
-                            degree, calibration.m_minCounts, calibration.m_maxCounts, atCounts)};
+                            degree, calibration.m_minCounts, calibration.m_maxCounts, fixed(atCounts, 1))};
     }
 
     double sumSquares = 0.0;

@@ -289,7 +289,7 @@ Result<SteadyHold> steadyHold(std::vector<double> values, double maxStdDev, doub
     hold.stdDev = std::sqrt(std::max(0.0, sumSquares / double(hold.readings) - hold.mean * hold.mean));
     if (!(hold.stdDev <= maxStdDev))
         return Error{format("the hold was not steady: its readings spread by {} (standard deviation), more than {}",
-                            hold.stdDev, maxStdDev)};
+                            fixed(hold.stdDev, 2), maxStdDev)};
     return hold;
 }
 

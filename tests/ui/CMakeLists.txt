@@ -107,3 +107,9 @@ target_link_libraries(tst_randomoperator PRIVATE coilpilot_app CoilPilot::ui Coi
 add_test(NAME ui.randomoperator COMMAND tst_randomoperator)
 set_tests_properties(ui.randomoperator PROPERTIES LABELS gui TIMEOUT 600 ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
                      ENVIRONMENT_MODIFICATION "DISPLAY=unset:")
+
+add_executable(tst_layout tst_layout.cpp)
+target_link_libraries(tst_layout PRIVATE coilpilot_app CoilPilot::ui Qt6::Test)
+add_test(NAME ui.layout COMMAND tst_layout)
+set_tests_properties(ui.layout PROPERTIES LABELS gui TIMEOUT 300 ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
+                     ENVIRONMENT_MODIFICATION "DISPLAY=unset:")

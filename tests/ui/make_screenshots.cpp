@@ -142,7 +142,7 @@ int main(int argc, char **argv)
     auto shoot = [&](const char *name) {
         QTest::qWait(600); // a few frames for the 3D view
         const QString file = out + QLatin1Char('/') + QLatin1String(name);
-        const bool saved = window.screen()->grabWindow(0, 0, 0, 1280, 800).save(file);
+        const bool saved = window.screen()->grabWindow(0, 0, 0, window.width(), window.height()).save(file);
         std::printf("%s %s\n", saved ? "wrote" : "FAILED", qPrintable(file));
         return saved;
     };
@@ -159,6 +159,13 @@ int main(int argc, char **argv)
     // The same moment in German, switched from View → Language as an operator would.
     window.findChild<QAction *>(QStringLiteral("language_de"))->trigger();
     ok = shoot("console-tracing-de.png") && ok;
+    // And in Spanish on the smallest screen the console is made for, 1024 × 768.
+    window.findChild<QAction *>(QStringLiteral("language_es"))->trigger();
+    window.resize(1024, 768);
+    window.findChild<QAction *>(QStringLiteral("resetLayout"))->trigger();
+    ok = shoot("console-tracing-es-1024.png") && ok;
+    window.resize(1280, 800);
+    window.findChild<QAction *>(QStringLiteral("resetLayout"))->trigger();
     window.findChild<QAction *>(QStringLiteral("language_en"))->trigger();
     window.findChild<QAction *>(QStringLiteral("pause"))->trigger();
     QTest::qWait(500);

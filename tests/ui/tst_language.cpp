@@ -84,7 +84,8 @@ Texts readableTexts(const QList<QWidget *> &roots)
         if (auto *m = qobject_cast<QMenu *>(o))
             put(m, "title", m->title());
         if (auto *b = qobject_cast<QAbstractButton *>(o)) {
-            put(b, "text", b->text());
+            // A button's text broken into lines to fit it (the E-STOP's) is its text still.
+            put(b, "text", QString(b->text()).replace(QLatin1Char('\n'), QLatin1Char(' ')));
             put(b, "toolTip", b->toolTip());
         }
         if (auto *l = qobject_cast<QLabel *>(o))

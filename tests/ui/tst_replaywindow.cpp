@@ -19,6 +19,7 @@
 #include <QSlider>
 #include <QTableView>
 #include <QTemporaryDir>
+#include <QMenu>
 #include <QtTest>
 
 using namespace coil;
@@ -63,6 +64,16 @@ private slots:
         QVERIFY(!w.findChild<QPushButton *>(QStringLiteral("emergencyStop"))->isVisible());
         for (const char *name : {"startTrace", "manual", "vent", "importLandmarks"})
             QVERIFY2(!w.findChild<QAction *>(QLatin1String(name))->isEnabled(), name);
+        // Its menus offer only what a replay can do: no imports, no calibration, no control, and
+        // File → Close replay closes the replay (the console's Quit is the console's).
+        for (const char *name : {"importLandmarks", "importAnatomy", "measureImplants", "deviceSetup", "startTrace"})
+            QVERIFY2(!w.findChild<QAction *>(QLatin1String(name))->isVisible(), name);
+        QVERIFY(!w.findChild<QMenu *>(QStringLiteral("calibrateMenu"))->menuAction()->isVisible());
+        QVERIFY(!w.findChild<QMenu *>(QStringLiteral("controlMenu"))->menuAction()->isVisible());
+        bool closeReplay = false;
+        for (QAction *a : w.findChild<QMenu *>(QStringLiteral("fileMenu"))->actions())
+            closeReplay = closeReplay || (a->isVisible() && a->text() == QStringLiteral("&Close replay"));
+        QVERIFY(closeReplay);
         QVERIFY(!w.findChild<QPushButton *>(QStringLiteral("procedureNext"))->isEnabled());
         auto *timeline = w.findChild<QSlider *>(QStringLiteral("replayTimeline"));
         QCOMPARE(timeline->maximum(),

@@ -14,6 +14,8 @@
 #include "ui/scene/scenecontroller.h"
 #include "ui/scene/sceneview.h"
 
+#include <Qt3DCore/QEntity>
+
 #include <QAction>
 #include <QDir>
 #include <QLabel>
@@ -23,9 +25,11 @@
 #include <QSignalSpy>
 #include <QtTest>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <functional>
+#include <utility>
 
 namespace {
 
@@ -60,6 +64,37 @@ bool isBlueAxis(QRgb c)
 {
     const int r = qRed(c), g = qGreen(c), b = qBlue(c);
     return b > 60 && b > 1.8 * r && b > 1.3 * g;
+}
+bool isGreenAxis(QRgb c)
+{
+    const int r = qRed(c), g = qGreen(c), b = qBlue(c);
+    return g > 60 && g > 1.5 * r && g > 1.5 * b;
+}
+/// The trail's lavender: blue above red above green, far from the chambers' saturated blue
+/// (red well below green) and the tool guide's grey.
+bool isTrail(QRgb c)
+{
+    const int r = qRed(c), g = qGreen(c), b = qBlue(c);
+    return b > 150 && b > r + 12 && b > g + 20 && r + 5 >= g;
+}
+/// WCAG's relative luminance and contrast ratio.
+double luminance(QRgb c)
+{
+    auto linear = [](int v) {
+        const double s = v / 255.0;
+        return s <= 0.04045 ? s / 12.92 : std::pow((s + 0.055) / 1.055, 2.4);
+    };
+    return 0.2126 * linear(qRed(c)) + 0.7152 * linear(qGreen(c)) + 0.0722 * linear(qBlue(c));
+}
+double contrastToBackground(QRgb c)
+{
+    const double l = luminance(c), bg = luminance(coil::ui::sceneColors::background.rgb());
+    return (std::max(l, bg) + 0.05) / (std::min(l, bg) + 0.05);
+}
+/// A target's number: white (sceneColors::label), drawn over everything.
+bool isLabel(QRgb c)
+{
+    return std::min({qRed(c), qGreen(c), qBlue(c)}) > 225;
 }
 bool isTarget(QRgb c)
 {
@@ -107,6 +142,31 @@ bool near(const QImage &image, QPointF at, int radius, const PixelTest &test)
         }
     }
     return false;
+}
+
+/// How many pixels within `radius` of `at` pass.
+int countNear(const QImage &image, QPointF at, int radius, const PixelTest &test)
+{
+    int count = 0;
+    const int cx = qRound(at.x()), cy = qRound(at.y());
+    for (int y = cy - radius; y <= cy + radius; ++y)
+        for (int x = cx - radius; x <= cx + radius; ++x)
+            count += image.rect().contains(x, y) && test(image.pixel(x, y)) ? 1 : 0;
+    return count;
+}
+
+/// The mean position of the pixels in `rect` that pass, and how many there are.
+std::pair<QPointF, int> centroid(const QImage &image, const QRect &rect, const PixelTest &test)
+{
+    QPointF sum;
+    int count = 0;
+    for (int y = rect.top(); y <= rect.bottom(); ++y)
+        for (int x = rect.left(); x <= rect.right(); ++x)
+            if (image.rect().contains(x, y) && test(image.pixel(x, y))) {
+                sum += QPointF(x, y);
+                ++count;
+            }
+    return {count > 0 ? sum / count : QPointF(), count};
 }
 
 QVector3D toQt(const Eigen::Vector3d &v)
@@ -227,6 +287,27 @@ private:
                 return image;
         }
         return image;
+    }
+
+    /// Frames until one passes `ready` (a change made to the scene may take a frame or two
+    /// to reach the renderer); the last one grabbed if none does.
+    QImage frameWhere(coil::ui::SceneView *view, const std::function<bool(const QImage &)> &ready)
+    {
+        QImage image;
+        for (int attempt = 0; attempt < 10; ++attempt) {
+            image = renderedFrame(view);
+            if (ready(image))
+                break;
+        }
+        return image;
+    }
+
+    /// Where a target's number is drawn: up and right of its projected target, as the camera
+    /// looks (SceneController's kTargetLabelOffsetMm).
+    static QPointF labelAt(const coil::ui::SceneView *view, const Eigen::Vector3d &projectedMm)
+    {
+        const coil::ui::CameraRig &rig = view->rig();
+        return view->projectToView(toQt(projectedMm) + 2.6f * (rig.viewRight() + rig.viewUp()));
     }
 
 private slots:
@@ -442,6 +523,163 @@ private slots:
         // AND back to the display budget
         fullDetail->trigger();
         QTRY_VERIFY_WITH_TIMEOUT(scene->anatomyTriangles() <= 60000, 60000);
+    }
+
+    void theTrailStandsOutBrightOnTheBackgroundToItsOldestPiece()
+    {
+        // GIVEN the console at rest, and a trail of 40 tip positions in front of the robot and
+        // left of it, oldest first
+        Scene s;
+        s.show();
+        coil::ui::SceneView *view = s.window.sceneView();
+        view->frameScene();
+        QVERIFY(QTest::qWaitForWindowExposed(&s.window));
+        std::vector<Eigen::Vector3d> trail;
+        for (int i = 0; i < 40; ++i)
+            trail.emplace_back(-24.0 + 0.5 * i, -16.0, 10.0);
+        view->scene()->setTrail(trail);
+
+        // WHEN a frame is rendered and grabbed
+        const QImage image = renderedFrame(view);
+        QVERIFY(image.save(artifact(QStringLiteral("scene-trail.png"))));
+
+        // THEN each of its four pieces (ten points each, the newest first) shows in the trail's
+        // colour, and at least 3:1 against the background: none fades into it
+        for (int k = 0; k < 4; ++k) {
+            const QPointF at = view->projectToView(toQt(trail[std::size_t(40 - 10 * k - 5)]));
+            const auto bright = [](QRgb c) { return isTrail(c) && contrastToBackground(c) >= 3.0; };
+            QVERIFY2(near(image, at, 2, bright),
+                     qPrintable(QStringLiteral("trail piece %1 not drawn bright at (%2, %3): %4")
+                                    .arg(k)
+                                    .arg(at.x())
+                                    .arg(at.y())
+                                    .arg(image.rect().contains(at.toPoint()) ? QColor(image.pixel(at.toPoint())).name()
+                                                                             : QStringLiteral("outside"))));
+            QVERIFY(contrastToBackground(coil::ui::trailColor(k).rgb()) >= 3.0);
+        }
+        // AND the newest piece is the widest: the trail thins with age
+        const QPointF newest = view->projectToView(toQt(trail[35]));
+        const QPointF oldest = view->projectToView(toQt(trail[5]));
+        QVERIFY(countNear(image, newest, 6, isTrail) > countNear(image, oldest, 6, isTrail));
+    }
+
+    void eachTargetIsNumberedBesideItAndItsNumberFollowsIt()
+    {
+        // GIVEN the console with the motile plate's three targets
+        Scene s;
+        s.addPlate();
+        s.show();
+        coil::ui::SceneView *view = s.window.sceneView();
+        view->frameScene();
+        QVERIFY(QTest::qWaitForWindowExposed(&s.window));
+        coil::ui::SceneController *scene = view->scene();
+        QCOMPARE(scene->targetLabelCount(), 3);
+        for (int i = 0; i < 3; ++i)
+            QCOMPARE(scene->targetLabel(i)->objectName(), QStringLiteral("targetLabel%1").arg(i + 1));
+
+        // WHEN a frame is rendered and grabbed
+        const QImage image = renderedFrame(view);
+        QVERIFY(image.save(artifact(QStringLiteral("scene-target-numbers.png"))));
+
+        // THEN a number in the labels' white shows beside each projected target, facing the camera
+        const std::vector<Eigen::Vector3d> before = s.sample.projectedTargetsMm;
+        for (std::size_t i = 0; i < before.size(); ++i) {
+            const QPointF at = labelAt(view, before[i]);
+            QVERIFY2(countNear(image, at, 10, isLabel) >= 20,
+                     qPrintable(QStringLiteral("target %1's number not drawn at (%2, %3)")
+                                    .arg(i + 1)
+                                    .arg(at.x())
+                                    .arg(at.y())));
+        }
+
+        // WHEN the plate and its targets move 8 mm down with the heart, as they do every frame
+        Qt3DCore::QEntity *first = scene->targetLabel(0);
+        Eigen::Isometry3d plate = s.sample.plateToBase;
+        plate.translation().z() -= 8.0;
+        std::vector<Eigen::Vector3d> targets = s.sample.targetsMm, projected = before;
+        for (auto *points : {&targets, &projected})
+            for (auto &p : *points)
+                p.z() -= 8.0;
+        scene->setPlate(true, plate, targets, projected, -1);
+        const QImage moved = frameWhere(view, [&](const QImage &frame) {
+            return countNear(frame, labelAt(view, projected[0]), 10, isLabel) >= 20;
+        });
+        QVERIFY(moved.save(artifact(QStringLiteral("scene-target-numbers-moved.png"))));
+
+        // THEN the numbers went with them: the same entities, moved, none left behind
+        QCOMPARE(scene->targetLabelCount(), 3);
+        QCOMPARE(scene->targetLabel(0), first);
+        for (std::size_t i = 0; i < projected.size(); ++i) {
+            QVERIFY2(countNear(moved, labelAt(view, projected[i]), 10, isLabel) >= 20,
+                     qPrintable(QStringLiteral("target %1's number did not follow it").arg(i + 1)));
+            QVERIFY2(countNear(moved, labelAt(view, before[i]), 10, isLabel) < 5,
+                     qPrintable(QStringLiteral("target %1's number left behind").arg(i + 1)));
+        }
+        // AND seen from the top, each number still faces the camera, up and right of its target
+        // as this view looks
+        view->showPreset(coil::ui::CameraRig::Preset::Top);
+        const QImage top = frameWhere(view, [&](const QImage &frame) {
+            return countNear(frame, labelAt(view, projected[0]), 10, isLabel) >= 20;
+        });
+        QVERIFY(top.save(artifact(QStringLiteral("scene-target-numbers-top.png"))));
+        for (std::size_t i = 0; i < projected.size(); ++i)
+            QVERIFY2(countNear(top, labelAt(view, projected[i]), 10, isLabel) >= 20,
+                     qPrintable(QStringLiteral("target %1's number not drawn from the top").arg(i + 1)));
+        // AND a target fewer, a number fewer
+        targets.pop_back();
+        projected.pop_back();
+        scene->setPlate(true, plate, targets, projected, -1);
+        QCOMPARE(scene->targetLabelCount(), 2);
+    }
+
+    void anOrientationMarkerInTheCornerTurnsWithTheCamera()
+    {
+        // GIVEN the console at rest, seen from the front
+        Scene s;
+        s.show();
+        coil::ui::SceneView *view = s.window.sceneView();
+        view->frameScene();
+        QVERIFY(QTest::qWaitForWindowExposed(&s.window));
+        const QRect corner = view->orientationMarkerRect();
+        QVERIFY(corner.width() >= 80 && corner.width() <= 100 && corner.height() == corner.width());
+        const QImage front = renderedFrame(view);
+        QVERIFY(front.save(artifact(QStringLiteral("scene-marker-front.png"))));
+        QCOMPARE(front.size(), view->findChild<QWidget *>(QStringLiteral("sceneContainer"))->size());
+        // The marker's square is in the view's bottom-left corner.
+        QVERIFY(corner.left() < 20 && corner.bottom() > front.height() - 20);
+
+        // THEN the base frame's three axes show in its corner: z (blue) up the screen, x (red)
+        // to the right, y (green) into it (foreshortened)
+        const QPointF centre = QRectF(corner).center();
+        const auto [frontX, redCount] = centroid(front, corner, isRedAxis);
+        const auto [frontY, greenCount] = centroid(front, corner, isGreenAxis);
+        const auto [frontZ, blueCount] = centroid(front, corner, isBlueAxis);
+        QVERIFY2(redCount > 20 && greenCount > 10 && blueCount > 20,
+                 qPrintable(QStringLiteral("axes' pixels: %1 red, %2 green, %3 blue")
+                                .arg(redCount)
+                                .arg(greenCount)
+                                .arg(blueCount)));
+        QVERIFY(frontX.x() > centre.x() + 10);
+        QVERIFY(frontZ.y() < centre.y() - 10);
+
+        // WHEN the view is from the top
+        view->showPreset(coil::ui::CameraRig::Preset::Top);
+        const QImage top = frameWhere(view, [&](const QImage &frame) {
+            return centroid(frame, corner, isGreenAxis).first.y() < centre.y() - 10;
+        });
+        QVERIFY(top.save(artifact(QStringLiteral("scene-marker-top.png"))));
+
+        // THEN the marker turned with the camera: y up the screen, x still to the right, z
+        // toward the viewer (its arrowhead at the centre)
+        const auto [topX, topRed] = centroid(top, corner, isRedAxis);
+        const auto [topY, topGreen] = centroid(top, corner, isGreenAxis);
+        const auto [topZ, topBlue] = centroid(top, corner, isBlueAxis);
+        QVERIFY(topRed > 20 && topGreen > 20 && topBlue > 5);
+        QVERIFY(topX.x() > centre.x() + 10);
+        QVERIFY(topY.y() < centre.y() - 10);
+        QVERIFY2(QLineF(topZ, centre).length() < 10,
+                 qPrintable(QStringLiteral("z at (%1, %2)").arg(topZ.x()).arg(topZ.y())));
+        QVERIFY(QLineF(frontY, topY).length() > 10);
     }
 
     void bentRobotMovesWhereTheKinematicsSay()

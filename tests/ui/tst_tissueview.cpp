@@ -105,8 +105,7 @@ struct Console {
         std::vector<int> found;
         ui::MessageLogModel *log = window.messages();
         for (int r = 0; r < log->rowCount(); ++r)
-            if (log->data(log->index(r, ui::MessageLogModel::TextColumn), Qt::ToolTipRole).toString()
-                == QLatin1String(cause))
+            if (log->message(r).cause == cause)
                 found.push_back(r);
         return found;
     }

@@ -40,6 +40,11 @@
 #include <QTableView>
 #include <QTableWidget>
 #include <QToolBar>
+#include <QToolButton>
+#include <QSettings>
+#include <QScreen>
+#include <QScrollArea>
+#include <QScrollBar>
 #include <QVBoxLayout>
 
 #include <array>
@@ -86,6 +91,14 @@ private:
     }
 };
 
+/// A banner of the E-stop column: word-wrapped in the column's fixed width, and never given
+/// less height than its lines need there (a box layout in a main window squeezed it).
+class Banner : public QLabel {
+public:
+    explicit Banner(QWidget *parent) : QLabel(parent) { setWordWrap(true); }
+    QSize minimumSizeHint() const override { return {0, heightForWidth(width() > 0 ? width() : 160)}; }
+};
+
 QLabel *valueLabel(QWidget *parent)
 {
     auto *label = new QLabel(parent);
@@ -124,8 +137,8 @@ Eigen::Vector3d toEigen(const QVector3D &v)
 MainWindow::MainWindow(const GlProbe &probe, QWidget *parent)
     : QMainWindow(parent)
     , m_sceneView(new SceneView(probe, this))
-    , m_manualBanner(new QLabel(this))
-    , m_estopBanner(new QLabel(this))
+    , m_manualBanner(new Banner(this))
+    , m_estopBanner(new Banner(this))
     , m_estopButton(new QPushButton(this))
     , m_resetButton(new QPushButton(icon("reset"), QString(), this))
     , m_bench(new QLabel(this))
@@ -140,49 +153,41 @@ MainWindow::MainWindow(const GlProbe &probe, QWidget *parent)
     setObjectName(QStringLiteral("mainWindow"));
     setFocusPolicy(Qt::StrongFocus);
 
-    // The centre: banners over the 3D view, and the E-stop column that nothing can hide.
+    // The centre: the 3D view, and beside it the E-stop column that nothing can hide. The
+    // banners (manual contact, E-stop latched, an anchor in, quitting, replay) sit in that
+    // column under the E-STOP: over the view they pushed it down each time one came or went.
     auto *central = new QWidget(this);
     auto *row = new QHBoxLayout(central);
     row->setContentsMargins(0, 0, 0, 0);
-    auto *viewColumn = new QVBoxLayout;
-    m_manualBanner->setObjectName(QStringLiteral("manualBanner"));
-    m_manualBanner->setAlignment(Qt::AlignCenter);
-    m_manualBanner->setWordWrap(true); // never wider than the view: the docks keep their room
-    m_manualBanner->hide();
-    m_implantedBanner = new QLabel(this);
-    m_implantedBanner->setObjectName(QStringLiteral("implantedBanner"));
-    m_implantedBanner->setAlignment(Qt::AlignCenter);
-    m_implantedBanner->hide();
-    m_estopBanner->setObjectName(QStringLiteral("estopBanner"));
-    m_estopBanner->setAlignment(Qt::AlignCenter);
-    m_estopBanner->setWordWrap(true);
-    m_estopBanner->hide();
-    m_quittingBanner = new QLabel(this);
-    m_quittingBanner->setObjectName(QStringLiteral("quittingBanner"));
-    m_quittingBanner->setAlignment(Qt::AlignCenter);
-    m_quittingBanner->setWordWrap(true);
-    m_quittingBanner->hide();
-    viewColumn->addWidget(m_quittingBanner);
-    viewColumn->addWidget(m_manualBanner);
-    viewColumn->addWidget(m_estopBanner);
-    viewColumn->addWidget(m_implantedBanner);
-    viewColumn->addWidget(m_sceneView, 1);
-    row->addLayout(viewColumn, 1);
-    auto *stopColumn = new QVBoxLayout;
+    row->addWidget(m_sceneView, 1);
+    m_stopColumn = new QWidget(central);
+    m_stopColumn->setObjectName(QStringLiteral("stopColumn"));
+    m_stopColumn->setFixedWidth(kStopColumnWidth); // the E-STOP's place never follows a text
+    auto *stopColumn = new QVBoxLayout(m_stopColumn);
+    stopColumn->setContentsMargins(4, 4, 4, 4);
+    auto banner = [this](QLabel *label, const char *name) {
+        label->setParent(m_stopColumn);
+        label->setObjectName(QLatin1String(name));
+        label->setAlignment(Qt::AlignCenter);
+        label->setWordWrap(true);
+        label->hide();
+        return label;
+    };
+    m_implantedBanner = new Banner(this);
+    m_quittingBanner = new Banner(this);
     m_estopButton->setObjectName(QStringLiteral("emergencyStop"));
     m_estopButton->setFocusPolicy(Qt::NoFocus);
-    // Large whatever the style: the style sheet colours it, it does not make it big.
-    m_estopButton->setMinimumSize(150, 150);
-    QFont estopFont = m_estopButton->font();
-    estopFont.setPointSize(22);
-    estopFont.setBold(true);
-    m_estopButton->setFont(estopFont);
+    m_estopButton->setFixedSize(kStopColumnWidth - 8, kStopColumnWidth - 8);
     m_resetButton->setObjectName(QStringLiteral("resetEmergencyStop"));
     m_resetButton->setFocusPolicy(Qt::NoFocus);
     stopColumn->addWidget(m_estopButton);
     stopColumn->addWidget(m_resetButton);
+    stopColumn->addWidget(banner(m_estopBanner, "estopBanner"));
+    stopColumn->addWidget(banner(m_quittingBanner, "quittingBanner"));
+    stopColumn->addWidget(banner(m_manualBanner, "manualBanner"));
+    stopColumn->addWidget(banner(m_implantedBanner, "implantedBanner"));
     stopColumn->addStretch(1);
-    row->addLayout(stopColumn);
+    row->addWidget(m_stopColumn);
     setCentralWidget(central);
     // On press, not on release: an E-stop must not wait for the finger to lift.
     connect(m_estopButton, &QPushButton::pressed, this, &MainWindow::emergencyStopRequested);
@@ -193,6 +198,8 @@ MainWindow::MainWindow(const GlProbe &probe, QWidget *parent)
 
     buildMenus();
     buildDocks();
+    for (QDockWidget *d : {m_procedureDock, m_devicesDock, m_messageDock, m_pressureDock, m_errorDock, m_torqueDock})
+        m_panelsMenu->addAction(d->toggleViewAction());
 
     m_modeIndicator->setObjectName(QStringLiteral("modeIndicator"));
     m_bench->setObjectName(QStringLiteral("benchLabel"));
@@ -207,10 +214,8 @@ MainWindow::MainWindow(const GlProbe &probe, QWidget *parent)
     statusBar()->addPermanentWidget(m_trackerRate);
     statusBar()->addPermanentWidget(m_fps);
     statusBar()->addPermanentWidget(m_sessionTime);
-    if (!m_sceneView->isAvailable()) {
-        m_viewUnavailable = new QLabel(this);
-        statusBar()->addPermanentWidget(m_viewUnavailable);
-    }
+    if (!m_sceneView->isAvailable())
+        m_fps->hide(); // no frames to count (the view's place says why)
     m_sessionTime->setText(QStringLiteral("00:00"));
     retranslate();
     updateActions();
@@ -257,8 +262,7 @@ void MainWindow::buildMenus()
     tools->addAction(m_pause);
     tools->addAction(m_resume);
     tools->addSeparator();
-    tools->addAction(m_manual);
-    tools->addAction(m_expert);
+    tools->addAction(m_manual); // expert mode (X) is in the Control menu: the toolbar has no room at 1024 px
     tools->addSeparator();
     auto view = [this, tools](const char *iconName, CameraRig::Preset preset) {
         QAction *a = tools->addAction(icon(iconName), QString());
@@ -269,6 +273,8 @@ void MainWindow::buildMenus()
     m_frontView = view("view-front", CameraRig::Preset::Front);
     m_topView = view("view-top", CameraRig::Preset::Top);
     m_alongView = view("view-tool", CameraRig::Preset::AlongTool);
+    // The views by their icons (named in the tooltip and the View menu; fitToolBar()): with
+    // their texts the German toolbar ran past 1024 px and "Along tool" went into the overflow.
 
     m_fileMenu = menuBar()->addMenu(QString());
     m_fileMenu->setObjectName(QStringLiteral("fileMenu"));
@@ -341,6 +347,11 @@ void MainWindow::buildMenus()
     m_anatomyFullDetail->setCheckable(true);
     m_anatomyFullDetail->setEnabled(false);
     m_viewMenu->addSeparator();
+    m_panelsMenu = m_viewMenu->addMenu(QString());
+    m_panelsMenu->setObjectName(QStringLiteral("panelsMenu"));
+    m_resetLayout = m_viewMenu->addAction(QString(), this, &MainWindow::resetLayout);
+    m_resetLayout->setObjectName(QStringLiteral("resetLayout"));
+    m_viewMenu->addSeparator();
     // Each language by its own name, so that one can find one's way back from any of them.
     m_languageMenu = m_viewMenu->addMenu(QString());
     m_languageMenu->setObjectName(QStringLiteral("languageMenu"));
@@ -408,9 +419,8 @@ GuideViewer *MainWindow::showUserGuide()
 void MainWindow::retranslate()
 {
     setWindowTitle(m_replay ? tr("CoilPilot — replay of %1").arg(m_replaySessionName) : tr("CoilPilot"));
-    m_estopButton->setText(tr("E-STOP", "the emergency stop button: large, at most two short lines"));
+    fitEmergencyStopText(tr("E-STOP", "the emergency stop button: large, at most two short lines"));
     m_estopButton->setToolTip(tr("Stop every pump now (Esc), from any state"));
-    m_resetButton->setText(tr("Reset E-stop"));
     m_estopBanner->setText(tr("E-STOP — pumps stopped and latched · make the bench safe, then Reset E-stop"));
 
     m_start->setText(tr("&Start tracing"));
@@ -439,12 +449,15 @@ void MainWindow::retranslate()
     m_replaySession->setText(tr("&Replay session…"));
     m_exportReport->setText(tr("&Export report…"));
     m_exportReport->setToolTip(tr("A page of the session's figures (HTML, PNG, SVG and JSON) in a folder of its own"));
-    m_quit->setText(tr("&Quit"));
+    m_quit->setText(m_replay ? tr("&Close replay") : tr("&Quit"));
     m_controlMenu->setTitle(tr("&Control"));
     m_vent->setText(tr("&Vent chambers"));
     m_vent->setToolTip(tr("Every chamber to zero at the controller's safe rate (the robot at rest)"));
     m_viewMenu->setTitle(tr("&View"));
     m_resetView->setText(tr("&Reset view"));
+    m_panelsMenu->setTitle(tr("&Panels"));
+    m_resetLayout->setText(tr("Re&set layout"));
+    m_resetLayout->setToolTip(tr("Every panel back, in its first place and size for this screen"));
     m_anatomyFullDetail->setText(tr("Anatomy in &full detail"));
     m_anatomyFullDetail->setToolTip(tr("Draw every triangle of the anatomy mesh (the frames per second in the status "
                                        "bar show what it costs); off: reduced for display on import"));
@@ -459,7 +472,8 @@ void MainWindow::retranslate()
     for (const auto &[label, source] : m_captions)
         label->setText(tr(source));
     for (std::size_t i = 0; i < m_targetButtons.size(); ++i) {
-        m_targetButtons[i]->setText(tr("Target %1").arg(i + 1));
+        // Its number, as the view labels the target and the messages name it.
+        m_targetButtons[i]->setText(QLocale().toString(int(i + 1)));
         m_targetButtons[i]->setToolTip(tr("Close the loop on projected target %1, then contact by keyboard").arg(i + 1));
     }
     m_standOff->setPrefix(tr("stand-off "));
@@ -467,6 +481,7 @@ void MainWindow::retranslate()
     m_standOff->setSpecialValueText(tr("stand-off: as drawn"));
     m_standOff->setToolTip(tr("Trace this far clear of the plate's swept volume: the path moves along the plate's "
                               "normal at Start (0: as drawn)"));
+    fitProcedureButtons();
     m_procedureAbort->setText(tr("Abort"));
     m_procedureAbort->setToolTip(tr("Stop the procedure: SAFE HOLD, no motion until checked again"));
     m_turnHandle->setText(tr("Turn handle (sim)"));
@@ -474,17 +489,18 @@ void MainWindow::retranslate()
     m_devices->setHorizontalHeaderLabels({tr("Device"), tr("State"), tr("Detail")});
     m_procedureDock->setWindowTitle(tr("Procedure"));
     m_devicesDock->setWindowTitle(tr("Devices"));
-    m_pressureDock->setWindowTitle(tr("Chamber pressures (dashed: set point)"));
+    m_pressureDock->setWindowTitle(tr("Chamber pressures"));
     m_errorDock->setWindowTitle(tr("Tip error"));
     m_torqueDock->setWindowTitle(tr("Handle torque"));
     m_messageDock->setWindowTitle(tr("Messages"));
     m_pressureChart->setTexts(tr("kPa"), {tr("set 1"), tr("set 2"), tr("set 3"), tr("chamber 1"), tr("chamber 2"),
-                                          tr("chamber 3")});
+                                          tr("chamber 3")},
+                              tr("dashed: set point"));
     m_errorChart->setTexts(tr("mm"), {tr("tip error")});
     m_torqueChart->setTexts(tr("N·mm"), {tr("torque"), tr("preload"), tr("expected peak")});
     m_messages->retranslate();
-    if (m_viewUnavailable)
-        m_viewUnavailable->setText(tr("3D view unavailable"));
+    updateMessageDetail();
+    fitMessageColumns();
     if (m_replayBanner) {
         m_replayBanner->setText(
             tr("REPLAY — %1 · a recorded session: nothing here moves the robot").arg(m_replaySessionName));
@@ -506,7 +522,9 @@ void MainWindow::buildDocks()
     auto dock = [this](const char *name, QWidget *content, Qt::DockWidgetArea area) {
         auto *d = new QDockWidget(this);
         d->setObjectName(QLatin1String(name));
-        d->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable);
+        // Closable too: View → Panels brings each back, View → Reset layout all of them.
+        d->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable
+                       | QDockWidget::DockWidgetClosable);
         d->setWidget(content);
         addDockWidget(area, d);
         return d;
@@ -515,6 +533,7 @@ void MainWindow::buildDocks()
     // Procedure: the path, the current step, the next action, the targets.
     auto *procedure = new FittingPanel(this);
     auto *grid = new QGridLayout(procedure);
+    grid->setVerticalSpacing(4); // eleven rows: at 768 px every pixel is the messages'
     auto caption = [this, procedure](const char *source) {
         auto *label = new QLabel(procedure);
         label->setProperty("role", QStringLiteral("caption"));
@@ -554,11 +573,13 @@ void MainWindow::buildDocks()
         emit standOffRequested(mm);
     });
     connect(m_standOff, &QDoubleSpinBox::editingFinished, this, [this] { setFocus(); });
-    auto *clearanceRow = new QHBoxLayout;
-    clearanceRow->addWidget(m_clearanceLabel, 1);
-    clearanceRow->addWidget(m_standOff);
+    // The clearance on a line of its own, the stand-off under it: beside each other, every new
+    // clearance text changed the panel's least width, and the E-STOP moved with it.
     grid->addWidget(caption(QT_TR_NOOP("Clearance")), 1, 0);
-    grid->addLayout(clearanceRow, 1, 1);
+    auto *clearanceColumn = new QVBoxLayout;
+    clearanceColumn->addWidget(m_clearanceLabel);
+    clearanceColumn->addWidget(m_standOff, 0, Qt::AlignLeft);
+    grid->addLayout(clearanceColumn, 1, 1);
     grid->addWidget(caption(QT_TR_NOOP("Goals")), 2, 0);
     grid->addWidget(m_progress, 2, 1);
     grid->addWidget(caption(QT_TR_NOOP("Step")), 3, 0);
@@ -580,7 +601,7 @@ void MainWindow::buildDocks()
         targets->addWidget(b);
         m_targetButtons.push_back(b);
     }
-    grid->addWidget(caption(QT_TR_NOOP("Go to")), 6, 0);
+    grid->addWidget(caption(QT_TR_NOOP("Go to target")), 6, 0);
     grid->addLayout(targets, 6, 1);
 
     // The anchor procedure: where it is, the one next step it allows, Abort.
@@ -605,18 +626,18 @@ void MainWindow::buildDocks()
     // Turns while held, as the real handle does under the operator's hands.
     connect(m_turnHandle, &QPushButton::pressed, this, [this] { emit handleTurnRequested(true); });
     connect(m_turnHandle, &QPushButton::released, this, [this] { emit handleTurnRequested(false); });
+    // The one next step on a row of its own, as wide as its widest text in the language
+    // (retranslate): the panel's width, and the E-STOP beside it, stay put from step to step.
     auto *actions = new QHBoxLayout;
-    actions->addWidget(m_procedureNext, 2);
     actions->addWidget(m_turnHandle, 2);
     actions->addWidget(m_procedureAbort, 1);
     grid->addWidget(caption(QT_TR_NOOP("Anchor")), 7, 0);
     grid->addWidget(m_anchorLabel, 7, 1);
     grid->addWidget(caption(QT_TR_NOOP("Contact")), 8, 0);
     grid->addWidget(m_contactLabel, 8, 1);
-    grid->addLayout(actions, 9, 1);
-    grid->setRowStretch(10, 1);
-    // No fixed minimum width: the layout's keeps every button's text whole (a fixed 330 px
-    // let the dock squeeze "Check bench" and its German "Aufbau prüfen" to a clipped middle).
+    grid->addWidget(m_procedureNext, 9, 1);
+    grid->addLayout(actions, 10, 1);
+    grid->setRowStretch(11, 1);
     m_procedureDock = dock("procedureDock", procedure, Qt::RightDockWidgetArea);
 
     m_devices = new QTableWidget(0, 3, this);
@@ -625,6 +646,11 @@ void MainWindow::buildDocks()
     m_devices->verticalHeader()->hide();
     m_devices->setEditTriggers(QAbstractItemView::NoEditTriggers);
     m_devices->setFocusPolicy(Qt::NoFocus);
+    m_devices->setWordWrap(false);
+    m_devices->horizontalHeader()->setSectionResizeMode(0, QHeaderView::ResizeToContents);
+    m_devices->horizontalHeader()->setSectionResizeMode(1, QHeaderView::ResizeToContents);
+    // The detail column takes the rest; a longer detail than it holds is whole in its tooltip.
+    m_devices->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
     m_devicesDock = dock("devicesDock", m_devices, Qt::RightDockWidgetArea);
 
     // The series' names and units come from retranslate().
@@ -650,20 +676,51 @@ void MainWindow::buildDocks()
     m_errorDock = dock("errorDock", m_errorChart, Qt::BottomDockWidgetArea);
     m_torqueDock = dock("torqueDock", m_torqueChart, Qt::BottomDockWidgetArea);
     splitDockWidget(m_pressureDock, m_errorDock, Qt::Horizontal);
-
-    m_messages = new MessageLogModel(this);
-    m_messageView = new QTableView(this);
-    m_messageView->setObjectName(QStringLiteral("messageLog"));
-    m_messageView->setModel(m_messages);
-    m_messageView->horizontalHeader()->setStretchLastSection(true);
-    m_messageView->verticalHeader()->hide();
-    m_messageView->setFocusPolicy(Qt::NoFocus);
-    m_messageView->setSelectionBehavior(QAbstractItemView::SelectRows);
-    m_messageDock = dock("messageDock", m_messageView, Qt::BottomDockWidgetArea);
-    splitDockWidget(m_errorDock, m_messageDock, Qt::Horizontal);
     // Tip error and torque share a place: the torque comes forward while the handle works.
     tabifyDockWidget(m_errorDock, m_torqueDock);
     m_errorDock->raise();
+
+    // Messages: the log, and under it the chosen message (else the newest) whole, wrapped:
+    // a line of the log is cut at the panel's edge.
+    auto *messages = new QWidget(this);
+    auto *messageColumn = new QVBoxLayout(messages);
+    messageColumn->setContentsMargins(0, 0, 0, 0);
+    messageColumn->setSpacing(2);
+    m_messages = new MessageLogModel(this);
+    m_messageView = new QTableView(messages);
+    m_messageView->setObjectName(QStringLiteral("messageLog"));
+    m_messageView->setModel(m_messages);
+    m_messageView->horizontalHeader()->setStretchLastSection(true);
+    // The time and the level as wide as they can be (retranslate()); the message the rest.
+    m_messageView->verticalHeader()->hide();
+    m_messageView->setFocusPolicy(Qt::NoFocus);
+    m_messageView->setSelectionBehavior(QAbstractItemView::SelectRows);
+    m_messageView->setSelectionMode(QAbstractItemView::SingleSelection);
+    m_messageView->setWordWrap(false);
+    // Two lines of it in view, the rest scrolled to: the log's rows keep their room.
+    auto *detailArea = new QScrollArea(messages);
+    detailArea->setObjectName(QStringLiteral("messageDetailArea"));
+    detailArea->setWidgetResizable(true);
+    detailArea->setFrameShape(QFrame::NoFrame);
+    detailArea->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    m_messageDetail = new QLabel(detailArea);
+    m_messageDetail->setObjectName(QStringLiteral("messageDetail"));
+    m_messageDetail->setWordWrap(true);
+    m_messageDetail->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    m_messageDetail->setAlignment(Qt::AlignLeft | Qt::AlignTop);
+    detailArea->setWidget(m_messageDetail);
+    m_messageDetail->ensurePolished(); // in the style sheet's font
+    detailArea->setFixedHeight(2 * m_messageDetail->fontMetrics().lineSpacing() + 6);
+    messageColumn->addWidget(m_messageView, 1);
+    messageColumn->addWidget(detailArea);
+    connect(m_messageView->selectionModel(), &QItemSelectionModel::currentRowChanged, this,
+            [this] { updateMessageDetail(); });
+    m_messageDock = dock("messageDock", messages, Qt::RightDockWidgetArea);
+
+    // The side column runs the window's height (the procedure, the devices, the messages);
+    // the charts sit under the view alone.
+    setCorner(Qt::TopRightCorner, Qt::RightDockWidgetArea);
+    setCorner(Qt::BottomRightCorner, Qt::RightDockWidgetArea);
 }
 
 void MainWindow::setBenchDescription(const QString &text)
@@ -702,6 +759,8 @@ void MainWindow::setPath(const std::vector<Eigen::Vector3d> &pathMm, const std::
     updatePathText();
     m_progress->setRange(0, int(pathMm.size()));
     m_progress->setValue(0);
+    m_progress->setFormat(QStringLiteral("%v / %m"));
+    m_traceProgress = TraceProgress::None;
     updateActions();
     if (SceneController *scene = m_sceneView->scene()) {
         scene->setPath(pathMm, landmarksMm);
@@ -1011,7 +1070,7 @@ void MainWindow::showSample(const LoopSample &s, const RobotView &robot)
     m_haveSample = true;
     updateClearance(s);
     updateSampleTexts(); // the procedure panel with it
-    m_progress->setValue(int(std::min(s.goalIndex, s.goalCount)));
+    updateGoalProgress(s);
     for (std::size_t i = 0; i < m_targetButtons.size(); ++i)
         m_targetButtons[i]->setEnabled(i < s.projectedTargetsMm.size() && s.procedureState != ProcedureState::Implant
                                        && (m_mode == LoopMode::Idle || m_mode == LoopMode::Hold
@@ -1046,6 +1105,33 @@ void MainWindow::showSample(const LoopSample &s, const RobotView &robot)
 
 }
 
+void MainWindow::updateGoalProgress(const LoopSample &s)
+{
+    // The trace's goals while it runs; all of them once it is done ("trace done" comes with
+    // the last goal's index); where it stopped, said so, after a pause, an E-stop or a hold.
+    // A new trace counts from its own first goal.
+    const bool tracing = s.mode == LoopMode::Auto && s.target < 0;
+    const bool lastGoal = s.goalIndex + 1 >= s.goalCount;
+    if (tracing && !(m_traceProgress == TraceProgress::Done && lastGoal)) // not a snapshot older than "done"
+        m_traceProgress = TraceProgress::Running;
+    else if (m_traceProgress == TraceProgress::Running || m_traceProgress == TraceProgress::Paused)
+        m_traceProgress = s.mode == LoopMode::Hold && s.resumable == ResumeKind::Trace ? TraceProgress::Paused
+                                                                                        : TraceProgress::Stopped;
+    if (s.goalCount > 0 && m_progress->maximum() != int(s.goalCount))
+        m_progress->setMaximum(int(s.goalCount));
+    const int done = m_traceProgress == TraceProgress::Done ? m_progress->maximum()
+                     : m_traceProgress == TraceProgress::None ? 0
+                                                              : int(std::min(s.goalIndex, s.goalCount));
+    m_progress->setValue(done);
+    switch (m_traceProgress) {
+    case TraceProgress::None:
+    case TraceProgress::Running: m_progress->setFormat(QStringLiteral("%v / %m")); break;
+    case TraceProgress::Paused: m_progress->setFormat(tr("%v / %m · paused")); break;
+    case TraceProgress::Stopped: m_progress->setFormat(tr("%v / %m · stopped")); break;
+    case TraceProgress::Done: m_progress->setFormat(tr("%v / %m · done")); break;
+    }
+}
+
 void MainWindow::updateSampleTexts()
 {
     const LoopSample &s = m_lastSample;
@@ -1061,7 +1147,9 @@ void MainWindow::updateSampleTexts()
     m_sessionTime->setText(QStringLiteral("%1:%2").arg(int(t) / 60, 2, 10, QLatin1Char('0')).arg(int(t) % 60, 2, 10, QLatin1Char('0')));
     m_trackerRate->setText(tr("tracker %L1 Hz").arg(s.trackerRateHz, 0, 'f', 0));
     m_fps->setText(m_sceneView->isAvailable() ? tr("%L1 fps").arg(m_sceneView->framesPerSecond()) : QString());
-    m_tipLabel->setText(s.tipValid ? tr("(%L1, %L2, %L3) mm, error %L4 mm")
+    // Two lines whatever the numbers: one line until a coordinate went negative, then two,
+    // and the panel jumped.
+    m_tipLabel->setText(s.tipValid ? tr("(%L1, %L2, %L3) mm\nerror %L4 mm")
                                          .arg(shown(s.tipMm.x(), 1), 0, 'f', 1)
                                          .arg(shown(s.tipMm.y(), 1), 0, 'f', 1)
                                          .arg(shown(s.tipMm.z(), 1), 0, 'f', 1)
@@ -1128,6 +1216,12 @@ void MainWindow::appendMessage(const LoopMessage &message)
     // The log only: a status-bar message would cover the mode indicator.
     m_messages->append(message);
     m_messageView->scrollToBottom();
+    updateMessageDetail();
+    if (message.cause == "trace-done") {
+        m_traceProgress = TraceProgress::Done;
+        if (m_haveSample)
+            updateGoalProgress(m_lastSample);
+    }
     if (message.cause == "clearance")
         askToAllowContact(message);
     else if (message.cause == "refused" || message.cause == "tissue-unknown" || message.cause == "trace-start"
@@ -1151,11 +1245,15 @@ void MainWindow::setDevices(const std::vector<DeviceStatus> &devices)
                 m_devices->setItem(r, c, item);
             }
             item->setText(texts[c]);
+            item->setToolTip(texts[c]); // a long detail whole
             if (c == 1)
                 item->setForeground(d.state == "streaming" ? QColor(0x3c, 0xcf, 0x6e) : QColor(0xff, 0x6b, 0x6b));
         }
     }
-    m_devices->resizeColumnsToContents();
+    // Every device's row in view, four at least: the panel is never smaller than its table.
+    const int rows = std::max(4, m_devices->rowCount());
+    m_devices->setMinimumHeight(m_devices->horizontalHeader()->sizeHint().height()
+                                + rows * m_devices->verticalHeader()->defaultSectionSize() + 2 * m_devices->frameWidth());
 }
 
 void MainWindow::setLoopTiming(const LoopTimingView &timing)
@@ -1166,11 +1264,14 @@ void MainWindow::setLoopTiming(const LoopTimingView &timing)
         m_loopRate->setToolTip(timing.details);
         return;
     }
-    m_loopRate->setText(tr("loop %L1 Hz · p99 %L2 ms · %L3 missed/min")
-                            .arg(timing.rateHz, 0, 'f', 0)
-                            .arg(timing.lateP99Ms, 0, 'f', 2)
-                            .arg(qulonglong(timing.missedPerMinute)));
-    m_loopRate->setToolTip(timing.details);
+    // The rate, and the missed ticks when there are any; the lateness and the rest in the
+    // tooltip: the whole line clipped the status bar at 1024 px.
+    const QString rate = tr("loop %L1 Hz").arg(timing.rateHz, 0, 'f', 0);
+    m_loopRate->setText(timing.missedPerMinute > 0
+                            ? tr("%1 · %L2 missed/min").arg(rate).arg(qulonglong(timing.missedPerMinute))
+                            : rate);
+    m_loopRate->setToolTip(tr("p99 lateness %L1 ms").arg(timing.lateP99Ms, 0, 'f', 2) + QStringLiteral("\n")
+                           + timing.details);
     const QString severity = timing.missedPerMinute > 0 ? QStringLiteral("warning") : QString();
     if (m_loopRate->property("severity").toString() != severity) {
         m_loopRate->setProperty("severity", severity);
@@ -1188,6 +1289,8 @@ void MainWindow::updateModeIndicator()
     m_modeIndicator->setStyleSheet(modeColor(m_mode));
     const bool manual = m_mode == LoopMode::Manual;
     m_manualBanner->setVisible(manual);
+    // The jog step where the keys jog: the status bar has no room to spare at 1024 px.
+    m_jogStepLabel->setVisible(manual && !m_expertOn);
     m_manualBanner->setText(m_expertOn ? tr("MANUAL · EXPERT — Q/A W/S E/D: chambers 1–3 · Esc: E-STOP")
                                        : tr("MANUAL CONTACT — arrows: across the tool · PgUp/PgDn: along it · "
                                             "+/−: step · Esc: E-STOP"));
@@ -1203,12 +1306,12 @@ void MainWindow::setReplayMode(QWidget *bar, const QString &session)
 {
     m_replay = true;
     m_replaySessionName = session;
-    m_replayBanner = new QLabel(this);
+    m_replayBanner = new Banner(this);
     m_replayBanner->setObjectName(QStringLiteral("replayBanner"));
     m_replayBanner->setAlignment(Qt::AlignCenter);
     m_replayBanner->setWordWrap(true);
-    if (auto *column = qobject_cast<QVBoxLayout *>(m_sceneView->parentWidget()->layout()->itemAt(0)->layout()))
-        column->insertWidget(0, m_replayBanner);
+    m_replayBanner->setParent(m_stopColumn);
+    static_cast<QVBoxLayout *>(m_stopColumn->layout())->insertWidget(0, m_replayBanner);
     auto *transport = new QToolBar(this);
     m_replayToolBar = transport;
     transport->setObjectName(QStringLiteral("replayToolBar"));
@@ -1220,9 +1323,14 @@ void MainWindow::setReplayMode(QWidget *bar, const QString &session)
     m_stopKeys = nullptr;
     m_estopButton->hide();
     m_resetButton->hide();
-    m_controlMenu->setEnabled(false);
-    m_importLandmarks->setEnabled(false);
-    m_calibrateMenu->setEnabled(false); // a recording moves no robot
+    // Its menus offer only what a replay can do: a recording moves no robot, takes no new path
+    // and calibrates nothing; its File → Close closes the replay (the console stays).
+    m_controlMenu->menuAction()->setVisible(false);
+    m_calibrateMenu->menuAction()->setVisible(false);
+    for (QAction *a : {m_start, m_pause, m_resume, m_manual, m_expert, m_vent, m_importLandmarks, m_importAnatomy,
+                       m_measure, m_deviceSetup})
+        a->setVisible(false);
+    m_quit->setShortcut(QKeySequence::Close);
     retranslate();
     lockForReplay();
 }
@@ -1375,23 +1483,238 @@ void MainWindow::showQuitting(const QString &text)
 void MainWindow::showEvent(QShowEvent *event)
 {
     QMainWindow::showEvent(event);
-    if (!m_docksSized) {
-        // Once the window has its size and the panels their texts (sizes asked for before
-        // would fix the docks to empty panels): every device's row in view, the procedure
-        // panel only as tall as it needs.
+    fitToolBar();
+}
+
+void MainWindow::setVisible(bool visible)
+{
+    const bool first = visible && !m_docksSized;
+    const QSize want = size(); // as asked for: the show makes a window as large as its panels' least sizes
+    if (first) {
+        m_tipLabel->ensurePolished();
+        m_tipLabel->setMinimumHeight(2 * m_tipLabel->fontMetrics().lineSpacing()); // its two lines, always
+        if (want.height() < kTallWindow) {
+            // Short: the devices and the messages share a place, the messages in front; one
+            // below the other, each had room for a row or two.
+            tabifyDockWidget(m_messageDock, m_devicesDock);
+            m_messageDock->raise();
+        }
+    }
+    QMainWindow::setVisible(visible);
+    if (first) {
         m_docksSized = true;
-        resizeDocks({m_pressureDock, m_errorDock, m_messageDock}, {420, 300, 560}, Qt::Horizontal);
-        resizeDocks({m_procedureDock, m_devicesDock}, {310, 190}, Qt::Vertical);
-        fitProcedureDock();
+        m_defaultState = saveState(kLayoutVersion);
+        // Once now and once the panels have laid out their texts at their widths (sizes asked for
+        // before would fix the docks to empty panels).
+        settleLayout(want);
+        QTimer::singleShot(0, this, [this, want] { settleLayout(want); });
     }
 }
 
-void MainWindow::fitProcedureDock()
+void MainWindow::settleLayout(QSize want)
 {
-    // Wide enough for the procedure's lines and buttons in the language in use; never
-    // narrower than the operator made it.
-    const int width = std::max({440, m_procedureDock->sizeHint().width(), m_docksSized ? m_procedureDock->width() : 0});
-    resizeDocks({m_procedureDock}, {width}, Qt::Horizontal);
+    if (size() != want)
+        resize(want);
+    if (m_restoredState.isEmpty() || !restoreState(m_restoredState, kLayoutVersion))
+        applyDefaultDockSizes();
+}
+
+void MainWindow::resizeEvent(QResizeEvent *event)
+{
+    QMainWindow::resizeEvent(event);
+    fitToolBar();
+}
+
+void MainWindow::applyDefaultDockSizes()
+{
+    // The side column about a third of the window (never narrower than its panels need), the
+    // charts under the view about a quarter of its height: the view keeps the most room.
+    const int side = std::max(m_procedureDock->minimumSizeHint().width(),
+                              std::clamp(width() * 34 / 100, 340, 560));
+    resizeDocks({m_procedureDock}, {side}, Qt::Horizontal);
+    const int charts = std::clamp(height() * 27 / 100, 170, 320);
+    resizeDocks({m_pressureDock}, {charts}, Qt::Vertical);
+    resizeDocks({m_pressureDock, m_errorDock}, {1, 1}, Qt::Horizontal);
+    // The procedure panel as tall as it needs; the devices too (their table's least height is
+    // every row); the messages the rest.
+    resizeDocks({m_procedureDock, m_devicesDock}, {m_procedureDock->widget()->minimumHeight(),
+                                                   m_devicesDock->minimumSizeHint().height()},
+                Qt::Vertical);
+}
+
+void MainWindow::resetLayout()
+{
+    if (m_defaultState.isEmpty())
+        return;
+    restoreState(m_defaultState, kLayoutVersion);
+    for (QDockWidget *d : findChildren<QDockWidget *>())
+        d->setFloating(false);
+    applyDefaultDockSizes();
+}
+
+QString MainWindow::layoutKey() const
+{
+    // One layout per screen size: a layout made on a 1920 px monitor does not fit a laptop's.
+    const QScreen *s = screen() ? screen() : QGuiApplication::primaryScreen();
+    const QSize size = s ? s->availableGeometry().size() : QSize();
+    return QStringLiteral("%1/%2x%3").arg(m_replay ? QStringLiteral("replayLayout") : QStringLiteral("layout"))
+        .arg(size.width())
+        .arg(size.height());
+}
+
+void MainWindow::restoreLayout(const QSettings &settings)
+{
+    const QString key = layoutKey();
+    const QByteArray geometry = settings.value(key + QStringLiteral("/geometry")).toByteArray();
+    m_restoredState = settings.value(key + QStringLiteral("/state")).toByteArray();
+    if (geometry.isEmpty() || !restoreGeometry(geometry)) {
+        // The first time on this screen: 1280 × 800, or the whole screen where it is smaller.
+        const QScreen *s = screen() ? screen() : QGuiApplication::primaryScreen();
+        const QSize room = s ? s->availableGeometry().size() : QSize(1280, 800);
+        resize(std::min(1280, room.width()), std::min(800, room.height()));
+    }
+}
+
+void MainWindow::saveLayout(QSettings &settings) const
+{
+    const QString key = layoutKey();
+    settings.setValue(key + QStringLiteral("/geometry"), saveGeometry());
+    settings.setValue(key + QStringLiteral("/state"), saveState(kLayoutVersion));
+}
+
+void MainWindow::fitToolBar()
+{
+    // Texts beside the icons where the window has the width for them, else under them: a
+    // button in the toolbar's overflow is a button the operator does not see.
+    QToolBar *tools = m_controlToolBar;
+    const auto apply = [this, tools](Qt::ToolButtonStyle style) {
+        tools->setToolButtonStyle(style); // every button's, the views' too: theirs again after
+        for (QAction *a : {m_frontView, m_topView, m_alongView}) {
+            if (auto *button = qobject_cast<QToolButton *>(tools->widgetForAction(a)))
+                button->setToolButtonStyle(Qt::ToolButtonIconOnly);
+        }
+    };
+    apply(Qt::ToolButtonTextBesideIcon);
+    // Its buttons' widths added up (the layout's own hint lags a style change).
+    const int spacing = tools->style()->pixelMetric(QStyle::PM_ToolBarItemSpacing, nullptr, tools);
+    int needed = 2 * tools->style()->pixelMetric(QStyle::PM_ToolBarFrameWidth, nullptr, tools)
+                 + 2 * tools->style()->pixelMetric(QStyle::PM_ToolBarItemMargin, nullptr, tools)
+                 + tools->style()->pixelMetric(QStyle::PM_ToolBarHandleExtent, nullptr, tools);
+    for (QAction *a : tools->actions()) {
+        if (!a->isVisible())
+            continue;
+        QWidget *w = tools->widgetForAction(a);
+        needed += (w ? w->sizeHint().width()
+                     : tools->style()->pixelMetric(QStyle::PM_ToolBarSeparatorExtent, nullptr, tools))
+                  + spacing;
+    }
+    if (qEnvironmentVariableIsSet("LAYOUT_DEBUG"))
+        qWarning() << "toolbar needs" << needed << "of" << width();
+    if (needed > width())
+        apply(Qt::ToolButtonTextUnderIcon);
+}
+
+namespace {
+
+/// `text` broken between words into as few lines as fit `room` px at `points` (bold), and
+/// whether every word fits; a button does not wrap, it clips.
+std::pair<QString, bool> wrapped(const QString &text, QFont font, int points, int room, int *lineCount)
+{
+    font.setPointSize(points);
+    const QFontMetrics metrics(font);
+    QStringList lines;
+    bool fits = true;
+    for (const QString &word : text.split(QLatin1Char(' '), Qt::SkipEmptyParts)) {
+        if (!lines.isEmpty() && metrics.horizontalAdvance(lines.back() + QLatin1Char(' ') + word) <= room)
+            lines.back() += QLatin1Char(' ') + word;
+        else
+            lines.push_back(word);
+        fits = fits && metrics.horizontalAdvance(word) <= room;
+    }
+    *lineCount = int(lines.size());
+    return {lines.join(QLatin1Char('\n')), fits};
+}
+
+} // namespace
+
+void MainWindow::fitEmergencyStopText(const QString &text)
+{
+    // As large as 22 pt, in as few lines as its words allow, each line within the button (no
+    // clipped "ARADA DI / MERGENCI") in whatever language; so the button under it.
+    ensurePolished(); // the style sheet's fonts, which the words are measured in
+    m_estopButton->ensurePolished();
+    m_resetButton->ensurePolished();
+    const int room = m_estopButton->width() - 20;
+    QFont font = m_estopButton->font();
+    font.setBold(true);
+    int points = 22;
+    int lines = 1;
+    std::pair<QString, bool> fit;
+    for (; points >= 9; --points) {
+        fit = wrapped(text, font, points, room, &lines);
+        font.setPointSize(points);
+        if (fit.second && lines <= 3 && QFontMetrics(font).lineSpacing() * lines <= m_estopButton->height() - 20)
+            break;
+    }
+    m_estopButton->setText(fit.first);
+    m_estopButton->setStyleSheet(QStringLiteral("font-size: %1pt;").arg(points));
+    const QString reset = tr("Reset E-stop");
+    const int resetRoom = kStopColumnWidth - 8 - 24 - m_resetButton->iconSize().width() - 8;
+    fit = wrapped(reset, m_resetButton->font(), m_resetButton->font().pointSize(), resetRoom, &lines);
+    m_resetButton->setText(fit.first);
+}
+
+void MainWindow::fitProcedureButtons()
+{
+    // The next step's button as wide as the widest text it can take in this language, so that
+    // the panel does not change width from step to step.
+    const QString texts[] = {tr("Check bench"), tr("Plan anchors"), tr("Load anchor %1").arg(88), tr("Navigate"),
+                             tr("Navigating…"), tr("Implant"), tr("Turn the handle…"), tr("Finish"), tr("New run")};
+    const QString shown = m_procedureNext->text();
+    int widest = 0;
+    for (const QString &text : texts) {
+        m_procedureNext->setText(text);
+        widest = std::max(widest, m_procedureNext->sizeHint().width());
+    }
+    m_procedureNext->setText(shown);
+    m_procedureNext->setMinimumWidth(widest);
+}
+
+void MainWindow::fitMessageColumns()
+{
+    // As wide as the widest time ("59:59.999") and level in the language, whatever the rows
+    // in view: sized to the rows, they were sized to none and cut to "00:…".
+    m_messageView->ensurePolished();
+    const QFontMetrics metrics = m_messageView->fontMetrics();
+    const int padding = 2 * m_messageView->style()->pixelMetric(QStyle::PM_FocusFrameHMargin, nullptr, m_messageView)
+                        + 12;
+    QHeaderView *header = m_messageView->horizontalHeader();
+    auto fit = [&](int column, const QStringList &texts) {
+        int widest = header->sectionSizeHint(column);
+        for (const QString &text : texts)
+            widest = std::max(widest, metrics.horizontalAdvance(text) + padding);
+        header->setSectionResizeMode(column, QHeaderView::Fixed);
+        header->resizeSection(column, widest);
+    };
+    fit(MessageLogModel::TimeColumn, {QStringLiteral("00:00.000"), QStringLiteral("888:88.888")});
+    fit(MessageLogModel::SeverityColumn, MessageLogModel::severityNames());
+}
+
+void MainWindow::updateMessageDetail()
+{
+    // The chosen message whole, else the newest: the log's line is cut at the panel's edge.
+    const int rows = m_messages->rowCount();
+    const QModelIndex current = m_messageView->selectionModel()->currentIndex();
+    const int row = current.isValid() ? current.row() : rows - 1;
+    if (row < 0 || row >= rows) {
+        m_messageDetail->clear();
+        return;
+    }
+    const LoopMessage &m = m_messages->message(row);
+    m_messageDetail->setText(m_messages->data(m_messages->index(row, MessageLogModel::TimeColumn)).toString()
+                             + QStringLiteral(" · ")
+                             + m_messages->data(m_messages->index(row, MessageLogModel::SeverityColumn)).toString()
+                             + QStringLiteral(" · ") + QString::fromStdString(m.text));
 }
 
 void MainWindow::changeEvent(QEvent *event)
@@ -1400,8 +1723,7 @@ void MainWindow::changeEvent(QEvent *event)
         stopJogging(); // focus lost: whatever key was held, motion stops
     if (event->type() == QEvent::LanguageChange) {
         retranslate();
-        if (m_docksSized) // once the panels have laid out their new texts
-            QTimer::singleShot(0, this, &MainWindow::fitProcedureDock);
+        fitToolBar();
     }
     QMainWindow::changeEvent(event);
 }

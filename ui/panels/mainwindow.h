@@ -24,6 +24,7 @@ class QToolBar;
 class QDockWidget;
 class QLabel;
 class QProgressBar;
+class QSettings;
 class QPushButton;
 class QTableView;
 class QTableWidget;
@@ -96,6 +97,13 @@ public:
     void allowClose() { m_closeAllowed = true; }
     /// The window stays up, E-STOP live, while the bench vents before quitting.
     void showQuitting(const QString &text);
+    /// The window's place and its panels' layout as last left on a screen of this size
+    /// (else 1280 × 800, or the screen where smaller, and the default layout). Before show().
+    void restoreLayout(const QSettings &settings);
+    /// Kept for the next session on a screen of this size.
+    void saveLayout(QSettings &settings) const;
+    /// View → Reset layout: every panel back in its first place and size for this window.
+    void resetLayout();
     /// File → Export report is offered (a session to report, no report being made).
     void setExportReportEnabled(bool enabled);
     /// The session time jumped (a replay was scrubbed): the message log and the tip's trail
@@ -170,6 +178,8 @@ protected:
     void keyReleaseEvent(QKeyEvent *event) override;
     void changeEvent(QEvent *event) override;
     void showEvent(QShowEvent *event) override;
+    void resizeEvent(QResizeEvent *event) override;
+    void setVisible(bool visible) override;
     void closeEvent(QCloseEvent *event) override;
     bool eventFilter(QObject *watched, QEvent *event) override;
 
@@ -189,7 +199,15 @@ private:
     /// A clearance refusal after the operator's own Start or Go to target: ask whether to go on.
     void askToAllowContact(const LoopMessage &refusal);
     void updateJogStepText();
-    void fitProcedureDock();
+    void applyDefaultDockSizes();
+    void settleLayout(QSize want);
+    QString layoutKey() const;
+    void fitToolBar();
+    void fitEmergencyStopText(const QString &text);
+    void fitProcedureButtons();
+    void updateMessageDetail();
+    void fitMessageColumns();
+    void updateGoalProgress(const LoopSample &s);
     void updateActions();
     void updateModeIndicator();
     void updateProcedure(const LoopSample &s);
@@ -200,6 +218,12 @@ private:
     static QString deviceStateText(const std::string &state);
 
     static constexpr double kJogStepsMm[] = {0.05, 0.1, 0.2, 0.5, 1.0};
+    /// The E-stop column's width: the E-STOP square and the banners under it.
+    static constexpr int kStopColumnWidth = 176;
+    /// saveState()'s version: a layout saved by a console with other panels is not restored.
+    static constexpr int kLayoutVersion = 2;
+    /// A window at least this tall shows the devices and the messages one above the other.
+    static constexpr int kTallWindow = 900;
 
     SceneView *m_sceneView;
     QLabel *m_manualBanner;
@@ -224,8 +248,16 @@ private:
     QDockWidget *m_messageDock = nullptr;
     /// The procedure panel's captions, each with its source text (QT_TR_NOOP).
     std::vector<std::pair<QLabel *, const char *>> m_captions;
-    QLabel *m_viewUnavailable = nullptr;
     bool m_docksSized = false;
+    QByteArray m_defaultState;
+    QByteArray m_restoredState;
+    QMenu *m_panelsMenu = nullptr;
+    QAction *m_resetLayout = nullptr;
+    QLabel *m_messageDetail = nullptr;
+    /// Where the goals bar's trace is: none yet, under way, paused (F6 resumes it), stopped
+    /// short, done.
+    enum class TraceProgress { None, Running, Paused, Stopped, Done };
+    TraceProgress m_traceProgress = TraceProgress::None;
     QLabel *m_anchorLabel;
     QLabel *m_contactLabel;
     QLabel *m_implantedBanner;

@@ -32,6 +32,11 @@ void MessageLogModel::retranslate()
         emit dataChanged(index(0, SeverityColumn), index(int(m_rows.size()) - 1, SeverityColumn), {Qt::DisplayRole});
 }
 
+QStringList MessageLogModel::severityNames()
+{
+    return {tr("info"), tr("warning"), tr("error")}; // in Severity's order
+}
+
 int MessageLogModel::rowCount(const QModelIndex &parent) const
 {
     return parent.isValid() ? 0 : int(m_rows.size());
@@ -53,13 +58,7 @@ QVariant MessageLogModel::data(const QModelIndex &index, int role) const
             const double s = seconds(m.time);
             return QStringLiteral("%1:%2").arg(int(s) / 60, 2, 10, QLatin1Char('0')).arg(s - 60 * (int(s) / 60), 6, 'f', 3, QLatin1Char('0'));
         }
-        case SeverityColumn:
-            switch (m.severity) {
-            case Severity::Info: return tr("info");
-            case Severity::Warning: return tr("warning");
-            case Severity::Error: return tr("error");
-            }
-            return {};
+        case SeverityColumn: return severityNames().at(int(m.severity));
         case TextColumn: return QString::fromStdString(m.text);
         }
     }
@@ -70,8 +69,9 @@ QVariant MessageLogModel::data(const QModelIndex &index, int role) const
         case Severity::Info: return QBrush(QColor(0xe8, 0xed, 0xf2));
         }
     }
-    if (role == Qt::ToolTipRole)
-        return QString::fromStdString(m.cause);
+    if (role == Qt::ToolTipRole) // the whole message, which the log's line cuts at the panel's edge
+        return QStringLiteral("<p>%1</p><p><i>%2</i></p>")
+            .arg(QString::fromStdString(m.text).toHtmlEscaped(), QString::fromStdString(m.cause).toHtmlEscaped());
     return {};
 }
 

@@ -25,6 +25,8 @@ public:
     /// themselves stay as the session recorded them (English), like any log.
     void retranslate();
     const LoopMessage &message(int row) const { return m_rows.at(std::size_t(row)); }
+    /// The severities as the log names them, in the language of the moment.
+    static QStringList severityNames();
 
     int rowCount(const QModelIndex &parent = {}) const override;
     int columnCount(const QModelIndex &parent = {}) const override;

@@ -49,6 +49,7 @@ StripChart::StripChart(const std::vector<SeriesSpec> &series, double yMin, doubl
     m_x->setTitleFont(small);
     m_y->setTitleFont(small);
     m_chart->setTitleFont(small);
+    m_chart->legend()->setFont(small); // three names in a third of 1024 px, in German too
     m_chart->setTitleBrush(QColor(0x9a, 0xa4, 0xb1));
     m_y->setRange(yMin, yMax);
     m_chart->addAxis(m_x, Qt::AlignBottom);
@@ -76,8 +77,10 @@ StripChart::StripChart(const std::vector<SeriesSpec> &series, double yMin, doubl
     retranslate();
 }
 
-void StripChart::setTexts(const QString &yTitle, const QStringList &seriesNames)
+void StripChart::setTexts(const QString &yTitle, const QStringList &seriesNames, const QString &note)
 {
+    m_note = note;
+    retranslate();
     m_y->setTitleText(yTitle);
     for (std::size_t i = 0; i < m_series.size() && i < std::size_t(seriesNames.size()); ++i)
         m_series[i]->setName(seriesNames[qsizetype(i)]);
@@ -86,7 +89,8 @@ void StripChart::setTexts(const QString &yTitle, const QStringList &seriesNames)
 void StripChart::retranslate()
 {
     m_chart->setLocale(QLocale());
-    m_chart->setTitle(tr("last %L1 s").arg(m_windowS, 0, 'f', 0));
+    const QString window = tr("last %L1 s").arg(m_windowS, 0, 'f', 0);
+    m_chart->setTitle(m_note.isEmpty() ? window : window + QStringLiteral(" · ") + m_note);
 }
 
 void StripChart::changeEvent(QEvent *event)

@@ -29,7 +29,8 @@ public:
                QWidget *parent = nullptr);
 
     /// The y axis's title (the unit) and the series' names, in the language in use.
-    void setTexts(const QString &yTitle, const QStringList &seriesNames);
+    /// `note`, if any, follows the window in the chart's title ("last 15 s · dashed: set point").
+    void setTexts(const QString &yTitle, const QStringList &seriesNames, const QString &note = {});
 
     /// One value per series at time tS (seconds); older points scroll out.
     void addSample(double tS, const std::vector<double> &values);
@@ -51,6 +52,7 @@ private:
     QValueAxis *m_x;
     QValueAxis *m_y;
     double m_windowS;
+    QString m_note;
     double m_yMin, m_yMax;
     double m_lastAddedS = -1e9;
     static constexpr double kMaxRateHz = 10.0;

@@ -10,8 +10,22 @@
 #include <Qt3DExtras/QPhongAlphaMaterial>
 #include <Qt3DRender/QLayer>
 #include <Qt3DExtras/QSphereMesh>
+#include <Qt3DRender/QDepthTest>
+#include <Qt3DRender/QEffect>
+#include <Qt3DRender/QFilterKey>
 #include <Qt3DRender/QGeometryRenderer>
+#include <Qt3DRender/QGraphicsApiFilter>
+#include <Qt3DRender/QMaterial>
+#include <Qt3DRender/QPaintedTextureImage>
+#include <Qt3DRender/QParameter>
+#include <Qt3DRender/QRenderPass>
+#include <Qt3DRender/QShaderProgram>
+#include <Qt3DRender/QTechnique>
+#include <Qt3DRender/QTexture>
 
+#include <QFont>
+#include <QPainter>
+#include <QPainterPath>
 #include <QQuaternion>
 
 #include <algorithm>
@@ -38,6 +52,112 @@ constexpr float kPathRadiusMm = 0.35f;
 constexpr float kLandmarkRadiusMm = 1.0f;
 constexpr float kPlateRadiusMm = 22.0f;
 constexpr double kSlabToleranceMm = 0.05;
+constexpr std::array<float, 4> kTrailRadiiMm{0.35f, 0.28f, 0.22f, 0.17f}; // newest first
+/// A target's number: a square this wide, up and right of the target in the view, clear of
+/// the highlighted projected target's sphere (1.76 mm).
+constexpr float kTargetLabelMm = 3.6f;
+const QVector2D kTargetLabelOffsetMm{2.6f, 2.6f};
+
+constexpr const char *kLabelVertexShader = R"(#version 150 core
+in vec3 vertexPosition; // a corner of the square: x and y ±0.5
+out vec2 texCoord;
+uniform mat4 modelView;
+uniform mat4 projectionMatrix;
+uniform vec2 offset;
+uniform float size;
+void main()
+{
+    // The picture's top row is the texture's first (v = 0).
+    texCoord = vec2(vertexPosition.x + 0.5, 0.5 - vertexPosition.y);
+    // Laid out along the view's own axes around where the label's origin is in view: it faces
+    // the camera from wherever it looks, and nothing has to turn it when the camera moves.
+    vec4 origin = modelView * vec4(0.0, 0.0, 0.0, 1.0);
+    gl_Position = projectionMatrix * (origin + vec4(offset + size * vertexPosition.xy, 0.0, 0.0));
+}
+)";
+
+constexpr const char *kLabelFragmentShader = R"(#version 150 core
+in vec2 texCoord;
+out vec4 fragColor;
+uniform sampler2D picture;
+void main()
+{
+    vec4 c = texture(picture, texCoord);
+    // Opaque or nothing: without blending there is no drawing order to get wrong.
+    if (c.a < 0.5)
+        discard;
+    fragColor = vec4(c.rgb, 1.0);
+}
+)";
+
+/// A label's picture: `text` in `color`, outlined in the background colour, centred on a
+/// transparent square.
+class LabelImage : public Qt3DRender::QPaintedTextureImage {
+public:
+    LabelImage(const QString &text, const QColor &color, Qt3DCore::QNode *parent)
+        : Qt3DRender::QPaintedTextureImage(parent), m_text(text), m_color(color)
+    {
+        setSize(QSize(64, 64)); // paints it
+    }
+
+protected:
+    void paint(QPainter *painter) override
+    {
+        painter->setCompositionMode(QPainter::CompositionMode_Source);
+        painter->fillRect(QRect(QPoint(0, 0), size()), Qt::transparent);
+        painter->setCompositionMode(QPainter::CompositionMode_SourceOver);
+        painter->setRenderHint(QPainter::Antialiasing);
+        QFont font;
+        font.setBold(true);
+        font.setPixelSize(m_text.size() > 1 ? 38 : 54); // as large as the square takes, outline and all
+        QPainterPath path;
+        path.addText(0, 0, font, m_text);
+        path.translate(QRectF(QPoint(0, 0), size()).center() - path.boundingRect().center());
+        painter->strokePath(path, QPen(sceneColors::background, 9, Qt::SolidLine, Qt::RoundCap, Qt::RoundJoin));
+        painter->fillPath(path, m_color);
+    }
+
+private:
+    QString m_text;
+    QColor m_color;
+};
+
+/// The labels' effect (GLSL 150, for Qt3D's OpenGL renderer, as VertexLitMaterial): each
+/// material that uses it gives its picture, offset and size.
+Qt3DRender::QEffect *makeLabelEffect(Qt3DCore::QNode *parent)
+{
+    auto *effect = new Qt3DRender::QEffect(parent);
+    auto *technique = new Qt3DRender::QTechnique(effect);
+    technique->graphicsApiFilter()->setApi(Qt3DRender::QGraphicsApiFilter::OpenGL);
+    technique->graphicsApiFilter()->setProfile(Qt3DRender::QGraphicsApiFilter::CoreProfile);
+    technique->graphicsApiFilter()->setMajorVersion(3);
+    technique->graphicsApiFilter()->setMinorVersion(2);
+    auto *filterKey = new Qt3DRender::QFilterKey(technique);
+    filterKey->setName(QStringLiteral("renderingStyle"));
+    filterKey->setValue(QStringLiteral("forward"));
+    technique->addFilterKey(filterKey);
+    auto *program = new Qt3DRender::QShaderProgram(technique);
+    program->setVertexShaderCode(QByteArray(kLabelVertexShader));
+    program->setFragmentShaderCode(QByteArray(kLabelFragmentShader));
+    auto *pass = new Qt3DRender::QRenderPass(technique);
+    pass->setShaderProgram(program);
+    // Over everything drawn before it: the view draws the labels after the scene (SceneView),
+    // so that a number stays readable behind the plate's glass or a landmark.
+    auto *depth = new Qt3DRender::QDepthTest(pass);
+    depth->setDepthFunction(Qt3DRender::QDepthTest::Always);
+    pass->addRenderState(depth);
+    technique->addRenderPass(pass);
+    effect->addTechnique(technique);
+    return effect;
+}
+
+/// Lit mostly by its own colour (VertexLitMaterial: ambient + diffuse × 0.2 … 1.25, here 0.89
+/// … 1.1 of `color`): a thin line or the marker keeps its hue and brightness from every side.
+void lightEvenly(VertexLitMaterial *material, const QColor &color)
+{
+    material->setDiffuse(color.darker(500));
+    material->setAmbient(color.darker(118));
+}
 
 int classIndex(ClearanceClass c)
 {
@@ -59,6 +179,14 @@ QColor pressureColor(double pressureKPa, double maxPressureKPa)
     const double t = std::clamp(maxPressureKPa > 0.0 ? pressureKPa / maxPressureKPa : 0.0, 0.0, 1.0);
     // Hue from 220° (blue) down to 0° (red), full saturation, bright enough on a dark ground.
     return QColor::fromHsvF(float((1.0 - t) * 220.0 / 360.0), 0.85f, 0.95f);
+}
+
+QColor trailColor(int piece)
+{
+    // Paler with age, never darker: a trail that darkened sank into the dark ground.
+    float h = 0, s = 0, v = 0;
+    sceneColors::trail.getHsvF(&h, &s, &v);
+    return QColor::fromHsvF(h, s * std::max(0.0f, 1.0f - 0.2f * float(piece)), v);
 }
 
 QColor clearanceColor(ClearanceClass c)
@@ -117,8 +245,7 @@ SceneController::SceneController(Qt3DCore::QEntity *root, QObject *parent)
         chamber = makeTube(pressureColor(0.0, 1.0));
     m_channel = makeTube(QColor(0x9a, 0xa3, 0xad));
     m_toolGuide = makeTube(sceneColors::toolGuide);
-    m_tipAxes = {makeTube(QColor(0xe5, 0x48, 0x48)), makeTube(QColor(0x4c, 0xd1, 0x5c)),
-                 makeTube(QColor(0x4a, 0x7d, 0xf0))};
+    m_tipAxes = {makeTube(sceneColors::axisX), makeTube(sceneColors::axisY), makeTube(sceneColors::axisZ)};
     m_path = makeTube(sceneColors::path);
     m_pathNear = makeTube(sceneColors::pathNear);
     m_pathInside = makeTube(sceneColors::pathInside);
@@ -128,8 +255,10 @@ SceneController::SceneController(Qt3DCore::QEntity *root, QObject *parent)
     m_pathNear.entity->setObjectName(QStringLiteral("pathWithinMargin"));
     m_pathInside.entity->setObjectName(QStringLiteral("pathInside"));
     m_drawnPath.entity->setObjectName(QStringLiteral("pathAsDrawn"));
-    for (int i = 0; i < int(m_trail.size()); ++i) // newest brightest
-        m_trail[i] = makeTube(sceneColors::trail.darker(100 + 90 * i));
+    for (int i = 0; i < int(m_trail.size()); ++i) { // newest first
+        m_trail[i] = makeTube(trailColor(i));
+        lightEvenly(m_trail[i].material, trailColor(i));
+    }
     m_goal = makeMarker(1.1f, sceneColors::goal);
     m_goal.entity->setEnabled(false);
     m_measuredTip = makeMarker(0.6f, QColor(0xff, 0xff, 0xff));
@@ -200,12 +329,73 @@ SceneController::SceneController(Qt3DCore::QEntity *root, QObject *parent)
     plate->addComponent(plateMesh);
     plate->addComponent(m_tipPlate);
     plate->addComponent(plateMaterial);
+
+    // The labels: one square and one effect for all, a picture each. The targets' numbers
+    // are made as targets come, and only moved as they move (setPlate).
+    m_labels = new Qt3DCore::QEntity(m_root);
+    m_labelLayer = new Qt3DRender::QLayer(m_labels);
+    m_labelLayer->setRecursive(true);
+    m_labels->addComponent(m_labelLayer);
+    m_labelEffect = makeLabelEffect(m_labels);
+    m_labelQuad = new Qt3DRender::QGeometryRenderer(m_labels);
+    auto *square = new TubeGeometry(m_labelQuad);
+    TubeMesh squareMesh;
+    for (const QPointF corner : {QPointF(-0.5, -0.5), QPointF(0.5, -0.5), QPointF(0.5, 0.5), QPointF(-0.5, 0.5)})
+        squareMesh.vertices.insert(squareMesh.vertices.end(), {float(corner.x()), float(corner.y()), 0, 0, 0, 1});
+    squareMesh.indices = {0, 1, 2, 0, 2, 3}; // counter-clockwise in the view: front faces
+    square->setMesh(squareMesh);
+    m_labelQuad->setGeometry(square);
+
+    buildMarker();
 }
 
-SceneController::Tube SceneController::makeTube(const QColor &color)
+void SceneController::buildMarker()
+{
+    auto *marker = new Qt3DCore::QEntity(m_root);
+    marker->setObjectName(QStringLiteral("orientationMarker"));
+    m_markerLayer = new Qt3DRender::QLayer(marker);
+    m_markerLayer->setRecursive(true);
+    marker->addComponent(m_markerLayer);
+    const std::array<QColor, 3> colors{sceneColors::axisX, sceneColors::axisY, sceneColors::axisZ};
+    for (int a = 0; a < 3; ++a) {
+        QVector3D axis;
+        axis[a] = 1.0f;
+        // A shaft and an arrowhead, 1 mm in all: the marker's camera gives it its size on screen.
+        Tube arrow = makeTube(colors[std::size_t(a)], marker);
+        lightEvenly(arrow.material, colors[std::size_t(a)]);
+        arrow.geometry->setMesh(buildTubeMesh({QVector3D(), 0.7f * axis, 0.701f * axis, axis},
+                                              {0.06f, 0.06f, 0.15f, 0.0f}, {}, 12, false));
+        const Label letter = makeLabel(marker, QStringLiteral("XYZ").mid(a, 1), colors[std::size_t(a)], {}, 0.5f);
+        letter.transform->setTranslation(1.18f * axis);
+    }
+}
+
+SceneController::Label SceneController::makeLabel(Qt3DCore::QEntity *parent, const QString &text,
+                                                  const QColor &color, QVector2D offsetMm, float sizeMm)
+{
+    Label label;
+    label.entity = new Qt3DCore::QEntity(parent);
+    label.transform = new Qt3DCore::QTransform(label.entity);
+    auto *material = new Qt3DRender::QMaterial(label.entity);
+    material->setEffect(m_labelEffect);
+    auto *texture = new Qt3DRender::QTexture2D(material);
+    texture->setGenerateMipMaps(true); // drawn at a third of its size or less
+    texture->setMinificationFilter(Qt3DRender::QAbstractTexture::LinearMipMapLinear);
+    texture->setMagnificationFilter(Qt3DRender::QAbstractTexture::Linear);
+    texture->addTextureImage(new LabelImage(text, color, texture));
+    material->addParameter(new Qt3DRender::QParameter(QStringLiteral("picture"), texture, material));
+    material->addParameter(new Qt3DRender::QParameter(QStringLiteral("offset"), offsetMm, material));
+    material->addParameter(new Qt3DRender::QParameter(QStringLiteral("size"), sizeMm, material));
+    label.entity->addComponent(m_labelQuad);
+    label.entity->addComponent(label.transform);
+    label.entity->addComponent(material);
+    return label;
+}
+
+SceneController::Tube SceneController::makeTube(const QColor &color, Qt3DCore::QEntity *parent)
 {
     Tube tube;
-    tube.entity = new Qt3DCore::QEntity(m_root);
+    tube.entity = new Qt3DCore::QEntity(parent ? parent : m_root);
     auto *renderer = new Qt3DRender::QGeometryRenderer(tube.entity);
     tube.geometry = new TubeGeometry(renderer);
     renderer->setGeometry(tube.geometry);
@@ -285,7 +475,8 @@ void SceneController::setTrail(const std::vector<Eigen::Vector3d> &pointsMm)
         return; // the tip has not moved: the trail is as it was
     m_trailCount = pointsMm.size();
     m_trailNewestMm = pointsMm.empty() ? Eigen::Vector3d::Zero() : pointsMm.back();
-    // Four pieces, newest first, each darker than the one before: a trail that fades.
+    // Four pieces, newest first, each thinner and paler than the one before: a trail that
+    // fades and still stands out on the dark ground.
     const std::size_t n = pointsMm.size();
     const std::size_t piece = std::max<std::size_t>(2, (n + m_trail.size() - 1) / m_trail.size());
     for (std::size_t k = 0; k < m_trail.size(); ++k) {
@@ -294,7 +485,7 @@ void SceneController::setTrail(const std::vector<Eigen::Vector3d> &pointsMm)
         const std::size_t begin = end > piece ? end - piece : 0;
         for (std::size_t i = begin; i < std::min(end + 1, n); ++i)
             centres.push_back(toQt(pointsMm[i]));
-        m_trail[k].geometry->setMesh(buildTubeMesh(centres, {0.25f}, {}, 6, false));
+        m_trail[k].geometry->setMesh(buildTubeMesh(centres, {kTrailRadiiMm[k]}, {}, 6, false));
     }
 }
 
@@ -324,6 +515,23 @@ void SceneController::setPlate(bool valid, const Eigen::Isometry3d &plateToBase,
     }
     for (const auto &p : projectedMm)
         extendBounds(toQt(p));
+
+    // One number per target, beside its projected target where it has one: the pair is 6 mm
+    // apart, and the projected target is where the procedure's "Target i" sends the tool.
+    // Made once per target and moved after: this runs at the heart's pace.
+    const std::size_t labels = std::max(m_targets.size(), m_projected.size());
+    while (m_targetLabels.size() > labels) {
+        delete m_targetLabels.back().entity;
+        m_targetLabels.pop_back();
+    }
+    while (m_targetLabels.size() < labels) {
+        const int number = int(m_targetLabels.size()) + 1;
+        m_targetLabels.push_back(makeLabel(m_labels, QString::number(number), sceneColors::label,
+                                           kTargetLabelOffsetMm, kTargetLabelMm));
+        m_targetLabels.back().entity->setObjectName(QStringLiteral("targetLabel%1").arg(number));
+    }
+    for (std::size_t i = 0; i < labels; ++i)
+        m_targetLabels[i].transform->setTranslation(toQt(i < projectedMm.size() ? projectedMm[i] : targetsMm[i]));
 }
 
 void SceneController::setAnchors(const std::vector<Eigen::Vector3d> &anchorsMm)

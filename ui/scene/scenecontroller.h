@@ -6,6 +6,7 @@
 
 #include <QColor>
 #include <QObject>
+#include <QVector2D>
 #include <QVector3D>
 
 #include <Eigen/Core>
@@ -23,6 +24,8 @@ namespace Qt3DExtras {
 class QCylinderMesh;
 } // namespace Qt3DExtras
 namespace Qt3DRender {
+class QEffect;
+class QGeometryRenderer;
 class QLayer;
 } // namespace Qt3DRender
 
@@ -40,7 +43,9 @@ inline const QColor landmark{0xff, 0xb0, 0x20};
 inline const QColor toolGuide{0xd8, 0xdc, 0xe2};
 inline const QColor base{0x56, 0x5e, 0x68};
 inline const QColor goal{0x3c, 0xcf, 0x6e};
-inline const QColor trail{0xff, 0xff, 0xff};
+/// The tip's trail: a light lavender, apart from the path's cyan, the chambers' blue and the tool
+/// guide's grey; its older pieces paler (trailColor).
+inline const QColor trail{0xb4, 0xa0, 0xff};
 inline const QColor plate{0x7a, 0x9c, 0xc6};
 inline const QColor target{0xe5, 0x2b, 0x2b};
 inline const QColor projected{0xff, 0x5c, 0xa8};
@@ -52,7 +57,17 @@ inline const QColor pathNear{0xea, 0xf2, 0x5a}; // yellow, apart from the landma
 inline const QColor pathInside{0xff, 0x30, 0x30};
 /// The plate's swept volume, drawn translucent.
 inline const QColor sweptVolume{0xff, 0x9e, 0x7a};
+/// The targets' numbers, outlined in the background colour so that they read over anything.
+inline const QColor label{0xff, 0xff, 0xff};
+/// Axes x, y and z: the tool tip's frame and the orientation marker's base frame.
+inline const QColor axisX{0xe5, 0x48, 0x48};
+inline const QColor axisY{0x4c, 0xd1, 0x5c};
+inline const QColor axisZ{0x4a, 0x7d, 0xf0};
 } // namespace sceneColors
+
+/// The colour of the trail's piece `piece` (0 the newest): paler with age, each one bright on
+/// the background (at least 3:1 against it).
+QColor trailColor(int piece);
 
 /// The colour the view draws a path point of this clearance class in.
 QColor clearanceColor(ClearanceClass c);
@@ -90,10 +105,12 @@ public:
     void setGoal(bool show, const Eigen::Vector3d &goalMm);
     /// The tracker's newest reading of the tip.
     void setMeasuredTip(bool valid, const Eigen::Vector3d &tipMm);
-    /// The tip's recent path, oldest first; drawn fading toward the oldest.
+    /// The tip's recent path, oldest first; drawn in four pieces, thinner and paler toward
+    /// the oldest.
     void setTrail(const std::vector<Eigen::Vector3d> &pointsMm);
     /// The motile plate now, its anchor targets now, and the projected targets (goals
-    /// backed off the mean plate); `active` is highlighted, −1 for none.
+    /// backed off the mean plate); `active` is highlighted, −1 for none. Target i is labelled
+    /// i + 1, beside its projected target (or its plate target when it has none).
     void setPlate(bool valid, const Eigen::Isometry3d &plateToBase,
                   const std::vector<Eigen::Vector3d> &targetsMm,
                   const std::vector<Eigen::Vector3d> &projectedMm, int active);
@@ -130,6 +147,15 @@ public:
     bool hasAnatomy() const { return m_anatomyTriangles > 0; }
     /// The anatomy's layer: the view draws it before everything else (SceneView).
     Qt3DRender::QLayer *anatomyLayer() const { return m_anatomyLayer; }
+    /// The targets' numbers' layer: the view draws them after everything else, over it.
+    Qt3DRender::QLayer *labelLayer() const { return m_labelLayer; }
+    /// The orientation marker's layer: the base frame's axes, drawn by the view's marker
+    /// camera in a corner of its own and by nothing else. The marker stands at {B}'s origin,
+    /// its axes 1 mm long.
+    Qt3DRender::QLayer *markerLayer() const { return m_markerLayer; }
+    int targetLabelCount() const { return int(m_targetLabels.size()); }
+    /// Target i's number (objectName "targetLabel<i + 1>").
+    Qt3DCore::QEntity *targetLabel(int i) const { return m_targetLabels[std::size_t(i)].entity; }
     int anatomyTriangles() const { return m_anatomyTriangles; }
 
 private:
@@ -138,7 +164,8 @@ private:
         TubeGeometry *geometry = nullptr;
         VertexLitMaterial *material = nullptr;
     };
-    Tube makeTube(const QColor &color);
+    /// A tube under `parent` (the root when null).
+    Tube makeTube(const QColor &color, Qt3DCore::QEntity *parent = nullptr);
     void extendBounds(const QVector3D &p);
     Qt3DCore::QEntity *makeSphere(float radiusMm, const QColor &color, Qt3DCore::QTransform **transform);
     struct Marker {
@@ -149,6 +176,16 @@ private:
     Marker makeMarker(float radiusMm, const QColor &color);
     /// Keeps `markers` at `count` spheres of this size and colour.
     void resizeMarkers(std::vector<Marker> &markers, std::size_t count, float radiusMm, const QColor &color);
+
+    struct Label {
+        Qt3DCore::QEntity *entity = nullptr;
+        Qt3DCore::QTransform *transform = nullptr;
+    };
+    /// `text` in `color` on a square `sizeMm` across that faces the camera, `offsetMm` along
+    /// the view's right and up from the label's origin; under `parent`, whose layer it takes.
+    Label makeLabel(Qt3DCore::QEntity *parent, const QString &text, const QColor &color, QVector2D offsetMm,
+                    float sizeMm);
+    void buildMarker();
 
     void rebuildPath();
 
@@ -183,6 +220,12 @@ private:
     std::vector<Marker> m_targets;
     std::vector<Marker> m_projected;
     std::vector<Marker> m_anchors;
+    Qt3DRender::QEffect *m_labelEffect = nullptr;          ///< shared by every label
+    Qt3DRender::QGeometryRenderer *m_labelQuad = nullptr; ///< likewise
+    Qt3DCore::QEntity *m_labels = nullptr;                 ///< the targets' numbers' parent
+    Qt3DRender::QLayer *m_labelLayer = nullptr;
+    std::vector<Label> m_targetLabels;
+    Qt3DRender::QLayer *m_markerLayer = nullptr;
     Qt3DCore::QEntity *m_anatomy = nullptr;
     Qt3DRender::QLayer *m_anatomyLayer = nullptr;
     TubeGeometry *m_anatomyGeometry = nullptr;

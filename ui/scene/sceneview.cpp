@@ -12,6 +12,7 @@
 #include <Qt3DRender/QClearBuffers>
 #include <Qt3DRender/QFilterKey>
 #include <Qt3DRender/QFrustumCulling>
+#include <Qt3DRender/QLayer>
 #include <Qt3DRender/QLayerFilter>
 #include <Qt3DRender/QNoDraw>
 #include <Qt3DRender/QRenderSurfaceSelector>
@@ -30,9 +31,19 @@
 #include <QSurfaceFormat>
 #include <QVBoxLayout>
 
+#include <algorithm>
 #include <cmath>
 
 namespace coil::ui {
+
+namespace {
+
+constexpr int kMarkerPx = 100;     // the orientation marker's square
+constexpr int kMarkerMarginPx = 6; // from the view's left and bottom edges
+// Half the marker camera's view: the marker's 1 mm axes and their letters, whichever way they point.
+constexpr float kMarkerHalfSpan = 1.45f;
+
+} // namespace
 
 SceneView::SceneView(const GlProbe &probe, QWidget *parent)
     : QWidget(parent)
@@ -68,8 +79,10 @@ SceneView::SceneView(const GlProbe &probe, QWidget *parent)
     // The frame graph: the forward renderer's, with the anatomy drawn first. The mesh writes
     // no depth, so everything drawn after it (the robot, the path, the plate, the targets)
     // covers it whole, untinted, whatever order Qt3D would otherwise pick for blended
-    // surfaces; then the rest. The capture node is the last branch's leaf, so that the frame
-    // it grabs (for the tests) is the whole of it.
+    // surfaces; then the rest; then the targets' numbers over it all. Last, in a corner of
+    // its own with the depth cleared, the orientation marker, which only its own camera
+    // draws. The capture node is the last branch's leaf, so that the frame it grabs (for the
+    // tests) is the whole of it.
     auto *forward = new Qt3DRender::QTechniqueFilter();
     auto *style = new Qt3DRender::QFilterKey(forward);
     style->setName(QStringLiteral("renderingStyle"));
@@ -88,10 +101,29 @@ SceneView::SceneView(const GlProbe &probe, QWidget *parent)
     auto *anatomyFirst = new Qt3DRender::QLayerFilter(cameraSelector);
     anatomyFirst->addLayer(m_scene->anatomyLayer());
     auto *rest = new Qt3DRender::QLayerFilter(cameraSelector);
-    rest->addLayer(m_scene->anatomyLayer());
+    for (Qt3DRender::QLayer *layer : {m_scene->anatomyLayer(), m_scene->labelLayer(), m_scene->markerLayer()})
+        rest->addLayer(layer);
     rest->setFilterMode(Qt3DRender::QLayerFilter::DiscardAnyMatchingLayers);
-    m_capture = new Qt3DRender::QRenderCapture(new Qt3DRender::QFrustumCulling(rest));
+    new Qt3DRender::QFrustumCulling(rest);
+    auto *labelsLast = new Qt3DRender::QLayerFilter(cameraSelector);
+    labelsLast->addLayer(m_scene->labelLayer());
+    m_markerViewport = new Qt3DRender::QViewport(surface);
+    m_markerCamera = new Qt3DRender::QCamera(m_root);
+    m_markerCamera->lens()->setOrthographicProjection(-kMarkerHalfSpan, kMarkerHalfSpan, -kMarkerHalfSpan,
+                                                      kMarkerHalfSpan, 1.0f, 10.0f);
+    auto *markerCameraSelector = new Qt3DRender::QCameraSelector(m_markerViewport);
+    markerCameraSelector->setCamera(m_markerCamera);
+    auto *markerClear = new Qt3DRender::QClearBuffers(markerCameraSelector);
+    markerClear->setBuffers(Qt3DRender::QClearBuffers::DepthBuffer); // over the scene, whatever is near
+    new Qt3DRender::QNoDraw(markerClear);
+    auto *markerOnly = new Qt3DRender::QLayerFilter(markerCameraSelector);
+    markerOnly->addLayer(m_scene->markerLayer());
+    m_capture = new Qt3DRender::QRenderCapture(markerOnly);
     m_window->setActiveFrameGraph(forward);
+    // The marker keeps its size in pixels: its normalised viewport follows the window's size.
+    connect(m_window, &QWindow::widthChanged, this, &SceneView::placeMarker);
+    connect(m_window, &QWindow::heightChanged, this, &SceneView::placeMarker);
+    placeMarker();
 
     Qt3DRender::QCamera *cam = m_window->camera();
     cam->lens()->setPerspectiveProjection(35.0f, 16.0f / 10.0f, 1.0f, 2000.0f);
@@ -160,8 +192,29 @@ void SceneView::applyRig()
         cam->setPosition(m_rig.position());
         cam->setViewCenter(m_rig.viewCenter());
         cam->setUpVector(m_rig.up());
+        // The marker's camera looks at the marker (at {B}'s origin) from the main camera's
+        // direction, at a fixed distance: it turns as the main camera turns, and neither pans
+        // nor zooms.
+        m_markerCamera->setPosition(5.0f * (m_rig.position() - m_rig.viewCenter()).normalized());
+        m_markerCamera->setViewCenter(QVector3D(0, 0, 0));
+        m_markerCamera->setUpVector(m_rig.up());
     }
     emit cameraChanged();
+}
+
+void SceneView::placeMarker()
+{
+    const QRect r = orientationMarkerRect();
+    const double w = std::max(1, m_window->width()), h = std::max(1, m_window->height());
+    // A viewport's normalised rectangle has its origin at the top left, like the window's.
+    m_markerViewport->setNormalizedRect(QRectF(r.x() / w, r.y() / h, r.width() / w, r.height() / h));
+}
+
+QRect SceneView::orientationMarkerRect() const
+{
+    if (!m_window)
+        return {};
+    return {kMarkerMarginPx, m_window->height() - kMarkerMarginPx - kMarkerPx, kMarkerPx, kMarkerPx};
 }
 
 void SceneView::retranslate()

@@ -6,6 +6,7 @@
 
 #include <QImage>
 #include <QPointF>
+#include <QRect>
 #include <QVector3D>
 #include <QWidget>
 
@@ -18,6 +19,7 @@ class Qt3DWindow;
 namespace Qt3DRender {
 class QCamera;
 class QRenderCapture;
+class QViewport;
 } // namespace Qt3DRender
 
 class QLabel;
@@ -52,6 +54,9 @@ public:
 
     /// Where a point of {B} lands in the view, in the window's logical pixels.
     QPointF projectToView(const QVector3D &pointMm) const;
+    /// Where the orientation marker (the base frame's axes, turned as the camera turns) is
+    /// drawn, in the window's logical pixels: a square in the bottom-left corner.
+    QRect orientationMarkerRect() const;
 
     /// Asks the renderer for the next frame; frameCaptured carries it.
     void requestFrame();
@@ -66,6 +71,7 @@ protected:
 
 private:
     void applyRig();
+    void placeMarker();
     void retranslate();
 
     GlProbe m_probe;
@@ -73,6 +79,8 @@ private:
     Qt3DExtras::Qt3DWindow *m_window = nullptr;
     Qt3DCore::QEntity *m_root = nullptr;
     Qt3DRender::QRenderCapture *m_capture = nullptr;
+    Qt3DRender::QViewport *m_markerViewport = nullptr;
+    Qt3DRender::QCamera *m_markerCamera = nullptr; ///< looks at the marker as the main camera looks at {B}
     SceneController *m_scene = nullptr;
     CameraRig m_rig;
     QVector3D m_tipMm{0, 0, 16};

@@ -3,9 +3,13 @@
 
 #include "ui/figures/plotaxes.h"
 
+#include <QFontMetricsF>
+#include <QLineF>
 #include <QPainter>
 
+#include <algorithm>
 #include <limits>
+#include <vector>
 
 namespace coil::ui {
 
@@ -106,8 +110,11 @@ void TipMap::paintEvent(QPaintEvent *)
     for (const Eigen::Vector3d &v : m_planned)
         if (v.allFinite())
             p.drawEllipse(at(v), 3.0, 3.0);
-    for (std::size_t k = 0; k < m_model.size() && k < m_tracked.size(); ++k) {
-        if (!m_model[k].allFinite() || !m_tracked[k].allFinite())
+    const std::size_t poses = std::min(m_model.size(), m_tracked.size());
+    auto drawn = [&](std::size_t k) { return m_model[k].allFinite() && m_tracked[k].allFinite(); };
+    std::vector<QRectF> taken; // the tips' markers, then each number placed
+    for (std::size_t k = 0; k < poses; ++k) {
+        if (!drawn(k))
             continue;
         p.setPen(QPen(Qt::black, 1.0));
         p.drawLine(at(m_model[k]), at(m_tracked[k]));
@@ -117,8 +124,44 @@ void TipMap::paintEvent(QPaintEvent *)
         p.setPen(QPen(plot::kVermilion, 1.4));
         p.setBrush(plot::kVermilion);
         p.drawEllipse(at(m_tracked[k]), 3.2, 3.2);
+        for (const QPointF &c : {at(m_model[k]), at(m_tracked[k])})
+            taken.emplace_back(c - QPointF(5, 5), QSizeF(10, 10));
+    }
+    // The pose numbers after every marker, each where it covers no marker and no number placed before it:
+    // poses close together (the centre pose is taken twice) had theirs drawn over one another. Beside the
+    // tracked tip first, in eight directions; then further out, joined to the tip by a line. A number with
+    // no room even there is left out: its row in the table still names the pose.
+    const QFontMetricsF metrics(p.font());
+    const QPointF directions[] = {{1, -1}, {1, 0}, {1, 1}, {-1, -1}, {-1, 0}, {-1, 1}, {0, -1}, {0, 1}};
+    for (std::size_t k = 0; k < poses; ++k) {
+        if (!drawn(k))
+            continue;
+        const QString text = QString::number(k + 1);
+        const QPointF tip = at(m_tracked[k]);
+        QRectF label(QPointF(), QSizeF(metrics.horizontalAdvance(text) + 2, metrics.height()));
+        const double reach = [&] { // how far out from the tip the number went; 0: it found no room
+            for (double r : {6.0, 16.0, 28.0})
+                for (const QPointF &d : directions) {
+                    label.moveCenter(tip + QPointF(d.x() * (r + label.width() / 2), d.y() * (r + label.height() / 2)));
+                    if (frame.contains(label)
+                        && std::none_of(taken.begin(), taken.end(),
+                                        [&](const QRectF &t) { return t.intersects(label); }))
+                        return r;
+                }
+            return 0.0;
+        }();
+        if (reach <= 0)
+            continue;
+        if (reach > 6.0) {
+            QLineF leader(tip, QPointF(std::clamp(tip.x(), label.left(), label.right()),
+                                       std::clamp(tip.y(), label.top(), label.bottom())));
+            leader.setP1(leader.pointAt(5.0 / leader.length())); // from the marker's edge
+            p.setPen(QPen(plot::kGrey, 0.8));
+            p.drawLine(leader);
+        }
         p.setPen(Qt::black);
-        p.drawText(at(m_tracked[k]) + QPointF(6, -4), QString::number(k + 1));
+        p.drawText(label, Qt::AlignCenter, text);
+        taken.push_back(label);
     }
 }
 

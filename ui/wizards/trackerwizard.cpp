@@ -8,6 +8,7 @@
 #include <QHeaderView>
 #include <QLabel>
 #include <QLocale>
+#include <QScrollBar>
 #include <QSpinBox>
 #include <QTableWidget>
 #include <QVBoxLayout>
@@ -49,10 +50,6 @@ TrackerWizard::TrackerWizard(int minPoses, double poseMinKPa, double poseMaxKPa,
 
     setUpResult(m_summary, m_table, QStringLiteral("posesTable"));
     m_table->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
-    // The console's dark palette leaves an unticked box all but invisible: draw its frame.
-    m_table->setStyleSheet(QStringLiteral("QCheckBox::indicator { width: 12px; height: 12px; border: 1px solid #8a939e; "
-                                          "border-radius: 2px; background: #161a20; }"
-                                          "QCheckBox::indicator:checked { background: #e69f00; border-color: #e69f00; }"));
     m_resultMap->setObjectName(QStringLiteral("resultTipMap"));
     m_resultMap->setMaximumWidth(420);
     auto *result = new QWidget(this);
@@ -165,6 +162,12 @@ void TrackerWizard::fillTable()
         box->setText(tr("Exclude"));
         box->setChecked(p.excluded);
     }
+    // The table at least as wide as its columns and a vertical scroll bar: the map beside it gives up the
+    // room. Narrower, the default 20 poses' scroll bar (or the wider German headers) pushed the last
+    // column, Exclude, past the table's edge.
+    m_table->resizeColumnsToContents();
+    m_table->setMinimumWidth(m_table->horizontalHeader()->length() + m_table->verticalScrollBar()->sizeHint().width()
+                             + 2 * m_table->frameWidth());
     m_filling = false;
 }
 
