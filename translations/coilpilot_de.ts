@@ -1161,10 +1161,6 @@ RMS (%)</translation>
         <translation>Jedes Dreieck des Anatomienetzes zeichnen (die Bilder pro Sekunde in der Statusleiste zeigen, was es kostet); aus: beim Import für die Anzeige reduziert</translation>
     </message>
     <message>
-        <source>Jog: arrows; Page Up/Down along the tool, %L1 mm sideways on the plate per mm</source>
-        <translation>Verfahren: Pfeiltasten; Bild auf/ab entlang des Werkzeugs, %L1 mm seitlich auf der Platte je mm</translation>
-    </message>
-    <message>
         <source>Resume (F6): tracing from goal %1 of %2</source>
         <translation>Fortsetzen (F6): Nachfahren ab Sollpunkt %1 von %2</translation>
     </message>
@@ -1229,12 +1225,6 @@ RMS (%)</translation>
         <translation>%v / %m · fertig</translation>
     </message>
     <message>
-        <source>(%L1, %L2, %L3) mm
-error %L4 mm</source>
-        <translation>(%L1; %L2; %L3) mm
-Fehler %L4 mm</translation>
-    </message>
-    <message>
         <source>loop %L1 Hz</source>
         <translation>Regelung %L1 Hz</translation>
     </message>
@@ -1245,6 +1235,14 @@ Fehler %L4 mm</translation>
     <message>
         <source>p99 lateness %L1 ms</source>
         <translation>p99-Verspätung %L1 ms</translation>
+    </message>
+    <message>
+        <source>(%L1, %L2, %L3) mm</source>
+        <translation>(%L1; %L2; %L3) mm</translation>
+    </message>
+    <message>
+        <source>Jog by keyboard; %L1 mm sideways on the plate per mm along the tool</source>
+        <translation>Per Tastatur verfahren; %L1 mm seitlich auf der Platte je mm längs des Werkzeugs</translation>
     </message>
 </context>
 <context>

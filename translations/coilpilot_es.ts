@@ -1162,10 +1162,6 @@ EMERGENCIA</translation>
         <translation>Dibujar cada triángulo de la malla anatómica (los fotogramas por segundo de la barra de estado muestran lo que cuesta); desactivado: reducida para la visualización al importar</translation>
     </message>
     <message>
-        <source>Jog: arrows; Page Up/Down along the tool, %L1 mm sideways on the plate per mm</source>
-        <translation>Mover: flechas; Re Pág/Av Pág a lo largo de la herramienta, %L1 mm de deriva lateral sobre la placa por mm</translation>
-    </message>
-    <message>
         <source>Resume (F6): tracing from goal %1 of %2</source>
         <translation>Reanudar (F6): trazado desde la meta %1 de %2</translation>
     </message>
@@ -1230,12 +1226,6 @@ EMERGENCIA</translation>
         <translation>%v / %m · terminado</translation>
     </message>
     <message>
-        <source>(%L1, %L2, %L3) mm
-error %L4 mm</source>
-        <translation>(%L1; %L2; %L3) mm
-error %L4 mm</translation>
-    </message>
-    <message>
         <source>loop %L1 Hz</source>
         <translation>bucle %L1 Hz</translation>
     </message>
@@ -1246,6 +1236,14 @@ error %L4 mm</translation>
     <message>
         <source>p99 lateness %L1 ms</source>
         <translation>retraso p99 %L1 ms</translation>
+    </message>
+    <message>
+        <source>(%L1, %L2, %L3) mm</source>
+        <translation>(%L1; %L2; %L3) mm</translation>
+    </message>
+    <message>
+        <source>Jog by keyboard; %L1 mm sideways on the plate per mm along the tool</source>
+        <translation>Desplazar con el teclado; %L1 mm de lado en la placa por mm a lo largo de la herramienta</translation>
     </message>
 </context>
 <context>

@@ -237,6 +237,10 @@ std::vector<LoopSample> samples()
             s.anchorsMm = {{5, 0, 40}, {-3, 4, 40}, {-3, -4, 40}};
         out.push_back(s);
     }
+    // Manual contact with "anchor implanted" still up: two banners under the E-STOP at once.
+    s.mode = LoopMode::Manual;
+    s.procedureState = ProcedureState::Contact;
+    out.push_back(s);
     return out;
 }
 
@@ -319,14 +323,6 @@ private slots:
         QVERIFY(ui::applyLanguage(language));
         Console c;
         c.show(size);
-        if (qEnvironmentVariableIsSet("LAYOUT_DEBUG")) {
-            for (QDockWidget *d : c.window.findChildren<QDockWidget *>())
-                qWarning() << d->objectName() << d->geometry() << d->minimumSizeHint() << d->widget()->minimumSizeHint()
-                           << d->widget()->minimumSize();
-            qWarning() << "central" << c.window.centralWidget()->minimumSizeHint() << c.window.centralWidget()->geometry();
-            for (QWidget *w : c.window.centralWidget()->findChildren<QWidget *>(Qt::FindDirectChildrenOnly))
-                qWarning() << w << w->minimumSizeHint() << w->isVisible();
-        }
         // The window is the screen's size: no panel's least size makes it larger.
         QCOMPARE(c.window.size(), size);
         QVERIFY2(c.window.minimumSizeHint().width() <= size.width() && c.window.minimumSizeHint().height() <= size.height(),
@@ -335,19 +331,16 @@ private slots:
         const QRect estop = c.estop();
         QVERIFY(estop.width() >= 150 && estop.height() >= 150);
         QStringList problems = cutShort(c.window);
-        std::map<QWidget *, int> least;
-        for (QWidget *w : c.window.findChild<QDockWidget *>(QStringLiteral("procedureDock"))->findChildren<QWidget *>())
-            least[w] = w->minimumSizeHint().width();
         for (const LoopSample &s : samples()) {
             c.show(s);
-            if (qEnvironmentVariableIsSet("LAYOUT_DEBUG"))
-                for (auto [w, width] : least)
-                    if (w->minimumSizeHint().width() != width)
-                        qWarning() << w << width << w->minimumSizeHint().width();
             QVERIFY2(c.estop() == estop, // the E-STOP never moves, whatever the step or the mode
                      qPrintable(QStringLiteral("%1 in procedure %2: the E-STOP moved to (%3, %4)")
                                     .arg(ui::MainWindow::modeName(s.mode)).arg(int(s.procedureState))
                                     .arg(c.estop().x()).arg(c.estop().y())));
+            if (c.window.size() != size) // a panel's least size grew the window past the screen
+                problems << QStringLiteral("%1 in procedure %2: the window grew to %3 × %4")
+                                .arg(ui::MainWindow::modeName(s.mode)).arg(int(s.procedureState))
+                                .arg(c.window.width()).arg(c.window.height());
             for (const QString &p : cutShort(c.window)) {
                 const QString at = QStringLiteral("%1 in %2 / procedure %3: %4")
                                        .arg(ui::MainWindow::modeName(s.mode)).arg(int(s.procedureState)).arg(p);
@@ -396,6 +389,9 @@ private slots:
         c.settle();
         QVERIFY(procedure->isVisible());
         QVERIFY(!devicesDock->isFloating());
+        // On a short window the devices share the messages' place again.
+        auto *messageDock = c.window.findChild<QDockWidget *>(QStringLiteral("messageDock"));
+        QVERIFY(c.window.tabifiedDockWidgets(messageDock).contains(devicesDock));
         QVERIFY2((procedure->geometry().topLeft() - procedureAt.topLeft()).manhattanLength() <= 4,
                  qPrintable(QStringLiteral("(%1, %2)").arg(procedure->x()).arg(procedure->y())));
         QCOMPARE(c.estop(), estop);

@@ -92,12 +92,29 @@ private:
 };
 
 /// A banner of the E-stop column: word-wrapped in the column's fixed width, and never given
-/// less height than its lines need there (a box layout in a main window squeezed it).
+/// less height than its lines need there (a box layout in a main window squeezed it). A text
+/// "HEAD — the rest" shows its head large and the rest small under it: whole, the Spanish
+/// manual-contact banner was 300 px tall and grew a 768 px window past the screen.
 class Banner : public QLabel {
 public:
     explicit Banner(QWidget *parent) : QLabel(parent) { setWordWrap(true); }
     QSize minimumSizeHint() const override { return {0, heightForWidth(width() > 0 ? width() : 160)}; }
+    void setBannerText(const QString &text)
+    {
+        const qsizetype dash = text.indexOf(QStringLiteral(" — "));
+        if (dash < 0) {
+            setText(text);
+            return;
+        }
+        setText(QStringLiteral("%1<div style=\"font-size:9pt; font-weight:600\">%2</div>")
+                    .arg(text.left(dash).toHtmlEscaped(), text.mid(dash + 3).toHtmlEscaped()));
+    }
 };
+
+void setBannerText(QLabel *banner, const QString &text)
+{
+    static_cast<Banner *>(banner)->setBannerText(text);
+}
 
 QLabel *valueLabel(QWidget *parent)
 {
@@ -165,6 +182,7 @@ MainWindow::MainWindow(const GlProbe &probe, QWidget *parent)
     m_stopColumn->setFixedWidth(kStopColumnWidth); // the E-STOP's place never follows a text
     auto *stopColumn = new QVBoxLayout(m_stopColumn);
     stopColumn->setContentsMargins(4, 4, 4, 4);
+    stopColumn->setSpacing(4);
     auto banner = [this](QLabel *label, const char *name) {
         label->setParent(m_stopColumn);
         label->setObjectName(QLatin1String(name));
@@ -421,7 +439,7 @@ void MainWindow::retranslate()
     setWindowTitle(m_replay ? tr("CoilPilot — replay of %1").arg(m_replaySessionName) : tr("CoilPilot"));
     fitEmergencyStopText(tr("E-STOP", "the emergency stop button: large, at most two short lines"));
     m_estopButton->setToolTip(tr("Stop every pump now (Esc), from any state"));
-    m_estopBanner->setText(tr("E-STOP — pumps stopped and latched · make the bench safe, then Reset E-stop"));
+    setBannerText(m_estopBanner, tr("E-STOP — pumps stopped and latched · make the bench safe, then Reset E-stop"));
 
     m_start->setText(tr("&Start tracing"));
     m_pause->setText(tr("&Pause"));
@@ -502,8 +520,8 @@ void MainWindow::retranslate()
     updateMessageDetail();
     fitMessageColumns();
     if (m_replayBanner) {
-        m_replayBanner->setText(
-            tr("REPLAY — %1 · a recorded session: nothing here moves the robot").arg(m_replaySessionName));
+        setBannerText(m_replayBanner,
+                      tr("REPLAY — %1 · a recorded session: nothing here moves the robot").arg(m_replaySessionName));
         m_replayToolBar->setWindowTitle(tr("Replay"));
     }
 
@@ -551,6 +569,7 @@ void MainWindow::buildDocks()
     m_nextLabel->setObjectName(QStringLiteral("nextLabel"));
     m_tipLabel = valueLabel(procedure);
     m_tipLabel->setObjectName(QStringLiteral("tipLabel"));
+    m_tipLabel->setWordWrap(false);
     grid->addWidget(caption(QT_TR_NOOP("Path")), 0, 0);
     grid->addWidget(m_pathLabel, 0, 1);
     // The path's clearance from the plate's swept volume, in the view's colours, and the
@@ -1147,13 +1166,12 @@ void MainWindow::updateSampleTexts()
     m_sessionTime->setText(QStringLiteral("%1:%2").arg(int(t) / 60, 2, 10, QLatin1Char('0')).arg(int(t) % 60, 2, 10, QLatin1Char('0')));
     m_trackerRate->setText(tr("tracker %L1 Hz").arg(s.trackerRateHz, 0, 'f', 0));
     m_fps->setText(m_sceneView->isAvailable() ? tr("%L1 fps").arg(m_sceneView->framesPerSecond()) : QString());
-    // Two lines whatever the numbers: one line until a coordinate went negative, then two,
-    // and the panel jumped.
-    m_tipLabel->setText(s.tipValid ? tr("(%L1, %L2, %L3) mm\nerror %L4 mm")
+    // One line whatever the numbers (it wrapped once a coordinate went negative, and the panel
+    // jumped); the error is the Tip error panel's.
+    m_tipLabel->setText(s.tipValid ? tr("(%L1, %L2, %L3) mm")
                                          .arg(shown(s.tipMm.x(), 1), 0, 'f', 1)
                                          .arg(shown(s.tipMm.y(), 1), 0, 'f', 1)
                                          .arg(shown(s.tipMm.z(), 1), 0, 'f', 1)
-                                         .arg(s.errorMm, 0, 'f', 2)
                                    : tr("no tracker data"));
     switch (m_mode) {
     case LoopMode::Idle:
@@ -1178,7 +1196,8 @@ void MainWindow::updateSampleTexts()
             const Eigen::Vector3d n = s.plateToBase.linear().col(2);
             const Eigen::Vector3d axis = m_toolAxis.normalized();
             const double sideways = (axis - axis.dot(n) * n).norm();
-            m_nextLabel->setText(tr("Jog: arrows; Page Up/Down along the tool, %L1 mm sideways on the plate per mm")
+            // The keys are in the banner under the E-STOP; here what a jog along the tool does.
+            m_nextLabel->setText(tr("Jog by keyboard; %L1 mm sideways on the plate per mm along the tool")
                                      .arg(sideways, 0, 'f', 2));
         } else {
             m_nextLabel->setText(tr("Jog: arrows, Page Up/Down"));
@@ -1291,7 +1310,7 @@ void MainWindow::updateModeIndicator()
     m_manualBanner->setVisible(manual);
     // The jog step where the keys jog: the status bar has no room to spare at 1024 px.
     m_jogStepLabel->setVisible(manual && !m_expertOn);
-    m_manualBanner->setText(m_expertOn ? tr("MANUAL · EXPERT — Q/A W/S E/D: chambers 1–3 · Esc: E-STOP")
+    setBannerText(m_manualBanner, m_expertOn ? tr("MANUAL · EXPERT — Q/A W/S E/D: chambers 1–3 · Esc: E-STOP")
                                        : tr("MANUAL CONTACT — arrows: across the tool · PgUp/PgDn: along it · "
                                             "+/−: step · Esc: E-STOP"));
     m_estopBanner->setVisible(m_mode == LoopMode::EStop);
@@ -1475,7 +1494,7 @@ void MainWindow::closeEvent(QCloseEvent *event)
 
 void MainWindow::showQuitting(const QString &text)
 {
-    m_quittingBanner->setText(text);
+    setBannerText(m_quittingBanner, text);
     m_quittingBanner->show();
     updateActions();
 }
@@ -1491,8 +1510,6 @@ void MainWindow::setVisible(bool visible)
     const bool first = visible && !m_docksSized;
     const QSize want = size(); // as asked for: the show makes a window as large as its panels' least sizes
     if (first) {
-        m_tipLabel->ensurePolished();
-        m_tipLabel->setMinimumHeight(2 * m_tipLabel->fontMetrics().lineSpacing()); // its two lines, always
         if (want.height() < kTallWindow) {
             // Short: the devices and the messages share a place, the messages in front; one
             // below the other, each had room for a row or two.
@@ -1530,7 +1547,7 @@ void MainWindow::applyDefaultDockSizes()
     // The side column about a third of the window (never narrower than its panels need), the
     // charts under the view about a quarter of its height: the view keeps the most room.
     const int side = std::max(m_procedureDock->minimumSizeHint().width(),
-                              std::clamp(width() * 34 / 100, 340, 560));
+                              std::clamp(width() * 34 / 100, 380, 560));
     resizeDocks({m_procedureDock}, {side}, Qt::Horizontal);
     const int charts = std::clamp(height() * 27 / 100, 170, 320);
     resizeDocks({m_pressureDock}, {charts}, Qt::Vertical);
@@ -1608,8 +1625,6 @@ void MainWindow::fitToolBar()
                      : tools->style()->pixelMetric(QStyle::PM_ToolBarSeparatorExtent, nullptr, tools))
                   + spacing;
     }
-    if (qEnvironmentVariableIsSet("LAYOUT_DEBUG"))
-        qWarning() << "toolbar needs" << needed << "of" << width();
     if (needed > width())
         apply(Qt::ToolButtonTextUnderIcon);
 }

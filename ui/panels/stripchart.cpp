@@ -70,7 +70,7 @@ StripChart::StripChart(const std::vector<SeriesSpec> &series, double yMin, doubl
     }
     auto *view = new QChartView(m_chart, this);
     view->setRenderHint(QPainter::Antialiasing);
-    view->setMinimumHeight(160);
+    view->setMinimumHeight(120); // a 768 px screen's share
     auto *layout = new QVBoxLayout(this);
     layout->setContentsMargins(0, 0, 0, 0);
     layout->addWidget(view);
