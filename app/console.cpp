@@ -6,6 +6,7 @@
 #include "devices/igtl/igtlserver.h"
 
 #include "app/reports/experimentreport.h"
+#include "ui/theme.h"
 #include "replaycontroller.h"
 #include "app/reports/report.h"
 #include "app/runtime/sessionjson.h"
@@ -28,7 +29,6 @@
 #include <QFutureWatcher>
 #include <QAbstractButton>
 #include <QMessageBox>
-#include <QSettings>
 #include <QMetaObject>
 #include <QtConcurrent/QtConcurrentRun>
 
@@ -434,7 +434,7 @@ ui::MainWindow *ConsoleController::openReplay(const QString &path)
         report(Severity::Error, "replay", replay.error());
         return nullptr;
     }
-    window->restoreLayout(QSettings());
+    window->resize(ui::sizeOnScreen(window, QSize(1280, 800))); // a replay's layout is not kept
     window->show();
     return window;
 }

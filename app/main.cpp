@@ -169,7 +169,7 @@ int runConsole(int argc, char **argv)
             std::fprintf(stderr, "coilpilot: %s\n", replay.error().c_str());
             return 2;
         }
-        window.restoreLayout(QSettings());
+        window.resize(coil::ui::sizeOnScreen(&window, QSize(1280, 800))); // a replay's layout is not kept
         window.show();
         return QApplication::exec();
     }

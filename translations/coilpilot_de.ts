@@ -683,7 +683,7 @@ RMS (%)</translation>
     </message>
     <message>
         <source>Handle torque</source>
-        <translation>Griffmoment</translation>
+        <translation>Griffdrehmoment</translation>
     </message>
     <message>
         <source>Messages</source>
@@ -735,11 +735,11 @@ RMS (%)</translation>
     </message>
     <message>
         <source>preload</source>
-        <translation>Vorlast</translation>
+        <translation>Vorspannung</translation>
     </message>
     <message>
         <source>expected peak</source>
-        <translation>erwartete Spitze</translation>
+        <translation>erw. Spitze</translation>
     </message>
     <message>
         <source>REPLAY — %1 · a recorded session: nothing here moves the robot</source>
@@ -1198,7 +1198,7 @@ RMS (%)</translation>
     </message>
     <message>
         <source>Every panel back, in its first place and size for this screen</source>
-        <translation>Jeder Bereich wieder an seinem ersten Platz und in seiner ersten Größe für diesen Bildschirm</translation>
+        <translation>Alle Bereiche an ihren ursprünglichen Platz und in ihre ursprüngliche Größe für diesen Bildschirm zurücksetzen</translation>
     </message>
     <message>
         <source>Chamber pressures</source>

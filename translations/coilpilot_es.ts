@@ -1243,7 +1243,7 @@ EMERGENCIA</translation>
     </message>
     <message>
         <source>Jog by keyboard; %L1 mm sideways on the plate per mm along the tool</source>
-        <translation>Desplazar con el teclado; %L1 mm de lado en la placa por mm a lo largo de la herramienta</translation>
+        <translation>Desplazar con el teclado; %L1 mm laterales en la placa por mm a lo largo de la herramienta</translation>
     </message>
 </context>
 <context>

@@ -2,6 +2,8 @@
 #include "theme.h"
 
 #include <QApplication>
+#include <QScreen>
+#include <QWidget>
 #include <QFile>
 #include <QPalette>
 #include <QStyleFactory>
@@ -31,6 +33,17 @@ void applyConsoleTheme(QApplication &app)
     QFile qss(QStringLiteral(":/style/console.qss"));
     if (qss.open(QIODevice::ReadOnly))
         app.setStyleSheet(QString::fromUtf8(qss.readAll()));
+}
+
+QSize sizeOnScreen(const QWidget *window, QSize wanted)
+{
+    const QWidget *anchor = window->parentWidget() ? window->parentWidget()->window() : window;
+    const QScreen *screen = anchor->screen() ? anchor->screen() : QGuiApplication::primaryScreen();
+    if (!screen)
+        return wanted;
+    // The window manager's frame and title bar come on top of the size asked for.
+    const QSize room = screen->availableGeometry().size() - QSize(16, 40);
+    return wanted.boundedTo(room).expandedTo(window->minimumSizeHint());
 }
 
 } // namespace coil::ui

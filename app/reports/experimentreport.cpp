@@ -528,18 +528,18 @@ void exportReportFromWindow(ui::MainWindow &window, const QString &session, cons
         int figures = 0;
     };
     window.setExportReportEnabled(false);
-    window.appendMessage(LoopMessage{{}, Severity::Info, "report", "making the report of " + session.toStdString()});
+    window.appendMessage(LoopMessage{window.sessionTime(), Severity::Info, "report", "making the report of " + session.toStdString()});
     auto *watcher = new QFutureWatcher<Outcome>(&window);
     QObject::connect(watcher, &QFutureWatcherBase::finished, &window, [watcher, &window] {
         watcher->deleteLater();
         const Outcome out = watcher->result();
         window.setExportReportEnabled(true);
         if (out.error.isEmpty())
-            window.appendMessage(LoopMessage{{}, Severity::Info, "report",
+            window.appendMessage(LoopMessage{window.sessionTime(), Severity::Info, "report",
                                              format("report written: {} figures in {}", out.figures,
                                                     out.folder.toStdString())});
         else
-            window.appendMessage(LoopMessage{{}, Severity::Warning, "report",
+            window.appendMessage(LoopMessage{window.sessionTime(), Severity::Warning, "report",
                                              "no report written: " + out.error.toStdString()});
     });
     const QString version = QCoreApplication::applicationVersion();

@@ -342,9 +342,9 @@ private slots:
                                 .arg(ui::MainWindow::modeName(s.mode)).arg(int(s.procedureState))
                                 .arg(c.window.width()).arg(c.window.height());
             for (const QString &p : cutShort(c.window)) {
-                const QString at = QStringLiteral("%1 in %2 / procedure %3: %4")
+                const QString at = QStringLiteral("%1 in procedure %2: %3")
                                        .arg(ui::MainWindow::modeName(s.mode)).arg(int(s.procedureState)).arg(p);
-                if (!problems.contains(p))
+                if (!problems.contains(at))
                     problems << at;
             }
         }
@@ -352,6 +352,50 @@ private slots:
         auto *view = c.window.sceneView();
         QVERIFY2(view->width() >= size.width() * 2 / 5 && view->height() >= size.height() * 2 / 5,
                  qPrintable(QStringLiteral("the view is %1 × %2").arg(view->width()).arg(view->height())));
+        QVERIFY2(problems.isEmpty(), qPrintable(problems.join(QLatin1Char('\n'))));
+    }
+
+    void everyDialogFitsTheSmallestScreen_data()
+    {
+        QTest::addColumn<QString>("language");
+        for (const char *language : {"en", "de", "es"})
+            QTest::addRow("%s", language) << QString::fromLatin1(language);
+    }
+
+    void everyDialogFitsTheSmallestScreen()
+    {
+        // Each window the console opens, at its least size, fits a 1024 × 768 screen with the
+        // window manager's frame around it; and it opens no larger than the screen it is on.
+        QFETCH(QString, language);
+        QVERIFY(ui::applyLanguage(language));
+        Console c;
+        c.show(QSize(1024, 768));
+        const QSize smallest(1024 - 16, 768 - 40);
+        QStringList problems;
+        for (const char *action : {"calibrateActuator", "calibrateTracker", "calibrateTorque", "measureImplants",
+                                   "deviceSetup", "userGuideAction"}) {
+            c.window.findChild<QAction *>(QLatin1String(action))->trigger();
+            c.settle();
+            int opened = 0;
+            for (QWidget *w : QApplication::topLevelWidgets()) {
+                if (w == &c.window || !w->isVisible() || qobject_cast<QMenu *>(w))
+                    continue;
+                ++opened;
+                const QSize least = w->minimumSizeHint().expandedTo(w->minimumSize());
+                if (least.width() > smallest.width() || least.height() > smallest.height())
+                    problems << QStringLiteral("%1 (%2): needs %3 × %4").arg(QLatin1String(action),
+                                                                          QLatin1String(w->metaObject()->className()))
+                                    .arg(least.width()).arg(least.height());
+                const QSize room = w->screen()->availableGeometry().size().expandedTo(least);
+                if (w->width() > room.width() || w->height() > room.height())
+                    problems << QStringLiteral("%1: opens at %2 × %3 on a %4 × %5 screen").arg(QLatin1String(action))
+                                    .arg(w->width()).arg(w->height()).arg(room.width()).arg(room.height());
+                w->close();
+            }
+            if (opened == 0)
+                problems << QStringLiteral("%1 opened no window").arg(QLatin1String(action));
+            c.settle();
+        }
         QVERIFY2(problems.isEmpty(), qPrintable(problems.join(QLatin1Char('\n'))));
     }
 
@@ -376,18 +420,21 @@ private slots:
             toggle->trigger();
             QCOMPARE(dock->isHidden(), !shown);
         }
-        // Hidden, floated and narrowed: Reset layout puts every one back as it was.
+        // Hidden and floated: Reset layout puts every one back as it was.
         auto *procedure = c.window.findChild<QDockWidget *>(QStringLiteral("procedureDock"));
         auto *devicesDock = c.window.findChild<QDockWidget *>(QStringLiteral("devicesDock"));
         const QRect procedureAt = procedure->geometry();
         const QRect estop = c.estop();
-        procedure->hide();
+        const int viewWidth = c.window.sceneView()->width();
+        auto *messagesDock = c.window.findChild<QDockWidget *>(QStringLiteral("messageDock"));
+        procedure->hide(); // the side column emptied: the view takes its room
+        messagesDock->hide();
         devicesDock->setFloating(true);
         c.settle();
-        QVERIFY(c.window.sceneView()->width() > procedureAt.width()); // the view takes the room
+        QVERIFY(c.window.sceneView()->width() > viewWidth + procedureAt.width() / 2); // the view takes the room
         c.window.findChild<QAction *>(QStringLiteral("resetLayout"))->trigger();
         c.settle();
-        QVERIFY(procedure->isVisible());
+        QVERIFY(procedure->isVisible() && messagesDock->isVisible());
         QVERIFY(!devicesDock->isFloating());
         // On a short window the devices share the messages' place again.
         auto *messageDock = c.window.findChild<QDockWidget *>(QStringLiteral("messageDock"));
@@ -397,22 +444,62 @@ private slots:
         QCOMPARE(c.estop(), estop);
     }
 
+    void aWindowIsMovedClearWhenThePanelsMoveTheEStop()
+    {
+        // The E-STOP moves when the side column is closed (or the layout reset): a box left
+        // where it comes to stand is moved clear, as when the console itself moves.
+        QVERIFY(ui::applyLanguage(QStringLiteral("en")));
+        Console c;
+        c.show(QSize(1280, 800));
+        QList<QDockWidget *> side;
+        for (const char *name : {"procedureDock", "messageDock", "devicesDock"})
+            side << c.window.findChild<QDockWidget *>(QLatin1String(name));
+        const auto showSide = [&](bool shown) {
+            for (QDockWidget *d : side)
+                d->setVisible(shown);
+            c.settle();
+        };
+        const QRect before = c.window.emergencyStopRect();
+        showSide(false);
+        const QRect after = c.window.emergencyStopRect();
+        QVERIFY2(after.left() > before.right(), "closing the side column moves the E-STOP right");
+        showSide(true);
+        c.window.findChild<QAction *>(QStringLiteral("resetLayout"))->trigger();
+        c.settle();
+        QCOMPARE(c.window.emergencyStopRect(), before);
+        c.window.findChild<QAction *>(QStringLiteral("keyboardHelpAction"))->trigger();
+        c.settle();
+        auto *box = c.window.findChild<QWidget *>(QStringLiteral("keyboardHelp"));
+        QVERIFY(box && box->isVisible());
+        box->move(after.topLeft() + QPoint(10, 10) - (box->geometry().topLeft() - box->frameGeometry().topLeft()));
+        c.settle();
+        QVERIFY(box->frameGeometry().intersects(after));      // where the E-STOP will stand
+        QVERIFY(!box->frameGeometry().intersects(before));    // clear of where it stands now
+        showSide(false);
+        QVERIFY2(!box->frameGeometry().intersects(c.window.emergencyStopRect()),
+                 qPrintable(QStringLiteral("the box at (%1, %2) covers the E-STOP").arg(box->x()).arg(box->y())));
+        box->close();
+    }
+
     void theLayoutIsRememberedPerScreenSize()
     {
         QVERIFY(ui::applyLanguage(QStringLiteral("en")));
         QTemporaryDir dir;
         QSettings settings(dir.filePath(QStringLiteral("layout.ini")), QSettings::IniFormat);
-        QRect devicesAt;
+        QRect sideAt;
         {
             Console c;
             c.window.restoreLayout(settings); // nothing kept yet: the default size
             c.show(c.window.size());
-            auto *devicesDock = c.window.findChild<QDockWidget *>(QStringLiteral("devicesDock"));
+            auto *procedure = c.window.findChild<QDockWidget *>(QStringLiteral("procedureDock"));
             auto *pressure = c.window.findChild<QDockWidget *>(QStringLiteral("pressureDock"));
             pressure->hide();
-            c.window.resizeDocks({devicesDock}, {devicesDock->height() + 60}, Qt::Vertical);
+            const int before = procedure->width();
+            c.window.resizeDocks({procedure}, {before + 60}, Qt::Horizontal);
             c.settle();
-            devicesAt = devicesDock->geometry();
+            sideAt = procedure->geometry();
+            QVERIFY2(sideAt.width() >= before + 40, qPrintable(QStringLiteral("%1 → %2").arg(before)
+                                                                      .arg(sideAt.width())));
             c.window.saveLayout(settings);
         }
         settings.sync();
@@ -420,9 +507,9 @@ private slots:
         again.window.restoreLayout(settings);
         again.show(again.window.size());
         QVERIFY(again.window.findChild<QDockWidget *>(QStringLiteral("pressureDock"))->isHidden());
-        const QRect devicesNow = again.window.findChild<QDockWidget *>(QStringLiteral("devicesDock"))->geometry();
-        QVERIFY2(std::abs(devicesNow.height() - devicesAt.height()) <= 4,
-                 qPrintable(QStringLiteral("%1 then %2").arg(devicesAt.height()).arg(devicesNow.height())));
+        const QRect sideNow = again.window.findChild<QDockWidget *>(QStringLiteral("procedureDock"))->geometry();
+        QVERIFY2(std::abs(sideNow.width() - sideAt.width()) <= 4,
+                 qPrintable(QStringLiteral("%1 then %2").arg(sideAt.width()).arg(sideNow.width())));
         // A screen of another size keeps its own: the key names the size.
         QVERIFY(!settings.childGroups().isEmpty());
         settings.beginGroup(QStringLiteral("layout"));
@@ -449,7 +536,11 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(c.controller->loop()->latestSnapshot().time > std::chrono::milliseconds(1500), 5000);
         QTest::qWait(100); // the snapshot through to the console
         c.controller->warn("test", "posted by the console");
-        QVERIFY2(detail->text().startsWith(QStringLiteral("00:01.")) || detail->text().startsWith(QStringLiteral("00:02.")),
+        // mm:ss.mmm of the newest snapshot's time, a moment after 1.5 s, on a machine however busy.
+        const QStringList stamp = detail->text().section(QLatin1Char(' '), 0, 0).split(QLatin1Char(':'));
+        QCOMPARE(stamp.size(), 2);
+        const double stampedS = stamp[0].toInt() * 60 + stamp[1].toDouble();
+        QVERIFY2(stampedS >= 1.5 && stampedS <= seconds(c.controller->loop()->latestSnapshot().time) + 0.01,
                  qPrintable(detail->text()));
         QVERIFY(detail->text().endsWith(QStringLiteral("posted by the console")));
     }

@@ -26,6 +26,7 @@
 #include <QJsonObject>
 #include <QSignalSpy>
 #include <QTemporaryDir>
+#include <QDockWidget>
 #include <QtTest>
 #include <QMenu>
 #include <QMessageBox>
@@ -352,8 +353,10 @@ private slots:
             for (const char *chart : {"pressureChart", "errorChart", "torqueChart"}) {
                 auto *view = c.window.findChild<QWidget *>(QLatin1String(chart))->findChild<QGraphicsView *>();
                 QVERIFY(view);
-                if (!view->isVisible())
-                    continue; // a dock behind another's tab
+                auto *dock = qobject_cast<QDockWidget *>(c.window.findChild<QWidget *>(QLatin1String(chart))->parentWidget());
+                if (!view->isVisible() || (dock && !c.window.tabifiedDockWidgets(dock).isEmpty()
+                                           && dock->visibleRegion().isEmpty()))
+                    continue; // a dock behind another's tab (laid out off the window)
                 view->viewport()->repaint();
                 int texts = 0;
                 for (QGraphicsItem *item : view->scene()->items()) {

@@ -112,14 +112,15 @@ bool EmergencyStopKeys::eventFilter(QObject *watched, QEvent *event)
     case QEvent::Resize:
     case QEvent::Move: {
         // On showing, and again whenever it grows or moves (a file dialog sizes itself after
-        // it is shown): never over the E-STOP. The console moving moves the E-STOP too.
+        // it is shown): never over the E-STOP. The console moving moves the E-STOP too, and so
+        // does its column moving within it.
         if (!watched->isWidgetType())
             break;
         auto *w = static_cast<QWidget *>(watched);
-        if (w == m_mainWindow) {
+        if (w == m_mainWindow || (w == m_stopPlace && event->type() != QEvent::Show)) {
             if (event->type() != QEvent::Show)
                 for (QWidget *top : QApplication::topLevelWidgets())
-                    if (top != w && top->isVisible())
+                    if (top != m_mainWindow && top->isVisible())
                         placeClearOfTheStop(top);
         } else if (event->type() == QEvent::Show || w->isVisible()) {
             placeClearOfTheStop(w);

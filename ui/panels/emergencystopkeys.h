@@ -28,6 +28,9 @@ public:
     /// `screen`: of left, right, below and above it (each slid onto `screen`), the one that
     /// shows most of the window; `frame` itself if it covers nothing.
     static QRect placeClear(const QRect &frame, const QRect &stop, const QRect &screen);
+    /// `place` holds the E-STOP inside the main window: when it moves or resizes (a panel
+    /// closed, the layout reset), the E-STOP has moved, and the other windows are moved clear.
+    void watchStopPlace(QWidget *place) { m_stopPlace = place; }
 
 signals:
     void emergencyStop();
@@ -39,6 +42,7 @@ private:
     void placeClearOfTheStop(QWidget *window) const;
 
     QPointer<QWidget> m_mainWindow;
+    QPointer<QWidget> m_stopPlace;
     std::function<QRect()> m_stopRect;
 };
 

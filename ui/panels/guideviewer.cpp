@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "guideviewer.h"
+#include "ui/theme.h"
 
 #include <QAbstractTextDocumentLayout>
 #include <QDesktopServices>
@@ -102,7 +103,7 @@ GuideViewer::GuideViewer(QWidget *parent) : QWidget(parent, Qt::Window)
     auto *layout = new QVBoxLayout(this);
     layout->addWidget(split);
     layout->addWidget(m_status);
-    resize(1000, 700);
+    resize(sizeOnScreen(this, QSize(1000, 700)));
 
     load();
     fillContents();

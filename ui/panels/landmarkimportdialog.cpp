@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "ui/panels/landmarkimportdialog.h"
+#include "ui/theme.h"
 
 #include <QButtonGroup>
 #include <QCheckBox>
@@ -187,7 +188,7 @@ LandmarkImportDialog::LandmarkImportDialog(const QString &fileName, anatomy::Lan
             setFiducialUsed(item->row(), item->checkState() == Qt::Checked);
     });
     connect(m_save, &QPushButton::clicked, this, [this] { emit saveRegistrationRequested(ctToBase()); });
-    resize(560, 720);
+    resize(sizeOnScreen(this, QSize(560, 720)));
     recompute();
 }
 

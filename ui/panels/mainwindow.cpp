@@ -4,6 +4,7 @@
 
 #include "ui/figures/figurestyle.h"
 #include "ui/language.h"
+#include "ui/theme.h"
 #include "ui/panels/emergencystopkeys.h"
 #include "ui/panels/messagelog.h"
 #include "ui/scene/scenecontroller.h"
@@ -212,6 +213,7 @@ MainWindow::MainWindow(const GlProbe &probe, QWidget *parent)
     connect(m_resetButton, &QPushButton::clicked, this, &MainWindow::resetRequested);
     // Esc is the E-stop in every window of the application, not only in this one.
     m_stopKeys = new EmergencyStopKeys(this, [this] { return emergencyStopRect(); }, this);
+    m_stopKeys->watchStopPlace(m_stopColumn);
     connect(m_stopKeys, &EmergencyStopKeys::emergencyStop, this, &MainWindow::emergencyStopRequested);
 
     buildMenus();
@@ -525,6 +527,8 @@ void MainWindow::retranslate()
         m_replayToolBar->setWindowTitle(tr("Replay"));
     }
 
+    if (m_haveSample)
+        updateGoalProgress(m_lastSample); // its "paused", "stopped", "done" in the new language
     updatePathText();
     updateClearanceText();
     updateJogStepText();
@@ -674,7 +678,7 @@ void MainWindow::buildDocks()
 
     // The series' names and units come from retranslate().
     // The report's figures' colours (ui/figures/figurestyle.h): each chamber keeps its colour.
-    // The set points dashed in each chamber's colour, unnamed in the legend (the dock's title
+    // The set points dashed in each chamber's colour, unnamed in the legend (the chart's title
     // says what dashed is): six names did not fit the dock at 1280 px ("cham…").
     m_pressureChart = new StripChart({{style::chamberColour(0), true, false},
                                       {style::chamberColour(1), true, false},
@@ -722,10 +726,13 @@ void MainWindow::buildDocks()
     detailArea->setWidgetResizable(true);
     detailArea->setFrameShape(QFrame::NoFrame);
     detailArea->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    detailArea->setFocusPolicy(Qt::NoFocus); // the keys stay the window's: jogging, the E-stop
     m_messageDetail = new QLabel(detailArea);
     m_messageDetail->setObjectName(QStringLiteral("messageDetail"));
     m_messageDetail->setWordWrap(true);
     m_messageDetail->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    m_messageDetail->setFocusPolicy(Qt::NoFocus);
+    m_messageDetail->setTextFormat(Qt::PlainText); // a message's "<" is text
     m_messageDetail->setAlignment(Qt::AlignLeft | Qt::AlignTop);
     detailArea->setWidget(m_messageDetail);
     m_messageDetail->ensurePolished(); // in the style sheet's font
@@ -1052,7 +1059,6 @@ void MainWindow::updateProcedure(const LoopSample &s)
     if (s.anchorsMm.size() > m_anchorsShown) {
         m_implantedBanner->setText(tr("ANCHOR %1 IMPLANTED").arg(s.anchorsMm.size()));
         m_implantedBanner->show();
-        m_implantedBanner->raise();
         QTimer::singleShot(4000, m_implantedBanner, &QWidget::hide);
     }
     m_anchorsShown = s.anchorsMm.size();
@@ -1347,9 +1353,12 @@ void MainWindow::setReplayMode(QWidget *bar, const QString &session)
     m_controlMenu->menuAction()->setVisible(false);
     m_calibrateMenu->menuAction()->setVisible(false);
     for (QAction *a : {m_start, m_pause, m_resume, m_manual, m_expert, m_vent, m_importLandmarks, m_importAnatomy,
-                       m_measure, m_deviceSetup})
+                       m_measure, m_deviceSetup, m_replaySession})
         a->setVisible(false);
+    for (QAction *a : m_controlToolBar->actions())
+        a->setVisible(a->isVisible() && !a->isSeparator()); // the views alone
     m_quit->setShortcut(QKeySequence::Close);
+    m_toolBarBesideWidth = -1; // fewer buttons
     retranslate();
     lockForReplay();
 }
@@ -1371,6 +1380,8 @@ void MainWindow::lockForReplay()
 void MainWindow::timeJumped()
 {
     m_messages->clear();
+    updateMessageDetail();
+    m_traceProgress = TraceProgress::None; // the snapshots and messages from the new time say where it is
     m_trail.clear();
     m_lastSceneUpdate = Timestamp::min() / 2;
 }
@@ -1530,7 +1541,7 @@ void MainWindow::setVisible(bool visible)
 
 void MainWindow::settleLayout(QSize want)
 {
-    if (size() != want)
+    if (size() != want && !(windowState() & (Qt::WindowMaximized | Qt::WindowFullScreen)))
         resize(want);
     if (m_restoredState.isEmpty() || !restoreState(m_restoredState, kLayoutVersion))
         applyDefaultDockSizes();
@@ -1574,27 +1585,24 @@ QString MainWindow::layoutKey() const
     // One layout per screen size: a layout made on a 1920 px monitor does not fit a laptop's.
     const QScreen *s = screen() ? screen() : QGuiApplication::primaryScreen();
     const QSize size = s ? s->availableGeometry().size() : QSize();
-    return QStringLiteral("%1/%2x%3").arg(m_replay ? QStringLiteral("replayLayout") : QStringLiteral("layout"))
-        .arg(size.width())
-        .arg(size.height());
+    return QStringLiteral("layout/%1x%2").arg(size.width()).arg(size.height());
 }
 
 void MainWindow::restoreLayout(const QSettings &settings)
 {
-    const QString key = layoutKey();
+    m_layoutKey = layoutKey(); // saved under the key it was looked up by, wherever the window goes
+    const QString key = m_layoutKey;
     const QByteArray geometry = settings.value(key + QStringLiteral("/geometry")).toByteArray();
     m_restoredState = settings.value(key + QStringLiteral("/state")).toByteArray();
     if (geometry.isEmpty() || !restoreGeometry(geometry)) {
         // The first time on this screen: 1280 × 800, or the whole screen where it is smaller.
-        const QScreen *s = screen() ? screen() : QGuiApplication::primaryScreen();
-        const QSize room = s ? s->availableGeometry().size() : QSize(1280, 800);
-        resize(std::min(1280, room.width()), std::min(800, room.height()));
+        resize(sizeOnScreen(this, QSize(1280, 800)));
     }
 }
 
 void MainWindow::saveLayout(QSettings &settings) const
 {
-    const QString key = layoutKey();
+    const QString key = m_layoutKey.isEmpty() ? layoutKey() : m_layoutKey;
     settings.setValue(key + QStringLiteral("/geometry"), saveGeometry());
     settings.setValue(key + QStringLiteral("/state"), saveState(kLayoutVersion));
 }
@@ -1602,7 +1610,10 @@ void MainWindow::saveLayout(QSettings &settings) const
 void MainWindow::fitToolBar()
 {
     // Texts beside the icons where the window has the width for them, else under them: a
-    // button in the toolbar's overflow is a button the operator does not see.
+    // button in the toolbar's overflow is a button the operator does not see. The width they
+    // need beside is measured once per language, not at every step of a resize.
+    if (!isVisible())
+        return; // measured in the style sheet's fonts, which a shown window has
     QToolBar *tools = m_controlToolBar;
     const auto apply = [this, tools](Qt::ToolButtonStyle style) {
         tools->setToolButtonStyle(style); // every button's, the views' too: theirs again after
@@ -1611,22 +1622,27 @@ void MainWindow::fitToolBar()
                 button->setToolButtonStyle(Qt::ToolButtonIconOnly);
         }
     };
-    apply(Qt::ToolButtonTextBesideIcon);
-    // Its buttons' widths added up (the layout's own hint lags a style change).
-    const int spacing = tools->style()->pixelMetric(QStyle::PM_ToolBarItemSpacing, nullptr, tools);
-    int needed = 2 * tools->style()->pixelMetric(QStyle::PM_ToolBarFrameWidth, nullptr, tools)
-                 + 2 * tools->style()->pixelMetric(QStyle::PM_ToolBarItemMargin, nullptr, tools)
-                 + tools->style()->pixelMetric(QStyle::PM_ToolBarHandleExtent, nullptr, tools);
-    for (QAction *a : tools->actions()) {
-        if (!a->isVisible())
-            continue;
-        QWidget *w = tools->widgetForAction(a);
-        needed += (w ? w->sizeHint().width()
-                     : tools->style()->pixelMetric(QStyle::PM_ToolBarSeparatorExtent, nullptr, tools))
-                  + spacing;
+    if (m_toolBarBesideWidth < 0) {
+        apply(Qt::ToolButtonTextBesideIcon);
+        // Its buttons' widths added up (the layout's own hint lags a style change).
+        const QStyle *style = tools->style();
+        const int spacing = style->pixelMetric(QStyle::PM_ToolBarItemSpacing, nullptr, tools);
+        int needed = 2 * style->pixelMetric(QStyle::PM_ToolBarFrameWidth, nullptr, tools)
+                     + 2 * style->pixelMetric(QStyle::PM_ToolBarItemMargin, nullptr, tools)
+                     + style->pixelMetric(QStyle::PM_ToolBarHandleExtent, nullptr, tools);
+        for (QAction *a : tools->actions()) {
+            if (!a->isVisible())
+                continue;
+            const QWidget *w = tools->widgetForAction(a);
+            needed += (w ? w->sizeHint().width() : style->pixelMetric(QStyle::PM_ToolBarSeparatorExtent, nullptr, tools))
+                      + spacing;
+        }
+        m_toolBarBesideWidth = needed;
     }
-    if (needed > width())
-        apply(Qt::ToolButtonTextUnderIcon);
+    const Qt::ToolButtonStyle wanted = m_toolBarBesideWidth > width() ? Qt::ToolButtonTextUnderIcon
+                                                                       : Qt::ToolButtonTextBesideIcon;
+    if (tools->toolButtonStyle() != wanted)
+        apply(wanted);
 }
 
 namespace {
@@ -1661,16 +1677,18 @@ void MainWindow::fitEmergencyStopText(const QString &text)
     m_resetButton->ensurePolished();
     const int room = m_estopButton->width() - 20;
     QFont font = m_estopButton->font();
-    font.setBold(true);
+    font.setWeight(QFont::Black); // the style sheet's 900
     int points = 22;
     int lines = 1;
     std::pair<QString, bool> fit;
-    for (; points >= 9; --points) {
+    for (; points > 9; --points) {
         fit = wrapped(text, font, points, room, &lines);
         font.setPointSize(points);
         if (fit.second && lines <= 3 && QFontMetrics(font).lineSpacing() * lines <= m_estopButton->height() - 20)
             break;
     }
+    if (points == 9)
+        fit = wrapped(text, font, points, room, &lines); // the smallest, whatever it fits
     m_estopButton->setText(fit.first);
     m_estopButton->setStyleSheet(QStringLiteral("font-size: %1pt;").arg(points));
     const QString reset = tr("Reset E-stop");
@@ -1738,6 +1756,7 @@ void MainWindow::changeEvent(QEvent *event)
         stopJogging(); // focus lost: whatever key was held, motion stops
     if (event->type() == QEvent::LanguageChange) {
         retranslate();
+        m_toolBarBesideWidth = -1; // the texts changed: measured again
         fitToolBar();
     }
     QMainWindow::changeEvent(event);

@@ -51,6 +51,8 @@ class MainWindow : public QMainWindow {
 public:
     explicit MainWindow(const GlProbe &probe, QWidget *parent = nullptr);
     ~MainWindow() override;
+    /// The first show lays the panels out for the size asked for (QWidget's, otherwise).
+    void setVisible(bool visible) override;
 
     SceneView *sceneView() const { return m_sceneView; }
     /// Help → User guide (F1): the guide's window, opened or brought to the front.
@@ -84,7 +86,7 @@ public:
     void setAnatomyMesh(const std::vector<Eigen::Vector3d> &verticesMm, const std::vector<std::uint32_t> &triangles);
 
     /// Makes this window a replay of a recorded session: `bar` (the transport) below the view,
-    /// every control that would command a robot disabled, the E-stop and its Esc shortcut
+    /// every control that would command a robot hidden or disabled, the E-stop and its Esc shortcut
     /// left to the live console (two application-wide Esc shortcuts would cancel out).
     void setReplayMode(QWidget *bar, const QString &session);
     bool isReplay() const { return m_replay; }
@@ -111,6 +113,8 @@ public:
     void timeJumped();
 
     LoopMode mode() const { return m_mode; }
+    /// The session time of the newest snapshot shown: the time a message posted now is stamped with.
+    Timestamp sessionTime() const { return m_haveSample ? m_lastSample.time : Timestamp{}; }
     /// The confirmation asked after a clearance refusal of the operator's own request, while
     /// it is open (null otherwise). Not modal: the E-stop stays live behind it.
     QMessageBox *clearanceConfirmation() const;
@@ -179,7 +183,6 @@ protected:
     void changeEvent(QEvent *event) override;
     void showEvent(QShowEvent *event) override;
     void resizeEvent(QResizeEvent *event) override;
-    void setVisible(bool visible) override;
     void closeEvent(QCloseEvent *event) override;
     bool eventFilter(QObject *watched, QEvent *event) override;
 
@@ -220,6 +223,7 @@ private:
     static constexpr double kJogStepsMm[] = {0.05, 0.1, 0.2, 0.5, 1.0};
     /// The E-stop column's width: the E-STOP square and the banners under it.
     static constexpr int kStopColumnWidth = 176;
+    static_assert(kStopColumnWidth - 8 >= 150, "the E-STOP is at least 150 px square");
     /// saveState()'s version: a layout saved by a console with other panels is not restored.
     static constexpr int kLayoutVersion = 2;
     /// A window at least this tall shows the devices and the messages one above the other.
@@ -252,6 +256,8 @@ private:
     QByteArray m_defaultState;
     QByteArray m_restoredState;
     QMenu *m_panelsMenu = nullptr;
+    QString m_layoutKey; ///< the settings group the layout was restored from
+    int m_toolBarBesideWidth = -1; ///< the toolbar's width with its texts beside the icons (-1: to measure)
     QAction *m_resetLayout = nullptr;
     QLabel *m_messageDetail = nullptr;
     /// Where the goals bar's trace is: none yet, under way, paused (F6 resumes it), stopped

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "ui/panels/measuredialog.h"
+#include "ui/theme.h"
 
 #include <QDialogButtonBox>
 #include <QDoubleSpinBox>
@@ -77,7 +78,7 @@ MeasureDialog::MeasureDialog(QWidget *parent) : QDialog(parent)
     auto *scroll = new QScrollArea;
     scroll->setWidget(m_overlay);
     scroll->setWidgetResizable(true);
-    scroll->setMinimumHeight(320);
+    scroll->setMinimumHeight(280); // the dialog within a 768 px screen
     layout->addWidget(scroll, 3);
     m_summary = new QLabel;
     m_summary->setObjectName(QStringLiteral("measureSummary"));
@@ -121,7 +122,7 @@ MeasureDialog::MeasureDialog(QWidget *parent) : QDialog(parent)
     });
     layout->addWidget(buttons);
     retranslate();
-    resize(900, 860);
+    resize(sizeOnScreen(this, QSize(900, 860)));
 }
 
 void MeasureDialog::retranslate()
@@ -299,7 +300,7 @@ QDialog *MeasureDialog::showDiagnostics()
     auto *buttons = new QDialogButtonBox(QDialogButtonBox::Close);
     connect(buttons, &QDialogButtonBox::rejected, dialog, &QDialog::reject);
     layout->addWidget(buttons);
-    dialog->resize(900, 760);
+    dialog->resize(sizeOnScreen(dialog, QSize(900, 760)));
     dialog->show();
     return dialog;
 }

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "ui/wizards/actuatorwizard.h"
+#include "ui/theme.h"
 
 #include "ui/wizards/actuatorplotview.h"
 #include "ui/wizards/sweepplot.h"
@@ -68,7 +69,7 @@ ActuatorWizard::ActuatorWizard(double ceilingKPa, double minKPa, double biasKPa,
     resultLayout->addWidget(m_table, 1);
 
     setPages(settings, m_sweep, result);
-    resize(1180, 860);
+    resize(sizeOnScreen(this, QSize(1180, 860)));
 }
 
 double ActuatorWizard::maxKPa() const

@@ -92,6 +92,18 @@ void TipMap::paintEvent(QPaintEvent *)
     const Entry entries[] = {{tr("planned (model)"), plot::kGrey, false},
                              {tr("model tip"), plot::kBlue, false},
                              {tr("tracked tip"), plot::kVermilion, true}};
+    // In a smaller font where the three do not fit the width (German's "getrackte Spitze" ran off it).
+    p.save();
+    const auto legendWidth = [&] {
+        int total = 0;
+        for (const Entry &e : entries)
+            total += p.fontMetrics().horizontalAdvance(e.text) + 34;
+        return total;
+    };
+    for (QFont f = p.font(); legendWidth() > width() - frame.left() && f.pointSizeF() > 6.5;) {
+        f.setPointSizeF(f.pointSizeF() - 0.5);
+        p.setFont(f);
+    }
     double lx = frame.left();
     for (const Entry &e : entries) {
         p.setPen(QPen(e.colour, 1.6));
@@ -102,6 +114,7 @@ void TipMap::paintEvent(QPaintEvent *)
         p.drawText(QRectF(lx + 14, 4, w + 4, 20), Qt::AlignLeft | Qt::AlignVCenter, e.text);
         lx += w + 34;
     }
+    p.restore();
 
     p.setClipRect(frame);
     auto at = [&](const Eigen::Vector3d &v) { return a.at(v.x(), v.y()); };

@@ -13,7 +13,7 @@ namespace coil::ui {
 
 TorquePlot::TorquePlot(QWidget *parent) : QWidget(parent)
 {
-    setMinimumSize(340, 220);
+    setMinimumSize(320, 220); // the wizard within a 1024 px screen, in German too
     setObjectName(QStringLiteral("torquePlot"));
 }
 

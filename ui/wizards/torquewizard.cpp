@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "ui/wizards/torquewizard.h"
+#include "ui/theme.h"
 
 #include "ui/wizards/calibrationwizard.h"
 #include "ui/wizards/torqueplot.h"
@@ -177,7 +178,7 @@ TorqueWizard::TorqueWizard(bool simulatedReference, double maxFixtureNmm, double
     m_plot->setResult(m_result);
     retranslate();
     updateReferenceWidgets();
-    resize(1200, 640);
+    resize(sizeOnScreen(this, QSize(1200, 640)));
 }
 
 TorqueCaptureIntent::Reference TorqueWizard::reference() const

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "ui/wizards/trackerwizard.h"
+#include "ui/theme.h"
 
 #include "ui/wizards/tipmap.h"
 
@@ -62,7 +63,7 @@ TrackerWizard::TrackerWizard(int minPoses, double poseMinKPa, double poseMaxKPa,
     resultLayout->addLayout(row2, 1);
 
     setPages(settings, m_map, result);
-    resize(1180, 720);
+    resize(sizeOnScreen(this, QSize(1180, 720)));
 }
 
 int TrackerWizard::poses() const
