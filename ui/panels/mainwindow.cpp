@@ -1595,8 +1595,17 @@ void MainWindow::restoreLayout(const QSettings &settings)
     const QByteArray geometry = settings.value(key + QStringLiteral("/geometry")).toByteArray();
     m_restoredState = settings.value(key + QStringLiteral("/state")).toByteArray();
     if (geometry.isEmpty() || !restoreGeometry(geometry)) {
-        // The first time on this screen: 1280 × 800, or the whole screen where it is smaller.
-        resize(sizeOnScreen(this, QSize(1280, 800)));
+        // The first time on this screen: 1280 × 800; on a smaller screen the whole of it,
+        // maximized (a size less a guessed frame left a 1024 × 768 screen's window 728 px
+        // tall, below its panels' least height, and the window grew off the screen's foot).
+        const QScreen *s = screen() ? screen() : QGuiApplication::primaryScreen();
+        const QSize room = s ? s->availableGeometry().size() : QSize(1280, 800);
+        if (room.width() >= 1280 + 16 && room.height() >= 800 + 40) {
+            resize(1280, 800);
+        } else {
+            resize(room.boundedTo(QSize(1280, 800)));
+            setWindowState(windowState() | Qt::WindowMaximized);
+        }
     }
 }
 
