@@ -127,27 +127,12 @@ private:
 Qt3DRender::QEffect *makeLabelEffect(Qt3DCore::QNode *parent)
 {
     auto *effect = new Qt3DRender::QEffect(parent);
-    auto *technique = new Qt3DRender::QTechnique(effect);
-    technique->graphicsApiFilter()->setApi(Qt3DRender::QGraphicsApiFilter::OpenGL);
-    technique->graphicsApiFilter()->setProfile(Qt3DRender::QGraphicsApiFilter::CoreProfile);
-    technique->graphicsApiFilter()->setMajorVersion(3);
-    technique->graphicsApiFilter()->setMinorVersion(2);
-    auto *filterKey = new Qt3DRender::QFilterKey(technique);
-    filterKey->setName(QStringLiteral("renderingStyle"));
-    filterKey->setValue(QStringLiteral("forward"));
-    technique->addFilterKey(filterKey);
-    auto *program = new Qt3DRender::QShaderProgram(technique);
-    program->setVertexShaderCode(QByteArray(kLabelVertexShader));
-    program->setFragmentShaderCode(QByteArray(kLabelFragmentShader));
-    auto *pass = new Qt3DRender::QRenderPass(technique);
-    pass->setShaderProgram(program);
+    Qt3DRender::QRenderPass *pass = addForwardPass(effect, kLabelVertexShader, kLabelFragmentShader);
     // Over everything drawn before it: the view draws the labels after the scene (SceneView),
     // so that a number stays readable behind the plate's glass or a landmark.
     auto *depth = new Qt3DRender::QDepthTest(pass);
     depth->setDepthFunction(Qt3DRender::QDepthTest::Always);
     pass->addRenderState(depth);
-    technique->addRenderPass(pass);
-    effect->addTechnique(technique);
     return effect;
 }
 

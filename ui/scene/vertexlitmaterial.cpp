@@ -59,12 +59,9 @@ QVector4D rgba(const QColor &c)
 
 } // namespace
 
-VertexLitMaterial::VertexLitMaterial(Qt3DCore::QNode *parent, float alpha)
-    : Qt3DRender::QMaterial(parent)
-    , m_diffuse(new Qt3DRender::QParameter(QStringLiteral("diffuseColor"), QVector4D(0.7f, 0.7f, 0.7f, 1.0f)))
-    , m_ambient(new Qt3DRender::QParameter(QStringLiteral("ambientColor"), QVector4D(0.1f, 0.1f, 0.1f, 1.0f)))
+Qt3DRender::QRenderPass *addForwardPass(Qt3DRender::QEffect *effect, const char *vertexShader,
+                                        const char *fragmentShader)
 {
-    auto *effect = new Qt3DRender::QEffect(this);
     auto *technique = new Qt3DRender::QTechnique(effect);
     technique->graphicsApiFilter()->setApi(Qt3DRender::QGraphicsApiFilter::OpenGL);
     technique->graphicsApiFilter()->setProfile(Qt3DRender::QGraphicsApiFilter::CoreProfile);
@@ -76,10 +73,22 @@ VertexLitMaterial::VertexLitMaterial(Qt3DCore::QNode *parent, float alpha)
     filterKey->setValue(QStringLiteral("forward"));
     technique->addFilterKey(filterKey);
     auto *program = new Qt3DRender::QShaderProgram(technique);
-    program->setVertexShaderCode(QByteArray(kVertexShader));
-    program->setFragmentShaderCode(QByteArray(kFragmentShader));
+    program->setVertexShaderCode(QByteArray(vertexShader));
+    program->setFragmentShaderCode(QByteArray(fragmentShader));
     auto *pass = new Qt3DRender::QRenderPass(technique);
     pass->setShaderProgram(program);
+    technique->addRenderPass(pass);
+    effect->addTechnique(technique);
+    return pass;
+}
+
+VertexLitMaterial::VertexLitMaterial(Qt3DCore::QNode *parent, float alpha)
+    : Qt3DRender::QMaterial(parent)
+    , m_diffuse(new Qt3DRender::QParameter(QStringLiteral("diffuseColor"), QVector4D(0.7f, 0.7f, 0.7f, 1.0f)))
+    , m_ambient(new Qt3DRender::QParameter(QStringLiteral("ambientColor"), QVector4D(0.1f, 0.1f, 0.1f, 1.0f)))
+{
+    auto *effect = new Qt3DRender::QEffect(this);
+    Qt3DRender::QRenderPass *pass = addForwardPass(effect, kVertexShader, kFragmentShader);
     if (alpha < 1.0f) {
         auto *blend = new Qt3DRender::QBlendEquationArguments(pass);
         blend->setSourceRgba(Qt3DRender::QBlendEquationArguments::SourceAlpha);
@@ -92,8 +101,6 @@ VertexLitMaterial::VertexLitMaterial(Qt3DCore::QNode *parent, float alpha)
              std::initializer_list<Qt3DRender::QRenderState *>{blend, equation, new Qt3DRender::QNoDepthMask(pass), cull})
             pass->addRenderState(state);
     }
-    technique->addRenderPass(pass);
-    effect->addTechnique(technique);
     effect->addParameter(new Qt3DRender::QParameter(QStringLiteral("lightDirection"), lightDirection(), effect));
     effect->addParameter(new Qt3DRender::QParameter(QStringLiteral("alpha"), std::min(alpha, 1.0f), effect));
     addParameter(m_diffuse);

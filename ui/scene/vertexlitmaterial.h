@@ -7,7 +7,9 @@
 #include <QVector3D>
 
 namespace Qt3DRender {
+class QEffect;
 class QParameter;
+class QRenderPass;
 } // namespace Qt3DRender
 
 namespace coil::ui {
@@ -23,6 +25,11 @@ namespace coil::ui {
 /// its faces toward the camera drawn (a closed surface is then one layer, not two; its
 /// triangles wind outward, as VTK, Slicer and STL write them). That costs llvmpipe a
 /// fraction of QPhongAlphaMaterial's per-pixel Phong over both faces (bench_console).
+/// A technique of `effect` for Qt3D's forward renderer on OpenGL 3.2 core (the scene's
+/// materials all are), with one pass running these shaders; the caller adds its render states.
+Qt3DRender::QRenderPass *addForwardPass(Qt3DRender::QEffect *effect, const char *vertexShader,
+                                        const char *fragmentShader);
+
 class VertexLitMaterial : public Qt3DRender::QMaterial {
     Q_OBJECT
 public:
