@@ -853,6 +853,10 @@ void ConsoleController::fitActuator(const CalibrationProgress &progress)
         view.after = c.afterFigures;
         view.constantsBefore = c.before;
         view.constantsAfter = c.fit.constants;
+        view.bandBeforeKPa = m_profile.balloon.stictionBelowKPa;
+        view.bandAfterKPa = c.balloon.stictionBelowKPa;
+        view.bandExponentAfter = c.balloon.stictionExponent;
+        view.bandPlayAfterMm = c.balloon.stictionPlayMm;
         view.mountingOffsetMm = c.mountingOffset.translationMm;
         view.mountingOffsetDeg = c.mountingOffset.rotationDeg;
         view.mountingLooksOff = c.mountingLooksOff;
@@ -923,7 +927,7 @@ void ConsoleController::saveCalibration(CalibrationRequest::Kind kind, const QSt
     const std::string target = path.toStdString();
     Result<QByteArray> bytes = Error{"nothing to save: no calibration has been done"};
     if (kind == CalibrationRequest::Kind::Actuator && m_actuatorResult)
-        bytes = withActuatorConstants(m_profile.sourceJson, m_actuatorResult->fit.constants, target);
+        bytes = withActuatorCalibration(m_profile.sourceJson, *m_actuatorResult, target);
     else if (kind == CalibrationRequest::Kind::Tracker && m_trackerResult)
         bytes = withTrackerToBase(m_profile.sourceJson, m_trackerResult->trackerToBase, target);
     if (!bytes)

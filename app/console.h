@@ -93,7 +93,7 @@ public:
     /// modal). Start and Cancel go to the loop (queued), its progress comes back from the
     /// mailbox; when a run is done the fit (calibrateActuator) or the registration
     /// (registerTracker, again on each exclusion) runs here, in milliseconds. Save as…
-    /// writes a new profile (withActuatorConstants / withTrackerToBase) atomically, never
+    /// writes a new profile (withActuatorCalibration / withTrackerToBase) atomically, never
     /// over the profile the console was started with.
     ui::ActuatorWizard *openActuatorCalibration();
     ui::TrackerWizard *openTrackerCalibration();

@@ -150,6 +150,10 @@ RMS (%)</translation>
         <source>Not offered for saving: %1.</source>
         <translation>Nicht zum Speichern angeboten: %1.</translation>
     </message>
+    <message>
+        <source>Stiction band per chamber: below %1 → %2 kPa, exponent %3, play in it %4 mm</source>
+        <translation>Haftreibungsband je Kammer: unter %1 → %2 kPa, Exponent %3, Spiel darin %4 mm</translation>
+    </message>
 </context>
 <context>
     <name>coil::ui::CalibrationWizard</name>

@@ -150,6 +150,10 @@ RMS (%)</translation>
         <source>Not offered for saving: %1.</source>
         <translation>No se ofrece para guardar: %1.</translation>
     </message>
+    <message>
+        <source>Stiction band per chamber: below %1 → %2 kPa, exponent %3, play in it %4 mm</source>
+        <translation>Banda de adherencia por cámara: por debajo de %1 → %2 kPa, exponente %3, holgura en ella %4 mm</translation>
+    </message>
 </context>
 <context>
     <name>coil::ui::CalibrationWizard</name>

@@ -35,6 +35,15 @@ Result<ActuatorCalibration> calibrateActuator(const devices::BenchProfile &profi
     c.balloon = profile.balloon;
     c.geometry = profile.geometry;
     applyActuatorConstants(c.fit.constants, c.balloon, c.geometry);
+    // The band, from the sweep of all chambers together through it, with the constants just
+    // fitted. A sweep without it (a plan of other holds) keeps the profile's band.
+    if (auto band = fitStictionBand(profile.balloon, profile.geometry, c.fit, holds)) {
+        c.band = std::move(band).value();
+        c.balloon.stictionBelowKPa = c.band.belowKPa;
+        c.balloon.stictionExponent = c.band.exponent;
+        c.balloon.playMm = c.band.playMm;
+        c.balloon.stictionPlayMm = c.band.bandPlayMm;
+    }
     c.beforeFigures = actuatorFigures(profile.balloon, profile.geometry, profile.trackerToBase, holds, kStictionBelowKPa);
     c.afterFigures = actuatorFigures(c.balloon, c.geometry, c.fit.trackerToBase, holds, kStictionBelowKPa);
     // Where it matters, at the holds' tips: at the tracker's origin, some 200 mm away, a
@@ -112,7 +121,7 @@ ui::ActuatorPlot actuatorPlot(const devices::BenchProfile &profile, const Actuat
     ui::ActuatorPlot plot;
     plot.maxKPa = maxKPa;
     plot.stictionBelowKPa = kStictionBelowKPa;
-    plot.title = QStringLiteral("Pressure against displacement per chamber: %1 holds, the model before and after the fit")
+    plot.title = QStringLiteral("Displacement against pressure per chamber: %1 holds, the model before and after the fit")
                      .arg(holds.size());
     const auto before = BalloonModel::create(profile.balloon);
     const auto after = BalloonModel::create(calibration.balloon);
@@ -129,13 +138,30 @@ ui::ActuatorPlot actuatorPlot(const devices::BenchProfile &profile, const Actuat
     return plot;
 }
 
-Result<QByteArray> withActuatorConstants(const QByteArray &profileJson, const ActuatorConstants &constants,
-                                         const std::string &source)
+QJsonObject stictionBandJson(const StictionBandFit &band)
 {
+    return QJsonObject{{QStringLiteral("holds"), band.holds},
+                       {QStringLiteral("belowKPa"), array3(band.belowKPa)},
+                       {QStringLiteral("exponent"), array3(band.exponent)},
+                       {QStringLiteral("playMm"), array3(band.playMm)},
+                       {QStringLiteral("bandPlayMm"), array3(band.bandPlayMm)},
+                       {QStringLiteral("rmsMm"), array3(band.rmsMm)},
+                       {QStringLiteral("rmsWithoutMm"), array3(band.rmsWithoutMm)}};
+}
+
+Result<QByteArray> withActuatorCalibration(const QByteArray &profileJson, const ActuatorCalibration &calibration,
+                                           const std::string &source)
+{
+    const ActuatorConstants &constants = calibration.fit.constants;
     const QJsonObject root = QJsonDocument::fromJson(profileJson).object();
     QJsonObject balloon = root.value(QStringLiteral("balloon")).toObject();
     balloon.insert(QStringLiteral("openEndCorrection"), array3(constants.openEndCorrection));
     balloon.insert(QStringLiteral("deflatedLengthMm"), array3(constants.deflatedLengthMm));
+    const BalloonParams &b = calibration.balloon;
+    balloon.insert(QStringLiteral("stictionBelowKPa"), array3(b.stictionBelowKPa));
+    balloon.insert(QStringLiteral("stictionExponent"), array3(b.stictionExponent));
+    balloon.insert(QStringLiteral("playMm"), array3(b.playMm));
+    balloon.insert(QStringLiteral("stictionPlayMm"), array3(b.stictionPlayMm));
     QJsonObject geometry = root.value(QStringLiteral("geometry")).toObject();
     geometry.insert(QStringLiteral("chamberOffsetMm"), constants.chamberOffsetMm);
     return devices::withSections(profileJson,
@@ -189,6 +215,7 @@ QJsonObject sessionCalibrationJson(const SessionCalibration &calibration)
         out.insert(QStringLiteral("mountingOffsetMm"), a->mountingOffset.translationMm);
         out.insert(QStringLiteral("mountingOffsetDeg"), a->mountingOffset.rotationDeg);
         out.insert(QStringLiteral("residualMmPerHold"), residuals);
+        out.insert(QStringLiteral("stictionBand"), stictionBandJson(a->band));
     }
     if (const auto &r = calibration.tracker) {
         QJsonArray residuals, tre;

@@ -40,7 +40,10 @@ struct ActuatorCalibration {
     /// Which constants the holds do not determine to their targets, with their standard
     /// errors and what to do; empty when they all are. Nothing is saved unless it is empty.
     std::string undetermined;
-    BalloonParams balloon;            ///< the profile's, with the fitted constants
+    /// The films' stiction band per chamber and the stacks' play (fitStictionBand), fitted
+    /// with the constants; written into the profile with them.
+    StictionBandFit band;
+    BalloonParams balloon;            ///< the profile's, with the fitted constants and band
     RobotGeometry geometry;
 };
 
@@ -62,10 +65,15 @@ QJsonObject figuresJson(const ActuatorConstants &constants, const ActuatorFigure
 ui::ActuatorPlot actuatorPlot(const devices::BenchProfile &profile, const ActuatorCalibration &calibration,
                               const std::vector<BenchObservation> &holds, double maxKPa);
 
-/// `profileJson` with the fitted constants: c and ℓ0 per chamber, d one number. Nothing else
-/// changes; the result is checked to load.
-Result<QByteArray> withActuatorConstants(const QByteArray &profileJson, const ActuatorConstants &constants,
-                                         const std::string &source);
+/// The band fit as the calibration's report gives it: per chamber belowKPa, exponent,
+/// playMm, bandPlayMm, rmsMm and rmsWithoutMm, and the holds it was fitted to.
+QJsonObject stictionBandJson(const StictionBandFit &band);
+
+/// `profileJson` with the fitted constants: c and ℓ0 per chamber, d one number, and each
+/// chamber's stiction band and play (balloon.stictionBelowKPa, stictionExponent, playMm,
+/// stictionPlayMm). Nothing else changes; the result is checked to load.
+Result<QByteArray> withActuatorCalibration(const QByteArray &profileJson, const ActuatorCalibration &calibration,
+                                           const std::string &source);
 
 /// `profileJson` with a new trackerToBase; nothing else changes.
 Result<QByteArray> withTrackerToBase(const QByteArray &profileJson, const Eigen::Isometry3d &trackerToBase,

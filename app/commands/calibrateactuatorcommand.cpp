@@ -13,6 +13,7 @@
 
 #include <QCommandLineParser>
 #include <QFileInfo>
+#include <QStringList>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
@@ -126,7 +127,7 @@ int runCalibrateActuatorCommand(const QStringList &arguments, QTextStream &out, 
     const ActuatorFigures &after = cal.afterFigures;
     const PoseDifference &mounting = cal.mountingOffset;
 
-    auto written = withActuatorConstants(profile.sourceJson, fit.constants, outPath.value().toStdString());
+    auto written = withActuatorCalibration(profile.sourceJson, cal, outPath.value().toStdString());
     if (!written) {
         err << "coilpilot calibrate actuator: " << QString::fromStdString(written.error()) << Qt::endl;
         return 1;
@@ -176,6 +177,7 @@ int runCalibrateActuatorCommand(const QStringList &arguments, QTextStream &out, 
             {QStringLiteral("fitIterations"), fit.iterations},
             {QStringLiteral("mountingOffsetMm"), mounting.translationMm},
             {QStringLiteral("mountingOffsetDeg"), mounting.rotationDeg},
+            {QStringLiteral("stictionBand"), stictionBandJson(cal.band)},
             {QStringLiteral("holds"), holds}};
         if (Status s = appendReport(outputs, *reportOutput, report); !s)
             return badInput(err, kCommand, QString::fromStdString(s.error()));
@@ -207,6 +209,20 @@ int runCalibrateActuatorCommand(const QStringList &arguments, QTextStream &out, 
                .arg(worstOf(before, &ChamberErrorFigures::maxBelowMm), 0, 'f', 2)
                .arg(worstOf(after, &ChamberErrorFigures::maxBelowMm), 0, 'f', 2)
         << Qt::endl;
+    const StictionBandFit &band = cal.band;
+    QStringList chambers;
+    for (std::size_t i = 0; i < 3; ++i)
+        chambers << (band.belowKPa[i] > 0.0
+                         ? QStringLiteral("%1: below %2 kPa, exponent %3, play %4 mm (%5 above)")
+                               .arg(i + 1)
+                               .arg(band.belowKPa[i], 0, 'f', 1)
+                               .arg(band.exponent[i], 0, 'f', 2)
+                               .arg(band.bandPlayMm[i], 0, 'f', 2)
+                               .arg(band.playMm[i], 0, 'f', 2)
+                         : QStringLiteral("%1: none").arg(i + 1));
+    if (band.holds > 0)
+        out << QStringLiteral("calibrate actuator: stiction band from %1 holds, chamber %2").arg(band.holds).arg(chambers.join(QStringLiteral("; chamber ")))
+            << Qt::endl;
     if (cal.mountingLooksOff)
         err << QStringLiteral("coilpilot calibrate actuator: warning: the tracker's mounting looks %1 mm and %2 deg "
                               "off the profile's trackerToBase; run coilpilot calibrate tracker")

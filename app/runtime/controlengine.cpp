@@ -436,12 +436,16 @@ void ControlEngine::warnOfStictionBand()
     }
     if (stretches.size() > 3)
         where += format("; and {} more stretches", stretches.size() - 3);
+    // What to expect there, as bench_tracking measured it on annuli low in the workspace
+    // (resources/guide/performance.md): with the band in the model, maxima of 0.3–1.4 mm;
+    // without it, 2–2.5 mm and goals skipped.
+    const bool noBand = m_balloon.params().stictionBelowKPa == std::array<double, 3>{0.0, 0.0, 0.0};
     post(Severity::Warning, "path-in-band",
-         format("{} ({} goal{} in all): the films stick there; expect errors of 1 to 2 mm at those goals{}", where,
-                points, points == 1 ? "" : "s",
-                m_balloon.params().stictionBelowKPa == std::array<double, 3>{0.0, 0.0, 0.0}
-                    ? " (the profile's model has no band: `calibrate actuator` measures it)"
-                    : ""));
+         format("{} ({} goal{} in all): the films stick there; expect {} at those goals", where, points,
+                points == 1 ? "" : "s",
+                noBand ? "errors of 1 to 2.5 mm, and goals skipped (the profile's model has no band: `calibrate "
+                         "actuator` measures it)"
+                       : "errors of up to about 1.5 mm"));
 }
 
 std::string ControlEngine::tissueUnknown() const

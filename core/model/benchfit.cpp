@@ -526,6 +526,89 @@ Result<BenchFit> fitBench(const BalloonParams &nominal, const RobotGeometry &geo
     return fit;
 }
 
+Result<StictionBandFit> fitStictionBand(const BalloonParams &nominal, const RobotGeometry &geometry, const BenchFit &fit,
+                                        const std::vector<BenchObservation> &holds, double upToKPa)
+{
+    auto model = makeModel(nominal, geometry, fit.constants);
+    if (!model)
+        return Error{model.error()};
+    const BalloonModel &balloon = model.value().balloon;
+    // Each band hold's chamber lengths from its tip, and which way the sweep was going.
+    struct BandHold {
+        Eigen::Vector3d kPa;
+        Eigen::Vector3d lengthsMm;
+        double way; ///< +1 rising (below the curve), −1 falling, 0 deflated (on it)
+    };
+    std::vector<BandHold> band;
+    for (std::size_t k = 0; k < holds.size(); ++k) {
+        const BenchObservation &o = holds[k];
+        if (o.group != 0 || !(o.pressuresKPa.maxCoeff() < upToKPa))
+            continue;
+        Eigen::Vector3d lengths = balloon.lengthsMmClamped(o.pressuresKPa);
+        if (!lengthsFromTip(model.value().kinematics, fit.trackerToBase * o.tipTrackerMm, lengths))
+            return Error{format("stiction band: the tracked tip of hold {} is not one the kinematics reach", k + 1)};
+        band.push_back({o.pressuresKPa, lengths, o.deflated ? 0.0 : o.rising ? 1.0 : -1.0});
+    }
+    if (band.size() < 4)
+        return Error{format("stiction band: {} holds of all chambers together below {} kPa, 4 needed", band.size(), upToKPa)};
+
+    StictionBandFit out;
+    out.holds = int(band.size());
+    for (int i = 0; i < 3; ++i) {
+        const double above = fit.playMm;
+        out.playMm[std::size_t(i)] = above;
+        const double l0 = balloon.minLengthMm(i);
+        const double perCbrt = (balloon.maxLengthMm(i) - l0) / std::cbrt(nominal.maxPressureKPa);
+        // The residual of each hold for a band (ps, e), with the band's play B solved for in
+        // closed form: r = −way/2 · (h (1 − depth) + B depth).
+        auto cost = [&](double ps, double e, double &bandPlay) {
+            double num = 0.0, den = 0.0;
+            std::vector<double> r(band.size()), depth(band.size());
+            for (std::size_t k = 0; k < band.size(); ++k) {
+                const double p = std::max(band[k].kPa(i), 0.0);
+                const double sigma = ps > 0.0 && p < ps ? ps * std::pow(p / ps, e) : p;
+                depth[k] = ps > 0.0 ? std::clamp(1.0 - p / ps, 0.0, 1.0) : 0.0;
+                r[k] = band[k].lengthsMm(i) - (l0 + perCbrt * std::cbrt(sigma)) + 0.5 * band[k].way * above * (1.0 - depth[k]);
+                num += -0.5 * band[k].way * depth[k] * r[k];
+                den += 0.25 * band[k].way * band[k].way * depth[k] * depth[k];
+            }
+            bandPlay = den > 0.0 ? std::clamp(num / den, above, 10.0) : above;
+            double sum = 0.0;
+            for (std::size_t k = 0; k < band.size(); ++k) {
+                const double left = r[k] + 0.5 * band[k].way * depth[k] * bandPlay;
+                sum += left * left;
+            }
+            return std::sqrt(sum / double(band.size()));
+        };
+        double none = 0.0;
+        out.rmsWithoutMm[std::size_t(i)] = cost(0.0, 1.0, none);
+        double best = out.rmsWithoutMm[std::size_t(i)], bestPs = 0.0, bestE = 1.0, bestPlay = above;
+        // On a grid of 0.1 kPa and 0.05, counted in steps so that the values are the grid's.
+        for (int kp = 15; kp <= 120; ++kp)
+            for (int ke = 20; ke <= 100; ++ke) {
+                const double ps = kp / 10.0, e = ke / 20.0;
+                double play = 0.0;
+                const double c = cost(ps, e, play);
+                if (c < best) {
+                    best = c;
+                    bestPs = ps;
+                    bestE = e;
+                    bestPlay = play;
+                }
+            }
+        if (bestE < 1.1 || best > 0.9 * out.rmsWithoutMm[std::size_t(i)]) {
+            out.rmsMm[std::size_t(i)] = out.rmsWithoutMm[std::size_t(i)];
+            out.bandPlayMm[std::size_t(i)] = above;
+            continue;
+        }
+        out.belowKPa[std::size_t(i)] = bestPs;
+        out.exponent[std::size_t(i)] = bestE;
+        out.bandPlayMm[std::size_t(i)] = bestPlay;
+        out.rmsMm[std::size_t(i)] = best;
+    }
+    return out;
+}
+
 ActuatorFigures actuatorFigures(const BalloonParams &balloonParams, const RobotGeometry &geometry,
                                 const Eigen::Isometry3d &trackerToBase, const std::vector<BenchObservation> &holds,
                                 double stictionBelowKPa)

@@ -142,6 +142,29 @@ struct ActuatorFigures {
 ActuatorFigures actuatorFigures(const BalloonParams &, const RobotGeometry &, const Eigen::Isometry3d &trackerToBase,
                                 const std::vector<BenchObservation> &holds, double stictionBelowKPa = 5.0);
 
+/// The films' stiction band of each chamber (balloon.stictionBelowKPa, stictionExponent) and
+/// the stacks' play in it (stictionPlayMm), as a sweep of all chambers together through the
+/// band shows them: below p_s the stack responds to σ(p) = p_s (p/p_s)^e instead of p, and
+/// sits half its play below that curve on the way up and above it on the way down.
+struct StictionBandFit {
+    std::array<double, 3> belowKPa{};   ///< p_s; 0: no band found (the stack follows the model)
+    std::array<double, 3> exponent{1.0, 1.0, 1.0};
+    std::array<double, 3> playMm{};     ///< above the band (the fit's h, given)
+    std::array<double, 3> bandPlayMm{}; ///< at 0 kPa, growing linearly from playMm at p_s
+    std::array<double, 3> rmsMm{};      ///< the band holds' length residual with the band
+    std::array<double, 3> rmsWithoutMm{}; ///< and without it (the model's own curve and play)
+    int holds = 0;                      ///< the sweep's holds the band was fitted to
+};
+/// Fits each chamber's band to the holds of the sweep of all chambers together (group 0)
+/// below `upToKPa`, with the fitted constants and mounting (fitBench's): each hold's chamber
+/// lengths from its tracked tip by inverse kinematics, against ℓ_i(σ(p)) ∓ play/2. p_s is
+/// searched over 1.5–12 kPa and e over 1–5, the play in the band in closed form for each.
+/// A chamber whose best exponent is below 1.1, or whose band explains less than 10 % of the
+/// residual, gets no band. Errors name what is missing: fewer than 4 such holds, or a tip
+/// the kinematics cannot reach.
+Result<StictionBandFit> fitStictionBand(const BalloonParams &nominal, const RobotGeometry &geometry, const BenchFit &fit,
+                                        const std::vector<BenchObservation> &holds, double upToKPa = 12.0);
+
 /// Tracker-to-robot registration from N poses: Umeyama (registerPoints) of the tracked tips
 /// onto the nominal model's tips for a start (or the guess, if it fits the model better), then
 /// one joint Levenberg–Marquardt fit of the mounting with the actuator constants (fitBench with

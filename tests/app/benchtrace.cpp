@@ -84,6 +84,10 @@ BenchDraw profileBench(const devices::BenchProfile &p)
     b.latencyMs = p.sim.tracker.latencyMs;
     b.noiseMm = p.sim.tracker.noiseMm;
     b.dropProbability = p.sim.tracker.missingProbability;
+    b.modelStictionBelowKPa = p.balloon.stictionBelowKPa;
+    b.modelStictionExponent = p.balloon.stictionExponent;
+    b.modelPlayMm = p.balloon.playMm;
+    b.modelStictionPlayMm = p.balloon.stictionPlayMm;
     return b;
 }
 

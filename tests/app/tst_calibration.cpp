@@ -9,6 +9,7 @@
 #include "app/commands/simcalibration.h"
 #include "clirun.h"
 
+#include "core/format.h"
 #include "core/path/closedspline.h"
 #include "core/model/workspace.h"
 #include "devices/benchprofile.h"
@@ -521,6 +522,52 @@ TEST(Calibration, BothCalibrationsMeetTheirFiguresOnBenchesDrawnAtRandom)
                       actuatorS, trackerS);
         RecordProperty("bench" + std::to_string(n), variant.text + ": " + figures);
         std::printf("%s\n  %s\n", variant.text.c_str(), figures);
+    }
+}
+
+TEST(Calibration, TheStictionBandIsFittedPerChamberAndWrittenIntoTheProfile)
+{
+    // Benches whose films stick below 3–7 kPa, with exponents 1.5–3.5 and 0.5–2.5 mm of play
+    // in the band (sim.plant): the sweep of all chambers together through the band gives each
+    // chamber's band within ±15 % of the plant's pressure and ±0.4 of its exponent, as
+    // issue 35's randomised benches give it to the model.
+    for (std::uint64_t n = 1; n <= 4; ++n) {
+        std::mt19937_64 rng(3500 + n);
+        const auto u = [&rng](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+        devices::BenchProfile bench = defaultProfile();
+        bench.sim.plant.stictionBelowKPa = u(3.0, 7.0);
+        bench.sim.plant.stictionExponent = u(1.5, 3.5);
+        bench.sim.plant.hysteresisMm = u(0.5, 2.5);
+        for (int i = 0; i < 3; ++i)
+            bench.sim.plant.openEndCorrectionScale[std::size_t(i)] = u(0.95, 1.05);
+        SCOPED_TRACE(format("bench {}: band {} kPa, exponent {}, play {} mm", n, bench.sim.plant.stictionBelowKPa,
+                            bench.sim.plant.stictionExponent, bench.sim.plant.hysteresisMm));
+        const auto actuator = calibrateActuator(bench, sweep(bench, n));
+        ASSERT_TRUE(actuator.ok()) << actuator.error();
+        const StictionBandFit &band = actuator.value().band;
+        EXPECT_GE(band.holds, 8);
+        for (std::size_t i = 0; i < 3; ++i) {
+            EXPECT_NEAR(band.belowKPa[i], bench.sim.plant.stictionBelowKPa, 0.15 * bench.sim.plant.stictionBelowKPa) << i;
+            EXPECT_NEAR(band.exponent[i], bench.sim.plant.stictionExponent, 0.4) << i;
+            EXPECT_GT(band.bandPlayMm[i], band.playMm[i]) << i;
+            EXPECT_LT(band.rmsMm[i], 0.5 * band.rmsWithoutMm[i]) << i;
+            EXPECT_EQ(actuator.value().balloon.stictionBelowKPa[i], band.belowKPa[i]);
+        }
+        std::printf("bench %llu: plant %.2f kPa ^%.2f play %.2f; fitted %.2f/%.2f/%.2f kPa ^%.2f/%.2f/%.2f play %.2f/%.2f/%.2f, rms %.3f (without %.3f) mm\n",
+                    static_cast<unsigned long long>(n), bench.sim.plant.stictionBelowKPa, bench.sim.plant.stictionExponent,
+                    bench.sim.plant.hysteresisMm, band.belowKPa[0], band.belowKPa[1], band.belowKPa[2], band.exponent[0],
+                    band.exponent[1], band.exponent[2], band.bandPlayMm[0], band.bandPlayMm[1], band.bandPlayMm[2],
+                    band.rmsMm[0], band.rmsWithoutMm[0]);
+        // Written into the profile, which loads with the band in its model.
+        const auto written = withActuatorCalibration(bench.sourceJson, actuator.value(), "calibrated.json");
+        ASSERT_TRUE(written.ok()) << written.error();
+        const auto loaded = devices::parseBenchProfile(written.value(), "calibrated.json");
+        ASSERT_TRUE(loaded.ok()) << loaded.error();
+        for (std::size_t i = 0; i < 3; ++i) {
+            EXPECT_DOUBLE_EQ(loaded.value().balloon.stictionBelowKPa[i], band.belowKPa[i]);
+            EXPECT_DOUBLE_EQ(loaded.value().balloon.stictionExponent[i], band.exponent[i]);
+            EXPECT_DOUBLE_EQ(loaded.value().balloon.stictionPlayMm[i], band.bandPlayMm[i]);
+        }
     }
 }
 

@@ -949,8 +949,20 @@ TEST_F(Engine, APathThatNeedsAChamberInItsStictionBandIsSaidBeforeTheTrace)
     EXPECT_EQ(band->severity, Severity::Warning);
     EXPECT_NE(band->text.find("goals "), std::string::npos) << band->text;
     EXPECT_NE(band->text.find("need chamber "), std::string::npos) << band->text;
-    EXPECT_NE(band->text.find("expect errors of 1 to 2 mm"), std::string::npos) << band->text;
-    EXPECT_NE(band->text.find("calibrate actuator"), std::string::npos) << band->text; // sim.json's model has no band
+    EXPECT_NE(band->text.find("expect errors of up to about 1.5 mm"), std::string::npos) << band->text;
+    EXPECT_EQ(band->text.find("calibrate actuator"), std::string::npos) << band->text; // sim.json's model has the band
+    // AND a profile whose model has no band says more is to be expected, and how to measure it
+    loop->shutdown();
+    messages.clear();
+    m_profile.balloon.stictionBelowKPa.fill(0.0);
+    build();
+    setRaisedAnnulus(-12.0);
+    runFor(2s);
+    ASSERT_TRUE(loop->startTrace().ok());
+    const LoopMessage *noBand = lastMessage("path-in-band");
+    ASSERT_NE(noBand, nullptr);
+    EXPECT_NE(noBand->text.find("expect errors of 1 to 2.5 mm, and goals skipped"), std::string::npos) << noBand->text;
+    EXPECT_NE(noBand->text.find("`calibrate actuator` measures it"), std::string::npos) << noBand->text;
     // AND the sample annulus where it is needs none
     loop->shutdown();
     messages.clear();

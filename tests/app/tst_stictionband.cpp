@@ -14,6 +14,9 @@ TEST(StictionBand, InTheModelNoGoalIsSkippedWhereWithoutItGoalsAre)
     const devices::BenchProfile base = defaultProfile();
     BenchDraw bench = profileBench(base);
     bench.stictionBelowKPa = 10.0;
+    // A model without the band or play (sim.json's has the 5 kPa band as calibrated).
+    bench.modelStictionBelowKPa = {0.0, 0.0, 0.0};
+    bench.modelPlayMm = bench.modelStictionPlayMm = {0.0, 0.0, 0.0};
     // The band as a calibration measures it: near the plant's, not the plant's.
     BenchDraw withBand = bench;
     withBand.modelStictionBelowKPa = {9.2, 10.5, 9.8};

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <functional>
 #include <string>
 #include <vector>
@@ -49,6 +50,12 @@ int main(int argc, char **argv)
     };
     const std::vector<Cell> cells{
         {"nominal", with([](BenchDraw &) {})},
+        {"nominal, without the band in the model (before calibrate actuator)", with([](BenchDraw &b) {
+             b.modelStictionBelowKPa = {0.0, 0.0, 0.0};
+             b.modelStictionExponent = {1.0, 1.0, 1.0};
+             b.modelPlayMm = {0.0, 0.0, 0.0};
+             b.modelStictionPlayMm = {0.0, 0.0, 0.0};
+         })},
         {"c x0.85, every chamber", with([](BenchDraw &b) { b.openEndCorrectionScale = {0.85, 0.85, 0.85}; })},
         {"c x1.15", with([](BenchDraw &b) { b.openEndCorrectionScale = {1.15, 1.15, 1.15}; })},
         {"c per chamber [0.85, 1.15, 1.0]", with([](BenchDraw &b) { b.openEndCorrectionScale = {0.85, 1.15, 1.0}; })},
@@ -70,6 +77,10 @@ int main(int argc, char **argv)
     std::printf("|---|---|---|---|---|---|---|---|\n");
     for (const Cell &cell : cells)
     for (const bool adapt : {false, true}) {
+        if (adapt && std::getenv("COIL_NOADAPT"))
+            continue;
+        if (const char *only = std::getenv("COIL_CELLS"); only && !std::strstr(only, cell.name))
+            continue;
         std::mt19937_64 rng(3500);
         std::vector<double> medians, p95s, maxes, times;
         std::size_t skipped = 0;
@@ -83,6 +94,8 @@ int main(int argc, char **argv)
             if (annulus.pathMm.empty())
                 continue;
             const TraceResult r = trace(profile, annulus.pathMm, bench.seed + std::uint64_t(i));
+            if (std::getenv("COIL_VERBOSE"))
+                std::fprintf(stderr, "%s %s #%d: %s\n", cell.name, adapt ? "adaptive" : "offset", i, r.describe().c_str());
             skipped += r.skipped;
             if (!r.finished) {
                 ++unfinished;

@@ -445,6 +445,50 @@ TEST(BenchFit, StictionBandAndExcludedHoldsAreLeftOutButReported)
     EXPECT_LT(fit.value().rmsMm, 0.3);
 }
 
+TEST(BenchFit, TheStictionBandIsFoundWhereTheFilmsStickAndNotWhereTheyDoNot)
+{
+    // GIVEN noise-free sweeps of a plant without a band, and of one sticking below 4 kPa
+    // (effective p = 4 (p/4)^2)
+    for (const double ps : {0.0, 4.0}) {
+        Plant plant = noiseFree(defaultPlant());
+        plant.stictionBelowKPa = ps;
+        plant.stictionExponent = 2.0;
+        Bench bench(plant, 2);
+        const auto holds = bench.actuatorSweep();
+        auto fit = fitBench(BalloonParams{}, RobotGeometry{}, believedMounting(), holds);
+        ASSERT_TRUE(fit.ok()) << fit.error();
+        // WHEN the band is fitted to the sweep of all chambers together
+        const auto band = fitStictionBand(BalloonParams{}, RobotGeometry{}, fit.value(), holds);
+        ASSERT_TRUE(band.ok()) << band.error();
+        // 1–4 kPa up and down, and the holds of all chambers together up to 12 kPa
+        EXPECT_EQ(band.value().holds, std::count_if(holds.begin(), holds.end(), [](const BenchObservation &o) {
+                      return o.group == 0 && o.pressuresKPa.maxCoeff() < 12.0;
+                  }));
+        EXPECT_GE(band.value().holds, 12);
+        for (std::size_t i = 0; i < 3; ++i) {
+            if (ps == 0.0) {
+                // THEN a plant that does not stick gets no band
+                EXPECT_EQ(band.value().belowKPa[i], 0.0) << i;
+                EXPECT_LT(band.value().rmsMm[i], 1e-6) << i;
+            } else {
+                // THEN the band comes back to the search's step (0.1 kPa, 0.05)
+                EXPECT_NEAR(band.value().belowKPa[i], 4.0, 0.051) << i;
+                EXPECT_NEAR(band.value().exponent[i], 2.0, 0.026) << i;
+                EXPECT_LT(band.value().rmsMm[i], 0.05 * band.value().rmsWithoutMm[i]) << i;
+            }
+        }
+    }
+    // AND too few holds in the band is said, naming the count
+    const auto holds = Bench(noiseFree(defaultPlant()), 3).actuatorSweep();
+    auto fit = fitBench(BalloonParams{}, RobotGeometry{}, believedMounting(), holds);
+    ASSERT_TRUE(fit.ok()) << fit.error();
+    const std::vector<BenchObservation> three(holds.begin(), holds.begin() + 3);
+    const auto refused = fitStictionBand(BalloonParams{}, RobotGeometry{}, fit.value(), three);
+    ASSERT_FALSE(refused.ok());
+    EXPECT_NE(refused.error().find("3 holds of all chambers together below 12 kPa, 4 needed"), std::string::npos)
+        << refused.error();
+}
+
 TEST(BenchFit, RefusesBadInputNamingIt)
 {
     Bench bench(defaultPlant(), 5);

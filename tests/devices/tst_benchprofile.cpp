@@ -35,9 +35,17 @@ QByteArray withNewField(const char *section, const QByteArray &field)
     return json;
 }
 
+/// sim.json's balloon with one more field, from sim.json without its stiction band and play
+/// (the fields a calibration writes), so that those can be given anew.
 QByteArray withBalloonField(const QByteArray &field)
 {
-    return withNewField("balloon", field);
+    QByteArray json = defaultProfileJson();
+    const QByteArray band = R"(, "stictionBelowKPa": 4.9, "stictionExponent": [2.55, 2.5, 2.5], "playMm": 0.09, "stictionPlayMm": [2.82, 2.81, 2.85])";
+    EXPECT_GE(json.indexOf(band), 0) << "sim.json's band";
+    json.replace(band, "");
+    const QByteArray opening = "\"balloon\": {";
+    json.insert(json.indexOf(opening) + opening.size(), " " + field + ",");
+    return json;
 }
 
 QByteArray withField(const char *section, const char *key, const QByteArray &value)
@@ -525,7 +533,10 @@ TEST(BenchProfile, ChamberConstantsAreANumberOrAnArrayOfThree)
     ASSERT_TRUE(profile.ok()) << profile.error();
     EXPECT_EQ(profile.value().sim.plant.deflatedLengthScale, (std::array<double, 3>{0.97, 1.0, 1.02}));
     // The stiction band of the controller's model (issue 35): none unless given.
+    profile = parseBenchProfile(withBalloonField("\"playMm\": 0"), "bench.json");
+    ASSERT_TRUE(profile.ok()) << profile.error();
     EXPECT_EQ(profile.value().balloon.stictionBelowKPa, (std::array<double, 3>{0.0, 0.0, 0.0}));
+    EXPECT_EQ(profile.value().balloon.stictionPlayMm, (std::array<double, 3>{0.0, 0.0, 0.0}));
     profile = parseBenchProfile(withBalloonField("\"stictionBelowKPa\": [4.5, 6, 9.5]"), "bench.json");
     ASSERT_TRUE(profile.ok()) << profile.error();
     EXPECT_EQ(profile.value().balloon.stictionBelowKPa, (std::array<double, 3>{4.5, 6.0, 9.5}));

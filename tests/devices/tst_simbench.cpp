@@ -63,7 +63,10 @@ TEST(SimBench, PlantIsNotTheNominalModel)
 
 TEST(SimBench, StictionFlattensTheCurveBelowFiveKPa)
 {
-    const auto nominal = BalloonModel::create(defaultProfile().balloon).value();
+    // Against the model without the band that sim.json's model has (as a calibration fits it).
+    BalloonParams bandless = defaultProfile().balloon;
+    bandless.stictionBelowKPa.fill(0.0);
+    const auto nominal = BalloonModel::create(bandless).value();
     auto b = makeBench();
     // A slow ramp 0 → 5 → 0 kPa that the pump follows closely.
     double upMm = 0.0, downMm = 0.0, modelMm = 0.0;

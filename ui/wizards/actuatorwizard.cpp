@@ -206,7 +206,10 @@ void ActuatorWizard::retranslate()
                      .arg(triple(v.constantsBefore.deflatedLengthMm, 3), triple(v.constantsAfter.deflatedLengthMm, 3))
               << tr("Chamber offset d: %L1 → %L2 mm")
                      .arg(v.constantsBefore.chamberOffsetMm, 0, 'f', 3)
-                     .arg(v.constantsAfter.chamberOffsetMm, 0, 'f', 3);
+                     .arg(v.constantsAfter.chamberOffsetMm, 0, 'f', 3)
+              << tr("Stiction band per chamber: below %1 → %2 kPa, exponent %3, play in it %4 mm")
+                     .arg(triple(v.bandBeforeKPa, 1), triple(v.bandAfterKPa, 1), triple(v.bandExponentAfter, 2),
+                          triple(v.bandPlayAfterMm, 2));
         if (!v.refusal.isEmpty())
             lines << tr("Not offered for saving: %1.").arg(v.refusal);
         else if (v.mountingLooksOff)

@@ -16,6 +16,7 @@
 #include <QString>
 #include <QStringList>
 
+#include <array>
 #include <vector>
 
 namespace coil::ui {
@@ -51,6 +52,10 @@ struct ActuatorResultView {
     ActuatorFigures before, after;
     ActuatorConstants constantsBefore, constantsAfter;
     double stictionBelowKPa = 5.0;
+    /// Each chamber's stiction band in the model (balloon.stictionBelowKPa, 0: none) and its
+    /// exponent, the profile's and as fitted; and the stacks' play in the band, as fitted.
+    std::array<double, 3> bandBeforeKPa{}, bandAfterKPa{};
+    std::array<double, 3> bandExponentAfter{1.0, 1.0, 1.0}, bandPlayAfterMm{};
     double mountingOffsetMm = 0.0, mountingOffsetDeg = 0.0; ///< the fitted mounting against the profile's
     bool mountingLooksOff = false; ///< by more than its standard errors allow: say to calibrate the tracker
     QString refusal; ///< the holds do not determine the constants to their targets: why; Save is off
