@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "overlay.h"
+#include "platephoto.h"
 
 #include "core/format.h"
 
@@ -58,11 +59,9 @@ Result<cv::Mat> drawImplantOverlay(const cv::Mat &photo, const ImplantMeasuremen
         return Error{"the photo is empty (no pixels)"};
     try {
         cv::Mat out;
-        cv::Mat eight = photo;
-        if (photo.depth() == CV_16U)
-            photo.convertTo(eight, CV_8U, 1.0 / 257.0);
-        else if (photo.depth() != CV_8U)
+        if (photo.depth() != CV_8U && photo.depth() != CV_16U)
             return Error{"the photo must have 8- or 16-bit pixels"};
+        const cv::Mat eight = eightBitOf(photo);
         if (eight.channels() == 1)
             cv::cvtColor(eight, out, cv::COLOR_GRAY2BGR);
         else if (eight.channels() == 4)

@@ -58,9 +58,7 @@ Result<cv::Mat> toGray8(const cv::Mat &photo)
     case 4: cv::cvtColor(photo, gray, cv::COLOR_BGRA2GRAY); break;
     default: return Error{format("the photo has {} channels; expected 1, 3 or 4", photo.channels())};
     }
-    if (gray.depth() == CV_16U)
-        gray.convertTo(gray, CV_8U, 1.0 / 257.0);
-    return gray;
+    return eightBitOf(gray);
 }
 
 // The marker, its white margin (one cell, README) and a head's width around it.
@@ -478,6 +476,20 @@ Result<ImplantMeasurement> measureImplants(const cv::Mat &photo, const MeasureOp
     }
 }
 
+cv::Mat eightBitOf(const cv::Mat &photo)
+{
+    if (photo.depth() != CV_16U)
+        return photo;
+    double largest = 0.0;
+    cv::minMaxLoc(photo.reshape(1), nullptr, &largest);
+    int bits = 8;
+    while (bits < 16 && largest > double((1 << bits) - 1))
+        ++bits;
+    cv::Mat out;
+    photo.convertTo(out, CV_8U, 255.0 / double((1 << bits) - 1));
+    return out;
+}
+
 Result<cv::Mat> readPlatePhoto(const std::string &path)
 {
     try {
@@ -499,9 +511,19 @@ Result<cv::Mat> readPlatePhoto(const std::string &path)
         if (auto header = readImageHeader(bytes, path); !header)
             return Error{header.error()};
         const cv::Mat buffer(1, int(bytes.size()), CV_8U, bytes.data());
-        cv::Mat photo = cv::imdecode(buffer, cv::IMREAD_COLOR);
+        // Any depth, so that 16-bit data is not cut to its top 8 bits (12-bit data would be
+        // 0–15); the EXIF orientation is still applied.
+        cv::Mat photo = cv::imdecode(buffer, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
         if (photo.empty())
             return Error{format("{}: the image data is corrupt or truncated, or the file is unreadable", path)};
+        if (photo.depth() != CV_8U && photo.depth() != CV_16U)
+            return Error{format("{}: the photo has {}-bit pixels that are not integers; expected 8 or 16 bits", path,
+                                photo.elemSize1() * 8)};
+        photo = eightBitOf(photo);
+        if (photo.channels() == 1)
+            cv::cvtColor(photo, photo, cv::COLOR_GRAY2BGR);
+        else if (photo.channels() == 4)
+            cv::cvtColor(photo, photo, cv::COLOR_BGRA2BGR);
         return photo;
     } catch (const cv::Exception &e) {
         return Error{format("{}: reading the image failed: {}", path, e.what())};

@@ -25,9 +25,17 @@ namespace coil::vision {
 Result<ImplantMeasurement> measureImplants(const cv::Mat &photo, const MeasureOptions &options,
                                            MeasureDiagnostics *diagnostics = nullptr);
 
-/// Reads a photo file (any format imgcodecs reads) as 8-bit BGR. Errors name the file and
-/// say whether it is missing, not an image, or corrupt.
+/// Reads a photo file (any format imgcodecs reads) as 8-bit BGR, 16-bit files through
+/// eightBitOf (so that 10-, 12- and 14-bit data in them reads whole). Errors name the file
+/// and say whether it is missing, not an image, or corrupt.
 Result<cv::Mat> readPlatePhoto(const std::string &path);
+
+/// 8-bit pixels of an 8- or 16-bit photo (any channels). 16-bit data is scaled by the range
+/// it uses: the smallest 2^k − 1 (k from 8 to 16) at or above its largest value, so that a
+/// camera's 10-, 12- or 14-bit data stored in 16 bits (0–4095 for 12) reads as 0–255 and
+/// not as a nearly black photo; a photo that uses the whole 16 bits is divided by 257.
+/// Other depths are returned as they are (the callers refuse them).
+cv::Mat eightBitOf(const cv::Mat &photo);
 
 /// readPlatePhoto, then measureImplants; every error starts with the path.
 Result<ImplantMeasurement> measureImplantPhoto(const std::string &path, const MeasureOptions &options);

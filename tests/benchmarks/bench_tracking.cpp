@@ -2,6 +2,8 @@
 // Issue 35's matrix: the loop's tracking on benches whose plant is off the profile's model,
 // cell by cell (resources/guide/performance.md). Built by the dev and release presets, not run by ctest:
 //   build/release/tests/benchmarks/bench_tracking [annuli per cell, default 6]
+// COILPILOT_TRACKING_CELLS=text runs only the cells whose names contain it;
+// COILPILOT_TRACKING_VERBOSE=1 prints each trace's figures with its bench on stderr.
 // Each cell traces its own seeded annuli, with the offset filter and with the adaptation
 // (planner.adaptation), the same annuli and benches for both (drawn where the cell's plant and the model both
 // reach) with the plate out of the way; errors are the simulator's ground truth at each goal
@@ -77,9 +79,8 @@ int main(int argc, char **argv)
     std::printf("|---|---|---|---|---|---|---|---|\n");
     for (const Cell &cell : cells)
     for (const bool adapt : {false, true}) {
-        if (adapt && std::getenv("COIL_NOADAPT"))
-            continue;
-        if (const char *only = std::getenv("COIL_CELLS"); only && !std::strstr(only, cell.name))
+        // COILPILOT_TRACKING_CELLS=text: only the cells whose names contain it.
+        if (const char *only = std::getenv("COILPILOT_TRACKING_CELLS"); only && !std::strstr(cell.name, only))
             continue;
         std::mt19937_64 rng(3500);
         std::vector<double> medians, p95s, maxes, times;
@@ -94,8 +95,9 @@ int main(int argc, char **argv)
             if (annulus.pathMm.empty())
                 continue;
             const TraceResult r = trace(profile, annulus.pathMm, bench.seed + std::uint64_t(i));
-            if (std::getenv("COIL_VERBOSE"))
-                std::fprintf(stderr, "%s %s #%d: %s\n", cell.name, adapt ? "adaptive" : "offset", i, r.describe().c_str());
+            if (std::getenv("COILPILOT_TRACKING_VERBOSE"))
+                std::fprintf(stderr, "%s %s #%d: %s\n  %s\n", cell.name, adapt ? "adaptive" : "offset", i,
+                             r.describe().c_str(), bench.describe().c_str());
             skipped += r.skipped;
             if (!r.finished) {
                 ++unfinished;

@@ -384,6 +384,41 @@ TEST(PlatePhoto, GreySixteenBitAndColourPhotosMeasureAlike)
     EXPECT_NEAR(g16.value().meanErrorMm, g8.value().meanErrorMm, 1e-9);
 }
 
+// GIVEN one scene written as 8-bit PNG and as 10-, 12- and 14-bit data in 16-bit PNGs (grey
+//       and colour), as raw converters and machine-vision cameras write them
+// WHEN each file is measured
+// THEN each gives the 8-bit photo's figures: the range the data uses is read, not 16 bits
+//      (12-bit data read as 16 was nearly black: "no ArUco marker found")
+TEST(PlatePhoto, TenTwelveAndFourteenBitDataInSixteenBitFilesMeasureAsTheEightBitPhoto)
+{
+    TruthScene truth = makeTruthScene(6);
+    const SyntheticPlatePhoto photo = renderTruthScene(truth);
+    const std::string eight = tempPath("eight.png");
+    ASSERT_TRUE(cv::imwrite(eight, photo.image));
+    const auto reference = measureImplantPhoto(eight, optionsFor(truth));
+    ASSERT_TRUE(reference.ok()) << reference.error();
+    cv::Mat grey;
+    cv::cvtColor(photo.image, grey, cv::COLOR_BGR2GRAY);
+    for (const int bits : {10, 12, 14}) {
+        for (const cv::Mat &source : {photo.image, grey}) {
+            cv::Mat deep;
+            source.convertTo(deep, CV_16U, double((1 << bits) - 1) / 255.0);
+            const std::string path = tempPath("deep" + std::to_string(bits) + "-" + std::to_string(source.channels()) + ".png");
+            ASSERT_TRUE(cv::imwrite(path, deep));
+            const auto m = measureImplantPhoto(path, optionsFor(truth));
+            ASSERT_TRUE(m.ok()) << bits << " bits, " << source.channels() << " channels: " << m.error();
+            EXPECT_EQ(m.value().anchors.size(), reference.value().anchors.size()) << bits;
+            EXPECT_NEAR(m.value().meanErrorMm, reference.value().meanErrorMm, source.channels() == 3 ? 1e-9 : 0.01)
+                << bits << " bits, " << source.channels() << " channels";
+        }
+    }
+    // AND a photo that uses the whole 16 bits still reads as before (divided by 257)
+    cv::Mat full;
+    photo.image.convertTo(full, CV_16U, 257.0);
+    const cv::Mat back = eightBitOf(full);
+    EXPECT_EQ(cv::norm(back, photo.image, cv::NORM_INF), 0.0);
+}
+
 // GIVEN the user's photo of issue 17: a pale silicone plate (grey about 210), heads with a
 //       bright face inside a steel rim darker than the plate, a 12 mm marker, and its truth
 // WHEN it is measured with the default options (only the marker's side given)
