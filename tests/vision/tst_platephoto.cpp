@@ -4,6 +4,7 @@
 #include "core/vision/overlay.h"
 #include "core/json.h"
 #include "core/vision/platephoto.h"
+#include "core/vision/targetsfile.h"
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -604,36 +605,57 @@ TEST(PlatePhoto, HeadCountOtherThanThePlansIsAWarning)
     EXPECT_TRUE(same.value().warnings.empty());
 }
 
-// The example photos in resources/photos/ (README, photo conventions): random plate scenes
-// at fixed seeds, stored as JPEG of quality 90. COILPILOT_WRITE_EXAMPLES=DIR renders them
-// into DIR again.
-// GIVEN each example photo
-// WHEN it is measured with its marker's side
+// The example photos in resources/photos/ (core/vision/README.md, "Example photos"): random
+// plate scenes at fixed seeds, stored as JPEG of quality 90, each with its plan's targets
+// (NAME.targets.json) and its marker's side as a lab measures it with calipers, to 0.01 mm
+// (with targets from the plan, 0.1 mm of side is 0.06 mm of error 35 mm from the marker). The README's
+// command for each is `coilpilot measure resources/photos/NAME.jpg --marker-mm SIDE
+// --targets resources/photos/NAME.targets.json`. COILPILOT_WRITE_EXAMPLES=DIR renders the
+// photos and writes the targets files into DIR again.
+// GIVEN each example photo, its targets file and its marker's side as README gives them
+// WHEN it is measured as that command measures it
 // THEN every anchor is found and each error is within 0.02 mm of its truth.
 TEST(PlatePhoto, ExamplePhotosMeasureWithinTheirTruth)
 {
     struct Example {
         const char *name;
         std::uint64_t seed;
+        double markerMm; ///< as README gives it
     };
     const char *writeTo = std::getenv("COILPILOT_WRITE_EXAMPLES");
-    for (const Example &x : {Example{"pale-silicone", 20}, Example{"tissue", 24}, Example{"dim", 29}, Example{"dark", 27}}) {
+    for (const Example &x : {Example{"pale-silicone", 20, 22.33}, Example{"tissue", 24, 20.04}, Example{"dim", 29, 23.00},
+                             Example{"dark", 27, 24.82}}) {
         const RandomPlateScene r = randomPlateScene(x.seed);
-        const std::string path = std::string(COILPILOT_SOURCE_DIR "/resources/photos/") + x.name + ".jpg";
+        const std::string dir = std::string(COILPILOT_SOURCE_DIR "/resources/photos/");
         if (writeTo) {
             const auto photo = renderSyntheticPlatePhoto(r.scene);
             ASSERT_TRUE(photo.ok()) << photo.error();
             ASSERT_TRUE(cv::imwrite(std::string(writeTo) + "/" + x.name + ".jpg", photo.value().image,
                                     {cv::IMWRITE_JPEG_QUALITY, 90}));
+            std::ofstream targets(std::string(writeTo) + "/" + x.name + ".targets.json");
+            targets << "{\"schema\": \"coilpilot.targets/1\", \"anchorsPerTarget\": "
+                    << r.scene.anchorsMm.size() / r.scene.targetsMm.size() << ", \"targetsMm\": [";
+            targets.precision(4);
+            targets << std::fixed;
+            for (std::size_t i = 0; i < r.scene.targetsMm.size(); ++i)
+                targets << (i ? ", " : "") << "[" << r.scene.targetsMm[i].x << ", " << r.scene.targetsMm[i].y << "]";
+            targets << "]}\n";
+            std::printf("%s: marker %.3f mm\n", x.name, r.scene.markerSideMm);
             continue;
         }
+        ASSERT_TRUE(r.targetsFromPlan) << x.name;
+        EXPECT_NEAR(x.markerMm, r.scene.markerSideMm, 0.005) << x.name << ": README's marker side";
+        const auto plan = readTargetsFile(dir + x.name + ".targets.json");
+        ASSERT_TRUE(plan.ok()) << plan.error();
         MeasureOptions options;
-        options.markerSideMm = r.scene.markerSideMm;
-        if (r.targetsFromPlan)
-            options.planTargetsMm = r.scene.targetsMm;
-        const auto m = measureImplantPhoto(path, options);
+        options.markerSideMm = x.markerMm;
+        options.planTargetsMm = plan.value().targetsMm;
+        options.anchorsPerTarget = plan.value().anchorsPerTarget.value_or(1);
+        options.plannedAnchorCount = int(plan.value().targetsMm.size()) * options.anchorsPerTarget;
+        const auto m = measureImplantPhoto(dir + x.name + ".jpg", options);
         ASSERT_TRUE(m.ok()) << x.name << ": " << m.error();
         EXPECT_EQ(m.value().anchors.size(), r.scene.anchorsMm.size()) << x.name;
+        EXPECT_TRUE(m.value().warnings.empty()) << x.name << ": " << m.value().warnings.front();
         for (std::size_t i = 0; i < r.scene.anchorsMm.size(); ++i) {
             const cv::Point2d truth = r.scene.anchorsMm[i];
             const cv::Point2d target = r.scene.targetsMm[r.intendedTarget[i]];
@@ -643,6 +665,8 @@ TEST(PlatePhoto, ExamplePhotosMeasureWithinTheirTruth)
             ASSERT_NE(e, m.value().errors.end()) << x.name << ": anchor " << i + 1 << " not measured";
             EXPECT_LE(std::abs(e->errorMm - cv::norm(truth - target)), 0.02) << x.name << ": anchor " << i + 1;
         }
-        std::printf("%s (seed %llu): %s\n", x.name, static_cast<unsigned long long>(x.seed), r.description.c_str());
+        std::printf("%s (seed %llu): mean %.3f mm, median %.3f, max %.3f; %s\n", x.name,
+                    static_cast<unsigned long long>(x.seed), m.value().meanErrorMm, m.value().medianErrorMm,
+                    m.value().maxErrorMm, r.description.c_str());
     }
 }
