@@ -156,7 +156,7 @@ int runMeasureCommand(const QStringList &arguments, QTextStream &out, QTextStrea
         << (m.targetsFromPlan && !m.unmatchedTargets.empty()
                 ? QStringLiteral("; %1 planned targets without an anchor").arg(m.unmatchedTargets.size())
                 : QString())
-        << (m.uncertainCount > 0 ? QStringLiteral("; %1 uncertain anchors, not in the figures").arg(m.uncertainCount)
+        << (m.uncertainCount > 0 ? QStringLiteral("; %1").arg(QString::fromStdString(vision::uncertaintyNote(m)))
                                  : QString())
         << Qt::endl;
     for (const auto &w : m.warnings)

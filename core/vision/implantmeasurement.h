@@ -85,4 +85,17 @@ struct ImplantMeasurement {
     int uncertainCount = 0;
 };
 
+/// What the figures are over, for a summary line: empty when every matched anchor is
+/// certain; "N uncertain, not in the figures"; or, when none is certain, "all N uncertain,
+/// the figures are over them" (as the measurement's warning says: never the one beside the
+/// other).
+inline std::string uncertaintyNote(const ImplantMeasurement &m)
+{
+    if (m.uncertainCount <= 0)
+        return {};
+    if (m.certainCount == 0)
+        return "all " + std::to_string(m.uncertainCount) + " uncertain, the figures are over them";
+    return std::to_string(m.uncertainCount) + " uncertain, not in the figures";
+}
+
 } // namespace coil::vision

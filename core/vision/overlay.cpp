@@ -146,9 +146,8 @@ Result<cv::Mat> drawImplantOverlay(const cv::Mat &photo, const ImplantMeasuremen
 
         const std::string summary =
             m.uncertainCount > 0
-                ? format("{} anchors, {} matched, {} uncertain (not in the figures): mean {}, min {}, max {}",
-                         m.anchors.size(), m.errors.size(), m.uncertainCount, mm(m.meanErrorMm), mm(m.minErrorMm),
-                         mm(m.maxErrorMm))
+                ? format("{} anchors, {} matched, {}: mean {}, min {}, max {}", m.anchors.size(), m.errors.size(),
+                         uncertaintyNote(m), mm(m.meanErrorMm), mm(m.minErrorMm), mm(m.maxErrorMm))
                 : format("{} anchors, {} matched: mean {}, min {}, max {}", m.anchors.size(), m.errors.size(),
                          mm(m.meanErrorMm), mm(m.minErrorMm), mm(m.maxErrorMm));
         int baseline = 0;

@@ -385,6 +385,22 @@ TEST(PlatePhoto, GreySixteenBitAndColourPhotosMeasureAlike)
     EXPECT_NEAR(g16.value().meanErrorMm, g8.value().meanErrorMm, 1e-9);
 }
 
+// GIVEN measurements with no, some and only uncertain anchors
+// THEN the summary's note says what the figures are over, as the warning does: all of them
+//      when none is certain (it said "not in the figures" beside a warning saying the opposite)
+TEST(PlatePhoto, TheSummarySaysWhatTheFiguresAreOver)
+{
+    ImplantMeasurement m;
+    m.certainCount = 9;
+    EXPECT_EQ(uncertaintyNote(m), "");
+    m.certainCount = 7;
+    m.uncertainCount = 2;
+    EXPECT_EQ(uncertaintyNote(m), "2 uncertain, not in the figures");
+    m.certainCount = 0;
+    m.uncertainCount = 9;
+    EXPECT_EQ(uncertaintyNote(m), "all 9 uncertain, the figures are over them");
+}
+
 // GIVEN one scene written as 8-bit PNG and as 10-, 12- and 14-bit data in 16-bit PNGs (grey
 //       and colour), as raw converters and machine-vision cameras write them
 // WHEN each file is measured
