@@ -419,6 +419,21 @@ Result<ImplantMeasurement> measure(const cv::Mat &photo, const MeasureOptions &o
         if (!targetUsed[t])
             m.unmatchedTargets.push_back(t);
     }
+    // More dots than the heads can have been aimed at: a speck, debris or a bubble taken for a
+    // dot (and perhaps paired with a head in its dot's place), or an anchor missing.
+    const std::size_t perTarget = std::size_t(std::max(options.anchorsPerTarget, 1));
+    if (!m.targetsFromPlan && targetsMm.size() * perTarget > anchorsMm.size())
+        m.warnings.push_back(format("the photo shows {} target dots for {} anchor heads{}: a speck, debris or a "
+                                    "bubble may have been taken for a dot, or an anchor is missing",
+                                    targetsMm.size(), anchorsMm.size(),
+                                    perTarget > 1 ? format(" ({} per target)", perTarget) : std::string()));
+    if (!m.targetsFromPlan && !m.unmatchedTargets.empty()) {
+        std::string names;
+        for (int t : m.unmatchedTargets)
+            names += (names.empty() ? "" : ", ") + std::to_string(t + 1);
+        m.warnings.push_back(format("no anchor at dot{} {} (of {}): the figures are over the anchors matched",
+                                    m.unmatchedTargets.size() > 1 ? "s" : "", names, targetsMm.size()));
+    }
     // A planned target with no anchor is a finding (an anchor lost, or never set), not a
     // detail: the figures are over the anchors that are there.
     if (m.targetsFromPlan && !m.unmatchedTargets.empty()) {

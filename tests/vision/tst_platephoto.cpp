@@ -385,6 +385,55 @@ TEST(PlatePhoto, GreySixteenBitAndColourPhotosMeasureAlike)
     EXPECT_NEAR(g16.value().meanErrorMm, g8.value().meanErrorMm, 1e-9);
 }
 
+// GIVEN a scene of dots in the photo with one dot more than its anchors were aimed at (a
+//       speck, debris, a bubble: round and dark enough to pass for a dot)
+// WHEN it is measured
+// THEN the anchors are measured as before, and two warnings say what is odd: more dots than
+//      heads, and which dot has no anchor
+TEST(PlatePhoto, MoreDotsThanHeadsIsSaid)
+{
+    TruthScene truth = makeTruthScene(4); // scattered: 6 targets x 1 anchor, dots in the photo
+    ASSERT_FALSE(truth.targetsFromPlan);
+    ASSERT_EQ(truth.scene.targetsMm.size(), 6u);
+    const SyntheticPlatePhoto plain = renderTruthScene(truth);
+    const auto before = measureImplants(plain.image, optionsFor(truth));
+    ASSERT_TRUE(before.ok()) << before.error();
+    EXPECT_TRUE(before.value().warnings.empty()) << before.value().warnings.front();
+    // The extra dot where nothing else is (7 mm from every mark), inside the marks' extent.
+    cv::Point2d extra(0, 0);
+    double best = 0.0;
+    for (double x = 24; x <= 48; x += 0.5)
+        for (double y = -16; y <= 16; y += 0.5) {
+            double nearest = 1e9;
+            for (const auto &p : truth.scene.targetsMm)
+                nearest = std::min(nearest, cv::norm(cv::Point2d(x, y) - p));
+            for (const auto &p : truth.scene.anchorsMm)
+                nearest = std::min(nearest, cv::norm(cv::Point2d(x, y) - p));
+            if (nearest > best) {
+                best = nearest;
+                extra = {x, y};
+            }
+        }
+    ASSERT_GT(best, 7.0);
+    truth.scene.targetsMm.push_back(extra);
+    const auto photo = renderSyntheticPlatePhoto(truth.scene);
+    ASSERT_TRUE(photo.ok()) << photo.error();
+    const auto m = measureImplants(photo.value().image, optionsFor(truth));
+    ASSERT_TRUE(m.ok()) << m.error();
+    EXPECT_EQ(m.value().targets.size(), 7u);
+    EXPECT_EQ(m.value().errors.size(), 6u);
+    EXPECT_NEAR(m.value().meanErrorMm, before.value().meanErrorMm, 1e-3); // the same heads, another render
+    std::string all;
+    for (const auto &w : m.value().warnings)
+        all += w + "\n";
+    EXPECT_NE(all.find("the photo shows 7 target dots for 6 anchor heads: a speck, debris or a bubble may have been "
+                       "taken for a dot"),
+              std::string::npos)
+        << all;
+    EXPECT_NE(all.find("no anchor at dot "), std::string::npos) << all;
+    EXPECT_NE(all.find(" (of 7): the figures are over the anchors matched"), std::string::npos) << all;
+}
+
 // GIVEN measurements with no, some and only uncertain anchors
 // THEN the summary's note says what the figures are over, as the warning does: all of them
 //      when none is certain (it said "not in the figures" beside a warning saying the opposite)
