@@ -328,9 +328,13 @@ QString pageHtml(const ReportRequest &request, const std::vector<SessionPage> &p
     for (const SessionPage &page : pages) {
         const QJsonObject &h = page.header;
         html += QStringLiteral("<h2>%1</h2>\n<table>\n").arg(escaped(page.title));
-        html += headlineRow(QStringLiteral("bench profile"),
-                            escaped(h.value(QLatin1String("profileName")).toString()) + QStringLiteral(" (")
-                                + escaped(h.value(QLatin1String("profileSource")).toString()) + QStringLiteral(")"));
+        // A resource path (":/profiles/sim.json") is the profile built into CoilPilot.
+        const QString source = h.value(QLatin1String("profileSource")).toString();
+        const QString where = source.startsWith(QLatin1String(":/"))
+                                  ? QStringLiteral("built in: %1").arg(QFileInfo(source).fileName())
+                                  : source;
+        html += headlineRow(QStringLiteral("bench profile"), escaped(h.value(QLatin1String("profileName")).toString())
+                                                                 + QStringLiteral(" (") + escaped(where) + QStringLiteral(")"));
         html += headlineRow(QStringLiteral("started (UTC)"), escaped(h.value(QLatin1String("startedUtc")).toString()));
         html += headlineRow(QStringLiteral("seed"), escaped(h.value(QLatin1String("seed")).toString()));
         html += headlineRow(QStringLiteral("recorded by"), QStringLiteral("CoilPilot ")

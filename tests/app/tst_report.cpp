@@ -338,7 +338,7 @@ TEST(Report, OfAPhotoMeasurementShowsTheOverlayAndTheTable)
     {
         devices::SessionInfo info;
         info.command = "console";
-        info.profileSource = kProfile.toStdString();
+        info.profileSource = ":/profiles/sim.json"; // the built-in profile, as the console records it
         info.profileJson = readBytes(kProfile).toStdString();
         auto writer = devices::SessionWriter::create(session, info);
         ASSERT_TRUE(writer) << writer.error();
@@ -363,6 +363,8 @@ TEST(Report, OfAPhotoMeasurementShowsTheOverlayAndTheTable)
     const QPointF middle(2 * (frame[0].toDouble() + frame[2].toDouble() / 2), 2 * (frame[1].toDouble() + frame[3].toDouble() / 2));
     EXPECT_FALSE(near(image.pixelColor(middle.toPoint()), Qt::white, 3));
     EXPECT_TRUE(readBytes(folder + q("/report.html")).contains("<th>anchor</th><th>target</th>"));
+    // The profile by its name and where it came from, not as a resource path.
+    EXPECT_TRUE(readBytes(folder + q("/report.html")).contains("Simulated bench (built in: sim.json)"));
 
     // The photo gone: the report says so and still shows the millimetres.
     ASSERT_TRUE(QFile::remove(photo));
