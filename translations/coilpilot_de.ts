@@ -1441,6 +1441,10 @@ RMS (%)</translation>
         <source>Rejected (%1)</source>
         <translation>Verworfen (%1)</translation>
     </message>
+    <message>
+        <source>Actual pixels (scroll)</source>
+        <translation>Echte Pixel (scrollen)</translation>
+    </message>
 </context>
 <context>
     <name>coil::ui::MessageLogModel</name>

@@ -1442,6 +1442,10 @@ EMERGENCIA</translation>
         <source>Rejected (%1)</source>
         <translation>Descartados (%1)</translation>
     </message>
+    <message>
+        <source>Actual pixels (scroll)</source>
+        <translation>Píxeles reales (desplazar)</translation>
+    </message>
 </context>
 <context>
     <name>coil::ui::MessageLogModel</name>

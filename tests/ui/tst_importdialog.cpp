@@ -308,6 +308,18 @@ private slots:
             QVERIFY(diagnostics);
             QVERIFY(!diagnostics->findChild<QLabel *>(QStringLiteral("diagnosticsCandidateMap"))->pixmap().isNull());
             QVERIFY(!diagnostics->findChild<QLabel *>(QStringLiteral("diagnosticsTopView"))->pixmap().isNull());
+            // The images open fitted to the window; "Actual pixels" shows them at 1:1, scrolled.
+            auto *fitted = diagnostics->findChild<QWidget *>(QStringLiteral("diagnosticsCandidateMapFitted"));
+            auto *actualSize = diagnostics->findChild<QCheckBox *>(QStringLiteral("diagnosticsCandidateMapActual"));
+            auto *pixels = diagnostics->findChild<QLabel *>(QStringLiteral("diagnosticsCandidateMap"));
+            QVERIFY(fitted && actualSize && pixels);
+            QTRY_VERIFY(fitted->isVisible());
+            QVERIFY(!pixels->isVisible());
+            QVERIFY(diagnostics->rect().contains(QRect(fitted->mapTo(diagnostics, QPoint(0, 0)), fitted->size())));
+            actualSize->click();
+            QTRY_VERIFY(pixels->isVisible());
+            QVERIFY(!fitted->isVisible());
+            QVERIFY(pixels->width() >= pixels->pixmap().width() && pixels->height() >= pixels->pixmap().height());
             const QString summary = diagnostics->findChild<QLabel *>(QStringLiteral("diagnosticsSummary"))->text();
             QVERIFY2(summary.startsWith(QStringLiteral("marker ")), qPrintable(summary));
             auto *rejected = diagnostics->findChild<QTableWidget *>(QStringLiteral("diagnosticsRejected"));

@@ -4,6 +4,7 @@
 
 #include <QDialogButtonBox>
 #include <QDoubleSpinBox>
+#include <QCheckBox>
 #include <QEvent>
 #include <QFileDialog>
 #include <QFormLayout>
@@ -11,8 +12,10 @@
 #include <QHeaderView>
 #include <QLabel>
 #include <QLineEdit>
+#include <QPainter>
 #include <QPushButton>
 #include <QScrollArea>
+#include <QStackedWidget>
 #include <QTabWidget>
 #include <QTableWidget>
 #include <QVBoxLayout>
@@ -20,6 +23,34 @@
 namespace coil::ui {
 
 namespace {
+
+/// An image drawn whole in the space it is given, its aspect kept (never enlarged past its
+/// pixels): the diagnostics' photos open fitted to the window, not at 1:1 with only a corner
+/// of a 12 MP top view in sight.
+class FittedImage final : public QWidget {
+public:
+    explicit FittedImage(const QImage &image) : m_image(image) { setMinimumSize(160, 120); }
+    /// Where the image is drawn, in the widget.
+    QRect drawnRect() const
+    {
+        if (m_image.isNull())
+            return {};
+        const QSize fitted = m_image.size().scaled(size(), Qt::KeepAspectRatio).boundedTo(m_image.size());
+        return QRect(QPoint((width() - fitted.width()) / 2, (height() - fitted.height()) / 2), fitted);
+    }
+
+protected:
+    void paintEvent(QPaintEvent *) override
+    {
+        QPainter painter(this);
+        painter.setRenderHint(QPainter::SmoothPixmapTransform);
+        painter.drawImage(drawnRect(), m_image);
+    }
+
+private:
+    QImage m_image;
+};
+
 
 QTableWidgetItem *cell(const QString &text)
 {
@@ -265,6 +296,7 @@ QDialog *MeasureDialog::showDiagnostics()
     layout->addWidget(summary);
     auto *tabs = new QTabWidget;
     tabs->setObjectName(QStringLiteral("diagnosticsTabs"));
+    // Each image fitted to the window, or at its own pixels (scrolled) when asked.
     auto imageTab = [&](const QImage &image, const char *name) {
         auto *label = new QLabel;
         label->setObjectName(QLatin1String(name));
@@ -272,7 +304,19 @@ QDialog *MeasureDialog::showDiagnostics()
         label->setPixmap(QPixmap::fromImage(image));
         auto *scroll = new QScrollArea;
         scroll->setWidget(label);
-        return scroll;
+        auto *fitted = new FittedImage(image);
+        fitted->setObjectName(QLatin1String(name) + QStringLiteral("Fitted"));
+        auto *views = new QStackedWidget;
+        views->addWidget(fitted);
+        views->addWidget(scroll);
+        auto *actual = new QCheckBox(tr("Actual pixels (scroll)"));
+        actual->setObjectName(QLatin1String(name) + QStringLiteral("Actual"));
+        connect(actual, &QCheckBox::toggled, views, [views](bool on) { views->setCurrentIndex(on ? 1 : 0); });
+        auto *page = new QWidget;
+        auto *pageLayout = new QVBoxLayout(page);
+        pageLayout->addWidget(views, 1);
+        pageLayout->addWidget(actual);
+        return page;
     };
     tabs->addTab(imageTab(d.candidateMap, "diagnosticsCandidateMap"), tr("Candidates"));
     tabs->addTab(imageTab(d.topView, "diagnosticsTopView"), tr("Top view"));
