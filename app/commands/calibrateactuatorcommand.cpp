@@ -13,10 +13,10 @@
 
 #include <QCommandLineParser>
 #include <QFileInfo>
-#include <QStringList>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
+#include <QStringList>
 #include <QTextStream>
 
 #include <cmath>
@@ -221,7 +221,9 @@ int runCalibrateActuatorCommand(const QStringList &arguments, QTextStream &out, 
                                .arg(band.playMm[i], 0, 'f', 2)
                          : QStringLiteral("%1: none").arg(i + 1));
     if (band.holds > 0)
-        out << QStringLiteral("calibrate actuator: stiction band from %1 holds, chamber %2").arg(band.holds).arg(chambers.join(QStringLiteral("; chamber ")))
+        out << QStringLiteral("calibrate actuator: stiction band from %1 holds, chamber %2")
+                   .arg(band.holds)
+                   .arg(chambers.join(QStringLiteral("; chamber ")))
             << Qt::endl;
     if (cal.mountingLooksOff)
         err << QStringLiteral("coilpilot calibrate actuator: warning: the tracker's mounting looks %1 mm and %2 deg "
