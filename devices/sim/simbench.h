@@ -61,6 +61,7 @@ public:
     const std::string &tipTool() const { return m_tipTool; }
     const std::string &referenceTool() const { return m_referenceTool; }
     double trackerRateHz() const { return m_params.tracker.rateHz; }
+    double trackerLatencyS() const { return m_params.tracker.latencyMs * 1e-3; }
 
     // The handle: idle until an anchor procedure loads it. The operator's hands on it
     // (begin loading or deployment, turn, stop) are handle() commands: the simulated

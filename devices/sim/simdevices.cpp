@@ -78,10 +78,12 @@ std::vector<std::string> SimPoseTracker::tools() const
 ToolPose SimPoseTracker::latest(const std::string &tool) const
 {
     // A silent tracker's last pose is old news: never report it as valid (the interface's
-    // rule), whatever the caller does about age.
+    // rule), whatever the caller does about age. Old is three frames past its report: a
+    // pose is reported the tracker's latency after its capture (pose.time), so that a late
+    // tracker (60 Hz, 75 ms: 4.5 frames) is not silent.
     ToolPose pose = m_bench.trackerPose(tool);
     const double frameS = 1.0 / m_bench.trackerRateHz();
-    if (pose.valid() && seconds(m_now - pose.time) > 3.0 * frameS)
+    if (pose.valid() && seconds(m_now - pose.time) > m_bench.trackerLatencyS() + 3.0 * frameS)
         pose.status = PoseStatus::Missing;
     return pose;
 }

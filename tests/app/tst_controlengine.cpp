@@ -1027,3 +1027,21 @@ TEST(EngineDevices, TheDevicesPanelSaysWhyTheTipIsNotSeen)
     ASSERT_FALSE(refused.ok());
     EXPECT_NE(refused.error().find("is not seen"), std::string::npos) << refused.error();
 }
+
+TEST_F(Engine, ALateFastTrackerIsHeard)
+{
+    // GIVEN a simulated tracker at 60 Hz whose frames arrive 75 ms after their capture (4.5
+    // frames: issue 35's range), the timeout raised for it as a bench's profile must
+    loop->shutdown();
+    m_profile.sim.tracker.rateHz = 60.0;
+    m_profile.sim.tracker.latencyMs = 75.0;
+    m_profile.limits.trackerTimeoutMs = 150.0;
+    build();
+    setRaisedAnnulus(0.0);
+    runFor(2s);
+    // THEN its poses are fresh and a trace starts (the simulator called every pose older than
+    // three frames missing, latency included, so that such a tracker was never seen)
+    EXPECT_TRUE(last.tipValid);
+    const Status started = loop->startTrace();
+    EXPECT_TRUE(started.ok()) << started.error();
+}
