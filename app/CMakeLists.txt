@@ -14,6 +14,7 @@ add_library(coilpilot_app STATIC
     reports/report.cpp reports/report.h
     reports/reportfigures.cpp reports/reportfigures.h
     reports/sessionreport.cpp reports/sessionreport.h
+    reports/sessionruns.cpp reports/sessionruns.h
     reports/tracefigures.cpp reports/tracefigures.h
     runtime/anchorprocedure.cpp runtime/anchorprocedure.h
     runtime/controlengine.cpp runtime/controlengine.h

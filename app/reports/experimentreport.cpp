@@ -8,6 +8,7 @@
 #include "app/reports/reportfigures.h"
 #include "app/runtime/sessionjson.h"
 #include "app/reports/sessionreport.h"
+#include "app/reports/sessionruns.h"
 
 #include "core/format.h"
 #include "devices/benchprofile.h"
@@ -40,6 +41,7 @@
 #include <future>
 #include <limits>
 #include <map>
+#include <memory>
 #include <optional>
 
 namespace coil::app {
@@ -73,14 +75,23 @@ QString escaped(const std::string &text)
     return escaped(QString::fromStdString(text));
 }
 
+/// A part of a session's page: the whole session's figures (run 0), or one run's.
+struct Section {
+    int run = 0;
+    QString heading; ///< "Run 2: trace — 12.0 to 85.3 s (73.3 s), the path done"
+    QString summary; ///< HTML: the run's figures in a line
+    std::vector<ReportFigure> figures;
+    QString tables;  ///< HTML: the per-anchor, calibration and measurement tables
+};
+
 /// One session's part of the report.
 struct SessionPage {
     QString path;
     QString title;
     QJsonObject header;
     QJsonObject report; ///< replay --report's
-    std::vector<ReportFigure> figures;
-    QString tables;     ///< HTML: the per-anchor, calibration and measurement tables
+    std::vector<Section> sections;
+    QString tables;     ///< HTML: the list of runs and the comparison of runs of one kind
 };
 
 QString headlineRow(const QString &name, const QString &value)
@@ -128,6 +139,130 @@ Result<QByteArray> fileHash(const QString &path)
     return hash.result().toHex();
 }
 
+/// The path a trace run traced: the last one set before it ended (before the session's
+/// end in a headless one).
+std::vector<Eigen::Vector3d> tracedPathOf(const devices::SessionReader &session, const SessionRun &run)
+{
+    const bool headless = isHeadlessSession(session.info().command);
+    std::vector<Eigen::Vector3d> out;
+    for (const devices::SessionEvent &e : session.events())
+        if (e.kind == "path" && (headless || e.time <= run.end))
+            out = pointsFromJson(e.data);
+    return out;
+}
+
+QString anchorTable(const std::vector<AnchorRecord> &anchors)
+{
+    if (anchors.empty())
+        return {};
+    QString rows;
+    for (const AnchorRecord &a : anchors)
+        rows += QStringLiteral("<tr><td>%1</td><td>%2</td><td>%3</td><td>%4</td><td>%5</td><td>%6</td><td>%7</td></tr>")
+                    .arg(a.anchor + 1)
+                    .arg(a.target + 1)
+                    .arg(number(a.trueErrorMm), number(a.trackedErrorMm), number(a.preloadNmm), number(a.peakNmm),
+                         number(a.contactForceMaxN));
+    return QStringLiteral("<h4>Anchors</h4><table><tr><th>anchor</th><th>target</th><th>error (mm)</th>"
+                          "<th>tracked error (mm)</th><th>preload (N·mm)</th><th>peak (N·mm)</th>"
+                          "<th>max force (N)</th></tr>%1</table>")
+        .arg(rows);
+}
+
+QString calibrationTables(const SessionCalibration &cal)
+{
+    QString out;
+    if (!cal.failure.empty())
+        out += QStringLiteral("<p class=\"warning\">The %1 calibration's fit refused its holds: %2</p>")
+                   .arg(escaped(cal.recorded.kind), escaped(cal.failure));
+    if (const auto &a = cal.actuator) {
+        QString rows;
+        for (int i = 0; i < 3; ++i) {
+            const ChamberErrorFigures &b = a->beforeFigures.chambers[std::size_t(i)];
+            const ChamberErrorFigures &f = a->afterFigures.chambers[std::size_t(i)];
+            rows += QStringLiteral("<tr><td>%1</td><td>%2 → %3</td><td>%4 → %5</td><td>%6 → %7</td><td>%8 → %9</td></tr>")
+                        .arg(i + 1)
+                        .arg(number(a->before.openEndCorrection[i], 4), number(a->fit.constants.openEndCorrection[i], 4),
+                             number(a->before.deflatedLengthMm[i], 3), number(a->fit.constants.deflatedLengthMm[i], 3),
+                             number(b.maxAboveMm), number(f.maxAboveMm), number(b.rmsAboveMm), number(f.rmsAboveMm));
+        }
+        out += QStringLiteral("<h4>Actuator calibration</h4><table><tr><th>chamber</th><th>c</th>"
+                              "<th>ℓ0 (mm)</th><th>max error above %1 kPa (mm)</th><th>RMS above (mm)</th></tr>"
+                              "%2</table>")
+                   .arg(kStictionBelowKPa)
+                   .arg(rows);
+    }
+    return out;
+}
+
+/// The measurement's table beside its figure.
+QString measurementTable(const ReportFigure &f)
+{
+    QString rows;
+    for (const QJsonValue &v : f.numbers.value(QLatin1String("errors")).toArray()) {
+        const QJsonObject err = v.toObject();
+        rows += QStringLiteral("<tr><td>%1</td><td>%2</td><td>%3</td><td>%4</td></tr>")
+                    .arg(err.value(QLatin1String("anchor")).toInt())
+                    .arg(err.value(QLatin1String("target")).toInt())
+                    .arg(number(err.value(QLatin1String("errorMm")).toDouble(kNaN), 2),
+                         err.value(QLatin1String("uncertain")).toBool() ? QStringLiteral("uncertain") : QString());
+    }
+    return QStringLiteral("<h4>%1</h4><table><tr><th>anchor</th><th>target</th><th>error (mm)</th><th></th></tr>"
+                          "%2</table>")
+        .arg(escaped(f.figure.title), rows);
+}
+
+/// The list of the session's runs, and for each kind with more than one run a table that
+/// compares them.
+QString runTables(const QJsonArray &runs)
+{
+    if (runs.isEmpty())
+        return {};
+    QString out = QStringLiteral("<h3>Runs</h3><table><tr><th>run</th><th>kind</th><th>what</th><th>from (s)</th>"
+                                 "<th>length (s)</th><th>how it ended</th></tr>");
+    std::map<QString, int> perKind;
+    for (const QJsonValue &v : runs) {
+        const QJsonObject o = v.toObject();
+        ++perKind[o.value(QLatin1String("kind")).toString()];
+        out += QStringLiteral("<tr><td>%1</td><td>%2</td><td>%3</td><td>%4</td><td>%5</td><td>%6</td></tr>")
+                   .arg(cell(o.value(QLatin1String("run")), 0), cell(o.value(QLatin1String("kind")), 0),
+                        cell(o.value(QLatin1String("label")), 0), cell(o.value(QLatin1String("startS")), 1),
+                        cell(o.value(QLatin1String("durationS")), 1), cell(o.value(QLatin1String("ending")), 0));
+    }
+    out += QStringLiteral("</table>\n");
+    auto compare = [&](const char *kind, const char *key, const QString &title, const QStringList &headings,
+                       const std::vector<std::pair<const char *, int>> &fields) {
+        if (perKind[QLatin1String(kind)] < 2)
+            return;
+        out += QStringLiteral("<h3>%1</h3><table><tr><th>run</th>").arg(title);
+        for (const QString &h : headings)
+            out += QStringLiteral("<th>%1</th>").arg(h);
+        out += QStringLiteral("</tr>");
+        for (const QJsonValue &v : runs) {
+            const QJsonObject o = v.toObject();
+            if (o.value(QLatin1String("kind")).toString() != QLatin1String(kind))
+                continue;
+            const QJsonObject figures = key ? o.value(QLatin1String(key)).toObject() : o;
+            out += QStringLiteral("<tr><td>%1</td>").arg(cell(o.value(QLatin1String("run")), 0));
+            for (const auto &[field, decimals] : fields)
+                out += QStringLiteral("<td>%1</td>").arg(cell(figures.value(QLatin1String(field)), decimals));
+            out += QStringLiteral("</tr>");
+        }
+        out += QStringLiteral("</table>\n");
+    };
+    compare("trace", "trace", QStringLiteral("The traces compared"),
+            {QStringLiteral("goals"), QStringLiteral("reached"), QStringLiteral("skipped"), QStringLiteral("median (mm)"),
+             QStringLiteral("p95 (mm)"), QStringLiteral("max (mm)")},
+            {{"goals", 0}, {"goalsReached", 0}, {"goalsSkipped", 0}, {"medianErrorMm", 3}, {"p95ErrorMm", 3}, {"maxErrorMm", 3}});
+    compare("go-to-target", nullptr, QStringLiteral("The go-to-targets compared"),
+            {QStringLiteral("target"), QStringLiteral("final error (mm)"), QStringLiteral("length (s)")},
+            {{"target", 0}, {"finalErrorMm", 2}, {"durationS", 1}});
+    compare("implant", "implant", QStringLiteral("The anchor procedures compared"),
+            {QStringLiteral("anchors"), QStringLiteral("mean error (mm)"), QStringLiteral("max error (mm)"),
+             QStringLiteral("max force (N)")},
+            {{"anchorsImplanted", 0}, {"meanErrorMm", 2}, {"maxErrorMm", 2}, {"maxContactForceN", 2}});
+    return out;
+}
+
 Result<SessionPage> sessionPage(const QString &path, int index, bool several)
 {
     // SQLite's check of every table the walk does not read, then the file's hash, on a
@@ -152,14 +287,27 @@ Result<SessionPage> sessionPage(const QString &path, int index, bool several)
         return Error{profile.error()};
 
     SampleSeries samples(seconds(session.firstTime()), seconds(session.lastTime()));
+    // Each run's own series, made as its first sample comes (the runs are known by then).
     SessionReportExtras extras;
-    extras.visit = [&](const LoopSample &s, const std::optional<devices::GroundTruth> &truth) { samples.add(s, truth); };
+    std::vector<std::unique_ptr<SampleSeries>> runSamples;
+    extras.visit = [&](const LoopSample &s, const std::optional<devices::GroundTruth> &truth, int run) {
+        samples.add(s, truth);
+        if (run < 0)
+            return;
+        runSamples.resize(extras.runs.size());
+        auto &series = runSamples[std::size_t(run)];
+        if (!series)
+            series = std::make_unique<SampleSeries>(seconds(extras.runs[std::size_t(run)].start),
+                                                    seconds(extras.runs[std::size_t(run)].end));
+        series->add(s, truth);
+    };
     auto report = sessionReport(session, &extras);
     auto hash = integrity.get(); // a damaged file's check says best what is wrong with it
     if (!hash)
         return Error{hash.error()};
     if (!report)
         return Error{report.error()};
+    runSamples.resize(extras.runs.size());
 
     SessionPage page;
     page.path = path;
@@ -183,83 +331,89 @@ Result<SessionPage> sessionPage(const QString &path, int index, bool several)
                    {QStringLiteral("trackerRateHz"), info.trackerRateHz}};
 
     const QJsonObject &r = page.report;
-    const std::vector<Eigen::Vector3d> path3 = [&] {
-        std::vector<Eigen::Vector3d> out;
-        for (const devices::SessionEvent &e : session.events())
-            if (e.kind == "path")
-                out = pointsFromJson(e.data);
-        return out;
-    }();
-    if (r.value(QLatin1String("trace")).isObject())
-        for (ReportFigure &f : traceFigures(prefix, r.value(QLatin1String("trace")).toObject(), path3, samples))
-            page.figures.push_back(std::move(f));
-    if (r.value(QLatin1String("implant")).isObject()) {
-        std::vector<AnchorRecord> anchors;
-        for (const devices::SessionEvent &e : session.events()) {
-            AnchorRecord a;
-            if (e.kind == "anchor" && anchorFromJson(e.data, a))
-                anchors.push_back(a);
-        }
-        const std::vector<Eigen::Vector3d> targets =
-            info.plateTargetsMm.empty() ? profile.value().plate.targetsMm : info.plateTargetsMm;
-        for (ReportFigure &f : implantFigures(prefix, r.value(QLatin1String("implant")).toObject(), anchors, targets, samples))
-            page.figures.push_back(std::move(f));
-        QString rows;
-        for (const AnchorRecord &a : anchors)
-            rows += QStringLiteral("<tr><td>%1</td><td>%2</td><td>%3</td><td>%4</td><td>%5</td><td>%6</td><td>%7</td></tr>")
-                        .arg(a.anchor + 1)
-                        .arg(a.target + 1)
-                        .arg(number(a.trueErrorMm), number(a.trackedErrorMm), number(a.preloadNmm), number(a.peakNmm),
-                             number(a.contactForceMaxN));
-        if (!anchors.empty())
-            page.tables += QStringLiteral("<h3>Anchors</h3><table><tr><th>anchor</th><th>target</th><th>error (mm)</th>"
-                                          "<th>tracked error (mm)</th><th>preload (N·mm)</th><th>peak (N·mm)</th>"
-                                          "<th>max force (N)</th></tr>%1</table>")
-                               .arg(rows);
+    const QJsonArray runs = r.value(QLatin1String("runs")).toArray();
+    const std::vector<Eigen::Vector3d> targets =
+        info.plateTargetsMm.empty() ? profile.value().plate.targetsMm : info.plateTargetsMm;
+    // The session-wide figures first: the timeline and the pressures.
+    {
+        Section whole;
+        whole.figures = runFigures(prefix, r, samples);
+        page.sections.push_back(std::move(whole));
     }
-    if (extras.calibration) {
-        for (ReportFigure &f : calibrationFigures(prefix, profile.value(), *extras.calibration))
-            page.figures.push_back(std::move(f));
-        const SessionCalibration &cal = *extras.calibration;
-        if (!cal.failure.empty())
-            page.tables += QStringLiteral("<p class=\"warning\">The %1 calibration's fit refused its holds: %2</p>")
-                               .arg(escaped(cal.recorded.kind), escaped(cal.failure));
-        if (const auto &a = cal.actuator) {
-            QString rows;
-            for (int i = 0; i < 3; ++i) {
-                const ChamberErrorFigures &b = a->beforeFigures.chambers[std::size_t(i)];
-                const ChamberErrorFigures &f = a->afterFigures.chambers[std::size_t(i)];
-                rows += QStringLiteral("<tr><td>%1</td><td>%2 → %3</td><td>%4 → %5</td><td>%6 → %7</td><td>%8 → %9</td></tr>")
-                            .arg(i + 1)
-                            .arg(number(a->before.openEndCorrection[i], 4), number(a->fit.constants.openEndCorrection[i], 4),
-                                 number(a->before.deflatedLengthMm[i], 3), number(a->fit.constants.deflatedLengthMm[i], 3),
-                                 number(b.maxAboveMm), number(f.maxAboveMm), number(b.rmsAboveMm), number(f.rmsAboveMm));
+    for (std::size_t k = 0; k < extras.runs.size(); ++k) {
+        const SessionRun &run = extras.runs[k];
+        const QJsonObject o = runs[qsizetype(k)].toObject();
+        // A session of one run keeps the figure names it always had.
+        const QString runPrefix = extras.runs.size() == 1 ? prefix : prefix + QStringLiteral("run%1-").arg(k + 1);
+        Section section;
+        section.run = int(k + 1);
+        section.heading = QStringLiteral("Run %1: %2 — %3 to %4 s (%5 s), %6")
+                              .arg(k + 1)
+                              .arg(QString::fromStdString(run.label), number(seconds(run.start), 1),
+                                   number(seconds(run.end), 1), number(seconds(run.end - run.start), 1),
+                                   QString::fromStdString(run.ending));
+        SampleSeries empty(seconds(run.start), seconds(run.end));
+        SampleSeries &series = runSamples[k] ? *runSamples[k] : empty;
+        switch (run.kind) {
+        case SessionRun::Kind::Trace:
+            if (o.value(QLatin1String("trace")).isObject()) {
+                const QJsonObject trace = o.value(QLatin1String("trace")).toObject();
+                section.summary = QStringLiteral("%1 of %2 goals reached, %3 skipped; error median %4 mm, p95 %5 mm, max %6 mm (%7)")
+                                      .arg(cell(trace.value(QLatin1String("goalsReached")), 0),
+                                           cell(trace.value(QLatin1String("goals")), 0),
+                                           cell(trace.value(QLatin1String("goalsSkipped")), 0),
+                                           cell(trace.value(QLatin1String("medianErrorMm")), 3),
+                                           cell(trace.value(QLatin1String("p95ErrorMm")), 3),
+                                           cell(trace.value(QLatin1String("maxErrorMm")), 3),
+                                           escaped(r.value(QLatin1String("errorSource")).toString()));
+                const std::vector<Eigen::Vector3d> traced = tracedPathOf(session, run);
+                section.figures = traceFigures(runPrefix, trace, traced, series);
+            } else {
+                section.summary = QStringLiteral("no goal reached");
             }
-            page.tables += QStringLiteral("<h3>Actuator calibration</h3><table><tr><th>chamber</th><th>c</th>"
-                                          "<th>ℓ0 (mm)</th><th>max error above %1 kPa (mm)</th><th>RMS above (mm)</th></tr>"
-                                          "%2</table>")
-                               .arg(kStictionBelowKPa)
-                               .arg(rows);
+            break;
+        case SessionRun::Kind::GoToTarget:
+            section.summary = QStringLiteral("target %1; the tip %2 mm from it at the end")
+                                  .arg(cell(o.value(QLatin1String("target")), 0), cell(o.value(QLatin1String("finalErrorMm")), 2));
+            break;
+        case SessionRun::Kind::Implant: {
+            const QJsonObject implant = o.value(QLatin1String("implant")).toObject();
+            std::vector<AnchorRecord> anchors;
+            const bool headless = isHeadlessSession(info.command);
+            for (const devices::SessionEvent &e : session.events()) {
+                AnchorRecord a;
+                if (e.kind == "anchor" && (headless || (e.time >= run.start && e.time <= run.end)) && anchorFromJson(e.data, a))
+                    anchors.push_back(a);
+            }
+            section.summary = QStringLiteral("%1 anchors; mean error %2 mm; max contact force %3 N")
+                                  .arg(cell(implant.value(QLatin1String("anchorsImplanted")), 0),
+                                       cell(implant.value(QLatin1String("meanErrorMm")), 2),
+                                       cell(implant.value(QLatin1String("maxContactForceN")), 2));
+            section.figures = implantFigures(runPrefix, implant, anchors, targets, series);
+            section.tables = anchorTable(anchors);
+            break;
         }
-    }
-    for (ReportFigure &f : measureFigures(prefix, session.events())) {
-        // The measurement's table beside its figure.
-        QString rows;
-        for (const QJsonValue &v : f.numbers.value(QLatin1String("errors")).toArray()) {
-            const QJsonObject err = v.toObject();
-            rows += QStringLiteral("<tr><td>%1</td><td>%2</td><td>%3</td><td>%4</td></tr>")
-                        .arg(err.value(QLatin1String("anchor")).toInt())
-                        .arg(err.value(QLatin1String("target")).toInt())
-                        .arg(number(err.value(QLatin1String("errorMm")).toDouble(kNaN), 2),
-                             err.value(QLatin1String("uncertain")).toBool() ? QStringLiteral("uncertain") : QString());
+        case SessionRun::Kind::Calibration:
+            if (const auto &cal = extras.calibrations[k]) {
+                section.figures = calibrationFigures(runPrefix, profile.value(), *cal);
+                section.tables = calibrationTables(*cal);
+            } else {
+                section.summary = QStringLiteral("no holds recorded");
+            }
+            break;
+        case SessionRun::Kind::TorqueCapture:
+            section.summary = escaped(run.ending);
+            break;
+        case SessionRun::Kind::Measurement:
+            for (ReportFigure &f : measureFigures(runPrefix, std::vector<devices::SessionEvent>{session.events()[run.event]})) {
+                section.tables = measurementTable(f);
+                section.figures.push_back(std::move(f));
+            }
+            break;
         }
-        page.tables += QStringLiteral("<h3>%1</h3><table><tr><th>anchor</th><th>target</th><th>error (mm)</th><th></th></tr>"
-                                      "%2</table>")
-                           .arg(escaped(f.figure.title), rows);
-        page.figures.push_back(std::move(f));
+        page.sections.push_back(std::move(section));
     }
-    for (ReportFigure &f : runFigures(prefix, r, samples))
-        page.figures.push_back(std::move(f));
+    page.tables = runTables(runs);
     return page;
 }
 
@@ -345,23 +499,26 @@ QString pageHtml(const ReportRequest &request, const std::vector<SessionPage> &p
                             QStringLiteral("<code>%1</code>").arg(h.value(QLatin1String("blake2b256")).toString()));
         const QJsonObject hl = headline(page.report);
         html += headlineRow(QStringLiteral("duration"), cell(hl.value(QLatin1String("durationS")), 1) + QStringLiteral(" s"));
-        if (page.report.value(QLatin1String("trace")).isObject())
-            html += headlineRow(QStringLiteral("trace"),
-                                QStringLiteral("%1 of %2 goals reached; error median %3 mm, p95 %4 mm, max %5 mm (%6)")
-                                    .arg(cell(hl.value(QLatin1String("goalsReached")), 0), cell(hl.value(QLatin1String("goals")), 0),
-                                         cell(hl.value(QLatin1String("medianErrorMm")), 3), cell(hl.value(QLatin1String("p95ErrorMm")), 3),
-                                         cell(hl.value(QLatin1String("maxErrorMm")), 3),
-                                         escaped(page.report.value(QLatin1String("errorSource")).toString())));
-        if (page.report.value(QLatin1String("implant")).isObject())
-            html += headlineRow(QStringLiteral("implant"), QStringLiteral("%1 anchors; mean error %2 mm; max contact force %3 N")
-                                                               .arg(cell(hl.value(QLatin1String("anchorsImplanted")), 0),
-                                                                    cell(hl.value(QLatin1String("meanAnchorErrorMm")), 2),
-                                                                    cell(hl.value(QLatin1String("maxContactForceN")), 2)));
+        std::map<QString, int> kinds;
+        for (const QJsonValue &v : page.report.value(QLatin1String("runs")).toArray())
+            ++kinds[v.toObject().value(QLatin1String("kind")).toString()];
+        QStringList counts;
+        for (const auto &[kind, n] : kinds)
+            counts << QStringLiteral("%1 %2").arg(n).arg(kind);
+        html += headlineRow(QStringLiteral("runs"), counts.isEmpty() ? QStringLiteral("none") : escaped(counts.join(QStringLiteral(", "))));
         html += headlineRow(QStringLiteral("safety events"), cell(hl.value(QLatin1String("safetyEvents")), 0));
         html += QStringLiteral("</table>\n");
-        for (const ReportFigure &f : page.figures)
-            html += figureHtml(f);
-        html += page.tables;
+        for (const Section &section : page.sections) {
+            if (section.run > 0)
+                html += QStringLiteral("<h3>%1</h3>\n").arg(escaped(section.heading));
+            if (!section.summary.isEmpty())
+                html += QStringLiteral("<p>%1</p>\n").arg(section.summary);
+            for (const ReportFigure &f : section.figures)
+                html += figureHtml(f);
+            html += section.tables;
+            if (section.run == 0)
+                html += page.tables;
+        }
         const QJsonArray safety = page.report.value(QLatin1String("safetyEvents")).toArray();
         if (!safety.isEmpty()) {
             html += QStringLiteral("<h3>Safety events</h3><table><tr><th>time (s)</th><th>cause</th><th>message</th></tr>");
@@ -428,7 +585,7 @@ Result<Report> makeReport(const ReportRequest &request)
     QJsonArray sessionsJson;
     std::map<QString, QByteArray> pngs;
     std::vector<std::pair<QString, QImage>> images;
-    auto render = [&](const ReportFigure &f, QJsonArray &list) -> Status {
+    auto render = [&](const ReportFigure &f, QJsonArray &list, int run) -> Status {
         auto png = fig::png(f.figure, kReportPngScale);
         if (!png)
             return Error{f.figure.name.toStdString() + ": " + png.error()};
@@ -448,21 +605,23 @@ Result<Report> makeReport(const ReportRequest &request)
                                 {QStringLiteral("files"), QJsonArray{pngName, svgName}},
                                 {QStringLiteral("size"), QJsonArray{f.figure.size.width(), f.figure.size.height()}},
                                 {QStringLiteral("layout"), fig::layoutJson(f.figure)},
-                                {QStringLiteral("numbers"), f.numbers}});
+                                {QStringLiteral("numbers"), f.numbers},
+                                {QStringLiteral("run"), run > 0 ? QJsonValue(run) : QJsonValue()}});
         return {};
     };
     for (const SessionPage &page : pages) {
         QJsonArray figures;
-        for (const ReportFigure &f : page.figures)
-            if (Status s = render(f, figures); !s)
-                return Error{s.error()};
+        for (const Section &section : page.sections)
+            for (const ReportFigure &f : section.figures)
+                if (Status s = render(f, figures, section.run); !s)
+                    return Error{s.error()};
         sessionsJson.append(QJsonObject{{QStringLiteral("header"), page.header},
                                         {QStringLiteral("report"), page.report},
                                         {QStringLiteral("figures"), figures}});
     }
     QJsonArray comparisonJson;
     for (const ReportFigure &f : comparison)
-        if (Status s = render(f, comparisonJson); !s)
+        if (Status s = render(f, comparisonJson, 0); !s)
             return Error{s.error()};
     QJsonArray table;
     for (const SessionPage &page : pages)

@@ -265,6 +265,21 @@ QColor modeColour(LoopMode mode)
     return style::kGrey;
 }
 
+QColor runColour(const QString &kind)
+{
+    if (kind == QLatin1String("trace"))
+        return style::kBlue;
+    if (kind == QLatin1String("go-to-target"))
+        return style::kSky;
+    if (kind == QLatin1String("implant"))
+        return style::kGreen;
+    if (kind == QLatin1String("calibration"))
+        return style::kPurple;
+    if (kind == QLatin1String("torque-capture"))
+        return style::kOrange;
+    return style::kBlack; // a measurement
+}
+
 /// The photo as it was measured, with the matches drawn over it (numbered anchors, their
 /// targets and the line between), from the measurement the session recorded.
 QImage overlaid(const QImage &photo, const QJsonArray &errors)
@@ -433,36 +448,73 @@ std::vector<ReportFigure> runFigures(const QString &prefix, const QJsonObject &r
         f.numbers = {{QStringLiteral("maxMeasuredPressureKPa"), report.value(QLatin1String("maxMeasuredPressureKPa"))}};
         out.push_back(std::move(f));
     }
-    // The mode over time.
+    // The session's timeline: its runs, the loop's mode, the safety events and warnings,
+    // on one time axis.
     {
         ReportFigure f;
         f.figure.name = prefix + QStringLiteral("modes");
-        f.figure.title = QStringLiteral("The loop's mode over time");
-        f.figure.caption = QStringLiteral("Idle, Auto (the closed loop), Manual (the keyboard), Hold, SafeHold and E-stop, "
-                                          "as the loop was in each.");
-        f.figure.size = QSize(1200, 220);
-        fig::Panel p;
-        p.xTitle = QStringLiteral("time (s)");
-        p.yTitle = QStringLiteral("mode");
-        p.yMin = 0.0;
-        p.yMax = 1.0;
-        p.yNumbers = false;
-        p.xMin = c.modes.empty() ? 0.0 : c.modes.front().first;
-        p.xMax = std::max(c.endS, *p.xMin + 1e-3);
+        f.figure.title = QStringLiteral("The session's timeline");
+        f.figure.caption = QStringLiteral("The runs (numbered as in the list of runs), the loop's mode (Idle, Auto: the "
+                                          "closed loop, Manual: the keyboard, Hold, SafeHold, E-stop), and the safety "
+                                          "events and warnings, over the session.");
+        f.figure.size = QSize(1200, 330);
+        f.figure.columns = 1;
+        const double t0 = c.modes.empty() ? 0.0 : c.modes.front().first;
+        const double t1 = std::max(c.endS, t0 + 1e-3);
+        auto strip = [&](const QString &title) {
+            fig::Panel p;
+            p.yTitle = title;
+            p.yMin = 0.0;
+            p.yMax = 1.0;
+            p.yNumbers = false;
+            p.xMin = t0;
+            p.xMax = t1;
+            return p;
+        };
+        fig::Panel runs = strip(QStringLiteral("runs"));
+        const QJsonArray runList = report.value(QLatin1String("runs")).toArray();
+        std::map<QString, bool> kindSeen;
+        for (const QJsonValue &v : runList) {
+            const QJsonObject o = v.toObject();
+            const QString kind = o.value(QLatin1String("kind")).toString();
+            const int k = o.value(QLatin1String("run")).toInt();
+            double from = o.value(QLatin1String("startS")).toDouble(), to = o.value(QLatin1String("endS")).toDouble();
+            to = std::max(to, from + (t1 - t0) * 0.004); // an instant (a measurement) still shows
+            const QColor colour = runColour(kind);
+            runs.spans.push_back({from, to, QString::number(k), colour});
+            if (!kindSeen[kind]) {
+                kindSeen[kind] = true;
+                runs.series.push_back(series(kind, colour, {}));
+            }
+        }
+        fig::Panel modes = strip(QStringLiteral("mode"));
         std::map<LoopMode, bool> labelled;
         for (std::size_t k = 0; k < c.modes.size(); ++k) {
             const double to = k + 1 < c.modes.size() ? c.modes[k + 1].first : c.endS;
-            fig::Span span{c.modes[k].first, to, modeName(c.modes[k].second), modeColour(c.modes[k].second)};
-            p.spans.push_back(span);
+            modes.spans.push_back({c.modes[k].first, to, modeName(c.modes[k].second), modeColour(c.modes[k].second)});
             if (!labelled[c.modes[k].second]) {
                 labelled[c.modes[k].second] = true;
                 // A legend entry for each mode seen (a series with no points).
-                p.series.push_back(series(modeName(c.modes[k].second), modeColour(c.modes[k].second), {}));
+                modes.series.push_back(series(modeName(c.modes[k].second), modeColour(c.modes[k].second), {}));
             }
         }
-        f.figure.panels.push_back(std::move(p));
+        fig::Panel events = strip(QStringLiteral("events"));
+        events.xTitle = QStringLiteral("time (s)");
+        std::vector<QPointF> safety, warnings;
+        for (const QJsonValue &v : report.value(QLatin1String("safetyEvents")).toArray())
+            safety.emplace_back(v.toObject().value(QLatin1String("timeS")).toDouble(), 0.68);
+        for (const QJsonValue &v : report.value(QLatin1String("warnings")).toArray())
+            warnings.emplace_back(v.toObject().value(QLatin1String("timeS")).toDouble(), 0.32);
+        events.series.push_back(series(QStringLiteral("safety event"), style::kVermilion, safety, fig::Series::Kind::Points,
+                                       false, 2.4));
+        events.series.push_back(series(QStringLiteral("warning"), style::kOrange, warnings, fig::Series::Kind::Points,
+                                       false, 2.0));
+        f.figure.panels = {std::move(runs), std::move(modes), std::move(events)};
         f.numbers = {{QStringLiteral("secondsPerMode"), report.value(QLatin1String("secondsPerMode"))},
-                     {QStringLiteral("changes"), qint64(c.modes.size())}};
+                     {QStringLiteral("changes"), qint64(c.modes.size())},
+                     {QStringLiteral("runs"), qint64(runList.size())},
+                     {QStringLiteral("safetyEvents"), qint64(safety.size())},
+                     {QStringLiteral("warnings"), qint64(warnings.size())}};
         out.push_back(std::move(f));
     }
     return out;

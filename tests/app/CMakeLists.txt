@@ -108,3 +108,8 @@ gtest_discover_tests(tst_report DISCOVERY_MODE PRE_TEST
 add_executable(tst_stictionband tst_stictionband.cpp)
 target_link_libraries(tst_stictionband PRIVATE coilpilot_benchtrace GTest::gtest_main)
 gtest_discover_tests(tst_stictionband DISCOVERY_MODE PRE_TEST PROPERTIES LABELS unit TIMEOUT 300)
+
+add_executable(tst_sessionruns tst_sessionruns.cpp)
+target_link_libraries(tst_sessionruns PRIVATE coilpilot_app Qt6::Gui GTest::gtest)
+target_compile_definitions(tst_sessionruns PRIVATE COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(tst_sessionruns DISCOVERY_MODE PRE_TEST PROPERTIES LABELS integration TIMEOUT 300)

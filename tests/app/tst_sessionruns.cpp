@@ -1,0 +1,251 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// A console session is a sequence of runs (issue 30): a session driven as an operator
+// drives the console — a trace stopped by an E-stop, a start refused in E-stop, a second
+// trace at a stand-off, a go-to-target left by the keyboard, a tracker calibration, a photo
+// measured, a last trace cut short by the end of the recording — is divided into its runs,
+// each with its own figures, exactly those the loop gave live over that run; and the
+// report gives each its own section and the whole session its timeline.
+
+#include "app/calibration/calibrationrun.h"
+#include "app/reports/experimentreport.h"
+#include "app/reports/sessionreport.h"
+#include "app/reports/sessionruns.h"
+#include "app/reports/tracefigures.h"
+#include "app/runtime/controlengine.h"
+#include "app/runtime/landmarkfile.h"
+#include "app/runtime/sessionjson.h"
+#include "app/runtime/sessionrecorder.h"
+#include "devices/benchprofile.h"
+#include "devices/deviceregistry.h"
+#include "devices/session/sessionfile.h"
+#include "devices/sim/simbench.h"
+
+#include <QFile>
+#include <QGuiApplication>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QTemporaryDir>
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <functional>
+
+using namespace coil;
+using namespace coil::app;
+using namespace std::chrono_literals;
+using devices::Timestamp;
+
+namespace {
+
+const QString kAnnulus = QStringLiteral(COILPILOT_SOURCE_DIR "/resources/landmarks/sample-annulus.csv");
+const QString kProfile = QStringLiteral(COILPILOT_SOURCE_DIR "/resources/profiles/sim.json");
+
+/// What the script knows of each run as it drove it: the figures of the trace over the
+/// ticks it ran, as the loop published them.
+struct LiveRun {
+    std::string kind;
+    TraceFigures figures;
+};
+
+/// Records a console-like session on the simulated bench, driving the engine as the
+/// console's loop does (1 ms ticks of virtual time). Returns the live figures per trace.
+std::vector<LiveRun> recordConsoleSession(const QString &file, std::vector<Eigen::Vector3d> *pathOut)
+{
+    auto profile = devices::loadBenchProfile(kProfile);
+    EXPECT_TRUE(profile);
+    auto fitted = fitLandmarkFile(kAnnulus, 60);
+    EXPECT_TRUE(fitted);
+    *pathOut = fitted.value().pathMm;
+    auto bench = devices::DeviceRegistry::instance().create(profile.value(), 4);
+    EXPECT_TRUE(bench);
+    devices::SimBench *sim = bench.value().sim.get();
+    auto recorder = SessionRecorder::start(
+        file, sessionInfo(profile.value(), kProfile, "console", true, 4, bench.value().tracker->nominalRateHz()));
+    EXPECT_TRUE(recorder) << (recorder ? "" : recorder.error());
+
+    std::vector<LiveRun> live;
+    LiveRun *open = nullptr;
+    auto engine = ControlEngine::create(std::move(bench).value(), profile.value(), {}, [&](const LoopSample &s) {
+        if (open)
+            open->figures.add(s, devices::GroundTruth{sim->trueToolTipBaseMm(), sim->contactForceN()});
+    });
+    EXPECT_TRUE(engine) << (engine ? "" : engine.error());
+    ControlEngine &loop = *engine.value();
+    loop.setRecorder(recorder.value().get());
+    Timestamp now{};
+    auto tickFor = [&](Timestamp span, const std::function<bool()> &until = {}) {
+        const Timestamp end = now + span;
+        while (now < end && !(until && until())) {
+            now += 1ms;
+            loop.tick(now);
+        }
+    };
+    EXPECT_TRUE(loop.connect(now));
+    EXPECT_TRUE(loop.setPath(fitted.value().pathMm, fitted.value().landmarksMm));
+    tickFor(5s, [&] { return loop.sample().tipValid && loop.tissue().valid; });
+
+    // Run 1: a trace, E-stopped after 15 goals.
+    live.push_back({"trace", {}});
+    open = &live.back();
+    EXPECT_TRUE(loop.startTrace());
+    tickFor(60s, [&] { return open->figures.reached() >= 15; });
+    loop.requestEmergencyStop();
+    tickFor(300ms);
+    open = nullptr;
+    // Refused in E-stop: no run.
+    EXPECT_FALSE(loop.startTrace());
+    tickFor(300ms);
+    EXPECT_TRUE(loop.resetEmergencyStop());
+    tickFor(500ms);
+
+    // Run 2: the whole path, at a stand-off of 1 mm.
+    EXPECT_TRUE(loop.setStandOffMm(1.0));
+    live.push_back({"trace", {}});
+    open = &live.back();
+    EXPECT_TRUE(loop.startTrace());
+    tickFor(120s, [&] { return loop.traceFinished(); });
+    EXPECT_TRUE(loop.traceFinished());
+    tickFor(200ms);
+    open = nullptr;
+
+    // Run 3: to target 2, then the keyboard.
+    EXPECT_TRUE(loop.goToTarget(1));
+    tickFor(4s);
+    if (loop.mode() != LoopMode::Manual) // at the target, the loop hands over to the keyboard itself
+        EXPECT_TRUE(loop.enterManual());
+    tickFor(500ms);
+    loop.leaveManual();
+    tickFor(500ms);
+
+    // Run 4: a tracker calibration, noted as the console's loop notes it.
+    {
+        const CalibrationSetup setup = trackerCalibrationSetup(profile.value(), 6);
+        CalibrationRun run(setup.plan, profile.value(), setup.timing, setup.enough, setup.kind);
+        loop.note({{}, "run", Severity::Info, "start", "tracker calibration: 6 poses", {}});
+        while (!run.finished() && now < 600s) {
+            now += 1ms;
+            loop.tick(now);
+            run.tick(loop, now);
+        }
+        EXPECT_TRUE(run.done()) << run.failure();
+        loop.note({{}, "run", Severity::Info, "end", "tracker calibration done", {}});
+        EXPECT_TRUE(loop.ventChambers());
+        tickFor(2s);
+    }
+
+    // Run 5: a photo measured.
+    loop.note({{}, "measurement", Severity::Info, "photo", "/nowhere/plate.jpg",
+               R"({"errors": [], "meanErrorMm": 0.4, "maxErrorMm": 0.6})"});
+    tickFor(100ms);
+
+    // Run 6: a trace the recording ends in the middle of.
+    EXPECT_TRUE(loop.setStandOffMm(0.0));
+    live.push_back({"trace", {}});
+    open = &live.back();
+    EXPECT_TRUE(loop.startTrace());
+    tickFor(60s, [&] { return open->figures.reached() >= 10; });
+    open = nullptr;
+    EXPECT_TRUE(recorder.value()->flush());
+    return live;
+}
+
+} // namespace
+
+TEST(SessionRuns, AConsoleSessionIsItsRunsEachWithItsOwnFiguresExactly)
+{
+    QTemporaryDir dir;
+    const QString file = dir.filePath(QStringLiteral("console.coilsession"));
+    std::vector<Eigen::Vector3d> path;
+    const std::vector<LiveRun> live = recordConsoleSession(file, &path);
+    ASSERT_EQ(live.size(), 3u);
+
+    auto session = devices::SessionReader::open(file);
+    ASSERT_TRUE(session) << session.error();
+    auto runs = sessionRuns(*session.value());
+    ASSERT_TRUE(runs) << runs.error();
+    std::vector<std::string> kinds;
+    for (const SessionRun &r : runs.value())
+        kinds.push_back(toString(r.kind));
+    EXPECT_EQ(kinds, (std::vector<std::string>{"trace", "trace", "go-to-target", "calibration", "measurement", "trace"}));
+    ASSERT_EQ(runs.value().size(), 6u);
+    const std::vector<SessionRun> &r = runs.value();
+    EXPECT_EQ(r[0].ending, "E-stop");
+    EXPECT_EQ(r[1].ending, "the path done");
+    EXPECT_EQ(r[2].ending, "manual control");
+    EXPECT_EQ(r[2].label, "target 2");
+    EXPECT_EQ(r[3].ending, "tracker calibration done");
+    EXPECT_TRUE(r[3].finished);
+    EXPECT_FALSE(r[5].finished);
+    EXPECT_EQ(r[5].ending, "the session ended");
+    for (std::size_t k = 0; k + 1 < r.size(); ++k)
+        if (r[k].kind != SessionRun::Kind::Measurement && r[k + 1].kind != SessionRun::Kind::Measurement)
+            EXPECT_LE(r[k].end, r[k + 1].start) << "runs " << k + 1 << " and " << k + 2 << " overlap";
+
+    auto report = sessionReport(*session.value());
+    // To look at it as a user would: SESSIONRUNS_KEEP=FILE keeps a copy.
+    if (const QString keep = qEnvironmentVariable("SESSIONRUNS_KEEP"); !keep.isEmpty())
+        QFile::copy(file, keep);
+    ASSERT_TRUE(report) << report.error();
+    const QJsonArray runsJson = report.value().value(QLatin1String("runs")).toArray();
+    ASSERT_EQ(runsJson.size(), 6);
+    // Each trace's figures are the loop's own over that trace, not the traces pooled.
+    const std::vector<int> traces{0, 1, 5};
+    for (std::size_t i = 0; i < traces.size(); ++i) {
+        const QJsonObject trace = runsJson[traces[i]].toObject().value(QLatin1String("trace")).toObject();
+        ASSERT_FALSE(trace.isEmpty()) << "run " << traces[i] + 1;
+        const std::vector<Eigen::Vector3d> traced = [&] {
+            // The stand-off path for run 2; the annulus itself for 1 and 6.
+            std::vector<Eigen::Vector3d> p;
+            for (const devices::SessionEvent &e : session.value()->events())
+                if (e.kind == "path" && e.time <= r[std::size_t(traces[i])].end)
+                    p = pointsFromJson(e.data);
+            return p;
+        }();
+        const QJsonObject expected = live[i].figures.json(traced);
+        EXPECT_EQ(trace.value(QLatin1String("goalsReached")), expected.value(QLatin1String("goalsReached"))) << i;
+        EXPECT_EQ(trace.value(QLatin1String("goalsSkipped")), expected.value(QLatin1String("goalsSkipped"))) << i;
+        EXPECT_EQ(trace.value(QLatin1String("medianErrorMm")), expected.value(QLatin1String("medianErrorMm"))) << i;
+        EXPECT_EQ(trace.value(QLatin1String("maxErrorMm")), expected.value(QLatin1String("maxErrorMm"))) << i;
+    }
+    EXPECT_EQ(runsJson[0].toObject().value(QLatin1String("trace")).toObject().value(QLatin1String("goalsReached")).toInt(), 15);
+    EXPECT_EQ(runsJson[1].toObject().value(QLatin1String("trace")).toObject().value(QLatin1String("goalsReached")).toInt()
+                  + runsJson[1].toObject().value(QLatin1String("trace")).toObject().value(QLatin1String("goalsSkipped")).toInt(),
+              60);
+    EXPECT_LT(runsJson[2].toObject().value(QLatin1String("finalErrorMm")).toDouble(), 1.0);
+    EXPECT_TRUE(runsJson[3].toObject().value(QLatin1String("calibration")).isObject());
+    // The top level: the last trace, as a session of one run reports it; the whole session covered.
+    EXPECT_EQ(report.value().value(QLatin1String("trace")).toObject(), runsJson[5].toObject().value(QLatin1String("trace")).toObject());
+    EXPECT_NEAR(report.value().value(QLatin1String("durationS")).toDouble(),
+                devices::seconds(session.value()->lastTime() - session.value()->firstTime()), 1e-9);
+    EXPECT_GT(report.value().value(QLatin1String("secondsPerMode")).toObject().value(QLatin1String("E-STOP")).toDouble(), 0.5);
+
+    // The report: a timeline of the whole session and a section per run.
+    ReportRequest request;
+    request.sessions = {file};
+    request.softwareVersion = QStringLiteral("test");
+    auto made = makeReport(request);
+    ASSERT_TRUE(made) << made.error();
+    std::map<QString, int> figureRuns;
+    for (const QJsonValue &v : made.value().json.value(QLatin1String("sessions")).toArray()[0].toObject().value(QLatin1String("figures")).toArray())
+        figureRuns[v.toObject().value(QLatin1String("name")).toString()] = v.toObject().value(QLatin1String("run")).toInt();
+    EXPECT_EQ(figureRuns.count(QStringLiteral("modes")), 1u);
+    for (int k : {1, 2, 6})
+        EXPECT_EQ(figureRuns[QStringLiteral("run%1-trace-path").arg(k)], k);
+    EXPECT_EQ(figureRuns[QStringLiteral("run4-calibration-tracker")] + figureRuns.count(QStringLiteral("run4-calibration-tracker")), 5u);
+    QString html;
+    for (const ReportFile &f : made.value().files)
+        if (f.name == "report.html")
+            html = QString::fromUtf8(f.bytes);
+    for (int k = 1; k <= 6; ++k)
+        EXPECT_TRUE(html.contains(QStringLiteral("Run %1: ").arg(k))) << k;
+    EXPECT_TRUE(html.contains(QStringLiteral("The traces compared")));
+}
+
+int main(int argc, char **argv)
+{
+    qputenv("QT_QPA_PLATFORM", "offscreen");
+    QGuiApplication app(argc, argv);
+    ::testing::InitGoogleTest(&argc, argv);
+    return RUN_ALL_TESTS();
+}
