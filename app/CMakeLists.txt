@@ -13,6 +13,7 @@ add_library(coilpilot_app STATIC
     reports/outputdevice.cpp reports/outputdevice.h
     reports/report.cpp reports/report.h
     reports/reportfigures.cpp reports/reportfigures.h
+    reports/sessionlist.cpp reports/sessionlist.h
     reports/sessionreport.cpp reports/sessionreport.h
     reports/sessionruns.cpp reports/sessionruns.h
     reports/tracefigures.cpp reports/tracefigures.h

@@ -9,6 +9,7 @@
 #include "ui/theme.h"
 #include "replaycontroller.h"
 #include "app/reports/report.h"
+#include "app/reports/sessionlist.h"
 #include "app/runtime/sessionjson.h"
 #include "app/runtime/sessionrecorder.h"
 
@@ -30,6 +31,8 @@
 #include <QAbstractButton>
 #include <QMessageBox>
 #include <QMetaObject>
+#include <QStandardPaths>
+#include <QStorageInfo>
 #include <QtConcurrent/QtConcurrentRun>
 
 #include <limits>
@@ -169,6 +172,8 @@ ConsoleController::ConsoleController(const devices::BenchProfile &profile, std::
         }
         exportReportFromWindow(m_window, m_recorder->path(), folder);
     });
+    window.setSessionsEnabled(true);
+    connect(&window, &MainWindow::sessionsRequested, this, [this] { openSessions(); });
     connect(&window, &MainWindow::deviceSetupRequested, this, [this] { openDeviceSetup(); });
     connect(&window, &MainWindow::actuatorCalibrationRequested, this, [this] { openActuatorCalibration(); });
     connect(&window, &MainWindow::trackerCalibrationRequested, this, [this] { openTrackerCalibration(); });
@@ -640,9 +645,57 @@ QString ConsoleController::calibrationBlockedReason(const LoopSample &sample) co
         calibrationRefusal(sample.mode, sample.procedureState, sample.measuredKPa.maxCoeff()));
 }
 
+QString ConsoleController::sessionsFolder() const
+{
+    return m_recorder ? QFileInfo(m_recorder->path()).absolutePath()
+                      : QStandardPaths::writableLocation(QStandardPaths::AppLocalDataLocation) + QStringLiteral("/sessions");
+}
+
+void ConsoleController::openSessions()
+{
+    if (m_sessionsDialog) {
+        m_sessionsDialog->raise();
+        m_sessionsDialog->activateWindow();
+        return;
+    }
+    // Window-modal, not exec(): the loop's snapshots, and the E-stop, go on while it is open.
+    const QString folder = sessionsFolder();
+    auto *dialog = new ui::SessionsDialog(folder, listSessions(folder, m_recorder ? m_recorder->path() : QString()), &m_window);
+    dialog->setAttribute(Qt::WA_DeleteOnClose);
+    m_sessionsDialog = dialog;
+    dialog->open();
+}
+
+void ConsoleController::checkDiskSpace()
+{
+    if (!m_recorder)
+        return;
+    if (!m_recordingClock.isValid())
+        m_recordingClock.start();
+    const double nowS = double(m_recordingClock.elapsed()) / 1000.0;
+    if (nowS - m_lastDiskCheckS < kDiskCheckS)
+        return;
+    m_lastDiskCheckS = nowS;
+    qint64 bytes = 0;
+    for (const char *suffix : {"", "-wal"})
+        bytes += QFileInfo(m_recorder->path() + QLatin1String(suffix)).size();
+    if (m_recordingBytesAtStart < 0)
+        m_recordingBytesAtStart = bytes;
+    // This recording's own rate once it has run a minute; the measured console figure before.
+    const double rate = nowS >= 60.0 ? double(bytes - m_recordingBytesAtStart) / nowS : kConsoleSessionBytesPerHour / 3600.0;
+    const QStorageInfo disk(sessionsFolder());
+    if (!disk.isValid() || nowS - m_lastDiskWarningS < kDiskRewarnS)
+        return;
+    if (auto warning = diskSpaceWarning(sessionsFolder(), double(disk.bytesAvailable()), rate)) {
+        m_lastDiskWarningS = nowS;
+        report(Severity::Warning, "disk-space", *warning);
+    }
+}
+
 void ConsoleController::onSnapshot(const LoopSample &sample)
 {
     m_lastSample = sample;
+    checkDiskSpace();
     if (!m_calibration.active()) {
         // A wizard says before Start what would refuse it, not after, over an empty plot.
         const QString blocked = calibrationBlockedReason(sample);

@@ -13,11 +13,13 @@
 #include "ui/panels/devicesetupdialog.h"
 #include "ui/panels/landmarkimportdialog.h"
 #include "ui/panels/measuredialog.h"
+#include "ui/panels/sessionsdialog.h"
 #include "ui/wizards/trackerwizard.h"
 #include "app/runtime/measurement.h"
 #include "app/calibration/torquecalibrate.h"
 #include "ui/wizards/torquewizard.h"
 
+#include <QElapsedTimer>
 #include <QObject>
 #include <QPointer>
 
@@ -176,6 +178,17 @@ private:
     std::optional<MeasureResult> m_lastMeasurement;
     MeasureRequest m_lastMeasureRequest;
     LoopSample m_lastSample; ///< the newest snapshot, for the session's anchors
+    /// The folder of the sessions (the recording's, or the default one) and File → Sessions….
+    QString sessionsFolder() const;
+    void openSessions();
+    /// Every kDiskCheckS: warns when the recording will fill its disk soon.
+    void checkDiskSpace();
+    static constexpr double kDiskCheckS = 30.0;
+    static constexpr double kDiskRewarnS = 300.0;
+    QElapsedTimer m_recordingClock;  ///< since the first disk check
+    qint64 m_recordingBytesAtStart = -1;
+    double m_lastDiskCheckS = -1e9, m_lastDiskWarningS = -1e9;
+    QPointer<ui::SessionsDialog> m_sessionsDialog;
     devices::IgtlServer *m_broadcast = nullptr;
     QPointer<ui::DeviceSetupDialog> m_deviceSetup;
     devices::BenchProfile m_profile; ///< as the console was started: what a calibration starts from

@@ -24,7 +24,7 @@ packages=(
     libqt6sql6-sqlite libsqlite3-dev qt6-svg-dev qt6-translations-l10n libeigen3-dev libopencv-dev libvtk9-dev
     libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev
     libopenigtlink-dev openigtlink-examples
-    xvfb xauth libgl1-mesa-dri fonts-dejavu-core desktop-file-utils file locales groff-base
+    xvfb xauth libgl1-mesa-dri fonts-dejavu-core desktop-file-utils file locales groff-base poppler-utils
 )
 
 missing=()

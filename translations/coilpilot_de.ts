@@ -1248,6 +1248,10 @@ RMS (%)</translation>
         <source>Jog by keyboard; %L1 mm sideways on the plate per mm along the tool</source>
         <translation>Per Tastatur verfahren; %L1 mm seitlich auf der Platte je mm längs des Werkzeugs</translation>
     </message>
+    <message>
+        <source>Sess&amp;ions…</source>
+        <translation>S&amp;itzungen…</translation>
+    </message>
 </context>
 <context>
     <name>coil::ui::MeasureDialog</name>
@@ -1518,6 +1522,81 @@ RMS (%)</translation>
     <message>
         <source>&lt;h2&gt;3D view unavailable&lt;/h2&gt;&lt;p&gt;%1.&lt;/p&gt;&lt;p&gt;The console works without it; run it on a display with OpenGL (for example under Xvfb with Mesa) to see the robot.&lt;/p&gt;</source>
         <translation>&lt;h2&gt;3D-Ansicht nicht verfügbar&lt;/h2&gt;&lt;p&gt;%1.&lt;/p&gt;&lt;p&gt;Die Konsole funktioniert auch ohne sie; starten Sie sie auf einer Anzeige mit OpenGL (zum Beispiel unter Xvfb mit Mesa), um den Roboter zu sehen.&lt;/p&gt;</translation>
+    </message>
+</context>
+<context>
+    <name>coil::ui::SessionsDialog</name>
+    <message>
+        <source>Sessions</source>
+        <translation>Sitzungen</translation>
+    </message>
+    <message>
+        <source>Started</source>
+        <translation>Begonnen</translation>
+    </message>
+    <message>
+        <source>Runs</source>
+        <translation>Läufe</translation>
+    </message>
+    <message>
+        <source>Length</source>
+        <translation>Dauer</translation>
+    </message>
+    <message>
+        <source>Size</source>
+        <translation>Größe</translation>
+    </message>
+    <message>
+        <source>File</source>
+        <translation>Datei</translation>
+    </message>
+    <message>
+        <source>Delete chosen…</source>
+        <translation>Ausgewählte löschen…</translation>
+    </message>
+    <message>
+        <source>Delete sessions</source>
+        <translation>Sitzungen löschen</translation>
+    </message>
+    <message>
+        <source>unknown</source>
+        <translation>unbekannt</translation>
+    </message>
+    <message>
+        <source>%1 (recording now)</source>
+        <translation>%1 (wird aufgezeichnet)</translation>
+    </message>
+    <message>
+        <source>%1: %2</source>
+        <translation>%1: %2</translation>
+    </message>
+    <message>
+        <source>1 session</source>
+        <translation>1 Sitzung</translation>
+    </message>
+    <message>
+        <source>%1 sessions</source>
+        <translation>%1 Sitzungen</translation>
+    </message>
+    <message>
+        <source>Delete %1 (%2)? They cannot be replayed or reported afterwards.</source>
+        <translation>%1 (%2) löschen? Sie lassen sich danach weder wiedergeben noch berichten.</translation>
+    </message>
+    <message>
+        <source>unreadable</source>
+        <translation>nicht lesbar</translation>
+    </message>
+    <message>
+        <source>%1 in %2, %3 in all; %4 free on its disk.</source>
+        <translation>%1 in %2, %3 insgesamt; %4 frei auf dem Datenträger.</translation>
+    </message>
+    <message>
+        <source>Deleted: %1.</source>
+        <translation>Gelöscht: %1.</translation>
+    </message>
+    <message>
+        <source>Deleted: %1; not deleted: %2</source>
+        <translation>Gelöscht: %1; nicht gelöscht: %2</translation>
     </message>
 </context>
 <context>

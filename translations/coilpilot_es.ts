@@ -1249,6 +1249,10 @@ EMERGENCIA</translation>
         <source>Jog by keyboard; %L1 mm sideways on the plate per mm along the tool</source>
         <translation>Desplazar con el teclado; %L1 mm laterales en la placa por mm a lo largo de la herramienta</translation>
     </message>
+    <message>
+        <source>Sess&amp;ions…</source>
+        <translation>Ses&amp;iones…</translation>
+    </message>
 </context>
 <context>
     <name>coil::ui::MeasureDialog</name>
@@ -1519,6 +1523,81 @@ EMERGENCIA</translation>
     <message>
         <source>&lt;h2&gt;3D view unavailable&lt;/h2&gt;&lt;p&gt;%1.&lt;/p&gt;&lt;p&gt;The console works without it; run it on a display with OpenGL (for example under Xvfb with Mesa) to see the robot.&lt;/p&gt;</source>
         <translation>&lt;h2&gt;Vista 3D no disponible&lt;/h2&gt;&lt;p&gt;%1.&lt;/p&gt;&lt;p&gt;La consola funciona sin ella; ejecútela en una pantalla con OpenGL (por ejemplo, con Xvfb y Mesa) para ver el robot.&lt;/p&gt;</translation>
+    </message>
+</context>
+<context>
+    <name>coil::ui::SessionsDialog</name>
+    <message>
+        <source>Sessions</source>
+        <translation>Sesiones</translation>
+    </message>
+    <message>
+        <source>Started</source>
+        <translation>Inicio</translation>
+    </message>
+    <message>
+        <source>Runs</source>
+        <translation>Ejecuciones</translation>
+    </message>
+    <message>
+        <source>Length</source>
+        <translation>Duración</translation>
+    </message>
+    <message>
+        <source>Size</source>
+        <translation>Tamaño</translation>
+    </message>
+    <message>
+        <source>File</source>
+        <translation>Archivo</translation>
+    </message>
+    <message>
+        <source>Delete chosen…</source>
+        <translation>Borrar las elegidas…</translation>
+    </message>
+    <message>
+        <source>Delete sessions</source>
+        <translation>Borrar sesiones</translation>
+    </message>
+    <message>
+        <source>unknown</source>
+        <translation>desconocido</translation>
+    </message>
+    <message>
+        <source>%1 (recording now)</source>
+        <translation>%1 (grabándose)</translation>
+    </message>
+    <message>
+        <source>%1: %2</source>
+        <translation>%1: %2</translation>
+    </message>
+    <message>
+        <source>1 session</source>
+        <translation>1 sesión</translation>
+    </message>
+    <message>
+        <source>%1 sessions</source>
+        <translation>%1 sesiones</translation>
+    </message>
+    <message>
+        <source>Delete %1 (%2)? They cannot be replayed or reported afterwards.</source>
+        <translation>¿Borrar %1 (%2)? Después no podrán reproducirse ni informarse.</translation>
+    </message>
+    <message>
+        <source>unreadable</source>
+        <translation>ilegible</translation>
+    </message>
+    <message>
+        <source>%1 in %2, %3 in all; %4 free on its disk.</source>
+        <translation>%1 en %2, %3 en total; %4 libres en su disco.</translation>
+    </message>
+    <message>
+        <source>Deleted: %1.</source>
+        <translation>Borradas: %1.</translation>
+    </message>
+    <message>
+        <source>Deleted: %1; not deleted: %2</source>
+        <translation>Borradas: %1; sin borrar: %2</translation>
     </message>
 </context>
 <context>

@@ -12,6 +12,7 @@ add_library(coilpilot_ui STATIC
     panels/landmarkimportdialog.cpp panels/landmarkimportdialog.h
     panels/mainwindow.cpp panels/mainwindow.h
     panels/measuredialog.cpp panels/measuredialog.h
+    panels/sessionsdialog.cpp panels/sessionsdialog.h
     panels/messagelog.cpp panels/messagelog.h
     panels/replaybar.cpp panels/replaybar.h
     panels/stripchart.cpp panels/stripchart.h

@@ -31,7 +31,11 @@
 #include <QPageLayout>
 #include <QPageSize>
 #include <QPdfWriter>
+#include <QAbstractTextDocumentLayout>
+#include <QTextBlock>
+#include <QTextCursor>
 #include <QTextDocument>
+#include <QTextTable>
 #include <QUrl>
 #include <QtConcurrent/QtConcurrentRun>
 
@@ -425,9 +429,27 @@ constexpr const char *kCss =
     "figure{margin:16px 0;}img{max-width:100%;height:auto;}figcaption{font-size:13px;color:#333;}"
     ".warning{color:#a04000;}.caption{font-size:12px;color:#333;}";
 
-/// An A4 page's text width (inside print()'s 2 cm and the writer's 15 mm margins) at the
-/// 96 dpi QTextDocument's print() scales from: a figure 1200 px wide is printed this wide.
-constexpr int kPrintWidthPx = 520;
+/// The printed page's style: A4, type in points (body 10 pt, tables and captions 9 pt).
+constexpr const char *kPrintCss =
+    "body{color:#111;font-size:10pt;}"
+    "h1{font-size:16pt;}h2{font-size:13pt;margin-top:14pt;}h3{font-size:11pt;margin-top:10pt;}h4{font-size:10pt;}"
+    "table{border-collapse:collapse;margin:4pt 0 8pt 0;font-size:9pt;}"
+    "th,td{border:1px solid #bbb;text-align:left;}th{background:#f2f2f2;}"
+    "code{font-size:9pt;}.caption{font-size:9pt;color:#333;}.warning{color:#a04000;}";
+
+/// The printed page: A4 with these margins, laid out at the PDF's resolution so that a
+/// point is a point on paper.
+constexpr double kPrintMarginMm = 18.0;
+constexpr int kPrintDpi = 300;
+/// The width of the printed text column in CSS pixels (1/96 inch: an image's width in the
+/// page is scaled from them to the PDF's resolution): a figure 1200 px wide is printed this wide.
+int printWidthPx()
+{
+    const QPageLayout page(QPageSize(QPageSize::A4), QPageLayout::Portrait,
+                           QMarginsF(kPrintMarginMm, kPrintMarginMm, kPrintMarginMm, kPrintMarginMm),
+                           QPageLayout::Millimeter);
+    return page.paintRectPixels(96).width();
+}
 
 /// The page. `source(figureName)` gives an image's src: a data URL in the HTML file, a
 /// resource name for the PDF. `print`: the markup QTextDocument lays out (no <figure>), the
@@ -439,7 +461,7 @@ QString pageHtml(const ReportRequest &request, const std::vector<SessionPage> &p
     QString html;
     html += QStringLiteral("<!DOCTYPE html>\n<html xmlns=\"http://www.w3.org/1999/xhtml\" lang=\"en\">\n<head>\n"
                            "<meta charset=\"utf-8\"/>\n<title>CoilPilot report</title>\n<style>%1</style>\n</head>\n<body>\n")
-                .arg(QLatin1String(kCss));
+                .arg(QLatin1String(print ? kPrintCss : kCss));
     html += QStringLiteral("<h1>CoilPilot experiment report</h1>\n<p>%1 session%2, reported by CoilPilot %3.</p>\n")
                 .arg(pages.size())
                 .arg(pages.size() == 1 ? QString() : QStringLiteral("s"))
@@ -447,7 +469,7 @@ QString pageHtml(const ReportRequest &request, const std::vector<SessionPage> &p
     int figureNumber = 0;
     auto figureHtml = [&](const ReportFigure &f) {
         ++figureNumber;
-        const int width = print ? std::min(kPrintWidthPx, f.figure.size.width() * kPrintWidthPx / 1200)
+        const int width = print ? std::min(printWidthPx(), f.figure.size.width() * printWidthPx() / 1200)
                                 : f.figure.size.width();
         // All the values in one arg() call, so that no value is scanned for another's placeholder.
         const QString markup = print ? QStringLiteral("<p><a name=\"%1\"></a><img src=\"%2\" width=\"%3\" alt=\"%4\"/></p>\n"
@@ -495,7 +517,7 @@ QString pageHtml(const ReportRequest &request, const std::vector<SessionPage> &p
                                                               + escaped(h.value(QLatin1String("recordedBy")).toString())
                                                               + QStringLiteral(" (%1 clock)").arg(escaped(h.value(QLatin1String("clock")).toString())));
         html += headlineRow(QStringLiteral("session file"), escaped(page.path));
-        html += headlineRow(QStringLiteral("BLAKE2b-256 (b2sum -l 256)"),
+        html += headlineRow(QStringLiteral("BLAKE2b-256"),
                             QStringLiteral("<code>%1</code>").arg(h.value(QLatin1String("blake2b256")).toString()));
         const QJsonObject hl = headline(page.report);
         html += headlineRow(QStringLiteral("duration"), cell(hl.value(QLatin1String("durationS")), 1) + QStringLiteral(" s"));
@@ -504,7 +526,7 @@ QString pageHtml(const ReportRequest &request, const std::vector<SessionPage> &p
             ++kinds[v.toObject().value(QLatin1String("kind")).toString()];
         QStringList counts;
         for (const auto &[kind, n] : kinds)
-            counts << QStringLiteral("%1 %2").arg(n).arg(kind);
+            counts << QStringLiteral("%1: %2").arg(kind).arg(n);
         html += headlineRow(QStringLiteral("runs"), counts.isEmpty() ? QStringLiteral("none") : escaped(counts.join(QStringLiteral(", "))));
         html += headlineRow(QStringLiteral("safety events"), cell(hl.value(QLatin1String("safetyEvents")), 0));
         html += QStringLiteral("</table>\n");
@@ -533,28 +555,76 @@ QString pageHtml(const ReportRequest &request, const std::vector<SessionPage> &p
         }
     }
     html += QStringLiteral("</body>\n</html>\n");
+    if (print) // QTextDocument pads cells by the attribute, not by CSS
+        html.replace(QStringLiteral("<table>"), QStringLiteral("<table cellpadding=\"4\" cellspacing=\"0\">"));
     return html;
+}
+
+/// A heading that would end a page, the block after it on the next, starts that page
+/// instead; likewise a figure whose caption would go to the next page.
+void keepHeadingsWithWhatFollows(QTextDocument &document, double pageHeight)
+{
+    QAbstractTextDocumentLayout *layout = document.documentLayout();
+    auto pageOf = [&](double y) { return int(std::floor(y / pageHeight)); };
+    for (QTextBlock block = document.begin(); block.isValid(); block = block.next()) {
+        const bool heading = block.blockFormat().headingLevel() > 0;
+        const bool figure = !heading && block.text().trimmed() == QString(QChar::ObjectReplacementCharacter);
+        if (!heading && !figure)
+            continue;
+        QTextBlock next = block.next();
+        while (next.isValid() && next.text().trimmed().isEmpty() && next.blockFormat().headingLevel() == 0
+               && !next.text().contains(QChar::ObjectReplacementCharacter))
+            next = next.next();
+        if (!next.isValid())
+            continue;
+        const QRectF here = layout->blockBoundingRect(block);
+        QRectF after = layout->blockBoundingRect(next);
+        // A table after a heading goes with it whole, unless it is long anyway.
+        if (QTextTable *table = QTextCursor(next).currentTable()) {
+            const QRectF whole = layout->frameBoundingRect(table);
+            if (whole.height() < pageHeight / 2.0)
+                after = whole;
+        }
+        if (here.height() <= 0.0 || pageOf(here.top()) == pageOf(after.bottom() - 1.0))
+            continue;
+        if (pageOf(here.top()) * pageHeight == here.top())
+            continue; // already at a page's top
+        QTextCursor cursor(block);
+        QTextBlockFormat format = block.blockFormat();
+        format.setPageBreakPolicy(QTextFormat::PageBreak_AlwaysBefore);
+        cursor.setBlockFormat(format);
+        // The layout moves only the block changed: lay out all that follows again, so that
+        // the next positions read, and the page count, are right.
+        document.markContentsDirty(block.position(), document.characterCount() - block.position());
+    }
 }
 
 Result<QByteArray> printedPdf(const QString &html, const std::vector<std::pair<QString, QImage>> &images)
 {
-    QTextDocument document;
-    for (const auto &[name, image] : images)
-        document.addResource(QTextDocument::ImageResource, QUrl(name), image);
-    document.setDefaultFont(style::figureFont(13));
-    document.setHtml(html);
     QByteArray bytes;
     QBuffer buffer(&bytes);
     buffer.open(QIODevice::WriteOnly);
     {
         QPdfWriter pdf(&buffer);
         pdf.setPageSize(QPageSize(QPageSize::A4));
-        pdf.setPageMargins(QMarginsF(15, 15, 15, 15), QPageLayout::Millimeter);
-        pdf.setResolution(300);
+        pdf.setPageMargins(QMarginsF(kPrintMarginMm, kPrintMarginMm, kPrintMarginMm, kPrintMarginMm), QPageLayout::Millimeter);
+        pdf.setResolution(kPrintDpi);
         pdf.setTitle(QStringLiteral("CoilPilot report"));
         pdf.setCreator(QStringLiteral("CoilPilot"));
-        // No page size of its own: print() lays the page out at the screen's 96 dpi and
-        // scales it to the paper (kPrintWidthPx).
+        // Laid out on the writer itself, one page the size of its paint rectangle: type set in
+        // points prints at its size, and the page breaks are the layout's own.
+        QTextDocument document;
+        document.documentLayout()->setPaintDevice(&pdf);
+        for (const auto &[name, image] : images)
+            document.addResource(QTextDocument::ImageResource, QUrl(name), image);
+        QFont body = style::figureFont(13);
+        body.setPointSizeF(10.0);
+        document.setDefaultFont(body);
+        document.setDocumentMargin(0.0);
+        const QSizeF page = pdf.pageLayout().paintRectPixels(kPrintDpi).size();
+        document.setPageSize(page);
+        document.setHtml(html);
+        keepHeadingsWithWhatFollows(document, page.height());
         document.print(&pdf);
     }
     if (bytes.size() < 5 || !bytes.startsWith("%PDF"))

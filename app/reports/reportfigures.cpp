@@ -339,12 +339,15 @@ std::vector<ReportFigure> traceFigures(const QString &prefix, const QJsonObject 
             p.xTitle = QStringLiteral("x (mm)");
             p.yTitle = b == 1 ? QStringLiteral("y (mm)") : QStringLiteral("z (mm)");
             p.equalAspect = true;
+            // The tracked tip's noise first, faint, so that the path shows through it.
+            QColor tracked = style::kTrackedTip;
+            tracked.setAlpha(150);
+            p.series.push_back(series(QStringLiteral("tracked tip"), tracked, points2(c.trackedTip.points(), a, b),
+                                      fig::Series::Kind::Line, false, 0.9));
             p.series.push_back(series(QStringLiteral("path"), style::kPath, points2(closed, a, b),
                                       fig::Series::Kind::Line, false, 3.0));
             if (c.haveTruth)
                 p.series.push_back(series(QStringLiteral("true tip"), style::kTrueTip, points2(c.trueTip.points(), a, b)));
-            p.series.push_back(series(QStringLiteral("tracked tip"), style::kTrackedTip,
-                                      points2(c.trackedTip.points(), a, b), fig::Series::Kind::Line, false, 1.0));
             f.figure.panels.push_back(std::move(p));
         }
         f.numbers = {{QStringLiteral("pathPoints"), qint64(pathMm.size())},
@@ -596,6 +599,7 @@ std::vector<ReportFigure> implantFigures(const QString &prefix, const QJsonObjec
         p.xTitle = QStringLiteral("anchor");
         p.yTitle = QStringLiteral("error (mm)");
         p.yMin = 0.0;
+        p.xIntegers = true;
         std::vector<QPointF> tracked;
         for (const AnchorRecord &a : anchors) {
             const double error = std::isfinite(a.trueErrorMm) ? a.trueErrorMm : a.trackedErrorMm;

@@ -163,6 +163,29 @@ bool isHeadlessSession(const std::string &command)
     return command == "trace" || command == "implant" || command.rfind("calibrate", 0) == 0;
 }
 
+std::size_t runsBegun(const devices::SessionReader &session)
+{
+    if (isHeadlessSession(session.info().command))
+        return 1;
+    std::size_t runs = 0;
+    bool implant = false;
+    for (const devices::SessionEvent &e : session.events()) {
+        if (e.kind == "transition") {
+            const auto state = devices::procedureStateFromString(e.cause);
+            if (state && anchorInWork(*state) && !implant)
+                ++runs;
+            if (state)
+                implant = anchorInWork(*state);
+        } else if (e.kind == "command" && (e.cause == "start-trace" || e.cause == "go-to-target")) {
+            runs += implant ? 0 : 1;
+        } else if ((e.kind == "run" && e.cause == "start") || (e.kind == "command" && e.cause == "torque-capture")
+                   || e.kind == "measurement") {
+            ++runs;
+        }
+    }
+    return runs;
+}
+
 Result<std::vector<SessionRun>> sessionRuns(devices::SessionReader &session)
 {
     const std::vector<devices::SessionEvent> &events = session.events();

@@ -47,6 +47,12 @@ const char *toString(SessionRun::Kind kind);
 /// torque captures and measurements may lie within them. The error names the file.
 Result<std::vector<SessionRun>> sessionRuns(devices::SessionReader &session);
 
+/// The runs begun in `session`, counted from its events alone (no sample is read: quick for
+/// a list of sessions): each trace, go-to-target, calibration, torque capture and measurement
+/// asked for, and each anchor procedure that began loading. A trace refused at once is
+/// counted here, not by sessionRuns().
+std::size_t runsBegun(const devices::SessionReader &session);
+
 /// A session recorded by a headless command (`trace`, `implant`, `calibrate …`): one run.
 bool isHeadlessSession(const std::string &command);
 

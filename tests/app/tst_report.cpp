@@ -23,6 +23,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -234,6 +235,70 @@ TEST(Report, OfARecordedTraceHasItsFiguresAndReplaysNumbersExactly)
     const QJsonArray frame = figure.value(q("layout")).toObject().value(q("panels")).toArray()[0].toObject().value(q("frame")).toArray();
     EXPECT_FALSE(colourAround(image, QPointF(2 * frame[0].toDouble() + 12, 2 * (frame[1].toDouble() + frame[3].toDouble()) - 12),
                               6, kPathGrey, 10));
+}
+
+/// The legend's and the labels' boxes of a figure's panel, from its layout in report.json, at
+/// the PNG's scale.
+std::vector<QRectF> textBoxes(const QJsonObject &figure, int panel, double scale = 2.0)
+{
+    const QJsonObject p = figure.value(q("layout")).toObject().value(q("panels")).toArray()[panel].toObject();
+    std::vector<QJsonArray> boxes;
+    if (p.value(q("legend")).isArray())
+        boxes.push_back(p.value(q("legend")).toArray());
+    for (const QJsonValue &v : p.value(q("labels")).toArray())
+        boxes.push_back(v.toArray());
+    std::vector<QRectF> out;
+    for (const QJsonArray &b : boxes)
+        out.emplace_back(scale * b[0].toDouble(), scale * b[1].toDouble(), scale * b[2].toDouble(), scale * b[3].toDouble());
+    return out;
+}
+
+TEST(Report, NoLegendOrLabelSitsOnThePlottedData)
+{
+    QTemporaryDir dir;
+    const QString session = recordTrace(dir, "trace.coilsession", 300, 5);
+    const QString folder = dir.filePath(q("out"));
+    ASSERT_EQ(runCoilpilot({q("report"), session, q("--out"), folder}).exitCode, 0);
+    const Written w = readReport(folder);
+    // Every figure: its boxes inside it, none over another.
+    for (const auto &[name, figure] : w.figures) {
+        const QJsonArray size = figure.value(q("size")).toArray();
+        const QRectF whole(0, 0, 2.0 * size[0].toDouble(), 2.0 * size[1].toDouble());
+        const int panels = int(figure.value(q("layout")).toObject().value(q("panels")).toArray().size());
+        for (int p = 0; p < panels; ++p) {
+            const std::vector<QRectF> boxes = textBoxes(figure, p);
+            for (std::size_t i = 0; i < boxes.size(); ++i) {
+                EXPECT_TRUE(whole.contains(boxes[i])) << name.toStdString();
+                for (std::size_t j = i + 1; j < boxes.size(); ++j)
+                    EXPECT_FALSE(boxes[i].intersects(boxes[j])) << name.toStdString() << " panel " << p;
+            }
+        }
+    }
+    // The plotted points of the error figures, from their numbers: none under a box.
+    const QJsonObject &error = w.figures.at(q("trace-error"));
+    const QJsonArray perGoal = error.value(q("numbers")).toObject().value(q("errorMmPerGoal")).toArray();
+    ASSERT_EQ(perGoal.size(), 300);
+    std::vector<double> sorted;
+    int checked = 0;
+    for (qsizetype k = 0; k < perGoal.size(); ++k) {
+        if (!perGoal[k].isDouble())
+            continue;
+        sorted.push_back(perGoal[k].toDouble());
+        const QPointF px = pixelOf(error, 0, double(k + 1), perGoal[k].toDouble());
+        for (const QRectF &box : textBoxes(error, 0))
+            EXPECT_FALSE(box.contains(px)) << "goal " << k + 1 << " under a box";
+        ++checked;
+    }
+    EXPECT_GT(checked, 290);
+    std::sort(sorted.begin(), sorted.end());
+    const QJsonObject &cdf = w.figures.at(q("trace-cdf"));
+    const std::vector<QRectF> cdfBoxes = textBoxes(cdf, 0);
+    EXPECT_GE(cdfBoxes.size(), 3u); // median, p95, max
+    for (std::size_t k = 0; k < sorted.size(); ++k) {
+        const QPointF px = pixelOf(cdf, 0, sorted[k], 100.0 * double(k + 1) / double(sorted.size()));
+        for (const QRectF &box : cdfBoxes)
+            EXPECT_FALSE(box.contains(px)) << "the CDF's point " << k + 1 << " under a box";
+    }
 }
 
 TEST(Report, OfARecordedImplantRunHasItsFigures)

@@ -24,12 +24,16 @@
 #include <QGuiApplication>
 #include <QJsonArray>
 #include <QJsonDocument>
+#include <QProcess>
+#include <QRegularExpression>
 #include <QTemporaryDir>
+#include <QXmlStreamReader>
 
 #include <gtest/gtest.h>
 
 #include <chrono>
 #include <functional>
+#include <set>
 
 using namespace coil;
 using namespace coil::app;
@@ -112,8 +116,9 @@ std::vector<LiveRun> recordConsoleSession(const QString &file, std::vector<Eigen
     // Run 3: to target 2, then the keyboard.
     EXPECT_TRUE(loop.goToTarget(1));
     tickFor(4s);
-    if (loop.mode() != LoopMode::Manual) // at the target, the loop hands over to the keyboard itself
+    if (loop.mode() != LoopMode::Manual) { // at the target, the loop hands over to the keyboard itself
         EXPECT_TRUE(loop.enterManual());
+    }
     tickFor(500ms);
     loop.leaveManual();
     tickFor(500ms);
@@ -179,8 +184,9 @@ TEST(SessionRuns, AConsoleSessionIsItsRunsEachWithItsOwnFiguresExactly)
     EXPECT_FALSE(r[5].finished);
     EXPECT_EQ(r[5].ending, "the session ended");
     for (std::size_t k = 0; k + 1 < r.size(); ++k)
-        if (r[k].kind != SessionRun::Kind::Measurement && r[k + 1].kind != SessionRun::Kind::Measurement)
+        if (r[k].kind != SessionRun::Kind::Measurement && r[k + 1].kind != SessionRun::Kind::Measurement) {
             EXPECT_LE(r[k].end, r[k + 1].start) << "runs " << k + 1 << " and " << k + 2 << " overlap";
+        }
 
     auto report = sessionReport(*session.value());
     // To look at it as a user would: SESSIONRUNS_KEEP=FILE keeps a copy.
@@ -240,6 +246,75 @@ TEST(SessionRuns, AConsoleSessionIsItsRunsEachWithItsOwnFiguresExactly)
     for (int k = 1; k <= 6; ++k)
         EXPECT_TRUE(html.contains(QStringLiteral("Run %1: ").arg(k))) << k;
     EXPECT_TRUE(html.contains(QStringLiteral("The traces compared")));
+}
+
+TEST(SessionRuns, TheReportPrintsOnA4InReadableTypeWithHeadingsKeptWithTheirContent)
+{
+    QTemporaryDir dir;
+    const QString file = dir.filePath(QStringLiteral("console.coilsession"));
+    std::vector<Eigen::Vector3d> path;
+    recordConsoleSession(file, &path);
+    ReportRequest request;
+    request.sessions = {file};
+    request.pdf = true;
+    request.softwareVersion = QStringLiteral("test");
+    auto made = makeReport(request);
+    ASSERT_TRUE(made) << made.error();
+    const QString folder = dir.filePath(QStringLiteral("report"));
+    ASSERT_TRUE(writeReport(folder, made.value()));
+    // Read back as a PDF viewer reads it (poppler's pdftotext): every word's box on its page.
+    QProcess text;
+    text.start(QStringLiteral("pdftotext"), {QStringLiteral("-bbox-layout"), folder + QStringLiteral("/report.pdf"), QStringLiteral("-")});
+    ASSERT_TRUE(text.waitForFinished(60000)) << "pdftotext (poppler-utils) did not run";
+    ASSERT_EQ(text.exitCode(), 0) << text.readAllStandardError().toStdString();
+    QXmlStreamReader xml(text.readAllStandardOutput());
+    int pages = 0, words = 0;
+    double smallest = 1e9, left = 1e9, right = 0.0;
+    QStringList lastLines; // each page's last line
+    QString line;
+    std::set<QString> all;
+    while (!xml.atEnd()) {
+        xml.readNext();
+        if (xml.isStartElement() && xml.name() == QLatin1String("page")) {
+            ++pages;
+            EXPECT_NEAR(xml.attributes().value(QLatin1String("width")).toDouble(), 595.0, 1.0); // A4, in points
+            EXPECT_NEAR(xml.attributes().value(QLatin1String("height")).toDouble(), 842.0, 1.0);
+            lastLines << QString();
+        } else if (xml.isStartElement() && xml.name() == QLatin1String("line")) {
+            line.clear();
+        } else if (xml.isEndElement() && xml.name() == QLatin1String("line")) {
+            lastLines.back() = line.trimmed();
+        } else if (xml.isStartElement() && xml.name() == QLatin1String("word")) {
+            const auto a = xml.attributes();
+            const double x0 = a.value(QLatin1String("xMin")).toDouble(), x1 = a.value(QLatin1String("xMax")).toDouble();
+            smallest = std::min(smallest, a.value(QLatin1String("yMax")).toDouble() - a.value(QLatin1String("yMin")).toDouble());
+            left = std::min(left, x0);
+            right = std::max(right, x1);
+            const QString w = xml.readElementText();
+            line += w + QLatin1Char(' ');
+            all.insert(w);
+            ++words;
+        }
+    }
+    ASSERT_FALSE(xml.hasError()) << xml.errorString().toStdString();
+    EXPECT_GE(pages, 4);
+    EXPECT_GT(words, 300);
+    // Nothing smaller than 9 pt type (a 9 pt line's box is 10.6 pt high in DejaVu Sans).
+    EXPECT_GE(smallest, 10.5);
+    // Normal margins: 18 mm (51 pt) either side, the text within them.
+    EXPECT_GE(left, 50.0);
+    EXPECT_LE(right, 595.0 - 50.0);
+    // No page ends with a heading.
+    for (int p = 0; p < lastLines.size(); ++p) {
+        const QString &last = lastLines[p];
+        EXPECT_FALSE(QRegularExpression(QStringLiteral("^Run \\d+: ")).match(last).hasMatch()
+                     || last == QLatin1String("Runs") || last == QLatin1String("The traces compared")
+                     || last == QLatin1String("Safety events"))
+            << "page " << p + 1 << " ends with the heading \"" << last.toStdString() << "\"";
+    }
+    // Table cells break between words, never inside one.
+    for (const char *word : {"console.coilsession", "how", "ended", "reached", "skipped", "calibration", "go-to-target"})
+        EXPECT_TRUE(all.count(QString::fromLatin1(word))) << word;
 }
 
 int main(int argc, char **argv)

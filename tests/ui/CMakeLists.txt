@@ -113,3 +113,9 @@ target_link_libraries(tst_layout PRIVATE coilpilot_app CoilPilot::ui Qt6::Test)
 add_test(NAME ui.layout COMMAND tst_layout)
 set_tests_properties(ui.layout PROPERTIES LABELS gui TIMEOUT 300 ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
                      ENVIRONMENT_MODIFICATION "DISPLAY=unset:")
+
+add_executable(tst_sessions tst_sessions.cpp)
+target_link_libraries(tst_sessions PRIVATE coilpilot_app CoilPilot::ui CoilPilot::devices Qt6::Test)
+add_test(NAME ui.sessions COMMAND tst_sessions)
+set_tests_properties(ui.sessions PROPERTIES LABELS gui TIMEOUT 120 ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
+                     ENVIRONMENT_MODIFICATION "DISPLAY=unset:")

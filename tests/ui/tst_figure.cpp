@@ -566,28 +566,99 @@ private slots:
             QCOMPARE(image.pixel(int(axes.frame.right()) + 2, y), qRgb(255, 255, 255));
     }
 
-    void aLegendBelowSitsInTheBottomRightCorner()
+    void aLegendSitsInTheCornerAskedForWhereTheDataAreNot()
     {
-        // GIVEN a curve rising to the top right, its legend asked for below
+        // GIVEN a line rising to the top right, and one falling to the bottom right
+        for (const bool rising : { true, false }) {
+            for (const bool below : { false, true }) {
+                Panel panel;
+                panel.series.push_back(line(style::kBlue, rising ? std::vector<QPointF> { { 0, 0 }, { 1, 1 } }
+                                                                 : std::vector<QPointF> { { 0, 1 }, { 1, 0 } }));
+                panel.series.back().label = QStringLiteral("the data");
+                panel.legendBelow = below;
+                const Figure fig = onePanel(panel, { 400, 300 });
+                // WHEN it is laid out
+                const QJsonObject p = figure::layoutJson(fig).value(QStringLiteral("panels")).toArray()[0].toObject();
+                const QJsonArray b = p.value(QStringLiteral("legend")).toArray();
+                QCOMPARE(b.size(), 4);
+                const QRectF box(b[0].toDouble(), b[1].toDouble(), b[2].toDouble(), b[3].toDouble());
+                const figure::PanelLayout axes = figure::layout(fig)[0];
+                // THEN the legend is in the corner asked for when the line leaves it clear, in the
+                // next clear one along the same edge when not; and never over the line
+                const bool top = box.center().y() < axes.frame.center().y();
+                const bool right = box.center().x() > axes.frame.center().x();
+                QCOMPARE(top, !below);
+                QCOMPARE(right, rising == below);
+                for (int k = 0; k <= 200; ++k) {
+                    const double x = k / 200.0;
+                    const QPointF px = axes.toPixel(x, rising ? x : 1.0 - x);
+                    QVERIFY2(!box.adjusted(-1, -1, 1, 1).contains(px), qPrintable(QStringLiteral("rising %1 below %2").arg(rising).arg(below)));
+                }
+            }
+        }
+    }
+
+    void aFullPanelsLegendGoesOutsideAndStackedFramesLineUp()
+    {
+        // GIVEN three stacked panels, one filled by spans, with different y numbers
+        Figure fig;
+        fig.columns = 1;
+        fig.size = { 900, 500 };
+        Panel strip;
+        strip.yNumbers = false;
+        strip.spans.push_back({ 0.0, 10.0, QStringLiteral("all"), style::kBlue });
+        strip.series.push_back(line(style::kBlue, {}));
+        strip.series.back().label = QStringLiteral("a mode");
+        Panel wide;
+        wide.series.push_back(line(style::kBlack, { { 0, 0 }, { 10, 12345.0 } }));
+        Panel narrow;
+        narrow.series.push_back(line(style::kBlack, { { 0, 0 }, { 10, 1.0 } }));
+        fig.panels = { strip, wide, narrow };
+        // WHEN it is laid out
+        const auto layouts = figure::layout(fig);
+        const QJsonArray panels = figure::layoutJson(fig).value(QStringLiteral("panels")).toArray();
+        // THEN the strip's legend is right of its frame, and every frame has the same left and right
+        const QJsonArray b = panels[0].toObject().value(QStringLiteral("legend")).toArray();
+        QCOMPARE(b.size(), 4);
+        QVERIFY(b[0].toDouble() >= layouts[0].frame.right());
+        for (const auto &l : layouts) {
+            QCOMPARE(l.frame.left(), layouts[0].frame.left());
+            QCOMPARE(l.frame.right(), layouts[0].frame.right());
+        }
+    }
+
+    void ruleLabelsStayClearOfTheData()
+    {
+        // GIVEN a steep curve with a median and a p95 line across it, as the trace's CDF has
         Panel panel;
-        panel.series.push_back(line(style::kBlue, { { 0, 0 }, { 1, 1 } }));
-        panel.series.back().label = QStringLiteral("rising");
-        for (const bool below : { false, true }) {
-            panel.legendBelow = below;
-            const Figure fig = onePanel(panel, { 400, 300 });
-            const figure::PanelLayout axes = figure::layout(fig)[0];
-            const QImage image = render(fig, QStringLiteral("png"));
-            // WHEN the legend's edge is looked for in the frame's upper and lower right quarters
-            int upper = 0, lower = 0;
-            for (int y = int(axes.frame.top()) + 1; y < int(axes.frame.bottom()) - 1; ++y)
-                for (int x = int(axes.frame.center().x()); x < int(axes.frame.right()) - 1; ++x)
-                    if (const QColor c = image.pixelColor(x, y); // the edge's grey, anti-aliased
-                        std::abs(c.red() - c.green()) < 4 && std::abs(c.green() - c.blue()) < 4 && c.red() >= 0xA8
-                        && c.red() <= 0xCC)
-                        (y < axes.frame.center().y() ? upper : lower) += 1;
-            // THEN it is in the corner asked for, and only there
-            QVERIFY2(below ? (lower > 8 && upper == 0) : (upper > 8 && lower == 0),
-                     qPrintable(QStringLiteral("below %1: upper %2, lower %3").arg(below).arg(upper).arg(lower)));
+        std::vector<QPointF> cdf;
+        for (int k = 0; k <= 100; ++k)
+            cdf.emplace_back(0.1 + 0.4 * std::pow(k / 100.0, 0.3), k / 100.0);
+        panel.series.push_back(line(style::kBlue, cdf));
+        panel.series.back().label = QStringLiteral("trace");
+        panel.rules.push_back({ Qt::Vertical, 0.42, QStringLiteral("median 0.42"), style::kBlack });
+        panel.rules.push_back({ Qt::Vertical, 0.48, QStringLiteral("p95 0.48"), style::kGrey });
+        panel.rules.push_back({ Qt::Horizontal, 0.5, QStringLiteral("half"), style::kGrey });
+        const Figure fig = onePanel(panel, { 500, 320 });
+        // WHEN it is laid out
+        const figure::PanelLayout axes = figure::layout(fig)[0];
+        const QJsonObject p = figure::layoutJson(fig).value(QStringLiteral("panels")).toArray()[0].toObject();
+        const QJsonArray labels = p.value(QStringLiteral("labels")).toArray();
+        QCOMPARE(labels.size(), 3);
+        std::vector<QRectF> boxes;
+        for (const QJsonValue &v : labels) {
+            const QJsonArray a = v.toArray();
+            boxes.emplace_back(a[0].toDouble(), a[1].toDouble(), a[2].toDouble(), a[3].toDouble());
+        }
+        const QJsonArray l = p.value(QStringLiteral("legend")).toArray();
+        boxes.emplace_back(l[0].toDouble(), l[1].toDouble(), l[2].toDouble(), l[3].toDouble());
+        // THEN no label and no legend is over a point of the curve, or over another label
+        for (std::size_t i = 0; i < boxes.size(); ++i) {
+            QVERIFY(axes.frame.contains(boxes[i]));
+            for (const QPointF &c : cdf)
+                QVERIFY2(!boxes[i].contains(axes.toPixel(c.x(), c.y())), qPrintable(QString::number(i)));
+            for (std::size_t j = i + 1; j < boxes.size(); ++j)
+                QVERIFY(!boxes[i].intersects(boxes[j]));
         }
     }
 

@@ -277,9 +277,9 @@ std::vector<Tick> ticksAt(const Interval &range, double step)
 
 /// The ticks for an axis `lengthPx` long, their numbers not overlapping.
 std::vector<Tick> chooseTicks(const Interval &range, double lengthPx, Qt::Orientation along,
-                              const QFontMetricsF &fm)
+                              const QFontMetricsF &fm, double minStep = 0.0)
 {
-    double step = plot::niceStep(range.span(), kTicks);
+    double step = std::max(plot::niceStep(range.span(), kTicks), minStep);
     std::vector<Tick> ticks;
     for (int attempt = 0; attempt < 16; ++attempt, step = nextStep(step)) {
         ticks = ticksAt(range, step);
@@ -326,6 +326,7 @@ struct PanelGeometry {
     QRectF xTitle;
     QRectF yTitle; // before its turn by -90° about its left-centre: x along the frame
     Legend legend;
+    std::vector<QRectF> ruleLabels; // per rule: where its label goes (empty: none, or off the frame)
 };
 
 struct Arrangement {
@@ -394,6 +395,191 @@ Legend arrangeLegend(const Panel &panel, const QRectF &frame)
     return legend;
 }
 
+bool clipSegment(const QRectF &r, QPointF &a, QPointF &b);
+
+/// A legend outside the frame may take at most this share of the panel's width.
+constexpr double kMaxLegendOutside = 0.3;
+
+/// Moves a legend, its entries with it, so that its box's top-left is at `to`.
+void moveLegend(Legend &legend, QPointF to)
+{
+    const QPointF by = to - legend.box.topLeft();
+    legend.box.translate(by);
+    for (LegendEntry &e : legend.entries) {
+        e.text.translate(by);
+        e.sample += by;
+    }
+}
+
+/// How much of the panel's content falls in `box` (figure pixels): the points and segments
+/// of its series, its spans, bars, circles and reference lines. 0: the box is clear.
+std::size_t inkIn(const Panel &panel, const PanelLayout &axes, const QRectF &box)
+{
+    std::size_t ink = 0;
+    auto segment = [&](QPointF a, QPointF b, const QRectF &r) {
+        if (isFinite(a) && isFinite(b) && clipSegment(r, a, b))
+            ++ink;
+    };
+    for (const Series &s : panel.series) {
+        const double reach = s.kind == Series::Kind::Points ? 1.5 * s.widthPx + 1.0 : s.widthPx / 2.0 + 1.0;
+        const QRectF r = box.adjusted(-reach, -reach, reach, reach);
+        QPointF previous;
+        bool havePrevious = false;
+        for (const QPointF &p : s.points) {
+            if (!isFinite(p)) {
+                havePrevious = false;
+                continue;
+            }
+            const QPointF px = axes.toPixel(p.x(), p.y());
+            if (r.contains(px))
+                ++ink;
+            if (havePrevious && s.kind == Series::Kind::Line) {
+                segment(previous, px, r);
+            } else if (havePrevious && s.kind == Series::Kind::Steps) {
+                segment(previous, QPointF(px.x(), previous.y()), r);
+                segment(QPointF(px.x(), previous.y()), px, r);
+            }
+            previous = px;
+            havePrevious = true;
+        }
+    }
+    for (const Span &sp : panel.spans) {
+        const double a = axes.toPixel(sp.x0, axes.y0).x(), b = axes.toPixel(sp.x1, axes.y0).x();
+        if (std::max(a, b) >= box.left() && std::min(a, b) <= box.right())
+            ++ink;
+    }
+    const double halfBar = barWidth(panel.bars) / 2.0;
+    for (const Bar &bar : panel.bars) {
+        const QRectF r = QRectF(axes.toPixel(bar.x - halfBar, 0.0), axes.toPixel(bar.x + halfBar, bar.high.value_or(bar.value)))
+                             .normalized();
+        if (r.intersects(box))
+            ++ink;
+    }
+    for (const Circle &c : panel.circles) {
+        if (!isFinite(c.centre) || !std::isfinite(c.radius))
+            continue;
+        QPointF previous;
+        for (int k = 0; k <= 48; ++k) {
+            const double angle = 2.0 * std::numbers::pi * k / 48;
+            const QPointF px = axes.toPixel(c.centre.x() + c.radius * std::cos(angle), c.centre.y() + c.radius * std::sin(angle));
+            if (k > 0)
+                segment(previous, px, box);
+            previous = px;
+        }
+    }
+    for (const Rule &rule : panel.rules) {
+        if (!std::isfinite(rule.at))
+            continue;
+        if (rule.orientation == Qt::Vertical) {
+            const double x = axes.toPixel(rule.at, axes.y0).x();
+            ink += x >= box.left() - 1.0 && x <= box.right() + 1.0 ? 1 : 0;
+        } else {
+            const double y = axes.toPixel(axes.x0, rule.at).y();
+            ink += y >= box.top() - 1.0 && y <= box.bottom() + 1.0 ? 1 : 0;
+        }
+    }
+    return ink;
+}
+
+/// Puts the legend in the frame's first clear corner: the one asked for (top-right, or
+/// bottom-right with legendBelow), then the others. False when none is clear; the legend is
+/// then in the corner with the least under it.
+bool placeLegendInside(const Panel &panel, PanelGeometry &g)
+{
+    const QRectF &frame = g.axes.frame;
+    const QSizeF size = g.legend.box.size();
+    const double left = frame.left() + kLegendMarginPx, right = frame.right() - kLegendMarginPx - size.width();
+    const double top = frame.top() + kLegendMarginPx, bottom = frame.bottom() - kLegendMarginPx - size.height();
+    const std::array<QPointF, 4> corners = panel.legendBelow
+        ? std::array<QPointF, 4>{QPointF(right, bottom), QPointF(left, bottom), QPointF(right, top), QPointF(left, top)}
+        : std::array<QPointF, 4>{QPointF(right, top), QPointF(left, top), QPointF(right, bottom), QPointF(left, bottom)};
+    std::size_t least = std::numeric_limits<std::size_t>::max();
+    QPointF best = corners[0];
+    for (const QPointF &corner : corners) {
+        const std::size_t ink = inkIn(panel, g.axes, QRectF(corner, size));
+        if (ink < least) {
+            least = ink;
+            best = corner;
+        }
+        if (ink == 0)
+            break;
+    }
+    moveLegend(g.legend, best);
+    return least == 0;
+}
+
+/// Each rule's label beside its line where nothing else is: clear of the data, the legend
+/// and the labels placed before it; where all of it is taken, where least is — or, with
+/// `outside`, a horizontal rule's right of the frame. Returns the room right of the frame
+/// that the labels of covered horizontal rules would need there (0: none is covered).
+double placeRuleLabels(const Panel &panel, PanelGeometry &g, bool outside)
+{
+    const PanelLayout &axes = g.axes;
+    const QRectF &frame = axes.frame;
+    const QFontMetricsF fm(tickFont());
+    double outsideNeed = 0.0;
+    g.ruleLabels.clear();
+    std::vector<QRectF> taken;
+    if (!g.legend.entries.empty())
+        taken.push_back(g.legend.box);
+    for (const Rule &r : panel.rules) {
+        QRectF chosen;
+        if (std::isfinite(r.at) && !r.label.isEmpty()) {
+            const QSizeF size(fm.horizontalAdvance(r.label) + 1.0, fm.height());
+            std::vector<QPointF> candidates;
+            if (r.orientation == Qt::Vertical) {
+                const double x = axes.toPixel(r.at, axes.y0).x();
+                if (x >= frame.left() && x <= frame.right()) {
+                    const double right = x + 4.0, left = x - 4.0 - size.width();
+                    for (double y : {frame.top() + 3.0, frame.bottom() - 3.0 - size.height(),
+                                     frame.center().y() - size.height() / 2.0, frame.top() + frame.height() * 0.25,
+                                     frame.top() + frame.height() * 0.75 - size.height()})
+                        for (double at : {right, left})
+                            candidates.emplace_back(at, y);
+                }
+            } else {
+                const double y = axes.toPixel(axes.x0, r.at).y();
+                if (y >= frame.top() && y <= frame.bottom()) {
+                    const double above = y - 2.0 - size.height(), below = y + 2.0;
+                    for (double x : {frame.right() - 4.0 - size.width(), frame.left() + 4.0,
+                                     frame.center().x() - size.width() / 2.0})
+                        for (double at : {above, below})
+                            candidates.emplace_back(x, at);
+                }
+            }
+            std::size_t least = std::numeric_limits<std::size_t>::max();
+            for (const QPointF &c : candidates) {
+                const QRectF box(c, size);
+                if (!frame.contains(box))
+                    continue;
+                std::size_t ink = inkIn(panel, axes, box);
+                // Its own line is beside it, never under it; another label or the legend is as bad as data.
+                for (const QRectF &t : taken)
+                    ink += t.intersects(box) ? 1000 : 0;
+                if (ink < least) {
+                    least = ink;
+                    chosen = box;
+                }
+                if (ink == 0)
+                    break;
+            }
+            if (chosen.isNull() && !candidates.empty())
+                chosen = QRectF(candidates.front(), size);
+            if (least > 0 && r.orientation == Qt::Horizontal && !candidates.empty()) {
+                outsideNeed = std::max(outsideNeed, size.width() + 8.0);
+                const QRectF right(QPointF(frame.right() + 4.0, axes.toPixel(axes.x0, r.at).y() - size.height() / 2.0), size);
+                const bool clear = std::none_of(taken.begin(), taken.end(), [&](const QRectF &t) { return t.intersects(right); });
+                if (outside && clear && right.right() <= g.inner.right() + 0.5)
+                    chosen = right;
+            }
+            if (!chosen.isNull())
+                taken.push_back(chosen);
+        }
+        g.ruleLabels.push_back(chosen);
+    }
+    return outsideNeed;
+}
+
 PanelGeometry arrangePhoto(const Panel &panel, const QRectF &cell)
 {
     PanelGeometry g;
@@ -415,7 +601,15 @@ PanelGeometry arrangePhoto(const Panel &panel, const QRectF &cell)
     return g;
 }
 
-PanelGeometry arrangeAxes(const Panel &panel, const QRectF &cell)
+/// What one panel of a figure takes from its neighbours: stacked panels share a left edge
+/// and a legend column, so that their time axes line up.
+struct AlignHints {
+    double minLeftPx = 0.0;      ///< from the cell's inner left
+    double reserveRightPx = 0.0; ///< kept free right of the frame
+    bool legendOutside = false;  ///< the legend in that room
+};
+
+PanelGeometry arrangeAxes(const Panel &panel, const QRectF &cell, const AlignHints &hints = {})
 {
     const QFontMetricsF titleFm(panelTitleFont());
     const QFontMetricsF axisFm(axisTitleFont());
@@ -435,42 +629,74 @@ PanelGeometry arrangeAxes(const Panel &panel, const QRectF &cell)
 
     // The y numbers' width sets the frame's left, the frame's size the ticks (and, with
     // equal aspect, the ranges): settle the margins in a few passes, only ever widening.
-    double labelsPx = 0.0, rightPx = 4.0;
-    QRectF frame;
-    Interval xRange, yRange;
-    for (int pass = 0; pass < 4; ++pass) {
-        const double left = std::round(g.inner.left() + yTitlePx + labelsPx + kTickGapPx + kTickPx);
-        const double right = std::round(g.inner.right() - rightPx);
-        frame = QRectF(QPointF(left, std::round(top)),
-                       QPointF(std::max(right, left + 1.0),
-                               std::max(std::round(bottom), std::round(top) + 1.0)));
-        xRange = xRounded;
-        yRange = yRounded;
-        if (panel.equalAspect)
-            fitAspect(xRange, yRange, frame);
-        g.xTicks = chooseTicks(xRange, frame.width(), Qt::Horizontal, tickFm);
-        g.yTicks = panel.yNumbers ? chooseTicks(yRange, frame.height(), Qt::Vertical, tickFm) : std::vector<Tick>{};
-        const double needLabels = widest(g.yTicks, tickFm);
-        const double needRight = std::max(4.0, widest(g.xTicks, tickFm) / 2.0 + 1.0);
-        if (needLabels <= labelsPx + 0.5 && needRight <= rightPx + 0.5)
+    // `reserveRightPx`: room kept right of the frame (a legend outside it);
+    // `hints.minLeftPx`: a frame's left no further in than a neighbour's (stacked panels).
+    auto settle = [&](double reserveRightPx) {
+        double labelsPx = 0.0, rightPx = 4.0;
+        QRectF frame;
+        Interval xRange, yRange;
+        for (int pass = 0; pass < 4; ++pass) {
+            const double left = std::max(std::round(g.inner.left() + yTitlePx + labelsPx + kTickGapPx + kTickPx),
+                                         std::round(g.inner.left() + hints.minLeftPx));
+            const double right = std::round(g.inner.right() - std::max(rightPx, reserveRightPx));
+            frame = QRectF(QPointF(left, std::round(top)),
+                           QPointF(std::max(right, left + 1.0),
+                                   std::max(std::round(bottom), std::round(top) + 1.0)));
+            xRange = xRounded;
+            yRange = yRounded;
+            if (panel.equalAspect)
+                fitAspect(xRange, yRange, frame);
+            g.xTicks = chooseTicks(xRange, frame.width(), Qt::Horizontal, tickFm, panel.xIntegers ? 1.0 : 0.0);
+            g.yTicks = panel.yNumbers ? chooseTicks(yRange, frame.height(), Qt::Vertical, tickFm) : std::vector<Tick>{};
+            const double needLabels = widest(g.yTicks, tickFm);
+            const double needRight = std::max(4.0, widest(g.xTicks, tickFm) / 2.0 + 1.0);
+            if (needLabels <= labelsPx + 0.5 && needRight <= rightPx + 0.5)
+                break;
+            labelsPx = std::max(labelsPx, needLabels);
+            rightPx = std::max(rightPx, needRight);
+        }
+        g.yLabelsPx = labelsPx;
+        g.axes.frame = frame;
+        g.axes.x0 = xRange.lo;
+        g.axes.x1 = xRange.hi;
+        g.axes.y0 = yRange.lo;
+        g.axes.y1 = yRange.hi;
+        g.axes.flipX = panel.flipX;
+        g.axes.flipY = panel.flipY;
+    };
+    // The legend where the data are not: the corner asked for, the others, or else outside
+    // the frame on its right, when that leaves the frame most of its width. The rules'
+    // labels likewise; a horizontal rule's outside at its right end when the data cover its
+    // line all along.
+    double reserve = hints.reserveRightPx;
+    bool legendOutside = hints.legendOutside;
+    for (int pass = 0; pass < 2; ++pass) {
+        settle(reserve);
+        g.legend = arrangeLegend(panel, g.axes.frame);
+        if (!g.legend.entries.empty()) {
+            const double need = g.legend.box.width() + 2 * kLegendMarginPx;
+            if (!legendOutside && !placeLegendInside(panel, g) && need <= kMaxLegendOutside * g.inner.width()) {
+                legendOutside = true;
+                reserve = std::max(reserve, need);
+                settle(reserve);
+            }
+            if (legendOutside) {
+                g.legend = arrangeLegend(panel, QRectF(g.axes.frame.topLeft(),
+                                                       QSizeF(g.inner.right() - g.axes.frame.left(), g.axes.frame.height())));
+                moveLegend(g.legend, QPointF(g.axes.frame.right() + kLegendMarginPx, g.axes.frame.top()));
+            }
+        }
+        const double outside = placeRuleLabels(panel, g, pass == 1);
+        if (pass == 1 || outside <= 0.0 || outside > kMaxLegendOutside * g.inner.width())
             break;
-        labelsPx = std::max(labelsPx, needLabels);
-        rightPx = std::max(rightPx, needRight);
+        reserve = std::max(reserve, outside);
     }
-    g.yLabelsPx = labelsPx;
-    g.axes.frame = frame;
-    g.axes.x0 = xRange.lo;
-    g.axes.x1 = xRange.hi;
-    g.axes.y0 = yRange.lo;
-    g.axes.y1 = yRange.hi;
-    g.axes.flipX = panel.flipX;
-    g.axes.flipY = panel.flipY;
+    const QRectF &frame = g.axes.frame;
     if (!panel.title.isEmpty())
         g.title = QRectF(frame.left(), g.inner.top(), frame.width(), titleFm.height());
     g.xTitle = QRectF(frame.left(), frame.bottom() + kTickPx + kTickGapPx + tickFm.height() + 4.0,
                       frame.width(), axisFm.height());
     g.yTitle = QRectF(g.inner.left(), frame.center().y(), frame.height(), axisFm.height());
-    g.legend = arrangeLegend(panel, frame);
     return g;
 }
 
@@ -490,11 +716,33 @@ Arrangement arrange(const Figure &figure)
     const int columns = figure.columns > 0 ? std::min(figure.columns, count) : count;
     const int rows = (count + columns - 1) / columns;
     const QSizeF cell(width / columns, (height - top) / rows);
+    auto cellOf = [&](int i) {
+        return QRectF(QPointF((i % columns) * cell.width(), top + (i / columns) * cell.height()), cell);
+    };
     for (int i = 0; i < count; ++i) {
-        const QRectF r(QPointF((i % columns) * cell.width(), top + (i / columns) * cell.height()),
-                       cell);
         const Panel &panel = figure.panels[std::size_t(i)];
-        a.panels.push_back(panel.photo.isNull() ? arrangeAxes(panel, r) : arrangePhoto(panel, r));
+        a.panels.push_back(panel.photo.isNull() ? arrangeAxes(panel, cellOf(i)) : arrangePhoto(panel, cellOf(i)));
+    }
+    // Panels stacked in one column share their frames' left and right edges (a time axis
+    // lines up across them): the widest margins of them all, the legends outside where one is.
+    if (columns == 1 && count > 1) {
+        double left = 0.0, reserve = 0.0;
+        bool photo = false;
+        std::vector<bool> outside(std::size_t(count), false);
+        for (int i = 0; i < count; ++i) {
+            const PanelGeometry &g = a.panels[std::size_t(i)];
+            photo = photo || !figure.panels[std::size_t(i)].photo.isNull();
+            left = std::max(left, g.axes.frame.left() - g.inner.left());
+            if (!g.legend.entries.empty() && g.legend.box.left() >= g.axes.frame.right()) {
+                outside[std::size_t(i)] = true;
+                reserve = std::max(reserve, g.legend.box.width() + 2 * kLegendMarginPx);
+            }
+            reserve = std::max(reserve, g.inner.right() - g.axes.frame.right());
+        }
+        if (!photo)
+            for (int i = 0; i < count; ++i)
+                a.panels[std::size_t(i)] = arrangeAxes(figure.panels[std::size_t(i)], cellOf(i),
+                                                       AlignHints{left, reserve, outside[std::size_t(i)]});
     }
     return a;
 }
@@ -877,48 +1125,36 @@ void paintCircles(QPainter &painter, const Panel &panel, const PanelLayout &axes
     }
 }
 
-/// `legend`: where the legend will be, which a label keeps clear of.
-void paintRules(QPainter &painter, const Panel &panel, const PanelLayout &axes,
-                const QRectF &legend)
+void paintRules(QPainter &painter, const Panel &panel, const PanelGeometry &g)
 {
+    const PanelLayout &axes = g.axes;
     const QRectF &frame = axes.frame;
-    const QFont font = tickFont();
-    const QFontMetricsF fm(font);
-    painter.setFont(font);
     for (const Rule &r : panel.rules) {
         if (!std::isfinite(r.at))
             continue;
-        const QColor colour = orDefault(r.colour, style::kBlack);
-        painter.setPen(QPen(colour, 1.2, r.dashed ? Qt::DashLine : Qt::SolidLine, Qt::FlatCap));
-        const double labelWidth = fm.horizontalAdvance(r.label) + 1.0;
-        QRectF label;
+        painter.setPen(QPen(orDefault(r.colour, style::kBlack), 1.2, r.dashed ? Qt::DashLine : Qt::SolidLine, Qt::FlatCap));
         if (r.orientation == Qt::Vertical) {
             const double x = axes.toPixel(r.at, axes.y0).x();
-            if (x < frame.left() || x > frame.right())
-                continue;
-            painter.drawLine(QPointF(x, frame.top()), QPointF(x, frame.bottom()));
-            // By its top end, on the side with room; by its bottom end if the legend is there.
-            const double left
-                = x + 4.0 + labelWidth <= frame.right() - 2.0 ? x + 4.0 : x - 4.0 - labelWidth;
-            label = QRectF(left, frame.top() + 3.0, labelWidth, fm.height());
-            if (label.intersects(legend))
-                label.moveBottom(frame.bottom() - 3.0);
+            if (x >= frame.left() && x <= frame.right())
+                painter.drawLine(QPointF(x, frame.top()), QPointF(x, frame.bottom()));
         } else {
             const double y = axes.toPixel(axes.x0, r.at).y();
-            if (y < frame.top() || y > frame.bottom())
-                continue;
-            painter.drawLine(QPointF(frame.left(), y), QPointF(frame.right(), y));
-            // By its right end, above it if there is room; by its left end if the legend is there.
-            const double top
-                = y - 2.0 - fm.height() >= frame.top() + 1.0 ? y - 2.0 - fm.height() : y + 2.0;
-            label = QRectF(frame.right() - 4.0 - labelWidth, top, labelWidth, fm.height());
-            if (label.intersects(legend))
-                label.moveLeft(frame.left() + 4.0);
+            if (y >= frame.top() && y <= frame.bottom())
+                painter.drawLine(QPointF(frame.left(), y), QPointF(frame.right(), y));
         }
-        if (!r.label.isEmpty()) {
-            painter.setPen(colour);
-            painter.drawText(label, Qt::AlignLeft | Qt::AlignTop | Qt::TextDontClip, r.label);
-        }
+    }
+}
+
+/// The rules' labels, over everything in the frame.
+void paintRuleLabels(QPainter &painter, const Panel &panel, const PanelGeometry &g)
+{
+    painter.setFont(tickFont());
+    for (std::size_t i = 0; i < panel.rules.size() && i < g.ruleLabels.size(); ++i) {
+        const QRectF &box = g.ruleLabels[i];
+        if (box.isNull())
+            continue;
+        painter.setPen(orDefault(panel.rules[i].colour, style::kBlack));
+        painter.drawText(box, Qt::AlignLeft | Qt::AlignTop | Qt::TextDontClip, panel.rules[i].label);
     }
 }
 
@@ -1051,8 +1287,9 @@ void paintPanel(QPainter &painter, const Panel &panel, const PanelGeometry &g)
         else
             paintPath(painter, s, seriesColour(panel, i), g.axes);
     }
-    paintRules(painter, panel, g.axes, g.legend.box);
+    paintRules(painter, panel, g);
     painter.restore();
+    paintRuleLabels(painter, panel, g);
     paintAxes(painter, panel, g);
     paintLegend(painter, panel, g.legend);
 }
@@ -1156,9 +1393,14 @@ Result<QByteArray> svg(const Figure &figure)
 QJsonObject layoutJson(const Figure &figure)
 {
     const Arrangement a = arrange(figure);
+    auto box = [](const QRectF &r) { return QJsonArray { r.left(), r.top(), r.width(), r.height() }; };
     QJsonArray panels;
     for (std::size_t i = 0; i < a.panels.size(); ++i) {
         const PanelLayout &p = a.panels[i].axes;
+        QJsonArray labels; // the rules' labels, where each went
+        for (const QRectF &r : a.panels[i].ruleLabels)
+            if (!r.isNull())
+                labels.append(box(r));
         panels.append(QJsonObject {
             { QStringLiteral("title"), figure.panels[i].title },
             { QStringLiteral("frame"),
@@ -1167,6 +1409,8 @@ QJsonObject layoutJson(const Figure &figure)
             { QStringLiteral("y"), QJsonArray { p.y0, p.y1 } },
             { QStringLiteral("flipX"), p.flipX },
             { QStringLiteral("flipY"), p.flipY },
+            { QStringLiteral("legend"), a.panels[i].legend.entries.empty() ? QJsonValue() : box(a.panels[i].legend.box) },
+            { QStringLiteral("labels"), labels },
         });
     }
     return { { QStringLiteral("panels"), panels } };

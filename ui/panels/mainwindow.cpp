@@ -345,6 +345,9 @@ void MainWindow::buildMenus()
     });
     m_exportReport->setObjectName(QStringLiteral("exportReport"));
     m_exportReport->setEnabled(false);
+    m_sessions = m_fileMenu->addAction(QString(), this, &MainWindow::sessionsRequested);
+    m_sessions->setObjectName(QStringLiteral("sessions"));
+    m_sessions->setEnabled(false);
     m_fileMenu->addSeparator();
     m_quit = m_fileMenu->addAction(QString(), this, &QWidget::close);
     m_quit->setShortcut(QKeySequence::Quit);
@@ -468,6 +471,7 @@ void MainWindow::retranslate()
                                      "counts-to-torque calibration"));
     m_replaySession->setText(tr("&Replay session…"));
     m_exportReport->setText(tr("&Export report…"));
+    m_sessions->setText(tr("Sess&ions…"));
     m_exportReport->setToolTip(tr("A page of the session's figures (HTML, PNG, SVG and JSON) in a folder of its own"));
     m_quit->setText(m_replay ? tr("&Close replay") : tr("&Quit"));
     m_controlMenu->setTitle(tr("&Control"));
@@ -1320,6 +1324,11 @@ void MainWindow::updateModeIndicator()
                                        : tr("MANUAL CONTACT — arrows: across the tool · PgUp/PgDn: along it · "
                                             "+/−: step · Esc: E-STOP"));
     m_estopBanner->setVisible(m_mode == LoopMode::EStop);
+}
+
+void MainWindow::setSessionsEnabled(bool enabled)
+{
+    m_sessions->setEnabled(enabled);
 }
 
 void MainWindow::setExportReportEnabled(bool enabled)

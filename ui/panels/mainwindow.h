@@ -108,6 +108,8 @@ public:
     void resetLayout();
     /// File → Export report is offered (a session to report, no report being made).
     void setExportReportEnabled(bool enabled);
+    /// File → Sessions…: on where the console records (off in a replay).
+    void setSessionsEnabled(bool enabled);
     /// The session time jumped (a replay was scrubbed): the message log and the tip's trail
     /// start afresh, and the next snapshot is drawn whatever its time.
     void timeJumped();
@@ -172,6 +174,8 @@ signals:
     void replaySessionRequested(const QString &path);
     /// File → Export report: the operator chose the folder the report's own folder goes in.
     void exportReportRequested(const QString &folder);
+    /// File → Sessions…
+    void sessionsRequested();
     /// View → Anatomy in full detail: every triangle of the file (true) or reduced for display.
     void anatomyDetailRequested(bool full);
     /// View → Language: the application now speaks `code` (the app keeps the choice).
@@ -300,6 +304,7 @@ private:
     QAction *m_calibrateTorque;
     QAction *m_replaySession;
     QAction *m_exportReport;
+    QAction *m_sessions;
     QAction *m_anatomyFullDetail;
     QAction *m_quit;
     QAction *m_frontView;
