@@ -430,37 +430,17 @@ std::vector<ReportFigure> runFigures(const QString &prefix, const QJsonObject &r
 {
     std::vector<ReportFigure> out;
     SampleSeriesData &c = samples.data();
-    // Chamber set points and pressures.
-    {
-        ReportFigure f;
-        f.figure.name = prefix + QStringLiteral("pressures");
-        f.figure.title = QStringLiteral("Chamber set points and measured pressures");
-        f.figure.caption = QStringLiteral("Each chamber's set point (dashed) and its measured pressure (solid) over the "
-                                          "session.");
-        fig::Panel p;
-        p.xTitle = QStringLiteral("time (s)");
-        p.yTitle = QStringLiteral("pressure (kPa)");
-        p.yMin = 0.0;
-        for (int i = 0; i < 3; ++i) {
-            p.series.push_back(series(QStringLiteral("set %1").arg(i + 1), style::chamberColour(i),
-                                      c.setpoint[std::size_t(i)].points(), fig::Series::Kind::Steps, true, 1.2));
-            p.series.push_back(series(QStringLiteral("chamber %1").arg(i + 1), style::chamberColour(i),
-                                      c.measured[std::size_t(i)].points()));
-        }
-        f.figure.panels.push_back(std::move(p));
-        f.numbers = {{QStringLiteral("maxMeasuredPressureKPa"), report.value(QLatin1String("maxMeasuredPressureKPa"))}};
-        out.push_back(std::move(f));
-    }
     // The session's timeline: its runs, the loop's mode, the safety events and warnings,
     // on one time axis.
     {
         ReportFigure f;
-        f.figure.name = prefix + QStringLiteral("modes");
+        f.figure.name = prefix + QStringLiteral("timeline");
         f.figure.title = QStringLiteral("The session's timeline");
         f.figure.caption = QStringLiteral("The runs (numbered as in the list of runs), the loop's mode (Idle, Auto: the "
-                                          "closed loop, Manual: the keyboard, Hold, SafeHold, E-stop), and the safety "
-                                          "events and warnings, over the session.");
-        f.figure.size = QSize(1200, 330);
+                                          "closed loop, Manual: the keyboard, Hold, SafeHold, E-stop), the safety "
+                                          "events and warnings, and each chamber's set point (dashed) and measured "
+                                          "pressure (solid), on one time axis over the session.");
+        f.figure.size = QSize(1200, 640);
         f.figure.columns = 1;
         const double t0 = c.modes.empty() ? 0.0 : c.modes.front().first;
         const double t1 = std::max(c.endS, t0 + 1e-3);
@@ -472,9 +452,11 @@ std::vector<ReportFigure> runFigures(const QString &prefix, const QJsonObject &r
             p.yNumbers = false;
             p.xMin = t0;
             p.xMax = t1;
+            p.xNumbers = false; // the pressures' axis at the foot numbers them all
             return p;
         };
         fig::Panel runs = strip(QStringLiteral("runs"));
+        runs.heightShare = 0.5;
         const QJsonArray runList = report.value(QLatin1String("runs")).toArray();
         std::map<QString, bool> kindSeen;
         for (const QJsonValue &v : runList) {
@@ -491,6 +473,7 @@ std::vector<ReportFigure> runFigures(const QString &prefix, const QJsonObject &r
             }
         }
         fig::Panel modes = strip(QStringLiteral("mode"));
+        modes.heightShare = 0.5;
         std::map<LoopMode, bool> labelled;
         for (std::size_t k = 0; k < c.modes.size(); ++k) {
             const double to = k + 1 < c.modes.size() ? c.modes[k + 1].first : c.endS;
@@ -502,7 +485,7 @@ std::vector<ReportFigure> runFigures(const QString &prefix, const QJsonObject &r
             }
         }
         fig::Panel events = strip(QStringLiteral("events"));
-        events.xTitle = QStringLiteral("time (s)");
+        events.heightShare = 0.4;
         std::vector<QPointF> safety, warnings;
         for (const QJsonValue &v : report.value(QLatin1String("safetyEvents")).toArray())
             safety.emplace_back(v.toObject().value(QLatin1String("timeS")).toDouble(), 0.68);
@@ -512,8 +495,23 @@ std::vector<ReportFigure> runFigures(const QString &prefix, const QJsonObject &r
                                        false, 2.4));
         events.series.push_back(series(QStringLiteral("warning"), style::kOrange, warnings, fig::Series::Kind::Points,
                                        false, 2.0));
-        f.figure.panels = {std::move(runs), std::move(modes), std::move(events)};
-        f.numbers = {{QStringLiteral("secondsPerMode"), report.value(QLatin1String("secondsPerMode"))},
+        fig::Panel pressures;
+        pressures.xTitle = QStringLiteral("time (s)");
+        pressures.yTitle = QStringLiteral("pressure (kPa)");
+        pressures.yMin = 0.0;
+        pressures.xMin = t0;
+        pressures.xMax = t1;
+        pressures.heightShare = 2.6;
+        for (int i = 0; i < 3; ++i) {
+            pressures.series.push_back(series(QStringLiteral("set %1").arg(i + 1), style::chamberColour(i),
+                                              c.setpoint[std::size_t(i)].points(), fig::Series::Kind::Steps, true, 1.2));
+            pressures.series.push_back(series(QStringLiteral("chamber %1").arg(i + 1), style::chamberColour(i),
+                                              c.measured[std::size_t(i)].points()));
+        }
+        events.xTitle.clear(); // the time axis is the pressures', at the foot
+        f.figure.panels = {std::move(runs), std::move(modes), std::move(events), std::move(pressures)};
+        f.numbers = {{QStringLiteral("maxMeasuredPressureKPa"), report.value(QLatin1String("maxMeasuredPressureKPa"))},
+                     {QStringLiteral("secondsPerMode"), report.value(QLatin1String("secondsPerMode"))},
                      {QStringLiteral("changes"), qint64(c.modes.size())},
                      {QStringLiteral("runs"), qint64(runList.size())},
                      {QStringLiteral("safetyEvents"), qint64(safety.size())},

@@ -50,7 +50,8 @@ private:
 /// `trace` is the report's "trace" object; `pathMm` the path traced.
 std::vector<ReportFigure> traceFigures(const QString &prefix, const QJsonObject &trace,
                                        const std::vector<Eigen::Vector3d> &pathMm, SampleSeries &samples);
-/// Every session's: the chamber pressures and the loop's mode over time. `report` is the whole report.
+/// Every session's: its timeline — the runs, the loop's mode, the safety events and warnings,
+/// and the chamber pressures, on one time axis. `report` is the whole report.
 std::vector<ReportFigure> runFigures(const QString &prefix, const QJsonObject &report, SampleSeries &samples);
 /// `implant` is the report's "implant" object; `targetsMm` the plate's targets in {S}.
 std::vector<ReportFigure> implantFigures(const QString &prefix, const QJsonObject &implant,

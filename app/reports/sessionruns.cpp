@@ -212,7 +212,8 @@ Result<std::vector<SessionRun>> sessionRuns(devices::SessionReader &session)
     }
     RunSplitter splitter;
     std::size_t next = 0;
-    Status walked = session.forEachSample({"mode", "procedure"}, [&](const LoopSample &s, const auto &) {
+    // Only where the mode or the procedure's state changes: the runs begin and end there.
+    Status walked = session.forEachChange({"mode", "procedure"}, [&](const LoopSample &s, const auto &) {
         for (; next < events.size() && events[next].time <= s.time; ++next)
             splitter.event(events[next], next);
         splitter.sample(s);

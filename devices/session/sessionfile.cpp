@@ -26,6 +26,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <cstring>
 #include <string_view>
 
 #include <fcntl.h>
@@ -1135,6 +1136,18 @@ QVariant storedValue(sqlite3_stmt *statement, int column)
 Status SessionReader::forEachSample(const std::vector<std::string> &columns,
                                     const std::function<bool(const LoopSample &, const std::optional<GroundTruth> &)> &visit)
 {
+    return walkSamples(columns, false, visit);
+}
+
+Status SessionReader::forEachChange(const std::vector<std::string> &columns,
+                                    const std::function<bool(const LoopSample &, const std::optional<GroundTruth> &)> &visit)
+{
+    return walkSamples(columns, true, visit);
+}
+
+Status SessionReader::walkSamples(const std::vector<std::string> &columns, bool changesOnly,
+                                  const std::function<bool(const LoopSample &, const std::optional<GroundTruth> &)> &visit)
+{
     std::vector<const Column *> chosen;
     QString select = QStringLiteral("SELECT t");
     for (const std::string &name : columns) {
@@ -1163,7 +1176,42 @@ Status SessionReader::forEachSample(const std::vector<std::string> &columns,
         return fail(sqlite3_errmsg(db));
     TickRecord r;
     int step = SQLITE_ROW;
+    // changesOnly: each column's stored bytes as the row before had them; a row that repeats
+    // them all is skipped before anything is decoded.
+    std::vector<std::string> before(chosen.size());
+    std::vector<int> beforeType(chosen.size(), -1);
     while ((step = sqlite3_step(statement.get())) == SQLITE_ROW) {
+        if (changesOnly) {
+            bool changed = false;
+            for (std::size_t i = 0; i < chosen.size(); ++i) {
+                const int column = int(i) + 1;
+                // Read as stored (a number as its bits, text as its bytes): no conversion, so
+                // the row decodes as it would have.
+                const int type = sqlite3_column_type(statement.get(), column);
+                std::int64_t bits = 0;
+                std::string_view now;
+                if (type == SQLITE_INTEGER) {
+                    bits = sqlite3_column_int64(statement.get(), column);
+                    now = std::string_view(reinterpret_cast<const char *>(&bits), sizeof bits);
+                } else if (type == SQLITE_FLOAT) {
+                    const double v = sqlite3_column_double(statement.get(), column);
+                    std::memcpy(&bits, &v, sizeof bits);
+                    now = std::string_view(reinterpret_cast<const char *>(&bits), sizeof bits);
+                } else if (type != SQLITE_NULL) {
+                    const void *bytes = type == SQLITE_TEXT ? static_cast<const void *>(sqlite3_column_text(statement.get(), column))
+                                                            : sqlite3_column_blob(statement.get(), column);
+                    now = std::string_view(static_cast<const char *>(bytes ? bytes : ""),
+                                           std::size_t(sqlite3_column_bytes(statement.get(), column)));
+                }
+                if (type != beforeType[i] || now != before[i]) {
+                    changed = true;
+                    beforeType[i] = type;
+                    before[i].assign(now);
+                }
+            }
+            if (!changed)
+                continue;
+        }
         r.sample.time = Timestamp(sqlite3_column_int64(statement.get(), 0));
         r.truth.reset();
         for (std::size_t i = 0; i < chosen.size(); ++i) {

@@ -128,6 +128,12 @@ public:
     Status forEachSample(const std::vector<std::string> &columns,
                          const std::function<bool(const LoopSample &, const std::optional<GroundTruth> &)> &visit);
 
+    /// The samples at which one of the named columns changes (the first sample too), as
+    /// forEachSample(columns) gives them, the rows that repeat the one before left out by
+    /// SQLite itself: the walk over an hour's modes decodes only their changes.
+    Status forEachChange(const std::vector<std::string> &columns,
+                         const std::function<bool(const LoopSample &, const std::optional<GroundTruth> &)> &visit);
+
     // The device streams, for the replay devices.
     /// The telemetry the loop had at `t`; none before the first frame.
     Result<std::optional<PressureTelemetry>> telemetryAt(Timestamp t);
@@ -153,6 +159,8 @@ private:
     /// open() with its -wal read (`live`) or not (immutable).
     static Result<std::unique_ptr<SessionReader>> openAs(const QString &path, bool live);
     Error fail(const std::string &what) const;
+    Status walkSamples(const std::vector<std::string> &columns, bool changesOnly,
+                       const std::function<bool(const LoopSample &, const std::optional<GroundTruth> &)> &visit);
     Status quickCheck(const QString &pragma);
     /// Runs a prepared query and decodes its first row; none when it has no row.
     template <typename T, typename Decode>

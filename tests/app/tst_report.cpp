@@ -202,7 +202,7 @@ TEST(Report, OfARecordedTraceHasItsFiguresAndReplaysNumbersExactly)
     EXPECT_TRUE(run.out.startsWith(q("report: 1 session, "))) << run.out.toStdString();
 
     const Written w = readReport(folder);
-    for (const char *name : {"trace-path", "trace-error", "trace-cdf", "pressures", "modes"})
+    for (const char *name : {"trace-path", "trace-error", "trace-cdf", "timeline"})
         EXPECT_TRUE(w.figures.count(q(name))) << name;
     // The numbers are replay --report's, all of them.
     const QJsonObject s = w.json.value(q("sessions")).toArray()[0].toObject();
@@ -312,7 +312,7 @@ TEST(Report, OfARecordedImplantRunHasItsFigures)
     ASSERT_EQ(run.exitCode, 0) << run.err.toStdString();
 
     const Written w = readReport(folder);
-    for (const char *name : {"implant-anchors", "implant-errors", "implant-torque", "implant-force", "pressures", "modes"})
+    for (const char *name : {"implant-anchors", "implant-errors", "implant-torque", "implant-force", "timeline"})
         EXPECT_TRUE(w.figures.count(q(name))) << name;
     const QJsonObject s = w.json.value(q("sessions")).toArray()[0].toObject();
     EXPECT_EQ(s.value(q("report")).toObject(), replayReport(dir, session));

@@ -34,6 +34,7 @@
 #include <chrono>
 #include <functional>
 #include <set>
+#include <tuple>
 
 using namespace coil;
 using namespace coil::app;
@@ -188,6 +189,20 @@ TEST(SessionRuns, AConsoleSessionIsItsRunsEachWithItsOwnFiguresExactly)
             EXPECT_LE(r[k].end, r[k + 1].start) << "runs " << k + 1 << " and " << k + 2 << " overlap";
         }
 
+    // The changes of mode and procedure SQLite finds are those of the walk over every sample.
+    std::vector<std::tuple<Timestamp, LoopMode, ProcedureState>> all, changes;
+    ASSERT_TRUE(session.value()->forEachSample({"mode", "procedure"}, [&](const LoopSample &s, const auto &) {
+        if (all.empty() || std::get<1>(all.back()) != s.mode || std::get<2>(all.back()) != s.procedureState)
+            all.emplace_back(s.time, s.mode, s.procedureState);
+        return true;
+    }));
+    ASSERT_TRUE(session.value()->forEachChange({"mode", "procedure"}, [&](const LoopSample &s, const auto &) {
+        changes.emplace_back(s.time, s.mode, s.procedureState);
+        return true;
+    }));
+    EXPECT_EQ(changes, all);
+    EXPECT_GT(changes.size(), 8u);
+
     auto report = sessionReport(*session.value());
     // To look at it as a user would: SESSIONRUNS_KEEP=FILE keeps a copy.
     if (const QString keep = qEnvironmentVariable("SESSIONRUNS_KEEP"); !keep.isEmpty())
@@ -235,7 +250,7 @@ TEST(SessionRuns, AConsoleSessionIsItsRunsEachWithItsOwnFiguresExactly)
     std::map<QString, int> figureRuns;
     for (const QJsonValue &v : made.value().json.value(QLatin1String("sessions")).toArray()[0].toObject().value(QLatin1String("figures")).toArray())
         figureRuns[v.toObject().value(QLatin1String("name")).toString()] = v.toObject().value(QLatin1String("run")).toInt();
-    EXPECT_EQ(figureRuns.count(QStringLiteral("modes")), 1u);
+    EXPECT_EQ(figureRuns.count(QStringLiteral("timeline")), 1u);
     for (int k : {1, 2, 6})
         EXPECT_EQ(figureRuns[QStringLiteral("run%1-trace-path").arg(k)], k);
     EXPECT_EQ(figureRuns[QStringLiteral("run4-calibration-tracker")] + figureRuns.count(QStringLiteral("run4-calibration-tracker")), 5u);
@@ -286,6 +301,12 @@ TEST(SessionRuns, TheReportPrintsOnA4InReadableTypeWithHeadingsKeptWithTheirCont
             lastLines.back() = line.trimmed();
         } else if (xml.isStartElement() && xml.name() == QLatin1String("word")) {
             const auto a = xml.attributes();
+            // Qt's printer draws the next page's first line below this page's text area too,
+            // clipped away; pdftotext reads it. What starts in the bottom margin is not on the page.
+            if (a.value(QLatin1String("yMin")).toDouble() >= 842.0 - 51.0 - 0.5) {
+                xml.skipCurrentElement();
+                continue;
+            }
             const double x0 = a.value(QLatin1String("xMin")).toDouble(), x1 = a.value(QLatin1String("xMax")).toDouble();
             smallest = std::min(smallest, a.value(QLatin1String("yMax")).toDouble() - a.value(QLatin1String("yMin")).toDouble());
             left = std::min(left, x0);

@@ -4,6 +4,7 @@
 // read, figured, drawn (PNG and SVG), the page and report.json written.
 #include "app/reports/experimentreport.h"
 #include "app/commands/tracecommand.h"
+#include "app/reports/sessionruns.h"
 
 #include "devices/session/sessionfile.h"
 
@@ -109,7 +110,7 @@ QByteArray profileJson()
 /// An hour at 1 kHz, made once (a minute or two) in the system's temp folder.
 QString hourSession()
 {
-    const QString path = QDir::temp().filePath(QStringLiteral("coilpilot-bench-report-hour-2.coilsession"));
+    const QString path = QDir::temp().filePath(QStringLiteral("coilpilot-bench-report-hour-3.coilsession"));
     if (QFileInfo::exists(path))
         return path;
     devices::SessionInfo info;
@@ -121,7 +122,9 @@ QString hourSession()
     if (!writer)
         return {};
     std::vector<devices::TickRecord> batch;
-    (void)writer.value()->append({}, {{Timestamp(0), "path", Severity::Info, "path", "500 goals", pathJson().toStdString()}});
+    // The path, and the trace started as the console records it: one trace run, lap after lap.
+    (void)writer.value()->append({}, {{Timestamp(0), "path", Severity::Info, "path", "500 goals", pathJson().toStdString()},
+                                      {Timestamp(0), "command", Severity::Info, "start-trace", "", ""}});
     for (std::int64_t n = 0; n < 3'600'000; ++n) {
         batch.push_back(tick(n));
         if (batch.size() == 10000) {
@@ -181,6 +184,28 @@ void BM_ReportHourSession(benchmark::State &state)
     report(state, hourSession());
 }
 BENCHMARK(BM_ReportHourSession)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+
+/// The console session's runs found (sessionRuns: the walk over its modes and procedure
+/// states that the report makes first).
+void BM_SessionRunsHourSession(benchmark::State &state)
+{
+    auto reader = devices::SessionReader::open(hourSession());
+    if (!reader) {
+        state.SkipWithError(reader.error().c_str());
+        return;
+    }
+    std::size_t runs = 0;
+    for (auto _ : state) {
+        auto found = sessionRuns(*reader.value());
+        if (!found) {
+            state.SkipWithError(found.error().c_str());
+            return;
+        }
+        runs = found.value().size();
+    }
+    state.counters["runs"] = double(runs);
+}
+BENCHMARK(BM_SessionRunsHourSession)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
 
 } // namespace
 

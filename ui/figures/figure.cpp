@@ -619,7 +619,7 @@ PanelGeometry arrangeAxes(const Panel &panel, const QRectF &cell, const AlignHin
     const double titlePx = panel.title.isEmpty() ? 0.0 : titleFm.height() + 4.0;
     // The top y number stands half above the frame.
     const double top = g.inner.top() + std::max(titlePx, tickFm.height() / 2.0 + 1.0);
-    const double bottom = g.inner.bottom() - kTickPx - kTickGapPx - tickFm.height()
+    const double bottom = g.inner.bottom() - kTickPx - (panel.xNumbers ? kTickGapPx + tickFm.height() : 0.0)
         - (panel.xTitle.isEmpty() ? 0.0 : 4.0 + axisFm.height());
     const double yTitlePx = panel.yTitle.isEmpty() ? 0.0 : axisFm.height() + 6.0;
 
@@ -716,8 +716,18 @@ Arrangement arrange(const Figure &figure)
     const int columns = figure.columns > 0 ? std::min(figure.columns, count) : count;
     const int rows = (count + columns - 1) / columns;
     const QSizeF cell(width / columns, (height - top) / rows);
+    // One column: each panel as tall as its share; otherwise a grid of equal cells.
+    double shares = 0.0;
+    for (const Panel &p : figure.panels)
+        shares += std::max(p.heightShare, 0.05);
     auto cellOf = [&](int i) {
-        return QRectF(QPointF((i % columns) * cell.width(), top + (i / columns) * cell.height()), cell);
+        if (columns != 1)
+            return QRectF(QPointF((i % columns) * cell.width(), top + (i / columns) * cell.height()), cell);
+        double above = 0.0;
+        for (int k = 0; k < i; ++k)
+            above += std::max(figure.panels[std::size_t(k)].heightShare, 0.05);
+        const double unit = (height - top) / shares;
+        return QRectF(0.0, top + above * unit, width, std::max(figure.panels[std::size_t(i)].heightShare, 0.05) * unit);
     };
     for (int i = 0; i < count; ++i) {
         const Panel &panel = figure.panels[std::size_t(i)];
@@ -1207,6 +1217,8 @@ void paintAxes(QPainter &painter, const Panel &panel, const PanelGeometry &g)
     for (const Tick &t : g.xTicks) {
         const double x = crisp(axes.toPixel(t.at, axes.y0).x(), frame.left(), frame.right());
         painter.drawLine(QPointF(x, frame.bottom()), QPointF(x, frame.bottom() + kTickPx));
+        if (!panel.xNumbers)
+            continue;
         const double w = tickFm.horizontalAdvance(t.label) + 2.0;
         painter.drawText(
             QRectF(x - w / 2.0, frame.bottom() + kTickPx + kTickGapPx, w, tickFm.height()),

@@ -85,8 +85,10 @@ struct Panel {
     std::optional<double> xMin, xMax, yMin, yMax;
     bool equalAspect = false; ///< one mm is as long across as up (top and side views)
     bool flipX = false, flipY = false;
+    bool xNumbers = true;     ///< false: x ticks without numbers (a panel stacked over another with the same time axis)
     bool xIntegers = false;   ///< x ticks at whole numbers only (anchors, goals: things counted)
     bool yNumbers = true;     ///< false: no y ticks or grid (a strip of spans: the mode over time)
+    double heightShare = 1.0; ///< in a figure of one column: its height against the others' (a strip of spans 0.5)
     bool legendBelow = false; ///< the legend in the frame's bottom-right corner, not its top-right (data that rise to the right)
     QImage photo;             ///< a photo panel: the image fills the panel, no axes
 };
