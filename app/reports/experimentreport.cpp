@@ -440,6 +440,8 @@ constexpr const char *kPrintCss =
 /// The printed page: A4 with these margins, laid out at the PDF's resolution so that a
 /// point is a point on paper.
 constexpr double kPrintMarginMm = 18.0;
+/// A figure is drawn for print at this share of its size (then scaled to the column).
+constexpr double kPrintFigureScale = 0.7;
 constexpr int kPrintDpi = 300;
 /// The width of the printed text column in CSS pixels (1/96 inch: an image's width in the
 /// page is scaled from them to the PDF's resolution): a figure 1200 px wide is printed this wide.
@@ -666,8 +668,16 @@ Result<Report> makeReport(const ReportRequest &request)
         const QString svgName = f.figure.name + QStringLiteral(".svg");
         report.files.push_back({pngName.toStdString(), png.value()});
         report.files.push_back({svgName.toStdString(), svg.value()});
-        if (request.pdf)
-            images.emplace_back(pngName, QImage::fromData(png.value(), "PNG"));
+        if (request.pdf) {
+            // On paper a figure 1200 px wide is 174 mm: drawn for print at a smaller size and
+            // scaled up, its type comes out at 6–7 pt instead of 4–5.
+            fig::Figure printed = f.figure;
+            printed.size = (QSizeF(f.figure.size) * kPrintFigureScale).toSize();
+            auto forPrint = fig::png(printed, kReportPngScale / kPrintFigureScale);
+            if (!forPrint)
+                return Error{f.figure.name.toStdString() + ": " + forPrint.error()};
+            images.emplace_back(pngName, QImage::fromData(forPrint.value(), "PNG"));
+        }
         pngs[f.figure.name] = png.value();
         ++report.figures;
         list.append(QJsonObject{{QStringLiteral("name"), f.figure.name},

@@ -42,10 +42,6 @@ const std::vector<std::string> &reportColumns()
     return columns;
 }
 
-} // namespace
-
-namespace {
-
 /// What one run gathers on the walk over the samples.
 struct RunFigures {
     TraceFigures trace;

@@ -27,6 +27,7 @@
 #include <QSignalSpy>
 #include <QTemporaryDir>
 #include <QDockWidget>
+#include <QElapsedTimer>
 #include <QtTest>
 #include <QMenu>
 #include <QMessageBox>
@@ -127,6 +128,8 @@ private slots:
         const Eigen::Vector3d before = c.last.goalMm;
 
         // WHEN the operator holds → for two seconds (the key auto-repeats meanwhile)
+        QElapsedTimer held;
+        held.start();
         QTest::keyPress(&c.window, Qt::Key_Right);
         for (int i = 0; i < 60; ++i) {
             QKeyEvent repeat(QEvent::KeyPress, Qt::Key_Right, Qt::NoModifier, QString(), true);
@@ -134,8 +137,11 @@ private slots:
             QTest::qWait(33);
         }
         const Eigen::Vector3d moved = c.last.goalMm - before;
-        // (one step of 0.2 mm, then 0.4 mm/s after the dwell: the 60 repeats added nothing)
-        QVERIFY2(moved.norm() < 0.2 + 0.4 * 2.0 + 0.3, qPrintable(QString::number(moved.norm())));
+        // (one step of 0.2 mm, then 0.4 mm/s after the dwell, for as long as the key was
+        // really held: a busy machine stretches the two seconds; the 60 repeats added nothing)
+        const double heldS = double(held.elapsed()) / 1000.0;
+        QVERIFY2(moved.norm() < 0.2 + 0.4 * heldS + 0.3,
+                 qPrintable(QStringLiteral("%1 mm in %2 s").arg(moved.norm()).arg(heldS)));
 
         // THEN the commanded tip moved to the right of the view, across the tool
         const ui::CameraRig &rig = c.window.sceneView()->rig();
@@ -411,7 +417,7 @@ private slots:
         QCOMPARE(session.value(QStringLiteral("header")).toObject().value(QStringLiteral("command")).toString(),
                  QStringLiteral("console"));
         QVERIFY(session.value(QStringLiteral("report")).toObject().value(QStringLiteral("samples")).toInteger() > 1000);
-        QVERIFY(QFileInfo::exists(folder + QStringLiteral("/pressures.png")));
+        QVERIFY(QFileInfo::exists(folder + QStringLiteral("/timeline.png")));
         controller.reset();
 
         // A console that records nothing has nothing to report.

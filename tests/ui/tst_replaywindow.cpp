@@ -210,7 +210,7 @@ private slots:
         QVERIFY(responsive.elapsed() < 1000);
         QTRY_VERIFY_WITH_TIMEOUT(action->isEnabled(), 60000);
         const QString folder = parent.filePath(QStringLiteral("trace-report"));
-        QVERIFY2(lastReportMessage(w).startsWith(QStringLiteral("report written: 5 figures in ") + folder),
+        QVERIFY2(lastReportMessage(w).startsWith(QStringLiteral("report written: 4 figures in ") + folder),
                  qPrintable(lastReportMessage(w)));
         for (const char *file : {"report.html", "report.json", "trace-path.png", "trace-path.svg"})
             QVERIFY2(QFileInfo::exists(folder + QLatin1Char('/') + QLatin1String(file)), file);
