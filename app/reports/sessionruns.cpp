@@ -26,8 +26,12 @@ public:
     void event(const devices::SessionEvent &e, std::size_t index)
     {
         if (e.kind == "command" && (e.cause == "start-trace" || e.cause == "go-to-target")) {
-            if (m_implant)
-                return; // the procedure's own navigation
+            // The procedure's own navigation; or refused: the loop starts neither in Auto,
+            // E-stop or SafeHold, nor while a calibration runs.
+            const bool calibrating = m_loop && m_runs[*m_loop].kind == Kind::Calibration;
+            if (m_implant || calibrating || m_mode == LoopMode::Auto || m_mode == LoopMode::EStop
+                || m_mode == LoopMode::SafeHold)
+                return;
             close(e.time, "another run began");
             const bool trace = e.cause == "start-trace";
             open({trace ? Kind::Trace : Kind::GoToTarget, trace ? std::string("trace") : e.text, e.time, e.time, {},
@@ -53,6 +57,8 @@ public:
                 m_runs[*m_capture].ending = e.text;
                 m_capture.reset();
             }
+        } else if (e.kind == "quit") {
+            close(e.time, e.text); // "quit on signal 15 …", "quit with the bench live, in AUTO: …"
         } else if (e.kind == "measurement") {
             m_runs.push_back({Kind::Measurement, QFileInfo(QString::fromStdString(e.text)).fileName().toStdString(),
                               e.time, e.time, "measured", true, index});
@@ -61,6 +67,7 @@ public:
 
     void sample(const LoopSample &s)
     {
+        m_mode = s.mode;
         if (anchorInWork(s.procedureState)) {
             if (!m_implant) {
                 close(s.time, "the anchor procedure began");
@@ -137,6 +144,7 @@ private:
     std::vector<SessionRun> m_runs;
     std::optional<std::size_t> m_loop;    ///< the trace, go-to-target, implant or calibration open
     std::optional<std::size_t> m_capture; ///< the torque capture open
+    LoopMode m_mode = LoopMode::Idle; ///< the newest sample's
     bool m_implant = false;
     bool m_entered = false; ///< the open run's loop has been in Auto or Hold
     bool m_traceDone = false;

@@ -42,8 +42,9 @@ const char *toString(SessionRun::Kind kind);
 /// while the loop is in Auto or Hold, to Idle, Manual, E-stop or SafeHold, or to the next
 /// run; the anchor procedure from the first anchor's loading to Done, SafeHold or back to
 /// Planned (the go-to-targets and manual work within it are its own); a calibration from
-/// its "run start" to its "run end". A trace or go-to-target the loop never entered (it was
-/// refused) is no run. Trace, go-to-target, implant and calibration runs never overlap;
+/// its "run start" to its "run end". A quit ends the run it finds. A trace or go-to-target the loop never entered (it was
+/// refused) is no run, and one asked for where the loop refuses it (in Auto, E-stop or
+/// SafeHold, during a calibration or the procedure) ends nothing. Trace, go-to-target, implant and calibration runs never overlap;
 /// torque captures and measurements may lie within them. The error names the file.
 Result<std::vector<SessionRun>> sessionRuns(devices::SessionReader &session);
 

@@ -55,7 +55,7 @@ struct LiveRun {
 
 /// Records a console-like session on the simulated bench, driving the engine as the
 /// console's loop does (1 ms ticks of virtual time). Returns the live figures per trace.
-std::vector<LiveRun> recordConsoleSession(const QString &file, std::vector<Eigen::Vector3d> *pathOut)
+std::vector<LiveRun> recordConsoleSession(const QString &file, std::vector<Eigen::Vector3d> *pathOut, bool quitAtEnd = false)
 {
     auto profile = devices::loadBenchProfile(kProfile);
     EXPECT_TRUE(profile);
@@ -109,6 +109,8 @@ std::vector<LiveRun> recordConsoleSession(const QString &file, std::vector<Eigen
     live.push_back({"trace", {}});
     open = &live.back();
     EXPECT_TRUE(loop.startTrace());
+    tickFor(2s);
+    EXPECT_FALSE(loop.startTrace()); // F5 again while it traces: refused, the same run goes on
     tickFor(120s, [&] { return loop.traceFinished(); });
     EXPECT_TRUE(loop.traceFinished());
     tickFor(200ms);
@@ -153,6 +155,12 @@ std::vector<LiveRun> recordConsoleSession(const QString &file, std::vector<Eigen
     tickFor(60s, [&] { return open->figures.reached() >= 10; });
     open = nullptr;
     EXPECT_TRUE(recorder.value()->flush());
+    if (quitAtEnd) {
+        // Quit with the bench live, as the console records it: the run ends there.
+        loop.note({{}, "quit", Severity::Info, "quit", "quit with the bench live, in AUTO: stopping and venting", {}});
+        tickFor(500ms);
+        EXPECT_TRUE(recorder.value()->flush());
+    }
     return live;
 }
 
@@ -268,7 +276,17 @@ TEST(SessionRuns, TheReportPrintsOnA4InReadableTypeWithHeadingsKeptWithTheirCont
     QTemporaryDir dir;
     const QString file = dir.filePath(QStringLiteral("console.coilsession"));
     std::vector<Eigen::Vector3d> path;
-    recordConsoleSession(file, &path);
+    recordConsoleSession(file, &path, true);
+    {
+        // A quit ends the run it finds, named.
+        auto session = devices::SessionReader::open(file);
+        ASSERT_TRUE(session) << session.error();
+        auto runs = sessionRuns(*session.value());
+        ASSERT_TRUE(runs) << runs.error();
+        ASSERT_EQ(runs.value().size(), 6u);
+        EXPECT_EQ(runs.value().back().ending, "quit with the bench live, in AUTO: stopping and venting");
+        EXPECT_TRUE(runs.value().back().finished);
+    }
     ReportRequest request;
     request.sessions = {file};
     request.pdf = true;
