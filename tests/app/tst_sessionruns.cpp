@@ -271,6 +271,69 @@ TEST(SessionRuns, AConsoleSessionIsItsRunsEachWithItsOwnFiguresExactly)
     EXPECT_TRUE(html.contains(QStringLiteral("The traces compared")));
 }
 
+TEST(SessionRuns, TheAnchorProcedureIsOneRunWithItsOwnNavigation)
+{
+    // GIVEN a console session written as the recorder writes one: a trace, then the anchor
+    // procedure over two anchors (its go-to-targets and manual contact within it), an E-stop
+    // that aborts a second procedure, and nothing after
+    QTemporaryDir dir;
+    const QString file = dir.filePath(QStringLiteral("procedure.coilsession"));
+    {
+        devices::SessionInfo info;
+        info.command = "console";
+        auto writer = devices::SessionWriter::create(file, info);
+        ASSERT_TRUE(writer) << writer.error();
+        std::vector<devices::TickRecord> ticks;
+        std::vector<devices::SessionEvent> events;
+        auto at = [](int ms) { return Timestamp(std::int64_t(ms) * 1'000'000); };
+        // (from ms, mode, procedure state) held until the next
+        const std::vector<std::tuple<int, LoopMode, ProcedureState>> phases{
+            {0, LoopMode::Idle, ProcedureState::Ready},        {1000, LoopMode::Auto, ProcedureState::Ready},
+            {3000, LoopMode::Idle, ProcedureState::Planned},   {4000, LoopMode::Idle, ProcedureState::Load},
+            {5000, LoopMode::Auto, ProcedureState::Navigate},  {6000, LoopMode::Manual, ProcedureState::Contact},
+            {7000, LoopMode::Idle, ProcedureState::Implant},   {8000, LoopMode::Idle, ProcedureState::Verify},
+            {9000, LoopMode::Idle, ProcedureState::Load},      {10000, LoopMode::Auto, ProcedureState::Navigate},
+            {11000, LoopMode::Manual, ProcedureState::Contact}, {12000, LoopMode::Idle, ProcedureState::Done},
+            {13000, LoopMode::Idle, ProcedureState::Load},     {14000, LoopMode::EStop, ProcedureState::SafeHold},
+            {15000, LoopMode::EStop, ProcedureState::SafeHold}};
+        for (std::size_t k = 0; k + 1 < phases.size(); ++k)
+            for (int ms = std::get<0>(phases[k]); ms < std::get<0>(phases[k + 1]); ++ms) {
+                devices::TickRecord r;
+                r.sample.time = at(ms);
+                r.sample.mode = std::get<1>(phases[k]);
+                r.sample.procedureState = std::get<2>(phases[k]);
+                ticks.push_back(r);
+            }
+        events.push_back({at(1000), "command", Severity::Info, "start-trace", "", ""});
+        for (int ms : {4000, 9000, 13000})
+            events.push_back({at(ms), "transition", Severity::Info, "Load", "", ""});
+        for (int ms : {5000, 10000}) // the procedure's navigation: not runs of their own
+            events.push_back({at(ms), "command", Severity::Info, "go-to-target", "target 1", ""});
+        events.push_back({at(12000), "transition", Severity::Info, "Done", "", ""});
+        events.push_back({at(14000), "transition", Severity::Info, "SafeHold", "", ""});
+        ASSERT_TRUE(writer.value()->append(ticks, events));
+    }
+    auto session = devices::SessionReader::open(file);
+    ASSERT_TRUE(session) << session.error();
+    // WHEN it is divided into runs
+    auto runs = sessionRuns(*session.value());
+    ASSERT_TRUE(runs) << runs.error();
+    // THEN the trace, the procedure from its first loading to Done, and the aborted one
+    std::vector<std::string> kinds;
+    for (const SessionRun &r : runs.value())
+        kinds.push_back(toString(r.kind));
+    EXPECT_EQ(kinds, (std::vector<std::string>{"trace", "implant", "implant"}));
+    ASSERT_EQ(runs.value().size(), 3u);
+    const std::vector<SessionRun> &r = runs.value();
+    EXPECT_EQ(r[0].end, Timestamp(3'000'000'000));
+    EXPECT_EQ(r[1].start, Timestamp(4'000'000'000));
+    EXPECT_EQ(r[1].end, Timestamp(12'000'000'000));
+    EXPECT_EQ(r[1].ending, "every anchor implanted");
+    EXPECT_EQ(r[2].ending, "SAFE HOLD (the procedure aborted)");
+    // and the list counts the same from the events alone
+    EXPECT_EQ(runsBegun(*session.value()), 3u);
+}
+
 TEST(SessionRuns, TheReportPrintsOnA4InReadableTypeWithHeadingsKeptWithTheirContent)
 {
     QTemporaryDir dir;
