@@ -67,6 +67,13 @@ enum class ProcedureState {
 };
 
 const char *toString(ProcedureState state);
+/// An anchor is in the driver's hands: loaded, on its way, in contact, being driven or
+/// being checked.
+constexpr bool anchorInWork(ProcedureState s)
+{
+    return s == ProcedureState::Load || s == ProcedureState::Navigate || s == ProcedureState::Contact
+           || s == ProcedureState::Implant || s == ProcedureState::Verify;
+}
 
 /// What resume (F6) would go back to: the run and the mode that were paused, or nothing.
 enum class ResumeKind {

@@ -143,18 +143,6 @@ Result<QByteArray> fileHash(const QString &path)
     return hash.result().toHex();
 }
 
-/// The path a trace run traced: the last one set before it ended (before the session's
-/// end in a headless one).
-std::vector<Eigen::Vector3d> tracedPathOf(const devices::SessionReader &session, const SessionRun &run)
-{
-    const bool headless = isHeadlessSession(session.info().command);
-    std::vector<Eigen::Vector3d> out;
-    for (const devices::SessionEvent &e : session.events())
-        if (e.kind == "path" && (headless || e.time <= run.end))
-            out = pointsFromJson(e.data);
-    return out;
-}
-
 QString anchorTable(const std::vector<AnchorRecord> &anchors)
 {
     if (anchors.empty())
@@ -370,7 +358,7 @@ Result<SessionPage> sessionPage(const QString &path, int index, bool several)
                                            cell(trace.value(QLatin1String("p95ErrorMm")), 3),
                                            cell(trace.value(QLatin1String("maxErrorMm")), 3),
                                            escaped(r.value(QLatin1String("errorSource")).toString()));
-                const std::vector<Eigen::Vector3d> traced = tracedPathOf(session, run);
+                const std::vector<Eigen::Vector3d> &traced = extras.paths[k];
                 section.figures = traceFigures(runPrefix, trace, traced, series);
             } else {
                 section.summary = QStringLiteral("no goal reached");
@@ -382,13 +370,7 @@ Result<SessionPage> sessionPage(const QString &path, int index, bool several)
             break;
         case SessionRun::Kind::Implant: {
             const QJsonObject implant = o.value(QLatin1String("implant")).toObject();
-            std::vector<AnchorRecord> anchors;
-            const bool headless = isHeadlessSession(info.command);
-            for (const devices::SessionEvent &e : session.events()) {
-                AnchorRecord a;
-                if (e.kind == "anchor" && (headless || (e.time >= run.start && e.time <= run.end)) && anchorFromJson(e.data, a))
-                    anchors.push_back(a);
-            }
+            const std::vector<AnchorRecord> &anchors = extras.anchors[k];
             section.summary = QStringLiteral("%1 anchors; mean error %2 mm; max contact force %3 N")
                                   .arg(cell(implant.value(QLatin1String("anchorsImplanted")), 0),
                                        cell(implant.value(QLatin1String("meanErrorMm")), 2),

@@ -141,12 +141,6 @@ struct SampleSeriesData {
 
 namespace {
 
-bool anchorInWork(ProcedureState s)
-{
-    return s == ProcedureState::Load || s == ProcedureState::Navigate || s == ProcedureState::Contact
-           || s == ProcedureState::Implant || s == ProcedureState::Verify;
-}
-
 void collect(SampleSeriesData &c, const LoopSample &s, const std::optional<devices::GroundTruth> &truth)
 {
     const double t = seconds(s.time);

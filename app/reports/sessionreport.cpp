@@ -67,7 +67,7 @@ struct RunFigures {
 
 /// The implant figures of the anchors recorded in [from, to].
 Result<QJsonObject> implantJson(const devices::SessionReader &session, Timestamp from, Timestamp to,
-                                const RunFigures &run)
+                                const RunFigures &run, std::vector<AnchorRecord> *anchors = nullptr)
 {
     std::vector<double> errors;
     QJsonArray perAnchor, transitions;
@@ -80,6 +80,8 @@ Result<QJsonObject> implantJson(const devices::SessionReader &session, Timestamp
                 return Error{session.path().toStdString() + ": the anchor event at "
                              + number(seconds(e.time)) + " s has no valid record"};
             errors.push_back(std::isfinite(a.trueErrorMm) ? a.trueErrorMm : a.trackedErrorMm);
+            if (anchors)
+                anchors->push_back(a);
             perAnchor.append(QJsonObject{{QStringLiteral("anchor"), a.anchor + 1},
                                          {QStringLiteral("target"), a.target + 1},
                                          {QStringLiteral("implanted"), true},
@@ -149,6 +151,8 @@ Result<QJsonObject> sessionReport(devices::SessionReader &session, SessionReport
     }
     if (extras) {
         extras->runs = runs;
+        extras->paths = paths;
+        extras->anchors.assign(runs.size(), {});
         extras->calibrations.assign(runs.size(), std::nullopt);
     }
 
@@ -217,7 +221,8 @@ Result<QJsonObject> sessionReport(devices::SessionReader &session, SessionReport
             o.insert(QStringLiteral("finalErrorMm"), figure(std::isfinite(f.goalErrorMm), f.goalErrorMm));
             break;
         case SessionRun::Kind::Implant: {
-            auto implant = implantJson(session, headless ? Timestamp::min() : run.start, headless ? end : run.end, f);
+            auto implant = implantJson(session, headless ? Timestamp::min() : run.start, headless ? end : run.end, f,
+                                       extras ? &extras->anchors[k] : nullptr);
             if (!implant)
                 return Error{implant.error()};
             lastImplant = implant.value();

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "app/calibration/benchcalibration.h"
+#include "app/runtime/anchorprocedure.h"
 #include "app/reports/sessionruns.h"
 #include "app/runtime/loopdata.h"
 
@@ -34,10 +35,13 @@ namespace coil::app {
 /// sample the report counts, with the fields the report reads: mode, set points and
 /// pressures, the tracked and the true tip, goals, contact and force, the procedure's anchor
 /// and torque; sessionreport.cpp lists them; and the run it belongs to, or −1) and
-/// receives the runs (before the walk) and the calibrations as worked out.
+/// receives the runs (before the walk), each trace's path, each implant run's anchors and
+/// the calibrations as worked out.
 struct SessionReportExtras {
     std::function<void(const LoopSample &, const std::optional<devices::GroundTruth> &, int run)> visit;
     std::vector<SessionRun> runs;
+    std::vector<std::vector<Eigen::Vector3d>> paths;             ///< per run: a trace's path, in {B}
+    std::vector<std::vector<AnchorRecord>> anchors;              ///< per run: an implant run's anchors
     std::vector<std::optional<SessionCalibration>> calibrations; ///< per run
     std::optional<SessionCalibration> calibration;               ///< the last
 };

@@ -14,12 +14,6 @@ namespace {
 
 using Kind = SessionRun::Kind;
 
-bool anchorInWork(ProcedureState s)
-{
-    return s == ProcedureState::Load || s == ProcedureState::Navigate || s == ProcedureState::Contact
-           || s == ProcedureState::Implant || s == ProcedureState::Verify;
-}
-
 /// Divides a console session as sessionRuns() says, fed its events and samples in time order.
 class RunSplitter {
 public:

@@ -697,9 +697,7 @@ void ControlLoop::captureTorqueHold(const TorqueCaptureRequest &request)
         return refused(format("the {} is running: wait for it or cancel it", calibrationName(m_calibrationState.request.kind)));
     // The handle drives an anchor from its loading until it is in; between anchors, after
     // the last and after an Abort it is free for the fixture.
-    if (const ProcedureState p = m_engine->procedure().state();
-        p == ProcedureState::Load || p == ProcedureState::Navigate || p == ProcedureState::Contact
-        || p == ProcedureState::Implant || p == ProcedureState::Verify)
+    if (const ProcedureState p = m_engine->procedure().state(); anchorInWork(p))
         return refused(format("the anchor procedure is in {}: the handle is in use (finish this anchor or abort "
                               "it first)",
                               toString(p)));

@@ -164,6 +164,14 @@ std::vector<LiveRun> recordConsoleSession(const QString &file, std::vector<Eigen
     return live;
 }
 
+std::vector<std::string> kindsOf(const std::vector<SessionRun> &runs)
+{
+    std::vector<std::string> kinds;
+    for (const SessionRun &r : runs)
+        kinds.push_back(toString(r.kind));
+    return kinds;
+}
+
 } // namespace
 
 TEST(SessionRuns, AConsoleSessionIsItsRunsEachWithItsOwnFiguresExactly)
@@ -178,9 +186,7 @@ TEST(SessionRuns, AConsoleSessionIsItsRunsEachWithItsOwnFiguresExactly)
     ASSERT_TRUE(session) << session.error();
     auto runs = sessionRuns(*session.value());
     ASSERT_TRUE(runs) << runs.error();
-    std::vector<std::string> kinds;
-    for (const SessionRun &r : runs.value())
-        kinds.push_back(toString(r.kind));
+    const std::vector<std::string> kinds = kindsOf(runs.value());
     EXPECT_EQ(kinds, (std::vector<std::string>{"trace", "trace", "go-to-target", "calibration", "measurement", "trace"}));
     ASSERT_EQ(runs.value().size(), 6u);
     const std::vector<SessionRun> &r = runs.value();
@@ -319,9 +325,7 @@ TEST(SessionRuns, TheAnchorProcedureIsOneRunWithItsOwnNavigation)
     auto runs = sessionRuns(*session.value());
     ASSERT_TRUE(runs) << runs.error();
     // THEN the trace, the procedure from its first loading to Done, and the aborted one
-    std::vector<std::string> kinds;
-    for (const SessionRun &r : runs.value())
-        kinds.push_back(toString(r.kind));
+    const std::vector<std::string> kinds = kindsOf(runs.value());
     EXPECT_EQ(kinds, (std::vector<std::string>{"trace", "implant", "implant"}));
     ASSERT_EQ(runs.value().size(), 3u);
     const std::vector<SessionRun> &r = runs.value();
