@@ -11,6 +11,7 @@ add_library(coilpilot_app STATIC
     replaycontroller.cpp replaycontroller.h
     reports/experimentreport.cpp reports/experimentreport.h
     reports/outputdevice.cpp reports/outputdevice.h
+    reports/reporttext.cpp reports/reporttext.h
     reports/report.cpp reports/report.h
     reports/reportfigures.cpp reports/reportfigures.h
     reports/sessionlist.cpp reports/sessionlist.h

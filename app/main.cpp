@@ -85,24 +85,19 @@ private:
 };
 
 
-constexpr const char *kLanguageKey = "language";
-
 /// The console's language: --language, else the one last chosen from View → Language,
 /// else the system's when the console speaks it, else English. False, with a message, for
 /// a language the console does not speak.
 bool startLanguage(const QString &requested)
 {
     if (requested.isEmpty()) {
-        coil::ui::applyLanguage(coil::ui::startupLanguage(QSettings().value(QLatin1String(kLanguageKey)).toString()));
+        coil::ui::applyLanguage(coil::ui::startupLanguage(QSettings().value(QLatin1String(coil::ui::kLanguageSetting)).toString()));
         return true;
     }
     if (coil::ui::applyLanguage(requested))
         return true;
-    QStringList codes;
-    for (const auto &l : coil::ui::languages())
-        codes << l.code;
     std::fprintf(stderr, "coilpilot: --language %s: not one of %s\n", qPrintable(requested),
-                 qPrintable(codes.join(QStringLiteral(", "))));
+                 qPrintable(coil::ui::languageCodes()));
     return false;
 }
 
@@ -110,7 +105,7 @@ bool startLanguage(const QString &requested)
 void keepLanguageChoice(coil::ui::MainWindow &window)
 {
     QObject::connect(&window, &coil::ui::MainWindow::languageChanged, &window,
-                     [](const QString &code) { QSettings().setValue(QLatin1String(kLanguageKey), code); });
+                     [](const QString &code) { QSettings().setValue(QLatin1String(coil::ui::kLanguageSetting), code); });
 }
 
 int runConsole(int argc, char **argv)
@@ -370,6 +365,7 @@ int main(int argc, char **argv)
             if (paints)
                 qInstallMessageHandler(previous);
             QCoreApplication::setApplicationName(QStringLiteral("CoilPilot"));
+            QCoreApplication::setOrganizationName(QStringLiteral("CoilPilot")); // the console's settings
             QCoreApplication::setApplicationVersion(QStringLiteral(COILPILOT_VERSION));
             if (std::strcmp(name, "calibrate") != 0)
                 for (int s : {SIGTERM, SIGINT, SIGHUP})

@@ -2,6 +2,793 @@
 <!DOCTYPE TS>
 <TS version="2.1" language="de_DE">
 <context>
+    <name>ReportText</name>
+    <message>
+        <source>Anchors</source>
+        <translation>Anker</translation>
+    </message>
+    <message>
+        <source>anchor</source>
+        <translation>Anker</translation>
+    </message>
+    <message>
+        <source>target</source>
+        <translation>Ziel</translation>
+    </message>
+    <message>
+        <source>error (mm)</source>
+        <translation>Fehler (mm)</translation>
+    </message>
+    <message>
+        <source>tracked error (mm)</source>
+        <translation>getrackter Fehler (mm)</translation>
+    </message>
+    <message>
+        <source>preload (N·mm)</source>
+        <translation>Vorlast (N·mm)</translation>
+    </message>
+    <message>
+        <source>peak (N·mm)</source>
+        <translation>Spitze (N·mm)</translation>
+    </message>
+    <message>
+        <source>max force (N)</source>
+        <translation>max. Kraft (N)</translation>
+    </message>
+    <message>
+        <source>The %1 calibration&apos;s fit refused its holds: %2</source>
+        <translation>Die Anpassung der Kalibrierung %1 hat ihre Haltepunkte verworfen: %2</translation>
+    </message>
+    <message>
+        <source>Actuator calibration</source>
+        <translation>Aktorkalibrierung</translation>
+    </message>
+    <message>
+        <source>chamber</source>
+        <translation>Kammer</translation>
+    </message>
+    <message>
+        <source>max error above %1 kPa (mm)</source>
+        <translation>max. Fehler über %1 kPa (mm)</translation>
+    </message>
+    <message>
+        <source>RMS above (mm)</source>
+        <translation>RMS darüber (mm)</translation>
+    </message>
+    <message>
+        <source>uncertain</source>
+        <translation>unsicher</translation>
+    </message>
+    <message>
+        <source>Runs</source>
+        <translation>Läufe</translation>
+    </message>
+    <message>
+        <source>run</source>
+        <translation>Lauf</translation>
+    </message>
+    <message>
+        <source>kind</source>
+        <translation>Art</translation>
+    </message>
+    <message>
+        <source>what</source>
+        <translation>was</translation>
+    </message>
+    <message>
+        <source>from (s)</source>
+        <translation>ab (s)</translation>
+    </message>
+    <message>
+        <source>length (s)</source>
+        <translation>Dauer (s)</translation>
+    </message>
+    <message>
+        <source>how it ended</source>
+        <translation>wie er endete</translation>
+    </message>
+    <message>
+        <source>The traces compared</source>
+        <translation>Die Bahnfahrten im Vergleich</translation>
+    </message>
+    <message>
+        <source>goals</source>
+        <translation>Ziele</translation>
+    </message>
+    <message>
+        <source>reached</source>
+        <translation>erreicht</translation>
+    </message>
+    <message>
+        <source>skipped</source>
+        <translation>übersprungen</translation>
+    </message>
+    <message>
+        <source>median (mm)</source>
+        <translation>Median (mm)</translation>
+    </message>
+    <message>
+        <source>p95 (mm)</source>
+        <translation>p95 (mm)</translation>
+    </message>
+    <message>
+        <source>max (mm)</source>
+        <translation>max. (mm)</translation>
+    </message>
+    <message>
+        <source>The go-to-targets compared</source>
+        <translation>Die Zielanfahrten im Vergleich</translation>
+    </message>
+    <message>
+        <source>final error (mm)</source>
+        <translation>Endfehler (mm)</translation>
+    </message>
+    <message>
+        <source>The anchor procedures compared</source>
+        <translation>Die Ankerabläufe im Vergleich</translation>
+    </message>
+    <message>
+        <source>anchors</source>
+        <translation>Anker</translation>
+    </message>
+    <message>
+        <source>mean error (mm)</source>
+        <translation>mittlerer Fehler (mm)</translation>
+    </message>
+    <message>
+        <source>max error (mm)</source>
+        <translation>max. Fehler (mm)</translation>
+    </message>
+    <message>
+        <source>unknown</source>
+        <translation>unbekannt</translation>
+    </message>
+    <message>
+        <source>%1 session: %2</source>
+        <translation>Sitzung %1: %2</translation>
+    </message>
+    <message>
+        <source>Run %1: %2 — %3 to %4 s (%5 s), %6</source>
+        <translation>Lauf %1: %2 — %3 bis %4 s (%5 s), %6</translation>
+    </message>
+    <message>
+        <source>%1 of %2 goals reached, %3 skipped; error median %4 mm, p95 %5 mm, max %6 mm (%7)</source>
+        <translation>%1 von %2 Zielen erreicht, %3 übersprungen; Fehler Median %4 mm, p95 %5 mm, max. %6 mm (%7)</translation>
+    </message>
+    <message>
+        <source>no goal reached</source>
+        <translation>kein Ziel erreicht</translation>
+    </message>
+    <message>
+        <source>target %1; the tip %2 mm from it at the end</source>
+        <translation>Ziel %1; die Spitze am Ende %2 mm davon entfernt</translation>
+    </message>
+    <message>
+        <source>%1 anchors; mean error %2 mm; max contact force %3 N</source>
+        <translation>%1 Anker; mittlerer Fehler %2 mm; max. Kontaktkraft %3 N</translation>
+    </message>
+    <message>
+        <source>no holds recorded</source>
+        <translation>keine Haltepunkte aufgezeichnet</translation>
+    </message>
+    <message>
+        <source>CoilPilot report</source>
+        <translation>CoilPilot-Bericht</translation>
+    </message>
+    <message>
+        <source>CoilPilot experiment report</source>
+        <translation>CoilPilot-Versuchsbericht</translation>
+    </message>
+    <message>
+        <source>1 session, reported by CoilPilot %1.</source>
+        <translation>1 Sitzung, berichtet von CoilPilot %1.</translation>
+    </message>
+    <message>
+        <source>%1 sessions, reported by CoilPilot %2.</source>
+        <translation>%1 Sitzungen, berichtet von CoilPilot %2.</translation>
+    </message>
+    <message>
+        <source>Figure %1. %2</source>
+        <translation>Abbildung %1. %2</translation>
+    </message>
+    <message>
+        <source>Comparison</source>
+        <translation>Vergleich</translation>
+    </message>
+    <message>
+        <source>session</source>
+        <translation>Sitzung</translation>
+    </message>
+    <message>
+        <source>command</source>
+        <translation>Befehl</translation>
+    </message>
+    <message>
+        <source>seed</source>
+        <translation>Seed</translation>
+    </message>
+    <message>
+        <source>duration (s)</source>
+        <translation>Dauer (s)</translation>
+    </message>
+    <message>
+        <source>goals reached</source>
+        <translation>Ziele erreicht</translation>
+    </message>
+    <message>
+        <source>median error (mm)</source>
+        <translation>Median des Fehlers (mm)</translation>
+    </message>
+    <message>
+        <source>mean anchor error (mm)</source>
+        <translation>mittlerer Ankerfehler (mm)</translation>
+    </message>
+    <message>
+        <source>safety events</source>
+        <translation>Sicherheitsereignisse</translation>
+    </message>
+    <message>
+        <source>%1 of %2</source>
+        <translation>%1 von %2</translation>
+    </message>
+    <message>
+        <source>built in: %1</source>
+        <translation>eingebaut: %1</translation>
+    </message>
+    <message>
+        <source>bench profile</source>
+        <translation>Prüfstandsprofil</translation>
+    </message>
+    <message>
+        <source>started (UTC)</source>
+        <translation>begonnen (UTC)</translation>
+    </message>
+    <message>
+        <source>recorded by</source>
+        <translation>aufgezeichnet von</translation>
+    </message>
+    <message>
+        <source>CoilPilot %1 (%2 clock)</source>
+        <translation>CoilPilot %1 (Uhr: %2)</translation>
+    </message>
+    <message>
+        <source>session file</source>
+        <translation>Sitzungsdatei</translation>
+    </message>
+    <message>
+        <source>duration</source>
+        <translation>Dauer</translation>
+    </message>
+    <message>
+        <source>%1 s</source>
+        <translation>%1 s</translation>
+    </message>
+    <message>
+        <source>runs</source>
+        <translation>Läufe</translation>
+    </message>
+    <message>
+        <source>none</source>
+        <translation>keine</translation>
+    </message>
+    <message>
+        <source>Safety events</source>
+        <translation>Sicherheitsereignisse</translation>
+    </message>
+    <message>
+        <source>time (s)</source>
+        <translation>Zeit (s)</translation>
+    </message>
+    <message>
+        <source>cause</source>
+        <translation>Ursache</translation>
+    </message>
+    <message>
+        <source>message</source>
+        <translation>Meldung</translation>
+    </message>
+    <message>
+        <source>IDLE</source>
+        <translation>LEERLAUF</translation>
+    </message>
+    <message>
+        <source>AUTO</source>
+        <translation>AUTO</translation>
+    </message>
+    <message>
+        <source>MANUAL</source>
+        <translation>MANUELL</translation>
+    </message>
+    <message>
+        <source>HOLD</source>
+        <translation>HALTEN</translation>
+    </message>
+    <message>
+        <source>SAFE HOLD</source>
+        <translation>SICHERER HALT</translation>
+    </message>
+    <message>
+        <source>E-STOP</source>
+        <translation>NOT-AUS</translation>
+    </message>
+    <message>
+        <source>The path and the tip in the robot&apos;s base frame {B}</source>
+        <translation>Die Bahn und die Spitze im Basisrahmen {B} des Roboters</translation>
+    </message>
+    <message>
+        <source>The traced path (grey), the true tip (blue, the simulator&apos;s ground truth) and the tracked tip (orange), seen from above (x–y) and from the side (x–z).</source>
+        <translation>Die abgefahrene Bahn (grau), die wahre Spitze (blau, die Referenz des Simulators) und die getrackte Spitze (orange), von oben (x–y) und von der Seite (x–z) gesehen.</translation>
+    </message>
+    <message>
+        <source>top view</source>
+        <translation>Draufsicht</translation>
+    </message>
+    <message>
+        <source>side view</source>
+        <translation>Seitenansicht</translation>
+    </message>
+    <message>
+        <source>x (mm)</source>
+        <translation>x (mm)</translation>
+    </message>
+    <message>
+        <source>y (mm)</source>
+        <translation>y (mm)</translation>
+    </message>
+    <message>
+        <source>z (mm)</source>
+        <translation>z (mm)</translation>
+    </message>
+    <message>
+        <source>tracked tip</source>
+        <translation>getrackte Spitze</translation>
+    </message>
+    <message>
+        <source>path</source>
+        <translation>Bahn</translation>
+    </message>
+    <message>
+        <source>true tip</source>
+        <translation>wahre Spitze</translation>
+    </message>
+    <message>
+        <source>The tip&apos;s error at each goal along the path</source>
+        <translation>Der Fehler der Spitze an jedem Ziel entlang der Bahn</translation>
+    </message>
+    <message>
+        <source>The distance of the tip from each goal when it was reached; goals reached in contact with the plate are marked. A gap is a goal skipped.</source>
+        <translation>Der Abstand der Spitze von jedem Ziel, als es erreicht wurde; in Kontakt mit der Platte erreichte Ziele sind markiert. Eine Lücke ist ein übersprungenes Ziel.</translation>
+    </message>
+    <message>
+        <source>goal</source>
+        <translation>Ziel</translation>
+    </message>
+    <message>
+        <source>error</source>
+        <translation>Fehler</translation>
+    </message>
+    <message>
+        <source>in contact</source>
+        <translation>in Kontakt</translation>
+    </message>
+    <message>
+        <source>median %1 mm</source>
+        <translation>Median %1 mm</translation>
+    </message>
+    <message>
+        <source>p95 %1 mm</source>
+        <translation>p95 %1 mm</translation>
+    </message>
+    <message>
+        <source>The distribution of the tip&apos;s error over the goals reached</source>
+        <translation>Die Verteilung des Fehlers der Spitze über die erreichten Ziele</translation>
+    </message>
+    <message>
+        <source>The share of goals reached within each error, with the median, the 95th percentile and the maximum marked.</source>
+        <translation>Der Anteil der innerhalb jedes Fehlers erreichten Ziele, mit Median, 95. Perzentil und Maximum markiert.</translation>
+    </message>
+    <message>
+        <source>goals within (%)</source>
+        <translation>Ziele innerhalb (%)</translation>
+    </message>
+    <message>
+        <source>median %1</source>
+        <translation>Median %1</translation>
+    </message>
+    <message>
+        <source>max %1</source>
+        <translation>max. %1</translation>
+    </message>
+    <message>
+        <source>The session&apos;s timeline</source>
+        <translation>Der Zeitverlauf der Sitzung</translation>
+    </message>
+    <message>
+        <source>The runs (numbered as in the list of runs), the loop&apos;s mode (Idle, Auto: the closed loop, Manual: the keyboard, Hold, SafeHold, E-stop), the safety events and warnings, and each chamber&apos;s set point (dashed) and measured pressure (solid), on one time axis over the session.</source>
+        <translation>Die Läufe (nummeriert wie in der Liste der Läufe), der Modus der Regelung (Leerlauf, Auto: der geschlossene Regelkreis, Manuell: die Tastatur, Halten, Sicherer Halt, Not-Aus), die Sicherheitsereignisse und Warnungen sowie Sollwert (gestrichelt) und gemessener Druck (durchgezogen) jeder Kammer, auf einer Zeitachse über die Sitzung.</translation>
+    </message>
+    <message>
+        <source>mode</source>
+        <translation>Modus</translation>
+    </message>
+    <message>
+        <source>events</source>
+        <translation>Ereignisse</translation>
+    </message>
+    <message>
+        <source>safety event</source>
+        <translation>Sicherheitsereignis</translation>
+    </message>
+    <message>
+        <source>warning</source>
+        <translation>Warnung</translation>
+    </message>
+    <message>
+        <source>pressure (kPa)</source>
+        <translation>Druck (kPa)</translation>
+    </message>
+    <message>
+        <source>set %1</source>
+        <translation>Soll %1</translation>
+    </message>
+    <message>
+        <source>chamber %1</source>
+        <translation>Kammer %1</translation>
+    </message>
+    <message>
+        <source>Anchors against their targets on the plate</source>
+        <translation>Anker gegenüber ihren Zielen auf der Platte</translation>
+    </message>
+    <message>
+        <source>Left: each anchor (blue) where it went in and its target (black), in the plate&apos;s frame {S}, as the tracker placed it. Right: each anchor&apos;s offset from its target (tracked), with circles at the mean and the largest error (the ground truth where the bench is simulated).</source>
+        <translation>Links: jeder Anker (blau), wo er eingesetzt wurde, und sein Ziel (schwarz), im Rahmen {S} der Platte, wie der Tracker ihn verortete. Rechts: der Versatz jedes Ankers von seinem Ziel (getrackt), mit Kreisen beim mittleren und beim größten Fehler (die Referenz, wo der Prüfstand simuliert ist).</translation>
+    </message>
+    <message>
+        <source>on the plate</source>
+        <translation>auf der Platte</translation>
+    </message>
+    <message>
+        <source>x on the plate (mm)</source>
+        <translation>x auf der Platte (mm)</translation>
+    </message>
+    <message>
+        <source>y on the plate (mm)</source>
+        <translation>y auf der Platte (mm)</translation>
+    </message>
+    <message>
+        <source>offset from the target</source>
+        <translation>Versatz vom Ziel</translation>
+    </message>
+    <message>
+        <source>x offset (mm)</source>
+        <translation>Versatz x (mm)</translation>
+    </message>
+    <message>
+        <source>y offset (mm)</source>
+        <translation>Versatz y (mm)</translation>
+    </message>
+    <message>
+        <source>mean %1 mm</source>
+        <translation>Mittel %1 mm</translation>
+    </message>
+    <message>
+        <source>max %1 mm</source>
+        <translation>max. %1 mm</translation>
+    </message>
+    <message>
+        <source>Each anchor&apos;s implant error</source>
+        <translation>Der Implantationsfehler jedes Ankers</translation>
+    </message>
+    <message>
+        <source>The error of each anchor (bars: from the ground truth where the bench is simulated, else the tracker) and the tracked error (points), with the mean.</source>
+        <translation>Der Fehler jedes Ankers (Balken: aus der Referenz, wo der Prüfstand simuliert ist, sonst vom Tracker) und der getrackte Fehler (Punkte), mit dem Mittelwert.</translation>
+    </message>
+    <message>
+        <source>tracked</source>
+        <translation>getrackt</translation>
+    </message>
+    <message>
+        <source>The handle&apos;s torque for each anchor</source>
+        <translation>Das Drehmoment des Griffs für jeden Anker</translation>
+    </message>
+    <message>
+        <source>From the anchor&apos;s loading to its check: the preload (dashed, and when it was reached), the deployment peak the procedure measured (dashed) and the detected self-release (vertical line).</source>
+        <translation>Vom Laden des Ankers bis zu seiner Prüfung: die Vorlast (gestrichelt, und wann sie erreicht war), die vom Ablauf gemessene Spitze beim Setzen (gestrichelt) und die erkannte Selbstfreigabe (senkrechte Linie).</translation>
+    </message>
+    <message>
+        <source>anchor %1</source>
+        <translation>Anker %1</translation>
+    </message>
+    <message>
+        <source>time since loading (s)</source>
+        <translation>Zeit seit dem Laden (s)</translation>
+    </message>
+    <message>
+        <source>torque (N·mm)</source>
+        <translation>Drehmoment (N·mm)</translation>
+    </message>
+    <message>
+        <source>torque</source>
+        <translation>Drehmoment</translation>
+    </message>
+    <message>
+        <source>preload %1</source>
+        <translation>Vorlast %1</translation>
+    </message>
+    <message>
+        <source>preload reached</source>
+        <translation>Vorlast erreicht</translation>
+    </message>
+    <message>
+        <source>release</source>
+        <translation>Freigabe</translation>
+    </message>
+    <message>
+        <source>peak %1</source>
+        <translation>Spitze %1</translation>
+    </message>
+    <message>
+        <source>Contact force over time</source>
+        <translation>Kontaktkraft über der Zeit</translation>
+    </message>
+    <message>
+        <source>The force on the plate: the true force where the bench is simulated and the force the loop sensed through the SBA&apos;s compliance, with the 5.5 N line above which tissue is damaged.</source>
+        <translation>Die Kraft auf die Platte: die wahre Kraft, wo der Prüfstand simuliert ist, und die Kraft, die die Regelung über die Nachgiebigkeit des SBA erfasste, mit der Linie bei 5,5 N, oberhalb derer Gewebe geschädigt wird.</translation>
+    </message>
+    <message>
+        <source>force (N)</source>
+        <translation>Kraft (N)</translation>
+    </message>
+    <message>
+        <source>true force</source>
+        <translation>wahre Kraft</translation>
+    </message>
+    <message>
+        <source>sensed force</source>
+        <translation>erfasste Kraft</translation>
+    </message>
+    <message>
+        <source>tissue damage 5.5 N</source>
+        <translation>Gewebeschaden 5,5 N</translation>
+    </message>
+    <message>
+        <source>Displacement against pressure per chamber: %1 holds, the model before and after the fit</source>
+        <translation>Auslenkung über dem Druck je Kammer: %1 Haltepunkte, das Modell vor und nach der Anpassung</translation>
+    </message>
+    <message>
+        <source>Chamber %1</source>
+        <translation>Kammer %1</translation>
+    </message>
+    <message>
+        <source>tip displacement (mm)</source>
+        <translation>Auslenkung der Spitze (mm)</translation>
+    </message>
+    <message>
+        <source>measured, rising</source>
+        <translation>gemessen, steigend</translation>
+    </message>
+    <message>
+        <source>measured, falling</source>
+        <translation>gemessen, fallend</translation>
+    </message>
+    <message>
+        <source>model before</source>
+        <translation>Modell vorher</translation>
+    </message>
+    <message>
+        <source>model after</source>
+        <translation>Modell nachher</translation>
+    </message>
+    <message>
+        <source>stiction</source>
+        <translation>Haftreibung</translation>
+    </message>
+    <message>
+        <source>stiction band</source>
+        <translation>Haftreibungsband</translation>
+    </message>
+    <message>
+        <source>The paper&apos;s Fig. 3c: per chamber, the measured displacement against its pressure (up and down: the hysteresis) with the model before and after the fit; below %1 kPa (shaded) the films&apos; stiction.</source>
+        <translation>Abb. 3c der Veröffentlichung: je Kammer die gemessene Auslenkung über ihrem Druck (auf und ab: die Hysterese) mit dem Modell vor und nach der Anpassung; unter %1 kPa (schattiert) die Haftreibung der Folien.</translation>
+    </message>
+    <message>
+        <source>The fit&apos;s residual at each hold</source>
+        <translation>Das Residuum der Anpassung an jedem Haltepunkt</translation>
+    </message>
+    <message>
+        <source>The distance between the fitted model&apos;s tip and the tracked tip at each hold, against the hold&apos;s highest pressure; holds in the stiction band are not fitted.</source>
+        <translation>Der Abstand zwischen der Spitze des angepassten Modells und der getrackten Spitze an jedem Haltepunkt, über dem höchsten Druck des Haltepunkts; Haltepunkte im Haftreibungsband werden nicht angepasst.</translation>
+    </message>
+    <message>
+        <source>highest chamber pressure (kPa)</source>
+        <translation>höchster Kammerdruck (kPa)</translation>
+    </message>
+    <message>
+        <source>residual (mm)</source>
+        <translation>Residuum (mm)</translation>
+    </message>
+    <message>
+        <source>fitted</source>
+        <translation>angepasst</translation>
+    </message>
+    <message>
+        <source>not fitted</source>
+        <translation>nicht angepasst</translation>
+    </message>
+    <message>
+        <source>RMS %1 mm</source>
+        <translation>RMS %1 mm</translation>
+    </message>
+    <message>
+        <source>Tracker registration: each pose&apos;s residual and leave-one-out error</source>
+        <translation>Tracker-Registrierung: Residuum und Leave-one-out-Fehler jeder Pose</translation>
+    </message>
+    <message>
+        <source>Per pose, the registered model tip&apos;s distance from the tracked tip (bars) and the target registration error with that pose left out (points); FRE and TRE are their RMS.</source>
+        <translation>Je Pose der Abstand der registrierten Modellspitze von der getrackten Spitze (Balken) und der Zielregistrierungsfehler ohne diese Pose (Punkte); FRE und TRE sind deren RMS.</translation>
+    </message>
+    <message>
+        <source>pose</source>
+        <translation>Pose</translation>
+    </message>
+    <message>
+        <source>distance (mm)</source>
+        <translation>Abstand (mm)</translation>
+    </message>
+    <message>
+        <source>residual</source>
+        <translation>Residuum</translation>
+    </message>
+    <message>
+        <source>leave-one-out TRE</source>
+        <translation>Leave-one-out-TRE</translation>
+    </message>
+    <message>
+        <source>FRE %1 mm</source>
+        <translation>FRE %1 mm</translation>
+    </message>
+    <message>
+        <source>TRE %1 mm</source>
+        <translation>TRE %1 mm</translation>
+    </message>
+    <message>
+        <source>Photo measurement %1: %2</source>
+        <translation>Fotomessung %1: %2</translation>
+    </message>
+    <message>
+        <source>the photo, matches drawn</source>
+        <translation>das Foto, Zuordnungen eingezeichnet</translation>
+    </message>
+    <message>
+        <source>anchors against targets</source>
+        <translation>Anker gegenüber Zielen</translation>
+    </message>
+    <message>
+        <source>The photo with each anchor (circle, numbered) joined to its target, and the same in millimetres on the plate.</source>
+        <translation>Das Foto mit jedem Anker (Kreis, nummeriert), mit seinem Ziel verbunden, und dasselbe in Millimetern auf der Platte.</translation>
+    </message>
+    <message>
+        <source>The photo %1 is no longer there; the anchors and targets in millimetres as measured.</source>
+        <translation>Das Foto %1 ist nicht mehr vorhanden; die Anker und Ziele in Millimetern, wie gemessen.</translation>
+    </message>
+    <message>
+        <source>within (%)</source>
+        <translation>innerhalb (%)</translation>
+    </message>
+    <message>
+        <source>%1. seed %2</source>
+        <translation>%1. Seed %2</translation>
+    </message>
+    <message>
+        <source>%1, one line per session.</source>
+        <translation>%1, eine Linie je Sitzung.</translation>
+    </message>
+    <message>
+        <source>The trace error&apos;s distribution per session</source>
+        <translation>Die Verteilung des Bahnfehlers je Sitzung</translation>
+    </message>
+    <message>
+        <source>The anchors&apos; error&apos;s distribution per session</source>
+        <translation>Die Verteilung des Ankerfehlers je Sitzung</translation>
+    </message>
+    <message>
+        <source>anchor error (mm)</source>
+        <translation>Ankerfehler (mm)</translation>
+    </message>
+    <message>
+        <source>ground truth</source>
+        <translation>Referenz</translation>
+    </message>
+    <message>
+        <source>tracker</source>
+        <translation>Tracker</translation>
+    </message>
+    <message>
+        <source>another run began</source>
+        <translation>ein anderer Lauf begann</translation>
+    </message>
+    <message>
+        <source>trace</source>
+        <translation>Bahnfahrt</translation>
+    </message>
+    <message>
+        <source>measured</source>
+        <translation>gemessen</translation>
+    </message>
+    <message>
+        <source>the anchor procedure began</source>
+        <translation>der Ankerablauf begann</translation>
+    </message>
+    <message>
+        <source>anchor procedure</source>
+        <translation>Ankerablauf</translation>
+    </message>
+    <message>
+        <source>every anchor implanted</source>
+        <translation>alle Anker implantiert</translation>
+    </message>
+    <message>
+        <source>SAFE HOLD (the procedure aborted)</source>
+        <translation>SICHERER HALT (Ablauf abgebrochen)</translation>
+    </message>
+    <message>
+        <source>the procedure left its anchors</source>
+        <translation>der Ablauf verließ seine Anker</translation>
+    </message>
+    <message>
+        <source>E-stop</source>
+        <translation>Not-Aus</translation>
+    </message>
+    <message>
+        <source>manual control</source>
+        <translation>manuelle Steuerung</translation>
+    </message>
+    <message>
+        <source>the path done</source>
+        <translation>Bahn abgeschlossen</translation>
+    </message>
+    <message>
+        <source>reset</source>
+        <translation>zurückgesetzt</translation>
+    </message>
+    <message>
+        <source>stopped</source>
+        <translation>gestoppt</translation>
+    </message>
+    <message>
+        <source>the session ended</source>
+        <translation>die Sitzung endete</translation>
+    </message>
+    <message>
+        <source>go-to-target</source>
+        <translation>Zielanfahrt</translation>
+    </message>
+    <message>
+        <source>implant</source>
+        <translation>Implantation</translation>
+    </message>
+    <message>
+        <source>calibration</source>
+        <translation>Kalibrierung</translation>
+    </message>
+    <message>
+        <source>torque-capture</source>
+        <translation>Drehmomenterfassung</translation>
+    </message>
+    <message>
+        <source>measurement</source>
+        <translation>Messung</translation>
+    </message>
+    <message>
+        <source>virtual</source>
+        <translation>virtuell</translation>
+    </message>
+    <message>
+        <source>real</source>
+        <translation>real</translation>
+    </message>
+</context>
+<context>
     <name>coil::app::ConsoleController</name>
     <message>
         <source>Import</source>

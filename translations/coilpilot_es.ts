@@ -2,6 +2,793 @@
 <!DOCTYPE TS>
 <TS version="2.1" language="es_ES">
 <context>
+    <name>ReportText</name>
+    <message>
+        <source>Anchors</source>
+        <translation>Anclajes</translation>
+    </message>
+    <message>
+        <source>anchor</source>
+        <translation>anclaje</translation>
+    </message>
+    <message>
+        <source>target</source>
+        <translation>objetivo</translation>
+    </message>
+    <message>
+        <source>error (mm)</source>
+        <translation>error (mm)</translation>
+    </message>
+    <message>
+        <source>tracked error (mm)</source>
+        <translation>error medido por el rastreador (mm)</translation>
+    </message>
+    <message>
+        <source>preload (N·mm)</source>
+        <translation>precarga (N·mm)</translation>
+    </message>
+    <message>
+        <source>peak (N·mm)</source>
+        <translation>pico (N·mm)</translation>
+    </message>
+    <message>
+        <source>max force (N)</source>
+        <translation>fuerza máx. (N)</translation>
+    </message>
+    <message>
+        <source>The %1 calibration&apos;s fit refused its holds: %2</source>
+        <translation>El ajuste de la calibración %1 rechazó sus posiciones de espera: %2</translation>
+    </message>
+    <message>
+        <source>Actuator calibration</source>
+        <translation>Calibración del actuador</translation>
+    </message>
+    <message>
+        <source>chamber</source>
+        <translation>cámara</translation>
+    </message>
+    <message>
+        <source>max error above %1 kPa (mm)</source>
+        <translation>error máx. por encima de %1 kPa (mm)</translation>
+    </message>
+    <message>
+        <source>RMS above (mm)</source>
+        <translation>RMS por encima (mm)</translation>
+    </message>
+    <message>
+        <source>uncertain</source>
+        <translation>incierto</translation>
+    </message>
+    <message>
+        <source>Runs</source>
+        <translation>Ejecuciones</translation>
+    </message>
+    <message>
+        <source>run</source>
+        <translation>ejecución</translation>
+    </message>
+    <message>
+        <source>kind</source>
+        <translation>tipo</translation>
+    </message>
+    <message>
+        <source>what</source>
+        <translation>qué</translation>
+    </message>
+    <message>
+        <source>from (s)</source>
+        <translation>desde (s)</translation>
+    </message>
+    <message>
+        <source>length (s)</source>
+        <translation>duración (s)</translation>
+    </message>
+    <message>
+        <source>how it ended</source>
+        <translation>cómo terminó</translation>
+    </message>
+    <message>
+        <source>The traces compared</source>
+        <translation>Las trayectorias comparadas</translation>
+    </message>
+    <message>
+        <source>goals</source>
+        <translation>objetivos</translation>
+    </message>
+    <message>
+        <source>reached</source>
+        <translation>alcanzados</translation>
+    </message>
+    <message>
+        <source>skipped</source>
+        <translation>omitidos</translation>
+    </message>
+    <message>
+        <source>median (mm)</source>
+        <translation>mediana (mm)</translation>
+    </message>
+    <message>
+        <source>p95 (mm)</source>
+        <translation>p95 (mm)</translation>
+    </message>
+    <message>
+        <source>max (mm)</source>
+        <translation>máx. (mm)</translation>
+    </message>
+    <message>
+        <source>The go-to-targets compared</source>
+        <translation>Las idas al objetivo comparadas</translation>
+    </message>
+    <message>
+        <source>final error (mm)</source>
+        <translation>error final (mm)</translation>
+    </message>
+    <message>
+        <source>The anchor procedures compared</source>
+        <translation>Los procedimientos de anclaje comparados</translation>
+    </message>
+    <message>
+        <source>anchors</source>
+        <translation>anclajes</translation>
+    </message>
+    <message>
+        <source>mean error (mm)</source>
+        <translation>error medio (mm)</translation>
+    </message>
+    <message>
+        <source>max error (mm)</source>
+        <translation>error máx. (mm)</translation>
+    </message>
+    <message>
+        <source>unknown</source>
+        <translation>desconocido</translation>
+    </message>
+    <message>
+        <source>%1 session: %2</source>
+        <translation>Sesión %1: %2</translation>
+    </message>
+    <message>
+        <source>Run %1: %2 — %3 to %4 s (%5 s), %6</source>
+        <translation>Ejecución %1: %2 — de %3 a %4 s (%5 s), %6</translation>
+    </message>
+    <message>
+        <source>%1 of %2 goals reached, %3 skipped; error median %4 mm, p95 %5 mm, max %6 mm (%7)</source>
+        <translation>%1 de %2 objetivos alcanzados, %3 omitidos; error mediana %4 mm, p95 %5 mm, máx. %6 mm (%7)</translation>
+    </message>
+    <message>
+        <source>no goal reached</source>
+        <translation>ningún objetivo alcanzado</translation>
+    </message>
+    <message>
+        <source>target %1; the tip %2 mm from it at the end</source>
+        <translation>objetivo %1; la punta a %2 mm de él al final</translation>
+    </message>
+    <message>
+        <source>%1 anchors; mean error %2 mm; max contact force %3 N</source>
+        <translation>%1 anclajes; error medio %2 mm; fuerza de contacto máx. %3 N</translation>
+    </message>
+    <message>
+        <source>no holds recorded</source>
+        <translation>ninguna posición de espera registrada</translation>
+    </message>
+    <message>
+        <source>CoilPilot report</source>
+        <translation>Informe de CoilPilot</translation>
+    </message>
+    <message>
+        <source>CoilPilot experiment report</source>
+        <translation>Informe de experimento de CoilPilot</translation>
+    </message>
+    <message>
+        <source>1 session, reported by CoilPilot %1.</source>
+        <translation>1 sesión, informada por CoilPilot %1.</translation>
+    </message>
+    <message>
+        <source>%1 sessions, reported by CoilPilot %2.</source>
+        <translation>%1 sesiones, informadas por CoilPilot %2.</translation>
+    </message>
+    <message>
+        <source>Figure %1. %2</source>
+        <translation>Figura %1. %2</translation>
+    </message>
+    <message>
+        <source>Comparison</source>
+        <translation>Comparación</translation>
+    </message>
+    <message>
+        <source>session</source>
+        <translation>sesión</translation>
+    </message>
+    <message>
+        <source>command</source>
+        <translation>orden</translation>
+    </message>
+    <message>
+        <source>seed</source>
+        <translation>semilla</translation>
+    </message>
+    <message>
+        <source>duration (s)</source>
+        <translation>duración (s)</translation>
+    </message>
+    <message>
+        <source>goals reached</source>
+        <translation>objetivos alcanzados</translation>
+    </message>
+    <message>
+        <source>median error (mm)</source>
+        <translation>error mediano (mm)</translation>
+    </message>
+    <message>
+        <source>mean anchor error (mm)</source>
+        <translation>error medio de anclaje (mm)</translation>
+    </message>
+    <message>
+        <source>safety events</source>
+        <translation>eventos de seguridad</translation>
+    </message>
+    <message>
+        <source>%1 of %2</source>
+        <translation>%1 de %2</translation>
+    </message>
+    <message>
+        <source>built in: %1</source>
+        <translation>integrado: %1</translation>
+    </message>
+    <message>
+        <source>bench profile</source>
+        <translation>perfil del banco</translation>
+    </message>
+    <message>
+        <source>started (UTC)</source>
+        <translation>inicio (UTC)</translation>
+    </message>
+    <message>
+        <source>recorded by</source>
+        <translation>registrado por</translation>
+    </message>
+    <message>
+        <source>CoilPilot %1 (%2 clock)</source>
+        <translation>CoilPilot %1 (reloj %2)</translation>
+    </message>
+    <message>
+        <source>session file</source>
+        <translation>archivo de sesión</translation>
+    </message>
+    <message>
+        <source>duration</source>
+        <translation>duración</translation>
+    </message>
+    <message>
+        <source>%1 s</source>
+        <translation>%1 s</translation>
+    </message>
+    <message>
+        <source>runs</source>
+        <translation>ejecuciones</translation>
+    </message>
+    <message>
+        <source>none</source>
+        <translation>ninguna</translation>
+    </message>
+    <message>
+        <source>Safety events</source>
+        <translation>Eventos de seguridad</translation>
+    </message>
+    <message>
+        <source>time (s)</source>
+        <translation>tiempo (s)</translation>
+    </message>
+    <message>
+        <source>cause</source>
+        <translation>causa</translation>
+    </message>
+    <message>
+        <source>message</source>
+        <translation>mensaje</translation>
+    </message>
+    <message>
+        <source>IDLE</source>
+        <translation>INACTIVO</translation>
+    </message>
+    <message>
+        <source>AUTO</source>
+        <translation>AUTO</translation>
+    </message>
+    <message>
+        <source>MANUAL</source>
+        <translation>MANUAL</translation>
+    </message>
+    <message>
+        <source>HOLD</source>
+        <translation>RETENCIÓN</translation>
+    </message>
+    <message>
+        <source>SAFE HOLD</source>
+        <translation>RETENCIÓN SEGURA</translation>
+    </message>
+    <message>
+        <source>E-STOP</source>
+        <translation>PARADA DE EMERGENCIA</translation>
+    </message>
+    <message>
+        <source>The path and the tip in the robot&apos;s base frame {B}</source>
+        <translation>La trayectoria y la punta en el sistema base {B} del robot</translation>
+    </message>
+    <message>
+        <source>The traced path (grey), the true tip (blue, the simulator&apos;s ground truth) and the tracked tip (orange), seen from above (x–y) and from the side (x–z).</source>
+        <translation>La trayectoria recorrida (gris), la punta real (azul, la referencia del simulador) y la punta medida por el rastreador (naranja), vistas desde arriba (x–y) y de lado (x–z).</translation>
+    </message>
+    <message>
+        <source>top view</source>
+        <translation>vista superior</translation>
+    </message>
+    <message>
+        <source>side view</source>
+        <translation>vista lateral</translation>
+    </message>
+    <message>
+        <source>x (mm)</source>
+        <translation>x (mm)</translation>
+    </message>
+    <message>
+        <source>y (mm)</source>
+        <translation>y (mm)</translation>
+    </message>
+    <message>
+        <source>z (mm)</source>
+        <translation>z (mm)</translation>
+    </message>
+    <message>
+        <source>tracked tip</source>
+        <translation>punta rastreada</translation>
+    </message>
+    <message>
+        <source>path</source>
+        <translation>trayectoria</translation>
+    </message>
+    <message>
+        <source>true tip</source>
+        <translation>punta real</translation>
+    </message>
+    <message>
+        <source>The tip&apos;s error at each goal along the path</source>
+        <translation>El error de la punta en cada objetivo a lo largo de la trayectoria</translation>
+    </message>
+    <message>
+        <source>The distance of the tip from each goal when it was reached; goals reached in contact with the plate are marked. A gap is a goal skipped.</source>
+        <translation>La distancia de la punta a cada objetivo al alcanzarlo; se marcan los objetivos alcanzados en contacto con la placa. Un hueco es un objetivo omitido.</translation>
+    </message>
+    <message>
+        <source>goal</source>
+        <translation>objetivo</translation>
+    </message>
+    <message>
+        <source>error</source>
+        <translation>error</translation>
+    </message>
+    <message>
+        <source>in contact</source>
+        <translation>en contacto</translation>
+    </message>
+    <message>
+        <source>median %1 mm</source>
+        <translation>mediana %1 mm</translation>
+    </message>
+    <message>
+        <source>p95 %1 mm</source>
+        <translation>p95 %1 mm</translation>
+    </message>
+    <message>
+        <source>The distribution of the tip&apos;s error over the goals reached</source>
+        <translation>La distribución del error de la punta sobre los objetivos alcanzados</translation>
+    </message>
+    <message>
+        <source>The share of goals reached within each error, with the median, the 95th percentile and the maximum marked.</source>
+        <translation>La proporción de objetivos alcanzados dentro de cada error, con la mediana, el percentil 95 y el máximo marcados.</translation>
+    </message>
+    <message>
+        <source>goals within (%)</source>
+        <translation>objetivos dentro (%)</translation>
+    </message>
+    <message>
+        <source>median %1</source>
+        <translation>mediana %1</translation>
+    </message>
+    <message>
+        <source>max %1</source>
+        <translation>máx. %1</translation>
+    </message>
+    <message>
+        <source>The session&apos;s timeline</source>
+        <translation>La cronología de la sesión</translation>
+    </message>
+    <message>
+        <source>The runs (numbered as in the list of runs), the loop&apos;s mode (Idle, Auto: the closed loop, Manual: the keyboard, Hold, SafeHold, E-stop), the safety events and warnings, and each chamber&apos;s set point (dashed) and measured pressure (solid), on one time axis over the session.</source>
+        <translation>Las ejecuciones (numeradas como en la lista de ejecuciones), el modo del lazo (Inactivo, Auto: el lazo cerrado, Manual: el teclado, Retención, Retención segura, Parada de emergencia), los eventos de seguridad y los avisos, y la consigna (discontinua) y la presión medida (continua) de cada cámara, en un solo eje de tiempo sobre la sesión.</translation>
+    </message>
+    <message>
+        <source>mode</source>
+        <translation>modo</translation>
+    </message>
+    <message>
+        <source>events</source>
+        <translation>eventos</translation>
+    </message>
+    <message>
+        <source>safety event</source>
+        <translation>evento de seguridad</translation>
+    </message>
+    <message>
+        <source>warning</source>
+        <translation>aviso</translation>
+    </message>
+    <message>
+        <source>pressure (kPa)</source>
+        <translation>presión (kPa)</translation>
+    </message>
+    <message>
+        <source>set %1</source>
+        <translation>consigna %1</translation>
+    </message>
+    <message>
+        <source>chamber %1</source>
+        <translation>cámara %1</translation>
+    </message>
+    <message>
+        <source>Anchors against their targets on the plate</source>
+        <translation>Anclajes frente a sus objetivos en la placa</translation>
+    </message>
+    <message>
+        <source>Left: each anchor (blue) where it went in and its target (black), in the plate&apos;s frame {S}, as the tracker placed it. Right: each anchor&apos;s offset from its target (tracked), with circles at the mean and the largest error (the ground truth where the bench is simulated).</source>
+        <translation>Izquierda: cada anclaje (azul) donde entró y su objetivo (negro), en el sistema {S} de la placa, tal como lo situó el rastreador. Derecha: el desplazamiento de cada anclaje respecto a su objetivo (rastreado), con círculos en el error medio y en el mayor (la referencia donde el banco es simulado).</translation>
+    </message>
+    <message>
+        <source>on the plate</source>
+        <translation>en la placa</translation>
+    </message>
+    <message>
+        <source>x on the plate (mm)</source>
+        <translation>x en la placa (mm)</translation>
+    </message>
+    <message>
+        <source>y on the plate (mm)</source>
+        <translation>y en la placa (mm)</translation>
+    </message>
+    <message>
+        <source>offset from the target</source>
+        <translation>desplazamiento respecto al objetivo</translation>
+    </message>
+    <message>
+        <source>x offset (mm)</source>
+        <translation>desplazamiento x (mm)</translation>
+    </message>
+    <message>
+        <source>y offset (mm)</source>
+        <translation>desplazamiento y (mm)</translation>
+    </message>
+    <message>
+        <source>mean %1 mm</source>
+        <translation>media %1 mm</translation>
+    </message>
+    <message>
+        <source>max %1 mm</source>
+        <translation>máx. %1 mm</translation>
+    </message>
+    <message>
+        <source>Each anchor&apos;s implant error</source>
+        <translation>El error de implantación de cada anclaje</translation>
+    </message>
+    <message>
+        <source>The error of each anchor (bars: from the ground truth where the bench is simulated, else the tracker) and the tracked error (points), with the mean.</source>
+        <translation>El error de cada anclaje (barras: de la referencia donde el banco es simulado, si no del rastreador) y el error rastreado (puntos), con la media.</translation>
+    </message>
+    <message>
+        <source>tracked</source>
+        <translation>rastreado</translation>
+    </message>
+    <message>
+        <source>The handle&apos;s torque for each anchor</source>
+        <translation>El par del mango para cada anclaje</translation>
+    </message>
+    <message>
+        <source>From the anchor&apos;s loading to its check: the preload (dashed, and when it was reached), the deployment peak the procedure measured (dashed) and the detected self-release (vertical line).</source>
+        <translation>Desde la carga del anclaje hasta su comprobación: la precarga (discontinua, y cuándo se alcanzó), el pico de despliegue que midió el procedimiento (discontinuo) y la liberación automática detectada (línea vertical).</translation>
+    </message>
+    <message>
+        <source>anchor %1</source>
+        <translation>anclaje %1</translation>
+    </message>
+    <message>
+        <source>time since loading (s)</source>
+        <translation>tiempo desde la carga (s)</translation>
+    </message>
+    <message>
+        <source>torque (N·mm)</source>
+        <translation>par (N·mm)</translation>
+    </message>
+    <message>
+        <source>torque</source>
+        <translation>par</translation>
+    </message>
+    <message>
+        <source>preload %1</source>
+        <translation>precarga %1</translation>
+    </message>
+    <message>
+        <source>preload reached</source>
+        <translation>precarga alcanzada</translation>
+    </message>
+    <message>
+        <source>release</source>
+        <translation>liberación</translation>
+    </message>
+    <message>
+        <source>peak %1</source>
+        <translation>pico %1</translation>
+    </message>
+    <message>
+        <source>Contact force over time</source>
+        <translation>Fuerza de contacto en el tiempo</translation>
+    </message>
+    <message>
+        <source>The force on the plate: the true force where the bench is simulated and the force the loop sensed through the SBA&apos;s compliance, with the 5.5 N line above which tissue is damaged.</source>
+        <translation>La fuerza sobre la placa: la fuerza real donde el banco es simulado y la fuerza que el lazo percibió a través de la flexibilidad del SBA, con la línea de 5,5 N por encima de la cual se daña el tejido.</translation>
+    </message>
+    <message>
+        <source>force (N)</source>
+        <translation>fuerza (N)</translation>
+    </message>
+    <message>
+        <source>true force</source>
+        <translation>fuerza real</translation>
+    </message>
+    <message>
+        <source>sensed force</source>
+        <translation>fuerza percibida</translation>
+    </message>
+    <message>
+        <source>tissue damage 5.5 N</source>
+        <translation>daño tisular 5,5 N</translation>
+    </message>
+    <message>
+        <source>Displacement against pressure per chamber: %1 holds, the model before and after the fit</source>
+        <translation>Desplazamiento frente a presión por cámara: %1 posiciones de espera, el modelo antes y después del ajuste</translation>
+    </message>
+    <message>
+        <source>Chamber %1</source>
+        <translation>Cámara %1</translation>
+    </message>
+    <message>
+        <source>tip displacement (mm)</source>
+        <translation>desplazamiento de la punta (mm)</translation>
+    </message>
+    <message>
+        <source>measured, rising</source>
+        <translation>medido, subiendo</translation>
+    </message>
+    <message>
+        <source>measured, falling</source>
+        <translation>medido, bajando</translation>
+    </message>
+    <message>
+        <source>model before</source>
+        <translation>modelo antes</translation>
+    </message>
+    <message>
+        <source>model after</source>
+        <translation>modelo después</translation>
+    </message>
+    <message>
+        <source>stiction</source>
+        <translation>adherencia</translation>
+    </message>
+    <message>
+        <source>stiction band</source>
+        <translation>banda de adherencia</translation>
+    </message>
+    <message>
+        <source>The paper&apos;s Fig. 3c: per chamber, the measured displacement against its pressure (up and down: the hysteresis) with the model before and after the fit; below %1 kPa (shaded) the films&apos; stiction.</source>
+        <translation>La Fig. 3c del artículo: por cámara, el desplazamiento medido frente a su presión (subiendo y bajando: la histéresis) con el modelo antes y después del ajuste; por debajo de %1 kPa (sombreado), la adherencia de las láminas.</translation>
+    </message>
+    <message>
+        <source>The fit&apos;s residual at each hold</source>
+        <translation>El residuo del ajuste en cada posición de espera</translation>
+    </message>
+    <message>
+        <source>The distance between the fitted model&apos;s tip and the tracked tip at each hold, against the hold&apos;s highest pressure; holds in the stiction band are not fitted.</source>
+        <translation>La distancia entre la punta del modelo ajustado y la punta rastreada en cada posición de espera, frente a la presión más alta de esa posición; las posiciones en la banda de adherencia no se ajustan.</translation>
+    </message>
+    <message>
+        <source>highest chamber pressure (kPa)</source>
+        <translation>presión de cámara más alta (kPa)</translation>
+    </message>
+    <message>
+        <source>residual (mm)</source>
+        <translation>residuo (mm)</translation>
+    </message>
+    <message>
+        <source>fitted</source>
+        <translation>ajustado</translation>
+    </message>
+    <message>
+        <source>not fitted</source>
+        <translation>no ajustado</translation>
+    </message>
+    <message>
+        <source>RMS %1 mm</source>
+        <translation>RMS %1 mm</translation>
+    </message>
+    <message>
+        <source>Tracker registration: each pose&apos;s residual and leave-one-out error</source>
+        <translation>Registro del rastreador: residuo y error dejando una fuera de cada pose</translation>
+    </message>
+    <message>
+        <source>Per pose, the registered model tip&apos;s distance from the tracked tip (bars) and the target registration error with that pose left out (points); FRE and TRE are their RMS.</source>
+        <translation>Por pose, la distancia de la punta del modelo registrado a la punta rastreada (barras) y el error de registro del objetivo sin esa pose (puntos); FRE y TRE son sus RMS.</translation>
+    </message>
+    <message>
+        <source>pose</source>
+        <translation>pose</translation>
+    </message>
+    <message>
+        <source>distance (mm)</source>
+        <translation>distancia (mm)</translation>
+    </message>
+    <message>
+        <source>residual</source>
+        <translation>residuo</translation>
+    </message>
+    <message>
+        <source>leave-one-out TRE</source>
+        <translation>TRE dejando una fuera</translation>
+    </message>
+    <message>
+        <source>FRE %1 mm</source>
+        <translation>FRE %1 mm</translation>
+    </message>
+    <message>
+        <source>TRE %1 mm</source>
+        <translation>TRE %1 mm</translation>
+    </message>
+    <message>
+        <source>Photo measurement %1: %2</source>
+        <translation>Medición por foto %1: %2</translation>
+    </message>
+    <message>
+        <source>the photo, matches drawn</source>
+        <translation>la foto, con las correspondencias dibujadas</translation>
+    </message>
+    <message>
+        <source>anchors against targets</source>
+        <translation>anclajes frente a objetivos</translation>
+    </message>
+    <message>
+        <source>The photo with each anchor (circle, numbered) joined to its target, and the same in millimetres on the plate.</source>
+        <translation>La foto con cada anclaje (círculo, numerado) unido a su objetivo, y lo mismo en milímetros sobre la placa.</translation>
+    </message>
+    <message>
+        <source>The photo %1 is no longer there; the anchors and targets in millimetres as measured.</source>
+        <translation>La foto %1 ya no está; los anclajes y objetivos en milímetros, tal como se midieron.</translation>
+    </message>
+    <message>
+        <source>within (%)</source>
+        <translation>dentro (%)</translation>
+    </message>
+    <message>
+        <source>%1. seed %2</source>
+        <translation>%1. semilla %2</translation>
+    </message>
+    <message>
+        <source>%1, one line per session.</source>
+        <translation>%1, una línea por sesión.</translation>
+    </message>
+    <message>
+        <source>The trace error&apos;s distribution per session</source>
+        <translation>La distribución del error de trayectoria por sesión</translation>
+    </message>
+    <message>
+        <source>The anchors&apos; error&apos;s distribution per session</source>
+        <translation>La distribución del error de los anclajes por sesión</translation>
+    </message>
+    <message>
+        <source>anchor error (mm)</source>
+        <translation>error de anclaje (mm)</translation>
+    </message>
+    <message>
+        <source>ground truth</source>
+        <translation>referencia</translation>
+    </message>
+    <message>
+        <source>tracker</source>
+        <translation>rastreador</translation>
+    </message>
+    <message>
+        <source>another run began</source>
+        <translation>empezó otra ejecución</translation>
+    </message>
+    <message>
+        <source>trace</source>
+        <translation>trayectoria</translation>
+    </message>
+    <message>
+        <source>measured</source>
+        <translation>medido</translation>
+    </message>
+    <message>
+        <source>the anchor procedure began</source>
+        <translation>empezó el procedimiento de anclaje</translation>
+    </message>
+    <message>
+        <source>anchor procedure</source>
+        <translation>procedimiento de anclaje</translation>
+    </message>
+    <message>
+        <source>every anchor implanted</source>
+        <translation>todos los anclajes implantados</translation>
+    </message>
+    <message>
+        <source>SAFE HOLD (the procedure aborted)</source>
+        <translation>RETENCIÓN SEGURA (procedimiento abortado)</translation>
+    </message>
+    <message>
+        <source>the procedure left its anchors</source>
+        <translation>el procedimiento dejó sus anclajes</translation>
+    </message>
+    <message>
+        <source>E-stop</source>
+        <translation>parada de emergencia</translation>
+    </message>
+    <message>
+        <source>manual control</source>
+        <translation>control manual</translation>
+    </message>
+    <message>
+        <source>the path done</source>
+        <translation>trayectoria completada</translation>
+    </message>
+    <message>
+        <source>reset</source>
+        <translation>restablecido</translation>
+    </message>
+    <message>
+        <source>stopped</source>
+        <translation>detenido</translation>
+    </message>
+    <message>
+        <source>the session ended</source>
+        <translation>la sesión terminó</translation>
+    </message>
+    <message>
+        <source>go-to-target</source>
+        <translation>ir al objetivo</translation>
+    </message>
+    <message>
+        <source>implant</source>
+        <translation>implantación</translation>
+    </message>
+    <message>
+        <source>calibration</source>
+        <translation>calibración</translation>
+    </message>
+    <message>
+        <source>torque-capture</source>
+        <translation>captura de par</translation>
+    </message>
+    <message>
+        <source>measurement</source>
+        <translation>medición</translation>
+    </message>
+    <message>
+        <source>virtual</source>
+        <translation>virtual</translation>
+    </message>
+    <message>
+        <source>real</source>
+        <translation>real</translation>
+    </message>
+</context>
+<context>
     <name>coil::app::ConsoleController</name>
     <message>
         <source>Import</source>

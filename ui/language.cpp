@@ -51,6 +51,14 @@ const std::vector<Language> &languages()
     return all;
 }
 
+QString languageCodes()
+{
+    QStringList codes;
+    for (const Language &l : languages())
+        codes << l.code;
+    return codes.join(QStringLiteral(", "));
+}
+
 QString currentLanguage()
 {
     return installed().code;

@@ -17,6 +17,12 @@ struct Language {
 /// English (the source language) and the translations built in (translations/*.ts).
 const std::vector<Language> &languages();
 
+/// The codes of languages(), for a message: "en, de, es".
+QString languageCodes();
+
+/// The settings key of the language last chosen in the console (View → Language).
+inline constexpr const char *kLanguageSetting = "language";
+
 /// The language in use: "en" until another is applied.
 QString currentLanguage();
 

@@ -5,12 +5,14 @@
 
 #include "app/reports/experimentreport.h"
 #include "app/reports/report.h"
+#include "ui/language.h"
 
 #include <QCommandLineParser>
 #include <QCoreApplication>
 #include <QDir>
 #include <QElapsedTimer>
 #include <QFileInfo>
+#include <QSettings>
 
 namespace coil::app {
 
@@ -25,7 +27,8 @@ CommandSpec reportSpec()
     return {QStringLiteral("report"), QStringLiteral("SESSION..."),
             QStringLiteral("Writes the report of one or more sessions: HTML with figures, or PDF."),
             QList<QCommandLineOption>{option::out(QStringLiteral("The report's folder (default: SESSION-report beside the first session)."), QStringLiteral("DIR")),
-                 QCommandLineOption(QStringLiteral("format"), QStringLiteral("html (default) or pdf."), QStringLiteral("html|pdf"), QStringLiteral("html"))}};
+                 QCommandLineOption(QStringLiteral("format"), QStringLiteral("html (default) or pdf."), QStringLiteral("html|pdf"), QStringLiteral("html")),
+                 QCommandLineOption(QStringLiteral("language"), QStringLiteral("The report's language: en, de or es (default: the console's: the last one chosen, else the system's)."), QStringLiteral("CODE"))}};
 }
 
 int runReportCommand(const QStringList &arguments, QTextStream &out, QTextStream &err)
@@ -34,6 +37,7 @@ int runReportCommand(const QStringList &arguments, QTextStream &out, QTextStream
     const CommandSpec spec = reportSpec();
     const QCommandLineOption &outOption = spec.option(QStringLiteral("out"));
     const QCommandLineOption &formatOption = spec.option(QStringLiteral("format"));
+    const QCommandLineOption &languageOption = spec.option(QStringLiteral("language"));
     parser.addOptions(spec.options);
     if (!parser.parse(QStringList{QStringLiteral("report")} + arguments))
         return badInput(err, kCommand, parseErrorText(parser, arguments));
@@ -43,6 +47,13 @@ int runReportCommand(const QStringList &arguments, QTextStream &out, QTextStream
     const QString format = parser.value(formatOption);
     if (format != QLatin1String("html") && format != QLatin1String("pdf"))
         return badInput(err, kCommand, QStringLiteral("--format %1 is not html or pdf").arg(quotedOption(format)));
+
+    // The console's language unless one is asked for: the one it would start in.
+    QString language = parser.value(languageOption);
+    if (!parser.isSet(languageOption))
+        language = ui::startupLanguage(QSettings().value(QLatin1String(ui::kLanguageSetting)).toString());
+    else if (ui::startupLanguage(language) != language) // not one of ours
+        return badInput(err, kCommand, QStringLiteral("--language %1 is not one of %2").arg(quotedOption(language), ui::languageCodes()));
 
     QString dir = parser.value(outOption);
     if (parser.isSet(outOption) && dir.isEmpty())
@@ -63,6 +74,7 @@ int runReportCommand(const QStringList &arguments, QTextStream &out, QTextStream
     request.sessions = sessions;
     request.pdf = format == QLatin1String("pdf");
     request.softwareVersion = QCoreApplication::applicationVersion();
+    request.language = language;
     auto report = makeReport(request);
     if (!report)
         return badInput(err, kCommand, report.error() + "; no report written");

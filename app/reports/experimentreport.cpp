@@ -6,6 +6,7 @@
 #include "app/runtime/loopdata.h"
 #include "app/reports/report.h"
 #include "app/reports/reportfigures.h"
+#include "app/reports/reporttext.h"
 #include "app/runtime/sessionjson.h"
 #include "app/reports/sessionreport.h"
 #include "app/reports/sessionruns.h"
@@ -15,6 +16,7 @@
 #include "devices/session/sessionfile.h"
 #include "ui/figures/figure.h"
 #include "ui/figures/figurestyle.h"
+#include "ui/language.h"
 #include "ui/panels/mainwindow.h"
 
 #include <QBuffer>
@@ -59,7 +61,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 QString number(double v, int decimals = 2)
 {
-    return std::isfinite(v) ? QString::number(v, 'f', decimals) : QStringLiteral("–");
+    return ReportText::number(v, decimals);
 }
 
 QString escaped(const QString &text)
@@ -97,6 +99,15 @@ struct SessionPage {
     std::vector<Section> sections;
     QString tables;     ///< HTML: the list of runs and the comparison of runs of one kind
 };
+
+/// A table's heading row, its cells escaped.
+QString headingRow(const QStringList &cells)
+{
+    QString row = QStringLiteral("<tr>");
+    for (const QString &c : cells)
+        row += QStringLiteral("<th>%1</th>").arg(escaped(c));
+    return row + QStringLiteral("</tr>");
+}
 
 QString headlineRow(const QString &name, const QString &value)
 {
@@ -154,18 +165,21 @@ QString anchorTable(const std::vector<AnchorRecord> &anchors)
                     .arg(a.target + 1)
                     .arg(number(a.trueErrorMm), number(a.trackedErrorMm), number(a.preloadNmm), number(a.peakNmm),
                          number(a.contactForceMaxN));
-    return QStringLiteral("<h4>Anchors</h4><table><tr><th>anchor</th><th>target</th><th>error (mm)</th>"
-                          "<th>tracked error (mm)</th><th>preload (N·mm)</th><th>peak (N·mm)</th>"
-                          "<th>max force (N)</th></tr>%1</table>")
-        .arg(rows);
+    return QStringLiteral("<h4>%1</h4><table>%2%3</table>")
+        .arg(escaped(ReportText::tr("Anchors")),
+             headingRow({ReportText::tr("anchor"), ReportText::tr("target"), ReportText::tr("error (mm)"),
+                         ReportText::tr("tracked error (mm)"), ReportText::tr("preload (N·mm)"),
+                         ReportText::tr("peak (N·mm)"), ReportText::tr("max force (N)")}),
+             rows);
 }
 
 QString calibrationTables(const SessionCalibration &cal)
 {
     QString out;
     if (!cal.failure.empty())
-        out += QStringLiteral("<p class=\"warning\">The %1 calibration's fit refused its holds: %2</p>")
-                   .arg(escaped(cal.recorded.kind), escaped(cal.failure));
+        out += QStringLiteral("<p class=\"warning\">%1</p>")
+                   .arg(escaped(ReportText::tr("The %1 calibration's fit refused its holds: %2")
+                                    .arg(QString::fromStdString(cal.recorded.kind), QString::fromStdString(cal.failure))));
     if (const auto &a = cal.actuator) {
         QString rows;
         for (int i = 0; i < 3; ++i) {
@@ -177,11 +191,12 @@ QString calibrationTables(const SessionCalibration &cal)
                              number(a->before.deflatedLengthMm[i], 3), number(a->fit.constants.deflatedLengthMm[i], 3),
                              number(b.maxAboveMm), number(f.maxAboveMm), number(b.rmsAboveMm), number(f.rmsAboveMm));
         }
-        out += QStringLiteral("<h4>Actuator calibration</h4><table><tr><th>chamber</th><th>c</th>"
-                              "<th>ℓ0 (mm)</th><th>max error above %1 kPa (mm)</th><th>RMS above (mm)</th></tr>"
-                              "%2</table>")
-                   .arg(kStictionBelowKPa)
-                   .arg(rows);
+        out += QStringLiteral("<h4>%1</h4><table>%2%3</table>")
+                   .arg(escaped(ReportText::tr("Actuator calibration")),
+                        headingRow({ReportText::tr("chamber"), QStringLiteral("c"), QStringLiteral("ℓ0 (mm)"),
+                                    ReportText::tr("max error above %1 kPa (mm)").arg(number(kStictionBelowKPa, 0)),
+                                    ReportText::tr("RMS above (mm)")}),
+                        rows);
     }
     return out;
 }
@@ -196,11 +211,12 @@ QString measurementTable(const ReportFigure &f)
                     .arg(err.value(QLatin1String("anchor")).toInt())
                     .arg(err.value(QLatin1String("target")).toInt())
                     .arg(number(err.value(QLatin1String("errorMm")).toDouble(kNaN), 2),
-                         err.value(QLatin1String("uncertain")).toBool() ? QStringLiteral("uncertain") : QString());
+                         err.value(QLatin1String("uncertain")).toBool() ? ReportText::tr("uncertain") : QString());
     }
-    return QStringLiteral("<h4>%1</h4><table><tr><th>anchor</th><th>target</th><th>error (mm)</th><th></th></tr>"
-                          "%2</table>")
-        .arg(escaped(f.figure.title), rows);
+    return QStringLiteral("<h4>%1</h4><table>%2%3</table>")
+        .arg(escaped(f.figure.title),
+             headingRow({ReportText::tr("anchor"), ReportText::tr("target"), ReportText::tr("error (mm)"), QString()}),
+             rows);
 }
 
 /// The list of the session's runs, and for each kind with more than one run a table that
@@ -209,26 +225,30 @@ QString runTables(const QJsonArray &runs)
 {
     if (runs.isEmpty())
         return {};
-    QString out = QStringLiteral("<h3>Runs</h3><table><tr><th>run</th><th>kind</th><th>what</th><th>from (s)</th>"
-                                 "<th>length (s)</th><th>how it ended</th></tr>");
+    QString out = QStringLiteral("<h3>%1</h3><table>%2")
+                      .arg(escaped(ReportText::tr("Runs")),
+                           headingRow({ReportText::tr("run"), ReportText::tr("kind"), ReportText::tr("what"),
+                                       ReportText::tr("from (s)"), ReportText::tr("length (s)"),
+                                       ReportText::tr("how it ended")}));
+    // A run's kind, label and ending are the session's words: translated where they are
+    // ours (sessionruns.cpp), recorded texts as they were recorded.
+    auto word = [](const QJsonValue &v) { return escaped(ReportText::tr(v.toString().toStdString())); };
     std::map<QString, int> perKind;
     for (const QJsonValue &v : runs) {
         const QJsonObject o = v.toObject();
         ++perKind[o.value(QLatin1String("kind")).toString()];
         out += QStringLiteral("<tr><td>%1</td><td>%2</td><td>%3</td><td>%4</td><td>%5</td><td>%6</td></tr>")
-                   .arg(cell(o.value(QLatin1String("run")), 0), cell(o.value(QLatin1String("kind")), 0),
-                        cell(o.value(QLatin1String("label")), 0), cell(o.value(QLatin1String("startS")), 1),
-                        cell(o.value(QLatin1String("durationS")), 1), cell(o.value(QLatin1String("ending")), 0));
+                   .arg(cell(o.value(QLatin1String("run")), 0), word(o.value(QLatin1String("kind"))),
+                        word(o.value(QLatin1String("label"))), cell(o.value(QLatin1String("startS")), 1),
+                        cell(o.value(QLatin1String("durationS")), 1), word(o.value(QLatin1String("ending"))));
     }
     out += QStringLiteral("</table>\n");
     auto compare = [&](const char *kind, const char *key, const QString &title, const QStringList &headings,
                        const std::vector<std::pair<const char *, int>> &fields) {
         if (perKind[QLatin1String(kind)] < 2)
             return;
-        out += QStringLiteral("<h3>%1</h3><table><tr><th>run</th>").arg(title);
-        for (const QString &h : headings)
-            out += QStringLiteral("<th>%1</th>").arg(h);
-        out += QStringLiteral("</tr>");
+        out += QStringLiteral("<h3>%1</h3><table>%2")
+                   .arg(escaped(title), headingRow(QStringList{ReportText::tr("run")} + headings));
         for (const QJsonValue &v : runs) {
             const QJsonObject o = v.toObject();
             if (o.value(QLatin1String("kind")).toString() != QLatin1String(kind))
@@ -241,16 +261,16 @@ QString runTables(const QJsonArray &runs)
         }
         out += QStringLiteral("</table>\n");
     };
-    compare("trace", "trace", QStringLiteral("The traces compared"),
-            {QStringLiteral("goals"), QStringLiteral("reached"), QStringLiteral("skipped"), QStringLiteral("median (mm)"),
-             QStringLiteral("p95 (mm)"), QStringLiteral("max (mm)")},
+    compare("trace", "trace", ReportText::tr("The traces compared"),
+            {ReportText::tr("goals"), ReportText::tr("reached"), ReportText::tr("skipped"), ReportText::tr("median (mm)"),
+             ReportText::tr("p95 (mm)"), ReportText::tr("max (mm)")},
             {{"goals", 0}, {"goalsReached", 0}, {"goalsSkipped", 0}, {"medianErrorMm", 3}, {"p95ErrorMm", 3}, {"maxErrorMm", 3}});
-    compare("go-to-target", nullptr, QStringLiteral("The go-to-targets compared"),
-            {QStringLiteral("target"), QStringLiteral("final error (mm)"), QStringLiteral("length (s)")},
+    compare("go-to-target", nullptr, ReportText::tr("The go-to-targets compared"),
+            {ReportText::tr("target"), ReportText::tr("final error (mm)"), ReportText::tr("length (s)")},
             {{"target", 0}, {"finalErrorMm", 2}, {"durationS", 1}});
-    compare("implant", "implant", QStringLiteral("The anchor procedures compared"),
-            {QStringLiteral("anchors"), QStringLiteral("mean error (mm)"), QStringLiteral("max error (mm)"),
-             QStringLiteral("max force (N)")},
+    compare("implant", "implant", ReportText::tr("The anchor procedures compared"),
+            {ReportText::tr("anchors"), ReportText::tr("mean error (mm)"), ReportText::tr("max error (mm)"),
+             ReportText::tr("max force (N)")},
             {{"anchorsImplanted", 0}, {"meanErrorMm", 2}, {"maxErrorMm", 2}, {"maxContactForceN", 2}});
     return out;
 }
@@ -307,10 +327,9 @@ Result<SessionPage> sessionPage(const QString &path, int index, bool several)
     const QString prefix = several ? QStringLiteral("s%1-").arg(index + 1) : QString();
     const QString started = info.startUtcMs > 0
                                 ? QDateTime::fromMSecsSinceEpoch(info.startUtcMs, Qt::UTC).toString(Qt::ISODate)
-                                : QStringLiteral("unknown");
-    page.title = QStringLiteral("%1%2 session: %3")
-                     .arg(several ? QStringLiteral("%1. ").arg(index + 1) : QString())
-                     .arg(QString::fromStdString(info.command), QFileInfo(path).fileName());
+                                : ReportText::tr("unknown");
+    page.title = (several ? QStringLiteral("%1. ").arg(index + 1) : QString())
+                 + ReportText::tr("%1 session: %2").arg(QString::fromStdString(info.command), QFileInfo(path).fileName());
     page.header = {{QStringLiteral("session"), path},
                    {QStringLiteral("blake2b256"), QString::fromLatin1(hash.value())},
                    {QStringLiteral("profileName"), QString::fromStdString(profile.value().name)},
@@ -339,39 +358,38 @@ Result<SessionPage> sessionPage(const QString &path, int index, bool several)
         const QString runPrefix = extras.runs.size() == 1 ? prefix : prefix + QStringLiteral("run%1-").arg(k + 1);
         Section section;
         section.run = int(k + 1);
-        section.heading = QStringLiteral("Run %1: %2 — %3 to %4 s (%5 s), %6")
-                              .arg(k + 1)
-                              .arg(QString::fromStdString(run.label), number(seconds(run.start), 1),
+        section.heading = ReportText::tr("Run %1: %2 — %3 to %4 s (%5 s), %6")
+                              .arg(QString::number(k + 1), ReportText::tr(run.label), number(seconds(run.start), 1),
                                    number(seconds(run.end), 1), number(seconds(run.end - run.start), 1),
-                                   QString::fromStdString(run.ending));
+                                   ReportText::tr(run.ending));
         SampleSeries empty(seconds(run.start), seconds(run.end));
         SampleSeries &series = runSamples[k] ? *runSamples[k] : empty;
         switch (run.kind) {
         case SessionRun::Kind::Trace:
             if (o.value(QLatin1String("trace")).isObject()) {
                 const QJsonObject trace = o.value(QLatin1String("trace")).toObject();
-                section.summary = QStringLiteral("%1 of %2 goals reached, %3 skipped; error median %4 mm, p95 %5 mm, max %6 mm (%7)")
+                section.summary = ReportText::tr("%1 of %2 goals reached, %3 skipped; error median %4 mm, p95 %5 mm, max %6 mm (%7)")
                                       .arg(cell(trace.value(QLatin1String("goalsReached")), 0),
                                            cell(trace.value(QLatin1String("goals")), 0),
                                            cell(trace.value(QLatin1String("goalsSkipped")), 0),
                                            cell(trace.value(QLatin1String("medianErrorMm")), 3),
                                            cell(trace.value(QLatin1String("p95ErrorMm")), 3),
                                            cell(trace.value(QLatin1String("maxErrorMm")), 3),
-                                           escaped(r.value(QLatin1String("errorSource")).toString()));
+                                           escaped(ReportText::tr(r.value(QLatin1String("errorSource")).toString().toStdString())));
                 const std::vector<Eigen::Vector3d> &traced = extras.paths[k];
                 section.figures = traceFigures(runPrefix, trace, traced, series);
             } else {
-                section.summary = QStringLiteral("no goal reached");
+                section.summary = escaped(ReportText::tr("no goal reached"));
             }
             break;
         case SessionRun::Kind::GoToTarget:
-            section.summary = QStringLiteral("target %1; the tip %2 mm from it at the end")
+            section.summary = ReportText::tr("target %1; the tip %2 mm from it at the end")
                                   .arg(cell(o.value(QLatin1String("target")), 0), cell(o.value(QLatin1String("finalErrorMm")), 2));
             break;
         case SessionRun::Kind::Implant: {
             const QJsonObject implant = o.value(QLatin1String("implant")).toObject();
             const std::vector<AnchorRecord> &anchors = extras.anchors[k];
-            section.summary = QStringLiteral("%1 anchors; mean error %2 mm; max contact force %3 N")
+            section.summary = ReportText::tr("%1 anchors; mean error %2 mm; max contact force %3 N")
                                   .arg(cell(implant.value(QLatin1String("anchorsImplanted")), 0),
                                        cell(implant.value(QLatin1String("meanErrorMm")), 2),
                                        cell(implant.value(QLatin1String("maxContactForceN")), 2));
@@ -384,7 +402,7 @@ Result<SessionPage> sessionPage(const QString &path, int index, bool several)
                 section.figures = calibrationFigures(runPrefix, profile.value(), *cal);
                 section.tables = calibrationTables(*cal);
             } else {
-                section.summary = QStringLiteral("no holds recorded");
+                section.summary = escaped(ReportText::tr("no holds recorded"));
             }
             break;
         case SessionRun::Kind::TorqueCapture:
@@ -443,13 +461,14 @@ QString pageHtml(const ReportRequest &request, const std::vector<SessionPage> &p
                  bool print)
 {
     QString html;
-    html += QStringLiteral("<!DOCTYPE html>\n<html xmlns=\"http://www.w3.org/1999/xhtml\" lang=\"en\">\n<head>\n"
-                           "<meta charset=\"utf-8\"/>\n<title>CoilPilot report</title>\n<style>%1</style>\n</head>\n<body>\n")
-                .arg(QLatin1String(print ? kPrintCss : kCss));
-    html += QStringLiteral("<h1>CoilPilot experiment report</h1>\n<p>%1 session%2, reported by CoilPilot %3.</p>\n")
-                .arg(pages.size())
-                .arg(pages.size() == 1 ? QString() : QStringLiteral("s"))
-                .arg(escaped(request.softwareVersion));
+    html += QStringLiteral("<!DOCTYPE html>\n<html xmlns=\"http://www.w3.org/1999/xhtml\" lang=\"%1\">\n<head>\n"
+                           "<meta charset=\"utf-8\"/>\n<title>%2</title>\n<style>%3</style>\n</head>\n<body>\n")
+                .arg(ReportText::language(), escaped(ReportText::tr("CoilPilot report")), QLatin1String(print ? kPrintCss : kCss));
+    html += QStringLiteral("<h1>%1</h1>\n<p>%2</p>\n")
+                .arg(escaped(ReportText::tr("CoilPilot experiment report")),
+                     escaped(pages.size() == 1 ? ReportText::tr("1 session, reported by CoilPilot %1.").arg(request.softwareVersion)
+                                               : ReportText::tr("%1 sessions, reported by CoilPilot %2.")
+                                                     .arg(QString::number(pages.size()), request.softwareVersion)));
     int figureNumber = 0;
     auto figureHtml = [&](const ReportFigure &f) {
         ++figureNumber;
@@ -457,24 +476,30 @@ QString pageHtml(const ReportRequest &request, const std::vector<SessionPage> &p
                                 : f.figure.size.width();
         // All the values in one arg() call, so that no value is scanned for another's placeholder.
         const QString markup = print ? QStringLiteral("<p><a name=\"%1\"></a><img src=\"%2\" width=\"%3\" alt=\"%4\"/></p>\n"
-                                                      "<p class=\"caption\">Figure %5. %6 (%1.png, %1.svg)</p>\n")
+                                                      "<p class=\"caption\">%5 (%1.png, %1.svg)</p>\n")
                                      : QStringLiteral("<figure id=\"%1\"><img src=\"%2\" width=\"%3\" alt=\"%4\"/>\n"
-                                                      "<figcaption>Figure %5. %6 (%1.png, %1.svg)</figcaption></figure>\n");
+                                                      "<figcaption>%5 (%1.png, %1.svg)</figcaption></figure>\n");
+        const QString caption = ReportText::tr("Figure %1. %2").arg(QString::number(figureNumber), f.figure.caption);
         return markup.arg(escaped(f.figure.name), source(f.figure), QString::number(width), escaped(f.figure.title),
-                          QString::number(figureNumber), escaped(f.figure.caption));
+                          escaped(caption));
     };
     if (pages.size() > 1) {
-        html += QStringLiteral("<h2>Comparison</h2>\n<table><tr><th>session</th><th>command</th><th>seed</th>"
-                               "<th>duration (s)</th><th>goals reached</th><th>median error (mm)</th><th>p95 (mm)</th>"
-                               "<th>max (mm)</th><th>anchors</th><th>mean anchor error (mm)</th><th>max force (N)</th>"
-                               "<th>safety events</th></tr>\n");
+        html += QStringLiteral("<h2>%1</h2>\n<table>%2\n")
+                    .arg(escaped(ReportText::tr("Comparison")),
+                         headingRow({ReportText::tr("session"), ReportText::tr("command"), ReportText::tr("seed"),
+                                     ReportText::tr("duration (s)"), ReportText::tr("goals reached"),
+                                     ReportText::tr("median error (mm)"), ReportText::tr("p95 (mm)"),
+                                     ReportText::tr("max (mm)"), ReportText::tr("anchors"),
+                                     ReportText::tr("mean anchor error (mm)"), ReportText::tr("max force (N)"),
+                                     ReportText::tr("safety events")}));
         for (std::size_t k = 0; k < pages.size(); ++k) {
             const QJsonObject h = headline(pages[k].report);
-            html += QStringLiteral("<tr><td>%1. %2</td><td>%3</td><td>%4</td><td>%5</td><td>%6 of %7</td><td>%8</td><td>%9</td>")
+            html += QStringLiteral("<tr><td>%1. %2</td><td>%3</td><td>%4</td><td>%5</td><td>%6</td><td>%7</td><td>%8</td>")
                         .arg(k + 1)
                         .arg(escaped(QFileInfo(pages[k].path).fileName()), cell(h.value(QLatin1String("command")), 0),
                              cell(h.value(QLatin1String("seed")), 0), cell(h.value(QLatin1String("durationS")), 1),
-                             cell(h.value(QLatin1String("goalsReached")), 0), cell(h.value(QLatin1String("goals")), 0),
+                             ReportText::tr("%1 of %2").arg(cell(h.value(QLatin1String("goalsReached")), 0),
+                                                            cell(h.value(QLatin1String("goals")), 0)),
                              cell(h.value(QLatin1String("medianErrorMm")), 3), cell(h.value(QLatin1String("p95ErrorMm")), 3));
             html += QStringLiteral("<td>%1</td><td>%2</td><td>%3</td><td>%4</td><td>%5</td></tr>\n")
                         .arg(cell(h.value(QLatin1String("maxErrorMm")), 3), cell(h.value(QLatin1String("anchorsImplanted")), 0),
@@ -491,28 +516,30 @@ QString pageHtml(const ReportRequest &request, const std::vector<SessionPage> &p
         // A resource path (":/profiles/sim.json") is the profile built into CoilPilot.
         const QString source = h.value(QLatin1String("profileSource")).toString();
         const QString where = source.startsWith(QLatin1String(":/"))
-                                  ? QStringLiteral("built in: %1").arg(QFileInfo(source).fileName())
+                                  ? ReportText::tr("built in: %1").arg(QFileInfo(source).fileName())
                                   : source;
-        html += headlineRow(QStringLiteral("bench profile"), escaped(h.value(QLatin1String("profileName")).toString())
+        html += headlineRow(ReportText::tr("bench profile"), escaped(h.value(QLatin1String("profileName")).toString())
                                                                  + QStringLiteral(" (") + escaped(where) + QStringLiteral(")"));
-        html += headlineRow(QStringLiteral("started (UTC)"), escaped(h.value(QLatin1String("startedUtc")).toString()));
-        html += headlineRow(QStringLiteral("seed"), escaped(h.value(QLatin1String("seed")).toString()));
-        html += headlineRow(QStringLiteral("recorded by"), QStringLiteral("CoilPilot ")
-                                                              + escaped(h.value(QLatin1String("recordedBy")).toString())
-                                                              + QStringLiteral(" (%1 clock)").arg(escaped(h.value(QLatin1String("clock")).toString())));
-        html += headlineRow(QStringLiteral("session file"), escaped(page.path));
+        html += headlineRow(ReportText::tr("started (UTC)"), escaped(h.value(QLatin1String("startedUtc")).toString()));
+        html += headlineRow(ReportText::tr("seed"), escaped(h.value(QLatin1String("seed")).toString()));
+        html += headlineRow(ReportText::tr("recorded by"),
+                            escaped(ReportText::tr("CoilPilot %1 (%2 clock)")
+                                        .arg(h.value(QLatin1String("recordedBy")).toString(),
+                                             ReportText::tr(h.value(QLatin1String("clock")).toString().toStdString()))));
+        html += headlineRow(ReportText::tr("session file"), escaped(page.path));
         html += headlineRow(QStringLiteral("BLAKE2b-256"),
                             QStringLiteral("<code>%1</code>").arg(h.value(QLatin1String("blake2b256")).toString()));
         const QJsonObject hl = headline(page.report);
-        html += headlineRow(QStringLiteral("duration"), cell(hl.value(QLatin1String("durationS")), 1) + QStringLiteral(" s"));
+        html += headlineRow(ReportText::tr("duration"), ReportText::tr("%1 s").arg(cell(hl.value(QLatin1String("durationS")), 1)));
         std::map<QString, int> kinds;
         for (const QJsonValue &v : page.report.value(QLatin1String("runs")).toArray())
             ++kinds[v.toObject().value(QLatin1String("kind")).toString()];
         QStringList counts;
         for (const auto &[kind, n] : kinds)
-            counts << QStringLiteral("%1: %2").arg(kind).arg(n);
-        html += headlineRow(QStringLiteral("runs"), counts.isEmpty() ? QStringLiteral("none") : escaped(counts.join(QStringLiteral(", "))));
-        html += headlineRow(QStringLiteral("safety events"), cell(hl.value(QLatin1String("safetyEvents")), 0));
+            counts << QStringLiteral("%1: %2").arg(ReportText::tr(kind.toStdString())).arg(n);
+        html += headlineRow(ReportText::tr("runs"),
+                            escaped(counts.isEmpty() ? ReportText::tr("none") : counts.join(QStringLiteral(", "))));
+        html += headlineRow(ReportText::tr("safety events"), cell(hl.value(QLatin1String("safetyEvents")), 0));
         html += QStringLiteral("</table>\n");
         for (const Section &section : page.sections) {
             if (section.run > 0)
@@ -527,7 +554,9 @@ QString pageHtml(const ReportRequest &request, const std::vector<SessionPage> &p
         }
         const QJsonArray safety = page.report.value(QLatin1String("safetyEvents")).toArray();
         if (!safety.isEmpty()) {
-            html += QStringLiteral("<h3>Safety events</h3><table><tr><th>time (s)</th><th>cause</th><th>message</th></tr>");
+            html += QStringLiteral("<h3>%1</h3><table>%2")
+                        .arg(escaped(ReportText::tr("Safety events")),
+                             headingRow({ReportText::tr("time (s)"), ReportText::tr("cause"), ReportText::tr("message")}));
             for (const QJsonValue &v : safety) {
                 const QJsonObject e = v.toObject();
                 html += QStringLiteral("<tr><td>%1</td><td>%2</td><td>%3</td></tr>")
@@ -593,7 +622,7 @@ Result<QByteArray> printedPdf(const QString &html, const std::vector<std::pair<Q
         pdf.setPageSize(QPageSize(QPageSize::A4));
         pdf.setPageMargins(QMarginsF(kPrintMarginMm, kPrintMarginMm, kPrintMarginMm, kPrintMarginMm), QPageLayout::Millimeter);
         pdf.setResolution(kPrintDpi);
-        pdf.setTitle(QStringLiteral("CoilPilot report"));
+        pdf.setTitle(ReportText::tr("CoilPilot report"));
         pdf.setCreator(QStringLiteral("CoilPilot"));
         // Laid out on the writer itself, one page the size of its paint rectangle: type set in
         // points prints at its size, and the page breaks are the layout's own.
@@ -622,6 +651,9 @@ Result<Report> makeReport(const ReportRequest &request)
 {
     if (request.sessions.isEmpty())
         return Error{"no session to report"};
+    const ReportText::Scope language(request.language);
+    if (!language.ok())
+        return Error{"the language '" + request.language.toStdString() + "': not one of " + ui::languageCodes().toStdString()};
     const bool several = request.sessions.size() > 1;
     std::vector<SessionPage> pages;
     for (qsizetype k = 0; k < request.sessions.size(); ++k) {
@@ -640,33 +672,35 @@ Result<Report> makeReport(const ReportRequest &request)
     std::map<QString, QByteArray> pngs;
     std::vector<std::pair<QString, QImage>> images;
     auto render = [&](const ReportFigure &f, QJsonArray &list, int run) -> Status {
-        auto png = fig::png(f.figure, kReportPngScale);
+        fig::Figure figure = f.figure;
+        figure.locale = ReportText::locale(); // the ticks' numbers
+        auto png = fig::png(figure, kReportPngScale);
         if (!png)
-            return Error{f.figure.name.toStdString() + ": " + png.error()};
-        auto svg = fig::svg(f.figure);
+            return Error{figure.name.toStdString() + ": " + png.error()};
+        auto svg = fig::svg(figure);
         if (!svg)
-            return Error{f.figure.name.toStdString() + ": " + svg.error()};
-        const QString pngName = f.figure.name + QStringLiteral(".png");
-        const QString svgName = f.figure.name + QStringLiteral(".svg");
+            return Error{figure.name.toStdString() + ": " + svg.error()};
+        const QString pngName = figure.name + QStringLiteral(".png");
+        const QString svgName = figure.name + QStringLiteral(".svg");
         report.files.push_back({pngName.toStdString(), png.value()});
         report.files.push_back({svgName.toStdString(), svg.value()});
         if (request.pdf) {
             // On paper a figure 1200 px wide is 174 mm: drawn for print at a smaller size and
             // scaled up, its type comes out at 6–7 pt instead of 4–5.
-            fig::Figure printed = f.figure;
-            printed.size = (QSizeF(f.figure.size) * kPrintFigureScale).toSize();
+            fig::Figure printed = figure;
+            printed.size = (QSizeF(figure.size) * kPrintFigureScale).toSize();
             auto forPrint = fig::png(printed, kReportPngScale / kPrintFigureScale);
             if (!forPrint)
-                return Error{f.figure.name.toStdString() + ": " + forPrint.error()};
+                return Error{figure.name.toStdString() + ": " + forPrint.error()};
             images.emplace_back(pngName, QImage::fromData(forPrint.value(), "PNG"));
         }
-        pngs[f.figure.name] = png.value();
+        pngs[figure.name] = png.value();
         ++report.figures;
-        list.append(QJsonObject{{QStringLiteral("name"), f.figure.name},
-                                {QStringLiteral("title"), f.figure.title},
+        list.append(QJsonObject{{QStringLiteral("name"), figure.name},
+                                {QStringLiteral("title"), figure.title},
                                 {QStringLiteral("files"), QJsonArray{pngName, svgName}},
-                                {QStringLiteral("size"), QJsonArray{f.figure.size.width(), f.figure.size.height()}},
-                                {QStringLiteral("layout"), fig::layoutJson(f.figure)},
+                                {QStringLiteral("size"), QJsonArray{figure.size.width(), figure.size.height()}},
+                                {QStringLiteral("layout"), fig::layoutJson(figure)},
                                 {QStringLiteral("numbers"), f.numbers},
                                 {QStringLiteral("run"), run > 0 ? QJsonValue(run) : QJsonValue()}});
         return {};
@@ -768,11 +802,15 @@ void exportReportFromWindow(ui::MainWindow &window, const QString &session, cons
                                              "no report written: " + out.error.toStdString()});
     });
     const QString version = QCoreApplication::applicationVersion();
-    watcher->setFuture(QtConcurrent::run([session, parent, version] {
+    // In the console's language as it is now: a switch while the report is made changes
+    // nothing in it.
+    const QString language = ui::currentLanguage();
+    watcher->setFuture(QtConcurrent::run([session, parent, version, language] {
         Outcome out;
         ReportRequest request;
         request.sessions = {session};
         request.softwareVersion = version;
+        request.language = language;
         auto report = makeReport(request);
         if (!report) {
             out.error = QString::fromStdString(report.error());

@@ -30,6 +30,7 @@ struct ReportRequest {
     QStringList sessions;
     bool pdf = false;        ///< report.pdf instead of report.html
     QString softwareVersion; ///< the CoilPilot that makes the report
+    QString language = QStringLiteral("en"); ///< the page's and figures' words and numbers: "en", "de" or "es"
 };
 
 struct ReportFile {
@@ -60,8 +61,8 @@ Status writeReport(const QString &dir, const Report &report, const QStringList &
 /// The default folder of a session's report: SESSION-report (without the extension) in `parent`.
 QString reportFolderFor(const QString &session, const QString &parent);
 
-/// File → Export report, in the console and the replay window: the report of `session` made
-/// on a worker thread and written into reportFolderFor(session, parent), the action off
+/// File → Export report, in the console and the replay window: the report of `session`, in
+/// the console's language, made on a worker thread and written into reportFolderFor(session, parent), the action off
 /// meanwhile; the outcome is told in the window's message log.
 void exportReportFromWindow(ui::MainWindow &window, const QString &session, const QString &parent);
 

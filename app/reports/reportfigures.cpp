@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "app/reports/reportfigures.h"
 
+#include "app/reports/reporttext.h"
+
 #include "core/files/pathcheck.h"
 #include "ui/figures/calibrationplot.h"
 #include "ui/figures/figurestyle.h"
@@ -172,11 +174,6 @@ void collect(SampleSeriesData &c, const LoopSample &s, const std::optional<devic
     }
 }
 
-QString number(double v, int decimals = 2)
-{
-    return std::isfinite(v) ? QString::number(v, 'f', decimals) : QStringLiteral("–");
-}
-
 std::vector<QPointF> points2(const std::vector<Eigen::Vector3d> &p, int a, int b)
 {
     std::vector<QPointF> out;
@@ -241,8 +238,17 @@ QColor sessionColour(int i)
     return colours[i % 8];
 }
 
+/// The loop's mode as the console's mode label names it.
 QString modeName(LoopMode mode)
 {
+    switch (mode) {
+    case LoopMode::Idle: return ReportText::tr("IDLE");
+    case LoopMode::Auto: return ReportText::tr("AUTO");
+    case LoopMode::Manual: return ReportText::tr("MANUAL");
+    case LoopMode::Hold: return ReportText::tr("HOLD");
+    case LoopMode::SafeHold: return ReportText::tr("SAFE HOLD");
+    case LoopMode::EStop: return ReportText::tr("E-STOP");
+    }
     return QString::fromLatin1(toString(mode));
 }
 
@@ -323,25 +329,25 @@ std::vector<ReportFigure> traceFigures(const QString &prefix, const QJsonObject 
             closed.push_back(closed.front());
         ReportFigure f;
         f.figure.name = prefix + QStringLiteral("trace-path");
-        f.figure.title = QStringLiteral("The path and the tip in the robot's base frame {B}");
-        f.figure.caption = QStringLiteral("The traced path (grey), the true tip (blue, the simulator's ground truth) "
+        f.figure.title = ReportText::tr("The path and the tip in the robot's base frame {B}");
+        f.figure.caption = ReportText::tr("The traced path (grey), the true tip (blue, the simulator's ground truth) "
                                           "and the tracked tip (orange), seen from above (x–y) and from the side (x–z).");
         f.figure.size = QSize(1200, 560);
-        for (auto [a, b, title] : {std::tuple{0, 1, QStringLiteral("top view")}, std::tuple{0, 2, QStringLiteral("side view")}}) {
+        for (auto [a, b, title] : {std::tuple{0, 1, ReportText::tr("top view")}, std::tuple{0, 2, ReportText::tr("side view")}}) {
             fig::Panel p;
             p.title = title;
-            p.xTitle = QStringLiteral("x (mm)");
-            p.yTitle = b == 1 ? QStringLiteral("y (mm)") : QStringLiteral("z (mm)");
+            p.xTitle = ReportText::tr("x (mm)");
+            p.yTitle = b == 1 ? ReportText::tr("y (mm)") : ReportText::tr("z (mm)");
             p.equalAspect = true;
             // The tracked tip's noise first, faint, so that the path shows through it.
             QColor tracked = style::kTrackedTip;
             tracked.setAlpha(150);
-            p.series.push_back(series(QStringLiteral("tracked tip"), tracked, points2(c.trackedTip.points(), a, b),
+            p.series.push_back(series(ReportText::tr("tracked tip"), tracked, points2(c.trackedTip.points(), a, b),
                                       fig::Series::Kind::Line, false, 0.9));
-            p.series.push_back(series(QStringLiteral("path"), style::kPath, points2(closed, a, b),
+            p.series.push_back(series(ReportText::tr("path"), style::kPath, points2(closed, a, b),
                                       fig::Series::Kind::Line, false, 3.0));
             if (c.haveTruth)
-                p.series.push_back(series(QStringLiteral("true tip"), style::kTrueTip, points2(c.trueTip.points(), a, b)));
+                p.series.push_back(series(ReportText::tr("true tip"), style::kTrueTip, points2(c.trueTip.points(), a, b)));
             f.figure.panels.push_back(std::move(p));
         }
         f.numbers = {{QStringLiteral("pathPoints"), qint64(pathMm.size())},
@@ -365,22 +371,22 @@ std::vector<ReportFigure> traceFigures(const QString &prefix, const QJsonObject 
         }
         ReportFigure f;
         f.figure.name = prefix + QStringLiteral("trace-error");
-        f.figure.title = QStringLiteral("The tip's error at each goal along the path");
-        f.figure.caption = QStringLiteral("The distance of the tip from each goal when it was reached; goals reached in "
+        f.figure.title = ReportText::tr("The tip's error at each goal along the path");
+        f.figure.caption = ReportText::tr("The distance of the tip from each goal when it was reached; goals reached in "
                                           "contact with the plate are marked. A gap is a goal skipped.");
         fig::Panel p;
-        p.xTitle = QStringLiteral("goal");
-        p.yTitle = QStringLiteral("error (mm)");
+        p.xTitle = ReportText::tr("goal");
+        p.yTitle = ReportText::tr("error (mm)");
         p.xMin = 0.0;
         p.xMax = double(std::max<std::size_t>(errors.size(), 1));
         p.yMin = 0.0;
-        p.series.push_back(series(QStringLiteral("error"), style::kError, all, fig::Series::Kind::Line));
+        p.series.push_back(series(ReportText::tr("error"), style::kError, all, fig::Series::Kind::Line));
         if (!inContact.empty())
-            p.series.push_back(series(QStringLiteral("in contact"), style::kContact, inContact, fig::Series::Kind::Points));
+            p.series.push_back(series(ReportText::tr("in contact"), style::kContact, inContact, fig::Series::Kind::Points));
         if (std::isfinite(median))
-            p.rules.push_back(rule(Qt::Horizontal, median, QStringLiteral("median %1 mm").arg(number(median, 3)), style::kBlack));
+            p.rules.push_back(rule(Qt::Horizontal, median, ReportText::tr("median %1 mm").arg(ReportText::number(median, 3)), style::kBlack));
         if (std::isfinite(p95))
-            p.rules.push_back(rule(Qt::Horizontal, p95, QStringLiteral("p95 %1 mm").arg(number(p95, 3)), style::kGrey));
+            p.rules.push_back(rule(Qt::Horizontal, p95, ReportText::tr("p95 %1 mm").arg(ReportText::number(p95, 3)), style::kGrey));
         f.figure.panels.push_back(std::move(p));
         f.numbers = {{QStringLiteral("errorMmPerGoal"), jsonArray(errors)},
                      {QStringLiteral("contactGoals"), trace.value(QLatin1String("contactGoals"))},
@@ -392,23 +398,23 @@ std::vector<ReportFigure> traceFigures(const QString &prefix, const QJsonObject 
     {
         ReportFigure f;
         f.figure.name = prefix + QStringLiteral("trace-cdf");
-        f.figure.title = QStringLiteral("The distribution of the tip's error over the goals reached");
-        f.figure.caption = QStringLiteral("The share of goals reached within each error, with the median, the 95th "
+        f.figure.title = ReportText::tr("The distribution of the tip's error over the goals reached");
+        f.figure.caption = ReportText::tr("The share of goals reached within each error, with the median, the 95th "
                                           "percentile and the maximum marked.");
         f.figure.size = QSize(800, 480);
         fig::Panel p;
-        p.xTitle = QStringLiteral("error (mm)");
-        p.yTitle = QStringLiteral("goals within (%)");
+        p.xTitle = ReportText::tr("error (mm)");
+        p.yTitle = ReportText::tr("goals within (%)");
         p.xMin = 0.0;
         p.yMin = 0.0;
         p.yMax = 100.0;
         p.series.push_back(series(QString(), style::kError, cumulative(errors), fig::Series::Kind::Steps));
         if (std::isfinite(median))
-            p.rules.push_back(rule(Qt::Vertical, median, QStringLiteral("median %1").arg(number(median, 3)), style::kBlack));
+            p.rules.push_back(rule(Qt::Vertical, median, ReportText::tr("median %1").arg(ReportText::number(median, 3)), style::kBlack));
         if (std::isfinite(p95))
-            p.rules.push_back(rule(Qt::Vertical, p95, QStringLiteral("p95 %1").arg(number(p95, 3)), style::kGrey));
+            p.rules.push_back(rule(Qt::Vertical, p95, QStringLiteral("p95 %1").arg(ReportText::number(p95, 3)), style::kGrey));
         if (std::isfinite(max))
-            p.rules.push_back(rule(Qt::Vertical, max, QStringLiteral("max %1").arg(number(max, 3)), style::kVermilion));
+            p.rules.push_back(rule(Qt::Vertical, max, ReportText::tr("max %1").arg(ReportText::number(max, 3)), style::kVermilion));
         f.figure.panels.push_back(std::move(p));
         f.numbers = {{QStringLiteral("medianErrorMm"), trace.value(QLatin1String("medianErrorMm"))},
                      {QStringLiteral("p95ErrorMm"), trace.value(QLatin1String("p95ErrorMm"))},
@@ -429,8 +435,8 @@ std::vector<ReportFigure> runFigures(const QString &prefix, const QJsonObject &r
     {
         ReportFigure f;
         f.figure.name = prefix + QStringLiteral("timeline");
-        f.figure.title = QStringLiteral("The session's timeline");
-        f.figure.caption = QStringLiteral("The runs (numbered as in the list of runs), the loop's mode (Idle, Auto: the "
+        f.figure.title = ReportText::tr("The session's timeline");
+        f.figure.caption = ReportText::tr("The runs (numbered as in the list of runs), the loop's mode (Idle, Auto: the "
                                           "closed loop, Manual: the keyboard, Hold, SafeHold, E-stop), the safety "
                                           "events and warnings, and each chamber's set point (dashed) and measured "
                                           "pressure (solid), on one time axis over the session.");
@@ -449,7 +455,7 @@ std::vector<ReportFigure> runFigures(const QString &prefix, const QJsonObject &r
             p.xNumbers = false; // the pressures' axis at the foot numbers them all
             return p;
         };
-        fig::Panel runs = strip(QStringLiteral("runs"));
+        fig::Panel runs = strip(ReportText::tr("runs"));
         runs.heightShare = 0.5;
         const QJsonArray runList = report.value(QLatin1String("runs")).toArray();
         std::map<QString, bool> kindSeen;
@@ -463,10 +469,10 @@ std::vector<ReportFigure> runFigures(const QString &prefix, const QJsonObject &r
             runs.spans.push_back({from, to, QString::number(k), colour});
             if (!kindSeen[kind]) {
                 kindSeen[kind] = true;
-                runs.series.push_back(series(kind, colour, {}));
+                runs.series.push_back(series(ReportText::tr(kind.toStdString()), colour, {}));
             }
         }
-        fig::Panel modes = strip(QStringLiteral("mode"));
+        fig::Panel modes = strip(ReportText::tr("mode"));
         modes.heightShare = 0.5;
         std::map<LoopMode, bool> labelled;
         for (std::size_t k = 0; k < c.modes.size(); ++k) {
@@ -478,28 +484,28 @@ std::vector<ReportFigure> runFigures(const QString &prefix, const QJsonObject &r
                 modes.series.push_back(series(modeName(c.modes[k].second), modeColour(c.modes[k].second), {}));
             }
         }
-        fig::Panel events = strip(QStringLiteral("events"));
-        events.heightShare = 0.4;
+        fig::Panel events = strip(ReportText::tr("events"));
+        events.heightShare = 0.5; // two legend rows at full size
         std::vector<QPointF> safety, warnings;
         for (const QJsonValue &v : report.value(QLatin1String("safetyEvents")).toArray())
             safety.emplace_back(v.toObject().value(QLatin1String("timeS")).toDouble(), 0.68);
         for (const QJsonValue &v : report.value(QLatin1String("warnings")).toArray())
             warnings.emplace_back(v.toObject().value(QLatin1String("timeS")).toDouble(), 0.32);
-        events.series.push_back(series(QStringLiteral("safety event"), style::kVermilion, safety, fig::Series::Kind::Points,
+        events.series.push_back(series(ReportText::tr("safety event"), style::kVermilion, safety, fig::Series::Kind::Points,
                                        false, 2.4));
-        events.series.push_back(series(QStringLiteral("warning"), style::kOrange, warnings, fig::Series::Kind::Points,
+        events.series.push_back(series(ReportText::tr("warning"), style::kOrange, warnings, fig::Series::Kind::Points,
                                        false, 2.0));
         fig::Panel pressures;
-        pressures.xTitle = QStringLiteral("time (s)");
-        pressures.yTitle = QStringLiteral("pressure (kPa)");
+        pressures.xTitle = ReportText::tr("time (s)");
+        pressures.yTitle = ReportText::tr("pressure (kPa)");
         pressures.yMin = 0.0;
         pressures.xMin = t0;
         pressures.xMax = t1;
         pressures.heightShare = 2.6;
         for (int i = 0; i < 3; ++i) {
-            pressures.series.push_back(series(QStringLiteral("set %1").arg(i + 1), style::chamberColour(i),
+            pressures.series.push_back(series(ReportText::tr("set %1").arg(i + 1), style::chamberColour(i),
                                               c.setpoint[std::size_t(i)].points(), fig::Series::Kind::Steps, true, 1.2));
-            pressures.series.push_back(series(QStringLiteral("chamber %1").arg(i + 1), style::chamberColour(i),
+            pressures.series.push_back(series(ReportText::tr("chamber %1").arg(i + 1), style::chamberColour(i),
                                               c.measured[std::size_t(i)].points()));
         }
         events.xTitle.clear(); // the time axis is the pressures', at the foot
@@ -526,20 +532,20 @@ std::vector<ReportFigure> implantFigures(const QString &prefix, const QJsonObjec
     {
         ReportFigure f;
         f.figure.name = prefix + QStringLiteral("implant-anchors");
-        f.figure.title = QStringLiteral("Anchors against their targets on the plate");
-        f.figure.caption = QStringLiteral("Left: each anchor (blue) where it went in and its target (black), in the plate's "
+        f.figure.title = ReportText::tr("Anchors against their targets on the plate");
+        f.figure.caption = ReportText::tr("Left: each anchor (blue) where it went in and its target (black), in the plate's "
                                           "frame {S}, as the tracker placed it. Right: each anchor's offset from its target "
                                           "(tracked), with circles at the mean and the largest error (the ground truth "
                                           "where the bench is simulated).");
         f.figure.size = QSize(1200, 560);
         fig::Panel plate, offsets;
-        plate.title = QStringLiteral("on the plate");
-        plate.xTitle = QStringLiteral("x on the plate (mm)");
-        plate.yTitle = QStringLiteral("y on the plate (mm)");
+        plate.title = ReportText::tr("on the plate");
+        plate.xTitle = ReportText::tr("x on the plate (mm)");
+        plate.yTitle = ReportText::tr("y on the plate (mm)");
         plate.equalAspect = true;
-        offsets.title = QStringLiteral("offset from the target");
-        offsets.xTitle = QStringLiteral("x offset (mm)");
-        offsets.yTitle = QStringLiteral("y offset (mm)");
+        offsets.title = ReportText::tr("offset from the target");
+        offsets.xTitle = ReportText::tr("x offset (mm)");
+        offsets.yTitle = ReportText::tr("y offset (mm)");
         offsets.equalAspect = true;
         std::vector<QPointF> targets, placed, offset;
         for (const Eigen::Vector3d &t : targetsMm)
@@ -560,20 +566,20 @@ std::vector<ReportFigure> implantFigures(const QString &prefix, const QJsonObjec
                                     {QStringLiteral("anchorPlateMm"), QJsonArray{a.anchorPlateMm.x(), a.anchorPlateMm.y()}},
                                     {QStringLiteral("errorMm"), error}});
         }
-        plate.series.push_back(series(QStringLiteral("target"), style::kBlack, targets, fig::Series::Kind::Points, false, 2.4));
-        plate.series.push_back(series(QStringLiteral("anchor"), style::kBlue, placed, fig::Series::Kind::Points, false, 2.4));
+        plate.series.push_back(series(ReportText::tr("target"), style::kBlack, targets, fig::Series::Kind::Points, false, 2.4));
+        plate.series.push_back(series(ReportText::tr("anchor"), style::kBlue, placed, fig::Series::Kind::Points, false, 2.4));
         if (!anchors.empty()) {
             const double mean = sum / double(anchors.size());
             offsets.circles.push_back({QPointF(0, 0), std::max(mean, 1e-3), style::kGrey, true});
             offsets.circles.push_back({QPointF(0, 0), std::max(largest, 1e-3), style::kVermilion, true});
-            offsets.series.push_back(series(QStringLiteral("mean %1 mm").arg(number(mean, 2)), style::kGrey, {},
+            offsets.series.push_back(series(ReportText::tr("mean %1 mm").arg(ReportText::number(mean, 2)), style::kGrey, {},
                                             fig::Series::Kind::Line, true));
-            offsets.series.push_back(series(QStringLiteral("max %1 mm").arg(number(largest, 2)), style::kVermilion, {},
+            offsets.series.push_back(series(ReportText::tr("max %1 mm").arg(ReportText::number(largest, 2)), style::kVermilion, {},
                                             fig::Series::Kind::Line, true));
         }
-        offsets.series.push_back(series(QStringLiteral("target"), style::kBlack, {QPointF(0, 0)}, fig::Series::Kind::Points,
+        offsets.series.push_back(series(ReportText::tr("target"), style::kBlack, {QPointF(0, 0)}, fig::Series::Kind::Points,
                                         false, 2.4));
-        offsets.series.push_back(series(QStringLiteral("anchor"), style::kBlue, offset, fig::Series::Kind::Points, false, 2.4));
+        offsets.series.push_back(series(ReportText::tr("anchor"), style::kBlue, offset, fig::Series::Kind::Points, false, 2.4));
         f.figure.panels.push_back(std::move(plate));
         f.figure.panels.push_back(std::move(offsets));
         f.numbers = {{QStringLiteral("anchors"), list}};
@@ -583,13 +589,13 @@ std::vector<ReportFigure> implantFigures(const QString &prefix, const QJsonObjec
     {
         ReportFigure f;
         f.figure.name = prefix + QStringLiteral("implant-errors");
-        f.figure.title = QStringLiteral("Each anchor's implant error");
-        f.figure.caption = QStringLiteral("The error of each anchor (bars: from the ground truth where the bench is "
+        f.figure.title = ReportText::tr("Each anchor's implant error");
+        f.figure.caption = ReportText::tr("The error of each anchor (bars: from the ground truth where the bench is "
                                           "simulated, else the tracker) and the tracked error (points), with the mean.");
         f.figure.size = QSize(800, 420);
         fig::Panel p;
-        p.xTitle = QStringLiteral("anchor");
-        p.yTitle = QStringLiteral("error (mm)");
+        p.xTitle = ReportText::tr("anchor");
+        p.yTitle = ReportText::tr("error (mm)");
         p.yMin = 0.0;
         p.xIntegers = true;
         std::vector<QPointF> tracked;
@@ -598,11 +604,11 @@ std::vector<ReportFigure> implantFigures(const QString &prefix, const QJsonObjec
             p.bars.push_back({double(a.anchor + 1), error, std::nullopt, std::nullopt, style::kBlue});
             tracked.emplace_back(double(a.anchor + 1), a.trackedErrorMm);
         }
-        p.series.push_back(series(QStringLiteral("error"), style::kBlue, {}, fig::Series::Kind::Line, false, 10.0));
-        p.series.push_back(series(QStringLiteral("tracked"), style::kOrange, tracked, fig::Series::Kind::Points, false, 2.4));
+        p.series.push_back(series(ReportText::tr("error"), style::kBlue, {}, fig::Series::Kind::Line, false, 10.0));
+        p.series.push_back(series(ReportText::tr("tracked"), style::kOrange, tracked, fig::Series::Kind::Points, false, 2.4));
         const double mean = implant.value(QLatin1String("meanErrorMm")).toDouble(kNaN);
         if (std::isfinite(mean))
-            p.rules.push_back(rule(Qt::Horizontal, mean, QStringLiteral("mean %1 mm").arg(number(mean, 2)), style::kBlack));
+            p.rules.push_back(rule(Qt::Horizontal, mean, ReportText::tr("mean %1 mm").arg(ReportText::number(mean, 2)), style::kBlack));
         if (!anchors.empty()) {
             p.xMin = 0.4;
             p.xMax = double(anchors.back().anchor + 1) + 0.6;
@@ -617,8 +623,8 @@ std::vector<ReportFigure> implantFigures(const QString &prefix, const QJsonObjec
     if (!anchors.empty()) {
         ReportFigure f;
         f.figure.name = prefix + QStringLiteral("implant-torque");
-        f.figure.title = QStringLiteral("The handle's torque for each anchor");
-        f.figure.caption = QStringLiteral("From the anchor's loading to its check: the preload (dashed, and when it was "
+        f.figure.title = ReportText::tr("The handle's torque for each anchor");
+        f.figure.caption = ReportText::tr("From the anchor's loading to its check: the preload (dashed, and when it was "
                                           "reached), the deployment peak the procedure measured (dashed) and the detected "
                                           "self-release (vertical line).");
         const int columns = std::min<int>(3, int(anchors.size()));
@@ -629,25 +635,25 @@ std::vector<ReportFigure> implantFigures(const QString &prefix, const QJsonObjec
         for (const AnchorRecord &a : anchors) {
             const auto found = c.anchors.find(a.anchor);
             fig::Panel p;
-            p.title = QStringLiteral("anchor %1").arg(a.anchor + 1);
-            p.xTitle = QStringLiteral("time since loading (s)");
-            p.yTitle = QStringLiteral("torque (N·mm)");
+            p.title = ReportText::tr("anchor %1").arg(a.anchor + 1);
+            p.xTitle = ReportText::tr("time since loading (s)");
+            p.yTitle = ReportText::tr("torque (N·mm)");
             double releaseS = kNaN, preloadS = kNaN;
             if (found != c.anchors.end()) {
                 const SampleSeriesData::AnchorTrace &t = found->second;
-                p.series.push_back(series(QStringLiteral("torque"), style::kTorque, t.torque));
+                p.series.push_back(series(ReportText::tr("torque"), style::kTorque, t.torque));
                 releaseS = seconds(a.implantedAt) - t.startS;
                 preloadS = t.preloadReachedS;
             }
-            p.rules.push_back(rule(Qt::Horizontal, a.preloadNmm, QStringLiteral("preload %1").arg(number(a.preloadNmm, 2)),
+            p.rules.push_back(rule(Qt::Horizontal, a.preloadNmm, ReportText::tr("preload %1").arg(ReportText::number(a.preloadNmm, 2)),
                                    style::kGreen));
             if (std::isfinite(preloadS))
-                p.rules.push_back(rule(Qt::Vertical, preloadS, QStringLiteral("preload reached"), style::kGreen));
+                p.rules.push_back(rule(Qt::Vertical, preloadS, ReportText::tr("preload reached"), style::kGreen));
             if (std::isfinite(releaseS))
-                p.rules.push_back(rule(Qt::Vertical, releaseS, QStringLiteral("release"), style::kVermilion, false));
+                p.rules.push_back(rule(Qt::Vertical, releaseS, ReportText::tr("release"), style::kVermilion, false));
             // The deployment peak as the procedure measured it (filtered: the raw samples'
             // maximum is a spike of the sensor's).
-            p.rules.push_back(rule(Qt::Horizontal, a.peakNmm, QStringLiteral("peak %1").arg(number(a.peakNmm, 2)),
+            p.rules.push_back(rule(Qt::Horizontal, a.peakNmm, ReportText::tr("peak %1").arg(ReportText::number(a.peakNmm, 2)),
                                    style::kVermilion));
             list.append(QJsonObject{{QStringLiteral("anchor"), a.anchor + 1},
                                     {QStringLiteral("preloadNmm"), a.preloadNmm},
@@ -664,19 +670,19 @@ std::vector<ReportFigure> implantFigures(const QString &prefix, const QJsonObjec
     {
         ReportFigure f;
         f.figure.name = prefix + QStringLiteral("implant-force");
-        f.figure.title = QStringLiteral("Contact force over time");
-        f.figure.caption = QStringLiteral("The force on the plate: the true force where the bench is simulated and the "
+        f.figure.title = ReportText::tr("Contact force over time");
+        f.figure.caption = ReportText::tr("The force on the plate: the true force where the bench is simulated and the "
                                           "force the loop sensed through the SBA's compliance, with the 5.5 N line above "
                                           "which tissue is damaged.");
         fig::Panel p;
-        p.xTitle = QStringLiteral("time (s)");
-        p.yTitle = QStringLiteral("force (N)");
+        p.xTitle = ReportText::tr("time (s)");
+        p.yTitle = ReportText::tr("force (N)");
         p.yMin = 0.0;
         if (c.haveTruth)
-            p.series.push_back(series(QStringLiteral("true force"), style::kContact, c.forceTrue.points()));
-        p.series.push_back(series(QStringLiteral("sensed force"), style::kSky, c.forceSensed.points(),
+            p.series.push_back(series(ReportText::tr("true force"), style::kContact, c.forceTrue.points()));
+        p.series.push_back(series(ReportText::tr("sensed force"), style::kSky, c.forceSensed.points(),
                                   fig::Series::Kind::Line, true));
-        p.rules.push_back(rule(Qt::Horizontal, kTissueDamageForceN, QStringLiteral("tissue damage 5.5 N"), style::kLimit, false));
+        p.rules.push_back(rule(Qt::Horizontal, kTissueDamageForceN, ReportText::tr("tissue damage 5.5 N"), style::kLimit, false));
         f.figure.panels.push_back(std::move(p));
         f.numbers = {{QStringLiteral("maxContactForceN"), implant.value(QLatin1String("maxContactForceN"))},
                      {QStringLiteral("maxContactForceEstimateN"), implant.value(QLatin1String("maxContactForceEstimateN"))},
@@ -696,9 +702,17 @@ std::vector<ReportFigure> calibrationFigures(const QString &prefix, const device
         for (const BenchObservation &o : holds)
             maxKPa = std::max(maxKPa, o.pressuresKPa.maxCoeff());
         ReportFigure f;
-        f.figure = ui::actuatorPlotFigure(actuatorPlot(profile, *a, holds, std::ceil(maxKPa)));
+        ui::ActuatorPlot plot = actuatorPlot(profile, *a, holds, std::ceil(maxKPa));
+        plot.title = ReportText::tr("Displacement against pressure per chamber: %1 holds, the model before and after the fit")
+                         .arg(holds.size());
+        plot.text = {ReportText::tr("Chamber %1"),        ReportText::tr("pressure (kPa)"),
+                     ReportText::tr("tip displacement (mm)"), ReportText::tr("measured, rising"),
+                     ReportText::tr("measured, falling"), ReportText::tr("model before"),
+                     ReportText::tr("model after"),       ReportText::tr("stiction"),
+                     ReportText::tr("stiction band")};
+        f.figure = ui::actuatorPlotFigure(plot);
         f.figure.name = prefix + QStringLiteral("calibration-actuator");
-        f.figure.caption = QStringLiteral("The paper's Fig. 3c: per chamber, the measured displacement against its "
+        f.figure.caption = ReportText::tr("The paper's Fig. 3c: per chamber, the measured displacement against its "
                                           "pressure (up and down: the hysteresis) with the model before and after the "
                                           "fit; below %1 kPa (shaded) the films' stiction.")
                                .arg(kStictionBelowKPa);
@@ -707,21 +721,21 @@ std::vector<ReportFigure> calibrationFigures(const QString &prefix, const device
 
         ReportFigure r;
         r.figure.name = prefix + QStringLiteral("calibration-residuals");
-        r.figure.title = QStringLiteral("The fit's residual at each hold");
-        r.figure.caption = QStringLiteral("The distance between the fitted model's tip and the tracked tip at each hold, "
+        r.figure.title = ReportText::tr("The fit's residual at each hold");
+        r.figure.caption = ReportText::tr("The distance between the fitted model's tip and the tracked tip at each hold, "
                                           "against the hold's highest pressure; holds in the stiction band are not fitted.");
         fig::Panel p;
-        p.xTitle = QStringLiteral("highest chamber pressure (kPa)");
-        p.yTitle = QStringLiteral("residual (mm)");
+        p.xTitle = ReportText::tr("highest chamber pressure (kPa)");
+        p.yTitle = ReportText::tr("residual (mm)");
         p.xMin = 0.0; // a vented chamber reads a little below 0 (the sensor's noise)
         p.yMin = 0.0;
         std::vector<QPointF> used, unused;
         for (std::size_t k = 0; k < holds.size() && k < a->fit.residualsMm.size(); ++k)
             (k < a->fit.used.size() && a->fit.used[k] ? used : unused)
                 .emplace_back(holds[k].pressuresKPa.maxCoeff(), a->fit.residualsMm[k]);
-        p.series.push_back(series(QStringLiteral("fitted"), style::kBlue, used, fig::Series::Kind::Points, false, 2.0));
-        p.series.push_back(series(QStringLiteral("not fitted"), style::kGrey, unused, fig::Series::Kind::Points, false, 2.0));
-        p.rules.push_back(rule(Qt::Horizontal, a->fit.rmsMm, QStringLiteral("RMS %1 mm").arg(number(a->fit.rmsMm, 3)),
+        p.series.push_back(series(ReportText::tr("fitted"), style::kBlue, used, fig::Series::Kind::Points, false, 2.0));
+        p.series.push_back(series(ReportText::tr("not fitted"), style::kGrey, unused, fig::Series::Kind::Points, false, 2.0));
+        p.rules.push_back(rule(Qt::Horizontal, a->fit.rmsMm, ReportText::tr("RMS %1 mm").arg(ReportText::number(a->fit.rmsMm, 3)),
                                style::kBlack));
         r.figure.panels.push_back(std::move(p));
         r.numbers = {{QStringLiteral("fitRmsMm"), a->fit.rmsMm}, {QStringLiteral("residualMmPerHold"), jsonArray(a->fit.residualsMm)}};
@@ -730,14 +744,14 @@ std::vector<ReportFigure> calibrationFigures(const QString &prefix, const device
     if (const auto &t = cal.tracker) {
         ReportFigure f;
         f.figure.name = prefix + QStringLiteral("calibration-tracker");
-        f.figure.title = QStringLiteral("Tracker registration: each pose's residual and leave-one-out error");
-        f.figure.caption = QStringLiteral("Per pose, the registered model tip's distance from the tracked tip (bars) and "
+        f.figure.title = ReportText::tr("Tracker registration: each pose's residual and leave-one-out error");
+        f.figure.caption = ReportText::tr("Per pose, the registered model tip's distance from the tracked tip (bars) and "
                                           "the target registration error with that pose left out (points); FRE and TRE "
                                           "are their RMS.");
         f.figure.size = QSize(1000, 440);
         fig::Panel p;
-        p.xTitle = QStringLiteral("pose");
-        p.yTitle = QStringLiteral("distance (mm)");
+        p.xTitle = ReportText::tr("pose");
+        p.yTitle = ReportText::tr("distance (mm)");
         p.yMin = 0.0;
         std::vector<QPointF> tre;
         for (std::size_t k = 0; k < t->residualsMm.size(); ++k) {
@@ -746,10 +760,10 @@ std::vector<ReportFigure> calibrationFigures(const QString &prefix, const device
                 tre.emplace_back(double(k + 1), t->looTreMm[k]);
         }
         // The bars' legend entry: a series with no points, drawn as a broad stroke.
-        p.series.push_back(series(QStringLiteral("residual"), style::kBlue, {}, fig::Series::Kind::Line, false, 10.0));
-        p.series.push_back(series(QStringLiteral("leave-one-out TRE"), style::kOrange, tre, fig::Series::Kind::Points, false, 2.4));
-        p.rules.push_back(rule(Qt::Horizontal, t->freMm, QStringLiteral("FRE %1 mm").arg(number(t->freMm, 3)), style::kBlack));
-        p.rules.push_back(rule(Qt::Horizontal, t->treMm, QStringLiteral("TRE %1 mm").arg(number(t->treMm, 3)), style::kGrey));
+        p.series.push_back(series(ReportText::tr("residual"), style::kBlue, {}, fig::Series::Kind::Line, false, 10.0));
+        p.series.push_back(series(ReportText::tr("leave-one-out TRE"), style::kOrange, tre, fig::Series::Kind::Points, false, 2.4));
+        p.rules.push_back(rule(Qt::Horizontal, t->freMm, ReportText::tr("FRE %1 mm").arg(ReportText::number(t->freMm, 3)), style::kBlack));
+        p.rules.push_back(rule(Qt::Horizontal, t->treMm, ReportText::tr("TRE %1 mm").arg(ReportText::number(t->treMm, 3)), style::kGrey));
         p.xMin = 0.4;
         p.xMax = double(t->residualsMm.size()) + 0.6;
         // Headroom over the largest, so that its marker is not cut by the frame.
@@ -782,21 +796,21 @@ std::vector<ReportFigure> measureFigures(const QString &prefix, const std::vecto
         const QString photoPath = QString::fromStdString(e.text);
         ReportFigure f;
         f.figure.name = prefix + QStringLiteral("measure-%1").arg(n);
-        f.figure.title = QStringLiteral("Photo measurement %1: %2").arg(n).arg(QFileInfo(photoPath).fileName());
+        f.figure.title = ReportText::tr("Photo measurement %1: %2").arg(n).arg(QFileInfo(photoPath).fileName());
         f.figure.size = QSize(1200, 560);
         QImage photo;
         const bool havePhoto = files::checkReadableRegularFile(QFile::encodeName(photoPath).toStdString()).ok()
                                && photo.load(photoPath);
         if (havePhoto) {
             fig::Panel shot;
-            shot.title = QStringLiteral("the photo, matches drawn");
+            shot.title = ReportText::tr("the photo, matches drawn");
             shot.photo = overlaid(photo, errors);
             f.figure.panels.push_back(std::move(shot));
         }
         fig::Panel p;
-        p.title = QStringLiteral("anchors against targets");
-        p.xTitle = QStringLiteral("x (mm)");
-        p.yTitle = QStringLiteral("y (mm)");
+        p.title = ReportText::tr("anchors against targets");
+        p.xTitle = ReportText::tr("x (mm)");
+        p.yTitle = ReportText::tr("y (mm)");
         p.equalAspect = true;
         p.flipY = true; // the photo's rows go down
         std::vector<QPointF> anchors, targets;
@@ -809,12 +823,12 @@ std::vector<ReportFigure> measureFigures(const QString &prefix, const std::vecto
             targets.emplace_back(t[0].toDouble(), t[1].toDouble());
             p.circles.push_back({targets.back(), std::max(err.value(QLatin1String("errorMm")).toDouble(), 1e-3), style::kBlue, true});
         }
-        p.series.push_back(series(QStringLiteral("target"), style::kBlack, targets, fig::Series::Kind::Points, false, 2.4));
-        p.series.push_back(series(QStringLiteral("anchor"), style::kBlue, anchors, fig::Series::Kind::Points, false, 2.4));
+        p.series.push_back(series(ReportText::tr("target"), style::kBlack, targets, fig::Series::Kind::Points, false, 2.4));
+        p.series.push_back(series(ReportText::tr("anchor"), style::kBlue, anchors, fig::Series::Kind::Points, false, 2.4));
         f.figure.panels.push_back(std::move(p));
-        f.figure.caption = havePhoto ? QStringLiteral("The photo with each anchor (circle, numbered) joined to its target, "
+        f.figure.caption = havePhoto ? ReportText::tr("The photo with each anchor (circle, numbered) joined to its target, "
                                                       "and the same in millimetres on the plate.")
-                                     : QStringLiteral("The photo %1 is no longer there; the anchors and targets in "
+                                     : ReportText::tr("The photo %1 is no longer there; the anchors and targets in "
                                                       "millimetres as measured.")
                                            .arg(photoPath);
         f.numbers = {{QStringLiteral("photo"), photoPath},
@@ -841,7 +855,7 @@ std::vector<ReportFigure> comparisonFigures(const std::vector<QJsonObject> &repo
         f.figure.size = QSize(900, 480);
         fig::Panel p;
         p.xTitle = xTitle;
-        p.yTitle = QStringLiteral("within (%)");
+        p.yTitle = ReportText::tr("within (%)");
         p.xMin = 0.0;
         p.yMin = 0.0;
         p.yMax = 100.0;
@@ -857,21 +871,21 @@ std::vector<ReportFigure> comparisonFigures(const std::vector<QJsonObject> &repo
                         a.toObject().value(QLatin1String("trackedErrorMm")).toDouble(kNaN)));
             if (values.empty())
                 continue;
-            p.series.push_back(series(QStringLiteral("%1. seed %2").arg(k + 1).arg(reports[k].value(QLatin1String("seed")).toString()),
+            p.series.push_back(series(ReportText::tr("%1. seed %2").arg(k + 1).arg(reports[k].value(QLatin1String("seed")).toString()),
                                       sessionColour(int(k)), cumulative(values), fig::Series::Kind::Steps, false, 2.0));
             medians.append(QJsonObject{{QStringLiteral("session"), qint64(k + 1)}, {QStringLiteral("values"), jsonArray(values)}});
         }
         if (p.series.size() < 2)
             return;
         f.figure.panels.push_back(std::move(p));
-        f.figure.caption = title + QStringLiteral(", one line per session.");
+        f.figure.caption = ReportText::tr("%1, one line per session.").arg(title);
         f.numbers = {{QStringLiteral("sessions"), medians}};
         out.push_back(std::move(f));
     };
     overlay("trace", "errorMmPerGoal", QStringLiteral("comparison-trace-error"),
-            QStringLiteral("The trace error's distribution per session"), QStringLiteral("error (mm)"));
+            ReportText::tr("The trace error's distribution per session"), ReportText::tr("error (mm)"));
     overlay("implant", "errorMm", QStringLiteral("comparison-anchor-error"),
-            QStringLiteral("The anchors' error's distribution per session"), QStringLiteral("anchor error (mm)"));
+            ReportText::tr("The anchors' error's distribution per session"), ReportText::tr("anchor error (mm)"));
     return out;
 }
 

@@ -292,7 +292,8 @@ Result<QJsonObject> sessionReport(devices::SessionReader &session, SessionReport
         {QStringLiteral("samples"), qint64(samples)},
         {QStringLiteral("durationS"), seconds(end - session.firstTime())},
         {QStringLiteral("virtualDurationS"), seconds(end)},
-        {QStringLiteral("errorSource"), withTruth > 0 ? QStringLiteral("ground truth") : QStringLiteral("tracker")},
+        {QStringLiteral("errorSource"), withTruth > 0 ? QStringLiteral(QT_TRANSLATE_NOOP("ReportText", "ground truth"))
+                                                    : QStringLiteral(QT_TRANSLATE_NOOP("ReportText", "tracker"))},
         {QStringLiteral("maxMeasuredPressureKPa"), maxPressureKPa},
         {QStringLiteral("secondsPerMode"), modes},
         {QStringLiteral("safetyEvents"), safety},

@@ -3,12 +3,17 @@
 
 #include "devices/session/sessionfile.h"
 
+#include <QCoreApplication>
 #include <QFileInfo>
 #include <QString>
 
 #include <optional>
 
 namespace coil::app {
+
+// The fixed words of a run (its kind, how it ended) are marked for the report's catalogue
+// (QT_TRANSLATE_NOOP: the text itself here, translated where the report shows it, see
+// reporttext.h); session JSON keeps them in English.
 
 namespace {
 
@@ -26,9 +31,9 @@ public:
             if (m_implant || calibrating || m_mode == LoopMode::Auto || m_mode == LoopMode::EStop
                 || m_mode == LoopMode::SafeHold)
                 return;
-            close(e.time, "another run began");
+            close(e.time, QT_TRANSLATE_NOOP("ReportText", "another run began"));
             const bool trace = e.cause == "start-trace";
-            open({trace ? Kind::Trace : Kind::GoToTarget, trace ? std::string("trace") : e.text, e.time, e.time, {},
+            open({trace ? Kind::Trace : Kind::GoToTarget, trace ? std::string(QT_TRANSLATE_NOOP("ReportText", "trace")) : e.text, e.time, e.time, {},
                   true, index});
             m_entered = false;
         } else if (e.kind == "command" && m_loop && (e.cause == "reset" || e.cause == "vent")) {
@@ -36,7 +41,7 @@ public:
         } else if (e.kind == "message" && e.cause == "trace-done") {
             m_traceDone = true;
         } else if (e.kind == "run" && e.cause == "start") {
-            close(e.time, "another run began");
+            close(e.time, QT_TRANSLATE_NOOP("ReportText", "another run began"));
             open({Kind::Calibration, e.text, e.time, e.time, {}, true, index});
             m_entered = true;
         } else if (e.kind == "run" && e.cause == "end") {
@@ -55,7 +60,7 @@ public:
             close(e.time, e.text); // "quit on signal 15 …", "quit with the bench live, in AUTO: …"
         } else if (e.kind == "measurement") {
             m_runs.push_back({Kind::Measurement, QFileInfo(QString::fromStdString(e.text)).fileName().toStdString(),
-                              e.time, e.time, "measured", true, index});
+                              e.time, e.time, QT_TRANSLATE_NOOP("ReportText", "measured"), true, index});
         }
     }
 
@@ -64,15 +69,15 @@ public:
         m_mode = s.mode;
         if (anchorInWork(s.procedureState)) {
             if (!m_implant) {
-                close(s.time, "the anchor procedure began");
-                open({Kind::Implant, "anchor procedure", s.time, s.time, {}, true, 0});
+                close(s.time, QT_TRANSLATE_NOOP("ReportText", "the anchor procedure began"));
+                open({Kind::Implant, QT_TRANSLATE_NOOP("ReportText", "anchor procedure"), s.time, s.time, {}, true, 0});
                 m_implant = true;
                 m_entered = true;
             }
         } else if (m_implant) {
-            close(s.time, s.procedureState == ProcedureState::Done ? "every anchor implanted"
-                          : s.procedureState == ProcedureState::SafeHold ? "SAFE HOLD (the procedure aborted)"
-                                                                          : "the procedure left its anchors");
+            close(s.time, s.procedureState == ProcedureState::Done ? QT_TRANSLATE_NOOP("ReportText", "every anchor implanted")
+                          : s.procedureState == ProcedureState::SafeHold ? QT_TRANSLATE_NOOP("ReportText", "SAFE HOLD (the procedure aborted)")
+                                                                          : QT_TRANSLATE_NOOP("ReportText", "the procedure left its anchors"));
         }
         if (!m_loop || (m_runs[*m_loop].kind != Kind::Trace && m_runs[*m_loop].kind != Kind::GoToTarget))
             return;
@@ -83,20 +88,20 @@ public:
         // Idle before it entered Auto: a run waiting for the plate. E-stop, SafeHold or
         // Manual end it whether it entered or not (one never entered is dropped).
         if (s.mode == LoopMode::EStop)
-            close(s.time, "E-stop");
+            close(s.time, QT_TRANSLATE_NOOP("ReportText", "E-stop"));
         else if (s.mode == LoopMode::SafeHold)
-            close(s.time, "SAFE HOLD");
+            close(s.time, QT_TRANSLATE_NOOP("ReportText", "SAFE HOLD"));
         else if (s.mode == LoopMode::Manual)
-            close(s.time, "manual control");
+            close(s.time, QT_TRANSLATE_NOOP("ReportText", "manual control"));
         else if (m_entered)
-            close(s.time, m_traceDone ? "the path done" : m_lastCommand == "reset" ? "reset" : "stopped");
+            close(s.time, m_traceDone ? QT_TRANSLATE_NOOP("ReportText", "the path done") : m_lastCommand == "reset" ? QT_TRANSLATE_NOOP("ReportText", "reset") : QT_TRANSLATE_NOOP("ReportText", "stopped"));
     }
 
     std::vector<SessionRun> finish(Timestamp last)
     {
         if (m_capture) {
             m_runs[*m_capture].end = std::max(m_runs[*m_capture].start, last);
-            m_runs[*m_capture].ending = "the session ended";
+            m_runs[*m_capture].ending = QT_TRANSLATE_NOOP("ReportText", "the session ended");
             m_runs[*m_capture].finished = false;
             m_capture.reset();
         }
@@ -150,12 +155,12 @@ private:
 const char *toString(SessionRun::Kind kind)
 {
     switch (kind) {
-    case Kind::Trace: return "trace";
-    case Kind::GoToTarget: return "go-to-target";
-    case Kind::Implant: return "implant";
-    case Kind::Calibration: return "calibration";
-    case Kind::TorqueCapture: return "torque-capture";
-    case Kind::Measurement: return "measurement";
+    case Kind::Trace: return QT_TRANSLATE_NOOP("ReportText", "trace");
+    case Kind::GoToTarget: return QT_TRANSLATE_NOOP("ReportText", "go-to-target");
+    case Kind::Implant: return QT_TRANSLATE_NOOP("ReportText", "implant");
+    case Kind::Calibration: return QT_TRANSLATE_NOOP("ReportText", "calibration");
+    case Kind::TorqueCapture: return QT_TRANSLATE_NOOP("ReportText", "torque-capture");
+    case Kind::Measurement: return QT_TRANSLATE_NOOP("ReportText", "measurement");
     }
     return "?";
 }

@@ -20,7 +20,7 @@ devices::SessionInfo sessionInfo(const devices::BenchProfile &profile, const QSt
     devices::SessionInfo info;
     info.appVersion = QCoreApplication::applicationVersion().toStdString();
     info.command = command;
-    info.clock = virtualClock ? "virtual" : "real";
+    info.clock = virtualClock ? QT_TRANSLATE_NOOP("ReportText", "virtual") : QT_TRANSLATE_NOOP("ReportText", "real");
     info.startUtcMs = QDateTime::currentMSecsSinceEpoch();
     info.seed = seed;
     info.trackerRateHz = trackerRateHz;

@@ -9,7 +9,11 @@
 
 #include <QBuffer>
 #include <QFile>
+#include <QDir>
 #include <QFileInfo>
+#include <QLocale>
+#include <QProcessEnvironment>
+#include <QRegularExpression>
 #include <QGuiApplication>
 #include <QImage>
 #include <QJsonArray>
@@ -472,6 +476,86 @@ TEST(Report, PdfPrintsThePage)
     EXPECT_GT(pdf.size(), 20000);
     EXPECT_FALSE(QFileInfo::exists(folder + q("/report.html")));
     EXPECT_EQ(readReport(folder).json.value(q("format")).toString(), q("pdf"));
+}
+
+// Issue 30: the report is written in the console's language (its saved choice unless
+// --language names one), its numbers in that language's format; report.json's data stay
+// English and C whatever the language, and a language CoilPilot does not speak is refused.
+TEST(Report, IsWrittenInTheConsolesLanguageItsDataInNone)
+{
+    QTemporaryDir dir;
+    const QString session = recordTrace(dir, "trace.coilsession", 200, 1);
+    // The console's settings, as View → Language leaves them: Spanish. A system in German.
+    ASSERT_TRUE(QDir(dir.path()).mkpath(q("config/CoilPilot")));
+    QFile settings(dir.filePath(q("config/CoilPilot/CoilPilot.conf")));
+    ASSERT_TRUE(settings.open(QIODevice::WriteOnly));
+    settings.write("[General]\nlanguage=es\n");
+    settings.close();
+    QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+    env.insert(q("XDG_CONFIG_HOME"), dir.filePath(q("config")));
+    env.insert(q("LANG"), q("de_DE.UTF-8"));
+    env.remove(q("LC_ALL"));
+    env.remove(q("LANGUAGE"));
+    auto report = [&](const QString &out, const QStringList &extra) {
+        return runCoilpilot(QStringList{q("report"), session, q("--out"), dir.filePath(out)} + extra, 300000, env);
+    };
+    struct Language {
+        QString folder;
+        QStringList arguments;
+        QString lang, heading, run;
+        QLocale locale;
+    };
+    const std::vector<Language> languages = {
+        {q("saved"), {}, q("es"), q("Informe de experimento de CoilPilot"), q("Ejecución 1: "), QLocale(QLocale::Spanish)},
+        {q("de"), {q("--language"), q("de")}, q("de"), q("CoilPilot-Versuchsbericht"), q("Lauf 1: "), QLocale(QLocale::German)},
+        {q("en"), {q("--language"), q("en")}, q("en"), q("CoilPilot experiment report"), q("Run 1: "), QLocale::c()},
+    };
+    std::vector<Written> written;
+    for (const Language &l : languages) {
+        const auto run = report(l.folder, l.arguments);
+        ASSERT_EQ(run.exitCode, 0) << l.folder.toStdString() << ": " << run.err.toStdString();
+        written.push_back(readReport(dir.filePath(l.folder)));
+        const QString html = QString::fromUtf8(readBytes(dir.filePath(l.folder) + q("/report.html")));
+        EXPECT_TRUE(html.contains(q("lang=\"%1\"").arg(l.lang))) << l.folder.toStdString();
+        EXPECT_TRUE(html.contains(l.heading)) << l.folder.toStdString();
+        EXPECT_TRUE(html.contains(l.run)) << l.folder.toStdString();
+        for (const Language &other : languages)
+            if (other.lang != l.lang)
+                EXPECT_FALSE(html.contains(other.heading)) << l.folder.toStdString() << " has " << other.heading.toStdString();
+        // The median in the summary, as the language writes it, and nowhere as another would.
+        const double median = written.back().json.value(q("sessions")).toArray()[0].toObject().value(q("report")).toObject()
+                                  .value(q("trace")).toObject().value(q("medianErrorMm")).toDouble();
+        const QString ours = l.locale.toString(median, 'f', 3), c = QString::number(median, 'f', 3);
+        EXPECT_TRUE(html.contains(ours + q(" mm"))) << l.folder.toStdString() << ": " << ours.toStdString();
+        if (ours != c)
+            EXPECT_FALSE(html.contains(c)) << l.folder.toStdString() << ": " << c.toStdString();
+        // The figures' ticks: 0,1 in German and Spanish, 0.1 in English.
+        const QString svg = QString::fromUtf8(readBytes(dir.filePath(l.folder) + q("/trace-cdf.svg")));
+        const QRegularExpression comma(q(">\\d+,\\d+<")), point(q(">\\d+\\.\\d+<"));
+        EXPECT_EQ(svg.contains(comma), l.lang != q("en")) << l.folder.toStdString();
+        EXPECT_EQ(svg.contains(point), l.lang == q("en")) << l.folder.toStdString();
+    }
+    // The data are the same in every language: replay --report's, and every figure's numbers.
+    for (std::size_t k = 1; k < written.size(); ++k) {
+        const QJsonObject a = written[0].json.value(q("sessions")).toArray()[0].toObject();
+        const QJsonObject b = written[k].json.value(q("sessions")).toArray()[0].toObject();
+        EXPECT_EQ(a.value(q("report")), b.value(q("report")));
+        ASSERT_EQ(written[0].figures.size(), written[k].figures.size());
+        for (const auto &[name, figure] : written[0].figures)
+            EXPECT_EQ(figure.value(q("numbers")), written[k].figures.at(name).value(q("numbers"))) << name.toStdString();
+    }
+    EXPECT_NE(written[0].figures.at(q("trace-cdf")).value(q("title")), written[2].figures.at(q("trace-cdf")).value(q("title")));
+    // Without a saved choice: the system's language (German here).
+    env.insert(q("XDG_CONFIG_HOME"), dir.filePath(q("empty-config")));
+    ASSERT_EQ(report(q("system"), {}).exitCode, 0);
+    EXPECT_TRUE(readBytes(dir.filePath(q("system/report.html"))).contains("lang=\"de\""));
+
+    // A language CoilPilot does not speak: refused, named, nothing written.
+    const auto french = report(q("fr"), {q("--language"), q("fr")});
+    EXPECT_EQ(french.exitCode, 2);
+    EXPECT_TRUE(french.err.contains(q("--language 'fr'"))) << french.err.toStdString();
+    EXPECT_TRUE(french.err.contains(q("en, de, es"))) << french.err.toStdString();
+    EXPECT_FALSE(QFileInfo::exists(dir.filePath(q("fr"))));
 }
 
 // Issue 28: a file name with control characters made report.html ill-formed.

@@ -33,6 +33,7 @@
 
 #include <chrono>
 #include <functional>
+#include <future>
 #include <set>
 #include <tuple>
 
@@ -275,6 +276,44 @@ TEST(SessionRuns, AConsoleSessionIsItsRunsEachWithItsOwnFiguresExactly)
     for (int k = 1; k <= 6; ++k)
         EXPECT_TRUE(html.contains(QStringLiteral("Run %1: ").arg(k))) << k;
     EXPECT_TRUE(html.contains(QStringLiteral("The traces compared")));
+
+    // The same report in German and in Spanish, made at once on two threads (as two consoles'
+    // Export report would be): each wholly in its own language, the data the same as in English.
+    auto inLanguage = [&](const QString &language) {
+        ReportRequest r = request;
+        r.language = language;
+        return makeReport(r);
+    };
+    auto german = std::async(std::launch::async, inLanguage, QStringLiteral("de"));
+    auto spanish = std::async(std::launch::async, inLanguage, QStringLiteral("es"));
+    const auto de = german.get(), es = spanish.get();
+    ASSERT_TRUE(de) << de.error();
+    ASSERT_TRUE(es) << es.error();
+    auto page = [](const Report &r) {
+        for (const ReportFile &f : r.files)
+            if (f.name == "report.html")
+                return QString::fromUtf8(f.bytes);
+        return QString();
+    };
+    const QString deHtml = page(de.value()), esHtml = page(es.value());
+    for (int k = 1; k <= 6; ++k) {
+        EXPECT_TRUE(deHtml.contains(QStringLiteral("Lauf %1: ").arg(k))) << k;
+        EXPECT_TRUE(esHtml.contains(QStringLiteral("Ejecución %1: ").arg(k))) << k;
+    }
+    EXPECT_TRUE(deHtml.contains(QStringLiteral("Die Bahnfahrten im Vergleich")));
+    EXPECT_TRUE(esHtml.contains(QStringLiteral("Las trayectorias comparadas")));
+    EXPECT_TRUE(deHtml.contains(QStringLiteral("Not-Aus"))); // the first trace's ending
+    for (const QString &foreign : {QStringLiteral("Run 1: "), QStringLiteral("Ejecución"), QStringLiteral("the path done")})
+        EXPECT_FALSE(deHtml.contains(foreign)) << foreign.toStdString();
+    for (const QString &foreign : {QStringLiteral("Run 1: "), QStringLiteral("Lauf 1"), QStringLiteral("the path done")})
+        EXPECT_FALSE(esHtml.contains(foreign)) << foreign.toStdString();
+    const auto sessionOf = [](const Report &r) { return r.json.value(QLatin1String("sessions")).toArray()[0].toObject(); };
+    for (const Report *r : {&de.value(), &es.value()})
+        EXPECT_EQ(sessionOf(*r).value(QLatin1String("report")), sessionOf(made.value()).value(QLatin1String("report")));
+    // A language CoilPilot does not speak is refused, by name.
+    const auto french = inLanguage(QStringLiteral("fr"));
+    ASSERT_FALSE(french);
+    EXPECT_NE(french.error().find("'fr'"), std::string::npos) << french.error();
 }
 
 TEST(SessionRuns, TheAnchorProcedureIsOneRunWithItsOwnNavigation)

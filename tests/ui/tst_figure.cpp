@@ -627,6 +627,50 @@ private slots:
         }
     }
 
+    void aYTitleLongerThanItsStripIsWrittenLevelClearOfItsNeighbours()
+    {
+        // GIVEN thin strips stacked over a plot, one strip's title longer than the strip is
+        // high (a German report's "Sicherheitsereignisse")
+        Figure fig;
+        fig.columns = 1;
+        fig.size = { 900, 420 };
+        Panel plot;
+        plot.yTitle = QStringLiteral("Druck (kPa)");
+        plot.heightShare = 2.5;
+        plot.series.push_back(line(style::kBlack, { { 0, 0 }, { 10, 40.0 } }));
+        fig.panels.clear();
+        for (const QString &title : { QStringLiteral("Läufe"), QStringLiteral("Sicherheitsereignisse") }) {
+            Panel strip;
+            strip.yTitle = title;
+            strip.yNumbers = false;
+            strip.heightShare = 0.4;
+            strip.spans.push_back({ 0.0, 10.0, QStringLiteral("1"), style::kBlue });
+            fig.panels.push_back(strip);
+        }
+        fig.panels.push_back(plot);
+        // WHEN it is laid out
+        const QJsonArray panels = figure::layoutJson(fig).value(QStringLiteral("panels")).toArray();
+        auto rect = [](const QJsonValue &v) {
+            const QJsonArray a = v.toArray();
+            return QRectF(a[0].toDouble(), a[1].toDouble(), a[2].toDouble(), a[3].toDouble());
+        };
+        // THEN every y title is left of its frame, within its own panel's height, and none
+        // overlaps another; the long one is level (wider than high), the plot's turned
+        std::vector<QRectF> titles;
+        for (const QJsonValue &v : panels) {
+            const QJsonObject p = v.toObject();
+            const QRectF title = rect(p.value(QStringLiteral("yTitle"))), frame = rect(p.value(QStringLiteral("frame")));
+            QVERIFY2(title.right() <= frame.left() + 0.5, qPrintable(p.value(QStringLiteral("title")).toString()));
+            QVERIFY(title.left() >= 0.0);
+            for (const QRectF &other : titles)
+                QVERIFY(!title.intersects(other));
+            titles.push_back(title);
+        }
+        QVERIFY(titles[1].width() > titles[1].height());
+        QVERIFY(titles[2].height() > titles[2].width());
+        QVERIFY(titles[1].top() >= rect(panels[0].toObject().value(QStringLiteral("frame"))).bottom());
+    }
+
     void ruleLabelsStayClearOfTheData()
     {
         // GIVEN a steep curve with a median and a p95 line across it, as the trace's CDF has

@@ -404,12 +404,25 @@ private slots:
         QVERIFY(exportReport->isEnabled());
         window.findChild<QAction *>(QStringLiteral("startTrace"))->trigger();
         QTest::qWait(1500);
-        // WHEN File → Export report is chosen
+        // WHEN File → Export report is chosen in a German console, which switches to Spanish
+        // while the report is made
+        struct BackToEnglish {
+            ~BackToEnglish() { ui::applyLanguage(QStringLiteral("en")); }
+        } backToEnglish;
+        QVERIFY(ui::applyLanguage(QStringLiteral("de")));
         emit window.exportReportRequested(dir.path());
-        // THEN the report of the session so far is made while the console goes on
+        QVERIFY(ui::applyLanguage(QStringLiteral("es")));
+        // THEN the report of the session so far is made while the console goes on, wholly in
+        // the language it was asked in
         QVERIFY(!exportReport->isEnabled());
         QTRY_VERIFY_WITH_TIMEOUT(exportReport->isEnabled(), 60000);
         const QString folder = dir.filePath(QStringLiteral("live-report"));
+        QFile page(folder + QStringLiteral("/report.html"));
+        QVERIFY(page.open(QIODevice::ReadOnly));
+        const QString html = QString::fromUtf8(page.readAll());
+        QVERIFY(html.contains(QStringLiteral("lang=\"de\"")));
+        QVERIFY(html.contains(QStringLiteral("CoilPilot-Versuchsbericht")));
+        QVERIFY(!html.contains(QStringLiteral("Informe")));
         QFile json(folder + QStringLiteral("/report.json"));
         QVERIFY2(json.open(QIODevice::ReadOnly), qPrintable(folder));
         const QJsonObject report = QJsonDocument::fromJson(json.readAll()).object();

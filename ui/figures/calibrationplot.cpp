@@ -54,13 +54,13 @@ figure::Panel chamberPanel(int chamber, const ActuatorPlot &plot)
 {
     const ChamberPanel &c = plot.chambers[std::size_t(chamber)];
     figure::Panel panel;
-    panel.title = QStringLiteral("Chamber %1").arg(chamber + 1);
-    panel.xTitle = QStringLiteral("pressure (kPa)");
-    panel.yTitle = QStringLiteral("tip displacement (mm)");
+    panel.title = plot.text.chamber.arg(chamber + 1);
+    panel.xTitle = plot.text.pressure;
+    panel.yTitle = plot.text.displacement;
     panel.series
         = { measured(c, true), measured(c, false), model(c.before, plot.maxKPa, style::kGrey, true),
             model(c.after, plot.maxKPa, style::kVermilion, false) };
-    panel.spans.push_back({ 0.0, plot.stictionBelowKPa, QStringLiteral("stiction"), bandColour() });
+    panel.spans.push_back({ 0.0, plot.stictionBelowKPa, plot.text.stiction, bandColour() });
     // Displacement from the deflated length: the axis starts at 0 unless something dips below.
     // The pressure axis ends at the next 5 kPa past the sweep's top, not at the next whole
     // tick (80 kPa for a sweep to 60 whose pump overshot a little left a quarter of each panel
@@ -96,12 +96,12 @@ figure::Figure actuatorPlotFigure(const ActuatorPlot &plot)
     // The curves rise to the right: the legend goes where they are not, bottom right.
     fig.panels.front().legendBelow = true;
     std::vector<figure::Series> &first = fig.panels.front().series;
-    first[0].label = QStringLiteral("measured, rising");
-    first[1].label = QStringLiteral("measured, falling");
-    first[2].label = QStringLiteral("model before");
-    first[3].label = QStringLiteral("model after");
+    first[0].label = plot.text.rising;
+    first[1].label = plot.text.falling;
+    first[2].label = plot.text.before;
+    first[3].label = plot.text.after;
     figure::Series band;
-    band.label = QStringLiteral("stiction band");
+    band.label = plot.text.band;
     band.colour = bandColour();
     band.widthPx = 10.0;
     first.push_back(band);

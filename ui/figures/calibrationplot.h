@@ -33,11 +33,25 @@ struct ChamberPanel {
     std::function<double(double kPa)> after;  ///< and after
 };
 
+/// The figure's words: English, unless a report in another language gives its own.
+struct ActuatorPlotText {
+    QString chamber = QStringLiteral("Chamber %1");
+    QString pressure = QStringLiteral("pressure (kPa)");
+    QString displacement = QStringLiteral("tip displacement (mm)");
+    QString rising = QStringLiteral("measured, rising");
+    QString falling = QStringLiteral("measured, falling");
+    QString before = QStringLiteral("model before");
+    QString after = QStringLiteral("model after");
+    QString stiction = QStringLiteral("stiction"); ///< in the band
+    QString band = QStringLiteral("stiction band"); ///< its legend entry
+};
+
 struct ActuatorPlot {
     std::array<ChamberPanel, 3> chambers;
     double maxKPa = 60.0;
     double stictionBelowKPa = 5.0;
     QString title;
+    ActuatorPlotText text;
 };
 
 /// The figure itself (ui/figures/figure.h), for a report's page.

@@ -235,8 +235,8 @@ struct Tick {
 };
 
 /// The ticks at multiples of `step` in `range`, numbered compactly (no "-0", no trailing
-/// zeros: "0", "0.5", "1").
-std::vector<Tick> ticksAt(const Interval &range, double step)
+/// zeros: "0", "0.5", "1") in `locale`'s format, without group separators.
+std::vector<Tick> ticksAt(const Interval &range, double step, QLocale locale)
 {
     std::vector<Tick> ticks;
     const double first = std::ceil(range.lo / step - 1e-9);
@@ -251,8 +251,9 @@ std::vector<Tick> ticksAt(const Interval &range, double step)
         largest = std::max(largest, std::abs(at));
         ticks.push_back({ at, {} });
     }
-    QLocale c = QLocale::c();
-    c.setNumberOptions(QLocale::OmitGroupSeparator);
+    locale.setNumberOptions(QLocale::OmitGroupSeparator);
+    const QString point = locale.decimalPoint();
+    const QString zero = locale.zeroDigit();
     const bool fixed = step >= 1e-4 && largest < 1e7;
     const int decimals = std::max(0, int(std::ceil(-std::log10(step) - 1e-9)));
     const int digits = std::clamp(
@@ -261,15 +262,15 @@ std::vector<Tick> ticksAt(const Interval &range, double step)
         1, 15);
     for (Tick &t : ticks) {
         if (!fixed) {
-            t.label = c.toString(t.at, 'g', digits);
+            t.label = locale.toString(t.at, 'g', digits);
             continue;
         }
-        t.label = c.toString(t.at, 'f', decimals);
-        if (t.label.contains(QLatin1Char('.'))) {
-            while (t.label.endsWith(QLatin1Char('0')))
-                t.label.chop(1);
-            if (t.label.endsWith(QLatin1Char('.')))
-                t.label.chop(1);
+        t.label = locale.toString(t.at, 'f', decimals);
+        if (t.label.contains(point)) {
+            while (t.label.endsWith(zero))
+                t.label.chop(zero.size());
+            if (t.label.endsWith(point))
+                t.label.chop(point.size());
         }
     }
     return ticks;
@@ -277,12 +278,12 @@ std::vector<Tick> ticksAt(const Interval &range, double step)
 
 /// The ticks for an axis `lengthPx` long, their numbers not overlapping.
 std::vector<Tick> chooseTicks(const Interval &range, double lengthPx, Qt::Orientation along,
-                              const QFontMetricsF &fm, double minStep = 0.0)
+                              const QFontMetricsF &fm, const QLocale &locale, double minStep = 0.0)
 {
     double step = std::max(plot::niceStep(range.span(), kTicks), minStep);
     std::vector<Tick> ticks;
     for (int attempt = 0; attempt < 16; ++attempt, step = nextStep(step)) {
-        ticks = ticksAt(range, step);
+        ticks = ticksAt(range, step, locale);
         double needPx = fm.height() + 2.0;
         if (along == Qt::Horizontal) {
             needPx = 0.0;
@@ -325,6 +326,7 @@ struct PanelGeometry {
     double yLabelsPx = 0.0; // the y numbers' column width
     QRectF xTitle;
     QRectF yTitle; // before its turn by -90° about its left-centre: x along the frame
+    bool yTitleAcross = false; // too long for the frame's height (a thin strip): drawn level, yTitle as it is
     Legend legend;
     std::vector<QRectF> ruleLabels; // per rule: where its label goes (empty: none, or off the frame)
 };
@@ -609,7 +611,7 @@ struct AlignHints {
     bool legendOutside = false;  ///< the legend in that room
 };
 
-PanelGeometry arrangeAxes(const Panel &panel, const QRectF &cell, const AlignHints &hints = {})
+PanelGeometry arrangeAxes(const Panel &panel, const QRectF &cell, const QLocale &locale, const AlignHints &hints = {})
 {
     const QFontMetricsF titleFm(panelTitleFont());
     const QFontMetricsF axisFm(axisTitleFont());
@@ -621,7 +623,11 @@ PanelGeometry arrangeAxes(const Panel &panel, const QRectF &cell, const AlignHin
     const double top = g.inner.top() + std::max(titlePx, tickFm.height() / 2.0 + 1.0);
     const double bottom = g.inner.bottom() - kTickPx - (panel.xNumbers ? kTickGapPx + tickFm.height() : 0.0)
         - (panel.xTitle.isEmpty() ? 0.0 : 4.0 + axisFm.height());
-    const double yTitlePx = panel.yTitle.isEmpty() ? 0.0 : axisFm.height() + 6.0;
+    // A y title longer than the frame is high (a strip's "Ereignisse") would run into the
+    // panels above and below: it is written level, left of the frame, instead.
+    const double yTitleAdvance = axisFm.horizontalAdvance(panel.yTitle);
+    g.yTitleAcross = !panel.yTitle.isEmpty() && yTitleAdvance > bottom - top;
+    const double yTitlePx = panel.yTitle.isEmpty() ? 0.0 : g.yTitleAcross ? yTitleAdvance + 8.0 : axisFm.height() + 6.0;
 
     const auto [xContent, yContent] = contentExtent(panel);
     const Interval xRounded = resolve(xContent, panel.xMin, panel.xMax);
@@ -646,8 +652,8 @@ PanelGeometry arrangeAxes(const Panel &panel, const QRectF &cell, const AlignHin
             yRange = yRounded;
             if (panel.equalAspect)
                 fitAspect(xRange, yRange, frame);
-            g.xTicks = chooseTicks(xRange, frame.width(), Qt::Horizontal, tickFm, panel.xIntegers ? 1.0 : 0.0);
-            g.yTicks = panel.yNumbers ? chooseTicks(yRange, frame.height(), Qt::Vertical, tickFm) : std::vector<Tick>{};
+            g.xTicks = chooseTicks(xRange, frame.width(), Qt::Horizontal, tickFm, locale, panel.xIntegers ? 1.0 : 0.0);
+            g.yTicks = panel.yNumbers ? chooseTicks(yRange, frame.height(), Qt::Vertical, tickFm, locale) : std::vector<Tick>{};
             const double needLabels = widest(g.yTicks, tickFm);
             const double needRight = std::max(4.0, widest(g.xTicks, tickFm) / 2.0 + 1.0);
             if (needLabels <= labelsPx + 0.5 && needRight <= rightPx + 0.5)
@@ -696,7 +702,8 @@ PanelGeometry arrangeAxes(const Panel &panel, const QRectF &cell, const AlignHin
         g.title = QRectF(frame.left(), g.inner.top(), frame.width(), titleFm.height());
     g.xTitle = QRectF(frame.left(), frame.bottom() + kTickPx + kTickGapPx + tickFm.height() + 4.0,
                       frame.width(), axisFm.height());
-    g.yTitle = QRectF(g.inner.left(), frame.center().y(), frame.height(), axisFm.height());
+    g.yTitle = g.yTitleAcross ? QRectF(g.inner.left(), frame.center().y() - axisFm.height() / 2.0, yTitleAdvance, axisFm.height())
+                              : QRectF(g.inner.left(), frame.center().y(), frame.height(), axisFm.height());
     return g;
 }
 
@@ -731,7 +738,7 @@ Arrangement arrange(const Figure &figure)
     };
     for (int i = 0; i < count; ++i) {
         const Panel &panel = figure.panels[std::size_t(i)];
-        a.panels.push_back(panel.photo.isNull() ? arrangeAxes(panel, cellOf(i)) : arrangePhoto(panel, cellOf(i)));
+        a.panels.push_back(panel.photo.isNull() ? arrangeAxes(panel, cellOf(i), figure.locale) : arrangePhoto(panel, cellOf(i)));
     }
     // Panels stacked in one column share their frames' left and right edges (a time axis
     // lines up across them): the widest margins of them all, the legends outside where one is.
@@ -751,7 +758,7 @@ Arrangement arrange(const Figure &figure)
         }
         if (!photo)
             for (int i = 0; i < count; ++i)
-                a.panels[std::size_t(i)] = arrangeAxes(figure.panels[std::size_t(i)], cellOf(i),
+                a.panels[std::size_t(i)] = arrangeAxes(figure.panels[std::size_t(i)], cellOf(i), figure.locale,
                                                        AlignHints{left, reserve, outside[std::size_t(i)]});
     }
     return a;
@@ -1236,7 +1243,9 @@ void paintAxes(QPainter &painter, const Panel &panel, const PanelGeometry &g)
     if (!panel.xTitle.isEmpty())
         painter.drawText(g.xTitle, Qt::AlignHCenter | Qt::AlignTop | Qt::TextDontClip,
                          panel.xTitle);
-    if (!panel.yTitle.isEmpty()) {
+    if (!panel.yTitle.isEmpty() && g.yTitleAcross) {
+        painter.drawText(g.yTitle, Qt::AlignLeft | Qt::AlignVCenter | Qt::TextDontClip, panel.yTitle);
+    } else if (!panel.yTitle.isEmpty()) {
         painter.save();
         painter.translate(g.yTitle.topLeft());
         painter.rotate(-90.0);
@@ -1402,6 +1411,18 @@ Result<QByteArray> svg(const Figure &figure)
     return bytes;
 }
 
+namespace {
+
+/// Where the y title is drawn, in figure pixels (turned, it stands along the frame's height).
+QRectF yTitleBox(const PanelGeometry &g)
+{
+    if (g.yTitleAcross)
+        return g.yTitle;
+    return QRectF(g.yTitle.left(), g.yTitle.top() - g.yTitle.width() / 2.0, g.yTitle.height(), g.yTitle.width());
+}
+
+} // namespace
+
 QJsonObject layoutJson(const Figure &figure)
 {
     const Arrangement a = arrange(figure);
@@ -1423,6 +1444,7 @@ QJsonObject layoutJson(const Figure &figure)
             { QStringLiteral("flipY"), p.flipY },
             { QStringLiteral("legend"), a.panels[i].legend.entries.empty() ? QJsonValue() : box(a.panels[i].legend.box) },
             { QStringLiteral("labels"), labels },
+            { QStringLiteral("yTitle"), figure.panels[i].yTitle.isEmpty() ? QJsonValue() : box(yTitleBox(a.panels[i])) },
         });
     }
     return { { QStringLiteral("panels"), panels } };

@@ -13,6 +13,7 @@
 #include <QColor>
 #include <QImage>
 #include <QJsonObject>
+#include <QLocale>
 #include <QPointF>
 #include <QRectF>
 #include <QSize>
@@ -100,6 +101,7 @@ struct Figure {
     std::vector<Panel> panels;
     int columns = 0; ///< panels per row; 0: all in one row
     QSize size{1200, 480}; ///< the PNG's pixels and the SVG's size
+    QLocale locale = QLocale::c(); ///< the ticks' number format (a German report's "0,5")
 };
 
 /// Where a panel's axes ended up in the figure's pixels, and its data ranges: what a test
@@ -123,7 +125,8 @@ void paint(QPainter &painter, const Figure &figure);
 Result<QByteArray> png(const Figure &figure, double scale = 1.0);
 Result<QByteArray> svg(const Figure &figure);
 
-/// The layout as JSON: per panel its frame in pixels and its ranges.
+/// The layout as JSON: per panel its frame in pixels and its ranges, and the boxes of its
+/// legend, its rules' labels and its y title (where each is drawn, in pixels).
 QJsonObject layoutJson(const Figure &figure);
 
 } // namespace coil::ui::figure
