@@ -14,9 +14,9 @@
 namespace coil::app {
 
 /// What a session takes on disk per hour of recording while the loop traces, as measured
-/// (resources/guide/performance.md, "Sessions on disk": 1.55 GB/h tracing, 1.27 GB/h idle):
-/// the estimate before a recording has run long enough to measure its own.
-inline constexpr double kConsoleSessionBytesPerHour = 1.55e9;
+/// (resources/guide/performance.md, "Sessions on disk", schema 2: 0.59 GB/h tracing, 0.49 GB/h
+/// idle): the estimate before a recording has run long enough to measure its own.
+inline constexpr double kConsoleSessionBytesPerHour = 0.59e9;
 
 /// The sessions (*.coilsession) in `folder`: each one's start, runs begun, length and size
 /// from its header and events (quick: no sample is read); one that does not read says why.

@@ -208,20 +208,65 @@ constexpr std::int64_t kMaxTimeNs = std::int64_t(1) << 62;            // a clock
 constexpr qint64 kMaxHeldRows = 1'000'000;                           // events, device changes
 constexpr int kMaxTools = 64;
 
-constexpr const char *kTables[] = {"meta", "samples", "shapes", "telemetry", "poses", "torque", "battery", "devices", "events"};
+/// The tables every session has, whatever its schema.
+constexpr const char *kTables[] = {"meta", "shapes", "telemetry", "poses", "torque", "battery", "devices", "events"};
+
+/// The columns that change at nearly every tick: the loop's own timing, the tracker's age and
+/// the simulator's truth. Schema 2 keeps them in `ticks`, one row per tick; the rest, which
+/// holds still between device frames (a console's recording repeats it whole in 80–90 % of
+/// its ticks), in `states`, one row per change, that each tick names.
+bool perTick(const Column &c)
+{
+    for (const char *name : {"tick_us", "tracker_age_ms", "true_tip_x_mm", "true_tip_y_mm", "true_tip_z_mm", "true_force_n"})
+        if (std::string_view(c.name) == name)
+            return true;
+    return false;
+}
+
+/// The samples as one row per tick, columns in sampleColumns() order, from schema 2's
+/// `ticks` and `states` in `schema` ("main." for the reader's own view of a file).
+std::string samplesSelect(const std::string &schema)
+{
+    std::string select = "SELECT ticks.t AS t";
+    for (const Column &c : sampleColumns())
+        select += std::string(", ") + (perTick(c) ? "ticks." : "states.") + c.name + " AS " + c.name;
+    return select + " FROM " + schema + "ticks AS ticks LEFT JOIN " + schema + "states AS states ON states.id = ticks.state";
+}
+
+/// Schema 1's samples table: every column in every row (1 kHz), as sessions were written
+/// before schema 2; still read.
+std::string legacySamplesTable(const char *name)
+{
+    std::string samples = std::string("CREATE TABLE ") + name + "(t INTEGER PRIMARY KEY";
+    for (const Column &c : sampleColumns())
+        samples += std::string(", ") + c.name + " " + c.type;
+    return samples + ")";
+}
+
+/// The tables that hold the samples in a file of `schema`.
+std::vector<const char *> sampleTables(int schema)
+{
+    return schema >= 2 ? std::vector<const char *>{"ticks", "states"} : std::vector<const char *>{"samples"};
+}
 
 /// The statements that make a session's tables: what the writer runs, and what a file read
 /// as a session must match (expectedColumns).
 const std::vector<std::string> &schemaStatements()
 {
     static const std::vector<std::string> statements = [] {
-        std::string samples = "CREATE TABLE samples(t INTEGER PRIMARY KEY";
+        std::string ticks = "CREATE TABLE ticks(t INTEGER PRIMARY KEY, state INTEGER NOT NULL";
+        std::string states = "CREATE TABLE states(id INTEGER PRIMARY KEY";
         for (const Column &c : sampleColumns())
-            samples += std::string(", ") + c.name + " " + c.type;
-        samples += ")";
+            (perTick(c) ? ticks : states) += std::string(", ") + c.name + " " + c.type;
+        ticks += ")";
+        states += ")";
         return std::vector<std::string>{
             "CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL)",
-            samples,
+            ticks,
+            states,
+            // For people (sqlite3, pandas): the samples as one row per tick. The reader
+            // never reads a file's views; it makes this one of its own.
+            "CREATE VIEW samples AS " + samplesSelect(""),
             "CREATE TABLE shapes(t INTEGER PRIMARY KEY, targets_mm TEXT, projected_targets_mm TEXT, anchors_mm TEXT)",
             "CREATE TABLE telemetry(t INTEGER PRIMARY KEY, time INTEGER, seq INTEGER, state TEXT, "
             "sp1_kpa REAL, sp2_kpa REAL, sp3_kpa REAL, p1_kpa REAL, p2_kpa REAL, p3_kpa REAL, "
@@ -279,8 +324,12 @@ const std::map<std::string, std::vector<std::string>> &expectedColumns()
         if (sqlite3_open(":memory:", &db) == SQLITE_OK) {
             for (const std::string &sql : schemaStatements())
                 sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr);
+            sqlite3_exec(db, legacySamplesTable("legacy_samples").c_str(), nullptr, nullptr, nullptr);
             for (const char *table : kTables)
                 out[table] = columnsOf(db, table);
+            for (const char *table : sampleTables(kSessionSchema))
+                out[table] = columnsOf(db, table);
+            out["samples"] = columnsOf(db, "legacy_samples");
         }
         sqlite3_close(db);
         return out;
@@ -290,14 +339,20 @@ const std::map<std::string, std::vector<std::string>> &expectedColumns()
 
 /// Why a file's tables are not the ones a CoilPilot session has, or nullopt. Only real
 /// tables are read: a view (or a virtual table) is a query that can be made to run forever
-/// or to make gigabytes. With `columns`, each table's columns must be the writer's too.
-std::optional<std::string> tablesProblem(sqlite3 *db, bool columns)
+/// or to make gigabytes. With a `schema` (once meta has said it), the tables of its samples
+/// too, and each table's columns must be the writer's.
+std::optional<std::string> tablesProblem(sqlite3 *db, std::optional<int> schema)
 {
+    const bool columns = schema.has_value();
     Statement q = prepared(db, "SELECT type, sql FROM sqlite_master WHERE name = ?1 COLLATE NOCASE "
                                "AND type IN ('table', 'view')");
     if (!q)
         return std::string(sqlite3_errmsg(db));
-    for (const char *table : kTables) {
+    std::vector<const char *> tables(std::begin(kTables), std::end(kTables));
+    if (schema)
+        for (const char *table : sampleTables(*schema))
+            tables.push_back(table);
+    for (const char *table : tables) {
         sqlite3_reset(q.get());
         sqlite3_bind_text(q.get(), 1, table, -1, SQLITE_STATIC);
         const int step = sqlite3_step(q.get());
@@ -320,7 +375,7 @@ std::optional<std::string> tablesProblem(sqlite3 *db, bool columns)
                 return "not a session CoilPilot wrote: the " + std::string(table) + " table's column "
                        + std::to_string(i + 1) + " is "
                        + (i < found.size() ? quote(found[i]) : std::string("missing")) + " where session schema "
-                       + std::to_string(kSessionSchema) + " has "
+                       + std::to_string(*schema) + " has "
                        + (i < expected.size() ? quote(expected[i]) : std::string("none"));
             }
         }
@@ -361,7 +416,9 @@ struct SessionWriter::Last {
     std::map<std::string, std::pair<DeviceState, std::string>> states;
     bool haveShapes = false;
     std::vector<Eigen::Vector3d> targets, projected, anchors;
-    std::optional<QSqlQuery> sample, shapes, telemetryQ, pose, torque, batteryQ, device, event;
+    std::optional<QSqlQuery> tick, state, shapes, telemetryQ, pose, torque, batteryQ, device, event;
+    std::vector<QVariant> stateValues; ///< the states row the ticks name now
+    qlonglong stateId = 0;             ///< its id; 0: none written yet
 };
 
 SessionWriter::SessionWriter(QString path, QString connection)
@@ -477,11 +534,12 @@ Result<std::unique_ptr<SessionWriter>> SessionWriter::build(const QString &path,
             return Error{name + ": " + sqlError(slot->lastError())};
         return {};
     };
-    QString insertSample = QStringLiteral("INSERT INTO samples VALUES(?");
-    for (std::size_t i = 0; i < sampleColumns().size(); ++i)
-        insertSample += QStringLiteral(", ?");
-    insertSample += QLatin1Char(')');
-    for (Status s : {prepare(l.sample, insertSample),
+    QString insertTick = QStringLiteral("INSERT INTO ticks VALUES(?, ?"), insertState = QStringLiteral("INSERT INTO states VALUES(?");
+    for (const Column &c : sampleColumns())
+        (perTick(c) ? insertTick : insertState) += QStringLiteral(", ?");
+    insertTick += QLatin1Char(')');
+    insertState += QLatin1Char(')');
+    for (Status s : {prepare(l.tick, insertTick), prepare(l.state, insertState),
                      prepare(l.shapes, QStringLiteral("INSERT OR REPLACE INTO shapes VALUES(?, ?, ?, ?)")),
                      prepare(l.telemetryQ, QStringLiteral("INSERT OR REPLACE INTO telemetry VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")),
                      prepare(l.pose, QStringLiteral("INSERT OR REPLACE INTO poses VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")),
@@ -513,6 +571,18 @@ bool samePose(const ToolPose &a, const ToolPose &b)
            && a.orientation.coeffs() == b.orientation.coeffs() && a.rmsErrorMm == b.rmsErrorMm;
 }
 
+/// The same value stored the same way: bit for bit (NaN is NaN, -0 is not 0).
+bool sameStored(const QVariant &a, const QVariant &b)
+{
+    if (a.typeId() != b.typeId() || a.isNull() != b.isNull())
+        return false;
+    if (a.typeId() == QMetaType::Double) {
+        const double x = a.toDouble(), y = b.toDouble();
+        return std::memcmp(&x, &y, sizeof x) == 0;
+    }
+    return a == b;
+}
+
 bool sameTelemetry(const PressureTelemetry &a, const PressureTelemetry &b)
 {
     if (a.time != b.time || a.sequence != b.sequence || a.state != b.state)
@@ -540,16 +610,40 @@ Status SessionWriter::append(const std::vector<TickRecord> &ticks, const std::ve
             return Error{name + ": cannot write: " + sqlError(q.lastError())};
         return {};
     };
+    // A failed batch is rolled back: the state the ticks name is then the last committed one.
+    const std::vector<QVariant> stateBefore = l.stateValues;
+    const qlonglong stateIdBefore = l.stateId;
     auto fail = [&](const Status &s) {
         db.rollback();
+        l.stateValues = stateBefore;
+        l.stateId = stateIdBefore;
         return s;
     };
+    std::vector<QVariant> values;
     for (const TickRecord &r : ticks) {
         const qlonglong t = r.sample.time.count();
-        QSqlQuery &s = *l.sample;
-        s.addBindValue(t);
+        values.clear();
         for (const Column &c : sampleColumns())
-            s.addBindValue(c.get(r));
+            if (!perTick(c))
+                values.push_back(c.get(r));
+        const bool changed = l.stateId == 0 || !std::equal(values.begin(), values.end(), l.stateValues.begin(),
+                                                           l.stateValues.end(), sameStored);
+        if (changed) {
+            QSqlQuery &q = *l.state;
+            q.addBindValue(l.stateId + 1);
+            for (const QVariant &v : values)
+                q.addBindValue(v);
+            if (Status st = run(q); !st)
+                return fail(st);
+            ++l.stateId;
+            l.stateValues = values;
+        }
+        QSqlQuery &s = *l.tick;
+        s.addBindValue(t);
+        s.addBindValue(l.stateId);
+        for (const Column &c : sampleColumns())
+            if (perTick(c))
+                s.addBindValue(c.get(r));
         if (Status st = run(s); !st)
             return fail(st);
         const LoopSample &x = r.sample;
@@ -800,7 +894,7 @@ Result<std::unique_ptr<SessionReader>> SessionReader::openAs(const QString &path
     // A session is a file people send each other: no value in it is read whole if it is
     // larger than any CoilPilot writes (SQLite then says "string or blob too big").
     sqlite3_limit(handle, SQLITE_LIMIT_LENGTH, kMaxValueBytes);
-    if (auto problem = tablesProblem(handle, false))
+    if (auto problem = tablesProblem(handle, std::nullopt))
         return r->fail(*problem);
 
     QSqlQuery q(db);
@@ -824,8 +918,14 @@ Result<std::unique_ptr<SessionReader>> SessionReader::openAs(const QString &path
     if (schema > kSessionSchema)
         return r->fail("written by a newer CoilPilot (session schema " + std::to_string(schema)
                        + "; this one reads up to " + std::to_string(kSessionSchema) + ")");
-    if (auto problem = tablesProblem(handle, true))
+    if (auto problem = tablesProblem(handle, schema))
         return r->fail(*problem);
+    // Schema 2's samples are its ticks, each with the state it names: read through a view of
+    // the reader's own (the temporary schema's, which comes first in a name's lookup), never
+    // the file's, so every query below reads them as schema 1's table.
+    if (schema >= 2
+        && !q.exec(QStringLiteral("CREATE TEMP VIEW samples AS ") + QString::fromStdString(samplesSelect("main."))))
+        return r->fail(sqlError(q.lastError()));
     SessionInfo &info = r->m_info;
     info.schema = schema;
     info.appVersion = meta["app_version"].toStdString();
@@ -1018,9 +1118,8 @@ Status SessionReader::check()
 Status SessionReader::checkAllButSamples()
 {
     for (const char *table : kTables)
-        if (std::string_view(table) != "samples")
-            if (Status s = quickCheck(QStringLiteral("PRAGMA quick_check(%1)").arg(QLatin1String(table))); !s)
-                return s;
+        if (Status s = quickCheck(QStringLiteral("PRAGMA quick_check(%1)").arg(QLatin1String(table))); !s)
+            return s;
     return {};
 }
 
@@ -1319,7 +1418,13 @@ Result<double> SessionReader::batteryAt(Timestamp t)
 
 const std::vector<std::string> &SessionReader::tableNames()
 {
-    static const std::vector<std::string> names(std::begin(kTables), std::end(kTables));
+    // The samples as one table, one row per tick, in every schema (schema 2's through the
+    // reader's view).
+    static const std::vector<std::string> names = [] {
+        std::vector<std::string> out(std::begin(kTables), std::end(kTables));
+        out.insert(out.begin() + 1, "samples");
+        return out;
+    }();
     return names;
 }
 

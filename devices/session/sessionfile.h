@@ -23,8 +23,10 @@ class QSqlQuery;
 namespace coil::devices {
 
 /// The session file's schema version. A reader refuses a newer file: its columns may
-/// mean something this build does not know.
-inline constexpr int kSessionSchema = 1;
+/// mean something this build does not know. 1: every sample in one table, `samples`; 2 (written
+/// since issue 30): `ticks`, one row per tick, and `states`, one row per change of what holds
+/// still between device frames, with a view `samples` that joins them as 1 had it. Both read.
+inline constexpr int kSessionSchema = 2;
 
 /// What a session is, stored once at its start.
 struct SessionInfo {

@@ -23,6 +23,7 @@
 #include <QJsonObject>
 #include <QProcess>
 #include <QSqlDatabase>
+#include <QSqlError>
 #include <QSqlQuery>
 #include <QTemporaryDir>
 #include <QThread>
@@ -321,26 +322,31 @@ TEST(Replay, HostileSessionsAreRefusedNamingWhatIsWrong)
     ASSERT_EQ(coilpilot({QStringLiteral("trace"), kAnnulus, QStringLiteral("--points"), QStringLiteral("200"),
                          QStringLiteral("--session"), good}).exitCode, 0);
     ASSERT_EQ(coilpilot({QStringLiteral("replay"), good, QStringLiteral("--report"), dir.filePath(QStringLiteral("ok.json"))}).exitCode, 0);
-    const char *aRow = "t = (SELECT t FROM samples ORDER BY t LIMIT 1 OFFSET 50)";
+    // Schema 2: a tick's own columns in ticks, the rest in the states row it names.
+    const char *aRow = "t = (SELECT t FROM ticks ORDER BY t LIMIT 1 OFFSET 50)";
+    const char *itsState = "id = (SELECT state FROM ticks ORDER BY t LIMIT 1 OFFSET 50)";
     const std::vector<std::pair<QString, QString>> cases{
-        {QStringLiteral("UPDATE samples SET true_tip_x_mm = 'abc' WHERE %1").arg(QLatin1String(aRow)),
+        {QStringLiteral("UPDATE ticks SET true_tip_x_mm = 'abc' WHERE %1").arg(QLatin1String(aRow)),
          QStringLiteral("true_tip_x_mm holds \"abc\" where a number or NULL belongs")},
-        {QStringLiteral("UPDATE samples SET true_tip_y_mm = NULL WHERE %1").arg(QLatin1String(aRow)),
+        {QStringLiteral("UPDATE ticks SET true_tip_y_mm = NULL WHERE %1").arg(QLatin1String(aRow)),
          QStringLiteral("has part of a ground truth")},
-        {QStringLiteral("UPDATE samples SET goal_count = 40"), QStringLiteral("of a path of 40 goals")},
-        {QStringLiteral("UPDATE samples SET mode = 'Warp' WHERE %1").arg(QLatin1String(aRow)),
+        {QStringLiteral("UPDATE states SET goal_count = 40"), QStringLiteral("of a path of 40 goals")},
+        {QStringLiteral("UPDATE states SET mode = 'Warp' WHERE %1").arg(QLatin1String(itsState)),
          QStringLiteral("mode holds \"Warp\" where a name this CoilPilot knows belongs")},
-        {QStringLiteral("UPDATE samples SET reached = 2.5 WHERE %1").arg(QLatin1String(aRow)),
+        {QStringLiteral("UPDATE states SET reached = 2.5 WHERE %1").arg(QLatin1String(itsState)),
          QStringLiteral("reached holds 2.5 where an integer from -1 to 1000000000 belongs")},
-        {QStringLiteral("UPDATE samples SET t = -9223372036854775000 WHERE t = (SELECT min(t) FROM samples)"),
+        // A tick that names no state: its state's columns are missing, not the last ones.
+        {QStringLiteral("UPDATE ticks SET state = 987654321 WHERE %1").arg(QLatin1String(aRow)),
+         QStringLiteral("mode holds NULL where a name this CoilPilot knows belongs")},
+        {QStringLiteral("UPDATE ticks SET t = -9223372036854775000 WHERE t = (SELECT min(t) FROM ticks)"),
          QStringLiteral("not the times of one session")},
-        {QStringLiteral("UPDATE samples SET t = t + 9200000000000000000"), QStringLiteral("not the times of one session")},
+        {QStringLiteral("UPDATE ticks SET t = t + 9200000000000000000"), QStringLiteral("not the times of one session")},
         {QStringLiteral("UPDATE events SET t = t + 600000000000 WHERE kind = 'run' AND cause = 'start'"),
          QStringLiteral("s that never started")},
         {QStringLiteral("UPDATE events SET severity = 'fatal'"), QStringLiteral("the severity \"fatal\"")},
         {QStringLiteral("UPDATE events SET t = 9000000000000000000"), QStringLiteral("outside the session's time")},
         {QStringLiteral("UPDATE events SET data = '[[1,2]]' WHERE kind = 'path'"), QStringLiteral("holds no path")},
-        {QStringLiteral("DELETE FROM samples"), QStringLiteral("has no samples")},
+        {QStringLiteral("DELETE FROM ticks"), QStringLiteral("has no samples")},
         {QStringLiteral("INSERT OR REPLACE INTO meta VALUES('plate_targets_mm', '[[1,2,\"x\"]]')"),
          QStringLiteral("is not a list of targets of three numbers each")},
         {QStringLiteral("UPDATE events SET text = zeroblob(20000000) WHERE id = (SELECT max(id) FROM events)"),
@@ -348,9 +354,9 @@ TEST(Replay, HostileSessionsAreRefusedNamingWhatIsWrong)
         {QStringLiteral("ALTER TABLE meta RENAME TO real_meta; CREATE VIEW meta AS WITH RECURSIVE c(x) AS "
                         "(SELECT 1 UNION ALL SELECT x + 1 FROM c) SELECT 'schema' AS key, x AS value FROM c"),
          QStringLiteral("its meta is a view, not a table")},
-        {QStringLiteral("ALTER TABLE samples RENAME TO s2; CREATE VIEW samples AS SELECT * FROM s2, s2 AS b, s2 AS c"),
-         QStringLiteral("its samples is a view, not a table")},
-        {QStringLiteral("ALTER TABLE samples ADD COLUMN evil TEXT"), QStringLiteral("column 58 is \"evil TEXT\" where session schema 1 has none")},
+        {QStringLiteral("ALTER TABLE ticks RENAME TO t2; CREATE VIEW ticks AS SELECT * FROM t2, t2 AS b, t2 AS c"),
+         QStringLiteral("its ticks is a view, not a table")},
+        {QStringLiteral("ALTER TABLE states ADD COLUMN evil TEXT"), QStringLiteral("the states table's column 52 is \"evil TEXT\" where session schema 2 has none")},
         {QStringLiteral("DROP TABLE torque"), QStringLiteral("it has no torque table")},
     };
     int n = 0;
@@ -376,6 +382,99 @@ TEST(Replay, HostileSessionsAreRefusedNamingWhatIsWrong)
         EXPECT_EQ(report.exitCode, 2) << sql.toStdString() << ": " << report.err.toStdString();
         EXPECT_TRUE(report.err.contains(words)) << sql.toStdString() << "\n  said: " << report.err.toStdString();
     }
+}
+
+// Issue 30: schema 2 keeps each tick's own columns in ticks and what holds still between
+// device frames in states, once per change. A session of schema 1 (every column in every
+// row of one samples table, as CoilPilot wrote until then) reads exactly as it always did,
+// and the same session in schema 2 is a fraction of its size.
+TEST(Replay, ASessionOfSchemaOneReadsAsItAlwaysDidAndSchemaTwoIsSmaller)
+{
+    QTemporaryDir dir;
+    const QString now = dir.filePath(QStringLiteral("now.coilsession"));
+    ASSERT_EQ(coilpilot({QStringLiteral("trace"), kAnnulus, QStringLiteral("--points"), QStringLiteral("200"),
+                         QStringLiteral("--session"), now}).exitCode, 0);
+    // The same session written as schema 1 wrote it: one table with every column's type,
+    // every tick's full row.
+    const QString old = dir.filePath(QStringLiteral("old.coilsession"));
+    ASSERT_TRUE(QFile::copy(now, old));
+    {
+        QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), QStringLiteral("old"));
+        db.setDatabaseName(old);
+        ASSERT_TRUE(db.open());
+        QSqlQuery q(db);
+        ASSERT_TRUE(q.exec(QStringLiteral("SELECT name, type FROM pragma_table_info('samples')")));
+        QStringList columns;
+        while (q.next())
+            columns << q.value(0).toString() + QLatin1Char(' ') + q.value(1).toString();
+        ASSERT_EQ(columns.size(), 57); // t and 56 columns
+        ASSERT_EQ(columns.front(), QStringLiteral("t INTEGER"));
+        columns.front() = QStringLiteral("t INTEGER PRIMARY KEY");
+        for (const QString &statement :
+             {QStringLiteral("CREATE TABLE v1(%1)").arg(columns.join(QStringLiteral(", "))),
+              QStringLiteral("INSERT INTO v1 SELECT * FROM samples ORDER BY t"), QStringLiteral("DROP VIEW samples"),
+              QStringLiteral("DROP TABLE ticks"), QStringLiteral("DROP TABLE states"),
+              QStringLiteral("ALTER TABLE v1 RENAME TO samples"),
+              QStringLiteral("UPDATE meta SET value = '1' WHERE key = 'schema'"), QStringLiteral("VACUUM")})
+            ASSERT_TRUE(q.exec(statement)) << statement.toStdString() << ": " << q.lastError().text().toStdString();
+        db.close();
+    }
+    QSqlDatabase::removeDatabase(QStringLiteral("old"));
+    {
+        QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), QStringLiteral("now"));
+        db.setDatabaseName(now);
+        ASSERT_TRUE(db.open());
+        ASSERT_TRUE(QSqlQuery(db).exec(QStringLiteral("VACUUM")));
+        db.close();
+    }
+    QSqlDatabase::removeDatabase(QStringLiteral("now"));
+    // Both read to the same report and the same CSV, row for row.
+    for (const QString &which : {QStringLiteral("now"), QStringLiteral("old")})
+        ASSERT_EQ(coilpilot({QStringLiteral("replay"), dir.filePath(which + QStringLiteral(".coilsession")), QStringLiteral("--report"),
+                             dir.filePath(which + QStringLiteral(".json")), QStringLiteral("--csv"), dir.filePath(which + QStringLiteral("-csv"))})
+                      .exitCode,
+                  0)
+            << which.toStdString();
+    QJsonObject a = readJson(dir.filePath(QStringLiteral("now.json"))), b = readJson(dir.filePath(QStringLiteral("old.json")));
+    EXPECT_EQ(a.value(QLatin1String("schema")).toInt(), 2);
+    EXPECT_EQ(b.value(QLatin1String("schema")).toInt(), 1);
+    for (QJsonObject *r : {&a, &b}) {
+        r->remove(QStringLiteral("schema"));
+        r->remove(QStringLiteral("session"));
+    }
+    EXPECT_GT(a.value(QLatin1String("samples")).toInteger(), 10000);
+    EXPECT_EQ(a, b);
+    for (const char *table : {"samples", "telemetry", "events"}) {
+        QFile x(dir.filePath(QStringLiteral("now-csv/%1.csv").arg(QLatin1String(table))));
+        QFile y(dir.filePath(QStringLiteral("old-csv/%1.csv").arg(QLatin1String(table))));
+        ASSERT_TRUE(x.open(QIODevice::ReadOnly) && y.open(QIODevice::ReadOnly)) << table;
+        const QByteArray xs = x.readAll(), ys = y.readAll();
+        EXPECT_GT(xs.count('\n'), std::string_view(table) == "samples" ? 10000 : 1) << table;
+        EXPECT_TRUE(xs == ys) << table;
+    }
+    // Schema 2 is under 40 % of schema 1's size.
+    const double ratio = double(QFileInfo(now).size()) / double(QFileInfo(old).size());
+    EXPECT_LT(ratio, 0.4) << QFileInfo(now).size() << " bytes against " << QFileInfo(old).size();
+
+    // The file's own samples view is for people: replay never runs it, whatever it says.
+    const QString odd = dir.filePath(QStringLiteral("odd.coilsession"));
+    ASSERT_TRUE(QFile::copy(now, odd));
+    {
+        QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), QStringLiteral("odd"));
+        db.setDatabaseName(odd);
+        ASSERT_TRUE(db.open());
+        QSqlQuery q(db);
+        ASSERT_TRUE(q.exec(QStringLiteral("DROP VIEW samples")));
+        ASSERT_TRUE(q.exec(QStringLiteral("CREATE VIEW samples AS WITH RECURSIVE c(x) AS (SELECT 1 UNION ALL SELECT x + 1 FROM c) "
+                                          "SELECT x AS t FROM c")));
+        db.close();
+    }
+    QSqlDatabase::removeDatabase(QStringLiteral("odd"));
+    ASSERT_EQ(coilpilot({QStringLiteral("replay"), odd, QStringLiteral("--report"), dir.filePath(QStringLiteral("odd.json"))}).exitCode, 0);
+    QJsonObject c = readJson(dir.filePath(QStringLiteral("odd.json")));
+    c.remove(QStringLiteral("schema"));
+    c.remove(QStringLiteral("session"));
+    EXPECT_EQ(c, a);
 }
 
 TEST(Replay, ARecordingClosedByItsRecorderSaysSo)

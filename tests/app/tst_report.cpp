@@ -519,16 +519,19 @@ TEST(Report, IsWrittenInTheConsolesLanguageItsDataInNone)
         EXPECT_TRUE(html.contains(q("lang=\"%1\"").arg(l.lang))) << l.folder.toStdString();
         EXPECT_TRUE(html.contains(l.heading)) << l.folder.toStdString();
         EXPECT_TRUE(html.contains(l.run)) << l.folder.toStdString();
-        for (const Language &other : languages)
-            if (other.lang != l.lang)
+        for (const Language &other : languages) {
+            if (other.lang != l.lang) {
                 EXPECT_FALSE(html.contains(other.heading)) << l.folder.toStdString() << " has " << other.heading.toStdString();
+            }
+        }
         // The median in the summary, as the language writes it, and nowhere as another would.
         const double median = written.back().json.value(q("sessions")).toArray()[0].toObject().value(q("report")).toObject()
                                   .value(q("trace")).toObject().value(q("medianErrorMm")).toDouble();
         const QString ours = l.locale.toString(median, 'f', 3), c = QString::number(median, 'f', 3);
         EXPECT_TRUE(html.contains(ours + q(" mm"))) << l.folder.toStdString() << ": " << ours.toStdString();
-        if (ours != c)
+        if (ours != c) {
             EXPECT_FALSE(html.contains(c)) << l.folder.toStdString() << ": " << c.toStdString();
+        }
         // The figures' ticks: 0,1 in German and Spanish, 0.1 in English.
         const QString svg = QString::fromUtf8(readBytes(dir.filePath(l.folder) + q("/trace-cdf.svg")));
         const QRegularExpression comma(q(">\\d+,\\d+<")), point(q(">\\d+\\.\\d+<"));

@@ -37,7 +37,9 @@ Eigen::Vector3d onPath(double u)
 
 /// A tick of a console tracing at 1 kHz: a goal every 70 ms, lap after lap of a 500-goal
 /// path, the tip following it with a little error, the pressures moving, the plate beating,
-/// a touch now and then.
+/// a touch now and then. What the loop holds between device frames holds still as it does in
+/// a console's recording: the pressures change with the pump's telemetry (100 Hz), the set
+/// points, the estimate and the plate with the tracker's frames (40 Hz).
 devices::TickRecord tick(std::int64_t n)
 {
     devices::TickRecord r;
@@ -47,30 +49,32 @@ devices::TickRecord tick(std::int64_t n)
     s.mode = (n / 600'000) % 6 == 5 ? LoopMode::Manual : LoopMode::Auto;
     const Eigen::Vector3d goal = onPath(std::floor(u * kGoals) / kGoals);
     const Eigen::Vector3d truth = onPath(u) + Eigen::Vector3d(0.05 * std::sin(double(n) * 1e-3), 0.0, 0.0);
-    s.setpointKPa = Eigen::Vector3d(20.0 + 8.0 * std::sin(2 * M_PI * u), 30.0 + 8.0 * std::cos(2 * M_PI * u), 25.0);
-    s.measuredKPa = s.setpointKPa * 0.99;
-    s.volumeUl = s.setpointKPa * 12.0;
+    const std::int64_t frame = n / 25 * 25, telemetry = n / 10 * 10; // the tracker's and the pump's last
+    const double uFrame = double(frame) / (70.0 * kGoals), uTelemetry = double(telemetry) / (70.0 * kGoals);
+    s.setpointKPa = Eigen::Vector3d(20.0 + 8.0 * std::sin(2 * M_PI * uFrame), 30.0 + 8.0 * std::cos(2 * M_PI * uFrame), 25.0);
+    s.measuredKPa = Eigen::Vector3d(20.0 + 8.0 * std::sin(2 * M_PI * uTelemetry), 30.0 + 8.0 * std::cos(2 * M_PI * uTelemetry), 25.0)
+                    * 0.99;
+    s.volumeUl = s.measuredKPa * 12.0;
     s.tipValid = true;
     s.tipMm = onPath(std::floor(double(n) / 25.0) * 25.0 / (70.0 * kGoals)); // the tracker at 40 Hz
-    s.estimatedTipMm = truth;
+    s.estimatedTipMm = onPath(uFrame) + Eigen::Vector3d(0.05 * std::sin(double(frame) * 1e-3), 0.0, 0.0);
     s.goalIndex = std::size_t(std::llround(std::floor(u * kGoals))) % kGoals;
     s.goalCount = kGoals;
     s.haveGoal = true;
     s.goalMm = goal;
-    s.errorMm = (goal - truth).norm();
+    s.errorMm = (goal - s.estimatedTipMm).norm();
     if (n % 70 == 69)
         s.reachedGoal = long(s.goalIndex);
     s.plateValid = true;
-    s.plateToBase.translation() = Eigen::Vector3d(0.0, 0.0, 44.0 + 4.0 * std::sin(double(n) * 6.283e-3));
+    s.plateToBase.translation() = Eigen::Vector3d(0.0, 0.0, 44.0 + 4.0 * std::sin(double(frame) * 6.283e-3));
     s.targetsMm = {{12, 0, 44}, {-6, 10.4, 44}, {-6, -10.4, 44}};
     s.projectedTargetsMm = {{12, 0, 38}, {-6, 10.4, 38}, {-6, -10.4, 38}};
     const bool touching = n % 100'000 < 2'000;
     s.inContact = touching;
-    s.contactForceEstimateN = touching ? 1.5 + std::sin(double(n) * 6.283e-3) : 0.0;
+    s.contactForceEstimateN = touching ? 1.5 + std::sin(double(frame) * 6.283e-3) : 0.0;
     r.truth = devices::GroundTruth{truth, s.contactForceEstimateN};
     // What the devices reported, as the recorder stores it (when it changes): telemetry at
-    // 100 Hz, the tracker's two tools at 40 Hz, the handle at 100 Hz. About 2 GB an hour,
-    // as a console's session is (README, Sessions).
+    // 100 Hz, the tracker's two tools at 40 Hz, the handle at 100 Hz.
     devices::PressureTelemetry t;
     t.time = Timestamp(n / 10 * 10'000'000);
     t.sequence = std::uint64_t(n / 10);
@@ -110,7 +114,7 @@ QByteArray profileJson()
 /// An hour at 1 kHz, made once (a minute or two) in the system's temp folder.
 QString hourSession()
 {
-    const QString path = QDir::temp().filePath(QStringLiteral("coilpilot-bench-report-hour-3.coilsession"));
+    const QString path = QDir::temp().filePath(QStringLiteral("coilpilot-bench-report-hour-4.coilsession"));
     if (QFileInfo::exists(path))
         return path;
     devices::SessionInfo info;

@@ -21,7 +21,8 @@ using namespace coil::app;
 namespace {
 
 /// A tick as the console records it at 1 kHz: telemetry new every 10 ticks (100 Hz), the
-/// tracker's two tools every 25 (40 Hz), the pressures and the estimate moving every tick.
+/// tracker's two tools every 25 (40 Hz), the pressures and the estimate moving every tick:
+/// a new state in every tick, the worst case for schema 2 (a console's changes in 10–20 %).
 devices::TickRecord tick(std::int64_t n)
 {
     devices::TickRecord r;
@@ -84,7 +85,7 @@ BENCHMARK(BM_RecordSamples)->Arg(100000)->Unit(benchmark::kMillisecond)->UseReal
 /// An hour at 1 kHz, made once (it takes a minute and 2 GB) in the system's temp folder.
 QString hourSession()
 {
-    const QString path = QDir::temp().filePath(QStringLiteral("coilpilot-bench-hour.coilsession"));
+    const QString path = QDir::temp().filePath(QStringLiteral("coilpilot-bench-hour-2.coilsession"));
     if (QFileInfo::exists(path))
         return path;
     auto writer = devices::SessionWriter::create(path, {});

@@ -304,7 +304,7 @@ TEST(SessionFile, NewerSchemaIsRefusedWithTheVersions)
     auto r = SessionReader::open(path);
     ASSERT_FALSE(r);
     EXPECT_NE(r.error().find(path.toStdString()), std::string::npos);
-    EXPECT_NE(r.error().find("newer CoilPilot (session schema 2; this one reads up to 1)"), std::string::npos) << r.error();
+    EXPECT_NE(r.error().find("newer CoilPilot (session schema 3; this one reads up to 2)"), std::string::npos) << r.error();
 }
 
 TEST(SessionFile, TruncatedFileIsRefusedWithItsSizes)

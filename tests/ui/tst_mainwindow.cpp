@@ -11,6 +11,7 @@
 #include "ui/panels/guideviewer.h"
 #include "ui/panels/mainwindow.h"
 #include "ui/panels/messagelog.h"
+#include "ui/panels/sessionsdialog.h"
 #include "ui/scene/sceneview.h"
 #include "ui/panels/stripchart.h"
 
@@ -212,6 +213,17 @@ private slots:
         QVERIFY2(!covers, "the file dialog covers the E-STOP");
         QCOMPARE(stopsInDialog, 3);
         QVERIFY(stillOpen);
+        // File → Sessions… (window-modal, left open while the operator looks): clear of the
+        // E-STOP, its Esc the E-stop, and it stays open.
+        c.window.findChild<QAction *>(QStringLiteral("sessions"))->setEnabled(true);
+        c.window.findChild<QAction *>(QStringLiteral("sessions"))->trigger();
+        ui::SessionsDialog *sessions = nullptr;
+        QTRY_VERIFY((sessions = c.window.findChild<ui::SessionsDialog *>()) && sessions->isVisible());
+        QVERIFY2(!sessions->frameGeometry().intersects(estop), "the sessions dialog covers the E-STOP");
+        QTest::keyClick(sessions->focusWidget() ? sessions->focusWidget() : sessions, Qt::Key_Escape);
+        QCOMPARE(stops.count(), 4);
+        QVERIFY(sessions->isVisible());
+        sessions->close();
         // The calibration wizard is larger than the space beside the E-STOP: it has its own.
         ui::ActuatorWizard *wizard = c.controller->openActuatorCalibration();
         auto *own = wizard->findChild<QPushButton *>(QStringLiteral("emergencyStop"));
@@ -219,7 +231,7 @@ private slots:
         QTest::mousePress(own, Qt::LeftButton);
         QTRY_COMPARE_WITH_TIMEOUT(c.modeText(), QStringLiteral("E-STOP"), 2000);
         QTest::keyClick(wizard, Qt::Key_Escape);
-        QCOMPARE(stops.count(), 4);
+        QCOMPARE(stops.count(), 5);
         // The wizard says before Start why it cannot start now (not over an empty plot after it).
         QTRY_VERIFY_WITH_TIMEOUT(wizard->startBlockedText().contains(QStringLiteral("reset first")), 2000);
         QVERIFY(!wizard->findChild<QPushButton *>(QStringLiteral("startCalibration"))->isEnabled());
