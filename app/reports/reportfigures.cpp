@@ -440,7 +440,7 @@ std::vector<ReportFigure> runFigures(const QString &prefix, const QJsonObject &r
                                           "closed loop, Manual: the keyboard, Hold, SafeHold, E-stop), the safety "
                                           "events and warnings, and each chamber's set point (dashed) and measured "
                                           "pressure (solid), on one time axis over the session.");
-        f.figure.size = QSize(1200, 640);
+        f.figure.size = QSize(1200, 720);
         f.figure.columns = 1;
         const double t0 = c.modes.empty() ? 0.0 : c.modes.front().first;
         const double t1 = std::max(c.endS, t0 + 1e-3);
@@ -456,7 +456,7 @@ std::vector<ReportFigure> runFigures(const QString &prefix, const QJsonObject &r
             return p;
         };
         fig::Panel runs = strip(ReportText::tr("runs"));
-        runs.heightShare = 0.5;
+        runs.heightShare = 0.7; // two legend rows at full size, also printed (at 0.7)
         const QJsonArray runList = report.value(QLatin1String("runs")).toArray();
         std::map<QString, bool> kindSeen;
         for (const QJsonValue &v : runList) {
@@ -473,7 +473,7 @@ std::vector<ReportFigure> runFigures(const QString &prefix, const QJsonObject &r
             }
         }
         fig::Panel modes = strip(ReportText::tr("mode"));
-        modes.heightShare = 0.5;
+        modes.heightShare = 0.7;
         std::map<LoopMode, bool> labelled;
         for (std::size_t k = 0; k < c.modes.size(); ++k) {
             const double to = k + 1 < c.modes.size() ? c.modes[k + 1].first : c.endS;
@@ -485,7 +485,7 @@ std::vector<ReportFigure> runFigures(const QString &prefix, const QJsonObject &r
             }
         }
         fig::Panel events = strip(ReportText::tr("events"));
-        events.heightShare = 0.5; // two legend rows at full size
+        events.heightShare = 0.7;
         std::vector<QPointF> safety, warnings;
         for (const QJsonValue &v : report.value(QLatin1String("safetyEvents")).toArray())
             safety.emplace_back(v.toObject().value(QLatin1String("timeS")).toDouble(), 0.68);

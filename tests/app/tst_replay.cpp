@@ -25,6 +25,7 @@
 #include <QSqlDatabase>
 #include <QSqlError>
 #include <QSqlQuery>
+#include <QSqlRecord>
 #include <QTemporaryDir>
 #include <QThread>
 
@@ -53,6 +54,38 @@ QJsonObject readJson(const QString &path)
     QFile f(path);
     EXPECT_TRUE(f.open(QIODevice::ReadOnly)) << path.toStdString();
     return QJsonDocument::fromJson(f.readAll()).object();
+}
+
+/// Runs `statements` on the session file at `path`, as a person with sqlite3 would; the
+/// rows the last one gives, each as its columns joined by a space. An error names the statement.
+Result<QStringList> editSession(const QString &path, const QStringList &statements)
+{
+    Result<QStringList> out = QStringList{};
+    {
+        QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), QStringLiteral("edit"));
+        db.setDatabaseName(path);
+        if (!db.open())
+            return Error{db.lastError().text().toStdString()};
+        QSqlQuery q(db);
+        for (const QString &statement : statements) {
+            if (!q.exec(statement)) {
+                out = Error{statement.toStdString() + ": " + q.lastError().text().toStdString()};
+                break;
+            }
+            QStringList rows;
+            while (q.isSelect() && q.next()) {
+                QStringList columns;
+                for (int i = 0; i < q.record().count(); ++i)
+                    columns << q.value(i).toString();
+                rows << columns.join(QLatin1Char(' '));
+            }
+            out = rows;
+        }
+        q.finish();
+        db.close();
+    }
+    QSqlDatabase::removeDatabase(QStringLiteral("edit"));
+    return out;
 }
 
 /// A closed loop on `bench`, ticked at `times`: the path set before the first tick, the
@@ -363,15 +396,8 @@ TEST(Replay, HostileSessionsAreRefusedNamingWhatIsWrong)
     for (const auto &[sql, words] : cases) {
         const QString path = dir.filePath(QStringLiteral("hostile%1.coilsession").arg(++n));
         ASSERT_TRUE(QFile::copy(good, path));
-        {
-            QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), QStringLiteral("hostile"));
-            db.setDatabaseName(path);
-            ASSERT_TRUE(db.open());
-            for (const QString &statement : sql.split(QStringLiteral("; ")))
-                ASSERT_TRUE(QSqlQuery(db).exec(statement)) << statement.toStdString();
-            db.close();
-        }
-        QSqlDatabase::removeDatabase(QStringLiteral("hostile"));
+        const auto edited = editSession(path, sql.split(QStringLiteral("; ")));
+        ASSERT_TRUE(edited) << edited.error();
         const QString out = dir.filePath(QStringLiteral("r%1.json").arg(n));
         const CliRun r = coilpilot({QStringLiteral("replay"), path, QStringLiteral("--report"), out});
         EXPECT_EQ(r.exitCode, 2) << sql.toStdString() << ": " << r.err.toStdString();
@@ -398,36 +424,20 @@ TEST(Replay, ASessionOfSchemaOneReadsAsItAlwaysDidAndSchemaTwoIsSmaller)
     // every tick's full row.
     const QString old = dir.filePath(QStringLiteral("old.coilsession"));
     ASSERT_TRUE(QFile::copy(now, old));
-    {
-        QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), QStringLiteral("old"));
-        db.setDatabaseName(old);
-        ASSERT_TRUE(db.open());
-        QSqlQuery q(db);
-        ASSERT_TRUE(q.exec(QStringLiteral("SELECT name, type FROM pragma_table_info('samples')")));
-        QStringList columns;
-        while (q.next())
-            columns << q.value(0).toString() + QLatin1Char(' ') + q.value(1).toString();
-        ASSERT_EQ(columns.size(), 57); // t and 56 columns
-        ASSERT_EQ(columns.front(), QStringLiteral("t INTEGER"));
-        columns.front() = QStringLiteral("t INTEGER PRIMARY KEY");
-        for (const QString &statement :
-             {QStringLiteral("CREATE TABLE v1(%1)").arg(columns.join(QStringLiteral(", "))),
+    auto columns = editSession(old, {QStringLiteral("SELECT name, type FROM pragma_table_info('samples')")});
+    ASSERT_TRUE(columns) << columns.error();
+    ASSERT_EQ(columns.value().size(), 57); // t and 56 columns
+    ASSERT_EQ(columns.value().front(), QStringLiteral("t INTEGER"));
+    columns.value().front() = QStringLiteral("t INTEGER PRIMARY KEY");
+    const auto converted = editSession(
+        old, {QStringLiteral("CREATE TABLE v1(%1)").arg(columns.value().join(QStringLiteral(", "))),
               QStringLiteral("INSERT INTO v1 SELECT * FROM samples ORDER BY t"), QStringLiteral("DROP VIEW samples"),
               QStringLiteral("DROP TABLE ticks"), QStringLiteral("DROP TABLE states"),
               QStringLiteral("ALTER TABLE v1 RENAME TO samples"),
-              QStringLiteral("UPDATE meta SET value = '1' WHERE key = 'schema'"), QStringLiteral("VACUUM")})
-            ASSERT_TRUE(q.exec(statement)) << statement.toStdString() << ": " << q.lastError().text().toStdString();
-        db.close();
-    }
-    QSqlDatabase::removeDatabase(QStringLiteral("old"));
-    {
-        QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), QStringLiteral("now"));
-        db.setDatabaseName(now);
-        ASSERT_TRUE(db.open());
-        ASSERT_TRUE(QSqlQuery(db).exec(QStringLiteral("VACUUM")));
-        db.close();
-    }
-    QSqlDatabase::removeDatabase(QStringLiteral("now"));
+              QStringLiteral("UPDATE meta SET value = '1' WHERE key = 'schema'"), QStringLiteral("VACUUM")});
+    ASSERT_TRUE(converted) << converted.error();
+    const auto vacuumed = editSession(now, {QStringLiteral("VACUUM")});
+    ASSERT_TRUE(vacuumed) << vacuumed.error();
     // Both read to the same report and the same CSV, row for row.
     for (const QString &which : {QStringLiteral("now"), QStringLiteral("old")})
         ASSERT_EQ(coilpilot({QStringLiteral("replay"), dir.filePath(which + QStringLiteral(".coilsession")), QStringLiteral("--report"),
@@ -459,17 +469,10 @@ TEST(Replay, ASessionOfSchemaOneReadsAsItAlwaysDidAndSchemaTwoIsSmaller)
     // The file's own samples view is for people: replay never runs it, whatever it says.
     const QString odd = dir.filePath(QStringLiteral("odd.coilsession"));
     ASSERT_TRUE(QFile::copy(now, odd));
-    {
-        QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), QStringLiteral("odd"));
-        db.setDatabaseName(odd);
-        ASSERT_TRUE(db.open());
-        QSqlQuery q(db);
-        ASSERT_TRUE(q.exec(QStringLiteral("DROP VIEW samples")));
-        ASSERT_TRUE(q.exec(QStringLiteral("CREATE VIEW samples AS WITH RECURSIVE c(x) AS (SELECT 1 UNION ALL SELECT x + 1 FROM c) "
-                                          "SELECT x AS t FROM c")));
-        db.close();
-    }
-    QSqlDatabase::removeDatabase(QStringLiteral("odd"));
+    const auto odder = editSession(odd, {QStringLiteral("DROP VIEW samples"),
+                                         QStringLiteral("CREATE VIEW samples AS WITH RECURSIVE c(x) AS (SELECT 1 UNION ALL "
+                                                        "SELECT x + 1 FROM c) SELECT x AS t FROM c")});
+    ASSERT_TRUE(odder) << odder.error();
     ASSERT_EQ(coilpilot({QStringLiteral("replay"), odd, QStringLiteral("--report"), dir.filePath(QStringLiteral("odd.json"))}).exitCode, 0);
     QJsonObject c = readJson(dir.filePath(QStringLiteral("odd.json")));
     c.remove(QStringLiteral("schema"));
