@@ -832,6 +832,49 @@
     </message>
 </context>
 <context>
+    <name>coil::ui::ActuatorPlotView</name>
+    <message>
+        <source>Displacement against pressure per chamber: %1 holds, the model before and after the fit</source>
+        <translation>Auslenkung über dem Druck je Kammer: %1 Haltepunkte, das Modell vor und nach der Anpassung</translation>
+    </message>
+    <message>
+        <source>Chamber %1</source>
+        <translation>Kammer %1</translation>
+    </message>
+    <message>
+        <source>pressure (kPa)</source>
+        <translation>Druck (kPa)</translation>
+    </message>
+    <message>
+        <source>tip displacement (mm)</source>
+        <translation>Auslenkung der Spitze (mm)</translation>
+    </message>
+    <message>
+        <source>measured, rising</source>
+        <translation>gemessen, steigend</translation>
+    </message>
+    <message>
+        <source>measured, falling</source>
+        <translation>gemessen, fallend</translation>
+    </message>
+    <message>
+        <source>model before</source>
+        <translation>Modell vorher</translation>
+    </message>
+    <message>
+        <source>model after</source>
+        <translation>Modell nachher</translation>
+    </message>
+    <message>
+        <source>stiction</source>
+        <translation>Haftreibung</translation>
+    </message>
+    <message>
+        <source>stiction band</source>
+        <translation>Haftreibungsband</translation>
+    </message>
+</context>
+<context>
     <name>coil::ui::ActuatorWizard</name>
     <message>
         <source>&lt;p&gt;&lt;b&gt;What will move:&lt;/b&gt; all three chambers inflate together from deflated up to %L1 kPa and back down, then each chamber alone and then each pair from %L2 kPa up to %L1 kPa and back, the others held at %L2 kPa: %3 holds, each waited out and averaged over the tracked tip. The robot bends as far as the sweep takes it: keep the workspace clear.&lt;/p&gt;&lt;p&gt;With a plate tracked, the sweep stops short of its swept volume. The sweep never goes above the ceiling, %L4 kPa. Esc or the E-STOP stops everything at once.&lt;/p&gt;</source>

@@ -832,6 +832,49 @@
     </message>
 </context>
 <context>
+    <name>coil::ui::ActuatorPlotView</name>
+    <message>
+        <source>Displacement against pressure per chamber: %1 holds, the model before and after the fit</source>
+        <translation>Desplazamiento frente a presión por cámara: %1 posiciones de espera, el modelo antes y después del ajuste</translation>
+    </message>
+    <message>
+        <source>Chamber %1</source>
+        <translation>Cámara %1</translation>
+    </message>
+    <message>
+        <source>pressure (kPa)</source>
+        <translation>presión (kPa)</translation>
+    </message>
+    <message>
+        <source>tip displacement (mm)</source>
+        <translation>desplazamiento de la punta (mm)</translation>
+    </message>
+    <message>
+        <source>measured, rising</source>
+        <translation>medido, subiendo</translation>
+    </message>
+    <message>
+        <source>measured, falling</source>
+        <translation>medido, bajando</translation>
+    </message>
+    <message>
+        <source>model before</source>
+        <translation>modelo antes</translation>
+    </message>
+    <message>
+        <source>model after</source>
+        <translation>modelo después</translation>
+    </message>
+    <message>
+        <source>stiction</source>
+        <translation>adherencia</translation>
+    </message>
+    <message>
+        <source>stiction band</source>
+        <translation>banda de adherencia</translation>
+    </message>
+</context>
+<context>
     <name>coil::ui::ActuatorWizard</name>
     <message>
         <source>&lt;p&gt;&lt;b&gt;What will move:&lt;/b&gt; all three chambers inflate together from deflated up to %L1 kPa and back down, then each chamber alone and then each pair from %L2 kPa up to %L1 kPa and back, the others held at %L2 kPa: %3 holds, each waited out and averaged over the tracked tip. The robot bends as far as the sweep takes it: keep the workspace clear.&lt;/p&gt;&lt;p&gt;With a plate tracked, the sweep stops short of its swept volume. The sweep never goes above the ceiling, %L4 kPa. Esc or the E-STOP stops everything at once.&lt;/p&gt;</source>

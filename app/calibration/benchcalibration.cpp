@@ -121,6 +121,7 @@ ui::ActuatorPlot actuatorPlot(const devices::BenchProfile &profile, const Actuat
     ui::ActuatorPlot plot;
     plot.maxKPa = maxKPa;
     plot.stictionBelowKPa = kStictionBelowKPa;
+    plot.holds = int(holds.size());
     plot.title = QStringLiteral("Displacement against pressure per chamber: %1 holds, the model before and after the fit")
                      .arg(holds.size());
     const auto before = BalloonModel::create(profile.balloon);

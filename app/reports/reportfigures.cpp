@@ -704,7 +704,7 @@ std::vector<ReportFigure> calibrationFigures(const QString &prefix, const device
         ReportFigure f;
         ui::ActuatorPlot plot = actuatorPlot(profile, *a, holds, std::ceil(maxKPa));
         plot.title = ReportText::tr("Displacement against pressure per chamber: %1 holds, the model before and after the fit")
-                         .arg(holds.size());
+                         .arg(plot.holds);
         plot.text = {ReportText::tr("Chamber %1"),        ReportText::tr("pressure (kPa)"),
                      ReportText::tr("tip displacement (mm)"), ReportText::tr("measured, rising"),
                      ReportText::tr("measured, falling"), ReportText::tr("model before"),

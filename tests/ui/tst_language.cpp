@@ -13,6 +13,7 @@
 #include "ui/panels/measuredialog.h"
 #include "ui/panels/replaybar.h"
 #include "ui/theme.h"
+#include "ui/wizards/actuatorplotview.h"
 
 #include <QAbstractButton>
 #include <QAbstractSpinBox>
@@ -162,6 +163,27 @@ private slots:
     }
 
     void cleanup() { ui::applyLanguage(QStringLiteral("en")); }
+
+    void theCalibrationPlotsWordsFollowTheLanguage()
+    {
+        // GIVEN the actuator calibration's Fig. 3c on the wizard's result page
+        ui::ActuatorPlot plot;
+        plot.holds = 24;
+        ui::ActuatorPlotView view;
+        view.setPlot(plot);
+        QCOMPARE(view.shownPlot().text.pressure, QStringLiteral("pressure (kPa)"));
+        // WHEN the console switches to German, then Spanish
+        QVERIFY(ui::applyLanguage(QStringLiteral("de")));
+        // THEN its title, axes and legend are drawn in that language
+        QCOMPARE(view.shownPlot().text.pressure, QStringLiteral("Druck (kPa)"));
+        QCOMPARE(view.shownPlot().text.chamber.arg(2), QStringLiteral("Kammer 2"));
+        QVERIFY2(view.shownPlot().title.contains(QStringLiteral("24 Haltepunkte")), qPrintable(view.shownPlot().title));
+        QVERIFY(ui::applyLanguage(QStringLiteral("es")));
+        QCOMPARE(view.shownPlot().text.band, QStringLiteral("banda de adherencia"));
+        // and the figure drawn from it says so
+        const ui::figure::Figure drawn = ui::actuatorPlotFigure(view.shownPlot());
+        QCOMPARE(drawn.panels.front().xTitle, QStringLiteral("presión (kPa)"));
+    }
 
     void everyTextFollowsTheLanguageChosenFromTheViewMenu_data()
     {

@@ -51,6 +51,7 @@ struct ActuatorPlot {
     double maxKPa = 60.0;
     double stictionBelowKPa = 5.0;
     QString title;
+    int holds = 0; ///< the holds the measured points are
     ActuatorPlotText text;
 };
 

@@ -18,9 +18,12 @@ public:
     bool hasHeightForWidth() const override { return true; }
     int heightForWidth(int width) const override;
     QSize sizeHint() const override;
+    /// The plot as it is drawn: its title and words in the console's language.
+    ActuatorPlot shownPlot() const;
 
 protected:
     void paintEvent(QPaintEvent *event) override;
+    void changeEvent(QEvent *event) override;
 
 private:
     ActuatorPlot m_plot;
