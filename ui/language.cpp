@@ -23,14 +23,6 @@ Installed &installed()
     return state;
 }
 
-bool isOurs(const QString &code)
-{
-    for (const Language &l : languages())
-        if (l.code == code)
-            return true;
-    return false;
-}
-
 void remove(QPointer<QTranslator> &translator)
 {
     if (translator) {
@@ -49,6 +41,14 @@ const std::vector<Language> &languages()
         {QStringLiteral("es"), QStringLiteral("Español")},
     };
     return all;
+}
+
+bool speaks(const QString &code)
+{
+    for (const Language &l : languages())
+        if (l.code == code)
+            return true;
+    return false;
 }
 
 QString languageCodes()
@@ -77,7 +77,7 @@ QLocale localeFor(const QString &code)
 
 bool applyLanguage(const QString &code)
 {
-    if (!isOurs(code))
+    if (!speaks(code))
         return false;
     auto translator = [](const QString &file, const QString &folder) -> QTranslator * {
         auto *t = new QTranslator(qApp);
@@ -120,10 +120,10 @@ bool applyLanguage(const QString &code)
 
 QString startupLanguage(const QString &requested)
 {
-    if (isOurs(requested))
+    if (speaks(requested))
         return requested;
     const QString system = QLocale::languageToCode(QLocale::system().language(), QLocale::ISO639Part1);
-    return isOurs(system) ? system : QStringLiteral("en");
+    return speaks(system) ? system : QStringLiteral("en");
 }
 
 } // namespace coil::ui

@@ -17,6 +17,9 @@ struct Language {
 /// English (the source language) and the translations built in (translations/*.ts).
 const std::vector<Language> &languages();
 
+/// Whether `code` is one of languages().
+bool speaks(const QString &code);
+
 /// The codes of languages(), for a message: "en, de, es".
 QString languageCodes();
 

@@ -52,7 +52,7 @@ int runReportCommand(const QStringList &arguments, QTextStream &out, QTextStream
     QString language = parser.value(languageOption);
     if (!parser.isSet(languageOption))
         language = ui::startupLanguage(QSettings().value(QLatin1String(ui::kLanguageSetting)).toString());
-    else if (ui::startupLanguage(language) != language) // not one of ours
+    else if (!ui::speaks(language))
         return badInput(err, kCommand, QStringLiteral("--language %1 is not one of %2").arg(quotedOption(language), ui::languageCodes()));
 
     QString dir = parser.value(outOption);

@@ -42,10 +42,7 @@ const ReportText::Scope::State &current()
 
 ReportText::Scope::Scope(const QString &code) : m_state(std::make_unique<State>()), m_previous(t_current)
 {
-    bool ours = false;
-    for (const ui::Language &l : ui::languages())
-        ours = ours || l.code == code;
-    m_ok = ours && (code == QLatin1String("en")
+    m_ok = ui::speaks(code) && (code == QLatin1String("en")
                     || m_state->translator.load(QStringLiteral("coilpilot_") + code, QStringLiteral(":/i18n")));
     if (m_ok) {
         m_state->code = code;

@@ -223,6 +223,22 @@ bool perTick(const Column &c)
     return false;
 }
 
+/// sampleColumns() as schema 2 divides them, once: each tick's own, and its state's.
+struct ColumnSplit {
+    std::vector<const Column *> tick, state;
+};
+
+const ColumnSplit &columnSplit()
+{
+    static const ColumnSplit split = [] {
+        ColumnSplit s;
+        for (const Column &c : sampleColumns())
+            (perTick(c) ? s.tick : s.state).push_back(&c);
+        return s;
+    }();
+    return split;
+}
+
 /// The samples as one row per tick, columns in sampleColumns() order, from schema 2's
 /// `ticks` and `states` in `schema` ("main." for the reader's own view of a file).
 std::string samplesSelect(const std::string &schema)
@@ -256,8 +272,10 @@ const std::vector<std::string> &schemaStatements()
     static const std::vector<std::string> statements = [] {
         std::string ticks = "CREATE TABLE ticks(t INTEGER PRIMARY KEY, state INTEGER NOT NULL";
         std::string states = "CREATE TABLE states(id INTEGER PRIMARY KEY";
-        for (const Column &c : sampleColumns())
-            (perTick(c) ? ticks : states) += std::string(", ") + c.name + " " + c.type;
+        for (const Column *c : columnSplit().tick)
+            ticks += std::string(", ") + c->name + " " + c->type;
+        for (const Column *c : columnSplit().state)
+            states += std::string(", ") + c->name + " " + c->type;
         ticks += ")";
         states += ")";
         return std::vector<std::string>{
@@ -535,8 +553,10 @@ Result<std::unique_ptr<SessionWriter>> SessionWriter::build(const QString &path,
         return {};
     };
     QString insertTick = QStringLiteral("INSERT INTO ticks VALUES(?, ?"), insertState = QStringLiteral("INSERT INTO states VALUES(?");
-    for (const Column &c : sampleColumns())
-        (perTick(c) ? insertTick : insertState) += QStringLiteral(", ?");
+    for (std::size_t i = 0; i < columnSplit().tick.size(); ++i)
+        insertTick += QStringLiteral(", ?");
+    for (std::size_t i = 0; i < columnSplit().state.size(); ++i)
+        insertState += QStringLiteral(", ?");
     insertTick += QLatin1Char(')');
     insertState += QLatin1Char(')');
     for (Status s : {prepare(l.tick, insertTick), prepare(l.state, insertState),
@@ -623,9 +643,8 @@ Status SessionWriter::append(const std::vector<TickRecord> &ticks, const std::ve
     for (const TickRecord &r : ticks) {
         const qlonglong t = r.sample.time.count();
         values.clear();
-        for (const Column &c : sampleColumns())
-            if (!perTick(c))
-                values.push_back(c.get(r));
+        for (const Column *c : columnSplit().state)
+            values.push_back(c->get(r));
         const bool changed = l.stateId == 0 || !std::equal(values.begin(), values.end(), l.stateValues.begin(),
                                                            l.stateValues.end(), sameStored);
         if (changed) {
@@ -636,14 +655,13 @@ Status SessionWriter::append(const std::vector<TickRecord> &ticks, const std::ve
             if (Status st = run(q); !st)
                 return fail(st);
             ++l.stateId;
-            l.stateValues = values;
+            std::swap(l.stateValues, values);
         }
         QSqlQuery &s = *l.tick;
         s.addBindValue(t);
         s.addBindValue(l.stateId);
-        for (const Column &c : sampleColumns())
-            if (perTick(c))
-                s.addBindValue(c.get(r));
+        for (const Column *c : columnSplit().tick)
+            s.addBindValue(c->get(r));
         if (Status st = run(s); !st)
             return fail(st);
         const LoopSample &x = r.sample;
