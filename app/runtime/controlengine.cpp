@@ -663,12 +663,13 @@ Status ControlEngine::resetEmergencyStop()
 
 Eigen::Vector3d ControlEngine::estimatedTipMm() const
 {
-    // The planner's estimate (model tip at the commanded lengths plus the filtered offset)
-    // once it has one; the newest reading before that.
+    // The planner's estimate once it has one (the model through the stacks' play, plus the
+    // filtered offset: after a reversal the set points jump the play, the tip does not, and
+    // a jog's goal and its stop are reckoned from the tip); the newest reading before that.
     const PlannerState &s = m_target >= 0 || m_mode == LoopMode::Manual ? m_singleGoalState : m_plannerState;
     if (!s.model.primed)
         return m_tipMm;
-    return m_planner.model().tipMm(s.model, m_sentKPa);
+    return m_planner.estimatedTipMm(s, m_sentKPa);
 }
 
 void ControlEngine::updateTargets()

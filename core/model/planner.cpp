@@ -81,6 +81,16 @@ PlannerState PathPlanner::initialState() const
     return s;
 }
 
+Eigen::Vector3d PathPlanner::estimatedTipMm(const PlannerState &s, const Eigen::Vector3d &setpointsKPa) const
+{
+    if (!s.stackMm.allFinite())
+        return m_model.tipMm(s.model, setpointsKPa);
+    Eigen::Vector3d tipMm;
+    Eigen::Matrix3d jacobian;
+    m_model.tipAtLengths(s.model, s.stackMm, tipMm, jacobian);
+    return m_config.adaptation.enabled ? Eigen::Vector3d(tipMm + s.followMm) : tipMm;
+}
+
 Result<PlannerStep> PathPlanner::step(const PlannerInput &in) const
 {
     if (in.goalsMm.empty())

@@ -145,6 +145,11 @@ public:
 
     /// The message of an error names the bad input (goal index, chamber, dtS, value).
     Result<PlannerStep> step(const PlannerInput &input) const;
+    /// The tip as the last step estimated it (its PlannerStep::estimatedTipMm): the model
+    /// through the stacks, which stand in their play (not at the set points' curve: after a
+    /// reversal the set points jump the play, the stacks do not), and the follow filter;
+    /// before a first step, the model's tip at the set points.
+    Eigen::Vector3d estimatedTipMm(const PlannerState &state, const Eigen::Vector3d &setpointsKPa) const;
 
 private:
     PathPlanner(const BalloonModel &balloon, const Kinematics &kinematics,

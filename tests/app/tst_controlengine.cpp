@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 
 #include <chrono>
 
@@ -352,6 +354,44 @@ TEST_F(Engine, ManualJogMovesTheTipAndStopsWhereItIs)
     const Eigen::Vector3d stopped = sim->trueToolTipBaseMm();
     runFor(2s);
     EXPECT_LT((sim->trueToolTipBaseMm() - stopped).norm(), 0.3);
+}
+
+// Low in the workspace the stacks are in the films' stiction band, with millimetres of play:
+// each reversal of a chamber jumps its set point by the play while its stack stays put. A
+// jog's goal and its stop were reckoned from the model at the set points, so the goal was
+// dragged across the arrow by the play (under a busy machine's bunched readings, 2.3 mm in
+// 2 s of a 0.4 mm/s jog) and the release left it up to the play away from the tip.
+TEST_F(Engine, AHeldJogInTheStictionBandMovesAlongItsArrowAtItsSpeedAndStopsAtTheTip)
+{
+    ASSERT_TRUE(loop->requestSetpoints({3.0, 3.0, 3.0}).ok());
+    runFor(3s);
+    ASSERT_TRUE(loop->enterManual().ok());
+    runFor(1s);
+    const Eigen::Vector3d arrow(0.2, 0.0, 0.0); // the console's default step
+    const Eigen::Vector3d start = last.goalMm;
+    ASSERT_TRUE(loop->startJog(arrow).ok());
+    double across = 0, lead = 0;
+    Eigen::Vector3d previous = last.goalMm;
+    for (int i = 0; i < 2000; ++i) {
+        runFor(1ms);
+        const Eigen::Vector3d step = last.goalMm - previous;
+        across = std::max(across, (step - step.dot(arrow.normalized()) * arrow.normalized()).norm());
+        lead = std::max(lead, (last.goalMm - last.estimatedTipMm).norm());
+        previous = last.goalMm;
+    }
+    const Eigen::Vector3d moved = last.goalMm - start;
+    const double allowed = 0.2 + ControlEngine::jogSpeedMmPerS(0.2) * (2.0 - ControlEngine::kJogDwellS);
+    EXPECT_LT(across, 1e-9) << "the goal moved across its arrow";
+    EXPECT_NEAR(moved.dot(arrow.normalized()), allowed, 0.02);
+    EXPECT_LT(lead, ControlEngine::kMaxJogLeadMm);
+    loop->stopJog();
+    runFor(1ms);
+    EXPECT_LT((last.goalMm - last.estimatedTipMm).norm(), 1e-9) << "the release left the goal off the tip";
+    const Eigen::Vector3d atRelease = sim->trueToolTipBaseMm();
+    runFor(2s);
+    EXPECT_LT((sim->trueToolTipBaseMm() - atRelease).norm(), 0.5) << "it ran on after the release";
+    std::printf("held jog in the band: goal %.3f mm along (allowed %.3f), %.2g mm across, lead <= %.3f mm\n",
+                moved.dot(arrow.normalized()), allowed, across, lead);
 }
 
 TEST_F(Engine, ManualGoalNeverLeadsTheTipFarAndHugeJogsAreRefused)
