@@ -16,6 +16,7 @@ add_library(coilpilot_vision STATIC
     imageheader.cpp imageheader.h
     implantmeasurement.h
     jsonfile.cpp jsonfile.h
+    lightlevel.h
     markerframe.cpp markerframe.h
     measurediagnostics.cpp measurediagnostics.h
     measureoptions.h

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "blobcandidates.h"
 
+#include "lightlevel.h"
+
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -109,6 +111,7 @@ std::vector<cv::Point2d> findBlobCandidatesMm(const TopView &view, BlobKind kind
     const int cell = std::max(1, static_cast<int>(diameterPx / kLabelDiameterCells));
     // The pixels of `window` above `floor` (and the relative rule); with coarse labels, only
     // those of the coarse region `label`.
+    const std::array<double, 256> &light = lightOfLevels();
     auto maskOf = [&](int floor, const cv::Rect &window, const cv::Mat &coarseLabels, int label) {
         cv::Mat mask(window.size(), CV_8UC1);
         for (int y = 0; y < window.height; ++y) {
@@ -117,8 +120,11 @@ std::vector<cv::Point2d> findBlobCandidatesMm(const TopView &view, BlobKind kind
             const int *l = coarseLabels.empty() ? nullptr : coarseLabels.ptr<int>((window.y + y) / cell);
             uchar *m = mask.ptr<uchar>(y);
             for (int x = 0; x < window.width; ++x) {
-                const double relative = contrast.relative * std::max<int>(background[x], 1);
-                m[x] = d[x] > floor && d[x] > relative && (!l || l[(window.x + x) / cell] == label) ? 255 : 0;
+                // The relative rule in light, not in encoded levels (lightlevel.h).
+                const int level = std::clamp(background[x] - d[x], 0, 255);
+                const bool darker = light[static_cast<std::size_t>(level)]
+                                    < (1 - contrast.relative) * light[std::max<int>(background[x], 1)];
+                m[x] = d[x] > floor && darker && (!l || l[(window.x + x) / cell] == label) ? 255 : 0;
             }
         }
         return mask;

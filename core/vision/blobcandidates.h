@@ -17,8 +17,9 @@ enum class BlobKind {
 
 /// How far a blob must stand out from the local plate brightness to be a candidate.
 struct CandidateContrast {
-    /// A fraction of the local plate brightness (0: none). Exposure-independent, for marks
-    /// that are much darker than any plate (ink, a bore).
+    /// A fraction of the local plate's light (0: none; in light, not in encoded levels:
+    /// lightlevel.h). Exposure-independent, for marks that are much darker than any plate
+    /// (ink, a bore).
     double relative = 0.3;
     /// Multiples of the view's noise: the robust (MAD) spread of the image around its local
     /// plate, which includes sensor noise, JPEG artefacts and the plate's own texture.

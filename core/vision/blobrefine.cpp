@@ -4,6 +4,7 @@
 #include "bilinear.h"
 
 #include "circlefit.h"
+#include "lightlevel.h"
 
 #include <algorithm>
 #include <array>
@@ -20,18 +21,18 @@ constexpr int kRays = 72;
 // Gaussian of one photo pixel's sigma: smooth enough for sensor noise, and symmetric, so a
 // blurred edge's peak stays where the edge is.
 constexpr double kSamplesPerPx = 2.0;
-constexpr int kKernelHalf = 6;
 
-std::array<double, 2 * kKernelHalf + 1> derivativeKernel()
+// A derivative-of-Gaussian of sigma `sigmaSamples`, over three sigmas either side, normalised
+// so that a ramp of slope g per sample gives g.
+std::vector<double> derivativeKernel(double sigmaSamples)
 {
-    const double sigma = kSamplesPerPx;
-    std::array<double, 2 * kKernelHalf + 1> w{};
+    const int half = static_cast<int>(std::ceil(3 * sigmaSamples));
+    std::vector<double> w(static_cast<std::size_t>(2 * half + 1));
     double norm = 0;
-    for (int j = -kKernelHalf; j <= kKernelHalf; ++j) {
-        w[j + kKernelHalf] = j * std::exp(-j * j / (2 * sigma * sigma));
-        norm += j * w[j + kKernelHalf];
+    for (int j = -half; j <= half; ++j) {
+        w[static_cast<std::size_t>(j + half)] = j * std::exp(-j * j / (2 * sigmaSamples * sigmaSamples));
+        norm += j * w[static_cast<std::size_t>(j + half)];
     }
-    // Normalised so that a ramp of slope g per sample gives g.
     for (auto &v : w)
         v /= norm;
     return w;
@@ -106,7 +107,8 @@ std::optional<RefinedBlob> refineBlob(const cv::Mat &grayFull, const MarkerFrame
                                       double boreDiameterMm, const std::vector<PlateDisc> &masks,
                                       std::optional<double> knownRadiusMm, const char **whyNot)
 {
-    static const auto kernel = derivativeKernel();
+    static const std::vector<double> sharp = derivativeKernel(kSamplesPerPx);
+    static const std::vector<double> smooth = derivativeKernel(2 * kSamplesPerPx);
     auto reject = [&](const char *why) -> std::optional<RefinedBlob> {
         if (whyNot)
             *whyNot = why;
@@ -130,65 +132,79 @@ std::optional<RefinedBlob> refineBlob(const cv::Mat &grayFull, const MarkerFrame
     std::vector<cv::Point2d> edges;
     int covered = 0;
     double toleranceMm = 0;
-    for (int pass = 0; pass < 3; ++pass) {
-        const double pxPerMm = frame.pxPerMmAt(centre);
-        if (!(pxPerMm > 0) || !frame.inFront(centre))
-            return reject("outside the photo");
-        const double stepMm = 1.0 / (kSamplesPerPx * pxPerMm);
-        const int inner = static_cast<int>(std::ceil((rhoMax - rhoMin) / stepMm)) + 1;
-        const int samples = inner + 2 * kKernelHalf;
-        // An edge must rise by a grey level per pixel: below that it is noise.
-        const double minSlope = 1.0 / kSamplesPerPx;
+    double inlierFraction = 0;
+    // The edge on each ray, and a circle through them, three times from the new centre.
+    // Profiles are sampled every half photo pixel and differentiated with a derivative-of-
+    // Gaussian (symmetric, so a blurred edge's peak stays where the edge is).
+    auto locate = [&](const std::vector<double> &kernel) -> const char * {
+        const int kernelHalf = static_cast<int>(kernel.size() / 2);
+        centre = roughMm;
+        for (int pass = 0; pass < 3; ++pass) {
+            const double pxPerMm = frame.pxPerMmAt(centre);
+            if (!(pxPerMm > 0) || !frame.inFront(centre))
+                return "outside the photo";
+            const double stepMm = 1.0 / (kSamplesPerPx * pxPerMm);
+            const int inner = static_cast<int>(std::ceil((rhoMax - rhoMin) / stepMm)) + 1;
+            const int samples = inner + 2 * kernelHalf;
+            // An edge must rise by a grey level per pixel: below that it is noise.
+            const double minSlope = 1.0 / kSamplesPerPx;
 
-        edges.clear();
-        covered = 0;
-        std::vector<double> profile(samples), slope(samples);
-        for (int a = 0; a < kRays; ++a) {
-            const double t = 2 * std::numbers::pi * a / kRays;
-            const cv::Point2d dir(std::cos(t), std::sin(t));
-            bool inside = true;
-            for (int k = 0; k < samples && inside; ++k) {
-                const double rho = rhoMin + (k - kKernelHalf) * stepMm;
-                inside = sampleBilinear(grayFull, frame.toPhotoPx(centre + rho * dir), profile[k]);
-            }
-            if (!inside)
-                continue;
-            int best = -1;
-            double bestSlope = minSlope;
-            for (int k = kKernelHalf; k < samples - kKernelHalf; ++k) {
-                double s = 0;
-                for (int j = -kKernelHalf; j <= kKernelHalf; ++j)
-                    s += kernel[j + kKernelHalf] * profile[k + j];
-                slope[k] = polarity * s;
-                if (slope[k] > bestSlope) {
-                    bestSlope = slope[k];
-                    best = k;
+            edges.clear();
+            covered = 0;
+            std::vector<double> profile(samples), slope(samples);
+            for (int a = 0; a < kRays; ++a) {
+                const double t = 2 * std::numbers::pi * a / kRays;
+                const cv::Point2d dir(std::cos(t), std::sin(t));
+                bool inside = true;
+                for (int k = 0; k < samples && inside; ++k) {
+                    const double rho = rhoMin + (k - kernelHalf) * stepMm;
+                    inside = sampleBilinear(grayFull, frame.toPhotoPx(centre + rho * dir), profile[k]);
                 }
+                if (!inside)
+                    continue;
+                int best = -1;
+                double bestSlope = minSlope;
+                for (int k = kernelHalf; k < samples - kernelHalf; ++k) {
+                    double s = 0;
+                    for (int j = -kernelHalf; j <= kernelHalf; ++j)
+                        s += kernel[static_cast<std::size_t>(j + kernelHalf)] * profile[k + j];
+                    slope[k] = polarity * s;
+                    if (slope[k] > bestSlope) {
+                        bestSlope = slope[k];
+                        best = k;
+                    }
+                }
+                const auto peak = peakCentre(slope, kernelHalf, samples - kernelHalf, best);
+                if (!peak)
+                    continue;
+                const double rho = rhoMin + (*peak - kernelHalf) * stepMm;
+                const cv::Point2d edge = centre + rho * dir;
+                if (insideAny(masks, edge))
+                    ++covered;
+                else
+                    edges.push_back(edge);
             }
-            const auto peak = peakCentre(slope, kKernelHalf, samples - kKernelHalf, best);
-            if (!peak)
-                continue;
-            const double rho = rhoMin + (*peak - kKernelHalf) * stepMm;
-            const cv::Point2d edge = centre + rho * dir;
-            if (insideAny(masks, edge))
-                ++covered;
-            else
-                edges.push_back(edge);
+            // Tight: a rim's edges scatter by a fraction of a pixel, while the edge of an occluder
+            // across the blob strays from any circle of the blob's size by more.
+            toleranceMm = std::max(0.6 / pxPerMm, 0.04);
+            fit = knownRadiusMm ? fitCircleOfRadius(edges, *knownRadiusMm, toleranceMm)
+                                : fitCircleRobust(edges, 0.6 * nominal, 1.4 * nominal, toleranceMm);
+            if (!fit)
+                return onBore ? "no round bore edge" : "no round edge";
+            centre = fit->centre;
         }
-        // Tight: a rim's edges scatter by a fraction of a pixel, while the edge of an occluder
-        // across the blob strays from any circle of the blob's size by more.
-        toleranceMm = std::max(0.6 / pxPerMm, 0.04);
-        fit = knownRadiusMm ? fitCircleOfRadius(edges, *knownRadiusMm, toleranceMm)
-                            : fitCircleRobust(edges, 0.6 * nominal, 1.4 * nominal, toleranceMm);
-        if (!fit)
-            return reject(onBore ? "no round bore edge" : "no round edge");
-        centre = fit->centre;
-    }
-
-    // Of the rim not under a masked disc, this much must lie on the circle.
-    const double inlierFraction = static_cast<double>(fit->inliers) / std::max(1, kRays - covered);
-    if (inlierFraction < (dark ? 0.4 : 0.5))
-        return reject("too little of the edge on the circle");
+        // Of the rim not under a masked disc, this much must lie on the circle.
+        inlierFraction = static_cast<double>(fit->inliers) / std::max(1, kRays - covered);
+        return inlierFraction < (dark ? 0.4 : 0.5) ? "too little of the edge on the circle" : nullptr;
+    };
+    const char *why = locate(sharp);
+    // A faint dot in a noisy photo (dim, dark ink on a dark plate): the noise's own slopes
+    // outdo the edge's on many rays. Twice the smoothing doubles what the edge stands out by
+    // and leaves where it is.
+    if (why && dark)
+        why = locate(smooth);
+    if (why)
+        return reject(why);
     double squares = 0;
     int inliers = 0;
     for (const auto &e : edges) {
@@ -213,7 +229,8 @@ std::optional<RefinedBlob> refineBlob(const cv::Mat &grayFull, const MarkerFrame
     if (dark) {
         const double inside = median(ringValues(grayFull, frame, centre, 0.0, 0.5 * r));
         blob.contrastLevels = outside - inside;
-        if (!(inside < 0.75 * outside) || blob.contrastLevels < minLevels)
+        // Darker by a quarter of the light (lightlevel.h), and by the plate's noise.
+        if (!(lightOfLevel(inside) < 0.75 * lightOfLevel(outside)) || blob.contrastLevels < minLevels)
             return reject("not darker than the plate around it");
         return blob;
     }

@@ -79,15 +79,52 @@ std::optional<Line> fitLine(const std::vector<cv::Point2d> &points)
     return Line{mean, {std::cos(angle), std::sin(angle)}};
 }
 
-// The marker's four outer edges (its black border against the white margin) located to
-// sub-pixel accuracy along their whole length, fitted with straight lines in undistorted
-// pixels, and intersected: far more edge pixels, and no blur bias at the corner's tip, than
-// a corner detector on the corner's neighbourhood. searchPx bounds the coarse corners' error.
-std::optional<std::array<cv::Point2d, 4>> refineCornersOnEdges(const cv::Mat &gray,
-                                                                const std::array<cv::Point2d, 4> &coarse,
-                                                                double searchPx,
-                                                                const std::optional<CameraCalibration> &lens,
-                                                                double *residualPx)
+// The derivative-of-Gaussian slope of a profile sampled every `step` px, sigma one pixel,
+// at sample i (the caller keeps i at least `half` samples from either end).
+double profileSlope(const std::vector<double> &profile, int i)
+{
+    constexpr int half = 6;
+    double s = 0, norm = 0;
+    for (int j = -half; j <= half; ++j) {
+        const double k = j * std::exp(-j * j / 8.0);
+        s += k * profile[i + j];
+        norm += j * k;
+    }
+    return s / norm;
+}
+
+// The sub-sample position of the steepest slope of sign `sign` within [from, to], or nullopt.
+std::optional<double> steepest(const std::vector<double> &profile, int from, int to, int sign)
+{
+    constexpr int half = 6;
+    from = std::max(from, half + 1);
+    to = std::min(to, static_cast<int>(profile.size()) - half - 2);
+    int best = -1;
+    double bestSlope = 1.0; // a grey level per sample at least: an edge, not noise
+    for (int i = from; i <= to; ++i) {
+        const double s = sign * profileSlope(profile, i);
+        if (s > bestSlope) {
+            bestSlope = s;
+            best = i;
+        }
+    }
+    if (best < 0 || best == from || best == to)
+        return std::nullopt;
+    const double l = sign * profileSlope(profile, best - 1), c = bestSlope, r = sign * profileSlope(profile, best + 1);
+    const double curvature = l - 2 * c + r;
+    return best + (curvature < 0 ? std::clamp(0.5 * (l - r) / curvature, -0.5, 0.5) : 0.0);
+}
+
+// The marker's outline (its black border against the white margin): points along each side,
+// corner i to corner i+1, undistorted px.
+using Outline = std::array<std::vector<cv::Point2d>, 4>;
+
+// The marker's four outer edges located to sub-pixel accuracy along their whole length (in
+// undistorted pixels when there is a lens model): far more edge pixels, and no blur bias at
+// the corner's tip, than a corner detector on the corner's neighbourhood. searchPx bounds the
+// coarse corners' error. nullopt when a side shows too little of its edge.
+std::optional<Outline> findOutline(const cv::Mat &gray, const std::array<cv::Point2d, 4> &coarse, double searchPx,
+                                   const std::optional<CameraCalibration> &lens)
 {
     double sidePx = 0;
     for (int i = 0; i < 4; ++i)
@@ -96,27 +133,18 @@ std::optional<std::array<cv::Point2d, 4>> refineCornersOnEdges(const cv::Mat &gr
     const double reach = std::min(searchPx, 0.12 * sidePx) + 3.0;
     const cv::Point2d centre = (coarse[0] + coarse[1] + coarse[2] + coarse[3]) / 4;
 
-    // A derivative-of-Gaussian (sigma one pixel) on profiles sampled every half pixel.
+    // Profiles sampled every half pixel (steepest differentiates them).
     constexpr double step = 0.5;
     constexpr int half = 6;
-    double kernel[2 * half + 1];
-    double norm = 0;
-    for (int j = -half; j <= half; ++j) {
-        kernel[j + half] = j * std::exp(-j * j / 8.0);
-        norm += j * kernel[j + half];
-    }
     const int samples = 2 * static_cast<int>(std::ceil(reach / step)) + 1 + 2 * half;
 
-    std::array<Line, 4> lines;
-    double squares = 0;
-    int keptCount = 0;
+    Outline outline;
     for (int side = 0; side < 4; ++side) {
         const cv::Point2d a = coarse[side], b = coarse[(side + 1) % 4];
         const cv::Point2d along = (b - a) / cv::norm(b - a);
         cv::Point2d outward(along.y, -along.x);
         if (outward.dot((a + b) / 2 - centre) < 0)
             outward = -outward;
-        std::vector<cv::Point2d> edge;
         std::vector<double> profile(samples);
         const int count = std::max(8, static_cast<int>(sidePx / 4));
         for (int k = 0; k < count; ++k) {
@@ -128,31 +156,32 @@ std::optional<std::array<cv::Point2d, 4>> refineCornersOnEdges(const cv::Mat &gr
                 inside = sampleBilinear(gray, base + outward * (from + i * step), profile[i]);
             if (!inside)
                 continue;
-            int best = -1;
-            double bestSlope = 1.0;
-            std::vector<double> slope(samples, 0.0);
-            for (int i = half; i < samples - half; ++i) {
-                double s = 0;
-                for (int j = -half; j <= half; ++j)
-                    s += kernel[j + half] * profile[i + j];
-                // Black border inside, white margin outside: the edge rises outward.
-                slope[i] = s / norm;
-                if (slope[i] > bestSlope) {
-                    bestSlope = slope[i];
-                    best = i;
-                }
-            }
-            if (best <= half || best >= samples - half - 1)
+            // Black border inside, white margin outside: the edge rises outward.
+            const auto edge = steepest(profile, 0, samples - 1, 1);
+            if (!edge)
                 continue;
-            const double l = slope[best - 1], c = slope[best], r = slope[best + 1];
-            const double curvature = l - 2 * c + r;
-            const double offset = curvature < 0 ? std::clamp(0.5 * (l - r) / curvature, -0.5, 0.5) : 0.0;
-            const cv::Point2d p = base + outward * (from + (best + offset) * step);
-            edge.push_back(lens ? undistortPixel(*lens, p) : p);
+            const cv::Point2d p = base + outward * (from + *edge * step);
+            outline[side].push_back(lens ? undistortPixel(*lens, p) : p);
         }
-        if (edge.size() < 6)
+        if (outline[side].size() < 6)
             return std::nullopt;
-        // One round of outlier rejection (a speck of dust, a glint on the paper).
+    }
+    return outline;
+}
+
+// Straight lines through the outline's points, intersected: the corners (distorted again
+// when there is a lens model). One round of outlier rejection per side (a speck of dust, a
+// glint on the paper). nullopt unless every side keeps half its points and the corners stay
+// within reach of the coarse ones.
+std::optional<std::array<cv::Point2d, 4>> cornersOfOutline(const Outline &outline, const std::array<cv::Point2d, 4> &coarse,
+                                                           double reach, const std::optional<CameraCalibration> &lens,
+                                                           double *residualPx)
+{
+    std::array<Line, 4> lines;
+    double squares = 0;
+    int keptCount = 0;
+    for (int side = 0; side < 4; ++side) {
+        const std::vector<cv::Point2d> &edge = outline[side];
         auto line = fitLine(edge);
         std::vector<double> residuals;
         for (const auto &p : edge)
@@ -188,6 +217,280 @@ std::optional<std::array<cv::Point2d, 4>> refineCornersOnEdges(const cv::Mat &gr
     }
     *residualPx = std::sqrt(squares / std::max(keptCount, 1));
     return corners;
+}
+
+// The marker as printed: which of its 6x6 cells (border included) are white, [row][col],
+// rows along the frame's y, columns along its x.
+using MarkerCells = std::array<std::array<bool, 6>, 6>;
+
+MarkerCells markerCells(int markerId)
+{
+    cv::Mat bits;
+    cv::aruco::drawMarker(cv::aruco::getPredefinedDictionary(cv::aruco::DICT_4X4_50), markerId, 6, bits, 1);
+    MarkerCells cells{};
+    for (int r = 0; r < 6; ++r) {
+        for (int c = 0; c < 6; ++c)
+            cells[r][c] = bits.at<uchar>(r, c) != 0;
+    }
+    return cells;
+}
+
+// A point of the marker in the frame, given by the side it is measured from (0 top, y = -h;
+// 1 right, x = h; 2 bottom, y = h; 3 left, x = -h), its position along that side and its
+// depth inward from it, mm.
+cv::Point2d sidePointMm(int side, double h, double along, double depth)
+{
+    switch (side) {
+    case 0: return {along, -h + depth};
+    case 1: return {h - depth, along};
+    case 2: return {along, h - depth};
+    default: return {-h + depth, along};
+    }
+}
+
+double depthFromSide(int side, double h, cv::Point2d mm)
+{
+    switch (side) {
+    case 0: return mm.y + h;
+    case 1: return h - mm.x;
+    case 2: return h - mm.y;
+    default: return mm.x + h;
+    }
+}
+
+// The cell `depth` cells in from `side`, `along` cells along it (both 0..5).
+bool cellIsWhite(const MarkerCells &cells, int side, int along, int depth)
+{
+    switch (side) {
+    case 0: return cells[depth][along];
+    case 1: return cells[along][5 - depth];
+    case 2: return cells[5 - depth][along];
+    default: return cells[along][depth];
+    }
+}
+
+
+// One ray across a black run of the marker: from the white margin through the border and
+// the black code cells behind it to the first white cell. Its two edges, undistorted px, and
+// the run's width in cells.
+struct BlackRun {
+    int side = 0;
+    int cells = 0;
+    cv::Point2d outerPx, innerPx;
+};
+
+// The marker's black runs, each from the outline to the first white cell of the code behind
+// it, located on rays across the middle half of each cell (clear of the neighbouring
+// columns' runs) in the frame of outlineCorners.
+std::vector<BlackRun> findRuns(const cv::Mat &gray, int markerId, double markerSideMm,
+                               const std::array<cv::Point2d, 4> &outlineCorners,
+                               const std::optional<CameraCalibration> &lens)
+{
+    const double h = markerSideMm / 2, cell = markerSideMm / 6;
+    const MarkerFrame frame(outlineCorners, markerSideMm, lens);
+    double sidePx = 0;
+    for (int i = 0; i < 4; ++i)
+        sidePx += cv::norm(outlineCorners[(i + 1) % 4] - outlineCorners[i]) / 4;
+    const double cellPx = sidePx / 6;
+    if (cellPx < 4)
+        return {};
+    const MarkerCells cells = markerCells(markerId);
+    const double stepMm = 0.5 / (sidePx / markerSideMm); // profiles sampled every half pixel
+    const double reachCells = std::min(0.3, 3.0 / cellPx); // the outline is within a pixel or so
+
+    std::vector<double> profile;
+    const double fromMm = -(reachCells + 0.25) * cell;
+    auto sampleProfile = [&](int side, double along, double toCells) {
+        const int samples = static_cast<int>(((toCells + reachCells + 0.25) * cell - fromMm) / stepMm) + 1;
+        profile.assign(samples, 0.0);
+        for (int i = 0; i < samples; ++i) {
+            if (!sampleBilinear(gray, frame.toPhotoPx(sidePointMm(side, h, along, fromMm + i * stepMm)), profile[i]))
+                return false;
+        }
+        return true;
+    };
+    auto sampleAt = [&](double depthCells) { return static_cast<int>(std::lround((depthCells * cell - fromMm) / stepMm)); };
+    auto px = [&](int side, double along, double sample) {
+        const cv::Point2d p = frame.toPhotoPx(sidePointMm(side, h, along, fromMm + sample * stepMm));
+        return lens ? undistortPixel(*lens, p) : p;
+    };
+
+    // Rays across the middle half of each cell (clear of the neighbouring columns' runs).
+    std::vector<BlackRun> runs;
+    const int raysPerCell = std::clamp(static_cast<int>(cellPx / 4), 3, 12);
+    for (int side = 0; side < 4; ++side) {
+        for (int along = 1; along <= 4; ++along) {
+            int white = 1;
+            while (white <= 4 && !cellIsWhite(cells, side, along, white))
+                ++white;
+            if (white > 4)
+                continue; // black through to the far side: no run ends in the code
+            for (int k = 0; k < raysPerCell; ++k) {
+                const double u = -h + (along + 0.25 + 0.5 * (k + 0.5) / raysPerCell) * cell;
+                if (!sampleProfile(side, u, white))
+                    continue;
+                const auto outer = steepest(profile, sampleAt(-reachCells), sampleAt(reachCells), -1);
+                const auto inner = steepest(profile, sampleAt(white - reachCells), sampleAt(white + reachCells), 1);
+                if (!outer || !inner)
+                    continue;
+                runs.push_back({side, white, px(side, u, *outer), px(side, u, *inner)});
+            }
+        }
+    }
+    return runs;
+}
+
+// The marker's frame, fitted so that no tone curve moves it. A tone curve (and blur) moves
+// an edge between the black ink and the white paper toward the black (or toward the white):
+// on a gamma-encoded photo, which is every ordinary JPEG, about half a pixel inward at the
+// marker's outline, so that a frame fitted to the outline alone is too large by that over
+// the marker's side (0.25–2 % in our renders). The outline's points and the runs are fitted
+// together (Gauss-Newton from the outline's corners), in photo px -> plate mm (g, h33 = 1)
+// and that shift d:
+// - the outline, all along each side: an edge sits at depth 0 + d;
+// - a run's two edges are moved opposite ways, so its middle sits where the marker has it.
+// nullopt when too little is seen or the fit fails (the outline's corners stand).
+struct FrameFit {
+    std::array<cv::Point2d, 4> cornersPx;
+    double shiftMm = 0.0;
+    double residualPx = 0.0;
+};
+std::optional<FrameFit> fitOutlineAndRuns(const Outline &outline, const std::vector<BlackRun> &runs,
+                                          const std::array<cv::Point2d, 4> &outlineCorners, double markerSideMm,
+                                          const std::optional<CameraCalibration> &lens)
+{
+    const double h = markerSideMm / 2, cell = markerSideMm / 6;
+    if (runs.size() < 6)
+        return std::nullopt;
+    struct Edge {
+        int side;
+        cv::Point2d px;
+    };
+    std::vector<Edge> edges;
+    for (int side = 0; side < 4; ++side) {
+        for (const auto &p : outline[static_cast<std::size_t>(side)])
+            edges.push_back({side, p});
+    }
+    std::array<cv::Point2d, 4> undistorted;
+    for (int i = 0; i < 4; ++i)
+        undistorted[i] = lens ? undistortPixel(*lens, outlineCorners[i]) : outlineCorners[i];
+    double sidePx = 0;
+    cv::Point2d centre(0, 0);
+    for (int i = 0; i < 4; ++i) {
+        sidePx += cv::norm(undistorted[(i + 1) % 4] - undistorted[i]) / 4;
+        centre += undistorted[i] / 4.0;
+    }
+    // Photo px, normalised about the centre and side, to plate mm.
+    auto normalised = [&](cv::Point2d p) { return (p - centre) / sidePx; };
+    std::array<cv::Point2d, 4> from;
+    for (int i = 0; i < 4; ++i)
+        from[i] = normalised(undistorted[i]);
+    const auto g0 = homographyFrom4(from, markerCornersMm(markerSideMm));
+    if (!g0)
+        return std::nullopt;
+    using Params = cv::Matx<double, 9, 1>;
+    using Row = cv::Matx<double, 1, 9>;
+    Params g = Params::zeros(); // g(8): the shift d, mm
+    for (int k = 0; k < 8; ++k)
+        g(k) = (*g0)(k / 3, k % 3);
+
+    // A point's depth from its side in the frame, and its gradient in g.
+    auto depthOf = [&](int side, cv::Point2d photoPx, Row &grad) {
+        const cv::Point2d p = normalised(photoPx);
+        const double w = g(6) * p.x + g(7) * p.y + 1.0;
+        const double x = (g(0) * p.x + g(1) * p.y + g(2)) / w, y = (g(3) * p.x + g(4) * p.y + g(5)) / w;
+        const double dx[8] = {p.x / w, p.y / w, 1 / w, 0, 0, 0, -x * p.x / w, -x * p.y / w};
+        const double dy[8] = {0, 0, 0, p.x / w, p.y / w, 1 / w, -y * p.x / w, -y * p.y / w};
+        const double sx = side == 1 ? -1 : side == 3 ? 1 : 0, sy = side == 0 ? 1 : side == 2 ? -1 : 0;
+        grad = Row::zeros();
+        for (int k = 0; k < 8; ++k)
+            grad(k) = sx * dx[k] + sy * dy[k];
+        return depthFromSide(side, h, {x, y});
+    };
+    // Residuals, mm: the outline's edges first, then the runs' middles.
+    const std::size_t count = edges.size() + runs.size();
+    std::vector<double> residuals(count);
+    std::vector<char> used(count, 1);
+    auto residual = [&](std::size_t i, Row &grad) {
+        if (i < edges.size()) {
+            const double depth = depthOf(edges[i].side, edges[i].px, grad);
+            grad(8) = -1;
+            return depth - g(8);
+        }
+        const BlackRun &r = runs[i - edges.size()];
+        Row outer, inner;
+        const double middle = 0.5 * (depthOf(r.side, r.outerPx, outer) + depthOf(r.side, r.innerPx, inner));
+        grad = 0.5 * (outer + inner);
+        return middle - 0.5 * r.cells * cell;
+    };
+    auto solve = [&] {
+        for (int iteration = 0; iteration < 20; ++iteration) {
+            cv::Matx<double, 9, 9> a = cv::Matx<double, 9, 9>::zeros();
+            Params b = Params::zeros();
+            for (std::size_t i = 0; i < count; ++i) {
+                Row grad;
+                residuals[i] = residual(i, grad);
+                if (used[i]) {
+                    a += grad.t() * grad;
+                    b += grad.t() * residuals[i];
+                }
+            }
+            Params delta;
+            if (!cv::solve(a, b, delta, cv::DECOMP_CHOLESKY))
+                return false;
+            g -= delta;
+            if (cv::norm(delta) < 1e-12 * (1 + cv::norm(g)))
+                break;
+        }
+        return true;
+    };
+    if (!solve())
+        return std::nullopt;
+    // One round of outlier rejection in each kind (a speck on the paper, a glint), then the
+    // fit again.
+    const double mmPerPx = markerSideMm / sidePx;
+    auto reject = [&](std::size_t first, std::size_t last) {
+        std::vector<double> sorted;
+        for (std::size_t i = first; i < last; ++i)
+            sorted.push_back(std::abs(residuals[i]));
+        std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+        const double limit = std::max(0.3 * mmPerPx, 4.0 * sorted[sorted.size() / 2]);
+        std::size_t kept = 0;
+        for (std::size_t i = first; i < last; ++i) {
+            used[i] = std::abs(residuals[i]) <= limit;
+            kept += used[i];
+        }
+        return kept;
+    };
+    if (reject(0, edges.size()) < edges.size() / 2 || reject(edges.size(), count) < runs.size() / 2 || !solve())
+        return std::nullopt;
+    // More than a twentieth of the side is no tone curve.
+    if (!(std::abs(g(8)) < 0.05 * markerSideMm))
+        return std::nullopt;
+
+    FrameFit out;
+    const cv::Matx33d toPx = cv::Matx33d(g(0), g(1), g(2), g(3), g(4), g(5), g(6), g(7), 1.0).inv();
+    const auto cornersMm = markerCornersMm(markerSideMm);
+    for (int i = 0; i < 4; ++i) {
+        const cv::Vec3d q = toPx * cv::Vec3d(cornersMm[i].x, cornersMm[i].y, 1.0);
+        if (!(std::abs(q[2]) > 1e-12))
+            return std::nullopt;
+        const cv::Point2d p = centre + sidePx * cv::Point2d(q[0] / q[2], q[1] / q[2]);
+        out.cornersPx[i] = lens ? distortPixel(*lens, p) : p;
+        if (!(cv::norm(out.cornersPx[i] - outlineCorners[i]) <= 0.1 * sidePx))
+            return std::nullopt;
+    }
+    double squares = 0;
+    int n = 0;
+    for (std::size_t i = 0; i < edges.size(); ++i) {
+        if (used[i]) {
+            squares += residuals[i] * residuals[i];
+            ++n;
+        }
+    }
+    out.residualPx = std::sqrt(squares / std::max(n, 1)) / mmPerPx;
+    out.shiftMm = g(8);
+    return out;
 }
 
 } // namespace
@@ -275,13 +578,51 @@ Result<MarkerFrame> locateMarker(const cv::Mat &grayFull, const cv::Mat &grayLev
     std::vector<std::vector<cv::Point2f>> corners;
     std::vector<int> ids;
     double scale = levelScale;
-    cv::aruco::detectMarkers(grayLevel, dictionary, corners, ids, parameters);
-    if (std::count(ids.begin(), ids.end(), markerId) == 0 && levelScale < 1.0) {
-        // A marker too small for the downscaled copy may still be found at full size.
-        scale = 1.0;
+    auto detect = [&](const cv::Mat &image) {
         corners.clear();
         ids.clear();
-        cv::aruco::detectMarkers(grayFull, dictionary, corners, ids, parameters);
+        cv::aruco::detectMarkers(image, dictionary, corners, ids, parameters);
+    };
+    auto found = [&] { return std::count(ids.begin(), ids.end(), markerId) > 0; };
+    std::vector<std::vector<cv::Point2f>> alternatives; // the marker's other outlines
+    detect(grayLevel);
+    if (!found() && levelScale < 1.0) {
+        // A marker too small for the downscaled copy may still be found at full size.
+        scale = 1.0;
+        detect(grayFull);
+    }
+    if (!found()) {
+        // The marker's paper on the plate is a square too, one cell outside the marker's:
+        // ArUco keeps only the larger of two candidates that close and reads the paper's
+        // margin as the border (seen on gamma-encoded photos of grey plates, where the
+        // paper stands out from the plate). Both kept, then the same marker found twice
+        // counted once, its other outlines kept to try should the first not refine.
+        parameters->minMarkerDistanceRate = 0.01;
+        scale = levelScale;
+        detect(grayLevel);
+        if (!found() && levelScale < 1.0) {
+            scale = 1.0;
+            detect(grayFull);
+        }
+        std::vector<std::vector<cv::Point2f>> distinct;
+        std::vector<int> distinctIds;
+        for (std::size_t i = 0; i < ids.size(); ++i) {
+            const cv::Point2f c = (corners[i][0] + corners[i][1] + corners[i][2] + corners[i][3]) / 4;
+            const double side = cv::norm(corners[i][1] - corners[i][0]);
+            bool again = false;
+            for (std::size_t j = 0; j < distinct.size() && !again; ++j) {
+                const auto &d = distinct[j];
+                again = distinctIds[j] == ids[i] && cv::norm(c - (d[0] + d[1] + d[2] + d[3]) / 4) < 0.25 * side;
+            }
+            if (!again) {
+                distinct.push_back(corners[i]);
+                distinctIds.push_back(ids[i]);
+            } else if (ids[i] == markerId) {
+                alternatives.push_back(corners[i]);
+            }
+        }
+        corners = std::move(distinct);
+        ids = std::move(distinctIds);
     }
 
     const auto count = std::count(ids.begin(), ids.end(), markerId);
@@ -296,26 +637,43 @@ Result<MarkerFrame> locateMarker(const cv::Mat &grayFull, const cv::Mat &grayLev
         return Error{format("{} ArUco markers with id {} in the photo; the plate frame needs exactly one",
                             count, markerId)};
     const auto at = std::find(ids.begin(), ids.end(), markerId) - ids.begin();
+    alternatives.insert(alternatives.begin(), corners[static_cast<std::size_t>(at)]);
 
+    // The outline's sub-pixel edges, from the first of the marker's coarse outlines that gives
+    // them.
     std::array<cv::Point2d, 4> coarse;
-    for (int i = 0; i < 4; ++i)
-        coarse[i] = levelToFull(corners[at][i], scale);
-    double sidePx = 0;
-    for (int i = 0; i < 4; ++i)
-        sidePx += cv::norm(coarse[(i + 1) % 4] - coarse[i]) / 4;
-
-    double residualPx = 0;
-    const auto refined = refineCornersOnEdges(grayFull, coarse, 2.0 / scale + 2.0, lens, &residualPx);
+    double sidePx = 0, residualPx = 0;
+    std::optional<Outline> outline;
+    std::optional<std::array<cv::Point2d, 4>> refined;
+    for (std::size_t k = 0; k < alternatives.size() && !refined; ++k) {
+        sidePx = 0;
+        for (int i = 0; i < 4; ++i)
+            coarse[i] = levelToFull(alternatives[k][i], scale);
+        for (int i = 0; i < 4; ++i)
+            sidePx += cv::norm(coarse[(i + 1) % 4] - coarse[i]) / 4;
+        const double searchPx = 2.0 / scale + 2.0;
+        outline = findOutline(grayFull, coarse, searchPx, lens);
+        if (outline)
+            refined = cornersOfOutline(*outline, coarse, std::min(searchPx, 0.12 * sidePx) + 3.0, lens, &residualPx);
+    }
     if (!refined)
         return Error{format("the edges of ArUco marker {} could not be located precisely (blurred, glared "
                             "or covered)", markerId)};
+    // The outline and the runs together, for a frame no tone curve moves.
+    const double pxPerMm = sidePx / markerSideMm;
+    const auto joint = fitOutlineAndRuns(*outline, findRuns(grayFull, markerId, markerSideMm, *refined, lens), *refined,
+                                         markerSideMm, lens);
+    if (joint) {
+        refined = joint->cornersPx;
+        residualPx = joint->residualPx;
+    }
     const std::array<cv::Point2d, 4> &cornersPx = *refined;
     if (!isConvexQuad(cornersPx) || sidePx < 8)
         return Error{format("ArUco marker {} is too small or too oblique in the photo", markerId)};
     if (!homographyFrom4(markerCornersMm(markerSideMm), cornersPx))
         return Error{format("ArUco marker {} gives a degenerate plate frame", markerId)};
     if (fit)
-        *fit = {sidePx, residualPx};
+        *fit = {sidePx, residualPx, joint.has_value(), joint ? joint->shiftMm * pxPerMm : 0.0};
     return MarkerFrame(cornersPx, markerSideMm, lens);
 }
 

@@ -55,18 +55,27 @@ std::array<cv::Point2d, 4> markerCornersMm(double markerSideMm);
 std::optional<cv::Matx33d> homographyFrom4(const std::array<cv::Point2d, 4> &from,
                                            const std::array<cv::Point2d, 4> &to);
 
-/// How the marker was seen: its mean side in the photo and how straight its edges are (the
-/// RMS distance of the edge points from the four fitted lines, px).
+/// How the marker was seen: its mean side in the photo, how straight its edges are (the
+/// RMS distance of the edge points from the four fitted lines, px), and how far the
+/// camera's tone curve had moved them.
 struct MarkerFit {
     double sidePx = 0.0;
     double edgeResidualPx = 0.0;
+    /// The outline corrected by the marker's black runs, which no tone curve moves (false:
+    /// too few runs seen, the outline as found).
+    bool toneCorrected = false;
+    /// How far inward the tone curve had moved the outline, px (about +0.5 on a gamma-encoded
+    /// photo, 0 on a linear camera's).
+    double toneShiftPx = 0.0;
 };
 
 /// Finds ArUco marker markerId (DICT_4X4_50) and builds its frame. Detection runs on
 /// grayLevel, a copy of grayFull downscaled by levelScale (<= 1, cv::INTER_AREA), with a
 /// fall-back to grayFull; the corners are then refined on grayFull as the intersections of
 /// straight lines fitted to the marker's four outer edges (in undistorted px when there is a
-/// lens model). Errors say what was (not) found. `fit`, when given, receives how the marker
+/// lens model), and moved to where the printed marker has them by the middles of its black
+/// runs (from its outline to the first white cell of the code behind it), which no tone
+/// curve moves. Errors say what was (not) found. `fit`, when given, receives how the marker
 /// was seen (on success).
 Result<MarkerFrame> locateMarker(const cv::Mat &grayFull, const cv::Mat &grayLevel, double levelScale,
                                  int markerId, double markerSideMm,

@@ -221,6 +221,31 @@ Strip occluderStrip(const SyntheticPlateScene &s)
 
 } // namespace
 
+double encodeTone(SyntheticPlateScene::ToneCurve tone, double linear)
+{
+    const double v = std::clamp(linear, 0.0, 1.0);
+    if (tone == SyntheticPlateScene::ToneCurve::Linear)
+        return v;
+    const double srgb = v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1 / 2.4) - 0.055;
+    if (tone == SyntheticPlateScene::ToneCurve::Srgb)
+        return srgb;
+    // A phone's contrast curve: monotone (slope 1 - 0.35 cos 2 pi s > 0), fixing black,
+    // mid-grey and white, darkening the shadows and brightening the highlights.
+    return srgb - 0.35 * std::sin(2 * std::numbers::pi * srgb) / (2 * std::numbers::pi);
+}
+
+double decodeTone(SyntheticPlateScene::ToneCurve tone, double encoded)
+{
+    // Every curve is monotone: bisection.
+    double lo = 0, hi = 1;
+    const double target = std::clamp(encoded, 0.0, 1.0);
+    for (int i = 0; i < 60; ++i) {
+        const double mid = 0.5 * (lo + hi);
+        (encodeTone(tone, mid) < target ? lo : hi) = mid;
+    }
+    return 0.5 * (lo + hi);
+}
+
 Result<SyntheticPlatePhoto> renderSyntheticPlatePhoto(const SyntheticPlateScene &s)
 {
     if (Status valid = checkScene(s); !valid)
@@ -398,6 +423,13 @@ Result<SyntheticPlatePhoto> renderSyntheticPlatePhoto(const SyntheticPlateScene 
                 noiseRng.fill(noise, cv::RNG::NORMAL, 0.0, s.noiseSigma);
                 channel += noise;
             }
+            if (s.tone != SyntheticPlateScene::ToneCurve::Linear) {
+                for (int y = 0; y < channel.rows; ++y) {
+                    float *v = channel.ptr<float>(y);
+                    for (int x = 0; x < channel.cols; ++x)
+                        v[x] = static_cast<float>(255.0 * encodeTone(s.tone, v[x] / 255.0));
+                }
+            }
             channel.convertTo(channels[c], CV_8U);
         }
         SyntheticPlatePhoto photo;
@@ -461,12 +493,13 @@ RandomPlateScene randomPlateScene(std::uint64_t seed, cv::Size imageSize)
     const double levels = kExposure * look.exposure;
     const int kind = static_cast<int>(uniform(0, 4));
     double faceAbovePlate = 0; // grey levels at normal exposure
+    double paleGrey = 0;       // a pale plate's grey level in its photos
     switch (kind) {
     case 0: { // pale translucent silicone (Ecoflex): grey 195-235, heads 20-45 levels brighter
         r.plateKind = "pale";
-        const double plateGrey = uniform(195, 235);
-        look.plateBgr = jitter(cv::Vec3d(1, 1, 1) * (plateGrey / levels), 0.03);
-        faceAbovePlate = uniform(20, std::min(45.0, 254 - plateGrey));
+        paleGrey = uniform(195, 235);
+        look.plateBgr = jitter(cv::Vec3d(1, 1, 1) * (paleGrey / levels), 0.03);
+        faceAbovePlate = uniform(20, std::min(45.0, 254 - paleGrey));
         look.headFace = luma(look.plateBgr) + faceAbovePlate / levels;
         look.textureAmplitude = uniform(0, 0.015);
         break;
@@ -561,17 +594,35 @@ RandomPlateScene randomPlateScene(std::uint64_t seed, cv::Size imageSize)
     s.lightingAzimuthDeg = uniform(0, 360);
     s.vignetting = uniform(0, 0.35);
     s.glare = chance(0.7) ? uniform(0.3, 2.0) : 0.0;
+    // The camera's tone curve: a machine-vision camera's linear data, or (as every ordinary
+    // JPEG) sRGB, or a phone's contrast curve on top. Drawn last, so that the other draws,
+    // and the example photos made from them, are as they were.
+    const double toneDraw = uniform(0, 1);
+    s.tone = toneDraw < 0.25 ? SyntheticPlateScene::ToneCurve::Linear
+           : toneDraw < 0.7  ? SyntheticPlateScene::ToneCurve::Srgb
+                             : SyntheticPlateScene::ToneCurve::Phone;
+
+    // A pale plate is known by the grey levels its photos show (above), which are encoded:
+    // under a curve, the reflectances that give those levels.
+    if (paleGrey > 0 && s.tone != SyntheticPlateScene::ToneCurve::Linear) {
+        const double plateLight = 255.0 * decodeTone(s.tone, paleGrey / 255.0) / levels;
+        look.plateBgr *= plateLight / (paleGrey / levels);
+        look.headFace = std::min(255.0 * decodeTone(s.tone, (paleGrey + faceAbovePlate) / 255.0) / levels, 254.0 / levels);
+    }
     s.appearance = look;
 
     char text[512];
     std::snprintf(text, sizeof text,
                   "seed %llu: %s plate BGR %.2f %.2f %.2f (face +%.0f), blotches %.2f, texture %.3f; face %.2f "
                   "rim %.2f/%.2f mm bore %.2f; ink BGR %.2f %.2f %.2f; exposure %.2f%s, noise %.1f, blur %.1f px, "
-                  "JPEG q%d; marker %.1f mm, %.1f px/mm, tilt %.1f; gradient %.2f vignette %.2f glare %.1f; %s",
+                  "JPEG q%d, %s tone; marker %.1f mm, %.1f px/mm, tilt %.1f; gradient %.2f vignette %.2f glare %.1f; %s",
                   static_cast<unsigned long long>(seed), r.plateKind.c_str(), look.plateBgr[0], look.plateBgr[1],
                   look.plateBgr[2], faceAbovePlate, look.blotchAmount, look.textureAmplitude, look.headFace,
                   look.headRim, look.rimWidthMm, look.bore, look.dotBgr[0], look.dotBgr[1], look.dotBgr[2],
                   look.exposure, dim < 1 ? " (dim)" : "", s.noiseSigma, s.blurSigmaPx, look.jpegQuality,
+                  s.tone == SyntheticPlateScene::ToneCurve::Linear ? "linear"
+                  : s.tone == SyntheticPlateScene::ToneCurve::Srgb ? "sRGB"
+                                                                    : "phone",
                   s.markerSideMm, s.pxPerMm, s.tiltDeg, s.lightingGradient, s.vignetting, s.glare,
                   r.targetsFromPlan ? "3 targets x 3 anchors, from the plan" : "9 targets x 1 anchor, from the photo");
     r.description = text;

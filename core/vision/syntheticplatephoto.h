@@ -73,6 +73,12 @@ struct SyntheticPlateScene {
     /// Optical blur (Gaussian sigma, px) and sensor noise (sigma per channel, grey levels).
     double blurSigmaPx = 1.0;
     double noiseSigma = 2.0;
+    /// How the camera encodes the light it measured (blurred, noisy) into grey levels:
+    /// Linear (a machine-vision camera's raw data), Srgb (the sRGB curve: every ordinary JPEG
+    /// and PNG) or Phone (sRGB with a phone's S-shaped contrast curve on top: darker shadows,
+    /// brighter highlights).
+    enum class ToneCurve { Linear, Srgb, Phone };
+    ToneCurve tone = ToneCurve::Linear;
     /// Illumination 1 +/- lightingGradient at the image edges along lightingAzimuthDeg, and a
     /// fall-off of vignetting toward the corners.
     double lightingGradient = 0.0;
@@ -111,6 +117,10 @@ struct RandomPlateScene {
     std::string description;
 };
 RandomPlateScene randomPlateScene(std::uint64_t seed, cv::Size imageSize = {1280, 960});
+
+/// The scene's tone curve at a linear level 0..1 (clamped), 0..1, and its inverse.
+double encodeTone(SyntheticPlateScene::ToneCurve tone, double linear);
+double decodeTone(SyntheticPlateScene::ToneCurve tone, double encoded);
 
 /// The photo and its exact ground truth.
 struct SyntheticPlatePhoto {

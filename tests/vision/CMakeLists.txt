@@ -9,6 +9,7 @@ add_executable(tst_vision
     tst_photosweep.cpp
     tst_platephoto.cpp
     tst_syntheticplatephoto.cpp
+    tst_tonecurve.cpp
 )
 target_link_libraries(tst_vision PRIVATE CoilPilot::vision GTest::gtest_main)
 gtest_discover_tests(tst_vision DISCOVERY_MODE PRE_TEST PROPERTIES LABELS unit)

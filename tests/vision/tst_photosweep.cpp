@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// A sweep over seeded random plate photos (randomPlateScene): every kind of plate and light
-// the conventions name, measured without tuning. Re-render one scene with
+// A sweep over seeded random plate photos (randomPlateScene): every kind of plate, light and
+// camera tone curve the conventions name, measured without tuning. Re-render one scene with
 //   COILPILOT_SWEEP_SEEDS=137 COILPILOT_SWEEP_WRITE=/tmp tst_vision --gtest_filter='PhotoSweep.*'
 // (SEEDS: "N" or "FIRST-LAST"; WRITE: a directory for the photos, sweep-N.png).
 #include "core/vision/platephoto.h"
@@ -146,6 +146,10 @@ TEST(PhotoSweep, RandomPlatesLightsAndCameras)
             const double delta = std::abs(e->errorMm - cv::norm(truth - target));
             deltas.push_back(delta);
             byKind[r.plateKind].push_back(delta);
+            byKind[r.scene.tone == SyntheticPlateScene::ToneCurve::Linear ? "linear tone"
+                   : r.scene.tone == SyntheticPlateScene::ToneCurve::Srgb ? "sRGB tone"
+                                                                           : "phone tone"]
+                .push_back(delta);
             if (delta > worstDelta) {
                 worstDelta = delta;
                 worstScene = r.description;
@@ -156,7 +160,7 @@ TEST(PhotoSweep, RandomPlatesLightsAndCameras)
     }
     ASSERT_FALSE(deltas.empty());
     for (const auto &[kind, d] : byKind)
-        std::printf("%-6s %3zu errors: median |delta| %.4f mm, worst %.4f mm\n", kind.c_str(), d.size(), median(d),
+        std::printf("%-11s %3zu errors: median |delta| %.4f mm, worst %.4f mm\n", kind.c_str(), d.size(), median(d),
                     *std::max_element(d.begin(), d.end()));
     std::printf("seeds %llu-%llu: %zu errors, median |delta| %.4f mm, worst %.4f mm (%s); %d failed photos, "
                 "%d missed anchors, %d false anchors, %d missed targets; %d anchors flagged uncertain\n",
