@@ -151,6 +151,7 @@ void ControlEngine::enterMode(LoopMode mode, Severity severity, const char *caus
     if (mode != LoopMode::Hold)
         m_staleHold = false;
     m_pending.reset(); // any change of mode overrides a run still waiting for the plate
+    m_offPathS = 0.0;
     // A Hold keeps what it paused; every other mode discards it (an E-stop, a reset, a new run).
     if (mode == LoopMode::Hold && !m_paused && (m_mode == LoopMode::Auto || m_mode == LoopMode::Manual))
         m_paused = PausedRun{m_mode, m_mode == LoopMode::Auto ? m_target : -1};
@@ -1149,6 +1150,32 @@ void ControlEngine::startApproach()
     m_approachUpdated = m_now;
 }
 
+void ControlEngine::checkTracking()
+{
+    // Not before a goal has been reached (on the way to the path, the approach's goal runs
+    // ahead of a slow plant, and the first goal has its own settling and timeout), nor in
+    // contact (the plate holds the tip back), nor closing on a projected target.
+    if (m_mode != LoopMode::Auto || m_target >= 0 || m_approaching || m_inContact || m_goalsReached == 0
+        || m_plannerState.goalIndex >= m_path.size()) {
+        m_offPathS = 0.0;
+        return;
+    }
+    const std::size_t goal = m_plannerState.goalIndex;
+    const double offMm = (m_tipMm - m_path[goal]).norm();
+    // Time off the path counts up and time back on it counts down, not to 0 at once: a tip
+    // swinging ever wider across the path is off it for part of every swing.
+    m_offPathS = offMm > kMaxTrackingErrorMm ? m_offPathS + m_frameDtS : std::max(0.0, m_offPathS - m_frameDtS);
+    if (m_offPathS < kOffPathS)
+        return;
+    m_offPathS = 0.0;
+    m_targetKPa = m_sentKPa;
+    enterMode(LoopMode::Hold, Severity::Warning, "off-path",
+              format("the tip is {} mm from goal {} (limit {} mm) and has been off the path for {} s: the robot is "
+                     "not following its model; automatic motion stopped (calibrate the actuator, or check the "
+                     "pumps and the profile's balloon model)",
+                     fixed(offMm, 1), goal + 1, fixed(kMaxTrackingErrorMm, 1), fixedSeconds(kOffPathS)));
+}
+
 Eigen::Vector3d ControlEngine::approach(const Eigen::Vector3d &goalMm)
 {
     if (!m_approaching)
@@ -1370,6 +1397,7 @@ void ControlEngine::tick(Timestamp now)
             m_freshFrames = 0;
         } else if (m_newFrame) {
             runPlanner();
+            checkTracking();
         }
     } else if (m_mode == LoopMode::Manual) {
         if (ageMs > m_profile.limits.trackerTimeoutMs && !m_expertChambers) {

@@ -56,6 +56,9 @@ enum class ContactPolicy {
 ///   jogging stop (Hold); the operator resumes;
 /// - kMaxSkippedInARow goals skipped one after another are a Hold: the robot is not
 ///   following the model, and a trace that goes on only times out goal after goal;
+/// - the tip more than kMaxTrackingErrorMm from the goal it traces for kOffPathS (time off
+///   less time back on) is a Hold: on a plant far off its model the loop, chasing a goal it
+///   cannot reach, drove the tip 12 mm off the path before the skips stopped it;
 /// - with the plate tracked, no automatic motion starts until its swept volume is known:
 ///   a trace or target waits up to kTissueWaitS and is then refused, unless contact is allowed;
 /// - in contact with the plate, the deflection is not fed back as model error, and above
@@ -149,6 +152,11 @@ public:
     static constexpr double kMaxJogSpeedMmPerS = 2.0;
     /// Goals skipped one after another before automatic motion stops (a Hold).
     static constexpr std::size_t kMaxSkippedInARow = 10;
+    /// How far the measured tip may be from the path goal it traces, and for how long,
+    /// before automatic motion stops (a Hold). A loop that follows its model keeps within
+    /// about 1 mm (2.7 mm at worst over 40 random benches); the readings' noise is 0.6 mm.
+    static constexpr double kMaxTrackingErrorMm = 5.0;
+    static constexpr double kOffPathS = 0.1;
     /// The loop's period, and how far behind it may fall before motion stops: no tick for
     /// a whole heartbeat period (limits.heartbeatPeriodMs: the heartbeat, the set points and
     /// every safety check came a period late), or half of its ticks missed within a second
@@ -233,6 +241,8 @@ private:
     void safetyEvent(const char *cause, std::string text);
     void freezeSetpoints();
     void enterMode(LoopMode mode, Severity severity, const char *cause, std::string text);
+    /// In Auto on the path: the tip too far from its goal for too long is a Hold.
+    void checkTracking();
     void checkDevices();
     void readTracker();
     void runPlanner();
@@ -325,6 +335,7 @@ private:
     std::size_t m_goalsReached = 0;
     std::size_t m_goalsSkipped = 0;
     std::size_t m_skippedInARow = 0;
+    double m_offPathS = 0.0; ///< time the tip was too far from its goal, less time back
 
     Eigen::Vector3d m_targetKPa = Eigen::Vector3d::Zero(); ///< what the planner or operator asks
     Eigen::Vector3d m_sentKPa = Eigen::Vector3d::Zero();   ///< after ceiling and slew

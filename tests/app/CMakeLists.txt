@@ -113,3 +113,7 @@ add_executable(tst_sessionruns tst_sessionruns.cpp)
 target_link_libraries(tst_sessionruns PRIVATE coilpilot_app Qt6::Gui GTest::gtest)
 target_compile_definitions(tst_sessionruns PRIVATE COILPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(tst_sessionruns DISCOVERY_MODE PRE_TEST PROPERTIES LABELS integration TIMEOUT 300)
+
+add_executable(tst_randombench tst_randombench.cpp)
+target_link_libraries(tst_randombench PRIVATE coilpilot_benchtrace GTest::gtest_main)
+gtest_discover_tests(tst_randombench DISCOVERY_MODE PRE_TEST PROPERTIES LABELS unit TIMEOUT 600)

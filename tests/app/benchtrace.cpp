@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <numbers>
 #include <sstream>
 
@@ -199,7 +200,8 @@ std::string TraceResult::describe() const
     if (refused)
         return "refused: " + refusal;
     s << reached << " reached, " << skipped << " skipped" << (finished ? "" : ", not finished") << ", median "
-      << medianMm << " mm, p95 " << p95Mm << " mm, max " << maxMm << " mm, " << virtualS << " s";
+      << medianMm << " mm, p95 " << p95Mm << " mm, max " << maxMm << " mm, " << virtualS << " s, off the path "
+      << maxOffPathMm << " mm at most, set points up to " << maxSetpointKPa << " kPa";
     return s.str();
 }
 
@@ -220,9 +222,17 @@ TraceResult trace(const devices::BenchProfile &profile, const std::vector<Eigen:
             if (m.severity != Severity::Info)
                 result.warnings.push_back(m.cause + ": " + m.text);
         },
-        [&](const app::LoopSample &s) {
+        [&, ticks = 0](const app::LoopSample &s) mutable {
             if (s.reachedGoal >= 0)
                 errorsMm.push_back((sim->trueToolTipBaseMm() - path[std::size_t(s.reachedGoal)]).norm());
+            result.maxSetpointKPa = std::max(result.maxSetpointKPa, s.setpointKPa.maxCoeff());
+            if (errorsMm.empty() || ++ticks % 10 != 0)
+                return;
+            const Eigen::Vector3d tip = sim->trueToolTipBaseMm();
+            double nearest = std::numeric_limits<double>::infinity();
+            for (const Eigen::Vector3d &p : path)
+                nearest = std::min(nearest, (tip - p).squaredNorm());
+            result.maxOffPathMm = std::max(result.maxOffPathMm, std::sqrt(nearest));
         });
     if (!engine) {
         result.refused = true;

@@ -81,6 +81,10 @@ struct TraceResult {
     double p95Mm = std::nan("");
     double maxMm = std::nan("");
     double virtualS = 0.0;   ///< virtual time from the start of the trace to its end
+    /// From the first goal reached on: how far the true tip ever was from the path's nearest
+    /// point (sampled every 10 ms), and the highest set point the loop sent.
+    double maxOffPathMm = 0.0;
+    double maxSetpointKPa = 0.0;
     std::string describe() const;
 };
 /// Traces `path` as `coilpilot trace` does (1 ms ticks, virtual time); the error of each goal
