@@ -185,13 +185,17 @@ private slots:
                 QVERIFY2(rate > 15 && rate < 50, qPrintable(QString::number(rate)));
             if (role == QLatin1String("torque")) {
                 QVERIFY2(rate > 70 && rate < 130, qPrintable(QString::number(rate)));
-                // A frame in 25 is corrupt: refused, and its sample counted lost.
+                // A frame in 25 is corrupt: refused, and its sample counted lost. On a busy
+                // machine the probe may fall behind the line and the terminal's buffer take
+                // only part of a frame, or none: those are lost (and a part is corrupt) too.
+                const int unsent = handle.unsent();
                 const int corrupt = o[QStringLiteral("corrupt")].toInt();
-                QVERIFY2(corrupt >= 4 && corrupt <= 10, qPrintable(QString::number(corrupt)));
+                QVERIFY2(corrupt >= 4 && corrupt <= 10 + unsent, qPrintable(QStringLiteral("%1 corrupt, %2 unsent").arg(corrupt).arg(unsent)));
                 // Each corrupt frame's sample is lost, found when the next one comes: the last
                 // corrupt frame of the run (or the first, before any sample) may not count yet.
                 const int lost = o[QStringLiteral("lost")].toInt();
-                QVERIFY2(lost >= corrupt - 1 && lost <= corrupt, qPrintable(QStringLiteral("%1 lost").arg(lost)));
+                QVERIFY2(lost >= corrupt - 1 - unsent && lost <= corrupt + unsent,
+                         qPrintable(QStringLiteral("%1 lost, %2 corrupt, %3 unsent").arg(lost).arg(corrupt).arg(unsent)));
             }
         }
         QVERIFY(pump.heartbeats() > 20); // the probe kept the watchdog fed

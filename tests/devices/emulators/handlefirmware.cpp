@@ -43,8 +43,8 @@ void HandleFirmware::run()
                 --m_corrupt;
             bytes.back() ^= 0x5A;
         }
-        if (!m_silent)
-            m_pty.write(std::string_view(reinterpret_cast<const char *>(bytes.data()), bytes.size()));
+        if (!m_silent && !m_pty.write(std::string_view(reinterpret_cast<const char *>(bytes.data()), bytes.size())))
+            ++m_unsent;
     }
 }
 

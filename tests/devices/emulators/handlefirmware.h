@@ -32,6 +32,8 @@ public:
     void unplug() { m_pty.close(); }
     /// Samples made so far (sent or not).
     int made() const { return m_made; }
+    /// Frames the terminal's full buffer took only part of, or none (the reader fell behind).
+    int unsent() const { return m_unsent; }
 
 private:
     void run();
@@ -39,7 +41,7 @@ private:
     PseudoTerminal m_pty;
     std::thread m_thread;
     std::atomic<bool> m_stop{false}, m_silent{false};
-    std::atomic<int> m_drop{0}, m_corrupt{0}, m_corruptEvery{0}, m_made{0};
+    std::atomic<int> m_drop{0}, m_corrupt{0}, m_corruptEvery{0}, m_made{0}, m_unsent{0};
 };
 
 } // namespace coil::test

@@ -60,11 +60,10 @@ std::string PseudoTerminal::read()
     return out;
 }
 
-void PseudoTerminal::write(std::string_view bytes)
+bool PseudoTerminal::write(std::string_view bytes)
 {
     const std::lock_guard lock(m_mutex);
-    if (m_master >= 0)
-        (void)!::write(m_master, bytes.data(), bytes.size());
+    return m_master >= 0 && ::write(m_master, bytes.data(), bytes.size()) == static_cast<ssize_t>(bytes.size());
 }
 
 void PseudoTerminal::close()

@@ -22,7 +22,9 @@ public:
     void waitReadable(int ms) const;
     /// What the driver wrote since the last call; never blocks.
     std::string read();
-    void write(std::string_view bytes);
+    /// Never blocks: with the terminal's buffer full (a driver that does not read, a busy
+    /// machine) the rest is lost, as on a real line. Whether all of it went.
+    bool write(std::string_view bytes);
     /// Closes this end: the port is gone, as when the cable is pulled.
     void close();
 
