@@ -79,26 +79,33 @@ std::optional<Line> fitLine(const std::vector<cv::Point2d> &points)
     return Line{mean, {std::cos(angle), std::sin(angle)}};
 }
 
-// The derivative-of-Gaussian slope of a profile sampled every `step` px, sigma one pixel,
-// at sample i (the caller keeps i at least `half` samples from either end).
+// The derivative-of-Gaussian slope of a profile sampled every half pixel, sigma one pixel
+// (two samples), at sample i (the caller keeps i at least kSlopeHalf samples from either end).
+constexpr int kSlopeHalf = 6;
 double profileSlope(const std::vector<double> &profile, int i)
 {
-    constexpr int half = 6;
-    double s = 0, norm = 0;
-    for (int j = -half; j <= half; ++j) {
-        const double k = j * std::exp(-j * j / 8.0);
-        s += k * profile[i + j];
-        norm += j * k;
-    }
-    return s / norm;
+    static const std::array<double, 2 * kSlopeHalf + 1> kernel = [] {
+        std::array<double, 2 * kSlopeHalf + 1> k{};
+        double norm = 0;
+        for (int j = -kSlopeHalf; j <= kSlopeHalf; ++j) {
+            k[static_cast<std::size_t>(j + kSlopeHalf)] = j * std::exp(-j * j / 8.0);
+            norm += j * k[static_cast<std::size_t>(j + kSlopeHalf)];
+        }
+        for (double &v : k)
+            v /= norm; // a ramp of slope g per sample gives g
+        return k;
+    }();
+    double s = 0;
+    for (int j = -kSlopeHalf; j <= kSlopeHalf; ++j)
+        s += kernel[static_cast<std::size_t>(j + kSlopeHalf)] * profile[static_cast<std::size_t>(i + j)];
+    return s;
 }
 
 // The sub-sample position of the steepest slope of sign `sign` within [from, to], or nullopt.
 std::optional<double> steepest(const std::vector<double> &profile, int from, int to, int sign)
 {
-    constexpr int half = 6;
-    from = std::max(from, half + 1);
-    to = std::min(to, static_cast<int>(profile.size()) - half - 2);
+    from = std::max(from, kSlopeHalf + 1);
+    to = std::min(to, static_cast<int>(profile.size()) - kSlopeHalf - 2);
     int best = -1;
     double bestSlope = 1.0; // a grey level per sample at least: an edge, not noise
     for (int i = from; i <= to; ++i) {
@@ -135,7 +142,7 @@ std::optional<Outline> findOutline(const cv::Mat &gray, const std::array<cv::Poi
 
     // Profiles sampled every half pixel (steepest differentiates them).
     constexpr double step = 0.5;
-    constexpr int half = 6;
+    constexpr int half = kSlopeHalf;
     const int samples = 2 * static_cast<int>(std::ceil(reach / step)) + 1 + 2 * half;
 
     Outline outline;

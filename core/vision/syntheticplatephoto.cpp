@@ -234,6 +234,16 @@ double encodeTone(SyntheticPlateScene::ToneCurve tone, double linear)
     return srgb - 0.35 * std::sin(2 * std::numbers::pi * srgb) / (2 * std::numbers::pi);
 }
 
+const char *toneName(SyntheticPlateScene::ToneCurve tone)
+{
+    switch (tone) {
+    case SyntheticPlateScene::ToneCurve::Linear: return "linear";
+    case SyntheticPlateScene::ToneCurve::Srgb: return "sRGB";
+    case SyntheticPlateScene::ToneCurve::Phone: return "phone";
+    }
+    return "?";
+}
+
 double decodeTone(SyntheticPlateScene::ToneCurve tone, double encoded)
 {
     // Every curve is monotone: bisection.
@@ -620,9 +630,7 @@ RandomPlateScene randomPlateScene(std::uint64_t seed, cv::Size imageSize)
                   look.plateBgr[2], faceAbovePlate, look.blotchAmount, look.textureAmplitude, look.headFace,
                   look.headRim, look.rimWidthMm, look.bore, look.dotBgr[0], look.dotBgr[1], look.dotBgr[2],
                   look.exposure, dim < 1 ? " (dim)" : "", s.noiseSigma, s.blurSigmaPx, look.jpegQuality,
-                  s.tone == SyntheticPlateScene::ToneCurve::Linear ? "linear"
-                  : s.tone == SyntheticPlateScene::ToneCurve::Srgb ? "sRGB"
-                                                                    : "phone",
+                  toneName(s.tone),
                   s.markerSideMm, s.pxPerMm, s.tiltDeg, s.lightingGradient, s.vignetting, s.glare,
                   r.targetsFromPlan ? "3 targets x 3 anchors, from the plan" : "9 targets x 1 anchor, from the photo");
     r.description = text;

@@ -121,6 +121,8 @@ RandomPlateScene randomPlateScene(std::uint64_t seed, cv::Size imageSize = {1280
 /// The scene's tone curve at a linear level 0..1 (clamped), 0..1, and its inverse.
 double encodeTone(SyntheticPlateScene::ToneCurve tone, double linear);
 double decodeTone(SyntheticPlateScene::ToneCurve tone, double encoded);
+/// "linear", "sRGB" or "phone".
+const char *toneName(SyntheticPlateScene::ToneCurve tone);
 
 /// The photo and its exact ground truth.
 struct SyntheticPlatePhoto {

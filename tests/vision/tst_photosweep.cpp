@@ -146,10 +146,7 @@ TEST(PhotoSweep, RandomPlatesLightsAndCameras)
             const double delta = std::abs(e->errorMm - cv::norm(truth - target));
             deltas.push_back(delta);
             byKind[r.plateKind].push_back(delta);
-            byKind[r.scene.tone == SyntheticPlateScene::ToneCurve::Linear ? "linear tone"
-                   : r.scene.tone == SyntheticPlateScene::ToneCurve::Srgb ? "sRGB tone"
-                                                                           : "phone tone"]
-                .push_back(delta);
+            byKind[std::string(toneName(r.scene.tone)) + " tone"].push_back(delta);
             if (delta > worstDelta) {
                 worstDelta = delta;
                 worstScene = r.description;

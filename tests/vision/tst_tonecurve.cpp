@@ -21,11 +21,6 @@ using Tone = SyntheticPlateScene::ToneCurve;
 
 namespace {
 
-const char *name(Tone tone)
-{
-    return tone == Tone::Linear ? "linear" : tone == Tone::Srgb ? "sRGB" : "phone";
-}
-
 cv::Point2d apply(const cv::Matx33d &h, cv::Point2d p)
 {
     const cv::Vec3d q = h * cv::Vec3d(p.x, p.y, 1.0);
@@ -88,9 +83,9 @@ TEST(ToneCurve, ThePlateFramesScaleIsUnbiasedWhateverTheCurve)
                     const double bias = frameScale(frame.value(), photo.value()) - 1;
                     worst = std::max(worst, std::abs(bias));
                     std::printf("%-6s blur %.1f px, %4.1f px/mm, tilt %2.0f deg: scale %+.4f %%, tone shift %+.3f px\n",
-                                name(tone), blur, pxPerMm, tilt, 100 * bias, fit.toneShiftPx);
+                                toneName(tone), blur, pxPerMm, tilt, 100 * bias, fit.toneShiftPx);
                     EXPECT_LE(std::abs(bias), 5e-4)
-                        << name(tone) << " blur " << blur << " px/mm " << pxPerMm << " tilt " << tilt;
+                        << toneName(tone) << " blur " << blur << " px/mm " << pxPerMm << " tilt " << tilt;
                 }
             }
         }
@@ -117,8 +112,8 @@ TEST(ToneCurve, ErrorsAgainstThePlansTargetsAreRightOnGammaEncodedPhotos)
             MeasureOptions options;
             options.planTargetsMm = truth.scene.targetsMm;
             const auto m = measureImplants(photo.image, options);
-            ASSERT_TRUE(m.ok()) << "scene " << seed << " " << name(tone) << ": " << m.error();
-            EXPECT_EQ(m.value().anchors.size(), truth.scene.anchorsMm.size()) << "scene " << seed << " " << name(tone);
+            ASSERT_TRUE(m.ok()) << "scene " << seed << " " << toneName(tone) << ": " << m.error();
+            EXPECT_EQ(m.value().anchors.size(), truth.scene.anchorsMm.size()) << "scene " << seed << " " << toneName(tone);
             for (const AnchorError &e : m.value().errors) {
                 // The true anchor nearest the one measured, and its true error to its target.
                 double best = 1e9, trueError = 0;
@@ -129,14 +124,14 @@ TEST(ToneCurve, ErrorsAgainstThePlansTargetsAreRightOnGammaEncodedPhotos)
                     }
                 }
                 deltas.push_back(std::abs(e.errorMm - trueError));
-                EXPECT_LE(deltas.back(), 0.1) << "scene " << seed << " " << name(tone) << " anchor " << e.anchorIndex;
+                EXPECT_LE(deltas.back(), 0.1) << "scene " << seed << " " << toneName(tone) << " anchor " << e.anchorIndex;
             }
         }
         ASSERT_GT(deltas.size(), 30U);
         std::sort(deltas.begin(), deltas.end());
         const double median = deltas[deltas.size() / 2];
-        std::printf("%-6s %zu errors against the plan: median |measured - true| %.4f mm, worst %.4f mm\n", name(tone),
+        std::printf("%-6s %zu errors against the plan: median |measured - true| %.4f mm, worst %.4f mm\n", toneName(tone),
                     deltas.size(), median, deltas.back());
-        EXPECT_LE(median, 0.015) << name(tone);
+        EXPECT_LE(median, 0.015) << toneName(tone);
     }
 }
