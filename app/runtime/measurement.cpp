@@ -150,6 +150,8 @@ QJsonObject measurementReport(const MeasureRequest &request, const vision::Impla
             anchor.insert(QStringLiteral("rimBelowPlateLevels"), c.rimBelowPlateLevels);
             anchor.insert(QStringLiteral("edgeInlierFraction"), c.edgeInlierFraction);
             anchor.insert(QStringLiteral("boreFound"), c.boreFound);
+            anchor.insert(QStringLiteral("frameSigmaMm"), c.frameSigmaMm);
+            anchor.insert(QStringLiteral("lensShiftMm"), c.lensShiftMm);
             anchor.insert(QStringLiteral("uncertain"), c.uncertain);
             anchor.insert(QStringLiteral("uncertainReasons"), reasons);
         }
@@ -193,6 +195,8 @@ QJsonObject measurementReport(const MeasureRequest &request, const vision::Impla
                        {QStringLiteral("uncertainAnchors"), m.uncertainCount},
                        {QStringLiteral("plannedAnchors"), m.plannedAnchorCount},
                        {QStringLiteral("warnings"), warnings}};
+    if (m.lensBend)
+        report.insert(QStringLiteral("lensBend"), *m.lensBend);
     if (diagnostics)
         report.insert(QStringLiteral("diagnostics"), diagnosticsSummary(*diagnostics));
     return report;

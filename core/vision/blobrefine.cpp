@@ -17,6 +17,8 @@ namespace coil::vision {
 namespace {
 
 constexpr int kRays = 72;
+// A dot's circle with more than this of the ring just outside it as dark as the dot is not a dot.
+constexpr double kMaxDarkBeyondFraction = 0.08;
 // Profiles are sampled every half photo pixel and differentiated with a derivative-of-
 // Gaussian of one photo pixel's sigma: smooth enough for sensor noise, and symmetric, so a
 // blurred edge's peak stays where the edge is.
@@ -232,6 +234,31 @@ std::optional<RefinedBlob> refineBlob(const cv::Mat &grayFull, const MarkerFrame
         // Darker by a quarter of the light (lightlevel.h), and by the plate's noise.
         if (!(lightOfLevel(inside) < 0.75 * lightOfLevel(outside)) || blob.contrastLevels < minLevels)
             return reject("not darker than the plate around it");
+        // Solid and round: nothing as dark as the dot just beyond its circle. A speck, a smear
+        // or debris longer than a dot, fitted on part of its edge, runs on past it; a dot half
+        // under a head or a strip does not (what hides it is bright, and a head is masked).
+        // "As dark": darker than halfway (in light) from the blob's own inside to the plate
+        // there: the ring's lower third clear of the heads (a strip over the dot may cover
+        // most of the ring, and it is brighter than the plate).
+        const double pxPerMm = frame.pxPerMmAt(centre);
+        const double from = r + 2.0 / pxPerMm + 0.1 * r, to = from + 0.4 * r;
+        std::vector<double> beyond;
+        for (int ring = 0; ring < 3; ++ring) {
+            const double rho = from + (to - from) * ring / 2;
+            for (int a = 0; a < 48; ++a) {
+                const double t = 2 * std::numbers::pi * (a + 0.5 * ring) / 48;
+                const cv::Point2d p = centre + rho * cv::Point2d(std::cos(t), std::sin(t));
+                double v = 0;
+                if (!insideAny(masks, p) && sampleBilinear(grayFull, frame.toPhotoPx(p), v))
+                    beyond.push_back(lightOfLevel(v));
+            }
+        }
+        if (!beyond.empty()) {
+            const double middle = 0.5 * (lightOfLevel(inside) + quantile(beyond, 0.3));
+            const auto dark = std::count_if(beyond.begin(), beyond.end(), [&](double l) { return l < middle; });
+            if (static_cast<double>(dark) > kMaxDarkBeyondFraction * static_cast<double>(beyond.size()))
+                return reject("not a round dot: as dark beyond its circle (a speck, a smear or debris)");
+        }
         return blob;
     }
     // The face's brightness: on each of 32 rays the brightest point between the bore and the

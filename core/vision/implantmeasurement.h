@@ -4,6 +4,7 @@
 #include <opencv2/core.hpp>
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,13 @@ struct AnchorConfidence {
     /// Of the edge rays, the fraction on the fitted circle.
     double edgeInlierFraction = 0.0;
     bool boreFound = false;
+    /// How uncertain the plate frame makes this anchor's error, mm RMS: the marker's fit
+    /// carried to where the anchor (and its target dot) are; far from a small marker in a
+    /// noisy photo it grows. 0: not known (unmatched, or no fit).
+    double frameSigmaMm = 0.0;
+    /// What the lens's bend fitted on the marker would change this anchor's error by, mm (0:
+    /// the marker's edges show no bend).
+    double lensShiftMm = 0.0;
     /// Set when a reading is doubtful; `reasons` says why (one short phrase each). An
     /// uncertain anchor is not in the summary figures.
     bool uncertain = false;
@@ -74,6 +82,10 @@ struct ImplantMeasurement {
     /// `warnings` rather than being accepted silently.
     int plannedAnchorCount = 0;
     std::vector<std::string> warnings;
+    /// The lens's bend the marker's edges show (FrameCheck::bend): the fraction a point at the
+    /// photo's half diagonal is moved outward (negative: barrel); set only when it is beyond
+    /// their noise. Without a calibration such a photo's far anchors are flagged.
+    std::optional<double> lensBend;
 
     /// Over the errors of the certain anchors (all of them when none is), mm.
     double meanErrorMm = 0.0;

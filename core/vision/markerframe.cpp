@@ -361,11 +361,48 @@ struct FrameFit {
     std::array<cv::Point2d, 4> cornersPx;
     double shiftMm = 0.0;
     double residualPx = 0.0;
+    // The normalisation of the photo px, the parameters and the covariance of the homography's
+    // and the radial term's.
+    cv::Point2d centre;
+    double sidePx = 1.0;
+    FrameCheck::Fit fit;
+    FrameCheck::Covariance covariance;
+    double bendSigma = 0.0;
 };
+
+// The radial term's reach: the photo's half diagonal, and the photo px it takes p to.
+cv::Point2d unbent(cv::Point2d p, double bend, cv::Point2d imageCentre, double halfDiagonal)
+{
+    const cv::Point2d d = p - imageCentre;
+    return p + d * (bend * d.dot(d) / (halfDiagonal * halfDiagonal));
+}
+
+// The plate point (mm) of normalised photo point p under homography g (h33 = 1), and its
+// gradient in g.
+cv::Point2d homographyPoint(const cv::Matx<double, 8, 1> &g, cv::Point2d p, double dx[8], double dy[8])
+{
+    const double w = g(6) * p.x + g(7) * p.y + 1.0;
+    const double x = (g(0) * p.x + g(1) * p.y + g(2)) / w, y = (g(3) * p.x + g(4) * p.y + g(5)) / w;
+    if (dx) {
+        const double gx[8] = {p.x / w, p.y / w, 1 / w, 0, 0, 0, -x * p.x / w, -x * p.y / w};
+        const double gy[8] = {0, 0, 0, p.x / w, p.y / w, 1 / w, -y * p.x / w, -y * p.y / w};
+        std::copy(gx, gx + 8, dx);
+        std::copy(gy, gy + 8, dy);
+    }
+    return {x, y};
+}
+
+// What is fitted beside the homography: one shift for the whole outline; a shift per side
+// (a tone curve that moves the edges by different amounts where the light differs); or one
+// shift and a radial term about the photo's centre (no lens model only).
+enum class FrameModel { OneShift, ShiftPerSide, Bent };
+
 std::optional<FrameFit> fitOutlineAndRuns(const Outline &outline, const std::vector<BlackRun> &runs,
                                           const std::array<cv::Point2d, 4> &outlineCorners, double markerSideMm,
-                                          const std::optional<CameraCalibration> &lens)
+                                          const std::optional<CameraCalibration> &lens, cv::Size imageSize,
+                                          FrameModel model)
 {
+    const bool fitBend = model == FrameModel::Bent, perSide = model == FrameModel::ShiftPerSide;
     const double h = markerSideMm / 2, cell = markerSideMm / 6;
     if (runs.size() < 6)
         return std::nullopt;
@@ -387,6 +424,8 @@ std::optional<FrameFit> fitOutlineAndRuns(const Outline &outline, const std::vec
         sidePx += cv::norm(undistorted[(i + 1) % 4] - undistorted[i]) / 4;
         centre += undistorted[i] / 4.0;
     }
+    const cv::Point2d imageCentre((imageSize.width - 1) / 2.0, (imageSize.height - 1) / 2.0);
+    const double halfDiagonal = 0.5 * std::hypot(imageSize.width, imageSize.height);
     // Photo px, normalised about the centre and side, to plate mm.
     auto normalised = [&](cv::Point2d p) { return (p - centre) / sidePx; };
     std::array<cv::Point2d, 4> from;
@@ -395,24 +434,43 @@ std::optional<FrameFit> fitOutlineAndRuns(const Outline &outline, const std::vec
     const auto g0 = homographyFrom4(from, markerCornersMm(markerSideMm));
     if (!g0)
         return std::nullopt;
-    using Params = cv::Matx<double, 9, 1>;
-    using Row = cv::Matx<double, 1, 9>;
-    Params g = Params::zeros(); // g(8): the shift d, mm
+    // g(kShift + side): the tone's shift d, mm (one for all sides unless perSide); g(kBend):
+    // the radial term.
+    constexpr int kShift = 8, kBend = 12, kParams = 13;
+    using Params = cv::Matx<double, kParams, 1>;
+    using Row = cv::Matx<double, 1, kParams>;
+    Params g = Params::zeros();
+    auto shiftOf = [&](int side) { return kShift + (perSide ? side : 0); };
     for (int k = 0; k < 8; ++k)
         g(k) = (*g0)(k / 3, k % 3);
+    auto homography = [&] {
+        cv::Matx<double, 8, 1> out;
+        for (int k = 0; k < 8; ++k)
+            out(k) = g(k);
+        return out;
+    };
 
     // A point's depth from its side in the frame, and its gradient in g.
     auto depthOf = [&](int side, cv::Point2d photoPx, Row &grad) {
-        const cv::Point2d p = normalised(photoPx);
-        const double w = g(6) * p.x + g(7) * p.y + 1.0;
-        const double x = (g(0) * p.x + g(1) * p.y + g(2)) / w, y = (g(3) * p.x + g(4) * p.y + g(5)) / w;
-        const double dx[8] = {p.x / w, p.y / w, 1 / w, 0, 0, 0, -x * p.x / w, -x * p.y / w};
-        const double dy[8] = {0, 0, 0, p.x / w, p.y / w, 1 / w, -y * p.x / w, -y * p.y / w};
+        const cv::Point2d d = photoPx - imageCentre;
+        const double rho2 = d.dot(d) / (halfDiagonal * halfDiagonal);
+        const cv::Point2d p = normalised(photoPx + d * (g(kBend) * rho2));
+        double dx[8], dy[8];
+        const cv::Matx<double, 8, 1> hg = homography();
+        const cv::Point2d mm = homographyPoint(hg, p, dx, dy);
         const double sx = side == 1 ? -1 : side == 3 ? 1 : 0, sy = side == 0 ? 1 : side == 2 ? -1 : 0;
         grad = Row::zeros();
         for (int k = 0; k < 8; ++k)
             grad(k) = sx * dx[k] + sy * dy[k];
-        return depthFromSide(side, h, {x, y});
+        if (fitBend) {
+            // Through the normalised point: d(mm)/d(p) of the homography, p moving by d rho2 / side.
+            const double w = g(6) * p.x + g(7) * p.y + 1.0;
+            const cv::Point2d dp = d * (rho2 / sidePx);
+            const double dmx = ((g(0) - mm.x * g(6)) * dp.x + (g(1) - mm.x * g(7)) * dp.y) / w;
+            const double dmy = ((g(3) - mm.y * g(6)) * dp.x + (g(4) - mm.y * g(7)) * dp.y) / w;
+            grad(kBend) = sx * dmx + sy * dmy;
+        }
+        return depthFromSide(side, h, mm);
     };
     // Residuals, mm: the outline's edges first, then the runs' middles.
     const std::size_t count = edges.size() + runs.size();
@@ -421,8 +479,8 @@ std::optional<FrameFit> fitOutlineAndRuns(const Outline &outline, const std::vec
     auto residual = [&](std::size_t i, Row &grad) {
         if (i < edges.size()) {
             const double depth = depthOf(edges[i].side, edges[i].px, grad);
-            grad(8) = -1;
-            return depth - g(8);
+            grad(shiftOf(edges[i].side)) = -1;
+            return depth - g(shiftOf(edges[i].side));
         }
         const BlackRun &r = runs[i - edges.size()];
         Row outer, inner;
@@ -430,23 +488,29 @@ std::optional<FrameFit> fitOutlineAndRuns(const Outline &outline, const std::vec
         grad = 0.5 * (outer + inner);
         return middle - 0.5 * r.cells * cell;
     };
+    cv::Matx<double, kParams, kParams> normal;
     auto solve = [&] {
         for (int iteration = 0; iteration < 20; ++iteration) {
-            cv::Matx<double, 9, 9> a = cv::Matx<double, 9, 9>::zeros();
+            normal = cv::Matx<double, kParams, kParams>::zeros();
             Params b = Params::zeros();
             for (std::size_t i = 0; i < count; ++i) {
                 Row grad;
                 residuals[i] = residual(i, grad);
                 if (used[i]) {
-                    a += grad.t() * grad;
+                    normal += grad.t() * grad;
                     b += grad.t() * residuals[i];
                 }
             }
+            // The parameters not fitted are held at 0 (their gradients are 0).
+            for (int k = perSide ? kShift + 4 : kShift + 1; k < kParams; ++k) {
+                if (k != kBend || !fitBend)
+                    normal(k, k) = 1.0;
+            }
             Params delta;
-            if (!cv::solve(a, b, delta, cv::DECOMP_CHOLESKY))
+            if (!cv::solve(normal, b, delta, cv::DECOMP_CHOLESKY))
                 return false;
             g -= delta;
-            if (cv::norm(delta) < 1e-12 * (1 + cv::norm(g)))
+            if (cv::norm(delta) < 1e-9 * (1 + cv::norm(g)))
                 break;
         }
         return true;
@@ -471,11 +535,19 @@ std::optional<FrameFit> fitOutlineAndRuns(const Outline &outline, const std::vec
     };
     if (reject(0, edges.size()) < edges.size() / 2 || reject(edges.size(), count) < runs.size() / 2 || !solve())
         return std::nullopt;
-    // More than a twentieth of the side is no tone curve.
-    if (!(std::abs(g(8)) < 0.05 * markerSideMm))
+    // More than a twentieth of the side is no tone curve; a radial term that moves the
+    // half diagonal by a fifth is no lens.
+    for (int side = 0; side < 4; ++side) {
+        if (!(std::abs(g(shiftOf(side))) < 0.05 * markerSideMm))
+            return std::nullopt;
+    }
+    if (!(std::abs(g(kBend)) < 0.2))
         return std::nullopt;
 
     FrameFit out;
+    out.centre = centre;
+    out.sidePx = sidePx;
+    out.fit = {homography(), g(kBend)};
     const cv::Matx33d toPx = cv::Matx33d(g(0), g(1), g(2), g(3), g(4), g(5), g(6), g(7), 1.0).inv();
     const auto cornersMm = markerCornersMm(markerSideMm);
     for (int i = 0; i < 4; ++i) {
@@ -487,16 +559,31 @@ std::optional<FrameFit> fitOutlineAndRuns(const Outline &outline, const std::vec
         if (!(cv::norm(out.cornersPx[i] - outlineCorners[i]) <= 0.1 * sidePx))
             return std::nullopt;
     }
-    double squares = 0;
-    int n = 0;
-    for (std::size_t i = 0; i < edges.size(); ++i) {
-        if (used[i]) {
+    double squares = 0, allSquares = 0;
+    int n = 0, all = 0;
+    for (std::size_t i = 0; i < count; ++i) {
+        if (!used[i])
+            continue;
+        allSquares += residuals[i] * residuals[i];
+        ++all;
+        if (i < edges.size()) {
             squares += residuals[i] * residuals[i];
             ++n;
         }
     }
     out.residualPx = std::sqrt(squares / std::max(n, 1)) / mmPerPx;
-    out.shiftMm = g(8);
+    out.shiftMm = g(kShift);
+    // The parameters' covariance: the residuals' variance times the inverse normal matrix.
+    // Neighbouring outline points, a pixel apart, share some of their noise (the blur, the
+    // bilinear samples): the variance is counted twice over to allow for that.
+    const int fitted = 9 + (perSide ? 3 : 0) + (fitBend ? 1 : 0);
+    const double variance = 2.0 * allSquares / std::max(all - fitted, 1);
+    const cv::Matx<double, kParams, kParams> covariance = variance * normal.inv(cv::DECOMP_CHOLESKY);
+    for (int r = 0; r < 9; ++r) {
+        for (int c = 0; c < 9; ++c)
+            out.covariance(r, c) = covariance(r < 8 ? r : kBend, c < 8 ? c : kBend) * (fitBend || (r < 8 && c < 8));
+    }
+    out.bendSigma = fitBend ? std::sqrt(covariance(kBend, kBend)) : 0.0;
     return out;
 }
 
@@ -668,9 +755,25 @@ Result<MarkerFrame> locateMarker(const cv::Mat &grayFull, const cv::Mat &grayLev
                             "or covered)", markerId)};
     // The outline and the runs together, for a frame no tone curve moves.
     const double pxPerMm = sidePx / markerSideMm;
-    const auto joint = fitOutlineAndRuns(*outline, findRuns(grayFull, markerId, markerSideMm, *refined, lens), *refined,
-                                         markerSideMm, lens);
+    const std::vector<BlackRun> runs = findRuns(grayFull, markerId, markerSideMm, *refined, lens);
+    const auto joint = fitOutlineAndRuns(*outline, runs, *refined, markerSideMm, lens, grayFull.size(),
+                                         FrameModel::OneShift);
+    std::optional<FrameCheck> check;
     if (joint) {
+        // The same fit with a shift per side: how far the frame would move were the tone
+        // curve to move the sides differently; and with a radial term: whether a lens no one
+        // corrected bends the edges.
+        const auto perSide = fitOutlineAndRuns(*outline, runs, *refined, markerSideMm, lens, grayFull.size(),
+                                               FrameModel::ShiftPerSide);
+        const auto bent = lens ? std::nullopt
+                               : fitOutlineAndRuns(*outline, runs, *refined, markerSideMm, lens, grayFull.size(),
+                                                   FrameModel::Bent);
+        // The frame's uncertainty is the bent fit's where there is one: without a calibration
+        // a bend within the edges' noise is as likely as none.
+        check = FrameCheck(joint->centre, joint->sidePx, lens, grayFull.size(), joint->fit,
+                           perSide ? std::optional<FrameCheck::Fit>(perSide->fit) : std::nullopt,
+                           bent ? std::optional<FrameCheck::Fit>(bent->fit) : std::nullopt,
+                           bent ? bent->covariance : joint->covariance, bent ? bent->bendSigma : 0.0);
         refined = joint->cornersPx;
         residualPx = joint->residualPx;
     }
@@ -680,8 +783,99 @@ Result<MarkerFrame> locateMarker(const cv::Mat &grayFull, const cv::Mat &grayLev
     if (!homographyFrom4(markerCornersMm(markerSideMm), cornersPx))
         return Error{format("ArUco marker {} gives a degenerate plate frame", markerId)};
     if (fit)
-        *fit = {sidePx, residualPx, joint.has_value(), joint ? joint->shiftMm * pxPerMm : 0.0};
+        *fit = {sidePx, residualPx, joint.has_value(), joint ? joint->shiftMm * pxPerMm : 0.0, check};
     return MarkerFrame(cornersPx, markerSideMm, lens);
+}
+
+namespace {
+// A bend is the lens's only when the edges bow by this many standard errors: below it, tone
+// curves under uneven light and vignetting bow them too (4.8 in 200 random renders).
+constexpr double kBendSigmas = 5.0;
+} // namespace
+
+FrameCheck::FrameCheck(cv::Point2d centrePx, double sidePx, std::optional<CameraCalibration> lens, cv::Size imageSize,
+                       Fit straight, std::optional<Fit> perSide, std::optional<Fit> bent,
+                       const Covariance &covariance, double bendSigma)
+    : m_centre(centrePx), m_sidePx(sidePx), m_lens(std::move(lens)),
+      m_imageCentre((imageSize.width - 1) / 2.0, (imageSize.height - 1) / 2.0),
+      m_halfDiagonal(0.5 * std::hypot(imageSize.width, imageSize.height)), m_straight(straight),
+      m_perSide(perSide), m_bent(bent), m_covariance(covariance), m_bendSigma(bendSigma)
+{
+}
+
+cv::Point2d FrameCheck::plateMm(const Fit &fit, cv::Point2d photoPx, Jacobian *jacobian) const
+{
+    const cv::Point2d p = m_lens ? undistortPixel(*m_lens, photoPx) : photoPx;
+    const cv::Point2d q = (unbent(p, fit.bend, m_imageCentre, m_halfDiagonal) - m_centre) / m_sidePx;
+    double dx[8], dy[8];
+    const cv::Point2d mm = homographyPoint(fit.g, q, dx, dy);
+    if (jacobian) {
+        for (int k = 0; k < 8; ++k) {
+            (*jacobian)(0, k) = dx[k];
+            (*jacobian)(1, k) = dy[k];
+        }
+        // The radial term moves q by d rho^2 / side, through the homography's derivative.
+        const cv::Point2d d = p - m_imageCentre;
+        const cv::Point2d dq = d * (d.dot(d) / (m_halfDiagonal * m_halfDiagonal) / m_sidePx);
+        const auto &g = fit.g;
+        const double w = g(6) * q.x + g(7) * q.y + 1.0;
+        (*jacobian)(0, 8) = ((g(0) - mm.x * g(6)) * dq.x + (g(1) - mm.x * g(7)) * dq.y) / w;
+        (*jacobian)(1, 8) = ((g(3) - mm.y * g(6)) * dq.x + (g(4) - mm.y * g(7)) * dq.y) / w;
+    }
+    return mm;
+}
+
+cv::Point2d FrameCheck::toneModelShiftMm(cv::Point2d photoPx) const
+{
+    return m_perSide ? plateMm(*m_perSide, photoPx, nullptr) - plateMm(m_straight, photoPx, nullptr) : cv::Point2d(0, 0);
+}
+
+cv::Matx22d FrameCheck::covarianceMm2(cv::Point2d photoPx) const
+{
+    Jacobian j;
+    plateMm(m_bent ? *m_bent : m_straight, photoPx, &j);
+    const cv::Vec2d model(toneModelShiftMm(photoPx));
+    return j * m_covariance * j.t() + model * model.t();
+}
+
+cv::Matx22d FrameCheck::differenceCovarianceMm2(cv::Point2d photoPxA, cv::Point2d photoPxB) const
+{
+    Jacobian a, b;
+    plateMm(m_bent ? *m_bent : m_straight, photoPxA, &a);
+    plateMm(m_bent ? *m_bent : m_straight, photoPxB, &b);
+    const Jacobian j = a - b;
+    const cv::Vec2d model(toneModelShiftMm(photoPxA) - toneModelShiftMm(photoPxB));
+    return j * m_covariance * j.t() + model * model.t();
+}
+
+bool FrameCheck::bendSignificant() const
+{
+    return m_bent && m_bendSigma > 0 && std::abs(m_bent->bend) > kBendSigmas * m_bendSigma;
+}
+
+cv::Point2d FrameCheck::bendShiftMm(cv::Point2d photoPx) const
+{
+    if (!m_bent)
+        return {0, 0};
+    return plateMm(*m_bent, photoPx, nullptr) - plateMm(m_straight, photoPx, nullptr);
+}
+
+double FrameCheck::bendBowPx() const
+{
+    if (!m_bent)
+        return 0.0;
+    // A square of the marker's size at its place in the photo, bent by the lens (the inverse
+    // of the fitted term, to first order): the largest shift of a side's middle across the
+    // chord of its bent ends.
+    const cv::Point2d unit[4] = {{-0.5, -0.5}, {0.5, -0.5}, {0.5, 0.5}, {-0.5, 0.5}};
+    auto bent = [&](cv::Point2d p) { return unbent(p, -m_bent->bend, m_imageCentre, m_halfDiagonal); };
+    double bow = 0;
+    for (int i = 0; i < 4; ++i) {
+        const cv::Point2d a = m_centre + m_sidePx * unit[i], b = m_centre + m_sidePx * unit[(i + 1) % 4];
+        const cv::Point2d ba = bent(a), bb = bent(b), bm = bent(0.5 * (a + b));
+        bow = std::max(bow, std::abs(cross(bm - ba, (bb - ba) / cv::norm(bb - ba))));
+    }
+    return bow;
 }
 
 } // namespace coil::vision

@@ -55,6 +55,63 @@ std::array<cv::Point2d, 4> markerCornersMm(double markerSideMm);
 std::optional<cv::Matx33d> homographyFrom4(const std::array<cv::Point2d, 4> &from,
                                            const std::array<cv::Point2d, 4> &to);
 
+/// What the marker's fit says beyond its corners: how sure the plate frame is away from the
+/// marker (the fit's noise, carried through the homography, which a small marker extrapolates
+/// far), and whether the lens bends the marker's straight edges (a radial term about the
+/// photo's centre, fitted beside the frame: barrel or pincushion distortion no one corrected).
+class FrameCheck {
+public:
+    /// The parameters of one fit: photo px p, straightened by the radial term as
+    /// p + (p - c) bend |p - c|^2 / R^2 (c the photo's centre, R its half diagonal), normalised
+    /// as (px - centre) / sidePx and taken by the homography g (h33 = 1) to plate mm.
+    struct Fit {
+        cv::Matx<double, 8, 1> g;
+        double bend = 0.0;
+    };
+    /// The covariance of g and the radial term (0 when it was not fitted).
+    using Covariance = cv::Matx<double, 9, 9>;
+    FrameCheck() = default;
+    FrameCheck(cv::Point2d centrePx, double sidePx, std::optional<CameraCalibration> lens, cv::Size imageSize,
+               Fit straight, std::optional<Fit> perSide, std::optional<Fit> bent, const Covariance &covariance,
+               double bendSigma);
+
+    /// The covariance (mm^2) of the plate position that the frame gives photo pixel p, and
+    /// of the difference of the positions it gives two pixels (which shares most of it): the
+    /// fit's noise, and how far a shift per side (a tone curve that moves the sides apart
+    /// where the light differs) would move it.
+    cv::Matx22d covarianceMm2(cv::Point2d photoPx) const;
+    cv::Matx22d differenceCovarianceMm2(cv::Point2d photoPxA, cv::Point2d photoPxB) const;
+
+    /// The radial term fitted with the frame: the fraction by which the lens moves a point at
+    /// the photo's half diagonal outward (negative: barrel), and its standard error; none
+    /// with a calibration (which undid the lens).
+    std::optional<double> bend() const { return m_bent ? std::optional<double>(-m_bent->bend) : std::nullopt; }
+    double bendSigma() const { return m_bendSigma; }
+    /// Whether the marker's edges bow more than their noise can explain (5 standard errors).
+    bool bendSignificant() const;
+    /// How far from the straight frame's plate position of photo pixel p the bent fit puts
+    /// it, mm: what the bend does to a position there.
+    cv::Point2d bendShiftMm(cv::Point2d photoPx) const;
+    /// The bow the bend gives the marker's longest side, px (the sagitta).
+    double bendBowPx() const;
+
+private:
+    using Jacobian = cv::Matx<double, 2, 9>;
+    cv::Point2d plateMm(const Fit &fit, cv::Point2d photoPx, Jacobian *jacobian) const;
+    cv::Point2d toneModelShiftMm(cv::Point2d photoPx) const;
+
+    cv::Point2d m_centre{0, 0};
+    double m_sidePx = 1.0;
+    std::optional<CameraCalibration> m_lens;
+    cv::Point2d m_imageCentre{0, 0};
+    double m_halfDiagonal = 1.0;
+    Fit m_straight;
+    std::optional<Fit> m_perSide;
+    std::optional<Fit> m_bent;
+    Covariance m_covariance = Covariance::zeros();
+    double m_bendSigma = 0.0;
+};
+
 /// How the marker was seen: its mean side in the photo, how straight its edges are (the
 /// RMS distance of the edge points from the four fitted lines, px), and how far the
 /// camera's tone curve had moved them.
@@ -67,6 +124,8 @@ struct MarkerFit {
     /// How far inward the tone curve had moved the outline, px (about +0.5 on a gamma-encoded
     /// photo, 0 on a linear camera's).
     double toneShiftPx = 0.0;
+    /// The frame's uncertainty and the lens's bend (when the outline and runs were fitted).
+    std::optional<FrameCheck> check;
 };
 
 /// Finds ArUco marker markerId (DICT_4X4_50) and builds its frame. Detection runs on

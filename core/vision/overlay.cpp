@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 
 namespace coil::vision {
 
@@ -40,18 +41,66 @@ double pxPerMmAt(const cv::Matx33d &plateToPx, cv::Point2d mm)
     return std::sqrt(std::abs(dx.x * dy.y - dx.y * dy.x));
 }
 
-cv::Point textAt(cv::Point2d p)
-{
-    return {static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y))};
-}
-
 cv::Point pt(cv::Point2d p)
 {
     // Drawing with 4 fractional bits keeps the marks where the measurement put them.
     return {static_cast<int>(std::lround(p.x * 16)), static_cast<int>(std::lround(p.y * 16))};
 }
 
+int overlapArea(const cv::Rect &a, const cv::Rect &b)
+{
+    return (a & b).area();
+}
+
 } // namespace
+
+std::vector<cv::Rect> placeLabels(const std::vector<LabelRequest> &labels, cv::Size image, double gapPx,
+                                  const std::vector<cv::Rect> &keepClear)
+{
+    const cv::Rect frame(cv::Point(0, 0), image);
+    // The rings, as boxes a label should not cover.
+    std::vector<cv::Rect> rings;
+    for (const auto &l : labels) {
+        const int r = static_cast<int>(std::ceil(l.ringPx));
+        rings.emplace_back(static_cast<int>(std::lround(l.centre.x)) - r, static_cast<int>(std::lround(l.centre.y)) - r,
+                           2 * r + 1, 2 * r + 1);
+    }
+    std::vector<cv::Rect> placed = keepClear;
+    std::vector<cv::Rect> out;
+    for (std::size_t i = 0; i < labels.size(); ++i) {
+        const LabelRequest &l = labels[i];
+        const double base = std::atan2(l.preferred.y, l.preferred.x);
+        cv::Rect best;
+        long bestCost = -1;
+        // Around the ring, nearest the preferred side first (every 30 degrees, alternating
+        // sides), then one and two label heights farther out.
+        for (int reach = 0; reach < 3 && bestCost != 0; ++reach) {
+            for (int k = 0; k < 12 && bestCost != 0; ++k) {
+                const double angle = base + (k % 2 ? 1 : -1) * ((k + 1) / 2) * std::numbers::pi / 6;
+                const cv::Point2d direction(std::cos(angle), std::sin(angle));
+                const double distance = l.ringPx + gapPx + reach * l.extent.height * 1.5;
+                cv::Point2d corner = l.centre + direction * distance;
+                // The box's edge nearest the mark touches the point: it grows away from it.
+                corner.x -= direction.x < -0.3 ? l.extent.width : direction.x < 0.3 ? l.extent.width / 2.0 : 0;
+                corner.y -= direction.y < -0.3 ? l.extent.height : direction.y < 0.3 ? l.extent.height / 2.0 : 0;
+                const cv::Rect box(static_cast<int>(std::lround(corner.x)), static_cast<int>(std::lround(corner.y)),
+                                   l.extent.width, l.extent.height);
+                long cost = static_cast<long>(box.area() - overlapArea(box, frame)) * 4;
+                for (const auto &p : placed)
+                    cost += overlapArea(box, p) * 4;
+                for (std::size_t j = 0; j < rings.size(); ++j)
+                    cost += overlapArea(box, rings[j]) * (j == i ? 1 : 2);
+                if (bestCost < 0 || cost < bestCost) {
+                    bestCost = cost;
+                    best = box;
+                }
+            }
+        }
+        placed.push_back(best);
+        out.push_back(best);
+    }
+    return out;
+}
 
 Result<cv::Mat> drawImplantOverlay(const cv::Mat &photo, const ImplantMeasurement &m)
 {
@@ -77,17 +126,21 @@ Result<cv::Mat> drawImplantOverlay(const cv::Mat &photo, const ImplantMeasuremen
         auto ringAt = [&](cv::Point2d plateMm) {
             return std::max(4, static_cast<int>(std::lround(1.6 * pxPerMmAt(m.plateToUndistortedPx, plateMm))));
         };
-        // A label just outside a ring, on the side `direction` (a unit vector) points to.
+        // The labels are gathered as the marks are drawn and placed together at the end, so
+        // that none covers another or a mark.
+        struct Label {
+            std::string text;
+            cv::Scalar colour;
+            int baseline = 0;
+        };
+        std::vector<Label> labels;
+        std::vector<LabelRequest> requests;
         auto placeLabel = [&](const std::string &text, cv::Point2d centre, cv::Point2d direction, int ring,
                               const cv::Scalar &colour) {
             int baseline = 0;
             const cv::Size extent = cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, font, thick, &baseline);
-            cv::Point2d at = centre + direction * (ring + 3.0 * thick);
-            if (direction.x < 0)
-                at.x -= extent.width;
-            if (direction.y > 0)
-                at.y += extent.height;
-            cv::putText(out, text, textAt(at), cv::FONT_HERSHEY_SIMPLEX, font, colour, thick, cv::LINE_AA);
+            labels.push_back({text, colour, baseline});
+            requests.push_back({cv::Size(extent.width, extent.height + baseline), centre, double(ring), direction});
         };
 
         std::vector<cv::Point> outline;
@@ -152,8 +205,13 @@ Result<cv::Mat> drawImplantOverlay(const cv::Mat &photo, const ImplantMeasuremen
                          mm(m.meanErrorMm), mm(m.minErrorMm), mm(m.maxErrorMm));
         int baseline = 0;
         const cv::Size text = cv::getTextSize(summary, cv::FONT_HERSHEY_SIMPLEX, font, thick, &baseline);
-        cv::rectangle(out, cv::Rect(0, 0, text.width + 20, text.height + baseline + 20), cv::Scalar(0, 0, 0),
-                      cv::FILLED);
+        const cv::Rect summaryBox(0, 0, text.width + 20, text.height + baseline + 20);
+
+        const std::vector<cv::Rect> boxes = placeLabels(requests, out.size(), 3.0 * thick, {summaryBox});
+        for (std::size_t i = 0; i < labels.size(); ++i)
+            cv::putText(out, labels[i].text, cv::Point(boxes[i].x, boxes[i].y + boxes[i].height - labels[i].baseline),
+                        cv::FONT_HERSHEY_SIMPLEX, font, labels[i].colour, thick, cv::LINE_AA);
+        cv::rectangle(out, summaryBox, cv::Scalar(0, 0, 0), cv::FILLED);
         cv::putText(out, summary, cv::Point(10, 10 + text.height), cv::FONT_HERSHEY_SIMPLEX, font,
                     cv::Scalar(255, 255, 255), thick, cv::LINE_AA);
         return out;

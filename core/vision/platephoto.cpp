@@ -208,6 +208,11 @@ void recordFitted(MeasureDiagnostics &d, const TopView &view, const LocatedBlobs
 constexpr double kMaxResidualPx = 0.5;
 constexpr double kMinInlierFraction = 0.7;
 constexpr double kMinContrastSigmas = 3.0;
+// - the plate frame, carried from the marker to the anchor, is uncertain by more than this
+//   (RMS): far from a small marker in a noisy photo, an error is a few times that off;
+// - the lens's bend that the marker's edges show would move the error by more than this.
+constexpr double kMaxFrameSigmaMm = 0.03;
+constexpr double kMaxLensShiftMm = 0.05;
 
 // Two decimals are enough for a reason's figure.
 double rounded(double v)
@@ -234,6 +239,18 @@ AnchorConfidence confidenceOf(const RefinedBlob &h, double pxPerMm)
                                    rounded(c.contrastSigmas)));
     c.uncertain = !c.reasons.empty();
     return c;
+}
+
+// What a lens that bends the marker's edges does, and what to do about it.
+std::string lensWarning(const FrameCheck &check, double worstShiftMm)
+{
+    return format("the lens bends straight lines: the marker's edges bow by {} px (a distortion of {} % at the "
+                  "photo's corners), which moves the errors by up to {} mm{}. Calibrate the camera and measure "
+                  "with --calibration",
+                  rounded(check.bendBowPx()), rounded(100 * check.bend().value_or(0.0)), rounded(worstShiftMm),
+                  worstShiftMm > kMaxLensShiftMm
+                      ? format("; the anchors it moves by more than {} mm are uncertain", kMaxLensShiftMm)
+                      : std::string());
 }
 
 std::vector<cv::Point2d> sortedByPlateXY(std::vector<cv::Point2d> points)
@@ -284,7 +301,15 @@ Result<ImplantMeasurement> measure(const cv::Mat &photo, const MeasureOptions &o
     d.topViewOriginMm = view.originMm;
     d.topViewMmPerPx = view.mmPerPx;
     // What was found, after the reason, when the marker was.
-    auto failed = [&](const std::string &why) { return Error{why + "; found: " + d.summary()}; };
+    // A lens that bends the marker's edges may be why the marks were not found where they are.
+    const bool lensBends = markerFit.check && markerFit.check->bendSignificant();
+    auto failed = [&](const std::string &why) {
+        return Error{why + "; found: " + d.summary()
+                     + (lensBends ? format("; the lens bends straight lines (the marker's edges bow by {} px): calibrate "
+                                           "the camera and measure with --calibration",
+                                           rounded(markerFit.check->bendBowPx()))
+                                  : std::string())};
+    };
 
     // Anchor heads first: they may cover part of a target dot, and their bores are dark dots
     // that are not targets. A head is a candidate where its face stands out from the plate
@@ -442,6 +467,36 @@ Result<ImplantMeasurement> measure(const cv::Mat &photo, const MeasureOptions &o
             names += (names.empty() ? "" : ", ") + std::to_string(t + 1);
         m.warnings.push_back(format("no anchor at planned target{} {} (of {}): the figures are over the anchors found",
                                     m.unmatchedTargets.size() > 1 ? "s" : "", names, targetsMm.size()));
+    }
+    // What the frame's own uncertainty and the lens's bend do to each error, from where the
+    // anchor and its target are in the photo (a dot in the photo shares most of the frame's
+    // error with its anchor; a target from the plan does not).
+    if (markerFit.check) {
+        const FrameCheck &check = *markerFit.check;
+        const bool bends = check.bendSignificant();
+        if (bends)
+            m.lensBend = check.bend();
+        double worstShift = 0;
+        for (auto &e : m.errors) {
+            AnchorConfidence &c = m.anchorConfidence[static_cast<std::size_t>(e.anchorIndex)];
+            const cv::Point2d a = frame.toPhotoPx(e.anchorMm), t = frame.toPhotoPx(e.targetMm);
+            const cv::Matx22d covariance = m.targetsFromPlan ? check.covarianceMm2(a) : check.differenceCovarianceMm2(a, t);
+            c.frameSigmaMm = std::sqrt(std::max(0.0, covariance(0, 0) + covariance(1, 1)));
+            if (bends) {
+                const cv::Point2d shift = m.targetsFromPlan ? check.bendShiftMm(a) : check.bendShiftMm(a) - check.bendShiftMm(t);
+                c.lensShiftMm = cv::norm(shift);
+                worstShift = std::max(worstShift, c.lensShiftMm);
+            }
+            if (c.frameSigmaMm > kMaxFrameSigmaMm)
+                c.reasons.push_back(format("the plate frame is uncertain by {} mm here (far from the marker, or a noisy "
+                                           "photo)", rounded(c.frameSigmaMm)));
+            if (c.lensShiftMm > kMaxLensShiftMm)
+                c.reasons.push_back(format("the lens bends the photo by about {} mm here", rounded(c.lensShiftMm)));
+            c.uncertain = !c.reasons.empty();
+            e.uncertain = c.uncertain;
+        }
+        if (bends)
+            m.warnings.push_back(lensWarning(check, worstShift));
     }
     if (m.errors.empty())
         return failed(format("none of the {} anchor heads lies within {} mm of one of the {} targets",

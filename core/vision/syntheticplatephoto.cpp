@@ -342,6 +342,27 @@ Result<SyntheticPlatePhoto> renderSyntheticPlatePhoto(const SyntheticPlateScene 
             });
         }
 
+        // Specks: ellipses, through their scaled radius rho (1 on the edge), whose distance
+        // from the edge is about (rho - 1) / |grad rho|.
+        for (const auto &sp : s.specks) {
+            const double a = sp.lengthMm / 2, b = sp.widthMm / 2;
+            const cv::Point2d u(std::cos(sp.angleDeg * kDeg), std::sin(sp.angleDeg * kDeg)), v(-u.y, u.x);
+            forDisc(sp.centreMm, a, [&](int x, int y, cv::Point2d p, const cv::Matx22d &j) {
+                const cv::Point2d d = p - sp.centreMm;
+                const double pu = d.dot(u) / a, pv = d.dot(v) / b;
+                const double rho = std::hypot(pu, pv);
+                if (rho < 1e-9) {
+                    paint(x, y, 1.0, look ? look->speckBgr : grey(dotReflectance));
+                    return;
+                }
+                const cv::Point2d gradient = (u * (pu / a) + v * (pv / b)) / rho;
+                const double g = cv::norm(gradient);
+                const double alpha = coverage((rho - 1) / g, gradient / g, j);
+                if (alpha > 0)
+                    paint(x, y, alpha, look ? look->speckBgr : grey(dotReflectance));
+            });
+        }
+
         const double headRadius = s.anchorHeadDiameterMm / 2, boreRadius = s.anchorBoreDiameterMm / 2;
         for (const auto &h : s.anchorsMm) {
             // A highlight off-centre on the polished rim, where the light's reflection falls.
@@ -619,20 +640,77 @@ RandomPlateScene randomPlateScene(std::uint64_t seed, cv::Size imageSize)
         look.plateBgr *= plateLight / (paleGrey / levels);
         look.headFace = std::min(255.0 * decodeTone(s.tone, (paleGrey + faceAbovePlate) / 255.0) / levels, 254.0 / levels);
     }
+
+    // Drawn after everything above, so that the scenes without these are as they were.
+    // Dots under heads: one or two anchors set close to their targets, their heads over the
+    // dot's edge (a head's edge 0.05-0.55 mm into the dot) -- the good case.
+    int dotsUnderHeads = 0;
+    if (!r.targetsFromPlan && chance(0.3)) {
+        const int moves = chance(0.5) ? 2 : 1;
+        for (int m = 0; m < moves; ++m) {
+            const auto i = static_cast<std::size_t>(uniform(0, static_cast<double>(s.anchorsMm.size())));
+            const cv::Point2d target = s.targetsMm[static_cast<std::size_t>(r.intendedTarget[i])];
+            const cv::Point2d a = target + polar(uniform(1.2, 1.7), uniform(0, 2 * std::numbers::pi));
+            bool clear = true;
+            for (std::size_t j = 0; j < s.anchorsMm.size(); ++j)
+                clear = clear && (j == i || cv::norm(a - s.anchorsMm[j]) >= s.anchorHeadDiameterMm + 0.4);
+            if (clear) {
+                s.anchorsMm[i] = a;
+                ++dotsUnderHeads;
+            }
+        }
+    }
+    // Specks (dirt, dried blood, debris): 2:1 dark ellipses about a dot's size, near the
+    // anchors, where one could be taken for a target.
+    if (chance(0.35)) {
+        look.speckBgr = jitter(look.plateBgr * uniform(0.1, 0.5), 0.1);
+        const int count = 1 + static_cast<int>(uniform(0, 3));
+        for (int k = 0, attempt = 0; k < count && attempt < 200; ++attempt) {
+            SyntheticPlateScene::Speck sp;
+            sp.lengthMm = uniform(1.3, 2.6);
+            sp.widthMm = sp.lengthMm / uniform(1.7, 2.5);
+            sp.angleDeg = uniform(0, 180);
+            const cv::Point2d near = s.anchorsMm[static_cast<std::size_t>(uniform(0, static_cast<double>(s.anchorsMm.size())))];
+            sp.centreMm = near + polar(uniform(1.8, 4.0), uniform(0, 2 * std::numbers::pi));
+            const double reach = sp.lengthMm / 2 + 0.3;
+            bool clear = std::abs(sp.centreMm.x) > paperHalf + reach + 1 || std::abs(sp.centreMm.y) > paperHalf + reach + 1;
+            for (const auto &a : s.anchorsMm)
+                clear = clear && cv::norm(sp.centreMm - a) > reach + s.anchorHeadDiameterMm / 2;
+            for (const auto &t : s.targetsMm)
+                clear = clear && cv::norm(sp.centreMm - t) > reach + s.targetDotDiameterMm / 2;
+            for (const auto &o : s.specks)
+                clear = clear && cv::norm(sp.centreMm - o.centreMm) > reach + o.lengthMm / 2 + 0.3;
+            if (clear) {
+                s.specks.push_back(sp);
+                ++k;
+            }
+        }
+    }
+    // A phone's camera: a wide lens (focal length 0.75-1.1 times the image width) close to
+    // the plate, its barrel distortion corrected in the phone or not.
+    double focalPx = s.pxPerMm * s.distanceMm;
+    if (chance(0.25)) {
+        focalPx = uniform(0.75, 1.1) * imageSize.width;
+        s.distanceMm = focalPx / s.pxPerMm;
+        r.lensK1 = chance(0.5) ? uniform(-0.15, -0.05) : uniform(-0.01, 0.01);
+        s.distCoeffs = {r.lensK1, 0.0, 0.0, 0.0};
+    }
     s.appearance = look;
 
-    char text[512];
+    char text[640];
     std::snprintf(text, sizeof text,
                   "seed %llu: %s plate BGR %.2f %.2f %.2f (face +%.0f), blotches %.2f, texture %.3f; face %.2f "
                   "rim %.2f/%.2f mm bore %.2f; ink BGR %.2f %.2f %.2f; exposure %.2f%s, noise %.1f, blur %.1f px, "
-                  "JPEG q%d, %s tone; marker %.1f mm, %.1f px/mm, tilt %.1f; gradient %.2f vignette %.2f glare %.1f; %s",
+                  "JPEG q%d, %s tone; marker %.1f mm, %.1f px/mm, tilt %.1f; gradient %.2f vignette %.2f glare %.1f; %s; "
+                  "%d dots under heads, %zu specks; focal %.0f px, k1 %.3f",
                   static_cast<unsigned long long>(seed), r.plateKind.c_str(), look.plateBgr[0], look.plateBgr[1],
                   look.plateBgr[2], faceAbovePlate, look.blotchAmount, look.textureAmplitude, look.headFace,
                   look.headRim, look.rimWidthMm, look.bore, look.dotBgr[0], look.dotBgr[1], look.dotBgr[2],
                   look.exposure, dim < 1 ? " (dim)" : "", s.noiseSigma, s.blurSigmaPx, look.jpegQuality,
                   toneName(s.tone),
                   s.markerSideMm, s.pxPerMm, s.tiltDeg, s.lightingGradient, s.vignetting, s.glare,
-                  r.targetsFromPlan ? "3 targets x 3 anchors, from the plan" : "9 targets x 1 anchor, from the photo");
+                  r.targetsFromPlan ? "3 targets x 3 anchors, from the plan" : "9 targets x 1 anchor, from the photo",
+                  dotsUnderHeads, s.specks.size(), focalPx, r.lensK1);
     r.description = text;
     return r;
 }

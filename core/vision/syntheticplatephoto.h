@@ -29,6 +29,8 @@ struct PlateAppearance {
     double textureAmplitude = 0.0;
     double textureSizeMm = 0.15;
     cv::Vec3d dotBgr{0.08, 0.08, 0.08};
+    /// Specks of dirt, dried blood or debris (SyntheticPlateScene::specks).
+    cv::Vec3d speckBgr{0.12, 0.1, 0.1};
     /// A head's polished face, its steel rim (rimWidthMm wide at the outer edge; 0: none) and
     /// its bore.
     double headFace = 0.9;
@@ -92,6 +94,15 @@ struct SyntheticPlateScene {
     int occludedTarget = -1;
     double occludedFraction = 0.3;
 
+    /// Specks of dirt, dried blood or debris on the plate: dark ellipses that are not marks
+    /// (drawn over the dots, under the heads).
+    struct Speck {
+        cv::Point2d centreMm;
+        double lengthMm = 1.5, widthMm = 0.75;
+        double angleDeg = 0.0;
+    };
+    std::vector<Speck> specks;
+
     /// Seeds the noise and the small random choices (reflectances, glare spots).
     std::uint64_t seed = 1;
 
@@ -104,15 +115,20 @@ struct SyntheticPlateScene {
 /// labs use (pale translucent silicone, mid-grey, dark, porcine tissue), photographed from
 /// above with a small tilt, under a random light (gradient, vignette, glare, dim exposure
 /// with its sensor noise), blurred, maybe stored as JPEG of quality 80-100; nine targets on a
-/// ring with one anchor 1.9-3 mm from each (dots visible: targetsFromPlan false) or the
-/// paper's three targets with three anchors 0.3-3 mm from each (dots may be covered: from
-/// the plan).
+/// ring with one anchor 1.9-3 mm from each (dots visible: targetsFromPlan false; sometimes one
+/// or two anchors 1.2-1.7 mm from theirs, their heads over part of the dot) or the paper's
+/// three targets with three anchors 0.3-3 mm from each (dots may be covered: from the plan).
+/// Sometimes specks (2:1 dark ellipses about a dot's size) lie on the plate, and sometimes
+/// the camera is a phone's: a wide lens close to the plate, its distortion corrected by the
+/// phone (|k1| <= 0.01) or not (k1 -0.05 to -0.15).
 struct RandomPlateScene {
     SyntheticPlateScene scene;
     std::string plateKind; ///< "pale", "grey", "dark" or "tissue"
     /// Per anchor, the target it was aimed at.
     std::vector<int> intendedTarget;
     bool targetsFromPlan = false;
+    /// The lens's k1 (0: none), as drawn.
+    double lensK1 = 0.0;
     /// One line with the seed and every random parameter, to re-render or report it.
     std::string description;
 };

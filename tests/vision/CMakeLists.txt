@@ -6,6 +6,7 @@ add_executable(tst_vision
     tst_imageheader.cpp
     tst_opencvthreads.cpp
     tst_planfiles.cpp
+    tst_realcamera.cpp
     tst_photosweep.cpp
     tst_platephoto.cpp
     tst_syntheticplatephoto.cpp

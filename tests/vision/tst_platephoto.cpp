@@ -693,7 +693,12 @@ TEST(PlatePhoto, ExamplePhotosMeasureWithinTheirTruth)
         const RandomPlateScene r = randomPlateScene(x.seed);
         const std::string dir = std::string(COILPILOT_SOURCE_DIR "/resources/photos/");
         if (writeTo) {
-            const auto photo = renderSyntheticPlatePhoto(r.scene);
+            // The examples were made before the random scenes drew specks and phone lenses:
+            // made again, they stay clean photos through a straight lens.
+            SyntheticPlateScene scene = r.scene;
+            scene.specks.clear();
+            scene.distCoeffs.clear();
+            const auto photo = renderSyntheticPlatePhoto(scene);
             ASSERT_TRUE(photo.ok()) << photo.error();
             ASSERT_TRUE(cv::imwrite(std::string(writeTo) + "/" + x.name + ".jpg", photo.value().image,
                                     {cv::IMWRITE_JPEG_QUALITY, 90}));
