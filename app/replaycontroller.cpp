@@ -27,10 +27,11 @@ bool isMark(const devices::SessionEvent &e)
            || (e.kind == "message" && e.severity != Severity::Info);
 }
 
-/// What the message log shows: the operator channel as it was, and the procedure's steps.
+/// What the message log shows: the operator channel as it was, and the procedure's steps
+/// (not the commands, nor the adapted model, which the console shows where it shows it live).
 bool isShown(const devices::SessionEvent &e)
 {
-    return e.kind != "command";
+    return e.kind != "command" && e.kind != "model";
 }
 
 LoopMessage toMessage(const devices::SessionEvent &e)
@@ -78,6 +79,8 @@ ReplayController::ReplayController(std::unique_ptr<devices::SessionReader> sessi
             m_pathEvents.push_back(i);
         else if (e.kind == "landmarks")
             m_landmarkEvents.push_back(i);
+        else if (e.kind == "model")
+            m_modelEvents.push_back(i);
     }
     m_bar->setMarks(std::move(marks));
     connect(m_bar, &ui::ReplayBar::playRequested, this, &ReplayController::play);
@@ -190,7 +193,12 @@ void ReplayController::show(bool jumped)
         devices.push_back({role, "recorded " + role, devices::toString(change->state), change->reason});
     m_window.setDevices(devices);
 
-    m_window.showSample(tick.value().sample, robotView(tick.value().sample, m_balloon, m_kinematics));
+    // The adapted model as it was last recorded (the samples do not carry it).
+    devices::TickRecord shown = std::move(tick).value();
+    if (const int modelAt = lastOf(m_modelEvents); modelAt >= 0)
+        shown.sample.modelAdapted = adaptedModelFromJson(events[std::size_t(modelAt)].data, shown.sample.modelGain,
+                                                         shown.sample.modelShiftMm, shown.sample.modelOffsetMm);
+    m_window.showSample(shown.sample, robotView(shown.sample, m_balloon, m_kinematics));
     m_bar->setPosition(m_position);
 }
 

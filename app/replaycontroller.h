@@ -61,6 +61,7 @@ private:
     int m_pathShown = -1;
     std::vector<std::size_t> m_pathEvents;     ///< indices into the events, in time order
     std::vector<std::size_t> m_landmarkEvents;
+    std::vector<std::size_t> m_modelEvents;
     bool m_failed = false;
 };
 

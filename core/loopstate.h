@@ -153,6 +153,14 @@ struct LoopSample {
     bool handleTurning = false; ///< the simulated operator's hands (sim only)
     std::vector<Eigen::Vector3d> anchorsMm; ///< implanted anchors, where they are now in {B}
     double tickMicros = 0.0;     ///< how long this tick's work took
+    /// The controller's model as its online adaptation (planner.adaptation) has learnt it,
+    /// once it has taken a reading: per chamber the stroke gain (the open-end correction c
+    /// over the profile's) and the shift of the deflated length ℓ0 from the profile's, and
+    /// the tip offset, mm. Not adapted: the profile's model.
+    bool modelAdapted = false;
+    Eigen::Vector3d modelGain = Eigen::Vector3d::Ones();
+    Eigen::Vector3d modelShiftMm = Eigen::Vector3d::Zero();
+    Eigen::Vector3d modelOffsetMm = Eigen::Vector3d::Zero();
 };
 
 /// An anchor target on the plate and the goal the planner aims for: the target on the

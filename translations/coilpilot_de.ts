@@ -2082,6 +2082,22 @@ RMS (%)</translation>
         <source>Sess&amp;ions…</source>
         <translation>S&amp;itzungen…</translation>
     </message>
+    <message>
+        <source>model c ×%L1 ×%L2 ×%L3</source>
+        <translation>Modell c ×%L1 ×%L2 ×%L3</translation>
+    </message>
+    <message>
+        <source>The controller&apos;s model as learnt from the tracked tip (planner.adaptation), beside the profile&apos;s:</source>
+        <translation>Das Modell des Reglers, wie es aus der gemessenen Spitze gelernt wurde (planner.adaptation), neben dem des Profils:</translation>
+    </message>
+    <message>
+        <source>chamber %1: open-end correction c ×%L2 of the profile&apos;s, deflated length ℓ0 %3%L4 mm</source>
+        <translation>Kammer %1: Endkorrektur c ×%L2 der des Profils, entleerte Länge ℓ0 %3%L4 mm</translation>
+    </message>
+    <message>
+        <source>tip offset (%L1, %L2, %L3) mm</source>
+        <translation>Versatz der Spitze (%L1; %L2; %L3) mm</translation>
+    </message>
 </context>
 <context>
     <name>coil::ui::MeasureDialog</name>

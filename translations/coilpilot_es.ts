@@ -2083,6 +2083,22 @@ EMERGENCIA</translation>
         <source>Sess&amp;ions…</source>
         <translation>Ses&amp;iones…</translation>
     </message>
+    <message>
+        <source>model c ×%L1 ×%L2 ×%L3</source>
+        <translation>modelo c ×%L1 ×%L2 ×%L3</translation>
+    </message>
+    <message>
+        <source>The controller&apos;s model as learnt from the tracked tip (planner.adaptation), beside the profile&apos;s:</source>
+        <translation>El modelo del controlador tal como lo ha aprendido de la punta medida (planner.adaptation), junto al del perfil:</translation>
+    </message>
+    <message>
+        <source>chamber %1: open-end correction c ×%L2 of the profile&apos;s, deflated length ℓ0 %3%L4 mm</source>
+        <translation>cámara %1: corrección de extremo abierto c ×%L2 de la del perfil, longitud desinflada ℓ0 %3%L4 mm</translation>
+    </message>
+    <message>
+        <source>tip offset (%L1, %L2, %L3) mm</source>
+        <translation>desplazamiento de la punta (%L1; %L2; %L3) mm</translation>
+    </message>
 </context>
 <context>
     <name>coil::ui::MeasureDialog</name>

@@ -5,6 +5,7 @@
 #include "app/runtime/landmarkfile.h"
 #include "commandline.h"
 #include "app/reports/report.h"
+#include "app/runtime/sessionjson.h"
 #include "app/runtime/sessionrecorder.h"
 #include "simrun.h"
 #include "app/reports/tracefigures.h"
@@ -30,29 +31,6 @@
 namespace coil::app {
 
 namespace {
-
-/// The model as the trace left it beside the profile's: per chamber c_i and ℓ0,i, the tip
-/// offset, and how many readings the estimate took and weighed down as outliers.
-QJsonObject adaptedModelJson(const ModelEstimate &e, const BalloonParams &profile)
-{
-    QJsonArray c, cProfile, l0, l0Profile, gain;
-    for (int i = 0; i < 3; ++i) {
-        c.append(profile.openEndCorrection[std::size_t(i)] * e.gain(i));
-        cProfile.append(profile.openEndCorrection[std::size_t(i)]);
-        l0.append(profile.deflatedLengthMm[std::size_t(i)] + e.shiftMm(i));
-        l0Profile.append(profile.deflatedLengthMm[std::size_t(i)]);
-        gain.append(e.gain(i));
-    }
-    const Eigen::Vector3d b = e.offsetMm();
-    return {{QStringLiteral("openEndCorrection"), c},
-            {QStringLiteral("profileOpenEndCorrection"), cProfile},
-            {QStringLiteral("strokeGain"), gain},
-            {QStringLiteral("deflatedLengthMm"), l0},
-            {QStringLiteral("profileDeflatedLengthMm"), l0Profile},
-            {QStringLiteral("offsetMm"), QJsonArray{b.x(), b.y(), b.z()}},
-            {QStringLiteral("readings"), double(e.updates)},
-            {QStringLiteral("outliers"), double(e.outliers)}};
-}
 
 constexpr const char *kCommand = "trace";
 

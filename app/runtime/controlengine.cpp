@@ -8,6 +8,8 @@
 #include "core/format.h"
 #include "core/model/workspace.h"
 
+#include <QJsonDocument>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -34,6 +36,8 @@ constexpr double kApproachSpeedMmPerS = 10.0;
 // After a short tracker outage, tracing resumes once the tip data has been fresh this long:
 // three frames at the Aurora's 40 Hz, two at 20 Hz (a time, not a count of frames).
 constexpr double kFreshBeforeResumeS = 0.05;
+// The adapted model goes into the session this often while it learns.
+constexpr Timestamp kModelRecordInterval = std::chrono::seconds(2);
 
 } // namespace
 
@@ -1217,6 +1221,7 @@ std::optional<PlannerStep> ControlEngine::plannerStep(std::span<const Eigen::Vec
                          "follows its model (a kinked line, a leak, a loose sensor?); automatic motion stopped",
                          fixed(s.state.model.biasMm.norm(), 2), fixedSeconds(s.state.model.largeS)));
         m_freeModel.reset(); // the estimate that lost the robot is not carried on
+        m_sample.modelAdapted = false;
         return std::nullopt;
     }
     m_targetKPa = s.pressureSetpointsKPa;
@@ -1224,7 +1229,40 @@ std::optional<PlannerStep> ControlEngine::plannerStep(std::span<const Eigen::Vec
     m_sample.errorMm = s.filteredErrorMm;
     if (!m_inContact)
         m_freeModel = s.state.model;
+    publishModel();
     return std::move(step).value();
+}
+
+void ControlEngine::publishModel()
+{
+    const bool adapted = m_profile.planner.adaptation.enabled && m_freeModel && m_freeModel->primed;
+    m_sample.modelAdapted = adapted;
+    if (!adapted)
+        return;
+    const ModelEstimate &e = *m_freeModel;
+    for (int i = 0; i < 3; ++i) {
+        m_sample.modelGain[i] = e.gain(i);
+        m_sample.modelShiftMm[i] = e.shiftMm(i);
+    }
+    m_sample.modelOffsetMm = e.offsetMm();
+    // The session has the estimate as it goes (a replay shows it, a report reads it), not
+    // every tick's: the gains and shifts move over tens of seconds.
+    if (!m_recorder || (m_modelRecordedAt && m_now - *m_modelRecordedAt < kModelRecordInterval))
+        return;
+    m_modelRecordedAt = m_now;
+    const BalloonParams &profile = m_balloon.params();
+    std::string text = "c";
+    for (int i = 0; i < 3; ++i)
+        text += format(" {}", fixed(profile.openEndCorrection[std::size_t(i)] * e.gain(i), 3));
+    text += " (profile";
+    for (int i = 0; i < 3; ++i)
+        text += format(" {}", fixed(profile.openEndCorrection[std::size_t(i)], 3));
+    text += "), l0 shifts";
+    for (int i = 0; i < 3; ++i)
+        text += format(" {}", fixed(e.shiftMm(i), 2));
+    text += format(" mm, offset {} mm", fixed(e.offsetMm().norm(), 2));
+    m_recorder->event({m_now, "model", Severity::Info, "estimate", std::move(text),
+                       QJsonDocument(adaptedModelJson(e, profile)).toJson(QJsonDocument::Compact).toStdString()});
 }
 
 void ControlEngine::runPlanner()

@@ -237,6 +237,8 @@ private:
     void recordCommand(const char *command, std::string detail = {});
     void recordTick();
     void recordProcedure();
+    /// The adapted model into the sample, and into the session every kModelRecordS.
+    void publishModel();
     /// A safety event: SafeHold with its cause, or, in E-stop, the cause recorded once.
     void safetyEvent(const char *cause, std::string text);
     void freezeSetpoints();
@@ -380,6 +382,7 @@ private:
     Timestamp m_plateTime{};
     bool m_plateWasFresh = false;
     std::optional<ModelEstimate> m_freeModel; ///< the model's error as learnt out of contact
+    std::optional<Timestamp> m_modelRecordedAt; ///< when the session last had the estimate
     /// The measured pressures of the last second (telemetry), to compare a reading with the
     /// pressures of its capture time.
     std::deque<std::pair<Timestamp, Eigen::Vector3d>> m_pressureHistory;

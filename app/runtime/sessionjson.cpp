@@ -104,4 +104,43 @@ bool anchorFromJson(const std::string &json, AnchorRecord &a)
     return true;
 }
 
+QJsonObject adaptedModelJson(const ModelEstimate &e, const BalloonParams &profile)
+{
+    QJsonArray c, cProfile, l0, l0Profile, gain;
+    for (int i = 0; i < 3; ++i) {
+        c.append(profile.openEndCorrection[std::size_t(i)] * e.gain(i));
+        cProfile.append(profile.openEndCorrection[std::size_t(i)]);
+        l0.append(profile.deflatedLengthMm[std::size_t(i)] + e.shiftMm(i));
+        l0Profile.append(profile.deflatedLengthMm[std::size_t(i)]);
+        gain.append(e.gain(i));
+    }
+    return {{QStringLiteral("openEndCorrection"), c},
+            {QStringLiteral("profileOpenEndCorrection"), cProfile},
+            {QStringLiteral("strokeGain"), gain},
+            {QStringLiteral("deflatedLengthMm"), l0},
+            {QStringLiteral("profileDeflatedLengthMm"), l0Profile},
+            {QStringLiteral("offsetMm"), vectorJson(e.offsetMm())},
+            {QStringLiteral("readings"), double(e.updates)},
+            {QStringLiteral("outliers"), double(e.outliers)}};
+}
+
+bool adaptedModelFromJson(const std::string &json, Eigen::Vector3d &gain, Eigen::Vector3d &shiftMm,
+                          Eigen::Vector3d &offsetMm)
+{
+    const QJsonDocument doc = QJsonDocument::fromJson(QByteArray::fromStdString(json));
+    if (!doc.isObject())
+        return false;
+    const QJsonObject o = doc.object();
+    const auto g = pointFrom(o.value(QLatin1String("strokeGain")).toArray());
+    const auto l0 = pointFrom(o.value(QLatin1String("deflatedLengthMm")).toArray());
+    const auto l0Profile = pointFrom(o.value(QLatin1String("profileDeflatedLengthMm")).toArray());
+    const auto b = pointFrom(o.value(QLatin1String("offsetMm")).toArray());
+    if (!g || !l0 || !l0Profile || !b)
+        return false;
+    gain = *g;
+    shiftMm = *l0 - *l0Profile;
+    offsetMm = *b;
+    return true;
+}
+
 } // namespace coil::app

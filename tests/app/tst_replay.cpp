@@ -31,7 +31,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
+#include <optional>
 
 using namespace coil;
 using namespace coil::app;
@@ -111,6 +113,26 @@ std::vector<LoopSample> runLoop(devices::Bench bench, const devices::BenchProfil
     return samples;
 }
 
+/// runLoop on the simulated bench (seed 3), recorded into `file`; the trace started after
+/// tick 300. Every tick's sample must have been written.
+std::vector<LoopSample> recordLoop(const devices::BenchProfile &profile, const std::vector<Eigen::Vector3d> &path,
+                                   const std::vector<Timestamp> &times, const QString &file)
+{
+    auto bench = devices::DeviceRegistry::instance().create(profile, 3);
+    EXPECT_TRUE(bench);
+    if (!bench)
+        return {};
+    auto recorder = SessionRecorder::start(file, sessionInfo(profile, kProfile, "test", true, 3,
+                                                             bench.value().tracker->nominalRateHz()));
+    EXPECT_TRUE(recorder) << (recorder ? "" : recorder.error());
+    if (!recorder)
+        return {};
+    std::vector<LoopSample> live = runLoop(std::move(bench).value(), profile, path, times, 300, recorder.value().get());
+    EXPECT_TRUE(recorder.value()->flush());
+    EXPECT_EQ(recorder.value()->stats().samplesWritten, times.size());
+    return live;
+}
+
 } // namespace
 
 TEST(Replay, RecordedPointsWithDamagedCoordinatesAreRefusedNotReadAsZero)
@@ -141,17 +163,8 @@ TEST(Replay, TheLoopOnARecordingSeesWhatItSawLive)
     // 8 s: the trace, asked for at 0.3 s, begins once the plate has been watched for 1.8 s.
     for (int i = 1; i <= 8000; ++i)
         times.push_back(Timestamp(i * 1'000'000LL + (i % 7) * 13'000)); // uneven, as real ticks are
-    std::vector<LoopSample> live;
-    {
-        auto bench = devices::DeviceRegistry::instance().create(profile.value(), 3);
-        ASSERT_TRUE(bench);
-        auto recorder = SessionRecorder::start(file, sessionInfo(profile.value(), kProfile, "test", true, 3,
-                                                                 bench.value().tracker->nominalRateHz()));
-        ASSERT_TRUE(recorder) << recorder.error();
-        live = runLoop(std::move(bench).value(), profile.value(), fitted.value().pathMm, times, 300, recorder.value().get());
-        ASSERT_TRUE(recorder.value()->flush());
-        EXPECT_EQ(recorder.value()->stats().samplesWritten, times.size());
-    }
+    const std::vector<LoopSample> live = recordLoop(profile.value(), fitted.value().pathMm, times, file);
+    ASSERT_EQ(live.size(), times.size());
 
     // WHEN the same loop runs on the replay devices of that file, with the same commands
     auto session = devices::SessionReader::open(file);
@@ -185,6 +198,56 @@ TEST(Replay, TheLoopOnARecordingSeesWhatItSawLive)
         reached += a.reachedGoal >= 0;
     }
     EXPECT_GT(reached, 20u) << "the run must have traced, or the comparison shows little";
+}
+
+// GIVEN a trace on the simulated bench with the model's adaptation on, recorded
+// WHEN the session is read back
+// THEN it holds the adapted model as the loop had it, every 2 s while it learnt: each "model"
+//      event's gains, ℓ0 shifts and offset are the live sample's of that tick, within their
+//      physical bounds, and the message log a replay shows does not list them
+TEST(Replay, TheAdaptedModelIsRecordedAsTheLoopHadIt)
+{
+    auto profile = devices::loadBenchProfile(kProfile);
+    ASSERT_TRUE(profile);
+    profile.value().planner.adaptation.enabled = true;
+    auto fitted = fitLandmarkFile(kAnnulus, 500);
+    ASSERT_TRUE(fitted);
+    QTemporaryDir dir;
+    const QString file = dir.filePath(QStringLiteral("adapted.coilsession"));
+    std::vector<Timestamp> times;
+    for (int i = 1; i <= 10000; ++i)
+        times.push_back(Timestamp(i * 1'000'000LL));
+    const std::vector<LoopSample> live = recordLoop(profile.value(), fitted.value().pathMm, times, file);
+    ASSERT_TRUE(std::any_of(live.begin(), live.end(), [](const LoopSample &s) { return s.modelAdapted; }));
+    auto session = devices::SessionReader::open(file);
+    ASSERT_TRUE(session) << session.error();
+    int models = 0;
+    std::optional<Timestamp> previous;
+    for (const auto &e : session.value()->events()) {
+        if (e.kind != "model")
+            continue;
+        ++models;
+        Eigen::Vector3d gain, shift, offset;
+        ASSERT_TRUE(adaptedModelFromJson(e.data, gain, shift, offset)) << e.data;
+        const auto at = std::find_if(live.begin(), live.end(), [&](const LoopSample &s) { return s.time == e.time; });
+        ASSERT_NE(at, live.end());
+        ASSERT_TRUE(at->modelAdapted);
+        EXPECT_LT((gain - at->modelGain).norm(), 1e-12) << e.text;
+        EXPECT_LT((shift - at->modelShiftMm).norm(), 1e-9) << e.text;
+        EXPECT_LT((offset - at->modelOffsetMm).norm(), 1e-12) << e.text;
+        EXPECT_GE(gain.minCoeff(), profile.value().planner.adaptation.minGain);
+        EXPECT_LE(gain.maxCoeff(), profile.value().planner.adaptation.maxGain);
+        EXPECT_NE(e.text.find("(profile"), std::string::npos) << e.text;
+        if (previous) {
+            EXPECT_GE(e.time - *previous, 2s);
+        }
+        previous = e.time;
+    }
+    EXPECT_GE(models, 3);
+    // A damaged event is not read as a model.
+    Eigen::Vector3d g, sh, o;
+    EXPECT_FALSE(adaptedModelFromJson(R"({"strokeGain": [1, 1]})", g, sh, o));
+    EXPECT_FALSE(adaptedModelFromJson("not json", g, sh, o));
 }
 
 TEST(Replay, ReportRecomputesTheTraceFiguresExactly)

@@ -545,6 +545,37 @@ private slots:
         QVERIFY(detail->text().endsWith(QStringLiteral("posted by the console")));
     }
 
+    // GIVEN the loop's model adaptation learning (planner.adaptation), then a loop without it
+    // WHEN its snapshots are shown
+    // THEN the status bar shows the adapted c per chamber as factors of the profile's, its
+    //      tooltip every chamber's c and ℓ0 beside the profile's and the tip offset; without
+    //      the adaptation the label is not there
+    void theAdaptedModelIsShownBesideTheProfiles()
+    {
+        QVERIFY(ui::applyLanguage(QStringLiteral("en")));
+        Console c;
+        c.show(QSize(1280, 800));
+        auto *label = c.window.findChild<QLabel *>(QStringLiteral("adaptedModel"));
+        QVERIFY(label);
+        LoopSample s = samples().front();
+        c.show(s);
+        QVERIFY(label->isHidden());
+        s.modelAdapted = true;
+        s.modelGain = {0.97, 1.08, 1.0};
+        s.modelShiftMm = {0.12, -0.25, 0.0};
+        s.modelOffsetMm = {0.3, -0.1, 0.05};
+        c.show(s);
+        QVERIFY(!label->isHidden());
+        QCOMPARE(label->text(), QStringLiteral("model c ×0.97 ×1.08 ×1.00"));
+        QVERIFY2(label->toolTip().contains(QStringLiteral(
+                     "chamber 2: open-end correction c ×1.080 of the profile's, deflated length ℓ0 −0.25 mm")),
+                 qPrintable(label->toolTip()));
+        QVERIFY2(label->toolTip().contains(QStringLiteral("tip offset (0.30, -0.10, 0.05) mm")), qPrintable(label->toolTip()));
+        s.modelAdapted = false;
+        c.show(s);
+        QVERIFY(label->isHidden());
+    }
+
     void theGoalsBarEndsAtTheEndAndResetsWithTheRun()
     {
         QVERIFY(ui::applyLanguage(QStringLiteral("en")));

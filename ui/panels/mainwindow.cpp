@@ -166,6 +166,7 @@ MainWindow::MainWindow(const GlProbe &probe, QWidget *parent)
     , m_fps(new QLabel(this))
     , m_sessionTime(new QLabel(this))
     , m_jogStepLabel(new QLabel(this))
+    , m_modelLabel(new QLabel(this))
 {
     setWindowIcon(icon("coilpilot"));
     setObjectName(QStringLiteral("mainWindow"));
@@ -227,9 +228,12 @@ MainWindow::MainWindow(const GlProbe &probe, QWidget *parent)
     m_trackerRate->setObjectName(QStringLiteral("trackerRate"));
     m_sessionTime->setObjectName(QStringLiteral("sessionTime"));
     m_fps->setObjectName(QStringLiteral("framesPerSecond"));
+    m_modelLabel->setObjectName(QStringLiteral("adaptedModel"));
+    m_modelLabel->hide(); // until the model's adaptation has learnt something
     statusBar()->addWidget(m_modeIndicator);
     statusBar()->addWidget(m_bench, 1);
     statusBar()->addPermanentWidget(m_jogStepLabel);
+    statusBar()->addPermanentWidget(m_modelLabel);
     statusBar()->addPermanentWidget(m_loopRate);
     statusBar()->addPermanentWidget(m_trackerRate);
     statusBar()->addPermanentWidget(m_fps);
@@ -1161,6 +1165,33 @@ void MainWindow::updateGoalProgress(const LoopSample &s)
     }
 }
 
+void MainWindow::updateModelLabel(const LoopSample &s)
+{
+    m_modelLabel->setVisible(s.modelAdapted);
+    if (!s.modelAdapted)
+        return;
+    // Relative to the profile's, which is what it corrects: c as a factor, ℓ0 as a shift.
+    m_modelLabel->setText(tr("model c ×%L1 ×%L2 ×%L3")
+                              .arg(s.modelGain.x(), 0, 'f', 2)
+                              .arg(s.modelGain.y(), 0, 'f', 2)
+                              .arg(s.modelGain.z(), 0, 'f', 2));
+    QString tip = tr("The controller's model as learnt from the tracked tip (planner.adaptation), beside the "
+                     "profile's:");
+    for (int i = 0; i < 3; ++i)
+        tip += QLatin1Char('\n')
+               + tr("chamber %1: open-end correction c ×%L2 of the profile's, deflated length ℓ0 %3%L4 mm")
+                     .arg(i + 1)
+                     .arg(s.modelGain[i], 0, 'f', 3)
+                     .arg(s.modelShiftMm[i] < 0 ? QStringLiteral("−") : QStringLiteral("+"))
+                     .arg(std::abs(s.modelShiftMm[i]), 0, 'f', 2);
+    tip += QLatin1Char('\n')
+           + tr("tip offset (%L1, %L2, %L3) mm")
+                 .arg(s.modelOffsetMm.x(), 0, 'f', 2)
+                 .arg(s.modelOffsetMm.y(), 0, 'f', 2)
+                 .arg(s.modelOffsetMm.z(), 0, 'f', 2);
+    m_modelLabel->setToolTip(tip);
+}
+
 void MainWindow::updateSampleTexts()
 {
     const LoopSample &s = m_lastSample;
@@ -1175,6 +1206,7 @@ void MainWindow::updateSampleTexts()
     const double t = seconds(s.time);
     m_sessionTime->setText(QStringLiteral("%1:%2").arg(int(t) / 60, 2, 10, QLatin1Char('0')).arg(int(t) % 60, 2, 10, QLatin1Char('0')));
     m_trackerRate->setText(tr("tracker %L1 Hz").arg(s.trackerRateHz, 0, 'f', 0));
+    updateModelLabel(s);
     m_fps->setText(m_sceneView->isAvailable() ? tr("%L1 fps").arg(m_sceneView->framesPerSecond()) : QString());
     // One line whatever the numbers (it wrapped once a coordinate went negative, and the panel
     // jumped); the error is the Tip error panel's.

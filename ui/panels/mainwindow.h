@@ -197,6 +197,7 @@ private:
     /// the constructor, and again on each LanguageChange.
     void retranslate();
     /// The texts that come from the last snapshot, the path and the rates.
+    void updateModelLabel(const LoopSample &sample);
     void updateSampleTexts();
     void updatePathText();
     /// The path's clearance classes, again when the swept volume, the margin or the shift
@@ -245,6 +246,7 @@ private:
     QLabel *m_fps;
     QLabel *m_sessionTime;
     QLabel *m_jogStepLabel;
+    QLabel *m_modelLabel; ///< the adapted model beside the profile's, while it learns
     StripChart *m_pressureChart;
     StripChart *m_errorChart;
     StripChart *m_torqueChart;
