@@ -38,6 +38,12 @@ constexpr double kApproachSpeedMmPerS = 10.0;
 constexpr double kFreshBeforeResumeS = 0.05;
 // The adapted model goes into the session this often while it learns.
 constexpr Timestamp kModelRecordInterval = std::chrono::seconds(2);
+// A skipped goal is checked against the adapted model with this many goals after it (each an
+// inverse kinematics solve from the one before: 23 µs for the 21 when they are reachable, 411 µs
+// when they are beyond it, bench_core's BM_AdaptedReachCheck: within the 1 ms tick, once per
+// goal skipped), and is beyond its reach when the tip stays this far from it.
+constexpr std::size_t kReachLookahead = 20;
+constexpr double kBeyondReachMm = 0.25;
 
 } // namespace
 
@@ -1233,6 +1239,22 @@ std::optional<PlannerStep> ControlEngine::plannerStep(std::span<const Eigen::Vec
     return std::move(step).value();
 }
 
+std::vector<std::size_t> ControlEngine::goalsBeyondAdaptedReach(std::size_t goal) const
+{
+    if (!m_profile.planner.adaptation.enabled || !m_freeModel || !m_freeModel->primed || goal >= m_path.size())
+        return {};
+    const AdaptedModel &model = m_planner.model();
+    const ModelEstimate &e = *m_freeModel;
+    std::vector<Eigen::Vector3d> points;
+    for (std::size_t k = goal; k < m_path.size() && k <= goal + kReachLookahead; ++k)
+        points.push_back(m_path[k] - e.offsetMm()); // the kinematics' tip, without the learnt offset
+    std::vector<std::size_t> beyond =
+        unreachablePoints(m_kinematics, model.minLengthsMm(e), model.maxLengthsMm(e), points, kBeyondReachMm);
+    for (auto &k : beyond)
+        k += goal;
+    return beyond;
+}
+
 void ControlEngine::publishModel()
 {
     const bool adapted = m_profile.planner.adaptation.enabled && m_freeModel && m_freeModel->primed;
@@ -1468,14 +1490,28 @@ void ControlEngine::tick(Timestamp now)
         post(Severity::Warning, "goal-skipped",
              format("goal {} not reached within {} s: skipped", m_plannerState.goalIndex + 1,
                     fixedSeconds(goalTimeoutS())));
-        m_sample.skippedGoal = long(m_plannerState.goalIndex);
+        const std::size_t skipped = m_plannerState.goalIndex;
+        m_sample.skippedGoal = long(skipped);
         ++m_goalsSkipped;
         ++m_plannerState.goalIndex;
         m_goalStarted = now;
+        const std::vector<std::size_t> beyond = goalsBeyondAdaptedReach(skipped);
         if (m_plannerState.goalIndex >= m_path.size()) {
             m_traceFinished = true;
             enterMode(LoopMode::Idle, Severity::Info, "trace-done",
                       format("trace done: {} goals reached, {} skipped", m_goalsReached, m_goalsSkipped));
+        } else if (!beyond.empty() && beyond.front() == skipped) {
+            m_skippedInARow = 0;
+            const Eigen::Vector3d &g = m_path[skipped];
+            enterMode(LoopMode::Hold, Severity::Warning, "goal-beyond-model",
+                      format("goal {} of {} ({}, {}, {}) mm is beyond the robot's reach as its model has learnt it "
+                             "(c x{} x{} x{} of the profile's), and so are {} of the {} goals after it (up to goal {}): "
+                             "the path needs more than this bench's pressure ceiling; automatic motion stopped (move "
+                             "the path, or calibrate the actuator)",
+                             skipped + 1, m_path.size(), fixed(g.x(), 1), fixed(g.y(), 1), fixed(g.z(), 1),
+                             fixed(m_sample.modelGain.x(), 2), fixed(m_sample.modelGain.y(), 2),
+                             fixed(m_sample.modelGain.z(), 2), beyond.size() - 1,
+                             std::min(kReachLookahead, m_path.size() - skipped - 1), beyond.back() + 1));
         } else if (++m_skippedInARow >= kMaxSkippedInARow) {
             m_skippedInARow = 0;
             enterMode(LoopMode::Hold, Severity::Warning, "goals-failing",

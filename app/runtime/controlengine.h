@@ -56,6 +56,9 @@ enum class ContactPolicy {
 ///   jogging stop (Hold); the operator resumes;
 /// - kMaxSkippedInARow goals skipped one after another are a Hold: the robot is not
 ///   following the model, and a trace that goes on only times out goal after goal;
+/// - with the model's adaptation on, a skipped goal that the model as learnt cannot reach
+///   (the plant is weaker than the profile's model) is a Hold at once, naming the goals
+///   ahead that are beyond it too, instead of a trace that skips them one by one;
 /// - the tip more than kMaxTrackingErrorMm from the goal it traces for kOffPathS (time off
 ///   less time back on) is a Hold: on a plant far off its model the loop, chasing a goal it
 ///   cannot reach, drove the tip 12 mm off the path before the skips stopped it;
@@ -239,6 +242,9 @@ private:
     void recordProcedure();
     /// The adapted model into the sample, and into the session every kModelRecordS.
     void publishModel();
+    /// With the adaptation on: of goal `goal` and the kReachLookahead goals after it, those
+    /// beyond the model's reach as learnt (its stacks' adapted length range, its tip offset).
+    std::vector<std::size_t> goalsBeyondAdaptedReach(std::size_t goal) const;
     /// A safety event: SafeHold with its cause, or, in E-stop, the cause recorded once.
     void safetyEvent(const char *cause, std::string text);
     void freezeSetpoints();

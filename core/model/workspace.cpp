@@ -12,8 +12,12 @@ namespace coil {
 IkSolution solveToolTip(const Kinematics &kinematics, const BalloonModel &balloon,
                         const Eigen::Vector3d &targetMm, const Eigen::Vector3d &startLengthsMm)
 {
-    const Eigen::Vector3d lo = balloon.minLengthsMm();
-    const Eigen::Vector3d hi = balloon.maxLengthsMm();
+    return solveToolTip(kinematics, balloon.minLengthsMm(), balloon.maxLengthsMm(), targetMm, startLengthsMm);
+}
+
+IkSolution solveToolTip(const Kinematics &kinematics, const Eigen::Vector3d &lo, const Eigen::Vector3d &hi,
+                        const Eigen::Vector3d &targetMm, const Eigen::Vector3d &startLengthsMm)
+{
     DlsConfig config;
     config.maxStepMm = 2.0;
     IkSolution s{startLengthsMm.cwiseMax(lo).cwiseMin(hi), 0.0};
@@ -38,13 +42,20 @@ std::vector<std::size_t> unreachablePoints(const Kinematics &kinematics, const B
                                            std::span<const Eigen::Vector3d> pointsMm,
                                            double toleranceMm)
 {
+    return unreachablePoints(kinematics, balloon.minLengthsMm(), balloon.maxLengthsMm(), pointsMm, toleranceMm);
+}
+
+std::vector<std::size_t> unreachablePoints(const Kinematics &kinematics, const Eigen::Vector3d &lo,
+                                           const Eigen::Vector3d &hi, std::span<const Eigen::Vector3d> pointsMm,
+                                           double toleranceMm)
+{
     std::vector<std::size_t> out;
-    const Eigen::Vector3d middle = 0.5 * (balloon.minLengthsMm() + balloon.maxLengthsMm());
+    const Eigen::Vector3d middle = 0.5 * (lo + hi);
     Eigen::Vector3d start = middle;
     for (std::size_t i = 0; i < pointsMm.size(); ++i) {
-        IkSolution s = solveToolTip(kinematics, balloon, pointsMm[i], start);
+        IkSolution s = solveToolTip(kinematics, lo, hi, pointsMm[i], start);
         if (s.residualMm >= toleranceMm) // a bad start can strand the solver: try the middle
-            s = solveToolTip(kinematics, balloon, pointsMm[i], middle);
+            s = solveToolTip(kinematics, lo, hi, pointsMm[i], middle);
         if (s.residualMm >= toleranceMm || !pointsMm[i].allFinite())
             out.push_back(i);
         else

@@ -18,12 +18,20 @@ struct IkSolution {
 };
 IkSolution solveToolTip(const Kinematics &kinematics, const BalloonModel &balloon,
                         const Eigen::Vector3d &targetMm, const Eigen::Vector3d &startLengthsMm);
+/// The same within stack lengths [minLengthsMm, maxLengthsMm] (an adapted model's reach).
+IkSolution solveToolTip(const Kinematics &kinematics, const Eigen::Vector3d &minLengthsMm,
+                        const Eigen::Vector3d &maxLengthsMm, const Eigen::Vector3d &targetMm,
+                        const Eigen::Vector3d &startLengthsMm);
 
 /// Indices of the points (in {B}, mm) that the tool tip cannot reach within toleranceMm,
 /// solving each from the previous solution as a path is followed.
 std::vector<std::size_t> unreachablePoints(const Kinematics &kinematics, const BalloonModel &balloon,
                                            std::span<const Eigen::Vector3d> pointsMm,
                                            double toleranceMm = 0.05);
+/// The same within stack lengths [minLengthsMm, maxLengthsMm].
+std::vector<std::size_t> unreachablePoints(const Kinematics &kinematics, const Eigen::Vector3d &minLengthsMm,
+                                           const Eigen::Vector3d &maxLengthsMm,
+                                           std::span<const Eigen::Vector3d> pointsMm, double toleranceMm = 0.05);
 
 /// Below this a chamber is taken to be in the films' stiction band when the model gives no
 /// band of its own (DESIGN.md: the balloon model is off below about 5 kPa).

@@ -976,6 +976,53 @@ TEST_F(Engine, AModelThatLosesTheRobotHoldsWithAMessage)
     EXPECT_EQ(last.setpointKPa, held);
 }
 
+TEST_F(Engine, AGoalBeyondTheAdaptedModelsReachIsAHoldThatNamesIt)
+{
+    // GIVEN a plant whose chambers stroke a quarter less than the profile's model says (c x0.78
+    // against the model's x1.04), the adaptation on, and the sample annulus widened 1.5 times:
+    // within the model's reach, beyond this plant's
+    for (const bool adaptation : {true, false}) {
+        m_profile.planner.adaptation.enabled = adaptation;
+        m_profile.sim.plant.openEndCorrectionScale.fill(0.78);
+        build();
+        auto fitted = fitLandmarkFile(QStringLiteral(COILPILOT_SOURCE_DIR "/resources/landmarks/sample-annulus.csv"), 500);
+        ASSERT_TRUE(fitted.ok());
+        std::vector<Eigen::Vector3d> path = fitted.value().pathMm;
+        Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+        for (const auto &p : path)
+            centre += p / double(path.size());
+        for (auto &p : path)
+            p.head<2>() = centre.head<2>() + 1.5 * (p.head<2>() - centre.head<2>());
+        ASSERT_TRUE(loop->setPath(path).ok()); // the profile's model reaches all of it
+        runFor(2s);
+        ASSERT_TRUE(loop->startTrace().ok());
+        // WHEN it traces
+        for (int i = 0; i < 2400 && loop->mode() == LoopMode::Auto; ++i)
+            runFor(50ms);
+        // THEN with the adaptation it stops at the first goal it skips, saying that goal and
+        // the ones after it are beyond the robot as its model has learnt it, before the ten
+        // skips of the model-free rule; without it, the ten skips stop it
+        EXPECT_EQ(loop->mode(), LoopMode::Hold);
+        if (adaptation) {
+            const LoopMessage *beyond = lastMessage("goal-beyond-model");
+            ASSERT_NE(beyond, nullptr);
+            EXPECT_NE(beyond->text.find("beyond the robot's reach as its model has learnt it"), std::string::npos)
+                << beyond->text;
+            EXPECT_NE(beyond->text.find("of the profile's"), std::string::npos) << beyond->text;
+            EXPECT_EQ(lastMessage("goals-failing"), nullptr);
+            EXPECT_LE(loop->goalsSkipped(), 2u) << beyond->text;
+            std::printf("adapted: %s (%zu reached, %zu skipped)\n", beyond->text.c_str(), loop->goalsReached(),
+                        loop->goalsSkipped());
+        } else {
+            EXPECT_NE(lastMessage("goals-failing"), nullptr);
+            EXPECT_EQ(lastMessage("goal-beyond-model"), nullptr);
+            std::printf("offset filter: %zu reached, %zu skipped\n", loop->goalsReached(), loop->goalsSkipped());
+        }
+        loop->shutdown();
+        messages.clear();
+    }
+}
+
 TEST_F(Engine, APathThatNeedsAChamberInItsStictionBandIsSaidBeforeTheTrace)
 {
     // GIVEN the sample annulus 12 mm lower, where the short chambers are nearly deflated

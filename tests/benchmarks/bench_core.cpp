@@ -7,6 +7,7 @@
 #include "core/model/kinematics.h"
 #include "core/path/landmarkcsv.h"
 #include "core/model/planner.h"
+#include "core/model/workspace.h"
 
 #include <benchmark/benchmark.h>
 
@@ -114,6 +115,32 @@ void BM_PlannerStep(benchmark::State &state)
     }
 }
 BENCHMARK(BM_PlannerStep)->Arg(0)->Arg(1);
+
+/// The loop's check of a skipped goal against the adapted model's reach (ControlEngine,
+/// "goal-beyond-model"): the goal and the 20 after it, each solved from the one before, as
+/// it runs within one 1 ms tick. range(0) 1: goals the model reaches, 0: the path widened 3 times, beyond it.
+void BM_AdaptedReachCheck(benchmark::State &state)
+{
+    const auto balloon = BalloonModel::create(BalloonParams{}).value();
+    const auto kinematics = Kinematics::create(RobotGeometry{}).value();
+    const AdaptedModel model(balloon, kinematics, AdaptationConfig{});
+    const ModelEstimate estimate(AdaptationConfig{});
+    auto path = ClosedSpline::fit(sampleAnnulus()).value().resample(500).value();
+    if (state.range(0) == 0) {
+        for (auto &p : path)
+            p.head<2>() *= 3.0;
+    }
+    const Eigen::Vector3d lo = model.minLengthsMm(estimate), hi = model.maxLengthsMm(estimate);
+    std::size_t i = 0, beyond = 0;
+    for (auto _ : state) {
+        const std::size_t first = (i++ * 37) % 479;
+        const auto out = unreachablePoints(kinematics, lo, hi, std::span(path).subspan(first, 21), 0.25);
+        beyond += out.size();
+        benchmark::DoNotOptimize(out);
+    }
+    state.counters["beyond"] = double(beyond) / double(state.iterations());
+}
+BENCHMARK(BM_AdaptedReachCheck)->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
 
 void BM_FitAndResample(benchmark::State &state)
 {
