@@ -1503,15 +1503,17 @@ void ControlEngine::tick(Timestamp now)
         } else if (!beyond.empty() && beyond.front() == skipped) {
             m_skippedInARow = 0;
             const Eigen::Vector3d &g = m_path[skipped];
+            const std::size_t after = std::min(kReachLookahead, m_path.size() - skipped - 1);
             enterMode(LoopMode::Hold, Severity::Warning, "goal-beyond-model",
                       format("goal {} of {} ({}, {}, {}) mm is beyond the robot's reach as its model has learnt it "
-                             "(c x{} x{} x{} of the profile's), and so are {} of the {} goals after it (up to goal {}): "
-                             "the path needs more than this bench's pressure ceiling; automatic motion stopped (move "
-                             "the path, or calibrate the actuator)",
+                             "(c x{} x{} x{} of the profile's), {}: the path needs more than this bench's pressure "
+                             "ceiling; automatic motion stopped (move the path, or calibrate the actuator)",
                              skipped + 1, m_path.size(), fixed(g.x(), 1), fixed(g.y(), 1), fixed(g.z(), 1),
                              fixed(m_sample.modelGain.x(), 2), fixed(m_sample.modelGain.y(), 2),
-                             fixed(m_sample.modelGain.z(), 2), beyond.size() - 1,
-                             std::min(kReachLookahead, m_path.size() - skipped - 1), beyond.back() + 1));
+                             fixed(m_sample.modelGain.z(), 2),
+                             beyond.size() > 1 ? format("and so are {} of the {} goals after it (up to goal {})",
+                                                        beyond.size() - 1, after, beyond.back() + 1)
+                                               : format("the {} goals after it within reach", after)));
         } else if (++m_skippedInARow >= kMaxSkippedInARow) {
             m_skippedInARow = 0;
             enterMode(LoopMode::Hold, Severity::Warning, "goals-failing",
