@@ -473,8 +473,7 @@ Result<ImplantMeasurement> measure(const cv::Mat &photo, const MeasureOptions &o
     // error with its anchor; a target from the plan does not).
     if (markerFit.check) {
         const FrameCheck &check = *markerFit.check;
-        const bool bends = check.bendSignificant();
-        if (bends)
+        if (lensBends)
             m.lensBend = check.bend();
         double worstShift = 0;
         for (auto &e : m.errors) {
@@ -482,7 +481,7 @@ Result<ImplantMeasurement> measure(const cv::Mat &photo, const MeasureOptions &o
             const cv::Point2d a = frame.toPhotoPx(e.anchorMm), t = frame.toPhotoPx(e.targetMm);
             const cv::Matx22d covariance = m.targetsFromPlan ? check.covarianceMm2(a) : check.differenceCovarianceMm2(a, t);
             c.frameSigmaMm = std::sqrt(std::max(0.0, covariance(0, 0) + covariance(1, 1)));
-            if (bends) {
+            if (lensBends) {
                 const cv::Point2d shift = m.targetsFromPlan ? check.bendShiftMm(a) : check.bendShiftMm(a) - check.bendShiftMm(t);
                 c.lensShiftMm = cv::norm(shift);
                 worstShift = std::max(worstShift, c.lensShiftMm);
@@ -495,7 +494,7 @@ Result<ImplantMeasurement> measure(const cv::Mat &photo, const MeasureOptions &o
             c.uncertain = !c.reasons.empty();
             e.uncertain = c.uncertain;
         }
-        if (bends)
+        if (lensBends)
             m.warnings.push_back(lensWarning(check, worstShift));
     }
     if (m.errors.empty())

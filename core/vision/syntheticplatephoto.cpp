@@ -692,8 +692,7 @@ RandomPlateScene randomPlateScene(std::uint64_t seed, cv::Size imageSize)
     if (chance(0.25)) {
         focalPx = uniform(0.75, 1.1) * imageSize.width;
         s.distanceMm = focalPx / s.pxPerMm;
-        r.lensK1 = chance(0.5) ? uniform(-0.15, -0.05) : uniform(-0.01, 0.01);
-        s.distCoeffs = {r.lensK1, 0.0, 0.0, 0.0};
+        s.distCoeffs = {chance(0.5) ? uniform(-0.15, -0.05) : uniform(-0.01, 0.01), 0.0, 0.0, 0.0};
     }
     s.appearance = look;
 
@@ -710,7 +709,7 @@ RandomPlateScene randomPlateScene(std::uint64_t seed, cv::Size imageSize)
                   toneName(s.tone),
                   s.markerSideMm, s.pxPerMm, s.tiltDeg, s.lightingGradient, s.vignetting, s.glare,
                   r.targetsFromPlan ? "3 targets x 3 anchors, from the plan" : "9 targets x 1 anchor, from the photo",
-                  dotsUnderHeads, s.specks.size(), focalPx, r.lensK1);
+                  dotsUnderHeads, s.specks.size(), focalPx, lensK1(s));
     r.description = text;
     return r;
 }

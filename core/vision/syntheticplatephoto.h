@@ -127,12 +127,16 @@ struct RandomPlateScene {
     /// Per anchor, the target it was aimed at.
     std::vector<int> intendedTarget;
     bool targetsFromPlan = false;
-    /// The lens's k1 (0: none), as drawn.
-    double lensK1 = 0.0;
     /// One line with the seed and every random parameter, to re-render or report it.
     std::string description;
 };
 RandomPlateScene randomPlateScene(std::uint64_t seed, cv::Size imageSize = {1280, 960});
+
+/// A scene's lens distortion k1 (0: a straight lens).
+inline double lensK1(const SyntheticPlateScene &scene)
+{
+    return scene.distCoeffs.empty() ? 0.0 : scene.distCoeffs[0];
+}
 
 /// The scene's tone curve at a linear level 0..1 (clamped), 0..1, and its inverse.
 double encodeTone(SyntheticPlateScene::ToneCurve tone, double linear);

@@ -98,7 +98,7 @@ double median(std::vector<double> v)
 // never reported as certain.
 bool strongLens(const RandomPlateScene &r)
 {
-    return std::abs(r.lensK1) >= 0.05;
+    return std::abs(lensK1(r.scene)) >= 0.05;
 }
 
 // What the sweep found in one mode (targets from the photo's dots, or from the plan).
@@ -134,7 +134,7 @@ void scoreScene(const RandomPlateScene &r, const coil::Result<ImplantMeasurement
     const ImplantMeasurement &measured = m.value();
     if (lens && mentionsLens(measured))
         ++score.lensSaid;
-    if (r.lensK1 == 0 && mentionsLens(measured)) {
+    if (lensK1(r.scene) == 0 && mentionsLens(measured)) {
         ++score.lensFalseAlarms;
         ADD_FAILURE() << r.description << ": a lens warning on a photo without a bending lens";
     }
@@ -212,7 +212,7 @@ void scoreScene(const RandomPlateScene &r, const coil::Result<ImplantMeasurement
         score.byKind[r.scene.imageSize.width > 1600 ? "2 MP" : "1.2 MP"].push_back(delta);
         if (!r.scene.specks.empty())
             score.byKind["specks"].push_back(delta);
-        if (r.lensK1 != 0)
+        if (lensK1(r.scene) != 0)
             score.byKind["phone lens"].push_back(delta);
         if (delta > score.worstDelta) {
             score.worstDelta = delta;
