@@ -192,9 +192,10 @@ private slots:
                 const int corrupt = o[QStringLiteral("corrupt")].toInt();
                 QVERIFY2(corrupt >= 4 && corrupt <= 10 + unsent, qPrintable(QStringLiteral("%1 corrupt, %2 unsent").arg(corrupt).arg(unsent)));
                 // Each corrupt frame's sample is lost, found when the next one comes: the last
-                // corrupt frame of the run (or the first, before any sample) may not count yet.
+                // corrupt frame of the run, and the first one (the stale part of a frame the
+                // port opened in, before any sample), may both not count.
                 const int lost = o[QStringLiteral("lost")].toInt();
-                QVERIFY2(lost >= corrupt - 1 - unsent && lost <= corrupt + unsent,
+                QVERIFY2(lost >= corrupt - 2 - unsent && lost <= corrupt + unsent,
                          qPrintable(QStringLiteral("%1 lost, %2 corrupt, %3 unsent").arg(lost).arg(corrupt).arg(unsent)));
             }
         }
