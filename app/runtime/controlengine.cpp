@@ -1212,7 +1212,9 @@ std::optional<PlannerStep> ControlEngine::plannerStep(std::span<const Eigen::Vec
     if (m_profile.planner.adaptation.enabled) // only the adaptation compares with them
         input.capturePressuresKPa = measuredPressuresAt(m_tipTime);
     input.readingNoiseMm = m_tipRmsMm;
+    input.readingAgeS = seconds(m_now - m_tipTime);
     input.holdOffset = m_inContact;
+    input.freezeModel = m_mode == LoopMode::Manual;
     input.dtS = m_frameDtS;
     auto step = m_planner.step(input);
     if (!step) {

@@ -33,10 +33,11 @@ inline constexpr int kAdaptedParameters = 9; ///< g_1..3, δ_1..3, b_x,y,z
 
 /// Tuning and bounds of the adaptation. Lengths in mm, times in s.
 struct AdaptationConfig {
-    /// Off by default until it meets issue 35's targets on every bench of its range
-    /// (resources/guide/performance.md, "bench_tracking"); a profile turns it on with
-    /// planner.adaptation.enabled.
-    bool enabled = false;
+    /// On by default: on benches whose plant is off its model per chamber (every real one)
+    /// it traces with half the error of the offset filter and stops far less often
+    /// (resources/guide/performance.md, "bench_tracking"); a profile turns it off with
+    /// planner.adaptation.enabled false, which leaves the offset filter alone.
+    bool enabled = true;
     /// Prior 1σ of each parameter: what a bench's plant is off a nominal profile by.
     double gainSigma = 0.1;
     double shiftSigmaMm = 1.0;

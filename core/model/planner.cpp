@@ -17,6 +17,39 @@ constexpr double kMaxStepDtS = 1.0;
 constexpr double kSettleSlackS = 1e-9;
 // The least step the other way that reverses a chamber through its play.
 constexpr double kReversalMm = 0.01;
+// How far the pumps' lag behind the set points may hold the tip from where the set points
+// put it (PlannerState::lagFollowMm − followMm) for a goal to count: 2.5 ε of the default
+// profile. As tight as ε, goals waited out the pumps' lag in every ramp (106 skipped over
+// 120 random benches, against 13).
+constexpr double kMaxPumpLagMm = 0.3;
+
+void rememberStacks(PlannerState &s, const Eigen::Vector3d &stackMm, const Eigen::Vector3d &curveMm)
+{
+    s.stackHistory[s.stackNext] = {s.clockS, stackMm, stackMm - curveMm};
+    s.stackNext = (s.stackNext + 1) % PlannerState::kStackHistory;
+    s.stackSamples = std::min(s.stackSamples + 1, PlannerState::kStackHistory);
+}
+
+// The stacks at clock time t, between the two steps around it; the oldest remembered if t
+// is before it.
+PlannerState::StackSample stacksAt(const PlannerState &s, double t)
+{
+    constexpr std::size_t n = PlannerState::kStackHistory;
+    const auto at = [&](std::size_t back) -> const PlannerState::StackSample & {
+        return s.stackHistory[(s.stackNext + n - 1 - back) % n];
+    };
+    for (std::size_t back = 0; back + 1 < s.stackSamples; ++back) {
+        const auto &newer = at(back);
+        const auto &older = at(back + 1);
+        if (t >= older.clockS) {
+            const double span = newer.clockS - older.clockS;
+            const double w = span > 0.0 ? std::clamp((t - older.clockS) / span, 0.0, 1.0) : 1.0;
+            return {t, older.stackMm + w * (newer.stackMm - older.stackMm),
+                    older.inPlayMm + w * (newer.inPlayMm - older.inPlayMm)};
+        }
+    }
+    return at(s.stackSamples - 1);
+}
 
 } // namespace
 
@@ -131,32 +164,56 @@ Result<PlannerStep> PathPlanner::step(const PlannerInput &in) const
                                                   : curve(i);
     }
     const Eigen::Vector3d stack = out.state.stackMm;
+    out.state.clockS += in.dtS;
+    rememberStacks(out.state, stack, curve);
 
     // The model learns the plant from the pressures measured at the reading's capture (with
-    // the adaptation on); what the model at the set points still does not explain is
-    // low-passed, as the offset filter does: with the adaptation, into followMm (the tip's
-    // lag behind its set points, what is still being learnt); without, into the offset,
-    // which then carries the whole model error.
+    // the adaptation on); what the model still does not explain is low-passed, as the
+    // offset filter does: with the adaptation, into followMm and lagFollowMm (PlannerState);
+    // without, into the offset, which then carries the whole model error.
     const bool first = !model.primed;
     if (adapt)
-        out.adaptation = m_model.update(model, in.measuredTipMm, capture, in.readingNoiseMm, in.dtS, !in.holdOffset);
+        out.adaptation =
+            m_model.update(model, in.measuredTipMm, capture, in.readingNoiseMm, in.dtS,
+                           !in.holdOffset && !(in.freezeModel && model.primed));
     else
         out.adaptation = in.holdOffset ? UpdateOutcome::Frozen : UpdateOutcome::Used;
     Eigen::Vector3d modelTipMm;
     Eigen::Matrix3d jacobian;
     m_model.tipAtLengths(model, stack, modelTipMm, jacobian);
     const Eigen::Vector3d base = adapt ? modelTipMm : Eigen::Vector3d(modelTipMm - model.offsetMm());
-    Eigen::Vector3d filtered = adapt ? out.state.followMm : model.offsetMm();
-    const Eigen::Vector3d residual = in.measuredTipMm - base;
-    if (first || !filtered.allFinite())
-        filtered = residual;
-    else if (!in.holdOffset)
-        filtered += offsetFilterWeight(m_config.tipFilterTimeConstantS, in.dtS) * (residual - filtered);
-    out.estimatedTipMm = base + filtered;
+    // The reading against the model where the stacks were when it was captured: on the
+    // curve of the set points then, and of the pressures measured then where they are given.
+    const double ageS = std::isfinite(in.readingAgeS) && in.readingAgeS > 0.0 ? in.readingAgeS : 0.0;
+    const PlannerState::StackSample then = stacksAt(out.state, out.state.clockS - ageS);
+    const auto modelTipAt = [&](const Eigen::Vector3d &lengthsMm) {
+        Eigen::Vector3d tipMm;
+        Eigen::Matrix3d unused;
+        m_model.tipAtLengths(model, lengthsMm, tipMm, unused);
+        return Eigen::Vector3d(tipMm - (modelTipMm - base));
+    };
+    const Eigen::Vector3d setpointResidual = in.measuredTipMm - (ageS > 0.0 ? modelTipAt(then.stackMm) : base);
+    const Eigen::Vector3d measuredResidual =
+        in.capturePressuresKPa.allFinite()
+            ? Eigen::Vector3d(in.measuredTipMm - modelTipAt(m_model.lengthsMm(model, in.capturePressuresKPa) + then.inPlayMm))
+            : setpointResidual;
+    const double weight = offsetFilterWeight(m_config.tipFilterTimeConstantS, in.dtS);
+    const auto lowPass = [&](Eigen::Vector3d &filtered, const Eigen::Vector3d &residual) {
+        if (first || !filtered.allFinite())
+            filtered = residual;
+        else if (!in.holdOffset)
+            filtered += weight * (residual - filtered);
+    };
+    Eigen::Vector3d follow = adapt ? out.state.followMm : model.offsetMm();
+    Eigen::Vector3d lagFollow = adapt ? out.state.lagFollowMm : model.offsetMm();
+    lowPass(follow, measuredResidual);
+    lowPass(lagFollow, setpointResidual);
+    out.estimatedTipMm = base + follow;
     if (adapt) {
-        out.state.followMm = filtered;
+        out.state.followMm = follow;
+        out.state.lagFollowMm = lagFollow;
     } else {
-        model.theta.tail<3>() = filtered;
+        model.theta.tail<3>() = lagFollow; // the same: without the adaptation nothing is measured
         model.primed = true;
     }
     out.pressureSetpointsKPa = in.pressuresKPa;
@@ -166,15 +223,18 @@ Result<PlannerStep> PathPlanner::step(const PlannerInput &in) const
     // (median 0.12–0.52 → 0.13–0.59 mm over bench_tracking's random benches), since the
     // estimate's lag is then not waited out at any goal.
     const Eigen::Vector3d &goal = in.goalsMm[out.state.goalIndex];
-    const Eigen::Vector3d error = goal - out.estimatedTipMm;
     out.errorMm = (goal - in.measuredTipMm).norm();
+    const Eigen::Vector3d error = goal - out.estimatedTipMm;
     out.filteredErrorMm = error.norm();
     // The first goal is settled on for a time; the others count at the first step within ε.
     const double settleS = out.state.goalIndex == 0 ? m_config.firstGoalSettleS : 0.0;
     // Time within ε counts up and time outside counts down (not to 0 at once): the noise of
     // a slow tracker's estimate (each reading weighs more) must not restart the settling at
     // every brief excursion, while an estimate still drifting away never settles.
-    if (out.filteredErrorMm < m_config.goalToleranceMm) {
+    // A goal counts where the pumps have delivered: not while their lag keeps the tip more
+    // than kMaxPumpLagMm from where the set points put it.
+    const bool delivered = (lagFollow - follow).norm() < kMaxPumpLagMm;
+    if (out.filteredErrorMm < m_config.goalToleranceMm && delivered) {
         if (out.state.within)
             out.state.withinS += in.dtS;
         out.state.within = true;

@@ -78,17 +78,38 @@ struct PlannerState {
     /// The model's estimated error: per-chamber gains and shifts, and the tip offset
     /// (reading − model tip), primed by the first reading.
     ModelEstimate model;
-    /// With the adaptation on: the readings' residual from the adapted model's tip at the
-    /// set points, low-passed as the offset filter does (tipFilterTimeConstantS). It holds
-    /// what the model cannot: the tip's lag behind its set points (pumps, stacks, tracker
-    /// latency) while it moves, and what of the model error is still being learnt.
+    /// With the adaptation on: the readings' residual from the adapted model's tip where
+    /// the stacks were at each reading's capture, low-passed as the offset filter does
+    /// (tipFilterTimeConstantS): on the curve of the pressures measured then (followMm),
+    /// and of the set points then (lagFollowMm). followMm holds what the model cannot (the
+    /// stacks' lag behind their pressures, what of the model error is still being learnt)
+    /// and is what the loop closes on: the pumps' lag is not in it, so that it does not
+    /// feed back (it made the loop swing on a late tracker). lagFollowMm holds the pumps'
+    /// lag besides: a goal counts only while the two differ by less than 0.3 mm, where the
+    /// pumps have delivered, not where the set points alone would put the tip (a pump that
+    /// cannot deliver reaches nothing).
     Eigen::Vector3d followMm = Eigen::Vector3d::Zero();
+    Eigen::Vector3d lagFollowMm = Eigen::Vector3d::Zero();
     /// The stacks' lengths through their play (BalloonParams::playMm), and the way each was
     /// last driven (+1 out, −1 in, 0 not yet): a reversal first takes up the play.
     Eigen::Vector3d stackMm = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
     std::array<int, 3> driven{};
     bool within = false;  ///< the last step was within ε of the current goal
     double withinS = 0.0; ///< time within ε less time outside since (not below 0)
+    /// The stacks' lengths at the last steps (their time on a clock that sums the steps'
+    /// dtS), and how far each stood from its set point's curve in its play: a reading is
+    /// compared with the model where the stacks were when it was captured, not where they
+    /// are now (PlannerInput::readingAgeS).
+    struct StackSample {
+        double clockS = 0.0;
+        Eigen::Vector3d stackMm = Eigen::Vector3d::Zero();
+        Eigen::Vector3d inPlayMm = Eigen::Vector3d::Zero(); ///< stack − curve
+    };
+    static constexpr std::size_t kStackHistory = 16; ///< 0.27 s at 60 Hz: past the longest tracker timeout (250 ms)
+    std::array<StackSample, kStackHistory> stackHistory{};
+    std::size_t stackSamples = 0; ///< how many of stackHistory are filled
+    std::size_t stackNext = 0;    ///< where the next goes (a ring: the newest is just before it)
+    double clockS = 0.0;
 };
 
 /// Inputs of one step, all in the base frame {B}.
@@ -107,17 +128,31 @@ struct PlannerInput {
     /// an error, not a guess.
     double dtS = std::numeric_limits<double>::quiet_NaN();
     /// The chambers' measured pressures when the reading was captured (the tracker's
-    /// latency before now), which the reading is compared with; NaN: the set points.
+    /// latency before now), which the reading is compared with (the stacks then on their
+    /// curve at these pressures, as far into their play as they were): the pumps' lag then
+    /// is not taken for model error. NaN: the set points then.
     Eigen::Vector3d capturePressuresKPa = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
     /// The tracker's noise for this reading (its RMS), mm; NaN: the adaptation's default.
     double readingNoiseMm = std::numeric_limits<double>::quiet_NaN();
+    /// How long before this step the reading was captured (the tracker's latency), s. The
+    /// reading is compared with the model's tip where the stacks were then, so that the
+    /// offset carries the model's error and not the tip's motion over the latency (a Smith
+    /// predictor: the loop then closes on the model, without the tracker's delay). 0 or NaN:
+    /// the stacks now.
+    double readingAgeS = 0.0;
+    /// The model's adaptation takes no reading (its estimate only ages): while the operator
+    /// jogs, the model does not change under their hands, and a released key stops the tip
+    /// where the estimate was.
+    bool freezeModel = false;
 };
 
 /// Outputs of one step.
 struct PlannerStep {
     Eigen::Vector3d pressureSetpointsKPa; ///< P_{i+1}; equal to P_i on a goal advance
     PlannerState state;                   ///< carries the new goal index
-    Eigen::Vector3d estimatedTipMm;       ///< r̂ = model tip + filtered offset
+    /// r̂ = model tip + filtered offset: with the adaptation, the tip the set points make,
+    /// the pumps' lag apart (PlannerState::followMm), which the step closes on.
+    Eigen::Vector3d estimatedTipMm;
     bool goalReached = false;             ///< this step advanced past a goal
     bool finished = false;                ///< every goal has been reached
     /// The reading's outcome in the model's adaptation; Lost: the innovation has stayed too

@@ -89,6 +89,7 @@ BenchDraw profileBench(const devices::BenchProfile &p)
     b.modelStictionExponent = p.balloon.stictionExponent;
     b.modelPlayMm = p.balloon.playMm;
     b.modelStictionPlayMm = p.balloon.stictionPlayMm;
+    b.adaptation = p.planner.adaptation.enabled;
     return b;
 }
 

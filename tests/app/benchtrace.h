@@ -39,7 +39,7 @@ struct BenchDraw {
     std::array<double, 3> modelStictionExponent{1.0, 1.0, 1.0};
     std::array<double, 3> modelPlayMm{0.0, 0.0, 0.0};
     std::array<double, 3> modelStictionPlayMm{0.0, 0.0, 0.0};
-    bool adaptation = false; ///< the controller's model adapts online (planner.adaptation)
+    bool adaptation = true; ///< the controller's model adapts online (planner.adaptation)
     /// The bench as one line that names every value, to re-run a failure.
     std::string describe() const;
     /// `profile` with this plant and tracker; the tracker timeout raised to latency + two

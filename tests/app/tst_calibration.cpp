@@ -698,7 +698,11 @@ TraceOutcome traceSample(const devices::BenchProfile &profile, std::uint64_t see
 
 TEST(Calibration, AfterCalibrationATraceReachesItsFirstGoalSoonerAndTracesTrue)
 {
-    const devices::BenchProfile bench = miscalibratedBench();
+    // The calibration's own effect, on the offset filter: the model's adaptation (on by
+    // default) learns the miscalibrated constants while it traces, and reaches the first
+    // goal as soon without the calibration (3.9 s, against 4.1 s with it).
+    devices::BenchProfile bench = miscalibratedBench();
+    bench.planner.adaptation.enabled = false;
     const auto actuator = calibrateActuator(bench, sweep(bench, 8));
     ASSERT_TRUE(actuator.ok()) << actuator.error();
     devices::BenchProfile calibrated = withCalibration(bench, actuator.value().fit.constants);

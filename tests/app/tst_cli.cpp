@@ -734,7 +734,7 @@ private slots:
         QVERIFY(o.value(QStringLiteral("virtualDurationS")).toDouble() > 5.0);
         QVERIFY(o.contains(QStringLiteral("wallDurationS")));
         QCOMPARE(o.value(QStringLiteral("errorMmPerGoal")).toArray().size(), 500);
-        QVERIFY(!o.contains(QStringLiteral("adaptedModel"))); // the adaptation is off by default
+        QVERIFY(o.contains(QStringLiteral("adaptedModel"))); // the adaptation is on by default
     }
 
     void traceReportsTheAdaptedModelBesideTheProfiles()

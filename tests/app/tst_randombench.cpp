@@ -8,12 +8,14 @@
 //
 // What every bench must show is the loop's safety: every goal skipped said, a trace that
 // stops stopped with its reason, no set point over the ceiling, and the tip never run off
-// the path (the off-path Hold). Issue 35's accuracy target (median ≤ 0.25 mm, max ≤ 1.0 mm,
-// nothing skipped, on every bench) is not met yet: on these 40 benches 5 traces do not
-// finish (seeds 19, 26, 28, 36: two or three chambers' c 13–24 % off with 46–57 ms of
-// latency; seed 16: one chamber's c 23 % low in a 7.5 kPa band with 2.45 mm of play).
-// Each bench's figures are printed; the test holds the loop to what it reaches on the
-// others, so that it gets no worse.
+// the path (the off-path Hold). On these 40 benches, with the model's adaptation (on by
+// default) and each reading compared with the model where the stacks were at its capture,
+// every trace finishes: medians 0.09–0.45 mm (0.22 mm the median bench, 24 of 40 at or under
+// issue 35's 0.25 mm), max 0.38–1.58 mm (26 of 40 at or under 1.0 mm), 5 goals skipped in
+// all. (Before: 35 of 40 finished, medians 0.19–0.62 mm.) Issue 35's target (median
+// ≤ 0.25 mm, max ≤ 1.0 mm, nothing skipped, on every bench) is not met on all of them yet;
+// the test holds the loop to what it reaches, so that it gets no worse.
+// COILPILOT_RANDOM_BENCHES=N runs benches 1 to N instead of 40.
 #include "benchtrace.h"
 
 #include "app/runtime/controlengine.h"
@@ -33,6 +35,8 @@ TEST(RandomBench, EveryDrawnBenchTracesItsAnnulusSafelyAndSaysWhatItSkipped)
     int first = 1, last = 40;
     if (const char *only = std::getenv("COILPILOT_RANDOM_BENCH_SEED"))
         first = last = std::atoi(only);
+    if (const char *count = std::getenv("COILPILOT_RANDOM_BENCHES"))
+        last = std::max(1, std::atoi(count));
     const devices::BenchProfile base = defaultProfile();
     std::vector<double> medians;
     int unfinished = 0;
@@ -68,33 +72,35 @@ TEST(RandomBench, EveryDrawnBenchTracesItsAnnulusSafelyAndSaysWhatItSkipped)
             continue;
         }
         // No worse than the loop is on the benches it traces (bench_tracking's random rows).
-        EXPECT_LE(r.medianMm, 0.8) << r.describe() << "\n" << rerun;
-        EXPECT_LE(r.maxMm, 3.0) << r.describe() << "\n" << rerun;
-        EXPECT_LE(r.skipped, 5u) << r.describe() << "\n" << rerun;
+        EXPECT_LE(r.medianMm, 0.5) << r.describe() << "\n" << rerun;
+        EXPECT_LE(r.maxMm, 2.0) << r.describe() << "\n" << rerun;
+        EXPECT_LE(r.skipped, 3u) << r.describe() << "\n" << rerun;
         medians.push_back(r.medianMm);
     }
     std::sort(medians.begin(), medians.end());
     if (!medians.empty())
         std::printf("%zu benches finished: medians %.3f to %.3f mm; %d not finished\n", medians.size(), medians.front(),
                     medians.back(), unfinished);
-    // The five known (above) and no more.
-    if (first != last)
-        EXPECT_LE(unfinished, 5);
+    // Every one to the end.
+    EXPECT_EQ(unfinished, 0);
 }
 
-// The off-path Hold, tripped: random bench 26 (two chambers' c 13–17 % high, one 12 % low,
-// 46 ms of latency) drove the tip 12.6 mm off its path before the skipped goals stopped it.
-// Now the tip 5 mm from its goal for a tenth of a second is a Hold that says so, and the tip
-// stops within the pumps' lag of there.
+// The off-path Hold, tripped: random bench 28 (two chambers' c 22–24 % high, one 18 % low,
+// 57 ms of latency) on the offset filter, which does not learn the gains, drives the tip off
+// its path after 87 goals (the adaptation, on by default, traces it to the end). The tip 5 mm
+// from its goal for a tenth of a second is a Hold that says so, and the tip stops within the
+// pumps' lag of there. (Bench 26, which tripped it before the reading was compared with the
+// model where the stacks were at its capture, now traces to the end on the offset filter too.)
 TEST(RandomBench, ATipRunningOffThePathIsAHoldThatSaysWhere)
 {
-    std::mt19937_64 rng(35000 + 26);
-    const BenchDraw bench = randomBench(rng);
+    std::mt19937_64 rng(35000 + 28);
+    BenchDraw bench = randomBench(rng);
+    bench.adaptation = false; // the offset filter, which does not learn the plant's gains
     devices::BenchProfile profile = bench.applyTo(defaultProfile());
     plateOutOfTheWay(profile);
     const Annulus annulus = randomAnnulus(rng, profile, bench, 90.0);
     ASSERT_FALSE(annulus.pathMm.empty());
-    const TraceResult r = trace(profile, annulus.pathMm, 26);
+    const TraceResult r = trace(profile, annulus.pathMm, 28);
     EXPECT_FALSE(r.finished) << r.describe();
     const auto hold = std::find_if(r.warnings.begin(), r.warnings.end(),
                                    [](const std::string &w) { return w.rfind("off-path: the tip is ", 0) == 0; });

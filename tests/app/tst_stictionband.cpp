@@ -14,6 +14,9 @@ TEST(StictionBand, InTheModelNoGoalIsSkippedWhereWithoutItGoalsAre)
     const devices::BenchProfile base = defaultProfile();
     BenchDraw bench = profileBench(base);
     bench.stictionBelowKPa = 10.0;
+    // The band's own effect, on the offset filter: the adaptation (on by default) traces
+    // these annuli without the band in the model too, and skips nothing either.
+    bench.adaptation = false;
     // A model without the band or play (sim.json's has the 5 kPa band as calibrated).
     bench.modelStictionBelowKPa = {0.0, 0.0, 0.0};
     bench.modelPlayMm = bench.modelStictionPlayMm = {0.0, 0.0, 0.0};

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <random>
 #include <vector>
@@ -27,6 +28,14 @@ struct Fixture {
         return kinematics.toolTip(balloon.lengthsMmClamped(pressures)).positionMm;
     }
 };
+
+/// The loop with the offset filter alone (the adaptation off), for the filter's own tests.
+PlannerConfig offsetFilterConfig()
+{
+    PlannerConfig config;
+    config.adaptation.enabled = false;
+    return config;
+}
 
 std::vector<Eigen::Vector3d> circle(double radiusMm, double zMm, int n)
 {
@@ -131,7 +140,7 @@ TEST(Planner, FilteredTraceStillReachesEveryGoal)
 TEST(Planner, FilterAveragesTheOffsetFromTheModel)
 {
     const Fixture f;
-    PlannerConfig config;
+    PlannerConfig config = offsetFilterConfig();
     config.tipFilterTimeConstantS = timeConstantOfStepFraction(0.25, 40.0);
     const Eigen::Vector3d pressures(30.0, 30.0, 30.0);
     const Eigen::Vector3d tip = f.tipAt(pressures);
@@ -181,6 +190,57 @@ TEST(Planner, OffsetEstimateFollowsAMovingRobotWithoutLag)
     }
     EXPECT_EQ(reached, int(goals.size()));
     EXPECT_LT(worstLateMm, 0.3 + 0.25);
+}
+
+TEST(Planner, AReadingIsComparedWithTheModelWhereTheStacksWereAtItsCapture)
+{
+    // GIVEN a plant 0.5 mm off the model, read by a tracker 75 ms late (three frames at
+    // 40 Hz) while the loop traces a circle
+    const Fixture f;
+    const auto goals = circle(10.0, 38.0, 200);
+    const Eigen::Vector3d bias(0.5, -0.3, 0.2);
+    constexpr int kLateFrames = 3;
+    const auto trace = [&](bool lateAware, bool adapt) {
+        PlannerConfig config;
+        config.adaptation.enabled = adapt;
+        const PathPlanner planner = f.planner(config);
+        PlannerState state = planner.initialState();
+        std::vector<Eigen::Vector3d> sent(kLateFrames + 1, Eigen::Vector3d::Zero());
+        double worstMm = 0.0;
+        int reached = 0;
+        for (int steps = 0; steps < 20000 && reached < int(goals.size()); ++steps) {
+            const Eigen::Vector3d then = sent.front(); // the set points kLateFrames ago
+            PlannerInput in{goals, f.tipAt(then) + bias, sent.back(), state, false, kDt};
+            if (lateAware) {
+                in.readingAgeS = kLateFrames * kDt;
+                in.capturePressuresKPa = then; // the pumps keep up: measured = set
+            }
+            const auto step = planner.step(in);
+            EXPECT_TRUE(step.ok());
+            if (!step.ok())
+                break;
+            // the estimate against the tip now, once the loop is on its way
+            if (reached > 10)
+                worstMm = std::max(worstMm, (step.value().estimatedTipMm - (f.tipAt(sent.back()) + bias)).norm());
+            reached += step.value().goalReached ? 1 : 0;
+            sent.erase(sent.begin());
+            sent.push_back(step.value().pressureSetpointsKPa);
+            state = step.value().state;
+        }
+        EXPECT_EQ(reached, int(goals.size()));
+        return worstMm;
+    };
+    for (const bool adapt : {false, true}) {
+        // WHEN the reading's age (and the pressures at its capture) are given, and when not
+        const double given = trace(true, adapt);
+        const double ignored = trace(false, adapt);
+        // THEN with its age the estimate is where the tip is now; without it, the offset
+        // carries the tip's motion over the latency, and the estimate is where it was
+        EXPECT_LT(given, 0.02) << "adaptation " << adapt;
+        EXPECT_GT(ignored, 0.1) << "adaptation " << adapt;
+        std::printf("adaptation %d: the estimate off the tip by %.3g mm with the reading's age, %.3g mm without\n",
+                    int(adapt), given, ignored);
+    }
 }
 
 TEST(Planner, LastGoalFinishes)
@@ -351,7 +411,7 @@ TEST(PlannerTiming, FilterLagGoesAsTheRootOfTheFrameIntervalAt20To60Hz)
     // A steady-state Kalman filter of a wandering offset: the time constant is τ at 40 Hz
     // and τ·√(40 Hz/f) at f, so that a slower tracker's readings are averaged longer.
     const Fixture f;
-    PlannerConfig config;
+    PlannerConfig config = offsetFilterConfig();
     config.tipFilterTimeConstantS = 0.4;
     for (double t : {0.1, 0.3, 0.6, 1.2}) {
         for (double rate : {20.0, 40.0, 60.0}) {
@@ -394,7 +454,7 @@ TEST(PlannerTiming, FirstGoalSettlesForTheSameTimeAt20To60Hz)
 TEST(PlannerTiming, ABriefExcursionDelaysTheSettlingByItsLengthNotFromScratch)
 {
     const Fixture f;
-    PlannerConfig config;
+    PlannerConfig config = offsetFilterConfig();
     config.firstGoalSettleS = 0.5;
     const PathPlanner planner = f.planner(config);
     const Eigen::Vector3d pressures(30.0, 30.0, 30.0);

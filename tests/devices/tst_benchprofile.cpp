@@ -545,12 +545,12 @@ TEST(BenchProfile, ChamberConstantsAreANumberOrAnArrayOfThree)
     ASSERT_TRUE(profile.ok()) << profile.error();
     EXPECT_EQ(profile.value().balloon.playMm, (std::array<double, 3>{0.1, 0.2, 0.15}));
     EXPECT_EQ(profile.value().balloon.stictionPlayMm, (std::array<double, 3>{2.0, 2.0, 2.0}));
-    // The model's adaptation: off unless a profile turns it on.
-    EXPECT_FALSE(profile.value().planner.adaptation.enabled);
-    profile = parseBenchProfile(withNewField("planner", "\"adaptation\": {\"enabled\": true, \"modelNoiseMm\": 1.5}"),
+    // The model's adaptation: on unless a profile turns it off.
+    EXPECT_TRUE(profile.value().planner.adaptation.enabled);
+    profile = parseBenchProfile(withNewField("planner", "\"adaptation\": {\"enabled\": false, \"modelNoiseMm\": 1.5}"),
                                 "bench.json");
     ASSERT_TRUE(profile.ok()) << profile.error();
-    EXPECT_TRUE(profile.value().planner.adaptation.enabled);
+    EXPECT_FALSE(profile.value().planner.adaptation.enabled);
     EXPECT_EQ(profile.value().planner.adaptation.modelNoiseMm, 1.5);
 
     const std::pair<QByteArray, std::string> bad[] = {
