@@ -1104,9 +1104,12 @@ void ControlEngine::recordPressures()
 
 Eigen::Vector3d ControlEngine::measuredPressuresAt(Timestamp t) const
 {
-    // The mean of the readings within a telemetry period of t (the sensors' noise, 0.15 kPa,
-    // is large next to the low pressures' stroke); the nearest if none is that close.
-    constexpr auto kWindow = std::chrono::milliseconds(10);
+    // The mean of the readings within 25 ms of t, five telemetry frames at 100 Hz (the
+    // sensors' noise, 0.15 kPa, is large next to the low pressures' stroke: deep in the
+    // stiction band it moves a chamber by a fifth of a millimetre; within 10 ms, the loop
+    // could not settle on the first goal of the lowest annuli); the nearest if none is that
+    // close.
+    constexpr auto kWindow = std::chrono::milliseconds(25);
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     int count = 0;
     const std::pair<Timestamp, Eigen::Vector3d> *nearest = nullptr;

@@ -10,8 +10,8 @@
 // stops stopped with its reason, no set point over the ceiling, and the tip never run off
 // the path (the off-path Hold). On these 40 benches, with the model's adaptation (on by
 // default) and each reading compared with the model where the stacks were at its capture,
-// every trace finishes: medians 0.09–0.45 mm (0.22 mm the median bench, 24 of 40 at or under
-// issue 35's 0.25 mm), max 0.38–1.58 mm (26 of 40 at or under 1.0 mm), 5 goals skipped in
+// every trace finishes: medians 0.09–0.40 mm (0.22 mm the median bench, 24 of 40 at or under
+// issue 35's 0.25 mm), max 0.36–1.63 mm (27 of 40 at or under 1.0 mm), 5 goals skipped in
 // all. (Before: 35 of 40 finished, medians 0.19–0.62 mm.) Issue 35's target (median
 // ≤ 0.25 mm, max ≤ 1.0 mm, nothing skipped, on every bench) is not met on all of them yet;
 // the test holds the loop to what it reaches, so that it gets no worse.

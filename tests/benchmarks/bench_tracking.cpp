@@ -3,7 +3,8 @@
 // cell by cell (resources/guide/performance.md). Built by the dev and release presets, not run by ctest:
 //   build/release/tests/benchmarks/bench_tracking [annuli per cell, default 6]
 // COILPILOT_TRACKING_CELLS=text runs only the cells whose names contain it;
-// COILPILOT_TRACKING_VERBOSE=1 prints each trace's figures with its bench on stderr.
+// COILPILOT_TRACKING_VERBOSE=1 prints each trace's figures with its bench, and every warning
+// the loop posted, on stderr.
 // Each cell traces its own seeded annuli, with the offset filter and with the adaptation
 // (planner.adaptation), the same annuli and benches for both (drawn where the cell's plant and the model both
 // reach) with the plate out of the way; errors are the simulator's ground truth at each goal
@@ -95,9 +96,12 @@ int main(int argc, char **argv)
             if (annulus.pathMm.empty())
                 continue;
             const TraceResult r = trace(profile, annulus.pathMm, bench.seed + std::uint64_t(i));
-            if (std::getenv("COILPILOT_TRACKING_VERBOSE"))
+            if (std::getenv("COILPILOT_TRACKING_VERBOSE")) {
                 std::fprintf(stderr, "%s %s #%d: %s\n  %s\n", cell.name, adapt ? "adaptive" : "offset", i,
                              r.describe().c_str(), bench.describe().c_str());
+                for (const std::string &w : r.warnings)
+                    std::fprintf(stderr, "  %s\n", w.c_str());
+            }
             skipped += r.skipped;
             if (!r.finished) {
                 ++unfinished;
