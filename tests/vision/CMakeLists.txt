@@ -3,6 +3,7 @@ add_executable(tst_vision
     scenes.cpp scenes.h
     tst_assignment.cpp
     tst_cameracalibration.cpp
+    tst_foreigncamera.cpp
     tst_imageheader.cpp
     tst_opencvthreads.cpp
     tst_planfiles.cpp
