@@ -2,6 +2,7 @@
 #include "core/model/adaptation.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 
 #include <algorithm>
 #include <cmath>
@@ -141,12 +142,16 @@ UpdateOutcome AdaptedModel::update(ModelEstimate &e, const Eigen::Vector3d &read
     }
     h.rightCols<3>().setIdentity();
 
-    const Eigen::Matrix<double, kAdaptedParameters, 3> ph = e.covariance * h.transpose();
-    Eigen::Matrix3d s = h * ph + r;
+    // Every product here is of fixed, small sizes: lazyProduct evaluates them coefficient by
+    // coefficient, where the general product would pack them for a blocked kernel that costs
+    // more than the arithmetic (three quarters of the step, measured).
+    const Eigen::Matrix<double, kAdaptedParameters, 3> ph = e.covariance.lazyProduct(h.transpose());
+    Eigen::Matrix3d s = h.lazyProduct(ph) + r;
     Eigen::LLT<Eigen::Matrix3d> llt(s);
     if (llt.info() != Eigen::Success)
         return UpdateOutcome::Frozen;
-    const double mahalanobis2 = innovation.dot(llt.solve(innovation));
+    Eigen::Matrix3d sInverse = s.inverse(); // positive definite (the factorisation succeeded)
+    const double mahalanobis2 = innovation.dot(sInverse * innovation);
     const double biasWeight = -std::expm1(-dtS / kBiasTimeConstantS);
     e.biasMm += biasWeight * (innovation - e.biasMm);
 
@@ -159,7 +164,7 @@ UpdateOutcome AdaptedModel::update(ModelEstimate &e, const Eigen::Vector3d &read
     const bool outlier = mahalanobis2 > gate2;
     // The mean is judged against what the estimate's own uncertainty explains: while it is
     // still learning (a new bench) a large mean is the model being learnt, not lost.
-    const double predictedMm = std::sqrt((h * ph).trace());
+    const double predictedMm = std::sqrt(h.lazyProduct(ph).trace());
     if (deepest == 0.0 && (outlier || e.biasMm.norm() > c.maxBiasMm + 3.0 * predictedMm))
         e.largeS += dtS;
     else if (deepest == 0.0)
@@ -170,10 +175,10 @@ UpdateOutcome AdaptedModel::update(ModelEstimate &e, const Eigen::Vector3d &read
         const double inflate = mahalanobis2 / gate2;
         r += (inflate - 1.0) * s;
         s *= inflate;
-        llt.compute(s);
+        sInverse /= inflate;
     }
 
-    // Kalman update, Joseph form (the covariance stays symmetric and positive).
+    // Kalman update, Joseph form (below; the covariance stays symmetric and positive).
     // A trust region: the model is linearised about the estimate, so that one reading moves
     // a gain by at most kMaxGainStep and a chamber's shift by at most kMaxLengthStepMm (the
     // offset, linear, is not held back); a large error is closed over several readings,
@@ -182,14 +187,18 @@ UpdateOutcome AdaptedModel::update(ModelEstimate &e, const Eigen::Vector3d &read
     // The gain is scaled down with the step and the covariance updated for the gain used
     // (Joseph form holds for any gain), so that a shortened step does not leave the
     // estimate believing it has learnt what it has not.
-    Eigen::Matrix<double, kAdaptedParameters, 3> gain = llt.solve(ph.transpose()).transpose();
+    Eigen::Matrix<double, kAdaptedParameters, 3> gain = ph.lazyProduct(sInverse);
     const Vector9 delta = gain * innovation;
     const double scale = std::max({delta.head<3>().cwiseAbs().maxCoeff() / kMaxGainStep,
                                    delta.segment<3>(3).cwiseAbs().maxCoeff() / kMaxLengthStepMm, 1.0});
     gain /= scale;
     e.theta += gain * innovation;
-    const Matrix9 ikh = Matrix9::Identity() - gain * h;
-    e.covariance = ikh * e.covariance * ikh.transpose() + gain * r * gain.transpose();
+    // The Joseph form (I − KH) P (I − KH)ᵀ + K R Kᵀ, multiplied out with P Hᵀ and S = H P Hᵀ + R
+    // (P symmetric): P − K (P Hᵀ)ᵀ − (P Hᵀ) Kᵀ + K S Kᵀ, the same for any gain K, in products of
+    // 9 × 3 instead of 9 × 9 (a third of the step), made exactly symmetric.
+    const Matrix9 kph = gain.lazyProduct(ph.transpose());
+    e.covariance += gain.lazyProduct(s).lazyProduct(gain.transpose()) - kph - kph.transpose();
+    e.covariance = (0.5 * (e.covariance + e.covariance.transpose())).eval();
     // Held within the physical bounds.
     for (int i = 0; i < 3; ++i) {
         e.theta(i) = std::clamp(e.theta(i), c.minGain, c.maxGain);
