@@ -162,6 +162,8 @@ void ControlEngine::enterMode(LoopMode mode, Severity severity, const char *caus
         m_staleHold = false;
     m_pending.reset(); // any change of mode overrides a run still waiting for the plate
     m_offPathS = 0.0;
+    if (mode == LoopMode::Manual && m_mode != LoopMode::Manual)
+        m_manualBandWarned = false;
     // A Hold keeps what it paused; every other mode discards it (an E-stop, a reset, a new run).
     if (mode == LoopMode::Hold && !m_paused && (m_mode == LoopMode::Auto || m_mode == LoopMode::Manual))
         m_paused = PausedRun{m_mode, m_mode == LoopMode::Auto ? m_target : -1};
@@ -789,6 +791,34 @@ Status ControlEngine::jogAllowed(const Eigen::Vector3d &deltaMm) const
     return {};
 }
 
+void ControlEngine::warnOfManualInBand()
+{
+    if (m_manualBandWarned)
+        return;
+    // The wider of the model's band and the adaptation's (which holds for a model without one).
+    const double configBand = m_profile.planner.adaptation.stictionBelowKPa;
+    int chamber = -1;
+    double band = 0.0;
+    for (int i = 0; i < 3; ++i) {
+        const double b = std::max(m_balloon.params().stictionBelowKPa[std::size_t(i)], configBand);
+        if (m_sentKPa(i) < b && (chamber < 0 || m_sentKPa(i) / b < m_sentKPa(chamber) / band)) {
+            chamber = i;
+            band = b;
+        }
+    }
+    if (chamber < 0)
+        return;
+    m_manualBandWarned = true;
+    double playMm = 0.0;
+    for (int i = 0; i < 3; ++i)
+        playMm = std::max(playMm, m_balloon.playMm(i, m_sentKPa(i)));
+    post(Severity::Warning, "manual-in-band",
+         format("chamber {} at {} kPa is in the films' stiction band (below {} kPa): the stacks stick and slip "
+                "there, and the tip may move on by up to {} mm after a key is released; raise the tip out of the "
+                "band for fine control",
+                chamber + 1, fixed(m_sentKPa(chamber), 1), fixed(band, 1), fixed(playMm, 1)));
+}
+
 void ControlEngine::moveManualGoal(const Eigen::Vector3d &deltaMm)
 {
     const Eigen::Vector3d tip = estimatedTipMm();
@@ -805,6 +835,7 @@ Status ControlEngine::jog(const Eigen::Vector3d &deltaMm)
     if (Status s = jogAllowed(deltaMm); !s)
         return s;
     m_jogHold.reset();
+    warnOfManualInBand();
     moveManualGoal(deltaMm);
     return {};
 }
@@ -821,6 +852,7 @@ Status ControlEngine::startJog(const Eigen::Vector3d &stepMm)
         return s;
     if (stepMm.norm() <= 0.0)
         return Error{"a jog needs a direction"};
+    warnOfManualInBand();
     moveManualGoal(stepMm);
     m_jogHold = JogHold{stepMm, m_now};
     return {};

@@ -323,6 +323,11 @@ private:
     std::optional<JogHold> m_jogHold;
     Status jogAllowed(const Eigen::Vector3d &deltaMm) const;
     void moveManualGoal(const Eigen::Vector3d &deltaMm);
+    /// Said once per spell of Manual, at the first jog with a chamber in the films' stiction
+    /// band ("manual-in-band"): the stacks stick and slip there, and a released key can leave
+    /// the tip moving on by up to the play.
+    void warnOfManualInBand();
+    bool m_manualBandWarned = false;
     void advanceHeldJog(double dt);
     /// In-contact readings over the last kContactWindowS: time, gap, force.
     struct ContactReading {

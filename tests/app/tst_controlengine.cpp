@@ -9,7 +9,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
+#include <optional>
+#include <random>
 
 
 #include <chrono>
@@ -350,6 +353,7 @@ TEST_F(Engine, ManualJogMovesTheTipAndStopsWhereItIs)
     const Eigen::Vector3d moved = sim->trueToolTipBaseMm() - start;
     EXPECT_GT(moved.x(), 4.0);
     EXPECT_LT(std::abs(moved.y()), 1.0);
+    EXPECT_EQ(lastMessage("manual-in-band"), nullptr) << "15 kPa is out of the band";
     // After the release nothing more moves.
     const Eigen::Vector3d stopped = sim->trueToolTipBaseMm();
     runFor(2s);
@@ -381,6 +385,12 @@ TEST_F(Engine, AHeldJogInTheStictionBandMovesAlongItsArrowAtItsSpeedAndStopsAtTh
     }
     const Eigen::Vector3d moved = last.goalMm - start;
     const double allowed = 0.2 + ControlEngine::jogSpeedMmPerS(0.2) * (2.0 - ControlEngine::kJogDwellS);
+    // The console said that the stacks stick and slip here, once.
+    const LoopMessage *band = lastMessage("manual-in-band");
+    ASSERT_NE(band, nullptr);
+    EXPECT_NE(band->text.find("kPa is in the films' stiction band (below 5.0 kPa)"), std::string::npos) << band->text;
+    EXPECT_NE(band->text.find("may move on by up to 1.0 mm after a key is released"), std::string::npos) << band->text;
+    EXPECT_EQ(count("manual-in-band"), 1);
     EXPECT_LT(across, 1e-9) << "the goal moved across its arrow";
     EXPECT_NEAR(moved.dot(arrow.normalized()), allowed, 0.02);
     EXPECT_LT(lead, ControlEngine::kMaxJogLeadMm);
@@ -1131,4 +1141,143 @@ TEST_F(Engine, ALateFastTrackerIsHeard)
     EXPECT_TRUE(last.tipValid);
     const Status started = loop->startTrace();
     EXPECT_TRUE(started.ok()) << started.error();
+}
+
+// Operators pause and resume (F6) at any moment of a trace, press F6 when nothing is paused,
+// and take the keys in the middle of it and give them back, also while the adaptation is
+// still learning a plant whose chambers differ and while a goal waits on the pumps' lag.
+// GIVEN a bench whose chambers' strokes are 12 % off their model, one each way
+// WHEN seeded sequences of such actions come at random moments of a trace
+// THEN on every tick no set point passes the ceiling; while paused the set points stay as
+//      they were sent; in Manual the model learns nothing (the adaptation takes no reading
+//      there); a released jog does not run on; F6 with nothing paused is refused and moves
+//      nothing; a resumed trace goes on at the goal it was paused at; nothing stops the
+//      loop on its own (no Hold, SafeHold or lost model); and the last trace finishes.
+TEST_F(Engine, OperatorSequencesWhileTheModelLearnsKeepItsRules)
+{
+    auto fitted = fitLandmarkFile(QStringLiteral(COILPILOT_SOURCE_DIR "/resources/landmarks/sample-annulus.csv"), 500);
+    ASSERT_TRUE(fitted.ok());
+    const double ceiling = m_profile.limits.maxPressureKPa;
+    // COILPILOT_OPERATOR_SEEDS=N or FIRST-LAST re-runs sequences (80 passed when this was written).
+    std::uint64_t firstSeed = 1, lastSeed = 24;
+    if (const char *seeds = std::getenv("COILPILOT_OPERATOR_SEEDS"); seeds && *seeds) {
+        const std::string text(seeds);
+        const auto dash = text.find('-');
+        firstSeed = std::stoull(text.substr(0, dash));
+        lastSeed = dash == std::string::npos ? firstSeed : std::stoull(text.substr(dash + 1));
+    }
+    for (std::uint64_t seed = firstSeed; seed <= lastSeed; ++seed) {
+        SCOPED_TRACE(::testing::Message() << "operator sequence seed " << seed);
+        m_profile.sim.plant.openEndCorrectionScale = {0.88, 1.12, 1.0};
+        build();
+        messages.clear();
+        std::mt19937_64 rng(seed);
+        auto uniform = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+        auto ms = [](double s) { return std::chrono::milliseconds(std::lround(1000 * s)); };
+        // Every tick's checks; `held`: the set points a pause must keep.
+        std::optional<Eigen::Vector3d> held;
+        std::optional<std::array<Eigen::Vector3d, 3>> frozen;
+        auto tickFor = [&](double seconds) {
+            const Timestamp end = now + ms(seconds);
+            while (now < end) {
+                now += 1ms;
+                loop->tick(now);
+                ASSERT_LE(last.setpointKPa.maxCoeff(), ceiling + 1e-9);
+                if (held) {
+                    ASSERT_EQ(last.setpointKPa, *held) << "a pause moved the set points";
+                }
+                if (frozen && last.mode == LoopMode::Manual) {
+                    ASSERT_EQ(last.modelGain, (*frozen)[0]) << "the model learnt in Manual";
+                    ASSERT_EQ(last.modelShiftMm, (*frozen)[1]);
+                    ASSERT_EQ(last.modelOffsetMm, (*frozen)[2]);
+                }
+                ASSERT_NE(last.mode, LoopMode::SafeHold);
+                ASSERT_NE(last.mode, LoopMode::EStop);
+            }
+        };
+        ASSERT_TRUE(loop->setPath(fitted.value().pathMm).ok());
+        tickFor(2.0);
+        ASSERT_TRUE(loop->startTrace().ok());
+        bool tookTheKeys = false;
+        int refusedF6 = 0, pauses = 0, jogsInBand = 0;
+        for (int action = 0; action < 5; ++action) {
+            tickFor(uniform(0.3, 4.0));
+            if (loop->mode() != LoopMode::Auto)
+                break;
+            const double pick = uniform(0, 1);
+            if (pick < 0.25) {
+                // F6 with nothing paused: refused, nothing moves.
+                const std::size_t goal = last.goalIndex;
+                EXPECT_FALSE(loop->resume().ok());
+                ++refusedF6;
+                tickFor(0.05);
+                EXPECT_EQ(loop->mode(), LoopMode::Auto);
+                EXPECT_GE(last.goalIndex, goal);
+            } else if (pick < 0.75 || tookTheKeys) {
+                // Pause, wait, F6 (twice: the second finds nothing paused).
+                loop->pause();
+                ++pauses;
+                tickFor(0.001);
+                const std::size_t goal = last.goalIndex;
+                held = last.setpointKPa;
+                tickFor(uniform(0.1, 2.0));
+                held.reset();
+                ASSERT_TRUE(loop->resume().ok());
+                EXPECT_FALSE(loop->resume().ok());
+                tickFor(0.001);
+                EXPECT_EQ(loop->mode(), LoopMode::Auto);
+                // At the goal it was paused at (which it may reach in that first step).
+                EXPECT_TRUE(last.goalIndex == goal || last.goalIndex == goal + 1)
+                    << "the resumed trace went on at goal " << last.goalIndex + 1 << ", paused at " << goal + 1;
+            } else {
+                // The keys taken in the middle of the trace (from Auto or from a pause), a
+                // held jog, released; the model frozen meanwhile; then a new trace.
+                tookTheKeys = true;
+                if (uniform(0, 1) < 0.5) {
+                    loop->pause();
+                    tickFor(uniform(0.05, 0.5));
+                }
+                ASSERT_TRUE(loop->enterManual().ok());
+                tickFor(0.001);
+                if (last.modelAdapted)
+                    frozen = std::array<Eigen::Vector3d, 3>{last.modelGain, last.modelShiftMm, last.modelOffsetMm};
+                const double a = uniform(0, 2 * M_PI);
+                ASSERT_TRUE(loop->startJog({0.2 * std::cos(a), 0.2 * std::sin(a), 0.0}).ok());
+                tickFor(uniform(0.3, 1.5));
+                const Eigen::Vector3d atStop = last.setpointKPa;
+                loop->stopJog();
+                tickFor(0.3);
+                const Eigen::Vector3d released = sim->trueToolTipBaseMm();
+                tickFor(1.5);
+                // Out of the films' stiction band a released jog stops; in it the stacks stick
+                // and slip by up to their play (2.8 mm on this bench) whatever the loop does,
+                // and the console says so at the first jog there.
+                const bool inBand = atStop.minCoeff() < m_profile.planner.adaptation.stictionBelowKPa;
+                if (inBand) {
+                    EXPECT_NE(lastMessage("manual-in-band"), nullptr) << "a jog in the band, not said";
+                    ++jogsInBand;
+                } else {
+                    EXPECT_LT((sim->trueToolTipBaseMm() - released).norm(), 0.5)
+                        << "the jog ran on after its release; set points " << atStop.transpose();
+                }
+                loop->leaveManual();
+                frozen.reset();
+                EXPECT_FALSE(loop->resume().ok()) << "F6 after the keys were given back";
+                tickFor(0.5);
+                ASSERT_TRUE(loop->startTrace().ok());
+            }
+        }
+        for (int i = 0; i < 2400 && loop->mode() == LoopMode::Auto; ++i)
+            tickFor(0.05);
+        EXPECT_TRUE(loop->traceFinished()) << "mode " << toString(loop->mode()) << ", last message: "
+                                           << (messages.empty() ? "" : messages.back().text);
+        EXPECT_EQ(lastMessage("model-lost"), nullptr);
+        EXPECT_EQ(lastMessage("off-path"), nullptr);
+        EXPECT_LE(loop->goalsSkipped(), 3u);
+        std::printf("seed %llu: %d pauses resumed, %d F6 refused, keys %s%s; %zu reached, %zu skipped; gains %.3f "
+                    "%.3f %.3f\n", static_cast<unsigned long long>(seed), pauses, refusedF6,
+                    tookTheKeys ? "taken" : "not taken", jogsInBand ? " (in the band)" : "",
+                    loop->goalsReached(), loop->goalsSkipped(), last.modelGain(0), last.modelGain(1), last.modelGain(2));
+        loop->shutdown();
+    }
 }
