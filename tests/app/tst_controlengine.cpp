@@ -6,6 +6,7 @@
 #include "devices/benchprofile.h"
 #include "devices/deviceregistry.h"
 #include "devices/sim/simbench.h"
+#include "tests/support/seedrange.h"
 
 #include <gtest/gtest.h>
 
@@ -1159,13 +1160,7 @@ TEST_F(Engine, OperatorSequencesWhileTheModelLearnsKeepItsRules)
     ASSERT_TRUE(fitted.ok());
     const double ceiling = m_profile.limits.maxPressureKPa;
     // COILPILOT_OPERATOR_SEEDS=N or FIRST-LAST re-runs sequences (80 passed when this was written).
-    std::uint64_t firstSeed = 1, lastSeed = 24;
-    if (const char *seeds = std::getenv("COILPILOT_OPERATOR_SEEDS"); seeds && *seeds) {
-        const std::string text(seeds);
-        const auto dash = text.find('-');
-        firstSeed = std::stoull(text.substr(0, dash));
-        lastSeed = dash == std::string::npos ? firstSeed : std::stoull(text.substr(dash + 1));
-    }
+    const auto [firstSeed, lastSeed] = coil::testing::seedRange("COILPILOT_OPERATOR_SEEDS", 1, 24);
     for (std::uint64_t seed = firstSeed; seed <= lastSeed; ++seed) {
         SCOPED_TRACE(::testing::Message() << "operator sequence seed " << seed);
         m_profile.sim.plant.openEndCorrectionScale = {0.88, 1.12, 1.0};

@@ -9,6 +9,7 @@
 // Re-run scenes with COILPILOT_FOREIGN_SEEDS=N or FIRST-LAST (and COILPILOT_FOREIGN_WRITE=DIR for
 // their photos, foreign-N.png).
 #include "core/vision/platephoto.h"
+#include "tests/support/seedrange.h"
 
 #include <opencv2/aruco.hpp>
 #include <opencv2/calib3d.hpp>
@@ -371,13 +372,8 @@ TEST(ForeignCamera, PhotosFromAnotherCameraModelMeasureRight)
 {
     // Scene 52 is a phone's lens (k1 -0.115) whose bend the marker shows at only 4.4 standard
     // errors; it once left an anchor 40 mm away certain and 0.11 mm off.
-    std::uint64_t first = 1, last = 52;
-    if (const char *seeds = std::getenv("COILPILOT_FOREIGN_SEEDS"); seeds && *seeds) {
-        const std::string text(seeds);
-        const auto dash = text.find('-');
-        first = std::stoull(text.substr(0, dash));
-        last = dash == std::string::npos ? first : std::stoull(text.substr(dash + 1));
-    }
+    const auto seeds = coil::testing::seedRange("COILPILOT_FOREIGN_SEEDS", 1, 52);
+    const std::uint64_t first = seeds.first, last = seeds.second;
     const char *writeTo = std::getenv("COILPILOT_FOREIGN_WRITE");
     // Rendered and measured on every core; checked on the test's thread, in seed order.
     struct Measured {
@@ -419,7 +415,9 @@ TEST(ForeignCamera, PhotosFromAnotherCameraModelMeasureRight)
                     score->lensSaid, score->lensScenes);
         for (const auto &[why, n] : score->reasons)
             std::printf("  %d uncertain: %s...\n", n, why.c_str());
-        EXPECT_LE(median(score->deltas), 0.02);
+        if (score->photos >= 20) { // a median over the sweep, not over one re-run photo
+            EXPECT_LE(median(score->deltas), 0.02);
+        }
         EXPECT_EQ(score->falseMarks, 0);
         // Over 250 seeds the bend was said on 33 of 46 photos through an uncorrected lens.
         if (score->lensScenes >= 4) {

@@ -5,6 +5,7 @@
 // (SEEDS: "N" or "FIRST-LAST"; WRITE: a directory for the photos, sweep-N.png).
 #include "core/vision/platephoto.h"
 #include "core/vision/syntheticplatephoto.h"
+#include "tests/support/seedrange.h"
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -25,13 +26,7 @@ namespace {
 
 std::pair<std::uint64_t, std::uint64_t> sweepSeeds()
 {
-    const char *text = std::getenv("COILPILOT_SWEEP_SEEDS");
-    if (!text || !*text)
-        return {1, 200};
-    const std::string s(text);
-    const auto dash = s.find('-');
-    const std::uint64_t first = std::stoull(s.substr(0, dash));
-    return {first, dash == std::string::npos ? first : std::stoull(s.substr(dash + 1))};
+    return coil::testing::seedRange("COILPILOT_SWEEP_SEEDS", 1, 200);
 }
 
 // One scene rendered and measured: with the dots it shows (when its targets are dots in the
