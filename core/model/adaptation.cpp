@@ -143,8 +143,8 @@ UpdateOutcome AdaptedModel::update(ModelEstimate &e, const Eigen::Vector3d &read
     h.rightCols<3>().setIdentity();
 
     // Every product here is of fixed, small sizes: lazyProduct evaluates them coefficient by
-    // coefficient, where the general product would pack them for a blocked kernel that costs
-    // more than the arithmetic (three quarters of the step, measured).
+    // coefficient, where the general product packs them for a blocked kernel meant for large
+    // ones (with its packing, 40 % of the step in perf).
     const Eigen::Matrix<double, kAdaptedParameters, 3> ph = e.covariance.lazyProduct(h.transpose());
     Eigen::Matrix3d s = h.lazyProduct(ph) + r;
     Eigen::LLT<Eigen::Matrix3d> llt(s);
@@ -195,7 +195,7 @@ UpdateOutcome AdaptedModel::update(ModelEstimate &e, const Eigen::Vector3d &read
     e.theta += gain * innovation;
     // The Joseph form (I − KH) P (I − KH)ᵀ + K R Kᵀ, multiplied out with P Hᵀ and S = H P Hᵀ + R
     // (P symmetric): P − K (P Hᵀ)ᵀ − (P Hᵀ) Kᵀ + K S Kᵀ, the same for any gain K, in products of
-    // 9 × 3 instead of 9 × 9 (a third of the step), made exactly symmetric.
+    // 9 × 3 instead of 9 × 9 (1.79 → 1.36 µs a step), made exactly symmetric.
     const Matrix9 kph = gain.lazyProduct(ph.transpose());
     e.covariance += gain.lazyProduct(s).lazyProduct(gain.transpose()) - kph - kph.transpose();
     e.covariance = (0.5 * (e.covariance + e.covariance.transpose())).eval();

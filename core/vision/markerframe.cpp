@@ -801,10 +801,10 @@ FrameCheck::FrameCheck(cv::Point2d centrePx, double sidePx, std::optional<Camera
       m_halfDiagonal(0.5 * std::hypot(imageSize.width, imageSize.height)), m_straight(straight),
       m_perSide(perSide), m_bent(bent), m_covariance(covariance), m_bendSigma(bendSigma)
 {
-    // A bend fitted larger than its standard error but short of significance is as likely
-    // the lens's as the noise's: it is known no better than its own size. Its variance is
-    // raised to its square (its correlations kept), so that the anchors it would move are
-    // as unsure as that. A 4.4-sigma bend of a phone's lens (k1 -0.115) had left an anchor
+    // A bend fitted larger than its standard error is known no better than its own size:
+    // short of significance it is as likely the lens's as the noise's (and past it, it is
+    // said and its shifts flagged too). Its variance is raised to its square (its
+    // correlations kept), so that the anchors it would move are as unsure as that. A 4.4-sigma bend of a phone's lens (k1 -0.115) had left an anchor
     // 40 mm from the marker certain and 0.11 mm off (tst_foreigncamera, scene 52).
     if (m_bent && m_bendSigma > 0.0 && std::abs(m_bent->bend) > m_bendSigma) {
         const double k = std::abs(m_bent->bend) / m_bendSigma;
