@@ -143,7 +143,8 @@ ForeignScene drawScene(std::uint64_t seed)
     // view); a few only 1.35-1.6 mm away, their heads over part of the dot.
     const double ringAngle = uniform(0, 2 * CV_PI);
     const double ringRadius = uniform(10, 13);
-    // Every mark at least 3 mm clear of the marker's paper (13.3 mm from its centre).
+    // The targets at least 22 mm from the marker's centre: 3 mm past its paper's corner (its
+    // half side is 13.3 mm), 8.7 mm past its edges.
     const cv::Point2d ringCentre = (22.0 + ringRadius) * cv::Point2d(std::cos(ringAngle), std::sin(ringAngle));
     s.viewCentreMm = 0.45 * ringCentre;
     const double phase = uniform(0, 2 * CV_PI);
