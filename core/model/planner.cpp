@@ -193,8 +193,10 @@ Result<PlannerStep> PathPlanner::step(const PlannerInput &in) const
         return Eigen::Vector3d(tipMm - (modelTipMm - base));
     };
     const Eigen::Vector3d setpointResidual = in.measuredTipMm - (ageS > 0.0 ? modelTipAt(then.stackMm) : base);
+    // Only the adaptation compares with the measured pressures (as `capture` above); without
+    // it the two residuals, and so followMm and lagFollowMm, are the same whatever is given.
     const Eigen::Vector3d measuredResidual =
-        in.capturePressuresKPa.allFinite()
+        adapt && in.capturePressuresKPa.allFinite()
             ? Eigen::Vector3d(in.measuredTipMm - modelTipAt(m_model.lengthsMm(model, in.capturePressuresKPa) + then.inPlayMm))
             : setpointResidual;
     const double weight = offsetFilterWeight(m_config.tipFilterTimeConstantS, in.dtS);
