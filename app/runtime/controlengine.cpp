@@ -254,6 +254,17 @@ void ControlEngine::startVent()
 {
     if (m_mode == LoopMode::EStop || m_bench.pressure->state() != DeviceState::Streaming)
         return;
+    // A trace or a jog under way is stopped first, with nothing left to resume. Left in Auto, a
+    // quit in the middle of a trace went on stepping the planner as the robot sagged: the
+    // session ended on a false off-path error ("the robot is not following its model"), the
+    // model learnt from the sag (a shift moved 0.07 mm in the 1.6 s of the vent), and the
+    // Hold it ended in offered a resume.
+    if (m_mode == LoopMode::Auto || m_mode == LoopMode::Manual) {
+        enterMode(LoopMode::Hold, Severity::Warning, "vent-stop",
+                  std::string(m_mode == LoopMode::Auto ? "automatic motion" : "manual control")
+                      + " stopped to vent the chambers before the bench is let go");
+        m_paused.reset();
+    }
     m_bench.pressure->vent();
     m_venting = true;
     m_targetKPa.setZero();
@@ -435,7 +446,9 @@ void ControlEngine::warnOfStictionBand()
 {
     // Said before the trace: where the path needs a chamber in the films' stiction band, the
     // stacks stick and slip and the model is least sure (issue 35; resources/guide/performance.md).
-    const std::vector<BandStretch> stretches = stictionBandStretches(m_kinematics, m_balloon, m_path);
+    // The band as the adaptation judges it: the wider of the model's and the profile's.
+    const std::vector<BandStretch> stretches =
+        stictionBandStretches(m_kinematics, m_balloon, m_path, m_profile.planner.adaptation.stictionBelowKPa);
     if (stretches.empty())
         return;
     std::string where;
@@ -795,12 +808,10 @@ void ControlEngine::warnOfManualInBand()
 {
     if (m_manualBandWarned)
         return;
-    // The wider of the model's band and the adaptation's (which holds for a model without one).
-    const double configBand = m_profile.planner.adaptation.stictionBelowKPa;
     int chamber = -1;
     double band = 0.0;
     for (int i = 0; i < 3; ++i) {
-        const double b = std::max(m_balloon.params().stictionBelowKPa[std::size_t(i)], configBand);
+        const double b = m_balloon.stictionBandKPa(i, m_profile.planner.adaptation.stictionBelowKPa);
         if (m_sentKPa(i) < b && (chamber < 0 || m_sentKPa(i) / b < m_sentKPa(chamber) / band)) {
             chamber = i;
             band = b;

@@ -83,7 +83,8 @@ public:
     /// Connects and starts every device. On failure, nothing is left connected.
     Status connect(devices::Timestamp now);
     /// Starts venting every chamber at the controller's safe rate (not in E-stop, where the
-    /// pumps hold). Keep ticking — the heartbeat must go on — until ventDone().
+    /// pumps hold), a trace or a jog under way first stopped in a Hold with nothing to resume.
+    /// Keep ticking — the heartbeat must go on — until ventDone().
     void startVent();
     /// The operator's vent (Idle or Hold, no anchor engaged): every chamber to zero at the
     /// controller's safe rate; the next motion command sends set points again.

@@ -77,13 +77,6 @@ Eigen::Vector3d AdaptedModel::maxLengthsMm(const ModelEstimate &e) const
     return out;
 }
 
-void AdaptedModel::tip(const ModelEstimate &e, const Eigen::Vector3d &pressuresKPa, Eigen::Vector3d &tipMm,
-                       Eigen::Matrix3d &jacobian) const
-{
-    m_kinematics.toolTipWithJacobian(lengthsMm(e, pressuresKPa), tipMm, jacobian);
-    tipMm += e.offsetMm();
-}
-
 void AdaptedModel::tipAtLengths(const ModelEstimate &e, const Eigen::Vector3d &lengthsMm, Eigen::Vector3d &tipMm,
                                 Eigen::Matrix3d &jacobian) const
 {
@@ -110,9 +103,16 @@ UpdateOutcome AdaptedModel::update(ModelEstimate &e, const Eigen::Vector3d &read
     if (!use)
         return UpdateOutcome::Frozen;
 
+    // The nominal curve's lengths at the pressures, once: the adapted lengths and each
+    // gain's column of H are made from them.
+    Eigen::Vector3d strokeMm;
+    for (int i = 0; i < 3; ++i)
+        strokeMm(i) = m_balloon.lengthMmClamped(i, pressuresKPa(i)) - m_balloon.minLengthMm(i);
     Eigen::Vector3d predicted;
     Eigen::Matrix3d jacobian;
-    tip(e, pressuresKPa, predicted, jacobian);
+    m_kinematics.toolTipWithJacobian(m_balloon.minLengthsMm() + e.theta.segment<3>(3) + e.theta.head<3>().cwiseProduct(strokeMm),
+                                     predicted, jacobian);
+    predicted += e.offsetMm();
     const Eigen::Vector3d innovation = readingMm - predicted;
     if (!e.primed) {
         // The first reading: what the model does not explain is the offset, for now.
@@ -129,13 +129,11 @@ UpdateOutcome AdaptedModel::update(ModelEstimate &e, const Eigen::Vector3d &read
     Eigen::Matrix3d r = Eigen::Matrix3d::Identity() * (noiseMm * noiseMm + c.modelNoiseMm * c.modelNoiseMm);
     double deepest = 0.0;
     for (int i = 0; i < 3; ++i) {
-        const double stroke = m_balloon.lengthMmClamped(i, pressuresKPa(i)) - m_balloon.minLengthMm(i);
-        // The wider of the model's band for this chamber and the config's.
-        const double band = std::max(m_balloon.params().stictionBelowKPa[i], c.stictionBelowKPa);
+        const double band = m_balloon.stictionBandKPa(i, c.stictionBelowKPa);
         const double depth = band > 0.0 ? std::clamp(1.0 - pressuresKPa(i) / band, 0.0, 1.0) : 0.0;
         deepest = std::max(deepest, depth);
         if (depth == 0.0)
-            h.col(i) = jacobian.col(i) * stroke;
+            h.col(i) = jacobian.col(i) * strokeMm(i);
         h.col(3 + i) = jacobian.col(i);
         const double sigma = c.bandLengthSigmaMm * depth;
         r += (sigma * sigma) * jacobian.col(i) * jacobian.col(i).transpose();
@@ -146,7 +144,8 @@ UpdateOutcome AdaptedModel::update(ModelEstimate &e, const Eigen::Vector3d &read
     // coefficient, where the general product packs them for a blocked kernel meant for large
     // ones (with its packing, 40 % of the step in perf).
     const Eigen::Matrix<double, kAdaptedParameters, 3> ph = e.covariance.lazyProduct(h.transpose());
-    Eigen::Matrix3d s = h.lazyProduct(ph) + r;
+    const Eigen::Matrix3d hph = h.lazyProduct(ph);
+    Eigen::Matrix3d s = hph + r;
     Eigen::LLT<Eigen::Matrix3d> llt(s);
     if (llt.info() != Eigen::Success)
         return UpdateOutcome::Frozen;
@@ -164,7 +163,7 @@ UpdateOutcome AdaptedModel::update(ModelEstimate &e, const Eigen::Vector3d &read
     const bool outlier = mahalanobis2 > gate2;
     // The mean is judged against what the estimate's own uncertainty explains: while it is
     // still learning (a new bench) a large mean is the model being learnt, not lost.
-    const double predictedMm = std::sqrt(h.lazyProduct(ph).trace());
+    const double predictedMm = std::sqrt(hph.trace());
     if (deepest == 0.0 && (outlier || e.biasMm.norm() > c.maxBiasMm + 3.0 * predictedMm))
         e.largeS += dtS;
     else if (deepest == 0.0)
@@ -187,17 +186,18 @@ UpdateOutcome AdaptedModel::update(ModelEstimate &e, const Eigen::Vector3d &read
     // The gain is scaled down with the step and the covariance updated for the gain used
     // (Joseph form holds for any gain), so that a shortened step does not leave the
     // estimate believing it has learnt what it has not.
-    Eigen::Matrix<double, kAdaptedParameters, 3> gain = ph.lazyProduct(sInverse);
-    const Vector9 delta = gain * innovation;
+    const Eigen::Matrix<double, kAdaptedParameters, 3> fullGain = ph.lazyProduct(sInverse);
+    const Vector9 delta = fullGain * innovation;
     const double scale = std::max({delta.head<3>().cwiseAbs().maxCoeff() / kMaxGainStep,
                                    delta.segment<3>(3).cwiseAbs().maxCoeff() / kMaxLengthStepMm, 1.0});
-    gain /= scale;
-    e.theta += gain * innovation;
-    // The Joseph form (I − KH) P (I − KH)ᵀ + K R Kᵀ, multiplied out with P Hᵀ and S = H P Hᵀ + R
-    // (P symmetric): P − K (P Hᵀ)ᵀ − (P Hᵀ) Kᵀ + K S Kᵀ, the same for any gain K, in products of
-    // 9 × 3 instead of 9 × 9 (1.79 → 1.36 µs a step), made exactly symmetric.
-    const Matrix9 kph = gain.lazyProduct(ph.transpose());
-    e.covariance += gain.lazyProduct(s).lazyProduct(gain.transpose()) - kph - kph.transpose();
+    e.theta += delta / scale;
+    // The Joseph form (I − KH) P (I − KH)ᵀ + K R Kᵀ holds for any gain K. For K = K*/α, the
+    // optimal gain K* = P Hᵀ S⁻¹ scaled down by α, it multiplies out (P symmetric, S = H P Hᵀ + R)
+    // to P − (2/α − 1/α²) K* (P Hᵀ)ᵀ: one product of 9 × 3 by 3 × 9 (α = 1, the full step, is the
+    // usual P − K* H P), made exactly symmetric. With the lengths and H P Hᵀ computed once,
+    // 1.50 → 1.16–1.19 µs a planner step.
+    const double shrink = (2.0 * scale - 1.0) / (scale * scale);
+    e.covariance -= shrink * fullGain.lazyProduct(ph.transpose());
     e.covariance = (0.5 * (e.covariance + e.covariance.transpose())).eval();
     // Held within the physical bounds.
     for (int i = 0; i < 3; ++i) {

@@ -66,7 +66,7 @@ struct AdaptationConfig {
     double modelNoiseMm = 2.0;
     /// A chamber below this pressure is in the films' stiction band: its gain is not learnt
     /// there (the stack sticks and slips; it would hunt).
-    double stictionBelowKPa = 5.0;
+    double stictionBelowKPa = kDefaultStictionBelowKPa;
     /// How far off the model's length of a chamber may be deep in that band (1σ, falling
     /// to 0 at its edge): a reading taken there weighs less, and a large innovation there
     /// is not an outlier.
@@ -118,9 +118,7 @@ public:
     Eigen::Vector3d pressuresKPa(const ModelEstimate &e, const Eigen::Vector3d &lengthsMm) const;
     Eigen::Vector3d minLengthsMm(const ModelEstimate &e) const;
     Eigen::Vector3d maxLengthsMm(const ModelEstimate &e) const;
-    /// FK(ℓ̂(p)) + b, and the Jacobian of the tip in the adapted lengths.
-    void tip(const ModelEstimate &e, const Eigen::Vector3d &pressuresKPa, Eigen::Vector3d &tipMm,
-             Eigen::Matrix3d &jacobian) const;
+    /// FK(ℓ̂(p)) + b: the adapted model's tip at the pressures.
     Eigen::Vector3d tipMm(const ModelEstimate &e, const Eigen::Vector3d &pressuresKPa) const;
     /// FK(ℓ) + b for stack lengths ℓ (the play's, not the curve's), and its Jacobian.
     void tipAtLengths(const ModelEstimate &e, const Eigen::Vector3d &lengthsMm, Eigen::Vector3d &tipMm,

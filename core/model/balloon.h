@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <array>
 
 namespace coil {
@@ -31,6 +32,10 @@ struct BalloonParams {
     std::array<double, 3> playMm{0.0, 0.0, 0.0};
     std::array<double, 3> stictionPlayMm{0.0, 0.0, 0.0};
 };
+
+/// Below this a chamber is taken to be in the films' stiction band when the model gives no
+/// band of its own (DESIGN.md: the balloon model is off below about 5 kPa).
+inline constexpr double kDefaultStictionBelowKPa = 5.0;
 
 /// The stack length model ℓi(p) = n d_i(p) + ℓ0,i with d_i(p) = 1.324 c_i (p a⁴ / (E h))^(1/3),
 /// p in N/mm² (1 kPa = 0.001 N/mm²), and its closed-form inverse, for each chamber i = 0, 1, 2.
@@ -71,6 +76,14 @@ public:
     double pressureOfEffectiveKPa(int chamber, double effectiveKPa) const;
     /// The play of chamber i's stack at pressure p, mm.
     double playMm(int chamber, double pressureKPa) const;
+    /// The pressure below which chamber i counts as in the films' stiction band: the wider of
+    /// the model's band (BalloonParams::stictionBelowKPa; 0 is none) and `atLeastKPa`, the band
+    /// the controller assumes whatever the model says (AdaptationConfig::stictionBelowKPa).
+    /// The one rule for the adaptation, the planning warning and the Manual warning.
+    double stictionBandKPa(int chamber, double atLeastKPa = kDefaultStictionBelowKPa) const
+    {
+        return std::max(m_params.stictionBelowKPa[std::size_t(chamber)], atLeastKPa);
+    }
 
 private:
     explicit BalloonModel(const BalloonParams &params);

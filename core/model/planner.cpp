@@ -146,8 +146,7 @@ Result<PlannerStep> PathPlanner::step(const PlannerInput &in) const
                                 maxKPa)};
     }
 
-    PlannerStep out;
-    out.state = in.state;
+    PlannerStep out{.state = in.state};
     ModelEstimate &model = out.state.model;
     const bool adapt = m_config.adaptation.enabled;
     // The adaptation compares a reading with the pressures measured when it was captured;

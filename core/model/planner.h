@@ -148,11 +148,11 @@ struct PlannerInput {
 
 /// Outputs of one step.
 struct PlannerStep {
-    Eigen::Vector3d pressureSetpointsKPa; ///< P_{i+1}; equal to P_i on a goal advance
+    Eigen::Vector3d pressureSetpointsKPa = Eigen::Vector3d::Zero(); ///< P_{i+1}; equal to P_i on a goal advance
     PlannerState state;                   ///< carries the new goal index
     /// r̂ = model tip + filtered offset: with the adaptation, the tip the set points make,
     /// the pumps' lag apart (PlannerState::followMm), which the step closes on.
-    Eigen::Vector3d estimatedTipMm;
+    Eigen::Vector3d estimatedTipMm = Eigen::Vector3d::Zero();
     bool goalReached = false;             ///< this step advanced past a goal
     bool finished = false;                ///< every goal has been reached
     /// The reading's outcome in the model's adaptation; Lost: the innovation has stayed too

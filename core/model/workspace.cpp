@@ -65,7 +65,7 @@ std::vector<std::size_t> unreachablePoints(const Kinematics &kinematics, const E
 }
 
 std::vector<BandStretch> stictionBandStretches(const Kinematics &kinematics, const BalloonModel &balloon,
-                                               std::span<const Eigen::Vector3d> pointsMm)
+                                               std::span<const Eigen::Vector3d> pointsMm, double atLeastKPa)
 {
     std::vector<BandStretch> out;
     std::array<std::optional<BandStretch>, 3> open;
@@ -81,8 +81,7 @@ std::vector<BandStretch> stictionBandStretches(const Kinematics &kinematics, con
         const bool reached = s.residualMm <= 0.05;
         const Eigen::Vector3d p = balloon.pressuresKPaClamped(s.lengthsMm);
         for (int i = 0; i < 3; ++i) {
-            const double given = balloon.params().stictionBelowKPa[std::size_t(i)];
-            const double band = given > 0.0 ? given : kDefaultStictionBelowKPa;
+            const double band = balloon.stictionBandKPa(i, atLeastKPa);
             if (!reached || !(p(i) < band)) {
                 close(i);
                 continue;

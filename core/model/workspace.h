@@ -33,12 +33,8 @@ std::vector<std::size_t> unreachablePoints(const Kinematics &kinematics, const E
                                            const Eigen::Vector3d &maxLengthsMm,
                                            std::span<const Eigen::Vector3d> pointsMm, double toleranceMm = 0.05);
 
-/// Below this a chamber is taken to be in the films' stiction band when the model gives no
-/// band of its own (DESIGN.md: the balloon model is off below about 5 kPa).
-inline constexpr double kDefaultStictionBelowKPa = 5.0;
-
 /// A run of consecutive path points (indices first..last) at which one chamber's pressure
-/// is below its stiction band (the model's, else kDefaultStictionBelowKPa), the lowest
+/// is below its stiction band (BalloonModel::stictionBandKPa), the lowest
 /// pressure it needs there.
 struct BandStretch {
     std::size_t first = 0;
@@ -49,8 +45,10 @@ struct BandStretch {
 };
 /// The stretches of the path that need a chamber in its band, in path order (per chamber),
 /// from the nominal model's inverse kinematics followed along the path. Unreachable points
-/// are left out (unreachablePoints says where they are).
+/// are left out (unreachablePoints says where they are). `atLeastKPa`: the band the
+/// controller assumes where the model's is narrower (AdaptationConfig::stictionBelowKPa).
 std::vector<BandStretch> stictionBandStretches(const Kinematics &kinematics, const BalloonModel &balloon,
-                                               std::span<const Eigen::Vector3d> pointsMm);
+                                               std::span<const Eigen::Vector3d> pointsMm,
+                                               double atLeastKPa = kDefaultStictionBelowKPa);
 
 } // namespace coil

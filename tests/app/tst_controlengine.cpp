@@ -468,6 +468,40 @@ TEST_F(Engine, ShutdownVentsBeforeLettingGo)
     loop->shutdown();
 }
 
+// Quit in the middle of a trace (ControlLoop::stop vents before letting go): the trace is
+// stopped first, so that nothing steps the planner, skips goals or teaches the model while the
+// robot sags; the vent completes and there is nothing to resume.
+TEST_F(Engine, VentingInTheMiddleOfATraceStopsItFirst)
+{
+    startTracing();
+    for (int ms = 0; ms < 20000 && loop->goalsReached() < 20; ++ms)
+        runFor(1ms);
+    ASSERT_EQ(loop->mode(), LoopMode::Auto);
+    const std::size_t reached = loop->goalsReached();
+    ASSERT_GE(reached, 20u);
+    const Eigen::Vector3d gain = last.modelGain, shift = last.modelShiftMm, offset = last.modelOffsetMm;
+    loop->startVent();
+    EXPECT_EQ(loop->mode(), LoopMode::Hold);
+    EXPECT_EQ(count("vent-stop"), 1);
+    int ms = 0;
+    for (; !loop->ventDone() && ms < 10000; ++ms) {
+        runFor(1ms);
+        ASSERT_EQ(loop->mode(), LoopMode::Hold) << "at " << ms << " ms of the vent";
+        ASSERT_EQ(last.setpointKPa.maxCoeff(), 0.0);
+    }
+    EXPECT_TRUE(loop->ventDone());
+    EXPECT_LT(sim->truePressuresKPa().maxCoeff(), 1.5);
+    EXPECT_EQ(last.resumable, ResumeKind::None);
+    EXPECT_EQ(loop->goalsReached(), reached);
+    EXPECT_EQ(loop->goalsSkipped(), 0u);
+    EXPECT_EQ(count("goal-skipped") + count("off-path") + count("model-lost"), 0);
+    EXPECT_EQ(last.modelGain, gain); // nothing learnt from the sagging robot
+    EXPECT_EQ(last.modelShiftMm, shift);
+    EXPECT_EQ(last.modelOffsetMm, offset);
+    EXPECT_FALSE(loop->resume().ok());
+    loop->shutdown();
+}
+
 TEST_F(Engine, PauseHoldsWhatWasSent)
 {
     startTracing();

@@ -107,7 +107,13 @@ void BM_PlannerStep(benchmark::State &state)
     std::size_t i = 0;
     for (auto _ : state) {
         plannerState.goalIndex = i % 500;
-        auto step = planner.step({path, readings[i & 1023], pressures, plannerState, false, 0.025});
+        PlannerInput input{path, readings[i & 1023], pressures, plannerState, false, 0.025};
+        // As the engine steps: the reading 25 ms old, and with the adaptation the pressures
+        // measured at its capture.
+        input.readingAgeS = 0.025;
+        if (config.adaptation.enabled)
+            input.capturePressuresKPa = pressures + Eigen::Vector3d(0.1, -0.1, 0.05);
+        auto step = planner.step(input);
         benchmark::DoNotOptimize(step);
         if (step)
             plannerState.model = step.value().state.model; // the estimate carries on, as in the loop

@@ -232,6 +232,25 @@ TEST(StictionBandStretches, NameTheGoalsThatNeedAChamberInItsBand)
     ASSERT_EQ(stretches.size(), 1u);
     EXPECT_EQ(std::pair(stretches[0].first, stretches[0].last), expected(9.0));
     EXPECT_EQ(stretches[0].bandKPa, 9.0);
+    // WHEN the model's band is narrower than the band the controller assumes (3 kPa against
+    // 5): THEN the wider is the band, as the adaptation judges it (one rule,
+    // BalloonModel::stictionBandKPa)
+    params.stictionBelowKPa = {3.0, 3.0, 3.0};
+    const BalloonModel narrow = BalloonModel::create(params).value();
+    EXPECT_EQ(narrow.stictionBandKPa(1), kDefaultStictionBelowKPa);
+    EXPECT_EQ(narrow.stictionBandKPa(1, 2.0), 3.0);
+    EXPECT_EQ(band.stictionBandKPa(0, 5.0), 9.0);
+    EXPECT_EQ(plain.stictionBandKPa(2, 0.0), 0.0); // no band anywhere
+    std::vector<Eigen::Vector3d> narrowPath;
+    for (double p : chamber2)
+        narrowPath.push_back(kinematics.toolTip(narrow.lengthsMmClamped(Eigen::Vector3d(30.0, p, 25.0))).positionMm);
+    stretches = stictionBandStretches(kinematics, narrow, narrowPath);
+    ASSERT_EQ(stretches.size(), 1u);
+    EXPECT_EQ(std::pair(stretches[0].first, stretches[0].last), expected(kDefaultStictionBelowKPa));
+    EXPECT_EQ(stretches[0].bandKPa, kDefaultStictionBelowKPa);
+    stretches = stictionBandStretches(kinematics, narrow, narrowPath, 2.0); // a profile assuming less
+    ASSERT_EQ(stretches.size(), 1u);
+    EXPECT_EQ(std::pair(stretches[0].first, stretches[0].last), expected(3.0));
     // AND a path clear of the band has no stretch
     EXPECT_TRUE(stictionBandStretches(kinematics, plain, std::vector<Eigen::Vector3d>(path.begin(), path.begin() + 5)).empty());
 }

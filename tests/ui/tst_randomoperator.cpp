@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // A random operator at the real console (main window, controller, control thread, the
 // simulated bench, the session recorder), offscreen: keys, buttons, menus, dialogs opened
-// and left open, Esc in any of them, E-stop, reset, resume, pause, the anchor procedure's
-// steps, calibration started and cancelled, and at last Quit. Seeded: a failure prints the
+// and left open (File → Sessions…, Export report's folder dialog, the wizards), Esc in any of
+// them, E-stop, reset, F6 at once after a reset, resume, pause, the anchor procedure's steps,
+// calibration started and cancelled, and at last Quit, half the time in the middle of a
+// trace the operator has just started (the model still learning). Seeded: a failure prints the
 // seed and the actions, and COILPILOT_OPERATOR_SEED=N COILPILOT_OPERATOR_ACTIONS=M replays
 // it. Invariants are checked on every snapshot the window gets and, afterwards, on every
 // control tick the session recorded:
@@ -12,7 +14,9 @@
 // - no automatic motion while the procedure is in Contact or Implant;
 // - set points within the ceiling, measured pressures within its margin;
 // - in automatic motion the true tip never touches the plate (contact is never allowed here);
-// - every change of mode is in the session, at the tick it happened.
+// - every change of mode is in the session, at the tick it happened;
+// - after Quit: no motion that was not already running, and the chambers vented (unless an
+//   E-stop holds them), said in the session.
 #include "app/console.h"
 #include "app/runtime/sessionrecorder.h"
 
@@ -23,12 +27,14 @@
 
 #include <QAction>
 #include <QApplication>
+#include <QFileDialog>
 #include <QKeyEvent>
 #include <QMenu>
 #include <QMessageBox>
 #include <QPushButton>
 #include <QTemporaryDir>
 #include <QTest>
+#include <QTimer>
 
 #include <random>
 
@@ -41,11 +47,15 @@ struct EscapePress {
     QString window;
 };
 
+/// Whether the operator quits in the middle of a trace they have just started.
+enum class MidTrace { Sometimes, Always };
+
 class Operator {
 public:
-    Operator(std::uint64_t seed, int actions)
+    Operator(std::uint64_t seed, int actions, MidTrace midTrace = MidTrace::Sometimes)
         : m_seed(seed)
         , m_actions(actions)
+        , m_midTrace(midTrace)
         , m_rng(seed)
     {
     }
@@ -81,8 +91,26 @@ public:
             QTest::qWait(2500); // connected, the plate watched
             for (int i = 0; i < m_actions && m_failure.isEmpty(); ++i)
                 act();
-            // Quit with the bench live: asked, then stopped and vented with the window up.
+            // Quit with the bench live: asked, then stopped and vented with the window up. Half
+            // the time in the middle of a trace just started, while the model learns.
             releaseAll();
+            if (m_midTrace == MidTrace::Always || (m_midTrace == MidTrace::Sometimes && pick(2) == 0)) {
+                // The dialogs closed, the procedure aborted and the E-stop reset, so that the
+                // trace can start.
+                say(QStringLiteral("close the dialogs, abort, reset, F5, and quit mid-trace"));
+                for (QWidget *w : windows())
+                    if (w != m_window)
+                        w->close();
+                click("procedureAbort");
+                click("resetEmergencyStop");
+                m_window->activateWindow(); // clicked on, as the operator would, for its F5
+                if (!QTest::qWaitForWindowActive(m_window))
+                    fail(QStringLiteral("the console did not become the active window"));
+                QTest::qWait(300);
+                key(m_window, Qt::Key_F5, true);
+                key(m_window, Qt::Key_F5, false);
+                QTest::qWait(1000 + pick(1500));
+            }
             say(QStringLiteral("quit"));
             window.close(); // File → Quit and the window's close button alike
             auto *box = window.findChild<QMessageBox *>(QStringLiteral("quitConfirmation"));
@@ -109,6 +137,7 @@ public:
     }
 
     int escapes() const { return int(m_escapes.size()); }
+    LoopMode quitMode() const { return m_quitMode; }
 
 private:
     void say(const QString &what) { m_log << what; }
@@ -187,7 +216,7 @@ private:
     {
         static const int jogKeys[] = {Qt::Key_Left, Qt::Key_Right, Qt::Key_Up, Qt::Key_Down, Qt::Key_PageUp,
                                       Qt::Key_PageDown};
-        switch (pick(22)) {
+        switch (pick(25)) {
         case 0: case 1: say(QStringLiteral("F5")); key(m_window, Qt::Key_F5, true); key(m_window, Qt::Key_F5, false); break;
         case 2: say(QStringLiteral("Space")); key(m_window, Qt::Key_Space, true); key(m_window, Qt::Key_Space, false); break;
         case 3: case 4: say(QStringLiteral("F6")); key(m_window, Qt::Key_F6, true); key(m_window, Qt::Key_F6, false); break;
@@ -254,6 +283,26 @@ private:
             break;
         }
         case 20: say(QStringLiteral("+/-")); key(m_window, pick(2) ? Qt::Key_Plus : Qt::Key_Minus, true); break;
+        case 22: say(QStringLiteral("File → Sessions…")); trigger("sessions"); break;
+        case 23: {
+            // Export report's folder dialog is modal: the operator presses Esc in it, or not,
+            // and then cancels it (the E-stop takes the Esc; the dialog stays open until then).
+            auto *a = m_window->findChild<QAction *>(QStringLiteral("exportReport"));
+            if (!a || !a->isEnabled())
+                break;
+            say(QStringLiteral("Export report…"));
+            const bool escape = pick(2) == 0;
+            const int after = 100 + pick(400);
+            QTimer::singleShot(after, m_window, [this, escape] { inFolderDialog(escape); });
+            a->trigger();
+            break;
+        }
+        case 24:
+            say(QStringLiteral("reset, F6 at once"));
+            click("resetEmergencyStop");
+            key(m_window, Qt::Key_F6, true);
+            key(m_window, Qt::Key_F6, false);
+            break;
         case 21: {
             say(QStringLiteral("E-STOP button"));
             auto *b = m_window->findChild<QPushButton *>(QStringLiteral("emergencyStop"));
@@ -264,6 +313,29 @@ private:
         }
         }
         QTest::qWait(20 + pick(250));
+    }
+
+    /// In Export report's folder dialog (modal: its own event loop runs meanwhile): Esc in it
+    /// or not, then Cancel.
+    void inFolderDialog(bool escape)
+    {
+        QFileDialog *dialog = nullptr;
+        for (QWidget *w : QApplication::topLevelWidgets())
+            if (auto *d = qobject_cast<QFileDialog *>(w); d && d->isVisible())
+                dialog = d;
+        if (!dialog) {
+            fail(QStringLiteral("Export report opened no folder dialog"));
+            return;
+        }
+        if (escape) {
+            say(QStringLiteral("Esc in the folder dialog"));
+            QWidget *target = dialog->focusWidget() ? dialog->focusWidget() : dialog;
+            QTest::keyClick(target, Qt::Key_Escape);
+            m_escapes.push_back({m_controller->loop()->clockNow(), QStringLiteral("the folder dialog")});
+        }
+        QTest::qWait(50 + pick(200));
+        say(QStringLiteral("cancel the folder dialog"));
+        dialog->reject();
     }
 
     /// On every snapshot the window shows.
@@ -346,18 +418,69 @@ private:
             fail(QString::fromStdString(walked.error()));
         if (m_failure.isEmpty() && ticks < 1000)
             fail(QStringLiteral("only %1 ticks recorded").arg(ticks));
-        const bool quitRecorded = std::any_of(events.begin(), events.end(), [](const auto &e) { return e.cause == "quit"; });
-        if (m_failure.isEmpty() && !quitRecorded)
+        const auto quit = std::find_if(events.begin(), events.end(), [](const auto &e) { return e.cause == "quit"; });
+        if (m_failure.isEmpty() && quit == events.end())
             fail(QStringLiteral("the quit is not in the session"));
+        if (m_failure.isEmpty()) {
+            const bool stopped = std::any_of(quit, events.end(), [](const auto &e) { return e.cause == "vent-stop"; });
+            checkQuit(*reader.value(), quit->time, stopped);
+        }
+    }
+
+    /// After Quit: nothing starts, a trace or jog under way is stopped first (`stopped`: the
+    /// session says so), and the chambers are vented (or the E-stop holds them).
+    void checkQuit(devices::SessionReader &reader, Timestamp quitAt, bool stopped)
+    {
+        LoopSample atQuit, last;
+        bool seen = false;
+        Status walked = reader.forEachSample([&](const LoopSample &s, const std::optional<devices::GroundTruth> &) {
+            if (s.time <= quitAt) { // the quit is stamped with the tick before it
+                atQuit = s;
+                return true;
+            }
+            if (seen && s.mode != last.mode && (s.mode == LoopMode::Auto || s.mode == LoopMode::Manual)) {
+                fail(QStringLiteral("%1 after the quit, at %2 s").arg(QString::fromLatin1(toString(s.mode))).arg(seconds(s.time), 0, 'f', 3));
+                return false;
+            }
+            if (s.setpointKPa.maxCoeff() > atQuit.setpointKPa.maxCoeff() + 1e-9) {
+                fail(QStringLiteral("a set point raised after the quit (%1 kPa)").arg(s.setpointKPa.maxCoeff()));
+                return false;
+            }
+            last = s;
+            seen = true;
+            return true;
+        });
+        if (!walked) {
+            fail(QString::fromStdString(walked.error()));
+            return;
+        }
+        m_quitMode = atQuit.mode;
+        // In E-stop the pumps hold, and the loop stops at once (there may be no tick after).
+        if (!m_failure.isEmpty() || (seen ? last.mode : atQuit.mode) == LoopMode::EStop)
+            return;
+        const bool moving = atQuit.mode == LoopMode::Auto || atQuit.mode == LoopMode::Manual;
+        if (moving && (!stopped || last.mode != LoopMode::Hold))
+            fail(QStringLiteral("quit in %1: %2")
+                     .arg(QString::fromLatin1(toString(atQuit.mode)),
+                          stopped ? QStringLiteral("ended in %1, not Hold").arg(QString::fromLatin1(toString(last.mode)))
+                                  : QStringLiteral("the motion was not stopped before the vent")));
+        if (!seen)
+            fail(QStringLiteral("no tick recorded after the quit"));
+        else if (last.measuredKPa.maxCoeff() > 1.5)
+            fail(QStringLiteral("quit in %1, and the chambers were left at %2 kPa")
+                     .arg(QString::fromLatin1(toString(atQuit.mode)))
+                     .arg(last.measuredKPa.maxCoeff()));
     }
 
     std::uint64_t m_seed;
     int m_actions;
+    MidTrace m_midTrace;
     std::mt19937_64 m_rng;
     devices::BenchProfile m_profile;
     ui::MainWindow *m_window = nullptr;
     app::ConsoleController *m_controller = nullptr;
     int m_heldKey = 0;
+    LoopMode m_quitMode = LoopMode::Idle;
     std::vector<EscapePress> m_escapes;
     QStringList m_log;
     QString m_failure;
@@ -394,6 +517,17 @@ private slots:
         const QString failure = op.run();
         QVERIFY2(failure.isEmpty(), qPrintable(failure));
         QVERIFY(op.escapes() > 0);
+        qInfo("quit in %s", toString(op.quitMode()));
+    }
+
+    // Quit in the middle of a trace, the model still learning (a few actions before): asked,
+    // then the trace stopped and the chambers vented, nothing started after, all in the session.
+    void quitInTheMiddleOfATraceVentsAndStartsNothing()
+    {
+        Operator op(7, 12, MidTrace::Always);
+        const QString failure = op.run();
+        QVERIFY2(failure.isEmpty(), qPrintable(failure));
+        QVERIFY2(op.quitMode() == LoopMode::Auto, toString(op.quitMode()));
     }
 };
 
