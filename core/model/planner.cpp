@@ -22,6 +22,10 @@ constexpr double kReversalMm = 0.01;
 // profile. As tight as ε, goals waited out the pumps' lag in every ramp (106 skipped over
 // 120 random benches, against 13).
 constexpr double kMaxPumpLagMm = 0.3;
+// How far the follow filter's time constant is scaled by the reading's noise
+// (PathPlanner::followTimeConstantS): a quarter to four times the profile's.
+constexpr double kMinFollowScale = 0.25;
+constexpr double kMaxFollowScale = 4.0;
 
 void rememberStacks(PlannerState &s, const Eigen::Vector3d &stackMm, const Eigen::Vector3d &curveMm)
 {
@@ -124,6 +128,23 @@ Eigen::Vector3d PathPlanner::estimatedTipMm(const PlannerState &s, const Eigen::
     return m_config.adaptation.enabled ? Eigen::Vector3d(tipMm + s.followMm) : tipMm;
 }
 
+double PathPlanner::followTimeConstantS(const PlannerInput &in) const
+{
+    const double tau = m_config.tipFilterTimeConstantS;
+    const AdaptationConfig &a = m_config.adaptation;
+    if (!a.enabled || !std::isfinite(in.readingNoiseMm))
+        return tau;
+    // In the stiction band what the readings show is the stacks sticking and slipping, not
+    // noise: the profile's time constant there.
+    for (int i = 0; i < 3; ++i)
+        if (in.pressuresKPa(i) < m_balloon.stictionBandKPa(i, a.stictionBelowKPa))
+            return tau;
+    // The steady-state Kalman gain of a slowly wandering offset goes as 1/σ: the time constant
+    // scales with the reading's noise against the noise it was tuned at.
+    const double noiseMm = std::max(in.readingNoiseMm, a.minReadingNoiseMm);
+    return tau * std::clamp(noiseMm / a.readingNoiseMm, kMinFollowScale, kMaxFollowScale);
+}
+
 Result<PlannerStep> PathPlanner::step(const PlannerInput &in) const
 {
     if (in.goalsMm.empty())
@@ -198,7 +219,7 @@ Result<PlannerStep> PathPlanner::step(const PlannerInput &in) const
         adapt && in.capturePressuresKPa.allFinite()
             ? Eigen::Vector3d(in.measuredTipMm - modelTipAt(m_model.lengthsMm(model, in.capturePressuresKPa) + then.inPlayMm))
             : setpointResidual;
-    const double weight = offsetFilterWeight(m_config.tipFilterTimeConstantS, in.dtS);
+    const double weight = offsetFilterWeight(followTimeConstantS(in), in.dtS);
     const auto lowPass = [&](Eigen::Vector3d &filtered, const Eigen::Vector3d &residual) {
         if (first || !filtered.allFinite())
             filtered = residual;

@@ -49,7 +49,10 @@ struct PlannerConfig {
     /// points lie ~0.16 mm apart, closer than the tracker's noise, so the test is made on a
     /// filtered estimate rather than a single reading (DESIGN.md).
     double goalToleranceMm = 0.3;
-    /// Time constant of the estimator at the nominal 40 Hz; 0 is no filtering. A reading
+    /// Time constant of the estimator at the nominal 40 Hz, for a reading of the adaptation's
+    /// readingNoiseMm; 0 is no filtering. With the adaptation and a tracker that gives each
+    /// reading's noise σ, out of the stiction band, it is scaled by σ / readingNoiseMm (a
+    /// quarter to four times): the steady-state Kalman gain goes as 1/σ. A reading
     /// enters with weight offsetFilterWeight(τ, dt): 1 − exp(−dt/τ) at 40 Hz, and a time
     /// constant of τ·√(40 Hz/f) at f (for the default 0.058 s: 0.082 s at 20 Hz, 0.047 s at
     /// 60 Hz; for sim.json's 0.404 s: 0.57 s and 0.33 s). What is filtered is the offset between the reading and the nominal
@@ -189,6 +192,8 @@ public:
 private:
     PathPlanner(const BalloonModel &balloon, const Kinematics &kinematics,
                 const PlannerConfig &config);
+    /// tipFilterTimeConstantS for this reading: scaled by its noise (PlannerConfig).
+    double followTimeConstantS(const PlannerInput &in) const;
 
     BalloonModel m_balloon;
     Kinematics m_kinematics;

@@ -10,8 +10,8 @@
 // stops stopped with its reason, no set point over the ceiling, and the tip never run off
 // the path (the off-path Hold). On these 40 benches, with the model's adaptation (on by
 // default) and each reading compared with the model where the stacks were at its capture,
-// every trace finishes: medians 0.09–0.40 mm (0.22 mm the median bench, 24 of 40 at or under
-// issue 35's 0.25 mm), max 0.36–1.63 mm (27 of 40 at or under 1.0 mm), 5 goals skipped in
+// every trace finishes: medians 0.10–0.42 mm (0.215 mm the median bench, 26 of 40 at or under
+// issue 35's 0.25 mm), max 0.33–1.63 mm (28 of 40 at or under 1.0 mm), 5 goals skipped in
 // all. (Before: 35 of 40 finished, medians 0.19–0.62 mm.) Issue 35's target (median
 // ≤ 0.25 mm, max ≤ 1.0 mm, nothing skipped, on every bench) is not met on all of them yet;
 // the test holds the loop to what it reaches, so that it gets no worse.
@@ -72,7 +72,7 @@ TEST(RandomBench, EveryDrawnBenchTracesItsAnnulusSafelyAndSaysWhatItSkipped)
             continue;
         }
         // No worse than the loop is on the benches it traces (bench_tracking's random rows;
-        // over benches 1–120, medians 0.10–0.41 mm and max up to 2.09 mm. The 2 mm this held
+        // over benches 1–120, medians 0.10–0.42 mm and max up to 2.06 mm. The 2 mm this held
         // at first was drawn from benches 1–40 alone; benches 75 and 85 went past it, at 2.06
         // and 2.09 mm, both with a chamber 24 % strong and 0.58–0.60 mm of tracker noise).
         EXPECT_LE(r.medianMm, 0.5) << r.describe() << "\n" << rerun;

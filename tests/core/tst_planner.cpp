@@ -192,6 +192,43 @@ TEST(Planner, OffsetEstimateFollowsAMovingRobotWithoutLag)
     EXPECT_LT(worstLateMm, 0.3 + 0.25);
 }
 
+// With the adaptation, the follow filter averages a noisier tracker's readings over longer, in
+// proportion to the noise each comes with (the steady-state Kalman gain of a slowly wandering
+// offset goes as 1/σ), a quarter to four times the profile's time constant; in the stiction
+// band, and for a tracker that says nothing of its noise, the profile's.
+TEST(Planner, TheFollowFilterAveragesANoisierTrackerOverLonger)
+{
+    const Fixture f;
+    const PlannerConfig config; // the adaptation on, tuned at readingNoiseMm 0.3
+    const PathPlanner planner = f.planner(config);
+    // How far followMm goes toward a 1 mm jump of the reading in one step.
+    const auto followOfAJump = [&](const Eigen::Vector3d &pressures, double noiseMm) {
+        const std::vector<Eigen::Vector3d> goals{f.tipAt(pressures) + Eigen::Vector3d(5.0, 0.0, 0.0)};
+        PlannerInput in{goals, f.tipAt(pressures), pressures, planner.initialState(), false, kDt};
+        in.readingNoiseMm = noiseMm;
+        const auto primed = planner.step(in);
+        EXPECT_TRUE(primed.ok());
+        in.state = primed.value().state;
+        in.measuredTipMm += Eigen::Vector3d(1.0, 0.0, 0.0);
+        const auto jumped = planner.step(in);
+        EXPECT_TRUE(jumped.ok());
+        return jumped.value().state.followMm.x();
+    };
+    const double tau = config.tipFilterTimeConstantS;
+    const auto weight = [&](double scale) { return offsetFilterWeight(tau * scale, kDt); };
+    const Eigen::Vector3d clear(20.0, 25.0, 30.0), inBand(3.0, 25.0, 30.0);
+    const double tuned = followOfAJump(clear, 0.3);
+    ASSERT_GT(tuned, 0.1);
+    // (The model's offset takes a little more of the jump from a quieter reading: 1 %.)
+    EXPECT_NEAR(followOfAJump(clear, 0.6) / tuned, weight(2.0) / weight(1.0), 0.03);
+    EXPECT_NEAR(followOfAJump(clear, 0.15) / tuned, weight(0.5) / weight(1.0), 0.03);
+    EXPECT_NEAR(followOfAJump(clear, 3.0) / tuned, weight(4.0) / weight(1.0), 0.03);  // at most 4 times
+    EXPECT_NEAR(followOfAJump(clear, 0.01) / tuned, weight(0.25) / weight(1.0), 0.05); // at least a quarter
+    EXPECT_NEAR(followOfAJump(clear, std::nan("")), tuned, 1e-12);
+    const double band = followOfAJump(inBand, 0.3);
+    EXPECT_NEAR(followOfAJump(inBand, 0.6) / band, 1.0, 0.03);
+}
+
 TEST(Planner, AReadingIsComparedWithTheModelWhereTheStacksWereAtItsCapture)
 {
     // GIVEN a plant 0.5 mm off the model, read by a tracker 75 ms late (three frames at
