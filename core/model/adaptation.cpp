@@ -20,6 +20,21 @@ constexpr double kBiasTimeConstantS = 0.5;
 constexpr double kMaxGainStep = 0.005;
 constexpr double kMaxLengthStepMm = 0.05;
 
+// The nominal curve's stroke past ℓ0 at each pressure, ℓ_i(p) − ℓ0,i.
+Eigen::Vector3d nominalStrokesMm(const BalloonModel &balloon, const Eigen::Vector3d &pressuresKPa)
+{
+    Eigen::Vector3d out;
+    for (int i = 0; i < 3; ++i)
+        out(i) = balloon.lengthMmClamped(i, pressuresKPa(i)) - balloon.minLengthMm(i);
+    return out;
+}
+
+// The adapted lengths for those strokes: ℓ̂_i = ℓ0,i + δ_i + g_i · stroke_i.
+Eigen::Vector3d adaptedLengthsMm(const BalloonModel &balloon, const ModelEstimate &e, const Eigen::Vector3d &strokeMm)
+{
+    return balloon.minLengthsMm() + e.theta.segment<3>(3) + e.theta.head<3>().cwiseProduct(strokeMm);
+}
+
 } // namespace
 
 ModelEstimate::ModelEstimate()
@@ -46,12 +61,7 @@ AdaptedModel::AdaptedModel(const BalloonModel &balloon, const Kinematics &kinema
 
 Eigen::Vector3d AdaptedModel::lengthsMm(const ModelEstimate &e, const Eigen::Vector3d &pressuresKPa) const
 {
-    Eigen::Vector3d out;
-    for (int i = 0; i < 3; ++i) {
-        const double l0 = m_balloon.minLengthMm(i);
-        out(i) = l0 + e.shiftMm(i) + e.gain(i) * (m_balloon.lengthMmClamped(i, pressuresKPa(i)) - l0);
-    }
-    return out;
+    return adaptedLengthsMm(m_balloon, e, nominalStrokesMm(m_balloon, pressuresKPa));
 }
 
 Eigen::Vector3d AdaptedModel::pressuresKPa(const ModelEstimate &e, const Eigen::Vector3d &lengthsMm) const
@@ -103,15 +113,12 @@ UpdateOutcome AdaptedModel::update(ModelEstimate &e, const Eigen::Vector3d &read
     if (!use)
         return UpdateOutcome::Frozen;
 
-    // The nominal curve's lengths at the pressures, once: the adapted lengths and each
-    // gain's column of H are made from them.
-    Eigen::Vector3d strokeMm;
-    for (int i = 0; i < 3; ++i)
-        strokeMm(i) = m_balloon.lengthMmClamped(i, pressuresKPa(i)) - m_balloon.minLengthMm(i);
+    // The nominal strokes at the pressures, once: the adapted lengths and each gain's column
+    // of H are made from them.
+    const Eigen::Vector3d strokeMm = nominalStrokesMm(m_balloon, pressuresKPa);
     Eigen::Vector3d predicted;
     Eigen::Matrix3d jacobian;
-    m_kinematics.toolTipWithJacobian(m_balloon.minLengthsMm() + e.theta.segment<3>(3) + e.theta.head<3>().cwiseProduct(strokeMm),
-                                     predicted, jacobian);
+    m_kinematics.toolTipWithJacobian(adaptedLengthsMm(m_balloon, e, strokeMm), predicted, jacobian);
     predicted += e.offsetMm();
     const Eigen::Vector3d innovation = readingMm - predicted;
     if (!e.primed) {
